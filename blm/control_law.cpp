@@ -1,0 +1,250 @@
+#include "blm/control_law.hpp"
+
+#include "blm/input_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace flexgrip::blm {
+
+std::string to_string(Direction d) { return d == Direction::x ? "x" : "y"; }
+
+std::string to_string(const Constraint& c) {
+  return "f" + std::to_string(c.contact) + (c.side == ConstraintSide::lower ? " lower" : " upper");
+}
+
+std::string to_string(ControlStatus s) {
+  switch (s) {
+    case ControlStatus::feasible: return "feasible";
+    case ControlStatus::infeasible: return "infeasible";
+    case ControlStatus::unbounded: return "unbounded";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int n_constraints = 2 * n_contacts;
+constexpr int max_bisection = 200;
+
+struct ValueSlope {
+  double value;
+  double slope;
+};
+
+/// Maximises a concave function on [lo, hi] by bisection on the sign of the slope of its
+/// active piece. Converges to a stationary point or a kink; returns the argument.
+template <class F>
+double maximize_concave(double lo, double hi, const F& f, int& iterations) {
+  for (int k = 0; k < max_bisection; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    ++iterations;
+    if (f(mid).slope > 0.0)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// Root of a function with f(inside) ≥ 0 > f(outside), by bisection; returns the last point
+/// with f ≥ 0.
+template <class F>
+double boundary(double inside, double outside, const F& f, int& iterations) {
+  for (int k = 0; k < max_bisection; ++k) {
+    const double mid = 0.5 * (inside + outside);
+    if (mid == inside || mid == outside) break;
+    ++iterations;
+    if (f(mid).value >= 0.0)
+      inside = mid;
+    else
+      outside = mid;
+  }
+  return inside;
+}
+
+}  // namespace
+
+ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat,
+                               const ParamMatrix& P, Direction direction,
+                               const ControlOptions& options)
+    : direction_(direction), options_(options),
+      fa_bar_(model.u_bar(static_cast<int>(Input::actuator))) {
+  if (!(options.z_score >= 0.0) || !std::isfinite(options.z_score))
+    throw InputError("confidence.z_score", number(options.z_score), "must be finite and >= 0");
+  if (!(options.force_bound > 0.0) || !std::isfinite(options.force_bound))
+    throw InputError("object.force_bound", number(options.force_bound) + " N",
+                     "must be finite and > 0 N");
+  if (!(options.actuator_min >= 0.0) || !(options.actuator_max > options.actuator_min) ||
+      !std::isfinite(options.actuator_max))
+    throw InputError("inputs.actuator_range",
+                     "[" + number(options.actuator_min) + ", " +
+                         number(options.actuator_max) + "] N",
+                     "expected 0 <= min < max, finite");
+  const ParamVector dx = x_hat - model.x_bar;
+  const int axis = direction == Direction::x ? 0 : 1;
+  const int act = static_cast<int>(Input::actuator);
+  for (int i = 0; i < n_contacts; ++i) {
+    Piece& p = piece_[i];
+    const auto J = model.J_f.row(i);
+    const auto H = model.H_f.row(i);
+    p.alpha = model.f_bar(i) + J.dot(dx);
+    p.beta = H.dot(dx) + model.L_f(i, act);
+    p.A = J * P * J.transpose();
+    p.B = J * P * H.transpose();
+    p.C = H * P * H.transpose();
+    p.load = model.L_f(i, axis);
+  }
+}
+
+double ControlProblem::sigma(int i, double fa) const {
+  const Piece& p = piece_[i];
+  const double d = fa - fa_bar_;
+  return std::sqrt(std::max(0.0, p.A + 2.0 * p.B * d + p.C * d * d));
+}
+
+void ControlProblem::constraint(int j, double fa, double& c, double& dc, double& b) const {
+  const int i = j / 2;
+  const bool lower = (j % 2) == 0;
+  const Piece& p = piece_[i];
+  const double d = fa - fa_bar_;
+  const double s = sigma(i, fa);
+  const double ds = s > 0.0 ? (p.B + p.C * d) / s : 0.0;
+  const double f = p.alpha + p.beta * d;
+  const double z = options_.z_score;
+  if (lower) {
+    c = f - z * s;
+    dc = p.beta - z * ds;
+    b = p.load;
+  } else {
+    c = options_.force_bound - f - z * s;
+    dc = -p.beta - z * ds;
+    b = -p.load;
+  }
+}
+
+double ControlProblem::margin(int j, double fa, double fe) const {
+  double c, dc, b;
+  constraint(j, fa, c, dc, b);
+  return c + b * fe;
+}
+
+double ControlProblem::worst_margin(double fa, double fe) const {
+  double w = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n_constraints; ++j) w = std::min(w, margin(j, fa, fe));
+  return w;
+}
+
+namespace {
+constexpr double load_tolerance = 1e-12;  // |b| below this: the constraint ignores f_e
+}
+
+double ControlProblem::max_external_force(double fa) const {
+  double rest = std::numeric_limits<double>::infinity();
+  double fe = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n_constraints; ++j) {
+    double c, dc, b;
+    constraint(j, fa, c, dc, b);
+    rest = std::min(rest, c);
+    if (b < -load_tolerance) fe = std::min(fe, c / -b);
+  }
+  return rest < 0.0 ? rest : fe;
+}
+
+ControlResult ControlProblem::solve() const {
+  ControlResult r;
+  r.direction = direction_;
+  const double lo = options_.actuator_min;
+  const double hi = options_.actuator_max;
+
+  // g(f_a) = min_j c_j(f_a): f_e = 0 is admissible where g ≥ 0.
+  auto rest_margin = [this](double fa) {
+    ValueSlope best{std::numeric_limits<double>::infinity(), 0.0};
+    for (int j = 0; j < n_constraints; ++j) {
+      double c, dc, b;
+      constraint(j, fa, c, dc, b);
+      if (c < best.value) best = {c, dc};
+    }
+    return best;
+  };
+  const double fa_rest = maximize_concave(lo, hi, rest_margin, r.iterations);
+  const double g_best = rest_margin(fa_rest).value;
+
+  auto fill_state = [this, &r](double fa, double fe) {
+    r.actuator_force = fa;
+    r.external_force = fe;
+    const double d = fa - fa_bar_;
+    for (int i = 0; i < n_contacts; ++i) {
+      r.forces(i) = piece_[i].alpha + piece_[i].beta * d + piece_[i].load * fe;
+      r.sigma(i) = sigma(i, fa);
+    }
+  };
+
+  if (g_best < 0.0) {
+    r.status = ControlStatus::infeasible;
+    r.min_violation = -g_best;
+    fill_state(fa_rest, 0.0);
+    const double tol = 1e-9 * (1.0 + options_.force_bound);
+    for (int j = 0; j < n_constraints; ++j)
+      if (margin(j, fa_rest, 0.0) <= g_best + tol)
+        r.active.push_back({j / 2 + 1, j % 2 == 0 ? ConstraintSide::lower : ConstraintSide::upper});
+    return r;
+  }
+
+  const double left = rest_margin(lo).value >= 0.0 ? lo : boundary(fa_rest, lo, rest_margin, r.iterations);
+  const double right = rest_margin(hi).value >= 0.0 ? hi : boundary(fa_rest, hi, rest_margin, r.iterations);
+
+  // h(f_a) = min over constraints that f_e loads of c_j/|b_j|.
+  bool limited = false;
+  auto fe_limit = [this, &limited](double fa) {
+    ValueSlope best{std::numeric_limits<double>::infinity(), 0.0};
+    for (int j = 0; j < n_constraints; ++j) {
+      double c, dc, b;
+      constraint(j, fa, c, dc, b);
+      if (b < -load_tolerance) {
+        limited = true;
+        const double v = c / -b;
+        if (v < best.value) best = {v, dc / -b};
+      }
+    }
+    return best;
+  };
+  (void)fe_limit(left);
+  if (!limited) {
+    r.status = ControlStatus::unbounded;
+    fill_state(fa_rest, std::numeric_limits<double>::infinity());
+    r.external_force = 0.0;
+    return r;
+  }
+  const double fa_opt = maximize_concave(left, right, fe_limit, r.iterations);
+  const double fe_opt = std::max(0.0, fe_limit(fa_opt).value);
+  r.status = ControlStatus::feasible;
+  fill_state(fa_opt, fe_opt);
+  const double tol = 1e-7;
+  for (int j = 0; j < n_constraints; ++j)
+    if (margin(j, fa_opt, fe_opt) <= tol)
+      r.active.push_back({j / 2 + 1, j % 2 == 0 ? ConstraintSide::lower : ConstraintSide::upper});
+  const double span = hi - lo;
+  r.at_actuator_limit = (fa_opt - lo) <= 1e-9 * span || (hi - fa_opt) <= 1e-9 * span;
+  return r;
+}
+
+ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P,
+                            Direction direction, const ControlOptions& options) {
+  return ControlProblem(model, x_hat, P, direction, options).solve();
+}
+
+double acceleration(double external_force, double mass, double safety_factor) {
+  if (!(mass > 0.0)) throw InputError("object.mass", number(mass) + " kg", "must be > 0 kg");
+  if (!(safety_factor >= 1.0))
+    throw InputError("object.safety_factor", number(safety_factor), "must be >= 1");
+  return external_force / (mass * safety_factor);
+}
+
+double thesis_acceleration_g(double external_force, double mass, double safety_factor) {
+  return acceleration(external_force, mass, safety_factor) / safety_factor / standard_gravity;
+}
+
+}  // namespace flexgrip::blm

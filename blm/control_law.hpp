@@ -1,0 +1,115 @@
+#pragma once
+/// @file Chance-constrained control law (thesis eqs. 11–15), solved exactly.
+///
+/// For an actuator force f_a and an external force f_e along one axis, the ten constraints
+///   f̂_i − s·σ_i ≥ 0   and   f̂_i + s·σ_i ≤ f_bound,   i = 1..5,   σ_i = sqrt(P_f,ii(f_a))
+/// are each affine in f_e. f̂_i is affine in f_a and σ_i is the norm of an affine function of
+/// f_a, so every constraint margin c_j(f_a) is concave. An input is admissible when the
+/// constraints hold for every load between 0 and f_e (the object is held at rest and while it
+/// accelerates), i.e. at f_e = 0 and at f_e. The admissible actuator forces form an interval
+/// and the largest admissible f_e is a concave function of f_a on it, so the optimum is the
+/// maximum of a concave function: found by bisection on the sign of its (super)derivative to
+/// machine precision, with no grid of actuator increments.
+
+#include "blm/blm_model.hpp"
+
+#include <string>
+#include <vector>
+
+namespace flexgrip::blm {
+
+/// Axis of the external force on the object.
+enum class Direction { x, y };
+
+[[nodiscard]] std::string to_string(Direction d);
+
+/// Options of the control law.
+struct ControlOptions {
+  double z_score = 1.645;       ///< s, dimensionless (one-sided 95 % per constraint)
+  double force_bound = 15.35;   ///< f_bound, N (apple pericarp damage, thesis §II-C)
+  double actuator_min = 0.0;    ///< smallest actuator force the actuator can give, N
+  double actuator_max = 100.0;  ///< largest actuator force, N
+};
+
+enum class ConstraintSide { lower, upper };
+
+/// One of the ten chance constraints.
+struct Constraint {
+  int contact = 1;  ///< 1..5
+  ConstraintSide side = ConstraintSide::lower;
+};
+
+[[nodiscard]] std::string to_string(const Constraint& c);  ///< e.g. "f1 upper"
+
+enum class ControlStatus {
+  feasible,    ///< an optimum exists
+  infeasible,  ///< no actuator force holds the object even at rest
+  unbounded    ///< no constraint limits the external force along this axis
+};
+
+[[nodiscard]] std::string to_string(ControlStatus s);
+
+/// Result of the control law.
+struct ControlResult {
+  ControlStatus status = ControlStatus::infeasible;
+  Direction direction = Direction::y;
+  double external_force = 0.0;  ///< f_e at the optimum (0 when infeasible), N
+  double actuator_force = 0.0;  ///< f_a at the optimum (or where the violation is least), N
+  std::vector<Constraint> active;  ///< constraints with zero margin at the optimum
+  bool at_actuator_limit = false;  ///< the optimum lies on the actuator range's end
+  double min_violation = 0.0;   ///< infeasible: the least achievable worst violation, N
+  ForceVector forces = ForceVector::Zero();  ///< f̂ at the optimum, N
+  ForceVector sigma = ForceVector::Zero();   ///< sqrt(diag P_f) at the optimum, N
+  int iterations = 0;           ///< bisection steps, all stages
+};
+
+/// The constraint set for one estimate, one axis and one set of options.
+class ControlProblem {
+public:
+  /// @param x_hat  estimated parameters, 12, m
+  /// @param P      their covariance, 12×12, m²
+  ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P,
+                 Direction direction, const ControlOptions& options);
+
+  /// Margin of constraint j (0..9: contact j/2, lower if even) at (f_a, f_e), N; ≥ 0 holds.
+  [[nodiscard]] double margin(int j, double fa, double fe) const;
+  /// Smallest margin of all ten at (f_a, f_e), N.
+  [[nodiscard]] double worst_margin(double fa, double fe) const;
+  /// Largest f_e admissible at f_a; negative when f_e = 0 itself is not admissible, N.
+  [[nodiscard]] double max_external_force(double fa) const;
+  /// The exact optimum over the actuator range.
+  [[nodiscard]] ControlResult solve() const;
+
+private:
+  struct Piece {
+    double alpha, beta;  // f̂_i = alpha + beta·Δf_a (without the f_e term)
+    double A, B, C;      // σ_i² = A + 2BΔf_a + CΔf_a²
+    double load;         // L_f(i, direction)
+  };
+  // c_j(f_a): margin at f_e = 0, and its derivative; b_j: coefficient of f_e
+  void constraint(int j, double fa, double& c, double& dc, double& b) const;
+  [[nodiscard]] double sigma(int i, double fa) const;
+
+  Direction direction_;
+  ControlOptions options_;
+  double fa_bar_;
+  Piece piece_[n_contacts];
+};
+
+/// Convenience: ControlProblem(...).solve().
+[[nodiscard]] ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat,
+                                          const ParamMatrix& P, Direction direction,
+                                          const ControlOptions& options);
+
+/// Largest admissible acceleration, thesis eq. 15: a = f_e/(m·k), m/s².
+/// @param external_force  N;  @param mass  kg (> 0);  @param safety_factor  k (≥ 1)
+[[nodiscard]] double acceleration(double external_force, double mass, double safety_factor);
+
+/// The thesis's Table III convention f_e/(m·k²·g) in g, which applies k twice; for comparison
+/// only.
+[[nodiscard]] double thesis_acceleration_g(double external_force, double mass,
+                                           double safety_factor);
+
+inline constexpr double standard_gravity = 9.80665;  ///< m/s²
+
+}  // namespace flexgrip::blm

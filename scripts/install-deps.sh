@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package flexgrip needs to build, test and run.
+# apt-get only; run as root on a fresh machine. Safe to run again.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config git
+  libeigen3-dev            # dense/sparse linear algebra
+  libsundials-dev          # KINSOL (nonlinear), IDA (time integration)
+  libsuitesparse-dev       # CHOLMOD, KLU, UMFPACK
+  libopenblas-dev          # optimised BLAS/LAPACK for supernodal CHOLMOD
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev   # meshing
+  libosmesa6-dev           # off-screen OpenGL rendering
+  libpng-dev               # PNG output
+  libplplot-dev            # plots
+  libgtest-dev libgmock-dev libbenchmark-dev        # tests and benchmarks
+  libcli11-dev             # command-line parsing
+  libtomlplusplus-dev      # study files (TOML)
+  nlohmann-json3-dev       # JSON output
+  libfmt-dev               # formatting
+)
+
+export DEBIAN_FRONTEND=noninteractive
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps.sh: run as root (apt-get needs it)" >&2
+  exit 1
+fi
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${packages[@]}"

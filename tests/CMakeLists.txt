@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per module; tests carry CTest labels (unit, verification, regression, render).
+function(flexgrip_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main flexgrip::warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+flexgrip_test(test_blm LABEL unit
+  SOURCES blm/test_kalman.cpp blm/test_control_law.cpp blm/test_sensor_selection.cpp
+          blm/test_confidence.cpp
+  LIBS flexgrip::blm)
+flexgrip_test(test_blm_thesis LABEL regression
+  SOURCES blm/test_thesis_tables.cpp
+  LIBS flexgrip::blm)
