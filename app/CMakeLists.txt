@@ -1,0 +1,24 @@
+# app: the `flexgrip` command line. Parsing, orchestration and output; links every module.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/default_study.toml FLEXGRIP_DEFAULT_STUDY)
+configure_file(default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_study.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/default_study.toml)
+
+# Everything but main(), so that tests can drive the commands in-process.
+add_library(flexgrip_app
+  units.cpp
+  study.cpp
+  dataset_io.cpp
+  table.cpp
+  output_dir.cpp
+  commands.cpp)
+add_library(flexgrip::app ALIAS flexgrip_app)
+target_include_directories(flexgrip_app
+  PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(flexgrip_app
+  PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz
+         nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt flexgrip::warnings)
+
+add_executable(flexgrip main.cpp)
+target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 flexgrip::warnings)

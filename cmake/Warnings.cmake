@@ -1,6 +1,7 @@
 add_library(flexgrip_warnings INTERFACE)
 target_compile_options(flexgrip_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor)
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
+  -Wno-restrict)  # GCC 12 false positives on std::string concatenation
 add_library(flexgrip::warnings ALIAS flexgrip_warnings)
 
 # Sanitizer build: cmake --preset asan

@@ -1,0 +1,6 @@
+# mesh: parametric flexure geometry and meshes, plain data. Links no other flexgrip module.
+add_library(flexgrip_mesh
+  hinge_geometry.cpp)
+add_library(flexgrip::mesh ALIAS flexgrip_mesh)
+target_include_directories(flexgrip_mesh PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flexgrip_mesh PRIVATE flexgrip::warnings)

@@ -1,0 +1,8 @@
+# reduction: FEM results to hinge models and the gripper's PRBM. Links fem, mesh and blm.
+add_library(flexgrip_reduction
+  table_hinge_model.cpp)
+add_library(flexgrip::reduction ALIAS flexgrip_reduction)
+target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flexgrip_reduction
+  PUBLIC flexgrip::fem flexgrip::mesh flexgrip::blm
+  PRIVATE flexgrip::warnings)

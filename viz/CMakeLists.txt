@@ -1,0 +1,7 @@
+# viz: images and plots from plain data. Links no other flexgrip module.
+add_library(flexgrip_viz
+  colormap.cpp
+  png_image.cpp)
+add_library(flexgrip::viz ALIAS flexgrip_viz)
+target_include_directories(flexgrip_viz PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flexgrip_viz PRIVATE PNG::PNG flexgrip::warnings)

@@ -66,10 +66,10 @@ INSTANTIATE_TEST_SUITE_P(
                       EigenRow{{2, 8, 10}, {"0.0779", "0.0736", "0.0069", "9.2e-4", "1.6e-4"}},
                       EigenRow{{8, 9, 10}, {"0.0756", "0.0679", "0.0024", "6.9e-4", "1.6e-4"}},
                       EigenRow{{5, 7, 10}, {"0.582", "0.0774", "0.0092", "9.2e-4", "2.6e-4"}}),
-    [](const ::testing::TestParamInfo<EigenRow>& info) {
+    [](const ::testing::TestParamInfo<EigenRow>& p) {
       std::string name = "sensors";
-      for (int id : info.param.sensors) name += "_" + std::to_string(id);
-      return info.param.sensors.empty() ? std::string("no_sensor") : name;
+      for (int id : p.param.sensors) name += "_" + std::to_string(id);
+      return p.param.sensors.empty() ? std::string("no_sensor") : name;
     });
 
 namespace {

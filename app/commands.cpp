@@ -1,0 +1,687 @@
+#include "app/commands.hpp"
+
+#include "app/dataset_io.hpp"
+#include "app/output_dir.hpp"
+#include "app/table.hpp"
+#include "app/units.hpp"
+#include "blm/force_estimate.hpp"
+#include "blm/sensor_selection.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace flexgrip::app {
+
+namespace {
+
+using nlohmann::json;
+constexpr double mm = 1e3;  // m → mm for display
+
+const char* const param_names[blm::n_params] = {"x_o", "y_o", "x_1", "y_1", "x_2", "y_2",
+                                                "x_3", "y_3", "x_4", "y_4", "x_5", "y_5"};
+const char* const contact_names[blm::n_contacts] = {"f1 left proximal", "f2 left distal",
+                                                    "f3 right proximal", "f4 right distal",
+                                                    "f5 palm"};
+
+json vec_json(const Eigen::VectorXd& v) {
+  json j = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v(i));
+  return j;
+}
+
+std::string confidence_text(const Study& s) {
+  if (s.z_score_override) return fmt::format("s = {:.4g} (given)", *s.z_score_override);
+  return fmt::format("s = {:.4g} ({} {:g} %)", s.z_score(),
+                     s.confidence_mode == blm::ConfidenceMode::joint ? "joint" : "per-constraint",
+                     100 * s.confidence_level);
+}
+
+std::string active_text(const blm::ControlResult& r) {
+  std::string s;
+  for (const auto& c : r.active) s += (s.empty() ? "" : ", ") + blm::to_string(c);
+  if (r.at_actuator_limit) s += (s.empty() ? "" : ", ") + std::string("actuator limit");
+  return s.empty() ? "none" : s;
+}
+
+json control_json(const blm::ControlResult& r, const Study& s) {
+  json j;
+  j["status"] = blm::to_string(r.status);
+  j["feasible"] = r.status == blm::ControlStatus::feasible;
+  j["direction"] = blm::to_string(r.direction);
+  j["external_force"] = r.external_force;
+  j["actuator_force"] = r.actuator_force;
+  json act = json::array();
+  for (const auto& c : r.active) act.push_back(blm::to_string(c));
+  j["active_constraints"] = act;
+  j["at_actuator_limit"] = r.at_actuator_limit;
+  j["min_violation"] = r.min_violation;
+  const double a = blm::acceleration(r.external_force, s.mass, s.safety_factor);
+  j["acceleration"] = a;
+  j["acceleration_g"] = a / blm::standard_gravity;
+  j["thesis_acceleration_g"] = blm::thesis_acceleration_g(r.external_force, s.mass, s.safety_factor);
+  j["contact_forces"] = vec_json(r.forces);
+  j["contact_force_sigma"] = vec_json(r.sigma);
+  j["bisection_steps"] = r.iterations;
+  return j;
+}
+
+std::string control_text(const blm::ControlResult& r, const Study& s, const std::vector<int>& sensors) {
+  std::ostringstream o;
+  const double z = s.z_score();
+  o << fmt::format("Control law, external force along {} — sensors {}, {}, f_bound = {:g} N\n\n",
+                   blm::to_string(r.direction), id_list(sensors), confidence_text(s), s.force_bound);
+  if (r.status == blm::ControlStatus::infeasible) {
+    o << fmt::format("  INFEASIBLE: no actuator force in [{:g}, {:g}] N holds the object even at rest.\n",
+                     s.actuator_min, s.actuator_max);
+    o << fmt::format("  Least worst-case violation {:.3f} N at f_a = {:.2f} N (binding: {}).\n",
+                     r.min_violation, r.actuator_force, active_text(r));
+    o << "  Add sensors, lower the confidence, or raise f_bound.\n";
+  } else if (r.status == blm::ControlStatus::unbounded) {
+    o << "  UNBOUNDED: no contact force depends on this external force (L_f column is zero).\n";
+  } else {
+    const double a = blm::acceleration(r.external_force, s.mass, s.safety_factor);
+    o << fmt::format("  largest external force  f_e,{} = {:.3f} N\n", blm::to_string(r.direction), r.external_force);
+    o << fmt::format("  at actuator force       f_a   = {:.3f} N\n", r.actuator_force);
+    o << fmt::format("  active constraints      {}\n", active_text(r));
+    o << fmt::format("  acceleration (eq. 15)   a = f_e/(m k) = {:.2f} m/s² = {:.2f} g   (m = {:g} kg, k = {:g})\n",
+                     a, a / blm::standard_gravity, s.mass, s.safety_factor);
+    o << fmt::format("  thesis Table III reading f_e/(m k² g) = {:.2f} g  (k applied twice; comparison only)\n",
+                     blm::thesis_acceleration_g(r.external_force, s.mass, s.safety_factor));
+  }
+  o << "\n";
+  Table t({"contact", "f̂ [N]", "σ [N]", "f̂ − sσ [N]", "f̂ + sσ [N]"});
+  for (int i = 0; i < blm::n_contacts; ++i)
+    t.add_row({contact_names[i], fixed(r.forces(i), 3), fixed(r.sigma(i), 3), fixed(r.forces(i) - z * r.sigma(i), 3),
+               fixed(r.forces(i) + z * r.sigma(i), 3)});
+  o << t.markdown();
+  return o.str();
+}
+
+json subset_json(const blm::SubsetEvaluation& e, const Study& s) {
+  json j;
+  j["sensors"] = e.sensors;
+  j["rank"] = e.rank;
+  j["eigenvalues_nominal"] = vec_json(e.eigenvalues_nominal);
+  j["eigenvalues_at_optimum"] = vec_json(e.eigenvalues_at_optimum);
+  j["mean_abs_param_error"] = e.mean_abs_param_error;
+  j["mean_param_error_norm"] = e.mean_param_error_norm;
+  j["mean_abs_force_error"] = vec_json(e.mean_abs_force_error);
+  j["control_x"] = control_json(e.control_x, s);
+  j["control_y"] = control_json(e.control_y, s);
+  return j;
+}
+
+std::string fe_cell(const blm::ControlResult& r) {
+  return r.status == blm::ControlStatus::feasible ? fixed(r.external_force, 2) : "infeasible";
+}
+std::string fa_cell(const blm::ControlResult& r) {
+  return r.status == blm::ControlStatus::feasible ? fixed(r.actuator_force, 1) : "—";
+}
+
+/// Metrics as rows, subsets as columns (thesis Tables VII/VIII).
+Table metrics_table(const std::vector<const blm::SubsetEvaluation*>& cols, bool monte_carlo) {
+  std::vector<std::string> header{"metric"};
+  for (const auto* e : cols) header.push_back(e->sensors.empty() ? "0 (none)" : id_list(e->sensors));
+  Table t(header);
+  auto row = [&](const std::string& name, auto&& cell) {
+    std::vector<std::string> r{name};
+    for (const auto* e : cols) r.push_back(cell(*e));
+    t.add_row(r);
+  };
+  if (monte_carlo) {
+    row("mean abs(e_x) [mm]", [](const auto& e) { return fixed(e.mean_abs_param_error * mm, 3); });
+    row("mean ‖e_x‖ [mm]", [](const auto& e) { return fixed(e.mean_param_error_norm * mm, 3); });
+  }
+  for (int k = 0; k < 5; ++k)
+    row(fmt::format("λ{} of P_f at ū [N²]", k + 1), [k](const auto& e) { return sig(e.eigenvalues_nominal(k), 4); });
+  if (monte_carlo)
+    for (int i = 0; i < 5; ++i)
+      row(fmt::format("mean abs(e_f{}) [N]", i + 1), [i](const auto& e) { return fixed(e.mean_abs_force_error(i), 3); });
+  row("f_e,y [N]", [](const auto& e) { return fe_cell(e.control_y); });
+  row("f_a (y) [N]", [](const auto& e) { return fa_cell(e.control_y); });
+  row("f_e,x [N]", [](const auto& e) { return fe_cell(e.control_x); });
+  row("f_a (x) [N]", [](const auto& e) { return fa_cell(e.control_x); });
+  return t;
+}
+
+Table ranking_table(const std::vector<blm::SubsetEvaluation>& all, std::size_t top) {
+  Table t({"rank", "sensors", "f_e,y [N]", "f_a [N]", "f_e,x [N]", "f_a [N]", "λ1 [N²]", "λ2 [N²]",
+           "λ3 [N²]", "mean abs(e_x) [mm]", "mean ‖e_x‖ [mm]"});
+  for (std::size_t i = 0; i < all.size() && i < top; ++i) {
+    const auto& e = all[i];
+    t.add_row({std::to_string(e.rank), id_list(e.sensors), fe_cell(e.control_y), fa_cell(e.control_y),
+               fe_cell(e.control_x), fa_cell(e.control_x), sig(e.eigenvalues_nominal(0), 4),
+               sig(e.eigenvalues_nominal(1), 4), sig(e.eigenvalues_nominal(2), 4),
+               fixed(e.mean_abs_param_error * mm, 3), fixed(e.mean_param_error_norm * mm, 3)});
+  }
+  return t;
+}
+
+std::string all_subsets_csv(const std::vector<blm::SubsetEvaluation>& all) {
+  Table t({"rank", "sensors", "lambda1_N2", "lambda2_N2", "lambda3_N2", "lambda4_N2", "lambda5_N2",
+           "mean_abs_param_error_m", "mean_param_error_norm_m", "mean_abs_force_error_1_N",
+           "mean_abs_force_error_2_N", "mean_abs_force_error_3_N", "mean_abs_force_error_4_N",
+           "mean_abs_force_error_5_N", "status_y", "external_force_y_N", "actuator_force_y_N",
+           "status_x", "external_force_x_N", "actuator_force_x_N"});
+  for (const auto& e : all) {
+    std::vector<std::string> r{std::to_string(e.rank), id_list(e.sensors)};
+    for (int k = 0; k < 5; ++k) r.push_back(sig(e.eigenvalues_nominal(k), 8));
+    r.push_back(sig(e.mean_abs_param_error, 8));
+    r.push_back(sig(e.mean_param_error_norm, 8));
+    for (int k = 0; k < 5; ++k) r.push_back(sig(e.mean_abs_force_error(k), 8));
+    for (const auto* c : {&e.control_y, &e.control_x}) {
+      r.push_back(blm::to_string(c->status));
+      r.push_back(sig(c->external_force, 10));
+      r.push_back(sig(c->actuator_force, 10));
+    }
+    t.add_row(r);
+  }
+  return t.csv();
+}
+
+void progress(const Context& ctx, const std::string& what) {
+  if (!ctx.global.quiet) ctx.err << "flexgrip: " << what << "\n";
+}
+
+/// The thesis's own combinations of Table VIII, those whose sensors all exist.
+std::vector<std::vector<int>> thesis_table_viii_sets(const Study& s) {
+  std::vector<std::vector<int>> sets{{2, 3, 10}, {4, 6, 10}, {5, 7, 10}, {8, 9, 10}, {2, 4, 10},
+                                     {2, 5, 10}, {2, 8, 10}, {4, 5, 10}, {4, 8, 10}, {5, 8, 10}};
+  std::vector<std::vector<int>> out;
+  for (const auto& set : sets)
+    if (std::all_of(set.begin(), set.end(), [&](int id) {
+          return std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; });
+        }))
+      out.push_back(set);
+  return out;
+}
+
+const blm::SubsetEvaluation* find_subset(const std::vector<blm::SubsetEvaluation>& all, std::vector<int> ids) {
+  std::sort(ids.begin(), ids.end());
+  for (const auto& e : all) {
+    auto s = e.sensors;
+    std::sort(s.begin(), s.end());
+    if (s == ids) return &e;
+  }
+  return nullptr;
+}
+
+blm::Direction parse_direction(const std::string& d) {
+  if (d == "x") return blm::Direction::x;
+  if (d == "y") return blm::Direction::y;
+  throw std::invalid_argument("--direction: \"" + d + "\" is not valid; expected x or y");
+}
+
+struct SensorStudy {
+  std::vector<blm::SubsetEvaluation> all;
+  std::vector<blm::SubsetEvaluation> greedy;
+};
+
+SensorStudy sensor_study(Context& ctx, const blm::SelectionOptions& opt, int greedy_size) {
+  SensorStudy s;
+  const auto t0 = std::chrono::steady_clock::now();
+  progress(ctx, fmt::format("evaluating every subset of up to {} of {} sensors, {} Monte-Carlo objects each",
+                            opt.max_subset_size, ctx.study.sensors.size(), opt.monte_carlo.samples));
+  s.all = blm::evaluate_all_subsets(ctx.model, ctx.study.prior(), ctx.study.sensors, opt);
+  s.greedy = blm::greedy_selection(ctx.model, ctx.study.prior(), ctx.study.sensors, greedy_size, opt);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress(ctx, fmt::format("{} subsets and greedy selection to {} sensors in {:.2f} s", s.all.size(),
+                            greedy_size, dt));
+  return s;
+}
+
+std::string sensor_report(const Context& ctx, const SensorStudy& s, std::size_t top, bool mc) {
+  std::ostringstream o;
+  const Study& st = ctx.study;
+  o << fmt::format("# Sensor selection — dataset {}, prior σ = {:g} mm, {}, {} Monte-Carlo objects (seed {})\n\n",
+                   ctx.model.name, st.sigma.maxCoeff() * mm, confidence_text(st), st.monte_carlo_samples, st.seed);
+  std::vector<const blm::SubsetEvaluation*> singles{find_subset(s.all, {})};
+  for (const auto& c : st.sensors)
+    if (const auto* e = find_subset(s.all, {c.id})) singles.push_back(e);
+  o << "## Single sensors (thesis Table VII layout)\n\n" << metrics_table(singles, mc).markdown() << "\n";
+  std::vector<const blm::SubsetEvaluation*> combos;
+  for (const auto& set : thesis_table_viii_sets(st))
+    if (const auto* e = find_subset(s.all, set)) combos.push_back(e);
+  if (!combos.empty())
+    o << "## The thesis's sensor combinations (Table VIII layout)\n\n" << metrics_table(combos, mc).markdown() << "\n";
+  o << fmt::format("## Ranking by f_e,{} (top {} of {})\n\n", blm::to_string(st.rank_direction),
+                   std::min(top, s.all.size()), s.all.size())
+    << ranking_table(s.all, top).markdown() << "\n";
+  o << "## Greedy forward selection\n\n";
+  Table g({"size", "sensors", "f_e,y [N]", "f_a [N]", "f_e,x [N]", "f_a [N]", "λ1 [N²]"});
+  for (const auto& e : s.greedy)
+    g.add_row({std::to_string(e.sensors.size()), id_list(e.sensors), fe_cell(e.control_y), fa_cell(e.control_y),
+               fe_cell(e.control_x), fa_cell(e.control_x), sig(e.eigenvalues_nominal(0), 4)});
+  o << g.markdown();
+  return o.str();
+}
+
+json sensor_json(const Context& ctx, const SensorStudy& s) {
+  json j;
+  j["dataset"] = ctx.model.name;
+  j["z_score"] = ctx.study.z_score();
+  j["monte_carlo_samples"] = ctx.study.monte_carlo_samples;
+  j["seed"] = ctx.study.seed;
+  j["units"] = {{"eigenvalues_nominal", "N^2"}, {"mean_abs_param_error", "m"}, {"mean_param_error_norm", "m"},
+                {"mean_abs_force_error", "N"}, {"external_force", "N"}, {"actuator_force", "N"},
+                {"acceleration", "m/s^2"}};
+  j["subsets"] = json::array();
+  for (const auto& e : s.all) j["subsets"].push_back(subset_json(e, ctx.study));
+  j["greedy"] = json::array();
+  for (const auto& e : s.greedy) j["greedy"].push_back(subset_json(e, ctx.study));
+  return j;
+}
+
+void apply_confidence_overrides(Study& s, std::optional<double> z, std::optional<double> level, bool joint) {
+  if (z && level) throw std::invalid_argument("--z-score and --confidence: give one of them, not both");
+  if (z) {
+    if (!(*z >= 0.0) || !std::isfinite(*z))
+      throw std::invalid_argument("--z-score: " + fmt::format("{:g}", *z) + " is not valid; expected a number >= 0");
+    s.z_score_override = *z;
+  }
+  if (level) {
+    if (!(*level > 0.0 && *level < 1.0))
+      throw std::invalid_argument("--confidence: " + fmt::format("{:g}", *level) + " is not valid; expected a value in (0, 1)");
+    s.confidence_level = *level;
+    s.z_score_override.reset();
+  }
+  if (joint) {
+    s.confidence_mode = blm::ConfidenceMode::joint;
+    s.z_score_override.reset();
+  }
+}
+
+blm::Posterior posterior_from(const Context& ctx, const std::vector<int>& ids,
+                              const std::vector<std::pair<int, double>>& readings) {
+  const auto sm = blm::make_sensor_model(ctx.model, ctx.study.sensors, ids);
+  Eigen::VectorXd z = sm.nominal;
+  for (const auto& [id, value] : readings) {
+    const auto it = std::find(ids.begin(), ids.end(), id);
+    z(static_cast<Eigen::Index>(it - ids.begin())) = value;
+  }
+  return blm::estimate_parameters(ctx.study.prior(), sm, z);
+}
+
+void write_files(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files) {
+  if (ctx.global.out_dir.empty()) return;
+  OutputDir dir(ctx.global.out_dir);
+  for (const auto& [name, content] : files) dir.write(name, content);
+  dir.commit();
+  progress(ctx, fmt::format("wrote {} file(s) to {}", files.size(), ctx.global.out_dir));
+}
+
+}  // namespace
+
+Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+  Study study = load_study(g.study_path);
+  const std::string dataset = g.dataset.empty() ? study.dataset : g.dataset;
+  blm::BlmModel model = load_dataset(dataset);
+  if (model.sensor_count() < 1) throw std::invalid_argument(dataset + ": the dataset has no sensor rows");
+  for (const auto& c : study.sensors)
+    if (c.id > model.sensor_count())
+      throw std::invalid_argument(study.source + ": sensors: id " + std::to_string(c.id) + " is not valid; the dataset '" +
+                                  model.name + "' has sensor rows 1.." + std::to_string(model.sensor_count()));
+  const double dx = (study.x_bar - model.x_bar).cwiseAbs().maxCoeff();
+  if (dx > 1e-9)
+    throw std::invalid_argument(study.source + ": object.x_bar differs from the linearisation point of dataset '" +
+                                model.name + "' by up to " + fmt::format("{:g}", dx * mm) +
+                                " mm; a BLM holds only at its own x̄ (regenerate the dataset for a new object)");
+  const double du = (study.u_nominal - model.u_bar).cwiseAbs().maxCoeff();
+  if (du > 1e-9)
+    throw std::invalid_argument(study.source + ": inputs.nominal differs from the dataset '" + model.name +
+                                "' ū by up to " + fmt::format("{:g}", du) + " N; a BLM holds only at its own ū");
+  return Context{g, std::move(study), std::move(model), out, err};
+}
+
+std::vector<int> parse_id_list(const std::string& text, const std::string& option) {
+  std::vector<int> ids;
+  if (text.empty() || text == "none") return ids;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t pos = 0;
+    int id = 0;
+    try {
+      id = std::stoi(item, &pos);
+    } catch (const std::exception&) {
+      pos = 0;
+    }
+    if (pos == 0 || pos != item.size())
+      throw std::invalid_argument(option + ": \"" + item + "\" is not a sensor id; expected a list like 2,8,10");
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study) {
+  std::vector<std::pair<int, double>> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT], e.g. 10=-0.6N");
+    const auto ids = parse_id_list(item.substr(0, eq), "--readings");
+    if (ids.size() != 1)
+      throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT]");
+    const int id = ids[0];
+    const auto it = std::find_if(study.sensors.begin(), study.sensors.end(), [id](const auto& c) { return c.id == id; });
+    if (it == study.sensors.end())
+      throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is not a sensor of the study");
+    if (std::any_of(out.begin(), out.end(), [id](const auto& p) { return p.first == id; }))
+      throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is given twice");
+    const Dimension d = it->unit == "m" ? Dimension::length : it->unit == "rad" ? Dimension::angle : Dimension::force;
+    std::string value = item.substr(eq + 1);
+    const bool has_unit = !value.empty() && std::isalpha(static_cast<unsigned char>(value.back()));
+    if (!has_unit) value += " " + it->unit;
+    out.emplace_back(id, parse_quantity(value, d, "--readings: sensor " + std::to_string(id)));
+  }
+  if (out.empty()) throw std::invalid_argument("--readings: empty; expected ID=VALUE[UNIT],...");
+  return out;
+}
+
+ExitCode run_config(std::ostream& out) {
+  out << default_study_text();
+  return ExitCode::ok;
+}
+
+ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
+  Study& st = ctx.study;
+  if (a.samples) {
+    if (*a.samples < 0) throw std::invalid_argument("--samples: " + std::to_string(*a.samples) + " is not valid; expected >= 0");
+    st.monte_carlo_samples = *a.samples;
+  }
+  if (a.seed) st.seed = *a.seed;
+  if (a.rank) st.rank_direction = parse_direction(*a.rank);
+  const int n = static_cast<int>(st.sensors.size());
+  if (a.max_size) {
+    if (*a.max_size < 1 || *a.max_size > n)
+      throw std::invalid_argument("--max-size: " + std::to_string(*a.max_size) + " is not valid; expected 1.." + std::to_string(n));
+    st.max_subset_size = *a.max_size;
+  }
+  if (a.greedy) {
+    if (*a.greedy < 1 || *a.greedy > n)
+      throw std::invalid_argument("--greedy: " + std::to_string(*a.greedy) + " is not valid; expected 1.." + std::to_string(n));
+    st.greedy_size = *a.greedy;
+  }
+  const std::size_t top = a.top ? static_cast<std::size_t>(std::max(1, *a.top)) : 20;
+  const auto opt = st.selection_options();
+  const bool mc = st.monte_carlo_samples > 0;
+
+  if (a.sensors) {
+    const auto ids = parse_id_list(*a.sensors, "--sensors");
+    const auto samples = blm::draw_samples(st.prior(), ctx.model.sensor_count(), opt.monte_carlo);
+    const auto none = blm::evaluate_subset(ctx.model, st.prior(), st.sensors, {}, samples, opt);
+    const auto e = blm::evaluate_subset(ctx.model, st.prior(), st.sensors, ids, samples, opt);
+    if (ctx.global.json) {
+      json j;
+      j["subsets"] = json::array({subset_json(none, st), subset_json(e, st)});
+      ctx.out << j.dump(2) << "\n";
+    } else {
+      ctx.out << fmt::format("# Sensors {} against no sensor — dataset {}, {}, {} Monte-Carlo objects\n\n",
+                             id_list(ids), ctx.model.name, confidence_text(st), st.monte_carlo_samples)
+              << metrics_table({&none, &e}, mc).markdown();
+    }
+    return ExitCode::ok;
+  }
+  const SensorStudy s = sensor_study(ctx, opt, st.greedy_size);
+  const std::string report = sensor_report(ctx, s, top, mc);
+  const json j = sensor_json(ctx, s);
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << report;
+  write_files(ctx, {{"sensors.md", report}, {"sensors.json", j.dump(2) + "\n"}, {"sensors.csv", all_subsets_csv(s.all)}});
+  return ExitCode::ok;
+}
+
+ExitCode run_control(Context& ctx, const ControlArgs& a) {
+  apply_confidence_overrides(ctx.study, a.z_score, a.confidence, a.joint);
+  const auto dir = parse_direction(a.direction);
+  const auto ids = parse_id_list(a.sensors, "--sensors");
+  std::vector<std::pair<int, double>> readings;
+  if (a.readings) {
+    readings = parse_readings(*a.readings, ctx.study);
+    for (const auto& [id, v] : readings)
+      if (std::find(ids.begin(), ids.end(), id) == ids.end())
+        throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is not in --sensors " + id_list(ids));
+  }
+  const auto post = posterior_from(ctx, ids, readings);
+  const auto r = blm::solve_control(ctx.model, post.mean, post.cov, dir, ctx.study.control_options());
+  json j = control_json(r, ctx.study);
+  j["sensors"] = ids;
+  j["z_score"] = ctx.study.z_score();
+  j["force_bound"] = ctx.study.force_bound;
+  const std::string text = control_text(r, ctx.study, ids);
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << text;
+  write_files(ctx, {{"control.md", text}, {"control.json", j.dump(2) + "\n"}});
+  return r.status == blm::ControlStatus::infeasible ? ExitCode::infeasible : ExitCode::ok;
+}
+
+ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
+  const auto readings = parse_readings(a.readings, ctx.study);
+  std::vector<int> ids;
+  for (const auto& [id, v] : readings) ids.push_back(id);
+  const auto post = posterior_from(ctx, ids, readings);
+  const auto f = blm::estimate_forces(ctx.model, post.mean, post.cov, ctx.model.u_bar);
+  const auto lambda = blm::sorted_eigenvalues(f.cov);
+  json j;
+  j["sensors"] = ids;
+  j["x_hat"] = vec_json(post.mean);
+  j["x_sigma"] = vec_json(post.cov.diagonal().cwiseSqrt());
+  json cov = json::array();
+  for (int r = 0; r < blm::n_params; ++r) cov.push_back(vec_json(post.cov.row(r).transpose()));
+  j["x_covariance"] = cov;
+  j["contact_forces"] = vec_json(f.mean);
+  j["contact_force_sigma"] = vec_json(f.cov.diagonal().cwiseSqrt());
+  j["force_eigenvalues"] = vec_json(lambda);
+  j["units"] = {{"x_hat", "m"}, {"x_sigma", "m"}, {"x_covariance", "m^2"}, {"contact_forces", "N"},
+                {"force_eigenvalues", "N^2"}};
+  std::ostringstream o;
+  o << fmt::format("# Posterior from sensors {} — dataset {}\n\n", id_list(ids), ctx.model.name);
+  Table t({"parameter", "x̄ [mm]", "x̂ [mm]", "x̂ − x̄ [mm]", "σ prior [mm]", "σ posterior [mm]"});
+  for (int i = 0; i < blm::n_params; ++i)
+    t.add_row({param_names[i], fixed(ctx.model.x_bar(i) * mm, 3), fixed(post.mean(i) * mm, 3),
+               fixed((post.mean(i) - ctx.model.x_bar(i)) * mm, 3), fixed(ctx.study.sigma(i) * mm, 3),
+               fixed(std::sqrt(post.cov(i, i)) * mm, 3)});
+  o << t.markdown() << "\n";
+  Table tf({"contact", "f̂ at ū [N]", "σ [N]"});
+  for (int i = 0; i < blm::n_contacts; ++i)
+    tf.add_row({contact_names[i], fixed(f.mean(i), 3), fixed(std::sqrt(f.cov(i, i)), 3)});
+  o << tf.markdown() << "\n";
+  o << fmt::format("Eigenvalues of P_f at ū [N²]: {} {} {} {} {}\n", sig(lambda(0)), sig(lambda(1)), sig(lambda(2)),
+                   sig(lambda(3)), sig(lambda(4)));
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << o.str();
+  write_files(ctx, {{"estimate.md", o.str()}, {"estimate.json", j.dump(2) + "\n"}});
+  return ExitCode::ok;
+}
+
+namespace {
+/// thesis Table III: (f_e,x, f_a, a_x [g], f_e,y, f_a, a_y [g]) for cases 1..3
+constexpr double thesis_table_iii[3][6] = {
+    {17.0, 45.0, 8.0, 9.3, 42.3, 4.4}, {5.0, 31.0, 2.3, 2.4, 40.0, 1.1}, {11.6, 24.3, 5.5, 5.1, 36.6, 2.4}};
+
+std::string cases_report(const Context& ctx, const blm::ControlCases& c, const std::vector<int>& best) {
+  const Study& s = ctx.study;
+  std::ostringstream o;
+  o << fmt::format("# Control cases (thesis Table III) — dataset {}, {}, case 3 sensors {}\n\n", ctx.model.name,
+                   confidence_text(s), id_list(best));
+  Table t({"quantity", "case 1 round, no sensor", "thesis", "case 2 shaped, no sensor", "thesis",
+           "case 3 shaped, sensors", "thesis"});
+  const blm::SubsetEvaluation* cases[3] = {&c.round_no_sensors, &c.shaped_no_sensors, &c.shaped_with_sensors};
+  for (int axis = 0; axis < 2; ++axis) {
+    const std::string ax = axis == 0 ? "x" : "y";
+    auto pick = [axis](const blm::SubsetEvaluation* e) -> const blm::ControlResult& {
+      return axis == 0 ? e->control_x : e->control_y;
+    };
+    std::vector<std::string> fe{"f_e," + ax + " [N]"}, fa{"f_a [N]"}, acc{"a_" + ax + " = f_e/(m k) [g]"},
+        acc2{"a_" + ax + " thesis f_e/(m k² g) [g]"}, act{"active"};
+    for (int k = 0; k < 3; ++k) {
+      const auto& r = pick(cases[k]);
+      const bool ok = r.status == blm::ControlStatus::feasible;
+      fe.push_back(ok ? fixed(r.external_force, 2) : "infeasible");
+      fa.push_back(ok ? fixed(r.actuator_force, 1) : "—");
+      acc.push_back(ok ? fixed(blm::acceleration(r.external_force, s.mass, s.safety_factor) / blm::standard_gravity, 2) : "—");
+      acc2.push_back(ok ? fixed(blm::thesis_acceleration_g(r.external_force, s.mass, s.safety_factor), 2) : "—");
+      act.push_back(ok ? active_text(r) : fmt::format("violation {:.2f} N", r.min_violation));
+      fe.push_back(fixed(thesis_table_iii[k][3 * axis], 1));
+      fa.push_back(fixed(thesis_table_iii[k][3 * axis + 1], 1));
+      acc.push_back("");
+      acc2.push_back(fixed(thesis_table_iii[k][3 * axis + 2], 1));
+      act.push_back("");
+    }
+    for (auto* row : {&fe, &fa, &acc, &acc2, &act}) t.add_row(*row);
+  }
+  o << t.markdown();
+  o << "\nThe thesis's no-sensor values (case 2) do not survive the corrected signs of L_f: with the\n"
+       "prior uncertainty no actuator force keeps every contact inside its bounds (thesis-notes §2).\n";
+  return o.str();
+}
+
+std::vector<int> best_sensor_set(const Context& ctx, const std::vector<blm::SubsetEvaluation>* all) {
+  if (!ctx.study.best_sensors.empty()) return ctx.study.best_sensors;
+  if (all)
+    for (const auto& e : *all)
+      if (e.sensors.size() == static_cast<std::size_t>(ctx.study.max_subset_size)) return e.sensors;
+  const auto ranked = blm::evaluate_all_subsets(ctx.model, ctx.study.prior(), ctx.study.sensors,
+                                                [&] { auto o = ctx.study.selection_options(); o.monte_carlo.samples = 0; return o; }());
+  for (const auto& e : ranked)
+    if (e.sensors.size() == static_cast<std::size_t>(ctx.study.max_subset_size)) return e.sensors;
+  return ranked.front().sensors;
+}
+
+json cases_json(const Context& ctx, const blm::ControlCases& c) {
+  auto one = [&](const blm::SubsetEvaluation& e) {
+    json j = subset_json(e, ctx.study);
+    return j;
+  };
+  return {{"round_no_sensors", one(c.round_no_sensors)},
+          {"shaped_no_sensors", one(c.shaped_no_sensors)},
+          {"shaped_with_sensors", one(c.shaped_with_sensors)}};
+}
+}  // namespace
+
+ExitCode run_cases(Context& ctx, const CasesArgs& a) {
+  const auto best = a.sensors ? parse_id_list(*a.sensors, "--sensors") : best_sensor_set(ctx, nullptr);
+  const auto c = blm::control_cases(ctx.model, ctx.study.prior(), ctx.study.sensors, best, ctx.study.selection_options());
+  const std::string text = cases_report(ctx, c, best);
+  const json j = cases_json(ctx, c);
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << text;
+  write_files(ctx, {{"cases.md", text}, {"cases.json", j.dump(2) + "\n"}});
+  return ExitCode::ok;
+}
+
+namespace {
+std::string dataset_report(const blm::BlmModel& m) {
+  std::ostringstream o;
+  o << fmt::format("# BLM dataset '{}' in the thesis's Appendix C layout (printed transposed, as the thesis does)\n\n", m.name);
+  o << "x̄ [mm] = [";
+  for (int i = 0; i < blm::n_params; ++i) o << (i ? " " : "") << fmt::format("{:g}", m.x_bar(i) * mm);
+  o << "]\nū [N] = [" << fmt::format("{:g} {:g} {:g}", m.u_bar(0), m.u_bar(1), m.u_bar(2)) << "]\nf̄ [N] = [";
+  for (int i = 0; i < blm::n_contacts; ++i) o << (i ? " " : "") << fmt::format("{:.3f}", m.f_bar(i));
+  o << "]\n\n";
+  auto matrix = [&](const std::string& title, const Eigen::MatrixXd& printed, const std::vector<std::string>& cols) {
+    std::vector<std::string> header{"x"};
+    header.insert(header.end(), cols.begin(), cols.end());
+    Table t(header);
+    for (Eigen::Index r = 0; r < printed.rows(); ++r) {
+      std::vector<std::string> row{printed.rows() == blm::n_params ? param_names[r] : std::string("u") + std::to_string(r + 1)};
+      for (Eigen::Index c = 0; c < printed.cols(); ++c) row.push_back(fmt::format("{:.2f}", printed(r, c)));
+      t.add_row(row);
+    }
+    o << "## " << title << "\n\n" << t.markdown() << "\n";
+  };
+  const std::vector<std::string> f{"f1", "f2", "f3", "f4", "f5"};
+  std::vector<std::string> s;
+  for (int i = 1; i <= m.sensor_count(); ++i) s.push_back("s" + std::to_string(i));
+  matrix("J_f [N/m] (printed 12×5; used as 5×12)", m.J_f.transpose(), f);
+  matrix("H_f [1/m] (printed 12×5)", m.H_f.transpose(), f);
+  matrix("L_f [N/N] (printed 3×5; rows f_e,x, f_e,y, f_a)", m.L_f.transpose(), f);
+  o << "s̄ [SI] = [";
+  for (int i = 0; i < m.sensor_count(); ++i) o << (i ? " " : "") << fmt::format("{:g}", m.s_bar(i));
+  o << "]\n\n";
+  matrix("J_s [SI/m] (printed 12×n; used as J_z, n×12)", m.J_z.transpose(), s);
+  return o.str();
+}
+}  // namespace
+
+ExitCode run_dataset(Context& ctx) {
+  const std::string text = dataset_report(ctx.model);
+  const json j = dataset_to_json(ctx.model);
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << text;
+  write_files(ctx, {{"dataset.md", text}, {"dataset.json", j.dump(2) + "\n"}});
+  return ExitCode::ok;
+}
+
+ExitCode run_study(Context& ctx) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (ctx.global.out_dir.empty()) ctx.global.out_dir = "flexgrip-out";
+  const auto opt = ctx.study.selection_options();
+  const SensorStudy s = sensor_study(ctx, opt, ctx.study.greedy_size);
+  const auto best = best_sensor_set(ctx, &s.all);
+  progress(ctx, "control cases of thesis Table III with sensors " + id_list(best));
+  const auto cases = blm::control_cases(ctx.model, ctx.study.prior(), ctx.study.sensors, best, opt);
+  const auto& e = cases.shaped_with_sensors;
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::ostringstream report;
+  report << "# flexgrip study: " << ctx.study.name << "\n\n"
+         << fmt::format("Study {}, dataset {}, {} sensor candidates, {}.\n"
+                        "Stages run: sensor selection, control law (BLM layer). Hinge FEM, creep and the\n"
+                        "PRBM-regenerated BLM join this report as they are built.\n\n",
+                        ctx.study.source, ctx.model.name, ctx.study.sensors.size(), confidence_text(ctx.study));
+  report << "## Control with the best sensors\n\n" << control_text(e.control_y, ctx.study, best) << "\n"
+         << control_text(e.control_x, ctx.study, best) << "\n";
+  report << cases_report(ctx, cases, best) << "\n" << sensor_report(ctx, s, 20, ctx.study.monte_carlo_samples > 0);
+  report << fmt::format("\n_Computed in {:.2f} s._\n", dt);
+
+  json summary;
+  summary["study"] = ctx.study.name;
+  summary["dataset"] = ctx.model.name;
+  summary["best_sensors"] = best;
+  summary["control_y"] = control_json(e.control_y, ctx.study);
+  summary["control_x"] = control_json(e.control_x, ctx.study);
+  summary["seconds"] = dt;
+  write_files(ctx, {{"report.md", report.str()},
+                    {"summary.json", summary.dump(2) + "\n"},
+                    {"sensors.json", sensor_json(ctx, s).dump(2) + "\n"},
+                    {"sensors.csv", all_subsets_csv(s.all)},
+                    {"cases.json", cases_json(ctx, cases).dump(2) + "\n"},
+                    {"dataset.json", dataset_to_json(ctx.model).dump(2) + "\n"}});
+  if (ctx.global.json) {
+    ctx.out << summary.dump(2) << "\n";
+  } else {
+    ctx.out << fmt::format("Best {} sensors: {}\n", best.size(), id_list(best));
+    for (const auto* r : {&e.control_y, &e.control_x}) {
+      if (r->status == blm::ControlStatus::feasible)
+        ctx.out << fmt::format("  f_e,{} = {:.2f} N at f_a = {:.2f} N  →  a = {:.2f} m/s² ({:.2f} g), active: {}\n",
+                               blm::to_string(r->direction), r->external_force, r->actuator_force,
+                               blm::acceleration(r->external_force, ctx.study.mass, ctx.study.safety_factor),
+                               blm::acceleration(r->external_force, ctx.study.mass, ctx.study.safety_factor) / blm::standard_gravity,
+                               active_text(*r));
+      else
+        ctx.out << fmt::format("  f_e,{}: {}\n", blm::to_string(r->direction), blm::to_string(r->status));
+    }
+    ctx.out << fmt::format("Report: {}/report.md ({:.2f} s)\n", ctx.global.out_dir, dt);
+  }
+  return ExitCode::ok;
+}
+
+}  // namespace flexgrip::app

@@ -1,0 +1,72 @@
+#pragma once
+/// @file The `flexgrip` subcommands. Each takes a parsed context and returns an exit code.
+
+#include "app/errors.hpp"
+#include "app/study.hpp"
+#include "blm/blm_model.hpp"
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flexgrip::app {
+
+/// Options shared by every subcommand.
+struct GlobalOptions {
+  std::string study_path;   ///< empty = embedded default
+  std::string dataset;      ///< empty = the study's
+  bool json = false;        ///< machine-readable JSON on stdout
+  std::string out_dir;      ///< empty = no files
+  bool quiet = false;       ///< no progress on stderr
+};
+
+/// Everything a command needs: the study, the BLM it runs on and the streams.
+struct Context {
+  GlobalOptions global;
+  Study study;
+  blm::BlmModel model;
+  std::ostream& out;
+  std::ostream& err;
+};
+
+/// Loads the study and dataset named in `g`, checking that they agree on x̄ and ū.
+[[nodiscard]] Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err);
+
+/// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.
+[[nodiscard]] std::vector<int> parse_id_list(const std::string& text, const std::string& option);
+
+/// Parses "2=-10.1,8=-11.3N,10=-0.6 N" into (id, SI value) pairs; units follow each sensor's
+/// kind. Throws std::invalid_argument.
+[[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text,
+                                                                 const Study& study);
+
+struct SensorsArgs {
+  std::optional<std::string> sensors;  ///< one subset instead of all
+  std::optional<int> max_size, samples, greedy, top;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> rank;
+};
+struct ControlArgs {
+  std::string sensors = "2,8,10";
+  std::string direction = "y";
+  std::optional<std::string> readings;
+  std::optional<double> z_score, confidence;
+  bool joint = false;
+};
+struct EstimateArgs {
+  std::string readings;
+};
+struct CasesArgs {
+  std::optional<std::string> sensors;
+};
+
+[[nodiscard]] ExitCode run_config(std::ostream& out);
+[[nodiscard]] ExitCode run_sensors(Context& ctx, const SensorsArgs& a);
+[[nodiscard]] ExitCode run_control(Context& ctx, const ControlArgs& a);
+[[nodiscard]] ExitCode run_estimate(Context& ctx, const EstimateArgs& a);
+[[nodiscard]] ExitCode run_cases(Context& ctx, const CasesArgs& a);
+[[nodiscard]] ExitCode run_dataset(Context& ctx);
+[[nodiscard]] ExitCode run_study(Context& ctx);
+
+}  // namespace flexgrip::app

@@ -1,0 +1,130 @@
+#include "app/dataset_io.hpp"
+
+#include "app/errors.hpp"
+#include "blm/thesis_dataset.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <stdexcept>
+
+namespace flexgrip::app {
+
+namespace {
+
+nlohmann::json rows(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    j.push_back(row);
+  }
+  return j;
+}
+
+nlohmann::json vec(const Eigen::VectorXd& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v(i));
+  return j;
+}
+
+Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key, const std::string& source,
+                            Eigen::Index rows_expected, Eigen::Index cols_expected) {
+  const std::string where = source + ": " + key;
+  if (!j.contains(key)) throw std::invalid_argument(where + ": missing");
+  const auto& a = j.at(key);
+  if (!a.is_array()) throw std::invalid_argument(where + ": is not an array of rows");
+  const auto nr = static_cast<Eigen::Index>(a.size());
+  if (rows_expected >= 0 && nr != rows_expected)
+    throw std::invalid_argument(where + ": " + std::to_string(nr) + " rows; expected " + std::to_string(rows_expected));
+  Eigen::MatrixXd m(nr, cols_expected);
+  for (Eigen::Index r = 0; r < nr; ++r) {
+    const auto& row = a[static_cast<std::size_t>(r)];
+    if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols_expected)
+      throw std::invalid_argument(where + "[" + std::to_string(r) + "]: expected a row of " +
+                                  std::to_string(cols_expected) + " numbers");
+    for (Eigen::Index c = 0; c < cols_expected; ++c) {
+      const auto& v = row[static_cast<std::size_t>(c)];
+      if (!v.is_number())
+        throw std::invalid_argument(where + "[" + std::to_string(r) + "][" + std::to_string(c) + "]: is not a number");
+      m(r, c) = v.get<double>();
+    }
+  }
+  return m;
+}
+
+Eigen::VectorXd read_vector(const nlohmann::json& j, const std::string& key, const std::string& source,
+                            Eigen::Index size) {
+  const std::string where = source + ": " + key;
+  if (!j.contains(key)) throw std::invalid_argument(where + ": missing");
+  const auto& a = j.at(key);
+  if (!a.is_array() || (size >= 0 && static_cast<Eigen::Index>(a.size()) != size))
+    throw std::invalid_argument(where + ": expected an array of " +
+                                (size >= 0 ? std::to_string(size) : std::string("n")) + " numbers");
+  Eigen::VectorXd v(static_cast<Eigen::Index>(a.size()));
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_number()) throw std::invalid_argument(where + "[" + std::to_string(i) + "]: is not a number");
+    v(static_cast<Eigen::Index>(i)) = a[i].get<double>();
+  }
+  return v;
+}
+
+}  // namespace
+
+nlohmann::json dataset_to_json(const blm::BlmModel& m) {
+  nlohmann::json j;
+  j["name"] = m.name;
+  j["units"] = {{"x_bar", "m"}, {"u_bar", "N"}, {"f_bar", "N"}, {"J_f", "N/m"}, {"H_f", "1/m"},
+                {"L_f", "N/N"}, {"s_bar", "SI (m, N, rad)"}, {"J_s", "SI/m"}};
+  j["x_bar"] = vec(m.x_bar);
+  j["u_bar"] = vec(m.u_bar);
+  j["f_bar"] = vec(m.f_bar);
+  j["J_f"] = rows(m.J_f);
+  j["H_f"] = rows(m.H_f);
+  j["L_f"] = rows(m.L_f);
+  j["s_bar"] = vec(m.s_bar);
+  j["J_s"] = rows(m.J_z);
+  return j;
+}
+
+blm::BlmModel dataset_from_json(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) throw std::invalid_argument(source + ": a dataset must be a JSON object");
+  blm::BlmModel m;
+  m.name = j.contains("name") && j["name"].is_string() ? j["name"].get<std::string>() : source;
+  m.x_bar = read_vector(j, "x_bar", source, blm::n_params);
+  m.u_bar = read_vector(j, "u_bar", source, blm::n_inputs);
+  m.f_bar = read_vector(j, "f_bar", source, blm::n_contacts);
+  m.J_f = read_matrix(j, "J_f", source, blm::n_contacts, blm::n_params);
+  m.H_f = read_matrix(j, "H_f", source, blm::n_contacts, blm::n_params);
+  m.L_f = read_matrix(j, "L_f", source, blm::n_contacts, blm::n_inputs);
+  m.s_bar = read_vector(j, "s_bar", source, -1);
+  m.J_z = read_matrix(j, "J_s", source, m.s_bar.size(), blm::n_params);
+  for (const auto& [key, value] : j.items()) {
+    static const char* known[] = {"name", "units", "x_bar", "u_bar", "f_bar", "J_f", "H_f", "L_f", "s_bar", "J_s"};
+    if (std::find(std::begin(known), std::end(known), key) == std::end(known))
+      throw std::invalid_argument(source + ": " + key + ": unknown key; known keys: name, units, x_bar, u_bar, "
+                                  "f_bar, J_f, H_f, L_f, s_bar, J_s");
+  }
+  try {
+    m.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  return m;
+}
+
+blm::BlmModel load_dataset(const std::string& name_or_path) {
+  if (name_or_path == "thesis") return blm::thesis_dataset();
+  std::ifstream in(name_or_path);
+  if (!in)
+    throw IoError(name_or_path + ": cannot open the dataset; use \"thesis\" or the path of a dataset JSON file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(name_or_path + ": malformed JSON: " + e.what());
+  }
+  return dataset_from_json(j, name_or_path);
+}
+
+}  // namespace flexgrip::app

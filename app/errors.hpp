@@ -1,0 +1,26 @@
+#pragma once
+/// @file Exit codes of `flexgrip` and the app's own error types (docs/exit-codes.md).
+
+#include <stdexcept>
+#include <string>
+
+namespace flexgrip::app {
+
+/// Documented process exit codes.
+enum class ExitCode : int {
+  ok = 0,
+  internal = 1,          ///< a bug: an unexpected exception
+  usage = 2,             ///< bad command line (unknown option, missing argument)
+  bad_input = 3,         ///< a study, dataset or option value that is not valid
+  no_convergence = 4,    ///< a solver stopped before converging (reported, nothing written)
+  infeasible = 5,        ///< the control law found no admissible input (result still printed)
+  io = 6,                ///< a file could not be read or written
+};
+
+/// A file could not be read or written.
+class IoError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace flexgrip::app

@@ -1,0 +1,101 @@
+// flexgrip command line: parsing and dispatch only; the work is in commands.cpp.
+#include "app/commands.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+using namespace flexgrip::app;
+
+namespace {
+
+int code(ExitCode c) { return static_cast<int>(c); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{
+      "flexgrip — flexure-gripper design: hinge stiffness, BLM matrices, sensor selection and a\n"
+      "chance-constrained control law for an apple held by the thesis's two-finger PA2200 gripper.\n"
+      "With no command it runs the whole study on the embedded default (`flexgrip run`).\n"
+      "Exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence,\n"
+      "5 infeasible control, 6 file I/O.",
+      "flexgrip"};
+  cli.set_version_flag("--version", std::string("flexgrip 0.1.0"));
+  GlobalOptions g;
+  cli.option_defaults()->always_capture_default();
+  cli.add_option("--study", g.study_path, "study file (TOML); default: the embedded thesis gripper")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--dataset", g.dataset, "BLM matrices: \"thesis\" or a dataset JSON file (default: the study's)");
+  cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
+  cli.add_option("--out", g.out_dir, "also write CSV/JSON/Markdown files into this folder (atomically)");
+  cli.add_flag("--quiet,-q", g.quiet, "no progress messages on stderr");
+  cli.fallthrough();
+  cli.require_subcommand(0, 1);
+
+  auto* config = cli.add_subcommand("config", "print the embedded default study (TOML) to copy and edit");
+
+  SensorsArgs sa;
+  auto* sensors = cli.add_subcommand("sensors", "evaluate sensor subsets (thesis Tables VII/VIII), rank them, greedy selection");
+  sensors->add_option("--sensors", sa.sensors, "evaluate only this subset, e.g. 2,8,10 (against no sensor)");
+  sensors->add_option("--max-size", sa.max_size, "largest subset size (default: study, 3)");
+  sensors->add_option("--samples", sa.samples, "Monte-Carlo objects per subset (default: study, 10000)");
+  sensors->add_option("--seed", sa.seed, "Monte-Carlo seed (default: study, 1)");
+  sensors->add_option("--greedy", sa.greedy, "greedy selection up to this many sensors (default: study, 5)");
+  sensors->add_option("--rank", sa.rank, "rank by the external force along x or y (default: study, y)");
+  sensors->add_option("--top", sa.top, "rows of the ranking printed (default 20; files hold all)");
+
+  ControlArgs ca;
+  auto* control = cli.add_subcommand("control", "largest admissible external force and its actuator force (eqs. 11-15)");
+  control->add_option("--sensors", ca.sensors, "sensor ids, e.g. 2,8,10, or none")->capture_default_str();
+  control->add_option("--direction", ca.direction, "axis of the external force: x or y")->capture_default_str();
+  control->add_option("--readings", ca.readings, "measured readings ID=VALUE[UNIT],...; default: nominal readings");
+  control->add_option("--z-score", ca.z_score, "z-score s of the chance constraints (overrides the study)");
+  control->add_option("--confidence", ca.confidence, "confidence level in (0,1) (overrides the study)");
+  control->add_flag("--joint", ca.joint, "read the level as joint over all 10 constraints (Bonferroni)");
+
+  EstimateArgs ea;
+  auto* estimate = cli.add_subcommand("estimate", "posterior object parameters and contact forces from sensor readings");
+  estimate->add_option("--readings", ea.readings, "readings ID=VALUE[UNIT],..., e.g. 2=-10.05N,8=-11.4,10=-0.6")->required();
+
+  CasesArgs cs;
+  auto* cases = cli.add_subcommand("cases", "the three control cases of thesis Table III, side by side with the thesis");
+  cases->add_option("--sensors", cs.sensors, "case-3 sensors (default: study best_sensors, else the best ranked)");
+
+  auto* dataset = cli.add_subcommand("dataset", "print the BLM matrices in the thesis's Appendix C layout; --json gives a dataset file");
+  auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "flexgrip: usage: " << e.what() << " (see flexgrip --help)\n";
+    return code(ExitCode::usage);
+  }
+
+  try {
+    if (config->parsed()) return code(run_config(std::cout));
+    Context ctx = make_context(g, std::cout, std::cerr);
+    if (sensors->parsed()) return code(run_sensors(ctx, sa));
+    if (control->parsed()) return code(run_control(ctx, ca));
+    if (estimate->parsed()) return code(run_estimate(ctx, ea));
+    if (cases->parsed()) return code(run_cases(ctx, cs));
+    if (dataset->parsed()) return code(run_dataset(ctx));
+    (void)run;
+    return code(run_study(ctx));
+  } catch (const IoError& e) {
+    std::cerr << "flexgrip: error: " << e.what() << "\n";
+    return code(ExitCode::io);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "flexgrip: error: " << e.what() << "\n";
+    return code(ExitCode::bad_input);
+  } catch (const std::exception& e) {
+    std::cerr << "flexgrip: internal error: " << e.what() << "\n";
+    return code(ExitCode::internal);
+  }
+}

@@ -1,0 +1,58 @@
+#include "app/output_dir.hpp"
+
+#include "app/errors.hpp"
+
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+namespace flexgrip::app {
+
+namespace fs = std::filesystem;
+
+OutputDir::OutputDir(fs::path target) : target_(std::move(target)) {
+  if (target_.empty()) throw IoError("--out: an empty path is not a folder");
+  const fs::path parent = fs::absolute(target_).parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  staging_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(staging_, ec);
+  if (!fs::create_directories(staging_, ec) || ec)
+    throw IoError(target_.string() + ": cannot create an output folder next to it (" + ec.message() + ")");
+}
+
+OutputDir::~OutputDir() {
+  std::error_code ec;
+  if (!committed_) fs::remove_all(staging_, ec);
+}
+
+void OutputDir::write(const std::string& name, const std::string& content) {
+  const fs::path p = staging_ / name;
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  std::ofstream out(p, std::ios::binary);
+  out << content;
+  out.close();
+  if (!out) throw IoError((target_ / name).string() + ": cannot write the file");
+  files_.push_back(name);
+}
+
+void OutputDir::commit() {
+  std::error_code ec;
+  if (!fs::exists(target_)) {
+    fs::rename(staging_, target_, ec);
+    if (ec) throw IoError(target_.string() + ": cannot create the output folder (" + ec.message() + ")");
+  } else {
+    if (!fs::is_directory(target_)) throw IoError(target_.string() + ": exists and is not a folder");
+    for (const auto& name : files_) {
+      const fs::path dst = target_ / name;
+      fs::create_directories(dst.parent_path(), ec);
+      fs::rename(staging_ / name, dst, ec);
+      if (ec) throw IoError(dst.string() + ": cannot write the file (" + ec.message() + ")");
+    }
+    fs::remove_all(staging_, ec);
+  }
+  committed_ = true;
+}
+
+}  // namespace flexgrip::app

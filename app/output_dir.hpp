@@ -1,0 +1,33 @@
+#pragma once
+/// @file Output folders written atomically: files go to a staging folder that is renamed into
+/// place by commit(); a run that fails leaves nothing half-written.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace flexgrip::app {
+
+class OutputDir {
+public:
+  /// @param target  the folder the user asked for; created on commit, files in it replaced
+  explicit OutputDir(std::filesystem::path target);
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+
+  /// Writes `name` (relative path) into the staging folder; throws IoError.
+  void write(const std::string& name, const std::string& content);
+  /// Moves every staged file into the target folder. Throws IoError.
+  void commit();
+  [[nodiscard]] const std::vector<std::string>& files() const { return files_; }
+  [[nodiscard]] const std::filesystem::path& target() const { return target_; }
+
+private:
+  std::filesystem::path target_;
+  std::filesystem::path staging_;
+  std::vector<std::string> files_;
+  bool committed_ = false;
+};
+
+}  // namespace flexgrip::app

@@ -1,0 +1,411 @@
+#include "app/study.hpp"
+
+#include "app/default_study.hpp"
+#include "app/errors.hpp"
+#include "app/units.hpp"
+#include "blm/kalman.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace flexgrip::app {
+
+std::string_view default_study_text() { return embedded_default_study; }
+
+double Study::z_score() const {
+  if (z_score_override) return *z_score_override;
+  return blm::z_score(confidence_level, confidence_mode, 2 * blm::n_contacts);
+}
+
+blm::ControlOptions Study::control_options() const {
+  blm::ControlOptions o;
+  o.z_score = z_score();
+  o.force_bound = force_bound;
+  o.actuator_min = actuator_min;
+  o.actuator_max = actuator_max;
+  return o;
+}
+
+blm::SelectionOptions Study::selection_options() const {
+  blm::SelectionOptions o;
+  o.max_subset_size = max_subset_size;
+  o.monte_carlo.samples = monte_carlo_samples;
+  o.monte_carlo.seed = seed;
+  o.control = control_options();
+  o.rank_direction = rank_direction;
+  return o;
+}
+
+blm::Gaussian Study::prior() const { return blm::make_prior(x_bar, sigma); }
+
+namespace {
+
+std::string describe(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&os](auto&& v) { os << v; });
+  std::string s = os.str();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+/// Reads one TOML table, remembering which keys were used so that the rest can be rejected.
+class Reader {
+public:
+  Reader(const toml::table& table, std::string prefix, const std::string& source)
+      : table_(table), prefix_(std::move(prefix)), source_(source) {}
+
+  [[nodiscard]] std::string path(std::string_view key) const {
+    return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
+  }
+
+  [[noreturn]] void fail(const toml::node* at, std::string_view key, const std::string& what) const {
+    std::string where = source_;
+    const toml::node* n = at ? at : &table_;
+    if (n->source().begin.line > 0) where += ":" + std::to_string(n->source().begin.line);
+    throw std::invalid_argument(where + ": " + path(key) + ": " + what);
+  }
+
+  const toml::node* find(std::string_view key) {
+    used_.insert(std::string(key));
+    return table_.get(key);
+  }
+
+  const toml::node& require(std::string_view key, const std::string& expected) {
+    const toml::node* n = find(key);
+    if (!n) fail(nullptr, key, "missing; expected " + expected);
+    return *n;
+  }
+
+  std::string string(std::string_view key, const std::optional<std::string>& fallback,
+                     const std::vector<std::string>& allowed = {}) {
+    const toml::node* n = find(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(nullptr, key, "missing; expected a string");
+    }
+    const auto v = n->value<std::string>();
+    if (!n->is_string() || !v) fail(n, key, describe(*n) + " is not a string");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *v) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+      fail(n, key, "\"" + *v + "\" is not valid; expected one of " + list);
+    }
+    return *v;
+  }
+
+  double number(std::string_view key, std::optional<double> fallback) {
+    const toml::node* n = find(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(nullptr, key, "missing; expected a number");
+    }
+    if (!n->is_number()) fail(n, key, describe(*n) + " is not a number");
+    const double v = *n->value<double>();
+    if (!std::isfinite(v)) fail(n, key, describe(*n) + " is not finite");
+    return v;
+  }
+
+  std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback) {
+    const toml::node* n = find(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(nullptr, key, "missing; expected an integer");
+    }
+    if (!n->is_integer()) fail(n, key, describe(*n) + " is not an integer");
+    return *n->value<std::int64_t>();
+  }
+
+  double quantity(std::string_view key, Dimension d, std::optional<double> fallback) {
+    const toml::node* n = find(key);
+    const std::string example = "e.g. \"1 " + si_unit(d) + "\"";
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(nullptr, key, "missing; expected a " + dimension_name(d) + ", " + example);
+    }
+    if (n->is_number())
+      fail(n, key, describe(*n) + " has no unit; write it as a string with its unit, " + example);
+    if (!n->is_string()) fail(n, key, describe(*n) + " is not a " + dimension_name(d) + ", " + example);
+    try {
+      return parse_quantity(*n->value<std::string>(), d, "value");
+    } catch (const std::invalid_argument& e) {
+      fail(n, key, std::string(e.what()).substr(7));  // drop "value: "
+    }
+  }
+
+  /// { unit = "mm", values = [...] } with `size` entries (0 = any size).
+  std::vector<double> quantity_array(std::string_view key, Dimension d, std::size_t size) {
+    const toml::node& n = require(key, "{ unit = \"" + si_unit(d) + "\", values = [...] }");
+    const toml::table* t = n.as_table();
+    if (!t) fail(&n, key, describe(n) + " is not valid; expected { unit = \"" + si_unit(d) + "\", values = [...] }");
+    Reader sub(*t, path(key), source_);
+    const std::string unit = sub.string("unit", std::nullopt);
+    double factor = 1.0;
+    try {
+      factor = unit_factor(unit, d, "unit");
+    } catch (const std::invalid_argument& e) {
+      sub.fail(sub.find("unit"), "unit", std::string(e.what()).substr(6));
+    }
+    const toml::node& vn = sub.require("values", "an array of numbers");
+    const toml::array* a = vn.as_array();
+    if (!a) sub.fail(&vn, "values", describe(vn) + " is not an array of numbers");
+    if (size && a->size() != size)
+      sub.fail(&vn, "values", std::to_string(a->size()) + " values given; expected " + std::to_string(size));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      if (!e.is_number() || !std::isfinite(*e.value<double>()))
+        sub.fail(&e, "values[" + std::to_string(i) + "]", describe(e) + " is not a finite number");
+      out.push_back(*e.value<double>() * factor);
+    }
+    sub.finish();
+    return out;
+  }
+
+  std::vector<std::int64_t> integer_array(std::string_view key, const std::vector<std::int64_t>& fallback) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    const toml::array* a = n->as_array();
+    if (!a) fail(n, key, describe(*n) + " is not an array of integers");
+    std::vector<std::int64_t> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      if (!e.is_integer()) fail(&e, std::string(key) + "[" + std::to_string(i) + "]", describe(e) + " is not an integer");
+      out.push_back(*e.value<std::int64_t>());
+    }
+    return out;
+  }
+
+  Reader table(std::string_view key) {
+    const toml::node& n = require(key, "a table [" + path(key) + "]");
+    const toml::table* t = n.as_table();
+    if (!t) fail(&n, key, describe(n) + " is not a table");
+    return Reader(*t, path(key), source_);
+  }
+
+  std::vector<std::pair<Reader, const toml::node*>> tables(std::string_view key) {
+    const toml::node& n = require(key, "an array of tables [[" + path(key) + "]]");
+    const toml::array* a = n.as_array();
+    if (!a || !a->is_array_of_tables()) fail(&n, key, "is not an array of tables [[" + path(key) + "]]");
+    std::vector<std::pair<Reader, const toml::node*>> out;
+    for (std::size_t i = 0; i < a->size(); ++i)
+      out.emplace_back(Reader(*a->get(i)->as_table(), path(key) + "[" + std::to_string(i) + "]", source_), a->get(i));
+    return out;
+  }
+
+  /// Rejects every key that was not read.
+  void finish() const {
+    for (auto&& [k, v] : table_) {
+      if (used_.count(std::string(k.str()))) continue;
+      std::string known;
+      for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
+      fail(&v, k.str(), "unknown key; known keys here: " + known);
+    }
+  }
+
+  [[nodiscard]] const toml::table& raw() const { return table_; }
+
+private:
+  const toml::table& table_;
+  std::string prefix_;
+  const std::string& source_;
+  std::set<std::string> used_;
+};
+
+void positive(Reader& r, std::string_view key, double v, const std::string& what) {
+  if (!(v > 0.0)) r.fail(r.find(key), key, what);
+}
+
+blm::ParamVector to_params(const std::vector<double>& v) {
+  blm::ParamVector p;
+  for (int i = 0; i < blm::n_params; ++i) p(i) = v[static_cast<std::size_t>(i)];
+  return p;
+}
+
+}  // namespace
+
+Study parse_study(std::string_view text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(source + ":" + std::to_string(e.source().begin.line) +
+                                ": malformed TOML: " + std::string(e.description()));
+  }
+  Study s;
+  s.source = source;
+  Reader top(root, "", source);
+
+  // Keys are read in the order of the default file, so that "known keys" lists read well.
+  {
+    Reader r = top.table("study");
+    s.name = r.string("name", std::string("unnamed study"));
+    s.dataset = r.string("dataset", std::string("thesis"));
+    r.finish();
+  }
+  {
+    Reader r = top.table("material");
+    s.material.name = r.string("name", std::string("PA2200"));
+    s.material.youngs_modulus = r.quantity("youngs_modulus", Dimension::pressure, std::nullopt);
+    positive(r, "youngs_modulus", s.material.youngs_modulus, "must be > 0 Pa");
+    s.material.poisson_ratio = r.number("poisson_ratio", std::nullopt);
+    if (!(s.material.poisson_ratio > -1.0 && s.material.poisson_ratio < 0.5))
+      r.fail(r.find("poisson_ratio"), "poisson_ratio",
+             describe(*r.find("poisson_ratio")) + " is not valid; expected a value in (-1, 0.5)");
+    s.material.density = r.quantity("density", Dimension::density, 930.0);
+    positive(r, "density", s.material.density, "must be > 0 kg/m^3");
+    r.finish();
+  }
+  {
+    std::set<int> ids;
+    for (auto& [r, node] : top.tables("hinges")) {
+      mesh::HingeGeometry h;
+      h.id = static_cast<int>(r.integer("id", std::nullopt));
+      if (!ids.insert(h.id).second) r.fail(r.find("id"), "id", std::to_string(h.id) + " is used twice; hinge ids must be unique");
+      h.leaf_length = r.quantity("length", Dimension::length, std::nullopt);
+      h.height = r.quantity("height", Dimension::length, std::nullopt);
+      h.thickness = r.quantity("thickness", Dimension::length, std::nullopt);
+      h.leaf_gap = r.quantity("gap", Dimension::length, 0.0);
+      h.fillet_radius = r.quantity("fillet_radius", Dimension::length, 0.0);
+      r.finish();
+      try {
+        h.validate();
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(source + ":" + std::to_string(node->source().begin.line) + ": " + e.what());
+      }
+      s.hinges.push_back(h);
+    }
+  }
+  {
+    Reader r = top.table("gripper");
+    s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
+    for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
+      if (!(s.link_lengths[i] > 0.0))
+        r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]",
+               "must be a length > 0 mm");
+    r.finish();
+  }
+  {
+    Reader r = top.table("object");
+    s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, blm::n_params));
+    const toml::node* sig = r.raw().get("sigma");
+    if (sig && sig->is_string()) {
+      s.sigma = blm::ParamVector::Constant(r.quantity("sigma", Dimension::length, std::nullopt));
+    } else {
+      s.sigma = to_params(r.quantity_array("sigma", Dimension::length, blm::n_params));
+    }
+    for (int i = 0; i < blm::n_params; ++i)
+      if (!(s.sigma(i) >= 0.0)) r.fail(r.find("sigma"), "sigma", "every standard deviation must be >= 0 mm");
+    s.force_bound = r.quantity("force_bound", Dimension::force, std::nullopt);
+    positive(r, "force_bound", s.force_bound, "must be > 0 N");
+    s.mass = r.quantity("mass", Dimension::mass, std::nullopt);
+    positive(r, "mass", s.mass, "must be > 0 kg");
+    s.safety_factor = r.number("safety_factor", 1.2);
+    if (!(s.safety_factor >= 1.0))
+      r.fail(r.find("safety_factor"), "safety_factor", describe(*r.find("safety_factor")) + " is not valid; expected >= 1");
+    r.finish();
+  }
+  {
+    Reader r = top.table("inputs");
+    const auto u = r.quantity_array("nominal", Dimension::force, blm::n_inputs);
+    s.u_nominal << u[0], u[1], u[2];
+    const auto range = r.quantity_array("actuator_range", Dimension::force, 2);
+    s.actuator_min = range[0];
+    s.actuator_max = range[1];
+    if (!(range[0] >= 0.0 && range[1] > range[0]))
+      r.fail(r.find("actuator_range"), "actuator_range", "expected 0 N <= min < max");
+    if (!(u[2] >= range[0] && u[2] <= range[1]))
+      r.fail(r.find("nominal"), "nominal", "the nominal actuator force must lie in actuator_range");
+    r.finish();
+  }
+  {
+    std::set<int> ids;
+    for (auto& [r, node] : top.tables("sensors")) {
+      blm::SensorCandidate c;
+      c.id = static_cast<int>(r.integer("id", std::nullopt));
+      if (c.id < 1) r.fail(r.find("id"), "id", std::to_string(c.id) + " is not valid; sensor ids start at 1");
+      if (!ids.insert(c.id).second) r.fail(r.find("id"), "id", std::to_string(c.id) + " is used twice; sensor ids must be unique");
+      c.kind = r.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "palm_force"});
+      const Dimension d = c.kind == "slider_position" ? Dimension::length
+                          : c.kind == "hinge_angle"   ? Dimension::angle
+                                                      : Dimension::force;
+      const Dimension d2 = d == Dimension::length  ? Dimension::length_squared
+                           : d == Dimension::angle ? Dimension::angle_squared
+                                                   : Dimension::force_squared;
+      c.unit = si_unit(d);
+      const bool has_sigma = r.raw().contains("noise");
+      const bool has_var = r.raw().contains("noise_variance");
+      if (has_sigma == has_var)
+        r.fail(nullptr, "noise", "give exactly one of noise (standard deviation, e.g. \"0.01 " + c.unit +
+                                     "\") or noise_variance (e.g. \"1e-3 " + si_unit(d2) + "\")");
+      c.sigma = has_sigma ? r.quantity("noise", d, std::nullopt)
+                          : std::sqrt(std::max(0.0, r.quantity("noise_variance", d2, std::nullopt)));
+      const char* key = has_sigma ? "noise" : "noise_variance";
+      if (!(c.sigma > 0.0)) r.fail(r.find(key), key, "must be > 0 (a noiseless sensor makes the update singular)");
+      r.finish();
+      s.sensors.push_back(c);
+    }
+  }
+  {
+    Reader r = top.table("confidence");
+    const std::string mode = r.string("mode", std::string("per_constraint"), {"per_constraint", "joint"});
+    s.confidence_mode = mode == "joint" ? blm::ConfidenceMode::joint : blm::ConfidenceMode::per_constraint;
+    s.confidence_level = r.number("level", 0.95);
+    if (!(s.confidence_level > 0.0 && s.confidence_level < 1.0))
+      r.fail(r.find("level"), "level", describe(*r.find("level")) + " is not valid; expected a value in (0, 1)");
+    if (r.raw().contains("z_score")) {
+      s.z_score_override = r.number("z_score", std::nullopt);
+      if (!(*s.z_score_override >= 0.0)) r.fail(r.find("z_score"), "z_score", "must be >= 0");
+    }
+    r.finish();
+  }
+  const int n_sensors = static_cast<int>(s.sensors.size());
+  {
+    Reader r = top.table("selection");
+    s.max_subset_size = static_cast<int>(r.integer("max_subset_size", 3));
+    if (s.max_subset_size < 1 || s.max_subset_size > n_sensors)
+      r.fail(r.find("max_subset_size"), "max_subset_size",
+             std::to_string(s.max_subset_size) + " is not valid; expected 1.." + std::to_string(n_sensors));
+    s.rank_direction = r.string("rank_direction", std::string("y"), {"x", "y"}) == "x" ? blm::Direction::x : blm::Direction::y;
+    s.greedy_size = static_cast<int>(r.integer("greedy_size", std::min(5, n_sensors)));
+    if (s.greedy_size < 1 || s.greedy_size > n_sensors)
+      r.fail(r.find("greedy_size"), "greedy_size",
+             std::to_string(s.greedy_size) + " is not valid; expected 1.." + std::to_string(n_sensors));
+    std::set<int> seen;
+    for (auto id : r.integer_array("best_sensors", {})) {
+      const bool known = std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; });
+      if (!known) r.fail(r.find("best_sensors"), "best_sensors", std::to_string(id) + " is not a sensor id of [[sensors]]");
+      if (!seen.insert(static_cast<int>(id)).second) r.fail(r.find("best_sensors"), "best_sensors", std::to_string(id) + " is listed twice");
+      s.best_sensors.push_back(static_cast<int>(id));
+    }
+    r.finish();
+  }
+  {
+    Reader r = top.table("monte_carlo");
+    const auto n = r.integer("samples", 10000);
+    if (n < 0 || n > 10'000'000)
+      r.fail(r.find("samples"), "samples", std::to_string(n) + " is not valid; expected 0..10000000");
+    s.monte_carlo_samples = static_cast<int>(n);
+    const auto seed = r.integer("seed", 1);
+    if (seed < 0) r.fail(r.find("seed"), "seed", std::to_string(seed) + " is not valid; expected >= 0");
+    s.seed = static_cast<std::uint64_t>(seed);
+    r.finish();
+  }
+  top.finish();
+  return s;
+}
+
+Study load_study(const std::string& path) {
+  if (path.empty()) return parse_study(default_study_text(), "<default>");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open the study file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_study(ss.str(), path);
+}
+
+}  // namespace flexgrip::app

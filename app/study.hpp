@@ -1,0 +1,73 @@
+#pragma once
+/// @file A gripper study: everything the `flexgrip` commands read from a study file.
+
+#include "blm/blm_model.hpp"
+#include "blm/confidence.hpp"
+#include "blm/control_law.hpp"
+#include "blm/sensor_selection.hpp"
+#include "mesh/hinge_geometry.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace flexgrip::app {
+
+/// Linear-elastic description of the printed polymer (SI).
+struct MaterialSpec {
+  std::string name = "PA2200";
+  double youngs_modulus = 1.42e9;  ///< Pa
+  double poisson_ratio = 0.4;      ///< dimensionless, (−1, 0.5)
+  double density = 930.0;          ///< kg/m³
+};
+
+/// A study as read from a TOML file (docs/input-format.md). All values SI.
+struct Study {
+  std::string source;   ///< file it came from, or "<default>"
+  std::string name;
+  std::string dataset;  ///< "thesis" or a path to a dataset JSON file
+  MaterialSpec material;
+  std::vector<mesh::HingeGeometry> hinges;
+  std::vector<double> link_lengths;  ///< m
+  blm::ParamVector x_bar;            ///< m
+  blm::ParamVector sigma;            ///< m
+  double force_bound = 15.35;        ///< N
+  double mass = 0.15;                ///< kg
+  double safety_factor = 1.2;
+  blm::InputVector u_nominal;        ///< N
+  double actuator_min = 0.0;         ///< N
+  double actuator_max = 100.0;       ///< N
+  std::vector<blm::SensorCandidate> sensors;
+  blm::ConfidenceMode confidence_mode = blm::ConfidenceMode::per_constraint;
+  double confidence_level = 0.95;
+  std::optional<double> z_score_override;
+  int max_subset_size = 3;
+  blm::Direction rank_direction = blm::Direction::y;
+  int greedy_size = 5;
+  std::vector<int> best_sensors;  ///< empty = best ranked
+  int monte_carlo_samples = 10000;
+  std::uint64_t seed = 1;
+
+  /// z-score of the chance constraints (override, or from mode and level over 10 constraints).
+  [[nodiscard]] double z_score() const;
+  /// Control options with this study's bound, range and z-score.
+  [[nodiscard]] blm::ControlOptions control_options() const;
+  /// Selection options with this study's Monte-Carlo and ranking settings.
+  [[nodiscard]] blm::SelectionOptions selection_options() const;
+  /// Prior N(x̄, diag σ²).
+  [[nodiscard]] blm::Gaussian prior() const;
+};
+
+/// The embedded default study (the thesis gripper), as TOML text.
+[[nodiscard]] std::string_view default_study_text();
+
+/// Parses a study. Throws std::invalid_argument with one line "SOURCE:LINE: key: problem" for
+/// malformed TOML, unknown keys, wrong types, missing or impossible values.
+[[nodiscard]] Study parse_study(std::string_view text, const std::string& source);
+
+/// Reads and parses a study file; an empty path gives the embedded default.
+[[nodiscard]] Study load_study(const std::string& path);
+
+}  // namespace flexgrip::app

@@ -1,0 +1,31 @@
+#pragma once
+/// @file A small text table that prints as Markdown or CSV.
+
+#include <string>
+#include <vector>
+
+namespace flexgrip::app {
+
+class Table {
+public:
+  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
+  void add_row(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  /// Markdown pipe table, columns padded to their widest cell; first column left-aligned,
+  /// the others right-aligned.
+  [[nodiscard]] std::string markdown() const;
+  /// RFC 4180 CSV.
+  [[nodiscard]] std::string csv() const;
+
+private:
+  std::vector<std::string> header_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+/// printf-style "%.*g" with `digits` significant digits.
+[[nodiscard]] std::string sig(double v, int digits = 4);
+/// printf-style "%.*f" with `decimals` decimals.
+[[nodiscard]] std::string fixed(double v, int decimals = 2);
+/// "2,8,10", or "none" for an empty list.
+[[nodiscard]] std::string id_list(const std::vector<int>& ids);
+
+}  // namespace flexgrip::app

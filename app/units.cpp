@@ -1,0 +1,110 @@
+#include "app/units.hpp"
+
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace flexgrip::app {
+
+namespace {
+
+struct UnitEntry {
+  std::string_view symbol;
+  Dimension dimension;
+  double factor;
+};
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+constexpr std::array units{
+    UnitEntry{"m", Dimension::length, 1.0},          UnitEntry{"mm", Dimension::length, 1e-3},
+    UnitEntry{"cm", Dimension::length, 1e-2},        UnitEntry{"um", Dimension::length, 1e-6},
+    UnitEntry{"N", Dimension::force, 1.0},           UnitEntry{"mN", Dimension::force, 1e-3},
+    UnitEntry{"kN", Dimension::force, 1e3},          UnitEntry{"rad", Dimension::angle, 1.0},
+    UnitEntry{"mrad", Dimension::angle, 1e-3},       UnitEntry{"deg", Dimension::angle, deg},
+    UnitEntry{"kg", Dimension::mass, 1.0},           UnitEntry{"g", Dimension::mass, 1e-3},
+    UnitEntry{"Pa", Dimension::pressure, 1.0},       UnitEntry{"kPa", Dimension::pressure, 1e3},
+    UnitEntry{"MPa", Dimension::pressure, 1e6},      UnitEntry{"GPa", Dimension::pressure, 1e9},
+    UnitEntry{"kg/m^3", Dimension::density, 1.0},    UnitEntry{"g/cm^3", Dimension::density, 1e3},
+    UnitEntry{"s", Dimension::time, 1.0},            UnitEntry{"ms", Dimension::time, 1e-3},
+    UnitEntry{"min", Dimension::time, 60.0},         UnitEntry{"h", Dimension::time, 3600.0},
+    UnitEntry{"m^2", Dimension::length_squared, 1.0},
+    UnitEntry{"mm^2", Dimension::length_squared, 1e-6},
+    UnitEntry{"N^2", Dimension::force_squared, 1.0},
+    UnitEntry{"rad^2", Dimension::angle_squared, 1.0},
+    UnitEntry{"deg^2", Dimension::angle_squared, deg * deg},
+};
+
+}  // namespace
+
+std::string si_unit(Dimension d) {
+  for (const auto& u : units)
+    if (u.dimension == d && u.factor == 1.0) return std::string(u.symbol);
+  return "?";
+}
+
+std::string dimension_name(Dimension d) {
+  switch (d) {
+    case Dimension::length: return "length";
+    case Dimension::force: return "force";
+    case Dimension::angle: return "angle";
+    case Dimension::mass: return "mass";
+    case Dimension::pressure: return "pressure";
+    case Dimension::density: return "density";
+    case Dimension::time: return "time";
+    case Dimension::length_squared: return "squared length";
+    case Dimension::force_squared: return "squared force";
+    case Dimension::angle_squared: return "squared angle";
+  }
+  return "?";
+}
+
+std::string accepted_units(Dimension d) {
+  std::string s;
+  for (const auto& u : units)
+    if (u.dimension == d) s += (s.empty() ? "" : ", ") + std::string(u.symbol);
+  return s;
+}
+
+double unit_factor(std::string_view unit, Dimension d, const std::string& field) {
+  for (const auto& u : units)
+    if (u.symbol == unit) {
+      if (u.dimension != d)
+        throw std::invalid_argument(field + ": unit \"" + std::string(unit) + "\" is a " +
+                                    dimension_name(u.dimension) + "; expected a " +
+                                    dimension_name(d) + " in " + accepted_units(d));
+      return u.factor;
+    }
+  throw std::invalid_argument(field + ": unknown unit \"" + std::string(unit) + "\"; expected a " +
+                              dimension_name(d) + " in " + accepted_units(d));
+}
+
+double parse_quantity(std::string_view text, Dimension d, const std::string& field) {
+  auto trim = [](std::string_view s) {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+    return s;
+  };
+  const std::string_view t = trim(text);
+  double value = 0.0;
+  const char* first = t.data();
+  const char* last = t.data() + t.size();
+  if (!t.empty() && *first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  const std::string example = "e.g. \"1 " + si_unit(d) + "\"";
+  if (ec != std::errc() || ptr == first)
+    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not a " +
+                                dimension_name(d) + "; write a number and a unit, " + example);
+  if (!std::isfinite(value))
+    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not finite; " + example);
+  const std::string_view unit = trim(std::string_view(ptr, static_cast<std::size_t>(last - ptr)));
+  if (unit.empty())
+    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" has no unit; write " +
+                                example + " (units: " + accepted_units(d) + ")");
+  return value * unit_factor(unit, d, field);
+}
+
+}  // namespace flexgrip::app

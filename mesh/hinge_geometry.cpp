@@ -1,0 +1,60 @@
+#include "mesh/hinge_geometry.hpp"
+
+#include "mesh/input_error.hpp"
+
+#include <cmath>
+
+namespace flexgrip::mesh {
+
+double HingeGeometry::formula_stiffness(double youngs_modulus) const {
+  return youngs_modulus * height * thickness * thickness * thickness / (12.0 * leaf_length);
+}
+
+void HingeGeometry::validate() const {
+  const std::string at = "hinges[" + std::to_string(id) + "].";
+  auto positive = [&](const char* field, double v) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError(at + field, millimetres(v), "must be a finite length > 0 mm");
+  };
+  positive("length", leaf_length);
+  positive("height", height);
+  positive("thickness", thickness);
+  if (!(leaf_gap >= 0.0) || !std::isfinite(leaf_gap))
+    throw InputError(at + "gap", millimetres(leaf_gap), "must be a finite length >= 0 mm");
+  if (!(fillet_radius >= 0.0) || !std::isfinite(fillet_radius))
+    throw InputError(at + "fillet_radius", millimetres(fillet_radius), "must be a finite length >= 0 mm");
+  if (thickness >= 0.25 * leaf_length)
+    throw InputError(at + "thickness", millimetres(thickness),
+                     "a leaf must be thinner than a quarter of its length (" +
+                         millimetres(0.25 * leaf_length) + ")");
+  if (2.0 * leaf_gap >= height)
+    throw InputError(at + "gap", millimetres(leaf_gap),
+                     "two gaps must leave room for the leaves: gap < height/2 (" +
+                         millimetres(0.5 * height) + ")");
+  if (fillet_radius > 0.25 * leaf_length)
+    throw InputError(at + "fillet_radius", millimetres(fillet_radius),
+                     "must not exceed a quarter of the leaf length (" +
+                         millimetres(0.25 * leaf_length) + ")");
+}
+
+std::vector<HingeGeometry> thesis_hinges() {
+  constexpr double mm = 1e-3;
+  const double table[7][3] = {{20, 30, 0.900}, {18, 33, 0.864}, {22, 39, 0.790}, {16, 30, 0.846},
+                              {24, 33, 0.979}, {18, 30, 0.799}, {14, 30, 0.750}};
+  std::vector<HingeGeometry> out;
+  for (int i = 0; i < 7; ++i) {
+    HingeGeometry h;
+    h.id = i + 1;
+    h.leaf_length = table[i][0] * mm;
+    h.height = table[i][1] * mm;
+    h.thickness = table[i][2] * mm;
+    out.push_back(h);
+  }
+  return out;
+}
+
+std::vector<double> thesis_table_vi_stiffness() {
+  return {0.130, 0.140, 0.104, 0.135, 0.153, 0.101, 0.107};
+}
+
+}  // namespace flexgrip::mesh
