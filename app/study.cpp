@@ -7,7 +7,9 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -46,6 +48,13 @@ blm::Gaussian Study::prior() const { return blm::make_prior(x_bar, sigma); }
 namespace {
 
 std::string describe(const toml::node& n) {
+  char buf[40];
+  if (n.is_floating_point()) {
+    std::snprintf(buf, sizeof buf, "%g", *n.value<double>());
+    return buf;
+  }
+  if (n.is_integer()) return std::to_string(*n.value<std::int64_t>());
+  if (n.is_string()) return "\"" + *n.value<std::string>() + "\"";
   std::ostringstream os;
   n.visit([&os](auto&& v) { os << v; });
   std::string s = os.str();
@@ -56,8 +65,18 @@ std::string describe(const toml::node& n) {
 /// Reads one TOML table, remembering which keys were used so that the rest can be rejected.
 class Reader {
 public:
-  Reader(const toml::table& table, std::string prefix, const std::string& source)
-      : table_(table), prefix_(std::move(prefix)), source_(source) {}
+  /// @param keys  every key this table may hold; any other key is rejected at once, before a
+  ///               missing key is reported (a misspelt key is the likelier mistake)
+  Reader(const toml::table& table, std::string prefix, const std::string& source,
+         std::vector<std::string> keys)
+      : table_(table), prefix_(std::move(prefix)), source_(source), keys_(std::move(keys)) {
+    for (auto&& [k, v] : table_) {
+      if (std::find(keys_.begin(), keys_.end(), k.str()) != keys_.end()) continue;
+      std::string known;
+      for (const auto& u : keys_) known += (known.empty() ? "" : ", ") + u;
+      fail(&v, k.str(), "unknown key; known keys here: " + known);
+    }
+  }
 
   [[nodiscard]] std::string path(std::string_view key) const {
     return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
@@ -70,10 +89,7 @@ public:
     throw std::invalid_argument(where + ": " + path(key) + ": " + what);
   }
 
-  const toml::node* find(std::string_view key) {
-    used_.insert(std::string(key));
-    return table_.get(key);
-  }
+  const toml::node* find(std::string_view key) const { return table_.get(key); }
 
   const toml::node& require(std::string_view key, const std::string& expected) {
     const toml::node* n = find(key);
@@ -142,7 +158,7 @@ public:
     const toml::node& n = require(key, "{ unit = \"" + si_unit(d) + "\", values = [...] }");
     const toml::table* t = n.as_table();
     if (!t) fail(&n, key, describe(n) + " is not valid; expected { unit = \"" + si_unit(d) + "\", values = [...] }");
-    Reader sub(*t, path(key), source_);
+    Reader sub(*t, path(key), source_, {"unit", "values"});
     const std::string unit = sub.string("unit", std::nullopt);
     double factor = 1.0;
     try {
@@ -162,7 +178,6 @@ public:
         sub.fail(&e, "values[" + std::to_string(i) + "]", describe(e) + " is not a finite number");
       out.push_back(*e.value<double>() * factor);
     }
-    sub.finish();
     return out;
   }
 
@@ -180,31 +195,23 @@ public:
     return out;
   }
 
-  Reader table(std::string_view key) {
+  Reader table(std::string_view key, std::vector<std::string> keys) {
     const toml::node& n = require(key, "a table [" + path(key) + "]");
     const toml::table* t = n.as_table();
     if (!t) fail(&n, key, describe(n) + " is not a table");
-    return Reader(*t, path(key), source_);
+    return Reader(*t, path(key), source_, std::move(keys));
   }
 
-  std::vector<std::pair<Reader, const toml::node*>> tables(std::string_view key) {
+  std::vector<std::pair<Reader, const toml::node*>> tables(std::string_view key,
+                                                           const std::vector<std::string>& keys) {
     const toml::node& n = require(key, "an array of tables [[" + path(key) + "]]");
     const toml::array* a = n.as_array();
     if (!a || !a->is_array_of_tables()) fail(&n, key, "is not an array of tables [[" + path(key) + "]]");
     std::vector<std::pair<Reader, const toml::node*>> out;
     for (std::size_t i = 0; i < a->size(); ++i)
-      out.emplace_back(Reader(*a->get(i)->as_table(), path(key) + "[" + std::to_string(i) + "]", source_), a->get(i));
+      out.emplace_back(Reader(*a->get(i)->as_table(), path(key) + "[" + std::to_string(i) + "]", source_, keys),
+                       a->get(i));
     return out;
-  }
-
-  /// Rejects every key that was not read.
-  void finish() const {
-    for (auto&& [k, v] : table_) {
-      if (used_.count(std::string(k.str()))) continue;
-      std::string known;
-      for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
-      fail(&v, k.str(), "unknown key; known keys here: " + known);
-    }
   }
 
   [[nodiscard]] const toml::table& raw() const { return table_; }
@@ -213,7 +220,7 @@ private:
   const toml::table& table_;
   std::string prefix_;
   const std::string& source_;
-  std::set<std::string> used_;
+  std::vector<std::string> keys_;
 };
 
 void positive(Reader& r, std::string_view key, double v, const std::string& what) {
@@ -238,17 +245,17 @@ Study parse_study(std::string_view text, const std::string& source) {
   }
   Study s;
   s.source = source;
-  Reader top(root, "", source);
+  Reader top(root, "", source,
+             {"study", "material", "hinges", "gripper", "object", "inputs", "sensors", "confidence",
+              "selection", "monte_carlo"});
 
-  // Keys are read in the order of the default file, so that "known keys" lists read well.
   {
-    Reader r = top.table("study");
+    Reader r = top.table("study", {"name", "dataset"});
     s.name = r.string("name", std::string("unnamed study"));
     s.dataset = r.string("dataset", std::string("thesis"));
-    r.finish();
   }
   {
-    Reader r = top.table("material");
+    Reader r = top.table("material", {"name", "youngs_modulus", "poisson_ratio", "density"});
     s.material.name = r.string("name", std::string("PA2200"));
     s.material.youngs_modulus = r.quantity("youngs_modulus", Dimension::pressure, std::nullopt);
     positive(r, "youngs_modulus", s.material.youngs_modulus, "must be > 0 Pa");
@@ -258,11 +265,10 @@ Study parse_study(std::string_view text, const std::string& source) {
              describe(*r.find("poisson_ratio")) + " is not valid; expected a value in (-1, 0.5)");
     s.material.density = r.quantity("density", Dimension::density, 930.0);
     positive(r, "density", s.material.density, "must be > 0 kg/m^3");
-    r.finish();
   }
   {
     std::set<int> ids;
-    for (auto& [r, node] : top.tables("hinges")) {
+    for (auto& [r, node] : top.tables("hinges", {"id", "length", "height", "thickness", "gap", "fillet_radius"})) {
       mesh::HingeGeometry h;
       h.id = static_cast<int>(r.integer("id", std::nullopt));
       if (!ids.insert(h.id).second) r.fail(r.find("id"), "id", std::to_string(h.id) + " is used twice; hinge ids must be unique");
@@ -271,8 +277,7 @@ Study parse_study(std::string_view text, const std::string& source) {
       h.thickness = r.quantity("thickness", Dimension::length, std::nullopt);
       h.leaf_gap = r.quantity("gap", Dimension::length, 0.0);
       h.fillet_radius = r.quantity("fillet_radius", Dimension::length, 0.0);
-      r.finish();
-      try {
+        try {
         h.validate();
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(source + ":" + std::to_string(node->source().begin.line) + ": " + e.what());
@@ -281,16 +286,15 @@ Study parse_study(std::string_view text, const std::string& source) {
     }
   }
   {
-    Reader r = top.table("gripper");
+    Reader r = top.table("gripper", {"link_lengths"});
     s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
     for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
       if (!(s.link_lengths[i] > 0.0))
         r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]",
                "must be a length > 0 mm");
-    r.finish();
   }
   {
-    Reader r = top.table("object");
+    Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
     s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, blm::n_params));
     const toml::node* sig = r.raw().get("sigma");
     if (sig && sig->is_string()) {
@@ -307,10 +311,9 @@ Study parse_study(std::string_view text, const std::string& source) {
     s.safety_factor = r.number("safety_factor", 1.2);
     if (!(s.safety_factor >= 1.0))
       r.fail(r.find("safety_factor"), "safety_factor", describe(*r.find("safety_factor")) + " is not valid; expected >= 1");
-    r.finish();
   }
   {
-    Reader r = top.table("inputs");
+    Reader r = top.table("inputs", {"nominal", "actuator_range"});
     const auto u = r.quantity_array("nominal", Dimension::force, blm::n_inputs);
     s.u_nominal << u[0], u[1], u[2];
     const auto range = r.quantity_array("actuator_range", Dimension::force, 2);
@@ -320,11 +323,10 @@ Study parse_study(std::string_view text, const std::string& source) {
       r.fail(r.find("actuator_range"), "actuator_range", "expected 0 N <= min < max");
     if (!(u[2] >= range[0] && u[2] <= range[1]))
       r.fail(r.find("nominal"), "nominal", "the nominal actuator force must lie in actuator_range");
-    r.finish();
   }
   {
     std::set<int> ids;
-    for (auto& [r, node] : top.tables("sensors")) {
+    for (auto& [r, node] : top.tables("sensors", {"id", "kind", "noise", "noise_variance"})) {
       blm::SensorCandidate c;
       c.id = static_cast<int>(r.integer("id", std::nullopt));
       if (c.id < 1) r.fail(r.find("id"), "id", std::to_string(c.id) + " is not valid; sensor ids start at 1");
@@ -346,12 +348,11 @@ Study parse_study(std::string_view text, const std::string& source) {
                           : std::sqrt(std::max(0.0, r.quantity("noise_variance", d2, std::nullopt)));
       const char* key = has_sigma ? "noise" : "noise_variance";
       if (!(c.sigma > 0.0)) r.fail(r.find(key), key, "must be > 0 (a noiseless sensor makes the update singular)");
-      r.finish();
-      s.sensors.push_back(c);
+        s.sensors.push_back(c);
     }
   }
   {
-    Reader r = top.table("confidence");
+    Reader r = top.table("confidence", {"mode", "level", "z_score"});
     const std::string mode = r.string("mode", std::string("per_constraint"), {"per_constraint", "joint"});
     s.confidence_mode = mode == "joint" ? blm::ConfidenceMode::joint : blm::ConfidenceMode::per_constraint;
     s.confidence_level = r.number("level", 0.95);
@@ -361,11 +362,10 @@ Study parse_study(std::string_view text, const std::string& source) {
       s.z_score_override = r.number("z_score", std::nullopt);
       if (!(*s.z_score_override >= 0.0)) r.fail(r.find("z_score"), "z_score", "must be >= 0");
     }
-    r.finish();
   }
   const int n_sensors = static_cast<int>(s.sensors.size());
   {
-    Reader r = top.table("selection");
+    Reader r = top.table("selection", {"max_subset_size", "rank_direction", "greedy_size", "best_sensors"});
     s.max_subset_size = static_cast<int>(r.integer("max_subset_size", 3));
     if (s.max_subset_size < 1 || s.max_subset_size > n_sensors)
       r.fail(r.find("max_subset_size"), "max_subset_size",
@@ -382,10 +382,9 @@ Study parse_study(std::string_view text, const std::string& source) {
       if (!seen.insert(static_cast<int>(id)).second) r.fail(r.find("best_sensors"), "best_sensors", std::to_string(id) + " is listed twice");
       s.best_sensors.push_back(static_cast<int>(id));
     }
-    r.finish();
   }
   {
-    Reader r = top.table("monte_carlo");
+    Reader r = top.table("monte_carlo", {"samples", "seed"});
     const auto n = r.integer("samples", 10000);
     if (n < 0 || n > 10'000'000)
       r.fail(r.find("samples"), "samples", std::to_string(n) + " is not valid; expected 0..10000000");
@@ -393,9 +392,7 @@ Study parse_study(std::string_view text, const std::string& source) {
     const auto seed = r.integer("seed", 1);
     if (seed < 0) r.fail(r.find("seed"), "seed", std::to_string(seed) + " is not valid; expected >= 0");
     s.seed = static_cast<std::uint64_t>(seed);
-    r.finish();
   }
-  top.finish();
   return s;
 }
 

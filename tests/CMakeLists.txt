@@ -16,3 +16,12 @@ flexgrip_test(test_blm LABEL unit
 flexgrip_test(test_blm_thesis LABEL regression
   SOURCES blm/test_thesis_tables.cpp
   LIBS flexgrip::blm)
+
+flexgrip_test(test_app LABEL unit
+  SOURCES app/test_study.cpp
+  LIBS flexgrip::app)
+flexgrip_test(test_cli LABEL regression
+  SOURCES app/test_cli.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>")
+add_dependencies(test_cli flexgrip)

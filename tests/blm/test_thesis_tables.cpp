@@ -36,6 +36,10 @@ fb::Gaussian thesis_prior(const fb::BlmModel& m) {
   return fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma));
 }
 
+void PrintTo(const EigenRow& r, std::ostream* os) {
+  for (int id : r.sensors) *os << id << " ";
+}
+
 class ThesisEigenvalues : public ::testing::TestWithParam<EigenRow> {};
 
 }  // namespace

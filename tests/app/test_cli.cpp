@@ -1,0 +1,207 @@
+// The flexgrip executable end to end: exit codes, one-line errors, JSON keys, atomic output.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+Result run(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("flexgrip-cli-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string err_file = (dir / "stderr").string();
+  const std::string cmd = std::string(FLEXGRIP_EXE) + " " + args + " 2>" + err_file;
+  Result r{};
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+fs::path temp_path(const std::string& name) {
+  return fs::temp_directory_path() / ("flexgrip-cli-" + std::to_string(::getpid())) / name;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+}  // namespace
+
+TEST(Cli, ControlJsonCarriesTheDocumentedKeys) {
+  const auto r = run("--json control --sensors 2,8,10 --direction y");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("feasible").get<bool>());
+  EXPECT_NEAR(j.at("external_force").get<double>(), 5.02, 0.02);
+  EXPECT_NEAR(j.at("actuator_force").get<double>(), 37.1, 0.05);
+  EXPECT_EQ(j.at("active_constraints"), nlohmann::json({"f1 upper", "f5 lower"}));
+  EXPECT_NEAR(j.at("acceleration").get<double>(), j.at("external_force").get<double>() / (0.15 * 1.2), 1e-9);
+}
+
+TEST(Cli, InfeasibleControlExitsWithFive) {
+  const auto r = run("--json control --sensors none --direction x");
+  EXPECT_EQ(r.code, 5);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.at("feasible").get<bool>());
+  EXPECT_GT(j.at("min_violation").get<double>(), 0.0);
+  EXPECT_EQ(j.at("external_force").get<double>(), 0.0);
+}
+
+TEST(Cli, JointConfidenceLowersTheForce) {
+  const auto a = nlohmann::json::parse(run("--json control --sensors 2,8,10").out);
+  const auto b = nlohmann::json::parse(run("--json control --sensors 2,8,10 --joint").out);
+  EXPECT_NEAR(b.at("z_score").get<double>(), 2.5758, 1e-4);
+  EXPECT_LT(b.at("external_force").get<double>(), a.at("external_force").get<double>());
+}
+
+TEST(Cli, SensorsJsonHasEverySubsetWithSortedEigenvalues) {
+  const auto r = run("--json --quiet sensors --samples 200");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("subsets").size(), 176u);
+  for (const auto& s : j.at("subsets")) {
+    const auto& l = s.at("eigenvalues_nominal");
+    ASSERT_EQ(l.size(), 5u);
+    for (std::size_t k = 1; k < 5; ++k) EXPECT_GE(l[k - 1].get<double>(), l[k].get<double>());
+    EXPECT_TRUE(s.at("sensors").is_array());
+  }
+  EXPECT_TRUE(r.err.empty());  // --quiet
+}
+
+TEST(Cli, ConfigPrintsAStudyThatReadsBack) {
+  const auto cfg = run("config");
+  ASSERT_EQ(cfg.code, 0);
+  const auto p = temp_path("copy.toml");
+  write(p, cfg.out);
+  const auto a = run("--json --study " + p.string() + " control");
+  const auto b = run("--json control");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out).at("external_force"), nlohmann::json::parse(b.out).at("external_force"));
+}
+
+TEST(Cli, DatasetJsonIsALoadableDataset) {
+  const auto d = run("--json dataset");
+  ASSERT_EQ(d.code, 0);
+  const auto p = temp_path("thesis.json");
+  write(p, d.out);
+  const auto a = run("--json --dataset " + p.string() + " control --sensors 10");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NEAR(nlohmann::json::parse(a.out).at("external_force").get<double>(), 4.41, 0.02);
+}
+
+TEST(Cli, EstimateRecoversTheNominalObjectFromNominalReadings) {
+  const auto r = run("--json estimate --readings 2=-10.03N,8=-11.386,10=-0.627N");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j.at("x_hat")[1].get<double>(), -0.102, 1e-12);
+  EXPECT_NEAR(j.at("contact_forces")[0].get<double>(), 8.042, 1e-9);
+}
+
+TEST(Cli, OutWritesFilesAndOnlyOnSuccess) {
+  const auto dir = temp_path("out-ok");
+  fs::remove_all(dir);
+  ASSERT_EQ(run("--quiet --out " + dir.string() + " sensors --samples 100").code, 0);
+  EXPECT_TRUE(fs::exists(dir / "sensors.csv"));
+  EXPECT_TRUE(fs::exists(dir / "sensors.json"));
+  EXPECT_TRUE(fs::exists(dir / "sensors.md"));
+  std::ifstream csv(dir / "sensors.csv");
+  std::size_t lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 177u);  // header + 176 subsets
+  const auto bad = temp_path("out-bad");
+  fs::remove_all(bad);
+  EXPECT_EQ(run("--out " + bad.string() + " control --sensors 2,99").code, 3);
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+struct BadCall {
+  const char* name;
+  std::string args;
+  int code;
+  std::string message;  // the whole single stderr line
+};
+
+void PrintTo(const BadCall& b, std::ostream* os) { *os << b.name; }
+
+class CliRejects : public ::testing::TestWithParam<BadCall> {};
+
+TEST_P(CliRejects, WithOneLineAndTheDocumentedCode) {
+  const auto r = run(GetParam().args);
+  EXPECT_EQ(r.code, GetParam().code) << r.err;
+  EXPECT_EQ(r.err, GetParam().message + "\n");
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, CliRejects,
+    ::testing::Values(
+        BadCall{"unknown_sensor", "control --sensors 2,99", 3, "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
+        BadCall{"repeated_sensor", "control --sensors 2,2", 3, "flexgrip: error: sensors: 2 is not valid; each sensor id may appear only once"},
+        BadCall{"sensor_not_a_number", "control --sensors two", 3, "flexgrip: error: --sensors: \"two\" is not a sensor id; expected a list like 2,8,10"},
+        BadCall{"direction", "control --direction z", 3, "flexgrip: error: --direction: \"z\" is not valid; expected x or y"},
+        BadCall{"confidence", "control --confidence 1.5", 3, "flexgrip: error: --confidence: 1.5 is not valid; expected a value in (0, 1)"},
+        BadCall{"z_and_confidence", "control --z-score 2 --confidence 0.9", 3, "flexgrip: error: --z-score and --confidence: give one of them, not both"},
+        BadCall{"reading_wrong_unit", "estimate --readings 10=0.5mm", 3, "flexgrip: error: --readings: sensor 10: unit \"mm\" is a length; expected a force in N, mN, kN"},
+        BadCall{"reading_unknown_sensor", "estimate --readings 12=0.5", 3, "flexgrip: error: --readings: sensor 12 is not a sensor of the study"},
+        BadCall{"reading_form", "estimate --readings 10", 3, "flexgrip: error: --readings: \"10\" is not valid; expected ID=VALUE[UNIT], e.g. 10=-0.6N"},
+        BadCall{"reading_not_in_set", "control --sensors 2 --readings 10=0.5", 3, "flexgrip: error: --readings: sensor 10 is not in --sensors 2"},
+        BadCall{"samples_negative", "sensors --samples -1", 3, "flexgrip: error: --samples: -1 is not valid; expected >= 0"},
+        BadCall{"max_size", "sensors --max-size 0", 3, "flexgrip: error: --max-size: 0 is not valid; expected 1..10"},
+        BadCall{"dataset_missing", "--dataset /nonexistent.json control", 6, "flexgrip: error: /nonexistent.json: cannot open the dataset; use \"thesis\" or the path of a dataset JSON file"},
+        BadCall{"unknown_option", "control --frobnicate", 2, "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
+        BadCall{"unknown_command", "frobnicate", 2, "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
+    [](const ::testing::TestParamInfo<BadCall>& p) { return std::string(p.param.name); });
+
+TEST(Cli, StudyErrorsNameFileLineAndKey) {
+  const auto p = temp_path("bad.toml");
+  std::string text = run("config").out;
+  const auto pos = text.find("mass = \"0.15 kg\"");
+  text.replace(pos, 16, "mass = \"-2 kg\"");
+  write(p, text);
+  const auto r = run("--study " + p.string() + " control");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find(p.string() + ":"), std::string::npos);
+  EXPECT_NE(r.err.find(": object.mass: must be > 0 kg\n"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+TEST(Cli, EditedObjectWithoutItsDatasetIsRefused) {
+  const auto p = temp_path("moved.toml");
+  std::string text = run("config").out;
+  const auto pos = text.find("-102.0");
+  text.replace(pos, 6, "-100.0");
+  write(p, text);
+  const auto r = run("--study " + p.string() + " control");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("object.x_bar differs from the linearisation point of dataset 'thesis' by up to 2 mm"),
+            std::string::npos) << r.err;
+}
+
+TEST(Cli, HelpListsEveryCommand) {
+  const auto r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* c : {"config", "sensors", "control", "estimate", "cases", "dataset", "run"})
+    EXPECT_NE(r.out.find(c), std::string::npos) << c;
+  for (const char* c : {"sensors", "control", "estimate", "cases", "dataset", "run", "config"})
+    EXPECT_EQ(run(std::string(c) + " --help").code, 0) << c;
+}
