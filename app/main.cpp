@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <unistd.h>
 
 using namespace flexgrip::app;
 
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
   cli.add_option("--dataset", g.dataset, "BLM matrices: \"thesis\" or a dataset JSON file (default: the study's)");
   cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
   cli.add_option("--out", g.out_dir, "also write CSV/JSON/Markdown files into this folder (atomically)");
-  cli.add_flag("--quiet,-q", g.quiet, "no progress messages on stderr");
+  cli.add_flag("--quiet,-q", g.quiet, "no progress messages on stderr (also off when stderr is not a terminal)");
   cli.fallthrough();
   cli.require_subcommand(0, 1);
 
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
     return code(ExitCode::usage);
   }
 
+  if (!::isatty(STDERR_FILENO)) g.quiet = true;  // progress only for a person watching
   try {
     if (config->parsed()) return code(run_config(std::cout));
     Context ctx = make_context(g, std::cout, std::cerr);
