@@ -211,10 +211,10 @@ const blm::SubsetEvaluation* find_subset(const std::vector<blm::SubsetEvaluation
   return nullptr;
 }
 
-blm::Direction parse_direction(const std::string& d) {
+blm::Direction parse_direction(const std::string& d, const std::string& option) {
   if (d == "x") return blm::Direction::x;
   if (d == "y") return blm::Direction::y;
-  throw std::invalid_argument("--direction: \"" + d + "\" is not valid; expected x or y");
+  throw std::invalid_argument(option + ": \"" + d + "\" is not valid; expected x or y");
 }
 
 struct SensorStudy {
@@ -397,7 +397,7 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
     st.monte_carlo_samples = *a.samples;
   }
   if (a.seed) st.seed = *a.seed;
-  if (a.rank) st.rank_direction = parse_direction(*a.rank);
+  if (a.rank) st.rank_direction = parse_direction(*a.rank, "--rank");
   const int n = static_cast<int>(st.sensors.size());
   if (a.max_size) {
     if (*a.max_size < 1 || *a.max_size > n)
@@ -442,7 +442,7 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
 
 ExitCode run_control(Context& ctx, const ControlArgs& a) {
   apply_confidence_overrides(ctx.study, a.z_score, a.confidence, a.joint);
-  const auto dir = parse_direction(a.direction);
+  const auto dir = parse_direction(a.direction, "--direction");
   const auto ids = parse_id_list(a.sensors, "--sensors");
   std::vector<std::pair<int, double>> readings;
   if (a.readings) {

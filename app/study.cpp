@@ -326,7 +326,7 @@ Study parse_study(std::string_view text, const std::string& source) {
   }
   {
     std::set<int> ids;
-    for (auto& [r, node] : top.tables("sensors", {"id", "kind", "noise", "noise_variance"})) {
+    for (auto& [r, node] : top.tables("sensors", {"id", "kind", "unit", "noise", "noise_variance"})) {
       blm::SensorCandidate c;
       c.id = static_cast<int>(r.integer("id", std::nullopt));
       if (c.id < 1) r.fail(r.find("id"), "id", std::to_string(c.id) + " is not valid; sensor ids start at 1");
@@ -339,6 +339,10 @@ Study parse_study(std::string_view text, const std::string& source) {
                            : d == Dimension::angle ? Dimension::angle_squared
                                                    : Dimension::force_squared;
       c.unit = si_unit(d);
+      const std::string unit = r.string("unit", c.unit);
+      if (unit != c.unit)
+        r.fail(r.find("unit"), "unit", "\"" + unit + "\" is not valid; a " + c.kind + " reads in " + c.unit +
+                                           " (write noise in any " + dimension_name(d) + " unit)");
       const bool has_sigma = r.raw().contains("noise");
       const bool has_var = r.raw().contains("noise_variance");
       if (has_sigma == has_var)

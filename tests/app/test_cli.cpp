@@ -168,6 +168,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"samples_negative", "sensors --samples -1", 3, "flexgrip: error: --samples: -1 is not valid; expected >= 0"},
         BadCall{"max_size", "sensors --max-size 0", 3, "flexgrip: error: --max-size: 0 is not valid; expected 1..10"},
         BadCall{"dataset_missing", "--dataset /nonexistent.json control", 6, "flexgrip: error: /nonexistent.json: cannot open the dataset; use \"thesis\" or the path of a dataset JSON file"},
+        BadCall{"cases_unknown_sensor", "cases --sensors 2,99", 3, "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
+        BadCall{"greedy_too_large", "sensors --greedy 11", 3, "flexgrip: error: --greedy: 11 is not valid; expected 1..10"},
+        BadCall{"rank_axis", "sensors --rank z", 3, "flexgrip: error: --rank: \"z\" is not valid; expected x or y"},
+        BadCall{"study_missing", "--study /nonexistent.toml control", 2, "flexgrip: usage: --study: File does not exist: /nonexistent.toml (see flexgrip --help)"},
+        BadCall{"estimate_without_readings", "estimate", 2, "flexgrip: usage: --readings is required (see flexgrip --help)"},
         BadCall{"unknown_option", "control --frobnicate", 2, "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
         BadCall{"unknown_command", "frobnicate", 2, "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
     [](const ::testing::TestParamInfo<BadCall>& p) { return std::string(p.param.name); });

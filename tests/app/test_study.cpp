@@ -142,6 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"sensor_kind", "kind = \"palm_force\"", "kind = \"thermometer\"", "sensors[9].kind: \"thermometer\" is not valid; expected one of \"slider_position\", \"link_force\", \"hinge_angle\", \"palm_force\""},
         BadStudy{"sensor_noise_zero", "noise = \"0.01 m\"", "noise = \"0 m\"", "sensors[0].noise: must be > 0 (a noiseless sensor makes the update singular)"},
         BadStudy{"sensor_noise_unit", "noise = \"0.01 m\"", "noise = \"0.01 N\"", "sensors[0].noise: unit \"N\" is a force; expected a length in m, mm, cm, um"},
+        BadStudy{"sensor_unit", "unit = \"m\"", "unit = \"mm\"", "sensors[0].unit: \"mm\" is not valid; a slider_position reads in m (write noise in any length unit)"},
         BadStudy{"sensor_id_twice", "id = 10", "id = 9", "sensors[9].id: 9 is used twice; sensor ids must be unique"},
         BadStudy{"level_one", "level =", "level = 1.0", "confidence.level: 1 is not valid; expected a value in (0, 1)"},
         BadStudy{"mode_unknown", "mode =", "mode = \"always\"", "confidence.mode: \"always\" is not valid; expected one of \"per_constraint\", \"joint\""},
