@@ -1,9 +1,15 @@
 # fem: geometrically nonlinear continuum FEM. Links mesh only.
 add_library(flexgrip_fem
   material/neo_hookean.cpp
-  material/st_venant_kirchhoff.cpp)
+  material/st_venant_kirchhoff.cpp
+  material/plane_law.cpp
+  element/tri6.cpp
+  plane_hyperelastic.cpp
+  plane_problem.cpp
+  newton_solver.cpp
+  leaf_spring.cpp)
 add_library(flexgrip::fem ALIAS flexgrip_fem)
 target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_fem
   PUBLIC flexgrip::mesh Eigen3::Eigen
-  PRIVATE flexgrip::warnings)
+  PRIVATE SuiteSparse::all fmt::fmt flexgrip::warnings)

@@ -16,6 +16,14 @@ struct MaterialResponse {
   Eigen::Matrix<double, 9, 9> tangent;    ///< ∂P/∂F, Pa
 };
 
+/// A hyperelastic law W(F). Implementations: NeoHookean (default), StVenantKirchhoff.
+class MaterialLaw {
+public:
+  virtual ~MaterialLaw() = default;
+  /// Response at the 3×3 deformation gradient F.
+  [[nodiscard]] virtual MaterialResponse evaluate(const Eigen::Matrix3d& F) const = 0;
+};
+
 /// Lamé parameters from E and ν.
 struct Lame {
   double lambda;  ///< Pa

@@ -7,12 +7,12 @@ namespace flexgrip::fem {
 
 /// W = μ/2 (tr FᵀF − 3) − μ ln J + λ/2 (ln J)²,  P = μ (F − F⁻ᵀ) + λ ln J F⁻ᵀ.
 /// Reduces to linear elasticity with (λ, μ) at small strain.
-class NeoHookean {
+class NeoHookean final : public MaterialLaw {
 public:
   explicit NeoHookean(Lame lame) : lame_(lame) {}
   /// Response at F (det F > 0). For det F ≤ 0 the energy is +∞ and P, A are zero, so that a
   /// line search on the energy rejects the step.
-  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F) const;
+  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F) const override;
 
 private:
   Lame lame_;

@@ -6,10 +6,10 @@
 namespace flexgrip::fem {
 
 /// E = ½(FᵀF − I), W = λ/2 (tr E)² + μ E:E, S = λ tr E I + 2μE, P = F S.
-class StVenantKirchhoff {
+class StVenantKirchhoff final : public MaterialLaw {
 public:
   explicit StVenantKirchhoff(Lame lame) : lame_(lame) {}
-  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F) const;
+  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F) const override;
 
 private:
   Lame lame_;

@@ -1,0 +1,137 @@
+#include "fem/newton_solver.hpp"
+
+#include <Eigen/CholmodSupport>
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace flexgrip::fem {
+
+struct NewtonSolver::Factor {
+  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt;
+  bool analysed = false;
+  int size = -1;
+};
+
+NewtonSolver::NewtonSolver(NewtonOptions newton, LoadStepOptions steps)
+    : newton_(newton), steps_(steps), factor_(std::make_unique<Factor>()) {}
+
+NewtonSolver::~NewtonSolver() = default;
+
+void NewtonSolver::reset_pattern() { factor_ = std::make_unique<Factor>(); }
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, double load, int& iterations) {
+  Eigen::VectorXd g, dq;
+  SparseMatrix H;
+  double scale = 0.0;
+  double energy = problem.energy(q, load);
+  if (!std::isfinite(energy)) return false;
+  for (iterations = 0; iterations < newton_.max_iterations; ++iterations) {
+    auto t0 = std::chrono::steady_clock::now();
+    problem.gradient(q, load, g, scale);
+    if (g.norm() <= newton_.relative_tolerance * scale + newton_.absolute_tolerance) return true;
+    problem.hessian(q, load, H);
+    stats_.assembly_seconds += seconds_since(t0);
+
+    t0 = std::chrono::steady_clock::now();
+    if (!factor_->analysed || factor_->size != H.rows()) {
+      factor_->llt.analyzePattern(H);
+      factor_->analysed = true;
+      factor_->size = static_cast<int>(H.rows());
+    }
+    factor_->llt.factorize(H);
+    double shift = 0.0;
+    const double mean_diag = H.diagonal().cwiseAbs().mean();
+    while (factor_->llt.info() != Eigen::Success) {
+      shift = shift == 0.0 ? 1e-8 * mean_diag : 10.0 * shift;
+      if (shift > 1e3 * mean_diag) return false;
+      SparseMatrix Hs = H;
+      for (int i = 0; i < Hs.rows(); ++i) Hs.coeffRef(i, i) += shift;
+      factor_->llt.factorize(Hs);
+      ++stats_.shifted_factorisations;
+    }
+    dq = factor_->llt.solve(-g);
+    stats_.factorisation_seconds += seconds_since(t0);
+    ++stats_.newton_iterations;
+
+    // backtracking on the energy (Armijo); accept a full step that makes no measurable change
+    const double slope = g.dot(dq);
+    if (!(slope < 0.0)) return false;
+    // Newton decrement: the energy the step can still gain. Once it is at round-off level of
+    // the energy the residual cannot shrink further (slender leaves: axial stiffness ~ (L/t)²
+    // times bending stiffness puts the residual's floor well above machine precision).
+    const double work = std::abs(energy) + std::abs(g.dot(q));
+    if (-slope <= newton_.decrement_tolerance * work) {
+      q += dq;
+      return true;
+    }
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < newton_.max_line_search; ++k, alpha *= 0.5) {
+      const Eigen::VectorXd trial = q + alpha * dq;
+      const double e = problem.energy(trial, load);
+      if (std::isfinite(e) && (e <= energy + 1e-4 * alpha * slope || std::abs(e - energy) <= 1e-14 * std::abs(energy))) {
+        q = trial;
+        energy = e;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) return false;
+  }
+  problem.gradient(q, load, g, scale);
+  return g.norm() <= newton_.relative_tolerance * scale + newton_.absolute_tolerance;
+}
+
+SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to) {
+  SolveResult r;
+  r.load_reached = from;
+  double step = std::min(steps_.initial_step, to - from);
+  double at = from;
+  if (to <= from) {  // a solve at one load
+    int it = 0;
+    Eigen::VectorXd trial = q;
+    if (newton(problem, trial, to, it)) {
+      q = trial;
+      r.status = SolveStatus::converged;
+      r.load_reached = to;
+    } else {
+      r.message = "Newton did not converge at the given load";
+    }
+    return r;
+  }
+  Eigen::VectorXd rate;  // dq/dλ of the last converged step, for a secant predictor
+  while (at < to) {
+    const double next = std::min(to, at + step);
+    Eigen::VectorXd trial = q;
+    if (rate.size() == q.size()) trial += (next - at) * rate;
+    int it = 0;
+    if (newton(problem, trial, next, it)) {
+      rate = (trial - q) / (next - at);
+      q = trial;
+      at = next;
+      r.load_reached = at;
+      ++stats_.load_steps;
+      if (it < steps_.easy_iterations) step = std::min(steps_.max_step, 1.5 * step);
+    } else {
+      step *= 0.5;
+      ++stats_.cut_backs;
+      if (step < steps_.min_step) {
+        r.message = fmt::format("no convergence: load increments cut back below {:g}; last converged load factor {:.4g}",
+                                steps_.min_step, at);
+        return r;
+      }
+    }
+  }
+  r.status = SolveStatus::converged;
+  return r;
+}
+
+}  // namespace flexgrip::fem

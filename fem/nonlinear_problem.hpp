@@ -1,0 +1,25 @@
+#pragma once
+/// @file The abstract problem the nonlinear solver sees: an energy in reduced unknowns q that
+/// depends on a load factor λ ∈ [0, 1]. The solver never sees a mesh.
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+namespace flexgrip::fem {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+class NonlinearProblem {
+public:
+  virtual ~NonlinearProblem() = default;
+  /// Number of unknowns.
+  [[nodiscard]] virtual int size() const = 0;
+  /// Total potential Π(q, λ); +∞ where the state is inadmissible (an inverted element).
+  [[nodiscard]] virtual double energy(const Eigen::VectorXd& q, double load) const = 0;
+  /// ∂Π/∂q, and a force scale against which its norm is judged (e.g. ‖internal forces‖).
+  virtual void gradient(const Eigen::VectorXd& q, double load, Eigen::VectorXd& g, double& force_scale) const = 0;
+  /// ∂²Π/∂q² (symmetric). Its sparsity pattern must not change between calls.
+  virtual void hessian(const Eigen::VectorXd& q, double load, SparseMatrix& H) const = 0;
+};
+
+}  // namespace flexgrip::fem

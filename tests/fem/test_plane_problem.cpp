@@ -1,0 +1,93 @@
+// Finite-difference checks of the reduced residual and tangent of a plane problem with clamped
+// DOFs and a free rigid block (the rotation's second-derivative term included).
+#include "fem/material/neo_hookean.hpp"
+#include "fem/material/st_venant_kirchhoff.hpp"
+#include "fem/plane_problem.hpp"
+#include "mesh/strip_mesher.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace ff = flexgrip::fem;
+namespace fm = flexgrip::mesh;
+
+namespace {
+
+struct Setup {
+  fm::TriMesh mesh;
+  std::unique_ptr<ff::PlaneHyperelastic> body;
+  std::unique_ptr<ff::PlaneProblem> problem;
+};
+
+Setup make(std::shared_ptr<const ff::MaterialLaw> law, ff::PlaneMode mode) {
+  Setup s;
+  s.mesh = fm::mesh_strip(0.02, 0.002, Eigen::Vector2d(0.01, 0.0), 0.3, 0.005, 1, {8, 2});
+  s.body = std::make_unique<ff::PlaneHyperelastic>(s.mesh, law, mode);
+  ff::PlaneBoundary bc;
+  for (int n : s.mesh.node_sets.at("root")) bc.clamped.emplace_back(n, 0), bc.clamped.emplace_back(n, 1);
+  ff::RigidBlock2D tip;
+  tip.reference = s.mesh.nodes.row(s.mesh.node_sets.at("tip_mid").front()).transpose() + Eigen::Vector2d(0.001, 0.002);
+  tip.nodes = s.mesh.node_sets.at("tip");
+  tip.load = {0.5, -1.0, 0.01};
+  bc.blocks.push_back(tip);
+  s.problem = std::make_unique<ff::PlaneProblem>(*s.body, s.mesh, bc);
+  return s;
+}
+
+void check(const ff::PlaneProblem& p) {
+  std::mt19937 gen(5);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd q(p.size());
+  for (int i = 0; i < q.size(); ++i) q(i) = 2e-6 * n01(gen);
+  q(q.size() - 1) = 0.05;  // block rotation, rad
+  Eigen::VectorXd g;
+  double scale;
+  p.gradient(q, 0.7, g, scale);
+  ff::SparseMatrix H;
+  p.hessian(q, 0.7, H);
+  const Eigen::MatrixXd Hd(H);
+  const double h = 1e-9;
+  for (int i = 0; i < q.size(); ++i) {
+    Eigen::VectorXd qp = q, qm = q;
+    const double hi = i == q.size() - 1 ? 1e-7 : h;
+    qp(i) += hi;
+    qm(i) -= hi;
+    const double fd = (p.energy(qp, 0.7) - p.energy(qm, 0.7)) / (2 * hi);
+    EXPECT_NEAR(fd, g(i), 1e-5 * g.cwiseAbs().maxCoeff()) << "gradient " << i;
+    Eigen::VectorXd gp, gm;
+    p.gradient(qp, 0.7, gp, scale);
+    p.gradient(qm, 0.7, gm, scale);
+    const Eigen::VectorXd col = (gp - gm) / (2 * hi);
+    EXPECT_LT((col - Hd.col(i)).cwiseAbs().maxCoeff(), 1e-5 * Hd.cwiseAbs().maxCoeff()) << "tangent column " << i;
+  }
+  EXPECT_LT((Hd - Hd.transpose()).cwiseAbs().maxCoeff(), 1e-9 * Hd.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+
+TEST(PlaneProblem, NeoHookeanPlaneStressMatchesFiniteDifferences) {
+  const auto s = make(std::make_shared<ff::NeoHookean>(ff::lame_parameters(1e9, 0.4)), ff::PlaneMode::plane_stress);
+  check(*s.problem);
+}
+
+TEST(PlaneProblem, StVenantKirchhoffPlaneStrainMatchesFiniteDifferences) {
+  const auto s = make(std::make_shared<ff::StVenantKirchhoff>(ff::lame_parameters(1e9, 0.3)), ff::PlaneMode::plane_strain);
+  check(*s.problem);
+}
+
+TEST(PlaneProblem, RigidMotionsCostNoEnergy) {
+  const auto s = make(std::make_shared<ff::NeoHookean>(ff::lame_parameters(1e9, 0.4)), ff::PlaneMode::plane_stress);
+  const double t = 0.8;
+  Eigen::Matrix2d R;
+  R << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);
+  Eigen::VectorXd u(s.body->dof_count());
+  for (int i = 0; i < s.mesh.node_count(); ++i) {
+    const Eigen::Vector2d X = s.mesh.nodes.row(i).transpose();
+    u.segment<2>(2 * i) = (R - Eigen::Matrix2d::Identity()) * X + Eigen::Vector2d(0.3, -0.1);
+  }
+  EXPECT_NEAR(s.body->energy(u), 0.0, 1e-12);
+  Eigen::VectorXd f;
+  s.body->internal_force(u, f);
+  EXPECT_LT(f.norm(), 1e-6);
+}
