@@ -7,7 +7,8 @@ add_library(flexgrip_fem
   plane_hyperelastic.cpp
   plane_problem.cpp
   newton_solver.cpp
-  leaf_spring.cpp)
+  leaf_spring.cpp
+  hinge_analysis.cpp)
 add_library(flexgrip::fem ALIAS flexgrip_fem)
 target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_fem

@@ -1,6 +1,9 @@
 #include "fem/newton_solver.hpp"
 
 #include <Eigen/CholmodSupport>
+#include <Eigen/LU>
+
+#include <stdexcept>
 
 #include <chrono>
 #include <cmath>
@@ -9,7 +12,11 @@
 namespace flexgrip::fem {
 
 struct NewtonSolver::Factor {
-  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt;
+  // CHOLMOD chooses supernodal or simplicial from the flop count of the analysis (supernodal
+  // for 3-D meshes; simplicial for thin 2-D strips, 5x faster there: docs/solver.md). final_ll
+  // makes an indefinite tangent fail the factorisation instead of giving an LDLᵀ.
+  Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> llt;
+  Factor() { llt.cholmod().final_ll = 1; }
   bool analysed = false;
   int size = -1;
 };
@@ -19,7 +26,10 @@ NewtonSolver::NewtonSolver(NewtonOptions newton, LoadStepOptions steps)
 
 NewtonSolver::~NewtonSolver() = default;
 
-void NewtonSolver::reset_pattern() { factor_ = std::make_unique<Factor>(); }
+void NewtonSolver::reset_pattern() {
+  factor_ = std::make_unique<Factor>();
+  rate_.resize(0);
+}
 
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -90,6 +100,22 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
   return g.norm() <= newton_.relative_tolerance * scale + newton_.absolute_tolerance;
 }
 
+Eigen::MatrixXd condensed_stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
+                                    const std::vector<int>& dofs) {
+  SparseMatrix H;
+  problem.hessian(q, load, H);
+  Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> llt;
+  llt.cholmod().final_ll = 1;
+  llt.compute(H);
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error("condensed stiffness: the tangent is not positive definite at this state");
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(H.rows(), static_cast<Eigen::Index>(dofs.size()));
+  for (std::size_t k = 0; k < dofs.size(); ++k) E(dofs[k], static_cast<Eigen::Index>(k)) = 1.0;
+  const Eigen::MatrixXd X = llt.solve(E);
+  const Eigen::MatrixXd flexibility = E.transpose() * X;
+  return flexibility.inverse();
+}
+
 SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to) {
   SolveResult r;
   r.load_reached = from;
@@ -107,14 +133,13 @@ SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd
     }
     return r;
   }
-  Eigen::VectorXd rate;  // dq/dλ of the last converged step, for a secant predictor
   while (at < to) {
     const double next = std::min(to, at + step);
     Eigen::VectorXd trial = q;
-    if (rate.size() == q.size()) trial += (next - at) * rate;
+    if (rate_.size() == q.size()) trial += (next - at) * rate_;
     int it = 0;
     if (newton(problem, trial, next, it)) {
-      rate = (trial - q) / (next - at);
+      rate_ = (trial - q) / (next - at);
       q = trial;
       at = next;
       r.load_reached = at;

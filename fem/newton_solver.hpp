@@ -17,9 +17,9 @@ namespace flexgrip::fem {
 
 struct NewtonOptions {
   int max_iterations = 25;           ///< per load step
-  double relative_tolerance = 1e-9;  ///< ‖∂Π/∂q‖ ≤ tol · force scale
+  double relative_tolerance = 1e-8;  ///< ‖∂Π/∂q‖ ≤ tol · force scale
   double absolute_tolerance = 1e-12; ///< N, for unloaded states
-  double decrement_tolerance = 1e-15; ///< or: Newton decrement −gᵀΔq ≤ tol · energy scale
+  double decrement_tolerance = 1e-13; ///< or: Newton decrement −gᵀΔq ≤ tol · energy scale
   int max_line_search = 30;          ///< step halvings
 };
 
@@ -31,6 +31,12 @@ struct LoadStepOptions {
 };
 
 enum class SolveStatus { converged, failed };
+
+/// Schur complement of the tangent onto the unknowns `dofs`: K_c = (Eᵀ H⁻¹ E)⁻¹ at (q, λ), the
+/// stiffness those DOFs feel with every other unknown relaxed. Throws std::runtime_error when the
+/// tangent is not positive definite.
+[[nodiscard]] Eigen::MatrixXd condensed_stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q,
+                                                  double load, const std::vector<int>& dofs);
 
 /// What a solve did, for reports and benchmarks.
 struct SolveStats {
@@ -56,10 +62,11 @@ public:
   NewtonSolver& operator=(const NewtonSolver&) = delete;
 
   /// Follows λ from `from` to `to` (q holds the converged state at `from` and receives the state
-  /// at the last converged λ). Cuts the increment back on failure.
+  /// at the last converged λ). Each step starts from a secant prediction (kept across calls on
+  /// the same path) and cuts the increment back on failure.
   SolveResult solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to);
 
-  /// Forgets the symbolic analysis (call when the problem's pattern changes).
+  /// Forgets the symbolic analysis and the predictor (call when the problem changes).
   void reset_pattern();
 
   [[nodiscard]] const SolveStats& stats() const { return stats_; }
@@ -73,6 +80,7 @@ private:
   LoadStepOptions steps_;
   SolveStats stats_;
   std::unique_ptr<Factor> factor_;
+  Eigen::VectorXd rate_;  // dq/dλ of the last converged step: secant predictor across calls
 };
 
 }  // namespace flexgrip::fem

@@ -50,7 +50,7 @@ double PlaneHyperelastic::energy(const Eigen::VectorXd& u) const {
       w = std::numeric_limits<double>::infinity();
       return;
     }
-    w += evaluate_plane(*law_, mode_, F).energy * q.weight;
+    w += evaluate_plane(*law_, mode_, F, Order::energy).energy * q.weight;
   });
   return w;
 }
@@ -58,43 +58,33 @@ double PlaneHyperelastic::energy(const Eigen::VectorXd& u) const {
 void PlaneHyperelastic::internal_force(const Eigen::VectorXd& u, Eigen::VectorXd& f) const {
   f.setZero(dof_count());
   for_each_qp(u, [&](std::size_t e, const Qp& q, const Eigen::Matrix2d& F) {
-    const Eigen::Matrix2d P = evaluate_plane(*law_, mode_, F).first_piola;
+    const Eigen::Matrix2d P = evaluate_plane(*law_, mode_, F, Order::stress).first_piola;
     const Eigen::Matrix<double, 6, 2> fe = q.grad * P.transpose() * q.weight;  // f_a,i = P_iJ ∂N_a/∂X_J
     for (int a = 0; a < 6; ++a) f.segment<2>(2 * elements_[e][static_cast<std::size_t>(a)]) += fe.row(a).transpose();
   });
 }
 
-void PlaneHyperelastic::tangent_triplets(const Eigen::VectorXd& u, std::vector<Eigen::Triplet<double>>& out) const {
-  out.reserve(out.size() + elements_.size() * 144);
-  std::size_t current = elements_.size();
-  Eigen::Matrix<double, 12, 12> ke;
-  auto flush = [&](std::size_t e) {
+void PlaneHyperelastic::element_matrix(std::size_t e, const Eigen::VectorXd& u, ElementMatrix& ke,
+                                       ElementVector& fe) const {
+  Eigen::Matrix<double, 6, 2> ue;
+  for (int a = 0; a < 6; ++a) ue.row(a) = u.segment<2>(2 * elements_[e][static_cast<std::size_t>(a)]).transpose();
+  ke.setZero();
+  fe.setZero();
+  for (const Qp& q : qps_[e]) {
+    const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + ue.transpose() * q.grad;
+    const PlaneResponse r = evaluate_plane(*law_, mode_, F);
+    // B(2i+J, 2a+k) = ∂F_iJ/∂u_ak = δ_ik ∂N_a/∂X_J;  f = Bᵀ P,  K = Bᵀ A B
+    Eigen::Matrix<double, 4, 12> B = Eigen::Matrix<double, 4, 12>::Zero();
     for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b)
-        for (int i = 0; i < 2; ++i)
-          for (int k = 0; k < 2; ++k)
-            out.emplace_back(2 * elements_[e][static_cast<std::size_t>(a)] + i,
-                             2 * elements_[e][static_cast<std::size_t>(b)] + k, ke(2 * a + i, 2 * b + k));
-  };
-  for_each_qp(u, [&](std::size_t e, const Qp& q, const Eigen::Matrix2d& F) {
-    if (e != current) {
-      if (current != elements_.size()) flush(current);
-      ke.setZero();
-      current = e;
-    }
-    const Eigen::Matrix4d A = evaluate_plane(*law_, mode_, F).tangent;
-    // K_(a i)(b k) = ∂N_a/∂X_J A_iJkL ∂N_b/∂X_L
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b)
-        for (int i = 0; i < 2; ++i)
-          for (int k = 0; k < 2; ++k) {
-            double s = 0.0;
-            for (int J = 0; J < 2; ++J)
-              for (int L = 0; L < 2; ++L) s += q.grad(a, J) * A(2 * i + J, 2 * k + L) * q.grad(b, L);
-            ke(2 * a + i, 2 * b + k) += s * q.weight;
-          }
-  });
-  if (current != elements_.size()) flush(current);
+      for (int J = 0; J < 2; ++J) {
+        B(J, 2 * a) = q.grad(a, J);
+        B(2 + J, 2 * a + 1) = q.grad(a, J);
+      }
+    Eigen::Vector4d P;
+    P << r.first_piola(0, 0), r.first_piola(0, 1), r.first_piola(1, 0), r.first_piola(1, 1);
+    fe.noalias() += B.transpose() * (P * q.weight);
+    ke.noalias() += B.transpose() * (r.tangent * q.weight) * B;
+  }
 }
 
 std::vector<ElementState> PlaneHyperelastic::element_states(const Eigen::VectorXd& u) const {

@@ -31,12 +31,19 @@ public:
   [[nodiscard]] double energy(const Eigen::VectorXd& u) const;
   /// Internal nodal forces f = ∂W/∂u, N.
   void internal_force(const Eigen::VectorXd& u, Eigen::VectorXd& f) const;
-  /// Tangent K = ∂²W/∂u², N/m, as triplets appended to `out` (pattern independent of u).
-  void tangent_triplets(const Eigen::VectorXd& u, std::vector<Eigen::Triplet<double>>& out) const;
+  using ElementMatrix = Eigen::Matrix<double, 12, 12>;
+  using ElementVector = Eigen::Matrix<double, 12, 1>;
+  /// Calls visit(e, nodes, K_e, f_e) for every element with its tangent (N/m) and internal force
+  /// (N), element DOFs ordered (u_x0, u_y0, ..., u_x5, u_y5).
+  template <class Visit>
+  void for_each_element(const Eigen::VectorXd& u, Visit&& visit) const;
+  /// Element connectivity.
+  [[nodiscard]] const std::vector<std::array<int, 6>>& elements() const { return elements_; }
   /// Strain and stress per element.
   [[nodiscard]] std::vector<ElementState> element_states(const Eigen::VectorXd& u) const;
 
 private:
+  void element_matrix(std::size_t e, const Eigen::VectorXd& u, ElementMatrix& ke, ElementVector& fe) const;
   struct Qp {
     Eigen::Matrix<double, 6, 2> grad;  // ∂N_a/∂X
     double weight;                     // w · det J · thickness, m³
@@ -50,5 +57,15 @@ private:
   std::shared_ptr<const MaterialLaw> law_;
   PlaneMode mode_;
 };
+
+template <class Visit>
+void PlaneHyperelastic::for_each_element(const Eigen::VectorXd& u, Visit&& visit) const {
+  ElementMatrix ke;
+  ElementVector fe;
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    element_matrix(e, u, ke, fe);
+    visit(e, elements_[e], ke, fe);
+  }
+}
 
 }  // namespace flexgrip::fem

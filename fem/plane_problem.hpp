@@ -52,6 +52,12 @@ public:
   void set_block(int b, const RigidBlock2D& block);
   [[nodiscard]] const RigidBlock2D& block_spec(int b) const { return boundary_.blocks[static_cast<std::size_t>(b)]; }
 
+  /// The same body with every DOF of block b free (and unloaded), and the state q at λ mapped
+  /// into its unknowns (`q_out`). With `dofs` the indices of the block's (u_x, u_y, θ) in q_out,
+  /// condensed_stiffness() then gives the block's 3×3 stiffness.
+  [[nodiscard]] PlaneProblem with_free_block(int b, const Eigen::VectorXd& q, double load, Eigen::VectorXd& q_out,
+                                             std::vector<int>& dofs) const;
+
 private:
   [[nodiscard]] Eigen::Vector3d block_dofs(int b, const Eigen::VectorXd& q, double load) const;
   void build_map();
@@ -64,6 +70,10 @@ private:
   std::vector<int> slave_block_;  // block of each node, −1 if none
   std::vector<std::array<int, 3>> block_dof_;  // q index of block DOFs, −1 prescribed
   int unknowns_ = 0;
+  // Hessian assembly reuses the pattern of its first call: slot_[k] is where the k-th
+  // contribution lands in the value array (contributions come in a fixed order).
+  mutable std::vector<int> slot_;
+  mutable SparseMatrix pattern_;
 };
 
 }  // namespace flexgrip::fem

@@ -16,12 +16,18 @@ struct MaterialResponse {
   Eigen::Matrix<double, 9, 9> tangent;    ///< ∂P/∂F, Pa
 };
 
+/// How much of the response to compute: each level includes the ones before it.
+enum class Order { energy, stress, tangent };
+
 /// A hyperelastic law W(F). Implementations: NeoHookean (default), StVenantKirchhoff.
 class MaterialLaw {
 public:
   virtual ~MaterialLaw() = default;
-  /// Response at the 3×3 deformation gradient F.
-  [[nodiscard]] virtual MaterialResponse evaluate(const Eigen::Matrix3d& F) const = 0;
+  /// Response at the 3×3 deformation gradient F, up to `order` (fields beyond it are unset).
+  [[nodiscard]] virtual MaterialResponse evaluate(const Eigen::Matrix3d& F, Order order = Order::tangent) const = 0;
+  /// Out-of-plane stretch F_33 for which P_33 = 0, given the in-plane gradient (plane stress).
+  /// The default solves it by Newton on evaluate(); laws may give a faster closed form.
+  [[nodiscard]] virtual double plane_stress_stretch(const Eigen::Matrix2d& F) const;
 };
 
 /// Lamé parameters from E and ν.

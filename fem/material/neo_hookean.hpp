@@ -12,7 +12,9 @@ public:
   explicit NeoHookean(Lame lame) : lame_(lame) {}
   /// Response at F (det F > 0). For det F ≤ 0 the energy is +∞ and P, A are zero, so that a
   /// line search on the energy rejects the step.
-  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F) const override;
+  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F, Order order = Order::tangent) const override;
+  /// Scalar Newton on μ(λ² − 1) + λ_L ln(J₂ λ) = 0 for the out-of-plane stretch λ.
+  [[nodiscard]] double plane_stress_stretch(const Eigen::Matrix2d& F) const override;
 
 private:
   Lame lame_;

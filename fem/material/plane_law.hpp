@@ -19,7 +19,8 @@ struct PlaneResponse {
 /// Plane strain: F_33 = 1. Plane stress: F_33 solved by Newton so that P_33 = 0, the tangent
 /// condensed statically, A_2D = A_ab − A_a,33 A_33,b / A_33,33; the energy is then stationary in
 /// F_33, so P_2D = ∂W/∂F_2D still holds.
-[[nodiscard]] PlaneResponse evaluate_plane(const MaterialLaw& law, PlaneMode mode, const Eigen::Matrix2d& F);
+[[nodiscard]] PlaneResponse evaluate_plane(const MaterialLaw& law, PlaneMode mode, const Eigen::Matrix2d& F,
+                                           Order order = Order::tangent);
 
 /// The 3×3 gradient of a plane state.
 [[nodiscard]] Eigen::Matrix3d embed(const Eigen::Matrix2d& F, double stretch_33);

@@ -9,7 +9,7 @@ namespace flexgrip::fem {
 class StVenantKirchhoff final : public MaterialLaw {
 public:
   explicit StVenantKirchhoff(Lame lame) : lame_(lame) {}
-  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F) const override;
+  [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F, Order order = Order::tangent) const override;
 
 private:
   Lame lame_;

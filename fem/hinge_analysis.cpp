@@ -1,0 +1,166 @@
+#include "fem/hinge_analysis.hpp"
+
+#include "fem/plane_problem.hpp"
+#include "mesh/tfch_profile.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+
+namespace flexgrip::fem {
+
+namespace {
+
+struct Model {
+  mesh::TriMesh mesh;
+  std::unique_ptr<PlaneHyperelastic> body;
+};
+
+PlaneBoundary hinge_boundary(const mesh::TriMesh& m, BlockSupport support, double angle, double axial) {
+  PlaneBoundary bc;
+  for (int n : m.node_sets.at("fixed")) bc.clamped.emplace_back(n, 0), bc.clamped.emplace_back(n, 1);
+  RigidBlock2D blk;
+  blk.reference = Eigen::Vector2d::Zero();  // crossing point
+  blk.nodes = m.node_sets.at("moving");
+  blk.prescribed[2] = angle;
+  if (support == BlockSupport::pinned) {
+    blk.prescribed[0] = 0.0;
+    blk.prescribed[1] = 0.0;
+  }
+  blk.load = {0.0, axial, 0.0};
+  bc.blocks.push_back(blk);
+  return bc;
+}
+
+/// The block's rotational tangent stiffness: translations relaxed (free) or held (pinned).
+double rotational_tangent(const Eigen::Matrix3d& K, BlockSupport support) {
+  if (support == BlockSupport::pinned) return K(2, 2);
+  return 1.0 / K.inverse()(2, 2);
+}
+
+Eigen::Matrix3d block_stiffness(const PlaneProblem& p, const Eigen::VectorXd& q, double load) {
+  Eigen::VectorXd q2;
+  std::vector<int> dofs;
+  const PlaneProblem free = p.with_free_block(0, q, load, q2, dofs);
+  return condensed_stiffness(free, q2, load, dofs);
+}
+
+}  // namespace
+
+HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law, double E,
+                               double nu, const HingeAnalysisOptions& o) {
+  hinge.validate();
+  if (!(o.max_angle > 0.0 && o.max_angle < 0.5 * std::numbers::pi))
+    throw std::invalid_argument(fmt::format("hinges.max_angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg",
+                                            o.max_angle * 180.0 / std::numbers::pi));
+  if (o.angle_intervals < 1)
+    throw std::invalid_argument("hinges.angle_intervals: " + std::to_string(o.angle_intervals) + " is not valid; expected >= 1");
+  HingeResponse r;
+  r.id = hinge.id;
+  const double w = hinge.middle_leaf_width();
+  const double Eb = o.mode == PlaneMode::plane_strain ? E / (1.0 - nu * nu) : E;
+  r.formula_stiffness = 2.0 * Eb * w * std::pow(hinge.thickness, 3) / 12.0 / hinge.leaf_length;
+
+  const mesh::TriMesh m = mesh::mesh_tfch_profile(hinge, o.mesh);
+  const PlaneHyperelastic body(m, law, o.mode);
+  r.elements = m.element_count();
+
+  // small-angle stiffness: the condensed tangent of the undeformed hinge
+  {
+    PlaneProblem p(body, m, hinge_boundary(m, o.support, 0.0, 0.0));
+    r.dofs = p.size();
+    r.small_angle_stiffness = rotational_tangent(block_stiffness(p, Eigen::VectorXd::Zero(p.size()), 1.0), o.support);
+  }
+
+  NewtonSolver solver(o.newton, o.steps);
+  // the stroke, one sweep per side, checkpoints at k·θ_max/n
+  std::vector<HingeCurvePoint> pos, neg;
+  for (int side : {1, -1}) {
+    PlaneProblem p(body, m, hinge_boundary(m, o.support, side * o.max_angle, 0.0));
+    solver.reset_pattern();
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
+    double at = 0.0;
+    for (int k = 1; k <= o.angle_intervals; ++k) {
+      const double to = static_cast<double>(k) / o.angle_intervals;
+      const SolveResult s = solver.solve(p, q, at, to);
+      if (s.status != SolveStatus::converged) {
+        r.status = SolveStatus::failed;
+        r.last_converged_angle = side * s.load_reached * o.max_angle;
+        r.message = fmt::format("hinge {}: sweep to {:+.1f} deg stopped at {:+.2f} deg: {}", hinge.id,
+                                side * o.max_angle * 180 / std::numbers::pi, r.last_converged_angle * 180 / std::numbers::pi,
+                                s.message);
+        break;
+      }
+      at = to;
+      HingeCurvePoint c;
+      const BlockReaction b = p.block(0, q, to);
+      c.angle = b.displacement(2);
+      c.moment = b.force(2);
+      c.centre_shift = b.displacement.head<2>().norm();
+      c.tangent_stiffness = rotational_tangent(block_stiffness(p, q, to), o.support);
+      for (const auto& e : body.element_states(p.displacements(q, to))) {
+        c.max_principal_strain = std::max(c.max_principal_strain, e.max_principal_strain);
+        c.max_von_mises = std::max(c.max_von_mises, e.von_mises);
+      }
+      (side > 0 ? pos : neg).push_back(c);
+    }
+    if (r.status != SolveStatus::converged) break;
+  }
+  HingeCurvePoint zero;
+  zero.tangent_stiffness = r.small_angle_stiffness;
+  r.curve.assign(neg.rbegin(), neg.rend());
+  r.curve.push_back(zero);
+  r.curve.insert(r.curve.end(), pos.begin(), pos.end());
+
+  // angle at which the allowable strain is reached (linear interpolation from θ = 0 outwards)
+  double best = 0.0;
+  for (const auto* side : {&pos, &neg}) {
+    double prev_a = 0.0, prev_e = 0.0;
+    for (const auto& c : *side) {
+      if (c.max_principal_strain >= o.allowable_strain) {
+        const double f = (o.allowable_strain - prev_e) / (c.max_principal_strain - prev_e);
+        const double a = std::abs(prev_a + f * (c.angle - prev_a));
+        if (!r.allowable_strain_reached || a < best) best = a;
+        r.allowable_strain_reached = true;
+        break;
+      }
+      prev_a = c.angle;
+      prev_e = c.max_principal_strain;
+    }
+  }
+  r.allowable_strain_angle = best;
+
+  // stiffness under axial loads (θ held at 0, the load on the moving block)
+  for (double N : o.axial_loads) {
+    PlaneProblem p(body, m, hinge_boundary(m, BlockSupport::free, 0.0, N));
+    solver.reset_pattern();
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
+    const SolveResult s = solver.solve(p, q, 0.0, 1.0);
+    if (s.status != SolveStatus::converged) {
+      r.status = SolveStatus::failed;
+      r.message = fmt::format("hinge {}: axial load {:g} N: {}", hinge.id, N, s.message);
+      break;
+    }
+    r.axial.push_back({N, rotational_tangent(block_stiffness(p, q, 1.0), BlockSupport::free)});
+  }
+
+  // support stiffness at chosen angles
+  for (double a : o.support_angles) {
+    PlaneProblem p(body, m, hinge_boundary(m, o.support, a, 0.0));
+    solver.reset_pattern();
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
+    const SolveResult s = solver.solve(p, q, 0.0, 1.0);
+    if (s.status != SolveStatus::converged) {
+      r.status = SolveStatus::failed;
+      r.message = fmt::format("hinge {}: support stiffness at {:g} deg: {}", hinge.id, a * 180 / std::numbers::pi, s.message);
+      break;
+    }
+    r.support.push_back({a, block_stiffness(p, q, 1.0)});
+  }
+  r.stats = solver.stats();
+  return r;
+}
+
+}  // namespace flexgrip::fem

@@ -1,0 +1,81 @@
+#pragma once
+/// @file Characterisation of a TFCH hinge with the 2-D (profile) model: small-angle stiffness,
+/// moment and stiffness over the stroke, load dependence, support stiffness, centre shift,
+/// strain and stress.
+///
+/// Setting (docs/solver.md): the fixed block clamps the leaf roots; the moving block is a rigid
+/// master at the leaves' crossing point that carries the leaf tips. The rotation θ of the moving
+/// block is prescribed (displacement control); its translations are free and unloaded ("free":
+/// the hinge finds its own centre, as in a gripper) or held ("pinned" at the crossing point).
+
+#include "fem/material/material_response.hpp"
+#include "fem/material/plane_law.hpp"
+#include "fem/newton_solver.hpp"
+#include "mesh/hinge_geometry.hpp"
+#include "mesh/strip_mesher.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace flexgrip::fem {
+
+enum class BlockSupport { free, pinned };
+
+struct HingeAnalysisOptions {
+  PlaneMode mode = PlaneMode::plane_stress;
+  mesh::StripMeshOptions mesh{20, 4};  // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
+  double max_angle = 0.349065850398866;  ///< θ_max, rad (20°); must lie in (0, π/2)
+  int angle_intervals = 5;               ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]
+  BlockSupport support = BlockSupport::free;
+  std::vector<double> axial_loads;       ///< N, tension > 0, along the bisector
+  std::vector<double> support_angles;    ///< rad: 3×3 block stiffness at these angles
+  double allowable_strain = 0.02;        ///< max principal strain limit
+  NewtonOptions newton;
+  LoadStepOptions steps{0.2, 0.25, 1e-4, 6};  ///< λ = 1 is θ_max: one 4° step per interval by default
+};
+
+struct HingeCurvePoint {
+  double angle = 0.0;               ///< θ, rad
+  double moment = 0.0;              ///< N·m about the displaced crossing point
+  double tangent_stiffness = 0.0;   ///< dM/dθ with the block's translations relaxed (free) or held, N·m/rad
+  double centre_shift = 0.0;        ///< |translation| of the crossing point, m (0 when pinned)
+  double max_principal_strain = 0.0;
+  double max_von_mises = 0.0;       ///< Pa
+};
+
+struct AxialLoadPoint {
+  double load = 0.0;       ///< N along the bisector (tension > 0)
+  double stiffness = 0.0;  ///< small-angle rotational stiffness under the load, N·m/rad
+};
+
+struct SupportStiffness {
+  double angle = 0.0;      ///< rad
+  Eigen::Matrix3d matrix;  ///< condensed stiffness of (u_x, u_y, θ) of the moving block: N/m, N/rad, N·m/rad
+};
+
+struct HingeResponse {
+  int id = 0;
+  double small_angle_stiffness = 0.0;  ///< K0, N·m/rad
+  double formula_stiffness = 0.0;      ///< Σ E I / L of the model (E/(1−ν²) in plane strain), N·m/rad
+  std::vector<HingeCurvePoint> curve;  ///< ascending angle
+  std::vector<AxialLoadPoint> axial;
+  std::vector<SupportStiffness> support;
+  double allowable_strain_angle = 0.0;  ///< smallest |θ| where the allowable strain is reached, rad; 0 if not within θ_max
+  bool allowable_strain_reached = false;
+  int dofs = 0;
+  int elements = 0;
+  SolveStatus status = SolveStatus::converged;
+  double last_converged_angle = 0.0;    ///< when a sweep stopped short, rad
+  std::string message;
+  SolveStats stats;
+};
+
+/// Runs the 2-D characterisation. Throws std::invalid_argument for impossible geometry or
+/// options (θ_max outside (0°, 90°), fewer than one interval).
+/// @param youngs_modulus, poisson_ratio  only used for formula_stiffness, Pa and dimensionless
+[[nodiscard]] HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
+                                             double youngs_modulus, double poisson_ratio,
+                                             const HingeAnalysisOptions& options = {});
+
+}  // namespace flexgrip::fem
