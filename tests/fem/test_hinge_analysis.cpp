@@ -1,0 +1,136 @@
+// Verification of the 2-D TFCH model against closed-form cross-hinge mechanics (thesis-notes §4)
+// and the thesis's Table VI.
+#include "fem/hinge_analysis.hpp"
+#include "fem/material/neo_hookean.hpp"
+
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace ff = flexgrip::fem;
+namespace fm = flexgrip::mesh;
+
+namespace {
+
+constexpr double E = 1.42e9, nu = 0.4;
+constexpr double deg = std::numbers::pi / 180.0;
+
+std::shared_ptr<const ff::MaterialLaw> pa2200() { return std::make_shared<ff::NeoHookean>(ff::lame_parameters(E, nu)); }
+
+ff::HingeAnalysisOptions quick() {
+  ff::HingeAnalysisOptions o;
+  o.max_angle = 20 * deg;
+  o.angle_intervals = 5;
+  return o;
+}
+
+}  // namespace
+
+TEST(HingeAnalysis2D, SmallAngleStiffnessIsTheSumOfLeafBendingStiffnesses) {
+  // K0 = Σ E I / L for a cross hinge crossing at its midpoints, within 1 %
+  for (const auto& h : fm::thesis_hinges()) {
+    auto o = quick();
+    o.angle_intervals = 1;
+    o.max_angle = 1 * deg;
+    const auto r = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+    EXPECT_NEAR(r.small_angle_stiffness / r.formula_stiffness, 1.0, 0.01) << "hinge " << h.id;
+    // the formula of thesis Table VI, E h t³/(12 L), is the same number with no gap
+    EXPECT_NEAR(r.formula_stiffness, h.formula_stiffness(E), 1e-12);
+  }
+}
+
+TEST(HingeAnalysis2D, PlaneStrainIsStifferByOneOverOneMinusNuSquared) {
+  auto o = quick();
+  o.angle_intervals = 1;
+  o.max_angle = 1 * deg;
+  const auto h = fm::thesis_hinges()[0];
+  const auto stress = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  o.mode = ff::PlaneMode::plane_strain;
+  const auto strain = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  EXPECT_NEAR(strain.small_angle_stiffness / stress.small_angle_stiffness, 1.0 / (1.0 - nu * nu), 0.01);
+}
+
+TEST(HingeAnalysis2D, TableVIRatiosWithinThreePercent) {
+  const double thesis[7] = {0.130, 0.140, 0.104, 0.135, 0.153, 0.101, 0.107};
+  auto o = quick();
+  o.angle_intervals = 1;
+  o.max_angle = 1 * deg;
+  std::vector<double> k;
+  for (const auto& h : fm::thesis_hinges()) k.push_back(ff::analyse_hinge_2d(h, pa2200(), E, nu, o).small_angle_stiffness);
+  for (int i = 1; i < 7; ++i) EXPECT_NEAR((k[static_cast<std::size_t>(i)] / k[0]) / (thesis[i] / thesis[0]), 1.0, 0.03) << "hinge " << i + 1;
+  // and E = 1.42 GPa reproduces the absolute values (printed to 3 digits) within 1 %
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(k[static_cast<std::size_t>(i)] / thesis[i], 1.0, 0.01) << "hinge " << i + 1;
+}
+
+TEST(HingeAnalysis2D, AxialTensionSoftensByLOverSixPerLeaf) {
+  // dK/dN_leaf = −L/6; a load N along the bisector puts N/(2 cos 45°) on each leaf direction
+  auto o = quick();
+  o.angle_intervals = 1;
+  o.max_angle = 1 * deg;
+  o.axial_loads = {-0.5, 0.5};
+  const auto h = fm::thesis_hinges()[0];
+  const auto r = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  ASSERT_EQ(r.axial.size(), 2u);
+  const double slope = (r.axial[1].stiffness - r.axial[0].stiffness) / (r.axial[1].load - r.axial[0].load);
+  const double per_leaf = slope * std::cos(std::numbers::pi / 4.0);  // dK/dN_leaf with two leaves
+  EXPECT_NEAR(per_leaf / (-h.leaf_length / 6.0), 1.0, 0.05);
+}
+
+TEST(HingeAnalysis2D, FreeBlockStaysNearlyLinearAndShiftsItsCentre) {
+  const auto h = fm::thesis_hinges()[0];
+  const auto r = ff::analyse_hinge_2d(h, pa2200(), E, nu, quick());
+  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_EQ(r.curve.size(), 11u);
+  const auto& end = r.curve.back();
+  EXPECT_NEAR(end.angle, 20 * deg, 1e-12);
+  // within a few per cent of K0·θ up to 20° (thesis-notes §4)
+  EXPECT_NEAR(end.moment / (r.small_angle_stiffness * end.angle), 1.0, 0.05);
+  // antisymmetric curve
+  EXPECT_NEAR(r.curve.front().moment, -end.moment, 1e-6 * std::abs(end.moment));
+  // centre shift L φ²/(12 cos 45°)
+  const double phi = end.angle;
+  EXPECT_NEAR(end.centre_shift / (h.leaf_length * phi * phi / (12.0 * std::cos(std::numbers::pi / 4.0))), 1.0, 0.05);
+  // surface strain t φ/(2L) (each leaf bends through the hinge angle)
+  EXPECT_NEAR(end.max_principal_strain / (h.thickness * phi / (2.0 * h.leaf_length)), 1.0, 0.25);
+}
+
+TEST(HingeAnalysis2D, PinnedAxisStiffensTheStroke) {
+  const auto h = fm::thesis_hinges()[0];
+  auto o = quick();
+  o.support = ff::BlockSupport::pinned;
+  const auto pinned = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  const auto free = ff::analyse_hinge_2d(h, pa2200(), E, nu, quick());
+  ASSERT_EQ(pinned.status, ff::SolveStatus::converged) << pinned.message;
+  // the leaves must stretch when the axis is held at the crossing point
+  EXPECT_GT(pinned.curve.back().moment, 1.5 * free.curve.back().moment);
+  EXPECT_EQ(pinned.curve.back().centre_shift, 0.0);
+  // at small angle both agree (zero transverse force in linear theory)
+  EXPECT_NEAR(pinned.small_angle_stiffness / free.small_angle_stiffness, 1.0, 0.01);
+}
+
+TEST(HingeAnalysis2D, SupportStiffnessIsSymmetricPositiveDefinite) {
+  auto o = quick();
+  o.angle_intervals = 1;
+  o.support_angles = {0.0, 10 * deg};
+  const auto r = ff::analyse_hinge_2d(fm::thesis_hinges()[2], pa2200(), E, nu, o);
+  ASSERT_EQ(r.support.size(), 2u);
+  for (const auto& s : r.support) {
+    EXPECT_LT((s.matrix - s.matrix.transpose()).norm(), 1e-6 * s.matrix.norm());
+    EXPECT_GT(s.matrix.determinant(), 0.0);
+  }
+  // rotational entry with translations relaxed is K0 at θ = 0
+  EXPECT_NEAR(1.0 / r.support[0].matrix.inverse()(2, 2), r.small_angle_stiffness, 1e-6 * r.small_angle_stiffness);
+}
+
+TEST(HingeAnalysis2D, RejectsImpossibleOptions) {
+  auto o = quick();
+  o.max_angle = 90 * deg;
+  try {
+    (void)ff::analyse_hinge_2d(fm::thesis_hinges()[0], pa2200(), E, nu, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "hinges.max_angle: 90 deg is not valid; expected 0 < θ_max < 90 deg");
+  }
+}
