@@ -10,7 +10,8 @@ add_library(flexgrip_app
   dataset_io.cpp
   table.cpp
   output_dir.cpp
-  commands.cpp)
+  commands.cpp
+  fem_commands.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}

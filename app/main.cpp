@@ -1,5 +1,6 @@
 // flexgrip command line: parsing and dispatch only; the work is in commands.cpp.
 #include "app/commands.hpp"
+#include "app/fem_commands.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -64,6 +65,36 @@ int main(int argc, char** argv) {
   cases->add_option("--sensors", cs.sensors, "case-3 sensors (default: study best_sensors, else the best ranked)");
 
   auto* dataset = cli.add_subcommand("dataset", "print the BLM matrices in the thesis's Appendix C layout; --json gives a dataset file");
+  HingesArgs ha;
+  auto* hinges = cli.add_subcommand("hinges", "hinge stiffness table from the nonlinear FEM (thesis Table VI and more)");
+  hinges->add_option("--hinge", ha.hinge, "one hinge id (default: every hinge of the study)");
+  hinges->add_option("--model", ha.model, "2d (the 3-D model is under way)")->capture_default_str();
+  hinges->add_option("--plane", ha.plane, "2-D model: stress or strain")->capture_default_str();
+  hinges->add_option("--law", ha.law, "neo-hookean or svk")->capture_default_str();
+  hinges->add_option("--max-angle", ha.max_angle, "stroke ±θ_max, e.g. 20deg")->capture_default_str();
+  hinges->add_option("--intervals", ha.intervals, "curve points per side")->capture_default_str();
+  hinges->add_option("--axial-loads", ha.axial_loads, "loads along the bisector for K(N), e.g. -1N,1N (tension > 0)")->capture_default_str();
+  hinges->add_option("--support-angles", ha.support_angles, "angles for the 3×3 support stiffness")->capture_default_str();
+  hinges->add_option("--allowable-strain", ha.allowable_strain, "strain limit for the allowable angle")->capture_default_str();
+  hinges->add_option("--along", ha.along, "elements along each leaf")->capture_default_str();
+  hinges->add_option("--across", ha.across, "elements through the leaf thickness (even)")->capture_default_str();
+  hinges->add_flag("--pinned", ha.pinned, "hold the moving block's axis at the crossing point (default: free)");
+
+  LeafArgs la;
+  auto* leaf = cli.add_subcommand("leaf", "a clamped leaf spring under a tip force or moment (2-D nonlinear FEM)");
+  leaf->add_option("--length", la.length, "leaf length")->capture_default_str();
+  leaf->add_option("--width", la.width, "leaf width (out of plane)")->capture_default_str();
+  leaf->add_option("--thickness", la.thickness, "leaf thickness")->capture_default_str();
+  leaf->add_option("--force-x", la.force_x, "tip force along the leaf (keeps its direction)")->capture_default_str();
+  leaf->add_option("--force-y", la.force_y, "tip force across the leaf (keeps its direction)")->capture_default_str();
+  leaf->add_option("--moment", la.moment, "tip moment, e.g. 0.01N*m")->capture_default_str();
+  leaf->add_option("--plane", la.plane, "stress or strain")->capture_default_str();
+  leaf->add_option("--root", la.root, "beam (plane sections, free contraction) or clamped")->capture_default_str();
+  leaf->add_option("--law", la.law, "neo-hookean or svk")->capture_default_str();
+  leaf->add_option("--along", la.along, "elements along the leaf")->capture_default_str();
+  leaf->add_option("--across", la.across, "elements through the thickness (even)")->capture_default_str();
+
+  auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");
 
   try {
@@ -88,6 +119,9 @@ int main(int argc, char** argv) {
     if (estimate->parsed()) return code(run_estimate(ctx, ea));
     if (cases->parsed()) return code(run_cases(ctx, cs));
     if (dataset->parsed()) return code(run_dataset(ctx));
+    if (hinges->parsed()) return code(run_hinges(ctx, ha));
+    if (leaf->parsed()) return code(run_leaf(ctx, la));
+    if (verify->parsed()) return code(run_verify(ctx));
     (void)run;
     return code(run_study(ctx));
   } catch (const IoError& e) {

@@ -36,6 +36,8 @@ constexpr std::array units{
     UnitEntry{"N^2", Dimension::force_squared, 1.0},
     UnitEntry{"rad^2", Dimension::angle_squared, 1.0},
     UnitEntry{"deg^2", Dimension::angle_squared, deg * deg},
+    UnitEntry{"N*m", Dimension::moment, 1.0},        UnitEntry{"N*mm", Dimension::moment, 1e-3},
+    UnitEntry{"Nm", Dimension::moment, 1.0},         UnitEntry{"Nmm", Dimension::moment, 1e-3},
 };
 
 }  // namespace
@@ -58,6 +60,7 @@ std::string dimension_name(Dimension d) {
     case Dimension::length_squared: return "squared length";
     case Dimension::force_squared: return "squared force";
     case Dimension::angle_squared: return "squared angle";
+    case Dimension::moment: return "moment";
   }
   return "?";
 }

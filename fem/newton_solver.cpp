@@ -11,12 +11,22 @@
 
 namespace flexgrip::fem {
 
+namespace {
+/// LLᵀ (an indefinite matrix fails instead of giving LDLᵀ) and silent: library code never prints,
+/// a failed factorisation is reported through info().
+void configure(Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>& llt) {
+  llt.cholmod().final_ll = 1;
+  llt.cholmod().print = 0;
+  llt.cholmod().error_handler = nullptr;
+}
+}  // namespace
+
 struct NewtonSolver::Factor {
   // CHOLMOD chooses supernodal or simplicial from the flop count of the analysis (supernodal
   // for 3-D meshes; simplicial for thin 2-D strips, 5x faster there: docs/solver.md). final_ll
   // makes an indefinite tangent fail the factorisation instead of giving an LDLᵀ.
   Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> llt;
-  Factor() { llt.cholmod().final_ll = 1; }
+  Factor() { configure(llt); }
   bool analysed = false;
   int size = -1;
 };
@@ -105,7 +115,7 @@ Eigen::MatrixXd condensed_stiffness(const NonlinearProblem& problem, const Eigen
   SparseMatrix H;
   problem.hessian(q, load, H);
   Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> llt;
-  llt.cholmod().final_ll = 1;
+  configure(llt);
   llt.compute(H);
   if (llt.info() != Eigen::Success)
     throw std::runtime_error("condensed stiffness: the tangent is not positive definite at this state");

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -173,6 +174,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"rank_axis", "sensors --rank z", 3, "flexgrip: error: --rank: \"z\" is not valid; expected x or y"},
         BadCall{"study_missing", "--study /nonexistent.toml control", 2, "flexgrip: usage: --study: File does not exist: /nonexistent.toml (see flexgrip --help)"},
         BadCall{"estimate_without_readings", "estimate", 2, "flexgrip: usage: --readings is required (see flexgrip --help)"},
+        BadCall{"hinge_angle_90", "hinges --max-angle 90deg", 3, "flexgrip: error: --max-angle: 90 deg is not valid; expected 0 < θ_max < 90 deg"},
+        BadCall{"hinge_unknown", "hinges --hinge 9", 3, "flexgrip: error: --hinge: 9 is not valid; the study's hinges are 1,2,3,4,5,6,7"},
+        BadCall{"hinge_3d", "hinges --model 3d", 3, "flexgrip: error: --model: \"3d\" is not available yet (the 3-D T10 model is under way); use 2d"},
+        BadCall{"hinge_odd_across", "hinges --across 3", 3, "flexgrip: error: --across: 3 is not valid; expected an even number 2..64"},
+        BadCall{"leaf_thick", "leaf --length 10mm --thickness 3mm", 3, "flexgrip: error: --thickness: 3 mm is not valid; a leaf must be thinner than a quarter of its length (2.5 mm)"},
+        BadCall{"leaf_negative", "leaf --width -1mm", 3, "flexgrip: error: --width: -1 mm is not valid; must be > 0 mm"},
+        BadCall{"leaf_moment_unit", "leaf --moment 2N", 3, "flexgrip: error: --moment: unit \"N\" is a force; expected a moment in N*m, N*mm, Nm, Nmm"},
         BadCall{"unknown_option", "control --frobnicate", 2, "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
         BadCall{"unknown_command", "frobnicate", 2, "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
     [](const ::testing::TestParamInfo<BadCall>& p) { return std::string(p.param.name); });
@@ -202,11 +210,41 @@ TEST(Cli, EditedObjectWithoutItsDatasetIsRefused) {
             std::string::npos) << r.err;
 }
 
+TEST(Cli, HingesJsonHoldsStiffnessAndCurves) {
+  const auto r = run("--json hinges --hinge 1 --intervals 2 --axial-loads none --support-angles none");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("hinges").size(), 1u);
+  const auto& h = j.at("hinges")[0];
+  EXPECT_EQ(h.at("id"), 1);
+  // E h t³/(12 L) with E = 1.42 GPa: 0.1294 N·m/rad, the 2-D model within 1 %
+  EXPECT_NEAR(h.at("small_angle_stiffness").get<double>() / 0.12940, 1.0, 0.01);
+  EXPECT_EQ(h.at("curve").size(), 5u);
+}
+
+TEST(Cli, LeafJsonMatchesBeamTheoryAtSmallLoad) {
+  // PL³/(3EI) for a 50 × 10 × 0.5 mm leaf, P = 1 mN, E = 1.42 GPa
+  const auto r = run("--json leaf --length 50mm --width 10mm --thickness 0.5mm --force-y 1mN");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double EI = 1.42e9 * 0.01 * std::pow(0.0005, 3) / 12.0;
+  const double v = 1e-3 * std::pow(0.05, 3) / (3 * EI);
+  ASSERT_EQ(j.at("tip_displacement").size(), 3u);
+  EXPECT_NEAR(j.at("tip_displacement")[1].get<double>() / v, 1.0, 0.005);
+  EXPECT_NEAR(j.at("tip_rotation").get<double>() / (1e-3 * 0.05 * 0.05 / (2 * EI)), 1.0, 0.005);
+}
+
+TEST(Cli, VerifyPassesEveryCase) {
+  const auto r = run("verify");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("16 passed, 0 failed"), std::string::npos) << r.out;
+}
+
 TEST(Cli, HelpListsEveryCommand) {
   const auto r = run("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* c : {"config", "sensors", "control", "estimate", "cases", "dataset", "run"})
+  for (const char* c : {"config", "sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "verify", "run"})
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
-  for (const char* c : {"sensors", "control", "estimate", "cases", "dataset", "run", "config"})
+  for (const char* c : {"sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "verify", "run", "config"})
     EXPECT_EQ(run(std::string(c) + " --help").code, 0) << c;
 }

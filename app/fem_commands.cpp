@@ -1,0 +1,311 @@
+#include "app/fem_commands.hpp"
+
+#include "app/output_dir.hpp"
+#include "app/table.hpp"
+#include "app/units.hpp"
+#include "fem/hinge_analysis.hpp"
+#include "fem/leaf_spring.hpp"
+#include "fem/material/neo_hookean.hpp"
+#include "fem/material/st_venant_kirchhoff.hpp"
+#include "mesh/hinge_geometry.hpp"
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace flexgrip::app {
+
+namespace {
+
+using nlohmann::json;
+constexpr double deg = std::numbers::pi / 180.0;
+
+std::shared_ptr<const fem::MaterialLaw> make_law(const std::string& name, const MaterialSpec& m) {
+  const auto lame = fem::lame_parameters(m.youngs_modulus, m.poisson_ratio);
+  if (name == "neo-hookean") return std::make_shared<fem::NeoHookean>(lame);
+  if (name == "svk") return std::make_shared<fem::StVenantKirchhoff>(lame);
+  throw std::invalid_argument("--law: \"" + name + "\" is not valid; expected neo-hookean or svk");
+}
+
+fem::PlaneMode plane_mode(const std::string& s) {
+  if (s == "stress") return fem::PlaneMode::plane_stress;
+  if (s == "strain") return fem::PlaneMode::plane_strain;
+  throw std::invalid_argument("--plane: \"" + s + "\" is not valid; expected stress or strain");
+}
+
+std::vector<double> quantity_list(const std::string& text, Dimension d, const std::string& option) {
+  std::vector<double> out;
+  if (text.empty() || text == "none") return out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(parse_quantity(item, d, option));
+  return out;
+}
+
+void require_mesh(int along, int across) {
+  if (along < 1 || along > 2000) throw std::invalid_argument("--along: " + std::to_string(along) + " is not valid; expected 1..2000");
+  if (across < 2 || across > 64 || across % 2)
+    throw std::invalid_argument("--across: " + std::to_string(across) + " is not valid; expected an even number 2..64");
+}
+
+void write_files(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files) {
+  if (ctx.global.out_dir.empty()) return;
+  OutputDir dir(ctx.global.out_dir);
+  for (const auto& [name, content] : files) dir.write(name, content);
+  dir.commit();
+}
+
+}  // namespace
+
+ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
+  if (a.model == "3d")
+    throw std::invalid_argument("--model: \"3d\" is not available yet (the 3-D T10 model is under way); use 2d");
+  if (a.model != "2d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d");
+  require_mesh(a.along, a.across);
+  fem::HingeAnalysisOptions o;
+  o.mode = plane_mode(a.plane);
+  o.max_angle = parse_quantity(a.max_angle, Dimension::angle, "--max-angle");
+  if (!(o.max_angle > 0.0 && o.max_angle < 90 * deg))
+    throw std::invalid_argument(fmt::format("--max-angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg", o.max_angle / deg));
+  if (a.intervals < 1 || a.intervals > 100)
+    throw std::invalid_argument("--intervals: " + std::to_string(a.intervals) + " is not valid; expected 1..100");
+  o.angle_intervals = a.intervals;
+  o.axial_loads = quantity_list(a.axial_loads, Dimension::force, "--axial-loads");
+  o.support_angles = quantity_list(a.support_angles, Dimension::angle, "--support-angles");
+  if (!(a.allowable_strain > 0.0 && a.allowable_strain < 1.0))
+    throw std::invalid_argument(fmt::format("--allowable-strain: {:g} is not valid; expected 0 < strain < 1", a.allowable_strain));
+  o.allowable_strain = a.allowable_strain;
+  o.mesh = {a.along, a.across};
+  o.support = a.pinned ? fem::BlockSupport::pinned : fem::BlockSupport::free;
+  const auto law = make_law(a.law, ctx.study.material);
+
+  std::vector<mesh::HingeGeometry> hinges;
+  for (const auto& h : ctx.study.hinges)
+    if (!a.hinge || h.id == *a.hinge) hinges.push_back(h);
+  if (hinges.empty()) {
+    std::string ids;
+    for (const auto& h : ctx.study.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
+    throw std::invalid_argument("--hinge: " + std::to_string(*a.hinge) + " is not valid; the study's hinges are " + ids);
+  }
+  const auto thesis = mesh::thesis_table_vi_stiffness();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<fem::HingeResponse> results;
+  for (const auto& h : hinges) {
+    if (!ctx.global.quiet) ctx.err << fmt::format("flexgrip: hinge {} ...\n", h.id);
+    results.push_back(fem::analyse_hinge_2d(h, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::ostringstream md;
+  md << fmt::format("# Hinge stiffness — 2-D {} model, {} (E = {:g} GPa, ν = {:g}), moving block {}, mesh {}×{} per leaf\n\n",
+                    a.plane == "stress" ? "plane-stress" : "plane-strain", a.law, ctx.study.material.youngs_modulus / 1e9,
+                    ctx.study.material.poisson_ratio, a.pinned ? "pinned at the crossing point" : "free to translate",
+                    a.along, a.across);
+  Table t({"hinge", "L [mm]", "h [mm]", "t [mm]", "thesis k [N·m/rad]", "K0 [N·m/rad]", "K0 [N·mm/deg]",
+           "K0 / ΣEI/L", "K0/K0₁", "thesis k/k₁", fmt::format("M({:g}°)/(K0 θ)", o.max_angle / deg),
+           fmt::format("K_t({:g}°)/K0", o.max_angle / deg), fmt::format("shift({:g}°) [mm]", o.max_angle / deg),
+           fmt::format("strain({:g}°) [%]", o.max_angle / deg), fmt::format("θ at {:g} % [deg]", 100 * o.allowable_strain),
+           "dK/dN [N·m/rad/N]"});
+  const double k1 = results.front().small_angle_stiffness;
+  for (const auto& r : results) {
+    const auto& h = *std::find_if(hinges.begin(), hinges.end(), [&](const auto& g) { return g.id == r.id; });
+    const bool thesis_id = r.id >= 1 && r.id <= 7;
+    const auto& end = r.curve.back();
+    std::string slope = "—";
+    if (r.axial.size() >= 2)
+      slope = sig((r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load), 4);
+    t.add_row({std::to_string(r.id), fixed(h.leaf_length * 1e3, 1), fixed(h.height * 1e3, 1), fixed(h.thickness * 1e3, 3),
+               thesis_id ? fixed(thesis[static_cast<std::size_t>(r.id - 1)], 3) : "—", fixed(r.small_angle_stiffness, 4),
+               fixed(r.small_angle_stiffness * 1e3 * deg, 3), fixed(r.small_angle_stiffness / r.formula_stiffness, 4),
+               fixed(r.small_angle_stiffness / k1, 3),
+               thesis_id && hinges.front().id == 1 ? fixed(thesis[static_cast<std::size_t>(r.id - 1)] / thesis[0], 3) : "—",
+               r.status == fem::SolveStatus::converged ? fixed(end.moment / (r.small_angle_stiffness * end.angle), 4) : "—",
+               r.status == fem::SolveStatus::converged ? fixed(end.tangent_stiffness / r.small_angle_stiffness, 4) : "—",
+               fixed(end.centre_shift * 1e3, 4), fixed(100 * end.max_principal_strain, 3),
+               r.allowable_strain_reached ? fixed(r.allowable_strain_angle / deg, 2) : fmt::format("> {:g}", o.max_angle / deg),
+               slope});
+  }
+  md << t.markdown() << "\n";
+  md << fmt::format("With E = {:g} GPa, K0 reproduces thesis Table VI: its column \"k [n/degree]\" is N·m/rad (every entry is\n"
+                    "E·h·t³/(12 L) with E ≈ 1.42 GPa; read as N·mm/deg it would need E ≈ 82 MPa).\n",
+                    ctx.study.material.youngs_modulus / 1e9);
+  md << fmt::format("\n{} hinges in {:.2f} s.\n", results.size(), seconds);
+  for (const auto& r : results)
+    if (r.status != fem::SolveStatus::converged) md << "\nWARNING: " << r.message << "\n";
+
+  Table curves({"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain",
+                "max_von_mises_Pa"});
+  json j;
+  j["model"] = "2d";
+  j["plane"] = a.plane;
+  j["block_support"] = a.pinned ? "pinned" : "free";
+  j["units"] = {{"small_angle_stiffness", "N*m/rad"}, {"angle", "rad"}, {"moment", "N*m"}, {"centre_shift", "m"},
+                {"von_mises", "Pa"}, {"support_stiffness", "N/m, N/rad, N*m/rad"}};
+  j["hinges"] = json::array();
+  for (const auto& r : results) {
+    json h;
+    h["id"] = r.id;
+    h["small_angle_stiffness"] = r.small_angle_stiffness;
+    h["formula_stiffness"] = r.formula_stiffness;
+    h["converged"] = r.status == fem::SolveStatus::converged;
+    if (!r.message.empty()) h["message"] = r.message;
+    h["dofs"] = r.dofs;
+    h["elements"] = r.elements;
+    json c = json::array();
+    for (const auto& p : r.curve) {
+      c.push_back({{"angle", p.angle}, {"moment", p.moment}, {"tangent_stiffness", p.tangent_stiffness},
+                   {"centre_shift", p.centre_shift}, {"max_principal_strain", p.max_principal_strain},
+                   {"max_von_mises", p.max_von_mises}});
+      curves.add_row({std::to_string(r.id), sig(p.angle / deg, 8), sig(p.moment, 10), sig(p.tangent_stiffness, 10),
+                      sig(p.centre_shift, 8), sig(p.max_principal_strain, 8), sig(p.max_von_mises, 8)});
+    }
+    h["curve"] = c;
+    json ax = json::array();
+    for (const auto& p : r.axial) ax.push_back({{"load", p.load}, {"stiffness", p.stiffness}});
+    h["axial"] = ax;
+    json sup = json::array();
+    for (const auto& s : r.support) {
+      json m = json::array();
+      for (int i = 0; i < 3; ++i) m.push_back({s.matrix(i, 0), s.matrix(i, 1), s.matrix(i, 2)});
+      sup.push_back({{"angle", s.angle}, {"matrix", m}});
+    }
+    h["support_stiffness"] = sup;
+    h["allowable_strain_angle"] = r.allowable_strain_reached ? json(r.allowable_strain_angle) : json(nullptr);
+    j["hinges"].push_back(h);
+  }
+  j["seconds"] = seconds;
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << md.str();
+  write_files(ctx, {{"hinges.md", md.str()}, {"hinges.json", j.dump(2) + "\n"}, {"hinge_curves.csv", curves.csv()}});
+  const bool all = std::all_of(results.begin(), results.end(), [](const auto& r) { return r.status == fem::SolveStatus::converged; });
+  return all ? ExitCode::ok : ExitCode::no_convergence;
+}
+
+ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
+  require_mesh(a.along, a.across);
+  fem::LeafSpring leaf{parse_quantity(a.length, Dimension::length, "--length"),
+                       parse_quantity(a.width, Dimension::length, "--width"),
+                       parse_quantity(a.thickness, Dimension::length, "--thickness")};
+  for (const auto& [name, v] : {std::pair{"--length", leaf.length}, {"--width", leaf.width}, {"--thickness", leaf.thickness}})
+    if (!(v > 0.0)) throw std::invalid_argument(fmt::format("{}: {:g} mm is not valid; must be > 0 mm", name, v * 1e3));
+  if (leaf.thickness >= 0.25 * leaf.length)
+    throw std::invalid_argument(fmt::format("--thickness: {:g} mm is not valid; a leaf must be thinner than a quarter of its length ({:g} mm)",
+                                            leaf.thickness * 1e3, 0.25 * leaf.length * 1e3));
+  const Eigen::Vector2d force(parse_quantity(a.force_x, Dimension::force, "--force-x"),
+                              parse_quantity(a.force_y, Dimension::force, "--force-y"));
+  const double moment = parse_quantity(a.moment, Dimension::moment, "--moment");
+  fem::LeafSpringOptions o;
+  o.mesh = {a.along, a.across};
+  o.mode = plane_mode(a.plane);
+  if (a.root == "beam")
+    o.root = fem::RootSupport::beam_like;
+  else if (a.root == "clamped")
+    o.root = fem::RootSupport::clamped;
+  else
+    throw std::invalid_argument("--root: \"" + a.root + "\" is not valid; expected beam or clamped");
+  const auto r = fem::solve_leaf_spring(leaf, make_law(a.law, ctx.study.material), force, moment, o);
+  const double EI = ctx.study.material.youngs_modulus * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
+  json j;
+  j["converged"] = r.status == fem::SolveStatus::converged;
+  j["load_reached"] = r.load_reached;
+  j["tip_displacement"] = {r.tip_displacement.x(), r.tip_displacement.y(), 0.0};
+  j["tip_rotation"] = r.tip_rotation;
+  j["max_principal_strain"] = r.max_principal_strain;
+  j["max_von_mises"] = r.max_von_mises;
+  j["alpha"] = force.norm() * leaf.length * leaf.length / EI;
+  j["dofs"] = r.dofs;
+  j["newton_iterations"] = r.stats.newton_iterations;
+  j["units"] = {{"tip_displacement", "m"}, {"tip_rotation", "rad"}, {"max_von_mises", "Pa"}};
+  if (!r.message.empty()) j["message"] = r.message;
+  std::ostringstream o2;
+  o2 << fmt::format("Leaf {:g} × {:g} × {:g} mm ({} {}, E = {:g} GPa), tip force ({:g}, {:g}) N, moment {:g} N·m, α = PL²/EI = {:.4g}\n",
+                    leaf.length * 1e3, leaf.width * 1e3, leaf.thickness * 1e3, a.law, a.plane, ctx.study.material.youngs_modulus / 1e9,
+                    force.x(), force.y(), moment, force.norm() * leaf.length * leaf.length / EI);
+  if (r.status != fem::SolveStatus::converged) o2 << "NOT CONVERGED: " << r.message << "\n";
+  o2 << fmt::format("  tip displacement  u = {:.6g} mm, v = {:.6g} mm   (u/L = {:.6f}, v/L = {:.6f})\n", r.tip_displacement.x() * 1e3,
+                    r.tip_displacement.y() * 1e3, r.tip_displacement.x() / leaf.length, r.tip_displacement.y() / leaf.length);
+  o2 << fmt::format("  tip rotation      {:.6f} rad = {:.4f} deg\n", r.tip_rotation, r.tip_rotation / deg);
+  o2 << fmt::format("  max strain {:.4f} %, max von Mises {:.4g} MPa; {} DOFs, {} Newton iterations\n", 100 * r.max_principal_strain,
+                    r.max_von_mises / 1e6, r.dofs, r.stats.newton_iterations);
+  if (r.status != fem::SolveStatus::converged) {
+    ctx.err << "flexgrip: error: " << r.message << "\n";
+    return ExitCode::no_convergence;
+  }
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << o2.str();
+  write_files(ctx, {{"leaf.json", j.dump(2) + "\n"}, {"leaf.md", o2.str()}});
+  return ExitCode::ok;
+}
+
+ExitCode run_verify(Context& ctx) {
+  struct Case {
+    std::string name;
+    double value, reference, tolerance;  // relative
+  };
+  std::vector<Case> cases;
+  const double E = 1.0e9;
+  auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(E, 0.3));
+  const fem::LeafSpring leaf{0.1, 0.01, 0.001};
+  const double EI = E * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
+  const double table[4][4] = {{1, 0.301721, 0.056433, 0.461352}, {2, 0.493457, 0.160642, 0.781750},
+                              {5, 0.713792, 0.387628, 1.215368}, {10, 0.810609, 0.554996, 1.430286}};
+  bool converged = true;
+  for (const auto& row : table) {
+    const auto r = fem::solve_leaf_spring(leaf, law, Eigen::Vector2d(0.0, row[0] * EI / (leaf.length * leaf.length)), 0.0);
+    converged &= r.status == fem::SolveStatus::converged;
+    cases.push_back({fmt::format("elastica α = {:g}: v/L", row[0]), r.tip_displacement.y() / leaf.length, row[1], 0.005});
+    cases.push_back({fmt::format("elastica α = {:g}: u/L", row[0]), -r.tip_displacement.x() / leaf.length, row[2], 0.005});
+    cases.push_back({fmt::format("elastica α = {:g}: θ [rad]", row[0]), r.tip_rotation, row[3], 0.005});
+  }
+  {
+    fem::LeafSpringOptions o;
+    o.mesh = {200, 2};
+    const auto r = fem::solve_leaf_spring(leaf, law, Eigen::Vector2d::Zero(), 2 * std::numbers::pi * EI / leaf.length, o);
+    converged &= r.status == fem::SolveStatus::converged;
+    cases.push_back({"roll-up M = 2πEI/L: |tip − root|/L (absolute)", (Eigen::Vector2d(leaf.length, 0) + r.tip_displacement).norm() / leaf.length,
+                     0.0, 0.01});
+    cases.push_back({"roll-up M = 2πEI/L: θ/2π", r.tip_rotation / (2 * std::numbers::pi), 1.0, 0.01});
+  }
+  {
+    const auto h = mesh::thesis_hinges()[0];
+    fem::HingeAnalysisOptions o;
+    o.max_angle = 1 * deg;
+    o.angle_intervals = 1;
+    o.axial_loads = {-0.5, 0.5};
+    const auto pa = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
+    const auto r = fem::analyse_hinge_2d(h, pa, 1.42e9, 0.4, o);
+    converged &= r.status == fem::SolveStatus::converged;
+    cases.push_back({"cross hinge 1, 2-D: K0 / ΣEI/L", r.small_angle_stiffness / r.formula_stiffness, 1.0, 0.01});
+    const double slope = (r.axial[1].stiffness - r.axial[0].stiffness) / (r.axial[1].load - r.axial[0].load);
+    cases.push_back({"cross hinge 1, 2-D: dK/dN_leaf / (−L/6)", slope * std::cos(std::numbers::pi / 4) / (-h.leaf_length / 6), 1.0, 0.05});
+  }
+  Table t({"case", "flexgrip", "closed form", "error", "tolerance", "result"});
+  json j = json::array();
+  int failed = 0;
+  for (const auto& c : cases) {
+    const double err = c.reference == 0.0 ? std::abs(c.value) : std::abs(c.value / c.reference - 1.0);
+    const bool ok = err <= c.tolerance;
+    failed += ok ? 0 : 1;
+    t.add_row({c.name, sig(c.value, 7), sig(c.reference, 7), fmt::format("{:.3f} %", 100 * err), fmt::format("{:g} %", 100 * c.tolerance),
+               ok ? "pass" : "FAIL"});
+    j.push_back({{"case", c.name}, {"value", c.value}, {"reference", c.reference}, {"error", err}, {"tolerance", c.tolerance}, {"pass", ok}});
+  }
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << "# Verification against closed forms (thesis-notes §4–5)\n\n" << t.markdown()
+            << fmt::format("\n{} passed, {} failed\n", cases.size() - static_cast<std::size_t>(failed), failed);
+  if (!converged) return ExitCode::no_convergence;
+  return failed ? ExitCode::internal : ExitCode::ok;
+}
+
+}  // namespace flexgrip::app

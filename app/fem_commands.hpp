@@ -1,0 +1,38 @@
+#pragma once
+/// @file `flexgrip hinges`, `flexgrip leaf` and `flexgrip verify`: the FEM commands.
+
+#include "app/commands.hpp"
+
+#include <optional>
+#include <string>
+
+namespace flexgrip::app {
+
+struct HingesArgs {
+  std::optional<int> hinge;            ///< one hinge id, default all
+  std::string model = "2d";            ///< 2d (3d: not yet available)
+  std::string plane = "stress";        ///< stress | strain
+  std::string law = "neo-hookean";     ///< neo-hookean | svk
+  std::string max_angle = "20deg";
+  int intervals = 5;
+  std::string axial_loads = "-1N,1N";
+  std::string support_angles = "0deg,10deg";
+  double allowable_strain = 0.02;
+  int along = 20, across = 4;
+  bool pinned = false;
+};
+
+struct LeafArgs {
+  std::string length = "50mm", width = "10mm", thickness = "0.5mm";
+  std::string force_x = "0N", force_y = "0N", moment = "0N*m";
+  std::string plane = "stress";
+  std::string root = "beam";           ///< beam | clamped
+  std::string law = "neo-hookean";
+  int along = 100, across = 4;
+};
+
+[[nodiscard]] ExitCode run_hinges(Context& ctx, const HingesArgs& a);
+[[nodiscard]] ExitCode run_leaf(Context& ctx, const LeafArgs& a);
+[[nodiscard]] ExitCode run_verify(Context& ctx);
+
+}  // namespace flexgrip::app
