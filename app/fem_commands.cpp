@@ -80,7 +80,9 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
   if (!(a.allowable_strain > 0.0 && a.allowable_strain < 1.0))
     throw std::invalid_argument(fmt::format("--allowable-strain: {:g} is not valid; expected 0 < strain < 1", a.allowable_strain));
   o.allowable_strain = a.allowable_strain;
-  o.mesh = {a.along, a.across};
+  if (!(a.grading >= 1.0 && a.grading <= 10.0))
+    throw std::invalid_argument(fmt::format("--grading: {:g} is not valid; expected 1 <= grading <= 10", a.grading));
+  o.mesh = {a.along, a.across, a.grading};
   o.support = a.pinned ? fem::BlockSupport::pinned : fem::BlockSupport::free;
   const auto law = make_law(a.law, ctx.study.material);
 

@@ -19,6 +19,7 @@ struct HingesArgs {
   std::string support_angles = "0deg,10deg";
   double allowable_strain = 0.02;
   int along = 20, across = 4;
+  double grading = 1.0;
   bool pinned = false;
 };
 

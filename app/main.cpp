@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   hinges->add_option("--allowable-strain", ha.allowable_strain, "strain limit for the allowable angle")->capture_default_str();
   hinges->add_option("--along", ha.along, "elements along each leaf")->capture_default_str();
   hinges->add_option("--across", ha.across, "elements through the leaf thickness (even)")->capture_default_str();
+  hinges->add_option("--grading", ha.grading, "mesh grading β >= 1 toward the block corners (1 = uniform)")->capture_default_str();
   hinges->add_flag("--pinned", ha.pinned, "hold the moving block's axis at the crossing point (default: free)");
 
   LeafArgs la;

@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_blm bench_blm.cpp)
 target_link_libraries(bench_blm PRIVATE flexgrip::blm benchmark::benchmark flexgrip::warnings)
+
+add_executable(bench_fem bench_fem.cpp)
+target_link_libraries(bench_fem PRIVATE flexgrip::fem fmt::fmt flexgrip::warnings)

@@ -55,8 +55,8 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
   if (!(o.max_angle > 0.0 && o.max_angle < 0.5 * std::numbers::pi))
     throw std::invalid_argument(fmt::format("hinges.max_angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg",
                                             o.max_angle * 180.0 / std::numbers::pi));
-  if (o.angle_intervals < 1)
-    throw std::invalid_argument("hinges.angle_intervals: " + std::to_string(o.angle_intervals) + " is not valid; expected >= 1");
+  if (o.angle_intervals < 0)
+    throw std::invalid_argument("hinges.angle_intervals: " + std::to_string(o.angle_intervals) + " is not valid; expected >= 0");
   HingeResponse r;
   r.id = hinge.id;
   const double w = hinge.middle_leaf_width();
@@ -78,6 +78,7 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
   // the stroke, one sweep per side, checkpoints at k·θ_max/n
   std::vector<HingeCurvePoint> pos, neg;
   for (int side : {1, -1}) {
+    if (o.angle_intervals == 0) break;  // small-angle stiffness only
     PlaneProblem p(body, m, hinge_boundary(m, o.support, side * o.max_angle, 0.0));
     solver.reset_pattern();
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());

@@ -26,7 +26,7 @@ struct HingeAnalysisOptions {
   PlaneMode mode = PlaneMode::plane_stress;
   mesh::StripMeshOptions mesh{20, 4};  // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
   double max_angle = 0.349065850398866;  ///< θ_max, rad (20°); must lie in (0, π/2)
-  int angle_intervals = 5;               ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]
+  int angle_intervals = 5;               ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
   BlockSupport support = BlockSupport::free;
   std::vector<double> axial_loads;       ///< N, tension > 0, along the bisector
   std::vector<double> support_angles;    ///< rad: 3×3 block stiffness at these angles

@@ -27,14 +27,20 @@ TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, d
                      "need at least one element along and across");
   if (!(length > 0.0) || !(width > 0.0)) throw InputError("strip size", millimetres(length), "must be > 0 mm");
   const int nx = o.divisions_along, ny = o.divisions_across;
+  if (!(o.grading >= 1.0) || o.grading > 10.0)
+    throw InputError("mesh.grading", std::to_string(o.grading), "expected 1 <= grading <= 10");
+  const double beta = o.grading;
+  auto graded = [beta](double xi) {
+    return xi <= 0.5 ? 0.5 * std::pow(2.0 * xi, beta) : 1.0 - 0.5 * std::pow(2.0 * (1.0 - xi), beta);
+  };
   // corner grid in the strip's own coordinates (s along, n across), triangulated by CGAL with the
   // outline as constraints
   Cdt cdt;
   std::vector<Eigen::Vector2d> local;
   for (int j = 0; j <= ny; ++j)
     for (int i = 0; i <= nx; ++i) {
-      const double s = length * (static_cast<double>(i) / nx - 0.5);
-      const double n = width * (static_cast<double>(j) / ny - 0.5);
+      const double s = length * (graded(static_cast<double>(i) / nx) - 0.5);
+      const double n = width * (graded(static_cast<double>(j) / ny) - 0.5);
       auto v = cdt.insert(Point(s, n));
       v->info() = static_cast<int>(local.size());
       local.emplace_back(s, n);

@@ -134,3 +134,20 @@ TEST(HingeAnalysis2D, RejectsImpossibleOptions) {
     EXPECT_STREQ(e.what(), "hinges.max_angle: 90 deg is not valid; expected 0 < θ_max < 90 deg");
   }
 }
+
+TEST(HingeAnalysis2D, GradedRefinementConvergesAtOrderAboveTwo) {
+  // K0 of hinge 1 on meshes (5, 2)·k, k = 1, 2, 4, graded β = 2 toward the block corners;
+  // observed order log2(|K1 − K2| / |K2 − K4|). (Uniform meshes converge at ≈ 1.3 only: the
+  // corner where a rigid block meets a free face is singular; docs/solver.md.)
+  auto o = quick();
+  o.angle_intervals = 0;
+  std::vector<double> k;
+  for (int m : {1, 2, 4}) {
+    o.mesh = {5 * m, 2 * m, 2.0};
+    k.push_back(ff::analyse_hinge_2d(fm::thesis_hinges()[0], pa2200(), E, nu, o).small_angle_stiffness);
+  }
+  const double order = std::log2(std::abs(k[0] - k[1]) / std::abs(k[1] - k[2]));
+  EXPECT_GE(order, 2.0) << "K0 = " << k[0] << ", " << k[1] << ", " << k[2];
+  // and the two finest meshes agree within 0.1 %
+  EXPECT_LT(std::abs(k[2] / k[1] - 1.0), 1e-3);
+}

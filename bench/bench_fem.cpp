@@ -1,0 +1,57 @@
+// FEM benchmarks: the 2-D hinge table and one leaf spring. Figures go to docs/performance.md.
+//   ./build/bench/bench_fem
+#include "fem/hinge_analysis.hpp"
+#include "fem/leaf_spring.hpp"
+#include "fem/material/neo_hookean.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+using namespace flexgrip;
+
+namespace {
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+}  // namespace
+
+int main() {
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
+  fmt::print("2-D hinge table, 7 hinges of thesis Table VI: K0, 11-point curve over ±20°, support stiffness at 0°\n");
+  fmt::print("{:>6} {:>6} {:>8} {:>8} {:>8} {:>10} {:>10} {:>10}\n", "mesh", "dofs", "K0 err", "Newton", "steps", "assembly", "factor", "total");
+  for (auto [along, across, grading] : {std::tuple{20, 4, 1.0}, std::tuple{12, 4, 2.0}}) {
+    fem::HingeAnalysisOptions o;
+    o.mesh = {along, across, grading};
+    o.support_angles = {0.0};
+    double best = 1e300;
+    fem::SolveStats stats;
+    int dofs = 0;
+    double err = 0;
+    for (int rep = 0; rep < 3; ++rep) {
+      const double t0 = now();
+      stats = {};
+      for (const auto& h : mesh::thesis_hinges()) {
+        const auto r = fem::analyse_hinge_2d(h, law, 1.42e9, 0.4, o);
+        stats.newton_iterations += r.stats.newton_iterations;
+        stats.load_steps += r.stats.load_steps;
+        stats.assembly_seconds += r.stats.assembly_seconds;
+        stats.factorisation_seconds += r.stats.factorisation_seconds;
+        dofs = r.dofs;
+        if (h.id == 1) err = r.small_angle_stiffness / (r.formula_stiffness * 1.000845) - 1.0;  // vs the graded-mesh limit
+      }
+      best = std::min(best, now() - t0);
+    }
+    fmt::print("{:>6} {:>6} {:>7.3f}% {:>8} {:>8} {:>9.3f}s {:>9.3f}s {:>9.3f}s   ({}x{}, grading {:g})\n", fmt::format("{}x{}", along, across),
+               dofs, 100 * err, stats.newton_iterations, stats.load_steps, stats.assembly_seconds, stats.factorisation_seconds, best,
+               along, across, grading);
+  }
+  fmt::print("\nLeaf spring 100 x 10 x 1 mm, tip force alpha = 10, mesh 100x4 (3593 DOFs)\n");
+  const fem::LeafSpring leaf{0.1, 0.01, 0.001};
+  const double EI = 1.42e9 * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
+  const double t0 = now();
+  const auto r = fem::solve_leaf_spring(leaf, law, Eigen::Vector2d(0.0, 10.0 * EI / (leaf.length * leaf.length)), 0.0);
+  fmt::print("  v/L = {:.6f} (elastica 0.810609), {} Newton iterations, {} steps, {} cut-backs, assembly {:.3f} s, factorisation {:.3f} s, total {:.3f} s\n",
+             r.tip_displacement.y() / leaf.length, r.stats.newton_iterations, r.stats.load_steps, r.stats.cut_backs,
+             r.stats.assembly_seconds, r.stats.factorisation_seconds, now() - t0);
+}
