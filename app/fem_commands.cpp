@@ -8,12 +8,16 @@
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/st_venant_kirchhoff.hpp"
 #include "mesh/hinge_geometry.hpp"
+#include "mesh/mesh_io.hpp"
+#include "mesh/tfch_profile.hpp"
 
 #include <Eigen/LU>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -60,7 +64,49 @@ void write_files(Context& ctx, const std::vector<std::pair<std::string, std::str
   dir.commit();
 }
 
+const mesh::HingeGeometry& find_hinge(const Study& s, int id) {
+  for (const auto& h : s.hinges)
+    if (h.id == id) return h;
+  std::string ids;
+  for (const auto& h : s.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
+  throw std::invalid_argument("--hinge: " + std::to_string(id) + " is not valid; the study's hinges are " + ids);
+}
+
 }  // namespace
+
+ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
+  require_mesh(a.along, a.across);
+  if (!(a.grading >= 1.0 && a.grading <= 10.0))
+    throw std::invalid_argument(fmt::format("--grading: {:g} is not valid; expected 1 <= grading <= 10", a.grading));
+  if (a.format != "vtu" && a.format != "msh" && a.format != "inp")
+    throw std::invalid_argument("--format: \"" + a.format + "\" is not valid; expected vtu, msh or inp");
+  const auto& h = find_hinge(ctx.study, a.hinge);
+  const mesh::TriMesh m = mesh::mesh_tfch_profile(h, {a.along, a.across, a.grading});
+  const auto q = mesh::quality(m);
+  if (!a.out.empty()) {
+    const std::string text = a.format == "vtu" ? mesh::to_vtu(m) : a.format == "msh" ? mesh::to_msh(m) : mesh::to_inp(m);
+    const std::filesystem::path tmp = a.out + ".partial";
+    {
+      std::ofstream f(tmp, std::ios::binary);
+      f << text;
+      if (!f) throw IoError(a.out + ": cannot write the mesh file");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, a.out, ec);
+    if (ec) throw IoError(a.out + ": cannot write the mesh file (" + ec.message() + ")");
+  }
+  json j = {{"hinge", h.id}, {"model", "2d profile, T6"}, {"nodes", q.nodes}, {"elements", q.elements},
+            {"min_angle_deg", q.min_angle_deg}, {"max_angle_deg", q.max_angle_deg}, {"max_aspect_ratio", q.max_aspect_ratio},
+            {"min_area", q.min_area}, {"file", a.out}, {"format", a.format}};
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << fmt::format("Hinge {} profile mesh (2-D, T6, two strips {}×{} per leaf, grading {:g}): {} nodes, {} elements\n"
+                           "  corner angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min area {:.4g} mm²{}\n",
+                           h.id, a.along, a.across, a.grading, q.nodes, q.elements, q.min_angle_deg, q.max_angle_deg,
+                           q.max_aspect_ratio, q.min_area * 1e6, a.out.empty() ? "" : "\n  written to " + a.out + " (" + a.format + ")");
+  return ExitCode::ok;
+}
 
 ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
   if (a.model == "3d")

@@ -32,6 +32,15 @@ struct LeafArgs {
   int along = 100, across = 4;
 };
 
+struct MeshArgs {
+  int hinge = 1;
+  std::string format = "vtu";  ///< vtu | msh | inp
+  std::string out;             ///< file; empty = quality report only
+  int along = 20, across = 4;
+  double grading = 1.0;
+};
+
+[[nodiscard]] ExitCode run_mesh(Context& ctx, const MeshArgs& a);
 [[nodiscard]] ExitCode run_hinges(Context& ctx, const HingesArgs& a);
 [[nodiscard]] ExitCode run_leaf(Context& ctx, const LeafArgs& a);
 [[nodiscard]] ExitCode run_verify(Context& ctx);

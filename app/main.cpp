@@ -95,6 +95,15 @@ int main(int argc, char** argv) {
   leaf->add_option("--along", la.along, "elements along the leaf")->capture_default_str();
   leaf->add_option("--across", la.across, "elements through the thickness (even)")->capture_default_str();
 
+  MeshArgs ma;
+  auto* meshcmd = cli.add_subcommand("mesh", "mesh a hinge's 2-D profile, report its quality, export vtu/msh/inp");
+  meshcmd->add_option("--hinge", ma.hinge, "hinge id")->capture_default_str();
+  meshcmd->add_option("--format", ma.format, "vtu (ParaView), msh (Gmsh 4.1) or inp (Abaqus/CalculiX)")->capture_default_str();
+  meshcmd->add_option("--out", ma.out, "mesh file to write (default: quality report only)");
+  meshcmd->add_option("--along", ma.along, "elements along each leaf")->capture_default_str();
+  meshcmd->add_option("--across", ma.across, "elements through the thickness (even)")->capture_default_str();
+  meshcmd->add_option("--grading", ma.grading, "grading β >= 1 toward the block corners")->capture_default_str();
+
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");
 
@@ -121,6 +130,7 @@ int main(int argc, char** argv) {
     if (cases->parsed()) return code(run_cases(ctx, cs));
     if (dataset->parsed()) return code(run_dataset(ctx));
     if (hinges->parsed()) return code(run_hinges(ctx, ha));
+    if (meshcmd->parsed()) return code(run_mesh(ctx, ma));
     if (leaf->parsed()) return code(run_leaf(ctx, la));
     if (verify->parsed()) return code(run_verify(ctx));
     (void)run;

@@ -3,7 +3,8 @@ add_library(flexgrip_mesh
   hinge_geometry.cpp
   tri_mesh.cpp
   strip_mesher.cpp
-  tfch_profile.cpp)
+  tfch_profile.cpp
+  mesh_io.cpp)
 add_library(flexgrip::mesh ALIAS flexgrip_mesh)
 target_include_directories(flexgrip_mesh PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_mesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL flexgrip::warnings)

@@ -181,6 +181,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"leaf_thick", "leaf --length 10mm --thickness 3mm", 3, "flexgrip: error: --thickness: 3 mm is not valid; a leaf must be thinner than a quarter of its length (2.5 mm)"},
         BadCall{"leaf_negative", "leaf --width -1mm", 3, "flexgrip: error: --width: -1 mm is not valid; must be > 0 mm"},
         BadCall{"leaf_moment_unit", "leaf --moment 2N", 3, "flexgrip: error: --moment: unit \"N\" is a force; expected a moment in N*m, N*mm, Nm, Nmm"},
+        BadCall{"mesh_format", "mesh --format stl", 3, "flexgrip: error: --format: \"stl\" is not valid; expected vtu, msh or inp"},
+        BadCall{"mesh_hinge", "mesh --hinge 0", 3, "flexgrip: error: --hinge: 0 is not valid; the study's hinges are 1,2,3,4,5,6,7"},
+        BadCall{"mesh_grading", "mesh --grading 0.5", 3, "flexgrip: error: --grading: 0.5 is not valid; expected 1 <= grading <= 10"},
         BadCall{"unknown_option", "control --frobnicate", 2, "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
         BadCall{"unknown_command", "frobnicate", 2, "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
     [](const ::testing::TestParamInfo<BadCall>& p) { return std::string(p.param.name); });
@@ -234,6 +237,19 @@ TEST(Cli, LeafJsonMatchesBeamTheoryAtSmallLoad) {
   EXPECT_NEAR(j.at("tip_rotation").get<double>() / (1e-3 * 0.05 * 0.05 / (2 * EI)), 1.0, 0.005);
 }
 
+TEST(Cli, MeshWritesTheRequestedFormat) {
+  const auto p = temp_path("h3.msh");
+  const auto r = run("--json mesh --hinge 3 --format msh --out " + p.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("elements"), 2 * 2 * 20 * 4);
+  std::ifstream f(p);
+  std::string first;
+  std::getline(f, first);
+  EXPECT_EQ(first, "$MeshFormat");
+  EXPECT_FALSE(fs::exists(p.string() + ".partial"));
+}
+
 TEST(Cli, VerifyPassesEveryCase) {
   const auto r = run("verify");
   EXPECT_EQ(r.code, 0) << r.out;
@@ -243,7 +259,7 @@ TEST(Cli, VerifyPassesEveryCase) {
 TEST(Cli, HelpListsEveryCommand) {
   const auto r = run("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* c : {"config", "sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "verify", "run"})
+  for (const char* c : {"config", "sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "mesh", "verify", "run"})
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
   for (const char* c : {"sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "verify", "run", "config"})
     EXPECT_EQ(run(std::string(c) + " --help").code, 0) << c;

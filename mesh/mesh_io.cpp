@@ -1,0 +1,105 @@
+#include "mesh/mesh_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+namespace flexgrip::mesh {
+
+namespace {
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+void data_array(std::ostringstream& o, const std::string& name, const Field& f) {
+  o << "        <DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"" << f.components
+    << "\" format=\"ascii\">\n          ";
+  for (std::size_t i = 0; i < f.values.size(); ++i) o << num(f.values[i]) << (i + 1 < f.values.size() ? " " : "");
+  o << "\n        </DataArray>\n";
+}
+}  // namespace
+
+std::string to_vtu(const TriMesh& m, const std::map<std::string, Field>& point_data,
+                   const std::map<std::string, Field>& cell_data) {
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+    << "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"" << m.node_count() << "\" NumberOfCells=\"" << m.element_count()
+    << "\">\n      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (int i = 0; i < m.node_count(); ++i) o << "          " << num(m.nodes(i, 0)) << " " << num(m.nodes(i, 1)) << " 0\n";
+  o << "        </DataArray>\n      </Points>\n      <Cells>\n"
+    << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (const auto& e : m.elements) {
+    o << "         ";
+    for (int n : e) o << " " << n;
+    o << "\n";
+  }
+  o << "        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         ";
+  for (int k = 1; k <= m.element_count(); ++k) o << " " << 6 * k;
+  o << "\n        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n         ";
+  for (int k = 0; k < m.element_count(); ++k) o << " 22";
+  o << "\n        </DataArray>\n      </Cells>\n      <PointData>\n";
+  for (const auto& [name, f] : point_data) data_array(o, name, f);
+  for (const auto& [name, set] : m.node_sets) {
+    Field f;
+    f.values.assign(static_cast<std::size_t>(m.node_count()), 0.0);
+    for (int n : set) f.values[static_cast<std::size_t>(n)] = 1.0;
+    data_array(o, "set:" + name, f);
+  }
+  o << "      </PointData>\n      <CellData>\n";
+  Field region;
+  for (int r : m.region) region.values.push_back(r);
+  data_array(o, "region", region);
+  Field thickness{1, m.thickness};
+  data_array(o, "thickness", thickness);
+  for (const auto& [name, f] : cell_data) data_array(o, name, f);
+  o << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  return o.str();
+}
+
+std::string to_msh(const TriMesh& m) {
+  std::ostringstream o;
+  const std::set<int> regions(m.region.begin(), m.region.end());
+  o << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  o << "$Nodes\n1 " << m.node_count() << " 1 " << m.node_count() << "\n2 1 0 " << m.node_count() << "\n";
+  for (int i = 1; i <= m.node_count(); ++i) o << i << "\n";
+  for (int i = 0; i < m.node_count(); ++i) o << num(m.nodes(i, 0)) << " " << num(m.nodes(i, 1)) << " 0\n";
+  o << "$EndNodes\n$Elements\n" << regions.size() << " " << m.element_count() << " 1 " << m.element_count() << "\n";
+  int tag = 1;
+  for (int r : regions) {
+    const auto count = std::count(m.region.begin(), m.region.end(), r);
+    o << "2 " << r << " 9 " << count << "\n";
+    for (std::size_t e = 0; e < m.elements.size(); ++e) {
+      if (m.region[e] != r) continue;
+      o << tag++;
+      for (int n : m.elements[e]) o << " " << n + 1;
+      o << "\n";
+    }
+  }
+  o << "$EndElements\n";
+  return o.str();
+}
+
+std::string to_inp(const TriMesh& m, bool plane_strain) {
+  std::ostringstream o;
+  o << "*HEADING\nflexgrip mesh: " << m.node_count() << " nodes, " << m.element_count() << " elements, SI units (m)\n*NODE\n";
+  for (int i = 0; i < m.node_count(); ++i) o << i + 1 << ", " << num(m.nodes(i, 0)) << ", " << num(m.nodes(i, 1)) << "\n";
+  o << "*ELEMENT, TYPE=" << (plane_strain ? "CPE6" : "CPS6") << ", ELSET=ALL\n";
+  for (std::size_t e = 0; e < m.elements.size(); ++e) {
+    o << e + 1;
+    for (int n : m.elements[e]) o << ", " << n + 1;
+    o << "\n";
+  }
+  for (const auto& [name, set] : m.node_sets) {
+    std::string upper;
+    for (char c : name) upper += c == '/' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    o << "*NSET, NSET=" << upper << "\n";
+    for (std::size_t k = 0; k < set.size(); ++k) o << set[k] + 1 << ((k + 1) % 16 == 0 || k + 1 == set.size() ? "\n" : ", ");
+  }
+  return o.str();
+}
+
+}  // namespace flexgrip::mesh

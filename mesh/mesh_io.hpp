@@ -1,0 +1,30 @@
+#pragma once
+/// @file Mesh export: VTK .vtu (ParaView), Gmsh .msh 4.1, Abaqus/CalculiX .inp.
+
+#include "mesh/tri_mesh.hpp"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace flexgrip::mesh {
+
+/// A field on nodes or cells: `components` values per entry, entry-major.
+struct Field {
+  int components = 1;
+  std::vector<double> values;
+};
+
+/// VTK XML unstructured grid (ASCII), quadratic triangles (VTK type 22), z = 0. Node sets are
+/// written as 0/1 point fields named "set:NAME".
+[[nodiscard]] std::string to_vtu(const TriMesh& mesh, const std::map<std::string, Field>& point_data = {},
+                                 const std::map<std::string, Field>& cell_data = {});
+
+/// Gmsh MSH 4.1 ASCII, element type 9 (6-node triangle), one entity per mesh region.
+[[nodiscard]] std::string to_msh(const TriMesh& mesh);
+
+/// Abaqus/CalculiX input: *NODE, *ELEMENT TYPE=CPS6 (or CPE6 for plane strain), one *NSET per
+/// node set (upper case, '/' replaced by '_'), 1-based ids.
+[[nodiscard]] std::string to_inp(const TriMesh& mesh, bool plane_strain = false);
+
+}  // namespace flexgrip::mesh

@@ -1,0 +1,86 @@
+#include "mesh/mesh_io.hpp"
+#include "mesh/strip_mesher.hpp"
+#include "mesh/tfch_profile.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <regex>
+#include <sstream>
+
+namespace fm = flexgrip::mesh;
+
+TEST(StripMesher, AreaNodeCountsAndSetsFollowTheGrid) {
+  const auto m = fm::mesh_strip(0.02, 0.001, Eigen::Vector2d(1.0, 2.0), 0.3, 0.005, 1, {10, 4});
+  // (n_x + 1)(n_y + 1) corners + mid-sides; 2 n_x n_y triangles
+  EXPECT_EQ(m.element_count(), 80);
+  EXPECT_EQ(m.node_count(), (2 * 10 + 1) * (2 * 4 + 1));
+  const auto q = fm::quality(m);
+  EXPECT_GT(q.min_area, 0.0);  // counter-clockwise, none degenerate
+  double area = 0.0;
+  for (const auto& e : m.elements) {
+    const Eigen::Vector2d a = m.nodes.row(e[1]) - m.nodes.row(e[0]), b = m.nodes.row(e[2]) - m.nodes.row(e[0]);
+    area += 0.5 * (a.x() * b.y() - a.y() * b.x());
+  }
+  EXPECT_NEAR(area, 0.02 * 0.001, 1e-15);
+  EXPECT_EQ(m.node_sets.at("root").size(), 9u);
+  EXPECT_EQ(m.node_sets.at("tip").size(), 9u);
+  EXPECT_EQ(m.node_sets.at("root_mid").size(), 1u);
+  EXPECT_NEAR(q.min_angle_deg, std::atan(0.25 / 2.0) * 180 / std::numbers::pi, 1e-6);  // cell 2 mm × 0.25 mm
+}
+
+TEST(StripMesher, GradingKeepsTheOutlineAndRefinesTheEnds) {
+  const auto m = fm::mesh_strip(0.02, 0.001, Eigen::Vector2d::Zero(), 0.0, 0.005, 1, {10, 4, 2.0});
+  double xmin = 1, xmax = -1, first = 1;
+  for (int i = 0; i < m.node_count(); ++i) {
+    xmin = std::min(xmin, m.nodes(i, 0));
+    xmax = std::max(xmax, m.nodes(i, 0));
+    if (m.nodes(i, 0) > -0.01 + 1e-12) first = std::min(first, m.nodes(i, 0) + 0.01);
+  }
+  EXPECT_NEAR(xmin, -0.01, 1e-15);
+  EXPECT_NEAR(xmax, 0.01, 1e-15);
+  // first corner spacing ½(2/10)² L = 0.4 mm, mid-side node at half of it
+  EXPECT_NEAR(first, 0.5 * 0.02 * 0.5 * 0.04, 1e-12);
+}
+
+TEST(TfchProfile, TwoSeparateStripsCrossingAtTheOrigin) {
+  const auto h = fm::thesis_hinges()[0];
+  const auto m = fm::mesh_tfch_profile(h, {20, 4});
+  EXPECT_EQ(m.element_count(), 2 * 2 * 20 * 4);
+  EXPECT_EQ(m.node_sets.at("fixed").size(), 2 * 9u);
+  for (int n : m.node_sets.at("fixed")) EXPECT_LT(m.nodes(n, 1), 0.0);
+  for (int n : m.node_sets.at("moving")) EXPECT_GT(m.nodes(n, 1), 0.0);
+  // each leaf carries half the hinge height out of plane
+  EXPECT_DOUBLE_EQ(m.thickness.front(), 0.5 * h.height);
+}
+
+TEST(MeshIo, ExportsCarryEveryNodeElementAndSet) {
+  const auto m = fm::mesh_tfch_profile(fm::thesis_hinges()[2], {8, 2});
+  const std::string vtu = fm::to_vtu(m, {{"displacement", {3, std::vector<double>(3 * static_cast<std::size_t>(m.node_count()), 0.0)}}});
+  EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(m.node_count()) + "\" NumberOfCells=\"" + std::to_string(m.element_count()) + "\""),
+            std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"set:fixed\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"displacement\" NumberOfComponents=\"3\""), std::string::npos);
+
+  const std::string msh = fm::to_msh(m);
+  EXPECT_EQ(msh.rfind("$MeshFormat\n4.1 0 8\n", 0), 0u);
+  EXPECT_NE(msh.find("$Nodes\n1 " + std::to_string(m.node_count()) + " 1 " + std::to_string(m.node_count())), std::string::npos);
+  EXPECT_NE(msh.find("2 1 9 " + std::to_string(m.element_count() / 2) + "\n"), std::string::npos);
+
+  const std::string inp = fm::to_inp(m);
+  std::istringstream in(inp);
+  int nodes = 0, elements = 0, fixed = 0;
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.rfind('*', 0) == 0) {
+      section = line;
+      continue;
+    }
+    if (section == "*NODE") ++nodes;
+    if (section.rfind("*ELEMENT, TYPE=CPS6", 0) == 0) ++elements;
+    if (section == "*NSET, NSET=FIXED") fixed += static_cast<int>(std::count(line.begin(), line.end(), ',')) + 1;
+  }
+  EXPECT_EQ(nodes, m.node_count());
+  EXPECT_EQ(elements, m.element_count());
+  EXPECT_EQ(fixed, static_cast<int>(m.node_sets.at("fixed").size()));
+}
