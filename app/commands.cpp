@@ -1,6 +1,7 @@
 #include "app/commands.hpp"
 
 #include "app/dataset_io.hpp"
+#include "app/fem_commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/table.hpp"
 #include "app/units.hpp"
@@ -307,15 +308,16 @@ blm::Posterior posterior_from(const Context& ctx, const std::vector<int>& ids,
   return blm::estimate_parameters(ctx.study.prior(), sm, z);
 }
 
-void write_files(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files) {
+
+}  // namespace
+
+void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files) {
   if (ctx.global.out_dir.empty()) return;
   OutputDir dir(ctx.global.out_dir);
   for (const auto& [name, content] : files) dir.write(name, content);
   dir.commit();
   progress(ctx, fmt::format("wrote {} file(s) to {}", files.size(), ctx.global.out_dir));
 }
-
-}  // namespace
 
 Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   Study study = load_study(g.study_path);
@@ -436,7 +438,7 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << report;
-  write_files(ctx, {{"sensors.md", report}, {"sensors.json", j.dump(2) + "\n"}, {"sensors.csv", all_subsets_csv(s.all)}});
+  write_outputs(ctx, {{"sensors.md", report}, {"sensors.json", j.dump(2) + "\n"}, {"sensors.csv", all_subsets_csv(s.all)}});
   return ExitCode::ok;
 }
 
@@ -462,7 +464,7 @@ ExitCode run_control(Context& ctx, const ControlArgs& a) {
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << text;
-  write_files(ctx, {{"control.md", text}, {"control.json", j.dump(2) + "\n"}});
+  write_outputs(ctx, {{"control.md", text}, {"control.json", j.dump(2) + "\n"}});
   return r.status == blm::ControlStatus::infeasible ? ExitCode::infeasible : ExitCode::ok;
 }
 
@@ -503,7 +505,7 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << o.str();
-  write_files(ctx, {{"estimate.md", o.str()}, {"estimate.json", j.dump(2) + "\n"}});
+  write_outputs(ctx, {{"estimate.md", o.str()}, {"estimate.json", j.dump(2) + "\n"}});
   return ExitCode::ok;
 }
 
@@ -581,7 +583,7 @@ ExitCode run_cases(Context& ctx, const CasesArgs& a) {
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << text;
-  write_files(ctx, {{"cases.md", text}, {"cases.json", j.dump(2) + "\n"}});
+  write_outputs(ctx, {{"cases.md", text}, {"cases.json", j.dump(2) + "\n"}});
   return ExitCode::ok;
 }
 
@@ -626,7 +628,7 @@ ExitCode run_dataset(Context& ctx) {
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << text;
-  write_files(ctx, {{"dataset.md", text}, {"dataset.json", j.dump(2) + "\n"}});
+  write_outputs(ctx, {{"dataset.md", text}, {"dataset.json", j.dump(2) + "\n"}});
   return ExitCode::ok;
 }
 
@@ -639,17 +641,21 @@ ExitCode run_study(Context& ctx) {
   progress(ctx, "control cases of thesis Table III with sensors " + id_list(best));
   const auto cases = blm::control_cases(ctx.model, ctx.study.prior(), ctx.study.sensors, best, opt);
   const auto& e = cases.shaped_with_sensors;
+  progress(ctx, "hinge stiffness table, 2-D nonlinear FEM");
+  const HingeTable hinges = hinge_table(ctx, HingesArgs{});
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::ostringstream report;
   report << "# flexgrip study: " << ctx.study.name << "\n\n"
          << fmt::format("Study {}, dataset {}, {} sensor candidates, {}.\n"
-                        "Stages run: sensor selection, control law (BLM layer). Hinge FEM, creep and the\n"
-                        "PRBM-regenerated BLM join this report as they are built.\n\n",
+                        "Stages run: hinge stiffness (2-D nonlinear FEM), sensor selection, control law (on the\n"
+                        "thesis's BLM matrices). The 3-D hinge model, creep and the PRBM-regenerated BLM join this\n"
+                        "report as they are built.\n\n",
                         ctx.study.source, ctx.model.name, ctx.study.sensors.size(), confidence_text(ctx.study));
   report << "## Control with the best sensors\n\n" << control_text(e.control_y, ctx.study, best) << "\n"
          << control_text(e.control_x, ctx.study, best) << "\n";
-  report << cases_report(ctx, cases, best) << "\n" << sensor_report(ctx, s, 20, ctx.study.monte_carlo_samples > 0);
+  report << cases_report(ctx, cases, best) << "\n" << sensor_report(ctx, s, 20, ctx.study.monte_carlo_samples > 0)
+         << "\n" << hinges.markdown;
   report << fmt::format("\n_Computed in {:.2f} s._\n", dt);
 
   json summary;
@@ -659,12 +665,15 @@ ExitCode run_study(Context& ctx) {
   summary["control_y"] = control_json(e.control_y, ctx.study);
   summary["control_x"] = control_json(e.control_x, ctx.study);
   summary["seconds"] = dt;
-  write_files(ctx, {{"report.md", report.str()},
+  write_outputs(ctx, {{"report.md", report.str()},
                     {"summary.json", summary.dump(2) + "\n"},
                     {"sensors.json", sensor_json(ctx, s).dump(2) + "\n"},
                     {"sensors.csv", all_subsets_csv(s.all)},
                     {"cases.json", cases_json(ctx, cases).dump(2) + "\n"},
-                    {"dataset.json", dataset_to_json(ctx.model).dump(2) + "\n"}});
+                    {"dataset.json", dataset_to_json(ctx.model).dump(2) + "\n"},
+                    {"hinges.md", hinges.markdown},
+                    {"hinges.json", hinges.json},
+                    {"hinge_curves.csv", hinges.curves_csv}});
   if (ctx.global.json) {
     ctx.out << summary.dump(2) << "\n";
   } else {

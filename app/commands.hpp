@@ -41,6 +41,9 @@ struct Context {
 [[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text,
                                                                  const Study& study);
 
+/// Writes files into --out (atomically, through OutputDir) when --out was given.
+void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files);
+
 struct SensorsArgs {
   std::optional<std::string> sensors;  ///< one subset instead of all
   std::optional<int> max_size, samples, greedy, top;

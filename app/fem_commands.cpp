@@ -1,6 +1,5 @@
 #include "app/fem_commands.hpp"
 
-#include "app/output_dir.hpp"
 #include "app/table.hpp"
 #include "app/units.hpp"
 #include "fem/hinge_analysis.hpp"
@@ -57,12 +56,6 @@ void require_mesh(int along, int across) {
     throw std::invalid_argument("--across: " + std::to_string(across) + " is not valid; expected an even number 2..64");
 }
 
-void write_files(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files) {
-  if (ctx.global.out_dir.empty()) return;
-  OutputDir dir(ctx.global.out_dir);
-  for (const auto& [name, content] : files) dir.write(name, content);
-  dir.commit();
-}
 
 const mesh::HingeGeometry& find_hinge(const Study& s, int id) {
   for (const auto& h : s.hinges)
@@ -108,7 +101,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   return ExitCode::ok;
 }
 
-ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
+HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   if (a.model == "3d")
     throw std::invalid_argument("--model: \"3d\" is not available yet (the 3-D T10 model is under way); use 2d");
   if (a.model != "2d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d");
@@ -227,13 +220,19 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
     j["hinges"].push_back(h);
   }
   j["seconds"] = seconds;
-  if (ctx.global.json)
-    ctx.out << j.dump(2) << "\n";
-  else
-    ctx.out << md.str();
-  write_files(ctx, {{"hinges.md", md.str()}, {"hinges.json", j.dump(2) + "\n"}, {"hinge_curves.csv", curves.csv()}});
-  const bool all = std::all_of(results.begin(), results.end(), [](const auto& r) { return r.status == fem::SolveStatus::converged; });
-  return all ? ExitCode::ok : ExitCode::no_convergence;
+  HingeTable out;
+  out.markdown = md.str();
+  out.json = j.dump(2) + "\n";
+  out.curves_csv = curves.csv();
+  out.converged = std::all_of(results.begin(), results.end(), [](const auto& r) { return r.status == fem::SolveStatus::converged; });
+  return out;
+}
+
+ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
+  const HingeTable t = hinge_table(ctx, a);
+  ctx.out << (ctx.global.json ? t.json : t.markdown);
+  write_outputs(ctx, {{"hinges.md", t.markdown}, {"hinges.json", t.json}, {"hinge_curves.csv", t.curves_csv}});
+  return t.converged ? ExitCode::ok : ExitCode::no_convergence;
 }
 
 ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
@@ -290,7 +289,7 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << o2.str();
-  write_files(ctx, {{"leaf.json", j.dump(2) + "\n"}, {"leaf.md", o2.str()}});
+  write_outputs(ctx, {{"leaf.json", j.dump(2) + "\n"}, {"leaf.md", o2.str()}});
   return ExitCode::ok;
 }
 

@@ -40,6 +40,15 @@ struct MeshArgs {
   double grading = 1.0;
 };
 
+/// The hinge table of a study as Markdown, JSON and CSV curves (used by `hinges` and `run`).
+struct HingeTable {
+  std::string markdown;
+  std::string json;
+  std::string curves_csv;
+  bool converged = true;
+};
+[[nodiscard]] HingeTable hinge_table(const Context& ctx, const HingesArgs& a);
+
 [[nodiscard]] ExitCode run_mesh(Context& ctx, const MeshArgs& a);
 [[nodiscard]] ExitCode run_hinges(Context& ctx, const HingesArgs& a);
 [[nodiscard]] ExitCode run_leaf(Context& ctx, const LeafArgs& a);
