@@ -1,5 +1,6 @@
 #include "mesh/strip_mesher.hpp"
 
+#include "mesh/grid_triangulation.hpp"
 #include "mesh/input_error.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -20,37 +21,47 @@ using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_
 using Point = Kernel::Point_2;
 }  // namespace
 
-TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, double angle,
-                   double out_of_plane, int region, const StripMeshOptions& o) {
+GridTriangulation triangulate_grid(const std::vector<double>& s, const std::vector<double>& n) {
+  Cdt cdt;
+  GridTriangulation g;
+  for (std::size_t j = 0; j < n.size(); ++j)
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      auto v = cdt.insert(Point(s[i], n[j]));
+      v->info() = static_cast<int>(g.points.size());
+      g.points.emplace_back(s[i], n[j]);
+    }
+  const Point corner[4] = {Point(s.front(), n.front()), Point(s.back(), n.front()), Point(s.back(), n.back()),
+                           Point(s.front(), n.back())};
+  for (int k = 0; k < 4; ++k) cdt.insert_constraint(corner[k], corner[(k + 1) % 4]);
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
+    if (a < 0 || b < 0 || c < 0) continue;  // a vertex CGAL added (none for a convex outline)
+    g.triangles.push_back({a, b, c});
+  }
+  return g;
+}
+
+std::vector<double> graded_coordinates(double lo, double hi, int divisions, double beta) {
+  if (!(beta >= 1.0) || beta > 10.0) throw InputError("mesh.grading", std::to_string(beta), "expected 1 <= grading <= 10");
+  std::vector<double> x;
+  for (int i = 0; i <= divisions; ++i) {
+    const double xi = static_cast<double>(i) / divisions;
+    const double g = xi <= 0.5 ? 0.5 * std::pow(2.0 * xi, beta) : 1.0 - 0.5 * std::pow(2.0 * (1.0 - xi), beta);
+    x.push_back(lo + (hi - lo) * g);
+  }
+  return x;
+}
+
+TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, double angle, double out_of_plane,
+                   int region, const StripMeshOptions& o) {
   if (o.divisions_along < 1 || o.divisions_across < 1)
     throw InputError("mesh.divisions", std::to_string(o.divisions_along) + "x" + std::to_string(o.divisions_across),
                      "need at least one element along and across");
   if (!(length > 0.0) || !(width > 0.0)) throw InputError("strip size", millimetres(length), "must be > 0 mm");
-  const int nx = o.divisions_along, ny = o.divisions_across;
-  if (!(o.grading >= 1.0) || o.grading > 10.0)
-    throw InputError("mesh.grading", std::to_string(o.grading), "expected 1 <= grading <= 10");
-  const double beta = o.grading;
-  auto graded = [beta](double xi) {
-    return xi <= 0.5 ? 0.5 * std::pow(2.0 * xi, beta) : 1.0 - 0.5 * std::pow(2.0 * (1.0 - xi), beta);
-  };
-  // corner grid in the strip's own coordinates (s along, n across), triangulated by CGAL with the
-  // outline as constraints
-  Cdt cdt;
-  std::vector<Eigen::Vector2d> local;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) {
-      const double s = length * (graded(static_cast<double>(i) / nx) - 0.5);
-      const double n = width * (graded(static_cast<double>(j) / ny) - 0.5);
-      auto v = cdt.insert(Point(s, n));
-      v->info() = static_cast<int>(local.size());
-      local.emplace_back(s, n);
-    }
-  const Point corner[4] = {Point(-0.5 * length, -0.5 * width), Point(0.5 * length, -0.5 * width),
-                           Point(0.5 * length, 0.5 * width), Point(-0.5 * length, 0.5 * width)};
-  for (int k = 0; k < 4; ++k) cdt.insert_constraint(corner[k], corner[(k + 1) % 4]);
-
+  const GridTriangulation g = triangulate_grid(graded_coordinates(-0.5 * length, 0.5 * length, o.divisions_along, o.grading),
+                                               graded_coordinates(-0.5 * width, 0.5 * width, o.divisions_across, o.grading));
   TriMesh m;
-  std::vector<Eigen::Vector2d> pts = local;
+  std::vector<Eigen::Vector2d> pts = g.points;
   std::map<std::pair<int, int>, int> midside;
   auto mid = [&](int a, int b) {
     const auto key = std::minmax(a, b);
@@ -61,11 +72,7 @@ TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, d
     midside[key] = id;
     return id;
   };
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
-    if (a < 0 || b < 0 || c < 0) continue;  // a vertex CGAL added (none for a convex outline)
-    m.elements.push_back({a, b, c, mid(a, b), mid(b, c), mid(c, a)});
-  }
+  for (const auto& t : g.triangles) m.elements.push_back({t[0], t[1], t[2], mid(t[0], t[1]), mid(t[1], t[2]), mid(t[2], t[0])});
   const double ca = std::cos(angle), sa = std::sin(angle);
   m.nodes.resize(static_cast<Eigen::Index>(pts.size()), 2);
   const double tol = 1e-9 * length;

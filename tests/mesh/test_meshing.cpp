@@ -6,6 +6,7 @@
 
 #include <numbers>
 #include <regex>
+#include <set>
 #include <sstream>
 
 namespace fm = flexgrip::mesh;
@@ -83,4 +84,41 @@ TEST(MeshIo, ExportsCarryEveryNodeElementAndSet) {
   EXPECT_EQ(nodes, m.node_count());
   EXPECT_EQ(elements, m.element_count());
   EXPECT_EQ(fixed, static_cast<int>(m.node_sets.at("fixed").size()));
+}
+
+#include "mesh/tet_mesh.hpp"
+
+TEST(PlateMesher, ExtrudedTetrahedraFillThePlateConsistently) {
+  fm::PlateFrame f;
+  f.centre = Eigen::Vector3d(0.01, 0.0, 0.0);
+  const auto m = fm::mesh_plate(0.02, -0.002, 0.002, 0.001, f, 1, {8, 4, 2});
+  // 2·n_s·n_w triangles × layers × 3 tetrahedra
+  EXPECT_EQ(m.element_count(), 2 * 8 * 4 * 2 * 3);
+  const auto q = fm::quality(m);
+  EXPECT_GT(q.min_volume, 0.0);
+  double volume = 0.0;
+  for (const auto& e : m.elements) {
+    Eigen::Vector3d p[4];
+    for (int k = 0; k < 4; ++k) p[k] = m.nodes.row(e[static_cast<std::size_t>(k)]).transpose();
+    volume += (p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0]) / 6.0;
+  }
+  EXPECT_NEAR(volume, 0.02 * 0.004 * 0.001, 1e-16);
+  // a conforming T10 mesh: every element face is shared by at most two elements and every
+  // mid-edge node is shared by all elements around its edge, so the node count is exactly the
+  // corner grid plus one node per distinct edge
+  const int corners = 9 * 5 * 3;
+  std::set<std::pair<int, int>> edges;
+  for (const auto& e : m.elements)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) edges.insert(std::minmax(e[static_cast<std::size_t>(a)], e[static_cast<std::size_t>(b)]));
+  EXPECT_EQ(m.node_count(), corners + static_cast<int>(edges.size()));
+  std::map<std::array<int, 3>, int> faces;
+  for (const auto& e : m.elements)
+    for (const auto& fc : {std::array<int, 3>{e[0], e[1], e[2]}, {e[0], e[1], e[3]}, {e[0], e[2], e[3]}, {e[1], e[2], e[3]}}) {
+      auto s = fc;
+      std::sort(s.begin(), s.end());
+      ++faces[s];
+    }
+  for (const auto& [face, count] : faces) EXPECT_LE(count, 2);
+  EXPECT_EQ(m.node_sets.at("root_centre").size(), 1u);
 }

@@ -1,0 +1,22 @@
+#pragma once
+/// @file CGAL constrained Delaunay triangulation of a rectangular grid of points (internal to
+/// mesh/): the planform of strips and plates.
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+namespace flexgrip::mesh {
+
+struct GridTriangulation {
+  std::vector<Eigen::Vector2d> points;         ///< grid points, index = j·(n_s) + i
+  std::vector<std::array<int, 3>> triangles;   ///< counter-clockwise
+};
+
+/// Triangulates the points (s_i, n_j) with the rectangle's outline as constraints.
+[[nodiscard]] GridTriangulation triangulate_grid(const std::vector<double>& s, const std::vector<double>& n);
+
+/// Grid coordinates on [lo, hi] in `divisions` intervals with radical grading β toward both ends.
+[[nodiscard]] std::vector<double> graded_coordinates(double lo, double hi, int divisions, double grading);
+
+}  // namespace flexgrip::mesh
