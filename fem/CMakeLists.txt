@@ -4,7 +4,8 @@ add_library(flexgrip_fem
   material/st_venant_kirchhoff.cpp
   material/plane_law.cpp
   element/tri6.cpp
-  plane_hyperelastic.cpp
+  hyperelastic_body.cpp
+  element/tet10.cpp
   plane_problem.cpp
   newton_solver.cpp
   leaf_spring.cpp

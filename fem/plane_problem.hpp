@@ -8,7 +8,7 @@
 /// followed by the free master DOFs.
 
 #include "fem/nonlinear_problem.hpp"
-#include "fem/plane_hyperelastic.hpp"
+#include "fem/hyperelastic_body.hpp"
 
 #include <array>
 #include <optional>

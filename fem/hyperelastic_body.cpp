@@ -1,0 +1,161 @@
+#include "fem/hyperelastic_body.hpp"
+
+#include "fem/element/tet10.hpp"
+#include "fem/element/tri6.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace flexgrip::fem {
+
+namespace {
+
+/// Reference gradients and weights of the element's quadrature rule.
+template <int Dim>
+struct Rule;
+template <>
+struct Rule<2> {
+  static void each(const auto& f) {
+    for (const auto& q : tri6::quadrature()) f(tri6::shape_gradient(q.xi, q.eta), q.weight);
+  }
+};
+template <>
+struct Rule<3> {
+  static void each(const auto& f) {
+    for (const auto& q : tet10::quadrature()) f(tet10::shape_gradient(q.xi, q.eta, q.zeta), q.weight);
+  }
+};
+
+double thickness_of(const mesh::TriMesh& m, std::size_t e) { return m.thickness[e]; }
+double thickness_of(const mesh::TetMesh&, std::size_t) { return 1.0; }
+
+}  // namespace
+
+template <int Dim>
+HyperelasticBody<Dim>::HyperelasticBody(const Mesh& mesh, std::shared_ptr<const MaterialLaw> law, PlaneMode mode)
+    : node_count_(mesh.node_count()), elements_(mesh.elements), law_(std::move(law)), mode_(mode) {
+  qps_.resize(elements_.size());
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    Eigen::Matrix<double, nodes_per_element, Dim> X;
+    for (int a = 0; a < nodes_per_element; ++a) X.row(a) = mesh.nodes.row(elements_[e][static_cast<std::size_t>(a)]);
+    std::size_t q = 0;
+    Rule<Dim>::each([&](const auto& dN, double w) {
+      const Matrix J = X.transpose() * dN;  // ∂X/∂ξ
+      const double det = J.determinant();
+      if (!(det > 0.0))
+        throw std::invalid_argument("mesh: element " + std::to_string(e) +
+                                    " is not valid; it is inverted or degenerate (det J <= 0)");
+      qps_[e][q].grad = dN * J.inverse();
+      qps_[e][q].weight = w * det * thickness_of(mesh, e);
+      ++q;
+    });
+  }
+}
+
+template <int Dim>
+typename HyperelasticBody<Dim>::Response HyperelasticBody<Dim>::respond(const Matrix& F, Order order) const {
+  Response r;
+  if constexpr (Dim == 2) {
+    const PlaneResponse p = evaluate_plane(*law_, mode_, F, order);
+    r.energy = p.energy;
+    r.P = p.first_piola;
+    r.A = p.tangent;
+  } else {
+    const MaterialResponse m = law_->evaluate(F, order);
+    r.energy = m.energy;
+    r.P = m.first_piola;
+    r.A = m.tangent;
+  }
+  return r;
+}
+
+template <int Dim>
+template <class Visit>
+void HyperelasticBody<Dim>::for_each_qp(const Eigen::VectorXd& u, Visit&& visit) const {
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    Eigen::Matrix<double, nodes_per_element, Dim> ue;
+    for (int a = 0; a < nodes_per_element; ++a)
+      ue.row(a) = u.template segment<Dim>(Dim * elements_[e][static_cast<std::size_t>(a)]).transpose();
+    for (const Qp& q : qps_[e]) visit(e, q, Matrix(Matrix::Identity() + ue.transpose() * q.grad));
+  }
+}
+
+template <int Dim>
+double HyperelasticBody<Dim>::energy(const Eigen::VectorXd& u) const {
+  double w = 0.0;
+  for_each_qp(u, [&](std::size_t, const Qp& q, const Matrix& F) {
+    if (!(F.determinant() > 0.0)) {
+      w = std::numeric_limits<double>::infinity();
+      return;
+    }
+    w += respond(F, Order::energy).energy * q.weight;
+  });
+  return w;
+}
+
+template <int Dim>
+void HyperelasticBody<Dim>::internal_force(const Eigen::VectorXd& u, Eigen::VectorXd& f) const {
+  f.setZero(dof_count());
+  for_each_qp(u, [&](std::size_t e, const Qp& q, const Matrix& F) {
+    const Matrix P = respond(F, Order::stress).P;
+    const Eigen::Matrix<double, nodes_per_element, Dim> fe = q.grad * P.transpose() * q.weight;  // f_a,i = P_iJ ∂N_a/∂X_J
+    for (int a = 0; a < nodes_per_element; ++a)
+      f.template segment<Dim>(Dim * elements_[e][static_cast<std::size_t>(a)]) += fe.row(a).transpose();
+  });
+}
+
+template <int Dim>
+void HyperelasticBody<Dim>::element_matrix(std::size_t e, const Eigen::VectorXd& u, ElementMatrix& ke, ElementVector& fe) const {
+  Eigen::Matrix<double, nodes_per_element, Dim> ue;
+  for (int a = 0; a < nodes_per_element; ++a)
+    ue.row(a) = u.template segment<Dim>(Dim * elements_[e][static_cast<std::size_t>(a)]).transpose();
+  ke.setZero();
+  fe.setZero();
+  for (const Qp& q : qps_[e]) {
+    const Matrix F = Matrix::Identity() + ue.transpose() * q.grad;
+    const Response r = respond(F, Order::tangent);
+    // B(Dim·i+J, Dim·a+k) = ∂F_iJ/∂u_ak = δ_ik ∂N_a/∂X_J;  f = Bᵀ P,  K = Bᵀ A B
+    Eigen::Matrix<double, Dim * Dim, element_dofs> B = Eigen::Matrix<double, Dim * Dim, element_dofs>::Zero();
+    for (int a = 0; a < nodes_per_element; ++a)
+      for (int i = 0; i < Dim; ++i)
+        for (int J = 0; J < Dim; ++J) B(Dim * i + J, Dim * a + i) = q.grad(a, J);
+    Eigen::Matrix<double, Dim * Dim, 1> P;
+    for (int i = 0; i < Dim; ++i)
+      for (int J = 0; J < Dim; ++J) P(Dim * i + J) = r.P(i, J);
+    fe.noalias() += B.transpose() * (P * q.weight);
+    ke.noalias() += B.transpose() * (r.A * q.weight) * B;
+  }
+}
+
+template <int Dim>
+std::vector<ElementState> HyperelasticBody<Dim>::element_states(const Eigen::VectorXd& u) const {
+  std::vector<ElementState> out(elements_.size());
+  for_each_qp(u, [&](std::size_t e, const Qp&, const Matrix& F) {
+    Eigen::Matrix3d F3, P3 = Eigen::Matrix3d::Zero();
+    if constexpr (Dim == 2) {
+      const PlaneResponse r = evaluate_plane(*law_, mode_, F, Order::stress);
+      F3 = embed(F, r.stretch_33);
+      P3.topLeftCorner<2, 2>() = r.first_piola;
+      if (mode_ == PlaneMode::plane_strain) P3(2, 2) = law_->evaluate(F3, Order::stress).first_piola(2, 2);
+    } else {
+      F3 = F;
+      P3 = law_->evaluate(F3, Order::stress).first_piola;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> c(F3.transpose() * F3, Eigen::EigenvaluesOnly);
+    const double strain = std::sqrt(c.eigenvalues().maxCoeff()) - 1.0;
+    const Eigen::Matrix3d s = P3 * F3.transpose() / F3.determinant();  // Cauchy
+    const Eigen::Matrix3d dev = s - s.trace() / 3.0 * Eigen::Matrix3d::Identity();
+    const double vm = std::sqrt(1.5 * (dev.array() * dev.array()).sum());
+    out[e].max_principal_strain = std::max(out[e].max_principal_strain, strain);
+    out[e].von_mises = std::max(out[e].von_mises, vm);
+  });
+  return out;
+}
+
+template class HyperelasticBody<2>;
+template class HyperelasticBody<3>;
+
+}  // namespace flexgrip::fem
