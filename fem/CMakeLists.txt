@@ -6,7 +6,7 @@ add_library(flexgrip_fem
   element/tri6.cpp
   hyperelastic_body.cpp
   element/tet10.cpp
-  plane_problem.cpp
+  rigid_block_problem.cpp
   newton_solver.cpp
   leaf_spring.cpp
   hinge_analysis.cpp)

@@ -1,6 +1,6 @@
 #include "fem/hinge_analysis.hpp"
 
-#include "fem/plane_problem.hpp"
+#include "fem/rigid_block_problem.hpp"
 #include "mesh/tfch_profile.hpp"
 
 #include <Eigen/LU>

@@ -1,6 +1,6 @@
 #include "fem/leaf_spring.hpp"
 
-#include "fem/plane_problem.hpp"
+#include "fem/rigid_block_problem.hpp"
 
 #include <algorithm>
 

@@ -2,7 +2,8 @@
 // DOFs and a free rigid block (the rotation's second-derivative term included).
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/st_venant_kirchhoff.hpp"
-#include "fem/plane_problem.hpp"
+#include "fem/rigid_block_problem.hpp"
+#include "mesh/tet_mesh.hpp"
 #include "mesh/strip_mesher.hpp"
 
 #include <gtest/gtest.h>
@@ -90,4 +91,71 @@ TEST(PlaneProblem, RigidMotionsCostNoEnergy) {
   Eigen::VectorXd f;
   s.body->internal_force(u, f);
   EXPECT_LT(f.norm(), 1e-6);
+}
+
+#include "mesh/tet_mesh.hpp"
+
+TEST(SolidProblem, T10WithAFreeRigidBlockMatchesFiniteDifferences) {
+  // a twisted, bent plate with a block of six free DOFs: every rotation-angle derivative checked
+  fm::PlateFrame frame;
+  frame.centre = Eigen::Vector3d(0.01, 0.0, 0.0);
+  const auto mesh = fm::mesh_plate(0.02, -0.003, 0.003, 0.001, frame, 1, {4, 2, 2});
+  const ff::SolidHyperelastic body(mesh, std::make_shared<ff::NeoHookean>(ff::lame_parameters(1e9, 0.4)));
+  ff::SolidBoundary bc;
+  for (int n : mesh.node_sets.at("root"))
+    for (int c = 0; c < 3; ++c) bc.clamped.emplace_back(n, c);
+  ff::RigidBlock3D tip;
+  tip.reference = Eigen::Vector3d(0.021, 0.001, -0.0005);
+  tip.nodes = mesh.node_sets.at("tip");
+  tip.load = {0.5, -1.0, 0.2, 0.01, -0.02, 0.005};
+  bc.blocks.push_back(tip);
+  const ff::SolidProblem p(body, mesh, bc);
+  std::mt19937 gen(9);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd q(p.size());
+  for (int i = 0; i < q.size(); ++i) q(i) = 2e-6 * n01(gen);
+  q.tail<3>() << 0.03, -0.02, 0.05;  // block angles a, b, c
+  Eigen::VectorXd g;
+  double scale;
+  p.gradient(q, 0.7, g, scale);
+  ff::SparseMatrix H;
+  p.hessian(q, 0.7, H);
+  const Eigen::MatrixXd Hd(H);
+  for (int i = 0; i < q.size(); ++i) {
+    const double h = i >= q.size() - 3 ? 1e-7 : 1e-9;
+    Eigen::VectorXd qp = q, qm = q;
+    qp(i) += h;
+    qm(i) -= h;
+    EXPECT_NEAR((p.energy(qp, 0.7) - p.energy(qm, 0.7)) / (2 * h), g(i), 1e-5 * g.cwiseAbs().maxCoeff()) << "gradient " << i;
+    Eigen::VectorXd gp, gm;
+    p.gradient(qp, 0.7, gp, scale);
+    p.gradient(qm, 0.7, gm, scale);
+    EXPECT_LT(((gp - gm) / (2 * h) - Hd.col(i)).cwiseAbs().maxCoeff(), 1e-5 * Hd.cwiseAbs().maxCoeff()) << "tangent column " << i;
+  }
+  EXPECT_LT((Hd - Hd.transpose()).cwiseAbs().maxCoeff(), 1e-9 * Hd.cwiseAbs().maxCoeff());
+}
+
+TEST(SolidProblem, PatchTestLinearFieldGivesUniformStress) {
+  // prescribe u = G X on every boundary node of a plate: interior nodes settle where F = I + G
+  fm::PlateFrame frame;
+  const auto mesh = fm::mesh_plate(0.02, -0.003, 0.003, 0.002, frame, 1, {4, 2, 2});
+  const ff::SolidHyperelastic body(mesh, std::make_shared<ff::StVenantKirchhoff>(ff::lame_parameters(1e9, 0.3)));
+  Eigen::Matrix3d G;
+  G << 1e-3, 2e-4, 0, -1e-4, 5e-4, 3e-4, 0, 1e-4, -2e-4;
+  Eigen::VectorXd u(body.dof_count());
+  for (int i = 0; i < mesh.node_count(); ++i) u.segment<3>(3 * i) = G * mesh.nodes.row(i).transpose();
+  // the internal force of a uniform state vanishes at every interior node
+  Eigen::VectorXd f;
+  body.internal_force(u, f);
+  const double tol = 1e-9 * f.cwiseAbs().maxCoeff();
+  int interior = 0;
+  for (int i = 0; i < mesh.node_count(); ++i) {
+    const Eigen::Vector3d X = mesh.nodes.row(i).transpose();
+    const bool boundary = std::abs(std::abs(X.x()) - 0.01) < 1e-12 || std::abs(std::abs(X.y()) - 0.001) < 1e-12 ||
+                          std::abs(std::abs(X.z()) - 0.003) < 1e-12;
+    if (boundary) continue;
+    ++interior;
+    EXPECT_LT(f.segment<3>(3 * i).cwiseAbs().maxCoeff(), tol) << "node " << i;
+  }
+  EXPECT_GT(interior, 0);
 }

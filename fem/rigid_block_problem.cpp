@@ -1,0 +1,344 @@
+#include "fem/rigid_block_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace flexgrip::fem {
+
+namespace {
+
+/// Rotation of a block and its derivatives in the block's angle DOFs.
+template <int Dim>
+struct Rotation;
+
+template <>
+struct Rotation<2> {
+  static constexpr int count = 1;
+  using Angles = Eigen::Matrix<double, 1, 1>;
+  /// ∂^n R/∂θ^n
+  static Eigen::Matrix2d derivative(const Angles& a, int n) {
+    const double t = a(0) + n * 0.5 * std::numbers::pi;  // each derivative advances the angle by π/2
+    Eigen::Matrix2d R;
+    R << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);
+    return R;
+  }
+  static Eigen::Matrix2d R(const Angles& a) { return derivative(a, 0); }
+  static Eigen::Matrix2d dR(const Angles& a, int) { return derivative(a, 1); }
+  static Eigen::Matrix2d d2R(const Angles& a, int, int) { return derivative(a, 2); }
+};
+
+template <>
+struct Rotation<3> {
+  static constexpr int count = 3;
+  using Angles = Eigen::Vector3d;
+  /// n-th derivative of the elementary rotation about `axis` (0 x, 1 y, 2 z) by `t`
+  static Eigen::Matrix3d elementary(int axis, double t, int n) {
+    const double s = t + n * 0.5 * std::numbers::pi;  // d/dt (cos t, sin t) = (cos, sin)(t + π/2)
+    const double c = std::cos(s), si = std::sin(s);
+    Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
+    const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+    E(i, i) = c;
+    E(i, j) = -si;
+    E(j, i) = si;
+    E(j, j) = c;
+    if (n == 0) E(axis, axis) = 1.0;
+    return E;
+  }
+  /// R = R_z(c) R_y(b) R_x(a) differentiated n_a, n_b, n_c times
+  static Eigen::Matrix3d derivative(const Angles& a, int na, int nb, int nc) {
+    return elementary(2, a(2), nc) * elementary(1, a(1), nb) * elementary(0, a(0), na);
+  }
+  static Eigen::Matrix3d R(const Angles& a) { return derivative(a, 0, 0, 0); }
+  static Eigen::Matrix3d dR(const Angles& a, int k) { return derivative(a, k == 0, k == 1, k == 2); }
+  static Eigen::Matrix3d d2R(const Angles& a, int k, int l) {
+    return derivative(a, (k == 0) + (l == 0), (k == 1) + (l == 1), (k == 2) + (l == 2));
+  }
+};
+
+template <int Dim>
+typename Rotation<Dim>::Angles angles_of(const Eigen::Matrix<double, block_dofs<Dim>, 1>& v) {
+  return v.template tail<Rotation<Dim>::count>();
+}
+
+}  // namespace
+
+template <int Dim>
+RigidBlockProblem<Dim>::RigidBlockProblem(const Body& body, const Mesh& mesh, Boundary<Dim> boundary)
+    : body_(body), X_(mesh.nodes), boundary_(std::move(boundary)) {
+  build_map();
+}
+
+template <int Dim>
+void RigidBlockProblem<Dim>::set_block(int b, const RigidBlock<Dim>& block) {
+  boundary_.blocks[static_cast<std::size_t>(b)] = block;
+  build_map();
+  slot_.clear();  // the set of unknowns may have changed
+}
+
+template <int Dim>
+void RigidBlockProblem<Dim>::build_map() {
+  const int n = static_cast<int>(X_.rows());
+  constexpr int free_dof = -3;
+  node_dof_.assign(static_cast<std::size_t>(Dim * n), free_dof);
+  slave_block_.assign(static_cast<std::size_t>(n), -1);
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
+    for (int s : boundary_.blocks[b].nodes) {
+      if (slave_block_[static_cast<std::size_t>(s)] >= 0)
+        throw std::invalid_argument("boundary: node " + std::to_string(s) + " is not valid; it belongs to two rigid blocks");
+      slave_block_[static_cast<std::size_t>(s)] = static_cast<int>(b);
+      for (int c = 0; c < Dim; ++c) node_dof_[static_cast<std::size_t>(Dim * s + c)] = -2;
+    }
+  for (const auto& [node, comp] : boundary_.clamped) {
+    if (slave_block_[static_cast<std::size_t>(node)] >= 0)
+      throw std::invalid_argument("boundary: node " + std::to_string(node) + " is not valid; it is clamped and on a rigid block");
+    node_dof_[static_cast<std::size_t>(Dim * node + comp)] = -1;
+  }
+  unknowns_ = 0;
+  for (int& d : node_dof_)
+    if (d == free_dof) d = unknowns_++;
+  block_dof_.assign(boundary_.blocks.size(), {});
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
+    for (int k = 0; k < nb; ++k)
+      block_dof_[b][static_cast<std::size_t>(k)] = boundary_.blocks[b].prescribed[static_cast<std::size_t>(k)] ? -1 : unknowns_++;
+}
+
+template <int Dim>
+typename RigidBlockProblem<Dim>::BlockVector RigidBlockProblem<Dim>::block_values(int b, const Eigen::VectorXd& q,
+                                                                                  double load) const {
+  BlockVector d;
+  const auto& blk = boundary_.blocks[static_cast<std::size_t>(b)];
+  for (int k = 0; k < nb; ++k) {
+    const int idx = block_dof_[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)];
+    d(k) = idx >= 0 ? q(idx) : load * *blk.prescribed[static_cast<std::size_t>(k)];
+  }
+  return d;
+}
+
+template <int Dim>
+Eigen::VectorXd RigidBlockProblem<Dim>::displacements(const Eigen::VectorXd& q, double load) const {
+  const int n = static_cast<int>(X_.rows());
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(Dim * n);
+  std::vector<BlockVector> bv;
+  std::vector<Eigen::Matrix<double, Dim, Dim>> R;
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b) {
+    bv.push_back(block_values(static_cast<int>(b), q, load));
+    R.push_back(Rotation<Dim>::R(angles_of<Dim>(bv.back())));
+  }
+  for (int i = 0; i < n; ++i) {
+    const int b = slave_block_[static_cast<std::size_t>(i)];
+    if (b >= 0) {
+      const Vec r = X_.row(i).transpose() - boundary_.blocks[static_cast<std::size_t>(b)].reference;
+      u.template segment<Dim>(Dim * i) = bv[static_cast<std::size_t>(b)].template head<Dim>() +
+                                         (R[static_cast<std::size_t>(b)] - Eigen::Matrix<double, Dim, Dim>::Identity()) * r;
+    } else {
+      for (int c = 0; c < Dim; ++c) {
+        const int d = node_dof_[static_cast<std::size_t>(Dim * i + c)];
+        u(Dim * i + c) = d >= 0 ? q(d) : 0.0;
+      }
+    }
+  }
+  return u;
+}
+
+template <int Dim>
+double RigidBlockProblem<Dim>::energy(const Eigen::VectorXd& q, double load) const {
+  double w = body_.energy(displacements(q, load));
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
+    for (int k = 0; k < nb; ++k)
+      if (const int idx = block_dof_[b][static_cast<std::size_t>(k)]; idx >= 0)
+        w -= load * boundary_.blocks[b].load[static_cast<std::size_t>(k)] * q(idx);
+  return w;
+}
+
+template <int Dim>
+void RigidBlockProblem<Dim>::gradient(const Eigen::VectorXd& q, double load, Eigen::VectorXd& g, double& force_scale) const {
+  Eigen::VectorXd f;
+  body_.internal_force(displacements(q, load), f);
+  force_scale = f.norm();
+  g.setZero(unknowns_);
+  const int n = static_cast<int>(X_.rows());
+  std::vector<BlockVector> bv;
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b) bv.push_back(block_values(static_cast<int>(b), q, load));
+  for (int i = 0; i < n; ++i) {
+    const int b = slave_block_[static_cast<std::size_t>(i)];
+    const Vec fi = f.template segment<Dim>(Dim * i);
+    if (b < 0) {
+      for (int c = 0; c < Dim; ++c)
+        if (const int d = node_dof_[static_cast<std::size_t>(Dim * i + c)]; d >= 0) g(d) += fi(c);
+      continue;
+    }
+    const auto& blk = boundary_.blocks[static_cast<std::size_t>(b)];
+    const Vec r = X_.row(i).transpose() - blk.reference;
+    const auto& idx = block_dof_[static_cast<std::size_t>(b)];
+    for (int c = 0; c < Dim; ++c)
+      if (idx[static_cast<std::size_t>(c)] >= 0) g(idx[static_cast<std::size_t>(c)]) += fi(c);
+    for (int k = 0; k < Rotation<Dim>::count; ++k)
+      if (const int d = idx[static_cast<std::size_t>(Dim + k)]; d >= 0)
+        g(d) += fi.dot(Rotation<Dim>::dR(angles_of<Dim>(bv[static_cast<std::size_t>(b)]), k) * r);
+  }
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
+    for (int k = 0; k < nb; ++k)
+      if (const int idx = block_dof_[b][static_cast<std::size_t>(k)]; idx >= 0) {
+        const double applied = load * boundary_.blocks[b].load[static_cast<std::size_t>(k)];
+        g(idx) -= applied;
+        force_scale = std::max(force_scale, std::abs(applied));
+      }
+}
+
+template <int Dim>
+void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, SparseMatrix& H) const {
+  constexpr int nrot = Rotation<Dim>::count;
+  const Eigen::VectorXd u = displacements(q, load);
+  std::vector<BlockVector> bv;
+  std::vector<std::array<Eigen::Matrix<double, Dim, Dim>, nrot>> dR(boundary_.blocks.size());
+  std::vector<std::array<std::array<Eigen::Matrix<double, Dim, Dim>, nrot>, nrot>> d2R(boundary_.blocks.size());
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b) {
+    bv.push_back(block_values(static_cast<int>(b), q, load));
+    for (int p = 0; p < nrot; ++p) {
+      dR[b][static_cast<std::size_t>(p)] = Rotation<Dim>::dR(angles_of<Dim>(bv[b]), p);
+      for (int s = 0; s < nrot; ++s)
+        d2R[b][static_cast<std::size_t>(p)][static_cast<std::size_t>(s)] = Rotation<Dim>::d2R(angles_of<Dim>(bv[b]), p, s);
+    }
+  }
+  // each node DOF as a combination Σ c·q_idx of unknowns (slaves: translation and rotations)
+  struct Term {
+    int idx;
+    double c;
+  };
+  using Terms = std::array<Term, 1 + nrot>;
+  auto terms = [&](int node, int comp, Terms& out) -> int {
+    const int b = slave_block_[static_cast<std::size_t>(node)];
+    if (b < 0) {
+      const int d = node_dof_[static_cast<std::size_t>(Dim * node + comp)];
+      if (d < 0) return 0;
+      out[0] = {d, 1.0};
+      return 1;
+    }
+    const auto& blk = boundary_.blocks[static_cast<std::size_t>(b)];
+    const auto& idx = block_dof_[static_cast<std::size_t>(b)];
+    int n = 0;
+    if (idx[static_cast<std::size_t>(comp)] >= 0) out[static_cast<std::size_t>(n++)] = {idx[static_cast<std::size_t>(comp)], 1.0};
+    const Vec r = X_.row(node).transpose() - blk.reference;
+    for (int k = 0; k < nrot; ++k)
+      if (const int d = idx[static_cast<std::size_t>(Dim + k)]; d >= 0) {
+        const Vec dr = dR[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)] * r;
+        out[static_cast<std::size_t>(n++)] = {d, dr(comp)};
+      }
+    return n;
+  };
+  const bool first = slot_.empty();
+  std::vector<Eigen::Triplet<double>> trip;
+  double* values = nullptr;
+  if (first) {
+    trip.reserve(body_.elements().size() * Body::element_dofs * Body::element_dofs * 2);
+  } else {
+    H = pattern_;
+    values = H.valuePtr();
+    std::fill(values, values + H.nonZeros(), 0.0);
+  }
+  std::size_t k = 0;
+  auto add = [&](int r, int c, double v) {
+    if (first)
+      trip.emplace_back(r, c, v);
+    else
+      values[slot_[k]] += v;
+    ++k;
+  };
+  // geometric term of the block rotations: ∂²u_s/∂a_k∂a_l = (∂²R/∂a_k∂a_l) r, weighted by the
+  // slave's internal force
+  std::vector<Eigen::Matrix<double, nrot, nrot>> geometric(boundary_.blocks.size(), Eigen::Matrix<double, nrot, nrot>::Zero());
+  constexpr int ned = Body::element_dofs;
+  std::array<Terms, ned> t{};
+  std::array<int, ned> nt{};
+  body_.for_each_element(u, [&](std::size_t, const typename Body::Connectivity& nodes, const typename Body::ElementMatrix& ke,
+                                const typename Body::ElementVector& fe) {
+    for (int a = 0; a < Body::nodes_per_element; ++a)
+      for (int c = 0; c < Dim; ++c)
+        nt[static_cast<std::size_t>(Dim * a + c)] = terms(nodes[static_cast<std::size_t>(a)], c, t[static_cast<std::size_t>(Dim * a + c)]);
+    for (int i = 0; i < ned; ++i)
+      for (int ti = 0; ti < nt[static_cast<std::size_t>(i)]; ++ti)
+        for (int j = 0; j < ned; ++j)
+          for (int tj = 0; tj < nt[static_cast<std::size_t>(j)]; ++tj) {
+            const Term& p = t[static_cast<std::size_t>(i)][static_cast<std::size_t>(ti)];
+            const Term& r = t[static_cast<std::size_t>(j)][static_cast<std::size_t>(tj)];
+            add(p.idx, r.idx, p.c * r.c * ke(i, j));
+          }
+    for (int a = 0; a < Body::nodes_per_element; ++a) {
+      const int node = nodes[static_cast<std::size_t>(a)];
+      const int b = slave_block_[static_cast<std::size_t>(node)];
+      if (b < 0) continue;
+      const Vec r = X_.row(node).transpose() - boundary_.blocks[static_cast<std::size_t>(b)].reference;
+      const Vec fa = fe.template segment<Dim>(Dim * a);
+      for (int p = 0; p < nrot; ++p)
+        for (int s = 0; s < nrot; ++s)
+          geometric[static_cast<std::size_t>(b)](p, s) +=
+              fa.dot(d2R[static_cast<std::size_t>(b)][static_cast<std::size_t>(p)][static_cast<std::size_t>(s)] * r);
+    }
+  });
+  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
+    for (int p = 0; p < nrot; ++p)
+      for (int s = 0; s < nrot; ++s) {
+        const int ip = block_dof_[b][static_cast<std::size_t>(Dim + p)], is = block_dof_[b][static_cast<std::size_t>(Dim + s)];
+        if (ip >= 0 && is >= 0) add(ip, is, geometric[b](p, s));
+      }
+  if (first) {
+    H.resize(unknowns_, unknowns_);
+    H.setFromTriplets(trip.begin(), trip.end());
+    H.makeCompressed();
+    slot_.resize(trip.size());
+    for (std::size_t m = 0; m < trip.size(); ++m) {
+      const int col = trip[m].col();
+      const int* begin = H.innerIndexPtr() + H.outerIndexPtr()[col];
+      const int* end = H.innerIndexPtr() + H.outerIndexPtr()[col + 1];
+      slot_[m] = static_cast<int>(std::lower_bound(begin, end, trip[m].row()) - H.innerIndexPtr());
+    }
+    pattern_ = H;
+  }
+}
+
+template <int Dim>
+RigidBlockProblem<Dim> RigidBlockProblem<Dim>::with_free_block(int b, const Eigen::VectorXd& q, double load,
+                                                               Eigen::VectorXd& q_out, std::vector<int>& dofs) const {
+  RigidBlockProblem p = *this;
+  RigidBlock<Dim> blk = boundary_.blocks[static_cast<std::size_t>(b)];
+  for (int k = 0; k < nb; ++k) {
+    blk.prescribed[static_cast<std::size_t>(k)].reset();
+    blk.load[static_cast<std::size_t>(k)] = 0.0;
+  }
+  p.set_block(b, blk);
+  q_out.setZero(p.unknowns_);
+  for (std::size_t i = 0; i < node_dof_.size(); ++i)
+    if (node_dof_[i] >= 0) q_out(p.node_dof_[i]) = q(node_dof_[i]);
+  for (std::size_t c = 0; c < boundary_.blocks.size(); ++c) {
+    const BlockVector v = block_values(static_cast<int>(c), q, load);
+    for (int k = 0; k < nb; ++k)
+      if (const int idx = p.block_dof_[c][static_cast<std::size_t>(k)]; idx >= 0) q_out(idx) = v(k);
+  }
+  dofs.assign(p.block_dof_[static_cast<std::size_t>(b)].begin(), p.block_dof_[static_cast<std::size_t>(b)].end());
+  return p;
+}
+
+template <int Dim>
+BlockReaction<Dim> RigidBlockProblem<Dim>::block(int b, const Eigen::VectorXd& q, double load) const {
+  Eigen::VectorXd f;
+  body_.internal_force(displacements(q, load), f);
+  const auto& blk = boundary_.blocks[static_cast<std::size_t>(b)];
+  BlockReaction<Dim> r;
+  r.displacement = block_values(b, q, load);
+  r.force.setZero();
+  const auto angles = angles_of<Dim>(r.displacement);
+  for (int s : blk.nodes) {
+    const Vec fs = f.template segment<Dim>(Dim * s);
+    const Vec rs = X_.row(s).transpose() - blk.reference;
+    r.force.template head<Dim>() += fs;
+    for (int k = 0; k < Rotation<Dim>::count; ++k) r.force(Dim + k) += fs.dot(Rotation<Dim>::dR(angles, k) * rs);
+  }
+  return r;
+}
+
+template class RigidBlockProblem<2>;
+template class RigidBlockProblem<3>;
+
+}  // namespace flexgrip::fem
