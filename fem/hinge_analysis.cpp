@@ -2,6 +2,7 @@
 
 #include "fem/rigid_block_problem.hpp"
 #include "mesh/tfch_profile.hpp"
+#include "mesh/tfch_solid.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -13,44 +14,53 @@ namespace flexgrip::fem {
 
 namespace {
 
-struct Model {
-  mesh::TriMesh mesh;
-  std::unique_ptr<PlaneHyperelastic> body;
-};
+template <int Dim>
+constexpr int rotation_z = block_dofs<Dim> - 1;  // index of the rotation about the hinge axis
 
-PlaneBoundary hinge_boundary(const mesh::TriMesh& m, BlockSupport support, double angle, double axial) {
-  PlaneBoundary bc;
-  for (int n : m.node_sets.at("fixed")) bc.clamped.emplace_back(n, 0), bc.clamped.emplace_back(n, 1);
-  RigidBlock2D blk;
-  blk.reference = Eigen::Vector2d::Zero();  // crossing point
-  blk.nodes = m.node_sets.at("moving");
-  blk.prescribed[2] = angle;
-  if (support == BlockSupport::pinned) {
-    blk.prescribed[0] = 0.0;
-    blk.prescribed[1] = 0.0;
-  }
-  blk.load = {0.0, axial, 0.0};
+template <int Dim>
+Boundary<Dim> hinge_boundary(const typename HyperelasticBody<Dim>::Mesh& m, BlockSupport support, double angle, double axial) {
+  Boundary<Dim> bc;
+  for (int n : m.node_sets.at("fixed"))
+    for (int c = 0; c < Dim; ++c) bc.clamped.emplace_back(n, c);
+  RigidBlock<Dim> blk;
+  blk.nodes = m.node_sets.at("moving");  // master at the crossing point, the origin
+  blk.prescribed[static_cast<std::size_t>(rotation_z<Dim>)] = angle;
+  if (support == BlockSupport::pinned)  // a revolute joint: every other block DOF held
+    for (int k = 0; k < rotation_z<Dim>; ++k) blk.prescribed[static_cast<std::size_t>(k)] = 0.0;
+  blk.load[1] = axial;
   bc.blocks.push_back(blk);
   return bc;
 }
 
-/// The block's rotational tangent stiffness: translations relaxed (free) or held (pinned).
-double rotational_tangent(const Eigen::Matrix3d& K, BlockSupport support) {
-  if (support == BlockSupport::pinned) return K(2, 2);
-  return 1.0 / K.inverse()(2, 2);
+/// The block's rotational tangent stiffness: other block DOFs relaxed (free) or held (pinned).
+double rotational_tangent(const Eigen::MatrixXd& K, BlockSupport support) {
+  const Eigen::Index r = K.rows() - 1;
+  if (support == BlockSupport::pinned) return K(r, r);
+  return 1.0 / K.inverse()(r, r);
 }
 
-Eigen::Matrix3d block_stiffness(const PlaneProblem& p, const Eigen::VectorXd& q, double load) {
+template <int Dim>
+Eigen::MatrixXd block_stiffness(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
   Eigen::VectorXd q2;
   std::vector<int> dofs;
-  const PlaneProblem free = p.with_free_block(0, q, load, q2, dofs);
+  const RigidBlockProblem<Dim> free = p.with_free_block(0, q, load, q2, dofs);
   return condensed_stiffness(free, q2, load, dofs);
+}
+
+template <int Dim>
+typename HyperelasticBody<Dim>::Mesh hinge_mesh(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
+  if constexpr (Dim == 2)
+    return mesh::mesh_tfch_profile(h, o.mesh);
+  else
+    return mesh::mesh_tfch_solid(h, o.mesh_3d);
 }
 
 }  // namespace
 
-HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law, double E,
-                               double nu, const HingeAnalysisOptions& o) {
+template <int Dim>
+HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law, double E, double nu,
+                            const HingeAnalysisOptions& o) {
+  using Problem = RigidBlockProblem<Dim>;
   hinge.validate();
   if (!(o.max_angle > 0.0 && o.max_angle < 0.5 * std::numbers::pi))
     throw std::invalid_argument(fmt::format("hinges.max_angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg",
@@ -59,17 +69,17 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
     throw std::invalid_argument("hinges.angle_intervals: " + std::to_string(o.angle_intervals) + " is not valid; expected >= 0");
   HingeResponse r;
   r.id = hinge.id;
-  const double w = hinge.middle_leaf_width();
-  const double Eb = o.mode == PlaneMode::plane_strain ? E / (1.0 - nu * nu) : E;
-  r.formula_stiffness = 2.0 * Eb * w * std::pow(hinge.thickness, 3) / 12.0 / hinge.leaf_length;
+  const double Eb = Dim == 2 && o.mode == PlaneMode::plane_strain ? E / (1.0 - nu * nu) : E;
+  // the leaves' widths add up to h − 2g in either model
+  r.formula_stiffness = Eb * (hinge.height - 2.0 * hinge.leaf_gap) * std::pow(hinge.thickness, 3) / 12.0 / hinge.leaf_length;
 
-  const mesh::TriMesh m = mesh::mesh_tfch_profile(hinge, o.mesh);
-  const PlaneHyperelastic body(m, law, o.mode);
+  const auto m = hinge_mesh<Dim>(hinge, o);
+  const HyperelasticBody<Dim> body(m, law, o.mode);
   r.elements = m.element_count();
 
   // small-angle stiffness: the condensed tangent of the undeformed hinge
   {
-    PlaneProblem p(body, m, hinge_boundary(m, o.support, 0.0, 0.0));
+    Problem p(body, m, hinge_boundary<Dim>(m, o.support, 0.0, 0.0));
     r.dofs = p.size();
     r.small_angle_stiffness = rotational_tangent(block_stiffness(p, Eigen::VectorXd::Zero(p.size()), 1.0), o.support);
   }
@@ -79,7 +89,7 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
   std::vector<HingeCurvePoint> pos, neg;
   for (int side : {1, -1}) {
     if (o.angle_intervals == 0) break;  // small-angle stiffness only
-    PlaneProblem p(body, m, hinge_boundary(m, o.support, side * o.max_angle, 0.0));
+    Problem p(body, m, hinge_boundary<Dim>(m, o.support, side * o.max_angle, 0.0));
     solver.reset_pattern();
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
     double at = 0.0;
@@ -96,10 +106,10 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
       }
       at = to;
       HingeCurvePoint c;
-      const BlockReaction b = p.block(0, q, to);
-      c.angle = b.displacement(2);
-      c.moment = b.force(2);
-      c.centre_shift = b.displacement.head<2>().norm();
+      const BlockReaction<Dim> b = p.block(0, q, to);
+      c.angle = b.displacement(rotation_z<Dim>);
+      c.moment = b.force(rotation_z<Dim>);
+      c.centre_shift = b.displacement.template head<Dim>().norm();
       c.tangent_stiffness = rotational_tangent(block_stiffness(p, q, to), o.support);
       for (const auto& e : body.element_states(p.displacements(q, to))) {
         c.max_principal_strain = std::max(c.max_principal_strain, e.max_principal_strain);
@@ -135,7 +145,7 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
 
   // stiffness under axial loads (θ held at 0, the load on the moving block)
   for (double N : o.axial_loads) {
-    PlaneProblem p(body, m, hinge_boundary(m, BlockSupport::free, 0.0, N));
+    Problem p(body, m, hinge_boundary<Dim>(m, BlockSupport::free, 0.0, N));
     solver.reset_pattern();
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
     const SolveResult s = solver.solve(p, q, 0.0, 1.0);
@@ -149,7 +159,7 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
 
   // support stiffness at chosen angles
   for (double a : o.support_angles) {
-    PlaneProblem p(body, m, hinge_boundary(m, o.support, a, 0.0));
+    Problem p(body, m, hinge_boundary<Dim>(m, o.support, a, 0.0));
     solver.reset_pattern();
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
     const SolveResult s = solver.solve(p, q, 0.0, 1.0);
@@ -163,5 +173,10 @@ HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr
   r.stats = solver.stats();
   return r;
 }
+
+template HingeResponse analyse_hinge<2>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, double, double,
+                                        const HingeAnalysisOptions&);
+template HingeResponse analyse_hinge<3>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, double, double,
+                                        const HingeAnalysisOptions&);
 
 }  // namespace flexgrip::fem

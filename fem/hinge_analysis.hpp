@@ -13,6 +13,7 @@
 #include "fem/newton_solver.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/strip_mesher.hpp"
+#include "mesh/tet_mesh.hpp"
 
 #include <memory>
 #include <string>
@@ -25,6 +26,7 @@ enum class BlockSupport { free, pinned };
 struct HingeAnalysisOptions {
   PlaneMode mode = PlaneMode::plane_stress;
   mesh::StripMeshOptions mesh{20, 4};  // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
+  mesh::PlateMeshOptions mesh_3d{10, 4, 2, 2.0};  ///< 3-D: per leaf along, across the width, layers, grading
   double max_angle = 0.349065850398866;  ///< θ_max, rad (20°); must lie in (0, π/2)
   int angle_intervals = 5;               ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
   BlockSupport support = BlockSupport::free;
@@ -51,13 +53,14 @@ struct AxialLoadPoint {
 
 struct SupportStiffness {
   double angle = 0.0;      ///< rad
-  Eigen::Matrix3d matrix;  ///< condensed stiffness of (u_x, u_y, θ) of the moving block: N/m, N/rad, N·m/rad
+  Eigen::MatrixXd matrix;  ///< condensed stiffness of the moving block's DOFs (2-D: u_x, u_y, θ;
+                           ///< 3-D: u_x, u_y, u_z, a, b, c), N/m, N/rad, N·m/rad
 };
 
 struct HingeResponse {
   int id = 0;
   double small_angle_stiffness = 0.0;  ///< K0, N·m/rad
-  double formula_stiffness = 0.0;      ///< Σ E I / L of the model (E/(1−ν²) in plane strain), N·m/rad
+  double formula_stiffness = 0.0;      ///< Σ E I / L of the leaves (E/(1−ν²) in plane strain), N·m/rad
   std::vector<HingeCurvePoint> curve;  ///< ascending angle
   std::vector<AxialLoadPoint> axial;
   std::vector<SupportStiffness> support;
@@ -71,11 +74,20 @@ struct HingeResponse {
   SolveStats stats;
 };
 
-/// Runs the 2-D characterisation. Throws std::invalid_argument for impossible geometry or
-/// options (θ_max outside (0°, 90°), fewer than one interval).
+/// Runs the characterisation with the 2-D profile model (Dim = 2, T6) or the 3-D model
+/// (Dim = 3, T10; the moving block's out-of-plane rotations are free, and held together with
+/// its translations when pinned). Throws std::invalid_argument for impossible geometry or
+/// options (θ_max outside (0°, 90°), a negative interval count).
 /// @param youngs_modulus, poisson_ratio  only used for formula_stiffness, Pa and dimensionless
-[[nodiscard]] HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
-                                             double youngs_modulus, double poisson_ratio,
-                                             const HingeAnalysisOptions& options = {});
+template <int Dim>
+[[nodiscard]] HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
+                                          double youngs_modulus, double poisson_ratio, const HingeAnalysisOptions& options = {});
+
+/// The 2-D model: analyse_hinge<2>.
+[[nodiscard]] inline HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
+                                                    double youngs_modulus, double poisson_ratio,
+                                                    const HingeAnalysisOptions& options = {}) {
+  return analyse_hinge<2>(hinge, std::move(law), youngs_modulus, poisson_ratio, options);
+}
 
 }  // namespace flexgrip::fem

@@ -1,0 +1,32 @@
+#include "mesh/tfch_solid.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace flexgrip::mesh {
+
+TetMesh mesh_tfch_solid(const HingeGeometry& h, const PlateMeshOptions& o) {
+  h.validate();
+  const double c = std::cos(std::numbers::pi / 4.0);
+  PlateFrame a;  // middle leaf, along (cos 45°, sin 45°)
+  a.along = Eigen::Vector3d(c, c, 0.0);
+  a.normal = Eigen::Vector3d(-c, c, 0.0);
+  a.across = Eigen::Vector3d::UnitZ();
+  PlateFrame b;  // outer leaves, along (cos 135°, sin 135°)
+  b.along = Eigen::Vector3d(-c, c, 0.0);
+  b.normal = Eigen::Vector3d(-c, -c, 0.0);
+  b.across = Eigen::Vector3d::UnitZ();
+  const double wm = h.middle_leaf_width(), wo = h.outer_leaf_width(), g = h.leaf_gap;
+  TetMesh m;
+  m.nodes.resize(0, 3);
+  m.append(mesh_plate(h.leaf_length, -0.5 * wm, 0.5 * wm, h.thickness, a, 1, o), "leaf1/");
+  m.append(mesh_plate(h.leaf_length, 0.5 * wm + g, 0.5 * wm + g + wo, h.thickness, b, 2, o), "leaf2/");
+  m.append(mesh_plate(h.leaf_length, -0.5 * wm - g - wo, -0.5 * wm - g, h.thickness, b, 3, o), "leaf3/");
+  for (const char* leaf : {"leaf1/", "leaf2/", "leaf3/"}) {
+    for (int n : m.node_sets[std::string(leaf) + "root"]) m.node_sets["fixed"].push_back(n);
+    for (int n : m.node_sets[std::string(leaf) + "tip"]) m.node_sets["moving"].push_back(n);
+  }
+  return m;
+}
+
+}  // namespace flexgrip::mesh
