@@ -102,17 +102,20 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
 }
 
 HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
-  if (a.model == "3d")
-    throw std::invalid_argument("--model: \"3d\" is not available yet (the 3-D T10 model is under way); use 2d");
-  if (a.model != "2d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d");
+  if (a.model != "2d" && a.model != "3d")
+    throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
+  const bool solid = a.model == "3d";
   require_mesh(a.along, a.across);
+  if (a.along_3d < 1 || a.along_3d > 200 || a.across_3d < 1 || a.across_3d > 100 || a.layers < 1 || a.layers > 16)
+    throw std::invalid_argument("--along-3d/--across-3d/--layers: " + std::to_string(a.along_3d) + "x" + std::to_string(a.across_3d) + "x" +
+                                std::to_string(a.layers) + " is not valid; expected 1..200 x 1..100 x 1..16");
   fem::HingeAnalysisOptions o;
   o.mode = plane_mode(a.plane);
   o.max_angle = parse_quantity(a.max_angle, Dimension::angle, "--max-angle");
   if (!(o.max_angle > 0.0 && o.max_angle < 90 * deg))
     throw std::invalid_argument(fmt::format("--max-angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg", o.max_angle / deg));
-  if (a.intervals < 1 || a.intervals > 100)
-    throw std::invalid_argument("--intervals: " + std::to_string(a.intervals) + " is not valid; expected 1..100");
+  if (a.intervals < 0 || a.intervals > 100)
+    throw std::invalid_argument("--intervals: " + std::to_string(a.intervals) + " is not valid; expected 0..100 (0: K0 only)");
   o.angle_intervals = a.intervals;
   o.axial_loads = quantity_list(a.axial_loads, Dimension::force, "--axial-loads");
   o.support_angles = quantity_list(a.support_angles, Dimension::angle, "--support-angles");
@@ -122,6 +125,7 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   if (!(a.grading >= 1.0 && a.grading <= 10.0))
     throw std::invalid_argument(fmt::format("--grading: {:g} is not valid; expected 1 <= grading <= 10", a.grading));
   o.mesh = {a.along, a.across, a.grading};
+  o.mesh_3d = {a.along_3d, a.across_3d, a.layers, a.grading_3d};
   o.support = a.pinned ? fem::BlockSupport::pinned : fem::BlockSupport::free;
   const auto law = make_law(a.law, ctx.study.material);
 
@@ -138,17 +142,21 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   std::vector<fem::HingeResponse> results;
   for (const auto& h : hinges) {
     if (!ctx.global.quiet) ctx.err << fmt::format("flexgrip: hinge {} ...\n", h.id);
-    results.push_back(fem::analyse_hinge_2d(h, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o));
+    results.push_back(solid ? fem::analyse_hinge<3>(h, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o)
+                            : fem::analyse_hinge<2>(h, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o));
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::ostringstream md;
-  md << fmt::format("# Hinge stiffness — 2-D {} model, {} (E = {:g} GPa, ν = {:g}), moving block {}, mesh {}×{} per leaf\n\n",
-                    a.plane == "stress" ? "plane-stress" : "plane-strain", a.law, ctx.study.material.youngs_modulus / 1e9,
-                    ctx.study.material.poisson_ratio, a.pinned ? "pinned at the crossing point" : "free to translate",
-                    a.along, a.across);
+  const std::string model = solid ? fmt::format("3-D T10 model, mesh {}×{}×{} per leaf (grading {:g})", a.along_3d, a.across_3d,
+                                               a.layers, a.grading_3d)
+                                   : fmt::format("2-D {} model, mesh {}×{} per leaf (grading {:g})",
+                                                 a.plane == "stress" ? "plane-stress" : "plane-strain", a.along, a.across, a.grading);
+  md << fmt::format("# Hinge stiffness — {}, {} (E = {:g} GPa, ν = {:g}), moving block {}\n\n", model, a.law,
+                    ctx.study.material.youngs_modulus / 1e9, ctx.study.material.poisson_ratio,
+                    a.pinned ? "pinned at the crossing point" : "free to translate");
   Table t({"hinge", "L [mm]", "h [mm]", "t [mm]", "thesis k [N·m/rad]", "K0 [N·m/rad]", "K0 [N·mm/deg]",
-           "K0 / ΣEI/L", "K0/K0₁", "thesis k/k₁", fmt::format("M({:g}°)/(K0 θ)", o.max_angle / deg),
+           solid ? "K0 / (E h t³/12L)" : "K0 / ΣEI/L", "K0/K0₁", "thesis k/k₁", fmt::format("M({:g}°)/(K0 θ)", o.max_angle / deg),
            fmt::format("K_t({:g}°)/K0", o.max_angle / deg), fmt::format("shift({:g}°) [mm]", o.max_angle / deg),
            fmt::format("strain({:g}°) [%]", o.max_angle / deg), fmt::format("θ at {:g} % [deg]", 100 * o.allowable_strain),
            "dK/dN [N·m/rad/N]"});
@@ -157,6 +165,7 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
     const auto& h = *std::find_if(hinges.begin(), hinges.end(), [&](const auto& g) { return g.id == r.id; });
     const bool thesis_id = r.id >= 1 && r.id <= 7;
     const auto& end = r.curve.back();
+    const bool swept = r.status == fem::SolveStatus::converged && r.curve.size() > 1;
     std::string slope = "—";
     if (r.axial.size() >= 2)
       slope = sig((r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load), 4);
@@ -165,16 +174,26 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
                fixed(r.small_angle_stiffness * 1e3 * deg, 3), fixed(r.small_angle_stiffness / r.formula_stiffness, 4),
                fixed(r.small_angle_stiffness / k1, 3),
                thesis_id && hinges.front().id == 1 ? fixed(thesis[static_cast<std::size_t>(r.id - 1)] / thesis[0], 3) : "—",
-               r.status == fem::SolveStatus::converged ? fixed(end.moment / (r.small_angle_stiffness * end.angle), 4) : "—",
-               r.status == fem::SolveStatus::converged ? fixed(end.tangent_stiffness / r.small_angle_stiffness, 4) : "—",
-               fixed(end.centre_shift * 1e3, 4), fixed(100 * end.max_principal_strain, 3),
-               r.allowable_strain_reached ? fixed(r.allowable_strain_angle / deg, 2) : fmt::format("> {:g}", o.max_angle / deg),
+               swept ? fixed(end.moment / (r.small_angle_stiffness * end.angle), 4) : "—",
+               swept ? fixed(end.tangent_stiffness / r.small_angle_stiffness, 4) : "—",
+               swept ? fixed(end.centre_shift * 1e3, 4) : "—", swept ? fixed(100 * end.max_principal_strain, 3) : "—",
+               r.allowable_strain_reached ? fixed(r.allowable_strain_angle / deg, 2)
+               : swept                    ? fmt::format("> {:g}", o.max_angle / deg)
+                                          : "—",
                slope});
   }
   md << t.markdown() << "\n";
-  md << fmt::format("With E = {:g} GPa, K0 reproduces thesis Table VI: its column \"k [n/degree]\" is N·m/rad (every entry is\n"
-                    "E·h·t³/(12 L) with E ≈ 1.42 GPa; read as N·mm/deg it would need E ≈ 82 MPa).\n",
-                    ctx.study.material.youngs_modulus / 1e9);
+  double mean_ratio = 0.0;
+  for (const auto& r : results) mean_ratio += r.small_angle_stiffness / r.formula_stiffness / static_cast<double>(results.size());
+  md << "Thesis Table VI's column \"k [n/degree]\" is N·m/rad: every entry is E·h·t³/(12 L) with E ≈ 1.42 GPa (read as\n"
+        "N·mm/deg it would need E ≈ 82 MPa).";
+  if (solid)
+    md << fmt::format(" The 3-D leaves are on average {:.1f} % stiffer than that formula (the rigid blocks stop their\n"
+                      "anticlastic contraction), so E = {:.3g} GPa would reproduce the table's absolute values with this model.\n",
+                      100 * (mean_ratio - 1.0), ctx.study.material.youngs_modulus / mean_ratio / 1e9);
+  else
+    md << fmt::format(" With E = {:g} GPa this 2-D model reproduces them (K0 / ΣEI/L = {:.4f} on average).\n",
+                      ctx.study.material.youngs_modulus / 1e9, mean_ratio);
   md << fmt::format("\n{} hinges in {:.2f} s.\n", results.size(), seconds);
   for (const auto& r : results)
     if (r.status != fem::SolveStatus::converged) md << "\nWARNING: " << r.message << "\n";
@@ -182,7 +201,7 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   Table curves({"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain",
                 "max_von_mises_Pa"});
   json j;
-  j["model"] = "2d";
+  j["model"] = a.model;
   j["plane"] = a.plane;
   j["block_support"] = a.pinned ? "pinned" : "free";
   j["units"] = {{"small_angle_stiffness", "N*m/rad"}, {"angle", "rad"}, {"moment", "N*m"}, {"centre_shift", "m"},

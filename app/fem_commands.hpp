@@ -10,7 +10,7 @@ namespace flexgrip::app {
 
 struct HingesArgs {
   std::optional<int> hinge;            ///< one hinge id, default all
-  std::string model = "2d";            ///< 2d (3d: not yet available)
+  std::string model = "2d";            ///< 2d (T6 profile) | 3d (T10 leaves)
   std::string plane = "stress";        ///< stress | strain
   std::string law = "neo-hookean";     ///< neo-hookean | svk
   std::string max_angle = "20deg";
@@ -20,6 +20,8 @@ struct HingesArgs {
   double allowable_strain = 0.02;
   int along = 20, across = 4;
   double grading = 1.0;
+  int along_3d = 10, across_3d = 8, layers = 2;
+  double grading_3d = 2.0;
   bool pinned = false;
 };
 

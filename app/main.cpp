@@ -68,7 +68,11 @@ int main(int argc, char** argv) {
   HingesArgs ha;
   auto* hinges = cli.add_subcommand("hinges", "hinge stiffness table from the nonlinear FEM (thesis Table VI and more)");
   hinges->add_option("--hinge", ha.hinge, "one hinge id (default: every hinge of the study)");
-  hinges->add_option("--model", ha.model, "2d (the 3-D model is under way)")->capture_default_str();
+  hinges->add_option("--model", ha.model, "2d (T6 profile, plane stress/strain) or 3d (T10 leaf plates)")->capture_default_str();
+  hinges->add_option("--along-3d", ha.along_3d, "3-D: elements along each leaf")->capture_default_str();
+  hinges->add_option("--across-3d", ha.across_3d, "3-D: elements across each leaf's width")->capture_default_str();
+  hinges->add_option("--layers", ha.layers, "3-D: element layers through the thickness")->capture_default_str();
+  hinges->add_option("--grading-3d", ha.grading_3d, "3-D: grading toward the block corners")->capture_default_str();
   hinges->add_option("--plane", ha.plane, "2-D model: stress or strain")->capture_default_str();
   hinges->add_option("--law", ha.law, "neo-hookean or svk")->capture_default_str();
   hinges->add_option("--max-angle", ha.max_angle, "stroke ±θ_max, e.g. 20deg")->capture_default_str();

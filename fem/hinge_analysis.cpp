@@ -39,13 +39,21 @@ double rotational_tangent(const Eigen::MatrixXd& K, BlockSupport support) {
   return 1.0 / K.inverse()(r, r);
 }
 
+/// The moving block's condensed stiffness at states of problems on one body: the problem with
+/// the block free is built once, and so is its symbolic factorisation.
 template <int Dim>
-Eigen::MatrixXd block_stiffness(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
-  Eigen::VectorXd q2;
-  std::vector<int> dofs;
-  const RigidBlockProblem<Dim> free = p.with_free_block(0, q, load, q2, dofs);
-  return condensed_stiffness(free, q2, load, dofs);
-}
+class BlockStiffness {
+public:
+  explicit BlockStiffness(const RigidBlockProblem<Dim>& base) : free_(base.with_free_block(0)), dofs_(free_.block_unknowns(0)) {}
+  Eigen::MatrixXd operator()(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
+    return condenser_.stiffness(free_, free_.unknowns_from(p, q, load), load, dofs_);
+  }
+
+private:
+  RigidBlockProblem<Dim> free_;
+  std::vector<int> dofs_;
+  Condenser condenser_;
+};
 
 template <int Dim>
 typename HyperelasticBody<Dim>::Mesh hinge_mesh(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
@@ -78,11 +86,10 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   r.elements = m.element_count();
 
   // small-angle stiffness: the condensed tangent of the undeformed hinge
-  {
-    Problem p(body, m, hinge_boundary<Dim>(m, o.support, 0.0, 0.0));
-    r.dofs = p.size();
-    r.small_angle_stiffness = rotational_tangent(block_stiffness(p, Eigen::VectorXd::Zero(p.size()), 1.0), o.support);
-  }
+  const Problem base(body, m, hinge_boundary<Dim>(m, o.support, 0.0, 0.0));
+  r.dofs = base.size();
+  BlockStiffness<Dim> block_stiffness(base);
+  r.small_angle_stiffness = rotational_tangent(block_stiffness(base, Eigen::VectorXd::Zero(base.size()), 1.0), o.support);
 
   NewtonSolver solver(o.newton, o.steps);
   // the stroke, one sweep per side, checkpoints at k·θ_max/n

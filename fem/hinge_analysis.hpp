@@ -26,7 +26,7 @@ enum class BlockSupport { free, pinned };
 struct HingeAnalysisOptions {
   PlaneMode mode = PlaneMode::plane_stress;
   mesh::StripMeshOptions mesh{20, 4};  // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
-  mesh::PlateMeshOptions mesh_3d{10, 4, 2, 2.0};  ///< 3-D: per leaf along, across the width, layers, grading
+  mesh::PlateMeshOptions mesh_3d{10, 8, 2, 2.0};  ///< 3-D per leaf: along, across the width, layers, grading (K0 within 0.7 %)
   double max_angle = 0.349065850398866;  ///< θ_max, rad (20°); must lie in (0, π/2)
   int angle_intervals = 5;               ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
   BlockSupport support = BlockSupport::free;

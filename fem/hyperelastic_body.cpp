@@ -117,16 +117,17 @@ void HyperelasticBody<Dim>::element_matrix(std::size_t e, const Eigen::VectorXd&
   for (const Qp& q : qps_[e]) {
     const Matrix F = Matrix::Identity() + ue.transpose() * q.grad;
     const Response r = respond(F, Order::tangent);
-    // B(Dim·i+J, Dim·a+k) = ∂F_iJ/∂u_ak = δ_ik ∂N_a/∂X_J;  f = Bᵀ P,  K = Bᵀ A B
-    Eigen::Matrix<double, Dim * Dim, element_dofs> B = Eigen::Matrix<double, Dim * Dim, element_dofs>::Zero();
-    for (int a = 0; a < nodes_per_element; ++a)
-      for (int i = 0; i < Dim; ++i)
-        for (int J = 0; J < Dim; ++J) B(Dim * i + J, Dim * a + i) = q.grad(a, J);
-    Eigen::Matrix<double, Dim * Dim, 1> P;
+    // f_a,i = P_iJ ∂N_a/∂X_J;  K_(a i)(b k) = ∂N_a/∂X_J A_iJkL ∂N_b/∂X_L, one Dim×Dim block
+    // A_ik = A(Dim·i + ·, Dim·k + ·) at a time (the B-matrix form multiplies mostly zeros)
+    const Eigen::Matrix<double, nodes_per_element, Dim> fa = q.grad * r.P.transpose() * q.weight;
+    for (int a = 0; a < nodes_per_element; ++a) fe.template segment<Dim>(Dim * a) += fa.row(a).transpose();
     for (int i = 0; i < Dim; ++i)
-      for (int J = 0; J < Dim; ++J) P(Dim * i + J) = r.P(i, J);
-    fe.noalias() += B.transpose() * (P * q.weight);
-    ke.noalias() += B.transpose() * (r.A * q.weight) * B;
+      for (int k = 0; k < Dim; ++k) {
+        const Eigen::Matrix<double, nodes_per_element, nodes_per_element> Kik =
+            q.grad * (r.A.template block<Dim, Dim>(Dim * i, Dim * k) * q.weight) * q.grad.transpose();
+        for (int a = 0; a < nodes_per_element; ++a)
+          for (int b = 0; b < nodes_per_element; ++b) ke(Dim * a + i, Dim * b + k) += Kik(a, b);
+      }
   }
 }
 

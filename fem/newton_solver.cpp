@@ -38,6 +38,7 @@ NewtonSolver::~NewtonSolver() = default;
 
 void NewtonSolver::reset_pattern() {
   factor_ = std::make_unique<Factor>();
+  H_ = SparseMatrix();
   rate_.resize(0);
 }
 
@@ -49,7 +50,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, double load, int& iterations) {
   Eigen::VectorXd g, dq;
-  SparseMatrix H;
+  SparseMatrix& H = H_;
   double scale = 0.0;
   double energy = problem.energy(q, load);
   if (!std::isfinite(energy)) return false;
@@ -110,18 +111,28 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
   return g.norm() <= newton_.relative_tolerance * scale + newton_.absolute_tolerance;
 }
 
-Eigen::MatrixXd condensed_stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
-                                    const std::vector<int>& dofs) {
-  SparseMatrix H;
-  problem.hessian(q, load, H);
+struct Condenser::Factor {
   Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> llt;
-  configure(llt);
-  llt.compute(H);
-  if (llt.info() != Eigen::Success)
+  int size = -1;
+  Factor() { configure(llt); }
+};
+
+Condenser::Condenser() : factor_(std::make_unique<Factor>()) {}
+Condenser::~Condenser() = default;
+
+Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
+                                     const std::vector<int>& dofs) {
+  problem.hessian(q, load, H_);
+  if (factor_->size != H_.rows()) {
+    factor_->llt.analyzePattern(H_);
+    factor_->size = static_cast<int>(H_.rows());
+  }
+  factor_->llt.factorize(H_);
+  if (factor_->llt.info() != Eigen::Success)
     throw std::runtime_error("condensed stiffness: the tangent is not positive definite at this state");
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(H.rows(), static_cast<Eigen::Index>(dofs.size()));
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(H_.rows(), static_cast<Eigen::Index>(dofs.size()));
   for (std::size_t k = 0; k < dofs.size(); ++k) E(dofs[k], static_cast<Eigen::Index>(k)) = 1.0;
-  const Eigen::MatrixXd X = llt.solve(E);
+  const Eigen::MatrixXd X = factor_->llt.solve(E);
   const Eigen::MatrixXd flexibility = E.transpose() * X;
   return flexibility.inverse();
 }

@@ -32,11 +32,24 @@ struct LoadStepOptions {
 
 enum class SolveStatus { converged, failed };
 
-/// Schur complement of the tangent onto the unknowns `dofs`: K_c = (Eᵀ H⁻¹ E)⁻¹ at (q, λ), the
-/// stiffness those DOFs feel with every other unknown relaxed. Throws std::runtime_error when the
-/// tangent is not positive definite.
-[[nodiscard]] Eigen::MatrixXd condensed_stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q,
-                                                  double load, const std::vector<int>& dofs);
+/// Schur complements of a problem's tangent onto some of its unknowns, K_c = (Eᵀ H⁻¹ E)⁻¹: the
+/// stiffness those DOFs feel with every other unknown relaxed. The symbolic analysis and the
+/// tangent's storage are kept between calls on the same problem.
+class Condenser {
+public:
+  Condenser();
+  ~Condenser();
+  Condenser(const Condenser&) = delete;
+  Condenser& operator=(const Condenser&) = delete;
+  /// Throws std::runtime_error when the tangent is not positive definite at (q, λ).
+  [[nodiscard]] Eigen::MatrixXd stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
+                                          const std::vector<int>& dofs);
+
+private:
+  struct Factor;
+  std::unique_ptr<Factor> factor_;
+  SparseMatrix H_;
+};
 
 /// What a solve did, for reports and benchmarks.
 struct SolveStats {
@@ -80,6 +93,7 @@ private:
   LoadStepOptions steps_;
   SolveStats stats_;
   std::unique_ptr<Factor> factor_;
+  SparseMatrix H_;        // tangent storage, reused across iterations and steps
   Eigen::VectorXd rate_;  // dq/dλ of the last converged step: secant predictor across calls
 };
 

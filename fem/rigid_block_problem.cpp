@@ -234,7 +234,11 @@ void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, Spar
   if (first) {
     trip.reserve(body_.elements().size() * Body::element_dofs * Body::element_dofs * 2);
   } else {
-    H = pattern_;
+    // reuse H's storage when it already holds this pattern (a 3-D tangent is tens of MB)
+    const bool same = H.rows() == unknowns_ && H.cols() == unknowns_ && H.isCompressed() &&
+                      H.nonZeros() == pattern_.nonZeros() &&
+                      std::equal(H.outerIndexPtr(), H.outerIndexPtr() + unknowns_ + 1, pattern_.outerIndexPtr());
+    if (!same) H = pattern_;
     values = H.valuePtr();
     std::fill(values, values + H.nonZeros(), 0.0);
   }
@@ -299,8 +303,7 @@ void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, Spar
 }
 
 template <int Dim>
-RigidBlockProblem<Dim> RigidBlockProblem<Dim>::with_free_block(int b, const Eigen::VectorXd& q, double load,
-                                                               Eigen::VectorXd& q_out, std::vector<int>& dofs) const {
+RigidBlockProblem<Dim> RigidBlockProblem<Dim>::with_free_block(int b) const {
   RigidBlockProblem p = *this;
   RigidBlock<Dim> blk = boundary_.blocks[static_cast<std::size_t>(b)];
   for (int k = 0; k < nb; ++k) {
@@ -308,16 +311,27 @@ RigidBlockProblem<Dim> RigidBlockProblem<Dim>::with_free_block(int b, const Eige
     blk.load[static_cast<std::size_t>(k)] = 0.0;
   }
   p.set_block(b, blk);
-  q_out.setZero(p.unknowns_);
-  for (std::size_t i = 0; i < node_dof_.size(); ++i)
-    if (node_dof_[i] >= 0) q_out(p.node_dof_[i]) = q(node_dof_[i]);
-  for (std::size_t c = 0; c < boundary_.blocks.size(); ++c) {
-    const BlockVector v = block_values(static_cast<int>(c), q, load);
-    for (int k = 0; k < nb; ++k)
-      if (const int idx = p.block_dof_[c][static_cast<std::size_t>(k)]; idx >= 0) q_out(idx) = v(k);
-  }
-  dofs.assign(p.block_dof_[static_cast<std::size_t>(b)].begin(), p.block_dof_[static_cast<std::size_t>(b)].end());
   return p;
+}
+
+template <int Dim>
+Eigen::VectorXd RigidBlockProblem<Dim>::unknowns_from(const RigidBlockProblem& other, const Eigen::VectorXd& q,
+                                                      double load) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(unknowns_);
+  for (std::size_t i = 0; i < node_dof_.size(); ++i)
+    if (node_dof_[i] >= 0 && other.node_dof_[i] >= 0) out(node_dof_[i]) = q(other.node_dof_[i]);
+  for (std::size_t c = 0; c < boundary_.blocks.size(); ++c) {
+    const BlockVector v = other.block_values(static_cast<int>(c), q, load);
+    for (int k = 0; k < nb; ++k)
+      if (const int idx = block_dof_[c][static_cast<std::size_t>(k)]; idx >= 0) out(idx) = v(k);
+  }
+  return out;
+}
+
+template <int Dim>
+std::vector<int> RigidBlockProblem<Dim>::block_unknowns(int b) const {
+  const auto& d = block_dof_[static_cast<std::size_t>(b)];
+  return {d.begin(), d.end()};
 }
 
 template <int Dim>

@@ -67,11 +67,13 @@ public:
   /// Changes what block b prescribes or carries.
   void set_block(int b, const RigidBlock<Dim>& block);
   [[nodiscard]] const RigidBlock<Dim>& block_spec(int b) const { return boundary_.blocks[static_cast<std::size_t>(b)]; }
-  /// The same body with every DOF of block b free and unloaded, and the state q at λ mapped into
-  /// its unknowns (`q_out`); `dofs` receives the indices of the block's DOFs there, so that
-  /// condensed_stiffness() gives the block's stiffness matrix.
-  [[nodiscard]] RigidBlockProblem with_free_block(int b, const Eigen::VectorXd& q, double load, Eigen::VectorXd& q_out,
-                                                  std::vector<int>& dofs) const;
+  /// The same body with every DOF of block b free and unloaded. With unknowns_from() and
+  /// block_unknowns() it gives the block's stiffness matrix through a Condenser.
+  [[nodiscard]] RigidBlockProblem with_free_block(int b) const;
+  /// This problem's unknowns for the state (q, λ) of `other`, a problem on the same body.
+  [[nodiscard]] Eigen::VectorXd unknowns_from(const RigidBlockProblem& other, const Eigen::VectorXd& q, double load) const;
+  /// Indices in q of block b's DOFs (−1 where prescribed).
+  [[nodiscard]] std::vector<int> block_unknowns(int b) const;
 
 private:
   using Vec = Eigen::Matrix<double, Dim, 1>;

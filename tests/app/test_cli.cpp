@@ -176,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"estimate_without_readings", "estimate", 2, "flexgrip: usage: --readings is required (see flexgrip --help)"},
         BadCall{"hinge_angle_90", "hinges --max-angle 90deg", 3, "flexgrip: error: --max-angle: 90 deg is not valid; expected 0 < θ_max < 90 deg"},
         BadCall{"hinge_unknown", "hinges --hinge 9", 3, "flexgrip: error: --hinge: 9 is not valid; the study's hinges are 1,2,3,4,5,6,7"},
-        BadCall{"hinge_3d", "hinges --model 3d", 3, "flexgrip: error: --model: \"3d\" is not available yet (the 3-D T10 model is under way); use 2d"},
+        BadCall{"hinge_model", "hinges --model 4d", 3, "flexgrip: error: --model: \"4d\" is not valid; expected 2d or 3d"},
         BadCall{"hinge_odd_across", "hinges --across 3", 3, "flexgrip: error: --across: 3 is not valid; expected an even number 2..64"},
         BadCall{"leaf_thick", "leaf --length 10mm --thickness 3mm", 3, "flexgrip: error: --thickness: 3 mm is not valid; a leaf must be thinner than a quarter of its length (2.5 mm)"},
         BadCall{"leaf_negative", "leaf --width -1mm", 3, "flexgrip: error: --width: -1 mm is not valid; must be > 0 mm"},

@@ -151,3 +151,35 @@ TEST(HingeAnalysis2D, GradedRefinementConvergesAtOrderAboveTwo) {
   // and the two finest meshes agree within 0.1 %
   EXPECT_LT(std::abs(k[2] / k[1] - 1.0), 1e-3);
 }
+
+TEST(HingeAnalysis3D, SmallAngleStiffnessSitsBetweenBeamAndPlate) {
+  // wide leaves: the rigid blocks stop the anticlastic contraction at the roots, so the 3-D K0
+  // lies between E·h·t³/(12L) and that over (1 − ν²) (thesis-notes §4)
+  auto o = quick();
+  o.angle_intervals = 0;
+  auto h = fm::thesis_hinges()[0];
+  h.leaf_gap = 0.5e-3;
+  const auto r = ff::analyse_hinge<3>(h, pa2200(), E, nu, o);
+  const double ratio = r.small_angle_stiffness / r.formula_stiffness;
+  EXPECT_GT(ratio, 1.0);
+  EXPECT_LT(ratio, 1.0 / (1.0 - nu * nu));
+  EXPECT_NEAR(r.formula_stiffness, E * (h.height - 2 * h.leaf_gap) * std::pow(h.thickness, 3) / (12 * h.leaf_length), 1e-12);
+}
+
+TEST(HingeAnalysis3D, RefinementConvergesAtOrderAboveTwo) {
+  // T10 meshes (5, 4, 2)·(k, k, 1), k = 1, 2, 4, graded β = 2: observed order of K0
+  auto o = quick();
+  o.angle_intervals = 0;
+  auto h = fm::thesis_hinges()[0];
+  h.leaf_gap = 0.5e-3;
+  std::vector<double> k;
+  for (int m : {1, 2, 4}) {
+    o.mesh_3d = {5 * m, 4 * m, 2, 2.0};
+    k.push_back(ff::analyse_hinge<3>(h, pa2200(), E, nu, o).small_angle_stiffness);
+  }
+  const double order = std::log2(std::abs(k[0] - k[1]) / std::abs(k[1] - k[2]));
+  EXPECT_GE(order, 2.0) << "K0 = " << k[0] << ", " << k[1] << ", " << k[2];
+  // the default mesh (10, 8, 2) is within 1 % of the Richardson limit of this sequence
+  const double limit = k[2] - (k[1] - k[2]) / (std::pow(2.0, order) - 1.0);
+  EXPECT_LT(std::abs(k[1] / limit - 1.0), 0.01);
+}
