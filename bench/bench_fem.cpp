@@ -46,6 +46,36 @@ int main() {
                dofs, 100 * err, stats.newton_iterations, stats.load_steps, stats.assembly_seconds, stats.factorisation_seconds, best,
                along, across, grading);
   }
+  fmt::print("\n3-D T10 model (three leaf plates per hinge, gap 0.5 mm), K0 only\n");
+  fmt::print("{:>10} {:>7} {:>12} {:>10}\n", "mesh", "dofs", "K0/formula", "time");
+  auto h1 = mesh::thesis_hinges()[0];
+  h1.leaf_gap = 0.5e-3;
+  for (auto m : {mesh::PlateMeshOptions{5, 4, 2, 2.0}, mesh::PlateMeshOptions{10, 8, 2, 2.0}, mesh::PlateMeshOptions{20, 16, 2, 2.0}}) {
+    fem::HingeAnalysisOptions o;
+    o.angle_intervals = 0;
+    o.mesh_3d = m;
+    const double t0 = now();
+    const auto r = fem::analyse_hinge<3>(h1, law, 1.42e9, 0.4, o);
+    fmt::print("{:>10} {:>7} {:>12.5f} {:>9.3f}s\n", fmt::format("{}x{}x{}", m.divisions_along, m.divisions_across, m.layers), r.dofs,
+               r.small_angle_stiffness / r.formula_stiffness, now() - t0);
+  }
+  {
+    double t0 = now();
+    for (auto h : mesh::thesis_hinges()) {
+      fem::HingeAnalysisOptions o;
+      o.angle_intervals = 0;
+      (void)fem::analyse_hinge<3>(h, law, 1.42e9, 0.4, o);
+    }
+    fmt::print("7 hinges, K0 only, default mesh 10x8x2: {:.2f} s\n", now() - t0);
+    fem::HingeAnalysisOptions o;
+    o.support_angles = {0.0};
+    t0 = now();
+    const auto r = fem::analyse_hinge<3>(h1, law, 1.42e9, 0.4, o);
+    fmt::print("hinge 1, full 3-D characterisation (K0, 11-point curve, support stiffness): {:.2f} s, {} Newton iterations, "
+               "assembly {:.2f} s, factorisation {:.2f} s; M(20 deg)/(K0 theta) = {:.4f}\n",
+               now() - t0, r.stats.newton_iterations, r.stats.assembly_seconds, r.stats.factorisation_seconds,
+               r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle));
+  }
   fmt::print("\nLeaf spring 100 x 10 x 1 mm, tip force alpha = 10, mesh 100x4 (3593 DOFs)\n");
   const fem::LeafSpring leaf{0.1, 0.01, 0.001};
   const double EI = 1.42e9 * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
