@@ -331,13 +331,21 @@ ExitCode run_verify(Context& ctx) {
     cases.push_back({fmt::format("elastica α = {:g}: v/L", row[0]), r.tip_displacement.y() / leaf.length, row[1], 0.005});
     cases.push_back({fmt::format("elastica α = {:g}: u/L", row[0]), -r.tip_displacement.x() / leaf.length, row[2], 0.005});
     cases.push_back({fmt::format("elastica α = {:g}: θ [rad]", row[0]), r.tip_rotation, row[3], 0.005});
+    fem::LeafSpringOptions o3;
+    o3.mesh_3d = {25, 2, 2, 1.0};
+    const fem::LeafSpring strip{0.1, 0.002, 0.001};
+    const double EI3 = E * strip.width * std::pow(strip.thickness, 3) / 12.0;
+    const auto s3 = fem::solve_leaf_spring<3>(strip, law, Eigen::Vector2d(0.0, row[0] * EI3 / (strip.length * strip.length)), 0.0, o3);
+    converged &= s3.status == fem::SolveStatus::converged;
+    cases.push_back({fmt::format("3-D strip α = {:g}: v/L", row[0]), s3.tip_displacement.y() / strip.length, row[1], 0.005});
+    cases.push_back({fmt::format("3-D strip α = {:g}: u/L", row[0]), -s3.tip_displacement.x() / strip.length, row[2], 0.005});
   }
   {
     fem::LeafSpringOptions o;
     o.mesh = {200, 2};
     const auto r = fem::solve_leaf_spring(leaf, law, Eigen::Vector2d::Zero(), 2 * std::numbers::pi * EI / leaf.length, o);
     converged &= r.status == fem::SolveStatus::converged;
-    cases.push_back({"roll-up M = 2πEI/L: |tip − root|/L (absolute)", (Eigen::Vector2d(leaf.length, 0) + r.tip_displacement).norm() / leaf.length,
+    cases.push_back({"roll-up M = 2πEI/L: |tip − root|/L (absolute)", (Eigen::Vector3d(leaf.length, 0, 0) + r.tip_displacement).norm() / leaf.length,
                      0.0, 0.01});
     cases.push_back({"roll-up M = 2πEI/L: θ/2π", r.tip_rotation / (2 * std::numbers::pi), 1.0, 0.01});
   }
@@ -353,6 +361,12 @@ ExitCode run_verify(Context& ctx) {
     cases.push_back({"cross hinge 1, 2-D: K0 / ΣEI/L", r.small_angle_stiffness / r.formula_stiffness, 1.0, 0.01});
     const double slope = (r.axial[1].stiffness - r.axial[0].stiffness) / (r.axial[1].load - r.axial[0].load);
     cases.push_back({"cross hinge 1, 2-D: dK/dN_leaf / (−L/6)", slope * std::cos(std::numbers::pi / 4) / (-h.leaf_length / 6), 1.0, 0.05});
+    o.angle_intervals = 0;
+    o.axial_loads.clear();
+    const auto r3 = fem::analyse_hinge<3>(h, pa, 1.42e9, 0.4, o);
+    // thesis-notes §4: between E h t³/(12L) and that over (1 − ν²); checked as 1.095 ± 0.095
+    cases.push_back({"cross hinge 1, 3-D: K0 / (E h t³/12L) in (1, 1/(1−ν²))", r3.small_angle_stiffness / r3.formula_stiffness,
+                     0.5 * (1.0 + 1.0 / (1.0 - 0.16)), 0.5 * (1.0 / (1.0 - 0.16) - 1.0) / (0.5 * (1.0 + 1.0 / (1.0 - 0.16)))});
   }
   Table t({"case", "flexgrip", "closed form", "error", "tolerance", "result"});
   json j = json::array();

@@ -5,6 +5,7 @@
 #include "fem/material/plane_law.hpp"
 #include "fem/newton_solver.hpp"
 #include "mesh/strip_mesher.hpp"
+#include "mesh/tet_mesh.hpp"
 
 #include <memory>
 
@@ -26,6 +27,7 @@ enum class RootSupport {
 
 struct LeafSpringOptions {
   mesh::StripMeshOptions mesh{100, 4};
+  mesh::PlateMeshOptions mesh_3d{50, 2, 2, 1.0};  ///< 3-D: along, across the width, layers, grading
   PlaneMode mode = PlaneMode::plane_stress;
   RootSupport root = RootSupport::beam_like;
   NewtonOptions newton;
@@ -35,8 +37,9 @@ struct LeafSpringOptions {
 struct LeafSpringResult {
   SolveStatus status = SolveStatus::failed;
   double load_reached = 0.0;          ///< fraction of the load carried at the last converged step
-  Eigen::Vector2d tip_displacement;   ///< of the tip section's centre, m (x along the leaf)
-  double tip_rotation = 0.0;          ///< rad, counter-clockwise
+  Eigen::Vector3d tip_displacement = Eigen::Vector3d::Zero();  ///< of the tip section's centre, m (x along the leaf, y across the thickness)
+  double tip_rotation = 0.0;          ///< about z (the bending rotation), rad, counter-clockwise
+  Eigen::Vector3d tip_angles = Eigen::Vector3d::Zero();  ///< 3-D: (a, b, c) of R = R_z(c) R_y(b) R_x(a), rad
   double max_principal_strain = 0.0;
   double max_von_mises = 0.0;         ///< Pa
   int dofs = 0;
@@ -44,11 +47,20 @@ struct LeafSpringResult {
   std::string message;
 };
 
-/// The leaf along +x from the origin, loaded at its tip through a rigid end block by a force
-/// (F_x, F_y) that keeps its direction and a moment M, raised in load steps.
+/// The leaf along +x from the origin, its thickness along y, loaded at its tip through a rigid
+/// end block by a force (F_x, F_y) that keeps its direction and a moment M about z, raised in load
+/// steps. Dim = 2: T6 plane model; Dim = 3: T10 plate (width along z).
 /// @param tip_force   N;  @param tip_moment  N·m
+template <int Dim>
 [[nodiscard]] LeafSpringResult solve_leaf_spring(const LeafSpring& leaf, std::shared_ptr<const MaterialLaw> law,
                                                  const Eigen::Vector2d& tip_force, double tip_moment,
                                                  const LeafSpringOptions& options = {});
+
+/// The 2-D model: solve_leaf_spring<2>.
+[[nodiscard]] inline LeafSpringResult solve_leaf_spring(const LeafSpring& leaf, std::shared_ptr<const MaterialLaw> law,
+                                                        const Eigen::Vector2d& tip_force, double tip_moment,
+                                                        const LeafSpringOptions& options = {}) {
+  return solve_leaf_spring<2>(leaf, std::move(law), tip_force, tip_moment, options);
+}
 
 }  // namespace flexgrip::fem

@@ -253,7 +253,7 @@ TEST(Cli, MeshWritesTheRequestedFormat) {
 TEST(Cli, VerifyPassesEveryCase) {
   const auto r = run("verify");
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("16 passed, 0 failed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("25 passed, 0 failed"), std::string::npos) << r.out;
 }
 
 TEST(Cli, HelpListsEveryCommand) {

@@ -36,6 +36,23 @@ TEST_P(Elastica, TipForcePlaneStressWithinHalfAPercent) {
   EXPECT_NEAR(r.tip_rotation / row.theta, 1.0, 0.005) << "theta = " << r.tip_rotation;
 }
 
+TEST_P(Elastica, TipForceNarrow3DStripWithinHalfAPercent) {
+  // a 100 × 2 × 1 mm T10 strip with beam-like ends (plane root section, free contraction)
+  const auto& row = GetParam();
+  const ff::LeafSpring leaf{0.1, 0.002, 0.001};
+  const double EI = 1.0e9 * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
+  ff::LeafSpringOptions o;
+  o.mesh_3d = {25, 2, 2, 1.0};
+  const auto r = ff::solve_leaf_spring<3>(leaf, unit_material(0.3), Eigen::Vector2d(0.0, row.alpha * EI / (leaf.length * leaf.length)), 0.0, o);
+  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  EXPECT_NEAR(r.tip_displacement.y() / leaf.length / row.v, 1.0, 0.005);
+  EXPECT_NEAR(-r.tip_displacement.x() / leaf.length / row.u, 1.0, 0.005);
+  EXPECT_NEAR(r.tip_rotation / row.theta, 1.0, 0.005);
+  // no sideways drift: the tetrahedral splitting is not mirror-symmetric across the width, so
+  // the out-of-plane displacement is small against the deflection, not zero
+  EXPECT_LT(std::abs(r.tip_displacement.z()), 1e-4 * std::abs(r.tip_displacement.y()));
+}
+
 INSTANTIATE_TEST_SUITE_P(ThesisNotesSection5, Elastica,
                          ::testing::Values(ElasticaRow{1, 0.301721, 0.056433, 0.461352},
                                            ElasticaRow{2, 0.493457, 0.160642, 0.781750},
@@ -51,7 +68,7 @@ TEST(Elastica, TipMomentRollsTheLeafIntoAClosedCircle) {
   const auto r = ff::solve_leaf_spring(leaf, unit_material(0.3), Eigen::Vector2d::Zero(),
                                        2.0 * std::numbers::pi * EI / leaf.length, o);
   ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
-  const Eigen::Vector2d tip = Eigen::Vector2d(leaf.length, 0.0) + r.tip_displacement;
+  const Eigen::Vector3d tip = Eigen::Vector3d(leaf.length, 0.0, 0.0) + r.tip_displacement;
   EXPECT_LT(tip.norm() / leaf.length, 0.01) << "tip at " << tip.transpose();
   EXPECT_NEAR(r.tip_rotation / (2.0 * std::numbers::pi), 1.0, 0.01);
 }

@@ -122,3 +122,14 @@ TEST(PlateMesher, ExtrudedTetrahedraFillThePlateConsistently) {
   for (const auto& [face, count] : faces) EXPECT_LE(count, 2);
   EXPECT_EQ(m.node_sets.at("root_centre").size(), 1u);
 }
+
+TEST(TfchProfile, FilletsAreRefusedUntilTheyAreMeshed) {
+  auto h = fm::thesis_hinges()[0];
+  h.fillet_radius = 1e-3;
+  try {
+    (void)fm::mesh_tfch_profile(h, {20, 4});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "hinges[1].fillet_radius: 1 mm is not valid; root fillets are not meshed yet; use 0 mm (sharp roots)");
+  }
+}
