@@ -48,9 +48,10 @@ TEST_P(Elastica, TipForceNarrow3DStripWithinHalfAPercent) {
   EXPECT_NEAR(r.tip_displacement.y() / leaf.length / row.v, 1.0, 0.005);
   EXPECT_NEAR(-r.tip_displacement.x() / leaf.length / row.u, 1.0, 0.005);
   EXPECT_NEAR(r.tip_rotation / row.theta, 1.0, 0.005);
-  // no sideways drift: the tetrahedral splitting is not mirror-symmetric across the width, so
-  // the out-of-plane displacement is small against the deflection, not zero
-  EXPECT_LT(std::abs(r.tip_displacement.z()), 1e-4 * std::abs(r.tip_displacement.y()));
+  // no sideways drift (lateral buckling would make it comparable to the deflection): the
+  // tetrahedral splitting is not mirror-symmetric across the width, so it is small, not zero
+  // (2e-4 of the deflection at α = 10)
+  EXPECT_LT(std::abs(r.tip_displacement.z()), 1e-3 * std::abs(r.tip_displacement.y()));
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisNotesSection5, Elastica,
