@@ -642,7 +642,9 @@ ExitCode run_study(Context& ctx) {
   const auto cases = blm::control_cases(ctx.model, ctx.study.prior(), ctx.study.sensors, best, opt);
   const auto& e = cases.shaped_with_sensors;
   progress(ctx, "hinge stiffness table, 2-D nonlinear FEM");
-  const HingeTable hinges = hinge_table(ctx, HingesArgs{});
+  HingesArgs hinge_args;
+  hinge_args.vtu = true;  // the deformed hinges for ParaView
+  const HingeTable hinges = hinge_table(ctx, hinge_args);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::ostringstream report;
@@ -665,7 +667,9 @@ ExitCode run_study(Context& ctx) {
   summary["control_y"] = control_json(e.control_y, ctx.study);
   summary["control_x"] = control_json(e.control_x, ctx.study);
   summary["seconds"] = dt;
-  write_outputs(ctx, {{"report.md", report.str()},
+  std::vector<std::pair<std::string, std::string>> files = hinges.vtu_files;
+  for (auto& f : files) f.first = "vtu/" + f.first;
+  files.insert(files.begin(), {{"report.md", report.str()},
                     {"summary.json", summary.dump(2) + "\n"},
                     {"sensors.json", sensor_json(ctx, s).dump(2) + "\n"},
                     {"sensors.csv", all_subsets_csv(s.all)},
@@ -674,6 +678,7 @@ ExitCode run_study(Context& ctx) {
                     {"hinges.md", hinges.markdown},
                     {"hinges.json", hinges.json},
                     {"hinge_curves.csv", hinges.curves_csv}});
+  write_outputs(ctx, files);
   if (ctx.global.json) {
     ctx.out << summary.dump(2) << "\n";
   } else {

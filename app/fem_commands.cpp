@@ -9,6 +9,7 @@
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/tfch_profile.hpp"
+#include "mesh/tfch_solid.hpp"
 
 #include <Eigen/LU>
 #include <fmt/format.h>
@@ -240,6 +241,27 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   }
   j["seconds"] = seconds;
   HingeTable out;
+  if (a.vtu)
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const auto& r = results[i];
+      if (r.displacement_at_max.size() == 0) continue;
+      std::map<std::string, mesh::Field> cells;
+      mesh::Field vm, strain;
+      for (const auto& e : r.states_at_max) {
+        vm.values.push_back(e.von_mises);
+        strain.values.push_back(e.max_principal_strain);
+      }
+      cells["von_mises_Pa"] = vm;
+      cells["max_principal_strain"] = strain;
+      mesh::Field disp{3, {}};
+      const int dim = solid ? 3 : 2;
+      for (Eigen::Index n = 0; n < r.displacement_at_max.size() / dim; ++n)
+        for (int c = 0; c < 3; ++c) disp.values.push_back(c < dim ? r.displacement_at_max(dim * n + c) : 0.0);
+      const std::map<std::string, mesh::Field> points{{"displacement_m", disp}};
+      const std::string text = solid ? mesh::to_vtu(mesh::mesh_tfch_solid(hinges[i], o.mesh_3d), points, cells)
+                                     : mesh::to_vtu(mesh::mesh_tfch_profile(hinges[i], o.mesh), points, cells);
+      out.vtu_files.emplace_back(fmt::format("hinge{}_{}_{:g}deg.vtu", r.id, a.model, o.max_angle / deg), text);
+    }
   out.markdown = md.str();
   out.json = j.dump(2) + "\n";
   out.curves_csv = curves.csv();
@@ -248,9 +270,13 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
 }
 
 ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
+  if (a.vtu && ctx.global.out_dir.empty())
+    throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
   const HingeTable t = hinge_table(ctx, a);
   ctx.out << (ctx.global.json ? t.json : t.markdown);
-  write_outputs(ctx, {{"hinges.md", t.markdown}, {"hinges.json", t.json}, {"hinge_curves.csv", t.curves_csv}});
+  auto files = t.vtu_files;
+  files.insert(files.begin(), {{"hinges.md", t.markdown}, {"hinges.json", t.json}, {"hinge_curves.csv", t.curves_csv}});
+  write_outputs(ctx, files);
   return t.converged ? ExitCode::ok : ExitCode::no_convergence;
 }
 

@@ -23,6 +23,7 @@ struct HingesArgs {
   int along_3d = 10, across_3d = 8, layers = 2;
   double grading_3d = 2.0;
   bool pinned = false;
+  bool vtu = false;  ///< also write the deformed hinge at +θ_max as .vtu (needs --out)
 };
 
 struct LeafArgs {
@@ -47,6 +48,7 @@ struct HingeTable {
   std::string markdown;
   std::string json;
   std::string curves_csv;
+  std::vector<std::pair<std::string, std::string>> vtu_files;  ///< name, content
   bool converged = true;
 };
 [[nodiscard]] HingeTable hinge_table(const Context& ctx, const HingesArgs& a);

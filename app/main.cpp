@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
   hinges->add_option("--along", ha.along, "elements along each leaf")->capture_default_str();
   hinges->add_option("--across", ha.across, "elements through the leaf thickness (even)")->capture_default_str();
   hinges->add_option("--grading", ha.grading, "mesh grading β >= 1 toward the block corners (1 = uniform)")->capture_default_str();
+  hinges->add_flag("--vtu", ha.vtu, "also write each deformed hinge at +θ_max as .vtu into --out (ParaView)");
   hinges->add_flag("--pinned", ha.pinned, "hold the moving block's axis at the crossing point (default: free)");
 
   LeafArgs la;

@@ -118,9 +118,15 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       c.moment = b.force(rotation_z<Dim>);
       c.centre_shift = b.displacement.template head<Dim>().norm();
       c.tangent_stiffness = rotational_tangent(block_stiffness(p, q, to), o.support);
-      for (const auto& e : body.element_states(p.displacements(q, to))) {
+      const Eigen::VectorXd u = p.displacements(q, to);
+      const auto states = body.element_states(u);
+      for (const auto& e : states) {
         c.max_principal_strain = std::max(c.max_principal_strain, e.max_principal_strain);
         c.max_von_mises = std::max(c.max_von_mises, e.von_mises);
+      }
+      if (side > 0 && k == o.angle_intervals) {
+        r.displacement_at_max = u;
+        r.states_at_max = states;
       }
       (side > 0 ? pos : neg).push_back(c);
     }

@@ -10,6 +10,7 @@
 
 #include "fem/material/material_response.hpp"
 #include "fem/material/plane_law.hpp"
+#include "fem/hyperelastic_body.hpp"
 #include "fem/newton_solver.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/strip_mesher.hpp"
@@ -66,6 +67,8 @@ struct HingeResponse {
   std::vector<SupportStiffness> support;
   double allowable_strain_angle = 0.0;  ///< smallest |θ| where the allowable strain is reached, rad; 0 if not within θ_max
   bool allowable_strain_reached = false;
+  Eigen::VectorXd displacement_at_max;       ///< nodal displacements at +θ_max (mesh of the model's options), m
+  std::vector<ElementState> states_at_max;   ///< per element at +θ_max
   int dofs = 0;
   int elements = 0;
   SolveStatus status = SolveStatus::converged;

@@ -23,13 +23,19 @@ void data_array(std::ostringstream& o, const std::string& name, const Field& f) 
 }
 }  // namespace
 
-std::string to_vtu(const TriMesh& m, const std::map<std::string, Field>& point_data,
-                   const std::map<std::string, Field>& cell_data) {
+namespace {
+
+template <class Mesh>
+std::string vtu(const Mesh& m, int vtk_type, const std::map<std::string, Field>& point_data,
+                const std::map<std::string, Field>& cell_data, const std::vector<double>& thickness) {
+  const int dim = static_cast<int>(m.nodes.cols());
+  const int npe = static_cast<int>(m.elements.front().size());
   std::ostringstream o;
   o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
     << "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"" << m.node_count() << "\" NumberOfCells=\"" << m.element_count()
     << "\">\n      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (int i = 0; i < m.node_count(); ++i) o << "          " << num(m.nodes(i, 0)) << " " << num(m.nodes(i, 1)) << " 0\n";
+  for (int i = 0; i < m.node_count(); ++i)
+    o << "          " << num(m.nodes(i, 0)) << " " << num(m.nodes(i, 1)) << " " << (dim == 3 ? num(m.nodes(i, dim - 1)) : "0") << "\n";
   o << "        </DataArray>\n      </Points>\n      <Cells>\n"
     << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (const auto& e : m.elements) {
@@ -38,9 +44,9 @@ std::string to_vtu(const TriMesh& m, const std::map<std::string, Field>& point_d
     o << "\n";
   }
   o << "        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         ";
-  for (int k = 1; k <= m.element_count(); ++k) o << " " << 6 * k;
+  for (int k = 1; k <= m.element_count(); ++k) o << " " << npe * k;
   o << "\n        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n         ";
-  for (int k = 0; k < m.element_count(); ++k) o << " 22";
+  for (int k = 0; k < m.element_count(); ++k) o << " " << vtk_type;
   o << "\n        </DataArray>\n      </Cells>\n      <PointData>\n";
   for (const auto& [name, f] : point_data) data_array(o, name, f);
   for (const auto& [name, set] : m.node_sets) {
@@ -53,11 +59,20 @@ std::string to_vtu(const TriMesh& m, const std::map<std::string, Field>& point_d
   Field region;
   for (int r : m.region) region.values.push_back(r);
   data_array(o, "region", region);
-  Field thickness{1, m.thickness};
-  data_array(o, "thickness", thickness);
+  if (!thickness.empty()) data_array(o, "thickness", Field{1, thickness});
   for (const auto& [name, f] : cell_data) data_array(o, name, f);
   o << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   return o.str();
+}
+
+}  // namespace
+
+std::string to_vtu(const TriMesh& m, const std::map<std::string, Field>& point_data, const std::map<std::string, Field>& cell_data) {
+  return vtu(m, 22, point_data, cell_data, m.thickness);
+}
+
+std::string to_vtu(const TetMesh& m, const std::map<std::string, Field>& point_data, const std::map<std::string, Field>& cell_data) {
+  return vtu(m, 24, point_data, cell_data, {});
 }
 
 std::string to_msh(const TriMesh& m) {

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Mesh export: VTK .vtu (ParaView), Gmsh .msh 4.1, Abaqus/CalculiX .inp.
 
+#include "mesh/tet_mesh.hpp"
 #include "mesh/tri_mesh.hpp"
 
 #include <map>
@@ -18,6 +19,10 @@ struct Field {
 /// VTK XML unstructured grid (ASCII), quadratic triangles (VTK type 22), z = 0. Node sets are
 /// written as 0/1 point fields named "set:NAME".
 [[nodiscard]] std::string to_vtu(const TriMesh& mesh, const std::map<std::string, Field>& point_data = {},
+                                 const std::map<std::string, Field>& cell_data = {});
+
+/// The same for a T10 mesh (VTK type 24).
+[[nodiscard]] std::string to_vtu(const TetMesh& mesh, const std::map<std::string, Field>& point_data = {},
                                  const std::map<std::string, Field>& cell_data = {});
 
 /// Gmsh MSH 4.1 ASCII, element type 9 (6-node triangle), one entity per mesh region.

@@ -184,6 +184,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"mesh_format", "mesh --format stl", 3, "flexgrip: error: --format: \"stl\" is not valid; expected vtu, msh or inp"},
         BadCall{"mesh_hinge", "mesh --hinge 0", 3, "flexgrip: error: --hinge: 0 is not valid; the study's hinges are 1,2,3,4,5,6,7"},
         BadCall{"mesh_grading", "mesh --grading 0.5", 3, "flexgrip: error: --grading: 0.5 is not valid; expected 1 <= grading <= 10"},
+        BadCall{"vtu_without_out", "hinges --vtu", 3, "flexgrip: error: --vtu: needs --out DIR for the .vtu files"},
         BadCall{"unknown_option", "control --frobnicate", 2, "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
         BadCall{"unknown_command", "frobnicate", 2, "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
     [](const ::testing::TestParamInfo<BadCall>& p) { return std::string(p.param.name); });
@@ -248,6 +249,19 @@ TEST(Cli, MeshWritesTheRequestedFormat) {
   std::getline(f, first);
   EXPECT_EQ(first, "$MeshFormat");
   EXPECT_FALSE(fs::exists(p.string() + ".partial"));
+}
+
+TEST(Cli, HingesVtuCarriesTheDeformedResults) {
+  const auto dir = temp_path("vtu-out");
+  fs::remove_all(dir);
+  const auto r = run("--quiet --out " + dir.string() + " hinges --hinge 2 --intervals 1 --max-angle 10deg --vtu");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream f(dir / "hinge2_2d_10deg.vtu");
+  const std::string vtu((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_NE(vtu.find("NumberOfCells=\"320\""), std::string::npos);  // 2 leaves × 2·20·4 T6
+  EXPECT_NE(vtu.find("Name=\"displacement_m\" NumberOfComponents=\"3\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"von_mises_Pa\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"set:moving\""), std::string::npos);
 }
 
 TEST(Cli, VerifyPassesEveryCase) {
