@@ -1,5 +1,7 @@
 #include "mesh/tet_mesh.hpp"
 
+#include "mesh/tri_mesh.hpp"
+
 #include "mesh/grid_triangulation.hpp"
 #include "mesh/input_error.hpp"
 
@@ -10,22 +12,7 @@
 
 namespace flexgrip::mesh {
 
-void TetMesh::append(const TetMesh& other, const std::string& prefix) {
-  const int offset = node_count();
-  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> all(offset + other.node_count(), 3);
-  all.topRows(offset) = nodes;
-  all.bottomRows(other.node_count()) = other.nodes;
-  nodes = std::move(all);
-  for (auto e : other.elements) {
-    for (int& n : e) n += offset;
-    elements.push_back(e);
-  }
-  region.insert(region.end(), other.region.begin(), other.region.end());
-  for (const auto& [name, set] : other.node_sets) {
-    auto& dst = node_sets[prefix + name];
-    for (int n : set) dst.push_back(n + offset);
-  }
-}
+void TetMesh::append(const TetMesh& other, const std::string& prefix) { append_mesh(*this, other, prefix); }
 
 TetMeshQuality quality(const TetMesh& mesh) {
   TetMeshQuality q;

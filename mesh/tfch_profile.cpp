@@ -1,17 +1,12 @@
 #include "mesh/tfch_profile.hpp"
 
-#include "mesh/input_error.hpp"
-
 #include <numbers>
 #include <string>
 
 namespace flexgrip::mesh {
 
 TriMesh mesh_tfch_profile(const HingeGeometry& h, const StripMeshOptions& options) {
-  h.validate();
-  if (h.fillet_radius > 0.0)
-    throw InputError("hinges[" + std::to_string(h.id) + "].fillet_radius", millimetres(h.fillet_radius),
-                     "root fillets are not meshed yet; use 0 mm (sharp roots)");
+  h.validate_for_meshing();
   const double w = h.middle_leaf_width();  // each crossing direction carries (h − 2g)/2
   constexpr double quarter = std::numbers::pi / 4.0;
   TriMesh m;

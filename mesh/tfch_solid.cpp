@@ -1,7 +1,5 @@
 #include "mesh/tfch_solid.hpp"
 
-#include "mesh/input_error.hpp"
-
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -9,10 +7,7 @@
 namespace flexgrip::mesh {
 
 TetMesh mesh_tfch_solid(const HingeGeometry& h, const PlateMeshOptions& o) {
-  h.validate();
-  if (h.fillet_radius > 0.0)
-    throw InputError("hinges[" + std::to_string(h.id) + "].fillet_radius", millimetres(h.fillet_radius),
-                     "root fillets are not meshed yet; use 0 mm (sharp roots)");
+  h.validate_for_meshing();
   const double c = std::cos(std::numbers::pi / 4.0);
   PlateFrame a;  // middle leaf, along (cos 45°, sin 45°)
   a.along = Eigen::Vector3d(c, c, 0.0);

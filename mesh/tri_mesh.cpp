@@ -8,21 +8,8 @@
 namespace flexgrip::mesh {
 
 void TriMesh::append(const TriMesh& other, const std::string& prefix) {
-  const int offset = node_count();
-  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> all(offset + other.node_count(), 2);
-  all.topRows(offset) = nodes;
-  all.bottomRows(other.node_count()) = other.nodes;
-  nodes = std::move(all);
-  for (auto e : other.elements) {
-    for (int& n : e) n += offset;
-    elements.push_back(e);
-  }
+  append_mesh(*this, other, prefix);
   thickness.insert(thickness.end(), other.thickness.begin(), other.thickness.end());
-  region.insert(region.end(), other.region.begin(), other.region.end());
-  for (const auto& [name, set] : other.node_sets) {
-    auto& dst = node_sets[prefix + name];
-    for (int n : set) dst.push_back(n + offset);
-  }
 }
 
 TriMeshQuality quality(const TriMesh& mesh) {

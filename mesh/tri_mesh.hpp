@@ -38,4 +38,24 @@ struct TriMeshQuality {
 
 [[nodiscard]] TriMeshQuality quality(const TriMesh& mesh);
 
+/// Appends the nodes, elements, regions and node sets of `src` to `dst` (no nodes merged; src's
+/// node sets are renamed prefix + name). For TriMesh and TetMesh.
+template <class Mesh>
+void append_mesh(Mesh& dst, const Mesh& src, const std::string& prefix) {
+  const int offset = dst.node_count();
+  decltype(dst.nodes) all(offset + src.node_count(), dst.nodes.cols());
+  all.topRows(offset) = dst.nodes;
+  all.bottomRows(src.node_count()) = src.nodes;
+  dst.nodes = std::move(all);
+  for (auto e : src.elements) {
+    for (int& n : e) n += offset;
+    dst.elements.push_back(e);
+  }
+  dst.region.insert(dst.region.end(), src.region.begin(), src.region.end());
+  for (const auto& [name, set] : src.node_sets) {
+    auto& out = dst.node_sets[prefix + name];
+    for (int n : set) out.push_back(n + offset);
+  }
+}
+
 }  // namespace flexgrip::mesh

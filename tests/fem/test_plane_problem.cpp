@@ -36,34 +36,37 @@ Setup make(std::shared_ptr<const ff::MaterialLaw> law, ff::PlaneMode mode) {
   return s;
 }
 
-void check(const ff::PlaneProblem& p) {
-  std::mt19937 gen(5);
+/// Compares the gradient with central differences of the energy and every tangent column with
+/// central differences of the gradient, at a random small state whose last unknowns (the block
+/// angles) are set to `angles`.
+void check_derivatives(const ff::NonlinearProblem& p, const Eigen::VectorXd& angles, unsigned seed) {
+  std::mt19937 gen(seed);
   std::normal_distribution<double> n01;
   Eigen::VectorXd q(p.size());
   for (int i = 0; i < q.size(); ++i) q(i) = 2e-6 * n01(gen);
-  q(q.size() - 1) = 0.05;  // block rotation, rad
+  const auto na = angles.size();
+  q.tail(na) = angles;
   Eigen::VectorXd g;
   double scale;
   p.gradient(q, 0.7, g, scale);
   ff::SparseMatrix H;
   p.hessian(q, 0.7, H);
   const Eigen::MatrixXd Hd(H);
-  const double h = 1e-9;
   for (int i = 0; i < q.size(); ++i) {
+    const double h = i >= q.size() - na ? 1e-7 : 1e-9;  // angles in rad, displacements in m
     Eigen::VectorXd qp = q, qm = q;
-    const double hi = i == q.size() - 1 ? 1e-7 : h;
-    qp(i) += hi;
-    qm(i) -= hi;
-    const double fd = (p.energy(qp, 0.7) - p.energy(qm, 0.7)) / (2 * hi);
-    EXPECT_NEAR(fd, g(i), 1e-5 * g.cwiseAbs().maxCoeff()) << "gradient " << i;
+    qp(i) += h;
+    qm(i) -= h;
+    EXPECT_NEAR((p.energy(qp, 0.7) - p.energy(qm, 0.7)) / (2 * h), g(i), 1e-5 * g.cwiseAbs().maxCoeff()) << "gradient " << i;
     Eigen::VectorXd gp, gm;
     p.gradient(qp, 0.7, gp, scale);
     p.gradient(qm, 0.7, gm, scale);
-    const Eigen::VectorXd col = (gp - gm) / (2 * hi);
-    EXPECT_LT((col - Hd.col(i)).cwiseAbs().maxCoeff(), 1e-5 * Hd.cwiseAbs().maxCoeff()) << "tangent column " << i;
+    EXPECT_LT(((gp - gm) / (2 * h) - Hd.col(i)).cwiseAbs().maxCoeff(), 1e-5 * Hd.cwiseAbs().maxCoeff()) << "tangent column " << i;
   }
   EXPECT_LT((Hd - Hd.transpose()).cwiseAbs().maxCoeff(), 1e-9 * Hd.cwiseAbs().maxCoeff());
 }
+
+void check(const ff::PlaneProblem& p) { check_derivatives(p, Eigen::VectorXd::Constant(1, 0.05), 5); }
 
 }  // namespace
 
@@ -110,29 +113,7 @@ TEST(SolidProblem, T10WithAFreeRigidBlockMatchesFiniteDifferences) {
   tip.load = {0.5, -1.0, 0.2, 0.01, -0.02, 0.005};
   bc.blocks.push_back(tip);
   const ff::SolidProblem p(body, mesh, bc);
-  std::mt19937 gen(9);
-  std::normal_distribution<double> n01;
-  Eigen::VectorXd q(p.size());
-  for (int i = 0; i < q.size(); ++i) q(i) = 2e-6 * n01(gen);
-  q.tail<3>() << 0.03, -0.02, 0.05;  // block angles a, b, c
-  Eigen::VectorXd g;
-  double scale;
-  p.gradient(q, 0.7, g, scale);
-  ff::SparseMatrix H;
-  p.hessian(q, 0.7, H);
-  const Eigen::MatrixXd Hd(H);
-  for (int i = 0; i < q.size(); ++i) {
-    const double h = i >= q.size() - 3 ? 1e-7 : 1e-9;
-    Eigen::VectorXd qp = q, qm = q;
-    qp(i) += h;
-    qm(i) -= h;
-    EXPECT_NEAR((p.energy(qp, 0.7) - p.energy(qm, 0.7)) / (2 * h), g(i), 1e-5 * g.cwiseAbs().maxCoeff()) << "gradient " << i;
-    Eigen::VectorXd gp, gm;
-    p.gradient(qp, 0.7, gp, scale);
-    p.gradient(qm, 0.7, gm, scale);
-    EXPECT_LT(((gp - gm) / (2 * h) - Hd.col(i)).cwiseAbs().maxCoeff(), 1e-5 * Hd.cwiseAbs().maxCoeff()) << "tangent column " << i;
-  }
-  EXPECT_LT((Hd - Hd.transpose()).cwiseAbs().maxCoeff(), 1e-9 * Hd.cwiseAbs().maxCoeff());
+  check_derivatives(p, Eigen::Vector3d(0.03, -0.02, 0.05), 9);  // block angles a, b, c
 }
 
 TEST(SolidProblem, PatchTestLinearFieldGivesUniformStress) {
