@@ -302,12 +302,20 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
     o.root = fem::RootSupport::clamped;
   else
     throw std::invalid_argument("--root: \"" + a.root + "\" is not valid; expected beam or clamped");
-  const auto r = fem::solve_leaf_spring(leaf, make_law(a.law, ctx.study.material), force, moment, o);
+  if (a.model != "2d" && a.model != "3d")
+    throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
+  if (a.layers < 2 || a.layers > 16 || a.layers % 2)
+    throw std::invalid_argument("--layers: " + std::to_string(a.layers) + " is not valid; expected an even number 2..16");
+  o.mesh_3d = {a.along, a.across, a.layers, 1.0};
+  const auto law = make_law(a.law, ctx.study.material);
+  const auto r = a.model == "3d" ? fem::solve_leaf_spring<3>(leaf, law, force, moment, o)
+                                 : fem::solve_leaf_spring<2>(leaf, law, force, moment, o);
   const double EI = ctx.study.material.youngs_modulus * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
   json j;
   j["converged"] = r.status == fem::SolveStatus::converged;
   j["load_reached"] = r.load_reached;
-  j["tip_displacement"] = {r.tip_displacement.x(), r.tip_displacement.y(), 0.0};
+  j["tip_displacement"] = {r.tip_displacement.x(), r.tip_displacement.y(), r.tip_displacement.z()};
+  j["model"] = a.model;
   j["tip_rotation"] = r.tip_rotation;
   j["max_principal_strain"] = r.max_principal_strain;
   j["max_von_mises"] = r.max_von_mises;
@@ -317,8 +325,9 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   j["units"] = {{"tip_displacement", "m"}, {"tip_rotation", "rad"}, {"max_von_mises", "Pa"}};
   if (!r.message.empty()) j["message"] = r.message;
   std::ostringstream o2;
-  o2 << fmt::format("Leaf {:g} × {:g} × {:g} mm ({} {}, E = {:g} GPa), tip force ({:g}, {:g}) N, moment {:g} N·m, α = PL²/EI = {:.4g}\n",
-                    leaf.length * 1e3, leaf.width * 1e3, leaf.thickness * 1e3, a.law, a.plane, ctx.study.material.youngs_modulus / 1e9,
+  o2 << fmt::format("Leaf {:g} × {:g} × {:g} mm ({} {} {}, E = {:g} GPa), tip force ({:g}, {:g}) N, moment {:g} N·m, α = PL²/EI = {:.4g}\n",
+                    leaf.length * 1e3, leaf.width * 1e3, leaf.thickness * 1e3, a.model, a.law, a.model == "3d" ? "" : a.plane,
+                    ctx.study.material.youngs_modulus / 1e9,
                     force.x(), force.y(), moment, force.norm() * leaf.length * leaf.length / EI);
   if (r.status != fem::SolveStatus::converged) o2 << "NOT CONVERGED: " << r.message << "\n";
   o2 << fmt::format("  tip displacement  u = {:.6g} mm, v = {:.6g} mm   (u/L = {:.6f}, v/L = {:.6f})\n", r.tip_displacement.x() * 1e3,

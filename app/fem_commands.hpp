@@ -32,7 +32,9 @@ struct LeafArgs {
   std::string plane = "stress";
   std::string root = "beam";           ///< beam | clamped
   std::string law = "neo-hookean";
-  int along = 100, across = 4;
+  std::string model = "2d";            ///< 2d (T6) | 3d (T10 plate, width along z)
+  int along = 100, across = 4;         ///< 2-D: along, through the thickness; 3-D: along, across the width
+  int layers = 2;                      ///< 3-D: through the thickness
 };
 
 struct MeshArgs {

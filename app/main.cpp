@@ -97,8 +97,10 @@ int main(int argc, char** argv) {
   leaf->add_option("--plane", la.plane, "stress or strain")->capture_default_str();
   leaf->add_option("--root", la.root, "beam (plane sections, free contraction) or clamped")->capture_default_str();
   leaf->add_option("--law", la.law, "neo-hookean or svk")->capture_default_str();
+  leaf->add_option("--model", la.model, "2d (T6, plane) or 3d (T10 plate)")->capture_default_str();
   leaf->add_option("--along", la.along, "elements along the leaf")->capture_default_str();
-  leaf->add_option("--across", la.across, "elements through the thickness (even)")->capture_default_str();
+  leaf->add_option("--across", la.across, "2-D: elements through the thickness (even); 3-D: across the width (even)")->capture_default_str();
+  leaf->add_option("--layers", la.layers, "3-D: element layers through the thickness (even)")->capture_default_str();
 
   MeshArgs ma;
   auto* meshcmd = cli.add_subcommand("mesh", "mesh a hinge's 2-D profile, report its quality, export vtu/msh/inp");

@@ -264,6 +264,15 @@ TEST(Cli, HingesVtuCarriesTheDeformedResults) {
   EXPECT_NE(vtu.find("Name=\"set:moving\""), std::string::npos);
 }
 
+TEST(Cli, Leaf3DAgreesWithTheTwoDimensionalModel) {
+  // a narrow strip at small load: both models give beam theory's PL³/(3EI)
+  const auto r = run("--json leaf --model 3d --length 50mm --width 1mm --thickness 0.5mm --force-y 0.1mN --along 10 --across 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double EI = 1.42e9 * 0.001 * std::pow(0.0005, 3) / 12.0;
+  EXPECT_NEAR(j.at("tip_displacement")[1].get<double>() / (1e-4 * std::pow(0.05, 3) / (3 * EI)), 1.0, 0.01);
+}
+
 TEST(Cli, VerifyPassesEveryCase) {
   const auto r = run("verify");
   EXPECT_EQ(r.code, 0) << r.out;
