@@ -266,7 +266,7 @@ TEST(Cli, HingesVtuCarriesTheDeformedResults) {
 
 TEST(Cli, Leaf3DAgreesWithTheTwoDimensionalModel) {
   // a narrow strip at small load: both models give beam theory's PL³/(3EI)
-  const auto r = run("--json leaf --model 3d --length 50mm --width 1mm --thickness 0.5mm --force-y 0.1mN --along 10 --across 2");
+  const auto r = run("--json leaf --model 3d --length 50mm --width 1mm --thickness 0.5mm --force-y 0.1mN --along 20 --across 2");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const double EI = 1.42e9 * 0.001 * std::pow(0.0005, 3) / 12.0;
