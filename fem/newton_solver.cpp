@@ -1,5 +1,7 @@
 #include "fem/newton_solver.hpp"
 
+#include "fem/kinsol_corrector.hpp"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/LU>
 
@@ -49,6 +51,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, double load, int& iterations) {
+  if (newton_.backend == NonlinearBackend::kinsol) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const KinsolResult k = kinsol_correct(problem, q, load, newton_.relative_tolerance, newton_.max_iterations);
+    iterations = static_cast<int>(k.iterations);
+    stats_.newton_iterations += iterations;
+    stats_.factorisation_seconds += seconds_since(t0);  // KINSOL's time, assembly included
+    return k.converged;
+  }
   Eigen::VectorXd g, dq;
   SparseMatrix& H = H_;
   double scale = 0.0;

@@ -15,7 +15,14 @@
 
 namespace flexgrip::fem {
 
+/// Which corrector solves each load step.
+enum class NonlinearBackend {
+  energy_newton,  ///< flexgrip's Newton: energy line search, CHOLMOD (default, docs/solver.md)
+  kinsol          ///< SUNDIALS KINSOL (line search on ‖F‖²) with KLU, for comparison
+};
+
 struct NewtonOptions {
+  NonlinearBackend backend = NonlinearBackend::energy_newton;
   int max_iterations = 25;           ///< per load step
   double relative_tolerance = 1e-8;  ///< ‖∂Π/∂q‖ ≤ tol · force scale
   double absolute_tolerance = 1e-12; ///< N, for unloaded states

@@ -183,3 +183,17 @@ TEST(HingeAnalysis3D, RefinementConvergesAtOrderAboveTwo) {
   const double limit = k[2] - (k[1] - k[2]) / (std::pow(2.0, order) - 1.0);
   EXPECT_LT(std::abs(k[1] / limit - 1.0), 0.01);
 }
+
+TEST(HingeAnalysis2D, KinsolCorrectorFindsTheSameEquilibria) {
+  // the SUNDIALS path (KINSOL line search on ‖F‖², KLU) against the energy Newton with CHOLMOD
+  auto o = quick();
+  o.angle_intervals = 2;
+  const auto h = fm::thesis_hinges()[0];
+  const auto own = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  o.newton.backend = ff::NonlinearBackend::kinsol;
+  const auto kin = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  ASSERT_EQ(kin.status, ff::SolveStatus::converged) << kin.message;
+  ASSERT_EQ(kin.curve.size(), own.curve.size());
+  for (std::size_t i = 0; i < own.curve.size(); ++i)
+    EXPECT_NEAR(kin.curve[i].moment, own.curve[i].moment, 1e-6 * std::abs(own.curve.back().moment));
+}
