@@ -37,13 +37,6 @@ void HingeGeometry::validate() const {
                          millimetres(0.25 * leaf_length) + ")");
 }
 
-void HingeGeometry::validate_for_meshing() const {
-  validate();
-  if (fillet_radius > 0.0)
-    throw InputError("hinges[" + std::to_string(id) + "].fillet_radius", millimetres(fillet_radius),
-                     "root fillets are not meshed yet; use 0 mm (sharp roots)");
-}
-
 std::vector<HingeGeometry> thesis_hinges() {
   constexpr double mm = 1e-3;
   const double table[7][3] = {{20, 30, 0.900}, {18, 33, 0.864}, {22, 39, 0.790}, {16, 30, 0.846},

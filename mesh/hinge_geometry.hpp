@@ -36,9 +36,6 @@ struct HingeGeometry {
   /// that do not fit (t ≥ L/4), gaps that leave no leaf (2g ≥ h) or fillets too large for the
   /// leaf (r > L/4).
   void validate() const;
-
-  /// validate(), and refuses root fillets, which the meshers do not build yet.
-  void validate_for_meshing() const;
 };
 
 /// The seven hinges of thesis Table VI.

@@ -41,6 +41,13 @@ GridTriangulation triangulate_grid(const std::vector<double>& s, const std::vect
   return g;
 }
 
+double fillet_factor(double s, double length, double thickness, double r) {
+  if (r <= 0.0) return 1.0;
+  const double d = 0.5 * length - std::abs(s);
+  if (d >= r) return 1.0;
+  return 1.0 + 2.0 * (r - std::sqrt(std::max(0.0, r * r - (r - d) * (r - d)))) / thickness;
+}
+
 std::vector<double> graded_coordinates(double lo, double hi, int divisions, double beta) {
   if (!(beta >= 1.0) || beta > 10.0) throw InputError("mesh.grading", std::to_string(beta), "expected 1 <= grading <= 10");
   std::vector<double> x;
@@ -73,6 +80,10 @@ TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, d
     return id;
   };
   for (const auto& t : g.triangles) m.elements.push_back({t[0], t[1], t[2], mid(t[0], t[1]), mid(t[1], t[2]), mid(t[2], t[0])});
+  // root fillets: stretch the cross coordinate with the local thickness (mid-side nodes included,
+  // so boundary edges follow the arcs)
+  if (o.fillet_radius > 0.0)
+    for (auto& p : pts) p.y() *= fillet_factor(p.x(), length, width, o.fillet_radius);
   const double ca = std::cos(angle), sa = std::sin(angle);
   m.nodes.resize(static_cast<Eigen::Index>(pts.size()), 2);
   const double tol = 1e-9 * length;

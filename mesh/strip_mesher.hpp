@@ -13,6 +13,9 @@ struct StripMeshOptions {
   /// placed at ½(2ξ)^β (mirrored for ξ > ½). β = 1 is uniform; β > 1 refines the corners where a
   /// rigid block meets a free face, whose stress singularity otherwise caps the convergence rate.
   double grading = 1.0;
+  /// Root fillets of this radius at both ends (quarter circles from the leaf faces to the block
+  /// faces; the strip's end faces widen to width + 2r), m. 0 = sharp.
+  double fillet_radius = 0.0;
 };
 
 /// A straight strip of length `length` and width `width` (in the plane), its axis through

@@ -100,6 +100,8 @@ TetMesh mesh_plate(double length, double width_from, double width_to, double thi
     for (int k = 0; k < 6; ++k) e[static_cast<std::size_t>(4 + k)] = midpoint(t[static_cast<std::size_t>(edges[k][0])], t[static_cast<std::size_t>(edges[k][1])]);
     m.elements.push_back(e);
   }
+  if (o.fillet_radius > 0.0)
+    for (auto& p : pts) p.z() *= fillet_factor(p.x(), length, thickness, o.fillet_radius);
   m.nodes.resize(static_cast<Eigen::Index>(pts.size()), 3);
   const double tol = 1e-9 * length;
   const double wmid = 0.5 * (width_from + width_to);

@@ -47,6 +47,7 @@ struct PlateMeshOptions {
   int divisions_across = 4;   ///< across the width
   int layers = 2;             ///< through the thickness (≥ 2 by default)
   double grading = 1.0;       ///< toward both ends and both width edges, as StripMeshOptions
+  double fillet_radius = 0.0; ///< root fillets through the thickness at both ends, m (as StripMeshOptions)
 };
 
 /// A rectangular plate: its (s, w) planform triangulated by CGAL (constrained Delaunay of a grid

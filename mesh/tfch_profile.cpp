@@ -6,14 +6,16 @@
 namespace flexgrip::mesh {
 
 TriMesh mesh_tfch_profile(const HingeGeometry& h, const StripMeshOptions& options) {
-  h.validate_for_meshing();
+  h.validate();
+  mesh::StripMeshOptions options_with_fillet = options;
+  options_with_fillet.fillet_radius = h.fillet_radius;
   const double w = h.middle_leaf_width();  // each crossing direction carries (h − 2g)/2
   constexpr double quarter = std::numbers::pi / 4.0;
   TriMesh m;
   m.nodes.resize(0, 2);
   // leaf 1 along (sin 45°, cos 45°): 45° from x; leaf 2 along (−sin 45°, cos 45°): 135° from x
-  m.append(mesh_strip(h.leaf_length, h.thickness, Eigen::Vector2d::Zero(), quarter, w, 1, options), "leaf1/");
-  m.append(mesh_strip(h.leaf_length, h.thickness, Eigen::Vector2d::Zero(), 3.0 * quarter, w, 2, options), "leaf2/");
+  m.append(mesh_strip(h.leaf_length, h.thickness, Eigen::Vector2d::Zero(), quarter, w, 1, options_with_fillet), "leaf1/");
+  m.append(mesh_strip(h.leaf_length, h.thickness, Eigen::Vector2d::Zero(), 3.0 * quarter, w, 2, options_with_fillet), "leaf2/");
   for (const char* leaf : {"leaf1/", "leaf2/"}) {
     for (int n : m.node_sets[std::string(leaf) + "root"]) m.node_sets["fixed"].push_back(n);
     for (int n : m.node_sets[std::string(leaf) + "tip"]) m.node_sets["moving"].push_back(n);

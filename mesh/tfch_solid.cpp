@@ -6,8 +6,10 @@
 
 namespace flexgrip::mesh {
 
-TetMesh mesh_tfch_solid(const HingeGeometry& h, const PlateMeshOptions& o) {
-  h.validate_for_meshing();
+TetMesh mesh_tfch_solid(const HingeGeometry& h, const PlateMeshOptions& options) {
+  h.validate();
+  PlateMeshOptions o = options;
+  o.fillet_radius = h.fillet_radius;
   const double c = std::cos(std::numbers::pi / 4.0);
   PlateFrame a;  // middle leaf, along (cos 45°, sin 45°)
   a.along = Eigen::Vector3d(c, c, 0.0);

@@ -197,3 +197,24 @@ TEST(HingeAnalysis2D, KinsolCorrectorFindsTheSameEquilibria) {
   for (std::size_t i = 0; i < own.curve.size(); ++i)
     EXPECT_NEAR(kin.curve[i].moment, own.curve[i].moment, 1e-6 * std::abs(own.curve.back().moment));
 }
+
+TEST(HingeAnalysis2D, RootFilletsStiffenAndMakeTheStrainMeshIndependent) {
+  // at a sharp root the peak strain grows without bound on refinement (corner singularity);
+  // with a 0.5 mm fillet it settles, and the shorter free length raises K0
+  auto o = quick();
+  o.angle_intervals = 1;
+  auto strain = [&](double r, int k, double& K0) {
+    auto h = fm::thesis_hinges()[0];
+    h.fillet_radius = r;
+    o.mesh = {20 * k, 4 * k, 2.0};
+    const auto res = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+    K0 = res.small_angle_stiffness;
+    return res.curve.back().max_principal_strain;
+  };
+  double k_sharp, k_sharp2, k_fillet, k_fillet2;
+  const double sharp1 = strain(0.0, 1, k_sharp), sharp2 = strain(0.0, 2, k_sharp2);
+  const double fil1 = strain(0.5e-3, 1, k_fillet), fil2 = strain(0.5e-3, 2, k_fillet2);
+  EXPECT_GT(sharp2 / sharp1, 1.3);            // measured 1.40
+  EXPECT_LT(std::abs(fil2 / fil1 - 1.0), 0.1);  // measured 1.05
+  EXPECT_GT(k_fillet2, 1.01 * k_sharp2);      // measured +1.4 %
+}

@@ -123,13 +123,32 @@ TEST(PlateMesher, ExtrudedTetrahedraFillThePlateConsistently) {
   EXPECT_EQ(m.node_sets.at("root_centre").size(), 1u);
 }
 
-TEST(TfchProfile, FilletsAreRefusedUntilTheyAreMeshed) {
-  auto h = fm::thesis_hinges()[0];
-  h.fillet_radius = 1e-3;
-  try {
-    (void)fm::mesh_tfch_profile(h, {20, 4});
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "hinges[1].fillet_radius: 1 mm is not valid; root fillets are not meshed yet; use 0 mm (sharp roots)");
+TEST(StripMesher, FilletedRootsAddTheirArea) {
+  // each of the four fillets (two ends, two faces) adds r² (1 − π/4)
+  const double L = 0.02, t = 0.001, r = 0.001;
+  for (const auto& opt : {fm::StripMeshOptions{20, 4, 2.0, r}, fm::StripMeshOptions{40, 8, 2.0, r}}) {
+    const auto m = fm::mesh_strip(L, t, Eigen::Vector2d::Zero(), 0.0, 0.005, 1, opt);
+    EXPECT_GT(fm::quality(m).min_area, 0.0);
+    // area with curved (quadratic) edges: Σ over elements of the 6-point rule of det J
+    double area = 0.0;
+    for (const auto& e : m.elements) {
+      // the mid-side nodes carry the curvature; use the T6 area formula (exact for quadratic maps)
+      const Eigen::Vector2d p[6] = {m.nodes.row(e[0]), m.nodes.row(e[1]), m.nodes.row(e[2]),
+                                    m.nodes.row(e[3]), m.nodes.row(e[4]), m.nodes.row(e[5])};
+      auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+      // area of the quadratic triangle: the corners' triangle plus, per edge a→b with mid-side
+      // node c, the parabolic segment −(2/3)·(b − a) × (c − (a + b)/2)
+      area += 0.5 * cross(p[1] - p[0], p[2] - p[0]);
+      const int edges[3][3] = {{0, 1, 3}, {1, 2, 4}, {2, 0, 5}};
+      for (const auto& ed : edges) {
+        const Eigen::Vector2d a = p[ed[0]], b = p[ed[1]], c = p[ed[2]];
+        area -= (2.0 / 3.0) * cross(b - a, c - 0.5 * (a + b));
+      }
+    }
+    EXPECT_NEAR(area / (L * t + 4 * r * r * (1 - std::numbers::pi / 4)), 1.0, 2e-3) << opt.divisions_along;
+    // the root face widens to t + 2r
+    double ymin = 1, ymax = -1;
+    for (int n : m.node_sets.at("root")) ymin = std::min(ymin, m.nodes(n, 1)), ymax = std::max(ymax, m.nodes(n, 1));
+    EXPECT_NEAR(ymax - ymin, t + 2 * r, 1e-12);
   }
 }
