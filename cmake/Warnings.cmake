@@ -7,6 +7,6 @@ add_library(flexgrip::warnings ALIAS flexgrip_warnings)
 # Sanitizer build: cmake --preset asan
 option(FLEXGRIP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(FLEXGRIP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
