@@ -69,16 +69,46 @@ const mesh::HingeGeometry& find_hinge(const Study& s, int id) {
 }  // namespace
 
 ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
-  require_mesh(a.along, a.across);
-  if (!(a.grading >= 1.0 && a.grading <= 10.0))
-    throw std::invalid_argument(fmt::format("--grading: {:g} is not valid; expected 1 <= grading <= 10", a.grading));
+  if (a.model != "2d" && a.model != "3d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
+  const bool solid = a.model == "3d";
+  const int along = a.along.value_or(solid ? 10 : 20), across = a.across.value_or(solid ? 8 : 4), layers = a.layers.value_or(2);
+  const double grading = a.grading.value_or(solid ? 2.0 : 1.0);
+  if (solid) {
+    if (along < 1 || along > 200 || across < 1 || across > 100 || layers < 1 || layers > 16)
+      throw std::invalid_argument("--along/--across/--layers: " + std::to_string(along) + "x" + std::to_string(across) + "x" +
+                                  std::to_string(layers) + " is not valid; expected 1..200 x 1..100 x 1..16");
+  } else {
+    require_mesh(along, across);
+  }
+  if (!(grading >= 1.0 && grading <= 10.0))
+    throw std::invalid_argument(fmt::format("--grading: {:g} is not valid; expected 1 <= grading <= 10", grading));
   if (a.format != "vtu" && a.format != "msh" && a.format != "inp")
     throw std::invalid_argument("--format: \"" + a.format + "\" is not valid; expected vtu, msh or inp");
   const auto& h = find_hinge(ctx.study, a.hinge);
-  const mesh::TriMesh m = mesh::mesh_tfch_profile(h, {a.along, a.across, a.grading});
-  const auto q = mesh::quality(m);
+  std::string text, summary;
+  json j = {{"hinge", h.id}, {"file", a.out}, {"format", a.format}};
+  if (solid) {
+    const mesh::TetMesh m = mesh::mesh_tfch_solid(h, {along, across, layers, grading});
+    const auto q = mesh::quality(m);
+    if (!a.out.empty()) text = a.format == "vtu" ? mesh::to_vtu(m) : a.format == "msh" ? mesh::to_msh(m) : mesh::to_inp(m);
+    j.update({{"model", "3d, T10"}, {"nodes", q.nodes}, {"elements", q.elements}, {"min_dihedral_deg", q.min_dihedral_deg},
+              {"max_dihedral_deg", q.max_dihedral_deg}, {"max_aspect_ratio", q.max_aspect_ratio}, {"min_volume", q.min_volume}});
+    summary = fmt::format("Hinge {} mesh (3-D, T10, three leaves {}×{}×{}, grading {:g}): {} nodes, {} elements\n"
+                          "  dihedral angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min volume {:.4g} mm³",
+                          h.id, along, across, layers, grading, q.nodes, q.elements, q.min_dihedral_deg, q.max_dihedral_deg,
+                          q.max_aspect_ratio, q.min_volume * 1e9);
+  } else {
+    const mesh::TriMesh m = mesh::mesh_tfch_profile(h, {along, across, grading});
+    const auto q = mesh::quality(m);
+    if (!a.out.empty()) text = a.format == "vtu" ? mesh::to_vtu(m) : a.format == "msh" ? mesh::to_msh(m) : mesh::to_inp(m);
+    j.update({{"model", "2d profile, T6"}, {"nodes", q.nodes}, {"elements", q.elements}, {"min_angle_deg", q.min_angle_deg},
+              {"max_angle_deg", q.max_angle_deg}, {"max_aspect_ratio", q.max_aspect_ratio}, {"min_area", q.min_area}});
+    summary = fmt::format("Hinge {} profile mesh (2-D, T6, two strips {}×{} per leaf, grading {:g}): {} nodes, {} elements\n"
+                          "  corner angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min area {:.4g} mm²",
+                          h.id, along, across, grading, q.nodes, q.elements, q.min_angle_deg, q.max_angle_deg, q.max_aspect_ratio,
+                          q.min_area * 1e6);
+  }
   if (!a.out.empty()) {
-    const std::string text = a.format == "vtu" ? mesh::to_vtu(m) : a.format == "msh" ? mesh::to_msh(m) : mesh::to_inp(m);
     const std::filesystem::path tmp = a.out + ".partial";
     {
       std::ofstream f(tmp, std::ios::binary);
@@ -89,16 +119,10 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
     std::filesystem::rename(tmp, a.out, ec);
     if (ec) throw IoError(a.out + ": cannot write the mesh file (" + ec.message() + ")");
   }
-  json j = {{"hinge", h.id}, {"model", "2d profile, T6"}, {"nodes", q.nodes}, {"elements", q.elements},
-            {"min_angle_deg", q.min_angle_deg}, {"max_angle_deg", q.max_angle_deg}, {"max_aspect_ratio", q.max_aspect_ratio},
-            {"min_area", q.min_area}, {"file", a.out}, {"format", a.format}};
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else
-    ctx.out << fmt::format("Hinge {} profile mesh (2-D, T6, two strips {}×{} per leaf, grading {:g}): {} nodes, {} elements\n"
-                           "  corner angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min area {:.4g} mm²{}\n",
-                           h.id, a.along, a.across, a.grading, q.nodes, q.elements, q.min_angle_deg, q.max_angle_deg,
-                           q.max_aspect_ratio, q.min_area * 1e6, a.out.empty() ? "" : "\n  written to " + a.out + " (" + a.format + ")");
+    ctx.out << summary << (a.out.empty() ? "" : "\n  written to " + a.out + " (" + a.format + ")") << "\n";
   return ExitCode::ok;
 }
 

@@ -39,10 +39,11 @@ struct LeafArgs {
 
 struct MeshArgs {
   int hinge = 1;
+  std::string model = "2d";    ///< 2d (T6 profile) | 3d (T10 leaves)
   std::string format = "vtu";  ///< vtu | msh | inp
   std::string out;             ///< file; empty = quality report only
-  int along = 20, across = 4;
-  double grading = 1.0;
+  std::optional<int> along, across, layers;  ///< default 20×4 (2-D), 10×8×2 (3-D)
+  std::optional<double> grading;             ///< default 1 (2-D), 2 (3-D)
 };
 
 /// The hinge table of a study as Markdown, JSON and CSV curves (used by `hinges` and `run`).

@@ -107,9 +107,11 @@ int main(int argc, char** argv) {
   meshcmd->add_option("--hinge", ma.hinge, "hinge id")->capture_default_str();
   meshcmd->add_option("--format", ma.format, "vtu (ParaView), msh (Gmsh 4.1) or inp (Abaqus/CalculiX)")->capture_default_str();
   meshcmd->add_option("--out", ma.out, "mesh file to write (default: quality report only)");
-  meshcmd->add_option("--along", ma.along, "elements along each leaf")->capture_default_str();
-  meshcmd->add_option("--across", ma.across, "elements through the thickness (even)")->capture_default_str();
-  meshcmd->add_option("--grading", ma.grading, "grading β >= 1 toward the block corners")->capture_default_str();
+  meshcmd->add_option("--model", ma.model, "2d (T6 profile) or 3d (T10 leaf plates)")->capture_default_str();
+  meshcmd->add_option("--along", ma.along, "elements along each leaf (default 20 in 2-D, 10 in 3-D)");
+  meshcmd->add_option("--across", ma.across, "2-D: through the thickness (even, default 4); 3-D: across the width (default 8)");
+  meshcmd->add_option("--layers", ma.layers, "3-D: layers through the thickness (default 2)");
+  meshcmd->add_option("--grading", ma.grading, "grading β >= 1 toward the block corners (default 1 in 2-D, 2 in 3-D)");
 
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");

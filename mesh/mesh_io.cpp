@@ -75,22 +75,30 @@ std::string to_vtu(const TetMesh& m, const std::map<std::string, Field>& point_d
   return vtu(m, 24, point_data, cell_data, {});
 }
 
-std::string to_msh(const TriMesh& m) {
+namespace {
+
+std::string coordinates(const TriMesh& m, int i) { return num(m.nodes(i, 0)) + " " + num(m.nodes(i, 1)) + " 0"; }
+std::string coordinates(const TetMesh& m, int i) {
+  return num(m.nodes(i, 0)) + " " + num(m.nodes(i, 1)) + " " + num(m.nodes(i, 2));
+}
+
+template <class Mesh>
+std::string msh(const Mesh& m, int dim, int gmsh_type, const std::vector<int>& order) {
   std::ostringstream o;
   const std::set<int> regions(m.region.begin(), m.region.end());
   o << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
-  o << "$Nodes\n1 " << m.node_count() << " 1 " << m.node_count() << "\n2 1 0 " << m.node_count() << "\n";
+  o << "$Nodes\n1 " << m.node_count() << " 1 " << m.node_count() << "\n" << dim << " 1 0 " << m.node_count() << "\n";
   for (int i = 1; i <= m.node_count(); ++i) o << i << "\n";
-  for (int i = 0; i < m.node_count(); ++i) o << num(m.nodes(i, 0)) << " " << num(m.nodes(i, 1)) << " 0\n";
+  for (int i = 0; i < m.node_count(); ++i) o << coordinates(m, i) << "\n";
   o << "$EndNodes\n$Elements\n" << regions.size() << " " << m.element_count() << " 1 " << m.element_count() << "\n";
   int tag = 1;
   for (int r : regions) {
     const auto count = std::count(m.region.begin(), m.region.end(), r);
-    o << "2 " << r << " 9 " << count << "\n";
+    o << dim << " " << r << " " << gmsh_type << " " << count << "\n";
     for (std::size_t e = 0; e < m.elements.size(); ++e) {
       if (m.region[e] != r) continue;
       o << tag++;
-      for (int n : m.elements[e]) o << " " << n + 1;
+      for (int k : order) o << " " << m.elements[e][static_cast<std::size_t>(k)] + 1;
       o << "\n";
     }
   }
@@ -98,11 +106,19 @@ std::string to_msh(const TriMesh& m) {
   return o.str();
 }
 
-std::string to_inp(const TriMesh& m, bool plane_strain) {
+template <class Mesh>
+std::string inp(const Mesh& m, const std::string& type) {
   std::ostringstream o;
   o << "*HEADING\nflexgrip mesh: " << m.node_count() << " nodes, " << m.element_count() << " elements, SI units (m)\n*NODE\n";
-  for (int i = 0; i < m.node_count(); ++i) o << i + 1 << ", " << num(m.nodes(i, 0)) << ", " << num(m.nodes(i, 1)) << "\n";
-  o << "*ELEMENT, TYPE=" << (plane_strain ? "CPE6" : "CPS6") << ", ELSET=ALL\n";
+  for (int i = 0; i < m.node_count(); ++i) {
+    std::string c = coordinates(m, i);
+    std::replace(c.begin(), c.end(), ' ', ',');
+    if (m.nodes.cols() == 2) c = c.substr(0, c.rfind(','));
+    std::string spaced;
+    for (char ch : c) spaced += ch == ',' ? std::string(", ") : std::string(1, ch);
+    o << i + 1 << ", " << spaced << "\n";
+  }
+  o << "*ELEMENT, TYPE=" << type << ", ELSET=ALL\n";
   for (std::size_t e = 0; e < m.elements.size(); ++e) {
     o << e + 1;
     for (int n : m.elements[e]) o << ", " << n + 1;
@@ -116,5 +132,12 @@ std::string to_inp(const TriMesh& m, bool plane_strain) {
   }
   return o.str();
 }
+
+}  // namespace
+
+std::string to_msh(const TriMesh& m) { return msh(m, 2, 9, {0, 1, 2, 3, 4, 5}); }
+std::string to_msh(const TetMesh& m) { return msh(m, 3, 11, {0, 1, 2, 3, 4, 5, 6, 7, 9, 8}); }
+std::string to_inp(const TriMesh& m, bool plane_strain) { return inp(m, plane_strain ? "CPE6" : "CPS6"); }
+std::string to_inp(const TetMesh& m) { return inp(m, "C3D10"); }
 
 }  // namespace flexgrip::mesh

@@ -28,8 +28,15 @@ struct Field {
 /// Gmsh MSH 4.1 ASCII, element type 9 (6-node triangle), one entity per mesh region.
 [[nodiscard]] std::string to_msh(const TriMesh& mesh);
 
+/// Gmsh MSH 4.1 ASCII of a T10 mesh, element type 11 (Gmsh orders the last two mid-edge nodes
+/// 2–3, 1–3; the export swaps them).
+[[nodiscard]] std::string to_msh(const TetMesh& mesh);
+
 /// Abaqus/CalculiX input: *NODE, *ELEMENT TYPE=CPS6 (or CPE6 for plane strain), one *NSET per
 /// node set (upper case, '/' replaced by '_'), 1-based ids.
 [[nodiscard]] std::string to_inp(const TriMesh& mesh, bool plane_strain = false);
+
+/// The same for a T10 mesh, *ELEMENT TYPE=C3D10 (same node order as flexgrip).
+[[nodiscard]] std::string to_inp(const TetMesh& mesh);
 
 }  // namespace flexgrip::mesh

@@ -273,6 +273,20 @@ TEST(Cli, Leaf3DAgreesWithTheTwoDimensionalModel) {
   EXPECT_NEAR(j.at("tip_displacement")[1].get<double>() / (1e-4 * std::pow(0.05, 3) / (3 * EI)), 1.0, 0.01);
 }
 
+TEST(Cli, Mesh3DWritesC3D10ElementsWithNodeSets) {
+  const auto p = temp_path("h1.inp");
+  const auto r = run("--json mesh --model 3d --hinge 1 --format inp --along 4 --across 2 --out " + p.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("elements"), 3 * 2 * 4 * 2 * 2 * 3);  // 3 leaves, 2·4·2 triangles, 2 layers, 3 tets
+  EXPECT_GT(j.at("min_volume").get<double>(), 0.0);
+  std::ifstream f(p);
+  const std::string inp((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_NE(inp.find("*ELEMENT, TYPE=C3D10, ELSET=ALL"), std::string::npos);
+  EXPECT_NE(inp.find("*NSET, NSET=FIXED"), std::string::npos);
+  EXPECT_NE(inp.find("*NSET, NSET=MOVING"), std::string::npos);
+}
+
 TEST(Cli, VerifyPassesEveryCase) {
   const auto r = run("verify");
   EXPECT_EQ(r.code, 0) << r.out;

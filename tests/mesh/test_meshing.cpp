@@ -152,3 +152,25 @@ TEST(StripMesher, FilletedRootsAddTheirArea) {
     EXPECT_NEAR(ymax - ymin, t + 2 * r, 1e-12);
   }
 }
+
+TEST(MeshIo, GmshTet10ListsEdgeTwoThreeBeforeOneThree) {
+  // Gmsh's 10-node tetrahedron: mid-edge nodes 0–1, 1–2, 2–0, 3–0, 3–2, 3–1
+  fm::PlateFrame f;
+  const auto m = fm::mesh_plate(0.01, -0.001, 0.001, 0.001, f, 1, {2, 1, 2});
+  std::istringstream in(fm::to_msh(m));
+  std::string line;
+  while (std::getline(in, line) && line != "$Elements") {
+  }
+  std::getline(in, line);  // block counts
+  std::getline(in, line);  // entity header
+  std::getline(in, line);  // first element
+  std::istringstream el(line);
+  int tag;
+  std::array<int, 10> n{};
+  el >> tag;
+  for (int& k : n) el >> k, --k;
+  auto mid = [&](int a, int b) { return 0.5 * (m.nodes.row(n[a]) + m.nodes.row(n[b])); };
+  EXPECT_LT((m.nodes.row(n[8]) - mid(3, 2)).norm(), 1e-15);
+  EXPECT_LT((m.nodes.row(n[9]) - mid(3, 1)).norm(), 1e-15);
+  EXPECT_LT((m.nodes.row(n[7]) - mid(3, 0)).norm(), 1e-15);
+}
