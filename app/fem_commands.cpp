@@ -3,6 +3,7 @@
 #include "app/table.hpp"
 #include "app/units.hpp"
 #include "fem/hinge_analysis.hpp"
+#include "fem/threads.hpp"
 #include "fem/leaf_spring.hpp"
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/st_venant_kirchhoff.hpp"
@@ -164,12 +165,16 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   }
   const auto thesis = mesh::thesis_table_vi_stiffness();
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<fem::HingeResponse> results;
-  for (const auto& h : hinges) {
-    if (!ctx.global.quiet) ctx.err << fmt::format("flexgrip: hinge {} ...\n", h.id);
-    results.push_back(solid ? fem::analyse_hinge<3>(h, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o)
-                            : fem::analyse_hinge<2>(h, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o));
-  }
+  const int threads = a.threads > 0 ? a.threads : fem::default_solve_threads();
+  const fem::HingeProgress progress = [&](const fem::HingeResponse& r, int done, int total) {
+    if (ctx.global.quiet) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ctx.err << fmt::format("flexgrip: hinge {} done ({}/{}, {:.1f} s elapsed, about {:.0f} s to go)\n", r.id, done, total, elapsed,
+                           elapsed / done * (total - done));
+  };
+  const double E = ctx.study.material.youngs_modulus, nu = ctx.study.material.poisson_ratio;
+  const std::vector<fem::HingeResponse> results = solid ? fem::analyse_hinges<3>(hinges, law, E, nu, o, threads, progress)
+                                                        : fem::analyse_hinges<2>(hinges, law, E, nu, o, threads, progress);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::ostringstream md;

@@ -24,6 +24,7 @@ struct HingesArgs {
   double grading_3d = 2.0;
   bool pinned = false;
   bool vtu = false;  ///< also write the deformed hinge at +θ_max as .vtu (needs --out)
+  int threads = 0;   ///< hinges solved at once; 0: one per core
 };
 
 struct LeafArgs {

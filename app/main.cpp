@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   auto* hinges = cli.add_subcommand("hinges", "hinge stiffness table from the nonlinear FEM (thesis Table VI and more)");
   hinges->add_option("--hinge", ha.hinge, "one hinge id (default: every hinge of the study)");
   hinges->add_option("--model", ha.model, "2d (T6 profile, plane stress/strain) or 3d (T10 leaf plates)")->capture_default_str();
+  hinges->add_option("--threads", ha.threads, "hinges solved at once (0: one per core)")->check(CLI::Range(0, 64))->capture_default_str();
   hinges->add_option("--along-3d", ha.along_3d, "3-D: elements along each leaf")->capture_default_str();
   hinges->add_option("--across-3d", ha.across_3d, "3-D: elements across each leaf's width")->capture_default_str();
   hinges->add_option("--layers", ha.layers, "3-D: element layers through the thickness")->capture_default_str();

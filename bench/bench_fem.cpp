@@ -2,6 +2,7 @@
 //   ./build/bench/bench_fem
 #include "fem/hinge_analysis.hpp"
 #include "fem/leaf_spring.hpp"
+#include "fem/threads.hpp"
 #include "fem/material/neo_hookean.hpp"
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 using namespace flexgrip;
 
@@ -16,7 +18,28 @@ namespace {
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 }  // namespace
 
-int main() {
+/// `bench_fem sweep A C L`: the full 3-D characterisation of hinge 1 on an A×C×L mesh per leaf;
+/// `bench_fem k0 A C L`: its small-angle stiffness only.
+int sweep_3d(int along, int across, int layers, bool k0_only) {
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
+  fem::HingeAnalysisOptions o;
+  if (k0_only) o.angle_intervals = 0;
+  o.mesh_3d = {along, across, layers, 2.0};
+  o.support_angles = {0.0};
+  const double t0 = now();
+  const auto r = fem::analyse_hinge<3>(mesh::thesis_hinges()[0], law, 1.42e9, 0.4, o);
+  fmt::print("{}x{}x{}: {} DOFs, K0/formula {:.5f}, M(20 deg)/(K0 theta) {:.5f}, {} Newton iterations, {} steps, {} shifted, "
+             "assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s\n",
+             along, across, layers, r.dofs, r.small_angle_stiffness / r.formula_stiffness,
+             k0_only ? 1.0 : r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle), r.stats.newton_iterations, r.stats.load_steps,
+             r.stats.shifted_factorisations, r.stats.assembly_seconds, r.stats.factorisation_seconds, r.stats.condensation_seconds,
+             now() - t0);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  if (argc == 5 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "k0"))
+    return sweep_3d(std::stoi(argv[2]), std::stoi(argv[3]), std::stoi(argv[4]), std::string(argv[1]) == "k0");
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
   fmt::print("2-D hinge table, 7 hinges of thesis Table VI: K0, 11-point curve over ±20°, support stiffness at 0°\n");
   fmt::print("{:>6} {:>6} {:>8} {:>8} {:>8} {:>10} {:>10} {:>10}\n", "mesh", "dofs", "K0 err", "Newton", "steps", "assembly", "factor", "total");
@@ -75,6 +98,25 @@ int main() {
                "assembly {:.2f} s, factorisation {:.2f} s; M(20 deg)/(K0 theta) = {:.4f}\n",
                now() - t0, r.stats.newton_iterations, r.stats.assembly_seconds, r.stats.factorisation_seconds,
                r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle));
+  }
+  {
+    fem::HingeAnalysisOptions o;
+    o.support_angles = {0.0};
+    const double t0 = now();
+    const int threads = fem::default_solve_threads();
+    const auto table = fem::analyse_hinges<3>(mesh::thesis_hinges(), law, 1.42e9, 0.4, o, threads);
+    fem::SolveStats s;
+    for (const auto& r : table) {
+      s.newton_iterations += r.stats.newton_iterations;
+      s.assembly_seconds += r.stats.assembly_seconds;
+      s.factorisation_seconds += r.stats.factorisation_seconds;
+      s.condensation_seconds += r.stats.condensation_seconds;
+      s.shifted_factorisations += r.stats.shifted_factorisations;
+    }
+    fmt::print("full 3-D table, 7 hinges (K0, 11-point curve, support stiffness), {} workers: {:.2f} s; summed over hinges: "
+               "{} Newton iterations, {} shifted factorisations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s\n",
+               threads, now() - t0, s.newton_iterations, s.shifted_factorisations, s.assembly_seconds, s.factorisation_seconds,
+               s.condensation_seconds);
   }
   fmt::print("\nLeaf spring 100 x 10 x 1 mm, tip force alpha = 10, mesh 100x4 (3593 DOFs)\n");
   const fem::LeafSpring leaf{0.1, 0.01, 0.001};

@@ -10,11 +10,12 @@ add_library(flexgrip_fem
   newton_solver.cpp
   leaf_spring.cpp
   hinge_analysis.cpp
-  kinsol_corrector.cpp)
+  kinsol_corrector.cpp
+  threads.cpp)
 add_library(flexgrip::fem ALIAS flexgrip_fem)
 target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_fem
   PUBLIC flexgrip::mesh Eigen3::Eigen
   PRIVATE SuiteSparse::all SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
           SUNDIALS::sunlinsolklu_shared
-          fmt::fmt flexgrip::warnings)
+          OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS} fmt::fmt flexgrip::warnings)

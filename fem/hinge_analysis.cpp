@@ -1,11 +1,17 @@
 #include "fem/hinge_analysis.hpp"
 
 #include "fem/rigid_block_problem.hpp"
+#include "fem/threads.hpp"
 #include "mesh/tfch_profile.hpp"
 #include "mesh/tfch_solid.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
@@ -46,13 +52,18 @@ class BlockStiffness {
 public:
   explicit BlockStiffness(const RigidBlockProblem<Dim>& base) : free_(base.with_free_block(0)), dofs_(free_.block_unknowns(0)) {}
   Eigen::MatrixXd operator()(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
-    return condenser_.stiffness(free_, free_.unknowns_from(p, q, load), load, dofs_);
+    const auto t0 = std::chrono::steady_clock::now();
+    Eigen::MatrixXd K = condenser_.stiffness(free_, free_.unknowns_from(p, q, load), load, dofs_);
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return K;
   }
+  [[nodiscard]] double seconds() const { return seconds_; }
 
 private:
   RigidBlockProblem<Dim> free_;
   std::vector<int> dofs_;
   Condenser condenser_;
+  double seconds_ = 0.0;
 };
 
 template <int Dim>
@@ -184,9 +195,52 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     r.support.push_back({a, block_stiffness(p, q, 1.0)});
   }
   r.stats = solver.stats();
+  r.stats.condensation_seconds = block_stiffness.seconds();
   return r;
 }
 
+template <int Dim>
+std::vector<HingeResponse> analyse_hinges(const std::vector<mesh::HingeGeometry>& hinges, std::shared_ptr<const MaterialLaw> law,
+                                          double E, double nu, const HingeAnalysisOptions& o, int threads,
+                                          const HingeProgress& progress) {
+  const int n = static_cast<int>(hinges.size());
+  std::vector<HingeResponse> results(hinges.size());
+  std::vector<std::exception_ptr> errors(hinges.size());
+  std::atomic<int> next{0};
+  std::mutex report;
+  int done = 0;
+  auto work = [&] {
+    const SerialOpenMp serial;
+    for (int i = next++; i < n; i = next++) {
+      const auto k = static_cast<std::size_t>(i);
+      try {
+        results[k] = analyse_hinge<Dim>(hinges[k], law, E, nu, o);
+      } catch (...) {
+        errors[k] = std::current_exception();
+        next = n;  // the table fails anyway: start no further hinge
+        continue;
+      }
+      const std::lock_guard lock(report);
+      ++done;
+      if (progress) progress(results[k], done, n);
+    }
+  };
+  const int workers = std::clamp(threads, 1, std::max(1, n));
+  {
+    const BlasThreads blas(1);
+    std::vector<std::jthread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return results;
+}
+
+template std::vector<HingeResponse> analyse_hinges<2>(const std::vector<mesh::HingeGeometry>&, std::shared_ptr<const MaterialLaw>,
+                                                      double, double, const HingeAnalysisOptions&, int, const HingeProgress&);
+template std::vector<HingeResponse> analyse_hinges<3>(const std::vector<mesh::HingeGeometry>&, std::shared_ptr<const MaterialLaw>,
+                                                      double, double, const HingeAnalysisOptions&, int, const HingeProgress&);
 template HingeResponse analyse_hinge<2>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, double, double,
                                         const HingeAnalysisOptions&);
 template HingeResponse analyse_hinge<3>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, double, double,

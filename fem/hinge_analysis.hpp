@@ -16,6 +16,7 @@
 #include "mesh/strip_mesher.hpp"
 #include "mesh/tet_mesh.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,6 +86,19 @@ struct HingeResponse {
 template <int Dim>
 [[nodiscard]] HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
                                           double youngs_modulus, double poisson_ratio, const HingeAnalysisOptions& options = {});
+
+/// Called when a hinge of a table finishes: its response, how many are done, how many in all.
+/// Calls are serialised (never two at once), from whichever thread finished the hinge.
+using HingeProgress = std::function<void(const HingeResponse&, int done, int total)>;
+
+/// analyse_hinge for several hinges, `threads` of them at a time, each solved single-threaded
+/// (OpenBLAS is held at one thread meanwhile: fem/threads.hpp). Results in input order; the
+/// first hinge's exception, in input order, is rethrown after every worker has stopped.
+template <int Dim>
+[[nodiscard]] std::vector<HingeResponse> analyse_hinges(const std::vector<mesh::HingeGeometry>& hinges,
+                                                        std::shared_ptr<const MaterialLaw> law, double youngs_modulus,
+                                                        double poisson_ratio, const HingeAnalysisOptions& options, int threads,
+                                                        const HingeProgress& progress = {});
 
 /// The 2-D model: analyse_hinge<2>.
 [[nodiscard]] inline HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,

@@ -1,10 +1,12 @@
 #include "fem/newton_solver.hpp"
 
 #include "fem/kinsol_corrector.hpp"
+#include "fem/threads.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <chrono>
@@ -41,7 +43,7 @@ NewtonSolver::~NewtonSolver() = default;
 void NewtonSolver::reset_pattern() {
   factor_ = std::make_unique<Factor>();
   H_ = SparseMatrix();
-  rate_.resize(0);
+  rate_.resize(0);  // the shift ratio is kept: the next problem is usually the same body
 }
 
 namespace {
@@ -59,6 +61,7 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
     stats_.factorisation_seconds += seconds_since(t0);  // KINSOL's time, assembly included
     return k.converged;
   }
+  const SerialOpenMp serial;  // CHOLMOD's OpenMP team costs more than it gains (fem/threads.hpp)
   Eigen::VectorXd g, dq;
   SparseMatrix& H = H_;
   double scale = 0.0;
@@ -81,12 +84,15 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
     double shift = 0.0;
     const double mean_diag = H.diagonal().cwiseAbs().mean();
     while (factor_->llt.info() != Eigen::Success) {
-      shift = shift == 0.0 ? 1e-8 * mean_diag : 10.0 * shift;
+      // the first retry uses the shift that last worked on this path: each failed attempt costs
+      // nearly a whole factorisation, and off-equilibrium states of one path need similar shifts
+      shift = shift == 0.0 ? std::max(1e-8, shift_ratio_) * mean_diag : 10.0 * shift;
       if (shift > 1e3 * mean_diag) return false;
       SparseMatrix Hs = H;
       for (int i = 0; i < Hs.rows(); ++i) Hs.coeffRef(i, i) += shift;
       factor_->llt.factorize(Hs);
       ++stats_.shifted_factorisations;
+      if (factor_->llt.info() == Eigen::Success) shift_ratio_ = shift / mean_diag;
     }
     dq = factor_->llt.solve(-g);
     stats_.factorisation_seconds += seconds_since(t0);
@@ -132,6 +138,7 @@ Condenser::~Condenser() = default;
 
 Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
                                      const std::vector<int>& dofs) {
+  const SerialOpenMp serial;
   problem.hessian(q, load, H_);
   if (factor_->size != H_.rows()) {
     factor_->llt.analyzePattern(H_);

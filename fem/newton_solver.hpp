@@ -66,6 +66,7 @@ struct SolveStats {
   int shifted_factorisations = 0;
   double assembly_seconds = 0.0;
   double factorisation_seconds = 0.0;
+  double condensation_seconds = 0.0;  ///< condensed stiffnesses (assembly, factorisation, solves)
 };
 
 struct SolveResult {
@@ -102,6 +103,7 @@ private:
   std::unique_ptr<Factor> factor_;
   SparseMatrix H_;        // tangent storage, reused across iterations and steps
   Eigen::VectorXd rate_;  // dq/dλ of the last converged step: secant predictor across calls
+  double shift_ratio_ = 0.0;  // last diagonal shift that made the tangent factorisable, / mean diagonal
 };
 
 }  // namespace flexgrip::fem

@@ -218,3 +218,36 @@ TEST(HingeAnalysis2D, RootFilletsStiffenAndMakeTheStrainMeshIndependent) {
   EXPECT_LT(std::abs(fil2 / fil1 - 1.0), 0.1);  // measured 1.05
   EXPECT_GT(k_fillet2, 1.01 * k_sharp2);      // measured +1.4 %
 }
+
+TEST(HingeAnalysisTable, ParallelTableEqualsHingeByHingeAndKeepsTheOrder) {
+  auto o = quick();
+  o.angle_intervals = 2;
+  const auto hinges = fm::thesis_hinges();
+  std::vector<int> reported;
+  const auto table = ff::analyse_hinges<2>(hinges, pa2200(), E, nu, o, 2,
+                                           [&](const ff::HingeResponse& r, int done, int total) {
+                                             EXPECT_EQ(total, 7);
+                                             EXPECT_EQ(done, static_cast<int>(reported.size()) + 1);
+                                             reported.push_back(r.id);
+                                           });
+  ASSERT_EQ(table.size(), hinges.size());
+  EXPECT_EQ(reported.size(), hinges.size());
+  for (std::size_t i = 0; i < hinges.size(); ++i) {
+    const auto one = ff::analyse_hinge_2d(hinges[i], pa2200(), E, nu, o);
+    EXPECT_EQ(table[i].id, hinges[i].id);
+    EXPECT_NEAR(table[i].small_angle_stiffness / one.small_angle_stiffness, 1.0, 1e-9) << "hinge " << hinges[i].id;
+    ASSERT_EQ(table[i].curve.size(), one.curve.size());
+    EXPECT_NEAR(table[i].curve.back().moment / one.curve.back().moment, 1.0, 1e-7) << "hinge " << hinges[i].id;
+  }
+}
+
+TEST(HingeAnalysisTable, AFailingHingeIsRethrownAfterTheOthersStop) {
+  auto hinges = fm::thesis_hinges();
+  hinges[3].thickness = -1e-3;
+  try {
+    (void)ff::analyse_hinges<2>(hinges, pa2200(), E, nu, quick(), 2);
+    FAIL() << "expected the bad hinge to be reported";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("thickness"), std::string::npos) << e.what();
+  }
+}
