@@ -4,3 +4,6 @@ target_link_libraries(bench_blm PRIVATE flexgrip::blm benchmark::benchmark flexg
 
 add_executable(bench_fem bench_fem.cpp)
 target_link_libraries(bench_fem PRIVATE flexgrip::fem fmt::fmt flexgrip::warnings)
+
+add_executable(bench_prbm bench_prbm.cpp)
+target_link_libraries(bench_prbm PRIVATE flexgrip::reduction fmt::fmt flexgrip::warnings)

@@ -128,6 +128,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       c.angle = b.displacement(rotation_z<Dim>);
       c.moment = b.force(rotation_z<Dim>);
       c.centre_shift = b.displacement.template head<Dim>().norm();
+      c.translation = b.displacement.template head<2>();
       c.tangent_stiffness = rotational_tangent(block_stiffness(p, q, to), o.support);
       const Eigen::VectorXd u = p.displacements(q, to);
       const auto states = body.element_states(u);

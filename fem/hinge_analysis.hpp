@@ -44,6 +44,7 @@ struct HingeCurvePoint {
   double moment = 0.0;              ///< N·m about the displaced crossing point
   double tangent_stiffness = 0.0;   ///< dM/dθ with the block's translations relaxed (free) or held, N·m/rad
   double centre_shift = 0.0;        ///< |translation| of the crossing point, m (0 when pinned)
+  Eigen::Vector2d translation = Eigen::Vector2d::Zero();  ///< in-plane (x, y) translation of the crossing point, m (y: bisector)
   double max_principal_strain = 0.0;
   double max_von_mises = 0.0;       ///< Pa
 };

@@ -1,8 +1,11 @@
 # reduction: FEM results to hinge models and the gripper's PRBM. Links fem, mesh and blm.
 add_library(flexgrip_reduction
-  table_hinge_model.cpp)
+  table_hinge_model.cpp
+  hinge_model.cpp
+  planar_mechanism.cpp
+  thesis_gripper.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction
   PUBLIC flexgrip::fem flexgrip::mesh flexgrip::blm
-  PRIVATE flexgrip::warnings)
+  PRIVATE fmt::fmt flexgrip::warnings)

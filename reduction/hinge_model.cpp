@@ -1,0 +1,70 @@
+#include "reduction/hinge_model.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flexgrip::reduction {
+
+HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
+  if (r.curve.size() < 3)
+    throw std::invalid_argument(fmt::format("hinge {}: the FEM curve has {} points; the hinge model needs at least 3 (hinges.angle_intervals >= 1)",
+                                            r.id, r.curve.size()));
+  const auto at_zero = std::find_if(r.support.begin(), r.support.end(), [](const auto& s) { return std::abs(s.angle) < 1e-12; });
+  if (at_zero == r.support.end())
+    throw std::invalid_argument(fmt::format("hinge {}: the hinge model needs the support stiffness at 0 deg", r.id));
+  HingeModel m;
+  m.id = r.id;
+  m.k0 = r.small_angle_stiffness;
+  // moment: (M − K0 θ) = m2 θ² + m3 θ³; centre path: d = a1 θ + a2 θ²
+  const auto n = static_cast<Eigen::Index>(r.curve.size());
+  Eigen::MatrixXd A(n, 2);
+  Eigen::VectorXd b(n);
+  Eigen::MatrixXd D(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& c = r.curve[static_cast<std::size_t>(i)];
+    A(i, 0) = c.angle * c.angle;
+    A(i, 1) = c.angle * c.angle * c.angle;
+    b(i) = c.moment - m.k0 * c.angle;
+    D.row(i) = c.translation.transpose();
+    m.fitted_range = std::max(m.fitted_range, std::abs(c.angle));
+  }
+  const Eigen::Vector2d mc = A.colPivHouseholderQr().solve(b);
+  m.m2 = mc(0);
+  m.m3 = mc(1);
+  Eigen::MatrixXd P(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double t = r.curve[static_cast<std::size_t>(i)].angle;
+    P(i, 0) = t;
+    P(i, 1) = t * t;
+  }
+  const Eigen::MatrixXd path = P.colPivHouseholderQr().solve(D);  // 2×2: rows a1, a2
+  m.a1 = path.row(0).transpose();
+  m.a2 = path.row(1).transpose();
+  // support: condense the rotation out of the block stiffness (the rotation is free in the element)
+  const Eigen::MatrixXd& K = at_zero->matrix;
+  // 2-D: (u_x, u_y, θ); 3-D: (u_x, u_y, u_z, a, b, c)
+  if (K.rows() == 3) {
+    m.support = K.topLeftCorner<2, 2>() - K.block<2, 1>(0, 2) * K.block<1, 2>(2, 0) / K(2, 2);
+  } else {
+    // relax every DOF but the in-plane translations
+    const Eigen::MatrixXd flex = K.inverse();
+    m.support = flex.topLeftCorner<2, 2>().inverse();
+  }
+  if (r.axial.size() >= 2)
+    m.dk_dn = (r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load);
+  return m;
+}
+
+HingeModel hinge_model_from_table(int id, double k, const Eigen::Matrix2d& support) {
+  HingeModel m;
+  m.id = id;
+  m.k0 = k;
+  m.support = support;
+  return m;
+}
+
+}  // namespace flexgrip::reduction

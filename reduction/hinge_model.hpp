@@ -1,0 +1,50 @@
+#pragma once
+/// @file A flexure hinge reduced to a planar elastic element between two bodies.
+///
+/// In the hinge's own frame (x across, y along the bisector, as in the FEM profile model) the
+/// element stores
+///   - the moment over the stroke, M(θ) = K0·θ + m2·θ² + m3·θ³ (least squares on the FEM's
+///     free-block curve, K0 from its small-angle condensation);
+///   - the path of the crossing point, d0(θ) = a1·θ + a2·θ² (2-vectors, least squares on the
+///     FEM's block translations): the centre shift;
+///   - the translational (support) stiffness K_t, 2×2, from the FEM's condensed block stiffness
+///     at 0° (the rotation relaxed);
+///   - the load dependence dK/dN (N along the bisector, tension > 0).
+/// Its energy is ½ (d − d0(θ))ᵀ K_t (d − d0(θ)) + ∫M dθ + ½ (dK/dN)·N·θ² with N the axial
+/// component of K_t (d − d0): docs/gripper-model.md.
+
+#include "fem/hinge_analysis.hpp"
+
+#include <Eigen/Core>
+
+namespace flexgrip::reduction {
+
+struct HingeModel {
+  int id = 0;
+  double k0 = 0.0;  ///< small-angle stiffness, N·m/rad
+  double m2 = 0.0;  ///< N·m/rad²
+  double m3 = 0.0;  ///< N·m/rad³
+  Eigen::Vector2d a1 = Eigen::Vector2d::Zero();  ///< centre path, m/rad
+  Eigen::Vector2d a2 = Eigen::Vector2d::Zero();  ///< m/rad²
+  Eigen::Matrix2d support = Eigen::Matrix2d::Identity() * 1e6;  ///< K_t, N/m
+  double dk_dn = 0.0;  ///< N·m/rad per N
+  double fitted_range = 0.0;  ///< |θ| up to which the FEM curve was fitted, rad (0: table model)
+
+  /// M(θ), N·m.
+  [[nodiscard]] double moment(double theta) const { return theta * (k0 + theta * (m2 + theta * m3)); }
+  /// ∫₀^θ M, J.
+  [[nodiscard]] double energy(double theta) const {
+    return theta * theta * (0.5 * k0 + theta * (m2 / 3.0 + theta * m3 / 4.0));
+  }
+};
+
+/// Reduces a free-block FEM characterisation (2-D or 3-D). Needs the curve (≥ 3 points), the
+/// support stiffness at 0° and, for dK/dN, two axial loads; without them dK/dN is 0. Throws
+/// std::invalid_argument naming what is missing.
+[[nodiscard]] HingeModel hinge_model_from_fem(const fem::HingeResponse& response);
+
+/// A linear rotational spring of stiffness k (thesis Table VI) with a given support stiffness
+/// and no centre shift or load dependence.
+[[nodiscard]] HingeModel hinge_model_from_table(int id, double k, const Eigen::Matrix2d& support);
+
+}  // namespace flexgrip::reduction

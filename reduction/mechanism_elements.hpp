@@ -1,0 +1,248 @@
+#pragma once
+/// @file Energies and outputs of the PRBM's elements, templated on the scalar so that nested
+/// forward-mode automatic differentiation gives their derivatives (internal to reduction/).
+
+#include "reduction/planar_mechanism.hpp"
+
+#include <unsupported/Eigen/AutoDiff>
+
+#include <array>
+#include <cmath>
+
+namespace flexgrip::reduction::detail {
+
+inline double value_of(double x) { return x; }
+template <class D>
+double value_of(const Eigen::AutoDiffScalar<D>& x) {
+  return value_of(x.value());
+}
+
+/// A constant of scalar type T (nested AutoDiffScalars do not mix with double in arithmetic).
+template <class T>
+struct Lift {
+  static T from(double c) { return T(c); }
+};
+template <class D>
+struct Lift<Eigen::AutoDiffScalar<D>> {
+  using A = Eigen::AutoDiffScalar<D>;
+  static A from(double c) { return A(Lift<typename A::Real>::from(c)); }
+};
+template <class T>
+T k(double c) {
+  return Lift<T>::from(c);
+}
+
+template <class T>
+using V2 = Eigen::Matrix<T, 2, 1>;
+
+template <class T>
+T dot2(const V2<T>& a, const V2<T>& b) {
+  return a(0) * b(0) + a(1) * b(1);
+}
+
+template <class T>
+V2<T> lift(const Eigen::Vector2d& v) {
+  return V2<T>(k<T>(v.x()), k<T>(v.y()));
+}
+
+/// World position of reference point p of a body with origin o displaced by (ux, uy, φ).
+template <class T>
+V2<T> place(const T& ux, const T& uy, const T& phi, const Eigen::Vector2d& o, const Eigen::Vector2d& p) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(phi), s = sin(phi);
+  const Eigen::Vector2d r = p - o;
+  const T rx = k<T>(r.x()), ry = k<T>(r.y());
+  return V2<T>(k<T>(o.x()) + ux + c * rx - s * ry, k<T>(o.y()) + uy + s * rx + c * ry);
+}
+
+template <class T>
+V2<T> rotate(const T& phi, const Eigen::Vector2d& v) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(phi), s = sin(phi);
+  const T vx = k<T>(v.x()), vy = k<T>(v.y());
+  return V2<T>(c * vx - s * vy, s * vx + c * vy);
+}
+
+/// Hinge: variables (q_a, q_b).
+struct HingeEnergy {
+  static constexpr int N = 6;
+  const Hinge* h;
+  Eigen::Vector2d oa, ob;
+  bool load_dependence;
+
+  /// K_t·e (written out: Eigen's products need Scalar(0), which nested AutoDiffScalars lack).
+  template <class T>
+  static V2<T> support_times(const HingeModel& m, const V2<T>& e) {
+    return V2<T>(k<T>(m.support(0, 0)) * e(0) + k<T>(m.support(0, 1)) * e(1), k<T>(m.support(1, 0)) * e(0) + k<T>(m.support(1, 1)) * e(1));
+  }
+
+  /// Relative displacement in the hinge frame, deflection angle, and ∂E/∂d.
+  template <class T>
+  void kinematics(const Eigen::Matrix<T, N, 1>& v, V2<T>& d, T& t, V2<T>& e) const {
+    using std::cos;
+    using std::sin;
+    const V2<T> pa = place(v(0), v(1), v(2), oa, h->point);
+    const V2<T> pb = place(v(3), v(4), v(5), ob, h->point);
+    const T beta = k<T>(h->bisector) + v(2);
+    const V2<T> ey(cos(beta), sin(beta));
+    const V2<T> ex(sin(beta), -cos(beta));
+    const V2<T> delta = pb - pa;
+    d = V2<T>(dot2<T>(ex, delta), dot2<T>(ey, delta));
+    t = v(5) - v(2) - k<T>(h->neutral);
+    const HingeModel& m = h->model;
+    e = d - (lift<T>(m.a1) * t + lift<T>(m.a2) * (t * t));
+  }
+
+  template <class T>
+  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
+    V2<T> d, e;
+    T t;
+    kinematics(v, d, t, e);
+    const HingeModel& m = h->model;
+    const V2<T> ke = support_times<T>(m, e);
+    T energy = k<T>(0.5) * dot2<T>(e, ke) + t * t * (k<T>(0.5 * m.k0) + t * (k<T>(m.m2 / 3.0) + t * k<T>(m.m3 / 4.0)));
+    if (load_dependence) energy += k<T>(0.5 * m.dk_dn) * ke(1) * t * t;
+    return energy;
+  }
+
+  /// Force on body b at the hinge, world, N.
+  template <class T>
+  V2<T> force_on_b(const Eigen::Matrix<T, N, 1>& v) const {
+    using std::cos;
+    using std::sin;
+    V2<T> d, e;
+    T t;
+    kinematics(v, d, t, e);
+    const HingeModel& m = h->model;
+    V2<T> dE = support_times<T>(m, e);
+    if (load_dependence) dE += lift<T>(m.support.col(1)) * (k<T>(0.5 * m.dk_dn) * t * t);
+    const T beta = k<T>(h->bisector) + v(2);
+    const V2<T> ey(cos(beta), sin(beta));
+    const V2<T> ex(sin(beta), -cos(beta));
+    return -(ex * dE(0) + ey * dE(1));
+  }
+};
+
+/// Guide: variables (q_a, q_b).
+struct GuideEnergy {
+  static constexpr int N = 6;
+  const Guide* g;
+  Eigen::Vector2d oa, ob;
+  template <class T>
+  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
+    const V2<T> delta = place(v(3), v(4), v(5), ob, g->point) - place(v(0), v(1), v(2), oa, g->point);
+    const V2<T> along = rotate(v(2), g->direction);
+    const V2<T> across(-along(1), along(0));
+    const T s = dot2<T>(along, delta) - k<T>(g->rest), c = dot2<T>(across, delta), r = v(5) - v(2);
+    return k<T>(0.5 * g->stiffness_along) * s * s + k<T>(0.5 * g->stiffness_across) * c * c + k<T>(0.5 * g->stiffness_rotation) * r * r;
+  }
+};
+
+/// Contact: variables (q_body, q_object, x_o, y_o, x_i, y_i).
+struct ContactEnergy {
+  static constexpr int N = 10;
+  const Contact* c;
+  Eigen::Vector2d ob;
+  template <class T>
+  T penetration(const Eigen::Matrix<T, N, 1>& v) const {
+    const V2<T> ps = place(v(0), v(1), v(2), ob, c->point);
+    const V2<T> n = rotate(v(2), c->normal);
+    using std::cos;
+    using std::sin;
+    const T cs = cos(v(5)), sn = sin(v(5));
+    const V2<T> centre(v(6) + v(3) + cs * v(8) - sn * v(9), v(7) + v(4) + sn * v(8) + cs * v(9));
+    return k<T>(c->radius) - dot2<T>(n, V2<T>(centre - ps));
+  }
+  template <class T>
+  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
+    const T p = penetration(v);
+    if (value_of(p) <= 0.0) return k<T>(0.0);
+    return k<T>(0.5 * c->stiffness) * p * p;
+  }
+  template <class T>
+  T force(const Eigen::Matrix<T, N, 1>& v) const {
+    const T p = penetration(v);
+    if (value_of(p) <= 0.0) return k<T>(0.0);
+    return k<T>(c->stiffness) * p;
+  }
+};
+
+/// Object support: variables q_object.
+struct SupportEnergy {
+  static constexpr int N = 3;
+  double stiffness, rotation;
+  template <class T>
+  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
+    return k<T>(0.5 * stiffness) * (v(0) * v(0) + v(1) * v(1)) + k<T>(0.5 * rotation) * v(2) * v(2);
+  }
+};
+
+/// Loads: variables (q_slider, q_object, f_e,x, f_e,y, f_a).
+struct LoadEnergy {
+  static constexpr int N = 9;
+  Eigen::Vector2d actuation;
+  template <class T>
+  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
+    return -v(8) * (k<T>(actuation.x()) * v(0) + k<T>(actuation.y()) * v(1)) + v(6) * v(3) + v(7) * v(4);
+  }
+};
+
+// ---- derivatives -------------------------------------------------------------------------
+
+template <int N>
+using Ad1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
+template <int N>
+using Ad2 = Eigen::AutoDiffScalar<Eigen::Matrix<Ad1<N>, N, 1>>;
+
+/// Value, gradient and Hessian of f at x.
+template <int N, class F>
+void second_order(const F& f, const Eigen::Matrix<double, N, 1>& x, double& value, Eigen::Matrix<double, N, 1>& g,
+                  Eigen::Matrix<double, N, N>& H) {
+  Eigen::Matrix<Ad2<N>, N, 1> v;
+  for (int i = 0; i < N; ++i) {
+    v(i).value() = Ad1<N>(x(i), Eigen::Matrix<double, N, 1>::Unit(i));
+    v(i).derivatives().setConstant(Ad1<N>(0.0));
+    v(i).derivatives()(i) = Ad1<N>(1.0);
+  }
+  const Ad2<N> r = f(v);
+  value = r.value().value();
+  g = r.value().derivatives();
+  for (int i = 0; i < N; ++i) {
+    const Ad1<N>& di = r.derivatives()(i);
+    H.row(i) = di.derivatives().transpose();
+  }
+}
+
+using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+template <int N>
+using Ad1d = Eigen::AutoDiffScalar<Eigen::Matrix<Dual, N, 1>>;
+template <int N>
+using Ad2d = Eigen::AutoDiffScalar<Eigen::Matrix<Ad1d<N>, N, 1>>;
+
+/// d/dε of the Hessian of f at x + ε·dir.
+template <int N, class F>
+Eigen::Matrix<double, N, N> hessian_rate(const F& f, const Eigen::Matrix<double, N, 1>& x, const Eigen::Matrix<double, N, 1>& dir) {
+  Eigen::Matrix<Ad2d<N>, N, 1> v;
+  for (int i = 0; i < N; ++i) {
+    Eigen::Matrix<double, 1, 1> dd;
+    dd(0) = dir(i);
+    const Dual xi(x(i), dd);
+    Eigen::Matrix<Dual, N, 1> unit;
+    for (int j = 0; j < N; ++j) unit(j) = Dual(j == i ? 1.0 : 0.0);
+    v(i).value() = Ad1d<N>(xi, unit);
+    for (int j = 0; j < N; ++j) {
+      Eigen::Matrix<Dual, N, 1> zero;
+      for (int k = 0; k < N; ++k) zero(k) = Dual(0.0);
+      v(i).derivatives()(j) = Ad1d<N>(Dual(j == i ? 1.0 : 0.0), zero);
+    }
+  }
+  const Ad2d<N> r = f(v);
+  Eigen::Matrix<double, N, N> dH;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) dH(i, j) = r.derivatives()(i).derivatives()(j).derivatives()(0);
+  return dH;
+}
+
+}  // namespace flexgrip::reduction::detail

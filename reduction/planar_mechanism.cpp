@@ -1,0 +1,517 @@
+#include "reduction/planar_mechanism.hpp"
+
+#include "blm/input_error.hpp"
+#include "reduction/mechanism_elements.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flexgrip::reduction {
+
+using detail::ContactEnergy;
+using detail::GuideEnergy;
+using detail::HingeEnergy;
+using detail::LoadEnergy;
+using detail::SupportEnergy;
+
+namespace {
+
+constexpr int n_p = blm::n_params + blm::n_inputs;  // parameters after q in the variable vector
+
+/// Index of body b's first unknown in q, −1 for the ground.
+int dof(int body) { return body == 0 ? -1 : 3 * (body - 1); }
+
+/// Variable indices: q first (nq), then x (12), then u (3); −1 for a constant zero.
+template <std::size_t N>
+using Index = std::array<int, N>;
+
+void put_body(int body, int* out) {
+  const int d = dof(body);
+  for (int k = 0; k < 3; ++k) out[k] = d < 0 ? -1 : d + k;
+}
+
+/// Calls visit(functor, indices) for every energy element.
+template <class Visit>
+void for_each_energy(const Mechanism& m, Visit&& visit) {
+  const int nq = m.unknowns();
+  for (const auto& h : m.hinges) {
+    Index<6> idx;
+    put_body(h.body_a, &idx[0]);
+    put_body(h.body_b, &idx[3]);
+    visit(HingeEnergy{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin, m.bodies[static_cast<std::size_t>(h.body_b)].origin,
+                      m.load_dependence},
+          idx);
+  }
+  for (const auto& g : m.guides) {
+    Index<6> idx;
+    put_body(g.body_a, &idx[0]);
+    put_body(g.body_b, &idx[3]);
+    visit(GuideEnergy{&g, m.bodies[static_cast<std::size_t>(g.body_a)].origin, m.bodies[static_cast<std::size_t>(g.body_b)].origin},
+          idx);
+  }
+  for (const auto& c : m.contacts) {
+    Index<10> idx;
+    put_body(c.body, &idx[0]);
+    put_body(m.object, &idx[3]);
+    idx[6] = nq + 0;
+    idx[7] = nq + 1;
+    idx[8] = nq + 2 + 2 * c.circle;
+    idx[9] = nq + 3 + 2 * c.circle;
+    visit(ContactEnergy{&c, m.bodies[static_cast<std::size_t>(c.body)].origin}, idx);
+  }
+  {
+    Index<3> idx;
+    put_body(m.object, &idx[0]);
+    visit(SupportEnergy{m.object_support, m.object_rotation_support}, idx);
+  }
+  {
+    Index<9> idx;
+    put_body(m.slider, &idx[0]);
+    put_body(m.object, &idx[3]);
+    for (int k = 0; k < 3; ++k) idx[static_cast<std::size_t>(6 + k)] = nq + blm::n_params + k;
+    visit(LoadEnergy{m.actuation}, idx);
+  }
+}
+
+template <std::size_t N>
+Eigen::Matrix<double, static_cast<int>(N), 1> gather(const Eigen::VectorXd& v, const Index<N>& idx) {
+  Eigen::Matrix<double, static_cast<int>(N), 1> x;
+  for (std::size_t i = 0; i < N; ++i) x(static_cast<Eigen::Index>(i)) = idx[i] < 0 ? 0.0 : v(idx[i]);
+  return x;
+}
+
+Eigen::VectorXd variables(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u) {
+  Eigen::VectorXd v(m.unknowns() + n_p);
+  v << q, x, u;
+  return v;
+}
+
+/// Energy, gradient and Hessian over all variables (q and parameters).
+struct Assembly {
+  double energy = 0.0;
+  Eigen::VectorXd g;
+  Eigen::MatrixXd H;
+};
+
+Assembly assemble(const Mechanism& m, const Eigen::VectorXd& v, bool with_hessian) {
+  Assembly a;
+  const auto n = v.size();
+  a.g = Eigen::VectorXd::Zero(n);
+  if (with_hessian) a.H = Eigen::MatrixXd::Zero(n, n);
+  for_each_energy(m, [&](const auto& f, const auto& idx) {
+    constexpr int N = std::remove_cvref_t<decltype(f)>::N;
+    const Eigen::Matrix<double, N, 1> x = gather(v, idx);
+    double e = 0.0;
+    Eigen::Matrix<double, N, 1> g;
+    Eigen::Matrix<double, N, N> H;
+    if (with_hessian) {
+      detail::second_order<N>(f, x, e, g, H);
+    } else {
+      using A1 = detail::Ad1<N>;
+      Eigen::Matrix<A1, N, 1> w;
+      for (int i = 0; i < N; ++i) w(i) = A1(x(i), Eigen::Matrix<double, N, 1>::Unit(i));
+      const A1 r = f(w);
+      e = r.value();
+      g = r.derivatives();
+    }
+    a.energy += e;
+    for (int i = 0; i < N; ++i) {
+      const int I = idx[static_cast<std::size_t>(i)];
+      if (I < 0) continue;
+      a.g(I) += g(i);
+      if (with_hessian)
+        for (int j = 0; j < N; ++j) {
+          const int J = idx[static_cast<std::size_t>(j)];
+          if (J >= 0) a.H(I, J) += H(i, j);
+        }
+    }
+  });
+  return a;
+}
+
+double energy_only(const Mechanism& m, const Eigen::VectorXd& v) {
+  double e = 0.0;
+  for_each_energy(m, [&](const auto& f, const auto& idx) {
+    e += f(gather(v, idx));
+  });
+  return e;
+}
+
+/// Outputs: the five contact forces then the sensors, each as value, gradient and (optionally)
+/// Hessian over all variables.
+struct Outputs {
+  Eigen::VectorXd value;
+  Eigen::MatrixXd grad;            // outputs × variables
+  std::vector<Eigen::MatrixXd> H;  // per output, variables × variables (contact forces only)
+};
+
+template <int N, class F, std::size_t M>
+void output(const F& f, const Eigen::VectorXd& v, const Index<M>& idx, int row, bool hessian, Outputs& o) {
+  const Eigen::Matrix<double, N, 1> x = gather(v, idx);
+  double val = 0.0;
+  Eigen::Matrix<double, N, 1> g;
+  Eigen::Matrix<double, N, N> H;
+  detail::second_order<N>(f, x, val, g, H);
+  o.value(row) = val;
+  for (int i = 0; i < N; ++i) {
+    const int I = idx[static_cast<std::size_t>(i)];
+    if (I < 0) continue;
+    o.grad(row, I) += g(i);
+    if (hessian)
+      for (int j = 0; j < N; ++j) {
+        const int J = idx[static_cast<std::size_t>(j)];
+        if (J >= 0) o.H[static_cast<std::size_t>(row)](I, J) += H(i, j);
+      }
+  }
+}
+
+Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
+  const int nc = static_cast<int>(m.contacts.size());
+  const int ns = static_cast<int>(m.sensors.size());
+  const auto n = v.size();
+  const int nq = m.unknowns();
+  Outputs o;
+  o.value = Eigen::VectorXd::Zero(nc + ns);
+  o.grad = Eigen::MatrixXd::Zero(nc + ns, n);
+  if (hessian) o.H.assign(static_cast<std::size_t>(nc), Eigen::MatrixXd::Zero(n, n));
+  for (int k = 0; k < nc; ++k) {
+    const Contact& c = m.contacts[static_cast<std::size_t>(k)];
+    Index<10> idx;
+    put_body(c.body, &idx[0]);
+    put_body(m.object, &idx[3]);
+    idx[6] = nq;
+    idx[7] = nq + 1;
+    idx[8] = nq + 2 + 2 * c.circle;
+    idx[9] = nq + 3 + 2 * c.circle;
+    const ContactEnergy e{&c, m.bodies[static_cast<std::size_t>(c.body)].origin};
+    output<10>([&](const auto& w) { return e.force(w); }, v, idx, k, hessian, o);
+  }
+  for (int s = 0; s < ns; ++s) {
+    const Sensor& sensor = m.sensors[static_cast<std::size_t>(s)];
+    const int row = nc + s;
+    switch (sensor.kind) {
+      case SensorKind::slider_position: {
+        Index<3> idx;
+        put_body(sensor.index, &idx[0]);
+        const Eigen::Vector2d d = sensor.direction;
+        const double off = sensor.offset;
+        output<3>(
+            [&](const auto& w) {
+              using T = typename std::remove_cvref_t<decltype(w)>::Scalar;
+              return T(detail::k<T>(d.x()) * w(0) + detail::k<T>(d.y()) * w(1) + detail::k<T>(off));
+            },
+            v, idx, row, false, o);
+        break;
+      }
+      case SensorKind::hinge_angle: {
+        const Hinge& h = m.hinges[static_cast<std::size_t>(sensor.index)];
+        Index<6> idx;
+        put_body(h.body_a, &idx[0]);
+        put_body(h.body_b, &idx[3]);
+        const double neutral = h.neutral;
+        output<6>(
+            [&](const auto& w) {
+              using T = typename std::remove_cvref_t<decltype(w)>::Scalar;
+              return T(w(5) - w(2) - detail::k<T>(neutral));
+            },
+            v, idx, row, false, o);
+        break;
+      }
+      case SensorKind::link_force: {
+        const Hinge& h = m.hinges[static_cast<std::size_t>(sensor.index)];
+        Index<6> idx;
+        put_body(h.body_a, &idx[0]);
+        put_body(h.body_b, &idx[3]);
+        const HingeEnergy e{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin,
+                            m.bodies[static_cast<std::size_t>(h.body_b)].origin, m.load_dependence};
+        const bool link_is_b = sensor.link_body == h.body_b;
+        const Eigen::Vector2d o_link = m.bodies[static_cast<std::size_t>(sensor.link_body)].origin;
+        const Eigen::Vector2d other = sensor.other_end;
+        const Eigen::Vector2d here = h.point;
+        output<6>(
+            [&](const auto& w) {
+              using T = typename std::remove_cvref_t<decltype(w)>::Scalar;
+              const detail::V2<T> fb = e.force_on_b(w);
+              const detail::V2<T> f = link_is_b ? detail::V2<T>(fb) : detail::V2<T>(-fb);
+              const int k = link_is_b ? 3 : 0;
+              const detail::V2<T> p_here = detail::place(w(k), w(k + 1), w(k + 2), o_link, here);
+              const detail::V2<T> p_other = detail::place(w(k), w(k + 1), w(k + 2), o_link, other);
+              const detail::V2<T> axis = p_here - p_other;
+              using std::sqrt;
+              return T(detail::dot2<T>(f, axis) / sqrt(detail::dot2<T>(axis, axis)));
+            },
+            v, idx, row, false, o);
+        break;
+      }
+      case SensorKind::contact_force: {
+        o.value(row) = -o.value(sensor.index);
+        o.grad.row(row) = -o.grad.row(sensor.index);
+        break;
+      }
+    }
+  }
+  return o;
+}
+
+double load_scale(const blm::InputVector& u) { return std::max(1.0, u.cwiseAbs().maxCoeff()); }
+
+/// Newton on Π(q) at fixed parameters; returns true on convergence.
+bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+            const SolveOptions& o, int& iterations, double& residual) {
+  const int nq = m.unknowns();
+  const double tol = o.tolerance * load_scale(u);
+  Eigen::VectorXd v = variables(m, q, x, u);
+  double energy = energy_only(m, v);
+  for (int it = 0; it < o.max_iterations; ++it) {
+    const Assembly a = assemble(m, v, true);
+    const Eigen::VectorXd g = a.g.head(nq);
+    residual = g.norm();
+    if (!std::isfinite(residual)) return false;
+    if (residual <= tol) {
+      q = v.head(nq);
+      return true;
+    }
+    ++iterations;
+    Eigen::MatrixXd H = a.H.topLeftCorner(nq, nq);
+    Eigen::LLT<Eigen::MatrixXd> llt(H);
+    double shift = 0.0;
+    const double mean = H.diagonal().cwiseAbs().mean();
+    while (llt.info() != Eigen::Success) {
+      shift = shift == 0.0 ? 1e-10 * mean : 10.0 * shift;
+      if (shift > mean) return false;
+      llt.compute(H + shift * Eigen::MatrixXd::Identity(nq, nq));
+    }
+    const Eigen::VectorXd dq = llt.solve(-g);
+    const double slope = g.dot(dq);
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 40; ++k, alpha *= 0.5) {
+      Eigen::VectorXd trial = v;
+      trial.head(nq) += alpha * dq;
+      const double e = energy_only(m, trial);
+      if (std::isfinite(e) && (e <= energy + 1e-4 * alpha * slope || std::abs(e - energy) <= 1e-13 * std::max(1.0, std::abs(energy)))) {
+        v = trial;
+        energy = e;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) return false;
+  }
+  const Assembly a = assemble(m, v, false);
+  residual = a.g.head(nq).norm();
+  q = v.head(nq);
+  return residual <= tol;
+}
+
+void fill_outputs(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, Equilibrium& e) {
+  const Outputs o = outputs(m, variables(m, e.q, x, u), false);
+  const int nc = static_cast<int>(m.contacts.size());
+  e.contact_forces = o.value.head(nc);
+  e.sensor_readings = o.value.tail(static_cast<Eigen::Index>(m.sensors.size()));
+  e.in_contact.assign(static_cast<std::size_t>(nc), false);
+  for (int k = 0; k < nc; ++k) e.in_contact[static_cast<std::size_t>(k)] = e.contact_forces(k) > 0.0;
+}
+
+}  // namespace
+
+int Mechanism::body_index(const std::string& name) const {
+  std::string names;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].name == name) return static_cast<int>(i);
+    names += (names.empty() ? "" : ", ") + bodies[i].name;
+  }
+  throw blm::InputError("body", "\"" + name + "\"", "the bodies are " + names);
+}
+
+int Mechanism::hinge_index(const std::string& name) const {
+  std::string names;
+  for (std::size_t i = 0; i < hinges.size(); ++i) {
+    if (hinges[i].name == name) return static_cast<int>(i);
+    names += (names.empty() ? "" : ", ") + hinges[i].name;
+  }
+  throw blm::InputError("hinge", "\"" + name + "\"", "the hinges are " + names);
+}
+
+void Mechanism::validate() const {
+  const int nb = static_cast<int>(bodies.size());
+  auto body_ok = [&](int b, const std::string& field) {
+    if (b < 0 || b >= nb) throw blm::InputError(field, std::to_string(b), fmt::format("expected a body index 0..{}", nb - 1));
+  };
+  if (nb < 2) throw blm::InputError("mechanism.bodies", std::to_string(nb), "a mechanism needs the ground and at least one body");
+  std::vector<int> held(static_cast<std::size_t>(nb), 0);
+  for (const auto& h : hinges) {
+    body_ok(h.body_a, "hinge " + h.name + ".body_a");
+    body_ok(h.body_b, "hinge " + h.name + ".body_b");
+    if (h.body_a == h.body_b) throw blm::InputError("hinge " + h.name, "body " + bodies[static_cast<std::size_t>(h.body_a)].name + " twice", "a hinge joins two different bodies");
+    if (!(h.model.k0 > 0.0)) throw blm::InputError("hinge " + h.name + ".stiffness", blm::number(h.model.k0) + " N·m/rad", "must be > 0");
+    if (!(h.model.support.determinant() > 0.0 && h.model.support(0, 0) > 0.0))
+      throw blm::InputError("hinge " + h.name + ".support", "a matrix that is not positive definite", "the support stiffness must be positive definite");
+    ++held[static_cast<std::size_t>(h.body_a)];
+    ++held[static_cast<std::size_t>(h.body_b)];
+  }
+  for (const auto& g : guides) {
+    body_ok(g.body_a, "guide " + g.name + ".body_a");
+    body_ok(g.body_b, "guide " + g.name + ".body_b");
+    if (g.stiffness_along < 0.0 || !(g.stiffness_across > 0.0) || !(g.stiffness_rotation > 0.0))
+      throw blm::InputError("guide " + g.name + ".stiffness", "a negative or zero value", "across and rotation > 0, along >= 0");
+    ++held[static_cast<std::size_t>(g.body_a)];
+    ++held[static_cast<std::size_t>(g.body_b)];
+  }
+  if (contacts.size() != static_cast<std::size_t>(blm::n_contacts))
+    throw blm::InputError("mechanism.contacts", std::to_string(contacts.size()), "the object model has exactly 5 contacts");
+  for (const auto& c : contacts) {
+    body_ok(c.body, "contact " + c.name + ".body");
+    if (c.circle < 0 || c.circle >= blm::n_contacts) throw blm::InputError("contact " + c.name + ".circle", std::to_string(c.circle + 1), "expected 1..5");
+    if (!(c.radius > 0.0)) throw blm::InputError("contact " + c.name + ".radius", blm::number(c.radius * 1e3) + " mm", "must be > 0");
+    if (!(c.stiffness > 0.0)) throw blm::InputError("contact " + c.name + ".stiffness", blm::number(c.stiffness) + " N/m", "must be > 0");
+  }
+  body_ok(slider, "mechanism.slider");
+  body_ok(object, "mechanism.object");
+  if (object == 0 || slider == 0) throw blm::InputError("mechanism", "the ground as slider or object", "the slider and the object are moving bodies");
+  if (!(object_support > 0.0) || !(object_rotation_support > 0.0))
+    throw blm::InputError("object.support", blm::number(object_support) + " N/m", "must be > 0 (it keeps the object in place when contacts open)");
+  for (int b = 1; b < nb; ++b)
+    if (b != object && held[static_cast<std::size_t>(b)] == 0)
+      throw blm::InputError("body " + bodies[static_cast<std::size_t>(b)].name, "no hinge or guide", "every body but the object needs a hinge or a guide (the mechanism is under-constrained)");
+  for (const auto& s : sensors) {
+    const int limit = s.kind == SensorKind::slider_position ? nb
+                      : s.kind == SensorKind::contact_force ? static_cast<int>(contacts.size())
+                                                             : static_cast<int>(hinges.size());
+    if (s.index < 0 || s.index >= limit) throw blm::InputError("sensor " + s.name + ".index", std::to_string(s.index), fmt::format("expected 0..{}", limit - 1));
+  }
+}
+
+Eigen::Vector2d body_point(const Mechanism& m, const Eigen::VectorXd& q, int body, const Eigen::Vector2d& point) {
+  if (body == 0) return point;
+  const int d = dof(body);
+  return detail::place(q(d), q(d + 1), q(d + 2), m.bodies[static_cast<std::size_t>(body)].origin, point);
+}
+
+Eigen::Matrix<double, 5, 2> circle_centres(const Mechanism& m, const blm::ParamVector& x, const Eigen::VectorXd& q) {
+  const int d = dof(m.object);
+  const double c = std::cos(q(d + 2)), s = std::sin(q(d + 2));
+  Eigen::Matrix<double, 5, 2> out;
+  for (int i = 0; i < 5; ++i) {
+    const double xi = x(2 + 2 * i), yi = x(3 + 2 * i);
+    out(i, 0) = x(0) + q(d) + c * xi - s * yi;
+    out(i, 1) = x(1) + q(d + 1) + s * xi + c * yi;
+  }
+  return out;
+}
+
+Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium* start,
+                              const blm::ParamVector* start_x, const blm::InputVector* start_u, const SolveOptions& o) {
+  Equilibrium e;
+  const int nq = m.unknowns();
+  const bool warm = start != nullptr && start->q.size() == nq && start->converged;
+  Eigen::VectorXd q = warm ? start->q : Eigen::VectorXd::Zero(nq);
+  if (!x.allFinite() || !u.allFinite()) {
+    e.message = "object parameters or inputs are not finite";
+    e.q = q;
+    return e;
+  }
+  double residual = 0.0;
+  Eigen::VectorXd trial = q;
+  if (newton(m, trial, x, u, o, e.iterations, residual)) {
+    e.converged = true;
+    e.q = trial;
+  } else {
+    // continuation: from the start's parameters (or from no load) to (x, u)
+    const blm::ParamVector x0 = warm && start_x ? *start_x : x;
+    const blm::InputVector u0 = warm && start_u ? *start_u : blm::InputVector::Zero();
+    double at = 0.0, step = 0.125;
+    int steps = 0;
+    while (at < 1.0 && steps < o.max_load_steps) {
+      const double next = std::min(1.0, at + step);
+      const blm::ParamVector xs = x0 + next * (x - x0);
+      const blm::InputVector us = u0 + next * (u - u0);
+      trial = q;
+      if (newton(m, trial, xs, us, o, e.iterations, residual)) {
+        q = trial;
+        at = next;
+        step = std::min(0.5, 1.5 * step);
+      } else {
+        step *= 0.5;
+        if (step < 1e-4) break;
+      }
+      ++steps;
+    }
+    e.q = q;
+    e.converged = at >= 1.0;
+    if (!e.converged)
+      e.message = fmt::format("no equilibrium found: continuation reached {:.1f} % of the way to the requested (x, u) after {} steps; "
+                              "last residual {:.3g} N",
+                              100.0 * at, steps, residual);
+  }
+  e.residual = residual;
+  fill_outputs(m, x, u, e);
+  if (!e.converged && !e.q.allFinite()) e.q.setZero();
+  return e;
+}
+
+blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar, const Equilibrium& at,
+                        const std::string& name) {
+  if (!at.converged) throw std::runtime_error("linearise: the equilibrium did not converge: " + at.message);
+  const int nq = m.unknowns();
+  const Eigen::VectorXd v = variables(m, at.q, x_bar, u_bar);
+  const auto n = v.size();
+  const Assembly a = assemble(m, v, true);
+  const Eigen::MatrixXd Hqq = a.H.topLeftCorner(nq, nq);
+  const Eigen::MatrixXd Hqp = a.H.topRightCorner(nq, n_p);
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(Hqq);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * ldlt.vectorD().cwiseAbs().maxCoeff()))
+    throw std::runtime_error("linearise: the tangent of the mechanism is singular at this equilibrium (an unconstrained motion)");
+  // first order: dq/dp = −H_qq⁻¹ H_qp; directions in all variables V = [dq/dp; I]
+  Eigen::MatrixXd V(n, n_p);
+  V.topRows(nq) = -ldlt.solve(Hqp);
+  V.bottomRows(n_p).setIdentity();
+  const Outputs o = outputs(m, v, true);
+  const int nc = static_cast<int>(m.contacts.size());
+  const Eigen::MatrixXd dy = o.grad * V;  // outputs × parameters
+
+  blm::BlmModel b;
+  b.name = name;
+  b.x_bar = x_bar;
+  b.u_bar = u_bar;
+  b.f_bar = o.value.head(nc);
+  b.J_f = dy.topLeftCorner(nc, blm::n_params);
+  b.L_f = dy.block(0, blm::n_params, nc, blm::n_inputs);
+  b.s_bar = o.value.tail(static_cast<Eigen::Index>(m.sensors.size()));
+  b.J_z = dy.bottomLeftCorner(static_cast<Eigen::Index>(m.sensors.size()), blm::n_params);
+
+  // second order in (f_a, x_j): q_aj = −H⁻¹ (Π_vvv[v_a, v_j])_q ;  f_aj = f_vv[v_a, v_j] + f_q q_aj
+  const Eigen::VectorXd va = V.col(blm::n_params + static_cast<int>(blm::Input::actuator));
+  const Eigen::MatrixXd Vx = V.leftCols(blm::n_params);
+  Eigen::MatrixXd third = Eigen::MatrixXd::Zero(n, blm::n_params);
+  for_each_energy(m, [&](const auto& f, const auto& idx) {
+    constexpr int N = std::remove_cvref_t<decltype(f)>::N;
+    const Eigen::Matrix<double, N, 1> x = gather(v, idx);
+    const Eigen::Matrix<double, N, 1> dir = gather(va, idx);
+    if (dir.cwiseAbs().maxCoeff() == 0.0) return;
+    const Eigen::Matrix<double, N, N> dH = detail::hessian_rate<N>(f, x, dir);
+    Eigen::Matrix<double, N, blm::n_params> Vs;
+    for (int i = 0; i < N; ++i) {
+      const int I = idx[static_cast<std::size_t>(i)];
+      Vs.row(i) = I < 0 ? Eigen::Matrix<double, 1, blm::n_params>::Zero() : Eigen::Matrix<double, 1, blm::n_params>(Vx.row(I));
+    }
+    const Eigen::Matrix<double, N, blm::n_params> c = dH * Vs;
+    for (int i = 0; i < N; ++i) {
+      const int I = idx[static_cast<std::size_t>(i)];
+      if (I >= 0) third.row(I) += c.row(i);
+    }
+  });
+  const Eigen::MatrixXd q_aj = -ldlt.solve(third.topRows(nq));
+  for (int k = 0; k < nc; ++k) {
+    const Eigen::MatrixXd& Hk = o.H[static_cast<std::size_t>(k)];
+    const Eigen::RowVectorXd fvv = va.transpose() * Hk * Vx;
+    b.H_f.row(k) = fvv + o.grad.row(k).head(nq) * q_aj;
+  }
+  return b;
+}
+
+}  // namespace flexgrip::reduction

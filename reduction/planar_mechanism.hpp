@@ -1,0 +1,146 @@
+#pragma once
+/// @file A planar flexure mechanism holding an object: the gripper's pseudo-rigid-body model
+/// (PRBM, thesis §II-D and Appendix B).
+///
+/// Rigid bodies (body 0 is the ground) carry flexure hinges (HingeModel elements between two
+/// bodies), guides (a prismatic support: stiff across and in rotation, a spring along), and
+/// contact surfaces. The object is one rigid body made of five circles (thesis eq. 1): centre
+/// (x_o, y_o), circle i at (x_o + x_i, y_o + y_i) in its placed pose. Its displacement w and
+/// rotation ψ from that pose are unknowns, held by the contacts and a weak support spring.
+/// Contacts follow thesis Appendix B: a normal spring from the contact point on a straight surface
+/// to the circle centre, active when the distance is below the circle's radius. The actuator
+/// force f_a pushes the slider along its guide; the object is loaded by −(f_e,x, f_e,y) (the
+/// inertial load of a gripper accelerating with f_e/m: docs/gripper-model.md).
+///
+/// Equilibrium minimises the total potential energy with a dense Newton method with line search;
+/// element derivatives come from nested forward-mode automatic differentiation (Eigen's
+/// AutoDiffScalar), to third order for the bi-linear term H_f.
+
+#include "blm/blm_model.hpp"
+#include "reduction/hinge_model.hpp"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace flexgrip::reduction {
+
+struct Body {
+  std::string name;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< pose reference point, world, m (ignored for the object)
+};
+
+/// A flexure hinge between bodies a and b at `point`; its y axis (bisector) points along
+/// `bisector` (world angle in the reference pose, rad). θ = φ_b − φ_a.
+struct Hinge {
+  std::string name;
+  int body_a = 0, body_b = 0;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  double bisector = 0.0;
+  HingeModel model;
+  double neutral = 0.0;  ///< θ at which the hinge carries no moment (the unloaded gripper), rad
+};
+
+/// A prismatic support of body b on body a: springs across and in rotation, and along `direction`
+/// with rest position `rest` (m along the direction from the reference).
+struct Guide {
+  std::string name;
+  int body_a = 0, body_b = 0;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitY();
+  double stiffness_along = 0.0;     ///< N/m
+  double stiffness_across = 1e7;    ///< N/m
+  double stiffness_rotation = 1e4;  ///< N·m/rad
+  double rest = 0.0;
+};
+
+/// A straight contact surface on `body` through `point` with unit `normal` toward the object
+/// (reference pose, world), touching circle `circle` (0..4) of radius `radius`.
+struct Contact {
+  std::string name;
+  int body = 0;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+  int circle = 0;
+  double radius = 0.038;      ///< m
+  double stiffness = 1e4;     ///< N/m of penetration
+};
+
+enum class SensorKind {
+  slider_position,  ///< displacement of `body` along `direction` from the unloaded gripper, m
+  link_force,       ///< axial force of the link at hinge `index` (tension > 0), N
+  hinge_angle,      ///< deflection θ − neutral of hinge `index`, rad
+  contact_force     ///< −f of contact `index` (a load cell in compression reads < 0), N
+};
+
+struct Sensor {
+  std::string name;
+  SensorKind kind = SensorKind::slider_position;
+  int index = 0;  ///< body (slider_position), hinge (link_force, hinge_angle) or contact
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitY();  ///< slider_position only
+  double offset = 0.0;  ///< added to the reading (slider position of the unloaded gripper)
+  /// link_force: the link's other end (world, reference pose); the link is the hinge's body that
+  /// is not `fixed_end_body`.
+  Eigen::Vector2d other_end = Eigen::Vector2d::Zero();
+  int link_body = 0;
+};
+
+struct Mechanism {
+  std::vector<Body> bodies;  ///< [0] is the ground
+  std::vector<Hinge> hinges;
+  std::vector<Guide> guides;
+  std::vector<Contact> contacts;  ///< five, circles 0..4 (thesis order)
+  std::vector<Sensor> sensors;
+  int slider = 1;                ///< body the actuator force acts on
+  Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();  ///< direction of the actuator force (unit)
+  int object = 0;                ///< body index of the object
+  double object_support = 200.0;       ///< translational support spring of the object, N/m
+  double object_rotation_support = 0.01;  ///< N·m/rad
+  bool load_dependence = true;   ///< hinge stiffness changes with the axial load (dK/dN)
+
+  /// Throws InputError (blm/input_error.hpp) naming the field: body indices out of range,
+  /// unknown circles, non-positive stiffnesses or radii, a body that no element holds.
+  void validate() const;
+  [[nodiscard]] int unknowns() const { return 3 * (static_cast<int>(bodies.size()) - 1); }
+  /// Index of a named body/hinge; throws InputError listing the names when unknown.
+  [[nodiscard]] int body_index(const std::string& name) const;
+  [[nodiscard]] int hinge_index(const std::string& name) const;
+};
+
+struct SolveOptions {
+  int max_iterations = 60;
+  double tolerance = 1e-9;  ///< ‖gradient‖ relative to the load scale
+  int max_load_steps = 64;  ///< continuation steps from a start state before giving up
+};
+
+struct Equilibrium {
+  bool converged = false;
+  Eigen::VectorXd q;                     ///< body displacements (u_x, u_y, φ) per body 1.., m, rad
+  blm::ForceVector contact_forces = blm::ForceVector::Zero();  ///< N
+  Eigen::VectorXd sensor_readings;       ///< SI
+  std::vector<bool> in_contact;          ///< per contact
+  int iterations = 0;
+  double residual = 0.0;                 ///< ‖∂Π/∂q‖ at the end, N
+  std::string message;                   ///< why it stopped, empty when converged
+};
+
+/// Static equilibrium for object parameters x (12, m) and inputs u (3, N). Starts from `start`
+/// (another equilibrium of the same mechanism, or the reference pose when empty) and follows a
+/// straight path in (x, u) from `start`'s parameters when a direct Newton solve fails.
+[[nodiscard]] Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                                            const Equilibrium* start = nullptr, const blm::ParamVector* start_x = nullptr,
+                                            const blm::InputVector* start_u = nullptr, const SolveOptions& options = {});
+
+/// The BLM at (x̄, ū) from implicit-function derivatives of the converged equilibrium `at`:
+/// f̄, J_f, L_f, H_f (third-order energy derivatives), s̄, J_z. Throws std::runtime_error when
+/// `at` did not converge or its tangent is singular.
+[[nodiscard]] blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar,
+                                      const Equilibrium& at, const std::string& name = "regenerated");
+
+/// World position of a point of body b (given in the reference pose) in state q.
+[[nodiscard]] Eigen::Vector2d body_point(const Mechanism& m, const Eigen::VectorXd& q, int body, const Eigen::Vector2d& point);
+
+/// Circle centres of the object in state q, world, m (5×2).
+[[nodiscard]] Eigen::Matrix<double, 5, 2> circle_centres(const Mechanism& m, const blm::ParamVector& x, const Eigen::VectorXd& q);
+
+}  // namespace flexgrip::reduction

@@ -1,0 +1,192 @@
+#include "reduction/thesis_gripper.hpp"
+
+#include "mesh/hinge_geometry.hpp"
+#include "reduction/table_hinge_model.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace flexgrip::reduction {
+
+namespace {
+constexpr double deg = std::numbers::pi / 180.0;
+double angle_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
+Eigen::Vector2d mirror(const Eigen::Vector2d& p) { return {-p.x(), p.y()}; }
+/// The bisector of a hinge whose y axis points along world direction v, mirrored.
+double mirror_angle(double a) { return std::numbers::pi - a; }
+}  // namespace
+
+std::vector<int> thesis_joint_hinges() { return {1, 2, 3, 4, 5, 6, 7}; }
+
+std::vector<HingeModel> thesis_table_hinge_models(double E) {
+  std::vector<HingeModel> out;
+  const auto table = thesis_table_vi_models();
+  const auto geometry = mesh::thesis_hinges();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const auto& h = geometry[i];
+    const double k = E * h.height * h.thickness / (2.0 * h.leaf_length);
+    out.push_back(hinge_model_from_table(table[i].id, table[i].stiffness, Eigen::Matrix2d::Identity() * k));
+  }
+  return out;
+}
+
+Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeometry& g) {
+  if (models.size() != 7) throw std::invalid_argument("thesis gripper: expected 7 hinge models (Table VI), got " + std::to_string(models.size()));
+  Mechanism m;
+  m.object_support = g.object_support;
+  m.object_rotation_support = g.object_rotation_support;
+  // nominal object (thesis Appendix C), m
+  const Eigen::Vector2d centre(0.0, -0.102);
+  const Eigen::Vector2d c1 = centre + Eigen::Vector2d(-0.0048, 0.0015);
+  const Eigen::Vector2d c2 = centre + Eigen::Vector2d(-0.0029, -0.0040);
+  const Eigen::Vector2d c5 = centre + Eigen::Vector2d(0.0, 0.0050);
+  const double r = g.contact_radius;
+
+  // left finger in the nominal grasp (the reference pose), y up, origin at the actuation point
+  const double a1 = g.proximal_contact_angle * deg, a2 = g.distal_contact_angle * deg;
+  const Eigen::Vector2d n1(std::cos(a1), -std::sin(a1));  // proximal surface normal, toward the object
+  const Eigen::Vector2d t1(std::sin(a1), std::cos(a1));   // along the proximal, upward
+  const Eigen::Vector2d p1 = c1 - r * n1;
+  const Eigen::Vector2d O = p1 + g.pivot_above_contact * t1 - g.surface_offset * n1;  // base pivot
+  const Eigen::Vector2d K = O - g.proximal_length * t1;                                // distal joint
+  const Eigen::Vector2d n2(std::cos(a2), std::sin(a2));
+  const Eigen::Vector2d p2 = c2 - r * n2;
+  const Eigen::Vector2d C = O + Eigen::Vector2d(-g.crank_link_arm, 0.0);               // crank pin of the link
+  const Eigen::Vector2d S = C + Eigen::Vector2d(0.0, g.actuation_link);                // slider pin
+  const Eigen::Vector2d out(-std::cos(a1), std::sin(a1));                              // ⟂ proximal, outward
+  const Eigen::Vector2d Q = O + g.crank_coupler_arm * out;                             // crank pin of the coupler
+  const Eigen::Vector2d T = K + g.distal_lever * out;                                  // distal pin of the coupler
+
+  m.bodies.push_back({"ground", Eigen::Vector2d::Zero()});
+  m.bodies.push_back({"slider", Eigen::Vector2d::Zero()});
+  m.slider = 1;
+  struct Side {
+    int proximal, distal, crank, link, coupler;
+  };
+  auto add_finger = [&](bool left) -> Side {
+    auto P = [&](const Eigen::Vector2d& p) { return left ? p : mirror(p); };
+    const std::string s = left ? "left " : "right ";
+    Side side{};
+    side.proximal = static_cast<int>(m.bodies.size());
+    m.bodies.push_back({s + "proximal", P(0.5 * (O + K))});
+    side.distal = static_cast<int>(m.bodies.size());
+    m.bodies.push_back({s + "distal", P(K)});
+    side.crank = static_cast<int>(m.bodies.size());
+    m.bodies.push_back({s + "crank", P(O)});
+    side.link = static_cast<int>(m.bodies.size());
+    m.bodies.push_back({s + "actuation link", P(0.5 * (S + C))});
+    side.coupler = static_cast<int>(m.bodies.size());
+    m.bodies.push_back({s + "coupler", P(0.5 * (Q + T))});
+    auto hinge = [&](const std::string& name, int a, int b, const Eigen::Vector2d& at, const Eigen::Vector2d& axis, int table_id) {
+      Hinge h;
+      h.name = s + name;
+      h.body_a = a;
+      h.body_b = b;
+      h.point = P(at);
+      h.bisector = left ? angle_of(axis) : mirror_angle(angle_of(axis));
+      h.model = models[static_cast<std::size_t>(table_id - 1)];
+      m.hinges.push_back(h);
+    };
+    const auto ids = thesis_joint_hinges();
+    hinge("base–proximal", 0, side.proximal, O, K - O, ids[0]);
+    hinge("proximal–distal", side.proximal, side.distal, K, K - O, ids[1]);
+    hinge("base–crank", 0, side.crank, O, C - O, ids[2]);
+    hinge("slider–link", 1, side.link, S, C - S, ids[3]);
+    hinge("link–crank", side.link, side.crank, C, C - S, ids[4]);
+    hinge("crank–coupler", side.crank, side.coupler, Q, T - Q, ids[5]);
+    hinge("coupler–distal", side.coupler, side.distal, T, T - Q, ids[6]);
+    return side;
+  };
+  const Side left = add_finger(true);
+  const int left_hinges = 0;
+  const Side right = add_finger(false);
+  const int right_hinges = 7;
+  m.object = static_cast<int>(m.bodies.size());
+  m.bodies.push_back({"object", centre});
+
+  Guide guide;
+  guide.name = "slider guide";
+  guide.body_a = 0;
+  guide.body_b = 1;
+  guide.direction = Eigen::Vector2d::UnitY();
+  m.guides.push_back(guide);
+
+  auto contact = [&](const std::string& name, int body, const Eigen::Vector2d& point, const Eigen::Vector2d& normal, int circle) {
+    Contact c;
+    c.name = name;
+    c.body = body;
+    c.point = point;
+    c.normal = normal;
+    c.circle = circle;
+    c.radius = r;
+    c.stiffness = g.contact_stiffness;
+    m.contacts.push_back(c);
+  };
+  contact("left proximal", left.proximal, p1, n1, 0);
+  contact("left distal", left.distal, p2, n2, 1);
+  contact("right proximal", right.proximal, mirror(p1), Eigen::Vector2d(-n1.x(), n1.y()), 2);
+  contact("right distal", right.distal, mirror(p2), Eigen::Vector2d(-n2.x(), n2.y()), 3);
+  contact("palm", 0, c5 + Eigen::Vector2d(0.0, r), -Eigen::Vector2d::UnitY(), 4);
+
+  // the ten sensors of thesis Fig. 2
+  auto link_sensor = [&](const std::string& name, int hinge, int body, const Eigen::Vector2d& other) {
+    Sensor s;
+    s.name = name;
+    s.kind = SensorKind::link_force;
+    s.index = hinge;
+    s.link_body = body;
+    s.other_end = other;
+    m.sensors.push_back(s);
+  };
+  auto angle_sensor = [&](const std::string& name, int hinge) {
+    Sensor s;
+    s.name = name;
+    s.kind = SensorKind::hinge_angle;
+    s.index = hinge;
+    m.sensors.push_back(s);
+  };
+  Sensor slider;
+  slider.name = "1 slider position";
+  slider.kind = SensorKind::slider_position;
+  slider.index = 1;
+  slider.direction = Eigen::Vector2d::UnitY();
+  m.sensors.push_back(slider);
+  link_sensor("2 left actuation link", left_hinges + 4, left.link, S);
+  link_sensor("3 right actuation link", right_hinges + 4, right.link, mirror(S));
+  angle_sensor("4 left base", left_hinges + 2);
+  angle_sensor("5 left distal joint", left_hinges + 1);
+  angle_sensor("6 right base", right_hinges + 2);
+  angle_sensor("7 right distal joint", right_hinges + 1);
+  link_sensor("8 left coupler", left_hinges + 6, left.coupler, Q);
+  link_sensor("9 right coupler", right_hinges + 6, right.coupler, mirror(Q));
+  Sensor palm;
+  palm.name = "10 palm force";
+  palm.kind = SensorKind::contact_force;
+  palm.index = 4;
+  m.sensors.push_back(palm);
+  m.validate();
+
+  // The unloaded gripper is open: push the slider back up the stroke with no object and take
+  // the hinge angles there as their neutral angles (a kinematically consistent prestress).
+  Mechanism open = m;
+  for (auto& c : open.contacts) c.radius = 1e-9;
+  open.guides[0].stiffness_along = 1e6;
+  open.guides[0].rest = g.opening_stroke;
+  const blm::ParamVector x = [&] {
+    blm::ParamVector v;
+    v << centre.x(), centre.y(), -0.0048, 0.0015, -0.0029, -0.0040, 0.0048, 0.0015, 0.0029, -0.0040, 0.0, 0.0050;
+    return v;
+  }();
+  const Equilibrium e = solve_equilibrium(open, x, blm::InputVector::Zero());
+  if (!e.converged) throw std::runtime_error("thesis gripper: the unloaded pose was not found: " + e.message);
+  for (auto& h : m.hinges) {
+    const int a = h.body_a, b = h.body_b;
+    const double phi_a = a == 0 ? 0.0 : e.q(3 * (a - 1) + 2), phi_b = b == 0 ? 0.0 : e.q(3 * (b - 1) + 2);
+    h.neutral = phi_b - phi_a;
+  }
+  m.sensors[0].offset = -e.q(1);
+  return m;
+}
+
+}  // namespace flexgrip::reduction

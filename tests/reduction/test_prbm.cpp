@@ -1,0 +1,189 @@
+// The gripper's PRBM: equilibrium, its exact linearisation into the BLM, symmetry identities,
+// contact changes and bad input (docs/gripper-model.md).
+#include "blm/input_error.hpp"
+#include "blm/thesis_dataset.hpp"
+#include "reduction/planar_mechanism.hpp"
+#include "reduction/thesis_gripper.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace fr = flexgrip::reduction;
+namespace fb = flexgrip::blm;
+
+namespace {
+
+const fr::Mechanism& gripper() {
+  static const fr::Mechanism m = fr::thesis_gripper(fr::thesis_table_hinge_models());
+  return m;
+}
+
+fb::ParamVector x_bar() { return fb::thesis_dataset().x_bar; }
+fb::InputVector u_bar() { return fb::thesis_dataset().u_bar; }
+
+fr::SolveOptions tight() {
+  fr::SolveOptions o;
+  o.tolerance = 1e-11;
+  return o;
+}
+
+const fr::Equilibrium& nominal() {
+  static const fr::Equilibrium e = fr::solve_equilibrium(gripper(), x_bar(), u_bar(), nullptr, nullptr, nullptr, tight());
+  return e;
+}
+
+/// max |a − b| / max |b|
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff(); }
+
+}  // namespace
+
+TEST(Prbm, NominalGraspEngagesAllFiveContactsNearTheThesisForces) {
+  const auto& e = nominal();
+  ASSERT_TRUE(e.converged) << e.message;
+  const double thesis[5] = {8.042, 2.763, 8.042, 2.763, 1.073};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_TRUE(e.in_contact[static_cast<std::size_t>(i)]) << "contact " << i + 1;
+    EXPECT_GT(e.contact_forces(i) / thesis[i], 1.0 / 1.5) << "contact " << i + 1;
+    EXPECT_LT(e.contact_forces(i) / thesis[i], 1.5) << "contact " << i + 1;
+  }
+  // mirror symmetry of the nominal grasp
+  EXPECT_NEAR(e.contact_forces(0), e.contact_forces(2), 1e-9);
+  EXPECT_NEAR(e.contact_forces(1), e.contact_forces(3), 1e-9);
+  // the actuation links share the actuator force (their vertical components carry it all)
+  EXPECT_NEAR(e.sensor_readings(1), e.sensor_readings(2), 1e-9);
+  EXPECT_NEAR(e.sensor_readings(3), -e.sensor_readings(5), 1e-12);
+  EXPECT_NEAR(e.sensor_readings(9), -e.contact_forces(4), 1e-12);
+}
+
+TEST(Prbm, LinearisationMatchesCentralDifferencesOfFullResolves) {
+  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
+  Eigen::MatrixXd fd_f(5, 15), fd_s(10, 15);
+  for (int j = 0; j < 15; ++j) {
+    const double h = j < 12 ? 1e-5 : 1e-2;
+    fb::ParamVector xp = x_bar(), xm = x_bar();
+    fb::InputVector up = u_bar(), um = u_bar();
+    if (j < 12) {
+      xp(j) += h;
+      xm(j) -= h;
+    } else {
+      up(j - 12) += h;
+      um(j - 12) -= h;
+    }
+    const auto ep = fr::solve_equilibrium(gripper(), xp, up, &nominal(), nullptr, nullptr, tight());
+    const auto em = fr::solve_equilibrium(gripper(), xm, um, &nominal(), nullptr, nullptr, tight());
+    ASSERT_TRUE(ep.converged && em.converged);
+    fd_f.col(j) = (ep.contact_forces - em.contact_forces) / (2 * h);
+    fd_s.col(j) = (ep.sensor_readings - em.sensor_readings) / (2 * h);
+  }
+  EXPECT_LT(relative(b.J_f, fd_f.leftCols(12)), 1e-4);
+  EXPECT_LT(relative(b.L_f, fd_f.rightCols(3)), 1e-4);
+  EXPECT_LT(relative(b.J_z, fd_s.leftCols(12)), 1e-4);
+  // the bi-linear term: central difference of the exact J_f in f_a
+  const double h = 0.05;
+  fb::InputVector up = u_bar(), um = u_bar();
+  up(2) += h;
+  um(2) -= h;
+  const auto bp = fr::linearise(gripper(), x_bar(), up, fr::solve_equilibrium(gripper(), x_bar(), up, &nominal(), nullptr, nullptr, tight()));
+  const auto bm = fr::linearise(gripper(), x_bar(), um, fr::solve_equilibrium(gripper(), x_bar(), um, &nominal(), nullptr, nullptr, tight()));
+  EXPECT_LT(relative(b.H_f, (bp.J_f - bm.J_f) / (2 * h)), 1e-4);
+  EXPECT_GT(b.H_f.cwiseAbs().maxCoeff(), 1.0);  // and it is not negligible (1/m)
+}
+
+TEST(Prbm, RegeneratedMatricesAreMirrorSymmetric) {
+  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
+  const fb::ParamMatrix M = fb::mirror_params();
+  const fb::ForceMatrix P = fb::mirror_contacts();
+  // f(Mx, Du) = P f(x, u): J_f = P J_f M, H_f = P H_f M, L_f = P L_f D
+  EXPECT_LT(relative(P * b.J_f * M, b.J_f), 1e-9);
+  EXPECT_LT(relative(P * b.H_f * M, b.H_f), 1e-9);
+  const Eigen::Matrix3d D = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  EXPECT_LT(relative(P * b.L_f * D, b.L_f), 1e-9);
+  // sensors: 2↔3, 8↔9 swap; encoders 4↔6, 5↔7 swap and change sign; 1 and 10 stay
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(10, 10);
+  S(0, 0) = S(9, 9) = 1;
+  S(1, 2) = S(2, 1) = S(7, 8) = S(8, 7) = 1;
+  S(3, 5) = S(5, 3) = S(4, 6) = S(6, 4) = -1;
+  EXPECT_LT(relative(S * b.J_z * M, b.J_z), 1e-9);
+}
+
+TEST(Prbm, MovingTheCentreEqualsMovingEveryCircle) {
+  // x_o enters only through the circle centres x_o + x_i: ∂/∂x_o = Σ_i ∂/∂x_i (thesis Appendix C
+  // satisfies the same identity); the flat palm makes x_5 irrelevant
+  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
+  for (int c = 0; c < 2; ++c) {
+    Eigen::VectorXd sum_f = Eigen::VectorXd::Zero(5), sum_s = Eigen::VectorXd::Zero(10);
+    for (int i = 0; i < 5; ++i) {
+      sum_f += b.J_f.col(2 + 2 * i + c);
+      sum_s += b.J_z.col(2 + 2 * i + c);
+    }
+    // exact in exact arithmetic; the tangent's condition number (guides 1e7 N/m against hinges
+    // of 0.1 N·m/rad) leaves round-off of a few 1e-8
+    EXPECT_LT((b.J_f.col(c) - sum_f).cwiseAbs().maxCoeff(), 1e-7 * b.J_f.cwiseAbs().maxCoeff());
+    EXPECT_LT((b.J_z.col(c) - sum_s).cwiseAbs().maxCoeff(), 1e-7 * b.J_z.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(b.J_f.col(10).cwiseAbs().maxCoeff(), 1e-3 * b.J_f.cwiseAbs().maxCoeff());
+}
+
+TEST(Prbm, PalmContactAppearsWithActuatorForceAndOpensUnderPullOut) {
+  const fb::ParamVector xb = x_bar();
+  const fb::InputVector ub = u_bar();
+  fb::InputVector u = u_bar();
+  u(2) = 4.0;
+  const auto low = fr::solve_equilibrium(gripper(), x_bar(), u, &nominal(), &xb, &ub);
+  ASSERT_TRUE(low.converged) << low.message;
+  EXPECT_FALSE(low.in_contact[4]);
+  EXPECT_TRUE(low.in_contact[0] && low.in_contact[2]);
+  u(2) = 30.0;
+  const auto high = fr::solve_equilibrium(gripper(), x_bar(), u, &nominal(), &xb, &ub);
+  ASSERT_TRUE(high.converged);
+  EXPECT_TRUE(high.in_contact[4]);
+  EXPECT_GT(high.contact_forces(4), nominal().contact_forces(4));
+  // a pull-out force beyond the palm force lifts the object off the palm, the fingers hold it
+  u = u_bar();
+  u(1) = 4.0 * nominal().contact_forces(4);
+  const auto pulled = fr::solve_equilibrium(gripper(), x_bar(), u, &nominal(), &xb, &ub);
+  ASSERT_TRUE(pulled.converged);
+  EXPECT_FALSE(pulled.in_contact[4]);
+  EXPECT_TRUE(pulled.in_contact[1] && pulled.in_contact[3]);
+  // a sideways load loads one finger and unloads the other
+  u = u_bar();
+  u(0) = 1.0;
+  const auto side = fr::solve_equilibrium(gripper(), x_bar(), u, &nominal(), &xb, &ub);
+  EXPECT_GT(side.contact_forces(0), side.contact_forces(2));
+}
+
+TEST(Prbm, BadMechanismsAreRejectedNamingTheField) {
+  auto m = gripper();
+  EXPECT_THROW((void)m.body_index("thumb"), fb::InputError);
+  try {
+    (void)m.hinge_index("left knee");
+    FAIL();
+  } catch (const fb::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the hinges are left base–proximal"), std::string::npos) << e.what();
+  }
+  // a body no element holds: under-constrained
+  m.bodies.push_back({"loose", Eigen::Vector2d::Zero()});
+  try {
+    m.validate();
+    FAIL();
+  } catch (const fb::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "body loose: no hinge or guide is not valid; every body but the object needs a hinge or a guide (the mechanism is under-constrained)");
+  }
+  m = gripper();
+  m.hinges[0].model.k0 = -1.0;
+  EXPECT_THROW(m.validate(), fb::InputError);
+  m = gripper();
+  m.contacts[2].circle = 7;
+  EXPECT_THROW(m.validate(), fb::InputError);
+}
+
+TEST(Prbm, NonFiniteInputReportsInsteadOfSolving) {
+  fb::ParamVector x = x_bar();
+  x(3) = std::nan("");
+  const auto e = fr::solve_equilibrium(gripper(), x, u_bar());
+  EXPECT_FALSE(e.converged);
+  EXPECT_EQ(e.message, "object parameters or inputs are not finite");
+  EXPECT_TRUE(e.contact_forces.allFinite());
+}
