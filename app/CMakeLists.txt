@@ -11,7 +11,8 @@ add_library(flexgrip_app
   table.cpp
   output_dir.cpp
   commands.cpp
-  fem_commands.cpp)
+  fem_commands.cpp
+  prbm_commands.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}

@@ -1,6 +1,7 @@
 #include "app/commands.hpp"
 
 #include "app/dataset_io.hpp"
+#include "app/prbm_commands.hpp"
 #include "app/fem_commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/table.hpp"
@@ -322,7 +323,7 @@ void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::s
 Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   Study study = load_study(g.study_path);
   const std::string dataset = g.dataset.empty() ? study.dataset : g.dataset;
-  blm::BlmModel model = load_dataset(dataset);
+  blm::BlmModel model = dataset == "regenerated" ? regenerate_blm(study) : load_dataset(dataset);
   if (model.sensor_count() < 1) throw std::invalid_argument(dataset + ": the dataset has no sensor rows");
   for (const auto& c : study.sensors)
     if (c.id > model.sensor_count())
@@ -587,7 +588,6 @@ ExitCode run_cases(Context& ctx, const CasesArgs& a) {
   return ExitCode::ok;
 }
 
-namespace {
 std::string dataset_report(const blm::BlmModel& m) {
   std::ostringstream o;
   o << fmt::format("# BLM dataset '{}' in the thesis's Appendix C layout (printed transposed, as the thesis does)\n\n", m.name);
@@ -619,7 +619,6 @@ std::string dataset_report(const blm::BlmModel& m) {
   matrix("J_s [SI/m] (printed 12×n; used as J_z, n×12)", m.J_z.transpose(), s);
   return o.str();
 }
-}  // namespace
 
 ExitCode run_dataset(Context& ctx) {
   const std::string text = dataset_report(ctx.model);

@@ -70,6 +70,9 @@ struct CasesArgs {
 [[nodiscard]] ExitCode run_estimate(Context& ctx, const EstimateArgs& a);
 [[nodiscard]] ExitCode run_cases(Context& ctx, const CasesArgs& a);
 [[nodiscard]] ExitCode run_dataset(Context& ctx);
+
+/// A BLM's matrices in the thesis's Appendix C layout, Markdown.
+[[nodiscard]] std::string dataset_report(const blm::BlmModel& m);
 [[nodiscard]] ExitCode run_study(Context& ctx);
 
 }  // namespace flexgrip::app

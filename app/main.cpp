@@ -1,6 +1,7 @@
 // flexgrip command line: parsing and dispatch only; the work is in commands.cpp.
 #include "app/commands.hpp"
 #include "app/fem_commands.hpp"
+#include "app/prbm_commands.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   cli.option_defaults()->always_capture_default();
   cli.add_option("--study", g.study_path, "study file (TOML); default: the embedded thesis gripper")
       ->check(CLI::ExistingFile);
-  cli.add_option("--dataset", g.dataset, "BLM matrices: \"thesis\" or a dataset JSON file (default: the study's)");
+  cli.add_option("--dataset", g.dataset, "BLM matrices: \"thesis\", \"regenerated\" (from the PRBM) or a dataset JSON file (default: the study's)");
   cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
   cli.add_option("--out", g.out_dir, "also write CSV/JSON/Markdown files into this folder (atomically)");
   cli.add_flag("--quiet,-q", g.quiet, "no progress messages on stderr (also off when stderr is not a terminal)");
@@ -114,6 +115,12 @@ int main(int argc, char** argv) {
   meshcmd->add_option("--layers", ma.layers, "3-D: layers through the thickness (default 2)");
   meshcmd->add_option("--grading", ma.grading, "grading β >= 1 toward the block corners (default 1 in 2-D, 2 in 3-D)");
 
+  PrbmArgs pa;
+  auto* prbm = cli.add_subcommand("prbm", "solve the gripper's PRBM for one object and input: contact forces, sensor readings");
+  prbm->add_option("--x", pa.x, "object parameters, 12 values, e.g. \"0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\" (default x̄)");
+  prbm->add_option("--u", pa.u, "inputs f_e,x, f_e,y, f_a, e.g. \"0,0,36 N\" (default ū)");
+  auto* blmcmd = cli.add_subcommand("blm", "regenerate the BLM matrices from the PRBM (Appendix C layout; --json: a dataset file)");
+
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");
 
@@ -143,6 +150,8 @@ int main(int argc, char** argv) {
     if (meshcmd->parsed()) return code(run_mesh(ctx, ma));
     if (leaf->parsed()) return code(run_leaf(ctx, la));
     if (verify->parsed()) return code(run_verify(ctx));
+    if (prbm->parsed()) return code(run_prbm(ctx, pa));
+    if (blmcmd->parsed()) return code(run_blm(ctx));
     (void)run;
     return code(run_study(ctx));
   } catch (const IoError& e) {

@@ -114,6 +114,13 @@ public:
     return *v;
   }
 
+  bool boolean(std::string_view key, bool fallback) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) fail(n, key, describe(*n) + " is not valid; expected true or false");
+    return *n->value<bool>();
+  }
+
   double number(std::string_view key, std::optional<double> fallback) {
     const toml::node* n = find(key);
     if (!n) {
@@ -286,12 +293,25 @@ Study parse_study(std::string_view text, const std::string& source) {
     }
   }
   {
-    Reader r = top.table("gripper", {"link_lengths"});
+    Reader r = top.table("gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support",
+                                     "load_dependence"});
     s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
     for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
       if (!(s.link_lengths[i] > 0.0))
         r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]",
                "must be a length > 0 mm");
+    if (s.link_lengths.size() != 12)
+      r.fail(r.find("link_lengths"), "link_lengths", std::to_string(s.link_lengths.size()) + " values given; expected the 12 of thesis Table V");
+    GripperSpec& g = s.gripper;
+    g.hinge_model = r.string("hinge_model", g.hinge_model, {"fem", "table"});
+    g.contact_radius = r.quantity("contact_radius", Dimension::length, g.contact_radius);
+    positive(r, "contact_radius", g.contact_radius, "must be a length > 0 mm");
+    g.contact_stiffness = r.quantity("contact_stiffness", Dimension::stiffness, g.contact_stiffness);
+    positive(r, "contact_stiffness", g.contact_stiffness, "must be > 0 N/m");
+    g.object_support = r.quantity("object_support", Dimension::stiffness, g.object_support);
+    positive(r, "object_support", g.object_support, "must be > 0 N/m (it keeps an object whose contacts open in place)");
+    g.load_dependence = r.boolean("load_dependence", g.load_dependence);
+
   }
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});

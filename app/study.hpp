@@ -23,6 +23,15 @@ struct MaterialSpec {
   double density = 930.0;          ///< kg/m³
 };
 
+/// The PRBM of the gripper (docs/gripper-model.md): where its numbers come from.
+struct GripperSpec {
+  std::string hinge_model = "fem";   ///< "fem" (2-D FEM of each hinge) or "table" (thesis Table VI)
+  double contact_radius = 0.038;     ///< m, every circle of the object
+  double contact_stiffness = 3.0e3;  ///< N/m
+  double object_support = 200.0;     ///< N/m
+  bool load_dependence = true;       ///< hinge stiffness follows the axial load (dK/dN)
+};
+
 /// A study as read from a TOML file (docs/input-format.md). All values SI.
 struct Study {
   std::string source;   ///< file it came from, or "<default>"
@@ -31,6 +40,7 @@ struct Study {
   MaterialSpec material;
   std::vector<mesh::HingeGeometry> hinges;
   std::vector<double> link_lengths;  ///< m
+  GripperSpec gripper;
   blm::ParamVector x_bar;            ///< m
   blm::ParamVector sigma;            ///< m
   double force_bound = 15.35;        ///< N

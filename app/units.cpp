@@ -38,6 +38,7 @@ constexpr std::array units{
     UnitEntry{"deg^2", Dimension::angle_squared, deg * deg},
     UnitEntry{"N*m", Dimension::moment, 1.0},        UnitEntry{"N*mm", Dimension::moment, 1e-3},
     UnitEntry{"Nm", Dimension::moment, 1.0},         UnitEntry{"Nmm", Dimension::moment, 1e-3},
+    UnitEntry{"N/m", Dimension::stiffness, 1.0},     UnitEntry{"N/mm", Dimension::stiffness, 1e3},
 };
 
 }  // namespace
@@ -61,6 +62,7 @@ std::string dimension_name(Dimension d) {
     case Dimension::force_squared: return "squared force";
     case Dimension::angle_squared: return "squared angle";
     case Dimension::moment: return "moment";
+    case Dimension::stiffness: return "stiffness";
   }
   return "?";
 }

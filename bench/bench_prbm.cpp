@@ -1,6 +1,8 @@
 // PRBM benchmarks: one equilibrium, the BLM regeneration, the 180-sample study.
 //   ./build/bench/bench_prbm
 #include "blm/thesis_dataset.hpp"
+#include "reduction/blm_validation.hpp"
+#include "mesh/hinge_geometry.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/thesis_gripper.hpp"
 
@@ -16,7 +18,12 @@ double now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 }  // namespace
 
 int main() {
-  const auto m = reduction::thesis_gripper(reduction::thesis_table_hinge_models());
+  double tm = now();
+  const auto models = reduction::fem_hinge_models(mesh::thesis_hinges(), 1.42e9, 0.4, 2);
+  fmt::print("hinge models from the 2-D FEM: {:.3f} s\n", now() - tm);
+  tm = now();
+  const auto m = reduction::thesis_gripper(models);
+  fmt::print("gripper (unloaded pose): {:.3f} ms\n", 1e3 * (now() - tm));
   const blm::BlmModel thesis = blm::thesis_dataset();
   const blm::ParamVector x = thesis.x_bar;
   const blm::InputVector u = thesis.u_bar;
@@ -32,4 +39,12 @@ int main() {
   const auto b = reduction::linearise(m, x, u, e);
   fmt::print("linearise: {:.3f} ms\n", 1e3 * (now() - t0));
   std::cout << "J_f^T=\n" << b.J_f.transpose() << "\nH_f^T=\n" << b.H_f.transpose() << "\nL_f^T=\n" << b.L_f.transpose() << "\nJ_z^T=\n" << b.J_z.transpose() << "\n";
+  t0 = now();
+  const auto c = reduction::compare_blm_with_prbm(m, b, e);
+  fmt::print("180-sample study: {:.3f} s; kept all contacts {}, lost a contact {}, failed {}\n", now() - t0, c.kept_all, c.lost_contact, c.failed);
+  for (int i = 0; i < 5; ++i) {
+    const auto& s = c.errors[static_cast<std::size_t>(i)];
+    fmt::print("  f{}: linear mean {:.2f} % max {:.2f} %, bi-linear mean {:.2f} % max {:.2f} % ({:.3f} N)\n", i + 1, 100 * s.mean_linear,
+               100 * s.max_linear, 100 * s.mean_bilinear, 100 * s.max_bilinear, s.max_bilinear_abs);
+  }
 }

@@ -3,7 +3,8 @@ add_library(flexgrip_reduction
   table_hinge_model.cpp
   hinge_model.cpp
   planar_mechanism.cpp
-  thesis_gripper.cpp)
+  thesis_gripper.cpp
+  blm_validation.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction

@@ -1,5 +1,7 @@
 #include "reduction/hinge_model.hpp"
 
+#include "fem/material/neo_hookean.hpp"
+
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
@@ -35,15 +37,15 @@ HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
   const Eigen::Vector2d mc = A.colPivHouseholderQr().solve(b);
   m.m2 = mc(0);
   m.m3 = mc(1);
-  Eigen::MatrixXd P(n, 2);
+  const Eigen::Index terms = std::min<Eigen::Index>(4, n - 1);
+  Eigen::MatrixXd P(n, terms);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double t = r.curve[static_cast<std::size_t>(i)].angle;
-    P(i, 0) = t;
-    P(i, 1) = t * t;
+    for (Eigen::Index k = 0; k < terms; ++k) P(i, k) = std::pow(t, static_cast<double>(k + 1));
   }
-  const Eigen::MatrixXd path = P.colPivHouseholderQr().solve(D);  // 2×2: rows a1, a2
-  m.a1 = path.row(0).transpose();
-  m.a2 = path.row(1).transpose();
+  const Eigen::MatrixXd path = P.colPivHouseholderQr().solve(D);  // rows a1, a2, ...
+  Eigen::Vector2d* coefficient[] = {&m.a1, &m.a2, &m.a3, &m.a4};
+  for (Eigen::Index k = 0; k < terms; ++k) *coefficient[k] = path.row(k).transpose();
   // support: condense the rotation out of the block stiffness (the rotation is free in the element)
   const Eigen::MatrixXd& K = at_zero->matrix;
   // 2-D: (u_x, u_y, θ); 3-D: (u_x, u_y, u_z, a, b, c)
@@ -57,6 +59,20 @@ HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
   if (r.axial.size() >= 2)
     m.dk_dn = (r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load);
   return m;
+}
+
+std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double E, double nu, int threads) {
+  fem::HingeAnalysisOptions o;
+  o.axial_loads = {-1.0, 1.0};
+  o.support_angles = {0.0};
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(E, nu));
+  const auto responses = fem::analyse_hinges<2>(hinges, law, E, nu, o, threads);
+  std::vector<HingeModel> out;
+  for (const auto& r : responses) {
+    if (r.status != fem::SolveStatus::converged) throw std::runtime_error("hinge model: " + r.message);
+    out.push_back(hinge_model_from_fem(r));
+  }
+  return out;
 }
 
 HingeModel hinge_model_from_table(int id, double k, const Eigen::Matrix2d& support) {

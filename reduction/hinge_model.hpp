@@ -5,8 +5,8 @@
 /// element stores
 ///   - the moment over the stroke, M(θ) = K0·θ + m2·θ² + m3·θ³ (least squares on the FEM's
 ///     free-block curve, K0 from its small-angle condensation);
-///   - the path of the crossing point, d0(θ) = a1·θ + a2·θ² (2-vectors, least squares on the
-///     FEM's block translations): the centre shift;
+///   - the path of the crossing point, d0(θ) = a1·θ + a2·θ² + a3·θ³ + a4·θ⁴ (2-vectors, least
+///     squares on the FEM's block translations): the centre shift;
 ///   - the translational (support) stiffness K_t, 2×2, from the FEM's condensed block stiffness
 ///     at 0° (the rotation relaxed);
 ///   - the load dependence dK/dN (N along the bisector, tension > 0).
@@ -16,6 +16,7 @@
 #include "fem/hinge_analysis.hpp"
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace flexgrip::reduction {
 
@@ -26,12 +27,16 @@ struct HingeModel {
   double m3 = 0.0;  ///< N·m/rad³
   Eigen::Vector2d a1 = Eigen::Vector2d::Zero();  ///< centre path, m/rad
   Eigen::Vector2d a2 = Eigen::Vector2d::Zero();  ///< m/rad²
+  Eigen::Vector2d a3 = Eigen::Vector2d::Zero();  ///< m/rad³
+  Eigen::Vector2d a4 = Eigen::Vector2d::Zero();  ///< m/rad⁴
   Eigen::Matrix2d support = Eigen::Matrix2d::Identity() * 1e6;  ///< K_t, N/m
   double dk_dn = 0.0;  ///< N·m/rad per N
   double fitted_range = 0.0;  ///< |θ| up to which the FEM curve was fitted, rad (0: table model)
 
   /// M(θ), N·m.
   [[nodiscard]] double moment(double theta) const { return theta * (k0 + theta * (m2 + theta * m3)); }
+  /// d0(θ), m.
+  [[nodiscard]] Eigen::Vector2d centre_path(double t) const { return t * (a1 + t * (a2 + t * (a3 + t * a4))); }
   /// ∫₀^θ M, J.
   [[nodiscard]] double energy(double theta) const {
     return theta * theta * (0.5 * k0 + theta * (m2 / 3.0 + theta * m3 / 4.0));
@@ -42,6 +47,12 @@ struct HingeModel {
 /// support stiffness at 0° and, for dK/dN, two axial loads; without them dK/dN is 0. Throws
 /// std::invalid_argument naming what is missing.
 [[nodiscard]] HingeModel hinge_model_from_fem(const fem::HingeResponse& response);
+
+/// The hinge models of a set of hinges from their 2-D plane-stress FEM (neo-Hookean, E, ν):
+/// curve over ±20° in 5 steps per side, axial loads ±1 N, support stiffness at 0°; hinges are
+/// solved `threads` at a time. Throws std::runtime_error naming a hinge whose solve failed.
+[[nodiscard]] std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double youngs_modulus,
+                                                       double poisson_ratio, int threads);
 
 /// A linear rotational spring of stiffness k (thesis Table VI) with a given support stiffness
 /// and no centre shift or load dependence.

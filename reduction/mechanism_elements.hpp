@@ -72,6 +72,14 @@ struct HingeEnergy {
   Eigen::Vector2d oa, ob;
   bool load_dependence;
 
+  /// ΔK(N) = K0 (exp(N·dK/dN / K0) − 1): dK/dN·N to first order, and K0 + ΔK > 0 for any N
+  /// (a linear ΔK makes the energy unbounded below under large loads).
+  template <class T>
+  static T stiffness_change(const HingeModel& m, const T& axial) {
+    using std::exp;
+    return k<T>(m.k0) * (exp(axial * k<T>(m.dk_dn / m.k0)) - k<T>(1.0));
+  }
+
   /// K_t·e (written out: Eigen's products need Scalar(0), which nested AutoDiffScalars lack).
   template <class T>
   static V2<T> support_times(const HingeModel& m, const V2<T>& e) {
@@ -92,7 +100,7 @@ struct HingeEnergy {
     d = V2<T>(dot2<T>(ex, delta), dot2<T>(ey, delta));
     t = v(5) - v(2) - k<T>(h->neutral);
     const HingeModel& m = h->model;
-    e = d - (lift<T>(m.a1) * t + lift<T>(m.a2) * (t * t));
+    e = d - lift<T>(h->neutral_offset) - (lift<T>(m.a1) + (lift<T>(m.a2) + (lift<T>(m.a3) + lift<T>(m.a4) * t) * t) * t) * t;
   }
 
   template <class T>
@@ -103,7 +111,7 @@ struct HingeEnergy {
     const HingeModel& m = h->model;
     const V2<T> ke = support_times<T>(m, e);
     T energy = k<T>(0.5) * dot2<T>(e, ke) + t * t * (k<T>(0.5 * m.k0) + t * (k<T>(m.m2 / 3.0) + t * k<T>(m.m3 / 4.0)));
-    if (load_dependence) energy += k<T>(0.5 * m.dk_dn) * ke(1) * t * t;
+    if (load_dependence && m.dk_dn != 0.0) energy += k<T>(0.5) * stiffness_change<T>(m, ke(1)) * t * t;
     return energy;
   }
 
@@ -117,7 +125,11 @@ struct HingeEnergy {
     kinematics(v, d, t, e);
     const HingeModel& m = h->model;
     V2<T> dE = support_times<T>(m, e);
-    if (load_dependence) dE += lift<T>(m.support.col(1)) * (k<T>(0.5 * m.dk_dn) * t * t);
+    if (load_dependence && m.dk_dn != 0.0) {
+      using std::exp;
+      const T slope = k<T>(m.dk_dn) * exp(support_times<T>(m, e)(1) * k<T>(m.dk_dn / m.k0));  // dΔK/dN
+      dE += lift<T>(m.support.col(1)) * (k<T>(0.5) * slope * t * t);
+    }
     const T beta = k<T>(h->bisector) + v(2);
     const V2<T> ey(cos(beta), sin(beta));
     const V2<T> ex(sin(beta), -cos(beta));

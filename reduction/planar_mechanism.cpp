@@ -386,6 +386,29 @@ void Mechanism::validate() const {
   }
 }
 
+std::pair<Eigen::Vector2d, double> hinge_state(const Mechanism& m, const Eigen::VectorXd& q, int index) {
+  const Hinge& h = m.hinges[static_cast<std::size_t>(index)];
+  Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
+  if (h.body_a != 0) v.head<3>() = q.segment<3>(dof(h.body_a));
+  if (h.body_b != 0) v.tail<3>() = q.segment<3>(dof(h.body_b));
+  const double beta = h.bisector + v(2);
+  const Eigen::Vector2d ey(std::cos(beta), std::sin(beta)), ex(std::sin(beta), -std::cos(beta));
+  const Eigen::Vector2d delta = body_point(m, q, h.body_b, h.point) - body_point(m, q, h.body_a, h.point);
+  return {Eigen::Vector2d(ex.dot(delta), ey.dot(delta)), v(5) - v(2)};
+}
+
+HingeModel mirrored(const HingeModel& h) {
+  HingeModel m = h;
+  m.m2 = -h.m2;
+  m.a1 = Eigen::Vector2d(h.a1.x(), -h.a1.y());
+  m.a2 = Eigen::Vector2d(-h.a2.x(), h.a2.y());
+  m.a3 = Eigen::Vector2d(h.a3.x(), -h.a3.y());
+  m.a4 = Eigen::Vector2d(-h.a4.x(), h.a4.y());
+  m.support(0, 1) = -h.support(0, 1);
+  m.support(1, 0) = -h.support(1, 0);
+  return m;
+}
+
 Eigen::Vector2d body_point(const Mechanism& m, const Eigen::VectorXd& q, int body, const Eigen::Vector2d& point) {
   if (body == 0) return point;
   const int d = dof(body);

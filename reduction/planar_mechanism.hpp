@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flexgrip::reduction {
@@ -39,6 +40,9 @@ struct Hinge {
   double bisector = 0.0;
   HingeModel model;
   double neutral = 0.0;  ///< θ at which the hinge carries no moment (the unloaded gripper), rad
+  /// relative displacement d (hinge frame) at which it carries no force, m: with `neutral`, the
+  /// unloaded pose, so that the reference pose need not be stress-free
+  Eigen::Vector2d neutral_offset = Eigen::Vector2d::Zero();
 };
 
 /// A prismatic support of body b on body a: springs across and in rotation, and along `direction`
@@ -136,6 +140,12 @@ struct Equilibrium {
 /// `at` did not converge or its tangent is singular.
 [[nodiscard]] blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar,
                                       const Equilibrium& at, const std::string& name = "regenerated");
+
+/// A hinge's relative displacement d (hinge frame, m) and rotation θ = φ_b − φ_a (rad) in state q.
+[[nodiscard]] std::pair<Eigen::Vector2d, double> hinge_state(const Mechanism& m, const Eigen::VectorXd& q, int hinge);
+
+/// The mirror image of a hinge model (x ↦ −x in its frame): what the other finger's hinge is.
+[[nodiscard]] HingeModel mirrored(const HingeModel& h);
 
 /// World position of a point of body b (given in the reference pose) in state q.
 [[nodiscard]] Eigen::Vector2d body_point(const Mechanism& m, const Eigen::VectorXd& q, int body, const Eigen::Vector2d& point);

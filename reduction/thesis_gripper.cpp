@@ -85,7 +85,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
       h.body_b = b;
       h.point = P(at);
       h.bisector = left ? angle_of(axis) : mirror_angle(angle_of(axis));
-      h.model = models[static_cast<std::size_t>(table_id - 1)];
+      h.model = left ? models[static_cast<std::size_t>(table_id - 1)] : mirrored(models[static_cast<std::size_t>(table_id - 1)]);
       m.hinges.push_back(h);
     };
     const auto ids = thesis_joint_hinges();
@@ -170,6 +170,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   // The unloaded gripper is open: push the slider back up the stroke with no object and take
   // the hinge angles there as their neutral angles (a kinematically consistent prestress).
   Mechanism open = m;
+  open.load_dependence = false;  // the stroke is imposed through a stiff spring: its transient loads are not the hinges'
   for (auto& c : open.contacts) c.radius = 1e-9;
   open.guides[0].stiffness_along = 1e6;
   open.guides[0].rest = g.opening_stroke;
@@ -180,10 +181,10 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   }();
   const Equilibrium e = solve_equilibrium(open, x, blm::InputVector::Zero());
   if (!e.converged) throw std::runtime_error("thesis gripper: the unloaded pose was not found: " + e.message);
-  for (auto& h : m.hinges) {
-    const int a = h.body_a, b = h.body_b;
-    const double phi_a = a == 0 ? 0.0 : e.q(3 * (a - 1) + 2), phi_b = b == 0 ? 0.0 : e.q(3 * (b - 1) + 2);
-    h.neutral = phi_b - phi_a;
+  for (std::size_t i = 0; i < m.hinges.size(); ++i) {
+    const auto [d, theta] = hinge_state(open, e.q, static_cast<int>(i));
+    m.hinges[i].neutral = theta;
+    m.hinges[i].neutral_offset = d;
   }
   m.sensors[0].offset = -e.q(1);
   return m;

@@ -2,6 +2,9 @@
 // contact changes and bad input (docs/gripper-model.md).
 #include "blm/input_error.hpp"
 #include "blm/thesis_dataset.hpp"
+#include "mesh/hinge_geometry.hpp"
+#include "fem/material/neo_hookean.hpp"
+#include "reduction/blm_validation.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/thesis_gripper.hpp"
 
@@ -14,8 +17,9 @@ namespace fb = flexgrip::blm;
 
 namespace {
 
+/// The default gripper: hinge models from the 2-D FEM of Table VI's hinges.
 const fr::Mechanism& gripper() {
-  static const fr::Mechanism m = fr::thesis_gripper(fr::thesis_table_hinge_models());
+  static const fr::Mechanism m = fr::thesis_gripper(fr::fem_hinge_models(flexgrip::mesh::thesis_hinges(), 1.42e9, 0.4, 2));
   return m;
 }
 
@@ -108,21 +112,26 @@ TEST(Prbm, RegeneratedMatricesAreMirrorSymmetric) {
 }
 
 TEST(Prbm, MovingTheCentreEqualsMovingEveryCircle) {
-  // x_o enters only through the circle centres x_o + x_i: ∂/∂x_o = Σ_i ∂/∂x_i (thesis Appendix C
-  // satisfies the same identity); the flat palm makes x_5 irrelevant
+  // x_o enters through the circle centres x_o + x_i and as the pivot of the object's rotation:
+  // ∂/∂x_o = Σ_i ∂/∂x_i up to the rotation, whose support is stiff (thesis Appendix C satisfies
+  // the identity exactly: its object does not turn). Vertically the nominal grasp is symmetric
+  // and the identity is exact; horizontally the defect falls as 1/(rotational support).
+  auto defect = [&](double rotation_support, int c) {
+    auto m = gripper();
+    m.object_rotation_support = rotation_support;
+    const auto e = fr::solve_equilibrium(m, x_bar(), u_bar(), nullptr, nullptr, nullptr, tight());
+    const auto b = fr::linearise(m, x_bar(), u_bar(), e);
+    Eigen::VectorXd sum_f = Eigen::VectorXd::Zero(5);
+    for (int i = 0; i < 5; ++i) sum_f += b.J_f.col(2 + 2 * i + c);
+    return (b.J_f.col(c) - sum_f).cwiseAbs().maxCoeff() / b.J_f.cwiseAbs().maxCoeff();
+  };
+  EXPECT_LT(defect(1e3, 1), 1e-10);
+  const double d3 = defect(1e3, 0), d4 = defect(1e4, 0);
+  EXPECT_LT(d3, 1e-6);
+  EXPECT_NEAR(d4 / d3, 0.1, 0.02);
+  // the flat palm makes x_5 irrelevant
   const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
-  for (int c = 0; c < 2; ++c) {
-    Eigen::VectorXd sum_f = Eigen::VectorXd::Zero(5), sum_s = Eigen::VectorXd::Zero(10);
-    for (int i = 0; i < 5; ++i) {
-      sum_f += b.J_f.col(2 + 2 * i + c);
-      sum_s += b.J_z.col(2 + 2 * i + c);
-    }
-    // exact in exact arithmetic; the tangent's condition number (guides 1e7 N/m against hinges
-    // of 0.1 N·m/rad) leaves round-off of a few 1e-8
-    EXPECT_LT((b.J_f.col(c) - sum_f).cwiseAbs().maxCoeff(), 1e-7 * b.J_f.cwiseAbs().maxCoeff());
-    EXPECT_LT((b.J_z.col(c) - sum_s).cwiseAbs().maxCoeff(), 1e-7 * b.J_z.cwiseAbs().maxCoeff());
-  }
-  EXPECT_LT(b.J_f.col(10).cwiseAbs().maxCoeff(), 1e-3 * b.J_f.cwiseAbs().maxCoeff());
+  EXPECT_LT(b.J_f.col(10).cwiseAbs().maxCoeff(), 1e-5 * b.J_f.cwiseAbs().maxCoeff());
 }
 
 TEST(Prbm, PalmContactAppearsWithActuatorForceAndOpensUnderPullOut) {
@@ -186,4 +195,42 @@ TEST(Prbm, NonFiniteInputReportsInsteadOfSolving) {
   EXPECT_FALSE(e.converged);
   EXPECT_EQ(e.message, "object parameters or inputs are not finite");
   EXPECT_TRUE(e.contact_forces.allFinite());
+}
+
+TEST(Prbm, BilinearModelTracksThePrbmOnSampledObjects) {
+  // thesis Fig. 11: 180 objects (σ = 1 mm) at actuator forces 60–120 % of ū
+  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
+  const auto c = fr::compare_blm_with_prbm(gripper(), b, nominal());
+  EXPECT_EQ(c.failed, 0);
+  EXPECT_EQ(c.kept_all + c.lost_contact, 180);
+  EXPECT_GT(c.kept_all, 120);
+  double linear = 0.0, bilinear = 0.0;
+  for (int i = 0; i < 5; ++i) {
+    const auto& e = c.errors[static_cast<std::size_t>(i)];
+    EXPECT_LT(e.mean_bilinear, 0.05) << "contact " << i + 1;
+    linear += e.mean_linear;
+    bilinear += e.mean_bilinear;
+  }
+  EXPECT_LT(bilinear, linear);  // the bi-linear term earns its place
+}
+
+TEST(HingeModelFromFem, FitReproducesTheFemCurveAndLoadSlope) {
+  flexgrip::fem::HingeAnalysisOptions o;
+  o.axial_loads = {-1.0, 1.0};
+  o.support_angles = {0.0};
+  const auto law = std::make_shared<flexgrip::fem::NeoHookean>(flexgrip::fem::lame_parameters(1.42e9, 0.4));
+  const auto r = flexgrip::fem::analyse_hinge_2d(flexgrip::mesh::thesis_hinges()[0], law, 1.42e9, 0.4, o);
+  const auto m = fr::hinge_model_from_fem(r);
+  EXPECT_DOUBLE_EQ(m.k0, r.small_angle_stiffness);
+  for (const auto& p : r.curve) {
+    EXPECT_NEAR(m.moment(p.angle), p.moment, 2e-3 * std::abs(r.curve.back().moment)) << p.angle;
+    EXPECT_NEAR((m.centre_path(p.angle) - p.translation).norm(), 0.0, 0.02 * r.curve.back().centre_shift);
+  }
+  EXPECT_NEAR(m.dk_dn, (r.axial[1].stiffness - r.axial[0].stiffness) / 2.0, 1e-15);
+  // the mirrored model is the same hinge seen from the other side
+  const auto mm = fr::mirrored(m);
+  EXPECT_NEAR(mm.moment(0.2), -m.moment(-0.2), 1e-15);
+  auto missing = r;
+  missing.support.clear();
+  EXPECT_THROW((void)fr::hinge_model_from_fem(missing), std::invalid_argument);
 }

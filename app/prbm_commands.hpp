@@ -1,0 +1,32 @@
+#pragma once
+/// @file `flexgrip prbm` and `flexgrip blm`: the gripper's PRBM built from the study, one
+/// equilibrium, and the BLM matrices regenerated from it (docs/gripper-model.md).
+
+#include "app/commands.hpp"
+#include "app/units.hpp"
+#include "reduction/planar_mechanism.hpp"
+
+#include <string>
+
+namespace flexgrip::app {
+
+/// The study's gripper: hinge models from the FEM (or Table VI) and the reconstructed linkage.
+[[nodiscard]] reduction::Mechanism study_gripper(const Study& study);
+
+/// f̄, J_f, H_f, L_f, s̄, J_s of the study's gripper at its x̄ and ū (dataset "regenerated").
+/// Throws std::runtime_error when the nominal grasp has no equilibrium.
+[[nodiscard]] blm::BlmModel regenerate_blm(const Study& study);
+
+struct PrbmArgs {
+  std::string x;  ///< 12 values, "0,-102,...,5 mm" (a bare number takes the unit of the last value); empty = x̄
+  std::string u;  ///< 3 values, "0,0,36 N"; empty = ū
+};
+
+[[nodiscard]] ExitCode run_prbm(Context& ctx, const PrbmArgs& args);
+[[nodiscard]] ExitCode run_blm(Context& ctx);
+
+/// Parses "a,b,c unit" lists (see PrbmArgs) of exactly `count` values, SI. Throws
+/// std::invalid_argument naming the option.
+[[nodiscard]] std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option);
+
+}  // namespace flexgrip::app
