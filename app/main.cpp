@@ -119,7 +119,10 @@ int main(int argc, char** argv) {
   auto* prbm = cli.add_subcommand("prbm", "solve the gripper's PRBM for one object and input: contact forces, sensor readings");
   prbm->add_option("--x", pa.x, "object parameters, 12 values, e.g. \"0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\" (default x̄)");
   prbm->add_option("--u", pa.u, "inputs f_e,x, f_e,y, f_a, e.g. \"0,0,36 N\" (default ū)");
-  auto* blmcmd = cli.add_subcommand("blm", "regenerate the BLM matrices from the PRBM (Appendix C layout; --json: a dataset file)");
+  BlmArgs ba;
+  auto* blmcmd = cli.add_subcommand("blm", "regenerate the BLM matrices from the PRBM (Appendix C layout), check them against the PRBM");
+  blmcmd->add_option("--samples", ba.samples, "objects of the BLM-against-PRBM comparison (thesis Fig. 11)")->check(CLI::Range(1, 100000))->capture_default_str();
+  blmcmd->add_option("--grasp-samples", ba.grasp_samples, "objects of the closed-loop grasp check")->check(CLI::Range(1, 100000))->capture_default_str();
 
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");
@@ -151,7 +154,7 @@ int main(int argc, char** argv) {
     if (leaf->parsed()) return code(run_leaf(ctx, la));
     if (verify->parsed()) return code(run_verify(ctx));
     if (prbm->parsed()) return code(run_prbm(ctx, pa));
-    if (blmcmd->parsed()) return code(run_blm(ctx));
+    if (blmcmd->parsed()) return code(run_blm(ctx, ba));
     (void)run;
     return code(run_study(ctx));
   } catch (const IoError& e) {

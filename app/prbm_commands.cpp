@@ -3,12 +3,15 @@
 #include "app/dataset_io.hpp"
 #include "app/table.hpp"
 #include "fem/threads.hpp"
+#include "reduction/blm_validation.hpp"
+#include "reduction/grasp_check.hpp"
 #include "reduction/thesis_gripper.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 
 namespace flexgrip::app {
@@ -69,16 +72,23 @@ reduction::Mechanism study_gripper(const Study& s) {
   return m;
 }
 
-blm::BlmModel regenerate_blm(const Study& s) {
-  const auto m = study_gripper(s);
-  const auto e = reduction::solve_equilibrium(m, s.x_bar, s.u_nominal);
-  if (!e.converged) throw std::runtime_error("regenerating the BLM: the nominal grasp has no equilibrium: " + e.message);
+namespace {
+blm::BlmModel regenerate(const Study& s, const reduction::Mechanism& m, const reduction::Equilibrium& e) {
   for (int i = 0; i < blm::n_contacts; ++i)
     if (!e.in_contact[static_cast<std::size_t>(i)])
       throw std::invalid_argument(s.source + ": object.x_bar: contact " + contact_name(i) +
                                   " is open in the nominal grasp; the BLM needs all five contacts engaged at x̄ and ū");
   return reduction::linearise(m, s.x_bar, s.u_nominal, e, "regenerated");
 }
+}  // namespace
+
+blm::BlmModel regenerate_blm(const Study& s) {
+  const auto m = study_gripper(s);
+  const auto e = reduction::solve_equilibrium(m, s.x_bar, s.u_nominal);
+  if (!e.converged) throw std::runtime_error("regenerating the BLM: the nominal grasp has no equilibrium: " + e.message);
+  return regenerate(s, m, e);
+}
+
 
 std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option) {
   std::vector<std::string> items;
@@ -155,15 +165,90 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   return ExitCode::ok;
 }
 
-ExitCode run_blm(Context& ctx) {
-  const blm::BlmModel b = regenerate_blm(ctx.study);
-  const std::string text = dataset_report(b);
-  const json j = dataset_to_json(b);
+ExitCode run_blm(Context& ctx, const BlmArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto m = study_gripper(ctx.study);
+  const auto e = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
+  if (!e.converged) {
+    ctx.err << "flexgrip: error: blm: the nominal grasp has no equilibrium: " << e.message << "\n";
+    return ExitCode::no_convergence;
+  }
+  const blm::BlmModel b = regenerate(ctx.study, m, e);
+  std::string text = dataset_report(b);
+  json j = dataset_to_json(b);
+
+  // thesis Fig. 11: the linear and bi-linear models against the PRBM
+  reduction::ComparisonOptions co;
+  co.samples = a.samples;
+  co.seed = ctx.study.seed;
+  const auto c = reduction::compare_blm_with_prbm(m, b, e, co);
+  std::ostringstream md;
+  md << fmt::format("## BLM against the nonlinear PRBM (thesis Fig. 11)\n\n{} objects, σ = 1 mm, f_a uniform in [{:g}, {:g}] N: "
+                    "{} keep all five contacts, {} lose one (counted apart), {} without equilibrium. Errors |f_PRBM − f̂| relative "
+                    "to the nominal force f̄_i, over the samples that keep all contacts:\n\n",
+                    a.samples, co.actuator_min, co.actuator_max, c.kept_all, c.lost_contact, c.failed);
+  Table t({"contact", "f̄ [N]", "linear mean [%]", "linear p90 [%]", "bi-linear mean [%]", "bi-linear p90 [%]", "bi-linear max [N]"});
+  json errors = json::array();
+  for (int i = 0; i < blm::n_contacts; ++i) {
+    const auto& s = c.errors[static_cast<std::size_t>(i)];
+    t.add_row({contact_name(i), fmt::format("{:.3f}", b.f_bar(i)), fmt::format("{:.2f}", 100 * s.mean_linear),
+               fmt::format("{:.2f}", 100 * s.p90_linear), fmt::format("{:.2f}", 100 * s.mean_bilinear),
+               fmt::format("{:.2f}", 100 * s.p90_bilinear), fmt::format("{:.3f}", s.max_bilinear_abs)});
+    errors.push_back({{"contact", i + 1}, {"mean_linear", s.mean_linear}, {"p90_linear", s.p90_linear}, {"mean_bilinear", s.mean_bilinear},
+                      {"p90_bilinear", s.p90_bilinear}, {"max_bilinear_abs", s.max_bilinear_abs}});
+  }
+  md << t.markdown() << "\n";
+  std::ostringstream csv;
+  csv << "sample,f_a_N,all_contacts";
+  for (const char* kind : {"prbm", "linear", "bilinear"})
+    for (int i = 1; i <= 5; ++i) csv << "," << kind << "_f" << i << "_N";
+  csv << "\n";
+  for (std::size_t k = 0; k < c.samples.size(); ++k) {
+    const auto& s = c.samples[k];
+    csv << k + 1 << "," << s.u(2) << "," << (s.all_contacts ? 1 : 0);
+    for (const auto* f : {&s.prbm, &s.linear, &s.bilinear})
+      for (int i = 0; i < 5; ++i) csv << "," << (*f)(i);
+    csv << "\n";
+  }
+  j["comparison"] = {{"samples", a.samples}, {"kept_all_contacts", c.kept_all}, {"lost_contact", c.lost_contact}, {"failed", c.failed},
+                     {"errors_relative_to_f_bar", errors}};
+
+  // closed loop on the PRBM
+  const std::vector<int> sensors = ctx.study.best_sensors.empty() ? std::vector<int>{2, 8, 10} : ctx.study.best_sensors;
+  reduction::GraspCheckOptions go;
+  go.samples = a.grasp_samples;
+  go.sensors = sensors;
+  go.control = ctx.study.control_options();
+  go.seed = ctx.study.seed + 1;
+  const auto g = reduction::check_grasps(m, b, e, ctx.study.prior(), ctx.study.sensors, go);
+  std::string ids;
+  for (int id : sensors) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+  md << fmt::format("## Monte-Carlo grasp check on the PRBM\n\n{} objects; sensors {} read on the PRBM with noise, Kalman estimate, "
+                    "control law (s = {:.3f}, vertical pull-out), inputs applied to the PRBM:\n\n",
+                    g.samples, ids, ctx.study.z_score());
+  Table gt({"held", "crushed (> f_bound)", "dropped (a contact opened)", "control infeasible", "no equilibrium", "mean f_e [N]",
+            "force range [N]"});
+  gt.add_row({fmt::format("{} ({:.1f} %)", g.held, 100.0 * g.held / std::max(1, g.samples)), std::to_string(g.crushed),
+              std::to_string(g.dropped), std::to_string(g.infeasible), std::to_string(g.failed), fmt::format("{:.2f}", g.mean_external_force),
+              fmt::format("{:.2f} … {:.2f}", g.min_force, g.max_force)});
+  md << gt.markdown();
+  md << fmt::format("\nNominal confidence of the control law: {} (z = {:.3f} per constraint over ten constraints).\n",
+                    ctx.study.confidence_mode == blm::ConfidenceMode::joint ? "joint " + fmt::format("{:g} %", 100 * ctx.study.confidence_level)
+                                                                             : fmt::format("{:g} % per constraint, ≥ {:g} % jointly",
+                                                                                           100 * ctx.study.confidence_level,
+                                                                                           std::max(0.0, 100 * (1 - 10 * (1 - ctx.study.confidence_level)))),
+                    ctx.study.z_score());
+  j["grasp_check"] = {{"samples", g.samples}, {"held", g.held}, {"crushed", g.crushed}, {"dropped", g.dropped}, {"infeasible", g.infeasible},
+                      {"failed", g.failed}, {"sensors", sensors}, {"mean_external_force", g.mean_external_force}};
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  md << fmt::format("\n{:.2f} s in all.\n", seconds);
+  text += md.str();
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << text;
-  write_outputs(ctx, {{"blm.md", text}, {"dataset.json", j.dump(2) + "\n"}});
+  write_outputs(ctx, {{"blm.md", text}, {"dataset.json", dataset_to_json(b).dump(2) + "\n"}, {"blm_vs_prbm.csv", csv.str()},
+                      {"blm.json", j.dump(2) + "\n"}});
   return ExitCode::ok;
 }
 

@@ -23,7 +23,12 @@ struct PrbmArgs {
 };
 
 [[nodiscard]] ExitCode run_prbm(Context& ctx, const PrbmArgs& args);
-[[nodiscard]] ExitCode run_blm(Context& ctx);
+struct BlmArgs {
+  int samples = 180;        ///< objects of the Fig. 11 comparison
+  int grasp_samples = 200;  ///< objects of the closed-loop grasp check
+};
+
+[[nodiscard]] ExitCode run_blm(Context& ctx, const BlmArgs& args);
 
 /// Parses "a,b,c unit" lists (see PrbmArgs) of exactly `count` values, SI. Throws
 /// std::invalid_argument naming the option.

@@ -2,6 +2,7 @@
 //   ./build/bench/bench_prbm
 #include "blm/thesis_dataset.hpp"
 #include "reduction/blm_validation.hpp"
+#include "reduction/grasp_check.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/thesis_gripper.hpp"
@@ -42,6 +43,16 @@ int main() {
   t0 = now();
   const auto c = reduction::compare_blm_with_prbm(m, b, e);
   fmt::print("180-sample study: {:.3f} s; kept all contacts {}, lost a contact {}, failed {}\n", now() - t0, c.kept_all, c.lost_contact, c.failed);
+  const auto prior = blm::make_prior(b.x_bar, blm::ParamVector::Constant(1e-3));
+  for (double z : {1.645, 2.576}) {
+    reduction::GraspCheckOptions go;
+    go.control.z_score = z;
+    t0 = now();
+    const auto g = reduction::check_grasps(m, b, e, prior, blm::thesis_sensor_candidates(), go);
+    fmt::print("grasp check, sensors 2,8,10, s = {}: {} samples in {:.3f} s: held {}, crushed {}, dropped {}, infeasible {}, failed {}; "
+               "forces {:.2f}..{:.2f} N, mean f_e {:.2f} N\n",
+               z, g.samples, now() - t0, g.held, g.crushed, g.dropped, g.infeasible, g.failed, g.min_force, g.max_force, g.mean_external_force);
+  }
   for (int i = 0; i < 5; ++i) {
     const auto& s = c.errors[static_cast<std::size_t>(i)];
     fmt::print("  f{}: linear mean {:.2f} % max {:.2f} %, bi-linear mean {:.2f} % max {:.2f} % ({:.3f} N)\n", i + 1, 100 * s.mean_linear,

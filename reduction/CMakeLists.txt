@@ -4,7 +4,8 @@ add_library(flexgrip_reduction
   hinge_model.cpp
   planar_mechanism.cpp
   thesis_gripper.cpp
-  blm_validation.cpp)
+  blm_validation.cpp
+  grasp_check.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction

@@ -301,3 +301,56 @@ TEST(Cli, HelpListsEveryCommand) {
   for (const char* c : {"sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "verify", "run", "config"})
     EXPECT_EQ(run(std::string(c) + " --help").code, 0) << c;
 }
+
+TEST(Cli, PrbmJsonHoldsForcesReadingsAndState) {
+  const auto r = run("--json prbm --u \"0,0,20 N\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("contact_forces").size(), 5u);
+  ASSERT_EQ(j.at("sensor_readings").size(), 10u);
+  EXPECT_TRUE(j.at("converged").get<bool>());
+  // mirror symmetry of the nominal grasp, and the palm sensor reads the palm force in compression
+  EXPECT_NEAR(j["contact_forces"][0].get<double>(), j["contact_forces"][2].get<double>(), 1e-9);
+  EXPECT_NEAR(j["sensor_readings"][9].get<double>(), -j["contact_forces"][4].get<double>(), 1e-12);
+  // x in mm with one unit for the list equals x in m
+  const auto mm = run("--json prbm --x \"0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,6 mm\"");
+  const auto m = run("--json prbm --x \"0m,-0.102m,-0.0048m,0.0015m,-0.0029m,-0.004m,0.0048m,0.0015m,0.0029m,-0.004m,0m,0.006m\"");
+  ASSERT_EQ(mm.code, 0) << mm.err;
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(nlohmann::json::parse(mm.out)["contact_forces"][i].get<double>(), nlohmann::json::parse(m.out)["contact_forces"][i].get<double>(), 1e-9);
+  // a bigger palm circle presses harder on the palm
+  EXPECT_GT(nlohmann::json::parse(mm.out)["contact_forces"][4].get<double>(), j["contact_forces"][4].get<double>());
+}
+
+TEST(Cli, PrbmRejectsMalformedParameterLists) {
+  auto r = run("prbm --x \"0,-102,5 mm\"");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: --x: 3 values given; expected 12 (for example \"0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\")\n");
+  r = run("prbm --u \"0,0,20\"");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: --u: \"0\" has no unit; write one after the last value (N, mN, kN)\n");
+}
+
+TEST(Cli, BlmJsonIsADatasetTheOtherCommandsLoad) {
+  const fs::path out = temp_path("blm-out");
+  fs::remove_all(out);
+  const auto r = run("--json --out " + out.string() + " blm --samples 20 --grasp-samples 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"f_bar", "J_f", "H_f", "L_f", "s_bar", "J_s"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["J_f"].size(), 5u);
+  EXPECT_EQ(j["J_f"][0].size(), 12u);
+  EXPECT_EQ(j["L_f"][0].size(), 3u);
+  EXPECT_EQ(j["J_s"].size(), 10u);
+  EXPECT_EQ(j["comparison"]["samples"].get<int>(), 20);
+  ASSERT_TRUE(fs::exists(out / "dataset.json"));
+  ASSERT_TRUE(fs::exists(out / "blm_vs_prbm.csv"));
+  // the regenerated dataset drives the control law, from its file and by name
+  const auto file = run("--json --dataset " + (out / "dataset.json").string() + " control --sensors 2,8,10");
+  const auto named = run("--json --dataset regenerated control --sensors 2,8,10");
+  ASSERT_EQ(file.code, 0) << file.err;
+  ASSERT_EQ(named.code, 0) << named.err;
+  const auto a = nlohmann::json::parse(file.out), b = nlohmann::json::parse(named.out);
+  EXPECT_NEAR(a["external_force"].get<double>(), b["external_force"].get<double>(), 1e-9);
+  EXPECT_GT(a["external_force"].get<double>(), 1.0);
+}

@@ -1,0 +1,63 @@
+#include "reduction/grasp_check.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <random>
+
+namespace flexgrip::reduction {
+
+GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
+                        const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o) {
+  const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
+  GraspCheck out;
+  out.min_force = 1e300;
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const Eigen::LLT<blm::ParamMatrix> prior_factor(prior.cov);
+  const blm::ParamMatrix L = prior_factor.matrixL();
+  double fe_sum = 0.0;
+  int fe_count = 0;
+  for (int k = 0; k < o.samples; ++k) {
+    ++out.samples;
+    blm::ParamVector w;
+    for (int i = 0; i < blm::n_params; ++i) w(i) = normal(rng);
+    const blm::ParamVector x = prior.mean + L * w;
+    const Equilibrium held = solve_equilibrium(m, x, model.u_bar, &nominal, &model.x_bar, &model.u_bar);
+    if (!held.converged) {
+      ++out.failed;
+      continue;
+    }
+    Eigen::VectorXd z(static_cast<Eigen::Index>(o.sensors.size()));
+    for (std::size_t s = 0; s < o.sensors.size(); ++s)
+      z(static_cast<Eigen::Index>(s)) = held.sensor_readings(o.sensors[s] - 1) + std::sqrt(sm.noise_variance(static_cast<Eigen::Index>(s))) * normal(rng);
+    const blm::Posterior post = blm::estimate_parameters(prior, sm, z);
+    const blm::ControlResult c = blm::solve_control(model, post.mean, post.cov, o.direction, o.control);
+    if (c.status != blm::ControlStatus::feasible) {
+      ++out.infeasible;
+      continue;
+    }
+    blm::InputVector u = model.u_bar;
+    u(static_cast<int>(blm::Input::actuator)) = c.actuator_force;
+    u(o.direction == blm::Direction::x ? 0 : 1) = c.external_force;
+    fe_sum += c.external_force;
+    ++fe_count;
+    const Equilibrium e = solve_equilibrium(m, x, u, &held, &x, &model.u_bar);
+    if (!e.converged) {
+      ++out.failed;
+      continue;
+    }
+    out.max_force = std::max(out.max_force, e.contact_forces.maxCoeff());
+    out.min_force = std::min(out.min_force, e.contact_forces.minCoeff());
+    const bool crushed = e.contact_forces.maxCoeff() > o.control.force_bound;
+    const bool dropped = !std::all_of(e.in_contact.begin(), e.in_contact.end(), [](bool b) { return b; });
+    if (crushed) ++out.crushed;
+    if (dropped) ++out.dropped;
+    if (!crushed && !dropped) ++out.held;
+  }
+  if (out.min_force == 1e300) out.min_force = 0.0;
+  out.mean_external_force = fe_count ? fe_sum / fe_count : 0.0;
+  return out;
+}
+
+}  // namespace flexgrip::reduction

@@ -1,0 +1,43 @@
+#pragma once
+/// @file The estimator and control law closed around the nonlinear PRBM: for sampled objects and
+/// noisy sensor readings, estimate x with the Kalman filter, choose f_e and f_a with the control
+/// law, apply them to the PRBM and see whether the grasp holds.
+
+#include "blm/blm_model.hpp"
+#include "blm/control_law.hpp"
+#include "blm/kalman.hpp"
+#include "blm/sensor_selection.hpp"
+#include "reduction/planar_mechanism.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace flexgrip::reduction {
+
+struct GraspCheckOptions {
+  int samples = 200;
+  std::vector<int> sensors{2, 8, 10};  ///< ids of the sensors read
+  blm::Direction direction = blm::Direction::y;
+  blm::ControlOptions control;
+  std::uint64_t seed = 7;
+};
+
+struct GraspCheck {
+  int samples = 0;
+  int held = 0;        ///< every contact closed and below f_bound under the chosen inputs
+  int crushed = 0;     ///< some contact above f_bound
+  int dropped = 0;     ///< some contact opened
+  int infeasible = 0;  ///< the control law found no admissible input for the estimate
+  int failed = 0;      ///< the PRBM found no equilibrium (object or inputs)
+  double max_force = 0.0;  ///< largest contact force seen under the chosen inputs, N
+  double min_force = 0.0;  ///< smallest, N
+  double mean_external_force = 0.0;  ///< mean f_e the control law allowed, N
+};
+
+/// Sensor readings come from the PRBM at (x, ū) plus Gaussian noise of each candidate's σ; the
+/// estimate uses `model` (the BLM of the same PRBM). Throws blm::InputError for unknown sensors.
+[[nodiscard]] GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal,
+                                      const blm::Gaussian& prior, const std::vector<blm::SensorCandidate>& candidates,
+                                      const GraspCheckOptions& options = {});
+
+}  // namespace flexgrip::reduction
