@@ -73,6 +73,14 @@ reduction::Mechanism study_gripper(const Study& s) {
 }
 
 namespace {
+/// The same gripper with friction, for the equilibrium commands (the BLM is frictionless).
+reduction::Mechanism with_friction(reduction::Mechanism m, const Study& s) {
+  m.friction = s.gripper.friction;
+  return m;
+}
+}  // namespace
+
+namespace {
 blm::BlmModel regenerate(const Study& s, const reduction::Mechanism& m, const reduction::Equilibrium& e) {
   for (int i = 0; i < blm::n_contacts; ++i)
     if (!e.in_contact[static_cast<std::size_t>(i)])
@@ -126,7 +134,8 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
     const auto v = parse_value_list(a.u, Dimension::force, blm::n_inputs, "--u");
     for (int i = 0; i < blm::n_inputs; ++i) u(i) = v[static_cast<std::size_t>(i)];
   }
-  const auto m = study_gripper(ctx.study);
+  const auto m = with_friction(study_gripper(ctx.study), ctx.study);
+  reduction::check_object(m, x);
   // start from the nominal grasp and follow a straight path to (x, u)
   const auto nominal = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
   const auto e = nominal.converged ? reduction::solve_equilibrium(m, x, u, &nominal, &ctx.study.x_bar, &ctx.study.u_nominal)

@@ -294,7 +294,7 @@ Study parse_study(std::string_view text, const std::string& source) {
   }
   {
     Reader r = top.table("gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support",
-                                     "load_dependence"});
+                                     "load_dependence", "friction"});
     s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
     for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
       if (!(s.link_lengths[i] > 0.0))
@@ -311,6 +311,9 @@ Study parse_study(std::string_view text, const std::string& source) {
     g.object_support = r.quantity("object_support", Dimension::stiffness, g.object_support);
     positive(r, "object_support", g.object_support, "must be > 0 N/m (it keeps an object whose contacts open in place)");
     g.load_dependence = r.boolean("load_dependence", g.load_dependence);
+    g.friction = r.number("friction", g.friction);
+    if (!(g.friction >= 0.0 && g.friction <= 2.0))
+      r.fail(r.find("friction"), "friction", describe(*r.find("friction")) + " is not valid; expected a Coulomb coefficient in [0, 2]");
 
   }
   {

@@ -30,6 +30,7 @@ struct GripperSpec {
   double contact_stiffness = 3.0e3;  ///< N/m
   double object_support = 200.0;     ///< N/m
   bool load_dependence = true;       ///< hinge stiffness follows the axial load (dK/dN)
+  double friction = 0.0;             ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
 };
 
 /// A study as read from a TOML file (docs/input-format.md). All values SI.

@@ -53,9 +53,36 @@ int main() {
                "forces {:.2f}..{:.2f} N, mean f_e {:.2f} N\n",
                z, g.samples, now() - t0, g.held, g.crushed, g.dropped, g.infeasible, g.failed, g.min_force, g.max_force, g.mean_external_force);
   }
+  fmt::print("options (docs/gripper-model.md): nominal forces [N] and the pull-out force f_e,y at which the palm lets go\n");
+  for (double mu : {0.0, 0.1, 0.3, 0.5}) {
+    auto mf = m;
+    mf.friction = mu;
+    t0 = now();
+    const auto ef = reduction::solve_equilibrium(mf, x, u);
+    const double release = reduction::palm_release_force(mf, x, u, ef);
+    fmt::print("  friction {:.1f}: f = {:.3f} {:.3f} {:.3f} {:.3f} {:.3f}; palm released at f_e,y = {:.3f} N ({:.3f} s)\n", mu,
+               ef.contact_forces(0), ef.contact_forces(1), ef.contact_forces(2), ef.contact_forces(3), ef.contact_forces(4), release,
+               now() - t0);
+  }
+  {
+    auto ml = m;
+    ml.load_dependence = false;
+    const auto el = reduction::solve_equilibrium(ml, x, u);
+    const auto bl = reduction::linearise(ml, x, u, el);
+    fmt::print("  load dependence off: f = {:.3f} {:.3f} {:.3f} {:.3f} {:.3f}; max |ΔJ_f| {:.2f} N/m of {:.2f}; max |ΔH_f| {:.3f} 1/m of {:.3f}; "
+               "palm released at {:.3f} N\n",
+               el.contact_forces(0), el.contact_forces(1), el.contact_forces(2), el.contact_forces(3), el.contact_forces(4),
+               (bl.J_f - b.J_f).cwiseAbs().maxCoeff(), b.J_f.cwiseAbs().maxCoeff(), (bl.H_f - b.H_f).cwiseAbs().maxCoeff(),
+               b.H_f.cwiseAbs().maxCoeff(), reduction::palm_release_force(ml, x, u, el));
+    const auto mt = reduction::thesis_gripper(reduction::thesis_table_hinge_models());
+    const auto et = reduction::solve_equilibrium(mt, x, u);
+    const auto bt = reduction::linearise(mt, x, u, et);
+    fmt::print("  Table VI hinge models: f = {:.3f} {:.3f} {:.3f} {:.3f} {:.3f}; max |ΔJ_f| {:.2f} N/m\n", et.contact_forces(0),
+               et.contact_forces(1), et.contact_forces(2), et.contact_forces(3), et.contact_forces(4), (bt.J_f - b.J_f).cwiseAbs().maxCoeff());
+  }
   for (int i = 0; i < 5; ++i) {
     const auto& s = c.errors[static_cast<std::size_t>(i)];
-    fmt::print("  f{}: linear mean {:.2f} % max {:.2f} %, bi-linear mean {:.2f} % max {:.2f} % ({:.3f} N)\n", i + 1, 100 * s.mean_linear,
-               100 * s.max_linear, 100 * s.mean_bilinear, 100 * s.max_bilinear, s.max_bilinear_abs);
+    fmt::print("  f{}: errors / f̄: linear mean {:.2f} % p90 {:.2f} %, bi-linear mean {:.2f} % p90 {:.2f} % max {:.3f} N\n", i + 1,
+               100 * s.mean_linear, 100 * s.p90_linear, 100 * s.mean_bilinear, 100 * s.p90_bilinear, s.max_bilinear_abs);
   }
 }

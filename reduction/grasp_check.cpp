@@ -60,4 +60,43 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
   return out;
 }
 
+double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& start,
+                          double limit, double tolerance) {
+  constexpr int palm = 4;
+  // follow the pull-out force up in steps (each solve warm-started from the last), then bisect
+  Equilibrium last = start;
+  double at = 0.0;
+  auto solve_at = [&](double fy, const Equilibrium& from, double from_fy) {
+    blm::InputVector v = u, w = u;
+    v(1) = fy;
+    w(1) = from_fy;
+    return solve_equilibrium(m, x, v, &from, &x, &w);
+  };
+  {
+    const Equilibrium e = solve_at(0.0, start, u(1));
+    if (!e.converged) return -1.0;
+    if (!e.in_contact[palm]) return 0.0;
+    last = e;
+  }
+  const double step = 0.25;
+  while (at < limit) {
+    const double next = std::min(limit, at + step);
+    const Equilibrium e = solve_at(next, last, at);
+    if (!e.converged) return -1.0;
+    if (!e.in_contact[palm]) {
+      double lo = at, hi = next;
+      while (hi - lo > tolerance) {
+        const double mid = 0.5 * (lo + hi);
+        const Equilibrium b = solve_at(mid, last, at);
+        if (!b.converged) return -1.0;
+        (b.in_contact[palm] ? lo : hi) = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+    last = e;
+    at = next;
+  }
+  return limit;
+}
+
 }  // namespace flexgrip::reduction

@@ -40,4 +40,10 @@ struct GraspCheck {
                                       const blm::Gaussian& prior, const std::vector<blm::SensorCandidate>& candidates,
                                       const GraspCheckOptions& options = {});
 
+/// The vertical pull-out force f_e,y at which the palm contact opens (the object leaves the
+/// palm), found by bisection to `tolerance` N between 0 and `limit`; the other inputs as `u`.
+/// Returns `limit` when the palm still holds there, and −1 when the PRBM fails on the way.
+[[nodiscard]] double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                                        const Equilibrium& start, double limit = 20.0, double tolerance = 1e-3);
+
 }  // namespace flexgrip::reduction

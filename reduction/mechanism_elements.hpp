@@ -167,6 +167,19 @@ struct ContactEnergy {
     const V2<T> centre(v(6) + v(3) + cs * v(8) - sn * v(9), v(7) + v(4) + sn * v(8) + cs * v(9));
     return k<T>(c->radius) - dot2<T>(n, V2<T>(centre - ps));
   }
+  /// Tangential coordinate of the circle centre along the surface (body frame), m.
+  template <class T>
+  T tangential(const Eigen::Matrix<T, N, 1>& v) const {
+    const V2<T> ps = place(v(0), v(1), v(2), ob, c->point);
+    const Eigen::Vector2d tangent(c->normal.y(), -c->normal.x());
+    const V2<T> t = rotate(v(2), tangent);
+    using std::cos;
+    using std::sin;
+    const T cs = cos(v(5)), sn = sin(v(5));
+    const V2<T> centre(v(6) + v(3) + cs * v(8) - sn * v(9), v(7) + v(4) + sn * v(8) + cs * v(9));
+    return dot2<T>(t, V2<T>(centre - ps));
+  }
+
   template <class T>
   T operator()(const Eigen::Matrix<T, N, 1>& v) const {
     const T p = penetration(v);

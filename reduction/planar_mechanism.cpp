@@ -259,9 +259,96 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
 
 double load_scale(const blm::InputVector& u) { return std::max(1.0, u.cwiseAbs().maxCoeff()); }
 
+/// Friction: generalised forces r (added to ∂Π/∂q) and their Jacobian over q.
+void add_friction(const Mechanism& m, const Eigen::VectorXd& v, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  const int nq = m.unknowns();
+  Eigen::VectorXd v0 = v;
+  v0.head(nq).setZero();  // the reference pose, where friction starts to stick
+  for (const Contact& c : m.contacts) {
+    Index<10> idx;
+    put_body(c.body, &idx[0]);
+    put_body(m.object, &idx[3]);
+    idx[6] = nq;
+    idx[7] = nq + 1;
+    idx[8] = nq + 2 + 2 * c.circle;
+    idx[9] = nq + 3 + 2 * c.circle;
+    const ContactEnergy e{&c, m.bodies[static_cast<std::size_t>(c.body)].origin};
+    const Eigen::Matrix<double, 10, 1> x = gather(v, idx);
+    double d = 0.0, s = 0.0;
+    Eigen::Matrix<double, 10, 1> gd, gs;
+    Eigen::Matrix<double, 10, 10> Hd, Hs;
+    detail::second_order<10>([&](const auto& w) { return e.penetration(w); }, x, d, gd, Hd);
+    if (d <= 0.0) continue;
+    detail::second_order<10>([&](const auto& w) { return e.tangential(w); }, x, s, gs, Hs);
+    s -= e.tangential(gather(v0, idx));
+    const double limit = m.friction * c.stiffness * d;  // μN
+    const double ratio = c.stiffness * s / limit;
+    const double th = std::tanh(ratio), sech2 = 1.0 - th * th;
+    const double force = limit * th;                       // c(s, δ)
+    const double c_s = c.stiffness * sech2;                // ∂c/∂s
+    const double c_d = m.friction * c.stiffness * (th - ratio * sech2);  // ∂c/∂δ
+    for (int i = 0; i < 10; ++i) {
+      const int I = idx[static_cast<std::size_t>(i)];
+      if (I < 0 || I >= nq) continue;
+      r(I) += force * gs(i);
+      if (J)
+        for (int k = 0; k < 10; ++k) {
+          const int K = idx[static_cast<std::size_t>(k)];
+          if (K >= 0 && K < nq) (*J)(I, K) += gs(i) * (c_s * gs(k) + c_d * gd(k)) + force * Hs(i, k);
+        }
+    }
+  }
+}
+
+/// Newton on the residual (energy gradient plus friction) with a line search on ½‖r‖².
+bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                     const SolveOptions& o, int& iterations, double& residual) {
+  const int nq = m.unknowns();
+  const double tol = o.tolerance * load_scale(u);
+  Eigen::VectorXd v = variables(m, q, x, u);
+  auto evaluate = [&](const Eigen::VectorXd& w, Eigen::MatrixXd* J) {
+    const Assembly a = assemble(m, w, J != nullptr);
+    Eigen::VectorXd r = a.g.head(nq);
+    if (J) *J = a.H.topLeftCorner(nq, nq);
+    add_friction(m, w, r, J);
+    return r;
+  };
+  Eigen::MatrixXd J;
+  Eigen::VectorXd r = evaluate(v, &J);
+  for (int it = 0; it < o.max_iterations; ++it) {
+    residual = r.norm();
+    if (!std::isfinite(residual)) return false;
+    if (residual <= tol) {
+      q = v.head(nq);
+      return true;
+    }
+    ++iterations;
+    const Eigen::VectorXd dq = J.partialPivLu().solve(-r);
+    if (!dq.allFinite()) return false;
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 40; ++k, alpha *= 0.5) {
+      Eigen::VectorXd trial = v;
+      trial.head(nq) += alpha * dq;
+      const Eigen::VectorXd rt = evaluate(trial, nullptr);
+      if (rt.allFinite() && rt.squaredNorm() <= (1.0 - 1e-4 * alpha) * r.squaredNorm()) {
+        v = trial;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) return false;
+    r = evaluate(v, &J);
+  }
+  residual = r.norm();
+  q = v.head(nq);
+  return residual <= tol;
+}
+
 /// Newton on Π(q) at fixed parameters; returns true on convergence.
 bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
             const SolveOptions& o, int& iterations, double& residual) {
+  if (m.friction > 0.0) return newton_friction(m, q, x, u, o, iterations, residual);
   const int nq = m.unknowns();
   const double tol = o.tolerance * load_scale(u);
   Eigen::VectorXd v = variables(m, q, x, u);
@@ -373,6 +460,8 @@ void Mechanism::validate() const {
   body_ok(slider, "mechanism.slider");
   body_ok(object, "mechanism.object");
   if (object == 0 || slider == 0) throw blm::InputError("mechanism", "the ground as slider or object", "the slider and the object are moving bodies");
+  if (!(friction >= 0.0 && friction <= 2.0))
+    throw blm::InputError("gripper.friction", blm::number(friction), "expected a Coulomb coefficient in [0, 2]");
   if (!(object_support > 0.0) || !(object_rotation_support > 0.0))
     throw blm::InputError("object.support", blm::number(object_support) + " N/m", "must be > 0 (it keeps the object in place when contacts open)");
   for (int b = 1; b < nb; ++b)
@@ -425,6 +514,21 @@ Eigen::Matrix<double, 5, 2> circle_centres(const Mechanism& m, const blm::ParamV
     out(i, 1) = x(1) + q(d + 1) + s * xi + c * yi;
   }
   return out;
+}
+
+void check_object(const Mechanism& m, const blm::ParamVector& x) {
+  if (!x.allFinite()) throw blm::InputError("object.x", "a value that is not finite", "every object parameter must be a finite length");
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(m.unknowns());
+  const auto centres = circle_centres(m, x, q);
+  for (const auto& c : m.contacts) {
+    const Eigen::Vector2d centre = centres.row(c.circle).transpose();
+    const double penetration = c.radius - c.normal.dot(centre - c.point);
+    if (penetration > 0.5 * c.radius)
+      throw blm::InputError("object.x", fmt::format("circle {} at ({:.1f}, {:.1f}) mm", c.circle + 1, 1e3 * centre.x(), 1e3 * centre.y()),
+                            fmt::format("the object does not fit: it reaches {:.1f} mm through the {} surface (at most half its radius, "
+                                        "{:.1f} mm)",
+                                        1e3 * penetration, c.name, 0.5e3 * c.radius));
+  }
 }
 
 Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium* start,
@@ -480,6 +584,8 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
 blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar, const Equilibrium& at,
                         const std::string& name) {
   if (!at.converged) throw std::runtime_error("linearise: the equilibrium did not converge: " + at.message);
+  if (m.friction > 0.0)
+    throw std::runtime_error("linearise: friction is on; the BLM is regenerated from the frictionless PRBM (docs/gripper-model.md)");
   const int nq = m.unknowns();
   const Eigen::VectorXd v = variables(m, at.q, x_bar, u_bar);
   const auto n = v.size();

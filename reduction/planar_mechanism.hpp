@@ -101,6 +101,11 @@ struct Mechanism {
   double object_support = 200.0;       ///< translational support spring of the object, N/m
   double object_rotation_support = 0.01;  ///< N·m/rad
   bool load_dependence = true;   ///< hinge stiffness changes with the axial load (dK/dN)
+  /// Coulomb friction coefficient at the finger and palm contacts (0: frictionless, as the
+  /// thesis). Friction sticks from the reference (touching) pose with a tangential spring of
+  /// the contact stiffness and slides at μN, regularised as μN·tanh(k s/(μN)): the forces are
+  /// not a gradient, so the solve uses the residual with an LU-factorised Jacobian.
+  double friction = 0.0;
 
   /// Throws InputError (blm/input_error.hpp) naming the field: body indices out of range,
   /// unknown circles, non-positive stiffnesses or radii, a body that no element holds.
@@ -135,9 +140,14 @@ struct Equilibrium {
                                             const Equilibrium* start = nullptr, const blm::ParamVector* start_x = nullptr,
                                             const blm::InputVector* start_u = nullptr, const SolveOptions& options = {});
 
+/// Throws InputError ("object.x: ...") when an object with parameters x does not fit the open
+/// gripper: a circle reaching more than half its radius through a contact surface in the
+/// reference pose, or parameters that are not finite.
+void check_object(const Mechanism& m, const blm::ParamVector& x);
+
 /// The BLM at (x̄, ū) from implicit-function derivatives of the converged equilibrium `at`:
 /// f̄, J_f, L_f, H_f (third-order energy derivatives), s̄, J_z. Throws std::runtime_error when
-/// `at` did not converge or its tangent is singular.
+/// `at` did not converge, its tangent is singular, or friction is on (the BLM is frictionless).
 [[nodiscard]] blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar,
                                       const Equilibrium& at, const std::string& name = "regenerated");
 

@@ -326,6 +326,10 @@ TEST(Cli, PrbmRejectsMalformedParameterLists) {
   auto r = run("prbm --x \"0,-102,5 mm\"");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "flexgrip: error: --x: 3 values given; expected 12 (for example \"0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\")\n");
+  r = run("prbm --x \"0,-80,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\"");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: object.x: circle 5 at (0.0, -75.0) mm is not valid; the object does not fit: it reaches 22.0 mm "
+                   "through the palm surface (at most half its radius, 19.0 mm)\n");
   r = run("prbm --u \"0,0,20\"");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "flexgrip: error: --u: \"0\" has no unit; write one after the last value (N, mN, kN)\n");

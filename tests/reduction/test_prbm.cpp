@@ -251,3 +251,25 @@ TEST(Prbm, ControlLawHoldsTheObjectInTheNonlinearModel) {
   EXPECT_LE(g.max_force, o.control.force_bound * 1.05);
   EXPECT_GT(g.mean_external_force, 1.0);  // and it allows a real pull-out force, N
 }
+
+TEST(Prbm, FrictionIsAnOptionThatDelaysThePalmRelease) {
+  // frictionless: the palm lets go when the pull-out force has taken its nominal force,
+  // about f̄_5 / |∂f_5/∂f_e,y|
+  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
+  const double frictionless = fr::palm_release_force(gripper(), x_bar(), u_bar(), nominal());
+  EXPECT_NEAR(frictionless, b.f_bar(4) / std::abs(b.L_f(4, 1)), 0.25 * frictionless);
+  // a vanishing coefficient goes through the frictional (residual, LU) solver to the same state
+  auto m = gripper();
+  m.friction = 1e-9;
+  const auto e = fr::solve_equilibrium(m, x_bar(), u_bar(), nullptr, nullptr, nullptr, tight());
+  ASSERT_TRUE(e.converged) << e.message;
+  EXPECT_LT((e.contact_forces - nominal().contact_forces).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_THROW((void)fr::linearise(m, x_bar(), u_bar(), e), std::runtime_error);
+  // μ = 0.3 holds the object on the palm to a larger pull-out force
+  m.friction = 0.3;
+  const auto f = fr::solve_equilibrium(m, x_bar(), u_bar());
+  ASSERT_TRUE(f.converged) << f.message;
+  EXPECT_GT(fr::palm_release_force(m, x_bar(), u_bar(), f), 1.5 * frictionless);
+  m.friction = -0.1;
+  EXPECT_THROW(m.validate(), fb::InputError);
+}
