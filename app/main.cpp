@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   auto* prbm = cli.add_subcommand("prbm", "solve the gripper's PRBM for one object and input: contact forces, sensor readings");
   prbm->add_option("--x", pa.x, "object parameters, 12 values, e.g. \"0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\" (default x̄)");
   prbm->add_option("--u", pa.u, "inputs f_e,x, f_e,y, f_a, e.g. \"0,0,36 N\" (default ū)");
+  prbm->add_flag("--print-mechanism", pa.print_mechanism, "print the gripper as a [mechanism] table to paste into a study and edit");
   BlmArgs ba;
   auto* blmcmd = cli.add_subcommand("blm", "regenerate the BLM matrices from the PRBM (Appendix C layout), check them against the PRBM");
   blmcmd->add_option("--samples", ba.samples, "objects of the BLM-against-PRBM comparison (thesis Fig. 11)")->check(CLI::Range(1, 100000))->capture_default_str();

@@ -1,6 +1,7 @@
 #include "app/prbm_commands.hpp"
 
 #include "app/dataset_io.hpp"
+#include "blm/input_error.hpp"
 #include "app/table.hpp"
 #include "fem/threads.hpp"
 #include "reduction/blm_validation.hpp"
@@ -56,7 +57,158 @@ double sensor_display(const reduction::Sensor& s, double v) {
 
 }  // namespace
 
+namespace {
+
+/// The mechanism written in the study, names resolved.
+reduction::Mechanism from_spec(const MechanismSpec& spec, const std::vector<reduction::HingeModel>& models, const Study& s) {
+  reduction::Mechanism m;
+  m.bodies.push_back({"ground", Eigen::Vector2d::Zero()});
+  for (const auto& b : spec.bodies) {
+    if (b.name == "ground") throw std::invalid_argument(s.source + ": mechanism.bodies: \"ground\" is not valid; the ground exists already");
+    for (const auto& other : m.bodies)
+      if (other.name == b.name) throw std::invalid_argument(s.source + ": mechanism.bodies: \"" + b.name + "\" is used twice; body names must be unique");
+    m.bodies.push_back({b.name, b.origin});
+  }
+  auto body = [&](const std::string& name, const std::string& field) {
+    try {
+      return m.body_index(name);
+    } catch (const blm::InputError& e) {
+      throw std::invalid_argument(s.source + ": " + field + ": \"" + name + "\" is not valid; " +
+                                  std::string(e.what()).substr(std::string(e.what()).find("the bodies")));
+    }
+  };
+  for (std::size_t i = 0; i < spec.hinges.size(); ++i) {
+    const auto& h = spec.hinges[i];
+    const std::string at = "mechanism.hinges[" + std::to_string(i) + "]";
+    if (h.hinge_id < 1 || h.hinge_id > static_cast<int>(models.size()))
+      throw std::invalid_argument(s.source + ": " + at + ".hinge: " + std::to_string(h.hinge_id) + " is not valid; expected a hinge id 1.." +
+                                  std::to_string(models.size()));
+    reduction::Hinge x;
+    x.name = h.name;
+    x.body_a = body(h.body_a, at + ".body_a");
+    x.body_b = body(h.body_b, at + ".body_b");
+    x.point = h.point;
+    x.bisector = h.bisector;
+    const auto& model = models[static_cast<std::size_t>(h.hinge_id - 1)];
+    x.model = h.mirrored ? reduction::mirrored(model) : model;
+    x.neutral = h.neutral;
+    x.neutral_offset = h.neutral_offset;
+    m.hinges.push_back(x);
+  }
+  for (std::size_t i = 0; i < spec.guides.size(); ++i) {
+    const auto& g = spec.guides[i];
+    const std::string at = "mechanism.guides[" + std::to_string(i) + "]";
+    m.guides.push_back({g.name, body(g.body_a, at + ".body_a"), body(g.body_b, at + ".body_b"), g.point, g.direction, g.stiffness_along,
+                        g.stiffness_across, g.stiffness_rotation, g.rest});
+  }
+  std::vector<std::string> contact_names;
+  for (std::size_t i = 0; i < spec.contacts.size(); ++i) {
+    const auto& c = spec.contacts[i];
+    reduction::Contact x;
+    x.name = c.name;
+    x.body = body(c.body, "mechanism.contacts[" + std::to_string(i) + "].body");
+    x.point = c.point;
+    x.normal = c.normal;
+    x.circle = c.circle - 1;
+    x.radius = c.radius;
+    x.stiffness = c.stiffness;
+    m.contacts.push_back(x);
+    contact_names.push_back(c.name);
+  }
+  for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
+    const auto& c = spec.sensors[i];
+    const std::string at = s.source + ": mechanism.sensors[" + std::to_string(i) + "].of: \"" + c.of + "\" is not valid; ";
+    reduction::Sensor x;
+    x.name = c.name;
+    x.direction = c.direction;
+    x.other_end = c.other_end;
+    x.offset = c.offset;
+    if (c.kind == "slider_position") {
+      x.kind = reduction::SensorKind::slider_position;
+      x.index = body(c.of, "mechanism.sensors[" + std::to_string(i) + "].of");
+    } else if (c.kind == "contact_force") {
+      x.kind = reduction::SensorKind::contact_force;
+      const auto it = std::find(contact_names.begin(), contact_names.end(), c.of);
+      if (it == contact_names.end()) throw std::invalid_argument(at + "expected the name of a contact");
+      x.index = static_cast<int>(it - contact_names.begin());
+    } else {
+      x.kind = c.kind == "link_force" ? reduction::SensorKind::link_force : reduction::SensorKind::hinge_angle;
+      try {
+        x.index = m.hinge_index(c.of);
+      } catch (const blm::InputError& e) {
+        throw std::invalid_argument(at + std::string(e.what()).substr(std::string(e.what()).find("the hinges")));
+      }
+      if (x.kind == reduction::SensorKind::link_force) x.link_body = body(c.link, "mechanism.sensors[" + std::to_string(i) + "].link");
+    }
+    m.sensors.push_back(x);
+  }
+  m.slider = body(spec.slider, "mechanism.slider");
+  m.object = body(spec.object, "mechanism.object");
+  m.actuation = spec.actuation;
+  m.object_rotation_support = spec.object_rotation_support;
+  m.object_support = s.gripper.object_support;
+  try {
+    m.validate();
+  } catch (const blm::InputError& e) {
+    throw std::invalid_argument(s.source + ": mechanism: " + e.what());
+  }
+  return m;
+}
+
+}  // namespace
+
+std::string mechanism_toml(const reduction::Mechanism& m) {
+  std::ostringstream o;
+  auto mm = [](const Eigen::Vector2d& p) { return fmt::format("{{ unit = \"mm\", values = [{:.17g}, {:.17g}] }}", 1e3 * p.x(), 1e3 * p.y()); };
+  auto dir = [](const Eigen::Vector2d& d) { return fmt::format("[{:.17g}, {:.17g}]", d.x(), d.y()); };
+  auto deg = [](double a) { return fmt::format("\"{:.17g} deg\"", a * 180.0 / 3.141592653589793); };
+  o << "# flexgrip's reconstruction of the thesis gripper as a [mechanism] table (docs/gripper-model.md).\n"
+       "# Paste it into a study to edit the linkage; hinges refer to the study's [[hinges]] by id.\n[mechanism]\n";
+  o << fmt::format("slider = \"{}\"\nobject = \"{}\"\nactuation = {}\nobject_rotation_support = \"{:.17g} N*m\"\n",
+                   m.bodies[static_cast<std::size_t>(m.slider)].name, m.bodies[static_cast<std::size_t>(m.object)].name, dir(m.actuation),
+                   m.object_rotation_support);
+  for (std::size_t b = 1; b < m.bodies.size(); ++b)
+    o << fmt::format("\n[[mechanism.bodies]]\nname = \"{}\"\norigin = {}\n", m.bodies[b].name, mm(m.bodies[b].origin));
+  for (const auto& h : m.hinges) {
+    const bool mirrored = h.body_a != 0 ? m.bodies[static_cast<std::size_t>(h.body_a)].name.rfind("right", 0) == 0
+                                        : m.bodies[static_cast<std::size_t>(h.body_b)].name.rfind("right", 0) == 0;
+    o << fmt::format("\n[[mechanism.hinges]]\nname = \"{}\"\nbody_a = \"{}\"\nbody_b = \"{}\"\npoint = {}\nbisector = {}\nhinge = {}\n"
+                     "mirrored = {}\nneutral = {}\nneutral_offset = {}\n",
+                     h.name, m.bodies[static_cast<std::size_t>(h.body_a)].name, m.bodies[static_cast<std::size_t>(h.body_b)].name,
+                     mm(h.point), deg(h.bisector), h.model.id, mirrored ? "true" : "false", deg(h.neutral), mm(h.neutral_offset));
+  }
+  for (const auto& g : m.guides)
+    o << fmt::format("\n[[mechanism.guides]]\nname = \"{}\"\nbody_a = \"{}\"\nbody_b = \"{}\"\npoint = {}\ndirection = {}\n"
+                     "stiffness_along = \"{:.17g} N/m\"\nstiffness_across = \"{:.17g} N/m\"\nstiffness_rotation = \"{:.17g} N*m\"\n",
+                     g.name, m.bodies[static_cast<std::size_t>(g.body_a)].name, m.bodies[static_cast<std::size_t>(g.body_b)].name, mm(g.point),
+                     dir(g.direction), g.stiffness_along, g.stiffness_across, g.stiffness_rotation);
+  for (const auto& c : m.contacts)
+    o << fmt::format("\n[[mechanism.contacts]]\nname = \"{}\"\nbody = \"{}\"\npoint = {}\nnormal = {}\ncircle = {}\n"
+                     "radius = \"{:.17g} mm\"\nstiffness = \"{:.17g} N/m\"\n",
+                     c.name, m.bodies[static_cast<std::size_t>(c.body)].name, mm(c.point), dir(c.normal), c.circle + 1, 1e3 * c.radius,
+                     c.stiffness);
+  for (const auto& s : m.sensors) {
+    std::string kind, of;
+    switch (s.kind) {
+      case reduction::SensorKind::slider_position: kind = "slider_position"; of = m.bodies[static_cast<std::size_t>(s.index)].name; break;
+      case reduction::SensorKind::link_force: kind = "link_force"; of = m.hinges[static_cast<std::size_t>(s.index)].name; break;
+      case reduction::SensorKind::hinge_angle: kind = "hinge_angle"; of = m.hinges[static_cast<std::size_t>(s.index)].name; break;
+      case reduction::SensorKind::contact_force: kind = "contact_force"; of = m.contacts[static_cast<std::size_t>(s.index)].name; break;
+    }
+    o << fmt::format("\n[[mechanism.sensors]]\nname = \"{}\"\nkind = \"{}\"\nof = \"{}\"\n", s.name, kind, of);
+    if (s.kind == reduction::SensorKind::link_force)
+      o << fmt::format("link = \"{}\"\nother_end = {}\n", m.bodies[static_cast<std::size_t>(s.link_body)].name, mm(s.other_end));
+    if (s.kind == reduction::SensorKind::slider_position) o << fmt::format("direction = {}\noffset = {:.17g}\n", dir(s.direction), s.offset);
+  }
+  return o.str();
+}
+
 reduction::Mechanism study_gripper(const Study& s) {
+  if (s.mechanism) {
+    reduction::Mechanism m = from_spec(*s.mechanism, study_hinge_models(s), s);
+    m.load_dependence = s.gripper.load_dependence;
+    return m;
+  }
   reduction::GripperGeometry g;
   if (s.link_lengths.size() == 12) {
     g.proximal_length = s.link_lengths[0];
@@ -124,6 +276,10 @@ std::vector<double> parse_value_list(const std::string& text, Dimension d, std::
 }
 
 ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
+  if (a.print_mechanism) {
+    ctx.out << mechanism_toml(study_gripper(ctx.study));
+    return ExitCode::ok;
+  }
   blm::ParamVector x = ctx.study.x_bar;
   blm::InputVector u = ctx.study.u_nominal;
   if (!a.x.empty()) {

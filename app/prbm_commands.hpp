@@ -20,7 +20,11 @@ namespace flexgrip::app {
 struct PrbmArgs {
   std::string x;  ///< 12 values, "0,-102,...,5 mm" (a bare number takes the unit of the last value); empty = x̄
   std::string u;  ///< 3 values, "0,0,36 N"; empty = ū
+  bool print_mechanism = false;  ///< print the gripper as a [mechanism] TOML table instead
 };
+
+/// The mechanism as a study's [mechanism] table (docs/input-format.md), full precision.
+[[nodiscard]] std::string mechanism_toml(const reduction::Mechanism& m);
 
 [[nodiscard]] ExitCode run_prbm(Context& ctx, const PrbmArgs& args);
 struct BlmArgs {

@@ -188,6 +188,28 @@ public:
     return out;
   }
 
+  /// A plain array of `size` finite numbers (unit vectors, directions).
+  Eigen::Vector2d direction(std::string_view key, const Eigen::Vector2d& fallback) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2) fail(n, key, describe(*n) + " is not valid; expected a direction [x, y]");
+    Eigen::Vector2d v;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const toml::node& e = *a->get(i);
+      if (!e.is_number() || !std::isfinite(*e.value<double>())) fail(&e, key, describe(e) + " is not a finite number");
+      v(static_cast<Eigen::Index>(i)) = *e.value<double>();
+    }
+    if (!(v.norm() > 0.0)) fail(n, key, "[0, 0] is not valid; expected a non-zero direction");
+    return v.normalized();
+  }
+
+  Eigen::Vector2d point(std::string_view key, std::optional<Eigen::Vector2d> fallback) {
+    if (!find(key) && fallback) return *fallback;
+    const auto v = quantity_array(key, Dimension::length, 2);
+    return {v[0], v[1]};
+  }
+
   std::vector<std::int64_t> integer_array(std::string_view key, const std::vector<std::int64_t>& fallback) {
     const toml::node* n = find(key);
     if (!n) return fallback;
@@ -240,6 +262,79 @@ blm::ParamVector to_params(const std::vector<double>& v) {
   return p;
 }
 
+MechanismSpec parse_mechanism(Reader r) {
+  MechanismSpec m;
+  m.slider = r.string("slider", std::nullopt);
+  m.object = r.string("object", std::nullopt);
+  m.actuation = r.direction("actuation", m.actuation);
+  m.object_rotation_support = r.quantity("object_rotation_support", Dimension::moment, m.object_rotation_support);
+  positive(r, "object_rotation_support", m.object_rotation_support, "must be > 0 N*m (per radian)");
+  for (auto& [b, node] : r.tables("bodies", {"name", "origin"})) {
+    (void)node;
+    m.bodies.push_back({b.string("name", std::nullopt), b.point("origin", Eigen::Vector2d::Zero())});
+  }
+  for (auto& [h, node] : r.tables("hinges", {"name", "body_a", "body_b", "point", "bisector", "hinge", "mirrored", "neutral",
+                                             "neutral_offset"})) {
+    (void)node;
+    MechanismSpec::Hinge x;
+    x.name = h.string("name", std::nullopt);
+    x.body_a = h.string("body_a", std::nullopt);
+    x.body_b = h.string("body_b", std::nullopt);
+    x.point = h.point("point", std::nullopt);
+    x.bisector = h.quantity("bisector", Dimension::angle, std::nullopt);
+    x.hinge_id = static_cast<int>(h.integer("hinge", std::nullopt));
+    x.mirrored = h.boolean("mirrored", false);
+    x.neutral = h.quantity("neutral", Dimension::angle, 0.0);
+    x.neutral_offset = h.point("neutral_offset", Eigen::Vector2d::Zero());
+    m.hinges.push_back(x);
+  }
+  if (r.raw().get("guides"))
+    for (auto& [g, node] : r.tables("guides", {"name", "body_a", "body_b", "point", "direction", "stiffness_along", "stiffness_across",
+                                               "stiffness_rotation", "rest"})) {
+      (void)node;
+      MechanismSpec::Guide x;
+      x.name = g.string("name", std::nullopt);
+      x.body_a = g.string("body_a", std::nullopt);
+      x.body_b = g.string("body_b", std::nullopt);
+      x.point = g.point("point", Eigen::Vector2d::Zero());
+      x.direction = g.direction("direction", x.direction);
+      x.stiffness_along = g.quantity("stiffness_along", Dimension::stiffness, x.stiffness_along);
+      x.stiffness_across = g.quantity("stiffness_across", Dimension::stiffness, x.stiffness_across);
+      x.stiffness_rotation = g.quantity("stiffness_rotation", Dimension::moment, x.stiffness_rotation);
+      x.rest = g.quantity("rest", Dimension::length, 0.0);
+      m.guides.push_back(x);
+    }
+  for (auto& [c, node] : r.tables("contacts", {"name", "body", "point", "normal", "circle", "radius", "stiffness"})) {
+    (void)node;
+    MechanismSpec::Contact x;
+    x.name = c.string("name", std::nullopt);
+    x.body = c.string("body", std::nullopt);
+    x.point = c.point("point", std::nullopt);
+    x.normal = c.direction("normal", x.normal);
+    x.circle = static_cast<int>(c.integer("circle", std::nullopt));
+    if (x.circle < 1 || x.circle > 5) c.fail(c.find("circle"), "circle", std::to_string(x.circle) + " is not valid; expected 1..5 (thesis eq. 1)");
+    x.radius = c.quantity("radius", Dimension::length, x.radius);
+    positive(c, "radius", x.radius, "must be a length > 0 mm");
+    x.stiffness = c.quantity("stiffness", Dimension::stiffness, x.stiffness);
+    positive(c, "stiffness", x.stiffness, "must be > 0 N/m");
+    m.contacts.push_back(x);
+  }
+  if (r.raw().get("sensors"))
+    for (auto& [c, node] : r.tables("sensors", {"name", "kind", "of", "link", "direction", "other_end", "offset"})) {
+      (void)node;
+      MechanismSpec::Sensor x;
+      x.name = c.string("name", std::nullopt);
+      x.kind = c.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "contact_force"});
+      x.of = c.string("of", std::nullopt);
+      x.link = c.string("link", std::string());
+      x.direction = c.direction("direction", x.direction);
+      x.other_end = c.point("other_end", Eigen::Vector2d::Zero());
+      x.offset = c.number("offset", 0.0);
+      m.sensors.push_back(x);
+    }
+  return m;
+}
+
 }  // namespace
 
 Study parse_study(std::string_view text, const std::string& source) {
@@ -253,7 +348,7 @@ Study parse_study(std::string_view text, const std::string& source) {
   Study s;
   s.source = source;
   Reader top(root, "", source,
-             {"study", "material", "hinges", "gripper", "object", "inputs", "sensors", "confidence",
+             {"study", "material", "hinges", "gripper", "mechanism", "object", "inputs", "sensors", "confidence",
               "selection", "monte_carlo"});
 
   {
@@ -316,6 +411,8 @@ Study parse_study(std::string_view text, const std::string& source) {
       r.fail(r.find("friction"), "friction", describe(*r.find("friction")) + " is not valid; expected a Coulomb coefficient in [0, 2]");
 
   }
+  if (top.raw().get("mechanism")) s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support",
+                                                                                       "bodies", "hinges", "guides", "contacts", "sensors"}));
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
     s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, blm::n_params));

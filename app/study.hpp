@@ -33,6 +33,50 @@ struct GripperSpec {
   double friction = 0.0;             ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
 };
 
+/// A planar mechanism written out in the study ([mechanism], docs/input-format.md): bodies,
+/// flexure hinges (placed by Table VI id), guides, contacts and sensors, referring to each other
+/// by name. When present it replaces flexgrip's reconstruction of the thesis gripper. SI.
+struct MechanismSpec {
+  struct Body {
+    std::string name;
+    Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  };
+  struct Hinge {
+    std::string name, body_a, body_b;
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();
+    double bisector = 0.0;  ///< rad
+    int hinge_id = 1;       ///< Table VI hinge whose model it carries
+    bool mirrored = false;  ///< the mirror image of that hinge (the other finger)
+    double neutral = 0.0;   ///< rad
+    Eigen::Vector2d neutral_offset = Eigen::Vector2d::Zero();
+  };
+  struct Guide {
+    std::string name, body_a, body_b;
+    Eigen::Vector2d point = Eigen::Vector2d::Zero(), direction = Eigen::Vector2d::UnitY();
+    double stiffness_along = 0.0, stiffness_across = 1e7, stiffness_rotation = 1e4, rest = 0.0;
+  };
+  struct Contact {
+    std::string name, body;
+    Eigen::Vector2d point = Eigen::Vector2d::Zero(), normal = Eigen::Vector2d::UnitX();
+    int circle = 1;  ///< 1..5
+    double radius = 0.038, stiffness = 3e3;
+  };
+  struct Sensor {
+    std::string name, kind, of;  ///< kind: slider_position | link_force | hinge_angle | contact_force; of: a body, hinge or contact name
+    std::string link;            ///< link_force: the link's body
+    Eigen::Vector2d direction = Eigen::Vector2d::UnitY(), other_end = Eigen::Vector2d::Zero();
+    double offset = 0.0;
+  };
+  std::vector<Body> bodies;  ///< without the ground, which is always body "ground"
+  std::vector<Hinge> hinges;
+  std::vector<Guide> guides;
+  std::vector<Contact> contacts;
+  std::vector<Sensor> sensors;
+  std::string slider, object;
+  Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();
+  double object_rotation_support = 1e3;  ///< N·m/rad
+};
+
 /// A study as read from a TOML file (docs/input-format.md). All values SI.
 struct Study {
   std::string source;   ///< file it came from, or "<default>"
@@ -42,6 +86,7 @@ struct Study {
   std::vector<mesh::HingeGeometry> hinges;
   std::vector<double> link_lengths;  ///< m
   GripperSpec gripper;
+  std::optional<MechanismSpec> mechanism;
   blm::ParamVector x_bar;            ///< m
   blm::ParamVector sigma;            ///< m
   double force_bound = 15.35;        ///< N

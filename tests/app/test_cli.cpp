@@ -358,3 +358,26 @@ TEST(Cli, BlmJsonIsADatasetTheOtherCommandsLoad) {
   EXPECT_NEAR(a["external_force"].get<double>(), b["external_force"].get<double>(), 1e-9);
   EXPECT_GT(a["external_force"].get<double>(), 1.0);
 }
+
+TEST(Cli, AMechanismWrittenInTheStudyReproducesTheBuiltInGripper) {
+  const auto config = run("config");
+  const auto mechanism = run("prbm --print-mechanism");
+  ASSERT_EQ(mechanism.code, 0) << mechanism.err;
+  const fs::path study = temp_path("mechanism-study.toml");
+  write(study, config.out + "\n" + mechanism.out);
+  const auto a = run("--json prbm");
+  const auto b = run("--json --study " + study.string() + " prbm");
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(ja["contact_forces"][i].get<double>(), jb["contact_forces"][i].get<double>(), 1e-6);
+  for (int i = 0; i < 10; ++i) EXPECT_NEAR(ja["sensor_readings"][i].get<double>(), jb["sensor_readings"][i].get<double>(), 1e-6);
+  // names are checked: an unknown body is named with the bodies that exist
+  std::string text = config.out + "\n" + mechanism.out;
+  text.replace(text.find("body_b = \"left proximal\""), std::string("body_b = \"left proximal\"").size(), "body_b = \"left thumb\"");
+  write(study, text);
+  const auto bad = run("--study " + study.string() + " prbm");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_NE(bad.err.find("mechanism.hinges[0].body_b: \"left thumb\" is not valid; the bodies are ground, slider, left proximal"),
+            std::string::npos)
+      << bad.err;
+}
