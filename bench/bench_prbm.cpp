@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <random>
 
 using namespace flexgrip;
 
@@ -36,6 +37,27 @@ int main() {
   const int reps = 100;
   for (int i = 0; i < reps; ++i) (void)reduction::solve_equilibrium(m, x, u, &e);
   fmt::print("warm equilibrium: {:.3f} ms\n", 1e3 * (now() - t0) / reps);
+  {
+    // new objects and inputs, each solved from the gripper's default start (no warm start)
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> normal(0.0, 1e-3);
+    std::uniform_real_distribution<double> fa(12.0, 30.0);
+    int iterations = 0, converged = 0;
+    const int n = 200;
+    t0 = now();
+    for (int k = 0; k < n; ++k) {
+      blm::ParamVector xs = x;
+      for (int i = 0; i < 12; ++i) xs(i) += normal(rng);
+      blm::InputVector us = u;
+      us(2) = fa(rng);
+      const auto es = reduction::solve_equilibrium(m, xs, us);
+      iterations += es.iterations;
+      converged += es.converged;
+    }
+    fmt::print("equilibrium of a new object (x ~ N(x̄, 1 mm²), f_a ~ U(12, 30) N) from the default start: {:.3f} ms, "
+               "{:.1f} Newton iterations on average, {}/{} converged\n",
+               1e3 * (now() - t0) / n, static_cast<double>(iterations) / n, converged, n);
+  }
   t0 = now();
   const auto b = reduction::linearise(m, x, u, e);
   fmt::print("linearise: {:.3f} ms\n", 1e3 * (now() - t0));

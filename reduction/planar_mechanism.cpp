@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace flexgrip::reduction {
@@ -353,8 +354,13 @@ bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, c
   const double tol = o.tolerance * load_scale(u);
   Eigen::VectorXd v = variables(m, q, x, u);
   double energy = energy_only(m, v);
+  // Newton with the tangent kept while the residual falls by 5x or more per step (the gradient
+  // alone costs a sixth of a Hessian); a slower step or a failed line search refreshes it
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  bool have_tangent = false, refresh = true;
+  double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < o.max_iterations; ++it) {
-    const Assembly a = assemble(m, v, true);
+    const Assembly a = assemble(m, v, refresh);
     const Eigen::VectorXd g = a.g.head(nq);
     residual = g.norm();
     if (!std::isfinite(residual)) return false;
@@ -362,16 +368,27 @@ bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, c
       q = v.head(nq);
       return true;
     }
-    ++iterations;
-    Eigen::MatrixXd H = a.H.topLeftCorner(nq, nq);
-    Eigen::LLT<Eigen::MatrixXd> llt(H);
-    double shift = 0.0;
-    const double mean = H.diagonal().cwiseAbs().mean();
-    while (llt.info() != Eigen::Success) {
-      shift = shift == 0.0 ? 1e-10 * mean : 10.0 * shift;
-      if (shift > mean) return false;
-      llt.compute(H + shift * Eigen::MatrixXd::Identity(nq, nq));
+    if (!refresh && residual > 0.2 * last) {  // the kept tangent has stopped paying: refresh now
+      refresh = true;
+      --it;
+      continue;
     }
+    last = residual;
+    ++iterations;
+    if (refresh) {
+      const Eigen::MatrixXd H = a.H.topLeftCorner(nq, nq);
+      llt.compute(H);
+      double shift = 0.0;
+      const double mean = H.diagonal().cwiseAbs().mean();
+      while (llt.info() != Eigen::Success) {
+        shift = shift == 0.0 ? 1e-10 * mean : 10.0 * shift;
+        if (shift > mean) return false;
+        llt.compute(H + shift * Eigen::MatrixXd::Identity(nq, nq));
+      }
+      have_tangent = true;
+    }
+    const bool fresh = refresh;
+    refresh = false;
     const Eigen::VectorXd dq = llt.solve(-g);
     const double slope = g.dot(dq);
     double alpha = 1.0;
@@ -387,8 +404,14 @@ bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, c
         break;
       }
     }
-    if (!accepted) return false;
+    if (!accepted) {
+      if (fresh) return false;
+      refresh = true;  // the kept tangent gave no descent: retry with a fresh one
+      continue;
+    }
+    if (alpha < 1.0) refresh = true;
   }
+  (void)have_tangent;
   const Assembly a = assemble(m, v, false);
   residual = a.g.head(nq).norm();
   q = v.head(nq);
@@ -536,7 +559,7 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
   Equilibrium e;
   const int nq = m.unknowns();
   const bool warm = start != nullptr && start->q.size() == nq && start->converged;
-  Eigen::VectorXd q = warm ? start->q : Eigen::VectorXd::Zero(nq);
+  Eigen::VectorXd q = warm ? start->q : m.initial_state.size() == nq ? m.initial_state : Eigen::VectorXd::Zero(nq);
   if (!x.allFinite() || !u.allFinite()) {
     e.message = "object parameters or inputs are not finite";
     e.q = q;

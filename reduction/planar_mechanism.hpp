@@ -106,6 +106,9 @@ struct Mechanism {
   /// the contact stiffness and slides at μN, regularised as μN·tanh(k s/(μN)): the forces are
   /// not a gradient, so the solve uses the residual with an LU-factorised Jacobian.
   double friction = 0.0;
+  /// Where a solve without a start state begins (e.g. the nominal grasp of a built-in gripper);
+  /// empty: the reference pose.
+  Eigen::VectorXd initial_state;
 
   /// Throws InputError (blm/input_error.hpp) naming the field: body indices out of range,
   /// unknown circles, non-positive stiffnesses or radii, a body that no element holds.

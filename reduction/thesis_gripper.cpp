@@ -187,6 +187,10 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
     m.hinges[i].neutral_offset = d;
   }
   m.sensors[0].offset = -e.q(1);
+  // later solves start from the nominal grasp instead of the prestressed reference pose
+  blm::InputVector u_bar(0.0, 0.0, 20.0);
+  const Equilibrium grasp = solve_equilibrium(m, x, u_bar);
+  if (grasp.converged) m.initial_state = grasp.q;
   return m;
 }
 
