@@ -273,3 +273,19 @@ TEST(Prbm, FrictionIsAnOptionThatDelaysThePalmRelease) {
   m.friction = -0.1;
   EXPECT_THROW(m.validate(), fb::InputError);
 }
+
+TEST(Prbm, ASolveThatCannotConvergeReportsHowFarItGot) {
+  fr::SolveOptions o;
+  o.max_iterations = 1;  // far too few for a 30 N step from the reference pose
+  o.max_load_steps = 3;
+  auto m = gripper();
+  m.initial_state.resize(0);
+  fb::InputVector u = u_bar();
+  u(2) = 30.0;
+  const auto e = fr::solve_equilibrium(m, x_bar(), u, nullptr, nullptr, nullptr, o);
+  EXPECT_FALSE(e.converged);
+  EXPECT_EQ(e.message.rfind("no equilibrium found: continuation reached ", 0), 0u) << e.message;
+  EXPECT_NE(e.message.find("after 3 steps"), std::string::npos) << e.message;
+  EXPECT_TRUE(e.contact_forces.allFinite());
+  EXPECT_TRUE(e.sensor_readings.allFinite());
+}
