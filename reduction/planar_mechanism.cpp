@@ -35,6 +35,19 @@ void put_body(int body, int* out) {
   for (int k = 0; k < 3; ++k) out[k] = d < 0 ? -1 : d + k;
 }
 
+/// A contact's variables: its body, the object, (x_o, y_o) and its circle's (x_i, y_i).
+Index<10> contact_variables(const Mechanism& m, const Contact& c) {
+  const int nq = m.unknowns();
+  Index<10> idx;
+  put_body(c.body, &idx[0]);
+  put_body(m.object, &idx[3]);
+  idx[6] = nq;
+  idx[7] = nq + 1;
+  idx[8] = nq + 2 + 2 * c.circle;
+  idx[9] = nq + 3 + 2 * c.circle;
+  return idx;
+}
+
 /// Calls visit(functor, indices) for every energy element.
 template <class Visit>
 void for_each_energy(const Mechanism& m, Visit&& visit) {
@@ -55,13 +68,7 @@ void for_each_energy(const Mechanism& m, Visit&& visit) {
           idx);
   }
   for (const auto& c : m.contacts) {
-    Index<10> idx;
-    put_body(c.body, &idx[0]);
-    put_body(m.object, &idx[3]);
-    idx[6] = nq + 0;
-    idx[7] = nq + 1;
-    idx[8] = nq + 2 + 2 * c.circle;
-    idx[9] = nq + 3 + 2 * c.circle;
+    const Index<10> idx = contact_variables(m, c);
     visit(ContactEnergy{&c, m.bodies[static_cast<std::size_t>(c.body)].origin}, idx);
   }
   {
@@ -174,20 +181,13 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
   const int nc = static_cast<int>(m.contacts.size());
   const int ns = static_cast<int>(m.sensors.size());
   const auto n = v.size();
-  const int nq = m.unknowns();
   Outputs o;
   o.value = Eigen::VectorXd::Zero(nc + ns);
   o.grad = Eigen::MatrixXd::Zero(nc + ns, n);
   if (hessian) o.H.assign(static_cast<std::size_t>(nc), Eigen::MatrixXd::Zero(n, n));
   for (int k = 0; k < nc; ++k) {
     const Contact& c = m.contacts[static_cast<std::size_t>(k)];
-    Index<10> idx;
-    put_body(c.body, &idx[0]);
-    put_body(m.object, &idx[3]);
-    idx[6] = nq;
-    idx[7] = nq + 1;
-    idx[8] = nq + 2 + 2 * c.circle;
-    idx[9] = nq + 3 + 2 * c.circle;
+    const Index<10> idx = contact_variables(m, c);
     const ContactEnergy e{&c, m.bodies[static_cast<std::size_t>(c.body)].origin};
     output<10>([&](const auto& w) { return e.force(w); }, v, idx, k, hessian, o);
   }
@@ -266,13 +266,7 @@ void add_friction(const Mechanism& m, const Eigen::VectorXd& v, Eigen::VectorXd&
   Eigen::VectorXd v0 = v;
   v0.head(nq).setZero();  // the reference pose, where friction starts to stick
   for (const Contact& c : m.contacts) {
-    Index<10> idx;
-    put_body(c.body, &idx[0]);
-    put_body(m.object, &idx[3]);
-    idx[6] = nq;
-    idx[7] = nq + 1;
-    idx[8] = nq + 2 + 2 * c.circle;
-    idx[9] = nq + 3 + 2 * c.circle;
+    const Index<10> idx = contact_variables(m, c);
     const ContactEnergy e{&c, m.bodies[static_cast<std::size_t>(c.body)].origin};
     const Eigen::Matrix<double, 10, 1> x = gather(v, idx);
     double d = 0.0, s = 0.0;
