@@ -1,7 +1,11 @@
 # viz: images and plots from plain data. Links no other flexgrip module.
 add_library(flexgrip_viz
   colormap.cpp
-  png_image.cpp)
+  png_image.cpp
+  renderer.cpp
+  plot.cpp)
 add_library(flexgrip::viz ALIAS flexgrip_viz)
 target_include_directories(flexgrip_viz PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flexgrip_viz PRIVATE PNG::PNG flexgrip::warnings)
+target_link_libraries(flexgrip_viz
+  PUBLIC Eigen3::Eigen
+  PRIVATE PNG::PNG PkgConfig::OSMESA PkgConfig::PLPLOT fmt::fmt flexgrip::warnings)

@@ -1,0 +1,170 @@
+// Off-screen renders (OSMesa, no display): size, content, colour-map ends, motion, a golden image.
+#include "viz/plot.hpp"
+#include "viz/renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+namespace fv = flexgrip::viz;
+
+namespace {
+
+/// An n×n grid on the square [0, 1]² at height z, facing +z, with field = x.
+fv::SurfaceMesh square(int n, float shift = 0.0f) {
+  fv::SurfaceMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const float x = static_cast<float>(i) / static_cast<float>(n), y = static_cast<float>(j) / static_cast<float>(n);
+      m.positions.push_back({x + shift, y, 0.0f});
+      m.field.push_back(x);
+    }
+  auto id = [n](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      m.edges.push_back({id(i, j), id(i + 1, j)});
+    }
+  return m;
+}
+
+int distance(const std::uint8_t* p, const fv::Rgb& c) {
+  int d = 0;
+  for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(static_cast<int>(p[k]) - static_cast<int>(c[static_cast<std::size_t>(k)])));
+  return d;
+}
+
+fv::RenderOptions flat_view(int w, int h) {
+  fv::RenderOptions o;
+  o.width = w;
+  o.height = h;
+  o.camera = fv::CameraPreset::axis;
+  o.lighting = false;
+  o.edges = false;
+  return o;
+}
+
+}  // namespace
+
+TEST(Renderer, ImageHasTheAskedSizeAndIsNotUniform) {
+  fv::RenderOptions o;
+  o.width = 400;
+  o.height = 300;
+  const auto img = fv::render_surface(square(8), o);
+  ASSERT_EQ(img.width, 400);
+  ASSERT_EQ(img.height, 300);
+  ASSERT_EQ(img.rgb.size(), 400u * 300u * 3u);
+  int distinct = 0;
+  for (std::size_t i = 3; i < img.rgb.size(); i += 3)
+    if (img.rgb[i] != img.rgb[0] || img.rgb[i + 1] != img.rgb[1] || img.rgb[i + 2] != img.rgb[2]) ++distinct;
+  EXPECT_GT(distinct, 400 * 300 / 10);
+}
+
+TEST(Renderer, TheLowAndHighEndsOfTheFieldShowTheColourMapsEnds) {
+  // unlit, seen end on: the square fills the part area; field = x runs left to right
+  auto o = flat_view(320, 240);
+  o.colour_bar = false;
+  const auto img = fv::render_surface(square(16), o);
+  // the square spans the middle 86 % of the height: sample its left and right edges at mid-height
+  int left = -1, right = -1;
+  for (int x = 0; x < img.width; ++x) {
+    const auto* p = img.pixel(x, img.height / 2);
+    const bool white = p[0] > 250 && p[1] > 250 && p[2] > 250;
+    if (!white && left < 0) left = x;
+    if (!white) right = x;
+  }
+  ASSERT_GT(right - left, 100);
+  EXPECT_LE(distance(img.pixel(left + 2, img.height / 2), fv::map_colour(fv::Colormap::viridis, 0.0)), 12);
+  EXPECT_LE(distance(img.pixel(right - 2, img.height / 2), fv::map_colour(fv::Colormap::viridis, 1.0)), 12);
+  // and another map changes them
+  o.colormap = fv::Colormap::grey;
+  const auto grey = fv::render_surface(square(16), o);
+  EXPECT_LE(distance(grey.pixel(right - 2, img.height / 2), fv::map_colour(fv::Colormap::grey, 1.0)), 12);
+}
+
+TEST(Renderer, DeformedAndUndeformedDifferWhereThePartMoves) {
+  auto o = flat_view(320, 240);
+  o.colour_bar = false;
+  const auto still = square(8), moved = square(8, 0.3f);
+  // both framed together: render each with the other as the ghost so the framing is the same
+  const auto a = fv::render_surface(still, o, &moved);
+  const auto b = fv::render_surface(moved, o, &still);
+  // the left strip only the undeformed square covers differs; the overlap in the middle does not change shape
+  long changed = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) changed += std::abs(static_cast<int>(a.rgb[i]) - static_cast<int>(b.rgb[i])) > 40;
+  EXPECT_GT(changed, 3000);
+  const auto* l_a = a.pixel(a.width / 8 + 5, a.height / 2);
+  const auto* l_b = b.pixel(a.width / 8 + 5, a.height / 2);
+  EXPECT_GT(std::abs(static_cast<int>(l_a[1]) - static_cast<int>(l_b[1])) + std::abs(static_cast<int>(l_a[2]) - static_cast<int>(l_b[2])), 40);
+}
+
+TEST(Renderer, ColourBarRangeFollowsTheFieldOrTheOptions) {
+  const auto m = square(4);
+  fv::RenderOptions o;
+  auto r = fv::field_range(m, o);
+  EXPECT_DOUBLE_EQ(r[0], 0.0);
+  EXPECT_DOUBLE_EQ(r[1], 1.0);
+  o.field_min = -2.0;
+  o.field_max = 5.0;
+  r = fv::field_range(m, o);
+  EXPECT_DOUBLE_EQ(r[0], -2.0);
+  EXPECT_DOUBLE_EQ(r[1], 5.0);
+  o.width = 8;
+  EXPECT_THROW((void)fv::render_surface(m, o), std::invalid_argument);
+  auto bad = m;
+  bad.field.pop_back();
+  EXPECT_THROW((void)fv::render_surface(bad, fv::RenderOptions{}), std::invalid_argument);
+}
+
+TEST(Renderer, MatchesTheGoldenImage) {
+  // a small lit, isometric render with edges and colour bar; FLEXGRIP_UPDATE_GOLDEN=1 rewrites it
+  fv::RenderOptions o;
+  o.width = 96;
+  o.height = 72;
+  o.title = "";
+  const auto img = fv::render_surface(square(6), o);
+  const std::string golden = std::string(FLEXGRIP_TEST_DATA) + "/golden_square.png";
+  if (std::getenv("FLEXGRIP_UPDATE_GOLDEN")) fv::write_png(golden, img);
+  const auto ref = fv::read_png(golden);
+  ASSERT_EQ(ref.width, img.width);
+  ASSERT_EQ(ref.height, img.height);
+  int off = 0;
+  for (std::size_t i = 0; i < img.rgb.size(); ++i) off += std::abs(static_cast<int>(img.rgb[i]) - static_cast<int>(ref.rgb[i])) > 24;
+  EXPECT_LE(off, static_cast<int>(img.rgb.size() / 100)) << "channels differing by more than 24 levels";
+}
+
+TEST(Plot, AxisRangesFollowTheDataAndFilesAreWritten) {
+  fv::Plot p;
+  p.title = "test";
+  p.x_label = "angle [deg]";
+  p.y_label = "moment [N*mm]";
+  p.series.push_back({"a", {-20, 0, 20}, {-5, 0, 7}, false, false});
+  p.series.push_back({"b", {-10, 10}, {2, 3}, true, false});
+  const auto xr = fv::axis_range(p, false), yr = fv::axis_range(p, true);
+  EXPECT_NEAR(xr[0], -22.0, 1e-12);
+  EXPECT_NEAR(xr[1], 22.0, 1e-12);
+  EXPECT_NEAR(yr[0], -5.6, 1e-12);
+  EXPECT_NEAR(yr[1], 7.6, 1e-12);
+  p.log_x = true;
+  EXPECT_THROW((void)fv::draw_plot(p), std::invalid_argument);
+  p.log_x = false;
+  p.width = 640;
+  p.height = 480;
+  const auto img = fv::draw_plot(p);
+  ASSERT_EQ(img.width, 640);
+  ASSERT_EQ(img.height, 480);
+  long ink = 0;
+  for (std::size_t i = 0; i < img.rgb.size(); i += 3) ink += img.rgb[i] < 128;
+  EXPECT_GT(ink, 2000);  // axes, ticks, labels and lines were drawn
+  const auto dir = std::filesystem::temp_directory_path() / "flexgrip-plot-test";
+  std::filesystem::create_directories(dir);
+  fv::write_plot(p, (dir / "p.png").string());
+  fv::write_plot(p, (dir / "p.svg").string());
+  EXPECT_EQ(fv::read_png((dir / "p.png").string()).width, 640);
+  EXPECT_GT(std::filesystem::file_size(dir / "p.svg"), 2000u);
+  p.series[0].y.pop_back();
+  EXPECT_THROW((void)fv::draw_plot(p), std::invalid_argument);
+}

@@ -1,0 +1,314 @@
+#include "viz/renderer.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/osmesa.h>
+#include <plplot.h>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+namespace flexgrip::viz {
+
+namespace {
+
+const char* vertex_shader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in float value;
+uniform mat4 transform;
+uniform mat3 rotation;  // the view rotation alone: normals must not see the projection's scaling
+out vec3 n;
+out float t;
+void main() {
+  gl_Position = transform * vec4(position, 1.0);
+  n = normalize(rotation * normal);
+  t = value;
+}
+)";
+
+const char* fragment_shader = R"(#version 330 core
+in vec3 n;
+in float t;
+uniform sampler2D colours;
+uniform int mode;       // 0: colour map, 1: flat colour, 2: unlit flat colour (lines)
+uniform int lit;
+uniform vec4 flat_colour;
+out vec4 colour;
+void main() {
+  vec3 base = mode == 0 ? texture(colours, vec2(clamp(t, 0.0, 1.0), 0.5)).rgb : flat_colour.rgb;
+  vec3 nn = normalize(n);
+  if (!gl_FrontFacing) nn = -nn;
+  vec3 light = normalize(vec3(-0.35, 0.45, 1.0));
+  float diffuse = max(dot(nn, light), 0.0);
+  float specular = pow(max(dot(reflect(-light, nn), vec3(0.0, 0.0, 1.0)), 0.0), 40.0);
+  float shade = (mode == 2 || lit == 0) ? 1.0 : 0.38 + 0.62 * diffuse;
+  colour = vec4(base * shade + (mode == 0 && lit == 1 ? 0.12 * specular : 0.0), flat_colour.a);
+}
+)";
+
+GLuint compile(GLenum kind, const char* source) {
+  const GLuint s = glCreateShader(kind);
+  glShaderSource(s, 1, &source, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("render: shader: ") + log);
+  }
+  return s;
+}
+
+/// Triangles as separate vertices with flat normals: (position, normal, value) per vertex.
+std::vector<float> triangle_soup(const SurfaceMesh& m, const std::array<double, 2>& range) {
+  std::vector<float> out;
+  out.reserve(m.triangles.size() * 21);
+  const double span = range[1] > range[0] ? range[1] - range[0] : 1.0;
+  for (const auto& t : m.triangles) {
+    Eigen::Vector3f p[3];
+    for (int k = 0; k < 3; ++k) p[k] = Eigen::Vector3f(m.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])].data());
+    Eigen::Vector3f n = (p[1] - p[0]).cross(p[2] - p[0]);
+    if (n.norm() > 0) n.normalize();
+    for (int k = 0; k < 3; ++k) {
+      const int v = t[static_cast<std::size_t>(k)];
+      const float value = m.field.empty() ? 0.5f : static_cast<float>((m.field[static_cast<std::size_t>(v)] - range[0]) / span);
+      out.insert(out.end(), {p[k].x(), p[k].y(), p[k].z(), n.x(), n.y(), n.z(), value});
+    }
+  }
+  return out;
+}
+
+Eigen::Matrix3f view_rotation(CameraPreset c) {
+  if (c == CameraPreset::axis) return Eigen::Matrix3f::Identity();
+  // look from (1, −1, 1) toward the origin, y of the part kept upward on screen
+  const Eigen::Vector3f eye = Eigen::Vector3f(1.0f, -1.0f, 1.0f).normalized();
+  Eigen::Vector3f up(0.0f, 1.0f, 0.0f);
+  const Eigen::Vector3f right = up.cross(eye).normalized();
+  up = eye.cross(right);
+  Eigen::Matrix3f r;
+  r.row(0) = right;
+  r.row(1) = up;
+  r.row(2) = eye;
+  return r;
+}
+
+std::mutex plplot_mutex;  // PLplot keeps global state
+
+void label_image(Image& image, const RenderOptions& o, const std::array<double, 2>& range, double bar_x0, double bar_x1, double bar_y0,
+                 double bar_y1) {
+  const std::lock_guard lock(plplot_mutex);
+  plsdev("mem");
+  plsmem(image.width, image.height, image.rgb.data());
+  plspause(0);
+  plinit();
+  pladv(0);
+  plvpor(0.0, 1.0, 0.0, 1.0);
+  plwind(0.0, 1.0, 0.0, 1.0);
+  plscol0(15, 20, 20, 20);
+  plcol0(15);
+  const double scale = image.height / 1200.0;
+  plschr(0.0, 1.6 * scale);
+  if (!o.title.empty()) plptex(0.04, 0.95, 1.0, 0.0, 0.0, o.title.c_str());
+  if (o.colour_bar) {
+    plschr(0.0, 1.3 * scale);
+    for (int k = 0; k <= 4; ++k) {
+      const double f = k / 4.0;
+      const double value = range[0] + f * (range[1] - range[0]);
+      const double y = bar_y0 + f * (bar_y1 - bar_y0);
+      plptex(bar_x1 + 0.008, y - 0.008, 1.0, 0.0, 0.0, fmt::format("{:.4g}", value).c_str());
+      pljoin(bar_x1, y, bar_x1 + 0.005, y);
+    }
+    const std::string label = o.field_unit.empty() ? o.field_label : o.field_label + " [" + o.field_unit + "]";
+    plptex(0.5 * (bar_x0 + bar_x1), bar_y1 + 0.04, 1.0, 0.0, 0.5, label.c_str());
+  }
+  plend();
+}
+
+}  // namespace
+
+std::array<double, 2> field_range(const SurfaceMesh& mesh, const RenderOptions& o) {
+  double lo = o.field_min, hi = o.field_max;
+  if (!mesh.field.empty()) {
+    const auto [mn, mx] = std::minmax_element(mesh.field.begin(), mesh.field.end());
+    if (std::isnan(lo)) lo = *mn;
+    if (std::isnan(hi)) hi = *mx;
+  }
+  if (std::isnan(lo)) lo = 0.0;
+  if (std::isnan(hi)) hi = 1.0;
+  if (!(hi > lo)) hi = lo + (lo == 0.0 ? 1.0 : std::abs(lo) * 1e-6);
+  return {lo, hi};
+}
+
+Image render_surface(const SurfaceMesh& mesh, const RenderOptions& o, const SurfaceMesh* ghost) {
+  if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
+    throw std::invalid_argument(fmt::format("render: image {}x{} is not valid; expected 16..8192 pixels each way", o.width, o.height));
+  if (!mesh.field.empty() && mesh.field.size() != mesh.positions.size())
+    throw std::invalid_argument("render: the field has " + std::to_string(mesh.field.size()) + " values for " +
+                                std::to_string(mesh.positions.size()) + " vertices");
+  for (const SurfaceMesh* m : {&mesh, ghost})
+    if (m)
+      for (const auto& t : m->triangles)
+        for (int v : t)
+          if (v < 0 || v >= static_cast<int>(m->positions.size())) throw std::invalid_argument("render: a triangle refers to a missing vertex");
+  const int ss = std::clamp(o.supersampling, 1, 4);
+  const int W = o.width * ss, H = o.height * ss;
+
+  // framing: orthographic, the part fitted into the left 80 % of the image (the colour bar right)
+  const Eigen::Matrix3f R = view_rotation(o.camera);
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
+  for (const SurfaceMesh* m : {&mesh, ghost})
+    if (m)
+      for (const auto& p : m->positions) {
+        const Eigen::Vector3f q = R * Eigen::Vector3f(p.data());
+        lo = lo.cwiseMin(q);
+        hi = hi.cwiseMax(q);
+      }
+  if (mesh.positions.empty()) lo = hi = Eigen::Vector3f::Zero();
+  const Eigen::Vector3f centre = 0.5f * (lo + hi), size = (hi - lo).cwiseMax(1e-9f);
+  const float area_w = o.colour_bar ? 0.78f : 0.94f, area_h = 0.86f;
+  const float aspect = static_cast<float>(W) / static_cast<float>(H);
+  const float scale = std::min(2.0f * area_w / size.x(), 2.0f * area_h * aspect / size.y());  // NDC x per length
+  Eigen::Matrix4f T = Eigen::Matrix4f::Identity();
+  T.topLeftCorner<3, 3>() = R;
+  T.block<3, 1>(0, 3) = -R * centre;
+  Eigen::Matrix4f P = Eigen::Matrix4f::Identity();
+  P(0, 0) = scale;
+  P(1, 1) = scale / aspect;
+  P(2, 2) = -1.0f / std::max(size.z(), 1e-9f);
+  P(0, 3) = o.colour_bar ? area_w - 1.0f + 0.02f : 0.0f;  // centre of the part's area in NDC x
+  const Eigen::Matrix4f transform = P * T;
+
+  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(W) * H * 4);
+  const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const OSMesaContext ctx = OSMesaCreateContextAttribs(attributes, nullptr);
+  if (!ctx) throw std::runtime_error("render: OSMesa could not create an OpenGL 3.3 core context");
+  const std::unique_ptr<std::remove_pointer_t<OSMesaContext>, void (*)(OSMesaContext)> guard(ctx, OSMesaDestroyContext);
+  if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H)) throw std::runtime_error("render: OSMesaMakeCurrent failed");
+
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, compile(GL_VERTEX_SHADER, vertex_shader));
+  glAttachShader(program, compile(GL_FRAGMENT_SHADER, fragment_shader));
+  glLinkProgram(program);
+  glUseProgram(program);
+  glUniformMatrix4fv(glGetUniformLocation(program, "transform"), 1, GL_FALSE, transform.data());
+  glUniform1i(glGetUniformLocation(program, "lit"), o.lighting ? 1 : 0);
+  glUniformMatrix3fv(glGetUniformLocation(program, "rotation"), 1, GL_FALSE, R.data());
+
+  // the colour map as a 256×1 texture: the fragment colour is the map's, not an interpolation
+  std::vector<std::uint8_t> lut(256 * 3);
+  for (int i = 0; i < 256; ++i) {
+    const Rgb c = map_colour(o.colormap, i / 255.0);
+    std::copy(c.begin(), c.end(), lut.begin() + 3 * i);
+  }
+  GLuint texture = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, 256, 1, 0, GL_RGB, GL_UNSIGNED_BYTE, lut.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+
+  GLuint vao = 0, vbo[3] = {0, 0, 0};
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glGenBuffers(3, vbo);
+  auto upload = [&](GLuint b, const std::vector<float>& data) {
+    glBindBuffer(GL_ARRAY_BUFFER, b);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 7 * sizeof(float), nullptr);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 7 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 7 * sizeof(float), reinterpret_cast<void*>(6 * sizeof(float)));
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    glEnableVertexAttribArray(2);
+  };
+  const auto range = field_range(mesh, o);
+  const GLint mode = glGetUniformLocation(program, "mode"), flat = glGetUniformLocation(program, "flat_colour");
+
+  glViewport(0, 0, W, H);
+  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+
+  const std::vector<float> surface = triangle_soup(mesh, range);
+  upload(vbo[0], surface);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 1.0f);
+  glUniform1i(mode, mesh.field.empty() ? 1 : 0);
+  glUniform4f(flat, 0.72f, 0.72f, 0.74f, 1.0f);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(surface.size() / 7));
+  glDisable(GL_POLYGON_OFFSET_FILL);
+
+  if (o.edges && !mesh.edges.empty()) {
+    std::vector<float> lines;
+    lines.reserve(mesh.edges.size() * 14);
+    for (const auto& e : mesh.edges)
+      for (int v : e) {
+        const auto& p = mesh.positions[static_cast<std::size_t>(v)];
+        lines.insert(lines.end(), {p[0], p[1], p[2], 0.0f, 0.0f, 1.0f, 0.0f});
+      }
+    upload(vbo[1], lines);
+    glUniform1i(mode, 2);
+    glUniform4f(flat, 0.12f, 0.12f, 0.12f, 1.0f);
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(lines.size() / 7));
+  }
+  if (ghost) {
+    const std::vector<float> g = triangle_soup(*ghost, range);
+    upload(vbo[2], g);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glUniform1i(mode, 1);
+    glUniform4f(flat, 0.55f, 0.55f, 0.58f, 0.28f);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.size() / 7));
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+  glFinish();
+
+  // average ss×ss blocks (OSMesa rows run bottom to top)
+  Image image(o.width, o.height);
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      int sum[3] = {0, 0, 0};
+      for (int j = 0; j < ss; ++j)
+        for (int i = 0; i < ss; ++i) {
+          const std::uint8_t* p = &buffer[(static_cast<std::size_t>(H - 1 - (y * ss + j)) * W + (x * ss + i)) * 4];
+          for (int c = 0; c < 3; ++c) sum[c] += p[c];
+        }
+      for (int c = 0; c < 3; ++c) image.pixel(x, y)[c] = static_cast<std::uint8_t>((sum[c] + ss * ss / 2) / (ss * ss));
+    }
+  glDeleteBuffers(3, vbo);
+  glDeleteVertexArrays(1, &vao);
+  glDeleteTextures(1, &texture);
+  glDeleteProgram(program);
+
+  // colour bar (drawn from the map itself) and labels
+  const double bx0 = 0.86, bx1 = 0.89, by0 = 0.15, by1 = 0.80;
+  if (o.colour_bar && !mesh.field.empty()) {
+    const int x0 = static_cast<int>(bx0 * o.width), x1 = static_cast<int>(bx1 * o.width);
+    const int y0 = static_cast<int>((1.0 - by1) * o.height), y1 = static_cast<int>((1.0 - by0) * o.height);
+    for (int y = y0; y < y1; ++y) {
+      const Rgb c = map_colour(o.colormap, static_cast<double>(y1 - 1 - y) / std::max(1, y1 - y0 - 1));
+      for (int x = x0; x < x1; ++x) std::copy(c.begin(), c.end(), image.pixel(x, y));
+    }
+  }
+  RenderOptions labels = o;
+  labels.colour_bar = o.colour_bar && !mesh.field.empty();
+  if (labels.colour_bar || !o.title.empty()) label_image(image, labels, range, bx0, bx1, by0, by1);
+  return image;
+}
+
+}  // namespace flexgrip::viz
