@@ -12,7 +12,8 @@ add_library(flexgrip_app
   output_dir.cpp
   commands.cpp
   fem_commands.cpp
-  prbm_commands.cpp)
+  prbm_commands.cpp
+  viz_commands.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}
@@ -20,7 +21,7 @@ target_include_directories(flexgrip_app
 target_link_libraries(flexgrip_app
   PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz
          nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt flexgrip::warnings)
+  PRIVATE tomlplusplus::tomlplusplus PkgConfig::PLPLOT fmt::fmt flexgrip::warnings)
 
 add_executable(flexgrip main.cpp)
 target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 flexgrip::warnings)

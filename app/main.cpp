@@ -2,6 +2,7 @@
 #include "app/commands.hpp"
 #include "app/fem_commands.hpp"
 #include "app/prbm_commands.hpp"
+#include "app/viz_commands.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -125,6 +126,28 @@ int main(int argc, char** argv) {
   blmcmd->add_option("--samples", ba.samples, "objects of the BLM-against-PRBM comparison (thesis Fig. 11)")->check(CLI::Range(1, 100000))->capture_default_str();
   blmcmd->add_option("--grasp-samples", ba.grasp_samples, "objects of the closed-loop grasp check")->check(CLI::Range(1, 100000))->capture_default_str();
 
+  RenderArgs ra;
+  auto* render = cli.add_subcommand("render", "off-screen figures: render hinge (3-D FEM, colour-mapped) or render gripper (the PRBM)");
+  render->add_option("what", ra.what, "hinge or gripper")->required();
+  render->add_option("--id", ra.id, "hinge id")->capture_default_str();
+  render->add_option("--angle", ra.angle, "hinge rotation, e.g. 15deg")->capture_default_str();
+  render->add_option("--field", ra.field, "von_mises, strain or displacement")->capture_default_str();
+  render->add_option("--fa", ra.fa, "gripper: actuator force")->capture_default_str();
+  render->add_option("--fe", ra.fe, "gripper: vertical pull-out force")->capture_default_str();
+  render->add_option("--out", ra.out, "PNG file to write")->required();
+  render->add_option("--width", ra.width, "pixels")->capture_default_str();
+  render->add_option("--height", ra.height, "pixels")->capture_default_str();
+  render->add_option("--camera", ra.camera, "isometric or axis")->capture_default_str();
+  render->add_option("--colormap", ra.colormap, "viridis, cividis or grey")->capture_default_str();
+  render->add_flag("--no-edges", ra.no_edges, "no element edges");
+  render->add_flag("--no-ghost", ra.no_ghost, "no undeformed shape");
+  PlotArgs pla;
+  auto* plot = cli.add_subcommand("plot", "plots: stiffness, moment, strain, blm, sensors, control (PNG, or SVG by extension)");
+  plot->add_option("what", pla.what, "stiffness | moment | strain | blm | sensors | control")->required();
+  plot->add_option("--out", pla.out, "file to write (.png or .svg)")->required();
+  plot->add_option("--width", pla.width, "pixels")->capture_default_str();
+  plot->add_option("--height", pla.height, "pixels")->capture_default_str();
+
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");
 
@@ -155,6 +178,8 @@ int main(int argc, char** argv) {
     if (leaf->parsed()) return code(run_leaf(ctx, la));
     if (verify->parsed()) return code(run_verify(ctx));
     if (prbm->parsed()) return code(run_prbm(ctx, pa));
+    if (render->parsed()) return code(run_render(ctx, ra));
+    if (plot->parsed()) return code(run_plot(ctx, pla));
     if (blmcmd->parsed()) return code(run_blm(ctx, ba));
     (void)run;
     return code(run_study(ctx));

@@ -103,7 +103,7 @@ Eigen::Matrix3f view_rotation(CameraPreset c) {
 
 std::mutex plplot_mutex;  // PLplot keeps global state
 
-void label_image(Image& image, const RenderOptions& o, const std::array<double, 2>& range, double bar_x0, double bar_x1, double bar_y0,
+void label_image(Image& image, const RenderOptions& o, const std::array<double, 2>& range, double bar_x1, double bar_y0,
                  double bar_y1) {
   const std::lock_guard lock(plplot_mutex);
   plsdev("mem");
@@ -115,11 +115,10 @@ void label_image(Image& image, const RenderOptions& o, const std::array<double, 
   plwind(0.0, 1.0, 0.0, 1.0);
   plscol0(15, 20, 20, 20);
   plcol0(15);
-  const double scale = image.height / 1200.0;
-  plschr(0.0, 1.6 * scale);
+  plschr(0.0, 0.9);  // PLplot's character height follows the page: a fixed share of the image
   if (!o.title.empty()) plptex(0.04, 0.95, 1.0, 0.0, 0.0, o.title.c_str());
   if (o.colour_bar) {
-    plschr(0.0, 1.3 * scale);
+    plschr(0.0, 0.75);
     for (int k = 0; k <= 4; ++k) {
       const double f = k / 4.0;
       const double value = range[0] + f * (range[1] - range[0]);
@@ -128,7 +127,7 @@ void label_image(Image& image, const RenderOptions& o, const std::array<double, 
       pljoin(bar_x1, y, bar_x1 + 0.005, y);
     }
     const std::string label = o.field_unit.empty() ? o.field_label : o.field_label + " [" + o.field_unit + "]";
-    plptex(0.5 * (bar_x0 + bar_x1), bar_y1 + 0.04, 1.0, 0.0, 0.5, label.c_str());
+    plptex(0.985, bar_y1 + 0.05, 1.0, 0.0, 1.0, label.c_str());  // right-aligned inside the image
   }
   plend();
 }
@@ -296,7 +295,7 @@ Image render_surface(const SurfaceMesh& mesh, const RenderOptions& o, const Surf
   glDeleteProgram(program);
 
   // colour bar (drawn from the map itself) and labels
-  const double bx0 = 0.86, bx1 = 0.89, by0 = 0.15, by1 = 0.80;
+  const double bx0 = 0.84, bx1 = 0.865, by0 = 0.15, by1 = 0.80;
   if (o.colour_bar && !mesh.field.empty()) {
     const int x0 = static_cast<int>(bx0 * o.width), x1 = static_cast<int>(bx1 * o.width);
     const int y0 = static_cast<int>((1.0 - by1) * o.height), y1 = static_cast<int>((1.0 - by0) * o.height);
@@ -307,7 +306,7 @@ Image render_surface(const SurfaceMesh& mesh, const RenderOptions& o, const Surf
   }
   RenderOptions labels = o;
   labels.colour_bar = o.colour_bar && !mesh.field.empty();
-  if (labels.colour_bar || !o.title.empty()) label_image(image, labels, range, bx0, bx1, by0, by1);
+  if (labels.colour_bar || !o.title.empty()) label_image(image, labels, range, bx1, by0, by1);
   return image;
 }
 

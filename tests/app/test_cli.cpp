@@ -381,3 +381,40 @@ TEST(Cli, AMechanismWrittenInTheStudyReproducesTheBuiltInGripper) {
             std::string::npos)
       << bad.err;
 }
+
+TEST(Cli, RenderAndPlotWriteImagesOfTheAskedSize) {
+  const fs::path dir = temp_path("figures");
+  fs::create_directories(dir);
+  auto r = run("render gripper --fa 30N --width 400 --height 300 --out " + (dir / "grip.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote"), std::string::npos);
+  ASSERT_TRUE(fs::exists(dir / "grip.png"));
+  // PNG header: width and height big-endian at bytes 16..23
+  std::ifstream png(dir / "grip.png", std::ios::binary);
+  std::array<unsigned char, 24> head{};
+  png.read(reinterpret_cast<char*>(head.data()), 24);
+  EXPECT_EQ((head[18] << 8) | head[19], 400);
+  EXPECT_EQ((head[22] << 8) | head[23], 300);
+  r = run("plot control --out " + (dir / "control.svg").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(fs::file_size(dir / "control.svg"), 2000u);
+  r = run("plot strain --width 640 --height 480 --out " + (dir / "strain.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // the y range follows the data: it reaches the 2 % allowable line
+  EXPECT_NE(r.out.find("y -0.1 … 2.1"), std::string::npos) << r.out;
+}
+
+TEST(Cli, RenderRejectsBadFiguresWithoutWritingThem) {
+  const fs::path dir = temp_path("bad-figures");
+  fs::create_directories(dir);
+  auto r = run("render hinge --field pressure --out " + (dir / "h.png").string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: --field: \"pressure\" is not valid; expected von_mises, strain or displacement\n");
+  r = run("plot sideways --out " + (dir / "p.png").string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: plot: \"sideways\" is not valid; expected stiffness, moment, strain, blm, sensors or control\n");
+  r = run("render gripper --out /nonexistent-folder/g.png");
+  EXPECT_EQ(r.code, 6);
+  EXPECT_EQ(r.err, "flexgrip: error: /nonexistent-folder/g.png: the folder does not exist\n");
+  EXPECT_TRUE(fs::is_empty(dir));
+}

@@ -1,0 +1,443 @@
+#include "app/viz_commands.hpp"
+
+#include "app/prbm_commands.hpp"
+#include "app/units.hpp"
+#include "blm/control_law.hpp"
+#include "fem/element/tet10.hpp"
+#include "fem/hinge_analysis.hpp"
+#include "fem/material/neo_hookean.hpp"
+#include "fem/threads.hpp"
+#include "mesh/tfch_solid.hpp"
+#include "reduction/blm_validation.hpp"
+#include "viz/plot.hpp"
+#include "viz/renderer.hpp"
+
+#include <fmt/format.h>
+#include <plplot.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+namespace flexgrip::app {
+
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+void require_out(const std::string& out, const std::string& command) {
+  if (out.empty()) throw std::invalid_argument(command + ": --out: missing; expected the file to write (.png" +
+                                               (command == "plot" ? std::string(" or .svg)") : std::string(")")));
+}
+
+/// Writes to a temporary name in the same folder and renames: no half-written figure.
+template <class Write>
+void write_atomically(const std::string& path, Write&& write) {
+  const std::filesystem::path target(path);
+  if (!target.parent_path().empty() && !std::filesystem::is_directory(target.parent_path()))
+    throw IoError(path + ": the folder does not exist");
+  const std::filesystem::path tmp = target.parent_path() / (".tmp-" + target.filename().string());
+  try {
+    write(tmp.string());
+  } catch (const std::exception& e) {
+    std::filesystem::remove(tmp);
+    throw IoError(path + ": cannot write the figure: " + e.what());
+  }
+  std::filesystem::rename(tmp, target);
+}
+
+/// The boundary of a T10 mesh as linear triangles (each quadratic face split in four), with
+/// per-node values averaged from the elements, positions displaced by u and shown in mm.
+viz::SurfaceMesh boundary_surface(const mesh::TetMesh& m, const Eigen::VectorXd& u, const std::vector<double>& nodal, bool edges) {
+  static const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  auto edge_node = [](const std::array<int, 10>& e, int a, int b) {
+    for (int k = 0; k < 6; ++k) {
+      const auto& ed = fem::tet10::edges[static_cast<std::size_t>(k)];
+      if ((ed[0] == a && ed[1] == b) || (ed[0] == b && ed[1] == a)) return e[static_cast<std::size_t>(4 + k)];
+    }
+    return -1;
+  };
+  std::map<std::array<int, 3>, std::pair<int, int>> count;  // sorted corners → (element, face)
+  for (int el = 0; el < m.element_count(); ++el)
+    for (int f = 0; f < 4; ++f) {
+      std::array<int, 3> key{};
+      for (int k = 0; k < 3; ++k) key[static_cast<std::size_t>(k)] = m.elements[static_cast<std::size_t>(el)][static_cast<std::size_t>(faces[f][k])];
+      std::sort(key.begin(), key.end());
+      const auto it = count.find(key);
+      if (it == count.end())
+        count.emplace(key, std::make_pair(el, f));
+      else
+        count.erase(it);
+    }
+  viz::SurfaceMesh s;
+  s.positions.resize(static_cast<std::size_t>(m.node_count()));
+  for (int n = 0; n < m.node_count(); ++n)
+    for (int c = 0; c < 3; ++c)
+      s.positions[static_cast<std::size_t>(n)][static_cast<std::size_t>(c)] =
+          static_cast<float>(1e3 * (m.nodes(n, c) + (u.size() ? u(3 * n + c) : 0.0)));
+  s.field.assign(nodal.begin(), nodal.end());
+  for (const auto& [key, where] : count) {
+    const auto& e = m.elements[static_cast<std::size_t>(where.first)];
+    const int a = e[static_cast<std::size_t>(faces[where.second][0])], b = e[static_cast<std::size_t>(faces[where.second][1])],
+              c = e[static_cast<std::size_t>(faces[where.second][2])];
+    const int lf = faces[where.second][0], mf = faces[where.second][1], nf = faces[where.second][2];
+    const int ab = edge_node(e, lf, mf), bc = edge_node(e, mf, nf), ca = edge_node(e, nf, lf);
+    s.triangles.push_back({a, ab, ca});
+    s.triangles.push_back({ab, b, bc});
+    s.triangles.push_back({ca, bc, c});
+    s.triangles.push_back({ab, bc, ca});
+    if (edges) {
+      s.edges.push_back({a, ab});
+      s.edges.push_back({ab, b});
+      s.edges.push_back({b, bc});
+      s.edges.push_back({bc, c});
+      s.edges.push_back({c, ca});
+      s.edges.push_back({ca, a});
+    }
+  }
+  return s;
+}
+
+ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
+  const auto it = std::find_if(ctx.study.hinges.begin(), ctx.study.hinges.end(), [&](const auto& h) { return h.id == a.id; });
+  if (it == ctx.study.hinges.end()) throw std::invalid_argument("--id: " + std::to_string(a.id) + " is not valid; no such hinge in the study");
+  const double angle = parse_quantity(a.angle, Dimension::angle, "--angle");
+  if (!(std::abs(angle) > 0.0 && std::abs(angle) < 80 * deg))
+    throw std::invalid_argument(fmt::format("--angle: {:g} deg is not valid; expected 0 < |θ| < 80 deg", angle / deg));
+  if (a.field != "von_mises" && a.field != "strain" && a.field != "displacement")
+    throw std::invalid_argument("--field: \"" + a.field + "\" is not valid; expected von_mises, strain or displacement");
+  viz::RenderOptions o;
+  o.width = a.width;
+  o.height = a.height;
+  o.colormap = viz::parse_colormap(a.colormap, "--colormap");
+  if (a.camera != "isometric" && a.camera != "axis")
+    throw std::invalid_argument("--camera: \"" + a.camera + "\" is not valid; expected isometric or axis");
+  o.camera = a.camera == "axis" ? viz::CameraPreset::axis : viz::CameraPreset::isometric;
+  o.edges = !a.no_edges;
+
+  fem::HingeAnalysisOptions ho;
+  ho.max_angle = std::abs(angle);
+  ho.angle_intervals = std::max(1, static_cast<int>(std::ceil(std::abs(angle) / (4 * deg))));
+  ho.support_angles = {};
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio));
+  const fem::BlasThreads blas(1);
+  const auto r = fem::analyse_hinge<3>(*it, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, ho);
+  if (r.status != fem::SolveStatus::converged) {
+    ctx.err << "flexgrip: error: render: " << r.message << "\n";
+    return ExitCode::no_convergence;
+  }
+  const auto m = mesh::mesh_tfch_solid(*it, ho.mesh_3d);
+  // nodal values: element values averaged at the nodes, or |u|
+  std::vector<double> nodal(static_cast<std::size_t>(m.node_count()), 0.0), weight(nodal.size(), 0.0);
+  if (a.field == "displacement") {
+    for (int n = 0; n < m.node_count(); ++n) nodal[static_cast<std::size_t>(n)] = 1e3 * r.displacement_at_max.segment<3>(3 * n).norm();
+  } else {
+    for (int e = 0; e < m.element_count(); ++e) {
+      const auto& st = r.states_at_max[static_cast<std::size_t>(e)];
+      const double v = a.field == "von_mises" ? st.von_mises / 1e6 : 100.0 * st.max_principal_strain;
+      for (int n : m.elements[static_cast<std::size_t>(e)]) {
+        nodal[static_cast<std::size_t>(n)] += v;
+        weight[static_cast<std::size_t>(n)] += 1.0;
+      }
+    }
+    for (std::size_t n = 0; n < nodal.size(); ++n) nodal[n] /= std::max(1.0, weight[n]);
+  }
+  o.field_label = a.field == "von_mises" ? "von Mises stress" : a.field == "strain" ? "max principal strain" : "displacement";
+  o.field_unit = a.field == "von_mises" ? "MPa" : a.field == "strain" ? "%" : "mm";
+  o.title = fmt::format("Hinge {} rotated {:g} deg (3-D T10, {} elements, block free)", a.id, angle / deg, m.element_count());
+  Eigen::VectorXd u = r.displacement_at_max;
+  if (angle < 0) u = -u;  // the sweep runs to +|θ|; a negative angle mirrors its sense (display only)
+  const auto deformed = boundary_surface(m, u, nodal, o.edges);
+  const auto undeformed = boundary_surface(m, Eigen::VectorXd(), std::vector<double>(nodal.size(), 0.0), false);
+  const viz::Image image = viz::render_surface(deformed, o, a.no_ghost ? nullptr : &undeformed);
+  write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
+  ctx.out << fmt::format("wrote {} ({}x{}): hinge {} at {:g} deg, {} range {:.4g} … {:.4g} {}\n", a.out, image.width, image.height, a.id,
+                         angle / deg, o.field_label, *std::min_element(nodal.begin(), nodal.end()),
+                         *std::max_element(nodal.begin(), nodal.end()), o.field_unit);
+  return ExitCode::ok;
+}
+
+std::vector<fem::HingeResponse> hinge_curves(const Context& ctx) {
+  fem::HingeAnalysisOptions o;
+  o.support_angles = {};
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio));
+  return fem::analyse_hinges<2>(ctx.study.hinges, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o,
+                                fem::default_solve_threads());
+}
+
+viz::Plot hinge_plot(const Context& ctx, const std::string& what) {
+  viz::Plot p;
+  p.x_label = "hinge angle [deg]";
+  const auto curves = hinge_curves(ctx);
+  for (const auto& r : curves) {
+    viz::Series s;
+    s.label = "hinge " + std::to_string(r.id);
+    for (const auto& c : r.curve) {
+      s.x.push_back(c.angle / deg);
+      s.y.push_back(what == "moment" ? c.moment * 1e3 : what == "stiffness" ? c.tangent_stiffness : 100.0 * c.max_principal_strain);
+    }
+    p.series.push_back(s);
+  }
+  if (what == "moment") {
+    p.title = "Hinge moment over the stroke (2-D FEM, block free)";
+    p.y_label = "moment [N*mm]";
+  } else if (what == "stiffness") {
+    p.title = "Tangent stiffness over the stroke (2-D FEM, block free)";
+    p.y_label = "tangent stiffness [N*m/rad]";
+  } else {
+    p.title = "Peak strain over the stroke (2-D FEM)";
+    p.y_label = "max principal strain [%]";
+    viz::Series allow;
+    allow.label = fmt::format("allowable {:g} %", 2.0);
+    allow.x = {p.series.front().x.front(), p.series.front().x.back()};
+    allow.y = {2.0, 2.0};
+    allow.dashed = true;
+    p.series.push_back(allow);
+  }
+  return p;
+}
+
+viz::Plot blm_plot(const Context& ctx) {
+  const auto m = study_gripper(ctx.study);
+  const auto e = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
+  const auto b = reduction::linearise(m, ctx.study.x_bar, ctx.study.u_nominal, e);
+  const auto c = reduction::compare_blm_with_prbm(m, b, e);
+  std::vector<const reduction::ComparisonSample*> kept;
+  for (const auto& s : c.samples)
+    if (s.converged) kept.push_back(&s);
+  std::sort(kept.begin(), kept.end(), [](const auto* s1, const auto* s2) { return s1->linear(0) < s2->linear(0); });
+  viz::Plot p;
+  p.title = "Left proximal contact force: BLM against the PRBM (thesis Fig. 11)";
+  p.x_label = "sample (sorted by the linear model's f1)";
+  p.y_label = "contact force f1 [N]";
+  viz::Series prbm{"nonlinear PRBM", {}, {}, true, false}, lin{"linear", {}, {}, false, true}, bil{"bi-linear", {}, {}, false, false};
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const double x = static_cast<double>(k + 1);
+    prbm.x.push_back(x);
+    prbm.y.push_back(kept[k]->prbm(0));
+    lin.x.push_back(x);
+    lin.y.push_back(kept[k]->linear(0));
+    bil.x.push_back(x);
+    bil.y.push_back(kept[k]->bilinear(0));
+  }
+  p.series = {prbm, lin, bil};
+  return p;
+}
+
+viz::Plot control_plot(const Context& ctx) {
+  const std::vector<int> ids = ctx.study.best_sensors.empty() ? std::vector<int>{2, 8, 10} : ctx.study.best_sensors;
+  const auto sm = blm::make_sensor_model(ctx.model, ctx.study.sensors, ids);
+  const auto post = blm::estimate_parameters(ctx.study.prior(), sm, Eigen::VectorXd());
+  const blm::ControlProblem cp(ctx.model, ctx.model.x_bar, post.cov, blm::Direction::y, ctx.study.control_options());
+  const auto opt = cp.solve();
+  viz::Plot p;
+  std::string list;
+  for (int id : ids) list += (list.empty() ? "" : ",") + std::to_string(id);
+  p.title = fmt::format("Feasible region of the control law, sensors {} (thesis Fig. 6)", list);
+  p.x_label = "actuator force f_a [N]";
+  p.y_label = "pull-out force f_e,y [N]";
+  const auto opts = ctx.study.control_options();
+  const double f0 = std::max(opts.actuator_min, 5.0), f1 = std::min(opts.actuator_max, 60.0);
+  viz::Series envelope{"largest admissible f_e,y", {}, {}, false, false};
+  std::map<int, viz::Series> limits;
+  std::map<int, double> walls;  // constraints that do not depend on f_e: the f_a where they close
+  double last_margin[10];
+  for (int k = 0; k <= 200; ++k) {
+    const double fa = f0 + (f1 - f0) * k / 200.0;
+    for (int j = 0; j < 10; ++j) {
+      const double m0 = cp.margin(j, fa, 0.0);
+      if (std::abs(cp.margin(j, fa, 1.0) - m0) < 1e-12 && k > 0 && (m0 < 0.0) != (last_margin[j] < 0.0)) walls[j] = fa;
+      last_margin[j] = m0;
+    }
+    const double fe = cp.max_external_force(fa);
+    if (fe >= 0.0) {
+      envelope.x.push_back(fa);
+      envelope.y.push_back(fe);
+    }
+    for (int j = 0; j < 10; ++j) {
+      const double m0 = cp.margin(j, fa, 0.0), m1 = cp.margin(j, fa, 1.0);
+      if (!(m1 < m0)) continue;  // only constraints that cap f_e
+      const double fej = -m0 / (m1 - m0);
+      if (fej < 0.0 || fej > 20.0) continue;
+      auto& s = limits[j];
+      s.label = fmt::format("f{} {} bound", j / 2 + 1, j % 2 ? "upper" : "lower");
+      s.dashed = true;
+      s.x.push_back(fa);
+      s.y.push_back(fej);
+    }
+  }
+  if (envelope.x.empty()) throw std::invalid_argument("plot control: the control law is infeasible for sensors " + list + "; nothing to draw");
+  p.series.push_back(envelope);
+  for (auto& [j, s] : limits)
+    if (s.x.size() > 1) p.series.push_back(s);
+  const double top = *std::max_element(envelope.y.begin(), envelope.y.end());
+  for (const auto& [j, fa] : walls)
+    p.series.push_back({fmt::format("f{} {} bound (any f_e)", j / 2 + 1, j % 2 ? "upper" : "lower"), {fa, fa}, {0.0, 1.2 * top}, false, true});
+  p.series.push_back({fmt::format("optimum {:.2f} N at {:.1f} N", opt.external_force, opt.actuator_force), {opt.actuator_force}, {opt.external_force}, true, false});
+  return p;
+}
+
+viz::Plot sensors_plot(Context& ctx) {
+  auto opt = ctx.study.selection_options();
+  opt.monte_carlo.samples = 0;
+  const auto all = blm::evaluate_all_subsets(ctx.model, ctx.study.prior(), ctx.study.sensors, opt);
+  std::vector<const blm::SubsetEvaluation*> ranked;
+  for (const auto& e : all) ranked.push_back(&e);
+  std::sort(ranked.begin(), ranked.end(), [](const auto* a, const auto* b) { return a->rank < b->rank; });
+  viz::Plot p;
+  p.title = "Sensor subsets ranked by the largest pull-out force";
+  p.x_label = "rank";
+  p.y_label = "f_e,y at the optimum [N]";
+  viz::Series s{"feasible subsets", {}, {}, true, false};
+  for (const auto* e : ranked)
+    if (e->control_y.status == blm::ControlStatus::feasible) {
+      s.x.push_back(e->rank);
+      s.y.push_back(e->control_y.external_force);
+    }
+  if (s.x.empty()) throw std::invalid_argument("plot sensors: no subset is feasible; nothing to draw");
+  p.series.push_back(s);
+  return p;
+}
+
+/// The gripper in the plane: bodies as lines between their pins, hinges as circles, the object's
+/// circles, contact forces as arrows scaled by magnitude; unloaded pose dashed grey.
+viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& summary) {
+  const auto m = study_gripper(ctx.study);
+  blm::InputVector u = ctx.study.u_nominal;
+  u(2) = parse_quantity(a.fa, Dimension::force, "--fa");
+  u(1) = parse_quantity(a.fe, Dimension::force, "--fe");
+  if (!(u(2) >= 0.0 && u(2) <= 200.0)) throw std::invalid_argument(fmt::format("--fa: {:g} N is not valid; expected 0..200 N", u(2)));
+  const auto e = reduction::solve_equilibrium(m, ctx.study.x_bar, u, nullptr, &ctx.study.x_bar, &ctx.study.u_nominal);
+  if (!e.converged) throw std::runtime_error("render gripper: " + e.message);
+  // pins of each body: its hinges' points
+  std::vector<std::vector<Eigen::Vector2d>> pins(m.bodies.size());
+  for (const auto& h : m.hinges) {
+    pins[static_cast<std::size_t>(h.body_a)].push_back(h.point);
+    pins[static_cast<std::size_t>(h.body_b)].push_back(h.point);
+  }
+  for (const auto& c : m.contacts) pins[static_cast<std::size_t>(c.body)].push_back(c.point);
+  viz::Image image(a.width, a.height);
+  const int slack = 4;
+  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(a.width) * (a.height + 2 * slack) * 3, 255);
+  plsdev("mem");
+  plsmem(a.width, a.height, buffer.data() + static_cast<std::size_t>(a.width) * slack * 3);
+  plspause(0);
+  plinit();
+  pladv(0);
+  plschr(0.0, 0.9);
+  plvpor(0.10, 0.95, 0.09, 0.92);
+  const double aspect = static_cast<double>(a.width) / a.height * (0.87 / 0.84);
+  const double ymin = -150.0, ymax = 10.0, half = 0.5 * (ymax - ymin) * aspect;
+  plwind(-half, half, ymin, ymax);
+  plscol0(15, 0, 0, 0);
+  plscol0(1, 160, 160, 160);
+  plscol0(2, 0, 114, 178);
+  plscol0(3, 213, 94, 0);
+  plscol0(4, 0, 158, 115);
+  plcol0(15);
+  plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  pllab("x [mm]", "y [mm]", fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N (grey: unloaded pose)", u(2), u(1)).c_str());
+  auto draw_pose = [&](const Eigen::VectorXd& q, int colour, int style) {
+    plcol0(colour);
+    pllsty(style);
+    for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+      if (static_cast<int>(b) == m.object) continue;
+      const auto& ps = pins[b];
+      for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
+        const Eigen::Vector2d p0 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i]);
+        const Eigen::Vector2d p1 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i + 1]);
+        pljoin(p0.x(), p0.y(), p1.x(), p1.y());
+      }
+    }
+    pllsty(1);
+  };
+  // the unloaded pose: hinges at their neutral angles (solve with no object and no load)
+  {
+    reduction::Mechanism open = m;
+    for (auto& c : open.contacts) c.radius = 1e-9;
+    open.initial_state.resize(0);
+    const auto eo = reduction::solve_equilibrium(open, ctx.study.x_bar, blm::InputVector::Zero());
+    if (eo.converged) draw_pose(eo.q, 1, 2);
+  }
+  draw_pose(e.q, 2, 1);
+  // palm
+  plcol0(15);
+  pljoin(-30.0, 1e3 * m.contacts[4].point.y(), 30.0, 1e3 * m.contacts[4].point.y());
+  // hinges
+  plcol0(2);
+  for (const auto& h : m.hinges) {
+    const Eigen::Vector2d p = 1e3 * reduction::body_point(m, e.q, h.body_b, h.point);
+    plarc(p.x(), p.y(), 1.6, 1.6, 0.0, 360.0, 0.0, 0);
+  }
+  // object circles
+  plcol0(4);
+  const auto centres = reduction::circle_centres(m, ctx.study.x_bar, e.q);
+  for (int i = 0; i < 5; ++i) plarc(1e3 * centres(i, 0), 1e3 * centres(i, 1), 1e3 * m.contacts[static_cast<std::size_t>(i)].radius,
+                                    1e3 * m.contacts[static_cast<std::size_t>(i)].radius, 0.0, 360.0, 0.0, 0);
+  // contact forces: arrows from the contact point along the normal, 3 mm per N
+  plcol0(3);
+  plwidth(2.0);
+  summary.clear();
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const auto& c = m.contacts[i];
+    const double f = e.contact_forces(static_cast<Eigen::Index>(i));
+    summary += fmt::format("{}{:.2f}", i ? ", " : "", f);
+    if (f <= 0.0) continue;
+    const double phi = c.body == 0 ? 0.0 : e.q(3 * (c.body - 1) + 2);
+    const Eigen::Vector2d n(std::cos(phi) * c.normal.x() - std::sin(phi) * c.normal.y(), std::sin(phi) * c.normal.x() + std::cos(phi) * c.normal.y());
+    const Eigen::Vector2d centre(1e3 * centres(c.circle, 0), 1e3 * centres(c.circle, 1));
+    const Eigen::Vector2d q = centre - 1e3 * c.radius * n;  // the arrow ends at the contact point
+    const Eigen::Vector2d p = q - 3.0 * f * n;
+    pljoin(p.x(), p.y(), q.x(), q.y());
+    const Eigen::Vector2d side(-n.y(), n.x());
+    const Eigen::Vector2d h1 = q - 2.5 * n + 1.2 * side, h2 = q - 2.5 * n - 1.2 * side;
+    pljoin(q.x(), q.y(), h1.x(), h1.y());
+    pljoin(q.x(), q.y(), h2.x(), h2.y());
+    plptex(p.x() - 1.0 * n.x(), p.y() - 4.0 * n.y() - 2.0, 1.0, 0.0, 0.5, fmt::format("{:.2f} N", f).c_str());
+  }
+  plend();
+  std::copy_n(buffer.begin() + static_cast<std::ptrdiff_t>(a.width) * slack * 3, image.rgb.size(), image.rgb.begin());
+  return image;
+}
+
+}  // namespace
+
+ExitCode run_render(Context& ctx, const RenderArgs& a) {
+  require_out(a.out, "render");
+  if (a.width < 64 || a.width > 8192 || a.height < 64 || a.height > 8192)
+    throw std::invalid_argument(fmt::format("--width/--height: {}x{} is not valid; expected 64..8192 pixels each way", a.width, a.height));
+  if (a.what == "hinge") return render_hinge(ctx, a);
+  if (a.what == "gripper") {
+    std::string forces;
+    const auto image = gripper_image(ctx, a, forces);
+    write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
+    ctx.out << fmt::format("wrote {} ({}x{}): contact forces {} N\n", a.out, image.width, image.height, forces);
+    return ExitCode::ok;
+  }
+  throw std::invalid_argument("render: \"" + a.what + "\" is not valid; expected hinge or gripper");
+}
+
+ExitCode run_plot(Context& ctx, const PlotArgs& a) {
+  require_out(a.out, "plot");
+  viz::Plot p;
+  if (a.what == "stiffness" || a.what == "moment" || a.what == "strain")
+    p = hinge_plot(ctx, a.what);
+  else if (a.what == "blm")
+    p = blm_plot(ctx);
+  else if (a.what == "control")
+    p = control_plot(ctx);
+  else if (a.what == "sensors")
+    p = sensors_plot(ctx);
+  else
+    throw std::invalid_argument("plot: \"" + a.what + "\" is not valid; expected stiffness, moment, strain, blm, sensors or control");
+  p.width = a.width;
+  p.height = a.height;
+  write_atomically(a.out, [&](const std::string& path) { viz::write_plot(p, path); });
+  const auto xr = viz::axis_range(p, false), yr = viz::axis_range(p, true);
+  ctx.out << fmt::format("wrote {}: {}; x {:.4g} … {:.4g}, y {:.4g} … {:.4g}\n", a.out, p.title, xr[0], xr[1], yr[0], yr[1]);
+  return ExitCode::ok;
+}
+
+}  // namespace flexgrip::app
