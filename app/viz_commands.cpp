@@ -319,12 +319,7 @@ viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& s
   }
   for (const auto& c : m.contacts) pins[static_cast<std::size_t>(c.body)].push_back(c.point);
   viz::Image image(a.width, a.height);
-  const int slack = 4;
-  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(a.width) * (a.height + 2 * slack) * 3, 255);
-  plsdev("mem");
-  plsmem(a.width, a.height, buffer.data() + static_cast<std::size_t>(a.width) * slack * 3);
-  plspause(0);
-  plinit();
+  viz::plplot_draw(image, [&] {
   pladv(0);
   plschr(0.0, 0.9);
   plvpor(0.10, 0.95, 0.09, 0.92);
@@ -397,8 +392,7 @@ viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& s
     pljoin(q.x(), q.y(), h2.x(), h2.y());
     plptex(p.x() - 1.0 * n.x(), p.y() - 4.0 * n.y() - 2.0, 1.0, 0.0, 0.5, fmt::format("{:.2f} N", f).c_str());
   }
-  plend();
-  std::copy_n(buffer.begin() + static_cast<std::ptrdiff_t>(a.width) * slack * 3, image.rgb.size(), image.rgb.begin());
+  });
   return image;
 }
 

@@ -101,23 +101,29 @@ std::vector<double> axis_range(const Plot& p, bool y) {
   return {lo - margin, hi + margin};
 }
 
-Image draw_plot(const Plot& p) {
-  check(p);
+void plplot_draw(Image& image, const std::function<void()>& draw) {
   // PLplot's memory device writes a pixel row past the buffer at the page's top edge: give it
-  // slack rows and crop them off
+  // slack rows and copy the image in and out
   const int slack = 4;
-  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(p.width) * (p.height + 2 * slack) * 3, 255);
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3;
+  std::vector<std::uint8_t> buffer(row * static_cast<std::size_t>(image.height + 2 * slack), 255);
+  std::copy(image.rgb.begin(), image.rgb.end(), buffer.begin() + static_cast<std::ptrdiff_t>(row * slack));
   {
     const std::lock_guard lock(plplot_mutex);
     plsdev("mem");
-    plsmem(p.width, p.height, buffer.data() + static_cast<std::size_t>(p.width) * slack * 3);
+    plsmem(image.width, image.height, buffer.data() + row * slack);
     plspause(0);
     plinit();
-    draw(p);
+    draw();
     plend();
   }
+  std::copy_n(buffer.begin() + static_cast<std::ptrdiff_t>(row * slack), image.rgb.size(), image.rgb.begin());
+}
+
+Image draw_plot(const Plot& p) {
+  check(p);
   Image image(p.width, p.height);
-  std::copy_n(buffer.begin() + static_cast<std::ptrdiff_t>(p.width) * slack * 3, image.rgb.size(), image.rgb.begin());
+  plplot_draw(image, [&] { draw(p); });
   return image;
 }
 

@@ -4,6 +4,7 @@
 
 #include "viz/png_image.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct Plot {
   bool log_x = false;                   ///< logarithmic x axis (data must be > 0)
   int width = 1600, height = 1200;
 };
+
+/// Runs PLplot drawing calls on `image` through PLplot's memory device (serialised: PLplot keeps
+/// global state). `draw` calls plinit's successors freely (pladv, plvpor, ...); plinit/plend are
+/// done here.
+void plplot_draw(Image& image, const std::function<void()>& draw);
 
 /// [min, max] of the plotted x (or y) data with a 5 % margin (log axes: in decades).
 [[nodiscard]] std::vector<double> axis_range(const Plot& plot, bool y);

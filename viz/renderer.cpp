@@ -1,5 +1,7 @@
 #include "viz/renderer.hpp"
 
+#include "viz/plot.hpp"
+
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -101,15 +103,9 @@ Eigen::Matrix3f view_rotation(CameraPreset c) {
   return r;
 }
 
-std::mutex plplot_mutex;  // PLplot keeps global state
-
 void label_image(Image& image, const RenderOptions& o, const std::array<double, 2>& range, double bar_x1, double bar_y0,
                  double bar_y1) {
-  const std::lock_guard lock(plplot_mutex);
-  plsdev("mem");
-  plsmem(image.width, image.height, image.rgb.data());
-  plspause(0);
-  plinit();
+  plplot_draw(image, [&] {
   pladv(0);
   plvpor(0.0, 1.0, 0.0, 1.0);
   plwind(0.0, 1.0, 0.0, 1.0);
@@ -129,7 +125,7 @@ void label_image(Image& image, const RenderOptions& o, const std::array<double, 
     const std::string label = o.field_unit.empty() ? o.field_label : o.field_label + " [" + o.field_unit + "]";
     plptex(0.985, bar_y1 + 0.05, 1.0, 0.0, 1.0, label.c_str());  // right-aligned inside the image
   }
-  plend();
+  });
 }
 
 }  // namespace
