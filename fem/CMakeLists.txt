@@ -11,7 +11,8 @@ add_library(flexgrip_fem
   leaf_spring.cpp
   hinge_analysis.cpp
   kinsol_corrector.cpp
-  threads.cpp)
+  threads.cpp
+  material/prony.cpp)
 add_library(flexgrip::fem ALIAS flexgrip_fem)
 target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_fem

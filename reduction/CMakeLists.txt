@@ -5,9 +5,11 @@ add_library(flexgrip_reduction
   planar_mechanism.cpp
   thesis_gripper.cpp
   blm_validation.cpp
-  grasp_check.cpp)
+  grasp_check.cpp
+  viscoelastic_hinge.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction
   PUBLIC flexgrip::fem flexgrip::mesh flexgrip::blm
-  PRIVATE fmt::fmt flexgrip::warnings)
+  PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+          fmt::fmt flexgrip::warnings)

@@ -1,0 +1,135 @@
+#include "fem/material/prony.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flexgrip::fem {
+
+double PronySeries::long_term() const {
+  double s = 0.0;
+  for (double w : weights) s += w;
+  return 1.0 - s;
+}
+
+double PronySeries::relaxation(double t) const {
+  double g = long_term();
+  for (std::size_t i = 0; i < times.size(); ++i) g += weights[i] * std::exp(-t / times[i]);
+  return g;
+}
+
+void PronySeries::validate(const std::string& field) const {
+  if (times.size() != weights.size())
+    throw std::invalid_argument(fmt::format("{}: {} times and {} weights are not valid; give one weight per time", field, times.size(), weights.size()));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!(times[i] > 0.0) || !std::isfinite(times[i]))
+      throw std::invalid_argument(fmt::format("{}.times[{}]: {:g} s is not valid; relaxation times must be > 0 s", field, i, times[i]));
+    if (!(weights[i] >= 0.0) || !std::isfinite(weights[i]))
+      throw std::invalid_argument(fmt::format("{}.weights[{}]: {:g} is not valid; weights must be >= 0", field, i, weights[i]));
+    sum += weights[i];
+  }
+  if (!(sum < 1.0))
+    throw std::invalid_argument(fmt::format("{}.weights: they sum to {:g}, which is not valid; the sum must be below 1 (the long-term "
+                                            "stiffness 1 − Σ g_i must stay positive)",
+                                            field, sum));
+}
+
+PronySeries assumed_pa2200_series() { return {{1.0, 10.0, 100.0, 1e3, 1e4}, {0.05, 0.05, 0.06, 0.07, 0.09}}; }
+
+namespace {
+/// Lawson–Hanson non-negative least squares: min ‖Ax − b‖ subject to x ≥ 0.
+Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+  const Eigen::Index n = A.cols();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  std::vector<bool> passive(static_cast<std::size_t>(n), false);
+  const double tol = 1e-12 * A.norm() * b.norm();
+  for (int outer = 0; outer < 3 * n + 10; ++outer) {
+    const Eigen::VectorXd w = A.transpose() * (b - A * x);
+    Eigen::Index best = -1;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (!passive[static_cast<std::size_t>(j)] && w(j) > tol && (best < 0 || w(j) > w(best))) best = j;
+    if (best < 0) break;
+    passive[static_cast<std::size_t>(best)] = true;
+    for (int inner = 0; inner < 3 * n + 10; ++inner) {
+      std::vector<Eigen::Index> P;
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (passive[static_cast<std::size_t>(j)]) P.push_back(j);
+      Eigen::MatrixXd AP(A.rows(), static_cast<Eigen::Index>(P.size()));
+      for (std::size_t k = 0; k < P.size(); ++k) AP.col(static_cast<Eigen::Index>(k)) = A.col(P[k]);
+      const Eigen::VectorXd zP = AP.colPivHouseholderQr().solve(b);
+      Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+      for (std::size_t k = 0; k < P.size(); ++k) z(P[k]) = zP(static_cast<Eigen::Index>(k));
+      bool feasible = true;
+      for (Eigen::Index j : P) feasible = feasible && z(j) > 0.0;
+      if (feasible) {
+        x = z;
+        break;
+      }
+      double alpha = 1.0;
+      for (Eigen::Index j : P)
+        if (z(j) <= 0.0) alpha = std::min(alpha, x(j) / (x(j) - z(j)));
+      x += alpha * (z - x);
+      for (Eigen::Index j : P)
+        if (x(j) <= 1e-15) {
+          x(j) = 0.0;
+          passive[static_cast<std::size_t>(j)] = false;
+        }
+    }
+  }
+  return x;
+}
+}  // namespace
+
+PronyFit fit_relaxation(const std::vector<double>& t, const std::vector<double>& E, int per_decade) {
+  if (t.size() != E.size()) throw std::invalid_argument("relaxation data: times and values differ in length");
+  if (t.size() < 3) throw std::invalid_argument(fmt::format("relaxation data: {} points are not enough; expected at least 3", t.size()));
+  if (per_decade < 1 || per_decade > 4) throw std::invalid_argument(fmt::format("--per-decade: {} is not valid; expected 1..4", per_decade));
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (!(t[k] > 0.0) || !std::isfinite(t[k]))
+      throw std::invalid_argument(fmt::format("relaxation data row {}: time {:g} s is not valid; times must be > 0 s", k + 1, t[k]));
+    if (k > 0 && !(t[k] > t[k - 1]))
+      throw std::invalid_argument(fmt::format("relaxation data row {}: time {:g} s does not increase (previous {:g} s); times must increase", k + 1,
+                                              t[k], t[k - 1]));
+    if (!(E[k] > 0.0) || !std::isfinite(E[k]))
+      throw std::invalid_argument(fmt::format("relaxation data row {}: value {:g} is not valid; a relaxation modulus must be > 0", k + 1, E[k]));
+  }
+  // a relaxation curve does not rise: allow noise of 2 % of the span, no more
+  const double span = *std::max_element(E.begin(), E.end()) - *std::min_element(E.begin(), E.end());
+  double running_min = E.front();
+  for (std::size_t k = 1; k < E.size(); ++k) {
+    if (E[k] > running_min + 0.02 * span + 1e-12 * std::abs(running_min))
+      throw std::invalid_argument(fmt::format("relaxation data row {}: value {:g} rises above the earlier {:g}; a relaxation curve must not "
+                                              "increase (is this creep data?)",
+                                              k + 1, E[k], running_min));
+    running_min = std::min(running_min, E[k]);
+  }
+  const double d0 = std::floor(std::log10(t.front())), d1 = std::ceil(std::log10(t.back()));
+  std::vector<double> tau;
+  for (double d = d0; d <= d1 + 1e-9; d += 1.0 / per_decade) tau.push_back(std::pow(10.0, d));
+  const auto m = static_cast<Eigen::Index>(t.size()), n = static_cast<Eigen::Index>(tau.size()) + 1;
+  Eigen::MatrixXd A(m, n);
+  Eigen::VectorXd b(m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    A(k, 0) = 1.0;
+    for (Eigen::Index i = 1; i < n; ++i) A(k, i) = std::exp(-t[static_cast<std::size_t>(k)] / tau[static_cast<std::size_t>(i - 1)]);
+    b(k) = E[static_cast<std::size_t>(k)];
+  }
+  const Eigen::VectorXd c = nnls(A, b);
+  PronyFit f;
+  f.instantaneous = c.sum();
+  for (Eigen::Index i = 1; i < n; ++i)
+    if (c(i) > 1e-12 * f.instantaneous) {
+      f.series.times.push_back(tau[static_cast<std::size_t>(i - 1)]);
+      f.series.weights.push_back(c(i) / f.instantaneous);
+    }
+  const Eigen::VectorXd r = A * c - b;
+  f.rms_residual = std::sqrt(r.squaredNorm() / static_cast<double>(m));
+  f.max_residual = r.cwiseAbs().maxCoeff();
+  return f;
+}
+
+}  // namespace flexgrip::fem

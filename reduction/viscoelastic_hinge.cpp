@@ -1,0 +1,135 @@
+#include "reduction/viscoelastic_hinge.hpp"
+
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace flexgrip::reduction {
+
+namespace {
+
+/// y = (θ, m_1..m_n). Relaxation: θ is prescribed (θ − θ0 = 0); creep: K∞θ + Σm = M0.
+struct Problem {
+  double k_inf;
+  std::vector<double> k, tau;
+  bool creep;
+  double load;  // θ0 or M0
+};
+
+int residual(sunrealtype, N_Vector yy, N_Vector yp, N_Vector rr, void* data) {
+  const auto& p = *static_cast<const Problem*>(data);
+  const sunrealtype* y = N_VGetArrayPointer(yy);
+  const sunrealtype* d = N_VGetArrayPointer(yp);
+  sunrealtype* r = N_VGetArrayPointer(rr);
+  const std::size_t n = p.k.size();
+  if (p.creep) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < n; ++i) m += y[1 + i];
+    r[0] = p.k_inf * y[0] + m - p.load;
+  } else {
+    r[0] = y[0] - p.load;
+  }
+  for (std::size_t i = 0; i < n; ++i) r[1 + i] = d[1 + i] + y[1 + i] / p.tau[i] - p.k[i] * d[0];
+  return 0;
+}
+
+TimeCurve integrate(const Problem& p, const std::vector<double>& times, const TimeIntegration& o) {
+  for (std::size_t k = 0; k < times.size(); ++k)
+    if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1])))
+      throw std::invalid_argument("times: the output times must be > 0 s and increasing");
+  const auto n = static_cast<sunindextype>(p.k.size() + 1);
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("IDA: SUNContext_Create failed");
+  struct ContextGuard {
+    SUNContext c;
+    ~ContextGuard() { SUNContext_Free(&c); }
+  } context_guard{ctx};  // destroyed last: after the vectors, matrix, solver and integrator
+  N_Vector yy = N_VNew_Serial(n, ctx), yp = N_VNew_Serial(n, ctx);
+  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
+  SUNLinearSolver LS = SUNLinSol_Dense(yy, A, ctx);
+  void* mem = IDACreate(ctx);
+  struct Cleanup {
+    N_Vector a, b;
+    SUNMatrix m;
+    SUNLinearSolver l;
+    void** ida;
+    ~Cleanup() {
+      IDAFree(ida);
+      SUNLinSolFree(l);
+      SUNMatDestroy(m);
+      N_VDestroy(a);
+      N_VDestroy(b);
+    }
+  } cleanup{yy, yp, A, LS, &mem};
+  // consistent initial values at t = 0⁺: the glassy response, then the rates that keep F = 0
+  sunrealtype* y = N_VGetArrayPointer(yy);
+  sunrealtype* d = N_VGetArrayPointer(yp);
+  double k0 = p.k_inf;
+  for (double ki : p.k) k0 += ki;
+  const double theta0 = p.creep ? p.load / k0 : p.load;
+  y[0] = theta0;
+  double relax = 0.0;
+  for (std::size_t i = 0; i < p.k.size(); ++i) {
+    y[1 + i] = p.k[i] * theta0;
+    relax += y[1 + i] / p.tau[i];
+  }
+  d[0] = p.creep ? relax / k0 : 0.0;
+  for (std::size_t i = 0; i < p.k.size(); ++i) d[1 + i] = p.k[i] * d[0] - y[1 + i] / p.tau[i];
+  auto check = [](int flag, const char* what) {
+    if (flag < 0) throw std::runtime_error(std::string("IDA: ") + what + " failed (flag " + std::to_string(flag) + ")");
+  };
+  check(IDAInit(mem, residual, 0.0, yy, yp), "IDAInit");
+  check(IDASStolerances(mem, o.relative_tolerance, o.absolute_tolerance * std::max(1.0, std::abs(p.load))), "IDASStolerances");
+  check(IDASetUserData(mem, const_cast<Problem*>(&p)), "IDASetUserData");
+  check(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
+  check(IDASetMaxNumSteps(mem, 100000), "IDASetMaxNumSteps");
+  TimeCurve c;
+  for (double t : times) {
+    sunrealtype reached = 0.0;
+    check(IDASolve(mem, t, &reached, yy, yp, IDA_NORMAL), "IDASolve");
+    c.times.push_back(t);
+    if (p.creep) {
+      c.values.push_back(y[0]);
+    } else {
+      double m = p.k_inf * y[0];
+      for (std::size_t i = 0; i < p.k.size(); ++i) m += y[1 + i];
+      c.values.push_back(m);
+    }
+  }
+  IDAGetNumSteps(mem, &c.steps);
+  IDAGetNumResEvals(mem, &c.residual_evaluations);
+  return c;
+}
+
+Problem make(double k0, const fem::PronySeries& s, bool creep, double load) {
+  s.validate("creep.prony");
+  if (!(k0 > 0.0)) throw std::invalid_argument("hinge stiffness: must be > 0 N·m/rad");
+  Problem p{k0 * s.long_term(), {}, s.times, creep, load};
+  for (double g : s.weights) p.k.push_back(g * k0);
+  return p;
+}
+
+}  // namespace
+
+TimeCurve hinge_relaxation(double k0, const fem::PronySeries& s, double angle, const std::vector<double>& times, const TimeIntegration& o) {
+  return integrate(make(k0, s, false, angle), times, o);
+}
+
+TimeCurve hinge_creep(double k0, const fem::PronySeries& s, double moment, const std::vector<double>& times, const TimeIntegration& o) {
+  return integrate(make(k0, s, true, moment), times, o);
+}
+
+std::vector<double> log_times(double t0, double t1, int n) {
+  std::vector<double> t;
+  for (int k = 0; k < n; ++k) t.push_back(t0 * std::pow(t1 / t0, n > 1 ? static_cast<double>(k) / (n - 1) : 0.0));
+  return t;
+}
+
+}  // namespace flexgrip::reduction

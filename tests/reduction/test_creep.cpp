@@ -1,0 +1,89 @@
+// Prony series, their fit, and the viscoelastic hinge integrated with SUNDIALS IDA.
+#include "fem/material/prony.hpp"
+#include "reduction/viscoelastic_hinge.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace ff = flexgrip::fem;
+namespace fr = flexgrip::reduction;
+
+TEST(Creep, IdaRelaxationIsTheStiffnessTimesThePronyFunction) {
+  const auto s = ff::assumed_pa2200_series();
+  const double k0 = 0.13, angle = 0.2;
+  const auto times = fr::log_times(0.1, 1e5, 31);
+  const auto c = fr::hinge_relaxation(k0, s, angle, times);
+  ASSERT_EQ(c.values.size(), times.size());
+  for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(c.values[k] / (k0 * angle * s.relaxation(times[k])), 1.0, 1e-6) << times[k];
+  EXPECT_GT(c.steps, 10);
+}
+
+TEST(Creep, IdaCreepOfAStandardLinearSolidMatchesItsClosedForm) {
+  // one Prony term: θ(t) = M/K∞ − (M/K∞ − M/K0)·exp(−t/τ_c), τ_c = τ·K0/K∞
+  const ff::PronySeries s{{50.0}, {0.3}};
+  const double k0 = 0.1, M = 0.02, kinf = 0.07, tau_c = 50.0 / 0.7;
+  const auto times = fr::log_times(0.1, 1e4, 25);
+  const auto c = fr::hinge_creep(k0, s, M, times);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double exact = M / kinf - (M / kinf - M / k0) * std::exp(-times[k] / tau_c);
+    EXPECT_NEAR(c.values[k] / exact, 1.0, 1e-6) << times[k];
+  }
+}
+
+TEST(Creep, ManyTermCreepRunsFromTheGlassyToTheLongTermCompliance) {
+  const auto s = ff::assumed_pa2200_series();
+  const double k0 = 0.13, M = 0.01;
+  const auto c = fr::hinge_creep(k0, s, M, {1e-4, 1.0, 100.0, 1e4, 1e7});
+  EXPECT_NEAR(c.values.front(), M / k0, 1e-4 * M / k0);
+  EXPECT_NEAR(c.values.back(), M / (k0 * s.long_term()), 1e-6 * M / k0);
+  for (std::size_t k = 1; k < c.values.size(); ++k) EXPECT_GT(c.values[k], c.values[k - 1]);
+}
+
+TEST(Creep, FitRecoversAKnownSeriesFromNoisyData) {
+  const ff::PronySeries truth{{1.0, 10.0, 100.0, 1000.0}, {0.10, 0.05, 0.15, 0.08}};
+  const double E0 = 1.6e9;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.001 * E0);
+  std::vector<double> t = fr::log_times(0.1, 1e4, 60), E;
+  for (double ti : t) E.push_back(E0 * truth.relaxation(ti) + noise(rng));
+  const auto f = ff::fit_relaxation(t, E);
+  EXPECT_NEAR(f.series.long_term(), truth.long_term(), 0.01);
+  EXPECT_NEAR(f.instantaneous / E0, 1.0, 0.01);
+  // every decade's weight within 0.02, and the curve within 3× the noise
+  for (std::size_t i = 0; i < truth.times.size(); ++i) {
+    double w = 0.0;
+    for (std::size_t j = 0; j < f.series.times.size(); ++j)
+      if (std::abs(std::log10(f.series.times[j] / truth.times[i])) < 0.01) w = f.series.weights[j];
+    EXPECT_NEAR(w, truth.weights[i], 0.02) << "τ = " << truth.times[i];
+  }
+  EXPECT_LT(f.rms_residual, 1.5 * 0.001 * E0);
+}
+
+TEST(Creep, BadSeriesAndDataAreRejectedNamingTheEntry) {
+  ff::PronySeries s{{1.0, -10.0}, {0.1, 0.2}};
+  try {
+    s.validate("creep.prony");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "creep.prony.times[1]: -10 s is not valid; relaxation times must be > 0 s");
+  }
+  s = {{1.0, 10.0}, {0.1, -0.2}};
+  EXPECT_THROW(s.validate("creep.prony"), std::invalid_argument);
+  s = {{1.0, 10.0}, {0.6, 0.4}};
+  try {
+    s.validate("creep.prony");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("they sum to 1"), std::string::npos) << e.what();
+  }
+  try {
+    (void)ff::fit_relaxation({1.0, 2.0, 1.5, 4.0}, {10.0, 9.0, 8.0, 7.0});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "relaxation data row 3: time 1.5 s does not increase (previous 2 s); times must increase");
+  }
+  EXPECT_THROW((void)ff::fit_relaxation({1.0, 2.0, 3.0, 4.0}, {10.0, 9.0, 12.0, 7.0}), std::invalid_argument);  // rises: creep data?
+  EXPECT_THROW((void)fr::hinge_relaxation(0.1, ff::PronySeries{{1.0}, {1.2}}, 0.1, {1.0}), std::invalid_argument);
+}
