@@ -13,7 +13,8 @@ add_library(flexgrip_app
   commands.cpp
   fem_commands.cpp
   prbm_commands.cpp
-  viz_commands.cpp)
+  viz_commands.cpp
+  creep_commands.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}

@@ -3,6 +3,7 @@
 #include "app/fem_commands.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/viz_commands.hpp"
+#include "app/creep_commands.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -126,6 +127,11 @@ int main(int argc, char** argv) {
   blmcmd->add_option("--samples", ba.samples, "objects of the BLM-against-PRBM comparison (thesis Fig. 11)")->check(CLI::Range(1, 100000))->capture_default_str();
   blmcmd->add_option("--grasp-samples", ba.grasp_samples, "objects of the closed-loop grasp check")->check(CLI::Range(1, 100000))->capture_default_str();
 
+  CreepArgs cra;
+  auto* creep = cli.add_subcommand("creep", "hinge relaxation over time (table), or `creep fit --relaxation FILE.csv` for a Prony series");
+  creep->add_option("action", cra.action, "fit: fit a Prony series to relaxation data");
+  creep->add_option("--relaxation", cra.relaxation, "fit: CSV of time [s], relaxation modulus");
+  creep->add_option("--per-decade", cra.per_decade, "fit: relaxation times per decade (1..4)")->capture_default_str();
   RenderArgs ra;
   auto* render = cli.add_subcommand("render", "off-screen figures: render hinge (3-D FEM, colour-mapped) or render gripper (the PRBM)");
   render->add_option("what", ra.what, "hinge or gripper")->required();
@@ -134,6 +140,7 @@ int main(int argc, char** argv) {
   render->add_option("--field", ra.field, "von_mises, strain or displacement")->capture_default_str();
   render->add_option("--fa", ra.fa, "gripper: actuator force")->capture_default_str();
   render->add_option("--fe", ra.fe, "gripper: vertical pull-out force")->capture_default_str();
+  render->add_option("--x", ra.x, "gripper: object parameters, 12 values as for prbm (default x̄)");
   render->add_option("--out", ra.out, "PNG file to write")->required();
   render->add_option("--width", ra.width, "pixels")->capture_default_str();
   render->add_option("--height", ra.height, "pixels")->capture_default_str();
@@ -142,8 +149,8 @@ int main(int argc, char** argv) {
   render->add_flag("--no-edges", ra.no_edges, "no element edges");
   render->add_flag("--no-ghost", ra.no_ghost, "no undeformed shape");
   PlotArgs pla;
-  auto* plot = cli.add_subcommand("plot", "plots: stiffness, moment, strain, blm, sensors, control (PNG, or SVG by extension)");
-  plot->add_option("what", pla.what, "stiffness | moment | strain | blm | sensors | control")->required();
+  auto* plot = cli.add_subcommand("plot", "plots: stiffness, moment, strain, creep, blm, sensors, control (PNG, or SVG by extension)");
+  plot->add_option("what", pla.what, "stiffness | moment | strain | creep | blm | sensors | control")->required();
   plot->add_option("--out", pla.out, "file to write (.png or .svg)")->required();
   plot->add_option("--width", pla.width, "pixels")->capture_default_str();
   plot->add_option("--height", pla.height, "pixels")->capture_default_str();
@@ -179,6 +186,7 @@ int main(int argc, char** argv) {
     if (verify->parsed()) return code(run_verify(ctx));
     if (prbm->parsed()) return code(run_prbm(ctx, pa));
     if (render->parsed()) return code(run_render(ctx, ra));
+    if (creep->parsed()) return code(run_creep(ctx, cra));
     if (plot->parsed()) return code(run_plot(ctx, pla));
     if (blmcmd->parsed()) return code(run_blm(ctx, ba));
     (void)run;

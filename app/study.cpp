@@ -188,6 +188,20 @@ public:
     return out;
   }
 
+  /// A required array of finite numbers.
+  std::vector<double> numbers(std::string_view key) {
+    const toml::node& n = require(key, "an array of numbers");
+    const toml::array* a = n.as_array();
+    if (!a) fail(&n, key, describe(n) + " is not an array of numbers");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      if (!e.is_number() || !std::isfinite(*e.value<double>())) fail(&e, std::string(key) + "[" + std::to_string(i) + "]", describe(e) + " is not a finite number");
+      out.push_back(*e.value<double>());
+    }
+    return out;
+  }
+
   /// A plain array of `size` finite numbers (unit vectors, directions).
   Eigen::Vector2d direction(std::string_view key, const Eigen::Vector2d& fallback) {
     const toml::node* n = find(key);
@@ -348,7 +362,7 @@ Study parse_study(std::string_view text, const std::string& source) {
   Study s;
   s.source = source;
   Reader top(root, "", source,
-             {"study", "material", "hinges", "gripper", "mechanism", "object", "inputs", "sensors", "confidence",
+             {"study", "material", "hinges", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence",
               "selection", "monte_carlo"});
 
   {
@@ -410,6 +424,17 @@ Study parse_study(std::string_view text, const std::string& source) {
     if (!(g.friction >= 0.0 && g.friction <= 2.0))
       r.fail(r.find("friction"), "friction", describe(*r.find("friction")) + " is not valid; expected a Coulomb coefficient in [0, 2]");
 
+  }
+  if (top.raw().get("creep")) {
+    Reader r = top.table("creep", {"source", "times", "weights"});
+    s.prony_source = r.string("source", std::string("assumed"));
+    s.prony.times = r.quantity_array("times", Dimension::time, 0);
+    s.prony.weights = r.numbers("weights");
+    try {
+      s.prony.validate("creep");
+    } catch (const std::invalid_argument& e) {
+      r.fail(r.find("weights"), "weights", std::string(e.what()).substr(std::string(e.what()).find(':') + 2));
+    }
   }
   if (top.raw().get("mechanism")) s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support",
                                                                                        "bodies", "hinges", "guides", "contacts", "sensors"}));

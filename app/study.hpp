@@ -5,6 +5,7 @@
 #include "blm/confidence.hpp"
 #include "blm/control_law.hpp"
 #include "blm/sensor_selection.hpp"
+#include "fem/material/prony.hpp"
 #include "mesh/hinge_geometry.hpp"
 
 #include <cstdint>
@@ -87,6 +88,8 @@ struct Study {
   std::vector<double> link_lengths;  ///< m
   GripperSpec gripper;
   std::optional<MechanismSpec> mechanism;
+  fem::PronySeries prony = fem::assumed_pa2200_series();  ///< [creep]: the material's relaxation function
+  std::string prony_source = "assumed";                   ///< "assumed" or where the series came from
   blm::ParamVector x_bar;            ///< m
   blm::ParamVector sigma;            ///< m
   double force_bound = 15.35;        ///< N

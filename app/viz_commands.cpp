@@ -1,5 +1,6 @@
 #include "app/viz_commands.hpp"
 
+#include "app/creep_commands.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/units.hpp"
 #include "blm/control_law.hpp"
@@ -9,6 +10,7 @@
 #include "fem/threads.hpp"
 #include "mesh/tfch_solid.hpp"
 #include "reduction/blm_validation.hpp"
+#include "reduction/viscoelastic_hinge.hpp"
 #include "viz/plot.hpp"
 #include "viz/renderer.hpp"
 
@@ -199,6 +201,24 @@ viz::Plot hinge_plot(const Context& ctx, const std::string& what) {
   return p;
 }
 
+viz::Plot creep_plot(const Context& ctx) {
+  const auto rel = hinge_relaxations(ctx.study, reduction::log_times(0.1, 1e5, 61));
+  viz::Plot p;
+  p.title = ctx.study.prony_source == "assumed" ? "Hinge relaxation, held small angle (assumed PA2200 series)"
+                                                 : "Hinge relaxation, held small angle";
+  p.x_label = "time [s]";
+  p.y_label = "stiffness [N*m/rad]";
+  p.log_x = true;
+  for (const auto& h : rel) {
+    viz::Series s;
+    s.label = "hinge " + std::to_string(h.id);
+    s.x.assign(h.times.begin() + 1, h.times.end());  // t = 0 is off a log axis
+    s.y.assign(h.stiffness.begin() + 1, h.stiffness.end());
+    p.series.push_back(s);
+  }
+  return p;
+}
+
 viz::Plot blm_plot(const Context& ctx) {
   const auto m = study_gripper(ctx.study);
   const auto e = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
@@ -306,10 +326,16 @@ viz::Plot sensors_plot(Context& ctx) {
 viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& summary) {
   const auto m = study_gripper(ctx.study);
   blm::InputVector u = ctx.study.u_nominal;
+  blm::ParamVector x = ctx.study.x_bar;
+  if (!a.x.empty()) {
+    const auto v = parse_value_list(a.x, Dimension::length, blm::n_params, "--x");
+    for (int i = 0; i < blm::n_params; ++i) x(i) = v[static_cast<std::size_t>(i)];
+    reduction::check_object(m, x);
+  }
   u(2) = parse_quantity(a.fa, Dimension::force, "--fa");
   u(1) = parse_quantity(a.fe, Dimension::force, "--fe");
   if (!(u(2) >= 0.0 && u(2) <= 200.0)) throw std::invalid_argument(fmt::format("--fa: {:g} N is not valid; expected 0..200 N", u(2)));
-  const auto e = reduction::solve_equilibrium(m, ctx.study.x_bar, u, nullptr, &ctx.study.x_bar, &ctx.study.u_nominal);
+  const auto e = reduction::solve_equilibrium(m, x, u, nullptr, &ctx.study.x_bar, &ctx.study.u_nominal);
   if (!e.converged) throw std::runtime_error("render gripper: " + e.message);
   // pins of each body: its hinges' points
   std::vector<std::vector<Eigen::Vector2d>> pins(m.bodies.size());
@@ -368,7 +394,7 @@ viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& s
   }
   // object circles
   plcol0(4);
-  const auto centres = reduction::circle_centres(m, ctx.study.x_bar, e.q);
+  const auto centres = reduction::circle_centres(m, x, e.q);
   for (int i = 0; i < 5; ++i) plarc(1e3 * centres(i, 0), 1e3 * centres(i, 1), 1e3 * m.contacts[static_cast<std::size_t>(i)].radius,
                                     1e3 * m.contacts[static_cast<std::size_t>(i)].radius, 0.0, 360.0, 0.0, 0);
   // contact forces: arrows from the contact point along the normal, 3 mm per N
@@ -420,17 +446,22 @@ ExitCode run_plot(Context& ctx, const PlotArgs& a) {
     p = hinge_plot(ctx, a.what);
   else if (a.what == "blm")
     p = blm_plot(ctx);
+  else if (a.what == "creep")
+    p = creep_plot(ctx);
   else if (a.what == "control")
     p = control_plot(ctx);
   else if (a.what == "sensors")
     p = sensors_plot(ctx);
   else
-    throw std::invalid_argument("plot: \"" + a.what + "\" is not valid; expected stiffness, moment, strain, blm, sensors or control");
+    throw std::invalid_argument("plot: \"" + a.what + "\" is not valid; expected stiffness, moment, strain, creep, blm, sensors or control");
   p.width = a.width;
   p.height = a.height;
   write_atomically(a.out, [&](const std::string& path) { viz::write_plot(p, path); });
-  const auto xr = viz::axis_range(p, false), yr = viz::axis_range(p, true);
-  ctx.out << fmt::format("wrote {}: {}; x {:.4g} … {:.4g}, y {:.4g} … {:.4g}\n", a.out, p.title, xr[0], xr[1], yr[0], yr[1]);
+  auto xr = viz::axis_range(p, false);
+  const auto yr = viz::axis_range(p, true);
+  if (p.log_x) xr = {std::pow(10.0, xr[0]), std::pow(10.0, xr[1])};  // the axis runs in decades
+  ctx.out << fmt::format("wrote {}: {}; x {:.4g} … {:.4g}{}, y {:.4g} … {:.4g}\n", a.out, p.title, xr[0], xr[1], p.log_x ? " (log)" : "", yr[0],
+                         yr[1]);
   return ExitCode::ok;
 }
 

@@ -15,6 +15,7 @@ struct RenderArgs {
   std::string field = "von_mises";  ///< von_mises | strain | displacement
   std::string fa = "20N";         ///< gripper: actuator force
   std::string fe = "0N";          ///< gripper: vertical pull-out force
+  std::string x;                  ///< gripper: object parameters (prbm's --x format); empty = x̄
   std::string out;                ///< PNG file (required)
   int width = 1600, height = 1200;
   std::string camera = "isometric";  ///< isometric | axis

@@ -412,9 +412,54 @@ TEST(Cli, RenderRejectsBadFiguresWithoutWritingThem) {
   EXPECT_EQ(r.err, "flexgrip: error: --field: \"pressure\" is not valid; expected von_mises, strain or displacement\n");
   r = run("plot sideways --out " + (dir / "p.png").string());
   EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "flexgrip: error: plot: \"sideways\" is not valid; expected stiffness, moment, strain, blm, sensors or control\n");
+  EXPECT_EQ(r.err, "flexgrip: error: plot: \"sideways\" is not valid; expected stiffness, moment, strain, creep, blm, sensors or control\n");
   r = run("render gripper --out /nonexistent-folder/g.png");
   EXPECT_EQ(r.code, 6);
   EXPECT_EQ(r.err, "flexgrip: error: /nonexistent-folder/g.png: the folder does not exist\n");
   EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(Cli, CreepTableAndFitRoundTrip) {
+  auto r = run("--json creep");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["hinges"].size(), 7u);
+  const auto& h1 = j["hinges"][0];
+  EXPECT_EQ(h1["id"].get<int>(), 1);
+  ASSERT_EQ(h1["times"].size(), h1["stiffness"].size());
+  EXPECT_EQ(h1["times"][0].get<double>(), 0.0);
+  // K(t)/K(0) is the Prony function: 1 h of the assumed series
+  const double g1h = 0.68 + 0.05 * std::exp(-3600.0) + 0.05 * std::exp(-360.0) + 0.06 * std::exp(-36.0) + 0.07 * std::exp(-3.6) +
+                     0.09 * std::exp(-0.36);
+  EXPECT_NEAR(h1["stiffness"][3].get<double>() / h1["stiffness"][0].get<double>(), g1h, 1e-6);
+  // fit: data written from a known series comes back
+  const fs::path csv = temp_path("relax.csv");
+  std::string text = "time_s,modulus_Pa\n";
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.1 * std::pow(10.0, k / 8.0);
+    text += std::to_string(t) + "," + std::to_string(1.5e9 * (0.7 + 0.2 * std::exp(-t / 10.0) + 0.1 * std::exp(-t / 1000.0))) + "\n";
+  }
+  write(csv, text);
+  r = run("--json creep fit --relaxation " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto f = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(f["long_term"].get<double>(), 0.7, 1e-3);
+  EXPECT_NEAR(f["instantaneous"].get<double>(), 1.5e9, 1.5e6);
+  // and bad data names its row
+  write(csv, "0.1,10\n1,9\n0.5,8\n");
+  r = run("creep fit --relaxation " + csv.string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: relaxation data row 3: time 0.5 s does not increase (previous 1 s); times must increase\n");
+}
+
+TEST(Cli, APronySeriesThatDoesNotRelaxToAPositiveStiffnessIsRejected) {
+  std::string text = run("config").out;
+  const std::string weights = "weights = [0.05, 0.05, 0.06, 0.07, 0.09]";
+  ASSERT_NE(text.find(weights), std::string::npos);
+  text.replace(text.find(weights), weights.size(), "weights = [0.5, 0.5, 0.06, 0.07, 0.09]");
+  const fs::path study = temp_path("bad-creep.toml");
+  write(study, text);
+  const auto r = run("--study " + study.string() + " creep");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find(": creep.weights: they sum to 1.22, which is not valid; the sum must be below 1"), std::string::npos) << r.err;
 }
