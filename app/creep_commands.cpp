@@ -4,6 +4,10 @@
 #include "fem/hinge_analysis.hpp"
 #include "fem/material/neo_hookean.hpp"
 #include "fem/threads.hpp"
+#include "app/prbm_commands.hpp"
+#include "blm/control_law.hpp"
+#include "blm/sensor_selection.hpp"
+#include "reduction/gripper_hold.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
 
 #include <fmt/format.h>
@@ -123,12 +127,71 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
   return ExitCode::ok;
 }
 
+ExitCode creep_hold(Context& ctx, const CreepArgs& a) {
+  if (a.mode != "force" && a.mode != "position")
+    throw std::invalid_argument("--mode: \"" + a.mode + "\" is not valid; expected force (actuator force held) or position (slider held)");
+  const auto m = study_gripper(ctx.study);
+  const std::vector<double> times{10.0, 60.0, 3600.0, 1e5};
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto hold = reduction::hold_grasp(m, ctx.study.prony, ctx.study.x_bar, ctx.study.u_nominal,
+                                          a.mode == "force" ? reduction::HoldMode::force : reduction::HoldMode::position, times);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream md;
+  md << fmt::format("# The gripper holding the nominal object at {} (PRBM with quasi-linear viscoelastic hinges, SUNDIALS IDA)\n\n"
+                    "Prony series: {}. {} IDA steps, {} residuals, {} Jacobians, {:.3f} s.\n\n",
+                    a.mode == "force" ? fmt::format("constant actuator force {:g} N", ctx.study.u_nominal(2)) : "constant actuator position",
+                    ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : ctx.study.prony_source, hold.steps,
+                    hold.residual_evaluations, hold.jacobian_evaluations, seconds);
+  Table t({"time [s]", "f1 [N]", "f2 [N]", "f3 [N]", "f4 [N]", "f5 [N]", "actuator [N]", "slider [mm]", "palm sensor [N]"});
+  json states = json::array();
+  for (const auto& st : hold.states) {
+    t.add_row({fmt::format("{:g}", st.time), fmt::format("{:.3f}", st.contact_forces(0)), fmt::format("{:.3f}", st.contact_forces(1)),
+               fmt::format("{:.3f}", st.contact_forces(2)), fmt::format("{:.3f}", st.contact_forces(3)), fmt::format("{:.3f}", st.contact_forces(4)),
+               fmt::format("{:.3f}", st.actuator_force), fmt::format("{:.3f}", 1e3 * st.sensor_readings(0)),
+               fmt::format("{:.3f}", st.sensor_readings(9))});
+    states.push_back({{"time", st.time},
+                      {"contact_forces", std::vector<double>(st.contact_forces.data(), st.contact_forces.data() + 5)},
+                      {"sensor_readings", std::vector<double>(st.sensor_readings.data(), st.sensor_readings.data() + st.sensor_readings.size())},
+                      {"actuator_force", st.actuator_force}});
+  }
+  md << t.markdown() << "\n";
+  // the control law on the BLM of the relaxed gripper at t
+  const std::vector<int> ids = ctx.study.best_sensors.empty() ? std::vector<int>{2, 8, 10} : ctx.study.best_sensors;
+  Table c({"after", "g(t)", "f_e,y [N]", "at f_a [N]", "active constraints"});
+  json control = json::array();
+  for (double time : {0.0, 10.0, 60.0, 3600.0}) {
+    const double g = ctx.study.prony.relaxation(time);
+    const auto mt = reduction::relaxed(m, g);
+    const auto e = reduction::solve_equilibrium(mt, ctx.study.x_bar, ctx.study.u_nominal);
+    if (!e.converged) throw std::runtime_error("creep hold: the relaxed grasp at " + fmt::format("{:g}", time) + " s has no equilibrium: " + e.message);
+    const auto b = reduction::linearise(mt, ctx.study.x_bar, ctx.study.u_nominal, e, fmt::format("relaxed {:g} s", time));
+    const auto sm = blm::make_sensor_model(b, ctx.study.sensors, ids);
+    const auto post = blm::estimate_parameters(ctx.study.prior(), sm, Eigen::VectorXd());
+    const auto r = blm::solve_control(b, b.x_bar, post.cov, blm::Direction::y, ctx.study.control_options());
+    std::string active;
+    for (const auto& k : r.active) active += (active.empty() ? "" : ", ") + blm::to_string(k);
+    c.add_row({fmt::format("{:g} s", time), fmt::format("{:.3f}", g), r.status == blm::ControlStatus::feasible ? fmt::format("{:.3f}", r.external_force) : "infeasible",
+               fmt::format("{:.2f}", r.actuator_force), active});
+    control.push_back({{"time", time}, {"relaxation", g}, {"feasible", r.status == blm::ControlStatus::feasible}, {"external_force", r.external_force},
+                       {"actuator_force", r.actuator_force}});
+  }
+  md << "## The control law on the BLM of the gripper after a hold (hinges relaxed to g(t)·K)\n\n" << c.markdown();
+  const json doc = {{"mode", a.mode}, {"states", states}, {"control", control}, {"ida_steps", hold.steps}};
+  if (ctx.global.json)
+    ctx.out << doc.dump(2) << "\n";
+  else
+    ctx.out << md.str();
+  write_outputs(ctx, {{"hold.md", md.str()}, {"hold.json", doc.dump(2) + "\n"}});
+  return ExitCode::ok;
+}
+
 }  // namespace
 
 ExitCode run_creep(Context& ctx, const CreepArgs& a) {
   if (a.action.empty()) return creep_table(ctx);
+  if (a.action == "hold") return creep_hold(ctx, a);
   if (a.action == "fit") return creep_fit(ctx, a);
-  throw std::invalid_argument("creep: \"" + a.action + "\" is not valid; expected nothing (the hinge table) or fit");
+  throw std::invalid_argument("creep: \"" + a.action + "\" is not valid; expected nothing (the hinge table), fit or hold");
 }
 
 }  // namespace flexgrip::app

@@ -9,7 +9,8 @@
 namespace flexgrip::app {
 
 struct CreepArgs {
-  std::string action;      ///< "" (table) or "fit"
+  std::string action;      ///< "" (table), "fit" or "hold"
+  std::string mode = "force";  ///< hold: force (actuator force held) or position (slider held)
   std::string relaxation;  ///< fit: CSV of time [s], relaxation modulus [Pa] (or any unit)
   int per_decade = 1;      ///< fit: relaxation times per decade
 };

@@ -129,7 +129,8 @@ int main(int argc, char** argv) {
 
   CreepArgs cra;
   auto* creep = cli.add_subcommand("creep", "hinge relaxation over time (table), or `creep fit --relaxation FILE.csv` for a Prony series");
-  creep->add_option("action", cra.action, "fit: fit a Prony series to relaxation data");
+  creep->add_option("action", cra.action, "fit: a Prony series from relaxation data; hold: the gripper holding the object over time");
+  creep->add_option("--mode", cra.mode, "hold: force (actuator force held) or position (slider held)")->capture_default_str();
   creep->add_option("--relaxation", cra.relaxation, "fit: CSV of time [s], relaxation modulus");
   creep->add_option("--per-decade", cra.per_decade, "fit: relaxation times per decade (1..4)")->capture_default_str();
   RenderArgs ra;

@@ -6,7 +6,8 @@ add_library(flexgrip_reduction
   thesis_gripper.cpp
   blm_validation.cpp
   grasp_check.cpp
-  viscoelastic_hinge.cpp)
+  viscoelastic_hinge.cpp
+  gripper_hold.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction

@@ -115,6 +115,18 @@ struct HingeEnergy {
     return energy;
   }
 
+  /// The rotational spring's moment M_e = U'(t) + ΔK(N)·t (N·m): what a viscoelastic hinge relaxes.
+  template <class T>
+  T rotational_moment(const Eigen::Matrix<T, N, 1>& v) const {
+    V2<T> d, e;
+    T t;
+    kinematics(v, d, t, e);
+    const HingeModel& m = h->model;
+    T moment = t * (k<T>(m.k0) + t * (k<T>(m.m2) + t * k<T>(m.m3)));
+    if (load_dependence && m.dk_dn != 0.0) moment += stiffness_change<T>(m, support_times<T>(m, e)(1)) * t;
+    return moment;
+  }
+
   /// Force on body b at the hinge, world, N.
   template <class T>
   V2<T> force_on_b(const Eigen::Matrix<T, N, 1>& v) const {

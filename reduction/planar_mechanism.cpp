@@ -533,6 +533,42 @@ Eigen::Matrix<double, 5, 2> circle_centres(const Mechanism& m, const blm::ParamV
   return out;
 }
 
+void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                        Eigen::VectorXd& gradient, Eigen::MatrixXd* hessian) {
+  const int nq = m.unknowns();
+  const Assembly a = assemble(m, variables(m, q, x, u), hessian != nullptr);
+  gradient = a.g.head(nq);
+  if (hessian) *hessian = a.H.topLeftCorner(nq, nq);
+}
+
+double hinge_rotational_moment(const Mechanism& m, const Eigen::VectorXd& q, int index, Eigen::VectorXd* gradient) {
+  const Hinge& h = m.hinges[static_cast<std::size_t>(index)];
+  Index<6> idx;
+  put_body(h.body_a, &idx[0]);
+  put_body(h.body_b, &idx[3]);
+  const HingeEnergy e{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin, m.bodies[static_cast<std::size_t>(h.body_b)].origin,
+                      m.load_dependence};
+  const Eigen::Matrix<double, 6, 1> x = gather(q, idx);
+  using A1 = detail::Ad1<6>;
+  Eigen::Matrix<A1, 6, 1> w;
+  for (int i = 0; i < 6; ++i) w(i) = A1(x(i), Eigen::Matrix<double, 6, 1>::Unit(i));
+  const A1 r = e.rotational_moment(w);
+  if (gradient) {
+    *gradient = Eigen::VectorXd::Zero(q.size());
+    for (int i = 0; i < 6; ++i)
+      if (idx[static_cast<std::size_t>(i)] >= 0) (*gradient)(idx[static_cast<std::size_t>(i)]) += r.derivatives()(i);
+  }
+  return r.value();
+}
+
+Equilibrium evaluate_state(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u) {
+  Equilibrium e;
+  e.q = q;
+  e.converged = true;
+  fill_outputs(m, x, u, e);
+  return e;
+}
+
 void check_object(const Mechanism& m, const blm::ParamVector& x) {
   if (!x.allFinite()) throw blm::InputError("object.x", "a value that is not finite", "every object parameter must be a finite length");
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(m.unknowns());

@@ -143,6 +143,16 @@ struct Equilibrium {
                                             const Equilibrium* start = nullptr, const blm::ParamVector* start_x = nullptr,
                                             const blm::InputVector* start_u = nullptr, const SolveOptions& options = {});
 
+/// ∂Π/∂q (and, when H is given, ∂²Π/∂q²) of the total potential energy at state q.
+void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                        Eigen::VectorXd& gradient, Eigen::MatrixXd* hessian);
+
+/// Hinge `index`'s rotational moment M_e (N·m) at state q and its gradient over q.
+double hinge_rotational_moment(const Mechanism& m, const Eigen::VectorXd& q, int index, Eigen::VectorXd* gradient);
+
+/// Contact forces, sensor readings and contact states at state q (need not be an equilibrium).
+[[nodiscard]] Equilibrium evaluate_state(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u);
+
 /// Throws InputError ("object.x: ...") when an object with parameters x does not fit the open
 /// gripper: a circle reaching more than half its radius through a contact surface in the
 /// reference pose, or parameters that are not finite.

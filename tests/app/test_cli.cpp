@@ -463,3 +463,19 @@ TEST(Cli, APronySeriesThatDoesNotRelaxToAPositiveStiffnessIsRejected) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find(": creep.weights: they sum to 1.22, which is not valid; the sum must be below 1"), std::string::npos) << r.err;
 }
+
+TEST(Cli, CreepHoldReportsForcesOverTimeAndTheShrinkingControlMargin) {
+  const auto r = run("--json creep hold");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["states"].size(), 5u);
+  EXPECT_EQ(j["states"][0]["time"].get<double>(), 0.0);
+  EXPECT_EQ(j["states"][0]["contact_forces"].size(), 5u);
+  ASSERT_EQ(j["control"].size(), 4u);
+  // the relaxed hinges lower the largest admissible pull-out force step by step
+  for (std::size_t k = 1; k < 4; ++k)
+    EXPECT_LT(j["control"][k]["external_force"].get<double>(), j["control"][k - 1]["external_force"].get<double>());
+  const auto bad = run("creep hold --mode sideways");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_EQ(bad.err, "flexgrip: error: --mode: \"sideways\" is not valid; expected force (actuator force held) or position (slider held)\n");
+}

@@ -87,3 +87,49 @@ TEST(Creep, BadSeriesAndDataAreRejectedNamingTheEntry) {
   EXPECT_THROW((void)ff::fit_relaxation({1.0, 2.0, 3.0, 4.0}, {10.0, 9.0, 12.0, 7.0}), std::invalid_argument);  // rises: creep data?
   EXPECT_THROW((void)fr::hinge_relaxation(0.1, ff::PronySeries{{1.0}, {1.2}}, 0.1, {1.0}), std::invalid_argument);
 }
+
+#include "blm/thesis_dataset.hpp"
+#include "mesh/hinge_geometry.hpp"
+#include "reduction/gripper_hold.hpp"
+#include "reduction/thesis_gripper.hpp"
+
+namespace {
+const fr::Mechanism& gripper() {
+  static const fr::Mechanism m = fr::thesis_gripper(fr::fem_hinge_models(flexgrip::mesh::thesis_hinges(), 1.42e9, 0.4, 2));
+  return m;
+}
+}  // namespace
+
+TEST(GripperHold, StartsAsTheElasticGraspAndEndsAsTheRelaxedOne) {
+  // without the hinges' load dependence the quasi-linear split is exact at t = 0⁺
+  auto m = gripper();
+  m.load_dependence = false;
+  const auto d = flexgrip::blm::thesis_dataset();
+  const auto s = ff::assumed_pa2200_series();
+  const auto hold = fr::hold_grasp(m, s, d.x_bar, d.u_bar, fr::HoldMode::force, {10.0, 3600.0, 1e5, 1e8});
+  ASSERT_EQ(hold.states.size(), 5u);
+  const auto elastic = fr::solve_equilibrium(m, d.x_bar, d.u_bar);
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(hold.states[0].contact_forces(i), elastic.contact_forces(i), 1e-6) << i;
+  // t → ∞: the equilibrium of the gripper whose hinges have relaxed to g∞ (the arms are empty)
+  const auto relaxed = fr::solve_equilibrium(fr::relaxed(m, s.long_term()), d.x_bar, d.u_bar);
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(hold.states.back().contact_forces(i), relaxed.contact_forces(i), 1e-5) << i;
+  // the hinges' opening moments relax: the proximal contacts gain force over time
+  EXPECT_GT(hold.states[3].contact_forces(0), hold.states[0].contact_forces(0));
+  // with load dependence the arms relax the rotational moment only (its translational part, the
+  // axial load's effect on the stiffness, stays elastic): a documented approximation of a few %
+  const auto full = fr::hold_grasp(gripper(), s, d.x_bar, d.u_bar, fr::HoldMode::force, {10.0});
+  const auto e2 = fr::solve_equilibrium(gripper(), d.x_bar, d.u_bar);
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(full.states[0].contact_forces(i) / e2.contact_forces(i), 1.0, 0.05) << i;
+}
+
+TEST(GripperHold, AtHeldActuatorPositionTheActuatorForceRelaxesInstead) {
+  auto m = gripper();
+  m.load_dependence = false;
+  const auto d = flexgrip::blm::thesis_dataset();
+  const auto s = ff::assumed_pa2200_series();
+  const auto hold = fr::hold_grasp(m, s, d.x_bar, d.u_bar, fr::HoldMode::position, {10.0, 3600.0});
+  EXPECT_NEAR(hold.states[0].actuator_force, 20.0, 1e-3);
+  // the hinges resist the closed pose less and less: the slider needs less force to stay put
+  EXPECT_LT(hold.states.back().actuator_force, hold.states[0].actuator_force);
+  EXPECT_THROW((void)fr::hold_grasp(m, s, d.x_bar, d.u_bar, fr::HoldMode::force, {10.0, 5.0}), std::invalid_argument);
+}
