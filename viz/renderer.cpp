@@ -187,7 +187,11 @@ Image render_surface(const SurfaceMesh& mesh, const RenderOptions& o, const Surf
                             OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
   const OSMesaContext ctx = OSMesaCreateContextAttribs(attributes, nullptr);
   if (!ctx) throw std::runtime_error("render: OSMesa could not create an OpenGL 3.3 core context");
-  const std::unique_ptr<std::remove_pointer_t<OSMesaContext>, void (*)(OSMesaContext)> guard(ctx, OSMesaDestroyContext);
+  // unbind before destroying: Mesa frees the framebuffer of a context only when it is not current
+  const std::unique_ptr<std::remove_pointer_t<OSMesaContext>, void (*)(OSMesaContext)> guard(ctx, [](OSMesaContext c) {
+    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+    OSMesaDestroyContext(c);
+  });
   if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H)) throw std::runtime_error("render: OSMesaMakeCurrent failed");
 
   const GLuint program = glCreateProgram();
