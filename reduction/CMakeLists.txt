@@ -7,7 +7,8 @@ add_library(flexgrip_reduction
   blm_validation.cpp
   grasp_check.cpp
   viscoelastic_hinge.cpp
-  gripper_hold.cpp)
+  gripper_hold.cpp
+  ida_dense.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction

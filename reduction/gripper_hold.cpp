@@ -1,10 +1,6 @@
 #include "reduction/gripper_hold.hpp"
 
-#include <ida/ida.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+#include "reduction/ida_dense.hpp"
 
 #include <Eigen/Dense>
 
@@ -175,45 +171,11 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
     }
   }
 
-  SUNContext ctx = nullptr;
-  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("IDA: SUNContext_Create failed");
-  struct ContextGuard {
-    SUNContext c;
-    ~ContextGuard() { SUNContext_Free(&c); }
-  } context_guard{ctx};
-  N_Vector yy = N_VNew_Serial(n, ctx), yp = N_VNew_Serial(n, ctx);
-  std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(yy));
-  std::copy(yp0.data(), yp0.data() + n, N_VGetArrayPointer(yp));
-  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver LS = SUNLinSol_Dense(yy, A, ctx);
-  void* mem = IDACreate(ctx);
-  struct Cleanup {
-    N_Vector a, b;
-    SUNMatrix m;
-    SUNLinearSolver l;
-    void** ida;
-    ~Cleanup() {
-      IDAFree(ida);
-      SUNLinSolFree(l);
-      SUNMatDestroy(m);
-      N_VDestroy(a);
-      N_VDestroy(b);
-    }
-  } cleanup{yy, yp, A, LS, &mem};
-  auto check = [](int flag, const char* what) {
-    if (flag < 0) throw std::runtime_error(std::string("hold: IDA: ") + what + " failed (flag " + std::to_string(flag) + ")");
-  };
-  check(IDAInit(mem, residual, 0.0, yy, yp), "IDAInit");
-  check(IDASStolerances(mem, 1e-6, 1e-10), "IDASStolerances");
-  check(IDASetUserData(mem, &h), "IDASetUserData");
-  check(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
-  check(IDASetJacFn(mem, jacobian), "IDASetJacFn");
-  check(IDASetMaxNumSteps(mem, 20000), "IDASetMaxNumSteps");
-  check(IDASetSuppressAlg(mem, SUNFALSE), "IDASetSuppressAlg");
+  detail::IdaDense ida(n, residual, jacobian, &h, y0, yp0, 1e-6, 1e-10, 20000);
 
   HoldResult out;
   auto record = [&](double t) {
-    const Eigen::Map<const Eigen::VectorXd> y(N_VGetArrayPointer(yy), n);
+    const auto y = ida.y();
     const Equilibrium e = evaluate_state(m, y.head(h.nq), x, h.u);
     HoldState s;
     s.time = t;
@@ -229,12 +191,11 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
   };
   record(0.0);
   for (double t : times) {
-    sunrealtype reached = 0.0;
-    check(IDASolve(mem, t, &reached, yy, yp, IDA_NORMAL), "IDASolve");
+    ida.advance(t);
     record(t);
   }
-  IDAGetNumSteps(mem, &out.steps);
-  IDAGetNumResEvals(mem, &out.residual_evaluations);
+  out.steps = ida.steps();
+  out.residual_evaluations = ida.residual_evaluations();
   out.jacobian_evaluations = h.jacobians;
   return out;
 }

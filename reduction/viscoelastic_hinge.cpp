@@ -1,11 +1,8 @@
 #include "reduction/viscoelastic_hinge.hpp"
 
-#include <ida/ida.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+#include "reduction/ida_dense.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -44,67 +41,38 @@ TimeCurve integrate(const Problem& p, const std::vector<double>& times, const Ti
   for (std::size_t k = 0; k < times.size(); ++k)
     if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1])))
       throw std::invalid_argument("times: the output times must be > 0 s and increasing");
-  const auto n = static_cast<sunindextype>(p.k.size() + 1);
-  SUNContext ctx = nullptr;
-  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("IDA: SUNContext_Create failed");
-  struct ContextGuard {
-    SUNContext c;
-    ~ContextGuard() { SUNContext_Free(&c); }
-  } context_guard{ctx};  // destroyed last: after the vectors, matrix, solver and integrator
-  N_Vector yy = N_VNew_Serial(n, ctx), yp = N_VNew_Serial(n, ctx);
-  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver LS = SUNLinSol_Dense(yy, A, ctx);
-  void* mem = IDACreate(ctx);
-  struct Cleanup {
-    N_Vector a, b;
-    SUNMatrix m;
-    SUNLinearSolver l;
-    void** ida;
-    ~Cleanup() {
-      IDAFree(ida);
-      SUNLinSolFree(l);
-      SUNMatDestroy(m);
-      N_VDestroy(a);
-      N_VDestroy(b);
-    }
-  } cleanup{yy, yp, A, LS, &mem};
+  const int n = static_cast<int>(p.k.size() + 1);
   // consistent initial values at t = 0⁺: the glassy response, then the rates that keep F = 0
-  sunrealtype* y = N_VGetArrayPointer(yy);
-  sunrealtype* d = N_VGetArrayPointer(yp);
+  Eigen::VectorXd y0(n), yp0(n);
   double k0 = p.k_inf;
   for (double ki : p.k) k0 += ki;
   const double theta0 = p.creep ? p.load / k0 : p.load;
-  y[0] = theta0;
+  y0(0) = theta0;
   double relax = 0.0;
   for (std::size_t i = 0; i < p.k.size(); ++i) {
-    y[1 + i] = p.k[i] * theta0;
-    relax += y[1 + i] / p.tau[i];
+    y0(static_cast<Eigen::Index>(1 + i)) = p.k[i] * theta0;
+    relax += p.k[i] * theta0 / p.tau[i];
   }
-  d[0] = p.creep ? relax / k0 : 0.0;
-  for (std::size_t i = 0; i < p.k.size(); ++i) d[1 + i] = p.k[i] * d[0] - y[1 + i] / p.tau[i];
-  auto check = [](int flag, const char* what) {
-    if (flag < 0) throw std::runtime_error(std::string("IDA: ") + what + " failed (flag " + std::to_string(flag) + ")");
-  };
-  check(IDAInit(mem, residual, 0.0, yy, yp), "IDAInit");
-  check(IDASStolerances(mem, o.relative_tolerance, o.absolute_tolerance * std::max(1.0, std::abs(p.load))), "IDASStolerances");
-  check(IDASetUserData(mem, const_cast<Problem*>(&p)), "IDASetUserData");
-  check(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
-  check(IDASetMaxNumSteps(mem, 100000), "IDASetMaxNumSteps");
+  yp0(0) = p.creep ? relax / k0 : 0.0;
+  for (std::size_t i = 0; i < p.k.size(); ++i)
+    yp0(static_cast<Eigen::Index>(1 + i)) = p.k[i] * yp0(0) - y0(static_cast<Eigen::Index>(1 + i)) / p.tau[i];
+  detail::IdaDense ida(n, residual, nullptr, const_cast<Problem*>(&p), y0, yp0, o.relative_tolerance,
+                       o.absolute_tolerance * std::max(1.0, std::abs(p.load)), 100000);
   TimeCurve c;
   for (double t : times) {
-    sunrealtype reached = 0.0;
-    check(IDASolve(mem, t, &reached, yy, yp, IDA_NORMAL), "IDASolve");
+    ida.advance(t);
+    const auto y = ida.y();
     c.times.push_back(t);
     if (p.creep) {
-      c.values.push_back(y[0]);
+      c.values.push_back(y(0));
     } else {
-      double m = p.k_inf * y[0];
-      for (std::size_t i = 0; i < p.k.size(); ++i) m += y[1 + i];
+      double m = p.k_inf * y(0);
+      for (std::size_t i = 0; i < p.k.size(); ++i) m += y(static_cast<Eigen::Index>(1 + i));
       c.values.push_back(m);
     }
   }
-  IDAGetNumSteps(mem, &c.steps);
-  IDAGetNumResEvals(mem, &c.residual_evaluations);
+  c.steps = ida.steps();
+  c.residual_evaluations = ida.residual_evaluations();
   return c;
 }
 
