@@ -433,7 +433,10 @@ Study parse_study(std::string_view text, const std::string& source) {
     try {
       s.prony.validate("creep");
     } catch (const std::invalid_argument& e) {
-      r.fail(r.find("weights"), "weights", std::string(e.what()).substr(std::string(e.what()).find(':') + 2));
+      // "creep.times[1]: …" → the entry's own key and line
+      const std::string msg = e.what();
+      const std::string key = msg.substr(6, msg.find(':') - 6);
+      r.fail(r.find(key.rfind("times", 0) == 0 ? "times" : "weights"), key, msg.substr(msg.find(':') + 2));
     }
   }
   if (top.raw().get("mechanism")) s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support",

@@ -23,7 +23,7 @@ flexgrip_test(test_app LABEL unit
 flexgrip_test(test_cli LABEL regression
   SOURCES app/test_cli.cpp
   LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>")
+target_compile_definitions(test_cli PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(test_cli flexgrip)
 
 flexgrip_test(test_mesh LABEL unit SOURCES mesh/test_hinge_geometry.cpp mesh/test_meshing.cpp LIBS flexgrip::mesh)

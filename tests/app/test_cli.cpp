@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 namespace fs = std::filesystem;
@@ -478,4 +481,44 @@ TEST(Cli, CreepHoldReportsForcesOverTimeAndTheShrinkingControlMargin) {
   const auto bad = run("creep hold --mode sideways");
   EXPECT_EQ(bad.code, 3);
   EXPECT_EQ(bad.err, "flexgrip: error: --mode: \"sideways\" is not valid; expected force (actuator force held) or position (slider held)\n");
+}
+
+TEST(Cli, BadInputCorpus) {
+  // tests/app/bad_inputs.tsv: each row edits the default study (or passes bad arguments) and
+  // names the exit code and a fragment of the one-line error
+  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/app/bad_inputs.tsv");
+  ASSERT_TRUE(in.good());
+  const std::string base = run("config").out;
+  auto unescape = [](std::string s) {
+    for (std::size_t p = s.find("\\n"); p != std::string::npos; p = s.find("\\n", p + 1)) s.replace(p, 2, "\n");
+    return s;
+  };
+  std::string line;
+  int cases = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, '\t')) f.push_back(field);
+    ASSERT_EQ(f.size(), 6u) << line;
+    ++cases;
+    std::string args = f[1];
+    if (f[2] != "-") {
+      std::string text = base;
+      const std::string find = unescape(f[2]);
+      const auto at = text.find(find);
+      ASSERT_NE(at, std::string::npos) << f[0] << ": the default study has no \"" << find << "\"";
+      text.replace(at, find.size(), unescape(f[3]));
+      const fs::path study = temp_path("bad-" + f[0] + ".toml");
+      write(study, text);
+      args = "--study " + study.string() + " " + args;
+    }
+    const auto r = run(args);
+    EXPECT_EQ(r.code, std::stoi(f[4])) << f[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(f[5]), std::string::npos) << f[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": not one line: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << f[0] << ": wrote to stdout: " << r.out;
+  }
+  EXPECT_GE(cases, 40);
 }
