@@ -320,6 +320,14 @@ void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::s
   progress(ctx, fmt::format("wrote {} file(s) to {}", files.size(), ctx.global.out_dir));
 }
 
+void report(Context& ctx, const std::string& stem, const std::string& text, const std::string& json_text,
+            const std::vector<std::pair<std::string, std::string>>& extra) {
+  ctx.out << (ctx.global.json ? json_text + "\n" : text);
+  std::vector<std::pair<std::string, std::string>> files{{stem + ".md", text}, {stem + ".json", json_text + "\n"}};
+  files.insert(files.end(), extra.begin(), extra.end());
+  write_outputs(ctx, files);
+}
+
 Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   Study study = load_study(g.study_path);
   const std::string dataset = g.dataset.empty() ? study.dataset : g.dataset;

@@ -44,6 +44,11 @@ struct Context {
 /// Writes files into --out (atomically, through OutputDir) when --out was given.
 void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files);
 
+/// The usual ending of a command: prints `json_text` (with --json) or `text`, then writes
+/// `stem`.md and `stem`.json (and `extra` files) to --out.
+void report(Context& ctx, const std::string& stem, const std::string& text, const std::string& json_text,
+            const std::vector<std::pair<std::string, std::string>>& extra = {});
+
 struct SensorsArgs {
   std::optional<std::string> sensors;  ///< one subset instead of all
   std::optional<int> max_size, samples, greedy, top;

@@ -71,11 +71,7 @@ ExitCode creep_table(Context& ctx) {
   const json doc = {{"prony", {{"source", ctx.study.prony_source}, {"times", ctx.study.prony.times}, {"weights", ctx.study.prony.weights}}},
                     {"units", {{"times", "s"}, {"stiffness", "N*m/rad"}}},
                     {"hinges", j}};
-  if (ctx.global.json)
-    ctx.out << doc.dump(2) << "\n";
-  else
-    ctx.out << md.str();
-  write_outputs(ctx, {{"creep.md", md.str()}, {"creep.json", doc.dump(2) + "\n"}});
+  report(ctx, "creep", md.str(), doc.dump(2));
   return ExitCode::ok;
 }
 
@@ -119,11 +115,8 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
   o << "]\n";
   const json j = {{"times", f.series.times}, {"weights", f.series.weights}, {"instantaneous", f.instantaneous},
                   {"long_term", f.series.long_term()}, {"rms_residual", f.rms_residual}, {"max_residual", f.max_residual}};
-  if (ctx.global.json)
-    ctx.out << j.dump(2) << "\n";
-  else
-    ctx.out << o.str();
-  write_outputs(ctx, {{"prony.toml", o.str()}, {"prony.json", j.dump(2) + "\n"}});
+  ctx.out << (ctx.global.json ? j.dump(2) + "\n" : o.str());
+  write_outputs(ctx, {{"prony.toml", o.str()}, {"prony.json", j.dump(2) + "\n"}});  // a TOML snippet, not Markdown
   return ExitCode::ok;
 }
 
@@ -177,11 +170,7 @@ ExitCode creep_hold(Context& ctx, const CreepArgs& a) {
   }
   md << "## The control law on the BLM of the gripper after a hold (hinges relaxed to g(t)·K)\n\n" << c.markdown();
   const json doc = {{"mode", a.mode}, {"states", states}, {"control", control}, {"ida_steps", hold.steps}};
-  if (ctx.global.json)
-    ctx.out << doc.dump(2) << "\n";
-  else
-    ctx.out << md.str();
-  write_outputs(ctx, {{"hold.md", md.str()}, {"hold.json", doc.dump(2) + "\n"}});
+  report(ctx, "hold", md.str(), doc.dump(2));
   return ExitCode::ok;
 }
 

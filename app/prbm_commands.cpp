@@ -322,11 +322,7 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
     st.add_row({m.sensors[k].name, fmt::format("{:.4g}", sensor_display(m.sensors[k], e.sensor_readings(static_cast<Eigen::Index>(k)))),
                 sensor_unit(m.sensors[k])});
   md << st.markdown();
-  if (ctx.global.json)
-    ctx.out << j.dump(2) << "\n";
-  else
-    ctx.out << md.str();
-  write_outputs(ctx, {{"prbm.md", md.str()}, {"prbm.json", j.dump(2) + "\n"}});
+  report(ctx, "prbm", md.str(), j.dump(2));
   return ExitCode::ok;
 }
 
@@ -408,12 +404,7 @@ ExitCode run_blm(Context& ctx, const BlmArgs& a) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   md << fmt::format("\n{:.2f} s in all.\n", seconds);
   text += md.str();
-  if (ctx.global.json)
-    ctx.out << j.dump(2) << "\n";
-  else
-    ctx.out << text;
-  write_outputs(ctx, {{"blm.md", text}, {"dataset.json", dataset_to_json(b).dump(2) + "\n"}, {"blm_vs_prbm.csv", csv.str()},
-                      {"blm.json", j.dump(2) + "\n"}});
+  report(ctx, "blm", text, j.dump(2), {{"dataset.json", dataset_to_json(b).dump(2) + "\n"}, {"blm_vs_prbm.csv", csv.str()}});
   return ExitCode::ok;
 }
 
