@@ -35,6 +35,14 @@ void put_body(int body, int* out) {
   for (int k = 0; k < 3; ++k) out[k] = d < 0 ? -1 : d + k;
 }
 
+/// The variables of an element between bodies a and b (hinges, guides).
+Index<6> pair_variables(int a, int b) {
+  Index<6> idx;
+  put_body(a, &idx[0]);
+  put_body(b, &idx[3]);
+  return idx;
+}
+
 /// A contact's variables: its body, the object, (x_o, y_o) and its circle's (x_i, y_i).
 Index<10> contact_variables(const Mechanism& m, const Contact& c) {
   const int nq = m.unknowns();
@@ -53,17 +61,13 @@ template <class Visit>
 void for_each_energy(const Mechanism& m, Visit&& visit) {
   const int nq = m.unknowns();
   for (const auto& h : m.hinges) {
-    Index<6> idx;
-    put_body(h.body_a, &idx[0]);
-    put_body(h.body_b, &idx[3]);
+    const Index<6> idx = pair_variables(h.body_a, h.body_b);
     visit(HingeEnergy{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin, m.bodies[static_cast<std::size_t>(h.body_b)].origin,
                       m.load_dependence},
           idx);
   }
   for (const auto& g : m.guides) {
-    Index<6> idx;
-    put_body(g.body_a, &idx[0]);
-    put_body(g.body_b, &idx[3]);
+    const Index<6> idx = pair_variables(g.body_a, g.body_b);
     visit(GuideEnergy{&g, m.bodies[static_cast<std::size_t>(g.body_a)].origin, m.bodies[static_cast<std::size_t>(g.body_b)].origin},
           idx);
   }
@@ -210,9 +214,7 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
       }
       case SensorKind::hinge_angle: {
         const Hinge& h = m.hinges[static_cast<std::size_t>(sensor.index)];
-        Index<6> idx;
-        put_body(h.body_a, &idx[0]);
-        put_body(h.body_b, &idx[3]);
+        const Index<6> idx = pair_variables(h.body_a, h.body_b);
         const double neutral = h.neutral;
         output<6>(
             [&](const auto& w) {
@@ -224,9 +226,7 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
       }
       case SensorKind::link_force: {
         const Hinge& h = m.hinges[static_cast<std::size_t>(sensor.index)];
-        Index<6> idx;
-        put_body(h.body_a, &idx[0]);
-        put_body(h.body_b, &idx[3]);
+        const Index<6> idx = pair_variables(h.body_a, h.body_b);
         const HingeEnergy e{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin,
                             m.bodies[static_cast<std::size_t>(h.body_b)].origin, m.load_dependence};
         const bool link_is_b = sensor.link_body == h.body_b;
@@ -543,9 +543,7 @@ void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm:
 
 double hinge_rotational_moment(const Mechanism& m, const Eigen::VectorXd& q, int index, Eigen::VectorXd* gradient) {
   const Hinge& h = m.hinges[static_cast<std::size_t>(index)];
-  Index<6> idx;
-  put_body(h.body_a, &idx[0]);
-  put_body(h.body_b, &idx[3]);
+  const Index<6> idx = pair_variables(h.body_a, h.body_b);
   const HingeEnergy e{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin, m.bodies[static_cast<std::size_t>(h.body_b)].origin,
                       m.load_dependence};
   const Eigen::Matrix<double, 6, 1> x = gather(q, idx);
