@@ -10,3 +10,6 @@ target_link_libraries(bench_prbm PRIVATE flexgrip::reduction fmt::fmt flexgrip::
 
 add_executable(bench_viz bench_viz.cpp)
 target_link_libraries(bench_viz PRIVATE flexgrip::viz fmt::fmt flexgrip::warnings)
+
+add_executable(bench_creep bench_creep.cpp)
+target_link_libraries(bench_creep PRIVATE flexgrip::reduction fmt::fmt flexgrip::warnings)

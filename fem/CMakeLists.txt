@@ -12,7 +12,9 @@ add_library(flexgrip_fem
   hinge_analysis.cpp
   kinsol_corrector.cpp
   threads.cpp
-  material/prony.cpp)
+  material/prony.cpp
+  material/viscoelastic.cpp
+  hinge_viscoelastic.cpp)
 add_library(flexgrip::fem ALIAS flexgrip_fem)
 target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_fem

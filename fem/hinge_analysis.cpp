@@ -23,6 +23,8 @@ namespace {
 template <int Dim>
 constexpr int rotation_z = block_dofs<Dim> - 1;  // index of the rotation about the hinge axis
 
+}  // namespace
+
 template <int Dim>
 Boundary<Dim> hinge_boundary(const typename HyperelasticBody<Dim>::Mesh& m, BlockSupport support, double angle, double axial) {
   Boundary<Dim> bc;
@@ -37,6 +39,21 @@ Boundary<Dim> hinge_boundary(const typename HyperelasticBody<Dim>::Mesh& m, Bloc
   bc.blocks.push_back(blk);
   return bc;
 }
+
+template <int Dim>
+typename HyperelasticBody<Dim>::Mesh hinge_mesh(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
+  if constexpr (Dim == 2)
+    return mesh::mesh_tfch_profile(h, o.mesh);
+  else
+    return mesh::mesh_tfch_solid(h, o.mesh_3d);
+}
+
+template Boundary<2> hinge_boundary<2>(const mesh::TriMesh&, BlockSupport, double, double);
+template Boundary<3> hinge_boundary<3>(const mesh::TetMesh&, BlockSupport, double, double);
+template mesh::TriMesh hinge_mesh<2>(const mesh::HingeGeometry&, const HingeAnalysisOptions&);
+template mesh::TetMesh hinge_mesh<3>(const mesh::HingeGeometry&, const HingeAnalysisOptions&);
+
+namespace {
 
 /// The block's rotational tangent stiffness: other block DOFs relaxed (free) or held (pinned).
 double rotational_tangent(const Eigen::MatrixXd& K, BlockSupport support) {
@@ -65,14 +82,6 @@ private:
   Condenser condenser_;
   double seconds_ = 0.0;
 };
-
-template <int Dim>
-typename HyperelasticBody<Dim>::Mesh hinge_mesh(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
-  if constexpr (Dim == 2)
-    return mesh::mesh_tfch_profile(h, o.mesh);
-  else
-    return mesh::mesh_tfch_solid(h, o.mesh_3d);
-}
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "fem/material/plane_law.hpp"
 #include "fem/hyperelastic_body.hpp"
 #include "fem/newton_solver.hpp"
+#include "fem/rigid_block_problem.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/strip_mesher.hpp"
 #include "mesh/tet_mesh.hpp"
@@ -100,6 +101,17 @@ template <int Dim>
                                                         std::shared_ptr<const MaterialLaw> law, double youngs_modulus,
                                                         double poisson_ratio, const HingeAnalysisOptions& options, int threads,
                                                         const HingeProgress& progress = {});
+
+/// The hinge's mesh for the model of dimension Dim with the options' mesh settings.
+template <int Dim>
+[[nodiscard]] typename HyperelasticBody<Dim>::Mesh hinge_mesh(const mesh::HingeGeometry& hinge, const HingeAnalysisOptions& options);
+
+/// The hinge's boundary on its mesh: the fixed block's nodes clamped, the moving block a rigid
+/// master at the crossing point with its rotation prescribed to `angle` (rad) and `axial` (N)
+/// applied along the bisector; its other DOFs free or, pinned, held.
+template <int Dim>
+[[nodiscard]] Boundary<Dim> hinge_boundary(const typename HyperelasticBody<Dim>::Mesh& mesh, BlockSupport support, double angle,
+                                           double axial);
 
 /// The 2-D model: analyse_hinge<2>.
 [[nodiscard]] inline HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <fmt/format.h>
 
 namespace flexgrip::fem {
 
@@ -56,7 +57,7 @@ HyperelasticBody<Dim>::HyperelasticBody(const Mesh& mesh, std::shared_ptr<const 
 }
 
 template <int Dim>
-typename HyperelasticBody<Dim>::Response HyperelasticBody<Dim>::respond(const Matrix& F, Order order) const {
+typename HyperelasticBody<Dim>::Response HyperelasticBody<Dim>::respond_base(const Matrix& F, Order order) const {
   Response r;
   if constexpr (Dim == 2) {
     const PlaneResponse p = evaluate_plane(*law_, mode_, F, order);
@@ -73,25 +74,60 @@ typename HyperelasticBody<Dim>::Response HyperelasticBody<Dim>::respond(const Ma
 }
 
 template <int Dim>
+typename HyperelasticBody<Dim>::Response HyperelasticBody<Dim>::respond(const Matrix& F, Order order, std::size_t point) const {
+  Response r = respond_base(F, order);
+  if (viscous_.empty()) return r;
+  const ViscousTerm<Dim>& v = viscous_[point];
+  const Matrix E = 0.5 * (F.transpose() * F - Matrix::Identity());
+  r.energy = v.scale * r.energy + (v.history.array() * E.array()).sum();
+  if (order == Order::energy) return r;
+  r.P = v.scale * r.P + F * v.history;  // P = F S
+  if (order == Order::stress) return r;
+  r.A *= v.scale;  // ∂(F H)_iJ/∂F_kL = δ_ik H_LJ
+  for (int i = 0; i < Dim; ++i)
+    for (int J = 0; J < Dim; ++J)
+      for (int L = 0; L < Dim; ++L) r.A(Dim * i + J, Dim * i + L) += v.history(L, J);
+  return r;
+}
+
+template <int Dim>
+void HyperelasticBody<Dim>::set_viscous_terms(std::vector<ViscousTerm<Dim>> terms) {
+  if (!terms.empty() && terms.size() != point_count())
+    throw std::invalid_argument(fmt::format("viscous terms: {} is not valid; the body has {} quadrature points", terms.size(),
+                                            point_count()));
+  viscous_ = std::move(terms);
+}
+
+template <int Dim>
+std::vector<typename HyperelasticBody<Dim>::Stress> HyperelasticBody<Dim>::base_second_piola(const Eigen::VectorXd& u) const {
+  std::vector<Stress> out(point_count());
+  for_each_qp(u, [&](std::size_t, std::size_t point, const Qp&, const Matrix& F) {
+    out[point] = F.inverse() * respond_base(F, Order::stress).P;  // S = F⁻¹ P
+  });
+  return out;
+}
+
+template <int Dim>
 template <class Visit>
 void HyperelasticBody<Dim>::for_each_qp(const Eigen::VectorXd& u, Visit&& visit) const {
   for (std::size_t e = 0; e < elements_.size(); ++e) {
     Eigen::Matrix<double, nodes_per_element, Dim> ue;
     for (int a = 0; a < nodes_per_element; ++a)
       ue.row(a) = u.template segment<Dim>(Dim * elements_[e][static_cast<std::size_t>(a)]).transpose();
-    for (const Qp& q : qps_[e]) visit(e, q, Matrix(Matrix::Identity() + ue.transpose() * q.grad));
+    for (std::size_t p = 0; p < qps_[e].size(); ++p)
+      visit(e, e * points_per_element + p, qps_[e][p], Matrix(Matrix::Identity() + ue.transpose() * qps_[e][p].grad));
   }
 }
 
 template <int Dim>
 double HyperelasticBody<Dim>::energy(const Eigen::VectorXd& u) const {
   double w = 0.0;
-  for_each_qp(u, [&](std::size_t, const Qp& q, const Matrix& F) {
+  for_each_qp(u, [&](std::size_t, std::size_t point, const Qp& q, const Matrix& F) {
     if (!(F.determinant() > 0.0)) {
       w = std::numeric_limits<double>::infinity();
       return;
     }
-    w += respond(F, Order::energy).energy * q.weight;
+    w += respond(F, Order::energy, point).energy * q.weight;
   });
   return w;
 }
@@ -99,8 +135,8 @@ double HyperelasticBody<Dim>::energy(const Eigen::VectorXd& u) const {
 template <int Dim>
 void HyperelasticBody<Dim>::internal_force(const Eigen::VectorXd& u, Eigen::VectorXd& f) const {
   f.setZero(dof_count());
-  for_each_qp(u, [&](std::size_t e, const Qp& q, const Matrix& F) {
-    const Matrix P = respond(F, Order::stress).P;
+  for_each_qp(u, [&](std::size_t e, std::size_t point, const Qp& q, const Matrix& F) {
+    const Matrix P = respond(F, Order::stress, point).P;
     const Eigen::Matrix<double, nodes_per_element, Dim> fe = q.grad * P.transpose() * q.weight;  // f_a,i = P_iJ ∂N_a/∂X_J
     for (int a = 0; a < nodes_per_element; ++a)
       f.template segment<Dim>(Dim * elements_[e][static_cast<std::size_t>(a)]) += fe.row(a).transpose();
@@ -114,9 +150,10 @@ void HyperelasticBody<Dim>::element_matrix(std::size_t e, const Eigen::VectorXd&
     ue.row(a) = u.template segment<Dim>(Dim * elements_[e][static_cast<std::size_t>(a)]).transpose();
   ke.setZero();
   fe.setZero();
-  for (const Qp& q : qps_[e]) {
+  for (std::size_t p = 0; p < qps_[e].size(); ++p) {
+    const Qp& q = qps_[e][p];
     const Matrix F = Matrix::Identity() + ue.transpose() * q.grad;
-    const Response r = respond(F, Order::tangent);
+    const Response r = respond(F, Order::tangent, e * points_per_element + p);
     // f_a,i = P_iJ ∂N_a/∂X_J;  K_(a i)(b k) = ∂N_a/∂X_J A_iJkL ∂N_b/∂X_L, one Dim×Dim block
     // A_ik = A(Dim·i + ·, Dim·k + ·) at a time (the B-matrix form multiplies mostly zeros)
     const Eigen::Matrix<double, nodes_per_element, Dim> fa = q.grad * r.P.transpose() * q.weight;
@@ -134,7 +171,7 @@ void HyperelasticBody<Dim>::element_matrix(std::size_t e, const Eigen::VectorXd&
 template <int Dim>
 std::vector<ElementState> HyperelasticBody<Dim>::element_states(const Eigen::VectorXd& u) const {
   std::vector<ElementState> out(elements_.size());
-  for_each_qp(u, [&](std::size_t e, const Qp&, const Matrix& F) {
+  for_each_qp(u, [&](std::size_t e, std::size_t, const Qp&, const Matrix& F) {
     Eigen::Matrix3d F3, P3 = Eigen::Matrix3d::Zero();
     if constexpr (Dim == 2) {
       const PlaneResponse r = evaluate_plane(*law_, mode_, F, Order::stress);

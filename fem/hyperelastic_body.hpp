@@ -6,6 +6,7 @@
 
 #include "fem/material/material_response.hpp"
 #include "fem/material/plane_law.hpp"
+#include "fem/material/viscoelastic.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "mesh/tri_mesh.hpp"
 
@@ -50,6 +51,8 @@ public:
   using ElementMatrix = Eigen::Matrix<double, element_dofs, element_dofs>;
   using ElementVector = Eigen::Matrix<double, element_dofs, 1>;
   using Connectivity = std::array<int, nodes_per_element>;
+  using Stress = Eigen::Matrix<double, Dim, Dim>;
+  static constexpr int points_per_element = SimplexTraits<Dim>::points;
 
   /// @param mode  2-D only: plane stress or plane strain (ignored in 3-D)
   HyperelasticBody(const Mesh& mesh, std::shared_ptr<const MaterialLaw> law, PlaneMode mode = PlaneMode::plane_stress);
@@ -68,6 +71,16 @@ public:
   void for_each_element(const Eigen::VectorXd& u, Visit&& visit) const;
   [[nodiscard]] const std::vector<Connectivity>& elements() const { return elements_; }
 
+  /// Quadrature points of the body, element-major (point p of element e is e·points + p).
+  [[nodiscard]] std::size_t point_count() const { return elements_.size() * points_per_element; }
+  /// Makes the body viscoelastic for one time step (fem/material/viscoelastic.hpp): at each
+  /// point the energy becomes c·W0 + H : E and S = c·S0 + H. One term per point; an empty
+  /// vector restores the elastic body. Throws std::invalid_argument for a wrong count.
+  void set_viscous_terms(std::vector<ViscousTerm<Dim>> terms);
+  /// Second Piola–Kirchhoff stress of the hyperelastic base law, S0, at every point (Pa; in
+  /// 2-D the plane law's in-plane part), whatever viscous terms are set.
+  [[nodiscard]] std::vector<Stress> base_second_piola(const Eigen::VectorXd& u) const;
+
 private:
   using Matrix = Eigen::Matrix<double, Dim, Dim>;
   struct Qp {
@@ -79,7 +92,9 @@ private:
     Matrix P;
     Eigen::Matrix<double, Dim * Dim, Dim * Dim> A;  // A(Dim·i+J, Dim·k+L) = ∂P_iJ/∂F_kL
   };
-  [[nodiscard]] Response respond(const Matrix& F, Order order) const;
+  /// The law's response at point `point`, with its viscous term when one is set.
+  [[nodiscard]] Response respond(const Matrix& F, Order order, std::size_t point) const;
+  [[nodiscard]] Response respond_base(const Matrix& F, Order order) const;
   void element_matrix(std::size_t e, const Eigen::VectorXd& u, ElementMatrix& ke, ElementVector& fe) const;
   template <class Visit>
   void for_each_qp(const Eigen::VectorXd& u, Visit&& visit) const;
@@ -89,6 +104,7 @@ private:
   std::vector<std::array<Qp, SimplexTraits<Dim>::points>> qps_;
   std::shared_ptr<const MaterialLaw> law_;
   PlaneMode mode_;
+  std::vector<ViscousTerm<Dim>> viscous_;  // empty: elastic
 };
 
 using PlaneHyperelastic = HyperelasticBody<2>;

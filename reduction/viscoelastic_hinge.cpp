@@ -94,6 +94,30 @@ TimeCurve hinge_creep(double k0, const fem::PronySeries& s, double moment, const
   return integrate(make(k0, s, true, moment), times, o);
 }
 
+std::vector<ViscoelasticSpring> fem_viscoelastic_springs(const std::vector<mesh::HingeGeometry>& hinges,
+                                                         std::shared_ptr<const fem::MaterialLaw> law, const fem::PronySeries& material,
+                                                         const ViscoelasticSpringOptions& o) {
+  const int decades = static_cast<int>(std::lround(std::log10(o.last_time / o.first_time)));
+  const auto times = log_times(o.first_time, o.last_time, decades * o.points_per_decade + 1);
+  std::vector<ViscoelasticSpring> out;
+  for (const auto& h : hinges) {
+    const auto r = fem::hinge_time_response<2>(h, law, material, fem::HeldQuantity::angle, o.angle, times, o.fem);
+    if (r.status != fem::SolveStatus::converged) throw std::runtime_error(r.message);
+    ViscoelasticSpring s;
+    s.id = h.id;
+    s.fem_instantaneous = r.instantaneous_moment / r.instantaneous_angle;
+    s.fem_times = r.times;
+    for (std::size_t k = 0; k < r.times.size(); ++k) s.fem_stiffness.push_back(r.moments[k] / r.angles[k]);
+    s.time_steps = r.time_steps;
+    const fem::PronyFit f = fem::fit_relaxation(s.fem_times, s.fem_stiffness, o.terms_per_decade);
+    s.k0 = f.instantaneous;
+    s.series = f.series;
+    s.rms_residual = f.rms_residual;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 std::vector<double> log_times(double t0, double t1, int n) {
   std::vector<double> t;
   for (int k = 0; k < n; ++k) t.push_back(t0 * std::pow(t1 / t0, n > 1 ? static_cast<double>(k) / (n - 1) : 0.0));

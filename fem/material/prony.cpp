@@ -84,32 +84,54 @@ Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
 }
 }  // namespace
 
-PronyFit fit_relaxation(const std::vector<double>& t, const std::vector<double>& E, int per_decade) {
-  if (t.size() != E.size()) throw std::invalid_argument("relaxation data: times and values differ in length");
-  if (t.size() < 3) throw std::invalid_argument(fmt::format("relaxation data: {} points are not enough; expected at least 3", t.size()));
+namespace {
+
+/// Rejects data that is not a curve of increasing times > 0 and values > 0 that falls
+/// (relaxation) or rises (creep), allowing noise of 2 % of its span against the trend.
+void check_curve(const std::vector<double>& t, const std::vector<double>& v, int per_decade, bool rising) {
+  const char* kind = rising ? "creep" : "relaxation";
+  if (t.size() != v.size()) throw std::invalid_argument(fmt::format("{} data: times and values differ in length", kind));
+  if (t.size() < 3) throw std::invalid_argument(fmt::format("{} data: {} points are not enough; expected at least 3", kind, t.size()));
   if (per_decade < 1 || per_decade > 4) throw std::invalid_argument(fmt::format("--per-decade: {} is not valid; expected 1..4", per_decade));
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (!(t[k] > 0.0) || !std::isfinite(t[k]))
-      throw std::invalid_argument(fmt::format("relaxation data row {}: time {:g} s is not valid; times must be > 0 s", k + 1, t[k]));
+      throw std::invalid_argument(fmt::format("{} data row {}: time {:g} s is not valid; times must be > 0 s", kind, k + 1, t[k]));
     if (k > 0 && !(t[k] > t[k - 1]))
-      throw std::invalid_argument(fmt::format("relaxation data row {}: time {:g} s does not increase (previous {:g} s); times must increase", k + 1,
-                                              t[k], t[k - 1]));
-    if (!(E[k] > 0.0) || !std::isfinite(E[k]))
-      throw std::invalid_argument(fmt::format("relaxation data row {}: value {:g} is not valid; a relaxation modulus must be > 0", k + 1, E[k]));
+      throw std::invalid_argument(fmt::format("{} data row {}: time {:g} s does not increase (previous {:g} s); times must increase", kind,
+                                              k + 1, t[k], t[k - 1]));
+    if (!(v[k] > 0.0) || !std::isfinite(v[k]))
+      throw std::invalid_argument(fmt::format("{} data row {}: value {:g} is not valid; a {} must be > 0", kind, k + 1, v[k],
+                                              rising ? "creep compliance" : "relaxation modulus"));
   }
-  // a relaxation curve does not rise: allow noise of 2 % of the span, no more
-  const double span = *std::max_element(E.begin(), E.end()) - *std::min_element(E.begin(), E.end());
-  double running_min = E.front();
-  for (std::size_t k = 1; k < E.size(); ++k) {
-    if (E[k] > running_min + 0.02 * span + 1e-12 * std::abs(running_min))
-      throw std::invalid_argument(fmt::format("relaxation data row {}: value {:g} rises above the earlier {:g}; a relaxation curve must not "
-                                              "increase (is this creep data?)",
-                                              k + 1, E[k], running_min));
-    running_min = std::min(running_min, E[k]);
+  const double span = *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+  const double sign = rising ? -1.0 : 1.0;  // compare −v for creep: it must not fall
+  double extreme = sign * v.front();
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    if (sign * v[k] > extreme + 0.02 * span + 1e-12 * std::abs(extreme))
+      throw std::invalid_argument(
+          rising ? fmt::format("creep data row {}: value {:g} falls below the earlier {:g}; a creep curve must not decrease (is this "
+                               "relaxation data?)",
+                               k + 1, v[k], sign * extreme)
+                 : fmt::format("relaxation data row {}: value {:g} rises above the earlier {:g}; a relaxation curve must not increase "
+                               "(is this creep data?)",
+                               k + 1, v[k], sign * extreme));
+    extreme = std::min(extreme, sign * v[k]);
   }
+}
+
+/// Log-spaced times, `per_decade` per decade, covering the data's span in whole decades.
+std::vector<double> time_grid(const std::vector<double>& t, int per_decade) {
   const double d0 = std::floor(std::log10(t.front())), d1 = std::ceil(std::log10(t.back()));
   std::vector<double> tau;
   for (double d = d0; d <= d1 + 1e-9; d += 1.0 / per_decade) tau.push_back(std::pow(10.0, d));
+  return tau;
+}
+
+}  // namespace
+
+PronyFit fit_relaxation(const std::vector<double>& t, const std::vector<double>& E, int per_decade) {
+  check_curve(t, E, per_decade, false);
+  const std::vector<double> tau = time_grid(t, per_decade);
   const auto m = static_cast<Eigen::Index>(t.size()), n = static_cast<Eigen::Index>(tau.size()) + 1;
   Eigen::MatrixXd A(m, n);
   Eigen::VectorXd b(m);
@@ -126,6 +148,71 @@ PronyFit fit_relaxation(const std::vector<double>& t, const std::vector<double>&
       f.series.times.push_back(tau[static_cast<std::size_t>(i - 1)]);
       f.series.weights.push_back(c(i) / f.instantaneous);
     }
+  const Eigen::VectorXd r = A * c - b;
+  f.rms_residual = std::sqrt(r.squaredNorm() / static_cast<double>(m));
+  f.max_residual = r.cwiseAbs().maxCoeff();
+  return f;
+}
+
+PronySeries relaxation_from_creep(double J0, const std::vector<double>& lambda, const std::vector<double>& Jk, double& E0) {
+  // s·J̄(s) = J0 + Σ J_k a_k/(s + a_k), a_k = 1/λ_k; its zeros z_i (one left of each pole −a_k,
+  // interlacing) are the poles of s·Ē(s) = 1/(s·J̄(s)): τ_i = −1/z_i, E_i = 1/(z_i (sJ̄)'(z_i)).
+  std::vector<double> a;
+  std::vector<double> w;
+  for (std::size_t k = 0; k < lambda.size(); ++k)
+    if (Jk[k] > 0.0) a.push_back(1.0 / lambda[k]), w.push_back(Jk[k]);
+  std::vector<std::size_t> order(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return a[i] < a[j]; });
+  const auto f = [&](double s) {
+    double v = J0;
+    for (std::size_t k = 0; k < a.size(); ++k) v += w[k] * a[k] / (s + a[k]);
+    return v;
+  };
+  const auto df = [&](double s) {
+    double v = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) v -= w[k] * a[k] / ((s + a[k]) * (s + a[k]));
+    return v;
+  };
+  E0 = 1.0 / J0;
+  PronySeries out;
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    // the zero between −a[order[r+1]] (f → +∞ to its right) and −a[order[r]] (f → −∞ to its left)
+    const double right = -a[order[r]];
+    double left = r + 1 < order.size() ? -a[order[r + 1]] : right - 1.0;
+    if (r + 1 == order.size())
+      while (f(left) < 0.0) left = right + 2.0 * (left - right);  // f → J0 > 0 as s → −∞
+    double lo = left, hi = right;  // f(lo) > 0 > f(hi)
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * std::abs(hi); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (f(mid) > 0.0 ? lo : hi) = mid;
+    }
+    const double z = 0.5 * (lo + hi);
+    out.times.push_back(-1.0 / z);
+    out.weights.push_back(1.0 / (z * df(z)) / E0);
+  }
+  return out;
+}
+
+PronyFit fit_creep(const std::vector<double>& t, const std::vector<double>& J, int per_decade) {
+  check_curve(t, J, per_decade, true);
+  const std::vector<double> lambda = time_grid(t, per_decade);
+  const auto m = static_cast<Eigen::Index>(t.size()), n = static_cast<Eigen::Index>(lambda.size()) + 1;
+  Eigen::MatrixXd A(m, n);
+  Eigen::VectorXd b(m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    A(k, 0) = 1.0;
+    for (Eigen::Index i = 1; i < n; ++i)
+      A(k, i) = -std::expm1(-t[static_cast<std::size_t>(k)] / lambda[static_cast<std::size_t>(i - 1)]);
+    b(k) = J[static_cast<std::size_t>(k)];
+  }
+  const Eigen::VectorXd c = nnls(A, b);
+  if (!(c(0) > 0.0))
+    throw std::invalid_argument("creep data: the fit finds no instantaneous compliance (J(0+) = 0); is the first time too late?");
+  PronyFit f;
+  std::vector<double> Jk(lambda.size());
+  for (std::size_t i = 0; i < Jk.size(); ++i) Jk[i] = c(static_cast<Eigen::Index>(i) + 1) > 1e-12 * c.sum() ? c(static_cast<Eigen::Index>(i) + 1) : 0.0;
+  f.series = relaxation_from_creep(c(0), lambda, Jk, f.instantaneous);
   const Eigen::VectorXd r = A * c - b;
   f.rms_residual = std::sqrt(r.squaredNorm() / static_cast<double>(m));
   f.max_residual = r.cwiseAbs().maxCoeff();

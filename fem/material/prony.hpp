@@ -39,4 +39,18 @@ struct PronyFit {
 /// row for non-monotone times, non-positive values or fewer than 3 points.
 [[nodiscard]] PronyFit fit_relaxation(const std::vector<double>& times, const std::vector<double>& values, int per_decade = 1);
 
+/// Fits a creep compliance J(t) = J0 + Σ J_k (1 − exp(−t/λ_k)) (generalised Kelvin chain,
+/// λ_k log-spaced, non-negative J0, J_k by NNLS) to a measured creep curve (times s, values
+/// > 0, non-decreasing up to noise; any unit, e.g. strain per stress or rotation per moment),
+/// then converts it exactly to the relaxation series (relaxation_from_creep). `instantaneous`
+/// is E0 = 1/J0 and the residuals are in the data's unit. Throws std::invalid_argument naming
+/// the row for non-monotone times, non-positive values, falling data or fewer than 3 points.
+[[nodiscard]] PronyFit fit_creep(const std::vector<double>& times, const std::vector<double>& compliance, int per_decade = 1);
+
+/// The Prony relaxation series equivalent to the creep compliance J0 + Σ J_k (1 − exp(−t/λ_k)):
+/// in Laplace form sĒ(s) = 1/(sJ̄(s)); the relaxation times are −1/z_i for the zeros z_i of
+/// sJ̄(s), which interlace its poles (Tschoegl, "The Phenomenological Theory of Linear
+/// Viscoelastic Behavior", ch. 4). E0 receives 1/J0. @param lambda, Jk  s and the data's unit
+[[nodiscard]] PronySeries relaxation_from_creep(double J0, const std::vector<double>& lambda, const std::vector<double>& Jk, double& E0);
+
 }  // namespace flexgrip::fem

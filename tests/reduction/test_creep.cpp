@@ -1,6 +1,9 @@
 // Prony series, their fit, and the viscoelastic hinge integrated with SUNDIALS IDA.
 #include "fem/material/prony.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
+#include "fem/hinge_viscoelastic.hpp"
+#include "fem/material/neo_hookean.hpp"
+#include "mesh/hinge_geometry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -59,6 +62,87 @@ TEST(Creep, FitRecoversAKnownSeriesFromNoisyData) {
     EXPECT_NEAR(w, truth.weights[i], 0.02) << "τ = " << truth.times[i];
   }
   EXPECT_LT(f.rms_residual, 1.5 * 0.001 * E0);
+}
+
+TEST(Creep, InterconversionOfAStandardLinearSolidIsExact) {
+  // J(t) = J0 + J1(1 − e^{−t/λ}) ⇔ E(t) = E∞ + (E0 − E∞) e^{−t/τ}, E0 = 1/J0, E∞ = 1/(J0 + J1),
+  // τ = λ·J0/(J0 + J1)
+  const double J0 = 2.0, J1 = 0.5, lambda = 40.0;
+  double E0 = 0.0;
+  const auto s = ff::relaxation_from_creep(J0, {lambda}, {J1}, E0);
+  ASSERT_EQ(s.times.size(), 1u);
+  EXPECT_NEAR(E0, 0.5, 1e-15);
+  EXPECT_NEAR(s.times[0], lambda * J0 / (J0 + J1), 1e-9);
+  EXPECT_NEAR(s.long_term(), J0 / (J0 + J1), 1e-12);
+}
+
+TEST(Creep, CreepFitRecoversAKnownRelaxationSeriesFromNoisyCreepData) {
+  // synthetic creep: the IDA hinge under a held moment (θ/M is the compliance), 0.1 % noise
+  const ff::PronySeries truth{{1.0, 10.0, 100.0, 1000.0}, {0.10, 0.05, 0.15, 0.08}};
+  const double k0 = 0.13, M = 0.01;
+  const auto t = fr::log_times(0.1, 1e4, 60);
+  const auto c = fr::hinge_creep(k0, truth, M, t);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  std::vector<double> J;
+  for (double v : c.values) J.push_back(v / M * (1.0 + noise(rng)));
+  const auto f = ff::fit_creep(t, J);
+  EXPECT_NEAR(f.instantaneous / k0, 1.0, 0.01);
+  EXPECT_NEAR(f.series.long_term(), truth.long_term(), 0.01);
+  double worst = 0.0;  // the relaxation function over the data's span
+  for (double ti : fr::log_times(0.1, 1e4, 41)) worst = std::max(worst, std::abs(f.series.relaxation(ti) - truth.relaxation(ti)));
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(f.rms_residual, 1.5 * 0.001 * (M / (k0 * truth.long_term())) / M);
+  EXPECT_NO_THROW(f.series.validate("creep"));
+}
+
+TEST(Creep, CreepFitRejectsFallingData) {
+  try {
+    (void)ff::fit_creep({1.0, 2.0, 3.0, 4.0}, {10.0, 9.0, 8.0, 7.0});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "creep data row 2: value 9 falls below the earlier 10; a creep curve must not decrease (is this relaxation data?)");
+  }
+}
+
+namespace {
+const auto pa2200_law = std::make_shared<ff::NeoHookean>(ff::lame_parameters(1.42e9, 0.4));
+}  // namespace
+
+TEST(Creep, FemAndIdaAgreeOnAHingeRelaxationCurve) {
+  const auto s = ff::assumed_pa2200_series();
+  const auto times = fr::log_times(0.1, 1e5, 13);
+  const double angle = 0.02;
+  const auto fe = ff::hinge_time_response<2>(flexgrip::mesh::thesis_hinges()[0], pa2200_law, s, ff::HeldQuantity::angle, angle, times);
+  const auto ida = fr::hinge_relaxation(fe.instantaneous_moment / angle, s, angle, times);
+  for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(fe.moments[k] / ida.values[k], 1.0, 1e-6) << times[k] << " s";
+}
+
+TEST(Creep, FemAndIdaAgreeOnAHingeCreepCurve) {
+  // held moment, small angle (0.9°): the FEM's adaptive steps against IDA's BDF on the reduced
+  // spring with the FEM's instantaneous stiffness
+  const auto s = ff::assumed_pa2200_series();
+  const auto times = fr::log_times(0.1, 1e5, 13);
+  const double M = 2e-3;
+  const auto fe = ff::hinge_time_response<2>(flexgrip::mesh::thesis_hinges()[0], pa2200_law, s, ff::HeldQuantity::moment, M, times);
+  ASSERT_EQ(fe.status, ff::SolveStatus::converged) << fe.message;
+  const auto ida = fr::hinge_creep(M / fe.instantaneous_angle, s, M, times);
+  for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(fe.angles[k] / ida.values[k], 1.0, 2e-4) << times[k] << " s";
+  EXPECT_NEAR(fe.angles.back() / fe.instantaneous_angle, 1.0 / s.long_term(), 0.01);  // nearly fully crept at 1e5 s
+}
+
+TEST(Creep, SpringsFittedFromTheFemRelaxationRecoverTheMaterialSeries) {
+  const auto hinges = flexgrip::mesh::thesis_hinges();
+  const auto s = ff::assumed_pa2200_series();
+  const auto springs = fr::fem_viscoelastic_springs({hinges[0], hinges[3]}, pa2200_law, s);
+  ASSERT_EQ(springs.size(), 2u);
+  for (const auto& sp : springs) {
+    EXPECT_NEAR(sp.k0 / sp.fem_instantaneous, 1.0, 1e-3) << "hinge " << sp.id;
+    EXPECT_LT(sp.rms_residual, 1e-4 * sp.k0);
+    for (double t : fr::log_times(0.1, 1e5, 25)) EXPECT_NEAR(sp.series.relaxation(t), s.relaxation(t), 2e-3) << t << " s";
+  }
+  EXPECT_NE(springs[0].k0, springs[1].k0);  // each hinge its own fit
 }
 
 TEST(Creep, BadSeriesAndDataAreRejectedNamingTheEntry) {

@@ -1,0 +1,74 @@
+// Viscoelastic FEM benchmarks: one hinge's relaxation curve (0.1 s to 1e5 s) with the 2-D and
+// the 3-D model, and a creep curve, each against the Prony series / the reduced IDA model.
+// Figures go to docs/performance.md.   ./build/bench/bench_creep [2d|3d|creep]
+#include "fem/hinge_viscoelastic.hpp"
+#include "fem/material/neo_hookean.hpp"
+#include "reduction/viscoelastic_hinge.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+using namespace flexgrip;
+
+namespace {
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+template <int Dim>
+void relaxation(double angle_deg) {
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
+  const auto series = fem::assumed_pa2200_series();
+  const auto times = reduction::log_times(0.1, 1e5, 31);
+  const double t0 = now();
+  const auto r = fem::hinge_time_response<Dim>(mesh::thesis_hinges()[0], law, series, fem::HeldQuantity::angle,
+                                               angle_deg * std::numbers::pi / 180.0, times);
+  const double seconds = now() - t0;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.times.size(); ++k)
+    worst = std::max(worst, std::abs(r.moments[k] / r.instantaneous_moment / series.relaxation(r.times[k]) - 1.0));
+  fmt::print("{}-D relaxation, hinge 1 held at {:g} deg, 31 times 0.1 s..1e5 s: {:.3f} s; {} DOFs, {} time steps ({} rejected), "
+             "{} Newton iterations; M(0+) = {:.5g} N·m, M(1e5 s)/M(0+) = {:.4f}; max |M(t)/M(0+) / g(t) - 1| = {:.2e}\n",
+             Dim, angle_deg, seconds, r.dofs, r.time_steps, r.rejected_steps, r.newton_iterations, r.instantaneous_moment,
+             r.moments.back() / r.instantaneous_moment, worst);
+}
+
+void creep_2d(double moment) {
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
+  const auto series = fem::assumed_pa2200_series();
+  const auto times = reduction::log_times(0.1, 1e5, 31);
+  const double t0 = now();
+  const auto r = fem::hinge_time_response<2>(mesh::thesis_hinges()[0], law, series, fem::HeldQuantity::moment, moment, times);
+  const double seconds = now() - t0;
+  if (r.status != fem::SolveStatus::converged) {
+    fmt::print("2-D creep under {:g} N·m stopped: {}\n", moment, r.message);
+    return;
+  }
+  const double k0 = r.instantaneous_moment / r.instantaneous_angle;
+  const auto ida = reduction::hinge_creep(k0, series, moment, times);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.times.size(); ++k) worst = std::max(worst, std::abs(r.angles[k] / ida.values[k] - 1.0));
+  fmt::print("2-D creep, hinge 1 under {:g} N·m, 31 times 0.1 s..1e5 s: {:.3f} s; {} time steps ({} rejected), {} Newton iterations; "
+             "θ(0+) = {:.4f} deg, θ(1e5 s)/θ(0+) = {:.4f}; max |θ_FEM/θ_IDA - 1| = {:.2e}\n",
+             moment, seconds, r.time_steps, r.rejected_steps, r.newton_iterations, r.instantaneous_angle * 180 / std::numbers::pi,
+             r.angles.back() / r.instantaneous_angle, worst);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string what = argc > 1 ? argv[1] : "all";
+  if (what == "all" || what == "2d") {
+    relaxation<2>(1.0);
+    relaxation<2>(15.0);
+  }
+  if (what == "all" || what == "creep") {
+    creep_2d(2e-3);
+    creep_2d(3e-2);
+  }
+  if (what == "all" || what == "3d") relaxation<3>(1.0);
+  return 0;
+}
