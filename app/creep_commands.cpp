@@ -2,6 +2,8 @@
 
 #include "app/table.hpp"
 #include "fem/hinge_analysis.hpp"
+#include "fem/hinge_viscoelastic.hpp"
+#include "app/units.hpp"
 #include "fem/material/neo_hookean.hpp"
 #include "fem/threads.hpp"
 #include "app/prbm_commands.hpp"
@@ -13,7 +15,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <numbers>
 #include <fstream>
 #include <sstream>
 
@@ -22,21 +27,19 @@ namespace flexgrip::app {
 using nlohmann::json;
 
 std::vector<HingeRelaxation> hinge_relaxations(const Study& s, const std::vector<double>& times) {
-  fem::HingeAnalysisOptions o;
-  o.angle_intervals = 0;  // K0 only: relaxation at small angles is linear viscoelastic
-  o.support_angles = {};
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(s.material.youngs_modulus, s.material.poisson_ratio));
-  const auto fe = fem::analyse_hinges<2>(s.hinges, law, s.material.youngs_modulus, s.material.poisson_ratio, o, fem::default_solve_threads());
+  const auto springs = reduction::fem_viscoelastic_springs(s.hinges, law, s.prony);
   std::vector<HingeRelaxation> out;
-  const double angle = 1e-3;  // rad: the small-angle stiffness's regime
-  for (const auto& r : fe) {
-    const auto c = reduction::hinge_relaxation(r.small_angle_stiffness, s.prony, angle, times);
+  const double angle = 1e-3;  // rad: IDA on the fitted spring, linear in the angle
+  for (const auto& sp : springs) {
+    const auto c = reduction::hinge_relaxation(sp.k0, sp.series, angle, times);
     HingeRelaxation h;
-    h.id = r.id;
-    h.times = {0.0};  // t = 0⁺: the instantaneous (glassy) stiffness, the FEM's K0
-    h.stiffness = {r.small_angle_stiffness};
+    h.id = sp.id;
+    h.times = {0.0};  // t = 0⁺: the instantaneous (glassy) stiffness
+    h.stiffness = {sp.k0};
     h.times.insert(h.times.end(), times.begin(), times.end());
     for (double m : c.values) h.stiffness.push_back(m / angle);
+    h.spring = sp;
     out.push_back(h);
   }
   return out;
@@ -50,22 +53,32 @@ ExitCode creep_table(Context& ctx) {
   const auto rel = hinge_relaxations(ctx.study, times);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream md;
-  md << fmt::format("# Hinge relaxation — small-angle stiffness over time (2-D FEM K0 × Prony series, SUNDIALS IDA)\n\n"
-                    "Prony series ({}): g∞ = {:.3f}; τ = ",
+  md << fmt::format("# Hinge relaxation — each hinge's viscoelastic spring, fitted to its 2-D viscoelastic FEM relaxation, "
+                    "integrated with SUNDIALS IDA\n\n"
+                    "Material Prony series ({}): g∞ = {:.3f}; τ = ",
                     ctx.study.prony_source == "assumed" ? "ASSUMED — no public PA2200 data exist; fit your own with `flexgrip creep fit`"
                                                         : ctx.study.prony_source,
                     ctx.study.prony.long_term());
   for (std::size_t i = 0; i < ctx.study.prony.times.size(); ++i)
     md << fmt::format("{}{:g} s ({:.3f})", i ? ", " : "", ctx.study.prony.times[i], ctx.study.prony.weights[i]);
   md << "\n\n";
-  Table t({"hinge", "K(0 s) [N·m/rad]", "K(10 s)", "K(60 s)", "K(1 h)", "K(1e5 s)", "K(1 h)/K(0)"});
+  md << "The FEM holds each hinge at 0.057° from t = 0⁺ and records M(t)/θ at 33 times from 0.1 s to 1e5 s; the spring is\n"
+        "K∞ + Σ K_i exp(−t/τ_i), fitted by NNLS with one τ per decade (`flexgrip creep fit`).\n\n";
+  Table t({"hinge", "K(0 s) [N·m/rad]", "K(10 s)", "K(60 s)", "K(1 h)", "K(1e5 s)", "K(1 h)/K(0)", "K∞ [N·m/rad]",
+           "fit RMS [% of K0]", "FEM steps"});
   json j = json::array();
   for (const auto& h : rel) {
     std::vector<std::string> row{std::to_string(h.id)};
     for (double k : h.stiffness) row.push_back(fmt::format("{:.4f}", k));
     row.push_back(fmt::format("{:.3f}", h.stiffness[3] / h.stiffness[0]));  // 1 h = times[3] after the prepended 0 s
+    row.push_back(fmt::format("{:.4f}", h.spring.k0 * h.spring.series.long_term()));
+    row.push_back(fmt::format("{:.2e}", 100 * h.spring.rms_residual / h.spring.k0));
+    row.push_back(std::to_string(h.spring.time_steps));
     t.add_row(row);
-    j.push_back({{"id", h.id}, {"times", h.times}, {"stiffness", h.stiffness}});
+    j.push_back({{"id", h.id}, {"times", h.times}, {"stiffness", h.stiffness},
+                 {"spring", {{"k0", h.spring.k0}, {"times", h.spring.series.times}, {"weights", h.spring.series.weights},
+                             {"long_term", h.spring.series.long_term()}, {"rms_residual", h.spring.rms_residual}}},
+                 {"fem", {{"times", h.spring.fem_times}, {"stiffness", h.spring.fem_stiffness}}}});
   }
   md << t.markdown() << fmt::format("\n{} hinges in {:.2f} s.\n", rel.size(), seconds);
   const json doc = {{"prony", {{"source", ctx.study.prony_source}, {"times", ctx.study.prony.times}, {"weights", ctx.study.prony.weights}}},
@@ -75,11 +88,11 @@ ExitCode creep_table(Context& ctx) {
   return ExitCode::ok;
 }
 
-ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
-  if (a.relaxation.empty()) throw std::invalid_argument("creep fit: --relaxation: missing; expected a CSV of time [s], relaxation modulus");
-  std::ifstream in(a.relaxation);
-  if (!in) throw IoError(a.relaxation + ": cannot open the relaxation data");
-  std::vector<double> t, E;
+/// Two comma-separated numbers per row (time s, value); '#' comments and header rows skipped.
+std::pair<std::vector<double>, std::vector<double>> read_curve(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open the " + what + " data");
+  std::vector<double> t, v;
   std::string line;
   int row = 0;
   while (std::getline(in, line)) {
@@ -89,34 +102,115 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
     std::string a1, a2;
     if (!std::getline(ss, a1, ',') || !std::getline(ss, a2, ',')) {
       if (t.empty()) continue;  // a header
-      throw std::invalid_argument(fmt::format("{}:{}: \"{}\" is not valid; expected two comma-separated numbers (time s, modulus)",
-                                              a.relaxation, row, line));
+      throw std::invalid_argument(fmt::format("{}:{}: \"{}\" is not valid; expected two comma-separated numbers (time s, {})", path,
+                                              row, line, what));
     }
     try {
-      std::size_t used1 = 0, used2 = 0;
-      const double tv = std::stod(a1, &used1), ev = std::stod(a2, &used2);
+      const double tv = std::stod(a1), ev = std::stod(a2);
       t.push_back(tv);
-      E.push_back(ev);
+      v.push_back(ev);
     } catch (const std::exception&) {
       if (t.empty()) continue;  // a header line
-      throw std::invalid_argument(fmt::format("{}:{}: \"{}\" is not valid; expected two numbers", a.relaxation, row, line));
+      throw std::invalid_argument(fmt::format("{}:{}: \"{}\" is not valid; expected two numbers", path, row, line));
     }
   }
-  const auto f = fem::fit_relaxation(t, E, a.per_decade);
+  return {t, v};
+}
+
+ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
+  if (a.relaxation.empty() == a.creep.empty())
+    throw std::invalid_argument(a.relaxation.empty() ? "creep fit: --relaxation or --creep: missing; expected a CSV of time [s], "
+                                                       "relaxation modulus (--relaxation) or creep compliance (--creep)"
+                                                     : "creep fit: --relaxation and --creep: both given; expected one of them");
+  const bool creep = !a.creep.empty();
+  const std::string& path = creep ? a.creep : a.relaxation;
+  const auto [t, v] = read_curve(path, creep ? "creep compliance" : "relaxation modulus");
+  const auto f = creep ? fem::fit_creep(t, v, a.per_decade) : fem::fit_relaxation(t, v, a.per_decade);
   std::ostringstream o;
-  o << fmt::format("# Prony series fitted to {} ({} points, {:g} s to {:g} s): E0 = {:.6g}, RMS residual {:.3g} ({:.3f} % of E0), "
-                   "max {:.3g}\n",
-                   a.relaxation, t.size(), t.front(), t.back(), f.instantaneous, f.rms_residual, 100 * f.rms_residual / f.instantaneous,
-                   f.max_residual);
-  o << "[creep]\nsource = \"" << a.relaxation << "\"\ntimes = { unit = \"s\", values = [";
-  for (std::size_t i = 0; i < f.series.times.size(); ++i) o << (i ? ", " : "") << fmt::format("{:g}", f.series.times[i]);
+  const double scale = creep ? v.front() : f.instantaneous;  // residuals relative to the data
+  o << fmt::format("# Prony series fitted to {} {} ({} points, {:g} s to {:g} s): E0 = {:.6g}{}, RMS residual {:.3g} ({:.3f} % of "
+                   "the first value), max {:.3g}\n",
+                   creep ? "creep data" : "relaxation data", path, t.size(), t.front(), t.back(), f.instantaneous,
+                   creep ? " (1/J0, inverse of the data's unit; converted exactly from the fitted Kelvin chain)" : "", f.rms_residual,
+                   100 * f.rms_residual / scale, f.max_residual);
+  o << "[creep]\nsource = \"" << path << "\"\ntimes = { unit = \"s\", values = [";
+  for (std::size_t i = 0; i < f.series.times.size(); ++i) o << (i ? ", " : "") << fmt::format("{:.6g}", f.series.times[i]);
   o << "] }\nweights = [";
   for (std::size_t i = 0; i < f.series.weights.size(); ++i) o << (i ? ", " : "") << fmt::format("{:.6g}", f.series.weights[i]);
   o << "]\n";
-  const json j = {{"times", f.series.times}, {"weights", f.series.weights}, {"instantaneous", f.instantaneous},
-                  {"long_term", f.series.long_term()}, {"rms_residual", f.rms_residual}, {"max_residual", f.max_residual}};
+  const json j = {{"data", creep ? "creep" : "relaxation"}, {"times", f.series.times}, {"weights", f.series.weights},
+                  {"instantaneous", f.instantaneous}, {"long_term", f.series.long_term()}, {"rms_residual", f.rms_residual},
+                  {"max_residual", f.max_residual}};
   ctx.out << (ctx.global.json ? j.dump(2) + "\n" : o.str());
   write_outputs(ctx, {{"prony.toml", o.str()}, {"prony.json", j.dump(2) + "\n"}});  // a TOML snippet, not Markdown
+  return ExitCode::ok;
+}
+
+ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
+  if (a.angle.empty() == a.moment.empty())
+    throw std::invalid_argument(a.angle.empty() ? "creep fem: --angle or --moment: missing; expected a held rotation (relaxation, e.g. "
+                                                  "5deg) or a held moment (creep, e.g. \"10 N*mm\")"
+                                                : "creep fem: --angle and --moment: both given; expected one of them");
+  if (a.model != "2d" && a.model != "3d")
+    throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
+  const auto it = std::find_if(ctx.study.hinges.begin(), ctx.study.hinges.end(), [&](const auto& h) { return h.id == a.hinge; });
+  if (it == ctx.study.hinges.end()) {
+    std::string ids;
+    for (const auto& h : ctx.study.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
+    throw std::invalid_argument(fmt::format("--hinge: {} is not valid; the study's hinges are {}", a.hinge, ids));
+  }
+  const bool relax = !a.angle.empty();
+  const double value = relax ? parse_quantity(a.angle, Dimension::angle, "--angle") : parse_quantity(a.moment, Dimension::moment, "--moment");
+  if (relax && !(std::abs(value) > 0.0 && std::abs(value) <= 0.35))
+    throw std::invalid_argument(fmt::format("--angle: {:g} deg is not valid; expected 0 < |θ| <= 20 deg", value * 180 / std::numbers::pi));
+  const double until = parse_quantity(a.until, Dimension::time, "--until");
+  if (!(until > 0.1))
+    throw std::invalid_argument(fmt::format("--until: {:g} s is not valid; expected a time > 0.1 s", until));
+  const int decades = std::max(1, static_cast<int>(std::ceil(std::log10(until / 0.1) - 1e-9)));
+  const auto times = reduction::log_times(0.1, until, 2 * decades + 1);
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio));
+  const fem::HeldQuantity held = relax ? fem::HeldQuantity::angle : fem::HeldQuantity::moment;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = a.model == "3d" ? fem::hinge_time_response<3>(*it, law, ctx.study.prony, held, value, times)
+                                 : fem::hinge_time_response<2>(*it, law, ctx.study.prony, held, value, times);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (r.status != fem::SolveStatus::converged) {
+    ctx.err << fmt::format("flexgrip: creep fem: {} (reached t = {:g} s); nothing written\n", r.message, r.time_reached);
+    return ExitCode::no_convergence;
+  }
+  // the reduced spring (IDA) with the FEM's instantaneous secant stiffness, for comparison
+  const double k0 = r.instantaneous_moment / r.instantaneous_angle;
+  const auto ida = relax ? reduction::hinge_relaxation(k0, ctx.study.prony, value, times) : reduction::hinge_creep(k0, ctx.study.prony, value, times);
+  std::ostringstream md;
+  md << fmt::format("# Hinge {} {} — {} viscoelastic FEM ({} DOFs) against the reduced spring (SUNDIALS IDA)\n\n"
+                    "Held {} from t = 0⁺; Prony series {}. θ(0⁺) = {:.4f}°, M(0⁺) = {:.5g} N·mm. {} time steps ({} rejected), {} Newton "
+                    "iterations, {:.2f} s.\n\n",
+                    it->id, relax ? "relaxation" : "creep", a.model == "3d" ? "3-D T10" : "2-D T6", r.dofs,
+                    relax ? fmt::format("rotation {:g}°", value * 180 / std::numbers::pi) : fmt::format("moment {:g} N·mm", value * 1e3),
+                    ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : ctx.study.prony_source,
+                    r.instantaneous_angle * 180 / std::numbers::pi, r.instantaneous_moment * 1e3, r.time_steps, r.rejected_steps,
+                    r.newton_iterations, seconds);
+  Table t({"time [s]", relax ? "M FEM [N·mm]" : "θ FEM [deg]", relax ? "M spring [N·mm]" : "θ spring [deg]", "FEM/spring − 1",
+           relax ? "M/M(0⁺)" : "θ/θ(0⁺)"});
+  json rows = json::array();
+  double worst = 0.0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double fe = relax ? r.moments[k] : r.angles[k], red = ida.values[k];
+    const double shown = relax ? 1e3 : 180 / std::numbers::pi;
+    worst = std::max(worst, std::abs(fe / red - 1.0));
+    t.add_row({fmt::format("{:g}", times[k]), fmt::format("{:.5f}", fe * shown), fmt::format("{:.5f}", red * shown),
+               fmt::format("{:+.2e}", fe / red - 1.0),
+               fmt::format("{:.4f}", relax ? fe / r.instantaneous_moment : fe / r.instantaneous_angle)});
+    rows.push_back({{"time", times[k]}, {"angle", r.angles[k]}, {"moment", r.moments[k]}, {"spring", red}});
+  }
+  md << t.markdown() << fmt::format("\nLargest |FEM/spring − 1| = {:.2e}{}.\n", worst,
+                                    relax ? "" : " (the spring is linear: beyond a few degrees the FEM's geometric nonlinearity shows)");
+  const json doc = {{"hinge", it->id}, {"held", relax ? "angle" : "moment"}, {"value", value}, {"model", a.model},
+                    {"units", {{"time", "s"}, {"angle", "rad"}, {"moment", "N*m"}}},
+                    {"instantaneous_angle", r.instantaneous_angle}, {"instantaneous_moment", r.instantaneous_moment},
+                    {"dofs", r.dofs}, {"time_steps", r.time_steps}, {"newton_iterations", r.newton_iterations}, {"seconds", seconds},
+                    {"curve", rows}};
+  report(ctx, "creep_fem", md.str(), doc.dump(2));
   return ExitCode::ok;
 }
 
@@ -180,7 +274,8 @@ ExitCode run_creep(Context& ctx, const CreepArgs& a) {
   if (a.action.empty()) return creep_table(ctx);
   if (a.action == "hold") return creep_hold(ctx, a);
   if (a.action == "fit") return creep_fit(ctx, a);
-  throw std::invalid_argument("creep: \"" + a.action + "\" is not valid; expected nothing (the hinge table), fit or hold");
+  if (a.action == "fem") return creep_fem(ctx, a);
+  throw std::invalid_argument("creep: \"" + a.action + "\" is not valid; expected nothing (the hinge table), fit, hold or fem");
 }
 
 }  // namespace flexgrip::app

@@ -3,6 +3,7 @@
 #include "app/table.hpp"
 #include "app/units.hpp"
 #include "fem/hinge_analysis.hpp"
+#include "fem/hinge_viscoelastic.hpp"
 #include "fem/threads.hpp"
 #include "fem/leaf_spring.hpp"
 #include "fem/material/neo_hookean.hpp"
@@ -175,6 +176,15 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   const double E = ctx.study.material.youngs_modulus, nu = ctx.study.material.poisson_ratio;
   const std::vector<fem::HingeResponse> results = solid ? fem::analyse_hinges<3>(hinges, law, E, nu, o, threads, progress)
                                                         : fem::analyse_hinges<2>(hinges, law, E, nu, o, threads, progress);
+  // K at 10 s and 1 h: K0 × the relaxation K(t)/K(0⁺) of the hinge's 2-D viscoelastic FEM at a
+  // small held angle (docs/creep.md; in 3-D that ratio is the same to 1e-6, tests/fem)
+  const std::vector<double> creep_times{10.0, 3600.0};
+  std::vector<std::vector<double>> relaxed(hinges.size());
+  for (std::size_t i = 0; i < hinges.size(); ++i) {
+    const auto v = fem::hinge_time_response<2>(hinges[i], law, ctx.study.prony, fem::HeldQuantity::angle, 1e-3, creep_times);
+    if (v.status != fem::SolveStatus::converged) throw std::runtime_error(v.message);
+    for (double m : v.moments) relaxed[i].push_back(results[i].small_angle_stiffness * m / v.instantaneous_moment);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::ostringstream md;
@@ -189,9 +199,10 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
            solid ? "K0 / (E h t³/12L)" : "K0 / ΣEI/L", "K0/K0₁", "thesis k/k₁", fmt::format("M({:g}°)/(K0 θ)", o.max_angle / deg),
            fmt::format("K_t({:g}°)/K0", o.max_angle / deg), fmt::format("shift({:g}°) [mm]", o.max_angle / deg),
            fmt::format("strain({:g}°) [%]", o.max_angle / deg), fmt::format("θ at {:g} % [deg]", 100 * o.allowable_strain),
-           "dK/dN [N·m/rad/N]"});
+           "dK/dN [N·m/rad/N]", "K(10 s) [N·m/rad]", "K(1 h) [N·m/rad]"});
   const double k1 = results.front().small_angle_stiffness;
-  for (const auto& r : results) {
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
     const auto& h = *std::find_if(hinges.begin(), hinges.end(), [&](const auto& g) { return g.id == r.id; });
     const bool thesis_id = r.id >= 1 && r.id <= 7;
     const auto& end = r.curve.back();
@@ -210,7 +221,7 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
                r.allowable_strain_reached ? fixed(r.allowable_strain_angle / deg, 2)
                : swept                    ? fmt::format("> {:g}", o.max_angle / deg)
                                           : "—",
-               slope});
+               slope, fixed(relaxed[i][0], 4), fixed(relaxed[i][1], 4)});
   }
   md << t.markdown() << "\n";
   double mean_ratio = 0.0;
@@ -224,6 +235,9 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   else
     md << fmt::format(" With E = {:g} GPa this 2-D model reproduces them (K0 / ΣEI/L = {:.4f} on average).\n",
                       ctx.study.material.youngs_modulus / 1e9, mean_ratio);
+  md << fmt::format("\nK(10 s), K(1 h): the hinge's relaxation under a held small angle, K0 × K(t)/K(0⁺) of its 2-D viscoelastic\n"
+                    "FEM with the Prony series ({}).\n",
+                    ctx.study.prony_source == "assumed" ? "ASSUMED: no public PA2200 data exist; see docs/creep.md" : ctx.study.prony_source);
   md << fmt::format("\n{} hinges in {:.2f} s.\n", results.size(), seconds);
   for (const auto& r : results)
     if (r.status != fem::SolveStatus::converged) md << "\nWARNING: " << r.message << "\n";
@@ -234,12 +248,15 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   j["model"] = a.model;
   j["plane"] = a.plane;
   j["block_support"] = a.pinned ? "pinned" : "free";
-  j["units"] = {{"small_angle_stiffness", "N*m/rad"}, {"angle", "rad"}, {"moment", "N*m"}, {"centre_shift", "m"},
+  j["units"] = {{"small_angle_stiffness", "N*m/rad"}, {"relaxed_stiffness", "s, N*m/rad"}, {"angle", "rad"}, {"moment", "N*m"}, {"centre_shift", "m"},
                 {"von_mises", "Pa"}, {"support_stiffness", "N/m, N/rad, N*m/rad"}};
   j["hinges"] = json::array();
-  for (const auto& r : results) {
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
     json h;
     h["id"] = r.id;
+    h["relaxed_stiffness"] = {{"times", {0.0, creep_times[0], creep_times[1]}},
+                              {"stiffness", {r.small_angle_stiffness, relaxed[i][0], relaxed[i][1]}}};
     h["small_angle_stiffness"] = r.small_angle_stiffness;
     h["formula_stiffness"] = r.formula_stiffness;
     h["converged"] = r.status == fem::SolveStatus::converged;
@@ -261,7 +278,7 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
     json sup = json::array();
     for (const auto& s : r.support) {
       json m = json::array();
-      for (int i = 0; i < 3; ++i) m.push_back({s.matrix(i, 0), s.matrix(i, 1), s.matrix(i, 2)});
+      for (int row = 0; row < 3; ++row) m.push_back({s.matrix(row, 0), s.matrix(row, 1), s.matrix(row, 2)});
       sup.push_back({{"angle", s.angle}, {"matrix", m}});
     }
     h["support_stiffness"] = sup;

@@ -128,10 +128,16 @@ int main(int argc, char** argv) {
   blmcmd->add_option("--grasp-samples", ba.grasp_samples, "objects of the closed-loop grasp check")->check(CLI::Range(1, 100000))->capture_default_str();
 
   CreepArgs cra;
-  auto* creep = cli.add_subcommand("creep", "hinge relaxation over time (table), or `creep fit --relaxation FILE.csv` for a Prony series");
-  creep->add_option("action", cra.action, "fit: a Prony series from relaxation data; hold: the gripper holding the object over time");
+  auto* creep = cli.add_subcommand("creep", "hinge relaxation over time (table); creep fit --relaxation|--creep FILE.csv; creep hold; creep fem --angle|--moment");
+  creep->add_option("action", cra.action, "fit: a Prony series from relaxation or creep data; hold: the gripper holding the object over time; fem: one hinge's viscoelastic FEM");
   creep->add_option("--mode", cra.mode, "hold: force (actuator force held) or position (slider held)")->capture_default_str();
   creep->add_option("--relaxation", cra.relaxation, "fit: CSV of time [s], relaxation modulus");
+  creep->add_option("--creep", cra.creep, "fit: CSV of time [s], creep compliance");
+  creep->add_option("--hinge", cra.hinge, "fem: hinge id")->capture_default_str();
+  creep->add_option("--angle", cra.angle, "fem: held rotation, relaxation (e.g. 5deg)");
+  creep->add_option("--moment", cra.moment, "fem: held moment, creep (e.g. \"10 N*mm\")");
+  creep->add_option("--model", cra.model, "fem: 2d or 3d")->capture_default_str();
+  creep->add_option("--until", cra.until, "fem: last time (e.g. 1h, 1e5s)")->capture_default_str();
   creep->add_option("--per-decade", cra.per_decade, "fit: relaxation times per decade (1..4)")->capture_default_str();
   RenderArgs ra;
   auto* render = cli.add_subcommand("render", "off-screen figures: render hinge (3-D FEM, colour-mapped) or render gripper (the PRBM)");

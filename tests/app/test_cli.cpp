@@ -44,6 +44,14 @@ fs::path temp_path(const std::string& name) {
   return fs::temp_directory_path() / ("flexgrip-cli-" + std::to_string(::getpid())) / name;
 }
 
+/// A double written with all its digits.
+std::string precise(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
@@ -453,6 +461,47 @@ TEST(Cli, CreepTableAndFitRoundTrip) {
   r = run("creep fit --relaxation " + csv.string());
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "flexgrip: error: relaxation data row 3: time 0.5 s does not increase (previous 1 s); times must increase\n");
+}
+
+TEST(Cli, CreepFitFromCreepDataGivesTheSeriesOfAStandardLinearSolid) {
+  // J(t) = J0 + J1(1 − e^{−t/λ}) with λ = 100 s on the fit's grid: one relaxation time
+  // τ = λ·J0/(J0 + J1) = 80 s and g∞ = J0/(J0 + J1) = 0.8, E0 = 1/J0
+  const fs::path csv = temp_path("creep.csv");
+  std::string text = "# time_s, compliance_1_per_GPa\n";
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.1 * std::pow(10.0, k / 8.0);
+    text += precise(t) + "," + precise(0.5 + 0.125 * -std::expm1(-t / 100.0)) + "\n";
+  }
+  write(csv, text);
+  const auto r = run("--json creep fit --creep " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto f = nlohmann::json::parse(r.out);
+  EXPECT_EQ(f["data"].get<std::string>(), "creep");
+  EXPECT_NEAR(f["instantaneous"].get<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(f["long_term"].get<double>(), 0.8, 1e-6);
+  ASSERT_EQ(f["times"].size(), 1u);
+  EXPECT_NEAR(f["times"][0].get<double>(), 80.0, 1e-4);
+}
+
+TEST(Cli, CreepFemRelaxesLikeTheSeriesAndTheHingeTableCarriesIt) {
+  auto r = run("--json creep fem --hinge 3 --angle 8deg --until 1h");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["held"].get<std::string>(), "angle");
+  const auto g = [](double t) {
+    return 0.68 + 0.05 * std::exp(-t) + 0.05 * std::exp(-t / 10) + 0.06 * std::exp(-t / 100) + 0.07 * std::exp(-t / 1e3) +
+           0.09 * std::exp(-t / 1e4);
+  };
+  ASSERT_GE(j["curve"].size(), 9u);
+  for (const auto& p : j["curve"])
+    EXPECT_NEAR(p["moment"].get<double>() / j["instantaneous_moment"].get<double>(), g(p["time"].get<double>()), 1e-6);
+  // the hinge table's K(10 s), K(1 h) are K0·g(t)
+  r = run("--json hinges --hinge 3 --intervals 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto h = nlohmann::json::parse(r.out)["hinges"][0];
+  const auto k = h["relaxed_stiffness"]["stiffness"];
+  EXPECT_NEAR(k[1].get<double>() / k[0].get<double>(), g(10.0), 1e-6);
+  EXPECT_NEAR(k[2].get<double>() / k[0].get<double>(), g(3600.0), 1e-6);
 }
 
 TEST(Cli, APronySeriesThatDoesNotRelaxToAPositiveStiffnessIsRejected) {
