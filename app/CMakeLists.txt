@@ -14,7 +14,8 @@ add_library(flexgrip_app
   fem_commands.cpp
   prbm_commands.cpp
   viz_commands.cpp
-  creep_commands.cpp)
+  creep_commands.cpp
+  run_command.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}
@@ -22,7 +23,9 @@ target_include_directories(flexgrip_app
 target_link_libraries(flexgrip_app
   PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz
          nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus PkgConfig::PLPLOT fmt::fmt flexgrip::warnings)
+  PRIVATE tomlplusplus::tomlplusplus PkgConfig::PLPLOT PkgConfig::NETTLE PkgConfig::CMARK_GFM ${CMARK_GFM_EXTENSIONS_LIBRARY}
+          fmt::fmt flexgrip::warnings)
+target_compile_definitions(flexgrip_app PUBLIC FLEXGRIP_VERSION="${PROJECT_VERSION}")
 
 add_executable(flexgrip main.cpp)
 target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 flexgrip::warnings)

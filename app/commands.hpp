@@ -78,6 +78,5 @@ struct CasesArgs {
 
 /// A BLM's matrices in the thesis's Appendix C layout, Markdown.
 [[nodiscard]] std::string dataset_report(const blm::BlmModel& m);
-[[nodiscard]] ExitCode run_study(Context& ctx);
 
 }  // namespace flexgrip::app

@@ -23,4 +23,10 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A solver stopped before converging; the message says how far it got (exit 4).
+class NoConvergence : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace flexgrip::app

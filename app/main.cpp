@@ -4,6 +4,7 @@
 #include "app/prbm_commands.hpp"
 #include "app/viz_commands.hpp"
 #include "app/creep_commands.hpp"
+#include "app/run_command.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence,\n"
       "5 infeasible control, 6 file I/O.",
       "flexgrip"};
-  cli.set_version_flag("--version", std::string("flexgrip 0.1.0"));
+  cli.set_version_flag("--version", std::string("flexgrip ") + FLEXGRIP_VERSION);
   GlobalOptions g;
   cli.option_defaults()->always_capture_default();
   cli.add_option("--study", g.study_path, "study file (TOML); default: the embedded thesis gripper")
@@ -163,7 +164,12 @@ int main(int argc, char** argv) {
   plot->add_option("--height", pla.height, "pixels")->capture_default_str();
 
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
-  auto* run = cli.add_subcommand("run", "the whole study: report, tables and data in --out (default flexgrip-out)");
+  RunArgs rna;
+  auto* run = cli.add_subcommand("run", "the whole study: report.md/.html, tables, data, .vtu and manifest in --out (default flexgrip-out)");
+  run->add_option("study", rna.study, "study file (TOML); default: --study or the embedded thesis gripper")->check(CLI::ExistingFile);
+  run->add_flag("--no-cache", rna.no_cache, "recompute every stage (the cache is refreshed)");
+  run->add_option("--cache-dir", rna.cache_dir, "stage cache (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
+  run->add_option("--stages", rna.stages, "only these stages: hinges,hinges-3d,creep,blm,sensors,sensors-regenerated,control,figures");
 
   try {
     cli.parse(argc, argv);
@@ -181,6 +187,7 @@ int main(int argc, char** argv) {
   if (!::isatty(STDERR_FILENO)) g.quiet = true;  // progress only for a person watching
   try {
     if (config->parsed()) return code(run_config(std::cout));
+    if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     Context ctx = make_context(g, std::cout, std::cerr);
     if (sensors->parsed()) return code(run_sensors(ctx, sa));
     if (control->parsed()) return code(run_control(ctx, ca));
@@ -196,11 +203,13 @@ int main(int argc, char** argv) {
     if (creep->parsed()) return code(run_creep(ctx, cra));
     if (plot->parsed()) return code(run_plot(ctx, pla));
     if (blmcmd->parsed()) return code(run_blm(ctx, ba));
-    (void)run;
-    return code(run_study(ctx));
+    return code(run_whole_study(ctx, rna));
   } catch (const IoError& e) {
     std::cerr << "flexgrip: error: " << e.what() << "\n";
     return code(ExitCode::io);
+  } catch (const NoConvergence& e) {
+    std::cerr << "flexgrip: error: " << e.what() << "\n";
+    return code(ExitCode::no_convergence);
   } catch (const std::invalid_argument& e) {
     std::cerr << "flexgrip: error: " << e.what() << "\n";
     return code(ExitCode::bad_input);

@@ -25,3 +25,6 @@ target_link_libraries(flexgrip_suitesparse INTERFACE
   ${SUITESPARSE_cholmod_LIBRARY} ${SUITESPARSE_klu_LIBRARY} ${SUITESPARSE_umfpack_LIBRARY}
   ${SUITESPARSE_amd_LIBRARY} ${SUITESPARSE_colamd_LIBRARY} ${SUITESPARSE_suitesparseconfig_LIBRARY})
 add_library(SuiteSparse::all ALIAS flexgrip_suitesparse)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)      # SHA-256 of stage inputs, base64 of report figures
+pkg_check_modules(CMARK_GFM REQUIRED IMPORTED_TARGET libcmark-gfm)  # Markdown → HTML for report.html
+find_library(CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)  # its table extension

@@ -14,6 +14,7 @@ add_library(flexgrip_fem
   threads.cpp
   material/prony.cpp
   material/viscoelastic.cpp
+  library_versions.cpp
   hinge_viscoelastic.cpp)
 add_library(flexgrip::fem ALIAS flexgrip_fem)
 target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,7 +6,8 @@ add_library(flexgrip_mesh
   tfch_profile.cpp
   mesh_io.cpp
   tet_mesh.cpp
-  tfch_solid.cpp)
+  tfch_solid.cpp
+  library_versions.cpp)
 add_library(flexgrip::mesh ALIAS flexgrip_mesh)
 target_include_directories(flexgrip_mesh PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_mesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL flexgrip::warnings)

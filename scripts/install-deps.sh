@@ -18,6 +18,9 @@ packages=(
   libtomlplusplus-dev      # study files (TOML)
   nlohmann-json3-dev       # JSON output
   libfmt-dev               # formatting
+  nettle-dev               # SHA-256 (stage cache keys), base64 (self-contained report.html)
+  libcmark-gfm-dev libcmark-gfm-extensions-dev      # Markdown → HTML (report.html, GitHub tables)
+  clang-14 libclang-rt-14-dev                       # libFuzzer target for the study parser (CI)
 )
 
 export DEBIAN_FRONTEND=noninteractive

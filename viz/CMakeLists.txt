@@ -3,7 +3,8 @@ add_library(flexgrip_viz
   colormap.cpp
   png_image.cpp
   renderer.cpp
-  plot.cpp)
+  plot.cpp
+  library_versions.cpp)
 add_library(flexgrip::viz ALIAS flexgrip_viz)
 target_include_directories(flexgrip_viz PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_viz

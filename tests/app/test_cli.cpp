@@ -571,3 +571,112 @@ TEST(Cli, BadInputCorpus) {
   }
   EXPECT_GE(cases, 40);
 }
+
+namespace {
+
+nlohmann::json manifest_of(const fs::path& dir) {
+  std::ifstream in(dir / "manifest.json");
+  return nlohmann::json::parse(in);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Files and folders directly inside `dir` whose names start with `prefix`.
+int entries_starting(const fs::path& dir, const std::string& prefix) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind(prefix, 0) == 0 ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST(Cli, RunWritesTheReportAndManifestAndReusesItsCache) {
+  const fs::path base = temp_path("run"), out = base / "study-out", cache = base / "cache";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string stages = " run --stages hinges,creep,control,figures --cache-dir " + cache.string();
+  auto r = run("--quiet --out " + out.string() + stages);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m1 = manifest_of(out);
+  // the input hash is the SHA-256 of the study text (checked against coreutils)
+  write(base / "study.toml", run("config").out);
+  FILE* p = ::popen(("sha256sum " + (base / "study.toml").string()).c_str(), "r");
+  std::array<char, 65> hex{};
+  ASSERT_EQ(std::fread(hex.data(), 1, 64, p), 64u);
+  ::pclose(p);
+  EXPECT_EQ(m1["input_hash"].get<std::string>(), std::string(hex.data(), 64));
+  ASSERT_EQ(m1["stages"].size(), 4u);
+  for (const auto& s : m1["stages"]) {
+    EXPECT_FALSE(s["cached"].get<bool>()) << s["name"];
+    for (const auto& f : s["files"]) EXPECT_TRUE(fs::exists(out / f.get<std::string>())) << f;
+  }
+  for (const char* lib : {"Eigen", "SUNDIALS", "SuiteSparse", "CGAL", "OSMesa API", "PLplot"})
+    EXPECT_TRUE(m1["libraries"].contains(lib)) << lib;
+  const std::string md = slurp(out / "report.md"), html = slurp(out / "report.html");
+  EXPECT_NE(md.find("## flexgrip beside the thesis"), std::string::npos);
+  EXPECT_NE(md.find("![Hinge 3 at 15°, von Mises stress](figures/hinge3_von_mises.png)"), std::string::npos);
+  // self-contained: every figure inlined, none linked
+  EXPECT_EQ(html.find("src=\"figures/"), std::string::npos);
+  EXPECT_EQ(static_cast<int>(std::count(html.begin(), html.end(), '\0')), 0);
+  std::size_t images = 0;
+  for (std::size_t at = html.find("src=\"data:image/png;base64,"); at != std::string::npos; at = html.find("src=\"data:image/png;base64,", at + 1))
+    ++images;
+  EXPECT_EQ(images, 9u);
+  EXPECT_NE(html.find("<table>"), std::string::npos);
+  const std::string hinges1 = slurp(out / "hinges" / "hinges.json");
+
+  // a rerun reuses every stage, with the same results
+  r = run("--quiet --out " + out.string() + stages);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m2 = manifest_of(out);
+  for (const auto& s : m2["stages"]) EXPECT_TRUE(s["cached"].get<bool>()) << s["name"];
+  EXPECT_EQ(slurp(out / "hinges" / "hinges.json"), hinges1);
+  // --no-cache recomputes
+  r = run("--quiet --out " + out.string() + " run --stages hinges --no-cache --cache-dir " + cache.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(manifest_of(out)["stages"][0]["cached"].get<bool>());
+  // a new sensor noise leaves the FEM's inputs alone: hinges reused, control recomputed
+  std::string text = slurp(base / "study.toml");
+  const std::string noise = "noise = \"0.01 m\"";
+  ASSERT_NE(text.find(noise), std::string::npos);
+  text.replace(text.find(noise), noise.size(), "noise = \"0.02 m\"");
+  write(base / "noisier.toml", text);
+  r = run("--quiet --out " + out.string() + " run " + (base / "noisier.toml").string() + " --stages hinges,control --cache-dir " +
+          cache.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m3 = manifest_of(out);
+  EXPECT_TRUE(m3["stages"][0]["cached"].get<bool>());
+  EXPECT_FALSE(m3["stages"][1]["cached"].get<bool>());
+  EXPECT_EQ(entries_starting(base, ".study-out."), 0);  // no scratch folders left
+}
+
+TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
+  const fs::path base = temp_path("run-fail"), out = base / "never";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  ::setenv("FLEXGRIP_TEST_FAIL_STAGE", "creep", 1);
+  auto r = run("--quiet --out " + out.string() + " run --stages hinges,creep --cache-dir " + (base / "cache").string());
+  ::unsetenv("FLEXGRIP_TEST_FAIL_STAGE");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "flexgrip: internal error: run: stage creep failed, nothing written: injected failure (FLEXGRIP_TEST_FAIL_STAGE)\n");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(entries_starting(base, ".never."), 0);
+  // an existing folder survives a failed run unchanged
+  fs::create_directories(out);
+  write(out / "keep.txt", "earlier results");
+  ::setenv("FLEXGRIP_TEST_FAIL_STAGE", "hinges", 1);
+  r = run("--quiet --out " + out.string() + " run --stages hinges");
+  ::unsetenv("FLEXGRIP_TEST_FAIL_STAGE");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(slurp(out / "keep.txt"), "earlier results");
+  EXPECT_FALSE(fs::exists(out / "report.md"));
+  r = run("--quiet --out " + out.string() + " run --stages hinges,sideways");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: --stages: \"sideways\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, "
+                   "sensors, sensors-regenerated, control, figures\n");
+}

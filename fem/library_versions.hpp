@@ -1,0 +1,13 @@
+#pragma once
+/// @file The versions of the third-party libraries fem/ is built with, for run manifests.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace flexgrip::fem {
+
+/// (library, version) pairs, compile-time versions unless noted.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> library_versions();
+
+}  // namespace flexgrip::fem
