@@ -10,6 +10,7 @@ endif()
 
 option(FLEXGRIP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLEXGRIP_BUILD_BENCH "Build the benchmarks" ON)
+option(FLEXGRIP_FUZZ "Build only the libFuzzer target of the study parser (needs clang; scripts/run-fuzzer.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -18,6 +19,12 @@ endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
+
+if(FLEXGRIP_FUZZ)
+  add_subdirectory(blm)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # Library targets, in the order data flows through them. Each CMakeLists names the
 # only project targets its module may link, so the include arrows can be read here.

@@ -351,13 +351,15 @@ MechanismSpec parse_mechanism(Reader r) {
 
 }  // namespace
 
-Study parse_study(std::string_view text, const std::string& source) {
+namespace {
+
+Study parse_study_text(std::string_view text, const std::string& source) {
   toml::table root;
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw std::invalid_argument(source + ":" + std::to_string(e.source().begin.line) +
-                                ": malformed TOML: " + std::string(e.description()));
+                                ": malformed TOML: " + one_line(std::string(e.description())));
   }
   Study s;
   s.source = source;
@@ -546,6 +548,16 @@ Study parse_study(std::string_view text, const std::string& source) {
     s.seed = static_cast<std::uint64_t>(seed);
   }
   return s;
+}
+
+}  // namespace
+
+Study parse_study(std::string_view text, const std::string& source) {
+  try {
+    return parse_study_text(text, source);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(one_line(e.what()));  // messages quote the input, which may hold control characters
+  }
 }
 
 Study load_study(const std::string& path) {
