@@ -3,6 +3,10 @@
 // Figures go to docs/performance.md.   ./build/bench/bench_creep [2d|3d|creep]
 #include "fem/hinge_viscoelastic.hpp"
 #include "fem/material/neo_hookean.hpp"
+#include "blm/thesis_dataset.hpp"
+#include "reduction/gripper_hold.hpp"
+#include "reduction/hinge_model.hpp"
+#include "reduction/thesis_gripper.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
 
 #include <fmt/format.h>
@@ -57,6 +61,26 @@ void creep_2d(double moment) {
              r.angles.back() / r.instantaneous_angle, worst);
 }
 
+/// The gripper holding the nominal object for 1e5 s, IDA with dense LU and with KLU: best of 5.
+void hold() {
+  const auto m = reduction::thesis_gripper(reduction::fem_hinge_models(mesh::thesis_hinges(), 1.42e9, 0.4, 2));
+  const blm::BlmModel d = blm::thesis_dataset();
+  for (auto solver : {reduction::HoldLinearSolver::dense, reduction::HoldLinearSolver::klu}) {
+    double best = 1e300;
+    reduction::HoldResult r;
+    for (int rep = 0; rep < 5; ++rep) {
+      const double t0 = now();
+      r = reduction::hold_grasp(m, fem::assumed_pa2200_series(), d.x_bar, d.u_bar, reduction::HoldMode::force, {10.0, 60.0, 3600.0, 1e5},
+                                solver);
+      best = std::min(best, now() - t0);
+    }
+    fmt::print("gripper hold to 1e5 s, IDA + {}: {:.4f} s (best of 5); {} steps, {} residuals, {} Jacobians, {} stored Jacobian entries; "
+               "f1(1e5 s) = {:.6f} N\n",
+               solver == reduction::HoldLinearSolver::klu ? "KLU (sparse)" : "dense LU", best, r.steps, r.residual_evaluations,
+               r.jacobian_evaluations, r.jacobian_nonzeros, r.states.back().contact_forces(0));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,6 +93,7 @@ int main(int argc, char** argv) {
     creep_2d(2e-3);
     creep_2d(3e-2);
   }
+  if (what == "all" || what == "hold") hold();
   if (what == "all" || what == "3d") relaxation<3>(1.0);
   return 0;
 }

@@ -8,10 +8,11 @@ add_library(flexgrip_reduction
   grasp_check.cpp
   viscoelastic_hinge.cpp
   gripper_hold.cpp
-  ida_dense.cpp)
+  ida_solver.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction
   PUBLIC flexgrip::fem flexgrip::mesh flexgrip::blm
   PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared SuiteSparse::all
           fmt::fmt flexgrip::warnings)

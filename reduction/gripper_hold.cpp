@@ -1,6 +1,6 @@
 #include "reduction/gripper_hold.hpp"
 
-#include "reduction/ida_dense.hpp"
+#include "reduction/ida_solver.hpp"
 
 #include <Eigen/Dense>
 
@@ -34,6 +34,7 @@ struct Hold {
   int nq = 0, nh = 0, nt = 0;
   Eigen::MatrixXd B;         // nq × nh: ∂t_h/∂q (±1 on the φ of body b and a)
   long jacobians = 0;
+  detail::CscPattern pattern;  // the Jacobian's structure (KLU)
 };
 
 int residual(sunrealtype, N_Vector yy, N_Vector yp, N_Vector rr, void* data) {
@@ -67,8 +68,7 @@ int jacobian(sunrealtype, sunrealtype cj, N_Vector yy, N_Vector, N_Vector, SUNMa
   Eigen::VectorXd g;
   Eigen::MatrixXd H;
   energy_derivatives(*h.elastic, y.head(h.nq), h.x, h.u, g, &H);
-  Eigen::Map<Eigen::MatrixXd> M(SUNDenseMatrix_Data(J), n, n);  // column-major, as Eigen's default
-  M.setZero();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
   M.topLeftCorner(h.nq, h.nq) = H;
   Eigen::VectorXd dM;
   for (int j = 0; j < h.nh; ++j) {
@@ -80,13 +80,15 @@ int jacobian(sunrealtype, sunrealtype cj, N_Vector yy, N_Vector, N_Vector, SUNMa
       M(k, k) = 1.0 / h.tau[static_cast<std::size_t>(i)] + cj;
     }
   }
+  detail::store_jacobian(M, J, h.pattern);
   return 0;
 }
 
 }  // namespace
 
 HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const blm::ParamVector& x, const blm::InputVector& u, HoldMode mode,
-                      const std::vector<double>& times) {
+                      const std::vector<double>& times, HoldLinearSolver linear) {
+  const auto solver = linear == HoldLinearSolver::klu ? detail::IdaLinearSolver::klu : detail::IdaLinearSolver::dense;
   prony.validate("creep");
   for (std::size_t k = 0; k < times.size(); ++k)
     if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1]))) throw std::invalid_argument("hold: the times must be > 0 s and increasing");
@@ -171,7 +173,24 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
     }
   }
 
-  detail::IdaDense ida(n, residual, jacobian, &h, y0, yp0, 1e-6, 1e-10, 20000);
+  // the Jacobian's structure: the PRBM's Hessian block, each arm's moment into its hinge's two
+  // bodies' rotations (B), each arm's rate row on those bodies' coordinates, the diagonal
+  detail::SparsityPattern pattern;
+  for (int r = 0; r < h.nq; ++r)
+    for (int c = 0; c < h.nq; ++c) pattern.emplace_back(r, c);
+  for (int j = 0; j < h.nh; ++j) {
+    const auto& hinge = m.hinges[static_cast<std::size_t>(j)];
+    for (int i = 0; i < h.nt; ++i) {
+      const int k = h.nq + j * h.nt + i;
+      for (int body : {hinge.body_a, hinge.body_b}) {
+        if (body == 0) continue;
+        pattern.emplace_back(3 * (body - 1) + 2, k);
+        for (int c = 0; c < 3; ++c) pattern.emplace_back(k, 3 * (body - 1) + c);
+      }
+    }
+  }
+  h.pattern = detail::csc_pattern(n, std::move(pattern));
+  detail::IdaSolver ida(n, residual, jacobian, &h, y0, yp0, 1e-6, 1e-10, 20000, solver, &h.pattern);
 
   HoldResult out;
   auto record = [&](double t) {
@@ -197,6 +216,7 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
   out.steps = ida.steps();
   out.residual_evaluations = ida.residual_evaluations();
   out.jacobian_evaluations = h.jacobians;
+  out.jacobian_nonzeros = ida.jacobian_nonzeros();
   return out;
 }
 

@@ -1,6 +1,6 @@
 #include "reduction/viscoelastic_hinge.hpp"
 
-#include "reduction/ida_dense.hpp"
+#include "reduction/ida_solver.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -56,7 +56,7 @@ TimeCurve integrate(const Problem& p, const std::vector<double>& times, const Ti
   yp0(0) = p.creep ? relax / k0 : 0.0;
   for (std::size_t i = 0; i < p.k.size(); ++i)
     yp0(static_cast<Eigen::Index>(1 + i)) = p.k[i] * yp0(0) - y0(static_cast<Eigen::Index>(1 + i)) / p.tau[i];
-  detail::IdaDense ida(n, residual, nullptr, const_cast<Problem*>(&p), y0, yp0, o.relative_tolerance,
+  detail::IdaSolver ida(n, residual, nullptr, const_cast<Problem*>(&p), y0, yp0, o.relative_tolerance,
                        o.absolute_tolerance * std::max(1.0, std::abs(p.load)), 100000);
   TimeCurve c;
   for (double t : times) {

@@ -217,3 +217,17 @@ TEST(GripperHold, AtHeldActuatorPositionTheActuatorForceRelaxesInstead) {
   EXPECT_LT(hold.states.back().actuator_force, hold.states[0].actuator_force);
   EXPECT_THROW((void)fr::hold_grasp(m, s, d.x_bar, d.u_bar, fr::HoldMode::force, {10.0, 5.0}), std::invalid_argument);
 }
+
+TEST(GripperHold, SparseKluAndDenseLuGiveTheSameHold) {
+  // IDA's Newton systems through the fixed-pattern CSC Jacobian and KLU, or dense LU
+  const auto d = flexgrip::blm::thesis_dataset();
+  const auto s = ff::assumed_pa2200_series();
+  const auto klu = fr::hold_grasp(gripper(), s, d.x_bar, d.u_bar, fr::HoldMode::force, {60.0, 1e5}, fr::HoldLinearSolver::klu);
+  const auto dense = fr::hold_grasp(gripper(), s, d.x_bar, d.u_bar, fr::HoldMode::force, {60.0, 1e5}, fr::HoldLinearSolver::dense);
+  ASSERT_EQ(klu.states.size(), dense.states.size());
+  for (std::size_t k = 0; k < klu.states.size(); ++k)
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(klu.states[k].contact_forces(i), dense.states[k].contact_forces(i), 1e-8) << k << " " << i;
+  const int n = static_cast<int>(gripper().unknowns() + gripper().hinges.size() * s.times.size());
+  EXPECT_EQ(dense.jacobian_nonzeros, n * n);
+  EXPECT_LT(klu.jacobian_nonzeros, n * n / 5);  // 1846 of 11236 stored
+}
