@@ -15,7 +15,8 @@ add_library(flexgrip_app
   prbm_commands.cpp
   viz_commands.cpp
   creep_commands.cpp
-  run_command.cpp)
+  run_command.cpp
+  yaml_study.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}
@@ -23,7 +24,7 @@ target_include_directories(flexgrip_app
 target_link_libraries(flexgrip_app
   PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz
          nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus PkgConfig::PLPLOT PkgConfig::NETTLE PkgConfig::CMARK_GFM ${CMARK_GFM_EXTENSIONS_LIBRARY}
+  PRIVATE tomlplusplus::tomlplusplus PkgConfig::PLPLOT PkgConfig::NETTLE PkgConfig::CMARK_GFM ${CMARK_GFM_EXTENSIONS_LIBRARY} yaml-cpp
           fmt::fmt flexgrip::warnings)
 target_compile_definitions(flexgrip_app PUBLIC FLEXGRIP_VERSION="${PROJECT_VERSION}")
 

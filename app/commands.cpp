@@ -1,4 +1,5 @@
 #include "app/commands.hpp"
+#include "app/yaml_study.hpp"
 
 #include "app/dataset_io.hpp"
 #include "app/prbm_commands.hpp"
@@ -396,8 +397,12 @@ std::vector<std::pair<int, double>> parse_readings(const std::string& text, cons
   return out;
 }
 
-ExitCode run_config(std::ostream& out) {
-  out << default_study_text();
+ExitCode run_config(std::ostream& out, bool yaml) {
+  if (yaml)
+    out << "# flexgrip's default study (the thesis gripper) in YAML; docs/input-format.md explains every key\n"
+        << yaml_from_toml(default_study_text());
+  else
+    out << default_study_text();
   return ExitCode::ok;
 }
 

@@ -69,7 +69,8 @@ struct CasesArgs {
   std::optional<std::string> sensors;
 };
 
-[[nodiscard]] ExitCode run_config(std::ostream& out);
+/// The embedded default study, as TOML or (yaml) as YAML.
+[[nodiscard]] ExitCode run_config(std::ostream& out, bool yaml = false);
 [[nodiscard]] ExitCode run_sensors(Context& ctx, const SensorsArgs& a);
 [[nodiscard]] ExitCode run_control(Context& ctx, const ControlArgs& a);
 [[nodiscard]] ExitCode run_estimate(Context& ctx, const EstimateArgs& a);

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", std::string("flexgrip ") + FLEXGRIP_VERSION);
   GlobalOptions g;
   cli.option_defaults()->always_capture_default();
-  cli.add_option("--study", g.study_path, "study file (TOML); default: the embedded thesis gripper")
+  cli.add_option("--study", g.study_path, "study file (TOML, or YAML by its .yaml/.yml name); default: the embedded thesis gripper")
       ->check(CLI::ExistingFile);
   cli.add_option("--dataset", g.dataset, "BLM matrices: \"thesis\", \"regenerated\" (from the PRBM) or a dataset JSON file (default: the study's)");
   cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
   cli.fallthrough();
   cli.require_subcommand(0, 1);
 
-  auto* config = cli.add_subcommand("config", "print the embedded default study (TOML) to copy and edit");
+  auto* config = cli.add_subcommand("config", "print the embedded default study (TOML, or --yaml) to copy and edit");
+  bool config_yaml = false;
+  config->add_flag("--yaml", config_yaml, "print it as YAML (a study.yaml is read like a study.toml)");
 
   SensorsArgs sa;
   auto* sensors = cli.add_subcommand("sensors", "evaluate sensor subsets (thesis Tables VII/VIII), rank them, greedy selection");
@@ -186,7 +188,7 @@ int main(int argc, char** argv) {
 
   if (!::isatty(STDERR_FILENO)) g.quiet = true;  // progress only for a person watching
   try {
-    if (config->parsed()) return code(run_config(std::cout));
+    if (config->parsed()) return code(run_config(std::cout, config_yaml));
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     Context ctx = make_context(g, std::cout, std::cerr);
     if (sensors->parsed()) return code(run_sensors(ctx, sa));

@@ -6,6 +6,7 @@
 #include "app/prbm_commands.hpp"
 #include "app/table.hpp"
 #include "app/viz_commands.hpp"
+#include "app/yaml_study.hpp"
 #include "blm/sensor_selection.hpp"
 #include "fem/library_versions.hpp"
 #include "mesh/hinge_geometry.hpp"
@@ -452,7 +453,8 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
     StageRecord rec;
     rec.name = s.name;
     rec.title = s.title;
-    const std::string inputs = s.inputs.empty() ? text : study_sections(text, s.inputs);
+    const std::string inputs =
+        s.inputs.empty() ? text : study_sections(is_yaml_path(ctx.global.study_path) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
     rec.key = sha256(fmt::format("flexgrip {}\nstage {}\n{}", version, s.name, inputs));
     const fs::path dir = root / (s.name == "figures" ? "figures" : s.name);
     const fs::path cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);

@@ -3,6 +3,7 @@
 #include "app/default_study.hpp"
 #include "app/errors.hpp"
 #include "app/units.hpp"
+#include "app/yaml_study.hpp"
 #include "blm/kalman.hpp"
 
 #include <toml++/toml.h>
@@ -566,7 +567,26 @@ Study load_study(const std::string& path) {
   if (!in) throw IoError(path + ": cannot open the study file for reading");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_study(ss.str(), path);
+  if (!is_yaml_path(path)) return parse_study(ss.str(), path);
+  // YAML: parsed as its TOML translation, errors pointed back at the YAML line
+  const TranslatedStudy t = toml_from_yaml(ss.str(), path);
+  try {
+    return parse_study(t.toml, path);
+  } catch (const std::invalid_argument& e) {
+    std::string m = e.what();
+    const std::string prefix = path + ":";
+    if (m.rfind(prefix, 0) == 0) {
+      const std::size_t colon = m.find(':', prefix.size());
+      try {
+        const int line = std::stoi(m.substr(prefix.size(), colon - prefix.size()));
+        if (line >= 1 && line <= static_cast<int>(t.yaml_line.size()))
+          m = prefix + std::to_string(t.yaml_line[static_cast<std::size_t>(line - 1)]) + m.substr(colon);
+      } catch (const std::exception&) {
+        // no line number: keep the message
+      }
+    }
+    throw std::invalid_argument(m);
+  }
 }
 
 }  // namespace flexgrip::app

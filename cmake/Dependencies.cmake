@@ -28,3 +28,4 @@ add_library(SuiteSparse::all ALIAS flexgrip_suitesparse)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)      # SHA-256 of stage inputs, base64 of report figures
 pkg_check_modules(CMARK_GFM REQUIRED IMPORTED_TARGET libcmark-gfm)  # Markdown → HTML for report.html
 find_library(CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)  # its table extension
+find_package(yaml-cpp REQUIRED)  # studies written in YAML

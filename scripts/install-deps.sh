@@ -16,6 +16,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev        # tests and benchmarks
   libcli11-dev             # command-line parsing
   libtomlplusplus-dev      # study files (TOML)
+  libyaml-cpp-dev          # study files (YAML)
   nlohmann-json3-dev       # JSON output
   libfmt-dev               # formatting
   nettle-dev               # SHA-256 (stage cache keys), base64 (self-contained report.html)

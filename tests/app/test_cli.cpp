@@ -680,3 +680,33 @@ TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
   EXPECT_EQ(r.err, "flexgrip: error: --stages: \"sideways\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, "
                    "sensors, sensors-regenerated, control, figures\n");
 }
+
+TEST(Cli, AYamlStudyReadsLikeTheTomlOneAndPointsErrorsAtItsLines) {
+  const fs::path yaml = temp_path("study.yaml");
+  const auto config = run("config --yaml");
+  ASSERT_EQ(config.code, 0) << config.err;
+  write(yaml, config.out);
+  for (const std::string cmd : {"--json control --sensors 2,8,10", "--json hinges --hinge 4 --intervals 1 --support-angles none"}) {
+    const auto from_toml = run(cmd), from_yaml = run("--study " + yaml.string() + " " + cmd);
+    ASSERT_EQ(from_yaml.code, 0) << from_yaml.err;
+    auto a = nlohmann::json::parse(from_toml.out), b = nlohmann::json::parse(from_yaml.out);
+    a.erase("seconds");
+    b.erase("seconds");
+    EXPECT_EQ(a, b) << cmd;
+  }
+  // an error names the YAML file and the YAML line of the key
+  std::string text = config.out;
+  const std::string key = "youngs_modulus: \"1.42 GPa\"";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const int line = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + 1;
+  text.replace(at, key.size(), "youngs_modulus: \"-1 GPa\"");
+  write(yaml, text);
+  auto r = run("--study " + yaml.string() + " control");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: " + yaml.string() + ":" + std::to_string(line) + ": material.youngs_modulus: must be > 0 Pa\n");
+  write(yaml, "study: [1,\n");
+  r = run("--study " + yaml.string() + " control");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: " + yaml.string() + ":2: malformed YAML: end of sequence flow not found\n");
+}

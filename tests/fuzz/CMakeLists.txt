@@ -6,9 +6,10 @@ add_executable(fuzz_study
   fuzz_study.cpp
   ${PROJECT_SOURCE_DIR}/app/study.cpp
   ${PROJECT_SOURCE_DIR}/app/units.cpp
+  ${PROJECT_SOURCE_DIR}/app/yaml_study.cpp
   ${PROJECT_SOURCE_DIR}/fem/material/prony.cpp
   ${PROJECT_SOURCE_DIR}/mesh/hinge_geometry.cpp)
 target_include_directories(fuzz_study PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(fuzz_study PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g -O1)
 target_link_options(fuzz_study PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_study PRIVATE flexgrip::blm tomlplusplus::tomlplusplus fmt::fmt Eigen3::Eigen)
+target_link_libraries(fuzz_study PRIVATE flexgrip::blm tomlplusplus::tomlplusplus yaml-cpp fmt::fmt Eigen3::Eigen)
