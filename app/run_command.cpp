@@ -223,7 +223,11 @@ std::string capture(Context& parent, const fs::path& dir, const std::function<Ex
   sub.global.json = false;
   sub.global.out_dir = dir.string();
   const ExitCode code = command(sub);
-  if (!parent.global.quiet) parent.err << err.str();  // the command's own progress
+  if (!parent.global.quiet) {  // the command's own progress, without its "wrote N files" into the scratch folder
+    std::istringstream lines(err.str());
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("flexgrip: wrote ", 0) != 0) parent.err << line << "\n";
+  }
   if (code == ExitCode::no_convergence)
     throw NoConvergence("run: stage " + stage + " did not converge, nothing written: " + err.str().substr(0, err.str().find('\n')));
   if (code != ExitCode::ok && code != ExitCode::infeasible)
