@@ -129,28 +129,50 @@ std::vector<double> time_grid(const std::vector<double>& t, int per_decade) {
 
 }  // namespace
 
-PronyFit fit_relaxation(const std::vector<double>& t, const std::vector<double>& E, int per_decade) {
-  check_curve(t, E, per_decade, false);
-  const std::vector<double> tau = time_grid(t, per_decade);
+namespace {
+
+/// NNLS fit of v(t) ≈ c0 + Σ c_i φ(t/τ_i) over the grid τ, with φ(x) = e^{−x} (relaxation) or
+/// 1 − e^{−x} (creep); the residual's RMS and maximum in the data's unit.
+struct BasisFit {
+  Eigen::VectorXd c;
+  double rms = 0.0, max = 0.0;
+};
+
+BasisFit fit_basis(const std::vector<double>& t, const std::vector<double>& v, const std::vector<double>& tau, bool creep) {
   const auto m = static_cast<Eigen::Index>(t.size()), n = static_cast<Eigen::Index>(tau.size()) + 1;
   Eigen::MatrixXd A(m, n);
   Eigen::VectorXd b(m);
   for (Eigen::Index k = 0; k < m; ++k) {
     A(k, 0) = 1.0;
-    for (Eigen::Index i = 1; i < n; ++i) A(k, i) = std::exp(-t[static_cast<std::size_t>(k)] / tau[static_cast<std::size_t>(i - 1)]);
-    b(k) = E[static_cast<std::size_t>(k)];
-  }
-  const Eigen::VectorXd c = nnls(A, b);
-  PronyFit f;
-  f.instantaneous = c.sum();
-  for (Eigen::Index i = 1; i < n; ++i)
-    if (c(i) > 1e-12 * f.instantaneous) {
-      f.series.times.push_back(tau[static_cast<std::size_t>(i - 1)]);
-      f.series.weights.push_back(c(i) / f.instantaneous);
+    for (Eigen::Index i = 1; i < n; ++i) {
+      const double x = t[static_cast<std::size_t>(k)] / tau[static_cast<std::size_t>(i - 1)];
+      A(k, i) = creep ? -std::expm1(-x) : std::exp(-x);
     }
-  const Eigen::VectorXd r = A * c - b;
-  f.rms_residual = std::sqrt(r.squaredNorm() / static_cast<double>(m));
-  f.max_residual = r.cwiseAbs().maxCoeff();
+    b(k) = v[static_cast<std::size_t>(k)];
+  }
+  BasisFit f;
+  f.c = nnls(A, b);
+  const Eigen::VectorXd r = A * f.c - b;
+  f.rms = std::sqrt(r.squaredNorm() / static_cast<double>(m));
+  f.max = r.cwiseAbs().maxCoeff();
+  return f;
+}
+
+}  // namespace
+
+PronyFit fit_relaxation(const std::vector<double>& t, const std::vector<double>& E, int per_decade) {
+  check_curve(t, E, per_decade, false);
+  const std::vector<double> tau = time_grid(t, per_decade);
+  const BasisFit b = fit_basis(t, E, tau, false);
+  PronyFit f;
+  f.instantaneous = b.c.sum();
+  for (std::size_t i = 0; i < tau.size(); ++i)
+    if (const double ci = b.c(static_cast<Eigen::Index>(i) + 1); ci > 1e-12 * f.instantaneous) {
+      f.series.times.push_back(tau[i]);
+      f.series.weights.push_back(ci / f.instantaneous);
+    }
+  f.rms_residual = b.rms;
+  f.max_residual = b.max;
   return f;
 }
 
@@ -197,25 +219,16 @@ PronySeries relaxation_from_creep(double J0, const std::vector<double>& lambda, 
 PronyFit fit_creep(const std::vector<double>& t, const std::vector<double>& J, int per_decade) {
   check_curve(t, J, per_decade, true);
   const std::vector<double> lambda = time_grid(t, per_decade);
-  const auto m = static_cast<Eigen::Index>(t.size()), n = static_cast<Eigen::Index>(lambda.size()) + 1;
-  Eigen::MatrixXd A(m, n);
-  Eigen::VectorXd b(m);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    A(k, 0) = 1.0;
-    for (Eigen::Index i = 1; i < n; ++i)
-      A(k, i) = -std::expm1(-t[static_cast<std::size_t>(k)] / lambda[static_cast<std::size_t>(i - 1)]);
-    b(k) = J[static_cast<std::size_t>(k)];
-  }
-  const Eigen::VectorXd c = nnls(A, b);
-  if (!(c(0) > 0.0))
+  const BasisFit b = fit_basis(t, J, lambda, true);
+  if (!(b.c(0) > 0.0))
     throw std::invalid_argument("creep data: the fit finds no instantaneous compliance (J(0+) = 0); is the first time too late?");
-  PronyFit f;
   std::vector<double> Jk(lambda.size());
-  for (std::size_t i = 0; i < Jk.size(); ++i) Jk[i] = c(static_cast<Eigen::Index>(i) + 1) > 1e-12 * c.sum() ? c(static_cast<Eigen::Index>(i) + 1) : 0.0;
-  f.series = relaxation_from_creep(c(0), lambda, Jk, f.instantaneous);
-  const Eigen::VectorXd r = A * c - b;
-  f.rms_residual = std::sqrt(r.squaredNorm() / static_cast<double>(m));
-  f.max_residual = r.cwiseAbs().maxCoeff();
+  for (std::size_t i = 0; i < Jk.size(); ++i)
+    if (const double ci = b.c(static_cast<Eigen::Index>(i) + 1); ci > 1e-12 * b.c.sum()) Jk[i] = ci;
+  PronyFit f;
+  f.series = relaxation_from_creep(b.c(0), lambda, Jk, f.instantaneous);
+  f.rms_residual = b.rms;
+  f.max_residual = b.max;
   return f;
 }
 

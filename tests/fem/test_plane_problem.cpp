@@ -3,6 +3,7 @@
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/st_venant_kirchhoff.hpp"
 #include "fem/rigid_block_problem.hpp"
+#include "tests/fem/derivative_check.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "mesh/strip_mesher.hpp"
 
@@ -36,34 +37,8 @@ Setup make(std::shared_ptr<const ff::MaterialLaw> law, ff::PlaneMode mode) {
   return s;
 }
 
-/// Compares the gradient with central differences of the energy and every tangent column with
-/// central differences of the gradient, at a random small state whose last unknowns (the block
-/// angles) are set to `angles`.
 void check_derivatives(const ff::NonlinearProblem& p, const Eigen::VectorXd& angles, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> n01;
-  Eigen::VectorXd q(p.size());
-  for (int i = 0; i < q.size(); ++i) q(i) = 2e-6 * n01(gen);
-  const auto na = angles.size();
-  q.tail(na) = angles;
-  Eigen::VectorXd g;
-  double scale;
-  p.gradient(q, 0.7, g, scale);
-  ff::SparseMatrix H;
-  p.hessian(q, 0.7, H);
-  const Eigen::MatrixXd Hd(H);
-  for (int i = 0; i < q.size(); ++i) {
-    const double h = i >= q.size() - na ? 1e-7 : 1e-9;  // angles in rad, displacements in m
-    Eigen::VectorXd qp = q, qm = q;
-    qp(i) += h;
-    qm(i) -= h;
-    EXPECT_NEAR((p.energy(qp, 0.7) - p.energy(qm, 0.7)) / (2 * h), g(i), 1e-5 * g.cwiseAbs().maxCoeff()) << "gradient " << i;
-    Eigen::VectorXd gp, gm;
-    p.gradient(qp, 0.7, gp, scale);
-    p.gradient(qm, 0.7, gm, scale);
-    EXPECT_LT(((gp - gm) / (2 * h) - Hd.col(i)).cwiseAbs().maxCoeff(), 1e-5 * Hd.cwiseAbs().maxCoeff()) << "tangent column " << i;
-  }
-  EXPECT_LT((Hd - Hd.transpose()).cwiseAbs().maxCoeff(), 1e-9 * Hd.cwiseAbs().maxCoeff());
+  ff::testing::check_derivatives(p, angles, seed, 0.7);
 }
 
 void check(const ff::PlaneProblem& p) { check_derivatives(p, Eigen::VectorXd::Constant(1, 0.05), 5); }

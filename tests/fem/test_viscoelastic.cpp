@@ -4,6 +4,7 @@
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/viscoelastic.hpp"
 #include "fem/rigid_block_problem.hpp"
+#include "tests/fem/derivative_check.hpp"
 #include "mesh/strip_mesher.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "mesh/hinge_geometry.hpp"
@@ -74,28 +75,7 @@ namespace {
 
 /// Central differences of energy → gradient and gradient → tangent of a problem with viscous terms.
 void check_viscous_derivatives(const ff::NonlinearProblem& p, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> n01;
-  Eigen::VectorXd q(p.size());
-  for (int i = 0; i < q.size(); ++i) q(i) = 2e-6 * n01(gen);
-  Eigen::VectorXd g;
-  double scale;
-  p.gradient(q, 1.0, g, scale);
-  ff::SparseMatrix H;
-  p.hessian(q, 1.0, H);
-  const Eigen::MatrixXd Hd(H);
-  for (int i = 0; i < q.size(); ++i) {
-    const double h = 1e-9;
-    Eigen::VectorXd qp = q, qm = q;
-    qp(i) += h;
-    qm(i) -= h;
-    EXPECT_NEAR((p.energy(qp, 1.0) - p.energy(qm, 1.0)) / (2 * h), g(i), 1e-5 * g.cwiseAbs().maxCoeff()) << "gradient " << i;
-    Eigen::VectorXd gp, gm;
-    p.gradient(qp, 1.0, gp, scale);
-    p.gradient(qm, 1.0, gm, scale);
-    EXPECT_LT(((gp - gm) / (2 * h) - Hd.col(i)).cwiseAbs().maxCoeff(), 1e-5 * Hd.cwiseAbs().maxCoeff()) << "tangent column " << i;
-  }
-  EXPECT_LT((Hd - Hd.transpose()).cwiseAbs().maxCoeff(), 1e-9 * Hd.cwiseAbs().maxCoeff());
+  ff::testing::check_derivatives(p, Eigen::VectorXd(), seed, 1.0);
 }
 
 template <int Dim>
