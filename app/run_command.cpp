@@ -241,7 +241,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 /// The thesis beside flexgrip: Table VI, f̄, L_f's actuator column, Tables VII/VIII's λ1, the
 /// control law's optimum (Tables II/III).
-std::string thesis_comparison(const Context& ctx, const fs::path& root, const blm::BlmModel* regenerated) {
+std::string thesis_comparison(const Context& ctx, const fs::path& root, const blm::BlmModel& thesis, const blm::BlmModel* regenerated) {
   std::ostringstream md;
   md << "## flexgrip beside the thesis\n\n";
   const auto vi = mesh::thesis_table_vi_stiffness();
@@ -268,7 +268,6 @@ std::string thesis_comparison(const Context& ctx, const fs::path& root, const bl
     }
     md << "### Hinge stiffness (Table VI; its unit is N·m/rad, thesis-notes §4)\n\n" << t.markdown() << "\n";
   }
-  const blm::BlmModel thesis = load_dataset("thesis");
   if (regenerated) {
     Table t({"contact", "thesis f̄ [N]", "flexgrip PRBM f̄ [N]", "ratio", "thesis L_f (f_a) [N/N]", "flexgrip L_f (f_a)"});
     const char* names[] = {"f1 left proximal", "f2 left distal", "f3 right proximal", "f4 right distal", "f5 palm"};
@@ -287,25 +286,25 @@ std::string thesis_comparison(const Context& ctx, const fs::path& root, const bl
   const auto opt = ctx.study.selection_options();
   const blm::MonteCarloSamples none;
   Table t({"sensors", "thesis λ1 [N²]", "flexgrip, thesis matrices", "flexgrip, regenerated"});
+  std::optional<blm::SubsetEvaluation> a, b;  // {2, 8, 10}, kept for the control table
   for (const auto& r : refs) {
-    const auto a = blm::evaluate_subset(thesis, ctx.study.prior(), ctx.study.sensors, r.ids, none, opt);
-    std::string b = "—";
-    if (regenerated) b = fmt::format("{:.4g}", blm::evaluate_subset(*regenerated, ctx.study.prior(), ctx.study.sensors, r.ids, none, opt).eigenvalues_nominal(0));
-    t.add_row({r.ids.empty() ? "none" : id_list(r.ids), fmt::format("{:.4g}", r.lambda1), fmt::format("{:.4g}", a.eigenvalues_nominal(0)), b});
+    const auto on_thesis = blm::evaluate_subset(thesis, ctx.study.prior(), ctx.study.sensors, r.ids, none, opt);
+    std::optional<blm::SubsetEvaluation> on_regenerated;
+    if (regenerated) on_regenerated = blm::evaluate_subset(*regenerated, ctx.study.prior(), ctx.study.sensors, r.ids, none, opt);
+    t.add_row({r.ids.empty() ? "none" : id_list(r.ids), fmt::format("{:.4g}", r.lambda1), fmt::format("{:.4g}", on_thesis.eigenvalues_nominal(0)),
+               on_regenerated ? fmt::format("{:.4g}", on_regenerated->eigenvalues_nominal(0)) : "—"});
+    if (r.ids == std::vector<int>{2, 8, 10}) a = on_thesis, b = on_regenerated;
   }
   md << "### Largest force uncertainty, Tables VII/VIII (eigenvalues of P_f at ū; thesis-notes §3)\n\n" << t.markdown() << "\n";
   Table c({"sensors 2, 8, 10", "thesis (Tables II/III)", "flexgrip, thesis matrices", "flexgrip, regenerated"});
-  const auto a = blm::evaluate_subset(thesis, ctx.study.prior(), ctx.study.sensors, {2, 8, 10}, none, opt);
-  std::optional<blm::SubsetEvaluation> b;
-  if (regenerated) b = blm::evaluate_subset(*regenerated, ctx.study.prior(), ctx.study.sensors, {2, 8, 10}, none, opt);
   const auto cell = [](const blm::ControlResult& r, bool force) {
     if (r.status != blm::ControlStatus::feasible) return std::string("infeasible");
     return fmt::format("{:.2f}", force ? r.external_force : r.actuator_force);
   };
-  c.add_row({"vertical pull-out f_e,y [N]", "5.1", cell(a.control_y, true), b ? cell(b->control_y, true) : "—"});
-  c.add_row({"  at f_a [N]", "36.6", cell(a.control_y, false), b ? cell(b->control_y, false) : "—"});
-  c.add_row({"horizontal f_e,x [N]", "11.6", cell(a.control_x, true), b ? cell(b->control_x, true) : "—"});
-  c.add_row({"  at f_a [N]", "24.3", cell(a.control_x, false), b ? cell(b->control_x, false) : "—"});
+  c.add_row({"vertical pull-out f_e,y [N]", "5.1", cell(a->control_y, true), b ? cell(b->control_y, true) : "—"});
+  c.add_row({"  at f_a [N]", "36.6", cell(a->control_y, false), b ? cell(b->control_y, false) : "—"});
+  c.add_row({"horizontal f_e,x [N]", "11.6", cell(a->control_x, true), b ? cell(b->control_x, true) : "—"});
+  c.add_row({"  at f_a [N]", "24.3", cell(a->control_x, false), b ? cell(b->control_x, false) : "—"});
   md << "### The control law's optimum (s = " << fmt::format("{:g}", ctx.study.control_options().z_score)
      << ")\n\n" << c.markdown()
      << "\nflexgrip follows thesis-notes §2 (signs of L_f corrected, the safety factor applied once), so the thesis's own\n"
@@ -519,7 +518,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
      << "Every table below has its data beside this report (Markdown, JSON, CSV in the stage's folder); the deformed hinges are in\n"
         "`hinges/*.vtu` and `hinges-3d/*.vtu` for ParaView. The Prony series is "
      << (ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 creep data exist)" : ctx.study.prony_source) << ".\n\n";
-  md << thesis_comparison(ctx, root, enabled("blm") || enabled("sensors-regenerated") || enabled("control") ? &regenerated_model() : nullptr);
+  md << thesis_comparison(ctx, root, thesis_dataset, enabled("blm") || enabled("sensors-regenerated") || enabled("control") ? &regenerated_model() : nullptr);
   for (const auto& r : records) md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";
   const std::string report = md.str();
   write_file(root / "report.md", report);
