@@ -567,14 +567,21 @@ Study load_study(const std::string& path) {
   if (!in) throw IoError(path + ": cannot open the study file for reading");
   std::ostringstream ss;
   ss << in.rdbuf();
-  if (!is_yaml_path(path)) return parse_study(ss.str(), path);
-  // YAML: parsed as its TOML translation, errors pointed back at the YAML line
-  const TranslatedStudy t = toml_from_yaml(ss.str(), path);
+  return is_yaml_path(path) ? parse_study_yaml(ss.str(), path) : parse_study(ss.str(), path);
+}
+
+Study parse_study_yaml(std::string_view text, const std::string& source) {
+  TranslatedStudy t;
   try {
-    return parse_study(t.toml, path);
+    t = toml_from_yaml(text, source);
   } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(one_line(e.what()));  // keys quoted from the input may hold newlines
+  }
+  try {
+    return parse_study(t.toml, source);
+  } catch (const std::invalid_argument& e) {  // point the TOML line back at the YAML line
     std::string m = e.what();
-    const std::string prefix = path + ":";
+    const std::string prefix = source + ":";
     if (m.rfind(prefix, 0) == 0) {
       const std::size_t colon = m.find(':', prefix.size());
       try {

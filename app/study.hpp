@@ -126,7 +126,11 @@ struct Study {
 /// malformed TOML, unknown keys, wrong types, missing or impossible values.
 [[nodiscard]] Study parse_study(std::string_view text, const std::string& source);
 
-/// Reads and parses a study file; an empty path gives the embedded default.
+/// Parses a study written in YAML (app/yaml_study.hpp): its TOML translation, with errors at
+/// the YAML line.
+[[nodiscard]] Study parse_study_yaml(std::string_view text, const std::string& source);
+
+/// Reads and parses a study file (YAML by a .yaml/.yml name); an empty path gives the default.
 [[nodiscard]] Study load_study(const std::string& path);
 
 }  // namespace flexgrip::app

@@ -38,6 +38,14 @@ std::string key_text(const std::string& k) { return bare_key(k) ? k : quoted(k);
 
 int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
 
+/// A mapping key, which must be a scalar.
+std::string key_of(const YAML::Node& k, const std::string& source, const std::string& where) {
+  if (!k.IsScalar())
+    throw std::invalid_argument(fmt::format("{}:{}: {}: a key must be a plain name, not a sequence or mapping", source, line_of(k),
+                                            where.empty() ? "the study" : where));
+  return k.Scalar();
+}
+
 class Writer {
 public:
   explicit Writer(std::string source) : source_(std::move(source)) {}
@@ -61,7 +69,7 @@ public:
         std::string s = "{ ";
         bool first = true;
         for (const auto& kv : n) {
-          const std::string k = kv.first.as<std::string>();
+          const std::string k = key_of(kv.first, source_, key);
           s += (first ? "" : ", ") + key_text(k) + " = " + inline_value(kv.second, key + "." + k);
           first = false;
         }
@@ -104,13 +112,10 @@ bool is_yaml_path(const std::string& path) {
   return ends(".yaml") || ends(".yml");
 }
 
-TranslatedStudy toml_from_yaml(std::string_view yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(fmt::format("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg));
-  }
+namespace {
+
+TranslatedStudy translate(std::string_view yaml, const std::string& source) {
+  const YAML::Node root = YAML::Load(std::string(yaml));
   if (!root.IsMap()) throw std::invalid_argument(source + ":1: malformed YAML: the study must be a mapping of tables ([study], [material], …)");
   Writer w(source);
   // keys with plain values first (TOML puts them before any table), then tables
@@ -118,17 +123,17 @@ TranslatedStudy toml_from_yaml(std::string_view yaml, const std::string& source)
     const YAML::Node& v = kv.second;
     const bool table = v.IsMap() || (v.IsSequence() && v.size() > 0 && v[0].IsMap());
     if (!table) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key_of(kv.first, source, "");
       w.line(key_text(k) + " = " + w.inline_value(v, k), line_of(kv.first));
     }
   }
   for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_of(kv.first, source, "");
     const YAML::Node& v = kv.second;
     if (v.IsMap()) {
       w.line("[" + key_text(k) + "]", line_of(kv.first));
       for (const auto& e : v) {
-        const std::string ek = e.first.as<std::string>();
+        const std::string ek = key_of(e.first, source, k);
         w.line(key_text(ek) + " = " + w.inline_value(e.second, k + "." + ek), line_of(e.first));
       }
     } else if (v.IsSequence() && v.size() > 0 && v[0].IsMap()) {
@@ -138,13 +143,23 @@ TranslatedStudy toml_from_yaml(std::string_view yaml, const std::string& source)
                                                   i, k));
         w.line("[[" + key_text(k) + "]]", line_of(v[i]));
         for (const auto& e : v[i]) {
-          const std::string ek = e.first.as<std::string>();
+          const std::string ek = key_of(e.first, source, fmt::format("{}[{}]", k, i));
           w.line(key_text(ek) + " = " + w.inline_value(e.second, fmt::format("{}[{}].{}", k, i, ek)), line_of(e.first));
         }
       }
     }
   }
   return w.result();
+}
+
+}  // namespace
+
+TranslatedStudy toml_from_yaml(std::string_view yaml, const std::string& source) {
+  try {
+    return translate(yaml, source);
+  } catch (const YAML::Exception& e) {  // a parse error, or a node of a kind the study cannot hold
+    throw std::invalid_argument(fmt::format("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg));
+  }
 }
 
 namespace {

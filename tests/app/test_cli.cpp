@@ -709,4 +709,8 @@ TEST(Cli, AYamlStudyReadsLikeTheTomlOneAndPointsErrorsAtItsLines) {
   r = run("--study " + yaml.string() + " control");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "flexgrip: error: " + yaml.string() + ":2: malformed YAML: end of sequence flow not found\n");
+  write(yaml, "[a, b]: 1\n");
+  r = run("--study " + yaml.string() + " control");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: " + yaml.string() + ":1: the study: a key must be a plain name, not a sequence or mapping\n");
 }
