@@ -378,6 +378,10 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                      hold.action = "hold";
                      std::string md = capture(c, dir / "table", [&](Context& s) { return run_creep(s, table); }, "creep");
                      md += "\n" + capture(c, dir / "hold", [&](Context& s) { return run_creep(s, hold); }, "creep");
+                     CreepArgs fem;  // one hinge's creep in the viscoelastic FEM against its spring
+                     fem.action = "fem";
+                     fem.moment = "5 N*mm";
+                     md += "\n" + capture(c, dir / "fem", [&](Context& s) { return run_creep(s, fem); }, "creep");
                      return md;
                    }});
   specs.push_back({"blm", "The gripper's PRBM and the regenerated BLM", {}, 3.0, [&](Context& c, const fs::path& dir) {
