@@ -352,8 +352,13 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
 
   // the regenerated BLM, made once for the stages that use it
   std::optional<blm::BlmModel> regenerated;
+  // the regenerated BLM: the blm stage's dataset.json when it ran (or came from the cache),
+  // otherwise solved here once
   const auto regenerated_model = [&]() -> const blm::BlmModel& {
-    if (!regenerated) regenerated = regenerate_blm(ctx.study);
+    if (!regenerated) {
+      const fs::path written = root / "blm" / "dataset.json";
+      regenerated = fs::exists(written) ? load_dataset(written.string()) : regenerate_blm(ctx.study);
+    }
     return *regenerated;
   };
 

@@ -50,6 +50,7 @@ HingeTimeResponse hinge_time_response(const mesh::HingeGeometry& hinge, std::sha
   if (s.status != SolveStatus::converged) {
     r.status = SolveStatus::failed;
     r.message = fmt::format("hinge {}: the instantaneous load stopped at load factor {:.3g}: {}", hinge.id, s.load_reached, s.message);
+    r.newton_iterations = solver.stats().newton_iterations;
     return r;
   }
   auto state = [&](const Eigen::VectorXd& at) {
@@ -80,6 +81,7 @@ HingeTimeResponse hinge_time_response(const mesh::HingeGeometry& hinge, std::sha
           r.status = SolveStatus::failed;
           r.time_reached = t;
           r.message = fmt::format("hinge {}: time steps cut below {:g} s at t = {:g} s", hinge.id, o.min_step, t);
+          r.newton_iterations = solver.stats().newton_iterations;
           body.set_viscous_terms({});
           return r;
         }
