@@ -21,6 +21,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
 if(FLEXGRIP_FUZZ)
+  add_subdirectory(errors)
   add_subdirectory(blm)
   add_subdirectory(tests/fuzz)
   return()
@@ -28,12 +29,14 @@ endif()
 
 # Library targets, in the order data flows through them. Each CMakeLists names the
 # only project targets its module may link, so the include arrows can be read here.
+add_subdirectory(errors)     # the error hierarchy (header only); every module may use it
 add_subdirectory(blm)        # stands alone
 add_subdirectory(mesh)       # stands alone
 add_subdirectory(fem)        # mesh
 add_subdirectory(reduction)  # fem, mesh, blm's model type
 add_subdirectory(viz)        # plain data only
-add_subdirectory(app)        # everything
+add_subdirectory(study)      # composes the modules: the study, its models and its stages
+add_subdirectory(app)        # everything: the command line
 
 if(FLEXGRIP_BUILD_TESTS)
   enable_testing()

@@ -22,7 +22,7 @@ target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(flexgrip_app
-  PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz
+  PUBLIC flexgrip::study flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz flexgrip::errors
          nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus PkgConfig::PLPLOT PkgConfig::NETTLE PkgConfig::CMARK_GFM ${CMARK_GFM_EXTENSIONS_LIBRARY} yaml-cpp
           fmt::fmt flexgrip::warnings)

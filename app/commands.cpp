@@ -6,9 +6,12 @@
 #include "app/fem_commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/table.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 #include "app/units.hpp"
 #include "blm/force_estimate.hpp"
 #include "blm/sensor_selection.hpp"
+#include "blm/thesis_tables.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -220,21 +223,13 @@ blm::Direction parse_direction(const std::string& d, const std::string& option) 
   throw std::invalid_argument(option + ": \"" + d + "\" is not valid; expected x or y");
 }
 
-struct SensorStudy {
-  std::vector<blm::SubsetEvaluation> all;
-  std::vector<blm::SubsetEvaluation> greedy;
-};
+using study::SensorStudy;
 
-SensorStudy sensor_study(Context& ctx, const blm::SelectionOptions& opt, int greedy_size) {
-  SensorStudy s;
-  const auto t0 = std::chrono::steady_clock::now();
-  progress(ctx, fmt::format("evaluating every subset of up to {} of {} sensors, {} Monte-Carlo objects each",
-                            opt.max_subset_size, ctx.study.sensors.size(), opt.monte_carlo.samples));
-  s.all = blm::evaluate_all_subsets(ctx.model, ctx.study.prior(), ctx.study.sensors, opt);
-  s.greedy = blm::greedy_selection(ctx.model, ctx.study.prior(), ctx.study.sensors, greedy_size, opt);
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  progress(ctx, fmt::format("{} subsets and greedy selection to {} sensors in {:.2f} s", s.all.size(),
-                            greedy_size, dt));
+SensorStudy sensor_study(Context& ctx) {
+  progress(ctx, fmt::format("evaluating every subset of up to {} of {} sensors, {} Monte-Carlo objects each", ctx.study.max_subset_size,
+                            ctx.study.sensors.size(), ctx.study.monte_carlo_samples));
+  SensorStudy s = study::sensor_study(ctx.model, ctx.study);
+  progress(ctx, fmt::format("{} subsets and greedy selection to {} sensors in {:.2f} s", s.all.size(), ctx.study.greedy_size, s.seconds));
   return s;
 }
 
@@ -329,10 +324,34 @@ void report(Context& ctx, const std::string& stem, const std::string& text, cons
   write_outputs(ctx, files);
 }
 
+blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std::string& warning) {
+  warning.clear();
+  const std::string choice = option == "auto" ? std::string() : option;
+  if (option == "auto" && study.dataset != study::DatasetChoice::automatic) {  // --dataset auto overrides the study's choice
+    Study automatic = study;
+    automatic.dataset = study::DatasetChoice::automatic;
+    return resolve_dataset(automatic, "", warning);
+  }
+  const auto thesis_design = [&] { return study::design_differences(study, parse_study(default_study_text(), "<default>")); };
+  if (choice == "regenerated" || (choice.empty() && study.dataset == study::DatasetChoice::regenerated)) return study::regenerate_blm(study);
+  if (choice == "thesis" || (choice.empty() && study.dataset == study::DatasetChoice::thesis)) {
+    const std::string diff = thesis_design();
+    if (!diff.empty())
+      warning = "dataset \"thesis\": the thesis's Appendix C matrices are used for a design that differs from the thesis gripper (" +
+                diff + "); set dataset = \"auto\" or \"regenerated\" to linearise this design's PRBM";
+    return load_dataset("thesis");
+  }
+  if (!choice.empty()) return load_dataset(choice);
+  if (study.dataset == study::DatasetChoice::file) return load_dataset(study.dataset_path);
+  return thesis_design().empty() ? load_dataset("thesis") : study::regenerate_blm(study);
+}
+
 Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err) {
   Study study = load_study(g.study_path);
-  const std::string dataset = g.dataset.empty() ? study.dataset : g.dataset;
-  blm::BlmModel model = dataset == "regenerated" ? regenerate_blm(study) : load_dataset(dataset);
+  std::string dataset_warning;
+  blm::BlmModel model = resolve_dataset(study, g.dataset, dataset_warning);
+  if (!dataset_warning.empty()) err << "flexgrip: warning: " << one_line(dataset_warning) << "\n";
+  const std::string dataset = model.name;
   if (model.sensor_count() < 1) throw std::invalid_argument(dataset + ": the dataset has no sensor rows");
   for (const auto& c : study.sensors)
     if (c.id > model.sensor_count())
@@ -347,7 +366,7 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   if (du > 1e-9)
     throw std::invalid_argument(study.source + ": inputs.nominal differs from the dataset '" + model.name +
                                 "' ū by up to " + fmt::format("{:g}", du) + " N; a BLM holds only at its own ū");
-  return Context{g, std::move(study), std::move(model), out, err};
+  return Context{g, std::move(study), std::move(model), out, err, dataset_warning};
 }
 
 std::vector<int> parse_id_list(const std::string& text, const std::string& option) {
@@ -406,6 +425,11 @@ ExitCode run_config(std::ostream& out, bool yaml) {
   return ExitCode::ok;
 }
 
+std::vector<std::pair<std::string, std::string>> sensor_files(const Context& ctx, const study::SensorStudy& s, std::size_t top) {
+  const bool mc = ctx.study.monte_carlo_samples > 0;
+  return {{"sensors.md", sensor_report(ctx, s, top, mc)}, {"sensors.json", sensor_json(ctx, s).dump(2) + "\n"}, {"sensors.csv", all_subsets_csv(s.all)}};
+}
+
 ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
   Study& st = ctx.study;
   if (a.samples) {
@@ -445,7 +469,7 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
     }
     return ExitCode::ok;
   }
-  const SensorStudy s = sensor_study(ctx, opt, st.greedy_size);
+  const SensorStudy s = sensor_study(ctx);
   const std::string report = sensor_report(ctx, s, top, mc);
   const json j = sensor_json(ctx, s);
   if (ctx.global.json)
@@ -471,6 +495,7 @@ ExitCode run_control(Context& ctx, const ControlArgs& a) {
   const auto r = blm::solve_control(ctx.model, post.mean, post.cov, dir, ctx.study.control_options());
   json j = control_json(r, ctx.study);
   j["sensors"] = ids;
+  j["dataset"] = ctx.model.name;
   j["z_score"] = ctx.study.z_score();
   j["force_bound"] = ctx.study.force_bound;
   const std::string text = control_text(r, ctx.study, ids);
@@ -524,9 +549,6 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
 }
 
 namespace {
-/// thesis Table III: (f_e,x, f_a, a_x [g], f_e,y, f_a, a_y [g]) for cases 1..3
-constexpr double thesis_table_iii[3][6] = {
-    {17.0, 45.0, 8.0, 9.3, 42.3, 4.4}, {5.0, 31.0, 2.3, 2.4, 40.0, 1.1}, {11.6, 24.3, 5.5, 5.1, 36.6, 2.4}};
 
 std::string cases_report(const Context& ctx, const blm::ControlCases& c, const std::vector<int>& best) {
   const Study& s = ctx.study;
@@ -551,30 +573,23 @@ std::string cases_report(const Context& ctx, const blm::ControlCases& c, const s
       acc.push_back(ok ? fixed(blm::acceleration(r.external_force, s.mass, s.safety_factor) / blm::standard_gravity, 2) : "—");
       acc2.push_back(ok ? fixed(blm::thesis_acceleration_g(r.external_force, s.mass, s.safety_factor), 2) : "—");
       act.push_back(ok ? active_text(r) : fmt::format("violation {:.2f} N", r.min_violation));
-      fe.push_back(fixed(thesis_table_iii[k][3 * axis], 1));
-      fa.push_back(fixed(thesis_table_iii[k][3 * axis + 1], 1));
+      fe.push_back(fixed(blm::thesis_table_iii()[static_cast<std::size_t>(k)][static_cast<std::size_t>(3 * axis)], 1));
+      fa.push_back(fixed(blm::thesis_table_iii()[static_cast<std::size_t>(k)][static_cast<std::size_t>(3 * axis + 1)], 1));
       acc.push_back("");
-      acc2.push_back(fixed(thesis_table_iii[k][3 * axis + 2], 1));
+      acc2.push_back(fixed(blm::thesis_table_iii()[static_cast<std::size_t>(k)][static_cast<std::size_t>(3 * axis + 2)], 1));
       act.push_back("");
     }
     for (auto* row : {&fe, &fa, &acc, &acc2, &act}) t.add_row(*row);
   }
   o << t.markdown();
-  o << "\nThe thesis's no-sensor values (case 2) do not survive the corrected signs of L_f: with the\n"
-       "prior uncertainty no actuator force keeps every contact inside its bounds (thesis-notes §2).\n";
+  const bool case2_x = c.shaped_no_sensors.control_x.status == blm::ControlStatus::feasible;
+  const bool case2_y = c.shaped_no_sensors.control_y.status == blm::ControlStatus::feasible;
+  if (!case2_x || !case2_y)
+    o << fmt::format("\nCase 2 (no sensor) is infeasible along {} on these matrices: with the prior uncertainty no actuator force keeps\n"
+                     "every contact inside its bounds{}.\n",
+                     !case2_x && !case2_y ? "x and y" : !case2_x ? "x" : "y",
+                     ctx.model.name == "thesis" ? " (the thesis's no-sensor values do not survive the corrected signs of L_f, thesis-notes §2)" : "");
   return o.str();
-}
-
-std::vector<int> best_sensor_set(const Context& ctx, const std::vector<blm::SubsetEvaluation>* all) {
-  if (!ctx.study.best_sensors.empty()) return ctx.study.best_sensors;
-  if (all)
-    for (const auto& e : *all)
-      if (e.sensors.size() == static_cast<std::size_t>(ctx.study.max_subset_size)) return e.sensors;
-  const auto ranked = blm::evaluate_all_subsets(ctx.model, ctx.study.prior(), ctx.study.sensors,
-                                                [&] { auto o = ctx.study.selection_options(); o.monte_carlo.samples = 0; return o; }());
-  for (const auto& e : ranked)
-    if (e.sensors.size() == static_cast<std::size_t>(ctx.study.max_subset_size)) return e.sensors;
-  return ranked.front().sensors;
 }
 
 json cases_json(const Context& ctx, const blm::ControlCases& c) {
@@ -589,8 +604,8 @@ json cases_json(const Context& ctx, const blm::ControlCases& c) {
 }  // namespace
 
 ExitCode run_cases(Context& ctx, const CasesArgs& a) {
-  const auto best = a.sensors ? parse_id_list(*a.sensors, "--sensors") : best_sensor_set(ctx, nullptr);
-  const auto c = blm::control_cases(ctx.model, ctx.study.prior(), ctx.study.sensors, best, ctx.study.selection_options());
+  const auto best = a.sensors ? parse_id_list(*a.sensors, "--sensors") : study::best_sensor_set(ctx.model, ctx.study);
+  const auto c = study::control_cases(ctx.model, ctx.study, best).cases;
   const std::string text = cases_report(ctx, c, best);
   const json j = cases_json(ctx, c);
   if (ctx.global.json)
@@ -642,6 +657,10 @@ ExitCode run_dataset(Context& ctx) {
     ctx.out << text;
   write_outputs(ctx, {{"dataset.md", text}, {"dataset.json", j.dump(2) + "\n"}});
   return ExitCode::ok;
+}
+
+std::vector<std::pair<std::string, std::string>> cases_files(const Context& ctx, const study::ControlCases& c) {
+  return {{"cases.md", cases_report(ctx, c.cases, c.sensors)}, {"cases.json", cases_json(ctx, c.cases).dump(2) + "\n"}};
 }
 
 }  // namespace flexgrip::app

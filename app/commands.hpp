@@ -4,6 +4,7 @@
 #include "app/errors.hpp"
 #include "app/study.hpp"
 #include "blm/blm_model.hpp"
+#include "study/stages.hpp"
 
 #include <iosfwd>
 #include <optional>
@@ -28,7 +29,15 @@ struct Context {
   blm::BlmModel model;
   std::ostream& out;
   std::ostream& err;
+  /// Said on stderr when the context was made and repeated in reports: the thesis's matrices
+  /// used for another design. Empty when there is nothing to say.
+  std::string dataset_warning;
 };
+
+/// The BLM a study runs on (docs/input-format.md, [study] dataset): `option` (--dataset) or the
+/// study's choice; "auto" takes the thesis's matrices for the thesis's design and regenerates
+/// them otherwise. `warning` is set when the thesis's matrices are used for another design.
+[[nodiscard]] blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std::string& warning);
 
 /// Loads the study and dataset named in `g`, checking that they agree on x̄ and ū.
 [[nodiscard]] Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err);
@@ -68,6 +77,12 @@ struct EstimateArgs {
 struct CasesArgs {
   std::optional<std::string> sensors;
 };
+
+/// The sensors stage's files (sensors.md first: the report), from its result on ctx.model.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> sensor_files(const Context& ctx, const study::SensorStudy& s,
+                                                                            std::size_t top = 20);
+/// The control cases' files (cases.md first).
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> cases_files(const Context& ctx, const study::ControlCases& c);
 
 /// The embedded default study, as TOML or (yaml) as YAML.
 [[nodiscard]] ExitCode run_config(std::ostream& out, bool yaml = false);

@@ -7,6 +7,8 @@
 #include "fem/material/neo_hookean.hpp"
 #include "fem/threads.hpp"
 #include "app/prbm_commands.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 #include "blm/control_law.hpp"
 #include "blm/sensor_selection.hpp"
 #include "reduction/gripper_hold.hpp"
@@ -26,44 +28,25 @@ namespace flexgrip::app {
 
 using nlohmann::json;
 
-std::vector<HingeRelaxation> hinge_relaxations(const Study& s, const std::vector<double>& times) {
-  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(s.material.youngs_modulus, s.material.poisson_ratio));
-  const auto springs = reduction::fem_viscoelastic_springs(s.hinges, law, s.prony);
-  std::vector<HingeRelaxation> out;
-  const double angle = 1e-3;  // rad: IDA on the fitted spring, linear in the angle
-  for (const auto& sp : springs) {
-    const auto c = reduction::hinge_relaxation(sp.k0, sp.series, angle, times);
-    HingeRelaxation h;
-    h.id = sp.id;
-    h.times = {0.0};  // t = 0⁺: the instantaneous (glassy) stiffness
-    h.stiffness = {sp.k0};
-    h.times.insert(h.times.end(), times.begin(), times.end());
-    for (double m : c.values) h.stiffness.push_back(m / angle);
-    h.spring = sp;
-    out.push_back(h);
-  }
-  return out;
-}
-
 namespace {
 
-ExitCode creep_table(Context& ctx) {
-  const std::vector<double> times{10.0, 60.0, 3600.0, 1e5};
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto rel = hinge_relaxations(ctx.study, times);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}  // namespace
+
+Report creep_table_report(const Study& study, const std::vector<study::HingeRelaxation>& rel, double seconds) {
   std::ostringstream md;
   md << fmt::format("# Hinge relaxation — each hinge's viscoelastic spring, fitted to its 2-D viscoelastic FEM relaxation, "
                     "integrated with SUNDIALS IDA\n\n"
                     "Material Prony series ({}): g∞ = {:.3f}; τ = ",
-                    ctx.study.prony_source == "assumed" ? "ASSUMED — no public PA2200 data exist; fit your own with `flexgrip creep fit`"
-                                                        : ctx.study.prony_source,
-                    ctx.study.prony.long_term());
-  for (std::size_t i = 0; i < ctx.study.prony.times.size(); ++i)
-    md << fmt::format("{}{:g} s ({:.3f})", i ? ", " : "", ctx.study.prony.times[i], ctx.study.prony.weights[i]);
+                    study.prony_source == "assumed" ? "ASSUMED — no public PA2200 data exist; fit your own with `flexgrip creep fit`"
+                                                        : study.prony_source,
+                    study.prony.long_term());
+  for (std::size_t i = 0; i < study.prony.times.size(); ++i)
+    md << fmt::format("{}{:g} s ({:.3f})", i ? ", " : "", study.prony.times[i], study.prony.weights[i]);
   md << "\n\n";
-  md << "The FEM holds each hinge at 0.057° from t = 0⁺ and records M(t)/θ at 33 times from 0.1 s to 1e5 s; the spring is\n"
-        "K∞ + Σ K_i exp(−t/τ_i), fitted by NNLS with one τ per decade (`flexgrip creep fit`).\n\n";
+  const auto& fem_times = rel.front().spring.fem_times;
+  md << fmt::format("The FEM holds each hinge at {:.3f}° from t = 0⁺ and records M(t)/θ at {} times from {:g} s to {:g} s; the spring is\n"
+                    "K∞ + Σ K_i exp(−t/τ_i), fitted by NNLS with one τ per decade (`flexgrip creep fit`).\n\n",
+                    1e-3 * 180.0 / std::numbers::pi, fem_times.size(), fem_times.front(), fem_times.back());
   Table t({"hinge", "K(0 s) [N·m/rad]", "K(10 s)", "K(60 s)", "K(1 h)", "K(1e5 s)", "K(1 h)/K(0)", "K∞ [N·m/rad]",
            "fit RMS [% of K0]", "FEM steps"});
   json j = json::array();
@@ -81,12 +64,13 @@ ExitCode creep_table(Context& ctx) {
                  {"fem", {{"times", h.spring.fem_times}, {"stiffness", h.spring.fem_stiffness}}}});
   }
   md << t.markdown() << fmt::format("\n{} hinges in {:.2f} s.\n", rel.size(), seconds);
-  const json doc = {{"prony", {{"source", ctx.study.prony_source}, {"times", ctx.study.prony.times}, {"weights", ctx.study.prony.weights}}},
+  const json doc = {{"prony", {{"source", study.prony_source}, {"times", study.prony.times}, {"weights", study.prony.weights}}},
                     {"units", {{"times", "s"}, {"stiffness", "N*m/rad"}}},
                     {"hinges", j}};
-  report(ctx, "creep", md.str(), doc.dump(2));
-  return ExitCode::ok;
+  return {md.str(), doc.dump(2)};
 }
+
+namespace {
 
 /// Two comma-separated numbers per row (time s, value); '#' comments and header rows skipped.
 std::pair<std::vector<double>, std::vector<double>> read_curve(const std::string& path, const char* what) {
@@ -148,46 +132,38 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
 
 ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
   if (a.angle.empty() == a.moment.empty())
-    throw std::invalid_argument(a.angle.empty() ? "creep fem: --angle or --moment: missing; expected a held rotation (relaxation, e.g. "
-                                                  "5deg) or a held moment (creep, e.g. \"10 N*mm\")"
-                                                : "creep fem: --angle and --moment: both given; expected one of them");
-  if (a.model != "2d" && a.model != "3d")
-    throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
-  const auto it = std::find_if(ctx.study.hinges.begin(), ctx.study.hinges.end(), [&](const auto& h) { return h.id == a.hinge; });
-  if (it == ctx.study.hinges.end()) {
-    std::string ids;
-    for (const auto& h : ctx.study.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
-    throw std::invalid_argument(fmt::format("--hinge: {} is not valid; the study's hinges are {}", a.hinge, ids));
-  }
-  const bool relax = !a.angle.empty();
-  const double value = relax ? parse_quantity(a.angle, Dimension::angle, "--angle") : parse_quantity(a.moment, Dimension::moment, "--moment");
-  if (relax && !(std::abs(value) > 0.0 && std::abs(value) <= 0.35))
-    throw std::invalid_argument(fmt::format("--angle: {:g} deg is not valid; expected 0 < |θ| <= 20 deg", value * 180 / std::numbers::pi));
-  const double until = parse_quantity(a.until, Dimension::time, "--until");
-  if (!(until > 0.1))
-    throw std::invalid_argument(fmt::format("--until: {:g} s is not valid; expected a time > 0.1 s", until));
-  const int decades = std::max(1, static_cast<int>(std::ceil(std::log10(until / 0.1) - 1e-9)));
-  const auto times = reduction::log_times(0.1, until, 2 * decades + 1);
-  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio));
-  const fem::HeldQuantity held = relax ? fem::HeldQuantity::angle : fem::HeldQuantity::moment;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto r = a.model == "3d" ? fem::hinge_time_response<3>(*it, law, ctx.study.prony, held, value, times)
-                                 : fem::hinge_time_response<2>(*it, law, ctx.study.prony, held, value, times);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (r.status != fem::SolveStatus::converged) {
-    ctx.err << fmt::format("flexgrip: creep fem: {} (reached t = {:g} s); nothing written\n", r.message, r.time_reached);
-    return ExitCode::no_convergence;
-  }
-  // the reduced spring (IDA) with the FEM's instantaneous secant stiffness, for comparison
-  const double k0 = r.instantaneous_moment / r.instantaneous_angle;
-  const auto ida = relax ? reduction::hinge_relaxation(k0, ctx.study.prony, value, times) : reduction::hinge_creep(k0, ctx.study.prony, value, times);
+    throw InputError(a.angle.empty() ? "creep fem: --angle or --moment: missing; expected a held rotation (relaxation, e.g. "
+                                       "5deg) or a held moment (creep, e.g. \"10 N*mm\")"
+                                     : "creep fem: --angle and --moment: both given; expected one of them");
+  if (a.model != "2d" && a.model != "3d") throw InputError("--model", "\"" + a.model + "\"", "expected 2d or 3d");
+  study::CreepFemOptions o;
+  o.hinge = a.hinge;
+  o.held = a.angle.empty() ? fem::HeldQuantity::moment : fem::HeldQuantity::angle;
+  o.value = a.angle.empty() ? parse_quantity(a.moment, Dimension::moment, "--moment") : parse_quantity(a.angle, Dimension::angle, "--angle");
+  o.model = a.model == "3d" ? study::HingeModelKind::solid : study::HingeModelKind::plane;
+  o.until = parse_quantity(a.until, Dimension::time, "--until");
+  const auto r = creep_fem_report(ctx.study, study::creep_fem(ctx.study, o));
+  report(ctx, "creep_fem", r.markdown, r.json);
+  return ExitCode::ok;
+}
+
+}  // namespace
+
+Report creep_fem_report(const Study& study, const study::CreepFem& c) {
+  const bool relax = c.options.held == fem::HeldQuantity::angle;
+  const double value = c.options.value;
+  const auto& r = c.response;
+  const auto& times = c.times;
+  const double seconds = c.seconds;
+  const std::string model = c.options.model == study::HingeModelKind::solid ? "3d" : "2d";
+  const int hinge = c.options.hinge;
   std::ostringstream md;
   md << fmt::format("# Hinge {} {} — {} viscoelastic FEM ({} DOFs) against the reduced spring (SUNDIALS IDA)\n\n"
                     "Held {} from t = 0⁺; Prony series {}. θ(0⁺) = {:.4f}°, M(0⁺) = {:.5g} N·mm. {} time steps ({} rejected), {} Newton "
                     "iterations, {:.2f} s.\n\n",
-                    it->id, relax ? "relaxation" : "creep", a.model == "3d" ? "3-D T10" : "2-D T6", r.dofs,
+                    hinge, relax ? "relaxation" : "creep", model == "3d" ? "3-D T10" : "2-D T6", r.dofs,
                     relax ? fmt::format("rotation {:g}°", value * 180 / std::numbers::pi) : fmt::format("moment {:g} N·mm", value * 1e3),
-                    ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : ctx.study.prony_source,
+                    study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : study.prony_source,
                     r.instantaneous_angle * 180 / std::numbers::pi, r.instantaneous_moment * 1e3, r.time_steps, r.rejected_steps,
                     r.newton_iterations, seconds);
   Table t({"time [s]", relax ? "M FEM [N·mm]" : "θ FEM [deg]", relax ? "M spring [N·mm]" : "θ spring [deg]", "FEM/spring − 1",
@@ -195,7 +171,7 @@ ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
   json rows = json::array();
   double worst = 0.0;
   for (std::size_t k = 0; k < times.size(); ++k) {
-    const double fe = relax ? r.moments[k] : r.angles[k], red = ida.values[k];
+    const double fe = relax ? r.moments[k] : r.angles[k], red = c.spring[k];
     const double shown = relax ? 1e3 : 180 / std::numbers::pi;
     worst = std::max(worst, std::abs(fe / red - 1.0));
     t.add_row({fmt::format("{:g}", times[k]), fmt::format("{:.5f}", fe * shown), fmt::format("{:.5f}", red * shown),
@@ -205,29 +181,35 @@ ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
   }
   md << t.markdown() << fmt::format("\nLargest |FEM/spring − 1| = {:.2e}{}.\n", worst,
                                     relax ? "" : " (the spring is linear: beyond a few degrees the FEM's geometric nonlinearity shows)");
-  const json doc = {{"hinge", it->id}, {"held", relax ? "angle" : "moment"}, {"value", value}, {"model", a.model},
+  const json doc = {{"hinge", hinge}, {"held", relax ? "angle" : "moment"}, {"value", value}, {"model", model},
                     {"units", {{"time", "s"}, {"angle", "rad"}, {"moment", "N*m"}}},
                     {"instantaneous_angle", r.instantaneous_angle}, {"instantaneous_moment", r.instantaneous_moment},
                     {"dofs", r.dofs}, {"time_steps", r.time_steps}, {"newton_iterations", r.newton_iterations}, {"seconds", seconds},
                     {"curve", rows}};
-  report(ctx, "creep_fem", md.str(), doc.dump(2));
-  return ExitCode::ok;
+  return {md.str(), doc.dump(2)};
 }
+
+namespace {
 
 ExitCode creep_hold(Context& ctx, const CreepArgs& a) {
   if (a.mode != "force" && a.mode != "position")
-    throw std::invalid_argument("--mode: \"" + a.mode + "\" is not valid; expected force (actuator force held) or position (slider held)");
-  const auto m = study_gripper(ctx.study);
-  const std::vector<double> times{10.0, 60.0, 3600.0, 1e5};
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto hold = reduction::hold_grasp(m, ctx.study.prony, ctx.study.x_bar, ctx.study.u_nominal,
-                                          a.mode == "force" ? reduction::HoldMode::force : reduction::HoldMode::position, times);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    throw InputError("--mode", "\"" + a.mode + "\"", "expected force (actuator force held) or position (slider held)");
+  const auto r = hold_report(ctx.study, study::hold_stage(ctx.study, a.mode == "force" ? reduction::HoldMode::force : reduction::HoldMode::position));
+  report(ctx, "hold", r.markdown, r.json);
+  return ExitCode::ok;
+}
+
+}  // namespace
+
+Report hold_report(const Study& study, const study::HoldStage& h) {
+  const auto& hold = h.hold;
+  const bool force = h.mode == reduction::HoldMode::force;
+  const double seconds = h.seconds;
   std::ostringstream md;
   md << fmt::format("# The gripper holding the nominal object at {} (PRBM with quasi-linear viscoelastic hinges, SUNDIALS IDA)\n\n"
                     "Prony series: {}. {} IDA steps, {} residuals, {} Jacobians, {:.3f} s.\n\n",
-                    a.mode == "force" ? fmt::format("constant actuator force {:g} N", ctx.study.u_nominal(2)) : "constant actuator position",
-                    ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : ctx.study.prony_source, hold.steps,
+                    force ? fmt::format("constant actuator force {:g} N", study.u_nominal(2)) : "constant actuator position",
+                    study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : study.prony_source, hold.steps,
                     hold.residual_evaluations, hold.jacobian_evaluations, seconds);
   Table t({"time [s]", "f1 [N]", "f2 [N]", "f3 [N]", "f4 [N]", "f5 [N]", "actuator [N]", "slider [mm]", "palm sensor [N]"});
   json states = json::array();
@@ -243,35 +225,33 @@ ExitCode creep_hold(Context& ctx, const CreepArgs& a) {
   }
   md << t.markdown() << "\n";
   // the control law on the BLM of the relaxed gripper at t
-  const std::vector<int> ids = ctx.study.best_sensors.empty() ? std::vector<int>{2, 8, 10} : ctx.study.best_sensors;
   Table c({"after", "g(t)", "f_e,y [N]", "at f_a [N]", "active constraints"});
   json control = json::array();
-  for (double time : {0.0, 10.0, 60.0, 3600.0}) {
-    const double g = ctx.study.prony.relaxation(time);
-    const auto mt = reduction::relaxed(m, g);
-    const auto e = reduction::solve_equilibrium(mt, ctx.study.x_bar, ctx.study.u_nominal);
-    if (!e.converged) throw std::runtime_error("creep hold: the relaxed grasp at " + fmt::format("{:g}", time) + " s has no equilibrium: " + e.message);
-    const auto b = reduction::linearise(mt, ctx.study.x_bar, ctx.study.u_nominal, e, fmt::format("relaxed {:g} s", time));
-    const auto sm = blm::make_sensor_model(b, ctx.study.sensors, ids);
-    const auto post = blm::estimate_parameters(ctx.study.prior(), sm, Eigen::VectorXd());
-    const auto r = blm::solve_control(b, b.x_bar, post.cov, blm::Direction::y, ctx.study.control_options());
+  for (const auto& row : h.control) {
+    const auto& r = row.control;
     std::string active;
     for (const auto& k : r.active) active += (active.empty() ? "" : ", ") + blm::to_string(k);
-    c.add_row({fmt::format("{:g} s", time), fmt::format("{:.3f}", g), r.status == blm::ControlStatus::feasible ? fmt::format("{:.3f}", r.external_force) : "infeasible",
+    c.add_row({fmt::format("{:g} s", row.time), fmt::format("{:.3f}", row.relaxation),
+               r.status == blm::ControlStatus::feasible ? fmt::format("{:.3f}", r.external_force) : "infeasible",
                fmt::format("{:.2f}", r.actuator_force), active});
-    control.push_back({{"time", time}, {"relaxation", g}, {"feasible", r.status == blm::ControlStatus::feasible}, {"external_force", r.external_force},
-                       {"actuator_force", r.actuator_force}});
+    control.push_back({{"time", row.time}, {"relaxation", row.relaxation}, {"feasible", r.status == blm::ControlStatus::feasible},
+                       {"external_force", r.external_force}, {"actuator_force", r.actuator_force}});
   }
   md << "## The control law on the BLM of the gripper after a hold (hinges relaxed to g(t)·K)\n\n" << c.markdown();
-  const json doc = {{"mode", a.mode}, {"states", states}, {"control", control}, {"ida_steps", hold.steps}};
-  report(ctx, "hold", md.str(), doc.dump(2));
-  return ExitCode::ok;
+  if (!h.friction_note.empty()) md << "\nNote: " << h.friction_note << ".\n";
+  const json doc = {{"mode", force ? "force" : "position"}, {"states", states}, {"control", control}, {"ida_steps", hold.steps},
+                    {"friction_note", h.friction_note}};
+  return {md.str(), doc.dump(2)};
 }
 
-}  // namespace
-
 ExitCode run_creep(Context& ctx, const CreepArgs& a) {
-  if (a.action.empty()) return creep_table(ctx);
+  if (a.action.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto rel = study::hinge_relaxations(ctx.study, study::creep_table_times());
+    const auto r = creep_table_report(ctx.study, rel, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    report(ctx, "creep", r.markdown, r.json);
+    return ExitCode::ok;
+  }
   if (a.action == "hold") return creep_hold(ctx, a);
   if (a.action == "fit") return creep_fit(ctx, a);
   if (a.action == "fem") return creep_fem(ctx, a);

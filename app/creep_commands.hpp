@@ -4,7 +4,8 @@
 /// `creep fem` (one hinge's viscoelastic FEM against its reduced spring), docs/creep.md.
 
 #include "app/commands.hpp"
-#include "reduction/viscoelastic_hinge.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 
 #include <string>
 
@@ -25,13 +26,16 @@ struct CreepArgs {
 
 [[nodiscard]] ExitCode run_creep(Context& ctx, const CreepArgs& args);
 
-/// Per hinge: the viscoelastic spring fitted to its 2-D FEM relaxation, and its stiffness at
-/// t = 0⁺ (first entry) and at `times` (IDA on the spring).
-struct HingeRelaxation {
-  int id = 0;
-  std::vector<double> times, stiffness;  ///< s, N·m/rad
-  reduction::ViscoelasticSpring spring;
+/// A command's report: Markdown and JSON.
+struct Report {
+  std::string markdown, json;
 };
-[[nodiscard]] std::vector<HingeRelaxation> hinge_relaxations(const Study& study, const std::vector<double>& times);
+
+/// The relaxation table of `flexgrip creep` (K(t) of every hinge's fitted spring).
+[[nodiscard]] Report creep_table_report(const Study& study, const std::vector<study::HingeRelaxation>& relaxations, double seconds);
+/// `flexgrip creep hold`: the gripper during a hold and the control law after it.
+[[nodiscard]] Report hold_report(const Study& study, const study::HoldStage& hold);
+/// `flexgrip creep fem`: one hinge's viscoelastic FEM against its spring.
+[[nodiscard]] Report creep_fem_report(const Study& study, const study::CreepFem& fem);
 
 }  // namespace flexgrip::app

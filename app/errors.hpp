@@ -1,6 +1,8 @@
 #pragma once
 /// @file Exit codes of `flexgrip` and the app's own error types (docs/exit-codes.md).
 
+#include "errors/errors.hpp"
+
 #include <stdexcept>
 #include <string>
 
@@ -33,16 +35,24 @@ enum class ExitCode : int {
   return out;
 }
 
-/// A file could not be read or written.
-class IoError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
+using flexgrip::InputError;
+using flexgrip::IoError;
+using flexgrip::NoConvergence;
 
-/// A solver stopped before converging; the message says how far it got (exit 4).
-class NoConvergence : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
+/// The exit code of an error (docs/exit-codes.md): the one place where the error hierarchy of
+/// errors/errors.hpp meets the process's exit status. Bad input that a third-party parser
+/// reports as std::invalid_argument is bad input too; anything else is a bug.
+[[nodiscard]] inline ExitCode exit_code(const std::exception& e) {
+  if (const auto* f = dynamic_cast<const flexgrip::Error*>(&e)) {
+    switch (f->kind()) {
+      case flexgrip::ErrorKind::bad_input: return ExitCode::bad_input;
+      case flexgrip::ErrorKind::no_convergence: return ExitCode::no_convergence;
+      case flexgrip::ErrorKind::infeasible: return ExitCode::infeasible;
+      case flexgrip::ErrorKind::io: return ExitCode::io;
+    }
+  }
+  if (dynamic_cast<const std::invalid_argument*>(&e)) return ExitCode::bad_input;
+  return ExitCode::internal;
+}
 
 }  // namespace flexgrip::app

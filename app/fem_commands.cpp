@@ -12,6 +12,8 @@
 #include "mesh/mesh_io.hpp"
 #include "mesh/tfch_profile.hpp"
 #include "mesh/tfch_solid.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 
 #include <Eigen/LU>
 #include <fmt/format.h>
@@ -31,11 +33,10 @@ namespace {
 using nlohmann::json;
 constexpr double deg = std::numbers::pi / 180.0;
 
-std::shared_ptr<const fem::MaterialLaw> make_law(const std::string& name, const MaterialSpec& m) {
-  const auto lame = fem::lame_parameters(m.youngs_modulus, m.poisson_ratio);
-  if (name == "neo-hookean") return std::make_shared<fem::NeoHookean>(lame);
-  if (name == "svk") return std::make_shared<fem::StVenantKirchhoff>(lame);
-  throw std::invalid_argument("--law: \"" + name + "\" is not valid; expected neo-hookean or svk");
+study::LawKind law_kind(const std::string& name) {
+  if (name == "neo-hookean") return study::LawKind::neo_hookean;
+  if (name == "svk") return study::LawKind::st_venant_kirchhoff;
+  throw InputError("--law", "\"" + name + "\"", "expected neo-hookean or svk");
 }
 
 fem::PlaneMode plane_mode(const std::string& s) {
@@ -128,7 +129,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   return ExitCode::ok;
 }
 
-HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
+study::HingeTableOptions hinge_table_options(const HingesArgs& a) {
   if (a.model != "2d" && a.model != "3d")
     throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
   const bool solid = a.model == "3d";
@@ -154,47 +155,36 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   o.mesh = {a.along, a.across, a.grading};
   o.mesh_3d = {a.along_3d, a.across_3d, a.layers, a.grading_3d};
   o.support = a.pinned ? fem::BlockSupport::pinned : fem::BlockSupport::free;
-  const auto law = make_law(a.law, ctx.study.material);
+  study::HingeTableOptions t;
+  t.model = solid ? study::HingeModelKind::solid : study::HingeModelKind::plane;
+  t.law = law_kind(a.law);
+  t.hinge = a.hinge;
+  t.analysis = o;
+  t.threads = a.threads;
+  return t;
+}
 
-  std::vector<mesh::HingeGeometry> hinges;
-  for (const auto& h : ctx.study.hinges)
-    if (!a.hinge || h.id == *a.hinge) hinges.push_back(h);
-  if (hinges.empty()) {
-    std::string ids;
-    for (const auto& h : ctx.study.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
-    throw std::invalid_argument("--hinge: " + std::to_string(*a.hinge) + " is not valid; the study's hinges are " + ids);
-  }
+HingeTableReport hinge_table_report(const Study& study, const study::HingeTable& table, bool vtu) {
+  const fem::HingeAnalysisOptions& o = table.options.analysis;
+  const bool solid = table.options.model == study::HingeModelKind::solid;
+  const std::string model_name = solid ? "3d" : "2d";
+  const std::string plane = o.mode == fem::PlaneMode::plane_stress ? "stress" : "strain";
+  const std::string law = table.options.law == study::LawKind::neo_hookean ? "neo-hookean" : "svk";
+  const bool pinned = o.support == fem::BlockSupport::pinned;
+  const auto& hinges = table.hinges;
+  const auto& results = table.responses;
+  const auto& relaxed = table.relaxed;
+  const double seconds = table.seconds;
+  const std::vector<double>& creep_times = table.options.relaxation_times;
   const auto thesis = mesh::thesis_table_vi_stiffness();
-  const auto t0 = std::chrono::steady_clock::now();
-  const int threads = a.threads > 0 ? a.threads : fem::default_solve_threads();
-  const fem::HingeProgress progress = [&](const fem::HingeResponse& r, int done, int total) {
-    if (ctx.global.quiet) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ctx.err << fmt::format("flexgrip: hinge {} done ({}/{}, {:.1f} s elapsed, about {:.0f} s to go)\n", r.id, done, total, elapsed,
-                           elapsed / done * (total - done));
-  };
-  const double E = ctx.study.material.youngs_modulus, nu = ctx.study.material.poisson_ratio;
-  const std::vector<fem::HingeResponse> results = solid ? fem::analyse_hinges<3>(hinges, law, E, nu, o, threads, progress)
-                                                        : fem::analyse_hinges<2>(hinges, law, E, nu, o, threads, progress);
-  // K at 10 s and 1 h: K0 × the relaxation K(t)/K(0⁺) of the hinge's 2-D viscoelastic FEM at a
-  // small held angle (docs/creep.md; in 3-D that ratio is the same to 1e-6, tests/fem)
-  const std::vector<double> creep_times{10.0, 3600.0};
-  std::vector<std::vector<double>> relaxed(hinges.size());
-  for (std::size_t i = 0; i < hinges.size(); ++i) {
-    const auto v = fem::hinge_time_response<2>(hinges[i], law, ctx.study.prony, fem::HeldQuantity::angle, 1e-3, creep_times);
-    if (v.status != fem::SolveStatus::converged) throw std::runtime_error(v.message);
-    for (double m : v.moments) relaxed[i].push_back(results[i].small_angle_stiffness * m / v.instantaneous_moment);
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
   std::ostringstream md;
-  const std::string model = solid ? fmt::format("3-D T10 model, mesh {}×{}×{} per leaf (grading {:g})", a.along_3d, a.across_3d,
-                                               a.layers, a.grading_3d)
+  const std::string model = solid ? fmt::format("3-D T10 model, mesh {}×{}×{} per leaf (grading {:g})", o.mesh_3d.divisions_along, o.mesh_3d.divisions_across,
+                                               o.mesh_3d.layers, o.mesh_3d.grading)
                                    : fmt::format("2-D {} model, mesh {}×{} per leaf (grading {:g})",
-                                                 a.plane == "stress" ? "plane-stress" : "plane-strain", a.along, a.across, a.grading);
-  md << fmt::format("# Hinge stiffness — {}, {} (E = {:g} GPa, ν = {:g}), moving block {}\n\n", model, a.law,
-                    ctx.study.material.youngs_modulus / 1e9, ctx.study.material.poisson_ratio,
-                    a.pinned ? "pinned at the crossing point" : "free to translate");
+                                                 plane == "stress" ? "plane-stress" : "plane-strain", o.mesh.divisions_along, o.mesh.divisions_across, o.mesh.grading);
+  md << fmt::format("# Hinge stiffness — {}, {} (E = {:g} GPa, ν = {:g}), moving block {}\n\n", model, law,
+                    study.material.youngs_modulus / 1e9, study.material.poisson_ratio,
+                    pinned ? "pinned at the crossing point" : "free to translate");
   Table t({"hinge", "L [mm]", "h [mm]", "t [mm]", "thesis k [N·m/rad]", "K0 [N·m/rad]", "K0 [N·mm/deg]",
            solid ? "K0 / (E h t³/12L)" : "K0 / ΣEI/L", "K0/K0₁", "thesis k/k₁", fmt::format("M({:g}°)/(K0 θ)", o.max_angle / deg),
            fmt::format("K_t({:g}°)/K0", o.max_angle / deg), fmt::format("shift({:g}°) [mm]", o.max_angle / deg),
@@ -231,13 +221,13 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   if (solid)
     md << fmt::format(" The 3-D leaves are on average {:.1f} % stiffer than that formula (the rigid blocks stop their\n"
                       "anticlastic contraction), so E = {:.3g} GPa would reproduce the table's absolute values with this model.\n",
-                      100 * (mean_ratio - 1.0), ctx.study.material.youngs_modulus / mean_ratio / 1e9);
+                      100 * (mean_ratio - 1.0), study.material.youngs_modulus / mean_ratio / 1e9);
   else
     md << fmt::format(" With E = {:g} GPa this 2-D model reproduces them (K0 / ΣEI/L = {:.4f} on average).\n",
-                      ctx.study.material.youngs_modulus / 1e9, mean_ratio);
+                      study.material.youngs_modulus / 1e9, mean_ratio);
   md << fmt::format("\nK(10 s), K(1 h): the hinge's relaxation under a held small angle, K0 × K(t)/K(0⁺) of its 2-D viscoelastic\n"
                     "FEM with the Prony series ({}).\n",
-                    ctx.study.prony_source == "assumed" ? "ASSUMED: no public PA2200 data exist; see docs/creep.md" : ctx.study.prony_source);
+                    study.prony_source == "assumed" ? "ASSUMED: no public PA2200 data exist; see docs/creep.md" : study.prony_source);
   md << fmt::format("\n{} hinges in {:.2f} s.\n", results.size(), seconds);
   for (const auto& r : results)
     if (r.status != fem::SolveStatus::converged) md << "\nWARNING: " << r.message << "\n";
@@ -245,9 +235,9 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
   Table curves({"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain",
                 "max_von_mises_Pa"});
   json j;
-  j["model"] = a.model;
-  j["plane"] = a.plane;
-  j["block_support"] = a.pinned ? "pinned" : "free";
+  j["model"] = model_name;
+  j["plane"] = plane;
+  j["block_support"] = pinned ? "pinned" : "free";
   j["units"] = {{"small_angle_stiffness", "N*m/rad"}, {"relaxed_stiffness", "s, N*m/rad"}, {"angle", "rad"}, {"moment", "N*m"}, {"centre_shift", "m"},
                 {"von_mises", "Pa"}, {"support_stiffness", "N/m, N/rad, N*m/rad"}};
   j["hinges"] = json::array();
@@ -286,8 +276,8 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
     j["hinges"].push_back(h);
   }
   j["seconds"] = seconds;
-  HingeTable out;
-  if (a.vtu)
+  HingeTableReport out;
+  if (vtu)
     for (std::size_t i = 0; i < results.size(); ++i) {
       const auto& r = results[i];
       if (r.displacement_at_max.size() == 0) continue;
@@ -306,19 +296,26 @@ HingeTable hinge_table(const Context& ctx, const HingesArgs& a) {
       const std::map<std::string, mesh::Field> points{{"displacement_m", disp}};
       const std::string text = solid ? mesh::to_vtu(mesh::mesh_tfch_solid(hinges[i], o.mesh_3d), points, cells)
                                      : mesh::to_vtu(mesh::mesh_tfch_profile(hinges[i], o.mesh), points, cells);
-      out.vtu_files.emplace_back(fmt::format("hinge{}_{}_{:g}deg.vtu", r.id, a.model, o.max_angle / deg), text);
+      out.vtu_files.emplace_back(fmt::format("hinge{}_{}_{:g}deg.vtu", r.id, model_name, o.max_angle / deg), text);
     }
   out.markdown = md.str();
   out.json = j.dump(2) + "\n";
   out.curves_csv = curves.csv();
-  out.converged = std::all_of(results.begin(), results.end(), [](const auto& r) { return r.status == fem::SolveStatus::converged; });
+  out.converged = table.converged();
   return out;
 }
 
 ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
   if (a.vtu && ctx.global.out_dir.empty())
     throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
-  const HingeTable t = hinge_table(ctx, a);
+  const auto t0 = std::chrono::steady_clock::now();
+  const fem::HingeProgress progress = [&](const fem::HingeResponse& r, int done, int total) {
+    if (ctx.global.quiet) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ctx.err << fmt::format("flexgrip: hinge {} done ({}/{}, {:.1f} s elapsed, about {:.0f} s to go)\n", r.id, done, total, elapsed,
+                           elapsed / done * (total - done));
+  };
+  const HingeTableReport t = hinge_table_report(ctx.study, study::hinge_table(ctx.study, hinge_table_options(a), progress), a.vtu);
   ctx.out << (ctx.global.json ? t.json : t.markdown);
   auto files = t.vtu_files;
   files.insert(files.begin(), {{"hinges.md", t.markdown}, {"hinges.json", t.json}, {"hinge_curves.csv", t.curves_csv}});
@@ -353,7 +350,7 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   if (a.layers < 2 || a.layers > 16 || a.layers % 2)
     throw std::invalid_argument("--layers: " + std::to_string(a.layers) + " is not valid; expected an even number 2..16");
   o.mesh_3d = {a.along, a.across, a.layers, 1.0};
-  const auto law = make_law(a.law, ctx.study.material);
+  const auto law = study::material_law(ctx.study.material, law_kind(a.law));
   const auto r = a.model == "3d" ? fem::solve_leaf_spring<3>(leaf, law, force, moment, o)
                                  : fem::solve_leaf_spring<2>(leaf, law, force, moment, o);
   const double EI = ctx.study.material.youngs_modulus * leaf.width * std::pow(leaf.thickness, 3) / 12.0;

@@ -2,6 +2,7 @@
 /// @file `flexgrip hinges`, `flexgrip leaf` and `flexgrip verify`: the FEM commands.
 
 #include "app/commands.hpp"
+#include "study/stages.hpp"
 
 #include <optional>
 #include <string>
@@ -47,15 +48,19 @@ struct MeshArgs {
   std::optional<double> grading;             ///< default 1 (2-D), 2 (3-D)
 };
 
+/// The hinge table's options from the command line; throws InputError for values out of range.
+[[nodiscard]] study::HingeTableOptions hinge_table_options(const HingesArgs& a);
+
 /// The hinge table of a study as Markdown, JSON and CSV curves (used by `hinges` and `run`).
-struct HingeTable {
+struct HingeTableReport {
   std::string markdown;
   std::string json;
   std::string curves_csv;
   std::vector<std::pair<std::string, std::string>> vtu_files;  ///< name, content
   bool converged = true;
 };
-[[nodiscard]] HingeTable hinge_table(const Context& ctx, const HingesArgs& a);
+/// Formats a hinge table; with `vtu`, the deformed hinges at +θ_max as .vtu files too.
+[[nodiscard]] HingeTableReport hinge_table_report(const Study& study, const study::HingeTable& table, bool vtu);
 
 [[nodiscard]] ExitCode run_mesh(Context& ctx, const MeshArgs& a);
 [[nodiscard]] ExitCode run_hinges(Context& ctx, const HingesArgs& a);

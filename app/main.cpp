@@ -206,17 +206,9 @@ int main(int argc, char** argv) {
     if (plot->parsed()) return code(run_plot(ctx, pla));
     if (blmcmd->parsed()) return code(run_blm(ctx, ba));
     return code(run_whole_study(ctx, rna));
-  } catch (const IoError& e) {
-    std::cerr << "flexgrip: error: " << one_line(e.what()) << "\n";
-    return code(ExitCode::io);
-  } catch (const NoConvergence& e) {
-    std::cerr << "flexgrip: error: " << one_line(e.what()) << "\n";
-    return code(ExitCode::no_convergence);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "flexgrip: error: " << one_line(e.what()) << "\n";
-    return code(ExitCode::bad_input);
   } catch (const std::exception& e) {
-    std::cerr << "flexgrip: internal error: " << one_line(e.what()) << "\n";
-    return code(ExitCode::internal);
+    const ExitCode c = exit_code(e);
+    std::cerr << (c == ExitCode::internal ? "flexgrip: internal error: " : "flexgrip: error: ") << one_line(e.what()) << "\n";
+    return code(c);
   }
 }

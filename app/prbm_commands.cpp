@@ -7,6 +7,7 @@
 #include "reduction/blm_validation.hpp"
 #include "reduction/grasp_check.hpp"
 #include "reduction/thesis_gripper.hpp"
+#include "study/models.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -20,24 +21,6 @@ namespace flexgrip::app {
 using nlohmann::json;
 
 namespace {
-
-std::vector<reduction::HingeModel> study_hinge_models(const Study& s) {
-  std::vector<mesh::HingeGeometry> hinges;
-  for (int id = 1; id <= 7; ++id) {
-    const auto it = std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& h) { return h.id == id; });
-    if (it == s.hinges.end())
-      throw std::invalid_argument(s.source + ": hinges: id " + std::to_string(id) +
-                                  " is missing; the gripper's PRBM places hinges 1..7 (thesis Table VI) at its joints");
-    hinges.push_back(*it);
-  }
-  if (s.gripper.hinge_model == "table") return reduction::thesis_table_hinge_models(s.material.youngs_modulus);
-  return reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio, fem::default_solve_threads());
-}
-
-std::string contact_name(int i) {
-  static const char* names[] = {"1 left proximal", "2 left distal", "3 right proximal", "4 right distal", "5 palm"};
-  return names[i];
-}
 
 std::string sensor_unit(const reduction::Sensor& s) {
   switch (s.kind) {
@@ -53,106 +36,6 @@ double sensor_display(const reduction::Sensor& s, double v) {
     case reduction::SensorKind::hinge_angle: return v * 180.0 / 3.141592653589793;
     default: return v;
   }
-}
-
-}  // namespace
-
-namespace {
-
-/// The mechanism written in the study, names resolved.
-reduction::Mechanism from_spec(const MechanismSpec& spec, const std::vector<reduction::HingeModel>& models, const Study& s) {
-  reduction::Mechanism m;
-  m.bodies.push_back({"ground", Eigen::Vector2d::Zero()});
-  for (const auto& b : spec.bodies) {
-    if (b.name == "ground") throw std::invalid_argument(s.source + ": mechanism.bodies: \"ground\" is not valid; the ground exists already");
-    for (const auto& other : m.bodies)
-      if (other.name == b.name) throw std::invalid_argument(s.source + ": mechanism.bodies: \"" + b.name + "\" is used twice; body names must be unique");
-    m.bodies.push_back({b.name, b.origin});
-  }
-  auto body = [&](const std::string& name, const std::string& field) {
-    try {
-      return m.body_index(name);
-    } catch (const blm::InputError& e) {
-      throw std::invalid_argument(s.source + ": " + field + ": \"" + name + "\" is not valid; " +
-                                  std::string(e.what()).substr(std::string(e.what()).find("the bodies")));
-    }
-  };
-  for (std::size_t i = 0; i < spec.hinges.size(); ++i) {
-    const auto& h = spec.hinges[i];
-    const std::string at = "mechanism.hinges[" + std::to_string(i) + "]";
-    if (h.hinge_id < 1 || h.hinge_id > static_cast<int>(models.size()))
-      throw std::invalid_argument(s.source + ": " + at + ".hinge: " + std::to_string(h.hinge_id) + " is not valid; expected a hinge id 1.." +
-                                  std::to_string(models.size()));
-    reduction::Hinge x;
-    x.name = h.name;
-    x.body_a = body(h.body_a, at + ".body_a");
-    x.body_b = body(h.body_b, at + ".body_b");
-    x.point = h.point;
-    x.bisector = h.bisector;
-    const auto& model = models[static_cast<std::size_t>(h.hinge_id - 1)];
-    x.model = h.mirrored ? reduction::mirrored(model) : model;
-    x.neutral = h.neutral;
-    x.neutral_offset = h.neutral_offset;
-    m.hinges.push_back(x);
-  }
-  for (std::size_t i = 0; i < spec.guides.size(); ++i) {
-    const auto& g = spec.guides[i];
-    const std::string at = "mechanism.guides[" + std::to_string(i) + "]";
-    m.guides.push_back({g.name, body(g.body_a, at + ".body_a"), body(g.body_b, at + ".body_b"), g.point, g.direction, g.stiffness_along,
-                        g.stiffness_across, g.stiffness_rotation, g.rest});
-  }
-  std::vector<std::string> contact_names;
-  for (std::size_t i = 0; i < spec.contacts.size(); ++i) {
-    const auto& c = spec.contacts[i];
-    reduction::Contact x;
-    x.name = c.name;
-    x.body = body(c.body, "mechanism.contacts[" + std::to_string(i) + "].body");
-    x.point = c.point;
-    x.normal = c.normal;
-    x.circle = c.circle - 1;
-    x.radius = c.radius;
-    x.stiffness = c.stiffness;
-    m.contacts.push_back(x);
-    contact_names.push_back(c.name);
-  }
-  for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
-    const auto& c = spec.sensors[i];
-    const std::string at = s.source + ": mechanism.sensors[" + std::to_string(i) + "].of: \"" + c.of + "\" is not valid; ";
-    reduction::Sensor x;
-    x.name = c.name;
-    x.direction = c.direction;
-    x.other_end = c.other_end;
-    x.offset = c.offset;
-    if (c.kind == "slider_position") {
-      x.kind = reduction::SensorKind::slider_position;
-      x.index = body(c.of, "mechanism.sensors[" + std::to_string(i) + "].of");
-    } else if (c.kind == "contact_force") {
-      x.kind = reduction::SensorKind::contact_force;
-      const auto it = std::find(contact_names.begin(), contact_names.end(), c.of);
-      if (it == contact_names.end()) throw std::invalid_argument(at + "expected the name of a contact");
-      x.index = static_cast<int>(it - contact_names.begin());
-    } else {
-      x.kind = c.kind == "link_force" ? reduction::SensorKind::link_force : reduction::SensorKind::hinge_angle;
-      try {
-        x.index = m.hinge_index(c.of);
-      } catch (const blm::InputError& e) {
-        throw std::invalid_argument(at + std::string(e.what()).substr(std::string(e.what()).find("the hinges")));
-      }
-      if (x.kind == reduction::SensorKind::link_force) x.link_body = body(c.link, "mechanism.sensors[" + std::to_string(i) + "].link");
-    }
-    m.sensors.push_back(x);
-  }
-  m.slider = body(spec.slider, "mechanism.slider");
-  m.object = body(spec.object, "mechanism.object");
-  m.actuation = spec.actuation;
-  m.object_rotation_support = spec.object_rotation_support;
-  m.object_support = s.gripper.object_support;
-  try {
-    m.validate();
-  } catch (const blm::InputError& e) {
-    throw std::invalid_argument(s.source + ": mechanism: " + e.what());
-  }
-  return m;
 }
 
 }  // namespace
@@ -203,53 +86,6 @@ std::string mechanism_toml(const reduction::Mechanism& m) {
   return o.str();
 }
 
-reduction::Mechanism study_gripper(const Study& s) {
-  if (s.mechanism) {
-    reduction::Mechanism m = from_spec(*s.mechanism, study_hinge_models(s), s);
-    m.load_dependence = s.gripper.load_dependence;
-    return m;
-  }
-  reduction::GripperGeometry g;
-  if (s.link_lengths.size() == 12) {
-    g.proximal_length = s.link_lengths[0];
-    g.crank_coupler_arm = s.link_lengths[2];
-    g.actuation_link = s.link_lengths[7];
-    g.crank_link_arm = s.link_lengths[8];
-  }
-  g.contact_radius = s.gripper.contact_radius;
-  g.contact_stiffness = s.gripper.contact_stiffness;
-  g.object_support = s.gripper.object_support;
-  reduction::Mechanism m = reduction::thesis_gripper(study_hinge_models(s), g);
-  m.load_dependence = s.gripper.load_dependence;
-  return m;
-}
-
-namespace {
-/// The same gripper with friction, for the equilibrium commands (the BLM is frictionless).
-reduction::Mechanism with_friction(reduction::Mechanism m, const Study& s) {
-  m.friction = s.gripper.friction;
-  return m;
-}
-}  // namespace
-
-namespace {
-blm::BlmModel regenerate(const Study& s, const reduction::Mechanism& m, const reduction::Equilibrium& e) {
-  for (int i = 0; i < blm::n_contacts; ++i)
-    if (!e.in_contact[static_cast<std::size_t>(i)])
-      throw std::invalid_argument(s.source + ": object.x_bar: contact " + contact_name(i) +
-                                  " is open in the nominal grasp; the BLM needs all five contacts engaged at x̄ and ū");
-  return reduction::linearise(m, s.x_bar, s.u_nominal, e, "regenerated");
-}
-}  // namespace
-
-blm::BlmModel regenerate_blm(const Study& s) {
-  const auto m = study_gripper(s);
-  const auto e = reduction::solve_equilibrium(m, s.x_bar, s.u_nominal);
-  if (!e.converged) throw std::runtime_error("regenerating the BLM: the nominal grasp has no equilibrium: " + e.message);
-  return regenerate(s, m, e);
-}
-
-
 std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option) {
   std::vector<std::string> items;
   std::stringstream ss(text);
@@ -277,7 +113,7 @@ std::vector<double> parse_value_list(const std::string& text, Dimension d, std::
 
 ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   if (a.print_mechanism) {
-    ctx.out << mechanism_toml(study_gripper(ctx.study));
+    ctx.out << mechanism_toml(study::gripper_mechanism(ctx.study));
     return ExitCode::ok;
   }
   blm::ParamVector x = ctx.study.x_bar;
@@ -290,7 +126,7 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
     const auto v = parse_value_list(a.u, Dimension::force, blm::n_inputs, "--u");
     for (int i = 0; i < blm::n_inputs; ++i) u(i) = v[static_cast<std::size_t>(i)];
   }
-  const auto m = with_friction(study_gripper(ctx.study), ctx.study);
+  const auto m = study::gripper_mechanism(ctx.study);
   reduction::check_object(m, x);
   // start from the nominal grasp and follow a straight path to (x, u)
   const auto nominal = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
@@ -315,7 +151,7 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
                     u(2), ctx.study.gripper.hinge_model == "fem" ? "the 2-D FEM" : "thesis Table VI", e.iterations);
   Table t({"contact", "force [N]", "state"});
   for (int i = 0; i < blm::n_contacts; ++i)
-    t.add_row({contact_name(i), fmt::format("{:.3f}", e.contact_forces(i)), e.in_contact[static_cast<std::size_t>(i)] ? "closed" : "open"});
+    t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", e.contact_forces(i)), e.in_contact[static_cast<std::size_t>(i)] ? "closed" : "open"});
   md << t.markdown() << "\n";
   Table st({"sensor", "reading", "unit"});
   for (std::size_t k = 0; k < m.sensors.size(); ++k)
@@ -326,33 +162,25 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   return ExitCode::ok;
 }
 
-ExitCode run_blm(Context& ctx, const BlmArgs& a) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto m = study_gripper(ctx.study);
-  const auto e = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
-  if (!e.converged) {
-    ctx.err << "flexgrip: error: blm: the nominal grasp has no equilibrium: " << e.message << "\n";
-    return ExitCode::no_convergence;
-  }
-  const blm::BlmModel b = regenerate(ctx.study, m, e);
+BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
+  const auto& b = stage.model;
+  const auto& c = stage.comparison;
+  const auto& co = stage.comparison_options;
+  const auto& g = stage.grasp;
+  const auto& m = stage.mechanism;
   std::string text = dataset_report(b);
   json j = dataset_to_json(b);
 
-  // thesis Fig. 11: the linear and bi-linear models against the PRBM
-  reduction::ComparisonOptions co;
-  co.samples = a.samples;
-  co.seed = ctx.study.seed;
-  const auto c = reduction::compare_blm_with_prbm(m, b, e, co);
   std::ostringstream md;
   md << fmt::format("## BLM against the nonlinear PRBM (thesis Fig. 11)\n\n{} objects, σ = 1 mm, f_a uniform in [{:g}, {:g}] N: "
                     "{} keep all five contacts, {} lose one (counted apart), {} without equilibrium. Errors |f_PRBM − f̂| relative "
                     "to the nominal force f̄_i, over the samples that keep all contacts:\n\n",
-                    a.samples, co.actuator_min, co.actuator_max, c.kept_all, c.lost_contact, c.failed);
+                    co.samples, co.actuator_min, co.actuator_max, c.kept_all, c.lost_contact, c.failed);
   Table t({"contact", "f̄ [N]", "linear mean [%]", "linear p90 [%]", "bi-linear mean [%]", "bi-linear p90 [%]", "bi-linear max [N]"});
   json errors = json::array();
   for (int i = 0; i < blm::n_contacts; ++i) {
     const auto& s = c.errors[static_cast<std::size_t>(i)];
-    t.add_row({contact_name(i), fmt::format("{:.3f}", b.f_bar(i)), fmt::format("{:.2f}", 100 * s.mean_linear),
+    t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", b.f_bar(i)), fmt::format("{:.2f}", 100 * s.mean_linear),
                fmt::format("{:.2f}", 100 * s.p90_linear), fmt::format("{:.2f}", 100 * s.mean_bilinear),
                fmt::format("{:.2f}", 100 * s.p90_bilinear), fmt::format("{:.3f}", s.max_bilinear_abs)});
     errors.push_back({{"contact", i + 1}, {"mean_linear", s.mean_linear}, {"p90_linear", s.p90_linear}, {"mean_bilinear", s.mean_bilinear},
@@ -371,22 +199,15 @@ ExitCode run_blm(Context& ctx, const BlmArgs& a) {
       for (int i = 0; i < 5; ++i) csv << "," << (*f)(i);
     csv << "\n";
   }
-  j["comparison"] = {{"samples", a.samples}, {"kept_all_contacts", c.kept_all}, {"lost_contact", c.lost_contact}, {"failed", c.failed},
+  j["comparison"] = {{"samples", co.samples}, {"kept_all_contacts", c.kept_all}, {"lost_contact", c.lost_contact}, {"failed", c.failed},
                      {"errors_relative_to_f_bar", errors}};
 
-  // closed loop on the PRBM
-  const std::vector<int> sensors = ctx.study.best_sensors.empty() ? std::vector<int>{2, 8, 10} : ctx.study.best_sensors;
-  reduction::GraspCheckOptions go;
-  go.samples = a.grasp_samples;
-  go.sensors = sensors;
-  go.control = ctx.study.control_options();
-  go.seed = ctx.study.seed + 1;
-  const auto g = reduction::check_grasps(m, b, e, ctx.study.prior(), ctx.study.sensors, go);
+  const std::vector<int>& sensors = stage.grasp_options.sensors;
   std::string ids;
   for (int id : sensors) ids += (ids.empty() ? "" : ",") + std::to_string(id);
   md << fmt::format("## Monte-Carlo grasp check on the PRBM\n\n{} objects; sensors {} read on the PRBM with noise, Kalman estimate, "
                     "control law (s = {:.3f}, vertical pull-out), inputs applied to the PRBM:\n\n",
-                    g.samples, ids, ctx.study.z_score());
+                    g.samples, ids, study.z_score());
   Table gt({"held", "crushed (> f_bound)", "dropped (a contact opened)", "control infeasible", "no equilibrium", "mean f_e [N]",
             "force range [N]"});
   gt.add_row({fmt::format("{} ({:.1f} %)", g.held, 100.0 * g.held / std::max(1, g.samples)), std::to_string(g.crushed),
@@ -394,17 +215,28 @@ ExitCode run_blm(Context& ctx, const BlmArgs& a) {
               fmt::format("{:.2f} … {:.2f}", g.min_force, g.max_force)});
   md << gt.markdown();
   md << fmt::format("\nNominal confidence of the control law: {} (z = {:.3f} per constraint over ten constraints).\n",
-                    ctx.study.confidence_mode == blm::ConfidenceMode::joint ? "joint " + fmt::format("{:g} %", 100 * ctx.study.confidence_level)
+                    study.confidence_mode == blm::ConfidenceMode::joint ? "joint " + fmt::format("{:g} %", 100 * study.confidence_level)
                                                                              : fmt::format("{:g} % per constraint, ≥ {:g} % jointly",
-                                                                                           100 * ctx.study.confidence_level,
-                                                                                           std::max(0.0, 100 * (1 - 10 * (1 - ctx.study.confidence_level)))),
-                    ctx.study.z_score());
+                                                                                           100 * study.confidence_level,
+                                                                                           std::max(0.0, 100 * (1 - 10 * (1 - study.confidence_level)))),
+                    study.z_score());
+  if (m.friction > 0.0)
+    md << fmt::format("\nFriction μ = {:g} acts in the grasp check (the PRBM the inputs are applied to); the BLM and the Fig. 11 comparison "
+                      "above are frictionless by construction (the BLM is linearised from the frictionless PRBM).\n",
+                      m.friction);
   j["grasp_check"] = {{"samples", g.samples}, {"held", g.held}, {"crushed", g.crushed}, {"dropped", g.dropped}, {"infeasible", g.infeasible},
                       {"failed", g.failed}, {"sensors", sensors}, {"mean_external_force", g.mean_external_force}};
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  md << fmt::format("\n{:.2f} s in all.\n", seconds);
+  md << fmt::format("\n{:.2f} s in all.\n", stage.seconds);
   text += md.str();
-  report(ctx, "blm", text, j.dump(2), {{"dataset.json", dataset_to_json(b).dump(2) + "\n"}, {"blm_vs_prbm.csv", csv.str()}});
+  return {text, j.dump(2), dataset_to_json(b).dump(2) + "\n", csv.str()};
+}
+
+ExitCode run_blm(Context& ctx, const BlmArgs& a) {
+  study::BlmStageOptions o;
+  o.samples = a.samples;
+  o.grasp_samples = a.grasp_samples;
+  const auto r = blm_report(ctx.study, study::blm_stage(ctx.study, o));
+  report(ctx, "blm", r.markdown, r.json, {{"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
   return ExitCode::ok;
 }
 

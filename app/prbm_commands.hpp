@@ -5,17 +5,11 @@
 #include "app/commands.hpp"
 #include "app/units.hpp"
 #include "reduction/planar_mechanism.hpp"
+#include "study/stages.hpp"
 
 #include <string>
 
 namespace flexgrip::app {
-
-/// The study's gripper: hinge models from the FEM (or Table VI) and the reconstructed linkage.
-[[nodiscard]] reduction::Mechanism study_gripper(const Study& study);
-
-/// f̄, J_f, H_f, L_f, s̄, J_s of the study's gripper at its x̄ and ū (dataset "regenerated").
-/// Throws std::runtime_error when the nominal grasp has no equilibrium.
-[[nodiscard]] blm::BlmModel regenerate_blm(const Study& study);
 
 struct PrbmArgs {
   std::string x;  ///< 12 values, "0,-102,...,5 mm" (a bare number takes the unit of the last value); empty = x̄
@@ -33,6 +27,13 @@ struct BlmArgs {
 };
 
 [[nodiscard]] ExitCode run_blm(Context& ctx, const BlmArgs& args);
+
+/// The blm stage's result as the `flexgrip blm` report: Markdown, JSON, the dataset JSON and the
+/// Fig. 11 samples as CSV.
+struct BlmReport {
+  std::string markdown, json, dataset_json, csv;
+};
+[[nodiscard]] BlmReport blm_report(const Study& study, const study::BlmStage& stage);
 
 /// Parses "a,b,c unit" lists (see PrbmArgs) of exactly `count` values, SI. Throws
 /// std::invalid_argument naming the option.

@@ -8,6 +8,9 @@
 #include "app/viz_commands.hpp"
 #include "app/yaml_study.hpp"
 #include "blm/sensor_selection.hpp"
+#include "blm/thesis_tables.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 #include "fem/library_versions.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/library_versions.hpp"
@@ -28,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 #include <unistd.h>
@@ -191,8 +195,9 @@ struct StageRecord {
   std::vector<std::string> files;
 };
 
-/// One stage's work: writes its files into `dir`, returns its Markdown.
-using StageBody = std::function<std::string(Context& sub, const fs::path& dir)>;
+/// One stage's work: writes its files into `dir`, returns its Markdown. `facts` receives the
+/// numbers the report's summary needs from it (kept in its cache entry).
+using StageBody = std::function<std::string(const fs::path& dir, json& facts)>;
 
 struct StageSpec {
   std::string name, title;
@@ -201,65 +206,65 @@ struct StageSpec {
   StageBody body;
 };
 
-/// A stage's error, re-thrown with the stage named and its original kind (for the exit code).
-[[noreturn]] void rethrow_in_stage(const std::string& stage) {
-  const std::string prefix = "run: stage " + stage + " failed, nothing written: ";
-  try {
-    throw;
-  } catch (const IoError& e) {
-    throw IoError(prefix + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(prefix + e.what());
-  } catch (const std::exception& e) {
-    throw std::runtime_error(prefix + e.what());
-  }
-}
-
-/// A command's output captured for the report: its stdout is the Markdown, its files go to dir.
-std::string capture(Context& parent, const fs::path& dir, const std::function<ExitCode(Context&)>& command, const std::string& stage,
-                    const blm::BlmModel* model = nullptr) {
-  std::ostringstream out, err;
-  Context sub{parent.global, parent.study, model ? *model : parent.model, out, err};
-  sub.global.json = false;
-  sub.global.out_dir = dir.string();
-  const ExitCode code = command(sub);
-  if (!parent.global.quiet) {  // the command's own progress, without its "wrote N files" into the scratch folder
-    std::istringstream lines(err.str());
-    for (std::string line; std::getline(lines, line);)
-      if (line.rfind("flexgrip: wrote ", 0) != 0) parent.err << line << "\n";
-  }
-  if (code == ExitCode::no_convergence)
-    throw NoConvergence("run: stage " + stage + " did not converge, nothing written: " + err.str().substr(0, err.str().find('\n')));
-  if (code != ExitCode::ok && code != ExitCode::infeasible)
-    throw std::runtime_error("run: stage " + stage + " failed with exit code " + std::to_string(static_cast<int>(code)));
-  return out.str();
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// Writes a stage's files into its folder.
+void write_files(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  for (const auto& [name, content] : files) write_file(dir / name, content);
+}
+
+/// A command-line context for formatting a stage on another BLM, printing nowhere.
+struct QuietContext {
+  std::ostringstream sink;
+  Context ctx;
+  QuietContext(const Context& parent, const blm::BlmModel& model)
+      : ctx{parent.global, parent.study, model, sink, sink, parent.dataset_warning} {}
+};
+
+/// The per-hinge facts of a hinge table that the report's summary needs (kept in the cache entry
+/// with the stage's files, so a cached stage still has them).
+json hinge_facts(const study::HingeTable& t) {
+  json out = json::array();
+  for (const auto& h : study::design_summary(Study{}, &t, nullptr, nullptr, nullptr).hinges)
+    out.push_back({{"id", h.id}, {"small_angle_stiffness", h.stiffness}, {"stroke", h.stroke}, {"peak_strain", h.peak_strain},
+                   {"allowable_strain", h.allowable_strain}});
+  return out;
+}
+
+std::vector<study::HingeSummary> hinge_summaries(const json& facts) {
+  std::vector<study::HingeSummary> out;
+  for (const auto& h : facts) {
+    study::HingeSummary s;
+    s.id = h["id"].get<int>();
+    s.stiffness = h["small_angle_stiffness"].get<double>();
+    s.stroke = h["stroke"].get<double>();
+    s.peak_strain = h["peak_strain"].get<double>();
+    s.allowable_strain = h["allowable_strain"].get<double>();
+    s.strain_margin = 1.0 - s.peak_strain / s.allowable_strain;
+    out.push_back(s);
+  }
+  return out;
+}
+
 /// The thesis beside flexgrip: Table VI, f̄, L_f's actuator column, Tables VII/VIII's λ1, the
 /// control law's optimum (Tables II/III).
-std::string thesis_comparison(const Context& ctx, const fs::path& root, const blm::BlmModel& thesis, const blm::BlmModel* regenerated) {
+std::string thesis_comparison(const Context& ctx, const std::vector<study::HingeSummary>* h2, const std::vector<study::HingeSummary>* h3,
+                              const blm::BlmModel& thesis, const blm::BlmModel* regenerated) {
   std::ostringstream md;
   md << "## flexgrip beside the thesis\n\n";
   const auto vi = mesh::thesis_table_vi_stiffness();
-  const auto hinge_json = [&](const char* stage) -> json {
-    const fs::path p = root / stage / "hinges.json";
-    return fs::exists(p) ? json::parse(read_file(p)) : json();
-  };
-  const json h2 = hinge_json("hinges"), h3 = hinge_json("hinges-3d");
-  if (!h2.is_null() || !h3.is_null()) {
+  if (h2 || h3) {
     Table t({"hinge", "thesis Table VI k [N·m/rad]", "2-D FEM K0", "ratio", "3-D FEM K0", "ratio"});
     for (std::size_t i = 0; i < ctx.study.hinges.size(); ++i) {
       const int id = ctx.study.hinges[i].id;
       if (id < 1 || id > 7) continue;
       const double k = vi[static_cast<std::size_t>(id - 1)];
-      const auto value = [&](const json& j) -> std::optional<double> {
-        if (j.is_null()) return std::nullopt;
-        for (const auto& h : j["hinges"])
-          if (h["id"].get<int>() == id) return h["small_angle_stiffness"].get<double>();
+      const auto value = [&](const std::vector<study::HingeSummary>* v) -> std::optional<double> {
+        if (!v) return std::nullopt;
+        for (const auto& h : *v)
+          if (h.id == id) return h.stiffness;
         return std::nullopt;
       };
       const auto a = value(h2), b = value(h3);
@@ -277,23 +282,17 @@ std::string thesis_comparison(const Context& ctx, const fs::path& root, const bl
                  fmt::format("{:.2f}", regenerated->L_f(i, 2))});
     md << "### Contact forces at x̄, ū (Appendix C) and the actuator's influence\n\n" << t.markdown() << "\n";
   }
-  // λ1 of P_f at ū and the control optimum, on the thesis's matrices and on flexgrip's
-  struct Ref {
-    std::vector<int> ids;
-    double lambda1;
-  };
-  const std::vector<Ref> refs{{{}, 16.07}, {{10}, 2.281}, {{2, 8, 10}, 0.0779}, {{8, 9, 10}, 0.0756}, {{5, 7, 10}, 0.582}};
   const auto opt = ctx.study.selection_options();
   const blm::MonteCarloSamples none;
   Table t({"sensors", "thesis λ1 [N²]", "flexgrip, thesis matrices", "flexgrip, regenerated"});
   std::optional<blm::SubsetEvaluation> a, b;  // {2, 8, 10}, kept for the control table
-  for (const auto& r : refs) {
-    const auto on_thesis = blm::evaluate_subset(thesis, ctx.study.prior(), ctx.study.sensors, r.ids, none, opt);
+  for (const auto& r : blm::thesis_table_lambda1()) {
+    const auto on_thesis = blm::evaluate_subset(thesis, ctx.study.prior(), ctx.study.sensors, r.sensors, none, opt);
     std::optional<blm::SubsetEvaluation> on_regenerated;
-    if (regenerated) on_regenerated = blm::evaluate_subset(*regenerated, ctx.study.prior(), ctx.study.sensors, r.ids, none, opt);
-    t.add_row({r.ids.empty() ? "none" : id_list(r.ids), fmt::format("{:.4g}", r.lambda1), fmt::format("{:.4g}", on_thesis.eigenvalues_nominal(0)),
+    if (regenerated) on_regenerated = blm::evaluate_subset(*regenerated, ctx.study.prior(), ctx.study.sensors, r.sensors, none, opt);
+    t.add_row({r.sensors.empty() ? "none" : id_list(r.sensors), fmt::format("{:.4g}", r.lambda1), fmt::format("{:.4g}", on_thesis.eigenvalues_nominal(0)),
                on_regenerated ? fmt::format("{:.4g}", on_regenerated->eigenvalues_nominal(0)) : "—"});
-    if (r.ids == std::vector<int>{2, 8, 10}) a = on_thesis, b = on_regenerated;
+    if (r.sensors == std::vector<int>{2, 8, 10}) a = on_thesis, b = on_regenerated;
   }
   md << "### Largest force uncertainty, Tables VII/VIII (eigenvalues of P_f at ū; thesis-notes §3)\n\n" << t.markdown() << "\n";
   Table c({"sensors 2, 8, 10", "thesis (Tables II/III)", "flexgrip, thesis matrices", "flexgrip, regenerated"});
@@ -301,14 +300,68 @@ std::string thesis_comparison(const Context& ctx, const fs::path& root, const bl
     if (r.status != blm::ControlStatus::feasible) return std::string("infeasible");
     return fmt::format("{:.2f}", force ? r.external_force : r.actuator_force);
   };
-  c.add_row({"vertical pull-out f_e,y [N]", "5.1", cell(a->control_y, true), b ? cell(b->control_y, true) : "—"});
-  c.add_row({"  at f_a [N]", "36.6", cell(a->control_y, false), b ? cell(b->control_y, false) : "—"});
-  c.add_row({"horizontal f_e,x [N]", "11.6", cell(a->control_x, true), b ? cell(b->control_x, true) : "—"});
-  c.add_row({"  at f_a [N]", "24.3", cell(a->control_x, false), b ? cell(b->control_x, false) : "—"});
+  const auto& ref = blm::thesis_control_optimum();
+  c.add_row({"vertical pull-out f_e,y [N]", fmt::format("{:g}", ref.external_force_y), cell(a->control_y, true), b ? cell(b->control_y, true) : "—"});
+  c.add_row({"  at f_a [N]", fmt::format("{:g}", ref.actuator_force_y), cell(a->control_y, false), b ? cell(b->control_y, false) : "—"});
+  c.add_row({"horizontal f_e,x [N]", fmt::format("{:g}", ref.external_force_x), cell(a->control_x, true), b ? cell(b->control_x, true) : "—"});
+  c.add_row({"  at f_a [N]", fmt::format("{:g}", ref.actuator_force_x), cell(a->control_x, false), b ? cell(b->control_x, false) : "—"});
   md << "### The control law's optimum (s = " << fmt::format("{:g}", ctx.study.control_options().z_score)
      << ")\n\n" << c.markdown()
      << "\nflexgrip follows thesis-notes §2 (signs of L_f corrected, the safety factor applied once), so the thesis's own\n"
         "numbers are not expected to the last digit; the regenerated column is flexgrip's PRBM of the reconstructed gripper.\n\n";
+  return md.str();
+}
+
+/// The design at a glance: what the study's own gripper does and what limits it.
+std::string design_summary_markdown(const Context& ctx, const study::DesignSummary& d, const std::string& control_dataset) {
+  std::ostringstream md;
+  md << "## The design at a glance\n\n";
+  md << fmt::format("Material {} (E = {:g} GPa, ν = {:g}); {} hinges; BLM for the control law: {}.\n\n", ctx.study.material.name,
+                    ctx.study.material.youngs_modulus / 1e9, ctx.study.material.poisson_ratio, ctx.study.hinges.size(), control_dataset);
+  if (!ctx.dataset_warning.empty()) md << "**Warning:** " << ctx.dataset_warning << ".\n\n";
+  if (!d.hinges.empty()) {
+    Table t({"hinge", "K0 [N·m/rad]", "stroke [deg]", "peak strain [%]", "allowable [%]", "strain margin [%]"});
+    for (const auto& h : d.hinges)
+      t.add_row({std::to_string(h.id), fmt::format("{:.4f}", h.stiffness), fmt::format("±{:g}", h.stroke * 180.0 / 3.141592653589793),
+                 fmt::format("{:.3f}", 100 * h.peak_strain), fmt::format("{:g}", 100 * h.allowable_strain),
+                 fmt::format("{:+.1f}", 100 * h.strain_margin)});
+    md << t.markdown() << "\n";
+  }
+  std::vector<std::string> limits;
+  if (d.least_margin_hinge) {
+    const auto& h = *std::find_if(d.hinges.begin(), d.hinges.end(), [&](const auto& x) { return x.id == *d.least_margin_hinge; });
+    limits.push_back(fmt::format("hinge {} has the least strain margin ({:+.1f} % at ±{:g}°{})", h.id, 100 * h.strain_margin,
+                                 h.stroke * 180.0 / 3.141592653589793, h.strain_margin < 0 ? ": OVER the allowable strain" : ""));
+  }
+  if (d.grasp)
+    md << fmt::format("- Grasp check on the PRBM: **{} of {} held ({:.1f} %)**, {} crushed, {} dropped, {} infeasible.\n", d.grasp->held,
+                      d.grasp->samples, 100.0 * d.grasp->held / std::max(1, d.grasp->samples), d.grasp->crushed, d.grasp->dropped,
+                      d.grasp->infeasible);
+  if (d.pull_out) {
+    if (d.pull_out->status == blm::ControlStatus::feasible) {
+      md << fmt::format("- Largest vertical pull-out with sensors {}: **f_e,y = {:.2f} N at f_a = {:.1f} N**, acceleration {:.2f} m/s² "
+                        "({:.2f} g).\n",
+                        id_list(d.sensors), d.pull_out->external_force, d.pull_out->actuator_force, d.acceleration,
+                        d.acceleration / blm::standard_gravity);
+      std::string active;
+      for (const auto& k : d.pull_out->active) active += (active.empty() ? "" : ", ") + blm::to_string(k);
+      if (d.pull_out->at_actuator_limit) active += (active.empty() ? "" : ", ") + std::string("actuator limit");
+      limits.push_back("the pull-out is bound by " + (active.empty() ? std::string("no constraint") : active));
+    } else {
+      md << fmt::format("- The control law is **infeasible** with sensors {}: no actuator force keeps every contact within its bounds.\n",
+                        id_list(d.sensors));
+      limits.push_back("the control law is infeasible with the chosen sensors");
+    }
+  }
+  if (d.creep_loss)
+    md << fmt::format("- Creep: after a {:g} s hold the admissible pull-out is {:.1f} % lower (Prony series {}).\n", d.hold_time,
+                      100 * *d.creep_loss, ctx.study.prony_source == "assumed" ? "ASSUMED" : ctx.study.prony_source);
+  if (!limits.empty()) {
+    md << "- What limits the design: ";
+    for (std::size_t i = 0; i < limits.size(); ++i) md << (i ? "; " : "") << limits[i];
+    md << ".\n";
+  }
+  md << "\n";
   return md.str();
 }
 
@@ -350,83 +403,154 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   if (ec) throw IoError(target.string() + ": cannot create a folder next to it (" + ec.message() + ")");
   const fs::path root = scratch.path();
 
-  // the regenerated BLM, made once for the stages that use it
+  // Results in memory, each computed at most once in this run; a stage served from the cache
+  // leaves its slot empty and its facts restored.
+  const Study& st = ctx.study;
+  const blm::BlmModel thesis_dataset = load_dataset("thesis");
+  const bool thesis_design = study::same_design(st, parse_study(default_study_text(), "<default>"));
+  std::optional<std::vector<study::HingeRelaxation>> relaxations;
+  std::optional<study::HingeTable> hinges_2d, hinges_3d;
+  std::optional<study::BlmStage> blm_result;
   std::optional<blm::BlmModel> regenerated;
-  // the regenerated BLM: the blm stage's dataset.json when it ran (or came from the cache),
-  // otherwise solved here once
+  std::optional<study::CreepStage> creep_result;
+  std::optional<study::SensorStudy> sensors_result;
+  std::map<std::string, json> facts;
+  const auto get_relaxations = [&]() -> const std::vector<study::HingeRelaxation>& {
+    if (!relaxations) relaxations = study::hinge_relaxations(st, study::creep_table_times());
+    return *relaxations;
+  };
+  const fem::HingeProgress progress = [&](const fem::HingeResponse& r, int done, int total) {
+    if (!ctx.global.quiet) ctx.err << fmt::format("flexgrip: hinge {} done ({}/{})\n", r.id, done, total);
+  };
+  const auto get_hinges_2d = [&]() -> const study::HingeTable& {
+    if (!hinges_2d) hinges_2d = study::hinge_table(st, {}, progress, &get_relaxations());
+    return *hinges_2d;
+  };
+  const auto get_blm = [&]() -> const study::BlmStage& {
+    if (!blm_result) blm_result = study::blm_stage(st, {}, &get_hinges_2d());
+    return *blm_result;
+  };
+  // the regenerated BLM: the blm stage's when it ran, restored from its cache entry, or linearised here
   const auto regenerated_model = [&]() -> const blm::BlmModel& {
     if (!regenerated) {
-      const fs::path written = root / "blm" / "dataset.json";
-      regenerated = fs::exists(written) ? load_dataset(written.string()) : regenerate_blm(ctx.study);
+      if (blm_result)
+        regenerated = blm_result->model;
+      else if (facts.count("blm"))
+        regenerated = dataset_from_json(facts["blm"]["dataset"], "the blm stage's cache entry");
+      else {
+        const auto m = study::frictionless(study::gripper_mechanism(st, study::hinge_models(st, get_hinges_2d())));
+        regenerated = study::linearise_nominal(st, m, study::nominal_grasp(st, m));
+      }
     }
     return *regenerated;
   };
+  // the sensors and control stages on the study's own dataset ("thesis" for the thesis design
+  // under dataset = "auto") and on the regenerated matrices
+  const std::string own_folder = ctx.model.name == "thesis" ? "thesis" : "study";
 
-  const blm::BlmModel thesis_dataset = load_dataset("thesis");
   std::vector<StageSpec> specs;
   const std::vector<std::string> fem_inputs{"material", "hinges", "creep"};
-  specs.push_back({"hinges", "Hinge stiffness — 2-D nonlinear FEM", fem_inputs, 2.0, [&](Context& c, const fs::path& dir) {
-                     HingesArgs h;
-                     h.vtu = true;
-                     return capture(c, dir, [&](Context& s) { return run_hinges(s, h); }, "hinges");
+  specs.push_back({"hinges", "Hinge stiffness — 2-D nonlinear FEM", fem_inputs, 2.0, [&](const fs::path& dir, json& f) {
+                     const auto& t = get_hinges_2d();
+                     const auto r = hinge_table_report(st, t, true);
+                     write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
+                     write_files(dir, r.vtu_files);
+                     f = {{"hinges", hinge_facts(t)}};
+                     if (!t.converged()) throw NoConvergence("run: stage hinges did not converge, nothing written");
+                     return r.markdown;
                    }});
-  specs.push_back({"hinges-3d", "Hinge stiffness — 3-D FEM (T10)", fem_inputs, 45.0, [&](Context& c, const fs::path& dir) {
-                     HingesArgs h;
-                     h.model = "3d";
-                     h.vtu = true;
-                     h.axial_loads = "none";
-                     h.support_angles = "0deg";
-                     return capture(c, dir, [&](Context& s) { return run_hinges(s, h); }, "hinges-3d");
+  specs.push_back({"hinges-3d", "Hinge stiffness — 3-D FEM (T10)", fem_inputs, 45.0, [&](const fs::path& dir, json& f) {
+                     study::HingeTableOptions o;
+                     o.model = study::HingeModelKind::solid;
+                     o.analysis.axial_loads = {};
+                     o.analysis.support_angles = {0.0};
+                     hinges_3d = study::hinge_table(st, o, progress, &get_relaxations());
+                     const auto r = hinge_table_report(st, *hinges_3d, true);
+                     write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
+                     write_files(dir, r.vtu_files);
+                     f = {{"hinges", hinge_facts(*hinges_3d)}};
+                     if (!hinges_3d->converged()) throw NoConvergence("run: stage hinges-3d did not converge, nothing written");
+                     return r.markdown;
                    }});
-  specs.push_back({"creep", "Creep and relaxation", {}, 2.0, [&](Context& c, const fs::path& dir) {
-                     CreepArgs table, hold;
-                     hold.action = "hold";
-                     std::string md = capture(c, dir / "table", [&](Context& s) { return run_creep(s, table); }, "creep");
-                     md += "\n" + capture(c, dir / "hold", [&](Context& s) { return run_creep(s, hold); }, "creep");
-                     CreepArgs fem;  // one hinge's creep in the viscoelastic FEM against its spring
-                     fem.action = "fem";
-                     fem.moment = "5 N*mm";
-                     md += "\n" + capture(c, dir / "fem", [&](Context& s) { return run_creep(s, fem); }, "creep");
-                     return md;
+  specs.push_back({"creep", "Creep and relaxation", {}, 2.0, [&](const fs::path& dir, json& f) {
+                     study::CreepStage c;
+                     const auto t0 = std::chrono::steady_clock::now();
+                     c.relaxations = get_relaxations();
+                     c.relaxation_seconds = seconds_since(t0);
+                     c.hold = study::hold_stage(st, reduction::HoldMode::force, blm_result ? &blm_result->mechanism : nullptr);
+                     c.fem = study::creep_fem(st, {});
+                     creep_result = std::move(c);
+                     const auto table = creep_table_report(st, creep_result->relaxations, creep_result->relaxation_seconds);
+                     const auto hold = hold_report(st, creep_result->hold);
+                     const auto fem = creep_fem_report(st, creep_result->fem);
+                     write_files(dir / "table", {{"creep.md", table.markdown}, {"creep.json", table.json + "\n"}});
+                     write_files(dir / "hold", {{"hold.md", hold.markdown}, {"hold.json", hold.json + "\n"}});
+                     write_files(dir / "fem", {{"creep_fem.md", fem.markdown}, {"creep_fem.json", fem.json + "\n"}});
+                     json control = json::array();
+                     for (const auto& row : creep_result->hold.control)
+                       control.push_back({{"time", row.time}, {"feasible", row.control.status == blm::ControlStatus::feasible},
+                                          {"external_force", row.control.external_force}});
+                     f = {{"hold_control", control}};
+                     return table.markdown + "\n" + hold.markdown + "\n" + fem.markdown;
                    }});
-  specs.push_back({"blm", "The gripper's PRBM and the regenerated BLM", {}, 3.0, [&](Context& c, const fs::path& dir) {
-                     BlmArgs b;
-                     return capture(c, dir, [&](Context& s) { return run_blm(s, b); }, "blm");
+  specs.push_back({"blm", "The gripper's PRBM and the regenerated BLM", {}, 3.0, [&](const fs::path& dir, json& f) {
+                     const auto r = blm_report(st, get_blm());
+                     write_files(dir, {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json},
+                                       {"blm_vs_prbm.csv", r.csv}});
+                     const auto& g = blm_result->grasp;
+                     f = {{"dataset", dataset_to_json(blm_result->model)},
+                          {"grasp", {{"samples", g.samples}, {"held", g.held}, {"crushed", g.crushed}, {"dropped", g.dropped},
+                                     {"infeasible", g.infeasible}, {"failed", g.failed}}}};
+                     return r.markdown;
                    }});
-  specs.push_back({"sensors", "Sensor selection on the thesis's matrices (Tables VII/VIII)", {}, 2.0, [&](Context& c, const fs::path& dir) {
-                     SensorsArgs s;
-                     return capture(c, dir, [&](Context& x) { return run_sensors(x, s); }, "sensors", &thesis_dataset);
+  specs.push_back({"sensors", thesis_design ? "Sensor selection on the thesis's matrices (Tables VII/VIII)"
+                                            : "Sensor selection on the study's matrices (" + ctx.model.name + ")",
+                   {}, 2.0, [&](const fs::path& dir, json&) {
+                     sensors_result = study::sensor_study(ctx.model, st);
+                     const auto files = sensor_files(ctx, *sensors_result);
+                     write_files(dir, files);
+                     return files.front().second;
                    }});
-  specs.push_back({"sensors-regenerated", "Sensor selection on the regenerated matrices", {}, 3.0, [&](Context& c, const fs::path& dir) {
-                     SensorsArgs s;
-                     return capture(c, dir, [&](Context& x) { return run_sensors(x, s); }, "sensors-regenerated", &regenerated_model());
+  specs.push_back({"sensors-regenerated", "Sensor selection on the regenerated matrices", {}, 3.0, [&](const fs::path& dir, json&) {
+                     const QuietContext q(ctx, regenerated_model());
+                     const auto r = study::sensor_study(q.ctx.model, st);
+                     const auto files = sensor_files(q.ctx, r);
+                     write_files(dir, files);
+                     return files.front().second;
                    }});
-  specs.push_back({"control", "Control cases (Table III)", {}, 1.0, [&](Context& c, const fs::path& dir) {
-                     CasesArgs k;
-                     std::string md = capture(c, dir / "thesis", [&](Context& x) { return run_cases(x, k); }, "control", &thesis_dataset);
-                     md += "\n" + capture(c, dir / "regenerated", [&](Context& x) { return run_cases(x, k); }, "control", &regenerated_model());
-                     return md;
-                   }});
-  specs.push_back({"figures", "Figures", {}, 20.0, [&](Context& c, const fs::path& dir) {
-                     std::ostringstream md;
-                     fs::create_directories(dir);
-                     const std::vector<std::pair<std::string, std::string>> plots{
-                         {"stiffness", "Tangent stiffness of every hinge over ±20° (2-D FEM)"},
-                         {"moment", "Moment of every hinge over ±20° (2-D FEM)"},
-                         {"strain", "Peak strain over the stroke and the allowable strain"},
-                         {"creep", "Relaxation of each hinge's fitted viscoelastic spring"},
-                         {"blm", "Thesis Fig. 11: PRBM contact forces against the linear and bi-linear models"},
-                         {"sensors", "Sensor subsets ranked by the admissible pull-out force"},
-                         {"control", "The control law's feasible region (thesis Fig. 6)"}};
-                     for (const auto& [what, caption] : plots) {
-                       PlotArgs p;
-                       p.what = what;
-                       p.out = (dir / (what + ".png")).string();
-                       p.width = 1200;
-                       p.height = 900;
-                       (void)capture(c, dir, [&](Context& x) { return run_plot(x, p); }, "figures");
-                       md << "![" << caption << "](figures/" << what << ".png)\n\n*" << caption << ".*\n\n";
+  specs.push_back({"control", "Control cases (Table III)", {}, 1.0, [&](const fs::path& dir, json&) {
+                     std::string md;
+                     for (const blm::BlmModel* model : std::vector<const blm::BlmModel*>{&ctx.model, &regenerated_model()}) {
+                       const QuietContext q(ctx, *model);
+                       const auto files = cases_files(q.ctx, study::control_cases(*model, st, study::best_sensor_set(*model, st)));
+                       write_files(dir / (model == &ctx.model ? own_folder : std::string("regenerated")), files);
+                       md += (md.empty() ? "" : "\n") + files.front().second;
                      }
+                     return md;
+                   }});
+  specs.push_back({"figures", "Figures", {}, 20.0, [&](const fs::path& dir, json&) {
+                     std::ostringstream md, quiet;
+                     fs::create_directories(dir);
+                     const auto plot = [&](const std::string& what, const std::string& caption, viz::Plot p) {
+                       PlotArgs a;
+                       a.what = what;
+                       a.out = (dir / (what + ".png")).string();
+                       a.width = 1200;
+                       a.height = 900;
+                       write_plot_file(std::move(p), a, quiet);
+                       md << "![" << caption << "](figures/" << what << ".png)\n\n*" << caption << ".*\n\n";
+                     };
+                     const auto& h = get_hinges_2d();
+                     plot("stiffness", "Tangent stiffness of every hinge over ±20° (2-D FEM)", hinge_plot(h, "stiffness"));
+                     plot("moment", "Moment of every hinge over ±20° (2-D FEM)", hinge_plot(h, "moment"));
+                     plot("strain", "Peak strain over the stroke and the allowable strain", hinge_plot(h, "strain"));
+                     std::vector<study::HingeRelaxation> curves;
+                     for (const auto& r : get_relaxations()) curves.push_back(study::relaxation_curve(r, creep_plot_times()));
+                     plot("creep", "Relaxation of each hinge's fitted viscoelastic spring", creep_plot(st, curves));
+                     plot("blm", "Thesis Fig. 11: PRBM contact forces against the linear and bi-linear models", blm_plot(get_blm()));
+                     if (!sensors_result) sensors_result = study::sensor_study(ctx.model, st);
+                     plot("sensors", "Sensor subsets ranked by the admissible pull-out force", sensors_plot(sensors_result->all));
+                     plot("control", "The control law's feasible region (thesis Fig. 6)", control_plot(ctx));
                      RenderArgs r;
                      r.what = "hinge";
                      r.id = 3;
@@ -434,12 +558,13 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                      r.out = (dir / "hinge3_von_mises.png").string();
                      r.width = 1200;
                      r.height = 900;
-                     (void)capture(c, dir, [&](Context& x) { return run_render(x, r); }, "figures");
+                     QuietContext q(ctx, ctx.model);
+                     if (run_render(q.ctx, r) != ExitCode::ok) throw NoConvergence("run: figures: the 3-D hinge 3 at 15° did not converge");
                      md << "![Hinge 3 at 15°, von Mises stress](figures/hinge3_von_mises.png)\n\n*Hinge 3 rotated 15° (3-D T10 FEM), "
                            "von Mises stress.*\n\n";
                      r.what = "gripper";
                      r.out = (dir / "gripper.png").string();
-                     (void)capture(c, dir, [&](Context& x) { return run_render(x, r); }, "figures");
+                     render_gripper(q.ctx, get_blm().mechanism, r);
                      md << "![The gripper holding the nominal object at f_a = 20 N](figures/gripper.png)\n\n*The gripper (PRBM) "
                            "holding the nominal object at f_a = 20 N, contact forces drawn.*\n\n";
                      return md.str();
@@ -473,13 +598,17 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       if (fail && s.name == fail) throw std::runtime_error("injected failure (FLEXGRIP_TEST_FAIL_STAGE)");
-      if (!a.no_cache && !cached.empty() && fs::exists(cached / ".section.md")) {
+      if (!a.no_cache && !cached.empty() && fs::exists(cached / ".section.md") && fs::exists(cached / ".facts.json")) {
         copy_tree(cached, dir);
         rec.markdown = read_file(dir / ".section.md");
+        facts[s.name] = json::parse(read_file(dir / ".facts.json"));
         fs::remove(dir / ".section.md");
+        fs::remove(dir / ".facts.json");
         rec.cached = true;
       } else {
-        rec.markdown = s.body(ctx, dir);
+        json f = json::object();
+        rec.markdown = s.body(dir, f);
+        facts[s.name] = f;
         if (!cached.empty()) {  // store: into a scratch folder, renamed into place
           const fs::path tmp = cache / (".tmp-" + s.name + "-" + std::to_string(::getpid()));
           std::error_code cec;
@@ -487,6 +616,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
           try {
             copy_tree(dir, tmp);
             write_file(tmp / ".section.md", rec.markdown);
+            write_file(tmp / ".facts.json", facts[s.name].dump() + "\n");
             fs::remove_all(cached, cec);
             fs::rename(tmp, cached, cec);
           } catch (const std::exception&) {
@@ -496,9 +626,9 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
         }
       }
     } catch (const NoConvergence&) {
-      throw;
+      rethrow_with_prefix("run: stage " + s.name + " did not converge, nothing written: ");
     } catch (...) {
-      rethrow_in_stage(s.name);
+      rethrow_with_prefix("run: stage " + s.name + " failed, nothing written: ");
     }
     rec.seconds = seconds_since(t0);
     typical_done += s.typical_seconds;
@@ -520,15 +650,51 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                     input_hash.substr(0, 12), utc_now(), records.size(), total,
                     std::count_if(records.begin(), records.end(), [](const auto& r) { return r.cached; }) > 0 ? " (some reused from the cache)"
                                                                                                               : "");
-  Table st({"stage", "what", "time [s]", "cached", "files"});
+  Table stage_table({"stage", "what", "time [s]", "cached", "files"});
   for (const auto& r : records)
-    st.add_row({r.name, r.title, fmt::format("{:.2f}", r.seconds), r.cached ? "yes" : "no", std::to_string(r.files.size())});
-  md << st.markdown() << "\n"
+    stage_table.add_row({r.name, r.title, fmt::format("{:.2f}", r.seconds), r.cached ? "yes" : "no", std::to_string(r.files.size())});
+  md << stage_table.markdown() << "\n"
      << "Every table below has its data beside this report (Markdown, JSON, CSV in the stage's folder); the deformed hinges are in\n"
         "`hinges/*.vtu` and `hinges-3d/*.vtu` for ParaView. The Prony series is "
      << (ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 creep data exist)" : ctx.study.prony_source) << ".\n\n";
-  md << thesis_comparison(ctx, root, thesis_dataset, enabled("blm") || enabled("sensors-regenerated") || enabled("control") ? &regenerated_model() : nullptr);
+  std::optional<std::vector<study::HingeSummary>> h2, h3;
+  if (facts.count("hinges")) h2 = hinge_summaries(facts["hinges"]["hinges"]);
+  if (facts.count("hinges-3d")) h3 = hinge_summaries(facts["hinges-3d"]["hinges"]);
+  study::DesignSummary summary = study::design_summary(st, nullptr, nullptr, &ctx.model, nullptr);
+  if (h2) {
+    summary.hinges = *h2;
+    double least = 1e300;
+    for (const auto& h : *h2)
+      if (h.strain_margin < least) least = h.strain_margin, summary.least_margin_hinge = h.id;
+  }
+  if (facts.count("blm")) {
+    const json& g = facts["blm"]["grasp"];
+    reduction::GraspCheck c;
+    c.samples = g["samples"].get<int>();
+    c.held = g["held"].get<int>();
+    c.crushed = g["crushed"].get<int>();
+    c.dropped = g["dropped"].get<int>();
+    c.infeasible = g["infeasible"].get<int>();
+    c.failed = g["failed"].get<int>();
+    summary.grasp = c;
+  }
+  if (facts.count("creep")) {
+    const json& c = facts["creep"]["hold_control"];
+    if (c.size() >= 2 && c.front()["feasible"].get<bool>() && c.back()["feasible"].get<bool>() && c.front()["external_force"].get<double>() > 0) {
+      summary.creep_loss = 1.0 - c.back()["external_force"].get<double>() / c.front()["external_force"].get<double>();
+      summary.hold_time = c.back()["time"].get<double>();
+    }
+  }
+  md << design_summary_markdown(ctx, summary, ctx.model.name);
+  const bool want_regenerated = enabled("blm") || enabled("sensors-regenerated") || enabled("control");
+  const std::string comparison =
+      thesis_comparison(ctx, h2 ? &*h2 : nullptr, h3 ? &*h3 : nullptr, thesis_dataset, want_regenerated ? &regenerated_model() : nullptr);
+  if (thesis_design) md << comparison;
   for (const auto& r : records) md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";
+  if (!thesis_design)
+    md << "## Appendix: the thesis gripper's reference numbers beside this design\n\nThis study's design differs from the thesis "
+          "gripper (" << study::design_differences(st, parse_study(default_study_text(), "<default>"))
+       << "), so the thesis's numbers below are for orientation only.\n\n" << demote_headings(comparison);
   const std::string report = md.str();
   write_file(root / "report.md", report);
   write_file(root / "report.html", html_page("flexgrip study: " + ctx.study.name, report, root));

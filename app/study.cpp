@@ -20,32 +20,6 @@ namespace flexgrip::app {
 
 std::string_view default_study_text() { return embedded_default_study; }
 
-double Study::z_score() const {
-  if (z_score_override) return *z_score_override;
-  return blm::z_score(confidence_level, confidence_mode, 2 * blm::n_contacts);
-}
-
-blm::ControlOptions Study::control_options() const {
-  blm::ControlOptions o;
-  o.z_score = z_score();
-  o.force_bound = force_bound;
-  o.actuator_min = actuator_min;
-  o.actuator_max = actuator_max;
-  return o;
-}
-
-blm::SelectionOptions Study::selection_options() const {
-  blm::SelectionOptions o;
-  o.max_subset_size = max_subset_size;
-  o.monte_carlo.samples = monte_carlo_samples;
-  o.monte_carlo.seed = seed;
-  o.control = control_options();
-  o.rank_direction = rank_direction;
-  return o;
-}
-
-blm::Gaussian Study::prior() const { return blm::make_prior(x_bar, sigma); }
-
 namespace {
 
 std::string describe(const toml::node& n) {
@@ -371,7 +345,11 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   {
     Reader r = top.table("study", {"name", "dataset"});
     s.name = r.string("name", std::string("unnamed study"));
-    s.dataset = r.string("dataset", std::string("thesis"));
+    const std::string dataset = r.string("dataset", std::string("auto"));
+    if (dataset == "auto") s.dataset = study::DatasetChoice::automatic;
+    else if (dataset == "thesis") s.dataset = study::DatasetChoice::thesis;
+    else if (dataset == "regenerated") s.dataset = study::DatasetChoice::regenerated;
+    else s.dataset = study::DatasetChoice::file, s.dataset_path = dataset;
   }
   {
     Reader r = top.table("material", {"name", "youngs_modulus", "poisson_ratio", "density"});

@@ -161,19 +161,12 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   return ExitCode::ok;
 }
 
-std::vector<fem::HingeResponse> hinge_curves(const Context& ctx) {
-  fem::HingeAnalysisOptions o;
-  o.support_angles = {};
-  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio));
-  return fem::analyse_hinges<2>(ctx.study.hinges, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, o,
-                                fem::default_solve_threads());
-}
+}  // namespace
 
-viz::Plot hinge_plot(const Context& ctx, const std::string& what) {
+viz::Plot hinge_plot(const study::HingeTable& table, const std::string& what) {
   viz::Plot p;
   p.x_label = "hinge angle [deg]";
-  const auto curves = hinge_curves(ctx);
-  for (const auto& r : curves) {
+  for (const auto& r : table.responses) {
     viz::Series s;
     s.label = "hinge " + std::to_string(r.id);
     for (const auto& c : r.curve) {
@@ -192,19 +185,21 @@ viz::Plot hinge_plot(const Context& ctx, const std::string& what) {
     p.title = "Peak strain over the stroke (2-D FEM)";
     p.y_label = "max principal strain [%]";
     viz::Series allow;
-    allow.label = fmt::format("allowable {:g} %", 2.0);
+    const double allowable = 100.0 * table.options.analysis.allowable_strain;
+    allow.label = fmt::format("allowable {:g} %", allowable);
     allow.x = {p.series.front().x.front(), p.series.front().x.back()};
-    allow.y = {2.0, 2.0};
+    allow.y = {allowable, allowable};
     allow.dashed = true;
     p.series.push_back(allow);
   }
   return p;
 }
 
-viz::Plot creep_plot(const Context& ctx) {
-  const auto rel = hinge_relaxations(ctx.study, reduction::log_times(0.1, 1e5, 61));
+std::vector<double> creep_plot_times() { return reduction::log_times(0.1, 1e5, 61); }
+
+viz::Plot creep_plot(const Study& study, const std::vector<study::HingeRelaxation>& rel) {
   viz::Plot p;
-  p.title = ctx.study.prony_source == "assumed" ? "Hinge relaxation, held small angle (assumed PA2200 series)"
+  p.title = study.prony_source == "assumed" ? "Hinge relaxation, held small angle (assumed PA2200 series)"
                                                  : "Hinge relaxation, held small angle";
   p.x_label = "time [s]";
   p.y_label = "stiffness [N*m/rad]";
@@ -219,11 +214,8 @@ viz::Plot creep_plot(const Context& ctx) {
   return p;
 }
 
-viz::Plot blm_plot(const Context& ctx) {
-  const auto m = study_gripper(ctx.study);
-  const auto e = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
-  const auto b = reduction::linearise(m, ctx.study.x_bar, ctx.study.u_nominal, e);
-  const auto c = reduction::compare_blm_with_prbm(m, b, e);
+viz::Plot blm_plot(const study::BlmStage& stage) {
+  const auto& c = stage.comparison;
   std::vector<const reduction::ComparisonSample*> kept;
   for (const auto& s : c.samples)
     if (s.converged) kept.push_back(&s);
@@ -247,7 +239,7 @@ viz::Plot blm_plot(const Context& ctx) {
 }
 
 viz::Plot control_plot(const Context& ctx) {
-  const std::vector<int> ids = ctx.study.best_sensors.empty() ? std::vector<int>{2, 8, 10} : ctx.study.best_sensors;
+  const std::vector<int> ids = ctx.study.chosen_sensors();
   const auto sm = blm::make_sensor_model(ctx.model, ctx.study.sensors, ids);
   const auto post = blm::estimate_parameters(ctx.study.prior(), sm, Eigen::VectorXd());
   const blm::ControlProblem cp(ctx.model, ctx.model.x_bar, post.cov, blm::Direction::y, ctx.study.control_options());
@@ -299,10 +291,7 @@ viz::Plot control_plot(const Context& ctx) {
   return p;
 }
 
-viz::Plot sensors_plot(Context& ctx) {
-  auto opt = ctx.study.selection_options();
-  opt.monte_carlo.samples = 0;
-  const auto all = blm::evaluate_all_subsets(ctx.model, ctx.study.prior(), ctx.study.sensors, opt);
+viz::Plot sensors_plot(const std::vector<blm::SubsetEvaluation>& all) {
   std::vector<const blm::SubsetEvaluation*> ranked;
   for (const auto& e : all) ranked.push_back(&e);
   std::sort(ranked.begin(), ranked.end(), [](const auto* a, const auto* b) { return a->rank < b->rank; });
@@ -323,8 +312,9 @@ viz::Plot sensors_plot(Context& ctx) {
 
 /// The gripper in the plane: bodies as lines between their pins, hinges as circles, the object's
 /// circles, contact forces as arrows scaled by magnitude; unloaded pose dashed grey.
-viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& summary) {
-  const auto m = study_gripper(ctx.study);
+namespace {
+
+viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a, std::string& summary) {
   blm::InputVector u = ctx.study.u_nominal;
   blm::ParamVector x = ctx.study.x_bar;
   if (!a.x.empty()) {
@@ -336,7 +326,7 @@ viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& s
   u(1) = parse_quantity(a.fe, Dimension::force, "--fe");
   if (!(u(2) >= 0.0 && u(2) <= 200.0)) throw std::invalid_argument(fmt::format("--fa: {:g} N is not valid; expected 0..200 N", u(2)));
   const auto e = reduction::solve_equilibrium(m, x, u, nullptr, &ctx.study.x_bar, &ctx.study.u_nominal);
-  if (!e.converged) throw std::runtime_error("render gripper: " + e.message);
+  if (!e.converged) throw NoConvergence("render gripper: " + e.message);
   // pins of each body: its hinges' points
   std::vector<std::vector<Eigen::Vector2d>> pins(m.bodies.size());
   for (const auto& h : m.hinges) {
@@ -424,16 +414,20 @@ viz::Image gripper_image(const Context& ctx, const RenderArgs& a, std::string& s
 
 }  // namespace
 
+void render_gripper(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a) {
+  std::string forces;
+  const auto image = gripper_image(ctx, m, a, forces);
+  write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
+  ctx.out << fmt::format("wrote {} ({}x{}): contact forces {} N\n", a.out, image.width, image.height, forces);
+}
+
 ExitCode run_render(Context& ctx, const RenderArgs& a) {
   require_out(a.out, "render");
   if (a.width < 64 || a.width > 8192 || a.height < 64 || a.height > 8192)
     throw std::invalid_argument(fmt::format("--width/--height: {}x{} is not valid; expected 64..8192 pixels each way", a.width, a.height));
   if (a.what == "hinge") return render_hinge(ctx, a);
   if (a.what == "gripper") {
-    std::string forces;
-    const auto image = gripper_image(ctx, a, forces);
-    write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
-    ctx.out << fmt::format("wrote {} ({}x{}): contact forces {} N\n", a.out, image.width, image.height, forces);
+    render_gripper(ctx, study::gripper_mechanism(ctx.study), a);
     return ExitCode::ok;
   }
   throw std::invalid_argument("render: \"" + a.what + "\" is not valid; expected hinge or gripper");
@@ -442,27 +436,38 @@ ExitCode run_render(Context& ctx, const RenderArgs& a) {
 ExitCode run_plot(Context& ctx, const PlotArgs& a) {
   require_out(a.out, "plot");
   viz::Plot p;
-  if (a.what == "stiffness" || a.what == "moment" || a.what == "strain")
-    p = hinge_plot(ctx, a.what);
-  else if (a.what == "blm")
-    p = blm_plot(ctx);
-  else if (a.what == "creep")
-    p = creep_plot(ctx);
-  else if (a.what == "control")
+  if (a.what == "stiffness" || a.what == "moment" || a.what == "strain") {
+    auto o = study::HingeTableOptions{};
+    o.analysis.support_angles = {};
+    o.analysis.axial_loads = {};
+    o.relaxation_times = {};
+    p = hinge_plot(study::hinge_table(ctx.study, o), a.what);
+  } else if (a.what == "blm") {
+    p = blm_plot(study::blm_stage(ctx.study));
+  } else if (a.what == "creep") {
+    p = creep_plot(ctx.study, study::hinge_relaxations(ctx.study, creep_plot_times()));
+  } else if (a.what == "control") {
     p = control_plot(ctx);
-  else if (a.what == "sensors")
-    p = sensors_plot(ctx);
-  else
-    throw std::invalid_argument("plot: \"" + a.what + "\" is not valid; expected stiffness, moment, strain, creep, blm, sensors or control");
+  } else if (a.what == "sensors") {
+    auto s = ctx.study;
+    s.monte_carlo_samples = 0;  // the ranking needs no Monte Carlo
+    p = sensors_plot(blm::evaluate_all_subsets(ctx.model, s.prior(), s.sensors, s.selection_options()));
+  } else {
+    throw InputError("plot", "\"" + a.what + "\"", "expected stiffness, moment, strain, creep, blm, sensors or control");
+  }
+  write_plot_file(p, a, ctx.out);
+  return ExitCode::ok;
+}
+
+void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out) {
   p.width = a.width;
   p.height = a.height;
   write_atomically(a.out, [&](const std::string& path) { viz::write_plot(p, path); });
   auto xr = viz::axis_range(p, false);
   const auto yr = viz::axis_range(p, true);
   if (p.log_x) xr = {std::pow(10.0, xr[0]), std::pow(10.0, xr[1])};  // the axis runs in decades
-  ctx.out << fmt::format("wrote {}: {}; x {:.4g} … {:.4g}{}, y {:.4g} … {:.4g}\n", a.out, p.title, xr[0], xr[1], p.log_x ? " (log)" : "", yr[0],
-                         yr[1]);
-  return ExitCode::ok;
+  out << fmt::format("wrote {}: {}; x {:.4g} … {:.4g}{}, y {:.4g} … {:.4g}\n", a.out, p.title, xr[0], xr[1], p.log_x ? " (log)" : "", yr[0],
+                     yr[1]);
 }
 
 }  // namespace flexgrip::app

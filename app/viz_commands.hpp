@@ -2,6 +2,8 @@
 /// @file `flexgrip render` and `flexgrip plot`: figures without a display (docs/figures.md).
 
 #include "app/commands.hpp"
+#include "study/stages.hpp"
+#include "viz/plot.hpp"
 #include "viz/png_image.hpp"
 
 #include <string>
@@ -30,6 +32,18 @@ struct PlotArgs {
 };
 
 [[nodiscard]] ExitCode run_render(Context& ctx, const RenderArgs& args);
+/// `render gripper` with a mechanism already built (the run's blm stage).
+void render_gripper(const Context& ctx, const reduction::Mechanism& mechanism, const RenderArgs& args);
 [[nodiscard]] ExitCode run_plot(Context& ctx, const PlotArgs& args);
+
+/// The plots, each from the result it shows (nothing is solved here).
+[[nodiscard]] viz::Plot hinge_plot(const study::HingeTable& table, const std::string& what);  ///< stiffness | moment | strain
+[[nodiscard]] viz::Plot creep_plot(const Study& study, const std::vector<study::HingeRelaxation>& relaxations);
+[[nodiscard]] std::vector<double> creep_plot_times();  ///< the times creep_plot's relaxations need, s
+[[nodiscard]] viz::Plot blm_plot(const study::BlmStage& stage);
+[[nodiscard]] viz::Plot sensors_plot(const std::vector<blm::SubsetEvaluation>& all);
+[[nodiscard]] viz::Plot control_plot(const Context& ctx);
+/// Writes a plot (PNG or SVG by a.out's extension, a.width × a.height) and says so on `out`.
+void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out);
 
 }  // namespace flexgrip::app

@@ -11,5 +11,5 @@ add_library(flexgrip_blm
 add_library(flexgrip::blm ALIAS flexgrip_blm)
 target_include_directories(flexgrip_blm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_blm
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen flexgrip::errors
   PRIVATE Boost::headers OpenMP::OpenMP_CXX flexgrip::warnings)

@@ -106,3 +106,25 @@ std::vector<SensorCandidate> thesis_sensor_candidates() {
 }
 
 }  // namespace flexgrip::blm
+
+#include "blm/thesis_tables.hpp"
+
+namespace flexgrip::blm {
+
+const std::vector<ThesisLambda1>& thesis_table_lambda1() {
+  static const std::vector<ThesisLambda1> table{{{}, 16.07}, {{10}, 2.281}, {{2, 8, 10}, 0.0779}, {{8, 9, 10}, 0.0756}, {{5, 7, 10}, 0.582}};
+  return table;
+}
+
+const ThesisControlOptimum& thesis_control_optimum() {
+  static const ThesisControlOptimum optimum;
+  return optimum;
+}
+
+const std::array<std::array<double, 6>, 3>& thesis_table_iii() {
+  static const std::array<std::array<double, 6>, 3> table{
+      {{17.0, 45.0, 8.0, 9.3, 42.3, 4.4}, {5.0, 31.0, 2.3, 2.4, 40.0, 1.1}, {11.6, 24.3, 5.5, 5.1, 36.6, 2.4}}};
+  return table;
+}
+
+}  // namespace flexgrip::blm

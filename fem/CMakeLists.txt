@@ -19,7 +19,7 @@ add_library(flexgrip_fem
 add_library(flexgrip::fem ALIAS flexgrip_fem)
 target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_fem
-  PUBLIC flexgrip::mesh Eigen3::Eigen
+  PUBLIC flexgrip::mesh flexgrip::errors Eigen3::Eigen
   PRIVATE SuiteSparse::all SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
           SUNDIALS::sunlinsolklu_shared
           OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS} fmt::fmt flexgrip::warnings)

@@ -1,4 +1,5 @@
 #include "fem/hinge_analysis.hpp"
+#include "errors/errors.hpp"
 
 #include "fem/rigid_block_problem.hpp"
 #include "fem/threads.hpp"
@@ -91,10 +92,10 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   using Problem = RigidBlockProblem<Dim>;
   hinge.validate();
   if (!(o.max_angle > 0.0 && o.max_angle < 0.5 * std::numbers::pi))
-    throw std::invalid_argument(fmt::format("hinges.max_angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg",
+    throw flexgrip::InputError(fmt::format("hinges.max_angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg",
                                             o.max_angle * 180.0 / std::numbers::pi));
   if (o.angle_intervals < 0)
-    throw std::invalid_argument("hinges.angle_intervals: " + std::to_string(o.angle_intervals) + " is not valid; expected >= 0");
+    throw flexgrip::InputError("hinges.angle_intervals: " + std::to_string(o.angle_intervals) + " is not valid; expected >= 0");
   HingeResponse r;
   r.id = hinge.id;
   const double Eb = Dim == 2 && o.mode == PlaneMode::plane_strain ? E / (1.0 - nu * nu) : E;

@@ -1,4 +1,5 @@
 #include "fem/hinge_viscoelastic.hpp"
+#include "errors/errors.hpp"
 
 #include "fem/material/viscoelastic.hpp"
 #include "fem/rigid_block_problem.hpp"
@@ -18,13 +19,13 @@ HingeTimeResponse hinge_time_response(const mesh::HingeGeometry& hinge, std::sha
   hinge.validate();
   series.validate("creep");
   if (!std::isfinite(value) || value == 0.0)
-    throw std::invalid_argument(fmt::format("{}: {:g} is not valid; expected a finite, non-zero value",
+    throw flexgrip::InputError(fmt::format("{}: {:g} is not valid; expected a finite, non-zero value",
                                             held == HeldQuantity::angle ? "held angle" : "held moment", value));
   for (std::size_t k = 0; k < times.size(); ++k)
     if (!(times[k] > 0.0) || !std::isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1])))
-      throw std::invalid_argument(fmt::format("times[{}]: {:g} s is not valid; expected increasing times > 0 s", k, times[k]));
+      throw flexgrip::InputError(fmt::format("times[{}]: {:g} s is not valid; expected increasing times > 0 s", k, times[k]));
   if (!(o.first_step > 0.0) || !(o.growth > 1.0) || !(o.rotation_tolerance > 0.0))
-    throw std::invalid_argument("viscoelastic options: first_step > 0, growth > 1 and rotation_tolerance > 0 are required");
+    throw flexgrip::InputError("viscoelastic options: first_step > 0, growth > 1 and rotation_tolerance > 0 are required");
 
   constexpr int rz = block_dofs<Dim> - 1;
   HingeTimeResponse r;

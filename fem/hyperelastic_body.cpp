@@ -1,4 +1,5 @@
 #include "fem/hyperelastic_body.hpp"
+#include "errors/errors.hpp"
 
 #include "fem/element/tet10.hpp"
 #include "fem/element/tri6.hpp"
@@ -47,7 +48,7 @@ HyperelasticBody<Dim>::HyperelasticBody(const Mesh& mesh, std::shared_ptr<const 
       const Matrix J = X.transpose() * dN;  // ∂X/∂ξ
       const double det = J.determinant();
       if (!(det > 0.0))
-        throw std::invalid_argument("mesh: element " + std::to_string(e) +
+        throw flexgrip::InputError("mesh: element " + std::to_string(e) +
                                     " is not valid; it is inverted or degenerate (det J <= 0)");
       qps_[e][q].grad = dN * J.inverse();
       qps_[e][q].weight = w * det * thickness_of(mesh, e);
@@ -93,7 +94,7 @@ typename HyperelasticBody<Dim>::Response HyperelasticBody<Dim>::respond(const Ma
 template <int Dim>
 void HyperelasticBody<Dim>::set_viscous_terms(std::vector<ViscousTerm<Dim>> terms) {
   if (!terms.empty() && terms.size() != point_count())
-    throw std::invalid_argument(fmt::format("viscous terms: {} is not valid; the body has {} quadrature points", terms.size(),
+    throw flexgrip::InputError(fmt::format("viscous terms: {} is not valid; the body has {} quadrature points", terms.size(),
                                             point_count()));
   viscous_ = std::move(terms);
 }

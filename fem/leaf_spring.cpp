@@ -1,4 +1,5 @@
 #include "fem/leaf_spring.hpp"
+#include "errors/errors.hpp"
 
 #include "fem/rigid_block_problem.hpp"
 
@@ -10,9 +11,9 @@ template <int Dim>
 LeafSpringResult solve_leaf_spring(const LeafSpring& leaf, std::shared_ptr<const MaterialLaw> law, const Eigen::Vector2d& tip_force,
                                    double tip_moment, const LeafSpringOptions& o) {
   if (!(leaf.length > 0.0) || !(leaf.width > 0.0) || !(leaf.thickness > 0.0))
-    throw std::invalid_argument("leaf: length, width and thickness must all be > 0");
+    throw flexgrip::InputError("leaf: length, width and thickness must all be > 0");
   if (leaf.thickness >= 0.25 * leaf.length)
-    throw std::invalid_argument("leaf.thickness: must be below a quarter of the length for a leaf spring");
+    throw flexgrip::InputError("leaf.thickness: must be below a quarter of the length for a leaf spring");
   typename HyperelasticBody<Dim>::Mesh m;
   if constexpr (Dim == 2) {
     m = mesh::mesh_strip(leaf.length, leaf.thickness, Eigen::Vector2d(0.5 * leaf.length, 0.0), 0.0, leaf.width, 1, o.mesh);
@@ -33,14 +34,14 @@ LeafSpringResult solve_leaf_spring(const LeafSpring& leaf, std::shared_ptr<const
     for (int n : root) bc.clamped.emplace_back(n, 0);
     const auto mid = m.node_sets.find("root_mid");
     if (mid == m.node_sets.end())
-      throw std::invalid_argument("leaf mesh: an even number of elements through the thickness is needed for a beam-like root");
+      throw flexgrip::InputError("leaf mesh: an even number of elements through the thickness is needed for a beam-like root");
     if constexpr (Dim == 2) {
       bc.clamped.emplace_back(mid->second.front(), 1);
     } else {
       for (int n : mid->second) bc.clamped.emplace_back(n, 1);
       const auto centre = m.node_sets.find("root_centre");
       if (centre == m.node_sets.end())
-        throw std::invalid_argument("leaf mesh: an even number of elements across the width is needed for a beam-like root");
+        throw flexgrip::InputError("leaf mesh: an even number of elements across the width is needed for a beam-like root");
       bc.clamped.emplace_back(centre->second.front(), 2);
     }
   }

@@ -1,4 +1,5 @@
 #include "fem/newton_solver.hpp"
+#include "errors/errors.hpp"
 
 #include "fem/kinsol_corrector.hpp"
 #include "fem/threads.hpp"
@@ -146,7 +147,7 @@ Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eige
   }
   factor_->llt.factorize(H_);
   if (factor_->llt.info() != Eigen::Success)
-    throw std::runtime_error("condensed stiffness: the tangent is not positive definite at this state");
+    throw flexgrip::NoConvergence("condensed stiffness: the tangent is not positive definite at this state");
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(H_.rows(), static_cast<Eigen::Index>(dofs.size()));
   for (std::size_t k = 0; k < dofs.size(); ++k) E(dofs[k], static_cast<Eigen::Index>(k)) = 1.0;
   const Eigen::MatrixXd X = factor_->llt.solve(E);

@@ -1,4 +1,5 @@
 #include "fem/rigid_block_problem.hpp"
+#include "errors/errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -86,13 +87,13 @@ void RigidBlockProblem<Dim>::build_map() {
   for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
     for (int s : boundary_.blocks[b].nodes) {
       if (slave_block_[static_cast<std::size_t>(s)] >= 0)
-        throw std::invalid_argument("boundary: node " + std::to_string(s) + " is not valid; it belongs to two rigid blocks");
+        throw flexgrip::InputError("boundary: node " + std::to_string(s) + " is not valid; it belongs to two rigid blocks");
       slave_block_[static_cast<std::size_t>(s)] = static_cast<int>(b);
       for (int c = 0; c < Dim; ++c) node_dof_[static_cast<std::size_t>(Dim * s + c)] = -2;
     }
   for (const auto& [node, comp] : boundary_.clamped) {
     if (slave_block_[static_cast<std::size_t>(node)] >= 0)
-      throw std::invalid_argument("boundary: node " + std::to_string(node) + " is not valid; it is clamped and on a rigid block");
+      throw flexgrip::InputError("boundary: node " + std::to_string(node) + " is not valid; it is clamped and on a rigid block");
     node_dof_[static_cast<std::size_t>(Dim * node + comp)] = -1;
   }
   unknowns_ = 0;

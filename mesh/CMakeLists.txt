@@ -10,4 +10,4 @@ add_library(flexgrip_mesh
   library_versions.cpp)
 add_library(flexgrip::mesh ALIAS flexgrip_mesh)
 target_include_directories(flexgrip_mesh PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flexgrip_mesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL flexgrip::warnings)
+target_link_libraries(flexgrip_mesh PUBLIC Eigen3::Eigen flexgrip::errors PRIVATE CGAL::CGAL flexgrip::warnings)

@@ -1,19 +1,14 @@
 #pragma once
-/// @file Bad-input exception of the mesh module.
+/// @file mesh's name for the project's bad-input error (errors/errors.hpp), and a length for messages.
+
+#include "errors/errors.hpp"
 
 #include <cstdio>
-#include <stdexcept>
 #include <string>
 
 namespace flexgrip::mesh {
 
-/// Thrown for impossible geometry. The message names the field, the value and what would be
-/// valid. Shares std::invalid_argument as base with every flexgrip module's input error.
-class InputError : public std::invalid_argument {
-public:
-  InputError(const std::string& field, const std::string& value, const std::string& valid)
-      : std::invalid_argument(field + ": " + value + " is not valid; " + valid) {}
-};
+using flexgrip::InputError;
 
 /// A length in mm for messages, "%g mm".
 [[nodiscard]] inline std::string millimetres(double metres) {

@@ -3,6 +3,7 @@ add_library(flexgrip_reduction
   table_hinge_model.cpp
   hinge_model.cpp
   planar_mechanism.cpp
+  mechanism_description.cpp
   thesis_gripper.cpp
   blm_validation.cpp
   grasp_check.cpp
@@ -12,7 +13,7 @@ add_library(flexgrip_reduction
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
 target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_reduction
-  PUBLIC flexgrip::fem flexgrip::mesh flexgrip::blm
+  PUBLIC flexgrip::fem flexgrip::mesh flexgrip::blm flexgrip::errors
   PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared SuiteSparse::all
           fmt::fmt flexgrip::warnings)

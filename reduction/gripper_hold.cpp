@@ -1,4 +1,5 @@
 #include "reduction/gripper_hold.hpp"
+#include "errors/errors.hpp"
 
 #include "reduction/ida_solver.hpp"
 
@@ -91,11 +92,11 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
   const auto solver = linear == HoldLinearSolver::klu ? detail::IdaLinearSolver::klu : detail::IdaLinearSolver::dense;
   prony.validate("creep");
   for (std::size_t k = 0; k < times.size(); ++k)
-    if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1]))) throw std::invalid_argument("hold: the times must be > 0 s and increasing");
-  if (m.friction > 0.0) throw std::invalid_argument("hold: friction is not supported over time; set gripper.friction = 0");
+    if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1]))) throw flexgrip::InputError("hold: the times must be > 0 s and increasing");
+  if (m.friction > 0.0) throw flexgrip::InputError("hold: friction is not supported over time; set gripper.friction = 0");
   // t = 0⁺: the elastic grasp
   const Equilibrium start = solve_equilibrium(m, x, u);
-  if (!start.converged) throw std::runtime_error("hold: the grasp has no equilibrium: " + start.message);
+  if (!start.converged) throw flexgrip::NoConvergence("hold: the grasp has no equilibrium: " + start.message);
   Mechanism held = relaxed(m, prony.long_term());
   const double slider_y = start.q(3 * (m.slider - 1) + 1);
   if (mode == HoldMode::position) {

@@ -1,4 +1,5 @@
 #include "reduction/hinge_model.hpp"
+#include "errors/errors.hpp"
 
 #include "fem/material/neo_hookean.hpp"
 
@@ -13,11 +14,11 @@ namespace flexgrip::reduction {
 
 HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
   if (r.curve.size() < 3)
-    throw std::invalid_argument(fmt::format("hinge {}: the FEM curve has {} points; the hinge model needs at least 3 (hinges.angle_intervals >= 1)",
+    throw flexgrip::InputError(fmt::format("hinge {}: the FEM curve has {} points; the hinge model needs at least 3 (hinges.angle_intervals >= 1)",
                                             r.id, r.curve.size()));
   const auto at_zero = std::find_if(r.support.begin(), r.support.end(), [](const auto& s) { return std::abs(s.angle) < 1e-12; });
   if (at_zero == r.support.end())
-    throw std::invalid_argument(fmt::format("hinge {}: the hinge model needs the support stiffness at 0 deg", r.id));
+    throw flexgrip::InputError(fmt::format("hinge {}: the hinge model needs the support stiffness at 0 deg", r.id));
   HingeModel m;
   m.id = r.id;
   m.k0 = r.small_angle_stiffness;
@@ -69,7 +70,7 @@ std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>&
   const auto responses = fem::analyse_hinges<2>(hinges, law, E, nu, o, threads);
   std::vector<HingeModel> out;
   for (const auto& r : responses) {
-    if (r.status != fem::SolveStatus::converged) throw std::runtime_error("hinge model: " + r.message);
+    if (r.status != fem::SolveStatus::converged) throw flexgrip::NoConvergence("hinge model: " + r.message);
     out.push_back(hinge_model_from_fem(r));
   }
   return out;

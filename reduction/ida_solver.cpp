@@ -1,4 +1,5 @@
 #include "reduction/ida_solver.hpp"
+#include "errors/errors.hpp"
 
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_klu.h>
@@ -13,7 +14,7 @@ namespace flexgrip::reduction::detail {
 
 namespace {
 void check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("IDA: ") + what + " failed (flag " + std::to_string(flag) + ")");
+  if (flag < 0) throw flexgrip::NoConvergence(std::string("IDA: ") + what + " failed (flag " + std::to_string(flag) + ")");
 }
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "reduction/planar_mechanism.hpp"
+#include "errors/errors.hpp"
 
 #include "blm/input_error.hpp"
 #include "reduction/mechanism_elements.hpp"
@@ -634,9 +635,9 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
 
 blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar, const Equilibrium& at,
                         const std::string& name) {
-  if (!at.converged) throw std::runtime_error("linearise: the equilibrium did not converge: " + at.message);
+  if (!at.converged) throw flexgrip::NoConvergence("linearise: the equilibrium did not converge: " + at.message);
   if (m.friction > 0.0)
-    throw std::runtime_error("linearise: friction is on; the BLM is regenerated from the frictionless PRBM (docs/gripper-model.md)");
+    throw flexgrip::InputError("linearise: friction is on; the BLM is regenerated from the frictionless PRBM (docs/gripper-model.md)");
   const int nq = m.unknowns();
   const Eigen::VectorXd v = variables(m, at.q, x_bar, u_bar);
   const auto n = v.size();
@@ -645,7 +646,7 @@ blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const
   const Eigen::MatrixXd Hqp = a.H.topRightCorner(nq, n_p);
   Eigen::LDLT<Eigen::MatrixXd> ldlt(Hqq);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-14 * ldlt.vectorD().cwiseAbs().maxCoeff()))
-    throw std::runtime_error("linearise: the tangent of the mechanism is singular at this equilibrium (an unconstrained motion)");
+    throw flexgrip::InputError("linearise: the tangent of the mechanism is singular at this equilibrium (an unconstrained motion)");
   // first order: dq/dp = −H_qq⁻¹ H_qp; directions in all variables V = [dq/dp; I]
   Eigen::MatrixXd V(n, n_p);
   V.topRows(nq) = -ldlt.solve(Hqp);

@@ -1,4 +1,5 @@
 #include "reduction/table_hinge_model.hpp"
+#include "errors/errors.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -15,7 +16,7 @@ std::vector<TableHingeModel> thesis_table_vi_models() {
 ModulusFit fit_modulus(const std::vector<mesh::HingeGeometry>& hinges,
                        const std::vector<TableHingeModel>& models) {
   if (hinges.size() != models.size() || hinges.empty())
-    throw std::invalid_argument("hinges: " + std::to_string(hinges.size()) + " geometries for " +
+    throw flexgrip::InputError("hinges: " + std::to_string(hinges.size()) + " geometries for " +
                                 std::to_string(models.size()) + " stiffnesses is not valid; expected equal, non-zero counts");
   // K_i = E g_i with g_i = h t³/(12 L); minimise Σ (E g_i/K_i − 1)²  ⇒  E = Σ r_i / Σ r_i², r_i = g_i/K_i
   double sr = 0.0, srr = 0.0;

@@ -1,4 +1,5 @@
 #include "reduction/thesis_gripper.hpp"
+#include "errors/errors.hpp"
 
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/table_hinge_model.hpp"
@@ -32,7 +33,7 @@ std::vector<HingeModel> thesis_table_hinge_models(double E) {
 }
 
 Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeometry& g) {
-  if (models.size() != 7) throw std::invalid_argument("thesis gripper: expected 7 hinge models (Table VI), got " + std::to_string(models.size()));
+  if (models.size() != 7) throw flexgrip::InputError("thesis gripper: expected 7 hinge models (Table VI), got " + std::to_string(models.size()));
   Mechanism m;
   m.object_support = g.object_support;
   m.object_rotation_support = g.object_rotation_support;
@@ -180,7 +181,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
     return v;
   }();
   const Equilibrium e = solve_equilibrium(open, x, blm::InputVector::Zero());
-  if (!e.converged) throw std::runtime_error("thesis gripper: the unloaded pose was not found: " + e.message);
+  if (!e.converged) throw flexgrip::NoConvergence("thesis gripper: the unloaded pose was not found: " + e.message);
   for (std::size_t i = 0; i < m.hinges.size(); ++i) {
     const auto [d, theta] = hinge_state(open, e.q, static_cast<int>(i));
     m.hinges[i].neutral = theta;

@@ -1,4 +1,5 @@
 #include "reduction/viscoelastic_hinge.hpp"
+#include "errors/errors.hpp"
 
 #include "reduction/ida_solver.hpp"
 
@@ -40,7 +41,7 @@ int residual(sunrealtype, N_Vector yy, N_Vector yp, N_Vector rr, void* data) {
 TimeCurve integrate(const Problem& p, const std::vector<double>& times, const TimeIntegration& o) {
   for (std::size_t k = 0; k < times.size(); ++k)
     if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1])))
-      throw std::invalid_argument("times: the output times must be > 0 s and increasing");
+      throw flexgrip::InputError("times: the output times must be > 0 s and increasing");
   const int n = static_cast<int>(p.k.size() + 1);
   // consistent initial values at t = 0⁺: the glassy response, then the rates that keep F = 0
   Eigen::VectorXd y0(n), yp0(n);
@@ -78,7 +79,7 @@ TimeCurve integrate(const Problem& p, const std::vector<double>& times, const Ti
 
 Problem make(double k0, const fem::PronySeries& s, bool creep, double load) {
   s.validate("creep.prony");
-  if (!(k0 > 0.0)) throw std::invalid_argument("hinge stiffness: must be > 0 N·m/rad");
+  if (!(k0 > 0.0)) throw flexgrip::InputError("hinge stiffness: must be > 0 N·m/rad");
   Problem p{k0 * s.long_term(), {}, s.times, creep, load};
   for (double g : s.weights) p.k.push_back(g * k0);
   return p;
@@ -102,7 +103,7 @@ std::vector<ViscoelasticSpring> fem_viscoelastic_springs(const std::vector<mesh:
   std::vector<ViscoelasticSpring> out;
   for (const auto& h : hinges) {
     const auto r = fem::hinge_time_response<2>(h, law, material, fem::HeldQuantity::angle, o.angle, times, o.fem);
-    if (r.status != fem::SolveStatus::converged) throw std::runtime_error(r.message);
+    if (r.status != fem::SolveStatus::converged) throw flexgrip::NoConvergence(r.message);
     ViscoelasticSpring s;
     s.id = h.id;
     s.fem_instantaneous = r.instantaneous_moment / r.instantaneous_angle;

@@ -31,3 +31,5 @@ flexgrip_test(test_fem LABEL verification SOURCES fem/test_materials.cpp fem/tes
 flexgrip_test(test_reduction LABEL regression SOURCES reduction/test_table_hinge_model.cpp reduction/test_prbm.cpp reduction/test_creep.cpp LIBS flexgrip::reduction)
 flexgrip_test(test_viz LABEL render SOURCES viz/test_colormap_png.cpp viz/test_renderer.cpp LIBS flexgrip::viz)
 target_compile_definitions(test_viz PRIVATE FLEXGRIP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/viz/data")
+
+flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp LIBS flexgrip::app)

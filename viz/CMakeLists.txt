@@ -8,5 +8,5 @@ add_library(flexgrip_viz
 add_library(flexgrip::viz ALIAS flexgrip_viz)
 target_include_directories(flexgrip_viz PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_viz
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen flexgrip::errors
   PRIVATE PNG::PNG PkgConfig::OSMESA PkgConfig::PLPLOT fmt::fmt flexgrip::warnings)

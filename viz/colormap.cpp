@@ -1,4 +1,5 @@
 #include "viz/colormap.hpp"
+#include "errors/errors.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -44,7 +45,7 @@ Colormap parse_colormap(const std::string& name, const std::string& field) {
   if (name == "viridis") return Colormap::viridis;
   if (name == "cividis") return Colormap::cividis;
   if (name == "grey") return Colormap::grey;
-  throw std::invalid_argument(field + ": \"" + name + "\" is not valid; expected viridis, cividis or grey");
+  throw flexgrip::InputError(field + ": \"" + name + "\" is not valid; expected viridis, cividis or grey");
 }
 
 }  // namespace flexgrip::viz

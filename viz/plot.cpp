@@ -1,4 +1,5 @@
 #include "viz/plot.hpp"
+#include "errors/errors.hpp"
 
 #include <fmt/format.h>
 #include <plplot.h>
@@ -17,17 +18,17 @@ namespace {
 std::mutex plplot_mutex;  // PLplot keeps global state
 
 void check(const Plot& p) {
-  if (p.series.empty()) throw std::invalid_argument("plot: no data to plot");
+  if (p.series.empty()) throw flexgrip::InputError("plot: no data to plot");
   for (const auto& s : p.series) {
     if (s.x.size() != s.y.size() || s.x.empty())
-      throw std::invalid_argument("plot: series \"" + s.label + "\" has " + std::to_string(s.x.size()) + " x and " + std::to_string(s.y.size()) +
+      throw flexgrip::InputError("plot: series \"" + s.label + "\" has " + std::to_string(s.x.size()) + " x and " + std::to_string(s.y.size()) +
                                   " y values");
     if (p.log_x)
       for (double v : s.x)
-        if (!(v > 0.0)) throw std::invalid_argument("plot: series \"" + s.label + "\" has x <= 0 on a logarithmic axis");
+        if (!(v > 0.0)) throw flexgrip::InputError("plot: series \"" + s.label + "\" has x <= 0 on a logarithmic axis");
   }
   if (p.width < 64 || p.height < 64 || p.width > 8192 || p.height > 8192)
-    throw std::invalid_argument(fmt::format("plot: {}x{} is not valid; expected 64..8192 pixels each way", p.width, p.height));
+    throw flexgrip::InputError(fmt::format("plot: {}x{} is not valid; expected 64..8192 pixels each way", p.width, p.height));
 }
 
 // colour-blind-safe series colours (Okabe–Ito)
@@ -135,7 +136,7 @@ void write_plot(const Plot& p, const std::string& path) {
   check(p);
   {
     std::ofstream probe(path);
-    if (!probe) throw std::runtime_error(path + ": cannot write the plot");
+    if (!probe) throw flexgrip::IoError(path + ": cannot write the plot");
   }
   const std::lock_guard lock(plplot_mutex);
   plsdev("svg");

@@ -1,4 +1,5 @@
 #include "viz/png_image.hpp"
+#include "errors/errors.hpp"
 
 #include <png.h>
 
@@ -18,18 +19,18 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 void write_png(const std::string& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
-    throw std::runtime_error(path + ": image has inconsistent size");
+    throw flexgrip::IoError(path + ": image has inconsistent size");
   File f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  if (!f) throw flexgrip::IoError(path + ": cannot open for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_write_struct(&png, &info);
-    throw std::runtime_error(path + ": libpng could not start");
+    throw flexgrip::IoError(path + ": libpng could not start");
   }
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw std::runtime_error(path + ": libpng failed while writing");
+    throw flexgrip::IoError(path + ": libpng failed while writing");
   }
   png_init_io(png, f.get());
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
@@ -38,22 +39,22 @@ void write_png(const std::string& path, const Image& image) {
   for (int y = 0; y < image.height; ++y) png_write_row(png, image.pixel(0, y));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(f.get()) != 0) throw std::runtime_error(path + ": write failed");
+  if (std::fflush(f.get()) != 0) throw flexgrip::IoError(path + ": write failed");
 }
 
 Image read_png(const std::string& path) {
   File f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw std::runtime_error(path + ": cannot open for reading");
+  if (!f) throw flexgrip::IoError(path + ": cannot open for reading");
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": libpng could not start");
+    throw flexgrip::IoError(path + ": libpng could not start");
   }
   Image img;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": not a readable PNG");
+    throw flexgrip::IoError(path + ": not a readable PNG");
   }
   png_init_io(png, f.get());
   png_read_info(png, info);
@@ -63,7 +64,7 @@ Image read_png(const std::string& path) {
   png_read_update_info(png, info);
   if (png_get_channels(png, info) != 3) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": expected an RGB PNG");
+    throw flexgrip::IoError(path + ": expected an RGB PNG");
   }
   img = Image(static_cast<int>(png_get_image_width(png, info)), static_cast<int>(png_get_image_height(png, info)));
   for (int y = 0; y < img.height; ++y) png_read_row(png, img.pixel(0, y), nullptr);

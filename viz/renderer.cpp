@@ -1,4 +1,5 @@
 #include "viz/renderer.hpp"
+#include "errors/errors.hpp"
 
 #include "viz/plot.hpp"
 
@@ -145,15 +146,15 @@ std::array<double, 2> field_range(const SurfaceMesh& mesh, const RenderOptions& 
 
 Image render_surface(const SurfaceMesh& mesh, const RenderOptions& o, const SurfaceMesh* ghost) {
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
-    throw std::invalid_argument(fmt::format("render: image {}x{} is not valid; expected 16..8192 pixels each way", o.width, o.height));
+    throw flexgrip::InputError(fmt::format("render: image {}x{} is not valid; expected 16..8192 pixels each way", o.width, o.height));
   if (!mesh.field.empty() && mesh.field.size() != mesh.positions.size())
-    throw std::invalid_argument("render: the field has " + std::to_string(mesh.field.size()) + " values for " +
+    throw flexgrip::InputError("render: the field has " + std::to_string(mesh.field.size()) + " values for " +
                                 std::to_string(mesh.positions.size()) + " vertices");
   for (const SurfaceMesh* m : {&mesh, ghost})
     if (m)
       for (const auto& t : m->triangles)
         for (int v : t)
-          if (v < 0 || v >= static_cast<int>(m->positions.size())) throw std::invalid_argument("render: a triangle refers to a missing vertex");
+          if (v < 0 || v >= static_cast<int>(m->positions.size())) throw flexgrip::InputError("render: a triangle refers to a missing vertex");
   const int ss = std::clamp(o.supersampling, 1, 4);
   const int W = o.width * ss, H = o.height * ss;
 

@@ -1,4 +1,5 @@
 #include "fem/material/neo_hookean.hpp"
+#include "errors/errors.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
@@ -11,11 +12,11 @@ Lame lame_parameters(double E, double nu) {
   char buf[64];
   if (!(E > 0.0) || !std::isfinite(E)) {
     std::snprintf(buf, sizeof buf, "%g Pa", E);
-    throw std::invalid_argument(std::string("material.youngs_modulus: ") + buf + " is not valid; must be > 0");
+    throw flexgrip::InputError(std::string("material.youngs_modulus: ") + buf + " is not valid; must be > 0");
   }
   if (!(nu > -1.0 && nu < 0.5)) {
     std::snprintf(buf, sizeof buf, "%g", nu);
-    throw std::invalid_argument(std::string("material.poisson_ratio: ") + buf +
+    throw flexgrip::InputError(std::string("material.poisson_ratio: ") + buf +
                                 " is not valid; expected a value in (-1, 0.5)");
   }
   return {E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu))};

@@ -1,4 +1,5 @@
 #include "fem/material/prony.hpp"
+#include "errors/errors.hpp"
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -23,17 +24,17 @@ double PronySeries::relaxation(double t) const {
 
 void PronySeries::validate(const std::string& field) const {
   if (times.size() != weights.size())
-    throw std::invalid_argument(fmt::format("{}: {} times and {} weights are not valid; give one weight per time", field, times.size(), weights.size()));
+    throw flexgrip::InputError(fmt::format("{}: {} times and {} weights are not valid; give one weight per time", field, times.size(), weights.size()));
   double sum = 0.0;
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (!(times[i] > 0.0) || !std::isfinite(times[i]))
-      throw std::invalid_argument(fmt::format("{}.times[{}]: {:g} s is not valid; relaxation times must be > 0 s", field, i, times[i]));
+      throw flexgrip::InputError(fmt::format("{}.times[{}]: {:g} s is not valid; relaxation times must be > 0 s", field, i, times[i]));
     if (!(weights[i] >= 0.0) || !std::isfinite(weights[i]))
-      throw std::invalid_argument(fmt::format("{}.weights[{}]: {:g} is not valid; weights must be >= 0", field, i, weights[i]));
+      throw flexgrip::InputError(fmt::format("{}.weights[{}]: {:g} is not valid; weights must be >= 0", field, i, weights[i]));
     sum += weights[i];
   }
   if (!(sum < 1.0))
-    throw std::invalid_argument(fmt::format("{}.weights: they sum to {:g}, which is not valid; the sum must be below 1 (the long-term "
+    throw flexgrip::InputError(fmt::format("{}.weights: they sum to {:g}, which is not valid; the sum must be below 1 (the long-term "
                                             "stiffness 1 − Σ g_i must stay positive)",
                                             field, sum));
 }
@@ -90,17 +91,17 @@ namespace {
 /// (relaxation) or rises (creep), allowing noise of 2 % of its span against the trend.
 void check_curve(const std::vector<double>& t, const std::vector<double>& v, int per_decade, bool rising) {
   const char* kind = rising ? "creep" : "relaxation";
-  if (t.size() != v.size()) throw std::invalid_argument(fmt::format("{} data: times and values differ in length", kind));
-  if (t.size() < 3) throw std::invalid_argument(fmt::format("{} data: {} points are not enough; expected at least 3", kind, t.size()));
-  if (per_decade < 1 || per_decade > 4) throw std::invalid_argument(fmt::format("--per-decade: {} is not valid; expected 1..4", per_decade));
+  if (t.size() != v.size()) throw flexgrip::InputError(fmt::format("{} data: times and values differ in length", kind));
+  if (t.size() < 3) throw flexgrip::InputError(fmt::format("{} data: {} points are not enough; expected at least 3", kind, t.size()));
+  if (per_decade < 1 || per_decade > 4) throw flexgrip::InputError(fmt::format("--per-decade: {} is not valid; expected 1..4", per_decade));
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (!(t[k] > 0.0) || !std::isfinite(t[k]))
-      throw std::invalid_argument(fmt::format("{} data row {}: time {:g} s is not valid; times must be > 0 s", kind, k + 1, t[k]));
+      throw flexgrip::InputError(fmt::format("{} data row {}: time {:g} s is not valid; times must be > 0 s", kind, k + 1, t[k]));
     if (k > 0 && !(t[k] > t[k - 1]))
-      throw std::invalid_argument(fmt::format("{} data row {}: time {:g} s does not increase (previous {:g} s); times must increase", kind,
+      throw flexgrip::InputError(fmt::format("{} data row {}: time {:g} s does not increase (previous {:g} s); times must increase", kind,
                                               k + 1, t[k], t[k - 1]));
     if (!(v[k] > 0.0) || !std::isfinite(v[k]))
-      throw std::invalid_argument(fmt::format("{} data row {}: value {:g} is not valid; a {} must be > 0", kind, k + 1, v[k],
+      throw flexgrip::InputError(fmt::format("{} data row {}: value {:g} is not valid; a {} must be > 0", kind, k + 1, v[k],
                                               rising ? "creep compliance" : "relaxation modulus"));
   }
   const double span = *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
@@ -108,7 +109,7 @@ void check_curve(const std::vector<double>& t, const std::vector<double>& v, int
   double extreme = sign * v.front();
   for (std::size_t k = 1; k < v.size(); ++k) {
     if (sign * v[k] > extreme + 0.02 * span + 1e-12 * std::abs(extreme))
-      throw std::invalid_argument(
+      throw flexgrip::InputError(
           rising ? fmt::format("creep data row {}: value {:g} falls below the earlier {:g}; a creep curve must not decrease (is this "
                                "relaxation data?)",
                                k + 1, v[k], sign * extreme)
@@ -221,7 +222,7 @@ PronyFit fit_creep(const std::vector<double>& t, const std::vector<double>& J, i
   const std::vector<double> lambda = time_grid(t, per_decade);
   const BasisFit b = fit_basis(t, J, lambda, true);
   if (!(b.c(0) > 0.0))
-    throw std::invalid_argument("creep data: the fit finds no instantaneous compliance (J(0+) = 0); is the first time too late?");
+    throw flexgrip::InputError("creep data: the fit finds no instantaneous compliance (J(0+) = 0); is the first time too late?");
   std::vector<double> Jk(lambda.size());
   for (std::size_t i = 0; i < Jk.size(); ++i)
     if (const double ci = b.c(static_cast<Eigen::Index>(i) + 1); ci > 1e-12 * b.c.sum()) Jk[i] = ci;

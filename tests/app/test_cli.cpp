@@ -213,16 +213,62 @@ TEST(Cli, StudyErrorsNameFileLineAndKey) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
 }
 
-TEST(Cli, EditedObjectWithoutItsDatasetIsRefused) {
+/// The study text with `from` replaced by `to` (which must occur).
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+TEST(Cli, EditedObjectWithTheThesisDatasetIsRefused) {
   const auto p = temp_path("moved.toml");
-  std::string text = run("config").out;
-  const auto pos = text.find("-102.0");
-  text.replace(pos, 6, "-100.0");
-  write(p, text);
+  write(p, edited(edited(run("config").out, "-102.0", "-100.0"), "dataset = \"auto\"", "dataset = \"thesis\""));
   const auto r = run("--study " + p.string() + " control");
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("object.x_bar differs from the linearisation point of dataset 'thesis' by up to 2 mm"),
             std::string::npos) << r.err;
+}
+
+TEST(Cli, AutoDatasetRegeneratesTheBlmForAnotherDesign) {
+  // the thesis design runs on the thesis's matrices; a changed hinge makes "auto" linearise the PRBM
+  const auto same = run("--json control");
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(nlohmann::json::parse(same.out)["dataset"], "thesis");
+  EXPECT_TRUE(same.err.empty()) << same.err;
+  const auto p = temp_path("stiffer.toml");
+  write(p, edited(run("config").out, "thickness = \"0.900 mm\"", "thickness = \"0.950 mm\""));
+  const auto r = run("--json --study " + p.string() + " control");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["dataset"], "regenerated");
+  EXPECT_GT(std::abs(j["external_force"].get<double>() - nlohmann::json::parse(same.out)["external_force"].get<double>()), 1e-6);
+}
+
+TEST(Cli, ThesisDatasetForAnotherDesignWarnsOnStderr) {
+  const auto p = temp_path("pa12.toml");
+  write(p, edited(edited(run("config").out, "dataset = \"auto\"", "dataset = \"thesis\""), "youngs_modulus = \"1.42 GPa\"", "youngs_modulus = \"1.70 GPa\""));
+  const auto r = run("--json --study " + p.string() + " control");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["dataset"], "thesis");
+  EXPECT_EQ(r.err,
+            "flexgrip: warning: dataset \"thesis\": the thesis's Appendix C matrices are used for a design that differs from the thesis "
+            "gripper (material); set dataset = \"auto\" or \"regenerated\" to linearise this design's PRBM\n");
+}
+
+TEST(Cli, SolversThatCannotConvergeExitWithFourAndSayHowFarTheyGot) {
+  // an actuator force far beyond the structure's range: the PRBM's continuation gives up
+  const auto prbm = run("prbm --u \"0,0,1e7 N\"");
+  EXPECT_EQ(prbm.code, 4) << prbm.err;
+  EXPECT_EQ(std::count(prbm.err.begin(), prbm.err.end(), '\n'), 1) << prbm.err;
+  EXPECT_TRUE(prbm.out.empty());
+  EXPECT_NE(prbm.err.find("of the way to the requested (x, u)"), std::string::npos) << prbm.err;
+  // a leaf buckled by an end load far beyond its critical load: Newton's load steps are cut back
+  const auto leaf = run("leaf --force-x -1e4N");
+  EXPECT_EQ(leaf.code, 4) << leaf.err;
+  EXPECT_EQ(std::count(leaf.err.begin(), leaf.err.end(), '\n'), 1) << leaf.err;
+  EXPECT_NE(leaf.err.find("last converged load factor"), std::string::npos) << leaf.err;
+  EXPECT_TRUE(leaf.out.empty()) << leaf.out;
 }
 
 TEST(Cli, HingesJsonHoldsStiffnessAndCurves) {

@@ -264,7 +264,7 @@ TEST(Prbm, FrictionIsAnOptionThatDelaysThePalmRelease) {
   const auto e = fr::solve_equilibrium(m, x_bar(), u_bar(), nullptr, nullptr, nullptr, tight());
   ASSERT_TRUE(e.converged) << e.message;
   EXPECT_LT((e.contact_forces - nominal().contact_forces).cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_THROW((void)fr::linearise(m, x_bar(), u_bar(), e), std::runtime_error);
+  EXPECT_THROW((void)fr::linearise(m, x_bar(), u_bar(), e), flexgrip::InputError);
   // μ = 0.3 holds the object on the palm to a larger pull-out force
   m.friction = 0.3;
   const auto f = fr::solve_equilibrium(m, x_bar(), u_bar());

@@ -1,3 +1,4 @@
+#include "errors/errors.hpp"
 #include "viz/colormap.hpp"
 #include "viz/png_image.hpp"
 
@@ -50,5 +51,5 @@ TEST(PngImage, RoundTripIsLossless) {
   EXPECT_EQ(back.width, 37);
   EXPECT_EQ(back.height, 21);
   EXPECT_EQ(back.rgb, img.rgb);
-  EXPECT_THROW(fv::write_png("/nonexistent-dir/x.png", img), std::runtime_error);
+  EXPECT_THROW(fv::write_png("/nonexistent-dir/x.png", img), flexgrip::IoError);
 }

@@ -1,0 +1,4 @@
+# errors: the one error hierarchy every module throws (header only). Links nothing.
+add_library(flexgrip_errors INTERFACE)
+add_library(flexgrip::errors ALIAS flexgrip_errors)
+target_include_directories(flexgrip_errors INTERFACE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,144 @@
+#include "study/models.hpp"
+
+#include "errors/errors.hpp"
+#include "fem/material/neo_hookean.hpp"
+#include "fem/material/st_venant_kirchhoff.hpp"
+#include "fem/threads.hpp"
+#include "reduction/mechanism_description.hpp"
+#include "reduction/thesis_gripper.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace flexgrip::study {
+
+std::shared_ptr<const fem::MaterialLaw> material_law(const Material& material, LawKind kind) {
+  const auto lame = fem::lame_parameters(material.youngs_modulus, material.poisson_ratio);
+  if (kind == LawKind::st_venant_kirchhoff) return std::make_shared<fem::StVenantKirchhoff>(lame);
+  return std::make_shared<fem::NeoHookean>(lame);
+}
+
+namespace {
+
+/// Hinges 1..7 of the study in id order (the joints of the thesis gripper and the ids a
+/// [mechanism] names).
+std::vector<mesh::HingeGeometry> gripper_hinges(const Study& s) {
+  std::vector<mesh::HingeGeometry> hinges;
+  for (int id = 1; id <= 7; ++id) {
+    const auto it = std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& h) { return h.id == id; });
+    if (it == s.hinges.end())
+      throw InputError(s.source + ": hinges: id " + std::to_string(id) +
+                       " is missing; the gripper's PRBM places hinges 1..7 (thesis Table VI) at its joints");
+    hinges.push_back(*it);
+  }
+  return hinges;
+}
+
+}  // namespace
+
+std::vector<reduction::HingeModel> hinge_models(const Study& s) {
+  const auto hinges = gripper_hinges(s);
+  if (s.gripper.hinge_model == "table") return reduction::thesis_table_hinge_models(s.material.youngs_modulus);
+  return reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio, fem::default_solve_threads());
+}
+
+reduction::Mechanism gripper_mechanism(const Study& s) { return gripper_mechanism(s, hinge_models(s)); }
+
+reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reduction::HingeModel>& models) {
+  reduction::Mechanism m;
+  if (s.mechanism) {
+    try {
+      m = reduction::build_mechanism(*s.mechanism, models, s.gripper.object_support);
+    } catch (const InputError&) {
+      rethrow_with_prefix(s.source + ": ");
+    }
+  } else {
+    reduction::GripperGeometry g;
+    if (s.link_lengths.size() == 12) {
+      g.proximal_length = s.link_lengths[0];
+      g.crank_coupler_arm = s.link_lengths[2];
+      g.actuation_link = s.link_lengths[7];
+      g.crank_link_arm = s.link_lengths[8];
+    }
+    g.contact_radius = s.gripper.contact_radius;
+    g.contact_stiffness = s.gripper.contact_stiffness;
+    g.object_support = s.gripper.object_support;
+    m = reduction::thesis_gripper(models, g);
+  }
+  m.load_dependence = s.gripper.load_dependence;
+  m.friction = s.gripper.friction;
+  return m;
+}
+
+reduction::Mechanism frictionless(reduction::Mechanism m) {
+  m.friction = 0.0;
+  return m;
+}
+
+reduction::Equilibrium nominal_grasp(const Study& s, const reduction::Mechanism& m) {
+  auto e = reduction::solve_equilibrium(m, s.x_bar, s.u_nominal);
+  if (!e.converged) throw NoConvergence("the nominal grasp has no equilibrium: " + e.message);
+  return e;
+}
+
+std::string contact_name(const reduction::Mechanism& m, int i) {
+  static const char* thesis[] = {"1 left proximal", "2 left distal", "3 right proximal", "4 right distal", "5 palm"};
+  const auto& c = m.contacts[static_cast<std::size_t>(i)];
+  if (!c.name.empty() && m.contacts.size() != 5) return c.name;
+  return thesis[i];
+}
+
+blm::BlmModel linearise_nominal(const Study& s, const reduction::Mechanism& m, const reduction::Equilibrium& e) {
+  for (int i = 0; i < blm::n_contacts; ++i)
+    if (!e.in_contact[static_cast<std::size_t>(i)])
+      throw InputError(s.source + ": object.x_bar: contact " + contact_name(m, i) +
+                       " is open in the nominal grasp; the BLM needs all five contacts engaged at x̄ and ū");
+  return reduction::linearise(m, s.x_bar, s.u_nominal, e, "regenerated");
+}
+
+blm::BlmModel regenerate_blm(const Study& s) {
+  const auto m = frictionless(gripper_mechanism(s));
+  try {
+    return linearise_nominal(s, m, nominal_grasp(s, m));
+  } catch (const NoConvergence&) {
+    rethrow_with_prefix("regenerating the BLM: ");
+  }
+}
+
+double HingeRelaxation::at(double time) const {
+  for (std::size_t i = 0; i < times.size(); ++i)
+    if (times[i] == time) return stiffness[i];
+  throw InputError(fmt::format("hinge {} relaxation: t = {:g} s", id, time), "not computed", "ask hinge_relaxations for it");
+}
+
+namespace {
+
+HingeRelaxation spring_relaxation(const reduction::ViscoelasticSpring& sp, const std::vector<double>& times) {
+  const double angle = 1e-3;  // rad: IDA on the fitted spring, linear in the angle
+  const auto c = reduction::hinge_relaxation(sp.k0, sp.series, angle, times);
+  HingeRelaxation h;
+  h.id = sp.id;
+  h.times = {0.0};  // t = 0⁺: the instantaneous (glassy) stiffness
+  h.stiffness = {sp.k0};
+  h.times.insert(h.times.end(), times.begin(), times.end());
+  for (double m : c.values) h.stiffness.push_back(m / angle);
+  h.spring = sp;
+  return h;
+}
+
+}  // namespace
+
+std::vector<HingeRelaxation> hinge_relaxations(const Study& s, const std::vector<double>& times) {
+  std::vector<HingeRelaxation> out;
+  for (const auto& sp : reduction::fem_viscoelastic_springs(s.hinges, material_law(s.material), s.prony))
+    out.push_back(spring_relaxation(sp, times));
+  return out;
+}
+
+HingeRelaxation relaxation_curve(const HingeRelaxation& fitted, const std::vector<double>& times) {
+  return spring_relaxation(fitted.spring, times);
+}
+
+}  // namespace flexgrip::study

@@ -1,0 +1,261 @@
+#include "study/stages.hpp"
+
+#include "errors/errors.hpp"
+#include "fem/threads.hpp"
+#include "reduction/viscoelastic_hinge.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace flexgrip::study {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string hinge_ids(const Study& s) {
+  std::string ids;
+  for (const auto& h : s.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
+  return ids;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- hinges
+
+fem::HingeAnalysisOptions HingeTableOptions::default_analysis() {
+  fem::HingeAnalysisOptions o;
+  o.axial_loads = {-1.0, 1.0};
+  o.support_angles = {0.0, 10.0 * std::numbers::pi / 180.0};
+  return o;
+}
+
+bool HingeTable::converged() const {
+  return std::all_of(responses.begin(), responses.end(), [](const auto& r) { return r.status == fem::SolveStatus::converged; });
+}
+
+const fem::HingeResponse& HingeTable::response(int id) const {
+  for (const auto& r : responses)
+    if (r.id == id) return r;
+  throw InputError("hinge", std::to_string(id), "the table holds no such hinge");
+}
+
+HingeTable hinge_table(const Study& s, const HingeTableOptions& o, const fem::HingeProgress& progress,
+                       const std::vector<HingeRelaxation>* relaxations) {
+  HingeTable t;
+  t.options = o;
+  for (const auto& h : s.hinges)
+    if (!o.hinge || h.id == *o.hinge) t.hinges.push_back(h);
+  if (t.hinges.empty()) throw InputError("--hinge", std::to_string(*o.hinge), "the study's hinges are " + hinge_ids(s));
+  const auto t0 = std::chrono::steady_clock::now();
+  const int threads = o.threads > 0 ? o.threads : fem::default_solve_threads();
+  const auto law = material_law(s.material, o.law);
+  const double E = s.material.youngs_modulus, nu = s.material.poisson_ratio;
+  t.responses = o.model == HingeModelKind::solid ? fem::analyse_hinges<3>(t.hinges, law, E, nu, o.analysis, threads, progress)
+                                                 : fem::analyse_hinges<2>(t.hinges, law, E, nu, o.analysis, threads, progress);
+  // K(t): K0 × the hinge's relaxation K(t)/K(0⁺) (its spring fitted to the 2-D viscoelastic FEM;
+  // in 3-D the ratio is the same to 1e-6, tests/fem)
+  std::vector<HingeRelaxation> own;
+  if (o.relaxation_times.empty()) {
+    t.relaxed.assign(t.hinges.size(), {});
+    t.seconds = seconds_since(t0);
+    return t;
+  }
+  if (!relaxations) {
+    Study only = s;
+    only.hinges = t.hinges;
+    own = hinge_relaxations(only, o.relaxation_times);
+    relaxations = &own;
+  }
+  for (std::size_t i = 0; i < t.hinges.size(); ++i) {
+    const auto rel = std::find_if(relaxations->begin(), relaxations->end(), [&](const auto& r) { return r.id == t.hinges[i].id; });
+    if (rel == relaxations->end()) throw InputError("hinge relaxations", "no hinge " + std::to_string(t.hinges[i].id), "one per hinge");
+    std::vector<double> k;
+    for (double time : o.relaxation_times) k.push_back(t.responses[i].small_angle_stiffness * rel->at(time) / rel->stiffness.front());
+    t.relaxed.push_back(k);
+  }
+  t.seconds = seconds_since(t0);
+  return t;
+}
+
+std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable& table) {
+  if (s.gripper.hinge_model == "table" || table.options.model != HingeModelKind::plane || table.options.law != LawKind::neo_hookean ||
+      table.options.hinge)
+    return hinge_models(s);
+  std::vector<reduction::HingeModel> out;
+  for (int id = 1; id <= 7; ++id) {
+    const auto& r = table.response(id);
+    if (r.status != fem::SolveStatus::converged) throw NoConvergence("hinge model: " + r.message);
+    out.push_back(reduction::hinge_model_from_fem(r));
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- blm
+
+BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* hinges) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BlmStage b;
+  b.mechanism = gripper_mechanism(s, hinges ? hinge_models(s, *hinges) : hinge_models(s));
+  const auto plain = frictionless(b.mechanism);
+  b.nominal = nominal_grasp(s, plain);
+  b.model = linearise_nominal(s, plain, b.nominal);
+  b.comparison_options.samples = o.samples;
+  b.comparison_options.seed = s.seed;
+  b.comparison = reduction::compare_blm_with_prbm(plain, b.model, b.nominal, b.comparison_options);
+  b.grasp_options.samples = o.grasp_samples;
+  b.grasp_options.sensors = s.chosen_sensors();
+  b.grasp_options.control = s.control_options();
+  b.grasp_options.seed = s.seed + 1;
+  b.grasp = reduction::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
+  b.seconds = seconds_since(t0);
+  return b;
+}
+
+// ---------------------------------------------------------------- creep
+
+HoldStage hold_stage(const Study& s, reduction::HoldMode mode, const reduction::Mechanism* mechanism) {
+  const auto t0 = std::chrono::steady_clock::now();
+  HoldStage h;
+  h.mode = mode;
+  const reduction::Mechanism m = frictionless(mechanism ? *mechanism : gripper_mechanism(s));
+  if (s.gripper.friction > 0.0)
+    h.friction_note = fmt::format(
+        "gripper.friction = {:g} is left out here: the hold integrates the frictionless PRBM (stick–slip over time is not modelled) "
+        "and the control margins use the BLM, which is frictionless by construction",
+        s.gripper.friction);
+  h.hold = reduction::hold_grasp(m, s.prony, s.x_bar, s.u_nominal, mode, creep_table_times());
+  const auto ids = s.chosen_sensors();
+  for (double time : {0.0, 10.0, 60.0, 3600.0}) {
+    const double g = s.prony.relaxation(time);
+    const auto mt = reduction::relaxed(m, g);
+    const auto e = reduction::solve_equilibrium(mt, s.x_bar, s.u_nominal);
+    if (!e.converged) throw NoConvergence(fmt::format("creep hold: the relaxed grasp at {:g} s has no equilibrium: {}", time, e.message));
+    const auto b = reduction::linearise(mt, s.x_bar, s.u_nominal, e, fmt::format("relaxed {:g} s", time));
+    const auto sm = blm::make_sensor_model(b, s.sensors, ids);
+    const auto post = blm::estimate_parameters(s.prior(), sm, Eigen::VectorXd());
+    h.control.push_back({time, g, blm::solve_control(b, b.x_bar, post.cov, blm::Direction::y, s.control_options())});
+  }
+  h.seconds = seconds_since(t0);
+  return h;
+}
+
+CreepFem creep_fem(const Study& s, const CreepFemOptions& o) {
+  const auto it = std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& h) { return h.id == o.hinge; });
+  if (it == s.hinges.end()) throw InputError("--hinge", std::to_string(o.hinge), "the study's hinges are " + hinge_ids(s));
+  const bool relax = o.held == fem::HeldQuantity::angle;
+  if (relax && !(std::abs(o.value) > 0.0 && std::abs(o.value) <= 0.35))
+    throw InputError("--angle", fmt::format("{:g} deg", o.value * 180 / std::numbers::pi), "expected 0 < |θ| <= 20 deg");
+  if (!(o.until > 0.1)) throw InputError("--until", fmt::format("{:g} s", o.until), "expected a time > 0.1 s");
+  CreepFem c;
+  c.options = o;
+  const int decades = std::max(1, static_cast<int>(std::ceil(std::log10(o.until / 0.1) - 1e-9)));
+  c.times = reduction::log_times(0.1, o.until, 2 * decades + 1);
+  const auto law = material_law(s.material);
+  const auto t0 = std::chrono::steady_clock::now();
+  c.response = o.model == HingeModelKind::solid ? fem::hinge_time_response<3>(*it, law, s.prony, o.held, o.value, c.times)
+                                                : fem::hinge_time_response<2>(*it, law, s.prony, o.held, o.value, c.times);
+  if (c.response.status != fem::SolveStatus::converged)
+    throw NoConvergence(fmt::format("creep fem: {} (reached t = {:g} s)", c.response.message, c.response.time_reached));
+  // the reduced spring (IDA) with the FEM's instantaneous secant stiffness, for comparison
+  const double k0 = c.response.instantaneous_moment / c.response.instantaneous_angle;
+  c.spring = (relax ? reduction::hinge_relaxation(k0, s.prony, o.value, c.times) : reduction::hinge_creep(k0, s.prony, o.value, c.times)).values;
+  c.seconds = seconds_since(t0);
+  return c;
+}
+
+const std::vector<double>& creep_table_times() {
+  static const std::vector<double> times{10.0, 60.0, 3600.0, 1e5};
+  return times;
+}
+
+CreepStage creep_stage(const Study& s, const reduction::Mechanism* mechanism) {
+  CreepStage c;
+  const auto t0 = std::chrono::steady_clock::now();
+  c.relaxations = hinge_relaxations(s, creep_table_times());
+  c.relaxation_seconds = seconds_since(t0);
+  c.hold = hold_stage(s, reduction::HoldMode::force, mechanism);
+  CreepFemOptions f;  // hinge 1 under a held moment of 5 N·mm
+  c.fem = creep_fem(s, f);
+  return c;
+}
+
+// ---------------------------------------------------------------- sensors and control
+
+SensorStudy sensor_study(const blm::BlmModel& model, const Study& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SensorStudy r;
+  const auto opt = s.selection_options();
+  r.all = blm::evaluate_all_subsets(model, s.prior(), s.sensors, opt);
+  r.greedy = blm::greedy_selection(model, s.prior(), s.sensors, s.greedy_size, opt);
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+std::vector<int> best_sensor_set(const blm::BlmModel& model, const Study& s, const std::vector<blm::SubsetEvaluation>* all) {
+  if (!s.best_sensors.empty()) return s.best_sensors;
+  const auto pick = [&](const std::vector<blm::SubsetEvaluation>& ranked) -> std::optional<std::vector<int>> {
+    for (const auto& e : ranked)
+      if (e.sensors.size() == static_cast<std::size_t>(s.max_subset_size)) return e.sensors;
+    return std::nullopt;
+  };
+  if (all)
+    if (auto p = pick(*all)) return *p;
+  auto o = s.selection_options();
+  o.monte_carlo.samples = 0;
+  const auto ranked = blm::evaluate_all_subsets(model, s.prior(), s.sensors, o);
+  if (auto p = pick(ranked)) return *p;
+  return ranked.front().sensors;
+}
+
+ControlCases control_cases(const blm::BlmModel& model, const Study& s, const std::vector<int>& sensors) {
+  return {sensors, blm::control_cases(model, s.prior(), s.sensors, sensors, s.selection_options())};
+}
+
+// ---------------------------------------------------------------- the design at a glance
+
+DesignSummary design_summary(const Study& s, const HingeTable* hinges, const BlmStage* blm, const blm::BlmModel* control_model,
+                             const HoldStage* hold) {
+  DesignSummary d;
+  if (hinges) {
+    double least = 1e300;
+    for (const auto& r : hinges->responses) {
+      if (r.curve.empty()) continue;
+      HingeSummary h;
+      h.id = r.id;
+      h.stiffness = r.small_angle_stiffness;
+      h.stroke = hinges->options.analysis.max_angle;
+      for (const auto& p : r.curve) h.peak_strain = std::max(h.peak_strain, p.max_principal_strain);
+      h.allowable_strain = hinges->options.analysis.allowable_strain;
+      h.strain_margin = 1.0 - h.peak_strain / h.allowable_strain;
+      if (h.strain_margin < least) least = h.strain_margin, d.least_margin_hinge = h.id;
+      d.hinges.push_back(h);
+    }
+  }
+  if (blm) d.grasp = blm->grasp;
+  d.sensors = s.chosen_sensors();
+  if (control_model) {
+    const auto sm = blm::make_sensor_model(*control_model, s.sensors, d.sensors);
+    const auto post = blm::estimate_parameters(s.prior(), sm, Eigen::VectorXd());
+    d.pull_out = blm::solve_control(*control_model, control_model->x_bar, post.cov, blm::Direction::y, s.control_options());
+    if (d.pull_out->status == blm::ControlStatus::feasible)
+      d.acceleration = blm::acceleration(d.pull_out->external_force, s.mass, s.safety_factor);
+  }
+  if (hold && hold->control.size() >= 2) {
+    const auto& first = hold->control.front().control;
+    const auto& last = hold->control.back().control;
+    if (first.status == blm::ControlStatus::feasible && last.status == blm::ControlStatus::feasible && first.external_force > 0.0) {
+      d.creep_loss = 1.0 - last.external_force / first.external_force;
+      d.hold_time = hold->control.back().time;
+    }
+  }
+  return d;
+}
+
+}  // namespace flexgrip::study

@@ -1,0 +1,67 @@
+#include "study/study.hpp"
+
+#include <algorithm>
+
+namespace flexgrip::study {
+
+double Study::z_score() const {
+  if (z_score_override) return *z_score_override;
+  return blm::z_score(confidence_level, confidence_mode, 2 * blm::n_contacts);
+}
+
+blm::ControlOptions Study::control_options() const {
+  blm::ControlOptions o;
+  o.z_score = z_score();
+  o.force_bound = force_bound;
+  o.actuator_min = actuator_min;
+  o.actuator_max = actuator_max;
+  return o;
+}
+
+blm::SelectionOptions Study::selection_options() const {
+  blm::SelectionOptions o;
+  o.max_subset_size = max_subset_size;
+  o.monte_carlo.samples = monte_carlo_samples;
+  o.monte_carlo.seed = seed;
+  o.control = control_options();
+  o.rank_direction = rank_direction;
+  return o;
+}
+
+blm::Gaussian Study::prior() const { return blm::make_prior(x_bar, sigma); }
+
+std::vector<int> Study::chosen_sensors() const { return best_sensors.empty() ? std::vector<int>{2, 8, 10} : best_sensors; }
+
+namespace {
+
+bool same_hinges(const std::vector<mesh::HingeGeometry>& a, const std::vector<mesh::HingeGeometry>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+    return x.id == y.id && x.leaf_length == y.leaf_length && x.height == y.height && x.thickness == y.thickness &&
+           x.leaf_gap == y.leaf_gap && x.fillet_radius == y.fillet_radius;
+  });
+}
+
+}  // namespace
+
+std::string design_differences(const Study& s, const Study& t) {
+  std::vector<std::string> d;
+  if (s.material.youngs_modulus != t.material.youngs_modulus || s.material.poisson_ratio != t.material.poisson_ratio)
+    d.push_back("material");
+  if (!same_hinges(s.hinges, t.hinges)) d.push_back("hinges");
+  // friction is not part of the BLM (it is linearised from the frictionless PRBM)
+  const auto& g = s.gripper;
+  const auto& h = t.gripper;
+  if (s.link_lengths != t.link_lengths || s.mechanism.has_value() != t.mechanism.has_value() || g.hinge_model != h.hinge_model ||
+      g.contact_radius != h.contact_radius || g.contact_stiffness != h.contact_stiffness || g.object_support != h.object_support ||
+      g.load_dependence != h.load_dependence)
+    d.push_back("gripper");
+  if (s.x_bar != t.x_bar) d.push_back("object.x_bar");
+  if (s.u_nominal != t.u_nominal) d.push_back("inputs.nominal");
+  std::string out;
+  for (const auto& x : d) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
+bool same_design(const Study& s, const Study& t) { return design_differences(s, t).empty(); }
+
+}  // namespace flexgrip::study

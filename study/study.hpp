@@ -1,0 +1,99 @@
+#pragma once
+/// @file A gripper study as plain data: the material, the hinges, the gripper, the object, the
+/// sensors, the creep series and the control options. All values SI. The command line reads it
+/// from TOML or YAML (app/study_parser.hpp, docs/input-format.md); a program builds it directly.
+
+#include "blm/blm_model.hpp"
+#include "blm/confidence.hpp"
+#include "blm/control_law.hpp"
+#include "blm/kalman.hpp"
+#include "blm/sensor_selection.hpp"
+#include "fem/material/prony.hpp"
+#include "mesh/hinge_geometry.hpp"
+#include "reduction/mechanism_description.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flexgrip::study {
+
+/// The printed polymer, linear-elastic at small strain (SI). Its name labels every report.
+struct Material {
+  std::string name = "PA2200";
+  double youngs_modulus = 1.42e9;  ///< Pa
+  double poisson_ratio = 0.4;      ///< dimensionless, (−1, 0.5)
+  double density = 930.0;          ///< kg/m³ (a label: the quasi-static model has no inertia)
+};
+
+/// How the gripper's PRBM gets its numbers (docs/gripper-model.md).
+struct Gripper {
+  std::string hinge_model = "fem";   ///< "fem" (2-D FEM of each hinge) or "table" (thesis Table VI)
+  double contact_radius = 0.038;     ///< m, every circle of the object
+  double contact_stiffness = 3.0e3;  ///< N/m
+  double object_support = 200.0;     ///< N/m
+  bool load_dependence = true;       ///< hinge stiffness follows the axial load (dK/dN)
+  double friction = 0.0;             ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
+};
+
+/// Which BLM the estimator, sensor selection and control law run on.
+enum class DatasetChoice {
+  automatic,    ///< the thesis's matrices for the thesis's design, regenerated from the PRBM otherwise
+  thesis,       ///< thesis Appendix C, whatever the design (a warning when the design is not the thesis's)
+  regenerated,  ///< linearised from the study's PRBM
+  file          ///< a dataset JSON file (`dataset_path`)
+};
+
+struct Study {
+  std::string source;  ///< file it came from, or "<default>"
+  std::string name;
+  DatasetChoice dataset = DatasetChoice::automatic;
+  std::string dataset_path;  ///< DatasetChoice::file
+  Material material;
+  std::vector<mesh::HingeGeometry> hinges;
+  std::vector<double> link_lengths;  ///< m, thesis Table V (12 values)
+  Gripper gripper;
+  std::optional<reduction::MechanismDescription> mechanism;  ///< replaces the reconstructed thesis gripper
+  fem::PronySeries prony = fem::assumed_pa2200_series();     ///< [creep]: the material's relaxation function
+  std::string prony_source = "assumed";                      ///< "assumed" or where the series came from
+  blm::ParamVector x_bar;      ///< m
+  blm::ParamVector sigma;      ///< m
+  double force_bound = 15.35;  ///< N
+  double mass = 0.15;          ///< kg
+  double safety_factor = 1.2;
+  blm::InputVector u_nominal;  ///< N
+  double actuator_min = 0.0;   ///< N
+  double actuator_max = 100.0; ///< N
+  std::vector<blm::SensorCandidate> sensors;
+  blm::ConfidenceMode confidence_mode = blm::ConfidenceMode::per_constraint;
+  double confidence_level = 0.95;
+  std::optional<double> z_score_override;
+  int max_subset_size = 3;
+  blm::Direction rank_direction = blm::Direction::y;
+  int greedy_size = 5;
+  std::vector<int> best_sensors;  ///< empty = best ranked
+  int monte_carlo_samples = 10000;
+  std::uint64_t seed = 1;
+
+  /// z-score of the chance constraints (override, or from mode and level over 10 constraints).
+  [[nodiscard]] double z_score() const;
+  /// Control options with this study's bound, range and z-score.
+  [[nodiscard]] blm::ControlOptions control_options() const;
+  /// Selection options with this study's Monte-Carlo and ranking settings.
+  [[nodiscard]] blm::SelectionOptions selection_options() const;
+  /// Prior N(x̄, diag σ²).
+  [[nodiscard]] blm::Gaussian prior() const;
+  /// The sensors the grasp check, the hold and the control figure use: best_sensors, else 2, 8, 10.
+  [[nodiscard]] std::vector<int> chosen_sensors() const;
+};
+
+/// Whether the study's design — material, hinges, gripper, linkage, object — is the thesis
+/// gripper's, compared with `thesis` (the embedded default). Sensors, noise, confidence and
+/// Monte-Carlo settings do not count: the thesis's matrices hold for any of them.
+[[nodiscard]] bool same_design(const Study& study, const Study& thesis);
+
+/// What differs between the designs, for a warning: "material, hinges" (empty when the same).
+[[nodiscard]] std::string design_differences(const Study& study, const Study& thesis);
+
+}  // namespace flexgrip::study

@@ -1,0 +1,129 @@
+// The study library: models built once, stages as functions, the error kinds and what the
+// study's design has to do with the thesis's matrices.
+#include "app/errors.hpp"
+#include "app/study.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace flexgrip;
+
+namespace {
+
+study::Study thesis() { return app::parse_study(app::default_study_text(), "<default>"); }
+
+/// The thesis study with Table VI springs: a gripper that needs no FEM.
+study::Study table_gripper() {
+  auto s = thesis();
+  s.gripper.hinge_model = "table";
+  return s;
+}
+
+}  // namespace
+
+TEST(StudyDesign, SensorsAndControlSettingsKeepTheThesisDesignButMaterialHingesAndObjectDoNot) {
+  const auto t = thesis();
+  auto s = t;
+  s.sensors[0].sigma *= 2.0;
+  s.monte_carlo_samples = 10;
+  s.force_bound = 20.0;
+  s.gripper.friction = 0.3;  // the BLM is frictionless whatever the friction
+  EXPECT_TRUE(study::same_design(s, t));
+  s.material.youngs_modulus = 1.7e9;
+  s.hinges[2].thickness *= 1.1;
+  s.x_bar(1) += 1e-3;
+  EXPECT_EQ(study::design_differences(s, t), "material, hinges, object.x_bar");
+}
+
+TEST(StudyModels, TheHingeTableGivesTheSameHingeModelsAsSolvingThemAlone) {
+  const auto s = thesis();
+  study::HingeTableOptions o;
+  o.relaxation_times = {};
+  const auto table = study::hinge_table(s, o);
+  const auto from_table = study::hinge_models(s, table);
+  const auto alone = study::hinge_models(s);
+  ASSERT_EQ(from_table.size(), alone.size());
+  for (std::size_t i = 0; i < alone.size(); ++i) {
+    EXPECT_EQ(from_table[i].id, alone[i].id);
+    EXPECT_NEAR(from_table[i].k0, alone[i].k0, 1e-12 * alone[i].k0);
+    EXPECT_NEAR(from_table[i].m3, alone[i].m3, 1e-12 * std::abs(alone[i].m3) + 1e-15);
+    EXPECT_NEAR(from_table[i].dk_dn, alone[i].dk_dn, 1e-12 * std::abs(alone[i].dk_dn) + 1e-15);
+    EXPECT_LT((from_table[i].support - alone[i].support).norm(), 1e-9 * alone[i].support.norm());
+  }
+}
+
+TEST(StudyModels, AnImpossibleNominalLoadIsANoConvergenceWithHowFarItGot) {
+  auto s = thesis();
+  s.u_nominal(2) = 1e7;  // N: far beyond anything the linkage can carry
+  try {
+    (void)study::regenerate_blm(s);
+    FAIL() << "expected NoConvergence";
+  } catch (const NoConvergence& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::no_convergence);
+    EXPECT_EQ(app::exit_code(e), app::ExitCode::no_convergence);
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("regenerating the BLM: the nominal grasp has no equilibrium: ", 0), 0u) << m;
+    EXPECT_NE(m.find("% of the way"), std::string::npos) << m;
+  }
+}
+
+TEST(StudyErrors, EveryKindMapsToItsDocumentedExitCode) {
+  EXPECT_EQ(app::exit_code(InputError("f", "1", "2")), app::ExitCode::bad_input);
+  EXPECT_EQ(app::exit_code(std::invalid_argument("a parser's own error")), app::ExitCode::bad_input);
+  EXPECT_EQ(app::exit_code(NoConvergence("x")), app::ExitCode::no_convergence);
+  EXPECT_EQ(app::exit_code(Infeasible("x")), app::ExitCode::infeasible);
+  EXPECT_EQ(app::exit_code(IoError("x")), app::ExitCode::io);
+  EXPECT_EQ(app::exit_code(std::runtime_error("a bug")), app::ExitCode::internal);
+  // a prefix keeps the kind
+  try {
+    try {
+      throw NoConvergence("Newton stopped at 40 %");
+    } catch (...) {
+      rethrow_with_prefix("run: stage blm: ");
+    }
+  } catch (const NoConvergence& e) {
+    EXPECT_STREQ(e.what(), "run: stage blm: Newton stopped at 40 %");
+  }
+}
+
+TEST(StudyStages, FrictionActsInTheGraspCheckAndTheHoldSaysWhyItLeavesItOut) {
+  auto s = table_gripper();
+  study::BlmStageOptions o;
+  o.samples = 5;
+  o.grasp_samples = 20;
+  const auto plain = study::blm_stage(s, o);
+  s.gripper.friction = 0.5;
+  const auto rough = study::blm_stage(s, o);
+  EXPECT_EQ(rough.mechanism.friction, 0.5);
+  // the BLM is linearised from the frictionless PRBM: identical matrices
+  EXPECT_LT((rough.model.J_f - plain.model.J_f).norm(), 1e-12 * plain.model.J_f.norm());
+  // the grasp check applies the inputs to the gripper with friction: its forces change
+  EXPECT_GT(std::abs(rough.grasp.max_force - plain.grasp.max_force) + std::abs(rough.grasp.min_force - plain.grasp.min_force), 1e-6);
+  const auto hold = study::hold_stage(s, reduction::HoldMode::force, &rough.mechanism);
+  EXPECT_NE(hold.friction_note.find("gripper.friction = 0.5 is left out here"), std::string::npos) << hold.friction_note;
+  EXPECT_TRUE(study::hold_stage(table_gripper()).friction_note.empty());
+}
+
+TEST(StudyStages, TheDesignSummaryNamesTheHingeWithTheLeastStrainMargin) {
+  const auto s = thesis();
+  study::HingeTableOptions o;
+  o.relaxation_times = {};
+  o.analysis.axial_loads = {};
+  o.analysis.support_angles = {};
+  const auto table = study::hinge_table(s, o);
+  const auto d = study::design_summary(s, &table, nullptr, nullptr, nullptr);
+  ASSERT_EQ(d.hinges.size(), 7u);
+  ASSERT_TRUE(d.least_margin_hinge.has_value());
+  double least = 1e300;
+  int which = 0;
+  for (const auto& r : table.responses) {
+    double peak = 0.0;
+    for (const auto& p : r.curve) peak = std::max(peak, p.max_principal_strain);
+    if (1.0 - peak / 0.02 < least) least = 1.0 - peak / 0.02, which = r.id;
+  }
+  EXPECT_EQ(*d.least_margin_hinge, which);
+  for (const auto& h : d.hinges) EXPECT_NEAR(h.strain_margin, 1.0 - h.peak_strain / h.allowable_strain, 1e-15);
+}
