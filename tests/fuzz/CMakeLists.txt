@@ -7,6 +7,7 @@ add_executable(fuzz_study
   ${PROJECT_SOURCE_DIR}/app/study.cpp
   ${PROJECT_SOURCE_DIR}/app/units.cpp
   ${PROJECT_SOURCE_DIR}/app/yaml_study.cpp
+  ${PROJECT_SOURCE_DIR}/study/study.cpp
   ${PROJECT_SOURCE_DIR}/fem/material/prony.cpp
   ${PROJECT_SOURCE_DIR}/mesh/hinge_geometry.cpp)
 target_include_directories(fuzz_study PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
