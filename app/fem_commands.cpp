@@ -13,6 +13,7 @@
 #include "mesh/tfch_profile.hpp"
 #include "mesh/tfch_solid.hpp"
 #include "study/models.hpp"
+#include "study/solves.hpp"
 #include "study/stages.hpp"
 
 #include <Eigen/LU>
@@ -325,17 +326,11 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
 
 ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   require_mesh(a.along, a.across);
-  fem::LeafSpring leaf{parse_quantity(a.length, Dimension::length, "--length"),
-                       parse_quantity(a.width, Dimension::length, "--width"),
-                       parse_quantity(a.thickness, Dimension::length, "--thickness")};
-  for (const auto& [name, v] : {std::pair{"--length", leaf.length}, {"--width", leaf.width}, {"--thickness", leaf.thickness}})
-    if (!(v > 0.0)) throw std::invalid_argument(fmt::format("{}: {:g} mm is not valid; must be > 0 mm", name, v * 1e3));
-  if (leaf.thickness >= 0.25 * leaf.length)
-    throw std::invalid_argument(fmt::format("--thickness: {:g} mm is not valid; a leaf must be thinner than a quarter of its length ({:g} mm)",
-                                            leaf.thickness * 1e3, 0.25 * leaf.length * 1e3));
-  const Eigen::Vector2d force(parse_quantity(a.force_x, Dimension::force, "--force-x"),
-                              parse_quantity(a.force_y, Dimension::force, "--force-y"));
-  const double moment = parse_quantity(a.moment, Dimension::moment, "--moment");
+  const fem::LeafSpring leaf{parse_quantity(a.length, Dimension::length, "--length"),
+                             parse_quantity(a.width, Dimension::length, "--width"),
+                             parse_quantity(a.thickness, Dimension::length, "--thickness")};
+  const study::LeafLoad load{{parse_quantity(a.force_x, Dimension::force, "--force-x"), parse_quantity(a.force_y, Dimension::force, "--force-y")},
+                             parse_quantity(a.moment, Dimension::moment, "--moment")};
   fem::LeafSpringOptions o;
   o.mesh = {a.along, a.across};
   o.mode = plane_mode(a.plane);
@@ -344,16 +339,13 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   else if (a.root == "clamped")
     o.root = fem::RootSupport::clamped;
   else
-    throw std::invalid_argument("--root: \"" + a.root + "\" is not valid; expected beam or clamped");
-  if (a.model != "2d" && a.model != "3d")
-    throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
+    throw InputError("--root: \"" + a.root + "\" is not valid; expected beam or clamped");
+  if (a.model != "2d" && a.model != "3d") throw InputError("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
   if (a.layers < 2 || a.layers > 16 || a.layers % 2)
-    throw std::invalid_argument("--layers: " + std::to_string(a.layers) + " is not valid; expected an even number 2..16");
+    throw InputError("--layers: " + std::to_string(a.layers) + " is not valid; expected an even number 2..16");
   o.mesh_3d = {a.along, a.across, a.layers, 1.0};
-  const auto law = study::material_law(ctx.study.material, law_kind(a.law));
-  const auto r = a.model == "3d" ? fem::solve_leaf_spring<3>(leaf, law, force, moment, o)
-                                 : fem::solve_leaf_spring<2>(leaf, law, force, moment, o);
-  const double EI = ctx.study.material.youngs_modulus * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
+  const auto s = study::solve_leaf(ctx.study.material, law_kind(a.law), leaf, load, o, a.model == "3d");
+  const auto& r = s.result;
   json j;
   j["converged"] = r.status == fem::SolveStatus::converged;
   j["load_reached"] = r.load_reached;
@@ -362,7 +354,7 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   j["tip_rotation"] = r.tip_rotation;
   j["max_principal_strain"] = r.max_principal_strain;
   j["max_von_mises"] = r.max_von_mises;
-  j["alpha"] = force.norm() * leaf.length * leaf.length / EI;
+  j["alpha"] = s.alpha;
   j["dofs"] = r.dofs;
   j["newton_iterations"] = r.stats.newton_iterations;
   j["units"] = {{"tip_displacement", "m"}, {"tip_rotation", "rad"}, {"max_von_mises", "Pa"}};
@@ -370,8 +362,7 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   std::ostringstream o2;
   o2 << fmt::format("Leaf {:g} × {:g} × {:g} mm ({} {} {}, E = {:g} GPa), tip force ({:g}, {:g}) N, moment {:g} N·m, α = PL²/EI = {:.4g}\n",
                     leaf.length * 1e3, leaf.width * 1e3, leaf.thickness * 1e3, a.model, a.law, a.model == "3d" ? "" : a.plane,
-                    ctx.study.material.youngs_modulus / 1e9,
-                    force.x(), force.y(), moment, force.norm() * leaf.length * leaf.length / EI);
+                    ctx.study.material.youngs_modulus / 1e9, load.force.x(), load.force.y(), load.moment, s.alpha);
   if (r.status != fem::SolveStatus::converged) o2 << "NOT CONVERGED: " << r.message << "\n";
   o2 << fmt::format("  tip displacement  u = {:.6g} mm, v = {:.6g} mm   (u/L = {:.6f}, v/L = {:.6f})\n", r.tip_displacement.x() * 1e3,
                     r.tip_displacement.y() * 1e3, r.tip_displacement.x() / leaf.length, r.tip_displacement.y() / leaf.length);
@@ -391,78 +382,23 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
 }
 
 ExitCode run_verify(Context& ctx) {
-  struct Case {
-    std::string name;
-    double value, reference, tolerance;  // relative
-  };
-  std::vector<Case> cases;
-  const double E = 1.0e9;
-  auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(E, 0.3));
-  const fem::LeafSpring leaf{0.1, 0.01, 0.001};
-  const double EI = E * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
-  const double table[4][4] = {{1, 0.301721, 0.056433, 0.461352}, {2, 0.493457, 0.160642, 0.781750},
-                              {5, 0.713792, 0.387628, 1.215368}, {10, 0.810609, 0.554996, 1.430286}};
-  bool converged = true;
-  for (const auto& row : table) {
-    const auto r = fem::solve_leaf_spring(leaf, law, Eigen::Vector2d(0.0, row[0] * EI / (leaf.length * leaf.length)), 0.0);
-    converged &= r.status == fem::SolveStatus::converged;
-    cases.push_back({fmt::format("elastica α = {:g}: v/L", row[0]), r.tip_displacement.y() / leaf.length, row[1], 0.005});
-    cases.push_back({fmt::format("elastica α = {:g}: u/L", row[0]), -r.tip_displacement.x() / leaf.length, row[2], 0.005});
-    cases.push_back({fmt::format("elastica α = {:g}: θ [rad]", row[0]), r.tip_rotation, row[3], 0.005});
-    fem::LeafSpringOptions o3;
-    o3.mesh_3d = {25, 2, 2, 1.0};
-    const fem::LeafSpring strip{0.1, 0.002, 0.001};
-    const double EI3 = E * strip.width * std::pow(strip.thickness, 3) / 12.0;
-    const auto s3 = fem::solve_leaf_spring<3>(strip, law, Eigen::Vector2d(0.0, row[0] * EI3 / (strip.length * strip.length)), 0.0, o3);
-    converged &= s3.status == fem::SolveStatus::converged;
-    cases.push_back({fmt::format("3-D strip α = {:g}: v/L", row[0]), s3.tip_displacement.y() / strip.length, row[1], 0.005});
-    cases.push_back({fmt::format("3-D strip α = {:g}: u/L", row[0]), -s3.tip_displacement.x() / strip.length, row[2], 0.005});
-  }
-  {
-    fem::LeafSpringOptions o;
-    o.mesh = {200, 2};
-    const auto r = fem::solve_leaf_spring(leaf, law, Eigen::Vector2d::Zero(), 2 * std::numbers::pi * EI / leaf.length, o);
-    converged &= r.status == fem::SolveStatus::converged;
-    cases.push_back({"roll-up M = 2πEI/L: |tip − root|/L (absolute)", (Eigen::Vector3d(leaf.length, 0, 0) + r.tip_displacement).norm() / leaf.length,
-                     0.0, 0.01});
-    cases.push_back({"roll-up M = 2πEI/L: θ/2π", r.tip_rotation / (2 * std::numbers::pi), 1.0, 0.01});
-  }
-  {
-    const auto h = mesh::thesis_hinges()[0];
-    fem::HingeAnalysisOptions o;
-    o.max_angle = 1 * deg;
-    o.angle_intervals = 1;
-    o.axial_loads = {-0.5, 0.5};
-    const auto pa = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
-    const auto r = fem::analyse_hinge_2d(h, pa, 1.42e9, 0.4, o);
-    converged &= r.status == fem::SolveStatus::converged;
-    cases.push_back({"cross hinge 1, 2-D: K0 / ΣEI/L", r.small_angle_stiffness / r.formula_stiffness, 1.0, 0.01});
-    const double slope = (r.axial[1].stiffness - r.axial[0].stiffness) / (r.axial[1].load - r.axial[0].load);
-    cases.push_back({"cross hinge 1, 2-D: dK/dN_leaf / (−L/6)", slope * std::cos(std::numbers::pi / 4) / (-h.leaf_length / 6), 1.0, 0.05});
-    o.angle_intervals = 0;
-    o.axial_loads.clear();
-    const auto r3 = fem::analyse_hinge<3>(h, pa, 1.42e9, 0.4, o);
-    // thesis-notes §4: between E h t³/(12L) and that over (1 − ν²); checked as 1.095 ± 0.095
-    cases.push_back({"cross hinge 1, 3-D: K0 / (E h t³/12L) in (1, 1/(1−ν²))", r3.small_angle_stiffness / r3.formula_stiffness,
-                     0.5 * (1.0 + 1.0 / (1.0 - 0.16)), 0.5 * (1.0 / (1.0 - 0.16) - 1.0) / (0.5 * (1.0 + 1.0 / (1.0 - 0.16)))});
-  }
+  const auto v = study::verify_closed_forms();
   Table t({"case", "flexgrip", "closed form", "error", "tolerance", "result"});
   json j = json::array();
   int failed = 0;
-  for (const auto& c : cases) {
-    const double err = c.reference == 0.0 ? std::abs(c.value) : std::abs(c.value / c.reference - 1.0);
-    const bool ok = err <= c.tolerance;
+  for (const auto& c : v.cases) {
+    const bool ok = c.passed();
     failed += ok ? 0 : 1;
-    t.add_row({c.name, sig(c.value, 7), sig(c.reference, 7), fmt::format("{:.3f} %", 100 * err), fmt::format("{:g} %", 100 * c.tolerance),
+    t.add_row({c.name, sig(c.value, 7), sig(c.reference, 7), fmt::format("{:.3f} %", 100 * c.error()), fmt::format("{:g} %", 100 * c.tolerance),
                ok ? "pass" : "FAIL"});
-    j.push_back({{"case", c.name}, {"value", c.value}, {"reference", c.reference}, {"error", err}, {"tolerance", c.tolerance}, {"pass", ok}});
+    j.push_back({{"case", c.name}, {"value", c.value}, {"reference", c.reference}, {"error", c.error()}, {"tolerance", c.tolerance}, {"pass", ok}});
   }
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else
     ctx.out << "# Verification against closed forms (thesis-notes §4–5)\n\n" << t.markdown()
-            << fmt::format("\n{} passed, {} failed\n", cases.size() - static_cast<std::size_t>(failed), failed);
-  if (!converged) return ExitCode::no_convergence;
+            << fmt::format("\n{} passed, {} failed\n", v.cases.size() - static_cast<std::size_t>(failed), failed);
+  if (!v.converged) return ExitCode::no_convergence;
   return failed ? ExitCode::internal : ExitCode::ok;
 }
 

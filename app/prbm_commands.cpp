@@ -8,6 +8,7 @@
 #include "reduction/grasp_check.hpp"
 #include "reduction/thesis_gripper.hpp"
 #include "study/models.hpp"
+#include "study/solves.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -127,11 +128,7 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
     for (int i = 0; i < blm::n_inputs; ++i) u(i) = v[static_cast<std::size_t>(i)];
   }
   const auto m = study::gripper_mechanism(ctx.study);
-  reduction::check_object(m, x);
-  // start from the nominal grasp and follow a straight path to (x, u)
-  const auto nominal = reduction::solve_equilibrium(m, ctx.study.x_bar, ctx.study.u_nominal);
-  const auto e = nominal.converged ? reduction::solve_equilibrium(m, x, u, &nominal, &ctx.study.x_bar, &ctx.study.u_nominal)
-                                   : reduction::solve_equilibrium(m, x, u);
+  const auto e = study::grasp_at(ctx.study, m, x, u);
   if (!e.converged) {
     ctx.err << "flexgrip: error: prbm: " << e.message << "\n";
     return ExitCode::no_convergence;

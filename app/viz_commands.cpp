@@ -6,11 +6,10 @@
 #include "blm/control_law.hpp"
 #include "fem/element/tet10.hpp"
 #include "fem/hinge_analysis.hpp"
-#include "fem/material/neo_hookean.hpp"
-#include "fem/threads.hpp"
 #include "mesh/tfch_solid.hpp"
 #include "reduction/blm_validation.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
+#include "study/solves.hpp"
 #include "viz/plot.hpp"
 #include "viz/renderer.hpp"
 
@@ -106,8 +105,6 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   const auto it = std::find_if(ctx.study.hinges.begin(), ctx.study.hinges.end(), [&](const auto& h) { return h.id == a.id; });
   if (it == ctx.study.hinges.end()) throw std::invalid_argument("--id: " + std::to_string(a.id) + " is not valid; no such hinge in the study");
   const double angle = parse_quantity(a.angle, Dimension::angle, "--angle");
-  if (!(std::abs(angle) > 0.0 && std::abs(angle) < 80 * deg))
-    throw std::invalid_argument(fmt::format("--angle: {:g} deg is not valid; expected 0 < |θ| < 80 deg", angle / deg));
   if (a.field != "von_mises" && a.field != "strain" && a.field != "displacement")
     throw std::invalid_argument("--field: \"" + a.field + "\" is not valid; expected von_mises, strain or displacement");
   viz::RenderOptions o;
@@ -119,18 +116,12 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   o.camera = a.camera == "axis" ? viz::CameraPreset::axis : viz::CameraPreset::isometric;
   o.edges = !a.no_edges;
 
-  fem::HingeAnalysisOptions ho;
-  ho.max_angle = std::abs(angle);
-  ho.angle_intervals = std::max(1, static_cast<int>(std::ceil(std::abs(angle) / (4 * deg))));
-  ho.support_angles = {};
-  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio));
-  const fem::BlasThreads blas(1);
-  const auto r = fem::analyse_hinge<3>(*it, law, ctx.study.material.youngs_modulus, ctx.study.material.poisson_ratio, ho);
+  const auto r = study::deformed_hinge(ctx.study, *it, angle);
   if (r.status != fem::SolveStatus::converged) {
     ctx.err << "flexgrip: error: render: " << r.message << "\n";
     return ExitCode::no_convergence;
   }
-  const auto m = mesh::mesh_tfch_solid(*it, ho.mesh_3d);
+  const auto m = mesh::mesh_tfch_solid(*it, study::deformed_hinge_options(angle).mesh_3d);
   // nodal values: element values averaged at the nodes, or |u|
   std::vector<double> nodal(static_cast<std::size_t>(m.node_count()), 0.0), weight(nodal.size(), 0.0);
   if (a.field == "displacement") {
@@ -320,12 +311,11 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
   if (!a.x.empty()) {
     const auto v = parse_value_list(a.x, Dimension::length, blm::n_params, "--x");
     for (int i = 0; i < blm::n_params; ++i) x(i) = v[static_cast<std::size_t>(i)];
-    reduction::check_object(m, x);
   }
   u(2) = parse_quantity(a.fa, Dimension::force, "--fa");
   u(1) = parse_quantity(a.fe, Dimension::force, "--fe");
   if (!(u(2) >= 0.0 && u(2) <= 200.0)) throw std::invalid_argument(fmt::format("--fa: {:g} N is not valid; expected 0..200 N", u(2)));
-  const auto e = reduction::solve_equilibrium(m, x, u, nullptr, &ctx.study.x_bar, &ctx.study.u_nominal);
+  const auto e = study::grasp_at(ctx.study, m, x, u);
   if (!e.converged) throw NoConvergence("render gripper: " + e.message);
   // pins of each body: its hinges' points
   std::vector<std::vector<Eigen::Vector2d>> pins(m.bodies.size());
@@ -365,13 +355,7 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
     pllsty(1);
   };
   // the unloaded pose: hinges at their neutral angles (solve with no object and no load)
-  {
-    reduction::Mechanism open = m;
-    for (auto& c : open.contacts) c.radius = 1e-9;
-    open.initial_state.resize(0);
-    const auto eo = reduction::solve_equilibrium(open, ctx.study.x_bar, blm::InputVector::Zero());
-    if (eo.converged) draw_pose(eo.q, 1, 2);
-  }
+  if (const auto eo = study::unloaded_pose(ctx.study, m); eo.converged) draw_pose(eo.q, 1, 2);
   draw_pose(e.q, 2, 1);
   // palm
   plcol0(15);

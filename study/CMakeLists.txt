@@ -5,7 +5,8 @@
 add_library(flexgrip_study
   study.cpp
   models.cpp
-  stages.cpp)
+  stages.cpp
+  solves.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_study

@@ -1,0 +1,76 @@
+#pragma once
+/// @file The single solves behind the commands that look at one thing: a leaf spring, one hinge
+/// deformed for a figure, the gripper at one load, and the closed-form verification cases. The
+/// command line parses the inputs and formats what these return.
+
+#include "fem/hinge_analysis.hpp"
+#include "fem/leaf_spring.hpp"
+#include "reduction/planar_mechanism.hpp"
+#include "study/models.hpp"
+#include "study/study.hpp"
+
+#include <string>
+#include <vector>
+
+namespace flexgrip::study {
+
+// ---------------------------------------------------------------- a leaf spring
+
+struct LeafLoad {
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();  ///< tip force (x along the leaf, y across), N
+  double moment = 0.0;                              ///< tip moment about z, N·m
+};
+
+struct LeafSolve {
+  fem::LeafSpringResult result;
+  double bending_stiffness = 0.0;  ///< EI = E w t³/12, N·m²
+  double alpha = 0.0;              ///< |F| L²/EI, the elastica's load parameter
+};
+
+/// One leaf of the study's material under a tip load (`flexgrip leaf`), 2-D or 3-D. Throws
+/// InputError for a leaf that is not positive or not slender (thickness ≥ L/4).
+[[nodiscard]] LeafSolve solve_leaf(const Material& material, LawKind law, const fem::LeafSpring& leaf, const LeafLoad& load,
+                                   const fem::LeafSpringOptions& options, bool solid);
+
+// ---------------------------------------------------------------- one hinge, deformed
+
+/// The 3-D FEM of one hinge turned to `angle` (rad, 0 < |θ| < 80°) in ≈ 4° steps, with the
+/// fields at the end (`flexgrip render hinge`). Throws InputError for the angle.
+[[nodiscard]] fem::HingeResponse deformed_hinge(const Study& study, const mesh::HingeGeometry& hinge, double angle);
+
+/// The analysis options deformed_hinge uses (the mesh the fields live on).
+[[nodiscard]] fem::HingeAnalysisOptions deformed_hinge_options(double angle);
+
+// ---------------------------------------------------------------- the gripper at one load
+
+/// The gripper's equilibrium for object x (m) and inputs u (N), followed from the nominal grasp
+/// when that converges (`flexgrip prbm`, `flexgrip render gripper`). Throws InputError when the
+/// object does not fit the gripper; a failed solve is returned with its message.
+[[nodiscard]] reduction::Equilibrium grasp_at(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
+                                              const blm::InputVector& u);
+
+/// The gripper with no object and no load: the hinges at their neutral angles.
+[[nodiscard]] reduction::Equilibrium unloaded_pose(const Study& study, const reduction::Mechanism& m);
+
+// ---------------------------------------------------------------- verification
+
+struct VerificationCase {
+  std::string name;
+  double value = 0.0;
+  double reference = 0.0;  ///< the closed form or published table
+  double tolerance = 0.0;  ///< relative (absolute when reference is 0)
+  [[nodiscard]] double error() const;
+  [[nodiscard]] bool passed() const { return error() <= tolerance; }
+};
+
+struct Verification {
+  std::vector<VerificationCase> cases;
+  bool converged = true;  ///< every solve behind the cases converged
+};
+
+/// The FEM against closed forms (thesis-notes §4–5, `flexgrip verify`): the elastica table
+/// (Mattiasson 1981) in 2-D and 3-D, the roll-up of a leaf under M = 2πEI/L, and cross hinge 1's
+/// K0 and axial-load slope against ΣEI/L and −L/6.
+[[nodiscard]] Verification verify_closed_forms();
+
+}  // namespace flexgrip::study
