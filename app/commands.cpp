@@ -352,11 +352,7 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   blm::BlmModel model = resolve_dataset(study, g.dataset, dataset_warning);
   if (!dataset_warning.empty()) err << "flexgrip: warning: " << one_line(dataset_warning) << "\n";
   const std::string dataset = model.name;
-  if (model.sensor_count() < 1) throw std::invalid_argument(dataset + ": the dataset has no sensor rows");
-  for (const auto& c : study.sensors)
-    if (c.id > model.sensor_count())
-      throw std::invalid_argument(study.source + ": sensors: id " + std::to_string(c.id) + " is not valid; the dataset '" +
-                                  model.name + "' has sensor rows 1.." + std::to_string(model.sensor_count()));
+  study::check_sensors(study, model);
   const double dx = (study.x_bar - model.x_bar).cwiseAbs().maxCoeff();
   if (dx > 1e-9)
     throw std::invalid_argument(study.source + ": object.x_bar differs from the linearisation point of dataset '" +

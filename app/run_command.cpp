@@ -532,12 +532,12 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                      std::ostringstream md, quiet;
                      fs::create_directories(dir);
                      const auto plot = [&](const std::string& what, const std::string& caption, viz::Plot p) {
-                       PlotArgs a;
-                       a.what = what;
-                       a.out = (dir / (what + ".png")).string();
-                       a.width = 1200;
-                       a.height = 900;
-                       write_plot_file(std::move(p), a, quiet);
+                       PlotArgs figure;
+                       figure.what = what;
+                       figure.out = (dir / (what + ".png")).string();
+                       figure.width = 1200;
+                       figure.height = 900;
+                       write_plot_file(std::move(p), figure, quiet);
                        md << "![" << caption << "](figures/" << what << ".png)\n\n*" << caption << ".*\n\n";
                      };
                      const auto& h = get_hinges_2d();

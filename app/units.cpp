@@ -74,17 +74,24 @@ std::string accepted_units(Dimension d) {
   return s;
 }
 
+namespace {
+/// "a force", "an angle".
+std::string with_article(std::string_view name) {
+  const bool vowel = !name.empty() && std::string_view("aeiou").find(name.front()) != std::string_view::npos;
+  return (vowel ? "an " : "a ") + std::string(name);
+}
+}  // namespace
+
 double unit_factor(std::string_view unit, Dimension d, const std::string& field) {
   for (const auto& u : units)
     if (u.symbol == unit) {
       if (u.dimension != d)
-        throw std::invalid_argument(field + ": unit \"" + std::string(unit) + "\" is a " +
-                                    dimension_name(u.dimension) + "; expected a " +
-                                    dimension_name(d) + " in " + accepted_units(d));
+        throw std::invalid_argument(field + ": unit \"" + std::string(unit) + "\" is " + with_article(dimension_name(u.dimension)) +
+                                    "; expected " + with_article(dimension_name(d)) + " in " + accepted_units(d));
       return u.factor;
     }
-  throw std::invalid_argument(field + ": unknown unit \"" + std::string(unit) + "\"; expected a " +
-                              dimension_name(d) + " in " + accepted_units(d));
+  throw std::invalid_argument(field + ": unknown unit \"" + std::string(unit) + "\"; expected " + with_article(dimension_name(d)) +
+                              " in " + accepted_units(d));
 }
 
 double parse_quantity(std::string_view text, Dimension d, const std::string& field) {

@@ -72,6 +72,25 @@ reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reducti
   return m;
 }
 
+void check_sensors(const Study& s, const blm::BlmModel& model) {
+  if (model.sensor_count() < 1) throw InputError(model.name + ": the dataset has no sensor rows");
+  for (const auto& c : s.sensors)
+    if (c.id > model.sensor_count())
+      throw InputError(s.source + ": sensors: id " + std::to_string(c.id) + " is not valid; the dataset '" + model.name +
+                       "' has sensor rows 1.." + std::to_string(model.sensor_count()));
+  // the layout only: Table VI springs stand in for the hinges, whose stiffness no kind depends on
+  const auto m = gripper_mechanism(s, reduction::thesis_table_hinge_models(s.material.youngs_modulus));
+  const auto rows = reduction::describe_mechanism(m).sensors;
+  for (const auto& c : s.sensors) {
+    if (c.id < 1 || c.id > static_cast<int>(rows.size())) continue;  // a dataset of another gripper: rows checked above
+    const auto& row = rows[static_cast<std::size_t>(c.id - 1)];
+    const bool same = c.kind == row.kind || (c.kind == "palm_force" && row.kind == "contact_force");
+    if (!same)
+      throw InputError(fmt::format("{}: sensors: id {} kind \"{}\" is not valid; the gripper's sensor {} (\"{}\") is a {}", s.source, c.id,
+                                   c.kind, c.id, row.name, row.kind == "contact_force" ? "palm_force" : row.kind));
+  }
+}
+
 reduction::Mechanism frictionless(reduction::Mechanism m) {
   m.friction = 0.0;
   return m;

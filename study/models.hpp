@@ -62,6 +62,12 @@ struct HingeRelaxation {
 /// The same hinge's spring at other times (IDA on the fitted spring; the FEM is not solved again).
 [[nodiscard]] HingeRelaxation relaxation_curve(const HingeRelaxation& fitted, const std::vector<double>& times);
 
+/// Refuses a [[sensors]] entry that is not a row of `model` (its id beyond the BLM's sensor rows)
+/// or whose kind is not the kind of the gripper's sensor with its id (a palm_force is the
+/// gripper's contact_force on the palm). The kinds come from the mechanism's layout, which needs
+/// no hinge FEM. Throws InputError naming the sensor, its kind and the row's.
+void check_sensors(const Study& study, const blm::BlmModel& model);
+
 /// The name of contact i of the thesis gripper ("1 left proximal", …), or of the study's mechanism.
 [[nodiscard]] std::string contact_name(const reduction::Mechanism& m, int i);
 

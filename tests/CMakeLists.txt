@@ -33,3 +33,5 @@ flexgrip_test(test_viz LABEL render SOURCES viz/test_colormap_png.cpp viz/test_r
 target_compile_definitions(test_viz PRIVATE FLEXGRIP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/viz/data")
 
 flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp LIBS flexgrip::app)
+
+flexgrip_test(test_dead_keys LABEL regression SOURCES app/test_dead_keys.cpp LIBS flexgrip::app tomlplusplus::tomlplusplus)
