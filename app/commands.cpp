@@ -2,16 +2,16 @@
 #include "app/yaml_study.hpp"
 
 #include "app/dataset_io.hpp"
-#include "app/prbm_commands.hpp"
 #include "app/fem_commands.hpp"
 #include "app/output_dir.hpp"
+#include "app/prbm_commands.hpp"
 #include "app/table.hpp"
-#include "study/models.hpp"
-#include "study/stages.hpp"
 #include "app/units.hpp"
 #include "blm/force_estimate.hpp"
 #include "blm/sensor_selection.hpp"
 #include "blm/thesis_tables.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -28,10 +28,8 @@ namespace {
 using nlohmann::json;
 constexpr double mm = 1e3;  // m → mm for display
 
-const char* const param_names[blm::n_params] = {"x_o", "y_o", "x_1", "y_1", "x_2", "y_2",
-                                                "x_3", "y_3", "x_4", "y_4", "x_5", "y_5"};
-const char* const contact_names[blm::n_contacts] = {"f1 left proximal", "f2 left distal",
-                                                    "f3 right proximal", "f4 right distal",
+const char* const param_names[blm::n_params] = {"x_o", "y_o", "x_1", "y_1", "x_2", "y_2", "x_3", "y_3", "x_4", "y_4", "x_5", "y_5"};
+const char* const contact_names[blm::n_contacts] = {"f1 left proximal", "f2 left distal", "f3 right proximal", "f4 right distal",
                                                     "f5 palm"};
 
 json vec_json(const Eigen::VectorXd& v) {
@@ -42,8 +40,7 @@ json vec_json(const Eigen::VectorXd& v) {
 
 std::string confidence_text(const Study& s) {
   if (s.z_score_override) return fmt::format("s = {:.4g} (given)", *s.z_score_override);
-  return fmt::format("s = {:.4g} ({} {:g} %)", s.z_score(),
-                     s.confidence_mode == blm::ConfidenceMode::joint ? "joint" : "per-constraint",
+  return fmt::format("s = {:.4g} ({} {:g} %)", s.z_score(), s.confidence_mode == blm::ConfidenceMode::joint ? "joint" : "per-constraint",
                      100 * s.confidence_level);
 }
 
@@ -79,13 +76,12 @@ json control_json(const blm::ControlResult& r, const Study& s) {
 std::string control_text(const blm::ControlResult& r, const Study& s, const std::vector<int>& sensors) {
   std::ostringstream o;
   const double z = s.z_score();
-  o << fmt::format("Control law, external force along {} — sensors {}, {}, f_bound = {:g} N\n\n",
-                   blm::to_string(r.direction), id_list(sensors), confidence_text(s), s.force_bound);
+  o << fmt::format("Control law, external force along {} — sensors {}, {}, f_bound = {:g} N\n\n", blm::to_string(r.direction),
+                   id_list(sensors), confidence_text(s), s.force_bound);
   if (r.status == blm::ControlStatus::infeasible) {
-    o << fmt::format("  INFEASIBLE: no actuator force in [{:g}, {:g}] N holds the object even at rest.\n",
-                     s.actuator_min, s.actuator_max);
-    o << fmt::format("  Least worst-case violation {:.3f} N at f_a = {:.2f} N (binding: {}).\n",
-                     r.min_violation, r.actuator_force, active_text(r));
+    o << fmt::format("  INFEASIBLE: no actuator force in [{:g}, {:g}] N holds the object even at rest.\n", s.actuator_min, s.actuator_max);
+    o << fmt::format("  Least worst-case violation {:.3f} N at f_a = {:.2f} N (binding: {}).\n", r.min_violation, r.actuator_force,
+                     active_text(r));
     o << "  Add sensors, lower the confidence, or raise f_bound.\n";
   } else if (r.status == blm::ControlStatus::unbounded) {
     o << "  UNBOUNDED: no contact force depends on this external force (L_f column is zero).\n";
@@ -94,8 +90,8 @@ std::string control_text(const blm::ControlResult& r, const Study& s, const std:
     o << fmt::format("  largest external force  f_e,{} = {:.3f} N\n", blm::to_string(r.direction), r.external_force);
     o << fmt::format("  at actuator force       f_a   = {:.3f} N\n", r.actuator_force);
     o << fmt::format("  active constraints      {}\n", active_text(r));
-    o << fmt::format("  acceleration (eq. 15)   a = f_e/(m k) = {:.2f} m/s² = {:.2f} g   (m = {:g} kg, k = {:g})\n",
-                     a, a / blm::standard_gravity, s.mass, s.safety_factor);
+    o << fmt::format("  acceleration (eq. 15)   a = f_e/(m k) = {:.2f} m/s² = {:.2f} g   (m = {:g} kg, k = {:g})\n", a,
+                     a / blm::standard_gravity, s.mass, s.safety_factor);
     o << fmt::format("  thesis Table III reading f_e/(m k² g) = {:.2f} g  (k applied twice; comparison only)\n",
                      blm::thesis_acceleration_g(r.external_force, s.mass, s.safety_factor));
   }
@@ -125,9 +121,7 @@ json subset_json(const blm::SubsetEvaluation& e, const Study& s) {
 std::string fe_cell(const blm::ControlResult& r) {
   return r.status == blm::ControlStatus::feasible ? fixed(r.external_force, 2) : "infeasible";
 }
-std::string fa_cell(const blm::ControlResult& r) {
-  return r.status == blm::ControlStatus::feasible ? fixed(r.actuator_force, 1) : "—";
-}
+std::string fa_cell(const blm::ControlResult& r) { return r.status == blm::ControlStatus::feasible ? fixed(r.actuator_force, 1) : "—"; }
 
 /// Metrics as rows, subsets as columns (thesis Tables VII/VIII).
 Table metrics_table(const std::vector<const blm::SubsetEvaluation*>& cols, bool monte_carlo) {
@@ -156,24 +150,38 @@ Table metrics_table(const std::vector<const blm::SubsetEvaluation*>& cols, bool 
 }
 
 Table ranking_table(const std::vector<blm::SubsetEvaluation>& all, std::size_t top) {
-  Table t({"rank", "sensors", "f_e,y [N]", "f_a [N]", "f_e,x [N]", "f_a [N]", "λ1 [N²]", "λ2 [N²]",
-           "λ3 [N²]", "mean abs(e_x) [mm]", "mean ‖e_x‖ [mm]"});
+  Table t({"rank", "sensors", "f_e,y [N]", "f_a [N]", "f_e,x [N]", "f_a [N]", "λ1 [N²]", "λ2 [N²]", "λ3 [N²]", "mean abs(e_x) [mm]",
+           "mean ‖e_x‖ [mm]"});
   for (std::size_t i = 0; i < all.size() && i < top; ++i) {
     const auto& e = all[i];
-    t.add_row({std::to_string(e.rank), id_list(e.sensors), fe_cell(e.control_y), fa_cell(e.control_y),
-               fe_cell(e.control_x), fa_cell(e.control_x), sig(e.eigenvalues_nominal(0), 4),
-               sig(e.eigenvalues_nominal(1), 4), sig(e.eigenvalues_nominal(2), 4),
+    t.add_row({std::to_string(e.rank), id_list(e.sensors), fe_cell(e.control_y), fa_cell(e.control_y), fe_cell(e.control_x),
+               fa_cell(e.control_x), sig(e.eigenvalues_nominal(0), 4), sig(e.eigenvalues_nominal(1), 4), sig(e.eigenvalues_nominal(2), 4),
                fixed(e.mean_abs_param_error * mm, 3), fixed(e.mean_param_error_norm * mm, 3)});
   }
   return t;
 }
 
 std::string all_subsets_csv(const std::vector<blm::SubsetEvaluation>& all) {
-  Table t({"rank", "sensors", "lambda1_N2", "lambda2_N2", "lambda3_N2", "lambda4_N2", "lambda5_N2",
-           "mean_abs_param_error_m", "mean_param_error_norm_m", "mean_abs_force_error_1_N",
-           "mean_abs_force_error_2_N", "mean_abs_force_error_3_N", "mean_abs_force_error_4_N",
-           "mean_abs_force_error_5_N", "status_y", "external_force_y_N", "actuator_force_y_N",
-           "status_x", "external_force_x_N", "actuator_force_x_N"});
+  Table t({"rank",
+           "sensors",
+           "lambda1_N2",
+           "lambda2_N2",
+           "lambda3_N2",
+           "lambda4_N2",
+           "lambda5_N2",
+           "mean_abs_param_error_m",
+           "mean_param_error_norm_m",
+           "mean_abs_force_error_1_N",
+           "mean_abs_force_error_2_N",
+           "mean_abs_force_error_3_N",
+           "mean_abs_force_error_4_N",
+           "mean_abs_force_error_5_N",
+           "status_y",
+           "external_force_y_N",
+           "actuator_force_y_N",
+           "status_x",
+           "external_force_x_N",
+           "actuator_force_x_N"});
   for (const auto& e : all) {
     std::vector<std::string> r{std::to_string(e.rank), id_list(e.sensors)};
     for (int k = 0; k < 5; ++k) r.push_back(sig(e.eigenvalues_nominal(k), 8));
@@ -200,9 +208,8 @@ std::vector<std::vector<int>> thesis_table_viii_sets(const Study& s) {
                                      {2, 5, 10}, {2, 8, 10}, {4, 5, 10}, {4, 8, 10}, {5, 8, 10}};
   std::vector<std::vector<int>> out;
   for (const auto& set : sets)
-    if (std::all_of(set.begin(), set.end(), [&](int id) {
-          return std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; });
-        }))
+    if (std::all_of(set.begin(), set.end(),
+                    [&](int id) { return std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; }); }))
       out.push_back(set);
   return out;
 }
@@ -236,8 +243,8 @@ SensorStudy sensor_study(Context& ctx) {
 std::string sensor_report(const Context& ctx, const SensorStudy& s, std::size_t top, bool mc) {
   std::ostringstream o;
   const Study& st = ctx.study;
-  o << fmt::format("# Sensor selection — dataset {}, prior σ = {:g} mm, {}, {} Monte-Carlo objects (seed {})\n\n",
-                   ctx.model.name, st.sigma.maxCoeff() * mm, confidence_text(st), st.monte_carlo_samples, st.seed);
+  o << fmt::format("# Sensor selection — dataset {}, prior σ = {:g} mm, {}, {} Monte-Carlo objects (seed {})\n\n", ctx.model.name,
+                   st.sigma.maxCoeff() * mm, confidence_text(st), st.monte_carlo_samples, st.seed);
   std::vector<const blm::SubsetEvaluation*> singles{find_subset(s.all, {})};
   for (const auto& c : st.sensors)
     if (const auto* e = find_subset(s.all, {c.id})) singles.push_back(e);
@@ -245,16 +252,14 @@ std::string sensor_report(const Context& ctx, const SensorStudy& s, std::size_t 
   std::vector<const blm::SubsetEvaluation*> combos;
   for (const auto& set : thesis_table_viii_sets(st))
     if (const auto* e = find_subset(s.all, set)) combos.push_back(e);
-  if (!combos.empty())
-    o << "## The thesis's sensor combinations (Table VIII layout)\n\n" << metrics_table(combos, mc).markdown() << "\n";
-  o << fmt::format("## Ranking by f_e,{} (top {} of {})\n\n", blm::to_string(st.rank_direction),
-                   std::min(top, s.all.size()), s.all.size())
+  if (!combos.empty()) o << "## The thesis's sensor combinations (Table VIII layout)\n\n" << metrics_table(combos, mc).markdown() << "\n";
+  o << fmt::format("## Ranking by f_e,{} (top {} of {})\n\n", blm::to_string(st.rank_direction), std::min(top, s.all.size()), s.all.size())
     << ranking_table(s.all, top).markdown() << "\n";
   o << "## Greedy forward selection\n\n";
   Table g({"size", "sensors", "f_e,y [N]", "f_a [N]", "f_e,x [N]", "f_a [N]", "λ1 [N²]"});
   for (const auto& e : s.greedy)
-    g.add_row({std::to_string(e.sensors.size()), id_list(e.sensors), fe_cell(e.control_y), fa_cell(e.control_y),
-               fe_cell(e.control_x), fa_cell(e.control_x), sig(e.eigenvalues_nominal(0), 4)});
+    g.add_row({std::to_string(e.sensors.size()), id_list(e.sensors), fe_cell(e.control_y), fa_cell(e.control_y), fe_cell(e.control_x),
+               fa_cell(e.control_x), sig(e.eigenvalues_nominal(0), 4)});
   o << g.markdown();
   return o.str();
 }
@@ -266,7 +271,7 @@ json sensor_json(const Context& ctx, const SensorStudy& s) {
   j["monte_carlo_samples"] = ctx.study.monte_carlo_samples;
   j["seed"] = ctx.study.seed;
   j["units"] = {{"eigenvalues_nominal", "N^2"}, {"mean_abs_param_error", "m"}, {"mean_param_error_norm", "m"},
-                {"mean_abs_force_error", "N"}, {"external_force", "N"}, {"actuator_force", "N"},
+                {"mean_abs_force_error", "N"},  {"external_force", "N"},       {"actuator_force", "N"},
                 {"acceleration", "m/s^2"}};
   j["subsets"] = json::array();
   for (const auto& e : s.all) j["subsets"].push_back(subset_json(e, ctx.study));
@@ -294,8 +299,7 @@ void apply_confidence_overrides(Study& s, std::optional<double> z, std::optional
   }
 }
 
-blm::Posterior posterior_from(const Context& ctx, const std::vector<int>& ids,
-                              const std::vector<std::pair<int, double>>& readings) {
+blm::Posterior posterior_from(const Context& ctx, const std::vector<int>& ids, const std::vector<std::pair<int, double>>& readings) {
   const auto sm = blm::make_sensor_model(ctx.model, ctx.study.sensors, ids);
   Eigen::VectorXd z = sm.nominal;
   for (const auto& [id, value] : readings) {
@@ -304,7 +308,6 @@ blm::Posterior posterior_from(const Context& ctx, const std::vector<int>& ids,
   }
   return blm::estimate_parameters(ctx.study.prior(), sm, z);
 }
-
 
 }  // namespace
 
@@ -333,12 +336,13 @@ blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std
     return resolve_dataset(automatic, "", warning);
   }
   const auto thesis_design = [&] { return study::design_differences(study, parse_study(default_study_text(), "<default>")); };
-  if (choice == "regenerated" || (choice.empty() && study.dataset == study::DatasetChoice::regenerated)) return study::regenerate_blm(study);
+  if (choice == "regenerated" || (choice.empty() && study.dataset == study::DatasetChoice::regenerated))
+    return study::regenerate_blm(study);
   if (choice == "thesis" || (choice.empty() && study.dataset == study::DatasetChoice::thesis)) {
     const std::string diff = thesis_design();
     if (!diff.empty())
-      warning = "dataset \"thesis\": the thesis's Appendix C matrices are used for a design that differs from the thesis gripper (" +
-                diff + "); set dataset = \"auto\" or \"regenerated\" to linearise this design's PRBM";
+      warning = "dataset \"thesis\": the thesis's Appendix C matrices are used for a design that differs from the thesis gripper (" + diff +
+                "); set dataset = \"auto\" or \"regenerated\" to linearise this design's PRBM";
     return load_dataset("thesis");
   }
   if (!choice.empty()) return load_dataset(choice);
@@ -355,13 +359,13 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   study::check_sensors(study, model);
   const double dx = (study.x_bar - model.x_bar).cwiseAbs().maxCoeff();
   if (dx > 1e-9)
-    throw std::invalid_argument(study.source + ": object.x_bar differs from the linearisation point of dataset '" +
-                                model.name + "' by up to " + fmt::format("{:g}", dx * mm) +
+    throw std::invalid_argument(study.source + ": object.x_bar differs from the linearisation point of dataset '" + model.name +
+                                "' by up to " + fmt::format("{:g}", dx * mm) +
                                 " mm; a BLM holds only at its own x̄ (regenerate the dataset for a new object)");
   const double du = (study.u_nominal - model.u_bar).cwiseAbs().maxCoeff();
   if (du > 1e-9)
-    throw std::invalid_argument(study.source + ": inputs.nominal differs from the dataset '" + model.name +
-                                "' ū by up to " + fmt::format("{:g}", du) + " N; a BLM holds only at its own ū");
+    throw std::invalid_argument(study.source + ": inputs.nominal differs from the dataset '" + model.name + "' ū by up to " +
+                                fmt::format("{:g}", du) + " N; a BLM holds only at its own ū");
   return Context{g, std::move(study), std::move(model), out, err, dataset_warning};
 }
 
@@ -394,8 +398,7 @@ std::vector<std::pair<int, double>> parse_readings(const std::string& text, cons
     if (eq == std::string::npos)
       throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT], e.g. 10=-0.6N");
     const auto ids = parse_id_list(item.substr(0, eq), "--readings");
-    if (ids.size() != 1)
-      throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT]");
+    if (ids.size() != 1) throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT]");
     const int id = ids[0];
     const auto it = std::find_if(study.sensors.begin(), study.sensors.end(), [id](const auto& c) { return c.id == id; });
     if (it == study.sensors.end())
@@ -423,7 +426,9 @@ ExitCode run_config(std::ostream& out, bool yaml) {
 
 std::vector<std::pair<std::string, std::string>> sensor_files(const Context& ctx, const study::SensorStudy& s, std::size_t top) {
   const bool mc = ctx.study.monte_carlo_samples > 0;
-  return {{"sensors.md", sensor_report(ctx, s, top, mc)}, {"sensors.json", sensor_json(ctx, s).dump(2) + "\n"}, {"sensors.csv", all_subsets_csv(s.all)}};
+  return {{"sensors.md", sensor_report(ctx, s, top, mc)},
+          {"sensors.json", sensor_json(ctx, s).dump(2) + "\n"},
+          {"sensors.csv", all_subsets_csv(s.all)}};
 }
 
 ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
@@ -459,8 +464,8 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
       j["subsets"] = json::array({subset_json(none, st), subset_json(e, st)});
       ctx.out << j.dump(2) << "\n";
     } else {
-      ctx.out << fmt::format("# Sensors {} against no sensor — dataset {}, {}, {} Monte-Carlo objects\n\n",
-                             id_list(ids), ctx.model.name, confidence_text(st), st.monte_carlo_samples)
+      ctx.out << fmt::format("# Sensors {} against no sensor — dataset {}, {}, {} Monte-Carlo objects\n\n", id_list(ids), ctx.model.name,
+                             confidence_text(st), st.monte_carlo_samples)
               << metrics_table({&none, &e}, mc).markdown();
     }
     return ExitCode::ok;
@@ -520,8 +525,7 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
   j["contact_forces"] = vec_json(f.mean);
   j["contact_force_sigma"] = vec_json(f.cov.diagonal().cwiseSqrt());
   j["force_eigenvalues"] = vec_json(lambda);
-  j["units"] = {{"x_hat", "m"}, {"x_sigma", "m"}, {"x_covariance", "m^2"}, {"contact_forces", "N"},
-                {"force_eigenvalues", "N^2"}};
+  j["units"] = {{"x_hat", "m"}, {"x_sigma", "m"}, {"x_covariance", "m^2"}, {"contact_forces", "N"}, {"force_eigenvalues", "N^2"}};
   std::ostringstream o;
   o << fmt::format("# Posterior from sensors {} — dataset {}\n\n", id_list(ids), ctx.model.name);
   Table t({"parameter", "x̄ [mm]", "x̂ [mm]", "x̂ − x̄ [mm]", "σ prior [mm]", "σ posterior [mm]"});
@@ -531,11 +535,10 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
                fixed(std::sqrt(post.cov(i, i)) * mm, 3)});
   o << t.markdown() << "\n";
   Table tf({"contact", "f̂ at ū [N]", "σ [N]"});
-  for (int i = 0; i < blm::n_contacts; ++i)
-    tf.add_row({contact_names[i], fixed(f.mean(i), 3), fixed(std::sqrt(f.cov(i, i)), 3)});
+  for (int i = 0; i < blm::n_contacts; ++i) tf.add_row({contact_names[i], fixed(f.mean(i), 3), fixed(std::sqrt(f.cov(i, i)), 3)});
   o << tf.markdown() << "\n";
-  o << fmt::format("Eigenvalues of P_f at ū [N²]: {} {} {} {} {}\n", sig(lambda(0)), sig(lambda(1)), sig(lambda(2)),
-                   sig(lambda(3)), sig(lambda(4)));
+  o << fmt::format("Eigenvalues of P_f at ū [N²]: {} {} {} {} {}\n", sig(lambda(0)), sig(lambda(1)), sig(lambda(2)), sig(lambda(3)),
+                   sig(lambda(4)));
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else
@@ -549,16 +552,13 @@ namespace {
 std::string cases_report(const Context& ctx, const blm::ControlCases& c, const std::vector<int>& best) {
   const Study& s = ctx.study;
   std::ostringstream o;
-  o << fmt::format("# Control cases (thesis Table III) — dataset {}, {}, case 3 sensors {}\n\n", ctx.model.name,
-                   confidence_text(s), id_list(best));
-  Table t({"quantity", "case 1 round, no sensor", "thesis", "case 2 shaped, no sensor", "thesis",
-           "case 3 shaped, sensors", "thesis"});
+  o << fmt::format("# Control cases (thesis Table III) — dataset {}, {}, case 3 sensors {}\n\n", ctx.model.name, confidence_text(s),
+                   id_list(best));
+  Table t({"quantity", "case 1 round, no sensor", "thesis", "case 2 shaped, no sensor", "thesis", "case 3 shaped, sensors", "thesis"});
   const blm::SubsetEvaluation* cases[3] = {&c.round_no_sensors, &c.shaped_no_sensors, &c.shaped_with_sensors};
   for (int axis = 0; axis < 2; ++axis) {
     const std::string ax = axis == 0 ? "x" : "y";
-    auto pick = [axis](const blm::SubsetEvaluation* e) -> const blm::ControlResult& {
-      return axis == 0 ? e->control_x : e->control_y;
-    };
+    auto pick = [axis](const blm::SubsetEvaluation* e) -> const blm::ControlResult& { return axis == 0 ? e->control_x : e->control_y; };
     std::vector<std::string> fe{"f_e," + ax + " [N]"}, fa{"f_a [N]"}, acc{"a_" + ax + " = f_e/(m k) [g]"},
         acc2{"a_" + ax + " thesis f_e/(m k² g) [g]"}, act{"active"};
     for (int k = 0; k < 3; ++k) {
@@ -581,10 +581,13 @@ std::string cases_report(const Context& ctx, const blm::ControlCases& c, const s
   const bool case2_x = c.shaped_no_sensors.control_x.status == blm::ControlStatus::feasible;
   const bool case2_y = c.shaped_no_sensors.control_y.status == blm::ControlStatus::feasible;
   if (!case2_x || !case2_y)
-    o << fmt::format("\nCase 2 (no sensor) is infeasible along {} on these matrices: with the prior uncertainty no actuator force keeps\n"
-                     "every contact inside its bounds{}.\n",
-                     !case2_x && !case2_y ? "x and y" : !case2_x ? "x" : "y",
-                     ctx.model.name == "thesis" ? " (the thesis's no-sensor values do not survive the corrected signs of L_f, thesis-notes §2)" : "");
+    o << fmt::format(
+        "\nCase 2 (no sensor) is infeasible along {} on these matrices: with the prior uncertainty no actuator force keeps\n"
+        "every contact inside its bounds{}.\n",
+        !case2_x && !case2_y ? "x and y"
+        : !case2_x           ? "x"
+                             : "y",
+        ctx.model.name == "thesis" ? " (the thesis's no-sensor values do not survive the corrected signs of L_f, thesis-notes §2)" : "");
   return o.str();
 }
 

@@ -15,11 +15,11 @@ namespace flexgrip::app {
 
 /// Options shared by every subcommand.
 struct GlobalOptions {
-  std::string study_path;   ///< empty = embedded default
-  std::string dataset;      ///< empty = the study's
-  bool json = false;        ///< machine-readable JSON on stdout
-  std::string out_dir;      ///< empty = no files
-  bool quiet = false;       ///< no progress on stderr
+  std::string study_path;  ///< empty = embedded default
+  std::string dataset;     ///< empty = the study's
+  bool json = false;       ///< machine-readable JSON on stdout
+  std::string out_dir;     ///< empty = no files
+  bool quiet = false;      ///< no progress on stderr
 };
 
 /// Everything a command needs: the study, the BLM it runs on and the streams.
@@ -47,8 +47,7 @@ struct Context {
 
 /// Parses "2=-10.1,8=-11.3N,10=-0.6 N" into (id, SI value) pairs; units follow each sensor's
 /// kind. Throws std::invalid_argument.
-[[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text,
-                                                                 const Study& study);
+[[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study);
 
 /// Writes files into --out (atomically, through OutputDir) when --out was given.
 void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files);

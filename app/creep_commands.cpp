@@ -1,18 +1,18 @@
 #include "app/creep_commands.hpp"
 
-#include "app/table.hpp"
-#include "fem/hinge_analysis.hpp"
-#include "fem/hinge_viscoelastic.hpp"
-#include "app/units.hpp"
-#include "fem/material/neo_hookean.hpp"
-#include "fem/threads.hpp"
 #include "app/prbm_commands.hpp"
-#include "study/models.hpp"
-#include "study/stages.hpp"
+#include "app/table.hpp"
+#include "app/units.hpp"
 #include "blm/control_law.hpp"
 #include "blm/sensor_selection.hpp"
+#include "fem/hinge_analysis.hpp"
+#include "fem/hinge_viscoelastic.hpp"
+#include "fem/material/neo_hookean.hpp"
+#include "fem/threads.hpp"
 #include "reduction/gripper_hold.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -20,35 +20,35 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 namespace flexgrip::app {
 
 using nlohmann::json;
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 Report creep_table_report(const Study& study, const std::vector<study::HingeRelaxation>& rel, double seconds) {
   std::ostringstream md;
-  md << fmt::format("# Hinge relaxation — each hinge's viscoelastic spring, fitted to its 2-D viscoelastic FEM relaxation, "
-                    "integrated with SUNDIALS IDA\n\n"
-                    "Material Prony series ({}): g∞ = {:.3f}; τ = ",
-                    study.prony_source == "assumed" ? "ASSUMED — no public PA2200 data exist; fit your own with `flexgrip creep fit`"
-                                                        : study.prony_source,
-                    study.prony.long_term());
+  md << fmt::format(
+      "# Hinge relaxation — each hinge's viscoelastic spring, fitted to its 2-D viscoelastic FEM relaxation, "
+      "integrated with SUNDIALS IDA\n\n"
+      "Material Prony series ({}): g∞ = {:.3f}; τ = ",
+      study.prony_source == "assumed" ? "ASSUMED — no public PA2200 data exist; fit your own with `flexgrip creep fit`"
+                                      : study.prony_source,
+      study.prony.long_term());
   for (std::size_t i = 0; i < study.prony.times.size(); ++i)
     md << fmt::format("{}{:g} s ({:.3f})", i ? ", " : "", study.prony.times[i], study.prony.weights[i]);
   md << "\n\n";
   const auto& fem_times = rel.front().spring.fem_times;
-  md << fmt::format("The FEM holds each hinge at {:.3f}° from t = 0⁺ and records M(t)/θ at {} times from {:g} s to {:g} s; the spring is\n"
-                    "K∞ + Σ K_i exp(−t/τ_i), fitted by NNLS with one τ per decade (`flexgrip creep fit`).\n\n",
-                    1e-3 * 180.0 / std::numbers::pi, fem_times.size(), fem_times.front(), fem_times.back());
-  Table t({"hinge", "K(0 s) [N·m/rad]", "K(10 s)", "K(60 s)", "K(1 h)", "K(1e5 s)", "K(1 h)/K(0)", "K∞ [N·m/rad]",
-           "fit RMS [% of K0]", "FEM steps"});
+  md << fmt::format(
+      "The FEM holds each hinge at {:.3f}° from t = 0⁺ and records M(t)/θ at {} times from {:g} s to {:g} s; the spring is\n"
+      "K∞ + Σ K_i exp(−t/τ_i), fitted by NNLS with one τ per decade (`flexgrip creep fit`).\n\n",
+      1e-3 * 180.0 / std::numbers::pi, fem_times.size(), fem_times.front(), fem_times.back());
+  Table t({"hinge", "K(0 s) [N·m/rad]", "K(10 s)", "K(60 s)", "K(1 h)", "K(1e5 s)", "K(1 h)/K(0)", "K∞ [N·m/rad]", "fit RMS [% of K0]",
+           "FEM steps"});
   json j = json::array();
   for (const auto& h : rel) {
     std::vector<std::string> row{std::to_string(h.id)};
@@ -58,9 +58,15 @@ Report creep_table_report(const Study& study, const std::vector<study::HingeRela
     row.push_back(fmt::format("{:.2e}", 100 * h.spring.rms_residual / h.spring.k0));
     row.push_back(std::to_string(h.spring.time_steps));
     t.add_row(row);
-    j.push_back({{"id", h.id}, {"times", h.times}, {"stiffness", h.stiffness},
-                 {"spring", {{"k0", h.spring.k0}, {"times", h.spring.series.times}, {"weights", h.spring.series.weights},
-                             {"long_term", h.spring.series.long_term()}, {"rms_residual", h.spring.rms_residual}}},
+    j.push_back({{"id", h.id},
+                 {"times", h.times},
+                 {"stiffness", h.stiffness},
+                 {"spring",
+                  {{"k0", h.spring.k0},
+                   {"times", h.spring.series.times},
+                   {"weights", h.spring.series.weights},
+                   {"long_term", h.spring.series.long_term()},
+                   {"rms_residual", h.spring.rms_residual}}},
                  {"fem", {{"times", h.spring.fem_times}, {"stiffness", h.spring.fem_stiffness}}}});
   }
   md << t.markdown() << fmt::format("\n{} hinges in {:.2f} s.\n", rel.size(), seconds);
@@ -86,8 +92,8 @@ std::pair<std::vector<double>, std::vector<double>> read_curve(const std::string
     std::string a1, a2;
     if (!std::getline(ss, a1, ',') || !std::getline(ss, a2, ',')) {
       if (t.empty()) continue;  // a header
-      throw std::invalid_argument(fmt::format("{}:{}: \"{}\" is not valid; expected two comma-separated numbers (time s, {})", path,
-                                              row, line, what));
+      throw std::invalid_argument(
+          fmt::format("{}:{}: \"{}\" is not valid; expected two comma-separated numbers (time s, {})", path, row, line, what));
     }
     try {
       const double tv = std::stod(a1), ev = std::stod(a2);
@@ -112,18 +118,19 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
   const auto f = creep ? fem::fit_creep(t, v, a.per_decade) : fem::fit_relaxation(t, v, a.per_decade);
   std::ostringstream o;
   const double scale = creep ? v.front() : f.instantaneous;  // residuals relative to the data
-  o << fmt::format("# Prony series fitted to {} {} ({} points, {:g} s to {:g} s): E0 = {:.6g}{}, RMS residual {:.3g} ({:.3f} % of "
-                   "the first value), max {:.3g}\n",
-                   creep ? "creep data" : "relaxation data", path, t.size(), t.front(), t.back(), f.instantaneous,
-                   creep ? " (1/J0, inverse of the data's unit; converted exactly from the fitted Kelvin chain)" : "", f.rms_residual,
-                   100 * f.rms_residual / scale, f.max_residual);
+  o << fmt::format(
+      "# Prony series fitted to {} {} ({} points, {:g} s to {:g} s): E0 = {:.6g}{}, RMS residual {:.3g} ({:.3f} % of "
+      "the first value), max {:.3g}\n",
+      creep ? "creep data" : "relaxation data", path, t.size(), t.front(), t.back(), f.instantaneous,
+      creep ? " (1/J0, inverse of the data's unit; converted exactly from the fitted Kelvin chain)" : "", f.rms_residual,
+      100 * f.rms_residual / scale, f.max_residual);
   o << "[creep]\nsource = \"" << path << "\"\ntimes = { unit = \"s\", values = [";
   for (std::size_t i = 0; i < f.series.times.size(); ++i) o << (i ? ", " : "") << fmt::format("{:.6g}", f.series.times[i]);
   o << "] }\nweights = [";
   for (std::size_t i = 0; i < f.series.weights.size(); ++i) o << (i ? ", " : "") << fmt::format("{:.6g}", f.series.weights[i]);
   o << "]\n";
-  const json j = {{"data", creep ? "creep" : "relaxation"}, {"times", f.series.times}, {"weights", f.series.weights},
-                  {"instantaneous", f.instantaneous}, {"long_term", f.series.long_term()}, {"rms_residual", f.rms_residual},
+  const json j = {{"data", creep ? "creep" : "relaxation"}, {"times", f.series.times},           {"weights", f.series.weights},
+                  {"instantaneous", f.instantaneous},       {"long_term", f.series.long_term()}, {"rms_residual", f.rms_residual},
                   {"max_residual", f.max_residual}};
   ctx.out << (ctx.global.json ? j.dump(2) + "\n" : o.str());
   write_outputs(ctx, {{"prony.toml", o.str()}, {"prony.json", j.dump(2) + "\n"}});  // a TOML snippet, not Markdown
@@ -139,7 +146,8 @@ ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
   study::CreepFemOptions o;
   o.hinge = a.hinge;
   o.held = a.angle.empty() ? fem::HeldQuantity::moment : fem::HeldQuantity::angle;
-  o.value = a.angle.empty() ? parse_quantity(a.moment, Dimension::moment, "--moment") : parse_quantity(a.angle, Dimension::angle, "--angle");
+  o.value =
+      a.angle.empty() ? parse_quantity(a.moment, Dimension::moment, "--moment") : parse_quantity(a.angle, Dimension::angle, "--angle");
   o.model = a.model == "3d" ? study::HingeModelKind::solid : study::HingeModelKind::plane;
   o.until = parse_quantity(a.until, Dimension::time, "--until");
   const auto r = creep_fem_report(ctx.study, study::creep_fem(ctx.study, o));
@@ -158,14 +166,15 @@ Report creep_fem_report(const Study& study, const study::CreepFem& c) {
   const std::string model = c.options.model == study::HingeModelKind::solid ? "3d" : "2d";
   const int hinge = c.options.hinge;
   std::ostringstream md;
-  md << fmt::format("# Hinge {} {} — {} viscoelastic FEM ({} DOFs) against the reduced spring (SUNDIALS IDA)\n\n"
-                    "Held {} from t = 0⁺; Prony series {}. θ(0⁺) = {:.4f}°, M(0⁺) = {:.5g} N·mm. {} time steps ({} rejected), {} Newton "
-                    "iterations, {:.2f} s.\n\n",
-                    hinge, relax ? "relaxation" : "creep", model == "3d" ? "3-D T10" : "2-D T6", r.dofs,
-                    relax ? fmt::format("rotation {:g}°", value * 180 / std::numbers::pi) : fmt::format("moment {:g} N·mm", value * 1e3),
-                    study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : study.prony_source,
-                    r.instantaneous_angle * 180 / std::numbers::pi, r.instantaneous_moment * 1e3, r.time_steps, r.rejected_steps,
-                    r.newton_iterations, seconds);
+  md << fmt::format(
+      "# Hinge {} {} — {} viscoelastic FEM ({} DOFs) against the reduced spring (SUNDIALS IDA)\n\n"
+      "Held {} from t = 0⁺; Prony series {}. θ(0⁺) = {:.4f}°, M(0⁺) = {:.5g} N·mm. {} time steps ({} rejected), {} Newton "
+      "iterations, {:.2f} s.\n\n",
+      hinge, relax ? "relaxation" : "creep", model == "3d" ? "3-D T10" : "2-D T6", r.dofs,
+      relax ? fmt::format("rotation {:g}°", value * 180 / std::numbers::pi) : fmt::format("moment {:g} N·mm", value * 1e3),
+      study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : study.prony_source,
+      r.instantaneous_angle * 180 / std::numbers::pi, r.instantaneous_moment * 1e3, r.time_steps, r.rejected_steps, r.newton_iterations,
+      seconds);
   Table t({"time [s]", relax ? "M FEM [N·mm]" : "θ FEM [deg]", relax ? "M spring [N·mm]" : "θ spring [deg]", "FEM/spring − 1",
            relax ? "M/M(0⁺)" : "θ/θ(0⁺)"});
   json rows = json::array();
@@ -179,12 +188,20 @@ Report creep_fem_report(const Study& study, const study::CreepFem& c) {
                fmt::format("{:.4f}", relax ? fe / r.instantaneous_moment : fe / r.instantaneous_angle)});
     rows.push_back({{"time", times[k]}, {"angle", r.angles[k]}, {"moment", r.moments[k]}, {"spring", red}});
   }
-  md << t.markdown() << fmt::format("\nLargest |FEM/spring − 1| = {:.2e}{}.\n", worst,
-                                    relax ? "" : " (the spring is linear: beyond a few degrees the FEM's geometric nonlinearity shows)");
-  const json doc = {{"hinge", hinge}, {"held", relax ? "angle" : "moment"}, {"value", value}, {"model", model},
+  md << t.markdown()
+     << fmt::format("\nLargest |FEM/spring − 1| = {:.2e}{}.\n", worst,
+                    relax ? "" : " (the spring is linear: beyond a few degrees the FEM's geometric nonlinearity shows)");
+  const json doc = {{"hinge", hinge},
+                    {"held", relax ? "angle" : "moment"},
+                    {"value", value},
+                    {"model", model},
                     {"units", {{"time", "s"}, {"angle", "rad"}, {"moment", "N*m"}}},
-                    {"instantaneous_angle", r.instantaneous_angle}, {"instantaneous_moment", r.instantaneous_moment},
-                    {"dofs", r.dofs}, {"time_steps", r.time_steps}, {"newton_iterations", r.newton_iterations}, {"seconds", seconds},
+                    {"instantaneous_angle", r.instantaneous_angle},
+                    {"instantaneous_moment", r.instantaneous_moment},
+                    {"dofs", r.dofs},
+                    {"time_steps", r.time_steps},
+                    {"newton_iterations", r.newton_iterations},
+                    {"seconds", seconds},
                     {"curve", rows}};
   return {md.str(), doc.dump(2)};
 }
@@ -194,7 +211,8 @@ namespace {
 ExitCode creep_hold(Context& ctx, const CreepArgs& a) {
   if (a.mode != "force" && a.mode != "position")
     throw InputError("--mode", "\"" + a.mode + "\"", "expected force (actuator force held) or position (slider held)");
-  const auto r = hold_report(ctx.study, study::hold_stage(ctx.study, a.mode == "force" ? reduction::HoldMode::force : reduction::HoldMode::position));
+  const auto r =
+      hold_report(ctx.study, study::hold_stage(ctx.study, a.mode == "force" ? reduction::HoldMode::force : reduction::HoldMode::position));
   report(ctx, "hold", r.markdown, r.json);
   return ExitCode::ok;
 }
@@ -206,22 +224,24 @@ Report hold_report(const Study& study, const study::HoldStage& h) {
   const bool force = h.mode == reduction::HoldMode::force;
   const double seconds = h.seconds;
   std::ostringstream md;
-  md << fmt::format("# The gripper holding the nominal object at {} (PRBM with quasi-linear viscoelastic hinges, SUNDIALS IDA)\n\n"
-                    "Prony series: {}. {} IDA steps, {} residuals, {} Jacobians, {:.3f} s.\n\n",
-                    force ? fmt::format("constant actuator force {:g} N", study.u_nominal(2)) : "constant actuator position",
-                    study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : study.prony_source, hold.steps,
-                    hold.residual_evaluations, hold.jacobian_evaluations, seconds);
+  md << fmt::format(
+      "# The gripper holding the nominal object at {} (PRBM with quasi-linear viscoelastic hinges, SUNDIALS IDA)\n\n"
+      "Prony series: {}. {} IDA steps, {} residuals, {} Jacobians, {:.3f} s.\n\n",
+      force ? fmt::format("constant actuator force {:g} N", study.u_nominal(2)) : "constant actuator position",
+      study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : study.prony_source, hold.steps, hold.residual_evaluations,
+      hold.jacobian_evaluations, seconds);
   Table t({"time [s]", "f1 [N]", "f2 [N]", "f3 [N]", "f4 [N]", "f5 [N]", "actuator [N]", "slider [mm]", "palm sensor [N]"});
   json states = json::array();
   for (const auto& st : hold.states) {
     t.add_row({fmt::format("{:g}", st.time), fmt::format("{:.3f}", st.contact_forces(0)), fmt::format("{:.3f}", st.contact_forces(1)),
-               fmt::format("{:.3f}", st.contact_forces(2)), fmt::format("{:.3f}", st.contact_forces(3)), fmt::format("{:.3f}", st.contact_forces(4)),
-               fmt::format("{:.3f}", st.actuator_force), fmt::format("{:.3f}", 1e3 * st.sensor_readings(0)),
-               fmt::format("{:.3f}", st.sensor_readings(9))});
-    states.push_back({{"time", st.time},
-                      {"contact_forces", std::vector<double>(st.contact_forces.data(), st.contact_forces.data() + 5)},
-                      {"sensor_readings", std::vector<double>(st.sensor_readings.data(), st.sensor_readings.data() + st.sensor_readings.size())},
-                      {"actuator_force", st.actuator_force}});
+               fmt::format("{:.3f}", st.contact_forces(2)), fmt::format("{:.3f}", st.contact_forces(3)),
+               fmt::format("{:.3f}", st.contact_forces(4)), fmt::format("{:.3f}", st.actuator_force),
+               fmt::format("{:.3f}", 1e3 * st.sensor_readings(0)), fmt::format("{:.3f}", st.sensor_readings(9))});
+    states.push_back(
+        {{"time", st.time},
+         {"contact_forces", std::vector<double>(st.contact_forces.data(), st.contact_forces.data() + 5)},
+         {"sensor_readings", std::vector<double>(st.sensor_readings.data(), st.sensor_readings.data() + st.sensor_readings.size())},
+         {"actuator_force", st.actuator_force}});
   }
   md << t.markdown() << "\n";
   // the control law on the BLM of the relaxed gripper at t
@@ -234,12 +254,18 @@ Report hold_report(const Study& study, const study::HoldStage& h) {
     c.add_row({fmt::format("{:g} s", row.time), fmt::format("{:.3f}", row.relaxation),
                r.status == blm::ControlStatus::feasible ? fmt::format("{:.3f}", r.external_force) : "infeasible",
                fmt::format("{:.2f}", r.actuator_force), active});
-    control.push_back({{"time", row.time}, {"relaxation", row.relaxation}, {"feasible", r.status == blm::ControlStatus::feasible},
-                       {"external_force", r.external_force}, {"actuator_force", r.actuator_force}});
+    control.push_back({{"time", row.time},
+                       {"relaxation", row.relaxation},
+                       {"feasible", r.status == blm::ControlStatus::feasible},
+                       {"external_force", r.external_force},
+                       {"actuator_force", r.actuator_force}});
   }
   md << "## The control law on the BLM of the gripper after a hold (hinges relaxed to g(t)·K)\n\n" << c.markdown();
   if (!h.friction_note.empty()) md << "\nNote: " << h.friction_note << ".\n";
-  const json doc = {{"mode", force ? "force" : "position"}, {"states", states}, {"control", control}, {"ida_steps", hold.steps},
+  const json doc = {{"mode", force ? "force" : "position"},
+                    {"states", states},
+                    {"control", control},
+                    {"ida_steps", hold.steps},
                     {"friction_note", h.friction_note}};
   return {md.str(), doc.dump(2)};
 }

@@ -12,15 +12,15 @@
 namespace flexgrip::app {
 
 struct CreepArgs {
-  std::string action;      ///< "" (table), "fit", "hold" or "fem"
-  std::string mode = "force";  ///< hold: force (actuator force held) or position (slider held)
-  std::string relaxation;  ///< fit: CSV of time [s], relaxation modulus [Pa] (or any unit)
-  std::string creep;       ///< fit: CSV of time [s], creep compliance (any unit)
-  int per_decade = 1;      ///< fit: relaxation times per decade
-  int hinge = 1;           ///< fem: which hinge
-  std::string angle;       ///< fem: held rotation ("5deg"): relaxation
-  std::string moment;      ///< fem: held moment ("10 N*mm"): creep
-  std::string model = "2d";  ///< fem: 2d or 3d
+  std::string action;           ///< "" (table), "fit", "hold" or "fem"
+  std::string mode = "force";   ///< hold: force (actuator force held) or position (slider held)
+  std::string relaxation;       ///< fit: CSV of time [s], relaxation modulus [Pa] (or any unit)
+  std::string creep;            ///< fit: CSV of time [s], creep compliance (any unit)
+  int per_decade = 1;           ///< fit: relaxation times per decade
+  int hinge = 1;                ///< fem: which hinge
+  std::string angle;            ///< fem: held rotation ("5deg"): relaxation
+  std::string moment;           ///< fem: held moment ("10 N*mm"): creep
+  std::string model = "2d";     ///< fem: 2d or 3d
   std::string until = "1e5 s";  ///< fem: last time
 };
 

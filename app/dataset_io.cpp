@@ -28,8 +28,8 @@ nlohmann::json vec(const Eigen::VectorXd& v) {
   return j;
 }
 
-Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key, const std::string& source,
-                            Eigen::Index rows_expected, Eigen::Index cols_expected) {
+Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key, const std::string& source, Eigen::Index rows_expected,
+                            Eigen::Index cols_expected) {
   const std::string where = source + ": " + key;
   if (!j.contains(key)) throw std::invalid_argument(where + ": missing");
   const auto& a = j.at(key);
@@ -41,26 +41,22 @@ Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key, con
   for (Eigen::Index r = 0; r < nr; ++r) {
     const auto& row = a[static_cast<std::size_t>(r)];
     if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols_expected)
-      throw std::invalid_argument(where + "[" + std::to_string(r) + "]: expected a row of " +
-                                  std::to_string(cols_expected) + " numbers");
+      throw std::invalid_argument(where + "[" + std::to_string(r) + "]: expected a row of " + std::to_string(cols_expected) + " numbers");
     for (Eigen::Index c = 0; c < cols_expected; ++c) {
       const auto& v = row[static_cast<std::size_t>(c)];
-      if (!v.is_number())
-        throw std::invalid_argument(where + "[" + std::to_string(r) + "][" + std::to_string(c) + "]: is not a number");
+      if (!v.is_number()) throw std::invalid_argument(where + "[" + std::to_string(r) + "][" + std::to_string(c) + "]: is not a number");
       m(r, c) = v.get<double>();
     }
   }
   return m;
 }
 
-Eigen::VectorXd read_vector(const nlohmann::json& j, const std::string& key, const std::string& source,
-                            Eigen::Index size) {
+Eigen::VectorXd read_vector(const nlohmann::json& j, const std::string& key, const std::string& source, Eigen::Index size) {
   const std::string where = source + ": " + key;
   if (!j.contains(key)) throw std::invalid_argument(where + ": missing");
   const auto& a = j.at(key);
   if (!a.is_array() || (size >= 0 && static_cast<Eigen::Index>(a.size()) != size))
-    throw std::invalid_argument(where + ": expected an array of " +
-                                (size >= 0 ? std::to_string(size) : std::string("n")) + " numbers");
+    throw std::invalid_argument(where + ": expected an array of " + (size >= 0 ? std::to_string(size) : std::string("n")) + " numbers");
   Eigen::VectorXd v(static_cast<Eigen::Index>(a.size()));
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!a[i].is_number()) throw std::invalid_argument(where + "[" + std::to_string(i) + "]: is not a number");
@@ -74,8 +70,8 @@ Eigen::VectorXd read_vector(const nlohmann::json& j, const std::string& key, con
 nlohmann::json dataset_to_json(const blm::BlmModel& m) {
   nlohmann::json j;
   j["name"] = m.name;
-  j["units"] = {{"x_bar", "m"}, {"u_bar", "N"}, {"f_bar", "N"}, {"J_f", "N/m"}, {"H_f", "1/m"},
-                {"L_f", "N/N"}, {"s_bar", "SI (m, N, rad)"}, {"J_s", "SI/m"}};
+  j["units"] = {{"x_bar", "m"}, {"u_bar", "N"}, {"f_bar", "N"}, {"J_f", "N/m"}, {"H_f", "1/m"}, {"L_f", "N/N"}, {"s_bar", "SI (m, N, rad)"},
+                {"J_s", "SI/m"}};
   j["x_bar"] = vec(m.x_bar);
   j["u_bar"] = vec(m.u_bar);
   j["f_bar"] = vec(m.f_bar);
@@ -102,7 +98,8 @@ blm::BlmModel dataset_from_json(const nlohmann::json& j, const std::string& sour
   for (const auto& [key, value] : j.items()) {
     static const char* known[] = {"name", "units", "x_bar", "u_bar", "f_bar", "J_f", "H_f", "L_f", "s_bar", "J_s"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
-      throw std::invalid_argument(source + ": " + key + ": unknown key; known keys: name, units, x_bar, u_bar, "
+      throw std::invalid_argument(source + ": " + key +
+                                  ": unknown key; known keys: name, units, x_bar, u_bar, "
                                   "f_bar, J_f, H_f, L_f, s_bar, J_s");
   }
   try {
@@ -116,8 +113,7 @@ blm::BlmModel dataset_from_json(const nlohmann::json& j, const std::string& sour
 blm::BlmModel load_dataset(const std::string& name_or_path) {
   if (name_or_path == "thesis") return blm::thesis_dataset();
   std::ifstream in(name_or_path);
-  if (!in)
-    throw IoError(name_or_path + ": cannot open the dataset; use \"thesis\" or the path of a dataset JSON file");
+  if (!in) throw IoError(name_or_path + ": cannot open the dataset; use \"thesis\" or the path of a dataset JSON file");
   nlohmann::json j;
   try {
     in >> j;

@@ -11,12 +11,12 @@ namespace flexgrip::app {
 /// Documented process exit codes.
 enum class ExitCode : int {
   ok = 0,
-  internal = 1,          ///< a bug: an unexpected exception
-  usage = 2,             ///< bad command line (unknown option, missing argument)
-  bad_input = 3,         ///< a study, dataset or option value that is not valid
-  no_convergence = 4,    ///< a solver stopped before converging (reported, nothing written)
-  infeasible = 5,        ///< the control law found no admissible input (result still printed)
-  io = 6,                ///< a file could not be read or written
+  internal = 1,        ///< a bug: an unexpected exception
+  usage = 2,           ///< bad command line (unknown option, missing argument)
+  bad_input = 3,       ///< a study, dataset or option value that is not valid
+  no_convergence = 4,  ///< a solver stopped before converging (reported, nothing written)
+  infeasible = 5,      ///< the control law found no admissible input (result still printed)
+  io = 6,              ///< a file could not be read or written
 };
 
 /// `text` on one line: newlines, tabs and other control characters (which a quoted fragment of
@@ -26,11 +26,16 @@ enum class ExitCode : int {
   std::string out;
   for (const char c : text) {
     const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (c == '\r') out += "\\r";
-    else if (u < 0x20 || u == 0x7f) out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
-    else out += c;
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else if (c == '\r')
+      out += "\\r";
+    else if (u < 0x20 || u == 0x7f)
+      out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
+    else
+      out += c;
   }
   return out;
 }
@@ -45,10 +50,14 @@ using flexgrip::NoConvergence;
 [[nodiscard]] inline ExitCode exit_code(const std::exception& e) {
   if (const auto* f = dynamic_cast<const flexgrip::Error*>(&e)) {
     switch (f->kind()) {
-      case flexgrip::ErrorKind::bad_input: return ExitCode::bad_input;
-      case flexgrip::ErrorKind::no_convergence: return ExitCode::no_convergence;
-      case flexgrip::ErrorKind::infeasible: return ExitCode::infeasible;
-      case flexgrip::ErrorKind::io: return ExitCode::io;
+      case flexgrip::ErrorKind::bad_input:
+        return ExitCode::bad_input;
+      case flexgrip::ErrorKind::no_convergence:
+        return ExitCode::no_convergence;
+      case flexgrip::ErrorKind::infeasible:
+        return ExitCode::infeasible;
+      case flexgrip::ErrorKind::io:
+        return ExitCode::io;
     }
   }
   if (dynamic_cast<const std::invalid_argument*>(&e)) return ExitCode::bad_input;

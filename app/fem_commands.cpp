@@ -4,10 +4,10 @@
 #include "app/units.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "fem/hinge_viscoelastic.hpp"
-#include "fem/threads.hpp"
 #include "fem/leaf_spring.hpp"
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/st_venant_kirchhoff.hpp"
+#include "fem/threads.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/tfch_profile.hpp"
@@ -16,14 +16,14 @@
 #include "study/solves.hpp"
 #include "study/stages.hpp"
 
-#include <Eigen/LU>
 #include <fmt/format.h>
+#include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <numbers>
 #include <sstream>
 
@@ -61,7 +61,6 @@ void require_mesh(int along, int across) {
     throw std::invalid_argument("--across: " + std::to_string(across) + " is not valid; expected an even number 2..64");
 }
 
-
 const mesh::HingeGeometry& find_hinge(const Study& s, int id) {
   for (const auto& h : s.hinges)
     if (h.id == id) return h;
@@ -95,22 +94,33 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
     const mesh::TetMesh m = mesh::mesh_tfch_solid(h, {along, across, layers, grading});
     const auto q = mesh::quality(m);
     if (!a.out.empty()) text = a.format == "vtu" ? mesh::to_vtu(m) : a.format == "msh" ? mesh::to_msh(m) : mesh::to_inp(m);
-    j.update({{"model", "3d, T10"}, {"nodes", q.nodes}, {"elements", q.elements}, {"min_dihedral_deg", q.min_dihedral_deg},
-              {"max_dihedral_deg", q.max_dihedral_deg}, {"max_aspect_ratio", q.max_aspect_ratio}, {"min_volume", q.min_volume}});
-    summary = fmt::format("Hinge {} mesh (3-D, T10, three leaves {}×{}×{}, grading {:g}): {} nodes, {} elements\n"
-                          "  dihedral angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min volume {:.4g} mm³",
-                          h.id, along, across, layers, grading, q.nodes, q.elements, q.min_dihedral_deg, q.max_dihedral_deg,
-                          q.max_aspect_ratio, q.min_volume * 1e9);
+    j.update({{"model", "3d, T10"},
+              {"nodes", q.nodes},
+              {"elements", q.elements},
+              {"min_dihedral_deg", q.min_dihedral_deg},
+              {"max_dihedral_deg", q.max_dihedral_deg},
+              {"max_aspect_ratio", q.max_aspect_ratio},
+              {"min_volume", q.min_volume}});
+    summary = fmt::format(
+        "Hinge {} mesh (3-D, T10, three leaves {}×{}×{}, grading {:g}): {} nodes, {} elements\n"
+        "  dihedral angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min volume {:.4g} mm³",
+        h.id, along, across, layers, grading, q.nodes, q.elements, q.min_dihedral_deg, q.max_dihedral_deg, q.max_aspect_ratio,
+        q.min_volume * 1e9);
   } else {
     const mesh::TriMesh m = mesh::mesh_tfch_profile(h, {along, across, grading});
     const auto q = mesh::quality(m);
     if (!a.out.empty()) text = a.format == "vtu" ? mesh::to_vtu(m) : a.format == "msh" ? mesh::to_msh(m) : mesh::to_inp(m);
-    j.update({{"model", "2d profile, T6"}, {"nodes", q.nodes}, {"elements", q.elements}, {"min_angle_deg", q.min_angle_deg},
-              {"max_angle_deg", q.max_angle_deg}, {"max_aspect_ratio", q.max_aspect_ratio}, {"min_area", q.min_area}});
-    summary = fmt::format("Hinge {} profile mesh (2-D, T6, two strips {}×{} per leaf, grading {:g}): {} nodes, {} elements\n"
-                          "  corner angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min area {:.4g} mm²",
-                          h.id, along, across, grading, q.nodes, q.elements, q.min_angle_deg, q.max_angle_deg, q.max_aspect_ratio,
-                          q.min_area * 1e6);
+    j.update({{"model", "2d profile, T6"},
+              {"nodes", q.nodes},
+              {"elements", q.elements},
+              {"min_angle_deg", q.min_angle_deg},
+              {"max_angle_deg", q.max_angle_deg},
+              {"max_aspect_ratio", q.max_aspect_ratio},
+              {"min_area", q.min_area}});
+    summary = fmt::format(
+        "Hinge {} profile mesh (2-D, T6, two strips {}×{} per leaf, grading {:g}): {} nodes, {} elements\n"
+        "  corner angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min area {:.4g} mm²",
+        h.id, along, across, grading, q.nodes, q.elements, q.min_angle_deg, q.max_angle_deg, q.max_aspect_ratio, q.min_area * 1e6);
   }
   if (!a.out.empty()) {
     const std::filesystem::path tmp = a.out + ".partial";
@@ -131,8 +141,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
 }
 
 study::HingeTableOptions hinge_table_options(const HingesArgs& a) {
-  if (a.model != "2d" && a.model != "3d")
-    throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
+  if (a.model != "2d" && a.model != "3d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
   const bool solid = a.model == "3d";
   require_mesh(a.along, a.across);
   if (a.along_3d < 1 || a.along_3d > 200 || a.across_3d < 1 || a.across_3d > 100 || a.layers < 1 || a.layers > 16)
@@ -179,10 +188,11 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
   const std::vector<double>& creep_times = table.options.relaxation_times;
   const auto thesis = mesh::thesis_table_vi_stiffness();
   std::ostringstream md;
-  const std::string model = solid ? fmt::format("3-D T10 model, mesh {}×{}×{} per leaf (grading {:g})", o.mesh_3d.divisions_along, o.mesh_3d.divisions_across,
-                                               o.mesh_3d.layers, o.mesh_3d.grading)
-                                   : fmt::format("2-D {} model, mesh {}×{} per leaf (grading {:g})",
-                                                 plane == "stress" ? "plane-stress" : "plane-strain", o.mesh.divisions_along, o.mesh.divisions_across, o.mesh.grading);
+  const std::string model =
+      solid ? fmt::format("3-D T10 model, mesh {}×{}×{} per leaf (grading {:g})", o.mesh_3d.divisions_along, o.mesh_3d.divisions_across,
+                          o.mesh_3d.layers, o.mesh_3d.grading)
+            : fmt::format("2-D {} model, mesh {}×{} per leaf (grading {:g})", plane == "stress" ? "plane-stress" : "plane-strain",
+                          o.mesh.divisions_along, o.mesh.divisions_across, o.mesh.grading);
   md << fmt::format("# Hinge stiffness — {}, {} (E = {:g} GPa, ν = {:g}), moving block {}\n\n", model, law,
                     study.material.youngs_modulus / 1e9, study.material.poisson_ratio,
                     pinned ? "pinned at the crossing point" : "free to translate");
@@ -207,8 +217,8 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
                fixed(r.small_angle_stiffness / k1, 3),
                thesis_id && hinges.front().id == 1 ? fixed(thesis[static_cast<std::size_t>(r.id - 1)] / thesis[0], 3) : "—",
                swept ? fixed(end.moment / (r.small_angle_stiffness * end.angle), 4) : "—",
-               swept ? fixed(end.tangent_stiffness / r.small_angle_stiffness, 4) : "—",
-               swept ? fixed(end.centre_shift * 1e3, 4) : "—", swept ? fixed(100 * end.max_principal_strain, 3) : "—",
+               swept ? fixed(end.tangent_stiffness / r.small_angle_stiffness, 4) : "—", swept ? fixed(end.centre_shift * 1e3, 4) : "—",
+               swept ? fixed(100 * end.max_principal_strain, 3) : "—",
                r.allowable_strain_reached ? fixed(r.allowable_strain_angle / deg, 2)
                : swept                    ? fmt::format("> {:g}", o.max_angle / deg)
                                           : "—",
@@ -220,27 +230,34 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
   md << "Thesis Table VI's column \"k [n/degree]\" is N·m/rad: every entry is E·h·t³/(12 L) with E ≈ 1.42 GPa (read as\n"
         "N·mm/deg it would need E ≈ 82 MPa).";
   if (solid)
-    md << fmt::format(" The 3-D leaves are on average {:.1f} % stiffer than that formula (the rigid blocks stop their\n"
-                      "anticlastic contraction), so E = {:.3g} GPa would reproduce the table's absolute values with this model.\n",
-                      100 * (mean_ratio - 1.0), study.material.youngs_modulus / mean_ratio / 1e9);
+    md << fmt::format(
+        " The 3-D leaves are on average {:.1f} % stiffer than that formula (the rigid blocks stop their\n"
+        "anticlastic contraction), so E = {:.3g} GPa would reproduce the table's absolute values with this model.\n",
+        100 * (mean_ratio - 1.0), study.material.youngs_modulus / mean_ratio / 1e9);
   else
     md << fmt::format(" With E = {:g} GPa this 2-D model reproduces them (K0 / ΣEI/L = {:.4f} on average).\n",
                       study.material.youngs_modulus / 1e9, mean_ratio);
-  md << fmt::format("\nK(10 s), K(1 h): the hinge's relaxation under a held small angle, K0 × K(t)/K(0⁺) of its 2-D viscoelastic\n"
-                    "FEM with the Prony series ({}).\n",
-                    study.prony_source == "assumed" ? "ASSUMED: no public PA2200 data exist; see docs/creep.md" : study.prony_source);
+  md << fmt::format(
+      "\nK(10 s), K(1 h): the hinge's relaxation under a held small angle, K0 × K(t)/K(0⁺) of its 2-D viscoelastic\n"
+      "FEM with the Prony series ({}).\n",
+      study.prony_source == "assumed" ? "ASSUMED: no public PA2200 data exist; see docs/creep.md" : study.prony_source);
   md << fmt::format("\n{} hinges in {:.2f} s.\n", results.size(), seconds);
   for (const auto& r : results)
     if (r.status != fem::SolveStatus::converged) md << "\nWARNING: " << r.message << "\n";
 
-  Table curves({"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain",
-                "max_von_mises_Pa"});
+  Table curves(
+      {"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain", "max_von_mises_Pa"});
   json j;
   j["model"] = model_name;
   j["plane"] = plane;
   j["block_support"] = pinned ? "pinned" : "free";
-  j["units"] = {{"small_angle_stiffness", "N*m/rad"}, {"relaxed_stiffness", "s, N*m/rad"}, {"angle", "rad"}, {"moment", "N*m"}, {"centre_shift", "m"},
-                {"von_mises", "Pa"}, {"support_stiffness", "N/m, N/rad, N*m/rad"}};
+  j["units"] = {{"small_angle_stiffness", "N*m/rad"},
+                {"relaxed_stiffness", "s, N*m/rad"},
+                {"angle", "rad"},
+                {"moment", "N*m"},
+                {"centre_shift", "m"},
+                {"von_mises", "Pa"},
+                {"support_stiffness", "N/m, N/rad, N*m/rad"}};
   j["hinges"] = json::array();
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
@@ -256,11 +273,14 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
     h["elements"] = r.elements;
     json c = json::array();
     for (const auto& p : r.curve) {
-      c.push_back({{"angle", p.angle}, {"moment", p.moment}, {"tangent_stiffness", p.tangent_stiffness},
-                   {"centre_shift", p.centre_shift}, {"max_principal_strain", p.max_principal_strain},
+      c.push_back({{"angle", p.angle},
+                   {"moment", p.moment},
+                   {"tangent_stiffness", p.tangent_stiffness},
+                   {"centre_shift", p.centre_shift},
+                   {"max_principal_strain", p.max_principal_strain},
                    {"max_von_mises", p.max_von_mises}});
-      curves.add_row({std::to_string(r.id), sig(p.angle / deg, 8), sig(p.moment, 10), sig(p.tangent_stiffness, 10),
-                      sig(p.centre_shift, 8), sig(p.max_principal_strain, 8), sig(p.max_von_mises, 8)});
+      curves.add_row({std::to_string(r.id), sig(p.angle / deg, 8), sig(p.moment, 10), sig(p.tangent_stiffness, 10), sig(p.centre_shift, 8),
+                      sig(p.max_principal_strain, 8), sig(p.max_von_mises, 8)});
     }
     h["curve"] = c;
     json ax = json::array();
@@ -307,8 +327,7 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
 }
 
 ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
-  if (a.vtu && ctx.global.out_dir.empty())
-    throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
+  if (a.vtu && ctx.global.out_dir.empty()) throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
   const auto t0 = std::chrono::steady_clock::now();
   const fem::HingeProgress progress = [&](const fem::HingeResponse& r, int done, int total) {
     if (ctx.global.quiet) return;
@@ -326,11 +345,11 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
 
 ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   require_mesh(a.along, a.across);
-  const fem::LeafSpring leaf{parse_quantity(a.length, Dimension::length, "--length"),
-                             parse_quantity(a.width, Dimension::length, "--width"),
+  const fem::LeafSpring leaf{parse_quantity(a.length, Dimension::length, "--length"), parse_quantity(a.width, Dimension::length, "--width"),
                              parse_quantity(a.thickness, Dimension::length, "--thickness")};
-  const study::LeafLoad load{{parse_quantity(a.force_x, Dimension::force, "--force-x"), parse_quantity(a.force_y, Dimension::force, "--force-y")},
-                             parse_quantity(a.moment, Dimension::moment, "--moment")};
+  const study::LeafLoad load{
+      {parse_quantity(a.force_x, Dimension::force, "--force-x"), parse_quantity(a.force_y, Dimension::force, "--force-y")},
+      parse_quantity(a.moment, Dimension::moment, "--moment")};
   fem::LeafSpringOptions o;
   o.mesh = {a.along, a.across};
   o.mode = plane_mode(a.plane);
@@ -389,15 +408,16 @@ ExitCode run_verify(Context& ctx) {
   for (const auto& c : v.cases) {
     const bool ok = c.passed();
     failed += ok ? 0 : 1;
-    t.add_row({c.name, sig(c.value, 7), sig(c.reference, 7), fmt::format("{:.3f} %", 100 * c.error()), fmt::format("{:g} %", 100 * c.tolerance),
-               ok ? "pass" : "FAIL"});
-    j.push_back({{"case", c.name}, {"value", c.value}, {"reference", c.reference}, {"error", c.error()}, {"tolerance", c.tolerance}, {"pass", ok}});
+    t.add_row({c.name, sig(c.value, 7), sig(c.reference, 7), fmt::format("{:.3f} %", 100 * c.error()),
+               fmt::format("{:g} %", 100 * c.tolerance), ok ? "pass" : "FAIL"});
+    j.push_back(
+        {{"case", c.name}, {"value", c.value}, {"reference", c.reference}, {"error", c.error()}, {"tolerance", c.tolerance}, {"pass", ok}});
   }
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else
-    ctx.out << "# Verification against closed forms (thesis-notes §4–5)\n\n" << t.markdown()
-            << fmt::format("\n{} passed, {} failed\n", v.cases.size() - static_cast<std::size_t>(failed), failed);
+    ctx.out << "# Verification against closed forms (thesis-notes §4–5)\n\n"
+            << t.markdown() << fmt::format("\n{} passed, {} failed\n", v.cases.size() - static_cast<std::size_t>(failed), failed);
   if (!v.converged) return ExitCode::no_convergence;
   return failed ? ExitCode::internal : ExitCode::ok;
 }

@@ -10,10 +10,10 @@
 namespace flexgrip::app {
 
 struct HingesArgs {
-  std::optional<int> hinge;            ///< one hinge id, default all
-  std::string model = "2d";            ///< 2d (T6 profile) | 3d (T10 leaves)
-  std::string plane = "stress";        ///< stress | strain
-  std::string law = "neo-hookean";     ///< neo-hookean | svk
+  std::optional<int> hinge;         ///< one hinge id, default all
+  std::string model = "2d";         ///< 2d (T6 profile) | 3d (T10 leaves)
+  std::string plane = "stress";     ///< stress | strain
+  std::string law = "neo-hookean";  ///< neo-hookean | svk
   std::string max_angle = "20deg";
   int intervals = 5;
   std::string axial_loads = "-1N,1N";
@@ -32,18 +32,18 @@ struct LeafArgs {
   std::string length = "50mm", width = "10mm", thickness = "0.5mm";
   std::string force_x = "0N", force_y = "0N", moment = "0N*m";
   std::string plane = "stress";
-  std::string root = "beam";           ///< beam | clamped
+  std::string root = "beam";  ///< beam | clamped
   std::string law = "neo-hookean";
-  std::string model = "2d";            ///< 2d (T6) | 3d (T10 plate, width along z)
-  int along = 100, across = 4;         ///< 2-D: along, through the thickness; 3-D: along, across the width
-  int layers = 2;                      ///< 3-D: through the thickness
+  std::string model = "2d";     ///< 2d (T6) | 3d (T10 plate, width along z)
+  int along = 100, across = 4;  ///< 2-D: along, through the thickness; 3-D: along, across the width
+  int layers = 2;               ///< 3-D: through the thickness
 };
 
 struct MeshArgs {
   int hinge = 1;
-  std::string model = "2d";    ///< 2d (T6 profile) | 3d (T10 leaves)
-  std::string format = "vtu";  ///< vtu | msh | inp
-  std::string out;             ///< file; empty = quality report only
+  std::string model = "2d";                  ///< 2d (T6 profile) | 3d (T10 leaves)
+  std::string format = "vtu";                ///< vtu | msh | inp
+  std::string out;                           ///< file; empty = quality report only
   std::optional<int> along, across, layers;  ///< default 20×4 (2-D), 10×8×2 (3-D)
   std::optional<double> grading;             ///< default 1 (2-D), 2 (3-D)
 };

@@ -1,15 +1,15 @@
 // flexgrip command line: parsing and dispatch only; the work is in commands.cpp.
 #include "app/commands.hpp"
+#include "app/creep_commands.hpp"
 #include "app/fem_commands.hpp"
 #include "app/prbm_commands.hpp"
-#include "app/viz_commands.hpp"
-#include "app/creep_commands.hpp"
 #include "app/run_command.hpp"
+#include "app/viz_commands.hpp"
 
 #include <CLI/CLI.hpp>
 
-#include <iostream>
 #include <unistd.h>
+#include <iostream>
 
 using namespace flexgrip::app;
 
@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   cli.option_defaults()->always_capture_default();
   cli.add_option("--study", g.study_path, "study file (TOML, or YAML by its .yaml/.yml name); default: the embedded thesis gripper")
       ->check(CLI::ExistingFile);
-  cli.add_option("--dataset", g.dataset, "BLM matrices: \"thesis\", \"regenerated\" (from the PRBM) or a dataset JSON file (default: the study's)");
+  cli.add_option("--dataset", g.dataset,
+                 "BLM matrices: \"thesis\", \"regenerated\" (from the PRBM) or a dataset JSON file (default: the study's)");
   cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
   cli.add_option("--out", g.out_dir, "also write CSV/JSON/Markdown files into this folder (atomically)");
   cli.add_flag("--quiet,-q", g.quiet, "no progress messages on stderr (also off when stderr is not a terminal)");
@@ -84,7 +85,8 @@ int main(int argc, char** argv) {
   hinges->add_option("--law", ha.law, "neo-hookean or svk")->capture_default_str();
   hinges->add_option("--max-angle", ha.max_angle, "stroke ±θ_max, e.g. 20deg")->capture_default_str();
   hinges->add_option("--intervals", ha.intervals, "curve points per side")->capture_default_str();
-  hinges->add_option("--axial-loads", ha.axial_loads, "loads along the bisector for K(N), e.g. -1N,1N (tension > 0)")->capture_default_str();
+  hinges->add_option("--axial-loads", ha.axial_loads, "loads along the bisector for K(N), e.g. -1N,1N (tension > 0)")
+      ->capture_default_str();
   hinges->add_option("--support-angles", ha.support_angles, "angles for the 3×3 support stiffness")->capture_default_str();
   hinges->add_option("--allowable-strain", ha.allowable_strain, "strain limit for the allowable angle")->capture_default_str();
   hinges->add_option("--along", ha.along, "elements along each leaf")->capture_default_str();
@@ -106,7 +108,8 @@ int main(int argc, char** argv) {
   leaf->add_option("--law", la.law, "neo-hookean or svk")->capture_default_str();
   leaf->add_option("--model", la.model, "2d (T6, plane) or 3d (T10 plate)")->capture_default_str();
   leaf->add_option("--along", la.along, "elements along the leaf")->capture_default_str();
-  leaf->add_option("--across", la.across, "2-D: elements through the thickness (even); 3-D: across the width (even)")->capture_default_str();
+  leaf->add_option("--across", la.across, "2-D: elements through the thickness (even); 3-D: across the width (even)")
+      ->capture_default_str();
   leaf->add_option("--layers", la.layers, "3-D: element layers through the thickness (even)")->capture_default_str();
 
   MeshArgs ma;
@@ -127,12 +130,19 @@ int main(int argc, char** argv) {
   prbm->add_flag("--print-mechanism", pa.print_mechanism, "print the gripper as a [mechanism] table to paste into a study and edit");
   BlmArgs ba;
   auto* blmcmd = cli.add_subcommand("blm", "regenerate the BLM matrices from the PRBM (Appendix C layout), check them against the PRBM");
-  blmcmd->add_option("--samples", ba.samples, "objects of the BLM-against-PRBM comparison (thesis Fig. 11)")->check(CLI::Range(1, 100000))->capture_default_str();
-  blmcmd->add_option("--grasp-samples", ba.grasp_samples, "objects of the closed-loop grasp check")->check(CLI::Range(1, 100000))->capture_default_str();
+  blmcmd->add_option("--samples", ba.samples, "objects of the BLM-against-PRBM comparison (thesis Fig. 11)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  blmcmd->add_option("--grasp-samples", ba.grasp_samples, "objects of the closed-loop grasp check")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
 
   CreepArgs cra;
-  auto* creep = cli.add_subcommand("creep", "hinge relaxation over time (table); creep fit --relaxation|--creep FILE.csv; creep hold; creep fem --angle|--moment");
-  creep->add_option("action", cra.action, "fit: a Prony series from relaxation or creep data; hold: the gripper holding the object over time; fem: one hinge's viscoelastic FEM");
+  auto* creep = cli.add_subcommand(
+      "creep", "hinge relaxation over time (table); creep fit --relaxation|--creep FILE.csv; creep hold; creep fem --angle|--moment");
+  creep->add_option("action", cra.action,
+                    "fit: a Prony series from relaxation or creep data; hold: the gripper holding the object over time; fem: one hinge's "
+                    "viscoelastic FEM");
   creep->add_option("--mode", cra.mode, "hold: force (actuator force held) or position (slider held)")->capture_default_str();
   creep->add_option("--relaxation", cra.relaxation, "fit: CSV of time [s], relaxation modulus");
   creep->add_option("--creep", cra.creep, "fit: CSV of time [s], creep compliance");
@@ -167,7 +177,8 @@ int main(int argc, char** argv) {
 
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   RunArgs rna;
-  auto* run = cli.add_subcommand("run", "the whole study: report.md/.html, tables, data, .vtu and manifest in --out (default flexgrip-out)");
+  auto* run =
+      cli.add_subcommand("run", "the whole study: report.md/.html, tables, data, .vtu and manifest in --out (default flexgrip-out)");
   run->add_option("study", rna.study, "study file (TOML); default: --study or the embedded thesis gripper")->check(CLI::ExistingFile);
   run->add_flag("--no-cache", rna.no_cache, "recompute every stage (the cache is refreshed)");
   run->add_option("--cache-dir", rna.cache_dir, "stage cache (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");

@@ -2,9 +2,9 @@
 
 #include "app/errors.hpp"
 
+#include <unistd.h>
 #include <fstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace flexgrip::app {
 

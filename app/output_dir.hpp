@@ -9,7 +9,7 @@
 namespace flexgrip::app {
 
 class OutputDir {
-public:
+ public:
   /// @param target  the folder the user asked for; created on commit, files in it replaced
   explicit OutputDir(std::filesystem::path target);
   ~OutputDir();
@@ -23,7 +23,7 @@ public:
   [[nodiscard]] const std::vector<std::string>& files() const { return files_; }
   [[nodiscard]] const std::filesystem::path& target() const { return target_; }
 
-private:
+ private:
   std::filesystem::path target_;
   std::filesystem::path staging_;
   std::vector<std::string> files_;

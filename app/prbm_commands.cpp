@@ -1,8 +1,8 @@
 #include "app/prbm_commands.hpp"
 
 #include "app/dataset_io.hpp"
-#include "blm/input_error.hpp"
 #include "app/table.hpp"
+#include "blm/input_error.hpp"
 #include "fem/threads.hpp"
 #include "reduction/blm_validation.hpp"
 #include "reduction/grasp_check.hpp"
@@ -25,17 +25,23 @@ namespace {
 
 std::string sensor_unit(const reduction::Sensor& s) {
   switch (s.kind) {
-    case reduction::SensorKind::slider_position: return "mm";
-    case reduction::SensorKind::hinge_angle: return "deg";
-    default: return "N";
+    case reduction::SensorKind::slider_position:
+      return "mm";
+    case reduction::SensorKind::hinge_angle:
+      return "deg";
+    default:
+      return "N";
   }
 }
 
 double sensor_display(const reduction::Sensor& s, double v) {
   switch (s.kind) {
-    case reduction::SensorKind::slider_position: return v * 1e3;
-    case reduction::SensorKind::hinge_angle: return v * 180.0 / 3.141592653589793;
-    default: return v;
+    case reduction::SensorKind::slider_position:
+      return v * 1e3;
+    case reduction::SensorKind::hinge_angle:
+      return v * 180.0 / 3.141592653589793;
+    default:
+      return v;
   }
 }
 
@@ -43,7 +49,9 @@ double sensor_display(const reduction::Sensor& s, double v) {
 
 std::string mechanism_toml(const reduction::Mechanism& m) {
   std::ostringstream o;
-  auto mm = [](const Eigen::Vector2d& p) { return fmt::format("{{ unit = \"mm\", values = [{:.17g}, {:.17g}] }}", 1e3 * p.x(), 1e3 * p.y()); };
+  auto mm = [](const Eigen::Vector2d& p) {
+    return fmt::format("{{ unit = \"mm\", values = [{:.17g}, {:.17g}] }}", 1e3 * p.x(), 1e3 * p.y());
+  };
   auto dir = [](const Eigen::Vector2d& d) { return fmt::format("[{:.17g}, {:.17g}]", d.x(), d.y()); };
   auto deg = [](double a) { return fmt::format("\"{:.17g} deg\"", a * 180.0 / 3.141592653589793); };
   o << "# flexgrip's reconstruction of the thesis gripper as a [mechanism] table (docs/gripper-model.md).\n"
@@ -56,33 +64,48 @@ std::string mechanism_toml(const reduction::Mechanism& m) {
   for (const auto& h : m.hinges) {
     const bool mirrored = h.body_a != 0 ? m.bodies[static_cast<std::size_t>(h.body_a)].name.rfind("right", 0) == 0
                                         : m.bodies[static_cast<std::size_t>(h.body_b)].name.rfind("right", 0) == 0;
-    o << fmt::format("\n[[mechanism.hinges]]\nname = \"{}\"\nbody_a = \"{}\"\nbody_b = \"{}\"\npoint = {}\nbisector = {}\nhinge = {}\n"
-                     "mirrored = {}\nneutral = {}\nneutral_offset = {}\n",
-                     h.name, m.bodies[static_cast<std::size_t>(h.body_a)].name, m.bodies[static_cast<std::size_t>(h.body_b)].name,
-                     mm(h.point), deg(h.bisector), h.model.id, mirrored ? "true" : "false", deg(h.neutral), mm(h.neutral_offset));
+    o << fmt::format(
+        "\n[[mechanism.hinges]]\nname = \"{}\"\nbody_a = \"{}\"\nbody_b = \"{}\"\npoint = {}\nbisector = {}\nhinge = {}\n"
+        "mirrored = {}\nneutral = {}\nneutral_offset = {}\n",
+        h.name, m.bodies[static_cast<std::size_t>(h.body_a)].name, m.bodies[static_cast<std::size_t>(h.body_b)].name, mm(h.point),
+        deg(h.bisector), h.model.id, mirrored ? "true" : "false", deg(h.neutral), mm(h.neutral_offset));
   }
   for (const auto& g : m.guides)
-    o << fmt::format("\n[[mechanism.guides]]\nname = \"{}\"\nbody_a = \"{}\"\nbody_b = \"{}\"\npoint = {}\ndirection = {}\n"
-                     "stiffness_along = \"{:.17g} N/m\"\nstiffness_across = \"{:.17g} N/m\"\nstiffness_rotation = \"{:.17g} N*m\"\n",
-                     g.name, m.bodies[static_cast<std::size_t>(g.body_a)].name, m.bodies[static_cast<std::size_t>(g.body_b)].name, mm(g.point),
-                     dir(g.direction), g.stiffness_along, g.stiffness_across, g.stiffness_rotation);
+    o << fmt::format(
+        "\n[[mechanism.guides]]\nname = \"{}\"\nbody_a = \"{}\"\nbody_b = \"{}\"\npoint = {}\ndirection = {}\n"
+        "stiffness_along = \"{:.17g} N/m\"\nstiffness_across = \"{:.17g} N/m\"\nstiffness_rotation = \"{:.17g} N*m\"\n",
+        g.name, m.bodies[static_cast<std::size_t>(g.body_a)].name, m.bodies[static_cast<std::size_t>(g.body_b)].name, mm(g.point),
+        dir(g.direction), g.stiffness_along, g.stiffness_across, g.stiffness_rotation);
   for (const auto& c : m.contacts)
-    o << fmt::format("\n[[mechanism.contacts]]\nname = \"{}\"\nbody = \"{}\"\npoint = {}\nnormal = {}\ncircle = {}\n"
-                     "radius = \"{:.17g} mm\"\nstiffness = \"{:.17g} N/m\"\n",
-                     c.name, m.bodies[static_cast<std::size_t>(c.body)].name, mm(c.point), dir(c.normal), c.circle + 1, 1e3 * c.radius,
-                     c.stiffness);
+    o << fmt::format(
+        "\n[[mechanism.contacts]]\nname = \"{}\"\nbody = \"{}\"\npoint = {}\nnormal = {}\ncircle = {}\n"
+        "radius = \"{:.17g} mm\"\nstiffness = \"{:.17g} N/m\"\n",
+        c.name, m.bodies[static_cast<std::size_t>(c.body)].name, mm(c.point), dir(c.normal), c.circle + 1, 1e3 * c.radius, c.stiffness);
   for (const auto& s : m.sensors) {
     std::string kind, of;
     switch (s.kind) {
-      case reduction::SensorKind::slider_position: kind = "slider_position"; of = m.bodies[static_cast<std::size_t>(s.index)].name; break;
-      case reduction::SensorKind::link_force: kind = "link_force"; of = m.hinges[static_cast<std::size_t>(s.index)].name; break;
-      case reduction::SensorKind::hinge_angle: kind = "hinge_angle"; of = m.hinges[static_cast<std::size_t>(s.index)].name; break;
-      case reduction::SensorKind::contact_force: kind = "contact_force"; of = m.contacts[static_cast<std::size_t>(s.index)].name; break;
+      case reduction::SensorKind::slider_position:
+        kind = "slider_position";
+        of = m.bodies[static_cast<std::size_t>(s.index)].name;
+        break;
+      case reduction::SensorKind::link_force:
+        kind = "link_force";
+        of = m.hinges[static_cast<std::size_t>(s.index)].name;
+        break;
+      case reduction::SensorKind::hinge_angle:
+        kind = "hinge_angle";
+        of = m.hinges[static_cast<std::size_t>(s.index)].name;
+        break;
+      case reduction::SensorKind::contact_force:
+        kind = "contact_force";
+        of = m.contacts[static_cast<std::size_t>(s.index)].name;
+        break;
     }
     o << fmt::format("\n[[mechanism.sensors]]\nname = \"{}\"\nkind = \"{}\"\nof = \"{}\"\n", s.name, kind, of);
     if (s.kind == reduction::SensorKind::link_force)
       o << fmt::format("link = \"{}\"\nother_end = {}\n", m.bodies[static_cast<std::size_t>(s.link_body)].name, mm(s.other_end));
-    if (s.kind == reduction::SensorKind::slider_position) o << fmt::format("direction = {}\noffset = {:.17g}\n", dir(s.direction), s.offset);
+    if (s.kind == reduction::SensorKind::slider_position)
+      o << fmt::format("direction = {}\noffset = {:.17g}\n", dir(s.direction), s.offset);
   }
   return o.str();
 }
@@ -144,11 +167,12 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   j["u"] = std::vector<double>(u.data(), u.data() + u.size());
 
   std::ostringstream md;
-  md << fmt::format("# PRBM equilibrium — f_e = ({:g}, {:g}) N, f_a = {:g} N, hinges from {} ({} Newton iterations)\n\n", u(0), u(1),
-                    u(2), ctx.study.gripper.hinge_model == "fem" ? "the 2-D FEM" : "thesis Table VI", e.iterations);
+  md << fmt::format("# PRBM equilibrium — f_e = ({:g}, {:g}) N, f_a = {:g} N, hinges from {} ({} Newton iterations)\n\n", u(0), u(1), u(2),
+                    ctx.study.gripper.hinge_model == "fem" ? "the 2-D FEM" : "thesis Table VI", e.iterations);
   Table t({"contact", "force [N]", "state"});
   for (int i = 0; i < blm::n_contacts; ++i)
-    t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", e.contact_forces(i)), e.in_contact[static_cast<std::size_t>(i)] ? "closed" : "open"});
+    t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", e.contact_forces(i)),
+               e.in_contact[static_cast<std::size_t>(i)] ? "closed" : "open"});
   md << t.markdown() << "\n";
   Table st({"sensor", "reading", "unit"});
   for (std::size_t k = 0; k < m.sensors.size(); ++k)
@@ -169,10 +193,11 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   json j = dataset_to_json(b);
 
   std::ostringstream md;
-  md << fmt::format("## BLM against the nonlinear PRBM (thesis Fig. 11)\n\n{} objects, σ = 1 mm, f_a uniform in [{:g}, {:g}] N: "
-                    "{} keep all five contacts, {} lose one (counted apart), {} without equilibrium. Errors |f_PRBM − f̂| relative "
-                    "to the nominal force f̄_i, over the samples that keep all contacts:\n\n",
-                    co.samples, co.actuator_min, co.actuator_max, c.kept_all, c.lost_contact, c.failed);
+  md << fmt::format(
+      "## BLM against the nonlinear PRBM (thesis Fig. 11)\n\n{} objects, σ = 1 mm, f_a uniform in [{:g}, {:g}] N: "
+      "{} keep all five contacts, {} lose one (counted apart), {} without equilibrium. Errors |f_PRBM − f̂| relative "
+      "to the nominal force f̄_i, over the samples that keep all contacts:\n\n",
+      co.samples, co.actuator_min, co.actuator_max, c.kept_all, c.lost_contact, c.failed);
   Table t({"contact", "f̄ [N]", "linear mean [%]", "linear p90 [%]", "bi-linear mean [%]", "bi-linear p90 [%]", "bi-linear max [N]"});
   json errors = json::array();
   for (int i = 0; i < blm::n_contacts; ++i) {
@@ -180,8 +205,12 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
     t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", b.f_bar(i)), fmt::format("{:.2f}", 100 * s.mean_linear),
                fmt::format("{:.2f}", 100 * s.p90_linear), fmt::format("{:.2f}", 100 * s.mean_bilinear),
                fmt::format("{:.2f}", 100 * s.p90_bilinear), fmt::format("{:.3f}", s.max_bilinear_abs)});
-    errors.push_back({{"contact", i + 1}, {"mean_linear", s.mean_linear}, {"p90_linear", s.p90_linear}, {"mean_bilinear", s.mean_bilinear},
-                      {"p90_bilinear", s.p90_bilinear}, {"max_bilinear_abs", s.max_bilinear_abs}});
+    errors.push_back({{"contact", i + 1},
+                      {"mean_linear", s.mean_linear},
+                      {"p90_linear", s.p90_linear},
+                      {"mean_bilinear", s.mean_bilinear},
+                      {"p90_bilinear", s.p90_bilinear},
+                      {"max_bilinear_abs", s.max_bilinear_abs}});
   }
   md << t.markdown() << "\n";
   std::ostringstream csv;
@@ -196,33 +225,39 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
       for (int i = 0; i < 5; ++i) csv << "," << (*f)(i);
     csv << "\n";
   }
-  j["comparison"] = {{"samples", co.samples}, {"kept_all_contacts", c.kept_all}, {"lost_contact", c.lost_contact}, {"failed", c.failed},
+  j["comparison"] = {{"samples", co.samples},
+                     {"kept_all_contacts", c.kept_all},
+                     {"lost_contact", c.lost_contact},
+                     {"failed", c.failed},
                      {"errors_relative_to_f_bar", errors}};
 
   const std::vector<int>& sensors = stage.grasp_options.sensors;
   std::string ids;
   for (int id : sensors) ids += (ids.empty() ? "" : ",") + std::to_string(id);
-  md << fmt::format("## Monte-Carlo grasp check on the PRBM\n\n{} objects; sensors {} read on the PRBM with noise, Kalman estimate, "
-                    "control law (s = {:.3f}, vertical pull-out), inputs applied to the PRBM:\n\n",
-                    g.samples, ids, study.z_score());
+  md << fmt::format(
+      "## Monte-Carlo grasp check on the PRBM\n\n{} objects; sensors {} read on the PRBM with noise, Kalman estimate, "
+      "control law (s = {:.3f}, vertical pull-out), inputs applied to the PRBM:\n\n",
+      g.samples, ids, study.z_score());
   Table gt({"held", "crushed (> f_bound)", "dropped (a contact opened)", "control infeasible", "no equilibrium", "mean f_e [N]",
             "force range [N]"});
   gt.add_row({fmt::format("{} ({:.1f} %)", g.held, 100.0 * g.held / std::max(1, g.samples)), std::to_string(g.crushed),
-              std::to_string(g.dropped), std::to_string(g.infeasible), std::to_string(g.failed), fmt::format("{:.2f}", g.mean_external_force),
-              fmt::format("{:.2f} … {:.2f}", g.min_force, g.max_force)});
+              std::to_string(g.dropped), std::to_string(g.infeasible), std::to_string(g.failed),
+              fmt::format("{:.2f}", g.mean_external_force), fmt::format("{:.2f} … {:.2f}", g.min_force, g.max_force)});
   md << gt.markdown();
   md << fmt::format("\nNominal confidence of the control law: {} (z = {:.3f} per constraint over ten constraints).\n",
-                    study.confidence_mode == blm::ConfidenceMode::joint ? "joint " + fmt::format("{:g} %", 100 * study.confidence_level)
-                                                                             : fmt::format("{:g} % per constraint, ≥ {:g} % jointly",
-                                                                                           100 * study.confidence_level,
-                                                                                           std::max(0.0, 100 * (1 - 10 * (1 - study.confidence_level)))),
+                    study.confidence_mode == blm::ConfidenceMode::joint
+                        ? "joint " + fmt::format("{:g} %", 100 * study.confidence_level)
+                        : fmt::format("{:g} % per constraint, ≥ {:g} % jointly", 100 * study.confidence_level,
+                                      std::max(0.0, 100 * (1 - 10 * (1 - study.confidence_level)))),
                     study.z_score());
   if (m.friction > 0.0)
-    md << fmt::format("\nFriction μ = {:g} acts in the grasp check (the PRBM the inputs are applied to); the BLM and the Fig. 11 comparison "
-                      "above are frictionless by construction (the BLM is linearised from the frictionless PRBM).\n",
-                      m.friction);
-  j["grasp_check"] = {{"samples", g.samples}, {"held", g.held}, {"crushed", g.crushed}, {"dropped", g.dropped}, {"infeasible", g.infeasible},
-                      {"failed", g.failed}, {"sensors", sensors}, {"mean_external_force", g.mean_external_force}};
+    md << fmt::format(
+        "\nFriction μ = {:g} acts in the grasp check (the PRBM the inputs are applied to); the BLM and the Fig. 11 comparison "
+        "above are frictionless by construction (the BLM is linearised from the frictionless PRBM).\n",
+        m.friction);
+  j["grasp_check"] = {
+      {"samples", g.samples},       {"held", g.held},     {"crushed", g.crushed}, {"dropped", g.dropped},
+      {"infeasible", g.infeasible}, {"failed", g.failed}, {"sensors", sensors},   {"mean_external_force", g.mean_external_force}};
   md << fmt::format("\n{:.2f} s in all.\n", stage.seconds);
   text += md.str();
   return {text, j.dump(2), dataset_to_json(b).dump(2) + "\n", csv.str()};

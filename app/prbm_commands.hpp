@@ -12,8 +12,8 @@
 namespace flexgrip::app {
 
 struct PrbmArgs {
-  std::string x;  ///< 12 values, "0,-102,...,5 mm" (a bare number takes the unit of the last value); empty = x̄
-  std::string u;  ///< 3 values, "0,0,36 N"; empty = ū
+  std::string x;                 ///< 12 values, "0,-102,...,5 mm" (a bare number takes the unit of the last value); empty = x̄
+  std::string u;                 ///< 3 values, "0,0,36 N"; empty = ū
   bool print_mechanism = false;  ///< print the gripper as a [mechanism] TOML table instead
 };
 

@@ -9,11 +9,11 @@
 #include "app/yaml_study.hpp"
 #include "blm/sensor_selection.hpp"
 #include "blm/thesis_tables.hpp"
-#include "study/models.hpp"
-#include "study/stages.hpp"
 #include "fem/library_versions.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/library_versions.hpp"
+#include "study/models.hpp"
+#include "study/stages.hpp"
 #include "viz/library_versions.hpp"
 
 #include <cmark-gfm-core-extensions.h>
@@ -22,9 +22,10 @@
 #include <nettle/base64.h>
 #include <nettle/sha2.h>
 #include <nettle/version.h>
-#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -34,7 +35,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 namespace flexgrip::app {
 
@@ -153,13 +153,17 @@ std::string html_page(const std::string& title, const std::string& md, const fs:
          "th,td{border:1px solid #ccc;padding:.25em .6em}th{background:#f3f3f3}tr:nth-child(even){background:#fafafa}\n"
          "img{max-width:100%;border:1px solid #ddd}code,pre{background:#f5f5f5;font-size:.9em}pre{padding:.6em;overflow-x:auto}\n"
          "h2{border-bottom:1px solid #ddd;padding-bottom:.2em;margin-top:2em}\n"
+         // wide tables scroll on screen and fit the page when printed
+         "@media print{body{max-width:none;margin:0;padding:0;font-size:10pt}"
+         "table{display:table;width:100%;font-size:7pt;page-break-inside:auto}th,td{padding:.1em .3em;overflow-wrap:anywhere}"
+         "tr,img{page-break-inside:avoid}h2{page-break-after:avoid}}\n"
          "</style>\n</head>\n<body>\n" +
          body + "</body>\n</html>\n";
 }
 
 /// Removes a folder on destruction unless released: a failed run leaves nothing behind.
 class Scratch {
-public:
+ public:
   explicit Scratch(fs::path p) : path_(std::move(p)) {}
   ~Scratch() {
     std::error_code ec;
@@ -170,7 +174,7 @@ public:
   void release() { path_.clear(); }
   [[nodiscard]] const fs::path& path() const { return path_; }
 
-private:
+ private:
   fs::path path_;
 };
 
@@ -227,8 +231,11 @@ struct QuietContext {
 /// with the stage's files, so a cached stage still has them).
 json hinge_facts(const study::HingeTable& t) {
   json out = json::array();
-  for (const auto& h : study::design_summary(Study{}, &t, nullptr, nullptr, nullptr).hinges)
-    out.push_back({{"id", h.id}, {"small_angle_stiffness", h.stiffness}, {"stroke", h.stroke}, {"peak_strain", h.peak_strain},
+  for (const auto& h : study::hinge_summaries(t))
+    out.push_back({{"id", h.id},
+                   {"small_angle_stiffness", h.stiffness},
+                   {"stroke", h.stroke},
+                   {"peak_strain", h.peak_strain},
                    {"allowable_strain", h.allowable_strain}});
   return out;
 }
@@ -290,7 +297,8 @@ std::string thesis_comparison(const Context& ctx, const std::vector<study::Hinge
     const auto on_thesis = blm::evaluate_subset(thesis, ctx.study.prior(), ctx.study.sensors, r.sensors, none, opt);
     std::optional<blm::SubsetEvaluation> on_regenerated;
     if (regenerated) on_regenerated = blm::evaluate_subset(*regenerated, ctx.study.prior(), ctx.study.sensors, r.sensors, none, opt);
-    t.add_row({r.sensors.empty() ? "none" : id_list(r.sensors), fmt::format("{:.4g}", r.lambda1), fmt::format("{:.4g}", on_thesis.eigenvalues_nominal(0)),
+    t.add_row({r.sensors.empty() ? "none" : id_list(r.sensors), fmt::format("{:.4g}", r.lambda1),
+               fmt::format("{:.4g}", on_thesis.eigenvalues_nominal(0)),
                on_regenerated ? fmt::format("{:.4g}", on_regenerated->eigenvalues_nominal(0)) : "—"});
     if (r.sensors == std::vector<int>{2, 8, 10}) a = on_thesis, b = on_regenerated;
   }
@@ -301,12 +309,14 @@ std::string thesis_comparison(const Context& ctx, const std::vector<study::Hinge
     return fmt::format("{:.2f}", force ? r.external_force : r.actuator_force);
   };
   const auto& ref = blm::thesis_control_optimum();
-  c.add_row({"vertical pull-out f_e,y [N]", fmt::format("{:g}", ref.external_force_y), cell(a->control_y, true), b ? cell(b->control_y, true) : "—"});
+  c.add_row({"vertical pull-out f_e,y [N]", fmt::format("{:g}", ref.external_force_y), cell(a->control_y, true),
+             b ? cell(b->control_y, true) : "—"});
   c.add_row({"  at f_a [N]", fmt::format("{:g}", ref.actuator_force_y), cell(a->control_y, false), b ? cell(b->control_y, false) : "—"});
-  c.add_row({"horizontal f_e,x [N]", fmt::format("{:g}", ref.external_force_x), cell(a->control_x, true), b ? cell(b->control_x, true) : "—"});
+  c.add_row(
+      {"horizontal f_e,x [N]", fmt::format("{:g}", ref.external_force_x), cell(a->control_x, true), b ? cell(b->control_x, true) : "—"});
   c.add_row({"  at f_a [N]", fmt::format("{:g}", ref.actuator_force_x), cell(a->control_x, false), b ? cell(b->control_x, false) : "—"});
-  md << "### The control law's optimum (s = " << fmt::format("{:g}", ctx.study.control_options().z_score)
-     << ")\n\n" << c.markdown()
+  md << "### The control law's optimum (s = " << fmt::format("{:g}", ctx.study.control_options().z_score) << ")\n\n"
+     << c.markdown()
      << "\nflexgrip follows thesis-notes §2 (signs of L_f corrected, the safety factor applied once), so the thesis's own\n"
         "numbers are not expected to the last digit; the regenerated column is flexgrip's PRBM of the reconstructed gripper.\n\n";
   return md.str();
@@ -339,10 +349,11 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
                       d.grasp->infeasible);
   if (d.pull_out) {
     if (d.pull_out->status == blm::ControlStatus::feasible) {
-      md << fmt::format("- Largest vertical pull-out with sensors {}: **f_e,y = {:.2f} N at f_a = {:.1f} N**, acceleration {:.2f} m/s² "
-                        "({:.2f} g).\n",
-                        id_list(d.sensors), d.pull_out->external_force, d.pull_out->actuator_force, d.acceleration,
-                        d.acceleration / blm::standard_gravity);
+      md << fmt::format(
+          "- Largest vertical pull-out with sensors {}: **f_e,y = {:.2f} N at f_a = {:.1f} N**, acceleration {:.2f} m/s² "
+          "({:.2f} g).\n",
+          id_list(d.sensors), d.pull_out->external_force, d.pull_out->actuator_force, d.acceleration,
+          d.acceleration / blm::standard_gravity);
       std::string active;
       for (const auto& k : d.pull_out->active) active += (active.empty() ? "" : ", ") + blm::to_string(k);
       if (d.pull_out->at_actuator_limit) active += (active.empty() ? "" : ", ") + std::string("actuator limit");
@@ -368,7 +379,8 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
 }  // namespace
 
 const std::vector<std::string>& run_stage_names() {
-  static const std::vector<std::string> names{"hinges", "hinges-3d", "creep", "blm", "sensors", "sensors-regenerated", "control", "figures"};
+  static const std::vector<std::string> names{"hinges",  "hinges-3d",           "creep",   "blm",
+                                              "sensors", "sensors-regenerated", "control", "figures"};
   return names;
 }
 
@@ -473,13 +485,11 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                      return r.markdown;
                    }});
   specs.push_back({"creep", "Creep and relaxation", {}, 2.0, [&](const fs::path& dir, json& f) {
-                     study::CreepStage c;
                      const auto t0 = std::chrono::steady_clock::now();
-                     c.relaxations = get_relaxations();
-                     c.relaxation_seconds = seconds_since(t0);
-                     c.hold = study::hold_stage(st, reduction::HoldMode::force, blm_result ? &blm_result->mechanism : nullptr);
-                     c.fem = study::creep_fem(st, {});
-                     creep_result = std::move(c);
+                     const auto& relaxed = get_relaxations();  // computed with the hinge table when that ran first
+                     const double relaxation_seconds = seconds_since(t0);
+                     creep_result = study::creep_stage(st, blm_result ? &blm_result->mechanism : nullptr, &relaxed);
+                     creep_result->relaxation_seconds = relaxation_seconds;
                      const auto table = creep_table_report(st, creep_result->relaxations, creep_result->relaxation_seconds);
                      const auto hold = hold_report(st, creep_result->hold);
                      const auto fem = creep_fem_report(st, creep_result->fem);
@@ -488,24 +498,34 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                      write_files(dir / "fem", {{"creep_fem.md", fem.markdown}, {"creep_fem.json", fem.json + "\n"}});
                      json control = json::array();
                      for (const auto& row : creep_result->hold.control)
-                       control.push_back({{"time", row.time}, {"feasible", row.control.status == blm::ControlStatus::feasible},
+                       control.push_back({{"time", row.time},
+                                          {"feasible", row.control.status == blm::ControlStatus::feasible},
                                           {"external_force", row.control.external_force}});
                      f = {{"hold_control", control}};
                      return table.markdown + "\n" + hold.markdown + "\n" + fem.markdown;
                    }});
-  specs.push_back({"blm", "The gripper's PRBM and the regenerated BLM", {}, 3.0, [&](const fs::path& dir, json& f) {
-                     const auto r = blm_report(st, get_blm());
-                     write_files(dir, {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json},
-                                       {"blm_vs_prbm.csv", r.csv}});
-                     const auto& g = blm_result->grasp;
-                     f = {{"dataset", dataset_to_json(blm_result->model)},
-                          {"grasp", {{"samples", g.samples}, {"held", g.held}, {"crushed", g.crushed}, {"dropped", g.dropped},
-                                     {"infeasible", g.infeasible}, {"failed", g.failed}}}};
-                     return r.markdown;
-                   }});
-  specs.push_back({"sensors", thesis_design ? "Sensor selection on the thesis's matrices (Tables VII/VIII)"
-                                            : "Sensor selection on the study's matrices (" + ctx.model.name + ")",
-                   {}, 2.0, [&](const fs::path& dir, json&) {
+  specs.push_back(
+      {"blm", "The gripper's PRBM and the regenerated BLM", {}, 3.0, [&](const fs::path& dir, json& f) {
+         const auto r = blm_report(st, get_blm());
+         write_files(dir,
+                     {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
+         const auto& g = blm_result->grasp;
+         f = {{"dataset", dataset_to_json(blm_result->model)},
+              {"grasp",
+               {{"samples", g.samples},
+                {"held", g.held},
+                {"crushed", g.crushed},
+                {"dropped", g.dropped},
+                {"infeasible", g.infeasible},
+                {"failed", g.failed}}}};
+         return r.markdown;
+       }});
+  specs.push_back({"sensors",
+                   thesis_design ? "Sensor selection on the thesis's matrices (Tables VII/VIII)"
+                                 : "Sensor selection on the study's matrices (" + ctx.model.name + ")",
+                   {},
+                   2.0,
+                   [&](const fs::path& dir, json&) {
                      sensors_result = study::sensor_study(ctx.model, st);
                      const auto files = sensor_files(ctx, *sensors_result);
                      write_files(dir, files);
@@ -591,7 +611,9 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
     rec.name = s.name;
     rec.title = s.title;
     const std::string inputs =
-        s.inputs.empty() ? text : study_sections(is_yaml_path(ctx.global.study_path) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
+        s.inputs.empty()
+            ? text
+            : study_sections(is_yaml_path(ctx.global.study_path) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
     rec.key = sha256(fmt::format("flexgrip {}\nstage {}\n{}", version, s.name, inputs));
     const fs::path dir = root / (s.name == "figures" ? "figures" : s.name);
     const fs::path cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);
@@ -637,8 +659,8 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
         if (e.is_regular_file()) rec.files.push_back(fs::relative(e.path(), root).generic_string());
     std::sort(rec.files.begin(), rec.files.end());
     if (!ctx.global.quiet)
-      ctx.err << fmt::format("flexgrip: run [{}/{}] {} {} in {:.1f} s\n", index, count, s.name, rec.cached ? "reused from the cache" : "done",
-                             rec.seconds);
+      ctx.err << fmt::format("flexgrip: run [{}/{}] {} {} in {:.1f} s\n", index, count, s.name,
+                             rec.cached ? "reused from the cache" : "done", rec.seconds);
     records.push_back(std::move(rec));
   }
 
@@ -648,8 +670,9 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   md << "# flexgrip study: " << ctx.study.name << "\n\n"
      << fmt::format("flexgrip {}, study {} (SHA-256 {}…), {} UTC. {} stages in {:.1f} s{}.\n\n", version, ctx.study.source,
                     input_hash.substr(0, 12), utc_now(), records.size(), total,
-                    std::count_if(records.begin(), records.end(), [](const auto& r) { return r.cached; }) > 0 ? " (some reused from the cache)"
-                                                                                                              : "");
+                    std::count_if(records.begin(), records.end(), [](const auto& r) { return r.cached; }) > 0
+                        ? " (some reused from the cache)"
+                        : "");
   Table stage_table({"stage", "what", "time [s]", "cached", "files"});
   for (const auto& r : records)
     stage_table.add_row({r.name, r.title, fmt::format("{:.2f}", r.seconds), r.cached ? "yes" : "no", std::to_string(r.files.size())});
@@ -663,9 +686,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   study::DesignSummary summary = study::design_summary(st, nullptr, nullptr, &ctx.model, nullptr);
   if (h2) {
     summary.hinges = *h2;
-    double least = 1e300;
-    for (const auto& h : *h2)
-      if (h.strain_margin < least) least = h.strain_margin, summary.least_margin_hinge = h.id;
+    summary.least_margin_hinge = study::least_margin_hinge(*h2);
   }
   if (facts.count("blm")) {
     const json& g = facts["blm"]["grasp"];
@@ -680,7 +701,8 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   }
   if (facts.count("creep")) {
     const json& c = facts["creep"]["hold_control"];
-    if (c.size() >= 2 && c.front()["feasible"].get<bool>() && c.back()["feasible"].get<bool>() && c.front()["external_force"].get<double>() > 0) {
+    if (c.size() >= 2 && c.front()["feasible"].get<bool>() && c.back()["feasible"].get<bool>() &&
+        c.front()["external_force"].get<double>() > 0) {
       summary.creep_loss = 1.0 - c.back()["external_force"].get<double>() / c.front()["external_force"].get<double>();
       summary.hold_time = c.back()["time"].get<double>();
     }
@@ -693,8 +715,10 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   for (const auto& r : records) md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";
   if (!thesis_design)
     md << "## Appendix: the thesis gripper's reference numbers beside this design\n\nThis study's design differs from the thesis "
-          "gripper (" << study::design_differences(st, parse_study(default_study_text(), "<default>"))
-       << "), so the thesis's numbers below are for orientation only.\n\n" << demote_headings(comparison);
+          "gripper ("
+       << study::design_differences(st, parse_study(default_study_text(), "<default>"))
+       << "), so the thesis's numbers below are for orientation only.\n\n"
+       << demote_headings(comparison);
   const std::string report = md.str();
   write_file(root / "report.md", report);
   write_file(root / "report.html", html_page("flexgrip study: " + ctx.study.name, report, root));
@@ -710,9 +734,16 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   json stages = json::array();
   for (const auto& r : records)
     stages.push_back({{"name", r.name}, {"seconds", r.seconds}, {"cached", r.cached}, {"input_hash", r.key}, {"files", r.files}});
-  const json manifest = {{"flexgrip_version", version}, {"created", utc_now()}, {"study", ctx.study.source}, {"study_name", ctx.study.name},
-                         {"input_hash", input_hash}, {"input_hash_algorithm", "sha256"}, {"dataset", ctx.model.name},
-                         {"libraries", libs}, {"stages", stages}, {"total_seconds", seconds_since(t_start)},
+  const json manifest = {{"flexgrip_version", version},
+                         {"created", utc_now()},
+                         {"study", ctx.study.source},
+                         {"study_name", ctx.study.name},
+                         {"input_hash", input_hash},
+                         {"input_hash_algorithm", "sha256"},
+                         {"dataset", ctx.model.name},
+                         {"libraries", libs},
+                         {"stages", stages},
+                         {"total_seconds", seconds_since(t_start)},
                          {"cache", cache.empty() ? json(nullptr) : json(cache.string())}};
   write_file(root / "manifest.json", manifest.dump(2) + "\n");
 

@@ -12,10 +12,10 @@
 namespace flexgrip::app {
 
 struct RunArgs {
-  std::string study;       ///< study file (positional); empty = --study or the embedded default
-  bool no_cache = false;   ///< recompute every stage (the cache is still refreshed)
-  std::string cache_dir;   ///< default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip
-  std::string stages;      ///< comma-separated subset of the stages; empty = all
+  std::string study;      ///< study file (positional); empty = --study or the embedded default
+  bool no_cache = false;  ///< recompute every stage (the cache is still refreshed)
+  std::string cache_dir;  ///< default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip
+  std::string stages;     ///< comma-separated subset of the stages; empty = all
 };
 
 /// The stages in the order they run: hinges, hinges-3d, creep, blm, sensors,

@@ -39,11 +39,10 @@ std::string describe(const toml::node& n) {
 
 /// Reads one TOML table, remembering which keys were used so that the rest can be rejected.
 class Reader {
-public:
+ public:
   /// @param keys  every key this table may hold; any other key is rejected at once, before a
   ///               missing key is reported (a misspelt key is the likelier mistake)
-  Reader(const toml::table& table, std::string prefix, const std::string& source,
-         std::vector<std::string> keys)
+  Reader(const toml::table& table, std::string prefix, const std::string& source, std::vector<std::string> keys)
       : table_(table), prefix_(std::move(prefix)), source_(source), keys_(std::move(keys)) {
     for (auto&& [k, v] : table_) {
       if (std::find(keys_.begin(), keys_.end(), k.str()) != keys_.end()) continue;
@@ -72,8 +71,7 @@ public:
     return *n;
   }
 
-  std::string string(std::string_view key, const std::optional<std::string>& fallback,
-                     const std::vector<std::string>& allowed = {}) {
+  std::string string(std::string_view key, const std::optional<std::string>& fallback, const std::vector<std::string>& allowed = {}) {
     const toml::node* n = find(key);
     if (!n) {
       if (fallback) return *fallback;
@@ -125,8 +123,7 @@ public:
       if (fallback) return *fallback;
       fail(nullptr, key, "missing; expected a " + dimension_name(d) + ", " + example);
     }
-    if (n->is_number())
-      fail(n, key, describe(*n) + " has no unit; write it as a string with its unit, " + example);
+    if (n->is_number()) fail(n, key, describe(*n) + " has no unit; write it as a string with its unit, " + example);
     if (!n->is_string()) fail(n, key, describe(*n) + " is not a " + dimension_name(d) + ", " + example);
     try {
       return parse_quantity(*n->value<std::string>(), d, "value");
@@ -151,8 +148,7 @@ public:
     const toml::node& vn = sub.require("values", "an array of numbers");
     const toml::array* a = vn.as_array();
     if (!a) sub.fail(&vn, "values", describe(vn) + " is not an array of numbers");
-    if (size && a->size() != size)
-      sub.fail(&vn, "values", std::to_string(a->size()) + " values given; expected " + std::to_string(size));
+    if (size && a->size() != size) sub.fail(&vn, "values", std::to_string(a->size()) + " values given; expected " + std::to_string(size));
     std::vector<double> out;
     for (std::size_t i = 0; i < a->size(); ++i) {
       const toml::node& e = *a->get(i);
@@ -171,7 +167,8 @@ public:
     std::vector<double> out;
     for (std::size_t i = 0; i < a->size(); ++i) {
       const toml::node& e = *a->get(i);
-      if (!e.is_number() || !std::isfinite(*e.value<double>())) fail(&e, std::string(key) + "[" + std::to_string(i) + "]", describe(e) + " is not a finite number");
+      if (!e.is_number() || !std::isfinite(*e.value<double>()))
+        fail(&e, std::string(key) + "[" + std::to_string(i) + "]", describe(e) + " is not a finite number");
       out.push_back(*e.value<double>());
     }
     return out;
@@ -220,21 +217,19 @@ public:
     return Reader(*t, path(key), source_, std::move(keys));
   }
 
-  std::vector<std::pair<Reader, const toml::node*>> tables(std::string_view key,
-                                                           const std::vector<std::string>& keys) {
+  std::vector<std::pair<Reader, const toml::node*>> tables(std::string_view key, const std::vector<std::string>& keys) {
     const toml::node& n = require(key, "an array of tables [[" + path(key) + "]]");
     const toml::array* a = n.as_array();
     if (!a || !a->is_array_of_tables()) fail(&n, key, "is not an array of tables [[" + path(key) + "]]");
     std::vector<std::pair<Reader, const toml::node*>> out;
     for (std::size_t i = 0; i < a->size(); ++i)
-      out.emplace_back(Reader(*a->get(i)->as_table(), path(key) + "[" + std::to_string(i) + "]", source_, keys),
-                       a->get(i));
+      out.emplace_back(Reader(*a->get(i)->as_table(), path(key) + "[" + std::to_string(i) + "]", source_, keys), a->get(i));
     return out;
   }
 
   [[nodiscard]] const toml::table& raw() const { return table_; }
 
-private:
+ private:
   const toml::table& table_;
   std::string prefix_;
   const std::string& source_;
@@ -262,8 +257,8 @@ MechanismSpec parse_mechanism(Reader r) {
     (void)node;
     m.bodies.push_back({b.string("name", std::nullopt), b.point("origin", Eigen::Vector2d::Zero())});
   }
-  for (auto& [h, node] : r.tables("hinges", {"name", "body_a", "body_b", "point", "bisector", "hinge", "mirrored", "neutral",
-                                             "neutral_offset"})) {
+  for (auto& [h, node] :
+       r.tables("hinges", {"name", "body_a", "body_b", "point", "bisector", "hinge", "mirrored", "neutral", "neutral_offset"})) {
     (void)node;
     MechanismSpec::Hinge x;
     x.name = h.string("name", std::nullopt);
@@ -301,7 +296,8 @@ MechanismSpec parse_mechanism(Reader r) {
     x.point = c.point("point", std::nullopt);
     x.normal = c.direction("normal", x.normal);
     x.circle = static_cast<int>(c.integer("circle", std::nullopt));
-    if (x.circle < 1 || x.circle > 5) c.fail(c.find("circle"), "circle", std::to_string(x.circle) + " is not valid; expected 1..5 (thesis eq. 1)");
+    if (x.circle < 1 || x.circle > 5)
+      c.fail(c.find("circle"), "circle", std::to_string(x.circle) + " is not valid; expected 1..5 (thesis eq. 1)");
     x.radius = c.quantity("radius", Dimension::length, x.radius);
     positive(c, "radius", x.radius, "must be a length > 0 mm");
     x.stiffness = c.quantity("stiffness", Dimension::stiffness, x.stiffness);
@@ -339,17 +335,21 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   Study s;
   s.source = source;
   Reader top(root, "", source,
-             {"study", "material", "hinges", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence",
-              "selection", "monte_carlo"});
+             {"study", "material", "hinges", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence", "selection",
+              "monte_carlo"});
 
   {
     Reader r = top.table("study", {"name", "dataset"});
     s.name = r.string("name", std::string("unnamed study"));
     const std::string dataset = r.string("dataset", std::string("auto"));
-    if (dataset == "auto") s.dataset = study::DatasetChoice::automatic;
-    else if (dataset == "thesis") s.dataset = study::DatasetChoice::thesis;
-    else if (dataset == "regenerated") s.dataset = study::DatasetChoice::regenerated;
-    else s.dataset = study::DatasetChoice::file, s.dataset_path = dataset;
+    if (dataset == "auto")
+      s.dataset = study::DatasetChoice::automatic;
+    else if (dataset == "thesis")
+      s.dataset = study::DatasetChoice::thesis;
+    else if (dataset == "regenerated")
+      s.dataset = study::DatasetChoice::regenerated;
+    else
+      s.dataset = study::DatasetChoice::file, s.dataset_path = dataset;
   }
   {
     Reader r = top.table("material", {"name", "youngs_modulus", "poisson_ratio", "density"});
@@ -358,8 +358,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     positive(r, "youngs_modulus", s.material.youngs_modulus, "must be > 0 Pa");
     s.material.poisson_ratio = r.number("poisson_ratio", std::nullopt);
     if (!(s.material.poisson_ratio > -1.0 && s.material.poisson_ratio < 0.5))
-      r.fail(r.find("poisson_ratio"), "poisson_ratio",
-             describe(*r.find("poisson_ratio")) + " is not valid; expected a value in (-1, 0.5)");
+      r.fail(r.find("poisson_ratio"), "poisson_ratio", describe(*r.find("poisson_ratio")) + " is not valid; expected a value in (-1, 0.5)");
     s.material.density = r.quantity("density", Dimension::density, 930.0);
     positive(r, "density", s.material.density, "must be > 0 kg/m^3");
   }
@@ -374,7 +373,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       h.thickness = r.quantity("thickness", Dimension::length, std::nullopt);
       h.leaf_gap = r.quantity("gap", Dimension::length, 0.0);
       h.fillet_radius = r.quantity("fillet_radius", Dimension::length, 0.0);
-        try {
+      try {
         h.validate();
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(source + ":" + std::to_string(node->source().begin.line) + ": " + e.what());
@@ -383,15 +382,15 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     }
   }
   {
-    Reader r = top.table("gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support",
-                                     "load_dependence", "friction"});
+    Reader r = top.table(
+        "gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support", "load_dependence", "friction"});
     s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
     for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
       if (!(s.link_lengths[i] > 0.0))
-        r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]",
-               "must be a length > 0 mm");
+        r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]", "must be a length > 0 mm");
     if (s.link_lengths.size() != 12)
-      r.fail(r.find("link_lengths"), "link_lengths", std::to_string(s.link_lengths.size()) + " values given; expected the 12 of thesis Table V");
+      r.fail(r.find("link_lengths"), "link_lengths",
+             std::to_string(s.link_lengths.size()) + " values given; expected the 12 of thesis Table V");
     GripperSpec& g = s.gripper;
     g.hinge_model = r.string("hinge_model", g.hinge_model, {"fem", "table"});
     g.contact_radius = r.quantity("contact_radius", Dimension::length, g.contact_radius);
@@ -404,7 +403,6 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     g.friction = r.number("friction", g.friction);
     if (!(g.friction >= 0.0 && g.friction <= 2.0))
       r.fail(r.find("friction"), "friction", describe(*r.find("friction")) + " is not valid; expected a Coulomb coefficient in [0, 2]");
-
   }
   if (top.raw().get("creep")) {
     Reader r = top.table("creep", {"source", "times", "weights"});
@@ -420,8 +418,9 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       r.fail(r.find(key.rfind("times", 0) == 0 ? "times" : "weights"), key, msg.substr(msg.find(':') + 2));
     }
   }
-  if (top.raw().get("mechanism")) s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support",
-                                                                                       "bodies", "hinges", "guides", "contacts", "sensors"}));
+  if (top.raw().get("mechanism"))
+    s.mechanism = parse_mechanism(top.table(
+        "mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges", "guides", "contacts", "sensors"}));
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
     s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, blm::n_params));
@@ -448,8 +447,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     const auto range = r.quantity_array("actuator_range", Dimension::force, 2);
     s.actuator_min = range[0];
     s.actuator_max = range[1];
-    if (!(range[0] >= 0.0 && range[1] > range[0]))
-      r.fail(r.find("actuator_range"), "actuator_range", "expected 0 N <= min < max");
+    if (!(range[0] >= 0.0 && range[1] > range[0])) r.fail(r.find("actuator_range"), "actuator_range", "expected 0 N <= min < max");
     if (!(u[2] >= range[0] && u[2] <= range[1]))
       r.fail(r.find("nominal"), "nominal", "the nominal actuator force must lie in actuator_range");
   }
@@ -461,27 +459,26 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       if (c.id < 1) r.fail(r.find("id"), "id", std::to_string(c.id) + " is not valid; sensor ids start at 1");
       if (!ids.insert(c.id).second) r.fail(r.find("id"), "id", std::to_string(c.id) + " is used twice; sensor ids must be unique");
       c.kind = r.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "palm_force"});
-      const Dimension d = c.kind == "slider_position" ? Dimension::length
-                          : c.kind == "hinge_angle"   ? Dimension::angle
-                                                      : Dimension::force;
+      const Dimension d = c.kind == "slider_position" ? Dimension::length : c.kind == "hinge_angle" ? Dimension::angle : Dimension::force;
       const Dimension d2 = d == Dimension::length  ? Dimension::length_squared
                            : d == Dimension::angle ? Dimension::angle_squared
                                                    : Dimension::force_squared;
       c.unit = si_unit(d);
       const std::string unit = r.string("unit", c.unit);
       if (unit != c.unit)
-        r.fail(r.find("unit"), "unit", "\"" + unit + "\" is not valid; a " + c.kind + " reads in " + c.unit +
-                                           " (write noise in any " + dimension_name(d) + " unit)");
+        r.fail(
+            r.find("unit"), "unit",
+            "\"" + unit + "\" is not valid; a " + c.kind + " reads in " + c.unit + " (write noise in any " + dimension_name(d) + " unit)");
       const bool has_sigma = r.raw().contains("noise");
       const bool has_var = r.raw().contains("noise_variance");
       if (has_sigma == has_var)
-        r.fail(nullptr, "noise", "give exactly one of noise (standard deviation, e.g. \"0.01 " + c.unit +
-                                     "\") or noise_variance (e.g. \"1e-3 " + si_unit(d2) + "\")");
-      c.sigma = has_sigma ? r.quantity("noise", d, std::nullopt)
-                          : std::sqrt(std::max(0.0, r.quantity("noise_variance", d2, std::nullopt)));
+        r.fail(nullptr, "noise",
+               "give exactly one of noise (standard deviation, e.g. \"0.01 " + c.unit + "\") or noise_variance (e.g. \"1e-3 " +
+                   si_unit(d2) + "\")");
+      c.sigma = has_sigma ? r.quantity("noise", d, std::nullopt) : std::sqrt(std::max(0.0, r.quantity("noise_variance", d2, std::nullopt)));
       const char* key = has_sigma ? "noise" : "noise_variance";
       if (!(c.sigma > 0.0)) r.fail(r.find(key), key, "must be > 0 (a noiseless sensor makes the update singular)");
-        s.sensors.push_back(c);
+      s.sensors.push_back(c);
     }
   }
   {
@@ -512,15 +509,15 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     for (auto id : r.integer_array("best_sensors", {})) {
       const bool known = std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; });
       if (!known) r.fail(r.find("best_sensors"), "best_sensors", std::to_string(id) + " is not a sensor id of [[sensors]]");
-      if (!seen.insert(static_cast<int>(id)).second) r.fail(r.find("best_sensors"), "best_sensors", std::to_string(id) + " is listed twice");
+      if (!seen.insert(static_cast<int>(id)).second)
+        r.fail(r.find("best_sensors"), "best_sensors", std::to_string(id) + " is listed twice");
       s.best_sensors.push_back(static_cast<int>(id));
     }
   }
   {
     Reader r = top.table("monte_carlo", {"samples", "seed"});
     const auto n = r.integer("samples", 10000);
-    if (n < 0 || n > 10'000'000)
-      r.fail(r.find("samples"), "samples", std::to_string(n) + " is not valid; expected 0..10000000");
+    if (n < 0 || n > 10'000'000) r.fail(r.find("samples"), "samples", std::to_string(n) + " is not valid; expected 0..10000000");
     s.monte_carlo_samples = static_cast<int>(n);
     const auto seed = r.integer("seed", 1);
     if (seed < 0) r.fail(r.find("seed"), "seed", std::to_string(seed) + " is not valid; expected >= 0");

@@ -3,15 +3,22 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 namespace flexgrip::app {
 
 namespace {
 // display width of UTF-8 text: count code points (every symbol used here is one column)
 std::size_t width(const std::string& s) {
-  return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), [](char c) {
-    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  }));
+  return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+/// A number, possibly with a unit or % after it ("12.3", "−4e-3 N", "0.5 %"); "—" and "" say nothing.
+bool numeric(const std::string& cell) {
+  if (cell.empty() || cell == "—" || cell == "-") return true;
+  const std::string t = cell.rfind("−", 0) == 0 ? "-" + cell.substr(std::string("−").size()) : cell;
+  char* end = nullptr;
+  std::strtod(t.c_str(), &end);
+  return end != t.c_str();
 }
 }  // namespace
 
@@ -20,19 +27,24 @@ std::string Table::markdown() const {
   for (std::size_t c = 0; c < header_.size(); ++c) w[c] = std::max(w[c], width(header_[c]));
   for (const auto& r : rows_)
     for (std::size_t c = 0; c < r.size() && c < w.size(); ++c) w[c] = std::max(w[c], width(r[c]));
+  // numbers right-aligned, text left-aligned; the first column is the row's name
+  std::vector<bool> right(w.size(), true);
+  right[0] = false;
+  for (const auto& r : rows_)
+    for (std::size_t c = 1; c < r.size() && c < w.size(); ++c) right[c] = right[c] && numeric(r[c]);
   auto line = [&](const std::vector<std::string>& cells) {
     std::string s = "|";
     for (std::size_t c = 0; c < w.size(); ++c) {
       const std::string cell = c < cells.size() ? cells[c] : "";
       const std::string pad(w[c] - width(cell), ' ');
-      s += " " + (c == 0 ? cell + pad : pad + cell) + " |";
+      s += " " + (right[c] ? pad + cell : cell + pad) + " |";
     }
     return s + "\n";
   };
   std::string out = line(header_);
   out += "|";
   for (std::size_t c = 0; c < w.size(); ++c)
-    out += c == 0 ? " " + std::string(w[c], '-') + " |" : " " + std::string(w[c] - 1, '-') + ": |";
+    out += right[c] ? " " + std::string(w[c] - 1, '-') + ": |" : " " + std::string(w[c], '-') + " |";
   out += "\n";
   for (const auto& r : rows_) out += line(r);
   return out;

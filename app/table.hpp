@@ -7,16 +7,16 @@
 namespace flexgrip::app {
 
 class Table {
-public:
+ public:
   explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
   void add_row(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
-  /// Markdown pipe table, columns padded to their widest cell; first column left-aligned,
-  /// the others right-aligned.
+  /// Markdown pipe table, columns padded to their widest cell; the first column and text columns
+  /// left-aligned, columns of numbers (a unit or % after them allowed, "—" for none) right-aligned.
   [[nodiscard]] std::string markdown() const;
   /// RFC 4180 CSV.
   [[nodiscard]] std::string csv() const;
 
-private:
+ private:
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;
 };

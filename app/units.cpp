@@ -20,25 +20,39 @@ struct UnitEntry {
 constexpr double deg = std::numbers::pi / 180.0;
 
 constexpr std::array units{
-    UnitEntry{"m", Dimension::length, 1.0},          UnitEntry{"mm", Dimension::length, 1e-3},
-    UnitEntry{"cm", Dimension::length, 1e-2},        UnitEntry{"um", Dimension::length, 1e-6},
-    UnitEntry{"N", Dimension::force, 1.0},           UnitEntry{"mN", Dimension::force, 1e-3},
-    UnitEntry{"kN", Dimension::force, 1e3},          UnitEntry{"rad", Dimension::angle, 1.0},
-    UnitEntry{"mrad", Dimension::angle, 1e-3},       UnitEntry{"deg", Dimension::angle, deg},
-    UnitEntry{"kg", Dimension::mass, 1.0},           UnitEntry{"g", Dimension::mass, 1e-3},
-    UnitEntry{"Pa", Dimension::pressure, 1.0},       UnitEntry{"kPa", Dimension::pressure, 1e3},
-    UnitEntry{"MPa", Dimension::pressure, 1e6},      UnitEntry{"GPa", Dimension::pressure, 1e9},
-    UnitEntry{"kg/m^3", Dimension::density, 1.0},    UnitEntry{"g/cm^3", Dimension::density, 1e3},
-    UnitEntry{"s", Dimension::time, 1.0},            UnitEntry{"ms", Dimension::time, 1e-3},
-    UnitEntry{"min", Dimension::time, 60.0},         UnitEntry{"h", Dimension::time, 3600.0},
+    UnitEntry{"m", Dimension::length, 1.0},
+    UnitEntry{"mm", Dimension::length, 1e-3},
+    UnitEntry{"cm", Dimension::length, 1e-2},
+    UnitEntry{"um", Dimension::length, 1e-6},
+    UnitEntry{"N", Dimension::force, 1.0},
+    UnitEntry{"mN", Dimension::force, 1e-3},
+    UnitEntry{"kN", Dimension::force, 1e3},
+    UnitEntry{"rad", Dimension::angle, 1.0},
+    UnitEntry{"mrad", Dimension::angle, 1e-3},
+    UnitEntry{"deg", Dimension::angle, deg},
+    UnitEntry{"kg", Dimension::mass, 1.0},
+    UnitEntry{"g", Dimension::mass, 1e-3},
+    UnitEntry{"Pa", Dimension::pressure, 1.0},
+    UnitEntry{"kPa", Dimension::pressure, 1e3},
+    UnitEntry{"MPa", Dimension::pressure, 1e6},
+    UnitEntry{"GPa", Dimension::pressure, 1e9},
+    UnitEntry{"kg/m^3", Dimension::density, 1.0},
+    UnitEntry{"g/cm^3", Dimension::density, 1e3},
+    UnitEntry{"s", Dimension::time, 1.0},
+    UnitEntry{"ms", Dimension::time, 1e-3},
+    UnitEntry{"min", Dimension::time, 60.0},
+    UnitEntry{"h", Dimension::time, 3600.0},
     UnitEntry{"m^2", Dimension::length_squared, 1.0},
     UnitEntry{"mm^2", Dimension::length_squared, 1e-6},
     UnitEntry{"N^2", Dimension::force_squared, 1.0},
     UnitEntry{"rad^2", Dimension::angle_squared, 1.0},
-    UnitEntry{"deg^2", Dimension::angle_squared, deg * deg},
-    UnitEntry{"N*m", Dimension::moment, 1.0},        UnitEntry{"N*mm", Dimension::moment, 1e-3},
-    UnitEntry{"Nm", Dimension::moment, 1.0},         UnitEntry{"Nmm", Dimension::moment, 1e-3},
-    UnitEntry{"N/m", Dimension::stiffness, 1.0},     UnitEntry{"N/mm", Dimension::stiffness, 1e3},
+    UnitEntry{"deg^2", Dimension::angle_squared, deg* deg},
+    UnitEntry{"N*m", Dimension::moment, 1.0},
+    UnitEntry{"N*mm", Dimension::moment, 1e-3},
+    UnitEntry{"Nm", Dimension::moment, 1.0},
+    UnitEntry{"Nmm", Dimension::moment, 1e-3},
+    UnitEntry{"N/m", Dimension::stiffness, 1.0},
+    UnitEntry{"N/mm", Dimension::stiffness, 1e3},
 };
 
 }  // namespace
@@ -51,18 +65,30 @@ std::string si_unit(Dimension d) {
 
 std::string dimension_name(Dimension d) {
   switch (d) {
-    case Dimension::length: return "length";
-    case Dimension::force: return "force";
-    case Dimension::angle: return "angle";
-    case Dimension::mass: return "mass";
-    case Dimension::pressure: return "pressure";
-    case Dimension::density: return "density";
-    case Dimension::time: return "time";
-    case Dimension::length_squared: return "squared length";
-    case Dimension::force_squared: return "squared force";
-    case Dimension::angle_squared: return "squared angle";
-    case Dimension::moment: return "moment";
-    case Dimension::stiffness: return "stiffness";
+    case Dimension::length:
+      return "length";
+    case Dimension::force:
+      return "force";
+    case Dimension::angle:
+      return "angle";
+    case Dimension::mass:
+      return "mass";
+    case Dimension::pressure:
+      return "pressure";
+    case Dimension::density:
+      return "density";
+    case Dimension::time:
+      return "time";
+    case Dimension::length_squared:
+      return "squared length";
+    case Dimension::force_squared:
+      return "squared force";
+    case Dimension::angle_squared:
+      return "squared angle";
+    case Dimension::moment:
+      return "moment";
+    case Dimension::stiffness:
+      return "stiffness";
   }
   return "?";
 }
@@ -90,8 +116,8 @@ double unit_factor(std::string_view unit, Dimension d, const std::string& field)
                                     "; expected " + with_article(dimension_name(d)) + " in " + accepted_units(d));
       return u.factor;
     }
-  throw std::invalid_argument(field + ": unknown unit \"" + std::string(unit) + "\"; expected " + with_article(dimension_name(d)) +
-                              " in " + accepted_units(d));
+  throw std::invalid_argument(field + ": unknown unit \"" + std::string(unit) + "\"; expected " + with_article(dimension_name(d)) + " in " +
+                              accepted_units(d));
 }
 
 double parse_quantity(std::string_view text, Dimension d, const std::string& field) {
@@ -108,14 +134,13 @@ double parse_quantity(std::string_view text, Dimension d, const std::string& fie
   const auto [ptr, ec] = std::from_chars(first, last, value);
   const std::string example = "e.g. \"1 " + si_unit(d) + "\"";
   if (ec != std::errc() || ptr == first)
-    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not a " +
-                                dimension_name(d) + "; write a number and a unit, " + example);
-  if (!std::isfinite(value))
-    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not finite; " + example);
+    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not a " + dimension_name(d) + "; write a number and a unit, " +
+                                example);
+  if (!std::isfinite(value)) throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not finite; " + example);
   const std::string_view unit = trim(std::string_view(ptr, static_cast<std::size_t>(last - ptr)));
   if (unit.empty())
-    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" has no unit; write " +
-                                example + " (units: " + accepted_units(d) + ")");
+    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" has no unit; write " + example + " (units: " + accepted_units(d) +
+                                ")");
   return value * unit_factor(unit, d, field);
 }
 

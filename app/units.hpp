@@ -8,8 +8,18 @@ namespace flexgrip::app {
 
 /// Physical dimension of an input quantity.
 enum class Dimension {
-  length, force, angle, mass, pressure, density, time, length_squared, force_squared,
-  angle_squared, moment, stiffness
+  length,
+  force,
+  angle,
+  mass,
+  pressure,
+  density,
+  time,
+  length_squared,
+  force_squared,
+  angle_squared,
+  moment,
+  stiffness
 };
 
 /// SI unit symbol of a dimension ("m", "N", "rad", ...).

@@ -29,8 +29,9 @@ namespace {
 constexpr double deg = std::numbers::pi / 180.0;
 
 void require_out(const std::string& out, const std::string& command) {
-  if (out.empty()) throw std::invalid_argument(command + ": --out: missing; expected the file to write (.png" +
-                                               (command == "plot" ? std::string(" or .svg)") : std::string(")")));
+  if (out.empty())
+    throw std::invalid_argument(command + ": --out: missing; expected the file to write (.png" +
+                                (command == "plot" ? std::string(" or .svg)") : std::string(")")));
 }
 
 /// Writes to a temporary name in the same folder and renames: no half-written figure.
@@ -64,7 +65,8 @@ viz::SurfaceMesh boundary_surface(const mesh::TetMesh& m, const Eigen::VectorXd&
   for (int el = 0; el < m.element_count(); ++el)
     for (int f = 0; f < 4; ++f) {
       std::array<int, 3> key{};
-      for (int k = 0; k < 3; ++k) key[static_cast<std::size_t>(k)] = m.elements[static_cast<std::size_t>(el)][static_cast<std::size_t>(faces[f][k])];
+      for (int k = 0; k < 3; ++k)
+        key[static_cast<std::size_t>(k)] = m.elements[static_cast<std::size_t>(el)][static_cast<std::size_t>(faces[f][k])];
       std::sort(key.begin(), key.end());
       const auto it = count.find(key);
       if (it == count.end())
@@ -103,7 +105,8 @@ viz::SurfaceMesh boundary_surface(const mesh::TetMesh& m, const Eigen::VectorXd&
 
 ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   const auto it = std::find_if(ctx.study.hinges.begin(), ctx.study.hinges.end(), [&](const auto& h) { return h.id == a.id; });
-  if (it == ctx.study.hinges.end()) throw std::invalid_argument("--id: " + std::to_string(a.id) + " is not valid; no such hinge in the study");
+  if (it == ctx.study.hinges.end())
+    throw std::invalid_argument("--id: " + std::to_string(a.id) + " is not valid; no such hinge in the study");
   const double angle = parse_quantity(a.angle, Dimension::angle, "--angle");
   if (a.field != "von_mises" && a.field != "strain" && a.field != "displacement")
     throw std::invalid_argument("--field: \"" + a.field + "\" is not valid; expected von_mises, strain or displacement");
@@ -190,8 +193,8 @@ std::vector<double> creep_plot_times() { return reduction::log_times(0.1, 1e5, 6
 
 viz::Plot creep_plot(const Study& study, const std::vector<study::HingeRelaxation>& rel) {
   viz::Plot p;
-  p.title = study.prony_source == "assumed" ? "Hinge relaxation, held small angle (assumed PA2200 series)"
-                                                 : "Hinge relaxation, held small angle";
+  p.title =
+      study.prony_source == "assumed" ? "Hinge relaxation, held small angle (assumed PA2200 series)" : "Hinge relaxation, held small angle";
   p.x_label = "time [s]";
   p.y_label = "stiffness [N*m/rad]";
   p.log_x = true;
@@ -271,14 +274,20 @@ viz::Plot control_plot(const Context& ctx) {
       s.y.push_back(fej);
     }
   }
-  if (envelope.x.empty()) throw std::invalid_argument("plot control: the control law is infeasible for sensors " + list + "; nothing to draw");
+  if (envelope.x.empty())
+    throw std::invalid_argument("plot control: the control law is infeasible for sensors " + list + "; nothing to draw");
   p.series.push_back(envelope);
   for (auto& [j, s] : limits)
     if (s.x.size() > 1) p.series.push_back(s);
   const double top = *std::max_element(envelope.y.begin(), envelope.y.end());
   for (const auto& [j, fa] : walls)
-    p.series.push_back({fmt::format("f{} {} bound (any f_e)", j / 2 + 1, j % 2 ? "upper" : "lower"), {fa, fa}, {0.0, 1.2 * top}, false, true});
-  p.series.push_back({fmt::format("optimum {:.2f} N at {:.1f} N", opt.external_force, opt.actuator_force), {opt.actuator_force}, {opt.external_force}, true, false});
+    p.series.push_back(
+        {fmt::format("f{} {} bound (any f_e)", j / 2 + 1, j % 2 ? "upper" : "lower"), {fa, fa}, {0.0, 1.2 * top}, false, true});
+  p.series.push_back({fmt::format("optimum {:.2f} N at {:.1f} N", opt.external_force, opt.actuator_force),
+                      {opt.actuator_force},
+                      {opt.external_force},
+                      true,
+                      false});
   return p;
 }
 
@@ -326,72 +335,74 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
   for (const auto& c : m.contacts) pins[static_cast<std::size_t>(c.body)].push_back(c.point);
   viz::Image image(a.width, a.height);
   viz::plplot_draw(image, [&] {
-  pladv(0);
-  plschr(0.0, 0.9);
-  plvpor(0.10, 0.95, 0.09, 0.92);
-  const double aspect = static_cast<double>(a.width) / a.height * (0.87 / 0.84);
-  const double ymin = -150.0, ymax = 10.0, half = 0.5 * (ymax - ymin) * aspect;
-  plwind(-half, half, ymin, ymax);
-  plscol0(15, 0, 0, 0);
-  plscol0(1, 160, 160, 160);
-  plscol0(2, 0, 114, 178);
-  plscol0(3, 213, 94, 0);
-  plscol0(4, 0, 158, 115);
-  plcol0(15);
-  plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-  pllab("x [mm]", "y [mm]", fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N (grey: unloaded pose)", u(2), u(1)).c_str());
-  auto draw_pose = [&](const Eigen::VectorXd& q, int colour, int style) {
-    plcol0(colour);
-    pllsty(style);
-    for (std::size_t b = 1; b < m.bodies.size(); ++b) {
-      if (static_cast<int>(b) == m.object) continue;
-      const auto& ps = pins[b];
-      for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
-        const Eigen::Vector2d p0 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i]);
-        const Eigen::Vector2d p1 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i + 1]);
-        pljoin(p0.x(), p0.y(), p1.x(), p1.y());
+    pladv(0);
+    plschr(0.0, 0.9);
+    plvpor(0.10, 0.95, 0.09, 0.92);
+    const double aspect = static_cast<double>(a.width) / a.height * (0.87 / 0.84);
+    const double ymin = -150.0, ymax = 10.0, half = 0.5 * (ymax - ymin) * aspect;
+    plwind(-half, half, ymin, ymax);
+    plscol0(15, 0, 0, 0);
+    plscol0(1, 160, 160, 160);
+    plscol0(2, 0, 114, 178);
+    plscol0(3, 213, 94, 0);
+    plscol0(4, 0, 158, 115);
+    plcol0(15);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    pllab("x [mm]", "y [mm]", fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N (grey: unloaded pose)", u(2), u(1)).c_str());
+    auto draw_pose = [&](const Eigen::VectorXd& q, int colour, int style) {
+      plcol0(colour);
+      pllsty(style);
+      for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+        if (static_cast<int>(b) == m.object) continue;
+        const auto& ps = pins[b];
+        for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
+          const Eigen::Vector2d p0 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i]);
+          const Eigen::Vector2d p1 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i + 1]);
+          pljoin(p0.x(), p0.y(), p1.x(), p1.y());
+        }
       }
+      pllsty(1);
+    };
+    // the unloaded pose: hinges at their neutral angles (solve with no object and no load)
+    if (const auto eo = study::unloaded_pose(ctx.study, m); eo.converged) draw_pose(eo.q, 1, 2);
+    draw_pose(e.q, 2, 1);
+    // palm
+    plcol0(15);
+    pljoin(-30.0, 1e3 * m.contacts[4].point.y(), 30.0, 1e3 * m.contacts[4].point.y());
+    // hinges
+    plcol0(2);
+    for (const auto& h : m.hinges) {
+      const Eigen::Vector2d p = 1e3 * reduction::body_point(m, e.q, h.body_b, h.point);
+      plarc(p.x(), p.y(), 1.6, 1.6, 0.0, 360.0, 0.0, 0);
     }
-    pllsty(1);
-  };
-  // the unloaded pose: hinges at their neutral angles (solve with no object and no load)
-  if (const auto eo = study::unloaded_pose(ctx.study, m); eo.converged) draw_pose(eo.q, 1, 2);
-  draw_pose(e.q, 2, 1);
-  // palm
-  plcol0(15);
-  pljoin(-30.0, 1e3 * m.contacts[4].point.y(), 30.0, 1e3 * m.contacts[4].point.y());
-  // hinges
-  plcol0(2);
-  for (const auto& h : m.hinges) {
-    const Eigen::Vector2d p = 1e3 * reduction::body_point(m, e.q, h.body_b, h.point);
-    plarc(p.x(), p.y(), 1.6, 1.6, 0.0, 360.0, 0.0, 0);
-  }
-  // object circles
-  plcol0(4);
-  const auto centres = reduction::circle_centres(m, x, e.q);
-  for (int i = 0; i < 5; ++i) plarc(1e3 * centres(i, 0), 1e3 * centres(i, 1), 1e3 * m.contacts[static_cast<std::size_t>(i)].radius,
-                                    1e3 * m.contacts[static_cast<std::size_t>(i)].radius, 0.0, 360.0, 0.0, 0);
-  // contact forces: arrows from the contact point along the normal, 3 mm per N
-  plcol0(3);
-  plwidth(2.0);
-  summary.clear();
-  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
-    const auto& c = m.contacts[i];
-    const double f = e.contact_forces(static_cast<Eigen::Index>(i));
-    summary += fmt::format("{}{:.2f}", i ? ", " : "", f);
-    if (f <= 0.0) continue;
-    const double phi = c.body == 0 ? 0.0 : e.q(3 * (c.body - 1) + 2);
-    const Eigen::Vector2d n(std::cos(phi) * c.normal.x() - std::sin(phi) * c.normal.y(), std::sin(phi) * c.normal.x() + std::cos(phi) * c.normal.y());
-    const Eigen::Vector2d centre(1e3 * centres(c.circle, 0), 1e3 * centres(c.circle, 1));
-    const Eigen::Vector2d q = centre - 1e3 * c.radius * n;  // the arrow ends at the contact point
-    const Eigen::Vector2d p = q - 3.0 * f * n;
-    pljoin(p.x(), p.y(), q.x(), q.y());
-    const Eigen::Vector2d side(-n.y(), n.x());
-    const Eigen::Vector2d h1 = q - 2.5 * n + 1.2 * side, h2 = q - 2.5 * n - 1.2 * side;
-    pljoin(q.x(), q.y(), h1.x(), h1.y());
-    pljoin(q.x(), q.y(), h2.x(), h2.y());
-    plptex(p.x() - 1.0 * n.x(), p.y() - 4.0 * n.y() - 2.0, 1.0, 0.0, 0.5, fmt::format("{:.2f} N", f).c_str());
-  }
+    // object circles
+    plcol0(4);
+    const auto centres = reduction::circle_centres(m, x, e.q);
+    for (int i = 0; i < 5; ++i)
+      plarc(1e3 * centres(i, 0), 1e3 * centres(i, 1), 1e3 * m.contacts[static_cast<std::size_t>(i)].radius,
+            1e3 * m.contacts[static_cast<std::size_t>(i)].radius, 0.0, 360.0, 0.0, 0);
+    // contact forces: arrows from the contact point along the normal, 3 mm per N
+    plcol0(3);
+    plwidth(2.0);
+    summary.clear();
+    for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+      const auto& c = m.contacts[i];
+      const double f = e.contact_forces(static_cast<Eigen::Index>(i));
+      summary += fmt::format("{}{:.2f}", i ? ", " : "", f);
+      if (f <= 0.0) continue;
+      const double phi = c.body == 0 ? 0.0 : e.q(3 * (c.body - 1) + 2);
+      const Eigen::Vector2d n(std::cos(phi) * c.normal.x() - std::sin(phi) * c.normal.y(),
+                              std::sin(phi) * c.normal.x() + std::cos(phi) * c.normal.y());
+      const Eigen::Vector2d centre(1e3 * centres(c.circle, 0), 1e3 * centres(c.circle, 1));
+      const Eigen::Vector2d q = centre - 1e3 * c.radius * n;  // the arrow ends at the contact point
+      const Eigen::Vector2d p = q - 3.0 * f * n;
+      pljoin(p.x(), p.y(), q.x(), q.y());
+      const Eigen::Vector2d side(-n.y(), n.x());
+      const Eigen::Vector2d h1 = q - 2.5 * n + 1.2 * side, h2 = q - 2.5 * n - 1.2 * side;
+      pljoin(q.x(), q.y(), h1.x(), h1.y());
+      pljoin(q.x(), q.y(), h2.x(), h2.y());
+      plptex(p.x() - 1.0 * n.x(), p.y() - 4.0 * n.y() - 2.0, 1.0, 0.0, 0.5, fmt::format("{:.2f} N", f).c_str());
+    }
   });
   return image;
 }

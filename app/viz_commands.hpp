@@ -11,14 +11,14 @@
 namespace flexgrip::app {
 
 struct RenderArgs {
-  std::string what = "hinge";     ///< hinge | gripper
-  int id = 1;                     ///< hinge id
-  std::string angle = "20deg";    ///< hinge rotation
+  std::string what = "hinge";       ///< hinge | gripper
+  int id = 1;                       ///< hinge id
+  std::string angle = "20deg";      ///< hinge rotation
   std::string field = "von_mises";  ///< von_mises | strain | displacement
-  std::string fa = "20N";         ///< gripper: actuator force
-  std::string fe = "0N";          ///< gripper: vertical pull-out force
-  std::string x;                  ///< gripper: object parameters (prbm's --x format); empty = x̄
-  std::string out;                ///< PNG file (required)
+  std::string fa = "20N";           ///< gripper: actuator force
+  std::string fe = "0N";            ///< gripper: vertical pull-out force
+  std::string x;                    ///< gripper: object parameters (prbm's --x format); empty = x̄
+  std::string out;                  ///< PNG file (required)
   int width = 1600, height = 1200;
   std::string camera = "isometric";  ///< isometric | axis
   std::string colormap = "viridis";

@@ -5,8 +5,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,11 +25,16 @@ std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') out += std::string("\\") + c;
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (u < 0x20 || u == 0x7f) out += fmt::format("\\u{:04x}", u);
-    else out += c;
+    if (c == '"' || c == '\\')
+      out += std::string("\\") + c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f)
+      out += fmt::format("\\u{:04x}", u);
+    else
+      out += c;
   }
   return out + "\"";
 }
@@ -47,7 +52,7 @@ std::string key_of(const YAML::Node& k, const std::string& source, const std::st
 }
 
 class Writer {
-public:
+ public:
   explicit Writer(std::string source) : source_(std::move(source)) {}
 
   void line(const std::string& text, int yaml_line) {
@@ -59,7 +64,8 @@ public:
   /// A value on one line: scalar, [array] or { inline table }.
   std::string inline_value(const YAML::Node& n, const std::string& key) {
     switch (n.Type()) {
-      case YAML::NodeType::Scalar: return scalar(n, key);
+      case YAML::NodeType::Scalar:
+        return scalar(n, key);
       case YAML::NodeType::Sequence: {
         std::string s = "[";
         for (std::size_t i = 0; i < n.size(); ++i) s += (i ? ", " : "") + inline_value(n[i], fmt::format("{}[{}]", key, i));
@@ -80,7 +86,7 @@ public:
     }
   }
 
-private:
+ private:
   std::string scalar(const YAML::Node& n, const std::string& key) {
     const std::string v = n.Scalar();
     if (n.Tag() == "!") return quoted(v);  // quoted in the YAML: a string
@@ -116,7 +122,8 @@ namespace {
 
 TranslatedStudy translate(std::string_view yaml, const std::string& source) {
   const YAML::Node root = YAML::Load(std::string(yaml));
-  if (!root.IsMap()) throw std::invalid_argument(source + ":1: malformed YAML: the study must be a mapping of tables ([study], [material], …)");
+  if (!root.IsMap())
+    throw std::invalid_argument(source + ":1: malformed YAML: the study must be a mapping of tables ([study], [material], …)");
   Writer w(source);
   // keys with plain values first (TOML puts them before any table), then tables
   for (const auto& kv : root) {
@@ -139,8 +146,8 @@ TranslatedStudy translate(std::string_view yaml, const std::string& source) {
     } else if (v.IsSequence() && v.size() > 0 && v[0].IsMap()) {
       for (std::size_t i = 0; i < v.size(); ++i) {
         if (!v[i].IsMap())
-          throw std::invalid_argument(fmt::format("{}:{}: {}[{}]: is not valid; every entry of {} must be a mapping", source, line_of(v[i]), k,
-                                                  i, k));
+          throw std::invalid_argument(
+              fmt::format("{}:{}: {}[{}]: is not valid; every entry of {} must be a mapping", source, line_of(v[i]), k, i, k));
         w.line("[[" + key_text(k) + "]]", line_of(v[i]));
         for (const auto& e : v[i]) {
           const std::string ek = key_of(e.first, source, fmt::format("{}[{}]", k, i));

@@ -1,9 +1,9 @@
 // Viscoelastic FEM benchmarks: one hinge's relaxation curve (0.1 s to 1e5 s) with the 2-D and
 // the 3-D model, and a creep curve, each against the Prony series / the reduced IDA model.
 // Figures go to docs/performance.md.   ./build/bench/bench_creep [2d|3d|creep]
+#include "blm/thesis_dataset.hpp"
 #include "fem/hinge_viscoelastic.hpp"
 #include "fem/material/neo_hookean.hpp"
-#include "blm/thesis_dataset.hpp"
 #include "reduction/gripper_hold.hpp"
 #include "reduction/hinge_model.hpp"
 #include "reduction/thesis_gripper.hpp"
@@ -34,10 +34,11 @@ void relaxation(double angle_deg) {
   double worst = 0.0;
   for (std::size_t k = 0; k < r.times.size(); ++k)
     worst = std::max(worst, std::abs(r.moments[k] / r.instantaneous_moment / series.relaxation(r.times[k]) - 1.0));
-  fmt::print("{}-D relaxation, hinge 1 held at {:g} deg, 31 times 0.1 s..1e5 s: {:.3f} s; {} DOFs, {} time steps ({} rejected), "
-             "{} Newton iterations; M(0+) = {:.5g} N·m, M(1e5 s)/M(0+) = {:.4f}; max |M(t)/M(0+) / g(t) - 1| = {:.2e}\n",
-             Dim, angle_deg, seconds, r.dofs, r.time_steps, r.rejected_steps, r.newton_iterations, r.instantaneous_moment,
-             r.moments.back() / r.instantaneous_moment, worst);
+  fmt::print(
+      "{}-D relaxation, hinge 1 held at {:g} deg, 31 times 0.1 s..1e5 s: {:.3f} s; {} DOFs, {} time steps ({} rejected), "
+      "{} Newton iterations; M(0+) = {:.5g} N·m, M(1e5 s)/M(0+) = {:.4f}; max |M(t)/M(0+) / g(t) - 1| = {:.2e}\n",
+      Dim, angle_deg, seconds, r.dofs, r.time_steps, r.rejected_steps, r.newton_iterations, r.instantaneous_moment,
+      r.moments.back() / r.instantaneous_moment, worst);
 }
 
 void creep_2d(double moment) {
@@ -55,10 +56,11 @@ void creep_2d(double moment) {
   const auto ida = reduction::hinge_creep(k0, series, moment, times);
   double worst = 0.0;
   for (std::size_t k = 0; k < r.times.size(); ++k) worst = std::max(worst, std::abs(r.angles[k] / ida.values[k] - 1.0));
-  fmt::print("2-D creep, hinge 1 under {:g} N·m, 31 times 0.1 s..1e5 s: {:.3f} s; {} time steps ({} rejected), {} Newton iterations; "
-             "θ(0+) = {:.4f} deg, θ(1e5 s)/θ(0+) = {:.4f}; max |θ_FEM/θ_IDA - 1| = {:.2e}\n",
-             moment, seconds, r.time_steps, r.rejected_steps, r.newton_iterations, r.instantaneous_angle * 180 / std::numbers::pi,
-             r.angles.back() / r.instantaneous_angle, worst);
+  fmt::print(
+      "2-D creep, hinge 1 under {:g} N·m, 31 times 0.1 s..1e5 s: {:.3f} s; {} time steps ({} rejected), {} Newton iterations; "
+      "θ(0+) = {:.4f} deg, θ(1e5 s)/θ(0+) = {:.4f}; max |θ_FEM/θ_IDA - 1| = {:.2e}\n",
+      moment, seconds, r.time_steps, r.rejected_steps, r.newton_iterations, r.instantaneous_angle * 180 / std::numbers::pi,
+      r.angles.back() / r.instantaneous_angle, worst);
 }
 
 /// The gripper holding the nominal object for 1e5 s, IDA with dense LU and with KLU: best of 5.
@@ -74,10 +76,11 @@ void hold() {
                                 solver);
       best = std::min(best, now() - t0);
     }
-    fmt::print("gripper hold to 1e5 s, IDA + {}: {:.4f} s (best of 5); {} steps, {} residuals, {} Jacobians, {} stored Jacobian entries; "
-               "f1(1e5 s) = {:.6f} N\n",
-               solver == reduction::HoldLinearSolver::klu ? "KLU (sparse)" : "dense LU", best, r.steps, r.residual_evaluations,
-               r.jacobian_evaluations, r.jacobian_nonzeros, r.states.back().contact_forces(0));
+    fmt::print(
+        "gripper hold to 1e5 s, IDA + {}: {:.4f} s (best of 5); {} steps, {} residuals, {} Jacobians, {} stored Jacobian entries; "
+        "f1(1e5 s) = {:.6f} N\n",
+        solver == reduction::HoldLinearSolver::klu ? "KLU (sparse)" : "dense LU", best, r.steps, r.residual_evaluations,
+        r.jacobian_evaluations, r.jacobian_nonzeros, r.states.back().contact_forces(0));
   }
 }
 

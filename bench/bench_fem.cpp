@@ -2,8 +2,8 @@
 //   ./build/bench/bench_fem
 #include "fem/hinge_analysis.hpp"
 #include "fem/leaf_spring.hpp"
-#include "fem/threads.hpp"
 #include "fem/material/neo_hookean.hpp"
+#include "fem/threads.hpp"
 
 #include <fmt/format.h>
 
@@ -28,12 +28,13 @@ int sweep_3d(int along, int across, int layers, bool k0_only) {
   o.support_angles = {0.0};
   const double t0 = now();
   const auto r = fem::analyse_hinge<3>(mesh::thesis_hinges()[0], law, 1.42e9, 0.4, o);
-  fmt::print("{}x{}x{}: {} DOFs, K0/formula {:.5f}, M(20 deg)/(K0 theta) {:.5f}, {} Newton iterations, {} steps, {} shifted, "
-             "assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s\n",
-             along, across, layers, r.dofs, r.small_angle_stiffness / r.formula_stiffness,
-             k0_only ? 1.0 : r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle), r.stats.newton_iterations, r.stats.load_steps,
-             r.stats.shifted_factorisations, r.stats.assembly_seconds, r.stats.factorisation_seconds, r.stats.condensation_seconds,
-             now() - t0);
+  fmt::print(
+      "{}x{}x{}: {} DOFs, K0/formula {:.5f}, M(20 deg)/(K0 theta) {:.5f}, {} Newton iterations, {} steps, {} shifted, "
+      "assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s\n",
+      along, across, layers, r.dofs, r.small_angle_stiffness / r.formula_stiffness,
+      k0_only ? 1.0 : r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle), r.stats.newton_iterations,
+      r.stats.load_steps, r.stats.shifted_factorisations, r.stats.assembly_seconds, r.stats.factorisation_seconds,
+      r.stats.condensation_seconds, now() - t0);
   return 0;
 }
 
@@ -42,7 +43,8 @@ int main(int argc, char** argv) {
     return sweep_3d(std::stoi(argv[2]), std::stoi(argv[3]), std::stoi(argv[4]), std::string(argv[1]) == "k0");
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
   fmt::print("2-D hinge table, 7 hinges of thesis Table VI: K0, 11-point curve over ±20°, support stiffness at 0°\n");
-  fmt::print("{:>6} {:>6} {:>8} {:>8} {:>8} {:>10} {:>10} {:>10}\n", "mesh", "dofs", "K0 err", "Newton", "steps", "assembly", "factor", "total");
+  fmt::print("{:>6} {:>6} {:>8} {:>8} {:>8} {:>10} {:>10} {:>10}\n", "mesh", "dofs", "K0 err", "Newton", "steps", "assembly", "factor",
+             "total");
   for (auto [along, across, grading] : {std::tuple{20, 4, 1.0}, std::tuple{12, 4, 2.0}}) {
     fem::HingeAnalysisOptions o;
     o.mesh = {along, across, grading};
@@ -65,9 +67,9 @@ int main(int argc, char** argv) {
       }
       best = std::min(best, now() - t0);
     }
-    fmt::print("{:>6} {:>6} {:>7.3f}% {:>8} {:>8} {:>9.3f}s {:>9.3f}s {:>9.3f}s   ({}x{}, grading {:g})\n", fmt::format("{}x{}", along, across),
-               dofs, 100 * err, stats.newton_iterations, stats.load_steps, stats.assembly_seconds, stats.factorisation_seconds, best,
-               along, across, grading);
+    fmt::print("{:>6} {:>6} {:>7.3f}% {:>8} {:>8} {:>9.3f}s {:>9.3f}s {:>9.3f}s   ({}x{}, grading {:g})\n",
+               fmt::format("{}x{}", along, across), dofs, 100 * err, stats.newton_iterations, stats.load_steps, stats.assembly_seconds,
+               stats.factorisation_seconds, best, along, across, grading);
   }
   fmt::print("\n3-D T10 model (three leaf plates per hinge, gap 0.5 mm), K0 only\n");
   fmt::print("{:>10} {:>7} {:>12} {:>10}\n", "mesh", "dofs", "K0/formula", "time");
@@ -94,10 +96,11 @@ int main(int argc, char** argv) {
     o.support_angles = {0.0};
     t0 = now();
     const auto r = fem::analyse_hinge<3>(h1, law, 1.42e9, 0.4, o);
-    fmt::print("hinge 1, full 3-D characterisation (K0, 11-point curve, support stiffness): {:.2f} s, {} Newton iterations, "
-               "assembly {:.2f} s, factorisation {:.2f} s; M(20 deg)/(K0 theta) = {:.4f}\n",
-               now() - t0, r.stats.newton_iterations, r.stats.assembly_seconds, r.stats.factorisation_seconds,
-               r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle));
+    fmt::print(
+        "hinge 1, full 3-D characterisation (K0, 11-point curve, support stiffness): {:.2f} s, {} Newton iterations, "
+        "assembly {:.2f} s, factorisation {:.2f} s; M(20 deg)/(K0 theta) = {:.4f}\n",
+        now() - t0, r.stats.newton_iterations, r.stats.assembly_seconds, r.stats.factorisation_seconds,
+        r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle));
   }
   {
     fem::HingeAnalysisOptions o;
@@ -113,17 +116,20 @@ int main(int argc, char** argv) {
       s.condensation_seconds += r.stats.condensation_seconds;
       s.shifted_factorisations += r.stats.shifted_factorisations;
     }
-    fmt::print("full 3-D table, 7 hinges (K0, 11-point curve, support stiffness), {} workers: {:.2f} s; summed over hinges: "
-               "{} Newton iterations, {} shifted factorisations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s\n",
-               threads, now() - t0, s.newton_iterations, s.shifted_factorisations, s.assembly_seconds, s.factorisation_seconds,
-               s.condensation_seconds);
+    fmt::print(
+        "full 3-D table, 7 hinges (K0, 11-point curve, support stiffness), {} workers: {:.2f} s; summed over hinges: "
+        "{} Newton iterations, {} shifted factorisations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s\n",
+        threads, now() - t0, s.newton_iterations, s.shifted_factorisations, s.assembly_seconds, s.factorisation_seconds,
+        s.condensation_seconds);
   }
   fmt::print("\nLeaf spring 100 x 10 x 1 mm, tip force alpha = 10, mesh 100x4 (3593 DOFs)\n");
   const fem::LeafSpring leaf{0.1, 0.01, 0.001};
   const double EI = 1.42e9 * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
   const double t0 = now();
   const auto r = fem::solve_leaf_spring(leaf, law, Eigen::Vector2d(0.0, 10.0 * EI / (leaf.length * leaf.length)), 0.0);
-  fmt::print("  v/L = {:.6f} (elastica 0.810609), {} Newton iterations, {} steps, {} cut-backs, assembly {:.3f} s, factorisation {:.3f} s, total {:.3f} s\n",
-             r.tip_displacement.y() / leaf.length, r.stats.newton_iterations, r.stats.load_steps, r.stats.cut_backs,
-             r.stats.assembly_seconds, r.stats.factorisation_seconds, now() - t0);
+  fmt::print(
+      "  v/L = {:.6f} (elastica 0.810609), {} Newton iterations, {} steps, {} cut-backs, assembly {:.3f} s, factorisation {:.3f} s, total "
+      "{:.3f} s\n",
+      r.tip_displacement.y() / leaf.length, r.stats.newton_iterations, r.stats.load_steps, r.stats.cut_backs, r.stats.assembly_seconds,
+      r.stats.factorisation_seconds, now() - t0);
 }

@@ -1,9 +1,9 @@
 // PRBM benchmarks: one equilibrium, the BLM regeneration, the 180-sample study.
 //   ./build/bench/bench_prbm
 #include "blm/thesis_dataset.hpp"
+#include "mesh/hinge_geometry.hpp"
 #include "reduction/blm_validation.hpp"
 #include "reduction/grasp_check.hpp"
-#include "mesh/hinge_geometry.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/thesis_gripper.hpp"
 
@@ -54,26 +54,33 @@ int main() {
       iterations += es.iterations;
       converged += es.converged;
     }
-    fmt::print("equilibrium of a new object (x ~ N(x̄, 1 mm²), f_a ~ U(12, 30) N) from the default start: {:.3f} ms, "
-               "{:.1f} Newton iterations on average, {}/{} converged\n",
-               1e3 * (now() - t0) / n, static_cast<double>(iterations) / n, converged, n);
+    fmt::print(
+        "equilibrium of a new object (x ~ N(x̄, 1 mm²), f_a ~ U(12, 30) N) from the default start: {:.3f} ms, "
+        "{:.1f} Newton iterations on average, {}/{} converged\n",
+        1e3 * (now() - t0) / n, static_cast<double>(iterations) / n, converged, n);
   }
   t0 = now();
   const auto b = reduction::linearise(m, x, u, e);
   fmt::print("linearise: {:.3f} ms\n", 1e3 * (now() - t0));
-  std::cout << "J_f^T=\n" << b.J_f.transpose() << "\nH_f^T=\n" << b.H_f.transpose() << "\nL_f^T=\n" << b.L_f.transpose() << "\nJ_z^T=\n" << b.J_z.transpose() << "\n";
+  std::cout << "J_f^T=\n"
+            << b.J_f.transpose() << "\nH_f^T=\n"
+            << b.H_f.transpose() << "\nL_f^T=\n"
+            << b.L_f.transpose() << "\nJ_z^T=\n"
+            << b.J_z.transpose() << "\n";
   t0 = now();
   const auto c = reduction::compare_blm_with_prbm(m, b, e);
-  fmt::print("180-sample study: {:.3f} s; kept all contacts {}, lost a contact {}, failed {}\n", now() - t0, c.kept_all, c.lost_contact, c.failed);
+  fmt::print("180-sample study: {:.3f} s; kept all contacts {}, lost a contact {}, failed {}\n", now() - t0, c.kept_all, c.lost_contact,
+             c.failed);
   const auto prior = blm::make_prior(b.x_bar, blm::ParamVector::Constant(1e-3));
   for (double z : {1.645, 2.576}) {
     reduction::GraspCheckOptions go;
     go.control.z_score = z;
     t0 = now();
     const auto g = reduction::check_grasps(m, b, e, prior, blm::thesis_sensor_candidates(), go);
-    fmt::print("grasp check, sensors 2,8,10, s = {}: {} samples in {:.3f} s: held {}, crushed {}, dropped {}, infeasible {}, failed {}; "
-               "forces {:.2f}..{:.2f} N, mean f_e {:.2f} N\n",
-               z, g.samples, now() - t0, g.held, g.crushed, g.dropped, g.infeasible, g.failed, g.min_force, g.max_force, g.mean_external_force);
+    fmt::print(
+        "grasp check, sensors 2,8,10, s = {}: {} samples in {:.3f} s: held {}, crushed {}, dropped {}, infeasible {}, failed {}; "
+        "forces {:.2f}..{:.2f} N, mean f_e {:.2f} N\n",
+        z, g.samples, now() - t0, g.held, g.crushed, g.dropped, g.infeasible, g.failed, g.min_force, g.max_force, g.mean_external_force);
   }
   fmt::print("options (docs/gripper-model.md): nominal forces [N] and the pull-out force f_e,y at which the palm lets go\n");
   for (double mu : {0.0, 0.1, 0.3, 0.5}) {
@@ -91,16 +98,18 @@ int main() {
     ml.load_dependence = false;
     const auto el = reduction::solve_equilibrium(ml, x, u);
     const auto bl = reduction::linearise(ml, x, u, el);
-    fmt::print("  load dependence off: f = {:.3f} {:.3f} {:.3f} {:.3f} {:.3f}; max |ΔJ_f| {:.2f} N/m of {:.2f}; max |ΔH_f| {:.3f} 1/m of {:.3f}; "
-               "palm released at {:.3f} N\n",
-               el.contact_forces(0), el.contact_forces(1), el.contact_forces(2), el.contact_forces(3), el.contact_forces(4),
-               (bl.J_f - b.J_f).cwiseAbs().maxCoeff(), b.J_f.cwiseAbs().maxCoeff(), (bl.H_f - b.H_f).cwiseAbs().maxCoeff(),
-               b.H_f.cwiseAbs().maxCoeff(), reduction::palm_release_force(ml, x, u, el));
+    fmt::print(
+        "  load dependence off: f = {:.3f} {:.3f} {:.3f} {:.3f} {:.3f}; max |ΔJ_f| {:.2f} N/m of {:.2f}; max |ΔH_f| {:.3f} 1/m of {:.3f}; "
+        "palm released at {:.3f} N\n",
+        el.contact_forces(0), el.contact_forces(1), el.contact_forces(2), el.contact_forces(3), el.contact_forces(4),
+        (bl.J_f - b.J_f).cwiseAbs().maxCoeff(), b.J_f.cwiseAbs().maxCoeff(), (bl.H_f - b.H_f).cwiseAbs().maxCoeff(),
+        b.H_f.cwiseAbs().maxCoeff(), reduction::palm_release_force(ml, x, u, el));
     const auto mt = reduction::thesis_gripper(reduction::thesis_table_hinge_models());
     const auto et = reduction::solve_equilibrium(mt, x, u);
     const auto bt = reduction::linearise(mt, x, u, et);
     fmt::print("  Table VI hinge models: f = {:.3f} {:.3f} {:.3f} {:.3f} {:.3f}; max |ΔJ_f| {:.2f} N/m\n", et.contact_forces(0),
-               et.contact_forces(1), et.contact_forces(2), et.contact_forces(3), et.contact_forces(4), (bt.J_f - b.J_f).cwiseAbs().maxCoeff());
+               et.contact_forces(1), et.contact_forces(2), et.contact_forces(3), et.contact_forces(4),
+               (bt.J_f - b.J_f).cwiseAbs().maxCoeff());
   }
   for (int i = 0; i < 5; ++i) {
     const auto& s = c.errors[static_cast<std::size_t>(i)];

@@ -18,7 +18,8 @@ int main() {
     for (int j = 0; j < m; ++j) {
       const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m;
       const double r = 30.0 + 10.0 * std::cos(v);
-      s.positions.push_back({static_cast<float>(r * std::cos(u)), static_cast<float>(r * std::sin(u)), static_cast<float>(10.0 * std::sin(v))});
+      s.positions.push_back(
+          {static_cast<float>(r * std::cos(u)), static_cast<float>(r * std::sin(u)), static_cast<float>(10.0 * std::sin(v))});
       s.field.push_back(static_cast<float>(std::sin(3 * u) * std::cos(v)));
     }
   auto id = [&](int i, int j) { return (i % n) * m + (j % m); };
@@ -40,5 +41,6 @@ int main() {
     best = std::min(best, t);
     if (rep == 0) fmt::print("{}x{} image\n", img.width, img.height);
   }
-  fmt::print("render of {} triangles ({} edges), 1600x1200, 2x2 supersampling: {:.3f} s (best of 3)\n", s.triangles.size(), s.edges.size(), best);
+  fmt::print("render of {} triangles ({} edges), 1600x1200, 2x2 supersampling: {:.3f} s (best of 3)\n", s.triangles.size(), s.edges.size(),
+             best);
 }

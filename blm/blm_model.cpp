@@ -13,24 +13,21 @@ ForceVector BlmModel::contact_forces(const ParamVector& x, const InputVector& u)
   return f_bar + force_jacobian(dfa) * (x - x_bar) + L_f * du;
 }
 
-Eigen::VectorXd BlmModel::sensor_readings(const ParamVector& x) const {
-  return s_bar + J_z * (x - x_bar);
-}
+Eigen::VectorXd BlmModel::sensor_readings(const ParamVector& x) const { return s_bar + J_z * (x - x_bar); }
 
 namespace {
 void require_finite(const std::string& field, const Eigen::Ref<const Eigen::MatrixXd>& m) {
   for (Eigen::Index i = 0; i < m.rows(); ++i)
     for (Eigen::Index j = 0; j < m.cols(); ++j)
       if (!std::isfinite(m(i, j)))
-        throw InputError(field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]",
-                         number(m(i, j)), "every entry must be a finite number");
+        throw InputError(field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", number(m(i, j)),
+                         "every entry must be a finite number");
 }
 }  // namespace
 
 void BlmModel::validate() const {
   if (J_z.rows() != s_bar.size())
-    throw InputError("J_s", std::to_string(J_z.rows()) + " rows",
-                     "expected one row per sensor (" + std::to_string(s_bar.size()) + ")");
+    throw InputError("J_s", std::to_string(J_z.rows()) + " rows", "expected one row per sensor (" + std::to_string(s_bar.size()) + ")");
   if (J_z.cols() != n_params)
     throw InputError("J_s", std::to_string(J_z.cols()) + " columns",
                      "expected " + std::to_string(n_params) + " (one per object parameter)");

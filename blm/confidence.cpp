@@ -9,10 +9,8 @@
 namespace flexgrip::blm {
 
 double z_score(double level, ConfidenceMode mode, int n_constraints) {
-  if (!(level > 0.0 && level < 1.0))
-    throw InputError("confidence.level", number(level), "must lie strictly between 0 and 1");
-  if (n_constraints < 1)
-    throw InputError("confidence constraints", std::to_string(n_constraints), "must be >= 1");
+  if (!(level > 0.0 && level < 1.0)) throw InputError("confidence.level", number(level), "must lie strictly between 0 and 1");
+  if (n_constraints < 1) throw InputError("confidence constraints", std::to_string(n_constraints), "must be >= 1");
   const double p = mode == ConfidenceMode::joint ? 1.0 - (1.0 - level) / n_constraints : level;
   return boost::math::quantile(boost::math::normal_distribution<double>(), p);
 }

@@ -16,9 +16,12 @@ std::string to_string(const Constraint& c) {
 
 std::string to_string(ControlStatus s) {
   switch (s) {
-    case ControlStatus::feasible: return "feasible";
-    case ControlStatus::infeasible: return "infeasible";
-    case ControlStatus::unbounded: return "unbounded";
+    case ControlStatus::feasible:
+      return "feasible";
+    case ControlStatus::infeasible:
+      return "infeasible";
+    case ControlStatus::unbounded:
+      return "unbounded";
   }
   return "?";
 }
@@ -67,21 +70,15 @@ double boundary(double inside, double outside, const F& f, int& iterations) {
 
 }  // namespace
 
-ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat,
-                               const ParamMatrix& P, Direction direction,
+ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
                                const ControlOptions& options)
-    : direction_(direction), options_(options),
-      fa_bar_(model.u_bar(static_cast<int>(Input::actuator))) {
+    : direction_(direction), options_(options), fa_bar_(model.u_bar(static_cast<int>(Input::actuator))) {
   if (!(options.z_score >= 0.0) || !std::isfinite(options.z_score))
     throw InputError("confidence.z_score", number(options.z_score), "must be finite and >= 0");
   if (!(options.force_bound > 0.0) || !std::isfinite(options.force_bound))
-    throw InputError("object.force_bound", number(options.force_bound) + " N",
-                     "must be finite and > 0 N");
-  if (!(options.actuator_min >= 0.0) || !(options.actuator_max > options.actuator_min) ||
-      !std::isfinite(options.actuator_max))
-    throw InputError("inputs.actuator_range",
-                     "[" + number(options.actuator_min) + ", " +
-                         number(options.actuator_max) + "] N",
+    throw InputError("object.force_bound", number(options.force_bound) + " N", "must be finite and > 0 N");
+  if (!(options.actuator_min >= 0.0) || !(options.actuator_max > options.actuator_min) || !std::isfinite(options.actuator_max))
+    throw InputError("inputs.actuator_range", "[" + number(options.actuator_min) + ", " + number(options.actuator_max) + "] N",
                      "expected 0 <= min < max, finite");
   const ParamVector dx = x_hat - model.x_bar;
   const int axis = direction == Direction::x ? 0 : 1;
@@ -224,22 +221,20 @@ ControlResult ControlProblem::solve() const {
   fill_state(fa_opt, fe_opt);
   const double tol = 1e-7;
   for (int j = 0; j < n_constraints; ++j)
-    if (margin(j, fa_opt, fe_opt) <= tol)
-      r.active.push_back({j / 2 + 1, j % 2 == 0 ? ConstraintSide::lower : ConstraintSide::upper});
+    if (margin(j, fa_opt, fe_opt) <= tol) r.active.push_back({j / 2 + 1, j % 2 == 0 ? ConstraintSide::lower : ConstraintSide::upper});
   const double span = hi - lo;
   r.at_actuator_limit = (fa_opt - lo) <= 1e-9 * span || (hi - fa_opt) <= 1e-9 * span;
   return r;
 }
 
-ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P,
-                            Direction direction, const ControlOptions& options) {
+ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
+                            const ControlOptions& options) {
   return ControlProblem(model, x_hat, P, direction, options).solve();
 }
 
 double acceleration(double external_force, double mass, double safety_factor) {
   if (!(mass > 0.0)) throw InputError("object.mass", number(mass) + " kg", "must be > 0 kg");
-  if (!(safety_factor >= 1.0))
-    throw InputError("object.safety_factor", number(safety_factor), "must be >= 1");
+  if (!(safety_factor >= 1.0)) throw InputError("object.safety_factor", number(safety_factor), "must be >= 1");
   return external_force / (mass * safety_factor);
 }
 

@@ -53,23 +53,22 @@ enum class ControlStatus {
 struct ControlResult {
   ControlStatus status = ControlStatus::infeasible;
   Direction direction = Direction::y;
-  double external_force = 0.0;  ///< f_e at the optimum (0 when infeasible), N
-  double actuator_force = 0.0;  ///< f_a at the optimum (or where the violation is least), N
-  std::vector<Constraint> active;  ///< constraints with zero margin at the optimum
-  bool at_actuator_limit = false;  ///< the optimum lies on the actuator range's end
-  double min_violation = 0.0;   ///< infeasible: the least achievable worst violation, N
+  double external_force = 0.0;               ///< f_e at the optimum (0 when infeasible), N
+  double actuator_force = 0.0;               ///< f_a at the optimum (or where the violation is least), N
+  std::vector<Constraint> active;            ///< constraints with zero margin at the optimum
+  bool at_actuator_limit = false;            ///< the optimum lies on the actuator range's end
+  double min_violation = 0.0;                ///< infeasible: the least achievable worst violation, N
   ForceVector forces = ForceVector::Zero();  ///< f̂ at the optimum, N
   ForceVector sigma = ForceVector::Zero();   ///< sqrt(diag P_f) at the optimum, N
-  int iterations = 0;           ///< bisection steps, all stages
+  int iterations = 0;                        ///< bisection steps, all stages
 };
 
 /// The constraint set for one estimate, one axis and one set of options.
 class ControlProblem {
-public:
+ public:
   /// @param x_hat  estimated parameters, 12, m
   /// @param P      their covariance, 12×12, m²
-  ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P,
-                 Direction direction, const ControlOptions& options);
+  ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction, const ControlOptions& options);
 
   /// Margin of constraint j (0..9: contact j/2, lower if even) at (f_a, f_e), N; ≥ 0 holds.
   [[nodiscard]] double margin(int j, double fa, double fe) const;
@@ -80,7 +79,7 @@ public:
   /// The exact optimum over the actuator range.
   [[nodiscard]] ControlResult solve() const;
 
-private:
+ private:
   struct Piece {
     double alpha, beta;  // f̂_i = alpha + beta·Δf_a (without the f_e term)
     double A, B, C;      // σ_i² = A + 2BΔf_a + CΔf_a²
@@ -97,8 +96,7 @@ private:
 };
 
 /// Convenience: ControlProblem(...).solve().
-[[nodiscard]] ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat,
-                                          const ParamMatrix& P, Direction direction,
+[[nodiscard]] ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
                                           const ControlOptions& options);
 
 /// Largest admissible acceleration, thesis eq. 15: a = f_e/(m·k), m/s².
@@ -107,8 +105,7 @@ private:
 
 /// The thesis's Table III convention f_e/(m·k²·g) in g, which applies k twice; for comparison
 /// only.
-[[nodiscard]] double thesis_acceleration_g(double external_force, double mass,
-                                           double safety_factor);
+[[nodiscard]] double thesis_acceleration_g(double external_force, double mass, double safety_factor);
 
 inline constexpr double standard_gravity = 9.80665;  ///< m/s²
 

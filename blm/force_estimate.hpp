@@ -15,8 +15,7 @@ struct ForceEstimate {
 /// @param x_hat  estimated parameters, 12, m
 /// @param P      their covariance, 12×12, m²
 /// @param u      inputs (f_e,x, f_e,y, f_a), N
-[[nodiscard]] ForceEstimate estimate_forces(const BlmModel& model, const ParamVector& x_hat,
-                                            const ParamMatrix& P, const InputVector& u);
+[[nodiscard]] ForceEstimate estimate_forces(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, const InputVector& u);
 
 /// Eigenvalues of a force covariance, sorted descending, N².
 [[nodiscard]] ForceVector sorted_eigenvalues(const ForceMatrix& cov);

@@ -11,24 +11,20 @@ namespace flexgrip::blm {
 Gaussian make_prior(const ParamVector& mean, const ParamVector& sigma) {
   for (int i = 0; i < n_params; ++i)
     if (!(sigma(i) >= 0.0) || !std::isfinite(sigma(i)))
-      throw InputError("object.sigma[" + std::to_string(i) + "]", number(sigma(i)),
-                       "a standard deviation must be finite and >= 0");
+      throw InputError("object.sigma[" + std::to_string(i) + "]", number(sigma(i)), "a standard deviation must be finite and >= 0");
   Gaussian g;
   g.mean = mean;
   g.cov = sigma.array().square().matrix().asDiagonal();
   return g;
 }
 
-Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H,
-                        const Eigen::VectorXd& noise_variance,
+Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H, const Eigen::VectorXd& noise_variance,
                         const Eigen::VectorXd& innovation) {
   const Eigen::Index m = H.rows();
-  if (H.cols() != n_params)
-    throw InputError("H", std::to_string(H.cols()) + " columns", "expected 12");
+  if (H.cols() != n_params) throw InputError("H", std::to_string(H.cols()) + " columns", "expected 12");
   if (noise_variance.size() != m || innovation.size() != m)
     throw InputError("sensor readings", std::to_string(innovation.size()) + " values",
-                     "expected one reading and one noise value per sensor (" +
-                         std::to_string(m) + ")");
+                     "expected one reading and one noise value per sensor (" + std::to_string(m) + ")");
   for (Eigen::Index i = 0; i < m; ++i)
     if (!(noise_variance(i) > 0.0) || !std::isfinite(noise_variance(i)))
       throw InputError("sensor noise variance", number(noise_variance(i)),
@@ -46,23 +42,19 @@ Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H,
   S.diagonal() += noise_variance;
   const Eigen::LLT<Eigen::MatrixXd> chol(S);
   if (chol.info() != Eigen::Success)
-    throw InputError("sensors", "this sensor set",
-                     "its innovation covariance H P Hᵀ + R is not positive definite");
+    throw InputError("sensors", "this sensor set", "its innovation covariance H P Hᵀ + R is not positive definite");
   // K = P Hᵀ S⁻¹  ⇔  S Kᵀ = H P
   post.gain = chol.solve(PHt.transpose()).transpose();
   post.mean = prior.mean + post.gain * innovation;
   const ParamMatrix A = ParamMatrix::Identity() - post.gain * H;
-  post.cov = A * prior.cov * A.transpose() +
-             post.gain * noise_variance.asDiagonal() * post.gain.transpose();
+  post.cov = A * prior.cov * A.transpose() + post.gain * noise_variance.asDiagonal() * post.gain.transpose();
   post.cov = 0.5 * (post.cov + post.cov.transpose()).eval();
   return post;
 }
 
-IteratedPosterior iterated_update(const Gaussian& prior, const Eigen::VectorXd& noise_variance,
-                                  const Eigen::VectorXd& readings, const MeasurementFunction& h,
-                                  const IteratedOptions& options) {
-  if (options.max_iterations < 1)
-    throw InputError("max_iterations", std::to_string(options.max_iterations), "must be >= 1");
+IteratedPosterior iterated_update(const Gaussian& prior, const Eigen::VectorXd& noise_variance, const Eigen::VectorXd& readings,
+                                  const MeasurementFunction& h, const IteratedOptions& options) {
+  if (options.max_iterations < 1) throw InputError("max_iterations", std::to_string(options.max_iterations), "must be >= 1");
   IteratedPosterior out;
   ParamVector x = prior.mean;
   Eigen::VectorXd z;
@@ -71,8 +63,7 @@ IteratedPosterior iterated_update(const Gaussian& prior, const Eigen::VectorXd& 
   for (int k = 1; k <= options.max_iterations; ++k) {
     h(x, z, H);
     if (z.size() != readings.size())
-      throw InputError("measurement function", std::to_string(z.size()) + " outputs",
-                       "expected " + std::to_string(readings.size()));
+      throw InputError("measurement function", std::to_string(z.size()) + " outputs", "expected " + std::to_string(readings.size()));
     const Eigen::VectorXd r = readings - z - H * (prior.mean - x);
     out.posterior = kalman_update(prior, H, noise_variance, r);
     out.last_step = (out.posterior.mean - x).norm();

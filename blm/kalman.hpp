@@ -34,20 +34,18 @@ struct Posterior {
 /// @param innovation      r = z − h(x₀), m readings, SI
 /// With m = 0 the posterior is the prior. Throws InputError on shape mismatch, non-positive
 /// noise, or a sensor set whose innovation covariance is not positive definite.
-[[nodiscard]] Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H,
-                                      const Eigen::VectorXd& noise_variance,
+[[nodiscard]] Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H, const Eigen::VectorXd& noise_variance,
                                       const Eigen::VectorXd& innovation);
 
 /// A measurement model z = h(x) with its Jacobian, for the iterated update.
 /// @param x  object parameters, 12, m
 /// @param z  out: m readings, SI
 /// @param H  out: m×12 Jacobian
-using MeasurementFunction =
-    std::function<void(const ParamVector& x, Eigen::VectorXd& z, Eigen::MatrixXd& H)>;
+using MeasurementFunction = std::function<void(const ParamVector& x, Eigen::VectorXd& z, Eigen::MatrixXd& H)>;
 
 /// Options of the iterated (Gauss–Newton) update.
 struct IteratedOptions {
-  int max_iterations = 20;       ///< Gauss–Newton steps
+  int max_iterations = 20;        ///< Gauss–Newton steps
   double step_tolerance = 1e-12;  ///< stop when ‖x_{k+1} − x_k‖ is below this, m
 };
 
@@ -67,10 +65,8 @@ struct IteratedPosterior {
 /// first step with the result of kalman_update.
 /// @param readings        measured z, m, SI
 /// @param noise_variance  m variances (> 0), SI²
-[[nodiscard]] IteratedPosterior iterated_update(const Gaussian& prior,
-                                                const Eigen::VectorXd& noise_variance,
-                                                const Eigen::VectorXd& readings,
-                                                const MeasurementFunction& h,
+[[nodiscard]] IteratedPosterior iterated_update(const Gaussian& prior, const Eigen::VectorXd& noise_variance,
+                                                const Eigen::VectorXd& readings, const MeasurementFunction& h,
                                                 const IteratedOptions& options = {});
 
 }  // namespace flexgrip::blm

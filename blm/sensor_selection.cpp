@@ -9,8 +9,7 @@
 
 namespace flexgrip::blm {
 
-SensorModel make_sensor_model(const BlmModel& model, const std::vector<SensorCandidate>& candidates,
-                              const std::vector<int>& ids) {
+SensorModel make_sensor_model(const BlmModel& model, const std::vector<SensorCandidate>& candidates, const std::vector<int>& ids) {
   SensorModel s;
   s.ids = ids;
   const auto m = static_cast<Eigen::Index>(ids.size());
@@ -19,10 +18,8 @@ SensorModel make_sensor_model(const BlmModel& model, const std::vector<SensorCan
   s.nominal.resize(m);
   for (Eigen::Index k = 0; k < m; ++k) {
     const int id = ids[static_cast<std::size_t>(k)];
-    if (std::count(ids.begin(), ids.end(), id) > 1)
-      throw InputError("sensors", std::to_string(id), "each sensor id may appear only once");
-    const auto it = std::find_if(candidates.begin(), candidates.end(),
-                                 [id](const SensorCandidate& c) { return c.id == id; });
+    if (std::count(ids.begin(), ids.end(), id) > 1) throw InputError("sensors", std::to_string(id), "each sensor id may appear only once");
+    const auto it = std::find_if(candidates.begin(), candidates.end(), [id](const SensorCandidate& c) { return c.id == id; });
     if (it == candidates.end()) {
       std::string known;
       for (const auto& c : candidates) known += (known.empty() ? "" : ",") + std::to_string(c.id);
@@ -30,11 +27,9 @@ SensorModel make_sensor_model(const BlmModel& model, const std::vector<SensorCan
     }
     if (id < 1 || id > model.sensor_count())
       throw InputError("sensors", std::to_string(id),
-                       "the dataset '" + model.name + "' has sensor rows 1.." +
-                           std::to_string(model.sensor_count()));
+                       "the dataset '" + model.name + "' has sensor rows 1.." + std::to_string(model.sensor_count()));
     if (!(it->sigma > 0.0) || !std::isfinite(it->sigma))
-      throw InputError("sensors[" + std::to_string(id) + "].noise", number(it->sigma),
-                       "must be finite and > 0");
+      throw InputError("sensors[" + std::to_string(id) + "].noise", number(it->sigma), "must be finite and > 0");
     s.H.row(k) = model.J_z.row(id - 1);
     s.noise_variance(k) = it->sigma * it->sigma;
     s.nominal(k) = model.s_bar(id - 1);
@@ -42,8 +37,7 @@ SensorModel make_sensor_model(const BlmModel& model, const std::vector<SensorCan
   return s;
 }
 
-Posterior estimate_parameters(const Gaussian& prior, const SensorModel& sensors,
-                              const Eigen::VectorXd& readings) {
+Posterior estimate_parameters(const Gaussian& prior, const SensorModel& sensors, const Eigen::VectorXd& readings) {
   const Eigen::VectorXd z = readings.size() == 0 ? sensors.nominal : readings;
   if (z.size() != sensors.nominal.size())
     throw InputError("readings", std::to_string(z.size()) + " values",
@@ -52,10 +46,8 @@ Posterior estimate_parameters(const Gaussian& prior, const SensorModel& sensors,
   return kalman_update(prior, sensors.H, sensors.noise_variance, z - sensors.nominal);
 }
 
-MonteCarloSamples draw_samples(const Gaussian& prior, int n_sensors,
-                               const MonteCarloOptions& options) {
-  if (options.samples < 0)
-    throw InputError("monte_carlo.samples", std::to_string(options.samples), "must be >= 0");
+MonteCarloSamples draw_samples(const Gaussian& prior, int n_sensors, const MonteCarloOptions& options) {
+  if (options.samples < 0) throw InputError("monte_carlo.samples", std::to_string(options.samples), "must be >= 0");
   MonteCarloSamples s;
   std::mt19937_64 gen(options.seed);
   std::normal_distribution<double> normal;
@@ -64,8 +56,7 @@ MonteCarloSamples draw_samples(const Gaussian& prior, int n_sensors,
     for (Eigen::Index r = 0; r < n_params; ++r) std_normal(r, c) = normal(gen);
   // dx = V √Λ ξ with P₀ = V Λ Vᵀ (also for exactly known parameters, σ = 0)
   const Eigen::SelfAdjointEigenSolver<ParamMatrix> eig(prior.cov);
-  const ParamMatrix factor =
-      eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  const ParamMatrix factor = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   s.dx = factor * std_normal;
   s.noise.resize(n_sensors, options.samples);
   for (Eigen::Index c = 0; c < s.noise.cols(); ++c)
@@ -73,10 +64,8 @@ MonteCarloSamples draw_samples(const Gaussian& prior, int n_sensors,
   return s;
 }
 
-SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior,
-                                 const std::vector<SensorCandidate>& candidates,
-                                 const std::vector<int>& ids, const MonteCarloSamples& samples,
-                                 const SelectionOptions& options) {
+SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
+                                 const std::vector<int>& ids, const MonteCarloSamples& samples, const SelectionOptions& options) {
   SubsetEvaluation e;
   e.sensors = ids;
   const SensorModel sm = make_sensor_model(model, candidates, ids);
@@ -86,8 +75,7 @@ SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior,
   e.control_y = solve_control(model, post.mean, post.cov, Direction::y, options.control);
   const ControlResult& ranked = options.rank_direction == Direction::x ? e.control_x : e.control_y;
   InputVector u = model.u_bar;
-  if (ranked.status == ControlStatus::feasible)
-    u(static_cast<int>(Input::actuator)) = ranked.actuator_force;
+  if (ranked.status == ControlStatus::feasible) u(static_cast<int>(Input::actuator)) = ranked.actuator_force;
   e.eigenvalues_at_optimum = sorted_eigenvalues(estimate_forces(model, post.mean, post.cov, u).cov);
 
   const Eigen::Index n = samples.dx.cols();
@@ -98,8 +86,7 @@ SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior,
     if (!ids.empty()) {
       Eigen::MatrixXd noise(sm.H.rows(), n);
       for (Eigen::Index k = 0; k < noise.rows(); ++k)
-        noise.row(k) = samples.noise.row(ids[static_cast<std::size_t>(k)] - 1) *
-                       std::sqrt(sm.noise_variance(k));
+        noise.row(k) = samples.noise.row(ids[static_cast<std::size_t>(k)] - 1) * std::sqrt(sm.noise_variance(k));
       err.noalias() += post.gain * noise;
     }
     e.mean_abs_param_error = err.cwiseAbs().mean();
@@ -110,9 +97,7 @@ SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior,
 }
 
 namespace {
-double score(const ControlResult& r) {
-  return r.status == ControlStatus::infeasible ? -r.min_violation : r.external_force;
-}
+double score(const ControlResult& r) { return r.status == ControlStatus::infeasible ? -r.min_violation : r.external_force; }
 bool is_feasible(const ControlResult& r) { return r.status != ControlStatus::infeasible; }
 }  // namespace
 
@@ -128,8 +113,7 @@ bool ranks_before(const SubsetEvaluation& a, const SubsetEvaluation& b, Directio
 }
 
 namespace {
-void combinations(int n, int k, int start, std::vector<int>& current,
-                  std::vector<std::vector<int>>& out) {
+void combinations(int n, int k, int start, std::vector<int>& current, std::vector<std::vector<int>>& out) {
   if (static_cast<int>(current.size()) == k) {
     out.push_back(current);
     return;
@@ -143,12 +127,10 @@ void combinations(int n, int k, int start, std::vector<int>& current,
 }  // namespace
 
 std::vector<SubsetEvaluation> evaluate_all_subsets(const BlmModel& model, const Gaussian& prior,
-                                                   const std::vector<SensorCandidate>& candidates,
-                                                   const SelectionOptions& options) {
+                                                   const std::vector<SensorCandidate>& candidates, const SelectionOptions& options) {
   const int n = static_cast<int>(candidates.size());
   if (options.max_subset_size < 1 || options.max_subset_size > n)
-    throw InputError("max_subset_size", std::to_string(options.max_subset_size),
-                     "must lie in 1.." + std::to_string(n));
+    throw InputError("max_subset_size", std::to_string(options.max_subset_size), "must lie in 1.." + std::to_string(n));
   std::vector<std::vector<int>> subsets{{}};
   for (int k = 1; k <= options.max_subset_size; ++k) {
     std::vector<std::vector<int>> idx;
@@ -165,21 +147,17 @@ std::vector<SubsetEvaluation> evaluate_all_subsets(const BlmModel& model, const 
   const MonteCarloSamples samples = draw_samples(prior, model.sensor_count(), options.monte_carlo);
   std::vector<SubsetEvaluation> out(subsets.size());
 #pragma omp parallel for schedule(dynamic)
-  for (std::size_t s = 0; s < subsets.size(); ++s)
-    out[s] = evaluate_subset(model, prior, candidates, subsets[s], samples, options);
-  std::stable_sort(out.begin(), out.end(), [&](const SubsetEvaluation& a, const SubsetEvaluation& b) {
-    return ranks_before(a, b, options.rank_direction);
-  });
+  for (std::size_t s = 0; s < subsets.size(); ++s) out[s] = evaluate_subset(model, prior, candidates, subsets[s], samples, options);
+  std::stable_sort(out.begin(), out.end(),
+                   [&](const SubsetEvaluation& a, const SubsetEvaluation& b) { return ranks_before(a, b, options.rank_direction); });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].rank = static_cast<int>(i) + 1;
   return out;
 }
 
-std::vector<SubsetEvaluation> greedy_selection(const BlmModel& model, const Gaussian& prior,
-                                               const std::vector<SensorCandidate>& candidates,
+std::vector<SubsetEvaluation> greedy_selection(const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
                                                int max_size, const SelectionOptions& options) {
   const int n = static_cast<int>(candidates.size());
-  if (max_size < 1 || max_size > n)
-    throw InputError("greedy size", std::to_string(max_size), "must lie in 1.." + std::to_string(n));
+  if (max_size < 1 || max_size > n) throw InputError("greedy size", std::to_string(max_size), "must lie in 1.." + std::to_string(n));
   const MonteCarloSamples samples = draw_samples(prior, model.sensor_count(), options.monte_carlo);
   std::vector<SubsetEvaluation> chosen;
   std::vector<int> current;
@@ -203,8 +181,7 @@ std::vector<SubsetEvaluation> greedy_selection(const BlmModel& model, const Gaus
   return chosen;
 }
 
-ControlCases control_cases(const BlmModel& model, const Gaussian& prior,
-                           const std::vector<SensorCandidate>& candidates,
+ControlCases control_cases(const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
                            const std::vector<int>& best_sensors, const SelectionOptions& options) {
   const MonteCarloSamples none = draw_samples(prior, model.sensor_count(), {0, options.monte_carlo.seed});
   ControlCases c;

@@ -29,13 +29,11 @@ struct SensorModel {
 
 /// Builds the sensor model of `ids` from the candidates. Throws InputError for an unknown or
 /// repeated id, or an id beyond the model's sensor rows.
-[[nodiscard]] SensorModel make_sensor_model(const BlmModel& model,
-                                            const std::vector<SensorCandidate>& candidates,
+[[nodiscard]] SensorModel make_sensor_model(const BlmModel& model, const std::vector<SensorCandidate>& candidates,
                                             const std::vector<int>& ids);
 
 /// Posterior for `ids` given readings (m values, SI); readings empty = nominal readings.
-[[nodiscard]] Posterior estimate_parameters(const Gaussian& prior, const SensorModel& sensors,
-                                            const Eigen::VectorXd& readings);
+[[nodiscard]] Posterior estimate_parameters(const Gaussian& prior, const SensorModel& sensors, const Eigen::VectorXd& readings);
 
 /// Monte-Carlo settings. Every subset is scored on the same sampled objects and the same
 /// noise draws (common random numbers), so differences between subsets are not sampling noise.
@@ -50,65 +48,59 @@ struct MonteCarloSamples {
   Eigen::MatrixXd noise;  ///< n_s×N, standard normal
 };
 
-[[nodiscard]] MonteCarloSamples draw_samples(const Gaussian& prior, int n_sensors,
-                                             const MonteCarloOptions& options);
+[[nodiscard]] MonteCarloSamples draw_samples(const Gaussian& prior, int n_sensors, const MonteCarloOptions& options);
 
 /// The metrics of one sensor subset.
 struct SubsetEvaluation {
-  std::vector<int> sensors;         ///< ids; empty = no sensor
-  ForceVector eigenvalues_nominal;  ///< of P_f at ū, descending, N²
-  ControlResult control_x;          ///< control law at x̂ = x̄, external force along x
-  ControlResult control_y;          ///< ... along y
-  ForceVector eigenvalues_at_optimum;  ///< of P_f at the y optimum's f_a (ū if infeasible), N²
-  double mean_abs_param_error = 0;  ///< mean over samples and parameters of |x̂_j − x_j|, m
-  double mean_param_error_norm = 0;  ///< mean over samples of ‖x̂ − x‖₂, m
+  std::vector<int> sensors;                                ///< ids; empty = no sensor
+  ForceVector eigenvalues_nominal;                         ///< of P_f at ū, descending, N²
+  ControlResult control_x;                                 ///< control law at x̂ = x̄, external force along x
+  ControlResult control_y;                                 ///< ... along y
+  ForceVector eigenvalues_at_optimum;                      ///< of P_f at the y optimum's f_a (ū if infeasible), N²
+  double mean_abs_param_error = 0;                         ///< mean over samples and parameters of |x̂_j − x_j|, m
+  double mean_param_error_norm = 0;                        ///< mean over samples of ‖x̂ − x‖₂, m
   ForceVector mean_abs_force_error = ForceVector::Zero();  ///< mean |f̂_i − f_i| at ū, N
-  int rank = 0;                     ///< 1 = best, by the ranking rule
+  int rank = 0;                                            ///< 1 = best, by the ranking rule
 };
 
 /// Options of a sensor study.
 struct SelectionOptions {
-  int max_subset_size = 3;     ///< every subset of 1..max sensors
+  int max_subset_size = 3;  ///< every subset of 1..max sensors
   MonteCarloOptions monte_carlo;
   ControlOptions control;
   Direction rank_direction = Direction::y;  ///< ranking axis
 };
 
 /// Evaluates one subset on given samples (samples.dx.cols() may be 0).
-[[nodiscard]] SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior,
-                                               const std::vector<SensorCandidate>& candidates,
-                                               const std::vector<int>& ids,
-                                               const MonteCarloSamples& samples,
+[[nodiscard]] SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
+                                               const std::vector<int>& ids, const MonteCarloSamples& samples,
                                                const SelectionOptions& options);
 
 /// Ranking rule: feasible subsets by the largest external force along the ranking axis,
 /// then along the other axis; infeasible ones after them by their least violation.
 /// Returns true when a ranks before b.
-[[nodiscard]] bool ranks_before(const SubsetEvaluation& a, const SubsetEvaluation& b,
-                                Direction axis);
+[[nodiscard]] bool ranks_before(const SubsetEvaluation& a, const SubsetEvaluation& b, Direction axis);
 
 /// Every subset of 1..max_subset_size candidates, plus the empty set, ranked (rank filled in)
 /// and returned in rank order. 10 candidates, size 3: 175 subsets + 1.
-[[nodiscard]] std::vector<SubsetEvaluation> evaluate_all_subsets(
-    const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
-    const SelectionOptions& options);
+[[nodiscard]] std::vector<SubsetEvaluation> evaluate_all_subsets(const BlmModel& model, const Gaussian& prior,
+                                                                 const std::vector<SensorCandidate>& candidates,
+                                                                 const SelectionOptions& options);
 
 /// Greedy forward selection: at each size, add the candidate that ranks best. Returns the
 /// chosen set at every size 1..max_size.
-[[nodiscard]] std::vector<SubsetEvaluation> greedy_selection(
-    const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
-    int max_size, const SelectionOptions& options);
+[[nodiscard]] std::vector<SubsetEvaluation> greedy_selection(const BlmModel& model, const Gaussian& prior,
+                                                             const std::vector<SensorCandidate>& candidates, int max_size,
+                                                             const SelectionOptions& options);
 
 /// The three cases of thesis Table III.
 struct ControlCases {
-  SubsetEvaluation round_no_sensors;   ///< case 1: round object, no variation, no sensors
-  SubsetEvaluation shaped_no_sensors;  ///< case 2: shaped object, no sensors
+  SubsetEvaluation round_no_sensors;     ///< case 1: round object, no variation, no sensors
+  SubsetEvaluation shaped_no_sensors;    ///< case 2: shaped object, no sensors
   SubsetEvaluation shaped_with_sensors;  ///< case 3: shaped object, the given sensors
 };
 
-[[nodiscard]] ControlCases control_cases(const BlmModel& model, const Gaussian& prior,
-                                         const std::vector<SensorCandidate>& candidates,
-                                         const std::vector<int>& best_sensors,
-                                         const SelectionOptions& options);
+[[nodiscard]] ControlCases control_cases(const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
+                                         const std::vector<int>& best_sensors, const SelectionOptions& options);
 
 }  // namespace flexgrip::blm

@@ -25,7 +25,7 @@ enum class ErrorKind { bad_input, no_convergence, infeasible, io };
 
 /// The kind of every flexgrip error; catch `const flexgrip::Error&` to handle them all.
 class Error {
-public:
+ public:
   virtual ~Error() = default;
   [[nodiscard]] virtual ErrorKind kind() const noexcept = 0;
   /// The message (the same text as std::exception::what of the concrete class).
@@ -34,7 +34,7 @@ public:
 
 /// Input that cannot be used. The message names the field, the value and what would be valid.
 class InputError : public std::invalid_argument, public Error {
-public:
+ public:
   explicit InputError(const std::string& message) : std::invalid_argument(message) {}
   /// "FIELD: VALUE is not valid; VALID".
   InputError(const std::string& field, const std::string& value, const std::string& valid)
@@ -45,7 +45,7 @@ public:
 
 /// A solver stopped before converging; the message says how far it got.
 class NoConvergence : public std::runtime_error, public Error {
-public:
+ public:
   explicit NoConvergence(const std::string& message) : std::runtime_error(message) {}
   [[nodiscard]] ErrorKind kind() const noexcept override { return ErrorKind::no_convergence; }
   [[nodiscard]] const char* message() const noexcept override { return what(); }
@@ -53,7 +53,7 @@ public:
 
 /// No admissible input exists (the control law found none).
 class Infeasible : public std::runtime_error, public Error {
-public:
+ public:
   explicit Infeasible(const std::string& message) : std::runtime_error(message) {}
   [[nodiscard]] ErrorKind kind() const noexcept override { return ErrorKind::infeasible; }
   [[nodiscard]] const char* message() const noexcept override { return what(); }
@@ -61,7 +61,7 @@ public:
 
 /// A file could not be read or written.
 class IoError : public std::runtime_error, public Error {
-public:
+ public:
   explicit IoError(const std::string& message) : std::runtime_error(message) {}
   [[nodiscard]] ErrorKind kind() const noexcept override { return ErrorKind::io; }
   [[nodiscard]] const char* message() const noexcept override { return what(); }

@@ -6,16 +6,16 @@
 #include "mesh/tfch_profile.hpp"
 #include "mesh/tfch_solid.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/LU>
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
+#include <exception>
+#include <mutex>
 #include <numbers>
+#include <thread>
 
 namespace flexgrip::fem {
 
@@ -67,7 +67,7 @@ double rotational_tangent(const Eigen::MatrixXd& K, BlockSupport support) {
 /// the block free is built once, and so is its symbolic factorisation.
 template <int Dim>
 class BlockStiffness {
-public:
+ public:
   explicit BlockStiffness(const RigidBlockProblem<Dim>& base) : free_(base.with_free_block(0)), dofs_(free_.block_unknowns(0)) {}
   Eigen::MatrixXd operator()(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -77,7 +77,7 @@ public:
   }
   [[nodiscard]] double seconds() const { return seconds_; }
 
-private:
+ private:
   RigidBlockProblem<Dim> free_;
   std::vector<int> dofs_;
   Condenser condenser_;
@@ -92,8 +92,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   using Problem = RigidBlockProblem<Dim>;
   hinge.validate();
   if (!(o.max_angle > 0.0 && o.max_angle < 0.5 * std::numbers::pi))
-    throw flexgrip::InputError(fmt::format("hinges.max_angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg",
-                                            o.max_angle * 180.0 / std::numbers::pi));
+    throw flexgrip::InputError(
+        fmt::format("hinges.max_angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg", o.max_angle * 180.0 / std::numbers::pi));
   if (o.angle_intervals < 0)
     throw flexgrip::InputError("hinges.angle_intervals: " + std::to_string(o.angle_intervals) + " is not valid; expected >= 0");
   HingeResponse r;
@@ -128,8 +128,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
         r.status = SolveStatus::failed;
         r.last_converged_angle = side * s.load_reached * o.max_angle;
         r.message = fmt::format("hinge {}: sweep to {:+.1f} deg stopped at {:+.2f} deg: {}", hinge.id,
-                                side * o.max_angle * 180 / std::numbers::pi, r.last_converged_angle * 180 / std::numbers::pi,
-                                s.message);
+                                side * o.max_angle * 180 / std::numbers::pi, r.last_converged_angle * 180 / std::numbers::pi, s.message);
         break;
       }
       at = to;
@@ -211,9 +210,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
 }
 
 template <int Dim>
-std::vector<HingeResponse> analyse_hinges(const std::vector<mesh::HingeGeometry>& hinges, std::shared_ptr<const MaterialLaw> law,
-                                          double E, double nu, const HingeAnalysisOptions& o, int threads,
-                                          const HingeProgress& progress) {
+std::vector<HingeResponse> analyse_hinges(const std::vector<mesh::HingeGeometry>& hinges, std::shared_ptr<const MaterialLaw> law, double E,
+                                          double nu, const HingeAnalysisOptions& o, int threads, const HingeProgress& progress) {
   const int n = static_cast<int>(hinges.size());
   std::vector<HingeResponse> results(hinges.size());
   std::vector<std::exception_ptr> errors(hinges.size());
@@ -248,10 +246,10 @@ std::vector<HingeResponse> analyse_hinges(const std::vector<mesh::HingeGeometry>
   return results;
 }
 
-template std::vector<HingeResponse> analyse_hinges<2>(const std::vector<mesh::HingeGeometry>&, std::shared_ptr<const MaterialLaw>,
-                                                      double, double, const HingeAnalysisOptions&, int, const HingeProgress&);
-template std::vector<HingeResponse> analyse_hinges<3>(const std::vector<mesh::HingeGeometry>&, std::shared_ptr<const MaterialLaw>,
-                                                      double, double, const HingeAnalysisOptions&, int, const HingeProgress&);
+template std::vector<HingeResponse> analyse_hinges<2>(const std::vector<mesh::HingeGeometry>&, std::shared_ptr<const MaterialLaw>, double,
+                                                      double, const HingeAnalysisOptions&, int, const HingeProgress&);
+template std::vector<HingeResponse> analyse_hinges<3>(const std::vector<mesh::HingeGeometry>&, std::shared_ptr<const MaterialLaw>, double,
+                                                      double, const HingeAnalysisOptions&, int, const HingeProgress&);
 template HingeResponse analyse_hinge<2>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, double, double,
                                         const HingeAnalysisOptions&);
 template HingeResponse analyse_hinge<3>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, double, double,

@@ -8,9 +8,9 @@
 /// block is prescribed (displacement control); its translations are free and unloaded ("free":
 /// the hinge finds its own centre, as in a gripper) or held ("pinned" at the crossing point).
 
+#include "fem/hyperelastic_body.hpp"
 #include "fem/material/material_response.hpp"
 #include "fem/material/plane_law.hpp"
-#include "fem/hyperelastic_body.hpp"
 #include "fem/newton_solver.hpp"
 #include "fem/rigid_block_problem.hpp"
 #include "mesh/hinge_geometry.hpp"
@@ -28,26 +28,26 @@ enum class BlockSupport { free, pinned };
 
 struct HingeAnalysisOptions {
   PlaneMode mode = PlaneMode::plane_stress;
-  mesh::StripMeshOptions mesh{20, 4};  // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
+  mesh::StripMeshOptions mesh{20, 4};             // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
   mesh::PlateMeshOptions mesh_3d{10, 8, 2, 2.0};  ///< 3-D per leaf: along, across the width, layers, grading (K0 within 0.7 %)
-  double max_angle = 0.349065850398866;  ///< θ_max, rad (20°); must lie in (0, π/2)
-  int angle_intervals = 5;               ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
+  double max_angle = 0.349065850398866;           ///< θ_max, rad (20°); must lie in (0, π/2)
+  int angle_intervals = 5;                        ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
   BlockSupport support = BlockSupport::free;
-  std::vector<double> axial_loads;       ///< N, tension > 0, along the bisector
-  std::vector<double> support_angles;    ///< rad: 3×3 block stiffness at these angles
-  double allowable_strain = 0.02;        ///< max principal strain limit
+  std::vector<double> axial_loads;     ///< N, tension > 0, along the bisector
+  std::vector<double> support_angles;  ///< rad: 3×3 block stiffness at these angles
+  double allowable_strain = 0.02;      ///< max principal strain limit
   NewtonOptions newton;
   LoadStepOptions steps{0.2, 0.25, 1e-4, 6};  ///< λ = 1 is θ_max: one 4° step per interval by default
 };
 
 struct HingeCurvePoint {
-  double angle = 0.0;               ///< θ, rad
-  double moment = 0.0;              ///< N·m about the displaced crossing point
-  double tangent_stiffness = 0.0;   ///< dM/dθ with the block's translations relaxed (free) or held, N·m/rad
-  double centre_shift = 0.0;        ///< |translation| of the crossing point, m (0 when pinned)
+  double angle = 0.0;                                     ///< θ, rad
+  double moment = 0.0;                                    ///< N·m about the displaced crossing point
+  double tangent_stiffness = 0.0;                         ///< dM/dθ with the block's translations relaxed (free) or held, N·m/rad
+  double centre_shift = 0.0;                              ///< |translation| of the crossing point, m (0 when pinned)
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();  ///< in-plane (x, y) translation of the crossing point, m (y: bisector)
   double max_principal_strain = 0.0;
-  double max_von_mises = 0.0;       ///< Pa
+  double max_von_mises = 0.0;  ///< Pa
 };
 
 struct AxialLoadPoint {
@@ -70,12 +70,12 @@ struct HingeResponse {
   std::vector<SupportStiffness> support;
   double allowable_strain_angle = 0.0;  ///< smallest |θ| where the allowable strain is reached, rad; 0 if not within θ_max
   bool allowable_strain_reached = false;
-  Eigen::VectorXd displacement_at_max;       ///< nodal displacements at +θ_max (mesh of the model's options), m
-  std::vector<ElementState> states_at_max;   ///< per element at +θ_max
+  Eigen::VectorXd displacement_at_max;      ///< nodal displacements at +θ_max (mesh of the model's options), m
+  std::vector<ElementState> states_at_max;  ///< per element at +θ_max
   int dofs = 0;
   int elements = 0;
   SolveStatus status = SolveStatus::converged;
-  double last_converged_angle = 0.0;    ///< when a sweep stopped short, rad
+  double last_converged_angle = 0.0;  ///< when a sweep stopped short, rad
   std::string message;
   SolveStats stats;
 };
@@ -86,8 +86,8 @@ struct HingeResponse {
 /// options (θ_max outside (0°, 90°), a negative interval count).
 /// @param youngs_modulus, poisson_ratio  only used for formula_stiffness, Pa and dimensionless
 template <int Dim>
-[[nodiscard]] HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
-                                          double youngs_modulus, double poisson_ratio, const HingeAnalysisOptions& options = {});
+[[nodiscard]] HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law, double youngs_modulus,
+                                          double poisson_ratio, const HingeAnalysisOptions& options = {});
 
 /// Called when a hinge of a table finishes: its response, how many are done, how many in all.
 /// Calls are serialised (never two at once), from whichever thread finished the hinge.
@@ -98,8 +98,8 @@ using HingeProgress = std::function<void(const HingeResponse&, int done, int tot
 /// first hinge's exception, in input order, is rethrown after every worker has stopped.
 template <int Dim>
 [[nodiscard]] std::vector<HingeResponse> analyse_hinges(const std::vector<mesh::HingeGeometry>& hinges,
-                                                        std::shared_ptr<const MaterialLaw> law, double youngs_modulus,
-                                                        double poisson_ratio, const HingeAnalysisOptions& options, int threads,
+                                                        std::shared_ptr<const MaterialLaw> law, double youngs_modulus, double poisson_ratio,
+                                                        const HingeAnalysisOptions& options, int threads,
                                                         const HingeProgress& progress = {});
 
 /// The hinge's mesh for the model of dimension Dim with the options' mesh settings.
@@ -115,8 +115,7 @@ template <int Dim>
 
 /// The 2-D model: analyse_hinge<2>.
 [[nodiscard]] inline HingeResponse analyse_hinge_2d(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
-                                                    double youngs_modulus, double poisson_ratio,
-                                                    const HingeAnalysisOptions& options = {}) {
+                                                    double youngs_modulus, double poisson_ratio, const HingeAnalysisOptions& options = {}) {
   return analyse_hinge<2>(hinge, std::move(law), youngs_modulus, poisson_ratio, options);
 }
 

@@ -13,14 +13,14 @@
 namespace flexgrip::fem {
 
 template <int Dim>
-HingeTimeResponse hinge_time_response(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
-                                      const PronySeries& series, HeldQuantity held, double value, const std::vector<double>& times,
+HingeTimeResponse hinge_time_response(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law, const PronySeries& series,
+                                      HeldQuantity held, double value, const std::vector<double>& times,
                                       const ViscoelasticHingeOptions& o) {
   hinge.validate();
   series.validate("creep");
   if (!std::isfinite(value) || value == 0.0)
     throw flexgrip::InputError(fmt::format("{}: {:g} is not valid; expected a finite, non-zero value",
-                                            held == HeldQuantity::angle ? "held angle" : "held moment", value));
+                                           held == HeldQuantity::angle ? "held angle" : "held moment", value));
   for (std::size_t k = 0; k < times.size(); ++k)
     if (!(times[k] > 0.0) || !std::isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1])))
       throw flexgrip::InputError(fmt::format("times[{}]: {:g} s is not valid; expected increasing times > 0 s", k, times[k]));

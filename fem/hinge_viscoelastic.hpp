@@ -24,11 +24,11 @@ enum class HeldQuantity {
 };
 
 struct ViscoelasticHingeOptions {
-  HingeAnalysisOptions analysis;      ///< model (mode, mesh, support, Newton, load steps)
-  double first_step = 1e-3;           ///< s: the first time step after the instantaneous load
-  double growth = 2.0;                ///< largest factor between successive steps
-  double rotation_tolerance = 1e-4;   ///< creep: largest local error estimate |θ − θ_predicted|/|θ| per step
-  double min_step = 1e-9;             ///< s: below this the integration stops and reports
+  HingeAnalysisOptions analysis;     ///< model (mode, mesh, support, Newton, load steps)
+  double first_step = 1e-3;          ///< s: the first time step after the instantaneous load
+  double growth = 2.0;               ///< largest factor between successive steps
+  double rotation_tolerance = 1e-4;  ///< creep: largest local error estimate |θ − θ_predicted|/|θ| per step
+  double min_step = 1e-9;            ///< s: below this the integration stops and reports
 };
 
 struct HingeTimeResponse {
@@ -40,11 +40,11 @@ struct HingeTimeResponse {
   std::vector<double> angles;         ///< rad, at times
   std::vector<double> moments;        ///< N·m, at times
   int dofs = 0;
-  int time_steps = 0;                 ///< accepted
+  int time_steps = 0;  ///< accepted
   int rejected_steps = 0;
-  int newton_iterations = 0;          ///< in all, the instantaneous load included
+  int newton_iterations = 0;  ///< in all, the instantaneous load included
   SolveStatus status = SolveStatus::converged;
-  double time_reached = 0.0;          ///< s, last converged time when it stopped short
+  double time_reached = 0.0;  ///< s, last converged time when it stopped short
   std::string message;
 };
 
@@ -58,11 +58,9 @@ template <int Dim>
                                                     const PronySeries& series, HeldQuantity held, double value,
                                                     const std::vector<double>& times, const ViscoelasticHingeOptions& options = {});
 
-extern template HingeTimeResponse hinge_time_response<2>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>,
-                                                         const PronySeries&, HeldQuantity, double, const std::vector<double>&,
-                                                         const ViscoelasticHingeOptions&);
-extern template HingeTimeResponse hinge_time_response<3>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>,
-                                                         const PronySeries&, HeldQuantity, double, const std::vector<double>&,
-                                                         const ViscoelasticHingeOptions&);
+extern template HingeTimeResponse hinge_time_response<2>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, const PronySeries&,
+                                                         HeldQuantity, double, const std::vector<double>&, const ViscoelasticHingeOptions&);
+extern template HingeTimeResponse hinge_time_response<3>(const mesh::HingeGeometry&, std::shared_ptr<const MaterialLaw>, const PronySeries&,
+                                                         HeldQuantity, double, const std::vector<double>&, const ViscoelasticHingeOptions&);
 
 }  // namespace flexgrip::fem

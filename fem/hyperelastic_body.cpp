@@ -4,12 +4,12 @@
 #include "fem/element/tet10.hpp"
 #include "fem/element/tri6.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <fmt/format.h>
 
 namespace flexgrip::fem {
 
@@ -48,8 +48,7 @@ HyperelasticBody<Dim>::HyperelasticBody(const Mesh& mesh, std::shared_ptr<const 
       const Matrix J = X.transpose() * dN;  // ∂X/∂ξ
       const double det = J.determinant();
       if (!(det > 0.0))
-        throw flexgrip::InputError("mesh: element " + std::to_string(e) +
-                                    " is not valid; it is inverted or degenerate (det J <= 0)");
+        throw flexgrip::InputError("mesh: element " + std::to_string(e) + " is not valid; it is inverted or degenerate (det J <= 0)");
       qps_[e][q].grad = dN * J.inverse();
       qps_[e][q].weight = w * det * thickness_of(mesh, e);
       ++q;
@@ -94,8 +93,8 @@ typename HyperelasticBody<Dim>::Response HyperelasticBody<Dim>::respond(const Ma
 template <int Dim>
 void HyperelasticBody<Dim>::set_viscous_terms(std::vector<ViscousTerm<Dim>> terms) {
   if (!terms.empty() && terms.size() != point_count())
-    throw flexgrip::InputError(fmt::format("viscous terms: {} is not valid; the body has {} quadrature points", terms.size(),
-                                            point_count()));
+    throw flexgrip::InputError(
+        fmt::format("viscous terms: {} is not valid; the body has {} quadrature points", terms.size(), point_count()));
   viscous_ = std::move(terms);
 }
 

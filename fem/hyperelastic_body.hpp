@@ -44,7 +44,7 @@ struct SimplexTraits<3> {
 /// Explicitly instantiated for Dim = 2 (T6) and Dim = 3 (T10).
 template <int Dim>
 class HyperelasticBody {
-public:
+ public:
   using Mesh = typename SimplexTraits<Dim>::Mesh;
   static constexpr int nodes_per_element = SimplexTraits<Dim>::nodes;
   static constexpr int element_dofs = Dim * nodes_per_element;
@@ -81,11 +81,11 @@ public:
   /// 2-D the plane law's in-plane part), whatever viscous terms are set.
   [[nodiscard]] std::vector<Stress> base_second_piola(const Eigen::VectorXd& u) const;
 
-private:
+ private:
   using Matrix = Eigen::Matrix<double, Dim, Dim>;
   struct Qp {
     Eigen::Matrix<double, nodes_per_element, Dim> grad;  // ∂N_a/∂X
-    double weight;                                      // w · det J (· thickness in 2-D), m³
+    double weight;                                       // w · det J (· thickness in 2-D), m³
   };
   struct Response {
     double energy;

@@ -19,9 +19,7 @@ struct Data {
   SparseMatrix H;
 };
 
-Eigen::Map<Eigen::VectorXd> view(N_Vector v) {
-  return {N_VGetArrayPointer(v), static_cast<Eigen::Index>(N_VGetLength(v))};
-}
+Eigen::Map<Eigen::VectorXd> view(N_Vector v) { return {N_VGetArrayPointer(v), static_cast<Eigen::Index>(N_VGetLength(v))}; }
 
 int residual(N_Vector u, N_Vector f, void* user) {
   auto* d = static_cast<Data*>(user);

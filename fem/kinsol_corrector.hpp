@@ -8,9 +8,9 @@ namespace flexgrip::fem {
 
 struct KinsolResult {
   bool converged = false;
-  long iterations = 0;         ///< nonlinear iterations
+  long iterations = 0;  ///< nonlinear iterations
   long function_evaluations = 0;
-  int flag = 0;                ///< KINSol's return flag
+  int flag = 0;  ///< KINSol's return flag
 };
 
 /// Solves ∂Π/∂q (q, λ) = 0 from q with KINSOL (KIN_LINESEARCH, exact Newton: the Jacobian is

@@ -36,12 +36,13 @@ struct LeafSpringOptions {
 
 struct LeafSpringResult {
   SolveStatus status = SolveStatus::failed;
-  double load_reached = 0.0;          ///< fraction of the load carried at the last converged step
-  Eigen::Vector3d tip_displacement = Eigen::Vector3d::Zero();  ///< of the tip section's centre, m (x along the leaf, y across the thickness)
-  double tip_rotation = 0.0;          ///< about z (the bending rotation), rad, counter-clockwise
+  double load_reached = 0.0;  ///< fraction of the load carried at the last converged step
+  Eigen::Vector3d tip_displacement =
+      Eigen::Vector3d::Zero();                           ///< of the tip section's centre, m (x along the leaf, y across the thickness)
+  double tip_rotation = 0.0;                             ///< about z (the bending rotation), rad, counter-clockwise
   Eigen::Vector3d tip_angles = Eigen::Vector3d::Zero();  ///< 3-D: (a, b, c) of R = R_z(c) R_y(b) R_x(a), rad
   double max_principal_strain = 0.0;
-  double max_von_mises = 0.0;         ///< Pa
+  double max_von_mises = 0.0;  ///< Pa
   int dofs = 0;
   SolveStats stats;
   std::string message;

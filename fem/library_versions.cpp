@@ -1,10 +1,10 @@
 #include "fem/library_versions.hpp"
 
-#include <Eigen/Core>
 #include <SuiteSparse_config.h>
 #include <cholmod.h>
 #include <klu.h>
 #include <sundials/sundials_config.h>
+#include <Eigen/Core>
 
 #include <dlfcn.h>
 #include <fmt/format.h>

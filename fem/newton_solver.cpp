@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace flexgrip::fem {
 
@@ -137,8 +137,7 @@ struct Condenser::Factor {
 Condenser::Condenser() : factor_(std::make_unique<Factor>()) {}
 Condenser::~Condenser() = default;
 
-Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
-                                     const std::vector<int>& dofs) {
+Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load, const std::vector<int>& dofs) {
   const SerialOpenMp serial;
   problem.hessian(q, load, H_);
   if (factor_->size != H_.rows()) {
@@ -188,8 +187,8 @@ SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd
       step *= 0.5;
       ++stats_.cut_backs;
       if (step < steps_.min_step) {
-        r.message = fmt::format("no convergence: load increments cut back below {:g}; last converged load factor {:.4g}",
-                                steps_.min_step, at);
+        r.message =
+            fmt::format("no convergence: load increments cut back below {:g}; last converged load factor {:.4g}", steps_.min_step, at);
         return r;
       }
     }

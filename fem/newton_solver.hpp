@@ -23,18 +23,18 @@ enum class NonlinearBackend {
 
 struct NewtonOptions {
   NonlinearBackend backend = NonlinearBackend::energy_newton;
-  int max_iterations = 25;           ///< per load step
-  double relative_tolerance = 1e-8;  ///< ‖∂Π/∂q‖ ≤ tol · force scale
-  double absolute_tolerance = 1e-12; ///< N, for unloaded states
-  double decrement_tolerance = 1e-13; ///< or: Newton decrement −gᵀΔq ≤ tol · energy scale
-  int max_line_search = 30;          ///< step halvings
+  int max_iterations = 25;             ///< per load step
+  double relative_tolerance = 1e-8;    ///< ‖∂Π/∂q‖ ≤ tol · force scale
+  double absolute_tolerance = 1e-12;   ///< N, for unloaded states
+  double decrement_tolerance = 1e-13;  ///< or: Newton decrement −gᵀΔq ≤ tol · energy scale
+  int max_line_search = 30;            ///< step halvings
 };
 
 struct LoadStepOptions {
   double initial_step = 0.05;  ///< first increment of λ (later steps use a secant predictor)
   double max_step = 0.5;
-  double min_step = 1e-4;      ///< below this the solve stops and reports how far it got
-  int easy_iterations = 5;     ///< a step that converges in fewer grows the next by 1.5
+  double min_step = 1e-4;   ///< below this the solve stops and reports how far it got
+  int easy_iterations = 5;  ///< a step that converges in fewer grows the next by 1.5
 };
 
 enum class SolveStatus { converged, failed };
@@ -43,7 +43,7 @@ enum class SolveStatus { converged, failed };
 /// stiffness those DOFs feel with every other unknown relaxed. The symbolic analysis and the
 /// tangent's storage are kept between calls on the same problem.
 class Condenser {
-public:
+ public:
   Condenser();
   ~Condenser();
   Condenser(const Condenser&) = delete;
@@ -52,7 +52,7 @@ public:
   [[nodiscard]] Eigen::MatrixXd stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
                                           const std::vector<int>& dofs);
 
-private:
+ private:
   struct Factor;
   std::unique_ptr<Factor> factor_;
   SparseMatrix H_;
@@ -76,7 +76,7 @@ struct SolveResult {
 };
 
 class NewtonSolver {
-public:
+ public:
   NewtonSolver(NewtonOptions newton = {}, LoadStepOptions steps = {});
   ~NewtonSolver();
   NewtonSolver(const NewtonSolver&) = delete;
@@ -92,7 +92,7 @@ public:
 
   [[nodiscard]] const SolveStats& stats() const { return stats_; }
 
-private:
+ private:
   /// Newton at fixed λ; returns true on convergence.
   bool newton(const NonlinearProblem& problem, Eigen::VectorXd& q, double load, int& iterations);
 
@@ -101,8 +101,8 @@ private:
   LoadStepOptions steps_;
   SolveStats stats_;
   std::unique_ptr<Factor> factor_;
-  SparseMatrix H_;        // tangent storage, reused across iterations and steps
-  Eigen::VectorXd rate_;  // dq/dλ of the last converged step: secant predictor across calls
+  SparseMatrix H_;            // tangent storage, reused across iterations and steps
+  Eigen::VectorXd rate_;      // dq/dλ of the last converged step: secant predictor across calls
   double shift_ratio_ = 0.0;  // last diagonal shift that made the tangent factorisable, / mean diagonal
 };
 

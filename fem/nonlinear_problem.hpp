@@ -10,7 +10,7 @@ namespace flexgrip::fem {
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
 class NonlinearProblem {
-public:
+ public:
   virtual ~NonlinearProblem() = default;
   /// Number of unknowns.
   [[nodiscard]] virtual int size() const = 0;

@@ -106,8 +106,7 @@ void RigidBlockProblem<Dim>::build_map() {
 }
 
 template <int Dim>
-typename RigidBlockProblem<Dim>::BlockVector RigidBlockProblem<Dim>::block_values(int b, const Eigen::VectorXd& q,
-                                                                                  double load) const {
+typename RigidBlockProblem<Dim>::BlockVector RigidBlockProblem<Dim>::block_values(int b, const Eigen::VectorXd& q, double load) const {
   BlockVector d;
   const auto& blk = boundary_.blocks[static_cast<std::size_t>(b)];
   for (int k = 0; k < nb; ++k) {
@@ -236,8 +235,7 @@ void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, Spar
     trip.reserve(body_.elements().size() * Body::element_dofs * Body::element_dofs * 2);
   } else {
     // reuse H's storage when it already holds this pattern (a 3-D tangent is tens of MB)
-    const bool same = H.rows() == unknowns_ && H.cols() == unknowns_ && H.isCompressed() &&
-                      H.nonZeros() == pattern_.nonZeros() &&
+    const bool same = H.rows() == unknowns_ && H.cols() == unknowns_ && H.isCompressed() && H.nonZeros() == pattern_.nonZeros() &&
                       std::equal(H.outerIndexPtr(), H.outerIndexPtr() + unknowns_ + 1, pattern_.outerIndexPtr());
     if (!same) H = pattern_;
     values = H.valuePtr();
@@ -316,8 +314,7 @@ RigidBlockProblem<Dim> RigidBlockProblem<Dim>::with_free_block(int b) const {
 }
 
 template <int Dim>
-Eigen::VectorXd RigidBlockProblem<Dim>::unknowns_from(const RigidBlockProblem& other, const Eigen::VectorXd& q,
-                                                      double load) const {
+Eigen::VectorXd RigidBlockProblem<Dim>::unknowns_from(const RigidBlockProblem& other, const Eigen::VectorXd& q, double load) const {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(unknowns_);
   for (std::size_t i = 0; i < node_dof_.size(); ++i)
     if (node_dof_[i] >= 0 && other.node_dof_[i] >= 0) out(node_dof_[i]) = q(other.node_dof_[i]);

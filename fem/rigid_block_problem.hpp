@@ -24,10 +24,10 @@ inline constexpr int block_dofs = Dim == 2 ? 3 : 6;
 template <int Dim>
 struct RigidBlock {
   using Point = Eigen::Matrix<double, Dim, 1>;
-  Point reference = Point::Zero();                             ///< X_m, m
-  std::vector<int> nodes;                                      ///< slaves
+  Point reference = Point::Zero();                                  ///< X_m, m
+  std::vector<int> nodes;                                           ///< slaves
   std::array<std::optional<double>, block_dofs<Dim>> prescribed{};  ///< m or rad at λ = 1
-  std::array<double, block_dofs<Dim>> load{};                  ///< N or N·m at λ = 1 (free DOFs)
+  std::array<double, block_dofs<Dim>> load{};                       ///< N or N·m at λ = 1 (free DOFs)
 };
 
 template <int Dim>
@@ -46,7 +46,7 @@ struct BlockReaction {
 
 template <int Dim>
 class RigidBlockProblem final : public NonlinearProblem {
-public:
+ public:
   using Body = HyperelasticBody<Dim>;
   using Mesh = typename Body::Mesh;
   static constexpr int nb = block_dofs<Dim>;
@@ -75,7 +75,7 @@ public:
   /// Indices in q of block b's DOFs (−1 where prescribed).
   [[nodiscard]] std::vector<int> block_unknowns(int b) const;
 
-private:
+ private:
   using Vec = Eigen::Matrix<double, Dim, 1>;
   [[nodiscard]] BlockVector block_values(int b, const Eigen::VectorXd& q, double load) const;
   void build_map();
@@ -83,9 +83,9 @@ private:
   const Body& body_;
   Eigen::Matrix<double, Eigen::Dynamic, Dim, Eigen::RowMajor> X_;
   Boundary<Dim> boundary_;
-  std::vector<int> node_dof_;                    // per node DOF: q index, −1 clamped, −2 slave
-  std::vector<int> slave_block_;                 // per node: block, −1 none
-  std::vector<std::array<int, nb>> block_dof_;   // q index of block DOFs, −1 prescribed
+  std::vector<int> node_dof_;                   // per node DOF: q index, −1 clamped, −2 slave
+  std::vector<int> slave_block_;                // per node: block, −1 none
+  std::vector<std::array<int, nb>> block_dof_;  // q index of block DOFs, −1 prescribed
   int unknowns_ = 0;
   // Hessian assembly reuses the pattern of its first call: slot_[k] is where the k-th
   // contribution lands in the value array (contributions come in a fixed order).

@@ -12,20 +12,20 @@ namespace flexgrip::fem {
 /// While alive, OpenMP parallel regions started from the calling thread (CHOLMOD's) run with a
 /// team of one. Restores the previous setting on destruction.
 class SerialOpenMp {
-public:
+ public:
   SerialOpenMp();
   ~SerialOpenMp();
   SerialOpenMp(const SerialOpenMp&) = delete;
   SerialOpenMp& operator=(const SerialOpenMp&) = delete;
 
-private:
+ private:
   int previous_;
 };
 
 /// While alive, OpenBLAS uses `threads` threads (a process-wide setting, restored on
 /// destruction). Does nothing when the BLAS in use is not OpenBLAS.
 class BlasThreads {
-public:
+ public:
   explicit BlasThreads(int threads);
   ~BlasThreads();
   BlasThreads(const BlasThreads&) = delete;
@@ -33,7 +33,7 @@ public:
   /// Threads OpenBLAS used before, 0 when the BLAS is not OpenBLAS.
   [[nodiscard]] int previous() const { return previous_; }
 
-private:
+ private:
   int previous_ = 0;
 };
 

@@ -9,8 +9,8 @@
 namespace flexgrip::mesh {
 
 struct GridTriangulation {
-  std::vector<Eigen::Vector2d> points;         ///< grid points, index = j·(n_s) + i
-  std::vector<std::array<int, 3>> triangles;   ///< counter-clockwise
+  std::vector<Eigen::Vector2d> points;        ///< grid points, index = j·(n_s) + i
+  std::vector<std::array<int, 3>> triangles;  ///< counter-clockwise
 };
 
 /// Triangulates the points (s_i, n_j) with the rectangle's outline as constraints.

@@ -13,8 +13,7 @@ double HingeGeometry::formula_stiffness(double youngs_modulus) const {
 void HingeGeometry::validate() const {
   const std::string at = "hinges[" + std::to_string(id) + "].";
   auto positive = [&](const char* field, double v) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw InputError(at + field, millimetres(v), "must be a finite length > 0 mm");
+    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(at + field, millimetres(v), "must be a finite length > 0 mm");
   };
   positive("length", leaf_length);
   positive("height", height);
@@ -25,16 +24,13 @@ void HingeGeometry::validate() const {
     throw InputError(at + "fillet_radius", millimetres(fillet_radius), "must be a finite length >= 0 mm");
   if (thickness >= 0.25 * leaf_length)
     throw InputError(at + "thickness", millimetres(thickness),
-                     "a leaf must be thinner than a quarter of its length (" +
-                         millimetres(0.25 * leaf_length) + ")");
+                     "a leaf must be thinner than a quarter of its length (" + millimetres(0.25 * leaf_length) + ")");
   if (2.0 * leaf_gap >= height)
     throw InputError(at + "gap", millimetres(leaf_gap),
-                     "two gaps must leave room for the leaves: gap < height/2 (" +
-                         millimetres(0.5 * height) + ")");
+                     "two gaps must leave room for the leaves: gap < height/2 (" + millimetres(0.5 * height) + ")");
   if (fillet_radius > 0.25 * leaf_length)
     throw InputError(at + "fillet_radius", millimetres(fillet_radius),
-                     "must not exceed a quarter of the leaf length (" +
-                         millimetres(0.25 * leaf_length) + ")");
+                     "must not exceed a quarter of the leaf length (" + millimetres(0.25 * leaf_length) + ")");
 }
 
 std::vector<HingeGeometry> thesis_hinges() {
@@ -53,8 +49,6 @@ std::vector<HingeGeometry> thesis_hinges() {
   return out;
 }
 
-std::vector<double> thesis_table_vi_stiffness() {
-  return {0.130, 0.140, 0.104, 0.135, 0.153, 0.101, 0.107};
-}
+std::vector<double> thesis_table_vi_stiffness() { return {0.130, 0.140, 0.104, 0.135, 0.153, 0.101, 0.107}; }
 
 }  // namespace flexgrip::mesh

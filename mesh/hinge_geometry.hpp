@@ -14,12 +14,12 @@ namespace flexgrip::mesh {
 
 /// One TFCH; every length in metres.
 struct HingeGeometry {
-  int id = 0;                    ///< hinge number (thesis Table VI: 1..7)
-  double leaf_length = 0.0;      ///< L, m
-  double height = 0.0;           ///< h, total width along the hinge axis, m
-  double thickness = 0.0;        ///< t, leaf thickness, m
-  double leaf_gap = 0.0;         ///< g, gap between neighbouring leaves along the axis, m
-  double fillet_radius = 0.0;    ///< fillet at the leaf roots, m (0 = sharp)
+  int id = 0;                  ///< hinge number (thesis Table VI: 1..7)
+  double leaf_length = 0.0;    ///< L, m
+  double height = 0.0;         ///< h, total width along the hinge axis, m
+  double thickness = 0.0;      ///< t, leaf thickness, m
+  double leaf_gap = 0.0;       ///< g, gap between neighbouring leaves along the axis, m
+  double fillet_radius = 0.0;  ///< fillet at the leaf roots, m (0 = sharp)
 
   /// Width of the middle leaf, (h − 2g)/2, m.
   [[nodiscard]] double middle_leaf_width() const { return 0.5 * (height - 2.0 * leaf_gap); }

@@ -26,8 +26,8 @@ void data_array(std::ostringstream& o, const std::string& name, const Field& f) 
 namespace {
 
 template <class Mesh>
-std::string vtu(const Mesh& m, int vtk_type, const std::map<std::string, Field>& point_data,
-                const std::map<std::string, Field>& cell_data, const std::vector<double>& thickness) {
+std::string vtu(const Mesh& m, int vtk_type, const std::map<std::string, Field>& point_data, const std::map<std::string, Field>& cell_data,
+                const std::vector<double>& thickness) {
   const int dim = static_cast<int>(m.nodes.cols());
   const int npe = static_cast<int>(m.elements.front().size());
   std::ostringstream o;
@@ -78,9 +78,7 @@ std::string to_vtu(const TetMesh& m, const std::map<std::string, Field>& point_d
 namespace {
 
 std::string coordinates(const TriMesh& m, int i) { return num(m.nodes(i, 0)) + " " + num(m.nodes(i, 1)) + " 0"; }
-std::string coordinates(const TetMesh& m, int i) {
-  return num(m.nodes(i, 0)) + " " + num(m.nodes(i, 1)) + " " + num(m.nodes(i, 2));
-}
+std::string coordinates(const TetMesh& m, int i) { return num(m.nodes(i, 0)) + " " + num(m.nodes(i, 1)) + " " + num(m.nodes(i, 2)); }
 
 template <class Mesh>
 std::string msh(const Mesh& m, int dim, int gmsh_type, const std::vector<int>& order) {

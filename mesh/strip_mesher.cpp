@@ -30,8 +30,7 @@ GridTriangulation triangulate_grid(const std::vector<double>& s, const std::vect
       v->info() = static_cast<int>(g.points.size());
       g.points.emplace_back(s[i], n[j]);
     }
-  const Point corner[4] = {Point(s.front(), n.front()), Point(s.back(), n.front()), Point(s.back(), n.back()),
-                           Point(s.front(), n.back())};
+  const Point corner[4] = {Point(s.front(), n.front()), Point(s.back(), n.front()), Point(s.back(), n.back()), Point(s.front(), n.back())};
   for (int k = 0; k < 4; ++k) cdt.insert_constraint(corner[k], corner[(k + 1) % 4]);
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
@@ -59,8 +58,8 @@ std::vector<double> graded_coordinates(double lo, double hi, int divisions, doub
   return x;
 }
 
-TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, double angle, double out_of_plane,
-                   int region, const StripMeshOptions& o) {
+TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, double angle, double out_of_plane, int region,
+                   const StripMeshOptions& o) {
   if (o.divisions_along < 1 || o.divisions_across < 1)
     throw InputError("mesh.divisions", std::to_string(o.divisions_along) + "x" + std::to_string(o.divisions_across),
                      "need at least one element along and across");

@@ -7,8 +7,8 @@ namespace flexgrip::mesh {
 
 /// Element size control of a strip.
 struct StripMeshOptions {
-  int divisions_along = 40;   ///< element columns along the leaf (≥ 1)
-  int divisions_across = 4;   ///< element rows through the thickness (≥ 1)
+  int divisions_along = 40;  ///< element columns along the leaf (≥ 1)
+  int divisions_across = 4;  ///< element rows through the thickness (≥ 1)
   /// Radical grading β ≥ 1 toward both ends and both faces: a grid coordinate ξ ∈ [0, 1] is
   /// placed at ½(2ξ)^β (mirrored for ξ > ½). β = 1 is uniform; β > 1 refines the corners where a
   /// rigid block meets a free face, whose stress singularity otherwise caps the convergence rate.
@@ -25,8 +25,7 @@ struct StripMeshOptions {
 /// Node sets: "root" (s = −L/2 end), "tip" (s = +L/2 end), "root_mid" (the root node on the axis,
 /// when divisions_across is even), "tip_mid".
 /// @param out_of_plane  thickness stored on every element, m
-[[nodiscard]] TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre,
-                                 double angle, double out_of_plane, int region,
+[[nodiscard]] TriMesh mesh_strip(double length, double width, const Eigen::Vector2d& centre, double angle, double out_of_plane, int region,
                                  const StripMeshOptions& options);
 
 }  // namespace flexgrip::mesh

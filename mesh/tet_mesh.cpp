@@ -53,7 +53,8 @@ TetMesh mesh_plate(double length, double width_from, double width_to, double thi
     throw InputError("mesh.divisions",
                      std::to_string(o.divisions_along) + "x" + std::to_string(o.divisions_across) + "x" + std::to_string(o.layers),
                      "need at least one element along, across and through the thickness");
-  if (!(length > 0.0) || !(thickness > 0.0) || !(width_to > width_from)) throw InputError("plate size", millimetres(length), "must be > 0 mm");
+  if (!(length > 0.0) || !(thickness > 0.0) || !(width_to > width_from))
+    throw InputError("plate size", millimetres(length), "must be > 0 mm");
   const GridTriangulation g = triangulate_grid(graded_coordinates(-0.5 * length, 0.5 * length, o.divisions_along, o.grading),
                                                graded_coordinates(width_from, width_to, o.divisions_across, o.grading));
   const int np = static_cast<int>(g.points.size());
@@ -62,7 +63,9 @@ TetMesh mesh_plate(double length, double width_from, double width_to, double thi
   std::vector<Eigen::Vector3d> local;  // (s, w, n)
   for (int k = 0; k <= nl; ++k)
     for (const auto& p : g.points) local.emplace_back(p.x(), p.y(), thickness * (static_cast<double>(k) / nl - 0.5));
-  auto position = [&](const Eigen::Vector3d& l) { return Eigen::Vector3d(f.centre + l.x() * f.along + l.y() * f.across + l.z() * f.normal); };
+  auto position = [&](const Eigen::Vector3d& l) {
+    return Eigen::Vector3d(f.centre + l.x() * f.along + l.y() * f.across + l.z() * f.normal);
+  };
   std::vector<std::array<int, 4>> tets;
   for (int k = 0; k < nl; ++k)
     for (const auto& t : g.triangles) {
@@ -97,7 +100,8 @@ TetMesh mesh_plate(double length, double width_from, double width_to, double thi
     std::array<int, 10> e{};
     for (int c = 0; c < 4; ++c) e[static_cast<std::size_t>(c)] = t[static_cast<std::size_t>(c)];
     const int edges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
-    for (int k = 0; k < 6; ++k) e[static_cast<std::size_t>(4 + k)] = midpoint(t[static_cast<std::size_t>(edges[k][0])], t[static_cast<std::size_t>(edges[k][1])]);
+    for (int k = 0; k < 6; ++k)
+      e[static_cast<std::size_t>(4 + k)] = midpoint(t[static_cast<std::size_t>(edges[k][0])], t[static_cast<std::size_t>(edges[k][1])]);
     m.elements.push_back(e);
   }
   if (o.fillet_radius > 0.0)

@@ -25,10 +25,10 @@ struct TetMesh {
 struct TetMeshQuality {
   int nodes = 0;
   int elements = 0;
-  double min_dihedral_deg = 0.0;   ///< smallest dihedral angle of the corner tetrahedra
+  double min_dihedral_deg = 0.0;  ///< smallest dihedral angle of the corner tetrahedra
   double max_dihedral_deg = 0.0;
-  double max_aspect_ratio = 0.0;   ///< longest edge / smallest height
-  double min_volume = 0.0;         ///< m³, > 0 when every element is positively oriented
+  double max_aspect_ratio = 0.0;  ///< longest edge / smallest height
+  double min_volume = 0.0;        ///< m³, > 0 when every element is positively oriented
 };
 
 [[nodiscard]] TetMeshQuality quality(const TetMesh& mesh);
@@ -44,10 +44,10 @@ struct PlateFrame {
 
 struct PlateMeshOptions {
   int divisions_along = 20;
-  int divisions_across = 4;   ///< across the width
-  int layers = 2;             ///< through the thickness (≥ 2 by default)
-  double grading = 1.0;       ///< toward both ends and both width edges, as StripMeshOptions
-  double fillet_radius = 0.0; ///< root fillets through the thickness at both ends, m (as StripMeshOptions)
+  int divisions_across = 4;    ///< across the width
+  int layers = 2;              ///< through the thickness (≥ 2 by default)
+  double grading = 1.0;        ///< toward both ends and both width edges, as StripMeshOptions
+  double fillet_radius = 0.0;  ///< root fillets through the thickness at both ends, m (as StripMeshOptions)
 };
 
 /// A rectangular plate: its (s, w) planform triangulated by CGAL (constrained Delaunay of a grid
@@ -56,7 +56,7 @@ struct PlateMeshOptions {
 /// vertex index (so neighbouring prisms agree), then made quadratic. Node sets "root" (s = −L/2),
 /// "tip" (s = +L/2), "root_mid" / "tip_mid" (root/tip nodes on the mid-surface n = 0),
 /// "root_centre" (root node at n = 0 and mid-width, if the grid has one).
-[[nodiscard]] TetMesh mesh_plate(double length, double width_from, double width_to, double thickness,
-                                 const PlateFrame& frame, int region, const PlateMeshOptions& options);
+[[nodiscard]] TetMesh mesh_plate(double length, double width_from, double width_to, double thickness, const PlateFrame& frame, int region,
+                                 const PlateMeshOptions& options);
 
 }  // namespace flexgrip::mesh

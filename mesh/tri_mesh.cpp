@@ -19,8 +19,7 @@ TriMeshQuality quality(const TriMesh& mesh) {
   q.min_angle_deg = 180.0;
   q.min_area = std::numeric_limits<double>::infinity();
   for (const auto& e : mesh.elements) {
-    const Eigen::Vector2d p[3] = {mesh.nodes.row(e[0]).transpose(), mesh.nodes.row(e[1]).transpose(),
-                                  mesh.nodes.row(e[2]).transpose()};
+    const Eigen::Vector2d p[3] = {mesh.nodes.row(e[0]).transpose(), mesh.nodes.row(e[1]).transpose(), mesh.nodes.row(e[2]).transpose()};
     const Eigen::Vector2d a = p[1] - p[0], b = p[2] - p[0];
     const double area = 0.5 * (a.x() * b.y() - a.y() * b.x());
     q.min_area = std::min(q.min_area, area);

@@ -14,10 +14,10 @@ namespace flexgrip::mesh {
 
 struct TriMesh {
   Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> nodes;  ///< reference positions, m
-  std::vector<std::array<int, 6>> elements;                        ///< T6 connectivity
-  std::vector<double> thickness;      ///< out-of-plane thickness per element, m
-  std::vector<int> region;            ///< region (e.g. leaf number) per element
-  std::map<std::string, std::vector<int>> node_sets;  ///< named node lists, e.g. "leaf1/root"
+  std::vector<std::array<int, 6>> elements;                         ///< T6 connectivity
+  std::vector<double> thickness;                                    ///< out-of-plane thickness per element, m
+  std::vector<int> region;                                          ///< region (e.g. leaf number) per element
+  std::map<std::string, std::vector<int>> node_sets;                ///< named node lists, e.g. "leaf1/root"
 
   [[nodiscard]] int node_count() const { return static_cast<int>(nodes.rows()); }
   [[nodiscard]] int element_count() const { return static_cast<int>(elements.size()); }
@@ -30,10 +30,10 @@ struct TriMesh {
 struct TriMeshQuality {
   int nodes = 0;
   int elements = 0;
-  double min_angle_deg = 0.0;   ///< smallest corner angle, degrees
-  double max_angle_deg = 0.0;   ///< largest corner angle, degrees
+  double min_angle_deg = 0.0;     ///< smallest corner angle, degrees
+  double max_angle_deg = 0.0;     ///< largest corner angle, degrees
   double max_aspect_ratio = 0.0;  ///< longest edge / shortest altitude
-  double min_area = 0.0;        ///< m²; > 0 for a valid, counter-clockwise mesh
+  double min_area = 0.0;          ///< m²; > 0 for a valid, counter-clockwise mesh
 };
 
 [[nodiscard]] TriMeshQuality quality(const TriMesh& mesh);

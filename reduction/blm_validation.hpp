@@ -14,9 +14,9 @@ namespace flexgrip::reduction {
 struct ComparisonSample {
   blm::ParamVector x;
   blm::InputVector u;
-  blm::ForceVector prbm = blm::ForceVector::Zero();       ///< nonlinear PRBM, N
-  blm::ForceVector linear = blm::ForceVector::Zero();     ///< f̄ + J_f Δx + L_f Δu, N
-  blm::ForceVector bilinear = blm::ForceVector::Zero();   ///< + H_f Δf_a Δx, N
+  blm::ForceVector prbm = blm::ForceVector::Zero();      ///< nonlinear PRBM, N
+  blm::ForceVector linear = blm::ForceVector::Zero();    ///< f̄ + J_f Δx + L_f Δu, N
+  blm::ForceVector bilinear = blm::ForceVector::Zero();  ///< + H_f Δf_a Δx, N
   bool converged = false;
   bool all_contacts = false;  ///< the PRBM keeps all five contacts closed
 };
@@ -40,9 +40,9 @@ struct BlmComparison {
 
 struct ComparisonOptions {
   int samples = 180;
-  double sigma = 1e-3;                  ///< m, every object parameter
-  double actuator_min = 12.0;           ///< N (60 % of ū's 20 N, as the thesis's validation)
-  double actuator_max = 24.0;           ///< N (120 %)
+  double sigma = 1e-3;         ///< m, every object parameter
+  double actuator_min = 12.0;  ///< N (60 % of ū's 20 N, as the thesis's validation)
+  double actuator_max = 24.0;  ///< N (120 %)
   std::uint64_t seed = 1;
 };
 

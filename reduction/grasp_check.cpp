@@ -30,7 +30,8 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
     }
     Eigen::VectorXd z(static_cast<Eigen::Index>(o.sensors.size()));
     for (std::size_t s = 0; s < o.sensors.size(); ++s)
-      z(static_cast<Eigen::Index>(s)) = held.sensor_readings(o.sensors[s] - 1) + std::sqrt(sm.noise_variance(static_cast<Eigen::Index>(s))) * normal(rng);
+      z(static_cast<Eigen::Index>(s)) =
+          held.sensor_readings(o.sensors[s] - 1) + std::sqrt(sm.noise_variance(static_cast<Eigen::Index>(s))) * normal(rng);
     const blm::Posterior post = blm::estimate_parameters(prior, sm, z);
     const blm::ControlResult c = blm::solve_control(model, post.mean, post.cov, o.direction, o.control);
     if (c.status != blm::ControlStatus::feasible) {
@@ -60,8 +61,8 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
   return out;
 }
 
-double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& start,
-                          double limit, double tolerance) {
+double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& start, double limit,
+                          double tolerance) {
   constexpr int palm = 4;
   // follow the pull-out force up in steps (each solve warm-started from the last), then bisect
   Equilibrium last = start;

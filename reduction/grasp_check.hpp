@@ -24,13 +24,13 @@ struct GraspCheckOptions {
 
 struct GraspCheck {
   int samples = 0;
-  int held = 0;        ///< every contact closed and below f_bound under the chosen inputs
-  int crushed = 0;     ///< some contact above f_bound
-  int dropped = 0;     ///< some contact opened
-  int infeasible = 0;  ///< the control law found no admissible input for the estimate
-  int failed = 0;      ///< the PRBM found no equilibrium (object or inputs)
-  double max_force = 0.0;  ///< largest contact force seen under the chosen inputs, N
-  double min_force = 0.0;  ///< smallest, N
+  int held = 0;                      ///< every contact closed and below f_bound under the chosen inputs
+  int crushed = 0;                   ///< some contact above f_bound
+  int dropped = 0;                   ///< some contact opened
+  int infeasible = 0;                ///< the control law found no admissible input for the estimate
+  int failed = 0;                    ///< the PRBM found no equilibrium (object or inputs)
+  double max_force = 0.0;            ///< largest contact force seen under the chosen inputs, N
+  double min_force = 0.0;            ///< smallest, N
   double mean_external_force = 0.0;  ///< mean f_e the control law allowed, N
 };
 
@@ -43,7 +43,7 @@ struct GraspCheck {
 /// The vertical pull-out force f_e,y at which the palm contact opens (the object leaves the
 /// palm), found by bisection to `tolerance` N between 0 and `limit`; the other inputs as `u`.
 /// Returns `limit` when the palm still holds there, and −1 when the PRBM fails on the way.
-[[nodiscard]] double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
-                                        const Equilibrium& start, double limit = 20.0, double tolerance = 1e-3);
+[[nodiscard]] double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& start,
+                                        double limit = 20.0, double tolerance = 1e-3);
 
 }  // namespace flexgrip::reduction

@@ -33,7 +33,7 @@ struct Hold {
   blm::InputVector u;
   std::vector<double> tau, g;
   int nq = 0, nh = 0, nt = 0;
-  Eigen::MatrixXd B;         // nq × nh: ∂t_h/∂q (±1 on the φ of body b and a)
+  Eigen::MatrixXd B;  // nq × nh: ∂t_h/∂q (±1 on the φ of body b and a)
   long jacobians = 0;
   detail::CscPattern pattern;  // the Jacobian's structure (KLU)
 };
@@ -87,12 +87,13 @@ int jacobian(sunrealtype, sunrealtype cj, N_Vector yy, N_Vector, N_Vector, SUNMa
 
 }  // namespace
 
-HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const blm::ParamVector& x, const blm::InputVector& u, HoldMode mode,
-                      const std::vector<double>& times, HoldLinearSolver linear) {
+HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const blm::ParamVector& x, const blm::InputVector& u,
+                      HoldMode mode, const std::vector<double>& times, HoldLinearSolver linear) {
   const auto solver = linear == HoldLinearSolver::klu ? detail::IdaLinearSolver::klu : detail::IdaLinearSolver::dense;
   prony.validate("creep");
   for (std::size_t k = 0; k < times.size(); ++k)
-    if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1]))) throw flexgrip::InputError("hold: the times must be > 0 s and increasing");
+    if (!(times[k] > 0.0) || (k > 0 && !(times[k] > times[k - 1])))
+      throw flexgrip::InputError("hold: the times must be > 0 s and increasing");
   if (m.friction > 0.0) throw flexgrip::InputError("hold: friction is not supported over time; set gripper.friction = 0");
   // t = 0⁺: the elastic grasp
   const Equilibrium start = solve_equilibrium(m, x, u);
@@ -107,7 +108,8 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
     lock.direction = -m.actuation;
     lock.stiffness_along = 1e7;
     // preloaded so that at t = 0⁺ it pushes with the actuator force: k·(s − rest) = f_a
-    lock.rest = -(m.actuation.dot(Eigen::Vector2d(start.q(3 * (m.slider - 1)), slider_y))) - u(static_cast<int>(blm::Input::actuator)) / lock.stiffness_along;
+    lock.rest = -(m.actuation.dot(Eigen::Vector2d(start.q(3 * (m.slider - 1)), slider_y))) -
+                u(static_cast<int>(blm::Input::actuator)) / lock.stiffness_along;
     held.guides.push_back(lock);
   }
   Hold h;

@@ -16,10 +16,10 @@ enum class HoldMode {
 };
 
 struct HoldState {
-  double time = 0.0;                                             ///< s
-  blm::ForceVector contact_forces = blm::ForceVector::Zero();    ///< N
-  Eigen::VectorXd sensor_readings;                               ///< SI
-  double actuator_force = 0.0;                                   ///< N (held, or the slider's reaction)
+  double time = 0.0;                                           ///< s
+  blm::ForceVector contact_forces = blm::ForceVector::Zero();  ///< N
+  Eigen::VectorXd sensor_readings;                             ///< SI
+  double actuator_force = 0.0;                                 ///< N (held, or the slider's reaction)
 };
 
 struct HoldResult {
@@ -35,8 +35,7 @@ enum class HoldLinearSolver { dense, klu };
 /// Holds the grasp of (x, u) for `times` (s, increasing, > 0). Throws std::runtime_error when
 /// the initial grasp has no equilibrium or IDA fails, std::invalid_argument for a bad series.
 [[nodiscard]] HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const blm::ParamVector& x, const blm::InputVector& u,
-                                    HoldMode mode, const std::vector<double>& times,
-                                    HoldLinearSolver linear = HoldLinearSolver::klu);
+                                    HoldMode mode, const std::vector<double>& times, HoldLinearSolver linear = HoldLinearSolver::klu);
 
 /// The mechanism with every hinge's rotational stiffness relaxed by `factor` (g(t) at time t,
 /// g∞ for the long term): the quasi-elastic gripper after a hold, whose BLM is "the BLM at t".

@@ -3,8 +3,8 @@
 
 #include "fem/material/neo_hookean.hpp"
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +14,8 @@ namespace flexgrip::reduction {
 
 HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
   if (r.curve.size() < 3)
-    throw flexgrip::InputError(fmt::format("hinge {}: the FEM curve has {} points; the hinge model needs at least 3 (hinges.angle_intervals >= 1)",
-                                            r.id, r.curve.size()));
+    throw flexgrip::InputError(fmt::format(
+        "hinge {}: the FEM curve has {} points; the hinge model needs at least 3 (hinges.angle_intervals >= 1)", r.id, r.curve.size()));
   const auto at_zero = std::find_if(r.support.begin(), r.support.end(), [](const auto& s) { return std::abs(s.angle) < 1e-12; });
   if (at_zero == r.support.end())
     throw flexgrip::InputError(fmt::format("hinge {}: the hinge model needs the support stiffness at 0 deg", r.id));
@@ -57,8 +57,7 @@ HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
     const Eigen::MatrixXd flex = K.inverse();
     m.support = flex.topLeftCorner<2, 2>().inverse();
   }
-  if (r.axial.size() >= 2)
-    m.dk_dn = (r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load);
+  if (r.axial.size() >= 2) m.dk_dn = (r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load);
   return m;
 }
 

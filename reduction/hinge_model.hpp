@@ -22,25 +22,23 @@ namespace flexgrip::reduction {
 
 struct HingeModel {
   int id = 0;
-  double k0 = 0.0;  ///< small-angle stiffness, N·m/rad
-  double m2 = 0.0;  ///< N·m/rad²
-  double m3 = 0.0;  ///< N·m/rad³
-  Eigen::Vector2d a1 = Eigen::Vector2d::Zero();  ///< centre path, m/rad
-  Eigen::Vector2d a2 = Eigen::Vector2d::Zero();  ///< m/rad²
-  Eigen::Vector2d a3 = Eigen::Vector2d::Zero();  ///< m/rad³
-  Eigen::Vector2d a4 = Eigen::Vector2d::Zero();  ///< m/rad⁴
+  double k0 = 0.0;                                              ///< small-angle stiffness, N·m/rad
+  double m2 = 0.0;                                              ///< N·m/rad²
+  double m3 = 0.0;                                              ///< N·m/rad³
+  Eigen::Vector2d a1 = Eigen::Vector2d::Zero();                 ///< centre path, m/rad
+  Eigen::Vector2d a2 = Eigen::Vector2d::Zero();                 ///< m/rad²
+  Eigen::Vector2d a3 = Eigen::Vector2d::Zero();                 ///< m/rad³
+  Eigen::Vector2d a4 = Eigen::Vector2d::Zero();                 ///< m/rad⁴
   Eigen::Matrix2d support = Eigen::Matrix2d::Identity() * 1e6;  ///< K_t, N/m
-  double dk_dn = 0.0;  ///< N·m/rad per N
-  double fitted_range = 0.0;  ///< |θ| up to which the FEM curve was fitted, rad (0: table model)
+  double dk_dn = 0.0;                                           ///< N·m/rad per N
+  double fitted_range = 0.0;                                    ///< |θ| up to which the FEM curve was fitted, rad (0: table model)
 
   /// M(θ), N·m.
   [[nodiscard]] double moment(double theta) const { return theta * (k0 + theta * (m2 + theta * m3)); }
   /// d0(θ), m.
   [[nodiscard]] Eigen::Vector2d centre_path(double t) const { return t * (a1 + t * (a2 + t * (a3 + t * a4))); }
   /// ∫₀^θ M, J.
-  [[nodiscard]] double energy(double theta) const {
-    return theta * theta * (0.5 * k0 + theta * (m2 / 3.0 + theta * m3 / 4.0));
-  }
+  [[nodiscard]] double energy(double theta) const { return theta * theta * (0.5 * k0 + theta * (m2 / 3.0 + theta * m3 / 4.0)); }
 };
 
 /// Reduces a free-block FEM characterisation (2-D or 3-D). Needs the curve (≥ 3 points), the

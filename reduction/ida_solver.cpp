@@ -20,7 +20,8 @@ void check(int flag, const char* what) {
 
 CscPattern csc_pattern(int n, SparsityPattern entries) {
   for (int i = 0; i < n; ++i) entries.emplace_back(i, i);
-  std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.second != y.second ? x.second < y.second : x.first < y.first; });
+  std::sort(entries.begin(), entries.end(),
+            [](const auto& x, const auto& y) { return x.second != y.second ? x.second < y.second : x.first < y.first; });
   entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
   CscPattern p;
   p.columns.assign(static_cast<std::size_t>(n) + 1, 0);

@@ -34,7 +34,7 @@ struct CscPattern {
 void store_jacobian(const Eigen::MatrixXd& dense, SUNMatrix J, const CscPattern& pattern);
 
 class IdaSolver {
-public:
+ public:
   /// `n` unknowns; residual and (optional; dense only without it) Jacobian receive `data`.
   /// Starts at t = 0 from the consistent (y0, yp0). With IdaLinearSolver::klu, `pattern` is
   /// the Jacobian's structure (csc_pattern; it must outlive the solver). Throws
@@ -53,7 +53,7 @@ public:
   [[nodiscard]] long residual_evaluations() const;
   [[nodiscard]] int jacobian_nonzeros() const { return nonzeros_; }
 
-private:
+ private:
   void release();
   int n_;
   int nonzeros_ = 0;

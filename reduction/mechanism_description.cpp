@@ -30,8 +30,7 @@ void unique_names(const std::vector<T>& items, const std::string& field) {
   for (std::size_t i = 0; i < items.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (items[i].name == items[j].name)
-        throw InputError(field + "[" + std::to_string(i) + "].name", "\"" + items[i].name + "\"",
-                         "it is used twice; names must be unique");
+        throw InputError(field + "[" + std::to_string(i) + "].name", "\"" + items[i].name + "\"", "it is used twice; names must be unique");
 }
 
 }  // namespace
@@ -145,14 +144,23 @@ MechanismDescription describe_mechanism(const Mechanism& m) {
     x.other_end = s.other_end;
     x.offset = s.offset;
     switch (s.kind) {
-      case SensorKind::slider_position: x.kind = "slider_position"; x.of = name(s.index); break;
+      case SensorKind::slider_position:
+        x.kind = "slider_position";
+        x.of = name(s.index);
+        break;
       case SensorKind::link_force:
         x.kind = "link_force";
         x.of = m.hinges[static_cast<std::size_t>(s.index)].name;
         x.link = name(s.link_body);
         break;
-      case SensorKind::hinge_angle: x.kind = "hinge_angle"; x.of = m.hinges[static_cast<std::size_t>(s.index)].name; break;
-      case SensorKind::contact_force: x.kind = "contact_force"; x.of = m.contacts[static_cast<std::size_t>(s.index)].name; break;
+      case SensorKind::hinge_angle:
+        x.kind = "hinge_angle";
+        x.of = m.hinges[static_cast<std::size_t>(s.index)].name;
+        break;
+      case SensorKind::contact_force:
+        x.kind = "contact_force";
+        x.of = m.contacts[static_cast<std::size_t>(s.index)].name;
+        break;
     }
     d.sensors.push_back(x);
   }

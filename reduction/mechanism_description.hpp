@@ -21,11 +21,11 @@ struct MechanismDescription {
   };
   struct Hinge {
     std::string name, body_a, body_b;
-    Eigen::Vector2d point = Eigen::Vector2d::Zero();  ///< m, world
-    double bisector = 0.0;                            ///< rad
-    int hinge_id = 1;                                 ///< id of the hinge model it carries
-    bool mirrored = false;                            ///< the mirror image of that model (the other finger)
-    double neutral = 0.0;                             ///< rad
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();           ///< m, world
+    double bisector = 0.0;                                     ///< rad
+    int hinge_id = 1;                                          ///< id of the hinge model it carries
+    bool mirrored = false;                                     ///< the mirror image of that model (the other finger)
+    double neutral = 0.0;                                      ///< rad
     Eigen::Vector2d neutral_offset = Eigen::Vector2d::Zero();  ///< m
   };
   struct Guide {
@@ -36,8 +36,8 @@ struct MechanismDescription {
   struct Contact {
     std::string name, body;
     Eigen::Vector2d point = Eigen::Vector2d::Zero(), normal = Eigen::Vector2d::UnitX();
-    int circle = 1;                             ///< 1..5, thesis eq. 1
-    double radius = 0.038, stiffness = 3e3;     ///< m, N/m
+    int circle = 1;                          ///< 1..5, thesis eq. 1
+    double radius = 0.038, stiffness = 3e3;  ///< m, N/m
   };
   struct Sensor {
     std::string name;

@@ -4,8 +4,8 @@
 #include "blm/input_error.hpp"
 #include "reduction/mechanism_elements.hpp"
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -69,8 +69,7 @@ void for_each_energy(const Mechanism& m, Visit&& visit) {
   }
   for (const auto& g : m.guides) {
     const Index<6> idx = pair_variables(g.body_a, g.body_b);
-    visit(GuideEnergy{&g, m.bodies[static_cast<std::size_t>(g.body_a)].origin, m.bodies[static_cast<std::size_t>(g.body_b)].origin},
-          idx);
+    visit(GuideEnergy{&g, m.bodies[static_cast<std::size_t>(g.body_a)].origin, m.bodies[static_cast<std::size_t>(g.body_b)].origin}, idx);
   }
   for (const auto& c : m.contacts) {
     const Index<10> idx = contact_variables(m, c);
@@ -148,9 +147,7 @@ Assembly assemble(const Mechanism& m, const Eigen::VectorXd& v, bool with_hessia
 
 double energy_only(const Mechanism& m, const Eigen::VectorXd& v) {
   double e = 0.0;
-  for_each_energy(m, [&](const auto& f, const auto& idx) {
-    e += f(gather(v, idx));
-  });
+  for_each_energy(m, [&](const auto& f, const auto& idx) { e += f(gather(v, idx)); });
   return e;
 }
 
@@ -228,8 +225,8 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
       case SensorKind::link_force: {
         const Hinge& h = m.hinges[static_cast<std::size_t>(sensor.index)];
         const Index<6> idx = pair_variables(h.body_a, h.body_b);
-        const HingeEnergy e{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin,
-                            m.bodies[static_cast<std::size_t>(h.body_b)].origin, m.load_dependence};
+        const HingeEnergy e{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin, m.bodies[static_cast<std::size_t>(h.body_b)].origin,
+                            m.load_dependence};
         const bool link_is_b = sensor.link_body == h.body_b;
         const Eigen::Vector2d o_link = m.bodies[static_cast<std::size_t>(sensor.link_body)].origin;
         const Eigen::Vector2d other = sensor.other_end;
@@ -280,8 +277,8 @@ void add_friction(const Mechanism& m, const Eigen::VectorXd& v, Eigen::VectorXd&
     const double limit = m.friction * c.stiffness * d;  // μN
     const double ratio = c.stiffness * s / limit;
     const double th = std::tanh(ratio), sech2 = 1.0 - th * th;
-    const double force = limit * th;                       // c(s, δ)
-    const double c_s = c.stiffness * sech2;                // ∂c/∂s
+    const double force = limit * th;                                     // c(s, δ)
+    const double c_s = c.stiffness * sech2;                              // ∂c/∂s
     const double c_d = m.friction * c.stiffness * (th - ratio * sech2);  // ∂c/∂δ
     for (int i = 0; i < 10; ++i) {
       const int I = idx[static_cast<std::size_t>(i)];
@@ -297,8 +294,8 @@ void add_friction(const Mechanism& m, const Eigen::VectorXd& v, Eigen::VectorXd&
 }
 
 /// Newton on the residual (energy gradient plus friction) with a line search on ½‖r‖².
-bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
-                     const SolveOptions& o, int& iterations, double& residual) {
+bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u, const SolveOptions& o,
+                     int& iterations, double& residual) {
   const int nq = m.unknowns();
   const double tol = o.tolerance * load_scale(u);
   Eigen::VectorXd v = variables(m, q, x, u);
@@ -342,8 +339,8 @@ bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVec
 }
 
 /// Newton on Π(q) at fixed parameters; returns true on convergence.
-bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
-            const SolveOptions& o, int& iterations, double& residual) {
+bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u, const SolveOptions& o,
+            int& iterations, double& residual) {
   if (m.friction > 0.0) return newton_friction(m, q, x, u, o, iterations, residual);
   const int nq = m.unknowns();
   const double tol = o.tolerance * load_scale(u);
@@ -452,10 +449,13 @@ void Mechanism::validate() const {
   for (const auto& h : hinges) {
     body_ok(h.body_a, "hinge " + h.name + ".body_a");
     body_ok(h.body_b, "hinge " + h.name + ".body_b");
-    if (h.body_a == h.body_b) throw blm::InputError("hinge " + h.name, "body " + bodies[static_cast<std::size_t>(h.body_a)].name + " twice", "a hinge joins two different bodies");
+    if (h.body_a == h.body_b)
+      throw blm::InputError("hinge " + h.name, "body " + bodies[static_cast<std::size_t>(h.body_a)].name + " twice",
+                            "a hinge joins two different bodies");
     if (!(h.model.k0 > 0.0)) throw blm::InputError("hinge " + h.name + ".stiffness", blm::number(h.model.k0) + " N·m/rad", "must be > 0");
     if (!(h.model.support.determinant() > 0.0 && h.model.support(0, 0) > 0.0))
-      throw blm::InputError("hinge " + h.name + ".support", "a matrix that is not positive definite", "the support stiffness must be positive definite");
+      throw blm::InputError("hinge " + h.name + ".support", "a matrix that is not positive definite",
+                            "the support stiffness must be positive definite");
     ++held[static_cast<std::size_t>(h.body_a)];
     ++held[static_cast<std::size_t>(h.body_b)];
   }
@@ -471,25 +471,30 @@ void Mechanism::validate() const {
     throw blm::InputError("mechanism.contacts", std::to_string(contacts.size()), "the object model has exactly 5 contacts");
   for (const auto& c : contacts) {
     body_ok(c.body, "contact " + c.name + ".body");
-    if (c.circle < 0 || c.circle >= blm::n_contacts) throw blm::InputError("contact " + c.name + ".circle", std::to_string(c.circle + 1), "expected 1..5");
+    if (c.circle < 0 || c.circle >= blm::n_contacts)
+      throw blm::InputError("contact " + c.name + ".circle", std::to_string(c.circle + 1), "expected 1..5");
     if (!(c.radius > 0.0)) throw blm::InputError("contact " + c.name + ".radius", blm::number(c.radius * 1e3) + " mm", "must be > 0");
     if (!(c.stiffness > 0.0)) throw blm::InputError("contact " + c.name + ".stiffness", blm::number(c.stiffness) + " N/m", "must be > 0");
   }
   body_ok(slider, "mechanism.slider");
   body_ok(object, "mechanism.object");
-  if (object == 0 || slider == 0) throw blm::InputError("mechanism", "the ground as slider or object", "the slider and the object are moving bodies");
+  if (object == 0 || slider == 0)
+    throw blm::InputError("mechanism", "the ground as slider or object", "the slider and the object are moving bodies");
   if (!(friction >= 0.0 && friction <= 2.0))
     throw blm::InputError("gripper.friction", blm::number(friction), "expected a Coulomb coefficient in [0, 2]");
   if (!(object_support > 0.0) || !(object_rotation_support > 0.0))
-    throw blm::InputError("object.support", blm::number(object_support) + " N/m", "must be > 0 (it keeps the object in place when contacts open)");
+    throw blm::InputError("object.support", blm::number(object_support) + " N/m",
+                          "must be > 0 (it keeps the object in place when contacts open)");
   for (int b = 1; b < nb; ++b)
     if (b != object && held[static_cast<std::size_t>(b)] == 0)
-      throw blm::InputError("body " + bodies[static_cast<std::size_t>(b)].name, "no hinge or guide", "every body but the object needs a hinge or a guide (the mechanism is under-constrained)");
+      throw blm::InputError("body " + bodies[static_cast<std::size_t>(b)].name, "no hinge or guide",
+                            "every body but the object needs a hinge or a guide (the mechanism is under-constrained)");
   for (const auto& s : sensors) {
     const int limit = s.kind == SensorKind::slider_position ? nb
                       : s.kind == SensorKind::contact_force ? static_cast<int>(contacts.size())
-                                                             : static_cast<int>(hinges.size());
-    if (s.index < 0 || s.index >= limit) throw blm::InputError("sensor " + s.name + ".index", std::to_string(s.index), fmt::format("expected 0..{}", limit - 1));
+                                                            : static_cast<int>(hinges.size());
+    if (s.index < 0 || s.index >= limit)
+      throw blm::InputError("sensor " + s.name + ".index", std::to_string(s.index), fmt::format("expected 0..{}", limit - 1));
   }
 }
 
@@ -623,9 +628,10 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
     e.q = q;
     e.converged = at >= 1.0;
     if (!e.converged)
-      e.message = fmt::format("no equilibrium found: continuation reached {:.1f} % of the way to the requested (x, u) after {} steps; "
-                              "last residual {:.3g} N",
-                              100.0 * at, steps, residual);
+      e.message = fmt::format(
+          "no equilibrium found: continuation reached {:.1f} % of the way to the requested (x, u) after {} steps; "
+          "last residual {:.3g} N",
+          100.0 * at, steps, residual);
   }
   e.residual = residual;
   fill_outputs(m, x, u, e);

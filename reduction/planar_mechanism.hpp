@@ -66,8 +66,8 @@ struct Contact {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
   int circle = 0;
-  double radius = 0.038;      ///< m
-  double stiffness = 1e4;     ///< N/m of penetration
+  double radius = 0.038;   ///< m
+  double stiffness = 1e4;  ///< N/m of penetration
 };
 
 enum class SensorKind {
@@ -80,9 +80,9 @@ enum class SensorKind {
 struct Sensor {
   std::string name;
   SensorKind kind = SensorKind::slider_position;
-  int index = 0;  ///< body (slider_position), hinge (link_force, hinge_angle) or contact
+  int index = 0;                                         ///< body (slider_position), hinge (link_force, hinge_angle) or contact
   Eigen::Vector2d direction = Eigen::Vector2d::UnitY();  ///< slider_position only
-  double offset = 0.0;  ///< added to the reading (slider position of the unloaded gripper)
+  double offset = 0.0;                                   ///< added to the reading (slider position of the unloaded gripper)
   /// link_force: the link's other end (world, reference pose); the link is the hinge's body that
   /// is not `fixed_end_body`.
   Eigen::Vector2d other_end = Eigen::Vector2d::Zero();
@@ -95,12 +95,12 @@ struct Mechanism {
   std::vector<Guide> guides;
   std::vector<Contact> contacts;  ///< five, circles 0..4 (thesis order)
   std::vector<Sensor> sensors;
-  int slider = 1;                ///< body the actuator force acts on
+  int slider = 1;                                         ///< body the actuator force acts on
   Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();  ///< direction of the actuator force (unit)
-  int object = 0;                ///< body index of the object
-  double object_support = 200.0;       ///< translational support spring of the object, N/m
-  double object_rotation_support = 0.01;  ///< N·m/rad
-  bool load_dependence = true;   ///< hinge stiffness changes with the axial load (dK/dN)
+  int object = 0;                                         ///< body index of the object
+  double object_support = 200.0;                          ///< translational support spring of the object, N/m
+  double object_rotation_support = 0.01;                  ///< N·m/rad
+  bool load_dependence = true;                            ///< hinge stiffness changes with the axial load (dK/dN)
   /// Coulomb friction coefficient at the finger and palm contacts (0: frictionless, as the
   /// thesis). Friction sticks from the reference (touching) pose with a tangential spring of
   /// the contact stiffness and slides at μN, regularised as μN·tanh(k s/(μN)): the forces are
@@ -127,13 +127,13 @@ struct SolveOptions {
 
 struct Equilibrium {
   bool converged = false;
-  Eigen::VectorXd q;                     ///< body displacements (u_x, u_y, φ) per body 1.., m, rad
+  Eigen::VectorXd q;                                           ///< body displacements (u_x, u_y, φ) per body 1.., m, rad
   blm::ForceVector contact_forces = blm::ForceVector::Zero();  ///< N
-  Eigen::VectorXd sensor_readings;       ///< SI
-  std::vector<bool> in_contact;          ///< per contact
+  Eigen::VectorXd sensor_readings;                             ///< SI
+  std::vector<bool> in_contact;                                ///< per contact
   int iterations = 0;
-  double residual = 0.0;                 ///< ‖∂Π/∂q‖ at the end, N
-  std::string message;                   ///< why it stopped, empty when converged
+  double residual = 0.0;  ///< ‖∂Π/∂q‖ at the end, N
+  std::string message;    ///< why it stopped, empty when converged
 };
 
 /// Static equilibrium for object parameters x (12, m) and inputs u (3, N). Starts from `start`
@@ -151,7 +151,8 @@ void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm:
 double hinge_rotational_moment(const Mechanism& m, const Eigen::VectorXd& q, int index, Eigen::VectorXd* gradient);
 
 /// Contact forces, sensor readings and contact states at state q (need not be an equilibrium).
-[[nodiscard]] Equilibrium evaluate_state(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u);
+[[nodiscard]] Equilibrium evaluate_state(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x,
+                                         const blm::InputVector& u);
 
 /// Throws InputError ("object.x: ...") when an object with parameters x does not fit the open
 /// gripper: a circle reaching more than half its radius through a contact surface in the

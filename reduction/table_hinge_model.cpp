@@ -13,11 +13,10 @@ std::vector<TableHingeModel> thesis_table_vi_models() {
   return out;
 }
 
-ModulusFit fit_modulus(const std::vector<mesh::HingeGeometry>& hinges,
-                       const std::vector<TableHingeModel>& models) {
+ModulusFit fit_modulus(const std::vector<mesh::HingeGeometry>& hinges, const std::vector<TableHingeModel>& models) {
   if (hinges.size() != models.size() || hinges.empty())
-    throw flexgrip::InputError("hinges: " + std::to_string(hinges.size()) + " geometries for " +
-                                std::to_string(models.size()) + " stiffnesses is not valid; expected equal, non-zero counts");
+    throw flexgrip::InputError("hinges: " + std::to_string(hinges.size()) + " geometries for " + std::to_string(models.size()) +
+                               " stiffnesses is not valid; expected equal, non-zero counts");
   // K_i = E g_i with g_i = h t³/(12 L); minimise Σ (E g_i/K_i − 1)²  ⇒  E = Σ r_i / Σ r_i², r_i = g_i/K_i
   double sr = 0.0, srr = 0.0;
   for (std::size_t i = 0; i < hinges.size(); ++i) {
@@ -28,8 +27,8 @@ ModulusFit fit_modulus(const std::vector<mesh::HingeGeometry>& hinges,
   ModulusFit fit;
   fit.youngs_modulus = sr / srr;
   for (std::size_t i = 0; i < hinges.size(); ++i)
-    fit.max_relative_error = std::max(
-        fit.max_relative_error, std::abs(hinges[i].formula_stiffness(fit.youngs_modulus) / models[i].stiffness - 1.0));
+    fit.max_relative_error =
+        std::max(fit.max_relative_error, std::abs(hinges[i].formula_stiffness(fit.youngs_modulus) / models[i].stiffness - 1.0));
   return fit;
 }
 

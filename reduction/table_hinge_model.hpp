@@ -20,12 +20,11 @@ struct TableHingeModel {
 /// Least-squares modulus E that makes K_i = E·h_i·t_i³/(12 L_i) fit the given stiffnesses,
 /// minimising Σ (K_i/K_formula,i(E) − 1)² (relative error), Pa.
 struct ModulusFit {
-  double youngs_modulus = 0.0;     ///< Pa
+  double youngs_modulus = 0.0;      ///< Pa
   double max_relative_error = 0.0;  ///< max_i |K_formula,i/K_i − 1|
 };
 
 /// @param hinges  geometries, paired by position with `models`
-[[nodiscard]] ModulusFit fit_modulus(const std::vector<mesh::HingeGeometry>& hinges,
-                                     const std::vector<TableHingeModel>& models);
+[[nodiscard]] ModulusFit fit_modulus(const std::vector<mesh::HingeGeometry>& hinges, const std::vector<TableHingeModel>& models);
 
 }  // namespace flexgrip::reduction

@@ -33,7 +33,8 @@ std::vector<HingeModel> thesis_table_hinge_models(double E) {
 }
 
 Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeometry& g) {
-  if (models.size() != 7) throw flexgrip::InputError("thesis gripper: expected 7 hinge models (Table VI), got " + std::to_string(models.size()));
+  if (models.size() != 7)
+    throw flexgrip::InputError("thesis gripper: expected 7 hinge models (Table VI), got " + std::to_string(models.size()));
   Mechanism m;
   m.object_support = g.object_support;
   m.object_rotation_support = g.object_rotation_support;
@@ -50,14 +51,14 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   const Eigen::Vector2d t1(std::sin(a1), std::cos(a1));   // along the proximal, upward
   const Eigen::Vector2d p1 = c1 - r * n1;
   const Eigen::Vector2d O = p1 + g.pivot_above_contact * t1 - g.surface_offset * n1;  // base pivot
-  const Eigen::Vector2d K = O - g.proximal_length * t1;                                // distal joint
+  const Eigen::Vector2d K = O - g.proximal_length * t1;                               // distal joint
   const Eigen::Vector2d n2(std::cos(a2), std::sin(a2));
   const Eigen::Vector2d p2 = c2 - r * n2;
-  const Eigen::Vector2d C = O + Eigen::Vector2d(-g.crank_link_arm, 0.0);               // crank pin of the link
-  const Eigen::Vector2d S = C + Eigen::Vector2d(0.0, g.actuation_link);                // slider pin
-  const Eigen::Vector2d out(-std::cos(a1), std::sin(a1));                              // ⟂ proximal, outward
-  const Eigen::Vector2d Q = O + g.crank_coupler_arm * out;                             // crank pin of the coupler
-  const Eigen::Vector2d T = K + g.distal_lever * out;                                  // distal pin of the coupler
+  const Eigen::Vector2d C = O + Eigen::Vector2d(-g.crank_link_arm, 0.0);  // crank pin of the link
+  const Eigen::Vector2d S = C + Eigen::Vector2d(0.0, g.actuation_link);   // slider pin
+  const Eigen::Vector2d out(-std::cos(a1), std::sin(a1));                 // ⟂ proximal, outward
+  const Eigen::Vector2d Q = O + g.crank_coupler_arm * out;                // crank pin of the coupler
+  const Eigen::Vector2d T = K + g.distal_lever * out;                     // distal pin of the coupler
 
   m.bodies.push_back({"ground", Eigen::Vector2d::Zero()});
   m.bodies.push_back({"slider", Eigen::Vector2d::Zero()});

@@ -58,7 +58,7 @@ TimeCurve integrate(const Problem& p, const std::vector<double>& times, const Ti
   for (std::size_t i = 0; i < p.k.size(); ++i)
     yp0(static_cast<Eigen::Index>(1 + i)) = p.k[i] * yp0(0) - y0(static_cast<Eigen::Index>(1 + i)) / p.tau[i];
   detail::IdaSolver ida(n, residual, nullptr, const_cast<Problem*>(&p), y0, yp0, o.relative_tolerance,
-                       o.absolute_tolerance * std::max(1.0, std::abs(p.load)), 100000);
+                        o.absolute_tolerance * std::max(1.0, std::abs(p.load)), 100000);
   TimeCurve c;
   for (double t : times) {
     ida.advance(t);

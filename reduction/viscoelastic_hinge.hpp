@@ -38,10 +38,10 @@ struct TimeIntegration {
 /// terms k0·g_i), ready for hinge_relaxation / hinge_creep and the gripper's hold.
 struct ViscoelasticSpring {
   int id = 0;
-  double k0 = 0.0;                ///< fitted K(0⁺), N·m/rad
-  fem::PronySeries series;        ///< fitted
-  double fem_instantaneous = 0.0; ///< the FEM's M(0⁺)/θ, N·m/rad
-  double rms_residual = 0.0;      ///< of the fit against the FEM curve, N·m/rad
+  double k0 = 0.0;                    ///< fitted K(0⁺), N·m/rad
+  fem::PronySeries series;            ///< fitted
+  double fem_instantaneous = 0.0;     ///< the FEM's M(0⁺)/θ, N·m/rad
+  double rms_residual = 0.0;          ///< of the fit against the FEM curve, N·m/rad
   std::vector<double> fem_times;      ///< s
   std::vector<double> fem_stiffness;  ///< M(t)/θ from the FEM, N·m/rad
   int time_steps = 0;                 ///< the FEM's

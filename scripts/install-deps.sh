@@ -22,6 +22,7 @@ packages=(
   nettle-dev               # SHA-256 (stage cache keys), base64 (self-contained report.html)
   libcmark-gfm-dev libcmark-gfm-extensions-dev      # Markdown → HTML (report.html, GitHub tables)
   clang-14 libclang-rt-14-dev                       # libFuzzer target for the study parser (CI)
+  clang-format-14                                   # the formatting check (scripts/check-format.sh, CI)
 )
 
 export DEBIAN_FRONTEND=noninteractive

@@ -79,8 +79,10 @@ Verification verify_closed_forms() {
   const fem::LeafSpring leaf{0.1, 0.01, 0.001};
   const double EI = E * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
   // Mattiasson (1981): α = PL²/EI, v/L, u/L (shortening), θ tip [rad]
-  const double table[4][4] = {{1, 0.301721, 0.056433, 0.461352}, {2, 0.493457, 0.160642, 0.781750},
-                              {5, 0.713792, 0.387628, 1.215368}, {10, 0.810609, 0.554996, 1.430286}};
+  const double table[4][4] = {{1, 0.301721, 0.056433, 0.461352},
+                              {2, 0.493457, 0.160642, 0.781750},
+                              {5, 0.713792, 0.387628, 1.215368},
+                              {10, 0.810609, 0.554996, 1.430286}};
   for (const auto& row : table) {
     const auto r = solved(fem::solve_leaf_spring(leaf, law, Eigen::Vector2d(0.0, row[0] * EI / (leaf.length * leaf.length)), 0.0));
     add(fmt::format("elastica α = {:g}: v/L", row[0]), r.tip_displacement.y() / leaf.length, row[1], 0.005);

@@ -165,7 +165,8 @@ CreepFem creep_fem(const Study& s, const CreepFemOptions& o) {
     throw NoConvergence(fmt::format("creep fem: {} (reached t = {:g} s)", c.response.message, c.response.time_reached));
   // the reduced spring (IDA) with the FEM's instantaneous secant stiffness, for comparison
   const double k0 = c.response.instantaneous_moment / c.response.instantaneous_angle;
-  c.spring = (relax ? reduction::hinge_relaxation(k0, s.prony, o.value, c.times) : reduction::hinge_creep(k0, s.prony, o.value, c.times)).values;
+  c.spring =
+      (relax ? reduction::hinge_relaxation(k0, s.prony, o.value, c.times) : reduction::hinge_creep(k0, s.prony, o.value, c.times)).values;
   c.seconds = seconds_since(t0);
   return c;
 }
@@ -175,10 +176,10 @@ const std::vector<double>& creep_table_times() {
   return times;
 }
 
-CreepStage creep_stage(const Study& s, const reduction::Mechanism* mechanism) {
+CreepStage creep_stage(const Study& s, const reduction::Mechanism* mechanism, const std::vector<HingeRelaxation>* relaxations) {
   CreepStage c;
   const auto t0 = std::chrono::steady_clock::now();
-  c.relaxations = hinge_relaxations(s, creep_table_times());
+  c.relaxations = relaxations ? *relaxations : hinge_relaxations(s, creep_table_times());
   c.relaxation_seconds = seconds_since(t0);
   c.hold = hold_stage(s, reduction::HoldMode::force, mechanism);
   CreepFemOptions f;  // hinge 1 under a held moment of 5 N·mm
@@ -220,23 +221,35 @@ ControlCases control_cases(const blm::BlmModel& model, const Study& s, const std
 
 // ---------------------------------------------------------------- the design at a glance
 
+std::vector<HingeSummary> hinge_summaries(const HingeTable& table) {
+  std::vector<HingeSummary> out;
+  for (const auto& r : table.responses) {
+    if (r.curve.empty()) continue;
+    HingeSummary h;
+    h.id = r.id;
+    h.stiffness = r.small_angle_stiffness;
+    h.stroke = table.options.analysis.max_angle;
+    for (const auto& p : r.curve) h.peak_strain = std::max(h.peak_strain, p.max_principal_strain);
+    h.allowable_strain = table.options.analysis.allowable_strain;
+    h.strain_margin = 1.0 - h.peak_strain / h.allowable_strain;
+    out.push_back(h);
+  }
+  return out;
+}
+
+std::optional<int> least_margin_hinge(const std::vector<HingeSummary>& hinges) {
+  const auto it =
+      std::min_element(hinges.begin(), hinges.end(), [](const auto& a, const auto& b) { return a.strain_margin < b.strain_margin; });
+  if (it == hinges.end()) return std::nullopt;
+  return it->id;
+}
+
 DesignSummary design_summary(const Study& s, const HingeTable* hinges, const BlmStage* blm, const blm::BlmModel* control_model,
                              const HoldStage* hold) {
   DesignSummary d;
   if (hinges) {
-    double least = 1e300;
-    for (const auto& r : hinges->responses) {
-      if (r.curve.empty()) continue;
-      HingeSummary h;
-      h.id = r.id;
-      h.stiffness = r.small_angle_stiffness;
-      h.stroke = hinges->options.analysis.max_angle;
-      for (const auto& p : r.curve) h.peak_strain = std::max(h.peak_strain, p.max_principal_strain);
-      h.allowable_strain = hinges->options.analysis.allowable_strain;
-      h.strain_margin = 1.0 - h.peak_strain / h.allowable_strain;
-      if (h.strain_margin < least) least = h.strain_margin, d.least_margin_hinge = h.id;
-      d.hinges.push_back(h);
-    }
+    d.hinges = hinge_summaries(*hinges);
+    d.least_margin_hinge = least_margin_hinge(d.hinges);
   }
   if (blm) d.grasp = blm->grasp;
   d.sensors = s.chosen_sensors();

@@ -46,9 +46,9 @@ struct HingeTableOptions {
 
 struct HingeTable {
   HingeTableOptions options;
-  std::vector<mesh::HingeGeometry> hinges;     ///< the hinges analysed, in the study's order
-  std::vector<fem::HingeResponse> responses;   ///< one per hinge, same order
-  std::vector<std::vector<double>> relaxed;    ///< per hinge, K(t) at options.relaxation_times, N·m/rad
+  std::vector<mesh::HingeGeometry> hinges;    ///< the hinges analysed, in the study's order
+  std::vector<fem::HingeResponse> responses;  ///< one per hinge, same order
+  std::vector<std::vector<double>> relaxed;   ///< per hinge, K(t) at options.relaxation_times, N·m/rad
   double seconds = 0.0;
   [[nodiscard]] bool converged() const;
   /// The response of hinge `id`; throws InputError when it is not in the table.
@@ -73,13 +73,13 @@ struct BlmStageOptions {
 };
 
 struct BlmStage {
-  reduction::Mechanism mechanism;     ///< the study's gripper, with its friction
-  reduction::Equilibrium nominal;     ///< frictionless nominal grasp at x̄, ū
-  blm::BlmModel model;                ///< regenerated BLM
+  reduction::Mechanism mechanism;  ///< the study's gripper, with its friction
+  reduction::Equilibrium nominal;  ///< frictionless nominal grasp at x̄, ū
+  blm::BlmModel model;             ///< regenerated BLM
   reduction::ComparisonOptions comparison_options;
   reduction::BlmComparison comparison;  ///< Fig. 11: BLM against the frictionless PRBM
   reduction::GraspCheckOptions grasp_options;
-  reduction::GraspCheck grasp;          ///< closed loop on the PRBM with the study's friction
+  reduction::GraspCheck grasp;  ///< closed loop on the PRBM with the study's friction
   double seconds = 0.0;
 };
 
@@ -116,14 +116,14 @@ struct CreepFemOptions {
   fem::HeldQuantity held = fem::HeldQuantity::moment;
   double value = 5e-3;  ///< rad (angle) or N·m (moment)
   HingeModelKind model = HingeModelKind::plane;
-  double until = 1e5;   ///< s
+  double until = 1e5;  ///< s
 };
 
 struct CreepFem {
   CreepFemOptions options;
-  std::vector<double> times;                   ///< s
-  fem::HingeTimeResponse response;             ///< the viscoelastic FEM
-  std::vector<double> spring;                  ///< the reduced spring (IDA), same quantity as held's opposite
+  std::vector<double> times;        ///< s
+  fem::HingeTimeResponse response;  ///< the viscoelastic FEM
+  std::vector<double> spring;       ///< the reduced spring (IDA), same quantity as held's opposite
   double seconds = 0.0;
 };
 
@@ -141,8 +141,10 @@ struct CreepStage {
 /// The times of the creep table, s.
 [[nodiscard]] const std::vector<double>& creep_table_times();
 
-/// Relaxation table, hold and hinge 1's FEM creep (the run's creep stage).
-[[nodiscard]] CreepStage creep_stage(const Study& study, const reduction::Mechanism* mechanism = nullptr);
+/// Relaxation table, hold and hinge 1's FEM creep (the run's creep stage). The relaxations
+/// (at creep_table_times()) come from `relaxations` when given, else they are computed.
+[[nodiscard]] CreepStage creep_stage(const Study& study, const reduction::Mechanism* mechanism = nullptr,
+                                     const std::vector<HingeRelaxation>* relaxations = nullptr);
 
 // ---------------------------------------------------------------- sensors and control
 
@@ -172,11 +174,11 @@ struct ControlCases {
 
 struct HingeSummary {
   int id = 0;
-  double stiffness = 0.0;        ///< K0, N·m/rad
-  double stroke = 0.0;           ///< θ_max of the table, rad
-  double peak_strain = 0.0;      ///< max principal strain at θ_max
+  double stiffness = 0.0;    ///< K0, N·m/rad
+  double stroke = 0.0;       ///< θ_max of the table, rad
+  double peak_strain = 0.0;  ///< max principal strain at θ_max
   double allowable_strain = 0.0;
-  double strain_margin = 0.0;    ///< 1 − peak/allowable (negative: over the limit)
+  double strain_margin = 0.0;  ///< 1 − peak/allowable (negative: over the limit)
 };
 
 struct DesignSummary {
@@ -189,6 +191,12 @@ struct DesignSummary {
   std::optional<double> creep_loss;            ///< 1 − f_e,y(hold end)/f_e,y(0) of the hold's control
   double hold_time = 0.0;                      ///< s of that loss
 };
+
+/// Each hinge's stiffness and peak strain against the allowable at the table's stroke.
+[[nodiscard]] std::vector<HingeSummary> hinge_summaries(const HingeTable& hinges);
+
+/// The hinge with the least strain margin, when there are any.
+[[nodiscard]] std::optional<int> least_margin_hinge(const std::vector<HingeSummary>& hinges);
 
 /// What limits the design, from the results a run has (each may be absent).
 [[nodiscard]] DesignSummary design_summary(const Study& study, const HingeTable* hinges, const BlmStage* blm,

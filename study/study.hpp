@@ -57,14 +57,14 @@ struct Study {
   std::optional<reduction::MechanismDescription> mechanism;  ///< replaces the reconstructed thesis gripper
   fem::PronySeries prony = fem::assumed_pa2200_series();     ///< [creep]: the material's relaxation function
   std::string prony_source = "assumed";                      ///< "assumed" or where the series came from
-  blm::ParamVector x_bar;      ///< m
-  blm::ParamVector sigma;      ///< m
-  double force_bound = 15.35;  ///< N
-  double mass = 0.15;          ///< kg
+  blm::ParamVector x_bar;                                    ///< m
+  blm::ParamVector sigma;                                    ///< m
+  double force_bound = 15.35;                                ///< N
+  double mass = 0.15;                                        ///< kg
   double safety_factor = 1.2;
-  blm::InputVector u_nominal;  ///< N
-  double actuator_min = 0.0;   ///< N
-  double actuator_max = 100.0; ///< N
+  blm::InputVector u_nominal;   ///< N
+  double actuator_min = 0.0;    ///< N
+  double actuator_max = 100.0;  ///< N
   std::vector<blm::SensorCandidate> sensors;
   blm::ConfidenceMode confidence_mode = blm::ConfidenceMode::per_constraint;
   double confidence_level = 0.95;

@@ -21,8 +21,8 @@ void check(const Plot& p) {
   if (p.series.empty()) throw flexgrip::InputError("plot: no data to plot");
   for (const auto& s : p.series) {
     if (s.x.size() != s.y.size() || s.x.empty())
-      throw flexgrip::InputError("plot: series \"" + s.label + "\" has " + std::to_string(s.x.size()) + " x and " + std::to_string(s.y.size()) +
-                                  " y values");
+      throw flexgrip::InputError("plot: series \"" + s.label + "\" has " + std::to_string(s.x.size()) + " x and " +
+                                 std::to_string(s.y.size()) + " y values");
     if (p.log_x)
       for (double v : s.x)
         if (!(v > 0.0)) throw flexgrip::InputError("plot: series \"" + s.label + "\" has x <= 0 on a logarithmic axis");
@@ -32,7 +32,8 @@ void check(const Plot& p) {
 }
 
 // colour-blind-safe series colours (Okabe–Ito)
-const int palette[][3] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}, {0, 0, 0}, {240, 228, 66}};
+const int palette[][3] = {{0, 114, 178}, {213, 94, 0},   {0, 158, 115}, {204, 121, 167},
+                          {230, 159, 0}, {86, 180, 233}, {0, 0, 0},     {240, 228, 66}};
 
 void draw(const Plot& p) {
   const auto xr = axis_range(p, false), yr = axis_range(p, true);
@@ -80,9 +81,9 @@ void draw(const Plot& p) {
   std::vector<PLINT> text_colours(texts.size(), 15), nsym(texts.size(), 1);
   PLFLT w = 0, h = 0;
   plcol0(15);
-  pllegend(&w, &h, PL_LEGEND_BOUNDING_BOX, PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_RIGHT, 0.02, 0.02, 0.08, 0, 15,
-           1, 0, 0, static_cast<PLINT>(texts.size()), opts.data(), 0.8, 1.0, 2.0, 1.0, text_colours.data(), labels.data(), nullptr, nullptr,
-           nullptr, nullptr, colours.data(), line_styles.data(), widths.data(), colours.data(), scales.data(), nsym.data(), symbols.data());
+  pllegend(&w, &h, PL_LEGEND_BOUNDING_BOX, PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_RIGHT, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0,
+           static_cast<PLINT>(texts.size()), opts.data(), 0.8, 1.0, 2.0, 1.0, text_colours.data(), labels.data(), nullptr, nullptr, nullptr,
+           nullptr, colours.data(), line_styles.data(), widths.data(), colours.data(), scales.data(), nsym.data(), symbols.data());
 }
 
 }  // namespace

@@ -17,8 +17,7 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 }  // namespace
 
 void write_png(const std::string& path, const Image& image) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+  if (image.width <= 0 || image.height <= 0 || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     throw flexgrip::IoError(path + ": image has inconsistent size");
   File f(std::fopen(path.c_str(), "wb"));
   if (!f) throw flexgrip::IoError(path + ": cannot open for writing");
@@ -33,8 +32,8 @@ void write_png(const std::string& path, const Image& image) {
     throw flexgrip::IoError(path + ": libpng failed while writing");
   }
   png_init_io(png, f.get());
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
-               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y) png_write_row(png, image.pixel(0, y));
   png_write_end(png, nullptr);

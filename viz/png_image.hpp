@@ -15,12 +15,8 @@ struct Image {
 
   Image() = default;
   Image(int w, int h) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3, 255) {}
-  [[nodiscard]] std::uint8_t* pixel(int x, int y) {
-    return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3;
-  }
-  [[nodiscard]] const std::uint8_t* pixel(int x, int y) const {
-    return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3;
-  }
+  [[nodiscard]] std::uint8_t* pixel(int x, int y) { return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3; }
+  [[nodiscard]] const std::uint8_t* pixel(int x, int y) const { return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3; }
 };
 
 /// Writes an 8-bit RGB PNG; throws std::runtime_error naming the path on failure.

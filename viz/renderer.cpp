@@ -9,8 +9,8 @@
 #include <GL/osmesa.h>
 #include <plplot.h>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -104,28 +104,27 @@ Eigen::Matrix3f view_rotation(CameraPreset c) {
   return r;
 }
 
-void label_image(Image& image, const RenderOptions& o, const std::array<double, 2>& range, double bar_x1, double bar_y0,
-                 double bar_y1) {
+void label_image(Image& image, const RenderOptions& o, const std::array<double, 2>& range, double bar_x1, double bar_y0, double bar_y1) {
   plplot_draw(image, [&] {
-  pladv(0);
-  plvpor(0.0, 1.0, 0.0, 1.0);
-  plwind(0.0, 1.0, 0.0, 1.0);
-  plscol0(15, 20, 20, 20);
-  plcol0(15);
-  plschr(0.0, 0.9);  // PLplot's character height follows the page: a fixed share of the image
-  if (!o.title.empty()) plptex(0.04, 0.95, 1.0, 0.0, 0.0, o.title.c_str());
-  if (o.colour_bar) {
-    plschr(0.0, 0.75);
-    for (int k = 0; k <= 4; ++k) {
-      const double f = k / 4.0;
-      const double value = range[0] + f * (range[1] - range[0]);
-      const double y = bar_y0 + f * (bar_y1 - bar_y0);
-      plptex(bar_x1 + 0.008, y - 0.008, 1.0, 0.0, 0.0, fmt::format("{:.4g}", value).c_str());
-      pljoin(bar_x1, y, bar_x1 + 0.005, y);
+    pladv(0);
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plscol0(15, 20, 20, 20);
+    plcol0(15);
+    plschr(0.0, 0.9);  // PLplot's character height follows the page: a fixed share of the image
+    if (!o.title.empty()) plptex(0.04, 0.95, 1.0, 0.0, 0.0, o.title.c_str());
+    if (o.colour_bar) {
+      plschr(0.0, 0.75);
+      for (int k = 0; k <= 4; ++k) {
+        const double f = k / 4.0;
+        const double value = range[0] + f * (range[1] - range[0]);
+        const double y = bar_y0 + f * (bar_y1 - bar_y0);
+        plptex(bar_x1 + 0.008, y - 0.008, 1.0, 0.0, 0.0, fmt::format("{:.4g}", value).c_str());
+        pljoin(bar_x1, y, bar_x1 + 0.005, y);
+      }
+      const std::string label = o.field_unit.empty() ? o.field_label : o.field_label + " [" + o.field_unit + "]";
+      plptex(0.985, bar_y1 + 0.05, 1.0, 0.0, 1.0, label.c_str());  // right-aligned inside the image
     }
-    const std::string label = o.field_unit.empty() ? o.field_label : o.field_label + " [" + o.field_unit + "]";
-    plptex(0.985, bar_y1 + 0.05, 1.0, 0.0, 1.0, label.c_str());  // right-aligned inside the image
-  }
   });
 }
 
@@ -149,12 +148,13 @@ Image render_surface(const SurfaceMesh& mesh, const RenderOptions& o, const Surf
     throw flexgrip::InputError(fmt::format("render: image {}x{} is not valid; expected 16..8192 pixels each way", o.width, o.height));
   if (!mesh.field.empty() && mesh.field.size() != mesh.positions.size())
     throw flexgrip::InputError("render: the field has " + std::to_string(mesh.field.size()) + " values for " +
-                                std::to_string(mesh.positions.size()) + " vertices");
+                               std::to_string(mesh.positions.size()) + " vertices");
   for (const SurfaceMesh* m : {&mesh, ghost})
     if (m)
       for (const auto& t : m->triangles)
         for (int v : t)
-          if (v < 0 || v >= static_cast<int>(m->positions.size())) throw flexgrip::InputError("render: a triangle refers to a missing vertex");
+          if (v < 0 || v >= static_cast<int>(m->positions.size()))
+            throw flexgrip::InputError("render: a triangle refers to a missing vertex");
   const int ss = std::clamp(o.supersampling, 1, 4);
   const int W = o.width * ss, H = o.height * ss;
 
@@ -184,8 +184,17 @@ Image render_surface(const SurfaceMesh& mesh, const RenderOptions& o, const Surf
   const Eigen::Matrix4f transform = P * T;
 
   std::vector<std::uint8_t> buffer(static_cast<std::size_t>(W) * H * 4);
-  const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                            OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            24,
+                            OSMESA_PROFILE,
+                            OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION,
+                            3,
+                            OSMESA_CONTEXT_MINOR_VERSION,
+                            3,
+                            0};
   const OSMesaContext ctx = OSMesaCreateContextAttribs(attributes, nullptr);
   if (!ctx) throw std::runtime_error("render: OSMesa could not create an OpenGL 3.3 core context");
   // unbind before destroying: Mesa frees the framebuffer of a context only when it is not current

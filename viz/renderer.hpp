@@ -16,13 +16,13 @@ namespace flexgrip::viz {
 struct SurfaceMesh {
   std::vector<std::array<float, 3>> positions;
   std::vector<std::array<int, 3>> triangles;
-  std::vector<float> field;                 ///< per vertex; empty = uniform grey
-  std::vector<std::array<int, 2>> edges;    ///< lines drawn over the surface (element edges)
+  std::vector<float> field;               ///< per vertex; empty = uniform grey
+  std::vector<std::array<int, 2>> edges;  ///< lines drawn over the surface (element edges)
 };
 
 enum class CameraPreset {
-  axis,       ///< along −z (the hinge axis): the profile seen end on
-  isometric   ///< from (1, −1, 1)
+  axis,      ///< along −z (the hinge axis): the profile seen end on
+  isometric  ///< from (1, −1, 1)
 };
 
 struct RenderOptions {
@@ -30,14 +30,14 @@ struct RenderOptions {
   Colormap colormap = Colormap::viridis;
   double field_min = std::numeric_limits<double>::quiet_NaN();  ///< NaN: the field's minimum
   double field_max = std::numeric_limits<double>::quiet_NaN();
-  std::string field_label = "";   ///< shown by the colour bar, e.g. "von Mises stress"
-  std::string field_unit = "";    ///< e.g. "MPa" (the field is shown as given)
+  std::string field_label = "";  ///< shown by the colour bar, e.g. "von Mises stress"
+  std::string field_unit = "";   ///< e.g. "MPa" (the field is shown as given)
   std::string title = "";
   bool edges = true;
   bool colour_bar = true;
-  bool lighting = true;           ///< false: the surface shows the colour map's exact colours
+  bool lighting = true;  ///< false: the surface shows the colour map's exact colours
   CameraPreset camera = CameraPreset::isometric;
-  int supersampling = 2;          ///< anti-aliasing: render at this factor and average down
+  int supersampling = 2;  ///< anti-aliasing: render at this factor and average down
 };
 
 /// Renders `mesh` (and, when given, `ghost` — e.g. the undeformed shape — as a translucent grey

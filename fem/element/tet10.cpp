@@ -4,8 +4,7 @@ namespace flexgrip::fem::tet10 {
 
 namespace {
 std::array<double, 4> barycentric(double xi, double eta, double zeta) { return {1.0 - xi - eta - zeta, xi, eta, zeta}; }
-const Eigen::Vector3d dL[4] = {Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
-                               Eigen::Vector3d(0, 0, 1)};
+const Eigen::Vector3d dL[4] = {Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)};
 }  // namespace
 
 Shape shape(double xi, double eta, double zeta) {
@@ -13,7 +12,8 @@ Shape shape(double xi, double eta, double zeta) {
   Shape n;
   for (int c = 0; c < 4; ++c) n(c) = L[static_cast<std::size_t>(c)] * (2 * L[static_cast<std::size_t>(c)] - 1);
   for (int e = 0; e < 6; ++e)
-    n(4 + e) = 4 * L[static_cast<std::size_t>(edges[static_cast<std::size_t>(e)][0])] * L[static_cast<std::size_t>(edges[static_cast<std::size_t>(e)][1])];
+    n(4 + e) = 4 * L[static_cast<std::size_t>(edges[static_cast<std::size_t>(e)][0])] *
+               L[static_cast<std::size_t>(edges[static_cast<std::size_t>(e)][1])];
   return n;
 }
 

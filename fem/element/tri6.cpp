@@ -24,12 +24,8 @@ ShapeGradient shape_gradient(double xi, double eta) {
 const std::array<QuadraturePoint, 6>& quadrature() {
   constexpr double a = 0.445948490915965, wa = 0.223381589678011 / 2;
   constexpr double b = 0.091576213509771, wb = 0.109951743655322 / 2;
-  static const std::array<QuadraturePoint, 6> q = {{{a, a, wa},
-                                                    {1 - 2 * a, a, wa},
-                                                    {a, 1 - 2 * a, wa},
-                                                    {b, b, wb},
-                                                    {1 - 2 * b, b, wb},
-                                                    {b, 1 - 2 * b, wb}}};
+  static const std::array<QuadraturePoint, 6> q = {
+      {{a, a, wa}, {1 - 2 * a, a, wa}, {a, 1 - 2 * a, wa}, {b, b, wb}, {1 - 2 * b, b, wb}, {b, 1 - 2 * b, wb}}};
   return q;
 }
 

@@ -11,9 +11,9 @@ namespace flexgrip::fem {
 /// Index convention of the tangent: A(3·i + J, 3·k + L) = ∂P_iJ/∂F_kL, i.e. F and P flattened
 /// row-major (row = spatial index, column = material index).
 struct MaterialResponse {
-  double energy = 0.0;                    ///< W, J/m³ (per reference volume)
-  Eigen::Matrix3d first_piola;            ///< P, Pa
-  Eigen::Matrix<double, 9, 9> tangent;    ///< ∂P/∂F, Pa
+  double energy = 0.0;                  ///< W, J/m³ (per reference volume)
+  Eigen::Matrix3d first_piola;          ///< P, Pa
+  Eigen::Matrix<double, 9, 9> tangent;  ///< ∂P/∂F, Pa
 };
 
 /// How much of the response to compute: each level includes the ones before it.
@@ -21,7 +21,7 @@ enum class Order { energy, stress, tangent };
 
 /// A hyperelastic law W(F). Implementations: NeoHookean (default), StVenantKirchhoff.
 class MaterialLaw {
-public:
+ public:
   virtual ~MaterialLaw() = default;
   /// Response at the 3×3 deformation gradient F, up to `order` (fields beyond it are unset).
   [[nodiscard]] virtual MaterialResponse evaluate(const Eigen::Matrix3d& F, Order order = Order::tangent) const = 0;

@@ -16,8 +16,7 @@ Lame lame_parameters(double E, double nu) {
   }
   if (!(nu > -1.0 && nu < 0.5)) {
     std::snprintf(buf, sizeof buf, "%g", nu);
-    throw flexgrip::InputError(std::string("material.poisson_ratio: ") + buf +
-                                " is not valid; expected a value in (-1, 0.5)");
+    throw flexgrip::InputError(std::string("material.poisson_ratio: ") + buf + " is not valid; expected a value in (-1, 0.5)");
   }
   return {E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu))};
 }
@@ -50,8 +49,8 @@ MaterialResponse NeoHookean::evaluate(const Eigen::Matrix3d& F, Order order) con
     for (int Jx = 0; Jx < 3; ++Jx)
       for (int k = 0; k < 3; ++k)
         for (int L = 0; L < 3; ++L)
-          r.tangent(3 * i + Jx, 3 * k + L) = (i == k && Jx == L ? mu : 0.0) + c * Finv(L, i) * Finv(Jx, k) +
-                                              lambda * Finv(Jx, i) * Finv(L, k);
+          r.tangent(3 * i + Jx, 3 * k + L) =
+              (i == k && Jx == L ? mu : 0.0) + c * Finv(L, i) * Finv(Jx, k) + lambda * Finv(Jx, i) * Finv(L, k);
   return r;
 }
 

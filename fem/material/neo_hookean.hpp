@@ -8,7 +8,7 @@ namespace flexgrip::fem {
 /// W = μ/2 (tr FᵀF − 3) − μ ln J + λ/2 (ln J)²,  P = μ (F − F⁻ᵀ) + λ ln J F⁻ᵀ.
 /// Reduces to linear elasticity with (λ, μ) at small strain.
 class NeoHookean final : public MaterialLaw {
-public:
+ public:
   explicit NeoHookean(Lame lame) : lame_(lame) {}
   /// Response at F (det F > 0). For det F ≤ 0 the energy is +∞ and P, A are zero, so that a
   /// line search on the energy rejects the step.
@@ -16,7 +16,7 @@ public:
   /// Scalar Newton on μ(λ² − 1) + λ_L ln(J₂ λ) = 0 for the out-of-plane stretch λ.
   [[nodiscard]] double plane_stress_stretch(const Eigen::Matrix2d& F) const override;
 
-private:
+ private:
   Lame lame_;
 };
 

@@ -1,8 +1,8 @@
 #include "fem/material/prony.hpp"
 #include "errors/errors.hpp"
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +24,8 @@ double PronySeries::relaxation(double t) const {
 
 void PronySeries::validate(const std::string& field) const {
   if (times.size() != weights.size())
-    throw flexgrip::InputError(fmt::format("{}: {} times and {} weights are not valid; give one weight per time", field, times.size(), weights.size()));
+    throw flexgrip::InputError(
+        fmt::format("{}: {} times and {} weights are not valid; give one weight per time", field, times.size(), weights.size()));
   double sum = 0.0;
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (!(times[i] > 0.0) || !std::isfinite(times[i]))
@@ -34,9 +35,10 @@ void PronySeries::validate(const std::string& field) const {
     sum += weights[i];
   }
   if (!(sum < 1.0))
-    throw flexgrip::InputError(fmt::format("{}.weights: they sum to {:g}, which is not valid; the sum must be below 1 (the long-term "
-                                            "stiffness 1 − Σ g_i must stay positive)",
-                                            field, sum));
+    throw flexgrip::InputError(
+        fmt::format("{}.weights: they sum to {:g}, which is not valid; the sum must be below 1 (the long-term "
+                    "stiffness 1 − Σ g_i must stay positive)",
+                    field, sum));
 }
 
 PronySeries assumed_pa2200_series() { return {{1.0, 10.0, 100.0, 1e3, 1e4}, {0.05, 0.05, 0.06, 0.07, 0.09}}; }
@@ -98,11 +100,11 @@ void check_curve(const std::vector<double>& t, const std::vector<double>& v, int
     if (!(t[k] > 0.0) || !std::isfinite(t[k]))
       throw flexgrip::InputError(fmt::format("{} data row {}: time {:g} s is not valid; times must be > 0 s", kind, k + 1, t[k]));
     if (k > 0 && !(t[k] > t[k - 1]))
-      throw flexgrip::InputError(fmt::format("{} data row {}: time {:g} s does not increase (previous {:g} s); times must increase", kind,
-                                              k + 1, t[k], t[k - 1]));
+      throw flexgrip::InputError(
+          fmt::format("{} data row {}: time {:g} s does not increase (previous {:g} s); times must increase", kind, k + 1, t[k], t[k - 1]));
     if (!(v[k] > 0.0) || !std::isfinite(v[k]))
       throw flexgrip::InputError(fmt::format("{} data row {}: value {:g} is not valid; a {} must be > 0", kind, k + 1, v[k],
-                                              rising ? "creep compliance" : "relaxation modulus"));
+                                             rising ? "creep compliance" : "relaxation modulus"));
   }
   const double span = *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
   const double sign = rising ? -1.0 : 1.0;  // compare −v for creep: it must not fall
@@ -205,7 +207,7 @@ PronySeries relaxation_from_creep(double J0, const std::vector<double>& lambda, 
     double left = r + 1 < order.size() ? -a[order[r + 1]] : right - 1.0;
     if (r + 1 == order.size())
       while (f(left) < 0.0) left = right + 2.0 * (left - right);  // f → J0 > 0 as s → −∞
-    double lo = left, hi = right;  // f(lo) > 0 > f(hi)
+    double lo = left, hi = right;                                 // f(lo) > 0 > f(hi)
     for (int it = 0; it < 200 && hi - lo > 1e-15 * std::abs(hi); ++it) {
       const double mid = 0.5 * (lo + hi);
       (f(mid) > 0.0 ? lo : hi) = mid;

@@ -19,7 +19,7 @@ MaterialResponse StVenantKirchhoff::evaluate(const Eigen::Matrix3d& F, Order ord
       for (int k = 0; k < 3; ++k)
         for (int L = 0; L < 3; ++L)
           r.tangent(3 * i + Jx, 3 * k + L) = (i == k ? S(Jx, L) : 0.0) + lambda * F(i, Jx) * F(k, L) +
-                                              mu * (F(i, L) * F(k, Jx) + (Jx == L ? F.row(i).dot(F.row(k)) : 0.0));
+                                             mu * (F(i, L) * F(k, Jx) + (Jx == L ? F.row(i).dot(F.row(k)) : 0.0));
   return r;
 }
 

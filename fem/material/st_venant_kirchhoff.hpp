@@ -7,11 +7,11 @@ namespace flexgrip::fem {
 
 /// E = ½(FᵀF − I), W = λ/2 (tr E)² + μ E:E, S = λ tr E I + 2μE, P = F S.
 class StVenantKirchhoff final : public MaterialLaw {
-public:
+ public:
   explicit StVenantKirchhoff(Lame lame) : lame_(lame) {}
   [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F, Order order = Order::tangent) const override;
 
-private:
+ private:
   Lame lame_;
 };
 

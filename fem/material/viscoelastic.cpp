@@ -31,8 +31,7 @@ void PronyHistory<Dim>::commit(double dt, const std::vector<Stress>& base_stress
   for (std::size_t i = 0; i < series_.times.size(); ++i) {
     const double x = dt / series_.times[i];
     const double decay = std::exp(-x), gamma = series_.weights[i] * prony_step_factor(x);
-    for (std::size_t p = 0; p < base_.size(); ++p)
-      internal_[i][p] = decay * internal_[i][p] + gamma * (base_stress[p] - base_[p]);
+    for (std::size_t p = 0; p < base_.size(); ++p) internal_[i][p] = decay * internal_[i][p] + gamma * (base_stress[p] - base_[p]);
   }
   base_ = base_stress;
 }

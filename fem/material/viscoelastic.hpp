@@ -24,14 +24,14 @@ namespace flexgrip::fem {
 /// S = scale · S0(E) + history.
 template <int Dim>
 struct ViscousTerm {
-  double scale = 1.0;                                                    ///< c, dimensionless
+  double scale = 1.0;                                                                 ///< c, dimensionless
   Eigen::Matrix<double, Dim, Dim> history = Eigen::Matrix<double, Dim, Dim>::Zero();  ///< H, Pa
 };
 
 /// The internal variables h_i of every quadrature point of a body, and their update.
 template <int Dim>
 class PronyHistory {
-public:
+ public:
   using Stress = Eigen::Matrix<double, Dim, Dim>;
 
   /// @param series  validated by the caller (PronySeries::validate)
@@ -46,9 +46,9 @@ public:
 
   [[nodiscard]] const PronySeries& series() const { return series_; }
 
-private:
+ private:
   PronySeries series_;
-  std::vector<Stress> base_;                  // S0 at the committed time, per point
+  std::vector<Stress> base_;                   // S0 at the committed time, per point
   std::vector<std::vector<Stress>> internal_;  // h_i per term, per point
 };
 

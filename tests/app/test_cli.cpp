@@ -2,16 +2,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <sstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -23,8 +23,20 @@ struct Result {
   std::string err;
 };
 
+/// This process's scratch folder; removed when the test program ends.
+const fs::path& scratch() {
+  static const fs::path dir = fs::temp_directory_path() / ("flexgrip-cli-" + std::to_string(::getpid()));
+  static const struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup;
+  return dir;
+}
+
 Result run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("flexgrip-cli-" + std::to_string(::getpid()));
+  const fs::path& dir = scratch();
   fs::create_directories(dir);
   const std::string err_file = (dir / "stderr").string();
   const std::string cmd = std::string(FLEXGRIP_EXE) + " " + args + " 2>" + err_file;
@@ -40,9 +52,7 @@ Result run(const std::string& args) {
   return r;
 }
 
-fs::path temp_path(const std::string& name) {
-  return fs::temp_directory_path() / ("flexgrip-cli-" + std::to_string(::getpid())) / name;
-}
+fs::path temp_path(const std::string& name) { return scratch() / name; }
 
 /// A double written with all its digits.
 std::string precise(double v) {
@@ -167,37 +177,53 @@ TEST_P(CliRejects, WithOneLineAndTheDocumentedCode) {
 INSTANTIATE_TEST_SUITE_P(
     BadInput, CliRejects,
     ::testing::Values(
-        BadCall{"unknown_sensor", "control --sensors 2,99", 3, "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
-        BadCall{"repeated_sensor", "control --sensors 2,2", 3, "flexgrip: error: sensors: 2 is not valid; each sensor id may appear only once"},
-        BadCall{"sensor_not_a_number", "control --sensors two", 3, "flexgrip: error: --sensors: \"two\" is not a sensor id; expected a list like 2,8,10"},
+        BadCall{"unknown_sensor", "control --sensors 2,99", 3,
+                "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
+        BadCall{"repeated_sensor", "control --sensors 2,2", 3,
+                "flexgrip: error: sensors: 2 is not valid; each sensor id may appear only once"},
+        BadCall{"sensor_not_a_number", "control --sensors two", 3,
+                "flexgrip: error: --sensors: \"two\" is not a sensor id; expected a list like 2,8,10"},
         BadCall{"direction", "control --direction z", 3, "flexgrip: error: --direction: \"z\" is not valid; expected x or y"},
         BadCall{"confidence", "control --confidence 1.5", 3, "flexgrip: error: --confidence: 1.5 is not valid; expected a value in (0, 1)"},
-        BadCall{"z_and_confidence", "control --z-score 2 --confidence 0.9", 3, "flexgrip: error: --z-score and --confidence: give one of them, not both"},
-        BadCall{"reading_wrong_unit", "estimate --readings 10=0.5mm", 3, "flexgrip: error: --readings: sensor 10: unit \"mm\" is a length; expected a force in N, mN, kN"},
-        BadCall{"reading_unknown_sensor", "estimate --readings 12=0.5", 3, "flexgrip: error: --readings: sensor 12 is not a sensor of the study"},
-        BadCall{"reading_form", "estimate --readings 10", 3, "flexgrip: error: --readings: \"10\" is not valid; expected ID=VALUE[UNIT], e.g. 10=-0.6N"},
-        BadCall{"reading_not_in_set", "control --sensors 2 --readings 10=0.5", 3, "flexgrip: error: --readings: sensor 10 is not in --sensors 2"},
+        BadCall{"z_and_confidence", "control --z-score 2 --confidence 0.9", 3,
+                "flexgrip: error: --z-score and --confidence: give one of them, not both"},
+        BadCall{"reading_wrong_unit", "estimate --readings 10=0.5mm", 3,
+                "flexgrip: error: --readings: sensor 10: unit \"mm\" is a length; expected a force in N, mN, kN"},
+        BadCall{"reading_unknown_sensor", "estimate --readings 12=0.5", 3,
+                "flexgrip: error: --readings: sensor 12 is not a sensor of the study"},
+        BadCall{"reading_form", "estimate --readings 10", 3,
+                "flexgrip: error: --readings: \"10\" is not valid; expected ID=VALUE[UNIT], e.g. 10=-0.6N"},
+        BadCall{"reading_not_in_set", "control --sensors 2 --readings 10=0.5", 3,
+                "flexgrip: error: --readings: sensor 10 is not in --sensors 2"},
         BadCall{"samples_negative", "sensors --samples -1", 3, "flexgrip: error: --samples: -1 is not valid; expected >= 0"},
         BadCall{"max_size", "sensors --max-size 0", 3, "flexgrip: error: --max-size: 0 is not valid; expected 1..10"},
-        BadCall{"dataset_missing", "--dataset /nonexistent.json control", 6, "flexgrip: error: /nonexistent.json: cannot open the dataset; use \"thesis\" or the path of a dataset JSON file"},
-        BadCall{"cases_unknown_sensor", "cases --sensors 2,99", 3, "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
+        BadCall{"dataset_missing", "--dataset /nonexistent.json control", 6,
+                "flexgrip: error: /nonexistent.json: cannot open the dataset; use \"thesis\" or the path of a dataset JSON file"},
+        BadCall{"cases_unknown_sensor", "cases --sensors 2,99", 3,
+                "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
         BadCall{"greedy_too_large", "sensors --greedy 11", 3, "flexgrip: error: --greedy: 11 is not valid; expected 1..10"},
         BadCall{"rank_axis", "sensors --rank z", 3, "flexgrip: error: --rank: \"z\" is not valid; expected x or y"},
-        BadCall{"study_missing", "--study /nonexistent.toml control", 2, "flexgrip: usage: --study: File does not exist: /nonexistent.toml (see flexgrip --help)"},
+        BadCall{"study_missing", "--study /nonexistent.toml control", 2,
+                "flexgrip: usage: --study: File does not exist: /nonexistent.toml (see flexgrip --help)"},
         BadCall{"estimate_without_readings", "estimate", 2, "flexgrip: usage: --readings is required (see flexgrip --help)"},
-        BadCall{"hinge_angle_90", "hinges --max-angle 90deg", 3, "flexgrip: error: --max-angle: 90 deg is not valid; expected 0 < θ_max < 90 deg"},
+        BadCall{"hinge_angle_90", "hinges --max-angle 90deg", 3,
+                "flexgrip: error: --max-angle: 90 deg is not valid; expected 0 < θ_max < 90 deg"},
         BadCall{"hinge_unknown", "hinges --hinge 9", 3, "flexgrip: error: --hinge: 9 is not valid; the study's hinges are 1,2,3,4,5,6,7"},
         BadCall{"hinge_model", "hinges --model 4d", 3, "flexgrip: error: --model: \"4d\" is not valid; expected 2d or 3d"},
         BadCall{"hinge_odd_across", "hinges --across 3", 3, "flexgrip: error: --across: 3 is not valid; expected an even number 2..64"},
-        BadCall{"leaf_thick", "leaf --length 10mm --thickness 3mm", 3, "flexgrip: error: --thickness: 3 mm is not valid; a leaf must be thinner than a quarter of its length (2.5 mm)"},
+        BadCall{"leaf_thick", "leaf --length 10mm --thickness 3mm", 3,
+                "flexgrip: error: --thickness: 3 mm is not valid; a leaf must be thinner than a quarter of its length (2.5 mm)"},
         BadCall{"leaf_negative", "leaf --width -1mm", 3, "flexgrip: error: --width: -1 mm is not valid; must be > 0 mm"},
-        BadCall{"leaf_moment_unit", "leaf --moment 2N", 3, "flexgrip: error: --moment: unit \"N\" is a force; expected a moment in N*m, N*mm, Nm, Nmm"},
+        BadCall{"leaf_moment_unit", "leaf --moment 2N", 3,
+                "flexgrip: error: --moment: unit \"N\" is a force; expected a moment in N*m, N*mm, Nm, Nmm"},
         BadCall{"mesh_format", "mesh --format stl", 3, "flexgrip: error: --format: \"stl\" is not valid; expected vtu, msh or inp"},
         BadCall{"mesh_hinge", "mesh --hinge 0", 3, "flexgrip: error: --hinge: 0 is not valid; the study's hinges are 1,2,3,4,5,6,7"},
         BadCall{"mesh_grading", "mesh --grading 0.5", 3, "flexgrip: error: --grading: 0.5 is not valid; expected 1 <= grading <= 10"},
         BadCall{"vtu_without_out", "hinges --vtu", 3, "flexgrip: error: --vtu: needs --out DIR for the .vtu files"},
-        BadCall{"unknown_option", "control --frobnicate", 2, "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
-        BadCall{"unknown_command", "frobnicate", 2, "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
+        BadCall{"unknown_option", "control --frobnicate", 2,
+                "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
+        BadCall{"unknown_command", "frobnicate", 2,
+                "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
     [](const ::testing::TestParamInfo<BadCall>& p) { return std::string(p.param.name); });
 
 TEST(Cli, StudyErrorsNameFileLineAndKey) {
@@ -226,8 +252,7 @@ TEST(Cli, EditedObjectWithTheThesisDatasetIsRefused) {
   write(p, edited(edited(run("config").out, "-102.0", "-100.0"), "dataset = \"auto\"", "dataset = \"thesis\""));
   const auto r = run("--study " + p.string() + " control");
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("object.x_bar differs from the linearisation point of dataset 'thesis' by up to 2 mm"),
-            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("object.x_bar differs from the linearisation point of dataset 'thesis' by up to 2 mm"), std::string::npos) << r.err;
 }
 
 TEST(Cli, AutoDatasetRegeneratesTheBlmForAnotherDesign) {
@@ -247,7 +272,8 @@ TEST(Cli, AutoDatasetRegeneratesTheBlmForAnotherDesign) {
 
 TEST(Cli, ThesisDatasetForAnotherDesignWarnsOnStderr) {
   const auto p = temp_path("pa12.toml");
-  write(p, edited(edited(run("config").out, "dataset = \"auto\"", "dataset = \"thesis\""), "youngs_modulus = \"1.42 GPa\"", "youngs_modulus = \"1.70 GPa\""));
+  write(p, edited(edited(run("config").out, "dataset = \"auto\"", "dataset = \"thesis\""), "youngs_modulus = \"1.42 GPa\"",
+                  "youngs_modulus = \"1.70 GPa\""));
   const auto r = run("--json --study " + p.string() + " control");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["dataset"], "thesis");
@@ -374,7 +400,8 @@ TEST(Cli, PrbmJsonHoldsForcesReadingsAndState) {
   const auto m = run("--json prbm --x \"0m,-0.102m,-0.0048m,0.0015m,-0.0029m,-0.004m,0.0048m,0.0015m,0.0029m,-0.004m,0m,0.006m\"");
   ASSERT_EQ(mm.code, 0) << mm.err;
   for (int i = 0; i < 5; ++i)
-    EXPECT_NEAR(nlohmann::json::parse(mm.out)["contact_forces"][i].get<double>(), nlohmann::json::parse(m.out)["contact_forces"][i].get<double>(), 1e-9);
+    EXPECT_NEAR(nlohmann::json::parse(mm.out)["contact_forces"][i].get<double>(),
+                nlohmann::json::parse(m.out)["contact_forces"][i].get<double>(), 1e-9);
   // a bigger palm circle presses harder on the palm
   EXPECT_GT(nlohmann::json::parse(mm.out)["contact_forces"][4].get<double>(), j["contact_forces"][4].get<double>());
 }
@@ -385,8 +412,9 @@ TEST(Cli, PrbmRejectsMalformedParameterLists) {
   EXPECT_EQ(r.err, "flexgrip: error: --x: 3 values given; expected 12 (for example \"0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\")\n");
   r = run("prbm --x \"0,-80,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm\"");
   EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "flexgrip: error: object.x: circle 5 at (0.0, -75.0) mm is not valid; the object does not fit: it reaches 22.0 mm "
-                   "through the palm surface (at most half its radius, 19.0 mm)\n");
+  EXPECT_EQ(r.err,
+            "flexgrip: error: object.x: circle 5 at (0.0, -75.0) mm is not valid; the object does not fit: it reaches 22.0 mm "
+            "through the palm surface (at most half its radius, 19.0 mm)\n");
   r = run("prbm --u \"0,0,20\"");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "flexgrip: error: --u: \"0\" has no unit; write one after the last value (N, mN, kN)\n");
@@ -469,7 +497,8 @@ TEST(Cli, RenderRejectsBadFiguresWithoutWritingThem) {
   EXPECT_EQ(r.err, "flexgrip: error: --field: \"pressure\" is not valid; expected von_mises, strain or displacement\n");
   r = run("plot sideways --out " + (dir / "p.png").string());
   EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "flexgrip: error: plot: \"sideways\" is not valid; expected stiffness, moment, strain, creep, blm, sensors or control\n");
+  EXPECT_EQ(r.err,
+            "flexgrip: error: plot: \"sideways\" is not valid; expected stiffness, moment, strain, creep, blm, sensors or control\n");
   r = run("render gripper --out /nonexistent-folder/g.png");
   EXPECT_EQ(r.code, 6);
   EXPECT_EQ(r.err, "flexgrip: error: /nonexistent-folder/g.png: the folder does not exist\n");
@@ -486,8 +515,8 @@ TEST(Cli, CreepTableAndFitRoundTrip) {
   ASSERT_EQ(h1["times"].size(), h1["stiffness"].size());
   EXPECT_EQ(h1["times"][0].get<double>(), 0.0);
   // K(t)/K(0) is the Prony function: 1 h of the assumed series
-  const double g1h = 0.68 + 0.05 * std::exp(-3600.0) + 0.05 * std::exp(-360.0) + 0.06 * std::exp(-36.0) + 0.07 * std::exp(-3.6) +
-                     0.09 * std::exp(-0.36);
+  const double g1h =
+      0.68 + 0.05 * std::exp(-3600.0) + 0.05 * std::exp(-360.0) + 0.06 * std::exp(-36.0) + 0.07 * std::exp(-3.6) + 0.09 * std::exp(-0.36);
   EXPECT_NEAR(h1["stiffness"][3].get<double>() / h1["stiffness"][0].get<double>(), g1h, 1e-6);
   // fit: data written from a known series comes back
   const fs::path csv = temp_path("relax.csv");
@@ -575,7 +604,8 @@ TEST(Cli, CreepHoldReportsForcesOverTimeAndTheShrinkingControlMargin) {
     EXPECT_LT(j["control"][k]["external_force"].get<double>(), j["control"][k - 1]["external_force"].get<double>());
   const auto bad = run("creep hold --mode sideways");
   EXPECT_EQ(bad.code, 3);
-  EXPECT_EQ(bad.err, "flexgrip: error: --mode: \"sideways\" is not valid; expected force (actuator force held) or position (slider held)\n");
+  EXPECT_EQ(bad.err,
+            "flexgrip: error: --mode: \"sideways\" is not valid; expected force (actuator force held) or position (slider held)\n");
 }
 
 TEST(Cli, BadInputCorpus) {
@@ -670,7 +700,8 @@ TEST(Cli, RunWritesTheReportAndManifestAndReusesItsCache) {
   EXPECT_EQ(html.find("src=\"figures/"), std::string::npos);
   EXPECT_EQ(static_cast<int>(std::count(html.begin(), html.end(), '\0')), 0);
   std::size_t images = 0;
-  for (std::size_t at = html.find("src=\"data:image/png;base64,"); at != std::string::npos; at = html.find("src=\"data:image/png;base64,", at + 1))
+  for (std::size_t at = html.find("src=\"data:image/png;base64,"); at != std::string::npos;
+       at = html.find("src=\"data:image/png;base64,", at + 1))
     ++images;
   EXPECT_EQ(images, 9u);
   EXPECT_NE(html.find("<table>"), std::string::npos);
@@ -723,8 +754,9 @@ TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
   EXPECT_FALSE(fs::exists(out / "report.md"));
   r = run("--quiet --out " + out.string() + " run --stages hinges,sideways");
   EXPECT_EQ(r.code, 3);
-  EXPECT_EQ(r.err, "flexgrip: error: --stages: \"sideways\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, "
-                   "sensors, sensors-regenerated, control, figures\n");
+  EXPECT_EQ(r.err,
+            "flexgrip: error: --stages: \"sideways\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, "
+            "sensors, sensors-regenerated, control, figures\n");
 }
 
 TEST(Cli, AYamlStudyReadsLikeTheTomlOneAndPointsErrorsAtItsLines) {

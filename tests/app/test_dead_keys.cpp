@@ -130,8 +130,7 @@ std::map<std::string, Probe> probes() {
                     return f;
                   }};
   // every subset's estimate and control, the ranking and the greedy selection
-  p["sensors"] = {"sensor study: each subset's P_f, errors, control, rank; the greedy path", cheap_sensors,
-                  [](const study::Study& s, int) {
+  p["sensors"] = {"sensor study: each subset's P_f, errors, control, rank; the greedy path", cheap_sensors, [](const study::Study& s, int) {
                     const auto r = study::sensor_study(dataset(s), s);
                     Fingerprint f;
                     auto add = [&](const blm::SubsetEvaluation& e) {
@@ -206,8 +205,8 @@ const std::map<std::string, Rule>& rules() {
 // Keys by concrete name where the pattern's change does not suit one element.
 const std::map<std::string, std::string>& element_values() {
   static const std::map<std::string, std::string> v{
-      {"inputs.actuator_range[1]", "25"},        // N: below it
-      {"selection.best_sensors[2]", "9"},        // 11 is not a sensor
+      {"inputs.actuator_range[1]", "25"},  // N: below it
+      {"selection.best_sensors[2]", "9"},  // 11 is not a sensor
   };
   return v;
 }
@@ -261,7 +260,8 @@ struct Leaf {
 /// Every leaf of the study text, in file order.
 std::vector<Leaf> walk(const toml::table& t) {
   std::vector<Leaf> out;
-  std::function<void(const toml::table&, const std::string&, int)> visit = [&](const toml::table& tab, const std::string& prefix, int entry) {
+  std::function<void(const toml::table&, const std::string&, int)> visit = [&](const toml::table& tab, const std::string& prefix,
+                                                                               int entry) {
     for (const auto& [k, node] : tab) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       const std::string pattern = std::regex_replace(key, std::regex(R"(\[\d+\])"), "[]");

@@ -1,6 +1,7 @@
 // Study files: units, defaults, and the one-line messages for bad input.
 #include "app/dataset_io.hpp"
 #include "app/study.hpp"
+#include "app/table.hpp"
 #include "app/units.hpp"
 #include "blm/thesis_dataset.hpp"
 
@@ -55,13 +56,10 @@ TEST(Units, RejectWithTheFieldNamed) {
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(msg("0.15", fa::Dimension::mass),
-            "object.mass: \"0.15\" has no unit; write e.g. \"1 kg\" (units: kg, g)");
-  EXPECT_EQ(msg("0.15 N", fa::Dimension::mass),
-            "object.mass: unit \"N\" is a force; expected a mass in kg, g");
+  EXPECT_EQ(msg("0.15", fa::Dimension::mass), "object.mass: \"0.15\" has no unit; write e.g. \"1 kg\" (units: kg, g)");
+  EXPECT_EQ(msg("0.15 N", fa::Dimension::mass), "object.mass: unit \"N\" is a force; expected a mass in kg, g");
   EXPECT_EQ(msg("0.15 lb", fa::Dimension::mass), "object.mass: unknown unit \"lb\"; expected a mass in kg, g");
-  EXPECT_EQ(msg("heavy", fa::Dimension::mass),
-            "object.mass: \"heavy\" is not a mass; write a number and a unit, e.g. \"1 kg\"");
+  EXPECT_EQ(msg("heavy", fa::Dimension::mass), "object.mass: \"heavy\" is not a mass; write a number and a unit, e.g. \"1 kg\"");
   EXPECT_EQ(msg("nan kg", fa::Dimension::mass), "object.mass: \"nan kg\" is not finite; e.g. \"1 kg\"");
   EXPECT_EQ(msg("inf kg", fa::Dimension::mass), "object.mass: \"inf kg\" is not finite; e.g. \"1 kg\"");
 }
@@ -102,8 +100,8 @@ TEST(Study, VarianceAndScalarSigmaAreAccepted) {
 
 struct BadStudy {
   const char* name;
-  std::string key;    // line to replace (prefix)
-  std::string line;   // replacement
+  std::string key;   // line to replace (prefix)
+  std::string line;  // replacement
   std::string message;
 };
 
@@ -121,35 +119,53 @@ TEST_P(StudyRejects, WithOneLineNamingTheKey) {
 INSTANTIATE_TEST_SUITE_P(
     BadInput, StudyRejects,
     ::testing::Values(
-        BadStudy{"mass_without_unit", "mass =", "mass = 0.15", "object.mass: 0.15 has no unit; write it as a string with its unit, e.g. \"1 kg\""},
+        BadStudy{"mass_without_unit", "mass =", "mass = 0.15",
+                 "object.mass: 0.15 has no unit; write it as a string with its unit, e.g. \"1 kg\""},
         BadStudy{"mass_negative", "mass =", "mass = \"-0.15 kg\"", "object.mass: must be > 0 kg"},
         BadStudy{"mass_wrong_unit", "mass =", "mass = \"0.15 N\"", "object.mass: unit \"N\" is a force; expected a mass in kg, g"},
         BadStudy{"bound_zero", "force_bound =", "force_bound = \"0 N\"", "object.force_bound: must be > 0 N"},
         BadStudy{"bound_nan", "force_bound =", "force_bound = \"nan N\"", "object.force_bound: \"nan N\" is not finite"},
         BadStudy{"safety_below_one", "safety_factor =", "safety_factor = 0.9", "object.safety_factor: 0.9 is not valid; expected >= 1"},
         BadStudy{"safety_string", "safety_factor =", "safety_factor = \"1.2\"", "object.safety_factor: \"1.2\" is not a number"},
-        BadStudy{"x_bar_short", "x_bar =", "x_bar = { unit = \"mm\", values = [0, -102] }", "object.x_bar.values: 2 values given; expected 12"},
-        BadStudy{"x_bar_bad_unit", "x_bar =", "x_bar = { unit = \"N\", values = [0,0,0,0,0,0,0,0,0,0,0,0] }", "object.x_bar.unit: unit \"N\" is a force; expected a length"},
-        BadStudy{"x_bar_plain_array", "x_bar =", "x_bar = [0, -102]", "object.x_bar: [ 0, -102 ] is not valid; expected { unit = \"m\", values = [...] }"},
+        BadStudy{"x_bar_short", "x_bar =", "x_bar = { unit = \"mm\", values = [0, -102] }",
+                 "object.x_bar.values: 2 values given; expected 12"},
+        BadStudy{"x_bar_bad_unit", "x_bar =", "x_bar = { unit = \"N\", values = [0,0,0,0,0,0,0,0,0,0,0,0] }",
+                 "object.x_bar.unit: unit \"N\" is a force; expected a length"},
+        BadStudy{"x_bar_plain_array", "x_bar =", "x_bar = [0, -102]",
+                 "object.x_bar: [ 0, -102 ] is not valid; expected { unit = \"m\", values = [...] }"},
         BadStudy{"sigma_negative", "sigma =", "sigma = \"-1 mm\"", "object.sigma: every standard deviation must be >= 0 mm"},
         BadStudy{"unknown_key", "mass =", "mas = \"0.15 kg\"", "object.mas: unknown key; known keys here:"},
-        BadStudy{"poisson_half", "poisson_ratio =", "poisson_ratio = 0.5", "material.poisson_ratio: 0.5 is not valid; expected a value in (-1, 0.5)"},
+        BadStudy{"poisson_half", "poisson_ratio =", "poisson_ratio = 0.5",
+                 "material.poisson_ratio: 0.5 is not valid; expected a value in (-1, 0.5)"},
         BadStudy{"modulus_zero", "youngs_modulus =", "youngs_modulus = \"0 GPa\"", "material.youngs_modulus: must be > 0 Pa"},
-        BadStudy{"modulus_missing", "youngs_modulus =", "# no modulus", "material.youngs_modulus: missing; expected a pressure, e.g. \"1 Pa\""},
-        BadStudy{"hinge_thick", "thickness = \"0.790 mm\"", "thickness = \"6 mm\"", "hinges[3].thickness: 6 mm is not valid; a leaf must be thinner than a quarter of its length (5.5 mm)"},
-        BadStudy{"hinge_negative", "length = \"20 mm\"", "length = \"-20 mm\"", "hinges[1].length: -20 mm is not valid; must be a finite length > 0 mm"},
+        BadStudy{"modulus_missing", "youngs_modulus =", "# no modulus",
+                 "material.youngs_modulus: missing; expected a pressure, e.g. \"1 Pa\""},
+        BadStudy{"hinge_thick", "thickness = \"0.790 mm\"", "thickness = \"6 mm\"",
+                 "hinges[3].thickness: 6 mm is not valid; a leaf must be thinner than a quarter of its length (5.5 mm)"},
+        BadStudy{"hinge_negative", "length = \"20 mm\"", "length = \"-20 mm\"",
+                 "hinges[1].length: -20 mm is not valid; must be a finite length > 0 mm"},
         BadStudy{"hinge_id_twice", "id = 2", "id = 1", "hinges[1].id: 1 is used twice; hinge ids must be unique"},
-        BadStudy{"sensor_kind", "kind = \"palm_force\"", "kind = \"thermometer\"", "sensors[9].kind: \"thermometer\" is not valid; expected one of \"slider_position\", \"link_force\", \"hinge_angle\", \"palm_force\""},
-        BadStudy{"sensor_noise_zero", "noise = \"0.01 m\"", "noise = \"0 m\"", "sensors[0].noise: must be > 0 (a noiseless sensor makes the update singular)"},
-        BadStudy{"sensor_noise_unit", "noise = \"0.01 m\"", "noise = \"0.01 N\"", "sensors[0].noise: unit \"N\" is a force; expected a length in m, mm, cm, um"},
-        BadStudy{"sensor_unit", "unit = \"m\"", "unit = \"mm\"", "sensors[0].unit: \"mm\" is not valid; a slider_position reads in m (write noise in any length unit)"},
+        BadStudy{"sensor_kind", "kind = \"palm_force\"", "kind = \"thermometer\"",
+                 "sensors[9].kind: \"thermometer\" is not valid; expected one of \"slider_position\", \"link_force\", \"hinge_angle\", "
+                 "\"palm_force\""},
+        BadStudy{"sensor_noise_zero", "noise = \"0.01 m\"", "noise = \"0 m\"",
+                 "sensors[0].noise: must be > 0 (a noiseless sensor makes the update singular)"},
+        BadStudy{"sensor_noise_unit", "noise = \"0.01 m\"", "noise = \"0.01 N\"",
+                 "sensors[0].noise: unit \"N\" is a force; expected a length in m, mm, cm, um"},
+        BadStudy{"sensor_unit", "unit = \"m\"", "unit = \"mm\"",
+                 "sensors[0].unit: \"mm\" is not valid; a slider_position reads in m (write noise in any length unit)"},
         BadStudy{"sensor_id_twice", "id = 10", "id = 9", "sensors[9].id: 9 is used twice; sensor ids must be unique"},
         BadStudy{"level_one", "level =", "level = 1.0", "confidence.level: 1 is not valid; expected a value in (0, 1)"},
-        BadStudy{"mode_unknown", "mode =", "mode = \"always\"", "confidence.mode: \"always\" is not valid; expected one of \"per_constraint\", \"joint\""},
-        BadStudy{"range_reversed", "actuator_range =", "actuator_range = { unit = \"N\", values = [50, 10] }", "inputs.actuator_range: expected 0 N <= min < max"},
-        BadStudy{"nominal_outside", "actuator_range =", "actuator_range = { unit = \"N\", values = [30, 60] }", "inputs.nominal: the nominal actuator force must lie in actuator_range"},
-        BadStudy{"subset_too_big", "max_subset_size =", "max_subset_size = 11", "selection.max_subset_size: 11 is not valid; expected 1..10"},
-        BadStudy{"best_unknown", "best_sensors =", "best_sensors = [2, 8, 12]", "selection.best_sensors: 12 is not a sensor id of [[sensors]]"},
+        BadStudy{"mode_unknown", "mode =", "mode = \"always\"",
+                 "confidence.mode: \"always\" is not valid; expected one of \"per_constraint\", \"joint\""},
+        BadStudy{"range_reversed", "actuator_range =", "actuator_range = { unit = \"N\", values = [50, 10] }",
+                 "inputs.actuator_range: expected 0 N <= min < max"},
+        BadStudy{"nominal_outside", "actuator_range =", "actuator_range = { unit = \"N\", values = [30, 60] }",
+                 "inputs.nominal: the nominal actuator force must lie in actuator_range"},
+        BadStudy{"subset_too_big", "max_subset_size =", "max_subset_size = 11",
+                 "selection.max_subset_size: 11 is not valid; expected 1..10"},
+        BadStudy{"best_unknown", "best_sensors =", "best_sensors = [2, 8, 12]",
+                 "selection.best_sensors: 12 is not a sensor id of [[sensors]]"},
         BadStudy{"samples_negative", "samples =", "samples = -5", "monte_carlo.samples: -5 is not valid; expected 0..10000000"},
         BadStudy{"samples_float", "samples =", "samples = 1.5", "monte_carlo.samples: 1.5 is not an integer"},
         BadStudy{"malformed", "[study]", "[study", "s.toml:7: malformed TOML: Error while parsing table header: expected ']'"},
@@ -191,4 +207,15 @@ TEST(Dataset, RejectsWrongShapesNamingTheKey) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "d.json: L_f[1][2]: is not a number");
   }
+}
+
+TEST(Table, NumberColumnsAlignRightAndTextColumnsLeft) {
+  fa::Table t({"case", "value", "result"});
+  t.add_row({"a", "1.5 %", "pass"});
+  t.add_row({"long name", "−12", "FAIL"});
+  EXPECT_EQ(t.markdown(),
+            "| case      | value | result |\n"
+            "| --------- | ----: | ------ |\n"
+            "| a         | 1.5 % | pass   |\n"
+            "| long name |   −12 | FAIL   |\n");
 }

@@ -18,15 +18,13 @@ struct Case {
 
 fb::Posterior posterior(const fb::BlmModel& m, const std::vector<int>& ids) {
   const auto prior = fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma));
-  return fb::estimate_parameters(prior, fb::make_sensor_model(m, fb::thesis_sensor_candidates(), ids),
-                                 Eigen::VectorXd());
+  return fb::estimate_parameters(prior, fb::make_sensor_model(m, fb::thesis_sensor_candidates(), ids), Eigen::VectorXd());
 }
 
 /// max over a grid of actuator forces of the largest admissible external force
 double grid_optimum(const fb::ControlProblem& p, const fb::ControlOptions& o, double step) {
   double best = -1.0;
-  for (double fa = o.actuator_min; fa <= o.actuator_max; fa += step)
-    best = std::max(best, p.max_external_force(fa));
+  for (double fa = o.actuator_min; fa <= o.actuator_max; fa += step) best = std::max(best, p.max_external_force(fa));
   return best;
 }
 
@@ -60,12 +58,10 @@ TEST_P(ControlAgainstGrid, ExactOptimumIsNeverBelowTheGridAndWithinItsStep) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Subsets, ControlAgainstGrid,
-    ::testing::Values(Case{{2, 8, 10}, fb::Direction::y}, Case{{2, 8, 10}, fb::Direction::x},
-                      Case{{10}, fb::Direction::y}, Case{{10}, fb::Direction::x},
-                      Case{{8, 9, 10}, fb::Direction::y}, Case{{2, 3, 10}, fb::Direction::x},
-                      Case{{5, 7, 10}, fb::Direction::y}));
+INSTANTIATE_TEST_SUITE_P(Subsets, ControlAgainstGrid,
+                         ::testing::Values(Case{{2, 8, 10}, fb::Direction::y}, Case{{2, 8, 10}, fb::Direction::x},
+                                           Case{{10}, fb::Direction::y}, Case{{10}, fb::Direction::x}, Case{{8, 9, 10}, fb::Direction::y},
+                                           Case{{2, 3, 10}, fb::Direction::x}, Case{{5, 7, 10}, fb::Direction::y}));
 
 TEST(ControlLaw, InfeasibleViolationIsTheLeastOverTheActuatorRange) {
   const auto model = fb::thesis_dataset();
@@ -75,8 +71,7 @@ TEST(ControlLaw, InfeasibleViolationIsTheLeastOverTheActuatorRange) {
   const auto r = problem.solve();
   ASSERT_EQ(r.status, fb::ControlStatus::infeasible);
   double least = 1e300;
-  for (double fa = opt.actuator_min; fa <= opt.actuator_max; fa += 0.01)
-    least = std::min(least, -problem.worst_margin(fa, 0.0));
+  for (double fa = opt.actuator_min; fa <= opt.actuator_max; fa += 0.01) least = std::min(least, -problem.worst_margin(fa, 0.0));
   EXPECT_LE(r.min_violation, least + 1e-12);
   EXPECT_GE(r.min_violation, least - 0.01);
   EXPECT_NEAR(-problem.worst_margin(r.actuator_force, 0.0), r.min_violation, 1e-9);
@@ -94,10 +89,10 @@ TEST(ControlLaw, KnownObjectIsTheLinearProgramSolvedAtItsVertices) {
     for (int i = 0; i < 5; ++i) {
       const double la = model.L_f(i, 2), le = model.L_f(i, axis);
       const double f0 = model.f_bar(i) - la * model.u_bar(2);
-      lines.emplace_back(la, le, -f0);                       // f = 0
-      lines.emplace_back(la, le, opt.force_bound - f0);      // f = f_bound
+      lines.emplace_back(la, le, -f0);                   // f = 0
+      lines.emplace_back(la, le, opt.force_bound - f0);  // f = f_bound
     }
-    lines.emplace_back(0, 1, 0);                             // f_e = 0
+    lines.emplace_back(0, 1, 0);  // f_e = 0
     lines.emplace_back(1, 0, opt.actuator_min);
     lines.emplace_back(1, 0, opt.actuator_max);
     auto admissible = [&](double fa, double fe) {
@@ -173,7 +168,6 @@ TEST(ControlLaw, RejectsAnEmptyActuatorRange) {
     (void)fb::solve_control(model, model.x_bar, fb::ParamMatrix::Zero(), fb::Direction::y, opt);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(),
-                 "inputs.actuator_range: [50, 40] N is not valid; expected 0 <= min < max, finite");
+    EXPECT_STREQ(e.what(), "inputs.actuator_range: [50, 40] N is not valid; expected 0 <= min < max, finite");
   }
 }

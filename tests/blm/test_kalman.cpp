@@ -3,9 +3,9 @@
 #include "blm/sensor_selection.hpp"
 #include "blm/thesis_dataset.hpp"
 
+#include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <string>
@@ -14,10 +14,7 @@ namespace fb = flexgrip::blm;
 
 namespace {
 
-fb::Gaussian thesis_prior() {
-  return fb::make_prior(fb::thesis_dataset().x_bar,
-                        fb::ParamVector::Constant(fb::thesis_parameter_sigma));
-}
+fb::Gaussian thesis_prior() { return fb::make_prior(fb::thesis_dataset().x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma)); }
 
 fb::Posterior posterior_for(const std::vector<int>& ids) {
   const auto model = fb::thesis_dataset();
@@ -55,8 +52,7 @@ TEST(Kalman, JosephFormEqualsInformationForm) {
   const auto s = fb::make_sensor_model(model, fb::thesis_sensor_candidates(), {2, 5, 8, 10});
   const auto prior = thesis_prior();
   const auto post = fb::estimate_parameters(prior, s, Eigen::VectorXd());
-  const fb::ParamMatrix info = prior.cov.inverse() +
-                               s.H.transpose() * s.noise_variance.cwiseInverse().asDiagonal() * s.H;
+  const fb::ParamMatrix info = prior.cov.inverse() + s.H.transpose() * s.noise_variance.cwiseInverse().asDiagonal() * s.H;
   const fb::ParamMatrix expected = info.inverse();
   EXPECT_LT((post.cov - expected).norm(), 1e-9 * expected.norm());
 }
@@ -149,8 +145,8 @@ TEST(Kalman, IteratedUpdateReachesTheMapStationaryPoint) {
   Eigen::VectorXd hz;
   Eigen::MatrixXd H;
   h(it.posterior.mean, hz, H);
-  const fb::ParamVector grad = prior.cov.inverse() * (it.posterior.mean - prior.mean) -
-                               H.transpose() * r.cwiseInverse().asDiagonal() * (z - hz);
+  const fb::ParamVector grad =
+      prior.cov.inverse() * (it.posterior.mean - prior.mean) - H.transpose() * r.cwiseInverse().asDiagonal() * (z - hz);
   EXPECT_LT(grad.norm(), 1e-10);
 }
 
@@ -161,8 +157,8 @@ TEST(Kalman, IteratedUpdateReportsWhenItStopsShort) {
     H(0, 0) = 10.0 * std::cos(10.0 * x(0));
   };
   fb::Gaussian prior{fb::ParamVector::Zero(), fb::ParamMatrix::Identity()};
-  const auto it = fb::iterated_update(prior, Eigen::VectorXd::Constant(1, 1e-6),
-                                      Eigen::VectorXd::Constant(1, 0.9), h, {.max_iterations = 2});
+  const auto it =
+      fb::iterated_update(prior, Eigen::VectorXd::Constant(1, 1e-6), Eigen::VectorXd::Constant(1, 0.9), h, {.max_iterations = 2});
   EXPECT_EQ(it.status, fb::IterationStatus::max_iterations);
   EXPECT_EQ(it.iterations, 2);
   EXPECT_GT(it.last_step, 0.0);
@@ -171,7 +167,9 @@ TEST(Kalman, IteratedUpdateReportsWhenItStopsShort) {
 TEST(Kalman, BadInputIsRejectedNamingTheField) {
   const auto model = fb::thesis_dataset();
   auto cands = fb::thesis_sensor_candidates();
-  EXPECT_EQ(message_of([&] { (void)fb::make_sensor_model(model, cands, {2, 2}); }),
+  EXPECT_EQ(message_of([&] {
+              (void)fb::make_sensor_model(model, cands, {2, 2});
+            }),
             "sensors: 2 is not valid; each sensor id may appear only once");
   EXPECT_EQ(message_of([&] { (void)fb::make_sensor_model(model, cands, {11}); }),
             "sensors: 11 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10");
@@ -179,17 +177,11 @@ TEST(Kalman, BadInputIsRejectedNamingTheField) {
   EXPECT_EQ(message_of([&] { (void)fb::make_sensor_model(model, cands, {2}); }),
             "sensors[2].noise: 0 is not valid; must be finite and > 0");
   cands[1].sigma = -1.0;
-  EXPECT_NE(message_of([&] { (void)fb::make_sensor_model(model, cands, {2}); }).find("sensors[2].noise"),
-            std::string::npos);
+  EXPECT_NE(message_of([&] { (void)fb::make_sensor_model(model, cands, {2}); }).find("sensors[2].noise"), std::string::npos);
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, 12);
-  EXPECT_EQ(message_of([&] {
-              (void)fb::kalman_update(thesis_prior(), H, Eigen::VectorXd::Zero(1),
-                                      Eigen::VectorXd::Zero(1));
-            }),
+  EXPECT_EQ(message_of([&] { (void)fb::kalman_update(thesis_prior(), H, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)); }),
             "sensor noise variance: 0 is not valid; must be finite and > 0 (a noiseless "
             "sensor makes the update singular)");
-  EXPECT_NE(message_of([&] {
-              (void)fb::make_prior(fb::ParamVector::Zero(), fb::ParamVector::Constant(-1.0));
-            }).find("object.sigma[0]"),
+  EXPECT_NE(message_of([&] { (void)fb::make_prior(fb::ParamVector::Zero(), fb::ParamVector::Constant(-1.0)); }).find("object.sigma[0]"),
             std::string::npos);
 }

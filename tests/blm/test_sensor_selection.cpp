@@ -12,9 +12,7 @@ namespace fb = flexgrip::blm;
 
 namespace {
 
-fb::Gaussian prior_of(const fb::BlmModel& m) {
-  return fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma));
-}
+fb::Gaussian prior_of(const fb::BlmModel& m) { return fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma)); }
 
 /// Mirror map of the ten thesis sensors: 2↔3 and 8↔9 (forces), 4↔6 and 5↔7 (angles, sign
 /// flips), 1 and 10 on the symmetry axis.
@@ -52,8 +50,7 @@ fb::SelectionOptions small_options(int samples) {
 
 TEST(SensorSelection, EnumeratesEverySubsetUpToThreeOnce) {
   const auto model = fb::thesis_dataset();
-  const auto all = fb::evaluate_all_subsets(model, prior_of(model), fb::thesis_sensor_candidates(),
-                                            small_options(0));
+  const auto all = fb::evaluate_all_subsets(model, prior_of(model), fb::thesis_sensor_candidates(), small_options(0));
   EXPECT_EQ(all.size(), 176u);  // 10 + 45 + 120 and the empty set
   std::set<std::vector<int>> seen;
   for (const auto& e : all) {
@@ -111,8 +108,7 @@ TEST(SensorSelection, MirrorSensorPairsGiveIdenticalResults) {
   const auto opts = small_options(0);
   const fb::MonteCarloSamples none = fb::draw_samples(prior, 10, opts.monte_carlo);
   const std::vector<std::pair<std::vector<int>, std::vector<int>>> pairs{
-      {{2}, {3}}, {{8}, {9}}, {{4}, {6}}, {{5}, {7}}, {{2, 10}, {3, 10}}, {{2, 8, 10}, {3, 9, 10}},
-      {{4, 5, 10}, {6, 7, 10}}};
+      {{2}, {3}}, {{8}, {9}}, {{4}, {6}}, {{5}, {7}}, {{2, 10}, {3, 10}}, {{2, 8, 10}, {3, 9, 10}}, {{4, 5, 10}, {6, 7, 10}}};
   for (const auto& [left, right] : pairs) {
     const auto a = fb::evaluate_subset(model, prior, cands, left, none, opts);
     const auto b = fb::evaluate_subset(model, prior, cands, right, none, opts);
@@ -132,8 +128,7 @@ TEST(SensorSelection, MoreSensorsNeverLowerTheAdmissibleForce) {
   ASSERT_EQ(greedy.size(), 6u);
   for (std::size_t k = 1; k < greedy.size(); ++k) {
     EXPECT_EQ(greedy[k].sensors.size(), k + 1);
-    EXPECT_TRUE(std::equal(greedy[k - 1].sensors.begin(), greedy[k - 1].sensors.end(),
-                           greedy[k].sensors.begin()));
+    EXPECT_TRUE(std::equal(greedy[k - 1].sensors.begin(), greedy[k - 1].sensors.end(), greedy[k].sensors.begin()));
     if (greedy[k - 1].control_y.status == fb::ControlStatus::feasible) {
       ASSERT_EQ(greedy[k].control_y.status, fb::ControlStatus::feasible);
       EXPECT_GE(greedy[k].control_y.external_force, greedy[k - 1].control_y.external_force - 1e-12);
@@ -147,8 +142,7 @@ TEST(SensorSelection, MoreSensorsNeverLowerTheAdmissibleForce) {
 
 TEST(SensorSelection, TableIIICasesOrderAsTheThesisArgues) {
   const auto model = fb::thesis_dataset();
-  const auto cases = fb::control_cases(model, prior_of(model), fb::thesis_sensor_candidates(),
-                                       {2, 8, 10}, small_options(0));
+  const auto cases = fb::control_cases(model, prior_of(model), fb::thesis_sensor_candidates(), {2, 8, 10}, small_options(0));
   for (auto axis : {fb::Direction::x, fb::Direction::y}) {
     auto pick = [axis](const fb::SubsetEvaluation& e) { return axis == fb::Direction::x ? e.control_x : e.control_y; };
     ASSERT_EQ(pick(cases.round_no_sensors).status, fb::ControlStatus::feasible);

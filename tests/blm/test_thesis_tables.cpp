@@ -32,9 +32,7 @@ struct EigenRow {
   std::vector<std::string> lambda;  // printed, descending, N²
 };
 
-fb::Gaussian thesis_prior(const fb::BlmModel& m) {
-  return fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma));
-}
+fb::Gaussian thesis_prior(const fb::BlmModel& m) { return fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma)); }
 
 void PrintTo(const EigenRow& r, std::ostream* os) {
   for (int id : r.sensors) *os << id << " ";
@@ -53,28 +51,26 @@ TEST_P(ThesisEigenvalues, MatchPrintedDigits) {
   const fb::ForceVector lambda = fb::sorted_eigenvalues(forces.cov);
   for (int k = 0; k < 5; ++k) {
     const std::string& printed = GetParam().lambda[static_cast<std::size_t>(k)];
-    EXPECT_NEAR(lambda(k), std::stod(printed), printed_tolerance(printed))
-        << "lambda" << k + 1 << " printed " << printed;
+    EXPECT_NEAR(lambda(k), std::stod(printed), printed_tolerance(printed)) << "lambda" << k + 1 << " printed " << printed;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ThesisNotesSection3, ThesisEigenvalues,
-    ::testing::Values(EigenRow{{}, {"16.07", "2.281", "0.0701", "0.0191", "2.71e-4"}},
-                      EigenRow{{2}, {"16.07", "0.0773", "0.0698", "0.0191", "1.6e-4"}},
-                      EigenRow{{4}, {"15.91", "2.281", "0.0568", "0.0076", "2.7e-4"}},
-                      EigenRow{{5}, {"8.537", "1.390", "0.0605", "0.0082", "2.6e-4"}},
-                      EigenRow{{8}, {"16.05", "0.109", "0.0563", "0.0149", "1.6e-4"}},
-                      EigenRow{{10}, {"2.281", "0.0814", "0.0351", "9.7e-4", "2.7e-4"}},
-                      EigenRow{{2, 3, 10}, {"0.0810", "0.0750", "0.0337", "9.7e-4", "1.6e-4"}},
-                      EigenRow{{2, 8, 10}, {"0.0779", "0.0736", "0.0069", "9.2e-4", "1.6e-4"}},
-                      EigenRow{{8, 9, 10}, {"0.0756", "0.0679", "0.0024", "6.9e-4", "1.6e-4"}},
-                      EigenRow{{5, 7, 10}, {"0.582", "0.0774", "0.0092", "9.2e-4", "2.6e-4"}}),
-    [](const ::testing::TestParamInfo<EigenRow>& p) {
-      std::string name = "sensors";
-      for (int id : p.param.sensors) name += "_" + std::to_string(id);
-      return p.param.sensors.empty() ? std::string("no_sensor") : name;
-    });
+INSTANTIATE_TEST_SUITE_P(ThesisNotesSection3, ThesisEigenvalues,
+                         ::testing::Values(EigenRow{{}, {"16.07", "2.281", "0.0701", "0.0191", "2.71e-4"}},
+                                           EigenRow{{2}, {"16.07", "0.0773", "0.0698", "0.0191", "1.6e-4"}},
+                                           EigenRow{{4}, {"15.91", "2.281", "0.0568", "0.0076", "2.7e-4"}},
+                                           EigenRow{{5}, {"8.537", "1.390", "0.0605", "0.0082", "2.6e-4"}},
+                                           EigenRow{{8}, {"16.05", "0.109", "0.0563", "0.0149", "1.6e-4"}},
+                                           EigenRow{{10}, {"2.281", "0.0814", "0.0351", "9.7e-4", "2.7e-4"}},
+                                           EigenRow{{2, 3, 10}, {"0.0810", "0.0750", "0.0337", "9.7e-4", "1.6e-4"}},
+                                           EigenRow{{2, 8, 10}, {"0.0779", "0.0736", "0.0069", "9.2e-4", "1.6e-4"}},
+                                           EigenRow{{8, 9, 10}, {"0.0756", "0.0679", "0.0024", "6.9e-4", "1.6e-4"}},
+                                           EigenRow{{5, 7, 10}, {"0.582", "0.0774", "0.0092", "9.2e-4", "2.6e-4"}}),
+                         [](const ::testing::TestParamInfo<EigenRow>& p) {
+                           std::string name = "sensors";
+                           for (int id : p.param.sensors) name += "_" + std::to_string(id);
+                           return p.param.sensors.empty() ? std::string("no_sensor") : name;
+                         });
 
 namespace {
 

@@ -14,9 +14,7 @@ struct ElasticaRow {
   double alpha, v, u, theta;  // thesis-notes §5
 };
 
-std::shared_ptr<const ff::MaterialLaw> unit_material(double nu) {
-  return std::make_shared<ff::NeoHookean>(ff::lame_parameters(1.0e9, nu));
-}
+std::shared_ptr<const ff::MaterialLaw> unit_material(double nu) { return std::make_shared<ff::NeoHookean>(ff::lame_parameters(1.0e9, nu)); }
 
 }  // namespace
 
@@ -43,7 +41,8 @@ TEST_P(Elastica, TipForceNarrow3DStripWithinHalfAPercent) {
   const double EI = 1.0e9 * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
   ff::LeafSpringOptions o;
   o.mesh_3d = {25, 2, 2, 1.0};
-  const auto r = ff::solve_leaf_spring<3>(leaf, unit_material(0.3), Eigen::Vector2d(0.0, row.alpha * EI / (leaf.length * leaf.length)), 0.0, o);
+  const auto r =
+      ff::solve_leaf_spring<3>(leaf, unit_material(0.3), Eigen::Vector2d(0.0, row.alpha * EI / (leaf.length * leaf.length)), 0.0, o);
   ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
   EXPECT_NEAR(r.tip_displacement.y() / leaf.length / row.v, 1.0, 0.005);
   EXPECT_NEAR(-r.tip_displacement.x() / leaf.length / row.u, 1.0, 0.005);
@@ -55,10 +54,8 @@ TEST_P(Elastica, TipForceNarrow3DStripWithinHalfAPercent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisNotesSection5, Elastica,
-                         ::testing::Values(ElasticaRow{1, 0.301721, 0.056433, 0.461352},
-                                           ElasticaRow{2, 0.493457, 0.160642, 0.781750},
-                                           ElasticaRow{5, 0.713792, 0.387628, 1.215368},
-                                           ElasticaRow{10, 0.810609, 0.554996, 1.430286}));
+                         ::testing::Values(ElasticaRow{1, 0.301721, 0.056433, 0.461352}, ElasticaRow{2, 0.493457, 0.160642, 0.781750},
+                                           ElasticaRow{5, 0.713792, 0.387628, 1.215368}, ElasticaRow{10, 0.810609, 0.554996, 1.430286}));
 
 TEST(Elastica, TipMomentRollsTheLeafIntoAClosedCircle) {
   // M = 2π EI/L bends the leaf into one full circle: the tip returns to the root, rotated 2π
@@ -66,8 +63,7 @@ TEST(Elastica, TipMomentRollsTheLeafIntoAClosedCircle) {
   const double EI = 1.0e9 * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
   ff::LeafSpringOptions o;
   o.mesh = {200, 2};
-  const auto r = ff::solve_leaf_spring(leaf, unit_material(0.3), Eigen::Vector2d::Zero(),
-                                       2.0 * std::numbers::pi * EI / leaf.length, o);
+  const auto r = ff::solve_leaf_spring(leaf, unit_material(0.3), Eigen::Vector2d::Zero(), 2.0 * std::numbers::pi * EI / leaf.length, o);
   ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
   const Eigen::Vector3d tip = Eigen::Vector3d(leaf.length, 0.0, 0.0) + r.tip_displacement;
   EXPECT_LT(tip.norm() / leaf.length, 0.01) << "tip at " << tip.transpose();

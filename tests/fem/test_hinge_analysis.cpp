@@ -3,8 +3,8 @@
 #include "fem/hinge_analysis.hpp"
 #include "fem/material/neo_hookean.hpp"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include <cmath>
 #include <numbers>
@@ -59,7 +59,8 @@ TEST(HingeAnalysis2D, TableVIRatiosWithinThreePercent) {
   o.max_angle = 1 * deg;
   std::vector<double> k;
   for (const auto& h : fm::thesis_hinges()) k.push_back(ff::analyse_hinge_2d(h, pa2200(), E, nu, o).small_angle_stiffness);
-  for (int i = 1; i < 7; ++i) EXPECT_NEAR((k[static_cast<std::size_t>(i)] / k[0]) / (thesis[i] / thesis[0]), 1.0, 0.03) << "hinge " << i + 1;
+  for (int i = 1; i < 7; ++i)
+    EXPECT_NEAR((k[static_cast<std::size_t>(i)] / k[0]) / (thesis[i] / thesis[0]), 1.0, 0.03) << "hinge " << i + 1;
   // and E = 1.42 GPa reproduces the absolute values (printed to 3 digits) within 1 %
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(k[static_cast<std::size_t>(i)] / thesis[i], 1.0, 0.01) << "hinge " << i + 1;
 }
@@ -214,9 +215,9 @@ TEST(HingeAnalysis2D, RootFilletsStiffenAndMakeTheStrainMeshIndependent) {
   double k_sharp, k_sharp2, k_fillet, k_fillet2;
   const double sharp1 = strain(0.0, 1, k_sharp), sharp2 = strain(0.0, 2, k_sharp2);
   const double fil1 = strain(0.5e-3, 1, k_fillet), fil2 = strain(0.5e-3, 2, k_fillet2);
-  EXPECT_GT(sharp2 / sharp1, 1.3);            // measured 1.40
+  EXPECT_GT(sharp2 / sharp1, 1.3);              // measured 1.40
   EXPECT_LT(std::abs(fil2 / fil1 - 1.0), 0.1);  // measured 1.05
-  EXPECT_GT(k_fillet2, 1.01 * k_sharp2);      // measured +1.4 %
+  EXPECT_GT(k_fillet2, 1.01 * k_sharp2);        // measured +1.4 %
 }
 
 TEST(HingeAnalysisTable, ParallelTableEqualsHingeByHingeAndKeepsTheOrder) {
@@ -224,12 +225,11 @@ TEST(HingeAnalysisTable, ParallelTableEqualsHingeByHingeAndKeepsTheOrder) {
   o.angle_intervals = 2;
   const auto hinges = fm::thesis_hinges();
   std::vector<int> reported;
-  const auto table = ff::analyse_hinges<2>(hinges, pa2200(), E, nu, o, 2,
-                                           [&](const ff::HingeResponse& r, int done, int total) {
-                                             EXPECT_EQ(total, 7);
-                                             EXPECT_EQ(done, static_cast<int>(reported.size()) + 1);
-                                             reported.push_back(r.id);
-                                           });
+  const auto table = ff::analyse_hinges<2>(hinges, pa2200(), E, nu, o, 2, [&](const ff::HingeResponse& r, int done, int total) {
+    EXPECT_EQ(total, 7);
+    EXPECT_EQ(done, static_cast<int>(reported.size()) + 1);
+    reported.push_back(r.id);
+  });
   ASSERT_EQ(table.size(), hinges.size());
   EXPECT_EQ(reported.size(), hinges.size());
   for (std::size_t i = 0; i < hinges.size(); ++i) {

@@ -2,9 +2,9 @@
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/st_venant_kirchhoff.hpp"
 
+#include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
 
 #include <random>
 
@@ -35,8 +35,7 @@ void check_derivatives(const Law& law, const Eigen::Matrix3d& F, double scale) {
       // A = ∂P/∂F, column (i, J)
       for (int k = 0; k < 3; ++k)
         for (int L = 0; L < 3; ++L)
-          EXPECT_NEAR((rp.first_piola(k, L) - rm.first_piola(k, L)) / (2 * h), r.tangent(3 * k + L, 3 * i + J),
-                      1e-6 * scale);
+          EXPECT_NEAR((rp.first_piola(k, L) - rm.first_piola(k, L)) / (2 * h), r.tangent(3 * k + L, 3 * i + J), 1e-6 * scale);
     }
   // major symmetry of a hyperelastic tangent
   EXPECT_LT((r.tangent - r.tangent.transpose()).norm(), 1e-9 * scale);

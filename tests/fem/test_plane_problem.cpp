@@ -3,9 +3,9 @@
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/st_venant_kirchhoff.hpp"
 #include "fem/rigid_block_problem.hpp"
-#include "tests/fem/derivative_check.hpp"
-#include "mesh/tet_mesh.hpp"
 #include "mesh/strip_mesher.hpp"
+#include "mesh/tet_mesh.hpp"
+#include "tests/fem/derivative_check.hpp"
 
 #include <gtest/gtest.h>
 
@@ -107,8 +107,8 @@ TEST(SolidProblem, PatchTestLinearFieldGivesUniformStress) {
   int interior = 0;
   for (int i = 0; i < mesh.node_count(); ++i) {
     const Eigen::Vector3d X = mesh.nodes.row(i).transpose();
-    const bool boundary = std::abs(std::abs(X.x()) - 0.01) < 1e-12 || std::abs(std::abs(X.y()) - 0.001) < 1e-12 ||
-                          std::abs(std::abs(X.z()) - 0.003) < 1e-12;
+    const bool boundary =
+        std::abs(std::abs(X.x()) - 0.01) < 1e-12 || std::abs(std::abs(X.y()) - 0.001) < 1e-12 || std::abs(std::abs(X.z()) - 0.003) < 1e-12;
     if (boundary) continue;
     ++interior;
     EXPECT_LT(f.segment<3>(3 * i).cwiseAbs().maxCoeff(), tol) << "node " << i;

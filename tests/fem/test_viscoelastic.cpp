@@ -4,11 +4,11 @@
 #include "fem/material/neo_hookean.hpp"
 #include "fem/material/viscoelastic.hpp"
 #include "fem/rigid_block_problem.hpp"
-#include "tests/fem/derivative_check.hpp"
+#include "mesh/hinge_geometry.hpp"
 #include "mesh/strip_mesher.hpp"
 #include "mesh/tet_mesh.hpp"
-#include "mesh/hinge_geometry.hpp"
 #include "mesh/tfch_profile.hpp"
+#include "tests/fem/derivative_check.hpp"
 
 #include <gtest/gtest.h>
 
@@ -140,8 +140,8 @@ TEST(ViscousBody, WrongTermCountIsRejected) {
     body.set_viscous_terms(std::vector<ff::ViscousTerm<2>>(3));
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "viscous terms: 3 is not valid; the body has " + std::to_string(body.point_count()) +
-                                         " quadrature points");
+    EXPECT_EQ(std::string(e.what()),
+              "viscous terms: 3 is not valid; the body has " + std::to_string(body.point_count()) + " quadrature points");
   }
 }
 
@@ -241,7 +241,7 @@ TEST(ViscoelasticHinge, BadTimesAndValuesAreRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "held moment: 0 is not valid; expected a finite, non-zero value");
   }
-  EXPECT_THROW((void)ff::hinge_time_response<2>(fm::thesis_hinges()[0], neo, ff::PronySeries{{1.0}, {-0.1}}, ff::HeldQuantity::angle,
-                                                0.01, {1.0}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      (void)ff::hinge_time_response<2>(fm::thesis_hinges()[0], neo, ff::PronySeries{{1.0}, {-0.1}}, ff::HeldQuantity::angle, 0.01, {1.0}),
+      std::invalid_argument);
 }

@@ -58,8 +58,9 @@ TEST(TfchProfile, TwoSeparateStripsCrossingAtTheOrigin) {
 TEST(MeshIo, ExportsCarryEveryNodeElementAndSet) {
   const auto m = fm::mesh_tfch_profile(fm::thesis_hinges()[2], {8, 2});
   const std::string vtu = fm::to_vtu(m, {{"displacement", {3, std::vector<double>(3 * static_cast<std::size_t>(m.node_count()), 0.0)}}});
-  EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(m.node_count()) + "\" NumberOfCells=\"" + std::to_string(m.element_count()) + "\""),
-            std::string::npos);
+  EXPECT_NE(
+      vtu.find("NumberOfPoints=\"" + std::to_string(m.node_count()) + "\" NumberOfCells=\"" + std::to_string(m.element_count()) + "\""),
+      std::string::npos);
   EXPECT_NE(vtu.find("Name=\"set:fixed\""), std::string::npos);
   EXPECT_NE(vtu.find("Name=\"displacement\" NumberOfComponents=\"3\""), std::string::npos);
 

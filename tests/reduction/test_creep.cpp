@@ -1,9 +1,9 @@
 // Prony series, their fit, and the viscoelastic hinge integrated with SUNDIALS IDA.
-#include "fem/material/prony.hpp"
-#include "reduction/viscoelastic_hinge.hpp"
 #include "fem/hinge_viscoelastic.hpp"
 #include "fem/material/neo_hookean.hpp"
+#include "fem/material/prony.hpp"
 #include "mesh/hinge_geometry.hpp"
+#include "reduction/viscoelastic_hinge.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // contact changes and bad input (docs/gripper-model.md).
 #include "blm/input_error.hpp"
 #include "blm/thesis_dataset.hpp"
-#include "mesh/hinge_geometry.hpp"
 #include "fem/material/neo_hookean.hpp"
+#include "mesh/hinge_geometry.hpp"
 #include "reduction/blm_validation.hpp"
 #include "reduction/grasp_check.hpp"
 #include "reduction/planar_mechanism.hpp"
@@ -89,8 +89,10 @@ TEST(Prbm, LinearisationMatchesCentralDifferencesOfFullResolves) {
   fb::InputVector up = u_bar(), um = u_bar();
   up(2) += h;
   um(2) -= h;
-  const auto bp = fr::linearise(gripper(), x_bar(), up, fr::solve_equilibrium(gripper(), x_bar(), up, &nominal(), nullptr, nullptr, tight()));
-  const auto bm = fr::linearise(gripper(), x_bar(), um, fr::solve_equilibrium(gripper(), x_bar(), um, &nominal(), nullptr, nullptr, tight()));
+  const auto bp =
+      fr::linearise(gripper(), x_bar(), up, fr::solve_equilibrium(gripper(), x_bar(), up, &nominal(), nullptr, nullptr, tight()));
+  const auto bm =
+      fr::linearise(gripper(), x_bar(), um, fr::solve_equilibrium(gripper(), x_bar(), um, &nominal(), nullptr, nullptr, tight()));
   EXPECT_LT(relative(b.H_f, (bp.J_f - bm.J_f) / (2 * h)), 1e-4);
   EXPECT_GT(b.H_f.cwiseAbs().maxCoeff(), 1.0);  // and it is not negligible (1/m)
 }
@@ -179,7 +181,8 @@ TEST(Prbm, BadMechanismsAreRejectedNamingTheField) {
     FAIL();
   } catch (const fb::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "body loose: no hinge or guide is not valid; every body but the object needs a hinge or a guide (the mechanism is under-constrained)");
+              "body loose: no hinge or guide is not valid; every body but the object needs a hinge or a guide (the mechanism is "
+              "under-constrained)");
   }
   m = gripper();
   m.hinges[0].model.k0 = -1.0;

@@ -17,6 +17,4 @@ TEST(TableHingeModel, TableVIIsTheFormulaWithOneModulusInNewtonMetrePerRadian) {
   EXPECT_NEAR(wrong.youngs_modulus, 81.4e6, 0.5e6);
 }
 
-TEST(TableHingeModel, RejectsMismatchedLists) {
-  EXPECT_THROW((void)fr::fit_modulus({}, {}), std::invalid_argument);
-}
+TEST(TableHingeModel, RejectsMismatchedLists) { EXPECT_THROW((void)fr::fit_modulus({}, {}), std::invalid_argument); }

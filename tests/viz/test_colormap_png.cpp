@@ -10,7 +10,7 @@
 namespace fv = flexgrip::viz;
 
 TEST(Colormap, EndsAreThePublishedViridisColours) {
-  EXPECT_EQ(fv::map_colour(fv::Colormap::viridis, 0.0), (fv::Rgb{68, 1, 84}));    // #440154
+  EXPECT_EQ(fv::map_colour(fv::Colormap::viridis, 0.0), (fv::Rgb{68, 1, 84}));     // #440154
   EXPECT_EQ(fv::map_colour(fv::Colormap::viridis, 1.0), (fv::Rgb{253, 231, 37}));  // #FDE725
   EXPECT_EQ(fv::map_colour(fv::Colormap::viridis, -3.0), fv::map_colour(fv::Colormap::viridis, 0.0));
   EXPECT_EQ(fv::map_colour(fv::Colormap::viridis, std::nan("")), fv::map_colour(fv::Colormap::viridis, 0.0));

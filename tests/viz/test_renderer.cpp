@@ -98,7 +98,8 @@ TEST(Renderer, DeformedAndUndeformedDifferWhereThePartMoves) {
   EXPECT_GT(changed, 3000);
   const auto* l_a = a.pixel(a.width / 8 + 5, a.height / 2);
   const auto* l_b = b.pixel(a.width / 8 + 5, a.height / 2);
-  EXPECT_GT(std::abs(static_cast<int>(l_a[1]) - static_cast<int>(l_b[1])) + std::abs(static_cast<int>(l_a[2]) - static_cast<int>(l_b[2])), 40);
+  EXPECT_GT(std::abs(static_cast<int>(l_a[1]) - static_cast<int>(l_b[1])) + std::abs(static_cast<int>(l_a[2]) - static_cast<int>(l_b[2])),
+            40);
 }
 
 TEST(Renderer, ColourBarRangeFollowsTheFieldOrTheOptions) {
