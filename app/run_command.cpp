@@ -155,7 +155,8 @@ std::string html_page(const std::string& title, const std::string& md, const fs:
          "h2{border-bottom:1px solid #ddd;padding-bottom:.2em;margin-top:2em}\n"
          // wide tables scroll on screen and fit the page when printed
          "@media print{body{max-width:none;margin:0;padding:0;font-size:10pt}"
-         "table{display:table;width:100%;font-size:7pt;page-break-inside:auto}th,td{padding:.1em .3em;overflow-wrap:anywhere}"
+         "table{display:table;width:100%;font-size:6.5pt;page-break-inside:auto}th,td{padding:.1em .25em}"
+         "td{white-space:nowrap}th{overflow-wrap:anywhere}"
          "tr,img{page-break-inside:avoid}h2{page-break-after:avoid}}\n"
          "</style>\n</head>\n<body>\n" +
          body + "</body>\n</html>\n";
@@ -427,8 +428,13 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   std::optional<study::CreepStage> creep_result;
   std::optional<study::SensorStudy> sensors_result;
   std::map<std::string, json> facts;
+  double relaxation_seconds = 0.0;  // when they were computed, whichever stage asked first
   const auto get_relaxations = [&]() -> const std::vector<study::HingeRelaxation>& {
-    if (!relaxations) relaxations = study::hinge_relaxations(st, study::creep_table_times());
+    if (!relaxations) {
+      const auto t0 = std::chrono::steady_clock::now();
+      relaxations = study::hinge_relaxations(st, study::creep_table_times());
+      relaxation_seconds = seconds_since(t0);
+    }
     return *relaxations;
   };
   const fem::HingeProgress progress = [&](const fem::HingeResponse& r, int done, int total) {
@@ -485,9 +491,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                      return r.markdown;
                    }});
   specs.push_back({"creep", "Creep and relaxation", {}, 2.0, [&](const fs::path& dir, json& f) {
-                     const auto t0 = std::chrono::steady_clock::now();
                      const auto& relaxed = get_relaxations();  // computed with the hinge table when that ran first
-                     const double relaxation_seconds = seconds_since(t0);
                      creep_result = study::creep_stage(st, blm_result ? &blm_result->mechanism : nullptr, &relaxed);
                      creep_result->relaxation_seconds = relaxation_seconds;
                      const auto table = creep_table_report(st, creep_result->relaxations, creep_result->relaxation_seconds);

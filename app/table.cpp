@@ -12,10 +12,13 @@ namespace {
 std::size_t width(const std::string& s) {
   return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
 }
-/// A number, possibly with a unit or % after it ("12.3", "−4e-3 N", "0.5 %"); "—" and "" say nothing.
+/// A number, possibly signed (−, ±) and with a unit or % after it ("12.3", "−4e-3 N", "±20",
+/// "0.5 %"); "—" and "" say nothing.
 bool numeric(const std::string& cell) {
   if (cell.empty() || cell == "—" || cell == "-") return true;
-  const std::string t = cell.rfind("−", 0) == 0 ? "-" + cell.substr(std::string("−").size()) : cell;
+  std::string t = cell;
+  for (const std::string sign : {"−", "±"})
+    if (t.rfind(sign, 0) == 0) t = "-" + t.substr(sign.size());
   char* end = nullptr;
   std::strtod(t.c_str(), &end);
   return end != t.c_str();
