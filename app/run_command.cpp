@@ -56,6 +56,27 @@ std::string sha256(const std::string& text) {
   return hex;
 }
 
+/// SHA-256 of the running executable: the build the results come from and part of every cache
+/// key, so a rebuilt flexgrip never reuses a stage computed by other code. Empty when the
+/// executable cannot be read (the cache is then not used).
+const std::string& build_id() {
+  static const std::string id = [] {
+    std::ifstream f("/proc/self/exe", std::ios::binary);
+    if (!f) return std::string();
+    sha256_ctx c;
+    sha256_init(&c);
+    std::vector<char> buf(1 << 16);
+    while (f.read(buf.data(), static_cast<std::streamsize>(buf.size())) || f.gcount() > 0)
+      sha256_update(&c, static_cast<std::size_t>(f.gcount()), reinterpret_cast<const std::uint8_t*>(buf.data()));
+    std::uint8_t digest[SHA256_DIGEST_SIZE];
+    sha256_digest(&c, SHA256_DIGEST_SIZE, digest);
+    std::string hex;
+    for (std::uint8_t b : digest) hex += fmt::format("{:02x}", b);
+    return hex;
+  }();
+  return id;
+}
+
 std::string base64(const std::string& bytes) {
   std::string out(BASE64_ENCODE_RAW_LENGTH(bytes.size()), '\0');
   base64_encode_raw(reinterpret_cast<char*>(out.data()), bytes.size(), reinterpret_cast<const std::uint8_t*>(bytes.data()));
@@ -196,6 +217,7 @@ struct StageRecord {
   std::string markdown;
   double seconds = 0.0;
   bool cached = false;
+  std::string cached_build;  ///< the build that wrote the reused entry
   std::string key;
   std::vector<std::string> files;
 };
@@ -404,6 +426,10 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   const std::string text = study_text(ctx.global);
   const std::string input_hash = sha256(text);
   fs::path cache = a.cache_dir.empty() ? default_cache_dir() : fs::path(a.cache_dir);
+  if (build_id().empty() && !cache.empty()) {
+    ctx.err << "flexgrip: warning: the executable cannot be read to key the cache on this build; no stage is cached or reused\n";
+    cache.clear();
+  }
 
   // everything is written under a scratch folder next to the target, renamed at the end
   const fs::path parent = fs::absolute(target).parent_path();
@@ -618,7 +644,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
         s.inputs.empty()
             ? text
             : study_sections(is_yaml_path(ctx.global.study_path) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
-    rec.key = sha256(fmt::format("flexgrip {}\nstage {}\n{}", version, s.name, inputs));
+    rec.key = sha256(fmt::format("flexgrip {} build {}\nstage {}\n{}", version, build_id(), s.name, inputs));
     const fs::path dir = root / (s.name == "figures" ? "figures" : s.name);
     const fs::path cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);
     const auto t0 = std::chrono::steady_clock::now();
@@ -628,8 +654,8 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
         copy_tree(cached, dir);
         rec.markdown = read_file(dir / ".section.md");
         facts[s.name] = json::parse(read_file(dir / ".facts.json"));
-        fs::remove(dir / ".section.md");
-        fs::remove(dir / ".facts.json");
+        rec.cached_build = fs::exists(dir / ".build") ? read_file(dir / ".build") : "";
+        for (const char* f : {".section.md", ".facts.json", ".build"}) fs::remove(dir / f);
         rec.cached = true;
       } else {
         json f = json::object();
@@ -643,6 +669,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
             copy_tree(dir, tmp);
             write_file(tmp / ".section.md", rec.markdown);
             write_file(tmp / ".facts.json", facts[s.name].dump() + "\n");
+            write_file(tmp / ".build", build_id());
             fs::remove_all(cached, cec);
             fs::rename(tmp, cached, cec);
           } catch (const std::exception&) {
@@ -672,14 +699,15 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   const double total = seconds_since(t_start);
   std::ostringstream md;
   md << "# flexgrip study: " << ctx.study.name << "\n\n"
-     << fmt::format("flexgrip {}, study {} (SHA-256 {}…), {} UTC. {} stages in {:.1f} s{}.\n\n", version, ctx.study.source,
-                    input_hash.substr(0, 12), utc_now(), records.size(), total,
+     << fmt::format("flexgrip {} (build {}…), study {} (SHA-256 {}…), {} UTC. {} stages in {:.1f} s{}.\n\n", version,
+                    build_id().substr(0, 12), ctx.study.source, input_hash.substr(0, 12), utc_now(), records.size(), total,
                     std::count_if(records.begin(), records.end(), [](const auto& r) { return r.cached; }) > 0
                         ? " (some reused from the cache)"
                         : "");
   Table stage_table({"stage", "what", "time [s]", "cached", "files"});
   for (const auto& r : records)
-    stage_table.add_row({r.name, r.title, fmt::format("{:.2f}", r.seconds), r.cached ? "yes" : "no", std::to_string(r.files.size())});
+    stage_table.add_row({r.name, r.title, fmt::format("{:.2f}", r.seconds), r.cached ? "yes, build " + r.cached_build.substr(0, 12) : "no",
+                         std::to_string(r.files.size())});
   md << stage_table.markdown() << "\n"
      << "Every table below has its data beside this report (Markdown, JSON, CSV in the stage's folder); the deformed hinges are in\n"
         "`hinges/*.vtu` and `hinges-3d/*.vtu` for ParaView. The Prony series is "
@@ -737,8 +765,14 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   libs["nettle"] = fmt::format("{}.{}", NETTLE_VERSION_MAJOR, NETTLE_VERSION_MINOR);
   json stages = json::array();
   for (const auto& r : records)
-    stages.push_back({{"name", r.name}, {"seconds", r.seconds}, {"cached", r.cached}, {"input_hash", r.key}, {"files", r.files}});
+    stages.push_back({{"name", r.name},
+                      {"seconds", r.seconds},
+                      {"cached", r.cached},
+                      {"cached_build", r.cached_build},
+                      {"input_hash", r.key},
+                      {"files", r.files}});
   const json manifest = {{"flexgrip_version", version},
+                         {"build_id", build_id()},
                          {"created", utc_now()},
                          {"study", ctx.study.source},
                          {"study_name", ctx.study.name},

@@ -35,11 +35,11 @@ const fs::path& scratch() {
   return dir;
 }
 
-Result run(const std::string& args) {
+Result run_exe(const std::string& exe, const std::string& args) {
   const fs::path& dir = scratch();
   fs::create_directories(dir);
   const std::string err_file = (dir / "stderr").string();
-  const std::string cmd = std::string(FLEXGRIP_EXE) + " " + args + " 2>" + err_file;
+  const std::string cmd = exe + " " + args + " 2>" + err_file;
   Result r{};
   FILE* p = ::popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -51,6 +51,8 @@ Result run(const std::string& args) {
   r.err.assign(std::istreambuf_iterator<char>(e), {});
   return r;
 }
+
+Result run(const std::string& args) { return run_exe(FLEXGRIP_EXE, args); }
 
 fs::path temp_path(const std::string& name) { return scratch() / name; }
 
@@ -730,6 +732,39 @@ TEST(Cli, RunWritesTheReportAndManifestAndReusesItsCache) {
   EXPECT_TRUE(m3["stages"][0]["cached"].get<bool>());
   EXPECT_FALSE(m3["stages"][1]["cached"].get<bool>());
   EXPECT_EQ(entries_starting(base, ".study-out."), 0);  // no scratch folders left
+}
+
+TEST(Cli, ACachedStageIsReusedOnlyByTheBuildThatWroteIt) {
+  const fs::path base = temp_path("run-build"), out = base / "out", cache = base / "cache";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string args = "--quiet --out " + out.string() + " run --stages control --cache-dir " + cache.string();
+  ASSERT_EQ(run(args).code, 0);
+  const auto first = manifest_of(out);
+  // the build id is the SHA-256 of the executable
+  FILE* p = ::popen(("sha256sum " + std::string(FLEXGRIP_EXE)).c_str(), "r");
+  std::array<char, 65> hex{};
+  ASSERT_EQ(std::fread(hex.data(), 1, 64, p), 64u);
+  ::pclose(p);
+  EXPECT_EQ(first["build_id"].get<std::string>(), std::string(hex.data(), 64));
+  ASSERT_EQ(run(args).code, 0);
+  const auto again = manifest_of(out);
+  EXPECT_TRUE(again["stages"][0]["cached"].get<bool>());
+  EXPECT_EQ(again["stages"][0]["cached_build"], first["build_id"]);
+  EXPECT_NE(slurp(out / "report.md").find("| yes, build " + first["build_id"].get<std::string>().substr(0, 12)), std::string::npos);
+  // another build (the same program with other bytes) misses the entry and recomputes
+  const fs::path other = base / "flexgrip-rebuilt";
+  fs::copy_file(FLEXGRIP_EXE, other);
+  {
+    std::ofstream f(other, std::ios::app | std::ios::binary);
+    f << "another build";
+  }
+  fs::permissions(other, fs::perms::owner_exec, fs::perm_options::add);
+  const auto r = run_exe(other.string(), args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rebuilt = manifest_of(out);
+  EXPECT_NE(rebuilt["build_id"], first["build_id"]);
+  EXPECT_FALSE(rebuilt["stages"][0]["cached"].get<bool>());
 }
 
 TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
