@@ -355,6 +355,7 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   std::string dataset_warning;
   blm::BlmModel model = resolve_dataset(study, g.dataset, dataset_warning);
   if (!dataset_warning.empty()) err << "flexgrip: warning: " << one_line(dataset_warning) << "\n";
+  for (const auto& u : study.unused) err << "flexgrip: warning: " << one_line(u) << "\n";
   const std::string dataset = model.name;
   study::check_sensors(study, model);
   const double dx = (study.x_bar - model.x_bar).cwiseAbs().maxCoeff();

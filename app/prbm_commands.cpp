@@ -47,7 +47,7 @@ double sensor_display(const reduction::Sensor& s, double v) {
 
 }  // namespace
 
-std::string mechanism_toml(const reduction::Mechanism& m) {
+std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& gripper) {
   std::ostringstream o;
   auto mm = [](const Eigen::Vector2d& p) {
     return fmt::format("{{ unit = \"mm\", values = [{:.17g}, {:.17g}] }}", 1e3 * p.x(), 1e3 * p.y());
@@ -76,11 +76,13 @@ std::string mechanism_toml(const reduction::Mechanism& m) {
         "stiffness_along = \"{:.17g} N/m\"\nstiffness_across = \"{:.17g} N/m\"\nstiffness_rotation = \"{:.17g} N*m\"\n",
         g.name, m.bodies[static_cast<std::size_t>(g.body_a)].name, m.bodies[static_cast<std::size_t>(g.body_b)].name, mm(g.point),
         dir(g.direction), g.stiffness_along, g.stiffness_across, g.stiffness_rotation);
-  for (const auto& c : m.contacts)
-    o << fmt::format(
-        "\n[[mechanism.contacts]]\nname = \"{}\"\nbody = \"{}\"\npoint = {}\nnormal = {}\ncircle = {}\n"
-        "radius = \"{:.17g} mm\"\nstiffness = \"{:.17g} N/m\"\n",
-        c.name, m.bodies[static_cast<std::size_t>(c.body)].name, mm(c.point), dir(c.normal), c.circle + 1, 1e3 * c.radius, c.stiffness);
+  for (const auto& c : m.contacts) {
+    // a contact with [gripper]'s radius and stiffness leaves them out: it takes them from there
+    o << fmt::format("\n[[mechanism.contacts]]\nname = \"{}\"\nbody = \"{}\"\npoint = {}\nnormal = {}\ncircle = {}\n", c.name,
+                     m.bodies[static_cast<std::size_t>(c.body)].name, mm(c.point), dir(c.normal), c.circle + 1);
+    if (c.radius != gripper.contact_radius) o << fmt::format("radius = \"{:.17g} mm\"\n", 1e3 * c.radius);
+    if (c.stiffness != gripper.contact_stiffness) o << fmt::format("stiffness = \"{:.17g} N/m\"\n", c.stiffness);
+  }
   for (const auto& s : m.sensors) {
     std::string kind, of;
     switch (s.kind) {
@@ -137,7 +139,7 @@ std::vector<double> parse_value_list(const std::string& text, Dimension d, std::
 
 ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   if (a.print_mechanism) {
-    ctx.out << mechanism_toml(study::gripper_mechanism(ctx.study));
+    ctx.out << mechanism_toml(study::gripper_mechanism(ctx.study), ctx.study.gripper);
     return ExitCode::ok;
   }
   blm::ParamVector x = ctx.study.x_bar;

@@ -18,7 +18,7 @@ struct PrbmArgs {
 };
 
 /// The mechanism as a study's [mechanism] table (docs/input-format.md), full precision.
-[[nodiscard]] std::string mechanism_toml(const reduction::Mechanism& m);
+[[nodiscard]] std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& gripper);
 
 [[nodiscard]] ExitCode run_prbm(Context& ctx, const PrbmArgs& args);
 struct BlmArgs {

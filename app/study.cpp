@@ -246,7 +246,8 @@ blm::ParamVector to_params(const std::vector<double>& v) {
   return p;
 }
 
-MechanismSpec parse_mechanism(Reader r) {
+/// `gripper` gives the radius and stiffness of contacts that do not state their own.
+MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
   MechanismSpec m;
   m.slider = r.string("slider", std::nullopt);
   m.object = r.string("object", std::nullopt);
@@ -291,6 +292,8 @@ MechanismSpec parse_mechanism(Reader r) {
   for (auto& [c, node] : r.tables("contacts", {"name", "body", "point", "normal", "circle", "radius", "stiffness"})) {
     (void)node;
     MechanismSpec::Contact x;
+    x.radius = gripper.contact_radius;
+    x.stiffness = gripper.contact_stiffness;
     x.name = c.string("name", std::nullopt);
     x.body = c.string("body", std::nullopt);
     x.point = c.point("point", std::nullopt);
@@ -418,9 +421,12 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       r.fail(r.find(key.rfind("times", 0) == 0 ? "times" : "weights"), key, msg.substr(msg.find(':') + 2));
     }
   }
-  if (top.raw().get("mechanism"))
-    s.mechanism = parse_mechanism(top.table(
-        "mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges", "guides", "contacts", "sensors"}));
+  if (top.raw().get("mechanism")) {
+    s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges",
+                                                          "guides", "contacts", "sensors"}),
+                                  s.gripper);
+    s.unused.push_back("gripper.link_lengths: not used with a [mechanism] table (its bodies' origins and hinge points give the geometry)");
+  }
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
     s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, blm::n_params));

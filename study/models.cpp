@@ -36,11 +36,32 @@ std::vector<mesh::HingeGeometry> gripper_hinges(const Study& s) {
   return hinges;
 }
 
+/// The first of the study's hinges 1..7 that is not the thesis's, or 0.
+int first_non_thesis_hinge(const std::vector<mesh::HingeGeometry>& hinges) {
+  const auto thesis = mesh::thesis_hinges();
+  const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
+  for (std::size_t i = 0; i < hinges.size() && i < thesis.size(); ++i) {
+    const auto &h = hinges[i], &t = thesis[i];
+    if (!near(h.leaf_length, t.leaf_length) || !near(h.height, t.height) || !near(h.thickness, t.thickness) ||
+        !near(h.leaf_gap, t.leaf_gap) || !near(h.fillet_radius, t.fillet_radius))
+      return h.id;
+  }
+  return 0;
+}
+
 }  // namespace
 
 std::vector<reduction::HingeModel> hinge_models(const Study& s) {
   const auto hinges = gripper_hinges(s);
-  if (s.gripper.hinge_model == "table") return reduction::thesis_table_hinge_models(s.material.youngs_modulus);
+  if (s.gripper.hinge_model == "table") {
+    // Table VI is the stiffness of the thesis's hinges: other hinges need their own FEM
+    if (const int id = first_non_thesis_hinge(hinges))
+      throw InputError(
+          fmt::format("{}: gripper.hinge_model: \"table\" is not valid for these hinges; thesis Table VI holds the "
+                      "stiffness of the thesis's hinges and hinge {} differs from them (use \"fem\")",
+                      s.source, id));
+    return reduction::thesis_table_hinge_models(s.material.youngs_modulus);
+  }
   return reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio, fem::default_solve_threads());
 }
 

@@ -75,6 +75,9 @@ struct Study {
   std::vector<int> best_sensors;  ///< empty = best ranked
   int monte_carlo_samples = 10000;
   std::uint64_t seed = 1;
+  /// Keys that were read but that this study's model does not use, each with the reason (said as a
+  /// warning by the command line): e.g. gripper.link_lengths beside a [mechanism].
+  std::vector<std::string> unused;
 
   /// z-score of the chance constraints (override, or from mode and level over 10 constraints).
   [[nodiscard]] double z_score() const;

@@ -7,6 +7,7 @@
 // and [[sensors]] entry. A key the walk finds that no rule below covers fails the test: a new key
 // must say what consumes it.
 #include "app/commands.hpp"
+#include "app/prbm_commands.hpp"
 #include "app/study.hpp"
 #include "errors/errors.hpp"
 #include "study/models.hpp"
@@ -450,4 +451,34 @@ TEST(DeadKeys, EveryKeyOfTheEmbeddedStudyChangesAnOutputOrIsAListedLabelOrIsChec
   EXPECT_GE(leaves.size(), 120u);
   std::cout << leaves.size() << " keys: " << consumed << " change an output, " << refused << " are checked, " << labelled
             << " are labels\n";
+}
+
+// A study with a [mechanism] table: the gripper's contact radius and stiffness still act (on
+// the contacts that do not state their own, which is every contact `prbm --print-mechanism`
+// writes for the thesis gripper), and link_lengths, which the mechanism's geometry replaces, is
+// said to be unused.
+TEST(DeadKeys, WithAMechanismTableTheContactKeysActAndLinkLengthsIsSaidUnused) {
+  toml::table base = toml::parse(app::default_study_text());
+  cheap_hinges(base);
+  std::ostringstream o;
+  o << base;
+  const auto plain = app::parse_study(o.str(), "<table hinges>");
+  const std::string mechanism = app::mechanism_toml(study::gripper_mechanism(plain), plain.gripper);
+  EXPECT_EQ(mechanism.find("radius ="), std::string::npos) << "every contact takes [gripper]'s radius";
+  const toml::table with = toml::parse(o.str() + "\n" + mechanism);
+  const auto probe = probes().at("gripper");
+  const auto before = probe.run(parse(with), 0);
+  const auto built_in = probe.run(plain, 0);
+  ASSERT_EQ(before.size(), built_in.size());
+  for (std::size_t i = 0; i < before.size(); ++i)  // the printed mechanism is the built-in gripper (printed to 17 digits in mm)
+    EXPECT_NEAR(before[i], built_in[i], 1e-6 * std::max(1.0, std::abs(built_in[i]))) << i;
+  for (const std::string key : {"gripper.contact_radius", "gripper.contact_stiffness"}) {
+    toml::table t = with;
+    replace(t, key, changed(*find(t, key)));
+    EXPECT_TRUE(differs(before, probe.run(parse(t), 0))) << key << " changed nothing beside a [mechanism]";
+  }
+  const auto s = parse(with);
+  ASSERT_EQ(s.unused.size(), 1u);
+  EXPECT_EQ(s.unused[0].rfind("gripper.link_lengths: not used with a [mechanism] table", 0), 0u) << s.unused[0];
+  EXPECT_TRUE(plain.unused.empty());
 }

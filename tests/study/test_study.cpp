@@ -127,3 +127,17 @@ TEST(StudyStages, TheDesignSummaryNamesTheHingeWithTheLeastStrainMargin) {
   EXPECT_EQ(*d.least_margin_hinge, which);
   for (const auto& h : d.hinges) EXPECT_NEAR(h.strain_margin, 1.0 - h.peak_strain / h.allowable_strain, 1e-15);
 }
+
+TEST(StudyModels, TableVISpringsAreRefusedForHingesThatAreNotTheThesiss) {
+  auto s = table_gripper();
+  EXPECT_EQ(study::hinge_models(s).size(), 7u);
+  s.hinges[2].thickness *= 1.1;
+  try {
+    (void)study::hinge_models(s);
+    FAIL() << "Table VI springs were used for a thicker hinge 3";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "<default>: gripper.hinge_model: \"table\" is not valid for these hinges; thesis Table VI holds the stiffness of the "
+                 "thesis's hinges and hinge 3 differs from them (use \"fem\")");
+  }
+}
