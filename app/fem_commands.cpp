@@ -402,16 +402,22 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
 
 ExitCode run_verify(Context& ctx) {
   const auto v = study::verify_closed_forms();
-  Table t({"case", "flexgrip", "closed form", "error", "tolerance", "result"});
+  Table t({"case", "flexgrip", "closed form or bounds", "error", "tolerance", "result"});
   json j = json::array();
   int failed = 0;
   for (const auto& c : v.cases) {
     const bool ok = c.passed();
     failed += ok ? 0 : 1;
-    t.add_row({c.name, sig(c.value, 7), sig(c.reference, 7), fmt::format("{:.3f} %", 100 * c.error()),
-               fmt::format("{:g} %", 100 * c.tolerance), ok ? "pass" : "FAIL"});
-    j.push_back(
-        {{"case", c.name}, {"value", c.value}, {"reference", c.reference}, {"error", c.error()}, {"tolerance", c.tolerance}, {"pass", ok}});
+    const std::string reference =
+        c.bracket ? fmt::format("[{}, {}]", sig(c.bracket->first, 7), sig(c.bracket->second, 7)) : sig(c.reference, 7);
+    t.add_row({c.name, sig(c.value, 7), reference, fmt::format("{:.3f} %", 100 * c.error()),
+               c.bracket ? "inside" : fmt::format("{:g} %", 100 * c.tolerance), ok ? "pass" : "FAIL"});
+    json row = {{"case", c.name}, {"value", c.value}, {"error", c.error()}, {"tolerance", c.tolerance}, {"pass", ok}};
+    if (c.bracket)
+      row["bracket"] = {c.bracket->first, c.bracket->second};
+    else
+      row["reference"] = c.reference;
+    j.push_back(row);
   }
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";

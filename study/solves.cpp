@@ -62,12 +62,18 @@ reduction::Equilibrium unloaded_pose(const Study& study, const reduction::Mechan
   return reduction::solve_equilibrium(open, study.x_bar, blm::InputVector::Zero());
 }
 
-double VerificationCase::error() const { return reference == 0.0 ? std::abs(value) : std::abs(value / reference - 1.0); }
+double VerificationCase::error() const {
+  if (bracket) {
+    const auto [lo, hi] = *bracket;
+    return value < lo ? lo / value - 1.0 : value > hi ? value / hi - 1.0 : 0.0;
+  }
+  return reference == 0.0 ? std::abs(value) : std::abs(value / reference - 1.0);
+}
 
 Verification verify_closed_forms() {
   Verification v;
   auto add = [&](std::string name, double value, double reference, double tolerance) {
-    v.cases.push_back({std::move(name), value, reference, tolerance});
+    v.cases.push_back({std::move(name), value, reference, tolerance, std::nullopt});
   };
   auto solved = [&](const auto& r) {
     v.converged = v.converged && r.status == fem::SolveStatus::converged;
@@ -120,10 +126,10 @@ Verification verify_closed_forms() {
     o.angle_intervals = 0;
     o.axial_loads.clear();
     const auto r3 = solved(fem::analyse_hinge<3>(h, pa_law, pa.youngs_modulus, pa.poisson_ratio, o));
-    // thesis-notes §4: between E h t³/(12L) and that over (1 − ν²); checked as 1.095 ± 0.095
-    const double nu2 = pa.poisson_ratio * pa.poisson_ratio, mid = 0.5 * (1.0 + 1.0 / (1.0 - nu2));
-    add("cross hinge 1, 3-D: K0 / (E h t³/12L) in (1, 1/(1−ν²))", r3.small_angle_stiffness / r3.formula_stiffness, mid,
-        0.5 * (1.0 / (1.0 - nu2) - 1.0) / mid);
+    // thesis-notes §4: between the plane-stress E h t³/(12L) and the plane-strain value over (1 − ν²)
+    const double nu2 = pa.poisson_ratio * pa.poisson_ratio;
+    v.cases.push_back({"cross hinge 1, 3-D: K0 / (E h t³/12L) within [1, 1/(1−ν²)]", r3.small_angle_stiffness / r3.formula_stiffness, 0.0,
+                       0.0, std::pair{1.0, 1.0 / (1.0 - nu2)}});
   }
   return v;
 }

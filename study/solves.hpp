@@ -9,7 +9,9 @@
 #include "study/models.hpp"
 #include "study/study.hpp"
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flexgrip::study {
@@ -59,6 +61,9 @@ struct VerificationCase {
   double value = 0.0;
   double reference = 0.0;  ///< the closed form or published table
   double tolerance = 0.0;  ///< relative (absolute when reference is 0)
+  /// A case checked against bounds instead of a value (reference and tolerance unused).
+  std::optional<std::pair<double, double>> bracket;
+  /// Relative distance from the reference (absolute when it is 0), or outside the bracket (0 inside).
   [[nodiscard]] double error() const;
   [[nodiscard]] bool passed() const { return error() <= tolerance; }
 };

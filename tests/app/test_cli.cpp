@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -376,6 +377,10 @@ TEST(Cli, VerifyPassesEveryCase) {
   const auto r = run("verify");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("25 passed, 0 failed"), std::string::npos) << r.out;
+  // a case checked against bounds shows them, not a midpoint with a tolerance
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex(R"(within \[1, 1/\(1−ν²\)\] \| +1\.0[0-9]+ \| \[1, 1\.190476\] +\| 0\.000 % \| inside +\| pass)")))
+      << r.out;
 }
 
 TEST(Cli, HelpListsEveryCommand) {

@@ -38,6 +38,7 @@ TEST_P(ControlAgainstGrid, ExactOptimumIsNeverBelowTheGridAndWithinItsStep) {
   const fb::ControlOptions opt;
   std::mt19937_64 gen(7);
   std::normal_distribution<double> n01;
+  int feasible = 0;
   for (int trial = 0; trial < 4; ++trial) {
     // estimates away from x̄ as well as at it
     fb::ParamVector xh = post.mean;
@@ -45,9 +46,14 @@ TEST_P(ControlAgainstGrid, ExactOptimumIsNeverBelowTheGridAndWithinItsStep) {
       for (int i = 0; i < 12; ++i) xh(i) += 0.5e-3 * n01(gen);
     const fb::ControlProblem problem(model, xh, post.cov, GetParam().direction, opt);
     const auto r = problem.solve();
-    if (r.status != fb::ControlStatus::feasible) continue;
     const double step = 0.01;  // N
     const double grid = grid_optimum(problem, opt, step);
+    if (r.status != fb::ControlStatus::feasible) {
+      // infeasible: no actuator force of the grid admits the object at rest either
+      EXPECT_LT(grid, 0.0) << "trial " << trial;
+      continue;
+    }
+    ++feasible;
     EXPECT_GE(r.external_force, grid - 1e-9);
     // |d f_e / d f_a| ≤ max |c_j'|/|b_j| < 3 here, so the grid is within 3·step of the optimum
     EXPECT_LE(r.external_force - grid, 3.0 * step);
@@ -56,6 +62,7 @@ TEST_P(ControlAgainstGrid, ExactOptimumIsNeverBelowTheGridAndWithinItsStep) {
     EXPECT_GE(problem.worst_margin(r.actuator_force, r.external_force), -1e-9);
     EXPECT_LT(problem.worst_margin(r.actuator_force, r.external_force + 1e-6), 0.0);
   }
+  EXPECT_GT(feasible, 0) << "no trial was feasible: the comparison with the grid never ran";
 }
 
 INSTANTIATE_TEST_SUITE_P(Subsets, ControlAgainstGrid,

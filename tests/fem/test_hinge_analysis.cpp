@@ -93,8 +93,9 @@ TEST(HingeAnalysis2D, FreeBlockStaysNearlyLinearAndShiftsItsCentre) {
   // centre shift L φ²/(12 cos 45°)
   const double phi = end.angle;
   EXPECT_NEAR(end.centre_shift / (h.leaf_length * phi * phi / (12.0 * std::cos(std::numbers::pi / 4.0))), 1.0, 0.05);
-  // surface strain t φ/(2L) (each leaf bends through the hinge angle)
-  EXPECT_NEAR(end.max_principal_strain / (h.thickness * phi / (2.0 * h.leaf_length)), 1.0, 0.25);
+  // the peak strain is not checked here: at these sharp roots it grows on refinement (1.35, 1.90,
+  // 2.77 × t·φ/(2L) at 20×4, 40×8, 80×16 per leaf); RootFilletsStiffenAndMakeTheStrainMeshIndependent
+  // checks it where it converges
 }
 
 TEST(HingeAnalysis2D, PinnedAxisStiffensTheStroke) {
@@ -215,9 +216,22 @@ TEST(HingeAnalysis2D, RootFilletsStiffenAndMakeTheStrainMeshIndependent) {
   double k_sharp, k_sharp2, k_fillet, k_fillet2;
   const double sharp1 = strain(0.0, 1, k_sharp), sharp2 = strain(0.0, 2, k_sharp2);
   const double fil1 = strain(0.5e-3, 1, k_fillet), fil2 = strain(0.5e-3, 2, k_fillet2);
-  EXPECT_GT(sharp2 / sharp1, 1.3);              // measured 1.40
-  EXPECT_LT(std::abs(fil2 / fil1 - 1.0), 0.1);  // measured 1.05
-  EXPECT_GT(k_fillet2, 1.01 * k_sharp2);        // measured +1.4 %
+  EXPECT_GT(sharp2 / sharp1, 1.3);        // measured 1.40
+  EXPECT_GT(k_fillet2, 1.01 * k_sharp2);  // measured +1.4 %
+  (void)fil1, (void)fil2;                 // 0.5 mm is not yet converged: 1.27, 1.33, 1.41 × t·φ/(2L) at k = 1, 2, 4
+  // with a 1 mm fillet (r/t = 1.1) it is: at 20°, 1.244, 1.339, 1.350 × t·φ/(2L) at k = 1, 2, 4;
+  // checked at 5° (fewer Newton steps, 15 s less): 1.206, 1.217 at k = 2, 4
+  double k1, k2;
+  o.max_angle = 5 * deg;
+  const double r1_k2 = strain(1.0e-3, 2, k1), r1_k4 = strain(1.0e-3, 4, k2);
+  EXPECT_LT(std::abs(r1_k4 / r1_k2 - 1.0), 0.02);  // measured 0.9 %
+  const auto h = fm::thesis_hinges()[0];
+  const double beam = h.thickness * o.max_angle / (2.0 * h.leaf_length);  // the leaf's own surface strain
+  // above the leaf's uniform-bending strain (the fillet concentrates it) and below 1.5× (a
+  // shoulder fillet in bending with r/t ≥ 1 concentrates by less than 1.4, Peterson); measured 1.217
+  EXPECT_GT(r1_k4 / beam, 1.0);
+  EXPECT_LT(r1_k4 / beam, 1.5);
+  EXPECT_LT(std::abs(k2 / k1 - 1.0), 1e-3);  // K0 converged too: measured 2.1e-4
 }
 
 TEST(HingeAnalysisTable, ParallelTableEqualsHingeByHingeAndKeepsTheOrder) {

@@ -98,6 +98,7 @@ TEST(Materials, RejectsImpossibleConstants) {
   EXPECT_THROW((void)ff::lame_parameters(1.0, 0.5), std::invalid_argument);
   try {
     (void)ff::lame_parameters(1e9, -1.0);
+    FAIL() << "a Poisson ratio of -1 was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "material.poisson_ratio: -1 is not valid; expected a value in (-1, 0.5)");
   }

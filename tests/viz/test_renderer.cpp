@@ -121,14 +121,18 @@ TEST(Renderer, ColourBarRangeFollowsTheFieldOrTheOptions) {
 }
 
 TEST(Renderer, MatchesTheGoldenImage) {
-  // a small lit, isometric render with edges and colour bar; FLEXGRIP_UPDATE_GOLDEN=1 rewrites it
+  // a small lit, isometric render with edges and colour bar; scripts/update-golden.sh rewrites it
+  // (FLEXGRIP_UPDATE_GOLDEN=1), and that run compares nothing: it only writes
   fv::RenderOptions o;
   o.width = 96;
   o.height = 72;
   o.title = "";
   const auto img = fv::render_surface(square(6), o);
   const std::string golden = std::string(FLEXGRIP_TEST_DATA) + "/golden_square.png";
-  if (std::getenv("FLEXGRIP_UPDATE_GOLDEN")) fv::write_png(golden, img);
+  if (std::getenv("FLEXGRIP_UPDATE_GOLDEN")) {
+    fv::write_png(golden, img);
+    GTEST_SKIP() << "wrote " << golden << "; rerun without FLEXGRIP_UPDATE_GOLDEN to compare";
+  }
   const auto ref = fv::read_png(golden);
   ASSERT_EQ(ref.width, img.width);
   ASSERT_EQ(ref.height, img.height);
