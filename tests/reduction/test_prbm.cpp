@@ -43,15 +43,25 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a 
 
 }  // namespace
 
-TEST(Prbm, NominalGraspEngagesAllFiveContactsNearTheThesisForces) {
+// Tests named PrbmCalibration check the targets the reconstruction's free geometry and contact
+// stiffness were chosen to meet (docs/gripper-model.md, "Calibration targets and independent
+// checks"): they show the calibration still holds, not that the model reproduces the thesis.
+// The Prbm tests check what follows independently: symmetry, derivatives, limits, closed loop.
+
+TEST(PrbmCalibration, NominalForcesWithinOneAndAHalfOfTheThesisAppendixC) {
   const auto& e = nominal();
   ASSERT_TRUE(e.converged) << e.message;
   const double thesis[5] = {8.042, 2.763, 8.042, 2.763, 1.073};
   for (int i = 0; i < 5; ++i) {
-    EXPECT_TRUE(e.in_contact[static_cast<std::size_t>(i)]) << "contact " << i + 1;
     EXPECT_GT(e.contact_forces(i) / thesis[i], 1.0 / 1.5) << "contact " << i + 1;
     EXPECT_LT(e.contact_forces(i) / thesis[i], 1.5) << "contact " << i + 1;
   }
+}
+
+TEST(Prbm, NominalGraspEngagesAllFiveContactsMirrorSymmetrically) {
+  const auto& e = nominal();
+  ASSERT_TRUE(e.converged) << e.message;
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(e.in_contact[static_cast<std::size_t>(i)]) << "contact " << i + 1;
   // mirror symmetry of the nominal grasp
   EXPECT_NEAR(e.contact_forces(0), e.contact_forces(2), 1e-9);
   EXPECT_NEAR(e.contact_forces(1), e.contact_forces(3), 1e-9);
@@ -201,19 +211,27 @@ TEST(Prbm, NonFiniteInputReportsInsteadOfSolving) {
   EXPECT_TRUE(e.contact_forces.allFinite());
 }
 
-TEST(Prbm, BilinearModelTracksThePrbmOnSampledObjects) {
+const fr::BlmComparison& fig11() {
   // thesis Fig. 11: 180 objects (σ = 1 mm) at actuator forces 60–120 % of ū
-  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
-  const auto c = fr::compare_blm_with_prbm(gripper(), b, nominal());
+  static const auto c = fr::compare_blm_with_prbm(gripper(), fr::linearise(gripper(), x_bar(), u_bar(), nominal()), nominal());
+  return c;
+}
+
+TEST(PrbmCalibration, Fig11MeanBilinearErrorUnderFivePercentWithTheChosenContactStiffness) {
+  // 3 N/mm was chosen for this (10 N/mm gives 21 % on the palm) and for about 20 samples losing it
+  const auto& c = fig11();
+  EXPECT_GT(c.kept_all, 120);
+  for (int i = 0; i < 5; ++i) EXPECT_LT(c.errors[static_cast<std::size_t>(i)].mean_bilinear, 0.05) << "contact " << i + 1;
+}
+
+TEST(Prbm, BilinearModelBeatsTheLinearOneOnSampledObjects) {
+  const auto& c = fig11();
   EXPECT_EQ(c.failed, 0);
   EXPECT_EQ(c.kept_all + c.lost_contact, 180);
-  EXPECT_GT(c.kept_all, 120);
   double linear = 0.0, bilinear = 0.0;
   for (int i = 0; i < 5; ++i) {
-    const auto& e = c.errors[static_cast<std::size_t>(i)];
-    EXPECT_LT(e.mean_bilinear, 0.05) << "contact " << i + 1;
-    linear += e.mean_linear;
-    bilinear += e.mean_bilinear;
+    linear += c.errors[static_cast<std::size_t>(i)].mean_linear;
+    bilinear += c.errors[static_cast<std::size_t>(i)].mean_bilinear;
   }
   EXPECT_LT(bilinear, linear);  // the bi-linear term earns its place
 }
