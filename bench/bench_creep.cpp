@@ -1,6 +1,6 @@
 // Viscoelastic FEM benchmarks: one hinge's relaxation curve (0.1 s to 1e5 s) with the 2-D and
 // the 3-D model, and a creep curve, each against the Prony series / the reduced IDA model.
-// Figures go to docs/performance.md.   ./build/bench/bench_creep [2d|3d|creep]
+// Figures go to docs/performance.md.   ./build/bench/bench_creep [2d|3d|creep|hold|spring|springs]
 #include "blm/thesis_dataset.hpp"
 #include "fem/hinge_viscoelastic.hpp"
 #include "fem/material/neo_hookean.hpp"
@@ -84,6 +84,34 @@ void hold() {
   }
 }
 
+/// One hinge's relaxation curve from its reduced spring (IDA), 31 times: best of 20.
+void spring() {
+  const auto series = fem::assumed_pa2200_series();
+  const auto times = reduction::log_times(0.1, 1e5, 31);
+  double best = 1e300;
+  reduction::TimeCurve c;
+  for (int rep = 0; rep < 20; ++rep) {
+    const double t0 = now();
+    c = reduction::hinge_relaxation(0.1298, series, 1e-3, times);
+    best = std::min(best, now() - t0);
+  }
+  double worst = 0.0;
+  for (std::size_t k = 0; k < times.size(); ++k)
+    worst = std::max(worst, std::abs(c.values[k] / (0.1298e-3 * series.relaxation(times[k])) - 1.0));
+  fmt::print(
+      "reduced spring (IDA), hinge 1's relaxation, 31 times 0.1 s..1e5 s: {:.2f} ms (best of 20); max |M/(K0 θ g(t)) - 1| = {:.1e}\n",
+      1e3 * best, worst);
+}
+
+/// `flexgrip creep`'s computation: the seven hinges' 2-D FEM relaxations, fits and springs.
+void springs_from_fem() {
+  const double t0 = now();
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
+  const auto s = reduction::fem_viscoelastic_springs(mesh::thesis_hinges(), law, fem::assumed_pa2200_series());
+  std::size_t points = s.empty() ? 0 : s.front().fem_times.size();
+  fmt::print("seven hinges' 2-D viscoelastic FEM relaxations ({} times each), NNLS fits, springs: {:.3f} s\n", points, now() - t0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,6 +125,8 @@ int main(int argc, char** argv) {
     creep_2d(3e-2);
   }
   if (what == "all" || what == "hold") hold();
+  if (what == "all" || what == "spring") spring();
+  if (what == "all" || what == "springs") springs_from_fem();
   if (what == "all" || what == "3d") relaxation<3>(1.0);
   return 0;
 }

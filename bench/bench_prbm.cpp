@@ -1,5 +1,6 @@
 // PRBM benchmarks: one equilibrium, the BLM regeneration, the 180-sample study.
 //   ./build/bench/bench_prbm
+#include "blm/confidence.hpp"
 #include "blm/thesis_dataset.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/blm_validation.hpp"
@@ -36,7 +37,7 @@ int main() {
   t0 = now();
   const int reps = 100;
   for (int i = 0; i < reps; ++i) (void)reduction::solve_equilibrium(m, x, u, &e);
-  fmt::print("warm equilibrium: {:.3f} ms\n", 1e3 * (now() - t0) / reps);
+  fmt::print("re-solve from its own converged state (the floor: one residual and tangent): {:.3f} ms\n", 1e3 * (now() - t0) / reps);
   {
     // new objects and inputs, each solved from the gripper's default start (no warm start)
     std::mt19937_64 rng(3);
@@ -58,6 +59,24 @@ int main() {
         "equilibrium of a new object (x ~ N(x̄, 1 mm²), f_a ~ U(12, 30) N) from the default start: {:.3f} ms, "
         "{:.1f} Newton iterations on average, {}/{} converged\n",
         1e3 * (now() - t0) / n, static_cast<double>(iterations) / n, converged, n);
+    // the same objects, each started from the nominal grasp's equilibrium (what the grasp check
+    // and the Fig. 11 study do): a neighbouring equilibrium, not the solution itself
+    std::mt19937_64 rng2(3);
+    iterations = converged = 0;
+    t0 = now();
+    for (int k = 0; k < n; ++k) {
+      blm::ParamVector xs = x;
+      for (int i = 0; i < 12; ++i) xs(i) += normal(rng2);
+      blm::InputVector us = u;
+      us(2) = fa(rng2);
+      const auto es = reduction::solve_equilibrium(m, xs, us, &e, &x, &u);
+      iterations += es.iterations;
+      converged += es.converged;
+    }
+    fmt::print(
+        "equilibrium of a new object warm-started from the nominal grasp's equilibrium: {:.3f} ms, {:.1f} Newton iterations on "
+        "average, {}/{} converged\n",
+        1e3 * (now() - t0) / n, static_cast<double>(iterations) / n, converged, n);
   }
   t0 = now();
   const auto b = reduction::linearise(m, x, u, e);
@@ -72,15 +91,21 @@ int main() {
   fmt::print("180-sample study: {:.3f} s; kept all contacts {}, lost a contact {}, failed {}\n", now() - t0, c.kept_all, c.lost_contact,
              c.failed);
   const auto prior = blm::make_prior(b.x_bar, blm::ParamVector::Constant(1e-3));
-  for (double z : {1.645, 2.576}) {
+  // the study's confidence settings, 95 % per constraint and 95 % jointly over the ten; seed 2 is
+  // what `flexgrip run` draws with (the study's seed + 1), seed 7 another draw of 200 objects
+  const double per_constraint = blm::z_score(0.95, blm::ConfidenceMode::per_constraint, 10);
+  const double joint = blm::z_score(0.95, blm::ConfidenceMode::joint, 10);
+  for (const auto& [z, seed] : {std::pair{per_constraint, 2}, std::pair{joint, 2}, std::pair{per_constraint, 7}, std::pair{joint, 7}}) {
     reduction::GraspCheckOptions go;
     go.control.z_score = z;
+    go.seed = static_cast<std::uint64_t>(seed);
     t0 = now();
     const auto g = reduction::check_grasps(m, b, e, prior, blm::thesis_sensor_candidates(), go);
     fmt::print(
-        "grasp check, sensors 2,8,10, s = {}: {} samples in {:.3f} s: held {}, crushed {}, dropped {}, infeasible {}, failed {}; "
-        "forces {:.2f}..{:.2f} N, mean f_e {:.2f} N\n",
-        z, g.samples, now() - t0, g.held, g.crushed, g.dropped, g.infeasible, g.failed, g.min_force, g.max_force, g.mean_external_force);
+        "grasp check, sensors 2,8,10, s = {:.6g}, seed {}: {} samples in {:.3f} s: held {}, crushed {}, dropped {}, infeasible {}, "
+        "failed {}; forces {:.2f}..{:.2f} N, mean f_e {:.2f} N\n",
+        z, seed, g.samples, now() - t0, g.held, g.crushed, g.dropped, g.infeasible, g.failed, g.min_force, g.max_force,
+        g.mean_external_force);
   }
   fmt::print("options (docs/gripper-model.md): nominal forces [N] and the pull-out force f_e,y at which the palm lets go\n");
   for (double mu : {0.0, 0.1, 0.3, 0.5}) {
