@@ -26,7 +26,9 @@
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -199,6 +201,25 @@ class Scratch {
  private:
   fs::path path_;
 };
+
+/// Removes the scratch and set-aside folders (".NAME.run-PID", ".NAME.old-PID") that runs into
+/// NAME left when they were killed: those whose process no longer exists.
+void remove_stale_scratch(const fs::path& parent, const std::string& name) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string f = e.path().filename().string();
+    for (const std::string kind : {".run-", ".old-"}) {
+      const std::string prefix = "." + name + kind;
+      if (f.rfind(prefix, 0) != 0) continue;
+      const std::string pid = f.substr(prefix.size());
+      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      const long n = std::stol(pid);
+      if (n == ::getpid() || (::kill(static_cast<pid_t>(n), 0) == 0 || errno == EPERM)) continue;  // alive
+      std::error_code rec;
+      fs::remove_all(e.path(), rec);
+    }
+  }
+}
 
 fs::path default_cache_dir() {
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "flexgrip";
@@ -409,7 +430,13 @@ const std::vector<std::string>& run_stage_names() {
 
 ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
-  const fs::path target = ctx.global.out_dir.empty() ? fs::path("flexgrip-out") : fs::path(ctx.global.out_dir);
+  fs::path target = ctx.global.out_dir.empty() ? fs::path("flexgrip-out") : fs::path(ctx.global.out_dir);
+  while (target.filename().empty() && target.has_parent_path() && target.parent_path() != target)
+    target = target.parent_path();  // "D/" is D; "/" stays "/" (refused below)
+  if (target.empty() || target == "." || target == ".." || target == target.root_path())
+    throw InputError("--out", "\"" + ctx.global.out_dir + "\"", "expected a folder of its own to create or replace (not ., .. or /)");
+  // checked before any work: a file where the folder goes fails now, not after the stages
+  if (fs::exists(target) && !fs::is_directory(target)) throw IoError(target.string() + ": exists and is not a folder");
   std::set<std::string> wanted;
   if (!a.stages.empty()) {
     std::stringstream list(a.stages);
@@ -436,6 +463,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (!fs::is_directory(parent)) throw IoError(target.string() + ": the folder above it cannot be created");
+  remove_stale_scratch(parent, target.filename().string());
   Scratch scratch(parent / ("." + target.filename().string() + ".run-" + std::to_string(::getpid())));
   fs::remove_all(scratch.path(), ec);
   fs::create_directories(scratch.path(), ec);

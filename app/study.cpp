@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -113,7 +114,15 @@ class Reader {
       fail(nullptr, key, "missing; expected an integer");
     }
     if (!n->is_integer()) fail(n, key, describe(*n) + " is not an integer");
-    return *n->value<std::int64_t>();
+    return in_int_range(*n, key, *n->value<std::int64_t>());
+  }
+
+  /// Every integer of a study is an id, a count or a size held in an int: larger ones are
+  /// refused here, never truncated (2³² + 2 would otherwise read as 2).
+  std::int64_t in_int_range(const toml::node& n, std::string_view key, std::int64_t v) const {
+    constexpr std::int64_t lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+    if (v < lo || v > hi) fail(&n, key, std::to_string(v) + " is not valid; expected an integer within ±" + std::to_string(hi));
+    return v;
   }
 
   double quantity(std::string_view key, Dimension d, std::optional<double> fallback) {
@@ -204,8 +213,9 @@ class Reader {
     std::vector<std::int64_t> out;
     for (std::size_t i = 0; i < a->size(); ++i) {
       const toml::node& e = *a->get(i);
-      if (!e.is_integer()) fail(&e, std::string(key) + "[" + std::to_string(i) + "]", describe(e) + " is not an integer");
-      out.push_back(*e.value<std::int64_t>());
+      const std::string at = std::string(key) + "[" + std::to_string(i) + "]";
+      if (!e.is_integer()) fail(&e, at, describe(e) + " is not an integer");
+      out.push_back(in_int_range(e, at, *e.value<std::int64_t>()));
     }
     return out;
   }

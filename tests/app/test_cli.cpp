@@ -772,6 +772,34 @@ TEST(Cli, ACachedStageIsReusedOnlyByTheBuildThatWroteIt) {
   EXPECT_FALSE(rebuilt["stages"][0]["cached"].get<bool>());
 }
 
+TEST(Cli, TheOutputFolderIsCheckedBeforeAnyWorkAndStaleScratchIsRemoved) {
+  const fs::path base = temp_path("run-out");
+  fs::remove_all(base);
+  fs::create_directories(base);
+  // a file where the folder goes is refused before the first stage (the injected failure never runs)
+  write(base / "afile", "not a folder");
+  ::setenv("FLEXGRIP_TEST_FAIL_STAGE", "control", 1);
+  auto r = run("--quiet --out " + (base / "afile").string() + " run --stages control --no-cache");
+  ::unsetenv("FLEXGRIP_TEST_FAIL_STAGE");
+  EXPECT_EQ(r.code, 6);
+  EXPECT_EQ(r.err, "flexgrip: error: " + (base / "afile").string() + ": exists and is not a folder\n");
+  EXPECT_EQ(slurp(base / "afile"), "not a folder");
+  // a trailing slash names the same folder; scratch folders of dead runs go, a live run's stay
+  fs::create_directories(base / ".out.run-999999999");
+  fs::create_directories(base / ".out.old-999999999");
+  const fs::path live = base / (".out.run-" + std::to_string(::getpid()));
+  fs::create_directories(live);
+  r = run("--quiet --out " + (base / "out").string() + "/ run --stages control --no-cache");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(base / "out" / "report.md"));
+  EXPECT_FALSE(fs::exists(base / ".out.run-999999999"));
+  EXPECT_FALSE(fs::exists(base / ".out.old-999999999"));
+  EXPECT_TRUE(fs::exists(live));
+  r = run("--quiet --out / run --stages control --no-cache");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: --out: \"/\" is not valid; expected a folder of its own to create or replace (not ., .. or /)\n");
+}
+
 TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
   const fs::path base = temp_path("run-fail"), out = base / "never";
   fs::remove_all(base);
