@@ -232,6 +232,37 @@ void copy_tree(const fs::path& from, const fs::path& to) {
   fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
 }
 
+/// SHA-256 of every file under `dir` (paths relative to it), the record a cache entry keeps of
+/// what it holds.
+json file_hashes(const fs::path& dir) {
+  json h = json::object();
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) {
+      const std::string rel = fs::relative(e.path(), dir).generic_string();
+      if (rel != ".files.json") h[rel] = sha256(read_file(e.path()));
+    }
+  return h;
+}
+
+/// Why a cache entry cannot be reused (its files differ from the record it was stored with), or
+/// empty when it is whole.
+std::string entry_damage(const fs::path& entry) {
+  try {
+    const json recorded = json::parse(read_file(entry / ".files.json"));
+    const json now = file_hashes(entry);
+    for (const auto& [rel, hash] : recorded.items()) {
+      if (!now.contains(rel)) return rel + " is missing";
+      if (now[rel] != hash) return rel + " was changed";
+    }
+    for (const auto& [rel, hash] : now.items())
+      if (!recorded.contains(rel)) return rel + " was added";
+    if (!json::accept(read_file(entry / ".facts.json"))) return ".facts.json is not JSON";
+    return "";
+  } catch (const std::exception& e) {
+    return std::string("its record cannot be read (") + e.what() + ")";
+  }
+}
+
 /// What a stage leaves for the report: its Markdown (files are in its folder).
 struct StageRecord {
   std::string name, title;
@@ -678,12 +709,27 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       if (fail && s.name == fail) throw std::runtime_error("injected failure (FLEXGRIP_TEST_FAIL_STAGE)");
-      if (!a.no_cache && !cached.empty() && fs::exists(cached / ".section.md") && fs::exists(cached / ".facts.json")) {
-        copy_tree(cached, dir);
+      bool reuse = !a.no_cache && !cached.empty() && fs::exists(cached / ".section.md") && fs::exists(cached / ".facts.json");
+      if (reuse) {
+        if (const std::string damage = entry_damage(cached); !damage.empty()) {
+          // a truncated or edited entry is never reused: dropped, recomputed and stored again
+          ctx.err << fmt::format("flexgrip: warning: cache entry {} is damaged ({}); recomputing stage {}\n", cached.filename().string(),
+                                 one_line(damage), s.name);
+          std::error_code gone;
+          fs::remove_all(cached, gone);
+          reuse = false;
+        }
+      }
+      if (reuse) {
+        try {
+          copy_tree(cached, dir);
+        } catch (const fs::filesystem_error& e) {
+          throw IoError("cache entry " + cached.string() + ": cannot be copied into the output (" + e.code().message() + ")");
+        }
         rec.markdown = read_file(dir / ".section.md");
         facts[s.name] = json::parse(read_file(dir / ".facts.json"));
         rec.cached_build = fs::exists(dir / ".build") ? read_file(dir / ".build") : "";
-        for (const char* f : {".section.md", ".facts.json", ".build"}) fs::remove(dir / f);
+        for (const char* f : {".section.md", ".facts.json", ".build", ".files.json"}) fs::remove(dir / f);
         rec.cached = true;
       } else {
         json f = json::object();
@@ -698,6 +744,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
             write_file(tmp / ".section.md", rec.markdown);
             write_file(tmp / ".facts.json", facts[s.name].dump() + "\n");
             write_file(tmp / ".build", build_id());
+            write_file(tmp / ".files.json", file_hashes(tmp).dump() + "\n");
             fs::remove_all(cached, cec);
             fs::rename(tmp, cached, cec);
           } catch (const std::exception&) {

@@ -772,6 +772,42 @@ TEST(Cli, ACachedStageIsReusedOnlyByTheBuildThatWroteIt) {
   EXPECT_FALSE(rebuilt["stages"][0]["cached"].get<bool>());
 }
 
+TEST(Cli, ADamagedCacheEntryIsNamedDroppedAndRecomputed) {
+  const fs::path base = temp_path("run-damaged"), out = base / "out", cache = base / "cache";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string args = "--out " + out.string() + " run --stages control --cache-dir " + cache.string();
+  auto r = run("--quiet " + args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string cases = slurp(out / "control" / "thesis" / "cases.json");
+  fs::path entry;
+  for (const auto& e : fs::directory_iterator(cache))
+    if (e.path().filename().string().rfind("control-", 0) == 0) entry = e.path();
+  ASSERT_FALSE(entry.empty());
+  // an edited number: not reused, named, recomputed, stored again
+  write(entry / "thesis" / "cases.json", slurp(entry / "thesis" / "cases.json") + " ");
+  r = run("--quiet " + args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "flexgrip: warning: cache entry " + entry.filename().string() +
+                       " is damaged (thesis/cases.json was changed); recomputing stage control\n");
+  EXPECT_FALSE(manifest_of(out)["stages"][0]["cached"].get<bool>());
+  EXPECT_EQ(slurp(out / "control" / "thesis" / "cases.json"), cases);
+  r = run("--quiet " + args);
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(manifest_of(out)["stages"][0]["cached"].get<bool>());
+  // a truncated record
+  write(entry / ".facts.json", "{\"hold");
+  r = run("--quiet " + args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("is damaged (.facts.json was changed); recomputing stage control"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(out / "control" / "thesis" / "cases.json"), cases);
+  // a file gone
+  fs::remove(entry / "thesis" / "cases.md");
+  r = run("--quiet " + args);
+  EXPECT_NE(r.err.find("is damaged (thesis/cases.md is missing)"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out / "control" / "thesis" / "cases.md"));
+}
+
 TEST(Cli, TheOutputFolderIsCheckedBeforeAnyWorkAndStaleScratchIsRemoved) {
   const fs::path base = temp_path("run-out");
   fs::remove_all(base);
