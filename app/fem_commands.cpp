@@ -156,6 +156,9 @@ study::HingeTableOptions hinge_table_options(const HingesArgs& a) {
     throw std::invalid_argument("--intervals: " + std::to_string(a.intervals) + " is not valid; expected 0..100 (0: K0 only)");
   o.angle_intervals = a.intervals;
   o.axial_loads = quantity_list(a.axial_loads, Dimension::force, "--axial-loads");
+  for (const double n : o.axial_loads)
+    if (!(std::abs(n) <= 1e3))
+      throw InputError("--axial-loads", fmt::format("{:g} N", n), "expected |N| <= 1000 N (a hinge's leaves buckle or yield far below)");
   o.support_angles = quantity_list(a.support_angles, Dimension::angle, "--support-angles");
   if (!(a.allowable_strain > 0.0 && a.allowable_strain < 1.0))
     throw std::invalid_argument(fmt::format("--allowable-strain: {:g} is not valid; expected 0 < strain < 1", a.allowable_strain));

@@ -6,6 +6,7 @@
 #include "app/yaml_study.hpp"
 #include "blm/kalman.hpp"
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -250,6 +251,13 @@ void positive(Reader& r, std::string_view key, double v, const std::string& what
   if (!(v > 0.0)) r.fail(r.find(key), key, what);
 }
 
+/// A bound that makes physical sense, checked on the SI value (after the unit): beyond it the
+/// solvers would be asked to work at scales where they cannot (a modulus of 1e-300 GPa made the
+/// 2-D update loop, a σ of 1e308 m made the control law print inf).
+void at_most(Reader& r, std::string_view key, double v, double limit, const std::string& shown) {
+  if (v > limit) r.fail(r.find(key), key, fmt::format("{:g} (SI) is not valid; expected at most {}", v, shown));
+}
+
 blm::ParamVector to_params(const std::vector<double>& v) {
   blm::ParamVector p;
   for (int i = 0; i < blm::n_params; ++i) p(i) = v[static_cast<std::size_t>(i)];
@@ -369,6 +377,10 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     s.material.name = r.string("name", std::string("PA2200"));
     s.material.youngs_modulus = r.quantity("youngs_modulus", Dimension::pressure, std::nullopt);
     positive(r, "youngs_modulus", s.material.youngs_modulus, "must be > 0 Pa");
+    if (s.material.youngs_modulus < 1e3)
+      r.fail(r.find("youngs_modulus"), "youngs_modulus",
+             fmt::format("{:g} Pa is not valid; expected 1 kPa to 1000 GPa (softer than any solid)", s.material.youngs_modulus));
+    at_most(r, "youngs_modulus", s.material.youngs_modulus, 1e12, "1000 GPa");
     s.material.poisson_ratio = r.number("poisson_ratio", std::nullopt);
     if (!(s.material.poisson_ratio > -1.0 && s.material.poisson_ratio < 0.5))
       r.fail(r.find("poisson_ratio"), "poisson_ratio", describe(*r.find("poisson_ratio")) + " is not valid; expected a value in (-1, 0.5)");
@@ -448,10 +460,14 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     }
     for (int i = 0; i < blm::n_params; ++i)
       if (!(s.sigma(i) >= 0.0)) r.fail(r.find("sigma"), "sigma", "every standard deviation must be >= 0 mm");
+    at_most(r, "sigma", s.sigma.maxCoeff(), 1.0, "1 m (the object's shape, not its whereabouts)");
     s.force_bound = r.quantity("force_bound", Dimension::force, std::nullopt);
     positive(r, "force_bound", s.force_bound, "must be > 0 N");
+    at_most(r, "force_bound", s.force_bound, 1e5, "100 kN");
     s.mass = r.quantity("mass", Dimension::mass, std::nullopt);
     positive(r, "mass", s.mass, "must be > 0 kg");
+    if (s.mass < 1e-6) r.fail(r.find("mass"), "mass", fmt::format("{:g} kg is not valid; expected 1 mg to 1000 kg", s.mass));
+    at_most(r, "mass", s.mass, 1e3, "1000 kg");
     s.safety_factor = r.number("safety_factor", 1.2);
     if (!(s.safety_factor >= 1.0))
       r.fail(r.find("safety_factor"), "safety_factor", describe(*r.find("safety_factor")) + " is not valid; expected >= 1");
@@ -464,6 +480,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     s.actuator_min = range[0];
     s.actuator_max = range[1];
     if (!(range[0] >= 0.0 && range[1] > range[0])) r.fail(r.find("actuator_range"), "actuator_range", "expected 0 N <= min < max");
+    at_most(r, "actuator_range", range[1], 1e5, "100 kN");
     if (!(u[2] >= range[0] && u[2] <= range[1]))
       r.fail(r.find("nominal"), "nominal", "the nominal actuator force must lie in actuator_range");
   }
