@@ -83,6 +83,24 @@ TEST(Cli, ControlJsonCarriesTheDocumentedKeys) {
   EXPECT_NEAR(j.at("acceleration").get<double>(), j.at("external_force").get<double>() / (0.15 * 1.2), 1e-9);
 }
 
+TEST(Cli, TheCasesSentenceAboutCase2FollowsItsNumbers) {
+  // on the thesis's matrices case 2 is infeasible both ways, and the report says why
+  const auto thesis = run("--json cases");
+  ASSERT_EQ(thesis.code, 0) << thesis.err;
+  const auto jt = nlohmann::json::parse(thesis.out);
+  EXPECT_FALSE(jt["shaped_no_sensors"]["control_x"]["feasible"].get<bool>());
+  EXPECT_FALSE(jt["shaped_no_sensors"]["control_y"]["feasible"].get<bool>());
+  EXPECT_NE(run("cases").out.find("Case 2 (no sensor) is infeasible along x and y on these matrices"), std::string::npos);
+  // on the regenerated ones it is feasible, and no such sentence is printed
+  const auto regenerated = run("--json --dataset regenerated cases");
+  ASSERT_EQ(regenerated.code, 0) << regenerated.err;
+  const auto jr = nlohmann::json::parse(regenerated.out);
+  EXPECT_TRUE(jr["shaped_no_sensors"]["control_y"]["feasible"].get<bool>());
+  const auto text = run("--dataset regenerated cases").out;
+  EXPECT_EQ(text.find("Case 2 (no sensor) is infeasible"), std::string::npos) << text;
+  EXPECT_EQ(text.find("do not survive"), std::string::npos) << text;
+}
+
 TEST(Cli, InfeasibleControlExitsWithFive) {
   const auto r = run("--json control --sensors none --direction x");
   EXPECT_EQ(r.code, 5);
