@@ -61,8 +61,17 @@ class Writer {
   }
   TranslatedStudy result() { return {out_.str(), lines_}; }
 
+  /// A study holds a few hundred values; aliases can make a 1 KB document stand for billions
+  /// (each *ref repeats a whole subtree), so the translation stops at this many.
+  static constexpr long max_values = 100000;
+
   /// A value on one line: scalar, [array] or { inline table }.
   std::string inline_value(const YAML::Node& n, const std::string& key) {
+    if (++values_ > max_values)
+      throw std::invalid_argument(
+          fmt::format("{}:{}: malformed YAML: {}: the document expands to more than {} values (aliases repeat "
+                      "whole subtrees); a study holds a few hundred",
+                      source_, line_of(n), key, max_values));
     switch (n.Type()) {
       case YAML::NodeType::Scalar:
         return scalar(n, key);
@@ -109,6 +118,7 @@ class Writer {
   std::string source_;
   std::ostringstream out_;
   std::vector<int> lines_;
+  long values_ = 0;
 };
 
 }  // namespace

@@ -219,3 +219,24 @@ TEST(Table, NumberColumnsAlignRightAndTextColumnsLeft) {
             "| a         | 1.5 % | pass   |\n"
             "| long name |   −12 | FAIL   |\n");
 }
+
+TEST(YamlStudy, AnAliasBombIsRefusedBeforeItExpands) {
+  // nine levels of ten aliases each: a billion values from 600 bytes
+  std::string yaml = "study: {name: bomb}\nl0: &l0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i <= 9; ++i) {
+    yaml += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) yaml += (k ? ", *l" : "*l") + std::to_string(i - 1);
+    yaml += "]\n";
+  }
+  try {
+    (void)fa::parse_study_yaml(yaml, "bomb.yaml");
+    FAIL() << "the alias bomb was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bomb.yaml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("malformed YAML: "), std::string::npos) << m;
+    EXPECT_NE(m.find("the document expands to more than 100000 values (aliases repeat whole subtrees); a study holds a few hundred"),
+              std::string::npos)
+        << m;
+  }
+}
