@@ -18,7 +18,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <regex>
 #include <sstream>
 
 namespace flexgrip::app {
@@ -313,10 +315,25 @@ blm::Posterior posterior_from(const Context& ctx, const std::vector<int>& ids, c
 
 void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files) {
   if (ctx.global.out_dir.empty()) return;
+  for (const auto& [name, content] : files) {
+    const auto ext = std::filesystem::path(name).extension();
+    if (ext == ".md" || ext == ".json" || ext == ".csv") check_finite_output(name, content);
+  }
   OutputDir dir(ctx.global.out_dir);
   for (const auto& [name, content] : files) dir.write(name, content);
   dir.commit();
   progress(ctx, fmt::format("wrote {} file(s) to {}", files.size(), ctx.global.out_dir));
+}
+
+void check_finite_output(const std::string& what, const std::string& text) {
+  // fmt writes "inf", "-inf", "nan", "-nan". (nlohmann_json writes a non-finite double as null,
+  // which JSON outputs also use for "none", e.g. an allowable-strain angle not reached; each JSON
+  // result has a text twin that shows the number.)
+  static const std::regex word(R"((^|[^A-Za-z_])-?(inf|nan)($|[^A-Za-z_]))");
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (std::regex_search(line, word))
+      throw NoConvergence(fmt::format("{}: the result holds a number that is not finite, nothing written: {}", what, one_line(line)));
 }
 
 void report(Context& ctx, const std::string& stem, const std::string& text, const std::string& json_text,
@@ -410,7 +427,11 @@ std::vector<std::pair<int, double>> parse_readings(const std::string& text, cons
     std::string value = item.substr(eq + 1);
     const bool has_unit = !value.empty() && std::isalpha(static_cast<unsigned char>(value.back()));
     if (!has_unit) value += " " + it->unit;
-    out.emplace_back(id, parse_quantity(value, d, "--readings: sensor " + std::to_string(id)));
+    const double v = parse_quantity(value, d, "--readings: sensor " + std::to_string(id));
+    // a reading of 10 km, 10 kN or 10⁴ rad is no gripper's
+    if (!(std::abs(v) <= 1e4))
+      throw InputError("--readings: sensor " + std::to_string(id), fmt::format("{:g} (SI)", v), "expected |reading| <= 1e4 (m, N or rad)");
+    out.emplace_back(id, v);
   }
   if (out.empty()) throw std::invalid_argument("--readings: empty; expected ID=VALUE[UNIT],...");
   return out;

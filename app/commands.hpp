@@ -49,7 +49,12 @@ struct Context {
 /// kind. Throws std::invalid_argument.
 [[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study);
 
-/// Writes files into --out (atomically, through OutputDir) when --out was given.
+/// Throws NoConvergence naming `what` and the line when `text` shows a number that is not
+/// finite (inf or NaN as fmt prints them): no command succeeds with one.
+void check_finite_output(const std::string& what, const std::string& text);
+
+/// Writes files into --out (atomically, through OutputDir) when --out was given. Markdown, JSON
+/// and CSV files are checked with check_finite_output first: nothing is written when one fails.
 void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files);
 
 /// The usual ending of a command: prints `json_text` (with --json) or `text`, then writes

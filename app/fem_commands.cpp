@@ -338,8 +338,12 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
     ctx.err << fmt::format("flexgrip: hinge {} done ({}/{}, {:.1f} s elapsed, about {:.0f} s to go)\n", r.id, done, total, elapsed,
                            elapsed / done * (total - done));
   };
-  const HingeTableReport t = hinge_table_report(ctx.study, study::hinge_table(ctx.study, hinge_table_options(a), progress), a.vtu);
+  const auto table = study::hinge_table(ctx.study, hinge_table_options(a), progress);
+  const HingeTableReport t = hinge_table_report(ctx.study, table, a.vtu);
   ctx.out << (ctx.global.json ? t.json : t.markdown);
+  // exit 4 keeps the table (the hinges that converged are good) and says on stderr which did not
+  for (const auto& r : table.responses)
+    if (r.status != fem::SolveStatus::converged) ctx.err << "flexgrip: error: hinge " << r.id << ": " << one_line(r.message) << "\n";
   auto files = t.vtu_files;
   files.insert(files.begin(), {{"hinges.md", t.markdown}, {"hinges.json", t.json}, {"hinge_curves.csv", t.curves_csv}});
   write_outputs(ctx, files);

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 #include <iostream>
+#include <sstream>
 
 using namespace flexgrip::app;
 
@@ -201,22 +202,29 @@ int main(int argc, char** argv) {
   try {
     if (config->parsed()) return code(run_config(std::cout, config_yaml));
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
-    Context ctx = make_context(g, std::cout, std::cerr);
-    if (sensors->parsed()) return code(run_sensors(ctx, sa));
-    if (control->parsed()) return code(run_control(ctx, ca));
-    if (estimate->parsed()) return code(run_estimate(ctx, ea));
-    if (cases->parsed()) return code(run_cases(ctx, cs));
-    if (dataset->parsed()) return code(run_dataset(ctx));
-    if (hinges->parsed()) return code(run_hinges(ctx, ha));
-    if (meshcmd->parsed()) return code(run_mesh(ctx, ma));
-    if (leaf->parsed()) return code(run_leaf(ctx, la));
-    if (verify->parsed()) return code(run_verify(ctx));
-    if (prbm->parsed()) return code(run_prbm(ctx, pa));
-    if (render->parsed()) return code(run_render(ctx, ra));
-    if (creep->parsed()) return code(run_creep(ctx, cra));
-    if (plot->parsed()) return code(run_plot(ctx, pla));
-    if (blmcmd->parsed()) return code(run_blm(ctx, ba));
-    return code(run_whole_study(ctx, rna));
+    // stdout is held until the command has finished: a result with inf or NaN in it is not printed
+    std::ostringstream out;
+    Context ctx = make_context(g, out, std::cerr);
+    const ExitCode rc = [&] {
+      if (sensors->parsed()) return run_sensors(ctx, sa);
+      if (control->parsed()) return run_control(ctx, ca);
+      if (estimate->parsed()) return run_estimate(ctx, ea);
+      if (cases->parsed()) return run_cases(ctx, cs);
+      if (dataset->parsed()) return run_dataset(ctx);
+      if (hinges->parsed()) return run_hinges(ctx, ha);
+      if (meshcmd->parsed()) return run_mesh(ctx, ma);
+      if (leaf->parsed()) return run_leaf(ctx, la);
+      if (verify->parsed()) return run_verify(ctx);
+      if (prbm->parsed()) return run_prbm(ctx, pa);
+      if (render->parsed()) return run_render(ctx, ra);
+      if (creep->parsed()) return run_creep(ctx, cra);
+      if (plot->parsed()) return run_plot(ctx, pla);
+      if (blmcmd->parsed()) return run_blm(ctx, ba);
+      return run_whole_study(ctx, rna);
+    }();
+    check_finite_output("stdout", out.str());
+    std::cout << out.str();
+    return code(rc);
   } catch (const std::exception& e) {
     const ExitCode c = exit_code(e);
     std::cerr << (c == ExitCode::internal ? "flexgrip: internal error: " : "flexgrip: error: ") << one_line(e.what()) << "\n";

@@ -827,6 +827,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
        << "), so the thesis's numbers below are for orientation only.\n\n"
        << demote_headings(comparison);
   const std::string report = md.str();
+  check_finite_output("report.md", report);  // every table of the run; the scratch folder goes with the throw
   write_file(root / "report.md", report);
   write_file(root / "report.html", html_page("flexgrip study: " + ctx.study.name, report, root));
 

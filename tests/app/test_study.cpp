@@ -1,4 +1,5 @@
 // Study files: units, defaults, and the one-line messages for bad input.
+#include "app/commands.hpp"
 #include "app/dataset_io.hpp"
 #include "app/study.hpp"
 #include "app/table.hpp"
@@ -238,5 +239,17 @@ TEST(YamlStudy, AnAliasBombIsRefusedBeforeItExpands) {
     EXPECT_NE(m.find("the document expands to more than 100000 values (aliases repeat whole subtrees); a study holds a few hundred"),
               std::string::npos)
         << m;
+  }
+}
+
+TEST(Output, ANumberThatIsNotFiniteFailsTheCommandAndWordsThatContainInfDoNot) {
+  EXPECT_NO_THROW(fa::check_finite_output("t", "case 2 is infeasible; information; f = 1.5 N\n"));
+  for (const std::string bad : {"| f1 | inf |", "f = -inf N", "x: nan", "-nan", "P = inf"}) {
+    try {
+      fa::check_finite_output("control.md", "# title\n" + bad + "\n");
+      FAIL() << bad << " was accepted";
+    } catch (const flexgrip::NoConvergence& e) {
+      EXPECT_EQ(std::string(e.what()), "control.md: the result holds a number that is not finite, nothing written: " + bad);
+    }
   }
 }
