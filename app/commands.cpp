@@ -456,7 +456,8 @@ std::vector<std::pair<std::string, std::string>> sensor_files(const Context& ctx
 ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
   Study& st = ctx.study;
   if (a.samples) {
-    if (*a.samples < 0) throw std::invalid_argument("--samples: " + std::to_string(*a.samples) + " is not valid; expected >= 0");
+    if (*a.samples < 0 || *a.samples > blm::max_monte_carlo_samples)
+      throw InputError("--samples", std::to_string(*a.samples), "expected 0.." + std::to_string(blm::max_monte_carlo_samples));
     st.monte_carlo_samples = *a.samples;
   }
   if (a.seed) st.seed = *a.seed;

@@ -550,7 +550,10 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   {
     Reader r = top.table("monte_carlo", {"samples", "seed"});
     const auto n = r.integer("samples", 10000);
-    if (n < 0 || n > 10'000'000) r.fail(r.find("samples"), "samples", std::to_string(n) + " is not valid; expected 0..10000000");
+    // 10⁶ objects take 86 s and 620 MB for the 176 subsets on 2 cores; 10⁷ ran out of memory
+    if (n < 0 || n > blm::max_monte_carlo_samples)
+      r.fail(r.find("samples"), "samples",
+             std::to_string(n) + " is not valid; expected 0.." + std::to_string(blm::max_monte_carlo_samples));
     s.monte_carlo_samples = static_cast<int>(n);
     const auto seed = r.integer("seed", 1);
     if (seed < 0) r.fail(r.find("seed"), "seed", std::to_string(seed) + " is not valid; expected >= 0");

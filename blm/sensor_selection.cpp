@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <exception>
 #include <random>
 
 namespace flexgrip::blm {
@@ -146,8 +147,18 @@ std::vector<SubsetEvaluation> evaluate_all_subsets(const BlmModel& model, const 
   for (const auto& c : candidates) (void)make_sensor_model(model, candidates, {c.id});
   const MonteCarloSamples samples = draw_samples(prior, model.sensor_count(), options.monte_carlo);
   std::vector<SubsetEvaluation> out(subsets.size());
+  // an exception must not leave an OpenMP region (std::terminate): the first is kept and rethrown
+  std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic)
-  for (std::size_t s = 0; s < subsets.size(); ++s) out[s] = evaluate_subset(model, prior, candidates, subsets[s], samples, options);
+  for (std::size_t s = 0; s < subsets.size(); ++s) {
+    try {
+      out[s] = evaluate_subset(model, prior, candidates, subsets[s], samples, options);
+    } catch (...) {
+#pragma omp critical(flexgrip_subset_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
   std::stable_sort(out.begin(), out.end(),
                    [&](const SubsetEvaluation& a, const SubsetEvaluation& b) { return ranks_before(a, b, options.rank_direction); });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].rank = static_cast<int>(i) + 1;

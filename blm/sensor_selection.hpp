@@ -63,6 +63,10 @@ struct SubsetEvaluation {
   int rank = 0;                                            ///< 1 = best, by the ranking rule
 };
 
+/// The most Monte-Carlo objects a study may ask for: 10⁶ take 86 s and 620 MB for 176 subsets on
+/// 2 cores (10⁷ exhausted the memory inside the parallel loop).
+inline constexpr int max_monte_carlo_samples = 1'000'000;
+
 /// Options of a sensor study.
 struct SelectionOptions {
   int max_subset_size = 3;  ///< every subset of 1..max sensors

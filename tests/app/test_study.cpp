@@ -167,7 +167,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "selection.max_subset_size: 11 is not valid; expected 1..10"},
         BadStudy{"best_unknown", "best_sensors =", "best_sensors = [2, 8, 12]",
                  "selection.best_sensors: 12 is not a sensor id of [[sensors]]"},
-        BadStudy{"samples_negative", "samples =", "samples = -5", "monte_carlo.samples: -5 is not valid; expected 0..10000000"},
+        BadStudy{"samples_negative", "samples =", "samples = -5", "monte_carlo.samples: -5 is not valid; expected 0..1000000"},
         BadStudy{"samples_float", "samples =", "samples = 1.5", "monte_carlo.samples: 1.5 is not an integer"},
         BadStudy{"malformed", "[study]", "[study", "s.toml:7: malformed TOML: Error while parsing table header: expected ']'"},
         BadStudy{"unknown_table", "[monte_carlo]", "[monte_carlo]\n[extra]\nx = 1\n[x]", "unknown key; known keys here:"}),
