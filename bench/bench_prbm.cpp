@@ -38,46 +38,32 @@ int main() {
   const int reps = 100;
   for (int i = 0; i < reps; ++i) (void)reduction::solve_equilibrium(m, x, u, &e);
   fmt::print("re-solve from its own converged state (the floor: one residual and tangent): {:.3f} ms\n", 1e3 * (now() - t0) / reps);
-  {
-    // new objects and inputs, each solved from the gripper's default start (no warm start)
+  // 200 new objects and inputs (x ~ N(x̄, 1 mm²), f_a ~ U(12, 30) N), the same draw each time,
+  // solved from the gripper's default start or from the nominal grasp's equilibrium (what the
+  // grasp check and the Fig. 11 study do: a neighbouring equilibrium, not the solution itself)
+  const auto new_objects = [&](const char* start, const reduction::Equilibrium* from) {
     std::mt19937_64 rng(3);
     std::normal_distribution<double> normal(0.0, 1e-3);
     std::uniform_real_distribution<double> fa(12.0, 30.0);
     int iterations = 0, converged = 0;
     const int n = 200;
-    t0 = now();
+    const double t1 = now();
     for (int k = 0; k < n; ++k) {
       blm::ParamVector xs = x;
       for (int i = 0; i < 12; ++i) xs(i) += normal(rng);
       blm::InputVector us = u;
       us(2) = fa(rng);
-      const auto es = reduction::solve_equilibrium(m, xs, us);
+      const auto es = from ? reduction::solve_equilibrium(m, xs, us, from, &x, &u) : reduction::solve_equilibrium(m, xs, us);
       iterations += es.iterations;
       converged += es.converged;
     }
     fmt::print(
-        "equilibrium of a new object (x ~ N(x̄, 1 mm²), f_a ~ U(12, 30) N) from the default start: {:.3f} ms, "
-        "{:.1f} Newton iterations on average, {}/{} converged\n",
-        1e3 * (now() - t0) / n, static_cast<double>(iterations) / n, converged, n);
-    // the same objects, each started from the nominal grasp's equilibrium (what the grasp check
-    // and the Fig. 11 study do): a neighbouring equilibrium, not the solution itself
-    std::mt19937_64 rng2(3);
-    iterations = converged = 0;
-    t0 = now();
-    for (int k = 0; k < n; ++k) {
-      blm::ParamVector xs = x;
-      for (int i = 0; i < 12; ++i) xs(i) += normal(rng2);
-      blm::InputVector us = u;
-      us(2) = fa(rng2);
-      const auto es = reduction::solve_equilibrium(m, xs, us, &e, &x, &u);
-      iterations += es.iterations;
-      converged += es.converged;
-    }
-    fmt::print(
-        "equilibrium of a new object warm-started from the nominal grasp's equilibrium: {:.3f} ms, {:.1f} Newton iterations on "
+        "equilibrium of a new object (x ~ N(x̄, 1 mm²), f_a ~ U(12, 30) N) from {}: {:.3f} ms, {:.1f} Newton iterations on "
         "average, {}/{} converged\n",
-        1e3 * (now() - t0) / n, static_cast<double>(iterations) / n, converged, n);
-  }
+        start, 1e3 * (now() - t1) / n, static_cast<double>(iterations) / n, converged, n);
+  };
+  new_objects("the default start", nullptr);
+  new_objects("the nominal grasp's equilibrium", &e);
   t0 = now();
   const auto b = reduction::linearise(m, x, u, e);
   fmt::print("linearise: {:.3f} ms\n", 1e3 * (now() - t0));
