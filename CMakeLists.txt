@@ -10,7 +10,7 @@ endif()
 
 option(FLEXGRIP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLEXGRIP_BUILD_BENCH "Build the benchmarks" ON)
-option(FLEXGRIP_FUZZ "Build only the libFuzzer target of the study parser (needs clang; scripts/run-fuzzer.sh)" OFF)
+option(FLEXGRIP_FUZZ "Build only the libFuzzer targets of the parsers (needs clang; scripts/run-fuzzer.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

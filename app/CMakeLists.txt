@@ -6,6 +6,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/default_stud
 # Everything but main(), so that tests can drive the commands in-process.
 add_library(flexgrip_app
   units.cpp
+  inputs.cpp
   study.cpp
   dataset_io.cpp
   table.cpp

@@ -387,56 +387,6 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   return Context{g, std::move(study), std::move(model), out, err, dataset_warning};
 }
 
-std::vector<int> parse_id_list(const std::string& text, const std::string& option) {
-  std::vector<int> ids;
-  if (text.empty() || text == "none") return ids;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t pos = 0;
-    int id = 0;
-    try {
-      id = std::stoi(item, &pos);
-    } catch (const std::exception&) {
-      pos = 0;
-    }
-    if (pos == 0 || pos != item.size())
-      throw std::invalid_argument(option + ": \"" + item + "\" is not a sensor id; expected a list like 2,8,10");
-    ids.push_back(id);
-  }
-  return ids;
-}
-
-std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study) {
-  std::vector<std::pair<int, double>> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos)
-      throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT], e.g. 10=-0.6N");
-    const auto ids = parse_id_list(item.substr(0, eq), "--readings");
-    if (ids.size() != 1) throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT]");
-    const int id = ids[0];
-    const auto it = std::find_if(study.sensors.begin(), study.sensors.end(), [id](const auto& c) { return c.id == id; });
-    if (it == study.sensors.end())
-      throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is not a sensor of the study");
-    if (std::any_of(out.begin(), out.end(), [id](const auto& p) { return p.first == id; }))
-      throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is given twice");
-    const Dimension d = it->unit == "m" ? Dimension::length : it->unit == "rad" ? Dimension::angle : Dimension::force;
-    std::string value = item.substr(eq + 1);
-    const bool has_unit = !value.empty() && std::isalpha(static_cast<unsigned char>(value.back()));
-    if (!has_unit) value += " " + it->unit;
-    const double v = parse_quantity(value, d, "--readings: sensor " + std::to_string(id));
-    // a reading of 10 km, 10 kN or 10⁴ rad is no gripper's
-    if (!(std::abs(v) <= 1e4))
-      throw InputError("--readings: sensor " + std::to_string(id), fmt::format("{:g} (SI)", v), "expected |reading| <= 1e4 (m, N or rad)");
-    out.emplace_back(id, v);
-  }
-  if (out.empty()) throw std::invalid_argument("--readings: empty; expected ID=VALUE[UNIT],...");
-  return out;
-}
-
 ExitCode run_config(std::ostream& out, bool yaml) {
   if (yaml)
     out << "# flexgrip's default study (the thesis gripper) in YAML; docs/input-format.md explains every key\n"

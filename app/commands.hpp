@@ -2,6 +2,7 @@
 /// @file The `flexgrip` subcommands. Each takes a parsed context and returns an exit code.
 
 #include "app/errors.hpp"
+#include "app/inputs.hpp"
 #include "app/study.hpp"
 #include "blm/blm_model.hpp"
 #include "study/stages.hpp"
@@ -41,13 +42,6 @@ struct Context {
 
 /// Loads the study and dataset named in `g`, checking that they agree on x̄ and ū.
 [[nodiscard]] Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err);
-
-/// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.
-[[nodiscard]] std::vector<int> parse_id_list(const std::string& text, const std::string& option);
-
-/// Parses "2=-10.1,8=-11.3N,10=-0.6 N" into (id, SI value) pairs; units follow each sensor's
-/// kind. Throws std::invalid_argument.
-[[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study);
 
 /// Throws NoConvergence naming `what` and the line when `text` shows a number that is not
 /// finite (inf or NaN as fmt prints them): no command succeeds with one.

@@ -28,8 +28,6 @@ namespace flexgrip::app {
 
 using nlohmann::json;
 
-namespace {}  // namespace
-
 Report creep_table_report(const Study& study, const std::vector<study::HingeRelaxation>& rel, double seconds) {
   std::ostringstream md;
   md << fmt::format(
@@ -78,35 +76,6 @@ Report creep_table_report(const Study& study, const std::vector<study::HingeRela
 
 namespace {
 
-/// Two comma-separated numbers per row (time s, value); '#' comments and header rows skipped.
-std::pair<std::vector<double>, std::vector<double>> read_curve(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open the " + what + " data");
-  std::vector<double> t, v;
-  std::string line;
-  int row = 0;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream ss(line);
-    std::string a1, a2;
-    if (!std::getline(ss, a1, ',') || !std::getline(ss, a2, ',')) {
-      if (t.empty()) continue;  // a header
-      throw std::invalid_argument(
-          fmt::format("{}:{}: \"{}\" is not valid; expected two comma-separated numbers (time s, {})", path, row, line, what));
-    }
-    try {
-      const double tv = std::stod(a1), ev = std::stod(a2);
-      t.push_back(tv);
-      v.push_back(ev);
-    } catch (const std::exception&) {
-      if (t.empty()) continue;  // a header line
-      throw std::invalid_argument(fmt::format("{}:{}: \"{}\" is not valid; expected two numbers", path, row, line));
-    }
-  }
-  return {t, v};
-}
-
 ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
   if (a.relaxation.empty() == a.creep.empty())
     throw std::invalid_argument(a.relaxation.empty() ? "creep fit: --relaxation or --creep: missing; expected a CSV of time [s], "
@@ -114,7 +83,8 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
                                                      : "creep fit: --relaxation and --creep: both given; expected one of them");
   const bool creep = !a.creep.empty();
   const std::string& path = creep ? a.creep : a.relaxation;
-  const auto [t, v] = read_curve(path, creep ? "creep compliance" : "relaxation modulus");
+  const char* what = creep ? "creep compliance" : "relaxation modulus";
+  const auto [t, v] = parse_curve_csv(read_input_file(path, std::string(what) + " data"), path, what);
   const auto f = creep ? fem::fit_creep(t, v, a.per_decade) : fem::fit_relaxation(t, v, a.per_decade);
   std::ostringstream o;
   const double scale = creep ? v.front() : f.instantaneous;  // residuals relative to the data

@@ -1,11 +1,11 @@
 #include "app/dataset_io.hpp"
 
 #include "app/errors.hpp"
+#include "app/inputs.hpp"
 #include "blm/thesis_dataset.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <fstream>
 #include <stdexcept>
 
 namespace flexgrip::app {
@@ -110,17 +110,23 @@ blm::BlmModel dataset_from_json(const nlohmann::json& j, const std::string& sour
   return m;
 }
 
-blm::BlmModel load_dataset(const std::string& name_or_path) {
-  if (name_or_path == "thesis") return blm::thesis_dataset();
-  std::ifstream in(name_or_path);
-  if (!in) throw IoError(name_or_path + ": cannot open the dataset; use \"thesis\" or the path of a dataset JSON file");
+blm::BlmModel parse_dataset(std::string_view text, const std::string& source) {
   nlohmann::json j;
   try {
-    in >> j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(name_or_path + ": malformed JSON: " + e.what());
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number beyond a double (1e400)
+    throw std::invalid_argument(one_line(source + ": malformed JSON: " + e.what()));
   }
-  return dataset_from_json(j, name_or_path);
+  try {
+    return dataset_from_json(j, source);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(one_line(e.what()));  // keys quoted from the input may hold newlines
+  }
+}
+
+blm::BlmModel load_dataset(const std::string& name_or_path) {
+  if (name_or_path == "thesis") return blm::thesis_dataset();
+  return parse_dataset(read_input_file(name_or_path, "a BLM dataset (JSON; or use \"thesis\")"), name_or_path);
 }
 
 }  // namespace flexgrip::app

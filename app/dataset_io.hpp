@@ -5,6 +5,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <string_view>
 
 namespace flexgrip::app {
 
@@ -15,6 +16,10 @@ namespace flexgrip::app {
 /// Inverse of dataset_to_json; throws std::invalid_argument naming the key for a missing key or
 /// a wrong shape.
 [[nodiscard]] blm::BlmModel dataset_from_json(const nlohmann::json& j, const std::string& source);
+
+/// A dataset from JSON text; `source` names it in messages. Throws std::invalid_argument (one
+/// line) for malformed JSON, a missing or unknown key, a wrong shape or a number that is not finite.
+[[nodiscard]] blm::BlmModel parse_dataset(std::string_view text, const std::string& source);
 
 /// "thesis" or a path to a JSON dataset file.
 [[nodiscard]] blm::BlmModel load_dataset(const std::string& name_or_path);

@@ -112,31 +112,6 @@ std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& 
   return o.str();
 }
 
-std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option) {
-  std::vector<std::string> items;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) items.push_back(item);
-  if (items.size() != count)
-    throw std::invalid_argument(fmt::format("{}: {} values given; expected {} (for example \"{}\")", option, items.size(), count,
-                                            count == 3 ? "0,0,20 N" : "0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm"));
-  // a bare number takes the unit written after the last value
-  std::string unit;
-  {
-    const std::string& last = items.back();
-    const auto pos = last.find_first_not_of("0123456789+-.eE ");
-    if (pos != std::string::npos) unit = last.substr(pos);
-  }
-  std::vector<double> out;
-  for (auto& it : items) {
-    const bool bare = it.find_first_not_of("0123456789+-.eE ") == std::string::npos;
-    if (bare && unit.empty())
-      throw std::invalid_argument(option + ": \"" + it + "\" has no unit; write one after the last value (" + accepted_units(d) + ")");
-    out.push_back(parse_quantity(bare ? it + " " + unit : it, d, option));
-  }
-  return out;
-}
-
 ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   if (a.print_mechanism) {
     ctx.out << mechanism_toml(study::gripper_mechanism(ctx.study), ctx.study.gripper);

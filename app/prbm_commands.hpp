@@ -35,8 +35,4 @@ struct BlmReport {
 };
 [[nodiscard]] BlmReport blm_report(const Study& study, const study::BlmStage& stage);
 
-/// Parses "a,b,c unit" lists (see PrbmArgs) of exactly `count` values, SI. Throws
-/// std::invalid_argument naming the option.
-[[nodiscard]] std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option);
-
 }  // namespace flexgrip::app

@@ -2,6 +2,7 @@
 
 #include "app/default_study.hpp"
 #include "app/errors.hpp"
+#include "app/inputs.hpp"
 #include "app/units.hpp"
 #include "app/yaml_study.hpp"
 #include "blm/kalman.hpp"
@@ -12,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -574,11 +574,8 @@ Study parse_study(std::string_view text, const std::string& source) {
 
 Study load_study(const std::string& path) {
   if (path.empty()) return parse_study(default_study_text(), "<default>");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open the study file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return is_yaml_path(path) ? parse_study_yaml(ss.str(), path) : parse_study(ss.str(), path);
+  const std::string text = read_input_file(path, "a study (TOML or YAML)");
+  return is_yaml_path(path) ? parse_study_yaml(text, path) : parse_study(text, path);
 }
 
 Study parse_study_yaml(std::string_view text, const std::string& source) {

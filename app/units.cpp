@@ -141,7 +141,10 @@ double parse_quantity(std::string_view text, Dimension d, const std::string& fie
   if (unit.empty())
     throw std::invalid_argument(field + ": \"" + std::string(text) + "\" has no unit; write " + example + " (units: " + accepted_units(d) +
                                 ")");
-  return value * unit_factor(unit, d, field);
+  const double si = value * unit_factor(unit, d, field);
+  if (!std::isfinite(si))
+    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is beyond the range of a double in SI units");
+  return si;
 }
 
 }  // namespace flexgrip::app

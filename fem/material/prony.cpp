@@ -105,7 +105,15 @@ void check_curve(const std::vector<double>& t, const std::vector<double>& v, int
     if (!(v[k] > 0.0) || !std::isfinite(v[k]))
       throw flexgrip::InputError(fmt::format("{} data row {}: value {:g} is not valid; a {} must be > 0", kind, k + 1, v[k],
                                              rising ? "creep compliance" : "relaxation modulus"));
+    // no measurement in any unit is beyond 1e±100; 1/J0 of a creep fit stays finite
+    if (!(v[k] >= 1e-100 && v[k] <= 1e100))
+      throw flexgrip::InputError(
+          fmt::format("{} data row {}: value {:g} is not valid; expected 1e-100..1e100 in the data's unit", kind, k + 1, v[k]));
   }
+  // each decade is a term of the fit; 16 decades (1 µs to 3 years, say) is more than any test
+  if (const double decades = std::log10(t.back() / t.front()); !(decades <= 16.0))
+    throw flexgrip::InputError(
+        fmt::format("{} data: times {:g} s to {:g} s span {:.3g} decades; expected at most 16", kind, t.front(), t.back(), decades));
   const double span = *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
   const double sign = rising ? -1.0 : 1.0;  // compare −v for creep: it must not fall
   double extreme = sign * v.front();
@@ -153,11 +161,14 @@ BasisFit fit_basis(const std::vector<double>& t, const std::vector<double>& v, c
     }
     b(k) = v[static_cast<std::size_t>(k)];
   }
+  // fitted in units of the largest value, so that no square overflows or underflows
+  const double scale = b.cwiseAbs().maxCoeff();
+  b /= scale;
   BasisFit f;
-  f.c = nnls(A, b);
-  const Eigen::VectorXd r = A * f.c - b;
-  f.rms = std::sqrt(r.squaredNorm() / static_cast<double>(m));
-  f.max = r.cwiseAbs().maxCoeff();
+  f.c = scale * nnls(A, b);
+  const Eigen::VectorXd r = A * f.c / scale - b;
+  f.rms = scale * std::sqrt(r.squaredNorm() / static_cast<double>(m));
+  f.max = scale * r.cwiseAbs().maxCoeff();
   return f;
 }
 

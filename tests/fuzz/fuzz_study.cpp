@@ -4,27 +4,13 @@
 // another exception type or a multi-line message is a bug.
 #include "app/study.hpp"
 #include "app/yaml_study.hpp"
+#include "tests/fuzz/fuzz_check.hpp"
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <stdexcept>
-#include <string>
 #include <string_view>
 
-namespace {
-
-template <class Parse>
-void must_parse_or_reject(Parse&& parse) {
-  try {
-    parse();
-  } catch (const std::invalid_argument& e) {
-    const std::string message = e.what();
-    if (message.empty() || message.find('\n') != std::string::npos) std::abort();  // one clear line, always
-  }
-}
-
-}  // namespace
+using flexgrip::fuzz::must_parse_or_reject;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,0 +1,177 @@
+#include "app/inputs.hpp"
+
+#include "app/errors.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+namespace flexgrip::app {
+
+std::string read_input_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) throw IoError(path + ": no such file; expected a file holding " + what);
+  if (status.type() == std::filesystem::file_type::directory) throw IoError(path + ": is a folder; expected a file holding " + what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open " + what + " for reading: " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw IoError(path + ": cannot read " + what);
+  return ss.str();
+}
+
+namespace {
+
+/// `parse()`, with the message of a std::invalid_argument it throws put on one line: messages
+/// quote the option's text, which may hold newlines.
+template <class Parse>
+auto on_one_line(Parse&& parse) {
+  try {
+    return parse();
+  } catch (const InputError& e) {
+    throw InputError(one_line(e.what()));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(one_line(e.what()));
+  }
+}
+
+std::vector<int> id_list(const std::string& text, const std::string& option) {
+  std::vector<int> ids;
+  if (text.empty() || text == "none") return ids;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    int id = 0;
+    const char* first = item.data();
+    const char* last = item.data() + item.size();
+    const auto [ptr, ec] = std::from_chars(first, last, id);
+    if (ec != std::errc() || ptr == first || ptr != last)
+      throw std::invalid_argument(option + ": \"" + item + "\" is not a sensor id; expected a list like 2,8,10");
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+std::vector<std::pair<int, double>> readings(const std::string& text, const Study& study) {
+  std::vector<std::pair<int, double>> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT], e.g. 10=-0.6N");
+    const auto ids = id_list(item.substr(0, eq), "--readings");
+    if (ids.size() != 1) throw std::invalid_argument("--readings: \"" + item + "\" is not valid; expected ID=VALUE[UNIT]");
+    const int id = ids[0];
+    const auto it = std::find_if(study.sensors.begin(), study.sensors.end(), [id](const auto& c) { return c.id == id; });
+    if (it == study.sensors.end())
+      throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is not a sensor of the study");
+    if (std::any_of(out.begin(), out.end(), [id](const auto& p) { return p.first == id; }))
+      throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is given twice");
+    const Dimension d = it->unit == "m" ? Dimension::length : it->unit == "rad" ? Dimension::angle : Dimension::force;
+    std::string value = item.substr(eq + 1);
+    const bool has_unit = !value.empty() && std::isalpha(static_cast<unsigned char>(value.back()));
+    if (!has_unit) value += " " + it->unit;
+    const double v = parse_quantity(value, d, "--readings: sensor " + std::to_string(id));
+    // a reading of 10 km, 10 kN or 10⁴ rad is no gripper's
+    if (!(std::abs(v) <= 1e4))
+      throw InputError("--readings: sensor " + std::to_string(id), fmt::format("{:g} (SI)", v), "expected |reading| <= 1e4 (m, N or rad)");
+    out.emplace_back(id, v);
+  }
+  if (out.empty()) throw std::invalid_argument("--readings: empty; expected ID=VALUE[UNIT],...");
+  return out;
+}
+
+std::vector<double> value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option) {
+  std::vector<std::string> items;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) items.push_back(item);
+  if (items.size() != count)
+    throw std::invalid_argument(fmt::format("{}: {} values given; expected {} (for example \"{}\")", option, items.size(), count,
+                                            count == 3 ? "0,0,20 N" : "0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm"));
+  // a bare number takes the unit written after the last value
+  std::string unit;
+  {
+    const std::string& last = items.back();
+    const auto pos = last.find_first_not_of("0123456789+-.eE ");
+    if (pos != std::string::npos) unit = last.substr(pos);
+  }
+  std::vector<double> out;
+  for (auto& it : items) {
+    const bool bare = it.find_first_not_of("0123456789+-.eE ") == std::string::npos;
+    if (bare && unit.empty())
+      throw std::invalid_argument(option + ": \"" + it + "\" has no unit; write one after the last value (" + accepted_units(d) + ")");
+    out.push_back(parse_quantity(bare ? it + " " + unit : it, d, option));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> parse_id_list(const std::string& text, const std::string& option) {
+  return on_one_line([&] { return id_list(text, option); });
+}
+
+std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study) {
+  return on_one_line([&] { return readings(text, study); });
+}
+
+std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option) {
+  return on_one_line([&] { return value_list(text, d, count, option); });
+}
+
+namespace {
+
+/// `field` as a finite number, the whole of it (spaces around allowed); nullopt otherwise.
+std::optional<double> strict_number(std::string_view field) {
+  while (!field.empty() && std::isspace(static_cast<unsigned char>(field.front()))) field.remove_prefix(1);
+  while (!field.empty() && std::isspace(static_cast<unsigned char>(field.back()))) field.remove_suffix(1);
+  const char* first = field.data();
+  const char* last = field.data() + field.size();
+  if (first != last && *first == '+') ++first;
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc() || ptr == first || ptr != last || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+Curve parse_curve_csv(std::string_view text, const std::string& source, const std::string& what) {
+  Curve c;
+  int row = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    std::string_view line = text.substr(start, end - start);
+    start = end + 1;
+    ++row;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty() || line[0] == '#') continue;
+    const auto comma = line.find(',');
+    const auto t = comma == std::string_view::npos ? std::nullopt : strict_number(line.substr(0, comma));
+    const auto v = comma == std::string_view::npos ? std::nullopt : strict_number(line.substr(comma + 1));
+    if (t && v) {
+      c.times.push_back(*t);
+      c.values.push_back(*v);
+      continue;
+    }
+    if (c.times.empty()) continue;  // a header line
+    throw std::invalid_argument(one_line(fmt::format("{}:{}: \"{}\" is not valid; expected two finite comma-separated numbers (time s, {})",
+                                                     source, row, line, what)));
+  }
+  return c;
+}
+
+}  // namespace flexgrip::app

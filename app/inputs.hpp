@@ -1,0 +1,39 @@
+#pragma once
+/// @file Inputs that are not studies: files read whole, the command line's lists (sensor ids,
+/// readings, --x/--u values) and the creep-fit CSV curves. Small and free of the solvers, so that
+/// the fuzz targets (tests/fuzz) build them alone.
+
+#include "app/study.hpp"
+#include "app/units.hpp"
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace flexgrip::app {
+
+/// The whole of the file at `path`. Throws IoError naming the path and `what` it should hold
+/// when it does not exist, is a folder or cannot be read.
+[[nodiscard]] std::string read_input_file(const std::string& path, const std::string& what);
+
+/// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.
+[[nodiscard]] std::vector<int> parse_id_list(const std::string& text, const std::string& option);
+
+/// Parses "2=-10.1,8=-11.3N,10=-0.6 N" into (id, SI value) pairs; units follow each sensor's
+/// kind. Throws std::invalid_argument.
+[[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study);
+
+/// Parses "a,b,c unit" lists (a bare number takes the unit written after the last value) of
+/// exactly `count` values, SI. Throws std::invalid_argument naming the option.
+[[nodiscard]] std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option);
+
+/// A measured curve for `flexgrip creep fit`: two comma-separated numbers per row (time s, value);
+/// '#' comments and header rows before the first number skipped. `source` names the file in
+/// messages, `what` the value column. Throws std::invalid_argument naming the row.
+struct Curve {
+  std::vector<double> times, values;
+};
+[[nodiscard]] Curve parse_curve_csv(std::string_view text, const std::string& source, const std::string& what);
+
+}  // namespace flexgrip::app
