@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -168,8 +168,8 @@ Curve parse_curve_csv(std::string_view text, const std::string& source, const st
       continue;
     }
     if (c.times.empty()) continue;  // a header line
-    throw std::invalid_argument(one_line(fmt::format("{}:{}: \"{}\" is not valid; expected two finite comma-separated numbers (time s, {})",
-                                                     source, row, line, what)));
+    throw std::invalid_argument(one_line(
+        fmt::format("{}:{}: \"{}\" is not valid; expected two finite comma-separated numbers (time s, {})", source, row, line, what)));
   }
   return c;
 }
