@@ -290,8 +290,8 @@ void apply_confidence_overrides(Study& s, std::optional<double> z, std::optional
     s.z_score_override = *z;
   }
   if (level) {
-    if (!(*level > 0.0 && *level < 1.0))
-      throw std::invalid_argument("--confidence: " + fmt::format("{:g}", *level) + " is not valid; expected a value in (0, 1)");
+    if (!(*level >= 0.5 && *level < 1.0))
+      throw std::invalid_argument("--confidence: " + fmt::format("{:g}", *level) + " is not valid; expected a value in [0.5, 1)");
     s.confidence_level = *level;
     s.z_score_override.reset();
   }

@@ -3,6 +3,7 @@
 
 #include "errors/errors.hpp"
 
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,7 @@ enum class ExitCode : int {
   no_convergence = 4,  ///< a solver stopped before converging (reported, nothing written)
   infeasible = 5,      ///< the control law found no admissible input (result still printed)
   io = 6,              ///< a file could not be read or written
+  out_of_memory = 7,   ///< an allocation failed (the problem does not fit the machine)
 };
 
 /// `text` on one line: newlines, tabs and other control characters (which a quoted fragment of
@@ -44,9 +46,17 @@ using flexgrip::InputError;
 using flexgrip::IoError;
 using flexgrip::NoConvergence;
 
+/// The machine could not hold the problem (a std::bad_alloc, with the stage it happened in):
+/// not a bug and not bad input, since the same study may run on a larger machine.
+class OutOfMemory : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The exit code of an error (docs/exit-codes.md): the one place where the error hierarchy of
 /// errors/errors.hpp meets the process's exit status. Bad input that a third-party parser
-/// reports as std::invalid_argument is bad input too; anything else is a bug.
+/// reports as std::invalid_argument is bad input too, a failed allocation is out of memory;
+/// anything else is a bug.
 [[nodiscard]] inline ExitCode exit_code(const std::exception& e) {
   if (const auto* f = dynamic_cast<const flexgrip::Error*>(&e)) {
     switch (f->kind()) {
@@ -60,6 +70,7 @@ using flexgrip::NoConvergence;
         return ExitCode::io;
     }
   }
+  if (dynamic_cast<const std::bad_alloc*>(&e) || dynamic_cast<const OutOfMemory*>(&e)) return ExitCode::out_of_memory;
   if (dynamic_cast<const std::invalid_argument*>(&e)) return ExitCode::bad_input;
   return ExitCode::internal;
 }

@@ -339,15 +339,28 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
                            elapsed / done * (total - done));
   };
   const auto table = study::hinge_table(ctx.study, hinge_table_options(a), progress);
+  // exit 4 prints and writes nothing (docs/exit-codes.md); stderr names each hinge that did not
+  // converge and how far it got, and the others can be had with --hinge
+  if (!table.converged()) {
+    std::string failed, good;
+    for (const auto& r : table.responses) {
+      if (r.status == fem::SolveStatus::converged) {
+        good += (good.empty() ? "" : ",") + std::to_string(r.id);
+        continue;
+      }
+      const std::string prefix = "hinge " + std::to_string(r.id) + ": ";
+      failed += (failed.empty() ? "" : "; ") + (r.message.rfind(prefix, 0) == 0 ? "" : prefix) + r.message;
+    }
+    ctx.err << "flexgrip: error: " << one_line(failed)
+            << (good.empty() ? "" : "; nothing printed: the hinges that converged are " + good + " (--hinge ID)") << "\n";
+    return ExitCode::no_convergence;
+  }
   const HingeTableReport t = hinge_table_report(ctx.study, table, a.vtu);
   ctx.out << (ctx.global.json ? t.json : t.markdown);
-  // exit 4 keeps the table (the hinges that converged are good) and says on stderr which did not
-  for (const auto& r : table.responses)
-    if (r.status != fem::SolveStatus::converged) ctx.err << "flexgrip: error: hinge " << r.id << ": " << one_line(r.message) << "\n";
   auto files = t.vtu_files;
   files.insert(files.begin(), {{"hinges.md", t.markdown}, {"hinges.json", t.json}, {"hinge_curves.csv", t.curves_csv}});
   write_outputs(ctx, files);
-  return t.converged ? ExitCode::ok : ExitCode::no_convergence;
+  return ExitCode::ok;
 }
 
 ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
@@ -431,8 +444,19 @@ ExitCode run_verify(Context& ctx) {
   else
     ctx.out << "# Verification against closed forms (thesis-notes §4–5)\n\n"
             << t.markdown() << fmt::format("\n{} passed, {} failed\n", v.cases.size() - static_cast<std::size_t>(failed), failed);
-  if (!v.converged) return ExitCode::no_convergence;
-  return failed ? ExitCode::internal : ExitCode::ok;
+  // a failure prints no table (docs/exit-codes.md): the verdict on stderr names the cases
+  std::string off;
+  for (const auto& c : v.cases)
+    if (!c.passed()) off += (off.empty() ? "" : "; ") + fmt::format("{} (error {:.3f} %)", c.name, 100 * c.error());
+  if (!v.converged) {
+    ctx.err << "flexgrip: error: verify: a solve behind the cases did not converge" << (off.empty() ? "" : "; off: " + off) << "\n";
+    return ExitCode::no_convergence;
+  }
+  if (failed) {
+    ctx.err << fmt::format("flexgrip: internal error: verify: {} of {} cases outside their tolerance: {}\n", failed, v.cases.size(), off);
+    return ExitCode::internal;
+  }
+  return ExitCode::ok;
 }
 
 }  // namespace flexgrip::app

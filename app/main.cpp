@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -222,12 +223,23 @@ int main(int argc, char** argv) {
       if (blmcmd->parsed()) return run_blm(ctx, ba);
       return run_whole_study(ctx, rna);
     }();
-    check_finite_output("stdout", out.str());
-    std::cout << out.str();
+    // only a result is printed: success, or "feasible": false (docs/exit-codes.md)
+    if (rc == ExitCode::ok || rc == ExitCode::infeasible) {
+      check_finite_output("stdout", out.str());
+      std::cout << out.str();
+    }
     return code(rc);
   } catch (const std::exception& e) {
     const ExitCode c = exit_code(e);
-    std::cerr << (c == ExitCode::internal ? "flexgrip: internal error: " : "flexgrip: error: ") << one_line(e.what()) << "\n";
+    std::string message = dynamic_cast<const std::bad_alloc*>(&e) ? "out of memory" : e.what();
+    if (c == ExitCode::out_of_memory) message += "; try a smaller problem (fewer --samples, a coarser mesh) or a machine with more memory";
+    std::cerr << (c == ExitCode::internal ? "flexgrip: internal error: " : "flexgrip: error: ") << one_line(message) << "\n";
+    if (c == ExitCode::out_of_memory) {
+      // end now, without the libraries' finalisers: OpenBLAS's shutdown waits forever for a
+      // worker thread that could not allocate its buffer (found by FaultProbe.TooLittleMemory…)
+      std::cerr.flush();
+      std::_Exit(code(c));
+    }
     return code(c);
   }
 }

@@ -3,12 +3,22 @@
 #include "app/errors.hpp"
 
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
 namespace flexgrip::app {
 
 namespace fs = std::filesystem;
+
+void write_whole_file(const fs::path& path, const std::string& content, const fs::path& shown) {
+  errno = 0;
+  std::ofstream out(path, std::ios::binary);
+  out << content;
+  out.close();
+  if (!out) throw IoError(shown.string() + ": cannot write the file (" + (errno ? std::strerror(errno) : "the disk may be full") + ")");
+}
 
 OutputDir::OutputDir(fs::path target) : target_(std::move(target)) {
   if (target_.empty()) throw IoError("--out: an empty path is not a folder");
@@ -30,10 +40,7 @@ void OutputDir::write(const std::string& name, const std::string& content) {
   const fs::path p = staging_ / name;
   std::error_code ec;
   fs::create_directories(p.parent_path(), ec);
-  std::ofstream out(p, std::ios::binary);
-  out << content;
-  out.close();
-  if (!out) throw IoError((target_ / name).string() + ": cannot write the file");
+  write_whole_file(p, content, target_ / name);
   files_.push_back(name);
 }
 

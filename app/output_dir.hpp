@@ -8,6 +8,10 @@
 
 namespace flexgrip::app {
 
+/// Writes `content` to `path`, whole. Throws IoError naming `shown` (the path the user will
+/// find, when `path` is in a scratch folder) and the system's reason ("No space left on device").
+void write_whole_file(const std::filesystem::path& path, const std::string& content, const std::filesystem::path& shown);
+
 class OutputDir {
  public:
   /// @param target  the folder the user asked for; created on commit, files in it replaced

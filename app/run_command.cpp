@@ -3,6 +3,7 @@
 #include "app/creep_commands.hpp"
 #include "app/dataset_io.hpp"
 #include "app/fem_commands.hpp"
+#include "app/output_dir.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/table.hpp"
 #include "app/viz_commands.hpp"
@@ -35,6 +36,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -95,10 +97,7 @@ std::string read_file(const fs::path& p) {
 
 void write_file(const fs::path& p, const std::string& content) {
   fs::create_directories(p.parent_path());
-  std::ofstream out(p, std::ios::binary);
-  out << content;
-  out.close();
-  if (!out) throw IoError(p.string() + ": cannot write the file");
+  write_whole_file(p, content, p);
 }
 
 /// The study's own text: the file, or the embedded default.
@@ -459,7 +458,30 @@ const std::vector<std::string>& run_stage_names() {
   return names;
 }
 
+namespace {
+
+ExitCode run_in_scratch(Context& ctx, const RunArgs& a);
+
+/// `message` with each scratch folder ".D.run-PID" written as the folder D it was to become:
+/// the scratch folder is gone by the time the user reads the error.
+std::string without_scratch(const std::string& message) {
+  static const std::regex scratch(R"(/\.([^/]+)\.run-[0-9]+(/|\b))");
+  return std::regex_replace(message, scratch, "/$1$2");
+}
+
+}  // namespace
+
 ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
+  try {
+    return run_in_scratch(ctx, a);
+  } catch (const IoError& e) {
+    throw IoError(without_scratch(e.what()));
+  }
+}
+
+namespace {
+
+ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
   fs::path target = ctx.global.out_dir.empty() ? fs::path("flexgrip-out") : fs::path(ctx.global.out_dir);
   while (target.filename().empty() && target.has_parent_path() && target.parent_path() != target)
@@ -755,6 +777,8 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
       }
     } catch (const NoConvergence&) {
       rethrow_with_prefix("run: stage " + s.name + " did not converge, nothing written: ");
+    } catch (const std::bad_alloc&) {
+      throw OutOfMemory("run: stage " + s.name + " failed, nothing written: out of memory");
     } catch (...) {
       rethrow_with_prefix("run: stage " + s.name + " failed, nothing written: ");
     }
@@ -883,5 +907,7 @@ ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
                            records.size(), total);
   return ExitCode::ok;
 }
+
+}  // namespace
 
 }  // namespace flexgrip::app

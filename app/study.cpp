@@ -386,6 +386,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       r.fail(r.find("poisson_ratio"), "poisson_ratio", describe(*r.find("poisson_ratio")) + " is not valid; expected a value in (-1, 0.5)");
     s.material.density = r.quantity("density", Dimension::density, 930.0);
     positive(r, "density", s.material.density, "must be > 0 kg/m^3");
+    at_most(r, "density", s.material.density, 1e5, "100 000 kg/m^3 (osmium is 22 590)");
   }
   {
     std::set<int> ids;
@@ -413,6 +414,8 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
       if (!(s.link_lengths[i] > 0.0))
         r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]", "must be a length > 0 mm");
+      else
+        at_most(r, "link_lengths", s.link_lengths[i], 1.0, "1 m (a gripper's link)");
     if (s.link_lengths.size() != 12)
       r.fail(r.find("link_lengths"), "link_lengths",
              std::to_string(s.link_lengths.size()) + " values given; expected the 12 of thesis Table V");
@@ -420,10 +423,13 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     g.hinge_model = r.string("hinge_model", g.hinge_model, {"fem", "table"});
     g.contact_radius = r.quantity("contact_radius", Dimension::length, g.contact_radius);
     positive(r, "contact_radius", g.contact_radius, "must be a length > 0 mm");
+    at_most(r, "contact_radius", g.contact_radius, 1.0, "1 m");
     g.contact_stiffness = r.quantity("contact_stiffness", Dimension::stiffness, g.contact_stiffness);
     positive(r, "contact_stiffness", g.contact_stiffness, "must be > 0 N/m");
+    at_most(r, "contact_stiffness", g.contact_stiffness, 1e9, "1e9 N/m (steel on steel)");
     g.object_support = r.quantity("object_support", Dimension::stiffness, g.object_support);
     positive(r, "object_support", g.object_support, "must be > 0 N/m (it keeps an object whose contacts open in place)");
+    at_most(r, "object_support", g.object_support, 1e9, "1e9 N/m");
     g.load_dependence = r.boolean("load_dependence", g.load_dependence);
     g.friction = r.number("friction", g.friction);
     if (!(g.friction >= 0.0 && g.friction <= 2.0))
@@ -442,6 +448,11 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       const std::string key = msg.substr(6, msg.find(':') - 6);
       r.fail(r.find(key.rfind("times", 0) == 0 ? "times" : "weights"), key, msg.substr(msg.find(':') + 2));
     }
+    // a relaxation time of 5e-324 s stalled the hold's time integration; 1e10 s is three centuries
+    for (std::size_t i = 0; i < s.prony.times.size(); ++i)
+      if (!(s.prony.times[i] >= 1e-6 && s.prony.times[i] <= 1e10))
+        r.fail(r.find("times"), "times[" + std::to_string(i) + "]",
+               fmt::format("{:g} s is not valid; expected a relaxation time of 1 µs to 1e10 s", s.prony.times[i]));
   }
   if (top.raw().get("mechanism")) {
     s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges",
@@ -452,6 +463,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
     s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, blm::n_params));
+    at_most(r, "x_bar", s.x_bar.cwiseAbs().maxCoeff(), 1.0, "1 m from the palm in each coordinate");
     const toml::node* sig = r.raw().get("sigma");
     if (sig && sig->is_string()) {
       s.sigma = blm::ParamVector::Constant(r.quantity("sigma", Dimension::length, std::nullopt));
@@ -469,13 +481,14 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     if (s.mass < 1e-6) r.fail(r.find("mass"), "mass", fmt::format("{:g} kg is not valid; expected 1 mg to 1000 kg", s.mass));
     at_most(r, "mass", s.mass, 1e3, "1000 kg");
     s.safety_factor = r.number("safety_factor", 1.2);
-    if (!(s.safety_factor >= 1.0))
-      r.fail(r.find("safety_factor"), "safety_factor", describe(*r.find("safety_factor")) + " is not valid; expected >= 1");
+    if (!(s.safety_factor >= 1.0 && s.safety_factor <= 100.0))
+      r.fail(r.find("safety_factor"), "safety_factor", describe(*r.find("safety_factor")) + " is not valid; expected 1 to 100");
   }
   {
     Reader r = top.table("inputs", {"nominal", "actuator_range"});
     const auto u = r.quantity_array("nominal", Dimension::force, blm::n_inputs);
     s.u_nominal << u[0], u[1], u[2];
+    at_most(r, "nominal", s.u_nominal.cwiseAbs().maxCoeff(), 1e5, "100 kN in each component");
     const auto range = r.quantity_array("actuator_range", Dimension::force, 2);
     s.actuator_min = range[0];
     s.actuator_max = range[1];
@@ -510,6 +523,8 @@ Study parse_study_text(std::string_view text, const std::string& source) {
                    si_unit(d2) + "\")");
       c.sigma = has_sigma ? r.quantity("noise", d, std::nullopt) : std::sqrt(std::max(0.0, r.quantity("noise_variance", d2, std::nullopt)));
       const char* key = has_sigma ? "noise" : "noise_variance";
+      // like the readings (|z| <= 1e4 SI): a noisier sensor reads nothing
+      at_most(r, key, has_sigma ? c.sigma : c.sigma * c.sigma, has_sigma ? 1e4 : 1e8, has_sigma ? "1e4 (SI)" : "1e8 (SI squared)");
       if (!(c.sigma > 0.0)) r.fail(r.find(key), key, "must be > 0 (a noiseless sensor makes the update singular)");
       s.sensors.push_back(c);
     }
@@ -519,8 +534,9 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     const std::string mode = r.string("mode", std::string("per_constraint"), {"per_constraint", "joint"});
     s.confidence_mode = mode == "joint" ? blm::ConfidenceMode::joint : blm::ConfidenceMode::per_constraint;
     s.confidence_level = r.number("level", 0.95);
-    if (!(s.confidence_level > 0.0 && s.confidence_level < 1.0))
-      r.fail(r.find("level"), "level", describe(*r.find("level")) + " is not valid; expected a value in (0, 1)");
+    // below 0.5 the z-score turns negative: a confidence that widens the admissible set
+    if (!(s.confidence_level >= 0.5 && s.confidence_level < 1.0))
+      r.fail(r.find("level"), "level", describe(*r.find("level")) + " is not valid; expected a value in [0.5, 1)");
     if (r.raw().contains("z_score")) {
       s.z_score_override = r.number("z_score", std::nullopt);
       if (!(*s.z_score_override >= 0.0)) r.fail(r.find("z_score"), "z_score", "must be >= 0");

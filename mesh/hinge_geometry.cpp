@@ -22,6 +22,18 @@ void HingeGeometry::validate() const {
     throw InputError(at + "gap", millimetres(leaf_gap), "must be a finite length >= 0 mm");
   if (!(fillet_radius >= 0.0) || !std::isfinite(fillet_radius))
     throw InputError(at + "fillet_radius", millimetres(fillet_radius), "must be a finite length >= 0 mm");
+  // a flexure of a gripper is micrometres to a metre; beyond, the mesh degenerates in double precision
+  auto within = [&](const char* field, double v, double lo, double hi) {
+    if (v < lo || v > hi) throw InputError(at + field, millimetres(v), "expected " + millimetres(lo) + " to " + millimetres(hi));
+  };
+  within("length", leaf_length, 1e-5, 1.0);
+  within("height", height, 1e-5, 1.0);
+  within("thickness", thickness, 1e-6, 0.25);
+  if (leaf_length > 1000.0 * thickness)
+    throw InputError(at + "thickness", millimetres(thickness),
+                     "a leaf more slender than L/t = 1000 is not one the continuum FEM meshes (here L/t = " +
+                         std::to_string(static_cast<long long>(leaf_length / thickness)) +
+                         "); expected t >= " + millimetres(leaf_length / 1000.0));
   if (thickness >= 0.25 * leaf_length)
     throw InputError(at + "thickness", millimetres(thickness),
                      "a leaf must be thinner than a quarter of its length (" + millimetres(0.25 * leaf_length) + ")");

@@ -32,8 +32,9 @@ struct HingeGeometry {
   /// @param youngs_modulus  E, Pa
   [[nodiscard]] double formula_stiffness(double youngs_modulus) const;
 
-  /// Throws InputError (naming hinges[id].field) for non-positive or non-finite sizes, leaves
-  /// that do not fit (t ≥ L/4), gaps that leave no leaf (2g ≥ h) or fillets too large for the
+  /// Throws InputError (naming hinges[id].field) for non-positive or non-finite sizes, sizes
+  /// beyond 10 µm..1 m (thickness 1 µm..0.25 m), leaves more slender than L/t = 1000 or that do
+  /// not fit (t ≥ L/4), gaps that leave no leaf (2g ≥ h) or fillets too large for the
   /// leaf (r > L/4).
   void validate() const;
 };

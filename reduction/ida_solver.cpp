@@ -13,10 +13,18 @@
 namespace flexgrip::reduction::detail {
 
 namespace {
-void check(int flag, const char* what) {
-  if (flag < 0) throw flexgrip::NoConvergence(std::string("IDA: ") + what + " failed (flag " + std::to_string(flag) + ")");
-}
+/// IDA's error handler: the message is kept for the exception, never printed (one line on stderr).
+void keep_message(int, const char*, const char*, char* message, void* data) { *static_cast<std::string*>(data) = message ? message : ""; }
 }  // namespace
+
+void IdaSolver::check(int flag, const char* what) const {
+  if (flag >= 0) return;
+  std::string detail = last_error_;
+  std::replace(detail.begin(), detail.end(), '\n', ' ');
+  while (!detail.empty() && detail.back() == ' ') detail.pop_back();
+  throw flexgrip::NoConvergence(std::string("IDA: ") + what + " failed (flag " + std::to_string(flag) + ")" +
+                                (detail.empty() ? "" : ": " + detail));
+}
 
 CscPattern csc_pattern(int n, SparsityPattern entries) {
   for (int i = 0; i < n; ++i) entries.emplace_back(i, i);
@@ -58,6 +66,8 @@ IdaSolver::IdaSolver(int n, IDAResFn residual, IDALsJacFn jacobian, void* data, 
   std::copy(yp0.data(), yp0.data() + n, N_VGetArrayPointer(yp_));
   mem_ = IDACreate(ctx_);
   try {
+    if (!mem_) throw std::runtime_error("IDA: IDACreate failed");
+    check(IDASetErrHandlerFn(mem_, keep_message, &last_error_), "IDASetErrHandlerFn");
     if (solver == IdaLinearSolver::klu) {
       if (!jacobian || !pattern) throw std::runtime_error("IDA: KLU needs a Jacobian function and its pattern");
       nonzeros_ = static_cast<int>(pattern->rows.size());

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -55,7 +56,10 @@ class IdaSolver {
 
  private:
   void release();
+  /// Throws NoConvergence for a negative IDA flag, with IDA's own message (held, never printed).
+  void check(int flag, const char* what) const;
   int n_;
+  std::string last_error_;  ///< IDA's last error message (its handler writes here instead of stderr)
   int nonzeros_ = 0;
   SUNContext ctx_ = nullptr;
   N_Vector yy_ = nullptr, yp_ = nullptr;

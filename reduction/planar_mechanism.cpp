@@ -630,8 +630,9 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
     if (!e.converged)
       e.message = fmt::format(
           "no equilibrium found: continuation reached {:.1f} % of the way to the requested (x, u) after {} steps; "
-          "last residual {:.3g} N",
-          100.0 * at, steps, residual);
+          "last residual {}",
+          100.0 * at, steps,
+          std::isfinite(residual) ? fmt::format("{:.3g} N", residual) : std::string("not finite (the model left its range)"));
   }
   e.residual = residual;
   fill_outputs(m, x, u, e);

@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS="suppressions=$(pwd)/scripts/lsan.supp"
+export FLEXGRIP_SOAK="${FLEXGRIP_SOAK:-40}"  # the soak's random studies: 40 instrumented (200 in the plain suite)
 cmake --preset asan
 cmake --build --preset asan
 if [ "${ALL:-0}" = 1 ]; then

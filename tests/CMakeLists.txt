@@ -23,6 +23,7 @@ flexgrip_test(test_app LABEL unit
 flexgrip_test(test_cli LABEL regression
   SOURCES app/test_cli.cpp
   LIBS nlohmann_json::nlohmann_json)
+target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_cli PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(test_cli flexgrip)
 
@@ -35,3 +36,11 @@ target_compile_definitions(test_viz PRIVATE FLEXGRIP_TEST_DATA="${CMAKE_CURRENT_
 flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp LIBS flexgrip::app)
 
 flexgrip_test(test_dead_keys LABEL regression SOURCES app/test_dead_keys.cpp LIBS flexgrip::app tomlplusplus::tomlplusplus)
+
+# The contract on generated inputs and the fault probes (docs/reliability.md): run the executable.
+flexgrip_test(test_contract LABEL regression
+  SOURCES app/test_contract.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_include_directories(test_contract PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_contract PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>")
+add_dependencies(test_contract flexgrip)

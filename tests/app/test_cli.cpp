@@ -1,4 +1,6 @@
 // The flexgrip executable end to end: exit codes, one-line errors, JSON keys, atomic output.
+#include "tests/app/cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -18,44 +20,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-/// This process's scratch folder; removed when the test program ends.
-const fs::path& scratch() {
-  static const fs::path dir = fs::temp_directory_path() / ("flexgrip-cli-" + std::to_string(::getpid()));
-  static const struct Cleanup {
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-    }
-  } cleanup;
-  return dir;
-}
-
-Result run_exe(const std::string& exe, const std::string& args) {
-  const fs::path& dir = scratch();
-  fs::create_directories(dir);
-  const std::string err_file = (dir / "stderr").string();
-  const std::string cmd = exe + " " + args + " 2>" + err_file;
-  Result r{};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
-
-Result run(const std::string& args) { return run_exe(FLEXGRIP_EXE, args); }
-
-fs::path temp_path(const std::string& name) { return scratch() / name; }
+using flexgrip::test::Result;
+using flexgrip::test::run;
+using flexgrip::test::run_exe;
+using flexgrip::test::scratch;
+using flexgrip::test::slurp;
+using flexgrip::test::temp_path;
+using flexgrip::test::write;
 
 /// A double written with all its digits.
 std::string precise(double v) {
@@ -63,11 +34,6 @@ std::string precise(double v) {
   o.precision(17);
   o << v;
   return o.str();
-}
-
-void write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p) << text;
 }
 
 }  // namespace
@@ -205,7 +171,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"sensor_not_a_number", "control --sensors two", 3,
                 "flexgrip: error: --sensors: \"two\" is not a sensor id; expected a list like 2,8,10"},
         BadCall{"direction", "control --direction z", 3, "flexgrip: error: --direction: \"z\" is not valid; expected x or y"},
-        BadCall{"confidence", "control --confidence 1.5", 3, "flexgrip: error: --confidence: 1.5 is not valid; expected a value in (0, 1)"},
+        BadCall{"confidence", "control --confidence 1.5", 3,
+                "flexgrip: error: --confidence: 1.5 is not valid; expected a value in [0.5, 1)"},
         BadCall{"z_and_confidence", "control --z-score 2 --confidence 0.9", 3,
                 "flexgrip: error: --z-score and --confidence: give one of them, not both"},
         BadCall{"reading_wrong_unit", "estimate --readings 10=0.5mm", 3,
@@ -221,7 +188,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "flexgrip: error: --samples: 10000000 is not valid; expected 0..1000000"},
         BadCall{"max_size", "sensors --max-size 0", 3, "flexgrip: error: --max-size: 0 is not valid; expected 1..10"},
         BadCall{"dataset_missing", "--dataset /nonexistent.json control", 6,
-                "flexgrip: error: /nonexistent.json: cannot open the dataset; use \"thesis\" or the path of a dataset JSON file"},
+                "flexgrip: error: /nonexistent.json: no such file; expected a file holding a BLM dataset (JSON; or use \"thesis\")"},
         BadCall{"cases_unknown_sensor", "cases --sensors 2,99", 3,
                 "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
         BadCall{"greedy_too_large", "sensors --greedy 11", 3, "flexgrip: error: --greedy: 11 is not valid; expected 1..10"},
@@ -680,13 +647,6 @@ namespace {
 nlohmann::json manifest_of(const fs::path& dir) {
   std::ifstream in(dir / "manifest.json");
   return nlohmann::json::parse(in);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 /// Files and folders directly inside `dir` whose names start with `prefix`.

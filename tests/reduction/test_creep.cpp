@@ -64,6 +64,38 @@ TEST(Creep, FitRecoversAKnownSeriesFromNoisyData) {
   EXPECT_LT(f.rms_residual, 1.5 * 0.001 * E0);
 }
 
+TEST(Creep, TheFitDoesNotDependOnTheUnitOfTheData) {
+  // the same curve in GPa and in Pa (and at 1e90, where the unscaled squares overflowed to a NaN
+  // fit): the same weights, E0 and residual in proportion
+  const ff::PronySeries truth{{1.0, 10.0, 100.0}, {0.1, 0.2, 0.05}};
+  const std::vector<double> t = fr::log_times(0.1, 1e3, 30);
+  auto fitted = [&](double scale) {
+    std::vector<double> E;
+    for (double ti : t) E.push_back(scale * 1.6 * truth.relaxation(ti) * (1.0 + 1e-3 * std::sin(7 * ti)));
+    return ff::fit_relaxation(t, E, 2);
+  };
+  const auto gpa = fitted(1.0);
+  for (const double scale : {1e9, 1e90}) {
+    const auto f = fitted(scale);
+    ASSERT_EQ(f.series.weights.size(), gpa.series.weights.size()) << scale;
+    for (std::size_t i = 0; i < gpa.series.weights.size(); ++i) EXPECT_NEAR(f.series.weights[i], gpa.series.weights[i], 1e-12) << scale;
+    EXPECT_NEAR(f.instantaneous / scale, gpa.instantaneous, 1e-12 * gpa.instantaneous) << scale;
+    EXPECT_NEAR(f.rms_residual / scale, gpa.rms_residual, 1e-9 * gpa.rms_residual + 1e-300) << scale;
+  }
+  try {
+    (void)ff::fit_relaxation({1.0, 2.0, 3.0}, {2e190, 1e9, 0.9e9});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "relaxation data row 1: value 2e+190 is not valid; expected 1e-100..1e100 in the data's unit");
+  }
+  try {
+    (void)ff::fit_relaxation({1e-9, 1.0, 1e9}, {3.0, 2.0, 1.0});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "relaxation data: times 1e-09 s to 1e+09 s span 18 decades; expected at most 16");
+  }
+}
+
 TEST(Creep, InterconversionOfAStandardLinearSolidIsExact) {
   // J(t) = J0 + J1(1 − e^{−t/λ}) ⇔ E(t) = E∞ + (E0 − E∞) e^{−t/τ}, E0 = 1/J0, E∞ = 1/(J0 + J1),
   // τ = λ·J0/(J0 + J1)
