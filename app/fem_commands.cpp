@@ -329,6 +329,19 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
   return out;
 }
 
+std::string hinges_not_converged(const study::HingeTable& table) {
+  std::string failed, good;
+  for (const auto& r : table.responses) {
+    if (r.status == fem::SolveStatus::converged) {
+      good += (good.empty() ? "" : ",") + std::to_string(r.id);
+      continue;
+    }
+    const std::string prefix = "hinge " + std::to_string(r.id) + ": ";
+    failed += (failed.empty() ? "" : "; ") + (r.message.rfind(prefix, 0) == 0 ? "" : prefix) + r.message;
+  }
+  return failed + (good.empty() ? "" : "; the hinges that converged are " + good + " (flexgrip hinges --hinge ID)");
+}
+
 ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
   if (a.vtu && ctx.global.out_dir.empty()) throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
   const auto t0 = std::chrono::steady_clock::now();
@@ -342,17 +355,7 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
   // exit 4 prints and writes nothing (docs/exit-codes.md); stderr names each hinge that did not
   // converge and how far it got, and the others can be had with --hinge
   if (!table.converged()) {
-    std::string failed, good;
-    for (const auto& r : table.responses) {
-      if (r.status == fem::SolveStatus::converged) {
-        good += (good.empty() ? "" : ",") + std::to_string(r.id);
-        continue;
-      }
-      const std::string prefix = "hinge " + std::to_string(r.id) + ": ";
-      failed += (failed.empty() ? "" : "; ") + (r.message.rfind(prefix, 0) == 0 ? "" : prefix) + r.message;
-    }
-    ctx.err << "flexgrip: error: " << one_line(failed)
-            << (good.empty() ? "" : "; nothing printed: the hinges that converged are " + good + " (--hinge ID)") << "\n";
+    ctx.err << "flexgrip: error: " << one_line(hinges_not_converged(table)) << "\n";
     return ExitCode::no_convergence;
   }
   const HingeTableReport t = hinge_table_report(ctx.study, table, a.vtu);

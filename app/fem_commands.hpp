@@ -59,6 +59,10 @@ struct HingeTableReport {
   std::vector<std::pair<std::string, std::string>> vtu_files;  ///< name, content
   bool converged = true;
 };
+/// What a hinge table that did not converge everywhere says on stderr: each hinge that stopped and
+/// how far it got, and the ids of those that converged.
+[[nodiscard]] std::string hinges_not_converged(const study::HingeTable& table);
+
 /// Formats a hinge table; with `vtu`, the deformed hinges at +θ_max as .vtu files too.
 [[nodiscard]] HingeTableReport hinge_table_report(const Study& study, const study::HingeTable& table, bool vtu);
 

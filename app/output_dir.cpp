@@ -2,6 +2,7 @@
 
 #include "app/errors.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 #include <cerrno>
 #include <cstring>
@@ -20,11 +21,29 @@ void write_whole_file(const fs::path& path, const std::string& content, const fs
   if (!out) throw IoError(shown.string() + ": cannot write the file (" + (errno ? std::strerror(errno) : "the disk may be full") + ")");
 }
 
+void remove_stale_scratch(const fs::path& parent, const std::string& name) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string f = e.path().filename().string();
+    for (const std::string kind : {".run-", ".old-", ".partial-"}) {
+      const std::string prefix = "." + name + kind;
+      if (f.rfind(prefix, 0) != 0) continue;
+      const std::string pid = f.substr(prefix.size());
+      if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      const long n = std::stol(pid);
+      if (n == ::getpid() || (::kill(static_cast<pid_t>(n), 0) == 0 || errno == EPERM)) continue;  // alive
+      std::error_code rec;
+      fs::remove_all(e.path(), rec);
+    }
+  }
+}
+
 OutputDir::OutputDir(fs::path target) : target_(std::move(target)) {
   if (target_.empty()) throw IoError("--out: an empty path is not a folder");
   const fs::path parent = fs::absolute(target_).parent_path();
   std::error_code ec;
   fs::create_directories(parent, ec);
+  remove_stale_scratch(parent, target_.filename().string());
   staging_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
   fs::remove_all(staging_, ec);
   if (!fs::create_directories(staging_, ec) || ec)

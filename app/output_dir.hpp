@@ -12,6 +12,12 @@ namespace flexgrip::app {
 /// find, when `path` is in a scratch folder) and the system's reason ("No space left on device").
 void write_whole_file(const std::filesystem::path& path, const std::string& content, const std::filesystem::path& shown);
 
+/// Removes the scratch, staging and set-aside folders (".NAME.run-PID", ".NAME.partial-PID",
+/// ".NAME.old-PID") that commands writing NAME left in `parent` when they were killed: those whose
+/// process no longer exists. A live process's folders are kept.
+void remove_stale_scratch(const std::filesystem::path& parent, const std::string& name);
+
+/// A command's --out folder: files are staged next to it and moved in by commit().
 class OutputDir {
  public:
   /// @param target  the folder the user asked for; created on commit, files in it replaced

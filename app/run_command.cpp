@@ -201,25 +201,6 @@ class Scratch {
   fs::path path_;
 };
 
-/// Removes the scratch and set-aside folders (".NAME.run-PID", ".NAME.old-PID") that runs into
-/// NAME left when they were killed: those whose process no longer exists.
-void remove_stale_scratch(const fs::path& parent, const std::string& name) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(parent, ec)) {
-    const std::string f = e.path().filename().string();
-    for (const std::string kind : {".run-", ".old-"}) {
-      const std::string prefix = "." + name + kind;
-      if (f.rfind(prefix, 0) != 0) continue;
-      const std::string pid = f.substr(prefix.size());
-      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-      const long n = std::stol(pid);
-      if (n == ::getpid() || (::kill(static_cast<pid_t>(n), 0) == 0 || errno == EPERM)) continue;  // alive
-      std::error_code rec;
-      fs::remove_all(e.path(), rec);
-    }
-  }
-}
-
 fs::path default_cache_dir() {
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "flexgrip";
   if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "flexgrip";
@@ -581,7 +562,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
                      write_files(dir, r.vtu_files);
                      f = {{"hinges", hinge_facts(t)}};
-                     if (!t.converged()) throw NoConvergence("run: stage hinges did not converge, nothing written");
+                     if (!t.converged()) throw NoConvergence(hinges_not_converged(t));
                      return r.markdown;
                    }});
   specs.push_back({"hinges-3d", "Hinge stiffness — 3-D FEM (T10)", fem_inputs, 45.0, [&](const fs::path& dir, json& f) {
@@ -594,7 +575,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
                      write_files(dir, r.vtu_files);
                      f = {{"hinges", hinge_facts(*hinges_3d)}};
-                     if (!hinges_3d->converged()) throw NoConvergence("run: stage hinges-3d did not converge, nothing written");
+                     if (!hinges_3d->converged()) throw NoConvergence(hinges_not_converged(*hinges_3d));
                      return r.markdown;
                    }});
   specs.push_back({"creep", "Creep and relaxation", {}, 2.0, [&](const fs::path& dir, json& f) {

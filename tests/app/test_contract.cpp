@@ -383,6 +383,12 @@ TEST(FaultProbe, ARunKilledMidwayLeavesNoOutputAndTheNextRunCleansUpAndSucceeds)
   EXPECT_EQ(incomplete_run_folder(out), "");
   EXPECT_EQ(entries_starting(root, ".out."), 0) << "the dead run's scratch folder is removed";
   EXPECT_EQ(entries_starting(cache, ".tmp-"), 0) << "no half-stored cache entry is left";
+  // a single command's staging folder, left by the same dead process, goes too
+  fs::create_directories(root / (".single.partial-" + std::to_string(pid)));
+  const auto h = run("hinges --hinge 1 --out " + (root / "single").string());
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_TRUE(fs::exists(root / "single" / "hinges.json"));
+  EXPECT_EQ(entries_starting(root, ".single."), 0) << "the dead command's staging folder is removed";
 }
 
 TEST(FaultProbe, ConcurrentRunsIntoOneFolderLeaveOneCompleteResult) {
@@ -477,8 +483,12 @@ TEST(Contract, ANonConvergenceIsExitFourWithOneLineAndNothingPrintedOrWrittenByE
   };
   for (const auto& c : calls) {
     const auto r = run(c.args);
-    if (c.args.find(" hinges") != std::string::npos && c.args.find("run") == std::string::npos) {
-      EXPECT_NE(r.err.find("nothing printed: the hinges that converged are 2,3,4,5,6,7 (--hinge ID)"), std::string::npos) << r.err;
+    if (c.args.find(" hinges") != std::string::npos) {  // hinges and run --stages hinges
+      EXPECT_NE(
+          r.err.find("hinge 1: axial load -1 N: no convergence: load increments cut back below 0.0001; last converged load factor 0."),
+          std::string::npos)
+          << r.err;
+      EXPECT_NE(r.err.find("; the hinges that converged are 2,3,4,5,6,7 (flexgrip hinges --hinge ID)\n"), std::string::npos) << r.err;
     }
     EXPECT_EQ(r.code, 4) << c.args << "\n" << r.err;
     EXPECT_TRUE(r.out.empty()) << c.args << ": printed " << r.out.substr(0, 200);
