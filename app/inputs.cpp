@@ -54,6 +54,8 @@ std::vector<int> id_list(const std::string& text, const std::string& option) {
     int id = 0;
     const char* first = item.data();
     const char* last = item.data() + item.size();
+    while (first != last && std::isspace(static_cast<unsigned char>(*first))) ++first;  // "2, 8, 10"
+    while (last != first && std::isspace(static_cast<unsigned char>(last[-1]))) --last;
     const auto [ptr, ec] = std::from_chars(first, last, id);
     if (ec != std::errc() || ptr == first || ptr != last)
       throw std::invalid_argument(option + ": \"" + item + "\" is not a sensor id; expected a list like 2,8,10");

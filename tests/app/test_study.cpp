@@ -1,6 +1,7 @@
 // Study files: units, defaults, and the one-line messages for bad input.
 #include "app/commands.hpp"
 #include "app/dataset_io.hpp"
+#include "app/inputs.hpp"
 #include "app/study.hpp"
 #include "app/table.hpp"
 #include "app/units.hpp"
@@ -251,5 +252,42 @@ TEST(Output, ANumberThatIsNotFiniteFailsTheCommandAndWordsThatContainInfDoNot) {
     } catch (const flexgrip::NoConvergence& e) {
       EXPECT_EQ(std::string(e.what()), "control.md: the result holds a number that is not finite, nothing written: " + bad);
     }
+  }
+}
+
+TEST(Inputs, ListsAcceptSpacesAndRefuseWhatIsNotWhole) {
+  using flexgrip::app::parse_id_list;
+  EXPECT_EQ(parse_id_list("2, 8 ,10", "--sensors"), (std::vector<int>{2, 8, 10}));
+  EXPECT_TRUE(parse_id_list("none", "--sensors").empty());
+  for (const std::string bad : {"2,8x", "4294967298", "2,,10", "1e1"}) {
+    try {
+      (void)parse_id_list(bad, "--sensors");
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("is not a sensor id; expected a list like 2,8,10"), std::string::npos) << e.what();
+    }
+  }
+  // a newline in the option's text stays inside one line of message
+  try {
+    (void)flexgrip::app::parse_value_list("1,\n2 mm", flexgrip::app::Dimension::length, 3, "--x");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--x: 2 values given; expected 3 (for example \"0,0,20 N\")");
+  }
+  try {
+    (void)flexgrip::app::parse_value_list("0,0,1\n0 N", flexgrip::app::Dimension::force, 3, "--u");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+  const auto c = flexgrip::app::parse_curve_csv("time,E\r\n# comment\n1, 10\n2,9\n", "t.csv", "relaxation modulus");
+  EXPECT_EQ(c.times, (std::vector<double>{1, 2}));
+  EXPECT_EQ(c.values, (std::vector<double>{10, 9}));
+  try {
+    (void)flexgrip::app::parse_curve_csv("1,10\n2,9abc\n", "t.csv", "relaxation modulus");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "t.csv:2: \"2,9abc\" is not valid; expected two finite comma-separated numbers (time s, relaxation modulus)");
   }
 }
