@@ -19,15 +19,34 @@ namespace {
 
 int code(ExitCode c) { return static_cast<int>(c); }
 
+int run_main(int argc, char** argv);
+
 }  // namespace
 
+/// Ends with the code of run_main, without the libraries' exit handlers: under a memory limit,
+/// OpenBLAS's shutdown waits forever for a worker thread that could not allocate its buffer,
+/// and the held output was never flushed (found by FaultProbe.TooLittleMemory…). Every file is
+/// closed by then. Sanitizer builds exit normally, so that LeakSanitizer runs.
 int main(int argc, char** argv) {
+  const int rc = run_main(argc, argv);
+  std::cout.flush();
+  std::cerr.flush();
+#if defined(__SANITIZE_ADDRESS__)
+  return rc;
+#else
+  std::_Exit(rc);
+#endif
+}
+
+namespace {
+
+int run_main(int argc, char** argv) {
   CLI::App cli{
       "flexgrip — flexure-gripper design: hinge stiffness, BLM matrices, sensor selection and a\n"
       "chance-constrained control law for an apple held by the thesis's two-finger PA2200 gripper.\n"
       "With no command it runs the whole study on the embedded default (`flexgrip run`).\n"
       "Exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence,\n"
-      "5 infeasible control, 6 file I/O.",
+      "5 infeasible control, 6 file I/O, 7 out of memory.",
       "flexgrip"};
   cli.set_version_flag("--version", std::string("flexgrip ") + FLEXGRIP_VERSION);
   GlobalOptions g;
@@ -234,12 +253,8 @@ int main(int argc, char** argv) {
     std::string message = dynamic_cast<const std::bad_alloc*>(&e) ? "out of memory" : e.what();
     if (c == ExitCode::out_of_memory) message += "; try a smaller problem (fewer --samples, a coarser mesh) or a machine with more memory";
     std::cerr << (c == ExitCode::internal ? "flexgrip: internal error: " : "flexgrip: error: ") << one_line(message) << "\n";
-    if (c == ExitCode::out_of_memory) {
-      // end now, without the libraries' finalisers: OpenBLAS's shutdown waits forever for a
-      // worker thread that could not allocate its buffer (found by FaultProbe.TooLittleMemory…)
-      std::cerr.flush();
-      std::_Exit(code(c));
-    }
     return code(c);
   }
 }
+
+}  // namespace

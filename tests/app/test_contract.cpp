@@ -432,13 +432,22 @@ TEST(FaultProbe, TooLittleMemoryIsExitSevenWithOneLine) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space; a limit on it cannot be set";
 #else
-  // 10^6 Monte-Carlo objects need about 620 MB; 300 MB of address space cannot hold them
-  const std::string limited = "bash -c 'ulimit -v 300000; exec " + std::string(FLEXGRIP_EXE) + " \"$@\"' flexgrip ";
+  // 10^6 Monte-Carlo objects need about 620 MB; 300 MB of address space cannot hold them. The
+  // thread counts are pinned so that the start-up footprint (OpenBLAS reserves a buffer per
+  // thread) does not grow with the machine's cores.
+  const std::string limited =
+      "bash -c 'ulimit -v 300000; exec env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=2 " + std::string(FLEXGRIP_EXE) + " \"$@\"' flexgrip ";
   const auto r = flexgrip::test::run_exe(limited, "sensors --samples 1000000 --max-size 1");
   EXPECT_EQ(r.code, 7) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("flexgrip: error: out of memory"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
+  // a command that fits the limit ends with its result: the process no longer waits at exit
+  // for OpenBLAS's worker threads, which could not allocate their buffers (it hung for ever)
+  const std::string plain = "bash -c 'ulimit -v 300000; exec " + std::string(FLEXGRIP_EXE) + " \"$@\"' flexgrip ";
+  const auto c = flexgrip::test::run_exe(plain, "control", 60);
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("f_a"), std::string::npos) << c.out;
 #endif
 }
 
