@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   const int rc = run_main(argc, argv);
   std::cout.flush();
   std::cerr.flush();
+  std::fflush(nullptr);  // C streams too
 #if defined(__SANITIZE_ADDRESS__)
   return rc;
 #else
