@@ -325,7 +325,6 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
   out.markdown = md.str();
   out.json = j.dump(2) + "\n";
   out.curves_csv = curves.csv();
-  out.converged = table.converged();
   return out;
 }
 

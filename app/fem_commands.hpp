@@ -57,7 +57,6 @@ struct HingeTableReport {
   std::string json;
   std::string curves_csv;
   std::vector<std::pair<std::string, std::string>> vtu_files;  ///< name, content
-  bool converged = true;
 };
 /// What a hinge table that did not converge everywhere says on stderr: each hinge that stopped and
 /// how far it got, and the ids of those that converged.

@@ -20,28 +20,6 @@ namespace {
 
 int code(ExitCode c) { return static_cast<int>(c); }
 
-int run_main(int argc, char** argv);
-
-}  // namespace
-
-/// Ends with the code of run_main, without the libraries' exit handlers: under a memory limit,
-/// OpenBLAS's shutdown waits forever for a worker thread that could not allocate its buffer,
-/// and the held output was never flushed (found by FaultProbe.TooLittleMemory…). Every file is
-/// closed by then. Sanitizer builds exit normally, so that LeakSanitizer runs.
-int main(int argc, char** argv) {
-  const int rc = run_main(argc, argv);
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);  // C streams too
-#if defined(__SANITIZE_ADDRESS__)
-  return rc;
-#else
-  std::_Exit(rc);
-#endif
-}
-
-namespace {
-
 int run_main(int argc, char** argv) {
   CLI::App cli{
       "flexgrip — flexure-gripper design: hinge stiffness, BLM matrices, sensor selection and a\n"
@@ -260,3 +238,19 @@ int run_main(int argc, char** argv) {
 }
 
 }  // namespace
+
+/// Ends with the code of run_main, without the libraries' exit handlers: under a memory limit,
+/// OpenBLAS's shutdown waits forever for a worker thread that could not allocate its buffer,
+/// and the held output was never flushed (found by FaultProbe.TooLittleMemory…). Every file is
+/// closed by then. Sanitizer builds exit normally, so that LeakSanitizer runs.
+int main(int argc, char** argv) {
+  const int rc = run_main(argc, argv);
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);  // C streams too
+#if defined(__SANITIZE_ADDRESS__)
+  return rc;
+#else
+  std::_Exit(rc);
+#endif
+}

@@ -27,9 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
-#include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -441,26 +439,12 @@ const std::vector<std::string>& run_stage_names() {
 
 namespace {
 
-ExitCode run_in_scratch(Context& ctx, const RunArgs& a);
-
 /// `message` with each scratch folder ".D.run-PID" written as the folder D it was to become:
 /// the scratch folder is gone by the time the user reads the error.
 std::string without_scratch(const std::string& message) {
   static const std::regex scratch(R"(/\.([^/]+)\.run-[0-9]+(/|\b))");
   return std::regex_replace(message, scratch, "/$1$2");
 }
-
-}  // namespace
-
-ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
-  try {
-    return run_in_scratch(ctx, a);
-  } catch (const IoError& e) {
-    throw IoError(without_scratch(e.what()));
-  }
-}
-
-namespace {
 
 ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -890,5 +874,13 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
 }
 
 }  // namespace
+
+ExitCode run_whole_study(Context& ctx, const RunArgs& a) {
+  try {
+    return run_in_scratch(ctx, a);
+  } catch (const IoError& e) {
+    throw IoError(without_scratch(e.what()));
+  }
+}
 
 }  // namespace flexgrip::app
