@@ -30,9 +30,12 @@ namespace {
 using nlohmann::json;
 constexpr double mm = 1e3;  // m → mm for display
 
-const char* const param_names[blm::n_params] = {"x_o", "y_o", "x_1", "y_1", "x_2", "y_2", "x_3", "y_3", "x_4", "y_4", "x_5", "y_5"};
-const char* const contact_names[blm::n_contacts] = {"f1 left proximal", "f2 left distal", "f3 right proximal", "f4 right distal",
-                                                    "f5 palm"};
+/// "f1 left proximal": the contact's number and name, as every table labels it.
+std::string contact_label(const blm::BlmModel& m, int i) {
+  const std::string name = m.contact_name(i);
+  const std::string number = "f" + std::to_string(i + 1);
+  return name == number ? name : number + " " + name;
+}
 
 json vec_json(const Eigen::VectorXd& v) {
   json j = json::array();
@@ -75,7 +78,7 @@ json control_json(const blm::ControlResult& r, const Study& s) {
   return j;
 }
 
-std::string control_text(const blm::ControlResult& r, const Study& s, const std::vector<int>& sensors) {
+std::string control_text(const blm::ControlResult& r, const blm::BlmModel& model, const Study& s, const std::vector<int>& sensors) {
   std::ostringstream o;
   const double z = s.z_score();
   o << fmt::format("Control law, external force along {} — sensors {}, {}, f_bound = {:g} N\n\n", blm::to_string(r.direction),
@@ -99,8 +102,8 @@ std::string control_text(const blm::ControlResult& r, const Study& s, const std:
   }
   o << "\n";
   Table t({"contact", "f̂ [N]", "σ [N]", "f̂ − sσ [N]", "f̂ + sσ [N]"});
-  for (int i = 0; i < blm::n_contacts; ++i)
-    t.add_row({contact_names[i], fixed(r.forces(i), 3), fixed(r.sigma(i), 3), fixed(r.forces(i) - z * r.sigma(i), 3),
+  for (int i = 0; i < static_cast<int>(r.forces.size()); ++i)
+    t.add_row({contact_label(model, i), fixed(r.forces(i), 3), fixed(r.sigma(i), 3), fixed(r.forces(i) - z * r.sigma(i), 3),
                fixed(r.forces(i) + z * r.sigma(i), 3)});
   o << t.markdown();
   return o.str();
@@ -472,7 +475,7 @@ ExitCode run_control(Context& ctx, const ControlArgs& a) {
   j["dataset"] = ctx.model.name;
   j["z_score"] = ctx.study.z_score();
   j["force_bound"] = ctx.study.force_bound;
-  const std::string text = control_text(r, ctx.study, ids);
+  const std::string text = control_text(r, ctx.model, ctx.study, ids);
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else
@@ -493,7 +496,7 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
   j["x_hat"] = vec_json(post.mean);
   j["x_sigma"] = vec_json(post.cov.diagonal().cwiseSqrt());
   json cov = json::array();
-  for (int r = 0; r < blm::n_params; ++r) cov.push_back(vec_json(post.cov.row(r).transpose()));
+  for (int r = 0; r < ctx.model.param_count(); ++r) cov.push_back(vec_json(post.cov.row(r).transpose()));
   j["x_covariance"] = cov;
   j["contact_forces"] = vec_json(f.mean);
   j["contact_force_sigma"] = vec_json(f.cov.diagonal().cwiseSqrt());
@@ -502,16 +505,18 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
   std::ostringstream o;
   o << fmt::format("# Posterior from sensors {} — dataset {}\n\n", id_list(ids), ctx.model.name);
   Table t({"parameter", "x̄ [mm]", "x̂ [mm]", "x̂ − x̄ [mm]", "σ prior [mm]", "σ posterior [mm]"});
-  for (int i = 0; i < blm::n_params; ++i)
-    t.add_row({param_names[i], fixed(ctx.model.x_bar(i) * mm, 3), fixed(post.mean(i) * mm, 3),
+  for (int i = 0; i < ctx.model.param_count(); ++i)
+    t.add_row({ctx.model.param_name(i), fixed(ctx.model.x_bar(i) * mm, 3), fixed(post.mean(i) * mm, 3),
                fixed((post.mean(i) - ctx.model.x_bar(i)) * mm, 3), fixed(ctx.study.sigma(i) * mm, 3),
                fixed(std::sqrt(post.cov(i, i)) * mm, 3)});
   o << t.markdown() << "\n";
   Table tf({"contact", "f̂ at ū [N]", "σ [N]"});
-  for (int i = 0; i < blm::n_contacts; ++i) tf.add_row({contact_names[i], fixed(f.mean(i), 3), fixed(std::sqrt(f.cov(i, i)), 3)});
+  for (int i = 0; i < ctx.model.contact_count(); ++i)
+    tf.add_row({contact_label(ctx.model, i), fixed(f.mean(i), 3), fixed(std::sqrt(f.cov(i, i)), 3)});
   o << tf.markdown() << "\n";
-  o << fmt::format("Eigenvalues of P_f at ū [N²]: {} {} {} {} {}\n", sig(lambda(0)), sig(lambda(1)), sig(lambda(2)), sig(lambda(3)),
-                   sig(lambda(4)));
+  o << "Eigenvalues of P_f at ū [N²]:";
+  for (Eigen::Index i = 0; i < lambda.size(); ++i) o << " " << sig(lambda(i));
+  o << "\n";
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else
@@ -592,31 +597,36 @@ std::string dataset_report(const blm::BlmModel& m) {
   std::ostringstream o;
   o << fmt::format("# BLM dataset '{}' in the thesis's Appendix C layout (printed transposed, as the thesis does)\n\n", m.name);
   o << "x̄ [mm] = [";
-  for (int i = 0; i < blm::n_params; ++i) o << (i ? " " : "") << fmt::format("{:g}", m.x_bar(i) * mm);
+  for (int i = 0; i < m.param_count(); ++i) o << (i ? " " : "") << fmt::format("{:g}", m.x_bar(i) * mm);
   o << "]\nū [N] = [" << fmt::format("{:g} {:g} {:g}", m.u_bar(0), m.u_bar(1), m.u_bar(2)) << "]\nf̄ [N] = [";
-  for (int i = 0; i < blm::n_contacts; ++i) o << (i ? " " : "") << fmt::format("{:.3f}", m.f_bar(i));
+  for (int i = 0; i < m.contact_count(); ++i) o << (i ? " " : "") << fmt::format("{:.3f}", m.f_bar(i));
   o << "]\n\n";
   auto matrix = [&](const std::string& title, const Eigen::MatrixXd& printed, const std::vector<std::string>& cols) {
     std::vector<std::string> header{"x"};
     header.insert(header.end(), cols.begin(), cols.end());
     Table t(header);
     for (Eigen::Index r = 0; r < printed.rows(); ++r) {
-      std::vector<std::string> row{printed.rows() == blm::n_params ? param_names[r] : std::string("u") + std::to_string(r + 1)};
+      std::vector<std::string> row{printed.rows() == m.param_count() ? m.param_name(static_cast<int>(r))
+                                                                     : std::string("u") + std::to_string(r + 1)};
       for (Eigen::Index c = 0; c < printed.cols(); ++c) row.push_back(fmt::format("{:.2f}", printed(r, c)));
       t.add_row(row);
     }
     o << "## " << title << "\n\n" << t.markdown() << "\n";
   };
-  const std::vector<std::string> f{"f1", "f2", "f3", "f4", "f5"};
+  std::vector<std::string> f;
+  for (int i = 1; i <= m.contact_count(); ++i) f.push_back("f" + std::to_string(i));
   std::vector<std::string> s;
   for (int i = 1; i <= m.sensor_count(); ++i) s.push_back("s" + std::to_string(i));
-  matrix("J_f [N/m] (printed 12×5; used as 5×12)", m.J_f.transpose(), f);
-  matrix("H_f [1/m] (printed 12×5)", m.H_f.transpose(), f);
-  matrix("L_f [N/N] (printed 3×5; rows f_e,x, f_e,y, f_a)", m.L_f.transpose(), f);
+  const int nx = m.param_count(), nc = m.contact_count();
+  matrix(fmt::format("J_f [N/m] (printed {}×{}; used as {}×{})", nx, nc, nc, nx), m.J_f.transpose(), f);
+  matrix(fmt::format("H_f [1/m] (printed {}×{})", nx, nc), m.H_f.transpose(), f);
+  std::string rows;
+  for (int k = 0; k < m.input_count(); ++k) rows += (k ? ", " : "") + m.input_name(k);
+  matrix(fmt::format("L_f [N/N] (printed {}×{}; rows {})", m.input_count(), nc, rows), m.L_f.transpose(), f);
   o << "s̄ [SI] = [";
   for (int i = 0; i < m.sensor_count(); ++i) o << (i ? " " : "") << fmt::format("{:g}", m.s_bar(i));
   o << "]\n\n";
-  matrix("J_s [SI/m] (printed 12×n; used as J_z, n×12)", m.J_z.transpose(), s);
+  matrix(fmt::format("J_s [SI/m] (printed {}×n; used as J_z, n×{})", nx, nx), m.J_z.transpose(), s);
   return o.str();
 }
 

@@ -6,7 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace flexgrip::app {
 
@@ -65,6 +68,24 @@ Eigen::VectorXd read_vector(const nlohmann::json& j, const std::string& key, con
   return v;
 }
 
+std::vector<std::string> read_names(const nlohmann::json& j, const std::string& key, const std::string& source) {
+  if (!j.contains(key)) return {};
+  const auto& a = j.at(key);
+  if (!a.is_array()) throw std::invalid_argument(source + ": " + key + ": expected an array of names");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_string()) throw std::invalid_argument(source + ": " + key + "[" + std::to_string(i) + "]: is not a string");
+    out.push_back(a[i].get<std::string>());
+  }
+  return out;
+}
+
+std::vector<std::string> all_names(int n, const std::function<std::string(int)>& name) {
+  std::vector<std::string> out;
+  for (int i = 0; i < n; ++i) out.push_back(name(i));
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json dataset_to_json(const blm::BlmModel& m) {
@@ -80,6 +101,13 @@ nlohmann::json dataset_to_json(const blm::BlmModel& m) {
   j["L_f"] = rows(m.L_f);
   j["s_bar"] = vec(m.s_bar);
   j["J_s"] = rows(m.J_z);
+  j["sizes"] = {
+      {"parameters", m.param_count()}, {"contacts", m.contact_count()}, {"inputs", m.input_count()}, {"sensors", m.sensor_count()}};
+  j["actuator"] = m.actuator;
+  j["parameters"] = all_names(m.param_count(), [&](int i) { return m.param_name(i); });
+  j["contacts"] = all_names(m.contact_count(), [&](int i) { return m.contact_name(i); });
+  j["inputs"] = all_names(m.input_count(), [&](int i) { return m.input_name(i); });
+  j["sensors"] = all_names(m.sensor_count(), [&](int i) { return m.sensor_name(i); });
   return j;
 }
 
@@ -87,21 +115,48 @@ blm::BlmModel dataset_from_json(const nlohmann::json& j, const std::string& sour
   if (!j.is_object()) throw std::invalid_argument(source + ": a dataset must be a JSON object");
   blm::BlmModel m;
   m.name = j.contains("name") && j["name"].is_string() ? j["name"].get<std::string>() : source;
-  m.x_bar = read_vector(j, "x_bar", source, blm::n_params);
-  m.u_bar = read_vector(j, "u_bar", source, blm::n_inputs);
-  m.f_bar = read_vector(j, "f_bar", source, blm::n_contacts);
-  m.J_f = read_matrix(j, "J_f", source, blm::n_contacts, blm::n_params);
-  m.H_f = read_matrix(j, "H_f", source, blm::n_contacts, blm::n_params);
-  m.L_f = read_matrix(j, "L_f", source, blm::n_contacts, blm::n_inputs);
-  m.s_bar = read_vector(j, "s_bar", source, -1);
-  m.J_z = read_matrix(j, "J_s", source, m.s_bar.size(), blm::n_params);
-  for (const auto& [key, value] : j.items()) {
-    static const char* known[] = {"name", "units", "x_bar", "u_bar", "f_bar", "J_f", "H_f", "L_f", "s_bar", "J_s"};
-    if (std::find(std::begin(known), std::end(known), key) == std::end(known))
-      throw std::invalid_argument(source + ": " + key +
-                                  ": unknown key; known keys: name, units, x_bar, u_bar, "
-                                  "f_bar, J_f, H_f, L_f, s_bar, J_s");
+  static const char* known[] = {"name",  "units", "x_bar", "u_bar",    "f_bar",      "J_f",      "H_f",    "L_f",
+                                "s_bar", "J_s",   "sizes", "actuator", "parameters", "contacts", "inputs", "sensors"};
+  for (const auto& [key, value] : j.items())
+    if (std::find(std::begin(known), std::end(known), key) == std::end(known)) {
+      std::string list;
+      for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+      throw std::invalid_argument(source + ": " + key + ": unknown key; known keys: " + list);
+    }
+  // sizes: from "sizes" when given (checked against every array), else from x_bar, f_bar, u_bar
+  // and s_bar (a dataset written before flexgrip carried its sizes)
+  const auto size_of = [&](const char* what, const char* vector_key) -> Eigen::Index {
+    if (j.contains("sizes")) {
+      const auto& s = j.at("sizes");
+      if (!s.is_object() || !s.contains(what) || !s.at(what).is_number_integer() || s.at(what).get<long long>() < 1 ||
+          s.at(what).get<long long>() > 100000)
+        throw std::invalid_argument(source + ": sizes." + what + ": expected an integer 1..100000");
+      return static_cast<Eigen::Index>(s.at(what).get<long long>());
+    }
+    if (!j.contains(vector_key) || !j.at(vector_key).is_array()) return -1;  // read_vector says what is missing
+    return static_cast<Eigen::Index>(j.at(vector_key).size());
+  };
+  const Eigen::Index nx = size_of("parameters", "x_bar"), nc = size_of("contacts", "f_bar"), nu = size_of("inputs", "u_bar"),
+                     ns = size_of("sensors", "s_bar");
+  m.x_bar = read_vector(j, "x_bar", source, nx);
+  m.u_bar = read_vector(j, "u_bar", source, nu);
+  m.f_bar = read_vector(j, "f_bar", source, nc);
+  m.J_f = read_matrix(j, "J_f", source, nc, m.x_bar.size());
+  m.H_f = read_matrix(j, "H_f", source, nc, m.x_bar.size());
+  m.L_f = read_matrix(j, "L_f", source, nc, m.u_bar.size());
+  m.s_bar = read_vector(j, "s_bar", source, ns);
+  m.J_z = read_matrix(j, "J_s", source, m.s_bar.size(), m.x_bar.size());
+  if (j.contains("actuator")) {
+    const auto& a = j.at("actuator");
+    if (!a.is_number_integer() || a.get<long long>() < 2 || a.get<long long>() >= m.u_bar.size())
+      throw std::invalid_argument(source + ": actuator: expected the index in u_bar of the controlled actuator force, 2.." +
+                                  std::to_string(m.u_bar.size() - 1));
+    m.actuator = static_cast<int>(a.get<long long>());
   }
+  m.param_names = read_names(j, "parameters", source);
+  m.contact_names = read_names(j, "contacts", source);
+  m.input_names = read_names(j, "inputs", source);
+  m.sensor_names = read_names(j, "sensors", source);
   try {
     m.validate();
   } catch (const std::invalid_argument& e) {

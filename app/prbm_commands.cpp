@@ -120,12 +120,12 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   blm::ParamVector x = ctx.study.x_bar;
   blm::InputVector u = ctx.study.u_nominal;
   if (!a.x.empty()) {
-    const auto v = parse_value_list(a.x, Dimension::length, blm::n_params, "--x");
-    for (int i = 0; i < blm::n_params; ++i) x(i) = v[static_cast<std::size_t>(i)];
+    const auto v = parse_value_list(a.x, Dimension::length, static_cast<int>(x.size()), "--x");
+    x = Eigen::Map<const Eigen::VectorXd>(v.data(), x.size());
   }
   if (!a.u.empty()) {
-    const auto v = parse_value_list(a.u, Dimension::force, blm::n_inputs, "--u");
-    for (int i = 0; i < blm::n_inputs; ++i) u(i) = v[static_cast<std::size_t>(i)];
+    const auto v = parse_value_list(a.u, Dimension::force, static_cast<int>(u.size()), "--u");
+    u = Eigen::Map<const Eigen::VectorXd>(v.data(), u.size());
   }
   const auto m = study::gripper_mechanism(ctx.study);
   const auto e = study::grasp_at(ctx.study, m, x, u);
@@ -147,7 +147,7 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   md << fmt::format("# PRBM equilibrium — f_e = ({:g}, {:g}) N, f_a = {:g} N, hinges from {} ({} Newton iterations)\n\n", u(0), u(1), u(2),
                     ctx.study.gripper.hinge_model == "fem" ? "the 2-D FEM" : "thesis Table VI", e.iterations);
   Table t({"contact", "force [N]", "state"});
-  for (int i = 0; i < blm::n_contacts; ++i)
+  for (int i = 0; i < static_cast<int>(m.contacts.size()); ++i)
     t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", e.contact_forces(i)),
                e.in_contact[static_cast<std::size_t>(i)] ? "closed" : "open"});
   md << t.markdown() << "\n";
@@ -177,7 +177,7 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
       co.samples, co.actuator_min, co.actuator_max, c.kept_all, c.lost_contact, c.failed);
   Table t({"contact", "f̄ [N]", "linear mean [%]", "linear p90 [%]", "bi-linear mean [%]", "bi-linear p90 [%]", "bi-linear max [N]"});
   json errors = json::array();
-  for (int i = 0; i < blm::n_contacts; ++i) {
+  for (int i = 0; i < b.contact_count(); ++i) {
     const auto& s = c.errors[static_cast<std::size_t>(i)];
     t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", b.f_bar(i)), fmt::format("{:.2f}", 100 * s.mean_linear),
                fmt::format("{:.2f}", 100 * s.p90_linear), fmt::format("{:.2f}", 100 * s.mean_bilinear),

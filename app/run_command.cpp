@@ -335,11 +335,10 @@ std::string thesis_comparison(const Context& ctx, const std::vector<study::Hinge
   }
   if (regenerated) {
     Table t({"contact", "thesis f̄ [N]", "flexgrip PRBM f̄ [N]", "ratio", "thesis L_f (f_a) [N/N]", "flexgrip L_f (f_a)"});
-    const char* names[] = {"f1 left proximal", "f2 left distal", "f3 right proximal", "f4 right distal", "f5 palm"};
-    for (int i = 0; i < blm::n_contacts; ++i)
-      t.add_row({names[i], fmt::format("{:.2f}", thesis.f_bar(i)), fmt::format("{:.2f}", regenerated->f_bar(i)),
-                 fmt::format("{:.2f}", regenerated->f_bar(i) / thesis.f_bar(i)), fmt::format("{:.2f}", thesis.L_f(i, 2)),
-                 fmt::format("{:.2f}", regenerated->L_f(i, 2))});
+    for (int i = 0; i < thesis.contact_count(); ++i)
+      t.add_row({fmt::format("f{} {}", i + 1, thesis.contact_name(i)), fmt::format("{:.2f}", thesis.f_bar(i)),
+                 fmt::format("{:.2f}", regenerated->f_bar(i)), fmt::format("{:.2f}", regenerated->f_bar(i) / thesis.f_bar(i)),
+                 fmt::format("{:.2f}", thesis.L_f(i, 2)), fmt::format("{:.2f}", regenerated->L_f(i, 2))});
     md << "### Contact forces at x̄, ū (Appendix C) and the actuator's influence\n\n" << t.markdown() << "\n";
   }
   const auto opt = ctx.study.selection_options();

@@ -259,9 +259,7 @@ void at_most(Reader& r, std::string_view key, double v, double limit, const std:
 }
 
 blm::ParamVector to_params(const std::vector<double>& v) {
-  blm::ParamVector p;
-  for (int i = 0; i < blm::n_params; ++i) p(i) = v[static_cast<std::size_t>(i)];
-  return p;
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
 /// `gripper` gives the radius and stiffness of contacts that do not state their own.
@@ -307,7 +305,8 @@ MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
       x.rest = g.quantity("rest", Dimension::length, 0.0);
       m.guides.push_back(x);
     }
-  for (auto& [c, node] : r.tables("contacts", {"name", "body", "point", "normal", "circle", "radius", "stiffness"})) {
+  for (auto& [c, node] :
+       r.tables("contacts", {"name", "body", "point", "normal", "circle", "radius", "stiffness", "crush_force", "min_force"})) {
     (void)node;
     MechanismSpec::Contact x;
     x.radius = gripper.contact_radius;
@@ -316,15 +315,35 @@ MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
     x.body = c.string("body", std::nullopt);
     x.point = c.point("point", std::nullopt);
     x.normal = c.direction("normal", x.normal);
-    x.circle = static_cast<int>(c.integer("circle", std::nullopt));
-    if (x.circle < 1 || x.circle > 5)
-      c.fail(c.find("circle"), "circle", std::to_string(x.circle) + " is not valid; expected 1..5 (thesis eq. 1)");
+    const auto circle = c.integer("circle", std::nullopt);
+    if (circle < 1 || circle > 1000)
+      c.fail(c.find("circle"), "circle", std::to_string(circle) + " is not valid; expected a circle of the object, 1..n (thesis eq. 1)");
+    x.circle = static_cast<int>(circle);
     x.radius = c.quantity("radius", Dimension::length, x.radius);
     positive(c, "radius", x.radius, "must be a length > 0 mm");
     x.stiffness = c.quantity("stiffness", Dimension::stiffness, x.stiffness);
     positive(c, "stiffness", x.stiffness, "must be > 0 N/m");
+    if (c.raw().contains("crush_force")) {
+      x.crush_force = c.quantity("crush_force", Dimension::force, std::nullopt);
+      positive(c, "crush_force", *x.crush_force, "must be > 0 N");
+      at_most(c, "crush_force", *x.crush_force, 1e5, "100 kN");
+    }
+    if (c.raw().contains("min_force")) {
+      x.min_force = c.quantity("min_force", Dimension::force, std::nullopt);
+      if (!(*x.min_force >= 0.0)) c.fail(c.find("min_force"), "min_force", "must be >= 0 N");
+      at_most(c, "min_force", *x.min_force, 1e5, "100 kN");
+    }
     m.contacts.push_back(x);
   }
+  if (r.raw().get("actuators"))
+    for (auto& [a, node] : r.tables("actuators", {"name", "body", "direction"})) {
+      (void)node;
+      MechanismSpec::Actuator x;
+      x.name = a.string("name", std::nullopt);
+      x.body = a.string("body", std::nullopt);
+      x.direction = a.direction("direction", x.direction);
+      m.more_actuators.push_back(x);
+    }
   if (r.raw().get("sensors"))
     for (auto& [c, node] : r.tables("sensors", {"name", "kind", "of", "link", "direction", "other_end", "offset"})) {
       (void)node;
@@ -356,8 +375,8 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   Study s;
   s.source = source;
   Reader top(root, "", source,
-             {"study", "material", "hinges", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence", "selection",
-              "monte_carlo"});
+             {"study", "material", "hinges", "springs", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence",
+              "selection", "monte_carlo"});
 
   {
     Reader r = top.table("study", {"name", "dataset"});
@@ -406,6 +425,21 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       }
       s.hinges.push_back(h);
     }
+    if (top.raw().get("springs"))
+      for (auto& [r, node] : top.tables("springs", {"id", "stiffness", "support"})) {
+        (void)node;
+        study::SpringHinge h;
+        h.id = static_cast<int>(r.integer("id", std::nullopt));
+        if (!ids.insert(h.id).second)
+          r.fail(r.find("id"), "id", std::to_string(h.id) + " is used twice; hinge and spring ids must be unique");
+        h.stiffness = r.quantity("stiffness", Dimension::moment, std::nullopt);
+        positive(r, "stiffness", h.stiffness, "must be > 0 N*m (per radian)");
+        at_most(r, "stiffness", h.stiffness, 1e6, "1e6 N*m/rad");
+        h.support = r.quantity("support", Dimension::stiffness, h.support);
+        positive(r, "support", h.support, "must be > 0 N/m");
+        at_most(r, "support", h.support, 1e10, "1e10 N/m");
+        s.springs.push_back(h);
+      }
   }
   {
     Reader r = top.table(
@@ -456,21 +490,29 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   if (top.raw().get("mechanism")) {
     s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges",
-                                                          "guides", "contacts", "sensors"}),
+                                                          "guides", "contacts", "actuators", "sensors"}),
                                   s.gripper);
     s.unused.push_back("gripper.link_lengths: not used with a [mechanism] table (its bodies' origins and hinge points give the geometry)");
   }
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
-    s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, blm::n_params));
+    s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, 0));
+    const auto nx = static_cast<int>(s.x_bar.size());
+    if (!s.mechanism && nx != 12)
+      r.fail(r.find("x_bar"), "x_bar",
+             std::to_string(nx) + " values given; the thesis gripper's object has five circles: x_o, y_o and x_i, y_i of each, 12 values");
+    if (nx < 4 || nx % 2 != 0)
+      r.fail(r.find("x_bar"), "x_bar",
+             std::to_string(nx) + " values given; expected x_o, y_o and then x_i, y_i of each circle (an even count, at least 4)");
+    if (s.mechanism) s.mechanism->circles = (nx - 2) / 2;
     at_most(r, "x_bar", s.x_bar.cwiseAbs().maxCoeff(), 1.0, "1 m from the palm in each coordinate");
     const toml::node* sig = r.raw().get("sigma");
     if (sig && sig->is_string()) {
-      s.sigma = blm::ParamVector::Constant(r.quantity("sigma", Dimension::length, std::nullopt));
+      s.sigma = blm::ParamVector::Constant(nx, r.quantity("sigma", Dimension::length, std::nullopt));
     } else {
-      s.sigma = to_params(r.quantity_array("sigma", Dimension::length, blm::n_params));
+      s.sigma = to_params(r.quantity_array("sigma", Dimension::length, nx));
     }
-    for (int i = 0; i < blm::n_params; ++i)
+    for (int i = 0; i < nx; ++i)
       if (!(s.sigma(i) >= 0.0)) r.fail(r.find("sigma"), "sigma", "every standard deviation must be >= 0 mm");
     at_most(r, "sigma", s.sigma.maxCoeff(), 1.0, "1 m (the object's shape, not its whereabouts)");
     s.force_bound = r.quantity("force_bound", Dimension::force, std::nullopt);
@@ -486,8 +528,9 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   {
     Reader r = top.table("inputs", {"nominal", "actuator_range"});
-    const auto u = r.quantity_array("nominal", Dimension::force, blm::n_inputs);
-    s.u_nominal << u[0], u[1], u[2];
+    const int nu = 3 + (s.mechanism ? static_cast<int>(s.mechanism->more_actuators.size()) : 0);
+    const auto u = r.quantity_array("nominal", Dimension::force, nu);
+    s.u_nominal = to_params(u);
     at_most(r, "nominal", s.u_nominal.cwiseAbs().maxCoeff(), 1e5, "100 kN in each component");
     const auto range = r.quantity_array("actuator_range", Dimension::force, 2);
     s.actuator_min = range[0];

@@ -318,8 +318,8 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
   blm::InputVector u = ctx.study.u_nominal;
   blm::ParamVector x = ctx.study.x_bar;
   if (!a.x.empty()) {
-    const auto v = parse_value_list(a.x, Dimension::length, blm::n_params, "--x");
-    for (int i = 0; i < blm::n_params; ++i) x(i) = v[static_cast<std::size_t>(i)];
+    const auto v = parse_value_list(a.x, Dimension::length, static_cast<int>(x.size()), "--x");
+    x = Eigen::Map<const Eigen::VectorXd>(v.data(), x.size());
   }
   u(2) = parse_quantity(a.fa, Dimension::force, "--fa");
   u(1) = parse_quantity(a.fe, Dimension::force, "--fe");

@@ -10,7 +10,7 @@ namespace fb = flexgrip::blm;
 
 namespace {
 
-fb::Gaussian prior() { return fb::make_prior(fb::thesis_dataset().x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma)); }
+fb::Gaussian prior() { return fb::make_prior(fb::thesis_dataset().x_bar, fb::ParamVector::Constant(12, fb::thesis_parameter_sigma)); }
 
 // The target: all 175 subsets of up to 3 of 10 sensors (plus the empty set), 10,000
 // Monte-Carlo objects each, eigenvalues and both control optima per subset. Target < 0.5 s.

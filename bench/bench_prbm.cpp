@@ -76,7 +76,7 @@ int main() {
   const auto c = reduction::compare_blm_with_prbm(m, b, e);
   fmt::print("180-sample study: {:.3f} s; kept all contacts {}, lost a contact {}, failed {}\n", now() - t0, c.kept_all, c.lost_contact,
              c.failed);
-  const auto prior = blm::make_prior(b.x_bar, blm::ParamVector::Constant(1e-3));
+  const auto prior = blm::make_prior(b.x_bar, blm::ParamVector::Constant(b.x_bar.size(), 1e-3));
   // the study's confidence settings, 95 % per constraint and 95 % jointly over the ten; seed 2 is
   // what `flexgrip run` draws with (the study's seed + 1), seed 7 another draw of 200 objects
   const double per_constraint = blm::z_score(0.95, blm::ConfidenceMode::per_constraint, 10);

@@ -10,6 +10,12 @@ namespace flexgrip::blm {
 
 std::string to_string(Direction d) { return d == Direction::x ? "x" : "y"; }
 
+double angle_of(Direction d) { return d == Direction::x ? 0.0 : 1.5707963267948966; }
+
+double ControlOptions::upper_bound(int i) const { return upper_bounds.empty() ? force_bound : upper_bounds[static_cast<std::size_t>(i)]; }
+
+double ControlOptions::lower_bound(int i) const { return lower_bounds.empty() ? 0.0 : lower_bounds[static_cast<std::size_t>(i)]; }
+
 std::string to_string(const Constraint& c) {
   return "f" + std::to_string(c.contact) + (c.side == ConstraintSide::lower ? " lower" : " upper");
 }
@@ -28,7 +34,6 @@ std::string to_string(ControlStatus s) {
 
 namespace {
 
-constexpr int n_constraints = 2 * n_contacts;
 constexpr int max_bisection = 200;
 
 struct ValueSlope {
@@ -70,9 +75,24 @@ double boundary(double inside, double outside, const F& f, int& iterations) {
 
 }  // namespace
 
+Eigen::Vector2d pull_out_direction(double angle) {
+  constexpr double quarter = 1.5707963267948966;
+  const double turns = angle / quarter;
+  if (std::abs(turns) < 1e6 && turns == std::round(turns)) {
+    const long q = ((static_cast<long>(std::round(turns)) % 4) + 4) % 4;
+    const double c[4] = {1.0, 0.0, -1.0, 0.0};
+    return {c[q], c[(q + 3) % 4]};
+  }
+  return {std::cos(angle), std::sin(angle)};
+}
+
 ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
                                const ControlOptions& options)
-    : direction_(direction), options_(options), fa_bar_(model.u_bar(static_cast<int>(Input::actuator))) {
+    : ControlProblem(model, x_hat, P, angle_of(direction), options) {}
+
+ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, double angle,
+                               const ControlOptions& options)
+    : direction_(angle == 0.0 ? Direction::x : Direction::y), angle_(angle), options_(options), fa_bar_(model.actuator_bar()) {
   if (!(options.z_score >= 0.0) || !std::isfinite(options.z_score))
     throw InputError("confidence.z_score", number(options.z_score), "must be finite and >= 0");
   if (!(options.force_bound > 0.0) || !std::isfinite(options.force_bound))
@@ -80,11 +100,24 @@ ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat, 
   if (!(options.actuator_min >= 0.0) || !(options.actuator_max > options.actuator_min) || !std::isfinite(options.actuator_max))
     throw InputError("inputs.actuator_range", "[" + number(options.actuator_min) + ", " + number(options.actuator_max) + "] N",
                      "expected 0 <= min < max, finite");
+  if (!std::isfinite(angle)) throw InputError("pull_out angle", number(angle), "must be finite");
+  const int nc = model.contact_count();
+  const auto count_ok = [nc](const std::vector<double>& b) { return b.empty() || static_cast<int>(b.size()) == nc; };
+  if (!count_ok(options.upper_bounds))
+    throw InputError("upper_bounds", std::to_string(options.upper_bounds.size()) + " values",
+                     "expected one per contact (" + std::to_string(nc) + ") or none");
+  if (!count_ok(options.lower_bounds))
+    throw InputError("lower_bounds", std::to_string(options.lower_bounds.size()) + " values",
+                     "expected one per contact (" + std::to_string(nc) + ") or none");
+  if (x_hat.size() != model.param_count() || P.rows() != model.param_count() || P.cols() != model.param_count())
+    throw InputError("estimate", std::to_string(x_hat.size()) + " parameters",
+                     "expected " + std::to_string(model.param_count()) + " with a square covariance of that size");
   const ParamVector dx = x_hat - model.x_bar;
-  const int axis = direction == Direction::x ? 0 : 1;
-  const int act = static_cast<int>(Input::actuator);
-  for (int i = 0; i < n_contacts; ++i) {
-    Piece& p = piece_[i];
+  const Eigen::Vector2d e = pull_out_direction(angle);
+  const int act = model.actuator;
+  piece_.resize(static_cast<std::size_t>(nc));
+  for (int i = 0; i < nc; ++i) {
+    Piece& p = piece_[static_cast<std::size_t>(i)];
     const auto J = model.J_f.row(i);
     const auto H = model.H_f.row(i);
     p.alpha = model.f_bar(i) + J.dot(dx);
@@ -92,12 +125,21 @@ ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat, 
     p.A = J * P * J.transpose();
     p.B = J * P * H.transpose();
     p.C = H * P * H.transpose();
-    p.load = model.L_f(i, axis);
+    // exact for the named axes: 0·L_f(i, other) would still add a signed zero only
+    p.load = e.x() == 0.0   ? e.y() * model.L_f(i, 1)
+             : e.y() == 0.0 ? e.x() * model.L_f(i, 0)
+                            : e.x() * model.L_f(i, 0) + e.y() * model.L_f(i, 1);
+    p.lower = options.lower_bound(i);
+    p.upper = options.upper_bound(i);
+    const std::string which = "contact " + model.contact_name(i);
+    if (!std::isfinite(p.lower) || !std::isfinite(p.upper) || !(p.upper > 0.0) || !(p.lower >= 0.0) || !(p.lower < p.upper))
+      throw InputError(which + " bounds", "[" + number(p.lower) + ", " + number(p.upper) + "] N",
+                       "expected finite 0 <= minimum force < crush force");
   }
 }
 
 double ControlProblem::sigma(int i, double fa) const {
-  const Piece& p = piece_[i];
+  const Piece& p = piece_[static_cast<std::size_t>(i)];
   const double d = fa - fa_bar_;
   return std::sqrt(std::max(0.0, p.A + 2.0 * p.B * d + p.C * d * d));
 }
@@ -105,18 +147,18 @@ double ControlProblem::sigma(int i, double fa) const {
 void ControlProblem::constraint(int j, double fa, double& c, double& dc, double& b) const {
   const int i = j / 2;
   const bool lower = (j % 2) == 0;
-  const Piece& p = piece_[i];
+  const Piece& p = piece_[static_cast<std::size_t>(i)];
   const double d = fa - fa_bar_;
   const double s = sigma(i, fa);
   const double ds = s > 0.0 ? (p.B + p.C * d) / s : 0.0;
   const double f = p.alpha + p.beta * d;
   const double z = options_.z_score;
   if (lower) {
-    c = f - z * s;
+    c = f - z * s - p.lower;
     dc = p.beta - z * ds;
     b = p.load;
   } else {
-    c = options_.force_bound - f - z * s;
+    c = p.upper - f - z * s;
     dc = -p.beta - z * ds;
     b = -p.load;
   }
@@ -130,7 +172,7 @@ double ControlProblem::margin(int j, double fa, double fe) const {
 
 double ControlProblem::worst_margin(double fa, double fe) const {
   double w = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < n_constraints; ++j) w = std::min(w, margin(j, fa, fe));
+  for (int j = 0; j < constraint_count(); ++j) w = std::min(w, margin(j, fa, fe));
   return w;
 }
 
@@ -141,7 +183,7 @@ constexpr double load_tolerance = 1e-12;  // |b| below this: the constraint igno
 double ControlProblem::max_external_force(double fa) const {
   double rest = std::numeric_limits<double>::infinity();
   double fe = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < n_constraints; ++j) {
+  for (int j = 0; j < constraint_count(); ++j) {
     double c, dc, b;
     constraint(j, fa, c, dc, b);
     rest = std::min(rest, c);
@@ -153,13 +195,14 @@ double ControlProblem::max_external_force(double fa) const {
 ControlResult ControlProblem::solve() const {
   ControlResult r;
   r.direction = direction_;
+  r.angle = angle_;
   const double lo = options_.actuator_min;
   const double hi = options_.actuator_max;
 
   // g(f_a) = min_j c_j(f_a): f_e = 0 is admissible where g ≥ 0.
   auto rest_margin = [this](double fa) {
     ValueSlope best{std::numeric_limits<double>::infinity(), 0.0};
-    for (int j = 0; j < n_constraints; ++j) {
+    for (int j = 0; j < constraint_count(); ++j) {
       double c, dc, b;
       constraint(j, fa, c, dc, b);
       if (c < best.value) best = {c, dc};
@@ -173,9 +216,13 @@ ControlResult ControlProblem::solve() const {
     r.actuator_force = fa;
     r.external_force = fe;
     const double d = fa - fa_bar_;
-    for (int i = 0; i < n_contacts; ++i) {
-      r.forces(i) = piece_[i].alpha + piece_[i].beta * d + piece_[i].load * fe;
-      r.sigma(i) = sigma(i, fa);
+    const auto nc = static_cast<Eigen::Index>(piece_.size());
+    r.forces.resize(nc);
+    r.sigma.resize(nc);
+    for (Eigen::Index i = 0; i < nc; ++i) {
+      const Piece& p = piece_[static_cast<std::size_t>(i)];
+      r.forces(i) = p.alpha + p.beta * d + p.load * fe;
+      r.sigma(i) = sigma(static_cast<int>(i), fa);
     }
   };
 
@@ -183,8 +230,10 @@ ControlResult ControlProblem::solve() const {
     r.status = ControlStatus::infeasible;
     r.min_violation = -g_best;
     fill_state(fa_rest, 0.0);
-    const double tol = 1e-9 * (1.0 + options_.force_bound);
-    for (int j = 0; j < n_constraints; ++j)
+    double largest = options_.force_bound;
+    for (const Piece& p : piece_) largest = std::max(largest, p.upper);
+    const double tol = 1e-9 * (1.0 + largest);
+    for (int j = 0; j < constraint_count(); ++j)
       if (margin(j, fa_rest, 0.0) <= g_best + tol)
         r.active.push_back({j / 2 + 1, j % 2 == 0 ? ConstraintSide::lower : ConstraintSide::upper});
     return r;
@@ -197,7 +246,7 @@ ControlResult ControlProblem::solve() const {
   bool limited = false;
   auto fe_limit = [this, &limited](double fa) {
     ValueSlope best{std::numeric_limits<double>::infinity(), 0.0};
-    for (int j = 0; j < n_constraints; ++j) {
+    for (int j = 0; j < constraint_count(); ++j) {
       double c, dc, b;
       constraint(j, fa, c, dc, b);
       if (b < -load_tolerance) {
@@ -220,7 +269,7 @@ ControlResult ControlProblem::solve() const {
   r.status = ControlStatus::feasible;
   fill_state(fa_opt, fe_opt);
   const double tol = 1e-7;
-  for (int j = 0; j < n_constraints; ++j)
+  for (int j = 0; j < constraint_count(); ++j)
     if (margin(j, fa_opt, fe_opt) <= tol) r.active.push_back({j / 2 + 1, j % 2 == 0 ? ConstraintSide::lower : ConstraintSide::upper});
   const double span = hi - lo;
   r.at_actuator_limit = (fa_opt - lo) <= 1e-9 * span || (hi - fa_opt) <= 1e-9 * span;
@@ -230,6 +279,11 @@ ControlResult ControlProblem::solve() const {
 ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
                             const ControlOptions& options) {
   return ControlProblem(model, x_hat, P, direction, options).solve();
+}
+
+ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, double angle,
+                            const ControlOptions& options) {
+  return ControlProblem(model, x_hat, P, angle, options).solve();
 }
 
 double acceleration(double external_force, double mass, double safety_factor) {

@@ -1,8 +1,9 @@
 #pragma once
 /// @file Chance-constrained control law (thesis eqs. 11–15), solved exactly.
 ///
-/// For an actuator force f_a and an external force f_e along one axis, the ten constraints
-///   f̂_i − s·σ_i ≥ 0   and   f̂_i + s·σ_i ≤ f_bound,   i = 1..5,   σ_i = sqrt(P_f,ii(f_a))
+/// For an actuator force f_a and an external force f_e along a pull-out direction
+/// (cos α, sin α), the 2·n_c constraints
+///   f̂_i − s·σ_i ≥ f_min,i   and   f̂_i + s·σ_i ≤ f_max,i,   i = 1..n_c,   σ_i = sqrt(P_f,ii(f_a))
 /// are each affine in f_e. f̂_i is affine in f_a and σ_i is the norm of an affine function of
 /// f_a, so every constraint margin c_j(f_a) is concave. An input is admissible when the
 /// constraints hold for every load between 0 and f_e (the object is held at rest and while it
@@ -18,24 +19,37 @@
 
 namespace flexgrip::blm {
 
-/// Axis of the external force on the object.
+/// The named pull-out directions of the external force on the object: x (α = 0) and y (α = 90°).
 enum class Direction { x, y };
 
 [[nodiscard]] std::string to_string(Direction d);
 
+/// α of a named direction, rad.
+[[nodiscard]] double angle_of(Direction d);
+
+/// (cos α, sin α), exact for the multiples of 90° (cos(π/2) evaluates to 6e-17, not 0).
+[[nodiscard]] Eigen::Vector2d pull_out_direction(double angle);
+
 /// Options of the control law.
 struct ControlOptions {
   double z_score = 1.645;       ///< s, dimensionless (one-sided 95 % per constraint)
-  double force_bound = 15.35;   ///< f_bound, N (apple pericarp damage, thesis §II-C)
+  double force_bound = 15.35;   ///< f_max of every contact without its own, N (apple pericarp damage, thesis §II-C)
   double actuator_min = 0.0;    ///< smallest actuator force the actuator can give, N
   double actuator_max = 100.0;  ///< largest actuator force, N
+  /// Per-contact bounds, n_c each, N; empty: force_bound above and 0 below for every contact.
+  /// f_min,i > 0 asks contact i to keep at least that force (to stay in contact).
+  std::vector<double> upper_bounds, lower_bounds;
+
+  /// f_max,i and f_min,i of contact i (0-based), N.
+  [[nodiscard]] double upper_bound(int i) const;
+  [[nodiscard]] double lower_bound(int i) const;
 };
 
 enum class ConstraintSide { lower, upper };
 
-/// One of the ten chance constraints.
+/// One of the 2·n_c chance constraints.
 struct Constraint {
-  int contact = 1;  ///< 1..5
+  int contact = 1;  ///< 1..n_c
   ConstraintSide side = ConstraintSide::lower;
 };
 
@@ -52,27 +66,33 @@ enum class ControlStatus {
 /// Result of the control law.
 struct ControlResult {
   ControlStatus status = ControlStatus::infeasible;
-  Direction direction = Direction::y;
-  double external_force = 0.0;               ///< f_e at the optimum (0 when infeasible), N
-  double actuator_force = 0.0;               ///< f_a at the optimum (or where the violation is least), N
-  std::vector<Constraint> active;            ///< constraints with zero margin at the optimum
-  bool at_actuator_limit = false;            ///< the optimum lies on the actuator range's end
-  double min_violation = 0.0;                ///< infeasible: the least achievable worst violation, N
-  ForceVector forces = ForceVector::Zero();  ///< f̂ at the optimum, N
-  ForceVector sigma = ForceVector::Zero();   ///< sqrt(diag P_f) at the optimum, N
-  int iterations = 0;                        ///< bisection steps, all stages
+  Direction direction = Direction::y;  ///< the named direction (meaningful when angle is 0 or 90°)
+  double angle = 1.5707963267948966;   ///< pull-out direction α, rad
+  double external_force = 0.0;         ///< f_e at the optimum (0 when infeasible), N
+  double actuator_force = 0.0;         ///< f_a at the optimum (or where the violation is least), N
+  std::vector<Constraint> active;      ///< constraints with zero margin at the optimum
+  bool at_actuator_limit = false;      ///< the optimum lies on the actuator range's end
+  double min_violation = 0.0;          ///< infeasible: the least achievable worst violation, N
+  ForceVector forces;                  ///< f̂ at the optimum, n_c, N
+  ForceVector sigma;                   ///< sqrt(diag P_f) at the optimum, n_c, N
+  int iterations = 0;                  ///< bisection steps, all stages
 };
 
 /// The constraint set for one estimate, one axis and one set of options.
 class ControlProblem {
  public:
-  /// @param x_hat  estimated parameters, 12, m
-  /// @param P      their covariance, 12×12, m²
+  /// @param x_hat  estimated parameters, n_x, m
+  /// @param P      their covariance, n_x×n_x, m²
+  /// Throws InputError for options out of range, bounds of the wrong count or f_min ≥ f_max.
   ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction, const ControlOptions& options);
+  /// @param angle  pull-out direction α, rad: f_e acts along (cos α, sin α)
+  ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, double angle, const ControlOptions& options);
 
-  /// Margin of constraint j (0..9: contact j/2, lower if even) at (f_a, f_e), N; ≥ 0 holds.
+  /// Margin of constraint j (0..2n_c−1: contact j/2, lower if even) at (f_a, f_e), N; ≥ 0 holds.
   [[nodiscard]] double margin(int j, double fa, double fe) const;
-  /// Smallest margin of all ten at (f_a, f_e), N.
+  /// Number of constraints, 2·n_c.
+  [[nodiscard]] int constraint_count() const { return 2 * static_cast<int>(piece_.size()); }
+  /// Smallest margin of all 2·n_c at (f_a, f_e), N.
   [[nodiscard]] double worst_margin(double fa, double fe) const;
   /// Largest f_e admissible at f_a; negative when f_e = 0 itself is not admissible, N.
   [[nodiscard]] double max_external_force(double fa) const;
@@ -81,22 +101,26 @@ class ControlProblem {
 
  private:
   struct Piece {
-    double alpha, beta;  // f̂_i = alpha + beta·Δf_a (without the f_e term)
-    double A, B, C;      // σ_i² = A + 2BΔf_a + CΔf_a²
-    double load;         // L_f(i, direction)
+    double alpha, beta;   // f̂_i = alpha + beta·Δf_a (without the f_e term)
+    double A, B, C;       // σ_i² = A + 2BΔf_a + CΔf_a²
+    double load;          // L_f(i, ·) along the pull-out direction
+    double lower, upper;  // f_min,i, f_max,i
   };
   // c_j(f_a): margin at f_e = 0, and its derivative; b_j: coefficient of f_e
   void constraint(int j, double fa, double& c, double& dc, double& b) const;
   [[nodiscard]] double sigma(int i, double fa) const;
 
   Direction direction_;
+  double angle_;
   ControlOptions options_;
   double fa_bar_;
-  Piece piece_[n_contacts];
+  std::vector<Piece> piece_;
 };
 
 /// Convenience: ControlProblem(...).solve().
 [[nodiscard]] ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
+                                          const ControlOptions& options);
+[[nodiscard]] ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, double angle,
                                           const ControlOptions& options);
 
 /// Largest admissible acceleration, thesis eq. 15: a = f_e/(m·k), m/s².

@@ -5,7 +5,7 @@
 namespace flexgrip::blm {
 
 ForceEstimate estimate_forces(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, const InputVector& u) {
-  const double dfa = u(static_cast<int>(Input::actuator)) - model.u_bar(static_cast<int>(Input::actuator));
+  const double dfa = u(model.actuator) - model.actuator_bar();
   const ForceJacobian J = model.force_jacobian(dfa);
   ForceEstimate e;
   e.mean = model.contact_forces(x_hat, u);

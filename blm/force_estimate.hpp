@@ -7,14 +7,14 @@ namespace flexgrip::blm {
 
 /// Estimated contact forces with their covariance.
 struct ForceEstimate {
-  ForceVector mean;  ///< f̂, 5, N
-  ForceMatrix cov;   ///< P_f, 5×5, N²
+  ForceVector mean;  ///< f̂, n_c, N
+  ForceMatrix cov;   ///< P_f, n_c×n_c, N²
 };
 
 /// f̂ = f̄ + (J_f + H_f·Δf_a)·Δx̂ + L_f·Δu and P_f = (J_f + H_f·Δf_a) P (J_f + H_f·Δf_a)ᵀ.
-/// @param x_hat  estimated parameters, 12, m
-/// @param P      their covariance, 12×12, m²
-/// @param u      inputs (f_e,x, f_e,y, f_a), N
+/// @param x_hat  estimated parameters, n_x, m
+/// @param P      their covariance, n_x×n_x, m²
+/// @param u      inputs (f_e,x, f_e,y, f_a, ...), n_u, N
 [[nodiscard]] ForceEstimate estimate_forces(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, const InputVector& u);
 
 /// Eigenvalues of a force covariance, sorted descending, N².

@@ -9,7 +9,10 @@
 namespace flexgrip::blm {
 
 Gaussian make_prior(const ParamVector& mean, const ParamVector& sigma) {
-  for (int i = 0; i < n_params; ++i)
+  if (sigma.size() != mean.size())
+    throw InputError("object.sigma", std::to_string(sigma.size()) + " values",
+                     "expected one per object parameter (" + std::to_string(mean.size()) + ")");
+  for (Eigen::Index i = 0; i < sigma.size(); ++i)
     if (!(sigma(i) >= 0.0) || !std::isfinite(sigma(i)))
       throw InputError("object.sigma[" + std::to_string(i) + "]", number(sigma(i)), "a standard deviation must be finite and >= 0");
   Gaussian g;
@@ -21,7 +24,11 @@ Gaussian make_prior(const ParamVector& mean, const ParamVector& sigma) {
 Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H, const Eigen::VectorXd& noise_variance,
                         const Eigen::VectorXd& innovation) {
   const Eigen::Index m = H.rows();
-  if (H.cols() != n_params) throw InputError("H", std::to_string(H.cols()) + " columns", "expected 12");
+  const Eigen::Index n = prior.mean.size();
+  if (prior.cov.rows() != n || prior.cov.cols() != n)
+    throw InputError("prior covariance", std::to_string(prior.cov.rows()) + "×" + std::to_string(prior.cov.cols()),
+                     "expected " + std::to_string(n) + "×" + std::to_string(n) + " (one row per object parameter)");
+  if (H.cols() != n) throw InputError("H", std::to_string(H.cols()) + " columns", "expected " + std::to_string(n));
   if (noise_variance.size() != m || innovation.size() != m)
     throw InputError("sensor readings", std::to_string(innovation.size()) + " values",
                      "expected one reading and one noise value per sensor (" + std::to_string(m) + ")");
@@ -34,7 +41,7 @@ Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H, const E
   if (m == 0) {
     post.mean = prior.mean;
     post.cov = prior.cov;
-    post.gain = Eigen::MatrixXd::Zero(n_params, 0);
+    post.gain = Eigen::MatrixXd::Zero(n, 0);
     return post;
   }
   const Eigen::MatrixXd PHt = prior.cov * H.transpose();  // 12×m
@@ -46,7 +53,7 @@ Posterior kalman_update(const Gaussian& prior, const Eigen::MatrixXd& H, const E
   // K = P Hᵀ S⁻¹  ⇔  S Kᵀ = H P
   post.gain = chol.solve(PHt.transpose()).transpose();
   post.mean = prior.mean + post.gain * innovation;
-  const ParamMatrix A = ParamMatrix::Identity() - post.gain * H;
+  const ParamMatrix A = ParamMatrix::Identity(n, n) - post.gain * H;
   post.cov = A * prior.cov * A.transpose() + post.gain * noise_variance.asDiagonal() * post.gain.transpose();
   post.cov = 0.5 * (post.cov + post.cov.transpose()).eval();
   return post;

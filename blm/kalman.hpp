@@ -10,26 +10,26 @@ namespace flexgrip::blm {
 
 /// A Gaussian belief over the object parameters.
 struct Gaussian {
-  ParamVector mean;  ///< 12, m
-  ParamMatrix cov;   ///< 12×12, m²
+  ParamVector mean;  ///< n_x, m
+  ParamMatrix cov;   ///< n_x×n_x, m²
 };
 
 /// Prior N(x̄, diag(σ²)).
-/// @param mean   12, m
-/// @param sigma  12 standard deviations, m (≥ 0; zero for a parameter known exactly)
+/// @param mean   n_x, m
+/// @param sigma  n_x standard deviations, m (≥ 0; zero for a parameter known exactly)
 [[nodiscard]] Gaussian make_prior(const ParamVector& mean, const ParamVector& sigma);
 
 /// Result of one measurement update.
 struct Posterior {
-  ParamVector mean;      ///< x̂, 12, m
-  ParamMatrix cov;       ///< P, 12×12, m² (Joseph form: symmetric positive semi-definite)
-  Eigen::MatrixXd gain;  ///< K, 12×m
+  ParamVector mean;      ///< x̂, n_x, m
+  ParamMatrix cov;       ///< P, n_x×n_x, m² (Joseph form: symmetric positive semi-definite)
+  Eigen::MatrixXd gain;  ///< K, n_x×m
 };
 
 /// Linear update x̂ = x₀ + K·r, K = P₀Hᵀ(HP₀Hᵀ + R)⁻¹ with a Cholesky solve of S,
 /// P = (I−KH)P₀(I−KH)ᵀ + KRKᵀ (Joseph form; thesis eq. 8 has its factors in the wrong order).
 /// @param prior           prior belief
-/// @param H               measurement Jacobian, m×12 (SI per metre)
+/// @param H               measurement Jacobian, m×n_x (SI per metre)
 /// @param noise_variance  m noise variances (> 0), SI²
 /// @param innovation      r = z − h(x₀), m readings, SI
 /// With m = 0 the posterior is the prior. Throws InputError on shape mismatch, non-positive
@@ -38,9 +38,9 @@ struct Posterior {
                                       const Eigen::VectorXd& innovation);
 
 /// A measurement model z = h(x) with its Jacobian, for the iterated update.
-/// @param x  object parameters, 12, m
+/// @param x  object parameters, n_x, m
 /// @param z  out: m readings, SI
-/// @param H  out: m×12 Jacobian
+/// @param H  out: m×n_x Jacobian
 using MeasurementFunction = std::function<void(const ParamVector& x, Eigen::VectorXd& z, Eigen::MatrixXd& H)>;
 
 /// Options of the iterated (Gauss–Newton) update.

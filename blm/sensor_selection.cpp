@@ -10,11 +10,19 @@
 
 namespace flexgrip::blm {
 
+int find_sensor(const std::vector<SensorCandidate>& candidates, const std::string& name_or_id) {
+  for (const auto& c : candidates)
+    if (c.name == name_or_id || std::to_string(c.id) == name_or_id) return c.id;
+  std::string known;
+  for (const auto& c : candidates) known += (known.empty() ? "" : ", ") + std::to_string(c.id) + (c.name.empty() ? "" : " " + c.name);
+  throw InputError("sensors", "\"" + name_or_id + "\"", "not a sensor; the sensors are " + known);
+}
+
 SensorModel make_sensor_model(const BlmModel& model, const std::vector<SensorCandidate>& candidates, const std::vector<int>& ids) {
   SensorModel s;
   s.ids = ids;
   const auto m = static_cast<Eigen::Index>(ids.size());
-  s.H.resize(m, n_params);
+  s.H.resize(m, model.param_count());
   s.noise_variance.resize(m);
   s.nominal.resize(m);
   for (Eigen::Index k = 0; k < m; ++k) {
@@ -52,9 +60,10 @@ MonteCarloSamples draw_samples(const Gaussian& prior, int n_sensors, const Monte
   MonteCarloSamples s;
   std::mt19937_64 gen(options.seed);
   std::normal_distribution<double> normal;
-  Eigen::MatrixXd std_normal(n_params, options.samples);
+  const Eigen::Index n = prior.mean.size();
+  Eigen::MatrixXd std_normal(n, options.samples);
   for (Eigen::Index c = 0; c < std_normal.cols(); ++c)
-    for (Eigen::Index r = 0; r < n_params; ++r) std_normal(r, c) = normal(gen);
+    for (Eigen::Index r = 0; r < n; ++r) std_normal(r, c) = normal(gen);
   // dx = V √Λ ξ with P₀ = V Λ Vᵀ (also for exactly known parameters, σ = 0)
   const Eigen::SelfAdjointEigenSolver<ParamMatrix> eig(prior.cov);
   const ParamMatrix factor = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
@@ -76,13 +85,13 @@ SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior, c
   e.control_y = solve_control(model, post.mean, post.cov, Direction::y, options.control);
   const ControlResult& ranked = options.rank_direction == Direction::x ? e.control_x : e.control_y;
   InputVector u = model.u_bar;
-  if (ranked.status == ControlStatus::feasible) u(static_cast<int>(Input::actuator)) = ranked.actuator_force;
+  if (ranked.status == ControlStatus::feasible) u(model.actuator) = ranked.actuator_force;
   e.eigenvalues_at_optimum = sorted_eigenvalues(estimate_forces(model, post.mean, post.cov, u).cov);
 
   const Eigen::Index n = samples.dx.cols();
   if (n > 0) {
     // x̂ − x = (KH − I) Δx + K (σ ∘ ξ), with readings from the linear sensor model at ū
-    const ParamMatrix A = post.gain * sm.H - ParamMatrix::Identity();
+    const ParamMatrix A = post.gain * sm.H - ParamMatrix::Identity(model.param_count(), model.param_count());
     Eigen::MatrixXd err = A * samples.dx;
     if (!ids.empty()) {
       Eigen::MatrixXd noise(sm.H.rows(), n);
@@ -93,6 +102,8 @@ SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior, c
     e.mean_abs_param_error = err.cwiseAbs().mean();
     e.mean_param_error_norm = err.colwise().norm().mean();
     e.mean_abs_force_error = (model.J_f * err).cwiseAbs().rowwise().mean();
+  } else {
+    e.mean_abs_force_error = ForceVector::Zero(model.contact_count());
   }
   return e;
 }

@@ -17,12 +17,17 @@ struct SensorCandidate {
   std::string kind;    ///< e.g. "link_force"
   std::string unit;    ///< SI unit of its reading: "m", "N" or "rad"
   double sigma = 0.0;  ///< noise standard deviation, SI (> 0)
+  std::string name;    ///< e.g. "left coupler"; the id is its alias
 };
+
+/// The id of a candidate given by name or by its id written as a number ("8" or "left coupler").
+/// Throws InputError listing the names when neither matches.
+[[nodiscard]] int find_sensor(const std::vector<SensorCandidate>& candidates, const std::string& name_or_id);
 
 /// Rows of J_z, noise variances and nominal readings of a set of sensors.
 struct SensorModel {
   std::vector<int> ids;            ///< 1-based, in the order given
-  Eigen::MatrixXd H;               ///< m×12
+  Eigen::MatrixXd H;               ///< m×n_x
   Eigen::VectorXd noise_variance;  ///< m, SI²
   Eigen::VectorXd nominal;         ///< s̄ rows, m, SI
 };
@@ -44,7 +49,7 @@ struct MonteCarloOptions {
 
 /// Sampled objects and standard-normal sensor noise.
 struct MonteCarloSamples {
-  Eigen::MatrixXd dx;     ///< 12×N, m: sampled x − x̄ from the prior
+  Eigen::MatrixXd dx;     ///< n_x×N, m: sampled x − x̄ from the prior
   Eigen::MatrixXd noise;  ///< n_s×N, standard normal
 };
 
@@ -52,15 +57,15 @@ struct MonteCarloSamples {
 
 /// The metrics of one sensor subset.
 struct SubsetEvaluation {
-  std::vector<int> sensors;                                ///< ids; empty = no sensor
-  ForceVector eigenvalues_nominal;                         ///< of P_f at ū, descending, N²
-  ControlResult control_x;                                 ///< control law at x̂ = x̄, external force along x
-  ControlResult control_y;                                 ///< ... along y
-  ForceVector eigenvalues_at_optimum;                      ///< of P_f at the y optimum's f_a (ū if infeasible), N²
-  double mean_abs_param_error = 0;                         ///< mean over samples and parameters of |x̂_j − x_j|, m
-  double mean_param_error_norm = 0;                        ///< mean over samples of ‖x̂ − x‖₂, m
-  ForceVector mean_abs_force_error = ForceVector::Zero();  ///< mean |f̂_i − f_i| at ū, N
-  int rank = 0;                                            ///< 1 = best, by the ranking rule
+  std::vector<int> sensors;            ///< ids; empty = no sensor
+  ForceVector eigenvalues_nominal;     ///< of P_f at ū, descending, N²
+  ControlResult control_x;             ///< control law at x̂ = x̄, external force along x
+  ControlResult control_y;             ///< ... along y
+  ForceVector eigenvalues_at_optimum;  ///< of P_f at the y optimum's f_a (ū if infeasible), N²
+  double mean_abs_param_error = 0;     ///< mean over samples and parameters of |x̂_j − x_j|, m
+  double mean_param_error_norm = 0;    ///< mean over samples of ‖x̂ − x‖₂, m
+  ForceVector mean_abs_force_error;    ///< mean |f̂_i − f_i| at ū, n_c, N
+  int rank = 0;                        ///< 1 = best, by the ranking rule
 };
 
 /// The most Monte-Carlo objects a study may ask for: 10⁶ take 86 s and 620 MB for 176 subsets on

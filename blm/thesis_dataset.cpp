@@ -9,7 +9,7 @@ namespace {
 constexpr double mm = 1e-3;
 
 ParamVector params_mm(std::initializer_list<double> values) {
-  ParamVector x;
+  ParamVector x(static_cast<Eigen::Index>(values.size()));
   int i = 0;
   for (double v : values) x(i++) = v * mm;
   return x;
@@ -21,11 +21,13 @@ BlmModel thesis_dataset() {
   BlmModel m;
   m.name = "thesis";
   m.x_bar = params_mm({0, -102.0, -4.8, 1.5, -2.9, -4.0, 4.8, 1.5, 2.9, -4.0, 0, 5.0});
+  m.u_bar.resize(3);
   m.u_bar << 0.0, 0.0, 20.0;
+  m.f_bar.resize(5);
   m.f_bar << 8.042, 2.763, 8.042, 2.763, 1.073;
 
   // Appendix C prints these 12×5 (rows = parameters); stored here as printed and transposed.
-  Eigen::Matrix<double, n_params, n_contacts> jf_printed;
+  Eigen::Matrix<double, 12, 5> jf_printed;
   jf_printed << -33.1, 63.2, 33.1, -63.2, 0,  //
       4.1, -16.7, 4.1, -16.7, -19.0,          //
       -937.1, 614.9, -640.1, 50.4, 1253.9,    //
@@ -40,7 +42,7 @@ BlmModel thesis_dataset() {
       -1308.4, 624.6, -1308.4, 624.6, 1869.8;
   m.J_f = jf_printed.transpose();
 
-  Eigen::Matrix<double, n_params, n_contacts> hf_printed;
+  Eigen::Matrix<double, 12, 5> hf_printed;
   hf_printed << -1.5, 2.7, 1.5, -2.7, 0,    //
       0.26, 0.71, 0.26, 0.71, 0.43,         //
       -40.1, 27.76, -25.29, 2.22, 54.75,    //
@@ -56,6 +58,7 @@ BlmModel thesis_dataset() {
   m.H_f = hf_printed.transpose();
 
   // Columns: f_e,x (antisymmetric, corrected), f_e,y (sign corrected), f_a.
+  m.L_f.resize(5, 3);
   m.L_f << 0.41, 0.0, 0.39,  //
       0.25, 0.0, 0.24,       //
       -0.41, 0.0, 0.39,      //
@@ -65,7 +68,7 @@ BlmModel thesis_dataset() {
   m.s_bar.resize(10);
   m.s_bar << -0.011, -10.03, -10.03, -0.228, 0.157, 0.228, -0.157, -11.386, -11.386, -0.627;
 
-  Eigen::Matrix<double, n_params, 10> js_printed;
+  Eigen::Matrix<double, 12, 10> js_printed;
   js_printed << 0, -46.45, 46.45, 0, 0.81, 0, 0.81, -64.79, 64.79, 0,                 //
       -0.03, -0.2, -0.00, -0.63, 0.41, 0.63, -0.41, 5, 5, 18.95,                      //
       -0.38, -192.46, 187.24, -7.99, 19.26, 7.99, -12.47, -230.25, 299.75, -1253.93,  //
@@ -79,6 +82,10 @@ BlmModel thesis_dataset() {
       0, 0, 0, 0, 0, 0, 0, 0, 0, 0,                                                   //
       0.24, 1.64, 1.64, 5.03, 8.32, -5.03, -8.32, -72.07, -72.07, -1869.76;
   m.J_z = js_printed.transpose();
+  m.contact_names = thesis_contact_names();
+  m.param_names = object_param_names(5);
+  m.input_names = {"f_e,x", "f_e,y", "f_a"};
+  for (const auto& c : thesis_sensor_candidates()) m.sensor_names.push_back(c.name);
   return m;
 }
 
@@ -93,12 +100,15 @@ namespace flexgrip::blm {
 std::vector<SensorCandidate> thesis_sensor_candidates() {
   const double force_sigma = std::sqrt(1e-3);
   return {
-      {1, "slider_position", "m", 0.01},    {2, "link_force", "N", force_sigma}, {3, "link_force", "N", force_sigma},
-      {4, "hinge_angle", "rad", 0.01},      {5, "hinge_angle", "rad", 0.01},     {6, "hinge_angle", "rad", 0.01},
-      {7, "hinge_angle", "rad", 0.01},      {8, "link_force", "N", force_sigma}, {9, "link_force", "N", force_sigma},
-      {10, "palm_force", "N", force_sigma},
+      {1, "slider_position", "m", 0.01, "slider position"},        {2, "link_force", "N", force_sigma, "left actuation link"},
+      {3, "link_force", "N", force_sigma, "right actuation link"}, {4, "hinge_angle", "rad", 0.01, "left base"},
+      {5, "hinge_angle", "rad", 0.01, "left distal joint"},        {6, "hinge_angle", "rad", 0.01, "right base"},
+      {7, "hinge_angle", "rad", 0.01, "right distal joint"},       {8, "link_force", "N", force_sigma, "left coupler"},
+      {9, "link_force", "N", force_sigma, "right coupler"},        {10, "palm_force", "N", force_sigma, "palm force"},
   };
 }
+
+std::vector<std::string> thesis_contact_names() { return {"left proximal", "left distal", "right proximal", "right distal", "palm"}; }
 
 }  // namespace flexgrip::blm
 

@@ -29,6 +29,9 @@ namespace flexgrip::blm {
 /// sensors variance 1e-3 N².
 [[nodiscard]] std::vector<SensorCandidate> thesis_sensor_candidates();
 
+/// The thesis's contacts in its order: left proximal, left distal, right proximal, right distal, palm.
+[[nodiscard]] std::vector<std::string> thesis_contact_names();
+
 /// Prior standard deviation of every object parameter, 1 mm (thesis §II-C).
 inline constexpr double thesis_parameter_sigma = 1e-3;
 

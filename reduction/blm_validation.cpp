@@ -12,18 +12,22 @@ BlmComparison compare_blm_with_prbm(const Mechanism& m, const blm::BlmModel& mod
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> actuator(o.actuator_min, o.actuator_max);
-  std::array<std::vector<double>, blm::n_contacts> lin, bil;
+  const int nc = model.contact_count();
+  std::vector<std::vector<double>> lin(static_cast<std::size_t>(nc)), bil(static_cast<std::size_t>(nc));
+  out.errors.assign(static_cast<std::size_t>(nc), ContactErrors{});
   for (int k = 0; k < o.samples; ++k) {
     ComparisonSample s;
-    for (int i = 0; i < blm::n_params; ++i) s.x(i) = model.x_bar(i) + o.sigma * normal(rng);
+    s.x.resize(model.param_count());
+    for (int i = 0; i < model.param_count(); ++i) s.x(i) = model.x_bar(i) + o.sigma * normal(rng);
     s.u = model.u_bar;
-    s.u(static_cast<int>(blm::Input::actuator)) = actuator(rng);
+    s.u(model.actuator) = actuator(rng);
     const Equilibrium e = solve_equilibrium(m, s.x, s.u, &nominal, &model.x_bar, &model.u_bar);
     s.converged = e.converged;
     const blm::ParamVector dx = s.x - model.x_bar;
     const blm::InputVector du = s.u - model.u_bar;
     s.linear = model.f_bar + model.J_f * dx + model.L_f * du;
     s.bilinear = model.contact_forces(s.x, s.u);
+    s.prbm = blm::ForceVector::Zero(nc);
     if (!e.converged) {
       ++out.failed;
       out.samples.push_back(s);
@@ -33,7 +37,7 @@ BlmComparison compare_blm_with_prbm(const Mechanism& m, const blm::BlmModel& mod
     s.all_contacts = std::all_of(e.in_contact.begin(), e.in_contact.end(), [](bool c) { return c; });
     if (s.all_contacts) {
       ++out.kept_all;
-      for (int c = 0; c < blm::n_contacts; ++c) {
+      for (int c = 0; c < nc; ++c) {
         auto& st = out.errors[static_cast<std::size_t>(c)];
         lin[static_cast<std::size_t>(c)].push_back(std::abs(s.prbm(c) - s.linear(c)) / model.f_bar(c));
         bil[static_cast<std::size_t>(c)].push_back(std::abs(s.prbm(c) - s.bilinear(c)) / model.f_bar(c));

@@ -5,7 +5,6 @@
 #include "blm/blm_model.hpp"
 #include "reduction/planar_mechanism.hpp"
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -14,11 +13,11 @@ namespace flexgrip::reduction {
 struct ComparisonSample {
   blm::ParamVector x;
   blm::InputVector u;
-  blm::ForceVector prbm = blm::ForceVector::Zero();      ///< nonlinear PRBM, N
-  blm::ForceVector linear = blm::ForceVector::Zero();    ///< f̄ + J_f Δx + L_f Δu, N
-  blm::ForceVector bilinear = blm::ForceVector::Zero();  ///< + H_f Δf_a Δx, N
+  blm::ForceVector prbm;      ///< nonlinear PRBM, n_c, N (zero when it did not converge)
+  blm::ForceVector linear;    ///< f̄ + J_f Δx + L_f Δu, n_c, N
+  blm::ForceVector bilinear;  ///< + H_f Δf_a Δx, n_c, N
   bool converged = false;
-  bool all_contacts = false;  ///< the PRBM keeps all five contacts closed
+  bool all_contacts = false;  ///< the PRBM keeps every contact closed
 };
 
 /// Error statistics of one contact over the samples that keep all five contacts, relative to
@@ -32,10 +31,10 @@ struct ContactErrors {
 
 struct BlmComparison {
   std::vector<ComparisonSample> samples;
-  std::array<ContactErrors, blm::n_contacts> errors{};
-  int kept_all = 0;      ///< samples with all five contacts closed
-  int lost_contact = 0;  ///< samples where the PRBM opened a contact (counted apart)
-  int failed = 0;        ///< samples without a PRBM equilibrium
+  std::vector<ContactErrors> errors;  ///< per contact
+  int kept_all = 0;                   ///< samples with every contact closed
+  int lost_contact = 0;               ///< samples where the PRBM opened a contact (counted apart)
+  int failed = 0;                     ///< samples without a PRBM equilibrium
 };
 
 struct ComparisonOptions {

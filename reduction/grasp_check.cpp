@@ -20,8 +20,8 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
   int fe_count = 0;
   for (int k = 0; k < o.samples; ++k) {
     ++out.samples;
-    blm::ParamVector w;
-    for (int i = 0; i < blm::n_params; ++i) w(i) = normal(rng);
+    blm::ParamVector w(model.param_count());
+    for (int i = 0; i < model.param_count(); ++i) w(i) = normal(rng);
     const blm::ParamVector x = prior.mean + L * w;
     const Equilibrium held = solve_equilibrium(m, x, model.u_bar, &nominal, &model.x_bar, &model.u_bar);
     if (!held.converged) {
@@ -39,8 +39,10 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
       continue;
     }
     blm::InputVector u = model.u_bar;
-    u(static_cast<int>(blm::Input::actuator)) = c.actuator_force;
-    u(o.direction == blm::Direction::x ? 0 : 1) = c.external_force;
+    u(model.actuator) = c.actuator_force;
+    const Eigen::Vector2d pull = blm::pull_out_direction(c.angle);
+    u(0) = c.external_force * pull.x();
+    u(1) = c.external_force * pull.y();
     fe_sum += c.external_force;
     ++fe_count;
     const Equilibrium e = solve_equilibrium(m, x, u, &held, &x, &model.u_bar);
@@ -50,7 +52,9 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
     }
     out.max_force = std::max(out.max_force, e.contact_forces.maxCoeff());
     out.min_force = std::min(out.min_force, e.contact_forces.minCoeff());
-    const bool crushed = e.contact_forces.maxCoeff() > o.control.force_bound;
+    bool crushed = false;
+    for (Eigen::Index i = 0; i < e.contact_forces.size(); ++i)
+      crushed = crushed || e.contact_forces(i) > o.control.upper_bound(static_cast<int>(i));
     const bool dropped = !std::all_of(e.in_contact.begin(), e.in_contact.end(), [](bool b) { return b; });
     if (crushed) ++out.crushed;
     if (dropped) ++out.dropped;

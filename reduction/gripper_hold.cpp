@@ -108,15 +108,14 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
     lock.direction = -m.actuation;
     lock.stiffness_along = 1e7;
     // preloaded so that at t = 0⁺ it pushes with the actuator force: k·(s − rest) = f_a
-    lock.rest = -(m.actuation.dot(Eigen::Vector2d(start.q(3 * (m.slider - 1)), slider_y))) -
-                u(static_cast<int>(blm::Input::actuator)) / lock.stiffness_along;
+    lock.rest = -(m.actuation.dot(Eigen::Vector2d(start.q(3 * (m.slider - 1)), slider_y))) - u(actuator_input) / lock.stiffness_along;
     held.guides.push_back(lock);
   }
   Hold h;
   h.elastic = &held;
   h.x = x;
   h.u = u;
-  if (mode == HoldMode::position) h.u(static_cast<int>(blm::Input::actuator)) = 0.0;  // the lock carries the load from now on
+  if (mode == HoldMode::position) h.u(actuator_input) = 0.0;  // the lock carries the load from now on
   h.tau = prony.times;
   h.g = prony.weights;
   h.nq = m.unknowns();
@@ -204,7 +203,7 @@ HoldResult hold_grasp(const Mechanism& m, const fem::PronySeries& prony, const b
     s.contact_forces = e.contact_forces;
     s.sensor_readings = e.sensor_readings;
     if (mode == HoldMode::force) {
-      s.actuator_force = u(static_cast<int>(blm::Input::actuator));
+      s.actuator_force = u(actuator_input);
     } else {
       const double along = -m.actuation.dot(Eigen::Vector2d(y(3 * (m.slider - 1)), y(3 * (m.slider - 1) + 1)));
       s.actuator_force = held.guides.back().stiffness_along * (along - held.guides.back().rest);

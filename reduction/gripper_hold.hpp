@@ -16,10 +16,10 @@ enum class HoldMode {
 };
 
 struct HoldState {
-  double time = 0.0;                                           ///< s
-  blm::ForceVector contact_forces = blm::ForceVector::Zero();  ///< N
-  Eigen::VectorXd sensor_readings;                             ///< SI
-  double actuator_force = 0.0;                                 ///< N (held, or the slider's reaction)
+  double time = 0.0;                ///< s
+  blm::ForceVector contact_forces;  ///< n_c, N
+  Eigen::VectorXd sensor_readings;  ///< SI
+  double actuator_force = 0.0;      ///< N (held, or the slider's reaction)
 };
 
 struct HoldResult {

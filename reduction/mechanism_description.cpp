@@ -108,6 +108,11 @@ Mechanism build_mechanism(const MechanismDescription& d, const std::vector<Hinge
     }
     m.sensors.push_back(x);
   }
+  for (std::size_t i = 0; i < d.more_actuators.size(); ++i) {
+    const auto& a = d.more_actuators[i];
+    m.more_actuators.push_back({a.name, body(a.body, "mechanism.actuators[" + std::to_string(i) + "].body"), a.direction});
+  }
+  m.circles = d.circles;
   m.slider = body(d.slider, "mechanism.slider");
   m.object = body(d.object, "mechanism.object");
   m.actuation = d.actuation;
@@ -127,6 +132,8 @@ MechanismDescription describe_mechanism(const Mechanism& m) {
   d.slider = name(m.slider);
   d.object = name(m.object);
   d.actuation = m.actuation;
+  d.circles = m.circles;
+  for (const auto& a : m.more_actuators) d.more_actuators.push_back({a.name, name(a.body), a.direction});
   d.object_rotation_support = m.object_rotation_support;
   for (std::size_t b = 1; b < m.bodies.size(); ++b) d.bodies.push_back({m.bodies[b].name, m.bodies[b].origin});
   for (const auto& h : m.hinges) {

@@ -9,6 +9,7 @@
 #include "reduction/planar_mechanism.hpp"
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,11 @@ struct MechanismDescription {
   struct Contact {
     std::string name, body;
     Eigen::Vector2d point = Eigen::Vector2d::Zero(), normal = Eigen::Vector2d::UnitX();
-    int circle = 1;                          ///< 1..5, thesis eq. 1
+    int circle = 1;                          ///< 1..circles, thesis eq. 1
     double radius = 0.038, stiffness = 3e3;  ///< m, N/m
+    /// N: the largest force it may carry (empty: the object's force bound) and the least it must
+    /// keep (empty: 0)
+    std::optional<double> crush_force, min_force;
   };
   struct Sensor {
     std::string name;
@@ -52,8 +56,14 @@ struct MechanismDescription {
   std::vector<Guide> guides;
   std::vector<Contact> contacts;
   std::vector<Sensor> sensors;
-  std::string slider, object;  ///< body names
+  struct Actuator {
+    std::string name, body;
+    Eigen::Vector2d direction = -Eigen::Vector2d::UnitY();  ///< unit, world
+  };
+  std::vector<Actuator> more_actuators;  ///< inputs u_4, u_5, ...
+  std::string slider, object;            ///< body names
   Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();
+  int circles = 5;                       ///< circles of the object
   double object_rotation_support = 1e3;  ///< N·m/rad
 };
 

@@ -226,6 +226,16 @@ struct LoadEnergy {
   }
 };
 
+/// A further actuator: variables (q_body, f_a,k); potential −f_a,k d·u.
+struct ActuatorEnergy {
+  static constexpr int N = 4;
+  Eigen::Vector2d direction;
+  template <class T>
+  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
+    return -v(3) * (k<T>(direction.x()) * v(0) + k<T>(direction.y()) * v(1));
+  }
+};
+
 // ---- derivatives -------------------------------------------------------------------------
 
 template <int N>

@@ -14,6 +14,7 @@
 
 namespace flexgrip::reduction {
 
+using detail::ActuatorEnergy;
 using detail::ContactEnergy;
 using detail::GuideEnergy;
 using detail::HingeEnergy;
@@ -22,12 +23,13 @@ using detail::SupportEnergy;
 
 namespace {
 
-constexpr int n_p = blm::n_params + blm::n_inputs;  // parameters after q in the variable vector
+/// Parameters after q in the variable vector: x (n_x) then u (n_u).
+int parameter_count(const Mechanism& m) { return m.param_count() + m.input_count(); }
 
 /// Index of body b's first unknown in q, −1 for the ground.
 int dof(int body) { return body == 0 ? -1 : 3 * (body - 1); }
 
-/// Variable indices: q first (nq), then x (12), then u (3); −1 for a constant zero.
+/// Variable indices: q first (nq), then x (n_x), then u (n_u); −1 for a constant zero.
 template <std::size_t N>
 using Index = std::array<int, N>;
 
@@ -84,8 +86,14 @@ void for_each_energy(const Mechanism& m, Visit&& visit) {
     Index<9> idx;
     put_body(m.slider, &idx[0]);
     put_body(m.object, &idx[3]);
-    for (int k = 0; k < 3; ++k) idx[static_cast<std::size_t>(6 + k)] = nq + blm::n_params + k;
+    for (int k = 0; k < 3; ++k) idx[static_cast<std::size_t>(6 + k)] = nq + m.param_count() + k;
     visit(LoadEnergy{m.actuation}, idx);
+  }
+  for (std::size_t a = 0; a < m.more_actuators.size(); ++a) {
+    Index<4> idx;
+    put_body(m.more_actuators[a].body, &idx[0]);
+    idx[3] = nq + m.param_count() + 3 + static_cast<int>(a);
+    visit(ActuatorEnergy{m.more_actuators[a].direction}, idx);
   }
 }
 
@@ -97,7 +105,7 @@ Eigen::Matrix<double, static_cast<int>(N), 1> gather(const Eigen::VectorXd& v, c
 }
 
 Eigen::VectorXd variables(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u) {
-  Eigen::VectorXd v(m.unknowns() + n_p);
+  Eigen::VectorXd v(m.unknowns() + parameter_count(m));
   v << q, x, u;
   return v;
 }
@@ -151,7 +159,7 @@ double energy_only(const Mechanism& m, const Eigen::VectorXd& v) {
   return e;
 }
 
-/// Outputs: the five contact forces then the sensors, each as value, gradient and (optionally)
+/// Outputs: the contact forces then the sensors, each as value, gradient and (optionally)
 /// Hessian over all variables.
 struct Outputs {
   Eigen::VectorXd value;
@@ -467,19 +475,33 @@ void Mechanism::validate() const {
     ++held[static_cast<std::size_t>(g.body_a)];
     ++held[static_cast<std::size_t>(g.body_b)];
   }
-  if (contacts.size() != static_cast<std::size_t>(blm::n_contacts))
-    throw blm::InputError("mechanism.contacts", std::to_string(contacts.size()), "the object model has exactly 5 contacts");
+  if (circles < 1 || circles > 1000) throw blm::InputError("object.circles", std::to_string(circles), "expected 1..1000 circles");
+  if (contacts.empty()) throw blm::InputError("mechanism.contacts", "none", "a gripper needs at least one contact");
+  std::vector<int> touched(static_cast<std::size_t>(circles), 0);
   for (const auto& c : contacts) {
     body_ok(c.body, "contact " + c.name + ".body");
-    if (c.circle < 0 || c.circle >= blm::n_contacts)
-      throw blm::InputError("contact " + c.name + ".circle", std::to_string(c.circle + 1), "expected 1..5");
+    if (c.circle < 0 || c.circle >= circles)
+      throw blm::InputError("contact " + c.name + ".circle", std::to_string(c.circle + 1), fmt::format("expected a circle 1..{}", circles));
+    ++touched[static_cast<std::size_t>(c.circle)];
     if (!(c.radius > 0.0)) throw blm::InputError("contact " + c.name + ".radius", blm::number(c.radius * 1e3) + " mm", "must be > 0");
     if (!(c.stiffness > 0.0)) throw blm::InputError("contact " + c.name + ".stiffness", blm::number(c.stiffness) + " N/m", "must be > 0");
   }
+  for (int c = 0; c < circles; ++c)
+    if (touched[static_cast<std::size_t>(c)] == 0)
+      throw blm::InputError("object.circles[" + std::to_string(c + 1) + "]", "no contact",
+                            "every circle of the object needs a contact that touches it (else its parameters are unobservable)");
   body_ok(slider, "mechanism.slider");
   body_ok(object, "mechanism.object");
   if (object == 0 || slider == 0)
     throw blm::InputError("mechanism", "the ground as slider or object", "the slider and the object are moving bodies");
+  for (const auto& a : more_actuators) {
+    body_ok(a.body, "actuator " + a.name + ".body");
+    if (a.body == 0 || a.body == object)
+      throw blm::InputError("actuator " + a.name + ".body", bodies[static_cast<std::size_t>(a.body)].name,
+                            "an actuator pushes a moving body of the gripper");
+    if (!(std::abs(a.direction.norm() - 1.0) < 1e-9))
+      throw blm::InputError("actuator " + a.name + ".direction", blm::number(a.direction.norm()), "expected a unit vector");
+  }
   if (!(friction >= 0.0 && friction <= 2.0))
     throw blm::InputError("gripper.friction", blm::number(friction), "expected a Coulomb coefficient in [0, 2]");
   if (!(object_support > 0.0) || !(object_rotation_support > 0.0))
@@ -489,6 +511,26 @@ void Mechanism::validate() const {
     if (b != object && held[static_cast<std::size_t>(b)] == 0)
       throw blm::InputError("body " + bodies[static_cast<std::size_t>(b)].name, "no hinge or guide",
                             "every body but the object needs a hinge or a guide (the mechanism is under-constrained)");
+  // every body but the object must be tied to the ground through a chain of hinges and guides
+  std::vector<char> grounded(static_cast<std::size_t>(nb), 0);
+  grounded[0] = 1;
+  for (bool grew = true; grew;) {
+    grew = false;
+    const auto join = [&](int a, int b) {
+      auto& ga = grounded[static_cast<std::size_t>(a)];
+      auto& gb = grounded[static_cast<std::size_t>(b)];
+      if (ga != gb) {
+        ga = gb = 1;
+        grew = true;
+      }
+    };
+    for (const auto& h : hinges) join(h.body_a, h.body_b);
+    for (const auto& g : guides) join(g.body_a, g.body_b);
+  }
+  for (int b = 1; b < nb; ++b)
+    if (b != object && !grounded[static_cast<std::size_t>(b)])
+      throw blm::InputError("body " + bodies[static_cast<std::size_t>(b)].name, "free",
+                            "no chain of hinges and guides ties it to the ground (the mechanism has a free body)");
   for (const auto& s : sensors) {
     const int limit = s.kind == SensorKind::slider_position ? nb
                       : s.kind == SensorKind::contact_force ? static_cast<int>(contacts.size())
@@ -527,11 +569,11 @@ Eigen::Vector2d body_point(const Mechanism& m, const Eigen::VectorXd& q, int bod
   return detail::place(q(d), q(d + 1), q(d + 2), m.bodies[static_cast<std::size_t>(body)].origin, point);
 }
 
-Eigen::Matrix<double, 5, 2> circle_centres(const Mechanism& m, const blm::ParamVector& x, const Eigen::VectorXd& q) {
+Eigen::MatrixX2d circle_centres(const Mechanism& m, const blm::ParamVector& x, const Eigen::VectorXd& q) {
   const int d = dof(m.object);
   const double c = std::cos(q(d + 2)), s = std::sin(q(d + 2));
-  Eigen::Matrix<double, 5, 2> out;
-  for (int i = 0; i < 5; ++i) {
+  Eigen::MatrixX2d out(m.circles, 2);
+  for (int i = 0; i < m.circles; ++i) {
     const double xi = x(2 + 2 * i), yi = x(3 + 2 * i);
     out(i, 0) = x(0) + q(d) + c * xi - s * yi;
     out(i, 1) = x(1) + q(d + 1) + s * xi + c * yi;
@@ -574,6 +616,9 @@ Equilibrium evaluate_state(const Mechanism& m, const Eigen::VectorXd& q, const b
 }
 
 void check_object(const Mechanism& m, const blm::ParamVector& x) {
+  if (x.size() != m.param_count())
+    throw blm::InputError("object.x", std::to_string(x.size()) + " parameters",
+                          fmt::format("expected {} (x_o, y_o and two per circle of {})", m.param_count(), m.circles));
   if (!x.allFinite()) throw blm::InputError("object.x", "a value that is not finite", "every object parameter must be a finite length");
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(m.unknowns());
   const auto centres = circle_centres(m, x, q);
@@ -594,9 +639,17 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
   const int nq = m.unknowns();
   const bool warm = start != nullptr && start->q.size() == nq && start->converged;
   Eigen::VectorXd q = warm ? start->q : m.initial_state.size() == nq ? m.initial_state : Eigen::VectorXd::Zero(nq);
+  if (x.size() != m.param_count() || u.size() != m.input_count()) {
+    e.message = fmt::format("{} object parameters and {} inputs given; the mechanism has {} and {}", x.size(), u.size(), m.param_count(),
+                            m.input_count());
+    e.q = q;
+    e.contact_forces = blm::ForceVector::Zero(static_cast<Eigen::Index>(m.contacts.size()));
+    return e;
+  }
   if (!x.allFinite() || !u.allFinite()) {
     e.message = "object parameters or inputs are not finite";
     e.q = q;
+    e.contact_forces = blm::ForceVector::Zero(static_cast<Eigen::Index>(m.contacts.size()));
     return e;
   }
   double residual = 0.0;
@@ -607,7 +660,7 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
   } else {
     // continuation: from the start's parameters (or from no load) to (x, u)
     const blm::ParamVector x0 = warm && start_x ? *start_x : x;
-    const blm::InputVector u0 = warm && start_u ? *start_u : blm::InputVector::Zero();
+    const blm::InputVector u0 = warm && start_u ? *start_u : blm::InputVector::Zero(u.size());
     double at = 0.0, step = 0.125;
     int steps = 0;
     while (at < 1.0 && steps < o.max_load_steps) {
@@ -646,6 +699,7 @@ blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const
   if (m.friction > 0.0)
     throw flexgrip::InputError("linearise: friction is on; the BLM is regenerated from the frictionless PRBM (docs/gripper-model.md)");
   const int nq = m.unknowns();
+  const int nx = m.param_count(), nu = m.input_count(), n_p = nx + nu;
   const Eigen::VectorXd v = variables(m, at.q, x_bar, u_bar);
   const auto n = v.size();
   const Assembly a = assemble(m, v, true);
@@ -667,33 +721,43 @@ blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const
   b.x_bar = x_bar;
   b.u_bar = u_bar;
   b.f_bar = o.value.head(nc);
-  b.J_f = dy.topLeftCorner(nc, blm::n_params);
-  b.L_f = dy.block(0, blm::n_params, nc, blm::n_inputs);
+  b.J_f = dy.topLeftCorner(nc, nx);
+  b.L_f = dy.block(0, nx, nc, nu);
   b.s_bar = o.value.tail(static_cast<Eigen::Index>(m.sensors.size()));
-  b.J_z = dy.bottomLeftCorner(static_cast<Eigen::Index>(m.sensors.size()), blm::n_params);
+  b.J_z = dy.bottomLeftCorner(static_cast<Eigen::Index>(m.sensors.size()), nx);
+  b.actuator = actuator_input;
+  for (const auto& c : m.contacts) b.contact_names.push_back(c.name);
+  b.param_names = blm::object_param_names(m.circles);
+  b.input_names = {"f_e,x", "f_e,y", "f_a"};
+  for (const auto& a : m.more_actuators) b.input_names.push_back(a.name);
+  for (const auto& s : m.sensors) b.sensor_names.push_back(s.name);
 
   // second order in (f_a, x_j): q_aj = −H⁻¹ (Π_vvv[v_a, v_j])_q ;  f_aj = f_vv[v_a, v_j] + f_q q_aj
-  const Eigen::VectorXd va = V.col(blm::n_params + static_cast<int>(blm::Input::actuator));
-  const Eigen::MatrixXd Vx = V.leftCols(blm::n_params);
-  Eigen::MatrixXd third = Eigen::MatrixXd::Zero(n, blm::n_params);
+  const Eigen::VectorXd va = V.col(nx + b.actuator);
+  const Eigen::MatrixXd Vx = V.leftCols(nx);
+  Eigen::MatrixXd third = Eigen::MatrixXd::Zero(n, nx);
   for_each_energy(m, [&](const auto& f, const auto& idx) {
     constexpr int N = std::remove_cvref_t<decltype(f)>::N;
     const Eigen::Matrix<double, N, 1> x = gather(v, idx);
     const Eigen::Matrix<double, N, 1> dir = gather(va, idx);
     if (dir.cwiseAbs().maxCoeff() == 0.0) return;
     const Eigen::Matrix<double, N, N> dH = detail::hessian_rate<N>(f, x, dir);
-    Eigen::Matrix<double, N, blm::n_params> Vs;
+    Eigen::MatrixXd Vs(N, nx);
     for (int i = 0; i < N; ++i) {
       const int I = idx[static_cast<std::size_t>(i)];
-      Vs.row(i) = I < 0 ? Eigen::Matrix<double, 1, blm::n_params>::Zero() : Eigen::Matrix<double, 1, blm::n_params>(Vx.row(I));
+      if (I < 0)
+        Vs.row(i).setZero();
+      else
+        Vs.row(i) = Vx.row(I);
     }
-    const Eigen::Matrix<double, N, blm::n_params> c = dH * Vs;
+    const Eigen::MatrixXd c = dH * Vs;
     for (int i = 0; i < N; ++i) {
       const int I = idx[static_cast<std::size_t>(i)];
       if (I >= 0) third.row(I) += c.row(i);
     }
   });
   const Eigen::MatrixXd q_aj = -ldlt.solve(third.topRows(nq));
+  b.H_f.resize(nc, nx);
   for (int k = 0; k < nc; ++k) {
     const Eigen::MatrixXd& Hk = o.H[static_cast<std::size_t>(k)];
     const Eigen::RowVectorXd fvv = va.transpose() * Hk * Vx;

@@ -4,13 +4,14 @@
 ///
 /// Rigid bodies (body 0 is the ground) carry flexure hinges (HingeModel elements between two
 /// bodies), guides (a prismatic support: stiff across and in rotation, a spring along), and
-/// contact surfaces. The object is one rigid body made of five circles (thesis eq. 1): centre
-/// (x_o, y_o), circle i at (x_o + x_i, y_o + y_i) in its placed pose. Its displacement w and
+/// contact surfaces. The object is one rigid body made of n circles (thesis eq. 1, n = 5 there):
+/// reference point (x_o, y_o), circle i at (x_o + x_i, y_o + y_i) in its placed pose. Its displacement w and
 /// rotation ψ from that pose are unknowns, held by the contacts and a weak support spring.
 /// Contacts follow thesis Appendix B: a normal spring from the contact point on a straight surface
 /// to the circle centre, active when the distance is below the circle's radius. The actuator
-/// force f_a pushes the slider along its guide; the object is loaded by −(f_e,x, f_e,y) (the
-/// inertial load of a gripper accelerating with f_e/m: docs/gripper-model.md).
+/// force f_a pushes the slider along its guide (further actuators push their bodies with
+/// u_4, u_5, ...); the object is loaded by −(f_e,x, f_e,y) (the inertial load of a gripper
+/// accelerating with f_e/m: docs/gripper-model.md).
 ///
 /// Equilibrium minimises the total potential energy with a dense Newton method with line search;
 /// element derivatives come from nested forward-mode automatic differentiation (Eigen's
@@ -25,6 +26,9 @@
 #include <vector>
 
 namespace flexgrip::reduction {
+
+/// Index of the controlled actuator force f_a in u = (f_e,x, f_e,y, f_a, u_4, ...).
+inline constexpr int actuator_input = 2;
 
 struct Body {
   std::string name;
@@ -59,7 +63,7 @@ struct Guide {
 };
 
 /// A straight contact surface on `body` through `point` with unit `normal` toward the object
-/// (reference pose, world), touching circle `circle` (0..4) of radius `radius`.
+/// (reference pose, world), touching circle `circle` (0-based) of radius `radius`.
 struct Contact {
   std::string name;
   int body = 0;
@@ -89,14 +93,23 @@ struct Sensor {
   int link_body = 0;
 };
 
+/// A further actuator: its force (an input after f_a) pushes `body` along `direction`.
+struct Actuator {
+  std::string name;
+  int body = 1;
+  Eigen::Vector2d direction = -Eigen::Vector2d::UnitY();  ///< unit, world
+};
+
 struct Mechanism {
   std::vector<Body> bodies;  ///< [0] is the ground
   std::vector<Hinge> hinges;
   std::vector<Guide> guides;
-  std::vector<Contact> contacts;  ///< five, circles 0..4 (thesis order)
+  std::vector<Contact> contacts;  ///< any number; each circle is touched by at least one
   std::vector<Sensor> sensors;
-  int slider = 1;                                         ///< body the actuator force acts on
-  Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();  ///< direction of the actuator force (unit)
+  int circles = 5;                                        ///< circles of the object (the thesis: 5)
+  int slider = 1;                                         ///< body the controlled actuator force f_a acts on
+  Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();  ///< direction of f_a (unit)
+  std::vector<Actuator> more_actuators;                   ///< inputs u_4, u_5, ... (held at their nominal by the control law)
   int object = 0;                                         ///< body index of the object
   double object_support = 200.0;                          ///< translational support spring of the object, N/m
   double object_rotation_support = 0.01;                  ///< N·m/rad
@@ -111,9 +124,13 @@ struct Mechanism {
   Eigen::VectorXd initial_state;
 
   /// Throws InputError (blm/input_error.hpp) naming the field: body indices out of range,
-  /// unknown circles, non-positive stiffnesses or radii, a body that no element holds.
+  /// unknown circles or a circle no contact touches, non-positive stiffnesses or radii, a body
+  /// that no chain of hinges and guides ties to the ground.
   void validate() const;
   [[nodiscard]] int unknowns() const { return 3 * (static_cast<int>(bodies.size()) - 1); }
+  /// n_x = 2 + 2·circles and n_u = 3 + more_actuators.
+  [[nodiscard]] int param_count() const { return 2 + 2 * circles; }
+  [[nodiscard]] int input_count() const { return 3 + static_cast<int>(more_actuators.size()); }
   /// Index of a named body/hinge; throws InputError listing the names when unknown.
   [[nodiscard]] int body_index(const std::string& name) const;
   [[nodiscard]] int hinge_index(const std::string& name) const;
@@ -127,16 +144,16 @@ struct SolveOptions {
 
 struct Equilibrium {
   bool converged = false;
-  Eigen::VectorXd q;                                           ///< body displacements (u_x, u_y, φ) per body 1.., m, rad
-  blm::ForceVector contact_forces = blm::ForceVector::Zero();  ///< N
-  Eigen::VectorXd sensor_readings;                             ///< SI
-  std::vector<bool> in_contact;                                ///< per contact
+  Eigen::VectorXd q;                ///< body displacements (u_x, u_y, φ) per body 1.., m, rad
+  blm::ForceVector contact_forces;  ///< n_c, N
+  Eigen::VectorXd sensor_readings;  ///< SI
+  std::vector<bool> in_contact;     ///< per contact
   int iterations = 0;
   double residual = 0.0;  ///< ‖∂Π/∂q‖ at the end, N
   std::string message;    ///< why it stopped, empty when converged
 };
 
-/// Static equilibrium for object parameters x (12, m) and inputs u (3, N). Starts from `start`
+/// Static equilibrium for object parameters x (n_x, m) and inputs u (n_u, N). Starts from `start`
 /// (another equilibrium of the same mechanism, or the reference pose when empty) and follows a
 /// straight path in (x, u) from `start`'s parameters when a direct Newton solve fails.
 [[nodiscard]] Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
@@ -174,7 +191,7 @@ void check_object(const Mechanism& m, const blm::ParamVector& x);
 /// World position of a point of body b (given in the reference pose) in state q.
 [[nodiscard]] Eigen::Vector2d body_point(const Mechanism& m, const Eigen::VectorXd& q, int body, const Eigen::Vector2d& point);
 
-/// Circle centres of the object in state q, world, m (5×2).
-[[nodiscard]] Eigen::Matrix<double, 5, 2> circle_centres(const Mechanism& m, const blm::ParamVector& x, const Eigen::VectorXd& q);
+/// Circle centres of the object in state q, world, m (circles×2).
+[[nodiscard]] Eigen::MatrixX2d circle_centres(const Mechanism& m, const blm::ParamVector& x, const Eigen::VectorXd& q);
 
 }  // namespace flexgrip::reduction

@@ -177,11 +177,11 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   open.guides[0].stiffness_along = 1e6;
   open.guides[0].rest = g.opening_stroke;
   const blm::ParamVector x = [&] {
-    blm::ParamVector v;
+    blm::ParamVector v(12);
     v << centre.x(), centre.y(), -0.0048, 0.0015, -0.0029, -0.0040, 0.0048, 0.0015, 0.0029, -0.0040, 0.0, 0.0050;
     return v;
   }();
-  const Equilibrium e = solve_equilibrium(open, x, blm::InputVector::Zero());
+  const Equilibrium e = solve_equilibrium(open, x, blm::InputVector::Zero(3));
   if (!e.converged) throw flexgrip::NoConvergence("thesis gripper: the unloaded pose was not found: " + e.message);
   for (std::size_t i = 0; i < m.hinges.size(); ++i) {
     const auto [d, theta] = hinge_state(open, e.q, static_cast<int>(i));
@@ -190,7 +190,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   }
   m.sensors[0].offset = -e.q(1);
   // later solves start from the nominal grasp instead of the prestressed reference pose
-  blm::InputVector u_bar(0.0, 0.0, 20.0);
+  const blm::InputVector u_bar = Eigen::Vector3d(0.0, 0.0, 20.0);
   const Equilibrium grasp = solve_equilibrium(m, x, u_bar);
   if (grasp.converged) m.initial_state = grasp.q;
   return m;

@@ -51,16 +51,35 @@ int first_non_thesis_hinge(const std::vector<mesh::HingeGeometry>& hinges) {
 
 }  // namespace
 
+std::vector<reduction::HingeModel> spring_models(const Study& s) {
+  std::vector<reduction::HingeModel> out;
+  for (const auto& sp : s.springs)
+    out.push_back(reduction::hinge_model_from_table(sp.id, sp.stiffness, Eigen::Matrix2d::Identity() * sp.support));
+  return out;
+}
+
 std::vector<reduction::HingeModel> hinge_models(const Study& s) {
+  if (s.mechanism && s.gripper.hinge_model == "fem") {
+    // a [mechanism] names its hinges by id: every TFCH of the study from its FEM, and the springs
+    auto out = s.hinges.empty() ? std::vector<reduction::HingeModel>{}
+                                : reduction::fem_hinge_models(s.hinges, s.material.youngs_modulus, s.material.poisson_ratio,
+                                                              fem::default_solve_threads());
+    const auto springs = spring_models(s);
+    out.insert(out.end(), springs.begin(), springs.end());
+    return out;
+  }
   const auto hinges = gripper_hinges(s);
   if (s.gripper.hinge_model == "table") {
+    auto out = reduction::thesis_table_hinge_models(s.material.youngs_modulus);
     // Table VI is the stiffness of the thesis's hinges: other hinges need their own FEM
     if (const int id = first_non_thesis_hinge(hinges))
       throw InputError(
           fmt::format("{}: gripper.hinge_model: \"table\" is not valid for these hinges; thesis Table VI holds the "
                       "stiffness of the thesis's hinges and hinge {} differs from them (use \"fem\")",
                       s.source, id));
-    return reduction::thesis_table_hinge_models(s.material.youngs_modulus);
+    const auto springs = spring_models(s);
+    out.insert(out.end(), springs.begin(), springs.end());
+    return out;
   }
   return reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio, fem::default_solve_threads());
 }
@@ -131,10 +150,10 @@ std::string contact_name(const reduction::Mechanism& m, int i) {
 }
 
 blm::BlmModel linearise_nominal(const Study& s, const reduction::Mechanism& m, const reduction::Equilibrium& e) {
-  for (int i = 0; i < blm::n_contacts; ++i)
-    if (!e.in_contact[static_cast<std::size_t>(i)])
-      throw InputError(s.source + ": object.x_bar: contact " + contact_name(m, i) +
-                       " is open in the nominal grasp; the BLM needs all five contacts engaged at x̄ and ū");
+  for (std::size_t i = 0; i < m.contacts.size(); ++i)
+    if (!e.in_contact[i])
+      throw InputError(s.source + ": object.x_bar: contact " + contact_name(m, static_cast<int>(i)) +
+                       " is open in the nominal grasp; the BLM needs every contact engaged at x̄ and ū");
   return reduction::linearise(m, s.x_bar, s.u_nominal, e, "regenerated");
 }
 

@@ -27,6 +27,9 @@ enum class LawKind {
 /// or thesis Table VI ("table"). Throws InputError when a hinge 1..7 is missing.
 [[nodiscard]] std::vector<reduction::HingeModel> hinge_models(const Study& study);
 
+/// The study's [[springs]] as hinge models.
+[[nodiscard]] std::vector<reduction::HingeModel> spring_models(const Study& study);
+
 /// The gripper's mechanism: the study's [mechanism] with every name resolved, or flexgrip's
 /// reconstruction of the thesis gripper; the study's friction and load dependence set.
 [[nodiscard]] reduction::Mechanism gripper_mechanism(const Study& study);

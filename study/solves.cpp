@@ -59,7 +59,7 @@ reduction::Equilibrium unloaded_pose(const Study& study, const reduction::Mechan
   reduction::Mechanism open = m;
   for (auto& c : open.contacts) c.radius = 1e-9;
   open.initial_state.resize(0);
-  return reduction::solve_equilibrium(open, study.x_bar, blm::InputVector::Zero());
+  return reduction::solve_equilibrium(open, study.x_bar, blm::InputVector::Zero(study.u_nominal.size()));
 }
 
 double VerificationCase::error() const {

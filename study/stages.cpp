@@ -89,11 +89,18 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable
       table.options.hinge)
     return hinge_models(s);
   std::vector<reduction::HingeModel> out;
-  for (int id = 1; id <= 7; ++id) {
+  std::vector<int> ids;
+  if (s.mechanism)
+    for (const auto& h : table.hinges) ids.push_back(h.id);
+  else
+    ids = {1, 2, 3, 4, 5, 6, 7};
+  for (int id : ids) {
     const auto& r = table.response(id);
     if (r.status != fem::SolveStatus::converged) throw NoConvergence("hinge model: " + r.message);
     out.push_back(reduction::hinge_model_from_fem(r));
   }
+  const auto springs = spring_models(s);
+  out.insert(out.end(), springs.begin(), springs.end());
   return out;
 }
 

@@ -6,8 +6,10 @@ namespace flexgrip::study {
 
 double Study::z_score() const {
   if (z_score_override) return *z_score_override;
-  return blm::z_score(confidence_level, confidence_mode, 2 * blm::n_contacts);
+  return blm::z_score(confidence_level, confidence_mode, 2 * contact_count());
 }
+
+int Study::contact_count() const { return mechanism ? static_cast<int>(mechanism->contacts.size()) : 5; }
 
 blm::ControlOptions Study::control_options() const {
   blm::ControlOptions o;
@@ -15,6 +17,15 @@ blm::ControlOptions Study::control_options() const {
   o.force_bound = force_bound;
   o.actuator_min = actuator_min;
   o.actuator_max = actuator_max;
+  if (mechanism) {
+    const auto& c = mechanism->contacts;
+    const bool any = std::any_of(c.begin(), c.end(), [](const auto& x) { return x.crush_force || x.min_force; });
+    if (any)
+      for (const auto& x : c) {
+        o.upper_bounds.push_back(x.crush_force.value_or(force_bound));
+        o.lower_bounds.push_back(x.min_force.value_or(0.0));
+      }
+  }
   return o;
 }
 

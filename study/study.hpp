@@ -37,6 +37,14 @@ struct Gripper {
   double friction = 0.0;             ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
 };
 
+/// A hinge given as a linear rotational spring (a table value, no FEM): what a [mechanism]'s
+/// hinge may name by its id instead of a TFCH geometry.
+struct SpringHinge {
+  int id = 0;
+  double stiffness = 0.0;  ///< N·m/rad
+  double support = 1e6;    ///< translational stiffness in both directions, N/m
+};
+
 /// Which BLM the estimator, sensor selection and control law run on.
 enum class DatasetChoice {
   automatic,    ///< the thesis's matrices for the thesis's design, regenerated from the PRBM otherwise
@@ -52,17 +60,18 @@ struct Study {
   std::string dataset_path;  ///< DatasetChoice::file
   Material material;
   std::vector<mesh::HingeGeometry> hinges;
+  std::vector<SpringHinge> springs;  ///< [[springs]]: hinges a [mechanism] may use without a FEM
   std::vector<double> link_lengths;  ///< m, thesis Table V (12 values)
   Gripper gripper;
   std::optional<reduction::MechanismDescription> mechanism;  ///< replaces the reconstructed thesis gripper
   fem::PronySeries prony = fem::assumed_pa2200_series();     ///< [creep]: the material's relaxation function
   std::string prony_source = "assumed";                      ///< "assumed" or where the series came from
-  blm::ParamVector x_bar;                                    ///< m
-  blm::ParamVector sigma;                                    ///< m
+  blm::ParamVector x_bar;                                    ///< n_x, m
+  blm::ParamVector sigma;                                    ///< n_x, m
   double force_bound = 15.35;                                ///< N
   double mass = 0.15;                                        ///< kg
   double safety_factor = 1.2;
-  blm::InputVector u_nominal;   ///< N
+  blm::InputVector u_nominal;   ///< n_u, N
   double actuator_min = 0.0;    ///< N
   double actuator_max = 100.0;  ///< N
   std::vector<blm::SensorCandidate> sensors;
@@ -79,8 +88,10 @@ struct Study {
   /// warning by the command line): e.g. gripper.link_lengths beside a [mechanism].
   std::vector<std::string> unused;
 
-  /// z-score of the chance constraints (override, or from mode and level over 10 constraints).
+  /// z-score of the chance constraints (override, or from mode and level over the 2·n_c constraints).
   [[nodiscard]] double z_score() const;
+  /// Contacts of the study's gripper: its [mechanism]'s, else the thesis gripper's five.
+  [[nodiscard]] int contact_count() const;
   /// Control options with this study's bound, range and z-score.
   [[nodiscard]] blm::ControlOptions control_options() const;
   /// Selection options with this study's Monte-Carlo and ranking settings.

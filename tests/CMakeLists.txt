@@ -11,7 +11,7 @@ endfunction()
 
 flexgrip_test(test_blm LABEL unit
   SOURCES blm/test_kalman.cpp blm/test_control_law.cpp blm/test_sensor_selection.cpp
-          blm/test_confidence.cpp
+          blm/test_confidence.cpp blm/test_any_size.cpp
   LIBS flexgrip::blm)
 flexgrip_test(test_blm_thesis LABEL regression
   SOURCES blm/test_thesis_tables.cpp

@@ -130,7 +130,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"safety_below_one", "safety_factor =", "safety_factor = 0.9", "object.safety_factor: 0.9 is not valid; expected 1 to 100"},
         BadStudy{"safety_string", "safety_factor =", "safety_factor = \"1.2\"", "object.safety_factor: \"1.2\" is not a number"},
         BadStudy{"x_bar_short", "x_bar =", "x_bar = { unit = \"mm\", values = [0, -102] }",
-                 "object.x_bar.values: 2 values given; expected 12"},
+                 "object.x_bar: 2 values given; the thesis gripper's object has five circles: x_o, y_o and x_i, y_i of each, 12 values"},
         BadStudy{"x_bar_bad_unit", "x_bar =", "x_bar = { unit = \"N\", values = [0,0,0,0,0,0,0,0,0,0,0,0] }",
                  "object.x_bar.unit: unit \"N\" is a force; expected a length"},
         BadStudy{"x_bar_plain_array", "x_bar =", "x_bar = [0, -102]",

@@ -17,7 +17,7 @@ struct Case {
 };
 
 fb::Posterior posterior(const fb::BlmModel& m, const std::vector<int>& ids) {
-  const auto prior = fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma));
+  const auto prior = fb::make_prior(m.x_bar, fb::ParamVector::Constant(m.x_bar.size(), fb::thesis_parameter_sigma));
   return fb::estimate_parameters(prior, fb::make_sensor_model(m, fb::thesis_sensor_candidates(), ids), Eigen::VectorXd());
 }
 
@@ -120,7 +120,7 @@ TEST(ControlLaw, KnownObjectIsTheLinearProgramSolvedAtItsVertices) {
         const double fe = (lines[p](0) * lines[q](2) - lines[p](2) * lines[q](0)) / det;
         if (admissible(fa, fe)) best = std::max(best, fe);
       }
-    const auto r = fb::solve_control(model, model.x_bar, fb::ParamMatrix::Zero(), dir, opt);
+    const auto r = fb::solve_control(model, model.x_bar, fb::ParamMatrix::Zero(12, 12), dir, opt);
     ASSERT_EQ(r.status, fb::ControlStatus::feasible);
     EXPECT_NEAR(r.external_force, best, 1e-9) << fb::to_string(dir);
   }
@@ -129,7 +129,7 @@ TEST(ControlLaw, KnownObjectIsTheLinearProgramSolvedAtItsVertices) {
 TEST(ControlLaw, NoLoadOnAnyContactIsUnbounded) {
   auto model = fb::thesis_dataset();
   model.L_f.col(1).setZero();
-  const auto r = fb::solve_control(model, model.x_bar, fb::ParamMatrix::Zero(), fb::Direction::y, {});
+  const auto r = fb::solve_control(model, model.x_bar, fb::ParamMatrix::Zero(12, 12), fb::Direction::y, {});
   EXPECT_EQ(r.status, fb::ControlStatus::unbounded);
 }
 
@@ -172,7 +172,7 @@ TEST(ControlLaw, RejectsAnEmptyActuatorRange) {
   opt.actuator_min = 50;
   opt.actuator_max = 40;
   try {
-    (void)fb::solve_control(model, model.x_bar, fb::ParamMatrix::Zero(), fb::Direction::y, opt);
+    (void)fb::solve_control(model, model.x_bar, fb::ParamMatrix::Zero(12, 12), fb::Direction::y, opt);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "inputs.actuator_range: [50, 40] N is not valid; expected 0 <= min < max, finite");

@@ -14,7 +14,9 @@ namespace fb = flexgrip::blm;
 
 namespace {
 
-fb::Gaussian thesis_prior() { return fb::make_prior(fb::thesis_dataset().x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma)); }
+fb::Gaussian thesis_prior() {
+  return fb::make_prior(fb::thesis_dataset().x_bar, fb::ParamVector::Constant(12, fb::thesis_parameter_sigma));
+}
 
 fb::Posterior posterior_for(const std::vector<int>& ids) {
   const auto model = fb::thesis_dataset();
@@ -34,7 +36,7 @@ std::string message_of(const std::function<void()>& f) {
 }  // namespace
 
 TEST(Kalman, ScalarDirectMeasurementMatchesClosedForm) {
-  fb::Gaussian prior{fb::ParamVector::Zero(), fb::ParamMatrix::Identity() * 4.0};
+  fb::Gaussian prior{fb::ParamVector::Zero(12), fb::ParamMatrix::Identity(12, 12) * 4.0};
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, 12);
   H(0, 3) = 1.0;
   Eigen::VectorXd r(1), z(1);
@@ -127,7 +129,7 @@ TEST(Kalman, IteratedUpdateReachesTheMapStationaryPoint) {
   A(1, 1) = 2.0;
   A(2, 0) = 0.5;
   A(2, 2) = 1.0;
-  fb::ParamVector b = fb::ParamVector::Zero();
+  fb::ParamVector b = fb::ParamVector::Zero(12);
   b(0) = 1.0;
   b(1) = -1.0;
   const Eigen::Vector3d c(0.3, 0.0, -0.2);
@@ -136,7 +138,7 @@ TEST(Kalman, IteratedUpdateReachesTheMapStationaryPoint) {
     out = A * x + 0.5 * c * s * s;
     H = A + c * (s * b.transpose());
   };
-  fb::Gaussian prior{fb::ParamVector::Zero(), fb::ParamMatrix::Identity() * 0.25};
+  fb::Gaussian prior{fb::ParamVector::Zero(12), fb::ParamMatrix::Identity(12, 12) * 0.25};
   Eigen::VectorXd r = Eigen::Vector3d(1e-2, 1e-2, 1e-2);
   Eigen::VectorXd z = Eigen::Vector3d(0.4, -0.3, 0.2);
   const auto it = fb::iterated_update(prior, r, z, h);
@@ -156,7 +158,7 @@ TEST(Kalman, IteratedUpdateReportsWhenItStopsShort) {
     H = Eigen::MatrixXd::Zero(1, 12);
     H(0, 0) = 10.0 * std::cos(10.0 * x(0));
   };
-  fb::Gaussian prior{fb::ParamVector::Zero(), fb::ParamMatrix::Identity()};
+  fb::Gaussian prior{fb::ParamVector::Zero(12), fb::ParamMatrix::Identity(12, 12)};
   const auto it =
       fb::iterated_update(prior, Eigen::VectorXd::Constant(1, 1e-6), Eigen::VectorXd::Constant(1, 0.9), h, {.max_iterations = 2});
   EXPECT_EQ(it.status, fb::IterationStatus::max_iterations);
@@ -182,6 +184,7 @@ TEST(Kalman, BadInputIsRejectedNamingTheField) {
   EXPECT_EQ(message_of([&] { (void)fb::kalman_update(thesis_prior(), H, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)); }),
             "sensor noise variance: 0 is not valid; must be finite and > 0 (a noiseless "
             "sensor makes the update singular)");
-  EXPECT_NE(message_of([&] { (void)fb::make_prior(fb::ParamVector::Zero(), fb::ParamVector::Constant(-1.0)); }).find("object.sigma[0]"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of([&] { (void)fb::make_prior(fb::ParamVector::Zero(12), fb::ParamVector::Constant(12, -1.0)); }).find("object.sigma[0]"),
+      std::string::npos);
 }

@@ -12,7 +12,9 @@ namespace fb = flexgrip::blm;
 
 namespace {
 
-fb::Gaussian prior_of(const fb::BlmModel& m) { return fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma)); }
+fb::Gaussian prior_of(const fb::BlmModel& m) {
+  return fb::make_prior(m.x_bar, fb::ParamVector::Constant(m.x_bar.size(), fb::thesis_parameter_sigma));
+}
 
 /// Mirror map of the ten thesis sensors: 2↔3 and 8↔9 (forces), 4↔6 and 5↔7 (angles, sign
 /// flips), 1 and 10 on the symmetry axis.

@@ -32,7 +32,9 @@ struct EigenRow {
   std::vector<std::string> lambda;  // printed, descending, N²
 };
 
-fb::Gaussian thesis_prior(const fb::BlmModel& m) { return fb::make_prior(m.x_bar, fb::ParamVector::Constant(fb::thesis_parameter_sigma)); }
+fb::Gaussian thesis_prior(const fb::BlmModel& m) {
+  return fb::make_prior(m.x_bar, fb::ParamVector::Constant(m.x_bar.size(), fb::thesis_parameter_sigma));
+}
 
 void PrintTo(const EigenRow& r, std::ostream* os) {
   for (int id : r.sensors) *os << id << " ";

@@ -260,7 +260,7 @@ TEST(HingeModelFromFem, FitReproducesTheFemCurveAndLoadSlope) {
 TEST(Prbm, ControlLawHoldsTheObjectInTheNonlinearModel) {
   // closed loop: PRBM sensor readings + noise → Kalman estimate → control law → PRBM
   const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
-  const auto prior = fb::make_prior(b.x_bar, fb::ParamVector::Constant(1e-3));
+  const auto prior = fb::make_prior(b.x_bar, fb::ParamVector::Constant(b.x_bar.size(), 1e-3));
   fr::GraspCheckOptions o;
   o.samples = 100;
   o.control.z_score = 2.576;  // Bonferroni: joint 95 % over the ten constraints
