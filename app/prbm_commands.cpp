@@ -172,9 +172,13 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   std::ostringstream md;
   md << fmt::format(
       "## BLM against the nonlinear PRBM (thesis Fig. 11)\n\n{} objects, σ = 1 mm, f_a uniform in [{:g}, {:g}] N: "
-      "{} keep all five contacts, {} lose one (counted apart), {} without equilibrium. Errors |f_PRBM − f̂| relative "
+      "{} keep {} contacts, {} lose one (counted apart), {} without equilibrium. Errors |f_PRBM − f̂| relative "
       "to the nominal force f̄_i, over the samples that keep all contacts:\n\n",
-      co.samples, co.actuator_min, co.actuator_max, c.kept_all, c.lost_contact, c.failed);
+      co.samples, co.actuator_min, co.actuator_max, c.kept_all,
+      b.contact_count() == 5   ? std::string("all five")
+      : b.contact_count() == 2 ? std::string("both")
+                               : "all " + std::to_string(b.contact_count()),
+      c.lost_contact, c.failed);
   Table t({"contact", "f̄ [N]", "linear mean [%]", "linear p90 [%]", "bi-linear mean [%]", "bi-linear p90 [%]", "bi-linear max [N]"});
   json errors = json::array();
   for (int i = 0; i < b.contact_count(); ++i) {

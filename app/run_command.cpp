@@ -379,7 +379,8 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
   std::ostringstream md;
   md << "## The design at a glance\n\n";
   md << fmt::format("Material {} (E = {:g} GPa, ν = {:g}); {} hinges; BLM for the control law: {}.\n\n", ctx.study.material.name,
-                    ctx.study.material.youngs_modulus / 1e9, ctx.study.material.poisson_ratio, ctx.study.hinges.size(), control_dataset);
+                    ctx.study.material.youngs_modulus / 1e9, ctx.study.material.poisson_ratio,
+                    ctx.study.mechanism ? ctx.study.mechanism->hinges.size() : ctx.study.hinges.size(), control_dataset);
   if (!ctx.dataset_warning.empty()) md << "**Warning:** " << ctx.dataset_warning << ".\n\n";
   if (!d.hinges.empty()) {
     Table t({"hinge", "K0 [N·m/rad]", "stroke [deg]", "peak strain [%]", "allowable [%]", "strain margin [%]"});
@@ -402,10 +403,10 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
   if (d.pull_out) {
     if (d.pull_out->status == blm::ControlStatus::feasible) {
       md << fmt::format(
-          "- Largest vertical pull-out with sensors {}: **f_e,y = {:.2f} N at f_a = {:.1f} N**, acceleration {:.2f} m/s² "
+          "- Largest {} pull-out with sensors {}: **f_e,{} = {:.2f} N at f_a = {:.1f} N**, acceleration {:.2f} m/s² "
           "({:.2f} g).\n",
-          id_list(d.sensors), d.pull_out->external_force, d.pull_out->actuator_force, d.acceleration,
-          d.acceleration / blm::standard_gravity);
+          d.pull_out->direction == blm::Direction::y ? "vertical" : "horizontal", id_list(d.sensors), blm::to_string(d.pull_out->direction),
+          d.pull_out->external_force, d.pull_out->actuator_force, d.acceleration, d.acceleration / blm::standard_gravity);
       std::string active;
       for (const auto& k : d.pull_out->active) active += (active.empty() ? "" : ", ") + blm::to_string(k);
       if (d.pull_out->at_actuator_limit) active += (active.empty() ? "" : ", ") + std::string("actuator limit");
@@ -466,7 +467,21 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
       wanted.insert(id);
     }
   }
-  const auto enabled = [&](const std::string& n) { return wanted.empty() || wanted.count(n) > 0; };
+  const Study& st = ctx.study;
+  // what a stage needs from the study; a gripper without TFCH hinges has no FEM stages
+  const bool has_tfch = !st.hinges.empty();
+  const bool has_hinge_1 = std::any_of(st.hinges.begin(), st.hinges.end(), [](const auto& h) { return h.id == 1; });
+  const auto unavailable = [&](const std::string& n) -> std::string {
+    if ((n == "hinges" || n == "hinges-3d") && !has_tfch) return "the study has no TFCH [[hinges]] to analyse";
+    if (n == "creep" && (!st.springs.empty() || !has_hinge_1))
+      return "the creep stage needs every hinge to be a TFCH with a viscoelastic FEM, hinge 1 among them ([[springs]] have none)";
+    if (n == "sensors-regenerated" && ctx.model.name == "regenerated")
+      return "the study's own dataset is the regenerated BLM (see sensors)";
+    return "";
+  };
+  for (const auto& n : wanted)
+    if (const std::string why = unavailable(n); !why.empty()) throw InputError("--stages", "\"" + n + "\"", why);
+  const auto enabled = [&](const std::string& n) { return (wanted.empty() || wanted.count(n) > 0) && unavailable(n).empty(); };
   const std::string text = study_text(ctx.global);
   const std::string input_hash = sha256(text);
   fs::path cache = a.cache_dir.empty() ? default_cache_dir() : fs::path(a.cache_dir);
@@ -489,7 +504,6 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
 
   // Results in memory, each computed at most once in this run; a stage served from the cache
   // leaves its slot empty and its facts restored.
-  const Study& st = ctx.study;
   const blm::BlmModel thesis_dataset = load_dataset("thesis");
   const bool thesis_design = study::same_design(st, parse_study(default_study_text(), "<default>"));
   std::optional<std::vector<study::HingeRelaxation>> relaxations;
@@ -516,7 +530,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     return *hinges_2d;
   };
   const auto get_blm = [&]() -> const study::BlmStage& {
-    if (!blm_result) blm_result = study::blm_stage(st, {}, &get_hinges_2d());
+    if (!blm_result) blm_result = study::blm_stage(st, {}, has_tfch ? &get_hinges_2d() : nullptr);
     return *blm_result;
   };
   // the regenerated BLM: the blm stage's when it ran, restored from its cache entry, or linearised here
@@ -527,7 +541,8 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
       else if (facts.count("blm"))
         regenerated = dataset_from_json(facts["blm"]["dataset"], "the blm stage's cache entry");
       else {
-        const auto m = study::frictionless(study::gripper_mechanism(st, study::hinge_models(st, get_hinges_2d())));
+        const auto m = study::frictionless(
+            study::gripper_mechanism(st, has_tfch ? study::hinge_models(st, get_hinges_2d()) : study::hinge_models(st)));
         regenerated = study::linearise_nominal(st, m, study::nominal_grasp(st, m));
       }
     }
@@ -615,7 +630,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                    }});
   specs.push_back({"control", "Control cases (Table III)", {}, 1.0, [&](const fs::path& dir, json&) {
                      std::string md;
-                     for (const blm::BlmModel* model : std::vector<const blm::BlmModel*>{&ctx.model, &regenerated_model()}) {
+                     std::vector<const blm::BlmModel*> models{&ctx.model};
+                     if (ctx.model.name != "regenerated") models.push_back(&regenerated_model());
+                     for (const blm::BlmModel* model : models) {
                        const QuietContext q(ctx, *model);
                        const auto files = cases_files(q.ctx, study::control_cases(*model, st, study::best_sensor_set(*model, st)));
                        write_files(dir / (model == &ctx.model ? own_folder : std::string("regenerated")), files);
@@ -635,33 +652,43 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                        write_plot_file(std::move(p), figure, quiet);
                        md << "![" << caption << "](figures/" << what << ".png)\n\n*" << caption << ".*\n\n";
                      };
-                     const auto& h = get_hinges_2d();
-                     plot("stiffness", "Tangent stiffness of every hinge over ±20° (2-D FEM)", hinge_plot(h, "stiffness"));
-                     plot("moment", "Moment of every hinge over ±20° (2-D FEM)", hinge_plot(h, "moment"));
-                     plot("strain", "Peak strain over the stroke and the allowable strain", hinge_plot(h, "strain"));
-                     std::vector<study::HingeRelaxation> curves;
-                     for (const auto& r : get_relaxations()) curves.push_back(study::relaxation_curve(r, creep_plot_times()));
-                     plot("creep", "Relaxation of each hinge's fitted viscoelastic spring", creep_plot(st, curves));
+                     if (has_tfch) {
+                       const auto& h = get_hinges_2d();
+                       plot("stiffness", "Tangent stiffness of every hinge over ±20° (2-D FEM)", hinge_plot(h, "stiffness"));
+                       plot("moment", "Moment of every hinge over ±20° (2-D FEM)", hinge_plot(h, "moment"));
+                       plot("strain", "Peak strain over the stroke and the allowable strain", hinge_plot(h, "strain"));
+                     }
+                     if (unavailable("creep").empty()) {
+                       std::vector<study::HingeRelaxation> curves;
+                       for (const auto& r : get_relaxations()) curves.push_back(study::relaxation_curve(r, creep_plot_times()));
+                       plot("creep", "Relaxation of each hinge's fitted viscoelastic spring", creep_plot(st, curves));
+                     }
                      plot("blm", "Thesis Fig. 11: PRBM contact forces against the linear and bi-linear models", blm_plot(get_blm()));
                      if (!sensors_result) sensors_result = study::sensor_study(ctx.model, st);
                      plot("sensors", "Sensor subsets ranked by the admissible pull-out force", sensors_plot(sensors_result->all));
                      plot("control", "The control law's feasible region (thesis Fig. 6)", control_plot(ctx));
                      RenderArgs r;
-                     r.what = "hinge";
-                     r.id = 3;
-                     r.angle = "15deg";
-                     r.out = (dir / "hinge3_von_mises.png").string();
                      r.width = 1200;
                      r.height = 900;
                      QuietContext q(ctx, ctx.model);
-                     if (run_render(q.ctx, r) != ExitCode::ok) throw NoConvergence("run: figures: the 3-D hinge 3 at 15° did not converge");
-                     md << "![Hinge 3 at 15°, von Mises stress](figures/hinge3_von_mises.png)\n\n*Hinge 3 rotated 15° (3-D T10 FEM), "
-                           "von Mises stress.*\n\n";
+                     if (std::any_of(st.hinges.begin(), st.hinges.end(), [](const auto& h) { return h.id == 3; })) {
+                       r.what = "hinge";
+                       r.id = 3;
+                       r.angle = "15deg";
+                       r.out = (dir / "hinge3_von_mises.png").string();
+                       if (run_render(q.ctx, r) != ExitCode::ok)
+                         throw NoConvergence("run: figures: the 3-D hinge 3 at 15° did not converge");
+                       md << "![Hinge 3 at 15°, von Mises stress](figures/hinge3_von_mises.png)\n\n*Hinge 3 rotated 15° (3-D T10 FEM), "
+                             "von Mises stress.*\n\n";
+                     }
                      r.what = "gripper";
                      r.out = (dir / "gripper.png").string();
+                     r.fa = fmt::format("{:g} N", st.u_nominal(2));
                      render_gripper(q.ctx, get_blm().mechanism, r);
-                     md << "![The gripper holding the nominal object at f_a = 20 N](figures/gripper.png)\n\n*The gripper (PRBM) "
-                           "holding the nominal object at f_a = 20 N, contact forces drawn.*\n\n";
+                     md << fmt::format(
+                         "![The gripper holding the nominal object at f_a = {0:g} N](figures/gripper.png)\n\n*The gripper (PRBM) "
+                         "holding the nominal object at f_a = {0:g} N, contact forces drawn.*\n\n",
+                         st.u_nominal(2));
                      return md.str();
                    }});
 
@@ -772,8 +799,8 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     stage_table.add_row({r.name, r.title, fmt::format("{:.2f}", r.seconds), r.cached ? "yes, build " + r.cached_build.substr(0, 12) : "no",
                          std::to_string(r.files.size())});
   md << stage_table.markdown() << "\n"
-     << "Every table below has its data beside this report (Markdown, JSON, CSV in the stage's folder); the deformed hinges are in\n"
-        "`hinges/*.vtu` and `hinges-3d/*.vtu` for ParaView. The Prony series is "
+     << "Every table below has its data beside this report (Markdown, JSON, CSV in the stage's folder)"
+     << (has_tfch ? "; the deformed hinges are in\n`hinges/*.vtu` and `hinges-3d/*.vtu` for ParaView" : "") << ". The Prony series is "
      << (ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 creep data exist)" : ctx.study.prony_source) << ".\n\n";
   std::optional<std::vector<study::HingeSummary>> h2, h3;
   if (facts.count("hinges")) h2 = hinge_summaries(facts["hinges"]["hinges"]);
@@ -804,11 +831,16 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   }
   md << design_summary_markdown(ctx, summary, ctx.model.name);
   const bool want_regenerated = enabled("blm") || enabled("sensors-regenerated") || enabled("control");
-  const std::string comparison =
-      thesis_comparison(ctx, h2 ? &*h2 : nullptr, h3 ? &*h3 : nullptr, thesis_dataset, want_regenerated ? &regenerated_model() : nullptr);
+  // the thesis's tables compare only with a gripper of its sizes: five contacts, five circles, its ten sensors
+  const bool thesis_sizes = st.contact_count() == 5 && st.x_bar.size() == 12 && st.u_nominal.size() == 3 &&
+                            (!want_regenerated || regenerated_model().sensor_count() >= 10) &&
+                            std::all_of(st.sensors.begin(), st.sensors.end(), [](const auto& c) { return c.id <= 10; });
+  const std::string comparison = thesis_sizes ? thesis_comparison(ctx, h2 ? &*h2 : nullptr, h3 ? &*h3 : nullptr, thesis_dataset,
+                                                                  want_regenerated ? &regenerated_model() : nullptr)
+                                              : std::string();
   if (thesis_design) md << comparison;
   for (const auto& r : records) md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";
-  if (!thesis_design)
+  if (!thesis_design && thesis_sizes)
     md << "## Appendix: the thesis gripper's reference numbers beside this design\n\nThis study's design differs from the thesis "
           "gripper ("
        << study::design_differences(st, parse_study(default_study_text(), "<default>"))

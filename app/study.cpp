@@ -228,6 +228,13 @@ class Reader {
     return Reader(*t, path(key), source_, std::move(keys));
   }
 
+  /// A table whose keys all have defaults: absent reads as empty.
+  Reader optional_table(std::string_view key, std::vector<std::string> keys) {
+    static const toml::table empty;
+    if (!table_.contains(key)) return Reader(empty, path(key), source_, std::move(keys));
+    return table(key, std::move(keys));
+  }
+
   std::vector<std::pair<Reader, const toml::node*>> tables(std::string_view key, const std::vector<std::string>& keys) {
     const toml::node& n = require(key, "an array of tables [[" + path(key) + "]]");
     const toml::array* a = n.as_array();
@@ -409,22 +416,25 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   {
     std::set<int> ids;
-    for (auto& [r, node] : top.tables("hinges", {"id", "length", "height", "thickness", "gap", "fillet_radius"})) {
-      mesh::HingeGeometry h;
-      h.id = static_cast<int>(r.integer("id", std::nullopt));
-      if (!ids.insert(h.id).second) r.fail(r.find("id"), "id", std::to_string(h.id) + " is used twice; hinge ids must be unique");
-      h.leaf_length = r.quantity("length", Dimension::length, std::nullopt);
-      h.height = r.quantity("height", Dimension::length, std::nullopt);
-      h.thickness = r.quantity("thickness", Dimension::length, std::nullopt);
-      h.leaf_gap = r.quantity("gap", Dimension::length, 0.0);
-      h.fillet_radius = r.quantity("fillet_radius", Dimension::length, 0.0);
-      try {
-        h.validate();
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(source + ":" + std::to_string(node->source().begin.line) + ": " + e.what());
+    // optional beside a [mechanism] whose hinges are all [[springs]]
+    const bool no_hinges = !top.raw().get("hinges") && top.raw().get("mechanism") && top.raw().get("springs");
+    if (!no_hinges)
+      for (auto& [r, node] : top.tables("hinges", {"id", "length", "height", "thickness", "gap", "fillet_radius"})) {
+        mesh::HingeGeometry h;
+        h.id = static_cast<int>(r.integer("id", std::nullopt));
+        if (!ids.insert(h.id).second) r.fail(r.find("id"), "id", std::to_string(h.id) + " is used twice; hinge ids must be unique");
+        h.leaf_length = r.quantity("length", Dimension::length, std::nullopt);
+        h.height = r.quantity("height", Dimension::length, std::nullopt);
+        h.thickness = r.quantity("thickness", Dimension::length, std::nullopt);
+        h.leaf_gap = r.quantity("gap", Dimension::length, 0.0);
+        h.fillet_radius = r.quantity("fillet_radius", Dimension::length, 0.0);
+        try {
+          h.validate();
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(source + ":" + std::to_string(node->source().begin.line) + ": " + e.what());
+        }
+        s.hinges.push_back(h);
       }
-      s.hinges.push_back(h);
-    }
     if (top.raw().get("springs"))
       for (auto& [r, node] : top.tables("springs", {"id", "stiffness", "support"})) {
         (void)node;
@@ -444,13 +454,15 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   {
     Reader r = top.table(
         "gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support", "load_dependence", "friction"});
-    s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
+    // the thesis gripper's Table V lengths; a [mechanism] gives its own geometry
+    if (!(top.raw().get("mechanism") && !r.raw().contains("link_lengths")))
+      s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
     for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
       if (!(s.link_lengths[i] > 0.0))
         r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]", "must be a length > 0 mm");
       else
         at_most(r, "link_lengths", s.link_lengths[i], 1.0, "1 m (a gripper's link)");
-    if (s.link_lengths.size() != 12)
+    if (s.link_lengths.size() != 12 && !(top.raw().get("mechanism") && s.link_lengths.empty()))
       r.fail(r.find("link_lengths"), "link_lengths",
              std::to_string(s.link_lengths.size()) + " values given; expected the 12 of thesis Table V");
     GripperSpec& g = s.gripper;
@@ -492,7 +504,9 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges",
                                                           "guides", "contacts", "actuators", "sensors"}),
                                   s.gripper);
-    s.unused.push_back("gripper.link_lengths: not used with a [mechanism] table (its bodies' origins and hinge points give the geometry)");
+    if (!s.link_lengths.empty())
+      s.unused.push_back(
+          "gripper.link_lengths: not used with a [mechanism] table (its bodies' origins and hinge points give the geometry)");
   }
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
@@ -547,7 +561,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       c.id = static_cast<int>(r.integer("id", std::nullopt));
       if (c.id < 1) r.fail(r.find("id"), "id", std::to_string(c.id) + " is not valid; sensor ids start at 1");
       if (!ids.insert(c.id).second) r.fail(r.find("id"), "id", std::to_string(c.id) + " is used twice; sensor ids must be unique");
-      c.kind = r.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "palm_force"});
+      c.kind = r.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "palm_force", "contact_force"});
       const Dimension d = c.kind == "slider_position" ? Dimension::length : c.kind == "hinge_angle" ? Dimension::angle : Dimension::force;
       const Dimension d2 = d == Dimension::length  ? Dimension::length_squared
                            : d == Dimension::angle ? Dimension::angle_squared
@@ -573,7 +587,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     }
   }
   {
-    Reader r = top.table("confidence", {"mode", "level", "z_score"});
+    Reader r = top.optional_table("confidence", {"mode", "level", "z_score"});
     const std::string mode = r.string("mode", std::string("per_constraint"), {"per_constraint", "joint"});
     s.confidence_mode = mode == "joint" ? blm::ConfidenceMode::joint : blm::ConfidenceMode::per_constraint;
     s.confidence_level = r.number("level", 0.95);
@@ -587,7 +601,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   const int n_sensors = static_cast<int>(s.sensors.size());
   {
-    Reader r = top.table("selection", {"max_subset_size", "rank_direction", "greedy_size", "best_sensors"});
+    Reader r = top.optional_table("selection", {"max_subset_size", "rank_direction", "greedy_size", "best_sensors"});
     s.max_subset_size = static_cast<int>(r.integer("max_subset_size", 3));
     if (s.max_subset_size < 1 || s.max_subset_size > n_sensors)
       r.fail(r.find("max_subset_size"), "max_subset_size",
@@ -607,7 +621,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     }
   }
   {
-    Reader r = top.table("monte_carlo", {"samples", "seed"});
+    Reader r = top.optional_table("monte_carlo", {"samples", "seed"});
     const auto n = r.integer("samples", 10000);
     // 10⁶ objects take 86 s and 620 MB for the 176 subsets on 2 cores; 10⁷ ran out of memory
     if (n < 0 || n > blm::max_monte_carlo_samples)

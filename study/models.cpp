@@ -118,13 +118,22 @@ void check_sensors(const Study& s, const blm::BlmModel& model) {
     if (c.id > model.sensor_count())
       throw InputError(s.source + ": sensors: id " + std::to_string(c.id) + " is not valid; the dataset '" + model.name +
                        "' has sensor rows 1.." + std::to_string(model.sensor_count()));
-  // the layout only: Table VI springs stand in for the hinges, whose stiffness no kind depends on
-  const auto m = gripper_mechanism(s, reduction::thesis_table_hinge_models(s.material.youngs_modulus));
+  // the layout only: springs stand in for the hinges, whose stiffness no kind depends on (Table VI
+  // for the thesis gripper, whose unloaded pose is solved with them; unit springs for a [mechanism])
+  std::vector<reduction::HingeModel> stand_ins;
+  if (s.mechanism) {
+    for (const auto& h : s.hinges) stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
+    for (const auto& h : s.springs) stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
+  } else {
+    stand_ins = reduction::thesis_table_hinge_models(s.material.youngs_modulus);
+  }
+  const auto m = gripper_mechanism(s, stand_ins);
   const auto rows = reduction::describe_mechanism(m).sensors;
   for (const auto& c : s.sensors) {
     if (c.id < 1 || c.id > static_cast<int>(rows.size())) continue;  // a dataset of another gripper: rows checked above
     const auto& row = rows[static_cast<std::size_t>(c.id - 1)];
     const bool same = c.kind == row.kind || (c.kind == "palm_force" && row.kind == "contact_force");
+    // the thesis's sensor 10 is a contact_force of the palm, which its tables call palm_force
     if (!same)
       throw InputError(fmt::format("{}: sensors: id {} kind \"{}\" is not valid; the gripper's sensor {} (\"{}\") is a {}", s.source, c.id,
                                    c.kind, c.id, row.name, row.kind == "contact_force" ? "palm_force" : row.kind));

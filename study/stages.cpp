@@ -115,9 +115,13 @@ BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* h
   b.model = linearise_nominal(s, plain, b.nominal);
   b.comparison_options.samples = o.samples;
   b.comparison_options.seed = s.seed;
+  // 60 % to 120 % of the nominal actuator force, as the thesis's validation (12–24 N of 20 N)
+  b.comparison_options.actuator_min = 0.6 * s.u_nominal(reduction::actuator_input);
+  b.comparison_options.actuator_max = 1.2 * s.u_nominal(reduction::actuator_input);
   b.comparison = reduction::compare_blm_with_prbm(plain, b.model, b.nominal, b.comparison_options);
   b.grasp_options.samples = o.grasp_samples;
   b.grasp_options.sensors = s.chosen_sensors();
+  b.grasp_options.direction = s.rank_direction;
   b.grasp_options.control = s.control_options();
   b.grasp_options.seed = s.seed + 1;
   b.grasp = reduction::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
@@ -263,7 +267,7 @@ DesignSummary design_summary(const Study& s, const HingeTable* hinges, const Blm
   if (control_model) {
     const auto sm = blm::make_sensor_model(*control_model, s.sensors, d.sensors);
     const auto post = blm::estimate_parameters(s.prior(), sm, Eigen::VectorXd());
-    d.pull_out = blm::solve_control(*control_model, control_model->x_bar, post.cov, blm::Direction::y, s.control_options());
+    d.pull_out = blm::solve_control(*control_model, control_model->x_bar, post.cov, s.rank_direction, s.control_options());
     if (d.pull_out->status == blm::ControlStatus::feasible)
       d.acceleration = blm::acceleration(d.pull_out->external_force, s.mass, s.safety_factor);
   }

@@ -41,7 +41,14 @@ blm::SelectionOptions Study::selection_options() const {
 
 blm::Gaussian Study::prior() const { return blm::make_prior(x_bar, sigma); }
 
-std::vector<int> Study::chosen_sensors() const { return best_sensors.empty() ? std::vector<int>{2, 8, 10} : best_sensors; }
+std::vector<int> Study::chosen_sensors() const {
+  if (!best_sensors.empty()) return best_sensors;
+  if (!mechanism) return {2, 8, 10};
+  std::vector<int> ids;  // another gripper: its first candidates, as many as a subset may hold
+  for (const auto& c : sensors)
+    if (static_cast<int>(ids.size()) < max_subset_size) ids.push_back(c.id);
+  return ids;
+}
 
 namespace {
 

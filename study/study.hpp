@@ -98,7 +98,8 @@ struct Study {
   [[nodiscard]] blm::SelectionOptions selection_options() const;
   /// Prior N(x̄, diag σ²).
   [[nodiscard]] blm::Gaussian prior() const;
-  /// The sensors the grasp check, the hold and the control figure use: best_sensors, else 2, 8, 10.
+  /// The sensors the grasp check, the hold and the control figure use: best_sensors, else 2, 8, 10
+  /// for the thesis gripper, else the first max_subset_size candidates.
   [[nodiscard]] std::vector<int> chosen_sensors() const;
 };
 

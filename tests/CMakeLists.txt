@@ -35,6 +35,10 @@ target_compile_definitions(test_viz PRIVATE FLEXGRIP_TEST_DATA="${CMAKE_CURRENT_
 
 flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp LIBS flexgrip::app)
 
+# The grippers of examples/, read as a user's study files.
+flexgrip_test(test_examples LABEL verification SOURCES examples/test_examples.cpp LIBS flexgrip::app)
+target_compile_definitions(test_examples PRIVATE FLEXGRIP_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+
 flexgrip_test(test_dead_keys LABEL regression SOURCES app/test_dead_keys.cpp LIBS flexgrip::app tomlplusplus::tomlplusplus)
 
 # The contract on generated inputs and the fault probes (docs/reliability.md): run the executable.

@@ -7,8 +7,8 @@
 #include "blm/kalman.hpp"
 #include "blm/sensor_selection.hpp"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include <cmath>
 #include <functional>
@@ -169,7 +169,9 @@ TEST(AnySize, MirrorMapsPairTheirPartnersAndAreInvolutions) {
   EXPECT_EQ(y(2), -4.0);  // x_1 ← −x_2
   EXPECT_EQ(y(5), 3.0);   // y_2 ← y_1
   EXPECT_EQ(y(6), -6.0);  // circle 3 on the plane: its own partner
-  EXPECT_EQ(message_of([] { (void)fb::mirror_params({1, 2, 0}); }),
+  EXPECT_EQ(message_of([] {
+              (void)fb::mirror_params({1, 2, 0});
+            }),
             "circle_partner[0]: 1 is not valid; mirror partners must pair up: partner[partner[i]] = i, each in 0..2");
   const Eigen::MatrixXd swap = fb::mirror_contacts({1, 0});
   EXPECT_EQ(swap(0, 1), 1.0);

@@ -1,0 +1,193 @@
+// The grippers of examples/: each study parsed as a user's file, its PRBM solved and linearised,
+// and the BLM checked against finite differences of full re-solves, its symmetry where it has one,
+// the closed loop (estimate → control law → PRBM) and, for the parallel jaw, a hand calculation.
+#include "app/study.hpp"
+#include "blm/control_law.hpp"
+#include "reduction/grasp_check.hpp"
+#include "reduction/planar_mechanism.hpp"
+#include "study/models.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace fa = flexgrip::app;
+namespace fb = flexgrip::blm;
+namespace fr = flexgrip::reduction;
+namespace fs = flexgrip::study;
+
+namespace {
+
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(b.norm(), 1e-300); }
+
+fr::SolveOptions tight() {
+  fr::SolveOptions o;
+  o.tolerance = 1e-10;  // relative to the load: the hinge supports (1e7 N/m) leave a floor near 1e-11
+  return o;
+}
+
+/// An example's study, mechanism, nominal grasp and BLM, built once per test binary.
+struct Example {
+  fs::Study study;
+  fr::Mechanism mechanism;
+  fr::Equilibrium nominal;
+  fb::BlmModel blm;
+};
+
+const Example& example(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<Example>> cache;
+  auto& slot = cache[name];
+  if (!slot) {
+    slot = std::make_unique<Example>();
+    slot->study = fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/" + name + ".toml");
+    slot->mechanism = fs::frictionless(fs::gripper_mechanism(slot->study));
+    slot->nominal = fr::solve_equilibrium(slot->mechanism, slot->study.x_bar, slot->study.u_nominal, nullptr, nullptr, nullptr, tight());
+    if (!slot->nominal.converged) throw std::runtime_error(name + ": the nominal grasp did not converge: " + slot->nominal.message);
+    slot->blm = fs::linearise_nominal(slot->study, slot->mechanism, slot->nominal);
+  }
+  return *slot;
+}
+
+}  // namespace
+
+class EveryExample : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryExample, BlmDerivativesMatchCentralDifferencesOfFullResolves) {
+  const auto& e = example(GetParam());
+  const auto& m = e.mechanism;
+  const int nx = m.param_count(), nu = m.input_count();
+  const auto nc = static_cast<Eigen::Index>(m.contacts.size()), ns = static_cast<Eigen::Index>(m.sensors.size());
+  Eigen::MatrixXd fd_f(nc, nx + nu), fd_s(ns, nx + nu);
+  for (int j = 0; j < nx + nu; ++j) {
+    const double h = j < nx ? 1e-5 : 1e-2;
+    fb::ParamVector xp = e.study.x_bar, xm = e.study.x_bar;
+    fb::InputVector up = e.study.u_nominal, um = e.study.u_nominal;
+    if (j < nx) {
+      xp(j) += h;
+      xm(j) -= h;
+    } else {
+      up(j - nx) += h;
+      um(j - nx) -= h;
+    }
+    const auto ep = fr::solve_equilibrium(m, xp, up, &e.nominal, nullptr, nullptr, tight());
+    const auto em = fr::solve_equilibrium(m, xm, um, &e.nominal, nullptr, nullptr, tight());
+    ASSERT_TRUE(ep.converged && em.converged) << "column " << j;
+    fd_f.col(j) = (ep.contact_forces - em.contact_forces) / (2 * h);
+    fd_s.col(j) = (ep.sensor_readings - em.sensor_readings) / (2 * h);
+  }
+  EXPECT_LT(relative(e.blm.J_f, fd_f.leftCols(nx)), 1e-4);
+  EXPECT_LT(relative(e.blm.L_f, fd_f.rightCols(nu)), 1e-4);
+  EXPECT_LT(relative(e.blm.J_z, fd_s.leftCols(nx)), 1e-4);
+  // H_f: central difference of the exact J_f in the controlled actuator force
+  const double h = 0.05;
+  fb::InputVector up = e.study.u_nominal, um = e.study.u_nominal;
+  up(e.blm.actuator) += h;
+  um(e.blm.actuator) -= h;
+  const auto ep = fr::solve_equilibrium(m, e.study.x_bar, up, &e.nominal, nullptr, nullptr, tight());
+  const auto em = fr::solve_equilibrium(m, e.study.x_bar, um, &e.nominal, nullptr, nullptr, tight());
+  const auto bp = fr::linearise(m, e.study.x_bar, up, ep);
+  const auto bm = fr::linearise(m, e.study.x_bar, um, em);
+  const Eigen::MatrixXd fd_h = (bp.J_f - bm.J_f) / (2 * h);
+  EXPECT_LT((e.blm.H_f - fd_h).norm(), 1e-4 * std::max(fd_h.norm(), 1e-3 * e.blm.J_f.norm() / 20.0));
+}
+
+TEST_P(EveryExample, TheClosedLoopHoldsTheObjectInTheNonlinearModel) {
+  // sampled objects → PRBM readings + noise → Kalman estimate → control law → PRBM
+  const auto& e = example(GetParam());
+  const auto prior = e.study.prior();
+  fr::GraspCheckOptions o;
+  o.samples = 40;
+  o.sensors = e.study.chosen_sensors();
+  o.direction = e.study.rank_direction;
+  o.control = e.study.control_options();
+  const auto g = fr::check_grasps(e.mechanism, e.blm, e.nominal, prior, e.study.sensors, o);
+  EXPECT_EQ(g.failed, 0);
+  EXPECT_EQ(g.infeasible, 0);
+  EXPECT_GE(g.held, 38);  // each example's constraints hold jointly at 95 %: at most 2 of 40 objects lost
+  EXPECT_GT(g.mean_external_force, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw"), [](const auto& info) {
+  std::string n = info.param;
+  for (auto& c : n)
+    if (c == '-') c = '_';
+  return n;
+});
+
+// ---------------------------------------------------------------- parallel jaw
+
+namespace {
+
+/// The hand calculation of docs/gripper-model.md: one slider travel s closes both jaws by
+/// L·θ = L·(h/(c·a))·s. Potential ½K_eff s² − f_a s with eight parallelogram hinges (K, θ),
+/// four drive-link hinges (k_d; at the slider s/c, at the drive pin s(1/c − h/(c·a))) and two
+/// contacts (k_c, L·θ); the contact force is F = k_c·L·θ.
+struct ParallelJaw {
+  double L = 0.050, a = 0.025, c = 0.045, h = 0.045;  // m
+  double K = 0.1, k_d = 0.05, k_c = 3000.0;           // N·m/rad, N·m/rad, N/m
+  [[nodiscard]] double g() const { return h / (c * a); }
+  [[nodiscard]] double stiffness() const {
+    return 8 * K * g() * g() + 2 * k_d * (1 / (c * c) + std::pow(1 / c - g(), 2)) + 2 * k_c * std::pow(L * g(), 2);
+  }
+  [[nodiscard]] double contact_force(double fa) const { return k_c * L * g() * fa / stiffness(); }
+};
+
+}  // namespace
+
+TEST(ParallelJaw, ContactForceEqualsTheHandCalculationAtSmallLoad) {
+  const auto& e = example("parallel-jaw");
+  const ParallelJaw hand;
+  fb::InputVector u = e.study.u_nominal;
+  u(2) = 0.02;  // N: rotations of 1e-5 rad, where the hand calculation's small-angle kinematics hold
+  const auto s = fr::solve_equilibrium(e.mechanism, e.study.x_bar, u, &e.nominal, &e.study.x_bar, &e.study.u_nominal);
+  ASSERT_TRUE(s.converged) << s.message;
+  EXPECT_NEAR(s.contact_forces(0) / hand.contact_force(u(2)), 1.0, 1e-4);
+  EXPECT_NEAR(s.contact_forces(1) / hand.contact_force(u(2)), 1.0, 1e-4);
+  // the parallelogram's rotation θ = g·s (sensor 4) and the slider travel s (sensor 1; the hand
+  // calculation leaves out the drive links' stretch in their hinge supports, 0.7 %)
+  EXPECT_NEAR(s.sensor_readings(3) / (hand.g() * u(2) / hand.stiffness()), 1.0, 1e-3);
+  EXPECT_NEAR(s.sensor_readings(0) / (u(2) / hand.stiffness()), 1.0, 1e-2);
+}
+
+TEST(ParallelJaw, NominalGraspDepartsFromTheHandCalculationOnlyByItsGeometry) {
+  // at ū = 20 N the links turn 1.7°: the kinematic ratio changes by a few tenths of a percent
+  const auto& e = example("parallel-jaw");
+  const ParallelJaw hand;
+  const double f = hand.contact_force(e.study.u_nominal(2));
+  EXPECT_NEAR(e.blm.f_bar(0) / f, 1.0, 5e-3);
+  EXPECT_NEAR(e.blm.L_f(0, 2) / (f / e.study.u_nominal(2)), 1.0, 1e-2);
+}
+
+TEST(ParallelJaw, BlmIsMirrorSymmetric) {
+  // f(Mx, Du) = P f(x, u): the circles and the jaws swap under x ↦ −x
+  const auto& b = example("parallel-jaw").blm;
+  const fb::ParamMatrix M = fb::mirror_params({1, 0});
+  const fb::ForceMatrix P = fb::mirror_contacts({1, 0});
+  EXPECT_LT(relative(P * b.J_f * M, b.J_f), 1e-9);
+  EXPECT_LT(relative(P * b.H_f * M, b.H_f), 1e-9);
+  const Eigen::Matrix3d D = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  EXPECT_LT(relative(P * b.L_f * D, b.L_f), 1e-9);
+  // the slider reading is symmetric, the drive-link forces swap
+  EXPECT_LT((b.J_z.row(0) * M - b.J_z.row(0)).norm(), 1e-9 * b.J_z.row(0).norm());
+  EXPECT_LT((b.J_z.row(1) * M - b.J_z.row(2)).norm(), 1e-9 * b.J_z.row(1).norm());
+}
+
+TEST(ParallelJaw, FrictionlessJawsCannotResistAVerticalPull) {
+  // no contact normal has a vertical component: a vertical pull changes the contact forces only
+  // through the jaws' arcs (second order), four orders below a sideways pull, where one jaw
+  // unloads and the other takes the load
+  const auto& e = example("parallel-jaw");
+  EXPECT_LT(e.blm.L_f.col(1).cwiseAbs().maxCoeff(), 1e-3 * e.blm.L_f.col(0).cwiseAbs().maxCoeff());
+  EXPECT_NEAR(e.blm.L_f(0, 0), -e.blm.L_f(1, 0), 1e-9);
+  const auto prior = e.study.prior();
+  const auto x = fb::solve_control(e.blm, prior.mean, prior.cov, fb::Direction::x, e.study.control_options());
+  ASSERT_EQ(x.status, fb::ControlStatus::feasible);
+  // the control law's vertical "limit" is then set by that second-order term alone: thousands of
+  // times the sideways one, which is why the example ranks its sensors along x
+  const auto y = fb::solve_control(e.blm, prior.mean, prior.cov, fb::Direction::y, e.study.control_options());
+  EXPECT_GT(y.external_force, 1e3 * x.external_force);
+}
