@@ -6,6 +6,7 @@
 #include "app/units.hpp"
 #include "app/yaml_study.hpp"
 #include "blm/kalman.hpp"
+#include "blm/thesis_dataset.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -556,9 +557,30 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   {
     std::set<int> ids;
-    for (auto& [r, node] : top.tables("sensors", {"id", "kind", "unit", "noise", "noise_variance"})) {
+    // the gripper's sensor rows by name: its [mechanism]'s, or the thesis gripper's (Fig. 2)
+    std::vector<std::string> rows;
+    if (s.mechanism)
+      for (const auto& x : s.mechanism->sensors) rows.push_back(x.name);
+    else
+      for (const auto& x : blm::thesis_sensor_candidates()) rows.push_back(x.name);
+    std::string row_list;
+    for (std::size_t i = 0; i < rows.size(); ++i) row_list += (i ? ", " : "") + std::to_string(i + 1) + " \"" + rows[i] + "\"";
+    for (auto& [r, node] : top.tables("sensors", {"id", "name", "kind", "unit", "noise", "noise_variance"})) {
       blm::SensorCandidate c;
-      c.id = static_cast<int>(r.integer("id", std::nullopt));
+      // by name (the gripper's sensor of that name), by id (its row, the thesis's number), or both, agreeing
+      if (r.raw().contains("name")) {
+        c.name = r.string("name", std::nullopt);
+        const auto it = std::find(rows.begin(), rows.end(), c.name);
+        if (it == rows.end())
+          r.fail(r.find("name"), "name", "\"" + c.name + "\" is not a sensor of the gripper; its sensors are " + row_list);
+        const int row = static_cast<int>(it - rows.begin()) + 1;
+        c.id = r.raw().contains("id") ? static_cast<int>(r.integer("id", std::nullopt)) : row;
+        if (c.id != row)
+          r.fail(r.find("id"), "id", fmt::format("{} is not valid; sensor \"{}\" is the gripper's sensor {}", c.id, c.name, row));
+      } else {
+        c.id = static_cast<int>(r.integer("id", std::nullopt));
+        if (c.id >= 1 && c.id <= static_cast<int>(rows.size())) c.name = rows[static_cast<std::size_t>(c.id - 1)];
+      }
       if (c.id < 1) r.fail(r.find("id"), "id", std::to_string(c.id) + " is not valid; sensor ids start at 1");
       if (!ids.insert(c.id).second) r.fail(r.find("id"), "id", std::to_string(c.id) + " is used twice; sensor ids must be unique");
       c.kind = r.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "palm_force", "contact_force"});
@@ -612,7 +634,24 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       r.fail(r.find("greedy_size"), "greedy_size",
              std::to_string(s.greedy_size) + " is not valid; expected 1.." + std::to_string(n_sensors));
     std::set<int> seen;
-    for (auto id : r.integer_array("best_sensors", {})) {
+    // ids or names of [[sensors]]
+    std::vector<std::int64_t> best;
+    if (const toml::array* arr = r.raw().get_as<toml::array>("best_sensors"); arr && !arr->empty() && arr->get(0)->is_string()) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const std::optional<std::string> name = arr->get(i)->value<std::string>();
+        const auto it = std::find_if(s.sensors.begin(), s.sensors.end(), [&](const auto& c) { return name && c.name == *name; });
+        if (!name || it == s.sensors.end()) {
+          std::string known;
+          for (const auto& c : s.sensors) known += (known.empty() ? "" : ", ") + ("\"" + c.name + "\"");
+          r.fail(r.find("best_sensors"), "best_sensors[" + std::to_string(i) + "]",
+                 (name ? "\"" + *name + "\"" : describe(*arr->get(i))) + " is not a sensor name of [[sensors]]; they are " + known);
+        }
+        best.push_back(it->id);
+      }
+    } else {
+      best = r.integer_array("best_sensors", {});
+    }
+    for (auto id : best) {
       const bool known = std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; });
       if (!known) r.fail(r.find("best_sensors"), "best_sensors", std::to_string(id) + " is not a sensor id of [[sensors]]");
       if (!seen.insert(static_cast<int>(id)).second)

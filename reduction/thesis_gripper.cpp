@@ -131,7 +131,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   contact("right distal", right.distal, mirror(p2), Eigen::Vector2d(-n2.x(), n2.y()), 3);
   contact("palm", 0, c5 + Eigen::Vector2d(0.0, r), -Eigen::Vector2d::UnitY(), 4);
 
-  // the ten sensors of thesis Fig. 2
+  // the ten sensors of thesis Fig. 2, in its order (their numbers are their rows of J_z)
   auto link_sensor = [&](const std::string& name, int hinge, int body, const Eigen::Vector2d& other) {
     Sensor s;
     s.name = name;
@@ -149,21 +149,21 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
     m.sensors.push_back(s);
   };
   Sensor slider;
-  slider.name = "1 slider position";
+  slider.name = "slider position";
   slider.kind = SensorKind::slider_position;
   slider.index = 1;
   slider.direction = Eigen::Vector2d::UnitY();
   m.sensors.push_back(slider);
-  link_sensor("2 left actuation link", left_hinges + 4, left.link, S);
-  link_sensor("3 right actuation link", right_hinges + 4, right.link, mirror(S));
-  angle_sensor("4 left base", left_hinges + 2);
-  angle_sensor("5 left distal joint", left_hinges + 1);
-  angle_sensor("6 right base", right_hinges + 2);
-  angle_sensor("7 right distal joint", right_hinges + 1);
-  link_sensor("8 left coupler", left_hinges + 6, left.coupler, Q);
-  link_sensor("9 right coupler", right_hinges + 6, right.coupler, mirror(Q));
+  link_sensor("left actuation link", left_hinges + 4, left.link, S);
+  link_sensor("right actuation link", right_hinges + 4, right.link, mirror(S));
+  angle_sensor("left base", left_hinges + 2);
+  angle_sensor("left distal joint", left_hinges + 1);
+  angle_sensor("right base", right_hinges + 2);
+  angle_sensor("right distal joint", right_hinges + 1);
+  link_sensor("left coupler", left_hinges + 6, left.coupler, Q);
+  link_sensor("right coupler", right_hinges + 6, right.coupler, mirror(Q));
   Sensor palm;
-  palm.name = "10 palm force";
+  palm.name = "palm force";
   palm.kind = SensorKind::contact_force;
   palm.index = 4;
   m.sensors.push_back(palm);

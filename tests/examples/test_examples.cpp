@@ -191,3 +191,75 @@ TEST(ParallelJaw, FrictionlessJawsCannotResistAVerticalPull) {
   const auto y = fb::solve_control(e.blm, prior.mean, prior.cov, fb::Direction::y, e.study.control_options());
   EXPECT_GT(y.external_force, 1e3 * x.external_force);
 }
+
+// ---------------------------------------------------------------- the thesis gripper, described
+
+namespace {
+
+double norm_relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+
+/// The embedded default with its BLM regenerated from flexgrip's reconstruction of the gripper.
+const fb::BlmModel& default_regenerated() {
+  static const fb::BlmModel b = [] {
+    const auto s = fa::load_study("");
+    const auto m = fs::frictionless(fs::gripper_mechanism(s));
+    return fs::linearise_nominal(s, m, fs::nominal_grasp(s, m));
+  }();
+  return b;
+}
+
+const fb::BlmModel& described_regenerated() {
+  static const fb::BlmModel b = [] {
+    const auto s = fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/thesis.toml");
+    const auto m = fs::frictionless(fs::gripper_mechanism(s));
+    return fs::linearise_nominal(s, m, fs::nominal_grasp(s, m));
+  }();
+  return b;
+}
+
+}  // namespace
+
+TEST(ThesisExample, IsTheDefaultStudyWithItsLinkageSpelledOut) {
+  const auto d = fa::load_study("");
+  const auto t = fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/thesis.toml");
+  ASSERT_TRUE(t.mechanism.has_value());
+  EXPECT_EQ(t.hinges.size(), d.hinges.size());
+  EXPECT_EQ(t.x_bar, d.x_bar);
+  EXPECT_EQ(t.u_nominal, d.u_nominal);
+  ASSERT_EQ(t.sensors.size(), d.sensors.size());
+  for (std::size_t i = 0; i < d.sensors.size(); ++i) {
+    EXPECT_EQ(t.sensors[i].id, d.sensors[i].id);  // named in the example: the name gives the thesis number
+    EXPECT_EQ(t.sensors[i].sigma, d.sensors[i].sigma);
+    EXPECT_EQ(t.sensors[i].name, d.sensors[i].name);
+  }
+}
+
+TEST(ThesisExample, GivesTheDefaultsMatricesToOnePartInABillion) {
+  const auto& a = described_regenerated();
+  const auto& b = default_regenerated();
+  EXPECT_LT(norm_relative(a.f_bar, b.f_bar), 1e-9);
+  EXPECT_LT(norm_relative(a.J_f, b.J_f), 1e-9);
+  EXPECT_LT(norm_relative(a.H_f, b.H_f), 1e-9);
+  EXPECT_LT(norm_relative(a.L_f, b.L_f), 1e-9);
+  EXPECT_LT(norm_relative(a.s_bar, b.s_bar), 1e-9);
+  EXPECT_LT(norm_relative(a.J_z, b.J_z), 1e-9);
+}
+
+TEST(ThesisExample, GivesTheDefaultsSensorTablesAndControlOptima) {
+  const auto d = fa::load_study("");
+  const auto& a = described_regenerated();
+  const auto& b = default_regenerated();
+  auto o = d.selection_options();
+  o.monte_carlo.samples = 0;
+  const fb::MonteCarloSamples none;
+  // Tables VII/VIII analogues: the force uncertainty of every subset; Table III: the optima
+  for (const std::vector<int>& ids : {std::vector<int>{}, {10}, {2, 8, 10}, {8, 9, 10}, {5, 7, 10}, {1, 4, 6}}) {
+    const auto ea = fb::evaluate_subset(a, d.prior(), d.sensors, ids, none, o);
+    const auto eb = fb::evaluate_subset(b, d.prior(), d.sensors, ids, none, o);
+    EXPECT_LT(norm_relative(ea.eigenvalues_nominal, eb.eigenvalues_nominal), 1e-9);
+    ASSERT_EQ(ea.control_y.status, eb.control_y.status);
+    EXPECT_NEAR(ea.control_y.external_force, eb.control_y.external_force, 1e-9 * std::abs(eb.control_y.external_force) + 1e-12);
+    EXPECT_NEAR(ea.control_y.actuator_force, eb.control_y.actuator_force, 1e-9 * std::abs(eb.control_y.actuator_force) + 1e-12);
+    EXPECT_NEAR(ea.control_x.external_force, eb.control_x.external_force, 1e-9 * std::abs(eb.control_x.external_force) + 1e-12);
+  }
+}
