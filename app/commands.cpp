@@ -30,6 +30,12 @@ namespace {
 using nlohmann::json;
 constexpr double mm = 1e3;  // m → mm for display
 
+/// "x", "y", or the pull-out angle from the x axis ("30°").
+std::string direction_text(const blm::ControlResult& r) {
+  if (r.angle == blm::angle_of(blm::Direction::x) || r.angle == blm::angle_of(blm::Direction::y)) return blm::to_string(r.direction);
+  return fmt::format("{:g}°", r.angle * 180.0 / 3.141592653589793);
+}
+
 /// "f1 left proximal": the contact's number and name, as every table labels it.
 std::string contact_label(const blm::BlmModel& m, int i) {
   const std::string name = m.contact_name(i);
@@ -60,7 +66,8 @@ json control_json(const blm::ControlResult& r, const Study& s) {
   json j;
   j["status"] = blm::to_string(r.status);
   j["feasible"] = r.status == blm::ControlStatus::feasible;
-  j["direction"] = blm::to_string(r.direction);
+  j["direction"] = direction_text(r);
+  j["angle_deg"] = r.angle * 180.0 / 3.141592653589793;
   j["external_force"] = r.external_force;
   j["actuator_force"] = r.actuator_force;
   json act = json::array();
@@ -81,8 +88,8 @@ json control_json(const blm::ControlResult& r, const Study& s) {
 std::string control_text(const blm::ControlResult& r, const blm::BlmModel& model, const Study& s, const std::vector<int>& sensors) {
   std::ostringstream o;
   const double z = s.z_score();
-  o << fmt::format("Control law, external force along {} — sensors {}, {}, f_bound = {:g} N\n\n", blm::to_string(r.direction),
-                   id_list(sensors), confidence_text(s), s.force_bound);
+  o << fmt::format("Control law, external force along {} — sensors {}, {}, f_bound = {:g} N\n\n", direction_text(r), id_list(sensors),
+                   confidence_text(s), s.force_bound);
   if (r.status == blm::ControlStatus::infeasible) {
     o << fmt::format("  INFEASIBLE: no actuator force in [{:g}, {:g}] N holds the object even at rest.\n", s.actuator_min, s.actuator_max);
     o << fmt::format("  Least worst-case violation {:.3f} N at f_a = {:.2f} N (binding: {}).\n", r.min_violation, r.actuator_force,
@@ -92,7 +99,7 @@ std::string control_text(const blm::ControlResult& r, const blm::BlmModel& model
     o << "  UNBOUNDED: no contact force depends on this external force (L_f column is zero).\n";
   } else {
     const double a = blm::acceleration(r.external_force, s.mass, s.safety_factor);
-    o << fmt::format("  largest external force  f_e,{} = {:.3f} N\n", blm::to_string(r.direction), r.external_force);
+    o << fmt::format("  largest external force  f_e,{} = {:.3f} N\n", direction_text(r), r.external_force);
     o << fmt::format("  at actuator force       f_a   = {:.3f} N\n", r.actuator_force);
     o << fmt::format("  active constraints      {}\n", active_text(r));
     o << fmt::format("  acceleration (eq. 15)   a = f_e/(m k) = {:.2f} m/s² = {:.2f} g   (m = {:g} kg, k = {:g})\n", a,
@@ -431,7 +438,7 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
   const bool mc = st.monte_carlo_samples > 0;
 
   if (a.sensors) {
-    const auto ids = parse_id_list(*a.sensors, "--sensors");
+    const auto ids = parse_sensor_list(*a.sensors, "--sensors", ctx.study.sensors);
     const auto samples = blm::draw_samples(st.prior(), ctx.model.sensor_count(), opt.monte_carlo);
     const auto none = blm::evaluate_subset(ctx.model, st.prior(), st.sensors, {}, samples, opt);
     const auto e = blm::evaluate_subset(ctx.model, st.prior(), st.sensors, ids, samples, opt);
@@ -459,8 +466,7 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
 
 ExitCode run_control(Context& ctx, const ControlArgs& a) {
   apply_confidence_overrides(ctx.study, a.z_score, a.confidence, a.joint);
-  const auto dir = parse_direction(a.direction, "--direction");
-  const auto ids = parse_id_list(a.sensors, "--sensors");
+  const auto ids = a.sensors ? parse_sensor_list(*a.sensors, "--sensors", ctx.study.sensors) : ctx.study.chosen_sensors();
   std::vector<std::pair<int, double>> readings;
   if (a.readings) {
     readings = parse_readings(*a.readings, ctx.study);
@@ -469,7 +475,13 @@ ExitCode run_control(Context& ctx, const ControlArgs& a) {
         throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is not in --sensors " + id_list(ids));
   }
   const auto post = posterior_from(ctx, ids, readings);
-  const auto r = blm::solve_control(ctx.model, post.mean, post.cov, dir, ctx.study.control_options());
+  // x, y, or an angle from the x axis ("30 deg"): the pull-out direction
+  const std::string direction = a.direction.value_or(blm::to_string(ctx.study.rank_direction));
+  const auto r =
+      direction == "x" || direction == "y"
+          ? blm::solve_control(ctx.model, post.mean, post.cov, parse_direction(direction, "--direction"), ctx.study.control_options())
+          : blm::solve_control(ctx.model, post.mean, post.cov, parse_quantity(direction, Dimension::angle, "--direction"),
+                               ctx.study.control_options());
   json j = control_json(r, ctx.study);
   j["sensors"] = ids;
   j["dataset"] = ctx.model.name;
@@ -581,7 +593,8 @@ json cases_json(const Context& ctx, const blm::ControlCases& c) {
 }  // namespace
 
 ExitCode run_cases(Context& ctx, const CasesArgs& a) {
-  const auto best = a.sensors ? parse_id_list(*a.sensors, "--sensors") : study::best_sensor_set(ctx.model, ctx.study);
+  const auto best =
+      a.sensors ? parse_sensor_list(*a.sensors, "--sensors", ctx.study.sensors) : study::best_sensor_set(ctx.model, ctx.study);
   const auto c = study::control_cases(ctx.model, ctx.study, best).cases;
   const std::string text = cases_report(ctx, c, best);
   const json j = cases_json(ctx, c);

@@ -63,8 +63,8 @@ struct SensorsArgs {
   std::optional<std::string> rank;
 };
 struct ControlArgs {
-  std::string sensors = "2,8,10";
-  std::string direction = "y";
+  std::optional<std::string> sensors;    ///< ids or names; default: the study's chosen sensors (2,8,10 for the thesis)
+  std::optional<std::string> direction;  ///< x, y or an angle; default: the study's rank_direction
   std::optional<std::string> readings;
   std::optional<double> z_score, confidence;
   bool joint = false;

@@ -125,6 +125,33 @@ std::vector<int> parse_id_list(const std::string& text, const std::string& optio
   return on_one_line([&] { return id_list(text, option); });
 }
 
+std::vector<int> parse_sensor_list(const std::string& text, const std::string& option,
+                                   const std::vector<blm::SensorCandidate>& candidates) {
+  return on_one_line([&] {
+    std::vector<int> ids;
+    if (text.empty() || text == "none") return ids;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      const auto first = item.find_first_not_of(" \t");
+      const std::string name = first == std::string::npos ? std::string() : item.substr(first, item.find_last_not_of(" \t") - first + 1);
+      const bool number = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+      if (number) {
+        ids.push_back(id_list(name, option).front());
+        continue;
+      }
+      const auto it = std::find_if(candidates.begin(), candidates.end(), [&](const auto& c) { return !c.name.empty() && c.name == name; });
+      if (it == candidates.end()) {
+        std::string known;
+        for (const auto& c : candidates) known += (known.empty() ? "" : ", ") + std::to_string(c.id) + (c.name.empty() ? "" : " " + c.name);
+        throw std::invalid_argument(option + ": \"" + item + "\" is not a sensor id or name; the sensors are " + known);
+      }
+      ids.push_back(it->id);
+    }
+    return ids;
+  });
+}
+
 std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study) {
   return on_one_line([&] { return readings(text, study); });
 }

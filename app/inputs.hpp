@@ -20,6 +20,11 @@ namespace flexgrip::app {
 /// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.
 [[nodiscard]] std::vector<int> parse_id_list(const std::string& text, const std::string& option);
 
+/// The same, where each item is a sensor's id or its name among `candidates`
+/// ("2,left coupler,10"). Throws std::invalid_argument listing the sensors for an unknown name.
+[[nodiscard]] std::vector<int> parse_sensor_list(const std::string& text, const std::string& option,
+                                                 const std::vector<blm::SensorCandidate>& candidates);
+
 /// Parses "2=-10.1,8=-11.3N,10=-0.6 N" into (id, SI value) pairs; units follow each sensor's
 /// kind. Throws std::invalid_argument.
 [[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study);

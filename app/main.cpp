@@ -57,8 +57,10 @@ int run_main(int argc, char** argv) {
 
   ControlArgs ca;
   auto* control = cli.add_subcommand("control", "largest admissible external force and its actuator force (eqs. 11-15)");
-  control->add_option("--sensors", ca.sensors, "sensor ids, e.g. 2,8,10, or none")->capture_default_str();
-  control->add_option("--direction", ca.direction, "axis of the external force: x or y")->capture_default_str();
+  control->add_option("--sensors", ca.sensors,
+                      "sensor ids or names, e.g. 2,8,10 or \"left coupler,10\", or none (default: study best_sensors, else 2,8,10)");
+  control->add_option("--direction", ca.direction,
+                      "pull-out direction: x, y, or an angle from x such as \"30 deg\" (default: study rank_direction, y)");
   control->add_option("--readings", ca.readings, "measured readings ID=VALUE[UNIT],...; default: nominal readings");
   control->add_option("--z-score", ca.z_score, "z-score s of the chance constraints (overrides the study)");
   control->add_option("--confidence", ca.confidence, "confidence level in (0,1) (overrides the study)");

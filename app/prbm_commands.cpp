@@ -153,7 +153,8 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   md << t.markdown() << "\n";
   Table st({"sensor", "reading", "unit"});
   for (std::size_t k = 0; k < m.sensors.size(); ++k)
-    st.add_row({fmt::format("{} {}", k + 1, m.sensors[k].name), fmt::format("{:.4g}", sensor_display(m.sensors[k], e.sensor_readings(static_cast<Eigen::Index>(k)))),
+    st.add_row({fmt::format("{} {}", k + 1, m.sensors[k].name),
+                fmt::format("{:.4g}", sensor_display(m.sensors[k], e.sensor_readings(static_cast<Eigen::Index>(k)))),
                 sensor_unit(m.sensors[k])});
   md << st.markdown();
   report(ctx, "prbm", md.str(), j.dump(2));

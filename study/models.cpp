@@ -152,10 +152,8 @@ reduction::Equilibrium nominal_grasp(const Study& s, const reduction::Mechanism&
 }
 
 std::string contact_name(const reduction::Mechanism& m, int i) {
-  static const char* thesis[] = {"1 left proximal", "2 left distal", "3 right proximal", "4 right distal", "5 palm"};
   const auto& c = m.contacts[static_cast<std::size_t>(i)];
-  if (!c.name.empty() && m.contacts.size() != 5) return c.name;
-  return thesis[i];
+  return c.name.empty() ? std::to_string(i + 1) : fmt::format("{} {}", i + 1, c.name);
 }
 
 blm::BlmModel linearise_nominal(const Study& s, const reduction::Mechanism& m, const reduction::Equilibrium& e) {

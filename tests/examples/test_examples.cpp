@@ -111,7 +111,30 @@ TEST_P(EveryExample, TheClosedLoopHoldsTheObjectInTheNonlinearModel) {
   EXPECT_GT(g.mean_external_force, 0.1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw"), [](const auto& info) {
+TEST_P(EveryExample, TheObjectIsInEquilibriumUnderItsContactForces) {
+  // Σ f_i n_i (each normal turned with its body) balances the object's support spring at ū
+  const auto& e = example(GetParam());
+  const auto& m = e.mechanism;
+  const auto& q = e.nominal.q;
+  const auto rotation = [&](int body) { return body == 0 ? 0.0 : q(3 * (body - 1) + 2); };
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double largest = 0.0;
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const auto& c = m.contacts[i];
+    const double phi = rotation(c.body);
+    const Eigen::Vector2d n(std::cos(phi) * c.normal.x() - std::sin(phi) * c.normal.y(),
+                            std::sin(phi) * c.normal.x() + std::cos(phi) * c.normal.y());
+    const double f = e.nominal.contact_forces(static_cast<Eigen::Index>(i));
+    sum += f * n;
+    largest = std::max(largest, std::abs(f));
+  }
+  const int o = 3 * (m.object - 1);
+  const Eigen::Vector2d support = -m.object_support * Eigen::Vector2d(q(o), q(o + 1));
+  EXPECT_LT((sum + support).norm(), 1e-8 * largest);
+  EXPECT_GT(largest, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw", "thumb"), [](const auto& info) {
   std::string n = info.param;
   for (auto& c : n)
     if (c == '-') c = '_';
@@ -262,4 +285,23 @@ TEST(ThesisExample, GivesTheDefaultsSensorTablesAndControlOptima) {
     EXPECT_NEAR(ea.control_y.actuator_force, eb.control_y.actuator_force, 1e-9 * std::abs(eb.control_y.actuator_force) + 1e-12);
     EXPECT_NEAR(ea.control_x.external_force, eb.control_x.external_force, 1e-9 * std::abs(eb.control_x.external_force) + 1e-12);
   }
+}
+
+// ---------------------------------------------------------------- finger against a thumb
+
+TEST(Thumb, OneFingerTakesTheWholeActuatorForceAgainstARigidThumb) {
+  // the thumb does not move, so it has no mirror image: its contacts carry what the finger
+  // pushes, and at half the actuator force per finger the finger's grasp is the thesis's own
+  const auto& t = example("thumb");
+  ASSERT_EQ(t.blm.contact_count(), 5);
+  EXPECT_EQ(t.blm.contact_name(2), "thumb lower");
+  // the finger's contacts respond to the actuator, the thumb's too (through the object), the
+  // palm less: every entry of L_f's actuator column is positive
+  for (int i = 0; i < 5; ++i) EXPECT_GT(t.blm.L_f(i, 2), 0.0) << t.blm.contact_name(i);
+  // asymmetric: the thumb's lower face carries more than the finger's proximal phalanx
+  EXPECT_GT(t.blm.f_bar(2), t.blm.f_bar(0));
+  // a finger of the thesis gripper at 20 N carries the same load as this one finger at 10 N only
+  // if the other finger were rigid: the thesis's proximal force lies within 25 % of this one
+  const auto& d = default_regenerated();
+  EXPECT_NEAR(t.blm.f_bar(0) / d.f_bar(0), 1.0, 0.25);
 }
