@@ -377,8 +377,12 @@ blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std
   return thesis_design().empty() ? load_dataset("thesis") : study::regenerate_blm(study);
 }
 
-Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err) {
+Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err, bool with_model) {
   Study study = load_study(g.study_path);
+  if (!with_model) {
+    for (const auto& u : study.unused) err << "flexgrip: warning: " << one_line(u) << "\n";
+    return Context{g, std::move(study), blm::BlmModel{}, out, err, ""};
+  }
   std::string dataset_warning;
   blm::BlmModel model = resolve_dataset(study, g.dataset, dataset_warning);
   if (!dataset_warning.empty()) err << "flexgrip: warning: " << one_line(dataset_warning) << "\n";
@@ -464,6 +468,19 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
   return ExitCode::ok;
 }
 
+namespace {
+
+/// An angle from the x axis given to --direction, rad.
+double pull_out_angle(const std::string& text) {
+  try {
+    return parse_quantity(text, Dimension::angle, "--direction");
+  } catch (const std::invalid_argument&) {
+    throw InputError("--direction", "\"" + text + "\"", "expected x, y or an angle from the x axis such as \"30 deg\"");
+  }
+}
+
+}  // namespace
+
 ExitCode run_control(Context& ctx, const ControlArgs& a) {
   apply_confidence_overrides(ctx.study, a.z_score, a.confidence, a.joint);
   const auto ids = a.sensors ? parse_sensor_list(*a.sensors, "--sensors", ctx.study.sensors) : ctx.study.chosen_sensors();
@@ -480,8 +497,7 @@ ExitCode run_control(Context& ctx, const ControlArgs& a) {
   const auto r =
       direction == "x" || direction == "y"
           ? blm::solve_control(ctx.model, post.mean, post.cov, parse_direction(direction, "--direction"), ctx.study.control_options())
-          : blm::solve_control(ctx.model, post.mean, post.cov, parse_quantity(direction, Dimension::angle, "--direction"),
-                               ctx.study.control_options());
+          : blm::solve_control(ctx.model, post.mean, post.cov, pull_out_angle(direction), ctx.study.control_options());
   json j = control_json(r, ctx.study);
   j["sensors"] = ids;
   j["dataset"] = ctx.model.name;

@@ -40,8 +40,10 @@ struct Context {
 /// them otherwise. `warning` is set when the thesis's matrices are used for another design.
 [[nodiscard]] blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std::string& warning);
 
-/// Loads the study and dataset named in `g`, checking that they agree on x̄ and ū.
-[[nodiscard]] Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err);
+/// Loads the study and dataset named in `g`, checking that they agree on x̄ and ū. Without
+/// `with_model` the dataset is not resolved (the model stays empty): for commands that solve the
+/// PRBM only, so that a gripper whose nominal grasp opens a contact can still be looked at.
+[[nodiscard]] Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err, bool with_model = true);
 
 /// Throws NoConvergence naming `what` and the line when `text` shows a number that is not
 /// finite (inf or NaN as fmt prints them): no command succeeds with one.

@@ -206,7 +206,7 @@ int run_main(int argc, char** argv) {
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;
-    Context ctx = make_context(g, out, std::cerr);
+    Context ctx = make_context(g, out, std::cerr, !prbm->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);

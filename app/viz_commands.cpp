@@ -333,13 +333,35 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
     pins[static_cast<std::size_t>(h.body_b)].push_back(h.point);
   }
   for (const auto& c : m.contacts) pins[static_cast<std::size_t>(c.body)].push_back(c.point);
+  // each circle drawn with the radius of the first contact that touches it
+  const auto centres = reduction::circle_centres(m, x, e.q);
+  std::vector<double> radius(static_cast<std::size_t>(m.circles), 0.0);
+  for (const auto& c : m.contacts)
+    if (radius[static_cast<std::size_t>(c.circle)] == 0.0) radius[static_cast<std::size_t>(c.circle)] = c.radius;
+  // the thesis gripper's window, grown to hold every pin and circle of a larger one (mm)
+  double ymin = -150.0, ymax = 10.0, xreach = 0.0;
+  for (std::size_t b = 0; b < pins.size(); ++b)
+    for (const auto& p : pins[b]) {
+      const Eigen::Vector2d w = 1e3 * reduction::body_point(m, e.q, static_cast<int>(b), p);
+      ymin = std::min(ymin, w.y() - 10.0);
+      ymax = std::max(ymax, w.y() + 10.0);
+      xreach = std::max(xreach, std::abs(w.x()) + 10.0);
+    }
+  for (int i = 0; i < m.circles; ++i) {
+    const double r = 1e3 * radius[static_cast<std::size_t>(i)];
+    ymin = std::min(ymin, 1e3 * centres(i, 1) - r - 5.0);
+    ymax = std::max(ymax, 1e3 * centres(i, 1) + r + 5.0);
+    xreach = std::max(xreach, std::abs(1e3 * centres(i, 0)) + r + 5.0);
+  }
   viz::Image image(a.width, a.height);
   viz::plplot_draw(image, [&] {
     pladv(0);
     plschr(0.0, 0.9);
     plvpor(0.10, 0.95, 0.09, 0.92);
     const double aspect = static_cast<double>(a.width) / a.height * (0.87 / 0.84);
-    const double ymin = -150.0, ymax = 10.0, half = 0.5 * (ymax - ymin) * aspect;
+    const double half = std::max(0.5 * (ymax - ymin) * aspect, xreach);
+    const double span = 2.0 * half / aspect;  // keeps x and y at one scale when x needs the room
+    if (span > ymax - ymin) ymin = ymax - span;
     plwind(-half, half, ymin, ymax);
     plscol0(15, 0, 0, 0);
     plscol0(1, 160, 160, 160);
@@ -366,9 +388,13 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
     // the unloaded pose: hinges at their neutral angles (solve with no object and no load)
     if (const auto eo = study::unloaded_pose(ctx.study, m); eo.converged) draw_pose(eo.q, 1, 2);
     draw_pose(e.q, 2, 1);
-    // palm
+    // surfaces on the ground (the palm, a thumb): 60 mm of each
     plcol0(15);
-    pljoin(-30.0, 1e3 * m.contacts[4].point.y(), 30.0, 1e3 * m.contacts[4].point.y());
+    for (const auto& c : m.contacts)
+      if (c.body == 0) {
+        const Eigen::Vector2d p = 1e3 * c.point, t(-c.normal.y(), c.normal.x());
+        pljoin(p.x() - 30.0 * t.x(), p.y() - 30.0 * t.y(), p.x() + 30.0 * t.x(), p.y() + 30.0 * t.y());
+      }
     // hinges
     plcol0(2);
     for (const auto& h : m.hinges) {
@@ -377,10 +403,10 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
     }
     // object circles
     plcol0(4);
-    const auto centres = reduction::circle_centres(m, x, e.q);
-    for (int i = 0; i < 5; ++i)
-      plarc(1e3 * centres(i, 0), 1e3 * centres(i, 1), 1e3 * m.contacts[static_cast<std::size_t>(i)].radius,
-            1e3 * m.contacts[static_cast<std::size_t>(i)].radius, 0.0, 360.0, 0.0, 0);
+    for (int i = 0; i < m.circles; ++i) {
+      const double r = 1e3 * radius[static_cast<std::size_t>(i)];
+      plarc(1e3 * centres(i, 0), 1e3 * centres(i, 1), r, r, 0.0, 360.0, 0.0, 0);
+    }
     // contact forces: arrows from the contact point along the normal, 3 mm per N
     plcol0(3);
     plwidth(2.0);

@@ -169,8 +169,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"repeated_sensor", "control --sensors 2,2", 3,
                 "flexgrip: error: sensors: 2 is not valid; each sensor id may appear only once"},
         BadCall{"sensor_not_a_number", "control --sensors two", 3,
-                "flexgrip: error: --sensors: \"two\" is not a sensor id; expected a list like 2,8,10"},
-        BadCall{"direction", "control --direction z", 3, "flexgrip: error: --direction: \"z\" is not valid; expected x or y"},
+                "flexgrip: error: --sensors: \"two\" is not a sensor id or name; the sensors are 1 slider position, 2 left actuation "
+                "link, 3 right actuation link, 4 left base, 5 left distal joint, 6 right base, 7 right distal joint, 8 left coupler, 9 "
+                "right coupler, 10 palm force"},
+        BadCall{"sensor_by_name", "control --sensors \"left coupler,eleven\"", 3,
+                "flexgrip: error: --sensors: \"eleven\" is not a sensor id or name; the sensors are 1 slider position, 2 left actuation "
+                "link, 3 right actuation link, 4 left base, 5 left distal joint, 6 right base, 7 right distal joint, 8 left coupler, 9 "
+                "right coupler, 10 palm force"},
+        BadCall{"direction", "control --direction z", 3,
+                "flexgrip: error: --direction: \"z\" is not valid; expected x, y or an angle from the x axis such as \"30 deg\""},
         BadCall{"confidence", "control --confidence 1.5", 3,
                 "flexgrip: error: --confidence: 1.5 is not valid; expected a value in [0.5, 1)"},
         BadCall{"z_and_confidence", "control --z-score 2 --confidence 0.9", 3,

@@ -134,7 +134,7 @@ TEST_P(EveryExample, TheObjectIsInEquilibriumUnderItsContactForces) {
   EXPECT_GT(largest, 0.1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw", "thumb"), [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw", "thumb", "three-phalanx"), [](const auto& info) {
   std::string n = info.param;
   for (auto& c : n)
     if (c == '-') c = '_';
@@ -304,4 +304,41 @@ TEST(Thumb, OneFingerTakesTheWholeActuatorForceAgainstARigidThumb) {
   // if the other finger were rigid: the thesis's proximal force lies within 25 % of this one
   const auto& d = default_regenerated();
   EXPECT_NEAR(t.blm.f_bar(0) / d.f_bar(0), 1.0, 0.25);
+}
+
+// ---------------------------------------------------------------- three phalanges per finger
+
+TEST(ThreePhalanx, SevenContactsSevenCirclesAndAMirrorSymmetricBlm) {
+  const auto& e = example("three-phalanx");
+  const auto& b = e.blm;
+  ASSERT_EQ(b.contact_count(), 7);
+  ASSERT_EQ(b.param_count(), 16);                                               // x_o, y_o and seven circles
+  for (int i = 0; i < 7; ++i) EXPECT_GT(b.f_bar(i), 0.1) << b.contact_name(i);  // every contact engaged at ū
+  // left phalanges 1-3 ↔ right 4-6, the palm (7) on the plane of symmetry
+  const std::vector<int> partner{3, 4, 5, 0, 1, 2, 6};
+  const fb::ParamMatrix M = fb::mirror_params(partner);
+  const fb::ForceMatrix P = fb::mirror_contacts(partner);
+  EXPECT_LT(relative(P * b.J_f * M, b.J_f), 1e-9);
+  EXPECT_LT(relative(P * b.H_f * M, b.H_f), 1e-9);
+  const Eigen::Matrix3d D = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  EXPECT_LT(relative(P * b.L_f * D, b.L_f), 1e-9);
+  // sensors: the slider and the palm stay, the drive links swap, the middle joints swap and turn sign
+  EXPECT_LT((b.J_z.row(0) * M - b.J_z.row(0)).norm(), 1e-9 * b.J_z.row(0).norm());
+  EXPECT_LT((b.J_z.row(6) * M - b.J_z.row(6)).norm(), 1e-9 * b.J_z.row(6).norm());
+  EXPECT_LT((b.J_z.row(1) * M - b.J_z.row(2)).norm(), 1e-9 * b.J_z.row(1).norm());
+  EXPECT_LT((b.J_z.row(3) * M + b.J_z.row(5)).norm(), 1e-9 * b.J_z.row(3).norm());
+}
+
+TEST(ThreePhalanx, ThePassivePhalangesWrapTheObjectThroughTheirPreload) {
+  // at f_a = 0 the pre-bent middle and distal joints alone hold the object: their contacts carry
+  // force while the proximal phalanges, driven only by the actuator, carry less than at ū
+  const auto& e = example("three-phalanx");
+  fb::InputVector u = e.study.u_nominal;
+  u(2) = 0.0;
+  const auto rest = fr::solve_equilibrium(e.mechanism, e.study.x_bar, u, &e.nominal, &e.study.x_bar, &e.study.u_nominal);
+  ASSERT_TRUE(rest.converged) << rest.message;
+  EXPECT_GT(rest.contact_forces(2), 0.1);  // left distal
+  EXPECT_LT(rest.contact_forces(0), e.nominal.contact_forces(0));
+  // and the actuator loads the proximal phalanx most directly
+  EXPECT_GT(e.blm.L_f(0, 2), 0.0);
 }
