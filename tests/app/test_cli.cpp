@@ -609,6 +609,44 @@ TEST(Cli, CreepHoldReportsForcesOverTimeAndTheShrinkingControlMargin) {
             "flexgrip: error: --mode: \"sideways\" is not valid; expected force (actuator force held) or position (slider held)\n");
 }
 
+TEST(Cli, BadGripperCorpus) {
+  // tests/app/bad_grippers.tsv: each row breaks the parallel-jaw example one way; `prbm` must
+  // refuse it with exit 3 and one line naming the field, the value and what is valid
+  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/app/bad_grippers.tsv");
+  ASSERT_TRUE(in.good());
+  std::ifstream example(std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/parallel-jaw.toml");
+  const std::string base((std::istreambuf_iterator<char>(example)), {});
+  ASSERT_FALSE(base.empty());
+  auto unescape = [](std::string s) {
+    for (std::size_t p = s.find("\\n"); p != std::string::npos; p = s.find("\\n", p + 1)) s.replace(p, 2, "\n");
+    return s;
+  };
+  std::string line;
+  int cases = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, '\t')) f.push_back(field);
+    ASSERT_EQ(f.size(), 4u) << line;
+    ++cases;
+    std::string text = base;
+    const std::string find = unescape(f[1]);
+    const auto at = text.find(find);
+    ASSERT_NE(at, std::string::npos) << f[0] << ": the example has no \"" << find << "\"";
+    text.replace(at, find.size(), unescape(f[2]));
+    const fs::path study = temp_path("gripper-" + f[0] + ".toml");
+    write(study, text);
+    const auto r = run("prbm --study " + study.string());
+    EXPECT_EQ(r.code, 3) << f[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(f[3]), std::string::npos) << f[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << f[0];
+  }
+  EXPECT_GE(cases, 10);
+}
+
 TEST(Cli, BadInputCorpus) {
   // tests/app/bad_inputs.tsv: each row edits the default study (or passes bad arguments) and
   // names the exit code and a fragment of the one-line error
