@@ -13,3 +13,6 @@ target_link_libraries(bench_viz PRIVATE flexgrip::viz fmt::fmt flexgrip::warning
 
 add_executable(bench_creep bench_creep.cpp)
 target_link_libraries(bench_creep PRIVATE flexgrip::reduction fmt::fmt flexgrip::warnings)
+
+add_executable(bench_examples bench_examples.cpp)
+target_link_libraries(bench_examples PRIVATE flexgrip::app fmt::fmt flexgrip::warnings)
