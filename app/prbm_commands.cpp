@@ -29,6 +29,8 @@ std::string sensor_unit(const reduction::Sensor& s) {
       return "mm";
     case reduction::SensorKind::hinge_angle:
       return "deg";
+    case reduction::SensorKind::strain_gauge:
+      return "µε";
     default:
       return "N";
   }
@@ -40,6 +42,8 @@ double sensor_display(const reduction::Sensor& s, double v) {
       return v * 1e3;
     case reduction::SensorKind::hinge_angle:
       return v * 180.0 / 3.141592653589793;
+    case reduction::SensorKind::strain_gauge:
+      return v * 1e6;
     default:
       return v;
   }
@@ -61,9 +65,10 @@ std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& 
                    m.object_rotation_support);
   for (std::size_t b = 1; b < m.bodies.size(); ++b)
     o << fmt::format("\n[[mechanism.bodies]]\nname = \"{}\"\norigin = {}\n", m.bodies[b].name, mm(m.bodies[b].origin));
-  for (const auto& h : m.hinges) {
-    const bool mirrored = h.body_a != 0 ? m.bodies[static_cast<std::size_t>(h.body_a)].name.rfind("right", 0) == 0
-                                        : m.bodies[static_cast<std::size_t>(h.body_b)].name.rfind("right", 0) == 0;
+  const auto described = reduction::describe_mechanism(m);
+  for (std::size_t i = 0; i < m.hinges.size(); ++i) {
+    const auto& h = m.hinges[i];
+    const bool mirrored = described.hinges[i].mirrored;
     o << fmt::format(
         "\n[[mechanism.hinges]]\nname = \"{}\"\nbody_a = \"{}\"\nbody_b = \"{}\"\npoint = {}\nbisector = {}\nhinge = {}\n"
         "mirrored = {}\nneutral = {}\nneutral_offset = {}\n",
@@ -102,12 +107,18 @@ std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& 
         kind = "contact_force";
         of = m.contacts[static_cast<std::size_t>(s.index)].name;
         break;
+      case reduction::SensorKind::strain_gauge:
+        kind = "strain_gauge";
+        of = m.hinges[static_cast<std::size_t>(s.index)].name;
+        break;
     }
     o << fmt::format("\n[[mechanism.sensors]]\nname = \"{}\"\nkind = \"{}\"\nof = \"{}\"\n", s.name, kind, of);
     if (s.kind == reduction::SensorKind::link_force)
       o << fmt::format("link = \"{}\"\nother_end = {}\n", m.bodies[static_cast<std::size_t>(s.link_body)].name, mm(s.other_end));
     if (s.kind == reduction::SensorKind::slider_position)
       o << fmt::format("direction = {}\noffset = {:.17g}\n", dir(s.direction), s.offset);
+    if (s.kind == reduction::SensorKind::strain_gauge)
+      o << fmt::format("leaf = {}\nposition = {:.17g}\nside = {}\n", s.gauge.leaf, s.gauge.position, s.gauge.side);
   }
   return o.str();
 }

@@ -353,11 +353,26 @@ MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
       m.more_actuators.push_back(x);
     }
   if (r.raw().get("sensors"))
-    for (auto& [c, node] : r.tables("sensors", {"name", "kind", "of", "link", "direction", "other_end", "offset"})) {
+    for (auto& [c, node] :
+         r.tables("sensors", {"name", "kind", "of", "link", "direction", "other_end", "offset", "leaf", "position", "side"})) {
       (void)node;
       MechanismSpec::Sensor x;
       x.name = c.string("name", std::nullopt);
-      x.kind = c.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "contact_force"});
+      x.kind = c.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "contact_force", "strain_gauge"});
+      if (x.kind == "strain_gauge") {
+        // on a leaf of a TFCH: which leaf of the profile, how far from its root, which face
+        x.gauge.leaf = static_cast<int>(c.integer("leaf", std::nullopt));
+        if (x.gauge.leaf != 1 && x.gauge.leaf != 2)
+          c.fail(c.find("leaf"), "leaf", std::to_string(x.gauge.leaf) + " is not valid; expected 1 or 2 (the profile's two leaves)");
+        x.gauge.position = c.number("position", std::nullopt);
+        if (!(x.gauge.position > 0.0 && x.gauge.position < 1.0))
+          c.fail(c.find("position"), "position",
+                 describe(*c.find("position")) +
+                     " is not valid; the gauge is off the leaf: expected a fraction of its length from its root in (0, 1)");
+        x.gauge.side = static_cast<int>(c.integer("side", std::nullopt));
+        if (x.gauge.side != 1 && x.gauge.side != -1)
+          c.fail(c.find("side"), "side", std::to_string(x.gauge.side) + " is not valid; expected +1 or -1 (a face of the leaf)");
+      }
       x.of = c.string("of", std::nullopt);
       x.link = c.string("link", std::string());
       x.direction = c.direction("direction", x.direction);
@@ -583,7 +598,22 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       }
       if (c.id < 1) r.fail(r.find("id"), "id", std::to_string(c.id) + " is not valid; sensor ids start at 1");
       if (!ids.insert(c.id).second) r.fail(r.find("id"), "id", std::to_string(c.id) + " is used twice; sensor ids must be unique");
-      c.kind = r.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "palm_force", "contact_force"});
+      c.kind =
+          r.string("kind", std::nullopt, {"slider_position", "link_force", "hinge_angle", "palm_force", "contact_force", "strain_gauge"});
+      if (c.kind == "strain_gauge") {  // a strain is a plain number: noise = 1e-5 (10 µε)
+        c.unit = "1";
+        const bool has_sigma = r.raw().contains("noise");
+        if (has_sigma == r.raw().contains("noise_variance"))
+          r.fail(nullptr, "noise",
+                 "give exactly one of noise (standard deviation of the strain, e.g. 1e-5) or noise_variance (e.g. 1e-10)");
+        const char* key = has_sigma ? "noise" : "noise_variance";
+        const double v = r.number(key, std::nullopt);
+        c.sigma = has_sigma ? v : std::sqrt(std::max(0.0, v));
+        if (!(c.sigma > 0.0) || !(c.sigma <= 1.0))
+          r.fail(r.find(key), key, "must be a strain > 0 and at most 1 (a noiseless sensor makes the update singular)");
+        s.sensors.push_back(c);
+        continue;
+      }
       const Dimension d = c.kind == "slider_position" ? Dimension::length : c.kind == "hinge_angle" ? Dimension::angle : Dimension::force;
       const Dimension d2 = d == Dimension::length  ? Dimension::length_squared
                            : d == Dimension::angle ? Dimension::angle_squared

@@ -82,9 +82,10 @@ void time_selection(const study::Study& s, int samples) {
   t0 = now();
   const auto greedy = blm::greedy_selection(b, s.prior(), c, 6, o);
   const double t_greedy = now() - t0;
-  fmt::print("sensor selection over 30 candidates, {} Monte-Carlo objects: all {} subsets up to 3 in {:.3f} s, greedy to 6 in {:.3f} s, "
-             "total {:.3f} s\n",
-             samples, all.size(), t_all, t_greedy, t_all + t_greedy);
+  fmt::print(
+      "sensor selection over 30 candidates, {} Monte-Carlo objects: all {} subsets up to 3 in {:.3f} s, greedy to 6 in {:.3f} s, "
+      "total {:.3f} s\n",
+      samples, all.size(), t_all, t_greedy, t_all + t_greedy);
 }
 
 }  // namespace

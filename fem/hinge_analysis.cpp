@@ -104,6 +104,14 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
 
   const auto m = hinge_mesh<Dim>(hinge, o);
   const HyperelasticBody<Dim> body(m, law, o.mode);
+  for (std::size_t g = 0; g < o.gauges.size(); ++g) o.gauges[g].validate(hinge, fmt::format("hinge {} gauge {}", hinge.id, g + 1));
+  if constexpr (Dim == 2) r.gauges = o.gauges;
+  const auto gauges = [&](const Eigen::VectorXd& u) {
+    std::vector<double> out;
+    if constexpr (Dim == 2)
+      for (const auto& g : o.gauges) out.push_back(gauge_strain(m, u, hinge, g));
+    return out;
+  };
   r.elements = m.element_count();
 
   // small-angle stiffness: the condensed tangent of the undeformed hinge
@@ -140,6 +148,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       c.translation = b.displacement.template head<2>();
       c.tangent_stiffness = rotational_tangent(block_stiffness(p, q, to), o.support);
       const Eigen::VectorXd u = p.displacements(q, to);
+      c.gauge_strains = gauges(u);
       const auto states = body.element_states(u);
       for (const auto& e : states) {
         c.max_principal_strain = std::max(c.max_principal_strain, e.max_principal_strain);
@@ -155,6 +164,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   }
   HingeCurvePoint zero;
   zero.tangent_stiffness = r.small_angle_stiffness;
+  zero.gauge_strains.assign(Dim == 2 ? o.gauges.size() : 0, 0.0);  // the unloaded hinge is stress-free
   r.curve.assign(neg.rbegin(), neg.rend());
   r.curve.push_back(zero);
   r.curve.insert(r.curve.end(), pos.begin(), pos.end());
@@ -188,7 +198,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       r.message = fmt::format("hinge {}: axial load {:g} N: {}", hinge.id, N, s.message);
       break;
     }
-    r.axial.push_back({N, rotational_tangent(block_stiffness(p, q, 1.0), BlockSupport::free)});
+    r.axial.push_back({N, rotational_tangent(block_stiffness(p, q, 1.0), BlockSupport::free), gauges(p.displacements(q, 1.0))});
   }
 
   // support stiffness at chosen angles

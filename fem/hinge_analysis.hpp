@@ -13,6 +13,7 @@
 #include "fem/material/plane_law.hpp"
 #include "fem/newton_solver.hpp"
 #include "fem/rigid_block_problem.hpp"
+#include "fem/strain_gauge.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/strip_mesher.hpp"
 #include "mesh/tet_mesh.hpp"
@@ -36,6 +37,7 @@ struct HingeAnalysisOptions {
   std::vector<double> axial_loads;     ///< N, tension > 0, along the bisector
   std::vector<double> support_angles;  ///< rad: 3×3 block stiffness at these angles
   double allowable_strain = 0.02;      ///< max principal strain limit
+  std::vector<StrainGauge> gauges;     ///< read at every curve point and axial load (2-D model only)
   NewtonOptions newton;
   LoadStepOptions steps{0.2, 0.25, 1e-4, 6};  ///< λ = 1 is θ_max: one 4° step per interval by default
 };
@@ -47,12 +49,14 @@ struct HingeCurvePoint {
   double centre_shift = 0.0;                              ///< |translation| of the crossing point, m (0 when pinned)
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();  ///< in-plane (x, y) translation of the crossing point, m (y: bisector)
   double max_principal_strain = 0.0;
-  double max_von_mises = 0.0;  ///< Pa
+  double max_von_mises = 0.0;         ///< Pa
+  std::vector<double> gauge_strains;  ///< the options' gauges, engineering strain (2-D model)
 };
 
 struct AxialLoadPoint {
-  double load = 0.0;       ///< N along the bisector (tension > 0)
-  double stiffness = 0.0;  ///< small-angle rotational stiffness under the load, N·m/rad
+  double load = 0.0;                  ///< N along the bisector (tension > 0)
+  double stiffness = 0.0;             ///< small-angle rotational stiffness under the load, N·m/rad
+  std::vector<double> gauge_strains;  ///< the options' gauges at θ = 0 under the load (2-D model)
 };
 
 struct SupportStiffness {
@@ -68,6 +72,7 @@ struct HingeResponse {
   std::vector<HingeCurvePoint> curve;  ///< ascending angle
   std::vector<AxialLoadPoint> axial;
   std::vector<SupportStiffness> support;
+  std::vector<StrainGauge> gauges;      ///< where curve and axial points were read (2-D model; the options')
   double allowable_strain_angle = 0.0;  ///< smallest |θ| where the allowable strain is reached, rad; 0 if not within θ_max
   bool allowable_strain_reached = false;
   Eigen::VectorXd displacement_at_max;      ///< nodal displacements at +θ_max (mesh of the model's options), m

@@ -58,13 +58,31 @@ HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
     m.support = flex.topLeftCorner<2, 2>().inverse();
   }
   if (r.axial.size() >= 2) m.dk_dn = (r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load);
+  // gauges: the same polynomial basis as the centre path; the load slope through the origin
+  const std::size_t gauges = r.curve.front().gauge_strains.size();
+  for (std::size_t g = 0; g < gauges; ++g) {
+    Eigen::VectorXd e(n);
+    for (Eigen::Index i = 0; i < n; ++i) e(i) = r.curve[static_cast<std::size_t>(i)].gauge_strains.at(g);
+    GaugeFit fit;
+    fit.where = r.gauges.at(g);
+    fit.coefficients.head(terms) = P.colPivHouseholderQr().solve(e);
+    double nn = 0.0, ne = 0.0;
+    for (const auto& a : r.axial) {
+      nn += a.load * a.load;
+      ne += a.load * a.gauge_strains.at(g);
+    }
+    if (nn > 0.0) fit.load_slope = ne / nn;
+    m.gauges.push_back(fit);
+  }
   return m;
 }
 
-std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double E, double nu, int threads) {
+std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double E, double nu, int threads,
+                                         const std::vector<fem::StrainGauge>& gauges) {
   fem::HingeAnalysisOptions o;
   o.axial_loads = {-1.0, 1.0};
   o.support_angles = {0.0};
+  o.gauges = gauges;
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(E, nu));
   const auto responses = fem::analyse_hinges<2>(hinges, law, E, nu, o, threads);
   std::vector<HingeModel> out;

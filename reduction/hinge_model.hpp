@@ -20,6 +20,19 @@
 
 namespace flexgrip::reduction {
 
+/// A strain gauge's reading as a function of the hinge's deflection θ and axial load N, fitted to
+/// the 2-D FEM: ε = c1 θ + c2 θ² + c3 θ³ + c4 θ⁴ (least squares on the free-block curve) + (∂ε/∂N)·N
+/// (from the axial loads at θ = 0).
+struct GaugeFit {
+  fem::StrainGauge where;
+  Eigen::Vector4d coefficients = Eigen::Vector4d::Zero();  ///< c1..c4, 1/rad^k
+  double load_slope = 0.0;                                 ///< ∂ε/∂N, 1/N
+  /// @param theta  deflection, rad;  @param axial  N along the bisector (tension > 0)
+  [[nodiscard]] double strain(double theta, double axial) const {
+    return theta * (coefficients(0) + theta * (coefficients(1) + theta * (coefficients(2) + theta * coefficients(3)))) + load_slope * axial;
+  }
+};
+
 struct HingeModel {
   int id = 0;
   double k0 = 0.0;                                              ///< small-angle stiffness, N·m/rad
@@ -32,6 +45,14 @@ struct HingeModel {
   Eigen::Matrix2d support = Eigen::Matrix2d::Identity() * 1e6;  ///< K_t, N/m
   double dk_dn = 0.0;                                           ///< N·m/rad per N
   double fitted_range = 0.0;                                    ///< |θ| up to which the FEM curve was fitted, rad (0: table model)
+  std::vector<GaugeFit> gauges;                                 ///< the strain gauges it was characterised with (none for a table model)
+
+  /// The fit of the gauge at `where`, or nullptr.
+  [[nodiscard]] const GaugeFit* gauge(const fem::StrainGauge& where) const {
+    for (const auto& g : gauges)
+      if (g.where == where) return &g;
+    return nullptr;
+  }
 
   /// M(θ), N·m.
   [[nodiscard]] double moment(double theta) const { return theta * (k0 + theta * (m2 + theta * m3)); }
@@ -47,10 +68,11 @@ struct HingeModel {
 [[nodiscard]] HingeModel hinge_model_from_fem(const fem::HingeResponse& response);
 
 /// The hinge models of a set of hinges from their 2-D plane-stress FEM (neo-Hookean, E, ν):
-/// curve over ±20° in 5 steps per side, axial loads ±1 N, support stiffness at 0°; hinges are
-/// solved `threads` at a time. Throws std::runtime_error naming a hinge whose solve failed.
+/// curve over ±20° in 5 steps per side, axial loads ±1 N, support stiffness at 0°, and every
+/// hinge read at `gauges`; hinges are solved `threads` at a time. Throws std::runtime_error
+/// naming a hinge whose solve failed.
 [[nodiscard]] std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double youngs_modulus,
-                                                       double poisson_ratio, int threads);
+                                                       double poisson_ratio, int threads, const std::vector<fem::StrainGauge>& gauges = {});
 
 /// A linear rotational spring of stiffness k (thesis Table VI) with a given support stiffness
 /// and no centre shift or load dependence.

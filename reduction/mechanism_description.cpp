@@ -99,12 +99,17 @@ Mechanism build_mechanism(const MechanismDescription& d, const std::vector<Hinge
     } else if (c.kind == "contact_force") {
       x.kind = SensorKind::contact_force;
       x.index = resolve(m.contacts, c.of, at + ".of", "contacts");
+    } else if (c.kind == "strain_gauge") {
+      x.kind = SensorKind::strain_gauge;
+      x.index = resolve(m.hinges, c.of, at + ".of", "hinges");
+      x.gauge = c.gauge;
     } else if (c.kind == "link_force" || c.kind == "hinge_angle") {
       x.kind = c.kind == "link_force" ? SensorKind::link_force : SensorKind::hinge_angle;
       x.index = resolve(m.hinges, c.of, at + ".of", "hinges");
       if (x.kind == SensorKind::link_force) x.link_body = body(c.link, at + ".link");
     } else {
-      throw InputError(at + ".kind", "\"" + c.kind + "\"", "expected slider_position, link_force, hinge_angle or contact_force");
+      throw InputError(at + ".kind", "\"" + c.kind + "\"",
+                       "expected slider_position, link_force, hinge_angle, contact_force or strain_gauge");
     }
     m.sensors.push_back(x);
   }
@@ -137,7 +142,8 @@ MechanismDescription describe_mechanism(const Mechanism& m) {
   d.object_rotation_support = m.object_rotation_support;
   for (std::size_t b = 1; b < m.bodies.size(); ++b) d.bodies.push_back({m.bodies[b].name, m.bodies[b].origin});
   for (const auto& h : m.hinges) {
-    const bool mirrored = (h.body_a != 0 ? name(h.body_a) : name(h.body_b)).rfind("right", 0) == 0;
+    // either body on the right finger (the slider–link hinge joins the shared slider to it)
+    const bool mirrored = name(h.body_a).rfind("right", 0) == 0 || name(h.body_b).rfind("right", 0) == 0;
     d.hinges.push_back({h.name, name(h.body_a), name(h.body_b), h.point, h.bisector, h.model.id, mirrored, h.neutral, h.neutral_offset});
   }
   for (const auto& g : m.guides)
@@ -167,6 +173,11 @@ MechanismDescription describe_mechanism(const Mechanism& m) {
       case SensorKind::contact_force:
         x.kind = "contact_force";
         x.of = m.contacts[static_cast<std::size_t>(s.index)].name;
+        break;
+      case SensorKind::strain_gauge:
+        x.kind = "strain_gauge";
+        x.of = m.hinges[static_cast<std::size_t>(s.index)].name;
+        x.gauge = s.gauge;
         break;
     }
     d.sensors.push_back(x);

@@ -45,11 +45,12 @@ struct MechanismDescription {
   };
   struct Sensor {
     std::string name;
-    std::string kind;  ///< slider_position | link_force | hinge_angle | contact_force
+    std::string kind;  ///< slider_position | link_force | hinge_angle | contact_force | strain_gauge
     std::string of;    ///< a body (slider_position), hinge (link_force, hinge_angle) or contact name
     std::string link;  ///< link_force: the link's body
     Eigen::Vector2d direction = Eigen::Vector2d::UnitY(), other_end = Eigen::Vector2d::Zero();
     double offset = 0.0;
+    fem::StrainGauge gauge;  ///< strain_gauge: on the hinge as placed (a mirrored hinge's own frame)
   };
   std::vector<Body> bodies;  ///< without the ground, which is always body "ground"
   std::vector<Hinge> hinges;
@@ -75,8 +76,8 @@ struct MechanismDescription {
                                         double object_support);
 
 /// The description of a mechanism (the inverse of build_mechanism for its names): what
-/// `flexgrip prbm --print-mechanism` writes. A hinge is `mirrored` when its body's name starts
-/// with "right" (the thesis gripper's convention).
+/// `flexgrip prbm --print-mechanism` writes. A hinge is `mirrored` when either body's name
+/// starts with "right" (the thesis gripper's convention).
 [[nodiscard]] MechanismDescription describe_mechanism(const Mechanism& m);
 
 }  // namespace flexgrip::reduction

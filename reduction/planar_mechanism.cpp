@@ -254,6 +254,26 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
             v, idx, row, false, o);
         break;
       }
+      case SensorKind::strain_gauge: {
+        const Hinge& h = m.hinges[static_cast<std::size_t>(sensor.index)];
+        const Index<6> idx = pair_variables(h.body_a, h.body_b);
+        const HingeEnergy e{&h, m.bodies[static_cast<std::size_t>(h.body_a)].origin, m.bodies[static_cast<std::size_t>(h.body_b)].origin,
+                            m.load_dependence};
+        const GaugeFit* fit = h.model.gauge(sensor.gauge);  // present: Mechanism::validate
+        output<6>(
+            [&](const auto& w) {
+              using T = typename std::remove_cvref_t<decltype(w)>::Scalar;
+              detail::V2<T> d, err;
+              T t;
+              e.kinematics(w, d, t, err);
+              const T axial = HingeEnergy::support_times<T>(h.model, err)(1);
+              const auto& c = fit->coefficients;
+              return T(t * (detail::k<T>(c(0)) + t * (detail::k<T>(c(1)) + t * (detail::k<T>(c(2)) + t * detail::k<T>(c(3))))) +
+                       detail::k<T>(fit->load_slope) * axial);
+            },
+            v, idx, row, false, o);
+        break;
+      }
       case SensorKind::contact_force: {
         o.value(row) = -o.value(sensor.index);
         o.grad.row(row) = -o.grad.row(sensor.index);
@@ -537,6 +557,15 @@ void Mechanism::validate() const {
                                                             : static_cast<int>(hinges.size());
     if (s.index < 0 || s.index >= limit)
       throw blm::InputError("sensor " + s.name + ".index", std::to_string(s.index), fmt::format("expected 0..{}", limit - 1));
+    if (s.kind == SensorKind::strain_gauge) {
+      const Hinge& h = hinges[static_cast<std::size_t>(s.index)];
+      if (!h.model.gauge(s.gauge))
+        throw blm::InputError("sensor " + s.name,
+                              fmt::format("a gauge on hinge {} (leaf {}, {:g} of its length, side {:+d})", h.name, s.gauge.leaf,
+                                          s.gauge.position, s.gauge.side),
+                              h.model.fitted_range > 0.0 ? "its hinge model was not characterised with this gauge"
+                                                         : "a [[springs]] hinge has no leaves to carry a gauge; use a TFCH [[hinges]]");
+    }
   }
 }
 
@@ -560,6 +589,12 @@ HingeModel mirrored(const HingeModel& h) {
   m.a4 = Eigen::Vector2d(-h.a4.x(), h.a4.y());
   m.support(0, 1) = -h.support(0, 1);
   m.support(1, 0) = -h.support(1, 0);
+  // a gauge seen in the mirror: the other leaf, the other face, the deflection reversed
+  for (auto& g : m.gauges) {
+    g.where = g.where.mirrored();
+    g.coefficients(0) = -g.coefficients(0);
+    g.coefficients(2) = -g.coefficients(2);
+  }
   return m;
 }
 

@@ -78,13 +78,15 @@ enum class SensorKind {
   slider_position,  ///< displacement of `body` along `direction` from the unloaded gripper, m
   link_force,       ///< axial force of the link at hinge `index` (tension > 0), N
   hinge_angle,      ///< deflection θ − neutral of hinge `index`, rad
-  contact_force     ///< −f of contact `index` (a load cell in compression reads < 0), N
+  contact_force,    ///< −f of contact `index` (a load cell in compression reads < 0), N
+  strain_gauge      ///< strain at `gauge` on a leaf of hinge `index`: its model's fit in θ − neutral and N (dimensionless)
 };
 
 struct Sensor {
   std::string name;
   SensorKind kind = SensorKind::slider_position;
-  int index = 0;                                         ///< body (slider_position), hinge (link_force, hinge_angle) or contact
+  int index = 0;           ///< body (slider_position), hinge (link_force, hinge_angle, strain_gauge) or contact
+  fem::StrainGauge gauge;  ///< strain_gauge: where on the hinge's leaves (its model's frame)
   Eigen::Vector2d direction = Eigen::Vector2d::UnitY();  ///< slider_position only
   double offset = 0.0;                                   ///< added to the reading (slider position of the unloaded gripper)
   /// link_force: the link's other end (world, reference pose); the link is the hinge's body that

@@ -51,6 +51,18 @@ int first_non_thesis_hinge(const std::vector<mesh::HingeGeometry>& hinges) {
 
 }  // namespace
 
+std::vector<fem::StrainGauge> gauge_locations(const Study& s) {
+  std::vector<fem::StrainGauge> out;
+  if (!s.mechanism) return out;
+  for (const auto& sensor : s.mechanism->sensors) {
+    if (sensor.kind != "strain_gauge") continue;
+    const auto h = std::find_if(s.mechanism->hinges.begin(), s.mechanism->hinges.end(), [&](const auto& x) { return x.name == sensor.of; });
+    const fem::StrainGauge g = h != s.mechanism->hinges.end() && h->mirrored ? sensor.gauge.mirrored() : sensor.gauge;
+    if (std::find(out.begin(), out.end(), g) == out.end()) out.push_back(g);
+  }
+  return out;
+}
+
 std::vector<reduction::HingeModel> spring_models(const Study& s) {
   std::vector<reduction::HingeModel> out;
   for (const auto& sp : s.springs)
@@ -63,7 +75,7 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s) {
     // a [mechanism] names its hinges by id: every TFCH of the study from its FEM, and the springs
     auto out = s.hinges.empty() ? std::vector<reduction::HingeModel>{}
                                 : reduction::fem_hinge_models(s.hinges, s.material.youngs_modulus, s.material.poisson_ratio,
-                                                              fem::default_solve_threads());
+                                                              fem::default_solve_threads(), gauge_locations(s));
     const auto springs = spring_models(s);
     out.insert(out.end(), springs.begin(), springs.end());
     return out;
@@ -122,7 +134,12 @@ void check_sensors(const Study& s, const blm::BlmModel& model) {
   // for the thesis gripper, whose unloaded pose is solved with them; unit springs for a [mechanism])
   std::vector<reduction::HingeModel> stand_ins;
   if (s.mechanism) {
-    for (const auto& h : s.hinges) stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
+    for (const auto& h : s.hinges) {
+      stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
+      stand_ins.back().fitted_range = 1.0;  // a TFCH: it carries the gauges (both frames, for mirrored hinges)
+      for (const auto& g : gauge_locations(s))
+        for (const auto& where : {g, g.mirrored()}) stand_ins.back().gauges.push_back({where, Eigen::Vector4d::Zero(), 0.0});
+    }
     for (const auto& h : s.springs) stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
   } else {
     stand_ins = reduction::thesis_table_hinge_models(s.material.youngs_modulus);

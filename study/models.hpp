@@ -27,6 +27,10 @@ enum class LawKind {
 /// or thesis Table VI ("table"). Throws InputError when a hinge 1..7 is missing.
 [[nodiscard]] std::vector<reduction::HingeModel> hinge_models(const Study& study);
 
+/// Where the FEM reads strain: every strain gauge of the study's [mechanism], in the frame of the
+/// hinge model it uses (a gauge on a mirrored hinge is the mirror image of the model's).
+[[nodiscard]] std::vector<fem::StrainGauge> gauge_locations(const Study& study);
+
 /// The study's [[springs]] as hinge models.
 [[nodiscard]] std::vector<reduction::HingeModel> spring_models(const Study& study);
 

@@ -86,7 +86,7 @@ HingeTable hinge_table(const Study& s, const HingeTableOptions& o, const fem::Hi
 
 std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable& table) {
   if (s.gripper.hinge_model == "table" || table.options.model != HingeModelKind::plane || table.options.law != LawKind::neo_hookean ||
-      table.options.hinge)
+      table.options.hinge || !gauge_locations(s).empty())  // the table reads no strain gauges
     return hinge_models(s);
   std::vector<reduction::HingeModel> out;
   std::vector<int> ids;

@@ -3,12 +3,14 @@
 // the closed loop (estimate → control law → PRBM) and, for the parallel jaw, a hand calculation.
 #include "app/study.hpp"
 #include "blm/control_law.hpp"
+#include "blm/sensor_selection.hpp"
 #include "reduction/grasp_check.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/models.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -134,12 +136,13 @@ TEST_P(EveryExample, TheObjectIsInEquilibriumUnderItsContactForces) {
   EXPECT_GT(largest, 0.1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw", "thumb", "three-phalanx"), [](const auto& info) {
-  std::string n = info.param;
-  for (auto& c : n)
-    if (c == '-') c = '_';
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw", "thumb", "three-phalanx", "gauges"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (auto& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
 
 // ---------------------------------------------------------------- parallel jaw
 
@@ -341,4 +344,42 @@ TEST(ThreePhalanx, ThePassivePhalangesWrapTheObjectThroughTheirPreload) {
   EXPECT_LT(rest.contact_forces(0), e.nominal.contact_forces(0));
   // and the actuator loads the proximal phalanx most directly
   EXPECT_GT(e.blm.L_f(0, 2), 0.0);
+}
+
+// ---------------------------------------------------------------- strain gauges on the leaves
+
+TEST(Gauges, TwentyEightGaugesReadMirrorImagesOnTheTwoFingers) {
+  const auto& e = example("gauges");
+  const auto& b = e.blm;
+  ASSERT_EQ(b.sensor_count(), 38);
+  const fb::ParamMatrix M = fb::mirror_params();
+  // rows 11..24 are the left hinges' gauges, 25..38 the right ones' mirror images: a strain maps
+  // to itself under the mirror, so J_s(right) = J_s(left)·M and s̄ is equal
+  for (int k = 0; k < 14; ++k) {
+    const Eigen::RowVectorXd left = b.J_z.row(10 + k), right = b.J_z.row(24 + k);
+    EXPECT_LT((left * M - right).norm(), 1e-8 * left.norm()) << b.sensor_name(10 + k);
+    EXPECT_NEAR(b.s_bar(10 + k), b.s_bar(24 + k), 1e-9 * std::abs(b.s_bar(10 + k))) << b.sensor_name(10 + k);
+  }
+  // the nominal grasp bends the base hinges' leaves by several thousand microstrain
+  EXPECT_GT(std::abs(b.s_bar(10)), 1e-3);
+}
+
+TEST(Gauges, SelectionAmongThirtyEightCandidatesIsNoWorseThanAmongTheTenAndPicksAGauge) {
+  const auto& e = example("gauges");
+  auto o = e.study.selection_options();
+  o.monte_carlo.samples = 0;
+  std::vector<fb::SensorCandidate> originals(e.study.sensors.begin(), e.study.sensors.begin() + 10);
+  const auto ten = fb::evaluate_all_subsets(e.blm, e.study.prior(), originals, o);
+  const auto all = fb::evaluate_all_subsets(e.blm, e.study.prior(), e.study.sensors, o);
+  EXPECT_EQ(all.size(), 1u + 38u + 703u);
+  ASSERT_EQ(all.front().control_y.status, fb::ControlStatus::feasible);
+  EXPECT_GE(all.front().control_y.external_force, ten.front().control_y.external_force);
+  // a gauge makes the best pair: the palm force with a gauge beats every pair of the ten
+  const auto& best = all.front().sensors;
+  EXPECT_TRUE(std::any_of(best.begin(), best.end(), [](int id) { return id > 10; })) << best.size();
+  EXPECT_GT(all.front().control_y.external_force, ten.front().control_y.external_force * (1 + 1e-6));
+  const auto greedy = fb::greedy_selection(e.blm, e.study.prior(), e.study.sensors, 5, o);
+  ASSERT_EQ(greedy.size(), 5u);
+  for (std::size_t k = 1; k < greedy.size(); ++k)  // adding a sensor never loses pull-out force
+    EXPECT_GE(greedy[k].control_y.external_force, greedy[k - 1].control_y.external_force - 1e-9);
 }

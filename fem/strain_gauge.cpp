@@ -1,0 +1,74 @@
+#include "fem/strain_gauge.hpp"
+
+#include "errors/errors.hpp"
+#include "fem/element/tri6.hpp"
+
+#include <fmt/format.h>
+#include <Eigen/LU>
+
+#include <cmath>
+#include <limits>
+
+namespace flexgrip::fem {
+
+namespace {
+Eigen::Vector2d leaf_direction(int leaf) {
+  const double c = std::sqrt(0.5);
+  return leaf == 1 ? Eigen::Vector2d(c, c) : Eigen::Vector2d(-c, c);
+}
+}  // namespace
+
+void StrainGauge::validate(const mesh::HingeGeometry& hinge, const std::string& field) const {
+  if (leaf != 1 && leaf != 2) throw InputError(field + ".leaf", std::to_string(leaf), "expected 1 or 2 (the profile's two leaves)");
+  if (side != 1 && side != -1) throw InputError(field + ".side", std::to_string(side), "expected +1 or -1 (a face of the leaf)");
+  const double fillet = hinge.fillet_radius / hinge.leaf_length;
+  if (!(position > fillet && position < 1.0 - fillet))
+    throw InputError(field + ".position", fmt::format("{:g}", position),
+                     fillet > 0.0 ? fmt::format("the gauge is off the leaf: expected a fraction of its length in ({:g}, {:g}), beyond "
+                                                "the root fillets",
+                                                fillet, 1.0 - fillet)
+                                  : "the gauge is off the leaf: expected a fraction of its length from its root in (0, 1)");
+}
+
+Eigen::Vector2d gauge_point(const mesh::HingeGeometry& hinge, const StrainGauge& g) {
+  const Eigen::Vector2d d = leaf_direction(g.leaf), n(-d.y(), d.x());
+  return (g.position - 0.5) * hinge.leaf_length * d + g.side * 0.5 * hinge.thickness * n;
+}
+
+double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge, const StrainGauge& g) {
+  const Eigen::Vector2d p = gauge_point(hinge, g), d = leaf_direction(g.leaf);
+  // the element of the gauge's leaf whose corner triangle holds p (the leaves overlap at the crossing)
+  int best = -1;
+  double best_margin = -std::numeric_limits<double>::infinity();
+  Eigen::Vector2d best_local = Eigen::Vector2d::Zero();
+  for (int e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.region[static_cast<std::size_t>(e)] != g.leaf) continue;
+    const auto& c = mesh.elements[static_cast<std::size_t>(e)];
+    const Eigen::Vector2d x0 = mesh.nodes.row(c[0]).transpose();
+    Eigen::Matrix2d A;
+    A.col(0) = mesh.nodes.row(c[1]).transpose() - x0;
+    A.col(1) = mesh.nodes.row(c[2]).transpose() - x0;
+    const Eigen::Vector2d xi = A.partialPivLu().solve(p - x0);
+    const double margin = std::min({xi.x(), xi.y(), 1.0 - xi.x() - xi.y()});
+    if (margin > best_margin) {
+      best_margin = margin;
+      best = e;
+      best_local = xi;
+    }
+  }
+  if (best < 0 || best_margin < -1e-9)
+    throw InputError(fmt::format("strain gauge on leaf {} at {:g} of its length, side {:+d}", g.leaf, g.position, g.side), "its point",
+                     "no element of the leaf holds it (is the gauge on the leaf?)");
+  const auto& c = mesh.elements[static_cast<std::size_t>(best)];
+  const tri6::ShapeGradient dN = tri6::shape_gradient(best_local.x(), best_local.y());
+  Eigen::Matrix2d J = Eigen::Matrix2d::Zero(), G = Eigen::Matrix2d::Zero();  // ∂X/∂ξ and ∂u/∂ξ
+  for (int a = 0; a < 6; ++a) {
+    const int node = c[static_cast<std::size_t>(a)];
+    J += mesh.nodes.row(node).transpose() * dN.row(a);
+    G += u.segment<2>(2 * node) * dN.row(a);
+  }
+  const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + G * J.inverse();
+  return (F * d).norm() - 1.0;
+}
+
+}  // namespace flexgrip::fem
