@@ -122,9 +122,15 @@ json subset_json(const blm::SubsetEvaluation& e, const Study& s) {
   j["rank"] = e.rank;
   j["eigenvalues_nominal"] = vec_json(e.eigenvalues_nominal);
   j["eigenvalues_at_optimum"] = vec_json(e.eigenvalues_at_optimum);
-  j["mean_abs_param_error"] = e.mean_abs_param_error;
-  j["mean_param_error_norm"] = e.mean_param_error_norm;
-  j["mean_abs_force_error"] = vec_json(e.mean_abs_force_error);
+  if (e.sampled || s.monte_carlo_samples == 0) {
+    j["mean_abs_param_error"] = e.mean_abs_param_error;
+    j["mean_param_error_norm"] = e.mean_param_error_norm;
+    j["mean_abs_force_error"] = vec_json(e.mean_abs_force_error);
+  } else {  // beyond the best monte_carlo.subsets: not sampled
+    j["mean_abs_param_error"] = nullptr;
+    j["mean_param_error_norm"] = nullptr;
+    j["mean_abs_force_error"] = nullptr;
+  }
   j["control_x"] = control_json(e.control_x, s);
   j["control_y"] = control_json(e.control_y, s);
   return j;
@@ -149,10 +155,11 @@ Table metrics_table(const std::vector<const blm::SubsetEvaluation*>& cols, bool 
     row("mean abs(e_x) [mm]", [](const auto& e) { return fixed(e.mean_abs_param_error * mm, 3); });
     row("mean ‖e_x‖ [mm]", [](const auto& e) { return fixed(e.mean_param_error_norm * mm, 3); });
   }
-  for (int k = 0; k < 5; ++k)
+  const int contacts = cols.empty() ? 0 : static_cast<int>(cols.front()->eigenvalues_nominal.size());
+  for (int k = 0; k < contacts; ++k)
     row(fmt::format("λ{} of P_f at ū [N²]", k + 1), [k](const auto& e) { return sig(e.eigenvalues_nominal(k), 4); });
   if (monte_carlo)
-    for (int i = 0; i < 5; ++i)
+    for (int i = 0; i < contacts; ++i)
       row(fmt::format("mean abs(e_f{}) [N]", i + 1), [i](const auto& e) { return fixed(e.mean_abs_force_error(i), 3); });
   row("f_e,y [N]", [](const auto& e) { return fe_cell(e.control_y); });
   row("f_a (y) [N]", [](const auto& e) { return fa_cell(e.control_y); });
@@ -162,44 +169,43 @@ Table metrics_table(const std::vector<const blm::SubsetEvaluation*>& cols, bool 
 }
 
 Table ranking_table(const std::vector<blm::SubsetEvaluation>& all, std::size_t top) {
-  Table t({"rank", "sensors", "f_e,y [N]", "f_a [N]", "f_e,x [N]", "f_a [N]", "λ1 [N²]", "λ2 [N²]", "λ3 [N²]", "mean abs(e_x) [mm]",
-           "mean ‖e_x‖ [mm]"});
+  // the three largest eigenvalues of P_f (as many as there are contacts, up to three)
+  const int shown = all.empty() ? 0 : std::min(3, static_cast<int>(all.front().eigenvalues_nominal.size()));
+  // subsets beyond the study's monte_carlo.subsets carry no Monte-Carlo metrics ("—")
+  const bool any_sampled = std::any_of(all.begin(), all.end(), [](const auto& e) { return e.sampled; });
+  std::vector<std::string> header{"rank", "sensors", "f_e,y [N]", "f_a [N]", "f_e,x [N]", "f_a [N]"};
+  for (int k = 0; k < shown; ++k) header.push_back(fmt::format("λ{} [N²]", k + 1));
+  header.insert(header.end(), {"mean abs(e_x) [mm]", "mean ‖e_x‖ [mm]"});
+  Table t(header);
   for (std::size_t i = 0; i < all.size() && i < top; ++i) {
     const auto& e = all[i];
-    t.add_row({std::to_string(e.rank), id_list(e.sensors), fe_cell(e.control_y), fa_cell(e.control_y), fe_cell(e.control_x),
-               fa_cell(e.control_x), sig(e.eigenvalues_nominal(0), 4), sig(e.eigenvalues_nominal(1), 4), sig(e.eigenvalues_nominal(2), 4),
-               fixed(e.mean_abs_param_error * mm, 3), fixed(e.mean_param_error_norm * mm, 3)});
+    std::vector<std::string> r{std::to_string(e.rank), id_list(e.sensors),   fe_cell(e.control_y),
+                               fa_cell(e.control_y),   fe_cell(e.control_x), fa_cell(e.control_x)};
+    for (int k = 0; k < shown; ++k) r.push_back(sig(e.eigenvalues_nominal(k), 4));
+    r.push_back(e.sampled || !any_sampled ? fixed(e.mean_abs_param_error * mm, 3) : "—");
+    r.push_back(e.sampled || !any_sampled ? fixed(e.mean_param_error_norm * mm, 3) : "—");
+    t.add_row(r);
   }
   return t;
 }
 
 std::string all_subsets_csv(const std::vector<blm::SubsetEvaluation>& all) {
-  Table t({"rank",
-           "sensors",
-           "lambda1_N2",
-           "lambda2_N2",
-           "lambda3_N2",
-           "lambda4_N2",
-           "lambda5_N2",
-           "mean_abs_param_error_m",
-           "mean_param_error_norm_m",
-           "mean_abs_force_error_1_N",
-           "mean_abs_force_error_2_N",
-           "mean_abs_force_error_3_N",
-           "mean_abs_force_error_4_N",
-           "mean_abs_force_error_5_N",
-           "status_y",
-           "external_force_y_N",
-           "actuator_force_y_N",
-           "status_x",
-           "external_force_x_N",
-           "actuator_force_x_N"});
+  const int contacts = all.empty() ? 0 : static_cast<int>(all.front().eigenvalues_nominal.size());
+  std::vector<std::string> header{"rank", "sensors"};
+  for (int k = 1; k <= contacts; ++k) header.push_back(fmt::format("lambda{}_N2", k));
+  header.insert(header.end(), {"mean_abs_param_error_m", "mean_param_error_norm_m"});
+  for (int k = 1; k <= contacts; ++k) header.push_back(fmt::format("mean_abs_force_error_{}_N", k));
+  header.insert(header.end(),
+                {"status_y", "external_force_y_N", "actuator_force_y_N", "status_x", "external_force_x_N", "actuator_force_x_N"});
+  Table t(header);
+  const bool any_sampled = std::any_of(all.begin(), all.end(), [](const auto& e) { return e.sampled; });
   for (const auto& e : all) {
     std::vector<std::string> r{std::to_string(e.rank), id_list(e.sensors)};
-    for (int k = 0; k < 5; ++k) r.push_back(sig(e.eigenvalues_nominal(k), 8));
-    r.push_back(sig(e.mean_abs_param_error, 8));
-    r.push_back(sig(e.mean_param_error_norm, 8));
-    for (int k = 0; k < 5; ++k) r.push_back(sig(e.mean_abs_force_error(k), 8));
+    for (int k = 0; k < contacts; ++k) r.push_back(sig(e.eigenvalues_nominal(k), 8));
+    const bool blank = any_sampled && !e.sampled;  // beyond monte_carlo.subsets: empty cells
+    r.push_back(blank ? "" : sig(e.mean_abs_param_error, 8));
+    r.push_back(blank ? "" : sig(e.mean_param_error_norm, 8));
+    for (int k = 0; k < contacts; ++k) r.push_back(blank ? "" : sig(e.mean_abs_force_error(k), 8));
     for (const auto* c : {&e.control_y, &e.control_x}) {
       r.push_back(blm::to_string(c->status));
       r.push_back(sig(c->external_force, 10));

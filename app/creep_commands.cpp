@@ -200,16 +200,25 @@ Report hold_report(const Study& study, const study::HoldStage& h) {
       force ? fmt::format("constant actuator force {:g} N", study.u_nominal(2)) : "constant actuator position",
       study.prony_source == "assumed" ? "ASSUMED (no public PA2200 data)" : study.prony_source, hold.steps, hold.residual_evaluations,
       hold.jacobian_evaluations, seconds);
-  Table t({"time [s]", "f1 [N]", "f2 [N]", "f3 [N]", "f4 [N]", "f5 [N]", "actuator [N]", "slider [mm]", "palm sensor [N]"});
+  // the thesis gripper's layout adds its slider (sensor 1) and palm (sensor 10) readings
+  const bool thesis_sensors = !hold.states.empty() && hold.states.front().sensor_readings.size() >= 10;
+  const auto contacts = hold.states.empty() ? Eigen::Index{0} : hold.states.front().contact_forces.size();
+  std::vector<std::string> header{"time [s]"};
+  for (Eigen::Index i = 1; i <= contacts; ++i) header.push_back(fmt::format("f{} [N]", i));
+  header.push_back("actuator [N]");
+  if (thesis_sensors) header.insert(header.end(), {"slider [mm]", "palm sensor [N]"});
+  Table t(header);
   json states = json::array();
   for (const auto& st : hold.states) {
-    t.add_row({fmt::format("{:g}", st.time), fmt::format("{:.3f}", st.contact_forces(0)), fmt::format("{:.3f}", st.contact_forces(1)),
-               fmt::format("{:.3f}", st.contact_forces(2)), fmt::format("{:.3f}", st.contact_forces(3)),
-               fmt::format("{:.3f}", st.contact_forces(4)), fmt::format("{:.3f}", st.actuator_force),
-               fmt::format("{:.3f}", 1e3 * st.sensor_readings(0)), fmt::format("{:.3f}", st.sensor_readings(9))});
+    std::vector<std::string> row{fmt::format("{:g}", st.time)};
+    for (Eigen::Index i = 0; i < contacts; ++i) row.push_back(fmt::format("{:.3f}", st.contact_forces(i)));
+    row.push_back(fmt::format("{:.3f}", st.actuator_force));
+    if (thesis_sensors)
+      row.insert(row.end(), {fmt::format("{:.3f}", 1e3 * st.sensor_readings(0)), fmt::format("{:.3f}", st.sensor_readings(9))});
+    t.add_row(row);
     states.push_back(
         {{"time", st.time},
-         {"contact_forces", std::vector<double>(st.contact_forces.data(), st.contact_forces.data() + 5)},
+         {"contact_forces", std::vector<double>(st.contact_forces.data(), st.contact_forces.data() + st.contact_forces.size())},
          {"sensor_readings", std::vector<double>(st.sensor_readings.data(), st.sensor_readings.data() + st.sensor_readings.size())},
          {"actuator_force", st.actuator_force}});
   }

@@ -209,13 +209,13 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   std::ostringstream csv;
   csv << "sample,f_a_N,all_contacts";
   for (const char* kind : {"prbm", "linear", "bilinear"})
-    for (int i = 1; i <= 5; ++i) csv << "," << kind << "_f" << i << "_N";
+    for (int i = 1; i <= b.contact_count(); ++i) csv << "," << kind << "_f" << i << "_N";
   csv << "\n";
   for (std::size_t k = 0; k < c.samples.size(); ++k) {
     const auto& s = c.samples[k];
     csv << k + 1 << "," << s.u(2) << "," << (s.all_contacts ? 1 : 0);
     for (const auto* f : {&s.prbm, &s.linear, &s.bilinear})
-      for (int i = 0; i < 5; ++i) csv << "," << (*f)(i);
+      for (Eigen::Index i = 0; i < f->size(); ++i) csv << "," << (*f)(i);
     csv << "\n";
   }
   j["comparison"] = {{"samples", co.samples},

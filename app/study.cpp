@@ -690,7 +690,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     }
   }
   {
-    Reader r = top.optional_table("monte_carlo", {"samples", "seed"});
+    Reader r = top.optional_table("monte_carlo", {"samples", "seed", "subsets"});
     const auto n = r.integer("samples", 10000);
     // 10⁶ objects take 86 s and 620 MB for the 176 subsets on 2 cores; 10⁷ ran out of memory
     if (n < 0 || n > blm::max_monte_carlo_samples)
@@ -700,6 +700,10 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     const auto seed = r.integer("seed", 1);
     if (seed < 0) r.fail(r.find("seed"), "seed", std::to_string(seed) + " is not valid; expected >= 0");
     s.seed = static_cast<std::uint64_t>(seed);
+    const auto subsets = r.integer("subsets", 1000);
+    if (subsets < 0 || subsets > 10'000'000)
+      r.fail(r.find("subsets"), "subsets", std::to_string(subsets) + " is not valid; expected 0..10000000 best-ranked subsets to sample");
+    s.monte_carlo_subsets = static_cast<int>(subsets);
   }
   return s;
 }

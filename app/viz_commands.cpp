@@ -236,33 +236,37 @@ viz::Plot control_plot(const Context& ctx) {
   const std::vector<int> ids = ctx.study.chosen_sensors();
   const auto sm = blm::make_sensor_model(ctx.model, ctx.study.sensors, ids);
   const auto post = blm::estimate_parameters(ctx.study.prior(), sm, Eigen::VectorXd());
-  const blm::ControlProblem cp(ctx.model, ctx.model.x_bar, post.cov, blm::Direction::y, ctx.study.control_options());
+  const blm::Direction axis = ctx.study.rank_direction;
+  const std::string fe_name = "f_e," + blm::to_string(axis);
+  const blm::ControlProblem cp(ctx.model, ctx.model.x_bar, post.cov, axis, ctx.study.control_options());
+  const int constraints = cp.constraint_count();
   const auto opt = cp.solve();
   viz::Plot p;
   std::string list;
   for (int id : ids) list += (list.empty() ? "" : ",") + std::to_string(id);
   p.title = fmt::format("Feasible region of the control law, sensors {} (thesis Fig. 6)", list);
   p.x_label = "actuator force f_a [N]";
-  p.y_label = "pull-out force f_e,y [N]";
+  p.y_label = "pull-out force " + fe_name + " [N]";
   const auto opts = ctx.study.control_options();
   const double f0 = std::max(opts.actuator_min, 5.0), f1 = std::min(opts.actuator_max, 60.0);
-  viz::Series envelope{"largest admissible f_e,y", {}, {}, false, false};
+  viz::Series envelope{"largest admissible " + fe_name, {}, {}, false, false};
   std::map<int, viz::Series> limits;
   std::map<int, double> walls;  // constraints that do not depend on f_e: the f_a where they close
-  double last_margin[10];
+  std::vector<double> last_margin(static_cast<std::size_t>(constraints), 0.0);
   for (int k = 0; k <= 200; ++k) {
     const double fa = f0 + (f1 - f0) * k / 200.0;
-    for (int j = 0; j < 10; ++j) {
+    for (int j = 0; j < constraints; ++j) {
       const double m0 = cp.margin(j, fa, 0.0);
-      if (std::abs(cp.margin(j, fa, 1.0) - m0) < 1e-12 && k > 0 && (m0 < 0.0) != (last_margin[j] < 0.0)) walls[j] = fa;
-      last_margin[j] = m0;
+      auto& last = last_margin[static_cast<std::size_t>(j)];
+      if (std::abs(cp.margin(j, fa, 1.0) - m0) < 1e-12 && k > 0 && (m0 < 0.0) != (last < 0.0)) walls[j] = fa;
+      last = m0;
     }
     const double fe = cp.max_external_force(fa);
     if (fe >= 0.0) {
       envelope.x.push_back(fa);
       envelope.y.push_back(fe);
     }
-    for (int j = 0; j < 10; ++j) {
+    for (int j = 0; j < constraints; ++j) {
       const double m0 = cp.margin(j, fa, 0.0), m1 = cp.margin(j, fa, 1.0);
       if (!(m1 < m0)) continue;  // only constraints that cap f_e
       const double fej = -m0 / (m1 - m0);

@@ -102,6 +102,7 @@ SubsetEvaluation evaluate_subset(const BlmModel& model, const Gaussian& prior, c
     e.mean_abs_param_error = err.cwiseAbs().mean();
     e.mean_param_error_norm = err.colwise().norm().mean();
     e.mean_abs_force_error = (model.J_f * err).cwiseAbs().rowwise().mean();
+    e.sampled = true;
   } else {
     e.mean_abs_force_error = ForceVector::Zero(model.contact_count());
   }
@@ -157,21 +158,31 @@ std::vector<SubsetEvaluation> evaluate_all_subsets(const BlmModel& model, const 
   // validate every candidate once, outside the parallel loop (exceptions must not escape it)
   for (const auto& c : candidates) (void)make_sensor_model(model, candidates, {c.id});
   const MonteCarloSamples samples = draw_samples(prior, model.sensor_count(), options.monte_carlo);
+  const MonteCarloSamples none = draw_samples(prior, model.sensor_count(), {0, options.monte_carlo.seed});
+  // every subset is sampled when the limit allows; else all are ranked first and the best sampled
+  const bool all_sampled = static_cast<std::size_t>(std::max(0, options.monte_carlo_subsets)) >= subsets.size();
   std::vector<SubsetEvaluation> out(subsets.size());
-  // an exception must not leave an OpenMP region (std::terminate): the first is kept and rethrown
-  std::exception_ptr failure;
+  const auto evaluate = [](std::size_t count, const auto& job) {
+    // an exception must not leave an OpenMP region (std::terminate): the first is kept and rethrown
+    std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic)
-  for (std::size_t s = 0; s < subsets.size(); ++s) {
-    try {
-      out[s] = evaluate_subset(model, prior, candidates, subsets[s], samples, options);
-    } catch (...) {
+    for (std::size_t s = 0; s < count; ++s) {
+      try {
+        job(s);
+      } catch (...) {
 #pragma omp critical(flexgrip_subset_failure)
-      if (!failure) failure = std::current_exception();
+        if (!failure) failure = std::current_exception();
+      }
     }
-  }
-  if (failure) std::rethrow_exception(failure);
+    if (failure) std::rethrow_exception(failure);
+  };
+  evaluate(subsets.size(),
+           [&](std::size_t s) { out[s] = evaluate_subset(model, prior, candidates, subsets[s], all_sampled ? samples : none, options); });
   std::stable_sort(out.begin(), out.end(),
                    [&](const SubsetEvaluation& a, const SubsetEvaluation& b) { return ranks_before(a, b, options.rank_direction); });
+  if (!all_sampled && samples.dx.cols() > 0)  // the ranking does not depend on the samples: it stays as it is
+    evaluate(static_cast<std::size_t>(std::max(0, options.monte_carlo_subsets)),
+             [&](std::size_t s) { out[s] = evaluate_subset(model, prior, candidates, out[s].sensors, samples, options); });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].rank = static_cast<int>(i) + 1;
   return out;
 }

@@ -65,6 +65,7 @@ struct SubsetEvaluation {
   double mean_abs_param_error = 0;     ///< mean over samples and parameters of |x̂_j − x_j|, m
   double mean_param_error_norm = 0;    ///< mean over samples of ‖x̂ − x‖₂, m
   ForceVector mean_abs_force_error;    ///< mean |f̂_i − f_i| at ū, n_c, N
+  bool sampled = false;                ///< the three Monte-Carlo metrics above were computed
   int rank = 0;                        ///< 1 = best, by the ranking rule
 };
 
@@ -75,6 +76,9 @@ inline constexpr int max_monte_carlo_samples = 1'000'000;
 /// Options of a sensor study.
 struct SelectionOptions {
   int max_subset_size = 3;  ///< every subset of 1..max sensors
+  /// The best-ranked subsets that get the Monte-Carlo metrics (the ranking uses the control law
+  /// alone): 1 000 of the 4 526 subsets of up to 3 of 30 candidates; every one of the thesis's 176.
+  int monte_carlo_subsets = 1000;
   MonteCarloOptions monte_carlo;
   ControlOptions control;
   Direction rank_direction = Direction::y;  ///< ranking axis
@@ -91,7 +95,8 @@ struct SelectionOptions {
 [[nodiscard]] bool ranks_before(const SubsetEvaluation& a, const SubsetEvaluation& b, Direction axis);
 
 /// Every subset of 1..max_subset_size candidates, plus the empty set, ranked (rank filled in)
-/// and returned in rank order. 10 candidates, size 3: 175 subsets + 1.
+/// and returned in rank order; the first monte_carlo_subsets of them carry the Monte-Carlo
+/// metrics (`sampled`). 10 candidates, size 3: 175 subsets + 1.
 [[nodiscard]] std::vector<SubsetEvaluation> evaluate_all_subsets(const BlmModel& model, const Gaussian& prior,
                                                                  const std::vector<SensorCandidate>& candidates,
                                                                  const SelectionOptions& options);

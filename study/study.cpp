@@ -34,6 +34,7 @@ blm::SelectionOptions Study::selection_options() const {
   o.max_subset_size = max_subset_size;
   o.monte_carlo.samples = monte_carlo_samples;
   o.monte_carlo.seed = seed;
+  o.monte_carlo_subsets = monte_carlo_subsets;
   o.control = control_options();
   o.rank_direction = rank_direction;
   return o;

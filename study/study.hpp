@@ -83,6 +83,7 @@ struct Study {
   int greedy_size = 5;
   std::vector<int> best_sensors;  ///< empty = best ranked
   int monte_carlo_samples = 10000;
+  int monte_carlo_subsets = 1000;  ///< the best-ranked subsets that get the Monte-Carlo metrics
   std::uint64_t seed = 1;
   /// Keys that were read but that this study's model does not use, each with the reason (said as a
   /// warning by the command line): e.g. gripper.link_lengths beside a [mechanism].

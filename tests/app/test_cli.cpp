@@ -921,3 +921,29 @@ TEST(Cli, AYamlStudyReadsLikeTheTomlOneAndPointsErrorsAtItsLines) {
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "flexgrip: error: " + yaml.string() + ":1: the study: a key must be a plain name, not a sequence or mapping\n");
 }
+
+TEST(Cli, EveryExampleRunsEndToEnd) {
+  // flexgrip run on each gripper of examples/, with its own sizes in the dataset it writes; the
+  // grippers without TFCH hinges run whole (their figure included), the others without the 3-D FEM
+  struct Case {
+    const char* name;
+    const char* stages;
+    int contacts, parameters, sensors;
+  };
+  for (const Case c :
+       {Case{"parallel-jaw", "", 2, 6, 5}, Case{"three-phalanx", "", 7, 16, 7}, Case{"thumb", "blm,sensors,control", 5, 12, 6},
+        Case{"thesis", "blm,sensors,control", 5, 12, 10}, Case{"gauges", "blm,sensors,control", 5, 12, 38}}) {
+    const fs::path out = temp_path(std::string("example-") + c.name);
+    const std::string stages = *c.stages ? std::string(" --stages ") + c.stages : std::string();
+    const auto r = run(std::string("run ") + FLEXGRIP_TEST_SOURCE + "/../examples/" + c.name + ".toml --no-cache --quiet --out " +
+                       out.string() + stages);
+    ASSERT_EQ(r.code, 0) << c.name << ": " << r.err;
+    ASSERT_TRUE(fs::exists(out / "report.html")) << c.name;
+    std::ifstream in(out / "blm" / "dataset.json");
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["sizes"]["contacts"], c.contacts) << c.name;
+    EXPECT_EQ(j["sizes"]["parameters"], c.parameters) << c.name;
+    EXPECT_EQ(j["sizes"]["sensors"], c.sensors) << c.name;
+    if (!*c.stages) EXPECT_TRUE(fs::exists(out / "figures" / "gripper.png")) << c.name;
+  }
+}

@@ -192,6 +192,49 @@ TEST(Dataset, JsonRoundTripIsExact) {
   EXPECT_EQ((back.x_bar - m.x_bar).norm(), 0.0);
 }
 
+TEST(Dataset, CarriesItsSizesAndNamesAndReadsADatasetWithoutThem) {
+  // a two-contact, six-parameter, four-input model with names
+  fb::BlmModel m;
+  m.name = "two jaws";
+  m.x_bar = Eigen::VectorXd::LinSpaced(6, -0.01, 0.01);
+  m.u_bar = Eigen::Vector4d(0, 0, 20, 1);
+  m.f_bar = Eigen::Vector2d(4.7, 4.7);
+  m.J_f = Eigen::MatrixXd::Random(2, 6);
+  m.H_f = Eigen::MatrixXd::Random(2, 6);
+  m.L_f = Eigen::MatrixXd::Random(2, 4);
+  m.s_bar = Eigen::Vector3d(1, 2, 3);
+  m.J_z = Eigen::MatrixXd::Random(3, 6);
+  m.contact_names = {"left jaw", "right jaw"};
+  m.sensor_names = {"a", "b", "c"};
+  const auto j = fa::dataset_to_json(m);
+  EXPECT_EQ(j["sizes"]["parameters"], 6);
+  EXPECT_EQ(j["sizes"]["contacts"], 2);
+  EXPECT_EQ(j["sizes"]["inputs"], 4);
+  EXPECT_EQ(j["contacts"][1], "right jaw");
+  EXPECT_EQ(j["inputs"][3], "f_a2");
+  const auto back = fa::dataset_from_json(nlohmann::json::parse(j.dump()), "d.json");
+  EXPECT_EQ((back.J_f - m.J_f).norm(), 0.0);
+  EXPECT_EQ((back.L_f - m.L_f).norm(), 0.0);
+  EXPECT_EQ(back.contact_name(0), "left jaw");
+  EXPECT_EQ(back.param_name(5), "y_2");
+  // sizes are checked against every array
+  auto bad = j;
+  bad["sizes"]["contacts"] = 3;
+  try {
+    (void)fa::dataset_from_json(bad, "d.json");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "d.json: f_bar: expected an array of 3 numbers");
+  }
+  // a dataset written before flexgrip carried sizes and names reads as before
+  auto old = fa::dataset_to_json(fb::thesis_dataset());
+  for (const char* k : {"sizes", "actuator", "parameters", "contacts", "inputs", "sensors"}) old.erase(k);
+  const auto thesis = fa::dataset_from_json(old, "old.json");
+  EXPECT_EQ(thesis.contact_count(), 5);
+  EXPECT_EQ(thesis.param_count(), 12);
+  EXPECT_EQ((thesis.J_z - fb::thesis_dataset().J_z).norm(), 0.0);
+}
+
 TEST(Dataset, RejectsWrongShapesNamingTheKey) {
   auto j = fa::dataset_to_json(fb::thesis_dataset());
   j["J_f"].erase(0);

@@ -205,3 +205,31 @@ TEST(AnySize, EverySubsetUpToTheBoundIsScoredAndGreedyGoesBeyond) {
             "sensors: \"gauge 9\" is not valid; not a sensor; the sensors are 1 gauge 1, 2 gauge 2, 3 gauge 3, 4 gauge 4, 5 gauge 5, 6 "
             "gauge 6");
 }
+
+TEST(AnySize, MonteCarloMetricsGoToTheBestRankedSubsetsAndLeaveTheRankingAsItIs) {
+  auto m = two_contact_model();
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> n01;
+  m.s_bar = Eigen::VectorXd::Zero(6);
+  m.J_z = Eigen::MatrixXd(6, 6);
+  for (Eigen::Index i = 0; i < 36; ++i) m.J_z(i / 6, i % 6) = 10.0 * n01(gen);
+  std::vector<fb::SensorCandidate> c;
+  for (int i = 1; i <= 6; ++i) c.push_back({i, "hinge_angle", "rad", 0.01, "gauge " + std::to_string(i)});
+  const auto prior = fb::make_prior(m.x_bar, Eigen::VectorXd::Constant(6, 1e-3));
+  fb::SelectionOptions o;
+  o.monte_carlo.samples = 500;
+  o.control.upper_bounds = {10.0, 6.0};
+  const auto every = fb::evaluate_all_subsets(m, prior, c, o);  // 42 subsets, under the default 1000: all sampled
+  o.monte_carlo_subsets = 5;
+  const auto best = fb::evaluate_all_subsets(m, prior, c, o);
+  ASSERT_EQ(best.size(), every.size());
+  for (std::size_t i = 0; i < every.size(); ++i) {
+    EXPECT_EQ(best[i].sensors, every[i].sensors) << i;
+    EXPECT_TRUE(every[i].sampled);
+    EXPECT_EQ(best[i].sampled, i < 5) << i;
+    if (i < 5) {  // the same samples, the same numbers to the bit
+      EXPECT_EQ(best[i].mean_abs_param_error, every[i].mean_abs_param_error);
+      EXPECT_EQ(best[i].mean_param_error_norm, every[i].mean_param_error_norm);
+    }
+  }
+}

@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -382,4 +384,39 @@ TEST(Gauges, SelectionAmongThirtyEightCandidatesIsNoWorseThanAmongTheTenAndPicks
   ASSERT_EQ(greedy.size(), 5u);
   for (std::size_t k = 1; k < greedy.size(); ++k)  // adding a sensor never loses pull-out force
     EXPECT_GE(greedy[k].control_y.external_force, greedy[k - 1].control_y.external_force - 1e-9);
+}
+
+// ---------------------------------------------------------------- a second actuator
+
+TEST(MoreActuators, ASecondActuatorIsAFourthInputWithItsOwnColumnOfLf) {
+  // the parallel jaw with a second actuator pushing the left jaw inward: u = (f_ex, f_ey, f_a, u_4)
+  std::ifstream in(std::string(FLEXGRIP_EXAMPLES) + "/parallel-jaw.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = text.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    text.replace(at, a.size(), b);
+  };
+  replace("[[mechanism.guides]]",
+          "[[mechanism.actuators]]\nname = \"left jaw push\"\nbody = \"left jaw\"\ndirection = [1, 0]\n\n[[mechanism.guides]]");
+  replace("nominal = { unit = \"N\", values = [0, 0, 20] }", "nominal = { unit = \"N\", values = [0, 0, 20, 1] }");
+  const auto s = fa::parse_study(text, "two-actuators.toml");
+  const auto m = fs::frictionless(fs::gripper_mechanism(s));
+  ASSERT_EQ(m.input_count(), 4);
+  const auto nominal = fr::solve_equilibrium(m, s.x_bar, s.u_nominal, nullptr, nullptr, nullptr, tight());
+  ASSERT_TRUE(nominal.converged) << nominal.message;
+  const auto b = fs::linearise_nominal(s, m, nominal);
+  ASSERT_EQ(b.L_f.cols(), 4);
+  EXPECT_EQ(b.input_name(3), "left jaw push");
+  // the push closes the left jaw on the object and, through it, loads the right jaw too
+  fb::InputVector up = s.u_nominal, um = s.u_nominal;
+  up(3) += 0.01;
+  um(3) -= 0.01;
+  const auto ep = fr::solve_equilibrium(m, s.x_bar, up, &nominal, nullptr, nullptr, tight());
+  const auto em = fr::solve_equilibrium(m, s.x_bar, um, &nominal, nullptr, nullptr, tight());
+  const Eigen::VectorXd fd = (ep.contact_forces - em.contact_forces) / 0.02;
+  EXPECT_LT((b.L_f.col(3) - fd).norm(), 1e-4 * fd.norm());
+  EXPECT_GT(b.L_f(0, 3), 0.0);
+  // an asymmetric push breaks the mirror symmetry of the forces only through u_4
+  EXPECT_NE(b.L_f(0, 3), b.L_f(1, 3));
 }
