@@ -525,16 +525,27 @@ Study parse_study_text(std::string_view text, const std::string& source) {
           "gripper.link_lengths: not used with a [mechanism] table (its bodies' origins and hinge points give the geometry)");
   }
   {
-    Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor"});
+    Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor", "reference_point"});
+    // with the reference point (the thesis's eq. 1): (x_o, y_o, x_1, y_1, ...), the circles
+    // relative to it; without: (x_1, y_1, ...), the circles' centres themselves
+    const bool reference = r.boolean("reference_point", true);
+    if (!reference && !s.mechanism)
+      r.fail(r.find("reference_point"), "reference_point",
+             "false is not valid for the thesis gripper (its matrices use the reference point); it needs a [mechanism]");
     s.x_bar = to_params(r.quantity_array("x_bar", Dimension::length, 0));
     const auto nx = static_cast<int>(s.x_bar.size());
     if (!s.mechanism && nx != 12)
       r.fail(r.find("x_bar"), "x_bar",
              std::to_string(nx) + " values given; the thesis gripper's object has five circles: x_o, y_o and x_i, y_i of each, 12 values");
-    if (nx < 4 || nx % 2 != 0)
+    if (reference && (nx < 4 || nx % 2 != 0))
       r.fail(r.find("x_bar"), "x_bar",
              std::to_string(nx) + " values given; expected x_o, y_o and then x_i, y_i of each circle (an even count, at least 4)");
-    if (s.mechanism) s.mechanism->circles = (nx - 2) / 2;
+    if (!reference && (nx < 2 || nx % 2 != 0))
+      r.fail(r.find("x_bar"), "x_bar", std::to_string(nx) + " values given; expected x_i, y_i of each circle (an even count, at least 2)");
+    if (s.mechanism) {
+      s.mechanism->reference_point = reference;
+      s.mechanism->circles = reference ? (nx - 2) / 2 : nx / 2;
+    }
     at_most(r, "x_bar", s.x_bar.cwiseAbs().maxCoeff(), 1.0, "1 m from the palm in each coordinate");
     const toml::node* sig = r.raw().get("sigma");
     if (sig && sig->is_string()) {

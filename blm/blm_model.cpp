@@ -9,8 +9,9 @@
 
 namespace flexgrip::blm {
 
-std::vector<std::string> object_param_names(int circles) {
-  std::vector<std::string> names{"x_o", "y_o"};
+std::vector<std::string> object_param_names(int circles, bool reference_point) {
+  std::vector<std::string> names;
+  if (reference_point) names = {"x_o", "y_o"};
   for (int c = 1; c <= circles; ++c) {
     names.push_back("x_" + std::to_string(c));
     names.push_back("y_" + std::to_string(c));
@@ -120,16 +121,19 @@ void require_pairing(const std::string& field, const std::vector<int>& partner) 
 const std::vector<int> thesis_partner{2, 3, 0, 1, 4};  // 1↔3, 2↔4, 5 fixed
 }  // namespace
 
-ParamMatrix mirror_params(const std::vector<int>& circle_partner) {
+ParamMatrix mirror_params(const std::vector<int>& circle_partner, bool reference_point) {
   require_pairing("circle_partner", circle_partner);
   const int n = static_cast<int>(circle_partner.size());
-  ParamMatrix m = ParamMatrix::Zero(2 + 2 * n, 2 + 2 * n);
-  m(0, 0) = -1.0;  // x_o
-  m(1, 1) = 1.0;   // y_o
+  const int first = reference_point ? 2 : 0;
+  ParamMatrix m = ParamMatrix::Zero(first + 2 * n, first + 2 * n);
+  if (reference_point) {
+    m(0, 0) = -1.0;  // x_o
+    m(1, 1) = 1.0;   // y_o
+  }
   for (int c = 0; c < n; ++c) {
     const int p = circle_partner[static_cast<std::size_t>(c)];
-    m(2 + 2 * c, 2 + 2 * p) = -1.0;
-    m(3 + 2 * c, 3 + 2 * p) = 1.0;
+    m(first + 2 * c, first + 2 * p) = -1.0;
+    m(first + 1 + 2 * c, first + 1 + 2 * p) = 1.0;
   }
   return m;
 }

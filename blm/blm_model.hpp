@@ -31,8 +31,9 @@ using InputJacobian = Eigen::MatrixXd;  ///< n_c × n_u
 /// Index of the external force components in u; the actuator forces follow them.
 enum class Input : int { external_x = 0, external_y = 1 };
 
-/// Parameter names of an object of `circles` circles: x_o, y_o, x_1, y_1, ...
-[[nodiscard]] std::vector<std::string> object_param_names(int circles);
+/// Parameter names of an object of `circles` circles: x_o, y_o, x_1, y_1, ... (without the
+/// reference point: x_1, y_1, ...).
+[[nodiscard]] std::vector<std::string> object_param_names(int circles, bool reference_point = true);
 
 /// Linearisation of a gripper–object pair at (x̄, ū). Every matrix is in the orientation
 /// used in computation (rows = outputs), SI units.
@@ -86,8 +87,9 @@ struct BlmModel {
 
 /// The mirror image about a symmetry plane x = const: x ↦ M·x with the object's x-coordinates
 /// negated and circle c swapped with circle_partner[c] (0-based; a circle on the plane is its
-/// own partner). M is its own inverse. Throws InputError unless the partners pair up.
-[[nodiscard]] ParamMatrix mirror_params(const std::vector<int>& circle_partner);
+/// own partner); with or without the reference point (x_o, y_o) first. M is its own inverse.
+/// Throws InputError unless the partners pair up.
+[[nodiscard]] ParamMatrix mirror_params(const std::vector<int>& circle_partner, bool reference_point = true);
 /// The thesis gripper's: circles 1↔3, 2↔4, 5 fixed.
 [[nodiscard]] ParamMatrix mirror_params();
 

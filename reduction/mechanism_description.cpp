@@ -118,6 +118,7 @@ Mechanism build_mechanism(const MechanismDescription& d, const std::vector<Hinge
     m.more_actuators.push_back({a.name, body(a.body, "mechanism.actuators[" + std::to_string(i) + "].body"), a.direction});
   }
   m.circles = d.circles;
+  m.reference_point = d.reference_point;
   m.slider = body(d.slider, "mechanism.slider");
   m.object = body(d.object, "mechanism.object");
   m.actuation = d.actuation;
@@ -138,6 +139,7 @@ MechanismDescription describe_mechanism(const Mechanism& m) {
   d.object = name(m.object);
   d.actuation = m.actuation;
   d.circles = m.circles;
+  d.reference_point = m.reference_point;
   for (const auto& a : m.more_actuators) d.more_actuators.push_back({a.name, name(a.body), a.direction});
   d.object_rotation_support = m.object_rotation_support;
   for (std::size_t b = 1; b < m.bodies.size(); ++b) d.bodies.push_back({m.bodies[b].name, m.bodies[b].origin});

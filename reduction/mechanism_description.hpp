@@ -65,6 +65,7 @@ struct MechanismDescription {
   std::string slider, object;            ///< body names
   Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();
   int circles = 5;                       ///< circles of the object
+  bool reference_point = true;           ///< x starts with the object's reference point (Mechanism::reference_point)
   double object_rotation_support = 1e3;  ///< N·m/rad
 };
 

@@ -164,20 +164,32 @@ struct GuideEnergy {
   }
 };
 
-/// Contact: variables (q_body, q_object, x_o, y_o, x_i, y_i).
+/// Contact: variables (q_body, q_object, x_o, y_o, x_i, y_i); x_o, y_o are constant zeros when
+/// the object has no reference point.
 struct ContactEnergy {
   static constexpr int N = 10;
   const Contact* c;
   Eigen::Vector2d ob;
+  const Eigen::Vector2d* pivot = nullptr;  ///< the object's origin when x has no reference point
   template <class T>
   T penetration(const Eigen::Matrix<T, N, 1>& v) const {
     const V2<T> ps = place(v(0), v(1), v(2), ob, c->point);
     const V2<T> n = rotate(v(2), c->normal);
     using std::cos;
     using std::sin;
+    return k<T>(c->radius) - dot2<T>(n, V2<T>(centre(v) - ps));
+  }
+  /// The circle's centre: (x_o, y_o) + w + R(ψ)(x_i, y_i); without a reference point (pivot set)
+  /// x_i is the centre itself and the object turns about its body's origin p:
+  /// p + w + R(ψ)(x_i − p).
+  template <class T>
+  V2<T> centre(const Eigen::Matrix<T, N, 1>& v) const {
+    using std::cos;
+    using std::sin;
     const T cs = cos(v(5)), sn = sin(v(5));
-    const V2<T> centre(v(6) + v(3) + cs * v(8) - sn * v(9), v(7) + v(4) + sn * v(8) + cs * v(9));
-    return k<T>(c->radius) - dot2<T>(n, V2<T>(centre - ps));
+    if (!pivot) return V2<T>(v(6) + v(3) + cs * v(8) - sn * v(9), v(7) + v(4) + sn * v(8) + cs * v(9));
+    const T a = v(8) - k<T>(pivot->x()), b = v(9) - k<T>(pivot->y());
+    return V2<T>(k<T>(pivot->x()) + v(3) + cs * a - sn * b, k<T>(pivot->y()) + v(4) + sn * a + cs * b);
   }
   /// Tangential coordinate of the circle centre along the surface (body frame), m.
   template <class T>
@@ -185,11 +197,7 @@ struct ContactEnergy {
     const V2<T> ps = place(v(0), v(1), v(2), ob, c->point);
     const Eigen::Vector2d tangent(c->normal.y(), -c->normal.x());
     const V2<T> t = rotate(v(2), tangent);
-    using std::cos;
-    using std::sin;
-    const T cs = cos(v(5)), sn = sin(v(5));
-    const V2<T> centre(v(6) + v(3) + cs * v(8) - sn * v(9), v(7) + v(4) + sn * v(8) + cs * v(9));
-    return dot2<T>(t, V2<T>(centre - ps));
+    return dot2<T>(t, V2<T>(centre(v) - ps));
   }
 
   template <class T>

@@ -52,11 +52,17 @@ Index<10> contact_variables(const Mechanism& m, const Contact& c) {
   Index<10> idx;
   put_body(c.body, &idx[0]);
   put_body(m.object, &idx[3]);
-  idx[6] = nq;
-  idx[7] = nq + 1;
-  idx[8] = nq + 2 + 2 * c.circle;
-  idx[9] = nq + 3 + 2 * c.circle;
+  const int first = m.reference_point ? 2 : 0;
+  idx[6] = m.reference_point ? nq : -1;
+  idx[7] = m.reference_point ? nq + 1 : -1;
+  idx[8] = nq + first + 2 * c.circle;
+  idx[9] = nq + first + 1 + 2 * c.circle;
   return idx;
+}
+
+ContactEnergy contact_energy(const Mechanism& m, const Contact& c) {
+  return {&c, m.bodies[static_cast<std::size_t>(c.body)].origin,
+          m.reference_point ? nullptr : &m.bodies[static_cast<std::size_t>(m.object)].origin};
 }
 
 /// Calls visit(functor, indices) for every energy element.
@@ -75,7 +81,7 @@ void for_each_energy(const Mechanism& m, Visit&& visit) {
   }
   for (const auto& c : m.contacts) {
     const Index<10> idx = contact_variables(m, c);
-    visit(ContactEnergy{&c, m.bodies[static_cast<std::size_t>(c.body)].origin}, idx);
+    visit(contact_energy(m, c), idx);
   }
   {
     Index<3> idx;
@@ -198,7 +204,7 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
   for (int k = 0; k < nc; ++k) {
     const Contact& c = m.contacts[static_cast<std::size_t>(k)];
     const Index<10> idx = contact_variables(m, c);
-    const ContactEnergy e{&c, m.bodies[static_cast<std::size_t>(c.body)].origin};
+    const ContactEnergy e = contact_energy(m, c);
     output<10>([&](const auto& w) { return e.force(w); }, v, idx, k, hessian, o);
   }
   for (int s = 0; s < ns; ++s) {
@@ -293,7 +299,7 @@ void add_friction(const Mechanism& m, const Eigen::VectorXd& v, Eigen::VectorXd&
   v0.head(nq).setZero();  // the reference pose, where friction starts to stick
   for (const Contact& c : m.contacts) {
     const Index<10> idx = contact_variables(m, c);
-    const ContactEnergy e{&c, m.bodies[static_cast<std::size_t>(c.body)].origin};
+    const ContactEnergy e = contact_energy(m, c);
     const Eigen::Matrix<double, 10, 1> x = gather(v, idx);
     double d = 0.0, s = 0.0;
     Eigen::Matrix<double, 10, 1> gd, gs;
@@ -608,10 +614,13 @@ Eigen::MatrixX2d circle_centres(const Mechanism& m, const blm::ParamVector& x, c
   const int d = dof(m.object);
   const double c = std::cos(q(d + 2)), s = std::sin(q(d + 2));
   Eigen::MatrixX2d out(m.circles, 2);
+  // with a reference point: (x_o, y_o) + R(x_i, y_i); without: p + R((x_i, y_i) − p) about the object's origin p
+  const Eigen::Vector2d p = m.reference_point ? Eigen::Vector2d(x(0), x(1)) : m.bodies[static_cast<std::size_t>(m.object)].origin;
+  const int first = m.reference_point ? 2 : 0;
   for (int i = 0; i < m.circles; ++i) {
-    const double xi = x(2 + 2 * i), yi = x(3 + 2 * i);
-    out(i, 0) = x(0) + q(d) + c * xi - s * yi;
-    out(i, 1) = x(1) + q(d + 1) + s * xi + c * yi;
+    const double xi = x(first + 2 * i) - (m.reference_point ? 0.0 : p.x()), yi = x(first + 1 + 2 * i) - (m.reference_point ? 0.0 : p.y());
+    out(i, 0) = p.x() + q(d) + c * xi - s * yi;
+    out(i, 1) = p.y() + q(d + 1) + s * xi + c * yi;
   }
   return out;
 }
@@ -652,8 +661,9 @@ Equilibrium evaluate_state(const Mechanism& m, const Eigen::VectorXd& q, const b
 
 void check_object(const Mechanism& m, const blm::ParamVector& x) {
   if (x.size() != m.param_count())
-    throw blm::InputError("object.x", std::to_string(x.size()) + " parameters",
-                          fmt::format("expected {} (x_o, y_o and two per circle of {})", m.param_count(), m.circles));
+    throw blm::InputError(
+        "object.x", std::to_string(x.size()) + " parameters",
+        fmt::format("expected {} ({}two per circle of {})", m.param_count(), m.reference_point ? "x_o, y_o and " : "", m.circles));
   if (!x.allFinite()) throw blm::InputError("object.x", "a value that is not finite", "every object parameter must be a finite length");
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(m.unknowns());
   const auto centres = circle_centres(m, x, q);
@@ -762,7 +772,7 @@ blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const
   b.J_z = dy.bottomLeftCorner(static_cast<Eigen::Index>(m.sensors.size()), nx);
   b.actuator = actuator_input;
   for (const auto& c : m.contacts) b.contact_names.push_back(c.name);
-  b.param_names = blm::object_param_names(m.circles);
+  b.param_names = blm::object_param_names(m.circles, m.reference_point);
   b.input_names = {"f_e,x", "f_e,y", "f_a"};
   for (const auto& a : m.more_actuators) b.input_names.push_back(a.name);
   for (const auto& s : m.sensors) b.sensor_names.push_back(s.name);

@@ -108,7 +108,11 @@ struct Mechanism {
   std::vector<Guide> guides;
   std::vector<Contact> contacts;  ///< any number; each circle is touched by at least one
   std::vector<Sensor> sensors;
-  int circles = 5;                                        ///< circles of the object (the thesis: 5)
+  int circles = 5;  ///< circles of the object (the thesis: 5)
+  /// x = (x_o, y_o, x_1, y_1, ...) with the circles relative to the reference point (the thesis's
+  /// eq. 1), or, without it, x = (x_1, y_1, ...), each circle's centre itself; the object then
+  /// turns about its body's origin.
+  bool reference_point = true;
   int slider = 1;                                         ///< body the controlled actuator force f_a acts on
   Eigen::Vector2d actuation = -Eigen::Vector2d::UnitY();  ///< direction of f_a (unit)
   std::vector<Actuator> more_actuators;                   ///< inputs u_4, u_5, ... (held at their nominal by the control law)
@@ -130,8 +134,8 @@ struct Mechanism {
   /// that no chain of hinges and guides ties to the ground.
   void validate() const;
   [[nodiscard]] int unknowns() const { return 3 * (static_cast<int>(bodies.size()) - 1); }
-  /// n_x = 2 + 2·circles and n_u = 3 + more_actuators.
-  [[nodiscard]] int param_count() const { return 2 + 2 * circles; }
+  /// n_x = 2 + 2·circles (2·circles without the reference point) and n_u = 3 + more_actuators.
+  [[nodiscard]] int param_count() const { return (reference_point ? 2 : 0) + 2 * circles; }
   [[nodiscard]] int input_count() const { return 3 + static_cast<int>(more_actuators.size()); }
   /// Index of a named body/hinge; throws InputError listing the names when unknown.
   [[nodiscard]] int body_index(const std::string& name) const;

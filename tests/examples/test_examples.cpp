@@ -420,3 +420,32 @@ TEST(MoreActuators, ASecondActuatorIsAFourthInputWithItsOwnColumnOfLf) {
   // an asymmetric push breaks the mirror symmetry of the forces only through u_4
   EXPECT_NE(b.L_f(0, 3), b.L_f(1, 3));
 }
+
+// ---------------------------------------------------------------- x as the circles' coordinates
+
+TEST(NoReferencePoint, XAsTheCirclesCoordinatesGivesTheSameGripperWithoutTheReferenceColumns) {
+  // the parallel jaw with x = (x_1, y_1, x_2, y_2), the circles' centres themselves (2·n
+  // parameters): the object turns about its body's origin, which is where the reference point sat
+  std::ifstream in(std::string(FLEXGRIP_EXAMPLES) + "/parallel-jaw.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string a = "x_bar = { unit = \"mm\", values = [0, -100, -15, 0, 15, 0] }";
+  const auto at = text.find(a);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, a.size(), "reference_point = false\nx_bar = { unit = \"mm\", values = [-15, -100, 15, -100] }");
+  const auto s = fa::parse_study(text, "circles.toml");
+  const auto m = fs::frictionless(fs::gripper_mechanism(s));
+  ASSERT_EQ(m.param_count(), 4);
+  const auto nominal = fr::solve_equilibrium(m, s.x_bar, s.u_nominal, nullptr, nullptr, nullptr, tight());
+  ASSERT_TRUE(nominal.converged) << nominal.message;
+  const auto b = fs::linearise_nominal(s, m, nominal);
+  const auto& r = example("parallel-jaw").blm;
+  EXPECT_EQ(b.param_name(0), "x_1");
+  EXPECT_LT(relative(b.f_bar, r.f_bar), 1e-9);
+  // a circle's centre moves as its offset does with the reference point held
+  EXPECT_LT(relative(b.J_f, r.J_f.rightCols(4)), 1e-8);
+  EXPECT_LT(relative(b.L_f, r.L_f), 1e-9);
+  EXPECT_LT(relative(b.J_z, r.J_z.rightCols(4)), 1e-8);
+  const fb::ParamMatrix M = fb::mirror_params({1, 0}, false);
+  const fb::ForceMatrix P = fb::mirror_contacts({1, 0});
+  EXPECT_LT(relative(P * b.J_f * M, b.J_f), 1e-9);
+}
