@@ -664,7 +664,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   const int n_sensors = static_cast<int>(s.sensors.size());
   {
-    Reader r = top.optional_table("selection", {"max_subset_size", "rank_direction", "greedy_size", "best_sensors"});
+    Reader r = top.optional_table("selection", {"max_subset_size", "rank_direction", "greedy_size", "greedy_start", "best_sensors"});
     s.max_subset_size = static_cast<int>(r.integer("max_subset_size", 3));
     if (s.max_subset_size < 1 || s.max_subset_size > n_sensors)
       r.fail(r.find("max_subset_size"), "max_subset_size",
@@ -674,6 +674,12 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     if (s.greedy_size < 1 || s.greedy_size > n_sensors)
       r.fail(r.find("greedy_size"), "greedy_size",
              std::to_string(s.greedy_size) + " is not valid; expected 1.." + std::to_string(n_sensors));
+    s.greedy_from_best = r.string("greedy_start", std::string("empty"), {"empty", "best"}) == "best";
+    if (s.greedy_from_best && s.greedy_size <= s.max_subset_size)
+      r.fail(r.find("greedy_size"), "greedy_size",
+             fmt::format("{} is not valid with greedy_start = \"best\"; expected more than max_subset_size ({}): greedy goes on from the "
+                         "best subset of that size",
+                         s.greedy_size, s.max_subset_size));
     std::set<int> seen;
     // ids or names of [[sensors]]
     std::vector<std::int64_t> best;

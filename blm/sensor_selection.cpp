@@ -188,13 +188,16 @@ std::vector<SubsetEvaluation> evaluate_all_subsets(const BlmModel& model, const 
 }
 
 std::vector<SubsetEvaluation> greedy_selection(const BlmModel& model, const Gaussian& prior, const std::vector<SensorCandidate>& candidates,
-                                               int max_size, const SelectionOptions& options) {
+                                               int max_size, const SelectionOptions& options, const std::vector<int>& start) {
   const int n = static_cast<int>(candidates.size());
-  if (max_size < 1 || max_size > n) throw InputError("greedy size", std::to_string(max_size), "must lie in 1.." + std::to_string(n));
+  const int first = static_cast<int>(start.size()) + 1;
+  if (max_size < first || max_size > n)
+    throw InputError("greedy size", std::to_string(max_size), "must lie in " + std::to_string(first) + ".." + std::to_string(n));
+  for (int id : start) (void)find_sensor(candidates, std::to_string(id));
   const MonteCarloSamples samples = draw_samples(prior, model.sensor_count(), options.monte_carlo);
   std::vector<SubsetEvaluation> chosen;
-  std::vector<int> current;
-  for (int size = 1; size <= max_size; ++size) {
+  std::vector<int> current = start;
+  for (int size = first; size <= max_size; ++size) {
     SubsetEvaluation best;
     bool have = false;
     for (const auto& c : candidates) {

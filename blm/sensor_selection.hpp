@@ -101,11 +101,13 @@ struct SelectionOptions {
                                                                  const std::vector<SensorCandidate>& candidates,
                                                                  const SelectionOptions& options);
 
-/// Greedy forward selection: at each size, add the candidate that ranks best. Returns the
-/// chosen set at every size 1..max_size.
+/// Greedy forward selection from `start` (ids; empty: no sensor): at each size, add the candidate
+/// that ranks best. Returns the chosen set at every size |start|+1..max_size. Started from the
+/// best subset of evaluate_all_subsets' largest size, it continues the exhaustive search beyond
+/// the size that search can afford.
 [[nodiscard]] std::vector<SubsetEvaluation> greedy_selection(const BlmModel& model, const Gaussian& prior,
                                                              const std::vector<SensorCandidate>& candidates, int max_size,
-                                                             const SelectionOptions& options);
+                                                             const SelectionOptions& options, const std::vector<int>& start = {});
 
 /// The three cases of thesis Table III.
 struct ControlCases {

@@ -74,8 +74,9 @@ g = re.sub(r"^# flexgrip example: the thesis gripper.*?\n\n", """# flexgrip exam
 """, g, flags=re.S)
 g = g.replace('name = "thesis gripper"', 'name = "thesis gripper with strain gauges"')
 g = re.sub(r"\[selection\]\n(.*?)\n\n", lambda m: """[selection]
-max_subset_size = 2      # every pair of the 38 (704 subsets), then greedy
+max_subset_size = 2      # every pair of the 38 (704 subsets), then greedy on from the best pair
 greedy_size = 5
+greedy_start = "best"
 rank_direction = "y"
 best_sensors = ["left actuation link", "left coupler", "palm force"]
 

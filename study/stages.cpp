@@ -205,7 +205,14 @@ SensorStudy sensor_study(const blm::BlmModel& model, const Study& s) {
   SensorStudy r;
   const auto opt = s.selection_options();
   r.all = blm::evaluate_all_subsets(model, s.prior(), s.sensors, opt);
-  r.greedy = blm::greedy_selection(model, s.prior(), s.sensors, s.greedy_size, opt);
+  std::vector<int> start;  // greedy_start = "best": on from the best subset of the exhaustive search's largest size
+  if (s.greedy_from_best)
+    for (const auto& e : r.all)
+      if (static_cast<int>(e.sensors.size()) == s.max_subset_size) {
+        start = e.sensors;
+        break;
+      }
+  r.greedy = blm::greedy_selection(model, s.prior(), s.sensors, s.greedy_size, opt, start);
   r.seconds = seconds_since(t0);
   return r;
 }

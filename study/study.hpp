@@ -81,6 +81,7 @@ struct Study {
   int max_subset_size = 3;
   blm::Direction rank_direction = blm::Direction::y;
   int greedy_size = 5;
+  bool greedy_from_best = false;  ///< greedy_start = "best": greedy goes on from the best subset of max_subset_size
   std::vector<int> best_sensors;  ///< empty = best ranked
   int monte_carlo_samples = 10000;
   int monte_carlo_subsets = 1000;  ///< the best-ranked subsets that get the Monte-Carlo metrics

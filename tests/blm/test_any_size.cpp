@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -232,4 +233,41 @@ TEST(AnySize, MonteCarloMetricsGoToTheBestRankedSubsetsAndLeaveTheRankingAsItIs)
       EXPECT_EQ(best[i].mean_param_error_norm, every[i].mean_param_error_norm);
     }
   }
+}
+
+TEST(AnySize, GreedyGoesOnFromTheBestSubsetOfTheExhaustiveSearch) {
+  auto m = two_contact_model();
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> n01;
+  m.s_bar = Eigen::VectorXd::Zero(6);
+  m.J_z = Eigen::MatrixXd(6, 6);
+  for (Eigen::Index i = 0; i < 36; ++i) m.J_z(i / 6, i % 6) = 10.0 * n01(gen);
+  std::vector<fb::SensorCandidate> c;
+  for (int i = 1; i <= 6; ++i) c.push_back({i, "hinge_angle", "rad", 0.01, "gauge " + std::to_string(i)});
+  const auto prior = fb::make_prior(m.x_bar, Eigen::VectorXd::Constant(6, 1e-3));
+  fb::SelectionOptions o;
+  o.max_subset_size = 2;
+  o.monte_carlo.samples = 0;
+  o.control.upper_bounds = {10.0, 6.0};
+  const auto all = fb::evaluate_all_subsets(m, prior, c, o);
+  std::vector<int> best_pair;
+  for (const auto& e : all)
+    if (e.sensors.size() == 2) {
+      best_pair = e.sensors;
+      break;
+    }
+  const auto greedy = fb::greedy_selection(m, prior, c, 5, o, best_pair);
+  ASSERT_EQ(greedy.size(), 3u);  // sizes 3, 4, 5
+  for (const auto& g : greedy)
+    for (int id : best_pair) EXPECT_NE(std::find(g.sensors.begin(), g.sensors.end(), id), g.sensors.end());
+  EXPECT_EQ(greedy.front().sensors.size(), 3u);
+  // each step is the best of its one-sensor extensions
+  for (const auto& cand : c) {
+    if (std::find(best_pair.begin(), best_pair.end(), cand.id) != best_pair.end()) continue;
+    auto trial = best_pair;
+    trial.push_back(cand.id);
+    const auto e = fb::evaluate_subset(m, prior, c, trial, fb::draw_samples(prior, 6, {0, 1}), o);
+    EXPECT_FALSE(fb::ranks_before(e, greedy.front(), o.rank_direction)) << cand.id;
+  }
+  EXPECT_EQ(message_of([&] { (void)fb::greedy_selection(m, prior, c, 2, o, best_pair); }), "greedy size: 2 is not valid; must lie in 3..6");
 }
