@@ -198,7 +198,27 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       r.message = fmt::format("hinge {}: axial load {:g} N: {}", hinge.id, N, s.message);
       break;
     }
-    r.axial.push_back({N, rotational_tangent(block_stiffness(p, q, 1.0), BlockSupport::free), gauges(p.displacements(q, 1.0))});
+    r.axial.push_back({N, rotational_tangent(block_stiffness(p, q, 1.0), BlockSupport::free), gauges(p.displacements(q, 1.0)), {}});
+    if (Dim != 2 || o.gauges.empty()) continue;
+    // gauges: every angle of the stroke under this load, each solved from the unloaded state
+    for (const auto& c : r.curve) {
+      if (c.angle == 0.0) continue;
+      Problem pa(body, m, hinge_boundary<Dim>(m, BlockSupport::free, c.angle, N));
+      solver.reset_pattern();
+      Eigen::VectorXd qa = Eigen::VectorXd::Zero(pa.size());
+      const SolveResult sa = solver.solve(pa, qa, 0.0, 1.0);
+      if (sa.status != SolveStatus::converged) {
+        r.status = SolveStatus::failed;
+        r.message =
+            fmt::format("hinge {}: axial load {:g} N at {:+.1f} deg: {}", hinge.id, N, c.angle * 180 / std::numbers::pi, sa.message);
+        break;
+      }
+      HingeCurvePoint loaded;
+      loaded.angle = c.angle;
+      loaded.gauge_strains = gauges(pa.displacements(qa, 1.0));
+      r.axial.back().curve.push_back(loaded);
+    }
+    if (r.status != SolveStatus::converged) break;
   }
 
   // support stiffness at chosen angles

@@ -57,6 +57,9 @@ struct AxialLoadPoint {
   double load = 0.0;                  ///< N along the bisector (tension > 0)
   double stiffness = 0.0;             ///< small-angle rotational stiffness under the load, N·m/rad
   std::vector<double> gauge_strains;  ///< the options' gauges at θ = 0 under the load (2-D model)
+  /// With gauges (2-D model): the stroke's angles again under this load (angle and gauge strains
+  /// filled), so that a gauge's load sensitivity can follow the angle.
+  std::vector<HingeCurvePoint> curve;
 };
 
 struct SupportStiffness {

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -66,12 +67,26 @@ HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
     GaugeFit fit;
     fit.where = r.gauges.at(g);
     fit.coefficients.head(terms) = P.colPivHouseholderQr().solve(e);
-    double nn = 0.0, ne = 0.0;
+    // the load's part: Δε = ε(θ, N) − ε(θ, 0) = N·(s0 + s1 θ + s2 θ² + s3 θ³)
+    std::vector<std::array<double, 3>> rows;  // (N, θ, Δε)
     for (const auto& a : r.axial) {
-      nn += a.load * a.load;
-      ne += a.load * a.gauge_strains.at(g);
+      rows.push_back({a.load, 0.0, a.gauge_strains.at(g)});
+      for (const auto& c : a.curve) {
+        const auto unloaded = std::find_if(r.curve.begin(), r.curve.end(), [&](const auto& x) { return x.angle == c.angle; });
+        if (unloaded != r.curve.end()) rows.push_back({a.load, c.angle, c.gauge_strains.at(g) - unloaded->gauge_strains.at(g)});
+      }
     }
-    if (nn > 0.0) fit.load_slope = ne / nn;
+    const Eigen::Index k = rows.size() > r.axial.size() ? 4 : 1;
+    if (!rows.empty()) {
+      Eigen::MatrixXd L(static_cast<Eigen::Index>(rows.size()), k);
+      Eigen::VectorXd d(static_cast<Eigen::Index>(rows.size()));
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const auto [N, t, de] = rows[i];
+        for (Eigen::Index j = 0; j < k; ++j) L(static_cast<Eigen::Index>(i), j) = N * std::pow(t, static_cast<double>(j));
+        d(static_cast<Eigen::Index>(i)) = de;
+      }
+      fit.load_coefficients.head(k) = L.colPivHouseholderQr().solve(d);
+    }
     m.gauges.push_back(fit);
   }
   return m;

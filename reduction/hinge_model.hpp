@@ -21,15 +21,18 @@
 namespace flexgrip::reduction {
 
 /// A strain gauge's reading as a function of the hinge's deflection θ and axial load N, fitted to
-/// the 2-D FEM: ε = c1 θ + c2 θ² + c3 θ³ + c4 θ⁴ (least squares on the free-block curve) + (∂ε/∂N)·N
-/// (from the axial loads at θ = 0).
+/// the 2-D FEM: ε = c1 θ + c2 θ² + c3 θ³ + c4 θ⁴ (least squares on the free-block curve)
+/// + N·(s0 + s1 θ + s2 θ² + s3 θ³) (least squares on the stroke under the axial loads, the
+/// load's strain at each angle less the unloaded one's; s0 alone when only θ = 0 was loaded).
 struct GaugeFit {
   fem::StrainGauge where;
-  Eigen::Vector4d coefficients = Eigen::Vector4d::Zero();  ///< c1..c4, 1/rad^k
-  double load_slope = 0.0;                                 ///< ∂ε/∂N, 1/N
+  Eigen::Vector4d coefficients = Eigen::Vector4d::Zero();       ///< c1..c4, 1/rad^k
+  Eigen::Vector4d load_coefficients = Eigen::Vector4d::Zero();  ///< s0..s3, 1/(N·rad^k)
   /// @param theta  deflection, rad;  @param axial  N along the bisector (tension > 0)
   [[nodiscard]] double strain(double theta, double axial) const {
-    return theta * (coefficients(0) + theta * (coefficients(1) + theta * (coefficients(2) + theta * coefficients(3)))) + load_slope * axial;
+    const auto& s = load_coefficients;
+    return theta * (coefficients(0) + theta * (coefficients(1) + theta * (coefficients(2) + theta * coefficients(3)))) +
+           axial * (s(0) + theta * (s(1) + theta * (s(2) + theta * s(3))));
   }
 };
 

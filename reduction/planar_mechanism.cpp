@@ -274,8 +274,9 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
               e.kinematics(w, d, t, err);
               const T axial = HingeEnergy::support_times<T>(h.model, err)(1);
               const auto& c = fit->coefficients;
+              const auto& s = fit->load_coefficients;
               return T(t * (detail::k<T>(c(0)) + t * (detail::k<T>(c(1)) + t * (detail::k<T>(c(2)) + t * detail::k<T>(c(3))))) +
-                       detail::k<T>(fit->load_slope) * axial);
+                       axial * (detail::k<T>(s(0)) + t * (detail::k<T>(s(1)) + t * (detail::k<T>(s(2)) + t * detail::k<T>(s(3))))));
             },
             v, idx, row, false, o);
         break;
@@ -600,6 +601,8 @@ HingeModel mirrored(const HingeModel& h) {
     g.where = g.where.mirrored();
     g.coefficients(0) = -g.coefficients(0);
     g.coefficients(2) = -g.coefficients(2);
+    g.load_coefficients(1) = -g.load_coefficients(1);
+    g.load_coefficients(3) = -g.load_coefficients(3);
   }
   return m;
 }

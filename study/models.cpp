@@ -138,7 +138,8 @@ void check_sensors(const Study& s, const blm::BlmModel& model) {
       stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
       stand_ins.back().fitted_range = 1.0;  // a TFCH: it carries the gauges (both frames, for mirrored hinges)
       for (const auto& g : gauge_locations(s))
-        for (const auto& where : {g, g.mirrored()}) stand_ins.back().gauges.push_back({where, Eigen::Vector4d::Zero(), 0.0});
+        for (const auto& where : {g, g.mirrored()})
+          stand_ins.back().gauges.push_back({where, Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()});
     }
     for (const auto& h : s.springs) stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
   } else {

@@ -93,3 +93,37 @@ TEST(StrainGauge, AGaugeOffTheLeafIsRefusedNamingTheHingeAndTheField) {
             "hinge 1 gauge 1.position: 0.05 is not valid; the gauge is off the leaf: expected a fraction of its length in (0.1, 0.9), "
             "beyond the root fillets");
 }
+
+TEST(StrainGauge, RotationAndAxialLoadTogetherMatchTheFemAtFiveTimesTheFittedLoad) {
+  // the model's load term follows the angle (fitted on the stroke under ±1 N); the FEM with both
+  // the rotation and 5 N at once is its reference. With the load's sensitivity at θ = 0 alone the
+  // error was 2.1e-4, as large as the load's own effect.
+  const auto hinge = flexgrip::mesh::thesis_hinges().front();
+  const auto fitted = characterise(5);
+  const auto model = fr::hinge_model_from_fem(fitted);
+  double peak = 0.0;
+  for (const auto& c : fitted.curve) peak = std::max(peak, std::abs(c.gauge_strains[0]));
+  const auto law = std::make_shared<ff::NeoHookean>(ff::lame_parameters(1.42e9, 0.4));
+  ff::HingeAnalysisOptions o;
+  const auto mesh = ff::hinge_mesh<2>(hinge, o);
+  const ff::HyperelasticBody<2> body(mesh, law, o.mode);
+  ff::NewtonSolver solver(o.newton, o.steps);
+  double worst = 0.0, largest_load_effect = 0.0;
+  for (double angle : {-0.28, -0.14, 0.14, 0.28}) {
+    for (double load : {-5.0, 5.0}) {
+      const ff::RigidBlockProblem<2> p(body, mesh, ff::hinge_boundary<2>(mesh, ff::BlockSupport::free, angle, load));
+      solver.reset_pattern();
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
+      ASSERT_EQ(solver.solve(p, q, 0.0, 1.0).status, ff::SolveStatus::converged);
+      const Eigen::VectorXd u = p.displacements(q, 1.0);
+      for (std::size_t g = 0; g < gauges().size(); ++g) {
+        const auto& fit = model.gauges[g];
+        worst = std::max(worst, std::abs(fit.strain(angle, load) - ff::gauge_strain(mesh, u, hinge, gauges()[g])));
+        largest_load_effect = std::max(largest_load_effect, std::abs(fit.strain(angle, load) - fit.strain(angle, 0.0)));
+      }
+    }
+  }
+  EXPECT_LT(worst, 0.01 * peak);                 // measured 8.1e-6 against a peak of 8.8e-3
+  EXPECT_LT(worst, 0.05 * largest_load_effect);  // and 2 % of the load's own effect, 4.1e-4
+  EXPECT_GT(largest_load_effect, 1e-4);          // which is not negligible
+}
