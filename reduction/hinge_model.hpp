@@ -30,9 +30,15 @@ struct GaugeFit {
   Eigen::Vector4d load_coefficients = Eigen::Vector4d::Zero();  ///< s0..s3, 1/(N·rad^k)
   /// @param theta  deflection, rad;  @param axial  N along the bisector (tension > 0)
   [[nodiscard]] double strain(double theta, double axial) const {
+    return strain(theta, axial, [](double c) { return c; });
+  }
+  /// The same in any scalar T (the PRBM's automatic differentiation); `lift` makes a T of a double.
+  template <class T, class Lift>
+  [[nodiscard]] T strain(const T& theta, const T& axial, const Lift& lift) const {
+    const auto& c = coefficients;
     const auto& s = load_coefficients;
-    return theta * (coefficients(0) + theta * (coefficients(1) + theta * (coefficients(2) + theta * coefficients(3)))) +
-           axial * (s(0) + theta * (s(1) + theta * (s(2) + theta * s(3))));
+    return theta * (lift(c(0)) + theta * (lift(c(1)) + theta * (lift(c(2)) + theta * lift(c(3))))) +
+           axial * (lift(s(0)) + theta * (lift(s(1)) + theta * (lift(s(2)) + theta * lift(s(3)))));
   }
 };
 

@@ -273,10 +273,7 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
               T t;
               e.kinematics(w, d, t, err);
               const T axial = HingeEnergy::support_times<T>(h.model, err)(1);
-              const auto& c = fit->coefficients;
-              const auto& s = fit->load_coefficients;
-              return T(t * (detail::k<T>(c(0)) + t * (detail::k<T>(c(1)) + t * (detail::k<T>(c(2)) + t * detail::k<T>(c(3))))) +
-                       axial * (detail::k<T>(s(0)) + t * (detail::k<T>(s(1)) + t * (detail::k<T>(s(2)) + t * detail::k<T>(s(3))))));
+              return T(fit->strain(t, axial, [](double c) { return detail::k<T>(c); }));
             },
             v, idx, row, false, o);
         break;

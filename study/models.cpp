@@ -134,10 +134,11 @@ void check_sensors(const Study& s, const blm::BlmModel& model) {
   // for the thesis gripper, whose unloaded pose is solved with them; unit springs for a [mechanism])
   std::vector<reduction::HingeModel> stand_ins;
   if (s.mechanism) {
+    const auto gauges = gauge_locations(s);
     for (const auto& h : s.hinges) {
       stand_ins.push_back(reduction::hinge_model_from_table(h.id, 1.0, Eigen::Matrix2d::Identity() * 1e6));
       stand_ins.back().fitted_range = 1.0;  // a TFCH: it carries the gauges (both frames, for mirrored hinges)
-      for (const auto& g : gauge_locations(s))
+      for (const auto& g : gauges)
         for (const auto& where : {g, g.mirrored()})
           stand_ins.back().gauges.push_back({where, Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()});
     }

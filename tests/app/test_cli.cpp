@@ -609,82 +609,74 @@ TEST(Cli, CreepHoldReportsForcesOverTimeAndTheShrinkingControlMargin) {
             "flexgrip: error: --mode: \"sideways\" is not valid; expected force (actuator force held) or position (slider held)\n");
 }
 
-TEST(Cli, BadGripperCorpus) {
-  // tests/app/bad_grippers.tsv: each row breaks the parallel-jaw example one way; `prbm` must
-  // refuse it with exit 3 and one line naming the field, the value and what is valid
-  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/app/bad_grippers.tsv");
-  ASSERT_TRUE(in.good());
-  std::ifstream example(std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/parallel-jaw.toml");
-  const std::string base((std::istreambuf_iterator<char>(example)), {});
-  ASSERT_FALSE(base.empty());
-  auto unescape = [](std::string s) {
-    for (std::size_t p = s.find("\\n"); p != std::string::npos; p = s.find("\\n", p + 1)) s.replace(p, 2, "\n");
-    return s;
-  };
+namespace {
+
+/// The rows of a tab-separated corpus (tests/app/NAME.tsv; '#' lines are comments), each with
+/// `fields` fields and "\n" in them turned into newlines.
+std::vector<std::vector<std::string>> corpus_rows(const std::string& name, std::size_t fields) {
+  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/app/" + name + ".tsv");
+  EXPECT_TRUE(in.good()) << name;
+  std::vector<std::vector<std::string>> rows;
   std::string line;
-  int cases = 0;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> f;
     std::stringstream ss(line);
     std::string field;
-    while (std::getline(ss, field, '\t')) f.push_back(field);
-    ASSERT_EQ(f.size(), 4u) << line;
-    ++cases;
-    std::string text = base;
-    const std::string find = unescape(f[1]);
-    const auto at = text.find(find);
-    ASSERT_NE(at, std::string::npos) << f[0] << ": the example has no \"" << find << "\"";
-    text.replace(at, find.size(), unescape(f[2]));
-    const fs::path study = temp_path("gripper-" + f[0] + ".toml");
-    write(study, text);
-    const auto r = run("prbm --study " + study.string());
+    while (std::getline(ss, field, '\t')) {
+      for (std::size_t p = field.find("\\n"); p != std::string::npos; p = field.find("\\n", p + 1)) field.replace(p, 2, "\n");
+      f.push_back(field);
+    }
+    EXPECT_EQ(f.size(), fields) << line;
+    if (f.size() == fields) rows.push_back(f);
+  }
+  return rows;
+}
+
+/// `base` with `find` replaced by `replace`, written to a scratch study file named after the case.
+fs::path edited_study(const std::string& base, const std::string& name, const std::string& find, const std::string& replace) {
+  std::string text = base;
+  const auto at = text.find(find);
+  EXPECT_NE(at, std::string::npos) << name << ": the study has no \"" << find << "\"";
+  if (at != std::string::npos) text.replace(at, find.size(), replace);
+  const fs::path study = temp_path(name + ".toml");
+  write(study, text);
+  return study;
+}
+
+}  // namespace
+
+TEST(Cli, BadGripperCorpus) {
+  // tests/app/bad_grippers.tsv: each row breaks the parallel-jaw example one way; `prbm` must
+  // refuse it with exit 3 and one line naming the field, the value and what is valid
+  std::ifstream example(std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/parallel-jaw.toml");
+  const std::string base((std::istreambuf_iterator<char>(example)), {});
+  ASSERT_FALSE(base.empty());
+  const auto rows = corpus_rows("bad_grippers", 4);
+  for (const auto& f : rows) {
+    const auto r = run("prbm --study " + edited_study(base, "gripper-" + f[0], f[1], f[2]).string());
     EXPECT_EQ(r.code, 3) << f[0] << ": " << r.err;
     EXPECT_NE(r.err.find(f[3]), std::string::npos) << f[0] << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << f[0];
   }
-  EXPECT_GE(cases, 10);
+  EXPECT_GE(rows.size(), 10u);
 }
 
 TEST(Cli, BadInputCorpus) {
   // tests/app/bad_inputs.tsv: each row edits the default study (or passes bad arguments) and
   // names the exit code and a fragment of the one-line error
-  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/app/bad_inputs.tsv");
-  ASSERT_TRUE(in.good());
   const std::string base = run("config").out;
-  auto unescape = [](std::string s) {
-    for (std::size_t p = s.find("\\n"); p != std::string::npos; p = s.find("\\n", p + 1)) s.replace(p, 2, "\n");
-    return s;
-  };
-  std::string line;
-  int cases = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, '\t')) f.push_back(field);
-    ASSERT_EQ(f.size(), 6u) << line;
-    ++cases;
-    std::string args = f[1];
-    if (f[2] != "-") {
-      std::string text = base;
-      const std::string find = unescape(f[2]);
-      const auto at = text.find(find);
-      ASSERT_NE(at, std::string::npos) << f[0] << ": the default study has no \"" << find << "\"";
-      text.replace(at, find.size(), unescape(f[3]));
-      const fs::path study = temp_path("bad-" + f[0] + ".toml");
-      write(study, text);
-      args = "--study " + study.string() + " " + args;
-    }
+  const auto rows = corpus_rows("bad_inputs", 6);
+  for (const auto& f : rows) {
+    const std::string args = f[2] == "-" ? f[1] : "--study " + edited_study(base, "bad-" + f[0], f[2], f[3]).string() + " " + f[1];
     const auto r = run(args);
     EXPECT_EQ(r.code, std::stoi(f[4])) << f[0] << ": " << r.err;
     EXPECT_NE(r.err.find(f[5]), std::string::npos) << f[0] << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": not one line: " << r.err;
     EXPECT_TRUE(r.out.empty()) << f[0] << ": wrote to stdout: " << r.out;
   }
-  EXPECT_GE(cases, 40);
+  EXPECT_GE(rows.size(), 40u);
 }
 
 namespace {

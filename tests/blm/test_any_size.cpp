@@ -17,6 +17,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace fb = flexgrip::blm;
 
@@ -54,6 +55,19 @@ fb::BlmModel two_contact_model() {
   m.actuator = 2;
   m.contact_names = {"left jaw", "right jaw"};
   return m;
+}
+
+/// The two-contact model with six random sensor rows and their candidates ("gauge 1".."gauge 6").
+std::pair<fb::BlmModel, std::vector<fb::SensorCandidate>> six_sensor_model() {
+  auto m = two_contact_model();
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> n01;
+  m.s_bar = Eigen::VectorXd::Zero(6);
+  m.J_z = Eigen::MatrixXd(6, 6);
+  for (Eigen::Index i = 0; i < 36; ++i) m.J_z(i / 6, i % 6) = 10.0 * n01(gen);
+  std::vector<fb::SensorCandidate> c;
+  for (int i = 1; i <= 6; ++i) c.push_back({i, "hinge_angle", "rad", 0.01, "gauge " + std::to_string(i)});
+  return {m, c};
 }
 
 }  // namespace
@@ -181,14 +195,7 @@ TEST(AnySize, MirrorMapsPairTheirPartnersAndAreInvolutions) {
 
 TEST(AnySize, EverySubsetUpToTheBoundIsScoredAndGreedyGoesBeyond) {
   // six candidates: 1 + 6 + 15 + 20 = 42 subsets up to three; greedy continues to five
-  auto m = two_contact_model();
-  std::mt19937_64 gen(3);
-  std::normal_distribution<double> n01;
-  m.s_bar = Eigen::VectorXd::Zero(6);
-  m.J_z = Eigen::MatrixXd(6, 6);
-  for (Eigen::Index i = 0; i < 36; ++i) m.J_z(i / 6, i % 6) = 10.0 * n01(gen);
-  std::vector<fb::SensorCandidate> c;
-  for (int i = 1; i <= 6; ++i) c.push_back({i, "hinge_angle", "rad", 0.01, "gauge " + std::to_string(i)});
+  const auto [m, c] = six_sensor_model();
   const auto prior = fb::make_prior(m.x_bar, Eigen::VectorXd::Constant(6, 1e-3));
   fb::SelectionOptions o;
   o.max_subset_size = 3;
@@ -208,14 +215,7 @@ TEST(AnySize, EverySubsetUpToTheBoundIsScoredAndGreedyGoesBeyond) {
 }
 
 TEST(AnySize, MonteCarloMetricsGoToTheBestRankedSubsetsAndLeaveTheRankingAsItIs) {
-  auto m = two_contact_model();
-  std::mt19937_64 gen(3);
-  std::normal_distribution<double> n01;
-  m.s_bar = Eigen::VectorXd::Zero(6);
-  m.J_z = Eigen::MatrixXd(6, 6);
-  for (Eigen::Index i = 0; i < 36; ++i) m.J_z(i / 6, i % 6) = 10.0 * n01(gen);
-  std::vector<fb::SensorCandidate> c;
-  for (int i = 1; i <= 6; ++i) c.push_back({i, "hinge_angle", "rad", 0.01, "gauge " + std::to_string(i)});
+  const auto [m, c] = six_sensor_model();
   const auto prior = fb::make_prior(m.x_bar, Eigen::VectorXd::Constant(6, 1e-3));
   fb::SelectionOptions o;
   o.monte_carlo.samples = 500;
@@ -236,14 +236,7 @@ TEST(AnySize, MonteCarloMetricsGoToTheBestRankedSubsetsAndLeaveTheRankingAsItIs)
 }
 
 TEST(AnySize, GreedyGoesOnFromTheBestSubsetOfTheExhaustiveSearch) {
-  auto m = two_contact_model();
-  std::mt19937_64 gen(3);
-  std::normal_distribution<double> n01;
-  m.s_bar = Eigen::VectorXd::Zero(6);
-  m.J_z = Eigen::MatrixXd(6, 6);
-  for (Eigen::Index i = 0; i < 36; ++i) m.J_z(i / 6, i % 6) = 10.0 * n01(gen);
-  std::vector<fb::SensorCandidate> c;
-  for (int i = 1; i <= 6; ++i) c.push_back({i, "hinge_angle", "rad", 0.01, "gauge " + std::to_string(i)});
+  const auto [m, c] = six_sensor_model();
   const auto prior = fb::make_prior(m.x_bar, Eigen::VectorXd::Constant(6, 1e-3));
   fb::SelectionOptions o;
   o.max_subset_size = 2;

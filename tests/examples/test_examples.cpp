@@ -42,6 +42,19 @@ struct Example {
   fb::BlmModel blm;
 };
 
+/// The text of examples/NAME.toml.
+std::string example_text(const std::string& name) {
+  std::ifstream in(std::string(FLEXGRIP_EXAMPLES) + "/" + name + ".toml");
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// Replaces the first `from` in `text` by `to`; a test failure when there is none.
+void replace_once(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
 const Example& example(const std::string& name) {
   static std::map<std::string, std::unique_ptr<Example>> cache;
   auto& slot = cache[name];
@@ -390,16 +403,10 @@ TEST(Gauges, SelectionAmongThirtyEightCandidatesIsNoWorseThanAmongTheTenAndPicks
 
 TEST(MoreActuators, ASecondActuatorIsAFourthInputWithItsOwnColumnOfLf) {
   // the parallel jaw with a second actuator pushing the left jaw inward: u = (f_ex, f_ey, f_a, u_4)
-  std::ifstream in(std::string(FLEXGRIP_EXAMPLES) + "/parallel-jaw.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  const auto replace = [&](const std::string& a, const std::string& b) {
-    const auto at = text.find(a);
-    ASSERT_NE(at, std::string::npos) << a;
-    text.replace(at, a.size(), b);
-  };
-  replace("[[mechanism.guides]]",
-          "[[mechanism.actuators]]\nname = \"left jaw push\"\nbody = \"left jaw\"\ndirection = [1, 0]\n\n[[mechanism.guides]]");
-  replace("nominal = { unit = \"N\", values = [0, 0, 20] }", "nominal = { unit = \"N\", values = [0, 0, 20, 1] }");
+  std::string text = example_text("parallel-jaw");
+  replace_once(text, "[[mechanism.guides]]",
+               "[[mechanism.actuators]]\nname = \"left jaw push\"\nbody = \"left jaw\"\ndirection = [1, 0]\n\n[[mechanism.guides]]");
+  replace_once(text, "nominal = { unit = \"N\", values = [0, 0, 20] }", "nominal = { unit = \"N\", values = [0, 0, 20, 1] }");
   const auto s = fa::parse_study(text, "two-actuators.toml");
   const auto m = fs::frictionless(fs::gripper_mechanism(s));
   ASSERT_EQ(m.input_count(), 4);
@@ -426,12 +433,9 @@ TEST(MoreActuators, ASecondActuatorIsAFourthInputWithItsOwnColumnOfLf) {
 TEST(NoReferencePoint, XAsTheCirclesCoordinatesGivesTheSameGripperWithoutTheReferenceColumns) {
   // the parallel jaw with x = (x_1, y_1, x_2, y_2), the circles' centres themselves (2·n
   // parameters): the object turns about its body's origin, which is where the reference point sat
-  std::ifstream in(std::string(FLEXGRIP_EXAMPLES) + "/parallel-jaw.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  const std::string a = "x_bar = { unit = \"mm\", values = [0, -100, -15, 0, 15, 0] }";
-  const auto at = text.find(a);
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, a.size(), "reference_point = false\nx_bar = { unit = \"mm\", values = [-15, -100, 15, -100] }");
+  std::string text = example_text("parallel-jaw");
+  replace_once(text, "x_bar = { unit = \"mm\", values = [0, -100, -15, 0, 15, 0] }",
+               "reference_point = false\nx_bar = { unit = \"mm\", values = [-15, -100, 15, -100] }");
   const auto s = fa::parse_study(text, "circles.toml");
   const auto m = fs::frictionless(fs::gripper_mechanism(s));
   ASSERT_EQ(m.param_count(), 4);
