@@ -17,7 +17,9 @@ add_library(flexgrip_app
   viz_commands.cpp
   creep_commands.cpp
   run_command.cpp
-  yaml_study.cpp)
+  yaml_study.cpp
+  study_document.cpp
+  calibrate_command.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}

@@ -1,4 +1,5 @@
 // flexgrip command line: parsing and dispatch only; the work is in commands.cpp.
+#include "app/calibrate_command.hpp"
 #include "app/commands.hpp"
 #include "app/creep_commands.hpp"
 #include "app/fem_commands.hpp"
@@ -178,6 +179,13 @@ int run_main(int argc, char** argv) {
   plot->add_option("--width", pla.width, "pixels")->capture_default_str();
   plot->add_option("--height", pla.height, "pixels")->capture_default_str();
 
+  CalibrateArgs cla;
+  auto* calibrate = cli.add_subcommand(
+      "calibrate", "fit the study's [calibrate] free values to measured matrices and curves; writes the calibrated study");
+  calibrate->add_option("--study-out", cla.study_out, "calibrated study file (default: STUDY.calibrated.toml here)");
+  calibrate->add_option("--max-iterations", cla.max_iterations, "solver iterations (default: [calibrate] max_iterations, 60)")
+      ->check(CLI::Range(1, 10000));
+
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   RunArgs rna;
   auto* run =
@@ -206,7 +214,7 @@ int run_main(int argc, char** argv) {
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;
-    Context ctx = make_context(g, out, std::cerr, !prbm->parsed());
+    Context ctx = make_context(g, out, std::cerr, !prbm->parsed() && !calibrate->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -222,6 +230,7 @@ int run_main(int argc, char** argv) {
       if (creep->parsed()) return run_creep(ctx, cra);
       if (plot->parsed()) return run_plot(ctx, pla);
       if (blmcmd->parsed()) return run_blm(ctx, ba);
+      if (calibrate->parsed()) return run_calibrate(ctx, cla);
       return run_whole_study(ctx, rna);
     }();
     // only a result is printed: success, or "feasible": false (docs/exit-codes.md)

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -399,7 +400,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   s.source = source;
   Reader top(root, "", source,
              {"study", "material", "hinges", "springs", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence",
-              "selection", "monte_carlo"});
+              "selection", "monte_carlo", "calibrate"});  // [calibrate] is read by `flexgrip calibrate`
 
   {
     Reader r = top.table("study", {"name", "dataset"});
@@ -468,8 +469,9 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       }
   }
   {
-    Reader r = top.table(
-        "gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support", "load_dependence", "friction"});
+    Reader r = top.table("gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support",
+                                     "load_dependence", "friction", "proximal_contact_angle", "distal_contact_angle", "pivot_above_contact",
+                                     "surface_offset", "distal_lever", "opening_stroke", "palm_offset"});
     // the thesis gripper's Table V lengths; a [mechanism] gives its own geometry
     if (!(top.raw().get("mechanism") && !r.raw().contains("link_lengths")))
       s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
@@ -496,6 +498,22 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     g.friction = r.number("friction", g.friction);
     if (!(g.friction >= 0.0 && g.friction <= 2.0))
       r.fail(r.find("friction"), "friction", describe(*r.find("friction")) + " is not valid; expected a Coulomb coefficient in [0, 2]");
+    // the reconstruction's choices beyond Table V (docs/gripper-model.md)
+    reduction::LinkageChoices& l = g.linkage;
+    auto ranged = [&](const char* key, Dimension d, double& v, double lo, double hi, const char* valid) {
+      v = r.quantity(key, d, v);
+      if (!(v >= lo && v <= hi)) r.fail(r.find(key), key, fmt::format("{:g} {} is not valid; expected {}", v, si_unit(d), valid));
+      if (r.find(key) && top.raw().get("mechanism"))
+        s.unused.push_back(std::string("gripper.") + key + ": not used with a [mechanism] table (it shapes the built-in reconstruction)");
+    };
+    constexpr double deg = std::numbers::pi / 180.0;
+    ranged("proximal_contact_angle", Dimension::angle, l.proximal_contact_angle, -60 * deg, 80 * deg, "-60 deg to 80 deg");
+    ranged("distal_contact_angle", Dimension::angle, l.distal_contact_angle, -30 * deg, 85 * deg, "-30 deg to 85 deg");
+    ranged("pivot_above_contact", Dimension::length, l.pivot_above_contact, 0.0, 0.2, "0 mm to 200 mm");
+    ranged("surface_offset", Dimension::length, l.surface_offset, 0.0, 0.05, "0 mm to 50 mm");
+    ranged("distal_lever", Dimension::length, l.distal_lever, 1e-4, 0.05, "0.1 mm to 50 mm");
+    ranged("opening_stroke", Dimension::length, l.opening_stroke, 0.0, 0.05, "0 mm to 50 mm");
+    ranged("palm_offset", Dimension::length, l.palm_offset, -0.02, 0.02, "-20 mm to 20 mm (> 0: the palm pressed into the nominal object)");
   }
   if (top.raw().get("creep")) {
     Reader r = top.table("creep", {"source", "times", "weights"});

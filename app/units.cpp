@@ -57,6 +57,12 @@ constexpr std::array units{
 
 }  // namespace
 
+std::optional<UnitInfo> find_unit(std::string_view symbol) {
+  for (const auto& u : units)
+    if (u.symbol == symbol) return UnitInfo{u.dimension, u.factor};
+  return std::nullopt;
+}
+
 std::string si_unit(Dimension d) {
   for (const auto& u : units)
     if (u.dimension == d && u.factor == 1.0) return std::string(u.symbol);

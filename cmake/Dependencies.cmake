@@ -29,3 +29,4 @@ pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)      # SHA-256 of stag
 pkg_check_modules(CMARK_GFM REQUIRED IMPORTED_TARGET libcmark-gfm)  # Markdown → HTML for report.html
 find_library(CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)  # its table extension
 find_package(yaml-cpp REQUIRED)  # studies written in YAML
+find_package(Ceres 2.1 REQUIRED)  # bounded nonlinear least squares (flexgrip calibrate)

@@ -11,7 +11,6 @@
 namespace flexgrip::reduction {
 
 namespace {
-constexpr double deg = std::numbers::pi / 180.0;
 double angle_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
 Eigen::Vector2d mirror(const Eigen::Vector2d& p) { return {-p.x(), p.y()}; }
 /// The bisector of a hinge whose y axis points along world direction v, mirrored.
@@ -46,11 +45,12 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   const double r = g.contact_radius;
 
   // left finger in the nominal grasp (the reference pose), y up, origin at the actuation point
-  const double a1 = g.proximal_contact_angle * deg, a2 = g.distal_contact_angle * deg;
+  const LinkageChoices& l = g.linkage;
+  const double a1 = l.proximal_contact_angle, a2 = l.distal_contact_angle;
   const Eigen::Vector2d n1(std::cos(a1), -std::sin(a1));  // proximal surface normal, toward the object
   const Eigen::Vector2d t1(std::sin(a1), std::cos(a1));   // along the proximal, upward
   const Eigen::Vector2d p1 = c1 - r * n1;
-  const Eigen::Vector2d O = p1 + g.pivot_above_contact * t1 - g.surface_offset * n1;  // base pivot
+  const Eigen::Vector2d O = p1 + l.pivot_above_contact * t1 - l.surface_offset * n1;  // base pivot
   const Eigen::Vector2d K = O - g.proximal_length * t1;                               // distal joint
   const Eigen::Vector2d n2(std::cos(a2), std::sin(a2));
   const Eigen::Vector2d p2 = c2 - r * n2;
@@ -58,7 +58,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   const Eigen::Vector2d S = C + Eigen::Vector2d(0.0, g.actuation_link);   // slider pin
   const Eigen::Vector2d out(-std::cos(a1), std::sin(a1));                 // ⟂ proximal, outward
   const Eigen::Vector2d Q = O + g.crank_coupler_arm * out;                // crank pin of the coupler
-  const Eigen::Vector2d T = K + g.distal_lever * out;                     // distal pin of the coupler
+  const Eigen::Vector2d T = K + l.distal_lever * out;                     // distal pin of the coupler
 
   m.bodies.push_back({"ground", Eigen::Vector2d::Zero()});
   m.bodies.push_back({"slider", Eigen::Vector2d::Zero()});
@@ -129,7 +129,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   contact("left distal", left.distal, p2, n2, 1);
   contact("right proximal", right.proximal, mirror(p1), Eigen::Vector2d(-n1.x(), n1.y()), 2);
   contact("right distal", right.distal, mirror(p2), Eigen::Vector2d(-n2.x(), n2.y()), 3);
-  contact("palm", 0, c5 + Eigen::Vector2d(0.0, r), -Eigen::Vector2d::UnitY(), 4);
+  contact("palm", 0, c5 + Eigen::Vector2d(0.0, r - l.palm_offset), -Eigen::Vector2d::UnitY(), 4);
 
   // the ten sensors of thesis Fig. 2, in its order (their numbers are their rows of J_z)
   auto link_sensor = [&](const std::string& name, int hinge, int body, const Eigen::Vector2d& other) {
@@ -175,7 +175,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   open.load_dependence = false;  // the stroke is imposed through a stiff spring: its transient loads are not the hinges'
   for (auto& c : open.contacts) c.radius = 1e-9;
   open.guides[0].stiffness_along = 1e6;
-  open.guides[0].rest = g.opening_stroke;
+  open.guides[0].rest = l.opening_stroke;
   const blm::ParamVector x = [&] {
     blm::ParamVector v(12);
     v << centre.x(), centre.y(), -0.0048, 0.0015, -0.0029, -0.0040, 0.0048, 0.0015, 0.0029, -0.0040, 0.0, 0.0050;

@@ -6,25 +6,34 @@
 #include "reduction/hinge_model.hpp"
 #include "reduction/planar_mechanism.hpp"
 
+#include <numbers>
 #include <vector>
 
 namespace flexgrip::reduction {
 
-/// The geometric choices of the reconstruction, lengths in m (defaults: docs/gripper-model.md).
+/// The reconstruction's geometric choices that thesis Table V does not fix (docs/gripper-model.md),
+/// SI: what a calibration to Appendix C may move ([gripper] keys of the same names).
+struct LinkageChoices {
+  double proximal_contact_angle = 16.0 * (std::numbers::pi / 180.0);  ///< rad below the horizontal of the proximal contact normal
+  double distal_contact_angle = 45.0 * (std::numbers::pi / 180.0);    ///< rad above the horizontal of the distal contact normal
+  double pivot_above_contact = 0.032;                                 ///< m: base pivot along the proximal surface above its contact point
+  double surface_offset = 0.005;                                      ///< m: hinge axes behind the contact surfaces
+  double distal_lever = 0.005;                                        ///< m: distal joint to the coupler's pin on the distal phalanx
+  double opening_stroke = 0.011;                                      ///< m: slider travel from the unloaded gripper to the nominal grasp
+  double palm_offset = 0.0;  ///< m: palm surface below its touching position at the nominal object (> 0: pressed in)
+  friend bool operator==(const LinkageChoices&, const LinkageChoices&) = default;
+};
+
+/// The geometry of the reconstruction, lengths in m (defaults: docs/gripper-model.md).
 struct GripperGeometry {
-  double contact_radius = 0.038;         ///< every circle of the object
-  double contact_stiffness = 3.0e3;      ///< N/m
-  double proximal_contact_angle = 16.0;  ///< deg below the horizontal of the proximal contact normal
-  double distal_contact_angle = 45.0;    ///< deg above the horizontal of the distal contact normal
-  double pivot_above_contact = 0.032;    ///< base pivot along the proximal surface above its contact point
-  double surface_offset = 0.005;         ///< hinge axes behind the contact surfaces
-  double proximal_length = 0.0683;       ///< L1: base pivot to distal joint
-  double crank_link_arm = 0.0482;        ///< L9: base pivot to the actuation link's pin
-  double actuation_link = 0.0542;        ///< L8: slider pin to crank pin
-  double crank_coupler_arm = 0.042;      ///< L3: base pivot to the coupler's pin
-  double distal_lever = 0.005;           ///< distal joint to the coupler's pin on the distal phalanx
-  double opening_stroke = 0.011;         ///< slider travel from the unloaded gripper to the nominal grasp
-  double object_support = 200.0;         ///< N/m
+  double contact_radius = 0.038;     ///< every circle of the object
+  double contact_stiffness = 3.0e3;  ///< N/m
+  double proximal_length = 0.0683;   ///< L1: base pivot to distal joint
+  double crank_link_arm = 0.0482;    ///< L9: base pivot to the actuation link's pin
+  double actuation_link = 0.0542;    ///< L8: slider pin to crank pin
+  double crank_coupler_arm = 0.042;  ///< L3: base pivot to the coupler's pin
+  LinkageChoices linkage;
+  double object_support = 200.0;  ///< N/m
   /// N·m/rad: the object's rotation is held, as the zero x_5 row of the thesis's J_f implies
   /// (with a free rotation the palm's contact point would shift the other forces)
   double object_rotation_support = 1.0e3;

@@ -17,6 +17,7 @@ packages=(
   libcli11-dev             # command-line parsing
   libtomlplusplus-dev      # study files (TOML)
   libyaml-cpp-dev          # study files (YAML)
+  libceres-dev             # bounded nonlinear least squares (flexgrip calibrate)
   nlohmann-json3-dev       # JSON output
   libfmt-dev               # formatting
   nettle-dev               # SHA-256 (stage cache keys), base64 (self-contained report.html)

@@ -114,6 +114,7 @@ reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reducti
       g.actuation_link = s.link_lengths[7];
       g.crank_link_arm = s.link_lengths[8];
     }
+    g.linkage = s.gripper.linkage;
     g.contact_radius = s.gripper.contact_radius;
     g.contact_stiffness = s.gripper.contact_stiffness;
     g.object_support = s.gripper.object_support;
@@ -124,14 +125,7 @@ reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reducti
   return m;
 }
 
-void check_sensors(const Study& s, const blm::BlmModel& model) {
-  if (model.sensor_count() < 1) throw InputError(model.name + ": the dataset has no sensor rows");
-  for (const auto& c : s.sensors)
-    if (c.id > model.sensor_count())
-      throw InputError(s.source + ": sensors: id " + std::to_string(c.id) + " is not valid; the dataset '" + model.name +
-                       "' has sensor rows 1.." + std::to_string(model.sensor_count()));
-  // the layout only: springs stand in for the hinges, whose stiffness no kind depends on (Table VI
-  // for the thesis gripper, whose unloaded pose is solved with them; unit springs for a [mechanism])
+reduction::Mechanism layout_mechanism(const Study& s) {
   std::vector<reduction::HingeModel> stand_ins;
   if (s.mechanism) {
     const auto gauges = gauge_locations(s);
@@ -146,7 +140,18 @@ void check_sensors(const Study& s, const blm::BlmModel& model) {
   } else {
     stand_ins = reduction::thesis_table_hinge_models(s.material.youngs_modulus);
   }
-  const auto m = gripper_mechanism(s, stand_ins);
+  return gripper_mechanism(s, stand_ins);
+}
+
+void check_sensors(const Study& s, const blm::BlmModel& model) {
+  if (model.sensor_count() < 1) throw InputError(model.name + ": the dataset has no sensor rows");
+  for (const auto& c : s.sensors)
+    if (c.id > model.sensor_count())
+      throw InputError(s.source + ": sensors: id " + std::to_string(c.id) + " is not valid; the dataset '" + model.name +
+                       "' has sensor rows 1.." + std::to_string(model.sensor_count()));
+  // the layout only: springs stand in for the hinges, whose stiffness no kind depends on (Table VI
+  // for the thesis gripper, whose unloaded pose is solved with them; unit springs for a [mechanism])
+  const auto m = layout_mechanism(s);
   const auto rows = reduction::describe_mechanism(m).sensors;
   for (const auto& c : s.sensors) {
     if (c.id < 1 || c.id > static_cast<int>(rows.size())) continue;  // a dataset of another gripper: rows checked above

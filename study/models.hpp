@@ -69,6 +69,10 @@ struct HingeRelaxation {
 /// The same hinge's spring at other times (IDA on the fitted spring; the FEM is not solved again).
 [[nodiscard]] HingeRelaxation relaxation_curve(const HingeRelaxation& fitted, const std::vector<double>& times);
 
+/// The gripper's mechanism with stand-in hinges (Table VI springs for the thesis gripper, unit
+/// springs for a [mechanism]): its bodies, contacts and sensors by name and kind without a hinge FEM.
+[[nodiscard]] reduction::Mechanism layout_mechanism(const Study& study);
+
 /// Refuses a [[sensors]] entry that is not a row of `model` (its id beyond the BLM's sensor rows)
 /// or whose kind is not the kind of the gripper's sensor with its id (a palm_force is the
 /// gripper's contact_force on the palm). The kinds come from the mechanism's layout, which needs

@@ -72,7 +72,7 @@ std::string design_differences(const Study& s, const Study& t) {
   const auto& h = t.gripper;
   if (s.link_lengths != t.link_lengths || s.mechanism.has_value() != t.mechanism.has_value() || g.hinge_model != h.hinge_model ||
       g.contact_radius != h.contact_radius || g.contact_stiffness != h.contact_stiffness || g.object_support != h.object_support ||
-      g.load_dependence != h.load_dependence)
+      g.load_dependence != h.load_dependence || (!s.mechanism && g.linkage != h.linkage))
     d.push_back("gripper");
   if (s.x_bar != t.x_bar) d.push_back("object.x_bar");
   if (s.u_nominal != t.u_nominal) d.push_back("inputs.nominal");

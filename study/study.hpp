@@ -11,6 +11,7 @@
 #include "fem/material/prony.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/mechanism_description.hpp"
+#include "reduction/thesis_gripper.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -35,6 +36,9 @@ struct Gripper {
   double object_support = 200.0;     ///< N/m
   bool load_dependence = true;       ///< hinge stiffness follows the axial load (dK/dN)
   double friction = 0.0;             ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
+  /// The reconstruction's choices that Table V does not fix (the thesis gripper only; a
+  /// [mechanism] gives its own geometry): what a calibration to Appendix C moves.
+  reduction::LinkageChoices linkage;
 };
 
 /// A hinge given as a linear rotational spring (a table value, no FEM): what a [mechanism]'s

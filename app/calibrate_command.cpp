@@ -1,0 +1,542 @@
+#include "app/calibrate_command.hpp"
+
+#include "app/dataset_io.hpp"
+#include "app/inputs.hpp"
+#include "app/output_dir.hpp"
+#include "app/study_document.hpp"
+#include "app/table.hpp"
+#include "study/calibration.hpp"
+#include "study/models.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <charconv>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace flexgrip::app {
+
+namespace {
+
+using json = nlohmann::json;
+
+/// One table of [calibrate] with the study reader's messages: "SOURCE:LINE: field: problem".
+class Section {
+ public:
+  Section(const toml::table& t, std::string prefix, const std::string& source, const std::vector<std::string>& keys)
+      : t_(t), prefix_(std::move(prefix)), source_(source) {
+    for (auto&& [k, v] : t_)
+      if (std::find(keys.begin(), keys.end(), k.str()) == keys.end()) {
+        std::string known;
+        for (const auto& u : keys) known += (known.empty() ? "" : ", ") + u;
+        fail(&v, std::string(k.str()), "unknown key; known keys here: " + known);
+      }
+  }
+  [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what) const {
+    std::string where = source_;
+    const toml::node* n = at ? at : &t_;
+    if (n->source().begin.line > 0) where += ":" + std::to_string(n->source().begin.line);
+    throw InputError(where + ": " + field(key) + ": " + what);
+  }
+  [[nodiscard]] std::string field(const std::string& key) const { return prefix_ + "." + key; }
+  [[nodiscard]] const toml::node* find(const std::string& key) const { return t_.get(key); }
+  [[nodiscard]] std::string string(const std::string& key, const std::optional<std::string>& fallback = std::nullopt) const {
+    const toml::node* n = find(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(nullptr, key, "missing; expected a string");
+    }
+    if (!n->is_string()) fail(n, key, "expected a string");
+    return n->as_string()->get();
+  }
+  [[nodiscard]] double number(const std::string& key, double fallback) const {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    if (!n->is_number()) fail(n, key, "expected a number");
+    return n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
+  }
+  /// A value in `unit` of `dimension` (a quantity string in any unit of it), or a bare number
+  /// when the free value is dimensionless.
+  [[nodiscard]] std::optional<double> value_in(const std::string& key, const DocumentValue& like) const {
+    const toml::node* n = find(key);
+    if (!n) return std::nullopt;
+    if (!like.dimension) {
+      if (!n->is_number()) fail(n, key, "expected a number (the free value is dimensionless)");
+      return n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
+    }
+    const auto to = find_unit(like.unit);
+    if (!n->is_string()) fail(n, key, fmt::format("expected a {} with its unit, e.g. \"1 {}\"", dimension_name(*like.dimension), like.unit));
+    try {
+      return parse_quantity(n->as_string()->get(), *like.dimension, field(key)) / to->factor;
+    } catch (const std::invalid_argument& e) {
+      fail(n, key, std::string(e.what()).substr(field(key).size() + 2));
+    }
+  }
+  [[nodiscard]] const toml::table& raw() const { return t_; }
+
+ private:
+  const toml::table& t_;
+  std::string prefix_;
+  const std::string& source_;
+};
+
+/// Each entry of an array of tables `name` under `parent` (an array required).
+std::vector<Section> entries(const Section& parent, const std::string& name, const std::string& source, const std::vector<std::string>& keys) {
+  std::vector<Section> out;
+  const toml::node* n = parent.find(name);
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a || !a->is_array_of_tables()) parent.fail(n, name, "expected [[" + parent.field(name) + "]] tables");
+  for (std::size_t i = 0; i < a->size(); ++i)
+    out.emplace_back(*a->get(i)->as_table(), fmt::format("{}[{}]", parent.field(name), i + 1), source, keys);
+  return out;
+}
+
+std::filesystem::path beside(const std::string& study_path, const std::string& file) {
+  const std::filesystem::path p(file);
+  if (p.is_absolute() || study_path.empty()) return p;
+  return std::filesystem::path(study_path).parent_path() / p;
+}
+
+/// "palm [N]" → ("palm", "N").
+std::pair<std::string, std::string> split_header(std::string cell) {
+  auto trim = [](std::string s) {
+    s.erase(0, s.find_first_not_of(" \t\r"));
+    s.erase(s.find_last_not_of(" \t\r") + 1);
+    return s;
+  };
+  cell = trim(cell);
+  std::string unit;
+  if (const auto open = cell.rfind('['); open != std::string::npos && cell.back() == ']') {
+    unit = trim(cell.substr(open + 1, cell.size() - open - 2));
+    cell = trim(cell.substr(0, open));
+  }
+  return {cell, unit};
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+Dimension sensor_dimension(reduction::SensorKind k) {
+  switch (k) {
+    case reduction::SensorKind::slider_position: return Dimension::length;
+    case reduction::SensorKind::hinge_angle: return Dimension::angle;
+    default: return Dimension::force;
+  }
+}
+
+/// A measured curve file: a header naming the columns (f_a, and optionally f_ex, f_ey, further
+/// actuators by name; then contacts and sensors of the gripper by name, each with an optional
+/// [unit]) and one row of numbers per load.
+study::CurveTarget read_curve(const std::string& path, const Study& s, const reduction::Mechanism& layout, const blm::ParamVector& x,
+                              double weight) {
+  const std::string text = read_input_file(path, "a calibration curve (CSV)");
+  study::CurveTarget c;
+  c.name = std::filesystem::path(path).filename().string();
+  c.x = x;
+  c.weight = weight;
+  std::vector<std::string> header;
+  std::vector<int> input_of;          // per file column: index in u, or −1
+  std::vector<double> factor;         // per file column: to SI
+  std::vector<int> output_of;         // per file column: index in c.columns, or −1
+  std::vector<std::vector<double>> rows;
+  std::size_t line_no = 0;
+  std::string line;
+  std::istringstream in(text);
+  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}:{}: {}", path, line_no, what)); };
+  std::vector<std::string> input_names{"f_ex", "f_ey", "f_a"};
+  for (const auto& a : layout.more_actuators) input_names.push_back(a.name);
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line = line.substr(0, hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = split_csv_line(line);
+    if (header.empty()) {
+      for (const auto& cell : cells) {
+        const auto [name, unit] = split_header(cell);
+        header.push_back(name);
+        const auto in_it = std::find(input_names.begin(), input_names.end(), name);
+        if (in_it != input_names.end()) {
+          input_of.push_back(static_cast<int>(in_it - input_names.begin()));
+          output_of.push_back(-1);
+          factor.push_back(unit.empty() ? 1.0 : unit_factor(unit, Dimension::force, fmt::format("{}: column \"{}\"", path, name)));
+          continue;
+        }
+        input_of.push_back(-1);
+        study::CurveTarget::Column col;
+        col.name = name;
+        Dimension d = Dimension::force;
+        bool found = false;
+        for (std::size_t i = 0; i < layout.contacts.size() && !found; ++i)
+          if (layout.contacts[i].name == name) col.contact = true, col.index = static_cast<int>(i), found = true;
+        for (std::size_t i = 0; i < layout.sensors.size() && !found; ++i)
+          if (layout.sensors[i].name == name) {
+            col.contact = false, col.index = static_cast<int>(i), found = true;
+            d = sensor_dimension(layout.sensors[i].kind);
+            if (layout.sensors[i].kind == reduction::SensorKind::strain_gauge && !unit.empty())
+              fail(fmt::format("column \"{}\" is a strain (dimensionless); write it without a unit", name));
+          }
+        if (!found) {
+          std::string known;
+          for (const auto& n : input_names) known += (known.empty() ? "" : ", ") + n;
+          for (const auto& k : layout.contacts) known += ", " + k.name;
+          for (const auto& k : layout.sensors) known += ", " + k.name;
+          fail(fmt::format("column \"{}\" is not an input, contact or sensor of the gripper; columns may be: {}", name, known));
+        }
+        factor.push_back(unit.empty() ? 1.0 : unit_factor(unit, d, fmt::format("{}: column \"{}\"", path, name)));
+        output_of.push_back(static_cast<int>(c.columns.size()));
+        c.columns.push_back(col);
+      }
+      if (std::find(header.begin(), header.end(), "f_a") == header.end())
+        fail("the header has no f_a column (the actuator force of each row, N)");
+      if (c.columns.empty()) fail("the header names no contact or sensor column to fit");
+      continue;
+    }
+    if (cells.size() != header.size()) fail(fmt::format("{} values; the header has {} columns", cells.size(), header.size()));
+    std::vector<double> row;
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      std::string cell = cells[j];
+      cell.erase(0, cell.find_first_not_of(" \t\r"));
+      cell.erase(cell.find_last_not_of(" \t\r") + 1);
+      double v = 0.0;
+      const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+      if (ec != std::errc() || p != cell.data() + cell.size() || !std::isfinite(v))
+        fail(fmt::format("column \"{}\": \"{}\" is not a number", header[j], cell));
+      row.push_back(v * factor[j]);
+    }
+    rows.push_back(row);
+  }
+  if (header.empty()) throw InputError(path + ": empty; expected a header (f_a [N], contact or sensor names) and rows");
+  if (rows.empty()) throw InputError(path + ": no rows of numbers after the header");
+  c.measured.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(c.columns.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    blm::InputVector u = s.u_nominal;
+    for (std::size_t j = 0; j < header.size(); ++j) {
+      if (input_of[j] >= 0) u(input_of[j]) = rows[i][j];
+      if (output_of[j] >= 0) c.measured(static_cast<Eigen::Index>(i), output_of[j]) = rows[i][j];
+    }
+    c.inputs.push_back(u);
+  }
+  // each column's residual in units of its own spread: forces and angles weigh alike
+  for (std::size_t j = 0; j < c.columns.size(); ++j) {
+    const double rms = std::sqrt(c.measured.col(static_cast<Eigen::Index>(j)).squaredNorm() / static_cast<double>(rows.size()));
+    c.columns[j].sigma = rms > 0.0 ? rms : 1.0;
+  }
+  return c;
+}
+
+struct Parsed {
+  study::CalibrationProblem problem;
+  std::vector<DocumentValue> values;  ///< the free values as the file writes them
+  std::vector<std::string> data_files;
+};
+
+Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::string& toml_text) {
+  const std::string& source = doc.source();
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
+  }
+  const toml::node* node = root.get("calibrate");
+  if (!node || !node->is_table())
+    throw InputError(source + ": calibrate: missing; a study to calibrate needs a [calibrate] table with [[calibrate.free]] values and "
+                     "[[calibrate.data]] (docs/validation.md)");
+  const Section top(*node->as_table(), "calibrate", source, {"max_iterations", "free", "data", "objects"});
+  Parsed out;
+  out.problem.max_iterations = static_cast<int>(top.number("max_iterations", 60));
+  if (out.problem.max_iterations < 1 || out.problem.max_iterations > 10000)
+    top.fail(top.find("max_iterations"), "max_iterations", fmt::format("{} is not valid; expected 1..10000", out.problem.max_iterations));
+
+  const auto free = entries(top, "free", source, {"key", "min", "max", "prior", "prior_sigma"});
+  if (free.empty()) top.fail(nullptr, "free", "missing; name at least one study value to fit ([[calibrate.free]] key = …)");
+  std::set<std::string> keys;
+  for (const auto& f : free) {
+    study::FreeValue v;
+    v.key = f.string("key");
+    if (!keys.insert(v.key).second) f.fail(f.find("key"), "key", "\"" + v.key + "\" is free twice");
+    DocumentValue dv;
+    try {
+      dv = doc.value(v.key, f.field("key"));
+    } catch (const InputError& e) {
+      f.fail(f.find("key"), "key", std::string(e.what()).substr(f.field("key").size() + 2));
+    }
+    v.unit = dv.unit;
+    v.start = dv.value;
+    const auto lo = f.value_in("min", dv), hi = f.value_in("max", dv);
+    if (!lo || !hi) f.fail(nullptr, lo ? "max" : "min", "missing; every free value needs its bounds min and max");
+    v.lower = *lo;
+    v.upper = *hi;
+    if (!(v.lower < v.upper)) f.fail(f.find("max"), "max", fmt::format("{:g} {} is not above min {:g} {}", v.upper, v.unit, v.lower, v.unit));
+    if (!(v.start >= v.lower && v.start <= v.upper))
+      f.fail(f.find("min"), "min",
+             fmt::format("the bounds [{:g}, {:g}] {} exclude the study's value {:g} {} of {} (the fit starts there)", v.lower, v.upper, v.unit,
+                         v.start, v.unit, v.key));
+    v.prior_mean = f.value_in("prior", dv);
+    v.prior_sigma = f.value_in("prior_sigma", dv);
+    if (v.prior_mean.has_value() != v.prior_sigma.has_value())
+      f.fail(nullptr, v.prior_mean ? "prior_sigma" : "prior", "missing; a prior needs both its mean (prior) and prior_sigma");
+    if (v.prior_sigma && !(*v.prior_sigma > 0.0))
+      f.fail(f.find("prior_sigma"), "prior_sigma", fmt::format("{:g} {} is not valid; expected > 0", *v.prior_sigma, v.unit));
+    out.problem.free.push_back(v);
+    out.values.push_back(dv);
+  }
+
+  const reduction::Mechanism layout = study::layout_mechanism(ctx.study);
+  std::map<std::string, blm::ParamVector> objects{{"nominal", ctx.study.x_bar}};
+  for (const auto& o : entries(top, "objects", source, {"name", "x"})) {
+    const std::string name = o.string("name");
+    if (objects.count(name)) o.fail(o.find("name"), "name", "\"" + name + "\" is used twice (\"nominal\" is x̄)");
+    const toml::node* x = o.find("x");
+    if (!x) o.fail(nullptr, "x", "missing; expected the object's parameters, e.g. { unit = \"mm\", values = [...] }");
+    const toml::table* q = x->as_table();
+    const toml::array* vals = q ? q->get_as<toml::array>("values") : nullptr;
+    const auto unit = q ? q->get_as<std::string>("unit") : nullptr;
+    if (!vals || !unit) o.fail(x, "x", "expected { unit = \"mm\", values = [...] }");
+    const double factor = unit_factor(unit->get(), Dimension::length, o.field("x.unit"));
+    if (static_cast<Eigen::Index>(vals->size()) != ctx.study.x_bar.size())
+      o.fail(x, "x", fmt::format("{} values given; the study's object has {} parameters", vals->size(), ctx.study.x_bar.size()));
+    blm::ParamVector v(ctx.study.x_bar.size());
+    for (std::size_t i = 0; i < vals->size(); ++i) {
+      const auto d = vals->get(i)->value<double>();
+      if (!d || !std::isfinite(*d)) o.fail(x, "x", fmt::format("values[{}] is not a number", i + 1));
+      v(static_cast<Eigen::Index>(i)) = *d * factor;
+    }
+    objects[name] = v;
+  }
+
+  const auto data = entries(top, "data", source, {"kind", "file", "matrices", "weights", "object", "weight"});
+  if (data.empty()) top.fail(nullptr, "data", "missing; give at least one [[calibrate.data]] (matrices or curves)");
+  for (const auto& d : data) {
+    const std::string kind = d.string("kind");
+    const std::string file = d.string("file");
+    if (kind == "matrices") {
+      for (const char* k : {"object", "weight"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"matrices\" (its weights are per matrix)");
+      const blm::BlmModel m = file == "thesis" ? load_dataset("thesis") : load_dataset(beside(ctx.global.study_path, file).string());
+      std::vector<std::string> names{"f_bar", "J_f", "L_f", "J_s"};
+      if (const toml::node* n = d.find("matrices")) {
+        const toml::array* a = n->as_array();
+        if (!a || a->empty()) d.fail(n, "matrices", "expected a list such as [\"f_bar\", \"J_f\", \"L_f\", \"J_s\"]");
+        names.clear();
+        for (std::size_t i = 0; i < a->size(); ++i) {
+          const auto s = a->get(i)->value<std::string>();
+          if (!s) d.fail(n, "matrices", "expected strings");
+          try {
+            (void)study::blm_matrix(m, *s);
+          } catch (const InputError&) {
+            d.fail(n, "matrices", "\"" + *s + "\" is not valid; expected f_bar, J_f, H_f, L_f, s_bar or J_s");
+          }
+          names.push_back(*s);
+        }
+      }
+      std::vector<double> weights(names.size(), 1.0);
+      if (const toml::node* n = d.find("weights")) {
+        const toml::array* a = n->as_array();
+        if (!a || a->size() != names.size()) d.fail(n, "weights", fmt::format("expected {} numbers, one per matrix", names.size()));
+        for (std::size_t i = 0; i < a->size(); ++i) {
+          const auto w = a->get(i)->value<double>();
+          if (!w || !(*w >= 0.0) || !std::isfinite(*w)) d.fail(n, "weights", "expected numbers ≥ 0");
+          weights[i] = *w;
+        }
+      }
+      if (m.x_bar.size() != ctx.study.x_bar.size() || m.u_bar.size() != ctx.study.u_nominal.size())
+        d.fail(d.find("file"), "file",
+               fmt::format("\"{}\" has {} object parameters and {} inputs; the study has {} and {}", file, m.x_bar.size(), m.u_bar.size(),
+                           ctx.study.x_bar.size(), ctx.study.u_nominal.size()));
+      for (std::size_t i = 0; i < names.size(); ++i) out.problem.matrices.push_back({names[i], study::blm_matrix(m, names[i]), weights[i]});
+      out.data_files.push_back(file);
+    } else if (kind == "curves") {
+      for (const char* k : {"matrices", "weights"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"curves\"");
+      const std::string object = d.string("object", std::string("nominal"));
+      const auto it = objects.find(object);
+      if (it == objects.end()) {
+        std::string known;
+        for (const auto& [k, v] : objects) known += (known.empty() ? "" : ", ") + k;
+        d.fail(d.find("object"), "object", "\"" + object + "\" is not an object of the calibration; objects: " + known);
+      }
+      const double w = d.number("weight", 1.0);
+      if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
+      out.problem.curves.push_back(read_curve(beside(ctx.global.study_path, file).string(), ctx.study, layout, it->second, w));
+      out.data_files.push_back(file);
+    } else {
+      d.fail(d.find("kind"), "kind", "\"" + kind + "\" is not valid; expected \"matrices\" (a dataset) or \"curves\" (a CSV of loads)");
+    }
+  }
+  return out;
+}
+
+std::string value_text(double v) { return fmt::format("{:.6g}", v); }
+
+std::string report_text(const Study& s, const Parsed& p, const study::CalibrationResult& r, const std::string& out_path) {
+  const auto& free = p.problem.free;
+  std::string t = fmt::format("# Calibration of {}\n\n", s.name.empty() ? s.source : s.name);
+  t += fmt::format("{} free values fitted to {} residuals from {} data items (Ceres bounded Levenberg–Marquardt, central differences): "
+                   "{} iterations, {} model evaluations, {:.1f} s. {}\n\n",
+                   free.size(), r.residual_count, p.data_files.size(), r.iterations, r.evaluations, r.seconds,
+                   r.converged ? "Converged." : "Stopped before converging: " + r.message);
+  t += fmt::format("Cost ½Σr²: {:.4g} → {:.4g}.\n\n", r.cost_before, r.cost_after);
+  Table values({"free value", "start", "fitted", "std error", "bounds", "unit", ""});
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    std::string flag;
+    if (r.at_bound[i]) flag = "at its bound";
+    if (std::find(r.undetermined.begin(), r.undetermined.end(), free[i].key) != r.undetermined.end())
+      flag += std::string(flag.empty() ? "" : ", ") + "not determined by the data";
+    values.add_row({free[i].key, value_text(free[i].start), value_text(r.values(k)), value_text(r.std_errors(k)),
+                fmt::format("[{}, {}]", value_text(free[i].lower), value_text(free[i].upper)), free[i].unit.empty() ? "-" : free[i].unit, flag});
+  }
+  t += values.markdown() + "\n";
+  if (free.size() > 1) {
+    std::vector<std::string> head{"correlation"};
+    for (std::size_t i = 0; i < free.size(); ++i) head.push_back(std::to_string(i + 1));
+    Table corr(head);
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      std::vector<std::string> row{fmt::format("{} {}", i + 1, free[i].key)};
+      for (std::size_t j = 0; j < free.size(); ++j)
+        row.push_back(fmt::format("{:.2f}", r.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j))));
+      corr.add_row(row);
+    }
+    t += corr.markdown() + "\n";
+  }
+  Table misfit({"data", "measure", "before", "after"});
+  for (const auto& m : r.misfits) {
+    const bool relative = m.measure == "relative Frobenius";
+    misfit.add_row({m.name, relative ? "relative Frobenius error" : "RMS / column RMS", relative ? fmt::format("{:.2f} %", 100 * m.before) : value_text(m.before),
+                relative ? fmt::format("{:.2f} %", 100 * m.after) : value_text(m.after)});
+  }
+  t += misfit.markdown() + "\n";
+  for (const auto& m : r.misfits) {
+    if (m.entry_names.empty()) continue;
+    const bool relative = m.measure == "relative Frobenius";
+    Table e({m.name, relative ? "error before" : "RMS before", relative ? "error after" : "RMS after"});
+    for (std::size_t i = 0; i < m.entry_names.size(); ++i)
+      e.add_row({m.entry_names[i], relative ? fmt::format("{:+.2f} %", 100 * m.per_entry_before[i]) : value_text(m.per_entry_before[i]),
+             relative ? fmt::format("{:+.2f} %", 100 * m.per_entry_after[i]) : value_text(m.per_entry_after[i])});
+    t += e.markdown() + "\n";
+  }
+  if (!r.undetermined.empty()) {
+    t += "Not determined by the data (singular values of the scaled Jacobian below 1e-4 of the largest):";
+    for (const auto& k : r.undetermined) t += " " + k;
+    t += ". Fix them, add data that move them, or give them a prior.\n\n";
+  }
+  t += fmt::format("Singular values of the scaled Jacobian:");
+  for (Eigen::Index i = 0; i < r.singular_values.size(); ++i) t += fmt::format(" {:.3g}", r.singular_values(i));
+  t += "\n\nStandard errors: from the Gauss–Newton covariance scaled by the residual variance 2·cost/(m − n).\n\n";
+  t += "Calibrated study: " + out_path + "\n";
+  return t;
+}
+
+json report_json(const Parsed& p, const study::CalibrationResult& r, const std::string& out_path) {
+  json j;
+  json values = json::array();
+  for (std::size_t i = 0; i < p.problem.free.size(); ++i) {
+    const auto& f = p.problem.free[i];
+    const auto k = static_cast<Eigen::Index>(i);
+    const double si = p.values[i].dimension ? find_unit(f.unit)->factor : 1.0;
+    values.push_back({{"key", f.key},
+                      {"unit", f.unit},
+                      {"start", f.start},
+                      {"fitted", r.values(k)},
+                      {"std_error", r.std_errors(k)},
+                      {"lower", f.lower},
+                      {"upper", f.upper},
+                      {"fitted_si", r.values(k) * si},
+                      {"std_error_si", r.std_errors(k) * si},
+                      {"at_bound", static_cast<bool>(r.at_bound[i])}});
+  }
+  j["free"] = values;
+  json corr = json::array();
+  for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < r.correlation.cols(); ++c) row.push_back(r.correlation(i, c));
+    corr.push_back(row);
+  }
+  j["correlation"] = corr;
+  json mis = json::array();
+  for (const auto& m : r.misfits)
+    mis.push_back({{"data", m.name},
+                   {"measure", m.measure},
+                   {"before", m.before},
+                   {"after", m.after},
+                   {"entries", m.entry_names},
+                   {"entries_before", m.per_entry_before},
+                   {"entries_after", m.per_entry_after}});
+  j["misfits"] = mis;
+  j["undetermined"] = r.undetermined;
+  j["singular_values"] = std::vector<double>(r.singular_values.data(), r.singular_values.data() + r.singular_values.size());
+  j["cost_before"] = r.cost_before;
+  j["cost_after"] = r.cost_after;
+  j["residuals"] = r.residual_count;
+  j["iterations"] = r.iterations;
+  j["evaluations"] = r.evaluations;
+  j["converged"] = r.converged;
+  j["message"] = r.message;
+  j["seconds"] = r.seconds;
+  j["calibrated_study"] = out_path;
+  return j;
+}
+
+}  // namespace
+
+ExitCode run_calibrate(Context& ctx, const CalibrateArgs& a) {
+  const std::string text = study_toml_text(ctx.global.study_path);
+  const std::string source = ctx.global.study_path.empty() ? "<default>" : ctx.global.study_path;
+  StudyDocument doc(text, source);
+  Parsed p = read_calibration(ctx, doc, text);
+  if (a.max_iterations) p.problem.max_iterations = *a.max_iterations;
+  const std::vector<study::FreeValue> free = p.problem.free;
+  p.problem.study_at = [&doc, &free](const Eigen::VectorXd& v) {
+    for (std::size_t i = 0; i < free.size(); ++i) doc.set(free[i].key, v(static_cast<Eigen::Index>(i)));
+    return doc.study();
+  };
+  if (!ctx.global.quiet)
+    p.problem.progress = [&ctx](int iteration, double cost) { ctx.err << fmt::format("calibrate: step {}, cost {:.4g}\n", iteration, cost); };
+  const study::CalibrationResult r = study::calibrate(p.problem);
+
+  // the calibrated study: the user's file with the fitted values written in place
+  for (std::size_t i = 0; i < free.size(); ++i) doc.set(free[i].key, r.values(static_cast<Eigen::Index>(i)));
+  const std::string calibrated = doc.text(10);
+  {
+    // it must read back as the fitted study: the written values, every check of a study
+    StudyDocument back(calibrated, "calibrated study");
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      const double got = back.value(free[i].key, free[i].key).value, want = r.values(static_cast<Eigen::Index>(i));
+      if (!(std::abs(got - want) <= 1e-8 * std::max(std::abs(want), 1e-12)))
+        throw std::logic_error(fmt::format("calibrate: the calibrated study reads {} = {:g}, not the fitted {:g}", free[i].key, got, want));
+    }
+    (void)back.study();
+  }
+  std::string out_path = a.study_out;
+  if (out_path.empty())
+    out_path = ctx.global.study_path.empty() ? "calibrated.toml" : std::filesystem::path(ctx.global.study_path).stem().string() + ".calibrated.toml";
+  const std::string text_report = report_text(ctx.study, p, r, out_path);
+  const json j = report_json(p, r, out_path);
+  write_whole_file(out_path, calibrated, out_path);
+  if (!r.undetermined.empty())
+    for (const auto& k : r.undetermined) ctx.err << "flexgrip: warning: calibrate: " << k << " is not determined by the data\n";
+  report(ctx, "calibration", text_report, j.dump(2) + "\n", {{"calibrated.toml", calibrated}});
+  return ExitCode::ok;
+}
+
+}  // namespace flexgrip::app

@@ -1,0 +1,290 @@
+#include "app/study_document.hpp"
+
+#include "app/inputs.hpp"
+#include "app/yaml_study.hpp"
+#include "errors/errors.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace flexgrip::app {
+
+namespace {
+
+struct Segment {
+  std::string name;
+  std::vector<std::string> selectors;  ///< [..] after the name, in order
+};
+
+std::vector<Segment> split_key(const std::string& key, const std::string& field) {
+  std::vector<Segment> out;
+  Segment cur;
+  std::size_t i = 0;
+  auto bad = [&](const std::string& why) { throw InputError(field, "\"" + key + "\"", why); };
+  while (i < key.size()) {
+    const char c = key[i];
+    if (c == '.') {
+      if (cur.name.empty()) bad("a key is names joined by dots, e.g. gripper.contact_stiffness or hinges[3].thickness");
+      out.push_back(cur);
+      cur = {};
+      ++i;
+    } else if (c == '[') {
+      const std::size_t close = key.find(']', i);
+      if (close == std::string::npos || close == i + 1 || cur.name.empty()) bad("a [ without its ] or name, e.g. gripper.link_lengths[2]");
+      cur.selectors.push_back(key.substr(i + 1, close - i - 1));
+      i = close + 1;
+      if (i < key.size() && key[i] != '.' && key[i] != '[') bad("expected . or [ after ]");
+    } else {
+      if (!cur.selectors.empty()) bad("expected . or [ after ]");
+      cur.name += c;
+      ++i;
+    }
+  }
+  if (cur.name.empty()) bad("the key is empty or ends in a dot");
+  out.push_back(cur);
+  return out;
+}
+
+std::string keys_of(const toml::table& t) {
+  std::string s;
+  for (auto&& [k, v] : t) s += (s.empty() ? "" : ", ") + std::string(k.str());
+  return s.empty() ? "none" : s;
+}
+
+std::optional<long> as_index(const std::string& s) {
+  long v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+/// Where a numeric value lives: the node, the unit its context gives it, and how to replace it.
+struct Location {
+  toml::node* node = nullptr;
+  toml::table* parent_table = nullptr;
+  std::string key_in_table;
+  toml::array* parent_array = nullptr;
+  std::size_t index_in_array = 0;
+  std::string array_unit;  ///< the { unit = …, values = [...] } table's unit, for an element of its values
+};
+
+Location locate(toml::table& root, const std::string& key, const std::string& field) {
+  const auto segments = split_key(key, field);
+  Location loc;
+  toml::node* node = &root;
+  std::string where;
+  auto fail = [&](const std::string& why) { throw InputError(field, "\"" + key + "\"", why); };
+  for (const auto& seg : segments) {
+    toml::table* t = node->as_table();
+    if (!t) fail((where.empty() ? std::string("the study") : where) + " is a value, not a table");
+    toml::node* child = t->get(seg.name);
+    if (!child) fail("the study has no " + (where.empty() ? "" : where + ".") + seg.name + "; keys there: " + keys_of(*t));
+    loc = {};
+    loc.node = child;
+    loc.parent_table = t;
+    loc.key_in_table = seg.name;
+    where += (where.empty() ? "" : ".") + seg.name;
+    node = child;
+    for (const auto& sel : seg.selectors) {
+      // a quantity array { unit, values } is indexed through its values
+      std::string unit;
+      if (toml::table* q = node->as_table(); q && q->get("values")) {
+        if (const auto u = q->get_as<std::string>("unit")) unit = u->get();
+        node = q->get("values");
+      }
+      toml::array* a = node->as_array();
+      if (!a) fail(where + " is not an array");
+      toml::node* pick = nullptr;
+      std::size_t index = 0;
+      if (a->is_array_of_tables()) {
+        for (std::size_t k = 0; k < a->size(); ++k) {
+          const toml::table& e = *a->get(k)->as_table();
+          const auto id = e.get_as<std::int64_t>("id");
+          const auto name = e.get_as<std::string>("name");
+          if ((name && name->get() == sel) || (id && as_index(sel) && id->get() == *as_index(sel))) {
+            pick = a->get(k), index = k;
+            break;
+          }
+        }
+        if (!pick) {
+          std::string known;
+          for (std::size_t k = 0; k < a->size(); ++k) {
+            const toml::table& e = *a->get(k)->as_table();
+            std::string label;
+            if (const auto name = e.get_as<std::string>("name")) label = name->get();
+            else if (const auto id = e.get_as<std::int64_t>("id")) label = std::to_string(id->get());
+            if (!label.empty()) known += (known.empty() ? "" : ", ") + label;
+          }
+          fail(where + " has no entry named or numbered \"" + sel + "\"; entries: " + (known.empty() ? "none" : known));
+        }
+      } else {
+        const auto i = as_index(sel);
+        if (!i || *i < 1 || static_cast<std::size_t>(*i) > a->size())
+          fail(fmt::format("{}[{}]: expected an index 1..{} (1-based)", where, sel, a->size()));
+        index = static_cast<std::size_t>(*i - 1);
+        pick = a->get(index);
+      }
+      loc = {};
+      loc.node = pick;
+      loc.parent_array = a;
+      loc.index_in_array = index;
+      loc.array_unit = unit;
+      where += "[" + sel + "]";
+      node = pick;
+    }
+  }
+  if (const toml::table* q = node->as_table(); q && q->get("values"))
+    fail(fmt::format("{} is an array of {} values; name one, e.g. {}[1]", where, q->get("values")->as_array() ? q->get("values")->as_array()->size() : 0,
+                     key));
+  return loc;
+}
+
+DocumentValue read_value(const Location& loc, const std::string& key, const std::string& field) {
+  DocumentValue v;
+  const toml::node& n = *loc.node;
+  v.line = static_cast<int>(n.source().begin.line);
+  auto fail = [&](const std::string& why) { throw InputError(field, "\"" + key + "\"", why); };
+  if (n.is_string()) {
+    const std::string text = n.as_string()->get();
+    const char* first = text.data();
+    const char* last = first + text.size();
+    const auto [ptr, ec] = std::from_chars(first, last, v.value);
+    if (ec != std::errc() || ptr == first) fail("its value \"" + text + "\" is not a number with a unit");
+    std::string unit(ptr, last);
+    unit.erase(0, unit.find_first_not_of(' '));
+    unit.erase(unit.find_last_not_of(' ') + 1);
+    const auto info = find_unit(unit);
+    if (!info) fail("its value \"" + text + "\" has no unit flexgrip knows");
+    v.unit = unit;
+    v.dimension = info->dimension;
+    return v;
+  }
+  if (n.is_integer() && loc.array_unit.empty()) fail("it is an integer setting (a count or an id), not a continuous value");
+  if (!n.is_number()) fail("it is not a number or a quantity");
+  v.value = n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+  if (!loc.array_unit.empty()) {
+    const auto info = find_unit(loc.array_unit);
+    if (!info) fail("its array's unit \"" + loc.array_unit + "\" is not one flexgrip knows");
+    v.unit = loc.array_unit;
+    v.dimension = info->dimension;
+  }
+  return v;
+}
+
+std::string number_text(double v, int digits) { return fmt::format("{:.{}g}", v, digits); }
+
+}  // namespace
+
+struct StudyDocument::Impl {
+  std::string text;
+  toml::table root;      ///< with the values set
+  toml::table original;  ///< as read: where each value is written
+  std::map<std::string, double> edits;
+};
+
+StudyDocument::StudyDocument(std::string text, std::string source) : impl_(std::make_unique<Impl>()), source_(std::move(source)) {
+  impl_->text = std::move(text);
+  try {
+    impl_->original = toml::parse(impl_->text, source_);
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(source_ + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
+  }
+  impl_->root = impl_->original;
+}
+
+StudyDocument::~StudyDocument() = default;
+
+DocumentValue StudyDocument::value(const std::string& key, const std::string& field) const {
+  const Location loc = locate(impl_->root, key, field);
+  return read_value(loc, key, field);
+}
+
+void StudyDocument::set(const std::string& key, double v) {
+  const Location loc = locate(impl_->root, key, key);
+  const DocumentValue old = read_value(loc, key, key);
+  if (loc.node->is_string()) {
+    const std::string text = fmt::format("{:.17g} {}", v, old.unit);
+    if (loc.parent_array)
+      loc.parent_array->replace(loc.parent_array->cbegin() + static_cast<std::ptrdiff_t>(loc.index_in_array), text);
+    else
+      loc.parent_table->insert_or_assign(loc.key_in_table, text);
+  } else if (loc.parent_array) {
+    loc.parent_array->replace(loc.parent_array->cbegin() + static_cast<std::ptrdiff_t>(loc.index_in_array), v);
+  } else {
+    loc.parent_table->insert_or_assign(loc.key_in_table, v);
+  }
+  impl_->edits[key] = v;
+}
+
+Study StudyDocument::study() const {
+  std::ostringstream os;
+  os << impl_->root;
+  return parse_study(os.str(), source_);
+}
+
+std::string StudyDocument::text(int digits) const {
+  // each edit replaces the token the original file writes, on its line
+  std::vector<std::string> lines;
+  {
+    std::string cur;
+    for (const char c : impl_->text) {
+      if (c == '\n') {
+        lines.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    lines.push_back(cur);
+  }
+  struct Replace {
+    std::size_t line, column;  ///< 0-based; column in bytes
+    std::string token;
+  };
+  std::vector<Replace> reps;
+  for (const auto& [key, v] : impl_->edits) {
+    const Location loc = locate(impl_->original, key, key);
+    const DocumentValue old = read_value(loc, key, key);
+    const auto& pos = loc.node->source().begin;
+    const std::size_t line = pos.line - 1;
+    // toml++ counts columns in code points: walk the line's UTF-8 to the byte offset
+    const std::string& l = lines.at(line);
+    std::size_t byte = 0;
+    for (std::size_t cp = 1; cp < pos.column && byte < l.size(); ++cp) {
+      ++byte;
+      while (byte < l.size() && (static_cast<unsigned char>(l[byte]) & 0xC0) == 0x80) ++byte;
+    }
+    const std::string token = loc.node->is_string() ? "\"" + number_text(v, digits) + " " + old.unit + "\"" : number_text(v, digits);
+    reps.push_back({line, byte, token});
+  }
+  std::sort(reps.begin(), reps.end(), [](const Replace& a, const Replace& b) { return a.line != b.line ? a.line > b.line : a.column > b.column; });
+  for (const auto& r : reps) {
+    std::string& l = lines[r.line];
+    std::size_t end = r.column;
+    if (end < l.size() && l[end] == '"') {
+      end = l.find('"', end + 1);
+      end = end == std::string::npos ? l.size() : end + 1;
+    } else {
+      while (end < l.size() && std::string_view(",]} \t#\r").find(l[end]) == std::string_view::npos) ++end;
+    }
+    l.replace(r.column, end - r.column, r.token);
+  }
+  std::string out;
+  for (std::size_t i = 0; i < lines.size(); ++i) out += lines[i] + (i + 1 < lines.size() ? "\n" : "");
+  return out;
+}
+
+std::string study_toml_text(const std::string& path) {
+  if (path.empty()) return std::string(default_study_text());
+  const std::string text = read_input_file(path, "a study (TOML or YAML)");
+  return is_yaml_path(path) ? toml_from_yaml(text, path).toml : text;
+}
+
+}  // namespace flexgrip::app

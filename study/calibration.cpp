@@ -1,0 +1,337 @@
+#include "study/calibration.hpp"
+
+#include "errors/errors.hpp"
+#include "study/models.hpp"
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include <Eigen/SVD>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+namespace flexgrip::study {
+
+Eigen::MatrixXd blm_matrix(const blm::BlmModel& m, const std::string& name) {
+  if (name == "f_bar") return m.f_bar;
+  if (name == "J_f") return m.J_f;
+  if (name == "H_f") return m.H_f;
+  if (name == "L_f") return m.L_f;
+  if (name == "s_bar") return m.s_bar;
+  if (name == "J_s") return m.J_z;
+  throw InputError("calibrate.data.matrices", "\"" + name + "\"", "expected f_bar, J_f, H_f, L_f, s_bar or J_s");
+}
+
+namespace {
+
+/// What the hinge models depend on: a study whose free values leave it alone reuses them (the
+/// 2-D FEM of seven hinges costs seconds, a PRBM solve milliseconds).
+std::string hinge_inputs(const Study& s) {
+  std::string k = fmt::format("{:.17g} {:.17g} {} |", s.material.youngs_modulus, s.material.poisson_ratio, s.gripper.hinge_model);
+  for (const auto& h : s.hinges)
+    k += fmt::format(" {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}", h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
+  k += " |";
+  for (const auto& h : s.springs) k += fmt::format(" {} {:.17g} {:.17g}", h.id, h.stiffness, h.support);
+  k += " |";
+  for (const auto& g : gauge_locations(s)) k += fmt::format(" {} {:.17g} {}", g.leaf, g.position, g.side);
+  return k;
+}
+
+/// The model's side of every data item at one set of free values.
+class Evaluator {
+ public:
+  explicit Evaluator(const CalibrationProblem& p) : p_(p) {}
+
+  /// The weighted residuals (matrices, curves, priors); misfits per item when asked.
+  Eigen::VectorXd residuals(const Eigen::VectorXd& values, std::vector<ItemMisfit>* misfits) {
+    const Study s = p_.study_at(values);
+    const reduction::Mechanism m = gripper_mechanism(s, models(s));
+    std::vector<double> r;
+    if (!p_.matrices.empty()) {
+      const reduction::Mechanism free_of_friction = frictionless(m);
+      const blm::BlmModel model = linearise_nominal(s, free_of_friction, nominal_grasp(s, free_of_friction));
+      for (const auto& t : p_.matrices) {
+        const Eigen::MatrixXd got = blm_matrix(model, t.matrix);
+        if (got.rows() != t.value.rows() || got.cols() != t.value.cols())
+          throw InputError(fmt::format("calibrate.data: matrix {} is {}×{} in the data but {}×{} in the study's model", t.matrix,
+                                       t.value.rows(), t.value.cols(), got.rows(), got.cols()));
+        const double norm = std::max(t.value.norm(), 1e-300);
+        const Eigen::MatrixXd d = got - t.value;
+        for (Eigen::Index j = 0; j < d.cols(); ++j)
+          for (Eigen::Index i = 0; i < d.rows(); ++i) r.push_back(t.weight * d(i, j) / norm);
+        if (misfits) {
+          ItemMisfit f;
+          f.name = t.matrix;
+          f.measure = "relative Frobenius";
+          f.after = d.norm() / norm;
+          if (t.matrix == "f_bar")
+            for (Eigen::Index i = 0; i < d.rows(); ++i) {
+              f.per_entry_after.push_back(d(i, 0) / t.value(i, 0));
+              f.entry_names.push_back(contact_name(m, static_cast<int>(i)));
+            }
+          misfits->push_back(f);
+        }
+      }
+    }
+    for (const auto& c : p_.curves) {
+      const Eigen::MatrixXd got = curve(s, m, c);
+      ItemMisfit f;
+      f.name = c.name;
+      f.measure = "RMS";
+      double sum = 0.0;
+      for (Eigen::Index j = 0; j < got.cols(); ++j) {
+        const auto& col = c.columns[static_cast<std::size_t>(j)];
+        double col_sum = 0.0;
+        for (Eigen::Index i = 0; i < got.rows(); ++i) {
+          const double e = (got(i, j) - c.measured(i, j)) / col.sigma;
+          r.push_back(c.weight * e);
+          col_sum += e * e;
+        }
+        sum += col_sum;
+        f.per_entry_after.push_back(std::sqrt(col_sum / static_cast<double>(got.rows())) * col.sigma);
+        f.entry_names.push_back(col.name);
+      }
+      f.after = std::sqrt(sum / static_cast<double>(got.size()));  // in units of the columns' sigma
+      if (misfits) misfits->push_back(f);
+    }
+    for (std::size_t i = 0; i < p_.free.size(); ++i)
+      if (const auto& v = p_.free[i]; v.prior_mean && v.prior_sigma)
+        r.push_back((values(static_cast<Eigen::Index>(i)) - *v.prior_mean) / *v.prior_sigma);
+    Eigen::VectorXd out(static_cast<Eigen::Index>(r.size()));
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (!std::isfinite(r[i])) throw NoConvergence("calibrate: the model gave a residual that is not finite");
+      out(static_cast<Eigen::Index>(i)) = r[i];
+    }
+    return out;
+  }
+
+ private:
+  const std::vector<reduction::HingeModel>& models(const Study& s) {
+    const std::lock_guard lock(mutex_);
+    const std::string key = hinge_inputs(s);
+    if (key != key_ || !have_) {
+      models_ = hinge_models(s);
+      key_ = key;
+      have_ = true;
+    }
+    return models_;
+  }
+
+  /// The curve's rows solved along the loading path from the nominal grasp's neighbourhood.
+  static Eigen::MatrixXd curve(const Study& s, const reduction::Mechanism& m, const CurveTarget& c) {
+    reduction::check_object(m, c.x);
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(c.inputs.size()), static_cast<Eigen::Index>(c.columns.size()));
+    std::optional<reduction::Equilibrium> last;
+    blm::InputVector last_u;
+    for (std::size_t i = 0; i < c.inputs.size(); ++i) {
+      const auto& u = c.inputs[i];
+      reduction::Equilibrium e = last ? reduction::solve_equilibrium(m, c.x, u, &*last, &c.x, &last_u) : reduction::solve_equilibrium(m, c.x, u);
+      if (!e.converged)
+        throw NoConvergence(fmt::format("{}: row {} (f_a = {:g} N) has no equilibrium: {}", c.name, i + 1, u(reduction::actuator_input),
+                                        e.message));
+      for (std::size_t j = 0; j < c.columns.size(); ++j) {
+        const auto& col = c.columns[j];
+        out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+            col.contact ? e.contact_forces(col.index) : e.sensor_readings(col.index);
+      }
+      last = std::move(e);
+      last_u = u;
+    }
+    (void)s;
+    return out;
+  }
+
+  const CalibrationProblem& p_;
+  std::mutex mutex_;
+  std::string key_;
+  bool have_ = false;
+  std::vector<reduction::HingeModel> models_;
+};
+
+/// The free values in scaled coordinates z = (v − start)/scale, each scale its bound range (or
+/// its start's magnitude), so that every direction of the fit weighs alike.
+struct Scaling {
+  Eigen::VectorXd start, scale;
+  explicit Scaling(const std::vector<FreeValue>& free) : start(static_cast<Eigen::Index>(free.size())), scale(start.size()) {
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      const auto& f = free[i];
+      const auto k = static_cast<Eigen::Index>(i);
+      start(k) = f.start;
+      const double range = f.upper - f.lower;
+      scale(k) = std::isfinite(range) && range > 0.0 ? range : std::max(std::abs(f.start), 1.0);
+    }
+  }
+  [[nodiscard]] Eigen::VectorXd values(const double* z) const {
+    return start + scale.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(z, start.size()));
+  }
+};
+
+struct CostFunctor {
+  Evaluator* evaluator;
+  const Scaling* scaling;
+  Eigen::Index residual_count;
+  mutable int evaluations = 0;
+  bool operator()(double const* const* z, double* residuals) const {
+    ++evaluations;
+    try {
+      const Eigen::VectorXd r = evaluator->residuals(scaling->values(z[0]), nullptr);
+      if (r.size() != residual_count) return false;
+      Eigen::Map<Eigen::VectorXd>(residuals, residual_count) = r;
+      return true;
+    } catch (const InputError&) {
+      return false;  // a trial value the study's checks refuse: the step is rejected
+    } catch (const NoConvergence&) {
+      return false;  // no equilibrium there: the step is rejected
+    }
+  }
+};
+
+class Progress : public ceres::IterationCallback {
+ public:
+  explicit Progress(const std::function<void(int, double)>& f) : f_(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (f_ && s.step_is_successful) f_(s.iteration, s.cost);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(int, double)>& f_;
+};
+
+}  // namespace
+
+Eigen::VectorXd calibration_residuals(const CalibrationProblem& p, const Eigen::VectorXd& values, std::vector<ItemMisfit>* misfits) {
+  Evaluator e(p);
+  return e.residuals(values, misfits);
+}
+
+CalibrationResult calibrate(const CalibrationProblem& p) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto n = static_cast<Eigen::Index>(p.free.size());
+  if (n == 0) throw InputError("calibrate.free", "none", "name at least one study value to fit");
+  for (const auto& f : p.free)
+    if (!(f.start >= f.lower && f.start <= f.upper))
+      throw InputError(fmt::format("calibrate.free[{}]: the study's value {:g} {} is outside the bounds [{:g}, {:g}] {}", f.key, f.start,
+                                   f.unit, f.lower, f.upper, f.unit));
+  Evaluator evaluator(p);
+  const Scaling scaling(p.free);
+  CalibrationResult out;
+  std::vector<ItemMisfit> before;
+  Eigen::VectorXd r0;
+  try {
+    r0 = evaluator.residuals(scaling.start, &before);
+  } catch (const NoConvergence& e) {
+    throw InputError(std::string("calibrate: the study's model cannot be solved at the start values: ") + e.what());
+  }
+  out.residual_count = static_cast<int>(r0.size());
+  out.cost_before = 0.5 * r0.squaredNorm();
+
+  auto* functor = new CostFunctor{&evaluator, &scaling, r0.size()};
+  ceres::NumericDiffOptions diff;
+  diff.relative_step_size = p.difference_step;
+  // Ceres takes its step relative to |z|, which is 0 at the start: give z an offset of one so
+  // that the step is difference_step of each value's scale everywhere.
+  Eigen::VectorXd z = Eigen::VectorXd::Ones(n);
+  Scaling shifted = scaling;
+  shifted.start -= scaling.scale;
+  functor->scaling = &shifted;
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<CostFunctor, ceres::CENTRAL>(functor, ceres::TAKE_OWNERSHIP, diff);
+  cost->AddParameterBlock(static_cast<int>(n));
+  cost->SetNumResiduals(static_cast<int>(r0.size()));
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, z.data());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& f = p.free[static_cast<std::size_t>(i)];
+    if (std::isfinite(f.lower)) problem.SetParameterLowerBound(z.data(), static_cast<int>(i), 1.0 + (f.lower - f.start) / scaling.scale(i));
+    if (std::isfinite(f.upper)) problem.SetParameterUpperBound(z.data(), static_cast<int>(i), 1.0 + (f.upper - f.start) / scaling.scale(i));
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.max_num_iterations = p.max_iterations;
+  options.function_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-10;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.num_threads = 1;
+  Progress progress(p.progress);
+  options.callbacks.push_back(&progress);
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.message = summary.message;
+  if (summary.num_successful_steps == 0 && summary.final_cost > summary.initial_cost)
+    throw NoConvergence("calibrate: no step of the fit succeeded: " + summary.message);
+  out.values = shifted.values(z.data());
+  for (Eigen::Index i = 0; i < n; ++i) {  // bounds hold to rounding
+    const auto& f = p.free[static_cast<std::size_t>(i)];
+    out.values(i) = std::clamp(out.values(i), f.lower, f.upper);
+  }
+
+  // The Jacobian at the fit (in scaled values), for the standard errors and identifiability.
+  double final_cost = 0.0;
+  std::vector<double> residuals;
+  ceres::CRSMatrix crs;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), &final_cost, &residuals, nullptr, &crs);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row)
+    for (int k = crs.rows[static_cast<std::size_t>(row)]; k < crs.rows[static_cast<std::size_t>(row) + 1]; ++k)
+      J(row, crs.cols[static_cast<std::size_t>(k)]) = crs.values[static_cast<std::size_t>(k)];
+  out.evaluations = functor->evaluations;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+  out.singular_values = svd.singularValues();
+  const double smax = out.singular_values.size() ? out.singular_values(0) : 0.0;
+  std::vector<bool> weak(static_cast<std::size_t>(n), false);
+  for (Eigen::Index k = 0; k < out.singular_values.size(); ++k)
+    if (!(out.singular_values(k) > p.identifiability * smax))
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (std::abs(svd.matrixV()(i, k)) > 0.3) weak[static_cast<std::size_t>(i)] = true;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (weak[static_cast<std::size_t>(i)]) out.undetermined.push_back(p.free[static_cast<std::size_t>(i)].key);
+
+  // Covariance from the Gauss–Newton Hessian scaled by the residual variance (the data's own
+  // scatter: a matrix from a paper carries no noise figure), pseudo-inverse over the determined
+  // directions.
+  const Eigen::Index m = static_cast<Eigen::Index>(residuals.size());
+  out.cost_after = final_cost;
+  out.std_errors = Eigen::VectorXd::Zero(n);
+  out.correlation = Eigen::MatrixXd::Identity(n, n);
+  if (m > n) {
+    const double variance = 2.0 * final_cost / static_cast<double>(m - n);
+    Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(n, n);
+    for (Eigen::Index k = 0; k < out.singular_values.size(); ++k)
+      if (out.singular_values(k) > p.identifiability * smax)
+        inv += svd.matrixV().col(k) * svd.matrixV().col(k).transpose() / (out.singular_values(k) * out.singular_values(k));
+    const Eigen::MatrixXd cov = variance * scaling.scale.asDiagonal() * inv * scaling.scale.asDiagonal();
+    for (Eigen::Index i = 0; i < n; ++i) out.std_errors(i) = std::sqrt(std::max(cov(i, i), 0.0));
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double d = out.std_errors(i) * out.std_errors(j);
+        out.correlation(i, j) = d > 0.0 ? cov(i, j) / d : (i == j ? 1.0 : 0.0);
+      }
+  }
+  out.at_bound.resize(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& f = p.free[static_cast<std::size_t>(i)];
+    const double tol = 1e-6 * scaling.scale(i);
+    out.at_bound[static_cast<std::size_t>(i)] = out.values(i) <= f.lower + tol || out.values(i) >= f.upper - tol;
+  }
+
+  std::vector<ItemMisfit> after;
+  (void)evaluator.residuals(out.values, &after);
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    after[i].before = before[i].after;
+    after[i].per_entry_before = before[i].per_entry_after;
+  }
+  out.misfits = std::move(after);
+  out.evaluations = functor->evaluations;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace flexgrip::study
