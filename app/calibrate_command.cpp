@@ -9,13 +9,13 @@
 #include "study/models.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <charconv>
 #include <map>
 #include <set>
 #include <sstream>
@@ -71,7 +71,8 @@ class Section {
       return n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
     }
     const auto to = find_unit(like.unit);
-    if (!n->is_string()) fail(n, key, fmt::format("expected a {} with its unit, e.g. \"1 {}\"", dimension_name(*like.dimension), like.unit));
+    if (!n->is_string())
+      fail(n, key, fmt::format("expected a {} with its unit, e.g. \"1 {}\"", dimension_name(*like.dimension), like.unit));
     try {
       return parse_quantity(n->as_string()->get(), *like.dimension, field(key)) / to->factor;
     } catch (const std::invalid_argument& e) {
@@ -87,7 +88,8 @@ class Section {
 };
 
 /// Each entry of an array of tables `name` under `parent` (an array required).
-std::vector<Section> entries(const Section& parent, const std::string& name, const std::string& source, const std::vector<std::string>& keys) {
+std::vector<Section> entries(const Section& parent, const std::string& name, const std::string& source,
+                             const std::vector<std::string>& keys) {
   std::vector<Section> out;
   const toml::node* n = parent.find(name);
   if (!n) return out;
@@ -137,9 +139,12 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 
 Dimension sensor_dimension(reduction::SensorKind k) {
   switch (k) {
-    case reduction::SensorKind::slider_position: return Dimension::length;
-    case reduction::SensorKind::hinge_angle: return Dimension::angle;
-    default: return Dimension::force;
+    case reduction::SensorKind::slider_position:
+      return Dimension::length;
+    case reduction::SensorKind::hinge_angle:
+      return Dimension::angle;
+    default:
+      return Dimension::force;
   }
 }
 
@@ -154,9 +159,9 @@ study::CurveTarget read_curve(const std::string& path, const Study& s, const red
   c.x = x;
   c.weight = weight;
   std::vector<std::string> header;
-  std::vector<int> input_of;          // per file column: index in u, or −1
-  std::vector<double> factor;         // per file column: to SI
-  std::vector<int> output_of;         // per file column: index in c.columns, or −1
+  std::vector<int> input_of;   // per file column: index in u, or −1
+  std::vector<double> factor;  // per file column: to SI
+  std::vector<int> output_of;  // per file column: index in c.columns, or −1
   std::vector<std::vector<double>> rows;
   std::size_t line_no = 0;
   std::string line;
@@ -259,7 +264,8 @@ Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::strin
   }
   const toml::node* node = root.get("calibrate");
   if (!node || !node->is_table())
-    throw InputError(source + ": calibrate: missing; a study to calibrate needs a [calibrate] table with [[calibrate.free]] values and "
+    throw InputError(source +
+                     ": calibrate: missing; a study to calibrate needs a [calibrate] table with [[calibrate.free]] values and "
                      "[[calibrate.data]] (docs/validation.md)");
   const Section top(*node->as_table(), "calibrate", source, {"max_iterations", "free", "data", "objects"});
   Parsed out;
@@ -286,11 +292,12 @@ Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::strin
     if (!lo || !hi) f.fail(nullptr, lo ? "max" : "min", "missing; every free value needs its bounds min and max");
     v.lower = *lo;
     v.upper = *hi;
-    if (!(v.lower < v.upper)) f.fail(f.find("max"), "max", fmt::format("{:g} {} is not above min {:g} {}", v.upper, v.unit, v.lower, v.unit));
+    if (!(v.lower < v.upper))
+      f.fail(f.find("max"), "max", fmt::format("{:g} {} is not above min {:g} {}", v.upper, v.unit, v.lower, v.unit));
     if (!(v.start >= v.lower && v.start <= v.upper))
       f.fail(f.find("min"), "min",
-             fmt::format("the bounds [{:g}, {:g}] {} exclude the study's value {:g} {} of {} (the fit starts there)", v.lower, v.upper, v.unit,
-                         v.start, v.unit, v.key));
+             fmt::format("the bounds [{:g}, {:g}] {} exclude the study's value {:g} {} of {} (the fit starts there)", v.lower, v.upper,
+                         v.unit, v.start, v.unit, v.key));
     v.prior_mean = f.value_in("prior", dv);
     v.prior_sigma = f.value_in("prior_sigma", dv);
     if (v.prior_mean.has_value() != v.prior_sigma.has_value())
@@ -391,10 +398,11 @@ std::string value_text(double v) { return fmt::format("{:.6g}", v); }
 std::string report_text(const Study& s, const Parsed& p, const study::CalibrationResult& r, const std::string& out_path) {
   const auto& free = p.problem.free;
   std::string t = fmt::format("# Calibration of {}\n\n", s.name.empty() ? s.source : s.name);
-  t += fmt::format("{} free values fitted to {} residuals from {} data items (Ceres bounded Levenberg–Marquardt, central differences): "
-                   "{} iterations, {} model evaluations, {:.1f} s. {}\n\n",
-                   free.size(), r.residual_count, p.data_files.size(), r.iterations, r.evaluations, r.seconds,
-                   r.converged ? "Converged." : "Stopped before converging: " + r.message);
+  t += fmt::format(
+      "{} free values fitted to {} residuals from {} data items (Ceres bounded Levenberg–Marquardt, central differences): "
+      "{} iterations, {} model evaluations, {:.1f} s. {}\n\n",
+      free.size(), r.residual_count, p.data_files.size(), r.iterations, r.evaluations, r.seconds,
+      r.converged ? "Converged." : "Stopped before converging: " + r.message);
   t += fmt::format("Cost ½Σr²: {:.4g} → {:.4g}.\n\n", r.cost_before, r.cost_after);
   Table values({"free value", "start", "fitted", "std error", "bounds", "unit", ""});
   for (std::size_t i = 0; i < free.size(); ++i) {
@@ -404,7 +412,8 @@ std::string report_text(const Study& s, const Parsed& p, const study::Calibratio
     if (std::find(r.undetermined.begin(), r.undetermined.end(), free[i].key) != r.undetermined.end())
       flag += std::string(flag.empty() ? "" : ", ") + "not determined by the data";
     values.add_row({free[i].key, value_text(free[i].start), value_text(r.values(k)), value_text(r.std_errors(k)),
-                fmt::format("[{}, {}]", value_text(free[i].lower), value_text(free[i].upper)), free[i].unit.empty() ? "-" : free[i].unit, flag});
+                    fmt::format("[{}, {}]", value_text(free[i].lower), value_text(free[i].upper)),
+                    free[i].unit.empty() ? "-" : free[i].unit, flag});
   }
   t += values.markdown() + "\n";
   if (free.size() > 1) {
@@ -422,8 +431,9 @@ std::string report_text(const Study& s, const Parsed& p, const study::Calibratio
   Table misfit({"data", "measure", "before", "after"});
   for (const auto& m : r.misfits) {
     const bool relative = m.measure == "relative Frobenius";
-    misfit.add_row({m.name, relative ? "relative Frobenius error" : "RMS / column RMS", relative ? fmt::format("{:.2f} %", 100 * m.before) : value_text(m.before),
-                relative ? fmt::format("{:.2f} %", 100 * m.after) : value_text(m.after)});
+    misfit.add_row({m.name, relative ? "relative Frobenius error" : "RMS / column RMS",
+                    relative ? fmt::format("{:.2f} %", 100 * m.before) : value_text(m.before),
+                    relative ? fmt::format("{:.2f} %", 100 * m.after) : value_text(m.after)});
   }
   t += misfit.markdown() + "\n";
   for (const auto& m : r.misfits) {
@@ -432,7 +442,7 @@ std::string report_text(const Study& s, const Parsed& p, const study::Calibratio
     Table e({m.name, relative ? "error before" : "RMS before", relative ? "error after" : "RMS after"});
     for (std::size_t i = 0; i < m.entry_names.size(); ++i)
       e.add_row({m.entry_names[i], relative ? fmt::format("{:+.2f} %", 100 * m.per_entry_before[i]) : value_text(m.per_entry_before[i]),
-             relative ? fmt::format("{:+.2f} %", 100 * m.per_entry_after[i]) : value_text(m.per_entry_after[i])});
+                 relative ? fmt::format("{:+.2f} %", 100 * m.per_entry_after[i]) : value_text(m.per_entry_after[i])});
     t += e.markdown() + "\n";
   }
   if (!r.undetermined.empty()) {
@@ -511,7 +521,9 @@ ExitCode run_calibrate(Context& ctx, const CalibrateArgs& a) {
     return doc.study();
   };
   if (!ctx.global.quiet)
-    p.problem.progress = [&ctx](int iteration, double cost) { ctx.err << fmt::format("calibrate: step {}, cost {:.4g}\n", iteration, cost); };
+    p.problem.progress = [&ctx](int iteration, double cost) {
+      ctx.err << fmt::format("calibrate: step {}, cost {:.4g}\n", iteration, cost);
+    };
   const study::CalibrationResult r = study::calibrate(p.problem);
 
   // the calibrated study: the user's file with the fitted values written in place
@@ -529,7 +541,8 @@ ExitCode run_calibrate(Context& ctx, const CalibrateArgs& a) {
   }
   std::string out_path = a.study_out;
   if (out_path.empty())
-    out_path = ctx.global.study_path.empty() ? "calibrated.toml" : std::filesystem::path(ctx.global.study_path).stem().string() + ".calibrated.toml";
+    out_path = ctx.global.study_path.empty() ? "calibrated.toml"
+                                             : std::filesystem::path(ctx.global.study_path).stem().string() + ".calibrated.toml";
   const std::string text_report = report_text(ctx.study, p, r, out_path);
   const json j = report_json(p, r, out_path);
   write_whole_file(out_path, calibrated, out_path);

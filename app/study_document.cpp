@@ -118,8 +118,10 @@ Location locate(toml::table& root, const std::string& key, const std::string& fi
           for (std::size_t k = 0; k < a->size(); ++k) {
             const toml::table& e = *a->get(k)->as_table();
             std::string label;
-            if (const auto name = e.get_as<std::string>("name")) label = name->get();
-            else if (const auto id = e.get_as<std::int64_t>("id")) label = std::to_string(id->get());
+            if (const auto name = e.get_as<std::string>("name"))
+              label = name->get();
+            else if (const auto id = e.get_as<std::int64_t>("id"))
+              label = std::to_string(id->get());
             if (!label.empty()) known += (known.empty() ? "" : ", ") + label;
           }
           fail(where + " has no entry named or numbered \"" + sel + "\"; entries: " + (known.empty() ? "none" : known));
@@ -141,8 +143,8 @@ Location locate(toml::table& root, const std::string& key, const std::string& fi
     }
   }
   if (const toml::table* q = node->as_table(); q && q->get("values"))
-    fail(fmt::format("{} is an array of {} values; name one, e.g. {}[1]", where, q->get("values")->as_array() ? q->get("values")->as_array()->size() : 0,
-                     key));
+    fail(fmt::format("{} is an array of {} values; name one, e.g. {}[1]", where,
+                     q->get("values")->as_array() ? q->get("values")->as_array()->size() : 0, key));
   return loc;
 }
 
@@ -194,7 +196,8 @@ StudyDocument::StudyDocument(std::string text, std::string source) : impl_(std::
   try {
     impl_->original = toml::parse(impl_->text, source_);
   } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(source_ + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
+    throw std::invalid_argument(source_ + ":" + std::to_string(e.source().begin.line) +
+                                ": malformed TOML: " + std::string(e.description()));
   }
   impl_->root = impl_->original;
 }
@@ -202,8 +205,9 @@ StudyDocument::StudyDocument(std::string text, std::string source) : impl_(std::
 StudyDocument::~StudyDocument() = default;
 
 DocumentValue StudyDocument::value(const std::string& key, const std::string& field) const {
-  const Location loc = locate(impl_->root, key, field);
-  return read_value(loc, key, field);
+  DocumentValue v = read_value(locate(impl_->root, key, field), key, field);
+  v.line = static_cast<int>(locate(impl_->original, key, field).node->source().begin.line);  // copies keep no positions
+  return v;
 }
 
 void StudyDocument::set(const std::string& key, double v) {
@@ -264,7 +268,8 @@ std::string StudyDocument::text(int digits) const {
     const std::string token = loc.node->is_string() ? "\"" + number_text(v, digits) + " " + old.unit + "\"" : number_text(v, digits);
     reps.push_back({line, byte, token});
   }
-  std::sort(reps.begin(), reps.end(), [](const Replace& a, const Replace& b) { return a.line != b.line ? a.line > b.line : a.column > b.column; });
+  std::sort(reps.begin(), reps.end(),
+            [](const Replace& a, const Replace& b) { return a.line != b.line ? a.line > b.line : a.column > b.column; });
   for (const auto& r : reps) {
     std::string& l = lines[r.line];
     std::size_t end = r.column;

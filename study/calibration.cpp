@@ -32,7 +32,8 @@ namespace {
 std::string hinge_inputs(const Study& s) {
   std::string k = fmt::format("{:.17g} {:.17g} {} |", s.material.youngs_modulus, s.material.poisson_ratio, s.gripper.hinge_model);
   for (const auto& h : s.hinges)
-    k += fmt::format(" {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}", h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
+    k +=
+        fmt::format(" {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}", h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
   k += " |";
   for (const auto& h : s.springs) k += fmt::format(" {} {:.17g} {:.17g}", h.id, h.stiffness, h.support);
   k += " |";
@@ -128,10 +129,11 @@ class Evaluator {
     blm::InputVector last_u;
     for (std::size_t i = 0; i < c.inputs.size(); ++i) {
       const auto& u = c.inputs[i];
-      reduction::Equilibrium e = last ? reduction::solve_equilibrium(m, c.x, u, &*last, &c.x, &last_u) : reduction::solve_equilibrium(m, c.x, u);
+      reduction::Equilibrium e =
+          last ? reduction::solve_equilibrium(m, c.x, u, &*last, &c.x, &last_u) : reduction::solve_equilibrium(m, c.x, u);
       if (!e.converged)
-        throw NoConvergence(fmt::format("{}: row {} (f_a = {:g} N) has no equilibrium: {}", c.name, i + 1, u(reduction::actuator_input),
-                                        e.message));
+        throw NoConvergence(
+            fmt::format("{}: row {} (f_a = {:g} N) has no equilibrium: {}", c.name, i + 1, u(reduction::actuator_input), e.message));
       for (std::size_t j = 0; j < c.columns.size(); ++j) {
         const auto& col = c.columns[j];
         out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =

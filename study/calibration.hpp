@@ -87,7 +87,7 @@ struct CalibrationResult {
   Eigen::VectorXd std_errors;  ///< same units; NaN-free: 0 when the data have no redundancy (m ≤ n)
   Eigen::MatrixXd correlation;
   std::vector<bool> at_bound;
-  Eigen::VectorXd singular_values;    ///< of the Jacobian in scaled values, descending
+  Eigen::VectorXd singular_values;        ///< of the Jacobian in scaled values, descending
   std::vector<std::string> undetermined;  ///< keys the data do not determine (small singular values)
   std::vector<ItemMisfit> misfits;
   double cost_before = 0.0, cost_after = 0.0;  ///< ½ Σ r²

@@ -1,6 +1,9 @@
 #pragma once
 // Running the flexgrip executable from a test: its exit code, stdout and stderr, within a time
-// limit. Shared by the end-to-end tests (test_cli.cpp, test_contract.cpp).
+// limit, and the corpora of bad inputs. Shared by the end-to-end tests (test_cli.cpp,
+// test_contract.cpp, test_calibrate.cpp).
+
+#include <gtest/gtest.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace flexgrip::test {
 
@@ -70,6 +74,39 @@ inline std::string slurp(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// The rows of a tab-separated corpus (tests/app/NAME.tsv; '#' lines are comments), each with
+/// `fields` fields and "\n" in them turned into newlines.
+inline std::vector<std::vector<std::string>> corpus_rows(const std::string& name, std::size_t fields) {
+  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/app/" + name + ".tsv");
+  EXPECT_TRUE(in.good()) << name;
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, '\t')) {
+      for (std::size_t p = field.find("\\n"); p != std::string::npos; p = field.find("\\n", p + 1)) field.replace(p, 2, "\n");
+      f.push_back(field);
+    }
+    EXPECT_EQ(f.size(), fields) << line;
+    if (f.size() == fields) rows.push_back(f);
+  }
+  return rows;
+}
+
+/// `base` with `find` replaced by `replace`, written to a scratch study file named after the case.
+inline fs::path edited_study(const std::string& base, const std::string& name, const std::string& find, const std::string& replace) {
+  std::string text = base;
+  const auto at = text.find(find);
+  EXPECT_NE(at, std::string::npos) << name << ": the study has no \"" << find << "\"";
+  if (at != std::string::npos) text.replace(at, find.size(), replace);
+  const fs::path study = temp_path(name + ".toml");
+  write(study, text);
+  return study;
 }
 
 }  // namespace flexgrip::test

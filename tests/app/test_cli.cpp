@@ -20,6 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using flexgrip::test::corpus_rows;
+using flexgrip::test::edited_study;
 using flexgrip::test::Result;
 using flexgrip::test::run;
 using flexgrip::test::run_exe;
@@ -608,43 +610,6 @@ TEST(Cli, CreepHoldReportsForcesOverTimeAndTheShrinkingControlMargin) {
   EXPECT_EQ(bad.err,
             "flexgrip: error: --mode: \"sideways\" is not valid; expected force (actuator force held) or position (slider held)\n");
 }
-
-namespace {
-
-/// The rows of a tab-separated corpus (tests/app/NAME.tsv; '#' lines are comments), each with
-/// `fields` fields and "\n" in them turned into newlines.
-std::vector<std::vector<std::string>> corpus_rows(const std::string& name, std::size_t fields) {
-  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/app/" + name + ".tsv");
-  EXPECT_TRUE(in.good()) << name;
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, '\t')) {
-      for (std::size_t p = field.find("\\n"); p != std::string::npos; p = field.find("\\n", p + 1)) field.replace(p, 2, "\n");
-      f.push_back(field);
-    }
-    EXPECT_EQ(f.size(), fields) << line;
-    if (f.size() == fields) rows.push_back(f);
-  }
-  return rows;
-}
-
-/// `base` with `find` replaced by `replace`, written to a scratch study file named after the case.
-fs::path edited_study(const std::string& base, const std::string& name, const std::string& find, const std::string& replace) {
-  std::string text = base;
-  const auto at = text.find(find);
-  EXPECT_NE(at, std::string::npos) << name << ": the study has no \"" << find << "\"";
-  if (at != std::string::npos) text.replace(at, find.size(), replace);
-  const fs::path study = temp_path(name + ".toml");
-  write(study, text);
-  return study;
-}
-
-}  // namespace
 
 TEST(Cli, BadGripperCorpus) {
   // tests/app/bad_grippers.tsv: each row breaks the parallel-jaw example one way; `prbm` must

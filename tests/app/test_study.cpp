@@ -3,6 +3,7 @@
 #include "app/dataset_io.hpp"
 #include "app/inputs.hpp"
 #include "app/study.hpp"
+#include "app/study_document.hpp"
 #include "app/table.hpp"
 #include "app/units.hpp"
 #include "blm/thesis_dataset.hpp"
@@ -333,4 +334,51 @@ TEST(Inputs, ListsAcceptSpacesAndRefuseWhatIsNotWhole) {
     EXPECT_EQ(std::string(e.what()),
               "t.csv:2: \"2,9abc\" is not valid; expected two finite comma-separated numbers (time s, relaxation modulus)");
   }
+}
+
+TEST(StudyDocument, SetsValuesByKeyAndWritesThemInPlace) {
+  const std::string text =
+      "# a study fragment\n"
+      "[gripper]\n"
+      "contact_stiffness = \"3 N/mm\"   # the apple\n"
+      "link_lengths = { unit = \"mm\", values = [68.3, 49.8, 42] }\n"
+      "friction = 0.0\n"
+      "[[mechanism.contacts]]\n"
+      "name = \"pälm–side\"\n"
+      "point = { unit = \"mm\", values = [1, 2] }  # ü after\n"
+      "[[hinges]]\n"
+      "id = 3\n"
+      "thickness = \"0.79 mm\"\n";
+  fa::StudyDocument doc(text, "s.toml");
+  const auto k = doc.value("gripper.contact_stiffness", "f");
+  EXPECT_EQ(k.value, 3.0);
+  EXPECT_EQ(k.unit, "N/mm");
+  EXPECT_EQ(k.line, 3);
+  EXPECT_EQ(doc.value("gripper.link_lengths[2]", "f").value, 49.8);
+  EXPECT_EQ(doc.value("gripper.link_lengths[2]", "f").unit, "mm");
+  EXPECT_EQ(doc.value("gripper.friction", "f").unit, "");
+  EXPECT_EQ(doc.value("mechanism.contacts[pälm–side].point[2]", "f").value, 2.0);
+  EXPECT_EQ(doc.value("hinges[3].thickness", "f").value, 0.79);
+  doc.set("gripper.contact_stiffness", 4.25);
+  doc.set("gripper.link_lengths[2]", 50.125);
+  doc.set("gripper.friction", 0.15);
+  doc.set("mechanism.contacts[pälm–side].point[2]", -3.5);
+  doc.set("hinges[3].thickness", 0.8125);
+  const std::string out = doc.text();
+  EXPECT_EQ(out,
+            "# a study fragment\n"
+            "[gripper]\n"
+            "contact_stiffness = \"4.25 N/mm\"   # the apple\n"
+            "link_lengths = { unit = \"mm\", values = [68.3, 50.125, 42] }\n"
+            "friction = 0.15\n"
+            "[[mechanism.contacts]]\n"
+            "name = \"pälm–side\"\n"
+            "point = { unit = \"mm\", values = [1, -3.5] }  # ü after\n"
+            "[[hinges]]\n"
+            "id = 3\n"
+            "thickness = \"0.8125 mm\"\n");
+  // what was set reads back from the written text
+  fa::StudyDocument back(out, "s.toml");
+  EXPECT_EQ(back.value("mechanism.contacts[pälm–side].point[2]", "f").value, -3.5);
+  EXPECT_EQ(back.value("gripper.contact_stiffness", "f").value, 4.25);
 }

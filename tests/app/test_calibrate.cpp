@@ -1,0 +1,206 @@
+// `flexgrip calibrate` end to end: a synthetic round trip (known values perturbed, data made from
+// them with noise, the fit from the wrong start recovers them within their standard errors), the
+// calibrated study read back, and the corpus of bad calibrations (one line, exit 3).
+#include "tests/app/cli_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using flexgrip::test::corpus_rows;
+using flexgrip::test::edited_study;
+using flexgrip::test::run;
+using flexgrip::test::slurp;
+using flexgrip::test::temp_path;
+using flexgrip::test::write;
+using json = nlohmann::json;
+
+namespace {
+
+/// `text` with its one `find` replaced (the test fails when it is missing).
+std::string replaced(std::string text, const std::string& find, const std::string& by) {
+  const auto at = text.find(find);
+  EXPECT_NE(at, std::string::npos) << find;
+  if (at != std::string::npos) text.replace(at, find.size(), by);
+  return text;
+}
+
+/// A deterministic noise sequence in [-1, 1] (a linear congruential generator: the data of the
+/// round trip are the same on every machine).
+struct Noise {
+  unsigned long long state = 12345;
+  double next() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / static_cast<double>(1ULL << 53) * 2.0 - 1.0;
+  }
+};
+
+const char* calibrate_table = R"(
+[calibrate]
+max_iterations = 20
+
+[[calibrate.free]]
+key = "gripper.contact_stiffness"
+min = "1 N/mm"
+max = "10 N/mm"
+
+[[calibrate.data]]
+kind = "curves"
+file = "@DATA@/palm_curve.csv"
+object = "nominal"
+)";
+
+/// One CSV row with every digit.
+std::string fmt_row(double a, double b, double c) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.17g, %.17g, %.17g\n", a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+TEST(Calibrate, RecoversKnownValuesFromNoisyDataWithinTheirStandardErrors) {
+  // the thesis gripper on Table VI springs (no FEM: the test stays quick); the "true" gripper has
+  // a stiffer apple, a lower pivot and a longer distal lever than the study the fit starts from
+  const std::string base = replaced(run("config").out, "hinge_model = \"fem\"", "hinge_model = \"table\"");
+  const std::string truth = replaced(replaced(replaced(base, "contact_stiffness = \"3 N/mm\"", "contact_stiffness = \"4.2 N/mm\""),
+                                              "pivot_above_contact = \"32 mm\"", "pivot_above_contact = \"29.5 mm\""),
+                                     "distal_lever = \"5 mm\"", "distal_lever = \"6.5 mm\"");
+  const fs::path truth_path = temp_path("calibrate-truth.toml");
+  write(truth_path, truth);
+
+  // The noise is what the fit's weighting assumes (every scaled residual alike, σ = 0.2 % of its
+  // item's scale: the matrices' Frobenius norm, the curves' column RMS), so that the standard
+  // errors are the real spread of the fitted values.
+  constexpr double s = 0.002;
+  Noise noise;
+  auto noisy = [&](double v, double scale) { return v + s * std::sqrt(3.0) * scale * noise.next(); };
+
+  // data 1: the true gripper's BLM matrices
+  const auto d = run("--study " + truth_path.string() + " --dataset regenerated --json dataset");
+  ASSERT_EQ(d.code, 0) << d.err;
+  json dataset = json::parse(d.out);
+  std::map<std::string, double> entries;
+  for (const char* m : {"f_bar", "J_f", "L_f", "J_s"}) {
+    double norm = 0.0;
+    for (const auto& row : dataset[m])
+      if (row.is_number())
+        norm += row.get<double>() * row.get<double>(), ++entries[m];
+      else
+        for (const auto& v : row) norm += v.get<double>() * v.get<double>(), ++entries[m];
+    norm = std::sqrt(norm);
+    for (auto& row : dataset[m])
+      if (row.is_number())
+        row = noisy(row.get<double>(), norm);
+      else
+        for (auto& v : row) v = noisy(v.get<double>(), norm);
+  }
+  const fs::path dataset_path = temp_path("calibrate-data.json");
+  write(dataset_path, dataset.dump(2));
+
+  // data 2: its palm and left distal forces over f_a = 10..40 N
+  std::vector<std::array<double, 3>> rows;
+  for (const double fa : {10.0, 20.0, 30.0, 40.0}) {
+    const auto p = run("--study " + truth_path.string() + " --json prbm --u \"0,0," + std::to_string(fa) + " N\"");
+    ASSERT_EQ(p.code, 0) << p.err;
+    const auto f = json::parse(p.out)["contact_forces"];
+    rows.push_back({fa, f[4].get<double>(), f[1].get<double>()});
+  }
+  std::array<double, 3> rms{};
+  for (const auto& r : rows)
+    for (std::size_t k = 1; k < 3; ++k) rms[k] += r[k] * r[k] / static_cast<double>(rows.size());
+  std::string csv = "f_a [N], palm [N], left distal [N]\n";
+  for (const auto& r : rows)
+    csv += fmt_row(r[0], noisy(r[1], std::sqrt(rms[1])), noisy(r[2], std::sqrt(rms[2])));
+  const fs::path csv_path = temp_path("calibrate-curve.csv");
+  write(csv_path, csv);
+
+  const std::string study = base + R"(
+[calibrate]
+[[calibrate.free]]
+key = "gripper.contact_stiffness"
+min = "1 N/mm"
+max = "10 N/mm"
+[[calibrate.free]]
+key = "gripper.pivot_above_contact"
+min = "20 mm"
+max = "40 mm"
+[[calibrate.free]]
+key = "gripper.distal_lever"
+min = "2 mm"
+max = "12 mm"
+[[calibrate.data]]
+kind = "matrices"
+file = ")" + dataset_path.string() + R"("
+[[calibrate.data]]
+kind = "curves"
+file = "calibrate-curve.csv"
+)";
+  const fs::path study_path = temp_path("calibrate-start.toml");
+  write(study_path, study);
+  const fs::path out_study = temp_path("calibrate-fitted.toml");
+  const auto r = run("--study " + study_path.string() + " --json calibrate --study-out " + out_study.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["converged"].get<bool>()) << j["message"];
+  const std::vector<double> truth_values{4.2, 29.5, 6.5};
+  ASSERT_EQ(j["free"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& f = j["free"][i];
+    const double fitted = f["fitted"].get<double>(), se = f["std_error"].get<double>();
+    EXPECT_GT(se, 0.0) << f["key"];
+    EXPECT_LT(se, 0.05 * truth_values[i]) << f["key"] << ": the data should determine it";
+    EXPECT_LE(std::abs(fitted - truth_values[i]), 3.0 * se) << f["key"] << " fitted " << fitted << " ± " << se;
+    // from the wrong start: the fit moved it most of the way
+    EXPECT_LT(std::abs(fitted - truth_values[i]), 0.3 * std::abs(f["start"].get<double>() - truth_values[i])) << f["key"];
+  }
+  // every data item fits better than at the start; the matrices down to their noise, whose
+  // relative Frobenius norm is s·√entries
+  for (const auto& m : j["misfits"]) {
+    EXPECT_LT(m["after"].get<double>(), m["before"].get<double>()) << m["data"];
+    if (m["measure"] == "relative Frobenius")
+      EXPECT_LT(m["after"].get<double>(), 1.2 * s * std::sqrt(entries[m["data"].get<std::string>()])) << m["data"];
+  }
+  EXPECT_TRUE(j["undetermined"].empty());
+
+  // the calibrated study is the user's file with the fitted values in place, and it runs
+  const std::string fitted_text = slurp(out_study);
+  EXPECT_NE(fitted_text.find("# normal spring of a contact (the apple's compliance)"), std::string::npos) << "comments kept";
+  EXPECT_EQ(fitted_text.find("contact_stiffness = \"3 N/mm\""), std::string::npos);
+  const auto again = run("--study " + out_study.string() + " --json prbm");
+  ASSERT_EQ(again.code, 0) << again.err;
+  const auto truth_forces = json::parse(run("--study " + truth_path.string() + " --json prbm").out)["contact_forces"];
+  const auto fitted_forces = json::parse(again.out)["contact_forces"];
+  for (std::size_t i = 0; i < 5; ++i)
+    EXPECT_NEAR(fitted_forces[i].get<double>(), truth_forces[i].get<double>(), 0.02 * truth_forces[i].get<double>()) << i;
+}
+
+TEST(Calibrate, BadInputCorpus) {
+  const std::string data = std::string(FLEXGRIP_TEST_SOURCE) + "/app/calibration";
+  const std::string base = replaced(run("config").out + calibrate_table, "@DATA@", data);
+  const auto rows = corpus_rows("bad_calibrations", 5);
+  for (const auto& f : rows) {
+    std::string find_text = f[1], replace_text = f[2];
+    for (auto* s : {&find_text, &replace_text})
+      for (auto p = s->find("@DATA@"); p != std::string::npos; p = s->find("@DATA@")) s->replace(p, 6, data);
+    const auto r = run("--study " + edited_study(base, "calibrate-" + f[0], find_text, replace_text).string() + " calibrate");
+    EXPECT_EQ(r.code, std::stoi(f[3])) << f[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(f[4]), std::string::npos) << f[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": not one line: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << f[0] << ": wrote to stdout: " << r.out;
+  }
+  EXPECT_GE(rows.size(), 25u);
+  // a study without a [calibrate] table
+  const auto none = run("calibrate");
+  EXPECT_EQ(none.code, 3);
+  EXPECT_NE(none.err.find("calibrate: missing; a study to calibrate needs a [calibrate] table"), std::string::npos) << none.err;
+}
