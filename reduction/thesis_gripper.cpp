@@ -4,6 +4,8 @@
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/table_hinge_model.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -31,7 +33,63 @@ std::vector<HingeModel> thesis_table_hinge_models(double E) {
   return out;
 }
 
-Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeometry& g) {
+namespace {
+
+/// The equilibrium of the mechanism `at(1)` for (x, u): from `start` when given and Newton
+/// converges there; else from the reference pose; else along λ = 0 → 1 through the mechanisms
+/// `at(λ)` (a homotopy from a stress-free gripper, `at(0)`, whose equilibrium the reference pose
+/// is near), each step from the last. A long opening stroke prestresses the hinges so much that
+/// Newton from the reference pose leaves the model's range.
+template <class At>
+Equilibrium solve_homotopy(const At& at, const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd* start) {
+  SolveOptions direct;
+  direct.max_load_steps = 0;  // Newton only: a failure moves on to the next way at once
+  const Mechanism target = at(1.0);
+  auto from = [&](const Mechanism& m, const Eigen::VectorXd& q) {
+    Equilibrium s;
+    s.q = q;
+    s.converged = true;
+    return solve_equilibrium(m, x, u, &s, nullptr, nullptr, direct);
+  };
+  if (start && start->size() == target.unknowns())
+    if (Equilibrium e = from(target, *start); e.converged) return e;
+  Equilibrium cold = solve_equilibrium(target, x, u);
+  if (cold.converged) return cold;
+  Equilibrium e = solve_equilibrium(at(0.0), x, u);
+  if (!e.converged) return cold;
+  double lambda = 0.0, step = 0.25;
+  for (int steps = 0; lambda < 1.0 && steps < 200; ++steps) {
+    const double next = std::min(1.0, lambda + step);
+    Equilibrium trial = from(at(next), e.q);
+    if (trial.converged) {
+      e = std::move(trial);
+      lambda = next;
+      step = std::min(0.5, 1.5 * step);
+    } else if ((step *= 0.5) < 1e-4) {
+      break;
+    }
+  }
+  if (lambda < 1.0) {
+    cold.message += fmt::format("; a homotopy from the stress-free gripper reached λ = {:.3f}", lambda);
+    return cold;
+  }
+  return e;
+}
+
+/// The mechanism with its hinges' prestress (neutral angles and offsets) scaled by λ.
+Mechanism prestressed(const Mechanism& m, double lambda) {
+  Mechanism out = m;
+  for (auto& h : out.hinges) {
+    h.neutral *= lambda;
+    h.neutral_offset *= lambda;
+  }
+  out.initial_state.resize(0);
+  return out;
+}
+
+}  // namespace
+
+Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeometry& g, GripperStates* states) {
   if (models.size() != 7)
     throw flexgrip::InputError("thesis gripper: expected 7 hinge models (Table VI), got " + std::to_string(models.size()));
   Mechanism m;
@@ -181,7 +239,13 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
     v << centre.x(), centre.y(), -0.0048, 0.0015, -0.0029, -0.0040, 0.0048, 0.0015, 0.0029, -0.0040, 0.0, 0.0050;
     return v;
   }();
-  const Equilibrium e = solve_equilibrium(open, x, blm::InputVector::Zero(3));
+  // the stroke imposed step by step when at once is too far
+  const auto opened = [&](double lambda) {
+    Mechanism o = open;
+    o.guides[0].rest = lambda * l.opening_stroke;
+    return o;
+  };
+  const Equilibrium e = solve_homotopy(opened, x, blm::InputVector::Zero(3), states ? &states->open : nullptr);
   if (!e.converged) throw flexgrip::NoConvergence("thesis gripper: the unloaded pose was not found: " + e.message);
   for (std::size_t i = 0; i < m.hinges.size(); ++i) {
     const auto [d, theta] = hinge_state(open, e.q, static_cast<int>(i));
@@ -191,8 +255,13 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   m.sensors[0].offset = -e.q(1);
   // later solves start from the nominal grasp instead of the prestressed reference pose
   const blm::InputVector u_bar = Eigen::Vector3d(0.0, 0.0, 20.0);
-  const Equilibrium grasp = solve_equilibrium(m, x, u_bar);
+  const Equilibrium grasp =
+      solve_homotopy([&](double lambda) { return prestressed(m, lambda); }, x, u_bar, states ? &states->grasp : nullptr);
   if (grasp.converged) m.initial_state = grasp.q;
+  if (states) {
+    states->open = e.q;
+    if (grasp.converged) states->grasp = grasp.q;
+  }
   return m;
 }
 

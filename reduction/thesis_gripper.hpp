@@ -43,10 +43,19 @@ struct GripperGeometry {
 /// base–crank, slider–link, link–crank, crank–coupler, coupler–distal.
 [[nodiscard]] std::vector<int> thesis_joint_hinges();
 
+/// The two equilibria the construction solves (the open gripper, the nominal grasp), kept to
+/// start the next construction from: a calibration builds the gripper for many nearby geometries,
+/// and from the reference pose a long opening stroke takes a hundred milliseconds of continuation.
+struct GripperStates {
+  Eigen::VectorXd open, grasp;  ///< body displacements; empty: from the reference pose
+};
+
 /// Builds the gripper with `hinges[i]` the model of Table VI hinge i+1 (seven models).
-/// Throws std::invalid_argument when the count is wrong, and std::runtime_error when the
-/// unloaded (opened) pose cannot be found.
-[[nodiscard]] Mechanism thesis_gripper(const std::vector<HingeModel>& hinges, const GripperGeometry& g = {});
+/// With `states`, its solves start from them (falling back to the reference pose when that
+/// fails) and leave their solutions there. Throws std::invalid_argument when the count is wrong,
+/// and NoConvergence when the unloaded (opened) pose cannot be found.
+[[nodiscard]] Mechanism thesis_gripper(const std::vector<HingeModel>& hinges, const GripperGeometry& g = {},
+                                       GripperStates* states = nullptr);
 
 /// Table VI models (thesis k as N·m/rad) with a support stiffness E·h·t/(2L) in both directions.
 [[nodiscard]] std::vector<HingeModel> thesis_table_hinge_models(double youngs_modulus = 1.42e9);

@@ -5,6 +5,7 @@
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <Eigen/SVD>
 #include <chrono>
@@ -49,11 +50,11 @@ class Evaluator {
   /// The weighted residuals (matrices, curves, priors); misfits per item when asked.
   Eigen::VectorXd residuals(const Eigen::VectorXd& values, std::vector<ItemMisfit>* misfits) {
     const Study s = p_.study_at(values);
-    const reduction::Mechanism m = gripper_mechanism(s, models(s));
+    const reduction::Mechanism m = gripper_mechanism(s, models(s), &states_);
     std::vector<double> r;
     if (!p_.matrices.empty()) {
       const reduction::Mechanism free_of_friction = frictionless(m);
-      const blm::BlmModel model = linearise_nominal(s, free_of_friction, nominal_grasp(s, free_of_friction));
+      const blm::BlmModel model = linearise_nominal(s, free_of_friction, grasp(s, free_of_friction));
       for (const auto& t : p_.matrices) {
         const Eigen::MatrixXd got = blm_matrix(model, t.matrix);
         if (got.rows() != t.value.rows() || got.cols() != t.value.cols())
@@ -109,6 +110,14 @@ class Evaluator {
     return out;
   }
 
+  /// Takes `other`'s hinge models (the FEM is not solved again) but none of its solver states.
+  void share_models(Evaluator& other) {
+    const std::lock_guard lock(other.mutex_);
+    key_ = other.key_;
+    have_ = other.have_;
+    models_ = other.models_;
+  }
+
  private:
   const std::vector<reduction::HingeModel>& models(const Study& s) {
     const std::lock_guard lock(mutex_);
@@ -119,6 +128,25 @@ class Evaluator {
       have_ = true;
     }
     return models_;
+  }
+
+  /// The nominal grasp, from the last one when Newton converges from there (a nearby design).
+  reduction::Equilibrium grasp(const Study& s, const reduction::Mechanism& m) {
+    if (last_grasp_.size() == m.unknowns()) {
+      reduction::Equilibrium start;
+      start.q = last_grasp_;
+      start.converged = true;
+      reduction::SolveOptions direct;
+      direct.max_load_steps = 0;
+      reduction::Equilibrium e = reduction::solve_equilibrium(m, s.x_bar, s.u_nominal, &start, nullptr, nullptr, direct);
+      if (e.converged) {
+        last_grasp_ = e.q;
+        return e;
+      }
+    }
+    reduction::Equilibrium e = nominal_grasp(s, m);
+    last_grasp_ = e.q;
+    return e;
   }
 
   /// The curve's rows solved along the loading path from the nominal grasp's neighbourhood.
@@ -151,56 +179,103 @@ class Evaluator {
   std::string key_;
   bool have_ = false;
   std::vector<reduction::HingeModel> models_;
+  reduction::GripperStates states_;  ///< the thesis gripper's construction, from the last evaluation
+  Eigen::VectorXd last_grasp_;
 };
 
 /// The free values in scaled coordinates z = (v − start)/scale, each scale its bound range (or
 /// its start's magnitude), so that every direction of the fit weighs alike.
 struct Scaling {
-  Eigen::VectorXd start, scale;
-  explicit Scaling(const std::vector<FreeValue>& free) : start(static_cast<Eigen::Index>(free.size())), scale(start.size()) {
+  Eigen::VectorXd start, scale, lower, upper;
+  explicit Scaling(const std::vector<FreeValue>& free)
+      : start(static_cast<Eigen::Index>(free.size())), scale(start.size()), lower(start.size()), upper(start.size()) {
     for (std::size_t i = 0; i < free.size(); ++i) {
       const auto& f = free[i];
       const auto k = static_cast<Eigen::Index>(i);
       start(k) = f.start;
+      lower(k) = f.lower;
+      upper(k) = f.upper;
       const double range = f.upper - f.lower;
       scale(k) = std::isfinite(range) && range > 0.0 ? range : std::max(std::abs(f.start), 1.0);
     }
   }
+  /// The values at z, within the bounds (a bound in z maps onto the value's bound only to rounding).
   [[nodiscard]] Eigen::VectorXd values(const double* z) const {
-    return start + scale.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(z, start.size()));
+    return (start + scale.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(z, start.size()))).cwiseMax(lower).cwiseMin(upper);
   }
 };
 
-struct CostFunctor {
-  Evaluator* evaluator;
-  const Scaling* scaling;
-  Eigen::Index residual_count;
-  mutable int evaluations = 0;
-  bool operator()(double const* const* z, double* residuals) const {
-    ++evaluations;
+/// The residuals and their Jacobian over z by central differences, one-sided where a step would
+/// leave the bounds or where the model cannot be solved on one side (a PRBM without an
+/// equilibrium there); a trial point the model refuses is a failed step for the solver.
+class FittedModel : public ceres::DynamicCostFunction {
+ public:
+  FittedModel(Evaluator& e, const Scaling& s, Eigen::Index residuals, Eigen::VectorXd lower_z, Eigen::VectorXd upper_z, double step)
+      : e_(e), s_(s), lower_(std::move(lower_z)), upper_(std::move(upper_z)), step_(step) {
+    AddParameterBlock(static_cast<int>(s.start.size()));
+    SetNumResiduals(static_cast<int>(residuals));
+  }
+  bool Evaluate(double const* const* z, double* residuals, double** jacobians) const override {
+    const auto n = s_.start.size();
+    const auto m = static_cast<Eigen::Index>(num_residuals());
+    const Eigen::VectorXd z0 = Eigen::Map<const Eigen::VectorXd>(z[0], n);
+    Eigen::VectorXd r0;
+    if (!at(z0, r0)) return false;
+    Eigen::Map<Eigen::VectorXd>(residuals, m) = r0;
+    if (!jacobians || !jacobians[0]) return true;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[0], m, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      Eigen::VectorXd zp = z0, zm = z0, rp, rm;
+      zp(j) = std::min(z0(j) + step_, upper_(j));
+      zm(j) = std::max(z0(j) - step_, lower_(j));
+      const bool up = zp(j) > z0(j) && at(zp, rp), down = zm(j) < z0(j) && at(zm, rm);
+      if (up && down)
+        J.col(j) = (rp - rm) / (zp(j) - zm(j));
+      else if (up)
+        J.col(j) = (rp - r0) / (zp(j) - z0(j));
+      else if (down)
+        J.col(j) = (r0 - rm) / (z0(j) - zm(j));
+      else
+        return false;
+    }
+    return true;
+  }
+  int evaluations = 0;
+
+ private:
+  bool at(const Eigen::VectorXd& z, Eigen::VectorXd& r) const {
+    ++const_cast<FittedModel*>(this)->evaluations;
     try {
-      const Eigen::VectorXd r = evaluator->residuals(scaling->values(z[0]), nullptr);
-      if (r.size() != residual_count) return false;
-      Eigen::Map<Eigen::VectorXd>(residuals, residual_count) = r;
-      return true;
-    } catch (const InputError&) {
-      return false;  // a trial value the study's checks refuse: the step is rejected
+      r = e_.residuals(s_.values(z.data()), nullptr);
+      return r.size() == num_residuals();
+    } catch (const std::invalid_argument&) {
+      return false;  // a trial value the study's checks refuse (InputError is one)
     } catch (const NoConvergence&) {
-      return false;  // no equilibrium there: the step is rejected
+      return false;  // no equilibrium there
     }
   }
+  Evaluator& e_;
+  const Scaling& s_;
+  Eigen::VectorXd lower_, upper_;
+  double step_;
 };
 
+/// Keeps the last accepted point: a solver that stops on a failed evaluation still reports it.
 class Progress : public ceres::IterationCallback {
  public:
-  explicit Progress(const std::function<void(int, double)>& f) : f_(f) {}
+  Progress(const std::function<void(int, double)>& f, const Eigen::VectorXd& z, Eigen::VectorXd& best) : f_(f), z_(z), best_(best) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (f_ && s.step_is_successful) f_(s.iteration, s.cost);
+    if (s.step_is_successful || s.iteration == 0) {
+      best_ = z_;
+      if (f_) f_(s.iteration, s.cost);
+    }
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
   const std::function<void(int, double)>& f_;
+  const Eigen::VectorXd& z_;
+  Eigen::VectorXd& best_;
 };
 
 }  // namespace
@@ -211,6 +286,8 @@ Eigen::VectorXd calibration_residuals(const CalibrationProblem& p, const Eigen::
 }
 
 CalibrationResult calibrate(const CalibrationProblem& p) {
+  // Ceres logs why it stopped through glog; the result says it (message), so glog stays quiet
+  FLAGS_minloglevel = google::GLOG_FATAL;
   const auto t0 = std::chrono::steady_clock::now();
   const auto n = static_cast<Eigen::Index>(p.free.size());
   if (n == 0) throw InputError("calibrate.free", "none", "name at least one study value to fit");
@@ -231,25 +308,20 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
   out.residual_count = static_cast<int>(r0.size());
   out.cost_before = 0.5 * r0.squaredNorm();
 
-  auto* functor = new CostFunctor{&evaluator, &scaling, r0.size()};
-  ceres::NumericDiffOptions diff;
-  diff.relative_step_size = p.difference_step;
-  // Ceres takes its step relative to |z|, which is 0 at the start: give z an offset of one so
-  // that the step is difference_step of each value's scale everywhere.
-  Eigen::VectorXd z = Eigen::VectorXd::Ones(n);
-  Scaling shifted = scaling;
-  shifted.start -= scaling.scale;
-  functor->scaling = &shifted;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<CostFunctor, ceres::CENTRAL>(functor, ceres::TAKE_OWNERSHIP, diff);
-  cost->AddParameterBlock(static_cast<int>(n));
-  cost->SetNumResiduals(static_cast<int>(r0.size()));
-  ceres::Problem problem;
-  problem.AddResidualBlock(cost, nullptr, z.data());
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(n), lower_z(n), upper_z(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& f = p.free[static_cast<std::size_t>(i)];
-    if (std::isfinite(f.lower)) problem.SetParameterLowerBound(z.data(), static_cast<int>(i), 1.0 + (f.lower - f.start) / scaling.scale(i));
-    if (std::isfinite(f.upper)) problem.SetParameterUpperBound(z.data(), static_cast<int>(i), 1.0 + (f.upper - f.start) / scaling.scale(i));
+    lower_z(i) = (f.lower - f.start) / scaling.scale(i);
+    upper_z(i) = (f.upper - f.start) / scaling.scale(i);
   }
+  auto* model = new FittedModel(evaluator, scaling, r0.size(), lower_z, upper_z, p.difference_step);
+  ceres::Problem problem;  // owns the model
+  problem.AddResidualBlock(model, nullptr, z.data());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    problem.SetParameterLowerBound(z.data(), static_cast<int>(i), lower_z(i));
+    problem.SetParameterUpperBound(z.data(), static_cast<int>(i), upper_z(i));
+  }
+  Eigen::VectorXd best = z;
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -260,7 +332,8 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   options.num_threads = 1;
-  Progress progress(p.progress);
+  options.update_state_every_iteration = true;  // z holds the last accepted point for Progress
+  Progress progress(p.progress, z, best);
   options.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
@@ -269,11 +342,8 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
   out.message = summary.message;
   if (summary.num_successful_steps == 0 && summary.final_cost > summary.initial_cost)
     throw NoConvergence("calibrate: no step of the fit succeeded: " + summary.message);
-  out.values = shifted.values(z.data());
-  for (Eigen::Index i = 0; i < n; ++i) {  // bounds hold to rounding
-    const auto& f = p.free[static_cast<std::size_t>(i)];
-    out.values(i) = std::clamp(out.values(i), f.lower, f.upper);
-  }
+  if (summary.termination_type == ceres::FAILURE) z = best;  // Ceres leaves its start values on failure
+  out.values = scaling.values(z.data());
 
   // The Jacobian at the fit (in scaled values), for the standard errors and identifiability.
   double final_cost = 0.0;
@@ -284,7 +354,6 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
   for (int row = 0; row < crs.num_rows; ++row)
     for (int k = crs.rows[static_cast<std::size_t>(row)]; k < crs.rows[static_cast<std::size_t>(row) + 1]; ++k)
       J(row, crs.cols[static_cast<std::size_t>(k)]) = crs.values[static_cast<std::size_t>(k)];
-  out.evaluations = functor->evaluations;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
   out.singular_values = svd.singularValues();
   const double smax = out.singular_values.size() ? out.singular_values(0) : 0.0;
@@ -324,14 +393,23 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
     out.at_bound[static_cast<std::size_t>(i)] = out.values(i) <= f.lower + tol || out.values(i) >= f.upper - tol;
   }
 
+  // the misfits after, from a cold start: what `flexgrip run` on the calibrated study gives
   std::vector<ItemMisfit> after;
-  (void)evaluator.residuals(out.values, &after);
+  Evaluator cold(p);
+  cold.share_models(evaluator);
+  try {
+    (void)cold.residuals(out.values, &after);
+  } catch (const NoConvergence& e) {
+    throw NoConvergence(std::string("calibrate: the fitted study has no equilibrium from the reference pose (the fit reached it only "
+                                    "from neighbouring designs): ") +
+                        e.what());
+  }
   for (std::size_t i = 0; i < after.size(); ++i) {
     after[i].before = before[i].after;
     after[i].per_entry_before = before[i].per_entry_after;
   }
   out.misfits = std::move(after);
-  out.evaluations = functor->evaluations;
+  out.evaluations = model->evaluations;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

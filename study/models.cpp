@@ -98,7 +98,7 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s) {
 
 reduction::Mechanism gripper_mechanism(const Study& s) { return gripper_mechanism(s, hinge_models(s)); }
 
-reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reduction::HingeModel>& models) {
+reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reduction::HingeModel>& models, reduction::GripperStates* states) {
   reduction::Mechanism m;
   if (s.mechanism) {
     try {
@@ -118,7 +118,7 @@ reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reducti
     g.contact_radius = s.gripper.contact_radius;
     g.contact_stiffness = s.gripper.contact_stiffness;
     g.object_support = s.gripper.object_support;
-    m = reduction::thesis_gripper(models, g);
+    m = reduction::thesis_gripper(models, g, states);
   }
   m.load_dependence = s.gripper.load_dependence;
   m.friction = s.gripper.friction;

@@ -37,8 +37,10 @@ enum class LawKind {
 /// The gripper's mechanism: the study's [mechanism] with every name resolved, or flexgrip's
 /// reconstruction of the thesis gripper; the study's friction and load dependence set.
 [[nodiscard]] reduction::Mechanism gripper_mechanism(const Study& study);
-/// The same from hinge models already built (`hinge_models(study)`).
-[[nodiscard]] reduction::Mechanism gripper_mechanism(const Study& study, const std::vector<reduction::HingeModel>& models);
+/// The same from hinge models already built (`hinge_models(study)`); `states` (the thesis
+/// gripper's construction, reduction::GripperStates) start its solves from a previous build.
+[[nodiscard]] reduction::Mechanism gripper_mechanism(const Study& study, const std::vector<reduction::HingeModel>& models,
+                                                     reduction::GripperStates* states = nullptr);
 
 /// The same mechanism without friction: what the BLM is linearised from.
 [[nodiscard]] reduction::Mechanism frictionless(reduction::Mechanism m);

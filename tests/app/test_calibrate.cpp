@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -119,8 +119,7 @@ TEST(Calibrate, RecoversKnownValuesFromNoisyDataWithinTheirStandardErrors) {
   for (const auto& r : rows)
     for (std::size_t k = 1; k < 3; ++k) rms[k] += r[k] * r[k] / static_cast<double>(rows.size());
   std::string csv = "f_a [N], palm [N], left distal [N]\n";
-  for (const auto& r : rows)
-    csv += fmt_row(r[0], noisy(r[1], std::sqrt(rms[1])), noisy(r[2], std::sqrt(rms[2])));
+  for (const auto& r : rows) csv += fmt_row(r[0], noisy(r[1], std::sqrt(rms[1])), noisy(r[2], std::sqrt(rms[2])));
   const fs::path csv_path = temp_path("calibrate-curve.csv");
   write(csv_path, csv);
 
@@ -140,7 +139,8 @@ min = "2 mm"
 max = "12 mm"
 [[calibrate.data]]
 kind = "matrices"
-file = ")" + dataset_path.string() + R"("
+file = ")" + dataset_path.string() +
+                            R"("
 [[calibrate.data]]
 kind = "curves"
 file = "calibrate-curve.csv"
