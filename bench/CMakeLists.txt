@@ -16,3 +16,6 @@ target_link_libraries(bench_creep PRIVATE flexgrip::reduction fmt::fmt flexgrip:
 
 add_executable(bench_examples bench_examples.cpp)
 target_link_libraries(bench_examples PRIVATE flexgrip::app fmt::fmt flexgrip::warnings)
+
+add_executable(bench_calibrate bench_calibrate.cpp)
+target_link_libraries(bench_calibrate PRIVATE flexgrip::app fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)

@@ -167,8 +167,9 @@ file = "calibrate-curve.csv"
   // relative Frobenius norm is s·√entries
   for (const auto& m : j["misfits"]) {
     EXPECT_LT(m["after"].get<double>(), m["before"].get<double>()) << m["data"];
-    if (m["measure"] == "relative Frobenius")
+    if (m["measure"] == "relative Frobenius") {
       EXPECT_LT(m["after"].get<double>(), 1.2 * s * std::sqrt(entries[m["data"].get<std::string>()])) << m["data"];
+    }
   }
   EXPECT_TRUE(j["undetermined"].empty());
 

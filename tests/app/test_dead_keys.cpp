@@ -176,6 +176,14 @@ const std::map<std::string, Rule>& rules() {
       {"gripper.link_lengths[2]", {"gripper", ""}},  // L3, the coupler's crank arm
       {"gripper.link_lengths[7]", {"gripper", ""}},  // L8, the actuation link
       {"gripper.link_lengths[8]", {"gripper", ""}},  // L9, the actuation link's crank arm
+      // the reconstruction's choices beyond Table V (what a calibration to Appendix C moves)
+      {"gripper.proximal_contact_angle", {"gripper", ""}},
+      {"gripper.distal_contact_angle", {"gripper", ""}},
+      {"gripper.pivot_above_contact", {"gripper", ""}},
+      {"gripper.surface_offset", {"gripper", ""}},
+      {"gripper.distal_lever", {"gripper", ""}},
+      {"gripper.opening_stroke", {"gripper", ""}},
+      {"gripper.palm_offset", {"gripper", "\"1 mm\""}},
       {"inputs.actuator_range[]", {"control", ""}},
       {"gripper.friction", {"gripper", "0.3"}},
       {"creep.times[]", {"creep", ""}},
@@ -477,8 +485,13 @@ TEST(DeadKeys, WithAMechanismTableTheContactKeysActAndLinkLengthsIsSaidUnused) {
     replace(t, key, changed(*find(t, key)));
     EXPECT_TRUE(differs(before, probe.run(parse(t), 0))) << key << " changed nothing beside a [mechanism]";
   }
+  // link_lengths and the reconstruction's choices shape only the built-in gripper
   const auto s = parse(with);
-  ASSERT_EQ(s.unused.size(), 1u);
-  EXPECT_EQ(s.unused[0].rfind("gripper.link_lengths: not used with a [mechanism] table", 0), 0u) << s.unused[0];
+  ASSERT_EQ(s.unused.size(), 8u);
+  EXPECT_EQ(s.unused[7].rfind("gripper.link_lengths: not used with a [mechanism] table", 0), 0u) << s.unused[7];
+  std::size_t k = 0;
+  for (const char* key : {"proximal_contact_angle", "distal_contact_angle", "pivot_above_contact", "surface_offset", "distal_lever",
+                          "opening_stroke", "palm_offset"})
+    EXPECT_EQ(s.unused[k++].rfind(std::string("gripper.") + key + ": not used with a [mechanism] table", 0), 0u) << key;
   EXPECT_TRUE(plain.unused.empty());
 }
