@@ -545,10 +545,15 @@ ExitCode run_calibrate(Context& ctx, const CalibrateArgs& a) {
                                              : std::filesystem::path(ctx.global.study_path).stem().string() + ".calibrated.toml";
   const std::string text_report = report_text(ctx.study, p, r, out_path);
   const json j = report_json(p, r, out_path);
-  write_whole_file(out_path, calibrated, out_path);
+  if (!r.converged)
+    ctx.err << fmt::format(
+        "flexgrip: warning: calibrate: stopped before converging after {} iterations ({}); the study written holds the "
+        "best values reached\n",
+        r.iterations, one_line(r.message));
   if (!r.undetermined.empty())
     for (const auto& k : r.undetermined) ctx.err << "flexgrip: warning: calibrate: " << k << " is not determined by the data\n";
   report(ctx, "calibration", text_report, j.dump(2) + "\n", {{"calibrated.toml", calibrated}});
+  write_whole_file(out_path, calibrated, out_path);  // after --out: a failed report leaves no study behind
   return ExitCode::ok;
 }
 
