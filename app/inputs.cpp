@@ -99,7 +99,7 @@ std::vector<double> value_list(const std::string& text, Dimension d, std::size_t
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) items.push_back(item);
-  if (items.size() != count)
+  if (count != 0 && items.size() != count)
     throw std::invalid_argument(fmt::format("{}: {} values given; expected {} (for example \"{}\")", option, items.size(), count,
                                             count == 3 ? "0,0,20 N" : "0,-102,-4.8,1.5,-2.9,-4,4.8,1.5,2.9,-4,0,5 mm"));
   // a bare number takes the unit written after the last value

@@ -30,7 +30,7 @@ namespace flexgrip::app {
 [[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study);
 
 /// Parses "a,b,c unit" lists (a bare number takes the unit written after the last value) of
-/// exactly `count` values, SI. Throws std::invalid_argument naming the option.
+/// exactly `count` values (0: any number of them), SI. Throws std::invalid_argument naming the option.
 [[nodiscard]] std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option);
 
 /// A measured curve for `flexgrip creep fit`: two comma-separated numbers per row (time s, value);

@@ -179,6 +179,14 @@ int run_main(int argc, char** argv) {
   plot->add_option("--width", pla.width, "pixels")->capture_default_str();
   plot->add_option("--height", pla.height, "pixels")->capture_default_str();
 
+  PullOutArgs poa;
+  auto* pullout = cli.add_subcommand(
+      "pullout", "pull-out force at which the palm lets go over f_a: frictionless, path friction, stick spring (thesis Fig. 15)");
+  pullout->add_option("--fa", poa.fa, "actuator forces")->capture_default_str();
+  pullout->add_option("--friction", poa.friction, "Coulomb coefficient at every contact (default: [gripper] friction)");
+  pullout->add_option("--match-gap", poa.match_gap, "fit μ so that friction adds this much at one f_a, e.g. \"2 N at 20 N\"");
+  pullout->add_option("--plot", poa.plot, "also plot the curves (.png or .svg)");
+
   CalibrateArgs cla;
   auto* calibrate = cli.add_subcommand(
       "calibrate", "fit the study's [calibrate] free values to measured matrices and curves; writes the calibrated study");
@@ -214,7 +222,7 @@ int run_main(int argc, char** argv) {
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;
-    Context ctx = make_context(g, out, std::cerr, !prbm->parsed() && !calibrate->parsed());
+    Context ctx = make_context(g, out, std::cerr, !prbm->parsed() && !calibrate->parsed() && !pullout->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -231,6 +239,7 @@ int run_main(int argc, char** argv) {
       if (plot->parsed()) return run_plot(ctx, pla);
       if (blmcmd->parsed()) return run_blm(ctx, ba);
       if (calibrate->parsed()) return run_calibrate(ctx, cla);
+      if (pullout->parsed()) return run_pullout(ctx, poa);
       return run_whole_study(ctx, rna);
     }();
     // only a result is printed: success, or "feasible": false (docs/exit-codes.md)

@@ -1,4 +1,7 @@
 #include "app/prbm_commands.hpp"
+#include "app/inputs.hpp"
+#include "app/viz_commands.hpp"
+#include "viz/plot.hpp"
 
 #include "app/dataset_io.hpp"
 #include "app/table.hpp"
@@ -262,6 +265,97 @@ ExitCode run_blm(Context& ctx, const BlmArgs& a) {
   o.grasp_samples = a.grasp_samples;
   const auto r = blm_report(ctx.study, study::blm_stage(ctx.study, o));
   report(ctx, "blm", r.markdown, r.json, {{"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
+  return ExitCode::ok;
+}
+
+namespace {
+
+/// Thesis Fig. 15: the measured pull-out exceeds its frictionless simulation by about 2 N at
+/// f_a = 20 N, growing linearly to about 8 N at 47 N (section III-E).
+double thesis_gap(double fa) { return 2.0 + (fa - 20.0) * (8.0 - 2.0) / (47.0 - 20.0); }
+
+std::string force_cell(double f) { return f < 0.0 ? std::string("no equilibrium") : fmt::format("{:.2f}", f); }
+
+}  // namespace
+
+ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
+  const std::vector<double> fas = parse_value_list(a.fa, Dimension::force, 0, "--fa");
+  if (fas.empty()) throw InputError("--fa", "\"" + a.fa + "\"", "expected one or more actuator forces, e.g. \"20,30,40,47 N\"");
+  const auto m = study::gripper_mechanism(ctx.study);
+  double mu = a.friction.value_or(ctx.study.gripper.friction);
+  if (!(mu >= 0.0 && mu <= 2.0)) throw InputError("--friction", fmt::format("{:g}", mu), "expected a Coulomb coefficient in [0, 2]");
+  std::string fitted;
+  if (!a.match_gap.empty()) {
+    const auto at = a.match_gap.find(" at ");
+    if (at == std::string::npos)
+      throw InputError("--match-gap", "\"" + a.match_gap + "\"", "expected \"GAP at F_A\", e.g. \"2 N at 20 N\" (thesis Fig. 15)");
+    const double gap = parse_quantity(a.match_gap.substr(0, at), Dimension::force, "--match-gap");
+    const double fa = parse_quantity(a.match_gap.substr(at + 4), Dimension::force, "--match-gap");
+    if (!(gap > 0.0)) throw InputError("--match-gap", fmt::format("{:g} N", gap), "expected a gap > 0 N");
+    mu = study::fit_path_friction(ctx.study, m, fa, gap);
+    fitted = fmt::format("μ = {:.4f} fitted so that the path model adds {:g} N at f_a = {:g} N.\n\n", mu, gap, fa);
+  }
+  const study::PullOutCurve c = study::pull_out_curve(ctx.study, m, fas, mu);
+  const bool thesis = !ctx.study.mechanism;
+  std::string md = "# Pull-out force at which the palm lets go (thesis Fig. 15)\n\n" + fitted;
+  md += fmt::format(
+      "The object is pulled down (f_e,y) after the gripper closed on it from f_a = 2 N. Friction μ = {:.4g} at every contact: "
+      "\"path\" sticks where each contact closed and slips at μN as the load path goes on; \"spring\" is the PRBM's "
+      "[gripper] friction, a stick spring anchored at the reference pose.\n\n",
+      c.friction);
+  std::vector<std::string> head{"f_a [N]", "frictionless [N]"};
+  if (mu > 0.0) {
+    head.insert(head.end(), {"path [N]", "path gap [N]", "spring [N]", "spring gap [N]"});
+  }
+  if (thesis) head.push_back("thesis Fig. 15 gap [N]");
+  Table t(head);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& p : c.points) {
+    std::vector<std::string> row{fmt::format("{:g}", p.actuator), force_cell(p.frictionless)};
+    auto gap = [&](double f) { return f < 0.0 || p.frictionless < 0.0 ? std::string("—") : fmt::format("{:+.2f}", f - p.frictionless); };
+    if (mu > 0.0) row.insert(row.end(), {force_cell(p.path), gap(p.path), force_cell(p.spring), gap(p.spring)});
+    if (thesis) row.push_back(fmt::format("{:+.2f}", thesis_gap(p.actuator)));
+    t.add_row(row);
+    nlohmann::json j{{"actuator_force", p.actuator}, {"frictionless", p.frictionless}};
+    if (mu > 0.0) j["path"] = p.path, j["spring"] = p.spring;
+    if (thesis) j["thesis_gap"] = thesis_gap(p.actuator);
+    if (!p.message.empty()) j["message"] = p.message;
+    rows.push_back(j);
+  }
+  md += t.markdown();
+  for (const auto& p : c.points)
+    if (!p.message.empty()) md += fmt::format("\nf_a = {:g} N: the path stopped: {}\n", p.actuator, p.message);
+  const nlohmann::json j{{"friction", c.friction}, {"points", rows}, {"units", {{"force", "N"}}}};
+  if (!a.plot.empty()) {
+    viz::Plot plot;
+    plot.title = "Pull-out force at which the palm lets go";
+    plot.x_label = "actuator force f_a [N]";
+    plot.y_label = "pull-out force f_e,y [N]";
+    auto series = [&](const std::string& label, auto value, bool dashed) {
+      viz::Series s;
+      s.label = label;
+      s.dashed = dashed;
+      for (const auto& p : c.points)
+        if (value(p) >= 0.0) s.x.push_back(p.actuator), s.y.push_back(value(p));
+      if (!s.x.empty()) plot.series.push_back(s);
+    };
+    series(
+        "frictionless", [](const study::PullOutPoint& p) { return p.frictionless; }, false);
+    if (mu > 0.0) {
+      series(
+          fmt::format("path friction, mu = {:.3f}", mu), [](const study::PullOutPoint& p) { return p.path; }, false);
+      series(
+          fmt::format("stick spring, mu = {:.3f}", mu), [](const study::PullOutPoint& p) { return p.spring; }, false);
+    }
+    if (thesis)
+      series(
+          "frictionless + thesis Fig. 15 gap",
+          [](const study::PullOutPoint& p) { return p.frictionless < 0.0 ? -1.0 : p.frictionless + thesis_gap(p.actuator); }, true);
+    PlotArgs pa;
+    pa.out = a.plot;
+    write_plot_file(plot, pa, ctx.err);
+  }
+  report(ctx, "pullout", md, j.dump(2));
   return ExitCode::ok;
 }
 

@@ -7,6 +7,7 @@
 #include "reduction/planar_mechanism.hpp"
 #include "study/stages.hpp"
 
+#include <optional>
 #include <string>
 
 namespace flexgrip::app {
@@ -21,6 +22,17 @@ struct PrbmArgs {
 [[nodiscard]] std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& gripper);
 
 [[nodiscard]] ExitCode run_prbm(Context& ctx, const PrbmArgs& args);
+struct PullOutArgs {
+  std::string fa = "20,30,40,47 N";  ///< actuator forces (thesis Fig. 15 spans 20–47 N)
+  std::optional<double> friction;    ///< μ; default the study's [gripper] friction
+  std::string match_gap;             ///< "2 N at 20 N": fit μ of the path model to a measured gap instead
+  std::string plot;                  ///< PNG or SVG of the curves
+};
+
+/// `flexgrip pullout`: the palm's release force over f_a, frictionless, with path friction and
+/// with the stick spring (study::pull_out_curve), beside thesis Fig. 15's measured gap.
+[[nodiscard]] ExitCode run_pullout(Context& ctx, const PullOutArgs& args);
+
 struct BlmArgs {
   int samples = 180;        ///< objects of the Fig. 11 comparison
   int grasp_samples = 200;  ///< objects of the closed-loop grasp check

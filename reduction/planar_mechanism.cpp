@@ -290,44 +290,46 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
 
 double load_scale(const blm::InputVector& u) { return std::max(1.0, u.cwiseAbs().maxCoeff()); }
 
-/// Friction: generalised forces r (added to ∂Π/∂q) and their Jacobian over q.
-void add_friction(const Mechanism& m, const Eigen::VectorXd& v, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+/// The tangential coordinate s of contact c along its surface and the penetration d, with their
+/// gradients and Hessians over the contact's variables.
+struct ContactKinematics {
+  double d = 0.0, s = 0.0;
+  Eigen::Matrix<double, 10, 1> gd, gs;
+  Eigen::Matrix<double, 10, 10> Hd, Hs;
+};
+ContactKinematics contact_kinematics(const Mechanism& m, const Contact& c, const Eigen::VectorXd& v) {
+  const ContactEnergy e = contact_energy(m, c);
+  const Eigen::Matrix<double, 10, 1> x = gather(v, contact_variables(m, c));
+  ContactKinematics k;
+  detail::second_order<10>([&](const auto& w) { return e.penetration(w); }, x, k.d, k.gd, k.Hd);
+  detail::second_order<10>([&](const auto& w) { return e.tangential(w); }, x, k.s, k.gs, k.Hs);
+  return k;
+}
+
+/// Adds a tangential contact force f(q) (along the surface, with df/dq over the contact's
+/// variables) to the residual r and its Jacobian J: r += f ∂s/∂q, J += ∂s ⊗ ∂f + f ∂²s.
+void add_tangential(const Mechanism& m, const Contact& c, const ContactKinematics& k, double force,
+                    const Eigen::Matrix<double, 10, 1>& dforce, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
   const int nq = m.unknowns();
-  Eigen::VectorXd v0 = v;
-  v0.head(nq).setZero();  // the reference pose, where friction starts to stick
-  for (const Contact& c : m.contacts) {
-    const Index<10> idx = contact_variables(m, c);
-    const ContactEnergy e = contact_energy(m, c);
-    const Eigen::Matrix<double, 10, 1> x = gather(v, idx);
-    double d = 0.0, s = 0.0;
-    Eigen::Matrix<double, 10, 1> gd, gs;
-    Eigen::Matrix<double, 10, 10> Hd, Hs;
-    detail::second_order<10>([&](const auto& w) { return e.penetration(w); }, x, d, gd, Hd);
-    if (d <= 0.0) continue;
-    detail::second_order<10>([&](const auto& w) { return e.tangential(w); }, x, s, gs, Hs);
-    s -= e.tangential(gather(v0, idx));
-    const double limit = m.friction * c.stiffness * d;  // μN
-    const double ratio = c.stiffness * s / limit;
-    const double th = std::tanh(ratio), sech2 = 1.0 - th * th;
-    const double force = limit * th;                                     // c(s, δ)
-    const double c_s = c.stiffness * sech2;                              // ∂c/∂s
-    const double c_d = m.friction * c.stiffness * (th - ratio * sech2);  // ∂c/∂δ
-    for (int i = 0; i < 10; ++i) {
-      const int I = idx[static_cast<std::size_t>(i)];
-      if (I < 0 || I >= nq) continue;
-      r(I) += force * gs(i);
-      if (J)
-        for (int k = 0; k < 10; ++k) {
-          const int K = idx[static_cast<std::size_t>(k)];
-          if (K >= 0 && K < nq) (*J)(I, K) += gs(i) * (c_s * gs(k) + c_d * gd(k)) + force * Hs(i, k);
-        }
-    }
+  const Index<10> idx = contact_variables(m, c);
+  for (int i = 0; i < 10; ++i) {
+    const int I = idx[static_cast<std::size_t>(i)];
+    if (I < 0 || I >= nq) continue;
+    r(I) += force * k.gs(i);
+    if (J)
+      for (int j = 0; j < 10; ++j) {
+        const int K = idx[static_cast<std::size_t>(j)];
+        if (K >= 0 && K < nq) (*J)(I, K) += k.gs(i) * dforce(j) + force * k.Hs(i, j);
+      }
   }
 }
 
-/// Newton on the residual (energy gradient plus friction) with a line search on ½‖r‖².
-bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u, const SolveOptions& o,
-                     int& iterations, double& residual) {
+/// Newton on a residual (the energy gradient plus the non-conservative forces `add` puts in, with
+/// their Jacobian) with a line search on ½‖r‖²: forces that are not a gradient have no energy to
+/// descend.
+template <class Add>
+bool newton_residual(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u, const SolveOptions& o,
+                     int& iterations, double& residual, const Add& add) {
   const int nq = m.unknowns();
   const double tol = o.tolerance * load_scale(u);
   Eigen::VectorXd v = variables(m, q, x, u);
@@ -335,7 +337,7 @@ bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVec
     const Assembly a = assemble(m, w, J != nullptr);
     Eigen::VectorXd r = a.g.head(nq);
     if (J) *J = a.H.topLeftCorner(nq, nq);
-    add_friction(m, w, r, J);
+    add(w, r, J);
     return r;
   };
   Eigen::MatrixXd J;
@@ -368,6 +370,67 @@ bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVec
   residual = r.norm();
   q = v.head(nq);
   return residual <= tol;
+}
+
+/// Friction: generalised forces r (added to ∂Π/∂q) and their Jacobian over q.
+void add_friction(const Mechanism& m, const Eigen::VectorXd& v, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  const int nq = m.unknowns();
+  Eigen::VectorXd v0 = v;
+  v0.head(nq).setZero();  // the reference pose, where friction starts to stick
+  for (const Contact& c : m.contacts) {
+    ContactKinematics k = contact_kinematics(m, c, v);
+    if (k.d <= 0.0) continue;
+    k.s -= contact_energy(m, c).tangential(gather(v0, contact_variables(m, c)));
+    const double limit = m.friction * c.stiffness * k.d;  // μN
+    const double ratio = c.stiffness * k.s / limit;
+    const double th = std::tanh(ratio), sech2 = 1.0 - th * th;
+    const double force = limit * th;                                     // c(s, δ)
+    const double c_s = c.stiffness * sech2;                              // ∂c/∂s
+    const double c_d = m.friction * c.stiffness * (th - ratio * sech2);  // ∂c/∂δ
+    add_tangential(m, c, k, force, c_s * k.gs + c_d * k.gd, r, J);
+  }
+}
+
+bool newton_friction(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u, const SolveOptions& o,
+                     int& iterations, double& residual) {
+  return newton_residual(m, q, x, u, o, iterations, residual,
+                         [&](const Eigen::VectorXd& w, Eigen::VectorXd& r, Eigen::MatrixXd* J) { add_friction(m, w, r, J); });
+}
+
+/// The return-mapped Coulomb force of contact c for one increment from its history: the trial
+/// stretch ξ_tr = ξ_prev + (s − s_prev) gives the trial force k ξ_tr; it sticks while that is
+/// within 90 % of μN and slides beyond, where the force goes to ±μN along a C¹ exponential
+/// (φ(t) = 1 − 0.1 e^{−(t − 0.9)/0.1} of t = |k ξ_tr|/μN) instead of a kink: Newton crossed the
+/// kink of the exact map back and forth without converging (with a knee at 0.98 it still failed
+/// next to the thesis gripper's release at f_a = 47 N). The price: a load reversal from sliding
+/// slips a little more while t falls through [0.9, 1], at most 0.1·μN/k (the PathFriction test).
+struct MappedFriction {
+  double force = 0.0, stretch = 0.0;
+  Eigen::Matrix<double, 10, 1> dforce = Eigen::Matrix<double, 10, 1>::Zero();
+  bool active = false;
+};
+MappedFriction mapped_friction(const Contact& c, const ContactKinematics& k, double mu, const FrictionHistory& h, std::size_t i) {
+  constexpr double a = 0.9;  // where the stick line meets the smoothed slide
+  MappedFriction f;
+  if (k.d <= 0.0 || !h.touching[i] || mu <= 0.0) return f;
+  const double trial = c.stiffness * (h.stretch[i] + (k.s - h.tangential[i]));
+  const double limit = mu * c.stiffness * k.d;
+  const Eigen::Matrix<double, 10, 1> dtrial = c.stiffness * k.gs, dlimit = mu * c.stiffness * k.gd;
+  f.active = true;
+  const double t = std::abs(trial) / limit;
+  if (t <= a) {
+    f.force = trial;
+    f.dforce = dtrial;
+  } else {
+    const double sign = trial > 0.0 ? 1.0 : -1.0;
+    const double e = std::exp(-(t - a) / (1.0 - a));
+    const double phi = 1.0 - (1.0 - a) * e, dphi = e;
+    const Eigen::Matrix<double, 10, 1> dt = (sign * dtrial - t * dlimit) / limit;
+    f.force = sign * limit * phi;
+    f.dforce = sign * (dlimit * phi + limit * dphi * dt);
+  }
+  f.stretch = f.force / c.stiffness;
+  return f;
 }
 
 /// Newton on Π(q) at fixed parameters; returns true on convergence.
@@ -774,7 +837,7 @@ blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const
   for (const auto& c : m.contacts) b.contact_names.push_back(c.name);
   b.param_names = blm::object_param_names(m.circles, m.reference_point);
   b.input_names = {"f_e,x", "f_e,y", "f_a"};
-  for (const auto& a : m.more_actuators) b.input_names.push_back(a.name);
+  for (const auto& act : m.more_actuators) b.input_names.push_back(act.name);
   for (const auto& s : m.sensors) b.sensor_names.push_back(s.name);
 
   // second order in (f_a, x_j): q_aj = −H⁻¹ (Π_vvv[v_a, v_j])_q ;  f_aj = f_vv[v_a, v_j] + f_q q_aj
@@ -809,6 +872,60 @@ blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const
     b.H_f.row(k) = fvv + o.grad.row(k).head(nq) * q_aj;
   }
   return b;
+}
+
+FrictionHistory stick_where_closed(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& e) {
+  FrictionHistory h;
+  const Eigen::VectorXd v = variables(m, e.q, x, u);
+  for (const Contact& c : m.contacts) {
+    const ContactKinematics k = contact_kinematics(m, c, v);
+    h.stretch.push_back(0.0);
+    h.tangential.push_back(k.s);
+    h.touching.push_back(k.d > 0.0);
+  }
+  return h;
+}
+
+Equilibrium solve_increment(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& from,
+                            const std::vector<double>& mu, FrictionHistory& history, const SolveOptions& o) {
+  Equilibrium e;
+  const std::size_t nc = m.contacts.size();
+  if (mu.size() != nc || history.stretch.size() != nc || from.q.size() != m.unknowns())
+    throw std::invalid_argument(fmt::format("solve_increment: {} friction coefficients and a history of {} contacts for a mechanism of {}",
+                                            mu.size(), history.stretch.size(), nc));
+  Mechanism plain = m;
+  plain.friction = 0.0;  // the energy's gradient; friction comes from the history
+  Eigen::VectorXd q = from.q;
+  double residual = 0.0;
+  const auto add = [&](const Eigen::VectorXd& w, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+    for (std::size_t i = 0; i < nc; ++i) {
+      const Contact& c = plain.contacts[i];
+      if (mu[i] <= 0.0 || !history.touching[i]) continue;
+      const ContactKinematics k = contact_kinematics(plain, c, w);
+      const MappedFriction f = mapped_friction(c, k, mu[i], history, i);
+      if (f.active) add_tangential(plain, c, k, f.force, f.dforce, r, J);
+    }
+  };
+  e.converged = newton_residual(plain, q, x, u, o, e.iterations, residual, add);
+  e.q = q;
+  e.residual = residual;
+  fill_outputs(plain, x, u, e);
+  if (!e.converged) {
+    e.message = fmt::format("no equilibrium for this increment: last residual {:.3g} N", residual);
+    return e;
+  }
+  // the increment is accepted: each contact's stretch is its mapped one; a contact that closed
+  // in it sticks where it is now
+  const Eigen::VectorXd v = variables(plain, q, x, u);
+  for (std::size_t i = 0; i < nc; ++i) {
+    const Contact& c = plain.contacts[i];
+    const ContactKinematics k = contact_kinematics(plain, c, v);
+    const MappedFriction f = mapped_friction(c, k, mu[i], history, i);
+    history.stretch[i] = k.d > 0.0 && history.touching[i] ? f.stretch : 0.0;
+    history.tangential[i] = k.s;
+    history.touching[i] = k.d > 0.0;
+  }
+  return e;
 }
 
 }  // namespace flexgrip::reduction

@@ -166,6 +166,28 @@ struct Equilibrium {
                                             const Equilibrium* start = nullptr, const blm::ParamVector* start_x = nullptr,
                                             const blm::InputVector* start_u = nullptr, const SolveOptions& options = {});
 
+/// Coulomb friction that follows the load path: per contact, the stretch ξ of a tangential spring
+/// of the contact's stiffness (its force k ξ, |k ξ| ≤ μN), the tangential coordinate s of the last
+/// converged state, and whether the contact was closed there. A contact sticks where it closed.
+struct FrictionHistory {
+  std::vector<double> stretch;     ///< m
+  std::vector<double> tangential;  ///< m
+  std::vector<bool> touching;
+};
+
+/// Every closed contact of the state `e` stuck where it is, with no tangential force yet.
+[[nodiscard]] FrictionHistory stick_where_closed(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                                                 const Equilibrium& e);
+
+/// One quasi-static increment of a loading path: the equilibrium at inputs u from the state
+/// `from`, with friction μ_i at contact i mapped from the history (stick while the trial force
+/// k (ξ + Δs) stays within μN, slide at ±μN beyond: it reverses where the load does). The
+/// mechanism's own friction setting is ignored. On convergence `history` moves to the new state;
+/// a contact that closed in the increment starts sticking there. Make the increments small (the
+/// path is the answer).
+[[nodiscard]] Equilibrium solve_increment(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& from,
+                                          const std::vector<double>& mu, FrictionHistory& history, const SolveOptions& options = {});
+
 /// ∂Π/∂q (and, when H is given, ∂²Π/∂q²) of the total potential energy at state q.
 void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
                         Eigen::VectorXd& gradient, Eigen::MatrixXd* hessian);

@@ -3,6 +3,7 @@
 #include "errors/errors.hpp"
 #include "fem/threads.hpp"
 #include "mesh/hinge_geometry.hpp"
+#include "reduction/grasp_check.hpp"
 
 #include <fmt/format.h>
 
@@ -132,6 +133,85 @@ Verification verify_closed_forms() {
                        0.0, std::pair{1.0, 1.0 / (1.0 - nu2)}});
   }
   return v;
+}
+
+namespace {
+
+int palm_contact(const reduction::Mechanism& m) {
+  for (std::size_t i = 0; i < m.contacts.size(); ++i)
+    if (m.contacts[i].name == "palm") return static_cast<int>(i);
+  throw InputError("pullout: the gripper has no contact named \"palm\"; the pull-out is the force at which the palm lets go");
+}
+
+/// The frictionless start of the path: the nominal object held at f_a = start.
+reduction::Equilibrium path_start(const Study& s, const reduction::Mechanism& m, double start, blm::InputVector& u0) {
+  u0 = s.u_nominal;
+  u0(reduction::actuator_input) = start;
+  const reduction::Equilibrium e = reduction::solve_equilibrium(frictionless(m), s.x_bar, u0);
+  if (!e.converged)
+    throw NoConvergence(fmt::format("pullout: no frictionless equilibrium at f_a = {:g} N to start from: {}", start, e.message));
+  return e;
+}
+
+double path_release(const Study& s, const reduction::Mechanism& m, double fa, double mu, const reduction::Equilibrium& start,
+                    const blm::InputVector& u0, int palm, std::string* message) {
+  blm::InputVector u = s.u_nominal;
+  u(reduction::actuator_input) = fa;
+  reduction::PathPullOutOptions o;
+  o.palm = palm;
+  const auto r = reduction::palm_release_along_path(frictionless(m), s.x_bar, u, std::vector<double>(m.contacts.size(), mu), start, u0, o);
+  if (!r.converged && message) *message = r.message;
+  return r.converged ? r.release : -1.0;
+}
+
+}  // namespace
+
+PullOutCurve pull_out_curve(const Study& s, const reduction::Mechanism& m, const std::vector<double>& fas, double mu, double start) {
+  PullOutCurve c;
+  c.friction = mu;
+  c.palm = palm_contact(m);
+  for (const double fa : fas)
+    if (!(fa >= s.actuator_min && fa <= s.actuator_max && fa > start))
+      throw InputError("pullout: f_a", fmt::format("{:g} N", fa),
+                       fmt::format("expected actuator forces above the path's start ({:g} N) within the study's range {:g}–{:g} N", start,
+                                   s.actuator_min, s.actuator_max));
+  blm::InputVector u0;
+  const reduction::Equilibrium e0 = path_start(s, m, start, u0);
+  for (const double fa : fas) {
+    PullOutPoint p;
+    p.actuator = fa;
+    p.frictionless = path_release(s, m, fa, 0.0, e0, u0, c.palm, &p.message);
+    if (mu > 0.0) {
+      p.path = path_release(s, m, fa, mu, e0, u0, c.palm, &p.message);
+      reduction::Mechanism sticky = m;
+      sticky.friction = mu;
+      blm::InputVector u = s.u_nominal;
+      u(reduction::actuator_input) = fa;
+      const reduction::Equilibrium es = reduction::solve_equilibrium(sticky, s.x_bar, u);
+      p.spring = es.converged ? reduction::palm_release_force(sticky, s.x_bar, u, es) : -1.0;
+    }
+    c.points.push_back(p);
+  }
+  return c;
+}
+
+double fit_path_friction(const Study& s, const reduction::Mechanism& m, double fa, double gap, double start) {
+  const int palm = palm_contact(m);
+  blm::InputVector u0;
+  const reduction::Equilibrium e0 = path_start(s, m, start, u0);
+  const double base = path_release(s, m, fa, 0.0, e0, u0, palm, nullptr);
+  if (base < 0.0) throw NoConvergence(fmt::format("pullout: no frictionless pull-out at f_a = {:g} N", fa));
+  double lo = 0.0, hi = 2.0;
+  const double top = path_release(s, m, fa, hi, e0, u0, palm, nullptr);
+  if (top >= 0.0 && top - base < gap)
+    throw InputError("pullout: --match-gap", fmt::format("{:g} N at {:g} N", gap, fa),
+                     fmt::format("even μ = 2 adds only {:.2f} N to the frictionless {:.2f} N", top - base, base));
+  for (int k = 0; k < 40 && hi - lo > 1e-4; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    const double r = path_release(s, m, fa, mid, e0, u0, palm, nullptr);
+    (r >= 0.0 && r - base < gap ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace flexgrip::study

@@ -54,6 +54,34 @@ struct LeafSolve {
 /// The gripper with no object and no load: the hinges at their neutral angles.
 [[nodiscard]] reduction::Equilibrium unloaded_pose(const Study& study, const reduction::Mechanism& m);
 
+// ---------------------------------------------------------------- pull-out with friction
+
+/// The vertical pull-out force at which the palm lets go of the nominal object (thesis Fig. 15),
+/// per actuator force, three ways: frictionless; with friction that follows the load path (the
+/// gripper closes on the object from f_a = `start_actuator`, contacts stick where they closed,
+/// then the object is pulled: reduction::palm_release_along_path); and with the stick spring
+/// anchored at the reference pose (the PRBM's `[gripper] friction`).
+struct PullOutPoint {
+  double actuator = 0.0;              ///< f_a, N
+  double frictionless = -1.0;         ///< N (−1: no equilibrium on the way)
+  double path = -1.0, spring = -1.0;  ///< with μ, N (−1: no equilibrium on the way)
+  std::string message;                ///< where the path stopped, when it did
+};
+struct PullOutCurve {
+  double friction = 0.0;  ///< μ at every contact
+  std::vector<PullOutPoint> points;
+  int palm = 4;  ///< the contact whose opening is the release
+};
+/// Throws InputError for a gripper without a contact named "palm" or an actuator force outside
+/// the study's actuator range.
+[[nodiscard]] PullOutCurve pull_out_curve(const Study& study, const reduction::Mechanism& m, const std::vector<double>& actuator_forces,
+                                          double friction, double start_actuator = 2.0);
+
+/// The μ at which the path model's pull-out exceeds the frictionless one by `gap` N at actuator
+/// force `actuator` (bisection on [0, 2]). Throws InputError when no μ in [0, 2] gives the gap.
+[[nodiscard]] double fit_path_friction(const Study& study, const reduction::Mechanism& m, double actuator, double gap,
+                                       double start_actuator = 2.0);
+
 // ---------------------------------------------------------------- verification
 
 struct VerificationCase {

@@ -310,3 +310,106 @@ TEST(Prbm, ASolveThatCannotConvergeReportsHowFarItGot) {
   EXPECT_TRUE(e.contact_forces.allFinite());
   EXPECT_TRUE(e.sensor_readings.allFinite());
 }
+
+namespace {
+
+/// A circle of radius 10 mm resting on the ground's surface (normal +y), pressed down by f_e,y
+/// and pushed along it by f_e,x, held by the object support spring (200 N/m) and by one contact
+/// (3 N/mm normal, the same tangentially) with friction; a guided slider that nothing loads.
+fr::Mechanism block_on_ground() {
+  fr::Mechanism m;
+  m.bodies = {{"ground", Eigen::Vector2d::Zero()}, {"slider", Eigen::Vector2d(0.0, 0.1)}, {"object", Eigen::Vector2d(0.0, 0.01)}};
+  fr::Guide g;
+  g.body_a = 0;
+  g.body_b = 1;
+  g.point = Eigen::Vector2d(0.0, 0.1);
+  g.stiffness_along = 1e3;
+  m.guides = {g};
+  fr::Contact c;
+  c.name = "floor";
+  c.body = 0;
+  c.point = Eigen::Vector2d::Zero();
+  c.normal = Eigen::Vector2d::UnitY();
+  c.circle = 0;
+  c.radius = 0.01;
+  c.stiffness = 3000.0;
+  m.contacts = {c};
+  m.circles = 1;
+  m.object = 2;
+  m.slider = 1;
+  m.object_support = 200.0;
+  m.sensors.clear();
+  m.validate();
+  return m;
+}
+
+}  // namespace
+
+TEST(PathFriction, SticksSlidesAndKeepsItsSlipWhenTheLoadReverses) {
+  // closed forms: normal force N_c = 5 N · 3000/3200; sticking, the contact and the support share
+  // the push as springs in parallel (w = F/3200 N/m); sliding, the contact carries μN_c and the
+  // support the rest (w = (F − μN_c)/200); pushed back to 0 from F_max = 1.5 N the contact
+  // sticks again, so the object stays w_max − F_max/3200 away — where a stick spring anchored at
+  // the reference (the PRBM's [gripper] friction) would have returned it to 0
+  const fr::Mechanism m = block_on_ground();
+  const fb::ParamVector x = (fb::ParamVector(4) << 0.0, 0.01, 0.0, 0.0).finished();
+  const double mu = 0.2, Nc = 5.0 * 3000.0 / 3200.0;
+  fb::InputVector u(3);
+  u << 0.0, 5.0, 0.0;
+  const auto start = fr::solve_equilibrium(m, x, u, nullptr, nullptr, nullptr, tight());
+  ASSERT_TRUE(start.converged) << start.message;
+  ASSERT_NEAR(start.contact_forces(0), Nc, 1e-9);
+  auto history = fr::stick_where_closed(m, x, u, start);
+  fr::Equilibrium e = start;
+  auto push = [&](double F) {
+    u(0) = F;
+    e = fr::solve_increment(m, x, u, e, {mu}, history, tight());
+    return e.converged;
+  };
+  const double step = 0.05, F_max = 1.5;
+  double w_stick = 0.0;
+  for (double F = step; F <= F_max + 1e-12; F += step) {
+    ASSERT_TRUE(push(F)) << F << ": " << e.message;
+    if (std::abs(F - 0.5) < 1e-9) w_stick = std::abs(e.q(3));
+  }
+  EXPECT_NEAR(w_stick, 0.5 / 3200.0, 1e-9 * w_stick);
+  const double w_max = std::abs(e.q(3));
+  EXPECT_NEAR(w_max, (F_max - mu * Nc) / 200.0, 1e-3 * w_max);
+  EXPECT_NEAR(e.contact_forces(0), Nc, 1e-6) << "sliding leaves the normal force alone";
+  for (double F = F_max - step; F >= -1e-12; F -= step) ASSERT_TRUE(push(std::max(F, 0.0))) << F << ": " << e.message;
+  // within the regularisation's extra slip on reversal, 0.1·μN_c/k_t (planar_mechanism.cpp)
+  const double w_back = std::abs(e.q(3));
+  EXPECT_NEAR(w_back, w_max - F_max / 3200.0, 0.1 * mu * Nc / 3000.0);
+  EXPECT_GT(w_back, 0.8 * w_max) << "the slip stays";
+  // the stick spring from the reference pose is elastic: no load, no displacement
+  fr::Mechanism spring = m;
+  spring.friction = mu;
+  const auto back = fr::solve_equilibrium(spring, x, u, nullptr, nullptr, nullptr, tight());
+  ASSERT_TRUE(back.converged) << back.message;
+  EXPECT_LT(std::abs(back.q(3)), 1e-9);
+  // without friction the path is elastic too
+  auto free_history = fr::stick_where_closed(m, x, u, start);
+  fr::Equilibrium f = start;
+  for (const double F : {1.0, 0.0}) {
+    u(0) = F;
+    f = fr::solve_increment(m, x, u, f, {0.0}, free_history, tight());
+    ASSERT_TRUE(f.converged) << f.message;
+  }
+  EXPECT_LT(std::abs(f.q(3)), 1e-9);
+}
+
+TEST(PathFriction, WithoutFrictionThePathReleasesThePalmWhereTheDirectSolveDoes) {
+  fb::InputVector u0 = u_bar();
+  u0(2) = 2.0;
+  const auto start = fr::solve_equilibrium(gripper(), x_bar(), u0);
+  ASSERT_TRUE(start.converged) << start.message;
+  const auto path = fr::palm_release_along_path(gripper(), x_bar(), u_bar(), std::vector<double>(5, 0.0), start, u0);
+  ASSERT_TRUE(path.converged) << path.message;
+  EXPECT_NEAR(path.release, fr::palm_release_force(gripper(), x_bar(), u_bar(), nominal()), 2e-3);
+  // with friction the palm holds longer, and more so the larger μ
+  const auto a = fr::palm_release_along_path(gripper(), x_bar(), u_bar(), std::vector<double>(5, 0.1), start, u0);
+  const auto b = fr::palm_release_along_path(gripper(), x_bar(), u_bar(), std::vector<double>(5, 0.2), start, u0);
+  ASSERT_TRUE(a.converged && b.converged) << a.message << b.message;
+  EXPECT_GT(a.release, path.release + 1.0);
+  EXPECT_GT(b.release, a.release + 0.5);
+}
