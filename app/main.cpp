@@ -187,6 +187,11 @@ int run_main(int argc, char** argv) {
   pullout->add_option("--match-gap", poa.match_gap, "fit μ so that friction adds this much at one f_a, e.g. \"2 N at 20 N\"");
   pullout->add_option("--plot", poa.plot, "also plot the curves (.png or .svg)");
 
+  ValidateArgs vaa;
+  auto* validate = cli.add_subcommand(
+      "validate", "the gripper against the thesis's experiments without fitting: palm onsets, Table IV, Fig. 15 (docs/validation.md)");
+  validate->add_option("--plot", vaa.plot, "also plot the pull-out curves (.png or .svg)");
+
   CalibrateArgs cla;
   auto* calibrate = cli.add_subcommand(
       "calibrate", "fit the study's [calibrate] free values to measured matrices and curves; writes the calibrated study");
@@ -222,7 +227,7 @@ int run_main(int argc, char** argv) {
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;
-    Context ctx = make_context(g, out, std::cerr, !prbm->parsed() && !calibrate->parsed() && !pullout->parsed());
+    Context ctx = make_context(g, out, std::cerr, !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -240,6 +245,7 @@ int run_main(int argc, char** argv) {
       if (blmcmd->parsed()) return run_blm(ctx, ba);
       if (calibrate->parsed()) return run_calibrate(ctx, cla);
       if (pullout->parsed()) return run_pullout(ctx, poa);
+      if (validate->parsed()) return run_validate(ctx, vaa);
       return run_whole_study(ctx, rna);
     }();
     // only a result is printed: success, or "feasible": false (docs/exit-codes.md)

@@ -12,6 +12,7 @@
 #include "reduction/thesis_gripper.hpp"
 #include "study/models.hpp"
 #include "study/solves.hpp"
+#include "study/validation.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -270,10 +271,6 @@ ExitCode run_blm(Context& ctx, const BlmArgs& a) {
 
 namespace {
 
-/// Thesis Fig. 15: the measured pull-out exceeds its frictionless simulation by about 2 N at
-/// f_a = 20 N, growing linearly to about 8 N at 47 N (section III-E).
-double thesis_gap(double fa) { return 2.0 + (fa - 20.0) * (8.0 - 2.0) / (47.0 - 20.0); }
-
 std::string force_cell(double f) { return f < 0.0 ? std::string("no equilibrium") : fmt::format("{:.2f}", f); }
 
 }  // namespace
@@ -299,7 +296,8 @@ ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
   const bool thesis = !ctx.study.mechanism;
   std::string md = "# Pull-out force at which the palm lets go (thesis Fig. 15)\n\n" + fitted;
   md += fmt::format(
-      "The object is pulled down (f_e,y) after the gripper closed on it from f_a = 2 N. Friction μ = {:.4g} at every contact: "
+      "The gripper holds the object at f_a = 2 N (frictionless, followed from the nominal grasp), closes on it with friction to each f_a, "
+      "and the object is then pulled down (f_e,y). Friction μ = {:.4g} at every contact: "
       "\"path\" sticks where each contact closed and slips at μN as the load path goes on; \"spring\" is the PRBM's "
       "[gripper] friction, a stick spring anchored at the reference pose.\n\n",
       c.friction);
@@ -314,11 +312,11 @@ ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
     std::vector<std::string> row{fmt::format("{:g}", p.actuator), force_cell(p.frictionless)};
     auto gap = [&](double f) { return f < 0.0 || p.frictionless < 0.0 ? std::string("—") : fmt::format("{:+.2f}", f - p.frictionless); };
     if (mu > 0.0) row.insert(row.end(), {force_cell(p.path), gap(p.path), force_cell(p.spring), gap(p.spring)});
-    if (thesis) row.push_back(fmt::format("{:+.2f}", thesis_gap(p.actuator)));
+    if (thesis) row.push_back(fmt::format("{:+.2f}", study::thesis_pull_out_gap(p.actuator)));
     t.add_row(row);
     nlohmann::json j{{"actuator_force", p.actuator}, {"frictionless", p.frictionless}};
     if (mu > 0.0) j["path"] = p.path, j["spring"] = p.spring;
-    if (thesis) j["thesis_gap"] = thesis_gap(p.actuator);
+    if (thesis) j["thesis_gap"] = study::thesis_pull_out_gap(p.actuator);
     if (!p.message.empty()) j["message"] = p.message;
     rows.push_back(j);
   }
@@ -327,35 +325,88 @@ ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
     if (!p.message.empty()) md += fmt::format("\nf_a = {:g} N: the path stopped: {}\n", p.actuator, p.message);
   const nlohmann::json j{{"friction", c.friction}, {"points", rows}, {"units", {{"force", "N"}}}};
   if (!a.plot.empty()) {
-    viz::Plot plot;
-    plot.title = "Pull-out force at which the palm lets go";
-    plot.x_label = "actuator force f_a [N]";
-    plot.y_label = "pull-out force f_e,y [N]";
-    auto series = [&](const std::string& label, auto value, bool dashed) {
-      viz::Series s;
-      s.label = label;
-      s.dashed = dashed;
-      for (const auto& p : c.points)
-        if (value(p) >= 0.0) s.x.push_back(p.actuator), s.y.push_back(value(p));
-      if (!s.x.empty()) plot.series.push_back(s);
-    };
-    series(
-        "frictionless", [](const study::PullOutPoint& p) { return p.frictionless; }, false);
-    if (mu > 0.0) {
-      series(
-          fmt::format("path friction, mu = {:.3f}", mu), [](const study::PullOutPoint& p) { return p.path; }, false);
-      series(
-          fmt::format("stick spring, mu = {:.3f}", mu), [](const study::PullOutPoint& p) { return p.spring; }, false);
-    }
-    if (thesis)
-      series(
-          "frictionless + thesis Fig. 15 gap",
-          [](const study::PullOutPoint& p) { return p.frictionless < 0.0 ? -1.0 : p.frictionless + thesis_gap(p.actuator); }, true);
+    const viz::Plot plot = pull_out_plot(c, thesis);
     PlotArgs pa;
     pa.out = a.plot;
     write_plot_file(plot, pa, ctx.err);
   }
   report(ctx, "pullout", md, j.dump(2));
+  return ExitCode::ok;
+}
+
+ExitCode run_validate(Context& ctx, const ValidateArgs& a) {
+  const study::ThesisValidation v = study::validate_thesis(ctx.study);
+  std::string md = "# The gripper against the thesis's experiments (no fitting)\n\n";
+  md +=
+      "## Palm onsets (thesis section III-D)\n\nThe actuator force at which the palm closes on each test object, frictionless, "
+      "f_a scanned from 0.5 N to 60 N.\n\n";
+  Table onsets({"object", "palm closes at [N]", "thesis simulation [N]", "difference [N]"});
+  nlohmann::json jo = nlohmann::json::array();
+  for (const auto& o : v.onsets) {
+    const std::string at = o.actuator == -2.0  ? std::string("no equilibrium")
+                           : o.actuator < 0.0  ? fmt::format("open up to {:g}", o.scan_to)
+                           : o.actuator == 0.0 ? fmt::format("closed at {:g}", o.scan_from)
+                                               : fmt::format("{:.2f}", o.actuator);
+    onsets.add_row({o.object, at, fmt::format("≈ {:g}", o.thesis), o.actuator > 0.0 ? fmt::format("{:+.2f}", o.actuator - o.thesis) : "—"});
+    jo.push_back({{"object", o.object}, {"actuator_force", o.actuator}, {"thesis", o.thesis}});
+  }
+  md += onsets.markdown();
+  md += fmt::format(
+      "\n## Table IV: the control law applied (sensors 2, 8, 10, vertical pull-out)\n\nThe control law on the BLM {}, "
+      "given each object's noiseless readings at ū; then the PRBM under the chosen inputs.\n\n",
+      v.blm_source);
+  Table t4({"object", "", "flexgrip", "measured", "thesis simulation"});
+  nlohmann::json je = nlohmann::json::array();
+  for (const auto& e : v.experiments) {
+    auto cell = [&](double value, bool ok) {
+      return ok ? fmt::format("{:.2f}", value) : std::string(e.feasible ? "no equilibrium" : "infeasible");
+    };
+    t4.add_row(
+        {e.object, "f_e,y [N]", cell(e.external_force, e.feasible), fmt::format("{:g}", e.measured_fe), fmt::format("{:g}", e.thesis_fe)});
+    t4.add_row({"", "f_a [N]", cell(e.actuator_force, e.feasible), fmt::format("{:g}", e.measured_fa), fmt::format("{:g}", e.thesis_fa)});
+    t4.add_row({"", "f_1 [N]", cell(e.f1, e.converged), fmt::format("{:g}", e.measured_f1), fmt::format("{:g}", e.thesis_f1)});
+    t4.add_row({"", "f_2 [N]", cell(e.f2, e.converged), fmt::format("{:g}", e.measured_f2), fmt::format("{:g}", e.thesis_f2)});
+    t4.add_row({"", "f_5 [N]", cell(e.f5, e.converged), fmt::format("{:g}", e.measured_f5), fmt::format("{:g}", e.thesis_f5)});
+    je.push_back({{"object", e.object},
+                  {"feasible", e.feasible},
+                  {"converged", e.converged},
+                  {"flexgrip", {e.external_force, e.actuator_force, e.f1, e.f2, e.f5}},
+                  {"measured", {e.measured_fe, e.measured_fa, e.measured_f1, e.measured_f2, e.measured_f5}},
+                  {"thesis_simulation", {e.thesis_fe, e.thesis_fa, e.thesis_f1, e.thesis_f2, e.thesis_f5}},
+                  {"order", {"f_e,y", "f_a", "f_1", "f_2", "f_5"}}});
+  }
+  md += t4.markdown();
+  const auto& c = v.pull_out;
+  if (!v.pull_out_problem.empty())
+    md += "\n## Fig. 15: pull-out with friction\n\nNot computed: " + v.pull_out_problem + "\n";
+  else
+    md += fmt::format(
+        "\n## Fig. 15: pull-out with friction\n\nμ = {:.4f} makes the path model's pull-out {:g} N larger than the frictionless "
+        "one at f_a = 20 N (Fig. 15's gap there); the curve then predicts the gap at larger f_a.\n\n",
+        c.friction, v.gap_at_20);
+  Table t15({"f_a [N]", "frictionless [N]", "path [N]", "path gap [N]", "spring gap [N]", "thesis Fig. 15 gap [N]"});
+  nlohmann::json jp = nlohmann::json::array();
+  for (const auto& p : c.points) {
+    auto gap = [&](double f) { return f < 0.0 || p.frictionless < 0.0 ? std::string("—") : fmt::format("{:+.2f}", f - p.frictionless); };
+    t15.add_row({fmt::format("{:g}", p.actuator), force_cell(p.frictionless), force_cell(p.path), gap(p.path), gap(p.spring),
+                 fmt::format("{:+.2f}", study::thesis_pull_out_gap(p.actuator))});
+    jp.push_back({{"actuator_force", p.actuator},
+                  {"frictionless", p.frictionless},
+                  {"path", p.path},
+                  {"spring", p.spring},
+                  {"thesis_gap", study::thesis_pull_out_gap(p.actuator)}});
+  }
+  if (v.pull_out_problem.empty()) md += t15.markdown();
+  const nlohmann::json j{{"palm_onsets", jo},
+                         {"control_experiments", je},
+                         {"pull_out", {{"friction", c.friction}, {"points", jp}}},
+                         {"units", {{"force", "N"}}}};
+  if (!a.plot.empty() && v.pull_out_problem.empty()) {
+    PlotArgs pa;
+    pa.out = a.plot;
+    write_plot_file(pull_out_plot(c, true), pa, ctx.err);
+  }
+  report(ctx, "validation", md, j.dump(2));
   return ExitCode::ok;
 }
 

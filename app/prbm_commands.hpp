@@ -33,6 +33,14 @@ struct PullOutArgs {
 /// with the stick spring (study::pull_out_curve), beside thesis Fig. 15's measured gap.
 [[nodiscard]] ExitCode run_pullout(Context& ctx, const PullOutArgs& args);
 
+struct ValidateArgs {
+  std::string plot;  ///< PNG or SVG of the pull-out curves (Fig. 15)
+};
+
+/// `flexgrip validate`: the study's gripper against the thesis's experiments without fitting
+/// (study::validate_thesis): palm onsets, Table IV, Fig. 15 (docs/validation.md).
+[[nodiscard]] ExitCode run_validate(Context& ctx, const ValidateArgs& args);
+
 struct BlmArgs {
   int samples = 180;        ///< objects of the Fig. 11 comparison
   int grasp_samples = 200;  ///< objects of the closed-loop grasp check

@@ -1,4 +1,5 @@
 #include "app/viz_commands.hpp"
+#include "study/validation.hpp"
 
 #include "app/creep_commands.hpp"
 #include "app/prbm_commands.hpp"
@@ -482,6 +483,35 @@ ExitCode run_plot(Context& ctx, const PlotArgs& a) {
   }
   write_plot_file(p, a, ctx.out);
   return ExitCode::ok;
+}
+
+viz::Plot pull_out_plot(const study::PullOutCurve& c, bool thesis) {
+  viz::Plot plot;
+  plot.title = "Pull-out force at which the palm lets go";
+  plot.x_label = "actuator force f_a [N]";
+  plot.y_label = "pull-out force f_e,y [N]";
+  auto series = [&](const std::string& label, auto value, bool dashed) {
+    viz::Series s;
+    s.label = label;
+    s.dashed = dashed;
+    for (const auto& p : c.points)
+      if (value(p) >= 0.0) s.x.push_back(p.actuator), s.y.push_back(value(p));
+    if (!s.x.empty()) plot.series.push_back(s);
+  };
+  series(
+      "frictionless", [](const study::PullOutPoint& p) { return p.frictionless; }, false);
+  if (c.friction > 0.0) {
+    series(
+        fmt::format("path friction, mu = {:.3f}", c.friction), [](const study::PullOutPoint& p) { return p.path; }, false);
+    series(
+        fmt::format("stick spring, mu = {:.3f}", c.friction), [](const study::PullOutPoint& p) { return p.spring; }, false);
+  }
+  if (thesis)
+    series(
+        "frictionless + thesis Fig. 15 gap",
+        [](const study::PullOutPoint& p) { return p.frictionless < 0.0 ? -1.0 : p.frictionless + study::thesis_pull_out_gap(p.actuator); },
+        true);
+  return plot;
 }
 
 void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out) {

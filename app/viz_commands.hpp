@@ -2,6 +2,7 @@
 /// @file `flexgrip render` and `flexgrip plot`: figures without a display (docs/figures.md).
 
 #include "app/commands.hpp"
+#include "study/solves.hpp"
 #include "study/stages.hpp"
 #include "viz/plot.hpp"
 #include "viz/png_image.hpp"
@@ -43,6 +44,9 @@ void render_gripper(const Context& ctx, const reduction::Mechanism& mechanism, c
 [[nodiscard]] viz::Plot blm_plot(const study::BlmStage& stage);
 [[nodiscard]] viz::Plot sensors_plot(const std::vector<blm::SubsetEvaluation>& all);
 [[nodiscard]] viz::Plot control_plot(const Context& ctx);
+/// The pull-out force at which the palm lets go over f_a (frictionless, path friction, stick
+/// spring), with thesis Fig. 15's gap added to the frictionless curve when `thesis`.
+[[nodiscard]] viz::Plot pull_out_plot(const study::PullOutCurve& curve, bool thesis);
 /// Writes a plot (PNG or SVG by a.out's extension, a.width × a.height) and says so on `out`.
 void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out);
 

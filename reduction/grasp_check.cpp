@@ -11,6 +11,31 @@
 
 namespace flexgrip::reduction {
 
+ControlledGrasp grasp_under_control(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
+                                    const blm::SensorModel& sm, const std::vector<int>& ids, const blm::ParamVector& x,
+                                    const std::function<double(int)>& noise, blm::Direction direction, const blm::ControlOptions& control) {
+  ControlledGrasp g;
+  g.nominal = solve_equilibrium(m, x, model.u_bar, &nominal, &model.x_bar, &model.u_bar);
+  if (!g.nominal.converged) return g;
+  Eigen::VectorXd z(static_cast<Eigen::Index>(ids.size()));
+  for (std::size_t s = 0; s < ids.size(); ++s)
+    z(static_cast<Eigen::Index>(s)) = g.nominal.sensor_readings(ids[s] - 1) + noise(static_cast<int>(s));
+  const blm::Posterior post = blm::estimate_parameters(prior, sm, z);
+  g.control = blm::solve_control(model, post.mean, post.cov, direction, control);
+  if (g.control.status != blm::ControlStatus::feasible) {
+    g.status = ControlledGrasp::Status::infeasible;
+    return g;
+  }
+  g.u = model.u_bar;
+  g.u(model.actuator) = g.control.actuator_force;
+  const Eigen::Vector2d pull = blm::pull_out_direction(g.control.angle);
+  g.u(0) = g.control.external_force * pull.x();
+  g.u(1) = g.control.external_force * pull.y();
+  g.applied = solve_equilibrium(m, x, g.u, &g.nominal, &x, &model.u_bar);
+  g.status = g.applied.converged ? ControlledGrasp::Status::applied : ControlledGrasp::Status::applied_failed;
+  return g;
+}
+
 GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
                         const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o) {
   const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
@@ -27,33 +52,20 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
     blm::ParamVector w(model.param_count());
     for (int i = 0; i < model.param_count(); ++i) w(i) = normal(rng);
     const blm::ParamVector x = prior.mean + L * w;
-    const Equilibrium held = solve_equilibrium(m, x, model.u_bar, &nominal, &model.x_bar, &model.u_bar);
-    if (!held.converged) {
+    const auto noise = [&](int s) { return std::sqrt(sm.noise_variance(s)) * normal(rng); };
+    const ControlledGrasp g = grasp_under_control(m, model, nominal, prior, sm, o.sensors, x, noise, o.direction, o.control);
+    if (g.status == ControlledGrasp::Status::held_nominal_failed || g.status == ControlledGrasp::Status::applied_failed) {
       ++out.failed;
+      if (g.status == ControlledGrasp::Status::applied_failed) fe_sum += g.control.external_force, ++fe_count;
       continue;
     }
-    Eigen::VectorXd z(static_cast<Eigen::Index>(o.sensors.size()));
-    for (std::size_t s = 0; s < o.sensors.size(); ++s)
-      z(static_cast<Eigen::Index>(s)) =
-          held.sensor_readings(o.sensors[s] - 1) + std::sqrt(sm.noise_variance(static_cast<Eigen::Index>(s))) * normal(rng);
-    const blm::Posterior post = blm::estimate_parameters(prior, sm, z);
-    const blm::ControlResult c = blm::solve_control(model, post.mean, post.cov, o.direction, o.control);
-    if (c.status != blm::ControlStatus::feasible) {
+    if (g.status == ControlledGrasp::Status::infeasible) {
       ++out.infeasible;
       continue;
     }
-    blm::InputVector u = model.u_bar;
-    u(model.actuator) = c.actuator_force;
-    const Eigen::Vector2d pull = blm::pull_out_direction(c.angle);
-    u(0) = c.external_force * pull.x();
-    u(1) = c.external_force * pull.y();
-    fe_sum += c.external_force;
+    fe_sum += g.control.external_force;
     ++fe_count;
-    const Equilibrium e = solve_equilibrium(m, x, u, &held, &x, &model.u_bar);
-    if (!e.converged) {
-      ++out.failed;
-      continue;
-    }
+    const Equilibrium& e = g.applied;
     out.max_force = std::max(out.max_force, e.contact_forces.maxCoeff());
     out.min_force = std::min(out.min_force, e.contact_forces.minCoeff());
     bool crushed = false;

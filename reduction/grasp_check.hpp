@@ -10,6 +10,7 @@
 #include "reduction/planar_mechanism.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,21 @@ struct GraspCheck {
 [[nodiscard]] GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal,
                                       const blm::Gaussian& prior, const std::vector<blm::SensorCandidate>& candidates,
                                       const GraspCheckOptions& options = {});
+
+/// One grasp under the control law: the object x held at the BLM's nominal inputs, the sensors of
+/// `ids` read there with `noise(k)` added to the k-th (SI; called once per sensor, in order, after
+/// that equilibrium converged), the Kalman estimate, the control law's inputs, and the PRBM at them.
+struct ControlledGrasp {
+  enum class Status { held_nominal_failed, infeasible, applied_failed, applied } status = Status::held_nominal_failed;
+  Equilibrium nominal;         ///< the object at the nominal inputs
+  blm::ControlResult control;  ///< the control law's choice
+  blm::InputVector u;          ///< the inputs applied
+  Equilibrium applied;         ///< the object under them
+};
+[[nodiscard]] ControlledGrasp grasp_under_control(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal,
+                                                  const blm::Gaussian& prior, const blm::SensorModel& sensors, const std::vector<int>& ids,
+                                                  const blm::ParamVector& x, const std::function<double(int)>& noise,
+                                                  blm::Direction direction, const blm::ControlOptions& control);
 
 /// The vertical pull-out force f_e,y at which the palm contact opens (the object leaves the
 /// palm), found by bisection to `tolerance` N between 0 and `limit`; the other inputs as `u`.

@@ -8,7 +8,8 @@ add_library(flexgrip_study
   models.cpp
   stages.cpp
   solves.cpp
-  calibration.cpp)
+  calibration.cpp
+  validation.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_study

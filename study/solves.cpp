@@ -56,6 +56,16 @@ reduction::Equilibrium grasp_at(const Study& study, const reduction::Mechanism& 
                            : reduction::solve_equilibrium(m, x, u);
 }
 
+reduction::Equilibrium closing_from_open(const Study& s, const reduction::Mechanism& m, const blm::ParamVector& x,
+                                         const blm::InputVector& u) {
+  reduction::Equilibrium open = unloaded_pose(s, m);
+  if (!open.converged) return open;
+  open.q.tail(3).setZero();  // the object where it was placed
+  blm::InputVector u0 = u;
+  u0(reduction::actuator_input) = 0.0;
+  return reduction::solve_equilibrium(m, x, u, &open, &x, &u0);
+}
+
 reduction::Equilibrium unloaded_pose(const Study& study, const reduction::Mechanism& m) {
   reduction::Mechanism open = m;
   for (auto& c : open.contacts) c.radius = 1e-9;
@@ -143,11 +153,13 @@ int palm_contact(const reduction::Mechanism& m) {
   throw InputError("pullout: the gripper has no contact named \"palm\"; the pull-out is the force at which the palm lets go");
 }
 
-/// The frictionless start of the path: the nominal object held at f_a = start.
+/// The frictionless start of the path: the nominal object held at f_a = start, followed there
+/// from the nominal grasp (closing the gripper on it from the open pose converges for fewer
+/// designs: docs/validation.md).
 reduction::Equilibrium path_start(const Study& s, const reduction::Mechanism& m, double start, blm::InputVector& u0) {
   u0 = s.u_nominal;
   u0(reduction::actuator_input) = start;
-  const reduction::Equilibrium e = reduction::solve_equilibrium(frictionless(m), s.x_bar, u0);
+  const reduction::Equilibrium e = grasp_at(s, frictionless(m), s.x_bar, u0);
   if (!e.converged)
     throw NoConvergence(fmt::format("pullout: no frictionless equilibrium at f_a = {:g} N to start from: {}", start, e.message));
   return e;
@@ -201,11 +213,22 @@ double fit_path_friction(const Study& s, const reduction::Mechanism& m, double f
   const reduction::Equilibrium e0 = path_start(s, m, start, u0);
   const double base = path_release(s, m, fa, 0.0, e0, u0, palm, nullptr);
   if (base < 0.0) throw NoConvergence(fmt::format("pullout: no frictionless pull-out at f_a = {:g} N", fa));
-  double lo = 0.0, hi = 2.0;
-  const double top = path_release(s, m, fa, hi, e0, u0, palm, nullptr);
-  if (top >= 0.0 && top - base < gap)
-    throw InputError("pullout: --match-gap", fmt::format("{:g} N at {:g} N", gap, fa),
-                     fmt::format("even μ = 2 adds only {:.2f} N to the frictionless {:.2f} N", top - base, base));
+  // the gap need not grow with μ all the way (a high μ can hold the object off the palm while the
+  // gripper closes): the first μ of a rising scan that reaches it brackets it from above
+  double lo = 0.0, hi = -1.0, best = 0.0, best_mu = 0.0;
+  for (const double mu : {0.02, 0.05, 0.1, 0.2, 0.4, 0.8, 1.6}) {
+    const double r = path_release(s, m, fa, mu, e0, u0, palm, nullptr);
+    if (r >= 0.0 && r - base > best) best = r - base, best_mu = mu;
+    if (r >= 0.0 && r - base >= gap) {
+      hi = mu;
+      break;
+    }
+    lo = mu;
+  }
+  if (hi < 0.0)
+    throw InputError(
+        "pullout: --match-gap", fmt::format("{:g} N at {:g} N", gap, fa),
+        fmt::format("no μ up to 1.6 adds it to the frictionless {:.2f} N (the most: {:+.2f} N at μ = {:g})", base, best, best_mu));
   for (int k = 0; k < 40 && hi - lo > 1e-4; ++k) {
     const double mid = 0.5 * (lo + hi);
     const double r = path_release(s, m, fa, mid, e0, u0, palm, nullptr);

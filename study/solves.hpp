@@ -54,11 +54,18 @@ struct LeafSolve {
 /// The gripper with no object and no load: the hinges at their neutral angles.
 [[nodiscard]] reduction::Equilibrium unloaded_pose(const Study& study, const reduction::Mechanism& m);
 
+/// The object x placed in the open gripper (unloaded_pose) and the gripper closed on it to the
+/// inputs u (continuation in f_a from 0): the equilibrium an experiment reaches, which need not be
+/// the one followed from the nominal grasp where a contact can be open or closed.
+[[nodiscard]] reduction::Equilibrium closing_from_open(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
+                                                       const blm::InputVector& u);
+
 // ---------------------------------------------------------------- pull-out with friction
 
 /// The vertical pull-out force at which the palm lets go of the nominal object (thesis Fig. 15),
 /// per actuator force, three ways: frictionless; with friction that follows the load path (the
-/// gripper closes on the object from f_a = `start_actuator`, contacts stick where they closed,
+/// object held frictionless at f_a = `start_actuator`, followed there from the nominal grasp; the
+/// gripper closes on from there with friction: contacts stick where they closed,
 /// then the object is pulled: reduction::palm_release_along_path); and with the stick spring
 /// anchored at the reference pose (the PRBM's `[gripper] friction`).
 struct PullOutPoint {
@@ -77,8 +84,9 @@ struct PullOutCurve {
 [[nodiscard]] PullOutCurve pull_out_curve(const Study& study, const reduction::Mechanism& m, const std::vector<double>& actuator_forces,
                                           double friction, double start_actuator = 2.0);
 
-/// The μ at which the path model's pull-out exceeds the frictionless one by `gap` N at actuator
-/// force `actuator` (bisection on [0, 2]). Throws InputError when no μ in [0, 2] gives the gap.
+/// The least μ at which the path model's pull-out exceeds the frictionless one by `gap` N at
+/// actuator force `actuator` (a rising scan to 1.6, then bisection). Throws InputError when no μ
+/// of the scan gives the gap, naming the largest gap it found.
 [[nodiscard]] double fit_path_friction(const Study& study, const reduction::Mechanism& m, double actuator, double gap,
                                        double start_actuator = 2.0);
 

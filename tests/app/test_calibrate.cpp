@@ -205,3 +205,60 @@ TEST(Calibrate, BadInputCorpus) {
   EXPECT_EQ(none.code, 3);
   EXPECT_NE(none.err.find("calibrate: missing; a study to calibrate needs a [calibrate] table"), std::string::npos) << none.err;
 }
+
+namespace {
+
+/// Whether the palm (contact 5) of the default gripper is closed at f_e,y = fy and f_a = fa (N).
+bool palm_closed(double fy, double fa) {
+  const auto r = run("--json prbm --u \"0," + std::to_string(fy) + "," + std::to_string(fa) + " N\"");
+  EXPECT_EQ(r.code, 0) << r.err;
+  return json::parse(r.out)["in_contact"][4].get<bool>();
+}
+
+}  // namespace
+
+TEST(Validation, PullOutAndPalmOnsetAgreeWithThePrbmEitherSide) {
+  // the frictionless release at f_a = 20 N: the palm holds 0.01 N below it and lets go above
+  const auto p = run("--json pullout --fa \"20 N\" --friction 0");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const double release = json::parse(p.out)["points"][0]["frictionless"].get<double>();
+  ASSERT_GT(release, 0.5);
+  EXPECT_TRUE(palm_closed(release - 0.01, 20.0));
+  EXPECT_FALSE(palm_closed(release + 0.01, 20.0));
+  // the palm onset of the nominal object: open 0.05 N below, closed 0.05 N above
+  const auto v = run("--json validate");
+  ASSERT_EQ(v.code, 0) << v.err;
+  const auto j = json::parse(v.out);
+  const double onset = j["palm_onsets"][0]["actuator_force"].get<double>();
+  ASSERT_GT(onset, 1.0);
+  EXPECT_FALSE(palm_closed(0.0, onset - 0.05));
+  EXPECT_TRUE(palm_closed(0.0, onset + 0.05));
+  // Table IV on the default gripper: the control law is feasible for all three objects and the
+  // PRBM under its inputs keeps every reported force within the bound
+  ASSERT_EQ(j["control_experiments"].size(), 3u);
+  for (const auto& e : j["control_experiments"]) {
+    EXPECT_TRUE(e["feasible"].get<bool>() && e["converged"].get<bool>()) << e["object"];
+    for (std::size_t k = 2; k < 5; ++k) EXPECT_LE(e["flexgrip"][k].get<double>(), 15.35) << e["object"];
+  }
+  // Fig. 15: μ fitted to the 2 N gap at 20 N reproduces it there
+  const auto& first = j["pull_out"]["points"][0];
+  EXPECT_NEAR(first["path"].get<double>() - first["frictionless"].get<double>(), 2.0, 0.01);
+}
+
+TEST(Validation, BadPullOutOptionsSayWhatIsValid) {
+  const auto a = run("pullout --fa \"10,x N\"");
+  EXPECT_EQ(a.code, 3);
+  EXPECT_NE(a.err.find("--fa"), std::string::npos) << a.err;
+  const auto b = run("pullout --match-gap \"2 N\"");
+  EXPECT_EQ(b.code, 3);
+  EXPECT_EQ(b.err, "flexgrip: error: --match-gap: \"2 N\" is not valid; expected \"GAP at F_A\", e.g. \"2 N at 20 N\" (thesis Fig. 15)\n");
+  const auto c = run("pullout --fa \"150 N\"");
+  EXPECT_EQ(c.code, 3);
+  EXPECT_NE(c.err.find(
+                "pullout: f_a: 150 N is not valid; expected actuator forces above the path's start (2 N) within the study's range 0–100 N"),
+            std::string::npos)
+      << c.err;
+  const auto d = run("pullout --friction 3");
+  EXPECT_EQ(d.code, 3);
+  EXPECT_EQ(d.err, "flexgrip: error: --friction: 3 is not valid; expected a Coulomb coefficient in [0, 2]\n");
+}

@@ -1,0 +1,123 @@
+#include "study/validation.hpp"
+
+#include "blm/thesis_dataset.hpp"
+#include "errors/errors.hpp"
+#include "reduction/grasp_check.hpp"
+#include "study/models.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace flexgrip::study {
+
+std::vector<TestObject> thesis_test_objects() {
+  return {{"nominal", blm::thesis_dataset().x_bar}, {"variation 1", blm::thesis_variation_1()}, {"variation 2", blm::thesis_variation_2()}};
+}
+
+double thesis_pull_out_gap(double fa) { return 2.0 + (fa - 20.0) * (8.0 - 2.0) / (47.0 - 20.0); }
+
+namespace {
+
+int contact_named(const reduction::Mechanism& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.contacts.size(); ++i)
+    if (m.contacts[i].name == name) return static_cast<int>(i);
+  throw InputError("validation: the gripper has no contact named \"" + name +
+                   "\"; the thesis's experiments read the left proximal, left distal and palm contacts");
+}
+
+/// The first f_a of the scan at which the palm is closed, bisected to 0.01 N (each solve from the
+/// last, frictionless).
+double palm_onset(const Study& s, const reduction::Mechanism& m, const blm::ParamVector& x, int palm, double from, double to) {
+  blm::InputVector u = s.u_nominal;
+  u(reduction::actuator_input) = from;
+  reduction::Equilibrium last = closing_from_open(s, m, x, u);  // as the experiment: closing on the placed object
+  if (!last.converged) return -2.0;
+  if (last.in_contact[static_cast<std::size_t>(palm)]) return 0.0;
+  double at = from;
+  const double step = 0.5;
+  while (at < to) {
+    const double next = std::min(to, at + step);
+    blm::InputVector v = u, w = u;
+    v(reduction::actuator_input) = next;
+    w(reduction::actuator_input) = at;
+    const reduction::Equilibrium e = reduction::solve_equilibrium(m, x, v, &last, &x, &w);
+    if (!e.converged) return -2.0;
+    if (e.in_contact[static_cast<std::size_t>(palm)]) {
+      double lo = at, hi = next;
+      while (hi - lo > 0.01) {
+        const double mid = 0.5 * (lo + hi);
+        v(reduction::actuator_input) = mid;
+        const reduction::Equilibrium b = reduction::solve_equilibrium(m, x, v, &last, &x, &w);
+        if (!b.converged) break;
+        (b.in_contact[static_cast<std::size_t>(palm)] ? hi : lo) = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+    last = e;
+    at = next;
+  }
+  return -1.0;
+}
+
+}  // namespace
+
+ThesisValidation validate_thesis(const Study& s) {
+  ThesisValidation v;
+  const reduction::Mechanism m = frictionless(gripper_mechanism(s));
+  const int palm = contact_named(m, "palm"), proximal = contact_named(m, "left proximal"), distal = contact_named(m, "left distal");
+  const auto objects = thesis_test_objects();
+  if (s.x_bar.size() != objects[0].x.size())
+    throw InputError(fmt::format("validation: the study's object has {} parameters; the thesis's test objects have {}", s.x_bar.size(),
+                                 objects[0].x.size()));
+  const double thesis_onsets[] = {15.0, 8.0, 25.0};
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    PalmOnset o;
+    o.object = objects[k].name;
+    o.thesis = thesis_onsets[k];
+    o.actuator = palm_onset(s, m, objects[k].x, palm, o.scan_from, o.scan_to);
+    v.onsets.push_back(o);
+  }
+
+  // Table IV: the control law on the study's own BLM, sensors 2, 8, 10, vertical pull-out
+  const blm::BlmModel model = linearise_nominal(s, m, nominal_grasp(s, m));
+  v.blm_source = "regenerated from the study's PRBM";
+  const reduction::Equilibrium nominal = nominal_grasp(s, m);
+  const std::vector<int> ids{2, 8, 10};
+  const blm::SensorModel sm = blm::make_sensor_model(model, s.sensors, ids);
+  // thesis Table IV: measured, {simulated}
+  const double table[3][10] = {{5.8, 39, 14.5, 11.7, 4.3, 4.4, 37, 15.0, 7.8, 0.3},
+                               {4.9, 38, 10.9, 13.1, 6.2, 5.9, 38, 8.3, 14.9, 0.4},
+                               {6.3, 39, 15.2, 8.0, 3.9, 4.3, 37, 15.1, 5.9, 0.3}};
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    ControlExperiment e;
+    e.object = objects[k].name;
+    const double* t = table[k];
+    e.measured_fe = t[0], e.measured_fa = t[1], e.measured_f1 = t[2], e.measured_f2 = t[3], e.measured_f5 = t[4];
+    e.thesis_fe = t[5], e.thesis_fa = t[6], e.thesis_f1 = t[7], e.thesis_f2 = t[8], e.thesis_f5 = t[9];
+    const auto g = reduction::grasp_under_control(m, model, nominal, s.prior(), sm, ids, objects[k].x, [](int) { return 0.0; },
+                                                  blm::Direction::y, s.control_options());
+    e.feasible = g.status == reduction::ControlledGrasp::Status::applied || g.status == reduction::ControlledGrasp::Status::applied_failed;
+    if (e.feasible) e.external_force = g.control.external_force, e.actuator_force = g.control.actuator_force;
+    e.converged = g.status == reduction::ControlledGrasp::Status::applied;
+    if (e.converged) {
+      e.f1 = g.applied.contact_forces(proximal);
+      e.f2 = g.applied.contact_forces(distal);
+      e.f5 = g.applied.contact_forces(palm);
+    }
+    v.experiments.push_back(e);
+  }
+
+  // Fig. 15: μ from the 2 N gap at 20 N, the curve to 47 N
+  try {
+    const double mu = fit_path_friction(s, gripper_mechanism(s), 20.0, v.gap_at_20);
+    v.pull_out = pull_out_curve(s, gripper_mechanism(s), {20.0, 25.0, 30.0, 35.0, 40.0, 47.0}, mu);
+  } catch (const InputError& e) {
+    v.pull_out_problem = e.what();
+  } catch (const NoConvergence& e) {
+    v.pull_out_problem = e.what();
+  }
+  return v;
+}
+
+}  // namespace flexgrip::study
