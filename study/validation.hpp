@@ -34,7 +34,7 @@ struct ControlExperiment {
   std::string object;
   bool feasible = false, converged = false;
   double external_force = 0.0, actuator_force = 0.0;  ///< the control law's f_e,y and f_a, N
-  double f1 = 0.0, f2 = 0.0, f5 = 0.0;                 ///< the PRBM's left proximal, left distal and palm forces, N
+  double f1 = 0.0, f2 = 0.0, f5 = 0.0;                ///< the PRBM's left proximal, left distal and palm forces, N
   /// Table IV: measured on the test set-up, and the thesis's simulation (in braces there)
   double measured_fe, measured_fa, measured_f1, measured_f2, measured_f5;
   double thesis_fe, thesis_fa, thesis_f1, thesis_f2, thesis_f5;
@@ -43,11 +43,11 @@ struct ControlExperiment {
 struct ThesisValidation {
   std::vector<PalmOnset> onsets;
   std::vector<ControlExperiment> experiments;
-  PullOutCurve pull_out;           ///< with μ fitted to Fig. 15's 2 N gap at f_a = 20 N
-  std::string pull_out_problem;    ///< why there is no curve (no μ gives the gap, no equilibrium), else empty
-  double gap_at_20 = 2.0;          ///< N, Fig. 15
-  double thesis_gap_at_47 = 8.0;   ///< N, Fig. 15
-  std::string blm_source;          ///< "regenerated from the study's PRBM"
+  PullOutCurve pull_out;          ///< with μ fitted to Fig. 15's 2 N gap at f_a = 20 N
+  std::string pull_out_problem;   ///< why there is no curve (no μ gives the gap, no equilibrium), else empty
+  double gap_at_20 = 2.0;         ///< N, Fig. 15
+  double thesis_gap_at_47 = 8.0;  ///< N, Fig. 15
+  std::string blm_source;         ///< "regenerated from the study's PRBM"
 };
 
 /// Thesis Fig. 15's gap between measured and simulated pull-out, linear from 2 N at 20 N to 8 N at 47 N.
