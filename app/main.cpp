@@ -206,7 +206,8 @@ int run_main(int argc, char** argv) {
   run->add_option("study", rna.study, "study file (TOML); default: --study or the embedded thesis gripper")->check(CLI::ExistingFile);
   run->add_flag("--no-cache", rna.no_cache, "recompute every stage (the cache is refreshed)");
   run->add_option("--cache-dir", rna.cache_dir, "stage cache (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
-  run->add_option("--stages", rna.stages, "only these stages: hinges,hinges-3d,creep,blm,sensors,sensors-regenerated,control,figures");
+  run->add_option("--stages", rna.stages,
+                  "only these stages: hinges,hinges-3d,creep,blm,sensors,sensors-regenerated,control,validation,figures");
 
   try {
     cli.parse(argc, argv);

@@ -334,8 +334,7 @@ ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
   return ExitCode::ok;
 }
 
-ExitCode run_validate(Context& ctx, const ValidateArgs& a) {
-  const study::ThesisValidation v = study::validate_thesis(ctx.study);
+ValidationReport validation_report(const study::ThesisValidation& v) {
   std::string md = "# The gripper against the thesis's experiments (no fitting)\n\n";
   md +=
       "## Palm onsets (thesis section III-D)\n\nThe actuator force at which the palm closes on each test object, frictionless, "
@@ -401,12 +400,18 @@ ExitCode run_validate(Context& ctx, const ValidateArgs& a) {
                          {"control_experiments", je},
                          {"pull_out", {{"friction", c.friction}, {"points", jp}}},
                          {"units", {{"force", "N"}}}};
+  return {md, j.dump(2)};
+}
+
+ExitCode run_validate(Context& ctx, const ValidateArgs& a) {
+  const study::ThesisValidation v = study::validate_thesis(ctx.study);
+  const ValidationReport r = validation_report(v);
   if (!a.plot.empty() && v.pull_out_problem.empty()) {
     PlotArgs pa;
     pa.out = a.plot;
-    write_plot_file(pull_out_plot(c, true), pa, ctx.err);
+    write_plot_file(pull_out_plot(v.pull_out, true), pa, ctx.err);
   }
-  report(ctx, "validation", md, j.dump(2));
+  report(ctx, "validation", r.markdown, r.json);
   return ExitCode::ok;
 }
 

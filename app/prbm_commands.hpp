@@ -6,6 +6,7 @@
 #include "app/units.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/stages.hpp"
+#include "study/validation.hpp"
 
 #include <optional>
 #include <string>
@@ -40,6 +41,12 @@ struct ValidateArgs {
 /// `flexgrip validate`: the study's gripper against the thesis's experiments without fitting
 /// (study::validate_thesis): palm onsets, Table IV, Fig. 15 (docs/validation.md).
 [[nodiscard]] ExitCode run_validate(Context& ctx, const ValidateArgs& args);
+
+/// The validation's tables as Markdown and JSON (`flexgrip validate`, the run's validation stage).
+struct ValidationReport {
+  std::string markdown, json;
+};
+[[nodiscard]] ValidationReport validation_report(const study::ThesisValidation& v);
 
 struct BlmArgs {
   int samples = 180;        ///< objects of the Fig. 11 comparison

@@ -155,17 +155,18 @@ std::string markdown_to_html(const std::string& md) {
   return out;
 }
 
-/// A self-contained page: the report's HTML with every figures/*.png inlined as a data URI.
+/// A self-contained page: the report's HTML with every figure (figures/*.png, validation/*.png)
+/// inlined as a data URI.
 std::string html_page(const std::string& title, const std::string& md, const fs::path& root) {
   std::string body = markdown_to_html(md);
-  const std::string marker = "src=\"figures/";
-  for (std::size_t at = body.find(marker); at != std::string::npos; at = body.find(marker, at)) {
-    const std::size_t start = at + 5, end = body.find('"', start);
-    const std::string rel = body.substr(start, end - start);
-    const std::string uri = "data:image/png;base64," + base64(read_file(root / rel));
-    body.replace(start, end - start, uri);
-    at = start + uri.size();
-  }
+  for (const std::string marker : {"src=\"figures/", "src=\"validation/"})
+    for (std::size_t at = body.find(marker); at != std::string::npos; at = body.find(marker, at)) {
+      const std::size_t start = at + 5, end = body.find('"', start);
+      const std::string rel = body.substr(start, end - start);
+      const std::string uri = "data:image/png;base64," + base64(read_file(root / rel));
+      body.replace(start, end - start, uri);
+      at = start + uri.size();
+    }
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + title +
          "</title>\n<style>\n"
          "body{font-family:system-ui,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;line-height:1.45;color:#222}\n"
@@ -432,8 +433,8 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
 }  // namespace
 
 const std::vector<std::string>& run_stage_names() {
-  static const std::vector<std::string> names{"hinges",  "hinges-3d",           "creep",   "blm",
-                                              "sensors", "sensors-regenerated", "control", "figures"};
+  static const std::vector<std::string> names{"hinges",  "hinges-3d",  "creep",  "blm", "sensors", "sensors-regenerated",
+                                              "control", "validation", "figures"};
   return names;
 }
 
@@ -471,12 +472,22 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   // what a stage needs from the study; a gripper without TFCH hinges has no FEM stages
   const bool has_tfch = !st.hinges.empty();
   const bool has_hinge_1 = std::any_of(st.hinges.begin(), st.hinges.end(), [](const auto& h) { return h.id == 1; });
+  const bool thesis_layout = [&] {
+    if (st.x_bar.size() != 12) return false;
+    if (!st.mechanism) return true;
+    int found = 0;
+    for (const auto& c : st.mechanism->contacts) found += c.name == "palm" || c.name == "left proximal" || c.name == "left distal";
+    return found == 3;
+  }();
   const auto unavailable = [&](const std::string& n) -> std::string {
     if ((n == "hinges" || n == "hinges-3d") && !has_tfch) return "the study has no TFCH [[hinges]] to analyse";
     if (n == "creep" && (!st.springs.empty() || !has_hinge_1))
       return "the creep stage needs every hinge to be a TFCH with a viscoelastic FEM, hinge 1 among them ([[springs]] have none)";
     if (n == "sensors-regenerated" && ctx.model.name == "regenerated")
       return "the study's own dataset is the regenerated BLM (see sensors)";
+    if (n == "validation" && !thesis_layout)
+      return "the validation compares with the thesis's experiments: it needs contacts named left proximal, left distal and palm and "
+             "the thesis's 12 object parameters";
     return "";
   };
   for (const auto& n : wanted)
@@ -640,6 +651,25 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      }
                      return md;
                    }});
+  specs.push_back(
+      {"validation", "Against the thesis's experiments (palm onsets, Table IV, Fig. 15)", {}, 10.0, [&](const fs::path& dir, json&) {
+         const study::ThesisValidation v = study::validate_thesis(st);
+         const ValidationReport r = validation_report(v);
+         write_files(dir, {{"validation.md", r.markdown}, {"validation.json", r.json + "\n"}});
+         std::string md = r.markdown;
+         if (v.pull_out_problem.empty()) {
+           PlotArgs figure;
+           figure.out = (dir / "pullout.png").string();
+           figure.width = 1200;
+           figure.height = 900;
+           std::ostringstream quiet;
+           write_plot_file(pull_out_plot(v.pull_out, true), figure, quiet);
+           md +=
+               "\n![Pull-out force against f_a](validation/pullout.png)\n\n*The pull-out force at which the palm lets go: "
+               "frictionless, with friction, and the frictionless curve plus thesis Fig. 15's measured gap.*\n";
+         }
+         return md;
+       }});
   specs.push_back({"figures", "Figures", {}, 20.0, [&](const fs::path& dir, json&) {
                      std::ostringstream md, quiet;
                      fs::create_directories(dir);
