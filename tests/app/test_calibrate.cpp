@@ -262,3 +262,26 @@ TEST(Validation, BadPullOutOptionsSayWhatIsValid) {
   EXPECT_EQ(d.code, 3);
   EXPECT_EQ(d.err, "flexgrip: error: --friction: 3 is not valid; expected a Coulomb coefficient in [0, 2]\n");
 }
+
+TEST(Calibrate, TheThesisExamplesStartWhereTheDefaultIsAndTheirFirstStepsLowerTheCost) {
+  // examples/calibrate-thesis*.toml are the embedded default plus a [calibrate] table: their
+  // start misfit is the default gripper's against Appendix C, and a few steps lower it
+  const json regenerated = json::parse(run("--dataset regenerated --json dataset").out);
+  const json thesis = json::parse(run("--dataset thesis --json dataset").out);
+  for (const char* name : {"calibrate-thesis", "calibrate-thesis-lengths"}) {
+    const std::string study = std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/" + name + ".toml";
+    const fs::path out = temp_path(std::string(name) + "-3.toml");
+    const auto r = run("--study " + study + " --json calibrate --max-iterations 3 --study-out " + out.string());
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("stopped before converging after 3 iterations"), std::string::npos) << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_LT(j["cost_after"].get<double>(), 0.9 * j["cost_before"].get<double>()) << name;
+    // the start's f̄ misfit per contact is the default's regenerated f̄ against Appendix C's
+    const auto& f = j["misfits"][0];
+    ASSERT_EQ(f["data"], "f_bar");
+    for (std::size_t i = 0; i < 5; ++i)
+      EXPECT_NEAR(f["entries_before"][i].get<double>(), regenerated["f_bar"][i].get<double>() / thesis["f_bar"][i].get<double>() - 1.0,
+                  1e-9)
+          << name << " contact " << i + 1;
+  }
+}

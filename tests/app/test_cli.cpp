@@ -842,7 +842,13 @@ TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err,
             "flexgrip: error: --stages: \"sideways\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, "
-            "sensors, sensors-regenerated, control, figures\n");
+            "sensors, sensors-regenerated, control, validation, figures\n");
+  // the validation stage needs the thesis's layout
+  r = run("--quiet --out " + out.string() + " run " + FLEXGRIP_TEST_SOURCE + "/../examples/parallel-jaw.toml --stages validation");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err,
+            "flexgrip: error: --stages: \"validation\" is not valid; the validation compares with the thesis's experiments: it needs "
+            "contacts named left proximal, left distal and palm and the thesis's 12 object parameters\n");
 }
 
 TEST(Cli, AYamlStudyReadsLikeTheTomlOneAndPointsErrorsAtItsLines) {
@@ -901,6 +907,8 @@ TEST(Cli, EveryExampleRunsEndToEnd) {
     EXPECT_EQ(j["sizes"]["contacts"], c.contacts) << c.name;
     EXPECT_EQ(j["sizes"]["parameters"], c.parameters) << c.name;
     EXPECT_EQ(j["sizes"]["sensors"], c.sensors) << c.name;
-    if (!*c.stages) EXPECT_TRUE(fs::exists(out / "figures" / "gripper.png")) << c.name;
+    if (!*c.stages) {
+      EXPECT_TRUE(fs::exists(out / "figures" / "gripper.png")) << c.name;
+    }
   }
 }
