@@ -248,6 +248,59 @@ study::CurveTarget read_curve(const std::string& path, const Study& s, const red
   return c;
 }
 
+/// Measured pull-out forces: a header "f_a [N], pullout [N]" (units optional, forces) and a row per
+/// actuator force.
+study::PullOutTarget read_pull_out(const std::string& path, double weight) {
+  const std::string text = read_input_file(path, "a pull-out curve (CSV)");
+  study::PullOutTarget t;
+  t.name = std::filesystem::path(path).filename().string();
+  t.weight = weight;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  int fa_col = -1, po_col = -1;
+  std::size_t columns = 0;
+  std::vector<double> factor;
+  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}:{}: {}", path, line_no, what)); };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line = line.substr(0, hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = split_csv_line(line);
+    if (columns == 0) {
+      columns = cells.size();
+      for (std::size_t j = 0; j < cells.size(); ++j) {
+        const auto [name, unit] = split_header(cells[j]);
+        if (name == "f_a")
+          fa_col = static_cast<int>(j);
+        else if (name == "pullout")
+          po_col = static_cast<int>(j);
+        else
+          fail(fmt::format("column \"{}\" is not valid; a pull-out curve has the columns f_a and pullout", name));
+        factor.push_back(unit.empty() ? 1.0 : unit_factor(unit, Dimension::force, fmt::format("{}: column \"{}\"", path, name)));
+      }
+      if (fa_col < 0 || po_col < 0) fail("the header needs the columns f_a and pullout (forces, N)");
+      continue;
+    }
+    if (cells.size() != columns) fail(fmt::format("{} values; the header has {} columns", cells.size(), columns));
+    double v[2] = {0.0, 0.0};
+    for (const int j : {fa_col, po_col}) {
+      std::string cell = cells[static_cast<std::size_t>(j)];
+      cell.erase(0, cell.find_first_not_of(" \t\r"));
+      cell.erase(cell.find_last_not_of(" \t\r") + 1);
+      double x = 0.0;
+      const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), x);
+      if (ec != std::errc() || p != cell.data() + cell.size() || !std::isfinite(x)) fail(fmt::format("\"{}\" is not a number", cell));
+      v[j == fa_col ? 0 : 1] = x * factor[static_cast<std::size_t>(j)];
+    }
+    t.actuator.push_back(v[0]);
+    t.measured.push_back(v[1]);
+  }
+  if (columns == 0) throw InputError(path + ": empty; expected a header (f_a [N], pullout [N]) and rows");
+  if (t.actuator.empty()) throw InputError(path + ": no rows of numbers after the header");
+  return t;
+}
+
 struct Parsed {
   study::CalibrationProblem problem;
   std::vector<DocumentValue> values;  ///< the free values as the file writes them
@@ -386,8 +439,18 @@ Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::strin
       if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
       out.problem.curves.push_back(read_curve(beside(ctx.global.study_path, file).string(), ctx.study, layout, it->second, w));
       out.data_files.push_back(file);
+    } else if (kind == "pullout") {
+      for (const char* k : {"matrices", "weights", "object"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"pullout\" (the nominal object is pulled)");
+      const double w = d.number("weight", 1.0);
+      if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
+      out.problem.pull_outs.push_back(read_pull_out(beside(ctx.global.study_path, file).string(), w));
+      out.data_files.push_back(file);
     } else {
-      d.fail(d.find("kind"), "kind", "\"" + kind + "\" is not valid; expected \"matrices\" (a dataset) or \"curves\" (a CSV of loads)");
+      d.fail(
+          d.find("kind"), "kind",
+          "\"" + kind +
+              "\" is not valid; expected \"matrices\" (a dataset), \"curves\" (a CSV of loads) or \"pullout\" (a CSV of pull-out forces)");
     }
   }
   return out;

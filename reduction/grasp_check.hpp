@@ -78,7 +78,7 @@ struct PathPullOutOptions {
   double actuator_step = 0.5;  ///< N
   double pull_step = 0.05;     ///< N
   double limit = 30.0;         ///< N
-  double tolerance = 1e-3;     ///< N
+  double tolerance = 1e-8;     ///< N: fine enough that the release is smooth in the model's parameters (a calibration differences it)
   int palm = 4;                ///< the contact whose opening is the release
 };
 [[nodiscard]] PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,

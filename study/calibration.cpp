@@ -2,6 +2,7 @@
 
 #include "errors/errors.hpp"
 #include "study/models.hpp"
+#include "study/solves.hpp"
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -97,6 +98,27 @@ class Evaluator {
         f.entry_names.push_back(col.name);
       }
       f.after = std::sqrt(sum / static_cast<double>(got.size()));  // in units of the columns' sigma
+      if (misfits) misfits->push_back(f);
+    }
+    for (const auto& t : p_.pull_outs) {
+      const std::vector<double> model_forces = path_pull_outs(s, m, t.actuator, s.gripper.friction);
+      double rms = 0.0;
+      for (const double v : t.measured) rms += v * v / static_cast<double>(t.measured.size());
+      rms = rms > 0.0 ? std::sqrt(rms) : 1.0;
+      ItemMisfit f;
+      f.name = t.name;
+      f.measure = "RMS";
+      double sum = 0.0;
+      for (std::size_t i = 0; i < t.actuator.size(); ++i) {
+        const double model = model_forces[i];
+        if (model < 0.0) throw NoConvergence(fmt::format("{}: no pull-out along the path at f_a = {:g} N", t.name, t.actuator[i]));
+        const double e = (model - t.measured[i]) / rms;
+        r.push_back(t.weight * e);
+        sum += e * e;
+        f.per_entry_after.push_back(model - t.measured[i]);
+        f.entry_names.push_back(fmt::format("f_a = {:g} N (model − measured, N)", t.actuator[i]));
+      }
+      f.after = std::sqrt(sum / static_cast<double>(t.actuator.size()));
       if (misfits) misfits->push_back(f);
     }
     for (std::size_t i = 0; i < p_.free.size(); ++i)

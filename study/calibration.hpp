@@ -56,6 +56,15 @@ struct CurveTarget {
   double weight = 1.0;
 };
 
+/// Measured pull-out forces (the f_e,y at which the palm lets go) over the actuator force, against
+/// the path friction model with the study's [gripper] friction (study::path_pull_outs). The
+/// residual of each row is weight·(model − measured)/RMS(measured).
+struct PullOutTarget {
+  std::string name;
+  std::vector<double> actuator, measured;  ///< N
+  double weight = 1.0;
+};
+
 struct CalibrationProblem {
   std::vector<FreeValue> free;
   /// The study at these free values (in their units). Throws InputError for values its checks
@@ -63,6 +72,7 @@ struct CalibrationProblem {
   std::function<Study(const Eigen::VectorXd&)> study_at;
   std::vector<MatrixTarget> matrices;
   std::vector<CurveTarget> curves;
+  std::vector<PullOutTarget> pull_outs;
   int max_iterations = 60;
   /// Central differences of the residuals over the free values, relative to each value's scale.
   double difference_step = 1e-5;

@@ -207,6 +207,15 @@ PullOutCurve pull_out_curve(const Study& s, const reduction::Mechanism& m, const
   return c;
 }
 
+std::vector<double> path_pull_outs(const Study& s, const reduction::Mechanism& m, const std::vector<double>& fas, double mu, double start) {
+  const int palm = palm_contact(m);
+  blm::InputVector u0;
+  const reduction::Equilibrium e0 = path_start(s, m, start, u0);
+  std::vector<double> out;
+  for (const double fa : fas) out.push_back(path_release(s, m, fa, mu, e0, u0, palm, nullptr));
+  return out;
+}
+
 double fit_path_friction(const Study& s, const reduction::Mechanism& m, double fa, double gap, double start) {
   const int palm = palm_contact(m);
   blm::InputVector u0;

@@ -84,6 +84,11 @@ struct PullOutCurve {
 [[nodiscard]] PullOutCurve pull_out_curve(const Study& study, const reduction::Mechanism& m, const std::vector<double>& actuator_forces,
                                           double friction, double start_actuator = 2.0);
 
+/// The path model's pull-out force (N) at each actuator force, friction μ at every contact; −1
+/// where the path finds no equilibrium. What a calibration to measured pull-out forces fits.
+[[nodiscard]] std::vector<double> path_pull_outs(const Study& study, const reduction::Mechanism& m,
+                                                 const std::vector<double>& actuator_forces, double friction, double start_actuator = 2.0);
+
 /// The least μ at which the path model's pull-out exceeds the frictionless one by `gap` N at
 /// actuator force `actuator` (a rising scan to 1.6, then bisection). Throws InputError when no μ
 /// of the scan gives the gap, naming the largest gap it found.

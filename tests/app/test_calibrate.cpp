@@ -285,3 +285,34 @@ TEST(Calibrate, TheThesisExamplesStartWhereTheDefaultIsAndTheirFirstStepsLowerTh
           << name << " contact " << i + 1;
   }
 }
+
+TEST(Calibrate, RecoversTheFrictionCoefficientFromPullOutForces) {
+  // the "true" gripper (Table VI springs) has μ = 0.15; its path-model pull-out at f_a = 8 and
+  // 10 N is the data; the fit starts from μ = 0.14 and recovers 0.15
+  const std::string base = replaced(run("config").out, "hinge_model = \"fem\"", "hinge_model = \"table\"");
+  const fs::path truth = temp_path("mu-truth.toml");
+  write(truth, replaced(base, "friction = 0.0 ", "friction = 0.15 "));
+  const auto p = run("--study " + truth.string() + " --json pullout --fa \"8,10 N\"");
+  ASSERT_EQ(p.code, 0) << p.err;
+  std::string csv = "f_a [N], pullout [N]\n";
+  const json points = json::parse(p.out)["points"];  // held: a temporary's member would dangle in the loop
+  for (const auto& pt : points)
+    csv += json(pt["actuator_force"].get<double>()).dump() + ", " + json(pt["path"].get<double>()).dump() + "\n";
+  write(temp_path("mu-pullout.csv"), csv);
+  const fs::path study = temp_path("mu-start.toml");
+  write(study, replaced(base, "friction = 0.0 ", "friction = 0.14 ") + R"(
+[calibrate]
+[[calibrate.free]]
+key = "gripper.friction"
+min = 0.01
+max = 0.5
+[[calibrate.data]]
+kind = "pullout"
+file = "mu-pullout.csv"
+)");
+  const auto r = run("--study " + study.string() + " --json calibrate --max-iterations 4 --study-out " + temp_path("mu-fit.toml").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_NEAR(j["free"][0]["fitted"].get<double>(), 0.15, 1e-4);
+  EXPECT_LT(j["misfits"][0]["after"].get<double>(), 1e-3 * j["misfits"][0]["before"].get<double>());
+}
