@@ -80,7 +80,7 @@ class Evaluator {
       }
     }
     for (const auto& c : p_.curves) {
-      const Eigen::MatrixXd got = curve(s, m, c);
+      const Eigen::MatrixXd got = curve(m, c);
       ItemMisfit f;
       f.name = c.name;
       f.measure = "RMS";
@@ -172,7 +172,7 @@ class Evaluator {
   }
 
   /// The curve's rows solved along the loading path from the nominal grasp's neighbourhood.
-  static Eigen::MatrixXd curve(const Study& s, const reduction::Mechanism& m, const CurveTarget& c) {
+  static Eigen::MatrixXd curve(const reduction::Mechanism& m, const CurveTarget& c) {
     reduction::check_object(m, c.x);
     Eigen::MatrixXd out(static_cast<Eigen::Index>(c.inputs.size()), static_cast<Eigen::Index>(c.columns.size()));
     std::optional<reduction::Equilibrium> last;
@@ -192,7 +192,6 @@ class Evaluator {
       last = std::move(e);
       last_u = u;
     }
-    (void)s;
     return out;
   }
 
