@@ -231,8 +231,10 @@ struct Scaling {
 /// equilibrium there); a trial point the model refuses is a failed step for the solver.
 class FittedModel : public ceres::DynamicCostFunction {
  public:
-  FittedModel(Evaluator& e, const Scaling& s, Eigen::Index residuals, Eigen::VectorXd lower_z, Eigen::VectorXd upper_z, double step)
-      : e_(e), s_(s), lower_(std::move(lower_z)), upper_(std::move(upper_z)), step_(step) {
+  /// @param evaluations  counts the model evaluations (the caller's counter: Ceres owns the model)
+  FittedModel(Evaluator& e, const Scaling& s, Eigen::Index residuals, Eigen::VectorXd lower_z, Eigen::VectorXd upper_z, double step,
+              int& evaluations)
+      : e_(e), s_(s), lower_(std::move(lower_z)), upper_(std::move(upper_z)), step_(step), evaluations_(evaluations) {
     AddParameterBlock(static_cast<int>(s.start.size()));
     SetNumResiduals(static_cast<int>(residuals));
   }
@@ -261,11 +263,10 @@ class FittedModel : public ceres::DynamicCostFunction {
     }
     return true;
   }
-  int evaluations = 0;
 
  private:
   bool at(const Eigen::VectorXd& z, Eigen::VectorXd& r) const {
-    ++const_cast<FittedModel*>(this)->evaluations;
+    ++evaluations_;
     try {
       r = e_.residuals(s_.values(z.data()), nullptr);
       return r.size() == num_residuals();
@@ -279,6 +280,7 @@ class FittedModel : public ceres::DynamicCostFunction {
   const Scaling& s_;
   Eigen::VectorXd lower_, upper_;
   double step_;
+  int& evaluations_;
 };
 
 /// Keeps the last accepted point: a solver that stops on a failed evaluation still reports it.
@@ -335,9 +337,10 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
     lower_z(i) = (f.lower - f.start) / scaling.scale(i);
     upper_z(i) = (f.upper - f.start) / scaling.scale(i);
   }
-  auto* model = new FittedModel(evaluator, scaling, r0.size(), lower_z, upper_z, p.difference_step);
-  ceres::Problem problem;  // owns the model
-  problem.AddResidualBlock(model, nullptr, z.data());
+  int evaluations = 0;
+  auto model = std::make_unique<FittedModel>(evaluator, scaling, r0.size(), lower_z, upper_z, p.difference_step, evaluations);
+  ceres::Problem problem;
+  problem.AddResidualBlock(model.release(), nullptr, z.data());  // the problem owns it from here
   for (Eigen::Index i = 0; i < n; ++i) {
     problem.SetParameterLowerBound(z.data(), static_cast<int>(i), lower_z(i));
     problem.SetParameterUpperBound(z.data(), static_cast<int>(i), upper_z(i));
@@ -430,7 +433,7 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
     after[i].per_entry_before = before[i].per_entry_after;
   }
   out.misfits = std::move(after);
-  out.evaluations = model->evaluations;
+  out.evaluations = evaluations;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -36,8 +36,8 @@ struct ControlExperiment {
   double external_force = 0.0, actuator_force = 0.0;  ///< the control law's f_e,y and f_a, N
   double f1 = 0.0, f2 = 0.0, f5 = 0.0;                ///< the PRBM's left proximal, left distal and palm forces, N
   /// Table IV: measured on the test set-up, and the thesis's simulation (in braces there)
-  double measured_fe, measured_fa, measured_f1, measured_f2, measured_f5;
-  double thesis_fe, thesis_fa, thesis_f1, thesis_f2, thesis_f5;
+  double measured_fe = 0.0, measured_fa = 0.0, measured_f1 = 0.0, measured_f2 = 0.0, measured_f5 = 0.0;
+  double thesis_fe = 0.0, thesis_fa = 0.0, thesis_f1 = 0.0, thesis_f2 = 0.0, thesis_f5 = 0.0;
 };
 
 struct ThesisValidation {
