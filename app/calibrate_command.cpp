@@ -106,13 +106,14 @@ std::filesystem::path beside(const std::string& study_path, const std::string& f
   return std::filesystem::path(study_path).parent_path() / p;
 }
 
+std::string trim(std::string s) {
+  s.erase(0, s.find_first_not_of(" \t\r"));
+  s.erase(s.find_last_not_of(" \t\r") + 1);
+  return s;
+}
+
 /// "palm [N]" → ("palm", "N").
 std::pair<std::string, std::string> split_header(std::string cell) {
-  auto trim = [](std::string s) {
-    s.erase(0, s.find_first_not_of(" \t\r"));
-    s.erase(s.find_last_not_of(" \t\r") + 1);
-    return s;
-  };
   cell = trim(cell);
   std::string unit;
   if (const auto open = cell.rfind('['); open != std::string::npos && cell.back() == ']') {
@@ -218,14 +219,9 @@ study::CurveTarget read_curve(const std::string& path, const Study& s, const red
     if (cells.size() != header.size()) fail(fmt::format("{} values; the header has {} columns", cells.size(), header.size()));
     std::vector<double> row;
     for (std::size_t j = 0; j < cells.size(); ++j) {
-      std::string cell = cells[j];
-      cell.erase(0, cell.find_first_not_of(" \t\r"));
-      cell.erase(cell.find_last_not_of(" \t\r") + 1);
-      double v = 0.0;
-      const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-      if (ec != std::errc() || p != cell.data() + cell.size() || !std::isfinite(v))
-        fail(fmt::format("column \"{}\": \"{}\" is not a number", header[j], cell));
-      row.push_back(v * factor[j]);
+      const auto v = strict_number(cells[j]);
+      if (!v) fail(fmt::format("column \"{}\": \"{}\" is not a number", header[j], trim(cells[j])));
+      row.push_back(*v * factor[j]);
     }
     rows.push_back(row);
   }
@@ -285,13 +281,10 @@ study::PullOutTarget read_pull_out(const std::string& path, double weight) {
     if (cells.size() != columns) fail(fmt::format("{} values; the header has {} columns", cells.size(), columns));
     double v[2] = {0.0, 0.0};
     for (const int j : {fa_col, po_col}) {
-      std::string cell = cells[static_cast<std::size_t>(j)];
-      cell.erase(0, cell.find_first_not_of(" \t\r"));
-      cell.erase(cell.find_last_not_of(" \t\r") + 1);
-      double x = 0.0;
-      const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), x);
-      if (ec != std::errc() || p != cell.data() + cell.size() || !std::isfinite(x)) fail(fmt::format("\"{}\" is not a number", cell));
-      v[j == fa_col ? 0 : 1] = x * factor[static_cast<std::size_t>(j)];
+      const std::string& cell = cells[static_cast<std::size_t>(j)];
+      const auto x = strict_number(cell);
+      if (!x) fail(fmt::format("\"{}\" is not a number", trim(cell)));
+      v[j == fa_col ? 0 : 1] = *x * factor[static_cast<std::size_t>(j)];
     }
     t.actuator.push_back(v[0]);
     t.measured.push_back(v[1]);

@@ -160,9 +160,6 @@ std::vector<double> parse_value_list(const std::string& text, Dimension d, std::
   return on_one_line([&] { return value_list(text, d, count, option); });
 }
 
-namespace {
-
-/// `field` as a finite number, the whole of it (spaces around allowed); nullopt otherwise.
 std::optional<double> strict_number(std::string_view field) {
   while (!field.empty() && std::isspace(static_cast<unsigned char>(field.front()))) field.remove_prefix(1);
   while (!field.empty() && std::isspace(static_cast<unsigned char>(field.back()))) field.remove_suffix(1);
@@ -174,8 +171,6 @@ std::optional<double> strict_number(std::string_view field) {
   if (ec != std::errc() || ptr == first || ptr != last || !std::isfinite(v)) return std::nullopt;
   return v;
 }
-
-}  // namespace
 
 Curve parse_curve_csv(std::string_view text, const std::string& source, const std::string& what) {
   Curve c;

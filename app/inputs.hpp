@@ -6,6 +6,7 @@
 #include "app/study.hpp"
 #include "app/units.hpp"
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -32,6 +33,10 @@ namespace flexgrip::app {
 /// Parses "a,b,c unit" lists (a bare number takes the unit written after the last value) of
 /// exactly `count` values (0: any number of them), SI. Throws std::invalid_argument naming the option.
 [[nodiscard]] std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option);
+
+/// `field` as a finite number, the whole of it (spaces around allowed; a leading + too); empty
+/// otherwise. One cell of the CSV files flexgrip reads.
+[[nodiscard]] std::optional<double> strict_number(std::string_view field);
 
 /// A measured curve for `flexgrip creep fit`: two comma-separated numbers per row (time s, value);
 /// '#' comments and header rows before the first number skipped. `source` names the file in

@@ -55,17 +55,22 @@ void replace_once(std::string& text, const std::string& from, const std::string&
   text.replace(at, from.size(), to);
 }
 
+/// A study's frictionless gripper, its nominal grasp (tight tolerance) and the BLM there; throws
+/// when the nominal grasp does not converge.
+std::unique_ptr<Example> example_of(fs::Study study) {
+  auto e = std::make_unique<Example>();
+  e->study = std::move(study);
+  e->mechanism = fs::frictionless(fs::gripper_mechanism(e->study));
+  e->nominal = fr::solve_equilibrium(e->mechanism, e->study.x_bar, e->study.u_nominal, nullptr, nullptr, nullptr, tight());
+  if (!e->nominal.converged) throw std::runtime_error(e->study.source + ": the nominal grasp did not converge: " + e->nominal.message);
+  e->blm = fs::linearise_nominal(e->study, e->mechanism, e->nominal);
+  return e;
+}
+
 const Example& example(const std::string& name) {
   static std::map<std::string, std::unique_ptr<Example>> cache;
   auto& slot = cache[name];
-  if (!slot) {
-    slot = std::make_unique<Example>();
-    slot->study = fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/" + name + ".toml");
-    slot->mechanism = fs::frictionless(fs::gripper_mechanism(slot->study));
-    slot->nominal = fr::solve_equilibrium(slot->mechanism, slot->study.x_bar, slot->study.u_nominal, nullptr, nullptr, nullptr, tight());
-    if (!slot->nominal.converged) throw std::runtime_error(name + ": the nominal grasp did not converge: " + slot->nominal.message);
-    slot->blm = fs::linearise_nominal(slot->study, slot->mechanism, slot->nominal);
-  }
+  if (!slot) slot = example_of(fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/" + name + ".toml"));
   return *slot;
 }
 
@@ -152,8 +157,8 @@ TEST_P(EveryExample, TheObjectIsInEquilibriumUnderItsContactForces) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, EveryExample, ::testing::Values("parallel-jaw", "thumb", "three-phalanx", "gauges"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const auto& test) {
+                           std::string n = test.param;
                            for (auto& c : n)
                              if (c == '-') c = '_';
                            return n;
@@ -407,12 +412,9 @@ TEST(MoreActuators, ASecondActuatorIsAFourthInputWithItsOwnColumnOfLf) {
   replace_once(text, "[[mechanism.guides]]",
                "[[mechanism.actuators]]\nname = \"left jaw push\"\nbody = \"left jaw\"\ndirection = [1, 0]\n\n[[mechanism.guides]]");
   replace_once(text, "nominal = { unit = \"N\", values = [0, 0, 20] }", "nominal = { unit = \"N\", values = [0, 0, 20, 1] }");
-  const auto s = fa::parse_study(text, "two-actuators.toml");
-  const auto m = fs::frictionless(fs::gripper_mechanism(s));
+  const auto two = example_of(fa::parse_study(text, "two-actuators.toml"));
+  const auto& [s, m, nominal, b] = *two;
   ASSERT_EQ(m.input_count(), 4);
-  const auto nominal = fr::solve_equilibrium(m, s.x_bar, s.u_nominal, nullptr, nullptr, nullptr, tight());
-  ASSERT_TRUE(nominal.converged) << nominal.message;
-  const auto b = fs::linearise_nominal(s, m, nominal);
   ASSERT_EQ(b.L_f.cols(), 4);
   EXPECT_EQ(b.input_name(3), "left jaw push");
   // the push closes the left jaw on the object and, through it, loads the right jaw too
@@ -436,12 +438,9 @@ TEST(NoReferencePoint, XAsTheCirclesCoordinatesGivesTheSameGripperWithoutTheRefe
   std::string text = example_text("parallel-jaw");
   replace_once(text, "x_bar = { unit = \"mm\", values = [0, -100, -15, 0, 15, 0] }",
                "reference_point = false\nx_bar = { unit = \"mm\", values = [-15, -100, 15, -100] }");
-  const auto s = fa::parse_study(text, "circles.toml");
-  const auto m = fs::frictionless(fs::gripper_mechanism(s));
+  const auto circles = example_of(fa::parse_study(text, "circles.toml"));
+  const auto& [s, m, nominal, b] = *circles;
   ASSERT_EQ(m.param_count(), 4);
-  const auto nominal = fr::solve_equilibrium(m, s.x_bar, s.u_nominal, nullptr, nullptr, nullptr, tight());
-  ASSERT_TRUE(nominal.converged) << nominal.message;
-  const auto b = fs::linearise_nominal(s, m, nominal);
   const auto& r = example("parallel-jaw").blm;
   EXPECT_EQ(b.param_name(0), "x_1");
   EXPECT_LT(relative(b.f_bar, r.f_bar), 1e-9);
