@@ -313,11 +313,18 @@ Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::strin
     throw InputError(source +
                      ": calibrate: missing; a study to calibrate needs a [calibrate] table with [[calibrate.free]] values and "
                      "[[calibrate.data]] (docs/validation.md)");
-  const Section top(*node->as_table(), "calibrate", source, {"max_iterations", "free", "data", "objects"});
+  const Section top(*node->as_table(), "calibrate", source, {"max_iterations", "derivatives", "free", "data", "objects"});
   Parsed out;
   out.problem.max_iterations = static_cast<int>(top.number("max_iterations", 60));
   if (out.problem.max_iterations < 1 || out.problem.max_iterations > 10000)
     top.fail(top.find("max_iterations"), "max_iterations", fmt::format("{} is not valid; expected 1..10000", out.problem.max_iterations));
+  if (const toml::node* d = top.find("derivatives")) {
+    const std::string kind = top.string("derivatives");
+    if (kind == "differences")
+      out.problem.derivatives = study::CalibrationProblem::Derivatives::differences;
+    else if (kind != "implicit")
+      top.fail(d, "derivatives", "\"" + kind + "\" is not valid; expected \"implicit\" (the default) or \"differences\"");
+  }
 
   const auto free = entries(top, "free", source, {"key", "min", "max", "prior", "prior_sigma"});
   if (free.empty()) top.fail(nullptr, "free", "missing; name at least one study value to fit ([[calibrate.free]] key = …)");
@@ -451,13 +458,24 @@ Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::strin
 
 std::string value_text(double v) { return fmt::format("{:.6g}", v); }
 
+/// How the fit's Jacobians were formed, for the report's first line.
+std::string derivatives_text(const study::CalibrationProblem& p, const study::CalibrationResult& r) {
+  if (p.derivatives == study::CalibrationProblem::Derivatives::differences) return "central differences of re-solved models";
+  std::string t = "implicit PRBM derivatives";
+  if (r.difference_jacobians > 0)
+    t += fmt::format(" ({} of {} Jacobians by re-solved differences: a contact opened or the tangent was singular beside the point)",
+                     r.difference_jacobians, r.jacobians);
+  if (!p.pull_outs.empty()) t += "; pull-out rows by re-solved differences";
+  return t;
+}
+
 std::string report_text(const Study& s, const Parsed& p, const study::CalibrationResult& r, const std::string& out_path) {
   const auto& free = p.problem.free;
   std::string t = fmt::format("# Calibration of {}\n\n", s.name.empty() ? s.source : s.name);
   t += fmt::format(
-      "{} free values fitted to {} residuals from {} data items (Ceres bounded Levenberg–Marquardt, central differences): "
+      "{} free values fitted to {} residuals from {} data items (Ceres bounded Levenberg–Marquardt, {}): "
       "{} iterations, {} model evaluations, {:.1f} s. {}\n\n",
-      free.size(), r.residual_count, p.data_files.size(), r.iterations, r.evaluations, r.seconds,
+      free.size(), r.residual_count, p.data_files.size(), derivatives_text(p.problem, r), r.iterations, r.evaluations, r.seconds,
       r.converged ? "Converged." : "Stopped before converging: " + r.message);
   t += fmt::format("Cost ½Σr²: {:.4g} → {:.4g}.\n\n", r.cost_before, r.cost_after);
   Table values({"free value", "start", "fitted", "std error", "bounds", "unit", ""});
@@ -556,6 +574,9 @@ json report_json(const Parsed& p, const study::CalibrationResult& r, const std::
   j["residuals"] = r.residual_count;
   j["iterations"] = r.iterations;
   j["evaluations"] = r.evaluations;
+  j["derivatives"] = p.problem.derivatives == study::CalibrationProblem::Derivatives::implicit ? "implicit" : "differences";
+  j["jacobians"] = r.jacobians;
+  j["difference_jacobians"] = r.difference_jacobians;
   j["converged"] = r.converged;
   j["message"] = r.message;
   j["seconds"] = r.seconds;

@@ -151,7 +151,8 @@ MechanismDescription describe_mechanism(const Mechanism& m) {
   for (const auto& g : m.guides)
     d.guides.push_back({g.name, name(g.body_a), name(g.body_b), g.point, g.direction, g.stiffness_along, g.stiffness_across,
                         g.stiffness_rotation, g.rest});
-  for (const auto& c : m.contacts) d.contacts.push_back({c.name, name(c.body), c.point, c.normal, c.circle + 1, c.radius, c.stiffness});
+  for (const auto& c : m.contacts)
+    d.contacts.push_back({c.name, name(c.body), c.point, c.normal, c.circle + 1, c.radius, c.stiffness, {}, {}});
   for (const auto& s : m.sensors) {
     MechanismDescription::Sensor x;
     x.name = s.name;

@@ -696,6 +696,28 @@ void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm:
   if (hessian) *hessian = a.H.topLeftCorner(nq, nq);
 }
 
+void equilibrium_residual(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                          Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  const int nq = m.unknowns();
+  const Eigen::VectorXd v = variables(m, q, x, u);
+  const Assembly a = assemble(m, v, J != nullptr);
+  r = a.g.head(nq);
+  if (J) *J = a.H.topLeftCorner(nq, nq);
+  if (m.friction > 0.0) add_friction(m, v, r, J);
+}
+
+Eigen::MatrixXd equilibrium_tangent(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                                    const Eigen::MatrixXd& residual_rates) {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  equilibrium_residual(m, q, x, u, r, &J);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+  if (!(lu.rcond() > 1e-14))
+    throw flexgrip::InputError(fmt::format(
+        "equilibrium_tangent: the tangent of the mechanism is singular at this state (reciprocal condition {:.2g})", lu.rcond()));
+  return -lu.solve(residual_rates);
+}
+
 double hinge_rotational_moment(const Mechanism& m, const Eigen::VectorXd& q, int index, Eigen::VectorXd* gradient) {
   const Hinge& h = m.hinges[static_cast<std::size_t>(index)];
   const Index<6> idx = pair_variables(h.body_a, h.body_b);

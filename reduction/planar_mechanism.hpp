@@ -192,6 +192,17 @@ struct FrictionHistory {
 void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
                         Eigen::VectorXd& gradient, Eigen::MatrixXd* hessian);
 
+/// The equilibrium equations R(q) = ∂Π/∂q, plus the regularised friction forces when the
+/// mechanism's friction is on (what solve_equilibrium zeroes), and, when J is given, ∂R/∂q.
+void equilibrium_residual(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                          Eigen::VectorXd& r, Eigen::MatrixXd* J);
+
+/// The implicit-function derivative of the equilibrium q of `m` at (x, u): for rates Ṙ of the
+/// residual at fixed q (one column per parameter of a family of mechanisms, x and u included),
+/// dq = −(∂R/∂q)⁻¹ Ṙ. Throws InputError when ∂R/∂q is singular at q.
+[[nodiscard]] Eigen::MatrixXd equilibrium_tangent(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x,
+                                                  const blm::InputVector& u, const Eigen::MatrixXd& residual_rates);
+
 /// Hinge `index`'s rotational moment M_e (N·m) at state q and its gradient over q.
 double hinge_rotational_moment(const Mechanism& m, const Eigen::VectorXd& q, int index, Eigen::VectorXd* gradient);
 

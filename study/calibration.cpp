@@ -43,19 +43,172 @@ std::string hinge_inputs(const Study& s) {
   return k;
 }
 
+/// The equilibria one evaluation solved: the nominal grasp (when matrices are fitted) and each
+/// curve's rows. Given to an evaluation, they are used as they are instead of being solved.
+struct States {
+  Eigen::VectorXd grasp;
+  std::vector<std::vector<Eigen::VectorXd>> curves;
+};
+
+/// The study and its mechanism at one set of free values.
+struct Built {
+  Study study;
+  reduction::Mechanism mechanism;
+};
+
 /// The model's side of every data item at one set of free values.
 class Evaluator {
  public:
   explicit Evaluator(const CalibrationProblem& p) : p_(p) {}
 
-  /// The weighted residuals (matrices, curves, priors); misfits per item when asked.
+  /// The weighted residuals (matrices, curves, pull-outs, priors); misfits per item when asked.
+  /// The evaluation is kept as the base of `implicit_jacobian`.
   Eigen::VectorXd residuals(const Eigen::VectorXd& values, std::vector<ItemMisfit>* misfits) {
-    const Study s = p_.study_at(values);
-    const reduction::Mechanism m = gripper_mechanism(s, models(s), &states_);
+    auto b = std::make_shared<Built>(build(values));
+    States solved;
+    Eigen::VectorXd r = residuals_of(*b, values, misfits, nullptr, &solved);
+    base_ = std::move(b);
+    base_values_ = values;
+    base_states_ = std::move(solved);
+    return r;
+  }
+
+  /// ∂r/∂values at the last `residuals` evaluation, column j from the mechanisms at `lower`(j) and
+  /// `upper`(j) (value j moved alone; one of them may be the base value). The equilibria move by
+  /// the implicit function theorem, dq/dv = −(∂R/∂q)⁻¹ ∂R/∂v with ∂R/∂v the residual's rate
+  /// between the two mechanisms at the base state: nothing is solved again, so the columns carry
+  /// no solver tolerance. Each residual is then evaluated at q ± Δv·dq/dv on its side's mechanism
+  /// (second-order accurate in Δv as a central difference). Pull-out rows, which follow a path
+  /// with slip, are solved again on each side. Returns false when a side cannot be built.
+  bool implicit_jacobian(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, Eigen::MatrixXd& J) {
+    const Eigen::Index n = base_values_.size();
+    const Built& b0 = *base_;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (!(upper(j) > lower(j))) return false;
+      Eigen::VectorXd lo = base_values_, hi = base_values_;
+      lo(j) = lower(j);
+      hi(j) = upper(j);
+      std::optional<Built> bl, bh;
+      try {
+        bl.emplace(build(lo));
+        bh.emplace(build(hi));
+      } catch (const std::invalid_argument&) {
+        return false;
+      } catch (const NoConvergence&) {
+        return false;
+      }
+      const double dv = upper(j) - lower(j);
+      States sl = base_states_, sh = base_states_;
+      auto move = [&](const reduction::Mechanism& m0, const reduction::Mechanism& ml, const reduction::Mechanism& mh,
+                      const Eigen::VectorXd& q, const blm::ParamVector& x0, const blm::ParamVector& xl, const blm::ParamVector& xh,
+                      const blm::InputVector& u0, const blm::InputVector& ul, const blm::InputVector& uh, Eigen::VectorXd& ql,
+                      Eigen::VectorXd& qh) {
+        Eigen::VectorXd rl, rh;
+        reduction::equilibrium_residual(ml, q, xl, ul, rl, nullptr);
+        reduction::equilibrium_residual(mh, q, xh, uh, rh, nullptr);
+        const Eigen::VectorXd t = reduction::equilibrium_tangent(m0, q, x0, u0, (rh - rl) / dv).col(0);
+        ql = q + (lo(j) - base_values_(j)) * t;
+        qh = q + (hi(j) - base_values_(j)) * t;
+      };
+      try {
+        if (base_states_.grasp.size() > 0) {
+          const reduction::Mechanism f0 = frictionless(b0.mechanism), fl = frictionless(bl->mechanism), fh = frictionless(bh->mechanism);
+          move(f0, fl, fh, base_states_.grasp, b0.study.x_bar, bl->study.x_bar, bh->study.x_bar, b0.study.u_nominal, bl->study.u_nominal,
+               bh->study.u_nominal, sl.grasp, sh.grasp);
+        }
+        for (std::size_t k = 0; k < p_.curves.size(); ++k) {
+          const auto& c = p_.curves[k];
+          for (std::size_t i = 0; i < c.inputs.size(); ++i)
+            move(b0.mechanism, bl->mechanism, bh->mechanism, base_states_.curves[k][i], c.x, c.x, c.x, c.inputs[i], c.inputs[i],
+                 c.inputs[i], sl.curves[k][i], sh.curves[k][i]);
+        }
+        J.col(j) = (residuals_of(*bh, hi, nullptr, &sh, nullptr) - residuals_of(*bl, lo, nullptr, &sl, nullptr)) / dv;
+      } catch (const std::invalid_argument&) {
+        return false;  // a singular tangent, or a contact that opened on one side
+      } catch (const NoConvergence&) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// ∂r/∂values at `values` (evaluated first), each value stepped by `step`(j) within [lower, upper]:
+  /// implicit derivatives, or central differences of solved residuals (one-sided at a bound or
+  /// where one side has no equilibrium). Returns false when no column can be formed.
+  bool jacobian(const Eigen::VectorXd& values, const Eigen::VectorXd& step, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                CalibrationProblem::Derivatives kind, Eigen::VectorXd& r0, Eigen::MatrixXd& J) {
+    if (!try_residuals(values, r0)) return false;
+    const Eigen::VectorXd hi = (values + step).cwiseMin(upper), lo = (values - step).cwiseMax(lower);
+    J.resize(r0.size(), values.size());
+    ++jacobians;
+    if (kind == CalibrationProblem::Derivatives::implicit && implicit_jacobian(lo, hi, J)) return true;
+    ++difference_jacobians;
+    for (Eigen::Index j = 0; j < values.size(); ++j) {
+      Eigen::VectorXd vp = values, vm = values, rp, rm;
+      vp(j) = hi(j);
+      vm(j) = lo(j);
+      const bool up = vp(j) > values(j) && try_residuals(vp, rp), down = vm(j) < values(j) && try_residuals(vm, rm);
+      if (up && down)
+        J.col(j) = (rp - rm) / (vp(j) - vm(j));
+      else if (up)
+        J.col(j) = (rp - r0) / (vp(j) - values(j));
+      else if (down)
+        J.col(j) = (r0 - rm) / (values(j) - vm(j));
+      else
+        return false;
+    }
+    return true;
+  }
+
+  /// residuals() that reports a trial the model refuses (a value the study's checks reject, no
+  /// equilibrium) as false.
+  bool try_residuals(const Eigen::VectorXd& values, Eigen::VectorXd& r) {
+    try {
+      r = residuals(values, nullptr);
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;  // InputError is one
+    } catch (const NoConvergence&) {
+      return false;
+    }
+  }
+
+  int evaluations = 0;  ///< models built (each side of an implicit column is one, without a solve)
+  int jacobians = 0, difference_jacobians = 0;
+
+  /// Takes `other`'s hinge models (the FEM is not solved again) but none of its solver states.
+  void share_models(Evaluator& other) {
+    const std::lock_guard lock(other.mutex_);
+    key_ = other.key_;
+    have_ = other.have_;
+    models_ = other.models_;
+  }
+
+ private:
+  Built build(const Eigen::VectorXd& values) {
+    ++evaluations;
+    Study s = p_.study_at(values);
+    reduction::Mechanism m = gripper_mechanism(s, models(s), &states_);
+    return {std::move(s), std::move(m)};
+  }
+
+  /// The residuals of one build; the equilibria from `at` when given, else solved (into `solved`).
+  Eigen::VectorXd residuals_of(const Built& b, const Eigen::VectorXd& values, std::vector<ItemMisfit>* misfits, const States* at,
+                               States* solved) {
+    const Study& s = b.study;
+    const reduction::Mechanism& m = b.mechanism;
     std::vector<double> r;
     if (!p_.matrices.empty()) {
       const reduction::Mechanism free_of_friction = frictionless(m);
-      const blm::BlmModel model = linearise_nominal(s, free_of_friction, grasp(s, free_of_friction));
+      reduction::Equilibrium nominal;
+      if (at) {
+        nominal = reduction::evaluate_state(free_of_friction, at->grasp, s.x_bar, s.u_nominal);
+        nominal.converged = true;
+      } else {
+        nominal = grasp(s, free_of_friction);
+      }
+      if (solved) solved->grasp = nominal.q;
+      const blm::BlmModel model = linearise_nominal(s, free_of_friction, nominal);
       for (const auto& t : p_.matrices) {
         const Eigen::MatrixXd got = blm_matrix(model, t.matrix);
         if (got.rows() != t.value.rows() || got.cols() != t.value.cols())
@@ -79,8 +232,12 @@ class Evaluator {
         }
       }
     }
-    for (const auto& c : p_.curves) {
-      const Eigen::MatrixXd got = curve(m, c);
+    if (solved) solved->curves.clear();
+    for (std::size_t k = 0; k < p_.curves.size(); ++k) {
+      const auto& c = p_.curves[k];
+      std::vector<Eigen::VectorXd> rows;
+      const Eigen::MatrixXd got = curve(m, c, at ? &at->curves[k] : nullptr, rows);
+      if (solved) solved->curves.push_back(std::move(rows));
       ItemMisfit f;
       f.name = c.name;
       f.measure = "RMS";
@@ -132,15 +289,6 @@ class Evaluator {
     return out;
   }
 
-  /// Takes `other`'s hinge models (the FEM is not solved again) but none of its solver states.
-  void share_models(Evaluator& other) {
-    const std::lock_guard lock(other.mutex_);
-    key_ = other.key_;
-    have_ = other.have_;
-    models_ = other.models_;
-  }
-
- private:
   const std::vector<reduction::HingeModel>& models(const Study& s) {
     const std::lock_guard lock(mutex_);
     const std::string key = hinge_inputs(s);
@@ -171,24 +319,31 @@ class Evaluator {
     return e;
   }
 
-  /// The curve's rows solved along the loading path from the nominal grasp's neighbourhood.
-  static Eigen::MatrixXd curve(const reduction::Mechanism& m, const CurveTarget& c) {
+  /// The curve's rows solved along the loading path from the nominal grasp's neighbourhood, or
+  /// evaluated at the states `at`; the states used go to `rows`.
+  static Eigen::MatrixXd curve(const reduction::Mechanism& m, const CurveTarget& c, const std::vector<Eigen::VectorXd>* at,
+                               std::vector<Eigen::VectorXd>& rows) {
     reduction::check_object(m, c.x);
     Eigen::MatrixXd out(static_cast<Eigen::Index>(c.inputs.size()), static_cast<Eigen::Index>(c.columns.size()));
     std::optional<reduction::Equilibrium> last;
     blm::InputVector last_u;
     for (std::size_t i = 0; i < c.inputs.size(); ++i) {
       const auto& u = c.inputs[i];
-      reduction::Equilibrium e =
-          last ? reduction::solve_equilibrium(m, c.x, u, &*last, &c.x, &last_u) : reduction::solve_equilibrium(m, c.x, u);
-      if (!e.converged)
-        throw NoConvergence(
-            fmt::format("{}: row {} (f_a = {:g} N) has no equilibrium: {}", c.name, i + 1, u(reduction::actuator_input), e.message));
+      reduction::Equilibrium e;
+      if (at) {
+        e = reduction::evaluate_state(m, (*at)[i], c.x, u);
+      } else {
+        e = last ? reduction::solve_equilibrium(m, c.x, u, &*last, &c.x, &last_u) : reduction::solve_equilibrium(m, c.x, u);
+        if (!e.converged)
+          throw NoConvergence(
+              fmt::format("{}: row {} (f_a = {:g} N) has no equilibrium: {}", c.name, i + 1, u(reduction::actuator_input), e.message));
+      }
       for (std::size_t j = 0; j < c.columns.size(); ++j) {
         const auto& col = c.columns[j];
         out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
             col.contact ? e.contact_forces(col.index) : e.sensor_readings(col.index);
       }
+      rows.push_back(e.q);
       last = std::move(e);
       last_u = u;
     }
@@ -202,6 +357,9 @@ class Evaluator {
   std::vector<reduction::HingeModel> models_;
   reduction::GripperStates states_;  ///< the thesis gripper's construction, from the last evaluation
   Eigen::VectorXd last_grasp_;
+  std::shared_ptr<const Built> base_;  ///< the last `residuals` evaluation
+  Eigen::VectorXd base_values_;
+  States base_states_;
 };
 
 /// The free values in scaled coordinates z = (v − start)/scale, each scale its bound range (or
@@ -226,61 +384,37 @@ struct Scaling {
   }
 };
 
-/// The residuals and their Jacobian over z by central differences, one-sided where a step would
-/// leave the bounds or where the model cannot be solved on one side (a PRBM without an
-/// equilibrium there); a trial point the model refuses is a failed step for the solver.
+/// The residuals and their Jacobian over the scaled values z for Ceres (Evaluator::jacobian); a
+/// trial point the model refuses is a failed step for the solver.
 class FittedModel : public ceres::DynamicCostFunction {
  public:
-  /// @param evaluations  counts the model evaluations (the caller's counter: Ceres owns the model)
-  FittedModel(Evaluator& e, const Scaling& s, Eigen::Index residuals, Eigen::VectorXd lower_z, Eigen::VectorXd upper_z, double step,
-              int& evaluations)
-      : e_(e), s_(s), lower_(std::move(lower_z)), upper_(std::move(upper_z)), step_(step), evaluations_(evaluations) {
+  FittedModel(Evaluator& e, const Scaling& s, Eigen::Index residuals, double step, CalibrationProblem::Derivatives kind)
+      : e_(e), s_(s), step_(step), kind_(kind) {
     AddParameterBlock(static_cast<int>(s.start.size()));
     SetNumResiduals(static_cast<int>(residuals));
   }
   bool Evaluate(double const* const* z, double* residuals, double** jacobians) const override {
     const auto n = s_.start.size();
     const auto m = static_cast<Eigen::Index>(num_residuals());
-    const Eigen::VectorXd z0 = Eigen::Map<const Eigen::VectorXd>(z[0], n);
+    const Eigen::VectorXd v = s_.values(z[0]);
     Eigen::VectorXd r0;
-    if (!at(z0, r0)) return false;
-    Eigen::Map<Eigen::VectorXd>(residuals, m) = r0;
-    if (!jacobians || !jacobians[0]) return true;
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[0], m, n);
-    for (Eigen::Index j = 0; j < n; ++j) {
-      Eigen::VectorXd zp = z0, zm = z0, rp, rm;
-      zp(j) = std::min(z0(j) + step_, upper_(j));
-      zm(j) = std::max(z0(j) - step_, lower_(j));
-      const bool up = zp(j) > z0(j) && at(zp, rp), down = zm(j) < z0(j) && at(zm, rm);
-      if (up && down)
-        J.col(j) = (rp - rm) / (zp(j) - zm(j));
-      else if (up)
-        J.col(j) = (rp - r0) / (zp(j) - z0(j));
-      else if (down)
-        J.col(j) = (r0 - rm) / (z0(j) - zm(j));
-      else
-        return false;
+    if (!jacobians || !jacobians[0]) {
+      if (!e_.try_residuals(v, r0) || r0.size() != m) return false;
+      Eigen::Map<Eigen::VectorXd>(residuals, m) = r0;
+      return true;
     }
+    Eigen::MatrixXd J;
+    if (!e_.jacobian(v, step_ * s_.scale, s_.lower, s_.upper, kind_, r0, J) || r0.size() != m) return false;
+    Eigen::Map<Eigen::VectorXd>(residuals, m) = r0;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[0], m, n) = J * s_.scale.asDiagonal();
     return true;
   }
 
  private:
-  bool at(const Eigen::VectorXd& z, Eigen::VectorXd& r) const {
-    ++evaluations_;
-    try {
-      r = e_.residuals(s_.values(z.data()), nullptr);
-      return r.size() == num_residuals();
-    } catch (const std::invalid_argument&) {
-      return false;  // a trial value the study's checks refuse (InputError is one)
-    } catch (const NoConvergence&) {
-      return false;  // no equilibrium there
-    }
-  }
   Evaluator& e_;
   const Scaling& s_;
-  Eigen::VectorXd lower_, upper_;
   double step_;
-  int& evaluations_;
+  CalibrationProblem::Derivatives kind_;
 };
 
 /// Keeps the last accepted point: a solver that stops on a failed evaluation still reports it.
@@ -306,6 +440,16 @@ class Progress : public ceres::IterationCallback {
 Eigen::VectorXd calibration_residuals(const CalibrationProblem& p, const Eigen::VectorXd& values, std::vector<ItemMisfit>* misfits) {
   Evaluator e(p);
   return e.residuals(values, misfits);
+}
+
+Eigen::MatrixXd calibration_jacobian(const CalibrationProblem& p, const Eigen::VectorXd& values) {
+  Evaluator e(p);
+  const Scaling scaling(p.free);
+  Eigen::VectorXd r0;
+  Eigen::MatrixXd J;
+  if (!e.jacobian(values, p.difference_step * scaling.scale, scaling.lower, scaling.upper, p.derivatives, r0, J))
+    throw NoConvergence("calibrate: the residuals have no derivative at these values (the model cannot be solved beside them)");
+  return J;
 }
 
 CalibrationResult calibrate(const CalibrationProblem& p) {
@@ -337,8 +481,7 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
     lower_z(i) = (f.lower - f.start) / scaling.scale(i);
     upper_z(i) = (f.upper - f.start) / scaling.scale(i);
   }
-  int evaluations = 0;
-  auto model = std::make_unique<FittedModel>(evaluator, scaling, r0.size(), lower_z, upper_z, p.difference_step, evaluations);
+  auto model = std::make_unique<FittedModel>(evaluator, scaling, r0.size(), p.difference_step, p.derivatives);
   ceres::Problem problem;
   problem.AddResidualBlock(model.release(), nullptr, z.data());  // the problem owns it from here
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -433,7 +576,9 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
     after[i].per_entry_before = before[i].per_entry_after;
   }
   out.misfits = std::move(after);
-  out.evaluations = evaluations;
+  out.evaluations = evaluator.evaluations;
+  out.jacobians = evaluator.jacobians;
+  out.difference_jacobians = evaluator.difference_jacobians;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

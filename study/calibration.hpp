@@ -74,7 +74,16 @@ struct CalibrationProblem {
   std::vector<CurveTarget> curves;
   std::vector<PullOutTarget> pull_outs;
   int max_iterations = 60;
-  /// Central differences of the residuals over the free values, relative to each value's scale.
+  /// How the Jacobian is formed.
+  enum class Derivatives {
+    /// the PRBM's implicit derivatives: the equilibria move by dq/dv = −(∂R/∂q)⁻¹ ∂R/∂v, with the
+    /// rate ∂R/∂v of the equilibrium equations between the mechanisms built at v ± Δv at a fixed
+    /// state; nothing is solved again except pull-out paths
+    implicit,
+    differences  ///< central differences of residuals solved again at v ± Δv
+  };
+  Derivatives derivatives = Derivatives::implicit;
+  /// Step Δv of either kind, relative to each value's scale (its bound range).
   double difference_step = 1e-5;
   /// Singular values of the scaled Jacobian below this fraction of the largest mark the values
   /// of their direction as not determined by the data.
@@ -103,6 +112,9 @@ struct CalibrationResult {
   double cost_before = 0.0, cost_after = 0.0;  ///< ½ Σ r²
   int residual_count = 0;
   int iterations = 0, evaluations = 0;
+  /// Jacobians formed, and how many of them by re-solved differences (all of them when asked;
+  /// with implicit derivatives, those where a side's mechanism opened a contact or had no tangent)
+  int jacobians = 0, difference_jacobians = 0;
   bool converged = false;
   std::string message;  ///< the solver's reason for stopping
   double seconds = 0.0;
@@ -117,6 +129,10 @@ struct CalibrationResult {
 /// per-item misfits when `misfits` is given. Throws what the model's solves throw.
 [[nodiscard]] Eigen::VectorXd calibration_residuals(const CalibrationProblem& problem, const Eigen::VectorXd& values,
                                                     std::vector<ItemMisfit>* misfits = nullptr);
+
+/// ∂r/∂values (r as calibration_residuals, values in their units) at these values, formed as
+/// `problem.derivatives` says. Throws NoConvergence when the model cannot be solved beside them.
+[[nodiscard]] Eigen::MatrixXd calibration_jacobian(const CalibrationProblem& problem, const Eigen::VectorXd& values);
 
 /// The matrix of a BLM named as MatrixTarget::matrix; throws InputError listing the names.
 [[nodiscard]] Eigen::MatrixXd blm_matrix(const blm::BlmModel& model, const std::string& name);

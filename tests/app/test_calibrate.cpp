@@ -66,6 +66,32 @@ std::string fmt_row(double a, double b, double c) {
   return buf;
 }
 
+/// The regenerated BLM of the study at `truth` with noise on f̄, J_f, L_f and J_s (`noisy(v, the
+/// matrix's Frobenius norm)`), written to `out`; the entry count of each matrix.
+template <class Noisy>
+std::map<std::string, double> write_noisy_dataset(const fs::path& truth, const fs::path& out, Noisy& noisy) {
+  std::map<std::string, double> entries;
+  const auto d = run("--study " + truth.string() + " --dataset regenerated --json dataset");
+  EXPECT_EQ(d.code, 0) << d.err;
+  json dataset = json::parse(d.out);
+  for (const char* m : {"f_bar", "J_f", "L_f", "J_s"}) {
+    double norm = 0.0;
+    for (const auto& row : dataset[m])
+      if (row.is_number())
+        norm += row.get<double>() * row.get<double>(), ++entries[m];
+      else
+        for (const auto& v : row) norm += v.get<double>() * v.get<double>(), ++entries[m];
+    norm = std::sqrt(norm);
+    for (auto& row : dataset[m])
+      if (row.is_number())
+        row = noisy(row.get<double>(), norm);
+      else
+        for (auto& v : row) v = noisy(v.get<double>(), norm);
+  }
+  write(out, dataset.dump(2));
+  return entries;
+}
+
 }  // namespace
 
 TEST(Calibrate, RecoversKnownValuesFromNoisyDataWithinTheirStandardErrors) {
@@ -86,26 +112,8 @@ TEST(Calibrate, RecoversKnownValuesFromNoisyDataWithinTheirStandardErrors) {
   auto noisy = [&](double v, double scale) { return v + s * std::sqrt(3.0) * scale * noise.next(); };
 
   // data 1: the true gripper's BLM matrices
-  const auto d = run("--study " + truth_path.string() + " --dataset regenerated --json dataset");
-  ASSERT_EQ(d.code, 0) << d.err;
-  json dataset = json::parse(d.out);
-  std::map<std::string, double> entries;
-  for (const char* m : {"f_bar", "J_f", "L_f", "J_s"}) {
-    double norm = 0.0;
-    for (const auto& row : dataset[m])
-      if (row.is_number())
-        norm += row.get<double>() * row.get<double>(), ++entries[m];
-      else
-        for (const auto& v : row) norm += v.get<double>() * v.get<double>(), ++entries[m];
-    norm = std::sqrt(norm);
-    for (auto& row : dataset[m])
-      if (row.is_number())
-        row = noisy(row.get<double>(), norm);
-      else
-        for (auto& v : row) v = noisy(v.get<double>(), norm);
-  }
   const fs::path dataset_path = temp_path("calibrate-data.json");
-  write(dataset_path, dataset.dump(2));
+  const auto entries = write_noisy_dataset(truth_path, dataset_path, noisy);
 
   // data 2: its palm and left distal forces over f_a = 10..40 N
   std::vector<std::array<double, 3>> rows;
@@ -152,6 +160,10 @@ file = "calibrate-curve.csv"
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_TRUE(j["converged"].get<bool>()) << j["message"];
+  // every Jacobian of the fit from the PRBM's implicit derivatives (none fell back to re-solving)
+  EXPECT_EQ(j["derivatives"], "implicit");
+  EXPECT_GT(j["jacobians"].get<int>(), 0);
+  EXPECT_EQ(j["difference_jacobians"].get<int>(), 0);
   const std::vector<double> truth_values{4.2, 29.5, 6.5};
   ASSERT_EQ(j["free"].size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -168,7 +180,7 @@ file = "calibrate-curve.csv"
   for (const auto& m : j["misfits"]) {
     EXPECT_LT(m["after"].get<double>(), m["before"].get<double>()) << m["data"];
     if (m["measure"] == "relative Frobenius") {
-      EXPECT_LT(m["after"].get<double>(), 1.2 * s * std::sqrt(entries[m["data"].get<std::string>()])) << m["data"];
+      EXPECT_LT(m["after"].get<double>(), 1.2 * s * std::sqrt(entries.at(m["data"].get<std::string>()))) << m["data"];
     }
   }
   EXPECT_TRUE(j["undetermined"].empty());
@@ -315,4 +327,53 @@ file = "mu-pullout.csv"
   const json j = json::parse(r.out);
   EXPECT_NEAR(j["free"][0]["fitted"].get<double>(), 0.15, 1e-4);
   EXPECT_LT(j["misfits"][0]["after"].get<double>(), 1e-3 * j["misfits"][0]["before"].get<double>());
+}
+
+TEST(Calibrate, RecoversAMechanismsSpringContactStiffnessAndJawPositionFromItsMatrices) {
+  // examples/parallel-jaw.toml, a [mechanism] gripper: its parallelogram springs, the object's
+  // stiffness and one jaw face's x moved, fitted back from noisy regenerated matrices
+  const std::string base = slurp(fs::path(FLEXGRIP_TEST_SOURCE) / ".." / "examples" / "parallel-jaw.toml");
+  const std::string truth = replaced(replaced(replaced(base, "stiffness = \"0.1 N*m\"", "stiffness = \"0.13 N*m\""),
+                                              "contact_stiffness = \"3 N/mm\"", "contact_stiffness = \"4 N/mm\""),
+                                     "point = { unit = \"mm\", values = [35, -100] }", "point = { unit = \"mm\", values = [36, -100] }");
+  const fs::path truth_path = temp_path("calibrate-jaw-truth.toml");
+  write(truth_path, truth);
+  constexpr double s = 0.002;
+  Noise noise;
+  auto noisy = [&](double v, double scale) { return v + s * std::sqrt(3.0) * scale * noise.next(); };
+  const fs::path dataset_path = temp_path("calibrate-jaw-data.json");
+  (void)write_noisy_dataset(truth_path, dataset_path, noisy);
+  const fs::path study_path = temp_path("calibrate-jaw-start.toml");
+  write(study_path, base + R"(
+[calibrate]
+[[calibrate.free]]
+key = "springs[1].stiffness"
+min = "0.05 N*m"
+max = "0.3 N*m"
+[[calibrate.free]]
+key = "gripper.contact_stiffness"
+min = "1 N/mm"
+max = "10 N/mm"
+[[calibrate.free]]
+key = "mechanism.contacts[right jaw].point[1]"
+min = "30 mm"
+max = "40 mm"
+[[calibrate.data]]
+kind = "matrices"
+file = ")" + dataset_path.string() +
+                        "\"\n");
+  const auto r = run("--study " + study_path.string() + " --json calibrate --study-out " + temp_path("calibrate-jaw-fitted.toml").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["converged"].get<bool>()) << j["message"];
+  EXPECT_EQ(j["difference_jacobians"].get<int>(), 0);
+  const std::vector<double> truth_values{0.13, 4.0, 36.0};
+  ASSERT_EQ(j["free"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& f = j["free"][i];
+    const double fitted = f["fitted"].get<double>(), se = f["std_error"].get<double>();
+    EXPECT_GT(se, 0.0) << f["key"];
+    EXPECT_LE(std::abs(fitted - truth_values[i]), 3.0 * se) << f["key"] << " fitted " << fitted << " ± " << se;
+    EXPECT_LT(std::abs(fitted - truth_values[i]), 0.3 * std::abs(f["start"].get<double>() - truth_values[i])) << f["key"];
+  }
 }

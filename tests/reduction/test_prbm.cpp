@@ -413,3 +413,41 @@ TEST(PathFriction, WithoutFrictionThePathReleasesThePalmWhereTheDirectSolveDoes)
   EXPECT_GT(a.release, path.release + 1.0);
   EXPECT_GT(b.release, a.release + 0.5);
 }
+
+TEST(Prbm, TheImplicitTangentOfAnEquilibriumIsTheDerivativeOfTheSolvedOne) {
+  // a family of mechanisms: every contact stiffness scaled by (1 + p), and the object's centre
+  // moved down by p·1 mm; the tangent from ∂R/∂p at the nominal state against re-solved states
+  auto family = [](double p, double mu) {
+    auto m = gripper();
+    m.friction = mu;
+    for (auto& c : m.contacts) c.stiffness *= 1.0 + p;
+    fb::ParamVector x = x_bar();
+    x(1) -= p * 1e-3;
+    return std::pair{m, x};
+  };
+  for (const double mu : {0.0, 0.2}) {  // the energy gradient, and the regularised friction's residual
+    const auto [m0, x0] = family(0.0, mu);
+    const auto e0 = fr::solve_equilibrium(m0, x0, u_bar(), nullptr, nullptr, nullptr, tight());
+    ASSERT_TRUE(e0.converged) << e0.message;
+    constexpr double h = 1e-4;
+    const auto [mp, xp] = family(h, mu);
+    const auto [mm, xm] = family(-h, mu);
+    Eigen::VectorXd rp, rm;
+    fr::equilibrium_residual(mp, e0.q, xp, u_bar(), rp, nullptr);
+    fr::equilibrium_residual(mm, e0.q, xm, u_bar(), rm, nullptr);
+    const Eigen::VectorXd tangent = fr::equilibrium_tangent(m0, e0.q, x0, u_bar(), (rp - rm) / (2.0 * h)).col(0);
+    const auto ep = fr::solve_equilibrium(mp, xp, u_bar(), &e0, &x0, nullptr, tight());
+    const auto em = fr::solve_equilibrium(mm, xm, u_bar(), &e0, &x0, nullptr, tight());
+    ASSERT_TRUE(ep.converged && em.converged);
+    const Eigen::VectorXd resolved = (ep.q - em.q) / (2.0 * h);
+    EXPECT_LT((tangent - resolved).norm(), 1e-5 * resolved.norm()) << "μ = " << mu;
+    EXPECT_GT(resolved.norm(), 1e-4) << "the family moves the equilibrium";
+  }
+  // a mechanism with a free motion has no tangent
+  auto loose = gripper();
+  for (auto& c : loose.contacts) c.stiffness = 1e-30;
+  loose.object_support = 0.0;
+  loose.object_rotation_support = 0.0;
+  EXPECT_THROW((void)fr::equilibrium_tangent(loose, nominal().q, x_bar(), u_bar(), Eigen::VectorXd::Ones(loose.unknowns())),
+               flexgrip::InputError);
+}

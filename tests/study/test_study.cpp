@@ -2,6 +2,7 @@
 // study's design has to do with the thesis's matrices.
 #include "app/errors.hpp"
 #include "app/study.hpp"
+#include "study/calibration.hpp"
 #include "study/models.hpp"
 #include "study/stages.hpp"
 
@@ -140,4 +141,60 @@ TEST(StudyModels, TableVISpringsAreRefusedForHingesThatAreNotTheThesiss) {
                  "<default>: gripper.hinge_model: \"table\" is not valid for these hinges; thesis Table VI holds the stiffness of the "
                  "thesis's hinges and hinge 3 differs from them (use \"fem\")");
   }
+}
+
+TEST(StudyCalibration, ImplicitDerivativesAgreeWithCentralDifferencesOfResolvedModels) {
+  // four free values of the thesis gripper on Table VI springs — the apple's stiffness, the pivot,
+  // a Table V length and the object's height — against its BLM matrices and a curve of palm and
+  // distal forces and sensor readings held with friction (the regularised residual)
+  study::CalibrationProblem p;
+  const study::Study base = [] {
+    auto s = table_gripper();
+    s.gripper.friction = 0.15;
+    return s;
+  }();
+  p.free = {{"gripper.contact_stiffness", "N/mm", 3.0, 1.0, 10.0, {}, {}},
+            {"gripper.pivot_above_contact", "mm", 32.0, 20.0, 40.0, {}, {}},
+            {"gripper.link_lengths[8]", "mm", base.link_lengths[7] * 1e3, 45.0, 65.0, {}, {}},
+            {"object.x_bar[2]", "mm", base.x_bar(1) * 1e3, base.x_bar(1) * 1e3 - 5.0, base.x_bar(1) * 1e3 + 5.0, {}, {}}};
+  p.study_at = [&](const Eigen::VectorXd& v) {
+    auto s = base;
+    s.gripper.contact_stiffness = v(0) * 1e3;
+    s.gripper.linkage.pivot_above_contact = v(1) * 1e-3;
+    s.link_lengths[7] = v(2) * 1e-3;
+    s.x_bar(1) = v(3) * 1e-3;
+    return s;
+  };
+  const auto thesis_blm = study::regenerate_blm(base);
+  for (const char* name : {"f_bar", "J_f", "H_f", "L_f", "J_s"}) p.matrices.push_back({name, study::blm_matrix(thesis_blm, name), 1.0});
+  study::CurveTarget c;
+  c.name = "curve";
+  c.x = base.x_bar;
+  for (const double fa : {12.0, 20.0, 30.0}) c.inputs.push_back(Eigen::Vector3d(0.0, 0.0, fa));
+  c.columns = {{"palm", true, 4, 1.0}, {"left distal", true, 1, 1.0}, {"slider", false, 0, 1e-3}, {"palm sensor", false, 9, 1.0}};
+  c.measured = Eigen::MatrixXd::Zero(3, 4);
+  p.curves.push_back(c);
+  p.free[0].prior_mean = 3.5;
+  p.free[0].prior_sigma = 0.5;
+  const Eigen::VectorXd v = (Eigen::VectorXd(4) << 3.3, 30.0, p.free[2].start + 1.0, p.free[3].start + 0.5).finished();
+
+  p.derivatives = study::CalibrationProblem::Derivatives::implicit;
+  const Eigen::MatrixXd implicit = study::calibration_jacobian(p, v);
+  // the implicit columns carry no solver tolerance: a step 100× longer changes them by its
+  // square only; re-solved differences need that longer step (their noise is the solver's
+  // tolerance over the step: 3e-4 of a column at 1e-5)
+  p.difference_step = 1e-3;
+  const Eigen::MatrixXd coarse = study::calibration_jacobian(p, v);
+  p.derivatives = study::CalibrationProblem::Derivatives::differences;
+  const Eigen::MatrixXd resolved = study::calibration_jacobian(p, v);
+  ASSERT_EQ(implicit.rows(), resolved.rows());
+
+  ASSERT_EQ(implicit.rows(), 5 + 5 * 12 + 5 * 12 + 5 * 3 + 10 * 12 + 12 + 1);
+  for (Eigen::Index j = 0; j < 4; ++j) {
+    const double scale = resolved.col(j).norm();
+    EXPECT_GT(scale, 0.0) << p.free[static_cast<std::size_t>(j)].key;
+    EXPECT_LT((implicit.col(j) - resolved.col(j)).norm(), 2e-5 * scale) << p.free[static_cast<std::size_t>(j)].key;
+    EXPECT_LT((coarse.col(j) - implicit.col(j)).norm(), 2e-5 * scale) << p.free[static_cast<std::size_t>(j)].key;
+  }
+  EXPECT_DOUBLE_EQ(implicit(implicit.rows() - 1, 0), 1.0 / 0.5) << "the prior's row";
 }
