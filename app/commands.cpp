@@ -3,8 +3,10 @@
 
 #include "app/dataset_io.hpp"
 #include "app/fem_commands.hpp"
+#include "app/inputs.hpp"
 #include "app/output_dir.hpp"
 #include "app/prbm_commands.hpp"
+#include "app/study_document.hpp"
 #include "app/table.hpp"
 #include "app/units.hpp"
 #include "blm/force_estimate.hpp"
@@ -383,8 +385,16 @@ blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std
   return thesis_design().empty() ? load_dataset("thesis") : study::regenerate_blm(study);
 }
 
+std::string study_text(const GlobalOptions& g) {
+  if (g.sets.empty())
+    return g.study_path.empty() ? std::string(default_study_text()) : read_input_file(g.study_path, "a study (TOML or YAML)");
+  return with_overrides(study_toml_text(g.study_path), g.study_path.empty() ? "<default>" : g.study_path, g.sets);
+}
+
+bool study_text_is_yaml(const GlobalOptions& g) { return g.sets.empty() && is_yaml_path(g.study_path); }
+
 Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err, bool with_model) {
-  Study study = load_study(g.study_path);
+  Study study = g.sets.empty() ? load_study(g.study_path) : parse_study(study_text(g), g.study_path.empty() ? "<default>" : g.study_path);
   if (!with_model) {
     for (const auto& u : study.unused) err << "flexgrip: warning: " << one_line(u) << "\n";
     return Context{g, std::move(study), blm::BlmModel{}, out, err, ""};
@@ -407,12 +417,14 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   return Context{g, std::move(study), std::move(model), out, err, dataset_warning};
 }
 
-ExitCode run_config(std::ostream& out, bool yaml) {
+ExitCode run_config(std::ostream& out, bool yaml, const std::vector<std::string>& sets) {
+  // with --set: the default study with the overrides written in place (checked as a study first)
+  const std::string text = with_overrides(std::string(default_study_text()), "<default>", sets);
+  if (!sets.empty()) (void)parse_study(text, "<default>");
   if (yaml)
-    out << "# flexgrip's default study (the thesis gripper) in YAML; docs/input-format.md explains every key\n"
-        << yaml_from_toml(default_study_text());
+    out << "# flexgrip's default study (the thesis gripper) in YAML; docs/input-format.md explains every key\n" << yaml_from_toml(text);
   else
-    out << default_study_text();
+    out << text;
   return ExitCode::ok;
 }
 

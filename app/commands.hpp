@@ -16,12 +16,20 @@ namespace flexgrip::app {
 
 /// Options shared by every subcommand.
 struct GlobalOptions {
-  std::string study_path;  ///< empty = embedded default
-  std::string dataset;     ///< empty = the study's
-  bool json = false;       ///< machine-readable JSON on stdout
-  std::string out_dir;     ///< empty = no files
-  bool quiet = false;      ///< no progress on stderr
+  std::string study_path;         ///< empty = embedded default
+  std::string dataset;            ///< empty = the study's
+  bool json = false;              ///< machine-readable JSON on stdout
+  std::string out_dir;            ///< empty = no files
+  bool quiet = false;             ///< no progress on stderr
+  std::vector<std::string> sets;  ///< --set KEY=VALUE overrides of study values, in order
 };
+
+/// The study's text as the commands read it: the file (or the embedded default) as written, or,
+/// with --set overrides, its TOML with them written in place. Throws what with_overrides throws.
+[[nodiscard]] std::string study_text(const GlobalOptions& g);
+
+/// Whether study_text(g) is YAML (a .yaml/.yml study without overrides).
+[[nodiscard]] bool study_text_is_yaml(const GlobalOptions& g);
 
 /// Everything a command needs: the study, the BLM it runs on and the streams.
 struct Context {
@@ -84,8 +92,9 @@ struct CasesArgs {
 /// The control cases' files (cases.md first).
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> cases_files(const Context& ctx, const study::ControlCases& c);
 
-/// The embedded default study, as TOML or (yaml) as YAML.
-[[nodiscard]] ExitCode run_config(std::ostream& out, bool yaml = false);
+/// The embedded default study, as TOML or (yaml) as YAML, with the --set overrides `sets`
+/// written in place.
+[[nodiscard]] ExitCode run_config(std::ostream& out, bool yaml = false, const std::vector<std::string>& sets = {});
 [[nodiscard]] ExitCode run_sensors(Context& ctx, const SensorsArgs& a);
 [[nodiscard]] ExitCode run_control(Context& ctx, const ControlArgs& a);
 [[nodiscard]] ExitCode run_estimate(Context& ctx, const EstimateArgs& a);

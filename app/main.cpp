@@ -34,6 +34,11 @@ int run_main(int argc, char** argv) {
   cli.option_defaults()->always_capture_default();
   cli.add_option("--study", g.study_path, "study file (TOML, or YAML by its .yaml/.yml name); default: the embedded thesis gripper")
       ->check(CLI::ExistingFile);
+  cli.add_option("--set", g.sets,
+                 "override one study value, KEY=VALUE with the file's units and checks (repeatable): --set hinges.3.thickness=\"0.9 mm\", "
+                 "--set gripper.friction=0.2")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   cli.add_option("--dataset", g.dataset,
                  "BLM matrices: \"thesis\", \"regenerated\" (from the PRBM) or a dataset JSON file (default: the study's)");
   cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
@@ -224,7 +229,7 @@ int run_main(int argc, char** argv) {
 
   if (!::isatty(STDERR_FILENO)) g.quiet = true;  // progress only for a person watching
   try {
-    if (config->parsed()) return code(run_config(std::cout, config_yaml));
+    if (config->parsed()) return code(run_config(std::cout, config_yaml, g.sets));
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;

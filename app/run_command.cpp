@@ -99,9 +99,6 @@ void write_file(const fs::path& p, const std::string& content) {
 }
 
 /// The study's own text: the file, or the embedded default.
-std::string study_text(const GlobalOptions& g) {
-  return g.study_path.empty() ? std::string(default_study_text()) : read_file(g.study_path);
-}
 
 /// The named top-level tables of a study, re-serialised: the inputs of a stage. A stage keyed
 /// on {"material", "hinges"} is not invalidated by a new sensor noise.
@@ -743,9 +740,8 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     rec.name = s.name;
     rec.title = s.title;
     const std::string inputs =
-        s.inputs.empty()
-            ? text
-            : study_sections(is_yaml_path(ctx.global.study_path) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
+        s.inputs.empty() ? text
+                         : study_sections(study_text_is_yaml(ctx.global) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
     rec.key = sha256(fmt::format("flexgrip {} build {}\nstage {}\n{}", version, build_id(), s.name, inputs));
     const fs::path dir = root / (s.name == "figures" ? "figures" : s.name);
     const fs::path cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);

@@ -8,7 +8,10 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -148,7 +151,7 @@ Location locate(toml::table& root, const std::string& key, const std::string& fi
   return loc;
 }
 
-DocumentValue read_value(const Location& loc, const std::string& key, const std::string& field) {
+DocumentValue read_value(const Location& loc, const std::string& key, const std::string& field, bool integers = false) {
   DocumentValue v;
   const toml::node& n = *loc.node;
   v.line = static_cast<int>(n.source().begin.line);
@@ -168,7 +171,8 @@ DocumentValue read_value(const Location& loc, const std::string& key, const std:
     v.dimension = info->dimension;
     return v;
   }
-  if (n.is_integer() && loc.array_unit.empty()) fail("it is an integer setting (a count or an id), not a continuous value");
+  if (n.is_integer() && loc.array_unit.empty() && !integers) fail("it is an integer setting (a count or an id), not a continuous value");
+  v.integer = n.is_integer() && loc.array_unit.empty();
   if (!n.is_number()) fail("it is not a number or a quantity");
   v.value = n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
   if (!loc.array_unit.empty()) {
@@ -180,7 +184,8 @@ DocumentValue read_value(const Location& loc, const std::string& key, const std:
   return v;
 }
 
-std::string number_text(double v, int digits) { return fmt::format("{:.{}g}", v, digits); }
+/// v with `digits` significant digits, or (digits ≤ 0) the shortest text that reads back as v.
+std::string number_text(double v, int digits) { return digits > 0 ? fmt::format("{:.{}g}", v, digits) : fmt::format("{}", v); }
 
 }  // namespace
 
@@ -188,7 +193,11 @@ struct StudyDocument::Impl {
   std::string text;
   toml::table root;      ///< with the values set
   toml::table original;  ///< as read: where each value is written
-  std::map<std::string, double> edits;
+  struct Edit {
+    double value = 0.0;
+    std::string unit;  ///< a quantity string's unit (empty: the one its file writes)
+  };
+  std::map<std::string, Edit> edits;
 };
 
 StudyDocument::StudyDocument(std::string text, std::string source) : impl_(std::make_unique<Impl>()), source_(std::move(source)) {
@@ -204,17 +213,21 @@ StudyDocument::StudyDocument(std::string text, std::string source) : impl_(std::
 
 StudyDocument::~StudyDocument() = default;
 
-DocumentValue StudyDocument::value(const std::string& key, const std::string& field) const {
-  DocumentValue v = read_value(locate(impl_->root, key, field), key, field);
+DocumentValue StudyDocument::value(const std::string& key, const std::string& field, bool integers) const {
+  DocumentValue v = read_value(locate(impl_->root, key, field), key, field, integers);
   v.line = static_cast<int>(locate(impl_->original, key, field).node->source().begin.line);  // copies keep no positions
   return v;
 }
 
-void StudyDocument::set(const std::string& key, double v) {
+void StudyDocument::set(const std::string& key, double v, const std::string& unit) {
   const Location loc = locate(impl_->root, key, key);
-  const DocumentValue old = read_value(loc, key, key);
-  if (loc.node->is_string()) {
-    const std::string text = fmt::format("{:.17g} {}", v, old.unit);
+  const DocumentValue old = read_value(loc, key, key, true);
+  const bool own_unit = loc.node->is_string() && !unit.empty();
+  if (old.integer) {
+    loc.parent_table->insert_or_assign(loc.key_in_table, static_cast<std::int64_t>(std::llround(v)));
+    v = std::round(v);
+  } else if (loc.node->is_string()) {
+    const std::string text = fmt::format("{:.17g} {}", v, own_unit ? unit : old.unit);
     if (loc.parent_array)
       loc.parent_array->replace(loc.parent_array->cbegin() + static_cast<std::ptrdiff_t>(loc.index_in_array), text);
     else
@@ -224,7 +237,7 @@ void StudyDocument::set(const std::string& key, double v) {
   } else {
     loc.parent_table->insert_or_assign(loc.key_in_table, v);
   }
-  impl_->edits[key] = v;
+  impl_->edits[key] = {v, own_unit ? unit : std::string()};
 }
 
 Study StudyDocument::study() const {
@@ -253,9 +266,10 @@ std::string StudyDocument::text(int digits) const {
     std::string token;
   };
   std::vector<Replace> reps;
-  for (const auto& [key, v] : impl_->edits) {
+  for (const auto& [key, edit] : impl_->edits) {
+    const double v = edit.value;
     const Location loc = locate(impl_->original, key, key);
-    const DocumentValue old = read_value(loc, key, key);
+    const DocumentValue old = read_value(loc, key, key, true);
     const auto& pos = loc.node->source().begin;
     const std::size_t line = pos.line - 1;
     // toml++ counts columns in code points: walk the line's UTF-8 to the byte offset
@@ -265,7 +279,9 @@ std::string StudyDocument::text(int digits) const {
       ++byte;
       while (byte < l.size() && (static_cast<unsigned char>(l[byte]) & 0xC0) == 0x80) ++byte;
     }
-    const std::string token = loc.node->is_string() ? "\"" + number_text(v, digits) + " " + old.unit + "\"" : number_text(v, digits);
+    const std::string token = loc.node->is_string()
+                                  ? "\"" + number_text(v, digits) + " " + (edit.unit.empty() ? old.unit : edit.unit) + "\""
+                                  : number_text(v, digits);
     reps.push_back({line, byte, token});
   }
   std::sort(reps.begin(), reps.end(),
@@ -284,6 +300,59 @@ std::string StudyDocument::text(int digits) const {
   std::string out;
   for (std::size_t i = 0; i < lines.size(); ++i) out += lines[i] + (i + 1 < lines.size() ? "\n" : "");
   return out;
+}
+
+std::string with_overrides(const std::string& toml_text, const std::string& source, const std::vector<std::string>& sets) {
+  if (sets.empty()) return toml_text;
+  StudyDocument doc(toml_text, source);
+  std::map<std::string, std::string> seen;
+  for (const std::string& set : sets) {
+    const std::size_t eq = set.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--set", "\"" + set + "\"",
+                       "expected KEY=VALUE, e.g. --set hinges.3.thickness=\"0.9 mm\" or --set gripper.friction=0.2");
+    std::string key = set.substr(0, eq), text = set.substr(eq + 1);
+    // hinges.3.thickness → hinges[3].thickness: a segment of digits selects in the one before
+    std::string k;
+    for (std::size_t i = 0; i < key.size();) {
+      const std::size_t dot = key.find('.', i);
+      const std::string seg = key.substr(i, dot == std::string::npos ? std::string::npos : dot - i);
+      const bool digits = !seg.empty() && std::all_of(seg.begin(), seg.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+      k += digits && !k.empty() ? "[" + seg + "]" : (k.empty() ? "" : ".") + seg;
+      if (dot == std::string::npos) break;
+      i = dot + 1;
+    }
+    key = k;
+    const std::string field = "--set " + key;
+    if (const auto it = seen.find(key); it != seen.end())
+      throw InputError(field, "\"" + text + "\"", "the key is set twice (also to \"" + it->second + "\")");
+    seen[key] = text;
+    const DocumentValue old = doc.value(key, field, true);
+    double v = 0.0;
+    std::string unit;
+    if (old.dimension) {
+      const double si = parse_quantity(text, *old.dimension, field);  // the dimension and range checks
+      // a quantity string takes the user's number and unit as written (no conversion to round);
+      // an element of a { unit, values } array is converted to the array's unit
+      const char* first = text.data() + text.find_first_not_of(' ');
+      const char* last = text.data() + text.size();
+      const auto [ptr, ec] = std::from_chars(first, last, v);
+      unit = std::string(ptr, last);
+      unit.erase(0, unit.find_first_not_of(' '));
+      unit.erase(unit.find_last_not_of(' ') + 1);
+      if (ec != std::errc() || !find_unit(unit) || unit == old.unit) unit.clear();
+      if (unit.empty()) v = si / find_unit(old.unit)->factor;
+    } else {
+      const auto n = strict_number(text);
+      if (!n)
+        throw InputError(field, "\"" + text + "\"",
+                         old.integer ? "expected an integer (it is a count or an id)" : "expected a number (the value is dimensionless)");
+      v = *n;
+      if (old.integer && v != std::round(v)) throw InputError(field, "\"" + text + "\"", "expected an integer (it is a count or an id)");
+    }
+    doc.set(key, v, unit);
+  }
+  return doc.text(0);
 }
 
 std::string study_toml_text(const std::string& path) {

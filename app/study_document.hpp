@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace flexgrip::app {
 
@@ -22,6 +23,7 @@ struct DocumentValue {
   std::string unit;
   std::optional<Dimension> dimension;  ///< empty for a dimensionless number
   int line = 0;                        ///< where the file writes it
+  bool integer = false;                ///< an integer setting (a count, an id, a seed): value() with integers
 };
 
 class StudyDocument {
@@ -34,17 +36,20 @@ class StudyDocument {
   StudyDocument& operator=(const StudyDocument&) = delete;
 
   /// The numeric value at `key`. Throws InputError naming `field` when the key does not exist
-  /// (listing the keys of the table it stopped at) or is not a number or quantity.
-  [[nodiscard]] DocumentValue value(const std::string& key, const std::string& field) const;
+  /// (listing the keys of the table it stopped at) or is not a number or quantity, or is an
+  /// integer setting unless `integers`.
+  [[nodiscard]] DocumentValue value(const std::string& key, const std::string& field, bool integers = false) const;
 
-  /// Sets the value at `key` (in its unit); the key must exist (value() first).
-  void set(const std::string& key, double value);
+  /// Sets the value at `key` (in its unit; an integer setting to v rounded); the key must exist
+  /// (value() first). A value its file writes as a quantity string may take another `unit` of its
+  /// dimension (written as given).
+  void set(const std::string& key, double value, const std::string& unit = "");
 
   /// The study as it now reads (every check of a study file).
   [[nodiscard]] Study study() const;
 
   /// The original text with the values set since it was read written in place (comments and
-  /// layout kept), `digits` significant digits.
+  /// layout kept), `digits` significant digits (≤ 0: the shortest text that reads back exactly).
   [[nodiscard]] std::string text(int digits = 10) const;
 
   [[nodiscard]] const std::string& source() const { return source_; }
@@ -54,6 +59,13 @@ class StudyDocument {
   std::unique_ptr<Impl> impl_;
   std::string source_;
 };
+
+/// `toml_text` with each `KEY=VALUE` of `sets` (the command line's --set) written in place. KEY is
+/// a StudyDocument key, with `.N` accepted for `[N]` (`hinges.3.thickness`); VALUE is a quantity
+/// in any unit of the key's dimension ("0.9 mm"), a number for a dimensionless value, an integer
+/// for an integer setting. Throws InputError naming "--set KEY" (the study's own checks run when
+/// the text is read as a study).
+[[nodiscard]] std::string with_overrides(const std::string& toml_text, const std::string& source, const std::vector<std::string>& sets);
 
 /// The TOML text of the study at `path` ("" = the embedded default; a .yaml/.yml study through
 /// its TOML translation).

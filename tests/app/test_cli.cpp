@@ -912,3 +912,56 @@ TEST(Cli, EveryExampleRunsEndToEnd) {
     }
   }
 }
+
+TEST(Cli, SetOverridesAStudyValueExactlyAsEditingTheFileDoes) {
+  // --set on the default study and on a study file give what the edited file gives, to the bit
+  const std::string base = run("config").out;
+  const fs::path edited = edited_study(base, "set-edited", "id = 3\nlength = \"22 mm\"\nheight = \"39 mm\"\nthickness = \"0.790 mm\"",
+                                       "id = 3\nlength = \"22 mm\"\nheight = \"39 mm\"\nthickness = \"0.9 mm\"");
+  const fs::path plain = temp_path("set-plain.toml");
+  write(plain, base);
+  const auto by_file = run("--study " + edited.string() + " --dataset regenerated --json prbm");
+  ASSERT_EQ(by_file.code, 0) << by_file.err;
+  for (const std::string& study : {std::string(), "--study " + plain.string() + " "}) {
+    const auto by_set = run(study + "--set hinges.3.thickness=\"0.9 mm\" --dataset regenerated --json prbm");
+    ASSERT_EQ(by_set.code, 0) << by_set.err;
+    EXPECT_EQ(by_set.out, by_file.out) << study;
+  }
+  EXPECT_NE(run("--dataset regenerated --json prbm").out, by_file.out) << "the hinge's thickness moves the grasp";
+  // config prints the study with the value written in place as given; integer settings take integers
+  const auto c = run("--set gripper.friction=0.25 --set monte_carlo.samples=100 --set hinges.3.thickness=\"900 um\" config");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("thickness = \"900 um\"\n"), std::string::npos);
+  EXPECT_NE(c.out.find("friction = 0.25 "), std::string::npos);
+  EXPECT_NE(c.out.find("samples = 100\n"), std::string::npos);
+}
+
+TEST(Cli, RunKeysItsCacheOnTheStudyWithItsOverrides) {
+  // the input hash is the SHA-256 of the study as --set leaves it (what config prints), so a
+  // stage computed for one value is not reused for another
+  const fs::path base = temp_path("set-run"), cache = base / "cache";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  auto hash_of_config = [&](const std::string& set) {
+    write(base / "study.toml", run(set + " config").out);
+    FILE* p = ::popen(("sha256sum " + (base / "study.toml").string()).c_str(), "r");
+    std::array<char, 65> hex{};
+    EXPECT_EQ(std::fread(hex.data(), 1, 64, p), 64u);
+    ::pclose(p);
+    return std::string(hex.data(), 64);
+  };
+  const std::string stages = " run --stages control --cache-dir " + cache.string();
+  for (const char* factor : {"1.3", "1.4", "1.3"}) {
+    const std::string set = std::string("--set object.safety_factor=") + factor;
+    const fs::path out = base / ("out-" + std::string(factor));
+    fs::remove_all(out);
+    const auto r = run("--quiet " + set + " --out " + out.string() + stages);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto m = manifest_of(out);
+    EXPECT_EQ(m["input_hash"].get<std::string>(), hash_of_config(set)) << factor;
+    ASSERT_EQ(m["stages"].size(), 1u);
+    // 1.3 is computed, 1.4 too (not 1.3's result), the second 1.3 reused
+    const bool again = std::string(factor) == "1.3" && fs::exists(base / "out-1.4");
+    EXPECT_EQ(m["stages"][0]["cached"].get<bool>(), again) << factor;
+  }
+}
