@@ -19,7 +19,9 @@ add_library(flexgrip_app
   run_command.cpp
   yaml_study.cpp
   study_document.cpp
-  calibrate_command.cpp)
+  cache_key.cpp
+  calibrate_command.cpp
+  sweep_command.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}
@@ -30,6 +32,10 @@ target_link_libraries(flexgrip_app
   PRIVATE tomlplusplus::tomlplusplus PkgConfig::PLPLOT PkgConfig::NETTLE PkgConfig::CMARK_GFM ${CMARK_GFM_EXTENSIONS_LIBRARY} yaml-cpp
           fmt::fmt flexgrip::warnings)
 target_compile_definitions(flexgrip_app PUBLIC FLEXGRIP_VERSION="${PROJECT_VERSION}")
+if(FLEXGRIP_MPI)
+  target_link_libraries(flexgrip_app PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(flexgrip_app PRIVATE FLEXGRIP_MPI)
+endif()
 
 add_executable(flexgrip main.cpp)
 target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 flexgrip::warnings)

@@ -5,6 +5,7 @@
 #include "app/output_dir.hpp"
 #include "app/study_document.hpp"
 #include "app/table.hpp"
+#include "app/toml_section.hpp"
 #include "study/calibration.hpp"
 #include "study/models.hpp"
 
@@ -25,80 +26,6 @@ namespace flexgrip::app {
 namespace {
 
 using json = nlohmann::json;
-
-/// One table of [calibrate] with the study reader's messages: "SOURCE:LINE: field: problem".
-class Section {
- public:
-  Section(const toml::table& t, std::string prefix, const std::string& source, const std::vector<std::string>& keys)
-      : t_(t), prefix_(std::move(prefix)), source_(source) {
-    for (auto&& [k, v] : t_)
-      if (std::find(keys.begin(), keys.end(), k.str()) == keys.end()) {
-        std::string known;
-        for (const auto& u : keys) known += (known.empty() ? "" : ", ") + u;
-        fail(&v, std::string(k.str()), "unknown key; known keys here: " + known);
-      }
-  }
-  [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what) const {
-    std::string where = source_;
-    const toml::node* n = at ? at : &t_;
-    if (n->source().begin.line > 0) where += ":" + std::to_string(n->source().begin.line);
-    throw InputError(where + ": " + field(key) + ": " + what);
-  }
-  [[nodiscard]] std::string field(const std::string& key) const { return prefix_ + "." + key; }
-  [[nodiscard]] const toml::node* find(const std::string& key) const { return t_.get(key); }
-  [[nodiscard]] std::string string(const std::string& key, const std::optional<std::string>& fallback = std::nullopt) const {
-    const toml::node* n = find(key);
-    if (!n) {
-      if (fallback) return *fallback;
-      fail(nullptr, key, "missing; expected a string");
-    }
-    if (!n->is_string()) fail(n, key, "expected a string");
-    return n->as_string()->get();
-  }
-  [[nodiscard]] double number(const std::string& key, double fallback) const {
-    const toml::node* n = find(key);
-    if (!n) return fallback;
-    if (!n->is_number()) fail(n, key, "expected a number");
-    return n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
-  }
-  /// A value in `unit` of `dimension` (a quantity string in any unit of it), or a bare number
-  /// when the free value is dimensionless.
-  [[nodiscard]] std::optional<double> value_in(const std::string& key, const DocumentValue& like) const {
-    const toml::node* n = find(key);
-    if (!n) return std::nullopt;
-    if (!like.dimension) {
-      if (!n->is_number()) fail(n, key, "expected a number (the free value is dimensionless)");
-      return n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
-    }
-    const auto to = find_unit(like.unit);
-    if (!n->is_string())
-      fail(n, key, fmt::format("expected a {} with its unit, e.g. \"1 {}\"", dimension_name(*like.dimension), like.unit));
-    try {
-      return parse_quantity(n->as_string()->get(), *like.dimension, field(key)) / to->factor;
-    } catch (const std::invalid_argument& e) {
-      fail(n, key, std::string(e.what()).substr(field(key).size() + 2));
-    }
-  }
-  [[nodiscard]] const toml::table& raw() const { return t_; }
-
- private:
-  const toml::table& t_;
-  std::string prefix_;
-  const std::string& source_;
-};
-
-/// Each entry of an array of tables `name` under `parent` (an array required).
-std::vector<Section> entries(const Section& parent, const std::string& name, const std::string& source,
-                             const std::vector<std::string>& keys) {
-  std::vector<Section> out;
-  const toml::node* n = parent.find(name);
-  if (!n) return out;
-  const toml::array* a = n->as_array();
-  if (!a || !a->is_array_of_tables()) parent.fail(n, name, "expected [[" + parent.field(name) + "]] tables");
-  for (std::size_t i = 0; i < a->size(); ++i)
-    out.emplace_back(*a->get(i)->as_table(), fmt::format("{}[{}]", parent.field(name), i + 1), source, keys);
-  return out;
-}
 
 std::filesystem::path beside(const std::string& study_path, const std::string& file) {
   const std::filesystem::path p(file);
@@ -331,7 +258,7 @@ Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::strin
   std::set<std::string> keys;
   for (const auto& f : free) {
     study::FreeValue v;
-    v.key = f.string("key");
+    v.key = canonical_key(f.string("key"));
     if (!keys.insert(v.key).second) f.fail(f.find("key"), "key", "\"" + v.key + "\" is free twice");
     DocumentValue dv;
     try {

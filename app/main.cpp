@@ -5,6 +5,7 @@
 #include "app/fem_commands.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/run_command.hpp"
+#include "app/sweep_command.hpp"
 #include "app/viz_commands.hpp"
 
 #include <CLI/CLI.hpp>
@@ -204,6 +205,16 @@ int run_main(int argc, char** argv) {
   calibrate->add_option("--max-iterations", cla.max_iterations, "solver iterations (default: [calibrate] max_iterations, 60)")
       ->check(CLI::Range(1, 10000));
 
+  SweepArgs swa;
+  auto* sweep =
+      cli.add_subcommand("sweep",
+                         "run the study over a [sweep] of study values (grid, Latin hypercube, Sobol): a table of metrics per case, plots, "
+                         "Pareto front (docs/design.md); under mpirun the cases spread over the ranks");
+  sweep->add_option("--sweep", swa.sweep_file, "TOML file with the [sweep] table (default: the study's own)")->check(CLI::ExistingFile);
+  sweep->add_option("--threads", swa.threads, "cases at once without MPI (default: one per core)")->check(CLI::Range(1, 1024));
+  sweep->add_option("--cache-dir", swa.cache_dir, "solved cases (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
+  sweep->add_flag("--no-cache", swa.no_cache, "solve every case again (the cache is refreshed)");
+
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   RunArgs rna;
   auto* run =
@@ -233,7 +244,8 @@ int run_main(int argc, char** argv) {
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;
-    Context ctx = make_context(g, out, std::cerr, !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed());
+    Context ctx = make_context(g, out, std::cerr,
+                               !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed() && !sweep->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -252,6 +264,7 @@ int run_main(int argc, char** argv) {
       if (calibrate->parsed()) return run_calibrate(ctx, cla);
       if (pullout->parsed()) return run_pullout(ctx, poa);
       if (validate->parsed()) return run_validate(ctx, vaa);
+      if (sweep->parsed()) return run_sweep(ctx, swa);
       return run_whole_study(ctx, rna);
     }();
     // only a result is printed: success, or "feasible": false (docs/exit-codes.md)

@@ -63,6 +63,14 @@ void OutputDir::write(const std::string& name, const std::string& content) {
   files_.push_back(name);
 }
 
+std::filesystem::path OutputDir::stage(const std::string& name) {
+  const fs::path p = staging_ / name;
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  files_.push_back(name);
+  return p;
+}
+
 void OutputDir::commit() {
   std::error_code ec;
   if (!fs::exists(target_)) {

@@ -28,6 +28,9 @@ class OutputDir {
 
   /// Writes `name` (relative path) into the staging folder; throws IoError.
   void write(const std::string& name, const std::string& content);
+  /// The staged path of `name` (its folder created) for a writer that takes a path (a plot);
+  /// committed like write()'s files.
+  [[nodiscard]] std::filesystem::path stage(const std::string& name);
   /// Moves every staged file into the target folder. Throws IoError.
   void commit();
   [[nodiscard]] const std::vector<std::string>& files() const { return files_; }

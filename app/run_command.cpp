@@ -1,5 +1,6 @@
 #include "app/run_command.hpp"
 
+#include "app/cache_key.hpp"
 #include "app/creep_commands.hpp"
 #include "app/dataset_io.hpp"
 #include "app/fem_commands.hpp"
@@ -46,38 +47,6 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* version = FLEXGRIP_VERSION;
-
-std::string sha256(const std::string& text) {
-  sha256_ctx c;
-  sha256_init(&c);
-  sha256_update(&c, text.size(), reinterpret_cast<const std::uint8_t*>(text.data()));
-  std::uint8_t digest[SHA256_DIGEST_SIZE];
-  sha256_digest(&c, SHA256_DIGEST_SIZE, digest);
-  std::string hex;
-  for (std::uint8_t b : digest) hex += fmt::format("{:02x}", b);
-  return hex;
-}
-
-/// SHA-256 of the running executable: the build the results come from and part of every cache
-/// key, so a rebuilt flexgrip never reuses a stage computed by other code. Empty when the
-/// executable cannot be read (the cache is then not used).
-const std::string& build_id() {
-  static const std::string id = [] {
-    std::ifstream f("/proc/self/exe", std::ios::binary);
-    if (!f) return std::string();
-    sha256_ctx c;
-    sha256_init(&c);
-    std::vector<char> buf(1 << 16);
-    while (f.read(buf.data(), static_cast<std::streamsize>(buf.size())) || f.gcount() > 0)
-      sha256_update(&c, static_cast<std::size_t>(f.gcount()), reinterpret_cast<const std::uint8_t*>(buf.data()));
-    std::uint8_t digest[SHA256_DIGEST_SIZE];
-    sha256_digest(&c, SHA256_DIGEST_SIZE, digest);
-    std::string hex;
-    for (std::uint8_t b : digest) hex += fmt::format("{:02x}", b);
-    return hex;
-  }();
-  return id;
-}
 
 std::string base64(const std::string& bytes) {
   std::string out(BASE64_ENCODE_RAW_LENGTH(bytes.size()), '\0');
@@ -196,12 +165,6 @@ class Scratch {
  private:
   fs::path path_;
 };
-
-fs::path default_cache_dir() {
-  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "flexgrip";
-  if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "flexgrip";
-  return {};
-}
 
 void copy_tree(const fs::path& from, const fs::path& to) {
   fs::create_directories(to);

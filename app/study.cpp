@@ -400,7 +400,7 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   s.source = source;
   Reader top(root, "", source,
              {"study", "material", "hinges", "springs", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence",
-              "selection", "monte_carlo", "calibrate"});  // [calibrate] is read by `flexgrip calibrate`
+              "selection", "monte_carlo", "calibrate", "sweep"});  // [calibrate] and [sweep] are read by their commands
 
   {
     Reader r = top.table("study", {"name", "dataset"});

@@ -302,6 +302,20 @@ std::string StudyDocument::text(int digits) const {
   return out;
 }
 
+std::string canonical_key(const std::string& key) {
+  // hinges.3.thickness → hinges[3].thickness: a segment of digits selects in the one before
+  std::string k;
+  for (std::size_t i = 0; i < key.size();) {
+    const std::size_t dot = key.find('.', i);
+    const std::string seg = key.substr(i, dot == std::string::npos ? std::string::npos : dot - i);
+    const bool digits = !seg.empty() && std::all_of(seg.begin(), seg.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+    k += digits && !k.empty() ? "[" + seg + "]" : (k.empty() ? "" : ".") + seg;
+    if (dot == std::string::npos) break;
+    i = dot + 1;
+  }
+  return k;
+}
+
 std::string with_overrides(const std::string& toml_text, const std::string& source, const std::vector<std::string>& sets) {
   if (sets.empty()) return toml_text;
   StudyDocument doc(toml_text, source);
@@ -311,18 +325,7 @@ std::string with_overrides(const std::string& toml_text, const std::string& sour
     if (eq == std::string::npos || eq == 0)
       throw InputError("--set", "\"" + set + "\"",
                        "expected KEY=VALUE, e.g. --set hinges.3.thickness=\"0.9 mm\" or --set gripper.friction=0.2");
-    std::string key = set.substr(0, eq), text = set.substr(eq + 1);
-    // hinges.3.thickness → hinges[3].thickness: a segment of digits selects in the one before
-    std::string k;
-    for (std::size_t i = 0; i < key.size();) {
-      const std::size_t dot = key.find('.', i);
-      const std::string seg = key.substr(i, dot == std::string::npos ? std::string::npos : dot - i);
-      const bool digits = !seg.empty() && std::all_of(seg.begin(), seg.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
-      k += digits && !k.empty() ? "[" + seg + "]" : (k.empty() ? "" : ".") + seg;
-      if (dot == std::string::npos) break;
-      i = dot + 1;
-    }
-    key = k;
+    const std::string key = canonical_key(set.substr(0, eq)), text = set.substr(eq + 1);
     const std::string field = "--set " + key;
     if (const auto it = seen.find(key); it != seen.end())
       throw InputError(field, "\"" + text + "\"", "the key is set twice (also to \"" + it->second + "\")");

@@ -60,6 +60,10 @@ class StudyDocument {
   std::string source_;
 };
 
+/// `key` with each `.N` segment written as the selector `[N]` (`hinges.3.thickness` →
+/// `hinges[3].thickness`), the form StudyDocument reads.
+[[nodiscard]] std::string canonical_key(const std::string& key);
+
 /// `toml_text` with each `KEY=VALUE` of `sets` (the command line's --set) written in place. KEY is
 /// a StudyDocument key, with `.N` accepted for `[N]` (`hinges.3.thickness`); VALUE is a quantity
 /// in any unit of the key's dimension ("0.9 mm"), a number for a dimensionless value, an integer

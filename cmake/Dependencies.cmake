@@ -30,3 +30,10 @@ pkg_check_modules(CMARK_GFM REQUIRED IMPORTED_TARGET libcmark-gfm)  # Markdown â
 find_library(CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)  # its table extension
 find_package(yaml-cpp REQUIRED)  # studies written in YAML
 find_package(Ceres 2.1 REQUIRED)  # bounded nonlinear least squares (flexgrip calibrate)
+find_package(GSL 2.7 REQUIRED)  # Sobol sequence and the normal quantile (flexgrip sweep)
+# flexgrip sweep spreads its cases over MPI ranks when built with MPI (OpenMPI from Debian);
+# without it, on threads
+option(FLEXGRIP_MPI "build flexgrip sweep with MPI (needs an MPI C++ library)" ON)
+if(FLEXGRIP_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()

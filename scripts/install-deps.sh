@@ -18,6 +18,8 @@ packages=(
   libtomlplusplus-dev      # study files (TOML)
   libyaml-cpp-dev          # study files (YAML)
   libceres-dev             # bounded nonlinear least squares (flexgrip calibrate)
+  libgsl-dev               # Sobol sequence, normal quantile (flexgrip sweep)
+  libopenmpi-dev openmpi-bin                        # flexgrip sweep across MPI ranks (mpirun)
   nlohmann-json3-dev       # JSON output
   libfmt-dev               # formatting
   nettle-dev               # SHA-256 (stage cache keys), base64 (self-contained report.html)

@@ -1,7 +1,8 @@
 # study: the study as plain structs, the models built from it (material law, hinge models, the
 # gripper's mechanism, the regenerated BLM, relaxed hinge stiffness) and each stage of
 # `flexgrip run` as a function returning a result struct, and the calibration to measurements
-# (Ceres Solver, in calibration.cpp only: its headers are heavy). Composes mesh, fem, reduction and blm;
+# (Ceres Solver, in calibration.cpp only: its headers are heavy), and design sweeps (GSL's Sobol
+# sequence). Composes mesh, fem, reduction and blm;
 # parses no file and prints nothing (app/ does both).
 add_library(flexgrip_study
   study.cpp
@@ -9,9 +10,10 @@ add_library(flexgrip_study
   stages.cpp
   solves.cpp
   calibration.cpp
-  validation.cpp)
+  validation.cpp
+  sweep.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flexgrip_study
   PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::errors
-  PRIVATE fmt::fmt Ceres::ceres flexgrip::warnings)
+  PRIVATE fmt::fmt Ceres::ceres GSL::gsl flexgrip::warnings)

@@ -32,6 +32,12 @@ flexgrip_test(test_calibrate LABEL regression
 target_include_directories(test_calibrate PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_calibrate PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(test_calibrate flexgrip)
+flexgrip_test(test_sweep LABEL regression
+  SOURCES app/test_sweep.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_include_directories(test_sweep PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_sweep PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(test_sweep flexgrip)
 
 flexgrip_test(test_mesh LABEL unit SOURCES mesh/test_hinge_geometry.cpp mesh/test_meshing.cpp LIBS flexgrip::mesh)
 flexgrip_test(test_fem LABEL verification SOURCES fem/test_materials.cpp fem/test_elastica.cpp fem/test_plane_problem.cpp fem/test_hinge_analysis.cpp fem/test_viscoelastic.cpp LIBS flexgrip::fem)

@@ -75,6 +75,8 @@ void draw(const Plot& p) {
     markers.push_back(17);
     texts.push_back(s.label);
   }
+  // no legend for unlabelled series (one cloud of points needs none)
+  if (std::all_of(texts.begin(), texts.end(), [](const std::string& t) { return t.empty(); })) return;
   std::vector<const char*> labels;
   for (const auto& t : texts) labels.push_back(t.c_str());
   std::vector<const char*> symbols(texts.size(), "#(840)");

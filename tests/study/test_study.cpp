@@ -5,9 +5,11 @@
 #include "study/calibration.hpp"
 #include "study/models.hpp"
 #include "study/stages.hpp"
+#include "study/sweep.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace flexgrip;
@@ -197,4 +199,56 @@ TEST(StudyCalibration, ImplicitDerivativesAgreeWithCentralDifferencesOfResolvedM
     EXPECT_LT((coarse.col(j) - implicit.col(j)).norm(), 2e-5 * scale) << p.free[static_cast<std::size_t>(j)].key;
   }
   EXPECT_DOUBLE_EQ(implicit(implicit.rows() - 1, 0), 1.0 / 0.5) << "the prior's row";
+}
+
+TEST(StudySweep, DesignsCoverTheirParametersAsEachPromises) {
+  study::SweepPlan plan;
+  study::SweepParameter a{"a", "mm", study::SweepParameter::Kind::range, {}, 1.0, 2.0, 3};
+  study::SweepParameter b{"b", "", study::SweepParameter::Kind::list, {10.0, 20.0}, 0.0, 0.0, 0};
+  plan.parameters = {a, b};
+  // a grid: every combination, the last parameter fastest
+  const auto grid = study::sweep_points(plan);
+  ASSERT_EQ(grid.size(), 6u);
+  EXPECT_EQ(grid[0], (std::vector<double>{1.0, 10.0}));
+  EXPECT_EQ(grid[1], (std::vector<double>{1.0, 20.0}));
+  EXPECT_EQ(grid[5], (std::vector<double>{2.0, 20.0}));
+  EXPECT_DOUBLE_EQ(grid[2][0], 1.5);
+  // a Latin hypercube: each of n strata of a uniform parameter holds exactly one point, and the
+  // same seed gives the same points
+  study::SweepParameter u{"u", "", study::SweepParameter::Kind::uniform, {}, 0.0, 1.0, 0};
+  study::SweepParameter v{"v", "", study::SweepParameter::Kind::uniform, {}, -1.0, 1.0, 0};
+  plan.parameters = {u, v};
+  plan.design = study::SweepDesign::latin_hypercube;
+  plan.cases = 50;
+  plan.seed = 7;
+  const auto lhs = study::sweep_points(plan);
+  for (std::size_t k = 0; k < 2; ++k) {
+    std::vector<int> strata(50, 0);
+    for (const auto& p : lhs)
+      ++strata[static_cast<std::size_t>((p[k] - plan.parameters[k].lower) / (plan.parameters[k].upper - plan.parameters[k].lower) * 50)];
+    EXPECT_EQ(*std::min_element(strata.begin(), strata.end()), 1) << k;
+    EXPECT_EQ(*std::max_element(strata.begin(), strata.end()), 1) << k;
+  }
+  EXPECT_EQ(study::sweep_points(plan), lhs);
+  plan.seed = 8;
+  EXPECT_NE(study::sweep_points(plan), lhs);
+  // a normal parameter in a Latin hypercube: its sample mean and σ near the distribution's
+  study::SweepParameter n{"n", "", study::SweepParameter::Kind::normal, {}, 5.0, 0.5, 0};
+  plan.parameters = {n};
+  plan.cases = 2000;
+  double mean = 0.0, var = 0.0;
+  for (const auto& p : study::sweep_points(plan)) mean += p[0] / 2000.0;
+  for (const auto& p : study::sweep_points(plan)) var += (p[0] - mean) * (p[0] - mean) / 1999.0;
+  EXPECT_NEAR(mean, 5.0, 0.01);
+  EXPECT_NEAR(std::sqrt(var), 0.5, 0.01);
+  // a distribution in a grid, and a list without values, are refused naming the parameter
+  plan.design = study::SweepDesign::grid;
+  EXPECT_THROW((void)study::sweep_points(plan), InputError);
+  plan.parameters = {study::SweepParameter{"empty", "", study::SweepParameter::Kind::list, {}, 0.0, 0.0, 0}};
+  try {
+    (void)study::sweep_points(plan);
+    ADD_FAILURE() << "an empty list was accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "sweep.parameters[empty]: values = [] is not valid; a list needs at least one value");
+  }
 }

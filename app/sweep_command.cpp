@@ -1,0 +1,733 @@
+#include "app/sweep_command.hpp"
+
+#include "app/cache_key.hpp"
+#include "app/inputs.hpp"
+#include "app/output_dir.hpp"
+#include "app/study_document.hpp"
+#include "app/table.hpp"
+#include "app/toml_section.hpp"
+#include "study/sweep.hpp"
+#include "viz/plot.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#ifdef FLEXGRIP_MPI
+#include <mpi.h>
+#endif
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace flexgrip::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using study::SweepCase;
+using study::SweepParameter;
+
+constexpr const char* version = FLEXGRIP_VERSION;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A Pareto axis: a metric column (by its name with or without the unit) and whether more is better.
+struct ParetoAxis {
+  std::string metric;
+  bool maximise = true;
+};
+
+struct Parsed {
+  study::SweepPlan plan;
+  study::SweepOptions options;
+  std::vector<ParetoAxis> pareto;  ///< two axes or none
+};
+
+/// The value of a [[sweep.parameters]] entry's `key` in the parameter's unit.
+double value_of(const Section& p, const toml::node* n, const std::string& key, const DocumentValue& like) {
+  if (!like.dimension) {
+    if (!n->is_number()) p.fail(n, key, "expected a number (the value is dimensionless)");
+    return n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
+  }
+  if (!n->is_string())
+    p.fail(n, key, fmt::format("expected a {} with its unit, e.g. \"1 {}\"", dimension_name(*like.dimension), like.unit));
+  try {
+    return parse_quantity(n->as_string()->get(), *like.dimension, p.field(key)) / find_unit(like.unit)->factor;
+  } catch (const std::invalid_argument& e) {
+    p.fail(n, key, std::string(e.what()).substr(p.field(key).size() + 2));
+  }
+}
+
+Parsed read_sweep(const toml::table& root, const std::string& source, const StudyDocument& doc) {
+  const toml::node* node = root.get("sweep");
+  if (!node || !node->is_table())
+    throw InputError(source +
+                     ": sweep: missing; a sweep needs a [sweep] table with [[sweep.parameters]] and metrics (docs/design.md), in the "
+                     "study or in --sweep FILE");
+  const Section top(*node->as_table(), "sweep", source,
+                    {"design", "cases", "seed", "metrics", "hinge_model", "grasp_samples", "pareto", "parameters"});
+  Parsed out;
+  const std::string design = top.string("design", "grid");
+  if (design == "grid")
+    out.plan.design = study::SweepDesign::grid;
+  else if (design == "latin_hypercube")
+    out.plan.design = study::SweepDesign::latin_hypercube;
+  else if (design == "sobol")
+    out.plan.design = study::SweepDesign::sobol;
+  else
+    top.fail(top.find("design"), "design", "\"" + design + "\" is not valid; expected \"grid\", \"latin_hypercube\" or \"sobol\"");
+  const double cases = top.number("cases", 0.0);
+  if (out.plan.design != study::SweepDesign::grid && (cases != std::round(cases) || cases < 1 || cases > 1e7))
+    top.fail(top.find("cases"), "cases", fmt::format("{:g} is not valid; a sampled design needs an integer count 1..10⁷", cases));
+  if (out.plan.design == study::SweepDesign::grid && top.find("cases"))
+    top.fail(top.find("cases"), "cases", "a grid's cases are every combination of the parameters; cases is for sampled designs");
+  out.plan.cases = static_cast<int>(cases);
+  const double seed = top.number("seed", 1.0);
+  if (seed != std::round(seed) || seed < 0 || seed > 9e15) top.fail(top.find("seed"), "seed", "expected an integer ≥ 0");
+  out.plan.seed = static_cast<std::uint64_t>(seed);
+  const std::string hinge_model = top.string("hinge_model", "2d");
+  if (hinge_model != "2d" && hinge_model != "3d")
+    top.fail(top.find("hinge_model"), "hinge_model", "\"" + hinge_model + "\" is not valid; expected \"2d\" or \"3d\"");
+  out.options.hinge_model = hinge_model == "3d" ? study::HingeModelKind::solid : study::HingeModelKind::plane;
+  const double grasp = top.number("grasp_samples", 200.0);
+  if (grasp != std::round(grasp) || grasp < 1 || grasp > 100000)
+    top.fail(top.find("grasp_samples"), "grasp_samples", fmt::format("{:g} is not valid; expected an integer 1..100000", grasp));
+  out.options.grasp_samples = static_cast<int>(grasp);
+  out.options.classify = [](const std::exception& e) { return static_cast<int>(exit_code(e)); };
+
+  auto strings = [&](const char* key) {
+    std::vector<std::string> v;
+    const toml::node* n = top.find(key);
+    if (!n) return v;
+    const toml::array* a = n->as_array();
+    if (!a) top.fail(n, key, "expected an array of strings");
+    for (const auto& e : *a) {
+      if (!e.is_string()) top.fail(&e, key, "expected an array of strings");
+      v.push_back(e.as_string()->get());
+    }
+    return v;
+  };
+  out.options.metrics = strings("metrics");
+  try {
+    study::check_sweep_metrics(out.options.metrics, top.field("metrics"));
+  } catch (const InputError& e) {
+    top.fail(top.find("metrics"), "metrics", std::string(e.what()).substr(top.field("metrics").size() + 2));
+  }
+  for (std::string p : strings("pareto")) {
+    ParetoAxis axis;
+    if (!p.empty() && (p[0] == '-' || p[0] == '+')) {
+      axis.maximise = p[0] == '+';
+      p.erase(0, 1);
+    }
+    axis.metric = p;
+    out.pareto.push_back(axis);
+  }
+  if (!out.pareto.empty() && out.pareto.size() != 2)
+    top.fail(top.find("pareto"), "pareto", "expected two metric columns, e.g. [\"pull_out\", \"-K0[3]\"] (− minimises)");
+  for (const auto& axis : out.pareto) {
+    // a column of the metrics asked for: "pull_out", "K0[3]", "least_strain_margin", …
+    const std::string base = axis.metric.substr(0, axis.metric.find_first_of("[ "));
+    const auto& m = out.options.metrics;
+    const bool asked = std::find(m.begin(), m.end(), base) != m.end() ||
+                       (base == "least_strain_margin" && std::find(m.begin(), m.end(), "strain_margin") != m.end());
+    if (!asked)
+      top.fail(top.find("pareto"), "pareto",
+               fmt::format("\"{}\" is not valid; it is not a column of this sweep's metrics ({})", axis.metric, fmt::join(m, ", ")));
+  }
+
+  const auto params = entries(top, "parameters", source, {"key", "values", "min", "max", "count", "distribution", "mean", "sigma"});
+  if (params.empty()) top.fail(nullptr, "parameters", "missing; name at least one study value to sweep ([[sweep.parameters]] key = …)");
+  std::set<std::string> keys;
+  for (const auto& p : params) {
+    SweepParameter sp;
+    sp.key = canonical_key(p.string("key"));
+    if (!keys.insert(sp.key).second) p.fail(p.find("key"), "key", "\"" + sp.key + "\" is swept twice");
+    DocumentValue like;
+    try {
+      like = doc.value(sp.key, p.field("key"));
+    } catch (const InputError& e) {
+      p.fail(p.find("key"), "key", std::string(e.what()).substr(p.field("key").size() + 2));
+    }
+    sp.unit = like.unit;
+    const std::string dist = p.string("distribution", "");
+    if (const toml::node* v = p.find("values")) {
+      if (p.find("min") || p.find("max") || p.find("count") || !dist.empty())
+        p.fail(v, "values", "give a list (values), a range (min, max, count) or a distribution, not several");
+      const toml::array* a = v->as_array();
+      if (!a || a->empty()) p.fail(v, "values", "expected a non-empty array of values");
+      for (const auto& e : *a) sp.values.push_back(value_of(p, &e, "values", like));
+      sp.kind = SweepParameter::Kind::list;
+    } else if (dist.empty() || dist == "uniform") {
+      const toml::node* lo = p.find("min");
+      const toml::node* hi = p.find("max");
+      if (!lo || !hi) p.fail(nullptr, lo ? "max" : "min", "missing; a range needs min and max (and count in a grid), or give values");
+      sp.lower = value_of(p, lo, "min", like);
+      sp.upper = value_of(p, hi, "max", like);
+      const std::string u = sp.unit.empty() ? "" : " " + sp.unit;
+      if (!(sp.upper > sp.lower)) p.fail(hi, "max", fmt::format("{:g}{} is not above min {:g}{}", sp.upper, u, sp.lower, u));
+      const bool grid = out.plan.design == study::SweepDesign::grid;
+      if (dist.empty() && (grid || p.find("count"))) {
+        // a range of count values; a sampled design picks among them
+        const double count = p.number("count", 0.0);
+        if (count != std::round(count) || count < 1 || count > 1e6)
+          p.fail(p.find("count"), "count",
+                 fmt::format("{:g} is not valid; a range {}needs an integer count 1..10⁶", count, grid ? "in a grid " : ""));
+        sp.count = static_cast<int>(count);
+        sp.kind = SweepParameter::Kind::range;
+      } else {
+        sp.kind = SweepParameter::Kind::uniform;  // min and max of a sampled design without a count
+      }
+    } else if (dist == "normal") {
+      const toml::node* mean = p.find("mean");
+      const toml::node* sigma = p.find("sigma");
+      if (!mean || !sigma) p.fail(nullptr, mean ? "sigma" : "mean", "missing; a normal distribution needs mean and sigma");
+      sp.lower = value_of(p, mean, "mean", like);
+      sp.upper = value_of(p, sigma, "sigma", like);
+      sp.kind = SweepParameter::Kind::normal;
+    } else {
+      p.fail(p.find("distribution"), "distribution", "\"" + dist + "\" is not valid; expected \"uniform\" or \"normal\"");
+    }
+    out.plan.parameters.push_back(sp);
+  }
+  return out;
+}
+
+json case_json(const SweepCase& c) {
+  json m = json::array();
+  for (const auto& [name, v] : c.metrics) m.push_back({name, v});
+  return {{"values", c.values}, {"metrics", m}, {"error", c.error}, {"exit_code", c.exit_code}, {"seconds", c.seconds}};
+}
+
+SweepCase case_from_json(const json& j) {
+  SweepCase c;
+  c.values = j.at("values").get<std::vector<double>>();
+  for (const auto& m : j.at("metrics")) c.metrics.emplace_back(m.at(0).get<std::string>(), m.at(1).get<double>());
+  c.error = j.at("error").get<std::string>();
+  c.exit_code = j.at("exit_code").get<int>();
+  c.seconds = j.at("seconds").get<double>();
+  return c;
+}
+
+/// Runs case i of the sweep (from its cache entry when there is one) and stores it.
+class CaseRunner {
+ public:
+  CaseRunner(const std::string& text, std::string source, const Parsed& parsed, fs::path cache, bool refresh)
+      : text_(text), source_(std::move(source)), parsed_(parsed), cache_(std::move(cache)), refresh_(refresh) {
+    for (const auto& m : parsed.options.metrics) options_ += m + ",";
+    options_ +=
+        fmt::format(" {} {}", parsed.options.hinge_model == study::HingeModelKind::solid ? "3d" : "2d", parsed.options.grasp_samples);
+  }
+
+  /// The case at `values`; `cached` says whether it came from the cache.
+  SweepCase run(const std::vector<double>& values, bool& cached) {
+    cached = false;
+    std::string text;
+    SweepCase c;
+    c.values = values;
+    try {
+      StudyDocument doc(text_, source_);
+      for (std::size_t k = 0; k < values.size(); ++k) doc.set(parsed_.plan.parameters[k].key, values[k]);
+      text = doc.text(0);
+    } catch (const std::exception& e) {
+      c.error = e.what();
+      c.exit_code = static_cast<int>(exit_code(e));
+      return c;
+    }
+    const std::string key = sha256(fmt::format("flexgrip {} build {}\nsweep case {}\n{}", version, build_id(), options_, text));
+    const fs::path entry = cache_.empty() ? fs::path() : cache_ / "sweep" / (key + ".json");
+    if (!entry.empty() && !refresh_) {
+      std::ifstream in(entry);
+      if (in) try {
+          SweepCase hit = case_from_json(json::parse(in));
+          hit.values = values;
+          hit.cached = cached = true;
+          return hit;
+        } catch (const std::exception&) {
+          // a damaged entry: solve again and replace it
+        }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      const Study s = parse_study(text, source_);
+      c = study::run_sweep_case(s, parsed_.options, hinges_);
+      c.values = values;
+    } catch (const std::exception& e) {
+      c.error = e.what();
+      c.exit_code = static_cast<int>(exit_code(e));
+      c.seconds = seconds_since(t0);
+    }
+    if (!entry.empty() && c.exit_code != static_cast<int>(ExitCode::out_of_memory) && c.exit_code != static_cast<int>(ExitCode::internal)) {
+      std::error_code ec;
+      fs::create_directories(entry.parent_path(), ec);
+      const fs::path tmp = entry.string() + fmt::format(".tmp-{}", std::hash<std::thread::id>{}(std::this_thread::get_id()));
+      {
+        std::ofstream o(tmp);
+        o << case_json(c).dump();
+      }
+      fs::rename(tmp, entry, ec);  // an unwritable cache costs a recompute, nothing else
+      if (ec) fs::remove(tmp, ec);
+    }
+    return c;
+  }
+
+  [[nodiscard]] const study::HingeCache& hinges() const { return hinges_; }
+
+ private:
+  const std::string& text_;
+  std::string source_;
+  const Parsed& parsed_;
+  fs::path cache_;
+  bool refresh_;
+  std::string options_;
+  study::HingeCache hinges_;
+};
+
+/// Progress on stderr: cases done, failed, from the cache, time left.
+class Progress {
+ public:
+  Progress(std::ostream& err, std::size_t total, bool quiet) : err_(err), total_(total), quiet_(quiet) {}
+  void done(const SweepCase& c, bool cached) {
+    const std::lock_guard lock(mutex_);
+    ++done_;
+    failed_ += c.error.empty() ? 0 : 1;
+    cached_ += cached ? 1 : 0;
+    const double elapsed = seconds_since(t0_);
+    if (quiet_ || (elapsed - last_ < 2.0 && done_ != total_)) return;
+    last_ = elapsed;
+    const std::size_t solved = done_ - cached_;
+    const std::string left =
+        solved > 0 && done_ < total_
+            ? fmt::format(", about {:.0f} s left", elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_))
+            : "";
+    err_ << fmt::format("flexgrip: sweep [{}/{}] {} failed, {} from the cache, {:.1f} s elapsed{}\n", done_, total_, failed_, cached_,
+                        elapsed, left);
+  }
+  [[nodiscard]] std::size_t cached() const { return cached_; }
+
+ private:
+  std::ostream& err_;
+  std::size_t total_, done_ = 0, failed_ = 0, cached_ = 0;
+  bool quiet_;
+  double last_ = -10.0;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+
+/// The cases on `threads` threads, each taking the next case as it finishes one.
+std::vector<SweepCase> run_threads(CaseRunner& runner, const std::vector<std::vector<double>>& points, int threads, Progress& progress) {
+  std::vector<SweepCase> out(points.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < points.size(); i = next++) {
+      bool cached = false;
+      out[i] = runner.run(points[i], cached);
+      progress.done(out[i], cached);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+#ifdef FLEXGRIP_MPI
+/// Rank 0 hands out case indices one at a time as ranks report back (3-D cases cost ~10× 2-D
+/// ones: a fixed split would leave ranks idle) and gathers the results. It computes cases too,
+/// on a second thread that takes from the same counter; its MPI thread polls without spinning.
+std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector<double>>& points, int rank, int size, Progress& progress) {
+  constexpr int work_tag = 1, result_tag = 2, stop = -1;
+  std::vector<SweepCase> out(points.size());
+  const int n = static_cast<int>(points.size());
+  if (rank == 0) {
+    std::atomic<int> next{0};
+    std::thread local([&] {
+      for (int i = next++; i < n; i = next++) {
+        bool cached = false;
+        out[static_cast<std::size_t>(i)] = runner.run(points[static_cast<std::size_t>(i)], cached);
+        progress.done(out[static_cast<std::size_t>(i)], cached);
+      }
+    });
+    int busy = 0;
+    for (int r = 1; r < size; ++r) {
+      int i = next++;
+      int msg = i < n ? i : stop;
+      MPI_Send(&msg, 1, MPI_INT, r, work_tag, MPI_COMM_WORLD);
+      if (msg != stop) ++busy;
+    }
+    while (busy > 0) {
+      int ready = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, result_tag, MPI_COMM_WORLD, &ready, &st);
+      if (!ready) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        continue;
+      }
+      int bytes = 0;
+      MPI_Get_count(&st, MPI_CHAR, &bytes);
+      std::string buf(static_cast<std::size_t>(bytes), '\0');
+      MPI_Recv(buf.data(), bytes, MPI_CHAR, st.MPI_SOURCE, result_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      const json j = json::parse(buf);
+      const auto i = j.at("case").get<std::size_t>();
+      out[i] = case_from_json(j.at("result"));
+      out[i].values = points[i];
+      out[i].cached = j.at("cached").get<bool>();
+      progress.done(out[i], out[i].cached);
+      const int k = next++;
+      int msg = k < n ? k : stop;
+      MPI_Send(&msg, 1, MPI_INT, st.MPI_SOURCE, work_tag, MPI_COMM_WORLD);
+      if (msg == stop) --busy;
+    }
+    local.join();
+    return out;
+  }
+  for (;;) {
+    int i = stop;
+    MPI_Recv(&i, 1, MPI_INT, 0, work_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (i == stop) break;
+    bool cached = false;
+    const SweepCase c = runner.run(points[static_cast<std::size_t>(i)], cached);
+    const std::string buf = json{{"case", i}, {"cached", cached}, {"result", case_json(c)}}.dump();
+    MPI_Send(buf.data(), static_cast<int>(buf.size()), MPI_CHAR, 0, result_tag, MPI_COMM_WORLD);
+  }
+  return out;
+}
+#endif
+
+/// The metric columns of the sweep, in the order the first cases give them.
+std::vector<std::string> metric_columns(const std::vector<SweepCase>& cases) {
+  std::vector<std::string> cols;
+  for (const auto& c : cases)
+    for (const auto& [name, v] : c.metrics)
+      if (std::find(cols.begin(), cols.end(), name) == cols.end()) cols.push_back(name);
+  return cols;
+}
+
+std::optional<double> metric(const SweepCase& c, const std::string& name) {
+  for (const auto& [n, v] : c.metrics)
+    if (n == name) return v;
+  return std::nullopt;
+}
+
+/// The column a Pareto axis names: exactly, or its name without the unit.
+std::string resolve_column(const std::vector<std::string>& cols, const std::string& name) {
+  for (const auto& c : cols)
+    if (c == name || c.substr(0, c.find(" [")) == name) return c;
+  std::string known;
+  for (const auto& c : cols) known += (known.empty() ? "" : ", ") + c.substr(0, c.find(" ["));
+  throw InputError("sweep.pareto", "\"" + name + "\"", "no such metric column in this sweep; the columns are " + known);
+}
+
+/// Whether more (true) or less (false) of a column is the better design; empty: not a ranking.
+std::optional<bool> ranking(const std::string& column) {
+  const std::string name = column.substr(0, column.find(" ["));
+  if (name == "held" || name == "pull_out" || name == "acceleration" || name == "least_strain_margin") return true;
+  if (name == "creep_loss") return false;
+  return std::nullopt;
+}
+
+std::string parameter_header(const SweepParameter& p) { return p.unit.empty() ? p.key : p.key + " [" + p.unit + "]"; }
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+std::string slug(const std::string& s) {
+  std::string out;
+  for (const char ch : s.substr(0, s.find(" ["))) out += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+  return out;
+}
+
+/// Indices of the cases on the Pareto front of axes a and b (each maximised or minimised).
+std::vector<std::size_t> pareto_front(const std::vector<SweepCase>& cases, const std::string& a, bool max_a, const std::string& b,
+                                      bool max_b) {
+  std::vector<std::size_t> front;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto ai = metric(cases[i], a), bi = metric(cases[i], b);
+    if (!ai || !bi) continue;
+    const double xi = max_a ? *ai : -*ai, yi = max_b ? *bi : -*bi;
+    bool dominated = false;
+    for (std::size_t j = 0; j < cases.size() && !dominated; ++j) {
+      const auto aj = metric(cases[j], a), bj = metric(cases[j], b);
+      if (j == i || !aj || !bj) continue;
+      const double xj = max_a ? *aj : -*aj, yj = max_b ? *bj : -*bj;
+      dominated = xj >= xi && yj >= yi && (xj > xi || yj > yi);
+    }
+    if (!dominated) front.push_back(i);
+  }
+  return front;
+}
+
+}  // namespace
+
+ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
+  int rank = 0, size = 1;
+#ifdef FLEXGRIP_MPI
+  // MPI only when a launcher started this process (mpirun, srun): a plain `flexgrip sweep` runs
+  // on threads without touching MPI
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+  struct Finalise {
+    bool on = false;
+    ~Finalise() {
+      int done = 0;
+      if (on && (MPI_Finalized(&done), !done)) MPI_Finalize();
+    }
+  } finalise;
+  if (launched) {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    int provided = 0;
+    if (!initialised) MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    finalise.on = !initialised;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+#endif
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string source = ctx.global.study_path.empty() ? "<default>" : ctx.global.study_path;
+  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
+  const StudyDocument doc(text, source);
+  const std::string sweep_source = a.sweep_file.empty() ? source : a.sweep_file;
+  toml::table root;
+  try {
+    root =
+        toml::parse(a.sweep_file.empty() ? text : read_input_file(a.sweep_file, "a sweep file (TOML with a [sweep] table)"), sweep_source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(sweep_source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
+  }
+  const Parsed parsed = read_sweep(root, sweep_source, doc);
+  const auto points = study::sweep_points(parsed.plan);
+  fs::path cache = a.cache_dir.empty() ? default_cache_dir() : fs::path(a.cache_dir);
+  if (build_id().empty()) {
+    if (rank == 0)
+      ctx.err << "flexgrip: warning: the executable cannot be read to key the cache on this build; no case is cached or reused\n";
+    cache.clear();
+  }
+  const fs::path target = ctx.global.out_dir.empty() ? fs::path("flexgrip-sweep") : fs::path(ctx.global.out_dir);
+  // --no-cache solves every case and writes the cache again
+  CaseRunner runner(text, source, parsed, cache, a.no_cache);
+  if (rank == 0 && !ctx.global.quiet)
+    ctx.err << fmt::format(
+        "flexgrip: sweep: {} cases of {} parameters, metrics {}, {}\n", points.size(), parsed.plan.parameters.size(),
+        fmt::join(parsed.options.metrics, ", "),
+        size > 1
+            ? fmt::format("{} MPI ranks (rank 0 hands out the cases)", size)
+            : fmt::format("{} threads", a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
+  Progress progress(ctx.err, points.size(), ctx.global.quiet || rank != 0);
+  std::vector<SweepCase> cases;
+#ifdef FLEXGRIP_MPI
+  if (size > 1) cases = run_mpi(runner, points, rank, size, progress);
+#endif
+  if (size == 1)
+    cases = run_threads(runner, points, a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
+                        progress);
+  if (rank != 0) return ExitCode::ok;
+  const double wall = seconds_since(t0);
+
+  // ------------------------------------------------------------ the table
+  const auto& params = parsed.plan.parameters;
+  const std::vector<std::string> cols = metric_columns(cases);
+  std::string csv = "case";
+  for (const auto& p : params) csv += "," + csv_cell(parameter_header(p));
+  for (const auto& c : cols) csv += "," + csv_cell(c);
+  csv += ",exit_code,error\n";
+  json jc = json::array();
+  std::size_t failed = 0;
+  double solved_seconds = 0.0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& c = cases[i];
+    failed += c.error.empty() ? 0 : 1;
+    solved_seconds += c.cached ? 0.0 : c.seconds;
+    csv += std::to_string(i + 1);
+    for (const double v : c.values) csv += fmt::format(",{}", v);
+    json m = json::object();
+    for (const auto& col : cols) {
+      const auto v = metric(c, col);
+      csv += v ? fmt::format(",{}", *v) : std::string(",");
+      m[col] = v ? json(*v) : json(nullptr);
+    }
+    csv += fmt::format(",{},{}\n", c.exit_code, csv_cell(one_line(c.error)));
+    json values = json::object();
+    for (std::size_t k = 0; k < params.size(); ++k) values[params[k].key] = c.values[k];
+    jc.push_back({{"case", i + 1},
+                  {"values", values},
+                  {"metrics", m},
+                  {"exit_code", c.exit_code},
+                  {"error", c.error},
+                  {"seconds", c.seconds},
+                  {"cached", c.cached}});
+  }
+  json jp = json::array();
+  for (const auto& p : params) jp.push_back({{"key", p.key}, {"unit", p.unit}});
+
+  // ------------------------------------------------------------ plots and the Pareto front
+  OutputDir out(target);
+  std::vector<std::string> plots;
+  constexpr std::size_t max_plots = 60;
+  for (const auto& col : cols)
+    for (std::size_t k = 0; k < params.size(); ++k) {
+      if (plots.size() >= max_plots) break;
+      viz::Series s;  // unlabelled: no legend over the points
+      s.points = true;
+      for (const auto& c : cases)
+        if (const auto v = metric(c, col)) {
+          s.x.push_back(c.values[k]);
+          s.y.push_back(*v);
+        }
+      if (s.x.empty()) continue;
+      viz::Plot plot;
+      plot.title = col.substr(0, col.find(" [")) + " against " + params[k].key;
+      plot.x_label = parameter_header(params[k]);
+      plot.y_label = col;
+      plot.series = {s};
+      const std::string name = "plots/" + slug(col) + "-vs-" + slug(params[k].key) + ".png";
+      viz::write_plot(plot, out.stage(name).string());
+      plots.push_back(name);
+    }
+  std::vector<std::size_t> front;
+  std::string pareto_a, pareto_b;
+  if (!parsed.pareto.empty()) {
+    pareto_a = resolve_column(cols, parsed.pareto[0].metric);
+    pareto_b = resolve_column(cols, parsed.pareto[1].metric);
+    front = pareto_front(cases, pareto_a, parsed.pareto[0].maximise, pareto_b, parsed.pareto[1].maximise);
+    viz::Series all, best;
+    all.label = "every case";
+    all.points = true;
+    best.label = "Pareto front";
+    for (const auto& c : cases)
+      if (const auto x = metric(c, pareto_a), y = metric(c, pareto_b); x && y) {
+        all.x.push_back(*x);
+        all.y.push_back(*y);
+      }
+    std::vector<std::size_t> sorted = front;
+    std::sort(sorted.begin(), sorted.end(),
+              [&](std::size_t i, std::size_t j) { return *metric(cases[i], pareto_a) < *metric(cases[j], pareto_a); });
+    for (const std::size_t i : sorted) {
+      best.x.push_back(*metric(cases[i], pareto_a));
+      best.y.push_back(*metric(cases[i], pareto_b));
+    }
+    if (!all.x.empty()) {
+      viz::Plot plot;
+      plot.title = "Pareto front";
+      plot.x_label = pareto_a;
+      plot.y_label = pareto_b;
+      plot.series = {all, best};
+      viz::write_plot(plot, out.stage("pareto.png").string());
+    }
+  }
+
+  // ------------------------------------------------------------ the summary
+  std::string md = fmt::format("# Sweep of {}\n\n", ctx.study.name.empty() ? source : ctx.study.name);
+  md += fmt::format(
+      "{} cases ({} design{}), {} failed, {} from the cache; {:.1f} s wall, {:.1f} s in the cases solved, {}. Hinges solved {}, reused "
+      "{}.\n\n",
+      cases.size(),
+      parsed.plan.design == study::SweepDesign::grid              ? "grid"
+      : parsed.plan.design == study::SweepDesign::latin_hypercube ? "Latin hypercube"
+                                                                  : "Sobol",
+      parsed.plan.design == study::SweepDesign::grid ? "" : fmt::format(", seed {}", parsed.plan.seed), failed, progress.cached(), wall,
+      solved_seconds,
+      size > 1 ? fmt::format("{} MPI ranks", size)
+               : fmt::format("{} threads", a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      runner.hinges().solved(), runner.hinges().reused());
+  std::vector<std::string> summary;
+  for (const auto& c : cols)
+    if (c.substr(0, c.find(" [")).find('[') == std::string::npos) summary.push_back(c);
+  if (summary.empty()) summary = cols;
+  auto case_row = [&](std::size_t i) {
+    std::vector<std::string> row{std::to_string(i + 1)};
+    for (const double v : cases[i].values) row.push_back(fmt::format("{:.6g}", v));
+    for (const auto& col : summary) {
+      const auto v = metric(cases[i], col);
+      row.push_back(v ? fmt::format("{:.6g}", *v) : "—");
+    }
+    return row;
+  };
+  std::vector<std::string> head{"case"};
+  for (const auto& p : params) head.push_back(parameter_header(p));
+  for (const auto& c : summary) head.push_back(c);
+  if (!front.empty()) {
+    md += fmt::format("## Pareto front: {} ({}) against {} ({})\n\n", pareto_a,
+                      parsed.pareto[0].maximise ? "more is better" : "less is better", pareto_b,
+                      parsed.pareto[1].maximise ? "more is better" : "less is better");
+    Table t(head);
+    for (const std::size_t i : front) t.add_row(case_row(i));
+    md += t.markdown() + "\n![Pareto front](pareto.png)\n\n";
+  }
+  for (const auto& col : summary) {
+    const auto better = ranking(col);
+    if (!better) continue;
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      if (metric(cases[i], col)) order.push_back(i);
+    if (order.empty()) continue;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+      return *better ? *metric(cases[i], col) > *metric(cases[j], col) : *metric(cases[i], col) < *metric(cases[j], col);
+    });
+    order.resize(std::min<std::size_t>(order.size(), 3));
+    md += fmt::format("## Best by {} ({} is better)\n\n", col, *better ? "more" : "less");
+    Table t(head);
+    for (const std::size_t i : order) t.add_row(case_row(i));
+    md += t.markdown() + "\n";
+  }
+  if (failed > 0) {
+    md += "## Failed cases\n\n";
+    Table t({"case", "exit code", "error"});
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      if (!cases[i].error.empty()) t.add_row({std::to_string(i + 1), std::to_string(cases[i].exit_code), one_line(cases[i].error)});
+    md += t.markdown() + "\n";
+  }
+  md +=
+      "Every case with every column (per hinge, per contact): `sweep.csv` and `sweep.json`. Plots of each metric against each "
+      "parameter: `plots/`.\n";
+  const json j = {{"flexgrip_version", version},
+                  {"study", source},
+                  {"design", parsed.plan.design == study::SweepDesign::grid              ? "grid"
+                             : parsed.plan.design == study::SweepDesign::latin_hypercube ? "latin_hypercube"
+                                                                                         : "sobol"},
+                  {"seed", parsed.plan.seed},
+                  {"parameters", jp},
+                  {"metric_columns", cols},
+                  {"cases", jc},
+                  {"failed", failed},
+                  {"cached", progress.cached()},
+                  {"ranks", size},
+                  {"hinges_solved", runner.hinges().solved()},  // on rank 0
+                  {"hinges_reused", runner.hinges().reused()},
+                  {"seconds", wall},
+                  {"pareto_front", [&] {
+                     json f = json::array();
+                     for (const std::size_t i : front) f.push_back(i + 1);
+                     return f;
+                   }()}};
+  out.write("sweep.csv", csv);
+  out.write("sweep.json", j.dump(2) + "\n");
+  out.write("sweep.md", md);
+  out.commit();
+  if (ctx.global.json)
+    ctx.out << j.dump(2) << "\n";
+  else
+    ctx.out << md
+            << fmt::format("\nFiles: {}/sweep.csv, sweep.json, sweep.md, {} plots{}.\n", target.string(), plots.size(),
+                           front.empty() ? "" : ", pareto.png");
+  return ExitCode::ok;
+}
+
+}  // namespace flexgrip::app

@@ -1,0 +1,292 @@
+#include "study/sweep.hpp"
+
+#include "errors/errors.hpp"
+
+#include <fmt/format.h>
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_qrng.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <mutex>
+#include <numeric>
+#include <random>
+
+namespace flexgrip::study {
+
+namespace {
+
+std::string parameter_field(const SweepParameter& p) { return "sweep.parameters[" + p.key + "]"; }
+
+/// A value of parameter p at u ∈ [0, 1) of a sampled design.
+double sample(const SweepParameter& p, double u) {
+  switch (p.kind) {
+    case SweepParameter::Kind::list: {
+      const auto n = p.values.size();
+      return p.values[std::min(n - 1, static_cast<std::size_t>(u * static_cast<double>(n)))];
+    }
+    case SweepParameter::Kind::range: {  // one of its count levels
+      if (p.count <= 1) return p.lower;
+      const auto level = std::min(p.count - 1, static_cast<int>(u * p.count));
+      return p.lower + (p.upper - p.lower) * level / (p.count - 1);
+    }
+    case SweepParameter::Kind::uniform:
+      return p.lower + u * (p.upper - p.lower);
+    case SweepParameter::Kind::normal:
+      return p.lower + p.upper * gsl_cdf_ugaussian_Pinv(std::clamp(u, 1e-12, 1.0 - 1e-12));
+  }
+  return p.lower;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> sweep_points(const SweepPlan& plan) {
+  if (plan.parameters.empty()) throw InputError("sweep.parameters", "none", "name at least one study value to sweep");
+  for (const auto& p : plan.parameters) {
+    const std::string f = parameter_field(p);
+    switch (p.kind) {
+      case SweepParameter::Kind::list:
+        if (p.values.empty()) throw InputError(f, "values = []", "a list needs at least one value");
+        break;
+      case SweepParameter::Kind::range:
+        if (p.count < 1) throw InputError(f, fmt::format("count = {}", p.count), "a range needs count ≥ 1 (both ends are included from 2)");
+        if (!(p.upper >= p.lower)) throw InputError(f, fmt::format("[{:g}, {:g}]", p.lower, p.upper), "expected min ≤ max");
+        break;
+      case SweepParameter::Kind::uniform:
+        if (!(p.upper > p.lower)) throw InputError(f, fmt::format("[{:g}, {:g}]", p.lower, p.upper), "expected min < max");
+        break;
+      case SweepParameter::Kind::normal:
+        if (!(p.upper > 0.0)) throw InputError(f, fmt::format("sigma = {:g}", p.upper), "expected σ > 0");
+        break;
+    }
+    if ((p.kind == SweepParameter::Kind::uniform || p.kind == SweepParameter::Kind::normal) && plan.design == SweepDesign::grid)
+      throw InputError(f, p.kind == SweepParameter::Kind::uniform ? "a uniform distribution" : "a normal distribution",
+                       "a grid takes lists and ranges; sample a distribution with design = \"latin_hypercube\" or \"sobol\"");
+  }
+  const auto np = plan.parameters.size();
+  std::vector<std::vector<double>> out;
+  if (plan.design == SweepDesign::grid) {
+    std::vector<std::vector<double>> axes;
+    std::size_t total = 1;
+    for (const auto& p : plan.parameters) {
+      std::vector<double> a = p.values;
+      if (p.kind == SweepParameter::Kind::range) {
+        a.clear();
+        for (int i = 0; i < p.count; ++i)
+          a.push_back(p.count == 1 ? p.lower : p.lower + (p.upper - p.lower) * static_cast<double>(i) / (p.count - 1));
+      }
+      total *= a.size();
+      if (total > 10'000'000)
+        throw InputError("sweep.parameters", fmt::format("{} cases and more", total), "a grid of at most 10⁷ cases; sample it instead");
+      axes.push_back(std::move(a));
+    }
+    // the last parameter varies fastest
+    std::vector<std::size_t> at(np, 0);
+    for (std::size_t c = 0; c < total; ++c) {
+      std::vector<double> row(np);
+      for (std::size_t k = 0; k < np; ++k) row[k] = axes[k][at[k]];
+      out.push_back(std::move(row));
+      for (std::size_t k = np; k-- > 0;) {
+        if (++at[k] < axes[k].size()) break;
+        at[k] = 0;
+      }
+    }
+    return out;
+  }
+  if (plan.cases < 1 || plan.cases > 10'000'000)
+    throw InputError("sweep.cases", std::to_string(plan.cases), "a sampled design needs 1..10⁷ cases");
+  const auto n = static_cast<std::size_t>(plan.cases);
+  out.assign(n, std::vector<double>(np));
+  if (plan.design == SweepDesign::latin_hypercube) {
+    std::mt19937_64 rng(plan.seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (std::size_t k = 0; k < np; ++k) {
+      std::vector<std::size_t> strata(n);
+      std::iota(strata.begin(), strata.end(), 0);
+      std::shuffle(strata.begin(), strata.end(), rng);
+      for (std::size_t c = 0; c < n; ++c)
+        out[c][k] = sample(plan.parameters[k], (static_cast<double>(strata[c]) + unit(rng)) / static_cast<double>(n));
+    }
+    return out;
+  }
+  if (np > 40) throw InputError("sweep.parameters", std::to_string(np), "GSL's Sobol sequence takes at most 40 parameters");
+  const std::unique_ptr<gsl_qrng, void (*)(gsl_qrng*)> q(gsl_qrng_alloc(gsl_qrng_sobol, static_cast<unsigned>(np)), gsl_qrng_free);
+  std::vector<double> u(np);
+  for (std::size_t c = 0; c < n; ++c) {
+    gsl_qrng_get(q.get(), u.data());
+    for (std::size_t k = 0; k < np; ++k) out[c][k] = sample(plan.parameters[k], u[k]);
+  }
+  return out;
+}
+
+const std::vector<std::string>& sweep_metric_names() {
+  static const std::vector<std::string> names{"K0", "strain_margin", "f_bar", "held", "pull_out", "acceleration", "creep_loss"};
+  return names;
+}
+
+void check_sweep_metrics(const std::vector<std::string>& metrics, const std::string& field) {
+  if (metrics.empty())
+    throw InputError(field, "none", "name at least one metric: " + fmt::format("{}", fmt::join(sweep_metric_names(), ", ")));
+  for (const auto& m : metrics)
+    if (std::find(sweep_metric_names().begin(), sweep_metric_names().end(), m) == sweep_metric_names().end())
+      throw InputError(field, "\"" + m + "\"",
+                       "no stage reports it; the metrics are " + fmt::format("{}", fmt::join(sweep_metric_names(), ", ")));
+}
+
+// ---------------------------------------------------------------- hinge cache
+
+struct HingeCache::Impl {
+  std::mutex mutex;
+  /// one entry per hinge ever asked for: the first asker solves it, the others wait for it
+  std::map<std::string, std::shared_future<fem::HingeResponse>> responses;
+  int solved = 0, reused = 0;
+};
+
+HingeCache::HingeCache() : impl_(std::make_unique<Impl>()) {}
+HingeCache::~HingeCache() = default;
+
+fem::HingeResponse HingeCache::response(const Study& s, const mesh::HingeGeometry& h, HingeModelKind model) {
+  const std::string key = fmt::format("{} {:.17g} {:.17g} | {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}",
+                                      model == HingeModelKind::solid ? "3d" : "2d", s.material.youngs_modulus, s.material.poisson_ratio,
+                                      h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
+  std::promise<fem::HingeResponse> mine;
+  std::shared_future<fem::HingeResponse> theirs;
+  {
+    const std::lock_guard lock(impl_->mutex);
+    if (const auto it = impl_->responses.find(key); it != impl_->responses.end()) {
+      ++impl_->reused;
+      theirs = it->second;
+    } else {
+      impl_->responses.emplace(key, mine.get_future().share());
+      ++impl_->solved;
+    }
+  }
+  if (theirs.valid()) return theirs.get();  // solved, or being solved by another case
+  try {
+    Study only = s;
+    only.hinges = {h};
+    HingeTableOptions o;
+    o.model = model;
+    o.threads = 1;  // a sweep runs its cases side by side
+    o.relaxation_times.clear();
+    HingeTable t = hinge_table(only, o);
+    mine.set_value(t.responses.front());
+    return t.responses.front();
+  } catch (...) {
+    mine.set_exception(std::current_exception());  // the cases waiting for it fail alike
+    throw;
+  }
+}
+
+int HingeCache::solved() const {
+  const std::lock_guard lock(impl_->mutex);
+  return impl_->solved;
+}
+
+int HingeCache::reused() const {
+  const std::lock_guard lock(impl_->mutex);
+  return impl_->reused;
+}
+
+// ---------------------------------------------------------------- one case
+
+namespace {
+
+bool wants(const SweepOptions& o, const char* m) { return std::find(o.metrics.begin(), o.metrics.end(), m) != o.metrics.end(); }
+
+void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCase& c) {
+  const bool hinge_metrics = wants(o, "K0") || wants(o, "strain_margin");
+  const bool control = wants(o, "pull_out") || wants(o, "acceleration");
+  const bool gripper = wants(o, "f_bar") || wants(o, "held") || control || wants(o, "creep_loss");
+  // the hinge table: every hinge of the study, from the cache where it was solved before
+  std::optional<HingeTable> table;
+  const bool fem_gripper = gripper && s.gripper.hinge_model == "fem" && !s.hinges.empty();
+  if (hinge_metrics || fem_gripper) {
+    HingeTable t;
+    t.options.model = hinge_metrics ? o.hinge_model : HingeModelKind::plane;
+    t.options.relaxation_times.clear();
+    for (const auto& h : s.hinges) {
+      t.hinges.push_back(h);
+      t.responses.push_back(cache.response(s, h, t.options.model));
+      t.relaxed.emplace_back();
+    }
+    if (!t.converged())
+      for (const auto& r : t.responses)
+        if (r.status != fem::SolveStatus::converged) throw NoConvergence(r.message);
+    table = std::move(t);
+  }
+  if (hinge_metrics) {
+    const auto summaries = hinge_summaries(*table);
+    for (const auto& h : summaries) {
+      if (wants(o, "K0")) c.metrics.emplace_back(fmt::format("K0[{}] [N·m/rad]", h.id), h.stiffness);
+      if (wants(o, "strain_margin")) c.metrics.emplace_back(fmt::format("strain_margin[{}] [%]", h.id), 100.0 * h.strain_margin);
+    }
+    if (wants(o, "strain_margin"))
+      if (const auto least = least_margin_hinge(summaries))
+        for (const auto& h : summaries)
+          if (h.id == *least) c.metrics.emplace_back("least_strain_margin [%]", 100.0 * h.strain_margin);
+  }
+  if (!gripper) return;
+  // a 3-D table does not give the gripper's (2-D) hinge models: solve the plane ones for it
+  std::optional<HingeTable> plane;
+  const HingeTable* models_from = table && table->options.model == HingeModelKind::plane ? &*table : nullptr;
+  if (fem_gripper && !models_from) {
+    HingeTable t;
+    t.options.relaxation_times.clear();
+    for (const auto& h : s.hinges) {
+      t.hinges.push_back(h);
+      t.responses.push_back(cache.response(s, h, HingeModelKind::plane));
+      t.relaxed.emplace_back();
+    }
+    plane = std::move(t);
+    models_from = &*plane;
+  }
+  BlmStage b;
+  b.mechanism = gripper_mechanism(s, models_from ? hinge_models(s, *models_from) : hinge_models(s));
+  const auto frictionless_gripper = frictionless(b.mechanism);
+  b.nominal = nominal_grasp(s, frictionless_gripper);
+  if (wants(o, "f_bar"))
+    for (Eigen::Index k = 0; k < b.nominal.contact_forces.size(); ++k)
+      c.metrics.emplace_back(fmt::format("f_bar[{}] [N]", contact_name(b.mechanism, static_cast<int>(k))), b.nominal.contact_forces(k));
+  b.model = linearise_nominal(s, frictionless_gripper, b.nominal);
+  if (wants(o, "held")) {
+    b.grasp_options.samples = o.grasp_samples;
+    b.grasp_options.sensors = s.chosen_sensors();
+    b.grasp_options.direction = s.rank_direction;
+    b.grasp_options.control = s.control_options();
+    b.grasp_options.seed = s.seed + 1;
+    b.grasp = reduction::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
+    c.metrics.emplace_back("held [%]", 100.0 * b.grasp.held / std::max(1, b.grasp.samples));
+  }
+  std::optional<HoldStage> hold;
+  if (wants(o, "creep_loss")) hold = hold_stage(s, reduction::HoldMode::force, &b.mechanism);
+  const DesignSummary d = design_summary(s, nullptr, nullptr, control ? &b.model : nullptr, hold ? &*hold : nullptr);
+  if (control && d.pull_out && d.pull_out->status == blm::ControlStatus::feasible) {
+    if (wants(o, "pull_out")) {
+      c.metrics.emplace_back("pull_out [N]", d.pull_out->external_force);
+      c.metrics.emplace_back("pull_out f_a [N]", d.pull_out->actuator_force);
+    }
+    if (wants(o, "acceleration")) c.metrics.emplace_back("acceleration [m/s²]", d.acceleration);
+  }
+  if (d.creep_loss) c.metrics.emplace_back("creep_loss [%]", 100.0 * *d.creep_loss);
+}
+
+}  // namespace
+
+SweepCase run_sweep_case(const Study& s, const SweepOptions& o, HingeCache& hinges) {
+  SweepCase c;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    run_case(s, o, hinges, c);
+  } catch (const std::exception& e) {
+    c.metrics.clear();
+    c.error = e.what();
+    c.exit_code = o.classify ? o.classify(e) : 1;
+  }
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return c;
+}
+
+}  // namespace flexgrip::study
