@@ -214,6 +214,9 @@ int run_main(int argc, char** argv) {
   sweep->add_option("--threads", swa.threads, "cases at once without MPI (default: one per core)")->check(CLI::Range(1, 1024));
   sweep->add_option("--cache-dir", swa.cache_dir, "solved cases (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
   sweep->add_flag("--no-cache", swa.no_cache, "solve every case again (the cache is refreshed)");
+  sweep->add_option("--slice", swa.slice,
+                    "K/N: solve only every N-th case from the K-th (0-based) into the cache, no table (a Slurm array task; "
+                    "a last run without --slice gathers them)");
 
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   RunArgs rna;

@@ -6,6 +6,7 @@
 #include "app/study_document.hpp"
 #include "app/table.hpp"
 #include "app/toml_section.hpp"
+#include "fem/threads.hpp"
 #include "study/sweep.hpp"
 #include "viz/plot.hpp"
 
@@ -329,6 +330,7 @@ class Progress {
 
 /// The cases on `threads` threads, each taking the next case as it finishes one.
 std::vector<SweepCase> run_threads(CaseRunner& runner, const std::vector<std::vector<double>>& points, int threads, Progress& progress) {
+  const fem::BlasThreads blas(1);  // each case in one thread (the cases are the parallelism: fem/threads.hpp)
   std::vector<SweepCase> out(points.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
@@ -353,6 +355,7 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
   constexpr int work_tag = 1, result_tag = 2, stop = -1;
   std::vector<SweepCase> out(points.size());
   const int n = static_cast<int>(points.size());
+  const fem::BlasThreads blas(1);
   if (rank == 0) {
     std::atomic<int> next{0};
     std::thread local([&] {
@@ -513,7 +516,23 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
     throw InputError(sweep_source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
   }
   const Parsed parsed = read_sweep(root, sweep_source, doc);
-  const auto points = study::sweep_points(parsed.plan);
+  auto points = study::sweep_points(parsed.plan);
+  const std::size_t all_cases = points.size();
+  if (!a.slice.empty()) {
+    // a task of a job array: its share of the cases, into the cache only
+    const std::size_t slash = a.slice.find('/');
+    const auto k = strict_number(a.slice.substr(0, slash == std::string::npos ? 0 : slash));
+    const auto n = slash == std::string::npos ? std::nullopt : strict_number(a.slice.substr(slash + 1));
+    if (!k || !n || *k != std::round(*k) || *n != std::round(*n) || *n < 1 || *k < 0 || *k >= *n)
+      throw InputError("--slice", "\"" + a.slice + "\"",
+                       "expected K/N with 0 ≤ K < N, e.g. --slice $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+    if (a.no_cache || build_id().empty() || (a.cache_dir.empty() && default_cache_dir().empty()))
+      throw InputError("--slice", "\"" + a.slice + "\"",
+                       "a slice keeps its cases in the cache for the run that gathers them: give it a cache");
+    std::vector<std::vector<double>> mine;
+    for (std::size_t i = static_cast<std::size_t>(*k); i < points.size(); i += static_cast<std::size_t>(*n)) mine.push_back(points[i]);
+    points = std::move(mine);
+  }
   fs::path cache = a.cache_dir.empty() ? default_cache_dir() : fs::path(a.cache_dir);
   if (build_id().empty()) {
     if (rank == 0)
@@ -540,6 +559,13 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
                         progress);
   if (rank != 0) return ExitCode::ok;
   const double wall = seconds_since(t0);
+  if (!a.slice.empty()) {
+    std::size_t failed = 0;
+    for (const auto& c : cases) failed += c.error.empty() ? 0 : 1;
+    ctx.out << fmt::format("sweep slice {}: {} of {} cases solved into {} ({} failed, {} already there), {:.1f} s\n", a.slice, cases.size(),
+                           all_cases, (cache / "sweep").string(), failed, progress.cached(), wall);
+    return ExitCode::ok;
+  }
 
   // ------------------------------------------------------------ the table
   const auto& params = parsed.plan.parameters;

@@ -14,6 +14,9 @@ struct SweepArgs {
   int threads = 0;         ///< cases at once without MPI; 0: one per core
   std::string cache_dir;   ///< where solved cases are kept; empty: the default cache folder
   bool no_cache = false;   ///< solve every case again (and refresh the cache)
+  /// "K/N": solve only the cases i with i mod N = K (0-based) into the cache and write no table
+  /// (a Slurm job array's task; a last run without a slice gathers them). Empty: every case.
+  std::string slice;
 };
 
 /// Runs the sweep. Under `mpirun` (a build with MPI) rank 0 hands cases to the other ranks as

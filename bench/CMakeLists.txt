@@ -19,3 +19,8 @@ target_link_libraries(bench_examples PRIVATE flexgrip::app fmt::fmt flexgrip::wa
 
 add_executable(bench_calibrate bench_calibrate.cpp)
 target_link_libraries(bench_calibrate PRIVATE flexgrip::app fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)
+
+add_executable(bench_sweep bench_sweep.cpp)
+target_link_libraries(bench_sweep PRIVATE fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)
+target_compile_definitions(bench_sweep PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>")
+add_dependencies(bench_sweep flexgrip)
