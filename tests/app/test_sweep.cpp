@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -178,5 +179,30 @@ TEST(Sweep, BadInputCorpus) {
     EXPECT_NE(r.err.find(f[3]), std::string::npos) << f[0] << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": not one line: " << r.err;
     EXPECT_FALSE(fs::exists(out)) << f[0] << ": wrote its output";
+  }
+}
+
+TEST(Sweep, SlicesOfAJobArrayFillTheCacheAndTheGatheringRunTakesEveryCaseFromIt) {
+  const std::string study = table_study();
+  const fs::path sweep = table_sweep("sweep-slices", "\"2 N/mm\", \"3 N/mm\", \"4 N/mm\"");
+  const fs::path cache = temp_path("sweep-slices-cache"), direct = temp_path("sweep-slices-direct"), gathered = temp_path("sweep-gathered");
+  for (const char* slice : {"0/2", "1/2"}) {
+    const auto r = run(study + "sweep --sweep " + sweep.string() + " --cache-dir " + cache.string() + " --slice " + slice);
+    ASSERT_EQ(r.code, 0) << r.err;
+    // "sweep slice 0/2: 3 of 6 cases solved into …"
+    EXPECT_NE(r.out.find(std::string("sweep slice ") + slice + ": 3 of 6 cases solved"), std::string::npos) << r.out;
+  }
+  const auto g = run(study + "--out " + gathered.string() + " --json sweep --sweep " + sweep.string() + " --cache-dir " + cache.string());
+  ASSERT_EQ(g.code, 0) << g.err;
+  EXPECT_EQ(json::parse(g.out)["cached"], 6);
+  const auto d = run(study + "--out " + direct.string() + " sweep --no-cache --sweep " + sweep.string());
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_EQ(slurp(gathered / "sweep.csv"), slurp(direct / "sweep.csv"));
+  // a slice needs K < N, and a cache to put its cases in
+  for (const std::string& bad : {std::string("--slice 2/2"), std::string("--slice 1"), std::string("--no-cache --slice 0/2")}) {
+    const auto r = run(study + "sweep --sweep " + sweep.string() + " --cache-dir " + cache.string() + " " + bad);
+    EXPECT_EQ(r.code, 3) << bad;
+    EXPECT_NE(r.err.find("--slice"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
 }
