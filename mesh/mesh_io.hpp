@@ -25,11 +25,15 @@ struct Field {
 [[nodiscard]] std::string to_vtu(const TetMesh& mesh, const std::map<std::string, Field>& point_data = {},
                                  const std::map<std::string, Field>& cell_data = {});
 
-/// Gmsh MSH 4.1 ASCII, element type 9 (6-node triangle), one entity per mesh region.
+/// Gmsh MSH 4.1 ASCII, element type 9 (6-node triangle). Its entities are declared: one surface
+/// per mesh region (physical group "leaf R"), and a curve of 3-node lines (type 8) for each of the
+/// node sets "fixed" and "moving" where a mesh has them (physical groups "fixed block" and
+/// "moving block": the edges where the leaves meet the rigid blocks). Gmsh 4.8 loads it.
 [[nodiscard]] std::string to_msh(const TriMesh& mesh);
 
 /// Gmsh MSH 4.1 ASCII of a T10 mesh, element type 11 (Gmsh orders the last two mid-edge nodes
-/// 2–3, 1–3; the export swaps them).
+/// 2–3, 1–3; the export swaps them): a volume per region, the block faces as 6-node triangles
+/// (type 9), physical groups as for the 2-D mesh.
 [[nodiscard]] std::string to_msh(const TetMesh& mesh);
 
 /// Abaqus/CalculiX input: *NODE, *ELEMENT TYPE=CPS6 (or CPE6 for plane strain), one *NSET per

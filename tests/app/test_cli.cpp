@@ -333,6 +333,53 @@ TEST(Cli, MeshWritesTheRequestedFormat) {
   EXPECT_FALSE(fs::exists(p.string() + ".partial"));
 }
 
+TEST(Cli, GmshLoadsTheExportedMeshesWithTheirPhysicalGroups) {
+  // Debian's gmsh 4.8 reads the 2-D and 3-D exports (it refused them before their entities were
+  // declared) and writes them back with the leaves and blocks as physical groups
+  auto element_total = [](const std::string& msh) {
+    const auto at = msh.find("$Elements\n");
+    std::istringstream head(at == std::string::npos ? std::string() : msh.substr(at + 10));
+    long blocks = 0, total = -1;
+    head >> blocks >> total;
+    return total;
+  };
+  for (const char* model : {"2d", "3d"}) {
+    const auto p = temp_path(std::string("gmsh-") + model + ".msh"), back = temp_path(std::string("gmsh-back-") + model + ".msh");
+    const auto r = run(std::string("--json mesh --hinge 3 --format msh --model ") + model + " --out " + p.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const int hinge_elements = nlohmann::json::parse(r.out).at("elements").get<int>();
+    const long total = element_total(slurp(p));
+    EXPECT_GT(total, hinge_elements) << model << ": the block faces are elements too";
+    // (in the scratch folder: -check writes duplicate_node.pos where it runs)
+    const auto g = run_exe("sh -c", "'cd " + scratch().string() + " && gmsh " + p.string() + " -check 2>&1'");
+    // its one complaint, and its exit code 1, is the coincident nodes below
+    std::istringstream errors(g.out);
+    for (std::string e; std::getline(errors, e);)
+      if (e.rfind("Error", 0) == 0) EXPECT_NE(e.find("duplicate node"), std::string::npos) << model << ": " << e;
+    EXPECT_LE(g.code, 1) << g.out;
+    EXPECT_NE(g.out.find("Info    : " + std::to_string(total) + " elements"), std::string::npos) << model << ": " << g.out;
+    EXPECT_EQ(g.out.find("Unknown entity"), std::string::npos) << g.out;
+    EXPECT_EQ(g.out.find("Could not"), std::string::npos) << g.out;
+    // the only coincident nodes are where leaves pass each other on the hinge's axis (x = y = 0):
+    // separate bodies in the model, so not merged
+    std::istringstream lines(g.out);
+    std::string line;
+    int coincident = 0;
+    while (std::getline(lines, line))
+      if (line.find("already exists in the mesh") != std::string::npos) {
+        ++coincident;
+        EXPECT_NE(line.find("(0, 0, "), std::string::npos) << model << ": " << line;
+      }
+    EXPECT_LE(coincident, 2) << model;
+    const auto w = run_exe("gmsh", p.string() + " -0 -format msh41 -o " + back.string() + " 2>&1");
+    ASSERT_EQ(w.code, 0) << w.out;
+    const std::string text = slurp(back);
+    for (const char* name : {"\"leaf 1\"", "\"leaf 2\"", "\"fixed block\"", "\"moving block\""})
+      EXPECT_NE(text.find(name), std::string::npos) << model << " " << name;
+    EXPECT_EQ(element_total(text), total) << model << ": gmsh kept every element";
+  }
+}
+
 TEST(Cli, HingesVtuCarriesTheDeformedResults) {
   const auto dir = temp_path("vtu-out");
   fs::remove_all(dir);

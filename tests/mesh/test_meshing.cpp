@@ -66,8 +66,15 @@ TEST(MeshIo, ExportsCarryEveryNodeElementAndSet) {
 
   const std::string msh = fm::to_msh(m);
   EXPECT_EQ(msh.rfind("$MeshFormat\n4.1 0 8\n", 0), 0u);
-  EXPECT_NE(msh.find("$Nodes\n1 " + std::to_string(m.node_count()) + " 1 " + std::to_string(m.node_count())), std::string::npos);
+  // two leaf surfaces and the two block curves declared, each a named physical group
+  EXPECT_NE(msh.find("$Entities\n0 2 2 0\n"), std::string::npos);
+  for (const char* name : {"\"leaf 1\"", "\"leaf 2\"", "\"fixed block\"", "\"moving block\""})
+    EXPECT_NE(msh.find(name), std::string::npos) << name;
+  // every node once, in the blocks of the two leaves; the elements: the T6s and the block edges
+  EXPECT_NE(msh.find("$Nodes\n2 " + std::to_string(m.node_count()) + " 1 " + std::to_string(m.node_count())), std::string::npos);
   EXPECT_NE(msh.find("2 1 9 " + std::to_string(m.element_count() / 2) + "\n"), std::string::npos);
+  // the fixed block's edges: the two leaf roots, each 2 elements across (8 × 2 mesh), 3-node lines
+  EXPECT_NE(msh.find("\n1 1 8 4\n"), std::string::npos);
 
   const std::string inp = fm::to_inp(m);
   std::istringstream in(inp);
