@@ -38,4 +38,12 @@ if(FLEXGRIP_MPI)
 endif()
 
 add_executable(flexgrip main.cpp)
-target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 flexgrip::warnings)
+target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 fmt::fmt flexgrip::warnings)
+# the commit for --version, refreshed at every build (only main.cpp includes it)
+set(FLEXGRIP_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/app/git_commit.hpp)
+add_custom_target(flexgrip_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${FLEXGRIP_COMMIT_HEADER} -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${FLEXGRIP_COMMIT_HEADER}
+  COMMENT "flexgrip commit for --version")
+add_dependencies(flexgrip flexgrip_commit)
+target_include_directories(flexgrip PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

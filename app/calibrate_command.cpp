@@ -514,9 +514,8 @@ json report_json(const Parsed& p, const study::CalibrationResult& r, const std::
 }  // namespace
 
 ExitCode run_calibrate(Context& ctx, const CalibrateArgs& a) {
-  const std::string text = with_overrides(study_toml_text(ctx.global.study_path),
-                                          ctx.global.study_path.empty() ? "<default>" : ctx.global.study_path, ctx.global.sets);
-  const std::string source = ctx.global.study_path.empty() ? "<default>" : ctx.global.study_path;
+  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), study_source(ctx.global.study_path), ctx.global.sets);
+  const std::string source = study_source(ctx.global.study_path);
   StudyDocument doc(text, source);
   Parsed p = read_calibration(ctx, doc, text);
   if (a.max_iterations) p.problem.max_iterations = *a.max_iterations;

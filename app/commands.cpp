@@ -388,13 +388,13 @@ blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std
 std::string study_text(const GlobalOptions& g) {
   if (g.sets.empty())
     return g.study_path.empty() ? std::string(default_study_text()) : read_input_file(g.study_path, "a study (TOML or YAML)");
-  return with_overrides(study_toml_text(g.study_path), g.study_path.empty() ? "<default>" : g.study_path, g.sets);
+  return with_overrides(study_toml_text(g.study_path), study_source(g.study_path), g.sets);
 }
 
 bool study_text_is_yaml(const GlobalOptions& g) { return g.sets.empty() && is_yaml_path(g.study_path); }
 
 Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err, bool with_model) {
-  Study study = g.sets.empty() ? load_study(g.study_path) : parse_study(study_text(g), g.study_path.empty() ? "<default>" : g.study_path);
+  Study study = g.sets.empty() ? load_study(g.study_path) : parse_study(study_text(g), study_source(g.study_path));
   if (!with_model) {
     for (const auto& u : study.unused) err << "flexgrip: warning: " << one_line(u) << "\n";
     return Context{g, std::move(study), blm::BlmModel{}, out, err, ""};

@@ -12,12 +12,23 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <sstream>
 
 namespace flexgrip::app {
 
 std::string read_input_file(const std::string& path, const std::string& what) {
+  if (path == "-") {
+    // standard input, read once: a command may read its study twice (the study, its text)
+    static const std::string stdin_text = [&] {
+      std::ostringstream ss;
+      ss << std::cin.rdbuf();
+      if (std::cin.bad()) throw IoError("-: cannot read " + what + " from standard input");
+      return ss.str();
+    }();
+    return stdin_text;
+  }
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (status.type() == std::filesystem::file_type::not_found) throw IoError(path + ": no such file; expected a file holding " + what);

@@ -14,8 +14,8 @@
 
 namespace flexgrip::app {
 
-/// The whole of the file at `path`. Throws IoError naming the path and `what` it should hold
-/// when it does not exist, is a folder or cannot be read.
+/// The whole of the file at `path` ("-": standard input, read once and kept). Throws IoError
+/// naming the path and `what` it should hold when it does not exist, is a folder or cannot be read.
 [[nodiscard]] std::string read_input_file(const std::string& path, const std::string& what);
 
 /// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.

@@ -3,11 +3,13 @@
 #include "app/commands.hpp"
 #include "app/creep_commands.hpp"
 #include "app/fem_commands.hpp"
+#include "app/git_commit.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
 #include "app/viz_commands.hpp"
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -30,11 +32,12 @@ int run_main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence,\n"
       "5 infeasible control, 6 file I/O, 7 out of memory.",
       "flexgrip"};
-  cli.set_version_flag("--version", std::string("flexgrip ") + FLEXGRIP_VERSION);
+  cli.set_version_flag("--version", fmt::format("flexgrip {} (commit {})", FLEXGRIP_VERSION, FLEXGRIP_COMMIT));
   GlobalOptions g;
   cli.option_defaults()->always_capture_default();
-  cli.add_option("--study", g.study_path, "study file (TOML, or YAML by its .yaml/.yml name); default: the embedded thesis gripper")
-      ->check(CLI::ExistingFile);
+  cli.add_option("--study", g.study_path,
+                 "study file (TOML, or YAML by its .yaml/.yml name; - reads TOML from standard input); default: the embedded thesis "
+                 "gripper");
   cli.add_option("--set", g.sets,
                  "override one study value, KEY=VALUE with the file's units and checks (repeatable): --set hinges.3.thickness=\"0.9 mm\", "
                  "--set gripper.friction=0.2")
@@ -45,6 +48,8 @@ int run_main(int argc, char** argv) {
   cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
   cli.add_option("--out", g.out_dir, "also write CSV/JSON/Markdown files into this folder (atomically)");
   cli.add_flag("--quiet,-q", g.quiet, "no progress messages on stderr (also off when stderr is not a terminal)");
+  bool progress = false;
+  cli.add_flag("--progress", progress, "progress messages on stderr even when it is not a terminal (a log file); --quiet wins");
   cli.fallthrough();
   cli.require_subcommand(0, 1);
 
@@ -210,7 +215,7 @@ int run_main(int argc, char** argv) {
       cli.add_subcommand("sweep",
                          "run the study over a [sweep] of study values (grid, Latin hypercube, Sobol): a table of metrics per case, plots, "
                          "Pareto front (docs/design.md); under mpirun the cases spread over the ranks");
-  sweep->add_option("--sweep", swa.sweep_file, "TOML file with the [sweep] table (default: the study's own)")->check(CLI::ExistingFile);
+  sweep->add_option("--sweep", swa.sweep_file, "TOML file with the [sweep] table (default: the study's own)");
   sweep->add_option("--threads", swa.threads, "cases at once without MPI (default: one per core)")->check(CLI::Range(1, 1024));
   sweep->add_option("--cache-dir", swa.cache_dir, "solved cases (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
   sweep->add_flag("--no-cache", swa.no_cache, "solve every case again (the cache is refreshed)");
@@ -222,7 +227,7 @@ int run_main(int argc, char** argv) {
   RunArgs rna;
   auto* run =
       cli.add_subcommand("run", "the whole study: report.md/.html, tables, data, .vtu and manifest in --out (default flexgrip-out)");
-  run->add_option("study", rna.study, "study file (TOML); default: --study or the embedded thesis gripper")->check(CLI::ExistingFile);
+  run->add_option("study", rna.study, "study file (TOML); default: --study or the embedded thesis gripper");
   run->add_flag("--no-cache", rna.no_cache, "recompute every stage (the cache is refreshed)");
   run->add_option("--cache-dir", rna.cache_dir, "stage cache (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
   run->add_option("--stages", rna.stages,
@@ -241,7 +246,7 @@ int run_main(int argc, char** argv) {
     return code(ExitCode::usage);
   }
 
-  if (!::isatty(STDERR_FILENO)) g.quiet = true;  // progress only for a person watching
+  if (!::isatty(STDERR_FILENO) && !progress) g.quiet = true;  // progress only for a person watching, or a log asked for
   try {
     if (config->parsed()) return code(run_config(std::cout, config_yaml, g.sets));
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;

@@ -753,10 +753,12 @@ Study parse_study(std::string_view text, const std::string& source) {
   }
 }
 
+std::string study_source(const std::string& path) { return path.empty() ? "<default>" : path == "-" ? "<stdin>" : path; }
+
 Study load_study(const std::string& path) {
   if (path.empty()) return parse_study(default_study_text(), "<default>");
   const std::string text = read_input_file(path, "a study (TOML or YAML)");
-  return is_yaml_path(path) ? parse_study_yaml(text, path) : parse_study(text, path);
+  return is_yaml_path(path) ? parse_study_yaml(text, path) : parse_study(text, study_source(path));
 }
 
 Study parse_study_yaml(std::string_view text, const std::string& source) {

@@ -28,4 +28,8 @@ using MechanismSpec = reduction::MechanismDescription;
 /// Reads and parses a study file (YAML by a .yaml/.yml name); an empty path gives the default.
 [[nodiscard]] Study load_study(const std::string& path);
 
+/// How messages name the study at `path`: "<default>" for the embedded one (""), "<stdin>" for
+/// standard input ("-"), else the path.
+[[nodiscard]] std::string study_source(const std::string& path);
+
 }  // namespace flexgrip::app

@@ -361,7 +361,7 @@ std::string with_overrides(const std::string& toml_text, const std::string& sour
 std::string study_toml_text(const std::string& path) {
   if (path.empty()) return std::string(default_study_text());
   const std::string text = read_input_file(path, "a study (TOML or YAML)");
-  return is_yaml_path(path) ? toml_from_yaml(text, path).toml : text;
+  return is_yaml_path(path) ? toml_from_yaml(text, study_source(path)).toml : text;
 }
 
 }  // namespace flexgrip::app

@@ -504,7 +504,7 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   }
 #endif
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string source = ctx.global.study_path.empty() ? "<default>" : ctx.global.study_path;
+  const std::string source = study_source(ctx.global.study_path);
   const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
   const StudyDocument doc(text, source);
   const std::string sweep_source = a.sweep_file.empty() ? source : a.sweep_file;

@@ -202,8 +202,12 @@ INSTANTIATE_TEST_SUITE_P(
                 "flexgrip: error: sensors: 99 is not valid; known sensor ids are 1,2,3,4,5,6,7,8,9,10"},
         BadCall{"greedy_too_large", "sensors --greedy 11", 3, "flexgrip: error: --greedy: 11 is not valid; expected 1..10"},
         BadCall{"rank_axis", "sensors --rank z", 3, "flexgrip: error: --rank: \"z\" is not valid; expected x or y"},
-        BadCall{"study_missing", "--study /nonexistent.toml control", 2,
-                "flexgrip: usage: --study: File does not exist: /nonexistent.toml (see flexgrip --help)"},
+        BadCall{"study_missing", "--study /nonexistent.toml control", 6,
+                "flexgrip: error: /nonexistent.toml: no such file; expected a file holding a study (TOML or YAML)"},
+        BadCall{"run_study_missing", "run /nonexistent.toml", 6,
+                "flexgrip: error: /nonexistent.toml: no such file; expected a file holding a study (TOML or YAML)"},
+        BadCall{"sweep_file_missing", "sweep --sweep /nonexistent.toml", 6,
+                "flexgrip: error: /nonexistent.toml: no such file; expected a file holding a sweep file (TOML with a [sweep] table)"},
         BadCall{"estimate_without_readings", "estimate", 2, "flexgrip: usage: --readings is required (see flexgrip --help)"},
         BadCall{"hinge_angle_90", "hinges --max-angle 90deg", 3,
                 "flexgrip: error: --max-angle: 90 deg is not valid; expected 0 < θ_max < 90 deg"},
@@ -1010,5 +1014,42 @@ TEST(Cli, RunKeysItsCacheOnTheStudyWithItsOverrides) {
     // 1.3 is computed, 1.4 too (not 1.3's result), the second 1.3 reused
     const bool again = std::string(factor) == "1.3" && fs::exists(base / "out-1.4");
     EXPECT_EQ(m["stages"][0]["cached"].get<bool>(), again) << factor;
+  }
+}
+
+TEST(Cli, AStudyOnStandardInputReadsLikeItsFileAndNamesItselfInErrors) {
+  const std::string base = run("config").out;
+  const fs::path file = temp_path("stdin-study.toml");
+  write(file, base);
+  const auto by_file = run("--study " + file.string() + " --dataset regenerated --json prbm");
+  ASSERT_EQ(by_file.code, 0) << by_file.err;
+  // the study read once from the pipe although prbm reads the study and its text
+  const auto by_pipe = run("--study - --dataset regenerated --json prbm < " + file.string());
+  ASSERT_EQ(by_pipe.code, 0) << by_pipe.err;
+  EXPECT_EQ(by_pipe.out, by_file.out);
+  const fs::path bad = temp_path("stdin-bad.toml");
+  write(bad, "[study]\nname = 3\n");
+  const auto r = run("--study - prbm < " + bad.string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: <stdin>:2: study.name: 3 is not a string\n");
+}
+
+TEST(Cli, ProgressGoesToALogWhenAskedAndVersionNamesTheCommit) {
+  // stderr is a file here: no progress unless --progress, none with --quiet as well
+  const auto plain = run("hinges --hinge 3 --intervals 1");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  const auto logged = run("--progress hinges --hinge 3 --intervals 1");
+  ASSERT_EQ(logged.code, 0) << logged.err;
+  EXPECT_NE(logged.err.find("flexgrip: hinge 3 done (1/1"), std::string::npos) << logged.err;
+  EXPECT_EQ(run("--progress --quiet hinges --hinge 3 --intervals 1").err, "");
+  // --version: the version and the commit of the tree it was built from
+  const auto v = run("--version");
+  ASSERT_EQ(v.code, 0);
+  const auto head = run_exe("git", "-C " + std::string(FLEXGRIP_TEST_SOURCE) + " rev-parse --short=12 HEAD");
+  if (head.code == 0 && head.out.size() >= 12) {
+    EXPECT_EQ(v.out.rfind("flexgrip 0.1.0 (commit " + head.out.substr(0, 12), 0), 0u) << v.out;
+  } else {
+    EXPECT_EQ(v.out, "flexgrip 0.1.0 (commit unknown)\n");  // a source tree without git
   }
 }
