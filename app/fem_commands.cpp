@@ -93,7 +93,21 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   if (solid) {
     const mesh::TetMesh m = mesh::mesh_tfch_solid(h, {along, across, layers, grading});
     const auto q = mesh::quality(m);
-    if (!a.out.empty()) text = a.format == "vtu" ? mesh::to_vtu(m) : a.format == "msh" ? mesh::to_msh(m) : mesh::to_inp(m);
+    if (!a.out.empty() && a.format == "inp") {
+      // a deck CalculiX runs as written: the study's material, the blocks, K0 and the stroke
+      mesh::HingeDeck d;
+      d.youngs_modulus = ctx.study.material.youngs_modulus;
+      d.poisson_ratio = ctx.study.material.poisson_ratio;
+      d.pinned = a.pinned;
+      d.max_angle = parse_quantity(a.max_angle, Dimension::angle, "--max-angle");
+      if (!(d.max_angle >= 0.0 && d.max_angle < 0.5 * std::numbers::pi))
+        throw InputError("--max-angle", a.max_angle, "expected 0 ≤ θ_max < 90 deg (0: the linear K0 step only)");
+      d.title = fmt::format("flexgrip hinge {} ({}), {} support", h.id, ctx.study.material.name, a.pinned ? "pinned" : "free");
+      text = mesh::to_ccx_deck(m, d);
+      j["deck"] = {{"pinned", a.pinned}, {"probe_angle", d.probe_angle}, {"max_angle", d.max_angle}};
+    } else if (!a.out.empty()) {
+      text = a.format == "vtu" ? mesh::to_vtu(m) : mesh::to_msh(m);
+    }
     j.update({{"model", "3d, T10"},
               {"nodes", q.nodes},
               {"elements", q.elements},

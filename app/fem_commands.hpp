@@ -46,6 +46,9 @@ struct MeshArgs {
   std::string out;                           ///< file; empty = quality report only
   std::optional<int> along, across, layers;  ///< default 20×4 (2-D), 10×8×2 (3-D)
   std::optional<double> grading;             ///< default 1 (2-D), 2 (3-D)
+  /// 3-D inp: the CalculiX deck's support and NLGEOM stroke (0: the linear K0 step only)
+  bool pinned = false;
+  std::string max_angle = "20deg";
 };
 
 /// The hinge table's options from the command line; throws InputError for values out of range.

@@ -137,6 +137,9 @@ int run_main(int argc, char** argv) {
   meshcmd->add_option("--across", ma.across, "2-D: through the thickness (even, default 4); 3-D: across the width (default 8)");
   meshcmd->add_option("--layers", ma.layers, "3-D: layers through the thickness (default 2)");
   meshcmd->add_option("--grading", ma.grading, "grading β >= 1 toward the block corners (default 1 in 2-D, 2 in 3-D)");
+  meshcmd->add_flag("--pinned", ma.pinned, "3-D inp deck: the moving block's axis held at the crossing point (default: free)");
+  meshcmd->add_option("--max-angle", ma.max_angle, "3-D inp deck: the NLGEOM stroke ±θ_max after the K0 step (0: none)")
+      ->capture_default_str();
 
   PrbmArgs pa;
   auto* prbm = cli.add_subcommand("prbm", "solve the gripper's PRBM for one object and input: contact forces, sensor readings");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 namespace flexgrip::mesh {
@@ -249,5 +250,57 @@ std::string to_msh(const TriMesh& m) { return msh(m, 2, 9, {0, 1, 2, 3, 4, 5}, 8
 std::string to_msh(const TetMesh& m) { return msh(m, 3, 11, {0, 1, 2, 3, 4, 5, 6, 7, 9, 8}, 9); }
 std::string to_inp(const TriMesh& m, bool plane_strain) { return inp(m, plane_strain ? "CPE6" : "CPS6"); }
 std::string to_inp(const TetMesh& m) { return inp(m, "C3D10"); }
+
+std::string to_ccx_deck(const TetMesh& m, const HingeDeck& d) {
+  if (!(d.youngs_modulus > 0.0) || !(d.poisson_ratio > -1.0 && d.poisson_ratio < 0.5))
+    throw std::invalid_argument("to_ccx_deck: expected E > 0 and −1 < ν < 0.5");
+  if (!m.node_sets.count("fixed") || !m.node_sets.count("moving"))
+    throw std::invalid_argument("to_ccx_deck: the mesh has no \"fixed\" and \"moving\" node sets (a hinge's mesh has)");
+  std::ostringstream o;
+  const int n = m.node_count(), ref = n + 1, rot = n + 2;
+  o << "*HEADING\n"
+    << (d.title.empty() ? "flexgrip hinge" : d.title) << ": " << n << " nodes, " << m.element_count()
+    << " C3D10 elements, SI units (m, N, Pa)\n";
+  o << "*NODE\n";
+  for (int i = 0; i < n; ++i) o << i + 1 << ", " << num(m.nodes(i, 0)) << ", " << num(m.nodes(i, 1)) << ", " << num(m.nodes(i, 2)) << "\n";
+  o << ref << ", 0, 0, 0\n" << rot << ", 0, 0, 0\n";
+  const std::set<int> regions(m.region.begin(), m.region.end());
+  for (int r : regions) {
+    o << "*ELEMENT, TYPE=C3D10, ELSET=LEAF" << r << "\n";
+    for (std::size_t e = 0; e < m.elements.size(); ++e) {
+      if (m.region[e] != r) continue;
+      o << e + 1;
+      for (int k : m.elements[e]) o << ", " << k + 1;
+      o << "\n";
+    }
+  }
+  o << "*ELSET, ELSET=EALL\n";
+  {
+    std::size_t k = 0;
+    for (int r : regions) o << (k++ ? ", " : "") << "LEAF" << r;
+    o << "\n";
+  }
+  const std::string sets = inp(m, "C3D10");
+  o << sets.substr(sets.find("*NSET"));  // the mesh's node sets, as to_inp writes them
+  o << "*NSET, NSET=REFNODE\n" << ref << "\n*NSET, NSET=ROTNODE\n" << rot << "\n";
+  o << "*MATERIAL, NAME=HINGE\n*ELASTIC\n" << num(d.youngs_modulus) << ", " << num(d.poisson_ratio) << "\n";
+  o << "*SOLID SECTION, ELSET=EALL, MATERIAL=HINGE\n";
+  o << "*RIGID BODY, NSET=MOVING, REF NODE=" << ref << ", ROT NODE=" << rot << "\n";
+  o << "*BOUNDARY\nFIXED, 1, 3\n";
+  if (d.pinned) o << "REFNODE, 1, 3\nROTNODE, 1, 2\n";
+  o << "** K0: the moment at ROTNODE (RF 3) over the probe rotation\n";
+  o << "*STEP\n*STATIC\n*BOUNDARY\nROTNODE, 3, 3, " << num(d.probe_angle)
+    << "\n*NODE PRINT, NSET=ROTNODE\nRF\n*NODE PRINT, NSET=REFNODE\nU\n*END STEP\n";
+  if (d.max_angle > 0.0) {
+    const double inc = 1.0 / std::max(1, d.increments);
+    for (const double to : {d.max_angle, -d.max_angle}) {
+      o << "** the stroke to " << num(to) << " rad, large rotations (St Venant–Kirchhoff)\n";
+      o << "*STEP, NLGEOM, INC=1000\n*STATIC, DIRECT\n"
+        << num(inc) << ", 1.0\n*BOUNDARY\nROTNODE, 3, 3, " << num(to)
+        << "\n*NODE PRINT, NSET=ROTNODE\nRF\n*NODE PRINT, NSET=REFNODE\nU\n*END STEP\n";
+    }
+  }
+  return o.str();
+}
 
 }  // namespace flexgrip::mesh

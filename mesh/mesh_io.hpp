@@ -43,4 +43,25 @@ struct Field {
 /// The same for a T10 mesh, *ELEMENT TYPE=C3D10 (same node order as flexgrip).
 [[nodiscard]] std::string to_inp(const TetMesh& mesh);
 
+/// What a CalculiX deck of a hinge computes (to_ccx_deck).
+struct HingeDeck {
+  double youngs_modulus = 0.0;  ///< Pa
+  double poisson_ratio = 0.0;
+  bool pinned = false;        ///< the moving block's axis held at the crossing point; else the block finds its own centre
+  double probe_angle = 1e-3;  ///< rad: the linear step's rotation, K0 = M/θ
+  double max_angle = 0.0;     ///< rad: > 0 adds NLGEOM steps to +θ_max and then −θ_max
+  int increments = 10;        ///< fixed increments of each NLGEOM step
+  std::string title;
+};
+
+/// A CalculiX (ccx 2.20) deck of a 3-D hinge that runs as written: the T10 mesh (C3D10), one
+/// *ELSET per leaf (LEAF1, …) and EALL, the node sets, the material (*ELASTIC: linear in the
+/// first step, St Venant–Kirchhoff under NLGEOM), one *SOLID SECTION, the fixed block's nodes
+/// clamped, the moving block's nodes a *RIGID BODY on a reference node at the crossing point
+/// (REFNODE) and a rotation node (ROTNODE, its DOF 3 the rotation about z), then a linear
+/// *STATIC step to `probe_angle` (the moment over it is K0) and, with `max_angle`, NLGEOM steps
+/// to ±θ_max. The reaction forces of ROTNODE (the moments) are printed to the .dat file each
+/// increment. Node numbers: the mesh's 1..n, then REFNODE n+1 and ROTNODE n+2.
+[[nodiscard]] std::string to_ccx_deck(const TetMesh& mesh, const HingeDeck& deck);
+
 }  // namespace flexgrip::mesh

@@ -20,7 +20,7 @@ packages=(
   libceres-dev             # bounded nonlinear least squares (flexgrip calibrate)
   libgsl-dev               # Sobol sequence, normal quantile (flexgrip sweep)
   libopenmpi-dev openmpi-bin                        # flexgrip sweep across MPI ranks (mpirun)
-  gmsh                                              # the tests load the exported .msh with it
+  gmsh calculix-ccx                                 # the tests load the exported .msh and run the .inp deck
   nlohmann-json3-dev       # JSON output
   libfmt-dev               # formatting
   nettle-dev               # SHA-256 (stage cache keys), base64 (self-contained report.html)

@@ -1053,3 +1053,38 @@ TEST(Cli, ProgressGoesToALogWhenAskedAndVersionNamesTheCommit) {
     EXPECT_EQ(v.out, "flexgrip 0.1.0 (commit unknown)\n");  // a source tree without git
   }
 }
+
+TEST(Cli, CalculixRunsTheExportedDeckAndAgreesOnK0AndTheStroke) {
+  // Debian's calculix-ccx runs the 3-D deck as exported (no wrapper): the rotation node's moment
+  // over the probe angle is flexgrip's K0 on the same mesh, and the NLGEOM step's moment at +10°
+  // flexgrip's St Venant–Kirchhoff curve (ccx's *ELASTIC under NLGEOM); coarse mesh, pinned axis
+  const fs::path dir = temp_path("ccx");
+  fs::create_directories(dir);
+  const std::string mesh = " --hinge 3 --model 3d --along 4 --across 4 --layers 2";
+  const auto e = run("mesh" + mesh + " --format inp --pinned --max-angle 10deg --out " + (dir / "deck.inp").string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto c = run_exe("sh -c", "'cd " + dir.string() + " && ccx -i deck 2>&1'");
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_EQ(c.out.find("*ERROR"), std::string::npos) << c.out;
+  const std::string dat = slurp(dir / "deck.dat");
+  EXPECT_EQ(dat.find("*ERROR"), std::string::npos);
+  // the moment M_z of ROTNODE at the end of step 1 (K0 probe) and step 2 (+10°)
+  auto moment_at = [&](const std::string& time) {
+    const auto at = dat.find("forces (fx,fy,fz) for set ROTNODE and time  " + time);
+    EXPECT_NE(at, std::string::npos) << time;
+    std::istringstream in(at == std::string::npos ? std::string() : dat.substr(dat.find('\n', at)));
+    long node = 0;
+    double mx = 0, my = 0, mz = 0;
+    in >> node >> mx >> my >> mz;
+    return mz;
+  };
+  const double k0_ccx = moment_at("0.1000000E+01") / 1e-3, m10_ccx = moment_at("0.2000000E+01");
+  const auto f = run("--json hinges" + std::string(" --hinge 3 --model 3d --along-3d 4 --across-3d 4 --layers 2") +
+                     " --pinned --law svk --intervals 1 --max-angle 10deg --axial-loads \"\" --support-angles \"\"");
+  ASSERT_EQ(f.code, 0) << f.err;
+  const auto h = nlohmann::json::parse(f.out)["hinges"][0];
+  const double k0 = h["small_angle_stiffness"].get<double>(), m10 = h["curve"][2]["moment"].get<double>();
+  // ccx prints seven digits
+  EXPECT_NEAR(k0_ccx / k0, 1.0, 1e-5) << k0_ccx << " vs " << k0;
+  EXPECT_NEAR(m10_ccx / m10, 1.0, 1e-5) << m10_ccx << " vs " << m10;
+}
