@@ -20,6 +20,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace flexgrip::app {
 
@@ -258,14 +259,8 @@ Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::strin
   std::set<std::string> keys;
   for (const auto& f : free) {
     study::FreeValue v;
-    v.key = canonical_key(f.string("key"));
-    if (!keys.insert(v.key).second) f.fail(f.find("key"), "key", "\"" + v.key + "\" is free twice");
     DocumentValue dv;
-    try {
-      dv = doc.value(v.key, f.field("key"));
-    } catch (const InputError& e) {
-      f.fail(f.find("key"), "key", std::string(e.what()).substr(f.field("key").size() + 2));
-    }
+    std::tie(v.key, dv) = f.study_value(doc, keys, "free");
     v.unit = dv.unit;
     v.start = dv.value;
     const auto lo = f.value_in("min", dv), hi = f.value_in("max", dv);

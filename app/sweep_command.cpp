@@ -30,6 +30,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 namespace flexgrip::app {
 
@@ -155,14 +156,8 @@ Parsed read_sweep(const toml::table& root, const std::string& source, const Stud
   std::set<std::string> keys;
   for (const auto& p : params) {
     SweepParameter sp;
-    sp.key = canonical_key(p.string("key"));
-    if (!keys.insert(sp.key).second) p.fail(p.find("key"), "key", "\"" + sp.key + "\" is swept twice");
     DocumentValue like;
-    try {
-      like = doc.value(sp.key, p.field("key"));
-    } catch (const InputError& e) {
-      p.fail(p.find("key"), "key", std::string(e.what()).substr(p.field("key").size() + 2));
-    }
+    std::tie(sp.key, like) = p.study_value(doc, keys, "swept");
     sp.unit = like.unit;
     const std::string dist = p.string("distribution", "");
     if (const toml::node* v = p.find("values")) {

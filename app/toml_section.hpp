@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flexgrip::app {
@@ -67,6 +69,18 @@ class Section {
       return parse_quantity(n->as_string()->get(), *like.dimension, field(key)) / to->factor;
     } catch (const std::invalid_argument& e) {
       fail(n, key, std::string(e.what()).substr(field(key).size() + 2));
+    }
+  }
+  /// This entry's `key` (canonical: hinges.3 read as hinges[3]) and its numeric value in `doc`;
+  /// a key already in `seen` is refused as "… is `what` twice".
+  [[nodiscard]] std::pair<std::string, DocumentValue> study_value(const StudyDocument& doc, std::set<std::string>& seen,
+                                                                  const std::string& what) const {
+    const std::string key = canonical_key(string("key"));
+    if (!seen.insert(key).second) fail(find("key"), "key", "\"" + key + "\" is " + what + " twice");
+    try {
+      return {key, doc.value(key, field("key"))};
+    } catch (const InputError& e) {
+      fail(find("key"), "key", std::string(e.what()).substr(field("key").size() + 2));
     }
   }
   [[nodiscard]] const toml::table& raw() const { return t_; }

@@ -106,6 +106,16 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable
 
 // ---------------------------------------------------------------- blm
 
+reduction::GraspCheckOptions grasp_check_options(const Study& s, int samples) {
+  reduction::GraspCheckOptions g;
+  g.samples = samples;
+  g.sensors = s.chosen_sensors();
+  g.direction = s.rank_direction;
+  g.control = s.control_options();
+  g.seed = s.seed + 1;
+  return g;
+}
+
 BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* hinges) {
   const auto t0 = std::chrono::steady_clock::now();
   BlmStage b;
@@ -119,11 +129,7 @@ BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* h
   b.comparison_options.actuator_min = 0.6 * s.u_nominal(reduction::actuator_input);
   b.comparison_options.actuator_max = 1.2 * s.u_nominal(reduction::actuator_input);
   b.comparison = reduction::compare_blm_with_prbm(plain, b.model, b.nominal, b.comparison_options);
-  b.grasp_options.samples = o.grasp_samples;
-  b.grasp_options.sensors = s.chosen_sensors();
-  b.grasp_options.direction = s.rank_direction;
-  b.grasp_options.control = s.control_options();
-  b.grasp_options.seed = s.seed + 1;
+  b.grasp_options = grasp_check_options(s, o.grasp_samples);
   b.grasp = reduction::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
   b.seconds = seconds_since(t0);
   return b;

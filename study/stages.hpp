@@ -83,6 +83,10 @@ struct BlmStage {
   double seconds = 0.0;
 };
 
+/// The closed-loop grasp check of `samples` objects with the study's chosen sensors, pull-out
+/// direction, control options and seed (what blm_stage and a sweep's `held` run).
+[[nodiscard]] reduction::GraspCheckOptions grasp_check_options(const Study& study, int samples);
+
 /// PRBM, regenerated BLM, Fig. 11 comparison and grasp check (`flexgrip blm`). The hinge models
 /// come from `hinges` (a 2-D table with the default analysis) when given. The comparison runs
 /// on the frictionless PRBM (the BLM's own model); the grasp check on the gripper with the

@@ -252,11 +252,7 @@ void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCas
       c.metrics.emplace_back(fmt::format("f_bar[{}] [N]", contact_name(b.mechanism, static_cast<int>(k))), b.nominal.contact_forces(k));
   b.model = linearise_nominal(s, frictionless_gripper, b.nominal);
   if (wants(o, "held")) {
-    b.grasp_options.samples = o.grasp_samples;
-    b.grasp_options.sensors = s.chosen_sensors();
-    b.grasp_options.direction = s.rank_direction;
-    b.grasp_options.control = s.control_options();
-    b.grasp_options.seed = s.seed + 1;
+    b.grasp_options = grasp_check_options(s, o.grasp_samples);
     b.grasp = reduction::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
     c.metrics.emplace_back("held [%]", 100.0 * b.grasp.held / std::max(1, b.grasp.samples));
   }

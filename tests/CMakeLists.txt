@@ -9,6 +9,14 @@ function(flexgrip_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A test that runs the flexgrip executable (tests/app/cli_support.hpp): its path and this folder.
+function(flexgrip_cli_test name source)
+  flexgrip_test(${name} LABEL regression SOURCES ${source} LIBS nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_dependencies(${name} flexgrip)
+endfunction()
+
 flexgrip_test(test_blm LABEL unit
   SOURCES blm/test_kalman.cpp blm/test_control_law.cpp blm/test_sensor_selection.cpp
           blm/test_confidence.cpp blm/test_any_size.cpp
@@ -20,24 +28,9 @@ flexgrip_test(test_blm_thesis LABEL regression
 flexgrip_test(test_app LABEL unit
   SOURCES app/test_study.cpp
   LIBS flexgrip::app)
-flexgrip_test(test_cli LABEL regression
-  SOURCES app/test_cli.cpp
-  LIBS nlohmann_json::nlohmann_json)
-target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_cli PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(test_cli flexgrip)
-flexgrip_test(test_calibrate LABEL regression
-  SOURCES app/test_calibrate.cpp
-  LIBS nlohmann_json::nlohmann_json)
-target_include_directories(test_calibrate PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_calibrate PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(test_calibrate flexgrip)
-flexgrip_test(test_sweep LABEL regression
-  SOURCES app/test_sweep.cpp
-  LIBS nlohmann_json::nlohmann_json)
-target_include_directories(test_sweep PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_sweep PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(test_sweep flexgrip)
+flexgrip_cli_test(test_cli app/test_cli.cpp)
+flexgrip_cli_test(test_calibrate app/test_calibrate.cpp)
+flexgrip_cli_test(test_sweep app/test_sweep.cpp)
 
 flexgrip_test(test_mesh LABEL unit SOURCES mesh/test_hinge_geometry.cpp mesh/test_meshing.cpp LIBS flexgrip::mesh)
 flexgrip_test(test_fem LABEL verification SOURCES fem/test_materials.cpp fem/test_elastica.cpp fem/test_plane_problem.cpp fem/test_hinge_analysis.cpp fem/test_viscoelastic.cpp LIBS flexgrip::fem)
@@ -54,9 +47,4 @@ target_compile_definitions(test_examples PRIVATE FLEXGRIP_EXAMPLES="${PROJECT_SO
 flexgrip_test(test_dead_keys LABEL regression SOURCES app/test_dead_keys.cpp LIBS flexgrip::app tomlplusplus::tomlplusplus)
 
 # The contract on generated inputs and the fault probes (docs/reliability.md): run the executable.
-flexgrip_test(test_contract LABEL regression
-  SOURCES app/test_contract.cpp
-  LIBS nlohmann_json::nlohmann_json)
-target_include_directories(test_contract PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_contract PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>" FLEXGRIP_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(test_contract flexgrip)
+flexgrip_cli_test(test_contract app/test_contract.cpp)

@@ -92,6 +92,21 @@ std::map<std::string, double> write_noisy_dataset(const fs::path& truth, const f
   return entries;
 }
 
+/// Each fitted value of the report `j` within 3 standard errors of its true value (each error
+/// positive and below 5 % of the value: the data determine it), and most of the way there from
+/// the wrong start.
+void expect_recovered(const json& j, const std::vector<double>& truth) {
+  ASSERT_EQ(j["free"].size(), truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const auto& f = j["free"][i];
+    const double fitted = f["fitted"].get<double>(), se = f["std_error"].get<double>();
+    EXPECT_GT(se, 0.0) << f["key"];
+    EXPECT_LT(se, 0.05 * truth[i]) << f["key"] << ": the data should determine it";
+    EXPECT_LE(std::abs(fitted - truth[i]), 3.0 * se) << f["key"] << " fitted " << fitted << " ± " << se;
+    EXPECT_LT(std::abs(fitted - truth[i]), 0.3 * std::abs(f["start"].get<double>() - truth[i])) << f["key"];
+  }
+}
+
 }  // namespace
 
 TEST(Calibrate, RecoversKnownValuesFromNoisyDataWithinTheirStandardErrors) {
@@ -164,17 +179,7 @@ file = "calibrate-curve.csv"
   EXPECT_EQ(j["derivatives"], "implicit");
   EXPECT_GT(j["jacobians"].get<int>(), 0);
   EXPECT_EQ(j["difference_jacobians"].get<int>(), 0);
-  const std::vector<double> truth_values{4.2, 29.5, 6.5};
-  ASSERT_EQ(j["free"].size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto& f = j["free"][i];
-    const double fitted = f["fitted"].get<double>(), se = f["std_error"].get<double>();
-    EXPECT_GT(se, 0.0) << f["key"];
-    EXPECT_LT(se, 0.05 * truth_values[i]) << f["key"] << ": the data should determine it";
-    EXPECT_LE(std::abs(fitted - truth_values[i]), 3.0 * se) << f["key"] << " fitted " << fitted << " ± " << se;
-    // from the wrong start: the fit moved it most of the way
-    EXPECT_LT(std::abs(fitted - truth_values[i]), 0.3 * std::abs(f["start"].get<double>() - truth_values[i])) << f["key"];
-  }
+  expect_recovered(j, {4.2, 29.5, 6.5});
   // every data item fits better than at the start; the matrices down to their noise, whose
   // relative Frobenius norm is s·√entries
   for (const auto& m : j["misfits"]) {
@@ -367,13 +372,5 @@ file = ")" + dataset_path.string() +
   const json j = json::parse(r.out);
   EXPECT_TRUE(j["converged"].get<bool>()) << j["message"];
   EXPECT_EQ(j["difference_jacobians"].get<int>(), 0);
-  const std::vector<double> truth_values{0.13, 4.0, 36.0};
-  ASSERT_EQ(j["free"].size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto& f = j["free"][i];
-    const double fitted = f["fitted"].get<double>(), se = f["std_error"].get<double>();
-    EXPECT_GT(se, 0.0) << f["key"];
-    EXPECT_LE(std::abs(fitted - truth_values[i]), 3.0 * se) << f["key"] << " fitted " << fitted << " ± " << se;
-    EXPECT_LT(std::abs(fitted - truth_values[i]), 0.3 * std::abs(f["start"].get<double>() - truth_values[i])) << f["key"];
-  }
+  expect_recovered(j, {0.13, 4.0, 36.0});
 }

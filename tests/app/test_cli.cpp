@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -359,7 +360,9 @@ TEST(Cli, GmshLoadsTheExportedMeshesWithTheirPhysicalGroups) {
     // its one complaint, and its exit code 1, is the coincident nodes below
     std::istringstream errors(g.out);
     for (std::string e; std::getline(errors, e);)
-      if (e.rfind("Error", 0) == 0) EXPECT_NE(e.find("duplicate node"), std::string::npos) << model << ": " << e;
+      if (e.rfind("Error", 0) == 0) {
+        EXPECT_NE(e.find("duplicate node"), std::string::npos) << model << ": " << e;
+      }
     EXPECT_LE(g.code, 1) << g.out;
     EXPECT_NE(g.out.find("Info    : " + std::to_string(total) + " elements"), std::string::npos) << model << ": " << g.out;
     EXPECT_EQ(g.out.find("Unknown entity"), std::string::npos) << g.out;
@@ -415,9 +418,12 @@ TEST(Cli, Mesh3DWritesC3D10ElementsWithNodeSets) {
   EXPECT_GT(j.at("min_volume").get<double>(), 0.0);
   std::ifstream f(p);
   const std::string inp((std::istreambuf_iterator<char>(f)), {});
-  EXPECT_NE(inp.find("*ELEMENT, TYPE=C3D10, ELSET=ALL"), std::string::npos);
-  EXPECT_NE(inp.find("*NSET, NSET=FIXED"), std::string::npos);
-  EXPECT_NE(inp.find("*NSET, NSET=MOVING"), std::string::npos);
+  // the CalculiX deck: an element set per leaf, the block node sets, the material and the steps
+  for (const char* line : {"*ELEMENT, TYPE=C3D10, ELSET=LEAF1\n", "*ELEMENT, TYPE=C3D10, ELSET=LEAF3\n", "*ELSET, ELSET=EALL\n",
+                           "*NSET, NSET=FIXED\n", "*NSET, NSET=MOVING\n", "*MATERIAL, NAME=HINGE\n*ELASTIC\n1420000000, 0.4\n",
+                           "*RIGID BODY, NSET=MOVING, REF NODE=", "*STEP, NLGEOM, INC=1000\n"})
+    EXPECT_NE(inp.find(line), std::string::npos) << line;
+  EXPECT_EQ(j.at("deck").at("max_angle").get<double>(), 20.0 * std::numbers::pi / 180.0);
 }
 
 TEST(Cli, VerifyPassesEveryCase) {
