@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 using namespace flexgrip::app;
@@ -235,6 +236,41 @@ int run_main(int argc, char** argv) {
   run->add_option("--cache-dir", rna.cache_dir, "stage cache (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
   run->add_option("--stages", rna.stages,
                   "only these stages: hinges,hinges-3d,creep,blm,sensors,sensors-regenerated,control,validation,figures");
+
+  // every command's --help also lists the global options (they go before the command) and one
+  // example, both from the definitions above
+  {
+    std::string globals = "Global options (before the command):\n";
+    for (const CLI::Option* o : cli.get_options())
+      if (o->get_name() != "--help" && o->get_name() != "--version")
+        globals += fmt::format("  {:<26} {}\n", o->get_name() + (o->get_type_name().empty() ? "" : " " + o->get_type_name()),
+                               o->get_description());
+    const std::map<std::string, std::string> examples{
+        {"config", "flexgrip config > my-study.toml"},
+        {"sensors", "flexgrip --study my-study.toml sensors --max-size 3"},
+        {"control", "flexgrip control --sensors 2,8,10 --direction y"},
+        {"estimate", "flexgrip estimate --readings 2=-10.1N,8=-11.2N,10=-0.5N"},
+        {"cases", "flexgrip cases"},
+        {"dataset", "flexgrip dataset --json > thesis.json"},
+        {"hinges", "flexgrip --set hinges.3.thickness=\"0.9 mm\" hinges --hinge 3"},
+        {"leaf", "flexgrip leaf --length 50mm --width 10mm --thickness 0.5mm --force-y 0.1N"},
+        {"mesh", "flexgrip mesh --hinge 3 --model 3d --format inp --out hinge3.inp   (then: ccx -i hinge3)"},
+        {"prbm", "flexgrip prbm --u \"0,3,20 N\""},
+        {"blm", "flexgrip --out blm-out blm"},
+        {"creep", "flexgrip creep fit --relaxation test.csv"},
+        {"render", "flexgrip render hinge --id 3 --angle 15deg --field von_mises --out hinge3.png"},
+        {"plot", "flexgrip plot stiffness --out stiffness.png"},
+        {"pullout", "flexgrip pullout --match-gap \"2 N at 20 N\" --plot pullout.png"},
+        {"validate", "flexgrip validate --plot pullout.png"},
+        {"calibrate", "flexgrip --study examples/calibrate-thesis.toml calibrate"},
+        {"sweep", "mpirun -np 4 flexgrip --out sweep-out sweep --sweep examples/sweep-thickness.toml"},
+        {"verify", "flexgrip verify"},
+        {"run", "flexgrip --progress run my-study.toml --out results"}};
+    for (CLI::App* sub : cli.get_subcommands({})) {
+      const auto ex = examples.find(sub->get_name());
+      sub->footer("\n" + globals + (ex == examples.end() ? std::string() : "\nExample:\n  " + ex->second + "\n"));
+    }
+  }
 
   try {
     cli.parse(argc, argv);

@@ -441,8 +441,18 @@ TEST(Cli, HelpListsEveryCommand) {
   EXPECT_EQ(r.code, 0);
   for (const char* c : {"config", "sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "mesh", "verify", "run"})
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
-  for (const char* c : {"sensors", "control", "estimate", "cases", "dataset", "hinges", "leaf", "verify", "run", "config"})
-    EXPECT_EQ(run(std::string(c) + " --help").code, 0) << c;
+  // each command's help also shows the global options and an example of it
+  for (const char* c : {"config", "sensors", "control", "estimate", "cases",   "dataset",  "hinges",    "leaf",  "mesh",   "prbm",
+                        "blm",    "creep",   "render",  "plot",     "pullout", "validate", "calibrate", "sweep", "verify", "run"}) {
+    EXPECT_NE(r.out.find(std::string("  ") + c), std::string::npos) << c;
+    const auto h = run(std::string(c) + " --help");
+    EXPECT_EQ(h.code, 0) << c;
+    EXPECT_NE(h.out.find("Global options (before the command):\n  --study"), std::string::npos) << c << h.out;
+    EXPECT_NE(h.out.find("--set KEY=VALUE"), std::string::npos) << c;
+    const auto ex = h.out.find("Example:\n  ");
+    ASSERT_NE(ex, std::string::npos) << c;
+    EXPECT_NE(h.out.find(c, ex), std::string::npos) << c << ": the example runs the command";
+  }
 }
 
 TEST(Cli, PrbmJsonHoldsForcesReadingsAndState) {
