@@ -47,3 +47,19 @@ add_custom_target(flexgrip_commit
   COMMENT "flexgrip commit for --version")
 add_dependencies(flexgrip flexgrip_commit)
 target_include_directories(flexgrip PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The manual page and the bash completion, written by the built flexgrip from its own
+# command-line definition, and what `cmake --install` puts in place.
+include(GNUInstallDirs)
+set(FLEXGRIP_MAN ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.1)
+set(FLEXGRIP_COMPLETION ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.bash)
+add_custom_command(OUTPUT ${FLEXGRIP_MAN} ${FLEXGRIP_COMPLETION}
+  COMMAND sh -c "$<TARGET_FILE:flexgrip> --man-page > ${FLEXGRIP_MAN}"
+  COMMAND sh -c "$<TARGET_FILE:flexgrip> --bash-completion > ${FLEXGRIP_COMPLETION}"
+  DEPENDS flexgrip
+  COMMENT "flexgrip manual page and bash completion"
+  VERBATIM)
+add_custom_target(flexgrip_man_completion ALL DEPENDS ${FLEXGRIP_MAN} ${FLEXGRIP_COMPLETION})
+install(TARGETS flexgrip RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${FLEXGRIP_MAN} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${FLEXGRIP_COMPLETION} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME flexgrip)

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -24,6 +25,77 @@ using namespace flexgrip::app;
 namespace {
 
 int code(ExitCode c) { return static_cast<int>(c); }
+
+/// roff for man(1): text with its backslashes and leading dots escaped.
+std::string roff(const std::string& t) {
+  std::string out;
+  for (const char c : t) out += c == '\\' ? std::string("\\e") : c == '-' ? std::string("\\-") : std::string(1, c);
+  if (!out.empty() && (out[0] == '.' || out[0] == '\'')) out = "\\&" + out;
+  return out;
+}
+
+std::string option_roff(const CLI::Option* o) {
+  std::string head = "\\fB" + roff(o->get_name()) + "\\fR";
+  if (!o->get_type_name().empty() && o->get_items_expected_max() > 0) head += " \\fI" + roff(o->get_type_name()) + "\\fR";
+  return ".TP\n" + head + "\n" + roff(o->get_description()) + "\n";
+}
+
+/// The manual page flexgrip(1), from the command-line definition.
+std::string man_page(const CLI::App& cli) {
+  std::string m =
+      ".TH FLEXGRIP 1 \"\" \"flexgrip " FLEXGRIP_VERSION
+      "\" \"User Commands\"\n.SH NAME\nflexgrip \\- flexure-gripper design, "
+      "from hinge FEM to the control law\n.SH SYNOPSIS\n.B flexgrip\n[\\fIglobal options\\fR] [\\fIcommand\\fR] [\\fIoptions\\fR]\n"
+      ".SH DESCRIPTION\n";
+  std::string description = cli.get_description();
+  std::replace(description.begin(), description.end(), '\n', ' ');
+  m += roff(description) + "\n.SH GLOBAL OPTIONS\n";
+  for (const CLI::Option* o : cli.get_options())
+    if (!o->get_group().empty()) m += option_roff(o);  // not the hidden ones
+  m += ".SH COMMANDS\n";
+  for (const CLI::App* sub : cli.get_subcommands({})) {
+    m += ".SS " + roff(sub->get_name()) + "\n" + roff(sub->get_description()) + "\n";
+    for (const CLI::Option* o : sub->get_options())
+      if (o->get_name() != "--help") m += option_roff(o);
+  }
+  m += ".SH EXIT STATUS\n0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence, 5 infeasible control, 6 file I/O, 7 out of "
+       "memory (docs/exit-codes.md).\n.SH SEE ALSO\nThe documents in docs/ of the source tree: input-format.md, run.md, design.md, "
+       "validation.md.\n";
+  return m;
+}
+
+/// A bash completion of the commands and each command's options, from the definition.
+std::string bash_completion(const CLI::App& cli) {
+  std::string commands, globals, cases;
+  for (const CLI::Option* o : cli.get_options())
+    if (!o->get_group().empty()) globals += (globals.empty() ? "" : " ") + o->get_name();
+  for (const CLI::App* sub : cli.get_subcommands({})) {
+    commands += (commands.empty() ? "" : " ") + sub->get_name();
+    std::string opts;
+    for (const CLI::Option* o : sub->get_options()) opts += (opts.empty() ? "" : " ") + o->get_name();
+    for (const CLI::App* inner : sub->get_subcommands({})) opts += " " + inner->get_name();
+    cases += "    " + sub->get_name() + ") words=\"" + opts + "\" ;;\n";
+  }
+  return "# bash completion for flexgrip (generated from its command-line definition: flexgrip --bash-completion)\n"
+         "_flexgrip() {\n"
+         "  local cur=${COMP_WORDS[COMP_CWORD]} cmd= i words\n"
+         "  local commands=\"" +
+         commands +
+         "\"\n"
+         "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
+         "    case \" $commands \" in *\" ${COMP_WORDS[i]} \"*) cmd=${COMP_WORDS[i]}; break ;; esac\n"
+         "  done\n"
+         "  case $cmd in\n" +
+         cases + "    *) words=\"$commands " + globals +
+         "\" ;;\n"
+         "  esac\n"
+         "  case ${COMP_WORDS[COMP_CWORD-1]} in\n"
+         "    --study|--sweep|--dataset|--out|--cache-dir|--relaxation|--creep) COMPREPLY=($(compgen -f -- \"$cur\")); return ;;\n"
+         "  esac\n"
+         "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n"
+         "}\n"
+         "complete -F _flexgrip flexgrip\n";
+}
 
 int run_main(int argc, char** argv) {
   CLI::App cli{
@@ -49,6 +121,10 @@ int run_main(int argc, char** argv) {
   cli.add_flag("--json", g.json, "machine-readable JSON on stdout instead of tables");
   cli.add_option("--out", g.out_dir, "also write CSV/JSON/Markdown files into this folder (atomically)");
   cli.add_flag("--quiet,-q", g.quiet, "no progress messages on stderr (also off when stderr is not a terminal)");
+  // hidden: the build writes the bash completion and the manual page with them
+  bool completion = false, manual = false;
+  cli.add_flag("--bash-completion", completion)->group("");
+  cli.add_flag("--man-page", manual)->group("");
   bool progress = false;
   cli.add_flag("--progress", progress, "progress messages on stderr even when it is not a terminal (a log file); --quiet wins");
   cli.fallthrough();
@@ -242,7 +318,7 @@ int run_main(int argc, char** argv) {
   {
     std::string globals = "Global options (before the command):\n";
     for (const CLI::Option* o : cli.get_options())
-      if (o->get_name() != "--help" && o->get_name() != "--version")
+      if (o->get_name() != "--help" && o->get_name() != "--version" && !o->get_group().empty())
         globals += fmt::format("  {:<26} {}\n", o->get_name() + (o->get_type_name().empty() ? "" : " " + o->get_type_name()),
                                o->get_description());
     const std::map<std::string, std::string> examples{
@@ -285,6 +361,14 @@ int run_main(int argc, char** argv) {
     return code(ExitCode::usage);
   }
 
+  if (completion) {
+    std::cout << bash_completion(cli);
+    return code(ExitCode::ok);
+  }
+  if (manual) {
+    std::cout << man_page(cli);
+    return code(ExitCode::ok);
+  }
   if (!::isatty(STDERR_FILENO) && !progress) g.quiet = true;  // progress only for a person watching, or a log asked for
   try {
     if (config->parsed()) return code(run_config(std::cout, config_yaml, g.sets));

@@ -48,3 +48,8 @@ flexgrip_test(test_dead_keys LABEL regression SOURCES app/test_dead_keys.cpp LIB
 
 # The contract on generated inputs and the fault probes (docs/reliability.md): run the executable.
 flexgrip_cli_test(test_contract app/test_contract.cpp)
+
+# `cmake --install` into a scratch prefix (the binary, its manual page and bash completion)
+add_test(NAME Install.PutsTheBinaryManualAndCompletionInPlace
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check-install.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Install.PutsTheBinaryManualAndCompletionInPlace PROPERTIES LABELS unit)
