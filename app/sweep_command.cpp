@@ -624,7 +624,7 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
     }
   std::vector<std::size_t> front;
   std::string pareto_a, pareto_b;
-  if (!parsed.pareto.empty()) {
+  if (!parsed.pareto.empty() && !cols.empty()) {  // (no column at all: every case failed, said below)
     pareto_a = resolve_column(cols, parsed.pareto[0].metric);
     pareto_b = resolve_column(cols, parsed.pareto[1].metric);
     front = pareto_front(cases, pareto_a, parsed.pareto[0].maximise, pareto_b, parsed.pareto[1].maximise);

@@ -120,6 +120,14 @@ TEST(Sweep, AFailingCaseIsRecordedWithItsExitClassAndTheSweepGoesOn) {
   }
   EXPECT_EQ(j["cases"][0]["exit_code"], 0);
   EXPECT_NE(slurp(out / "sweep.md").find("## Failed cases"), std::string::npos);
+  // every case failing leaves a table of failures (and no Pareto front to draw), still exit 0
+  const fs::path none = table_sweep("sweep-all-failing", "\"-1 N/mm\"", "pareto = [\"held\", \"pull_out\"]\n");
+  const auto all =
+      run(table_study() + "--out " + temp_path("sweep-all-failing-out").string() + " --json sweep --no-cache --sweep " + none.string());
+  ASSERT_EQ(all.code, 0) << all.err;
+  const json k = json::parse(all.out);
+  EXPECT_EQ(k["failed"], 2);
+  EXPECT_TRUE(k["pareto_front"].empty());
 }
 
 TEST(Sweep, AHingeThatDidNotChangeIsNotSolvedAgain) {
