@@ -438,6 +438,19 @@ std::optional<bool> ranking(const std::string& column) {
   return std::nullopt;
 }
 
+/// The design's name as [sweep] design takes it (`key`) or as a sentence says it.
+std::string design_name(study::SweepDesign d, bool key) {
+  switch (d) {
+    case study::SweepDesign::grid:
+      return "grid";
+    case study::SweepDesign::latin_hypercube:
+      return key ? "latin_hypercube" : "Latin hypercube";
+    case study::SweepDesign::sobol:
+      return key ? "sobol" : "Sobol";
+  }
+  return "grid";
+}
+
 std::string parameter_header(const SweepParameter& p) { return p.unit.empty() ? p.key : p.key + " [" + p.unit + "]"; }
 
 std::string csv_cell(const std::string& s) {
@@ -537,21 +550,17 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   const fs::path target = ctx.global.out_dir.empty() ? fs::path("flexgrip-sweep") : fs::path(ctx.global.out_dir);
   // --no-cache solves every case and writes the cache again
   CaseRunner runner(text, source, parsed, cache, a.no_cache);
+  const int threads = a.threads > 0 ? a.threads : fem::default_solve_threads();
   if (rank == 0 && !ctx.global.quiet)
-    ctx.err << fmt::format(
-        "flexgrip: sweep: {} cases of {} parameters, metrics {}, {}\n", points.size(), parsed.plan.parameters.size(),
-        fmt::join(parsed.options.metrics, ", "),
-        size > 1
-            ? fmt::format("{} MPI ranks (rank 0 hands out the cases)", size)
-            : fmt::format("{} threads", a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
+    ctx.err << fmt::format("flexgrip: sweep: {} cases of {} parameters, metrics {}, {}\n", points.size(), parsed.plan.parameters.size(),
+                           fmt::join(parsed.options.metrics, ", "),
+                           size > 1 ? fmt::format("{} MPI ranks (rank 0 hands out the cases)", size) : fmt::format("{} threads", threads));
   Progress progress(ctx.err, points.size(), ctx.global.quiet || rank != 0);
   std::vector<SweepCase> cases;
 #ifdef FLEXGRIP_MPI
   if (size > 1) cases = run_mpi(runner, points, rank, size, progress);
 #endif
-  if (size == 1)
-    cases = run_threads(runner, points, a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
-                        progress);
+  if (size == 1) cases = run_threads(runner, points, threads, progress);
   if (rank != 0) return ExitCode::ok;
   const double wall = seconds_since(t0);
   if (!a.slice.empty()) {
@@ -659,15 +668,10 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   md += fmt::format(
       "{} cases ({} design{}), {} failed, {} from the cache; {:.1f} s wall, {:.1f} s in the cases solved, {}. Hinges solved {}, reused "
       "{}.\n\n",
-      cases.size(),
-      parsed.plan.design == study::SweepDesign::grid              ? "grid"
-      : parsed.plan.design == study::SweepDesign::latin_hypercube ? "Latin hypercube"
-                                                                  : "Sobol",
+      cases.size(), design_name(parsed.plan.design, false),
       parsed.plan.design == study::SweepDesign::grid ? "" : fmt::format(", seed {}", parsed.plan.seed), failed, progress.cached(), wall,
-      solved_seconds,
-      size > 1 ? fmt::format("{} MPI ranks", size)
-               : fmt::format("{} threads", a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
-      runner.hinges().solved(), runner.hinges().reused());
+      solved_seconds, size > 1 ? fmt::format("{} MPI ranks", size) : fmt::format("{} threads", threads), runner.hinges().solved(),
+      runner.hinges().reused());
   std::vector<std::string> summary;
   for (const auto& c : cols)
     if (c.substr(0, c.find(" [")).find('[') == std::string::npos) summary.push_back(c);
@@ -720,9 +724,7 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       "parameter: `plots/`.\n";
   const json j = {{"flexgrip_version", version},
                   {"study", source},
-                  {"design", parsed.plan.design == study::SweepDesign::grid              ? "grid"
-                             : parsed.plan.design == study::SweepDesign::latin_hypercube ? "latin_hypercube"
-                                                                                         : "sobol"},
+                  {"design", design_name(parsed.plan.design, true)},
                   {"seed", parsed.plan.seed},
                   {"parameters", jp},
                   {"metric_columns", cols},

@@ -2,7 +2,7 @@
 // hinges' thicknesses with the 2-D hinge table, the grasp check and the control metrics, run on
 // one thread, two threads and two MPI ranks; the per-case cost of a 3-D case; and from them the
 // wall time of 10⁵ 3-D cases on a 64-node cluster.
-//   ./build/bench/bench_sweep [cases = 200] [3-D cases = 3] [cores per node = 32]
+//   ./build/bench/bench_sweep [cases = 200] [3-D cases = 3, or 0 for none] [cores per node = 32]
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -47,7 +47,7 @@ std::string sweep_file(const std::string& name, int cases, const std::string& hi
 
 int main(int argc, char** argv) {
   const int cases = argc > 1 ? std::atoi(argv[1]) : 200;
-  const int cases_3d = std::max(2, argc > 2 ? std::atoi(argv[2]) : 3);
+  const int cases_3d = argc > 2 ? std::atoi(argv[2]) : 3;  // 0: the 2-D runs only
   const int cores_per_node = argc > 3 ? std::atoi(argv[3]) : 32;
   const std::string exe = FLEXGRIP_EXE;
   const std::string out = (fs::temp_directory_path() / "bench-sweep-out").string();
@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
   }
   fmt::print("  1000 cases at this rate on 2 cores: {:.0f} s (target 120 s)\n", 1000.0 * (tm > 0.0 ? std::min(t2, tm) : t2) / cases);
 
+  if (cases_3d < 2) {
+    fs::remove_all(out);
+    fs::remove_all(out + "-cache");
+    return 0;
+  }
   // a 3-D case's own cost: what n cases take beyond one (whose five unchanged hinges every later
   // case reuses)
   nlohmann::json j1;
