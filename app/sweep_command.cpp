@@ -641,6 +641,7 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
     all.label = "every case";
     all.points = true;
     best.label = "Pareto front";
+    best.points = true;  // markers: a front of one case is a point, not an invisible line
     for (const auto& c : cases)
       if (const auto x = metric(c, pareto_a), y = metric(c, pareto_b); x && y) {
         all.x.push_back(*x);
