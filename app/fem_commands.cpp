@@ -306,7 +306,9 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
     json sup = json::array();
     for (const auto& s : r.support) {
       json m = json::array();
-      for (int row = 0; row < 3; ++row) m.push_back({s.matrix(row, 0), s.matrix(row, 1), s.matrix(row, 2)});
+      // the in-plane block (u_x, u_y, θ_z): all of it in 2-D, of the 3-D (u_x, u_y, u_z, a, b, c) rows 0, 1, 5
+      const int in_plane[3] = {0, 1, static_cast<int>(s.matrix.rows()) - 1};
+      for (int row : in_plane) m.push_back({s.matrix(row, in_plane[0]), s.matrix(row, in_plane[1]), s.matrix(row, in_plane[2])});
       sup.push_back({{"angle", s.angle}, {"matrix", m}});
     }
     h["support_stiffness"] = sup;
