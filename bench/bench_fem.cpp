@@ -41,7 +41,46 @@ int sweep_3d(int along, int across, int layers, bool k0_only, double gap = 0.0) 
   return 0;
 }
 
+/// `bench_fem char2d N`: what a sweep asks of each 2-D hinge (K0, the ±20° curve, K(N) at ±1 N,
+/// support stiffness at 0° and 10°), the seven thesis hinges N times over; best pass printed.
+/// `bench_fem char2d N full-newton`: the same without modified-Newton iterations.
+int characterise_2d(int passes, bool keep_factors) {
+  const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
+  fem::HingeAnalysisOptions o;
+  o.axial_loads = {-1.0, 1.0};
+  o.support_angles = {0.0, 10.0 * std::numbers::pi / 180.0};
+  if (!keep_factors) o.newton.reuse_decrement = 0.0;
+  double best = 1e300, worst = 0.0;
+  fem::SolveStats s;
+  for (int pass = 0; pass < passes; ++pass) {
+    s = {};
+    const double t0 = now();
+    for (const auto& h : mesh::thesis_hinges()) {
+      const auto r = fem::analyse_hinge_2d(h, law, 1.42e9, 0.4, o);
+      s.newton_iterations += r.stats.newton_iterations;
+      s.load_steps += r.stats.load_steps;
+      s.assembly_seconds += r.stats.assembly_seconds;
+      s.factorisation_seconds += r.stats.factorisation_seconds;
+      s.condensation_seconds += r.stats.condensation_seconds;
+    }
+    const double t = (now() - t0) / 7.0;
+    best = std::min(best, t);
+    worst = std::max(worst, t);
+  }
+  fmt::print(
+      "2-D characterisation per hinge (K0, ±20° curve, K(±1 N), support at 0° and 10°), 1 thread: best {:.1f} ms, worst {:.1f} ms over {} "
+      "passes; per hinge: {:.1f} Newton iterations, {:.1f} steps, assembly {:.1f} ms, factorisation {:.1f} ms, condensation {:.1f} ms\n",
+      1e3 * best, 1e3 * worst, passes, s.newton_iterations / 7.0, s.load_steps / 7.0, 1e3 * s.assembly_seconds / 7.0,
+      1e3 * s.factorisation_seconds / 7.0, 1e3 * s.condensation_seconds / 7.0);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if ((argc == 3 || argc == 4) && std::string(argv[1]) == "char2d") {
+    const fem::SerialOpenMp serial;
+    const fem::BlasThreads blas(1);
+    return characterise_2d(std::stoi(argv[2]), !(argc == 4 && std::string(argv[3]) == "full-newton"));
+  }
   if (argc == 5 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "k0" || std::string(argv[1]) == "gap"))
     return sweep_3d(std::stoi(argv[2]), std::stoi(argv[3]), std::stoi(argv[4]), std::string(argv[1]) != "sweep",
                     std::string(argv[1]) == "gap" ? 0.5e-3 : 0.0);

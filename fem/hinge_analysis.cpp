@@ -3,6 +3,7 @@
 
 #include "fem/rigid_block_problem.hpp"
 #include "fem/threads.hpp"
+#include "mesh/mirror_symmetry.hpp"
 #include "mesh/tfch_profile.hpp"
 #include "mesh/tfch_solid.hpp"
 
@@ -23,6 +24,16 @@ namespace {
 
 template <int Dim>
 constexpr int rotation_z = block_dofs<Dim> - 1;  // index of the rotation about the hinge axis
+
+/// The mirror x → −x acting on the block's DOFs: 2-D (u_x, u_y, θ) → (−u_x, u_y, −θ); 3-D the
+/// angles of R = R_z(c) R_y(b) R_x(a) go to (a, −b, −c), since M R_x(a) M = R_x(a) and so on.
+template <int Dim>
+Eigen::VectorXd block_mirror() {
+  if constexpr (Dim == 2)
+    return Eigen::Vector3d(-1.0, 1.0, -1.0);
+  else
+    return (Eigen::VectorXd(6) << -1.0, 1.0, 1.0, 1.0, -1.0, -1.0).finished();
+}
 
 }  // namespace
 
@@ -75,6 +86,18 @@ class BlockStiffness {
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return K;
   }
+  /// The block stiffness of the unloaded hinge and, in p's unknowns, the relaxed response to a
+  /// unit rotation of the block (its translations free and unloaded, or held when pinned): the
+  /// exact rate dq/dθ at θ = 0 that starts a stroke.
+  std::pair<Eigen::MatrixXd, Eigen::VectorXd> unloaded(const RigidBlockProblem<Dim>& p, BlockSupport support) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto c = condenser_.condense(free_, Eigen::VectorXd::Zero(free_.size()), 1.0, dofs_);
+    const Eigen::Index r = c.stiffness.rows() - 1;
+    const Eigen::VectorXd rate = support == BlockSupport::pinned ? Eigen::VectorXd(c.response * c.stiffness.col(r))
+                                                                 : Eigen::VectorXd(c.response.col(r) / c.response(dofs_.back(), r));
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return {c.stiffness, p.unknowns_from(free_, rate, 1.0)};
+  }
   [[nodiscard]] double seconds() const { return seconds_; }
 
  private:
@@ -118,16 +141,43 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   const Problem base(body, m, hinge_boundary<Dim>(m, o.support, 0.0, 0.0));
   r.dofs = base.size();
   BlockStiffness<Dim> block_stiffness(base);
-  r.small_angle_stiffness = rotational_tangent(block_stiffness(base, Eigen::VectorXd::Zero(base.size()), 1.0), o.support);
+  const auto [K_unloaded, rotation_rate] = block_stiffness.unloaded(base, o.support);
+  r.small_angle_stiffness = rotational_tangent(K_unloaded, o.support);
 
+  // A hinge whose mesh is its own mirror image in x = 0 (the bisector; the block's master lies
+  // on it) has M(−θ) = −M(θ): the −θ half of the stroke is the image of the +θ half. Gauges are
+  // not mirrored, so a hinge with gauges is solved on both sides.
+  r.mirrored = o.symmetry == Symmetry::use && o.gauges.empty() && mesh::mirror_x_map(m, {"fixed", "moving"}).has_value();
+  const Eigen::VectorXd mirror = block_mirror<Dim>();
+
+  // Every solve below is on one set of unknowns (the rotation prescribed, the translations as
+  // the support says) and so on one tangent pattern: one problem whose block values change.
+  Problem p = base;
+  const auto set_block = [&](BlockSupport support, double angle, double axial) {
+    p.set_block(0, hinge_boundary<Dim>(m, support, angle, axial).blocks.front());
+  };
   NewtonSolver solver(o.newton, o.steps);
-  // the stroke, one sweep per side, checkpoints at k·θ_max/n
+  // the stroke, one sweep per side, checkpoints at k·θ_max/n; their states and block stiffnesses
+  // are kept for the support stiffness at angles in between
   std::vector<HingeCurvePoint> pos, neg;
+  std::vector<Eigen::VectorXd> pos_states, neg_states;
+  std::vector<Eigen::MatrixXd> pos_stiffness, neg_stiffness;
   for (int side : {1, -1}) {
     if (o.angle_intervals == 0) break;  // small-angle stiffness only
-    Problem p(body, m, hinge_boundary<Dim>(m, o.support, side * o.max_angle, 0.0));
-    solver.reset_pattern();
+    if (side < 0 && r.mirrored) {
+      for (std::size_t k = 0; k < pos.size(); ++k) {
+        HingeCurvePoint c = pos[k];
+        c.angle = -c.angle;
+        c.moment = -c.moment;
+        c.translation.x() = -c.translation.x();
+        neg.push_back(c);
+        neg_stiffness.push_back(mirror.asDiagonal() * pos_stiffness[k] * mirror.asDiagonal());
+      }
+      break;
+    }
+    set_block(o.support, side * o.max_angle, 0.0);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
+    solver.begin_path(0.0, q, side * o.max_angle * rotation_rate);
     double at = 0.0;
     for (int k = 1; k <= o.angle_intervals; ++k) {
       const double to = static_cast<double>(k) / o.angle_intervals;
@@ -146,7 +196,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       c.moment = b.force(rotation_z<Dim>);
       c.centre_shift = b.displacement.template head<Dim>().norm();
       c.translation = b.displacement.template head<2>();
-      c.tangent_stiffness = rotational_tangent(block_stiffness(p, q, to), o.support);
+      const Eigen::MatrixXd K = block_stiffness(p, q, to);
+      c.tangent_stiffness = rotational_tangent(K, o.support);
       const Eigen::VectorXd u = p.displacements(q, to);
       c.gauge_strains = gauges(u);
       const auto states = body.element_states(u);
@@ -159,6 +210,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
         r.states_at_max = states;
       }
       (side > 0 ? pos : neg).push_back(c);
+      (side > 0 ? pos_states : neg_states).push_back(q);
+      (side > 0 ? pos_stiffness : neg_stiffness).push_back(K);
     }
     if (r.status != SolveStatus::converged) break;
   }
@@ -187,12 +240,19 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   }
   r.allowable_strain_angle = best;
 
+  // Near-linear solves (an axial load at θ = 0, a few degrees beyond a checkpoint) take their
+  // whole load in one increment, halved on failure as any step.
+  const auto solve_in_one = [&](Eigen::VectorXd& q, double from) {
+    solver.reset_path();
+    return solver.solve(p, q, from, 1.0, 1.0 - from);
+  };
+
   // stiffness under axial loads (θ held at 0, the load on the moving block)
   for (double N : o.axial_loads) {
-    Problem p(body, m, hinge_boundary<Dim>(m, BlockSupport::free, 0.0, N));
-    solver.reset_pattern();
+    set_block(BlockSupport::free, 0.0, N);
+    if (o.support != BlockSupport::free) solver.reset_pattern();  // other unknowns than the stroke's
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
-    const SolveResult s = solver.solve(p, q, 0.0, 1.0);
+    const SolveResult s = solve_in_one(q, 0.0);
     if (s.status != SolveStatus::converged) {
       r.status = SolveStatus::failed;
       r.message = fmt::format("hinge {}: axial load {:g} N: {}", hinge.id, N, s.message);
@@ -200,13 +260,14 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     }
     r.axial.push_back({N, rotational_tangent(block_stiffness(p, q, 1.0), BlockSupport::free), gauges(p.displacements(q, 1.0)), {}});
     if (Dim != 2 || o.gauges.empty()) continue;
-    // gauges: every angle of the stroke under this load, each solved from the unloaded state
+    // gauges: every angle of the stroke under this load, each from the unloaded state at that
+    // angle (the curve's state; the support's DOFs are those of the free block here)
     for (const auto& c : r.curve) {
       if (c.angle == 0.0) continue;
-      Problem pa(body, m, hinge_boundary<Dim>(m, BlockSupport::free, c.angle, N));
-      solver.reset_pattern();
-      Eigen::VectorXd qa = Eigen::VectorXd::Zero(pa.size());
-      const SolveResult sa = solver.solve(pa, qa, 0.0, 1.0);
+      set_block(BlockSupport::free, c.angle, N);
+      Eigen::VectorXd qa = Eigen::VectorXd::Zero(p.size());
+      solver.reset_path();
+      const SolveResult sa = solver.solve(p, qa, 0.0, 1.0);
       if (sa.status != SolveStatus::converged) {
         r.status = SolveStatus::failed;
         r.message =
@@ -215,24 +276,66 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       }
       HingeCurvePoint loaded;
       loaded.angle = c.angle;
-      loaded.gauge_strains = gauges(pa.displacements(qa, 1.0));
+      loaded.gauge_strains = gauges(p.displacements(qa, 1.0));
       r.axial.back().curve.push_back(loaded);
     }
     if (r.status != SolveStatus::converged) break;
   }
+  if (o.support != BlockSupport::free && !o.axial_loads.empty()) solver.reset_pattern();
 
-  // support stiffness at chosen angles
+  // support stiffness at chosen angles: at θ = 0 the unloaded tangent's, at a checkpoint of the
+  // stroke its stiffness, in between solved from the checkpoint below it
   for (double a : o.support_angles) {
-    Problem p(body, m, hinge_boundary<Dim>(m, o.support, a, 0.0));
-    solver.reset_pattern();
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
-    const SolveResult s = solver.solve(p, q, 0.0, 1.0);
+    if (a == 0.0) {
+      r.support.push_back({a, K_unloaded});
+      continue;
+    }
+    const auto& states = a > 0.0 ? pos_states : neg_states;
+    const auto& stiffness = a > 0.0 ? pos_stiffness : neg_stiffness;
+    const double step = o.angle_intervals > 0 ? o.max_angle / o.angle_intervals : 0.0;
+    const int below = step > 0.0 ? std::min(static_cast<int>(std::floor(std::abs(a) / step * (1.0 + 1e-12))), o.angle_intervals) : 0;
+    if (below > 0 && std::abs(std::abs(a) - below * step) <= 1e-12 * std::abs(a) && static_cast<std::size_t>(below) <= stiffness.size()) {
+      r.support.push_back({a, stiffness[static_cast<std::size_t>(below - 1)]});
+      continue;
+    }
+    // a mirrored hinge keeps no −θ states: solve at |a| and mirror the stiffness
+    const bool image = a < 0.0 && r.mirrored;
+    const double at = image ? -a : a;
+    const auto& from_states = image ? pos_states : states;
+    set_block(o.support, at, 0.0);
+    // first from the quadratic through the three checkpoints around |a| (θ = 0 among them), then,
+    // should Newton fail from there, stepping from the checkpoint below
+    const auto state = [&](int k) {
+      return k == 0 ? Eigen::VectorXd(Eigen::VectorXd::Zero(p.size())) : from_states[static_cast<std::size_t>(k - 1)];
+    };
+    const int known = static_cast<int>(from_states.size());
+    SolveResult s;
+    if (known >= 2 && std::abs(at) < o.max_angle) {
+      const int j0 = std::clamp(below - 1, 0, known - 2);
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
+      for (int i = j0; i < j0 + 3; ++i) {
+        double w = 1.0;
+        for (int j = j0; j < j0 + 3; ++j)
+          if (j != i) w *= (std::abs(at) - j * step) / ((i - j) * step);
+        q += w * state(i);
+      }
+      s = solver.solve(p, q, 1.0, 1.0);
+      if (s.status == SolveStatus::converged) {
+        const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);
+        r.support.push_back({a, image ? Eigen::MatrixXd(mirror.asDiagonal() * K * mirror.asDiagonal()) : K});
+        continue;
+      }
+    }
+    const int start = std::min(below, known);
+    Eigen::VectorXd q = state(start);
+    s = solve_in_one(q, start * step / std::abs(at));
     if (s.status != SolveStatus::converged) {
       r.status = SolveStatus::failed;
       r.message = fmt::format("hinge {}: support stiffness at {:g} deg: {}", hinge.id, a * 180 / std::numbers::pi, s.message);
       break;
     }
-    r.support.push_back({a, block_stiffness(p, q, 1.0)});
+    const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);
+    r.support.push_back({a, image ? Eigen::MatrixXd(mirror.asDiagonal() * K * mirror.asDiagonal()) : K});
   }
   r.stats = solver.stats();
   r.stats.condensation_seconds = block_stiffness.seconds();

@@ -27,6 +27,9 @@ namespace flexgrip::fem {
 
 enum class BlockSupport { free, pinned };
 
+/// Whether a mirror-symmetric hinge's −θ half is taken as the image of its +θ half.
+enum class Symmetry { use, ignore };
+
 struct HingeAnalysisOptions {
   PlaneMode mode = PlaneMode::plane_stress;
   mesh::StripMeshOptions mesh{20, 4};             // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
@@ -40,6 +43,7 @@ struct HingeAnalysisOptions {
   std::vector<StrainGauge> gauges;     ///< read at every curve point and axial load (2-D model only)
   NewtonOptions newton;
   LoadStepOptions steps{0.2, 0.25, 1e-4, 6};  ///< λ = 1 is θ_max: one 4° step per interval by default
+  Symmetry symmetry = Symmetry::use;          ///< detected on the mesh (mesh::mirror_x_map); ignore solves both sides
 };
 
 struct HingeCurvePoint {
@@ -82,6 +86,7 @@ struct HingeResponse {
   std::vector<ElementState> states_at_max;  ///< per element at +θ_max
   int dofs = 0;
   int elements = 0;
+  bool mirrored = false;  ///< the −θ half is the mirror image of the +θ half (HingeAnalysisOptions::symmetry)
   SolveStatus status = SolveStatus::converged;
   double last_converged_angle = 0.0;  ///< when a sweep stopped short, rad
   std::string message;

@@ -44,7 +44,7 @@ NewtonSolver::~NewtonSolver() = default;
 void NewtonSolver::reset_pattern() {
   factor_ = std::make_unique<Factor>();
   H_ = SparseMatrix();
-  rate_.resize(0);  // the shift ratio is kept: the next problem is usually the same body
+  path_.clear();  // the shift ratio is kept: the next problem is usually the same body
 }
 
 namespace {
@@ -68,36 +68,53 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
   double scale = 0.0;
   double energy = problem.energy(q, load);
   if (!std::isfinite(energy)) return false;
+  // Modified Newton near the solution: after a full iteration whose step was small (its Newton
+  // decrement below reuse_decrement of the energy scale) the next one keeps that factor while
+  // it still cuts the residual at least tenfold; the tangent barely changed over such a step.
+  bool reuse = false;
+  double last_residual = 0.0;
   for (iterations = 0; iterations < newton_.max_iterations; ++iterations) {
     auto t0 = std::chrono::steady_clock::now();
     problem.gradient(q, load, g, scale);
-    if (g.norm() <= newton_.relative_tolerance * scale + newton_.absolute_tolerance) return true;
-    problem.hessian(q, load, H);
-    stats_.assembly_seconds += seconds_since(t0);
+    const double residual = g.norm();
+    if (residual <= newton_.relative_tolerance * scale + newton_.absolute_tolerance) return true;
+    if (reuse && !(residual <= 0.1 * last_residual)) reuse = false;  // the kept factor no longer contracts fast enough
+    last_residual = residual;
+    if (reuse) {
+      stats_.assembly_seconds += seconds_since(t0);
+      t0 = std::chrono::steady_clock::now();
+      dq = factor_->llt.solve(-g);
+      stats_.factorisation_seconds += seconds_since(t0);
+      ++stats_.newton_iterations;
+      ++stats_.kept_factorisations;
+    } else {
+      problem.hessian(q, load, H);
+      stats_.assembly_seconds += seconds_since(t0);
 
-    t0 = std::chrono::steady_clock::now();
-    if (!factor_->analysed || factor_->size != H.rows()) {
-      factor_->llt.analyzePattern(H);
-      factor_->analysed = true;
-      factor_->size = static_cast<int>(H.rows());
+      t0 = std::chrono::steady_clock::now();
+      if (!factor_->analysed || factor_->size != H.rows()) {
+        factor_->llt.analyzePattern(H);
+        factor_->analysed = true;
+        factor_->size = static_cast<int>(H.rows());
+      }
+      factor_->llt.factorize(H);
+      double shift = 0.0;
+      const double mean_diag = H.diagonal().cwiseAbs().mean();
+      while (factor_->llt.info() != Eigen::Success) {
+        // the first retry uses the shift that last worked on this path: each failed attempt costs
+        // nearly a whole factorisation, and off-equilibrium states of one path need similar shifts
+        shift = shift == 0.0 ? std::max(1e-8, shift_ratio_) * mean_diag : 10.0 * shift;
+        if (shift > 1e3 * mean_diag) return false;
+        SparseMatrix Hs = H;
+        for (int i = 0; i < Hs.rows(); ++i) Hs.coeffRef(i, i) += shift;
+        factor_->llt.factorize(Hs);
+        ++stats_.shifted_factorisations;
+        if (factor_->llt.info() == Eigen::Success) shift_ratio_ = shift / mean_diag;
+      }
+      dq = factor_->llt.solve(-g);
+      stats_.factorisation_seconds += seconds_since(t0);
+      ++stats_.newton_iterations;
     }
-    factor_->llt.factorize(H);
-    double shift = 0.0;
-    const double mean_diag = H.diagonal().cwiseAbs().mean();
-    while (factor_->llt.info() != Eigen::Success) {
-      // the first retry uses the shift that last worked on this path: each failed attempt costs
-      // nearly a whole factorisation, and off-equilibrium states of one path need similar shifts
-      shift = shift == 0.0 ? std::max(1e-8, shift_ratio_) * mean_diag : 10.0 * shift;
-      if (shift > 1e3 * mean_diag) return false;
-      SparseMatrix Hs = H;
-      for (int i = 0; i < Hs.rows(); ++i) Hs.coeffRef(i, i) += shift;
-      factor_->llt.factorize(Hs);
-      ++stats_.shifted_factorisations;
-      if (factor_->llt.info() == Eigen::Success) shift_ratio_ = shift / mean_diag;
-    }
-    dq = factor_->llt.solve(-g);
-    stats_.factorisation_seconds += seconds_since(t0);
-    ++stats_.newton_iterations;
 
     // backtracking on the energy (Armijo); accept a full step that makes no measurable change
     const double slope = g.dot(dq);
@@ -110,6 +127,7 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
       q += dq;
       return true;
     }
+    if (!reuse) reuse = -slope <= newton_.reuse_decrement * work;
     double alpha = 1.0;
     bool accepted = false;
     for (int k = 0; k < newton_.max_line_search; ++k, alpha *= 0.5) {
@@ -138,6 +156,11 @@ Condenser::Condenser() : factor_(std::make_unique<Factor>()) {}
 Condenser::~Condenser() = default;
 
 Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load, const std::vector<int>& dofs) {
+  return condense(problem, q, load, dofs).stiffness;
+}
+
+Condenser::Condensed Condenser::condense(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
+                                         const std::vector<int>& dofs) {
   const SerialOpenMp serial;
   problem.hessian(q, load, H_);
   if (factor_->size != H_.rows()) {
@@ -149,15 +172,40 @@ Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eige
     throw flexgrip::NoConvergence("condensed stiffness: the tangent is not positive definite at this state");
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(H_.rows(), static_cast<Eigen::Index>(dofs.size()));
   for (std::size_t k = 0; k < dofs.size(); ++k) E(dofs[k], static_cast<Eigen::Index>(k)) = 1.0;
-  const Eigen::MatrixXd X = factor_->llt.solve(E);
-  const Eigen::MatrixXd flexibility = E.transpose() * X;
-  return flexibility.inverse();
+  Condensed c;
+  c.response = factor_->llt.solve(E);
+  c.stiffness = Eigen::MatrixXd(E.transpose() * c.response).inverse();
+  return c;
+}
+
+Eigen::VectorXd NewtonSolver::predict(double load) const {
+  const PathPoint& first = path_.front();
+  if (first.rate.size() == first.q.size() && path_.size() <= 2) {
+    // from a known rate: along it, then the quadratic through it and the next state
+    const double s = load - first.load;
+    if (path_.size() == 1) return first.q + s * first.rate;
+    const double s1 = path_[1].load - first.load;
+    return first.q + s * first.rate + (s * s / (s1 * s1)) * (path_[1].q - first.q - s1 * first.rate);
+  }
+  // Lagrange extrapolation through the path's last (up to three) converged states
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(path_.back().q.size());
+  for (std::size_t i = 0; i < path_.size(); ++i) {
+    double w = 1.0;
+    for (std::size_t j = 0; j < path_.size(); ++j)
+      if (j != i) w *= (load - path_[j].load) / (path_[i].load - path_[j].load);
+    q += w * path_[i].q;
+  }
+  return q;
 }
 
 SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to) {
+  return solve(problem, q, from, to, steps_.initial_step);
+}
+
+SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to, double first_step) {
   SolveResult r;
   r.load_reached = from;
-  double step = std::min(steps_.initial_step, to - from);
+  double step = std::min(first_step, to - from);
   double at = from;
   if (to <= from) {  // a solve at one load
     int it = 0;
@@ -171,13 +219,15 @@ SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd
     }
     return r;
   }
+  // the path so far: continued when q is its last state, else begun at (from, q)
+  if (path_.empty() || path_.back().load != at || path_.back().q.size() != q.size() || path_.back().q != q) path_ = {{at, q, {}}};
   while (at < to) {
     const double next = std::min(to, at + step);
-    Eigen::VectorXd trial = q;
-    if (rate_.size() == q.size()) trial += (next - at) * rate_;
+    Eigen::VectorXd trial = predict(next);
     int it = 0;
     if (newton(problem, trial, next, it)) {
-      rate_ = (trial - q) / (next - at);
+      path_.push_back({next, trial, {}});
+      if (path_.size() > 3) path_.erase(path_.begin());
       q = trial;
       at = next;
       r.load_reached = at;

@@ -28,6 +28,9 @@ struct NewtonOptions {
   double absolute_tolerance = 1e-12;   ///< N, for unloaded states
   double decrement_tolerance = 1e-13;  ///< or: Newton decrement −gᵀΔq ≤ tol · energy scale
   int max_line_search = 30;            ///< step halvings
+  /// Modified Newton: after an iteration whose decrement −gᵀΔq is below this fraction of the
+  /// energy scale, the next iterations keep its factor while each cuts ‖g‖ tenfold (0: never).
+  double reuse_decrement = 1e-6;
 };
 
 struct LoadStepOptions {
@@ -51,6 +54,14 @@ class Condenser {
   /// Throws std::runtime_error when the tangent is not positive definite at (q, λ).
   [[nodiscard]] Eigen::MatrixXd stiffness(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
                                           const std::vector<int>& dofs);
+  /// The condensed stiffness K_c and, with it, X = H⁻¹ E: column k is every unknown's response
+  /// to a unit generalised force on dofs[k] (so X K_c e_k is the relaxed response to a unit
+  /// displacement of dofs[k] with the other chosen DOFs held).
+  struct Condensed {
+    Eigen::MatrixXd stiffness;  ///< dofs × dofs
+    Eigen::MatrixXd response;   ///< unknowns × dofs
+  };
+  [[nodiscard]] Condensed condense(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load, const std::vector<int>& dofs);
 
  private:
   struct Factor;
@@ -64,6 +75,7 @@ struct SolveStats {
   int load_steps = 0;
   int cut_backs = 0;
   int shifted_factorisations = 0;
+  int kept_factorisations = 0;  ///< modified-Newton iterations that solved with the previous factor
   double assembly_seconds = 0.0;
   double factorisation_seconds = 0.0;
   double condensation_seconds = 0.0;  ///< condensed stiffnesses (assembly, factorisation, solves)
@@ -83,12 +95,21 @@ class NewtonSolver {
   NewtonSolver& operator=(const NewtonSolver&) = delete;
 
   /// Follows λ from `from` to `to` (q holds the converged state at `from` and receives the state
-  /// at the last converged λ). Each step starts from a secant prediction (kept across calls on
-  /// the same path) and cuts the increment back on failure.
+  /// at the last converged λ). Each step starts from a prediction extrapolated through the
+  /// path's last converged states (quadratic once it has three; kept across calls that continue
+  /// the path) and cuts the increment back on failure.
   SolveResult solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to);
+  /// As solve(), the first increment `first_step` (e.g. the whole of to − from for a near-linear
+  /// load, halved on failure as any step).
+  SolveResult solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to, double first_step);
 
-  /// Forgets the symbolic analysis and the predictor (call when the problem changes).
+  /// Forgets the symbolic analysis and the predictor (call when the problem's tangent pattern changes).
   void reset_pattern();
+  /// Forgets the predictor only: the next solve follows another path with the same tangent pattern.
+  void reset_path() { path_.clear(); }
+  /// Begins a path at (λ, q) with its known rate dq/dλ (e.g. from a condensed tangent), so that
+  /// the first steps are predicted along it (then by a quadratic through it and the next state).
+  void begin_path(double load, const Eigen::VectorXd& q, const Eigen::VectorXd& rate) { path_ = {{load, q, rate}}; }
 
   [[nodiscard]] const SolveStats& stats() const { return stats_; }
 
@@ -101,9 +122,16 @@ class NewtonSolver {
   LoadStepOptions steps_;
   SolveStats stats_;
   std::unique_ptr<Factor> factor_;
-  SparseMatrix H_;            // tangent storage, reused across iterations and steps
-  Eigen::VectorXd rate_;      // dq/dλ of the last converged step: secant predictor across calls
-  double shift_ratio_ = 0.0;  // last diagonal shift that made the tangent factorisable, / mean diagonal
+  SparseMatrix H_;  // tangent storage, reused across iterations and steps
+  struct PathPoint {
+    double load;
+    Eigen::VectorXd q;
+    Eigen::VectorXd rate;  // dq/dλ where known (the path's first point), else empty
+  };
+  /// The first guess at λ: extrapolated through the path's last converged states.
+  [[nodiscard]] Eigen::VectorXd predict(double load) const;
+  std::vector<PathPoint> path_;  // the last (up to three) converged states of the path, oldest first
+  double shift_ratio_ = 0.0;     // last diagonal shift that made the tangent factorisable, / mean diagonal
 };
 
 }  // namespace flexgrip::fem

@@ -73,9 +73,15 @@ RigidBlockProblem<Dim>::RigidBlockProblem(const Body& body, const Mesh& mesh, Bo
 
 template <int Dim>
 void RigidBlockProblem<Dim>::set_block(int b, const RigidBlock<Dim>& block) {
-  boundary_.blocks[static_cast<std::size_t>(b)] = block;
+  RigidBlock<Dim>& old = boundary_.blocks[static_cast<std::size_t>(b)];
+  bool same_unknowns = old.nodes == block.nodes;
+  for (int k = 0; k < nb; ++k)
+    same_unknowns = same_unknowns &&
+                    old.prescribed[static_cast<std::size_t>(k)].has_value() == block.prescribed[static_cast<std::size_t>(k)].has_value();
+  old = block;
+  if (same_unknowns) return;  // new values or loads only: the unknowns and the tangent's pattern stay
   build_map();
-  slot_.clear();  // the set of unknowns may have changed
+  slot_.clear();
 }
 
 template <int Dim>

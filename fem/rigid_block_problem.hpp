@@ -64,7 +64,8 @@ class RigidBlockProblem final : public NonlinearProblem {
   [[nodiscard]] Eigen::VectorXd displacements(const Eigen::VectorXd& q, double load) const;
   /// State and generalised internal force of block b at (q, λ).
   [[nodiscard]] BlockReaction<Dim> block(int b, const Eigen::VectorXd& q, double load) const;
-  /// Changes what block b prescribes or carries.
+  /// Changes what block b prescribes or carries. When only the values change (the same slaves,
+  /// the same DOFs prescribed) the unknowns and the tangent's pattern are kept.
   void set_block(int b, const RigidBlock<Dim>& block);
   [[nodiscard]] const RigidBlock<Dim>& block_spec(int b) const { return boundary_.blocks[static_cast<std::size_t>(b)]; }
   /// The same body with every DOF of block b free and unloaded. With unknowns_from() and

@@ -7,6 +7,7 @@ add_library(flexgrip_mesh
   mesh_io.cpp
   tet_mesh.cpp
   tfch_solid.cpp
+  mirror_symmetry.cpp
   library_versions.cpp)
 add_library(flexgrip::mesh ALIAS flexgrip_mesh)
 target_include_directories(flexgrip_mesh PUBLIC ${PROJECT_SOURCE_DIR})

@@ -19,6 +19,15 @@ struct MaterialResponse {
 /// How much of the response to compute: each level includes the ones before it.
 enum class Order { energy, stress, tangent };
 
+/// Energy, in-plane first Piola stress and tangent at a 2×2 deformation gradient.
+/// Tangent index: A(2·i + J, 2·k + L) = ∂P_iJ/∂F_kL.
+struct PlaneResponse {
+  double energy = 0.0;          ///< J/m³
+  Eigen::Matrix2d first_piola;  ///< Pa
+  Eigen::Matrix4d tangent;      ///< Pa
+  double stretch_33 = 1.0;      ///< out-of-plane stretch F_33
+};
+
 /// A hyperelastic law W(F). Implementations: NeoHookean (default), StVenantKirchhoff.
 class MaterialLaw {
  public:
@@ -28,6 +37,10 @@ class MaterialLaw {
   /// Out-of-plane stretch F_33 for which P_33 = 0, given the in-plane gradient (plane stress).
   /// The default solves it by Newton on evaluate(); laws may give a faster closed form.
   [[nodiscard]] virtual double plane_stress_stretch(const Eigen::Matrix2d& F) const;
+  /// The plane-stress response at the in-plane gradient F: F_33 from plane_stress_stretch, the
+  /// tangent condensed statically (fem/material/plane_law.hpp). The default goes through
+  /// evaluate(); laws may give a closed form that skips the 9×9 tangent.
+  [[nodiscard]] virtual PlaneResponse plane_stress(const Eigen::Matrix2d& F, Order order = Order::tangent) const;
 };
 
 /// Lamé parameters from E and ν.

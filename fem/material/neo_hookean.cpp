@@ -54,20 +54,70 @@ MaterialResponse NeoHookean::evaluate(const Eigen::Matrix3d& F, Order order) con
   return r;
 }
 
-double NeoHookean::plane_stress_stretch(const Eigen::Matrix2d& F) const {
-  const double J2 = F.determinant();
-  if (!(J2 > 0.0)) return 1.0;
-  const double mu = lame_.mu, lambda = lame_.lambda;
-  double l = 1.0;
+namespace {
+
+/// The root λ of μ(λ² − 1) + λ_L (ln J₂ + ln λ) = 0 by Newton, started from its linearisation
+/// at λ = 1. Newton's error after a step δ is |r''/2r'| δ² ≤ δ²/2 here, so a step below 1e-8
+/// leaves it at round-off.
+double stretch_root(double mu, double lambda, double ln_j2) {
+  double l = 1.0 - lambda * ln_j2 / (2.0 * mu + lambda);
+  if (!(l > 0.0)) l = 1.0;
   for (int it = 0; it < 30; ++it) {
-    const double r = mu * (l * l - 1.0) + lambda * std::log(J2 * l);
+    const double r = mu * (l * l - 1.0) + lambda * (ln_j2 + std::log(l));
     const double dr = 2.0 * mu * l + lambda / l;
     double step = -r / dr;
     while (l + step <= 0.0) step *= 0.5;
     l += step;
-    if (std::abs(step) <= 1e-15 * l) break;
+    if (std::abs(step) <= 1e-8 * l) break;
   }
   return l;
+}
+
+}  // namespace
+
+double NeoHookean::plane_stress_stretch(const Eigen::Matrix2d& F) const {
+  const double J2 = F.determinant();
+  if (!(J2 > 0.0)) return 1.0;
+  const Eigen::Matrix2d H = F - Eigen::Matrix2d::Identity();
+  return stretch_root(lame_.mu, lame_.lambda, std::log1p(H.trace() + H.determinant()));
+}
+
+PlaneResponse NeoHookean::plane_stress(const Eigen::Matrix2d& F, Order order) const {
+  PlaneResponse r;
+  const double mu = lame_.mu, lambda = lame_.lambda;
+  // as evaluate(): J − 1 and I₁ − 3 from H = F − I keep a small strain's energy accurate
+  const Eigen::Matrix2d H = F - Eigen::Matrix2d::Identity();
+  const double j2m1 = H.trace() + H.determinant();
+  if (!(1.0 + j2m1 > 0.0)) {
+    r.energy = std::numeric_limits<double>::infinity();
+    r.first_piola.setZero();
+    r.tangent.setZero();
+    return r;
+  }
+  const double ln_j2 = std::log1p(j2m1);
+  const double l = stretch_root(mu, lambda, ln_j2);
+  const double lm1 = l - 1.0;
+  const double lnJ = ln_j2 + std::log1p(lm1);
+  r.stretch_33 = l;
+  r.energy = mu * (H.trace() + lm1 - lnJ) + 0.5 * mu * (H.squaredNorm() + lm1 * lm1) + 0.5 * lambda * lnJ * lnJ;
+  if (order == Order::energy) return r;
+  const Eigen::Matrix2d Finv = F.inverse();
+  const Eigen::Matrix2d FinvT = Finv.transpose();
+  r.first_piola = mu * (F - FinvT) + lambda * lnJ * FinvT;
+  if (order == Order::stress) return r;
+  const double c = mu - lambda * lnJ;
+  const double a33 = mu + (c + lambda) / (l * l);  // ∂P_33/∂F_33
+  Eigen::Vector4d a3;                              // ∂P_iJ/∂F_33 = λ_L F⁻¹_Ji / λ
+  for (int i = 0; i < 2; ++i)
+    for (int J = 0; J < 2; ++J) a3(2 * i + J) = lambda * Finv(J, i) / l;
+  for (int i = 0; i < 2; ++i)
+    for (int J = 0; J < 2; ++J)
+      for (int k = 0; k < 2; ++k)
+        for (int L = 0; L < 2; ++L)
+          r.tangent(2 * i + J, 2 * k + L) =  // products paired so that the tangent is symmetric to the bit
+              (i == k && J == L ? mu : 0.0) + c * (Finv(L, i) * Finv(J, k)) + lambda * (Finv(J, i) * Finv(L, k));
+  if (a33 > 0.0) r.tangent -= a3 * a3.transpose() / a33;
+  return r;
 }
 
 }  // namespace flexgrip::fem

@@ -15,6 +15,10 @@ class NeoHookean final : public MaterialLaw {
   [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F, Order order = Order::tangent) const override;
   /// Scalar Newton on μ(λ² − 1) + λ_L ln(J₂ λ) = 0 for the out-of-plane stretch λ.
   [[nodiscard]] double plane_stress_stretch(const Eigen::Matrix2d& F) const override;
+  /// Plane stress in closed form on the 2×2 blocks (F⁻¹ is block diagonal with F₃₃⁻¹ = 1/λ):
+  /// A_iJ,33 = λ_L F⁻¹_Ji / λ and A_33,33 = μ + (μ − λ_L ln J + λ_L)/λ², so that the condensed
+  /// tangent never forms the 9×9 one. Equal to MaterialLaw::plane_stress to round-off.
+  [[nodiscard]] PlaneResponse plane_stress(const Eigen::Matrix2d& F, Order order = Order::tangent) const override;
 
  private:
   Lame lame_;

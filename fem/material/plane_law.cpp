@@ -26,22 +26,35 @@ double MaterialLaw::plane_stress_stretch(const Eigen::Matrix2d& F) const {
   return l33;
 }
 
-PlaneResponse evaluate_plane(const MaterialLaw& law, PlaneMode mode, const Eigen::Matrix2d& F, Order order) {
-  const double l33 = mode == PlaneMode::plane_stress ? law.plane_stress_stretch(F) : 1.0;
-  const MaterialResponse r = law.evaluate(embed(F, l33), order);
+namespace {
+
+/// The in-plane part of a 3-D response at F_33 = stretch, condensed when plane stress.
+PlaneResponse plane_part(const MaterialResponse& r, double stretch, bool condense, Order order) {
   PlaneResponse out;
   out.energy = r.energy;
-  out.stretch_33 = l33;
+  out.stretch_33 = stretch;
   if (order == Order::energy) return out;
   out.first_piola = r.first_piola.topLeftCorner<2, 2>();
   if (order == Order::stress) return out;
   const int idx[4] = {0, 1, 3, 4};  // (0,0) (0,1) (1,0) (1,1) in the 3×3 flattening
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b) out.tangent(a, b) = r.tangent(idx[a], idx[b]);
-  if (mode == PlaneMode::plane_stress && r.tangent(8, 8) > 0.0)
+  if (condense && r.tangent(8, 8) > 0.0)
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b) out.tangent(a, b) -= r.tangent(idx[a], 8) * r.tangent(8, idx[b]) / r.tangent(8, 8);
   return out;
+}
+
+}  // namespace
+
+PlaneResponse MaterialLaw::plane_stress(const Eigen::Matrix2d& F, Order order) const {
+  const double l33 = plane_stress_stretch(F);
+  return plane_part(evaluate(embed(F, l33), order), l33, true, order);
+}
+
+PlaneResponse evaluate_plane(const MaterialLaw& law, PlaneMode mode, const Eigen::Matrix2d& F, Order order) {
+  if (mode == PlaneMode::plane_stress) return law.plane_stress(F, order);
+  return plane_part(law.evaluate(embed(F, 1.0), order), 1.0, false, order);
 }
 
 }  // namespace flexgrip::fem

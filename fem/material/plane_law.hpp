@@ -7,18 +7,9 @@ namespace flexgrip::fem {
 
 enum class PlaneMode { plane_stress, plane_strain };
 
-/// Energy, in-plane first Piola stress and tangent at a 2×2 deformation gradient.
-/// Tangent index: A(2·i + J, 2·k + L) = ∂P_iJ/∂F_kL.
-struct PlaneResponse {
-  double energy = 0.0;          ///< J/m³
-  Eigen::Matrix2d first_piola;  ///< Pa
-  Eigen::Matrix4d tangent;      ///< Pa
-  double stretch_33 = 1.0;      ///< out-of-plane stretch F_33
-};
-
-/// Plane strain: F_33 = 1. Plane stress: F_33 solved by Newton so that P_33 = 0, the tangent
-/// condensed statically, A_2D = A_ab − A_a,33 A_33,b / A_33,33; the energy is then stationary in
-/// F_33, so P_2D = ∂W/∂F_2D still holds.
+/// Plane strain: F_33 = 1. Plane stress (MaterialLaw::plane_stress): F_33 solved by Newton so
+/// that P_33 = 0, the tangent condensed statically, A_2D = A_ab − A_a,33 A_33,b / A_33,33; the
+/// energy is then stationary in F_33, so P_2D = ∂W/∂F_2D still holds.
 [[nodiscard]] PlaneResponse evaluate_plane(const MaterialLaw& law, PlaneMode mode, const Eigen::Matrix2d& F, Order order = Order::tangent);
 
 /// The 3×3 gradient of a plane state.

@@ -2,6 +2,9 @@
 // and the thesis's Table VI.
 #include "fem/hinge_analysis.hpp"
 #include "fem/material/neo_hookean.hpp"
+#include "mesh/mirror_symmetry.hpp"
+#include "mesh/tfch_profile.hpp"
+#include "mesh/tfch_solid.hpp"
 
 #include <gtest/gtest.h>
 #include <Eigen/LU>
@@ -219,19 +222,23 @@ TEST(HingeAnalysis2D, RootFilletsStiffenAndMakeTheStrainMeshIndependent) {
   EXPECT_GT(sharp2 / sharp1, 1.3);        // measured 1.40
   EXPECT_GT(k_fillet2, 1.01 * k_sharp2);  // measured +1.4 %
   (void)fil1, (void)fil2;                 // 0.5 mm is not yet converged: 1.27, 1.33, 1.41 × t·φ/(2L) at k = 1, 2, 4
-  // with a 1 mm fillet (r/t = 1.1) it is: at 20°, 1.244, 1.339, 1.350 × t·φ/(2L) at k = 1, 2, 4;
-  // checked at 5° (fewer Newton steps, 15 s less): 1.206, 1.217 at k = 2, 4
-  double k1, k2;
+  // with a 1 mm fillet (r/t = 1.1) it converges: at 5°, 1.102, 1.180, 1.217, 1.230 × t·φ/(2L) at
+  // k = 1, 2, 4, 8, each refinement changing it by half, then a third, of the one before (not yet
+  // asymptotic at k = 1, so k = 8 is needed to bound the error). With leaf 2 meshed as leaf 1
+  // turned rather than mirrored, k = 2 gave 1.206: that leaf's diagonals met the fillet the
+  // other way, and k = 2 against 4 looked converged to 0.9 % by chance.
+  double k1, k2, k3;
   o.max_angle = 5 * deg;
-  const double r1_k2 = strain(1.0e-3, 2, k1), r1_k4 = strain(1.0e-3, 4, k2);
-  EXPECT_LT(std::abs(r1_k4 / r1_k2 - 1.0), 0.02);  // measured 0.9 %
+  const double r1_k2 = strain(1.0e-3, 2, k1), r1_k4 = strain(1.0e-3, 4, k2), r1_k8 = strain(1.0e-3, 8, k3);
+  EXPECT_LT(std::abs(r1_k8 / r1_k4 - 1.0), 0.02);                     // measured 1.0 %
+  EXPECT_LT(std::abs(r1_k8 - r1_k4), 0.5 * std::abs(r1_k4 - r1_k2));  // converging: measured 0.35
   const auto h = fm::thesis_hinges()[0];
   const double beam = h.thickness * o.max_angle / (2.0 * h.leaf_length);  // the leaf's own surface strain
   // above the leaf's uniform-bending strain (the fillet concentrates it) and below 1.5× (a
-  // shoulder fillet in bending with r/t ≥ 1 concentrates by less than 1.4, Peterson); measured 1.217
-  EXPECT_GT(r1_k4 / beam, 1.0);
-  EXPECT_LT(r1_k4 / beam, 1.5);
-  EXPECT_LT(std::abs(k2 / k1 - 1.0), 1e-3);  // K0 converged too: measured 2.1e-4
+  // shoulder fillet in bending with r/t ≥ 1 concentrates by less than 1.4, Peterson); measured 1.230
+  EXPECT_GT(r1_k8 / beam, 1.0);
+  EXPECT_LT(r1_k8 / beam, 1.5);
+  EXPECT_LT(std::abs(k3 / k2 - 1.0), 1e-3);  // K0 converged too
 }
 
 TEST(HingeAnalysisTable, ParallelTableEqualsHingeByHingeAndKeepsTheOrder) {
@@ -264,4 +271,78 @@ TEST(HingeAnalysisTable, AFailingHingeIsRethrownAfterTheOthersStop) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("thickness"), std::string::npos) << e.what();
   }
+}
+
+TEST(HingeSymmetry, TheProfileIsItsOwnMirrorImageAndADisturbedOneIsNot) {
+  const auto h = fm::thesis_hinges()[2];
+  auto m = fm::mesh_tfch_profile(h, {20, 4, 2.0});
+  const auto map = fm::mirror_x_map(m, {"fixed", "moving"});
+  ASSERT_TRUE(map.has_value());
+  for (int n = 0; n < m.node_count(); ++n) {  // an involution onto the mirrored position
+    const int k = (*map)[static_cast<std::size_t>(n)];
+    EXPECT_EQ((*map)[static_cast<std::size_t>(k)], n);
+    EXPECT_NEAR(m.nodes(k, 0), -m.nodes(n, 0), 1e-15);
+    EXPECT_NEAR(m.nodes(k, 1), m.nodes(n, 1), 1e-15);
+  }
+  auto moved = m;  // one mid-side node off its place by 1e-6 of the leaf length
+  moved.nodes(moved.elements[7][3], 0) += 1e-6 * h.leaf_length;
+  EXPECT_FALSE(fm::mirror_x_map(moved, {"fixed", "moving"}).has_value());
+  auto thinner = m;  // one element of another thickness
+  thinner.thickness[7] *= 0.99;
+  EXPECT_FALSE(fm::mirror_x_map(thinner, {"fixed", "moving"}).has_value());
+  auto pinned = m;  // a boundary set that is not symmetric
+  pinned.node_sets["fixed"].pop_back();
+  EXPECT_FALSE(fm::mirror_x_map(pinned, {"fixed", "moving"}).has_value());
+  // the 3-D TFCH is not: its middle leaf leans one way, its outer leaves the other
+  EXPECT_FALSE(fm::mirror_x_map(fm::mesh_tfch_solid(h, {5, 4, 2, 2.0}), {"fixed", "moving"}).has_value());
+}
+
+TEST(HingeSymmetry, TheMirroredHalfEqualsTheSolvedOne) {
+  // a mirror-symmetric hinge's −θ half taken from its +θ half against both halves solved, with
+  // the support stiffness at ±10° (between checkpoints: solved from the one below) and ±8° (on one)
+  auto o = quick();
+  o.axial_loads = {-1.0, 1.0};
+  o.support_angles = {-10 * deg, -8 * deg, 0.0, 8 * deg, 10 * deg};
+  const auto h = fm::thesis_hinges()[2];
+  const auto mirrored = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  o.symmetry = ff::Symmetry::ignore;
+  const auto solved = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+  ASSERT_EQ(mirrored.status, ff::SolveStatus::converged) << mirrored.message;
+  ASSERT_EQ(solved.status, ff::SolveStatus::converged) << solved.message;
+  EXPECT_TRUE(mirrored.mirrored);
+  EXPECT_FALSE(solved.mirrored);
+  EXPECT_LT(mirrored.stats.load_steps, solved.stats.load_steps);
+  ASSERT_EQ(mirrored.curve.size(), solved.curve.size());
+  const double M = std::abs(solved.curve.back().moment), K = solved.small_angle_stiffness;
+  for (std::size_t i = 0; i < solved.curve.size(); ++i) {
+    const auto &a = mirrored.curve[i], &b = solved.curve[i];
+    EXPECT_DOUBLE_EQ(a.angle, b.angle);
+    EXPECT_NEAR(a.moment, b.moment, 1e-8 * M) << i;
+    EXPECT_NEAR(a.tangent_stiffness, b.tangent_stiffness, 1e-8 * K) << i;
+    EXPECT_NEAR(a.translation.x(), b.translation.x(), 1e-8 * solved.curve.back().centre_shift) << i;
+    EXPECT_NEAR(a.translation.y(), b.translation.y(), 1e-8 * solved.curve.back().centre_shift) << i;
+    EXPECT_NEAR(a.max_principal_strain, b.max_principal_strain, 1e-8 * solved.curve.back().max_principal_strain) << i;
+  }
+  ASSERT_EQ(mirrored.support.size(), solved.support.size());
+  for (std::size_t i = 0; i < solved.support.size(); ++i)
+    EXPECT_LT((mirrored.support[i].matrix - solved.support[i].matrix).norm(), 1e-8 * solved.support[i].matrix.norm()) << i;
+  // the images are exact: M(−θ) = −M(θ) and the support stiffness at −θ is S K(θ) S, S = diag(−1, 1, −1)
+  const Eigen::Matrix3d S = Eigen::Vector3d(-1, 1, -1).asDiagonal();
+  EXPECT_EQ(mirrored.curve.front().moment, -mirrored.curve.back().moment);
+  EXPECT_EQ(mirrored.support.front().matrix, Eigen::MatrixXd(S * mirrored.support.back().matrix * S));
+}
+
+TEST(HingeSymmetry, AHingeWhoseLeavesDifferIsSolvedOnBothSides) {
+  // the 3-D TFCH (a middle leaf against two outer ones) has no mirror image of itself: both
+  // halves of the stroke are solved, and they are not each other's image to the digit
+  auto o = quick();
+  o.angle_intervals = 1;
+  o.max_angle = 10 * deg;
+  o.mesh_3d = {5, 4, 2, 2.0};
+  const auto r = ff::analyse_hinge<3>(fm::thesis_hinges()[0], pa2200(), E, nu, o);
+  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  EXPECT_FALSE(r.mirrored);
+  ASSERT_EQ(r.curve.size(), 3U);
+  EXPECT_NE(r.curve.front().moment, -r.curve.back().moment);
+  EXPECT_NEAR(r.curve.front().moment, -r.curve.back().moment, 1e-3 * std::abs(r.curve.back().moment));
 }

@@ -103,3 +103,24 @@ TEST(Materials, RejectsImpossibleConstants) {
     EXPECT_STREQ(e.what(), "material.poisson_ratio: -1 is not valid; expected a value in (-1, 0.5)");
   }
 }
+
+TEST(Materials, NeoHookeanPlaneStressInClosedFormEqualsTheCondensedThreeDimensionalLaw) {
+  // the 2×2 closed form against MaterialLaw's generic path (Newton on evaluate() for F_33, then
+  // the 9×9 tangent condensed), at strains up to 30 % and a compressed state
+  const ff::NeoHookean law(ff::lame_parameters(1.42e9, 0.4));
+  std::mt19937_64 gen(7);
+  for (int t = 0; t < 20; ++t) {
+    const Eigen::Matrix2d F = random_gradient(gen, t < 10 ? 0.01 : 0.3).topLeftCorner<2, 2>();
+    const ff::PlaneResponse fast = law.plane_stress(F);
+    const ff::PlaneResponse generic = law.ff::MaterialLaw::plane_stress(F);
+    EXPECT_NEAR(fast.stretch_33, generic.stretch_33, 1e-14);
+    EXPECT_NEAR(fast.energy, generic.energy, 1e-12 * std::abs(generic.energy));
+    EXPECT_LT((fast.first_piola - generic.first_piola).norm(), 1e-12 * generic.first_piola.norm());
+    EXPECT_LT((fast.tangent - generic.tangent).norm(), 1e-12 * generic.tangent.norm());
+    EXPECT_EQ(fast.tangent, fast.tangent.transpose());  // symmetric to the bit: CHOLMOD reads one triangle
+  }
+  // an inverted gradient: infinite energy, as evaluate()
+  Eigen::Matrix2d inverted = Eigen::Matrix2d::Identity();
+  inverted(0, 0) = -0.5;
+  EXPECT_TRUE(std::isinf(law.plane_stress(inverted).energy));
+}

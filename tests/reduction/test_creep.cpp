@@ -257,8 +257,12 @@ TEST(GripperHold, SparseKluAndDenseLuGiveTheSameHold) {
   const auto klu = fr::hold_grasp(gripper(), s, d.x_bar, d.u_bar, fr::HoldMode::force, {60.0, 1e5}, fr::HoldLinearSolver::klu);
   const auto dense = fr::hold_grasp(gripper(), s, d.x_bar, d.u_bar, fr::HoldMode::force, {60.0, 1e5}, fr::HoldLinearSolver::dense);
   ASSERT_EQ(klu.states.size(), dense.states.size());
+  // the two factorisations differ in round-off only, which IDA's error control (rtol 1e-6) carries
+  // into its step choices: the holds agree to 1e-8 of each force, 100× inside that tolerance
   for (std::size_t k = 0; k < klu.states.size(); ++k)
-    for (int i = 0; i < 5; ++i) EXPECT_NEAR(klu.states[k].contact_forces(i), dense.states[k].contact_forces(i), 1e-8) << k << " " << i;
+    for (int i = 0; i < 5; ++i)
+      EXPECT_NEAR(klu.states[k].contact_forces(i), dense.states[k].contact_forces(i), 1e-8 * std::abs(dense.states[k].contact_forces(i)))
+          << k << " " << i;
   const int n = static_cast<int>(gripper().unknowns() + gripper().hinges.size() * s.times.size());
   EXPECT_EQ(dense.jacobian_nonzeros, n * n);
   EXPECT_LT(klu.jacobian_nonzeros, n * n / 5);  // 1846 of 11236 stored
