@@ -178,7 +178,7 @@ Condenser::Condensed Condenser::condense(const NonlinearProblem& problem, const 
   return c;
 }
 
-Eigen::VectorXd NewtonSolver::predict(double load) const {
+Eigen::VectorXd NewtonSolver::predict(double load, bool quadratic) const {
   const PathPoint& first = path_.front();
   if (first.rate.size() == first.q.size() && path_.size() <= 2) {
     // from a known rate: along it, then the quadratic through it and the next state
@@ -187,11 +187,11 @@ Eigen::VectorXd NewtonSolver::predict(double load) const {
     const double s1 = path_[1].load - first.load;
     return first.q + s * first.rate + (s * s / (s1 * s1)) * (path_[1].q - first.q - s1 * first.rate);
   }
-  // Lagrange extrapolation through the path's last (up to three) converged states
+  // Lagrange extrapolation through the path's last two or three converged states
   Eigen::VectorXd q = Eigen::VectorXd::Zero(path_.back().q.size());
-  for (std::size_t i = 0; i < path_.size(); ++i) {
+  for (std::size_t i = path_.size() == 3 && !quadratic ? 1 : 0; i < path_.size(); ++i) {
     double w = 1.0;
-    for (std::size_t j = 0; j < path_.size(); ++j)
+    for (std::size_t j = path_.size() == 3 && !quadratic ? 1 : 0; j < path_.size(); ++j)
       if (j != i) w *= (load - path_[j].load) / (path_[i].load - path_[j].load);
     q += w * path_[i].q;
   }
@@ -223,7 +223,7 @@ SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd
   if (path_.empty() || path_.back().load != at || path_.back().q.size() != q.size() || path_.back().q != q) path_ = {{at, q, {}}};
   while (at < to) {
     const double next = std::min(to, at + step);
-    Eigen::VectorXd trial = predict(next);
+    Eigen::VectorXd trial = predict(next, steps_.predictor == Predictor::quadratic);
     int it = 0;
     if (newton(problem, trial, next, it)) {
       path_.push_back({next, trial, {}});

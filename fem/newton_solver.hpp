@@ -33,11 +33,18 @@ struct NewtonOptions {
   double reuse_decrement = 1e-6;
 };
 
+/// How a load step's first guess is extrapolated from the path's converged states.
+enum class Predictor {
+  secant,    ///< through the last two (force-driven paths: the leaf spring, 153 → 337 iterations with the quadratic)
+  quadratic  ///< through the last three (a hinge's displacement-driven stroke: 4 → 2 iterations per step)
+};
+
 struct LoadStepOptions {
   double initial_step = 0.05;  ///< first increment of λ (later steps use a secant predictor)
   double max_step = 0.5;
   double min_step = 1e-4;   ///< below this the solve stops and reports how far it got
   int easy_iterations = 5;  ///< a step that converges in fewer grows the next by 1.5
+  Predictor predictor = Predictor::secant;
 };
 
 enum class SolveStatus { converged, failed };
@@ -96,8 +103,8 @@ class NewtonSolver {
 
   /// Follows λ from `from` to `to` (q holds the converged state at `from` and receives the state
   /// at the last converged λ). Each step starts from a prediction extrapolated through the
-  /// path's last converged states (quadratic once it has three; kept across calls that continue
-  /// the path) and cuts the increment back on failure.
+  /// path's last converged states (kept across calls that continue the path; the options'
+  /// predictor) and cuts the increment back on failure.
   SolveResult solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to);
   /// As solve(), the first increment `first_step` (e.g. the whole of to − from for a near-linear
   /// load, halved on failure as any step).
@@ -128,8 +135,9 @@ class NewtonSolver {
     Eigen::VectorXd q;
     Eigen::VectorXd rate;  // dq/dλ where known (the path's first point), else empty
   };
-  /// The first guess at λ: extrapolated through the path's last converged states.
-  [[nodiscard]] Eigen::VectorXd predict(double load) const;
+  /// The first guess at λ: extrapolated through the path's last converged states (the last
+  /// three when `quadratic`, else the last two), or from its known initial rate.
+  [[nodiscard]] Eigen::VectorXd predict(double load, bool quadratic) const;
   std::vector<PathPoint> path_;  // the last (up to three) converged states of the path, oldest first
   double shift_ratio_ = 0.0;     // last diagonal shift that made the tangent factorisable, / mean diagonal
 };
