@@ -43,7 +43,7 @@ struct HingeAnalysisOptions {
   std::vector<StrainGauge> gauges;     ///< read at every curve point and axial load (2-D model only)
   NewtonOptions newton;
   LoadStepOptions steps{0.2, 0.25, 1e-4, 6, Predictor::quadratic};  ///< λ = 1 is θ_max: one 4° step per interval by default
-  Symmetry symmetry = Symmetry::use;          ///< detected on the mesh (mesh::mirror_x_map); ignore solves both sides
+  Symmetry symmetry = Symmetry::use;                                ///< detected on the mesh (mesh::mirror_x_map); ignore solves both sides
 };
 
 struct HingeCurvePoint {
