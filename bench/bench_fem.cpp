@@ -56,12 +56,7 @@ int characterise_2d(int passes, bool keep_factors) {
     s = {};
     const double t0 = now();
     for (const auto& h : mesh::thesis_hinges()) {
-      const auto r = fem::analyse_hinge_2d(h, law, 1.42e9, 0.4, o);
-      s.newton_iterations += r.stats.newton_iterations;
-      s.load_steps += r.stats.load_steps;
-      s.assembly_seconds += r.stats.assembly_seconds;
-      s.factorisation_seconds += r.stats.factorisation_seconds;
-      s.condensation_seconds += r.stats.condensation_seconds;
+      s += fem::analyse_hinge_2d(h, law, 1.42e9, 0.4, o).stats;
     }
     const double t = (now() - t0) / 7.0;
     best = std::min(best, t);
@@ -69,9 +64,10 @@ int characterise_2d(int passes, bool keep_factors) {
   }
   fmt::print(
       "2-D characterisation per hinge (K0, ±20° curve, K(±1 N), support at 0° and 10°), 1 thread: best {:.1f} ms, worst {:.1f} ms over {} "
-      "passes; per hinge: {:.1f} Newton iterations, {:.1f} steps, assembly {:.1f} ms, factorisation {:.1f} ms, condensation {:.1f} ms\n",
-      1e3 * best, 1e3 * worst, passes, s.newton_iterations / 7.0, s.load_steps / 7.0, 1e3 * s.assembly_seconds / 7.0,
-      1e3 * s.factorisation_seconds / 7.0, 1e3 * s.condensation_seconds / 7.0);
+      "passes; per hinge: {:.1f} Newton iterations ({:.1f} on a kept factor), {:.1f} steps, assembly {:.1f} ms, factorisation {:.1f} ms, "
+      "condensation {:.1f} ms\n",
+      1e3 * best, 1e3 * worst, passes, s.newton_iterations / 7.0, s.kept_factorisations / 7.0, s.load_steps / 7.0,
+      1e3 * s.assembly_seconds / 7.0, 1e3 * s.factorisation_seconds / 7.0, 1e3 * s.condensation_seconds / 7.0);
   return 0;
 }
 
@@ -101,10 +97,7 @@ int main(int argc, char** argv) {
       stats = {};
       for (const auto& h : mesh::thesis_hinges()) {
         const auto r = fem::analyse_hinge_2d(h, law, 1.42e9, 0.4, o);
-        stats.newton_iterations += r.stats.newton_iterations;
-        stats.load_steps += r.stats.load_steps;
-        stats.assembly_seconds += r.stats.assembly_seconds;
-        stats.factorisation_seconds += r.stats.factorisation_seconds;
+        stats += r.stats;
         dofs = r.dofs;
         if (h.id == 1) err = r.small_angle_stiffness / (r.formula_stiffness * 1.000845) - 1.0;  // vs the graded-mesh limit
       }
@@ -152,13 +145,7 @@ int main(int argc, char** argv) {
     const int threads = fem::default_solve_threads();
     const auto table = fem::analyse_hinges<3>(mesh::thesis_hinges(), law, 1.42e9, 0.4, o, threads);
     fem::SolveStats s;
-    for (const auto& r : table) {
-      s.newton_iterations += r.stats.newton_iterations;
-      s.assembly_seconds += r.stats.assembly_seconds;
-      s.factorisation_seconds += r.stats.factorisation_seconds;
-      s.condensation_seconds += r.stats.condensation_seconds;
-      s.shifted_factorisations += r.stats.shifted_factorisations;
-    }
+    for (const auto& r : table) s += r.stats;
     fmt::print(
         "full 3-D table, 7 hinges (K0, 11-point curve, support stiffness), {} workers: {:.2f} s; summed over hinges: "
         "{} Newton iterations, {} shifted factorisations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s\n",

@@ -86,6 +86,19 @@ struct SolveStats {
   double assembly_seconds = 0.0;
   double factorisation_seconds = 0.0;
   double condensation_seconds = 0.0;  ///< condensed stiffnesses (assembly, factorisation, solves)
+
+  /// Sums another solve's statistics into these (a table's, a benchmark's).
+  SolveStats& operator+=(const SolveStats& o) {
+    newton_iterations += o.newton_iterations;
+    load_steps += o.load_steps;
+    cut_backs += o.cut_backs;
+    shifted_factorisations += o.shifted_factorisations;
+    kept_factorisations += o.kept_factorisations;
+    assembly_seconds += o.assembly_seconds;
+    factorisation_seconds += o.factorisation_seconds;
+    condensation_seconds += o.condensation_seconds;
+    return *this;
+  }
 };
 
 struct SolveResult {
