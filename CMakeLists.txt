@@ -17,6 +17,7 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
@@ -37,6 +38,7 @@ add_subdirectory(reduction)  # fem, mesh, blm's model type
 add_subdirectory(viz)        # plain data only
 add_subdirectory(study)      # composes the modules: the study, its models and its stages
 add_subdirectory(app)        # everything: the command line
+include(cmake/Package.cmake)  # the libraries, headers, CMake package and pkg-config file for other projects
 
 if(FLEXGRIP_BUILD_TESTS)
   enable_testing()

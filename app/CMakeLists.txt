@@ -50,7 +50,6 @@ target_include_directories(flexgrip PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generate
 
 # The manual page and the bash completion, written by the built flexgrip from its own
 # command-line definition, and what `cmake --install` puts in place.
-include(GNUInstallDirs)
 set(FLEXGRIP_MAN ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.1)
 set(FLEXGRIP_COMPLETION ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.bash)
 add_custom_command(OUTPUT ${FLEXGRIP_MAN} ${FLEXGRIP_COMPLETION}

@@ -9,7 +9,8 @@ add_library(flexgrip_blm
   control_law.cpp
   sensor_selection.cpp)
 add_library(flexgrip::blm ALIAS flexgrip_blm)
-target_include_directories(flexgrip_blm PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(flexgrip_blm PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>)
+set_target_properties(flexgrip_blm PROPERTIES EXPORT_NAME blm)
 target_link_libraries(flexgrip_blm
   PUBLIC Eigen3::Eigen flexgrip::errors
   PRIVATE Boost::headers OpenMP::OpenMP_CXX flexgrip::warnings)

@@ -18,7 +18,8 @@ add_library(flexgrip_fem
   library_versions.cpp
   hinge_viscoelastic.cpp)
 add_library(flexgrip::fem ALIAS flexgrip_fem)
-target_include_directories(flexgrip_fem PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(flexgrip_fem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>)
+set_target_properties(flexgrip_fem PROPERTIES EXPORT_NAME fem)
 target_link_libraries(flexgrip_fem
   PUBLIC flexgrip::mesh flexgrip::errors Eigen3::Eigen
   PRIVATE SuiteSparse::all SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared

@@ -11,7 +11,8 @@ add_library(flexgrip_reduction
   gripper_hold.cpp
   ida_solver.cpp)
 add_library(flexgrip::reduction ALIAS flexgrip_reduction)
-target_include_directories(flexgrip_reduction PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(flexgrip_reduction PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>)
+set_target_properties(flexgrip_reduction PROPERTIES EXPORT_NAME reduction)
 target_link_libraries(flexgrip_reduction
   PUBLIC flexgrip::fem flexgrip::mesh flexgrip::blm flexgrip::errors
   PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared

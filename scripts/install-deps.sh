@@ -21,7 +21,7 @@ packages=(
   libgsl-dev               # Sobol sequence, normal quantile (flexgrip sweep)
   libopenmpi-dev openmpi-bin                        # flexgrip sweep across MPI ranks (mpirun)
   gmsh calculix-ccx                                 # the tests load the exported .msh and run the .inp deck
-  man-db                                            # the install test renders the manual page
+  man-db jq                                         # the install tests render the manual page, read the CLI's JSON
   nlohmann-json3-dev       # JSON output
   libfmt-dev               # formatting
   nettle-dev               # SHA-256 (stage cache keys), base64 (self-contained report.html)

@@ -13,7 +13,8 @@ add_library(flexgrip_study
   validation.cpp
   sweep.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
-target_include_directories(flexgrip_study PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>)
+set_target_properties(flexgrip_study PROPERTIES EXPORT_NAME study)
 target_link_libraries(flexgrip_study
   PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::errors
   PRIVATE fmt::fmt Ceres::ceres GSL::gsl flexgrip::warnings)

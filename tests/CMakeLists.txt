@@ -54,3 +54,8 @@ flexgrip_cli_test(test_contract app/test_contract.cpp)
 add_test(NAME Install.PutsTheBinaryManualAndCompletionInPlace
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check-install.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.PutsTheBinaryManualAndCompletionInPlace PROPERTIES LABELS unit)
+# the libraries, headers, CMake package and pkg-config file: a project outside the tree builds
+# against them both ways and computes what the CLI does
+add_test(NAME Install.AnOutsideProjectBuildsAgainstThePackage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check-package.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Install.AnOutsideProjectBuildsAgainstThePackage PROPERTIES LABELS regression)

@@ -1,0 +1,32 @@
+# `cmake --install` puts the modules' static libraries and headers, a CMake package
+# (find_package(flexgrip) with flexgrip::errors, ::blm, ::mesh, ::fem, ::reduction, ::viz,
+# ::study) and a pkg-config file (flexgrip.pc) beside the binary. The app library stays inside:
+# it is the command line's parsing and formatting. docs/interop.md has the commands.
+include(CMakePackageConfigHelpers)
+
+set(FLEXGRIP_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/flexgrip)
+set_target_properties(flexgrip_warnings PROPERTIES EXPORT_NAME warnings)
+set_target_properties(flexgrip_suitesparse PROPERTIES EXPORT_NAME suitesparse)
+install(TARGETS flexgrip_errors flexgrip_blm flexgrip_mesh flexgrip_fem flexgrip_reduction flexgrip_viz flexgrip_study
+                flexgrip_warnings flexgrip_suitesparse
+        EXPORT flexgripTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexgrip)
+foreach(module errors blm mesh fem reduction viz study)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${module} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexgrip FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(EXPORT flexgripTargets NAMESPACE flexgrip:: DESTINATION ${FLEXGRIP_PACKAGE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/flexgripConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/flexgripConfig.cmake
+                              INSTALL_DESTINATION ${FLEXGRIP_PACKAGE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexgripConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexgripConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flexgripConfigVersion.cmake
+        DESTINATION ${FLEXGRIP_PACKAGE_DIR})
+
+# pkg-config: the libraries in link order and, for static linking, what they need
+set(FLEXGRIP_PC_LIBS_PRIVATE "")
+foreach(lib ${SUITESPARSE_cholmod_LIBRARY} ${SUITESPARSE_klu_LIBRARY} ${SUITESPARSE_umfpack_LIBRARY} ${SUITESPARSE_amd_LIBRARY}
+            ${SUITESPARSE_colamd_LIBRARY} ${SUITESPARSE_suitesparseconfig_LIBRARY})
+  string(APPEND FLEXGRIP_PC_LIBS_PRIVATE " ${lib}")
+endforeach()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/flexgrip.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
