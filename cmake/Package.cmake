@@ -30,3 +30,16 @@ foreach(lib ${SUITESPARSE_cholmod_LIBRARY} ${SUITESPARSE_klu_LIBRARY} ${SUITESPA
 endforeach()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/flexgrip.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# A Debian package of all of the above (cpack -G DEB in the build tree): its Depends come from
+# dpkg-shlibdeps on the binary, so it installs on a Debian 12 that has the runtime libraries.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME flexgrip)
+set(CPACK_PACKAGE_VENDOR "flexgrip")
+set(CPACK_PACKAGE_CONTACT "flexgrip developers <flexgrip@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "flexure-gripper design: hinge FEM, PRBM, bi-linear force model, sensor selection, control law")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+include(CPack)

@@ -59,3 +59,5 @@ set_tests_properties(Install.PutsTheBinaryManualAndCompletionInPlace PROPERTIES 
 add_test(NAME Install.AnOutsideProjectBuildsAgainstThePackage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check-package.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.AnOutsideProjectBuildsAgainstThePackage PROPERTIES LABELS regression)
+add_test(NAME Install.TheDebianPackageInstallsAndRuns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check-deb.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Install.TheDebianPackageInstallsAndRuns PROPERTIES LABELS regression)
