@@ -24,3 +24,7 @@ add_executable(bench_sweep bench_sweep.cpp)
 target_link_libraries(bench_sweep PRIVATE fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)
 target_compile_definitions(bench_sweep PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>")
 add_dependencies(bench_sweep flexgrip)
+
+find_package(BLAS REQUIRED)
+add_executable(bench_flops bench_flops.cpp)
+target_link_libraries(bench_flops PRIVATE flexgrip::fem SuiteSparse::all BLAS::BLAS fmt::fmt flexgrip::warnings)
