@@ -7,8 +7,8 @@
 #include "fem/rigid_block_problem.hpp"
 #include "fem/threads.hpp"
 
-#include <Eigen/CholmodSupport>
 #include <fmt/format.h>
+#include <Eigen/CholmodSupport>
 
 #include <algorithm>
 #include <chrono>
