@@ -149,6 +149,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   // not mirrored, so a hinge with gauges is solved on both sides.
   r.mirrored = o.symmetry == Symmetry::use && o.gauges.empty() && mesh::mirror_x_map(m, {"fixed", "moving"}).has_value();
   const Eigen::VectorXd mirror = block_mirror<Dim>();
+  const auto image_of = [&](const Eigen::MatrixXd& K) { return Eigen::MatrixXd(mirror.asDiagonal() * K * mirror.asDiagonal()); };
 
   // Every solve below is on one set of unknowns (the rotation prescribed, the translations as
   // the support says) and so on one tangent pattern: one problem whose block values change.
@@ -171,7 +172,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
         c.moment = -c.moment;
         c.translation.x() = -c.translation.x();
         neg.push_back(c);
-        neg_stiffness.push_back(mirror.asDiagonal() * pos_stiffness[k] * mirror.asDiagonal());
+        neg_stiffness.push_back(image_of(pos_stiffness[k]));
       }
       break;
     }
@@ -249,8 +250,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
 
   // stiffness under axial loads (θ held at 0, the load on the moving block)
   for (double N : o.axial_loads) {
-    set_block(BlockSupport::free, 0.0, N);
-    if (o.support != BlockSupport::free) solver.reset_pattern();  // other unknowns than the stroke's
+    set_block(BlockSupport::free, 0.0, N);  // pinned: other unknowns than the stroke's, analysed anew
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
     const SolveResult s = solve_in_one(q, 0.0);
     if (s.status != SolveStatus::converged) {
@@ -281,7 +281,6 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     }
     if (r.status != SolveStatus::converged) break;
   }
-  if (o.support != BlockSupport::free && !o.axial_loads.empty()) solver.reset_pattern();
 
   // support stiffness at chosen angles: at θ = 0 the unloaded tangent's, at a checkpoint of the
   // stroke its stiffness, in between solved from the checkpoint below it
@@ -312,17 +311,17 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     SolveResult s;
     if (known >= 2 && std::abs(at) < o.max_angle) {
       const int j0 = std::clamp(below - 1, 0, known - 2);
-      Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
+      std::vector<double> angles;
+      std::vector<Eigen::VectorXd> around;
       for (int i = j0; i < j0 + 3; ++i) {
-        double w = 1.0;
-        for (int j = j0; j < j0 + 3; ++j)
-          if (j != i) w *= (std::abs(at) - j * step) / ((i - j) * step);
-        q += w * state(i);
+        angles.push_back(i * step);
+        around.push_back(state(i));
       }
+      Eigen::VectorXd q = lagrange_point(angles, {&around[0], &around[1], &around[2]}, std::abs(at));
       s = solver.solve(p, q, 1.0, 1.0);
       if (s.status == SolveStatus::converged) {
         const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);
-        r.support.push_back({a, image ? Eigen::MatrixXd(mirror.asDiagonal() * K * mirror.asDiagonal()) : K});
+        r.support.push_back({a, image ? image_of(K) : K});
         continue;
       }
     }
@@ -335,7 +334,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       break;
     }
     const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);
-    r.support.push_back({a, image ? Eigen::MatrixXd(mirror.asDiagonal() * K * mirror.asDiagonal()) : K});
+    r.support.push_back({a, image ? image_of(K) : K});
   }
   r.stats = solver.stats();
   r.stats.condensation_seconds = block_stiffness.seconds();

@@ -24,6 +24,16 @@ void configure(Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>& llt) {
   llt.cholmod().print = 0;
   llt.cholmod().error_handler = nullptr;
 }
+
+/// The symbolic analysis again when the tangent's pattern is not the analysed one (another size
+/// or number of nonzeros: a problem with other unknowns), else kept.
+void analyse_if_new(Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>& llt, int& size, Eigen::Index& nonzeros,
+                    const SparseMatrix& H) {
+  if (size == H.rows() && nonzeros == H.nonZeros()) return;
+  llt.analyzePattern(H);
+  size = static_cast<int>(H.rows());
+  nonzeros = H.nonZeros();
+}
 }  // namespace
 
 struct NewtonSolver::Factor {
@@ -32,8 +42,8 @@ struct NewtonSolver::Factor {
   // makes an indefinite tangent fail the factorisation instead of giving an LDLᵀ.
   Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> llt;
   Factor() { configure(llt); }
-  bool analysed = false;
-  int size = -1;
+  int size = -1;  // of the analysed pattern; −1 before the first analysis
+  Eigen::Index nonzeros = -1;
 };
 
 NewtonSolver::NewtonSolver(NewtonOptions newton, LoadStepOptions steps)
@@ -92,11 +102,7 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
       stats_.assembly_seconds += seconds_since(t0);
 
       t0 = std::chrono::steady_clock::now();
-      if (!factor_->analysed || factor_->size != H.rows()) {
-        factor_->llt.analyzePattern(H);
-        factor_->analysed = true;
-        factor_->size = static_cast<int>(H.rows());
-      }
+      analyse_if_new(factor_->llt, factor_->size, factor_->nonzeros, H);
       factor_->llt.factorize(H);
       double shift = 0.0;
       const double mean_diag = H.diagonal().cwiseAbs().mean();
@@ -149,6 +155,7 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
 struct Condenser::Factor {
   Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> llt;
   int size = -1;
+  Eigen::Index nonzeros = -1;
   Factor() { configure(llt); }
 };
 
@@ -163,10 +170,7 @@ Condenser::Condensed Condenser::condense(const NonlinearProblem& problem, const 
                                          const std::vector<int>& dofs) {
   const SerialOpenMp serial;
   problem.hessian(q, load, H_);
-  if (factor_->size != H_.rows()) {
-    factor_->llt.analyzePattern(H_);
-    factor_->size = static_cast<int>(H_.rows());
-  }
+  analyse_if_new(factor_->llt, factor_->size, factor_->nonzeros, H_);
   factor_->llt.factorize(H_);
   if (factor_->llt.info() != Eigen::Success)
     throw flexgrip::NoConvergence("condensed stiffness: the tangent is not positive definite at this state");
@@ -188,12 +192,22 @@ Eigen::VectorXd NewtonSolver::predict(double load, bool quadratic) const {
     return first.q + s * first.rate + (s * s / (s1 * s1)) * (path_[1].q - first.q - s1 * first.rate);
   }
   // Lagrange extrapolation through the path's last two or three converged states
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(path_.back().q.size());
+  std::vector<double> loads;
+  std::vector<const Eigen::VectorXd*> states;
   for (std::size_t i = path_.size() == 3 && !quadratic ? 1 : 0; i < path_.size(); ++i) {
+    loads.push_back(path_[i].load);
+    states.push_back(&path_[i].q);
+  }
+  return lagrange_point(loads, states, load);
+}
+
+Eigen::VectorXd lagrange_point(const std::vector<double>& loads, const std::vector<const Eigen::VectorXd*>& states, double load) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(states.front()->size());
+  for (std::size_t i = 0; i < loads.size(); ++i) {
     double w = 1.0;
-    for (std::size_t j = path_.size() == 3 && !quadratic ? 1 : 0; j < path_.size(); ++j)
-      if (j != i) w *= (load - path_[j].load) / (path_[i].load - path_[j].load);
-    q += w * path_[i].q;
+    for (std::size_t j = 0; j < loads.size(); ++j)
+      if (j != i) w *= (load - loads[j]) / (loads[i] - loads[j]);
+    q += w * *states[i];
   }
   return q;
 }

@@ -49,6 +49,11 @@ struct LoadStepOptions {
 
 enum class SolveStatus { converged, failed };
 
+/// The Lagrange polynomial through states[i] at loads[i] (distinct), evaluated at `load`: an
+/// interpolation between converged states or an extrapolation beyond them.
+[[nodiscard]] Eigen::VectorXd lagrange_point(const std::vector<double>& loads, const std::vector<const Eigen::VectorXd*>& states,
+                                             double load);
+
 /// Schur complements of a problem's tangent onto some of its unknowns, K_c = (Eᵀ H⁻¹ E)⁻¹: the
 /// stiffness those DOFs feel with every other unknown relaxed. The symbolic analysis and the
 /// tangent's storage are kept between calls on the same problem.
@@ -123,7 +128,8 @@ class NewtonSolver {
   /// load, halved on failure as any step).
   SolveResult solve(const NonlinearProblem& problem, Eigen::VectorXd& q, double from, double to, double first_step);
 
-  /// Forgets the symbolic analysis and the predictor (call when the problem's tangent pattern changes).
+  /// Forgets the symbolic analysis and the predictor. (A tangent of another size or number of
+  /// nonzeros is analysed anew by itself; a path whose last state is not the given one restarts.)
   void reset_pattern();
   /// Forgets the predictor only: the next solve follows another path with the same tangent pattern.
   void reset_path() { path_.clear(); }
