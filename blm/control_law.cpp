@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 namespace flexgrip::blm {
 
@@ -274,6 +276,94 @@ ControlResult ControlProblem::solve() const {
   const double span = hi - lo;
   r.at_actuator_limit = (fa_opt - lo) <= 1e-9 * span || (hi - fa_opt) <= 1e-9 * span;
   return r;
+}
+
+std::pair<double, double> ControlProblem::optimum_rate(const ControlResult& optimum, const ControlProblem& minus,
+                                                       const ControlProblem& plus, double delta) const {
+  if (optimum.status != ControlStatus::feasible)
+    throw std::invalid_argument("control law: the optimum's rate needs a feasible optimum, not " + to_string(optimum.status));
+  if (minus.constraint_count() != constraint_count() || plus.constraint_count() != constraint_count())
+    throw std::invalid_argument("control law: the optimum's rate needs the same constraints on both sides");
+  const double fa = optimum.actuator_force, fe = optimum.external_force;
+  const double tol = 1e-6 * (1.0 + std::abs(fe));
+  // the constraints f_e loads, active at the optimum: φ_j(f_a) = c_j/(−b_j), slope dc_j/(−b_j)
+  struct Active {
+    int j;
+    double slope;
+  };
+  std::vector<Active> active;
+  double rest = std::numeric_limits<double>::infinity();
+  int rest_j = -1;
+  for (int j = 0; j < constraint_count(); ++j) {
+    double c, dc, b;
+    constraint(j, fa, c, dc, b);
+    if (c < rest) {
+      rest = c;
+      rest_j = j;
+    }
+    if (b < -load_tolerance && std::abs(c / -b - fe) <= tol) active.push_back({j, dc / -b});
+  }
+  if (active.empty()) throw std::invalid_argument("control law: no constraint is active at the optimum");
+  const auto phi = [](const ControlProblem& p, int j, double at) {
+    double c, dc, b;
+    p.constraint(j, at, c, dc, b);
+    return c / -b;
+  };
+  const auto rate = [&](int j, double at_minus, double at_plus) {
+    return (phi(plus, j, at_plus) - phi(minus, j, at_minus)) / (2.0 * delta);
+  };
+  // f_e after f_a moved by dfa: the least of the active constraints' first-order values
+  const auto moved = [&](double dfa) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& a : active) best = std::min(best, rate(a.j, fa, fa) + a.slope * dfa);
+    return best;
+  };
+  const double span = options_.actuator_max - options_.actuator_min;
+  if (optimum.at_actuator_limit) {
+    // f_a stays on its limit, which may itself move
+    const bool low = std::abs(fa - options_.actuator_min) <= std::abs(fa - options_.actuator_max);
+    const double fm = low ? minus.options_.actuator_min : minus.options_.actuator_max;
+    const double fp = low ? plus.options_.actuator_min : plus.options_.actuator_max;
+    double best_m = std::numeric_limits<double>::infinity(), best_p = best_m;
+    for (const auto& a : active) {
+      best_m = std::min(best_m, phi(minus, a.j, fm));
+      best_p = std::min(best_p, phi(plus, a.j, fp));
+    }
+    return {(best_p - best_m) / (2.0 * delta), (fp - fm) / (2.0 * delta)};
+  }
+  double largest = options_.force_bound;
+  for (const Piece& p : piece_) largest = std::max(largest, std::abs(p.upper));
+  if (rest <= 1e-9 * (1.0 + largest) && rest_j >= 0) {
+    // the end of the admissible range: f_a moves so that the constraint that ends it stays at zero
+    double c, dc, b;
+    constraint(rest_j, fa, c, dc, b);
+    double cm, cp, d_, b_;
+    minus.constraint(rest_j, fa, cm, d_, b_);
+    plus.constraint(rest_j, fa, cp, d_, b_);
+    if (std::abs(dc) > 1e-14 * (1.0 + largest) / std::max(span, 1e-300)) {
+      const double dfa = -(cp - cm) / (2.0 * delta) / dc;
+      return {moved(dfa), dfa};
+    }
+  }
+  if (active.size() == 1) {
+    // an interior maximum of one constraint: the envelope theorem (its slope is zero there)
+    const int j = active.front().j;
+    const double h = 1e-6 * std::max(span, 1.0);
+    const auto slope = [&](const ControlProblem& p, double at) {
+      double c, dc, b;
+      p.constraint(j, at, c, dc, b);
+      return dc / -b;
+    };
+    const double curvature = (slope(*this, fa + h) - slope(*this, fa - h)) / (2.0 * h);
+    const double slope_rate = (slope(plus, fa) - slope(minus, fa)) / (2.0 * delta);
+    return {rate(j, fa, fa), curvature != 0.0 ? -slope_rate / curvature : 0.0};
+  }
+  // two constraints cross at the optimum: f_a follows their crossing
+  const auto up = std::max_element(active.begin(), active.end(), [](const Active& a, const Active& b) { return a.slope < b.slope; });
+  const auto down = std::min_element(active.begin(), active.end(), [](const Active& a, const Active& b) { return a.slope < b.slope; });
+  if (!(up->slope > down->slope)) return {moved(0.0), 0.0};
+  const double dfa = (rate(down->j, fa, fa) - rate(up->j, fa, fa)) / (up->slope - down->slope);
+  return {rate(up->j, fa, fa) + up->slope * dfa, dfa};
 }
 
 ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,

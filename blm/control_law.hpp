@@ -15,6 +15,7 @@
 #include "blm/blm_model.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flexgrip::blm {
@@ -98,6 +99,17 @@ class ControlProblem {
   [[nodiscard]] double max_external_force(double fa) const;
   /// The exact optimum over the actuator range.
   [[nodiscard]] ControlResult solve() const;
+
+  /// How the optimum of this problem (`optimum` = solve(), feasible) moves as the problem moves
+  /// from `minus` to `plus`: the same problem built at v − Δ and v + Δ of some design value v
+  /// (the BLM, the covariance, the bounds or the actuator range changed; the contacts the same).
+  /// The envelope theorem through the active constraints, with their rates at the fixed optimum
+  /// (c_j and b_j of `plus` less those of `minus`, over 2Δ): one active constraint at an interior
+  /// maximum moves f_e by its rate alone; two crossing ones move f_a to where they still cross; an
+  /// actuator limit, or the end of the admissible range, moves f_a with it. d f_e/dv and d f_a/dv.
+  /// Throws std::invalid_argument for an optimum that is not feasible.
+  [[nodiscard]] std::pair<double, double> optimum_rate(const ControlResult& optimum, const ControlProblem& minus,
+                                                       const ControlProblem& plus, double delta) const;
 
  private:
   struct Piece {

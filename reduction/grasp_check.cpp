@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 namespace flexgrip::reduction {
@@ -36,6 +37,42 @@ ControlledGrasp grasp_under_control(const Mechanism& m, const blm::BlmModel& mod
   return g;
 }
 
+namespace {
+
+/// A sample's margin (GraspCheck::margins) and whether it was crushed or dropped.
+double sample_margin(const ControlledGrasp& g, const blm::ControlOptions& control, bool* crushed = nullptr, bool* dropped = nullptr) {
+  if (g.status == ControlledGrasp::Status::held_nominal_failed || g.status == ControlledGrasp::Status::applied_failed)
+    return -control.force_bound;
+  if (g.status == ControlledGrasp::Status::infeasible) return -g.control.min_violation;
+  const Equilibrium& e = g.applied;
+  double margin = std::numeric_limits<double>::infinity();
+  bool crush = false;
+  for (Eigen::Index i = 0; i < e.contact_forces.size(); ++i) {
+    crush = crush || e.contact_forces(i) > control.upper_bound(static_cast<int>(i));
+    margin = std::min({margin, e.signed_contact_forces(i), control.upper_bound(static_cast<int>(i)) - e.contact_forces(i)});
+  }
+  if (crushed) *crushed = crush;
+  if (dropped) *dropped = !std::all_of(e.in_contact.begin(), e.in_contact.end(), [](bool b) { return b; });
+  return margin;
+}
+
+}  // namespace
+
+std::vector<double> grasp_margins(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
+                                  const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o, const GraspCheck& drawn,
+                                  const std::vector<int>& samples) {
+  const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
+  std::vector<double> out;
+  for (const int k : samples) {
+    const auto& noise = drawn.noises.at(static_cast<std::size_t>(k));
+    const auto read = [&](int s) { return s < static_cast<int>(noise.size()) ? noise[static_cast<std::size_t>(s)] : 0.0; };
+    const ControlledGrasp g = grasp_under_control(m, model, nominal, prior, sm, o.sensors, drawn.objects.at(static_cast<std::size_t>(k)),
+                                                  read, o.direction, o.control);
+    out.push_back(sample_margin(g, o.control));
+  }
+  return out;
+}
+
 GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
                         const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o) {
   const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
@@ -52,8 +89,16 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
     blm::ParamVector w(model.param_count());
     for (int i = 0; i < model.param_count(); ++i) w(i) = normal(rng);
     const blm::ParamVector x = prior.mean + L * w;
-    const auto noise = [&](int s) { return std::sqrt(sm.noise_variance(s)) * normal(rng); };
+    std::vector<double> drawn;
+    const auto noise = [&](int s) {
+      drawn.push_back(std::sqrt(sm.noise_variance(s)) * normal(rng));
+      return drawn.back();
+    };
     const ControlledGrasp g = grasp_under_control(m, model, nominal, prior, sm, o.sensors, x, noise, o.direction, o.control);
+    out.objects.push_back(x);
+    out.noises.push_back(std::move(drawn));
+    bool crushed = false, dropped = false;
+    out.margins.push_back(sample_margin(g, o.control, &crushed, &dropped));
     if (g.status == ControlledGrasp::Status::held_nominal_failed || g.status == ControlledGrasp::Status::applied_failed) {
       ++out.failed;
       if (g.status == ControlledGrasp::Status::applied_failed) fe_sum += g.control.external_force, ++fe_count;
@@ -68,10 +113,6 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
     const Equilibrium& e = g.applied;
     out.max_force = std::max(out.max_force, e.contact_forces.maxCoeff());
     out.min_force = std::min(out.min_force, e.contact_forces.minCoeff());
-    bool crushed = false;
-    for (Eigen::Index i = 0; i < e.contact_forces.size(); ++i)
-      crushed = crushed || e.contact_forces(i) > o.control.upper_bound(static_cast<int>(i));
-    const bool dropped = !std::all_of(e.in_contact.begin(), e.in_contact.end(), [](bool b) { return b; });
     if (crushed) ++out.crushed;
     if (dropped) ++out.dropped;
     if (!crushed && !dropped) ++out.held;

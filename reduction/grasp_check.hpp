@@ -34,6 +34,14 @@ struct GraspCheck {
   double max_force = 0.0;            ///< largest contact force seen under the chosen inputs, N
   double min_force = 0.0;            ///< smallest, N
   double mean_external_force = 0.0;  ///< mean f_e the control law allowed, N
+  /// Per sample, how far it is from failing, N: under the chosen inputs the least over contacts
+  /// of the signed contact force (negative where it opened) and of f_bound − force; an
+  /// infeasible control law's −least violation; −f_bound where the PRBM failed. A sample is held
+  /// exactly when its margin is > 0, and the margin is continuous in the design where the
+  /// status does not change: held fractions as a quantile of margins (study/optimize.hpp).
+  std::vector<double> margins;
+  std::vector<blm::ParamVector> objects;    ///< per sample, the object x, m
+  std::vector<std::vector<double>> noises;  ///< per sample, the noise added to each sensor read (none where the object was not held)
 };
 
 /// Sensor readings come from the PRBM at (x, ū) plus Gaussian noise of each candidate's σ; the
@@ -41,6 +49,13 @@ struct GraspCheck {
 [[nodiscard]] GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal,
                                       const blm::Gaussian& prior, const std::vector<blm::SensorCandidate>& candidates,
                                       const GraspCheckOptions& options = {});
+
+/// The margins (GraspCheck::margins) of the samples `samples` of `drawn` (a check_grasps result,
+/// whose objects and noise are taken again) on this mechanism and model: the grasp check's
+/// common random numbers on a nearby design.
+[[nodiscard]] std::vector<double> grasp_margins(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal,
+                                                const blm::Gaussian& prior, const std::vector<blm::SensorCandidate>& candidates,
+                                                const GraspCheckOptions& options, const GraspCheck& drawn, const std::vector<int>& samples);
 
 /// One grasp under the control law: the object x held at the BLM's nominal inputs, the sensors of
 /// `ids` read there with `noise(k)` added to the k-th (SI; called once per sensor, in order, after

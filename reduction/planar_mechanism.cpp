@@ -512,6 +512,12 @@ void fill_outputs(const Mechanism& m, const blm::ParamVector& x, const blm::Inpu
   e.sensor_readings = o.value.tail(static_cast<Eigen::Index>(m.sensors.size()));
   e.in_contact.assign(static_cast<std::size_t>(nc), false);
   for (int k = 0; k < nc; ++k) e.in_contact[static_cast<std::size_t>(k)] = e.contact_forces(k) > 0.0;
+  const Eigen::VectorXd v = variables(m, e.q, x, u);
+  e.signed_contact_forces.resize(nc);
+  for (int k = 0; k < nc; ++k) {
+    const Contact& c = m.contacts[static_cast<std::size_t>(k)];
+    e.signed_contact_forces(k) = c.stiffness * contact_energy(m, c).penetration(gather(v, contact_variables(m, c)));
+  }
 }
 
 }  // namespace

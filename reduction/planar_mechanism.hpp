@@ -154,6 +154,9 @@ struct Equilibrium {
   blm::ForceVector contact_forces;  ///< n_c, N
   Eigen::VectorXd sensor_readings;  ///< SI
   std::vector<bool> in_contact;     ///< per contact
+  /// Per contact, stiffness × penetration: the contact force where closed, negative by the
+  /// opening (times the stiffness) where open, N. Continuous through a contact's opening.
+  Eigen::VectorXd signed_contact_forces;
   int iterations = 0;
   double residual = 0.0;  ///< ‖∂Π/∂q‖ at the end, N
   std::string message;    ///< why it stopped, empty when converged

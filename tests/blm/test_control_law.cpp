@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 #include <stdexcept>
 
@@ -177,4 +178,89 @@ TEST(ControlLaw, RejectsAnEmptyActuatorRange) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "inputs.actuator_range: [50, 40] N is not valid; expected 0 <= min < max, finite");
   }
+}
+
+namespace {
+
+/// The optimum's rate along a change of the problem, by optimum_rate and by central differences
+/// of solve() on the problems at ±Δ (its f_e and f_a).
+struct Rates {
+  std::pair<double, double> envelope, solved;
+  fb::ControlResult optimum;
+};
+Rates rates(const fb::BlmModel& m, const fb::ParamMatrix& P, const fb::ControlOptions& o,
+            const std::function<void(fb::BlmModel&, fb::ControlOptions&, double)>& move, double delta) {
+  fb::BlmModel lo = m, hi = m;
+  fb::ControlOptions olo = o, ohi = o;
+  move(lo, olo, -delta);
+  move(hi, ohi, delta);
+  const fb::ControlProblem p(m, m.x_bar, P, fb::Direction::y, o), pl(lo, lo.x_bar, P, fb::Direction::y, olo),
+      ph(hi, hi.x_bar, P, fb::Direction::y, ohi);
+  Rates r;
+  r.optimum = p.solve();
+  r.envelope = p.optimum_rate(r.optimum, pl, ph, delta);
+  const auto sl = pl.solve(), sh = ph.solve();
+  r.solved = {(sh.external_force - sl.external_force) / (2 * delta), (sh.actuator_force - sl.actuator_force) / (2 * delta)};
+  return r;
+}
+
+}  // namespace
+
+TEST(ControlLaw, TheOptimumMovesAsTheEnvelopeTheoremSaysThroughItsActiveConstraints) {
+  const auto model = fb::thesis_dataset();
+  const auto post = posterior(model, {2, 8, 10});
+  const fb::ControlOptions o;
+  // every BLM matrix scaled: the thesis case-3 optimum has one active constraint (f5 lower) at
+  // an interior maximum; f_e moves by the constraint's rate, f_a by its slope's
+  const auto scale = [](fb::BlmModel& m, fb::ControlOptions&, double d) {
+    m.f_bar *= 1.0 + d;
+    m.J_f *= 1.0 + 0.5 * d;
+    m.H_f *= 1.0 - d;
+    m.L_f *= 1.0 + 2.0 * d;
+  };
+  const Rates a = rates(model, post.cov, o, scale, 1e-5);
+  ASSERT_EQ(a.optimum.status, fb::ControlStatus::feasible);
+  ASSERT_FALSE(a.optimum.at_actuator_limit);
+  EXPECT_GT(std::abs(a.solved.first), 1e-1);
+  EXPECT_GT(std::abs(a.solved.second), 1e-1);
+  EXPECT_NEAR(a.envelope.first, a.solved.first, 1e-6 * std::abs(a.solved.first));
+  EXPECT_NEAR(a.envelope.second, a.solved.second, 1e-4 * std::abs(a.solved.second));
+  // a smaller actuator range puts the optimum on its limit, which then moves with the range
+  fb::ControlOptions limited = o;
+  limited.actuator_max = 25.0;
+  const auto range = [](fb::BlmModel& m, fb::ControlOptions& op, double d) {
+    m.f_bar *= 1.0 + d;
+    op.actuator_max += 10.0 * d;
+  };
+  const Rates b = rates(model, post.cov, limited, range, 1e-5);
+  ASSERT_TRUE(b.optimum.at_actuator_limit);
+  EXPECT_NEAR(b.envelope.first, b.solved.first, 1e-6 * std::abs(b.solved.first));
+  EXPECT_NEAR(b.envelope.second, 10.0, 1e-9);
+  EXPECT_NEAR(b.solved.second, 10.0, 1e-6);
+}
+
+TEST(ControlLaw, TwoCrossingConstraintsMoveTheOptimumAlongTheirCrossing) {
+  const auto model = fb::thesis_dataset();
+  const auto post = posterior(model, {2, 8, 10});
+  // a lower crush bound brings an upper constraint down onto the binding lower one: the first
+  // bound (in 0.05 N steps below the apple's) where two constraints cross at the optimum
+  fb::ControlOptions o;
+  bool crossing = false;
+  for (double bound = 15.35; bound > 5.0 && !crossing; bound -= 0.05) {
+    o.force_bound = bound;
+    const auto r = fb::solve_control(model, model.x_bar, post.cov, fb::Direction::y, o);
+    crossing = r.status == fb::ControlStatus::feasible && r.active.size() == 2 && !r.at_actuator_limit;
+  }
+  ASSERT_TRUE(crossing) << "no crush bound gives two active constraints";
+  const auto move = [](fb::BlmModel& m, fb::ControlOptions& op, double d) {
+    m.J_f *= 1.0 + d;
+    m.f_bar(0) += d;
+    op.force_bound += 0.5 * d;
+  };
+  const Rates r = rates(model, post.cov, o, move, 1e-6);
+  EXPECT_EQ(r.optimum.active.size(), 2u);
+  EXPECT_GT(std::abs(r.solved.first), 1e-2);  // both move: the check can fail
+  EXPECT_GT(std::abs(r.solved.second), 1e-2);
+  EXPECT_NEAR(r.envelope.first, r.solved.first, 1e-4 * std::abs(r.solved.first));
+  EXPECT_NEAR(r.envelope.second, r.solved.second, 1e-4 * std::abs(r.solved.second));
 }
