@@ -21,7 +21,8 @@ add_library(flexgrip_app
   study_document.cpp
   cache_key.cpp
   calibrate_command.cpp
-  sweep_command.cpp)
+  sweep_command.cpp
+  optimize_command.cpp)
 add_library(flexgrip::app ALIAS flexgrip_app)
 target_include_directories(flexgrip_app
   PUBLIC ${PROJECT_SOURCE_DIR}

@@ -4,6 +4,7 @@
 #include "app/creep_commands.hpp"
 #include "app/fem_commands.hpp"
 #include "app/git_commit.hpp"
+#include "app/optimize_command.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
@@ -92,7 +93,8 @@ std::string bash_completion(const CLI::App& cli) {
          "\" ;;\n"
          "  esac\n"
          "  case ${COMP_WORDS[COMP_CWORD-1]} in\n"
-         "    --study|--sweep|--dataset|--out|--cache-dir|--relaxation|--creep) COMPREPLY=($(compgen -f -- \"$cur\")); return ;;\n"
+         "    --study|--sweep|--optimize|--dataset|--out|--cache-dir|--relaxation|--creep) COMPREPLY=($(compgen -f -- \"$cur\")); return "
+         ";;\n"
          "  esac\n"
          "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n"
          "}\n"
@@ -313,6 +315,19 @@ int run_main(int argc, char** argv) {
                     "K/N: solve only every N-th case from the K-th (0-based) into the cache, no table (a Slurm array task; "
                     "a last run without --slice gathers them)");
 
+  OptimizeArgs opa;
+  auto* optimize = cli.add_subcommand(
+      "optimize",
+      "choose hinge geometry (and any [optimize] study values) for the largest pull-out force under strain, crush, stiffness and "
+      "grasp-check constraints (NLopt, gradients through the chain); writes the optimised study (docs/design.md)");
+  optimize->add_option("--optimize", opa.optimize_file,
+                       "TOML file with the [optimize] table (default: the study's own, else the defaults)");
+  optimize->add_option("--study-out", opa.study_out, "optimised study file (default: STUDY.optimized.toml here)");
+  optimize
+      ->add_option("--max-evaluations", opa.max_evaluations,
+                   "designs the optimiser may evaluate (default: [optimize] max_evaluations, 150)")
+      ->check(CLI::Range(1, 100000));
+
   auto* verify = cli.add_subcommand("verify", "run the FEM verification cases and print each error against its closed form");
   RunArgs rna;
   auto* run =
@@ -350,6 +365,7 @@ int run_main(int argc, char** argv) {
         {"validate", "flexgrip validate --plot pullout.png"},
         {"calibrate", "flexgrip --study examples/calibrate-thesis.toml calibrate"},
         {"sweep", "mpirun -np 4 flexgrip --out sweep-out sweep --sweep examples/sweep-thickness.toml"},
+        {"optimize", "flexgrip --out optimize-out optimize"},
         {"verify", "flexgrip verify"},
         {"run", "flexgrip --progress run my-study.toml --out results"}};
     for (CLI::App* sub : cli.get_subcommands({})) {
@@ -385,8 +401,9 @@ int run_main(int argc, char** argv) {
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;
-    Context ctx = make_context(g, out, std::cerr,
-                               !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed() && !sweep->parsed());
+    Context ctx = make_context(
+        g, out, std::cerr,
+        !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed() && !sweep->parsed() && !optimize->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -406,6 +423,7 @@ int run_main(int argc, char** argv) {
       if (pullout->parsed()) return run_pullout(ctx, poa);
       if (validate->parsed()) return run_validate(ctx, vaa);
       if (sweep->parsed()) return run_sweep(ctx, swa);
+      if (optimize->parsed()) return run_optimize(ctx, opa);
       return run_whole_study(ctx, rna);
     }();
     // only a result is printed: success, or "feasible": false (docs/exit-codes.md)

@@ -398,9 +398,10 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   Study s;
   s.source = source;
-  Reader top(root, "", source,
-             {"study", "material", "hinges", "springs", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence",
-              "selection", "monte_carlo", "calibrate", "sweep"});  // [calibrate] and [sweep] are read by their commands
+  Reader top(
+      root, "", source,
+      {"study", "material", "hinges", "springs", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence", "selection",
+       "monte_carlo", "calibrate", "sweep", "optimize"});  // [calibrate], [sweep] and [optimize] are read by their commands
 
   {
     Reader r = top.table("study", {"name", "dataset"});

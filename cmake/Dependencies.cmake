@@ -31,6 +31,7 @@ find_library(CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)  # its 
 find_package(yaml-cpp REQUIRED)  # studies written in YAML
 find_package(Ceres 2.1 REQUIRED)  # bounded nonlinear least squares (flexgrip calibrate)
 find_package(GSL 2.7 REQUIRED)  # Sobol sequence and the normal quantile (flexgrip sweep)
+find_package(NLopt 2.7 REQUIRED)  # SLSQP, MMA, COBYLA (flexgrip optimize)
 # flexgrip sweep spreads its cases over MPI ranks when built with MPI (OpenMPI from Debian);
 # without it, on threads
 option(FLEXGRIP_MPI "build flexgrip sweep with MPI (needs an MPI C++ library)" ON)

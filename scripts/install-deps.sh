@@ -19,6 +19,7 @@ packages=(
   libyaml-cpp-dev          # study files (YAML)
   libceres-dev             # bounded nonlinear least squares (flexgrip calibrate)
   libgsl-dev               # Sobol sequence, normal quantile (flexgrip sweep)
+  libnlopt-dev             # constrained design optimisation: SLSQP, MMA, COBYLA (flexgrip optimize)
   libopenmpi-dev openmpi-bin                        # flexgrip sweep across MPI ranks (mpirun)
   gmsh calculix-ccx                                 # the tests load the exported .msh and run the .inp deck
   man-db jq                                         # the install tests render the manual page, read the CLI's JSON

@@ -142,9 +142,12 @@ struct HingeCache::Impl {
   /// one entry per hinge ever asked for: the first asker solves it, the others wait for it
   std::map<std::string, std::shared_future<fem::HingeResponse>> responses;
   int solved = 0, reused = 0;
+  std::optional<double> tolerance;
 };
 
-HingeCache::HingeCache() : impl_(std::make_unique<Impl>()) {}
+HingeCache::HingeCache(std::optional<double> relative_tolerance) : impl_(std::make_unique<Impl>()) {
+  impl_->tolerance = relative_tolerance;
+}
 HingeCache::~HingeCache() = default;
 
 fem::HingeResponse HingeCache::response(const Study& s, const mesh::HingeGeometry& h, HingeModelKind model) {
@@ -171,6 +174,7 @@ fem::HingeResponse HingeCache::response(const Study& s, const mesh::HingeGeometr
     o.model = model;
     o.threads = 1;  // a sweep runs its cases side by side
     o.relaxation_times.clear();
+    if (impl_->tolerance) o.analysis.newton.relative_tolerance = *impl_->tolerance;
     HingeTable t = hinge_table(only, o);
     mine.set_value(t.responses.front());
     return t.responses.front();

@@ -84,7 +84,9 @@ void check_sweep_metrics(const std::vector<std::string>& metrics, const std::str
 /// material and analysis did not change between two cases is not solved again.
 class HingeCache {
  public:
-  HingeCache();
+  /// `relative_tolerance`: Newton's (fem::NewtonOptions) for every hinge solved, when given; an
+  /// optimiser's differences ask for a tighter one than a sweep's.
+  explicit HingeCache(std::optional<double> relative_tolerance = std::nullopt);
   ~HingeCache();
   HingeCache(const HingeCache&) = delete;
   HingeCache& operator=(const HingeCache&) = delete;

@@ -35,6 +35,7 @@ flexgrip_cli_test(test_figures viz/test_figures.cpp)
 target_link_libraries(test_figures PRIVATE flexgrip::viz)
 flexgrip_cli_test(test_calibrate app/test_calibrate.cpp)
 flexgrip_cli_test(test_sweep app/test_sweep.cpp)
+flexgrip_cli_test(test_optimize_cli app/test_optimize.cpp)
 
 flexgrip_test(test_mesh LABEL unit SOURCES mesh/test_hinge_geometry.cpp mesh/test_meshing.cpp LIBS flexgrip::mesh)
 flexgrip_test(test_fem LABEL verification SOURCES fem/test_materials.cpp fem/test_elastica.cpp fem/test_plane_problem.cpp fem/test_hinge_analysis.cpp fem/test_viscoelastic.cpp fem/test_hinge_pins.cpp LIBS flexgrip::fem nlohmann_json::nlohmann_json)
@@ -44,6 +45,7 @@ flexgrip_test(test_viz LABEL render SOURCES viz/test_colormap_png.cpp viz/test_r
 target_compile_definitions(test_viz PRIVATE FLEXGRIP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/viz/data")
 
 flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp LIBS flexgrip::app)
+flexgrip_test(test_optimize LABEL verification SOURCES study/test_optimize.cpp LIBS flexgrip::app)
 
 # The grippers of examples/, read as a user's study files.
 flexgrip_test(test_examples LABEL verification SOURCES examples/test_examples.cpp LIBS flexgrip::app)

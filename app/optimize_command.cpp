@@ -1,0 +1,303 @@
+#include "app/optimize_command.hpp"
+
+#include "app/inputs.hpp"
+#include "app/output_dir.hpp"
+#include "app/study_document.hpp"
+#include "app/table.hpp"
+#include "app/toml_section.hpp"
+#include "study/optimize.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+namespace flexgrip::app {
+
+namespace {
+
+using json = nlohmann::json;
+
+struct Parsed {
+  study::DesignProblem problem;
+  std::string sensors_mode = "keep";
+};
+
+/// The hinge geometry values a study's [optimize] geometry list names.
+constexpr const char* geometry_names[] = {"length", "height", "thickness"};
+
+Parsed read_optimize(const toml::table* table, const std::string& source, const StudyDocument& doc, const Study& s) {
+  static const toml::table empty;
+  const Section top(table ? *table : empty, "optimize", source,
+                    {"objective", "algorithm", "geometry", "hinges", "range", "min_thickness", "min_strain_margin", "min_held",
+                     "grasp_samples", "min_k0", "max_k0", "max_evaluations", "tolerance", "sensors", "neighbour_step", "variables"});
+  Parsed out;
+  auto& p = out.problem;
+  const std::string objective = top.string("objective", "pull_out");
+  if (objective == "acceleration")
+    p.objective = study::DesignObjective::acceleration;
+  else if (objective != "pull_out")
+    top.fail(top.find("objective"), "objective", "\"" + objective + "\" is not valid; expected \"pull_out\" or \"acceleration\"");
+  const std::string algorithm = top.string("algorithm", "slsqp");
+  if (algorithm == "mma")
+    p.algorithm = study::DesignAlgorithm::mma;
+  else if (algorithm == "cobyla")
+    p.algorithm = study::DesignAlgorithm::cobyla;
+  else if (algorithm != "slsqp")
+    top.fail(top.find("algorithm"), "algorithm", "\"" + algorithm + "\" is not valid; expected \"slsqp\", \"mma\" or \"cobyla\"");
+  const auto bounded = [&](const char* key, double fallback, double lo, double hi, const char* what) {
+    const double v = top.number(key, fallback);
+    if (!(v >= lo && v <= hi)) top.fail(top.find(key), key, fmt::format("{:g} is not valid; expected {}", v, what));
+    return v;
+  };
+  const auto integer = [&](const char* key, double fallback, double lo, double hi) {
+    const double v = top.number(key, fallback);
+    if (v != std::round(v) || v < lo || v > hi)
+      top.fail(top.find(key), key, fmt::format("{:g} is not valid; expected an integer {:g}..{:g}", v, lo, hi));
+    return static_cast<int>(v);
+  };
+  const double range = bounded("range", 0.2, 1e-6, 0.9, "a fraction in (0, 0.9]: each geometry value within start·(1 ± range)");
+  p.limits.min_strain_margin = bounded("min_strain_margin", 0.0, -100.0, 99.0, "a percentage −100..99") / 100.0;
+  p.limits.min_held = bounded("min_held", 95.0, 0.0, 100.0, "a percentage 0..100 (0: no grasp check)") / 100.0;
+  p.limits.grasp_samples = integer("grasp_samples", 200, 1, 100000);
+  p.max_evaluations = integer("max_evaluations", 150, 1, 100000);
+  p.tolerance = bounded("tolerance", 1e-4, 1e-12, 0.1, "a relative change in [1e-12, 0.1]");
+  p.neighbour_step = bounded("neighbour_step", 0.01, 0.0, 0.5, "a fraction of each range in [0, 0.5] (0: no neighbour check)");
+  // stiffness bounds as numbers in N·m/rad (the unit K0 is printed in)
+  if (top.find("min_k0")) p.limits.min_k0 = bounded("min_k0", 0.0, 0.0, 1e6, "a stiffness in N·m/rad, 0..10⁶");
+  if (top.find("max_k0")) p.limits.max_k0 = bounded("max_k0", 0.0, 0.0, 1e6, "a stiffness in N·m/rad, 0..10⁶");
+  if (p.limits.min_k0 && p.limits.max_k0 && !(*p.limits.max_k0 > *p.limits.min_k0))
+    top.fail(top.find("max_k0"), "max_k0",
+             fmt::format("{:g} N·m/rad is not above min_k0 {:g} N·m/rad", *p.limits.max_k0, *p.limits.min_k0));
+  const DocumentValue length{0.0, "m", Dimension::length, 0, false};
+  const double min_thickness = top.value_in("min_thickness", length).value_or(0.7e-3);
+  if (!(min_thickness > 0.0)) top.fail(top.find("min_thickness"), "min_thickness", "must be > 0 mm");
+  out.sensors_mode = top.string("sensors", "keep");
+  if (out.sensors_mode == "place" || out.sensors_mode == "joint") {
+    p.place_sensors = true;
+    p.sensor_rounds = out.sensors_mode == "joint" ? 3 : 1;
+  } else if (out.sensors_mode != "keep") {
+    top.fail(top.find("sensors"), "sensors",
+             "\"" + out.sensors_mode + "\" is not valid; expected \"keep\", \"place\" (after the geometry) or \"joint\" (alternating)");
+  }
+
+  // the geometry of the hinges named (default: every hinge of the study)
+  std::vector<std::string> geometry{"length", "height", "thickness"};
+  if (const toml::node* g = top.find("geometry")) {
+    geometry.clear();
+    const toml::array* a = g->as_array();
+    if (!a) top.fail(g, "geometry", "expected an array of \"length\", \"height\", \"thickness\"");
+    for (const auto& e : *a) {
+      const std::string name = e.is_string() ? e.as_string()->get() : "";
+      if (std::find(std::begin(geometry_names), std::end(geometry_names), name) == std::end(geometry_names))
+        top.fail(&e, "geometry", "\"" + name + "\" is not valid; expected \"length\", \"height\" or \"thickness\"");
+      geometry.push_back(name);
+    }
+  }
+  std::vector<int> ids;
+  if (const toml::node* h = top.find("hinges")) {
+    const toml::array* a = h->as_array();
+    if (!a) top.fail(h, "hinges", "expected an array of hinge ids");
+    for (const auto& e : *a) {
+      const int id = e.is_integer() ? static_cast<int>(e.as_integer()->get()) : -1;
+      const bool known = std::any_of(s.hinges.begin(), s.hinges.end(), [&](const mesh::HingeGeometry& g) { return g.id == id; });
+      if (!known)
+        top.fail(&e, "hinges", fmt::format("{} is not valid; expected the id of one of the study's {} hinges", id, s.hinges.size()));
+      ids.push_back(id);
+    }
+  } else {
+    for (const auto& g : s.hinges) ids.push_back(g.id);
+  }
+  std::set<std::string> seen;
+  for (const int id : ids)
+    for (const auto& g : geometry) {
+      const std::string key = fmt::format("hinges[{}].{}", id, g);
+      const DocumentValue v = doc.value(key, top.field("geometry"));
+      seen.insert(key);
+      study::DesignVariable d{key, v.unit, v.value, v.value * (1.0 - range), v.value * (1.0 + range)};
+      if (g == "thickness") {
+        const double floor = min_thickness / find_unit(v.unit)->factor;
+        if (v.value < floor)
+          top.fail(top.find("min_thickness"), "min_thickness",
+                   fmt::format("hinge {} is {:g} {} thick, below the printable minimum {:g} {}; lower min_thickness or thicken it", id,
+                               v.value, v.unit, floor, v.unit));
+        d.lower = std::max(d.lower, floor);
+      }
+      p.variables.push_back(d);
+    }
+  for (const auto& e : entries(top, "variables", source, {"key", "min", "max"})) {
+    auto [key, like] = e.study_value(doc, seen, "optimised");
+    const auto lo = e.value_in("min", like), hi = e.value_in("max", like);
+    if (!lo || !hi) e.fail(nullptr, lo ? "max" : "min", "missing; a variable needs min and max");
+    if (!(*hi > *lo)) e.fail(e.find("max"), "max", fmt::format("{:g} {} is not above min {:g} {}", *hi, like.unit, *lo, like.unit));
+    if (!(like.value >= *lo && like.value <= *hi))
+      e.fail(e.find("key"), "key",
+             fmt::format("the study's {:g} {} lies outside [{:g}, {:g}] {}; the optimiser starts from the study", like.value, like.unit,
+                         *lo, *hi, like.unit));
+    p.variables.push_back({key, like.unit, like.value, *lo, *hi});
+  }
+  if (p.variables.empty()) top.fail(nullptr, "variables", "none; name hinges with geometry or [[optimize.variables]]");
+  return out;
+}
+
+std::string value_text(double v) { return fmt::format("{:.5g}", v); }
+
+std::string sensors_text(const std::vector<int>& ids) {
+  std::string s;
+  for (const int id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
+  return s.empty() ? "none" : s;
+}
+
+std::string report_text(const Study& s, const Parsed& p, const study::DesignResult& r, const std::string& study_path) {
+  const auto& pb = p.problem;
+  std::string t = "# Design optimisation\n\n";
+  const char* algorithm = pb.algorithm == study::DesignAlgorithm::slsqp ? "SLSQP"
+                          : pb.algorithm == study::DesignAlgorithm::mma ? "MMA"
+                                                                        : "COBYLA";
+  t += fmt::format(
+      "Objective: the largest pull-out force along {} ({}) at z = {:.4g}, on the BLM regenerated from each design's PRBM; "
+      "{} (NLopt){}.\n\n",
+      blm::to_string(s.rank_direction), pb.objective == study::DesignObjective::pull_out ? "maximised" : "its acceleration maximised",
+      s.control_options().z_score, algorithm,
+      pb.algorithm == study::DesignAlgorithm::cobyla ? ", without derivatives"
+                                                     : ", gradients through the FEM, the PRBM, the BLM and the control law");
+  Table v({"value", "start", "optimised", "lower", "upper", "unit"});
+  for (std::size_t i = 0; i < pb.variables.size(); ++i) {
+    const auto& d = pb.variables[i];
+    const auto j = static_cast<Eigen::Index>(i);
+    v.add_row({d.key, value_text(d.start), value_text(r.best.values(j)), value_text(d.lower), value_text(d.upper), d.unit});
+  }
+  t += v.markdown() + "\n";
+  Table m({"metric", "start", "optimised", "unit"});
+  const auto feasible = [](const study::DesignPoint& d, double x) {
+    return d.control_feasible ? fmt::format("{:.4f}", x) : std::string("infeasible");
+  };
+  m.add_row({"pull-out force", feasible(r.start, r.start.pull_out), feasible(r.best, r.best.pull_out), "N"});
+  m.add_row({"its actuator force", fmt::format("{:.3f}", r.start.actuator_force), fmt::format("{:.3f}", r.best.actuator_force), "N"});
+  m.add_row({"acceleration", feasible(r.start, r.start.acceleration), feasible(r.best, r.best.acceleration), "m/s²"});
+  m.add_row({"sensors", sensors_text(r.start_sensors), sensors_text(r.sensors), ""});
+  if (r.start.held || r.best.held)
+    m.add_row({"grasp check held", r.start.held ? fmt::format("{:.1f}", 100.0 * *r.start.held) : "",
+               r.best.held ? fmt::format("{:.1f}", 100.0 * *r.best.held) : "", fmt::format("% (≥ {:g} %)", 100.0 * pb.limits.min_held)});
+  for (std::size_t i = 0; i < r.best.hinges.size(); ++i)
+    m.add_row({fmt::format("K0[{}]", r.best.hinges[i].id), fmt::format("{:.5f}", r.start.hinges[i].stiffness),
+               fmt::format("{:.5f}", r.best.hinges[i].stiffness), "N·m/rad"});
+  for (Eigen::Index i = 0; i < r.best.f_bar.size(); ++i)
+    m.add_row({fmt::format("f_bar[{}]", r.best.contacts[static_cast<std::size_t>(i)]), fmt::format("{:.4f}", r.start.f_bar(i)),
+               fmt::format("{:.4f}", r.best.f_bar(i)), "N"});
+  t += m.markdown() + "\n";
+  Table c({"constraint", "start margin", "optimised margin", "unit"});
+  for (std::size_t k = 0; k < r.best.constraints.size(); ++k)
+    c.add_row({r.best.constraints[k].name, fmt::format("{:.4f}", r.start.constraints[k].margin),
+               fmt::format("{:.4f}", r.best.constraints[k].margin), r.best.constraints[k].unit});
+  t += "Every constraint holds where its margin is ≥ 0:\n\n" + c.markdown() + "\n";
+  t += fmt::format("The optimiser stopped after {} designs ({} with gradients): {}. Hinges solved {}, reused {}; {:.1f} s.\n",
+                   r.evaluations, r.gradients, r.message, r.hinges_solved, r.hinges_reused, r.seconds);
+  if (r.compass_moves > 0)
+    t += fmt::format("Compass search after the optimiser: {} moves to better feasible neighbours in {} passes.\n", r.compass_moves,
+                     r.compass_passes);
+  if (r.neighbours > 0)
+    t += fmt::format(
+        "Neighbour check: {} designs at ±{:g} % of each range around the optimum, {} better and feasible (the best "
+        "feasible neighbour's objective {:.6g}, the optimum's {:.6g}).\n",
+        r.neighbours, 100.0 * pb.neighbour_step, r.better_neighbours, r.best_neighbour_objective, r.best.objective);
+  t += fmt::format("\nThe optimised study: {}\n", study_path);
+  return t;
+}
+
+json point_json(const study::DesignPoint& d) {
+  json c = json::array();
+  for (const auto& k : d.constraints) c.push_back({{"name", k.name}, {"margin", k.margin}, {"unit", k.unit}});
+  json h = json::array();
+  for (const auto& x : d.hinges)
+    h.push_back({{"id", x.id}, {"K0", x.stiffness}, {"peak_strain", x.peak_strain}, {"strain_margin", x.strain_margin}});
+  json j{{"values", std::vector<double>(d.values.data(), d.values.data() + d.values.size())},
+         {"control_feasible", d.control_feasible},
+         {"pull_out", d.pull_out},
+         {"actuator_force", d.actuator_force},
+         {"acceleration", d.acceleration},
+         {"objective", d.objective},
+         {"f_bar", std::vector<double>(d.f_bar.data(), d.f_bar.data() + d.f_bar.size())},
+         {"contacts", d.contacts},
+         {"hinges", h},
+         {"constraints", c},
+         {"sensors", d.sensors}};
+  if (d.held) j["held"] = *d.held;
+  return j;
+}
+
+}  // namespace
+
+ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
+  const std::string source = study_source(ctx.global.study_path);
+  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
+  StudyDocument doc(text, source);
+  const std::string table_source = a.optimize_file.empty() ? source : a.optimize_file;
+  toml::table root;
+  try {
+    root = toml::parse(
+        a.optimize_file.empty() ? text : read_input_file(a.optimize_file, "an optimisation file (TOML with an [optimize] table)"),
+        table_source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(table_source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
+  }
+  const toml::node* node = root.get("optimize");
+  if (node && !node->is_table()) throw InputError(table_source + ": optimize: expected a table [optimize]");
+  if (!node && !a.optimize_file.empty())
+    throw InputError(table_source + ": optimize: missing; the file needs an [optimize] table (docs/design.md)");
+  Parsed p = read_optimize(node ? node->as_table() : nullptr, table_source, doc, ctx.study);
+  if (a.max_evaluations) p.problem.max_evaluations = *a.max_evaluations;
+  const auto variables = p.problem.variables;
+  p.problem.study_at = [&doc, &variables](const Eigen::VectorXd& v) {
+    for (std::size_t i = 0; i < variables.size(); ++i) doc.set(variables[i].key, v(static_cast<Eigen::Index>(i)));
+    return doc.study();
+  };
+  if (!ctx.global.quiet)
+    p.problem.progress = [&ctx](int evaluation, double objective, double worst) {
+      ctx.err << fmt::format("optimize: design {}, objective {:.5g}, least margin {:.3g}\n", evaluation, objective, worst);
+    };
+  const study::DesignResult r = study::optimise_design(p.problem);
+
+  for (std::size_t i = 0; i < variables.size(); ++i) doc.set(variables[i].key, r.best.values(static_cast<Eigen::Index>(i)));
+  std::string optimised = doc.text(10);
+  if (r.sensors != r.start_sensors)
+    optimised += fmt::format("\n# flexgrip optimize placed the sensors: best_sensors = [{}]\n", sensors_text(r.sensors));
+  {
+    StudyDocument back(optimised, "optimised study");
+    for (const auto& v : variables) (void)back.value(v.key, v.key);
+    (void)back.study();
+  }
+  std::string out_path = a.study_out;
+  if (out_path.empty())
+    out_path = ctx.global.study_path.empty() || ctx.global.study_path == "-"
+                   ? "optimized.toml"
+                   : std::filesystem::path(ctx.global.study_path).stem().string() + ".optimized.toml";
+  const std::string text_report = report_text(ctx.study, p, r, out_path);
+  json j{{"start", point_json(r.start)},
+         {"optimised", point_json(r.best)},
+         {"variables", json::array()},
+         {"evaluations", r.evaluations},
+         {"gradients", r.gradients},
+         {"hinges_solved", r.hinges_solved},
+         {"hinges_reused", r.hinges_reused},
+         {"message", r.message},
+         {"converged", r.converged},
+         {"neighbours", r.neighbours},
+         {"better_neighbours", r.better_neighbours},
+         {"compass_moves", r.compass_moves},
+         {"compass_passes", r.compass_passes},
+         {"seconds", r.seconds},
+         {"optimized_study", out_path}};
+  for (const auto& v : variables)
+    j["variables"].push_back({{"key", v.key}, {"unit", v.unit}, {"start", v.start}, {"lower", v.lower}, {"upper", v.upper}});
+  if (!r.converged) ctx.err << fmt::format("flexgrip: warning: optimize: stopped before converging ({})\n", one_line(r.message));
+  report(ctx, "optimize", text_report, j.dump(2) + "\n", {{"optimized.toml", optimised}});
+  write_whole_file(out_path, optimised, out_path);
+  return ExitCode::ok;
+}
+
+}  // namespace flexgrip::app

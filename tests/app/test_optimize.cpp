@@ -1,0 +1,66 @@
+// `flexgrip optimize` end to end: a small optimisation of the thesis gripper improves the pull-out
+// force with every constraint met, no neighbour is better and feasible, the optimised study
+// reads back and `flexgrip control` on it gives the reported optimum; the corpus of bad
+// optimisations (one line, exit 3 or 5, nothing written).
+#include "tests/app/cli_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+namespace fs = std::filesystem;
+using flexgrip::test::corpus_rows;
+using flexgrip::test::run;
+using flexgrip::test::slurp;
+using flexgrip::test::temp_path;
+using flexgrip::test::write;
+using json = nlohmann::json;
+
+TEST(Optimize, TwoHingesOfTheThesisGripperGiveMorePullOutWithEveryConstraintMet) {
+  const fs::path file = temp_path("optimize-two.toml"), out = temp_path("optimize-two-out"), study = temp_path("optimize-two-study.toml");
+  write(file, "[optimize]\nhinges = [3, 7]\ngeometry = [\"length\", \"thickness\"]\ngrasp_samples = 50\n");
+  const auto r = run("--out " + out.string() + " --json optimize --optimize " + file.string() + " --study-out " + study.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  const double before = j["start"]["pull_out"], after = j["optimised"]["pull_out"];
+  EXPECT_GT(after, before * 1.01) << "the optimiser moved nothing";
+  for (const auto& c : j["optimised"]["constraints"]) EXPECT_GE(c["margin"].get<double>(), 0.0) << c["name"];
+  EXPECT_GE(j["optimised"]["held"].get<double>(), 0.95);
+  EXPECT_EQ(j["variables"].size(), 4u);
+  // the bounds hold, the thickness above the printable minimum
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double v = j["optimised"]["values"][i];
+    EXPECT_GE(v, j["variables"][i]["lower"].get<double>());
+    EXPECT_LE(v, j["variables"][i]["upper"].get<double>());
+  }
+  EXPECT_GE(j["variables"][1]["lower"].get<double>(), 0.7);  // mm
+  // the sweep around the optimum: each value ± 1 % of its range (one side at a bound), none
+  // better and feasible
+  EXPECT_GE(j["neighbours"].get<int>(), 4);
+  EXPECT_EQ(j["better_neighbours"], 0);
+  EXPECT_LE(j["neighbours"].get<int>(), 8);
+  // the optimised study is the user's file with the values in place: the control law on its
+  // regenerated BLM gives the optimum the optimiser reported
+  const auto c = run("--study " + study.string() + " --dataset regenerated --json control --sensors 2,8,10");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NEAR(json::parse(c.out)["external_force"].get<double>(), after, 1e-9 * after);
+  EXPECT_EQ(slurp(out / "optimized.toml"), slurp(study));
+  EXPECT_TRUE(fs::exists(out / "optimize.md"));
+}
+
+TEST(Optimize, BadInputCorpus) {
+  for (const auto& f : corpus_rows("bad_optimizes", 4)) {
+    const fs::path file = temp_path("bad-optimize-" + f[0] + ".toml");
+    write(file, f[1] + "\n");
+    const fs::path out = temp_path("bad-optimize-out-" + f[0]), study = temp_path("bad-optimize-study-" + f[0] + ".toml");
+    const auto r = run("--out " + out.string() + " optimize --optimize " + file.string() + " --study-out " + study.string());
+    EXPECT_EQ(r.code, std::stoi(f[2])) << f[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(f[3]), std::string::npos) << f[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": not one line: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << f[0] << ": wrote its output";
+    EXPECT_FALSE(fs::exists(study)) << f[0] << ": wrote a study";
+  }
+}

@@ -1,0 +1,82 @@
+// The design optimiser's chain, link by link against central differences of values solved
+// again, and the closed form of the 2-D hinge's dependence on its height.
+#include "app/study.hpp"
+#include "study/optimize.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+using namespace flexgrip;
+
+namespace {
+
+study::Study thesis() { return app::parse_study(app::default_study_text(), "<default>"); }
+
+/// Three geometry values of the thesis gripper, in mm: t of hinge 3, L of hinge 1, h of hinge 5.
+study::DesignProblem three_values() {
+  study::DesignProblem p;
+  p.variables = {{"hinges[3].thickness", "mm", 0.79, 0.7, 0.95},
+                 {"hinges[1].length", "mm", 20.0, 16.0, 24.0},
+                 {"hinges[5].height", "mm", 33.0, 26.4, 39.6}};
+  const study::Study base = thesis();
+  p.study_at = [base](const Eigen::VectorXd& v) {
+    study::Study s = base;
+    s.hinges[2].thickness = v(0) * 1e-3;
+    s.hinges[0].leaf_length = v(1) * 1e-3;
+    s.hinges[4].height = v(2) * 1e-3;
+    return s;
+  };
+  p.limits.grasp_samples = 40;
+  return p;
+}
+
+Eigen::VectorXd start(const study::DesignProblem& p) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(p.variables.size()));
+  for (std::size_t i = 0; i < p.variables.size(); ++i) v(static_cast<Eigen::Index>(i)) = p.variables[i].start;
+  return v;
+}
+
+double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).norm() / std::max(b.norm(), 1e-300); }
+
+}  // namespace
+
+TEST(Optimize, EachLinkOfTheChainAgreesWithCentralDifferences) {
+  const auto p = three_values();
+  study::HingeCache cache;
+  study::DesignEvaluator e(p, cache);
+  for (int j = 0; j < 3; ++j) {
+    const auto links = e.check_links(start(p), j, 2e-3);
+    ASSERT_EQ(links.size(), 4u) << "the control law is feasible at the start";
+    for (const auto& l : links) {
+      ASSERT_EQ(l.chain.size(), l.differences.size()) << l.link;
+      EXPECT_GT(l.differences.norm(), 0.0) << p.variables[static_cast<std::size_t>(j)].key << ": " << l.link << " does not move";
+      // the hinge models: the chain's difference at Δ against one at 2Δ (the FEM solved again on
+      // a mesh of the same topology); the BLM and the control optimum: implicit derivatives and
+      // the envelope theorem against the PRBM and the control law solved again
+      EXPECT_LE(relative(l.chain, l.differences), 1e-4) << p.variables[static_cast<std::size_t>(j)].key << ": " << l.link << "\nchain "
+                                                        << l.chain.transpose() << "\ndifferences " << l.differences.transpose();
+    }
+  }
+}
+
+TEST(Optimize, ThePlaneHingeScalesWithItsLeavesWidthExactly) {
+  // The 2-D model's leaves are h − 2g wide in all: K0, moments and support stiffness scale with
+  // it, strains do not depend on it. dK0/dh = K0/(h − 2g) is the closed form.
+  const auto p = three_values();
+  study::HingeCache cache;
+  study::DesignEvaluator e(p, cache);
+  const auto links = e.check_links(start(p), 2, 2e-3);
+  const auto& models = links.front();
+  ASSERT_EQ(models.link, "hinge models");
+  const auto s = thesis();
+  const auto& h5 = s.hinges[4];
+  const double width = h5.height - 2.0 * h5.leaf_gap;
+  const auto r = cache.response(s, h5, study::HingeModelKind::plane);
+  // entries per hinge: k0, m2, m3, a1_y, a2_y, K_t,xx, K_t,yy, dK/dN; then the peak strains
+  const Eigen::Index at = 4 * 8;
+  EXPECT_NEAR(models.chain(at) * 1e3 * width / r.small_angle_stiffness, 1.0, 1e-6);  // per mm
+  EXPECT_NEAR(models.chain(at + 5) * 1e3 * width / r.support.front().matrix(0, 0), 1.0, 1e-5);
+  EXPECT_LE(std::abs(models.chain(7 * 8 + 4)) * 1e3 * width, 1e-6 * 0.02);  // hinge 5's peak strain: no dependence
+}
