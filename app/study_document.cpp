@@ -224,7 +224,11 @@ void StudyDocument::set(const std::string& key, double v, const std::string& uni
   const DocumentValue old = read_value(loc, key, key, true);
   const bool own_unit = loc.node->is_string() && !unit.empty();
   if (old.integer) {
-    loc.parent_table->insert_or_assign(loc.key_in_table, static_cast<std::int64_t>(std::llround(v)));
+    const auto i = static_cast<std::int64_t>(std::llround(v));
+    if (loc.parent_array)  // an entry of an integer list (selection.best_sensors[2])
+      loc.parent_array->replace(loc.parent_array->cbegin() + static_cast<std::ptrdiff_t>(loc.index_in_array), i);
+    else
+      loc.parent_table->insert_or_assign(loc.key_in_table, i);
     v = std::round(v);
   } else if (loc.node->is_string()) {
     const std::string text = fmt::format("{:.17g} {}", v, own_unit ? unit : old.unit);

@@ -1005,6 +1005,10 @@ TEST(Cli, SetOverridesAStudyValueExactlyAsEditingTheFileDoes) {
   EXPECT_NE(c.out.find("thickness = \"900 um\"\n"), std::string::npos);
   EXPECT_NE(c.out.find("friction = 0.25 "), std::string::npos);
   EXPECT_NE(c.out.find("samples = 100\n"), std::string::npos);
+  // an entry of an integer list (this crashed before: the entry has an array, not a table, above it)
+  const auto l = run("--set selection.best_sensors.1=5 config");
+  ASSERT_EQ(l.code, 0) << l.err;
+  EXPECT_NE(l.out.find("best_sensors = [5, 8, 10]"), std::string::npos) << l.out;
 }
 
 TEST(Cli, RunKeysItsCacheOnTheStudyWithItsOverrides) {
