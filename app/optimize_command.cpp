@@ -263,9 +263,26 @@ ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
   const study::DesignResult r = study::optimise_design(p.problem);
 
   for (std::size_t i = 0; i < variables.size(); ++i) doc.set(variables[i].key, r.best.values(static_cast<Eigen::Index>(i)));
+  // placed sensors go into [selection] best_sensors, entry by entry (the same count)
+  bool placed_in_file = r.sensors == r.start_sensors;
+  if (!placed_in_file) {
+    try {
+      const auto key = [](std::size_t i) { return fmt::format("selection.best_sensors[{}]", i + 1); };
+      for (std::size_t i = 0; i < r.sensors.size(); ++i) (void)doc.value(key(i), key(i), true);
+      for (std::size_t i = 0; i < r.sensors.size(); ++i) doc.set(key(i), r.sensors[i]);
+      placed_in_file = true;
+    } catch (const InputError&) {
+      // the study names no best_sensors of that length: said in the file and on stderr
+    }
+  }
   std::string optimised = doc.text(10);
-  if (r.sensors != r.start_sensors)
-    optimised += fmt::format("\n# flexgrip optimize placed the sensors: best_sensors = [{}]\n", sensors_text(r.sensors));
+  if (!placed_in_file) {
+    optimised += fmt::format("\n# flexgrip optimize placed the sensors: set [selection] best_sensors = [{}]\n", sensors_text(r.sensors));
+    ctx.err << fmt::format(
+        "flexgrip: warning: optimize: the study has no best_sensors list of {} entries to write the placed sensors "
+        "into; set [selection] best_sensors = [{}]\n",
+        r.sensors.size(), sensors_text(r.sensors));
+  }
   {
     StudyDocument back(optimised, "optimised study");
     for (const auto& v : variables) (void)back.value(v.key, v.key);

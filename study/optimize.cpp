@@ -570,6 +570,7 @@ DesignResult optimise_design(const DesignProblem& problem) {
   std::vector<int> sensors = r.start_sensors;
   Eigen::VectorXd from = start;
   Neighbourhood last;
+  std::vector<int> checked;  // the sensors of the last neighbour check
   const int rounds = problem.place_sensors ? std::max(1, problem.sensor_rounds) : 1;
   for (int round = 0; round < rounds; ++round) {
     std::optional<DesignPoint> found;
@@ -581,6 +582,7 @@ DesignResult optimise_design(const DesignProblem& problem) {
     // neighbour, which is then the neighbour check
     if (problem.neighbour_step > 0.0)
       for (int pass = 0; pass <= problem.compass_passes; ++pass) {
+        checked = sensors;
         last = around(*best, sensors, pass < problem.compass_passes);
         if (problem.progress) problem.progress(evaluator.evaluations(), best->objective, best->worst_margin());
         if (last.better == 0) break;
@@ -610,6 +612,11 @@ DesignResult optimise_design(const DesignProblem& problem) {
                                  !r.start.control_feasible
                                      ? fmt::format("has no admissible actuator force (least violation {:.3g} N)", r.start.min_violation)
                                      : "misses " + worst));
+  }
+  // the placed sensors' design confirmed with them
+  if (problem.neighbour_step > 0.0 && checked != best->sensors) {
+    DesignPoint at = *best;
+    last = around(at, best->sensors, false);
   }
   r.best = *best;
   r.sensors = r.best.sensors;

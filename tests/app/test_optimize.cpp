@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using flexgrip::test::corpus_rows;
@@ -63,4 +64,27 @@ TEST(Optimize, BadInputCorpus) {
     EXPECT_FALSE(fs::exists(out)) << f[0] << ": wrote its output";
     EXPECT_FALSE(fs::exists(study)) << f[0] << ": wrote a study";
   }
+}
+
+TEST(Optimize, PlacedSensorsAreWrittenIntoTheStudyAndGiveTheReportedOptimum) {
+  // the geometry first, then the best-ranked 3 of the 10 candidates on the optimised design's BLM
+  const fs::path file = temp_path("optimize-place.toml"), study = temp_path("optimize-place-study.toml");
+  write(file, "[optimize]\nhinges = [3]\ngeometry = [\"thickness\"]\nsensors = \"place\"\ngrasp_samples = 50\n");
+  const auto r = run("--json optimize --optimize " + file.string() + " --study-out " + study.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  const auto placed = j["optimised"]["sensors"].get<std::vector<int>>();
+  ASSERT_EQ(placed.size(), 3u);
+  EXPECT_NE(placed, (std::vector<int>{2, 8, 10})) << "the thesis's sensors are not the best on the thinner hinge";
+  EXPECT_EQ(j["better_neighbours"], 0);
+  const std::string text = slurp(study);
+  const std::string list =
+      "best_sensors = [" + std::to_string(placed[0]) + ", " + std::to_string(placed[1]) + ", " + std::to_string(placed[2]) + "]";
+  EXPECT_NE(text.find(list), std::string::npos) << text;
+  // `flexgrip control` on the written study (its best_sensors) gives the optimum
+  const auto c = run("--study " + study.string() + " --json control");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const double after = j["optimised"]["pull_out"];
+  EXPECT_NEAR(json::parse(c.out)["external_force"].get<double>(), after, 1e-9 * after);
+  EXPECT_GT(after, j["start"]["pull_out"].get<double>());
 }
