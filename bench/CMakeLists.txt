@@ -31,3 +31,8 @@ target_link_libraries(bench_flops PRIVATE flexgrip::fem SuiteSparse::all BLAS::B
 
 add_executable(bench_ccx bench_ccx.cpp)
 target_link_libraries(bench_ccx PRIVATE flexgrip::fem flexgrip::mesh fmt::fmt flexgrip::warnings)
+
+add_executable(bench_optimize bench_optimize.cpp)
+target_link_libraries(bench_optimize PRIVATE fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)
+target_compile_definitions(bench_optimize PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>")
+add_dependencies(bench_optimize flexgrip)
