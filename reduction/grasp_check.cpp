@@ -8,15 +8,77 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <random>
+#include <stdexcept>
 
 namespace flexgrip::reduction {
 
-ControlledGrasp grasp_under_control(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
-                                    const blm::SensorModel& sm, const std::vector<int>& ids, const blm::ParamVector& x,
-                                    const std::function<double(int)>& noise, blm::Direction direction, const blm::ControlOptions& control) {
+namespace {
+
+/// A first-order start for the grasp check's solves, q(x, u) ≈ q̄ + Q_x (x − x̄) + Q_u (u − ū), from
+/// the implicit derivatives at the nominal grasp: Newton from there needs about half the
+/// iterations it needs from q̄. Without friction only (a frictional solve follows its path).
+struct Predictor {
+  Eigen::VectorXd q;
+  Eigen::MatrixXd Qx, Qu;
+  blm::ParamVector x;
+  blm::InputVector u;
+};
+
+std::optional<Predictor> make_predictor(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal) {
+  if (m.friction > 0.0 || !nominal.converged || nominal.q.size() != m.unknowns()) return std::nullopt;
+  const auto nx = model.x_bar.size(), nu = model.u_bar.size();
+  Eigen::MatrixXd rates(m.unknowns(), nx + nu);
+  Eigen::VectorXd lo, hi;
+  for (Eigen::Index i = 0; i < nx + nu; ++i) {
+    // the residual is linear in u and smooth in x: central differences at the fixed state
+    blm::ParamVector xl = model.x_bar, xh = model.x_bar;
+    blm::InputVector ul = model.u_bar, uh = model.u_bar;
+    const double h = i < nx ? 1e-7 : 1e-3;  // m, N
+    if (i < nx) {
+      xl(i) -= h;
+      xh(i) += h;
+    } else {
+      ul(i - nx) -= h;
+      uh(i - nx) += h;
+    }
+    equilibrium_residual(m, nominal.q, xl, ul, lo, nullptr);
+    equilibrium_residual(m, nominal.q, xh, uh, hi, nullptr);
+    rates.col(i) = (hi - lo) / (2.0 * h);
+  }
+  try {
+    const Eigen::MatrixXd t = equilibrium_tangent(m, nominal.q, model.x_bar, model.u_bar, rates);
+    return Predictor{nominal.q, t.leftCols(nx), t.rightCols(nu), model.x_bar, model.u_bar};
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
+
+/// The equilibrium at (x, u): Newton from `predicted` when it converges there, else as before
+/// from `start` along the path from (start_x, start_u).
+Equilibrium solve_from(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd* predicted,
+                       const Equilibrium& start, const blm::ParamVector& start_x, const blm::InputVector& start_u) {
+  if (predicted) {
+    Equilibrium guess;
+    guess.q = *predicted;
+    guess.converged = true;
+    SolveOptions direct;
+    direct.max_load_steps = 0;
+    Equilibrium e = solve_equilibrium(m, x, u, &guess, nullptr, nullptr, direct);
+    if (e.converged) return e;
+  }
+  return solve_equilibrium(m, x, u, &start, &start_x, &start_u);
+}
+
+ControlledGrasp controlled_grasp(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
+                                 const blm::SensorModel& sm, const std::vector<int>& ids, const blm::ParamVector& x,
+                                 const std::function<double(int)>& noise, blm::Direction direction, const blm::ControlOptions& control,
+                                 const Predictor* p) {
   ControlledGrasp g;
-  g.nominal = solve_equilibrium(m, x, model.u_bar, &nominal, &model.x_bar, &model.u_bar);
+  Eigen::VectorXd guess;
+  if (p) guess = p->q + p->Qx * (x - p->x);
+  g.nominal = solve_from(m, x, model.u_bar, p ? &guess : nullptr, nominal, model.x_bar, model.u_bar);
   if (!g.nominal.converged) return g;
   Eigen::VectorXd z(static_cast<Eigen::Index>(ids.size()));
   for (std::size_t s = 0; s < ids.size(); ++s)
@@ -32,9 +94,18 @@ ControlledGrasp grasp_under_control(const Mechanism& m, const blm::BlmModel& mod
   const Eigen::Vector2d pull = blm::pull_out_direction(g.control.angle);
   g.u(0) = g.control.external_force * pull.x();
   g.u(1) = g.control.external_force * pull.y();
-  g.applied = solve_equilibrium(m, x, g.u, &g.nominal, &x, &model.u_bar);
+  if (p) guess = g.nominal.q + p->Qu * (g.u - p->u);
+  g.applied = solve_from(m, x, g.u, p ? &guess : nullptr, g.nominal, x, model.u_bar);
   g.status = g.applied.converged ? ControlledGrasp::Status::applied : ControlledGrasp::Status::applied_failed;
   return g;
+}
+
+}  // namespace
+
+ControlledGrasp grasp_under_control(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
+                                    const blm::SensorModel& sm, const std::vector<int>& ids, const blm::ParamVector& x,
+                                    const std::function<double(int)>& noise, blm::Direction direction, const blm::ControlOptions& control) {
+  return controlled_grasp(m, model, nominal, prior, sm, ids, x, noise, direction, control, nullptr);
 }
 
 namespace {
@@ -62,6 +133,7 @@ std::vector<double> grasp_margins(const Mechanism& m, const blm::BlmModel& model
                                   const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o, const GraspCheck& drawn,
                                   const std::vector<int>& samples) {
   const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
+  const auto predictor = make_predictor(m, model, nominal);
   std::vector<double> out;
   for (const int k : samples) {
     const auto& noise = drawn.noises.at(static_cast<std::size_t>(k));
@@ -76,6 +148,7 @@ std::vector<double> grasp_margins(const Mechanism& m, const blm::BlmModel& model
 GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
                         const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o) {
   const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
+  const auto predictor = make_predictor(m, model, nominal);
   GraspCheck out;
   out.min_force = 1e300;
   std::mt19937_64 rng(o.seed);
@@ -94,7 +167,8 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
       drawn.push_back(std::sqrt(sm.noise_variance(s)) * normal(rng));
       return drawn.back();
     };
-    const ControlledGrasp g = grasp_under_control(m, model, nominal, prior, sm, o.sensors, x, noise, o.direction, o.control);
+    const ControlledGrasp g =
+        controlled_grasp(m, model, nominal, prior, sm, o.sensors, x, noise, o.direction, o.control, predictor ? &*predictor : nullptr);
     out.objects.push_back(x);
     out.noises.push_back(std::move(drawn));
     bool crushed = false, dropped = false;

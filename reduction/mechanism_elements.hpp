@@ -103,17 +103,32 @@ struct HingeEnergy {
     e = d - lift<T>(h->neutral_offset) - (lift<T>(m.a1) + (lift<T>(m.a2) + (lift<T>(m.a3) + lift<T>(m.a4) * t) * t) * t) * t;
   }
 
+  /// The energy as a function of the relative displacement d (hinge frame) and the deflection t.
   template <class T>
-  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
-    V2<T> d, e;
-    T t;
-    kinematics(v, d, t, e);
+  T energy_of(const V2<T>& d, const T& t) const {
     const HingeModel& m = h->model;
+    const V2<T> e = d - lift<T>(h->neutral_offset) - (lift<T>(m.a1) + (lift<T>(m.a2) + (lift<T>(m.a3) + lift<T>(m.a4) * t) * t) * t) * t;
     const V2<T> ke = support_times<T>(m, e);
     T energy = k<T>(0.5) * dot2<T>(e, ke) + t * t * (k<T>(0.5 * m.k0) + t * (k<T>(m.m2 / 3.0) + t * k<T>(m.m3 / 4.0)));
     if (load_dependence && m.dk_dn != 0.0) energy += k<T>(0.5) * stiffness_change<T>(m, ke(1)) * t * t;
     return energy;
   }
+
+  template <class T>
+  T operator()(const Eigen::Matrix<T, N, 1>& v) const {
+    V2<T> d, e;
+    T t;
+    kinematics(v, d, t, e);
+    return energy_of(d, t);
+  }
+
+  /// Value, gradient and Hessian over the six variables: the energy's in (d_x, d_y, t) by
+  /// automatic differentiation in three variables, the kinematics' in closed form (a rigid
+  /// rotation's derivatives), chained. The same as nested differentiation in six variables to
+  /// round-off (tests/reduction/test_prbm.cpp), a fifth of its cost.
+  /// Without H, the gradient alone (the energy's in three variables to first order).
+  void derivatives(const Eigen::Matrix<double, N, 1>& v, double& value, Eigen::Matrix<double, N, 1>& g,
+                   Eigen::Matrix<double, N, N>* H) const;
 
   /// The rotational spring's moment M_e = U'(t) + ΔK(N)·t (N·m): what a viscoelastic hinge relaxes.
   template <class T>
@@ -268,6 +283,55 @@ void second_order(const F& f, const Eigen::Matrix<double, N, 1>& x, double& valu
     const Ad1<N>& di = r.derivatives()(i);
     H.row(i) = di.derivatives().transpose();
   }
+}
+
+inline void HingeEnergy::derivatives(const Eigen::Matrix<double, N, 1>& v, double& value, Eigen::Matrix<double, N, 1>& g,
+                                     Eigen::Matrix<double, N, N>* Hp) const {
+  // Δ = p_b − p_a with p = o + u + R(φ)(P − o); its first derivatives D (2×6) and the two
+  // second ones, ∂²Δ/∂φ_a² = R(φ_a)(P − o_a) and ∂²Δ/∂φ_b² = −R(φ_b)(P − o_b)
+  const Eigen::Vector2d pa = h->point - oa, pb = h->point - ob;
+  const double ca = std::cos(v(2)), sa = std::sin(v(2)), cb = std::cos(v(5)), sb = std::sin(v(5));
+  const Eigen::Vector2d ra(ca * pa.x() - sa * pa.y(), sa * pa.x() + ca * pa.y());
+  const Eigen::Vector2d rb(cb * pb.x() - sb * pb.y(), sb * pb.x() + cb * pb.y());
+  const Eigen::Vector2d delta((ob.x() + v(3) + rb.x()) - (oa.x() + v(0) + ra.x()), (ob.y() + v(4) + rb.y()) - (oa.y() + v(1) + ra.y()));
+  Eigen::Matrix<double, 2, N> D;
+  D << -1.0, 0.0, ra.y(), 1.0, 0.0, -rb.y(),  //
+      0.0, -1.0, -ra.x(), 0.0, 1.0, rb.x();
+  const double beta = h->bisector + v(2);
+  const Eigen::Vector2d ey(std::cos(beta), std::sin(beta)), ex(std::sin(beta), -std::cos(beta));
+  // w = (d_x, d_y, t): d_x = e_x·Δ, d_y = e_y·Δ with ∂e_x/∂φ_a = e_y, ∂e_y/∂φ_a = −e_x
+  Eigen::Matrix<double, 3, N> J;
+  J.row(0) = ex.transpose() * D;
+  J.row(1) = ey.transpose() * D;
+  J(0, 2) += ey.dot(delta);
+  J(1, 2) -= ex.dot(delta);
+  J.row(2) << 0.0, 0.0, -1.0, 0.0, 0.0, 1.0;
+  const Eigen::Matrix<double, 3, 1> w(ex.dot(delta), ey.dot(delta), v(5) - v(2) - h->neutral);
+  const auto energy = [this](const auto& x) { return energy_of(V2<typename std::remove_cvref_t<decltype(x)>::Scalar>(x(0), x(1)), x(2)); };
+  Eigen::Matrix<double, 3, 1> Fw;
+  if (!Hp) {
+    using A = Ad1<3>;
+    const Eigen::Matrix<A, 3, 1> x(A(w(0), Eigen::Vector3d::Unit(0)), A(w(1), Eigen::Vector3d::Unit(1)), A(w(2), Eigen::Vector3d::Unit(2)));
+    const A r = energy(x);
+    value = r.value();
+    g = J.transpose() * r.derivatives();
+    return;
+  }
+  Eigen::Matrix<double, 3, 3> Fww;
+  second_order<3>(energy, w, value, Fw, Fww);
+  g = J.transpose() * Fw;
+  Eigen::Matrix<double, N, N>& H = *Hp;
+  H = J.transpose() * Fww * J;
+  // F_dx ∂²d_x + F_dy ∂²d_y: the rotations' terms, rows and columns 2 and 5 only
+  for (int i = 0; i < N; ++i) {
+    const Eigen::Vector2d Di = D.col(i);
+    const double sx = ey.dot(Di), sy = -ex.dot(Di);  // ∂(∂d/∂v_i)/∂φ_a through e_x, e_y
+    const double add = Fw(0) * sx + Fw(1) * sy;
+    H(2, i) += add;
+    H(i, 2) += add;
+  }
+  H(2, 2) += Fw(0) * (ex.dot(ra) - ex.dot(delta)) + Fw(1) * (ey.dot(ra) - ey.dot(delta));
+  H(5, 5) += -(Fw(0) * ex.dot(rb) + Fw(1) * ey.dot(rb));
 }
 
 using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;

@@ -135,7 +135,12 @@ Assembly assemble(const Mechanism& m, const Eigen::VectorXd& v, bool with_hessia
     Eigen::Matrix<double, N, 1> g;
     Eigen::Matrix<double, N, N> H;
     if (with_hessian) {
-      detail::second_order<N>(f, x, e, g, H);
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(f)>, HingeEnergy>)
+        f.derivatives(x, e, g, &H);  // the hinges lead the assembly: their kinematics in closed form
+      else
+        detail::second_order<N>(f, x, e, g, H);
+    } else if constexpr (std::is_same_v<std::remove_cvref_t<decltype(f)>, HingeEnergy>) {
+      f.derivatives(x, e, g, nullptr);
     } else {
       using A1 = detail::Ad1<N>;
       Eigen::Matrix<A1, N, 1> w;
@@ -169,13 +174,18 @@ double energy_only(const Mechanism& m, const Eigen::VectorXd& v) {
 /// Hessian over all variables.
 struct Outputs {
   Eigen::VectorXd value;
-  Eigen::MatrixXd grad;            // outputs × variables
+  Eigen::MatrixXd grad;            // outputs × variables (empty for values only)
   std::vector<Eigen::MatrixXd> H;  // per output, variables × variables (contact forces only)
+  bool values_only = false;        // an equilibrium's readings: no derivatives
 };
 
 template <int N, class F, std::size_t M>
 void output(const F& f, const Eigen::VectorXd& v, const Index<M>& idx, int row, bool hessian, Outputs& o) {
   const Eigen::Matrix<double, N, 1> x = gather(v, idx);
+  if (o.values_only) {
+    o.value(row) = f(x);  // the same arithmetic as the value part of the derivatives below
+    return;
+  }
   double val = 0.0;
   Eigen::Matrix<double, N, 1> g;
   Eigen::Matrix<double, N, N> H;
@@ -193,13 +203,14 @@ void output(const F& f, const Eigen::VectorXd& v, const Index<M>& idx, int row, 
   }
 }
 
-Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
+Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian, bool values_only = false) {
   const int nc = static_cast<int>(m.contacts.size());
   const int ns = static_cast<int>(m.sensors.size());
   const auto n = v.size();
   Outputs o;
+  o.values_only = values_only;
   o.value = Eigen::VectorXd::Zero(nc + ns);
-  o.grad = Eigen::MatrixXd::Zero(nc + ns, n);
+  if (!values_only) o.grad = Eigen::MatrixXd::Zero(nc + ns, n);
   if (hessian) o.H.assign(static_cast<std::size_t>(nc), Eigen::MatrixXd::Zero(n, n));
   for (int k = 0; k < nc; ++k) {
     const Contact& c = m.contacts[static_cast<std::size_t>(k)];
@@ -280,7 +291,7 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian) {
       }
       case SensorKind::contact_force: {
         o.value(row) = -o.value(sensor.index);
-        o.grad.row(row) = -o.grad.row(sensor.index);
+        if (!values_only) o.grad.row(row) = -o.grad.row(sensor.index);
         break;
       }
     }
@@ -506,13 +517,13 @@ bool newton(const Mechanism& m, Eigen::VectorXd& q, const blm::ParamVector& x, c
 }
 
 void fill_outputs(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, Equilibrium& e) {
-  const Outputs o = outputs(m, variables(m, e.q, x, u), false);
+  const Eigen::VectorXd v = variables(m, e.q, x, u);
+  const Outputs o = outputs(m, v, false, true);
   const int nc = static_cast<int>(m.contacts.size());
   e.contact_forces = o.value.head(nc);
   e.sensor_readings = o.value.tail(static_cast<Eigen::Index>(m.sensors.size()));
   e.in_contact.assign(static_cast<std::size_t>(nc), false);
   for (int k = 0; k < nc; ++k) e.in_contact[static_cast<std::size_t>(k)] = e.contact_forces(k) > 0.0;
-  const Eigen::VectorXd v = variables(m, e.q, x, u);
   e.signed_contact_forces.resize(nc);
   for (int k = 0; k < nc; ++k) {
     const Contact& c = m.contacts[static_cast<std::size_t>(k)];

@@ -344,7 +344,7 @@ def test_calibration_equals_the_clis(cli, tmp_path):
     assert result.cost_after < result.cost_before
     # the calibrated TOML reads back with the fitted value written in place
     assert fg.parse_study(toml).gripper.contact_stiffness == study.gripper.contact_stiffness
-    assert "33.39895198 mm" in toml
+    assert f"{j['free'][1]['fitted']:.10g} mm" in toml  # the fitted opening stroke, 10 digits, in place
     with pytest.raises(fg.InputError) as e:
         fg.calibrate([("gripper.distal_lever", 6.0, 15.0)], data)
     assert str(e.value) == ("free gripper.distal_lever: [6, 15] mm is not valid; "

@@ -6,6 +6,7 @@
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/blm_validation.hpp"
 #include "reduction/grasp_check.hpp"
+#include "reduction/mechanism_elements.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/thesis_gripper.hpp"
 
@@ -450,4 +451,45 @@ TEST(Prbm, TheImplicitTangentOfAnEquilibriumIsTheDerivativeOfTheSolvedOne) {
   loose.object_rotation_support = 0.0;
   EXPECT_THROW((void)fr::equilibrium_tangent(loose, nominal().q, x_bar(), u_bar(), Eigen::VectorXd::Ones(loose.unknowns())),
                flexgrip::InputError);
+}
+
+TEST(Prbm, TheHingesClosedFormKinematicsGiveNestedDifferentiationsHessian) {
+  // a hinge with every term of its model (centre path, coupled support, load dependence),
+  // at states well away from the reference: gradient and Hessian as the six-variable nested
+  // automatic differentiation gives them, to round-off
+  fr::Hinge h;
+  h.point = {0.013, -0.021};
+  h.bisector = 0.4;
+  h.neutral = 0.07;
+  h.neutral_offset = {1e-5, -2e-5};
+  h.model.k0 = 0.13;
+  h.model.m2 = -0.02;
+  h.model.m3 = 0.05;
+  h.model.a1 = {1e-4, 2e-4};
+  h.model.a2 = {-3e-4, 5e-4};
+  h.model.a3 = {2e-4, -1e-4};
+  h.model.a4 = {1e-4, 3e-4};
+  h.model.support << 2e5, 3e4, 3e4, 9e5;
+  h.model.dk_dn = 2e-3;
+  for (const bool load : {false, true}) {
+    const fr::detail::HingeEnergy e{&h, {0.002, -0.004}, {0.031, 0.008}, load};
+    Eigen::Matrix<double, 6, 1> v;
+    for (int k = 0; k < 5; ++k) {
+      v << 1e-3 * k, -2e-3, 0.1 * k - 0.2, 3e-3, 1e-3 * k, 0.3 - 0.05 * k;
+      double ea = 0.0, eb = 0.0;
+      Eigen::Matrix<double, 6, 1> ga, gb;
+      Eigen::Matrix<double, 6, 6> Ha, Hb;
+      fr::detail::second_order<6>(e, v, ea, ga, Ha);
+      e.derivatives(v, eb, gb, &Hb);
+      double ec = 0.0;
+      Eigen::Matrix<double, 6, 1> gc;
+      e.derivatives(v, ec, gc, nullptr);  // the gradient alone
+      EXPECT_NEAR(ec, ea, 1e-13 * std::abs(ea)) << k;
+      EXPECT_LE((gc - ga).norm(), 1e-12 * ga.norm()) << k;
+      EXPECT_NEAR(eb, ea, 1e-13 * std::abs(ea)) << k;
+      EXPECT_LE((gb - ga).norm(), 1e-12 * ga.norm()) << k;
+      EXPECT_LE((Hb - Ha).norm(), 1e-12 * Ha.norm()) << k << "\n" << Ha << "\n\n" << Hb;
+      EXPECT_GT(std::abs(Ha(2, 5)), 0.0);  // the rotations couple: the check covers those terms
+    }
+  }
 }
