@@ -312,6 +312,19 @@ ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
   for (const auto& v : variables)
     j["variables"].push_back({{"key", v.key}, {"unit", v.unit}, {"start", v.start}, {"lower", v.lower}, {"upper", v.upper}});
   if (!r.converged) ctx.err << fmt::format("flexgrip: warning: optimize: stopped before converging ({})\n", one_line(r.message));
+  if (!r.start.feasible()) {
+    // the optimiser found a feasible design from an infeasible start: say what the start missed
+    const auto worst =
+        std::min_element(r.start.constraints.begin(), r.start.constraints.end(),
+                         [](const study::DesignConstraint& l, const study::DesignConstraint& r2) { return l.margin < r2.margin; });
+    ctx.err
+        << (r.start.control_feasible && worst != r.start.constraints.end()
+                ? fmt::format(
+                      "flexgrip: warning: optimize: the start was infeasible ({} missed by {:.3g} {}); the result meets every constraint\n",
+                      worst->name, -worst->margin, worst->unit)
+                : std::string(
+                      "flexgrip: warning: optimize: the start had no admissible actuator force; the result meets every constraint\n"));
+  }
   report(ctx, "optimize", text_report, j.dump(2) + "\n", {{"optimized.toml", optimised}});
   write_whole_file(out_path, optimised, out_path);
   return ExitCode::ok;

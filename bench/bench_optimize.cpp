@@ -33,9 +33,10 @@ int main(int argc, char** argv) {
     fmt::print(
         "run {}: {:.1f} s wall ({:.1f} s in the optimiser), {} designs, {} with gradients (21 values each); pull-out {:.4f} → {:.4f} N, "
         "acceleration {:.2f} → {:.2f} m/s², held {:.0f} %, compass moves {}, neighbours better {}/{}\n",
-        k + 1, walls.back(), seconds, evaluations, gradients, j["start"]["pull_out"].get<double>(), j["optimised"]["pull_out"].get<double>(),
-        j["start"]["acceleration"].get<double>(), j["optimised"]["acceleration"].get<double>(), 100.0 * j["optimised"]["held"].get<double>(),
-        j["compass_moves"].get<int>(), j["better_neighbours"].get<int>(), j["neighbours"].get<int>());
+        k + 1, walls.back(), seconds, evaluations, gradients, j["start"]["pull_out"].get<double>(),
+        j["optimised"]["pull_out"].get<double>(), j["start"]["acceleration"].get<double>(), j["optimised"]["acceleration"].get<double>(),
+        100.0 * j["optimised"]["held"].get<double>(), j["compass_moves"].get<int>(), j["better_neighbours"].get<int>(),
+        j["neighbours"].get<int>());
   }
   fmt::print("21-value optimisation of the thesis gripper: {:.1f}–{:.1f} s wall over {} runs (target < 300 s)\n",
              *std::min_element(walls.begin(), walls.end()), *std::max_element(walls.begin(), walls.end()), runs);
