@@ -69,7 +69,10 @@ TEST(Optimize, BadInputCorpus) {
 TEST(Optimize, PlacedSensorsAreWrittenIntoTheStudyAndGiveTheReportedOptimum) {
   // the geometry first, then the best-ranked 3 of the 10 candidates on the optimised design's BLM
   const fs::path file = temp_path("optimize-place.toml"), study = temp_path("optimize-place-study.toml");
-  write(file, "[optimize]\nhinges = [3]\ngeometry = [\"thickness\"]\nsensors = \"place\"\ngrasp_samples = 50\n");
+  // with the actuator's upper limit as a further value (any study value by its --set key)
+  write(file,
+        "[optimize]\nhinges = [3]\ngeometry = [\"thickness\"]\nsensors = \"place\"\ngrasp_samples = 50\n\n[[optimize.variables]]\n"
+        "key = \"inputs.actuator_range[2]\"\nmin = \"30 N\"\nmax = \"100 N\"\n");
   const auto r = run("--json optimize --optimize " + file.string() + " --study-out " + study.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
@@ -77,6 +80,13 @@ TEST(Optimize, PlacedSensorsAreWrittenIntoTheStudyAndGiveTheReportedOptimum) {
   ASSERT_EQ(placed.size(), 3u);
   EXPECT_NE(placed, (std::vector<int>{2, 8, 10})) << "the thesis's sensors are not the best on the thinner hinge";
   EXPECT_EQ(j["better_neighbours"], 0);
+  ASSERT_EQ(j["variables"].size(), 2u);
+  EXPECT_EQ(j["variables"][1]["key"], "inputs.actuator_range[2]");
+  EXPECT_EQ(j["variables"][1]["unit"], "N");
+  const double fa_max = j["optimised"]["values"][1];
+  EXPECT_GE(fa_max, 30.0);
+  EXPECT_LE(fa_max, 100.0);
+  EXPECT_LE(j["optimised"]["actuator_force"].get<double>(), fa_max + 1e-9);  // the control law keeps within the range
   const std::string text = slurp(study);
   const std::string list =
       "best_sensors = [" + std::to_string(placed[0]) + ", " + std::to_string(placed[1]) + ", " + std::to_string(placed[2]) + "]";
