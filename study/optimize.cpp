@@ -465,17 +465,16 @@ std::string nlopt_reason(nlopt_result code) {
   }
 }
 
-/// One geometry optimisation from `start` with `sensors`; the best feasible design, and why it stopped.
+/// One geometry optimisation from `start` with `sensors` and `m` constraints (their count does not
+/// depend on the design); the best feasible design, and why it stopped.
 std::string optimise_once(const DesignProblem& problem, DesignEvaluator& evaluator, const std::vector<int>& sensors,
-                          const Eigen::VectorXd& start, std::optional<DesignPoint>& best, bool& converged, int& iterations) {
+                          const Eigen::VectorXd& start, unsigned m, std::optional<DesignPoint>& best, bool& converged, int& iterations) {
   const auto n = static_cast<unsigned>(problem.variables.size());
   Run run{problem, evaluator, sensors, Eigen::VectorXd(n), Eigen::VectorXd(n), {}, {}, 0, {}};
   for (unsigned i = 0; i < n; ++i) {
     run.lower(i) = problem.variables[i].lower;
     run.range(i) = problem.variables[i].upper - problem.variables[i].lower;
   }
-  const DesignPoint first = evaluator.evaluate(start, false, sensors);
-  const unsigned m = static_cast<unsigned>(first.constraints.size());
   const nlopt_algorithm algorithm = problem.algorithm == DesignAlgorithm::slsqp ? NLOPT_LD_SLSQP
                                     : problem.algorithm == DesignAlgorithm::mma ? NLOPT_LD_MMA
                                                                                 : NLOPT_LN_COBYLA;
@@ -574,7 +573,8 @@ DesignResult optimise_design(const DesignProblem& problem) {
   const int rounds = problem.place_sensors ? std::max(1, problem.sensor_rounds) : 1;
   for (int round = 0; round < rounds; ++round) {
     std::optional<DesignPoint> found;
-    r.message = optimise_once(problem, evaluator, sensors, from, found, r.converged, r.iterations);
+    r.message = optimise_once(problem, evaluator, sensors, from, static_cast<unsigned>(r.start.constraints.size()), found, r.converged,
+                              r.iterations);
     if (found && (!best || found->objective > best->objective || best->sensors != sensors)) best = found;
     if (!best) break;
     // the optimiser stops at its tolerance, or short on a kink of the held constraint (its

@@ -152,7 +152,8 @@ class DesignEvaluator {
 struct DesignResult {
   DesignPoint start, best;
   std::vector<int> start_sensors, sensors;  ///< the best design's (placement may change them)
-  int evaluations = 0, gradients = 0, iterations = 0;
+  int evaluations = 0, gradients = 0;       ///< designs evaluated in all (neighbours included), and with a gradient
+  int iterations = 0;                       ///< of them, the optimiser's own (NLopt's evaluations)
   int hinges_solved = 0, hinges_reused = 0;
   std::string message;  ///< why the optimiser stopped
   bool converged = false;
