@@ -232,36 +232,33 @@ json point_json(const study::DesignPoint& d) {
 
 }  // namespace
 
-ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
-  const std::string source = study_source(ctx.global.study_path);
-  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
-  StudyDocument doc(text, source);
-  const std::string table_source = a.optimize_file.empty() ? source : a.optimize_file;
+OptimizeSetup read_optimize_setup(const std::string& text, const std::string& source, const std::string& table_text,
+                                  const std::string& table_source, bool table_required) {
+  OptimizeSetup setup;
+  setup.doc = std::make_shared<StudyDocument>(text, source);
   toml::table root;
   try {
-    root = toml::parse(
-        a.optimize_file.empty() ? text : read_input_file(a.optimize_file, "an optimisation file (TOML with an [optimize] table)"),
-        table_source);
+    root = toml::parse(table_text, table_source);
   } catch (const toml::parse_error& e) {
     throw InputError(table_source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
   }
   const toml::node* node = root.get("optimize");
   if (node && !node->is_table()) throw InputError(table_source + ": optimize: expected a table [optimize]");
-  if (!node && !a.optimize_file.empty())
-    throw InputError(table_source + ": optimize: missing; the file needs an [optimize] table (docs/design.md)");
-  Parsed p = read_optimize(node ? node->as_table() : nullptr, table_source, doc, ctx.study);
-  if (a.max_evaluations) p.problem.max_evaluations = *a.max_evaluations;
-  const auto variables = p.problem.variables;
-  p.problem.study_at = [&doc, &variables](const Eigen::VectorXd& v) {
-    for (std::size_t i = 0; i < variables.size(); ++i) doc.set(variables[i].key, v(static_cast<Eigen::Index>(i)));
-    return doc.study();
+  if (!node && table_required) throw InputError(table_source + ": optimize: missing; the file needs an [optimize] table (docs/design.md)");
+  Parsed p = read_optimize(node ? node->as_table() : nullptr, table_source, *setup.doc, setup.doc->study());
+  setup.problem = std::move(p.problem);
+  const auto variables = setup.problem.variables;
+  const std::shared_ptr<StudyDocument> doc = setup.doc;
+  setup.problem.study_at = [doc, variables](const Eigen::VectorXd& v) {
+    for (std::size_t i = 0; i < variables.size(); ++i) doc->set(variables[i].key, v(static_cast<Eigen::Index>(i)));
+    return doc->study();
   };
-  if (!ctx.global.quiet)
-    p.problem.progress = [&ctx](int evaluation, double objective, double worst) {
-      ctx.err << fmt::format("optimize: design {}, objective {:.5g}, least margin {:.3g}\n", evaluation, objective, worst);
-    };
-  const study::DesignResult r = study::optimise_design(p.problem);
+  return setup;
+}
 
+std::string optimised_study_text(const OptimizeSetup& setup, const study::DesignResult& r, std::string* warning) {
+  StudyDocument& doc = *setup.doc;
+  const auto& variables = setup.problem.variables;
   for (std::size_t i = 0; i < variables.size(); ++i) doc.set(variables[i].key, r.best.values(static_cast<Eigen::Index>(i)));
   // placed sensors go into [selection] best_sensors, entry by entry (the same count)
   bool placed_in_file = r.sensors == r.start_sensors;
@@ -272,22 +269,43 @@ ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
       for (std::size_t i = 0; i < r.sensors.size(); ++i) doc.set(key(i), r.sensors[i]);
       placed_in_file = true;
     } catch (const InputError&) {
-      // the study names no best_sensors of that length: said in the file and on stderr
+      // the study names no best_sensors of that length: said in the file and in the warning
     }
   }
   std::string optimised = doc.text(10);
   if (!placed_in_file) {
     optimised += fmt::format("\n# flexgrip optimize placed the sensors: set [selection] best_sensors = [{}]\n", sensors_text(r.sensors));
-    ctx.err << fmt::format(
-        "flexgrip: warning: optimize: the study has no best_sensors list of {} entries to write the placed sensors "
-        "into; set [selection] best_sensors = [{}]\n",
-        r.sensors.size(), sensors_text(r.sensors));
+    if (warning)
+      *warning = fmt::format(
+          "the study has no best_sensors list of {} entries to write the placed sensors into; set [selection] best_sensors = [{}]",
+          r.sensors.size(), sensors_text(r.sensors));
   }
   {
     StudyDocument back(optimised, "optimised study");
     for (const auto& v : variables) (void)back.value(v.key, v.key);
     (void)back.study();
   }
+  return optimised;
+}
+
+ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
+  const std::string source = study_source(ctx.global.study_path);
+  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
+  const std::string table_source = a.optimize_file.empty() ? source : a.optimize_file;
+  const std::string table_text =
+      a.optimize_file.empty() ? text : read_input_file(a.optimize_file, "an optimisation file (TOML with an [optimize] table)");
+  OptimizeSetup setup = read_optimize_setup(text, source, table_text, table_source, !a.optimize_file.empty());
+  if (a.max_evaluations) setup.problem.max_evaluations = *a.max_evaluations;
+  if (!ctx.global.quiet)
+    setup.problem.progress = [&ctx](int evaluation, double objective, double worst) {
+      ctx.err << fmt::format("optimize: design {}, objective {:.5g}, least margin {:.3g}\n", evaluation, objective, worst);
+    };
+  const study::DesignResult r = study::optimise_design(setup.problem);
+  std::string warning;
+  const std::string optimised = optimised_study_text(setup, r, &warning);
+  if (!warning.empty()) ctx.err << "flexgrip: warning: optimize: " << warning << "\n";
+  const Parsed p{setup.problem, ""};
+  const auto& variables = setup.problem.variables;
   std::string out_path = a.study_out;
   if (out_path.empty())
     out_path = ctx.global.study_path.empty() || ctx.global.study_path == "-"

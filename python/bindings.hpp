@@ -9,6 +9,7 @@
 
 #include <pybind11/pybind11.h>
 
+#include <string>
 #include <vector>
 
 PYBIND11_MAKE_OPAQUE(std::vector<flexgrip::mesh::HingeGeometry>)
@@ -24,5 +25,10 @@ void bind_study(pybind11::module_& m);
 void bind_stages(pybind11::module_& m);
 /// The calibration to BLM matrices.
 void bind_calibration(pybind11::module_& m);
+/// The design optimisation.
+void bind_optimize(pybind11::module_& m);
+
+/// `set` as the command line's KEY=VALUE strings: a list of them, or a dict {key: value}.
+[[nodiscard]] std::vector<std::string> override_strings(const pybind11::object& set);
 
 }  // namespace flexgrip::python

@@ -72,7 +72,8 @@ study::Study read_study(const std::string& path, const std::vector<std::string>&
   return app::parse_study(text, app::study_source(path));
 }
 
-/// `set` as the command line's KEY=VALUE strings: a list of them, or a dict {key: value}.
+}  // namespace
+
 std::vector<std::string> override_strings(const py::object& set) {
   std::vector<std::string> out;
   if (set.is_none()) return out;
@@ -84,8 +85,6 @@ std::vector<std::string> override_strings(const py::object& set) {
   for (const auto& item : set) out.push_back(py::str(item).cast<std::string>());
   return out;
 }
-
-}  // namespace
 
 void bind_errors(py::module_& m) {
   error_type = new_error(m, "Error", py::make_tuple(py::handle(PyExc_RuntimeError)),

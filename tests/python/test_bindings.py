@@ -349,3 +349,33 @@ def test_calibration_equals_the_clis(cli, tmp_path):
         fg.calibrate([("gripper.distal_lever", 6.0, 15.0)], data)
     assert str(e.value) == ("free gripper.distal_lever: [6, 15] mm is not valid; "
                             "bounds min < max around the study's value 5 mm")
+
+
+OPTIMIZE = '''
+[optimize]
+hinges = [3]
+geometry = ["thickness"]
+grasp_samples = 50
+'''
+
+
+def test_optimize_equals_the_clis(cli, tmp_path):
+    table = tmp_path / "optimize.toml"
+    table.write_text(OPTIMIZE)
+    j = cli.json("optimize", "--optimize", str(table), "--study-out", str(tmp_path / "optimized.toml"))
+    result, variables, toml = fg.optimize(table=OPTIMIZE)
+    assert [v.key for v in variables] == [v["key"] for v in j["variables"]] == ["hinges[3].thickness"]
+    assert variables[0].unit == "mm" and variables[0].lower == 0.7
+    # the same optimiser on the same study: the hinge's FEM follows the process's BLAS order
+    # (module docstring), so the optimum agrees to the FEM's tolerance, not to the last digit
+    assert close(result.best.values, j["optimised"]["values"], rel=FEM)
+    assert close(result.best.pull_out, j["optimised"]["pull_out"], rel=FEM)
+    assert close(result.start.pull_out, j["start"]["pull_out"], rel=FEM)
+    assert result.best.pull_out > result.start.pull_out
+    assert result.best.feasible() and all(c.margin >= 0.0 for c in result.best.constraints)
+    assert result.better_neighbours == 0
+    # the optimised study reads back with the value written in place
+    assert close(fg.parse_study(toml).hinges[2].thickness, result.best.values[0] * 1e-3, rel=1e-9)
+    with pytest.raises(fg.InputError) as e:
+        fg.optimize(table="[optimize]\nrange = 0\n")
+    assert "optimize.range: 0 is not valid" in str(e.value)
