@@ -62,7 +62,8 @@ void bind_optimize(py::module_& m) {
          const std::optional<int>& max_evaluations) {
         const std::string source = app::study_source(path.value_or(""));
         const std::string text = app::with_overrides(app::study_toml_text(path.value_or("")), source, override_strings(set));
-        app::OptimizeSetup setup = app::read_optimize_setup(text, source, table.value_or(text), table ? "optimize table" : source, table.has_value());
+        app::OptimizeSetup setup =
+            app::read_optimize_setup(text, source, table.value_or(text), table ? "optimize table" : source, table.has_value());
         if (max_evaluations) setup.problem.max_evaluations = *max_evaluations;
         study::DesignResult r;
         {
