@@ -230,12 +230,7 @@ struct Parsed {
 
 Parsed read_calibration(const Context& ctx, StudyDocument& doc, const std::string& toml_text) {
   const std::string& source = doc.source();
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
-  }
+  const toml::table root = parse_command_toml(toml_text, source);
   const toml::node* node = root.get("calibrate");
   if (!node || !node->is_table())
     throw InputError(source +

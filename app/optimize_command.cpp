@@ -24,7 +24,6 @@ using json = nlohmann::json;
 
 struct Parsed {
   study::DesignProblem problem;
-  std::string sensors_mode = "keep";
 };
 
 /// The hinge geometry values a study's [optimize] geometry list names.
@@ -76,13 +75,13 @@ Parsed read_optimize(const toml::table* table, const std::string& source, const 
   const DocumentValue length{0.0, "m", Dimension::length, 0, false};
   const double min_thickness = top.value_in("min_thickness", length).value_or(0.7e-3);
   if (!(min_thickness > 0.0)) top.fail(top.find("min_thickness"), "min_thickness", "must be > 0 mm");
-  out.sensors_mode = top.string("sensors", "keep");
-  if (out.sensors_mode == "place" || out.sensors_mode == "joint") {
+  const std::string sensors = top.string("sensors", "keep");
+  if (sensors == "place" || sensors == "joint") {
     p.place_sensors = true;
-    p.sensor_rounds = out.sensors_mode == "joint" ? 3 : 1;
-  } else if (out.sensors_mode != "keep") {
+    p.sensor_rounds = sensors == "joint" ? 3 : 1;
+  } else if (sensors != "keep") {
     top.fail(top.find("sensors"), "sensors",
-             "\"" + out.sensors_mode + "\" is not valid; expected \"keep\", \"place\" (after the geometry) or \"joint\" (alternating)");
+             "\"" + sensors + "\" is not valid; expected \"keep\", \"place\" (after the geometry) or \"joint\" (alternating)");
   }
 
   // the geometry of the hinges named (default: every hinge of the study)
@@ -236,12 +235,7 @@ OptimizeSetup read_optimize_setup(const std::string& text, const std::string& so
                                   const std::string& table_source, bool table_required) {
   OptimizeSetup setup;
   setup.doc = std::make_shared<StudyDocument>(text, source);
-  toml::table root;
-  try {
-    root = toml::parse(table_text, table_source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(table_source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
-  }
+  const toml::table root = parse_command_toml(table_text, table_source);
   const toml::node* node = root.get("optimize");
   if (node && !node->is_table()) throw InputError(table_source + ": optimize: expected a table [optimize]");
   if (!node && table_required) throw InputError(table_source + ": optimize: missing; the file needs an [optimize] table (docs/design.md)");
@@ -304,7 +298,7 @@ ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
   std::string warning;
   const std::string optimised = optimised_study_text(setup, r, &warning);
   if (!warning.empty()) ctx.err << "flexgrip: warning: optimize: " << warning << "\n";
-  const Parsed p{setup.problem, ""};
+  const Parsed p{setup.problem};
   const auto& variables = setup.problem.variables;
   std::string out_path = a.study_out;
   if (out_path.empty())

@@ -516,13 +516,8 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
   const StudyDocument doc(text, source);
   const std::string sweep_source = a.sweep_file.empty() ? source : a.sweep_file;
-  toml::table root;
-  try {
-    root =
-        toml::parse(a.sweep_file.empty() ? text : read_input_file(a.sweep_file, "a sweep file (TOML with a [sweep] table)"), sweep_source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(sweep_source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
-  }
+  const toml::table root = parse_command_toml(
+      a.sweep_file.empty() ? text : read_input_file(a.sweep_file, "a sweep file (TOML with a [sweep] table)"), sweep_source);
   const Parsed parsed = read_sweep(root, sweep_source, doc);
   auto points = study::sweep_points(parsed.plan);
   const std::size_t all_cases = points.size();

@@ -91,6 +91,15 @@ class Section {
   const std::string& source_;
 };
 
+/// A command's TOML text parsed; malformed TOML is one line "SOURCE:LINE: malformed TOML: …".
+inline toml::table parse_command_toml(const std::string& text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
+  }
+}
+
 /// Each entry of an array of tables `name` under `parent` (an array required).
 inline std::vector<Section> entries(const Section& parent, const std::string& name, const std::string& source,
                                     const std::vector<std::string>& keys) {

@@ -225,6 +225,8 @@ struct DesignEvaluator::Impl {
     const Eigen::Index n = v.size();
     pt.gradient = Eigen::VectorXd::Zero(n);
     for (auto& c : pt.constraints) c.gradient = Eigen::VectorXd::Zero(n);
+    // the samples that decide the held constraint, the same for every column
+    const std::vector<int> samples = d0.grasps ? deciding_samples(*d0.grasps, problem.limits.min_held) : std::vector<int>{};
     // the columns are independent (each side's construction starts from the base's states, the
     // hinge cache is shared and thread-safe): two at a time on two cores
     const auto column = [&](Eigen::Index j) {
@@ -237,8 +239,7 @@ struct DesignEvaluator::Impl {
       const Downstream dl = downstream(bl, moved_grasp(b0, d0.nominal.q, bl, bh, delta, -1.0), sensors, false);
       const Downstream dh = downstream(bh, moved_grasp(b0, d0.nominal.q, bl, bh, delta, +1.0), sensors, false);
       if (pt.control_feasible) {
-        const auto [dfe, dfa] = d0.control->optimum_rate(d0.optimum, *dl.control, *dh.control, delta);
-        (void)dfa;
+        const double dfe = d0.control->optimum_rate(d0.optimum, *dl.control, *dh.control, delta).first;
         if (problem.objective == DesignObjective::pull_out)
           pt.gradient(j) = dfe;
         else
@@ -257,7 +258,6 @@ struct DesignEvaluator::Impl {
         // the held constraint (the last): the deciding samples' margins, with the same objects
         // and noise, on each side
         const std::size_t k = pl.constraints.size();
-        const auto samples = deciding_samples(*d0.grasps, problem.limits.min_held);
         const auto side = [&](const Built& b, const Downstream& d) {
           return mean_of(reduction::grasp_margins(b.gripper, d.model, d.nominal, b.study.prior(), b.study.sensors,
                                                   grasp_options(b.study, sensors), *d0.grasps, samples));
