@@ -51,7 +51,7 @@ int main() {
   const fem::RigidBlockProblem<3> base(body, m, fem::hinge_boundary<3>(m, fem::BlockSupport::free, 0.0, 0.0));
   const auto free = base.with_free_block(0);
   fem::SparseMatrix H;
-  free.hessian(Eigen::VectorXd::Zero(free.size()), 1.0, H);
+  free.hessian_lower(Eigen::VectorXd::Zero(free.size()), 1.0, H);
   const fem::SerialOpenMp serial;
   const fem::BlasThreads blas(1);
   Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> llt;

@@ -176,14 +176,22 @@ void HyperelasticBody<Dim>::element_matrix(std::size_t e, const Eigen::VectorXd&
     // A_ik = A(Dim·i + ·, Dim·k + ·) at a time (the B-matrix form multiplies mostly zeros)
     const Eigen::Matrix<double, nodes_per_element, Dim> fa = q.grad * r.P.transpose() * q.weight;
     for (int a = 0; a < nodes_per_element; ++a) fe.template segment<Dim>(Dim * a) += fa.row(a).transpose();
+    // A is symmetric (A_ik = A_kiᵀ), so K_ki = K_ikᵀ: the blocks k ≥ i, the others mirrored
+    // below. Coefficient-based products: at these fixed sizes Eigen's GEMM path costs more in
+    // packing than the multiplications (3-D: 10×3·3×10).
     for (int i = 0; i < Dim; ++i)
-      for (int k = 0; k < Dim; ++k) {
-        const Eigen::Matrix<double, nodes_per_element, nodes_per_element> Kik =
-            q.grad * (r.A.template block<Dim, Dim>(Dim * i, Dim * k) * q.weight) * q.grad.transpose();
-        for (int a = 0; a < nodes_per_element; ++a)
-          for (int b = 0; b < nodes_per_element; ++b) ke(Dim * a + i, Dim * b + k) += Kik(a, b);
+      for (int k = i; k < Dim; ++k) {
+        const Eigen::Matrix<double, nodes_per_element, Dim> GA =
+            q.grad.lazyProduct(r.A.template block<Dim, Dim>(Dim * i, Dim * k) * q.weight);
+        const Eigen::Matrix<double, nodes_per_element, nodes_per_element> Kik = GA.lazyProduct(q.grad.transpose());
+        for (int b = 0; b < nodes_per_element; ++b)
+          for (int a = 0; a < nodes_per_element; ++a) ke(Dim * a + i, Dim * b + k) += Kik(a, b);
       }
   }
+  for (int i = 0; i < Dim; ++i)
+    for (int k = 0; k < i; ++k)
+      for (int b = 0; b < nodes_per_element; ++b)
+        for (int a = 0; a < nodes_per_element; ++a) ke(Dim * a + i, Dim * b + k) = ke(Dim * b + k, Dim * a + i);
 }
 
 template <int Dim>

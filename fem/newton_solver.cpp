@@ -101,7 +101,7 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
       ++stats_.newton_iterations;
       ++stats_.kept_factorisations;
     } else {
-      problem.hessian(q, load, H);
+      problem.hessian_lower(q, load, H);
       stats_.assembly_seconds += seconds_since(t0);
 
       t0 = std::chrono::steady_clock::now();
@@ -175,7 +175,7 @@ Eigen::MatrixXd Condenser::stiffness(const NonlinearProblem& problem, const Eige
 Condenser::Condensed Condenser::condense(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load,
                                          const std::vector<int>& dofs) {
   const SerialOpenMp serial;
-  problem.hessian(q, load, H_);
+  problem.hessian_lower(q, load, H_);
   analyse_if_new(factor_->llt, factor_->size, factor_->nonzeros, H_);
   factor_->llt.factorize(H_);
   if (factor_->llt.info() != Eigen::Success)

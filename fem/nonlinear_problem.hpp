@@ -24,8 +24,15 @@ class NonlinearProblem {
     gradient(q, load, g, force_scale);
     return energy(q, load);
   }
-  /// ∂²Π/∂q² (symmetric). Its sparsity pattern must not change between calls.
+  /// ∂²Π/∂q² (symmetric), both triangles. Its sparsity pattern must not change between calls.
   virtual void hessian(const Eigen::VectorXd& q, double load, SparseMatrix& H) const = 0;
+  /// The lower triangle (row ≥ column) of ∂²Π/∂q², all a Cholesky factorisation reads: half the
+  /// storage and, for a problem that assembles it directly, half the scatter. The same pattern
+  /// rule as hessian().
+  virtual void hessian_lower(const Eigen::VectorXd& q, double load, SparseMatrix& H) const {
+    hessian(q, load, H);
+    H = H.triangularView<Eigen::Lower>();
+  }
 };
 
 }  // namespace flexgrip::fem

@@ -213,6 +213,13 @@ void RigidBlockProblem<Dim>::gather_gradient(const Eigen::VectorXd& q, double lo
 
 template <int Dim>
 void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, SparseMatrix& H) const {
+  SparseMatrix lower;
+  hessian_lower(q, load, lower);
+  H = lower.selfadjointView<Eigen::Lower>();
+}
+
+template <int Dim>
+void RigidBlockProblem<Dim>::hessian_lower(const Eigen::VectorXd& q, double load, SparseMatrix& H) const {
   constexpr int nrot = Rotation<Dim>::count;
   const Eigen::VectorXd u = displacements(q, load);
   std::vector<BlockVector> bv;
@@ -256,7 +263,7 @@ void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, Spar
   std::vector<Eigen::Triplet<double>> trip;
   double* values = nullptr;
   if (first) {
-    trip.reserve(body_.elements().size() * Body::element_dofs * Body::element_dofs * 2);
+    trip.reserve(body_.elements().size() * Body::element_dofs * (Body::element_dofs + 1));
   } else {
     // reuse H's storage when it already holds this pattern (a 3-D tangent is tens of MB)
     const bool same = H.rows() == unknowns_ && H.cols() == unknowns_ && H.isCompressed() && H.nonZeros() == pattern_.nonZeros() &&
@@ -266,7 +273,7 @@ void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, Spar
     std::fill(values, values + H.nonZeros(), 0.0);
   }
   std::size_t k = 0;
-  auto add = [&](int r, int c, double v) {
+  auto add = [&](int r, int c, double v) {  // r ≥ c
     if (first)
       trip.emplace_back(r, c, v);
     else
@@ -281,17 +288,35 @@ void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, Spar
   std::array<int, ned> nt{};
   body_.for_each_element(u, [&](std::size_t, const typename Body::Connectivity& nodes, const typename Body::ElementMatrix& ke,
                                 const typename Body::ElementVector& fe) {
-    for (int a = 0; a < Body::nodes_per_element; ++a)
+    bool slaves = false;
+    for (int a = 0; a < Body::nodes_per_element; ++a) {
+      slaves = slaves || slave_block_[static_cast<std::size_t>(nodes[static_cast<std::size_t>(a)])] >= 0;
       for (int c = 0; c < Dim; ++c)
         nt[static_cast<std::size_t>(Dim * a + c)] = terms(nodes[static_cast<std::size_t>(a)], c, t[static_cast<std::size_t>(Dim * a + c)]);
-    for (int i = 0; i < ned; ++i)
-      for (int ti = 0; ti < nt[static_cast<std::size_t>(i)]; ++ti)
-        for (int j = 0; j < ned; ++j)
-          for (int tj = 0; tj < nt[static_cast<std::size_t>(j)]; ++tj) {
-            const Term& p = t[static_cast<std::size_t>(i)][static_cast<std::size_t>(ti)];
-            const Term& r = t[static_cast<std::size_t>(j)][static_cast<std::size_t>(tj)];
-            add(p.idx, r.idx, p.c * r.c * ke(i, j));
-          }
+    }
+    if (!slaves) {
+      // each element DOF is one unknown or none, distinct DOFs distinct unknowns: the pair
+      // (i, j ≤ i) is the one contribution to the stored entry (max, min) of its unknowns
+      for (int i = 0; i < ned; ++i) {
+        if (nt[static_cast<std::size_t>(i)] == 0) continue;
+        const int P = t[static_cast<std::size_t>(i)][0].idx;
+        for (int j = 0; j <= i; ++j) {
+          if (nt[static_cast<std::size_t>(j)] == 0) continue;
+          const int R = t[static_cast<std::size_t>(j)][0].idx;
+          add(std::max(P, R), std::min(P, R), ke(i, j));
+        }
+      }
+    } else {
+      // a block's slaves share its unknowns: every ordered pair, the lower triangle kept
+      for (int i = 0; i < ned; ++i)
+        for (int ti = 0; ti < nt[static_cast<std::size_t>(i)]; ++ti)
+          for (int j = 0; j < ned; ++j)
+            for (int tj = 0; tj < nt[static_cast<std::size_t>(j)]; ++tj) {
+              const Term& p = t[static_cast<std::size_t>(i)][static_cast<std::size_t>(ti)];
+              const Term& r = t[static_cast<std::size_t>(j)][static_cast<std::size_t>(tj)];
+              if (p.idx >= r.idx) add(p.idx, r.idx, p.c * r.c * ke(i, j));
+            }
+    }
     for (int a = 0; a < Body::nodes_per_element; ++a) {
       const int node = nodes[static_cast<std::size_t>(a)];
       const int b = slave_block_[static_cast<std::size_t>(node)];
@@ -308,7 +333,7 @@ void RigidBlockProblem<Dim>::hessian(const Eigen::VectorXd& q, double load, Spar
     for (int p = 0; p < nrot; ++p)
       for (int s = 0; s < nrot; ++s) {
         const int ip = block_dof_[b][static_cast<std::size_t>(Dim + p)], is = block_dof_[b][static_cast<std::size_t>(Dim + s)];
-        if (ip >= 0 && is >= 0) add(ip, is, geometric[b](p, s));
+        if (ip >= 0 && is >= 0 && ip >= is) add(ip, is, geometric[b](p, s));
       }
   if (first) {
     H.resize(unknowns_, unknowns_);

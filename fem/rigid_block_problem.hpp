@@ -59,7 +59,9 @@ class RigidBlockProblem final : public NonlinearProblem {
   [[nodiscard]] double energy(const Eigen::VectorXd& q, double load) const override;
   void gradient(const Eigen::VectorXd& q, double load, Eigen::VectorXd& g, double& force_scale) const override;
   double energy_and_gradient(const Eigen::VectorXd& q, double load, Eigen::VectorXd& g, double& force_scale) const override;
+  /// Both triangles, from hessian_lower() (for solvers that want the whole matrix: KLU).
   void hessian(const Eigen::VectorXd& q, double load, SparseMatrix& H) const override;
+  void hessian_lower(const Eigen::VectorXd& q, double load, SparseMatrix& H) const override;
 
   /// Full nodal displacements at (q, λ).
   [[nodiscard]] Eigen::VectorXd displacements(const Eigen::VectorXd& q, double load) const;
@@ -93,8 +95,8 @@ class RigidBlockProblem final : public NonlinearProblem {
   std::vector<int> slave_block_;                // per node: block, −1 none
   std::vector<std::array<int, nb>> block_dof_;  // q index of block DOFs, −1 prescribed
   int unknowns_ = 0;
-  // Hessian assembly reuses the pattern of its first call: slot_[k] is where the k-th
-  // contribution lands in the value array (contributions come in a fixed order).
+  // The lower triangle's assembly reuses the pattern of its first call: slot_[k] is where the
+  // k-th contribution lands in the value array (contributions come in a fixed order).
   mutable std::vector<int> slot_;
   mutable SparseMatrix pattern_;
 };

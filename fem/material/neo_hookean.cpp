@@ -56,21 +56,48 @@ MaterialResponse NeoHookean::evaluate(const Eigen::Matrix3d& F, Order order) con
 
 namespace {
 
-/// The root λ of μ(λ² − 1) + λ_L (ln J₂ + ln λ) = 0 by Newton, started from its linearisation
-/// at λ = 1. Newton's error after a step δ is |r''/2r'| δ² ≤ δ²/2 here, so a step below 1e-8
-/// leaves it at round-off.
-double stretch_root(double mu, double lambda, double ln_j2) {
-  double l = 1.0 - lambda * ln_j2 / (2.0 * mu + lambda);
+/// The out-of-plane stretch of plane stress and ln J there.
+struct StretchRoot {
+  double stretch;
+  double ln_j;  ///< ln(J₂ λ)
+};
+
+/// The root λ of μ(λ² − 1) + λ_L ln(J₂ λ) = 0 by Newton, J₂ = 1 + d. The start is the root's
+/// Taylor series in d to fourth order (off by 3e-9 at |d| = 0.03 for ν = 0.4, 1e-11 at 0.01,
+/// so that one Newton step lands at round-off), or its linearisation beyond |d| = 0.2. Newton's error
+/// after a step δ is |r''/2r'| δ² ≤ δ²/2 here, so a step below 1e-8 leaves it at round-off; the
+/// logarithm at the last iterate is carried through that step to second order instead of
+/// evaluated again (its error O(δ³)).
+StretchRoot stretch_root(double mu, double lambda, double d) {
+  const double k = lambda + 2.0 * mu;
+  const double a1 = -lambda / k;
+  double l = 1.0 + a1 * d;
+  if (std::abs(d) <= 0.2) {
+    const double L2 = lambda * lambda, M2 = mu * mu, k2 = k * k;
+    const double a2 = lambda * (L2 + lambda * mu + 2.0 * M2) / (k2 * k);
+    const double a3 = -lambda * (3.0 * L2 * L2 + 3.0 * L2 * lambda * mu + 24.0 * L2 * M2 + 20.0 * lambda * M2 * mu + 16.0 * M2 * M2) /
+                      (3.0 * k2 * k2 * k);
+    const double a4 = lambda *
+                      (6.0 * L2 * L2 * L2 + 111.0 * L2 * L2 * M2 + 142.0 * L2 * lambda * M2 * mu + 300.0 * L2 * M2 * M2 +
+                       200.0 * lambda * M2 * M2 * mu + 96.0 * M2 * M2 * M2) /
+                      (6.0 * k2 * k2 * k2 * k);
+    l = 1.0 + d * (a1 + d * (a2 + d * (a3 + d * a4)));
+  }
   if (!(l > 0.0)) l = 1.0;
   for (int it = 0; it < 30; ++it) {
-    const double r = mu * (l * l - 1.0) + lambda * (ln_j2 + std::log(l));
+    const double lm1 = l - 1.0;
+    const double ln_j = std::log1p(d + lm1 + d * lm1);
+    const double r = mu * (l * l - 1.0) + lambda * ln_j;
     const double dr = 2.0 * mu * l + lambda / l;
     double step = -r / dr;
     while (l + step <= 0.0) step *= 0.5;
+    if (std::abs(step) <= 1e-8 * l) {
+      const double x = step / l;
+      return {l + step, ln_j + x - 0.5 * x * x};
+    }
     l += step;
-    if (std::abs(step) <= 1e-8 * l) break;
   }
-  return l;
+  return {l, std::log1p(d + (l - 1.0) + d * (l - 1.0))};
 }
 
 }  // namespace
@@ -79,7 +106,7 @@ double NeoHookean::plane_stress_stretch(const Eigen::Matrix2d& F) const {
   const double J2 = F.determinant();
   if (!(J2 > 0.0)) return 1.0;
   const Eigen::Matrix2d H = F - Eigen::Matrix2d::Identity();
-  return stretch_root(lame_.mu, lame_.lambda, std::log1p(H.trace() + H.determinant()));
+  return stretch_root(lame_.mu, lame_.lambda, H.trace() + H.determinant()).stretch;
 }
 
 PlaneResponse NeoHookean::plane_stress(const Eigen::Matrix2d& F, Order order) const {
@@ -94,10 +121,8 @@ PlaneResponse NeoHookean::plane_stress(const Eigen::Matrix2d& F, Order order) co
     r.tangent.setZero();
     return r;
   }
-  const double ln_j2 = std::log1p(j2m1);
-  const double l = stretch_root(mu, lambda, ln_j2);
+  const auto [l, lnJ] = stretch_root(mu, lambda, j2m1);
   const double lm1 = l - 1.0;
-  const double lnJ = ln_j2 + std::log1p(lm1);
   r.stretch_33 = l;
   r.energy = mu * (H.trace() + lm1 - lnJ) + 0.5 * mu * (H.squaredNorm() + lm1 * lm1) + 0.5 * lambda * lnJ * lnJ;
   if (order == Order::energy) return r;

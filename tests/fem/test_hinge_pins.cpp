@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 
@@ -35,10 +37,24 @@ const nlohmann::json& pins() {
   return j;
 }
 
-void expect_pinned(const ff::HingeResponse& r, const nlohmann::json& p) {
+/// The largest deviations from the pins, each relative to its scale in expect_pinned (printed
+/// by the tests, so that a change can say how far it moved the numbers).
+struct Deviation {
+  double stiffness = 0.0, moment = 0.0, tangent = 0.0, shift = 0.0, strain = 0.0, axial = 0.0, support = 0.0;
+  void print(const char* what) const {
+    std::printf(
+        "%s, largest relative deviations from the pins: K0 %.2g, moment %.2g, tangent %.2g, centre shift %.2g, strain %.2g, "
+        "K(N) %.2g, support %.2g\n",
+        what, stiffness, moment, tangent, shift, strain, axial, support);
+  }
+};
+
+void expect_pinned(const ff::HingeResponse& r, const nlohmann::json& p, Deviation& d) {
   ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
   const double K0 = p["small_angle_stiffness"];
   EXPECT_NEAR(r.small_angle_stiffness, K0, tol * K0);
+  const auto worst = [](double& w, double value, double pinned, double scale) { w = std::max(w, std::abs(value - pinned) / scale); };
+  worst(d.stiffness, r.small_angle_stiffness, K0, K0);
   const auto& curve = p["curve"];
   ASSERT_EQ(r.curve.size(), curve.size());
   const double M = std::abs(curve.back()[1].get<double>()), shift = curve.back()[3], strain = curve.back()[4];
@@ -49,9 +65,16 @@ void expect_pinned(const ff::HingeResponse& r, const nlohmann::json& p) {
     EXPECT_NEAR(c.tangent_stiffness, curve[i][2].get<double>(), tol * K0) << "tangent " << i;
     EXPECT_NEAR(c.centre_shift, curve[i][3].get<double>(), tol * shift) << "centre shift " << i;
     EXPECT_NEAR(c.max_principal_strain, curve[i][4].get<double>(), tol * strain) << "strain " << i;
+    worst(d.moment, c.moment, curve[i][1].get<double>(), M);
+    worst(d.tangent, c.tangent_stiffness, curve[i][2].get<double>(), K0);
+    worst(d.shift, c.centre_shift, curve[i][3].get<double>(), shift);
+    worst(d.strain, c.max_principal_strain, curve[i][4].get<double>(), strain);
   }
   ASSERT_EQ(r.axial.size(), p["axial"].size());
-  for (std::size_t i = 0; i < r.axial.size(); ++i) EXPECT_NEAR(r.axial[i].stiffness, p["axial"][i][1].get<double>(), tol * K0) << i;
+  for (std::size_t i = 0; i < r.axial.size(); ++i) {
+    EXPECT_NEAR(r.axial[i].stiffness, p["axial"][i][1].get<double>(), tol * K0) << i;
+    worst(d.axial, r.axial[i].stiffness, p["axial"][i][1].get<double>(), K0);
+  }
   ASSERT_EQ(r.support.size(), p["support"].size());
   for (std::size_t i = 0; i < r.support.size(); ++i) {
     const auto& m = p["support"][i][1];
@@ -65,6 +88,7 @@ void expect_pinned(const ff::HingeResponse& r, const nlohmann::json& p) {
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) Kp(a, b) = K(in_plane[a], in_plane[b]);
     EXPECT_LT((Kp - pinned).norm(), tol * pinned.norm()) << "support " << i;
+    d.support = std::max(d.support, (Kp - pinned).norm() / pinned.norm());
   }
 }
 
@@ -74,15 +98,19 @@ TEST(HingePins, TheTwoDimensionalTableLandsOnThePinnedEquilibria) {
   const auto law = std::make_shared<ff::NeoHookean>(ff::lame_parameters(E, nu));
   const auto& table = pins()["2d"];
   ASSERT_EQ(table.size(), 7U);
+  Deviation d;
   for (std::size_t k = 0; k < table.size(); ++k) {
     SCOPED_TRACE("hinge " + std::to_string(k + 1));
-    expect_pinned(ff::analyse_hinge_2d(fm::thesis_hinges()[k], law, E, nu, table_options()), table[k]);
+    expect_pinned(ff::analyse_hinge_2d(fm::thesis_hinges()[k], law, E, nu, table_options()), table[k], d);
   }
+  d.print("2-D table");
 }
 
 TEST(HingePins, TheThreeDimensionalHingeLandsOnThePinnedEquilibria) {
   const auto law = std::make_shared<ff::NeoHookean>(ff::lame_parameters(E, nu));
   auto o = table_options();
   o.mesh_3d = {5, 4, 2, 2.0};
-  expect_pinned(ff::analyse_hinge<3>(fm::thesis_hinges()[0], law, E, nu, o), pins()["3d"][0]);
+  Deviation d;
+  expect_pinned(ff::analyse_hinge<3>(fm::thesis_hinges()[0], law, E, nu, o), pins()["3d"][0], d);
+  d.print("3-D hinge 1");
 }
