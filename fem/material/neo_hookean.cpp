@@ -92,8 +92,11 @@ StretchRoot stretch_root(double mu, double lambda, double d) {
     double step = -r / dr;
     while (l + step <= 0.0) step *= 0.5;
     if (std::abs(step) <= 1e-8 * l) {
-      const double x = step / l;
-      return {l + step, ln_j + x - 0.5 * x * x};
+      // the step as taken (next − l is exact): ln J must belong to the stretch returned, or the
+      // small-strain energy, O(ε²) from terms O(ε), loses digits to the last bit of λ
+      const double next = l + step;
+      const double x = (next - l) / l;
+      return {next, ln_j + x - 0.5 * x * x};
     }
     l += step;
   }

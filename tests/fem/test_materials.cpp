@@ -106,21 +106,26 @@ TEST(Materials, RejectsImpossibleConstants) {
 
 TEST(Materials, NeoHookeanPlaneStressInClosedFormEqualsTheCondensedThreeDimensionalLaw) {
   // the 2×2 closed form against MaterialLaw's generic path (Newton on evaluate() for F_33, then
-  // the 9×9 tangent condensed), at strains up to 30 % and a compressed state
-  const ff::NeoHookean law(ff::lame_parameters(1.42e9, 0.4));
-  std::mt19937_64 gen(7);
-  for (int t = 0; t < 20; ++t) {
-    const Eigen::Matrix2d F = random_gradient(gen, t < 10 ? 0.01 : 0.3).topLeftCorner<2, 2>();
-    const ff::PlaneResponse fast = law.plane_stress(F);
-    const ff::PlaneResponse generic = law.ff::MaterialLaw::plane_stress(F);
-    EXPECT_NEAR(fast.stretch_33, generic.stretch_33, 1e-14);
-    EXPECT_NEAR(fast.energy, generic.energy, 1e-12 * std::abs(generic.energy));
-    EXPECT_LT((fast.first_piola - generic.first_piola).norm(), 1e-12 * generic.first_piola.norm());
-    EXPECT_LT((fast.tangent - generic.tangent).norm(), 1e-12 * generic.tangent.norm());
-    EXPECT_EQ(fast.tangent, fast.tangent.transpose());  // symmetric to the bit: CHOLMOD reads one triangle
+  // the 9×9 tangent condensed), at strains up to 30 % and a compressed state; Poisson ratios
+  // from auxetic (λ < 0) through ν = 0 (λ = 0, no out-of-plane strain) to nearly incompressible,
+  // across the series start of the out-of-plane stretch (|J₂ − 1| ≤ 0.2) and beyond it
+  for (const double nu : {0.4, -0.3, 0.0, 0.2, 0.49}) {
+    SCOPED_TRACE("nu " + std::to_string(nu));
+    const ff::NeoHookean law(ff::lame_parameters(1.42e9, nu));
+    std::mt19937_64 gen(7);
+    for (int t = 0; t < 30; ++t) {
+      const Eigen::Matrix2d F = random_gradient(gen, t < 10 ? 0.01 : t < 20 ? 0.05 : 0.3).topLeftCorner<2, 2>();
+      const ff::PlaneResponse fast = law.plane_stress(F);
+      const ff::PlaneResponse generic = law.ff::MaterialLaw::plane_stress(F);
+      EXPECT_NEAR(fast.stretch_33, generic.stretch_33, 1e-14);
+      EXPECT_NEAR(fast.energy, generic.energy, 1e-12 * std::abs(generic.energy));
+      EXPECT_LT((fast.first_piola - generic.first_piola).norm(), 1e-12 * generic.first_piola.norm());
+      EXPECT_LT((fast.tangent - generic.tangent).norm(), 1e-12 * generic.tangent.norm());
+      EXPECT_EQ(fast.tangent, fast.tangent.transpose());  // symmetric to the bit: CHOLMOD reads one triangle
+    }
+    // an inverted gradient: infinite energy, as evaluate()
+    Eigen::Matrix2d inverted = Eigen::Matrix2d::Identity();
+    inverted(0, 0) = -0.5;
+    EXPECT_TRUE(std::isinf(law.plane_stress(inverted).energy));
   }
-  // an inverted gradient: infinite energy, as evaluate()
-  Eigen::Matrix2d inverted = Eigen::Matrix2d::Identity();
-  inverted(0, 0) = -0.5;
-  EXPECT_TRUE(std::isinf(law.plane_stress(inverted).energy));
 }
