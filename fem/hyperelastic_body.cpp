@@ -208,8 +208,17 @@ std::vector<ElementState> HyperelasticBody<Dim>::element_states(const Eigen::Vec
       F3 = F;
       P3 = law_->evaluate(F3, Order::stress).first_piola;
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> c(F3.transpose() * F3, Eigen::EigenvaluesOnly);
-    const double strain = std::sqrt(c.eigenvalues().maxCoeff()) - 1.0;
+    double largest = 0.0;  // eigenvalue of C = FᵀF
+    if constexpr (Dim == 2) {
+      // C is block diagonal: the in-plane 2×2 block's larger eigenvalue, or F₃₃²
+      const Eigen::Matrix2d C = F.transpose() * F;
+      const double mean = 0.5 * (C(0, 0) + C(1, 1)), half = 0.5 * (C(0, 0) - C(1, 1));
+      largest = std::max(mean + std::sqrt(half * half + C(0, 1) * C(0, 1)), F3(2, 2) * F3(2, 2));
+    } else {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> c(F3.transpose() * F3, Eigen::EigenvaluesOnly);
+      largest = c.eigenvalues().maxCoeff();
+    }
+    const double strain = std::sqrt(largest) - 1.0;
     const Eigen::Matrix3d s = P3 * F3.transpose() / F3.determinant();  // Cauchy
     const Eigen::Matrix3d dev = s - s.trace() / 3.0 * Eigen::Matrix3d::Identity();
     const double vm = std::sqrt(1.5 * (dev.array() * dev.array()).sum());

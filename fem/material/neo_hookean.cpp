@@ -21,6 +21,20 @@ Lame lame_parameters(double E, double nu) {
   return {E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), E / (2.0 * (1.0 + nu))};
 }
 
+NeoHookean::NeoHookean(Lame lame) : lame_(lame) {
+  // the plane-stress stretch's Taylor coefficients in d = J₂ − 1 (stretch_root)
+  const double lambda = lame.lambda, mu = lame.mu;
+  const double k = lambda + 2.0 * mu, L2 = lambda * lambda, M2 = mu * mu, k2 = k * k;
+  series_[0] = -lambda / k;
+  series_[1] = lambda * (L2 + lambda * mu + 2.0 * M2) / (k2 * k);
+  series_[2] =
+      -lambda * (3.0 * L2 * L2 + 3.0 * L2 * lambda * mu + 24.0 * L2 * M2 + 20.0 * lambda * M2 * mu + 16.0 * M2 * M2) / (3.0 * k2 * k2 * k);
+  series_[3] = lambda *
+               (6.0 * L2 * L2 * L2 + 111.0 * L2 * L2 * M2 + 142.0 * L2 * lambda * M2 * mu + 300.0 * L2 * M2 * M2 +
+                200.0 * lambda * M2 * M2 * mu + 96.0 * M2 * M2 * M2) /
+               (6.0 * k2 * k2 * k2 * k);
+}
+
 MaterialResponse NeoHookean::evaluate(const Eigen::Matrix3d& F, Order order) const {
   MaterialResponse r;
   // With H = F − I, I₁ − 3 = 2 tr H + |H|² and J − 1 = I₁(H) + I₂(H) + I₃(H): computed this way the
@@ -63,26 +77,13 @@ struct StretchRoot {
 };
 
 /// The root λ of μ(λ² − 1) + λ_L ln(J₂ λ) = 0 by Newton, J₂ = 1 + d. The start is the root's
-/// Taylor series in d to fourth order (off by 3e-9 at |d| = 0.03 for ν = 0.4, 1e-11 at 0.01,
+/// Taylor series in d to fourth order (coefficients a, from NeoHookean's constructor; off by 3e-9 at |d| = 0.03 for ν = 0.4, 1e-11 at 0.01,
 /// so that one Newton step lands at round-off), or its linearisation beyond |d| = 0.2. Newton's error
 /// after a step δ is |r''/2r'| δ² ≤ δ²/2 here, so a step below 1e-8 leaves it at round-off; the
 /// logarithm at the last iterate is carried through that step to second order instead of
 /// evaluated again (its error O(δ³)).
-StretchRoot stretch_root(double mu, double lambda, double d) {
-  const double k = lambda + 2.0 * mu;
-  const double a1 = -lambda / k;
-  double l = 1.0 + a1 * d;
-  if (std::abs(d) <= 0.2) {
-    const double L2 = lambda * lambda, M2 = mu * mu, k2 = k * k;
-    const double a2 = lambda * (L2 + lambda * mu + 2.0 * M2) / (k2 * k);
-    const double a3 = -lambda * (3.0 * L2 * L2 + 3.0 * L2 * lambda * mu + 24.0 * L2 * M2 + 20.0 * lambda * M2 * mu + 16.0 * M2 * M2) /
-                      (3.0 * k2 * k2 * k);
-    const double a4 = lambda *
-                      (6.0 * L2 * L2 * L2 + 111.0 * L2 * L2 * M2 + 142.0 * L2 * lambda * M2 * mu + 300.0 * L2 * M2 * M2 +
-                       200.0 * lambda * M2 * M2 * mu + 96.0 * M2 * M2 * M2) /
-                      (6.0 * k2 * k2 * k2 * k);
-    l = 1.0 + d * (a1 + d * (a2 + d * (a3 + d * a4)));
-  }
+StretchRoot stretch_root(double mu, double lambda, const std::array<double, 4>& a, double d) {
+  double l = std::abs(d) <= 0.2 ? 1.0 + d * (a[0] + d * (a[1] + d * (a[2] + d * a[3]))) : 1.0 + a[0] * d;
   if (!(l > 0.0)) l = 1.0;
   for (int it = 0; it < 30; ++it) {
     const double lm1 = l - 1.0;
@@ -109,7 +110,7 @@ double NeoHookean::plane_stress_stretch(const Eigen::Matrix2d& F) const {
   const double J2 = F.determinant();
   if (!(J2 > 0.0)) return 1.0;
   const Eigen::Matrix2d H = F - Eigen::Matrix2d::Identity();
-  return stretch_root(lame_.mu, lame_.lambda, H.trace() + H.determinant()).stretch;
+  return stretch_root(lame_.mu, lame_.lambda, series_, H.trace() + H.determinant()).stretch;
 }
 
 PlaneResponse NeoHookean::plane_stress(const Eigen::Matrix2d& F, Order order) const {
@@ -124,7 +125,7 @@ PlaneResponse NeoHookean::plane_stress(const Eigen::Matrix2d& F, Order order) co
     r.tangent.setZero();
     return r;
   }
-  const auto [l, lnJ] = stretch_root(mu, lambda, j2m1);
+  const auto [l, lnJ] = stretch_root(mu, lambda, series_, j2m1);
   const double lm1 = l - 1.0;
   r.stretch_33 = l;
   r.energy = mu * (H.trace() + lm1 - lnJ) + 0.5 * mu * (H.squaredNorm() + lm1 * lm1) + 0.5 * lambda * lnJ * lnJ;

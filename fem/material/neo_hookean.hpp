@@ -3,13 +3,15 @@
 
 #include "fem/material/material_response.hpp"
 
+#include <array>
+
 namespace flexgrip::fem {
 
 /// W = μ/2 (tr FᵀF − 3) − μ ln J + λ/2 (ln J)²,  P = μ (F − F⁻ᵀ) + λ ln J F⁻ᵀ.
 /// Reduces to linear elasticity with (λ, μ) at small strain.
 class NeoHookean final : public MaterialLaw {
  public:
-  explicit NeoHookean(Lame lame) : lame_(lame) {}
+  explicit NeoHookean(Lame lame);
   /// Response at F (det F > 0). For det F ≤ 0 the energy is +∞ and P, A are zero, so that a
   /// line search on the energy rejects the step.
   [[nodiscard]] MaterialResponse evaluate(const Eigen::Matrix3d& F, Order order = Order::tangent) const override;
@@ -22,6 +24,7 @@ class NeoHookean final : public MaterialLaw {
 
  private:
   Lame lame_;
+  std::array<double, 4> series_{};  // the plane-stress stretch's Taylor series in J₂ − 1
 };
 
 }  // namespace flexgrip::fem
