@@ -1,6 +1,7 @@
 #include "fem/hinge_analysis.hpp"
 #include "errors/errors.hpp"
 
+#include "fem/block_stiffness.hpp"
 #include "fem/rigid_block_problem.hpp"
 #include "fem/threads.hpp"
 #include "mesh/mirror_symmetry.hpp"
@@ -11,7 +12,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -74,39 +74,6 @@ double rotational_tangent(const Eigen::MatrixXd& K, BlockSupport support) {
   return 1.0 / K.inverse()(r, r);
 }
 
-/// The moving block's condensed stiffness at states of problems on one body: the problem with
-/// the block free is built once, and so is its symbolic factorisation.
-template <int Dim>
-class BlockStiffness {
- public:
-  explicit BlockStiffness(const RigidBlockProblem<Dim>& base) : free_(base.with_free_block(0)), dofs_(free_.block_unknowns(0)) {}
-  Eigen::MatrixXd operator()(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
-    const auto t0 = std::chrono::steady_clock::now();
-    Eigen::MatrixXd K = condenser_.stiffness(free_, free_.unknowns_from(p, q, load), load, dofs_);
-    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return K;
-  }
-  /// The block stiffness of the unloaded hinge and, in p's unknowns, the relaxed response to a
-  /// unit rotation of the block (its translations free and unloaded, or held when pinned): the
-  /// exact rate dq/dθ at θ = 0 that starts a stroke.
-  std::pair<Eigen::MatrixXd, Eigen::VectorXd> unloaded(const RigidBlockProblem<Dim>& p, BlockSupport support) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto c = condenser_.condense(free_, Eigen::VectorXd::Zero(free_.size()), 1.0, dofs_);
-    const Eigen::Index r = c.stiffness.rows() - 1;
-    const Eigen::VectorXd rate = support == BlockSupport::pinned ? Eigen::VectorXd(c.response * c.stiffness.col(r))
-                                                                 : Eigen::VectorXd(c.response.col(r) / c.response(dofs_.back(), r));
-    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return {c.stiffness, p.unknowns_from(free_, rate, 1.0)};
-  }
-  [[nodiscard]] double seconds() const { return seconds_; }
-
- private:
-  RigidBlockProblem<Dim> free_;
-  std::vector<int> dofs_;
-  Condenser condenser_;
-  double seconds_ = 0.0;
-};
-
 }  // namespace
 
 template <int Dim>
@@ -157,6 +124,13 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   const auto set_block = [&](BlockSupport support, double angle, double axial) {
     p.set_block(0, hinge_boundary<Dim>(m, support, angle, axial).blocks.front());
   };
+  // The stroke's first step from the Taylor quadratic: its curvature d²q/dλ² at θ = 0 is even
+  // in the side (q(λ) on the −θ side is q(−λ) on the +θ side), its rate odd.
+  Eigen::VectorXd curvature;
+  if (o.angle_intervals > 0) {
+    set_block(o.support, o.max_angle, 0.0);
+    curvature = block_stiffness.curvature(p, o.max_angle * rotation_rate);
+  }
   NewtonSolver solver(o.newton, o.steps);
   // the stroke, one sweep per side, checkpoints at k·θ_max/n; their states and block stiffnesses
   // are kept for the support stiffness at angles in between
@@ -178,7 +152,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     }
     set_block(o.support, side * o.max_angle, 0.0);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
-    solver.begin_path(0.0, q, side * o.max_angle * rotation_rate);
+    solver.begin_path(0.0, q, side * o.max_angle * rotation_rate, curvature);
     double at = 0.0;
     for (int k = 1; k <= o.angle_intervals; ++k) {
       const double to = static_cast<double>(k) / o.angle_intervals;
@@ -251,8 +225,14 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   // stiffness under axial loads (θ held at 0, the load on the moving block)
   for (double N : o.axial_loads) {
     set_block(BlockSupport::free, 0.0, N);  // pinned: other unknowns than the stroke's, analysed anew
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
-    const SolveResult s = solve_in_one(q, 0.0);
+    // from the linear response to the load (the unloaded tangent's), else from the unloaded state
+    Eigen::VectorXd q = N * block_stiffness.unit_response(p, 1);
+    solver.reset_path();
+    SolveResult s = solver.solve(p, q, 1.0, 1.0);
+    if (s.status != SolveStatus::converged) {
+      q.setZero();
+      s = solve_in_one(q, 0.0);
+    }
     if (s.status != SolveStatus::converged) {
       r.status = SolveStatus::failed;
       r.message = fmt::format("hinge {}: axial load {:g} N: {}", hinge.id, N, s.message);

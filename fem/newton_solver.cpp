@@ -188,13 +188,22 @@ Condenser::Condensed Condenser::condense(const NonlinearProblem& problem, const 
   return c;
 }
 
+Eigen::MatrixXd Condenser::solve(const Eigen::MatrixXd& rhs) const { return factor_->llt.solve(rhs); }
+
 Eigen::VectorXd NewtonSolver::predict(double load, bool quadratic) const {
   const PathPoint& first = path_.front();
   if (first.rate.size() == first.q.size() && path_.size() <= 2) {
     // from a known rate: along it, then the quadratic through it and the next state
     const double s = load - first.load;
-    if (path_.size() == 1) return first.q + s * first.rate;
+    if (path_.size() == 1)
+      return first.curvature.size() == first.q.size() ? Eigen::VectorXd(first.q + s * first.rate + (0.5 * s * s) * first.curvature)
+                                                      : Eigen::VectorXd(first.q + s * first.rate);
     const double s1 = path_[1].load - first.load;
+    if (first.curvature.size() == first.q.size()) {
+      // the cubic through the Taylor quadratic and the next state
+      const Eigen::VectorXd taylor1 = first.q + s1 * first.rate + (0.5 * s1 * s1) * first.curvature;
+      return first.q + s * first.rate + (0.5 * s * s) * first.curvature + (s * s * s / (s1 * s1 * s1)) * (path_[1].q - taylor1);
+    }
     return first.q + s * first.rate + (s * s / (s1 * s1)) * (path_[1].q - first.q - s1 * first.rate);
   }
   // Lagrange extrapolation through the path's last two or three converged states
@@ -240,13 +249,13 @@ SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd
     return r;
   }
   // the path so far: continued when q is its last state, else begun at (from, q)
-  if (path_.empty() || path_.back().load != at || path_.back().q.size() != q.size() || path_.back().q != q) path_ = {{at, q, {}}};
+  if (path_.empty() || path_.back().load != at || path_.back().q.size() != q.size() || path_.back().q != q) path_ = {{at, q, {}, {}}};
   while (at < to) {
     const double next = std::min(to, at + step);
     Eigen::VectorXd trial = predict(next, steps_.predictor == Predictor::quadratic);
     int it = 0;
     if (newton(problem, trial, next, it)) {
-      path_.push_back({next, trial, {}});
+      path_.push_back({next, trial, {}, {}});
       if (path_.size() > 3) path_.erase(path_.begin());
       q = trial;
       at = next;

@@ -74,6 +74,8 @@ class Condenser {
     Eigen::MatrixXd response;   ///< unknowns × dofs
   };
   [[nodiscard]] Condensed condense(const NonlinearProblem& problem, const Eigen::VectorXd& q, double load, const std::vector<int>& dofs);
+  /// H⁻¹ rhs with the factor of the last condensed tangent.
+  [[nodiscard]] Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
 
  private:
   struct Factor;
@@ -134,8 +136,11 @@ class NewtonSolver {
   /// Forgets the predictor only: the next solve follows another path with the same tangent pattern.
   void reset_path() { path_.clear(); }
   /// Begins a path at (λ, q) with its known rate dq/dλ (e.g. from a condensed tangent), so that
-  /// the first steps are predicted along it (then by a quadratic through it and the next state).
-  void begin_path(double load, const Eigen::VectorXd& q, const Eigen::VectorXd& rate) { path_ = {{load, q, rate}}; }
+  /// the first steps are predicted along it (then by a quadratic through it and the next state);
+  /// with its curvature d²q/dλ² too, the first step is predicted by the Taylor quadratic.
+  void begin_path(double load, const Eigen::VectorXd& q, const Eigen::VectorXd& rate, const Eigen::VectorXd& curvature = {}) {
+    path_ = {{load, q, rate, curvature}};
+  }
 
   [[nodiscard]] const SolveStats& stats() const { return stats_; }
 
@@ -152,7 +157,8 @@ class NewtonSolver {
   struct PathPoint {
     double load;
     Eigen::VectorXd q;
-    Eigen::VectorXd rate;  // dq/dλ where known (the path's first point), else empty
+    Eigen::VectorXd rate;       // dq/dλ where known (the path's first point), else empty
+    Eigen::VectorXd curvature;  // d²q/dλ² where known (the path's first point), else empty
   };
   /// The first guess at λ: extrapolated through the path's last converged states (the last
   /// three when `quadratic`, else the last two), or from its known initial rate.
