@@ -259,35 +259,12 @@ void RigidBlockProblem<Dim>::hessian_lower(const Eigen::VectorXd& q, double load
       }
     return n;
   };
-  const bool first = slot_.empty();
-  std::vector<Eigen::Triplet<double>> trip;
-  double* values = nullptr;
-  if (first) {
-    trip.reserve(body_.elements().size() * Body::element_dofs * (Body::element_dofs + 1));
-  } else {
-    // reuse H's storage when it already holds this pattern (a 3-D tangent is tens of MB)
-    const bool same = H.rows() == unknowns_ && H.cols() == unknowns_ && H.isCompressed() && H.nonZeros() == pattern_.nonZeros() &&
-                      std::equal(H.outerIndexPtr(), H.outerIndexPtr() + unknowns_ + 1, pattern_.outerIndexPtr());
-    if (!same) H = pattern_;
-    values = H.valuePtr();
-    std::fill(values, values + H.nonZeros(), 0.0);
-  }
-  std::size_t k = 0;
-  auto add = [&](int r, int c, double v) {  // r ≥ c
-    if (first)
-      trip.emplace_back(r, c, v);
-    else
-      values[slot_[k]] += v;
-    ++k;
-  };
-  // geometric term of the block rotations: ∂²u_s/∂a_k∂a_l = (∂²R/∂a_k∂a_l) r, weighted by the
-  // slave's internal force
-  std::vector<Eigen::Matrix<double, nrot, nrot>> geometric(boundary_.blocks.size(), Eigen::Matrix<double, nrot, nrot>::Zero());
   constexpr int ned = Body::element_dofs;
   std::array<Terms, ned> t{};
   std::array<int, ned> nt{};
-  body_.for_each_element(u, [&](std::size_t, const typename Body::Connectivity& nodes, const typename Body::ElementMatrix& ke,
-                                const typename Body::ElementVector& fe) {
+  // One element's contributions in their fixed order, emit(P, R, i, j, c) with P ≥ R: c·K_e(i, j)
+  // lands on the stored lower-triangle entry (P, R).
+  const auto element_pairs = [&](const typename Body::Connectivity& nodes, const auto& emit) {
     bool slaves = false;
     for (int a = 0; a < Body::nodes_per_element; ++a) {
       slaves = slaves || slave_block_[static_cast<std::size_t>(nodes[static_cast<std::size_t>(a)])] >= 0;
@@ -303,20 +280,82 @@ void RigidBlockProblem<Dim>::hessian_lower(const Eigen::VectorXd& q, double load
         for (int j = 0; j <= i; ++j) {
           if (nt[static_cast<std::size_t>(j)] == 0) continue;
           const int R = t[static_cast<std::size_t>(j)][0].idx;
-          add(std::max(P, R), std::min(P, R), ke(i, j));
+          emit(std::max(P, R), std::min(P, R), i, j, 1.0);
         }
       }
-    } else {
-      // a block's slaves share its unknowns: every ordered pair, the lower triangle kept
-      for (int i = 0; i < ned; ++i)
-        for (int ti = 0; ti < nt[static_cast<std::size_t>(i)]; ++ti)
-          for (int j = 0; j < ned; ++j)
-            for (int tj = 0; tj < nt[static_cast<std::size_t>(j)]; ++tj) {
-              const Term& p = t[static_cast<std::size_t>(i)][static_cast<std::size_t>(ti)];
-              const Term& r = t[static_cast<std::size_t>(j)][static_cast<std::size_t>(tj)];
-              if (p.idx >= r.idx) add(p.idx, r.idx, p.c * r.c * ke(i, j));
-            }
+      return;
     }
+    // a block's slaves share its unknowns: every ordered pair, the lower triangle kept
+    for (int i = 0; i < ned; ++i)
+      for (int ti = 0; ti < nt[static_cast<std::size_t>(i)]; ++ti)
+        for (int j = 0; j < ned; ++j)
+          for (int tj = 0; tj < nt[static_cast<std::size_t>(j)]; ++tj) {
+            const Term& p = t[static_cast<std::size_t>(i)][static_cast<std::size_t>(ti)];
+            const Term& r = t[static_cast<std::size_t>(j)][static_cast<std::size_t>(tj)];
+            if (p.idx >= r.idx) emit(p.idx, r.idx, i, j, p.c * r.c);
+          }
+  };
+  // the blocks' rotation-rotation entries (their geometric terms), emit(P, R, b, p, s)
+  const auto block_pairs = [&](const auto& emit) {
+    for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
+      for (int p = 0; p < nrot; ++p)
+        for (int s = 0; s < nrot; ++s) {
+          const int ip = block_dof_[b][static_cast<std::size_t>(Dim + p)], is = block_dof_[b][static_cast<std::size_t>(Dim + s)];
+          if (ip >= 0 && is >= 0 && ip >= is) emit(ip, is, b, p, s);
+        }
+  };
+
+  const bool first = slot_.empty();
+  if (first) {
+    // the pattern from the connectivity alone: rows per column counted, filled, sorted, unique
+    std::vector<int> start(static_cast<std::size_t>(unknowns_) + 1, 0);
+    const auto count = [&](int, int R, auto...) { ++start[static_cast<std::size_t>(R) + 1]; };
+    for (const auto& nodes : body_.elements()) element_pairs(nodes, count);
+    block_pairs(count);
+    for (int c = 0; c < unknowns_; ++c) start[static_cast<std::size_t>(c) + 1] += start[static_cast<std::size_t>(c)];
+    std::vector<int> rows(static_cast<std::size_t>(start.back()));
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    const auto place = [&](int P, int R, auto...) { rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(R)]++)] = P; };
+    for (const auto& nodes : body_.elements()) element_pairs(nodes, place);
+    block_pairs(place);
+    pattern_.resize(unknowns_, unknowns_);
+    std::vector<int> outer(static_cast<std::size_t>(unknowns_) + 1, 0);
+    std::size_t nnz = 0;
+    for (int c = 0; c < unknowns_; ++c) {
+      const auto begin = rows.begin() + start[static_cast<std::size_t>(c)], end = rows.begin() + start[static_cast<std::size_t>(c) + 1];
+      std::sort(begin, end);
+      const auto last = std::unique(begin, end);
+      std::copy(begin, last, rows.begin() + static_cast<std::ptrdiff_t>(nnz));
+      nnz += static_cast<std::size_t>(last - begin);
+      outer[static_cast<std::size_t>(c) + 1] = static_cast<int>(nnz);
+    }
+    pattern_.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+    std::copy(outer.begin(), outer.end(), pattern_.outerIndexPtr());
+    std::copy(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(nnz), pattern_.innerIndexPtr());
+    std::fill(pattern_.valuePtr(), pattern_.valuePtr() + nnz, 0.0);
+    slot_.reserve(static_cast<std::size_t>(start.back()));
+  }
+  // reuse H's storage when it already holds this pattern (a 3-D tangent is tens of MB)
+  const bool same = H.rows() == unknowns_ && H.cols() == unknowns_ && H.isCompressed() && H.nonZeros() == pattern_.nonZeros() &&
+                    std::equal(H.outerIndexPtr(), H.outerIndexPtr() + unknowns_ + 1, pattern_.outerIndexPtr());
+  if (!same) H = pattern_;
+  double* values = H.valuePtr();
+  std::fill(values, values + H.nonZeros(), 0.0);
+  std::size_t k = 0;
+  auto add = [&](int r, int c, double v) {  // r ≥ c; the first call finds each contribution's slot
+    if (first) {
+      const int* begin = H.innerIndexPtr() + H.outerIndexPtr()[c];
+      const int* end = H.innerIndexPtr() + H.outerIndexPtr()[c + 1];
+      slot_.push_back(static_cast<int>(std::lower_bound(begin, end, r) - H.innerIndexPtr()));
+    }
+    values[slot_[k++]] += v;
+  };
+  // geometric term of the block rotations: ∂²u_s/∂a_k∂a_l = (∂²R/∂a_k∂a_l) r, weighted by the
+  // slave's internal force
+  std::vector<Eigen::Matrix<double, nrot, nrot>> geometric(boundary_.blocks.size(), Eigen::Matrix<double, nrot, nrot>::Zero());
+  body_.for_each_element(u, [&](std::size_t, const typename Body::Connectivity& nodes, const typename Body::ElementMatrix& ke,
+                                const typename Body::ElementVector& fe) {
+    element_pairs(nodes, [&](int P, int R, int i, int j, double c) { add(P, R, c * ke(i, j)); });
     for (int a = 0; a < Body::nodes_per_element; ++a) {
       const int node = nodes[static_cast<std::size_t>(a)];
       const int b = slave_block_[static_cast<std::size_t>(node)];
@@ -329,25 +368,7 @@ void RigidBlockProblem<Dim>::hessian_lower(const Eigen::VectorXd& q, double load
               fa.dot(d2R[static_cast<std::size_t>(b)][static_cast<std::size_t>(p)][static_cast<std::size_t>(s)] * r);
     }
   });
-  for (std::size_t b = 0; b < boundary_.blocks.size(); ++b)
-    for (int p = 0; p < nrot; ++p)
-      for (int s = 0; s < nrot; ++s) {
-        const int ip = block_dof_[b][static_cast<std::size_t>(Dim + p)], is = block_dof_[b][static_cast<std::size_t>(Dim + s)];
-        if (ip >= 0 && is >= 0 && ip >= is) add(ip, is, geometric[b](p, s));
-      }
-  if (first) {
-    H.resize(unknowns_, unknowns_);
-    H.setFromTriplets(trip.begin(), trip.end());
-    H.makeCompressed();
-    slot_.resize(trip.size());
-    for (std::size_t m = 0; m < trip.size(); ++m) {
-      const int col = trip[m].col();
-      const int* begin = H.innerIndexPtr() + H.outerIndexPtr()[col];
-      const int* end = H.innerIndexPtr() + H.outerIndexPtr()[col + 1];
-      slot_[m] = static_cast<int>(std::lower_bound(begin, end, trip[m].row()) - H.innerIndexPtr());
-    }
-    pattern_ = H;
-  }
+  block_pairs([&](int P, int R, std::size_t b, int p, int s) { add(P, R, geometric[b](p, s)); });
 }
 
 template <int Dim>
