@@ -76,7 +76,11 @@ TEST(Optimize, ThePlaneHingeScalesWithItsLeavesWidthExactly) {
   const auto r = cache.response(s, h5, study::HingeModelKind::plane);
   // entries per hinge: k0, m2, m3, a1_y, a2_y, K_t,xx, K_t,yy, dK/dN; then the peak strains
   const Eigen::Index at = 4 * 8;
-  EXPECT_NEAR(models.chain(at) * 1e3 * width / r.small_angle_stiffness, 1.0, 1e-6);  // per mm
+  // K0 carries round-off through the tangent's conditioning: K0/(h − 2g) scatters by 1.1e-9 over
+  // seven heights 1e-9 mm apart (`flexgrip hinges --hinge 5 --set hinges.5.height=...`), ~4e-10
+  // each, which the chain's difference over Δ = 4e-4 of the range (1.65e-4 of the width) turns
+  // into up to ~3.4e-6 (it measured 6.5e-7, then 1.0e-6 after a change of summation order)
+  EXPECT_NEAR(models.chain(at) * 1e3 * width / r.small_angle_stiffness, 1.0, 4e-6);  // per mm
   EXPECT_NEAR(models.chain(at + 5) * 1e3 * width / r.support.front().matrix(0, 0), 1.0, 1e-5);
   EXPECT_LE(std::abs(models.chain(7 * 8 + 4)) * 1e3 * width, 1e-6 * 0.02);  // hinge 5's peak strain: no dependence
 }
