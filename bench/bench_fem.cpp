@@ -32,12 +32,12 @@ int sweep_3d(int along, int across, int layers, bool k0_only, double gap = 0.0) 
   h.leaf_gap = gap;
   const auto r = fem::analyse_hinge<3>(h, law, 1.42e9, 0.4, o);
   fmt::print(
-      "gap {:g} mm, {}x{}x{}: {} DOFs, K0/formula {:.5f}, M(20 deg)/(K0 theta) {:.5f}, {} Newton iterations, {} steps, {} shifted, "
-      "assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s\n",
+      "gap {:g} mm, {}x{}x{}: {} DOFs, K0/formula {:.5f}, M(20 deg)/(K0 theta) {:.5f}, {} Newton iterations ({} on a kept factor), {} "
+      "steps, {} shifted, {} condensations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s\n",
       gap * 1e3, along, across, layers, r.dofs, r.small_angle_stiffness / r.formula_stiffness,
       k0_only ? 1.0 : r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle), r.stats.newton_iterations,
-      r.stats.load_steps, r.stats.shifted_factorisations, r.stats.assembly_seconds, r.stats.factorisation_seconds,
-      r.stats.condensation_seconds, now() - t0);
+      r.stats.kept_factorisations, r.stats.load_steps, r.stats.shifted_factorisations, r.stats.condensations, r.stats.assembly_seconds,
+      r.stats.factorisation_seconds, r.stats.condensation_seconds, now() - t0);
   return 0;
 }
 
@@ -64,9 +64,9 @@ int characterise_2d(int passes, bool keep_factors) {
   }
   fmt::print(
       "2-D characterisation per hinge (K0, ±20° curve, K(±1 N), support at 0° and 10°), 1 thread: best {:.1f} ms, worst {:.1f} ms over {} "
-      "passes; per hinge: {:.1f} Newton iterations ({:.1f} on a kept factor), {:.1f} steps, assembly {:.1f} ms, factorisation {:.1f} ms, "
-      "condensation {:.1f} ms\n",
-      1e3 * best, 1e3 * worst, passes, s.newton_iterations / 7.0, s.kept_factorisations / 7.0, s.load_steps / 7.0,
+      "passes; per hinge: {:.1f} Newton iterations ({:.1f} on a kept factor), {:.1f} steps, {:.1f} condensations, assembly {:.1f} ms, "
+      "factorisation {:.1f} ms, condensation {:.1f} ms\n",
+      1e3 * best, 1e3 * worst, passes, s.newton_iterations / 7.0, s.kept_factorisations / 7.0, s.load_steps / 7.0, s.condensations / 7.0,
       1e3 * s.assembly_seconds / 7.0, 1e3 * s.factorisation_seconds / 7.0, 1e3 * s.condensation_seconds / 7.0);
   return 0;
 }

@@ -20,6 +20,7 @@ Eigen::MatrixXd BlockStiffness<Dim>::operator()(const RigidBlockProblem<Dim>& p,
   const auto t0 = std::chrono::steady_clock::now();
   Eigen::MatrixXd K = condenser_.stiffness(free_, free_.unknowns_from(p, q, load), load, dofs_);
   seconds_ += seconds_since(t0);
+  ++count_;
   return K;
 }
 
@@ -28,6 +29,7 @@ std::pair<Eigen::MatrixXd, Eigen::VectorXd> BlockStiffness<Dim>::unloaded(const 
   const auto t0 = std::chrono::steady_clock::now();
   const auto c = condenser_.condense(free_, Eigen::VectorXd::Zero(free_.size()), 1.0, dofs_);
   unloaded_response_ = c.response;
+  ++count_;
   const Eigen::Index r = c.stiffness.rows() - 1;
   const Eigen::VectorXd rate = support == BlockSupport::pinned ? Eigen::VectorXd(c.response * c.stiffness.col(r))
                                                                : Eigen::VectorXd(c.response.col(r) / c.response(dofs_.back(), r));

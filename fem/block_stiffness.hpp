@@ -36,8 +36,9 @@ class BlockStiffness {
   /// In p's unknowns, the unloaded hinge's response to a unit force on block DOF k with p's
   /// prescribed block DOFs held: the first-order state of p under that load (an axial load).
   [[nodiscard]] Eigen::VectorXd unit_response(const RigidBlockProblem<Dim>& p, int k) const;
-  /// Time spent in all of the above, s.
+  /// Time spent in all of the above, s, and the condensations (factorisations) among it.
   [[nodiscard]] double seconds() const { return seconds_; }
+  [[nodiscard]] int count() const { return count_; }
 
  private:
   /// y, a displacement of the free problem (H y = r), with p's prescribed block DOFs P brought
@@ -50,6 +51,7 @@ class BlockStiffness {
   Condenser condenser_;
   Eigen::MatrixXd unloaded_response_;  // the unloaded free problem's response to unit block forces
   double seconds_ = 0.0;
+  int count_ = 0;
 };
 
 extern template class BlockStiffness<2>;

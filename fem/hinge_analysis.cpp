@@ -318,6 +318,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   }
   r.stats = solver.stats();
   r.stats.condensation_seconds = block_stiffness.seconds();
+  r.stats.condensations = block_stiffness.count();
   return r;
 }
 

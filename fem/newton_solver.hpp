@@ -93,6 +93,7 @@ struct SolveStats {
   double assembly_seconds = 0.0;
   double factorisation_seconds = 0.0;
   double condensation_seconds = 0.0;  ///< condensed stiffnesses (assembly, factorisation, solves)
+  int condensations = 0;              ///< condensed stiffnesses, a factorisation each
 
   /// Sums another solve's statistics into these (a table's, a benchmark's).
   SolveStats& operator+=(const SolveStats& o) {
@@ -104,6 +105,7 @@ struct SolveStats {
     assembly_seconds += o.assembly_seconds;
     factorisation_seconds += o.factorisation_seconds;
     condensation_seconds += o.condensation_seconds;
+    condensations += o.condensations;
     return *this;
   }
 };
