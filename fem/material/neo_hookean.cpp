@@ -22,17 +22,26 @@ Lame lame_parameters(double E, double nu) {
 }
 
 NeoHookean::NeoHookean(Lame lame) : lame_(lame) {
-  // the plane-stress stretch's Taylor coefficients in d = J₂ − 1 (stretch_root)
+  // The plane-stress stretch λ(d) = 1 + Σ a_k d^k, d = J₂ − 1, order by order from
+  // μ(λ² − 1) + λ_L (ln(1 + d) + ln λ) = 0: with x = λ − 1, ln(1 + x) = Σ L_k d^k follows from
+  // (1 + x) L' = x', and a_k enters order k as (2μ + λ_L) a_k.
   const double lambda = lame.lambda, mu = lame.mu;
-  const double k = lambda + 2.0 * mu, L2 = lambda * lambda, M2 = mu * mu, k2 = k * k;
-  series_[0] = -lambda / k;
-  series_[1] = lambda * (L2 + lambda * mu + 2.0 * M2) / (k2 * k);
-  series_[2] =
-      -lambda * (3.0 * L2 * L2 + 3.0 * L2 * lambda * mu + 24.0 * L2 * M2 + 20.0 * lambda * M2 * mu + 16.0 * M2 * M2) / (3.0 * k2 * k2 * k);
-  series_[3] = lambda *
-               (6.0 * L2 * L2 * L2 + 111.0 * L2 * L2 * M2 + 142.0 * L2 * lambda * M2 * mu + 300.0 * L2 * M2 * M2 +
-                200.0 * lambda * M2 * M2 * mu + 96.0 * M2 * M2 * M2) /
-               (6.0 * k2 * k2 * k2 * k);
+  constexpr int n = PlaneStressSeries::order + 1;  // a_1 … a_9, the last for the error bound
+  std::array<double, n + 1> x{}, L{};
+  for (int k = 1; k <= n; ++k) {
+    double x2 = 0.0;  // [x²]_k from a_1 … a_{k−1}
+    for (int j = 1; j < k; ++j) x2 += x[static_cast<std::size_t>(j)] * x[static_cast<std::size_t>(k - j)];
+    double lk = 0.0;  // L_k without its a_k term
+    for (int j = 1; j < k; ++j) lk -= j * L[static_cast<std::size_t>(j)] * x[static_cast<std::size_t>(k - j)];
+    lk /= k;
+    const double log_d = (k % 2 == 1 ? 1.0 : -1.0) / k;  // [ln(1 + d)]_k
+    x[static_cast<std::size_t>(k)] = -(mu * x2 + lambda * (log_d + lk)) / (2.0 * mu + lambda);
+    L[static_cast<std::size_t>(k)] = x[static_cast<std::size_t>(k)] + lk;
+  }
+  for (int k = 0; k < PlaneStressSeries::order; ++k) series_.a[static_cast<std::size_t>(k)] = x[static_cast<std::size_t>(k) + 1];
+  // the series alone where its first omitted term is below 1e-17 (|d| ≤ 0.019 for ν = 0.4)
+  const double next = std::abs(x[static_cast<std::size_t>(n)]);
+  series_.exact_within = next > 0.0 ? std::min(0.2, std::pow(1e-17 / next, 1.0 / n)) : 0.2;
 }
 
 MaterialResponse NeoHookean::evaluate(const Eigen::Matrix3d& F, Order order) const {
@@ -76,14 +85,22 @@ struct StretchRoot {
   double ln_j;  ///< ln(J₂ λ)
 };
 
-/// The root λ of μ(λ² − 1) + λ_L ln(J₂ λ) = 0 by Newton, J₂ = 1 + d. The start is the root's
-/// Taylor series in d to fourth order (coefficients a, from NeoHookean's constructor; off by 3e-9 at |d| = 0.03 for ν = 0.4, 1e-11 at 0.01,
-/// so that one Newton step lands at round-off), or its linearisation beyond |d| = 0.2. Newton's error
-/// after a step δ is |r''/2r'| δ² ≤ δ²/2 here, so a step below 1e-8 leaves it at round-off; the
-/// logarithm at the last iterate is carried through that step to second order instead of
-/// evaluated again (its error O(δ³)).
-StretchRoot stretch_root(double mu, double lambda, const std::array<double, 4>& a, double d) {
-  double l = std::abs(d) <= 0.2 ? 1.0 + d * (a[0] + d * (a[1] + d * (a[2] + d * a[3]))) : 1.0 + a[0] * d;
+/// The root λ of μ(λ² − 1) + λ_L ln(J₂ λ) = 0, J₂ = 1 + d. Up to |d| = series.exact_within
+/// (0.019 for ν = 0.4; most points of a hinge) its Taylor series to eighth order is the root to
+/// round-off; up to 0.2 the series starts Newton (3e-9 off at |d| = 0.03 with four terms, far
+/// less with eight), beyond it the linearisation does. Newton's error after a step δ is
+/// |r''/2r'| δ² ≤ δ²/2 here, so a step below 1e-8 leaves it at round-off; the logarithm at the
+/// last iterate is carried through that step to second order instead of evaluated again (its
+/// error O(δ³)).
+StretchRoot stretch_root(double mu, double lambda, const PlaneStressSeries& series, double d) {
+  const auto& a = series.a;
+  double l = 1.0 + a[0] * d;
+  if (std::abs(d) <= 0.2) {
+    double p = a[PlaneStressSeries::order - 1];
+    for (int k = PlaneStressSeries::order - 2; k >= 0; --k) p = a[static_cast<std::size_t>(k)] + d * p;
+    l = 1.0 + d * p;
+    if (std::abs(d) <= series.exact_within) return {l, std::log1p(d + (l - 1.0) + d * (l - 1.0))};
+  }
   if (!(l > 0.0)) l = 1.0;
   for (int it = 0; it < 30; ++it) {
     const double lm1 = l - 1.0;

@@ -7,6 +7,14 @@
 
 namespace flexgrip::fem {
 
+/// The plane-stress stretch as a Taylor series in d = J₂ − 1: its coefficients a_1 … a_8 and the
+/// |d| up to which the series alone is exact to round-off.
+struct PlaneStressSeries {
+  static constexpr int order = 8;
+  std::array<double, order> a{};
+  double exact_within = 0.0;
+};
+
 /// W = μ/2 (tr FᵀF − 3) − μ ln J + λ/2 (ln J)²,  P = μ (F − F⁻ᵀ) + λ ln J F⁻ᵀ.
 /// Reduces to linear elasticity with (λ, μ) at small strain.
 class NeoHookean final : public MaterialLaw {
@@ -24,7 +32,7 @@ class NeoHookean final : public MaterialLaw {
 
  private:
   Lame lame_;
-  std::array<double, 4> series_{};  // the plane-stress stretch's Taylor series in J₂ − 1
+  PlaneStressSeries series_;
 };
 
 }  // namespace flexgrip::fem
