@@ -25,16 +25,33 @@ Eigen::MatrixXd BlockStiffness<Dim>::operator()(const RigidBlockProblem<Dim>& p,
 }
 
 template <int Dim>
+Eigen::VectorXd BlockStiffness<Dim>::rotation_rate(const Condenser::Condensed& c, BlockSupport support) const {
+  const Eigen::Index r = c.stiffness.rows() - 1;
+  return support == BlockSupport::pinned ? Eigen::VectorXd(c.response * c.stiffness.col(r))
+                                         : Eigen::VectorXd(c.response.col(r) / c.response(dofs_.back(), r));
+}
+
+template <int Dim>
+std::pair<Eigen::MatrixXd, Eigen::VectorXd> BlockStiffness<Dim>::stiffness_and_rate(const RigidBlockProblem<Dim>& p,
+                                                                                    const Eigen::VectorXd& q, double load,
+                                                                                    BlockSupport support) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto c = condenser_.condense(free_, free_.unknowns_from(p, q, load), load, dofs_);
+  ++count_;
+  Eigen::VectorXd rate = p.unknowns_from(free_, rotation_rate(c, support), 1.0);
+  seconds_ += seconds_since(t0);
+  return {c.stiffness, std::move(rate)};
+}
+
+template <int Dim>
 std::pair<Eigen::MatrixXd, Eigen::VectorXd> BlockStiffness<Dim>::unloaded(const RigidBlockProblem<Dim>& p, BlockSupport support) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto c = condenser_.condense(free_, Eigen::VectorXd::Zero(free_.size()), 1.0, dofs_);
   unloaded_response_ = c.response;
   ++count_;
-  const Eigen::Index r = c.stiffness.rows() - 1;
-  const Eigen::VectorXd rate = support == BlockSupport::pinned ? Eigen::VectorXd(c.response * c.stiffness.col(r))
-                                                               : Eigen::VectorXd(c.response.col(r) / c.response(dofs_.back(), r));
+  Eigen::VectorXd rate = p.unknowns_from(free_, rotation_rate(c, support), 1.0);
   seconds_ += seconds_since(t0);
-  return {c.stiffness, p.unknowns_from(free_, rate, 1.0)};
+  return {c.stiffness, std::move(rate)};
 }
 
 template <int Dim>

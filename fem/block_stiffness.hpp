@@ -22,6 +22,11 @@ class BlockStiffness {
   explicit BlockStiffness(const RigidBlockProblem<Dim>& base);
   /// The block's stiffness (block DOFs × block DOFs, free and unloaded) at p's state (q, λ).
   Eigen::MatrixXd operator()(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load);
+  /// The block's stiffness at p's state (q, λ) and, in p's unknowns, the rate dq/dθ of p's path
+  /// through that state: the relaxed response to a unit rotation of the block, its translations
+  /// free and unloaded, or held when pinned (the hinge's stroke).
+  std::pair<Eigen::MatrixXd, Eigen::VectorXd> stiffness_and_rate(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load,
+                                                                 BlockSupport support);
   /// The block stiffness of the unloaded hinge and, in p's unknowns, the relaxed response to a
   /// unit rotation of the block (its translations free and unloaded, or held when pinned): the
   /// exact rate dq/dθ at θ = 0 that starts a stroke.
@@ -41,6 +46,8 @@ class BlockStiffness {
   [[nodiscard]] int count() const { return count_; }
 
  private:
+  /// The rate dq/dθ in the free problem's unknowns from a condensation's response.
+  [[nodiscard]] Eigen::VectorXd rotation_rate(const Condenser::Condensed& c, BlockSupport support) const;
   /// y, a displacement of the free problem (H y = r), with p's prescribed block DOFs P brought
   /// back to zero by forces on them: y + X_P c with X_PP c = −y_P, X the unloaded response to
   /// unit block forces. The result solves p's tangent system for r (the held rows aside).

@@ -135,7 +135,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   // the stroke, one sweep per side, checkpoints at k·θ_max/n; their states and block stiffnesses
   // are kept for the support stiffness at angles in between
   std::vector<HingeCurvePoint> pos, neg;
-  std::vector<Eigen::VectorXd> pos_states, neg_states;
+  std::vector<Eigen::VectorXd> pos_states, neg_states, pos_rates, neg_rates;  // states q and dq/dθ at the checkpoints
   std::vector<Eigen::MatrixXd> pos_stiffness, neg_stiffness;
   for (int side : {1, -1}) {
     if (o.angle_intervals == 0) break;  // small-angle stiffness only
@@ -171,7 +171,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       c.moment = b.force(rotation_z<Dim>);
       c.centre_shift = b.displacement.template head<Dim>().norm();
       c.translation = b.displacement.template head<2>();
-      const Eigen::MatrixXd K = block_stiffness(p, q, to);
+      const auto [K, rate] = block_stiffness.stiffness_and_rate(p, q, to, o.support);
+      solver.set_rate(side * o.max_angle * rate);  // the next step from the Hermite cubic through it
       c.tangent_stiffness = rotational_tangent(K, o.support);
       const Eigen::VectorXd u = p.displacements(q, to);
       c.gauge_strains = gauges(u);
@@ -186,6 +187,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       }
       (side > 0 ? pos : neg).push_back(c);
       (side > 0 ? pos_states : neg_states).push_back(q);
+      (side > 0 ? pos_rates : neg_rates).push_back(rate);
       (side > 0 ? pos_stiffness : neg_stiffness).push_back(K);
     }
     if (r.status != SolveStatus::converged) break;
@@ -281,23 +283,22 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     const bool image = a < 0.0 && r.mirrored;
     const double at = image ? -a : a;
     const auto& from_states = image ? pos_states : states;
+    const auto& from_rates = image || a > 0.0 ? pos_rates : neg_rates;
+    const double outward = image || a > 0.0 ? 1.0 : -1.0;  // d|θ|/dθ along from_states
     set_block(o.support, at, 0.0);
-    // first from the quadratic through the three checkpoints around |a| (θ = 0 among them), then,
-    // should Newton fail from there, stepping from the checkpoint below
+    // first from the cubic Hermite between the checkpoints around |a| (θ = 0 among them; their
+    // states and rates), then, should Newton fail from there, stepping from the checkpoint below
     const auto state = [&](int k) {
       return k == 0 ? Eigen::VectorXd(Eigen::VectorXd::Zero(p.size())) : from_states[static_cast<std::size_t>(k - 1)];
     };
+    const auto rate = [&](int k) {  // dq/d|θ|
+      return Eigen::VectorXd(outward * (k == 0 ? rotation_rate : from_rates[static_cast<std::size_t>(k - 1)]));
+    };
     const int known = static_cast<int>(from_states.size());
     SolveResult s;
-    if (known >= 2 && std::abs(at) < o.max_angle) {
-      const int j0 = std::clamp(below - 1, 0, known - 2);
-      std::vector<double> angles;
-      std::vector<Eigen::VectorXd> around;
-      for (int i = j0; i < j0 + 3; ++i) {
-        angles.push_back(i * step);
-        around.push_back(state(i));
-      }
-      Eigen::VectorXd q = lagrange_point(angles, {&around[0], &around[1], &around[2]}, std::abs(at));
+    if (below < known && from_rates.size() == from_states.size() && std::abs(at) < o.max_angle) {
+      Eigen::VectorXd q =
+          hermite_point(below * step, state(below), rate(below), (below + 1) * step, state(below + 1), rate(below + 1), std::abs(at));
       s = solver.solve(p, q, 1.0, 1.0);
       if (s.status == SolveStatus::converged) {
         const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);

@@ -191,6 +191,11 @@ Condenser::Condensed Condenser::condense(const NonlinearProblem& problem, const 
 Eigen::MatrixXd Condenser::solve(const Eigen::MatrixXd& rhs) const { return factor_->llt.solve(rhs); }
 
 Eigen::VectorXd NewtonSolver::predict(double load, bool quadratic) const {
+  if (path_.size() >= 2) {
+    const PathPoint& a = path_[path_.size() - 2];
+    const PathPoint& b = path_.back();
+    if (a.rate.size() == a.q.size() && b.rate.size() == b.q.size()) return hermite_point(a.load, a.q, a.rate, b.load, b.q, b.rate, load);
+  }
   const PathPoint& first = path_.front();
   if (first.rate.size() == first.q.size() && path_.size() <= 2) {
     // from a known rate: along it, then the quadratic through it and the next state
@@ -214,6 +219,12 @@ Eigen::VectorXd NewtonSolver::predict(double load, bool quadratic) const {
     states.push_back(&path_[i].q);
   }
   return lagrange_point(loads, states, load);
+}
+
+Eigen::VectorXd hermite_point(double load0, const Eigen::VectorXd& q0, const Eigen::VectorXd& rate0, double load1,
+                              const Eigen::VectorXd& q1, const Eigen::VectorXd& rate1, double load) {
+  const double h = load1 - load0, t = (load - load0) / h, t2 = t * t, t3 = t2 * t;
+  return (2.0 * t3 - 3.0 * t2 + 1.0) * q0 + ((t3 - 2.0 * t2 + t) * h) * rate0 + (3.0 * t2 - 2.0 * t3) * q1 + ((t3 - t2) * h) * rate1;
 }
 
 Eigen::VectorXd lagrange_point(const std::vector<double>& loads, const std::vector<const Eigen::VectorXd*>& states, double load) {

@@ -54,6 +54,11 @@ enum class SolveStatus { converged, failed };
 [[nodiscard]] Eigen::VectorXd lagrange_point(const std::vector<double>& loads, const std::vector<const Eigen::VectorXd*>& states,
                                              double load);
 
+/// The cubic Hermite through (load0, q0) and (load1, q1) with the rates dq/dλ there, evaluated
+/// at `load` (between them: an interpolation to O(h⁴); beyond: an extrapolation).
+[[nodiscard]] Eigen::VectorXd hermite_point(double load0, const Eigen::VectorXd& q0, const Eigen::VectorXd& rate0, double load1,
+                                            const Eigen::VectorXd& q1, const Eigen::VectorXd& rate1, double load);
+
 /// Schur complements of a problem's tangent onto some of its unknowns, K_c = (Eᵀ H⁻¹ E)⁻¹: the
 /// stiffness those DOFs feel with every other unknown relaxed. The symbolic analysis and the
 /// tangent's storage are kept between calls on the same problem.
@@ -144,6 +149,13 @@ class NewtonSolver {
     path_ = {{load, q, rate, curvature}};
   }
 
+  /// The rate dq/dλ of the path at its last converged state (e.g. from the condensed tangent
+  /// there): the next steps are predicted by the cubic Hermite through the last two states with
+  /// their rates.
+  void set_rate(const Eigen::VectorXd& rate) {
+    if (!path_.empty()) path_.back().rate = rate;
+  }
+
   [[nodiscard]] const SolveStats& stats() const { return stats_; }
 
  private:
@@ -159,7 +171,7 @@ class NewtonSolver {
   struct PathPoint {
     double load;
     Eigen::VectorXd q;
-    Eigen::VectorXd rate;       // dq/dλ where known (the path's first point), else empty
+    Eigen::VectorXd rate;       // dq/dλ where known (begin_path, set_rate), else empty
     Eigen::VectorXd curvature;  // d²q/dλ² where known (the path's first point), else empty
   };
   /// The first guess at λ: extrapolated through the path's last converged states (the last
