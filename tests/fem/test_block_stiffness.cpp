@@ -75,3 +75,35 @@ TEST(BlockStiffness, TheUnitResponseIsTheLinearisedAxialDeflection) {
   const Eigen::VectorXd slope = (Hinge::equilibrium(pull, 1.0) - Hinge::equilibrium(push, 1.0)) / (2.0 * N);
   EXPECT_LT((slope - response).norm(), 1e-6 * response.norm());
 }
+
+TEST(BlockStiffness, TheRateAtAStrokeStateIsTheDerivativeOfItsEquilibria) {
+  // at θ = 8°: the rate from the condensed tangent against central differences over ±δ of
+  // equilibria at 8° ± δ·20°, second order in δ
+  for (const auto support : {ff::BlockSupport::free, ff::BlockSupport::pinned}) {
+    SCOPED_TRACE(support == ff::BlockSupport::free ? "free" : "pinned");
+    const Hinge h;
+    const ff::PlaneProblem base = h.problem(support, 0.0, 0.0);
+    ff::BlockStiffness<2> stiffness(base);
+    (void)stiffness.unloaded(base, support);
+    const ff::PlaneProblem stroke = h.problem(support, theta_max, 0.0);
+    constexpr double at = 0.4;  // λ: 8°
+    const Eigen::VectorXd q = Hinge::equilibrium(stroke, at);
+    const Eigen::VectorXd rate = theta_max * stiffness.stiffness_and_rate(stroke, q, at, support).second;  // dq/dλ
+    std::vector<double> error;
+    for (const double delta : {0.02, 0.01}) {
+      const Eigen::VectorXd up = Hinge::equilibrium(stroke, at + delta), down = Hinge::equilibrium(stroke, at - delta);
+      error.push_back(((up - down) / (2.0 * delta) - rate).norm() / rate.norm());
+    }
+    EXPECT_NEAR(error[0] / error[1], 4.0, 0.2);
+    EXPECT_LT(error[1], 1e-4);
+  }
+}
+
+TEST(BlockStiffness, TheHermitePredictorIsExactForACubic) {
+  // q(λ) = c0 + c1 λ + c2 λ² + c3 λ³ from its values and rates at 0.2 and 0.4: between and beyond
+  const Eigen::Vector3d c0(1.0, -2.0, 0.5), c1(0.3, 4.0, -1.0), c2(-2.0, 0.7, 3.0), c3(5.0, -1.5, 2.5);
+  const auto q = [&](double l) { return Eigen::VectorXd(c0 + l * c1 + l * l * c2 + l * l * l * c3); };
+  const auto dq = [&](double l) { return Eigen::VectorXd(c1 + 2.0 * l * c2 + 3.0 * l * l * c3); };
+  for (const double l : {0.3, 0.6, 0.8})
+    EXPECT_LT((ff::hermite_point(0.2, q(0.2), dq(0.2), 0.4, q(0.4), dq(0.4), l) - q(l)).norm(), 1e-13 * q(l).norm()) << l;
+}
