@@ -86,11 +86,13 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
   // decrement below reuse_decrement of the energy scale) the next one keeps that factor while
   // it still cuts the residual at least tenfold; the tangent barely changed over such a step.
   bool reuse = false;
+  bool kept_step = false;  // the state comes from a kept-factor step: it converges only at kept_tolerance
   double last_residual = 0.0;
   for (iterations = 0; iterations < newton_.max_iterations; ++iterations) {
     auto t0 = std::chrono::steady_clock::now();
     const double residual = g.norm();
-    if (residual <= newton_.relative_tolerance * scale + newton_.absolute_tolerance) return true;
+    const double strict = kept_step ? newton_.kept_tolerance : 1.0;
+    if (residual <= strict * (newton_.relative_tolerance * scale + newton_.absolute_tolerance)) return true;
     if (reuse && !(residual <= 0.1 * last_residual)) reuse = false;  // the kept factor no longer contracts fast enough
     last_residual = residual;
     if (reuse) {
@@ -132,10 +134,12 @@ bool NewtonSolver::newton(const NonlinearProblem& problem, Eigen::VectorXd& q, d
     // the energy the residual cannot shrink further (slender leaves: axial stiffness ~ (L/t)²
     // times bending stiffness puts the residual's floor well above machine precision).
     const double work = std::abs(energy) + std::abs(g.dot(q));
-    if (-slope <= newton_.decrement_tolerance * work) {
+    const double kept = reuse ? newton_.kept_tolerance : 1.0;  // this step's factor is a kept one
+    if (-slope <= kept * kept * newton_.decrement_tolerance * work) {
       q += dq;
       return true;
     }
+    kept_step = reuse;
     if (!reuse) reuse = -slope <= newton_.reuse_decrement * work;
     double alpha = 1.0;
     bool accepted = false;

@@ -30,7 +30,13 @@ struct NewtonOptions {
   int max_line_search = 30;            ///< step halvings
   /// Modified Newton: after an iteration whose decrement −gᵀΔq is below this fraction of the
   /// energy scale, the next iterations keep its factor while each cuts ‖g‖ tenfold (0: never).
-  double reuse_decrement = 1e-6;
+  double reuse_decrement = 1e-3;
+  /// A kept-factor iteration converges linearly and would stop right at the tolerances, where a
+  /// full Newton step overshoots them by orders: it stops only at this fraction of the residual
+  /// tolerance, and at its square of the decrement's (the decrement goes as ‖g‖²). 1 ends kept
+  /// iterations like full ones (the converged numbers then move at the tolerance: 3e-8 of the
+  /// hinges' moments, tests/fem/test_hinge_pins.cpp).
+  double kept_tolerance = 1e-3;
 };
 
 /// How a load step's first guess is extrapolated from the path's converged states.
