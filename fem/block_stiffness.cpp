@@ -16,12 +16,17 @@ template <int Dim>
 BlockStiffness<Dim>::BlockStiffness(const RigidBlockProblem<Dim>& base) : free_(base.with_free_block(0)), dofs_(free_.block_unknowns(0)) {}
 
 template <int Dim>
-Eigen::MatrixXd BlockStiffness<Dim>::operator()(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
+Condenser::Condensed BlockStiffness<Dim>::condense_free(const Eigen::VectorXd& q_free, double load) {
   const auto t0 = std::chrono::steady_clock::now();
-  Eigen::MatrixXd K = condenser_.stiffness(free_, free_.unknowns_from(p, q, load), load, dofs_);
+  Condenser::Condensed c = condenser_.condense(free_, q_free, load, dofs_);
   seconds_ += seconds_since(t0);
   ++count_;
-  return K;
+  return c;
+}
+
+template <int Dim>
+Eigen::MatrixXd BlockStiffness<Dim>::operator()(const RigidBlockProblem<Dim>& p, const Eigen::VectorXd& q, double load) {
+  return condense_free(free_.unknowns_from(p, q, load), load).stiffness;
 }
 
 template <int Dim>
@@ -35,23 +40,15 @@ template <int Dim>
 std::pair<Eigen::MatrixXd, Eigen::VectorXd> BlockStiffness<Dim>::stiffness_and_rate(const RigidBlockProblem<Dim>& p,
                                                                                     const Eigen::VectorXd& q, double load,
                                                                                     BlockSupport support) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto c = condenser_.condense(free_, free_.unknowns_from(p, q, load), load, dofs_);
-  ++count_;
-  Eigen::VectorXd rate = p.unknowns_from(free_, rotation_rate(c, support), 1.0);
-  seconds_ += seconds_since(t0);
-  return {c.stiffness, std::move(rate)};
+  const auto c = condense_free(free_.unknowns_from(p, q, load), load);
+  return {c.stiffness, p.unknowns_from(free_, rotation_rate(c, support), 1.0)};
 }
 
 template <int Dim>
 std::pair<Eigen::MatrixXd, Eigen::VectorXd> BlockStiffness<Dim>::unloaded(const RigidBlockProblem<Dim>& p, BlockSupport support) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto c = condenser_.condense(free_, Eigen::VectorXd::Zero(free_.size()), 1.0, dofs_);
+  const auto c = condense_free(Eigen::VectorXd::Zero(free_.size()), 1.0);
   unloaded_response_ = c.response;
-  ++count_;
-  Eigen::VectorXd rate = p.unknowns_from(free_, rotation_rate(c, support), 1.0);
-  seconds_ += seconds_since(t0);
-  return {c.stiffness, std::move(rate)};
+  return {c.stiffness, p.unknowns_from(free_, rotation_rate(c, support), 1.0)};
 }
 
 template <int Dim>

@@ -46,6 +46,8 @@ class BlockStiffness {
   [[nodiscard]] int count() const { return count_; }
 
  private:
+  /// The free problem's condensation at its state q_free, timed and counted.
+  Condenser::Condensed condense_free(const Eigen::VectorXd& q_free, double load);
   /// The rate dq/dθ in the free problem's unknowns from a condensation's response.
   [[nodiscard]] Eigen::VectorXd rotation_rate(const Condenser::Condensed& c, BlockSupport support) const;
   /// y, a displacement of the free problem (H y = r), with p's prescribed block DOFs P brought
