@@ -20,6 +20,7 @@ add_library(flexgrip_app
   yaml_study.cpp
   study_document.cpp
   cache_key.cpp
+  source_commit.cpp
   calibrate_command.cpp
   sweep_command.cpp
   optimize_command.cpp)
@@ -38,16 +39,17 @@ if(FLEXGRIP_MPI)
   target_compile_definitions(flexgrip_app PRIVATE FLEXGRIP_MPI)
 endif()
 
-add_executable(flexgrip main.cpp)
-target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 fmt::fmt flexgrip::warnings)
-# the commit for --version, refreshed at every build (only main.cpp includes it)
+# the commit for --version and the manifests, refreshed at every build (only source_commit.cpp
+# includes it, so a new commit recompiles one small file)
 set(FLEXGRIP_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/app/git_commit.hpp)
 add_custom_target(flexgrip_commit
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${FLEXGRIP_COMMIT_HEADER} -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
   BYPRODUCTS ${FLEXGRIP_COMMIT_HEADER}
   COMMENT "flexgrip commit for --version")
-add_dependencies(flexgrip flexgrip_commit)
-target_include_directories(flexgrip PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(flexgrip_app flexgrip_commit)
+
+add_executable(flexgrip main.cpp)
+target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 fmt::fmt flexgrip::warnings)
 
 # The manual page and the bash completion, written by the built flexgrip from its own
 # command-line definition, and what `cmake --install` puts in place.

@@ -14,6 +14,11 @@ namespace flexgrip::app {
 /// executable cannot be read (caches are then not used).
 [[nodiscard]] const std::string& build_id();
 
+/// The source commit flexgrip was built from, as `git describe --always --dirty` gives it
+/// ("d570d0dd85cd", "d570d0dd85cd-dirty" for a tree with changes not committed), "unknown"
+/// outside a git clone: what `--version` prints and every manifest names beside build_id().
+[[nodiscard]] const char* source_commit();
+
 /// $XDG_CACHE_HOME/flexgrip, else ~/.cache/flexgrip; empty when neither is set.
 [[nodiscard]] std::filesystem::path default_cache_dir();
 

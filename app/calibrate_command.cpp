@@ -66,6 +66,20 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
+/// The factor to SI of a CSV header's unit, for the column at `where`: the unit is checked as the
+/// study's units are, but a refusal does not quote it (a CSV may be any file the user points at).
+double csv_unit_factor(const std::string& unit, Dimension d, const std::string& where) {
+  try {
+    return unit_factor(unit, d, where);
+  } catch (const std::invalid_argument&) {
+    throw InputError(fmt::format("{}: the unit in brackets is not a unit of {}; expected {}", where, dimension_name(d), accepted_units(d)));
+  }
+}
+
+/// The largest magnitude a measured value may have, in SI units: no gripper's force, travel or
+/// angle comes near it, and beyond it the fit's residuals overflow.
+constexpr double largest_measurement = 1e6;
+
 Dimension sensor_dimension(reduction::SensorKind k) {
   switch (k) {
     case reduction::SensorKind::slider_position:
@@ -106,12 +120,17 @@ study::CurveTarget read_curve(const std::string& path, const Study& s, const red
     if (header.empty()) {
       for (const auto& cell : cells) {
         const auto [name, unit] = split_header(cell);
+        const std::size_t column = header.size() + 1;
+        if (const auto seen = std::find(header.begin(), header.end(), name); seen != header.end())
+          fail(fmt::format("column {} repeats column {} ({}); each input, contact and sensor has one column", column,
+                           seen - header.begin() + 1, name));
         header.push_back(name);
         const auto in_it = std::find(input_names.begin(), input_names.end(), name);
         if (in_it != input_names.end()) {
           input_of.push_back(static_cast<int>(in_it - input_names.begin()));
           output_of.push_back(-1);
-          factor.push_back(unit.empty() ? 1.0 : unit_factor(unit, Dimension::force, fmt::format("{}: column \"{}\"", path, name)));
+          factor.push_back(unit.empty() ? 1.0
+                                        : csv_unit_factor(unit, Dimension::force, fmt::format("{}: column {} ({})", path, column, name)));
           continue;
         }
         input_of.push_back(-1);
@@ -133,9 +152,9 @@ study::CurveTarget read_curve(const std::string& path, const Study& s, const red
           for (const auto& n : input_names) known += (known.empty() ? "" : ", ") + n;
           for (const auto& k : layout.contacts) known += ", " + k.name;
           for (const auto& k : layout.sensors) known += ", " + k.name;
-          fail(fmt::format("column \"{}\" is not an input, contact or sensor of the gripper; columns may be: {}", name, known));
+          fail(fmt::format("column {} of the header is not an input, contact or sensor of the gripper; columns may be: {}", column, known));
         }
-        factor.push_back(unit.empty() ? 1.0 : unit_factor(unit, d, fmt::format("{}: column \"{}\"", path, name)));
+        factor.push_back(unit.empty() ? 1.0 : csv_unit_factor(unit, d, fmt::format("{}: column {} ({})", path, column, name)));
         output_of.push_back(static_cast<int>(c.columns.size()));
         c.columns.push_back(col);
       }
@@ -148,7 +167,10 @@ study::CurveTarget read_curve(const std::string& path, const Study& s, const red
     std::vector<double> row;
     for (std::size_t j = 0; j < cells.size(); ++j) {
       const auto v = strict_number(cells[j]);
-      if (!v) fail(fmt::format("column \"{}\": \"{}\" is not a number", header[j], trim(cells[j])));
+      if (!v) fail(fmt::format("column {} ({}): not a number", j + 1, header[j]));
+      if (!(std::abs(*v * factor[j]) <= largest_measurement))
+        fail(fmt::format("column {} ({}): out of range; expected a magnitude up to {:g} in SI units (N, m, rad)", j + 1, header[j],
+                         largest_measurement));
       row.push_back(*v * factor[j]);
     }
     rows.push_back(row);
@@ -195,13 +217,13 @@ study::PullOutTarget read_pull_out(const std::string& path, double weight) {
       columns = cells.size();
       for (std::size_t j = 0; j < cells.size(); ++j) {
         const auto [name, unit] = split_header(cells[j]);
-        if (name == "f_a")
-          fa_col = static_cast<int>(j);
-        else if (name == "pullout")
-          po_col = static_cast<int>(j);
-        else
-          fail(fmt::format("column \"{}\" is not valid; a pull-out curve has the columns f_a and pullout", name));
-        factor.push_back(unit.empty() ? 1.0 : unit_factor(unit, Dimension::force, fmt::format("{}: column \"{}\"", path, name)));
+        int& col = name == "f_a" ? fa_col : po_col;
+        if (name != "f_a" && name != "pullout")
+          fail(fmt::format("column {} of the header is not valid; a pull-out curve has the columns f_a and pullout", j + 1));
+        if (col >= 0) fail(fmt::format("column {} repeats column {} ({}); a pull-out curve has one of each", j + 1, col + 1, name));
+        col = static_cast<int>(j);
+        factor.push_back(unit.empty() ? 1.0
+                                      : csv_unit_factor(unit, Dimension::force, fmt::format("{}: column {} ({})", path, j + 1, name)));
       }
       if (fa_col < 0 || po_col < 0) fail("the header needs the columns f_a and pullout (forces, N)");
       continue;
@@ -211,7 +233,10 @@ study::PullOutTarget read_pull_out(const std::string& path, double weight) {
     for (const int j : {fa_col, po_col}) {
       const std::string& cell = cells[static_cast<std::size_t>(j)];
       const auto x = strict_number(cell);
-      if (!x) fail(fmt::format("\"{}\" is not a number", trim(cell)));
+      const char* name = j == fa_col ? "f_a" : "pullout";
+      if (!x) fail(fmt::format("column {} ({}): not a number", j + 1, name));
+      if (!(std::abs(*x * factor[static_cast<std::size_t>(j)]) <= largest_measurement))
+        fail(fmt::format("column {} ({}): out of range; expected a force up to {:g} N", j + 1, name, largest_measurement));
       v[j == fa_col ? 0 : 1] = *x * factor[static_cast<std::size_t>(j)];
     }
     t.actuator.push_back(v[0]);

@@ -356,6 +356,9 @@ void check_finite_output(const std::string& what, const std::string& text) {
 
 void report(Context& ctx, const std::string& stem, const std::string& text, const std::string& json_text,
             const std::vector<std::pair<std::string, std::string>>& extra) {
+  // checked here, not only as stdout leaves: a command writes its own files (a calibrated study)
+  // after its report, and none may be written for a result that is not finite
+  check_finite_output("stdout", ctx.global.json ? json_text : text);
   ctx.out << (ctx.global.json ? json_text + "\n" : text);
   std::vector<std::pair<std::string, std::string>> files{{stem + ".md", text}, {stem + ".json", json_text + "\n"}};
   files.insert(files.end(), extra.begin(), extra.end());

@@ -62,7 +62,8 @@ void check_finite_output(const std::string& what, const std::string& text);
 void write_outputs(Context& ctx, const std::vector<std::pair<std::string, std::string>>& files);
 
 /// The usual ending of a command: prints `json_text` (with --json) or `text`, then writes
-/// `stem`.md and `stem`.json (and `extra` files) to --out.
+/// `stem`.md and `stem`.json (and `extra` files) to --out. A printed result that is not finite
+/// throws (check_finite_output) before anything is printed or written.
 void report(Context& ctx, const std::string& stem, const std::string& text, const std::string& json_text,
             const std::vector<std::pair<std::string, std::string>>& extra = {});
 

@@ -4,7 +4,10 @@
 #include "app/inputs.hpp"
 #include "blm/thesis_dataset.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include <cmath>
 
 #include <functional>
 #include <stdexcept>
@@ -31,6 +34,17 @@ nlohmann::json vec(const Eigen::VectorXd& v) {
   return j;
 }
 
+/// The largest magnitude a dataset entry may have (SI units): beyond it the estimator's products
+/// overflow, and no gripper's force, stiffness or reading comes near it.
+constexpr double largest_entry = 1e15;
+
+double bounded(double v, const std::string& where) {
+  if (!(std::abs(v) <= largest_entry))
+    throw std::invalid_argument(
+        fmt::format("{}: {:g} is out of range; expected a magnitude up to {:g} (SI units)", where, v, largest_entry));
+  return v;
+}
+
 Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key, const std::string& source, Eigen::Index rows_expected,
                             Eigen::Index cols_expected) {
   const std::string where = source + ": " + key;
@@ -48,7 +62,7 @@ Eigen::MatrixXd read_matrix(const nlohmann::json& j, const std::string& key, con
     for (Eigen::Index c = 0; c < cols_expected; ++c) {
       const auto& v = row[static_cast<std::size_t>(c)];
       if (!v.is_number()) throw std::invalid_argument(where + "[" + std::to_string(r) + "][" + std::to_string(c) + "]: is not a number");
-      m(r, c) = v.get<double>();
+      m(r, c) = bounded(v.get<double>(), where + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
     }
   }
   return m;
@@ -63,7 +77,7 @@ Eigen::VectorXd read_vector(const nlohmann::json& j, const std::string& key, con
   Eigen::VectorXd v(static_cast<Eigen::Index>(a.size()));
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!a[i].is_number()) throw std::invalid_argument(where + "[" + std::to_string(i) + "]: is not a number");
-    v(static_cast<Eigen::Index>(i)) = a[i].get<double>();
+    v(static_cast<Eigen::Index>(i)) = bounded(a[i].get<double>(), where + "[" + std::to_string(i) + "]");
   }
   return v;
 }
@@ -117,12 +131,16 @@ blm::BlmModel dataset_from_json(const nlohmann::json& j, const std::string& sour
   m.name = j.contains("name") && j["name"].is_string() ? j["name"].get<std::string>() : source;
   static const char* known[] = {"name",  "units", "x_bar", "u_bar",    "f_bar",      "J_f",      "H_f",    "L_f",
                                 "s_bar", "J_s",   "sizes", "actuator", "parameters", "contacts", "inputs", "sensors"};
-  for (const auto& [key, value] : j.items())
+  std::size_t position = 0;
+  for (const auto& [key, value] : j.items()) {  // (the key itself is not quoted: the file may be anyone's)
+    ++position;
     if (std::find(std::begin(known), std::end(known), key) == std::end(known)) {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw std::invalid_argument(source + ": " + key + ": unknown key; known keys: " + list);
+      throw std::invalid_argument(
+          fmt::format("{}: key {} of the object (in sorted order) is not a dataset key; known keys: {}", source, position, list));
     }
+  }
   // sizes: from "sizes" when given (checked against every array), else from x_bar, f_bar, u_bar
   // and s_bar (a dataset written before flexgrip carried its sizes)
   const auto size_of = [&](const char* what, const char* vector_key) -> Eigen::Index {
@@ -169,8 +187,11 @@ blm::BlmModel parse_dataset(std::string_view text, const std::string& source) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number beyond a double (1e400)
-    throw std::invalid_argument(one_line(source + ": malformed JSON: " + e.what()));
+  } catch (const nlohmann::json::parse_error& e) {  // where, never what: the file's bytes are not quoted
+    throw std::invalid_argument(
+        fmt::format("{}: malformed JSON at byte {}; a dataset is a JSON object as `flexgrip dataset --json` writes", source, e.byte));
+  } catch (const nlohmann::json::exception&) {  // a number beyond a double (1e400)
+    throw std::invalid_argument(source + ": a number in it is beyond the range of a double; a dataset entry's magnitude is at most 1e15");
   }
   try {
     return dataset_from_json(j, source);

@@ -1,5 +1,6 @@
 #include "app/fem_commands.hpp"
 
+#include "app/output_dir.hpp"
 #include "app/table.hpp"
 #include "app/units.hpp"
 #include "fem/hinge_analysis.hpp"
@@ -149,17 +150,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
         "  corner angles {:.2f}° … {:.2f}°, max aspect ratio {:.2f}, min area {:.4g} mm²",
         h.id, along, across, grading, q.nodes, q.elements, q.min_angle_deg, q.max_angle_deg, q.max_aspect_ratio, q.min_area * 1e6);
   }
-  if (!a.out.empty()) {
-    const std::filesystem::path tmp = a.out + ".partial";
-    {
-      std::ofstream f(tmp, std::ios::binary);
-      f << text;
-      if (!f) throw IoError(a.out + ": cannot write the mesh file");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, a.out, ec);
-    if (ec) throw IoError(a.out + ": cannot write the mesh file (" + ec.message() + ")");
-  }
+  if (!a.out.empty()) write_whole_file(a.out, text);
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else

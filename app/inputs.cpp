@@ -15,6 +15,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 namespace flexgrip::app {
 
@@ -33,12 +34,21 @@ std::string read_input_file(const std::string& path, const std::string& what) {
   const auto status = std::filesystem::status(path, ec);
   if (status.type() == std::filesystem::file_type::not_found) throw IoError(path + ": no such file; expected a file holding " + what);
   if (status.type() == std::filesystem::file_type::directory) throw IoError(path + ": is a folder; expected a file holding " + what);
+  // a file or a pipe (`--study <(…)`); a device such as /dev/zero never ends
+  if (status.type() != std::filesystem::file_type::regular && status.type() != std::filesystem::file_type::fifo)
+    throw IoError(path + ": is not a regular file; expected a file holding " + what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path + ": cannot open " + what + " for reading: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  std::vector<char> buf(1 << 16);
+  while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
+    text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > largest_input_file)
+      throw IoError(
+          fmt::format("{}: larger than {} MiB; expected a file holding {}, which is far smaller", path, largest_input_file >> 20, what));
+  }
   if (in.bad()) throw IoError(path + ": cannot read " + what);
-  return ss.str();
+  return text;
 }
 
 namespace {

@@ -14,8 +14,12 @@
 
 namespace flexgrip::app {
 
+/// The largest input file flexgrip reads (a study, a dataset, a measured curve): 64 MiB.
+inline constexpr std::size_t largest_input_file = std::size_t{64} << 20;
+
 /// The whole of the file at `path` ("-": standard input, read once and kept). Throws IoError
-/// naming the path and `what` it should hold when it does not exist, is a folder or cannot be read.
+/// naming the path and `what` it should hold when it does not exist, is a folder, is neither a
+/// regular file nor a pipe (a device), is larger than largest_input_file or cannot be read.
 [[nodiscard]] std::string read_input_file(const std::string& path, const std::string& what);
 
 /// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.

@@ -64,7 +64,7 @@ std::string read_file(const fs::path& p) {
 
 void write_file(const fs::path& p, const std::string& content) {
   fs::create_directories(p.parent_path());
-  write_whole_file(p, content, p);
+  write_whole_file(p, content, p, Sync::staged);  // the scratch folder is renamed into place whole
 }
 
 /// The study's own text: the file, or the embedded default.
@@ -121,19 +121,25 @@ std::string markdown_to_html(const std::string& md) {
   return out;
 }
 
-/// A self-contained page: the report's HTML with every figure (figures/*.png, validation/*.png)
-/// inlined as a data URI.
+/// A self-contained page: the report's HTML with every figure the run wrote (a PNG under `root`)
+/// inlined as a data URI. An image that names anything else — a path out of the folder, a file
+/// the run did not write, a link elsewhere — loses its source: the report never reads or shows a
+/// file the run did not make. `title` is plain text, escaped here.
 std::string html_page(const std::string& title, const std::string& md, const fs::path& root) {
+  std::set<std::string> figures;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file() && e.path().extension() == ".png") figures.insert(fs::relative(e.path(), root).generic_string());
   std::string body = markdown_to_html(md);
-  for (const std::string marker : {"src=\"figures/", "src=\"validation/"})
-    for (std::size_t at = body.find(marker); at != std::string::npos; at = body.find(marker, at)) {
-      const std::size_t start = at + 5, end = body.find('"', start);
-      const std::string rel = body.substr(start, end - start);
-      const std::string uri = "data:image/png;base64," + base64(read_file(root / rel));
-      body.replace(start, end - start, uri);
-      at = start + uri.size();
-    }
-  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + title +
+  const std::string marker = "<img src=\"";
+  for (std::size_t at = body.find(marker); at != std::string::npos; at = body.find(marker, at)) {
+    const std::size_t start = at + marker.size(), end = body.find('"', start);
+    if (end == std::string::npos) break;
+    const std::string rel = fs::path(body.substr(start, end - start)).lexically_normal().generic_string();
+    const std::string uri = figures.count(rel) ? "data:image/png;base64," + base64(read_file(root / rel)) : std::string();
+    body.replace(start, end - start, uri);
+    at = start + uri.size();
+  }
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_text(title) +
          "</title>\n<style>\n"
          "body{font-family:system-ui,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;line-height:1.45;color:#222}\n"
          "table{border-collapse:collapse;margin:1em 0;font-size:.9em;display:block;overflow-x:auto}\n"
@@ -461,6 +467,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     cache.clear();
   }
 
+  // a folder flexgrip did not write is never replaced: refused now, before any stage
+  check_replaceable(target);
+
   // everything is written under a scratch folder next to the target, renamed at the end
   const fs::path parent = fs::absolute(target).parent_path();
   std::error_code ec;
@@ -779,9 +788,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   // the report
   const double total = seconds_since(t_start);
   std::ostringstream md;
-  md << "# flexgrip study: " << ctx.study.name << "\n\n"
+  md << "# flexgrip study: " << markdown_text(ctx.study.name) << "\n\n"
      << fmt::format("flexgrip {} (build {}…), study {} (SHA-256 {}…), {} UTC. {} stages in {:.1f} s{}.\n\n", version,
-                    build_id().substr(0, 12), ctx.study.source, input_hash.substr(0, 12), utc_now(), records.size(), total,
+                    build_id().substr(0, 12), markdown_text(ctx.study.source), input_hash.substr(0, 12), utc_now(), records.size(), total,
                     std::count_if(records.begin(), records.end(), [](const auto& r) { return r.cached; }) > 0
                         ? " (some reused from the cache)"
                         : "");
@@ -858,8 +867,15 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                       {"cached_build", r.cached_build},
                       {"input_hash", r.key},
                       {"files", r.files}});
+  json files = json::array();  // every file of the folder: what a later run may replace
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (!e.is_directory()) files.push_back(fs::relative(e.path(), root).generic_string());
+  files.push_back("manifest.json");
+  std::sort(files.begin(), files.end());
   const json manifest = {{"flexgrip_version", version},
                          {"build_id", build_id()},
+                         {"source_commit", source_commit()},
+                         {"source_modified", std::string(source_commit()).ends_with("-dirty")},
                          {"created", utc_now()},
                          {"study", ctx.study.source},
                          {"study_name", ctx.study.name},
@@ -869,24 +885,13 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                          {"libraries", libs},
                          {"stages", stages},
                          {"total_seconds", seconds_since(t_start)},
-                         {"cache", cache.empty() ? json(nullptr) : json(cache.string())}};
+                         {"cache", cache.empty() ? json(nullptr) : json(cache.string())},
+                         {"files", files}};
   write_file(root / "manifest.json", manifest.dump(2) + "\n");
 
-  // into place: the old folder out of the way, the new one renamed in, the old one removed
-  const fs::path old = parent / ("." + target.filename().string() + ".old-" + std::to_string(::getpid()));
-  if (fs::exists(target)) {
-    if (!fs::is_directory(target)) throw IoError(target.string() + ": exists and is not a folder");
-    fs::rename(target, old, ec);
-    if (ec) throw IoError(target.string() + ": cannot replace the folder (" + ec.message() + ")");
-  }
-  fs::rename(root, target, ec);
-  if (ec) {
-    std::error_code back;
-    if (fs::exists(old)) fs::rename(old, target, back);
-    throw IoError(target.string() + ": cannot create the output folder (" + ec.message() + ")");
-  }
+  check_replaceable(target);  // again: the folder may have changed during the stages
+  replace_folder(root, target);
   scratch.release();
-  fs::remove_all(old, ec);
   if (ctx.global.json)
     ctx.out << manifest.dump(2) << "\n";
   else

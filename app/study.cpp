@@ -41,13 +41,19 @@ std::string describe(const toml::node& n) {
   return s;
 }
 
+/// The farthest a point of a [mechanism] may lie from its origin, m: a gripper fits in a metre;
+/// beyond ten the solvers work at scales where they cannot (1e300 mm made them overflow).
+constexpr double largest_position = 10.0;
+
 /// Reads one TOML table, remembering which keys were used so that the rest can be rejected.
 class Reader {
  public:
   /// @param keys  every key this table may hold; any other key is rejected at once, before a
   ///               missing key is reported (a misspelt key is the likelier mistake)
-  Reader(const toml::table& table, std::string prefix, const std::string& source, std::vector<std::string> keys)
-      : table_(table), prefix_(std::move(prefix)), source_(source), keys_(std::move(keys)) {
+  /// @param labels  lines whose refusals name a label instead of the file's line (--set KEY)
+  Reader(const toml::table& table, std::string prefix, const std::string& source, std::vector<std::string> keys,
+         const LineLabels* labels = nullptr)
+      : table_(table), prefix_(std::move(prefix)), source_(source), keys_(std::move(keys)), labels_(labels) {
     for (auto&& [k, v] : table_) {
       if (std::find(keys_.begin(), keys_.end(), k.str()) != keys_.end()) continue;
       std::string known;
@@ -63,11 +69,23 @@ class Reader {
   [[noreturn]] void fail(const toml::node* at, std::string_view key, const std::string& what) const {
     std::string where = source_;
     const toml::node* n = at ? at : &table_;
-    if (n->source().begin.line > 0) where += ":" + std::to_string(n->source().begin.line);
+    const auto line = static_cast<int>(n->source().begin.line);
+    if (labels_ && at)
+      if (const auto label = labels_->find(line); label != labels_->end()) throw std::invalid_argument(label->second + ": " + what);
+    if (line > 0) where += ":" + std::to_string(line);
     throw std::invalid_argument(where + ": " + path(key) + ": " + what);
   }
 
   const toml::node* find(std::string_view key) const { return table_.get(key); }
+
+  /// The label of the line `key` is written on (labels), if it has one: a check across several
+  /// keys names the --set that took part in it.
+  [[nodiscard]] std::optional<std::string> label_of(std::string_view key) const {
+    const toml::node* n = find(key);
+    if (!labels_ || !n) return std::nullopt;
+    const auto it = labels_->find(static_cast<int>(n->source().begin.line));
+    return it == labels_->end() ? std::nullopt : std::optional<std::string>(it->second);
+  }
 
   const toml::node& require(std::string_view key, const std::string& expected) {
     const toml::node* n = find(key);
@@ -149,7 +167,7 @@ class Reader {
     const toml::node& n = require(key, "{ unit = \"" + si_unit(d) + "\", values = [...] }");
     const toml::table* t = n.as_table();
     if (!t) fail(&n, key, describe(n) + " is not valid; expected { unit = \"" + si_unit(d) + "\", values = [...] }");
-    Reader sub(*t, path(key), source_, {"unit", "values"});
+    Reader sub(*t, path(key), source_, {"unit", "values"}, labels_);
     const std::string unit = sub.string("unit", std::nullopt);
     double factor = 1.0;
     try {
@@ -198,14 +216,28 @@ class Reader {
       if (!e.is_number() || !std::isfinite(*e.value<double>())) fail(&e, key, describe(e) + " is not a finite number");
       v(static_cast<Eigen::Index>(i)) = *e.value<double>();
     }
-    if (!(v.norm() > 0.0)) fail(n, key, "[0, 0] is not valid; expected a non-zero direction");
-    return v.normalized();
+    if (!(v.cwiseAbs().maxCoeff() > 0.0)) fail(n, key, "[0, 0] is not valid; expected a non-zero direction");
+    return v.stableNormalized();  // [1e308, 0] is the direction [1, 0]: no overflow in the norm
   }
 
+  /// A point [x, y] (a length each), within largest_position of the origin.
   Eigen::Vector2d point(std::string_view key, std::optional<Eigen::Vector2d> fallback) {
     if (!find(key) && fallback) return *fallback;
     const auto v = quantity_array(key, Dimension::length, 2);
+    for (const double c : v)
+      if (!(std::abs(c) <= largest_position))
+        fail(find(key), key,
+             fmt::format("{:g} mm is not valid; expected a point within {:g} mm of the origin (a gripper's size)", c * 1e3,
+                         largest_position * 1e3));
     return {v[0], v[1]};
+  }
+
+  /// An angle (any unit of angle), at most one turn either way.
+  double angle(std::string_view key, std::optional<double> fallback) {
+    const double a = quantity(key, Dimension::angle, fallback);
+    if (!(std::abs(a) <= 2.0 * std::numbers::pi))
+      fail(find(key), key, fmt::format("{:g}° is not valid; expected an angle within ±360°", a * (180.0 / std::numbers::pi)));
+    return a;
   }
 
   std::vector<std::int64_t> integer_array(std::string_view key, const std::vector<std::int64_t>& fallback) {
@@ -227,13 +259,13 @@ class Reader {
     const toml::node& n = require(key, "a table [" + path(key) + "]");
     const toml::table* t = n.as_table();
     if (!t) fail(&n, key, describe(n) + " is not a table");
-    return Reader(*t, path(key), source_, std::move(keys));
+    return Reader(*t, path(key), source_, std::move(keys), labels_);
   }
 
   /// A table whose keys all have defaults: absent reads as empty.
   Reader optional_table(std::string_view key, std::vector<std::string> keys) {
     static const toml::table empty;
-    if (!table_.contains(key)) return Reader(empty, path(key), source_, std::move(keys));
+    if (!table_.contains(key)) return Reader(empty, path(key), source_, std::move(keys), labels_);
     return table(key, std::move(keys));
   }
 
@@ -243,7 +275,7 @@ class Reader {
     if (!a || !a->is_array_of_tables()) fail(&n, key, "is not an array of tables [[" + path(key) + "]]");
     std::vector<std::pair<Reader, const toml::node*>> out;
     for (std::size_t i = 0; i < a->size(); ++i)
-      out.emplace_back(Reader(*a->get(i)->as_table(), path(key) + "[" + std::to_string(i) + "]", source_, keys), a->get(i));
+      out.emplace_back(Reader(*a->get(i)->as_table(), path(key) + "[" + std::to_string(i) + "]", source_, keys, labels_), a->get(i));
     return out;
   }
 
@@ -254,6 +286,7 @@ class Reader {
   std::string prefix_;
   const std::string& source_;
   std::vector<std::string> keys_;
+  const LineLabels* labels_;
 };
 
 void positive(Reader& r, std::string_view key, double v, const std::string& what) {
@@ -291,10 +324,10 @@ MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
     x.body_a = h.string("body_a", std::nullopt);
     x.body_b = h.string("body_b", std::nullopt);
     x.point = h.point("point", std::nullopt);
-    x.bisector = h.quantity("bisector", Dimension::angle, std::nullopt);
+    x.bisector = h.angle("bisector", std::nullopt);
     x.hinge_id = static_cast<int>(h.integer("hinge", std::nullopt));
     x.mirrored = h.boolean("mirrored", false);
-    x.neutral = h.quantity("neutral", Dimension::angle, 0.0);
+    x.neutral = h.angle("neutral", 0.0);
     x.neutral_offset = h.point("neutral_offset", Eigen::Vector2d::Zero());
     m.hinges.push_back(x);
   }
@@ -388,7 +421,7 @@ MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
 
 namespace {
 
-Study parse_study_text(std::string_view text, const std::string& source) {
+Study parse_study_text(std::string_view text, const std::string& source, const LineLabels* labels) {
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -398,10 +431,12 @@ Study parse_study_text(std::string_view text, const std::string& source) {
   }
   Study s;
   s.source = source;
+  std::vector<std::string> reconstruction_keys;  ///< gripper keys that a [mechanism] makes unused
   Reader top(
       root, "", source,
       {"study", "material", "hinges", "springs", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence", "selection",
-       "monte_carlo", "calibrate", "sweep", "optimize"});  // [calibrate], [sweep] and [optimize] are read by their commands
+       "monte_carlo", "calibrate", "sweep", "optimize"},  // [calibrate], [sweep] and [optimize] are read by their commands
+      labels);
 
   {
     Reader r = top.table("study", {"name", "dataset"});
@@ -449,6 +484,8 @@ Study parse_study_text(std::string_view text, const std::string& source) {
         try {
           h.validate();
         } catch (const std::invalid_argument& e) {
+          for (const char* k : {"length", "height", "thickness", "gap", "fillet_radius"})
+            if (const auto label = r.label_of(k)) throw std::invalid_argument(*label + ": the hinge it sets is not valid: " + e.what());
           throw std::invalid_argument(source + ":" + std::to_string(node->source().begin.line) + ": " + e.what());
         }
         s.hinges.push_back(h);
@@ -479,6 +516,9 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
       if (!(s.link_lengths[i] > 0.0))
         r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]", "must be a length > 0 mm");
+      else if (s.link_lengths[i] < 1e-6)  // below a micron the reconstruction's geometry degenerates
+        r.fail(r.find("link_lengths"), "link_lengths.values[" + std::to_string(i) + "]",
+               fmt::format("{:g} mm is not valid; expected a link of at least 0.001 mm", s.link_lengths[i] * 1e3));
       else
         at_most(r, "link_lengths", s.link_lengths[i], 1.0, "1 m (a gripper's link)");
     if (s.link_lengths.size() != 12 && !(top.raw().get("mechanism") && s.link_lengths.empty()))
@@ -501,11 +541,11 @@ Study parse_study_text(std::string_view text, const std::string& source) {
       r.fail(r.find("friction"), "friction", describe(*r.find("friction")) + " is not valid; expected a Coulomb coefficient in [0, 2]");
     // the reconstruction's choices beyond Table V (docs/gripper-model.md)
     reduction::LinkageChoices& l = g.linkage;
+    if (top.raw().get("mechanism") && r.raw().contains("link_lengths")) reconstruction_keys.push_back("gripper.link_lengths");
     auto ranged = [&](const char* key, Dimension d, double& v, double lo, double hi, const char* valid) {
       v = r.quantity(key, d, v);
       if (!(v >= lo && v <= hi)) r.fail(r.find(key), key, fmt::format("{:g} {} is not valid; expected {}", v, si_unit(d), valid));
-      if (r.find(key) && top.raw().get("mechanism"))
-        s.unused.push_back(std::string("gripper.") + key + ": not used with a [mechanism] table (it shapes the built-in reconstruction)");
+      if (r.find(key) && top.raw().get("mechanism")) reconstruction_keys.push_back(std::string("gripper.") + key);
     };
     constexpr double deg = std::numbers::pi / 180.0;
     ranged("proximal_contact_angle", Dimension::angle, l.proximal_contact_angle, -60 * deg, 80 * deg, "-60 deg to 80 deg");
@@ -539,9 +579,12 @@ Study parse_study_text(std::string_view text, const std::string& source) {
     s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges",
                                                           "guides", "contacts", "actuators", "sensors"}),
                                   s.gripper);
-    if (!s.link_lengths.empty())
+    // one warning for them all: the keys to delete, and why
+    if (!reconstruction_keys.empty())
       s.unused.push_back(
-          "gripper.link_lengths: not used with a [mechanism] table (its bodies' origins and hinge points give the geometry)");
+          fmt::format("{}: not used with a [mechanism] table (they shape the built-in reconstruction of the thesis "
+                      "gripper; the mechanism's bodies and hinge points give the geometry): delete them from the study",
+                      fmt::join(reconstruction_keys, ", ")));
   }
   {
     Reader r = top.table("object", {"x_bar", "sigma", "force_bound", "mass", "safety_factor", "reference_point"});
@@ -746,9 +789,9 @@ Study parse_study_text(std::string_view text, const std::string& source) {
 
 }  // namespace
 
-Study parse_study(std::string_view text, const std::string& source) {
+Study parse_study(std::string_view text, const std::string& source, const LineLabels& labels) {
   try {
-    return parse_study_text(text, source);
+    return parse_study_text(text, source, labels.empty() ? nullptr : &labels);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(one_line(e.what()));  // messages quote the input, which may hold control characters
   }

@@ -3,6 +3,7 @@
 
 #include "study/study.hpp"
 
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -17,9 +18,14 @@ using MechanismSpec = reduction::MechanismDescription;
 /// The embedded default study (the thesis gripper), as TOML text.
 [[nodiscard]] std::string_view default_study_text();
 
+/// Labels for lines of a study's text: a value refused on such a line is named by its label
+/// ("--set gripper.friction") instead of "SOURCE:LINE: key".
+using LineLabels = std::map<int, std::string>;
+
 /// Parses a study. Throws std::invalid_argument with one line "SOURCE:LINE: key: problem" for
-/// malformed TOML, unknown keys, wrong types, missing or impossible values.
-[[nodiscard]] Study parse_study(std::string_view text, const std::string& source);
+/// malformed TOML, unknown keys, wrong types, missing or impossible values ("LABEL: problem" for
+/// a value on a line of `labels`).
+[[nodiscard]] Study parse_study(std::string_view text, const std::string& source, const LineLabels& labels = {});
 
 /// Parses a study written in YAML (app/yaml_study.hpp): its TOML translation, with errors at
 /// the YAML line.

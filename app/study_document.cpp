@@ -195,7 +195,8 @@ struct StudyDocument::Impl {
   toml::table original;  ///< as read: where each value is written
   struct Edit {
     double value = 0.0;
-    std::string unit;  ///< a quantity string's unit (empty: the one its file writes)
+    std::string unit;             ///< a quantity string's unit (empty: the one its file writes)
+    std::optional<bool> boolean;  ///< set: a boolean edit (value and unit unused)
   };
   std::map<std::string, Edit> edits;
 };
@@ -241,7 +242,55 @@ void StudyDocument::set(const std::string& key, double v, const std::string& uni
   } else {
     loc.parent_table->insert_or_assign(loc.key_in_table, v);
   }
-  impl_->edits[key] = {v, own_unit ? unit : std::string()};
+  impl_->edits[key] = {v, own_unit ? unit : std::string(), std::nullopt};
+}
+
+std::optional<bool> StudyDocument::boolean(const std::string& key, const std::string& field) const {
+  const Location loc = locate(impl_->root, key, field);
+  if (const auto* b = loc.node->as_boolean()) return b->get();
+  return std::nullopt;
+}
+
+void StudyDocument::set_boolean(const std::string& key, bool value) {
+  const Location loc = locate(impl_->root, key, key);
+  if (!loc.node->is_boolean()) throw std::logic_error("StudyDocument::set_boolean: " + key + " is not a boolean");
+  if (loc.parent_array)
+    loc.parent_array->replace(loc.parent_array->cbegin() + static_cast<std::ptrdiff_t>(loc.index_in_array), value);
+  else
+    loc.parent_table->insert_or_assign(loc.key_in_table, value);
+  impl_->edits[key] = {0.0, std::string(), value};
+}
+
+int StudyDocument::line(const std::string& key, const std::string& field) const {
+  return static_cast<int>(locate(impl_->original, key, field).node->source().begin.line);
+}
+
+std::string StudyDocument::token(const std::string& key, const std::string& field) const {
+  const Location loc = locate(impl_->root, key, field);
+  std::ostringstream os;
+  loc.node->visit([&os](const auto& v) { os << v; });
+  return os.str();
+}
+
+bool StudyDocument::has(const std::string& key) const {
+  try {
+    (void)locate(impl_->root, key, key);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+std::optional<int> StudyDocument::table_header_line(const std::string& key) const {
+  try {
+    const Location loc = locate(impl_->original, key, key);
+    const toml::table* t = loc.node->as_table();
+    if (!t || t->is_inline()) return std::nullopt;
+    const auto line = static_cast<int>(t->source().begin.line);
+    return line > 0 ? std::optional<int>(line) : std::nullopt;
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
 Study StudyDocument::study() const {
@@ -273,7 +322,7 @@ std::string StudyDocument::text(int digits) const {
   for (const auto& [key, edit] : impl_->edits) {
     const double v = edit.value;
     const Location loc = locate(impl_->original, key, key);
-    const DocumentValue old = read_value(loc, key, key, true);
+    const DocumentValue old = edit.boolean ? DocumentValue{} : read_value(loc, key, key, true);
     const auto& pos = loc.node->source().begin;
     const std::size_t line = pos.line - 1;
     // toml++ counts columns in code points: walk the line's UTF-8 to the byte offset
@@ -283,7 +332,8 @@ std::string StudyDocument::text(int digits) const {
       ++byte;
       while (byte < l.size() && (static_cast<unsigned char>(l[byte]) & 0xC0) == 0x80) ++byte;
     }
-    const std::string token = loc.node->is_string()
+    const std::string token = edit.boolean ? std::string(*edit.boolean ? "true" : "false")
+                              : loc.node->is_string()
                                   ? "\"" + number_text(v, digits) + " " + (edit.unit.empty() ? old.unit : edit.unit) + "\""
                                   : number_text(v, digits);
     reps.push_back({line, byte, token});
@@ -320,9 +370,35 @@ std::string canonical_key(const std::string& key) {
   return k;
 }
 
+namespace {
+
+/// `text` with `key`, an optional value it leaves out, written in as the embedded default writes
+/// it: under its table's header, or in a new top-level table at the end. `text` itself when the
+/// study has the key or the default has none to give (the reading then says what is missing).
+std::string with_default_key(const std::string& text, const std::string& source, const std::string& key) {
+  const StudyDocument doc(text, source);
+  const std::size_t dot = key.rfind('.');
+  if (doc.has(key) || dot == std::string::npos || key.back() == ']') return text;
+  const StudyDocument defaults(std::string(default_study_text()), "<default>");
+  if (!defaults.has(key)) return text;
+  const std::string table = key.substr(0, dot), line = key.substr(dot + 1) + " = " + defaults.token(key, key) + "  # set by --set";
+  if (const auto header = doc.table_header_line(table)) {
+    std::size_t at = 0;  // where the line after the header starts
+    for (int l = 0; l < *header && at != std::string::npos; ++l)
+      if ((at = text.find('\n', at)) != std::string::npos) ++at;
+    if (at == std::string::npos) return text + "\n" + line + "\n";
+    return text.substr(0, at) + line + "\n" + text.substr(at);
+  }
+  if (table.find_first_of(".[") == std::string::npos && !doc.has(table))
+    return text + (text.empty() || text.back() == '\n' ? "" : "\n") + "\n[" + table + "]\n" + line + "\n";
+  return text;
+}
+
+}  // namespace
+
 std::string with_overrides(const std::string& toml_text, const std::string& source, const std::vector<std::string>& sets) {
   if (sets.empty()) return toml_text;
-  StudyDocument doc(toml_text, source);
+  std::vector<std::pair<std::string, std::string>> pairs;  // canonical key, value text
   std::map<std::string, std::string> seen;
   for (const std::string& set : sets) {
     const std::size_t eq = set.find('=');
@@ -330,10 +406,23 @@ std::string with_overrides(const std::string& toml_text, const std::string& sour
       throw InputError("--set", "\"" + set + "\"",
                        "expected KEY=VALUE, e.g. --set hinges.3.thickness=\"0.9 mm\" or --set gripper.friction=0.2");
     const std::string key = canonical_key(set.substr(0, eq)), text = set.substr(eq + 1);
-    const std::string field = "--set " + key;
     if (const auto it = seen.find(key); it != seen.end())
-      throw InputError(field, "\"" + text + "\"", "the key is set twice (also to \"" + it->second + "\")");
+      throw InputError("--set " + key, "\"" + text + "\"", "the key is set twice (also to \"" + it->second + "\")");
     seen[key] = text;
+    pairs.emplace_back(key, text);
+  }
+  std::string written = toml_text;
+  for (const auto& [key, text] : pairs) written = with_default_key(written, source, key);
+  StudyDocument doc(written, source);
+  LineLabels labels;  // a refusal of an overridden value names --set KEY, not the line it was written on
+  for (const auto& [key, text] : pairs) {
+    const std::string field = "--set " + key;
+    if (const auto b = doc.boolean(key, field)) {
+      if (text != "true" && text != "false") throw InputError(field, "\"" + text + "\"", "expected true or false (the value is a boolean)");
+      doc.set_boolean(key, text == "true");
+      labels[doc.line(key, field)] = field;
+      continue;
+    }
     const DocumentValue old = doc.value(key, field, true);
     double v = 0.0;
     std::string unit;
@@ -358,8 +447,15 @@ std::string with_overrides(const std::string& toml_text, const std::string& sour
       if (old.integer && v != std::round(v)) throw InputError(field, "\"" + text + "\"", "expected an integer (it is a count or an id)");
     }
     doc.set(key, v, unit);
+    labels[old.line] = field;
   }
-  return doc.text(0);
+  const std::string out = doc.text(0);
+  try {
+    (void)parse_study(out, source, labels);  // every check of a file, here where the keys are known
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  return out;
 }
 
 std::string study_toml_text(const std::string& path) {

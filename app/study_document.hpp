@@ -45,6 +45,26 @@ class StudyDocument {
   /// dimension (written as given).
   void set(const std::string& key, double value, const std::string& unit = "");
 
+  /// The boolean at `key` (gripper.load_dependence), or nothing when the value there is not a
+  /// boolean. Throws InputError naming `field` when the key does not exist.
+  [[nodiscard]] std::optional<bool> boolean(const std::string& key, const std::string& field) const;
+
+  /// Sets the boolean at `key` (boolean() first).
+  void set_boolean(const std::string& key, bool value);
+
+  /// The line (1-based) where the file writes the value at `key`.
+  [[nodiscard]] int line(const std::string& key, const std::string& field) const;
+
+  /// The value at `key` as TOML writes it ("0.2", "\"3 N/mm\"", "true").
+  [[nodiscard]] std::string token(const std::string& key, const std::string& field) const;
+
+  /// Whether the study holds a value at `key`.
+  [[nodiscard]] bool has(const std::string& key) const;
+
+  /// The line (1-based) of the header of the table at `key` (`gripper`, `hinges[3]`), or nothing
+  /// when the table is absent or written inline (no header to write a key under).
+  [[nodiscard]] std::optional<int> table_header_line(const std::string& key) const;
+
   /// The study as it now reads (every check of a study file).
   [[nodiscard]] Study study() const;
 
@@ -67,8 +87,10 @@ class StudyDocument {
 /// `toml_text` with each `KEY=VALUE` of `sets` (the command line's --set) written in place. KEY is
 /// a StudyDocument key, with `.N` accepted for `[N]` (`hinges.3.thickness`); VALUE is a quantity
 /// in any unit of the key's dimension ("0.9 mm"), a number for a dimensionless value, an integer
-/// for an integer setting. Throws InputError naming "--set KEY" (the study's own checks run when
-/// the text is read as a study).
+/// for an integer setting, true or false for a boolean. An optional key the study leaves out
+/// (`gripper.friction` of a study that keeps its default) is written into its table first, as the
+/// embedded default writes it. The result is read as a study, with every check of a file; any
+/// refusal is one InputError naming "--set KEY".
 [[nodiscard]] std::string with_overrides(const std::string& toml_text, const std::string& source, const std::vector<std::string>& sets);
 
 /// The TOML text of the study at `path` ("" = the embedded default; a .yaml/.yml study through

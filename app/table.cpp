@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <string_view>
 
 namespace flexgrip::app {
 
@@ -23,13 +24,58 @@ bool numeric(const std::string& cell) {
   std::strtod(t.c_str(), &end);
   return end != t.c_str();
 }
+/// A cell's text with each | escaped (a name with a pipe in it would split the cell) and line
+/// breaks as spaces (one would end the table).
+std::string without_pipes(const std::string& cell) {
+  if (cell.find_first_of("|\n\r") == std::string::npos) return cell;
+  std::string out;
+  for (const char c : cell) out += c == '|' ? std::string("\\|") : c == '\n' || c == '\r' ? std::string(" ") : std::string(1, c);
+  return out;
+}
 }  // namespace
+
+std::string markdown_text(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      out += ' ';
+    else if (std::string_view("\\`*_[]<>!|~&").find(c) != std::string_view::npos)
+      out += std::string("\\") + c;
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string html_text(const std::string& text) {
+  std::string out;
+  for (const char c : text) switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  return out;
+}
 
 std::string Table::markdown() const {
   std::vector<std::size_t> w(header_.size(), 3);
-  for (std::size_t c = 0; c < header_.size(); ++c) w[c] = std::max(w[c], width(header_[c]));
+  for (std::size_t c = 0; c < header_.size(); ++c) w[c] = std::max(w[c], width(without_pipes(header_[c])));
   for (const auto& r : rows_)
-    for (std::size_t c = 0; c < r.size() && c < w.size(); ++c) w[c] = std::max(w[c], width(r[c]));
+    for (std::size_t c = 0; c < r.size() && c < w.size(); ++c) w[c] = std::max(w[c], width(without_pipes(r[c])));
   // numbers right-aligned, text left-aligned; the first column is the row's name
   std::vector<bool> right(w.size(), true);
   right[0] = false;
@@ -38,7 +84,7 @@ std::string Table::markdown() const {
   auto line = [&](const std::vector<std::string>& cells) {
     std::string s = "|";
     for (std::size_t c = 0; c < w.size(); ++c) {
-      const std::string cell = c < cells.size() ? cells[c] : "";
+      const std::string cell = c < cells.size() ? without_pipes(cells[c]) : "";
       const std::string pad(w[c] - width(cell), ' ');
       s += " " + (right[c] ? pad + cell : cell + pad) + " |";
     }

@@ -21,6 +21,13 @@ class Table {
   std::vector<std::vector<std::string>> rows_;
 };
 
+/// `text` as Markdown shows it inside a line: every character Markdown could read as markup there
+/// (emphasis, links, images, HTML, table cells, code, entities) escaped with a backslash, control
+/// characters as spaces. For user strings (a study's name, a file name) that go into a report.
+[[nodiscard]] std::string markdown_text(const std::string& text);
+/// `text` escaped for HTML text and attribute values (&, <, >, ", ').
+[[nodiscard]] std::string html_text(const std::string& text);
+
 /// printf-style "%.*g" with `digits` significant digits.
 [[nodiscard]] std::string sig(double v, int digits = 4);
 /// printf-style "%.*f" with `decimals` decimals.

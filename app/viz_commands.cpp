@@ -2,6 +2,7 @@
 #include "study/validation.hpp"
 
 #include "app/creep_commands.hpp"
+#include "app/output_dir.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/units.hpp"
 #include "blm/control_law.hpp"
@@ -40,20 +41,10 @@ void require_out(const std::string& out, const std::string& command) {
                                 (command == "plot" ? std::string(" or .svg)") : std::string(")")));
 }
 
-/// Writes to a temporary name in the same folder and renames: no half-written figure.
-template <class Write>
-void write_atomically(const std::string& path, Write&& write) {
-  const std::filesystem::path target(path);
-  if (!target.parent_path().empty() && !std::filesystem::is_directory(target.parent_path()))
-    throw IoError(path + ": the folder does not exist");
-  const std::filesystem::path tmp = target.parent_path() / (".tmp-" + target.filename().string());
-  try {
-    write(tmp.string());
-  } catch (const std::exception& e) {
-    std::filesystem::remove(tmp);
-    throw IoError(path + ": cannot write the figure: " + e.what());
-  }
-  std::filesystem::rename(tmp, target);
+/// A figure through a temporary beside it: no half-written or empty figure replaces one.
+void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+  write_through_temporary(
+      path, [&](const std::filesystem::path& tmp) { write(tmp.string()); }, "the figure");
 }
 
 /// The boundary of a T10 mesh as linear triangles (each quadratic face split in four), with

@@ -27,10 +27,14 @@ int resolve(const std::vector<T>& items, const std::string& name, const std::str
 
 template <class T>
 void unique_names(const std::vector<T>& items, const std::string& field) {
-  for (std::size_t i = 0; i < items.size(); ++i)
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (items[i].name.find_first_not_of(" \t") == std::string::npos)
+      throw InputError(field + "[" + std::to_string(i) + "].name", "\"" + items[i].name + "\"",
+                       "expected a name (sensors, reports and --set refer to it by name)");
     for (std::size_t j = 0; j < i; ++j)
       if (items[i].name == items[j].name)
         throw InputError(field + "[" + std::to_string(i) + "].name", "\"" + items[i].name + "\"", "it is used twice; names must be unique");
+  }
 }
 
 }  // namespace
@@ -38,6 +42,7 @@ void unique_names(const std::vector<T>& items, const std::string& field) {
 Mechanism build_mechanism(const MechanismDescription& d, const std::vector<HingeModel>& models, double object_support) {
   Mechanism m;
   m.bodies.push_back({"ground", Eigen::Vector2d::Zero()});
+  unique_names(d.bodies, "mechanism.bodies");
   for (std::size_t i = 0; i < d.bodies.size(); ++i) {
     const auto& b = d.bodies[i];
     if (b.name == "ground") throw InputError("mechanism.bodies", "\"ground\"", "the ground exists already");

@@ -584,6 +584,9 @@ void Mechanism::validate() const {
   std::vector<int> touched(static_cast<std::size_t>(circles), 0);
   for (const auto& c : contacts) {
     body_ok(c.body, "contact " + c.name + ".body");
+    if (c.body == object)
+      throw blm::InputError("contact " + c.name + ".body", bodies[static_cast<std::size_t>(c.body)].name,
+                            "the object's circles are the other side of every contact: a contact sits on a body of the gripper");
     if (c.circle < 0 || c.circle >= circles)
       throw blm::InputError("contact " + c.name + ".circle", std::to_string(c.circle + 1), fmt::format("expected a circle 1..{}", circles));
     ++touched[static_cast<std::size_t>(c.circle)];
@@ -598,6 +601,9 @@ void Mechanism::validate() const {
   body_ok(object, "mechanism.object");
   if (object == 0 || slider == 0)
     throw blm::InputError("mechanism", "the ground as slider or object", "the slider and the object are moving bodies");
+  if (slider == object)
+    throw blm::InputError("mechanism.slider", bodies[static_cast<std::size_t>(slider)].name,
+                          "the object is not the slider: the actuator drives a body of the gripper");
   for (const auto& a : more_actuators) {
     body_ok(a.body, "actuator " + a.name + ".body");
     if (a.body == 0 || a.body == object)
@@ -641,6 +647,15 @@ void Mechanism::validate() const {
                                                             : static_cast<int>(hinges.size());
     if (s.index < 0 || s.index >= limit)
       throw blm::InputError("sensor " + s.name + ".index", std::to_string(s.index), fmt::format("expected 0..{}", limit - 1));
+    if (s.kind == SensorKind::link_force) {
+      const Hinge& h = hinges[static_cast<std::size_t>(s.index)];
+      body_ok(s.link_body, "sensor " + s.name + ".link");
+      if (s.link_body != h.body_a && s.link_body != h.body_b)
+        throw blm::InputError(
+            "sensor " + s.name + ".link", bodies[static_cast<std::size_t>(s.link_body)].name,
+            fmt::format("a link force is the force hinge {} passes to one of its two bodies, {} or {}", h.name,
+                        bodies[static_cast<std::size_t>(h.body_a)].name, bodies[static_cast<std::size_t>(h.body_b)].name));
+    }
     if (s.kind == SensorKind::strain_gauge) {
       const Hinge& h = hinges[static_cast<std::size_t>(s.index)];
       if (!h.model.gauge(s.gauge))

@@ -17,6 +17,8 @@ out = ["""# flexgrip example: the thesis gripper (the embedded default) written 
 # embedded default's results: hinge stiffness, f̄ and every BLM matrix, the sensor tables and the
 # control optima, to 1e-9 relative. Regenerate it with scripts/make-thesis-example.py.
 """]
+reconstruction = {"proximal_contact_angle", "distal_contact_angle", "pivot_above_contact", "surface_offset", "distal_lever",
+                  "opening_stroke", "palm_offset"}
 header, in_sensors = True, False
 for line in config.split("\n"):
     if header:
@@ -24,6 +26,10 @@ for line in config.split("\n"):
             continue
         header = False
     if line.startswith("link_lengths") or line.startswith("# L3 crank arm of the coupler"):
+        continue
+    # the built-in reconstruction's choices: a [mechanism] gives the geometry itself
+    if line.split(" = ")[0] in reconstruction or line.startswith("# The reconstruction's choices") or line.startswith(
+            "# calibrate` can fit them"):
         continue
     if line.startswith("# Gripper PRBM (docs/gripper-model.md): link lengths"):
         out.append("# Gripper PRBM (docs/gripper-model.md); the linkage is the [mechanism] below.")

@@ -183,8 +183,9 @@ std::string contact_name(const reduction::Mechanism& m, int i) {
 blm::BlmModel linearise_nominal(const Study& s, const reduction::Mechanism& m, const reduction::Equilibrium& e) {
   for (std::size_t i = 0; i < m.contacts.size(); ++i)
     if (!e.in_contact[i])
-      throw InputError(s.source + ": object.x_bar: contact " + contact_name(m, static_cast<int>(i)) +
-                       " is open in the nominal grasp; the BLM needs every contact engaged at x̄ and ū");
+      throw InputError(s.source + ": contact " + contact_name(m, static_cast<int>(i)) +
+                       " is open in the nominal grasp (object.x_bar, inputs.nominal): its point, normal or radius, or the object's "
+                       "circle it touches, place it off the object; the BLM needs every contact engaged at x̄ and ū");
   return reduction::linearise(m, s.x_bar, s.u_nominal, e, "regenerated");
 }
 

@@ -3,7 +3,9 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -14,6 +16,11 @@ struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
+
+/// libpng's errors end in the caller's setjmp with nothing printed: libpng's own handler writes
+/// "libpng error: ..." to stderr, a second line beside the one error flexgrip reports.
+[[noreturn]] void png_error_quietly(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+void png_warning_quietly(png_structp, png_const_charp) {}
 }  // namespace
 
 void write_png(const std::string& path, const Image& image) {
@@ -21,7 +28,8 @@ void write_png(const std::string& path, const Image& image) {
     throw flexgrip::IoError(path + ": image has inconsistent size");
   File f(std::fopen(path.c_str(), "wb"));
   if (!f) throw flexgrip::IoError(path + ": cannot open for writing");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  errno = 0;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_error_quietly, png_warning_quietly);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_write_struct(&png, &info);
@@ -29,7 +37,8 @@ void write_png(const std::string& path, const Image& image) {
   }
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw flexgrip::IoError(path + ": libpng failed while writing");
+    const int error = errno;  // a failed fwrite's reason (a full disk, a file-size limit)
+    throw flexgrip::IoError(path + ": libpng failed while writing" + (error != 0 ? std::string(" (") + std::strerror(error) + ")" : ""));
   }
   png_init_io(png, f.get());
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB,
@@ -38,13 +47,13 @@ void write_png(const std::string& path, const Image& image) {
   for (int y = 0; y < image.height; ++y) png_write_row(png, image.pixel(0, y));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(f.get()) != 0) throw flexgrip::IoError(path + ": write failed");
+  if (std::fflush(f.get()) != 0 || std::fclose(f.release()) != 0) throw flexgrip::IoError(path + ": write failed (the disk may be full)");
 }
 
 Image read_png(const std::string& path) {
   File f(std::fopen(path.c_str(), "rb"));
   if (!f) throw flexgrip::IoError(path + ": cannot open for reading");
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, png_error_quietly, png_warning_quietly);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);

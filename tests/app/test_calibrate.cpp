@@ -215,8 +215,9 @@ TEST(Calibrate, BadInputCorpus) {
     EXPECT_NE(r.err.find(f[4]), std::string::npos) << f[0] << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << f[0] << ": not one line: " << r.err;
     EXPECT_TRUE(r.out.empty()) << f[0] << ": wrote to stdout: " << r.out;
+    EXPECT_EQ(r.err.find("CANARY"), std::string::npos) << f[0] << ": quotes another file's contents: " << r.err;
   }
-  EXPECT_GE(rows.size(), 25u);
+  EXPECT_GE(rows.size(), 31u);
   // a study without a [calibrate] table
   const auto none = run("calibrate");
   EXPECT_EQ(none.code, 3);

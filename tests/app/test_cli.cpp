@@ -900,15 +900,16 @@ TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
   EXPECT_EQ(r.err, "flexgrip: internal error: run: stage creep failed, nothing written: injected failure (FLEXGRIP_TEST_FAIL_STAGE)\n");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(entries_starting(base, ".never."), 0);
-  // an existing folder survives a failed run unchanged
-  fs::create_directories(out);
-  write(out / "keep.txt", "earlier results");
+  // an earlier run's folder survives a failed run unchanged
+  r = run("--quiet --out " + out.string() + " run --stages control --no-cache");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string earlier = slurp(out / "report.md");
   ::setenv("FLEXGRIP_TEST_FAIL_STAGE", "hinges", 1);
   r = run("--quiet --out " + out.string() + " run --stages hinges");
   ::unsetenv("FLEXGRIP_TEST_FAIL_STAGE");
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(slurp(out / "keep.txt"), "earlier results");
-  EXPECT_FALSE(fs::exists(out / "report.md"));
+  EXPECT_EQ(slurp(out / "report.md"), earlier);
+  EXPECT_FALSE(fs::exists(out / "hinges"));
   r = run("--quiet --out " + out.string() + " run --stages hinges,sideways");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err,

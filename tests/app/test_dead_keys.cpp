@@ -486,12 +486,13 @@ TEST(DeadKeys, WithAMechanismTableTheContactKeysActAndLinkLengthsIsSaidUnused) {
     EXPECT_TRUE(differs(before, probe.run(parse(t), 0))) << key << " changed nothing beside a [mechanism]";
   }
   // link_lengths and the reconstruction's choices shape only the built-in gripper
+  // (said once, every key named: one warning a user can act on, not eight)
   const auto s = parse(with);
-  ASSERT_EQ(s.unused.size(), 8u);
-  EXPECT_EQ(s.unused[7].rfind("gripper.link_lengths: not used with a [mechanism] table", 0), 0u) << s.unused[7];
-  std::size_t k = 0;
-  for (const char* key : {"proximal_contact_angle", "distal_contact_angle", "pivot_above_contact", "surface_offset", "distal_lever",
-                          "opening_stroke", "palm_offset"})
-    EXPECT_EQ(s.unused[k++].rfind(std::string("gripper.") + key + ": not used with a [mechanism] table", 0), 0u) << key;
+  ASSERT_EQ(s.unused.size(), 1u);
+  EXPECT_EQ(s.unused[0],
+            "gripper.link_lengths, gripper.proximal_contact_angle, gripper.distal_contact_angle, gripper.pivot_above_contact, "
+            "gripper.surface_offset, gripper.distal_lever, gripper.opening_stroke, gripper.palm_offset: not used with a [mechanism] "
+            "table (they shape the built-in reconstruction of the thesis gripper; the mechanism's bodies and hinge points give the "
+            "geometry): delete them from the study");
   EXPECT_TRUE(plain.unused.empty());
 }
