@@ -1,9 +1,9 @@
 // flexgrip command line: parsing and dispatch only; the work is in commands.cpp.
+#include "app/cache_key.hpp"
 #include "app/calibrate_command.hpp"
 #include "app/commands.hpp"
 #include "app/creep_commands.hpp"
 #include "app/fem_commands.hpp"
-#include "app/git_commit.hpp"
 #include "app/optimize_command.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/run_command.hpp"
@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -109,7 +110,7 @@ int run_main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence,\n"
       "5 infeasible control, 6 file I/O, 7 out of memory.",
       "flexgrip"};
-  cli.set_version_flag("--version", fmt::format("flexgrip {} (commit {})", FLEXGRIP_VERSION, FLEXGRIP_COMMIT));
+  cli.set_version_flag("--version", fmt::format("flexgrip {} (commit {})", FLEXGRIP_VERSION, source_commit()));
   GlobalOptions g;
   cli.option_defaults()->always_capture_default();
   cli.add_option("--study", g.study_path,
@@ -311,6 +312,8 @@ int run_main(int argc, char** argv) {
   sweep->add_option("--threads", swa.threads, "cases at once without MPI (default: one per core)")->check(CLI::Range(1, 1024));
   sweep->add_option("--cache-dir", swa.cache_dir, "solved cases (default $XDG_CACHE_HOME/flexgrip or ~/.cache/flexgrip)");
   sweep->add_flag("--no-cache", swa.no_cache, "solve every case again (the cache is refreshed)");
+  sweep->add_flag("--rerun-failed", swa.rerun_failed,
+                  "solve again the cases that failed or timed out in an earlier run; the others come from the cache");
   sweep->add_option("--slice", swa.slice,
                     "K/N: solve only every N-th case from the K-th (0-based) into the cache, no table (a Slurm array task; "
                     "a last run without --slice gathers them)");
@@ -401,9 +404,11 @@ int run_main(int argc, char** argv) {
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;
-    Context ctx = make_context(
-        g, out, std::cerr,
-        !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed() && !sweep->parsed() && !optimize->parsed());
+    Context ctx = make_context(g, out, std::cerr,
+                               // only the commands that use a BLM build one: a hinge, mesh or leaf is never refused by a grasp
+                               !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed() && !sweep->parsed() &&
+                                   !optimize->parsed() && !hinges->parsed() && !meshcmd->parsed() && !leaf->parsed() && !verify->parsed() &&
+                                   !creep->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -477,6 +482,9 @@ void use_huge_pages(char** argv) {
 
 int main(int argc, char** argv) {
   use_huge_pages(argv);
+  // past a file-size limit (ulimit -f) a write fails with EFBIG, which the writers report and
+  // recover from, instead of the signal killing the process mid-write
+  std::signal(SIGXFSZ, SIG_IGN);
   const int rc = run_main(argc, argv);
   std::cout.flush();
   std::cerr.flush();

@@ -18,13 +18,19 @@
 #include <mpi.h>
 #endif
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <ctime>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -56,7 +62,8 @@ struct ParetoAxis {
 struct Parsed {
   study::SweepPlan plan;
   study::SweepOptions options;
-  std::vector<ParetoAxis> pareto;  ///< two axes or none
+  std::vector<ParetoAxis> pareto;      ///< two axes or none
+  std::optional<double> case_timeout;  ///< s a rank may take over one case; empty: from the cases' measured cost
 };
 
 /// The value of a [[sweep.parameters]] entry's `key` in the parameter's unit.
@@ -81,7 +88,7 @@ Parsed read_sweep(const toml::table& root, const std::string& source, const Stud
                      ": sweep: missing; a sweep needs a [sweep] table with [[sweep.parameters]] and metrics (docs/design.md), in the "
                      "study or in --sweep FILE");
   const Section top(*node->as_table(), "sweep", source,
-                    {"design", "cases", "seed", "metrics", "hinge_model", "grasp_samples", "pareto", "parameters"});
+                    {"design", "cases", "seed", "metrics", "hinge_model", "grasp_samples", "pareto", "parameters", "case_timeout"});
   Parsed out;
   const std::string design = top.string("design", "grid");
   if (design == "grid")
@@ -109,6 +116,14 @@ Parsed read_sweep(const toml::table& root, const std::string& source, const Stud
   if (grasp != std::round(grasp) || grasp < 1 || grasp > 100000)
     top.fail(top.find("grasp_samples"), "grasp_samples", fmt::format("{:g} is not valid; expected an integer 1..100000", grasp));
   out.options.grasp_samples = static_cast<int>(grasp);
+  DocumentValue seconds;
+  seconds.unit = "s";
+  seconds.dimension = Dimension::time;
+  if (const auto t = top.value_in("case_timeout", seconds)) {
+    if (!(*t >= 1.0 && *t <= 1e6))
+      top.fail(top.find("case_timeout"), "case_timeout", fmt::format("{:g} s is not valid; expected 1 s to 1e6 s", *t));
+    out.case_timeout = *t;
+  }
   out.options.classify = [](const std::exception& e) { return static_cast<int>(exit_code(e)); };
 
   auto strings = [&](const char* key) {
@@ -205,7 +220,8 @@ Parsed read_sweep(const toml::table& root, const std::string& source, const Stud
 json case_json(const SweepCase& c) {
   json m = json::array();
   for (const auto& [name, v] : c.metrics) m.push_back({name, v});
-  return {{"values", c.values}, {"metrics", m}, {"error", c.error}, {"exit_code", c.exit_code}, {"seconds", c.seconds}};
+  return {{"values", c.values},       {"metrics", m},         {"error", c.error},
+          {"exit_code", c.exit_code}, {"seconds", c.seconds}, {"provenance", c.provenance}};
 }
 
 SweepCase case_from_json(const json& j) {
@@ -215,14 +231,51 @@ SweepCase case_from_json(const json& j) {
   c.error = j.at("error").get<std::string>();
   c.exit_code = j.at("exit_code").get<int>();
   c.seconds = j.at("seconds").get<double>();
+  c.provenance = j.at("provenance").get<std::string>();
   return c;
+}
+
+/// What a sweep cache entry holds besides the case: its format, its key (the file's name) and the
+/// SHA-256 of the case's JSON, so that an edited or truncated entry is never taken for a result.
+constexpr const char* entry_format = "flexgrip sweep case 2";
+
+/// The case stored in `entry` into `c`: "" when the entry is sound, else what is wrong with it.
+std::string read_entry(const fs::path& entry, const std::string& key, SweepCase& c) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(entry, ec);
+  if (ec || bytes == 0) return "empty";
+  if (bytes > (std::uintmax_t{16} << 20)) return "larger than any case";
+  std::ifstream in(entry, std::ios::binary);
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) return "not JSON: truncated or edited";
+  if (!j.is_object() || j.value("format", std::string()) != entry_format) return "not a case of this flexgrip";
+  if (j.value("key", std::string()) != key) return "the key it holds is not its name";
+  if (!j.contains("case") || j.value("sha256", std::string()) != sha256(j["case"].dump())) return "its case does not match its checksum";
+  try {
+    c = case_from_json(j["case"]);
+  } catch (const std::exception&) {
+    return "a field is missing";
+  }
+  return "";
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
 }
 
 /// Runs case i of the sweep (from its cache entry when there is one) and stores it.
 class CaseRunner {
  public:
-  CaseRunner(const std::string& text, std::string source, const Parsed& parsed, fs::path cache, bool refresh)
-      : text_(text), source_(std::move(source)), parsed_(parsed), cache_(std::move(cache)), refresh_(refresh) {
+  /// @param rerun_failed  a cached case that failed is solved again (--rerun-failed)
+  CaseRunner(const std::string& text, std::string source, const Parsed& parsed, fs::path cache, bool refresh, bool rerun_failed, int rank)
+      : text_(text), source_(std::move(source)), parsed_(parsed), cache_(std::move(cache)), refresh_(refresh), rerun_failed_(rerun_failed) {
+    char host[256] = "";
+    ::gethostname(host, sizeof host - 1);
+    built_by_ = fmt::format("build {}, commit {}", build_id().substr(0, 12), source_commit());
+    solved_on_ = fmt::format("host {}, rank {}", host, rank);
     for (const auto& m : parsed.options.metrics) options_ += m + ",";
     options_ +=
         fmt::format(" {} {}", parsed.options.hinge_model == study::HingeModelKind::solid ? "3d" : "2d", parsed.options.grasp_samples);
@@ -245,16 +298,22 @@ class CaseRunner {
     }
     const std::string key = sha256(fmt::format("flexgrip {} build {}\nsweep case {}\n{}", version, build_id(), options_, text));
     const fs::path entry = cache_.empty() ? fs::path() : cache_ / "sweep" / (key + ".json");
-    if (!entry.empty() && !refresh_) {
-      std::ifstream in(entry);
-      if (in) try {
-          SweepCase hit = case_from_json(json::parse(in));
-          hit.values = values;
-          hit.cached = cached = true;
-          return hit;
-        } catch (const std::exception&) {
-          // a damaged entry: solve again and replace it
-        }
+    std::error_code ec;
+    if (!entry.empty() && !refresh_ && fs::exists(entry, ec)) {
+      const std::string damage = read_entry(entry, key, c);
+      if (damage.empty() && rerun_failed_ && !c.error.empty()) {
+        c = SweepCase{};  // a failed case asked for again: solved below, its entry replaced
+        c.values = values;
+      } else if (damage.empty()) {
+        c.values = values;
+        c.cached = cached = true;
+        return c;
+      } else {
+        const std::lock_guard lock(mutex_);  // never reused: solved again, stored again, and said
+        damaged_.push_back(entry.filename().string() + ": " + damage);
+        c = SweepCase{};
+        c.values = values;
+      }
     }
     const auto t0 = std::chrono::steady_clock::now();
     try {
@@ -266,18 +325,34 @@ class CaseRunner {
       c.exit_code = static_cast<int>(exit_code(e));
       c.seconds = seconds_since(t0);
     }
+    c.provenance = fmt::format("{}, study {}, {}, {}", built_by_, sha256(text).substr(0, 12), solved_on_, utc_now());
     if (!entry.empty() && c.exit_code != static_cast<int>(ExitCode::out_of_memory) && c.exit_code != static_cast<int>(ExitCode::internal)) {
-      std::error_code ec;
       fs::create_directories(entry.parent_path(), ec);
-      const fs::path tmp = entry.string() + fmt::format(".tmp-{}", std::hash<std::thread::id>{}(std::this_thread::get_id()));
-      {
-        std::ofstream o(tmp);
-        o << case_json(c).dump();
+      const json body = case_json(c);
+      const json stored = {{"format", entry_format}, {"key", key}, {"sha256", sha256(body.dump())}, {"case", body}};
+      try {
+        write_whole_file(entry, stored.dump(), {}, Sync::staged);
+      } catch (const std::exception& e) {
+        const std::lock_guard lock(mutex_);  // an unwritable cache costs a recompute next time, and is said
+        ++unstored_;
+        unstored_reason_ = e.what();
       }
-      fs::rename(tmp, entry, ec);  // an unwritable cache costs a recompute, nothing else
-      if (ec) fs::remove(tmp, ec);
     }
     return c;
+  }
+
+  /// Says on `err` which cache entries were damaged and solved again, and how many cases could
+  /// not be stored: nothing when every entry was sound.
+  void report(std::ostream& err) const {
+    const std::lock_guard lock(mutex_);
+    if (!damaged_.empty())
+      err << fmt::format(
+          "flexgrip: warning: sweep: {} cache entr{} damaged (edited or truncated), not reused: solved again and stored "
+          "again (first: {})\n",
+          damaged_.size(), damaged_.size() == 1 ? "y was" : "ies were", one_line(damaged_.front()));
+    if (unstored_ > 0)
+      err << fmt::format("flexgrip: warning: sweep: {} case{} could not be stored in the cache ({}); {} solved again next time\n",
+                         unstored_, unstored_ == 1 ? "" : "s", one_line(unstored_reason_), unstored_ == 1 ? "it is" : "they are");
   }
 
   [[nodiscard]] const study::HingeCache& hinges() const { return hinges_; }
@@ -288,8 +363,15 @@ class CaseRunner {
   const Parsed& parsed_;
   fs::path cache_;
   bool refresh_;
+  bool rerun_failed_;
   std::string options_;
+  std::string built_by_;   ///< "build …, commit …": the code that solves this runner's cases
+  std::string solved_on_;  ///< "host …, rank …": where
   study::HingeCache hinges_;
+  mutable std::mutex mutex_;
+  std::vector<std::string> damaged_;
+  std::size_t unstored_ = 0;
+  std::string unstored_reason_;
 };
 
 /// Progress on stderr: cases done, failed, from the cache, time left.
@@ -343,60 +425,132 @@ std::vector<SweepCase> run_threads(CaseRunner& runner, const std::vector<std::ve
 }
 
 #ifdef FLEXGRIP_MPI
+/// The time a rank may take over one case before rank 0 takes it for lost: `fixed` when the
+/// [sweep] table sets case_timeout, else 20 × the slowest case solved so far and at least 2 min.
+double case_time_limit(const std::optional<double>& fixed, double slowest) { return fixed ? *fixed : std::max(120.0, 20.0 * slowest); }
+
 /// Rank 0 hands out case indices one at a time as ranks report back (3-D cases cost ~10× 2-D
 /// ones: a fixed split would leave ranks idle) and gathers the results. It computes cases too,
-/// on a second thread that takes from the same counter; its MPI thread polls without spinning.
-std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector<double>>& points, int rank, int size, Progress& progress) {
+/// on a second thread that takes from the same queue; its MPI thread polls without spinning.
+/// A rank that does not answer within the case time limit is taken for lost (frozen, its node
+/// gone): it gets no more work, and its case goes to another rank once; a case that outlives the
+/// limit a second time is recorded as failed. `lost` gets the ranks lost, and the job must then
+/// end with MPI_Abort (a lost rank never reaches MPI_Finalize).
+std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector<double>>& points, int rank, int size, Progress& progress,
+                               const std::optional<double>& case_timeout, std::ostream& err, std::vector<int>& lost) {
   constexpr int work_tag = 1, result_tag = 2, stop = -1;
+  using clock = std::chrono::steady_clock;
   std::vector<SweepCase> out(points.size());
   const int n = static_cast<int>(points.size());
   const fem::BlasThreads blas(1);
   if (rank == 0) {
-    std::atomic<int> next{0};
+    std::mutex queue_mutex;
+    int next = 0;
+    std::deque<int> again;  // cases of lost ranks, handed out before new ones
+    std::vector<int> timeouts(points.size(), 0);
+    double slowest = 0.0;  // s, of the cases solved so far
+    const auto take = [&]() -> int {
+      const std::lock_guard lock(queue_mutex);
+      if (!again.empty()) {
+        const int i = again.front();
+        again.pop_front();
+        return i;
+      }
+      return next < n ? next++ : stop;
+    };
+    const auto finished = [&](int i, const SweepCase& c) {
+      const std::lock_guard lock(queue_mutex);
+      slowest = std::max(slowest, c.cached ? 0.0 : c.seconds);
+      (void)i;
+    };
     std::thread local([&] {
-      for (int i = next++; i < n; i = next++) {
+      for (int i = take(); i != stop; i = take()) {
         bool cached = false;
         out[static_cast<std::size_t>(i)] = runner.run(points[static_cast<std::size_t>(i)], cached);
+        finished(i, out[static_cast<std::size_t>(i)]);
         progress.done(out[static_cast<std::size_t>(i)], cached);
       }
     });
-    int busy = 0;
-    for (int r = 1; r < size; ++r) {
-      int i = next++;
-      int msg = i < n ? i : stop;
+    std::vector<int> assigned(static_cast<std::size_t>(size), stop);
+    std::vector<clock::time_point> since(static_cast<std::size_t>(size));
+    std::vector<char> gone(static_cast<std::size_t>(size), 0);
+    const auto hand_out = [&](int r) {
+      const int i = take();
+      int msg = i;
       MPI_Send(&msg, 1, MPI_INT, r, work_tag, MPI_COMM_WORLD);
-      if (msg != stop) ++busy;
-    }
+      assigned[static_cast<std::size_t>(r)] = i;
+      since[static_cast<std::size_t>(r)] = clock::now();
+      return i != stop;
+    };
+    int busy = 0;
+    for (int r = 1; r < size; ++r) busy += hand_out(r) ? 1 : 0;
     while (busy > 0) {
       int ready = 0;
       MPI_Status st;
       MPI_Iprobe(MPI_ANY_SOURCE, result_tag, MPI_COMM_WORLD, &ready, &st);
       if (!ready) {
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        double limit = 0.0;
+        {
+          const std::lock_guard lock(queue_mutex);
+          limit = case_time_limit(case_timeout, slowest);
+        }
+        for (int r = 1; r < size; ++r) {
+          const int i = assigned[static_cast<std::size_t>(r)];
+          if (gone[static_cast<std::size_t>(r)] || i == stop) continue;
+          const double waited = std::chrono::duration<double>(clock::now() - since[static_cast<std::size_t>(r)]).count();
+          if (waited <= limit) continue;
+          gone[static_cast<std::size_t>(r)] = 1;
+          lost.push_back(r);
+          --busy;
+          if (++timeouts[static_cast<std::size_t>(i)] < 2) {
+            // the next rank to ask takes it, or rank 0 itself
+            err << fmt::format(
+                "flexgrip: warning: sweep: rank {} has not answered for {:.0f} s (case {}); it gets no more cases, "
+                "and case {} is solved again by another rank\n",
+                r, waited, i + 1, i + 1);
+            const std::lock_guard lock(queue_mutex);
+            again.push_back(i);
+          } else {
+            SweepCase& c = out[static_cast<std::size_t>(i)];
+            c.values = points[static_cast<std::size_t>(i)];
+            c.error =
+                fmt::format("timed out: no result within {:.0f} s on two ranks (the second rank {}); --rerun-failed tries again", limit, r);
+            c.exit_code = static_cast<int>(ExitCode::no_convergence);
+            c.seconds = waited;
+            progress.done(c, false);
+          }
+        }
         continue;
       }
       int bytes = 0;
       MPI_Get_count(&st, MPI_CHAR, &bytes);
       std::string buf(static_cast<std::size_t>(bytes), '\0');
       MPI_Recv(buf.data(), bytes, MPI_CHAR, st.MPI_SOURCE, result_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (gone[static_cast<std::size_t>(st.MPI_SOURCE)]) continue;  // too late: its case went elsewhere
       const json j = json::parse(buf);
       const auto i = j.at("case").get<std::size_t>();
       out[i] = case_from_json(j.at("result"));
       out[i].values = points[i];
       out[i].cached = j.at("cached").get<bool>();
+      finished(static_cast<int>(i), out[i]);
       progress.done(out[i], out[i].cached);
-      const int k = next++;
-      int msg = k < n ? k : stop;
-      MPI_Send(&msg, 1, MPI_INT, st.MPI_SOURCE, work_tag, MPI_COMM_WORLD);
-      if (msg == stop) --busy;
+      if (!hand_out(st.MPI_SOURCE)) --busy;
     }
     local.join();
+    for (int i = take(); i != stop; i = take()) {  // cases given back after the local thread ended
+      bool cached = false;
+      out[static_cast<std::size_t>(i)] = runner.run(points[static_cast<std::size_t>(i)], cached);
+      progress.done(out[static_cast<std::size_t>(i)], cached);
+    }
     return out;
   }
+  const char* freeze = std::getenv("FLEXGRIP_TEST_FREEZE_RANK");  // fault injection for the tests: this rank stops
   for (;;) {
     int i = stop;
     MPI_Recv(&i, 1, MPI_INT, 0, work_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (i == stop) break;
+    if (freeze && std::atoi(freeze) == rank) ::raise(SIGSTOP);
     bool cached = false;
     const SweepCase c = runner.run(points[static_cast<std::size_t>(i)], cached);
     const std::string buf = json{{"case", i}, {"cached", cached}, {"result", case_json(c)}}.dump();
@@ -496,8 +650,14 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
   struct Finalise {
     bool on = false;
+    bool abort = false;  ///< a rank was lost: MPI_Finalize would wait for it for ever
     ~Finalise() {
       int done = 0;
+      if (abort) {
+        std::cout.flush();
+        std::cerr.flush();
+        MPI_Abort(MPI_COMM_WORLD, 0);
+      }
       if (on && (MPI_Finalized(&done), !done)) MPI_Finalize();
     }
   } finalise;
@@ -543,8 +703,9 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
     cache.clear();
   }
   const fs::path target = ctx.global.out_dir.empty() ? fs::path("flexgrip-sweep") : fs::path(ctx.global.out_dir);
+  if (rank == 0 && a.slice.empty()) check_replaceable(target);  // before any case is solved
   // --no-cache solves every case and writes the cache again
-  CaseRunner runner(text, source, parsed, cache, a.no_cache);
+  CaseRunner runner(text, source, parsed, cache, a.no_cache, a.rerun_failed, rank);
   const int threads = a.threads > 0 ? a.threads : fem::default_solve_threads();
   if (rank == 0 && !ctx.global.quiet)
     ctx.err << fmt::format("flexgrip: sweep: {} cases of {} parameters, metrics {}, {}\n", points.size(), parsed.plan.parameters.size(),
@@ -553,9 +714,12 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   Progress progress(ctx.err, points.size(), ctx.global.quiet || rank != 0);
   std::vector<SweepCase> cases;
 #ifdef FLEXGRIP_MPI
-  if (size > 1) cases = run_mpi(runner, points, rank, size, progress);
+  std::vector<int> lost;  // ranks that stopped answering: the job ends with MPI_Abort once the files are written
+  if (size > 1) cases = run_mpi(runner, points, rank, size, progress, parsed.case_timeout, ctx.err, lost);
+  finalise.abort = !lost.empty();
 #endif
   if (size == 1) cases = run_threads(runner, points, threads, progress);
+  runner.report(ctx.err);
   if (rank != 0) return ExitCode::ok;
   const double wall = seconds_since(t0);
   if (!a.slice.empty()) {
@@ -597,13 +761,14 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
                   {"exit_code", c.exit_code},
                   {"error", c.error},
                   {"seconds", c.seconds},
-                  {"cached", c.cached}});
+                  {"cached", c.cached},
+                  {"solved_by", c.provenance}});
   }
   json jp = json::array();
   for (const auto& p : params) jp.push_back({{"key", p.key}, {"unit", p.unit}});
 
   // ------------------------------------------------------------ plots and the Pareto front
-  OutputDir out(target);
+  OutputDir out(target, OutputDir::Mode::replace);  // a folder of another sweep's plots is replaced whole
   std::vector<std::string> plots;
   constexpr std::size_t max_plots = 60;
   for (const auto& col : cols)
@@ -623,7 +788,8 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       plot.y_label = col;
       plot.series = {s};
       const std::string name = "plots/" + slug(col) + "-vs-" + slug(params[k].key) + ".png";
-      viz::write_plot(plot, out.stage(name).string());
+      out.write_with(
+          name, [&](const fs::path& p) { viz::write_plot(plot, p.string()); }, "the plot");
       plots.push_back(name);
     }
   std::vector<std::size_t> front;
@@ -655,12 +821,13 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       plot.x_label = pareto_a;
       plot.y_label = pareto_b;
       plot.series = {all, best};
-      viz::write_plot(plot, out.stage("pareto.png").string());
+      out.write_with(
+          "pareto.png", [&](const fs::path& p) { viz::write_plot(plot, p.string()); }, "the plot");
     }
   }
 
   // ------------------------------------------------------------ the summary
-  std::string md = fmt::format("# Sweep of {}\n\n", ctx.study.name.empty() ? source : ctx.study.name);
+  std::string md = fmt::format("# Sweep of {}\n\n", markdown_text(ctx.study.name.empty() ? source : ctx.study.name));
   md += fmt::format(
       "{} cases ({} design{}), {} failed, {} from the cache; {:.1f} s wall, {:.1f} s in the cases solved, {}. Hinges solved {}, reused "
       "{}.\n\n",
@@ -739,6 +906,20 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   out.write("sweep.csv", csv);
   out.write("sweep.json", j.dump(2) + "\n");
   out.write("sweep.md", md);
+  std::vector<std::string> files = out.files();
+  files.push_back("manifest.json");
+  out.write("manifest.json", json{{"flexgrip_version", version},
+                                  {"build_id", build_id()},
+                                  {"source_commit", source_commit()},
+                                  {"source_modified", std::string(source_commit()).ends_with("-dirty")},
+                                  {"command", "sweep"},
+                                  {"study", source},
+                                  {"input_hash", sha256(text)},
+                                  {"input_hash_algorithm", "sha256"},
+                                  {"created", utc_now()},
+                                  {"files", files}}
+                                     .dump(2) +
+                                 "\n");
   out.commit();
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
@@ -746,6 +927,15 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
     ctx.out << md
             << fmt::format("\nFiles: {}/sweep.csv, sweep.json, sweep.md, {} plots{}.\n", target.string(), plots.size(),
                            front.empty() ? "" : ", pareto.png");
+#ifdef FLEXGRIP_MPI
+  // the job ends in MPI_Abort (a lost rank never finalises), before main would print the held
+  // result: print it now, checked as main checks it
+  if (auto* held = dynamic_cast<std::ostringstream*>(&ctx.out); held && finalise.abort) {
+    check_finite_output("stdout", held->str());
+    std::cout << held->str();
+    held->str("");
+  }
+#endif
   return ExitCode::ok;
 }
 

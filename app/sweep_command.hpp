@@ -10,10 +10,11 @@
 namespace flexgrip::app {
 
 struct SweepArgs {
-  std::string sweep_file;  ///< a TOML file with a [sweep] table; empty: the study's own
-  int threads = 0;         ///< cases at once without MPI; 0: one per core
-  std::string cache_dir;   ///< where solved cases are kept; empty: the default cache folder
-  bool no_cache = false;   ///< solve every case again (and refresh the cache)
+  std::string sweep_file;     ///< a TOML file with a [sweep] table; empty: the study's own
+  int threads = 0;            ///< cases at once without MPI; 0: one per core
+  std::string cache_dir;      ///< where solved cases are kept; empty: the default cache folder
+  bool no_cache = false;      ///< solve every case again (and refresh the cache)
+  bool rerun_failed = false;  ///< solve again the cases whose cached result is a failure (the others come from the cache)
   /// "K/N": solve only the cases i with i mod N = K (0-based) into the cache and write no table
   /// (a Slurm job array's task; a last run without a slice gathers them). Empty: every case.
   std::string slice;

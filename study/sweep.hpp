@@ -108,7 +108,8 @@ struct SweepCase {
   std::string error;  ///< empty: it ran
   int exit_code = 0;  ///< the error's class (docs/exit-codes.md): 3 bad input, 4 no convergence, 5 infeasible, 1 internal
   double seconds = 0.0;
-  bool cached = false;  ///< taken from a cache of solved cases (the command line keeps one)
+  bool cached = false;     ///< taken from a cache of solved cases (the command line keeps one)
+  std::string provenance;  ///< who solved it and when (build, commit, host, rank, UTC): the caller that ran it fills it in
 };
 
 /// Runs one case: the stages its metrics need on study `s`. Never throws for the case's own

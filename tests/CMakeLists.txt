@@ -26,7 +26,7 @@ flexgrip_test(test_blm_thesis LABEL regression
   LIBS flexgrip::blm)
 
 flexgrip_test(test_app LABEL unit
-  SOURCES app/test_study.cpp
+  SOURCES app/test_study.cpp app/test_output_dir.cpp
   LIBS flexgrip::app)
 flexgrip_cli_test(test_cli app/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE flexgrip::mesh)  # reads the CalculiX results back (mesh::read_ccx_moments)
@@ -36,6 +36,8 @@ target_link_libraries(test_figures PRIVATE flexgrip::viz)
 flexgrip_cli_test(test_calibrate app/test_calibrate.cpp)
 flexgrip_cli_test(test_sweep app/test_sweep.cpp)
 flexgrip_cli_test(test_optimize_cli app/test_optimize.cpp)
+# the fault probes of the hardening rounds: output folders, full disks, disclosure, the sweep cache
+flexgrip_cli_test(test_hardening app/test_hardening.cpp)
 
 flexgrip_test(test_mesh LABEL unit SOURCES mesh/test_hinge_geometry.cpp mesh/test_meshing.cpp LIBS flexgrip::mesh)
 flexgrip_test(test_fem LABEL verification SOURCES fem/test_materials.cpp fem/test_elastica.cpp fem/test_plane_problem.cpp fem/test_hinge_analysis.cpp fem/test_viscoelastic.cpp fem/test_hinge_pins.cpp fem/test_block_stiffness.cpp LIBS flexgrip::fem nlohmann_json::nlohmann_json)

@@ -109,4 +109,25 @@ inline fs::path edited_study(const std::string& base, const std::string& name, c
   return study;
 }
 
+/// A sweep file over the apple's stiffness (`values`, e.g. "\"2 N/mm\", \"4 N/mm\"") and the
+/// friction, with `extra` in its [sweep] table; beside table_study() its cases take milliseconds.
+inline fs::path table_sweep(const std::string& name, const std::string& values, const std::string& extra = "") {
+  const fs::path f = temp_path(name + ".toml");
+  write(f, "[sweep]\nmetrics = [\"f_bar\", \"held\", \"pull_out\"]\ngrasp_samples = 20\n" + extra +
+               "\n[[sweep.parameters]]\nkey = \"gripper.contact_stiffness\"\nvalues = [" + values +
+               "]\n\n[[sweep.parameters]]\nkey = \"gripper.friction\"\nvalues = [0, 0.2]\n");
+  return f;
+}
+
+/// "--study F " for the thesis gripper on Table VI springs (no hinge FEM).
+inline std::string table_study() {
+  const fs::path s = temp_path("sweep-table-study.toml");
+  std::string text = run("config").out;
+  const auto at = text.find("hinge_model = \"fem\"");
+  EXPECT_NE(at, std::string::npos);
+  text.replace(at, 19, "hinge_model = \"table\"");
+  write(s, text);
+  return "--study " + s.string() + " ";
+}
+
 }  // namespace flexgrip::test

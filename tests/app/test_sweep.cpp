@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -18,33 +19,11 @@ using flexgrip::test::corpus_rows;
 using flexgrip::test::run;
 using flexgrip::test::run_exe;
 using flexgrip::test::slurp;
+using flexgrip::test::table_study;
+using flexgrip::test::table_sweep;
 using flexgrip::test::temp_path;
 using flexgrip::test::write;
 using json = nlohmann::json;
-
-namespace {
-
-/// The thesis gripper on Table VI springs (no hinge FEM: the sweep's cases take milliseconds)
-/// swept over the apple's stiffness and the friction, with `extra` in its [sweep] table.
-fs::path table_sweep(const std::string& name, const std::string& values, const std::string& extra = "") {
-  const fs::path f = temp_path(name + ".toml");
-  write(f, "[sweep]\nmetrics = [\"f_bar\", \"held\", \"pull_out\"]\ngrasp_samples = 20\n" + extra +
-               "\n[[sweep.parameters]]\nkey = \"gripper.contact_stiffness\"\nvalues = [" + values +
-               "]\n\n[[sweep.parameters]]\nkey = \"gripper.friction\"\nvalues = [0, 0.2]\n");
-  return f;
-}
-
-std::string table_study() {
-  const fs::path s = temp_path("sweep-table-study.toml");
-  std::string text = run("config").out;
-  const auto at = text.find("hinge_model = \"fem\"");
-  EXPECT_NE(at, std::string::npos);
-  text.replace(at, 19, "hinge_model = \"table\"");
-  write(s, text);
-  return "--study " + s.string() + " ";
-}
-
-}  // namespace
 
 TEST(Sweep, EveryCaseIsTheSingleRunOfItsValuesAndARerunTakesThemFromTheCache) {
   const std::string study = table_study();
@@ -128,6 +107,45 @@ TEST(Sweep, AFailingCaseIsRecordedWithItsExitClassAndTheSweepGoesOn) {
   const json k = json::parse(all.out);
   EXPECT_EQ(k["failed"], 2);
   EXPECT_TRUE(k["pareto_front"].empty());
+}
+
+TEST(Sweep, RerunFailedSolvesAgainOnlyTheCasesThatFailed) {
+  const fs::path sweep = table_sweep("sweep-rerun", "\"3 N/mm\", \"-1 N/mm\"");
+  const std::string args =
+      table_study() + "--quiet --json sweep --sweep " + sweep.string() + " --cache-dir " + temp_path("sweep-rerun-cache").string();
+  auto r = run("--out " + temp_path("sweep-rerun-1").string() + " " + args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("--out " + temp_path("sweep-rerun-2").string() + " " + args + " --rerun-failed");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["cached"], 2);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(j["cases"][i]["cached"].get<bool>(), i < 2) << i;
+  EXPECT_EQ(j["failed"], 2);  // (the same input fails the same way)
+}
+
+TEST(Sweep, ARankThatStopsAnsweringLosesItsCaseToAnotherAndTheTableIsWhole) {
+  const std::string study = table_study();
+  const fs::path sweep = table_sweep("sweep-frozen", "\"2 N/mm\", \"4 N/mm\"", "case_timeout = \"2 s\"\n");
+  const fs::path serial = temp_path("sweep-frozen-serial"), mpi = temp_path("sweep-frozen-mpi");
+  auto r = run(study + "--quiet --out " + serial.string() + " sweep --no-cache --sweep " + sweep.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // rank 1 stops (SIGSTOP) on its first case, as a frozen node would; rank 0 takes the case back
+  // after the 2 s time-out, finishes the sweep with rank 2 and ends the job
+  ::setenv("FLEXGRIP_TEST_FREEZE_RANK", "1", 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  r = run_exe("mpirun",
+              "--allow-run-as-root --oversubscribe -np 3 " + std::string(FLEXGRIP_EXE) + " " + study + "--quiet --out " + mpi.string() +
+                  " --json sweep --no-cache --sweep " + sweep.string(),
+              60);
+  ::unsetenv("FLEXGRIP_TEST_FREEZE_RANK");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(seconds, 30.0);
+  EXPECT_NE(r.err.find("flexgrip: warning: sweep: rank 1 has not answered for 2 s (case "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("it gets no more cases, and case "), std::string::npos) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_EQ(slurp(mpi / "sweep.csv"), slurp(serial / "sweep.csv"));
 }
 
 TEST(Sweep, AHingeThatDidNotChangeIsNotSolvedAgain) {
