@@ -2,6 +2,8 @@
 
 #include "blm/input_error.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -88,6 +90,20 @@ Eigen::Vector2d pull_out_direction(double angle) {
   return {std::cos(angle), std::sin(angle)};
 }
 
+void check_estimate(const ParamVector& x_hat, const ParamMatrix& P) {
+  for (Eigen::Index i = 0; i < x_hat.size(); ++i)
+    if (!std::isfinite(x_hat(i))) throw InputError("estimate[" + std::to_string(i) + "]", number(x_hat(i)) + " m", "must be finite");
+  if (!P.allFinite()) throw InputError("covariance", "a matrix with NaN or infinite entries", "expected finite variances, m^2");
+  const double scale = P.cwiseAbs().maxCoeff();
+  if (!((P - P.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale))
+    throw InputError("covariance", "a matrix that is not symmetric", "a covariance is symmetric");
+  // positive semi-definite to round-off: a negative variance is no uncertainty at all
+  const double least = P.rows() > 0 ? Eigen::SelfAdjointEigenSolver<ParamMatrix>(P, Eigen::EigenvaluesOnly).eigenvalues()(0) : 0.0;
+  if (!(least >= -1e-9 * scale))
+    throw InputError("covariance", "a matrix with the eigenvalue " + number(least) + " m^2",
+                     "a covariance is positive semi-definite (no negative variance)");
+}
+
 ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
                                const ControlOptions& options)
     : ControlProblem(model, x_hat, P, angle_of(direction), options) {}
@@ -114,6 +130,7 @@ ControlProblem::ControlProblem(const BlmModel& model, const ParamVector& x_hat, 
   if (x_hat.size() != model.param_count() || P.rows() != model.param_count() || P.cols() != model.param_count())
     throw InputError("estimate", std::to_string(x_hat.size()) + " parameters",
                      "expected " + std::to_string(model.param_count()) + " with a square covariance of that size");
+  check_estimate(x_hat, P);
   const ParamVector dx = x_hat - model.x_bar;
   const Eigen::Vector2d e = pull_out_direction(angle);
   const int act = model.actuator;

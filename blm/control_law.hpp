@@ -129,6 +129,11 @@ class ControlProblem {
   std::vector<Piece> piece_;
 };
 
+/// Throws InputError unless `x_hat` (n_x, m) is finite and `P` (n_x x n_x, m^2) is a finite,
+/// symmetric, positive semi-definite covariance: the control law's own inputs, checked wherever
+/// they come from (a Kalman update, Python, a file).
+void check_estimate(const ParamVector& x_hat, const ParamMatrix& P);
+
 /// Convenience: ControlProblem(...).solve().
 [[nodiscard]] ControlResult solve_control(const BlmModel& model, const ParamVector& x_hat, const ParamMatrix& P, Direction direction,
                                           const ControlOptions& options);

@@ -51,6 +51,8 @@ Posterior estimate_parameters(const Gaussian& prior, const SensorModel& sensors,
   if (z.size() != sensors.nominal.size())
     throw InputError("readings", std::to_string(z.size()) + " values",
                      "expected one per sensor (" + std::to_string(sensors.nominal.size()) + ")");
+  for (Eigen::Index i = 0; i < z.size(); ++i)
+    if (!std::isfinite(z(i))) throw InputError("readings[" + std::to_string(i) + "]", number(z(i)), "must be finite");
   // innovation about the prior mean: z − (s̄ + H (x₀ − x̄)); the prior mean is x̄ here
   return kalman_update(prior, sensors.H, sensors.noise_variance, z - sensors.nominal);
 }

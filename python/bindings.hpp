@@ -5,10 +5,12 @@
 /// `study.hinges[2].thickness = 0.9e-3` changes the study and not a copy of it.
 
 #include "blm/sensor_selection.hpp"
+#include "errors/errors.hpp"
 #include "mesh/hinge_geometry.hpp"
 
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,16 @@ void bind_stages(pybind11::module_& m);
 void bind_calibration(pybind11::module_& m);
 /// The design optimisation.
 void bind_optimize(pybind11::module_& m);
+
+/// The setter of a number field that refuses NaN and infinity with flexgrip.InputError naming the
+/// study `key` (the ranges are checked by study::validate when a stage runs).
+template <class C>
+auto finite_field(double C::*field, const std::string& key) {
+  return [field, key](C& c, double v) {
+    if (!std::isfinite(v)) throw InputError(key, std::to_string(v), "expected a finite number (SI units)");
+    c.*field = v;
+  };
+}
 
 /// `set` as the command line's KEY=VALUE strings: a list of them, or a dict {key: value}.
 [[nodiscard]] std::vector<std::string> override_strings(const pybind11::object& set);

@@ -122,9 +122,15 @@ void bind_study(py::module_& m) {
   py::class_<study::Material>(m, "Material", "The printed polymer, linear-elastic at small strain.")
       .def(py::init<>())
       .def_readwrite("name", &study::Material::name)
-      .def_readwrite("youngs_modulus", &study::Material::youngs_modulus, "E, Pa")
-      .def_readwrite("poisson_ratio", &study::Material::poisson_ratio, "nu, dimensionless, (-1, 0.5)")
-      .def_readwrite("density", &study::Material::density, "kg/m^3 (a label: the quasi-static model has no inertia)")
+      .def_property(
+          "youngs_modulus", [](const study::Material& c) { return c.youngs_modulus; },
+          finite_field(&study::Material::youngs_modulus, "material.youngs_modulus"), "E, Pa")
+      .def_property(
+          "poisson_ratio", [](const study::Material& c) { return c.poisson_ratio; },
+          finite_field(&study::Material::poisson_ratio, "material.poisson_ratio"), "nu, dimensionless, (-1, 0.5)")
+      .def_property(
+          "density", [](const study::Material& c) { return c.density; }, finite_field(&study::Material::density, "material.density"),
+          "kg/m^3 (a label: the quasi-static model has no inertia)")
       .def("__repr__", [](const study::Material& s) {
         return "Material(" + s.name + ", E=" + flexgrip::number(s.youngs_modulus) + " Pa, nu=" + flexgrip::number(s.poisson_ratio) + ")";
       });
@@ -137,11 +143,21 @@ void bind_study(py::module_& m) {
            py::arg("id"), py::arg("leaf_length"), py::arg("height"), py::arg("thickness"), py::arg("leaf_gap") = 0.0,
            py::arg("fillet_radius") = 0.0)
       .def_readwrite("id", &mesh::HingeGeometry::id)
-      .def_readwrite("leaf_length", &mesh::HingeGeometry::leaf_length, "L, m")
-      .def_readwrite("height", &mesh::HingeGeometry::height, "h, total width along the hinge axis, m")
-      .def_readwrite("thickness", &mesh::HingeGeometry::thickness, "t, leaf thickness, m")
-      .def_readwrite("leaf_gap", &mesh::HingeGeometry::leaf_gap, "g, gap between neighbouring leaves, m")
-      .def_readwrite("fillet_radius", &mesh::HingeGeometry::fillet_radius, "fillet at the leaf roots, m (0 = sharp)")
+      .def_property(
+          "leaf_length", [](const mesh::HingeGeometry& c) { return c.leaf_length; },
+          finite_field(&mesh::HingeGeometry::leaf_length, "hinges.length"), "L, m")
+      .def_property(
+          "height", [](const mesh::HingeGeometry& c) { return c.height; }, finite_field(&mesh::HingeGeometry::height, "hinges.height"),
+          "h, total width along the hinge axis, m")
+      .def_property(
+          "thickness", [](const mesh::HingeGeometry& c) { return c.thickness; },
+          finite_field(&mesh::HingeGeometry::thickness, "hinges.thickness"), "t, leaf thickness, m")
+      .def_property(
+          "leaf_gap", [](const mesh::HingeGeometry& c) { return c.leaf_gap; }, finite_field(&mesh::HingeGeometry::leaf_gap, "hinges.gap"),
+          "g, gap between neighbouring leaves, m")
+      .def_property(
+          "fillet_radius", [](const mesh::HingeGeometry& c) { return c.fillet_radius; },
+          finite_field(&mesh::HingeGeometry::fillet_radius, "hinges.fillet_radius"), "fillet at the leaf roots, m (0 = sharp)")
       .def("formula_stiffness", &mesh::HingeGeometry::formula_stiffness, py::arg("youngs_modulus"),
            "K = E h t^3 / (12 L), N m/rad (thesis Table VI's formula); youngs_modulus in Pa")
       .def("validate", &mesh::HingeGeometry::validate, "Raises flexgrip.InputError for impossible sizes.")
@@ -156,7 +172,9 @@ void bind_study(py::module_& m) {
       .def_readwrite("id", &blm::SensorCandidate::id, "1-based row of J_s")
       .def_readwrite("kind", &blm::SensorCandidate::kind)
       .def_readwrite("unit", &blm::SensorCandidate::unit, "SI unit of its reading: m, N or rad")
-      .def_readwrite("sigma", &blm::SensorCandidate::sigma, "noise standard deviation, SI")
+      .def_property(
+          "sigma", [](const blm::SensorCandidate& c) { return c.sigma; }, finite_field(&blm::SensorCandidate::sigma, "sensors.noise"),
+          "noise standard deviation, SI")
       .def_readwrite("name", &blm::SensorCandidate::name)
       .def("__repr__", [](const blm::SensorCandidate& s) { return "SensorCandidate(" + std::to_string(s.id) + ", " + s.name + ")"; });
   py::bind_vector<std::vector<blm::SensorCandidate>>(m, "SensorList", "The study's sensor candidates, edited in place.");
@@ -164,11 +182,19 @@ void bind_study(py::module_& m) {
   py::class_<study::Gripper>(m, "Gripper", "How the gripper's PRBM gets its numbers (docs/gripper-model.md).")
       .def(py::init<>())
       .def_readwrite("hinge_model", &study::Gripper::hinge_model, "\"fem\" (2-D FEM of each hinge) or \"table\" (thesis Table VI)")
-      .def_readwrite("contact_radius", &study::Gripper::contact_radius, "m, every circle of the object")
-      .def_readwrite("contact_stiffness", &study::Gripper::contact_stiffness, "N/m")
-      .def_readwrite("object_support", &study::Gripper::object_support, "N/m")
+      .def_property(
+          "contact_radius", [](const study::Gripper& c) { return c.contact_radius; },
+          finite_field(&study::Gripper::contact_radius, "gripper.contact_radius"), "m, every circle of the object")
+      .def_property(
+          "contact_stiffness", [](const study::Gripper& c) { return c.contact_stiffness; },
+          finite_field(&study::Gripper::contact_stiffness, "gripper.contact_stiffness"), "N/m")
+      .def_property(
+          "object_support", [](const study::Gripper& c) { return c.object_support; },
+          finite_field(&study::Gripper::object_support, "gripper.object_support"), "N/m")
       .def_readwrite("load_dependence", &study::Gripper::load_dependence, "hinge stiffness follows the axial load")
-      .def_readwrite("friction", &study::Gripper::friction, "Coulomb coefficient at the contacts");
+      .def_property(
+          "friction", [](const study::Gripper& c) { return c.friction; }, finite_field(&study::Gripper::friction, "gripper.friction"),
+          "Coulomb coefficient at the contacts");
 
   py::class_<Study> s(m, "Study",
                       "A gripper study (study/study.hpp): material, hinges, gripper, object, sensors, creep and control "
@@ -184,14 +210,24 @@ void bind_study(py::module_& m) {
       .def_readwrite("gripper", &Study::gripper)
       .def_readwrite("x_bar", &Study::x_bar, "nominal object parameters, n_x, m")
       .def_readwrite("sigma", &Study::sigma, "their standard deviations, n_x, m")
-      .def_readwrite("force_bound", &Study::force_bound, "crush bound of every contact, N")
-      .def_readwrite("mass", &Study::mass, "object mass, kg")
-      .def_readwrite("safety_factor", &Study::safety_factor)
+      .def_property(
+          "force_bound", [](const Study& c) { return c.force_bound; }, finite_field(&Study::force_bound, "object.force_bound"),
+          "crush bound of every contact, N")
+      .def_property(
+          "mass", [](const Study& c) { return c.mass; }, finite_field(&Study::mass, "object.mass"), "object mass, kg")
+      .def_property(
+          "safety_factor", [](const Study& c) { return c.safety_factor; }, finite_field(&Study::safety_factor, "object.safety_factor"))
       .def_readwrite("u_nominal", &Study::u_nominal, "nominal inputs (f_e,x, f_e,y, f_a), N")
-      .def_readwrite("actuator_min", &Study::actuator_min, "N")
-      .def_readwrite("actuator_max", &Study::actuator_max, "N")
+      .def_property(
+          "actuator_min", [](const Study& c) { return c.actuator_min; }, finite_field(&Study::actuator_min, "inputs.actuator_range[1]"),
+          "N")
+      .def_property(
+          "actuator_max", [](const Study& c) { return c.actuator_max; }, finite_field(&Study::actuator_max, "inputs.actuator_range[2]"),
+          "N")
       .def_readwrite("sensors", &Study::sensors)
-      .def_readwrite("confidence_level", &Study::confidence_level, "of the chance constraints, (0, 1)")
+      .def_property(
+          "confidence_level", [](const Study& c) { return c.confidence_level; }, finite_field(&Study::confidence_level, "confidence.level"),
+          "of the chance constraints, (0, 1)")
       .def_readwrite("z_score_override", &Study::z_score_override, "None: from the confidence mode and level")
       .def_readwrite("max_subset_size", &Study::max_subset_size)
       .def_readwrite("greedy_size", &Study::greedy_size)

@@ -99,6 +99,7 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s) {
 reduction::Mechanism gripper_mechanism(const Study& s) { return gripper_mechanism(s, hinge_models(s)); }
 
 reduction::Mechanism gripper_mechanism(const Study& s, const std::vector<reduction::HingeModel>& models, reduction::GripperStates* states) {
+  validate(s);
   reduction::Mechanism m;
   if (s.mechanism) {
     try {

@@ -46,8 +46,31 @@ const fem::HingeResponse& HingeTable::response(int id) const {
   throw InputError("hinge", std::to_string(id), "the table holds no such hinge");
 }
 
+namespace {
+
+/// The hinge analysis's options in their documented ranges (as `flexgrip hinges` checks its
+/// flags), for a caller that builds them in code.
+void check_analysis(const fem::HingeAnalysisOptions& a) {
+  constexpr double deg = std::numbers::pi / 180.0;
+  if (!(a.max_angle > 0.0 && a.max_angle < 90 * deg))
+    throw InputError("max_angle", fmt::format("{:g} deg", a.max_angle / deg), "expected 0 < max_angle < 90 deg");
+  if (a.angle_intervals < 0 || a.angle_intervals > 100)
+    throw InputError("angle_intervals", std::to_string(a.angle_intervals), "expected 0..100 curve points per side (0: K0 only)");
+  for (const double n : a.axial_loads)
+    if (!(std::abs(n) <= 1e3)) throw InputError("axial_loads", fmt::format("{:g} N", n), "expected |N| <= 1000 N");
+  for (const double angle : a.support_angles)
+    if (!(std::abs(angle) < 90 * deg))
+      throw InputError("support_angles", fmt::format("{:g} deg", angle / deg), "expected |angle| < 90 deg");
+  if (!(a.allowable_strain > 0.0 && a.allowable_strain < 1.0))
+    throw InputError("allowable_strain", fmt::format("{:g}", a.allowable_strain), "expected 0 < strain < 1");
+}
+
+}  // namespace
+
 HingeTable hinge_table(const Study& s, const HingeTableOptions& o, const fem::HingeProgress& progress,
                        const std::vector<HingeRelaxation>* relaxations) {
+  validate(s);
+  check_analysis(o.analysis);
   HingeTable t;
   t.options = o;
   for (const auto& h : s.hinges)
@@ -107,6 +130,7 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable
 // ---------------------------------------------------------------- blm
 
 reduction::GraspCheckOptions grasp_check_options(const Study& s, int samples) {
+  if (samples < 1 || samples > 100000) throw InputError("grasp_samples", std::to_string(samples), "expected 1..100000 objects");
   reduction::GraspCheckOptions g;
   g.samples = samples;
   g.sensors = s.chosen_sensors();
@@ -117,6 +141,8 @@ reduction::GraspCheckOptions grasp_check_options(const Study& s, int samples) {
 }
 
 BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* hinges) {
+  validate(s);
+  if (o.samples < 1 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 1..100000 objects");
   const auto t0 = std::chrono::steady_clock::now();
   BlmStage b;
   b.mechanism = gripper_mechanism(s, hinges ? hinge_models(s, *hinges) : hinge_models(s));
@@ -138,6 +164,7 @@ BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* h
 // ---------------------------------------------------------------- creep
 
 HoldStage hold_stage(const Study& s, reduction::HoldMode mode, const reduction::Mechanism* mechanism) {
+  validate(s);
   const auto t0 = std::chrono::steady_clock::now();
   HoldStage h;
   h.mode = mode;
@@ -164,6 +191,7 @@ HoldStage hold_stage(const Study& s, reduction::HoldMode mode, const reduction::
 }
 
 CreepFem creep_fem(const Study& s, const CreepFemOptions& o) {
+  validate(s);
   const auto it = std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& h) { return h.id == o.hinge; });
   if (it == s.hinges.end()) throw InputError("--hinge", std::to_string(o.hinge), "the study's hinges are " + hinge_ids(s));
   const bool relax = o.held == fem::HeldQuantity::angle;
@@ -194,6 +222,7 @@ const std::vector<double>& creep_table_times() {
 }
 
 CreepStage creep_stage(const Study& s, const reduction::Mechanism* mechanism, const std::vector<HingeRelaxation>* relaxations) {
+  validate(s);
   CreepStage c;
   const auto t0 = std::chrono::steady_clock::now();
   c.relaxations = relaxations ? *relaxations : hinge_relaxations(s, creep_table_times());
@@ -207,6 +236,7 @@ CreepStage creep_stage(const Study& s, const reduction::Mechanism* mechanism, co
 // ---------------------------------------------------------------- sensors and control
 
 SensorStudy sensor_study(const blm::BlmModel& model, const Study& s) {
+  validate(s);
   const auto t0 = std::chrono::steady_clock::now();
   SensorStudy r;
   const auto opt = s.selection_options();
@@ -240,6 +270,7 @@ std::vector<int> best_sensor_set(const blm::BlmModel& model, const Study& s, con
 }
 
 ControlCases control_cases(const blm::BlmModel& model, const Study& s, const std::vector<int>& sensors) {
+  validate(s);
   return {sensors, blm::control_cases(model, s.prior(), s.sensors, sensors, s.selection_options())};
 }
 

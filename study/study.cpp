@@ -1,5 +1,9 @@
 #include "study/study.hpp"
 
+#include "errors/errors.hpp"
+
+#include <fmt/format.h>
+
 #include <algorithm>
 
 namespace flexgrip::study {
@@ -82,5 +86,80 @@ std::string design_differences(const Study& s, const Study& t) {
 }
 
 bool same_design(const Study& s, const Study& t) { return design_differences(s, t).empty(); }
+
+namespace {
+
+/// The one-line refusal of a study value: "KEY: VALUE is not valid; VALID".
+[[noreturn]] void refuse(const std::string& key, const std::string& value, const std::string& valid) {
+  throw InputError(key, value, valid);
+}
+
+std::string si(double v, const char* unit) { return fmt::format("{:g}{}{}", v, *unit ? " " : "", unit); }
+
+/// `v` within [lo, hi] (a NaN never is), else refused by `key` with the value in `unit`.
+void within(const std::string& key, double v, double lo, double hi, const char* unit, const std::string& valid) {
+  if (!(v >= lo && v <= hi)) refuse(key, si(v, unit), valid);
+}
+
+}  // namespace
+
+void validate(const Study& s) {
+  const auto& m = s.material;
+  within("material.youngs_modulus", m.youngs_modulus, 1e3, 1e12, "Pa", "expected 1 kPa to 1000 GPa");
+  if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+    refuse("material.poisson_ratio", si(m.poisson_ratio, ""), "expected a value in (-1, 0.5)");
+  within("material.density", m.density, 1e-3, 1e5, "kg/m^3", "expected a density > 0 up to 100 000 kg/m^3");
+  for (const auto& h : s.hinges) h.validate();  // (its errors name hinges[id].field)
+  for (std::size_t i = 0; i < s.springs.size(); ++i) {
+    within(fmt::format("springs[{}].stiffness", i), s.springs[i].stiffness, 1e-12, 1e6, "N·m/rad", "expected > 0 up to 1e6 N·m/rad");
+    within(fmt::format("springs[{}].support", i), s.springs[i].support, 1e-12, 1e10, "N/m", "expected > 0 up to 1e10 N/m");
+  }
+  for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
+    within(fmt::format("gripper.link_lengths[{}]", i + 1), s.link_lengths[i], 1e-6, 1.0, "m", "expected a link of 1 µm to 1 m");
+  const auto& g = s.gripper;
+  if (g.hinge_model != "fem" && g.hinge_model != "table")
+    refuse("gripper.hinge_model", "\"" + g.hinge_model + "\"", "expected \"fem\" or \"table\"");
+  within("gripper.contact_radius", g.contact_radius, 1e-9, 1.0, "m", "expected a radius > 0 up to 1 m");
+  within("gripper.contact_stiffness", g.contact_stiffness, 1e-9, 1e9, "N/m", "expected > 0 up to 1e9 N/m (steel on steel)");
+  within("gripper.object_support", g.object_support, 1e-9, 1e9, "N/m", "expected > 0 up to 1e9 N/m");
+  within("gripper.friction", g.friction, 0.0, 2.0, "", "expected a Coulomb coefficient in [0, 2]");
+  const auto n = s.x_bar.size();
+  if (n < 2 || n % 2 != 0) refuse("object.x_bar", fmt::format("{} values", n), "expected an even count, at least 2");
+  for (Eigen::Index i = 0; i < n; ++i)
+    within(fmt::format("object.x_bar[{}]", i + 1), s.x_bar(i), -1.0, 1.0, "m", "expected a finite coordinate within 1 m of the palm");
+  if (s.sigma.size() != n) refuse("object.sigma", fmt::format("{} values", s.sigma.size()), fmt::format("expected {}, one per x_bar", n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    within(fmt::format("object.sigma[{}]", i + 1), s.sigma(i), 0.0, 1.0, "m", "expected a standard deviation of 0 to 1 m");
+  within("object.force_bound", s.force_bound, 1e-12, 1e5, "N", "expected > 0 up to 100 kN");
+  within("object.mass", s.mass, 1e-6, 1e3, "kg", "expected 1 mg to 1000 kg");
+  within("object.safety_factor", s.safety_factor, 1.0, 100.0, "", "expected 1 to 100");
+  for (Eigen::Index i = 0; i < s.u_nominal.size(); ++i)
+    within(fmt::format("inputs.nominal[{}]", i + 1), s.u_nominal(i), -1e5, 1e5, "N", "expected a finite force within 100 kN");
+  if (s.u_nominal.size() < 3)
+    refuse("inputs.nominal", fmt::format("{} values", s.u_nominal.size()), "expected f_e,x, f_e,y, f_a and any further actuators");
+  if (!(s.actuator_min >= 0.0 && s.actuator_max > s.actuator_min && s.actuator_max <= 1e5))
+    refuse("inputs.actuator_range", fmt::format("[{:g}, {:g}] N", s.actuator_min, s.actuator_max), "expected 0 N <= min < max <= 100 kN");
+  if (!(s.u_nominal(2) >= s.actuator_min && s.u_nominal(2) <= s.actuator_max))
+    refuse("inputs.nominal[3]", si(s.u_nominal(2), "N"), "the nominal actuator force must lie in actuator_range");
+  for (std::size_t i = 0; i < s.sensors.size(); ++i) {
+    const auto& c = s.sensors[i];
+    within(fmt::format("sensors[{}].noise", i), c.sigma, 1e-300, c.kind == "strain_gauge" ? 1.0 : 1e4, c.unit == "1" ? "" : c.unit.c_str(),
+           "expected a standard deviation > 0 (a noiseless sensor makes the update singular) up to 1e4 SI (1 for a strain)");
+  }
+  within("confidence.level", s.confidence_level, 0.5, 1.0 - 1e-16, "", "expected a value in [0.5, 1)");
+  if (s.z_score_override) within("confidence.z_score", *s.z_score_override, 0.0, 1e3, "", "expected a z-score >= 0");
+  const int ns = static_cast<int>(s.sensors.size());
+  if (s.max_subset_size < 1 || s.max_subset_size > std::max(ns, 1))
+    refuse("selection.max_subset_size", std::to_string(s.max_subset_size), fmt::format("expected 1..{}", ns));
+  if (s.greedy_size < 1 || s.greedy_size > std::max(ns, 1))
+    refuse("selection.greedy_size", std::to_string(s.greedy_size), fmt::format("expected 1..{}", ns));
+  for (const int id : s.best_sensors)
+    if (std::none_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; }))
+      refuse("selection.best_sensors", std::to_string(id), "expected a sensor id of the study's sensors");
+  if (s.monte_carlo_samples < 0 || s.monte_carlo_samples > blm::max_monte_carlo_samples)
+    refuse("monte_carlo.samples", std::to_string(s.monte_carlo_samples), fmt::format("expected 0..{}", blm::max_monte_carlo_samples));
+  if (s.monte_carlo_subsets < 0 || s.monte_carlo_subsets > 10'000'000)
+    refuse("monte_carlo.subsets", std::to_string(s.monte_carlo_subsets), "expected 0..10000000");
+}
 
 }  // namespace flexgrip::study

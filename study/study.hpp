@@ -114,6 +114,13 @@ struct Study {
 /// Monte-Carlo settings do not count: the thesis's matrices hold for any of them.
 [[nodiscard]] bool same_design(const Study& study, const Study& thesis);
 
+/// The physics checks of a study on the struct, for every study that does not come through a
+/// file (Python, the C++ API): a value out of its documented range (docs/input-format.md), NaN
+/// or infinite, or sizes that do not fit. Throws InputError naming the key ("gripper.friction:
+/// 5 is not valid; expected a Coulomb coefficient in [0, 2]"). The study readers check the same
+/// ranges with the file's line.
+void validate(const Study& s);
+
 /// What differs between the designs, for a warning: "material, hinges" (empty when the same).
 [[nodiscard]] std::string design_differences(const Study& study, const Study& thesis);
 

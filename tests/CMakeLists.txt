@@ -47,6 +47,7 @@ flexgrip_test(test_viz LABEL render SOURCES viz/test_colormap_png.cpp viz/test_r
 target_compile_definitions(test_viz PRIVATE FLEXGRIP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/viz/data")
 
 flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp LIBS flexgrip::app)
+target_compile_definitions(test_study PRIVATE FLEXGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the shipped examples
 flexgrip_test(test_optimize LABEL verification SOURCES study/test_optimize.cpp LIBS flexgrip::app)
 
 # The grippers of examples/, read as a user's study files.

@@ -58,18 +58,28 @@ TEST(StudyModels, TheHingeTableGivesTheSameHingeModelsAsSolvingThemAlone) {
   }
 }
 
-TEST(StudyModels, AnImpossibleNominalLoadIsANoConvergenceWithHowFarItGot) {
+TEST(StudyModels, AnImpossibleNominalLoadIsBadInputAndAnImpossibleGraspSaysHowFarItGot) {
   auto s = thesis();
-  s.u_nominal(2) = 1e7;  // N: far beyond anything the linkage can carry
+  s.u_nominal(2) = 1e7;  // N: beyond the study's documented range, as a file's would be
   try {
     (void)study::regenerate_blm(s);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "inputs.nominal[3]: 1e+07 N is not valid; expected a finite force within 100 kN");
+  }
+  // a grasp the linkage cannot carry, asked of the solver directly: NoConvergence with how far it got
+  auto t = thesis();
+  const auto m = study::gripper_mechanism(t);
+  t.u_nominal(2) = 1e7;
+  try {
+    (void)study::nominal_grasp(t, m);
     FAIL() << "expected NoConvergence";
   } catch (const NoConvergence& e) {
     EXPECT_EQ(e.kind(), ErrorKind::no_convergence);
     EXPECT_EQ(app::exit_code(e), app::ExitCode::no_convergence);
-    const std::string m = e.what();
-    EXPECT_EQ(m.rfind("regenerating the BLM: the nominal grasp has no equilibrium: ", 0), 0u) << m;
-    EXPECT_NE(m.find("% of the way"), std::string::npos) << m;
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("the nominal grasp has no equilibrium: ", 0), 0u) << msg;
+    EXPECT_NE(msg.find("% of the way"), std::string::npos) << msg;
   }
 }
 
@@ -129,6 +139,25 @@ TEST(StudyStages, TheDesignSummaryNamesTheHingeWithTheLeastStrainMargin) {
   }
   EXPECT_EQ(*d.least_margin_hinge, which);
   for (const auto& h : d.hinges) EXPECT_NEAR(h.strain_margin, 1.0 - h.peak_strain / h.allowable_strain, 1e-15);
+}
+
+TEST(StudyValidation, EveryStudyTheReadersAcceptPassesTheStructsChecks) {
+  // the two places that check a study agree on every shipped one: the reader (with file:line)
+  // and study::validate (the struct, for Python and C++)
+  EXPECT_NO_THROW(study::validate(thesis()));
+  for (const char* name : {"thesis", "gauges", "parallel-jaw", "three-phalanx", "thumb", "calibrate-thesis", "calibrate-thesis-lengths"}) {
+    const auto s = app::load_study(std::string(FLEXGRIP_SOURCE_DIR) + "/examples/" + name + ".toml");
+    EXPECT_NO_THROW(study::validate(s)) << name;
+  }
+  // and refuse alike: the struct's message is the reader's after its "SOURCE:LINE: "
+  auto s = thesis();
+  s.gripper.friction = std::nan("");
+  try {
+    study::validate(s);
+    ADD_FAILURE() << "NaN friction accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "gripper.friction: nan is not valid; expected a Coulomb coefficient in [0, 2]");
+  }
 }
 
 TEST(StudyModels, TableVISpringsAreRefusedForHingesThatAreNotTheThesiss) {
