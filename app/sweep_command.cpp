@@ -458,16 +458,15 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
       }
       return next < n ? next++ : stop;
     };
-    const auto finished = [&](int i, const SweepCase& c) {
+    const auto finished = [&](const SweepCase& c) {  // the slowest case sets the default time-out
       const std::lock_guard lock(queue_mutex);
       slowest = std::max(slowest, c.cached ? 0.0 : c.seconds);
-      (void)i;
     };
     std::thread local([&] {
       for (int i = take(); i != stop; i = take()) {
         bool cached = false;
         out[static_cast<std::size_t>(i)] = runner.run(points[static_cast<std::size_t>(i)], cached);
-        finished(i, out[static_cast<std::size_t>(i)]);
+        finished(out[static_cast<std::size_t>(i)]);
         progress.done(out[static_cast<std::size_t>(i)], cached);
       }
     });
@@ -533,7 +532,7 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
       out[i] = case_from_json(j.at("result"));
       out[i].values = points[i];
       out[i].cached = j.at("cached").get<bool>();
-      finished(static_cast<int>(i), out[i]);
+      finished(out[i]);
       progress.done(out[i], out[i].cached);
       if (!hand_out(st.MPI_SOURCE)) --busy;
     }

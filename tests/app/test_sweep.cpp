@@ -224,6 +224,15 @@ TEST(Sweep, SlicesOfAJobArrayFillTheCacheAndTheGatheringRunTakesEveryCaseFromIt)
   const auto d = run(study + "--out " + direct.string() + " sweep --no-cache --sweep " + sweep.string());
   ASSERT_EQ(d.code, 0) << d.err;
   EXPECT_EQ(slurp(gathered / "sweep.csv"), slurp(direct / "sweep.csv"));
+  // a slice that died (1/2 never ran): the gathering run solves its cases, takes the others
+  const fs::path half = temp_path("sweep-slices-half-cache");
+  ASSERT_EQ(run(study + "sweep --sweep " + sweep.string() + " --cache-dir " + half.string() + " --slice 0/2").code, 0);
+  const auto h = run(study + "--out " + temp_path("sweep-gathered-half").string() + " --json sweep --sweep " + sweep.string() +
+                     " --cache-dir " + half.string());
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_EQ(json::parse(h.out)["cached"], 3);
+  EXPECT_EQ(json::parse(h.out)["failed"], 0);
+  EXPECT_EQ(slurp(temp_path("sweep-gathered-half") / "sweep.csv"), slurp(direct / "sweep.csv"));
   // a slice needs K < N, and a cache to put its cases in
   for (const std::string& bad : {std::string("--slice 2/2"), std::string("--slice 1"), std::string("--no-cache --slice 0/2")}) {
     const auto r = run(study + "sweep --sweep " + sweep.string() + " --cache-dir " + cache.string() + " " + bad);
