@@ -213,8 +213,9 @@ Curve parse_curve_csv(std::string_view text, const std::string& source, const st
       continue;
     }
     if (c.times.empty()) continue;  // a header line
-    throw std::invalid_argument(one_line(
-        fmt::format("{}:{}: \"{}\" is not valid; expected two finite comma-separated numbers (time s, {})", source, row, line, what)));
+    // the row by its number, not its text: the file may be anyone's
+    throw std::invalid_argument(
+        fmt::format("{}:{}: the row is not valid; expected two finite comma-separated numbers (time s, {})", source, row, what));
   }
   return c;
 }

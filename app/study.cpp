@@ -344,7 +344,14 @@ MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
       x.stiffness_along = g.quantity("stiffness_along", Dimension::stiffness, x.stiffness_along);
       x.stiffness_across = g.quantity("stiffness_across", Dimension::stiffness, x.stiffness_across);
       x.stiffness_rotation = g.quantity("stiffness_rotation", Dimension::moment, x.stiffness_rotation);
+      // a guide stiffer than steel on steel ties the bodies no tighter and spoils the solve's scaling
+      at_most(g, "stiffness_along", x.stiffness_along, 1e10, "1e10 N/m");
+      at_most(g, "stiffness_across", x.stiffness_across, 1e10, "1e10 N/m");
+      at_most(g, "stiffness_rotation", x.stiffness_rotation, 1e8, "1e8 N*m/rad");
       x.rest = g.quantity("rest", Dimension::length, 0.0);
+      if (!(std::abs(x.rest) <= largest_position))
+        g.fail(g.find("rest"), "rest",
+               fmt::format("{:g} mm is not valid; expected a travel within {:g} mm", x.rest * 1e3, largest_position * 1e3));
       m.guides.push_back(x);
     }
   for (auto& [c, node] :

@@ -790,8 +790,8 @@ void check_object(const Mechanism& m, const blm::ParamVector& x) {
     if (penetration > 0.5 * c.radius)
       throw blm::InputError("object.x", fmt::format("circle {} at ({:.1f}, {:.1f}) mm", c.circle + 1, 1e3 * centre.x(), 1e3 * centre.y()),
                             fmt::format("the object does not fit: it reaches {:.1f} mm through the {} surface (at most half its radius, "
-                                        "{:.1f} mm)",
-                                        1e3 * penetration, c.name, 0.5e3 * c.radius));
+                                        "{:.1f} mm); the object, or contact {}'s point, normal or radius, is misplaced",
+                                        1e3 * penetration, c.name, 0.5e3 * c.radius, c.name));
   }
 }
 

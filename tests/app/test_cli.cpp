@@ -488,7 +488,8 @@ TEST(Cli, PrbmRejectsMalformedParameterLists) {
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err,
             "flexgrip: error: object.x: circle 5 at (0.0, -75.0) mm is not valid; the object does not fit: it reaches 22.0 mm "
-            "through the palm surface (at most half its radius, 19.0 mm)\n");
+            "through the palm surface (at most half its radius, 19.0 mm); the object, or contact palm's point, normal or radius, is "
+            "misplaced\n");
   r = run("prbm --u \"0,0,20\"");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "flexgrip: error: --u: \"0\" has no unit; write one after the last value (N, mN, kN)\n");

@@ -103,7 +103,7 @@ struct KeyLine {
 
 /// Every `key = value` line of a study as `flexgrip config` prints it.
 std::vector<KeyLine> key_lines(const std::vector<std::string>& lines) {
-  static const std::regex table(R"(^\[([a-z_]+)\]\s*$)"), array(R"(^\[\[([a-z_]+)\]\]\s*$)"), pair(R"(^([a-z_]+) = (.*)$)");
+  static const std::regex table(R"(^\[([a-z_.]+)\]\s*$)"), array(R"(^\[\[([a-z_.]+)\]\]\s*$)"), pair(R"(^([a-z_]+) = (.*)$)");
   std::vector<KeyLine> out;
   std::map<std::string, int> seen;
   std::string section;
@@ -223,6 +223,51 @@ TEST(Contract, EveryKeyOfTheDefaultStudyMutatedKeepsTheContract) {
   std::cout << "[ mutations ] " << cases.size() << " mutated studies;" << summary << " refused naming the key: " << refused_naming_the_key
             << "\n";
   EXPECT_GE(cases.size(), 250u);  // every key of the default study, about eight mutations each
+}
+
+TEST(Contract, EveryKeyOfAMechanismMutatedKeepsTheContract) {
+  // the [mechanism] of examples/parallel-jaw.toml: its table and the first entry of each of its
+  // arrays (bodies, hinges, guides, contacts, sensors), each value mutated as above, read by prbm
+  std::ifstream in(std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/parallel-jaw.toml");
+  const auto base = lines_of(std::string((std::istreambuf_iterator<char>(in)), {}));
+  ASSERT_GT(base.size(), 100u);
+  std::vector<std::string> names, keys, kinds, jobs;
+  for (const auto& k : key_lines(base)) {
+    if (k.section.rfind("mechanism", 0) != 0 || k.index > 0) continue;
+    for (const auto& mu : mutations_of(k.value)) {
+      auto lines = base;
+      if (mu.value.empty())
+        lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(k.line));
+      else
+        lines[k.line] = k.key + " = " + mu.value;
+      const fs::path study = temp_path("mechanism-mutation-" + std::to_string(jobs.size()) + ".toml");
+      write(study, joined(lines));
+      names.push_back(k.section + "." + k.key + " " + mu.kind);
+      keys.push_back(k.key);
+      kinds.push_back(mu.kind);
+      jobs.push_back("--study " + study.string() + " prbm");
+    }
+  }
+  const auto results = run_all(jobs);
+  std::map<int, int> by_code;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const auto& r = results[i];
+    ++by_code[r.code];
+    EXPECT_EQ(broken_contract(r), "") << names[i] << " (" << jobs[i] << ")";
+    if (std::getenv("FLEXGRIP_VERBOSE") && r.code != 3)  // what was accepted, and how it ended
+      std::cout << "  exit " << r.code << "  " << names[i] << (r.err.empty() ? "" : "  " + r.err.substr(0, r.err.find('\n'))) << "\n";
+    if (kinds[i] == "NaN" || kinds[i] == "wrong type") {
+      EXPECT_EQ(r.code, 3) << names[i] << ": " << r.err;
+    }
+    // (a name changed is a valid name: what it breaks is the reference to it, which is named)
+    if (r.code == 3 && keys[i] != "name") {
+      EXPECT_NE(r.err.find(keys[i]), std::string::npos) << names[i] << ": the error does not name the key: " << r.err;
+    }
+  }
+  std::string summary;
+  for (const auto& [code, n] : by_code) summary += " exit " + std::to_string(code) + ": " + std::to_string(n) + ";";
+  std::cout << "[ mutations ] " << jobs.size() << " mutated mechanisms;" << summary << "\n";
+  EXPECT_GE(jobs.size(), 100u);
 }
 
 // ---------------------------------------------------------------- the soak

@@ -247,6 +247,12 @@ TEST(Hardening, ErrorsNameWhereAnotherFileIsWrongNeverWhatItHolds) {
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err.find("CANARY"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("key 1 of the object (in sorted order) is not a dataset key; known keys: name, units"), std::string::npos) << r.err;
+  // nor are the rows of a creep curve
+  write(base / "relax.csv", "0, 1\n1, 0.9\nroot:CANARY-aa10:19000\n");
+  r = run("creep fit --relaxation " + (base / "relax.csv").string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "flexgrip: error: " + (base / "relax.csv").string() +
+                       ":3: the row is not valid; expected two finite comma-separated numbers (time s, relaxation modulus)\n");
   // a dataset entry beyond any gripper's is bad input (exit 3), not a solver failure
   json d = json::parse(run("dataset --json").out);
   d["J_f"][0][0] = 1e308;

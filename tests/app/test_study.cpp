@@ -332,7 +332,7 @@ TEST(Inputs, ListsAcceptSpacesAndRefuseWhatIsNotWhole) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
-              "t.csv:2: \"2,9abc\" is not valid; expected two finite comma-separated numbers (time s, relaxation modulus)");
+              "t.csv:2: the row is not valid; expected two finite comma-separated numbers (time s, relaxation modulus)");
   }
 }
 
