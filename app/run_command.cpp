@@ -124,18 +124,33 @@ std::string markdown_to_html(const std::string& md) {
 /// A self-contained page: the report's HTML with every figure the run wrote (a PNG under `root`)
 /// inlined as a data URI. An image that names anything else — a path out of the folder, a file
 /// the run did not write, a link elsewhere — loses its source: the report never reads or shows a
-/// file the run did not make. `title` is plain text, escaped here.
+/// file the run did not make; a link keeps its text and loses its target. `title` is plain text,
+/// escaped here.
 std::string html_page(const std::string& title, const std::string& md, const fs::path& root) {
   std::set<std::string> figures;
   for (const auto& e : fs::recursive_directory_iterator(root))
     if (e.is_regular_file() && e.path().extension() == ".png") figures.insert(fs::relative(e.path(), root).generic_string());
   std::string body = markdown_to_html(md);
+  // the report links nowhere: a link is a user string's (a contact named "[x](https://…)"), kept as text
+  for (std::size_t at = body.find("<a href=\""); at != std::string::npos; at = body.find("<a href=\"", at)) {
+    const std::size_t end = body.find('>', at);
+    body.erase(at, end == std::string::npos ? std::string::npos : end + 1 - at);
+  }
+  for (std::size_t at = body.find("</a>"); at != std::string::npos; at = body.find("</a>", at)) body.erase(at, 4);
   const std::string marker = "<img src=\"";
   for (std::size_t at = body.find(marker); at != std::string::npos; at = body.find(marker, at)) {
     const std::size_t start = at + marker.size(), end = body.find('"', start);
     if (end == std::string::npos) break;
     const std::string rel = fs::path(body.substr(start, end - start)).lexically_normal().generic_string();
-    const std::string uri = figures.count(rel) ? "data:image/png;base64," + base64(read_file(root / rel)) : std::string();
+    if (!figures.count(rel)) {  // not the run's: the image's alt text (HTML-escaped by cmark) stands in its place
+      const std::size_t close = body.find('>', end), alt = body.find(" alt=\"", end);
+      const std::string text =
+          alt != std::string::npos && alt < close ? body.substr(alt + 6, body.find('"', alt + 6) - alt - 6) : std::string();
+      body.replace(at, (close == std::string::npos ? body.size() : close + 1) - at, text);
+      at += text.size();
+      continue;
+    }
+    const std::string uri = "data:image/png;base64," + base64(read_file(root / rel));
     body.replace(start, end - start, uri);
     at = start + uri.size();
   }

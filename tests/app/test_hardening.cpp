@@ -234,6 +234,24 @@ TEST(Hardening, TheReportShowsUserTextAsTextAndEmbedsOnlyItsOwnFigures) {
   EXPECT_GE(images, 5u);
 }
 
+TEST(Hardening, ANameInAStudyLinksNowhereAndShowsNoImage) {
+  // examples/parallel-jaw.toml with its left jaw (a body and a contact) named with Markdown
+  const fs::path base = fresh("harden-names"), out = base / "out";
+  std::string text = slurp(std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/parallel-jaw.toml");
+  const std::string jaw = "\"left jaw\"", named = "\"[click](https://example.invalid/x) ![y](../../x.png) <b>jaw</b>\"";
+  for (auto at = text.find(jaw); at != std::string::npos; at = text.find(jaw, at + named.size())) text.replace(at, jaw.size(), named);
+  write(base / "study.toml", text);
+  const auto r = run("--quiet run --study " + (base / "study.toml").string() + " --out " + out.string() + " --stages blm");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = slurp(out / "report.html");
+  EXPECT_NE(html.find("click"), std::string::npos) << "the name is not in the report";  // (the BLM's table of contacts)
+  EXPECT_EQ(html.find("<a href"), std::string::npos);
+  EXPECT_EQ(html.find("example.invalid"), std::string::npos);
+  EXPECT_EQ(html.find("<b>"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos) << "the blm stage has no figure; an image is the name's";
+  EXPECT_NE(html.find("<td>1 click y"), std::string::npos) << "the image's alt text stands in its place";
+}
+
 TEST(Hardening, ErrorsNameWhereAnotherFileIsWrongNeverWhatItHolds) {
   const fs::path base = fresh("harden-quote");
   write(base / "secret.json", "root:CANARY-91c2:19000:0:99999:7:::\n");
