@@ -544,12 +544,15 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
     }
     return out;
   }
-  const char* freeze = std::getenv("FLEXGRIP_TEST_FREEZE_RANK");  // fault injection for the tests: this rank stops
+  // fault injection for the tests: this rank stops answering on its first case, as a hung node
+  // would (it waits for a signal; mpirun's end of the job kills it)
+  const char* freeze = std::getenv("FLEXGRIP_TEST_FREEZE_RANK");
   for (;;) {
     int i = stop;
     MPI_Recv(&i, 1, MPI_INT, 0, work_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (i == stop) break;
-    if (freeze && std::atoi(freeze) == rank) ::raise(SIGSTOP);
+    if (freeze && std::atoi(freeze) == rank)
+      for (;;) ::pause();
     bool cached = false;
     const SweepCase c = runner.run(points[static_cast<std::size_t>(i)], cached);
     const std::string buf = json{{"case", i}, {"cached", cached}, {"result", case_json(c)}}.dump();

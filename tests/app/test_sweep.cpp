@@ -129,8 +129,8 @@ TEST(Sweep, ARankThatStopsAnsweringLosesItsCaseToAnotherAndTheTableIsWhole) {
   const fs::path serial = temp_path("sweep-frozen-serial"), mpi = temp_path("sweep-frozen-mpi");
   auto r = run(study + "--quiet --out " + serial.string() + " sweep --no-cache --sweep " + sweep.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  // rank 1 stops (SIGSTOP) on its first case, as a frozen node would; rank 0 takes the case back
-  // after the 2 s time-out, finishes the sweep with rank 2 and ends the job
+  // rank 1 stops answering on its first case (it waits for a signal, as a hung node would); rank 0
+  // takes the case back after the 2 s time-out, finishes the sweep with rank 2 and ends the job
   ::setenv("FLEXGRIP_TEST_FREEZE_RANK", "1", 1);
   const auto t0 = std::chrono::steady_clock::now();
   r = run_exe("mpirun",
