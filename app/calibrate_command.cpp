@@ -425,9 +425,10 @@ std::string report_text(const Study& s, const Parsed& p, const study::Calibratio
     const auto k = static_cast<Eigen::Index>(i);
     std::string flag;
     if (r.at_bound[i]) flag = "at its bound";
-    if (std::find(r.undetermined.begin(), r.undetermined.end(), free[i].key) != r.undetermined.end())
-      flag += std::string(flag.empty() ? "" : ", ") + "not determined by the data";
-    values.add_row({free[i].key, value_text(free[i].start), value_text(r.values(k)), value_text(r.std_errors(k)),
+    const bool undetermined = std::find(r.undetermined.begin(), r.undetermined.end(), free[i].key) != r.undetermined.end();
+    if (undetermined) flag += std::string(flag.empty() ? "" : ", ") + "not determined by the data";
+    // a value the data do not determine has no standard error to give
+    values.add_row({free[i].key, value_text(free[i].start), value_text(r.values(k)), undetermined ? "—" : value_text(r.std_errors(k)),
                     fmt::format("[{}, {}]", value_text(free[i].lower), value_text(free[i].upper)),
                     free[i].unit.empty() ? "-" : free[i].unit, flag});
   }
@@ -480,15 +481,16 @@ json report_json(const Parsed& p, const study::CalibrationResult& r, const std::
     const auto& f = p.problem.free[i];
     const auto k = static_cast<Eigen::Index>(i);
     const double si = p.values[i].dimension ? find_unit(f.unit)->factor : 1.0;
+    const bool undetermined = std::find(r.undetermined.begin(), r.undetermined.end(), f.key) != r.undetermined.end();
     values.push_back({{"key", f.key},
                       {"unit", f.unit},
                       {"start", f.start},
                       {"fitted", r.values(k)},
-                      {"std_error", r.std_errors(k)},
+                      {"std_error", undetermined ? json(nullptr) : json(r.std_errors(k))},
                       {"lower", f.lower},
                       {"upper", f.upper},
                       {"fitted_si", r.values(k) * si},
-                      {"std_error_si", r.std_errors(k) * si},
+                      {"std_error_si", undetermined ? json(nullptr) : json(r.std_errors(k) * si)},
                       {"at_bound", static_cast<bool>(r.at_bound[i])}});
   }
   j["free"] = values;

@@ -10,6 +10,7 @@
 #include "blm/sensor_selection.hpp"
 #include "errors/errors.hpp"
 #include "python/bindings.hpp"
+#include "reduction/hinge_model.hpp"
 #include "study/models.hpp"
 #include "study/solves.hpp"
 #include "study/stages.hpp"
@@ -187,6 +188,20 @@ void bind_hinges(py::module_& m) {
       "default 20 deg in 5 intervals per side), axial-load dependence (+-1 N), support stiffness at 0 and 10 deg, "
       "strain. model: \"plane\" (2-D T6) or \"solid\" (3-D T10); hinge: one id, default all; threads: hinges at "
       "once, 0 = one per core; progress(response, done, total) after each hinge.");
+  py::class_<reduction::HingeModel>(m, "HingeModel",
+                                    "A hinge reduced from its FEM curve for the PRBM: M(θ) = θ(K0 + θ(m2 + θ m3)), the centre path, "
+                                    "the support stiffness and the load dependence (SI)")
+      .def_readonly("id", &reduction::HingeModel::id)
+      .def_readonly("k0", &reduction::HingeModel::k0, "small-angle stiffness, N·m/rad")
+      .def_readonly("m2", &reduction::HingeModel::m2, "N·m/rad²")
+      .def_readonly("m3", &reduction::HingeModel::m3, "N·m/rad³")
+      .def_readonly("support", &reduction::HingeModel::support, "K_t, 2 x 2, N/m")
+      .def_readonly("dk_dn", &reduction::HingeModel::dk_dn, "dK/dN, N·m/rad per N of axial load")
+      .def_readonly("fitted_range", &reduction::HingeModel::fitted_range, "|θ| the curve was fitted up to, rad (0: a table model)")
+      .def("moment", &reduction::HingeModel::moment, py::arg("theta"), "M(θ), N·m; θ in rad")
+      .def("centre_path", &reduction::HingeModel::centre_path, py::arg("theta"), "the moving block's centre shift at θ, 2, m")
+      .def("__repr__",
+           [](const reduction::HingeModel& h) { return "HingeModel(" + std::to_string(h.id) + ", K0=" + number(h.k0) + " N·m/rad)"; });
   m.def("hinge_models", py::overload_cast<const study::Study&, const study::HingeTable&>(&study::hinge_models), py::arg("study"),
         py::arg("table"), "The gripper's hinge models from a 2-D table with the default analysis.");
 }

@@ -4,7 +4,9 @@
 #include "tests/app/cli_support.hpp"
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include <algorithm>
 #include <array>
@@ -200,6 +202,27 @@ file = "calibrate-curve.csv"
   const auto fitted_forces = json::parse(again.out)["contact_forces"];
   for (std::size_t i = 0; i < 5; ++i)
     EXPECT_NEAR(fitted_forces[i].get<double>(), truth_forces[i].get<double>(), 0.02 * truth_forces[i].get<double>()) << i;
+}
+
+TEST(Calibrate, AValueTheDataDoNotDetermineHasNoStandardError) {
+  // the object's mass moves no contact force or reading of the palm curve
+  const std::string data = std::string(FLEXGRIP_TEST_SOURCE) + "/app/calibration";
+  const std::string table = replaced(replaced(calibrate_table, "@DATA@", data), "[[calibrate.data]]",
+                                     "[[calibrate.free]]\nkey = \"object.mass\"\nmin = \"0.1 kg\"\nmax = \"0.3 kg\"\n\n[[calibrate.data]]");
+  const fs::path study = temp_path("calibrate-undetermined.toml"), out = temp_path("calibrate-undetermined.out.toml");
+  write(study, run("config").out + table);
+  const auto r = run("--json --study " + study.string() + " calibrate --study-out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["undetermined"], json::array({"object.mass"}));
+  ASSERT_EQ(j["free"].size(), 2u);
+  EXPECT_TRUE(j["free"][1]["std_error"].is_null());
+  EXPECT_TRUE(j["free"][1]["std_error_si"].is_null());
+  EXPECT_GT(j["free"][0]["std_error"].get<double>(), 0.0);  // the contact stiffness keeps its own
+  const auto text = run("--study " + study.string() + " calibrate --study-out " + out.string());
+  EXPECT_TRUE(std::regex_search(text.out, std::regex(R"(\| object\.mass +\| +0\.15 \| +0\.15 \| +— \| \[0\.1, 0\.3\] \| kg +\| not )"
+                                                     R"(determined by the data \|)")))
+      << text.out;
 }
 
 TEST(Calibrate, BadInputCorpus) {

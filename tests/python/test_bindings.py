@@ -379,3 +379,15 @@ def test_optimize_equals_the_clis(cli, tmp_path):
     with pytest.raises(fg.InputError) as e:
         fg.optimize(table="[optimize]\nrange = 0\n")
     assert "optimize.range: 0 is not valid" in str(e.value)
+
+
+def test_hinge_models_are_the_tables_hinges_reduced():
+    # (raised "TypeError: Unregistered type" before the HingeModel class was bound)
+    s = fg.default_study()
+    table = fg.hinge_table(s, hinge=3)
+    models = fg.hinge_models(s, table)
+    three = next(m for m in models if m.id == 3)
+    assert three.k0 == pytest.approx(table.response(3).k0, rel=1e-12)
+    assert three.moment(0.1) == pytest.approx(0.1 * (three.k0 + 0.1 * (three.m2 + 0.1 * three.m3)), rel=1e-15)
+    assert np.asarray(three.support).shape == (2, 2)
+    assert three.fitted_range == pytest.approx(math.radians(20), rel=1e-12)
