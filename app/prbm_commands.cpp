@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numbers>
 #include <sstream>
 
 namespace flexgrip::app {
@@ -127,6 +128,29 @@ std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& 
   return o.str();
 }
 
+namespace {
+
+/// One line saying which hinges work beyond the range their models were fitted on; empty when none.
+std::string beyond_fit_text(const std::vector<reduction::HingeBeyondFit>& beyond) {
+  constexpr double deg = 180.0 / std::numbers::pi;
+  std::string hinges;
+  for (const auto& b : beyond)
+    hinges +=
+        fmt::format("{}{} {:+.1f}° (fitted on ±{:.0f}°)", hinges.empty() ? "" : ", ", b.name, b.deflection * deg, b.fitted_range * deg);
+  return beyond.empty() ? std::string()
+                        : fmt::format("{} hinge{} deflected beyond the range {} model{} fitted on, where the FEM curve is extrapolated: {}",
+                                      beyond.size(), beyond.size() == 1 ? " is" : "s are", beyond.size() == 1 ? "its" : "their",
+                                      beyond.size() == 1 ? " was" : "s were", hinges);
+}
+
+json beyond_fit_json(const std::vector<reduction::HingeBeyondFit>& beyond) {
+  json out = json::array();
+  for (const auto& b : beyond) out.push_back({{"hinge", b.name}, {"deflection", b.deflection}, {"fitted_range", b.fitted_range}});
+  return out;
+}
+
+}  // namespace
+
 ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   if (a.print_mechanism) {
     ctx.out << mechanism_toml(study::gripper_mechanism(ctx.study), ctx.study.gripper);
@@ -157,6 +181,9 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   j["units"] = {{"contact_forces", "N"}, {"sensor_readings", "SI (m, N, rad)"}, {"x", "m"}, {"u", "N"}};
   j["x"] = std::vector<double>(x.data(), x.data() + x.size());
   j["u"] = std::vector<double>(u.data(), u.data() + u.size());
+  const auto beyond = reduction::hinges_beyond_fit(m, e.q);
+  j["hinges_beyond_fitted_range"] = beyond_fit_json(beyond);  // rad
+  if (!beyond.empty()) ctx.err << "flexgrip: warning: prbm: " << beyond_fit_text(beyond) << "\n";
 
   std::ostringstream md;
   md << fmt::format("# PRBM equilibrium — f_e = ({:g}, {:g}) N, f_a = {:g} N, hinges from {} ({} Newton iterations)\n\n", u(0), u(1), u(2),
@@ -172,6 +199,7 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
                 fmt::format("{:.4g}", sensor_display(m.sensors[k], e.sensor_readings(static_cast<Eigen::Index>(k)))),
                 sensor_unit(m.sensors[k])});
   md << st.markdown();
+  if (!beyond.empty()) md << "\n**Beyond the fit:** " << beyond_fit_text(beyond) << ".\n";
   report(ctx, "prbm", md.str(), j.dump(2));
   return ExitCode::ok;
 }
@@ -255,6 +283,9 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   j["grasp_check"] = {
       {"samples", g.samples},       {"held", g.held},     {"crushed", g.crushed}, {"dropped", g.dropped},
       {"infeasible", g.infeasible}, {"failed", g.failed}, {"sensors", sensors},   {"mean_external_force", g.mean_external_force}};
+  const auto beyond = reduction::hinges_beyond_fit(m, stage.nominal.q);
+  j["hinges_beyond_fitted_range"] = beyond_fit_json(beyond);  // at the nominal grasp, rad
+  if (!beyond.empty()) md << "\n**Beyond the fit** at the nominal grasp: " << beyond_fit_text(beyond) << ".\n";
   md << fmt::format("\n{:.2f} s in all.\n", stage.seconds);
   text += md.str();
   return {text, j.dump(2), dataset_to_json(b).dump(2) + "\n", csv.str()};

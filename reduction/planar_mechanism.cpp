@@ -679,6 +679,18 @@ std::pair<Eigen::Vector2d, double> hinge_state(const Mechanism& m, const Eigen::
   return {Eigen::Vector2d(ex.dot(delta), ey.dot(delta)), v(5) - v(2)};
 }
 
+std::vector<HingeBeyondFit> hinges_beyond_fit(const Mechanism& m, const Eigen::VectorXd& q) {
+  std::vector<HingeBeyondFit> out;
+  for (std::size_t i = 0; i < m.hinges.size(); ++i) {
+    const Hinge& h = m.hinges[i];
+    const double deflection = hinge_state(m, q, static_cast<int>(i)).second - h.neutral;
+    // (a relative margin: a curve fitted on ±20° covers 20° itself)
+    if (h.model.fitted_range > 0.0 && std::abs(deflection) > h.model.fitted_range * (1.0 + 1e-9))
+      out.push_back({h.name, deflection, h.model.fitted_range});
+  }
+  return out;
+}
+
 HingeModel mirrored(const HingeModel& h) {
   HingeModel m = h;
   m.m2 = -h.m2;

@@ -227,6 +227,17 @@ void check_object(const Mechanism& m, const blm::ParamVector& x);
 /// A hinge's relative displacement d (hinge frame, m) and rotation θ = φ_b − φ_a (rad) in state q.
 [[nodiscard]] std::pair<Eigen::Vector2d, double> hinge_state(const Mechanism& m, const Eigen::VectorXd& q, int hinge);
 
+/// A hinge deflected beyond the range its model was fitted on (the FEM curve is extrapolated there).
+struct HingeBeyondFit {
+  std::string name;
+  double deflection = 0.0;    ///< θ − neutral, rad
+  double fitted_range = 0.0;  ///< the model's |θ| limit, rad
+};
+
+/// The hinges of `m` whose deflection in state `q` exceeds their model's fitted range (a table
+/// model, fitted_range 0, has none). Empty when every hinge is within its fit.
+[[nodiscard]] std::vector<HingeBeyondFit> hinges_beyond_fit(const Mechanism& m, const Eigen::VectorXd& q);
+
 /// The mirror image of a hinge model (x ↦ −x in its frame): what the other finger's hinge is.
 [[nodiscard]] HingeModel mirrored(const HingeModel& h);
 

@@ -480,6 +480,28 @@ TEST(Cli, PrbmJsonHoldsForcesReadingsAndState) {
   EXPECT_GT(nlohmann::json::parse(mm.out)["contact_forces"][4].get<double>(), j["contact_forces"][4].get<double>());
 }
 
+TEST(Cli, PrbmSaysWhenAHingeLeavesTheRangeItsModelWasFittedOn) {
+  // at the nominal 36 N every hinge is within its ±20° fit; at 70 N six are beyond it, said once
+  auto r = run("--json prbm");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["hinges_beyond_fitted_range"].empty());
+  EXPECT_EQ(r.err, "");
+  r = run("--json prbm --u \"0,0,70 N\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto beyond = nlohmann::json::parse(r.out)["hinges_beyond_fitted_range"];
+  ASSERT_EQ(beyond.size(), 6u);
+  for (const auto& b : beyond) {
+    EXPECT_GT(std::abs(b["deflection"].get<double>()), b["fitted_range"].get<double>()) << b;
+    EXPECT_NEAR(b["fitted_range"].get<double>(), 20.0 * std::numbers::pi / 180.0, 1e-12) << b;
+  }
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("flexgrip: warning: prbm: 6 hinges are deflected beyond the range their models were fitted on, where the FEM "
+                        "curve is extrapolated: left base–proximal +26.",
+                        0),
+            0u)
+      << r.err;
+}
+
 TEST(Cli, PrbmRejectsMalformedParameterLists) {
   auto r = run("prbm --x \"0,-102,5 mm\"");
   EXPECT_EQ(r.code, 3);
