@@ -166,6 +166,15 @@ std::vector<Mutation> mutations_of(const std::string& v) {
   return out;
 }
 
+/// `lines` with the line of `k` deleted (an empty mutation) or given the mutated value.
+std::vector<std::string> mutated(std::vector<std::string> lines, const KeyLine& k, const Mutation& mu) {
+  if (mu.value.empty())
+    lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(k.line));
+  else
+    lines[k.line] = k.key + " = " + mu.value;
+  return lines;
+}
+
 /// The cheap command that reads the mutated key.
 std::string command_for(const std::string& section) {
   if (section == "material" || section == "hinges") return "hinges --hinge 1";
@@ -187,11 +196,7 @@ TEST(Contract, EveryKeyOfTheDefaultStudyMutatedKeepsTheContract) {
     // the first hinge and the first two sensors (a noise and a noise variance) stand for the rest
     if ((k.section == "hinges" && k.index > 0) || (k.section == "sensors" && k.index > 1)) continue;
     for (const auto& mu : mutations_of(k.value)) {
-      auto lines = base;
-      if (mu.value.empty())
-        lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(k.line));
-      else
-        lines[k.line] = k.key + " = " + mu.value;
+      const auto lines = mutated(base, k, mu);
       const std::string name = k.section + (k.index ? "[" + std::to_string(k.index) + "]" : "") + "." + k.key + " " + mu.kind;
       const fs::path study = temp_path("mutation-" + std::to_string(cases.size()) + ".toml");
       write(study, joined(lines));
@@ -235,11 +240,7 @@ TEST(Contract, EveryKeyOfAMechanismMutatedKeepsTheContract) {
   for (const auto& k : key_lines(base)) {
     if (k.section.rfind("mechanism", 0) != 0 || k.index > 0) continue;
     for (const auto& mu : mutations_of(k.value)) {
-      auto lines = base;
-      if (mu.value.empty())
-        lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(k.line));
-      else
-        lines[k.line] = k.key + " = " + mu.value;
+      const auto lines = mutated(base, k, mu);
       const fs::path study = temp_path("mechanism-mutation-" + std::to_string(jobs.size()) + ".toml");
       write(study, joined(lines));
       names.push_back(k.section + "." + k.key + " " + mu.kind);
