@@ -436,9 +436,14 @@ double case_time_limit(const std::optional<double>& fixed, double slowest) { ret
 /// gone): it gets no more work, and its case goes to another rank once; a case that outlives the
 /// limit a second time is recorded as failed. `lost` gets the ranks lost, and the job must then
 /// end with MPI_Abort (a lost rank never reaches MPI_Finalize).
+/// A rank with nothing left to do is parked, not released: a case a lost rank gives back goes to
+/// it, and only when every case is in does each parked rank hear how the job ends, `stop` (it
+/// finalises) or `await_abort` (it waits for rank 0's MPI_Abort). A rank must not sit in
+/// MPI_Finalize's fence when the abort comes: Debian's Open MPI 4.1 mpirun then deadlocks in
+/// PMIx_server_finalize with every rank already dead (seen in 3 of 16 runs under load).
 std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector<double>>& points, int rank, int size, Progress& progress,
                                const std::optional<double>& case_timeout, std::ostream& err, std::vector<int>& lost) {
-  constexpr int work_tag = 1, result_tag = 2, stop = -1;
+  constexpr int work_tag = 1, result_tag = 2, stop = -1, await_abort = -2;
   using clock = std::chrono::steady_clock;
   std::vector<SweepCase> out(points.size());
   const int n = static_cast<int>(points.size());
@@ -473,13 +478,15 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
     std::vector<int> assigned(static_cast<std::size_t>(size), stop);
     std::vector<clock::time_point> since(static_cast<std::size_t>(size));
     std::vector<char> gone(static_cast<std::size_t>(size), 0);
+    std::vector<char> parked(static_cast<std::size_t>(size), 0);  // idle, waiting for work or the end
     const auto hand_out = [&](int r) {
-      const int i = take();
-      int msg = i;
-      MPI_Send(&msg, 1, MPI_INT, r, work_tag, MPI_COMM_WORLD);
+      int i = take();
       assigned[static_cast<std::size_t>(r)] = i;
+      parked[static_cast<std::size_t>(r)] = i == stop ? 1 : 0;
+      if (i == stop) return false;
+      MPI_Send(&i, 1, MPI_INT, r, work_tag, MPI_COMM_WORLD);
       since[static_cast<std::size_t>(r)] = clock::now();
-      return i != stop;
+      return true;
     };
     int busy = 0;
     for (int r = 1; r < size; ++r) busy += hand_out(r) ? 1 : 0;
@@ -508,8 +515,15 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
                 "flexgrip: warning: sweep: rank {} has not answered for {:.0f} s (case {}); it gets no more cases, "
                 "and case {} is solved again by another rank\n",
                 r, waited, i + 1, i + 1);
-            const std::lock_guard lock(queue_mutex);
-            again.push_back(i);
+            {
+              const std::lock_guard lock(queue_mutex);
+              again.push_back(i);
+            }
+            for (int p = 1; p < size; ++p)  // to a parked rank at once (else rank 0 or the next to ask takes it)
+              if (parked[static_cast<std::size_t>(p)] && !gone[static_cast<std::size_t>(p)]) {
+                busy += hand_out(p) ? 1 : 0;
+                break;
+              }
           } else {
             SweepCase& c = out[static_cast<std::size_t>(i)];
             c.values = points[static_cast<std::size_t>(i)];
@@ -542,6 +556,9 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
       out[static_cast<std::size_t>(i)] = runner.run(points[static_cast<std::size_t>(i)], cached);
       progress.done(out[static_cast<std::size_t>(i)], cached);
     }
+    int end = lost.empty() ? stop : await_abort;
+    for (int r = 1; r < size; ++r)
+      if (!gone[static_cast<std::size_t>(r)]) MPI_Send(&end, 1, MPI_INT, r, work_tag, MPI_COMM_WORLD);
     return out;
   }
   // fault injection for the tests: this rank stops answering on its first case, as a hung node
@@ -551,7 +568,7 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
     int i = stop;
     MPI_Recv(&i, 1, MPI_INT, 0, work_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (i == stop) break;
-    if (freeze && std::atoi(freeze) == rank)
+    if (i == await_abort || (freeze && std::atoi(freeze) == rank))  // killed by the job's end
       for (;;) ::pause();
     bool cached = false;
     const SweepCase c = runner.run(points[static_cast<std::size_t>(i)], cached);
