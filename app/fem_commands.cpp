@@ -13,6 +13,7 @@
 #include "mesh/mesh_io.hpp"
 #include "mesh/tfch_profile.hpp"
 #include "mesh/tfch_solid.hpp"
+#include "reduction/hinge_model.hpp"
 #include "study/models.hpp"
 #include "study/solves.hpp"
 #include "study/stages.hpp"
@@ -177,7 +178,8 @@ study::HingeTableOptions hinge_table_options(const HingesArgs& a) {
   for (const double n : o.axial_loads)
     if (!(std::abs(n) <= 1e3))
       throw InputError("--axial-loads", fmt::format("{:g} N", n), "expected |N| <= 1000 N (a hinge's leaves buckle or yield far below)");
-  o.support_angles = quantity_list(a.support_angles, Dimension::angle, "--support-angles");
+  o.support_angles =
+      a.support_angles == "stroke" ? reduction::stroke_angles(o) : quantity_list(a.support_angles, Dimension::angle, "--support-angles");
   if (!(a.allowable_strain > 0.0 && a.allowable_strain < 1.0))
     throw std::invalid_argument(fmt::format("--allowable-strain: {:g} is not valid; expected 0 < strain < 1", a.allowable_strain));
   o.allowable_strain = a.allowable_strain;

@@ -19,7 +19,7 @@ struct HingesArgs {
   std::string max_angle = "20deg";
   int intervals = 5;
   std::string axial_loads = "-1N,1N";
-  std::string support_angles = "0deg,10deg";
+  std::string support_angles = "stroke";
   double allowable_strain = 0.02;
   int along = 20, across = 4;
   double grading = 1.0;

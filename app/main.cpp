@@ -184,7 +184,10 @@ int run_main(int argc, char** argv) {
   hinges->add_option("--intervals", ha.intervals, "curve points per side")->capture_default_str();
   hinges->add_option("--axial-loads", ha.axial_loads, "loads along the bisector for K(N), e.g. -1N,1N (tension > 0)")
       ->capture_default_str();
-  hinges->add_option("--support-angles", ha.support_angles, "angles for the 3×3 support stiffness")->capture_default_str();
+  hinges
+      ->add_option("--support-angles", ha.support_angles,
+                   "angles for the 3×3 support stiffness, e.g. 0deg,10deg; stroke: the stroke's checkpoints 0, ±θ_max·k/n")
+      ->capture_default_str();
   hinges->add_option("--allowable-strain", ha.allowable_strain, "strain limit for the allowable angle")->capture_default_str();
   hinges->add_option("--along", ha.along, "elements along each leaf")->capture_default_str();
   hinges->add_option("--across", ha.across, "elements through the leaf thickness (even)")->capture_default_str();

@@ -241,7 +241,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       break;
     }
     r.axial.push_back({N, rotational_tangent(block_stiffness(p, q, 1.0), BlockSupport::free), gauges(p.displacements(q, 1.0)), {}});
-    if (Dim != 2 || o.gauges.empty()) continue;
+    if (!o.axial_strokes && (Dim != 2 || o.gauges.empty())) continue;
     // gauges: every angle of the stroke under this load, each from the unloaded state at that
     // angle (the curve's state; the support's DOFs are those of the free block here)
     for (const auto& c : r.curve) {
@@ -257,7 +257,11 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
         break;
       }
       HingeCurvePoint loaded;
+      const BlockReaction<Dim> b = p.block(0, qa, 1.0);
       loaded.angle = c.angle;
+      loaded.moment = b.force(rotation_z<Dim>);
+      loaded.centre_shift = b.displacement.template head<Dim>().norm();
+      loaded.translation = b.displacement.template head<2>();
       loaded.gauge_strains = gauges(p.displacements(qa, 1.0));
       r.axial.back().curve.push_back(loaded);
     }

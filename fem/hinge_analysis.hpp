@@ -37,7 +37,10 @@ struct HingeAnalysisOptions {
   double max_angle = 0.349065850398866;           ///< θ_max, rad (20°); must lie in (0, π/2)
   int angle_intervals = 5;                        ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
   BlockSupport support = BlockSupport::free;
-  std::vector<double> axial_loads;     ///< N, tension > 0, along the bisector
+  std::vector<double> axial_loads;  ///< N, tension > 0, along the bisector
+  /// Solve the stroke's angles again under each axial load (AxialLoadPoint::curve; also done
+  /// with gauges in the 2-D model): what a hinge model's load dependence is checked against.
+  bool axial_strokes = false;
   std::vector<double> support_angles;  ///< rad: 3×3 block stiffness at these angles
   double allowable_strain = 0.02;      ///< max principal strain limit
   std::vector<StrainGauge> gauges;     ///< read at every curve point and axial load (2-D model only)
@@ -61,8 +64,9 @@ struct AxialLoadPoint {
   double load = 0.0;                  ///< N along the bisector (tension > 0)
   double stiffness = 0.0;             ///< small-angle rotational stiffness under the load, N·m/rad
   std::vector<double> gauge_strains;  ///< the options' gauges at θ = 0 under the load (2-D model)
-  /// With gauges (2-D model): the stroke's angles again under this load (angle and gauge strains
-  /// filled), so that a gauge's load sensitivity can follow the angle.
+  /// With gauges (2-D model) or axial_strokes: the stroke's angles again under this load (angle,
+  /// moment, translation, centre shift and gauge strains filled), so that a gauge's load
+  /// sensitivity can follow the angle.
   std::vector<HingeCurvePoint> curve;
 };
 

@@ -16,7 +16,7 @@ Mechanism relaxed(const Mechanism& m, double factor) {
     h.model.k0 *= factor;
     h.model.m2 *= factor;
     h.model.m3 *= factor;
-    h.model.dk_dn *= factor;  // keeps dK/dN / K0, the shape of the load dependence
+    // the support and the path (and with it the load dependence, geometry) are the elastic ones
   }
   return r;
 }

@@ -48,15 +48,29 @@ HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
   const Eigen::MatrixXd path = P.colPivHouseholderQr().solve(D);  // rows a1, a2, ...
   Eigen::Vector2d* coefficient[] = {&m.a1, &m.a2, &m.a3, &m.a4};
   for (Eigen::Index k = 0; k < terms; ++k) *coefficient[k] = path.row(k).transpose();
-  // support: condense the rotation out of the block stiffness (the rotation is free in the element)
-  const Eigen::MatrixXd& K = at_zero->matrix;
-  // 2-D: (u_x, u_y, θ); 3-D: (u_x, u_y, u_z, a, b, c)
-  if (K.rows() == 3) {
-    m.support = K.topLeftCorner<2, 2>() - K.block<2, 1>(0, 2) * K.block<1, 2>(2, 0) / K(2, 2);
-  } else {
-    // relax every DOF but the in-plane translations
-    const Eigen::MatrixXd flex = K.inverse();
-    m.support = flex.topLeftCorner<2, 2>().inverse();
+  // support: the block's translational stiffness with its rotation held (the energy's ∂²/∂d² at
+  // fixed θ), at 0° and, as a compliance, over the stroke
+  const auto translational = [](const Eigen::MatrixXd& K) -> Eigen::Matrix2d {
+    // 2-D: (u_x, u_y, θ); 3-D: (u_x, u_y, u_z, a, b, c), the out-of-plane DOFs relaxed
+    if (K.rows() == 3) return K.topLeftCorner<2, 2>();
+    const Eigen::MatrixXd held = K.topLeftCorner(5, 5);
+    return Eigen::Matrix2d(held.inverse().topLeftCorner<2, 2>().inverse());
+  };
+  m.support = translational(at_zero->matrix);
+  std::vector<std::pair<double, Eigen::Matrix2d>> stroke;  // (θ, C(θ) − C(0))
+  const Eigen::Matrix2d c0 = m.support.inverse();
+  for (const auto& s : r.support)
+    if (s.angle != 0.0) stroke.emplace_back(s.angle, Eigen::Matrix2d(translational(s.matrix).inverse() - c0));
+  if (stroke.size() >= 4) {
+    Eigen::MatrixXd S(static_cast<Eigen::Index>(stroke.size()), 4);
+    Eigen::MatrixXd dC(static_cast<Eigen::Index>(stroke.size()), 3);
+    for (std::size_t i = 0; i < stroke.size(); ++i) {
+      const auto& [t, c] = stroke[i];
+      for (Eigen::Index k = 0; k < 4; ++k) S(static_cast<Eigen::Index>(i), k) = std::pow(t, static_cast<double>(k + 1));
+      dC.row(static_cast<Eigen::Index>(i)) << c(0, 0), 0.5 * (c(0, 1) + c(1, 0)), c(1, 1);
+    }
+    const Eigen::MatrixXd terms_c = S.colPivHouseholderQr().solve(dC);
+    for (std::size_t k = 0; k < 4; ++k) m.compliance[k] = terms_c.row(static_cast<Eigen::Index>(k)).transpose();
   }
   if (r.axial.size() >= 2) m.dk_dn = (r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load);
   // gauges: the same polynomial basis as the centre path; the load slope through the origin
@@ -96,7 +110,7 @@ std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>&
                                          const std::vector<fem::StrainGauge>& gauges) {
   fem::HingeAnalysisOptions o;
   o.axial_loads = {-1.0, 1.0};
-  o.support_angles = {0.0};
+  o.support_angles = stroke_angles(o);
   o.gauges = gauges;
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(E, nu));
   const auto responses = fem::analyse_hinges<2>(hinges, law, E, nu, o, threads);
@@ -106,6 +120,21 @@ std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>&
     out.push_back(hinge_model_from_fem(r));
   }
   return out;
+}
+
+std::vector<double> stroke_angles(const fem::HingeAnalysisOptions& o) {
+  std::vector<double> out{0.0};
+  for (int k = 1; k <= o.angle_intervals; ++k)
+    for (const double side : {1.0, -1.0}) out.push_back(side * o.max_angle * k / o.angle_intervals);
+  return out;
+}
+
+Eigen::Matrix2d HingeModel::support_at(double theta) const {
+  if (!varying_support()) return support;
+  const auto c = compliance_at(theta, theta, [](double x) { return x; });
+  Eigen::Matrix2d C;
+  C << c[0], c[1], c[1], c[2];
+  return C.inverse();
 }
 
 HingeModel hinge_model_from_table(int id, double k, const Eigen::Matrix2d& support) {

@@ -65,28 +65,37 @@ V2<T> rotate(const T& phi, const Eigen::Vector2d& v) {
   return V2<T>(c * vx - s * vy, s * vx + c * vy);
 }
 
-/// Hinge: variables (q_a, q_b).
+/// Hinge: variables (q_a, q_b). Energy U(θ) + ½ eᵀ K_t(θ) e, e = d − d0(θ) (reduction/hinge_model.hpp):
+/// its load dependence is the path's, by reciprocity. Without load dependence the path keeps only
+/// its part across the bisector and K_t its value at 0°, so that no axial force changes the moment.
 struct HingeEnergy {
   static constexpr int N = 6;
   const Hinge* h;
   Eigen::Vector2d oa, ob;
   bool load_dependence;
 
-  /// ΔK(N) = K0 (exp(N·dK/dN / K0) − 1): dK/dN·N to first order, and K0 + ΔK > 0 for any N
-  /// (a linear ΔK makes the energy unbounded below under large loads).
+  /// K_t(θ)·e (written out: Eigen's products need Scalar(0), which nested AutoDiffScalars lack).
   template <class T>
-  static T stiffness_change(const HingeModel& m, const T& axial) {
-    using std::exp;
-    return k<T>(m.k0) * (exp(axial * k<T>(m.dk_dn / m.k0)) - k<T>(1.0));
+  V2<T> support_times(const T& t, const V2<T>& e) const {
+    const HingeModel& m = h->model;
+    if (!load_dependence || !m.varying_support())
+      return V2<T>(k<T>(m.support(0, 0)) * e(0) + k<T>(m.support(0, 1)) * e(1),
+                   k<T>(m.support(1, 0)) * e(0) + k<T>(m.support(1, 1)) * e(1));
+    const auto c = m.compliance_at(t, value_of(t), [](double x) { return k<T>(x); });
+    const T det = c[0] * c[2] - c[1] * c[1];
+    return V2<T>((c[2] * e(0) - c[1] * e(1)) / det, (c[0] * e(1) - c[1] * e(0)) / det);
   }
 
-  /// K_t·e (written out: Eigen's products need Scalar(0), which nested AutoDiffScalars lack).
+  /// e = d − offset − d0(θ), the path's y part only with load dependence.
   template <class T>
-  static V2<T> support_times(const HingeModel& m, const V2<T>& e) {
-    return V2<T>(k<T>(m.support(0, 0)) * e(0) + k<T>(m.support(0, 1)) * e(1), k<T>(m.support(1, 0)) * e(0) + k<T>(m.support(1, 1)) * e(1));
+  V2<T> path_error(const V2<T>& d, const T& t) const {
+    const HingeModel& m = h->model;
+    const V2<T> path = (lift<T>(m.a1) + (lift<T>(m.a2) + (lift<T>(m.a3) + lift<T>(m.a4) * t) * t) * t) * t;
+    const V2<T> e = d - lift<T>(h->neutral_offset);
+    return V2<T>(e(0) - path(0), load_dependence ? T(e(1) - path(1)) : T(e(1)));
   }
 
-  /// Relative displacement in the hinge frame, deflection angle, and ∂E/∂d.
+  /// Relative displacement in the hinge frame, deflection angle, and the path error e.
   template <class T>
   void kinematics(const Eigen::Matrix<T, N, 1>& v, V2<T>& d, T& t, V2<T>& e) const {
     using std::cos;
@@ -99,19 +108,15 @@ struct HingeEnergy {
     const V2<T> delta = pb - pa;
     d = V2<T>(dot2<T>(ex, delta), dot2<T>(ey, delta));
     t = v(5) - v(2) - k<T>(h->neutral);
-    const HingeModel& m = h->model;
-    e = d - lift<T>(h->neutral_offset) - (lift<T>(m.a1) + (lift<T>(m.a2) + (lift<T>(m.a3) + lift<T>(m.a4) * t) * t) * t) * t;
+    e = path_error(d, t);
   }
 
   /// The energy as a function of the relative displacement d (hinge frame) and the deflection t.
   template <class T>
   T energy_of(const V2<T>& d, const T& t) const {
     const HingeModel& m = h->model;
-    const V2<T> e = d - lift<T>(h->neutral_offset) - (lift<T>(m.a1) + (lift<T>(m.a2) + (lift<T>(m.a3) + lift<T>(m.a4) * t) * t) * t) * t;
-    const V2<T> ke = support_times<T>(m, e);
-    T energy = k<T>(0.5) * dot2<T>(e, ke) + t * t * (k<T>(0.5 * m.k0) + t * (k<T>(m.m2 / 3.0) + t * k<T>(m.m3 / 4.0)));
-    if (load_dependence && m.dk_dn != 0.0) energy += k<T>(0.5) * stiffness_change<T>(m, ke(1)) * t * t;
-    return energy;
+    const V2<T> e = path_error(d, t);
+    return k<T>(0.5) * dot2<T>(e, support_times(t, e)) + t * t * (k<T>(0.5 * m.k0) + t * (k<T>(m.m2 / 3.0) + t * k<T>(m.m3 / 4.0)));
   }
 
   template <class T>
@@ -130,16 +135,24 @@ struct HingeEnergy {
   void derivatives(const Eigen::Matrix<double, N, 1>& v, double& value, Eigen::Matrix<double, N, 1>& g,
                    Eigen::Matrix<double, N, N>* H) const;
 
-  /// The rotational spring's moment M_e = U'(t) + ΔK(N)·t (N·m): what a viscoelastic hinge relaxes.
+  /// The rotational spring's moment M_e = U'(t) (N·m): what a viscoelastic hinge relaxes (the
+  /// path's coupling to the force is geometry, not the material's).
   template <class T>
   T rotational_moment(const Eigen::Matrix<T, N, 1>& v) const {
     V2<T> d, e;
     T t;
     kinematics(v, d, t, e);
     const HingeModel& m = h->model;
-    T moment = t * (k<T>(m.k0) + t * (k<T>(m.m2) + t * k<T>(m.m3)));
-    if (load_dependence && m.dk_dn != 0.0) moment += stiffness_change<T>(m, support_times<T>(m, e)(1)) * t;
-    return moment;
+    return t * (k<T>(m.k0) + t * (k<T>(m.m2) + t * k<T>(m.m3)));
+  }
+
+  /// The force the hinge transmits, K_t(θ) e (hinge frame: x across, y along the bisector), N.
+  template <class T>
+  V2<T> transmitted(const Eigen::Matrix<T, N, 1>& v) const {
+    V2<T> d, e;
+    T t;
+    kinematics(v, d, t, e);
+    return support_times(t, e);
   }
 
   /// Force on body b at the hinge, world, N.
@@ -147,16 +160,7 @@ struct HingeEnergy {
   V2<T> force_on_b(const Eigen::Matrix<T, N, 1>& v) const {
     using std::cos;
     using std::sin;
-    V2<T> d, e;
-    T t;
-    kinematics(v, d, t, e);
-    const HingeModel& m = h->model;
-    V2<T> dE = support_times<T>(m, e);
-    if (load_dependence && m.dk_dn != 0.0) {
-      using std::exp;
-      const T slope = k<T>(m.dk_dn) * exp(support_times<T>(m, e)(1) * k<T>(m.dk_dn / m.k0));  // dΔK/dN
-      dE += lift<T>(m.support.col(1)) * (k<T>(0.5) * slope * t * t);
-    }
+    const V2<T> dE = transmitted(v);
     const T beta = k<T>(h->bisector) + v(2);
     const V2<T> ey(cos(beta), sin(beta));
     const V2<T> ex(sin(beta), -cos(beta));

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace flexgrip::reduction {
@@ -283,7 +284,7 @@ Outputs outputs(const Mechanism& m, const Eigen::VectorXd& v, bool hessian, bool
               detail::V2<T> d, err;
               T t;
               e.kinematics(w, d, t, err);
-              const T axial = HingeEnergy::support_times<T>(h.model, err)(1);
+              const T axial = e.transmitted(w)(1);  // the force the hinge carries along its bisector
               return T(fit->strain(t, axial, [](double c) { return detail::k<T>(c); }));
             },
             v, idx, row, false, o);
@@ -700,6 +701,11 @@ HingeModel mirrored(const HingeModel& h) {
   m.a4 = Eigen::Vector2d(-h.a4.x(), h.a4.y());
   m.support(0, 1) = -h.support(0, 1);
   m.support(1, 0) = -h.support(1, 0);
+  // C'(θ) = M C(−θ) M with M = diag(−1, 1): the θ^k terms by (−1)^k, C_xy's with the sign again
+  for (std::size_t k = 0; k < m.compliance.size(); ++k) {
+    const double odd = k % 2 == 0 ? -1.0 : 1.0;  // (−1)^(k+1)
+    m.compliance[k] = Eigen::Vector3d(odd * h.compliance[k](0), -odd * h.compliance[k](1), odd * h.compliance[k](2));
+  }
   // a gauge seen in the mirror: the other leaf, the other face, the deflection reversed
   for (auto& g : m.gauges) {
     g.where = g.where.mirrored();
@@ -827,8 +833,20 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
     return e;
   }
   double residual = 0.0;
+  // a stationary point with a hinge turned beyond ±90° is no equilibrium of a flexure (its leaves
+  // would cross), only of the polynomials its model extrapolates: a failed step
+  bool beyond_reach = false;
+  const auto solve = [&](Eigen::VectorXd& t, const blm::ParamVector& xs, const blm::InputVector& us) {
+    if (!newton(m, t, xs, us, o, e.iterations, residual)) return false;
+    for (std::size_t i = 0; i < m.hinges.size(); ++i)
+      if (std::abs(hinge_state(m, t, static_cast<int>(i)).second - m.hinges[i].neutral) > 0.5 * std::numbers::pi) {
+        beyond_reach = true;
+        return false;
+      }
+    return true;
+  };
   Eigen::VectorXd trial = q;
-  if (newton(m, trial, x, u, o, e.iterations, residual)) {
+  if (solve(trial, x, u)) {
     e.converged = true;
     e.q = trial;
   } else {
@@ -842,7 +860,7 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
       const blm::ParamVector xs = x0 + next * (x - x0);
       const blm::InputVector us = u0 + next * (u - u0);
       trial = q;
-      if (newton(m, trial, xs, us, o, e.iterations, residual)) {
+      if (solve(trial, xs, us)) {
         q = trial;
         at = next;
         step = std::min(0.5, 1.5 * step);
@@ -857,9 +875,10 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
     if (!e.converged)
       e.message = fmt::format(
           "no equilibrium found: continuation reached {:.1f} % of the way to the requested (x, u) after {} steps; "
-          "last residual {}",
+          "last residual {}{}",
           100.0 * at, steps,
-          std::isfinite(residual) ? fmt::format("{:.3g} N", residual) : std::string("not finite (the model left its range)"));
+          std::isfinite(residual) ? fmt::format("{:.3g} N", residual) : std::string("not finite (the model left its range)"),
+          beyond_reach ? "; beyond it a hinge would turn past ±90°" : "");
   }
   e.residual = residual;
   fill_outputs(m, x, u, e);

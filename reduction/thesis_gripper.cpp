@@ -230,7 +230,6 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
   // The unloaded gripper is open: push the slider back up the stroke with no object and take
   // the hinge angles there as their neutral angles (a kinematically consistent prestress).
   Mechanism open = m;
-  open.load_dependence = false;  // the stroke is imposed through a stiff spring: its transient loads are not the hinges'
   for (auto& c : open.contacts) c.radius = 1e-9;
   open.guides[0].stiffness_along = 1e6;
   open.guides[0].rest = l.opening_stroke;

@@ -27,7 +27,7 @@ struct LinkageChoices {
 /// The geometry of the reconstruction, lengths in m (defaults: docs/gripper-model.md).
 struct GripperGeometry {
   double contact_radius = 0.038;     ///< every circle of the object
-  double contact_stiffness = 3.0e3;  ///< N/m
+  double contact_stiffness = 2.6e3;  ///< N/m (chosen: docs/gripper-model.md)
   double proximal_length = 0.0683;   ///< L1: base pivot to distal joint
   double crank_link_arm = 0.0482;    ///< L9: base pivot to the actuation link's pin
   double actuation_link = 0.0542;    ///< L8: slider pin to crank pin

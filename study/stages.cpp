@@ -2,6 +2,7 @@
 
 #include "errors/errors.hpp"
 #include "fem/threads.hpp"
+#include "reduction/hinge_model.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
 
 #include <fmt/format.h>
@@ -32,7 +33,7 @@ std::string hinge_ids(const Study& s) {
 fem::HingeAnalysisOptions HingeTableOptions::default_analysis() {
   fem::HingeAnalysisOptions o;
   o.axial_loads = {-1.0, 1.0};
-  o.support_angles = {0.0, 10.0 * std::numbers::pi / 180.0};
+  o.support_angles = reduction::stroke_angles(o);  // the checkpoints: no extra solve, and the hinge models' compliance
   return o;
 }
 
@@ -108,8 +109,11 @@ HingeTable hinge_table(const Study& s, const HingeTableOptions& o, const fem::Hi
 }
 
 std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable& table) {
+  // the table's hinges as the models need them: 2-D neo-Hookean, every hinge, no gauges (the
+  // table reads none), the support at the stroke's checkpoints
   if (s.gripper.hinge_model == "table" || table.options.model != HingeModelKind::plane || table.options.law != LawKind::neo_hookean ||
-      table.options.hinge || !gauge_locations(s).empty())  // the table reads no strain gauges
+      table.options.hinge || !gauge_locations(s).empty() ||
+      table.options.analysis.support_angles != reduction::stroke_angles(table.options.analysis))
     return hinge_models(s);
   std::vector<reduction::HingeModel> out;
   std::vector<int> ids;

@@ -40,7 +40,8 @@ struct HingeTableOptions {
   /// The times of the K(t) columns, s (K0 × each hinge's relaxation, hinge_relaxations).
   std::vector<double> relaxation_times{10.0, 3600.0};
 
-  /// The defaults of `flexgrip hinges`: ±20° in 5 steps, axial loads ±1 N, support at 0° and 10°.
+  /// The defaults of `flexgrip hinges`: ±20° in 5 steps, axial loads ±1 N, support at the stroke's
+  /// checkpoints (reduction::stroke_angles).
   [[nodiscard]] static fem::HingeAnalysisOptions default_analysis();
 };
 

@@ -32,7 +32,7 @@ struct Material {
 struct Gripper {
   std::string hinge_model = "fem";   ///< "fem" (2-D FEM of each hinge) or "table" (thesis Table VI)
   double contact_radius = 0.038;     ///< m, every circle of the object
-  double contact_stiffness = 3.0e3;  ///< N/m
+  double contact_stiffness = 2.6e3;  ///< N/m (chosen: docs/gripper-model.md)
   double object_support = 200.0;     ///< N/m
   bool load_dependence = true;       ///< hinge stiffness follows the axial load (dK/dN)
   double friction = 0.0;             ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)

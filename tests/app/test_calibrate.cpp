@@ -115,7 +115,7 @@ TEST(Calibrate, RecoversKnownValuesFromNoisyDataWithinTheirStandardErrors) {
   // the thesis gripper on Table VI springs (no FEM: the test stays quick); the "true" gripper has
   // a stiffer apple, a lower pivot and a longer distal lever than the study the fit starts from
   const std::string base = replaced(run("config").out, "hinge_model = \"fem\"", "hinge_model = \"table\"");
-  const std::string truth = replaced(replaced(replaced(base, "contact_stiffness = \"3 N/mm\"", "contact_stiffness = \"4.2 N/mm\""),
+  const std::string truth = replaced(replaced(replaced(base, "contact_stiffness = \"2.6 N/mm\"", "contact_stiffness = \"4.2 N/mm\""),
                                               "pivot_above_contact = \"32 mm\"", "pivot_above_contact = \"29.5 mm\""),
                                      "distal_lever = \"5 mm\"", "distal_lever = \"6.5 mm\"");
   const fs::path truth_path = temp_path("calibrate-truth.toml");
@@ -195,7 +195,7 @@ file = "calibrate-curve.csv"
   // the calibrated study is the user's file with the fitted values in place, and it runs
   const std::string fitted_text = slurp(out_study);
   EXPECT_NE(fitted_text.find("# normal spring of a contact (the apple's compliance)"), std::string::npos) << "comments kept";
-  EXPECT_EQ(fitted_text.find("contact_stiffness = \"3 N/mm\""), std::string::npos);
+  EXPECT_EQ(fitted_text.find("contact_stiffness = \"2.6 N/mm\""), std::string::npos);
   const auto again = run("--study " + out_study.string() + " --json prbm");
   ASSERT_EQ(again.code, 0) << again.err;
   const auto truth_forces = json::parse(run("--study " + truth_path.string() + " --json prbm").out)["contact_forces"];

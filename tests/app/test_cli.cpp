@@ -496,7 +496,7 @@ TEST(Cli, PrbmSaysWhenAHingeLeavesTheRangeItsModelWasFittedOn) {
   }
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.err.rfind("flexgrip: warning: prbm: 6 hinges are deflected beyond the range their models were fitted on, where the FEM "
-                        "curve is extrapolated: left base–proximal +26.",
+                        "curve is extrapolated: left base–proximal +27.5° (fitted on ±20°), left base–crank +28.3°",
                         0),
             0u)
       << r.err;

@@ -384,7 +384,7 @@ TEST(Gauges, TwentyEightGaugesReadMirrorImagesOnTheTwoFingers) {
   EXPECT_GT(std::abs(b.s_bar(10)), 1e-3);
 }
 
-TEST(Gauges, SelectionAmongThirtyEightCandidatesIsNoWorseThanAmongTheTenAndPicksAGauge) {
+TEST(Gauges, SelectionAmongThirtyEightCandidatesIsNoWorseThanAmongTheTenAndAGaugeHelpsSideways) {
   const auto& e = example("gauges");
   auto o = e.study.selection_options();
   o.monte_carlo.samples = 0;
@@ -394,10 +394,23 @@ TEST(Gauges, SelectionAmongThirtyEightCandidatesIsNoWorseThanAmongTheTenAndPicks
   EXPECT_EQ(all.size(), 1u + 38u + 703u);
   ASSERT_EQ(all.front().control_y.status, fb::ControlStatus::feasible);
   EXPECT_GE(all.front().control_y.external_force, ten.front().control_y.external_force);
-  // a gauge makes the best pair: the palm force with a gauge beats every pair of the ten
-  const auto& best = all.front().sensors;
-  EXPECT_TRUE(std::any_of(best.begin(), best.end(), [](int id) { return id > 10; })) << best.size();
-  EXPECT_GT(all.front().control_y.external_force, ten.front().control_y.external_force * (1 + 1e-6));
+  // vertically the best pair is still the slider and the palm (a gauge with the palm comes 1 %
+  // behind; with the old load dependence's fictitious tension a gauge seemed to win); sideways a
+  // gauge with the palm beats every pair of the ten
+  EXPECT_EQ(all.front().sensors, (std::vector<int>{2, 10}));
+  const auto best_x = [](const auto& subsets) {
+    const fb::SubsetEvaluation* best = nullptr;
+    for (const auto& r : subsets)
+      if (r.sensors.size() <= 2 && r.control_x.status == fb::ControlStatus::feasible &&
+          (!best || r.control_x.external_force > best->control_x.external_force))
+        best = &r;
+    return best;
+  };
+  const auto* sideways = best_x(all);
+  const auto* sideways_ten = best_x(ten);
+  ASSERT_TRUE(sideways && sideways_ten);
+  EXPECT_TRUE(std::any_of(sideways->sensors.begin(), sideways->sensors.end(), [](int id) { return id > 10; }));
+  EXPECT_GT(sideways->control_x.external_force, sideways_ten->control_x.external_force * (1 + 1e-3));
   const auto greedy = fb::greedy_selection(e.blm, e.study.prior(), e.study.sensors, 5, o);
   ASSERT_EQ(greedy.size(), 5u);
   for (std::size_t k = 1; k < greedy.size(); ++k)  // adding a sensor never loses pull-out force

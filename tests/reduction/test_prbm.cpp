@@ -152,7 +152,7 @@ TEST(Prbm, PalmContactAppearsWithActuatorForceAndOpensUnderPullOut) {
   const fb::ParamVector xb = x_bar();
   const fb::InputVector ub = u_bar();
   fb::InputVector u = u_bar();
-  u(2) = 4.0;
+  u(2) = 5.0;  // the fingers touch from 4.3 N, the palm from 5.9 N
   const auto low = fr::solve_equilibrium(gripper(), x_bar(), u, &nominal(), &xb, &ub);
   ASSERT_TRUE(low.converged) << low.message;
   EXPECT_FALSE(low.in_contact[4]);
