@@ -102,12 +102,12 @@ struct HingeModel {
         out[static_cast<std::size_t>(j)] = lift(base[j]) + theta * p;
         continue;
       }
-      double value = base[j], slope = 0.0;
+      double at_end = base[j], slope = 0.0;
       for (int k = 0; k < 4; ++k) {
-        value += compliance[static_cast<std::size_t>(k)](j) * std::pow(end, k + 1);
+        at_end += compliance[static_cast<std::size_t>(k)](j) * std::pow(end, k + 1);
         slope += (k + 1) * compliance[static_cast<std::size_t>(k)](j) * std::pow(end, k);
       }
-      out[static_cast<std::size_t>(j)] = lift(value) + (theta - lift(end)) * lift(slope);
+      out[static_cast<std::size_t>(j)] = lift(at_end) + (theta - lift(end)) * lift(slope);
     }
     return out;
   }

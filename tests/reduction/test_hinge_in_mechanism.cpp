@@ -278,3 +278,26 @@ TEST(HingeInMechanism, AGaugeReadsTheLoadTheHingeCarriesAndNoneWhenItCarriesNone
   }
   std::printf("gauges: the load's part odd in N within %.3g %% at ±2 N and ±10 N over ±20°\n", 100 * worst);
 }
+
+TEST(HingeInMechanism, TheSupportsComplianceContinuesAlongItsTangentAndMirrors) {
+  // the fitted model: K_t halves over the stroke (the FEM's 9.6e5 → 4.7e5 N/m for hinge 1)
+  const auto hm = model(1);
+  EXPECT_LT(hm.support_at(20 * deg)(1, 1), 0.6 * hm.support(1, 1));
+  EXPECT_GT(hm.support_at(20 * deg)(1, 1), 0.4 * hm.support(1, 1));
+  // beyond the fitted ±20° C(θ) goes on along its tangent: continuous in value and slope
+  const double r = hm.fitted_range, h = 1e-6;
+  const auto C = [&](double t) { return Eigen::Matrix2d(hm.support_at(t).inverse()); };
+  EXPECT_LT((C(r + h) - C(r - h)).norm(), 1e-5 * C(r).norm());
+  const Eigen::Matrix2d inside = (C(r) - C(r - h)) / h, outside = (C(r + h) - C(r)) / h;
+  EXPECT_LT((inside - outside).norm(), 1e-3 * inside.norm());
+  EXPECT_LT(((C(r + 0.2) - C(r)) / 0.2 - outside).norm(), 1e-6 * outside.norm());  // straight beyond
+  // the mirrored hinge's compliance is M C(−θ) M with M = diag(−1, 1)
+  fr::HingeModel skew = hm;
+  skew.compliance[0] = Eigen::Vector3d(1e-7, 3e-8, -2e-7);  // odd terms a symmetric hinge lacks
+  skew.compliance[2] = Eigen::Vector3d(-4e-8, 1e-8, 5e-8);
+  const fr::HingeModel image = fr::mirrored(skew);
+  const Eigen::Matrix2d M = Eigen::Vector2d(-1.0, 1.0).asDiagonal();
+  for (const double t : {-0.3, -0.1, 0.05, 0.2, 0.4})
+    EXPECT_LT((image.support_at(t).inverse() - M * skew.support_at(-t).inverse() * M).norm(), 1e-12 * skew.support_at(t).inverse().norm())
+        << t;
+}

@@ -454,7 +454,7 @@ TEST(Prbm, TheImplicitTangentOfAnEquilibriumIsTheDerivativeOfTheSolvedOne) {
 }
 
 TEST(Prbm, TheHingesClosedFormKinematicsGiveNestedDifferentiationsHessian) {
-  // a hinge with every term of its model (centre path, coupled support, load dependence),
+  // a hinge with every term of its model (centre path, coupled support changing over the stroke),
   // at states well away from the reference: gradient and Hessian as the six-variable nested
   // automatic differentiation gives them, to round-off
   fr::Hinge h;
@@ -470,6 +470,9 @@ TEST(Prbm, TheHingesClosedFormKinematicsGiveNestedDifferentiationsHessian) {
   h.model.a3 = {2e-4, -1e-4};
   h.model.a4 = {1e-4, 3e-4};
   h.model.support << 2e5, 3e4, 3e4, 9e5;
+  h.model.compliance = {Eigen::Vector3d(1e-7, -2e-8, 3e-7), Eigen::Vector3d(4e-7, 1e-8, 6e-7), Eigen::Vector3d(-1e-7, 2e-8, 1e-7),
+                        Eigen::Vector3d(2e-7, -1e-8, 5e-7)};  // the support's change over the stroke
+  h.model.fitted_range = 0.25;                                // k = 4's state (t = 0.33) lies beyond it, on C's tangent
   h.model.dk_dn = 2e-3;
   for (const bool load : {false, true}) {
     const fr::detail::HingeEnergy e{&h, {0.002, -0.004}, {0.031, 0.008}, load};
