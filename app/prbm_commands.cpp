@@ -369,16 +369,23 @@ ValidationReport validation_report(const study::ThesisValidation& v) {
   std::string md = "# The gripper against the thesis's experiments (no fitting)\n\n";
   md +=
       "## Palm onsets (thesis section III-D)\n\nThe actuator force at which the palm closes on each test object, frictionless, "
-      "f_a scanned from 0.5 N to 60 N.\n\n";
-  Table onsets({"object", "palm closes at [N]", "thesis simulation [N]", "difference [N]"});
+      "f_a scanned from 0.5 N to 60 N: the last open → closed transition. A palm closed at the scan's start is the object pressed "
+      "into it by the object support spring alone (its preload), not an onset.\n\n";
+  Table onsets({"object", "palm closes at [N]", "closed at 0.5 N (preload [N])", "thesis simulation [N]", "difference [N]"});
   nlohmann::json jo = nlohmann::json::array();
   for (const auto& o : v.onsets) {
     const std::string at = o.actuator == -2.0  ? std::string("no equilibrium")
                            : o.actuator < 0.0  ? fmt::format("open up to {:g}", o.scan_to)
-                           : o.actuator == 0.0 ? fmt::format("closed at {:g}", o.scan_from)
+                           : o.actuator == 0.0 ? std::string("closed throughout")
                                                : fmt::format("{:.2f}", o.actuator);
-    onsets.add_row({o.object, at, fmt::format("≈ {:g}", o.thesis), o.actuator > 0.0 ? fmt::format("{:+.2f}", o.actuator - o.thesis) : "—"});
-    jo.push_back({{"object", o.object}, {"actuator_force", o.actuator}, {"thesis", o.thesis}});
+    const std::string start = o.actuator == -2.0 ? std::string("—") : o.closed_at_start ? fmt::format("yes ({:.3f})", o.preload) : "no";
+    onsets.add_row(
+        {o.object, at, start, fmt::format("≈ {:g}", o.thesis), o.actuator > 0.0 ? fmt::format("{:+.2f}", o.actuator - o.thesis) : "—"});
+    jo.push_back({{"object", o.object},
+                  {"actuator_force", o.actuator},
+                  {"closed_at_start", o.closed_at_start},
+                  {"preload", o.preload},
+                  {"thesis", o.thesis}});
   }
   md += onsets.markdown();
   md += fmt::format(

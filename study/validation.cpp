@@ -26,38 +26,49 @@ int contact_named(const reduction::Mechanism& m, const std::string& name) {
                    "\"; the thesis's experiments read the left proximal, left distal and palm contacts");
 }
 
-/// The first f_a of the scan at which the palm is closed, bisected to 0.01 N (each solve from the
-/// last, frictionless).
-double palm_onset(const Study& s, const reduction::Mechanism& m, const blm::ParamVector& x, int palm, double from, double to) {
+/// The palm's onset over the scan (each solve from the last, frictionless): the last open →
+/// closed transition bisected to 0.01 N, and apart from it whether the palm is closed at the
+/// scan's start and with what force (the object support spring's preload, not an onset).
+void palm_onset(const Study& s, const reduction::Mechanism& m, const blm::ParamVector& x, int palm, PalmOnset& o) {
+  const auto p = static_cast<std::size_t>(palm);
   blm::InputVector u = s.u_nominal;
-  u(reduction::actuator_input) = from;
+  u(reduction::actuator_input) = o.scan_from;
   reduction::Equilibrium last = closing_from_open(s, m, x, u);  // as the experiment: closing on the placed object
-  if (!last.converged) return -2.0;
-  if (last.in_contact[static_cast<std::size_t>(palm)]) return 0.0;
-  double at = from;
+  if (!last.converged) {
+    o.actuator = -2.0;
+    return;
+  }
+  o.closed_at_start = last.in_contact[p];
+  o.preload = o.closed_at_start ? last.contact_forces(palm) : 0.0;
+  o.actuator = o.closed_at_start ? 0.0 : -1.0;
+  double at = o.scan_from;
   const double step = 0.5;
-  while (at < to) {
-    const double next = std::min(to, at + step);
+  while (at < o.scan_to) {
+    const double next = std::min(o.scan_to, at + step);
     blm::InputVector v = u, w = u;
     v(reduction::actuator_input) = next;
     w(reduction::actuator_input) = at;
     const reduction::Equilibrium e = reduction::solve_equilibrium(m, x, v, &last, &x, &w);
-    if (!e.converged) return -2.0;
-    if (e.in_contact[static_cast<std::size_t>(palm)]) {
+    if (!e.converged) {
+      o.actuator = -2.0;
+      return;
+    }
+    if (e.in_contact[p] && !last.in_contact[p]) {  // closes in (at, next]
       double lo = at, hi = next;
       while (hi - lo > 0.01) {
         const double mid = 0.5 * (lo + hi);
         v(reduction::actuator_input) = mid;
         const reduction::Equilibrium b = reduction::solve_equilibrium(m, x, v, &last, &x, &w);
         if (!b.converged) break;
-        (b.in_contact[static_cast<std::size_t>(palm)] ? hi : lo) = mid;
+        (b.in_contact[p] ? hi : lo) = mid;
       }
-      return 0.5 * (lo + hi);
+      o.actuator = 0.5 * (lo + hi);
+    } else if (!e.in_contact[p] && o.actuator == 0.0) {
+      o.actuator = -1.0;  // the preloaded palm opened: an onset must follow
     }
     last = e;
     at = next;
   }
-  return -1.0;
 }
 
 }  // namespace
@@ -75,7 +86,7 @@ ThesisValidation validate_thesis(const Study& s) {
     PalmOnset o;
     o.object = objects[k].name;
     o.thesis = thesis_onsets[k];
-    o.actuator = palm_onset(s, m, objects[k].x, palm, o.scan_from, o.scan_to);
+    palm_onset(s, m, objects[k].x, palm, o);
     v.onsets.push_back(o);
   }
 

@@ -21,9 +21,14 @@ struct TestObject {
 
 struct PalmOnset {
   std::string object;
-  /// f_a at which the palm closes, N, the gripper closing on the object placed in the open gripper;
-  /// 0 when closed from the start of the scan, −1 when never, −2 when the PRBM fails on the way
+  /// f_a at which the palm closes, N, the gripper closing on the object placed in the open gripper:
+  /// the scan's last open → closed transition (bisected to 0.01 N); 0 when closed throughout the
+  /// scan, −1 when never closed, −2 when the PRBM fails on the way
   double actuator = -1.0;
+  /// The palm is closed at the scan's start: the object placed into it, pressed by the object
+  /// support spring alone (no onset), with this palm force, N; it may open and close again later.
+  bool closed_at_start = false;
+  double preload = 0.0;
   double scan_from = 0.5, scan_to = 60.0;
   double thesis = 0.0;  ///< section III-D's simulation, N
 };

@@ -274,6 +274,18 @@ TEST(Validation, PullOutAndPalmOnsetAgreeWithThePrbmEitherSide) {
   ASSERT_GT(onset, 1.0);
   EXPECT_FALSE(palm_closed(0.0, onset - 0.05));
   EXPECT_TRUE(palm_closed(0.0, onset + 0.05));
+  EXPECT_FALSE(j["palm_onsets"][0]["closed_at_start"].get<bool>());
+  // variations 1 and 2 are placed 1 mm into the palm: closed at the scan's start by the object
+  // support spring alone, the contact and the support in series, k_c·k_s/(k_c + k_s) × 1 mm —
+  // a preload, not an onset. Variation 2's palm then opens as the fingers close and closes again
+  // at its onset (it was reported "closed at 0.5 N")
+  const double kc = 2600.0, ks = 200.0;
+  for (std::size_t k = 1; k < 3; ++k) {
+    EXPECT_TRUE(j["palm_onsets"][k]["closed_at_start"].get<bool>()) << k;
+    EXPECT_NEAR(j["palm_onsets"][k]["preload"].get<double>(), kc * ks / (kc + ks) * 1e-3, 1e-3 * kc * ks / (kc + ks) * 1e-3) << k;
+  }
+  EXPECT_GT(j["palm_onsets"][2]["actuator_force"].get<double>(), 5.0);
+  EXPECT_LT(j["palm_onsets"][2]["actuator_force"].get<double>(), 60.0);
   // Table IV on the default gripper: the control law is feasible for all three objects and the
   // PRBM under its inputs keeps every reported force within the bound
   ASSERT_EQ(j["control_experiments"].size(), 3u);
