@@ -217,25 +217,25 @@ const fr::Mechanism& gripper() {
 }  // namespace
 
 TEST(GripperHold, StartsAsTheElasticGraspAndEndsAsTheRelaxedOne) {
-  // without the hinges' load dependence the quasi-linear split is exact at t = 0⁺
-  auto m = gripper();
-  m.load_dependence = false;
+  // the quasi-linear split is exact at t = 0⁺ with or without the hinges' load dependence: the
+  // arms relax the rotational spring U'(θ), and the load dependence is the centre path's coupling
+  // to the force, geometry that stays elastic (before issue 32 the ΔK(N) term made t = 0⁺ differ
+  // from the elastic grasp by 2–4 %)
   const auto d = flexgrip::blm::thesis_dataset();
   const auto s = ff::assumed_pa2200_series();
-  const auto hold = fr::hold_grasp(m, s, d.x_bar, d.u_bar, fr::HoldMode::force, {10.0, 3600.0, 1e5, 1e8});
-  ASSERT_EQ(hold.states.size(), 5u);
-  const auto elastic = fr::solve_equilibrium(m, d.x_bar, d.u_bar);
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(hold.states[0].contact_forces(i), elastic.contact_forces(i), 1e-6) << i;
-  // t → ∞: the equilibrium of the gripper whose hinges have relaxed to g∞ (the arms are empty)
-  const auto relaxed = fr::solve_equilibrium(fr::relaxed(m, s.long_term()), d.x_bar, d.u_bar);
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(hold.states.back().contact_forces(i), relaxed.contact_forces(i), 1e-5) << i;
-  // the hinges' opening moments relax: the proximal contacts gain force over time
-  EXPECT_GT(hold.states[3].contact_forces(0), hold.states[0].contact_forces(0));
-  // with load dependence the arms relax the rotational moment only (its translational part, the
-  // axial load's effect on the stiffness, stays elastic): a documented approximation of a few %
-  const auto full = fr::hold_grasp(gripper(), s, d.x_bar, d.u_bar, fr::HoldMode::force, {10.0});
-  const auto e2 = fr::solve_equilibrium(gripper(), d.x_bar, d.u_bar);
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(full.states[0].contact_forces(i) / e2.contact_forces(i), 1.0, 0.05) << i;
+  for (const bool load : {false, true}) {
+    auto m = gripper();
+    m.load_dependence = load;
+    const auto hold = fr::hold_grasp(m, s, d.x_bar, d.u_bar, fr::HoldMode::force, {10.0, 3600.0, 1e5, 1e8});
+    ASSERT_EQ(hold.states.size(), 5u);
+    const auto elastic = fr::solve_equilibrium(m, d.x_bar, d.u_bar);
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(hold.states[0].contact_forces(i), elastic.contact_forces(i), 1e-6) << load << " " << i;
+    // t → ∞: the equilibrium of the gripper whose hinges have relaxed to g∞ (the arms are empty)
+    const auto relaxed = fr::solve_equilibrium(fr::relaxed(m, s.long_term()), d.x_bar, d.u_bar);
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(hold.states.back().contact_forces(i), relaxed.contact_forces(i), 1e-5) << load << " " << i;
+    // the hinges' opening moments relax: the proximal contacts gain force over time
+    EXPECT_GT(hold.states[3].contact_forces(0), hold.states[0].contact_forces(0)) << load;
+  }
 }
 
 TEST(GripperHold, AtHeldActuatorPositionTheActuatorForceRelaxesInstead) {
