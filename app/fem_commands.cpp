@@ -159,7 +159,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   return ExitCode::ok;
 }
 
-study::HingeTableOptions hinge_table_options(const HingesArgs& a) {
+study::HingeTableOptions hinge_table_options(const HingesArgs& a, const Study& study) {
   if (a.model != "2d" && a.model != "3d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
   const bool solid = a.model == "3d";
   require_mesh(a.along, a.across);
@@ -168,12 +168,12 @@ study::HingeTableOptions hinge_table_options(const HingesArgs& a) {
                                 std::to_string(a.layers) + " is not valid; expected 1..200 x 1..100 x 1..16");
   fem::HingeAnalysisOptions o;
   o.mode = plane_mode(a.plane);
-  o.max_angle = parse_quantity(a.max_angle, Dimension::angle, "--max-angle");
+  o.max_angle = a.max_angle.empty() ? study.gripper.hinge_stroke : parse_quantity(a.max_angle, Dimension::angle, "--max-angle");
   if (!(o.max_angle > 0.0 && o.max_angle < 90 * deg))
     throw std::invalid_argument(fmt::format("--max-angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg", o.max_angle / deg));
-  if (a.intervals < 0 || a.intervals > 100)
-    throw std::invalid_argument("--intervals: " + std::to_string(a.intervals) + " is not valid; expected 0..100 (0: K0 only)");
-  o.angle_intervals = a.intervals;
+  if (a.intervals && (*a.intervals < 0 || *a.intervals > 100))
+    throw std::invalid_argument("--intervals: " + std::to_string(*a.intervals) + " is not valid; expected 0..100 (0: K0 only)");
+  o.angle_intervals = a.intervals ? *a.intervals : reduction::model_analysis(o.max_angle).angle_intervals;
   o.axial_loads = quantity_list(a.axial_loads, Dimension::force, "--axial-loads");
   for (const double n : o.axial_loads)
     if (!(std::abs(n) <= 1e3))
@@ -233,8 +233,8 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
   Table t({"hinge", "L [mm]", "h [mm]", "t [mm]", "thesis k [N·m/rad]", "K0 [N·m/rad]", "K0 [N·mm/deg]",
            solid ? "K0 / (E h t³/12L)" : "K0 / ΣEI/L", "K0/K0₁", "thesis k/k₁", fmt::format("M({:g}°)/(K0 θ)", o.max_angle / deg),
            fmt::format("K_t({:g}°)/K0", o.max_angle / deg), fmt::format("shift({:g}°) [mm]", o.max_angle / deg),
-           fmt::format("strain({:g}°) [%]", o.max_angle / deg), fmt::format("θ at {:g} % [deg]", 100 * o.allowable_strain),
-           "dK/dN [N·m/rad/N]", "K(10 s) [N·m/rad]", "K(1 h) [N·m/rad]"});
+           fmt::format("peak strain({:g}°) [%]", o.max_angle / deg), fmt::format("root strain({:g}°) [%]", o.max_angle / deg),
+           fmt::format("θ at {:g} % [deg]", 100 * o.allowable_strain), "dK/dN [N·m/rad/N]", "K(10 s) [N·m/rad]", "K(1 h) [N·m/rad]"});
   const double k1 = results.front().small_angle_stiffness;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
@@ -252,7 +252,7 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
                thesis_id && hinges.front().id == 1 ? fixed(thesis[static_cast<std::size_t>(r.id - 1)] / thesis[0], 3) : "—",
                swept ? fixed(end.moment / (r.small_angle_stiffness * end.angle), 4) : "—",
                swept ? fixed(end.tangent_stiffness / r.small_angle_stiffness, 4) : "—", swept ? fixed(end.centre_shift * 1e3, 4) : "—",
-               swept ? fixed(100 * end.max_principal_strain, 3) : "—",
+               swept ? fixed(100 * end.max_principal_strain, 3) : "—", swept && !solid ? fixed(100 * end.root_strain, 3) : "—",
                r.allowable_strain_reached ? fixed(r.allowable_strain_angle / deg, 2)
                : swept                    ? fmt::format("> {:g}", o.max_angle / deg)
                                           : "—",
@@ -279,8 +279,8 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
   for (const auto& r : results)
     if (r.status != fem::SolveStatus::converged) md << "\nWARNING: " << r.message << "\n";
 
-  Table curves(
-      {"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain", "max_von_mises_Pa"});
+  Table curves({"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain", "root_strain",
+                "max_von_mises_Pa"});
   json j;
   j["model"] = model_name;
   j["plane"] = plane;
@@ -312,9 +312,10 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
                    {"tangent_stiffness", p.tangent_stiffness},
                    {"centre_shift", p.centre_shift},
                    {"max_principal_strain", p.max_principal_strain},
+                   {"root_strain", p.root_strain},
                    {"max_von_mises", p.max_von_mises}});
       curves.add_row({std::to_string(r.id), sig(p.angle / deg, 8), sig(p.moment, 10), sig(p.tangent_stiffness, 10), sig(p.centre_shift, 8),
-                      sig(p.max_principal_strain, 8), sig(p.max_von_mises, 8)});
+                      sig(p.max_principal_strain, 8), sig(p.root_strain, 8), sig(p.max_von_mises, 8)});
     }
     h["curve"] = c;
     json ax = json::array();
@@ -378,7 +379,7 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
     ctx.err << fmt::format("flexgrip: hinge {} done ({}/{}, {:.1f} s elapsed, about {:.0f} s to go)\n", r.id, done, total, elapsed,
                            elapsed / done * (total - done));
   };
-  const auto table = study::hinge_table(ctx.study, hinge_table_options(a), progress);
+  const auto table = study::hinge_table(ctx.study, hinge_table_options(a, ctx.study), progress);
   // exit 4 prints and writes nothing (docs/exit-codes.md); stderr names each hinge that did not
   // converge and how far it got, and the others can be had with --hinge
   if (!table.converged()) {

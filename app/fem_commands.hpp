@@ -16,8 +16,8 @@ struct HingesArgs {
   std::string model = "2d";         ///< 2d (T6 profile) | 3d (T10 leaves)
   std::string plane = "stress";     ///< stress | strain
   std::string law = "neo-hookean";  ///< neo-hookean | svk
-  std::string max_angle = "20deg";
-  int intervals = 5;
+  std::string max_angle;            ///< empty: the study's gripper.hinge_stroke (the models' stroke)
+  std::optional<int> intervals;     ///< unset: steps of at most 5°; 0: K0 only
   std::string axial_loads = "-1N,1N";
   std::string support_angles = "stroke";
   double allowable_strain = 0.02;
@@ -57,7 +57,7 @@ struct MeshArgs {
 };
 
 /// The hinge table's options from the command line; throws InputError for values out of range.
-[[nodiscard]] study::HingeTableOptions hinge_table_options(const HingesArgs& a);
+[[nodiscard]] study::HingeTableOptions hinge_table_options(const HingesArgs& a, const Study& study);
 
 /// The hinge table of a study as Markdown, JSON and CSV curves (used by `hinges` and `run`).
 struct HingeTableReport {

@@ -180,8 +180,8 @@ int run_main(int argc, char** argv) {
   hinges->add_option("--grading-3d", ha.grading_3d, "3-D: grading toward the block corners")->capture_default_str();
   hinges->add_option("--plane", ha.plane, "2-D model: stress or strain")->capture_default_str();
   hinges->add_option("--law", ha.law, "neo-hookean or svk")->capture_default_str();
-  hinges->add_option("--max-angle", ha.max_angle, "stroke ±θ_max, e.g. 20deg")->capture_default_str();
-  hinges->add_option("--intervals", ha.intervals, "curve points per side")->capture_default_str();
+  hinges->add_option("--max-angle", ha.max_angle, "stroke ±θ_max, e.g. 20deg (default: the study's gripper.hinge_stroke, 30deg)");
+  hinges->add_option("--intervals", ha.intervals, "curve points per side (default: steps of at most 5°)");
   hinges->add_option("--axial-loads", ha.axial_loads, "loads along the bisector for K(N), e.g. -1N,1N (tension > 0)")
       ->capture_default_str();
   hinges

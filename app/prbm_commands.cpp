@@ -283,12 +283,29 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   j["grasp_check"] = {
       {"samples", g.samples},       {"held", g.held},     {"crushed", g.crushed}, {"dropped", g.dropped},
       {"infeasible", g.infeasible}, {"failed", g.failed}, {"sensors", sensors},   {"mean_external_force", g.mean_external_force}};
+  if (!g.most_deflected.name.empty()) {
+    md << fmt::format("\nThe hinge deflected most in the grasp check: {} at {:+.1f}°{}.\n", g.most_deflected.name,
+                      g.most_deflected.deflection * 180.0 / std::numbers::pi,
+                      g.most_deflected.fitted_range > 0.0
+                          ? fmt::format(" (its model fitted on ±{:.0f}°)", g.most_deflected.fitted_range * 180.0 / std::numbers::pi)
+                          : std::string());
+    j["grasp_check"]["most_deflected"] = beyond_fit_json({g.most_deflected}).front();  // rad
+  }
+  j["grasp_check"]["beyond_fit"] = beyond_fit_json(g.beyond_fit);  // each hinge's largest deflection over the samples, rad
+  j["grasp_check"]["beyond_fit_samples"] = g.beyond_fit_samples;
   const auto beyond = reduction::hinges_beyond_fit(m, stage.nominal.q);
   j["hinges_beyond_fitted_range"] = beyond_fit_json(beyond);  // at the nominal grasp, rad
-  if (!beyond.empty()) md << "\n**Beyond the fit** at the nominal grasp: " << beyond_fit_text(beyond) << ".\n";
+  std::string warning;
+  if (!beyond.empty()) warning = "at the nominal grasp " + beyond_fit_text(beyond);
+  if (!g.beyond_fit.empty())
+    warning += fmt::format("{}in {} of {} grasps of the grasp check under their chosen inputs {} (the largest over the samples)",
+                           warning.empty() ? "" : "; ", g.beyond_fit_samples, g.samples, beyond_fit_text(g.beyond_fit));
+  if (!warning.empty())
+    md << "\n**Beyond the fit:** " << warning
+       << ". Widen the hinges' characterisation (`flexgrip hinges --max-angle`, the models' stroke in docs/gripper-model.md).\n";
   md << fmt::format("\n{:.2f} s in all.\n", stage.seconds);
   text += md.str();
-  return {text, j.dump(2), dataset_to_json(b).dump(2) + "\n", csv.str()};
+  return {text, j.dump(2), dataset_to_json(b).dump(2) + "\n", csv.str(), warning};
 }
 
 ExitCode run_blm(Context& ctx, const BlmArgs& a) {

@@ -59,6 +59,9 @@ struct BlmArgs {
 /// Fig. 11 samples as CSV.
 struct BlmReport {
   std::string markdown, json, dataset_json, csv;
+  /// Which hinges the nominal grasp or the grasp check took beyond their models' fitted range
+  /// (one sentence; empty when none): what `flexgrip run` warns about and puts in its summary.
+  std::string beyond_fit;
 };
 [[nodiscard]] BlmReport blm_report(const Study& study, const study::BlmStage& stage);
 

@@ -70,12 +70,19 @@ void write_file(const fs::path& p, const std::string& content) {
 /// The study's own text: the file, or the embedded default.
 
 /// The named top-level tables of a study, re-serialised: the inputs of a stage. A stage keyed
-/// on {"material", "hinges"} is not invalidated by a new sensor noise.
+/// on {"material", "hinges"} is not invalidated by a new sensor noise. A dotted name
+/// ("gripper.hinge_stroke") is that one key of its table.
 std::string study_sections(const std::string& text, const std::vector<std::string>& names) {
   const toml::table t = toml::parse(text);
   std::ostringstream o;
   for (const auto& n : names)
-    if (const toml::node* v = t.get(n)) {
+    if (const auto dot = n.find('.'); dot != std::string::npos) {
+      if (const toml::node* v = t.at_path(n).node()) {
+        toml::table one;
+        one.insert(n.substr(dot + 1), *v);
+        o << "[" << n.substr(0, dot) << "]\n" << one << "\n";
+      }
+    } else if (const toml::node* v = t.get(n)) {
       o << "[" << n << "]\n";
       if (const auto* tab = v->as_table())
         o << *tab << "\n";
@@ -270,6 +277,7 @@ json hinge_facts(const study::HingeTable& t) {
     out.push_back({{"id", h.id},
                    {"small_angle_stiffness", h.stiffness},
                    {"stroke", h.stroke},
+                   {"strain", h.strain},
                    {"peak_strain", h.peak_strain},
                    {"allowable_strain", h.allowable_strain}});
   return out;
@@ -282,9 +290,10 @@ std::vector<study::HingeSummary> hinge_summaries(const json& facts) {
     s.id = h["id"].get<int>();
     s.stiffness = h["small_angle_stiffness"].get<double>();
     s.stroke = h["stroke"].get<double>();
+    s.strain = h["strain"].get<double>();
     s.peak_strain = h["peak_strain"].get<double>();
     s.allowable_strain = h["allowable_strain"].get<double>();
-    s.strain_margin = 1.0 - s.peak_strain / s.allowable_strain;
+    s.strain_margin = 1.0 - s.strain / s.allowable_strain;
     out.push_back(s);
   }
   return out;
@@ -357,19 +366,24 @@ std::string thesis_comparison(const Context& ctx, const std::vector<study::Hinge
 }
 
 /// The design at a glance: what the study's own gripper does and what limits it.
-std::string design_summary_markdown(const Context& ctx, const study::DesignSummary& d, const std::string& control_dataset) {
+/// @param in_use  the blm stage's facts on the hinges' deflections (most_deflected, beyond_fit), or null
+std::string design_summary_markdown(const Context& ctx, const study::DesignSummary& d, const std::string& control_dataset,
+                                    const json* in_use) {
   std::ostringstream md;
   md << "## The design at a glance\n\n";
   md << fmt::format("Material {} (E = {:g} GPa, ν = {:g}); {} hinges; BLM for the control law: {}.\n\n", ctx.study.material.name,
                     ctx.study.material.youngs_modulus / 1e9, ctx.study.material.poisson_ratio,
                     ctx.study.mechanism ? ctx.study.mechanism->hinges.size() : ctx.study.hinges.size(), control_dataset);
   if (!ctx.dataset_warning.empty()) md << "**Warning:** " << ctx.dataset_warning << ".\n\n";
+  if (in_use && !(*in_use)["beyond_fit"].get<std::string>().empty())
+    md << "**Warning:** hinges beyond their models' fitted range: " << (*in_use)["beyond_fit"].get<std::string>()
+       << ". Widen it with `gripper.hinge_stroke`.\n\n";
   if (!d.hinges.empty()) {
-    Table t({"hinge", "K0 [N·m/rad]", "stroke [deg]", "peak strain [%]", "allowable [%]", "strain margin [%]"});
+    Table t({"hinge", "K0 [N·m/rad]", "stroke [deg]", "root strain [%]", "allowable [%]", "strain margin [%]", "peak strain [%]"});
     for (const auto& h : d.hinges)
       t.add_row({std::to_string(h.id), fmt::format("{:.4f}", h.stiffness), fmt::format("±{:g}", h.stroke * 180.0 / 3.141592653589793),
-                 fmt::format("{:.3f}", 100 * h.peak_strain), fmt::format("{:g}", 100 * h.allowable_strain),
-                 fmt::format("{:+.1f}", 100 * h.strain_margin)});
+                 fmt::format("{:.3f}", 100 * h.strain), fmt::format("{:g}", 100 * h.allowable_strain),
+                 fmt::format("{:+.1f}", 100 * h.strain_margin), fmt::format("{:.3f}", 100 * h.peak_strain)});
     md << t.markdown() << "\n";
   }
   std::vector<std::string> limits;
@@ -382,6 +396,14 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
     md << fmt::format("- Grasp check on the PRBM: **{} of {} held ({:.1f} %)**, {} crushed, {} dropped, {} infeasible.\n", d.grasp->held,
                       d.grasp->samples, 100.0 * d.grasp->held / std::max(1, d.grasp->samples), d.grasp->crushed, d.grasp->dropped,
                       d.grasp->infeasible);
+  if (in_use && in_use->contains("most_deflected")) {
+    const json& h = (*in_use)["most_deflected"];
+    const double range = h["fitted_range"].get<double>();
+    md << fmt::format(
+        "- Hinges in use: up to {:.1f}° ({}, in the grasp check){}.\n", std::abs(h["deflection"].get<double>()) * 180.0 / std::numbers::pi,
+        h["hinge"].get<std::string>(),
+        range > 0.0 ? fmt::format(", of the ±{:.0f}° their models were fitted over", range * 180.0 / std::numbers::pi) : std::string());
+  }
   if (d.pull_out) {
     if (d.pull_out->status == blm::ControlStatus::feasible) {
       md << fmt::format(
@@ -521,7 +543,11 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     if (!ctx.global.quiet) ctx.err << fmt::format("flexgrip: hinge {} done ({}/{})\n", r.id, done, total);
   };
   const auto get_hinges_2d = [&]() -> const study::HingeTable& {
-    if (!hinges_2d) hinges_2d = study::hinge_table(st, {}, progress, &get_relaxations());
+    if (!hinges_2d) {
+      study::HingeTableOptions o;
+      o.analysis = study::HingeTableOptions::default_analysis(st.gripper.hinge_stroke);  // the models' stroke
+      hinges_2d = study::hinge_table(st, o, progress, &get_relaxations());
+    }
     return *hinges_2d;
   };
   const auto get_blm = [&]() -> const study::BlmStage& {
@@ -548,7 +574,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const std::string own_folder = ctx.model.name == "thesis" ? "thesis" : "study";
 
   std::vector<StageSpec> specs;
-  const std::vector<std::string> fem_inputs{"material", "hinges", "creep"};
+  const std::vector<std::string> fem_inputs{"material", "hinges", "creep", "gripper.hinge_stroke"};
   specs.push_back({"hinges", "Hinge stiffness — 2-D nonlinear FEM", fem_inputs, 2.0, [&](const fs::path& dir, json& f) {
                      const auto& t = get_hinges_2d();
                      const auto r = hinge_table_report(st, t, true);
@@ -560,6 +586,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                    }});
   specs.push_back({"hinges-3d", "Hinge stiffness — 3-D FEM (T10)", fem_inputs, 45.0, [&](const fs::path& dir, json& f) {
                      study::HingeTableOptions o;
+                     o.analysis = study::HingeTableOptions::default_analysis(st.gripper.hinge_stroke);
                      o.model = study::HingeModelKind::solid;
                      o.analysis.axial_loads = {};
                      o.analysis.support_angles = {0.0};
@@ -595,7 +622,13 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
          write_files(dir,
                      {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
          const auto& g = blm_result->grasp;
+         json in_use = {{"beyond_fit", r.beyond_fit}};
+         if (!g.most_deflected.name.empty())
+           in_use["most_deflected"] = {{"hinge", g.most_deflected.name},
+                                       {"deflection", g.most_deflected.deflection},
+                                       {"fitted_range", g.most_deflected.fitted_range}};
          f = {{"dataset", dataset_to_json(blm_result->model)},
+              {"hinges_in_use", in_use},
               {"grasp",
                {{"samples", g.samples},
                 {"held", g.held},
@@ -844,7 +877,10 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
       summary.hold_time = c.back()["time"].get<double>();
     }
   }
-  md << design_summary_markdown(ctx, summary, ctx.model.name);
+  const json* in_use = facts.count("blm") && facts["blm"].contains("hinges_in_use") ? &facts["blm"]["hinges_in_use"] : nullptr;
+  if (in_use && !(*in_use)["beyond_fit"].get<std::string>().empty())
+    ctx.err << "flexgrip: warning: run: " << (*in_use)["beyond_fit"].get<std::string>() << "; widen gripper.hinge_stroke\n";
+  md << design_summary_markdown(ctx, summary, ctx.model.name, in_use);
   const bool want_regenerated = enabled("blm") || enabled("sensors-regenerated") || enabled("control");
   // the thesis's tables compare only with a gripper of its sizes: five contacts, five circles, its ten sensors
   const bool thesis_sizes = st.contact_count() == 5 && st.x_bar.size() == 12 && st.u_nominal.size() == 3 &&

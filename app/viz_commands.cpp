@@ -763,6 +763,7 @@ ExitCode run_plot(Context& ctx, const PlotArgs& a) {
   viz::Plot p;
   if (a.what == "stiffness" || a.what == "moment" || a.what == "strain") {
     auto o = study::HingeTableOptions{};
+    o.analysis = study::HingeTableOptions::default_analysis(ctx.study.gripper.hinge_stroke);
     o.analysis.support_angles = {};
     o.analysis.axial_loads = {};
     o.relaxation_times = {};

@@ -176,11 +176,13 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       c.tangent_stiffness = rotational_tangent(K, o.support);
       const Eigen::VectorXd u = p.displacements(q, to);
       c.gauge_strains = gauges(u);
+      if constexpr (Dim == 2) c.root_strain = root_strain(m, u, hinge);
       const auto states = body.element_states(u);
       for (const auto& e : states) {
         c.max_principal_strain = std::max(c.max_principal_strain, e.max_principal_strain);
         c.max_von_mises = std::max(c.max_von_mises, e.von_mises);
       }
+      c.design_strain = Dim == 2 ? c.root_strain : c.max_principal_strain;
       if (side > 0 && k == o.angle_intervals) {
         r.displacement_at_max = u;
         r.states_at_max = states;
@@ -204,15 +206,15 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   for (const auto* side : {&pos, &neg}) {
     double prev_a = 0.0, prev_e = 0.0;
     for (const auto& c : *side) {
-      if (c.max_principal_strain >= o.allowable_strain) {
-        const double f = (o.allowable_strain - prev_e) / (c.max_principal_strain - prev_e);
+      if (c.design_strain >= o.allowable_strain) {
+        const double f = (o.allowable_strain - prev_e) / (c.design_strain - prev_e);
         const double a = std::abs(prev_a + f * (c.angle - prev_a));
         if (!r.allowable_strain_reached || a < best) best = a;
         r.allowable_strain_reached = true;
         break;
       }
       prev_a = c.angle;
-      prev_e = c.max_principal_strain;
+      prev_e = c.design_strain;
     }
   }
   r.allowable_strain_angle = best;

@@ -34,18 +34,20 @@ struct HingeAnalysisOptions {
   PlaneMode mode = PlaneMode::plane_stress;
   mesh::StripMeshOptions mesh{20, 4};             // K0 within 0.25 % of the mesh-converged value (docs/solver.md)
   mesh::PlateMeshOptions mesh_3d{10, 8, 2, 2.0};  ///< 3-D per leaf: along, across the width, layers, grading (K0 within 0.7 %)
-  double max_angle = 0.349065850398866;           ///< θ_max, rad (20°); must lie in (0, π/2)
-  int angle_intervals = 5;                        ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
+  /// θ_max, rad (30°: the thesis gripper's hinges reach 21–22° at its nominal grasp and pull-out,
+  /// 28.6° at 70 N, docs/gripper-model.md); must lie in (0, π/2)
+  double max_angle = 0.5235987755982988;
+  int angle_intervals = 6;  ///< per side: the curve has 2·n + 1 points on [−θ_max, θ_max]; 0 = K0 only
   BlockSupport support = BlockSupport::free;
   std::vector<double> axial_loads;  ///< N, tension > 0, along the bisector
   /// Solve the stroke's angles again under each axial load (AxialLoadPoint::curve; also done
   /// with gauges in the 2-D model): what a hinge model's load dependence is checked against.
   bool axial_strokes = false;
   std::vector<double> support_angles;  ///< rad: 3×3 block stiffness at these angles
-  double allowable_strain = 0.02;      ///< max principal strain limit
+  double allowable_strain = 0.02;      ///< limit of the design strain (HingeCurvePoint::design_strain)
   std::vector<StrainGauge> gauges;     ///< read at every curve point and axial load (2-D model only)
   NewtonOptions newton;
-  LoadStepOptions steps{0.2, 0.25, 1e-4, 6, Predictor::quadratic};  ///< λ = 1 is θ_max: one 4° step per interval by default
+  LoadStepOptions steps{0.2, 0.25, 1e-4, 6, Predictor::quadratic};  ///< λ = 1 is θ_max: one 5° step per interval by default
   Symmetry symmetry = Symmetry::use;                                ///< detected on the mesh (mesh::mirror_x_map); ignore solves both sides
 };
 
@@ -55,7 +57,13 @@ struct HingeCurvePoint {
   double tangent_stiffness = 0.0;                         ///< dM/dθ with the block's translations relaxed (free) or held, N·m/rad
   double centre_shift = 0.0;                              ///< |translation| of the crossing point, m (0 when pinned)
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();  ///< in-plane (x, y) translation of the crossing point, m (y: bisector)
-  double max_principal_strain = 0.0;
+  double max_principal_strain = 0.0;  ///< the largest of the elements' (at a sharp root: a mesh artefact, see root_strain)
+  /// The leaves' structural strain at their ends (fem::root_strain; 2-D model, else 0): mesh-converged
+  /// where the sharp roots' peak is not.
+  double root_strain = 0.0;
+  /// The strain the allowable is checked against: root_strain in the 2-D model, the peak in 3-D
+  /// (which has no structural measure yet).
+  double design_strain = 0.0;
   double max_von_mises = 0.0;         ///< Pa
   std::vector<double> gauge_strains;  ///< the options' gauges, engineering strain (2-D model)
 };
@@ -84,7 +92,7 @@ struct HingeResponse {
   std::vector<AxialLoadPoint> axial;
   std::vector<SupportStiffness> support;
   std::vector<StrainGauge> gauges;      ///< where curve and axial points were read (2-D model; the options')
-  double allowable_strain_angle = 0.0;  ///< smallest |θ| where the allowable strain is reached, rad; 0 if not within θ_max
+  double allowable_strain_angle = 0.0;  ///< smallest |θ| where the design strain reaches the allowable, rad; 0 if not within θ_max
   bool allowable_strain_reached = false;
   Eigen::VectorXd displacement_at_max;      ///< nodal displacements at +θ_max (mesh of the model's options), m
   std::vector<ElementState> states_at_max;  ///< per element at +θ_max

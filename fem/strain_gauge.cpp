@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -69,6 +70,20 @@ double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const m
   }
   const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + G * J.inverse();
   return (F * d).norm() - 1.0;
+}
+
+double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge) {
+  // 3 t from the end, and half that, both short of the crossing (t < L/4)
+  const double L = hinge.leaf_length, reach = std::min(3.0 * hinge.thickness, 0.25 * L - hinge.fillet_radius);
+  const double near = (hinge.fillet_radius + 0.5 * reach) / L, far = (hinge.fillet_radius + reach) / L;
+  double out = 0.0;
+  for (int leaf : {1, 2})
+    for (int side : {1, -1})
+      for (bool tip : {false, true}) {
+        const auto at = [&](double s) { return gauge_strain(mesh, u, hinge, {leaf, tip ? 1.0 - s : s, side}); };
+        out = std::max(out, 2.0 * at(near) - at(far));
+      }
+  return out;
 }
 
 }  // namespace flexgrip::fem

@@ -34,4 +34,13 @@ struct StrainGauge {
 [[nodiscard]] double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge,
                                   const StrainGauge& gauge);
 
+/// The structural strain at the leaf ends, the beam's surface strain there: on each face of each
+/// leaf, at both ends, the surface strain along the leaf read at 1.5 t and 3 t from the end (from
+/// the end of a root fillet; nearer for leaves too thick to reach 3 t short of L/4) and
+/// extrapolated linearly to it, ε = 2 ε(1.5 t) − ε(3 t); the largest tension of the eight. A sharp
+/// root is a re-entrant corner whose peak strain grows without bound as the mesh is refined; its
+/// perturbation of the beam's field decays within about a thickness (Saint-Venant), so this
+/// measure does not see it and converges (docs/solver.md). Pure bending at curvature κ gives κ t/2.
+[[nodiscard]] double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge);
+
 }  // namespace flexgrip::fem

@@ -111,6 +111,9 @@ void bind_hinges(py::module_& m) {
           "max_principal_strain",
           [](const fem::HingeResponse& r) { return column(r.curve, [](const auto& p) { return p.max_principal_strain; }); })
       .def_property_readonly(
+          "root_strain", [](const fem::HingeResponse& r) { return column(r.curve, [](const auto& p) { return p.root_strain; }); },
+          "the leaves' structural strain at their ends (fem::root_strain), mesh-converged; 0 in 3-D")
+      .def_property_readonly(
           "max_von_mises", [](const fem::HingeResponse& r) { return column(r.curve, [](const auto& p) { return p.max_von_mises; }); }, "Pa")
       .def_property_readonly(
           "gauge_strains", [](const fem::HingeResponse& r) { return gauge_matrix(r.curve); },
@@ -164,6 +167,7 @@ void bind_hinges(py::module_& m) {
       [](const study::Study& s, const std::string& model, std::optional<int> hinge, const std::string& law, std::optional<double> max_angle,
          std::optional<int> angle_intervals, int threads, const py::object& progress) {
         study::HingeTableOptions o;
+        o.analysis = study::HingeTableOptions::default_analysis(s.gripper.hinge_stroke);  // the models' stroke
         o.model = model_kind(model);
         o.law = law_kind(law);
         o.hinge = hinge;
@@ -489,9 +493,11 @@ void bind_summary(py::module_& m) {
       .def_readonly("id", &study::HingeSummary::id)
       .def_readonly("stiffness", &study::HingeSummary::stiffness, "K0, N m/rad")
       .def_readonly("stroke", &study::HingeSummary::stroke, "rad")
-      .def_readonly("peak_strain", &study::HingeSummary::peak_strain)
+      .def_readonly("strain", &study::HingeSummary::strain, "the leaves' structural root strain over the stroke (2-D; 3-D: the peak)")
+      .def_readonly("peak_strain", &study::HingeSummary::peak_strain,
+                    "the elements' largest principal strain (mesh-dependent at sharp roots)")
       .def_readonly("allowable_strain", &study::HingeSummary::allowable_strain)
-      .def_readonly("strain_margin", &study::HingeSummary::strain_margin, "1 - peak/allowable");
+      .def_readonly("strain_margin", &study::HingeSummary::strain_margin, "1 - strain/allowable");
   py::class_<study::DesignSummary>(m, "DesignSummary", "What limits the design.")
       .def_readonly("hinges", &study::DesignSummary::hinges)
       .def_readonly("least_margin_hinge", &study::DesignSummary::least_margin_hinge)

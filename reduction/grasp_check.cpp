@@ -185,6 +185,20 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
     fe_sum += g.control.external_force;
     ++fe_count;
     const Equilibrium& e = g.applied;
+    for (std::size_t i = 0; i < m.hinges.size(); ++i) {
+      const double deflection = hinge_state(m, e.q, static_cast<int>(i)).second - m.hinges[i].neutral;
+      if (std::abs(deflection) > std::abs(out.most_deflected.deflection))
+        out.most_deflected = {m.hinges[i].name, deflection, m.hinges[i].model.fitted_range};
+    }
+    const auto beyond = hinges_beyond_fit(m, e.q);
+    if (!beyond.empty()) ++out.beyond_fit_samples;
+    for (const auto& b : beyond) {
+      const auto it = std::find_if(out.beyond_fit.begin(), out.beyond_fit.end(), [&](const auto& seen) { return seen.name == b.name; });
+      if (it == out.beyond_fit.end())
+        out.beyond_fit.push_back(b);
+      else if (std::abs(b.deflection) > std::abs(it->deflection))
+        *it = b;
+    }
     out.max_force = std::max(out.max_force, e.contact_forces.maxCoeff());
     out.min_force = std::min(out.min_force, e.contact_forces.minCoeff());
     if (crushed) ++out.crushed;

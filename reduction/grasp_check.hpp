@@ -40,6 +40,13 @@ struct GraspCheck {
   /// exactly when its margin is > 0, and the margin is continuous in the design where the
   /// status does not change: held fractions as a quantile of margins (study/optimize.hpp).
   std::vector<double> margins;
+  /// Under the chosen inputs, the hinges some sample deflected beyond the range their models were
+  /// fitted on, each with its largest deflection over the samples; and how many samples did.
+  std::vector<HingeBeyondFit> beyond_fit;
+  int beyond_fit_samples = 0;
+  /// The hinge deflected most over the samples under the chosen inputs, with its deflection and
+  /// its model's fitted range (0: a table model): the range of angles the gripper works in.
+  HingeBeyondFit most_deflected;
   std::vector<blm::ParamVector> objects;    ///< per sample, the object x, m
   std::vector<std::vector<double>> noises;  ///< per sample, the noise added to each sensor read (none where the object was not held)
 };

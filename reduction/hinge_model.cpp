@@ -106,12 +106,19 @@ HingeModel hinge_model_from_fem(const fem::HingeResponse& r) {
   return m;
 }
 
-std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double E, double nu, int threads,
-                                         const std::vector<fem::StrainGauge>& gauges) {
+fem::HingeAnalysisOptions model_analysis(double stroke, const std::vector<fem::StrainGauge>& gauges) {
   fem::HingeAnalysisOptions o;
+  o.max_angle = stroke;
+  o.angle_intervals = std::max(1, static_cast<int>(std::ceil(stroke / (5.0 * std::numbers::pi / 180.0) - 1e-9)));
   o.axial_loads = {-1.0, 1.0};
   o.support_angles = stroke_angles(o);
   o.gauges = gauges;
+  return o;
+}
+
+std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double E, double nu, int threads,
+                                         const std::vector<fem::StrainGauge>& gauges, double stroke) {
+  const fem::HingeAnalysisOptions o = model_analysis(stroke, gauges);
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(E, nu));
   const auto responses = fem::analyse_hinges<2>(hinges, law, E, nu, o, threads);
   std::vector<HingeModel> out;

@@ -123,13 +123,21 @@ struct HingeModel {
 /// std::invalid_argument naming what is missing.
 [[nodiscard]] HingeModel hinge_model_from_fem(const fem::HingeResponse& response);
 
-/// The hinge models of a set of hinges from their 2-D plane-stress FEM (neo-Hookean, E, ν):
-/// curve over ±20° in 5 steps per side, axial loads ±1 N, support stiffness at the stroke's
-/// checkpoints (stroke_angles), and every
-/// hinge read at `gauges`; hinges are solved `threads` at a time. Throws std::runtime_error
+/// The stroke a hinge model is fitted over by default, ±30° (fem::HingeAnalysisOptions::max_angle).
+inline constexpr double default_hinge_stroke = 0.5235987755982988;
+
+/// The FEM analysis a hinge model is fitted from: the curve over ±stroke in steps of at most 5°,
+/// axial loads ±1 N, the support stiffness at the stroke's checkpoints (stroke_angles), the
+/// hinge read at `gauges`.
+[[nodiscard]] fem::HingeAnalysisOptions model_analysis(double stroke = default_hinge_stroke,
+                                                       const std::vector<fem::StrainGauge>& gauges = {});
+
+/// The hinge models of a set of hinges from their 2-D plane-stress FEM (neo-Hookean, E, ν) with
+/// model_analysis(stroke, gauges); hinges are solved `threads` at a time. Throws NoConvergence
 /// naming a hinge whose solve failed.
 [[nodiscard]] std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>& hinges, double youngs_modulus,
-                                                       double poisson_ratio, int threads, const std::vector<fem::StrainGauge>& gauges = {});
+                                                       double poisson_ratio, int threads, const std::vector<fem::StrainGauge>& gauges = {},
+                                                       double stroke = default_hinge_stroke);
 
 /// The stroke's checkpoint angles, 0 and ±k·θ_max/n (k = 1..n), rad: where the hinge analysis
 /// gives the support stiffness at no extra solve, the angles a hinge model's compliance is fitted on.

@@ -75,7 +75,7 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s) {
     // a [mechanism] names its hinges by id: every TFCH of the study from its FEM, and the springs
     auto out = s.hinges.empty() ? std::vector<reduction::HingeModel>{}
                                 : reduction::fem_hinge_models(s.hinges, s.material.youngs_modulus, s.material.poisson_ratio,
-                                                              fem::default_solve_threads(), gauge_locations(s));
+                                                              fem::default_solve_threads(), gauge_locations(s), s.gripper.hinge_stroke);
     const auto springs = spring_models(s);
     out.insert(out.end(), springs.begin(), springs.end());
     return out;
@@ -93,7 +93,8 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s) {
     out.insert(out.end(), springs.begin(), springs.end());
     return out;
   }
-  return reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio, fem::default_solve_threads());
+  return reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio, fem::default_solve_threads(), {},
+                                     s.gripper.hinge_stroke);
 }
 
 reduction::Mechanism gripper_mechanism(const Study& s) { return gripper_mechanism(s, hinge_models(s)); }

@@ -330,7 +330,7 @@ std::vector<DesignEvaluator::LinkCheck> DesignEvaluator::check_links(const Eigen
       const auto m = reduction::hinge_model_from_fem(r);
       for (double c : {m.k0, m.m2, m.m3, m.a1.y(), m.a2.y(), m.support(0, 0), m.support(1, 1), m.dk_dn}) x.push_back(c);
     }
-    for (const auto& s : hinge_summaries(b.table)) x.push_back(s.peak_strain);
+    for (const auto& s : hinge_summaries(b.table)) x.push_back(s.strain);
     return Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())).eval();
   };
   out.push_back({"hinge models", (model_vector(bh) - model_vector(bl)) / (2.0 * delta), (model_vector(fh) - model_vector(fl)) / (2.0 * h)});

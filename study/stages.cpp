@@ -30,12 +30,7 @@ std::string hinge_ids(const Study& s) {
 
 // ---------------------------------------------------------------- hinges
 
-fem::HingeAnalysisOptions HingeTableOptions::default_analysis() {
-  fem::HingeAnalysisOptions o;
-  o.axial_loads = {-1.0, 1.0};
-  o.support_angles = reduction::stroke_angles(o);  // the checkpoints: no extra solve, and the hinge models' compliance
-  return o;
-}
+fem::HingeAnalysisOptions HingeTableOptions::default_analysis(double stroke) { return reduction::model_analysis(stroke); }
 
 bool HingeTable::converged() const {
   return std::all_of(responses.begin(), responses.end(), [](const auto& r) { return r.status == fem::SolveStatus::converged; });
@@ -112,7 +107,8 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable
   // the table's hinges as the models need them: 2-D neo-Hookean, every hinge, no gauges (the
   // table reads none), the support at the stroke's checkpoints
   if (s.gripper.hinge_model == "table" || table.options.model != HingeModelKind::plane || table.options.law != LawKind::neo_hookean ||
-      table.options.hinge || !gauge_locations(s).empty() ||
+      table.options.hinge || !gauge_locations(s).empty() || table.options.analysis.max_angle != s.gripper.hinge_stroke ||
+      table.options.analysis.angle_intervals != reduction::model_analysis(s.gripper.hinge_stroke).angle_intervals ||
       table.options.analysis.support_angles != reduction::stroke_angles(table.options.analysis))
     return hinge_models(s);
   std::vector<reduction::HingeModel> out;
@@ -288,9 +284,12 @@ std::vector<HingeSummary> hinge_summaries(const HingeTable& table) {
     h.id = r.id;
     h.stiffness = r.small_angle_stiffness;
     h.stroke = table.options.analysis.max_angle;
-    for (const auto& p : r.curve) h.peak_strain = std::max(h.peak_strain, p.max_principal_strain);
+    for (const auto& p : r.curve) {
+      h.strain = std::max(h.strain, p.design_strain);
+      h.peak_strain = std::max(h.peak_strain, p.max_principal_strain);
+    }
     h.allowable_strain = table.options.analysis.allowable_strain;
-    h.strain_margin = 1.0 - h.peak_strain / h.allowable_strain;
+    h.strain_margin = 1.0 - h.strain / h.allowable_strain;
     out.push_back(h);
   }
   return out;

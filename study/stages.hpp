@@ -40,9 +40,10 @@ struct HingeTableOptions {
   /// The times of the K(t) columns, s (K0 × each hinge's relaxation, hinge_relaxations).
   std::vector<double> relaxation_times{10.0, 3600.0};
 
-  /// The defaults of `flexgrip hinges`: ±20° in 5 steps, axial loads ±1 N, support at the stroke's
-  /// checkpoints (reduction::stroke_angles).
-  [[nodiscard]] static fem::HingeAnalysisOptions default_analysis();
+  /// The analysis the hinge models are fitted from (reduction::model_analysis): ±stroke in steps
+  /// of at most 5°, axial loads ±1 N, support at the stroke's checkpoints. What `flexgrip
+  /// hinges` runs with the study's gripper.hinge_stroke.
+  [[nodiscard]] static fem::HingeAnalysisOptions default_analysis(double stroke = reduction::default_hinge_stroke);
 };
 
 struct HingeTable {
@@ -181,9 +182,10 @@ struct HingeSummary {
   int id = 0;
   double stiffness = 0.0;    ///< K0, N·m/rad
   double stroke = 0.0;       ///< θ_max of the table, rad
-  double peak_strain = 0.0;  ///< max principal strain at θ_max
+  double strain = 0.0;       ///< the design strain over the stroke (fem::HingeCurvePoint::design_strain: the leaves' root strain in 2-D)
+  double peak_strain = 0.0;  ///< the elements' largest principal strain over the stroke (at sharp roots it grows with the mesh)
   double allowable_strain = 0.0;
-  double strain_margin = 0.0;  ///< 1 − peak/allowable (negative: over the limit)
+  double strain_margin = 0.0;  ///< 1 − strain/allowable (negative: over the limit)
 };
 
 struct DesignSummary {
@@ -197,7 +199,7 @@ struct DesignSummary {
   double hold_time = 0.0;                      ///< s of that loss
 };
 
-/// Each hinge's stiffness and peak strain against the allowable at the table's stroke.
+/// Each hinge's stiffness and design strain against the allowable over the table's stroke.
 [[nodiscard]] std::vector<HingeSummary> hinge_summaries(const HingeTable& hinges);
 
 /// The hinge with the least strain margin, when there are any.

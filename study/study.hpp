@@ -35,7 +35,10 @@ struct Gripper {
   double contact_stiffness = 2.6e3;  ///< N/m (chosen: docs/gripper-model.md)
   double object_support = 200.0;     ///< N/m
   bool load_dependence = true;       ///< hinge stiffness follows the axial load (dK/dN)
-  double friction = 0.0;             ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
+  /// ±θ_max of the FEM characterisation each hinge model is fitted over, rad (beyond it the
+  /// model is extrapolated, and runs warn): the range the gripper's hinges work in.
+  double hinge_stroke = reduction::default_hinge_stroke;
+  double friction = 0.0;  ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
   /// The reconstruction's choices that Table V does not fix (the thesis gripper only; a
   /// [mechanism] gives its own geometry): what a calibration to Appendix C moves.
   reduction::LinkageChoices linkage;

@@ -171,6 +171,7 @@ fem::HingeResponse HingeCache::response(const Study& s, const mesh::HingeGeometr
     Study only = s;
     only.hinges = {h};
     HingeTableOptions o;
+    o.analysis = HingeTableOptions::default_analysis(s.gripper.hinge_stroke);
     o.model = model;
     o.threads = 1;  // a sweep runs its cases side by side
     o.relaxation_times.clear();

@@ -481,22 +481,22 @@ TEST(Cli, PrbmJsonHoldsForcesReadingsAndState) {
 }
 
 TEST(Cli, PrbmSaysWhenAHingeLeavesTheRangeItsModelWasFittedOn) {
-  // at the nominal 36 N every hinge is within its ±20° fit; at 70 N six are beyond it, said once
+  // at the nominal 20 N every hinge is within its ±30° fit; at 85 N six are beyond it (35–38°), said once
   auto r = run("--json prbm");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::parse(r.out)["hinges_beyond_fitted_range"].empty());
   EXPECT_EQ(r.err, "");
-  r = run("--json prbm --u \"0,0,70 N\"");
+  r = run("--json prbm --u \"0,0,85 N\"");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto beyond = nlohmann::json::parse(r.out)["hinges_beyond_fitted_range"];
   ASSERT_EQ(beyond.size(), 6u);
   for (const auto& b : beyond) {
     EXPECT_GT(std::abs(b["deflection"].get<double>()), b["fitted_range"].get<double>()) << b;
-    EXPECT_NEAR(b["fitted_range"].get<double>(), 20.0 * std::numbers::pi / 180.0, 1e-12) << b;
+    EXPECT_NEAR(b["fitted_range"].get<double>(), 30.0 * std::numbers::pi / 180.0, 1e-12) << b;
   }
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.err.rfind("flexgrip: warning: prbm: 6 hinges are deflected beyond the range their models were fitted on, where the FEM "
-                        "curve is extrapolated: left base–proximal +27.5° (fitted on ±20°), left base–crank +28.3°",
+                        "curve is extrapolated: left base–proximal +35.6° (fitted on ±30°), left base–crank +38.0°",
                         0),
             0u)
       << r.err;

@@ -96,9 +96,8 @@ TEST(HingeAnalysis2D, FreeBlockStaysNearlyLinearAndShiftsItsCentre) {
   // centre shift L φ²/(12 cos 45°)
   const double phi = end.angle;
   EXPECT_NEAR(end.centre_shift / (h.leaf_length * phi * phi / (12.0 * std::cos(std::numbers::pi / 4.0))), 1.0, 0.05);
-  // the peak strain is not checked here: at these sharp roots it grows on refinement (1.35, 1.90,
-  // 2.77 × t·φ/(2L) at 20×4, 40×8, 80×16 per leaf); RootFilletsStiffenAndMakeTheStrainMeshIndependent
-  // checks it where it converges
+  // the peak strain is not checked here: at these sharp roots it grows on refinement;
+  // TheRootStrainIsTheBeamsAndConvergesWhereThePeakDoesNot checks the measure that converges
 }
 
 TEST(HingeAnalysis2D, PinnedAxisStiffensTheStroke) {
@@ -239,6 +238,33 @@ TEST(HingeAnalysis2D, RootFilletsStiffenAndMakeTheStrainMeshIndependent) {
   EXPECT_GT(r1_k8 / beam, 1.0);
   EXPECT_LT(r1_k8 / beam, 1.5);
   EXPECT_LT(std::abs(k3 / k2 - 1.0), 1e-3);  // K0 converged too
+}
+
+TEST(HingeAnalysis2D, TheRootStrainIsTheBeamsAndConvergesWhereThePeakDoesNot) {
+  // fem::root_strain: the surface strain at 1.5 t and 3 t from each leaf end, extrapolated to it
+  const auto h = fm::thesis_hinges()[0];
+  auto run = [&](double angle, int k) {
+    auto o = quick();
+    o.max_angle = angle;
+    o.angle_intervals = angle < 5 * deg ? 1 : 5;
+    o.mesh = {20 * k, 4 * k};
+    const auto r = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+    EXPECT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+    EXPECT_EQ(r.curve.back().design_strain, r.curve.back().root_strain);  // the 2-D model checks the allowable on it
+    return r.curve.back();
+  };
+  // small angle: the leaves bend uniformly (K0 = Σ EI/L), so the root strain is t θ/(2L);
+  // measured 1.0076 and 1.0098 × on 20×4 and 80×16
+  for (int k : {1, 4}) {
+    const auto c = run(1 * deg, k);
+    EXPECT_NEAR(c.root_strain / (h.thickness * c.angle / (2.0 * h.leaf_length)), 1.0, 0.015) << k;
+  }
+  // at 20°: 1.1563, 1.1653, 1.1635 × t θ/(2L) on 20×4, 40×8, 80×16 (within 0.6 % of 160×32's
+  // 1.1637), where the sharp corner's peak goes 1.125, 1.137, 1.185 (and 1.376 on 160×32)
+  const auto c1 = run(20 * deg, 1), c2 = run(20 * deg, 2), c4 = run(20 * deg, 4);
+  EXPECT_NEAR(c1.root_strain / c4.root_strain, 1.0, 0.01);
+  EXPECT_NEAR(c2.root_strain / c4.root_strain, 1.0, 0.003);
+  EXPECT_GT(c4.max_principal_strain / c1.max_principal_strain, 1.04);
 }
 
 TEST(HingeAnalysisTable, ParallelTableEqualsHingeByHingeAndKeepsTheOrder) {

@@ -21,9 +21,12 @@ namespace {
 
 constexpr double E = 1.42e9, nu = 0.4, tol = 1e-8;
 
-/// The options of `flexgrip hinges` (study::HingeTableOptions::default_analysis()).
+/// The options the pins were recorded with: `flexgrip hinges` before the models' stroke went from
+/// ±20° in 4° steps to ±30° in 5° (the pins hold the FEM, whatever stroke the models use).
 ff::HingeAnalysisOptions table_options() {
   ff::HingeAnalysisOptions o;
+  o.max_angle = 20.0 * std::numbers::pi / 180.0;
+  o.angle_intervals = 5;
   o.axial_loads = {-1.0, 1.0};
   o.support_angles = {0.0, 10.0 * std::numbers::pi / 180.0};
   return o;

@@ -390,4 +390,4 @@ def test_hinge_models_are_the_tables_hinges_reduced():
     assert three.k0 == pytest.approx(table.response(3).k0, rel=1e-12)
     assert three.moment(0.1) == pytest.approx(0.1 * (three.k0 + 0.1 * (three.m2 + 0.1 * three.m3)), rel=1e-15)
     assert np.asarray(three.support).shape == (2, 2)
-    assert three.fitted_range == pytest.approx(math.radians(20), rel=1e-12)
+    assert three.fitted_range == pytest.approx(math.radians(30), rel=1e-12)  # gripper.hinge_stroke

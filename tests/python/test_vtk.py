@@ -49,11 +49,11 @@ def test_hinge_vtu_ascii_and_binary_read_by_vtk(cli, tmp_path, model, hinge, cel
         extra = ["--vtu-binary"] if encoding == "binary" else []
         j = cli.json("--out", str(out), "hinges", "--model", model, "--hinge", str(hinge), "--intervals", "1", "--axial-loads", "", "--support-angles", "", "--vtu", *extra)
         h = j["hinges"][0]
-        grid = read_vtu(out / f"hinge{hinge}_{model}_20deg.vtu")
+        grid = read_vtu(out / f"hinge{hinge}_{model}_30deg.vtu")
         assert grid.GetNumberOfCells() == h["elements"]
         assert all(grid.GetCellType(i) == cell_type for i in range(grid.GetNumberOfCells()))
         # the moving block turned rigidly by +θ_max (its nodes are displaced, not just marked)
-        assert block_rotation(grid) == pytest.approx(math.radians(20.0), rel=1e-9)
+        assert block_rotation(grid) == pytest.approx(math.radians(30.0), rel=1e-9)
         vm = vtk_to_numpy(grid.GetCellData().GetArray("von_mises_Pa"))
         assert vm.max() == pytest.approx(max(p["max_von_mises"] for p in h["curve"]), rel=1e-11)
         grids[encoding] = grid

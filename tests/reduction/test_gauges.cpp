@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <memory>
 
@@ -35,10 +37,10 @@ ff::HingeResponse characterise(int intervals) {
 }  // namespace
 
 TEST(StrainGauge, ModelFittedOnTheStrokeReadsTheFemsOwnStrainBetweenItsPoints) {
-  // the hinge model is fitted on the default curve (4° steps to ±20°); the FEM at 2° steps,
-  // half of them between the fitted points, is its reference
-  const auto fitted = characterise(5);
-  const auto fine = characterise(10);
+  // the hinge model is fitted on the default curve (5° steps to ±30°, reduction::model_analysis);
+  // the FEM at 2.5° steps, half of them between the fitted points, is its reference
+  const auto fitted = characterise(6);
+  const auto fine = characterise(12);
   ASSERT_EQ(fitted.status, ff::SolveStatus::converged) << fitted.message;
   ASSERT_EQ(fine.status, ff::SolveStatus::converged) << fine.message;
   const auto model = fr::hinge_model_from_fem(fitted);
@@ -48,7 +50,8 @@ TEST(StrainGauge, ModelFittedOnTheStrokeReadsTheFemsOwnStrainBetweenItsPoints) {
     for (const auto& c : fine.curve) peak = std::max(peak, std::abs(c.gauge_strains[g]));
     for (const auto& c : fine.curve) worst = std::max(worst, std::abs(model.gauges[g].strain(c.angle, 0.0) - c.gauge_strains[g]));
     EXPECT_LT(worst, 0.01 * peak) << "gauge " << g + 1 << ": peak " << peak;
-    EXPECT_GT(peak, 1e-3) << "gauge " << g + 1;  // 20° bends a leaf's face by more than 0.1 %
+    EXPECT_GT(peak, 1e-3) << "gauge " << g + 1;  // 30° bends a leaf's face by more than 0.1 %
+    std::printf("gauge %zu: within %.2g of its FEM strain between the fitted points (peak %.2g)\n", g + 1, worst, peak);
   }
 }
 
@@ -99,7 +102,7 @@ TEST(StrainGauge, RotationAndAxialLoadTogetherMatchTheFemAtFiveTimesTheFittedLoa
   // the rotation and 5 N at once is its reference. With the load's sensitivity at θ = 0 alone the
   // error was 2.1e-4, as large as the load's own effect.
   const auto hinge = flexgrip::mesh::thesis_hinges().front();
-  const auto fitted = characterise(5);
+  const auto fitted = characterise(6);
   const auto model = fr::hinge_model_from_fem(fitted);
   double peak = 0.0;
   for (const auto& c : fitted.curve) peak = std::max(peak, std::abs(c.gauge_strains[0]));
@@ -123,7 +126,9 @@ TEST(StrainGauge, RotationAndAxialLoadTogetherMatchTheFemAtFiveTimesTheFittedLoa
       }
     }
   }
-  EXPECT_LT(worst, 0.01 * peak);                 // measured 8.1e-6 against a peak of 8.8e-3
+  std::printf("rotation and 5 N: within %.2g of the FEM (peak strain %.2g, the load's effect up to %.2g)\n", worst, peak,
+              largest_load_effect);
+  EXPECT_LT(worst, 0.01 * peak);                 // measured 8.0e-6 against a peak of 1.4e-2
   EXPECT_LT(worst, 0.05 * largest_load_effect);  // and 2 % of the load's own effect, 4.1e-4
   EXPECT_GT(largest_load_effect, 1e-4);          // which is not negligible
 }

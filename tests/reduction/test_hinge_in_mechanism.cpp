@@ -23,7 +23,7 @@ namespace {
 
 constexpr double E = 1.42e9, nu = 0.4, deg = std::numbers::pi / 180.0;
 
-/// The 2-D FEM of a thesis hinge: the stroke ±20° in 4° steps, again under each axial load.
+/// The 2-D FEM of a thesis hinge: the stroke ±30° in 5° steps, again under each axial load.
 ff::HingeResponse fem(int id, std::vector<double> loads, std::vector<ff::StrainGauge> gauges = {}) {
   ff::HingeAnalysisOptions o;
   o.axial_loads = std::move(loads);
@@ -178,10 +178,10 @@ TEST(HingeInMechanism, UnderAxialLoadAndRotationMomentAndSupportFollowTheFem) {
       EXPECT_NEAR(e.sensor_readings(0), a.load, 1e-6 * std::abs(a.load)) << a.load << " N at " << c.angle / deg << " deg";
     }
   }
-  // the load is felt: 10 N moves the moment at 20° by far more than the tolerance
+  // the load is felt: 10 N moves the moment at the stroke's end (30°) by far more than the tolerance
   const auto& tension = r.axial.back().curve.back();
   EXPECT_GT(std::abs(tension.moment - r.curve.back().moment), 0.2 * std::abs(r.curve.back().moment));
-  std::printf("axial loads ±1, ±10 N over ±20°: moment within %.3g %%, support's give within %.3g %%\n", 100 * worst_moment,
+  std::printf("axial loads ±1, ±10 N over ±30°: moment within %.3g %%, support's give within %.3g %%\n", 100 * worst_moment,
               100 * worst_give);
 }
 
@@ -235,7 +235,10 @@ TEST(HingeInMechanism, AGaugeReadsTheLoadTheHingeCarriesAndNoneWhenItCarriesNone
   // gauge is the FEM's unloaded reading (the finding: +2 081 µε at 17° from a tension that
   // was not there). Under load the fit is linear in N while the FEM's load part is not (at 20°,
   // 2 N, 31 % larger in tension than in compression): the PRBM's part odd in N,
-  // ½(ε(θ, N) − ε(θ, −N)), against the FEM's within 5 % at ±2 N and ±10 N.
+  // ½(ε(θ, N) − ε(θ, −N)), against the FEM's at ±2 N and ±10 N within 1 % of that part's largest
+  // over the ±30° stroke. (Pointwise it is within 1 % to 20°; between 20° and 30° the part changes
+  // sign on both gauges, where a pointwise ratio means nothing: 3.2e-6 off at 25° on gauge 1,
+  // whose part peaks at 4.5e-4.)
   const std::vector<ff::StrainGauge> where{{1, 0.15, 1}, {2, 0.15, 1}};
   const auto hm = model(1, where);
   const auto r = fem(1, {-10.0, -2.0, 2.0, 10.0}, where);
@@ -255,6 +258,12 @@ TEST(HingeInMechanism, AGaugeReadsTheLoadTheHingeCarriesAndNoneWhenItCarriesNone
     return e.sensor_readings(0);
   };
   double worst = 0.0;
+  const auto load_part = [&](std::size_t g, const ff::HingeCurvePoint& c, std::size_t l) {
+    const auto at = [&](const ff::AxialLoadPoint& a) {
+      return std::find_if(a.curve.begin(), a.curve.end(), [&](const auto& x) { return x.angle == c.angle; })->gauge_strains[g];
+    };
+    return 0.5 * (at(r.axial[l]) - at(r.axial[r.axial.size() - 1 - l]));
+  };
   for (std::size_t g = 0; g < where.size(); ++g) {
     double peak = 0.0;
     for (const auto& c : r.curve) peak = std::max(peak, std::abs(c.gauge_strains[g]));
@@ -264,19 +273,19 @@ TEST(HingeInMechanism, AGaugeReadsTheLoadTheHingeCarriesAndNoneWhenItCarriesNone
       EXPECT_NEAR(reading(c.angle, 0.0, g), c.gauge_strains[g], 0.01 * peak)
           << "gauge " << g + 1 << " at " << c.angle / deg << " deg, no load";
       for (std::size_t l = r.axial.size() / 2; l < r.axial.size(); ++l) {
-        const auto at = [&](const ff::AxialLoadPoint& a) {
-          return std::find_if(a.curve.begin(), a.curve.end(), [&](const auto& x) { return x.angle == c.angle; })->gauge_strains[g];
-        };
         const double N = r.axial[l].load;
         ASSERT_EQ(r.axial[r.axial.size() - 1 - l].load, -N);
-        const double fem_odd = 0.5 * (at(r.axial[l]) - at(r.axial[r.axial.size() - 1 - l]));
+        double scale = 0.0;  // the load part's largest over the stroke at this load
+        for (const auto& other : r.curve)
+          if (other.angle != 0.0) scale = std::max(scale, std::abs(load_part(g, other, l)));
+        const double fem_odd = load_part(g, c, l);
         const double prbm_odd = 0.5 * (reading(c.angle, N, g) - reading(c.angle, -N, g));
-        EXPECT_NEAR(prbm_odd, fem_odd, 0.05 * std::abs(fem_odd)) << "gauge " << g + 1 << " at " << c.angle / deg << " deg, ±" << N << " N";
-        worst = std::max(worst, std::abs(prbm_odd - fem_odd) / std::abs(fem_odd));
+        EXPECT_NEAR(prbm_odd, fem_odd, 0.01 * scale) << "gauge " << g + 1 << " at " << c.angle / deg << " deg, ±" << N << " N";
+        worst = std::max(worst, std::abs(prbm_odd - fem_odd) / scale);
       }
     }
   }
-  std::printf("gauges: the load's part odd in N within %.3g %% at ±2 N and ±10 N over ±20°\n", 100 * worst);
+  std::printf("gauges: the load's part odd in N within %.3g %% of its largest at ±2 N and ±10 N over ±30°\n", 100 * worst);
 }
 
 TEST(HingeInMechanism, TheSupportsComplianceContinuesAlongItsTangentAndMirrors) {
@@ -284,7 +293,7 @@ TEST(HingeInMechanism, TheSupportsComplianceContinuesAlongItsTangentAndMirrors) 
   const auto hm = model(1);
   EXPECT_LT(hm.support_at(20 * deg)(1, 1), 0.6 * hm.support(1, 1));
   EXPECT_GT(hm.support_at(20 * deg)(1, 1), 0.4 * hm.support(1, 1));
-  // beyond the fitted ±20° C(θ) goes on along its tangent: continuous in value and slope
+  // beyond the fitted ±30° C(θ) goes on along its tangent: continuous in value and slope
   const double r = hm.fitted_range, h = 1e-6;
   const auto C = [&](double t) { return Eigen::Matrix2d(hm.support_at(t).inverse()); };
   EXPECT_LT((C(r + h) - C(r - h)).norm(), 1e-5 * C(r).norm());

@@ -102,6 +102,42 @@ TEST(StudyErrors, EveryKindMapsToItsDocumentedExitCode) {
   }
 }
 
+TEST(StudyStages, TheModelsAreFittedOverTheHingeStrokeAndTheGraspCheckSaysWhatLeavesIt) {
+  // the default ±30° covers what the thesis gripper uses in its grasp check (24.1°, the link–crank
+  // hinges); fitted over ±20°, six hinges leave their fit there, each reported at its largest
+  auto s = thesis();
+  study::BlmStageOptions o;
+  o.samples = 5;
+  o.grasp_samples = 40;
+  const auto wide = study::blm_stage(s, o);
+  constexpr double deg = std::numbers::pi / 180.0;
+  for (const auto& h : wide.mechanism.hinges) EXPECT_NEAR(h.model.fitted_range, 30 * deg, 1e-12) << h.name;
+  EXPECT_TRUE(wide.grasp.beyond_fit.empty());
+  EXPECT_EQ(wide.grasp.beyond_fit_samples, 0);
+  EXPECT_GT(std::abs(wide.grasp.most_deflected.deflection), 20 * deg);
+  EXPECT_LT(std::abs(wide.grasp.most_deflected.deflection), 30 * deg);
+  s.gripper.hinge_stroke = 20 * deg;
+  const auto narrow = study::blm_stage(s, o);
+  for (const auto& h : narrow.mechanism.hinges) EXPECT_NEAR(h.model.fitted_range, 20 * deg, 1e-12) << h.name;
+  ASSERT_EQ(narrow.grasp.beyond_fit.size(), 6u);
+  EXPECT_GT(narrow.grasp.beyond_fit_samples, 0);
+  double largest = 0.0;
+  for (const auto& b : narrow.grasp.beyond_fit) {
+    EXPECT_GT(std::abs(b.deflection), b.fitted_range) << b.name;
+    largest = std::max(largest, std::abs(b.deflection));
+  }
+  EXPECT_EQ(largest, std::abs(narrow.grasp.most_deflected.deflection));
+  // a stroke outside 5°..80° is refused by name
+  s.gripper.hinge_stroke = 85 * deg;
+  try {
+    (void)study::blm_stage(s, o);
+    ADD_FAILURE() << "an 85° stroke was accepted";
+  } catch (const flexgrip::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "gripper.hinge_stroke: 85 deg is not valid; expected 5 deg to 80 deg (the ± range the hinge models are fitted over)");
+  }
+}
+
 TEST(StudyStages, FrictionActsInTheGraspCheckAndTheHoldSaysWhyItLeavesItOut) {
   auto s = table_gripper();
   study::BlmStageOptions o;
@@ -133,12 +169,12 @@ TEST(StudyStages, TheDesignSummaryNamesTheHingeWithTheLeastStrainMargin) {
   double least = 1e300;
   int which = 0;
   for (const auto& r : table.responses) {
-    double peak = 0.0;
-    for (const auto& p : r.curve) peak = std::max(peak, p.max_principal_strain);
-    if (1.0 - peak / 0.02 < least) least = 1.0 - peak / 0.02, which = r.id;
+    double strain = 0.0;  // the leaves' root strain (the sharp corners' peak is a mesh artefact)
+    for (const auto& p : r.curve) strain = std::max(strain, p.root_strain);
+    if (1.0 - strain / 0.02 < least) least = 1.0 - strain / 0.02, which = r.id;
   }
   EXPECT_EQ(*d.least_margin_hinge, which);
-  for (const auto& h : d.hinges) EXPECT_NEAR(h.strain_margin, 1.0 - h.peak_strain / h.allowable_strain, 1e-15);
+  for (const auto& h : d.hinges) EXPECT_NEAR(h.strain_margin, 1.0 - h.strain / h.allowable_strain, 1e-15);
 }
 
 TEST(StudyValidation, EveryStudyTheReadersAcceptPassesTheStructsChecks) {
