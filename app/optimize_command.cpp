@@ -181,7 +181,8 @@ std::string report_text(const Study& s, const Parsed& p, const study::DesignResu
   m.add_row({"sensors", sensors_text(r.start_sensors), sensors_text(r.sensors), ""});
   if (r.start.held || r.best.held)
     m.add_row({"grasp check held", r.start.held ? fmt::format("{:.1f}", 100.0 * *r.start.held) : "",
-               r.best.held ? fmt::format("{:.1f}", 100.0 * *r.best.held) : "", fmt::format("% (≥ {:g} %)", 100.0 * pb.limits.min_held)});
+               r.best.held ? fmt::format("{:.1f}", 100.0 * *r.best.held) : "",
+               fmt::format("% (≥ {:g} % by the CVaR below)", 100.0 * pb.limits.min_held)});
   for (std::size_t i = 0; i < r.best.hinges.size(); ++i)
     m.add_row({fmt::format("K0[{}]", r.best.hinges[i].id), fmt::format("{:.5f}", r.start.hinges[i].stiffness),
                fmt::format("{:.5f}", r.best.hinges[i].stiffness), "N·m/rad"});

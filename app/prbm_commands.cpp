@@ -143,6 +143,19 @@ std::string beyond_fit_text(const std::vector<reduction::HingeBeyondFit>& beyond
                                       beyond.size() == 1 ? " was" : "s were", hinges);
 }
 
+/// The share of the load above which the object's artificial supports are said to carry too much.
+constexpr double large_support_share = 0.1;
+
+/// One sentence on what the object's supports carry.
+std::string support_text(const reduction::SupportLoad& s, bool pulled) {
+  return fmt::format("the object's supports carry {:.3g} N ({:.1f} % of the {}) and {:.2f} N·mm", s.force.norm(), 100 * s.share,
+                     pulled ? "external force" : "largest contact force", 1e3 * s.moment);
+}
+
+json support_json(const reduction::SupportLoad& s) {
+  return {{"force", {s.force.x(), s.force.y()}}, {"moment", s.moment}, {"share", s.share}};
+}
+
 json beyond_fit_json(const std::vector<reduction::HingeBeyondFit>& beyond) {
   json out = json::array();
   for (const auto& b : beyond) out.push_back({{"hinge", b.name}, {"deflection", b.deflection}, {"fitted_range", b.fitted_range}});
@@ -184,6 +197,11 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   const auto beyond = reduction::hinges_beyond_fit(m, e.q);
   j["hinges_beyond_fitted_range"] = beyond_fit_json(beyond);  // rad
   if (!beyond.empty()) ctx.err << "flexgrip: warning: prbm: " << beyond_fit_text(beyond) << "\n";
+  const auto support = reduction::support_load(m, e, u);
+  const bool pulled = u.size() >= 2 && u.head<2>().norm() > 0.0;
+  j["supports"] = support_json(support);  // N, N·m
+  if (support.share > large_support_share)
+    ctx.err << "flexgrip: warning: prbm: " << support_text(support, pulled) << ": they hold what the gripper should\n";
 
   std::ostringstream md;
   md << fmt::format("# PRBM equilibrium — f_e = ({:g}, {:g}) N, f_a = {:g} N, hinges from {} ({} Newton iterations)\n\n", u(0), u(1), u(2),
@@ -193,6 +211,8 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
     t.add_row({study::contact_name(m, i), fmt::format("{:.3f}", e.contact_forces(i)),
                e.in_contact[static_cast<std::size_t>(i)] ? "closed" : "open"});
   md << t.markdown() << "\n";
+  md << "Besides the contacts, " << support_text(support, pulled)
+     << (support.share > large_support_share ? ": **more than 10 %, they hold what the gripper should**" : "") << ".\n\n";
   Table st({"sensor", "reading", "unit"});
   for (std::size_t k = 0; k < m.sensors.size(); ++k)
     st.add_row({fmt::format("{} {}", k + 1, m.sensors[k].name),
@@ -291,6 +311,12 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
                           : std::string());
     j["grasp_check"]["most_deflected"] = beyond_fit_json({g.most_deflected}).front();  // rad
   }
+  md << fmt::format(
+      "\nThe object's supports (object_support, object_rotation_support) carry at most {:.1f} % of the pull in the "
+      "grasp check ({:.3g} N, {:.3g} N·mm){}.\n",
+      100 * g.support_share, g.support.force.norm(), 1e3 * g.support.moment,
+      g.support_share > large_support_share ? ": **more than 10 %, they hold what the gripper should**" : "");
+  j["grasp_check"]["supports"] = support_json(g.support);
   j["grasp_check"]["beyond_fit"] = beyond_fit_json(g.beyond_fit);  // each hinge's largest deflection over the samples, rad
   j["grasp_check"]["beyond_fit_samples"] = g.beyond_fit_samples;
   const auto beyond = reduction::hinges_beyond_fit(m, stage.nominal.q);

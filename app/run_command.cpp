@@ -396,6 +396,12 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
     md << fmt::format("- Grasp check on the PRBM: **{} of {} held ({:.1f} %)**, {} crushed, {} dropped, {} infeasible.\n", d.grasp->held,
                       d.grasp->samples, 100.0 * d.grasp->held / std::max(1, d.grasp->samples), d.grasp->crushed, d.grasp->dropped,
                       d.grasp->infeasible);
+  if (in_use && in_use->contains("support_share")) {
+    const double share = (*in_use)["support_share"].get<double>();
+    md << fmt::format("- The object's artificial supports carry at most {:.1f} % of the pull in the grasp check ({:.3g} N){}.\n",
+                      100 * share, (*in_use)["support_force"].get<double>(),
+                      share > 0.1 ? ": **more than 10 %, they hold what the gripper should** (`gripper.object_support`)" : "");
+  }
   if (in_use && in_use->contains("most_deflected")) {
     const json& h = (*in_use)["most_deflected"];
     const double range = h["fitted_range"].get<double>();
@@ -622,7 +628,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
          write_files(dir,
                      {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
          const auto& g = blm_result->grasp;
-         json in_use = {{"beyond_fit", r.beyond_fit}};
+         json in_use = {{"beyond_fit", r.beyond_fit}, {"support_share", g.support_share}, {"support_force", g.support.force.norm()}};
          if (!g.most_deflected.name.empty())
            in_use["most_deflected"] = {{"hinge", g.most_deflected.name},
                                        {"deflection", g.most_deflected.deflection},
@@ -880,6 +886,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const json* in_use = facts.count("blm") && facts["blm"].contains("hinges_in_use") ? &facts["blm"]["hinges_in_use"] : nullptr;
   if (in_use && !(*in_use)["beyond_fit"].get<std::string>().empty())
     ctx.err << "flexgrip: warning: run: " << (*in_use)["beyond_fit"].get<std::string>() << "; widen gripper.hinge_stroke\n";
+  if (in_use && in_use->contains("support_share") && (*in_use)["support_share"].get<double>() > 0.1)
+    ctx.err << fmt::format("flexgrip: warning: run: the object's artificial supports carry up to {:.1f} % of the pull in the grasp check\n",
+                           100 * (*in_use)["support_share"].get<double>());
   md << design_summary_markdown(ctx, summary, ctx.model.name, in_use);
   const bool want_regenerated = enabled("blm") || enabled("sensors-regenerated") || enabled("control");
   // the thesis's tables compare only with a gripper of its sizes: five contacts, five circles, its ten sensors

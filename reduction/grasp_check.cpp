@@ -190,6 +190,10 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
       if (std::abs(deflection) > std::abs(out.most_deflected.deflection))
         out.most_deflected = {m.hinges[i].name, deflection, m.hinges[i].model.fitted_range};
     }
+    if (const SupportLoad s = support_load(m, e, g.u); s.share > out.support_share) {
+      out.support_share = s.share;
+      out.support = s;
+    }
     const auto beyond = hinges_beyond_fit(m, e.q);
     if (!beyond.empty()) ++out.beyond_fit_samples;
     for (const auto& b : beyond) {

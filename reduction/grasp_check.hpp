@@ -47,6 +47,10 @@ struct GraspCheck {
   /// The hinge deflected most over the samples under the chosen inputs, with its deflection and
   /// its model's fitted range (0: a table model): the range of angles the gripper works in.
   HingeBeyondFit most_deflected;
+  /// The largest share of the load the object's artificial supports carried over the samples
+  /// under their chosen inputs (reduction::support_load), and that sample's support force.
+  double support_share = 0.0;
+  SupportLoad support;
   std::vector<blm::ParamVector> objects;    ///< per sample, the object x, m
   std::vector<std::vector<double>> noises;  ///< per sample, the noise added to each sensor read (none where the object was not held)
 };

@@ -692,6 +692,18 @@ std::vector<HingeBeyondFit> hinges_beyond_fit(const Mechanism& m, const Eigen::V
   return out;
 }
 
+SupportLoad support_load(const Mechanism& m, const Equilibrium& e, const blm::InputVector& u) {
+  SupportLoad s;
+  const int d = dof(m.object);
+  if (d < 0 || e.q.size() < d + 3) return s;
+  s.force = -m.object_support * e.q.segment<2>(d);  // the spring's force on the object
+  s.moment = -m.object_rotation_support * e.q(d + 2);
+  const double pull = u.size() >= 2 ? u.head<2>().norm() : 0.0;
+  const double scale = pull > 0.0 ? pull : (e.contact_forces.size() ? e.contact_forces.maxCoeff() : 0.0);
+  s.share = scale > 0.0 ? s.force.norm() / scale : 0.0;
+  return s;
+}
+
 HingeModel mirrored(const HingeModel& h) {
   HingeModel m = h;
   m.m2 = -h.m2;

@@ -238,6 +238,17 @@ struct HingeBeyondFit {
 /// model, fitted_range 0, has none). Empty when every hinge is within its fit.
 [[nodiscard]] std::vector<HingeBeyondFit> hinges_beyond_fit(const Mechanism& m, const Eigen::VectorXd& q);
 
+/// What the object's artificial supports (object_support, object_rotation_support: springs that
+/// keep an object whose contacts open in place) carry in state q, and its share of the load:
+/// |force| against the external force |f_e| (u's first two entries), or with none, against the
+/// largest contact force. A support that carries much is holding what the gripper should.
+struct SupportLoad {
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();  ///< N, on the object
+  double moment = 0.0;                              ///< N·m
+  double share = 0.0;                               ///< |force| / |f_e| (or the largest contact force)
+};
+[[nodiscard]] SupportLoad support_load(const Mechanism& m, const Equilibrium& e, const blm::InputVector& u);
+
 /// The mirror image of a hinge model (x ↦ −x in its frame): what the other finger's hinge is.
 [[nodiscard]] HingeModel mirrored(const HingeModel& h);
 

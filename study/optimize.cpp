@@ -203,7 +203,10 @@ struct DesignEvaluator::Impl {
     // last: a side of a gradient's difference has every constraint but this one
     if (d.grasps) {
       pt.held = static_cast<double>(d.grasps->held) / std::max(1, d.grasps->samples);
-      pt.constraints.push_back({fmt::format("held ≥ {:g} % (mean margin of the deciding samples)", 100.0 * lim.min_held),
+      // the requirement as it is: a CVaR of the margins, which implies held ≥ min_held and is stricter
+      const std::size_t worst = deciding_samples(*d.grasps, lim.min_held).size();
+      pt.constraints.push_back({fmt::format("mean margin of the {} worst of {} grasps ≥ 0 (CVaR; implies held ≥ {:g} %)", worst,
+                                            d.grasps->samples, 100.0 * lim.min_held),
                                 "N",
                                 held_margin(*d.grasps, lim.min_held),
                                 {}});

@@ -56,9 +56,11 @@ struct DesignLimits {
   double min_strain_margin = 0.0;  ///< each hinge's 1 − peak/allowable strain at the stroke, ≥ this (fraction)
   std::optional<double> min_k0;    ///< each hinge's K0 ≥ this, N·m/rad
   std::optional<double> max_k0;    ///< each hinge's K0 ≤ this, N·m/rad
-  /// The grasp check (the same objects and noise at every design) holds ≥ this fraction of its
-  /// objects (0: not checked). A count is piecewise constant in the design; the constraint is
-  /// on the quantile of the samples' margins (reduction::GraspCheck::margins) that decides it.
+  /// The grasp check (the same objects and noise at every design) holds ≥ this fraction p of its
+  /// n objects (0: not checked). A count is piecewise constant in the design, so the constraint
+  /// is a CVaR of the samples' margins (reduction::GraspCheck::margins): the mean of the
+  /// k = n − ⌈p n⌉ + 1 smallest ≥ 0. It implies held ≥ p (the largest of the k is ≥ 0) and is
+  /// stricter: a design may hold ≥ p and fail it. The constraint's name says so.
   double min_held = 0.95;
   int grasp_samples = 200;  ///< objects of the grasp check
 };

@@ -502,6 +502,23 @@ TEST(Cli, PrbmSaysWhenAHingeLeavesTheRangeItsModelWasFittedOn) {
       << r.err;
 }
 
+TEST(Cli, PrbmSaysWhenTheObjectsSupportsCarryMuchOfThePull) {
+  // examples/three-phalanx.toml: its 0.2 N/mm object spring takes 44.6 % of a 3 N pull
+  const auto r = run("--study " + std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/three-phalanx.toml --json prbm --u \"0,3,20 N\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out)["supports"];
+  EXPECT_NEAR(s["share"].get<double>(), 0.446, 0.001);
+  EXPECT_NEAR(std::hypot(s["force"][0].get<double>(), s["force"][1].get<double>()) / 3.0, s["share"].get<double>(), 1e-12);
+  EXPECT_EQ(r.err,
+            "flexgrip: warning: prbm: the object's supports carry 1.34 N (44.6 % of the external force) and -0.00 N·mm: they hold what "
+            "the gripper should\n");
+  // the thesis gripper's nominal grasp: 0.12 N, 2.1 % of its largest contact force, no warning
+  const auto d = run("--json prbm");
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_LT(nlohmann::json::parse(d.out)["supports"]["share"].get<double>(), 0.1);
+  EXPECT_EQ(d.err, "");
+}
+
 TEST(Cli, PrbmRejectsMalformedParameterLists) {
   auto r = run("prbm --x \"0,-102,5 mm\"");
   EXPECT_EQ(r.code, 3);

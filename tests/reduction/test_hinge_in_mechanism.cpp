@@ -310,3 +310,24 @@ TEST(HingeInMechanism, TheSupportsComplianceContinuesAlongItsTangentAndMirrors) 
     EXPECT_LT((image.support_at(t).inverse() - M * skew.support_at(-t).inverse() * M).norm(), 1e-12 * skew.support_at(t).inverse().norm())
         << t;
 }
+
+TEST(HingeInMechanism, APullNoContactTakesIsAllOnTheObjectsSupports) {
+  // reduction::support_load: the far circle touches nothing, so the object's support spring
+  // carries the whole external force (share 1), and no moment. (f_e's potential is +f_e·u of the
+  // object, the PRBM's sign: it acts on the object as −f_e, and the support answers with +f_e.)
+  const auto hm = model(1);
+  const fr::Mechanism m = hinge_on_lever(hm, 5 * deg, 0.0, 1e7);
+  fb::InputVector u(3);
+  u << 0.3, -0.4, 0.0;
+  const auto e = fr::solve_equilibrium(m, far_circle(), u, nullptr, nullptr, nullptr, tight());
+  ASSERT_TRUE(e.converged) << e.message;
+  const auto s = fr::support_load(m, e, u);
+  EXPECT_NEAR((s.force - u.head<2>()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(s.share, 1.0, 1e-9);
+  EXPECT_NEAR(s.moment, 0.0, 1e-12);
+  // with no pull, the share is against the largest contact force; with none at all it is 0
+  u.head<2>().setZero();
+  const auto rest = fr::solve_equilibrium(m, far_circle(), u, nullptr, nullptr, nullptr, tight());
+  ASSERT_TRUE(rest.converged) << rest.message;
+  EXPECT_EQ(fr::support_load(m, rest, u).share, 0.0);
+}
