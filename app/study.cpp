@@ -514,9 +514,10 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
       }
   }
   {
-    Reader r = top.table("gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support",
-                                     "load_dependence", "hinge_stroke", "friction", "proximal_contact_angle", "distal_contact_angle",
-                                     "pivot_above_contact", "surface_offset", "distal_lever", "opening_stroke", "palm_offset"});
+    Reader r =
+        top.table("gripper", {"link_lengths", "hinge_model", "contact_radius", "contact_stiffness", "object_support", "load_dependence",
+                              "hinge_stroke", "hinge_width_correction", "friction", "proximal_contact_angle", "distal_contact_angle",
+                              "pivot_above_contact", "surface_offset", "distal_lever", "opening_stroke", "palm_offset"});
     // the thesis gripper's Table V lengths; a [mechanism] gives its own geometry
     if (!(top.raw().get("mechanism") && !r.raw().contains("link_lengths")))
       s.link_lengths = r.quantity_array("link_lengths", Dimension::length, 0);
@@ -543,6 +544,7 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
     positive(r, "object_support", g.object_support, "must be > 0 N/m (it keeps an object whose contacts open in place)");
     at_most(r, "object_support", g.object_support, 1e9, "1e9 N/m");
     g.load_dependence = r.boolean("load_dependence", g.load_dependence);
+    g.hinge_width_correction = r.boolean("hinge_width_correction", g.hinge_width_correction);
     g.hinge_stroke = r.quantity("hinge_stroke", Dimension::angle, g.hinge_stroke);
     if (!(g.hinge_stroke >= 5.0 * std::numbers::pi / 180.0 && g.hinge_stroke <= 80.0 * std::numbers::pi / 180.0))
       r.fail(r.find("hinge_stroke"), "hinge_stroke",

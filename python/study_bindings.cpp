@@ -193,6 +193,8 @@ void bind_study(py::module_& m) {
           finite_field(&study::Gripper::object_support, "gripper.object_support"), "N/m")
       .def_readwrite("load_dependence", &study::Gripper::load_dependence, "hinge stiffness follows the axial load")
       .def_readwrite("hinge_stroke", &study::Gripper::hinge_stroke, "± range the hinge models are fitted over, rad")
+      .def_readwrite("hinge_width_correction", &study::Gripper::hinge_width_correction,
+                     "scale each FEM hinge model by its 3-D/2-D small-angle stiffness ratio")
       .def_property(
           "friction", [](const study::Gripper& c) { return c.friction; }, finite_field(&study::Gripper::friction, "gripper.friction"),
           "Coulomb coefficient at the contacts");

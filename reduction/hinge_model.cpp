@@ -129,6 +129,18 @@ std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>&
   return out;
 }
 
+HingeModel scaled(const HingeModel& h, double c) {
+  if (!(c > 0.0 && std::isfinite(c))) throw std::invalid_argument(fmt::format("scaled hinge model: factor {:g}; expected > 0", c));
+  HingeModel m = h;
+  m.k0 *= c;
+  m.m2 *= c;
+  m.m3 *= c;
+  m.support *= c;
+  for (auto& term : m.compliance) term /= c;
+  for (auto& g : m.gauges) g.load_coefficients /= c;
+  return m;
+}
+
 std::vector<double> stroke_angles(const fem::HingeAnalysisOptions& o) {
   std::vector<double> out{0.0};
   for (int k = 1; k <= o.angle_intervals; ++k)

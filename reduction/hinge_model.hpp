@@ -123,6 +123,12 @@ struct HingeModel {
 /// std::invalid_argument naming what is missing.
 [[nodiscard]] HingeModel hinge_model_from_fem(const fem::HingeResponse& response);
 
+/// The model of the same hinge with every modulus × c (neo-Hookean, ν kept). For a prescribed
+/// rotation the displacement field does not change and every force scales with c: M(θ), K_t
+/// ×c, the compliance ×1/c, the centre path, dK/dN and the gauges' strain at an angle unchanged,
+/// their load slope ×1/c. Throws std::invalid_argument unless c > 0 is finite.
+[[nodiscard]] HingeModel scaled(const HingeModel& h, double c);
+
 /// The stroke a hinge model is fitted over by default, ±30° (fem::HingeAnalysisOptions::max_angle).
 inline constexpr double default_hinge_stroke = 0.5235987755982988;
 

@@ -70,12 +70,32 @@ std::vector<reduction::HingeModel> spring_models(const Study& s) {
   return out;
 }
 
+std::vector<reduction::HingeModel> width_corrected(const Study& s, std::vector<reduction::HingeModel> models,
+                                                   const std::vector<mesh::HingeGeometry>& hinges) {
+  if (!s.gripper.hinge_width_correction || hinges.empty()) return models;
+  fem::HingeAnalysisOptions o;  // K0 only: the undeformed tangent
+  o.angle_intervals = 0;
+  o.axial_loads = {};
+  o.support_angles = {};
+  const auto solid = fem::analyse_hinges<3>(hinges, material_law(s.material), s.material.youngs_modulus, s.material.poisson_ratio, o,
+                                            fem::default_solve_threads());
+  for (std::size_t i = 0; i < hinges.size(); ++i) {
+    if (solid[i].status != fem::SolveStatus::converged) throw NoConvergence("hinge width correction: " + solid[i].message);
+    for (auto& m : models)
+      if (m.id == hinges[i].id && m.fitted_range > 0.0) m = reduction::scaled(m, solid[i].small_angle_stiffness / m.k0);
+  }
+  return models;
+}
+
 std::vector<reduction::HingeModel> hinge_models(const Study& s) {
   if (s.mechanism && s.gripper.hinge_model == "fem") {
     // a [mechanism] names its hinges by id: every TFCH of the study from its FEM, and the springs
-    auto out = s.hinges.empty() ? std::vector<reduction::HingeModel>{}
-                                : reduction::fem_hinge_models(s.hinges, s.material.youngs_modulus, s.material.poisson_ratio,
-                                                              fem::default_solve_threads(), gauge_locations(s), s.gripper.hinge_stroke);
+    auto out = s.hinges.empty()
+                   ? std::vector<reduction::HingeModel>{}
+                   : width_corrected(s,
+                                     reduction::fem_hinge_models(s.hinges, s.material.youngs_modulus, s.material.poisson_ratio,
+                                                                 fem::default_solve_threads(), gauge_locations(s), s.gripper.hinge_stroke),
+                                     s.hinges);
     const auto springs = spring_models(s);
     out.insert(out.end(), springs.begin(), springs.end());
     return out;
@@ -93,8 +113,10 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s) {
     out.insert(out.end(), springs.begin(), springs.end());
     return out;
   }
-  return reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio, fem::default_solve_threads(), {},
-                                     s.gripper.hinge_stroke);
+  return width_corrected(s,
+                         reduction::fem_hinge_models(hinges, s.material.youngs_modulus, s.material.poisson_ratio,
+                                                     fem::default_solve_threads(), {}, s.gripper.hinge_stroke),
+                         hinges);
 }
 
 reduction::Mechanism gripper_mechanism(const Study& s) { return gripper_mechanism(s, hinge_models(s)); }

@@ -27,6 +27,12 @@ enum class LawKind {
 /// or thesis Table VI ("table"). Throws InputError when a hinge 1..7 is missing.
 [[nodiscard]] std::vector<reduction::HingeModel> hinge_models(const Study& study);
 
+/// With gripper.hinge_width_correction: each FEM model of `hinges` (matched by id; springs and
+/// table models are left) scaled by its hinge's 3-D/2-D small-angle stiffness ratio, the 3-D K0
+/// solved (T10, linear) for the purpose. Otherwise `models` unchanged.
+[[nodiscard]] std::vector<reduction::HingeModel> width_corrected(const Study& study, std::vector<reduction::HingeModel> models,
+                                                                 const std::vector<mesh::HingeGeometry>& hinges);
+
 /// Where the FEM reads strain: every strain gauge of the study's [mechanism], in the frame of the
 /// hinge model it uses (a gauge on a mirrored hinge is the mirror image of the model's).
 [[nodiscard]] std::vector<fem::StrainGauge> gauge_locations(const Study& study);

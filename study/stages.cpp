@@ -122,6 +122,7 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable
     if (r.status != fem::SolveStatus::converged) throw NoConvergence("hinge model: " + r.message);
     out.push_back(reduction::hinge_model_from_fem(r));
   }
+  out = width_corrected(s, std::move(out), table.hinges);
   const auto springs = spring_models(s);
   out.insert(out.end(), springs.begin(), springs.end());
   return out;

@@ -123,6 +123,8 @@ void validate(const Study& s) {
   within("gripper.contact_stiffness", g.contact_stiffness, 1e-9, 1e9, "N/m", "expected > 0 up to 1e9 N/m (steel on steel)");
   within("gripper.object_support", g.object_support, 1e-9, 1e9, "N/m", "expected > 0 up to 1e9 N/m");
   within("gripper.friction", g.friction, 0.0, 2.0, "", "expected a Coulomb coefficient in [0, 2]");
+  if (g.hinge_width_correction && g.hinge_model != "fem")
+    refuse("gripper.hinge_width_correction", "true", "expected false with hinge_model = \"table\" (it corrects the FEM hinges)");
   if (!(g.hinge_stroke >= 5.0 * std::numbers::pi / 180.0 && g.hinge_stroke <= 80.0 * std::numbers::pi / 180.0))
     refuse("gripper.hinge_stroke", fmt::format("{:g} deg", g.hinge_stroke * 180.0 / std::numbers::pi),
            "expected 5 deg to 80 deg (the ± range the hinge models are fitted over)");

@@ -38,6 +38,9 @@ struct Gripper {
   /// ±θ_max of the FEM characterisation each hinge model is fitted over, rad (beyond it the
   /// model is extrapolated, and runs warn): the range the gripper's hinges work in.
   double hinge_stroke = reduction::default_hinge_stroke;
+  /// Scale each TFCH hinge model by its 3-D/2-D small-angle stiffness ratio (reduction::scaled):
+  /// the wide leaves' clamped roots stiffen them beyond plane stress (docs/gripper-model.md).
+  bool hinge_width_correction = false;
   double friction = 0.0;  ///< Coulomb coefficient at the contacts (0: frictionless, as the thesis)
   /// The reconstruction's choices that Table V does not fix (the thesis gripper only; a
   /// [mechanism] gives its own geometry): what a calibration to Appendix C moves.

@@ -173,6 +173,7 @@ const std::map<std::string, Rule>& rules() {
       // Table VI springs carry no axial-load term: the FEM hinges are needed here
       {"gripper.load_dependence", {"gripper with FEM hinges", ""}},
       {"gripper.hinge_stroke", {"gripper with FEM hinges", "\"25 deg\""}},
+      {"gripper.hinge_width_correction", {"gripper with FEM hinges", ""}},
       {"gripper.link_lengths[0]", {"gripper", ""}},  // L1, the proximal phalanx
       {"gripper.link_lengths[2]", {"gripper", ""}},  // L3, the coupler's crank arm
       {"gripper.link_lengths[7]", {"gripper", ""}},  // L8, the actuation link

@@ -331,3 +331,28 @@ TEST(HingeInMechanism, APullNoContactTakesIsAllOnTheObjectsSupports) {
   ASSERT_TRUE(rest.converged) << rest.message;
   EXPECT_EQ(fr::support_load(m, rest, u).share, 0.0);
 }
+
+TEST(HingeInMechanism, AHingeOfAStifferMaterialIsTheScaledModel) {
+  // reduction::scaled: every modulus × c leaves a prescribed rotation's displacement field alone;
+  // the model fitted to the FEM at 1.1 E equals the E model scaled by 1.1
+  const std::vector<ff::StrainGauge> where{{1, 0.15, 1}};
+  const auto base = model(1, where);
+  const auto stiff = fr::fem_hinge_models({flexgrip::mesh::thesis_hinges()[0]}, 1.1 * E, nu, 1, where).front();
+  const auto s = fr::scaled(base, 1.1);
+  const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-7 * std::abs(b) + 1e-15; };
+  EXPECT_TRUE(near(s.k0, stiff.k0)) << s.k0 << " " << stiff.k0;
+  EXPECT_TRUE(near(s.m2, stiff.m2) || std::abs(s.m2 - stiff.m2) < 1e-7 * stiff.k0);
+  EXPECT_TRUE(near(s.m3, stiff.m3)) << s.m3 << " " << stiff.m3;
+  EXPECT_LT((s.support - stiff.support).norm(), 1e-7 * stiff.support.norm());
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_LT((s.compliance[k] - stiff.compliance[k]).norm(), 1e-6 * stiff.compliance[0].norm()) << k;
+  EXPECT_LT((s.a2 - stiff.a2).norm(), 1e-7 * stiff.a2.norm());
+  EXPECT_LT((s.gauges[0].coefficients - stiff.gauges[0].coefficients).norm(), 1e-7 * stiff.gauges[0].coefficients.norm());
+  // the load slopes are secants over the fitted ±1 N, which on the stiffer hinge act as ±1/1.1 N
+  // on the other: they agree to the load response's curvature, not to round-off
+  const double dk = std::abs(s.dk_dn / stiff.dk_dn - 1.0);
+  const double ds = (s.gauges[0].load_coefficients - stiff.gauges[0].load_coefficients).norm() / stiff.gauges[0].load_coefficients.norm();
+  std::printf("scaled by 1.1 against the FEM at 1.1 E: dK/dN within %.2g, the gauge's load slope within %.2g (secants)\n", dk, ds);
+  EXPECT_LT(dk, 1e-4);
+  EXPECT_LT(ds, 1e-4);
+  EXPECT_THROW((void)fr::scaled(base, 0.0), std::invalid_argument);
+}

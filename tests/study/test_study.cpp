@@ -2,6 +2,8 @@
 // study's design has to do with the thesis's matrices.
 #include "app/errors.hpp"
 #include "app/study.hpp"
+#include "fem/hinge_analysis.hpp"
+#include "reduction/hinge_model.hpp"
 #include "study/calibration.hpp"
 #include "study/models.hpp"
 #include "study/stages.hpp"
@@ -11,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 using namespace flexgrip;
 
@@ -136,6 +139,36 @@ TEST(StudyStages, TheModelsAreFittedOverTheHingeStrokeAndTheGraspCheckSaysWhatLe
     EXPECT_STREQ(e.what(),
                  "gripper.hinge_stroke: 85 deg is not valid; expected 5 deg to 80 deg (the ± range the hinge models are fitted over)");
   }
+}
+
+TEST(StudyModels, TheWidthCorrectedHingeFollowsThe3dFemOverTheStroke) {
+  // gripper.hinge_width_correction: the 2-D model × K0(3-D)/K0(2-D); against the 3-D T10 FEM's own
+  // stroke it is within 2 % over ±30° (measured 1.7 % at 30°: the 3-D curve stiffens a little
+  // more), where the plane-stress model is 7 % soft everywhere
+  auto s = thesis();
+  s.gripper.hinge_width_correction = true;
+  const auto h = s.hinges.front();
+  const auto plane = flexgrip::reduction::fem_hinge_models({h}, s.material.youngs_modulus, s.material.poisson_ratio, 1);
+  const auto corrected = study::width_corrected(s, plane, {h}).front();
+  flexgrip::fem::HingeAnalysisOptions o;  // the models' stroke, ±30° in 5° steps
+  o.axial_loads = {};
+  o.support_angles = {};
+  const auto solid =
+      flexgrip::fem::analyse_hinge<3>(h, study::material_law(s.material), s.material.youngs_modulus, s.material.poisson_ratio, o);
+  ASSERT_EQ(solid.status, flexgrip::fem::SolveStatus::converged) << solid.message;
+  // the same linear 3-D solve, once K0-only and once before a stroke (measured 2.7e-11 apart)
+  EXPECT_NEAR(corrected.k0, solid.small_angle_stiffness, 1e-9 * solid.small_angle_stiffness);
+  double worst = 0.0;
+  for (const auto& c : solid.curve) {
+    if (c.angle == 0.0) continue;
+    worst = std::max(worst, std::abs(corrected.moment(c.angle) / c.moment - 1.0));
+    EXPECT_GT(std::abs(plane.front().moment(c.angle) / c.moment - 1.0), 0.05) << c.angle;
+  }
+  EXPECT_LT(worst, 0.02);
+  std::printf("width-corrected hinge 1 against its 3-D FEM over ±30°: moment within %.2f %%\n", 100 * worst);
+  // off, the models are the plane-stress ones
+  s.gripper.hinge_width_correction = false;
+  EXPECT_EQ(study::width_corrected(s, plane, {h}).front().k0, plane.front().k0);
 }
 
 TEST(StudyStages, FrictionActsInTheGraspCheckAndTheHoldSaysWhyItLeavesItOut) {
