@@ -389,8 +389,9 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
   std::vector<std::string> limits;
   if (d.least_margin_hinge) {
     const auto& h = *std::find_if(d.hinges.begin(), d.hinges.end(), [&](const auto& x) { return x.id == *d.least_margin_hinge; });
+    // (an optimum sits on a zero margin to the optimiser's tolerance: −0.0 % is not over)
     limits.push_back(fmt::format("hinge {} has the least strain margin ({:+.1f} % at ±{:g}°{})", h.id, 100 * h.strain_margin,
-                                 h.stroke * 180.0 / 3.141592653589793, h.strain_margin < 0 ? ": OVER the allowable strain" : ""));
+                                 h.stroke * 180.0 / 3.141592653589793, h.strain_margin < -5e-4 ? ": OVER the allowable strain" : ""));
   }
   if (d.grasp)
     md << fmt::format("- Grasp check on the PRBM: **{} of {} held ({:.1f} %)**, {} crushed, {} dropped, {} infeasible.\n", d.grasp->held,

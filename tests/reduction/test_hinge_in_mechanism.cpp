@@ -356,3 +356,17 @@ TEST(HingeInMechanism, AHingeOfAStifferMaterialIsTheScaledModel) {
   EXPECT_LT(ds, 1e-4);
   EXPECT_THROW((void)fr::scaled(base, 0.0), std::invalid_argument);
 }
+
+TEST(HingeInMechanism, ASpringHingeUnderLoadDependenceKeepsItsLinearMoment) {
+  // a [[springs]] hinge (a table value: no path, constant K_t) has nothing for the load
+  // dependence to act on: with it on, held at θ under ±10 N its moment is k·θ, and its support
+  // gives the load over K_t along the bisector
+  const Eigen::Matrix2d Kt = Eigen::Matrix2d::Identity() * 2e5;
+  const auto spring = fr::hinge_model_from_table(9, 0.15, Kt);
+  for (const double angle : {5 * deg, 20 * deg})
+    for (const double load : {-10.0, 0.0, 10.0}) {
+      const Held h = held(spring, angle, load);
+      EXPECT_NEAR(h.moment, 0.15 * h.angle, 1e-9 * 0.15 * angle) << angle / deg << " deg, " << load << " N";  // at the held angle
+      EXPECT_NEAR(h.translation.y(), load / 2e5, 1e-9 + 1e-6 * std::abs(load / 2e5)) << angle / deg << " deg, " << load << " N";
+    }
+}
