@@ -40,7 +40,7 @@ add_subdirectory(viz)        # plain data only
 add_subdirectory(study)      # composes the modules: the study, its models and its stages
 add_subdirectory(app)        # everything: the command line
 if(FLEXGRIP_HAVE_PYTHON)
-  add_subdirectory(python)   # the study library and the stages in Python (links app's study reader)
+  add_subdirectory(python)   # the study library (its reader too) and the stages in Python
 endif()
 include(cmake/Package.cmake)  # the libraries, headers, CMake package and pkg-config file for other projects
 

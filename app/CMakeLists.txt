@@ -1,13 +1,8 @@
 # app: the `flexgrip` command line. Parsing, orchestration and output; links every module.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/default_study.toml FLEXGRIP_DEFAULT_STUDY)
-configure_file(default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_study.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/default_study.toml)
 
 # Everything but main(), so that tests can drive the commands in-process.
 add_library(flexgrip_app
-  units.cpp
   inputs.cpp
-  study.cpp
   dataset_io.cpp
   table.cpp
   output_dir.cpp
@@ -17,8 +12,6 @@ add_library(flexgrip_app
   viz_commands.cpp
   creep_commands.cpp
   run_command.cpp
-  yaml_study.cpp
-  study_document.cpp
   cache_key.cpp
   source_commit.cpp
   calibrate_command.cpp

@@ -21,26 +21,7 @@ enum class ExitCode : int {
   out_of_memory = 7,   ///< an allocation failed (the problem does not fit the machine)
 };
 
-/// `text` on one line: newlines, tabs and other control characters (which a quoted fragment of
-/// bad input can carry) written as \n, \t, \xNN. Every error flexgrip prints goes through it.
-[[nodiscard]] inline std::string one_line(const std::string& text) {
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n')
-      out += "\\n";
-    else if (c == '\t')
-      out += "\\t";
-    else if (c == '\r')
-      out += "\\r";
-    else if (u < 0x20 || u == 0x7f)
-      out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
-    else
-      out += c;
-  }
-  return out;
-}
+using flexgrip::one_line;
 
 using flexgrip::InputError;
 using flexgrip::IoError;

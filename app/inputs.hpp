@@ -5,6 +5,7 @@
 
 #include "app/study.hpp"
 #include "app/units.hpp"
+#include "study/input_file.hpp"
 
 #include <optional>
 #include <string>
@@ -14,13 +15,9 @@
 
 namespace flexgrip::app {
 
-/// The largest input file flexgrip reads (a study, a dataset, a measured curve): 64 MiB.
-inline constexpr std::size_t largest_input_file = std::size_t{64} << 20;
-
-/// The whole of the file at `path` ("-": standard input, read once and kept). Throws IoError
-/// naming the path and `what` it should hold when it does not exist, is a folder, is neither a
-/// regular file nor a pipe (a device), is larger than largest_input_file or cannot be read.
-[[nodiscard]] std::string read_input_file(const std::string& path, const std::string& what);
+using study::largest_input_file;
+using study::read_input_file;
+using study::strict_number;
 
 /// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.
 [[nodiscard]] std::vector<int> parse_id_list(const std::string& text, const std::string& option);
@@ -37,10 +34,6 @@ inline constexpr std::size_t largest_input_file = std::size_t{64} << 20;
 /// Parses "a,b,c unit" lists (a bare number takes the unit written after the last value) of
 /// exactly `count` values (0: any number of them), SI. Throws std::invalid_argument naming the option.
 [[nodiscard]] std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option);
-
-/// `field` as a finite number, the whole of it (spaces around allowed; a leading + too); empty
-/// otherwise. One cell of the CSV files flexgrip reads.
-[[nodiscard]] std::optional<double> strict_number(std::string_view field);
 
 /// A measured curve for `flexgrip creep fit`: two comma-separated numbers per row (time s, value);
 /// '#' comments and header rows before the first number skipped. `source` names the file in

@@ -1,51 +1,17 @@
 #pragma once
-/// @file Quantities with units at the edge of the program: "1.5 mm" → 1.5e-3 (SI).
+/// @file Quantities with units: the study library's (study/units.hpp), named in app's namespace.
 
-#include <optional>
-#include <string>
-#include <string_view>
+#include "study/units.hpp"
 
 namespace flexgrip::app {
 
-/// Physical dimension of an input quantity.
-enum class Dimension {
-  length,
-  force,
-  angle,
-  mass,
-  pressure,
-  density,
-  time,
-  length_squared,
-  force_squared,
-  angle_squared,
-  moment,
-  stiffness
-};
-
-/// SI unit symbol of a dimension ("m", "N", "rad", ...).
-[[nodiscard]] std::string si_unit(Dimension d);
-
-/// Human name of a dimension ("length", ...), for messages.
-[[nodiscard]] std::string dimension_name(Dimension d);
-
-/// Units accepted for a dimension, comma separated, for messages.
-[[nodiscard]] std::string accepted_units(Dimension d);
-
-/// Factor that converts a value in `unit` to SI; throws std::invalid_argument when the unit is
-/// unknown or of another dimension. The message starts with `field: `.
-[[nodiscard]] double unit_factor(std::string_view unit, Dimension d, const std::string& field);
-
-/// A unit symbol's dimension and factor to SI; empty when no dimension accepts it.
-struct UnitInfo {
-  Dimension dimension;
-  double factor;
-};
-[[nodiscard]] std::optional<UnitInfo> find_unit(std::string_view symbol);
-
-/// Parses "<number> <unit>" (space optional: "20N", "0.9 mm", "5 deg") into SI.
-/// Throws std::invalid_argument naming `field` when the text has no number, no unit, or a unit
-/// of the wrong dimension.
-[[nodiscard]] double parse_quantity(std::string_view text, Dimension d, const std::string& field);
+using study::accepted_units;
+using study::Dimension;
+using study::dimension_name;
+using study::find_unit;
+using study::parse_quantity;
+using study::si_unit;
+using study::unit_factor;
+using study::UnitInfo;
 
 }  // namespace flexgrip::app

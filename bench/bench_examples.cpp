@@ -1,10 +1,10 @@
 // The grippers of examples/: equilibrium of a new object, the BLM at the nominal grasp, and sensor
 // selection over 30 candidates. Figures go to docs/performance.md.
 //   ./build/bench/bench_examples [examples folder]
-#include "app/study.hpp"
 #include "blm/sensor_selection.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/models.hpp"
+#include "study/study_file.hpp"
 
 #include <fmt/format.h>
 
@@ -92,10 +92,10 @@ void time_selection(const study::Study& s, int samples) {
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : "examples";
-  const auto thesis = app::load_study("");
+  const auto thesis = study::load_study("");
   time_gripper("thesis gripper (embedded default)", thesis);
-  time_gripper("examples/three-phalanx.toml", app::load_study(dir + "/three-phalanx.toml"));
-  time_gripper("examples/parallel-jaw.toml", app::load_study(dir + "/parallel-jaw.toml"));
-  time_gripper("examples/thumb.toml", app::load_study(dir + "/thumb.toml"));
+  time_gripper("examples/three-phalanx.toml", study::load_study(dir + "/three-phalanx.toml"));
+  time_gripper("examples/parallel-jaw.toml", study::load_study(dir + "/parallel-jaw.toml"));
+  time_gripper("examples/thumb.toml", study::load_study(dir + "/thumb.toml"));
   for (int samples : {0, 2000, 10000}) time_selection(thesis, samples);
 }

@@ -2,11 +2,11 @@
 /// each trial value set in the study's TOML and read again (app's StudyDocument), as
 /// `flexgrip calibrate` does, so that every trial passes the checks of a study file.
 
-#include "app/study.hpp"
-#include "app/study_document.hpp"
 #include "errors/errors.hpp"
 #include "python/bindings.hpp"
 #include "study/calibration.hpp"
+#include "study/study_document.hpp"
+#include "study/study_file.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -43,8 +43,8 @@ void bind_calibration(py::module_& m) {
       "calibrate",
       [](const py::list& free, const py::dict& matrices, const std::optional<std::string>& path, const py::object& weights,
          int max_iterations) {
-        const std::string source = app::study_source(path.value_or(""));
-        auto doc = std::make_shared<app::StudyDocument>(app::study_toml_text(path.value_or("")), source);
+        const std::string source = study::study_source(path.value_or(""));
+        auto doc = std::make_shared<study::StudyDocument>(study::study_toml_text(path.value_or("")), source);
         study::CalibrationProblem p;
         p.max_iterations = max_iterations;
         for (const auto& item : free) {
@@ -52,8 +52,8 @@ void bind_calibration(py::module_& m) {
           if (t.size() != 3)
             throw InputError("free", py::str(item).cast<std::string>(), "(key, min, max) with min and max in the key's unit");
           study::FreeValue v;
-          v.key = app::canonical_key(t[0].cast<std::string>());
-          const app::DocumentValue dv = doc->value(v.key, "free " + v.key);
+          v.key = study::canonical_key(t[0].cast<std::string>());
+          const study::DocumentValue dv = doc->value(v.key, "free " + v.key);
           v.unit = dv.unit;
           v.start = dv.value;
           v.lower = t[1].cast<double>();

@@ -3,10 +3,10 @@
 /// set in the study's TOML and read again.
 
 #include "app/optimize_command.hpp"
-#include "app/study.hpp"
-#include "app/study_document.hpp"
 #include "python/bindings.hpp"
 #include "study/optimize.hpp"
+#include "study/study_document.hpp"
+#include "study/study_file.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
@@ -60,8 +60,8 @@ void bind_optimize(py::module_& m) {
       "optimize",
       [](const std::optional<std::string>& path, const py::object& set, const std::optional<std::string>& table,
          const std::optional<int>& max_evaluations) {
-        const std::string source = app::study_source(path.value_or(""));
-        const std::string text = app::with_overrides(app::study_toml_text(path.value_or("")), source, override_strings(set));
+        const std::string source = study::study_source(path.value_or(""));
+        const std::string text = study::with_overrides(study::study_toml_text(path.value_or("")), source, override_strings(set));
         app::OptimizeSetup setup =
             app::read_optimize_setup(text, source, table.value_or(text), table ? "optimize table" : source, table.has_value());
         if (max_evaluations) setup.problem.max_evaluations = *max_evaluations;

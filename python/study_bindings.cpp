@@ -3,11 +3,11 @@
 /// TOML or YAML file or text, the command line's --set overrides).
 
 #include "app/commands.hpp"
-#include "app/study.hpp"
-#include "app/study_document.hpp"
 #include "errors/errors.hpp"
 #include "python/bindings.hpp"
 #include "study/study.hpp"
+#include "study/study_document.hpp"
+#include "study/study_file.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -67,9 +67,9 @@ void enum_property(py::class_<Class>& c, const char* name, Enum Class::*member, 
 
 /// A study read from text with the command line's `--set KEY=VALUE` overrides.
 study::Study read_study(const std::string& path, const std::vector<std::string>& sets) {
-  if (sets.empty()) return app::load_study(path);
-  const std::string text = app::with_overrides(app::study_toml_text(path), app::study_source(path), sets);
-  return app::parse_study(text, app::study_source(path));
+  if (sets.empty()) return study::load_study(path);
+  const std::string text = study::with_overrides(study::study_toml_text(path), study::study_source(path), sets);
+  return study::parse_study(text, study::study_source(path));
 }
 
 }  // namespace
@@ -269,7 +269,7 @@ void bind_study(py::module_& m) {
                 "the pull-out direction sensor subsets are ranked by");
 
   m.def(
-      "default_study", [] { return app::parse_study(app::default_study_text(), "<default>"); },
+      "default_study", [] { return study::parse_study(study::default_study_text(), "<default>"); },
       "The embedded thesis gripper (what `flexgrip` runs with no --study).");
   m.def(
       "load_study",
@@ -282,14 +282,14 @@ void bind_study(py::module_& m) {
   m.def(
       "parse_study",
       [](const std::string& text, const std::string& source, const std::string& format) {
-        if (format == "toml") return app::parse_study(text, source);
-        if (format == "yaml") return app::parse_study_yaml(text, source);
+        if (format == "toml") return study::parse_study(text, source);
+        if (format == "yaml") return study::parse_study_yaml(text, source);
         throw InputError("format", "\"" + format + "\"", "\"toml\" or \"yaml\"");
       },
       py::arg("text"), py::arg("source") = "<python>", py::arg("format") = "toml",
       "Parses a study from TOML or YAML text; errors name `source` and the line.");
   m.def(
-      "default_study_text", [] { return std::string(app::default_study_text()); }, "The embedded default study as TOML.");
+      "default_study_text", [] { return std::string(study::default_study_text()); }, "The embedded default study as TOML.");
   m.def("same_design", &study::same_design, py::arg("study"), py::arg("reference"),
         "Whether the design (material, hinges, gripper, linkage, object) is the reference's.");
 }

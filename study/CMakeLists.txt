@@ -2,10 +2,20 @@
 # gripper's mechanism, the regenerated BLM, relaxed hinge stiffness) and each stage of
 # `flexgrip run` as a function returning a result struct, and the calibration to measurements
 # (Ceres Solver, in calibration.cpp only: its headers are heavy), and design sweeps (GSL's Sobol
-# sequence) and optimisation (NLopt). Composes mesh, fem, reduction and blm;
-# parses no file and prints nothing (app/ does both).
+# sequence) and optimisation (NLopt). Composes mesh, fem, reduction and blm. It also reads a
+# study: TOML and YAML text with units, the embedded default, `--set`-style keyed edits
+# (study_file, study_document, units, yaml_study, input_file), so the CLI, Python and a C++ caller
+# read one way. It prints nothing (app/ formats and writes).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/default_study.toml FLEXGRIP_DEFAULT_STUDY)
+configure_file(default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/study/default_study.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/default_study.toml)
 add_library(flexgrip_study
   study.cpp
+  study_file.cpp
+  study_document.cpp
+  units.cpp
+  yaml_study.cpp
+  input_file.cpp
   models.cpp
   stages.cpp
   solves.cpp
@@ -14,8 +24,9 @@ add_library(flexgrip_study
   sweep.cpp
   optimize.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
-target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>)
+target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>
+                                          PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_target_properties(flexgrip_study PROPERTIES EXPORT_NAME study)
 target_link_libraries(flexgrip_study
   PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::errors
-  PRIVATE fmt::fmt Ceres::ceres GSL::gsl NLopt::nlopt flexgrip::warnings)
+  PRIVATE fmt::fmt Ceres::ceres GSL::gsl NLopt::nlopt tomlplusplus::tomlplusplus yaml-cpp flexgrip::warnings)

@@ -1,12 +1,12 @@
 // The grippers of examples/: each study parsed as a user's file, its PRBM solved and linearised,
 // and the BLM checked against finite differences of full re-solves, its symmetry where it has one,
 // the closed loop (estimate → control law → PRBM) and, for the parallel jaw, a hand calculation.
-#include "app/study.hpp"
 #include "blm/control_law.hpp"
 #include "blm/sensor_selection.hpp"
 #include "reduction/grasp_check.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/models.hpp"
+#include "study/study_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +19,6 @@
 #include <stdexcept>
 #include <string>
 
-namespace fa = flexgrip::app;
 namespace fb = flexgrip::blm;
 namespace fr = flexgrip::reduction;
 namespace fs = flexgrip::study;
@@ -70,7 +69,7 @@ std::unique_ptr<Example> example_of(fs::Study study) {
 const Example& example(const std::string& name) {
   static std::map<std::string, std::unique_ptr<Example>> cache;
   auto& slot = cache[name];
-  if (!slot) slot = example_of(fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/" + name + ".toml"));
+  if (!slot) slot = example_of(flexgrip::study::load_study(std::string(FLEXGRIP_EXAMPLES) + "/" + name + ".toml"));
   return *slot;
 }
 
@@ -247,7 +246,7 @@ double norm_relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { retur
 /// The embedded default with its BLM regenerated from flexgrip's reconstruction of the gripper.
 const fb::BlmModel& default_regenerated() {
   static const fb::BlmModel b = [] {
-    const auto s = fa::load_study("");
+    const auto s = flexgrip::study::load_study("");
     const auto m = fs::frictionless(fs::gripper_mechanism(s));
     return fs::linearise_nominal(s, m, fs::nominal_grasp(s, m));
   }();
@@ -256,7 +255,7 @@ const fb::BlmModel& default_regenerated() {
 
 const fb::BlmModel& described_regenerated() {
   static const fb::BlmModel b = [] {
-    const auto s = fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/thesis.toml");
+    const auto s = flexgrip::study::load_study(std::string(FLEXGRIP_EXAMPLES) + "/thesis.toml");
     const auto m = fs::frictionless(fs::gripper_mechanism(s));
     return fs::linearise_nominal(s, m, fs::nominal_grasp(s, m));
   }();
@@ -266,8 +265,8 @@ const fb::BlmModel& described_regenerated() {
 }  // namespace
 
 TEST(ThesisExample, IsTheDefaultStudyWithItsLinkageSpelledOut) {
-  const auto d = fa::load_study("");
-  const auto t = fa::load_study(std::string(FLEXGRIP_EXAMPLES) + "/thesis.toml");
+  const auto d = flexgrip::study::load_study("");
+  const auto t = flexgrip::study::load_study(std::string(FLEXGRIP_EXAMPLES) + "/thesis.toml");
   ASSERT_TRUE(t.mechanism.has_value());
   EXPECT_EQ(t.hinges.size(), d.hinges.size());
   EXPECT_EQ(t.x_bar, d.x_bar);
@@ -292,7 +291,7 @@ TEST(ThesisExample, GivesTheDefaultsMatricesToOnePartInABillion) {
 }
 
 TEST(ThesisExample, GivesTheDefaultsSensorTablesAndControlOptima) {
-  const auto d = fa::load_study("");
+  const auto d = flexgrip::study::load_study("");
   const auto& a = described_regenerated();
   const auto& b = default_regenerated();
   auto o = d.selection_options();
@@ -425,7 +424,7 @@ TEST(MoreActuators, ASecondActuatorIsAFourthInputWithItsOwnColumnOfLf) {
   replace_once(text, "[[mechanism.guides]]",
                "[[mechanism.actuators]]\nname = \"left jaw push\"\nbody = \"left jaw\"\ndirection = [1, 0]\n\n[[mechanism.guides]]");
   replace_once(text, "nominal = { unit = \"N\", values = [0, 0, 20] }", "nominal = { unit = \"N\", values = [0, 0, 20, 1] }");
-  const auto two = example_of(fa::parse_study(text, "two-actuators.toml"));
+  const auto two = example_of(flexgrip::study::parse_study(text, "two-actuators.toml"));
   const auto& [s, m, nominal, b] = *two;
   ASSERT_EQ(m.input_count(), 4);
   ASSERT_EQ(b.L_f.cols(), 4);
@@ -451,7 +450,7 @@ TEST(NoReferencePoint, XAsTheCirclesCoordinatesGivesTheSameGripperWithoutTheRefe
   std::string text = example_text("parallel-jaw");
   replace_once(text, "x_bar = { unit = \"mm\", values = [0, -100, -15, 0, 15, 0] }",
                "reference_point = false\nx_bar = { unit = \"mm\", values = [-15, -100, 15, -100] }");
-  const auto circles = example_of(fa::parse_study(text, "circles.toml"));
+  const auto circles = example_of(flexgrip::study::parse_study(text, "circles.toml"));
   const auto& [s, m, nominal, b] = *circles;
   ASSERT_EQ(m.param_count(), 4);
   const auto& r = example("parallel-jaw").blm;

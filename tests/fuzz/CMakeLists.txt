@@ -1,15 +1,16 @@
 # The libFuzzer targets (docs/reliability.md): each built alone (FLEXGRIP_FUZZ=ON, clang) from the
 # parsers' sources and blm, with AddressSanitizer and UndefinedBehaviorSanitizer.
-file(READ ${PROJECT_SOURCE_DIR}/app/data/default_study.toml FLEXGRIP_DEFAULT_STUDY)
-configure_file(${PROJECT_SOURCE_DIR}/app/default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_study.hpp @ONLY)
+file(READ ${PROJECT_SOURCE_DIR}/study/data/default_study.toml FLEXGRIP_DEFAULT_STUDY)
+configure_file(${PROJECT_SOURCE_DIR}/study/default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/study/default_study.hpp @ONLY)
 
 # The study parser and what it needs; every target links it (the lists read the default study).
 add_library(fuzz_parsers STATIC
-  ${PROJECT_SOURCE_DIR}/app/study.cpp
-  ${PROJECT_SOURCE_DIR}/app/units.cpp
+  ${PROJECT_SOURCE_DIR}/study/study_file.cpp
+  ${PROJECT_SOURCE_DIR}/study/units.cpp
+  ${PROJECT_SOURCE_DIR}/study/input_file.cpp
   ${PROJECT_SOURCE_DIR}/app/inputs.cpp
   ${PROJECT_SOURCE_DIR}/app/dataset_io.cpp
-  ${PROJECT_SOURCE_DIR}/app/yaml_study.cpp
+  ${PROJECT_SOURCE_DIR}/study/yaml_study.cpp
   ${PROJECT_SOURCE_DIR}/study/study.cpp
   ${PROJECT_SOURCE_DIR}/fem/material/prony.cpp
   ${PROJECT_SOURCE_DIR}/mesh/hinge_geometry.cpp)

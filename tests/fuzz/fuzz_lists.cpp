@@ -3,7 +3,7 @@
 // the rest is the option's text. Each must parse or throw std::invalid_argument with one line;
 // a parsed value must be finite.
 #include "app/inputs.hpp"
-#include "app/study.hpp"
+#include "study/study_file.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 #include <cmath>

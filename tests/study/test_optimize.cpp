@@ -1,7 +1,7 @@
 // The design optimiser's chain, link by link against central differences of values solved
 // again, and the closed form of the 2-D hinge's dependence on its height.
-#include "app/study.hpp"
 #include "study/optimize.hpp"
+#include "study/study_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@ using namespace flexgrip;
 
 namespace {
 
-study::Study thesis() { return app::parse_study(app::default_study_text(), "<default>"); }
+study::Study thesis() { return study::parse_study(study::default_study_text(), "<default>"); }
 
 /// Three geometry values of the thesis gripper, in mm: t of hinge 3, L of hinge 1, h of hinge 5.
 study::DesignProblem three_values() {

@@ -1,12 +1,12 @@
 // The study library: models built once, stages as functions, the error kinds and what the
 // study's design has to do with the thesis's matrices.
 #include "app/errors.hpp"
-#include "app/study.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "reduction/hinge_model.hpp"
 #include "study/calibration.hpp"
 #include "study/models.hpp"
 #include "study/stages.hpp"
+#include "study/study_file.hpp"
 #include "study/sweep.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ using namespace flexgrip;
 
 namespace {
 
-study::Study thesis() { return app::parse_study(app::default_study_text(), "<default>"); }
+study::Study thesis() { return study::parse_study(study::default_study_text(), "<default>"); }
 
 /// The thesis study with Table VI springs: a gripper that needs no FEM.
 study::Study table_gripper() {
@@ -215,7 +215,7 @@ TEST(StudyValidation, EveryStudyTheReadersAcceptPassesTheStructsChecks) {
   // and study::validate (the struct, for Python and C++)
   EXPECT_NO_THROW(study::validate(thesis()));
   for (const char* name : {"thesis", "gauges", "parallel-jaw", "three-phalanx", "thumb", "calibrate-thesis", "calibrate-thesis-lengths"}) {
-    const auto s = app::load_study(std::string(FLEXGRIP_SOURCE_DIR) + "/examples/" + name + ".toml");
+    const auto s = study::load_study(std::string(FLEXGRIP_SOURCE_DIR) + "/examples/" + name + ".toml");
     EXPECT_NO_THROW(study::validate(s)) << name;
   }
   // and refuse alike: the struct's message is the reader's after its "SOURCE:LINE: "

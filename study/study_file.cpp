@@ -1,12 +1,12 @@
-#include "app/study.hpp"
+#include "study/study_file.hpp"
 
-#include "app/default_study.hpp"
-#include "app/errors.hpp"
-#include "app/inputs.hpp"
-#include "app/units.hpp"
-#include "app/yaml_study.hpp"
 #include "blm/kalman.hpp"
 #include "blm/thesis_dataset.hpp"
+#include "errors/errors.hpp"
+#include "study/default_study.hpp"
+#include "study/input_file.hpp"
+#include "study/units.hpp"
+#include "study/yaml_study.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -20,7 +20,10 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace flexgrip::app {
+namespace flexgrip::study {
+
+using GripperSpec = Gripper;
+using MechanismSpec = reduction::MechanismDescription;
 
 std::string_view default_study_text() { return embedded_default_study; }
 
@@ -845,4 +848,4 @@ Study parse_study_yaml(std::string_view text, const std::string& source) {
   }
 }
 
-}  // namespace flexgrip::app
+}  // namespace flexgrip::study

@@ -1,8 +1,8 @@
-#include "app/study_document.hpp"
+#include "study/study_document.hpp"
 
-#include "app/inputs.hpp"
-#include "app/yaml_study.hpp"
 #include "errors/errors.hpp"
+#include "study/input_file.hpp"
+#include "study/yaml_study.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace flexgrip::app {
+namespace flexgrip::study {
 
 namespace {
 
@@ -464,4 +464,4 @@ std::string study_toml_text(const std::string& path) {
   return is_yaml_path(path) ? toml_from_yaml(text, study_source(path)).toml : text;
 }
 
-}  // namespace flexgrip::app
+}  // namespace flexgrip::study

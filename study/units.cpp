@@ -1,4 +1,4 @@
-#include "app/units.hpp"
+#include "study/units.hpp"
 
 #include <array>
 #include <cctype>
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace flexgrip::app {
+namespace flexgrip::study {
 
 namespace {
 
@@ -153,4 +153,4 @@ double parse_quantity(std::string_view text, Dimension d, const std::string& fie
   return si;
 }
 
-}  // namespace flexgrip::app
+}  // namespace flexgrip::study

@@ -1,4 +1,4 @@
-#include "app/yaml_study.hpp"
+#include "study/yaml_study.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace flexgrip::app {
+namespace flexgrip::study {
 
 namespace {
 
@@ -218,4 +218,4 @@ std::string yaml_from_toml(std::string_view text) {
   return std::string(y.c_str()) + "\n";
 }
 
-}  // namespace flexgrip::app
+}  // namespace flexgrip::study
