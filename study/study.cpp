@@ -101,14 +101,37 @@ void within(const std::string& key, double v, double lo, double hi, const char* 
   if (!(v >= lo && v <= hi)) refuse(key, si(v, unit), valid);
 }
 
+/// A quantity that must be positive, in the reader's words (study_file.cpp's positive and
+/// at_most): "key: must be > 0 N/m", "key: 2e+09 (SI) is not valid; expected at most 1e9 N/m".
+void positive_up_to(const std::string& key, double v, const std::string& must, double limit, const std::string& shown) {
+  if (!(v > 0.0)) throw InputError(key + ": " + must);
+  if (v > limit) refuse(key, fmt::format("{:g} (SI)", v), "expected at most " + shown);
+}
+
 }  // namespace
+
+const std::vector<LinkageRange>& linkage_ranges() {
+  constexpr double deg = std::numbers::pi / 180.0;
+  using L = reduction::LinkageChoices;
+  static const std::vector<LinkageRange> r{
+      {"proximal_contact_angle", &L::proximal_contact_angle, true, -60 * deg, 80 * deg, "-60 deg to 80 deg"},
+      {"distal_contact_angle", &L::distal_contact_angle, true, -30 * deg, 85 * deg, "-30 deg to 85 deg"},
+      {"pivot_above_contact", &L::pivot_above_contact, false, 0.0, 0.2, "0 mm to 200 mm"},
+      {"surface_offset", &L::surface_offset, false, 0.0, 0.05, "0 mm to 50 mm"},
+      {"distal_lever", &L::distal_lever, false, 1e-4, 0.05, "0.1 mm to 50 mm"},
+      {"opening_stroke", &L::opening_stroke, false, 0.0, 0.05, "0 mm to 50 mm"},
+      {"palm_offset", &L::palm_offset, false, -0.02, 0.02, "-20 mm to 20 mm (> 0: the palm pressed into the nominal object)"}};
+  return r;
+}
 
 void validate(const Study& s) {
   const auto& m = s.material;
-  within("material.youngs_modulus", m.youngs_modulus, 1e3, 1e12, "Pa", "expected 1 kPa to 1000 GPa");
+  positive_up_to("material.youngs_modulus", m.youngs_modulus, "must be > 0 Pa", 1e12, "1000 GPa");
+  if (m.youngs_modulus < 1e3)
+    refuse("material.youngs_modulus", si(m.youngs_modulus, "Pa"), "expected 1 kPa to 1000 GPa (softer than any solid)");
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
     refuse("material.poisson_ratio", si(m.poisson_ratio, ""), "expected a value in (-1, 0.5)");
-  within("material.density", m.density, 1e-3, 1e5, "kg/m^3", "expected a density > 0 up to 100 000 kg/m^3");
+  positive_up_to("material.density", m.density, "must be > 0 kg/m^3", 1e5, "100 000 kg/m^3 (osmium is 22 590)");
   for (const auto& h : s.hinges) h.validate();  // (its errors name hinges[id].field)
   for (std::size_t i = 0; i < s.springs.size(); ++i) {
     within(fmt::format("springs[{}].stiffness", i), s.springs[i].stiffness, 1e-12, 1e6, "N·m/rad", "expected > 0 up to 1e6 N·m/rad");
@@ -119,10 +142,18 @@ void validate(const Study& s) {
   const auto& g = s.gripper;
   if (g.hinge_model != "fem" && g.hinge_model != "table")
     refuse("gripper.hinge_model", "\"" + g.hinge_model + "\"", "expected \"fem\" or \"table\"");
-  within("gripper.contact_radius", g.contact_radius, 1e-9, 1.0, "m", "expected a radius > 0 up to 1 m");
-  within("gripper.contact_stiffness", g.contact_stiffness, 1e-9, 1e9, "N/m", "expected > 0 up to 1e9 N/m (steel on steel)");
-  within("gripper.object_support", g.object_support, 1e-9, 1e9, "N/m", "expected > 0 up to 1e9 N/m");
+  positive_up_to("gripper.contact_radius", g.contact_radius, "must be a length > 0 mm", 1.0, "1 m");
+  positive_up_to("gripper.contact_stiffness", g.contact_stiffness, "must be > 0 N/m", 1e9, "1e9 N/m (steel on steel)");
+  positive_up_to("gripper.object_support", g.object_support, "must be > 0 N/m (it keeps an object whose contacts open in place)", 1e9,
+                 "1e9 N/m");
   within("gripper.friction", g.friction, 0.0, 2.0, "", "expected a Coulomb coefficient in [0, 2]");
+  for (const auto& r : linkage_ranges())
+    within(std::string("gripper.") + r.key, g.linkage.*r.member, r.lower, r.upper, r.angle ? "rad" : "m",
+           std::string("expected ") + r.valid);
+  s.prony.validate("creep");
+  // a relaxation time of 5e-324 s stalled the hold's time integration; 1e10 s is three centuries
+  for (std::size_t i = 0; i < s.prony.times.size(); ++i)
+    within(fmt::format("creep.times[{}]", i), s.prony.times[i], 1e-6, 1e10, "s", "expected a relaxation time of 1 µs to 1e10 s");
   if (g.hinge_width_correction && g.hinge_model != "fem")
     refuse("gripper.hinge_width_correction", "true", "expected false with hinge_model = \"table\" (it corrects the FEM hinges)");
   if (!(g.hinge_stroke >= 5.0 * std::numbers::pi / 180.0 && g.hinge_stroke <= 80.0 * std::numbers::pi / 180.0))
@@ -135,8 +166,9 @@ void validate(const Study& s) {
   if (s.sigma.size() != n) refuse("object.sigma", fmt::format("{} values", s.sigma.size()), fmt::format("expected {}, one per x_bar", n));
   for (Eigen::Index i = 0; i < n; ++i)
     within(fmt::format("object.sigma[{}]", i + 1), s.sigma(i), 0.0, 1.0, "m", "expected a standard deviation of 0 to 1 m");
-  within("object.force_bound", s.force_bound, 1e-12, 1e5, "N", "expected > 0 up to 100 kN");
-  within("object.mass", s.mass, 1e-6, 1e3, "kg", "expected 1 mg to 1000 kg");
+  positive_up_to("object.force_bound", s.force_bound, "must be > 0 N", 1e5, "100 kN");
+  positive_up_to("object.mass", s.mass, "must be > 0 kg", 1e3, "1000 kg");
+  if (s.mass < 1e-6) refuse("object.mass", si(s.mass, "kg"), "expected 1 mg to 1000 kg");
   within("object.safety_factor", s.safety_factor, 1.0, 100.0, "", "expected 1 to 100");
   for (Eigen::Index i = 0; i < s.u_nominal.size(); ++i)
     within(fmt::format("inputs.nominal[{}]", i + 1), s.u_nominal(i), -1e5, 1e5, "N", "expected a finite force within 100 kN");

@@ -127,6 +127,17 @@ struct Study {
 /// ranges with the file's line.
 void validate(const Study& s);
 
+/// The range of one of the reconstruction's choices (`[gripper]` keys beyond Table V): the one
+/// table the reader and validate both check them against.
+struct LinkageRange {
+  const char* key;                            ///< under [gripper]
+  double reduction::LinkageChoices::*member;  ///< its value, SI
+  bool angle;                                 ///< rad (else m)
+  double lower, upper;                        ///< SI
+  const char* valid;                          ///< the range as a user writes it
+};
+[[nodiscard]] const std::vector<LinkageRange>& linkage_ranges();
+
 /// What differs between the designs, for a warning: "material, hinges" (empty when the same).
 [[nodiscard]] std::string design_differences(const Study& study, const Study& thesis);
 

@@ -564,14 +564,8 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
       if (!(v >= lo && v <= hi)) r.fail(r.find(key), key, fmt::format("{:g} {} is not valid; expected {}", v, si_unit(d), valid));
       if (r.find(key) && top.raw().get("mechanism")) reconstruction_keys.push_back(std::string("gripper.") + key);
     };
-    constexpr double deg = std::numbers::pi / 180.0;
-    ranged("proximal_contact_angle", Dimension::angle, l.proximal_contact_angle, -60 * deg, 80 * deg, "-60 deg to 80 deg");
-    ranged("distal_contact_angle", Dimension::angle, l.distal_contact_angle, -30 * deg, 85 * deg, "-30 deg to 85 deg");
-    ranged("pivot_above_contact", Dimension::length, l.pivot_above_contact, 0.0, 0.2, "0 mm to 200 mm");
-    ranged("surface_offset", Dimension::length, l.surface_offset, 0.0, 0.05, "0 mm to 50 mm");
-    ranged("distal_lever", Dimension::length, l.distal_lever, 1e-4, 0.05, "0.1 mm to 50 mm");
-    ranged("opening_stroke", Dimension::length, l.opening_stroke, 0.0, 0.05, "0 mm to 50 mm");
-    ranged("palm_offset", Dimension::length, l.palm_offset, -0.02, 0.02, "-20 mm to 20 mm (> 0: the palm pressed into the nominal object)");
+    for (const auto& range : linkage_ranges())  // (validate checks the struct against the same table)
+      ranged(range.key, range.angle ? Dimension::angle : Dimension::length, l.*range.member, range.lower, range.upper, range.valid);
   }
   if (top.raw().get("creep")) {
     Reader r = top.table("creep", {"source", "times", "weights"});

@@ -90,6 +90,20 @@ def test_bad_override_is_an_input_error_with_the_command_lines_message(cli):
     assert isinstance(e.value, ValueError) and isinstance(e.value, fg.Error)
 
 
+def test_a_value_set_in_python_is_refused_as_the_command_line_refuses_it(cli):
+    # study.validate on the struct before any stage: the CLI's message after its "--set "
+    for key, value, attr in [("gripper.friction", "5", ("gripper", "friction", 5.0)),
+                             ("gripper.contact_stiffness", "-1 N/mm", ("gripper", "contact_stiffness", -1e3)),
+                             ("gripper.hinge_stroke", "85 deg", ("gripper", "hinge_stroke", math.radians(85)))]:
+        s = fg.default_study()
+        setattr(getattr(s, attr[0]), attr[1], attr[2])
+        with pytest.raises(fg.InputError) as e:
+            fg.blm_stage(s)
+        r = cli.run("--set", f"{key}={value}", "prbm")
+        assert r.returncode == 3
+        assert r.stderr == f"flexgrip: error: --set {e.value}\n", (r.stderr, str(e.value))
+
+
 def test_unknown_key_and_missing_file(cli, tmp_path):
     with pytest.raises(fg.InputError) as e:
         fg.load_study(set={"hinges.3.thicknes": "1 mm"})

@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <numbers>
 
 using namespace flexgrip;
 
@@ -226,6 +228,58 @@ TEST(StudyValidation, EveryStudyTheReadersAcceptPassesTheStructsChecks) {
     ADD_FAILURE() << "NaN friction accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "gripper.friction: nan is not valid; expected a Coulomb coefficient in [0, 2]");
+  }
+}
+
+TEST(StudyValidation, TheStructRefusesWhatTheReaderRefusesWithTheSameMessage) {
+  // each value set once in the study's text (the reader: "SOURCE:LINE: key: …") and once on the
+  // struct (study::validate, what Python and a C++ caller get): the same message after the line
+  struct Case {
+    std::string find, replace;
+    std::function<void(study::Study&)> set;
+  };
+  constexpr double deg = std::numbers::pi / 180.0;
+  const std::vector<Case> cases{
+      {"friction = 0.0", "friction = 5.0", [](auto& s) { s.gripper.friction = 5.0; }},
+      {"contact_stiffness = \"2.6 N/mm\"", "contact_stiffness = \"-1 N/mm\"", [](auto& s) { s.gripper.contact_stiffness = -1e3; }},
+      {"hinge_stroke = \"30 deg\"", "hinge_stroke = \"85 deg\"", [&](auto& s) { s.gripper.hinge_stroke = 85 * deg; }},
+      {"proximal_contact_angle = \"16 deg\"", "proximal_contact_angle = \"85 deg\"",
+       [&](auto& s) { s.gripper.linkage.proximal_contact_angle = 85 * deg; }},
+      {"opening_stroke = \"11 mm\"", "opening_stroke = \"60 mm\"", [](auto& s) { s.gripper.linkage.opening_stroke = 0.06; }},
+      {"distal_lever = \"5 mm\"", "distal_lever = \"0.01 mm\"", [](auto& s) { s.gripper.linkage.distal_lever = 1e-5; }},
+      {"palm_offset = \"0 mm\"", "palm_offset = \"25 mm\"", [](auto& s) { s.gripper.linkage.palm_offset = 0.025; }},
+      {"poisson_ratio = 0.4", "poisson_ratio = 0.5", [](auto& s) { s.material.poisson_ratio = 0.5; }},
+      {"safety_factor = 1.2", "safety_factor = 0.5", [](auto& s) { s.safety_factor = 0.5; }},
+      {"force_bound = \"15.35 N\"", "force_bound = \"0 N\"", [](auto& s) { s.force_bound = 0.0; }},
+      {"times = { unit = \"s\", values = [1, 10", "times = { unit = \"s\", values = [1e-7, 10", [](auto& s) { s.prony.times[0] = 1e-7; }},
+      {"youngs_modulus = \"1.42 GPa\"", "youngs_modulus = \"2000 GPa\"", [](auto& s) { s.material.youngs_modulus = 2e12; }},
+      {"youngs_modulus = \"1.42 GPa\"", "youngs_modulus = \"0.5 kPa\"", [](auto& s) { s.material.youngs_modulus = 500.0; }},
+      {"density = \"930 kg/m^3\"", "density = \"-1 kg/m^3\"", [](auto& s) { s.material.density = -1.0; }},
+      {"contact_radius = \"38 mm\"", "contact_radius = \"2 m\"", [](auto& s) { s.gripper.contact_radius = 2.0; }},
+      {"object_support = \"0.2 N/mm\"", "object_support = \"0 N/mm\"", [](auto& s) { s.gripper.object_support = 0.0; }},
+      {"mass = \"0.15 kg\"", "mass = \"1e-4 g\"", [](auto& s) { s.mass = 1e-7; }},
+  };
+  for (const auto& c : cases) {
+    std::string text(study::default_study_text());
+    const auto at = text.find(c.find);
+    ASSERT_NE(at, std::string::npos) << c.find;
+    text.replace(at, c.find.size(), c.replace);
+    std::string from_reader, from_struct;
+    try {
+      (void)study::parse_study(text, "<default>");
+    } catch (const std::invalid_argument& e) {
+      from_reader = e.what();
+    }
+    auto s = thesis();
+    c.set(s);
+    try {
+      study::validate(s);
+    } catch (const std::invalid_argument& e) {
+      from_struct = e.what();
+    }
+    ASSERT_EQ(from_reader.rfind("<default>:", 0), 0u) << c.replace << ": " << from_reader;
+    const auto line_end = from_reader.find(": ", std::string("<default>:").size());
+    EXPECT_EQ(from_reader.substr(line_end + 2), from_struct) << c.replace;
   }
 }
 
