@@ -30,7 +30,7 @@ namespace flexgrip::app {
 namespace {
 
 using nlohmann::json;
-constexpr double mm = 1e3;  // m → mm for display
+constexpr double per_mm = 1e3;  // m → mm for display (mesh/ uses mm = 1e-3: a millimetre in m)
 
 /// "x", "y", or the pull-out angle from the x axis ("30°").
 std::string direction_text(const blm::ControlResult& r) {
@@ -154,8 +154,8 @@ Table metrics_table(const std::vector<const blm::SubsetEvaluation*>& cols, bool 
     t.add_row(r);
   };
   if (monte_carlo) {
-    row("mean abs(e_x) [mm]", [](const auto& e) { return fixed(e.mean_abs_param_error * mm, 3); });
-    row("mean ‖e_x‖ [mm]", [](const auto& e) { return fixed(e.mean_param_error_norm * mm, 3); });
+    row("mean abs(e_x) [mm]", [](const auto& e) { return fixed(e.mean_abs_param_error * per_mm, 3); });
+    row("mean ‖e_x‖ [mm]", [](const auto& e) { return fixed(e.mean_param_error_norm * per_mm, 3); });
   }
   const int contacts = cols.empty() ? 0 : static_cast<int>(cols.front()->eigenvalues_nominal.size());
   for (int k = 0; k < contacts; ++k)
@@ -184,8 +184,8 @@ Table ranking_table(const std::vector<blm::SubsetEvaluation>& all, std::size_t t
     std::vector<std::string> r{std::to_string(e.rank), id_list(e.sensors),   fe_cell(e.control_y),
                                fa_cell(e.control_y),   fe_cell(e.control_x), fa_cell(e.control_x)};
     for (int k = 0; k < shown; ++k) r.push_back(sig(e.eigenvalues_nominal(k), 4));
-    r.push_back(e.sampled || !any_sampled ? fixed(e.mean_abs_param_error * mm, 3) : "—");
-    r.push_back(e.sampled || !any_sampled ? fixed(e.mean_param_error_norm * mm, 3) : "—");
+    r.push_back(e.sampled || !any_sampled ? fixed(e.mean_abs_param_error * per_mm, 3) : "—");
+    r.push_back(e.sampled || !any_sampled ? fixed(e.mean_param_error_norm * per_mm, 3) : "—");
     t.add_row(r);
   }
   return t;
@@ -264,7 +264,7 @@ std::string sensor_report(const Context& ctx, const SensorStudy& s, std::size_t 
   std::ostringstream o;
   const Study& st = ctx.study;
   o << fmt::format("# Sensor selection — dataset {}, prior σ = {:g} mm, {}, {} Monte-Carlo objects (seed {})\n\n", ctx.model.name,
-                   st.sigma.maxCoeff() * mm, confidence_text(st), st.monte_carlo_samples, st.seed);
+                   st.sigma.maxCoeff() * per_mm, confidence_text(st), st.monte_carlo_samples, st.seed);
   std::vector<const blm::SubsetEvaluation*> singles{find_subset(s.all, {})};
   for (const auto& c : st.sensors)
     if (const auto* e = find_subset(s.all, {c.id})) singles.push_back(e);
@@ -411,7 +411,7 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   const double dx = (study.x_bar - model.x_bar).cwiseAbs().maxCoeff();
   if (dx > 1e-9)
     throw std::invalid_argument(study.source + ": object.x_bar differs from the linearisation point of dataset '" + model.name +
-                                "' by up to " + fmt::format("{:g}", dx * mm) +
+                                "' by up to " + fmt::format("{:g}", dx * per_mm) +
                                 " mm; a BLM holds only at its own x̄ (regenerate the dataset for a new object)");
   const double du = (study.u_nominal - model.u_bar).cwiseAbs().maxCoeff();
   if (du > 1e-9)
@@ -555,9 +555,9 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
   o << fmt::format("# Posterior from sensors {} — dataset {}\n\n", id_list(ids), ctx.model.name);
   Table t({"parameter", "x̄ [mm]", "x̂ [mm]", "x̂ − x̄ [mm]", "σ prior [mm]", "σ posterior [mm]"});
   for (int i = 0; i < ctx.model.param_count(); ++i)
-    t.add_row({ctx.model.param_name(i), fixed(ctx.model.x_bar(i) * mm, 3), fixed(post.mean(i) * mm, 3),
-               fixed((post.mean(i) - ctx.model.x_bar(i)) * mm, 3), fixed(ctx.study.sigma(i) * mm, 3),
-               fixed(std::sqrt(post.cov(i, i)) * mm, 3)});
+    t.add_row({ctx.model.param_name(i), fixed(ctx.model.x_bar(i) * per_mm, 3), fixed(post.mean(i) * per_mm, 3),
+               fixed((post.mean(i) - ctx.model.x_bar(i)) * per_mm, 3), fixed(ctx.study.sigma(i) * per_mm, 3),
+               fixed(std::sqrt(post.cov(i, i)) * per_mm, 3)});
   o << t.markdown() << "\n";
   Table tf({"contact", "f̂ at ū [N]", "σ [N]"});
   for (int i = 0; i < ctx.model.contact_count(); ++i)
@@ -647,7 +647,7 @@ std::string dataset_report(const blm::BlmModel& m) {
   std::ostringstream o;
   o << fmt::format("# BLM dataset '{}' in the thesis's Appendix C layout (printed transposed, as the thesis does)\n\n", m.name);
   o << "x̄ [mm] = [";
-  for (int i = 0; i < m.param_count(); ++i) o << (i ? " " : "") << fmt::format("{:g}", m.x_bar(i) * mm);
+  for (int i = 0; i < m.param_count(); ++i) o << (i ? " " : "") << fmt::format("{:g}", m.x_bar(i) * per_mm);
   o << "]\nū [N] = [" << fmt::format("{:g} {:g} {:g}", m.u_bar(0), m.u_bar(1), m.u_bar(2)) << "]\nf̄ [N] = [";
   for (int i = 0; i < m.contact_count(); ++i) o << (i ? " " : "") << fmt::format("{:.3f}", m.f_bar(i));
   o << "]\n\n";

@@ -251,7 +251,7 @@ OptimizeSetup read_optimize_setup(const std::string& text, const std::string& so
   return setup;
 }
 
-std::string optimised_study_text(const OptimizeSetup& setup, const study::DesignResult& r, std::string* warning) {
+std::string optimized_study_text(const OptimizeSetup& setup, const study::DesignResult& r, std::string* warning) {
   StudyDocument& doc = *setup.doc;
   const auto& variables = setup.problem.variables;
   for (std::size_t i = 0; i < variables.size(); ++i) doc.set(variables[i].key, r.best.values(static_cast<Eigen::Index>(i)));
@@ -295,9 +295,9 @@ ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
     setup.problem.progress = [&ctx](int evaluation, double objective, double worst) {
       ctx.err << fmt::format("optimize: design {}, objective {:.5g}, least margin {:.3g}\n", evaluation, objective, worst);
     };
-  const study::DesignResult r = study::optimise_design(setup.problem);
+  const study::DesignResult r = study::optimize_design(setup.problem);
   std::string warning;
-  const std::string optimised = optimised_study_text(setup, r, &warning);
+  const std::string optimised = optimized_study_text(setup, r, &warning);
   if (!warning.empty()) ctx.err << "flexgrip: warning: optimize: " << warning << "\n";
   const Parsed p{setup.problem};
   const auto& variables = setup.problem.variables;

@@ -28,7 +28,7 @@ struct OptimizeSetup {
 /// [selection] best_sensors) written in place, read back with every check. When the placed
 /// sensors cannot be written (the study names no best_sensors list of that length), a comment
 /// says them and `warning` is set.
-[[nodiscard]] std::string optimised_study_text(const OptimizeSetup& setup, const study::DesignResult& result, std::string* warning);
+[[nodiscard]] std::string optimized_study_text(const OptimizeSetup& setup, const study::DesignResult& result, std::string* warning);
 
 struct OptimizeArgs {
   std::string optimize_file;  ///< TOML with the [optimize] table; empty: the study's own

@@ -68,10 +68,10 @@ void bind_optimize(py::module_& m) {
         study::DesignResult r;
         {
           py::gil_scoped_release free_gil;
-          r = study::optimise_design(setup.problem);
+          r = study::optimize_design(setup.problem);
         }
         std::string warning;
-        const std::string toml = app::optimised_study_text(setup, r, &warning);
+        const std::string toml = app::optimized_study_text(setup, r, &warning);
         return py::make_tuple(r, setup.problem.variables, toml);
       },
       py::arg("path") = py::none(), py::arg("set") = py::none(), py::arg("table") = py::none(), py::arg("max_evaluations") = py::none(),

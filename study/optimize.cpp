@@ -470,7 +470,7 @@ std::string nlopt_reason(nlopt_result code) {
 
 /// One geometry optimisation from `start` with `sensors` and `m` constraints (their count does not
 /// depend on the design); the best feasible design, and why it stopped.
-std::string optimise_once(const DesignProblem& problem, DesignEvaluator& evaluator, const std::vector<int>& sensors,
+std::string optimize_once(const DesignProblem& problem, DesignEvaluator& evaluator, const std::vector<int>& sensors,
                           const Eigen::VectorXd& start, unsigned m, std::optional<DesignPoint>& best, bool& converged, int& iterations) {
   const auto n = static_cast<unsigned>(problem.variables.size());
   Run run{problem, evaluator, sensors, Eigen::VectorXd(n), Eigen::VectorXd(n), {}, {}, 0, {}};
@@ -508,7 +508,7 @@ std::string optimise_once(const DesignProblem& problem, DesignEvaluator& evaluat
 
 }  // namespace
 
-DesignResult optimise_design(const DesignProblem& problem) {
+DesignResult optimize_design(const DesignProblem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
   if (problem.variables.empty()) throw InputError("optimize.variables", "none", "name at least one study value to optimise");
   Eigen::VectorXd start(static_cast<Eigen::Index>(problem.variables.size()));
@@ -576,7 +576,7 @@ DesignResult optimise_design(const DesignProblem& problem) {
   const int rounds = problem.place_sensors ? std::max(1, problem.sensor_rounds) : 1;
   for (int round = 0; round < rounds; ++round) {
     std::optional<DesignPoint> found;
-    r.message = optimise_once(problem, evaluator, sensors, from, static_cast<unsigned>(r.start.constraints.size()), found, r.converged,
+    r.message = optimize_once(problem, evaluator, sensors, from, static_cast<unsigned>(r.start.constraints.size()), found, r.converged,
                               r.iterations);
     if (found && (!best || found->objective > best->objective || best->sensors != sensors)) best = found;
     if (!best) break;

@@ -171,6 +171,6 @@ struct DesignResult {
 /// Optimises the problem from its variables' starts. Throws InputError when a start is outside
 /// its bounds or the starting design cannot be evaluated, and Infeasible (exit 5) when no design
 /// the optimiser reached meets the constraints.
-[[nodiscard]] DesignResult optimise_design(const DesignProblem& problem);
+[[nodiscard]] DesignResult optimize_design(const DesignProblem& problem);
 
 }  // namespace flexgrip::study
