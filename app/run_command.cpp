@@ -484,6 +484,8 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const bool has_hinge_1 = std::any_of(st.hinges.begin(), st.hinges.end(), [](const auto& h) { return h.id == 1; });
   const bool thesis_layout = [&] {
     if (st.x_bar.size() != 12) return false;
+    for (const int id : {2, 8, 10})  // Table IV's sensors
+      if (std::none_of(st.sensors.begin(), st.sensors.end(), [&](const auto& c) { return c.id == id; })) return false;
     if (!st.mechanism) return true;
     int found = 0;
     for (const auto& c : st.mechanism->contacts) found += c.name == "palm" || c.name == "left proximal" || c.name == "left distal";
@@ -496,8 +498,8 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     if (n == "sensors-regenerated" && ctx.model.name == "regenerated")
       return "the study's own dataset is the regenerated BLM (see sensors)";
     if (n == "validation" && !thesis_layout)
-      return "the validation compares with the thesis's experiments: it needs contacts named left proximal, left distal and palm and "
-             "the thesis's 12 object parameters";
+      return "the validation compares with the thesis's experiments: it needs contacts named left proximal, left distal and palm, "
+             "the thesis's 12 object parameters and sensors 2, 8 and 10 (Table IV's)";
     return "";
   };
   for (const auto& n : wanted)
@@ -853,8 +855,14 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   for (const auto& r : records)
     stage_table.add_row({r.name, r.title, fmt::format("{:.2f}", r.seconds), r.cached ? "yes, build " + r.cached_build.substr(0, 12) : "no",
                          std::to_string(r.files.size())});
-  md << stage_table.markdown() << "\n"
-     << "Every table below has its data beside this report (Markdown, JSON, CSV in the stage's folder)"
+  md << stage_table.markdown() << "\n";
+  if (a.stages.empty()) {  // what the study's gripper does not allow, named (stages asked for by --stages are refused instead)
+    std::string skipped;
+    for (const auto& n : run_stage_names())
+      if (const std::string why = unavailable(n); !why.empty()) skipped += fmt::format("- **{}**: {}\n", n, why);
+    if (!skipped.empty()) md << "Stages not run for this study:\n\n" << skipped << "\n";
+  }
+  md << "Every table below has its data beside this report (Markdown, JSON, CSV in the stage's folder)"
      << (has_tfch ? "; the deformed hinges are in\n`hinges/*.vtu` and `hinges-3d/*.vtu` for ParaView" : "") << ". The Prony series is "
      << (ctx.study.prony_source == "assumed" ? "ASSUMED (no public PA2200 creep data exist)" : ctx.study.prony_source) << ".\n\n";
   std::optional<std::vector<study::HingeSummary>> h2, h3;

@@ -960,7 +960,7 @@ TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err,
             "flexgrip: error: --stages: \"validation\" is not valid; the validation compares with the thesis's experiments: it needs "
-            "contacts named left proximal, left distal and palm and the thesis's 12 object parameters\n");
+            "contacts named left proximal, left distal and palm, the thesis's 12 object parameters and sensors 2, 8 and 10 (Table IV's)\n");
 }
 
 TEST(Cli, AYamlStudyReadsLikeTheTomlOneAndPointsErrorsAtItsLines) {
@@ -1193,3 +1193,33 @@ TEST(Cli, CalculixRunsTheExportedDeckAndAgreesOnK0AndTheStroke) {
   EXPECT_NEAR(k0_ccx / k0, 1.0, 1e-5) << k0_ccx << " vs " << k0;
   EXPECT_NEAR(m10_ccx / m10, 1.0, 1e-5) << m10_ccx << " vs " << m10;
 }
+
+class ShippedExample : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedExample, RunsWholeWithEveryStageRunOrNamedAsNotApplying) {
+  // `flexgrip run examples/NAME.toml` whole (Cli.EveryExampleRunsEndToEnd runs chosen stages and
+  // checks the sizes): exit 0, a report; each of the nine stages either in its
+  // stage table or named under "Stages not run" with the reason (thumb.toml used to exit 3 when
+  // the validation stage asked for Table IV's sensors 2, 8, 10 of its six)
+  const std::string name = GetParam();
+  const fs::path out = temp_path("example-" + name);
+  const auto r = run("--quiet --out " + out.string() + " run --no-cache " + FLEXGRIP_TEST_SOURCE + "/../examples/" + name + ".toml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string report = slurp(out / "report.md");
+  for (const char* stage : {"hinges", "hinges-3d", "creep", "blm", "sensors", "sensors-regenerated", "control", "validation", "figures"}) {
+    const bool ran = report.find("| " + std::string(stage) + " ") != std::string::npos && fs::exists(out / stage);
+    const bool named = report.find("- **" + std::string(stage) + "**: ") != std::string::npos;
+    EXPECT_NE(ran, named) << name << ": stage " << stage << (ran ? " ran and is named as not run" : " neither ran nor is named");
+  }
+  EXPECT_NE(report.find("- Grasp check on the PRBM: **"), std::string::npos) << name;
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, ShippedExample,
+                         ::testing::Values("thesis", "gauges", "parallel-jaw", "three-phalanx", "thumb", "calibrate-thesis",
+                                           "calibrate-thesis-lengths"),
+                         [](const auto& example) {
+                           std::string n = example.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
