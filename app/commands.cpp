@@ -365,29 +365,6 @@ void report(Context& ctx, const std::string& stem, const std::string& text, cons
   write_outputs(ctx, files);
 }
 
-blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std::string& warning) {
-  warning.clear();
-  const std::string choice = option == "auto" ? std::string() : option;
-  if (option == "auto" && study.dataset != study::DatasetChoice::automatic) {  // --dataset auto overrides the study's choice
-    Study automatic = study;
-    automatic.dataset = study::DatasetChoice::automatic;
-    return resolve_dataset(automatic, "", warning);
-  }
-  const auto thesis_design = [&] { return study::design_differences(study, parse_study(default_study_text(), "<default>")); };
-  if (choice == "regenerated" || (choice.empty() && study.dataset == study::DatasetChoice::regenerated))
-    return study::regenerate_blm(study);
-  if (choice == "thesis" || (choice.empty() && study.dataset == study::DatasetChoice::thesis)) {
-    const std::string diff = thesis_design();
-    if (!diff.empty())
-      warning = "dataset \"thesis\": the thesis's Appendix C matrices are used for a design that differs from the thesis gripper (" + diff +
-                "); set dataset = \"auto\" or \"regenerated\" to linearise this design's PRBM";
-    return load_dataset("thesis");
-  }
-  if (!choice.empty()) return load_dataset(choice);
-  if (study.dataset == study::DatasetChoice::file) return load_dataset(study.dataset_path);
-  return thesis_design().empty() ? load_dataset("thesis") : study::regenerate_blm(study);
-}
-
 std::string study_text(const GlobalOptions& g) {
   if (g.sets.empty())
     return g.study_path.empty() ? std::string(default_study_text()) : read_input_file(g.study_path, "a study (TOML or YAML)");

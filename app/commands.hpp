@@ -5,6 +5,7 @@
 #include "app/inputs.hpp"
 #include "app/study.hpp"
 #include "blm/blm_model.hpp"
+#include "study/dataset_file.hpp"
 #include "study/stages.hpp"
 
 #include <iosfwd>
@@ -43,10 +44,7 @@ struct Context {
   std::string dataset_warning;
 };
 
-/// The BLM a study runs on (docs/input-format.md, [study] dataset): `option` (--dataset) or the
-/// study's choice; "auto" takes the thesis's matrices for the thesis's design and regenerates
-/// them otherwise. `warning` is set when the thesis's matrices are used for another design.
-[[nodiscard]] blm::BlmModel resolve_dataset(const Study& study, const std::string& option, std::string& warning);
+using study::resolve_dataset;  // (study/dataset_file.hpp)
 
 /// Loads the study and dataset named in `g`, checking that they agree on x̄ and ū. Without
 /// `with_model` the dataset is not resolved (the model stays empty): for commands that solve the

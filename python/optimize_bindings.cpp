@@ -2,9 +2,9 @@
 /// table read as `flexgrip optimize` reads them (app's read_optimize_setup), every trial value
 /// set in the study's TOML and read again.
 
-#include "app/optimize_command.hpp"
 #include "python/bindings.hpp"
 #include "study/optimize.hpp"
+#include "study/optimize_file.hpp"
 #include "study/study_document.hpp"
 #include "study/study_file.hpp"
 
@@ -62,8 +62,8 @@ void bind_optimize(py::module_& m) {
          const std::optional<int>& max_evaluations) {
         const std::string source = study::study_source(path.value_or(""));
         const std::string text = study::with_overrides(study::study_toml_text(path.value_or("")), source, override_strings(set));
-        app::OptimizeSetup setup =
-            app::read_optimize_setup(text, source, table.value_or(text), table ? "optimize table" : source, table.has_value());
+        study::OptimizeSetup setup =
+            study::read_optimize_setup(text, source, table.value_or(text), table ? "optimize table" : source, table.has_value());
         if (max_evaluations) setup.problem.max_evaluations = *max_evaluations;
         study::DesignResult r;
         {
@@ -71,7 +71,7 @@ void bind_optimize(py::module_& m) {
           r = study::optimize_design(setup.problem);
         }
         std::string warning;
-        const std::string toml = app::optimized_study_text(setup, r, &warning);
+        const std::string toml = study::optimized_study_text(setup, r, &warning);
         return py::make_tuple(r, setup.problem.variables, toml);
       },
       py::arg("path") = py::none(), py::arg("set") = py::none(), py::arg("table") = py::none(), py::arg("max_evaluations") = py::none(),

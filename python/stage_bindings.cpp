@@ -2,8 +2,7 @@
 /// returning its result struct, vectors and matrices as NumPy arrays in SI. The long solves
 /// release the GIL; a hinge table's progress callback takes it back for the call.
 
-#include "app/commands.hpp"
-#include "app/dataset_io.hpp"
+#include "study/dataset_file.hpp"
 
 #include <nlohmann/json.hpp>
 #include "blm/control_law.hpp"
@@ -227,20 +226,20 @@ void bind_control(py::module_& m) {
       .def("contact_forces", &blm::BlmModel::contact_forces, py::arg("x"), py::arg("u"), "f(x, u), N; x in m, u in N")
       .def("sensor_readings", &blm::BlmModel::sensor_readings, py::arg("x"), "s(x), SI")
       .def(
-          "to_json", [](const blm::BlmModel& b) { return app::dataset_to_json(b).dump(2); },
+          "to_json", [](const blm::BlmModel& b) { return study::dataset_to_json(b).dump(2); },
           "The dataset JSON that `flexgrip blm --out` writes and --dataset reads.")
       .def("__repr__", [](const blm::BlmModel& b) {
         return "BlmModel(" + b.name + ", n_x=" + std::to_string(b.param_count()) + ", n_c=" + std::to_string(b.contact_count()) +
                ", n_s=" + std::to_string(b.sensor_count()) + ")";
       });
   m.def(
-      "load_dataset", [](const std::string& path) { return app::load_dataset(path); }, py::arg("name_or_path"),
+      "load_dataset", [](const std::string& path) { return study::load_dataset(path); }, py::arg("name_or_path"),
       "A BLM dataset: \"thesis\" (Appendix C) or a dataset JSON file.");
   m.def(
       "resolve_dataset",
       [](const study::Study& s, const std::string& dataset) {
         std::string warning;
-        auto model = app::resolve_dataset(s, dataset, warning);
+        auto model = study::resolve_dataset(s, dataset, warning);
         if (!warning.empty()) PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1);
         return model;
       },

@@ -2,7 +2,6 @@
 /// their fields read and written in SI, and the ways to read one (the embedded thesis gripper, a
 /// TOML or YAML file or text, the command line's --set overrides).
 
-#include "app/commands.hpp"
 #include "errors/errors.hpp"
 #include "python/bindings.hpp"
 #include "study/study.hpp"

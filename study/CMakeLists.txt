@@ -16,6 +16,9 @@ add_library(flexgrip_study
   units.cpp
   yaml_study.cpp
   input_file.cpp
+  optimize_file.cpp
+  dataset_file.cpp
+  dataset_choice.cpp
   models.cpp
   stages.cpp
   solves.cpp
@@ -28,5 +31,5 @@ target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOU
                                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_target_properties(flexgrip_study PROPERTIES EXPORT_NAME study)
 target_link_libraries(flexgrip_study
-  PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::errors
+  PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::errors nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt Ceres::ceres GSL::gsl NLopt::nlopt tomlplusplus::tomlplusplus yaml-cpp flexgrip::warnings)

@@ -382,3 +382,24 @@ TEST(StudyDocument, SetsValuesByKeyAndWritesThemInPlace) {
   EXPECT_EQ(back.value("mechanism.contacts[pälm–side].point[2]", "f").value, -3.5);
   EXPECT_EQ(back.value("gripper.contact_stiffness", "f").value, 4.25);
 }
+
+// (moved from tests/study: the exit codes are the CLI's)
+TEST(StudyErrors, EveryKindMapsToItsDocumentedExitCode) {
+  using namespace flexgrip;
+  EXPECT_EQ(flexgrip::app::exit_code(InputError("f", "1", "2")), flexgrip::app::ExitCode::bad_input);
+  EXPECT_EQ(flexgrip::app::exit_code(std::invalid_argument("a parser's own error")), flexgrip::app::ExitCode::bad_input);
+  EXPECT_EQ(flexgrip::app::exit_code(NoConvergence("x")), flexgrip::app::ExitCode::no_convergence);
+  EXPECT_EQ(flexgrip::app::exit_code(Infeasible("x")), flexgrip::app::ExitCode::infeasible);
+  EXPECT_EQ(flexgrip::app::exit_code(IoError("x")), flexgrip::app::ExitCode::io);
+  EXPECT_EQ(flexgrip::app::exit_code(std::runtime_error("a bug")), flexgrip::app::ExitCode::internal);
+  // a prefix keeps the kind
+  try {
+    try {
+      throw NoConvergence("Newton stopped at 40 %");
+    } catch (...) {
+      rethrow_with_prefix("run: stage blm: ");
+    }
+  } catch (const NoConvergence& e) {
+    EXPECT_STREQ(e.what(), "run: stage blm: Newton stopped at 40 %");
+  }
+}

@@ -9,7 +9,7 @@ add_library(fuzz_parsers STATIC
   ${PROJECT_SOURCE_DIR}/study/units.cpp
   ${PROJECT_SOURCE_DIR}/study/input_file.cpp
   ${PROJECT_SOURCE_DIR}/app/inputs.cpp
-  ${PROJECT_SOURCE_DIR}/app/dataset_io.cpp
+  ${PROJECT_SOURCE_DIR}/study/dataset_file.cpp
   ${PROJECT_SOURCE_DIR}/study/yaml_study.cpp
   ${PROJECT_SOURCE_DIR}/study/study.cpp
   ${PROJECT_SOURCE_DIR}/fem/material/prony.cpp

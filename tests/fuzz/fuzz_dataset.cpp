@@ -1,6 +1,6 @@
 // libFuzzer target for the BLM dataset reader (`--dataset FILE`, docs/input-format.md): any bytes
 // must give a dataset or std::invalid_argument with one line (tests/fuzz/fuzz_check.hpp).
-#include "app/dataset_io.hpp"
+#include "study/dataset_file.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 #include <cstddef>

@@ -1,6 +1,6 @@
 // The study library: models built once, stages as functions, the error kinds and what the
 // study's design has to do with the thesis's matrices.
-#include "app/errors.hpp"
+#include "errors/errors.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "reduction/hinge_model.hpp"
 #include "study/calibration.hpp"
@@ -81,29 +81,9 @@ TEST(StudyModels, AnImpossibleNominalLoadIsBadInputAndAnImpossibleGraspSaysHowFa
     FAIL() << "expected NoConvergence";
   } catch (const NoConvergence& e) {
     EXPECT_EQ(e.kind(), ErrorKind::no_convergence);
-    EXPECT_EQ(app::exit_code(e), app::ExitCode::no_convergence);
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("the nominal grasp has no equilibrium: ", 0), 0u) << msg;
     EXPECT_NE(msg.find("% of the way"), std::string::npos) << msg;
-  }
-}
-
-TEST(StudyErrors, EveryKindMapsToItsDocumentedExitCode) {
-  EXPECT_EQ(app::exit_code(InputError("f", "1", "2")), app::ExitCode::bad_input);
-  EXPECT_EQ(app::exit_code(std::invalid_argument("a parser's own error")), app::ExitCode::bad_input);
-  EXPECT_EQ(app::exit_code(NoConvergence("x")), app::ExitCode::no_convergence);
-  EXPECT_EQ(app::exit_code(Infeasible("x")), app::ExitCode::infeasible);
-  EXPECT_EQ(app::exit_code(IoError("x")), app::ExitCode::io);
-  EXPECT_EQ(app::exit_code(std::runtime_error("a bug")), app::ExitCode::internal);
-  // a prefix keeps the kind
-  try {
-    try {
-      throw NoConvergence("Newton stopped at 40 %");
-    } catch (...) {
-      rethrow_with_prefix("run: stage blm: ");
-    }
-  } catch (const NoConvergence& e) {
-    EXPECT_STREQ(e.what(), "run: stage blm: Newton stopped at 40 %");
   }
 }
 

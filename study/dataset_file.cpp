@@ -1,8 +1,8 @@
-#include "app/dataset_io.hpp"
+#include "study/dataset_file.hpp"
 
-#include "app/errors.hpp"
-#include "app/inputs.hpp"
 #include "blm/thesis_dataset.hpp"
+#include "errors/errors.hpp"
+#include "study/input_file.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace flexgrip::app {
+namespace flexgrip::study {
 
 namespace {
 
@@ -205,4 +205,4 @@ blm::BlmModel load_dataset(const std::string& name_or_path) {
   return parse_dataset(read_input_file(name_or_path, "a BLM dataset (JSON; or use \"thesis\")"), name_or_path);
 }
 
-}  // namespace flexgrip::app
+}  // namespace flexgrip::study
