@@ -103,6 +103,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     return out;
   };
   r.elements = m.element_count();
+  std::vector<GaugePoint> root_points;  // where the root strain reads, located once
+  if constexpr (Dim == 2) root_points = root_strain_points(m, hinge);
 
   // small-angle stiffness: the condensed tangent of the undeformed hinge
   const Problem base(body, m, hinge_boundary<Dim>(m, o.support, 0.0, 0.0));
@@ -176,7 +178,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       c.tangent_stiffness = rotational_tangent(K, o.support);
       const Eigen::VectorXd u = p.displacements(q, to);
       c.gauge_strains = gauges(u);
-      if constexpr (Dim == 2) c.root_strain = root_strain(m, u, hinge);
+      if constexpr (Dim == 2) c.root_strain = root_strain(m, u, hinge, root_points);
       const auto states = body.element_states(u);
       for (const auto& e : states) {
         c.max_principal_strain = std::max(c.max_principal_strain, e.max_principal_strain);

@@ -36,8 +36,8 @@ Eigen::Vector2d gauge_point(const mesh::HingeGeometry& hinge, const StrainGauge&
   return (g.position - 0.5) * hinge.leaf_length * d + g.side * 0.5 * hinge.thickness * n;
 }
 
-double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge, const StrainGauge& g) {
-  const Eigen::Vector2d p = gauge_point(hinge, g), d = leaf_direction(g.leaf);
+GaugePoint locate_gauge(const mesh::TriMesh& mesh, const mesh::HingeGeometry& hinge, const StrainGauge& g) {
+  const Eigen::Vector2d p = gauge_point(hinge, g);
   // the element of the gauge's leaf whose corner triangle holds p (the leaves overlap at the crossing)
   int best = -1;
   double best_margin = -std::numeric_limits<double>::infinity();
@@ -60,8 +60,12 @@ double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const m
   if (best < 0 || best_margin < -1e-9)
     throw InputError(fmt::format("strain gauge on leaf {} at {:g} of its length, side {:+d}", g.leaf, g.position, g.side), "its point",
                      "no element of the leaf holds it (is the gauge on the leaf?)");
-  const auto& c = mesh.elements[static_cast<std::size_t>(best)];
-  const tri6::ShapeGradient dN = tri6::shape_gradient(best_local.x(), best_local.y());
+  return {best, best_local, leaf_direction(g.leaf)};
+}
+
+double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const GaugePoint& at) {
+  const auto& c = mesh.elements[static_cast<std::size_t>(at.element)];
+  const tri6::ShapeGradient dN = tri6::shape_gradient(at.local.x(), at.local.y());
   Eigen::Matrix2d J = Eigen::Matrix2d::Zero(), G = Eigen::Matrix2d::Zero();  // ∂X/∂ξ and ∂u/∂ξ
   for (int a = 0; a < 6; ++a) {
     const int node = c[static_cast<std::size_t>(a)];
@@ -69,21 +73,55 @@ double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const m
     G += u.segment<2>(2 * node) * dN.row(a);
   }
   const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + G * J.inverse();
-  return (F * d).norm() - 1.0;
+  return (F * at.direction).norm() - 1.0;
 }
 
-double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge) {
+double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge, const StrainGauge& g) {
+  return gauge_strain(mesh, u, locate_gauge(mesh, hinge, g));
+}
+
+namespace {
+constexpr int root_points_per_run = 9;  // readings per leaf face and end
+}  // namespace
+
+std::vector<GaugePoint> root_strain_points(const mesh::TriMesh& mesh, const mesh::HingeGeometry& hinge) {
   // 3 t from the end, and half that, both short of the crossing (t < L/4)
   const double L = hinge.leaf_length, reach = std::min(3.0 * hinge.thickness, 0.25 * L - hinge.fillet_radius);
   const double near = (hinge.fillet_radius + 0.5 * reach) / L, far = (hinge.fillet_radius + reach) / L;
-  double out = 0.0;
+  std::vector<GaugePoint> out;
   for (int leaf : {1, 2})
     for (int side : {1, -1})
-      for (bool tip : {false, true}) {
-        const auto at = [&](double s) { return gauge_strain(mesh, u, hinge, {leaf, tip ? 1.0 - s : s, side}); };
-        out = std::max(out, 2.0 * at(near) - at(far));
-      }
+      for (bool tip : {false, true})
+        for (int k = 0; k < root_points_per_run; ++k) {
+          const double s = near + (far - near) * k / (root_points_per_run - 1);
+          out.push_back(locate_gauge(mesh, hinge, {leaf, tip ? 1.0 - s : s, side}));
+        }
   return out;
+}
+
+double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge,
+                   const std::vector<GaugePoint>& points) {
+  // per run, a least-squares line through the readings against their distance from the end
+  // (from the fillet's end), taken at the end: single readings jump where they cross an element
+  // boundary (the T6 strain field is discontinuous there)
+  const double L = hinge.leaf_length, reach = std::min(3.0 * hinge.thickness, 0.25 * L - hinge.fillet_radius);
+  const double near = 0.5 * reach / L, far = reach / L;
+  double out = 0.0;
+  for (std::size_t run = 0; run + root_points_per_run <= points.size(); run += root_points_per_run) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int k = 0; k < root_points_per_run; ++k) {
+      const double x = near + (far - near) * k / (root_points_per_run - 1);
+      const double y = gauge_strain(mesh, u, points[run + static_cast<std::size_t>(k)]);
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    const double n = root_points_per_run, slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    out = std::max(out, (sy - slope * sx) / n);
+  }
+  return out;
+}
+
+double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge) {
+  return root_strain(mesh, u, hinge, root_strain_points(mesh, hinge));
 }
 
 }  // namespace flexgrip::fem

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace flexgrip::fem {
 
 struct StrainGauge {
@@ -29,18 +31,40 @@ struct StrainGauge {
 /// Where the gauge sits in the hinge's profile, reference configuration, m.
 [[nodiscard]] Eigen::Vector2d gauge_point(const mesh::HingeGeometry& hinge, const StrainGauge& gauge);
 
+/// Where a gauge reads on the profile mesh: its element, its point in the element's local
+/// coordinates and the leaf's direction (found once, read at every state).
+struct GaugePoint {
+  int element = -1;
+  Eigen::Vector2d local = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction = Eigen::Vector2d::Zero();
+};
+
+/// The gauge located on the mesh. Throws InputError when no element of its leaf holds its point.
+[[nodiscard]] GaugePoint locate_gauge(const mesh::TriMesh& mesh, const mesh::HingeGeometry& hinge, const StrainGauge& gauge);
+
+/// The reading at a located gauge for the displacement field u (two per node, m).
+[[nodiscard]] double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const GaugePoint& at);
+
 /// The gauge's reading for the displacement field u (two per node, m) of the profile mesh.
 /// Throws InputError when no element of the gauge's leaf holds its point.
 [[nodiscard]] double gauge_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge,
                                   const StrainGauge& gauge);
 
 /// The structural strain at the leaf ends, the beam's surface strain there: on each face of each
-/// leaf, at both ends, the surface strain along the leaf read at 1.5 t and 3 t from the end (from
-/// the end of a root fillet; nearer for leaves too thick to reach 3 t short of L/4) and
-/// extrapolated linearly to it, ε = 2 ε(1.5 t) − ε(3 t); the largest tension of the eight. A sharp
+/// leaf, at both ends, the surface strain along the leaf read at nine points over 1.5 t … 3 t from
+/// the end (from the end of a root fillet; nearer for leaves too thick to reach 3 t short of L/4),
+/// a least-squares line through them taken at the end; the largest tension of the eight. (Two
+/// readings extrapolated, 2 ε(1.5 t) − ε(3 t), jumped by up to 5 % where a point crossed an
+/// element boundary as the leaf's t/L changed: the T6 strain field is discontinuous there.) A sharp
 /// root is a re-entrant corner whose peak strain grows without bound as the mesh is refined; its
 /// perturbation of the beam's field decays within about a thickness (Saint-Venant), so this
 /// measure does not see it and converges (docs/solver.md). Pure bending at curvature κ gives κ t/2.
 [[nodiscard]] double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge);
+
+/// The reading points of root_strain on the mesh, located once (8 runs of 9 points), and the
+/// root strain read at them: what a stroke of many states uses.
+[[nodiscard]] std::vector<GaugePoint> root_strain_points(const mesh::TriMesh& mesh, const mesh::HingeGeometry& hinge);
+[[nodiscard]] double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge,
+                                 const std::vector<GaugePoint>& points);
 
 }  // namespace flexgrip::fem

@@ -53,7 +53,7 @@ enum class DesignAlgorithm {
 
 /// What a design must hold (a margin ≥ 0 for each).
 struct DesignLimits {
-  double min_strain_margin = 0.0;  ///< each hinge's 1 − peak/allowable strain at the stroke, ≥ this (fraction)
+  double min_strain_margin = 0.0;  ///< each hinge's 1 − root strain/allowable over the stroke, ≥ this (fraction)
   std::optional<double> min_k0;    ///< each hinge's K0 ≥ this, N·m/rad
   std::optional<double> max_k0;    ///< each hinge's K0 ≤ this, N·m/rad
   /// The grasp check (the same objects and noise at every design) holds ≥ this fraction p of its

@@ -58,7 +58,7 @@ struct SweepPlan {
 
 /// The metrics a sweep can record. Per-hinge and per-contact metrics give one column each.
 ///   K0             each hinge's small-angle stiffness, N·m/rad (the hinge table)
-///   strain_margin  each hinge's 1 − peak/allowable strain at the table's stroke, and the least
+///   strain_margin  each hinge's 1 − root strain/allowable over the table's stroke, and the least
 ///   f_bar          each contact's force in the frictionless nominal grasp (the BLM's f̄), N
 ///   held           % of the grasp check's objects held (closed loop on the PRBM)
 ///   pull_out       the largest vertical pull-out force at the study's confidence and sensors, N,

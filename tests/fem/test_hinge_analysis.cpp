@@ -241,7 +241,7 @@ TEST(HingeAnalysis2D, RootFilletsStiffenAndMakeTheStrainMeshIndependent) {
 }
 
 TEST(HingeAnalysis2D, TheRootStrainIsTheBeamsAndConvergesWhereThePeakDoesNot) {
-  // fem::root_strain: the surface strain at 1.5 t and 3 t from each leaf end, extrapolated to it
+  // fem::root_strain: a line through the surface strain read over 1.5 t … 3 t from each leaf end, at the end
   const auto h = fm::thesis_hinges()[0];
   auto run = [&](double angle, int k) {
     auto o = quick();
@@ -254,12 +254,12 @@ TEST(HingeAnalysis2D, TheRootStrainIsTheBeamsAndConvergesWhereThePeakDoesNot) {
     return r.curve.back();
   };
   // small angle: the leaves bend uniformly (K0 = Σ EI/L), so the root strain is t θ/(2L);
-  // measured 1.0076 and 1.0098 × on 20×4 and 80×16
+  // measured 1.0071 and 1.0098 × on 20×4 and 80×16
   for (int k : {1, 4}) {
     const auto c = run(1 * deg, k);
     EXPECT_NEAR(c.root_strain / (h.thickness * c.angle / (2.0 * h.leaf_length)), 1.0, 0.015) << k;
   }
-  // at 20°: 1.1563, 1.1653, 1.1635 × t θ/(2L) on 20×4, 40×8, 80×16 (within 0.6 % of 160×32's
+  // at 20°: 1.1602, 1.1650, 1.1638 × t θ/(2L) on 20×4, 40×8, 80×16 (within 0.3 % of 160×32's
   // 1.1637), where the sharp corner's peak goes 1.125, 1.137, 1.185 (and 1.376 on 160×32)
   const auto c1 = run(20 * deg, 1), c2 = run(20 * deg, 2), c4 = run(20 * deg, 4);
   EXPECT_NEAR(c1.root_strain / c4.root_strain, 1.0, 0.01);
