@@ -9,6 +9,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  flexgrip::fuzz::must_parse_or_reject([&] { (void)flexgrip::app::parse_dataset(text, "<fuzz>.json"); });
+  flexgrip::fuzz::must_parse_or_reject([&] { (void)flexgrip::study::parse_dataset(text, "<fuzz>.json"); });
   return 0;
 }
