@@ -120,8 +120,4 @@ double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const me
   return out;
 }
 
-double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge) {
-  return root_strain(mesh, u, hinge, root_strain_points(mesh, hinge));
-}
-
 }  // namespace flexgrip::fem

@@ -59,10 +59,7 @@ struct GaugePoint {
 /// root is a re-entrant corner whose peak strain grows without bound as the mesh is refined; its
 /// perturbation of the beam's field decays within about a thickness (Saint-Venant), so this
 /// measure does not see it and converges (docs/solver.md). Pure bending at curvature κ gives κ t/2.
-[[nodiscard]] double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge);
-
-/// The reading points of root_strain on the mesh, located once (8 runs of 9 points), and the
-/// root strain read at them: what a stroke of many states uses.
+/// `points` are root_strain_points(mesh, hinge), located once for a stroke of many states.
 [[nodiscard]] std::vector<GaugePoint> root_strain_points(const mesh::TriMesh& mesh, const mesh::HingeGeometry& hinge);
 [[nodiscard]] double root_strain(const mesh::TriMesh& mesh, const Eigen::VectorXd& u, const mesh::HingeGeometry& hinge,
                                  const std::vector<GaugePoint>& points);

@@ -110,6 +110,12 @@ void positive_up_to(const std::string& key, double v, const std::string& must, d
 
 }  // namespace
 
+std::string hinge_stroke_problem(double stroke) {
+  constexpr double deg = std::numbers::pi / 180.0;
+  if (stroke >= 5.0 * deg && stroke <= 80.0 * deg) return {};
+  return fmt::format("{:g} deg is not valid; expected 5 deg to 80 deg (the ± range the hinge models are fitted over)", stroke / deg);
+}
+
 const std::vector<LinkageRange>& linkage_ranges() {
   constexpr double deg = std::numbers::pi / 180.0;
   using L = reduction::LinkageChoices;
@@ -156,9 +162,7 @@ void validate(const Study& s) {
     within(fmt::format("creep.times[{}]", i), s.prony.times[i], 1e-6, 1e10, "s", "expected a relaxation time of 1 µs to 1e10 s");
   if (g.hinge_width_correction && g.hinge_model != "fem")
     refuse("gripper.hinge_width_correction", "true", "expected false with hinge_model = \"table\" (it corrects the FEM hinges)");
-  if (!(g.hinge_stroke >= 5.0 * std::numbers::pi / 180.0 && g.hinge_stroke <= 80.0 * std::numbers::pi / 180.0))
-    refuse("gripper.hinge_stroke", fmt::format("{:g} deg", g.hinge_stroke * 180.0 / std::numbers::pi),
-           "expected 5 deg to 80 deg (the ± range the hinge models are fitted over)");
+  if (const std::string why = hinge_stroke_problem(g.hinge_stroke); !why.empty()) throw InputError("gripper.hinge_stroke: " + why);
   const auto n = s.x_bar.size();
   if (n < 2 || n % 2 != 0) refuse("object.x_bar", fmt::format("{} values", n), "expected an even count, at least 2");
   for (Eigen::Index i = 0; i < n; ++i)

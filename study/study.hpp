@@ -138,6 +138,10 @@ struct LinkageRange {
 };
 [[nodiscard]] const std::vector<LinkageRange>& linkage_ranges();
 
+/// Why `gripper.hinge_stroke` (rad) is refused ("… is not valid; expected 5 deg to 80 deg …"), or
+/// empty: the one check the reader and validate both make.
+[[nodiscard]] std::string hinge_stroke_problem(double stroke);
+
 /// What differs between the designs, for a warning: "material, hinges" (empty when the same).
 [[nodiscard]] std::string design_differences(const Study& study, const Study& thesis);
 

@@ -549,10 +549,7 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
     g.load_dependence = r.boolean("load_dependence", g.load_dependence);
     g.hinge_width_correction = r.boolean("hinge_width_correction", g.hinge_width_correction);
     g.hinge_stroke = r.quantity("hinge_stroke", Dimension::angle, g.hinge_stroke);
-    if (!(g.hinge_stroke >= 5.0 * std::numbers::pi / 180.0 && g.hinge_stroke <= 80.0 * std::numbers::pi / 180.0))
-      r.fail(r.find("hinge_stroke"), "hinge_stroke",
-             fmt::format("{:g} deg is not valid; expected 5 deg to 80 deg (the ± range the hinge models are fitted over)",
-                         g.hinge_stroke * 180.0 / std::numbers::pi));
+    if (const std::string why = hinge_stroke_problem(g.hinge_stroke); !why.empty()) r.fail(r.find("hinge_stroke"), "hinge_stroke", why);
     g.friction = r.number("friction", g.friction);
     if (!(g.friction >= 0.0 && g.friction <= 2.0))
       r.fail(r.find("friction"), "friction", describe(*r.find("friction")) + " is not valid; expected a Coulomb coefficient in [0, 2]");
