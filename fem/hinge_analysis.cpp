@@ -14,6 +14,8 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <thread>
@@ -52,12 +54,59 @@ Boundary<Dim> hinge_boundary(const typename HyperelasticBody<Dim>::Mesh& m, Bloc
   return bc;
 }
 
+namespace {
+
+std::atomic<long> meshes_built{0};
+
+/// What a hinge's mesh depends on: its sizes (not its id) and the mesh settings of its model.
+template <int Dim>
+std::vector<double> mesh_key(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
+  std::vector<double> k{h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius};
+  if constexpr (Dim == 2)
+    k.insert(k.end(), {double(o.mesh.divisions_along), double(o.mesh.divisions_across), o.mesh.grading, o.mesh.fillet_radius});
+  else
+    k.insert(k.end(), {double(o.mesh_3d.divisions_along), double(o.mesh_3d.divisions_across), double(o.mesh_3d.layers), o.mesh_3d.grading,
+                       o.mesh_3d.fillet_radius});
+  return k;
+}
+
+/// The meshes made so far in this process, each made once: a hinge table and its relaxations
+/// (or a sweep's cases) mesh a hinge once. Bounded: emptied when it reaches `capacity` meshes.
+template <int Dim>
+class MeshMemo {
+ public:
+  using Mesh = typename HyperelasticBody<Dim>::Mesh;
+  std::shared_ptr<const Mesh> get(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
+    const auto key = mesh_key<Dim>(h, o);
+    {
+      const std::lock_guard lock(mutex_);
+      if (const auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+    }
+    std::shared_ptr<const Mesh> m;
+    if constexpr (Dim == 2)
+      m = std::make_shared<const Mesh>(mesh::mesh_tfch_profile(h, o.mesh));
+    else
+      m = std::make_shared<const Mesh>(mesh::mesh_tfch_solid(h, o.mesh_3d));
+    ++meshes_built;
+    const std::lock_guard lock(mutex_);
+    if (meshes_.size() >= capacity) meshes_.clear();
+    return meshes_.emplace(key, m).first->second;  // a mesh made meanwhile by another thread is the same mesh
+  }
+
+ private:
+  static constexpr std::size_t capacity = 64;
+  std::mutex mutex_;
+  std::map<std::vector<double>, std::shared_ptr<const Mesh>> meshes_;
+};
+
+}  // namespace
+
+long hinge_meshes_built() { return meshes_built.load(); }
+
 template <int Dim>
 typename HyperelasticBody<Dim>::Mesh hinge_mesh(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
-  if constexpr (Dim == 2)
-    return mesh::mesh_tfch_profile(h, o.mesh);
-  else
-    return mesh::mesh_tfch_solid(h, o.mesh_3d);
+  static MeshMemo<Dim> memo;
+  return *memo.get(h, o);
 }
 
 template Boundary<2> hinge_boundary<2>(const mesh::TriMesh&, BlockSupport, double, double);

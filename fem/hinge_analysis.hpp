@@ -127,9 +127,15 @@ template <int Dim>
                                                         const HingeAnalysisOptions& options, int threads,
                                                         const HingeProgress& progress = {});
 
-/// The hinge's mesh for the model of dimension Dim with the options' mesh settings.
+/// The hinge's mesh for the model of dimension Dim with the options' mesh settings. A hinge of
+/// the same sizes with the same settings is meshed once per process (the meshes are kept, at
+/// most 64 of each dimension): the hinge table and its relaxation FEM share one mesh.
 template <int Dim>
 [[nodiscard]] typename HyperelasticBody<Dim>::Mesh hinge_mesh(const mesh::HingeGeometry& hinge, const HingeAnalysisOptions& options);
+
+/// How many hinge meshes this process has made (not taken from those kept): what a command costs
+/// in meshing, for the tests.
+[[nodiscard]] long hinge_meshes_built();
 
 /// The hinge's boundary on its mesh: the fixed block's nodes clamped, the moving block a rigid
 /// master at the crossing point with its rotation prescribed to `angle` (rad) and `axial` (N)

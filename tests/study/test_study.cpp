@@ -63,6 +63,22 @@ TEST(StudyModels, TheHingeTableGivesTheSameHingeModelsAsSolvingThemAlone) {
   }
 }
 
+TEST(StudyModels, TheHingeTableAndItsRelaxationsMeshEachHingeOnce) {
+  // `flexgrip hinges` on a changed design: the table's 2-D FEM and the relaxation FEM behind its
+  // K(t) columns share each hinge's mesh, and asking again meshes nothing
+  auto s = thesis();
+  for (auto& h : s.hinges) h.thickness *= 1.0137;  // sizes no other test of this process meshes
+  const long before = fem::hinge_meshes_built();
+  const auto table = study::hinge_table(s, {});
+  EXPECT_EQ(fem::hinge_meshes_built() - before, static_cast<long>(s.hinges.size()));
+  const auto again = study::hinge_table(s, {});
+  EXPECT_EQ(fem::hinge_meshes_built() - before, static_cast<long>(s.hinges.size()));
+  for (std::size_t i = 0; i < table.responses.size(); ++i) {
+    EXPECT_EQ(again.responses[i].small_angle_stiffness, table.responses[i].small_angle_stiffness);
+    EXPECT_EQ(again.relaxed[i], table.relaxed[i]);
+  }
+}
+
 TEST(StudyModels, AnImpossibleNominalLoadIsBadInputAndAnImpossibleGraspSaysHowFarItGot) {
   auto s = thesis();
   s.u_nominal(2) = 1e7;  // N: beyond the study's documented range, as a file's would be
