@@ -15,6 +15,7 @@
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/library_versions.hpp"
 #include "study/models.hpp"
+#include "study/run.hpp"
 #include "study/stages.hpp"
 #include "viz/library_versions.hpp"
 
@@ -66,8 +67,6 @@ void write_file(const fs::path& p, const std::string& content) {
   fs::create_directories(p.parent_path());
   write_whole_file(p, content, p, Sync::staged);  // the scratch folder is renamed into place whole
 }
-
-/// The study's own text: the file, or the embedded default.
 
 /// The named top-level tables of a study, re-serialised: the inputs of a stage. A stage keyed
 /// on {"material", "hinges"} is not invalidated by a new sensor noise. A dotted name
@@ -250,6 +249,16 @@ struct StageSpec {
   std::vector<std::string> inputs;  ///< study tables its results depend on; empty = the whole study
   double typical_seconds;           ///< for the progress estimate
   StageBody body;
+};
+
+/// The run's store (study::StageStore) as two functions: the cache and the output folder below.
+struct StageCallbacks final : study::StageStore {
+  std::function<bool(const std::string&, int, int, study::StudyRun&)> on_restore;
+  std::function<void(const std::string&, study::StudyRun&)> on_keep;
+  bool restore(const std::string& stage, int index, int count, study::StudyRun& run) override {
+    return on_restore(stage, index, count, run);
+  }
+  void keep(const std::string& stage, study::StudyRun& run) override { on_keep(stage, run); }
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -442,12 +451,6 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
 
 }  // namespace
 
-const std::vector<std::string>& run_stage_names() {
-  static const std::vector<std::string> names{"hinges",  "hinges-3d",  "creep",  "blm", "sensors", "sensors-regenerated",
-                                              "control", "validation", "figures"};
-  return names;
-}
-
 namespace {
 
 /// `message` with each scratch folder ".D.run-PID" written as the folder D it was to become:
@@ -466,45 +469,14 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     throw InputError("--out", "\"" + ctx.global.out_dir + "\"", "expected a folder of its own to create or replace (not ., .. or /)");
   // checked before any work: a file where the folder goes fails now, not after the stages
   if (fs::exists(target) && !fs::is_directory(target)) throw IoError(target.string() + ": exists and is not a folder");
-  std::set<std::string> wanted;
-  if (!a.stages.empty()) {
-    std::stringstream list(a.stages);
-    for (std::string id; std::getline(list, id, ',');) {
-      if (std::find(run_stage_names().begin(), run_stage_names().end(), id) == run_stage_names().end()) {
-        std::string all;
-        for (const auto& n : run_stage_names()) all += (all.empty() ? "" : ", ") + n;
-        throw std::invalid_argument("--stages: \"" + id + "\" is not valid; expected a comma-separated list of " + all);
-      }
-      wanted.insert(id);
-    }
-  }
+  std::vector<std::string> wanted;
+  std::stringstream list(a.stages);
+  for (std::string id; !a.stages.empty() && std::getline(list, id, ',');) wanted.push_back(id);
   const Study& st = ctx.study;
-  // what a stage needs from the study; a gripper without TFCH hinges has no FEM stages
   const bool has_tfch = !st.hinges.empty();
-  const bool has_hinge_1 = std::any_of(st.hinges.begin(), st.hinges.end(), [](const auto& h) { return h.id == 1; });
-  const bool thesis_layout = [&] {
-    if (st.x_bar.size() != 12) return false;
-    for (const int id : {2, 8, 10})  // Table IV's sensors
-      if (std::none_of(st.sensors.begin(), st.sensors.end(), [&](const auto& c) { return c.id == id; })) return false;
-    if (!st.mechanism) return true;
-    int found = 0;
-    for (const auto& c : st.mechanism->contacts) found += c.name == "palm" || c.name == "left proximal" || c.name == "left distal";
-    return found == 3;
-  }();
-  const auto unavailable = [&](const std::string& n) -> std::string {
-    if ((n == "hinges" || n == "hinges-3d") && !has_tfch) return "the study has no TFCH [[hinges]] to analyse";
-    if (n == "creep" && (!st.springs.empty() || !has_hinge_1))
-      return "the creep stage needs every hinge to be a TFCH with a viscoelastic FEM, hinge 1 among them ([[springs]] have none)";
-    if (n == "sensors-regenerated" && ctx.model.name == "regenerated")
-      return "the study's own dataset is the regenerated BLM (see sensors)";
-    if (n == "validation" && !thesis_layout)
-      return "the validation compares with the thesis's experiments: it needs contacts named left proximal, left distal and palm, "
-             "the thesis's 12 object parameters and sensors 2, 8 and 10 (Table IV's)";
-    return "";
-  };
-  for (const auto& n : wanted)
-    if (const std::string why = unavailable(n); !why.empty()) throw InputError("--stages", "\"" + n + "\"", why);
-  const auto enabled = [&](const std::string& n) { return (wanted.empty() || wanted.count(n) > 0) && unavailable(n).empty(); };
+  const auto unavailable = [&](const std::string& n) { return study::stage_unavailable(st, n, ctx.model.name); };
+  const std::vector<std::string> to_run = study::stages_to_run(st, wanted, ctx.model.name, "--stages");
+  const auto enabled = [&](const std::string& n) { return std::find(to_run.begin(), to_run.end(), n) != to_run.end(); };
   const std::string text = study_text(ctx.global);
   const std::string input_hash = sha256(text);
   fs::path cache = a.cache_dir.empty() ? default_cache_dir() : fs::path(a.cache_dir);
@@ -528,56 +500,16 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   if (ec) throw IoError(target.string() + ": cannot create a folder next to it (" + ec.message() + ")");
   const fs::path root = scratch.path();
 
-  // Results in memory, each computed at most once in this run; a stage served from the cache
-  // leaves its slot empty and its facts restored.
+  // Results in memory, each computed at most once in this run (study::StudyRun); a stage served
+  // from the cache leaves them uncomputed and its facts restored.
   const blm::BlmModel thesis_dataset = load_dataset("thesis");
   const bool thesis_design = study::same_design(st, parse_study(default_study_text(), "<default>"));
-  std::optional<std::vector<study::HingeRelaxation>> relaxations;
-  std::optional<study::HingeTable> hinges_2d, hinges_3d;
-  std::optional<study::BlmStage> blm_result;
-  std::optional<blm::BlmModel> regenerated;
-  std::optional<study::CreepStage> creep_result;
-  std::optional<study::SensorStudy> sensors_result;
   std::map<std::string, json> facts;
-  double relaxation_seconds = 0.0;  // when they were computed, whichever stage asked first
-  const auto get_relaxations = [&]() -> const std::vector<study::HingeRelaxation>& {
-    if (!relaxations) {
-      const auto t0 = std::chrono::steady_clock::now();
-      relaxations = study::hinge_relaxations(st, study::creep_table_times());
-      relaxation_seconds = seconds_since(t0);
-    }
-    return *relaxations;
-  };
-  const fem::HingeProgress progress = [&](const fem::HingeResponse& r, int done, int total) {
+  study::RunOptions run_options;
+  run_options.progress = [&](const fem::HingeResponse& r, int done, int total) {
     if (!ctx.global.quiet) ctx.err << fmt::format("flexgrip: hinge {} done ({}/{})\n", r.id, done, total);
   };
-  const auto get_hinges_2d = [&]() -> const study::HingeTable& {
-    if (!hinges_2d) {
-      study::HingeTableOptions o;
-      o.analysis = study::HingeTableOptions::default_analysis(st.gripper.hinge_stroke);  // the models' stroke
-      hinges_2d = study::hinge_table(st, o, progress, &get_relaxations());
-    }
-    return *hinges_2d;
-  };
-  const auto get_blm = [&]() -> const study::BlmStage& {
-    if (!blm_result) blm_result = study::blm_stage(st, {}, has_tfch ? &get_hinges_2d() : nullptr);
-    return *blm_result;
-  };
-  // the regenerated BLM: the blm stage's when it ran, restored from its cache entry, or linearised here
-  const auto regenerated_model = [&]() -> const blm::BlmModel& {
-    if (!regenerated) {
-      if (blm_result)
-        regenerated = blm_result->model;
-      else if (facts.count("blm"))
-        regenerated = dataset_from_json(facts["blm"]["dataset"], "the blm stage's cache entry");
-      else {
-        const auto m = study::frictionless(
-            study::gripper_mechanism(st, has_tfch ? study::hinge_models(st, get_hinges_2d()) : study::hinge_models(st)));
-        regenerated = study::linearise_nominal(st, m, study::nominal_grasp(st, m));
-      }
-    }
-    return *regenerated;
-  };
+  study::StudyRun run(st, ctx.model, run_options);
   // the sensors and control stages on the study's own dataset ("thesis" for the thesis design
   // under dataset = "auto") and on the regenerated matrices
   const std::string own_folder = ctx.model.name == "thesis" ? "thesis" : "study";
@@ -585,7 +517,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   std::vector<StageSpec> specs;
   const std::vector<std::string> fem_inputs{"material", "hinges", "creep", "gripper.hinge_stroke"};
   specs.push_back({"hinges", "Hinge stiffness — 2-D nonlinear FEM", fem_inputs, 2.0, [&](const fs::path& dir, json& f) {
-                     const auto& t = get_hinges_2d();
+                     const auto& t = run.hinge_table();
                      const auto r = hinge_table_report(st, t, true);
                      write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
                      write_files(dir, r.vtu_files);
@@ -594,31 +526,24 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      return r.markdown;
                    }});
   specs.push_back({"hinges-3d", "Hinge stiffness — 3-D FEM (T10)", fem_inputs, 45.0, [&](const fs::path& dir, json& f) {
-                     study::HingeTableOptions o;
-                     o.analysis = study::HingeTableOptions::default_analysis(st.gripper.hinge_stroke);
-                     o.model = study::HingeModelKind::solid;
-                     o.analysis.axial_loads = {};
-                     o.analysis.support_angles = {0.0};
-                     hinges_3d = study::hinge_table(st, o, progress, &get_relaxations());
-                     const auto r = hinge_table_report(st, *hinges_3d, true);
+                     const auto& t = run.hinge_table_3d();
+                     const auto r = hinge_table_report(st, t, true);
                      write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
                      write_files(dir, r.vtu_files);
-                     f = {{"hinges", hinge_facts(*hinges_3d)}};
-                     if (!hinges_3d->converged()) throw NoConvergence(hinges_not_converged(*hinges_3d));
+                     f = {{"hinges", hinge_facts(t)}};
+                     if (!t.converged()) throw NoConvergence(hinges_not_converged(t));
                      return r.markdown;
                    }});
   specs.push_back({"creep", "Creep and relaxation", {}, 2.0, [&](const fs::path& dir, json& f) {
-                     const auto& relaxed = get_relaxations();  // computed with the hinge table when that ran first
-                     creep_result = study::creep_stage(st, blm_result ? &blm_result->mechanism : nullptr, &relaxed);
-                     creep_result->relaxation_seconds = relaxation_seconds;
-                     const auto table = creep_table_report(st, creep_result->relaxations, creep_result->relaxation_seconds);
-                     const auto hold = hold_report(st, creep_result->hold);
-                     const auto fem = creep_fem_report(st, creep_result->fem);
+                     const auto& creep = run.creep();  // its relaxations computed with the hinge table when that ran first
+                     const auto table = creep_table_report(st, creep.relaxations, creep.relaxation_seconds);
+                     const auto hold = hold_report(st, creep.hold);
+                     const auto fem = creep_fem_report(st, creep.fem);
                      write_files(dir / "table", {{"creep.md", table.markdown}, {"creep.json", table.json + "\n"}});
                      write_files(dir / "hold", {{"hold.md", hold.markdown}, {"hold.json", hold.json + "\n"}});
                      write_files(dir / "fem", {{"creep_fem.md", fem.markdown}, {"creep_fem.json", fem.json + "\n"}});
                      json control = json::array();
-                     for (const auto& row : creep_result->hold.control)
+                     for (const auto& row : creep.hold.control)
                        control.push_back({{"time", row.time},
                                           {"feasible", row.control.status == blm::ControlStatus::feasible},
                                           {"external_force", row.control.external_force}});
@@ -627,16 +552,16 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                    }});
   specs.push_back(
       {"blm", "The gripper's PRBM and the regenerated BLM", {}, 3.0, [&](const fs::path& dir, json& f) {
-         const auto r = blm_report(st, get_blm());
+         const auto r = blm_report(st, run.blm());
          write_files(dir,
                      {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
-         const auto& g = blm_result->grasp;
+         const auto& g = run.blm().grasp;
          json in_use = {{"beyond_fit", r.beyond_fit}, {"support_share", g.support_share}, {"support_force", g.support.force.norm()}};
          if (!g.most_deflected.name.empty())
            in_use["most_deflected"] = {{"hinge", g.most_deflected.name},
                                        {"deflection", g.most_deflected.deflection},
                                        {"fitted_range", g.most_deflected.fitted_range}};
-         f = {{"dataset", dataset_to_json(blm_result->model)},
+         f = {{"dataset", dataset_to_json(run.blm().model)},
               {"hinges_in_use", in_use},
               {"grasp",
                {{"samples", g.samples},
@@ -653,25 +578,23 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                    {},
                    2.0,
                    [&](const fs::path& dir, json&) {
-                     sensors_result = study::sensor_study(ctx.model, st);
-                     const auto files = sensor_files(ctx, *sensors_result);
+                     const auto files = sensor_files(ctx, run.sensors());
                      write_files(dir, files);
                      return files.front().second;
                    }});
   specs.push_back({"sensors-regenerated", "Sensor selection on the regenerated matrices", {}, 3.0, [&](const fs::path& dir, json&) {
-                     const QuietContext q(ctx, regenerated_model());
-                     const auto r = study::sensor_study(q.ctx.model, st);
-                     const auto files = sensor_files(q.ctx, r);
+                     const QuietContext q(ctx, run.regenerated());
+                     const auto files = sensor_files(q.ctx, run.sensors_regenerated());
                      write_files(dir, files);
                      return files.front().second;
                    }});
   specs.push_back({"control", "Control cases (Table III)", {}, 1.0, [&](const fs::path& dir, json&) {
                      std::string md;
                      std::vector<const blm::BlmModel*> models{&ctx.model};
-                     if (ctx.model.name != "regenerated") models.push_back(&regenerated_model());
+                     if (ctx.model.name != "regenerated") models.push_back(&run.regenerated());
                      for (const blm::BlmModel* model : models) {
                        const QuietContext q(ctx, *model);
-                       const auto files = cases_files(q.ctx, study::control_cases(*model, st, study::best_sensor_set(*model, st)));
+                       const auto files = cases_files(q.ctx, model == &ctx.model ? run.control() : run.control_regenerated());
                        write_files(dir / (model == &ctx.model ? own_folder : std::string("regenerated")), files);
                        md += (md.empty() ? "" : "\n") + files.front().second;
                      }
@@ -679,7 +602,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                    }});
   specs.push_back(
       {"validation", "Against the thesis's experiments (palm onsets, Table IV, Fig. 15)", {}, 10.0, [&](const fs::path& dir, json&) {
-         const study::ThesisValidation v = study::validate_thesis(st);
+         const study::ThesisValidation& v = run.validation();
          const ValidationReport r = validation_report(v);
          write_files(dir, {{"validation.md", r.markdown}, {"validation.json", r.json + "\n"}});
          std::string md = r.markdown;
@@ -709,19 +632,18 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                        md << "![" << caption << "](figures/" << what << ".png)\n\n*" << caption << ".*\n\n";
                      };
                      if (has_tfch) {
-                       const auto& h = get_hinges_2d();
+                       const auto& h = run.hinge_table();
                        plot("stiffness", "Tangent stiffness of every hinge over ±20° (2-D FEM)", hinge_plot(h, "stiffness"));
                        plot("moment", "Moment of every hinge over ±20° (2-D FEM)", hinge_plot(h, "moment"));
                        plot("strain", "Peak strain over the stroke and the allowable strain", hinge_plot(h, "strain"));
                      }
                      if (unavailable("creep").empty()) {
                        std::vector<study::HingeRelaxation> curves;
-                       for (const auto& r : get_relaxations()) curves.push_back(study::relaxation_curve(r, creep_plot_times()));
+                       for (const auto& r : run.relaxations()) curves.push_back(study::relaxation_curve(r, creep_plot_times()));
                        plot("creep", "Relaxation of each hinge's fitted viscoelastic spring", creep_plot(st, curves));
                      }
-                     plot("blm", "Thesis Fig. 11: PRBM contact forces against the linear and bi-linear models", blm_plot(get_blm()));
-                     if (!sensors_result) sensors_result = study::sensor_study(ctx.model, st);
-                     plot("sensors", "Sensor subsets ranked by the admissible pull-out force", sensors_plot(sensors_result->all));
+                     plot("blm", "Thesis Fig. 11: PRBM contact forces against the linear and bi-linear models", blm_plot(run.blm()));
+                     plot("sensors", "Sensor subsets ranked by the admissible pull-out force", sensors_plot(run.sensors().all));
                      plot("control", "The control law's feasible region (thesis Fig. 6)", control_plot(ctx));
                      RenderArgs r;
                      r.width = 1200;
@@ -740,7 +662,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      r.what = "gripper";
                      r.out = (dir / "gripper.png").string();
                      r.fa = fmt::format("{:g} N", st.u_nominal(2));
-                     render_gripper(q.ctx, get_blm().mechanism, r);
+                     render_gripper(q.ctx, run.blm().mechanism, r);
                      md << fmt::format(
                          "![The gripper holding the nominal object at f_a = {0:g} N](figures/gripper.png)\n\n*The gripper holding the "
                          "nominal object at f_a = {0:g} N: the PRBM's pose, each hinge its 2-D FEM profile at the PRBM's rotation of it "
@@ -750,96 +672,110 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      return md.str();
                    }});
 
+  const auto spec_of = [&](const std::string& name) -> const StageSpec& {
+    return *std::find_if(specs.begin(), specs.end(), [&](const StageSpec& sp) { return sp.name == name; });
+  };
   double typical_total = 0.0;
-  for (const auto& s : specs)
-    if (enabled(s.name)) typical_total += s.typical_seconds;
+  for (const auto& n : to_run) typical_total += spec_of(n).typical_seconds;
   std::vector<StageRecord> records;
   double typical_done = 0.0;
   const char* fail = std::getenv("FLEXGRIP_TEST_FAIL_STAGE");  // fault injection for the tests
+
+  // The stage in hand: restored from the cache, or computed by the run and kept here
+  StageRecord rec;
   int index = 0, count = 0;
-  for (const auto& s : specs) count += enabled(s.name) ? 1 : 0;
-  for (const auto& s : specs) {
-    if (!enabled(s.name)) continue;
-    ++index;
+  fs::path dir, cached;
+  std::chrono::steady_clock::time_point t0;
+  const auto finish = [&] {
+    rec.seconds = seconds_since(t0);
+    typical_done += spec_of(rec.name).typical_seconds;
+    if (fs::exists(dir))
+      for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.is_regular_file()) rec.files.push_back(fs::relative(e.path(), root).generic_string());
+    std::sort(rec.files.begin(), rec.files.end());
+    if (!ctx.global.quiet)
+      ctx.err << fmt::format("flexgrip: run [{}/{}] {} {} in {:.1f} s\n", index, count, rec.name,
+                             rec.cached ? "reused from the cache" : "done", rec.seconds);
+    records.push_back(std::move(rec));
+  };
+  StageCallbacks store;
+  store.on_restore = [&](const std::string& name, int i, int n, study::StudyRun& r) {
+    index = i;
+    count = n;
+    const StageSpec& s = spec_of(name);
     const double elapsed = seconds_since(t_start);
     if (!ctx.global.quiet) {
       const std::string eta =
           typical_done > 0.0 ? fmt::format(", about {:.0f} s to go", elapsed / typical_done * (typical_total - typical_done)) : "";
       ctx.err << fmt::format("flexgrip: run [{}/{}] {} — {} ({:.1f} s elapsed{})\n", index, count, s.name, s.title, elapsed, eta);
     }
-    StageRecord rec;
+    rec = StageRecord{};
     rec.name = s.name;
     rec.title = s.title;
     const std::string inputs =
         s.inputs.empty() ? text
                          : study_sections(study_text_is_yaml(ctx.global) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
     rec.key = sha256(fmt::format("flexgrip {} build {}\nstage {}\n{}", version, build_id(), s.name, inputs));
-    const fs::path dir = root / (s.name == "figures" ? "figures" : s.name);
-    const fs::path cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      if (fail && s.name == fail) throw std::runtime_error("injected failure (FLEXGRIP_TEST_FAIL_STAGE)");
-      bool reuse = !a.no_cache && !cached.empty() && fs::exists(cached / ".section.md") && fs::exists(cached / ".facts.json");
-      if (reuse) {
-        if (const std::string damage = entry_damage(cached); !damage.empty()) {
-          // a truncated or edited entry is never reused: dropped, recomputed and stored again
-          ctx.err << fmt::format("flexgrip: warning: cache entry {} is damaged ({}); recomputing stage {}\n", cached.filename().string(),
-                                 one_line(damage), s.name);
-          std::error_code gone;
-          fs::remove_all(cached, gone);
-          reuse = false;
-        }
+    dir = root / s.name;
+    cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);
+    t0 = std::chrono::steady_clock::now();
+    if (fail && s.name == fail) throw std::runtime_error("injected failure (FLEXGRIP_TEST_FAIL_STAGE)");
+    bool reuse = !a.no_cache && !cached.empty() && fs::exists(cached / ".section.md") && fs::exists(cached / ".facts.json");
+    if (reuse) {
+      if (const std::string damage = entry_damage(cached); !damage.empty()) {
+        // a truncated or edited entry is never reused: dropped, recomputed and stored again
+        ctx.err << fmt::format("flexgrip: warning: cache entry {} is damaged ({}); recomputing stage {}\n", cached.filename().string(),
+                               one_line(damage), s.name);
+        std::error_code gone;
+        fs::remove_all(cached, gone);
+        reuse = false;
       }
-      if (reuse) {
-        try {
-          copy_tree(cached, dir);
-        } catch (const fs::filesystem_error& e) {
-          throw IoError("cache entry " + cached.string() + ": cannot be copied into the output (" + e.code().message() + ")");
-        }
-        rec.markdown = read_file(dir / ".section.md");
-        facts[s.name] = json::parse(read_file(dir / ".facts.json"));
-        rec.cached_build = fs::exists(dir / ".build") ? read_file(dir / ".build") : "";
-        for (const char* f : {".section.md", ".facts.json", ".build", ".files.json"}) fs::remove(dir / f);
-        rec.cached = true;
-      } else {
-        json f = json::object();
-        rec.markdown = s.body(dir, f);
-        facts[s.name] = f;
-        if (!cached.empty()) {  // store: into a scratch folder, renamed into place
-          const fs::path tmp = cache / (".tmp-" + s.name + "-" + std::to_string(::getpid()));
-          std::error_code cec;
-          fs::remove_all(tmp, cec);
-          try {
-            copy_tree(dir, tmp);
-            write_file(tmp / ".section.md", rec.markdown);
-            write_file(tmp / ".facts.json", facts[s.name].dump() + "\n");
-            write_file(tmp / ".build", build_id());
-            write_file(tmp / ".files.json", file_hashes(tmp).dump() + "\n");
-            fs::remove_all(cached, cec);
-            fs::rename(tmp, cached, cec);
-          } catch (const std::exception&) {
-            // an unwritable cache costs a recompute next time, nothing more
-          }
-          fs::remove_all(tmp, cec);
-        }
-      }
-    } catch (const NoConvergence&) {
-      rethrow_with_prefix("run: stage " + s.name + " did not converge, nothing written: ");
-    } catch (const std::bad_alloc&) {
-      throw OutOfMemory("run: stage " + s.name + " failed, nothing written: out of memory");
-    } catch (...) {
-      rethrow_with_prefix("run: stage " + s.name + " failed, nothing written: ");
     }
-    rec.seconds = seconds_since(t0);
-    typical_done += s.typical_seconds;
-    if (fs::exists(dir))
-      for (const auto& e : fs::recursive_directory_iterator(dir))
-        if (e.is_regular_file()) rec.files.push_back(fs::relative(e.path(), root).generic_string());
-    std::sort(rec.files.begin(), rec.files.end());
-    if (!ctx.global.quiet)
-      ctx.err << fmt::format("flexgrip: run [{}/{}] {} {} in {:.1f} s\n", index, count, s.name,
-                             rec.cached ? "reused from the cache" : "done", rec.seconds);
-    records.push_back(std::move(rec));
+    if (!reuse) return false;
+    try {
+      copy_tree(cached, dir);
+    } catch (const fs::filesystem_error& e) {
+      throw IoError("cache entry " + cached.string() + ": cannot be copied into the output (" + e.code().message() + ")");
+    }
+    rec.markdown = read_file(dir / ".section.md");
+    facts[s.name] = json::parse(read_file(dir / ".facts.json"));
+    rec.cached_build = fs::exists(dir / ".build") ? read_file(dir / ".build") : "";
+    for (const char* f : {".section.md", ".facts.json", ".build", ".files.json"}) fs::remove(dir / f);
+    rec.cached = true;
+    if (s.name == "blm") r.use_regenerated(dataset_from_json(facts["blm"]["dataset"], "the blm stage's cache entry"));
+    finish();
+    return true;
+  };
+  store.on_keep = [&](const std::string& name, study::StudyRun&) {
+    json f = json::object();
+    rec.markdown = spec_of(name).body(dir, f);
+    facts[name] = f;
+    if (!cached.empty()) {  // store: into a scratch folder, renamed into place
+      const fs::path tmp = cache / (".tmp-" + name + "-" + std::to_string(::getpid()));
+      std::error_code cec;
+      fs::remove_all(tmp, cec);
+      try {
+        copy_tree(dir, tmp);
+        write_file(tmp / ".section.md", rec.markdown);
+        write_file(tmp / ".facts.json", facts[name].dump() + "\n");
+        write_file(tmp / ".build", build_id());
+        write_file(tmp / ".files.json", file_hashes(tmp).dump() + "\n");
+        replace_folder(tmp, cached);
+      } catch (const std::exception&) {
+        // an unwritable cache costs a recompute next time, nothing more
+      }
+      fs::remove_all(tmp, cec);
+    }
+    finish();
+  };
+  try {
+    study::run_study(run, to_run, &store);
+  } catch (const NoConvergence&) {
+    rethrow_with_prefix("run: stage " + rec.name + " did not converge, nothing written: ");
+  } catch (const std::bad_alloc&) {
+    throw OutOfMemory("run: stage " + rec.name + " failed, nothing written: out of memory");
+  } catch (...) {
+    rethrow_with_prefix("run: stage " + rec.name + " failed, nothing written: ");
   }
 
   // the report
@@ -902,10 +838,10 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const bool want_regenerated = enabled("blm") || enabled("sensors-regenerated") || enabled("control");
   // the thesis's tables compare only with a gripper of its sizes: five contacts, five circles, its ten sensors
   const bool thesis_sizes = st.contact_count() == 5 && st.x_bar.size() == 12 && st.u_nominal.size() == 3 &&
-                            (!want_regenerated || regenerated_model().sensor_count() >= 10) &&
+                            (!want_regenerated || run.regenerated().sensor_count() >= 10) &&
                             std::all_of(st.sensors.begin(), st.sensors.end(), [](const auto& c) { return c.id <= 10; });
   const std::string comparison = thesis_sizes ? thesis_comparison(ctx, h2 ? &*h2 : nullptr, h3 ? &*h3 : nullptr, thesis_dataset,
-                                                                  want_regenerated ? &regenerated_model() : nullptr)
+                                                                  want_regenerated ? &run.regenerated() : nullptr)
                                               : std::string();
   if (thesis_design) md << comparison;
   for (const auto& r : records) md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";

@@ -6,6 +6,7 @@
 /// complete or not at all (docs/run.md).
 
 #include "app/commands.hpp"
+#include "study/run.hpp"
 
 #include <string>
 
@@ -18,9 +19,7 @@ struct RunArgs {
   std::string stages;     ///< comma-separated subset of the stages; empty = all
 };
 
-/// The stages in the order they run: hinges, hinges-3d, creep, blm, sensors,
-/// sensors-regenerated, control, figures.
-[[nodiscard]] const std::vector<std::string>& run_stage_names();
+using study::run_stage_names;  // the stages in the order they run (study/run.hpp)
 
 /// Runs the study into ctx.global.out_dir (default "flexgrip-out"). A stage that fails leaves
 /// nothing behind and is named in the error (std::invalid_argument → exit 3, IoError → 6,

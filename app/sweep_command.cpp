@@ -8,6 +8,7 @@
 #include "app/toml_section.hpp"
 #include "fem/threads.hpp"
 #include "study/sweep.hpp"
+#include "study/sweep_file.hpp"
 #include "viz/plot.hpp"
 
 #include <fmt/format.h>
@@ -44,6 +45,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+using study::metric;
+using study::metric_columns;
+using study::pareto_front;
+using study::ranking;
+using study::resolve_column;
 using study::SweepCase;
 using study::SweepParameter;
 
@@ -51,170 +57,6 @@ constexpr const char* version = FLEXGRIP_VERSION;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-/// A Pareto axis: a metric column (by its name with or without the unit) and whether more is better.
-struct ParetoAxis {
-  std::string metric;
-  bool maximise = true;
-};
-
-struct Parsed {
-  study::SweepPlan plan;
-  study::SweepOptions options;
-  std::vector<ParetoAxis> pareto;      ///< two axes or none
-  std::optional<double> case_timeout;  ///< s a rank may take over one case; empty: from the cases' measured cost
-};
-
-/// The value of a [[sweep.parameters]] entry's `key` in the parameter's unit.
-double value_of(const Section& p, const toml::node* n, const std::string& key, const DocumentValue& like) {
-  if (!like.dimension) {
-    if (!n->is_number()) p.fail(n, key, "expected a number (the value is dimensionless)");
-    return n->is_integer() ? static_cast<double>(n->as_integer()->get()) : n->as_floating_point()->get();
-  }
-  if (!n->is_string())
-    p.fail(n, key, fmt::format("expected a {} with its unit, e.g. \"1 {}\"", dimension_name(*like.dimension), like.unit));
-  try {
-    return parse_quantity(n->as_string()->get(), *like.dimension, p.field(key)) / find_unit(like.unit)->factor;
-  } catch (const std::invalid_argument& e) {
-    p.fail(n, key, std::string(e.what()).substr(p.field(key).size() + 2));
-  }
-}
-
-Parsed read_sweep(const toml::table& root, const std::string& source, const StudyDocument& doc) {
-  const toml::node* node = root.get("sweep");
-  if (!node || !node->is_table())
-    throw InputError(source +
-                     ": sweep: missing; a sweep needs a [sweep] table with [[sweep.parameters]] and metrics (docs/design.md), in the "
-                     "study or in --sweep FILE");
-  const Section top(*node->as_table(), "sweep", source,
-                    {"design", "cases", "seed", "metrics", "hinge_model", "grasp_samples", "pareto", "parameters", "case_timeout"});
-  Parsed out;
-  const std::string design = top.string("design", "grid");
-  if (design == "grid")
-    out.plan.design = study::SweepDesign::grid;
-  else if (design == "latin_hypercube")
-    out.plan.design = study::SweepDesign::latin_hypercube;
-  else if (design == "sobol")
-    out.plan.design = study::SweepDesign::sobol;
-  else
-    top.fail(top.find("design"), "design", "\"" + design + "\" is not valid; expected \"grid\", \"latin_hypercube\" or \"sobol\"");
-  const double cases = top.number("cases", 0.0);
-  if (out.plan.design != study::SweepDesign::grid && (cases != std::round(cases) || cases < 1 || cases > 1e7))
-    top.fail(top.find("cases"), "cases", fmt::format("{:g} is not valid; a sampled design needs an integer count 1..10⁷", cases));
-  if (out.plan.design == study::SweepDesign::grid && top.find("cases"))
-    top.fail(top.find("cases"), "cases", "a grid's cases are every combination of the parameters; cases is for sampled designs");
-  out.plan.cases = static_cast<int>(cases);
-  const double seed = top.number("seed", 1.0);
-  if (seed != std::round(seed) || seed < 0 || seed > 9e15) top.fail(top.find("seed"), "seed", "expected an integer ≥ 0");
-  out.plan.seed = static_cast<std::uint64_t>(seed);
-  const std::string hinge_model = top.string("hinge_model", "2d");
-  if (hinge_model != "2d" && hinge_model != "3d")
-    top.fail(top.find("hinge_model"), "hinge_model", "\"" + hinge_model + "\" is not valid; expected \"2d\" or \"3d\"");
-  out.options.hinge_model = hinge_model == "3d" ? study::HingeModelKind::solid : study::HingeModelKind::plane;
-  const double grasp = top.number("grasp_samples", 200.0);
-  if (grasp != std::round(grasp) || grasp < 1 || grasp > 100000)
-    top.fail(top.find("grasp_samples"), "grasp_samples", fmt::format("{:g} is not valid; expected an integer 1..100000", grasp));
-  out.options.grasp_samples = static_cast<int>(grasp);
-  DocumentValue seconds;
-  seconds.unit = "s";
-  seconds.dimension = Dimension::time;
-  if (const auto t = top.value_in("case_timeout", seconds)) {
-    if (!(*t >= 1.0 && *t <= 1e6))
-      top.fail(top.find("case_timeout"), "case_timeout", fmt::format("{:g} s is not valid; expected 1 s to 1e6 s", *t));
-    out.case_timeout = *t;
-  }
-  out.options.classify = [](const std::exception& e) { return static_cast<int>(exit_code(e)); };
-
-  auto strings = [&](const char* key) {
-    std::vector<std::string> v;
-    const toml::node* n = top.find(key);
-    if (!n) return v;
-    const toml::array* a = n->as_array();
-    if (!a) top.fail(n, key, "expected an array of strings");
-    for (const auto& e : *a) {
-      if (!e.is_string()) top.fail(&e, key, "expected an array of strings");
-      v.push_back(e.as_string()->get());
-    }
-    return v;
-  };
-  out.options.metrics = strings("metrics");
-  try {
-    study::check_sweep_metrics(out.options.metrics, top.field("metrics"));
-  } catch (const InputError& e) {
-    top.fail(top.find("metrics"), "metrics", std::string(e.what()).substr(top.field("metrics").size() + 2));
-  }
-  for (std::string p : strings("pareto")) {
-    ParetoAxis axis;
-    if (!p.empty() && (p[0] == '-' || p[0] == '+')) {
-      axis.maximise = p[0] == '+';
-      p.erase(0, 1);
-    }
-    axis.metric = p;
-    out.pareto.push_back(axis);
-  }
-  if (!out.pareto.empty() && out.pareto.size() != 2)
-    top.fail(top.find("pareto"), "pareto", "expected two metric columns, e.g. [\"pull_out\", \"-K0[3]\"] (− minimises)");
-  for (const auto& axis : out.pareto) {
-    // a column of the metrics asked for: "pull_out", "K0[3]", "least_strain_margin", …
-    const std::string base = axis.metric.substr(0, axis.metric.find_first_of("[ "));
-    const auto& m = out.options.metrics;
-    const bool asked = std::find(m.begin(), m.end(), base) != m.end() ||
-                       (base == "least_strain_margin" && std::find(m.begin(), m.end(), "strain_margin") != m.end());
-    if (!asked)
-      top.fail(top.find("pareto"), "pareto",
-               fmt::format("\"{}\" is not valid; it is not a column of this sweep's metrics ({})", axis.metric, fmt::join(m, ", ")));
-  }
-
-  const auto params = entries(top, "parameters", source, {"key", "values", "min", "max", "count", "distribution", "mean", "sigma"});
-  if (params.empty()) top.fail(nullptr, "parameters", "missing; name at least one study value to sweep ([[sweep.parameters]] key = …)");
-  std::set<std::string> keys;
-  for (const auto& p : params) {
-    SweepParameter sp;
-    DocumentValue like;
-    std::tie(sp.key, like) = p.study_value(doc, keys, "swept");
-    sp.unit = like.unit;
-    const std::string dist = p.string("distribution", "");
-    if (const toml::node* v = p.find("values")) {
-      if (p.find("min") || p.find("max") || p.find("count") || !dist.empty())
-        p.fail(v, "values", "give a list (values), a range (min, max, count) or a distribution, not several");
-      const toml::array* a = v->as_array();
-      if (!a || a->empty()) p.fail(v, "values", "expected a non-empty array of values");
-      for (const auto& e : *a) sp.values.push_back(value_of(p, &e, "values", like));
-      sp.kind = SweepParameter::Kind::list;
-    } else if (dist.empty() || dist == "uniform") {
-      const toml::node* lo = p.find("min");
-      const toml::node* hi = p.find("max");
-      if (!lo || !hi) p.fail(nullptr, lo ? "max" : "min", "missing; a range needs min and max (and count in a grid), or give values");
-      sp.lower = value_of(p, lo, "min", like);
-      sp.upper = value_of(p, hi, "max", like);
-      const std::string u = sp.unit.empty() ? "" : " " + sp.unit;
-      if (!(sp.upper > sp.lower)) p.fail(hi, "max", fmt::format("{:g}{} is not above min {:g}{}", sp.upper, u, sp.lower, u));
-      const bool grid = out.plan.design == study::SweepDesign::grid;
-      if (dist.empty() && (grid || p.find("count"))) {
-        // a range of count values; a sampled design picks among them
-        const double count = p.number("count", 0.0);
-        if (count != std::round(count) || count < 1 || count > 1e6)
-          p.fail(p.find("count"), "count",
-                 fmt::format("{:g} is not valid; a range {}needs an integer count 1..10⁶", count, grid ? "in a grid " : ""));
-        sp.count = static_cast<int>(count);
-        sp.kind = SweepParameter::Kind::range;
-      } else {
-        sp.kind = SweepParameter::Kind::uniform;  // min and max of a sampled design without a count
-      }
-    } else if (dist == "normal") {
-      const toml::node* mean = p.find("mean");
-      const toml::node* sigma = p.find("sigma");
-      if (!mean || !sigma) p.fail(nullptr, mean ? "sigma" : "mean", "missing; a normal distribution needs mean and sigma");
-      sp.lower = value_of(p, mean, "mean", like);
-      sp.upper = value_of(p, sigma, "sigma", like);
-      sp.kind = SweepParameter::Kind::normal;
-    } else {
-      p.fail(p.find("distribution"), "distribution", "\"" + dist + "\" is not valid; expected \"uniform\" or \"normal\"");
-    }
-    out.plan.parameters.push_back(sp);
-  }
-  return out;
 }
 
 json case_json(const SweepCase& c) {
@@ -270,7 +112,8 @@ std::string utc_now() {
 class CaseRunner {
  public:
   /// @param rerun_failed  a cached case that failed is solved again (--rerun-failed)
-  CaseRunner(const std::string& text, std::string source, const Parsed& parsed, fs::path cache, bool refresh, bool rerun_failed, int rank)
+  CaseRunner(const std::string& text, std::string source, const study::SweepSetup& parsed, fs::path cache, bool refresh, bool rerun_failed,
+             int rank)
       : text_(text), source_(std::move(source)), parsed_(parsed), cache_(std::move(cache)), refresh_(refresh), rerun_failed_(rerun_failed) {
     char host[256] = "";
     ::gethostname(host, sizeof host - 1);
@@ -360,7 +203,7 @@ class CaseRunner {
  private:
   const std::string& text_;
   std::string source_;
-  const Parsed& parsed_;
+  const study::SweepSetup& parsed_;
   fs::path cache_;
   bool refresh_;
   bool rerun_failed_;
@@ -580,37 +423,6 @@ std::vector<SweepCase> run_mpi(CaseRunner& runner, const std::vector<std::vector
 #endif
 
 /// The metric columns of the sweep, in the order the first cases give them.
-std::vector<std::string> metric_columns(const std::vector<SweepCase>& cases) {
-  std::vector<std::string> cols;
-  for (const auto& c : cases)
-    for (const auto& [name, v] : c.metrics)
-      if (std::find(cols.begin(), cols.end(), name) == cols.end()) cols.push_back(name);
-  return cols;
-}
-
-std::optional<double> metric(const SweepCase& c, const std::string& name) {
-  for (const auto& [n, v] : c.metrics)
-    if (n == name) return v;
-  return std::nullopt;
-}
-
-/// The column a Pareto axis names: exactly, or its name without the unit.
-std::string resolve_column(const std::vector<std::string>& cols, const std::string& name) {
-  for (const auto& c : cols)
-    if (c == name || c.substr(0, c.find(" [")) == name) return c;
-  std::string known;
-  for (const auto& c : cols) known += (known.empty() ? "" : ", ") + c.substr(0, c.find(" ["));
-  throw InputError("sweep.pareto", "\"" + name + "\"", "no such metric column in this sweep; the columns are " + known);
-}
-
-/// Whether more (true) or less (false) of a column is the better design; empty: not a ranking.
-std::optional<bool> ranking(const std::string& column) {
-  const std::string name = column.substr(0, column.find(" ["));
-  if (name == "held" || name == "pull_out" || name == "acceleration" || name == "least_strain_margin") return true;
-  if (name == "creep_loss") return false;
-  return std::nullopt;
-}
-
 /// The design's name as [sweep] design takes it (`key`) or as a sentence says it.
 std::string design_name(study::SweepDesign d, bool key) {
   switch (d) {
@@ -637,26 +449,6 @@ std::string slug(const std::string& s) {
   std::string out;
   for (const char ch : s.substr(0, s.find(" ["))) out += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
   return out;
-}
-
-/// Indices of the cases on the Pareto front of axes a and b (each maximised or minimised).
-std::vector<std::size_t> pareto_front(const std::vector<SweepCase>& cases, const std::string& a, bool max_a, const std::string& b,
-                                      bool max_b) {
-  std::vector<std::size_t> front;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    const auto ai = metric(cases[i], a), bi = metric(cases[i], b);
-    if (!ai || !bi) continue;
-    const double xi = max_a ? *ai : -*ai, yi = max_b ? *bi : -*bi;
-    bool dominated = false;
-    for (std::size_t j = 0; j < cases.size() && !dominated; ++j) {
-      const auto aj = metric(cases[j], a), bj = metric(cases[j], b);
-      if (j == i || !aj || !bj) continue;
-      const double xj = max_a ? *aj : -*aj, yj = max_b ? *bj : -*bj;
-      dominated = xj >= xi && yj >= yi && (xj > xi || yj > yi);
-    }
-    if (!dominated) front.push_back(i);
-  }
-  return front;
 }
 
 }  // namespace
@@ -695,9 +487,9 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
   const StudyDocument doc(text, source);
   const std::string sweep_source = a.sweep_file.empty() ? source : a.sweep_file;
-  const toml::table root = parse_command_toml(
-      a.sweep_file.empty() ? text : read_input_file(a.sweep_file, "a sweep file (TOML with a [sweep] table)"), sweep_source);
-  const Parsed parsed = read_sweep(root, sweep_source, doc);
+  study::SweepSetup parsed = study::read_sweep_setup(
+      a.sweep_file.empty() ? text : read_input_file(a.sweep_file, "a sweep file (TOML with a [sweep] table)"), sweep_source, doc);
+  parsed.options.classify = [](const std::exception& e) { return static_cast<int>(exit_code(e)); };
   auto points = study::sweep_points(parsed.plan);
   const std::size_t all_cases = points.size();
   if (!a.slice.empty()) {

@@ -18,7 +18,7 @@ add_executable(bench_examples bench_examples.cpp)
 target_link_libraries(bench_examples PRIVATE flexgrip::app fmt::fmt flexgrip::warnings)
 
 add_executable(bench_calibrate bench_calibrate.cpp)
-target_link_libraries(bench_calibrate PRIVATE flexgrip::app fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)
+target_link_libraries(bench_calibrate PRIVATE flexgrip::study fmt::fmt flexgrip::warnings)
 
 add_executable(bench_sweep bench_sweep.cpp)
 target_link_libraries(bench_sweep PRIVATE fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)

@@ -4,16 +4,15 @@
 // differences of re-solved models. Figures go to docs/performance.md (issue 14's target: < 30 s on
 // 2 cores).
 //   ./build/bench/bench_calibrate [examples folder] [runs]
-#include "app/calibrate_command.hpp"
-#include "app/commands.hpp"
+#include "study/calibration.hpp"
+#include "study/calibration_file.hpp"
+#include "study/study_file.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 using namespace flexgrip;
@@ -37,32 +36,26 @@ int main(int argc, char** argv) {
         text.insert(at + 12, fmt::format("derivatives = \"{}\"\n", derivatives));
         const std::string variant = folder + "/.bench-" + example + ".toml";
         std::ofstream(variant) << text;
-        app::GlobalOptions g;
-        g.study_path = variant;
-        g.json = true;
-        g.quiet = true;
-        std::ostringstream report, err;
         const auto t0 = std::chrono::steady_clock::now();
-        app::Context ctx = app::make_context(g, report, err, false);
-        app::CalibrateArgs a;
-        a.study_out = out;
-        const auto code = app::run_calibrate(ctx, a);
-        std::filesystem::remove(variant);
-        if (code != app::ExitCode::ok) {
-          fmt::print(stderr, "calibration failed: {}\n", err.str());
+        study::CalibrationResult r;
+        try {
+          const study::Study st = study::load_study(variant);
+          const auto setup = study::read_calibration_setup(st, text, variant, variant);
+          r = study::calibrate(setup.problem);
+          std::ofstream(out) << study::calibrated_study_text(setup, r);
+        } catch (const std::exception& e) {
+          std::filesystem::remove(variant);
+          fmt::print(stderr, "calibration failed: {}\n", e.what());
           return 1;
         }
+        std::filesystem::remove(variant);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const auto j = nlohmann::json::parse(report.str());
-        const double fit = j["seconds"].get<double>();
-        const int evaluations = j["evaluations"].get<int>();
         std::string misfits;
-        for (const auto& m : j["misfits"])
-          misfits += fmt::format(" {} {:.2f} %", m["data"].get<std::string>(), 100 * m["after"].get<double>());
+        for (const auto& m : r.misfits) misfits += fmt::format(" {} {:.2f} %", m.name, 100 * m.after);
         fmt::print(
-            "{} ({}) run {}: {:.2f} s wall (study read, hinge FEM, fit, report), fit {:.2f} s, {} iterations, {} evaluations ({:.2f} ms "
-            "each);{}\n",
-            example, derivatives, k + 1, wall, fit, j["iterations"].get<int>(), evaluations, 1e3 * fit / evaluations, misfits);
+            "{} ({}) run {}: {:.2f} s wall (study read, hinge FEM, fit, calibrated study), fit {:.2f} s, {} iterations, {} evaluations "
+            "({:.2f} ms each);{}\n",
+            example, derivatives, k + 1, wall, r.seconds, r.iterations, r.evaluations, 1e3 * r.seconds / r.evaluations, misfits);
       }
   std::filesystem::remove(out);
 }

@@ -56,12 +56,27 @@ class Error {
 /// Input that cannot be used. The message names the field, the value and what would be valid.
 class InputError : public std::invalid_argument, public Error {
  public:
-  explicit InputError(const std::string& message) : std::invalid_argument(message) {}
+  explicit InputError(const std::string& message) : std::invalid_argument(message), detail_(message) {}
   /// "FIELD: VALUE is not valid; VALID".
   InputError(const std::string& field, const std::string& value, const std::string& valid)
-      : std::invalid_argument(field + ": " + value + " is not valid; " + valid) {}
+      : std::invalid_argument(field + ": " + value + " is not valid; " + valid),
+        field_(field),
+        detail_(value + " is not valid; " + valid) {}
+  /// "FIELD: DETAIL", its two parts kept: a reader that knows the field better (a file's line, a
+  /// table's key) says the detail under its own name.
+  [[nodiscard]] static InputError about(const std::string& field, const std::string& detail) { return {field, detail, Parts{}}; }
   [[nodiscard]] ErrorKind kind() const noexcept override { return ErrorKind::bad_input; }
   [[nodiscard]] const char* message() const noexcept override { return what(); }
+  /// The field the message names (empty for a message given whole).
+  [[nodiscard]] const std::string& field() const noexcept { return field_; }
+  /// The message without "FIELD: " (the whole message when it was given whole).
+  [[nodiscard]] const std::string& detail() const noexcept { return detail_; }
+
+ private:
+  struct Parts {};
+  InputError(const std::string& field, const std::string& detail, Parts)
+      : std::invalid_argument(field + ": " + detail), field_(field), detail_(detail) {}
+  std::string field_, detail_;
 };
 
 /// A solver stopped before converging; the message says how far it got.

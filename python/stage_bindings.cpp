@@ -11,6 +11,7 @@
 #include "python/bindings.hpp"
 #include "reduction/hinge_model.hpp"
 #include "study/models.hpp"
+#include "study/run.hpp"
 #include "study/solves.hpp"
 #include "study/stages.hpp"
 
@@ -509,6 +510,34 @@ void bind_summary(py::module_& m) {
   m.def("design_summary", &study::design_summary, py::arg("study"), py::arg("hinges") = nullptr, py::arg("blm") = nullptr,
         py::arg("control_model") = nullptr, py::arg("hold") = nullptr,
         "The design at a glance from the results at hand (each may be None).");
+  m.def(
+      "run_stages",
+      [](const study::Study& s, const std::vector<std::string>& stages, const std::optional<blm::BlmModel>& model) {
+        const blm::BlmModel dataset = model ? *model : blm::BlmModel{};
+        study::StudyRun run(s, dataset);
+        {
+          const py::gil_scoped_release unlocked;
+          study::run_study(run, study::stages_to_run(s, stages, dataset.name, "stages"));
+        }
+        py::dict out;  // what ran, by the stage's name; the summary of it all
+        const auto put = [&](const char* key, const char* result, auto get) {
+          if (run.has(result)) out[key] = py::cast(get());
+        };
+        put("hinges", "hinges", [&] { return run.hinge_table(); });
+        put("hinges-3d", "hinges-3d", [&] { return run.hinge_table_3d(); });
+        put("blm", "blm", [&] { return run.blm(); });
+        put("creep", "creep", [&] { return run.creep(); });
+        put("sensors", "sensors", [&] { return run.sensors(); });
+        put("sensors-regenerated", "sensors-regenerated", [&] { return run.sensors_regenerated(); });
+        put("control", "control", [&] { return run.control(); });
+        put("control-regenerated", "control-regenerated", [&] { return run.control_regenerated(); });
+        out["summary"] = run.summary();
+        return out;
+      },
+      py::arg("study"), py::arg("stages"), py::arg("dataset") = py::none(),
+      "study::run_study: the stages (run order, each result computed once) on the study with `dataset` as its BLM "
+      "(None: no sensors or control stage); "
+      "a dict of the results by stage name and 'summary'. flexgrip.run wraps it.");
 }
 
 }  // namespace

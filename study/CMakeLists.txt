@@ -23,8 +23,11 @@ add_library(flexgrip_study
   stages.cpp
   solves.cpp
   calibration.cpp
+  calibration_file.cpp
   validation.cpp
   sweep.cpp
+  sweep_file.cpp
+  run.cpp
   optimize.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>

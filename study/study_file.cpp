@@ -160,8 +160,8 @@ class Reader {
     if (!n->is_string()) fail(n, key, describe(*n) + " is not a " + dimension_name(d) + ", " + example);
     try {
       return parse_quantity(*n->value<std::string>(), d, "value");
-    } catch (const std::invalid_argument& e) {
-      fail(n, key, std::string(e.what()).substr(7));  // drop "value: "
+    } catch (const InputError& e) {
+      fail(n, key, e.detail());
     }
   }
 
@@ -175,8 +175,8 @@ class Reader {
     double factor = 1.0;
     try {
       factor = unit_factor(unit, d, "unit");
-    } catch (const std::invalid_argument& e) {
-      sub.fail(sub.find("unit"), "unit", std::string(e.what()).substr(6));
+    } catch (const InputError& e) {
+      sub.fail(sub.find("unit"), "unit", e.detail());
     }
     const toml::node& vn = sub.require("values", "an array of numbers");
     const toml::array* a = vn.as_array();

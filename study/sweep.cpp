@@ -1,4 +1,5 @@
 #include "study/sweep.hpp"
+#include "study/run.hpp"
 
 #include "errors/errors.hpp"
 
@@ -151,9 +152,10 @@ HingeCache::HingeCache(std::optional<double> relative_tolerance) : impl_(std::ma
 HingeCache::~HingeCache() = default;
 
 fem::HingeResponse HingeCache::response(const Study& s, const mesh::HingeGeometry& h, HingeModelKind model) {
-  const std::string key = fmt::format("{} {:.17g} {:.17g} | {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}",
+  // the stroke too: the analysis (and so the curve and the support) is the study's
+  const std::string key = fmt::format("{} {:.17g} {:.17g} {:.17g} | {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}",
                                       model == HingeModelKind::solid ? "3d" : "2d", s.material.youngs_modulus, s.material.poisson_ratio,
-                                      h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
+                                      s.gripper.hinge_stroke, h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
   std::promise<fem::HingeResponse> mine;
   std::shared_future<fem::HingeResponse> theirs;
   {
@@ -201,29 +203,39 @@ namespace {
 
 bool wants(const SweepOptions& o, const char* m) { return std::find(o.metrics.begin(), o.metrics.end(), m) != o.metrics.end(); }
 
+/// Throws NoConvergence with the first hinge of `t` that did not converge.
+void check_converged(const HingeTable& t) {
+  if (!t.converged())
+    for (const auto& r : t.responses)
+      if (r.status != fem::SolveStatus::converged) throw NoConvergence(r.message);
+}
+
 void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCase& c) {
   const bool hinge_metrics = wants(o, "K0") || wants(o, "strain_margin");
   const bool control = wants(o, "pull_out") || wants(o, "acceleration");
   const bool gripper = wants(o, "f_bar") || wants(o, "held") || control || wants(o, "creep_loss");
-  // the hinge table: every hinge of the study, from the cache where it was solved before
-  std::optional<HingeTable> table;
-  const bool fem_gripper = gripper && s.gripper.hinge_model == "fem" && !s.hinges.empty();
-  if (hinge_metrics || fem_gripper) {
-    HingeTable t;
-    t.options.model = hinge_metrics ? o.hinge_model : HingeModelKind::plane;
-    t.options.relaxation_times.clear();
-    for (const auto& h : s.hinges) {
-      t.hinges.push_back(h);
-      t.responses.push_back(cache.response(s, h, t.options.model));
-      t.relaxed.emplace_back();
-    }
-    if (!t.converged())
-      for (const auto& r : t.responses)
-        if (r.status != fem::SolveStatus::converged) throw NoConvergence(r.message);
-    table = std::move(t);
-  }
+  // the run's results, its hinges from the sweep's solved ones
+  RunOptions ro;
+  ro.hinge_cache = &cache;
+  ro.grasp_samples = o.grasp_samples;
+  StudyRun run(s, blm::BlmModel{}, ro);
   if (hinge_metrics) {
-    const auto summaries = hinge_summaries(*table);
+    std::optional<HingeTable> solid;  // a 3-D table: every hinge of the study, from the cache too
+    if (o.hinge_model == HingeModelKind::solid) {
+      HingeTable t;
+      t.options.model = HingeModelKind::solid;
+      t.options.analysis = HingeTableOptions::default_analysis(s.gripper.hinge_stroke);
+      t.options.relaxation_times.clear();
+      for (const auto& h : s.hinges) {
+        t.hinges.push_back(h);
+        t.responses.push_back(cache.response(s, h, HingeModelKind::solid));
+        t.relaxed.emplace_back();
+      }
+      solid = std::move(t);
+    }
+    const HingeTable& table = solid ? *solid : run.hinge_table();
+    check_converged(table);
+    const auto summaries = hinge_summaries(table);
     for (const auto& h : summaries) {
       if (wants(o, "K0")) c.metrics.emplace_back(fmt::format("K0[{}] [N·m/rad]", h.id), h.stiffness);
       if (wants(o, "strain_margin")) c.metrics.emplace_back(fmt::format("strain_margin[{}] [%]", h.id), 100.0 * h.strain_margin);
@@ -234,36 +246,18 @@ void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCas
           if (h.id == *least) c.metrics.emplace_back("least_strain_margin [%]", 100.0 * h.strain_margin);
   }
   if (!gripper) return;
-  // a 3-D table does not give the gripper's (2-D) hinge models: solve the plane ones for it
-  std::optional<HingeTable> plane;
-  const HingeTable* models_from = table && table->options.model == HingeModelKind::plane ? &*table : nullptr;
-  if (fem_gripper && !models_from) {
-    HingeTable t;
-    t.options.relaxation_times.clear();
-    for (const auto& h : s.hinges) {
-      t.hinges.push_back(h);
-      t.responses.push_back(cache.response(s, h, HingeModelKind::plane));
-      t.relaxed.emplace_back();
-    }
-    plane = std::move(t);
-    models_from = &*plane;
+  if (s.gripper.hinge_model == "fem" && !s.hinges.empty()) check_converged(run.hinge_table());
+  if (wants(o, "f_bar")) {
+    const auto& f = run.nominal().contact_forces;
+    for (Eigen::Index k = 0; k < f.size(); ++k)
+      c.metrics.emplace_back(fmt::format("f_bar[{}] [N]", contact_name(run.mechanism(), static_cast<int>(k))), f(k));
   }
-  BlmStage b;
-  b.mechanism = gripper_mechanism(s, models_from ? hinge_models(s, *models_from) : hinge_models(s));
-  const auto frictionless_gripper = frictionless(b.mechanism);
-  b.nominal = nominal_grasp(s, frictionless_gripper);
-  if (wants(o, "f_bar"))
-    for (Eigen::Index k = 0; k < b.nominal.contact_forces.size(); ++k)
-      c.metrics.emplace_back(fmt::format("f_bar[{}] [N]", contact_name(b.mechanism, static_cast<int>(k))), b.nominal.contact_forces(k));
-  b.model = linearise_nominal(s, frictionless_gripper, b.nominal);
   if (wants(o, "held")) {
-    b.grasp_options = grasp_check_options(s, o.grasp_samples);
-    b.grasp = reduction::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
-    c.metrics.emplace_back("held [%]", 100.0 * b.grasp.held / std::max(1, b.grasp.samples));
+    const auto& g = run.grasp();
+    c.metrics.emplace_back("held [%]", 100.0 * g.held / std::max(1, g.samples));
   }
-  std::optional<HoldStage> hold;
-  if (wants(o, "creep_loss")) hold = hold_stage(s, reduction::HoldMode::force, &b.mechanism);
-  const DesignSummary d = design_summary(s, nullptr, nullptr, control ? &b.model : nullptr, hold ? &*hold : nullptr);
+  const DesignSummary d =
+      design_summary(s, nullptr, nullptr, control ? &run.regenerated() : nullptr, wants(o, "creep_loss") ? &run.hold() : nullptr);
   if (control && d.pull_out && d.pull_out->status == blm::ControlStatus::feasible) {
     if (wants(o, "pull_out")) {
       c.metrics.emplace_back("pull_out [N]", d.pull_out->external_force);

@@ -67,8 +67,8 @@ class Section {
       fail(n, key, fmt::format("expected a {} with its unit, e.g. \"1 {}\"", dimension_name(*like.dimension), like.unit));
     try {
       return parse_quantity(n->as_string()->get(), *like.dimension, field(key)) / to->factor;
-    } catch (const std::invalid_argument& e) {
-      fail(n, key, std::string(e.what()).substr(field(key).size() + 2));
+    } catch (const InputError& e) {
+      fail(n, key, e.detail());
     }
   }
   /// This entry's `key` (canonical: hinges.3 read as hinges[3]) and its numeric value in `doc`;
@@ -80,7 +80,7 @@ class Section {
     try {
       return {key, doc.value(key, field("key"))};
     } catch (const InputError& e) {
-      fail(find("key"), "key", std::string(e.what()).substr(field("key").size() + 2));
+      fail(find("key"), "key", e.detail());
     }
   }
   [[nodiscard]] const toml::table& raw() const { return t_; }

@@ -1,5 +1,7 @@
 #include "study/units.hpp"
 
+#include "errors/errors.hpp"
+
 #include <array>
 #include <cctype>
 #include <charconv>
@@ -118,12 +120,12 @@ double unit_factor(std::string_view unit, Dimension d, const std::string& field)
   for (const auto& u : units)
     if (u.symbol == unit) {
       if (u.dimension != d)
-        throw std::invalid_argument(field + ": unit \"" + std::string(unit) + "\" is " + with_article(dimension_name(u.dimension)) +
-                                    "; expected " + with_article(dimension_name(d)) + " in " + accepted_units(d));
+        throw InputError::about(field, "unit \"" + std::string(unit) + "\" is " + with_article(dimension_name(u.dimension)) +
+                                           "; expected " + with_article(dimension_name(d)) + " in " + accepted_units(d));
       return u.factor;
     }
-  throw std::invalid_argument(field + ": unknown unit \"" + std::string(unit) + "\"; expected " + with_article(dimension_name(d)) + " in " +
-                              accepted_units(d));
+  throw InputError::about(
+      field, "unknown unit \"" + std::string(unit) + "\"; expected " + with_article(dimension_name(d)) + " in " + accepted_units(d));
 }
 
 double parse_quantity(std::string_view text, Dimension d, const std::string& field) {
@@ -140,16 +142,14 @@ double parse_quantity(std::string_view text, Dimension d, const std::string& fie
   const auto [ptr, ec] = std::from_chars(first, last, value);
   const std::string example = "e.g. \"1 " + si_unit(d) + "\"";
   if (ec != std::errc() || ptr == first)
-    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not a " + dimension_name(d) + "; write a number and a unit, " +
-                                example);
-  if (!std::isfinite(value)) throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is not finite; " + example);
+    throw InputError::about(field,
+                            "\"" + std::string(text) + "\" is not a " + dimension_name(d) + "; write a number and a unit, " + example);
+  if (!std::isfinite(value)) throw InputError::about(field, "\"" + std::string(text) + "\" is not finite; " + example);
   const std::string_view unit = trim(std::string_view(ptr, static_cast<std::size_t>(last - ptr)));
   if (unit.empty())
-    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" has no unit; write " + example + " (units: " + accepted_units(d) +
-                                ")");
+    throw InputError::about(field, "\"" + std::string(text) + "\" has no unit; write " + example + " (units: " + accepted_units(d) + ")");
   const double si = value * unit_factor(unit, d, field);
-  if (!std::isfinite(si))
-    throw std::invalid_argument(field + ": \"" + std::string(text) + "\" is beyond the range of a double in SI units");
+  if (!std::isfinite(si)) throw InputError::about(field, "\"" + std::string(text) + "\" is beyond the range of a double in SI units");
   return si;
 }
 

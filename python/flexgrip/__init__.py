@@ -26,42 +26,40 @@ class RunResult:
     """What `run` computes, stage by stage (each None when its stage was not asked for)."""
 
     hinges: Optional["_flexgrip.HingeTable"] = None
+    hinges_3d: Optional["_flexgrip.HingeTable"] = None
     blm: Optional["_flexgrip.BlmStage"] = None
     model: Optional["_flexgrip.BlmModel"] = None  # the BLM the sensors and control ran on
     sensors: Optional["_flexgrip.SensorStudy"] = None
+    sensors_regenerated: Optional["_flexgrip.SensorStudy"] = None
     control: Optional["_flexgrip.ControlCases"] = None
+    control_regenerated: Optional["_flexgrip.ControlCases"] = None  # Table III on the regenerated BLM
     creep: Optional["_flexgrip.CreepStage"] = None
     summary: Optional["_flexgrip.DesignSummary"] = None
 
 
-RUN_STAGES = ("hinges", "blm", "sensors", "control", "creep")
+# the library's stages whose results Python holds (`flexgrip run` adds validation and figures)
+RUN_STAGES = ("hinges", "hinges-3d", "creep", "blm", "sensors", "sensors-regenerated", "control")
+DEFAULT_STAGES = ("hinges", "blm", "sensors", "control", "creep")
 
 
-def run(study, stages=RUN_STAGES, dataset=""):
-    """The stages of `flexgrip run` in memory, in its order, each fed the results before it.
+def run(study, stages=DEFAULT_STAGES, dataset=""):
+    """The stages of `flexgrip run` in memory (study::run_study, the command line's own graph):
+    in its order, each result computed once and fed to the stages after it.
 
-    hinges: the 2-D hinge table; blm: PRBM, regenerated BLM, Fig. 11 comparison and grasp check
-    (on the table's hinge models); sensors and control: on the study's dataset (`dataset`
-    overrides it, as --dataset does: auto, thesis, regenerated or a file); creep: relaxation
-    table, hold and hinge 1's FEM creep. The summary comes from whatever ran.
+    hinges: the 2-D hinge table, whose hinge models the gripper uses; hinges-3d: the 3-D table at
+    small angles; blm: PRBM, regenerated BLM, Fig. 11 comparison and grasp check; sensors and
+    control: on the study's dataset (`dataset` overrides it, as --dataset does: auto, thesis,
+    regenerated or a file), control also on the regenerated BLM; creep: relaxation table, hold
+    and hinge 1's FEM creep. The summary comes from whatever ran.
     """
     unknown = [s for s in stages if s not in RUN_STAGES]
     if unknown:
         raise _flexgrip.InputError(
             "stages: %s is not valid; valid: %s" % (", ".join(unknown), ", ".join(RUN_STAGES)))
     r = RunResult()
-    if "hinges" in stages:
-        r.hinges = _flexgrip.hinge_table(study)
-    if "blm" in stages:
-        r.blm = _flexgrip.blm_stage(study, hinges=r.hinges if len(study.hinges) else None)
-    if "sensors" in stages or "control" in stages:
+    if any(s in stages for s in ("sensors", "sensors-regenerated", "control")):
         r.model = _flexgrip.resolve_dataset(study, dataset)
-    if "sensors" in stages:
-        r.sensors = _flexgrip.sensor_study(r.model, study)
-    if "control" in stages:
-        r.control = _flexgrip.control_cases(r.model, study, _flexgrip.best_sensor_set(r.model, study))
-    if "creep" in stages:
-        r.creep = _flexgrip.creep_stage(study, blm=r.blm)
-    r.summary = _flexgrip.design_summary(
-        study, r.hinges, r.blm, r.model, r.creep.hold if r.creep is not None else None)
+    results = _flexgrip.run_stages(study, list(stages), r.model)
+    for key, value in results.items():
+        setattr(r, key.replace("-", "_"), value)
     return r

@@ -1,0 +1,417 @@
+#include "study/calibration_file.hpp"
+
+#include "errors/errors.hpp"
+#include "study/dataset_file.hpp"
+#include "study/input_file.hpp"
+#include "study/models.hpp"
+#include "study/toml_section.hpp"
+#include "study/units.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+namespace flexgrip::study {
+
+namespace {
+
+std::filesystem::path beside(const std::string& study_path, const std::string& file) {
+  const std::filesystem::path p(file);
+  if (p.is_absolute() || study_path.empty()) return p;
+  return std::filesystem::path(study_path).parent_path() / p;
+}
+
+std::string trim(std::string s) {
+  s.erase(0, s.find_first_not_of(" \t\r"));
+  s.erase(s.find_last_not_of(" \t\r") + 1);
+  return s;
+}
+
+/// "palm [N]" → ("palm", "N").
+std::pair<std::string, std::string> split_header(std::string cell) {
+  cell = trim(cell);
+  std::string unit;
+  if (const auto open = cell.rfind('['); open != std::string::npos && cell.back() == ']') {
+    unit = trim(cell.substr(open + 1, cell.size() - open - 2));
+    cell = trim(cell.substr(0, open));
+  }
+  return {cell, unit};
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+/// The factor to SI of a CSV header's unit, for the column at `where`: the unit is checked as the
+/// study's units are, but a refusal does not quote it (a CSV may be any file the user points at).
+double csv_unit_factor(const std::string& unit, Dimension d, const std::string& where) {
+  try {
+    return unit_factor(unit, d, where);
+  } catch (const std::invalid_argument&) {
+    throw InputError(fmt::format("{}: the unit in brackets is not a unit of {}; expected {}", where, dimension_name(d), accepted_units(d)));
+  }
+}
+
+/// The largest magnitude a measured value may have, in SI units: no gripper's force, travel or
+/// angle comes near it, and beyond it the fit's residuals overflow.
+constexpr double largest_measurement = 1e6;
+
+Dimension sensor_dimension(reduction::SensorKind k) {
+  switch (k) {
+    case reduction::SensorKind::slider_position:
+      return Dimension::length;
+    case reduction::SensorKind::hinge_angle:
+      return Dimension::angle;
+    default:
+      return Dimension::force;
+  }
+}
+
+/// A measured curve file: a header naming the columns (f_a, and optionally f_ex, f_ey, further
+/// actuators by name; then contacts and sensors of the gripper by name, each with an optional
+/// [unit]) and one row of numbers per load.
+CurveTarget read_curve(const std::string& path, const Study& s, const reduction::Mechanism& layout, const blm::ParamVector& x,
+                              double weight) {
+  const std::string text = read_input_file(path, "a calibration curve (CSV)");
+  CurveTarget c;
+  c.name = std::filesystem::path(path).filename().string();
+  c.x = x;
+  c.weight = weight;
+  std::vector<std::string> header;
+  std::vector<int> input_of;   // per file column: index in u, or −1
+  std::vector<double> factor;  // per file column: to SI
+  std::vector<int> output_of;  // per file column: index in c.columns, or −1
+  std::vector<std::vector<double>> rows;
+  std::size_t line_no = 0;
+  std::string line;
+  std::istringstream in(text);
+  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}:{}: {}", path, line_no, what)); };
+  std::vector<std::string> input_names{"f_ex", "f_ey", "f_a"};
+  for (const auto& a : layout.more_actuators) input_names.push_back(a.name);
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line = line.substr(0, hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = split_csv_line(line);
+    if (header.empty()) {
+      for (const auto& cell : cells) {
+        const auto [name, unit] = split_header(cell);
+        const std::size_t column = header.size() + 1;
+        if (const auto seen = std::find(header.begin(), header.end(), name); seen != header.end())
+          fail(fmt::format("column {} repeats column {} ({}); each input, contact and sensor has one column", column,
+                           seen - header.begin() + 1, name));
+        header.push_back(name);
+        const auto in_it = std::find(input_names.begin(), input_names.end(), name);
+        if (in_it != input_names.end()) {
+          input_of.push_back(static_cast<int>(in_it - input_names.begin()));
+          output_of.push_back(-1);
+          factor.push_back(unit.empty() ? 1.0
+                                        : csv_unit_factor(unit, Dimension::force, fmt::format("{}: column {} ({})", path, column, name)));
+          continue;
+        }
+        input_of.push_back(-1);
+        CurveTarget::Column col;
+        col.name = name;
+        Dimension d = Dimension::force;
+        bool found = false;
+        for (std::size_t i = 0; i < layout.contacts.size() && !found; ++i)
+          if (layout.contacts[i].name == name) col.contact = true, col.index = static_cast<int>(i), found = true;
+        for (std::size_t i = 0; i < layout.sensors.size() && !found; ++i)
+          if (layout.sensors[i].name == name) {
+            col.contact = false, col.index = static_cast<int>(i), found = true;
+            d = sensor_dimension(layout.sensors[i].kind);
+            if (layout.sensors[i].kind == reduction::SensorKind::strain_gauge && !unit.empty())
+              fail(fmt::format("column \"{}\" is a strain (dimensionless); write it without a unit", name));
+          }
+        if (!found) {
+          std::string known;
+          for (const auto& n : input_names) known += (known.empty() ? "" : ", ") + n;
+          for (const auto& k : layout.contacts) known += ", " + k.name;
+          for (const auto& k : layout.sensors) known += ", " + k.name;
+          fail(fmt::format("column {} of the header is not an input, contact or sensor of the gripper; columns may be: {}", column, known));
+        }
+        factor.push_back(unit.empty() ? 1.0 : csv_unit_factor(unit, d, fmt::format("{}: column {} ({})", path, column, name)));
+        output_of.push_back(static_cast<int>(c.columns.size()));
+        c.columns.push_back(col);
+      }
+      if (std::find(header.begin(), header.end(), "f_a") == header.end())
+        fail("the header has no f_a column (the actuator force of each row, N)");
+      if (c.columns.empty()) fail("the header names no contact or sensor column to fit");
+      continue;
+    }
+    if (cells.size() != header.size()) fail(fmt::format("{} values; the header has {} columns", cells.size(), header.size()));
+    std::vector<double> row;
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      const auto v = strict_number(cells[j]);
+      if (!v) fail(fmt::format("column {} ({}): not a number", j + 1, header[j]));
+      if (!(std::abs(*v * factor[j]) <= largest_measurement))
+        fail(fmt::format("column {} ({}): out of range; expected a magnitude up to {:g} in SI units (N, m, rad)", j + 1, header[j],
+                         largest_measurement));
+      row.push_back(*v * factor[j]);
+    }
+    rows.push_back(row);
+  }
+  if (header.empty()) throw InputError(path + ": empty; expected a header (f_a [N], contact or sensor names) and rows");
+  if (rows.empty()) throw InputError(path + ": no rows of numbers after the header");
+  c.measured.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(c.columns.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    blm::InputVector u = s.u_nominal;
+    for (std::size_t j = 0; j < header.size(); ++j) {
+      if (input_of[j] >= 0) u(input_of[j]) = rows[i][j];
+      if (output_of[j] >= 0) c.measured(static_cast<Eigen::Index>(i), output_of[j]) = rows[i][j];
+    }
+    c.inputs.push_back(u);
+  }
+  // each column's residual in units of its own spread: forces and angles weigh alike
+  for (std::size_t j = 0; j < c.columns.size(); ++j) {
+    const double rms = std::sqrt(c.measured.col(static_cast<Eigen::Index>(j)).squaredNorm() / static_cast<double>(rows.size()));
+    c.columns[j].sigma = rms > 0.0 ? rms : 1.0;
+  }
+  return c;
+}
+
+/// Measured pull-out forces: a header "f_a [N], pullout [N]" (units optional, forces) and a row per
+/// actuator force.
+PullOutTarget read_pull_out(const std::string& path, double weight) {
+  const std::string text = read_input_file(path, "a pull-out curve (CSV)");
+  PullOutTarget t;
+  t.name = std::filesystem::path(path).filename().string();
+  t.weight = weight;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  int fa_col = -1, po_col = -1;
+  std::size_t columns = 0;
+  std::vector<double> factor;
+  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}:{}: {}", path, line_no, what)); };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line = line.substr(0, hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = split_csv_line(line);
+    if (columns == 0) {
+      columns = cells.size();
+      for (std::size_t j = 0; j < cells.size(); ++j) {
+        const auto [name, unit] = split_header(cells[j]);
+        int& col = name == "f_a" ? fa_col : po_col;
+        if (name != "f_a" && name != "pullout")
+          fail(fmt::format("column {} of the header is not valid; a pull-out curve has the columns f_a and pullout", j + 1));
+        if (col >= 0) fail(fmt::format("column {} repeats column {} ({}); a pull-out curve has one of each", j + 1, col + 1, name));
+        col = static_cast<int>(j);
+        factor.push_back(unit.empty() ? 1.0
+                                      : csv_unit_factor(unit, Dimension::force, fmt::format("{}: column {} ({})", path, j + 1, name)));
+      }
+      if (fa_col < 0 || po_col < 0) fail("the header needs the columns f_a and pullout (forces, N)");
+      continue;
+    }
+    if (cells.size() != columns) fail(fmt::format("{} values; the header has {} columns", cells.size(), columns));
+    double v[2] = {0.0, 0.0};
+    for (const int j : {fa_col, po_col}) {
+      const std::string& cell = cells[static_cast<std::size_t>(j)];
+      const auto x = strict_number(cell);
+      const char* name = j == fa_col ? "f_a" : "pullout";
+      if (!x) fail(fmt::format("column {} ({}): not a number", j + 1, name));
+      if (!(std::abs(*x * factor[static_cast<std::size_t>(j)]) <= largest_measurement))
+        fail(fmt::format("column {} ({}): out of range; expected a force up to {:g} N", j + 1, name, largest_measurement));
+      v[j == fa_col ? 0 : 1] = *x * factor[static_cast<std::size_t>(j)];
+    }
+    t.actuator.push_back(v[0]);
+    t.measured.push_back(v[1]);
+  }
+  if (columns == 0) throw InputError(path + ": empty; expected a header (f_a [N], pullout [N]) and rows");
+  if (t.actuator.empty()) throw InputError(path + ": no rows of numbers after the header");
+  return t;
+}
+
+}  // namespace
+
+
+CalibrationSetup read_calibration_setup(const Study& study, const std::string& toml_text, const std::string& source_name,
+                                        const std::string& study_path) {
+  const auto shared = std::make_shared<StudyDocument>(toml_text, source_name);
+  StudyDocument& doc = *shared;
+  const std::string& source = doc.source();
+  const toml::table root = parse_command_toml(toml_text, source);
+  const toml::node* node = root.get("calibrate");
+  if (!node || !node->is_table())
+    throw InputError(source +
+                     ": calibrate: missing; a study to calibrate needs a [calibrate] table with [[calibrate.free]] values and "
+                     "[[calibrate.data]] (docs/validation.md)");
+  const Section top(*node->as_table(), "calibrate", source, {"max_iterations", "derivatives", "free", "data", "objects"});
+  CalibrationSetup out;
+  out.doc = shared;
+  out.problem.max_iterations = static_cast<int>(top.number("max_iterations", 60));
+  if (out.problem.max_iterations < 1 || out.problem.max_iterations > 10000)
+    top.fail(top.find("max_iterations"), "max_iterations", fmt::format("{} is not valid; expected 1..10000", out.problem.max_iterations));
+  if (const toml::node* d = top.find("derivatives")) {
+    const std::string kind = top.string("derivatives");
+    if (kind == "differences")
+      out.problem.derivatives = CalibrationProblem::Derivatives::differences;
+    else if (kind != "implicit")
+      top.fail(d, "derivatives", "\"" + kind + "\" is not valid; expected \"implicit\" (the default) or \"differences\"");
+  }
+
+  const auto free = entries(top, "free", source, {"key", "min", "max", "prior", "prior_sigma"});
+  if (free.empty()) top.fail(nullptr, "free", "missing; name at least one study value to fit ([[calibrate.free]] key = …)");
+  std::set<std::string> keys;
+  for (const auto& f : free) {
+    FreeValue v;
+    DocumentValue dv;
+    std::tie(v.key, dv) = f.study_value(doc, keys, "free");
+    v.unit = dv.unit;
+    v.start = dv.value;
+    const auto lo = f.value_in("min", dv), hi = f.value_in("max", dv);
+    if (!lo || !hi) f.fail(nullptr, lo ? "max" : "min", "missing; every free value needs its bounds min and max");
+    v.lower = *lo;
+    v.upper = *hi;
+    if (!(v.lower < v.upper))
+      f.fail(f.find("max"), "max", fmt::format("{:g} {} is not above min {:g} {}", v.upper, v.unit, v.lower, v.unit));
+    if (!(v.start >= v.lower && v.start <= v.upper))
+      f.fail(f.find("min"), "min",
+             fmt::format("the bounds [{:g}, {:g}] {} exclude the study's value {:g} {} of {} (the fit starts there)", v.lower, v.upper,
+                         v.unit, v.start, v.unit, v.key));
+    v.prior_mean = f.value_in("prior", dv);
+    v.prior_sigma = f.value_in("prior_sigma", dv);
+    if (v.prior_mean.has_value() != v.prior_sigma.has_value())
+      f.fail(nullptr, v.prior_mean ? "prior_sigma" : "prior", "missing; a prior needs both its mean (prior) and prior_sigma");
+    if (v.prior_sigma && !(*v.prior_sigma > 0.0))
+      f.fail(f.find("prior_sigma"), "prior_sigma", fmt::format("{:g} {} is not valid; expected > 0", *v.prior_sigma, v.unit));
+    out.problem.free.push_back(v);
+    out.values.push_back(dv);
+  }
+
+  const reduction::Mechanism layout = layout_mechanism(study);
+  std::map<std::string, blm::ParamVector> objects{{"nominal", study.x_bar}};
+  for (const auto& o : entries(top, "objects", source, {"name", "x"})) {
+    const std::string name = o.string("name");
+    if (objects.count(name)) o.fail(o.find("name"), "name", "\"" + name + "\" is used twice (\"nominal\" is x̄)");
+    const toml::node* x = o.find("x");
+    if (!x) o.fail(nullptr, "x", "missing; expected the object's parameters, e.g. { unit = \"mm\", values = [...] }");
+    const toml::table* q = x->as_table();
+    const toml::array* vals = q ? q->get_as<toml::array>("values") : nullptr;
+    const auto unit = q ? q->get_as<std::string>("unit") : nullptr;
+    if (!vals || !unit) o.fail(x, "x", "expected { unit = \"mm\", values = [...] }");
+    const double factor = unit_factor(unit->get(), Dimension::length, o.field("x.unit"));
+    if (static_cast<Eigen::Index>(vals->size()) != study.x_bar.size())
+      o.fail(x, "x", fmt::format("{} values given; the study's object has {} parameters", vals->size(), study.x_bar.size()));
+    blm::ParamVector v(study.x_bar.size());
+    for (std::size_t i = 0; i < vals->size(); ++i) {
+      const auto d = vals->get(i)->value<double>();
+      if (!d || !std::isfinite(*d)) o.fail(x, "x", fmt::format("values[{}] is not a number", i + 1));
+      v(static_cast<Eigen::Index>(i)) = *d * factor;
+    }
+    objects[name] = v;
+  }
+
+  const auto data = entries(top, "data", source, {"kind", "file", "matrices", "weights", "object", "weight"});
+  if (data.empty()) top.fail(nullptr, "data", "missing; give at least one [[calibrate.data]] (matrices or curves)");
+  for (const auto& d : data) {
+    const std::string kind = d.string("kind");
+    const std::string file = d.string("file");
+    if (kind == "matrices") {
+      for (const char* k : {"object", "weight"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"matrices\" (its weights are per matrix)");
+      const blm::BlmModel m = file == "thesis" ? load_dataset("thesis") : load_dataset(beside(study_path, file).string());
+      std::vector<std::string> names{"f_bar", "J_f", "L_f", "J_s"};
+      if (const toml::node* n = d.find("matrices")) {
+        const toml::array* a = n->as_array();
+        if (!a || a->empty()) d.fail(n, "matrices", "expected a list such as [\"f_bar\", \"J_f\", \"L_f\", \"J_s\"]");
+        names.clear();
+        for (std::size_t i = 0; i < a->size(); ++i) {
+          const auto s = a->get(i)->value<std::string>();
+          if (!s) d.fail(n, "matrices", "expected strings");
+          try {
+            (void)blm_matrix(m, *s);
+          } catch (const InputError&) {
+            d.fail(n, "matrices", "\"" + *s + "\" is not valid; expected f_bar, J_f, H_f, L_f, s_bar or J_s");
+          }
+          names.push_back(*s);
+        }
+      }
+      std::vector<double> weights(names.size(), 1.0);
+      if (const toml::node* n = d.find("weights")) {
+        const toml::array* a = n->as_array();
+        if (!a || a->size() != names.size()) d.fail(n, "weights", fmt::format("expected {} numbers, one per matrix", names.size()));
+        for (std::size_t i = 0; i < a->size(); ++i) {
+          const auto w = a->get(i)->value<double>();
+          if (!w || !(*w >= 0.0) || !std::isfinite(*w)) d.fail(n, "weights", "expected numbers ≥ 0");
+          weights[i] = *w;
+        }
+      }
+      if (m.x_bar.size() != study.x_bar.size() || m.u_bar.size() != study.u_nominal.size())
+        d.fail(d.find("file"), "file",
+               fmt::format("\"{}\" has {} object parameters and {} inputs; the study has {} and {}", file, m.x_bar.size(), m.u_bar.size(),
+                           study.x_bar.size(), study.u_nominal.size()));
+      for (std::size_t i = 0; i < names.size(); ++i) out.problem.matrices.push_back({names[i], blm_matrix(m, names[i]), weights[i]});
+      out.data_files.push_back(file);
+    } else if (kind == "curves") {
+      for (const char* k : {"matrices", "weights"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"curves\"");
+      const std::string object = d.string("object", std::string("nominal"));
+      const auto it = objects.find(object);
+      if (it == objects.end()) {
+        std::string known;
+        for (const auto& [k, v] : objects) known += (known.empty() ? "" : ", ") + k;
+        d.fail(d.find("object"), "object", "\"" + object + "\" is not an object of the calibration; objects: " + known);
+      }
+      const double w = d.number("weight", 1.0);
+      if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
+      out.problem.curves.push_back(read_curve(beside(study_path, file).string(), study, layout, it->second, w));
+      out.data_files.push_back(file);
+    } else if (kind == "pullout") {
+      for (const char* k : {"matrices", "weights", "object"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"pullout\" (the nominal object is pulled)");
+      const double w = d.number("weight", 1.0);
+      if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
+      out.problem.pull_outs.push_back(read_pull_out(beside(study_path, file).string(), w));
+      out.data_files.push_back(file);
+    } else {
+      d.fail(
+          d.find("kind"), "kind",
+          "\"" + kind +
+              "\" is not valid; expected \"matrices\" (a dataset), \"curves\" (a CSV of loads) or \"pullout\" (a CSV of pull-out forces)");
+    }
+  }
+  out.problem.study_at = [shared, keys = out.problem.free](const Eigen::VectorXd& v) {
+    for (std::size_t k = 0; k < keys.size(); ++k) shared->set(keys[k].key, v(static_cast<Eigen::Index>(k)));
+    return shared->study();
+  };
+  return out;
+}
+
+std::string calibrated_study_text(const CalibrationSetup& setup, const CalibrationResult& r) {
+  const auto& free = setup.problem.free;
+  for (std::size_t i = 0; i < free.size(); ++i) setup.doc->set(free[i].key, r.values(static_cast<Eigen::Index>(i)));
+  const std::string calibrated = setup.doc->text(10);
+  // it must read back as the fitted study: the written values, every check of a study
+  StudyDocument back(calibrated, "calibrated study");
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const double got = back.value(free[i].key, free[i].key).value, want = r.values(static_cast<Eigen::Index>(i));
+    if (!(std::abs(got - want) <= 1e-8 * std::max(std::abs(want), 1e-12)))
+      throw std::logic_error(fmt::format("calibrate: the calibrated study reads {} = {:g}, not the fitted {:g}", free[i].key, got, want));
+  }
+  (void)back.study();
+  return calibrated;
+}
+
+}  // namespace flexgrip::study

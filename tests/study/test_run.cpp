@@ -1,0 +1,191 @@
+// The run of a study as a library function (study/run.hpp), the sweep's case and the calibration's
+// fit driven without the command line: each against the stage functions it composes.
+#include "errors/errors.hpp"
+#include "study/calibration.hpp"
+#include "study/dataset_file.hpp"
+#include "study/models.hpp"
+#include "study/run.hpp"
+#include "study/stages.hpp"
+#include "study/study_file.hpp"
+#include "study/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+using namespace flexgrip;
+
+namespace {
+
+study::Study thesis() { return study::parse_study(study::default_study_text(), "<default>"); }
+
+std::string input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
+}
+
+/// A store that serves the stages in `served` (the blm stage with `model` as its regenerated BLM)
+/// and records what it was asked.
+struct RecordingStore final : study::StageStore {
+  std::vector<std::string> served, restored, kept;
+  blm::BlmModel model;
+  bool restore(const std::string& stage, int index, int count, study::StudyRun& run) override {
+    restored.push_back(stage + " " + std::to_string(index) + "/" + std::to_string(count));
+    if (std::find(served.begin(), served.end(), stage) == served.end()) return false;
+    if (stage == "blm") run.use_regenerated(model);
+    return true;
+  }
+  void keep(const std::string& stage, study::StudyRun& run) override {
+    EXPECT_TRUE(run.has(stage)) << stage;
+    kept.push_back(stage);
+  }
+};
+
+}  // namespace
+
+TEST(StudyRun, TheStagesGiveExactlyWhatTheStageFunctionsGive) {
+  // the run composes hinges → creep → blm on one hinge table: the gripper's models, the hold's
+  // mechanism and the BLM are the ones the stage functions give, bit for bit
+  const auto s = thesis();
+  study::StudyRun run(s, study::load_dataset("thesis"));
+  study::run_study(run, study::stages_to_run(s, {"blm", "creep", "hinges"}, "thesis", "stages"));
+  ASSERT_TRUE(run.has("hinges") && run.has("creep") && run.has("blm"));
+  EXPECT_FALSE(run.has("sensors") || run.has("control") || run.has("hinges-3d"));
+
+  study::HingeTableOptions o;
+  o.analysis = study::HingeTableOptions::default_analysis(s.gripper.hinge_stroke);
+  const auto table = study::hinge_table(s, o);
+  const auto b = study::blm_stage(s, {}, &table);
+  const auto c = study::creep_stage(s, &b.mechanism);
+  for (std::size_t i = 0; i < table.responses.size(); ++i)
+    EXPECT_EQ(run.hinge_table().responses[i].small_angle_stiffness, table.responses[i].small_angle_stiffness);
+  EXPECT_EQ(run.blm().model.f_bar, b.model.f_bar);
+  EXPECT_EQ(run.blm().model.J_f, b.model.J_f);
+  EXPECT_EQ(run.blm().model.H_f, b.model.H_f);
+  EXPECT_EQ(run.blm().comparison.errors[4].max_bilinear, b.comparison.errors[4].max_bilinear);
+  EXPECT_EQ(run.blm().grasp.held, b.grasp.held);
+  EXPECT_EQ(run.blm().grasp.margins, b.grasp.margins);
+  ASSERT_EQ(run.creep().hold.control.size(), c.hold.control.size());
+  for (std::size_t k = 0; k < c.hold.control.size(); ++k)
+    EXPECT_EQ(run.creep().hold.control[k].control.external_force, c.hold.control[k].control.external_force);
+  EXPECT_EQ(run.creep().fem.response.moments, c.fem.response.moments);
+  // the summary from what ran: the table's hinges and the grasp check
+  const auto d = run.summary();
+  EXPECT_EQ(d.hinges.size(), 7u);
+  ASSERT_TRUE(d.grasp.has_value());
+  EXPECT_EQ(d.grasp->held, b.grasp.held);
+  EXPECT_FALSE(d.pull_out.has_value());  // no sensors or control stage ran
+}
+
+TEST(StudyRun, AStoreServesStagesInRunOrderAndWhatItRestoresFeedsTheLaterOnes) {
+  auto s = thesis();
+  s.gripper.hinge_model = "table";  // Table VI springs: no FEM needed for the gripper
+  s.monte_carlo_samples = 0;
+  RecordingStore store;
+  store.served = {"blm"};
+  store.model = study::load_dataset("thesis");  // served as the regenerated BLM
+  study::StudyRun run(s, study::load_dataset("thesis"));
+  study::run_study(run, study::stages_to_run(s, {"sensors-regenerated", "blm"}, "thesis", "stages"), &store);
+  EXPECT_EQ(store.restored, (std::vector<std::string>{"blm 1/2", "sensors-regenerated 2/2"}));
+  EXPECT_EQ(store.kept, (std::vector<std::string>{"sensors-regenerated"}));
+  EXPECT_FALSE(run.has("blm"));  // served, not computed
+  // the sensors stage on the regenerated matrices ran on what the store gave
+  const auto direct = study::sensor_study(store.model, s);
+  ASSERT_EQ(run.sensors_regenerated().all.size(), direct.all.size());
+  for (std::size_t k = 0; k < direct.all.size(); ++k) {
+    EXPECT_EQ(run.sensors_regenerated().all[k].sensors, direct.all[k].sensors);
+    EXPECT_EQ(run.sensors_regenerated().all[k].control_y.external_force, direct.all[k].control_y.external_force);
+  }
+}
+
+TEST(StudyRun, StagesAStudyDoesNotAllowAreRefusedWithTheReasonAndUnknownOnesWithTheList) {
+  const auto s = thesis();
+  EXPECT_EQ(input_error([&] { (void)study::stages_to_run(s, {"hinges", "hinge"}, "thesis", "stages"); }),
+            "stages: \"hinge\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, sensors, "
+            "sensors-regenerated, control, validation, figures");
+  EXPECT_EQ(input_error([&] { (void)study::stages_to_run(s, {"sensors-regenerated"}, "regenerated", "stages"); }),
+            "stages: \"sensors-regenerated\" is not valid; the study's own dataset is the regenerated BLM (see sensors)");
+  auto no_table_iv = s;
+  no_table_iv.sensors.erase(no_table_iv.sensors.begin() + 1);  // sensor 2
+  EXPECT_EQ(study::stage_unavailable(no_table_iv, "validation", "thesis").substr(0, 55),
+            "the validation compares with the thesis's experiments: ");
+  // nothing asked: every stage the study allows, in run order
+  EXPECT_EQ(study::stages_to_run(no_table_iv, {}, "regenerated", "stages"),
+            (std::vector<std::string>{"hinges", "hinges-3d", "creep", "blm", "sensors", "control", "figures"}));
+}
+
+TEST(StudySweep, ACaseGivesTheStagesNumbersAndSolvesOnlyTheHingesThatChanged) {
+  const auto s = thesis();
+  study::SweepOptions o;
+  o.metrics = {"K0", "f_bar", "held"};
+  o.grasp_samples = 20;
+  study::HingeCache cache;
+  const auto first = study::run_sweep_case(s, o, cache);
+  ASSERT_TRUE(first.error.empty()) << first.error;
+  EXPECT_EQ(cache.solved(), 7);
+  EXPECT_EQ(cache.reused(), 0);
+  const auto metric = [](const study::SweepCase& c, const std::string& name) {
+    for (const auto& [n, v] : c.metrics)
+      if (n == name) return v;
+    ADD_FAILURE() << "no metric " << name;
+    return 0.0;
+  };
+  // against the stage functions: the hinge table, the BLM's nominal grasp, the grasp check
+  study::HingeTableOptions to;
+  to.relaxation_times = {};
+  const auto table = study::hinge_table(s, to);
+  const auto b = study::blm_stage(s, {10, 20}, &table);
+  EXPECT_EQ(metric(first, "K0[3] [N·m/rad]"), table.response(3).small_angle_stiffness);
+  EXPECT_EQ(metric(first, "f_bar[" + study::contact_name(b.mechanism, 4) + "] [N]"), b.nominal.contact_forces(4));
+  EXPECT_EQ(metric(first, "held [%]"), 100.0 * b.grasp.held / b.grasp.samples);
+  // one hinge thicker: that one is solved, the six others come from the first case
+  auto thicker = s;
+  thicker.hinges[2].thickness *= 1.05;
+  const auto second = study::run_sweep_case(thicker, o, cache);
+  ASSERT_TRUE(second.error.empty()) << second.error;
+  EXPECT_EQ(cache.solved(), 8);
+  EXPECT_EQ(cache.reused(), 6);
+  EXPECT_GT(metric(second, "K0[3] [N·m/rad]"), 1.15 * metric(first, "K0[3] [N·m/rad]"));  // K ∝ t³: 1.05³ = 1.158
+  EXPECT_EQ(metric(second, "K0[1] [N·m/rad]"), metric(first, "K0[1] [N·m/rad]"));
+  // a study value no stage accepts is recorded as the case's error with its class, not thrown
+  auto bad = s;
+  bad.gripper.friction = 5.0;
+  o.classify = [](const std::exception&) { return 3; };
+  const auto failed = study::run_sweep_case(bad, o, cache);
+  EXPECT_EQ(failed.exit_code, 3);
+  EXPECT_NE(failed.error.find("gripper.friction"), std::string::npos) << failed.error;
+  EXPECT_TRUE(failed.metrics.empty());
+}
+
+TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
+  // the BLM matrices of the gripper with a known apple stiffness and pivot, fitted from another
+  // start: the fit returns those values and the misfit vanishes
+  auto base = thesis();
+  base.gripper.hinge_model = "table";
+  auto truth = base;
+  truth.gripper.contact_stiffness = 4.2e3;                 // N/m
+  truth.gripper.linkage.pivot_above_contact = 29.0e-3;     // m
+  study::CalibrationProblem p;
+  p.free = {{"gripper.contact_stiffness", "N/mm", base.gripper.contact_stiffness * 1e-3, 1.0, 10.0, {}, {}},
+            {"gripper.pivot_above_contact", "mm", base.gripper.linkage.pivot_above_contact * 1e3, 20.0, 40.0, {}, {}}};
+  p.study_at = [&](const Eigen::VectorXd& v) {
+    auto s = base;
+    s.gripper.contact_stiffness = v(0) * 1e3;
+    s.gripper.linkage.pivot_above_contact = v(1) * 1e-3;
+    return s;
+  };
+  const auto target = study::regenerate_blm(truth);
+  for (const char* name : {"f_bar", "J_f", "J_s"}) p.matrices.push_back({name, study::blm_matrix(target, name), 1.0});
+  const auto r = study::calibrate(p);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.values(0), 4.2, 1e-6);
+  EXPECT_NEAR(r.values(1), 29.0, 1e-6);
+  EXPECT_LT(r.cost_after, 1e-14 * r.cost_before);
+  ASSERT_EQ(r.misfits.size(), 3u);
+  for (const auto& m : r.misfits) EXPECT_LT(m.after, 1e-7) << m.name;
+}
