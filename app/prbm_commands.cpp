@@ -8,7 +8,7 @@
 #include "blm/input_error.hpp"
 #include "fem/threads.hpp"
 #include "reduction/blm_validation.hpp"
-#include "reduction/grasp_check.hpp"
+
 #include "reduction/thesis_gripper.hpp"
 #include "study/models.hpp"
 #include "study/solves.hpp"

@@ -811,7 +811,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   }
   if (facts.count("blm")) {
     const json& g = facts["blm"]["grasp"];
-    reduction::GraspCheck c;
+    study::GraspCheck c;
     c.samples = g["samples"].get<int>();
     c.held = g["held"].get<int>();
     c.crushed = g["crushed"].get<int>();

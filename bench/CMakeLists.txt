@@ -6,7 +6,7 @@ add_executable(bench_fem bench_fem.cpp)
 target_link_libraries(bench_fem PRIVATE flexgrip::fem fmt::fmt flexgrip::warnings)
 
 add_executable(bench_prbm bench_prbm.cpp)
-target_link_libraries(bench_prbm PRIVATE flexgrip::reduction fmt::fmt flexgrip::warnings)
+target_link_libraries(bench_prbm PRIVATE flexgrip::study fmt::fmt flexgrip::warnings)
 
 add_executable(bench_viz bench_viz.cpp)
 target_link_libraries(bench_viz PRIVATE flexgrip::viz fmt::fmt flexgrip::warnings)

@@ -4,9 +4,10 @@
 #include "blm/thesis_dataset.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/blm_validation.hpp"
-#include "reduction/grasp_check.hpp"
 #include "reduction/planar_mechanism.hpp"
+#include "reduction/pull_out.hpp"
 #include "reduction/thesis_gripper.hpp"
+#include "study/grasp_check.hpp"
 
 #include <fmt/format.h>
 
@@ -82,11 +83,11 @@ int main() {
   const double per_constraint = blm::z_score(0.95, blm::ConfidenceMode::per_constraint, 10);
   const double joint = blm::z_score(0.95, blm::ConfidenceMode::joint, 10);
   for (const auto& [z, seed] : {std::pair{per_constraint, 2}, std::pair{joint, 2}, std::pair{per_constraint, 7}, std::pair{joint, 7}}) {
-    reduction::GraspCheckOptions go;
+    study::GraspCheckOptions go;
     go.control.z_score = z;
     go.seed = static_cast<std::uint64_t>(seed);
     t0 = now();
-    const auto g = reduction::check_grasps(m, b, e, prior, blm::thesis_sensor_candidates(), go);
+    const auto g = study::check_grasps(m, b, e, prior, blm::thesis_sensor_candidates(), go);
     fmt::print(
         "grasp check, sensors 2,8,10, s = {:.6g}, seed {}: {} samples in {:.3f} s: held {}, crushed {}, dropped {}, infeasible {}, "
         "failed {}; forces {:.2f}..{:.2f} N, mean f_e {:.2f} N\n",

@@ -12,8 +12,12 @@ install(TARGETS flexgrip_errors flexgrip_blm flexgrip_mesh flexgrip_fem flexgrip
         EXPORT flexgripTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexgrip)
+# The public headers: every module's, less the internal ones that include a private dependency
+# (toml++ in the study's table reader, SUNDIALS' IDA in the reduction's integrator); the package
+# test compiles every installed header with the package's flags alone (tests/install/check-package.sh).
 foreach(module errors blm mesh fem reduction viz study)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${module} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexgrip FILES_MATCHING PATTERN "*.hpp")
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${module} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexgrip FILES_MATCHING PATTERN "*.hpp"
+          PATTERN "toml_section.hpp" EXCLUDE PATTERN "ida_solver.hpp" EXCLUDE PATTERN "data" EXCLUDE)
 endforeach()
 install(EXPORT flexgripTargets NAMESPACE flexgrip:: DESTINATION ${FLEXGRIP_PACKAGE_DIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/flexgripConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/flexgripConfig.cmake

@@ -343,18 +343,18 @@ void bind_gripper(py::module_& m) {
       .def_readonly("iterations", &reduction::Equilibrium::iterations)
       .def_readonly("residual", &reduction::Equilibrium::residual, "N")
       .def_readonly("message", &reduction::Equilibrium::message);
-  py::class_<reduction::GraspCheck>(m, "GraspCheck", "The closed loop on the PRBM over sampled objects.")
-      .def_readonly("samples", &reduction::GraspCheck::samples)
-      .def_readonly("held", &reduction::GraspCheck::held)
-      .def_readonly("crushed", &reduction::GraspCheck::crushed)
-      .def_readonly("dropped", &reduction::GraspCheck::dropped)
-      .def_readonly("infeasible", &reduction::GraspCheck::infeasible)
-      .def_readonly("failed", &reduction::GraspCheck::failed)
-      .def_readonly("max_force", &reduction::GraspCheck::max_force, "N")
-      .def_readonly("min_force", &reduction::GraspCheck::min_force, "N")
-      .def_readonly("mean_external_force", &reduction::GraspCheck::mean_external_force, "N")
+  py::class_<study::GraspCheck>(m, "GraspCheck", "The closed loop on the PRBM over sampled objects.")
+      .def_readonly("samples", &study::GraspCheck::samples)
+      .def_readonly("held", &study::GraspCheck::held)
+      .def_readonly("crushed", &study::GraspCheck::crushed)
+      .def_readonly("dropped", &study::GraspCheck::dropped)
+      .def_readonly("infeasible", &study::GraspCheck::infeasible)
+      .def_readonly("failed", &study::GraspCheck::failed)
+      .def_readonly("max_force", &study::GraspCheck::max_force, "N")
+      .def_readonly("min_force", &study::GraspCheck::min_force, "N")
+      .def_readonly("mean_external_force", &study::GraspCheck::mean_external_force, "N")
       .def_property_readonly(
-          "held_percent", [](const reduction::GraspCheck& g) { return g.samples > 0 ? 100.0 * g.held / g.samples : 0.0; }, "%");
+          "held_percent", [](const study::GraspCheck& g) { return g.samples > 0 ? 100.0 * g.held / g.samples : 0.0; }, "%");
   py::class_<reduction::ContactErrors>(m, "ContactErrors", "One contact's BLM error against the PRBM, relative to f_bar.")
       .def_readonly("mean_linear", &reduction::ContactErrors::mean_linear)
       .def_readonly("p90_linear", &reduction::ContactErrors::p90_linear)
@@ -402,7 +402,7 @@ void bind_gripper(py::module_& m) {
         const auto plain = study::frictionless(mechanism);
         const auto nominal = study::nominal_grasp(s, plain);
         const blm::BlmModel blm = model ? *model : study::linearise_nominal(s, plain, nominal);
-        return reduction::check_grasps(mechanism, blm, nominal, s.prior(), s.sensors, study::grasp_check_options(s, samples));
+        return study::check_grasps(mechanism, blm, nominal, s.prior(), s.sensors, study::grasp_check_options(s, samples));
       },
       py::arg("study"), py::arg("samples") = 200, py::arg("model") = nullptr,
       "The closed-loop grasp check of `samples` objects (blm_stage's): the study's chosen sensors read on the PRBM "

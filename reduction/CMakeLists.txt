@@ -6,7 +6,7 @@ add_library(flexgrip_reduction
   mechanism_description.cpp
   thesis_gripper.cpp
   blm_validation.cpp
-  grasp_check.cpp
+  pull_out.cpp
   viscoelastic_hinge.cpp
   gripper_hold.cpp
   ida_solver.cpp)

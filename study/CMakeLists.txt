@@ -28,6 +28,7 @@ add_library(flexgrip_study
   sweep.cpp
   sweep_file.cpp
   run.cpp
+  grasp_check.cpp
   optimize.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>

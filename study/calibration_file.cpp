@@ -91,7 +91,7 @@ Dimension sensor_dimension(reduction::SensorKind k) {
 /// actuators by name; then contacts and sensors of the gripper by name, each with an optional
 /// [unit]) and one row of numbers per load.
 CurveTarget read_curve(const std::string& path, const Study& s, const reduction::Mechanism& layout, const blm::ParamVector& x,
-                              double weight) {
+                       double weight) {
   const std::string text = read_input_file(path, "a calibration curve (CSV)");
   CurveTarget c;
   c.name = std::filesystem::path(path).filename().string();
@@ -244,7 +244,6 @@ PullOutTarget read_pull_out(const std::string& path, double weight) {
 }
 
 }  // namespace
-
 
 CalibrationSetup read_calibration_setup(const Study& study, const std::string& toml_text, const std::string& source_name,
                                         const std::string& study_path) {

@@ -44,7 +44,7 @@ struct Downstream {
   blm::BlmModel model;
   std::unique_ptr<blm::ControlProblem> control;
   blm::ControlResult optimum;
-  std::optional<reduction::GraspCheck> grasps;  ///< when the problem asks for a held fraction
+  std::optional<study::GraspCheck> grasps;  ///< when the problem asks for a held fraction
 };
 
 double objective_of(const DesignProblem& p, const Study& s, double pull_out) {
@@ -112,7 +112,7 @@ struct DesignEvaluator::Impl {
     return std::make_unique<blm::ControlProblem>(model, model.x_bar, post.cov, s.rank_direction, s.control_options());
   }
 
-  reduction::GraspCheckOptions grasp_options(const Study& s, const std::vector<int>& sensors) const {
+  study::GraspCheckOptions grasp_options(const Study& s, const std::vector<int>& sensors) const {
     auto options = grasp_check_options(s, problem.limits.grasp_samples);
     options.sensors = sensors;
     return options;
@@ -126,7 +126,7 @@ struct DesignEvaluator::Impl {
     d.control = control_problem(b.study, d.model, sensors);
     d.optimum = d.control->solve();
     if (grasps && problem.limits.min_held > 0.0)
-      d.grasps = reduction::check_grasps(b.gripper, d.model, nominal, b.study.prior(), b.study.sensors, grasp_options(b.study, sensors));
+      d.grasps = study::check_grasps(b.gripper, d.model, nominal, b.study.prior(), b.study.sensors, grasp_options(b.study, sensors));
     return d;
   }
 
@@ -134,7 +134,7 @@ struct DesignEvaluator::Impl {
   /// exactly when the k-th smallest margin is > 0, k = N − ⌈target·N⌉ + 1. The constraint is the
   /// mean of the k smallest (the conditional value at risk, Rockafellar–Uryasev): ≥ 0 implies
   /// the k-th ≥ 0, and it is an average of k samples' margins, smoother than one order statistic.
-  static std::vector<int> deciding_samples(const reduction::GraspCheck& g, double target) {
+  static std::vector<int> deciding_samples(const study::GraspCheck& g, double target) {
     const auto n = static_cast<int>(g.margins.size());
     const int need = static_cast<int>(std::ceil(target * n - 1e-9));
     const int k = std::clamp(n - need + 1, 1, n);
@@ -150,7 +150,7 @@ struct DesignEvaluator::Impl {
     for (const double x : v) sum += x;
     return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
   }
-  static double held_margin(const reduction::GraspCheck& g, double target) {
+  static double held_margin(const study::GraspCheck& g, double target) {
     std::vector<double> m;
     for (const int i : deciding_samples(g, target)) m.push_back(g.margins[static_cast<std::size_t>(i)]);
     return mean_of(m);
@@ -262,8 +262,8 @@ struct DesignEvaluator::Impl {
         // and noise, on each side
         const std::size_t k = pl.constraints.size();
         const auto side = [&](const Built& b, const Downstream& d) {
-          return mean_of(reduction::grasp_margins(b.gripper, d.model, d.nominal, b.study.prior(), b.study.sensors,
-                                                  grasp_options(b.study, sensors), *d0.grasps, samples));
+          return mean_of(study::grasp_margins(b.gripper, d.model, d.nominal, b.study.prior(), b.study.sensors,
+                                              grasp_options(b.study, sensors), *d0.grasps, samples));
         };
         pt.constraints[k].gradient(j) = (side(bh, dh) - side(bl, dl)) / (2.0 * delta);
       }

@@ -58,7 +58,7 @@ struct DesignLimits {
   std::optional<double> max_k0;    ///< each hinge's K0 ≤ this, N·m/rad
   /// The grasp check (the same objects and noise at every design) holds ≥ this fraction p of its
   /// n objects (0: not checked). A count is piecewise constant in the design, so the constraint
-  /// is a CVaR of the samples' margins (reduction::GraspCheck::margins): the mean of the
+  /// is a CVaR of the samples' margins (study::GraspCheck::margins): the mean of the
   /// k = n − ⌈p n⌉ + 1 smallest ≥ 0. It implies held ≥ p (the largest of the k is ≥ 0) and is
   /// stricter: a design may hold ≥ p and fail it. The constraint's name says so.
   double min_held = 0.95;

@@ -82,8 +82,8 @@ struct StudyRun::Impl {
   std::optional<reduction::Mechanism> mechanism, frictionless;
   std::optional<reduction::Equilibrium> nominal;
   std::optional<blm::BlmModel> regenerated;
-  std::optional<reduction::GraspCheckOptions> grasp_options;
-  std::optional<reduction::GraspCheck> grasp;
+  std::optional<study::GraspCheckOptions> grasp_options;
+  std::optional<study::GraspCheck> grasp;
   std::optional<BlmStage> blm;
   std::optional<HoldStage> hold;
   std::optional<CreepStage> creep;
@@ -126,7 +126,7 @@ const HingeTable& StudyRun::hinge_table() {
   const Study& s = impl_->study;
   HingeTableOptions o;
   o.analysis = HingeTableOptions::default_analysis(s.gripper.hinge_stroke);  // the models' stroke
-  if (impl_->options.hinge_cache) {  // each hinge from the shared responses, no K(t)
+  if (impl_->options.hinge_cache) {                                          // each hinge from the shared responses, no K(t)
     HingeTable t;
     t.options = o;
     t.options.relaxation_times.clear();
@@ -190,11 +190,11 @@ const blm::BlmModel& StudyRun::regenerated() {
 
 void StudyRun::use_regenerated(blm::BlmModel model) { impl_->regenerated = std::move(model); }
 
-const reduction::GraspCheck& StudyRun::grasp() {
+const study::GraspCheck& StudyRun::grasp() {
   if (!impl_->grasp) {
     const Study& s = impl_->study;
     impl_->grasp_options = grasp_check_options(s, impl_->options.grasp_samples);
-    impl_->grasp = reduction::check_grasps(mechanism(), regenerated(), nominal(), s.prior(), s.sensors, *impl_->grasp_options);
+    impl_->grasp = study::check_grasps(mechanism(), regenerated(), nominal(), s.prior(), s.sensors, *impl_->grasp_options);
   }
   return *impl_->grasp;
 }

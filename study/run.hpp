@@ -67,7 +67,7 @@ class StudyRun {
   [[nodiscard]] const reduction::Mechanism& mechanism();  ///< with the study's friction
   [[nodiscard]] const reduction::Equilibrium& nominal();  ///< frictionless, at x̄ and ū
   [[nodiscard]] const blm::BlmModel& regenerated();       ///< linearised at the nominal grasp
-  [[nodiscard]] const reduction::GraspCheck& grasp();     ///< closed loop on the PRBM
+  [[nodiscard]] const study::GraspCheck& grasp();         ///< closed loop on the PRBM
   [[nodiscard]] const BlmStage& blm();                    ///< all of the above and Fig. 11's comparison
   [[nodiscard]] const HoldStage& hold();
   [[nodiscard]] const CreepStage& creep();

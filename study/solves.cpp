@@ -3,7 +3,7 @@
 #include "errors/errors.hpp"
 #include "fem/threads.hpp"
 #include "mesh/hinge_geometry.hpp"
-#include "reduction/grasp_check.hpp"
+#include "reduction/pull_out.hpp"
 
 #include <fmt/format.h>
 

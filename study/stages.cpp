@@ -130,9 +130,9 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable
 
 // ---------------------------------------------------------------- blm
 
-reduction::GraspCheckOptions grasp_check_options(const Study& s, int samples) {
+study::GraspCheckOptions grasp_check_options(const Study& s, int samples) {
   if (samples < 1 || samples > 100000) throw InputError("grasp_samples", std::to_string(samples), "expected 1..100000 objects");
-  reduction::GraspCheckOptions g;
+  study::GraspCheckOptions g;
   g.samples = samples;
   g.sensors = s.chosen_sensors();
   g.direction = s.rank_direction;
@@ -157,7 +157,7 @@ BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* h
   b.comparison_options.actuator_max = 1.2 * s.u_nominal(reduction::actuator_input);
   b.comparison = reduction::compare_blm_with_prbm(plain, b.model, b.nominal, b.comparison_options);
   b.grasp_options = grasp_check_options(s, o.grasp_samples);
-  b.grasp = reduction::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
+  b.grasp = study::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);
   b.seconds = seconds_since(t0);
   return b;
 }

@@ -16,8 +16,8 @@
 #include "fem/hinge_analysis.hpp"
 #include "fem/hinge_viscoelastic.hpp"
 #include "reduction/blm_validation.hpp"
-#include "reduction/grasp_check.hpp"
 #include "reduction/gripper_hold.hpp"
+#include "study/grasp_check.hpp"
 #include "study/models.hpp"
 #include "study/study.hpp"
 
@@ -80,14 +80,14 @@ struct BlmStage {
   blm::BlmModel model;             ///< regenerated BLM
   reduction::ComparisonOptions comparison_options;
   reduction::BlmComparison comparison;  ///< Fig. 11: BLM against the frictionless PRBM
-  reduction::GraspCheckOptions grasp_options;
-  reduction::GraspCheck grasp;  ///< closed loop on the PRBM with the study's friction
+  study::GraspCheckOptions grasp_options;
+  study::GraspCheck grasp;  ///< closed loop on the PRBM with the study's friction
   double seconds = 0.0;
 };
 
 /// The closed-loop grasp check of `samples` objects with the study's chosen sensors, pull-out
 /// direction, control options and seed (what blm_stage and a sweep's `held` run).
-[[nodiscard]] reduction::GraspCheckOptions grasp_check_options(const Study& study, int samples);
+[[nodiscard]] study::GraspCheckOptions grasp_check_options(const Study& study, int samples);
 
 /// PRBM, regenerated BLM, Fig. 11 comparison and grasp check (`flexgrip blm`). The hinge models
 /// come from `hinges` (a 2-D table with the default analysis) when given. The comparison runs
@@ -191,7 +191,7 @@ struct HingeSummary {
 struct DesignSummary {
   std::vector<HingeSummary> hinges;  ///< from the 2-D table
   std::optional<int> least_margin_hinge;
-  std::optional<reduction::GraspCheck> grasp;
+  std::optional<study::GraspCheck> grasp;
   std::vector<int> sensors;
   std::optional<blm::ControlResult> pull_out;  ///< vertical, on the matrices the control stage used
   double acceleration = 0.0;                   ///< m/s² of the pull-out (thesis eq. 15, k once)

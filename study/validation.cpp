@@ -2,7 +2,7 @@
 
 #include "blm/thesis_dataset.hpp"
 #include "errors/errors.hpp"
-#include "reduction/grasp_check.hpp"
+#include "study/grasp_check.hpp"
 #include "study/models.hpp"
 
 #include <fmt/format.h>
@@ -106,11 +106,11 @@ ThesisValidation validate_thesis(const Study& s) {
     const double* t = table[k];
     e.measured_fe = t[0], e.measured_fa = t[1], e.measured_f1 = t[2], e.measured_f2 = t[3], e.measured_f5 = t[4];
     e.thesis_fe = t[5], e.thesis_fa = t[6], e.thesis_f1 = t[7], e.thesis_f2 = t[8], e.thesis_f5 = t[9];
-    const auto g = reduction::grasp_under_control(
+    const auto g = study::grasp_under_control(
         m, model, nominal, s.prior(), sm, ids, objects[k].x, [](int) { return 0.0; }, blm::Direction::y, s.control_options());
-    e.feasible = g.status == reduction::ControlledGrasp::Status::applied || g.status == reduction::ControlledGrasp::Status::applied_failed;
+    e.feasible = g.status == study::ControlledGrasp::Status::applied || g.status == study::ControlledGrasp::Status::applied_failed;
     if (e.feasible) e.external_force = g.control.external_force, e.actuator_force = g.control.actuator_force;
-    e.converged = g.status == reduction::ControlledGrasp::Status::applied;
+    e.converged = g.status == study::ControlledGrasp::Status::applied;
     if (e.converged) {
       e.f1 = g.applied.contact_forces(proximal);
       e.f2 = g.applied.contact_forces(distal);

@@ -3,8 +3,8 @@
 // the closed loop (estimate → control law → PRBM) and, for the parallel jaw, a hand calculation.
 #include "blm/control_law.hpp"
 #include "blm/sensor_selection.hpp"
-#include "reduction/grasp_check.hpp"
 #include "reduction/planar_mechanism.hpp"
+#include "study/grasp_check.hpp"
 #include "study/models.hpp"
 #include "study/study_file.hpp"
 
@@ -120,12 +120,12 @@ TEST_P(EveryExample, TheClosedLoopHoldsTheObjectInTheNonlinearModel) {
   // sampled objects → PRBM readings + noise → Kalman estimate → control law → PRBM
   const auto& e = example(GetParam());
   const auto prior = e.study.prior();
-  fr::GraspCheckOptions o;
+  fs::GraspCheckOptions o;
   o.samples = 40;
   o.sensors = e.study.chosen_sensors();
   o.direction = e.study.rank_direction;
   o.control = e.study.control_options();
-  const auto g = fr::check_grasps(e.mechanism, e.blm, e.nominal, prior, e.study.sensors, o);
+  const auto g = fs::check_grasps(e.mechanism, e.blm, e.nominal, prior, e.study.sensors, o);
   EXPECT_EQ(g.failed, 0);
   EXPECT_EQ(g.infeasible, 0);
   EXPECT_GE(g.held, 38);  // each example's constraints hold jointly at 95 %: at most 2 of 40 objects lost

@@ -32,4 +32,16 @@ g++ -std=c++20 -O2 "$here/outside/main.cpp" -o "$prefix/by-pkg-config/flexgrip-o
   $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs --static flexgrip)
 got=$("$prefix/by-pkg-config/flexgrip-outside" "$example")
 same "$got" "$expected" || { echo "check-package: pkg-config build printed $got, the CLI $expected" >&2; exit 1; }
+# the installed headers are the public ones: each includable with the package's flags alone (no
+# private dependency such as toml++ or SUNDIALS behind it), and the internal ones not installed
+for internal in study/toml_section.hpp reduction/ida_solver.hpp; do
+  [ ! -e "$prefix/include/flexgrip/$internal" ] || { echo "check-package: internal header $internal was installed" >&2; exit 1; }
+done
+(cd "$prefix/include" && find flexgrip -name '*.hpp' | sort | sed 's/.*/#include <&>/') > "$prefix/every_header.cpp"
+headers=$(wc -l < "$prefix/every_header.cpp")
+# shellcheck disable=SC2046
+g++ -std=c++20 -fsyntax-only "$prefix/every_header.cpp" -I"$prefix/include" \
+  $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags flexgrip) ||
+  { echo "check-package: the $headers installed headers do not compile together with the package's flags" >&2; exit 1; }
+echo "check-package: $headers public headers compile with the package's flags alone"
 echo "check-package: find_package(flexgrip) and pkg-config builds agree with the CLI: K0 $(head -1 <<< "$got") N·m/rad, examples/thesis.toml's hinge 3 $(tail -1 <<< "$got") N·m/rad"

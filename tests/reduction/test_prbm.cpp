@@ -5,9 +5,9 @@
 #include "fem/material/neo_hookean.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/blm_validation.hpp"
-#include "reduction/grasp_check.hpp"
 #include "reduction/mechanism_elements.hpp"
 #include "reduction/planar_mechanism.hpp"
+#include "reduction/pull_out.hpp"
 #include "reduction/thesis_gripper.hpp"
 
 #include <gtest/gtest.h>
@@ -256,22 +256,6 @@ TEST(HingeModelFromFem, FitReproducesTheFemCurveAndLoadSlope) {
   auto missing = r;
   missing.support.clear();
   EXPECT_THROW((void)fr::hinge_model_from_fem(missing), std::invalid_argument);
-}
-
-TEST(Prbm, ControlLawHoldsTheObjectInTheNonlinearModel) {
-  // closed loop: PRBM sensor readings + noise → Kalman estimate → control law → PRBM
-  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
-  const auto prior = fb::make_prior(b.x_bar, fb::ParamVector::Constant(b.x_bar.size(), 1e-3));
-  fr::GraspCheckOptions o;
-  o.samples = 100;
-  o.control.z_score = 2.576;  // Bonferroni: joint 95 % over the ten constraints
-  const auto g = fr::check_grasps(gripper(), b, nominal(), prior, fb::thesis_sensor_candidates(), o);
-  EXPECT_EQ(g.samples, 100);
-  EXPECT_EQ(g.failed, 0);
-  EXPECT_EQ(g.infeasible, 0);
-  EXPECT_GE(g.held, 95);
-  EXPECT_LE(g.max_force, o.control.force_bound * 1.05);
-  EXPECT_GT(g.mean_external_force, 1.0);  // and it allows a real pull-out force, N
 }
 
 TEST(Prbm, FrictionIsAnOptionThatDelaysThePalmRelease) {

@@ -105,7 +105,9 @@ TEST(StudyRun, AStoreServesStagesInRunOrderAndWhatItRestoresFeedsTheLaterOnes) {
 
 TEST(StudyRun, StagesAStudyDoesNotAllowAreRefusedWithTheReasonAndUnknownOnesWithTheList) {
   const auto s = thesis();
-  EXPECT_EQ(input_error([&] { (void)study::stages_to_run(s, {"hinges", "hinge"}, "thesis", "stages"); }),
+  EXPECT_EQ(input_error([&] {
+              (void)study::stages_to_run(s, {"hinges", "hinge"}, "thesis", "stages");
+            }),
             "stages: \"hinge\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, sensors, "
             "sensors-regenerated, control, validation, figures");
   EXPECT_EQ(input_error([&] { (void)study::stages_to_run(s, {"sensors-regenerated"}, "regenerated", "stages"); }),
@@ -168,8 +170,8 @@ TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
   auto base = thesis();
   base.gripper.hinge_model = "table";
   auto truth = base;
-  truth.gripper.contact_stiffness = 4.2e3;                 // N/m
-  truth.gripper.linkage.pivot_above_contact = 29.0e-3;     // m
+  truth.gripper.contact_stiffness = 4.2e3;              // N/m
+  truth.gripper.linkage.pivot_above_contact = 29.0e-3;  // m
   study::CalibrationProblem p;
   p.free = {{"gripper.contact_stiffness", "N/mm", base.gripper.contact_stiffness * 1e-3, 1.0, 10.0, {}, {}},
             {"gripper.pivot_above_contact", "mm", base.gripper.linkage.pivot_above_contact * 1e3, 20.0, 40.0, {}, {}}};

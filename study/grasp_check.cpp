@@ -1,4 +1,4 @@
-#include "reduction/grasp_check.hpp"
+#include "study/grasp_check.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include <random>
 #include <stdexcept>
 
-namespace flexgrip::reduction {
+namespace flexgrip::study {
 
 namespace {
 
@@ -26,7 +26,7 @@ struct Predictor {
   blm::InputVector u;
 };
 
-std::optional<Predictor> make_predictor(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal) {
+std::optional<Predictor> make_predictor(const reduction::Mechanism& m, const blm::BlmModel& model, const reduction::Equilibrium& nominal) {
   if (m.friction > 0.0 || !nominal.converged || nominal.q.size() != m.unknowns()) return std::nullopt;
   const auto nx = model.x_bar.size(), nu = model.u_bar.size();
   Eigen::MatrixXd rates(m.unknowns(), nx + nu);
@@ -43,12 +43,12 @@ std::optional<Predictor> make_predictor(const Mechanism& m, const blm::BlmModel&
       ul(i - nx) -= h;
       uh(i - nx) += h;
     }
-    equilibrium_residual(m, nominal.q, xl, ul, lo, nullptr);
-    equilibrium_residual(m, nominal.q, xh, uh, hi, nullptr);
+    reduction::equilibrium_residual(m, nominal.q, xl, ul, lo, nullptr);
+    reduction::equilibrium_residual(m, nominal.q, xh, uh, hi, nullptr);
     rates.col(i) = (hi - lo) / (2.0 * h);
   }
   try {
-    const Eigen::MatrixXd t = equilibrium_tangent(m, nominal.q, model.x_bar, model.u_bar, rates);
+    const Eigen::MatrixXd t = reduction::equilibrium_tangent(m, nominal.q, model.x_bar, model.u_bar, rates);
     return Predictor{nominal.q, t.leftCols(nx), t.rightCols(nu), model.x_bar, model.u_bar};
   } catch (const std::invalid_argument&) {
     return std::nullopt;
@@ -57,24 +57,25 @@ std::optional<Predictor> make_predictor(const Mechanism& m, const blm::BlmModel&
 
 /// The equilibrium at (x, u): Newton from `predicted` when it converges there, else as before
 /// from `start` along the path from (start_x, start_u).
-Equilibrium solve_from(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd* predicted,
-                       const Equilibrium& start, const blm::ParamVector& start_x, const blm::InputVector& start_u) {
+reduction::Equilibrium solve_from(const reduction::Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                                  const Eigen::VectorXd* predicted, const reduction::Equilibrium& start, const blm::ParamVector& start_x,
+                                  const blm::InputVector& start_u) {
   if (predicted) {
-    Equilibrium guess;
+    reduction::Equilibrium guess;
     guess.q = *predicted;
     guess.converged = true;
-    SolveOptions direct;
+    reduction::SolveOptions direct;
     direct.max_load_steps = 0;
-    Equilibrium e = solve_equilibrium(m, x, u, &guess, nullptr, nullptr, direct);
+    reduction::Equilibrium e = reduction::solve_equilibrium(m, x, u, &guess, nullptr, nullptr, direct);
     if (e.converged) return e;
   }
-  return solve_equilibrium(m, x, u, &start, &start_x, &start_u);
+  return reduction::solve_equilibrium(m, x, u, &start, &start_x, &start_u);
 }
 
-ControlledGrasp controlled_grasp(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
-                                 const blm::SensorModel& sm, const std::vector<int>& ids, const blm::ParamVector& x,
-                                 const std::function<double(int)>& noise, blm::Direction direction, const blm::ControlOptions& control,
-                                 const Predictor* p) {
+ControlledGrasp controlled_grasp(const reduction::Mechanism& m, const blm::BlmModel& model, const reduction::Equilibrium& nominal,
+                                 const blm::Gaussian& prior, const blm::SensorModel& sm, const std::vector<int>& ids,
+                                 const blm::ParamVector& x, const std::function<double(int)>& noise, blm::Direction direction,
+                                 const blm::ControlOptions& control, const Predictor* p) {
   ControlledGrasp g;
   Eigen::VectorXd guess;
   if (p) guess = p->q + p->Qx * (x - p->x);
@@ -102,9 +103,10 @@ ControlledGrasp controlled_grasp(const Mechanism& m, const blm::BlmModel& model,
 
 }  // namespace
 
-ControlledGrasp grasp_under_control(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
-                                    const blm::SensorModel& sm, const std::vector<int>& ids, const blm::ParamVector& x,
-                                    const std::function<double(int)>& noise, blm::Direction direction, const blm::ControlOptions& control) {
+ControlledGrasp grasp_under_control(const reduction::Mechanism& m, const blm::BlmModel& model, const reduction::Equilibrium& nominal,
+                                    const blm::Gaussian& prior, const blm::SensorModel& sm, const std::vector<int>& ids,
+                                    const blm::ParamVector& x, const std::function<double(int)>& noise, blm::Direction direction,
+                                    const blm::ControlOptions& control) {
   return controlled_grasp(m, model, nominal, prior, sm, ids, x, noise, direction, control, nullptr);
 }
 
@@ -115,7 +117,7 @@ double sample_margin(const ControlledGrasp& g, const blm::ControlOptions& contro
   if (g.status == ControlledGrasp::Status::held_nominal_failed || g.status == ControlledGrasp::Status::applied_failed)
     return -control.force_bound;
   if (g.status == ControlledGrasp::Status::infeasible) return -g.control.min_violation;
-  const Equilibrium& e = g.applied;
+  const reduction::Equilibrium& e = g.applied;
   double margin = std::numeric_limits<double>::infinity();
   bool crush = false;
   for (Eigen::Index i = 0; i < e.contact_forces.size(); ++i) {
@@ -129,9 +131,9 @@ double sample_margin(const ControlledGrasp& g, const blm::ControlOptions& contro
 
 }  // namespace
 
-std::vector<double> grasp_margins(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
-                                  const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o, const GraspCheck& drawn,
-                                  const std::vector<int>& samples) {
+std::vector<double> grasp_margins(const reduction::Mechanism& m, const blm::BlmModel& model, const reduction::Equilibrium& nominal,
+                                  const blm::Gaussian& prior, const std::vector<blm::SensorCandidate>& candidates,
+                                  const GraspCheckOptions& o, const GraspCheck& drawn, const std::vector<int>& samples) {
   const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
   const auto predictor = make_predictor(m, model, nominal);
   std::vector<double> out;
@@ -145,8 +147,8 @@ std::vector<double> grasp_margins(const Mechanism& m, const blm::BlmModel& model
   return out;
 }
 
-GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Equilibrium& nominal, const blm::Gaussian& prior,
-                        const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o) {
+GraspCheck check_grasps(const reduction::Mechanism& m, const blm::BlmModel& model, const reduction::Equilibrium& nominal,
+                        const blm::Gaussian& prior, const std::vector<blm::SensorCandidate>& candidates, const GraspCheckOptions& o) {
   const blm::SensorModel sm = blm::make_sensor_model(model, candidates, o.sensors);
   const auto predictor = make_predictor(m, model, nominal);
   GraspCheck out;
@@ -184,17 +186,17 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
     }
     fe_sum += g.control.external_force;
     ++fe_count;
-    const Equilibrium& e = g.applied;
+    const reduction::Equilibrium& e = g.applied;
     for (std::size_t i = 0; i < m.hinges.size(); ++i) {
       const double deflection = hinge_state(m, e.q, static_cast<int>(i)).second - m.hinges[i].neutral;
       if (std::abs(deflection) > std::abs(out.most_deflected.deflection))
         out.most_deflected = {m.hinges[i].name, deflection, m.hinges[i].model.fitted_range};
     }
-    if (const SupportLoad s = support_load(m, e, g.u); s.share > out.support_share) {
+    if (const reduction::SupportLoad s = reduction::support_load(m, e, g.u); s.share > out.support_share) {
       out.support_share = s.share;
       out.support = s;
     }
-    const auto beyond = hinges_beyond_fit(m, e.q);
+    const auto beyond = reduction::hinges_beyond_fit(m, e.q);
     if (!beyond.empty()) ++out.beyond_fit_samples;
     for (const auto& b : beyond) {
       const auto it = std::find_if(out.beyond_fit.begin(), out.beyond_fit.end(), [&](const auto& seen) { return seen.name == b.name; });
@@ -214,116 +216,4 @@ GraspCheck check_grasps(const Mechanism& m, const blm::BlmModel& model, const Eq
   return out;
 }
 
-double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& start, double limit,
-                          double tolerance) {
-  constexpr int palm = 4;
-  // follow the pull-out force up in steps (each solve warm-started from the last), then bisect
-  Equilibrium last = start;
-  double at = 0.0;
-  auto solve_at = [&](double fy, const Equilibrium& from, double from_fy) {
-    blm::InputVector v = u, w = u;
-    v(1) = fy;
-    w(1) = from_fy;
-    return solve_equilibrium(m, x, v, &from, &x, &w);
-  };
-  {
-    const Equilibrium e = solve_at(0.0, start, u(1));
-    if (!e.converged) return -1.0;
-    if (!e.in_contact[palm]) return 0.0;
-    last = e;
-  }
-  const double step = 0.25;
-  while (at < limit) {
-    const double next = std::min(limit, at + step);
-    const Equilibrium e = solve_at(next, last, at);
-    if (!e.converged) return -1.0;
-    if (!e.in_contact[palm]) {
-      double lo = at, hi = next;
-      while (hi - lo > tolerance) {
-        const double mid = 0.5 * (lo + hi);
-        const Equilibrium b = solve_at(mid, last, at);
-        if (!b.converged) return -1.0;
-        (b.in_contact[palm] ? lo : hi) = mid;
-      }
-      return 0.5 * (lo + hi);
-    }
-    last = e;
-    at = next;
-  }
-  return limit;
-}
-
-PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const std::vector<double>& mu,
-                                    const Equilibrium& start, const blm::InputVector& start_u, const PathPullOutOptions& o) {
-  PathPullOut out;
-  FrictionHistory history = stick_where_closed(m, x, start_u, start);
-  Equilibrium last = start;
-  blm::InputVector at = start_u;
-  // one increment to `to`, halved (up to 6 times) when Newton fails across a stick–slip change
-  auto advance = [&](const blm::InputVector& to) {
-    blm::InputVector from = at;
-    for (int halvings = 0;;) {
-      const blm::InputVector target = halvings == 0 ? to : from + (to - from) * std::ldexp(1.0, -halvings);
-      FrictionHistory trial = history;
-      Equilibrium e = solve_increment(m, x, target, last, mu, trial);
-      if (e.converged) {
-        ++out.increments;
-        history = std::move(trial);
-        last = std::move(e);
-        from = target;
-        at = target;
-        if (halvings == 0) return true;
-        halvings = 0;  // go on to `to` from here
-        continue;
-      }
-      if (++halvings > 6) {
-        out.message = fmt::format("no equilibrium at f_a = {:.3f} N, f_e,y = {:.3f} N: {}", target(actuator_input), target(1), e.message);
-        return false;
-      }
-    }
-  };
-  // close to f_a (at the start's pull-out force), then pull
-  blm::InputVector u_close = start_u;
-  const double fa = u(actuator_input);
-  const int close_steps = std::max(1, static_cast<int>(std::ceil(std::abs(fa - start_u(actuator_input)) / o.actuator_step)));
-  for (int k = 1; k <= close_steps; ++k) {
-    u_close(actuator_input) = start_u(actuator_input) + (fa - start_u(actuator_input)) * k / close_steps;
-    if (!advance(u_close)) return out;
-  }
-  blm::InputVector pull = u;
-  pull(1) = at(1);
-  if (!advance(pull)) return out;
-  if (!last.in_contact[static_cast<std::size_t>(o.palm)]) {
-    out.release = pull(1);
-    out.converged = true;
-    return out;
-  }
-  while (at(1) < o.limit) {
-    blm::InputVector next = at;
-    next(1) = std::min(o.limit, at(1) + o.pull_step);
-    const FrictionHistory before = history;
-    const Equilibrium held = last;
-    const blm::InputVector held_u = at;
-    if (!advance(next)) return out;
-    if (!last.in_contact[static_cast<std::size_t>(o.palm)]) {
-      double lo = held_u(1), hi = next(1);
-      while (hi - lo > o.tolerance) {
-        const double mid = 0.5 * (lo + hi);
-        FrictionHistory trial = before;
-        blm::InputVector v = held_u;
-        v(1) = mid;
-        const Equilibrium e = solve_increment(m, x, v, held, mu, trial);
-        if (!e.converged) break;
-        (e.in_contact[static_cast<std::size_t>(o.palm)] ? lo : hi) = mid;
-      }
-      out.release = 0.5 * (lo + hi);
-      out.converged = true;
-      return out;
-    }
-  }
-  out.release = o.limit;
-  out.converged = true;
-  return out;
-}
-
-}  // namespace flexgrip::reduction
+}  // namespace flexgrip::study

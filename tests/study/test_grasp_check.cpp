@@ -1,0 +1,50 @@
+// The grasp check (study/grasp_check.hpp): the Kalman filter and the control law closed around
+// the nonlinear PRBM of the thesis gripper.
+#include "blm/thesis_dataset.hpp"
+#include "mesh/hinge_geometry.hpp"
+#include "reduction/hinge_model.hpp"
+#include "reduction/planar_mechanism.hpp"
+#include "reduction/thesis_gripper.hpp"
+#include "study/grasp_check.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fr = flexgrip::reduction;
+namespace fb = flexgrip::blm;
+namespace study = flexgrip::study;
+
+namespace {
+
+/// The default gripper: hinge models from the 2-D FEM of Table VI's hinges.
+const fr::Mechanism& gripper() {
+  static const fr::Mechanism m = fr::thesis_gripper(fr::fem_hinge_models(flexgrip::mesh::thesis_hinges(), 1.42e9, 0.4, 2));
+  return m;
+}
+
+fb::ParamVector x_bar() { return fb::thesis_dataset().x_bar; }
+fb::InputVector u_bar() { return fb::thesis_dataset().u_bar; }
+
+const fr::Equilibrium& nominal() {
+  fr::SolveOptions tight;
+  tight.tolerance = 1e-11;
+  static const fr::Equilibrium e = fr::solve_equilibrium(gripper(), x_bar(), u_bar(), nullptr, nullptr, nullptr, tight);
+  return e;
+}
+
+}  // namespace
+
+TEST(GraspCheck, ControlLawHoldsTheObjectInTheNonlinearModel) {
+  // closed loop: PRBM sensor readings + noise → Kalman estimate → control law → PRBM
+  const auto b = fr::linearise(gripper(), x_bar(), u_bar(), nominal());
+  const auto prior = fb::make_prior(b.x_bar, fb::ParamVector::Constant(b.x_bar.size(), 1e-3));
+  study::GraspCheckOptions o;
+  o.samples = 100;
+  o.control.z_score = 2.576;  // Bonferroni: joint 95 % over the ten constraints
+  const auto g = study::check_grasps(gripper(), b, nominal(), prior, fb::thesis_sensor_candidates(), o);
+  EXPECT_EQ(g.samples, 100);
+  EXPECT_EQ(g.failed, 0);
+  EXPECT_EQ(g.infeasible, 0);
+  EXPECT_GE(g.held, 95);
+  EXPECT_LE(g.max_force, o.control.force_bound * 1.05);
+  EXPECT_GT(g.mean_external_force, 1.0);  // and it allows a real pull-out force, N
+}
