@@ -16,6 +16,7 @@
 #include "study/stages.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -397,11 +398,13 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
   return Context{g, std::move(study), std::move(model), out, err, dataset_warning};
 }
 
-ExitCode run_config(std::ostream& out, bool yaml, const std::vector<std::string>& sets) {
+ExitCode run_config(std::ostream& out, bool yaml, const std::vector<std::string>& sets, bool json) {
   // with --set: the default study with the overrides written in place (checked as a study first)
   const std::string text = with_overrides(std::string(default_study_text()), "<default>", sets);
   if (!sets.empty()) (void)parse_study(text, "<default>");
-  if (yaml)
+  if (json)  // the study file's tables as JSON, every value as written (quantities with their units)
+    out << toml::json_formatter{toml::parse(std::string_view(text), std::string_view("<default>"))} << "\n";
+  else if (yaml)
     out << "# flexgrip's default study (the thesis gripper) in YAML; docs/input-format.md explains every key\n" << yaml_from_toml(text);
   else
     out << text;
@@ -466,18 +469,7 @@ ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
   return ExitCode::ok;
 }
 
-namespace {
-
-/// An angle from the x axis given to --direction, rad.
-double pull_out_angle(const std::string& text) {
-  try {
-    return parse_quantity(text, Dimension::angle, "--direction");
-  } catch (const std::invalid_argument&) {
-    throw InputError("--direction", "\"" + text + "\"", "expected x, y or an angle from the x axis such as \"30 deg\"");
-  }
-}
-
-}  // namespace
+namespace {}  // namespace
 
 ExitCode run_control(Context& ctx, const ControlArgs& a) {
   apply_confidence_overrides(ctx.study, a.z_score, a.confidence, a.joint);
@@ -495,7 +487,8 @@ ExitCode run_control(Context& ctx, const ControlArgs& a) {
   const auto r =
       direction == "x" || direction == "y"
           ? blm::solve_control(ctx.model, post.mean, post.cov, parse_direction(direction, "--direction"), ctx.study.control_options())
-          : blm::solve_control(ctx.model, post.mean, post.cov, pull_out_angle(direction), ctx.study.control_options());
+          : blm::solve_control(ctx.model, post.mean, post.cov, study::direction_angle(direction, "--direction"),
+                               ctx.study.control_options());
   json j = control_json(r, ctx.study);
   j["sensors"] = ids;
   j["dataset"] = ctx.model.name;

@@ -91,9 +91,9 @@ struct CasesArgs {
 /// The control cases' files (cases.md first).
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> cases_files(const Context& ctx, const study::ControlCases& c);
 
-/// The embedded default study, as TOML or (yaml) as YAML, with the --set overrides `sets`
-/// written in place.
-[[nodiscard]] ExitCode run_config(std::ostream& out, bool yaml = false, const std::vector<std::string>& sets = {});
+/// The embedded default study, as TOML, (yaml) as YAML or (json, --json) as the JSON of its
+/// tables, with the --set overrides `sets` written in place.
+[[nodiscard]] ExitCode run_config(std::ostream& out, bool yaml = false, const std::vector<std::string>& sets = {}, bool json = false);
 [[nodiscard]] ExitCode run_sensors(Context& ctx, const SensorsArgs& a);
 [[nodiscard]] ExitCode run_control(Context& ctx, const ControlArgs& a);
 [[nodiscard]] ExitCode run_estimate(Context& ctx, const EstimateArgs& a);

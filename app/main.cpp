@@ -44,6 +44,33 @@ std::string option_roff(const CLI::Option* o) {
   return ".TP\n" + head + "\n" + roff(o->get_description()) + "\n";
 }
 
+/// One example per command: the --help footer's and the manual page's.
+const std::map<std::string, std::string>& command_examples() {
+  static const std::map<std::string, std::string> examples{
+      {"config", "flexgrip config > my-study.toml"},
+      {"sensors", "flexgrip --study my-study.toml sensors --max-size 3"},
+      {"control", "flexgrip control --sensors 2,8,10 --direction y"},
+      {"estimate", "flexgrip estimate --readings 2=-10.1N,8=-11.2N,10=-0.5N"},
+      {"cases", "flexgrip cases"},
+      {"dataset", "flexgrip dataset --json > thesis.json"},
+      {"hinges", "flexgrip --set hinges.3.thickness=\"0.9 mm\" hinges --hinge 3"},
+      {"leaf", "flexgrip leaf --length 50mm --width 10mm --thickness 0.5mm --force-y 0.1N"},
+      {"mesh", "flexgrip mesh --hinge 3 --model 3d --format inp --out hinge3.inp   (then: ccx -i hinge3)"},
+      {"prbm", "flexgrip prbm --u \"0,3,20 N\""},
+      {"blm", "flexgrip --out blm-out blm"},
+      {"creep", "flexgrip creep fit --relaxation test.csv"},
+      {"render", "flexgrip render hinge --id 3 --angle 15deg --field von_mises --out hinge3.png"},
+      {"plot", "flexgrip plot stiffness --out stiffness.png"},
+      {"pullout", "flexgrip pullout --match-gap \"2 N at 20 N\" --plot pullout.png"},
+      {"validate", "flexgrip validate --plot pullout.png"},
+      {"calibrate", "flexgrip --study examples/calibrate-thesis.toml calibrate"},
+      {"sweep", "mpirun -np 2 flexgrip --out sweep-out sweep --sweep examples/sweep-thickness.toml"},
+      {"optimize", "flexgrip --out optimize-out optimize"},
+      {"verify", "flexgrip verify"},
+      {"run", "flexgrip --progress run my-study.toml --out results"}};
+  return examples;
+}
+
 /// The manual page flexgrip(1), from the command-line definition.
 std::string man_page(const CLI::App& cli) {
   std::string m =
@@ -62,10 +89,22 @@ std::string man_page(const CLI::App& cli) {
     for (const CLI::Option* o : sub->get_options())
       if (o->get_name() != "--help") m += option_roff(o);
   }
+  m += ".SH EXAMPLES\n";
+  for (const CLI::App* sub : cli.get_subcommands({}))
+    if (const auto ex = command_examples().find(sub->get_name()); ex != command_examples().end())
+      m += ".TP\n" + roff(sub->get_name()) + "\n" + roff(ex->second) + "\n";
   m += ".SH EXIT STATUS\n0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence, 5 infeasible control, 6 file I/O, 7 out of "
-       "memory (docs/exit-codes.md).\n.SH SEE ALSO\nThe documents in docs/ of the source tree: input-format.md, run.md, design.md, "
-       "validation.md.\n";
+       "memory (docs/exit-codes.md).\n.SH SEE ALSO\nThe documents in docs/ of the source tree (docs/tutorial.md first, then "
+       "input-format.md, run.md, "
+       "design.md, validation.md), online with the source.\n";
   return m;
+}
+
+/// The values of the commands' positional words (a file name, run's study, is left to the shell).
+const std::map<std::string, std::string>& positional_words() {
+  static const std::map<std::string, std::string> words{
+      {"render", "hinge gripper"}, {"plot", "stiffness moment strain creep blm sensors control"}, {"creep", "fit hold fem"}};
+  return words;
 }
 
 /// A bash completion of the commands and each command's options, from the definition.
@@ -76,7 +115,14 @@ std::string bash_completion(const CLI::App& cli) {
   for (const CLI::App* sub : cli.get_subcommands({})) {
     commands += (commands.empty() ? "" : " ") + sub->get_name();
     std::string opts;
-    for (const CLI::Option* o : sub->get_options()) opts += (opts.empty() ? "" : " ") + o->get_name();
+    for (const CLI::Option* o : sub->get_options()) {
+      if (o->get_lnames().empty() && o->get_snames().empty()) {  // a positional: its values, not its name
+        if (const auto w = positional_words().find(sub->get_name()); w != positional_words().end())
+          opts += (opts.empty() ? "" : " ") + w->second;
+        continue;
+      }
+      opts += (opts.empty() ? "" : " ") + o->get_name();
+    }
     for (const CLI::App* inner : sub->get_subcommands({})) opts += " " + inner->get_name();
     cases += "    " + sub->get_name() + ") words=\"" + opts + "\" ;;\n";
   }
@@ -100,6 +146,40 @@ std::string bash_completion(const CLI::App& cli) {
          "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n"
          "}\n"
          "complete -F _flexgrip flexgrip\n";
+}
+
+/// Levenshtein distance between two short words.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// "; did you mean "hinges"?" when the word CLI11 did not expect is a command name mistyped
+/// (within two edits, or its start), else nothing.
+std::string did_you_mean(const CLI::App& cli, const CLI::ParseError& e) {
+  const std::string what = e.what();
+  const std::string lead = "The following argument was not expected: ";
+  if (what.rfind(lead, 0) != 0) return "";
+  const std::string word = what.substr(lead.size());
+  if (word.empty() || word[0] == '-' || word.find(' ') != std::string::npos) return "";
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const CLI::App* sub : cli.get_subcommands({})) {
+    const std::string& name = sub->get_name();
+    const std::size_t d = name.rfind(word, 0) == 0 ? 1 : edit_distance(word, name);
+    if (d < best_distance) best_distance = d, best = name;
+  }
+  return best.empty() ? "" : "; did you mean \"" + best + "\"?";
 }
 
 int run_main(int argc, char** argv) {
@@ -352,28 +432,7 @@ int run_main(int argc, char** argv) {
       if (o->get_name() != "--help" && o->get_name() != "--version" && !o->get_group().empty())
         globals += fmt::format("  {:<26} {}\n", o->get_name() + (o->get_type_name().empty() ? "" : " " + o->get_type_name()),
                                o->get_description());
-    const std::map<std::string, std::string> examples{
-        {"config", "flexgrip config > my-study.toml"},
-        {"sensors", "flexgrip --study my-study.toml sensors --max-size 3"},
-        {"control", "flexgrip control --sensors 2,8,10 --direction y"},
-        {"estimate", "flexgrip estimate --readings 2=-10.1N,8=-11.2N,10=-0.5N"},
-        {"cases", "flexgrip cases"},
-        {"dataset", "flexgrip dataset --json > thesis.json"},
-        {"hinges", "flexgrip --set hinges.3.thickness=\"0.9 mm\" hinges --hinge 3"},
-        {"leaf", "flexgrip leaf --length 50mm --width 10mm --thickness 0.5mm --force-y 0.1N"},
-        {"mesh", "flexgrip mesh --hinge 3 --model 3d --format inp --out hinge3.inp   (then: ccx -i hinge3)"},
-        {"prbm", "flexgrip prbm --u \"0,3,20 N\""},
-        {"blm", "flexgrip --out blm-out blm"},
-        {"creep", "flexgrip creep fit --relaxation test.csv"},
-        {"render", "flexgrip render hinge --id 3 --angle 15deg --field von_mises --out hinge3.png"},
-        {"plot", "flexgrip plot stiffness --out stiffness.png"},
-        {"pullout", "flexgrip pullout --match-gap \"2 N at 20 N\" --plot pullout.png"},
-        {"validate", "flexgrip validate --plot pullout.png"},
-        {"calibrate", "flexgrip --study examples/calibrate-thesis.toml calibrate"},
-        {"sweep", "mpirun -np 4 flexgrip --out sweep-out sweep --sweep examples/sweep-thickness.toml"},
-        {"optimize", "flexgrip --out optimize-out optimize"},
-        {"verify", "flexgrip verify"},
-        {"run", "flexgrip --progress run my-study.toml --out results"}};
+    const auto& examples = command_examples();
     for (CLI::App* sub : cli.get_subcommands({})) {
       const auto ex = examples.find(sub->get_name());
       sub->footer("\n" + globals + (ex == examples.end() ? std::string() : "\nExample:\n  " + ex->second + "\n"));
@@ -389,7 +448,7 @@ int run_main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "flexgrip: usage: " << e.what() << " (see flexgrip --help)\n";
+    std::cerr << "flexgrip: usage: " << e.what() << did_you_mean(cli, e) << " (see flexgrip --help)\n";
     return code(ExitCode::usage);
   }
 
@@ -403,7 +462,7 @@ int run_main(int argc, char** argv) {
   }
   if (!::isatty(STDERR_FILENO) && !progress) g.quiet = true;  // progress only for a person watching, or a log asked for
   try {
-    if (config->parsed()) return code(run_config(std::cout, config_yaml, g.sets));
+    if (config->parsed()) return code(run_config(std::cout, config_yaml, g.sets, g.json));
     if (run->parsed() && !rna.study.empty()) g.study_path = rna.study;
     // stdout is held until the command has finished: a result with inf or NaN in it is not printed
     std::ostringstream out;

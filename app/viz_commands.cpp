@@ -22,6 +22,7 @@
 #include <fmt/format.h>
 #include <plplot.h>
 #include <Eigen/SVD>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -262,9 +263,23 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   o.scale_bar = true;
   const viz::Image image = viz::render_scene(scene, o);
   write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
-  ctx.out << fmt::format("wrote {} ({}x{}): hinge {} at {:g} deg, {} range {:.4g} … {:.4g} {}\n", a.out, image.width, image.height, a.id,
-                         angle / deg, o.field_label, *std::min_element(nodal.begin(), nodal.end()),
-                         *std::max_element(nodal.begin(), nodal.end()), o.field_unit);
+  const double lo = *std::min_element(nodal.begin(), nodal.end()), hi = *std::max_element(nodal.begin(), nodal.end());
+  if (ctx.global.json)
+    ctx.out << nlohmann::json{{"file", a.out},
+                              {"width", image.width},
+                              {"height", image.height},
+                              {"hinge", a.id},
+                              {"angle_deg", angle / deg},
+                              {"field", a.field},
+                              {"unit", o.field_unit},
+                              {"min", lo},
+                              {"max", hi},
+                              {"elements", m.element_count()}}
+                   .dump(2)
+            << "\n";
+  else
+    ctx.out << fmt::format("wrote {} ({}x{}): hinge {} at {:g} deg, {} range {:.4g} … {:.4g} {}\n", a.out, image.width, image.height, a.id,
+                           angle / deg, o.field_label, lo, hi, o.field_unit);
   return ExitCode::ok;
 }
 
@@ -743,7 +758,17 @@ void render_gripper(const Context& ctx, const reduction::Mechanism& m, const Ren
   const GripperPose pose = gripper_pose(ctx, m, a);
   const auto image = a.style == "3d" ? gripper_render(ctx, m, a, pose) : gripper_image(ctx, m, a, pose);
   write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
-  ctx.out << fmt::format("wrote {} ({}x{}): contact forces {} N\n", a.out, image.width, image.height, pose.forces);
+  if (ctx.global.json)
+    ctx.out << nlohmann::json{{"file", a.out},
+                              {"width", image.width},
+                              {"height", image.height},
+                              {"style", a.style},
+                              {"contact_forces", std::vector<double>(pose.e.contact_forces.data(),
+                                                                     pose.e.contact_forces.data() + pose.e.contact_forces.size())}}
+                   .dump(2)
+            << "\n";
+  else
+    ctx.out << fmt::format("wrote {} ({}x{}): contact forces {} N\n", a.out, image.width, image.height, pose.forces);
 }
 
 ExitCode run_render(Context& ctx, const RenderArgs& a) {
@@ -781,7 +806,7 @@ ExitCode run_plot(Context& ctx, const PlotArgs& a) {
   } else {
     throw InputError("plot", "\"" + a.what + "\"", "expected stiffness, moment, strain, creep, blm, sensors or control");
   }
-  write_plot_file(p, a, ctx.out);
+  write_plot_file(p, a, ctx.out, ctx.global.json);
   return ExitCode::ok;
 }
 
@@ -814,15 +839,21 @@ viz::Plot pull_out_plot(const study::PullOutCurve& c, bool thesis) {
   return plot;
 }
 
-void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out) {
+void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out, bool json) {
   p.width = a.width;
   p.height = a.height;
   write_atomically(a.out, [&](const std::string& path) { viz::write_plot(p, path); });
   auto xr = viz::axis_range(p, false);
   const auto yr = viz::axis_range(p, true);
   if (p.log_x) xr = {std::pow(10.0, xr[0]), std::pow(10.0, xr[1])};  // the axis runs in decades
-  out << fmt::format("wrote {}: {}; x {:.4g} … {:.4g}{}, y {:.4g} … {:.4g}\n", a.out, p.title, xr[0], xr[1], p.log_x ? " (log)" : "", yr[0],
-                     yr[1]);
+  if (json)
+    out << nlohmann::json{{"file", a.out},    {"title", p.title},          {"width", p.width},         {"height", p.height},
+                          {"x_log", p.log_x}, {"x_range", {xr[0], xr[1]}}, {"y_range", {yr[0], yr[1]}}}
+               .dump(2)
+        << "\n";
+  else
+    out << fmt::format("wrote {}: {}; x {:.4g} … {:.4g}{}, y {:.4g} … {:.4g}\n", a.out, p.title, xr[0], xr[1], p.log_x ? " (log)" : "",
+                       yr[0], yr[1]);
 }
 
 }  // namespace flexgrip::app

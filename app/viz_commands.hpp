@@ -49,6 +49,6 @@ void render_gripper(const Context& ctx, const reduction::Mechanism& mechanism, c
 /// spring), with thesis Fig. 15's gap added to the frictionless curve when `thesis`.
 [[nodiscard]] viz::Plot pull_out_plot(const study::PullOutCurve& curve, bool thesis);
 /// Writes a plot (PNG or SVG by a.out's extension, a.width × a.height) and says so on `out`.
-void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out);
+void write_plot_file(viz::Plot p, const PlotArgs& a, std::ostream& out, bool json = false);
 
 }  // namespace flexgrip::app

@@ -14,6 +14,7 @@
 #include "study/run.hpp"
 #include "study/solves.hpp"
 #include "study/stages.hpp"
+#include "study/units.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -62,13 +63,14 @@ study::LawKind law_kind(const std::string& text) {
   throw InputError("law", "\"" + text + "\"", "\"neo-hookean\" or \"st-venant-kirchhoff\"");
 }
 
-/// The pull-out direction: "x", "y" or an angle in rad.
+/// The pull-out direction: "x", "y", an angle with its unit ("30 deg", as --direction takes) or
+/// a number in rad.
 double direction_angle(const py::object& direction) {
   if (py::isinstance<py::str>(direction)) {
     const auto text = direction.cast<std::string>();
     if (text == "x") return blm::angle_of(blm::Direction::x);
     if (text == "y") return blm::angle_of(blm::Direction::y);
-    throw InputError("direction", "\"" + text + "\"", "\"x\", \"y\" or an angle in rad");
+    return study::direction_angle(text, "direction");
   }
   return direction.cast<double>();
 }

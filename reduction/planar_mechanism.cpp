@@ -884,13 +884,27 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
     }
     e.q = q;
     e.converged = at >= 1.0;
-    if (!e.converged)
+    if (!e.converged) {
+      // where the gripper had got to: its most deflected hinge, and whether beyond its model's fit
+      std::string beyond;
+      double worst = 0.0;
+      for (std::size_t i = 0; at > 0.0 && i < m.hinges.size(); ++i) {
+        const Hinge& h = m.hinges[i];
+        const double deflection = hinge_state(m, q, static_cast<int>(i)).second - h.neutral;
+        if (std::abs(deflection) <= worst) continue;
+        worst = std::abs(deflection);
+        constexpr double deg = 180.0 / std::numbers::pi;
+        beyond = fmt::format("; there hinge \"{}\" had turned {:.1f}°", h.name, deflection * deg);
+        if (h.model.fitted_range > 0.0 && worst > h.model.fitted_range * (1.0 + 1e-9))
+          beyond += fmt::format(", beyond the ±{:.0f}° its model is fitted over", h.model.fitted_range * deg);
+      }
       e.message = fmt::format(
           "no equilibrium found: continuation reached {:.1f} % of the way to the requested (x, u) after {} steps; "
-          "last residual {}{}",
+          "last residual {}{}{}",
           100.0 * at, steps,
-          std::isfinite(residual) ? fmt::format("{:.3g} N", residual) : std::string("not finite (the model left its range)"),
+          std::isfinite(residual) ? fmt::format("{:.3g} N", residual) : std::string("not finite (the model left its range)"), beyond,
           beyond_reach ? "; beyond it a hinge would turn past ±90°" : "");
+    }
   }
   e.residual = residual;
   fill_outputs(m, x, u, e);

@@ -153,4 +153,12 @@ double parse_quantity(std::string_view text, Dimension d, const std::string& fie
   return si;
 }
 
+double direction_angle(std::string_view text, const std::string& field) {
+  try {
+    return parse_quantity(text, Dimension::angle, field);
+  } catch (const InputError&) {
+    throw InputError(field, "\"" + std::string(text) + "\"", "expected x, y or an angle from the x axis such as \"30 deg\"");
+  }
+}
+
 }  // namespace flexgrip::study

@@ -48,4 +48,8 @@ struct UnitInfo {
 /// of the wrong dimension.
 [[nodiscard]] double parse_quantity(std::string_view text, Dimension d, const std::string& field);
 
+/// A pull-out direction written as an angle from the x axis ("30 deg", "0.5 rad"), rad: what
+/// --direction and Python's `direction` take besides x and y. Throws InputError naming `field`.
+[[nodiscard]] double direction_angle(std::string_view text, const std::string& field);
+
 }  // namespace flexgrip::study

@@ -113,6 +113,32 @@ TEST(Cli, ConfigPrintsAStudyThatReadsBack) {
   EXPECT_EQ(nlohmann::json::parse(a.out).at("external_force"), nlohmann::json::parse(b.out).at("external_force"));
 }
 
+TEST(Cli, JsonAsksConfigPlotAndRenderForJsonToo) {
+  // config: the study file's tables, each value as written
+  const auto c = run("--json config");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const auto study = nlohmann::json::parse(c.out);
+  ASSERT_EQ(study.at("hinges").size(), 7u);
+  const std::string toml = run("config").out;
+  for (const auto& h : study.at("hinges"))  // each value as the TOML writes it, units and all
+    EXPECT_NE(toml.find("thickness = \"" + h.at("thickness").get<std::string>() + "\""), std::string::npos) << h;
+  EXPECT_EQ(study.at("object").at("mass"), "0.15 kg");
+  // plot and render: what was written, with the numbers the text line gives
+  const auto png = temp_path("stiffness.png");
+  const auto p = run("--json plot stiffness --out " + png.string());
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_EQ(pj.at("file"), png.string());
+  EXPECT_TRUE(std::filesystem::exists(png));
+  EXPECT_LT(pj.at("y_range")[0].get<double>(), pj.at("y_range")[1].get<double>());
+  const auto r = run("--json render gripper --style schematic --out " + temp_path("gripper.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto forces = nlohmann::json::parse(r.out).at("contact_forces");
+  const auto prbm = nlohmann::json::parse(run("--json prbm").out);
+  ASSERT_EQ(forces.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(forces[i].get<double>(), prbm.at("contact_forces")[i].get<double>(), 1e-9) << i;
+}
+
 TEST(Cli, DatasetJsonIsALoadableDataset) {
   const auto d = run("--json dataset");
   ASSERT_EQ(d.code, 0);
@@ -231,7 +257,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCall{"unknown_option", "control --frobnicate", 2,
                 "flexgrip: usage: The following argument was not expected: --frobnicate (see flexgrip --help)"},
         BadCall{"unknown_command", "frobnicate", 2,
-                "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"}),
+                "flexgrip: usage: The following argument was not expected: frobnicate (see flexgrip --help)"},
+        BadCall{"mistyped_command", "hinge", 2,
+                "flexgrip: usage: The following argument was not expected: hinge; did you mean \"hinges\"? (see flexgrip --help)"},
+        BadCall{"mistyped_command_two_edits", "sensros", 2,
+                "flexgrip: usage: The following argument was not expected: sensros; did you mean \"sensors\"? (see flexgrip --help)"}),
     [](const ::testing::TestParamInfo<BadCall>& p) { return std::string(p.param.name); });
 
 TEST(Cli, StudyErrorsNameFileLineAndKey) {
@@ -253,6 +283,23 @@ std::string edited(std::string text, const std::string& from, const std::string&
   EXPECT_NE(pos, std::string::npos) << from;
   if (pos != std::string::npos) text.replace(pos, from.size(), to);
   return text;
+}
+
+TEST(Cli, AReversedActuatorIsNoEquilibriumAndSaysWhereTheGripperGot) {
+  // issue 34's wrong answer: the parallel jaw with its actuator reversed once exited 0 with the
+  // slider through the cylinder; now no command builds on it, and the error says how far the
+  // continuation got and the hinge deflected most there
+  const auto p = temp_path("reversed.toml");
+  write(p, edited(slurp(fs::path(FLEXGRIP_TEST_SOURCE) / ".." / "examples" / "parallel-jaw.toml"), "actuation = [0, 1]",
+                  "actuation = [0, -1]"));
+  for (const char* command : {"prbm", "blm", "control"}) {
+    const auto r = run("--study " + p.string() + " " + command);
+    EXPECT_EQ(r.code, 4) << command << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find("no equilibrium found: continuation reached "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("; there hinge \""), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("\" had turned "), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
 }
 
 TEST(Cli, EditedObjectWithTheThesisDatasetIsRefused) {

@@ -21,6 +21,12 @@ COMP_WORDS=(flexgrip sw); COMP_CWORD=1; _flexgrip
 [ "${COMPREPLY[*]}" = "sweep" ] || { echo "check-install: 'flexgrip sw' completed to '${COMPREPLY[*]}'" >&2; exit 1; }
 COMP_WORDS=(flexgrip --set a=1 sweep --sl); COMP_CWORD=4; _flexgrip
 [ "${COMPREPLY[*]}" = "--slice" ] || { echo "check-install: 'flexgrip sweep --sl' completed to '${COMPREPLY[*]}'" >&2; exit 1; }
+COMP_WORDS=(flexgrip render h); COMP_CWORD=2; _flexgrip
+[ "${COMPREPLY[*]}" = "hinge" ] || { echo "check-install: 'flexgrip render h' completed to '${COMPREPLY[*]}'" >&2; exit 1; }
+COMP_WORDS=(flexgrip plot w); COMP_CWORD=2; _flexgrip || true  # compgen fails when nothing matches
+[ -z "${COMPREPLY[*]}" ] || { echo "check-install: 'flexgrip plot w' offered '${COMPREPLY[*]}' (a placeholder, not a value)" >&2; exit 1; }
+grep -q '^EXAMPLES' <<< "$page" && grep -q 'flexgrip render hinge --id 3' <<< "$page" ||
+  { echo "check-install: the manual page has no EXAMPLES section with the render example" >&2; exit 1; }
 COMP_WORDS=(flexgrip --pro); COMP_CWORD=1; _flexgrip
 [ "${COMPREPLY[*]}" = "--progress" ] || { echo "check-install: 'flexgrip --pro' completed to '${COMPREPLY[*]}'" >&2; exit 1; }
 echo "check-install: binary, manual page and completion in place under a scratch prefix"

@@ -405,3 +405,18 @@ def test_hinge_models_are_the_tables_hinges_reduced():
     assert three.moment(0.1) == pytest.approx(0.1 * (three.k0 + 0.1 * (three.m2 + 0.1 * three.m3)), rel=1e-15)
     assert np.asarray(three.support).shape == (2, 2)
     assert three.fitted_range == pytest.approx(math.radians(30), rel=1e-12)  # gripper.hinge_stroke
+
+
+def test_a_direction_with_its_unit_is_the_angle_the_cli_takes():
+    s = fg.default_study()
+    model = fg.resolve_dataset(s)
+    P = np.diag(np.full(len(s.x_bar), 1e-8))  # m²: 0.1 mm on every object parameter
+    in_deg = fg.solve_control(model, s, s.x_bar, P, "30 deg")
+    in_rad = fg.solve_control(model, s, s.x_bar, P, math.radians(30))
+    assert in_deg.angle == in_rad.angle and in_deg.external_force == in_rad.external_force
+    up = fg.solve_control(model, s, s.x_bar, P, "90 deg")
+    y = fg.solve_control(model, s, s.x_bar, P, "y")
+    assert up.external_force > 1.0 and close(up.external_force, y.external_force, rel=1e-12)
+    with pytest.raises(fg.InputError) as e:
+        fg.solve_control(model, s, s.x_bar, P, "30 furlongs")
+    assert str(e.value) == 'direction: "30 furlongs" is not valid; expected x, y or an angle from the x axis such as "30 deg"'
