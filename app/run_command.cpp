@@ -15,6 +15,7 @@
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/library_versions.hpp"
 #include "study/models.hpp"
+#include "study/optimize_file.hpp"
 #include "study/run.hpp"
 #include "study/stages.hpp"
 #include "viz/library_versions.hpp"
@@ -36,6 +37,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -374,10 +376,95 @@ std::string thesis_comparison(const Context& ctx, const std::vector<study::Hinge
   return md.str();
 }
 
+/// The design's pull-out on its own BLM and its exact gradient over the [optimize] values, for the
+/// report's "What to change" (a failure there is said in it, never a failed stage).
+json sensitivities_facts(const Context& ctx, const std::string& text) {
+  try {
+    const std::string toml = study_text_is_yaml(ctx.global) ? toml_from_yaml(text, ctx.study.source).toml : text;
+    const study::DesignSensitivities d = study::design_sensitivities(toml, ctx.study.source);
+    json values = json::array(), constraints = json::array();
+    for (std::size_t i = 0; i < d.variables.size(); ++i)
+      values.push_back({{"key", d.variables[i].key},
+                        {"unit", d.variables[i].unit},
+                        {"value", d.variables[i].start},
+                        {"d_pull_out", d.gradient.size() ? d.gradient(static_cast<Eigen::Index>(i)) : 0.0}});
+    for (const auto& c : d.constraints) {
+      json grad = json::array();
+      for (Eigen::Index k = 0; k < c.gradient.size(); ++k) grad.push_back(c.gradient(k));
+      constraints.push_back({{"name", c.name}, {"unit", c.unit}, {"margin", c.margin}, {"gradient", grad}});
+    }
+    return {{"pull_out", d.pull_out},
+            {"actuator_force", d.actuator_force},
+            {"sensors", d.sensors},
+            {"values", values},
+            {"constraints", constraints}};
+  } catch (const std::exception& e) {
+    return {{"unavailable", one_line(e.what())}};
+  }
+}
+
+/// "What to change": the values that move the pull-out most, the constraint closest to binding
+/// and what moves it, and the commands that take the next step.
+std::string what_to_change_markdown(const json& s) {
+  std::ostringstream md;
+  md << "### What to change\n\n";
+  if (s.contains("unavailable")) {
+    md << "The design's sensitivities could not be formed: " << s["unavailable"].get<std::string>() << ".\n\n";
+    return md.str();
+  }
+  const json& values = s["values"];
+  std::vector<std::size_t> order(values.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const auto effect = [&](std::size_t i) { return std::abs(values[i]["d_pull_out"].get<double>()); };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return effect(a) > effect(b); });
+  md << fmt::format(
+      "On flexgrip's own BLM of this design the vertical pull-out is **{:.2f} N** at f_a = {:.1f} N (sensors {}). By the exact "
+      "gradient through FEM → PRBM → BLM → control law, it moves most with:\n\n",
+      s["pull_out"].get<double>(), s["actuator_force"].get<double>(), id_list(s["sensors"].get<std::vector<int>>()));
+  Table t({"value", "now", "d pull-out", "per 10 % of the value"});
+  for (std::size_t k = 0; k < std::min<std::size_t>(5, order.size()); ++k) {
+    const json& v = values[order[k]];
+    const double d = v["d_pull_out"].get<double>(), now = v["value"].get<double>();
+    const std::string unit = v["unit"].get<std::string>();
+    t.add_row({"`" + v["key"].get<std::string>() + "`", fmt::format("{:.4g} {}", now, unit), fmt::format("{:+.3g} N/{}", d, unit),
+               fmt::format("{:+.3f} N", 0.1 * now * d)});
+  }
+  md << t.markdown() << "\n";
+  // per kind of constraint (strain margins in %, force bounds and the grasp check's margin in N):
+  // the one closest to binding and the value that moves its margin most
+  std::map<std::string, const json*> closest;
+  for (const auto& c : s["constraints"]) {
+    const std::string kind = c["name"].get<std::string>().substr(0, c["name"].get<std::string>().find('['));
+    if (!closest.count(kind) || c["margin"].get<double>() < (*closest[kind])["margin"].get<double>()) closest[kind] = &c;
+  }
+  if (!closest.empty()) {
+    Table c({"closest to binding", "margin", "moved most by", "d margin"});
+    for (const auto& [kind, con] : closest) {
+      const json& g = (*con)["gradient"];
+      if (g.empty()) continue;
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < g.size(); ++i)
+        if (std::abs(g[i].get<double>()) > std::abs(g[best].get<double>())) best = i;
+      const std::string unit = (*con)["unit"].get<std::string>();
+      c.add_row({"`" + (*con)["name"].get<std::string>() + "`", fmt::format("{:.3g} {}", (*con)["margin"].get<double>(), unit),
+                 "`" + values[best]["key"].get<std::string>() + "`",
+                 fmt::format("{:+.3g} {}/{}", g[best].get<double>(), unit, values[best]["unit"].get<std::string>())});
+    }
+    md << c.markdown() << "\n";
+  }
+  md << fmt::format(
+      "Next: try one value with `flexgrip --set {}=… run`; sweep the two that matter most (`flexgrip sweep`, "
+      "docs/design.md); or let `flexgrip optimize` move all {} at once within their bounds and constraints.\n\n",
+      values.empty() ? std::string("KEY") : values[order[0]]["key"].get<std::string>(), values.size());
+  return md.str();
+}
+
 /// The design at a glance: what the study's own gripper does and what limits it.
 /// @param in_use  the blm stage's facts on the hinges' deflections (most_deflected, beyond_fit), or null
+/// @param own_pull_out  the same pull-out on flexgrip's own (regenerated) BLM of the design, when
+///   the control law ran on other matrices
 std::string design_summary_markdown(const Context& ctx, const study::DesignSummary& d, const std::string& control_dataset,
-                                    const json* in_use) {
+                                    const json* in_use, const std::optional<blm::ControlResult>& own_pull_out) {
   std::ostringstream md;
   md << "## The design at a glance\n\n";
   md << fmt::format("Material {} (E = {:g} GPa, ν = {:g}); {} hinges; BLM for the control law: {}.\n\n", ctx.study.material.name,
@@ -422,11 +509,19 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
   }
   if (d.pull_out) {
     if (d.pull_out->status == blm::ControlStatus::feasible) {
+      // which matrices the headline is on, and what flexgrip's own model of the design gives
+      const std::string on = control_dataset == "thesis"        ? "on the thesis's Appendix C matrices"
+                             : control_dataset == "regenerated" ? "on flexgrip's BLM of this design"
+                                                                : "on the dataset " + control_dataset;
+      const std::string own = own_pull_out && own_pull_out->status == blm::ControlStatus::feasible
+                                  ? fmt::format("; on flexgrip's own BLM of this design {:.2f} N at f_a = {:.1f} N",
+                                                own_pull_out->external_force, own_pull_out->actuator_force)
+                                  : "";
       md << fmt::format(
-          "- Largest {} pull-out with sensors {}: **f_e,{} = {:.2f} N at f_a = {:.1f} N**, acceleration {:.2f} m/s² "
-          "({:.2f} g).\n",
+          "- Largest {} pull-out with sensors {}: **f_e,{} = {:.2f} N at f_a = {:.1f} N** {} (acceleration {:.2f} m/s², "
+          "{:.2f} g){}.\n",
           d.pull_out->direction == blm::Direction::y ? "vertical" : "horizontal", id_list(d.sensors), blm::to_string(d.pull_out->direction),
-          d.pull_out->external_force, d.pull_out->actuator_force, d.acceleration, d.acceleration / blm::standard_gravity);
+          d.pull_out->external_force, d.pull_out->actuator_force, on, d.acceleration, d.acceleration / blm::standard_gravity, own);
       std::string active;
       for (const auto& k : d.pull_out->active) active += (active.empty() ? "" : ", ") + blm::to_string(k);
       if (d.pull_out->at_actuator_limit) active += (active.empty() ? "" : ", ") + std::string("actuator limit");
@@ -570,6 +665,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                 {"dropped", g.dropped},
                 {"infeasible", g.infeasible},
                 {"failed", g.failed}}}};
+         f["sensitivities"] = sensitivities_facts(ctx, text);
          return r.markdown;
        }});
   specs.push_back({"sensors",
@@ -834,8 +930,12 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   if (in_use && in_use->contains("support_share") && (*in_use)["support_share"].get<double>() > 0.1)
     ctx.err << fmt::format("flexgrip: warning: run: the object's artificial supports carry up to {:.1f} % of the pull in the grasp check\n",
                            100 * (*in_use)["support_share"].get<double>());
-  md << design_summary_markdown(ctx, summary, ctx.model.name, in_use);
   const bool want_regenerated = enabled("blm") || enabled("sensors-regenerated") || enabled("control");
+  std::optional<blm::ControlResult> own_pull_out;  // the headline's pull-out on the design's own matrices
+  if (want_regenerated && ctx.model.name != "regenerated")
+    own_pull_out = study::design_summary(st, nullptr, nullptr, &run.regenerated(), nullptr).pull_out;
+  md << design_summary_markdown(ctx, summary, ctx.model.name, in_use, own_pull_out);
+  if (facts.count("blm") && facts["blm"].contains("sensitivities")) md << what_to_change_markdown(facts["blm"]["sensitivities"]);
   // the thesis's tables compare only with a gripper of its sizes: five contacts, five circles, its ten sensors
   const bool thesis_sizes = st.contact_count() == 5 && st.x_bar.size() == 12 && st.u_nominal.size() == 3 &&
                             (!want_regenerated || run.regenerated().sensor_count() >= 10) &&

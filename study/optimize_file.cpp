@@ -162,6 +162,27 @@ OptimizeSetup read_optimize_setup(const std::string& text, const std::string& so
   return setup;
 }
 
+DesignSensitivities design_sensitivities(const std::string& text, const std::string& source) {
+  const OptimizeSetup setup = read_optimize_setup(text, source, text, source, false);
+  DesignSensitivities out;
+  out.variables = setup.problem.variables;
+  Eigen::VectorXd start(static_cast<Eigen::Index>(out.variables.size()));
+  for (std::size_t i = 0; i < out.variables.size(); ++i) start(static_cast<Eigen::Index>(i)) = out.variables[i].start;
+  // the pull-out force itself, whatever the study's [optimize] maximises; the constraints are the
+  // problem's: strain margins, contact-force bounds and the grasp check's held fraction (its CVaR)
+  DesignProblem problem = setup.problem;
+  problem.objective = DesignObjective::pull_out;
+  HingeCache hinges;
+  DesignEvaluator evaluator(problem, hinges);
+  const DesignPoint p = evaluator.evaluate(start, true);
+  out.pull_out = p.pull_out;
+  out.actuator_force = p.actuator_force;
+  out.sensors = p.sensors;
+  out.gradient = p.gradient;
+  out.constraints = p.constraints;
+  return out;
+}
+
 std::string optimized_study_text(const OptimizeSetup& setup, const DesignResult& r, std::string* warning) {
   StudyDocument& doc = *setup.doc;
   const auto& variables = setup.problem.variables;

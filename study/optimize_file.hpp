@@ -29,6 +29,20 @@ struct OptimizeSetup {
 /// says them and `warning` is set.
 [[nodiscard]] std::string optimized_study_text(const OptimizeSetup& setup, const DesignResult& result, std::string* warning);
 
+/// What a design review asks of the design at hand: its pull-out force on its own (regenerated)
+/// BLM and how each design value moves it and each constraint's margin, by the optimiser's exact
+/// gradient through FEM → PRBM → BLM → control law (DesignEvaluator). The values are the study's
+/// [optimize] variables, by default every TFCH hinge's length, height and thickness.
+struct DesignSensitivities {
+  std::vector<DesignVariable> variables;  ///< in their units (start: the study's value)
+  double pull_out = 0.0;                  ///< N, along the study's ranking axis (0: infeasible)
+  double actuator_force = 0.0;            ///< N at the optimum
+  std::vector<int> sensors;
+  Eigen::VectorXd gradient;                   ///< d pull-out / d value, N per the value's unit
+  std::vector<DesignConstraint> constraints;  ///< each with its margin and d margin / d value
+};
+[[nodiscard]] DesignSensitivities design_sensitivities(const std::string& study_text, const std::string& source);
+
 /// Sensor ids as "2, 8, 10" ("none" for none).
 [[nodiscard]] std::string sensors_text(const std::vector<int>& ids);
 

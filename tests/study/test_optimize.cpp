@@ -1,10 +1,15 @@
 // The design optimiser's chain, link by link against central differences of values solved
 // again, and the closed form of the 2-D hinge's dependence on its height.
+#include "study/models.hpp"
 #include "study/optimize.hpp"
+#include "study/optimize_file.hpp"
+#include "study/stages.hpp"
+#include "study/study_document.hpp"
 #include "study/study_file.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -83,4 +88,33 @@ TEST(Optimize, ThePlaneHingeScalesWithItsLeavesWidthExactly) {
   EXPECT_NEAR(models.chain(at) * 1e3 * width / r.small_angle_stiffness, 1.0, 4e-6);  // per mm
   EXPECT_NEAR(models.chain(at + 5) * 1e3 * width / r.support.front().matrix(0, 0), 1.0, 1e-5);
   EXPECT_LE(std::abs(models.chain(7 * 8 + 4)) * 1e3 * width, 1e-6 * 0.02);  // hinge 5's peak strain: no dependence
+}
+
+TEST(Optimize, TheReportsSensitivitiesAreCentralDifferencesOfTheCommandLinesPullOut) {
+  // the design review's "what to change": d pull-out / d value at the thesis design on its own BLM,
+  // against the pull-out re-solved at t ± 5 µm through the path a user takes (--set, the
+  // regenerated BLM, the control law with the study's sensors)
+  const std::string text(study::default_study_text());
+  const auto d = study::design_sensitivities(text, "<default>");
+  ASSERT_EQ(d.variables.size(), 21u);  // every hinge's length, height and thickness
+  const auto pull_out_at = [&](const std::string& key, double value) {
+    study::StudyDocument doc(text, "<default>");
+    doc.set(key, value);
+    const study::Study s = doc.study();
+    const auto model = study::regenerate_blm(s);
+    return study::design_summary(s, nullptr, nullptr, &model, nullptr).pull_out->external_force;
+  };
+  EXPECT_NEAR(d.pull_out, pull_out_at("hinges[1].thickness", 0.9), 1e-9 * d.pull_out);
+  for (const char* key : {"hinges[2].thickness", "hinges[7].thickness", "hinges[4].length"}) {
+    const auto it = std::find_if(d.variables.begin(), d.variables.end(), [&](const auto& v) { return v.key == key; });
+    ASSERT_NE(it, d.variables.end()) << key;
+    const double v = it->start, h = 0.005;  // mm
+    const double fd = (pull_out_at(key, v + h) - pull_out_at(key, v - h)) / (2 * h);
+    EXPECT_NEAR(d.gradient(it - d.variables.begin()), fd, 2e-3 * std::abs(fd) + 1e-4) << key;
+  }
+  // the strain margins are among the constraints, each with a gradient over the 21 values
+  const auto margin =
+      std::find_if(d.constraints.begin(), d.constraints.end(), [](const auto& c) { return c.name.rfind("strain_margin[7]", 0) == 0; });
+  ASSERT_NE(margin, d.constraints.end());
+  EXPECT_EQ(margin->gradient.size(), 21);
 }
