@@ -5,6 +5,7 @@
 #include "app/commands.hpp"
 #include "app/units.hpp"
 #include "reduction/planar_mechanism.hpp"
+#include "study/mechanism_file.hpp"
 #include "study/stages.hpp"
 #include "study/validation.hpp"
 
@@ -19,8 +20,7 @@ struct PrbmArgs {
   bool print_mechanism = false;  ///< print the gripper as a [mechanism] TOML table instead
 };
 
-/// The mechanism as a study's [mechanism] table (docs/input-format.md), full precision.
-[[nodiscard]] std::string mechanism_toml(const reduction::Mechanism& m, const study::Gripper& gripper);
+using study::mechanism_toml;  // (study/mechanism_file.hpp)
 
 [[nodiscard]] ExitCode run_prbm(Context& ctx, const PrbmArgs& args);
 struct PullOutArgs {

@@ -29,11 +29,13 @@ add_library(flexgrip_study
   sweep_file.cpp
   run.cpp
   grasp_check.cpp
+  scene.cpp
+  mechanism_file.cpp
   optimize.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>
                                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_target_properties(flexgrip_study PROPERTIES EXPORT_NAME study)
 target_link_libraries(flexgrip_study
-  PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::errors nlohmann_json::nlohmann_json
+  PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz flexgrip::errors nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt Ceres::ceres GSL::gsl NLopt::nlopt tomlplusplus::tomlplusplus yaml-cpp flexgrip::warnings)

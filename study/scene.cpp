@@ -1,0 +1,333 @@
+#include "study/scene.hpp"
+
+#include "errors/errors.hpp"
+#include "fem/element/tet10.hpp"
+#include "fem/hinge_analysis.hpp"
+#include "mesh/mirror_symmetry.hpp"
+#include "mesh/tfch_profile.hpp"
+#include "study/models.hpp"
+
+#include <fmt/format.h>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+namespace flexgrip::study {
+
+namespace {
+
+constexpr double deg = std::numbers::pi / 180.0;
+
+}  // namespace
+
+/// The boundary of a T10 mesh as linear triangles (each quadratic face split in four), with
+/// per-node values averaged from the elements, positions displaced by u and shown in mm.
+viz::SurfaceMesh boundary_surface(const mesh::TetMesh& m, const Eigen::VectorXd& u, const std::vector<double>& nodal, bool edges) {
+  static const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  auto edge_node = [](const std::array<int, 10>& e, int a, int b) {
+    for (int k = 0; k < 6; ++k) {
+      const auto& ed = fem::tet10::edges[static_cast<std::size_t>(k)];
+      if ((ed[0] == a && ed[1] == b) || (ed[0] == b && ed[1] == a)) return e[static_cast<std::size_t>(4 + k)];
+    }
+    return -1;
+  };
+  std::map<std::array<int, 3>, std::pair<int, int>> count;  // sorted corners → (element, face)
+  for (int el = 0; el < m.element_count(); ++el)
+    for (int f = 0; f < 4; ++f) {
+      std::array<int, 3> key{};
+      for (int k = 0; k < 3; ++k)
+        key[static_cast<std::size_t>(k)] = m.elements[static_cast<std::size_t>(el)][static_cast<std::size_t>(faces[f][k])];
+      std::sort(key.begin(), key.end());
+      const auto it = count.find(key);
+      if (it == count.end())
+        count.emplace(key, std::make_pair(el, f));
+      else
+        count.erase(it);
+    }
+  viz::SurfaceMesh s;
+  s.positions.resize(static_cast<std::size_t>(m.node_count()));
+  for (int n = 0; n < m.node_count(); ++n)
+    for (int c = 0; c < 3; ++c)
+      s.positions[static_cast<std::size_t>(n)][static_cast<std::size_t>(c)] =
+          static_cast<float>(1e3 * (m.nodes(n, c) + (u.size() ? u(3 * n + c) : 0.0)));
+  s.field.assign(nodal.begin(), nodal.end());
+  for (const auto& [key, where] : count) {
+    const auto& e = m.elements[static_cast<std::size_t>(where.first)];
+    const int a = e[static_cast<std::size_t>(faces[where.second][0])], b = e[static_cast<std::size_t>(faces[where.second][1])],
+              c = e[static_cast<std::size_t>(faces[where.second][2])];
+    const int lf = faces[where.second][0], mf = faces[where.second][1], nf = faces[where.second][2];
+    const int ab = edge_node(e, lf, mf), bc = edge_node(e, mf, nf), ca = edge_node(e, nf, lf);
+    s.triangles.push_back({a, ab, ca});
+    s.triangles.push_back({ab, b, bc});
+    s.triangles.push_back({ca, bc, c});
+    s.triangles.push_back({ab, bc, ca});
+    if (edges) {
+      s.edges.push_back({a, ab});
+      s.edges.push_back({ab, b});
+      s.edges.push_back({b, bc});
+      s.edges.push_back({bc, c});
+      s.edges.push_back({c, ca});
+      s.edges.push_back({ca, a});
+    }
+  }
+  return s;
+}
+
+/// A box [lo, hi] (mm) moved by the rigid motion x ↦ R x + t, as a flat-coloured surface with
+/// its twelve edges.
+viz::SurfaceMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                          const std::array<float, 4>& colour) {
+  viz::SurfaceMesh b;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d c((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3d p = R * c + t;
+    b.positions.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  }
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    b.triangles.push_back({q[0], q[1], q[2]});
+    b.triangles.push_back({q[0], q[2], q[3]});
+  }
+  for (int k = 0; k < 8; ++k)
+    for (int bit : {1, 2, 4})
+      if (!(k & bit)) b.edges.push_back({k, k | bit});
+  b.colour = colour;
+  return b;
+}
+
+/// The rigid motion (R, t) that best maps points `from` onto `to` (least squares, Kabsch).
+std::pair<Eigen::Matrix3d, Eigen::Vector3d> rigid_fit(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to) {
+  Eigen::Vector3d cf = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i) cf += from[i], ct += to[i];
+  cf /= static_cast<double>(from.size());
+  ct /= static_cast<double>(to.size());
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i) H += (from[i] - cf) * (to[i] - ct).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+  return {R, ct - R * cf};
+}
+
+/// Polyline through `points` (mm) as a lines-only mesh in `colour`.
+viz::SurfaceMesh polyline(const std::vector<Eigen::Vector3d>& points, const std::array<float, 4>& colour, bool closed) {
+  viz::SurfaceMesh l;
+  for (const auto& p : points) l.positions.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  const int n = static_cast<int>(points.size());
+  for (int i = 0; i + 1 < n; ++i) l.edges.push_back({i, i + 1});
+  if (closed && n > 2) l.edges.push_back({n - 1, 0});
+  l.colour = colour;
+  return l;
+}
+
+/// The hinge's rigid blocks (mm, translucent grey boxes behind the leaf roots, the moving one carried by the
+/// block's fitted rigid motion), its axis through the crossing point and the angle's arc from the
+/// bisector, with the label, on the front face.
+std::vector<viz::SurfaceMesh> hinge_furniture(const mesh::TetMesh& m, const Eigen::VectorXd& u, double angle,
+                                              std::vector<viz::Label>& labels) {
+  const auto node = [&](int n) { return Eigen::Vector3d(1e3 * m.nodes(n, 0), 1e3 * m.nodes(n, 1), 1e3 * m.nodes(n, 2)); };
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = -lo;
+  for (int n = 0; n < m.node_count(); ++n) lo = lo.cwiseMin(node(n)), hi = hi.cwiseMax(node(n));
+  const double depth = 0.12 * (hi.y() - lo.y());
+  // translucent: the blocks span the hinge's width in front of the leaves from most views
+  const std::array<float, 4> grey{0.45f, 0.46f, 0.50f, 0.45f};
+  std::vector<viz::SurfaceMesh> out;
+  for (const char* set : {"fixed", "moving"}) {
+    Eigen::Vector3d a = Eigen::Vector3d::Constant(1e30), b = -a;
+    std::vector<Eigen::Vector3d> from, to;
+    for (int n : m.node_sets.at(set)) {
+      a = a.cwiseMin(node(n)), b = b.cwiseMax(node(n));
+      from.push_back(node(n));
+      to.push_back(node(n) + 1e3 * u.segment<3>(3 * n));
+    }
+    const bool fixed = std::string(set) == "fixed";
+    if (fixed)
+      a.y() -= depth;
+    else
+      b.y() += depth;
+    const auto [R, t] = fixed ? std::make_pair(Eigen::Matrix3d::Identity().eval(), Eigen::Vector3d::Zero().eval()) : rigid_fit(from, to);
+    out.push_back(box_mesh(a, b, R, t, grey));
+  }
+  const double r = 0.45 * (hi.y() - lo.y()), zf = hi.z() + 0.5;
+  const std::array<float, 4> red{0.80f, 0.10f, 0.10f, 1.0f};
+  out.push_back(polyline({{0.0, 0.0, lo.z() - 0.15 * (hi.z() - lo.z())}, {0.0, 0.0, hi.z() + 0.15 * (hi.z() - lo.z())}}, red));
+  std::vector<Eigen::Vector3d> arc{{0.0, 0.0, zf}};
+  for (int k = 0; k <= 24; ++k) {
+    const double phi = 0.5 * std::numbers::pi + angle * k / 24.0;
+    arc.emplace_back(r * std::cos(phi), r * std::sin(phi), zf);
+  }
+  arc.emplace_back(0.0, 0.0, zf);
+  out.push_back(polyline({{0.0, 0.0, zf}, {0.0, 1.15 * r, zf}}, {0.2f, 0.2f, 0.2f, 1.0f}));
+  out.push_back(polyline(arc, red));
+  const double mid = 0.5 * std::numbers::pi + 0.5 * angle;
+  labels.push_back({{static_cast<float>(1.3 * r * std::cos(mid)), static_cast<float>(1.3 * r * std::sin(mid)), static_cast<float>(zf)},
+                    fmt::format("θ = {:g}°", angle / deg)});
+  return out;
+}
+
+/// A 2-D profile (mm, T6) extruded from z0 to z1 as a closed surface: both faces (each T6 in four
+/// triangles) and the walls along the boundary edges, `nodal` the vertex field of both faces.
+viz::SurfaceMesh extruded_profile(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::array<int, 6>>& elements,
+                                  const std::vector<float>& nodal, float z0, float z1) {
+  viz::SurfaceMesh s;
+  const int n = static_cast<int>(xy.size());
+  for (float z : {z0, z1})
+    for (int i = 0; i < n; ++i)
+      s.positions.push_back(
+          {static_cast<float>(xy[static_cast<std::size_t>(i)].x()), static_cast<float>(xy[static_cast<std::size_t>(i)].y()), z});
+  s.field.insert(s.field.end(), nodal.begin(), nodal.end());
+  s.field.insert(s.field.end(), nodal.begin(), nodal.end());
+  std::map<std::pair<int, int>, int> boundary;  // corner pair → mid node; interior edges cancel
+  for (const auto& e : elements) {
+    const int c[3] = {e[0], e[1], e[2]}, mid[3] = {e[3], e[4], e[5]};  // T6: corners, then mid-edges 0–1, 1–2, 2–0
+    for (int side = 0; side < 2; ++side) {
+      const int o = side * n;
+      s.triangles.push_back({c[0] + o, mid[0] + o, mid[2] + o});
+      s.triangles.push_back({mid[0] + o, c[1] + o, mid[1] + o});
+      s.triangles.push_back({mid[2] + o, mid[1] + o, c[2] + o});
+      s.triangles.push_back({mid[0] + o, mid[1] + o, mid[2] + o});
+    }
+    for (int k = 0; k < 3; ++k) {
+      const auto key = std::minmax(c[k], c[(k + 1) % 3]);
+      if (!boundary.erase(key)) boundary.emplace(key, mid[k]);
+    }
+  }
+  for (const auto& [ends, mid] : boundary)
+    for (const auto& [a, b] : {std::pair{ends.first, mid}, std::pair{mid, ends.second}}) {
+      s.triangles.push_back({a, b, b + n});
+      s.triangles.push_back({a, b + n, a + n});
+      s.edges.push_back({a, b});
+      s.edges.push_back({a + n, b + n});
+    }
+  return s;
+}
+
+Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::ParamVector& x, const reduction::Equilibrium& e,
+                    const std::vector<double>& radius) {
+  const auto phi = [&](int body) { return body == 0 ? 0.0 : e.q(3 * (body - 1) + 2); };
+  const auto world = [&](int body, const Eigen::Vector2d& p) -> Eigen::Vector2d { return 1e3 * reduction::body_point(m, e.q, body, p); };
+  double depth = 0.0;  // bodies as deep as the tallest hinge
+  for (const auto& h : st.hinges) depth = std::max(depth, 1e3 * h.height);
+  if (depth == 0.0) depth = 20.0;
+  const float z0 = static_cast<float>(-0.5 * depth), z1 = static_cast<float>(0.5 * depth);
+  Scene out;
+  std::vector<viz::SurfaceMesh>& scene = out.meshes;
+  // hinges: the 2-D FEM at |θ| (θ − its neutral angle: the PRBM's deflection), mirrored for θ < 0
+  auto options = fem::HingeAnalysisOptions{};
+  options.angle_intervals = 1;
+  options.axial_loads = {};
+  options.support_angles = {};
+  const auto law = study::material_law(st.material);
+  std::vector<double> reach(m.hinges.size(), 2.0);  // mm each side of a hinge point that its profile takes
+  double peak = 0.0;
+  for (std::size_t k = 0; k < m.hinges.size(); ++k) {
+    const auto& h = m.hinges[k];
+    const auto geometry = std::find_if(st.hinges.begin(), st.hinges.end(), [&](const auto& g) { return g.id == h.model.id; });
+    const Eigen::Vector2d at = world(h.body_a, h.point);
+    if (geometry == st.hinges.end()) {  // a spring hinge: a pin
+      scene.push_back(box_mesh({-1.5, -1.5, z0 - 1.0}, {1.5, 1.5, z1 + 1.0}, Eigen::Matrix3d::Identity(), {at.x(), at.y(), 0.0},
+                               {0.0f, 0.45f, 0.70f, 1.0f}));
+      continue;
+    }
+    const double theta = reduction::hinge_state(m, e.q, static_cast<int>(k)).second - h.neutral;
+    const auto profile = mesh::mesh_tfch_profile(*geometry, options.mesh);
+    Eigen::VectorXd disp = Eigen::VectorXd::Zero(2 * profile.node_count());
+    std::vector<float> strain(static_cast<std::size_t>(profile.node_count()), 0.0f);
+    if (std::abs(theta) > 1e-6) {
+      options.max_angle = std::min(std::abs(theta), 1.5);
+      const auto r = fem::analyse_hinge_2d(*geometry, law, st.material.youngs_modulus, st.material.poisson_ratio, options);
+      if (r.status != fem::SolveStatus::converged)
+        throw NoConvergence("render gripper: hinge " + std::to_string(geometry->id) + ": " + r.message);
+      disp = r.displacement_at_max;
+      const auto averaged = nodal_average(profile.elements, profile.node_count(),
+                                          [&](std::size_t el) { return 100.0 * r.states_at_max[el].max_principal_strain; });
+      strain.assign(averaged.begin(), averaged.end());
+      if (theta < 0.0) {  // the mirror image x → −x of the +|θ| state
+        const auto map = mesh::mirror_x_map(profile, {"fixed", "moving"});
+        if (!map) throw std::invalid_argument("render gripper: hinge " + std::to_string(geometry->id) + " is not mirror-symmetric");
+        Eigen::VectorXd mirrored(disp.size());
+        std::vector<float> ms(strain.size());
+        for (int nd = 0; nd < profile.node_count(); ++nd) {
+          const int img = (*map)[static_cast<std::size_t>(nd)];
+          mirrored(2 * nd) = -disp(2 * img);
+          mirrored(2 * nd + 1) = disp(2 * img + 1);
+          ms[static_cast<std::size_t>(nd)] = strain[static_cast<std::size_t>(img)];
+        }
+        disp = mirrored;
+        strain = ms;
+      }
+    }
+    // the hinge frame: y along the bisector, carried by the fixed side's body (body a)
+    const double turn = h.bisector - 0.5 * std::numbers::pi + phi(h.body_a);
+    const Eigen::Rotation2Dd R(turn);
+    std::vector<Eigen::Vector2d> xy;
+    double r_max = 0.0;
+    for (int nd = 0; nd < profile.node_count(); ++nd) {
+      const Eigen::Vector2d local(1e3 * (profile.nodes(nd, 0) + disp(2 * nd)), 1e3 * (profile.nodes(nd, 1) + disp(2 * nd + 1)));
+      xy.push_back(at + R * local);
+      r_max = std::max(r_max, local.norm());
+    }
+    reach[k] = r_max;
+    for (float v : strain) peak = std::max(peak, static_cast<double>(v));
+    const float hz = static_cast<float>(0.5e3 * geometry->height);
+    scene.push_back(extruded_profile(xy, profile.elements, strain, -hz, hz));
+  }
+  // bodies: slabs between consecutive pins, stopping short of the hinge profiles
+  struct Pin {
+    Eigen::Vector2d at;
+    double clearance;
+  };
+  std::vector<std::vector<Pin>> pins(m.bodies.size());
+  for (std::size_t k = 0; k < m.hinges.size(); ++k) {
+    const auto& h = m.hinges[k];
+    for (int b : {h.body_a, h.body_b}) pins[static_cast<std::size_t>(b)].push_back({world(h.body_a, h.point), 0.75 * reach[k]});
+  }
+  for (const auto& c : m.contacts) pins[static_cast<std::size_t>(c.body)].push_back({world(c.body, c.point), 0.0});
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    if (static_cast<int>(b) == m.object) continue;
+    const auto& ps = pins[b];
+    for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
+      const Eigen::Vector2d d = ps[i + 1].at - ps[i].at;
+      const double len = d.norm(), s0 = ps[i].clearance, s1 = len - ps[i + 1].clearance;
+      if (s1 - s0 < 0.5) continue;
+      const double ang = std::atan2(d.y(), d.x());
+      Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+      R.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(ang).toRotationMatrix();
+      const std::array<float, 4> colour =
+          b == 0 ? std::array<float, 4>{0.50f, 0.50f, 0.53f, 1.0f} : std::array<float, 4>{0.78f, 0.78f, 0.80f, 1.0f};
+      scene.push_back(box_mesh({s0, -2.0, z0}, {s1, 2.0, z1}, R, {ps[i].at.x(), ps[i].at.y(), 0.0}, colour));
+    }
+  }
+  // the object's circles and the contact forces (3 mm per N) on the front face
+  const auto centres = reduction::circle_centres(m, x, e.q);
+  const float zf = z1 + 1.0f;
+  for (int i = 0; i < m.circles; ++i) {
+    std::vector<Eigen::Vector3d> ring;
+    for (int k = 0; k < 96; ++k) {
+      const double t = 2.0 * std::numbers::pi * k / 96.0, r = 1e3 * radius[static_cast<std::size_t>(i)];
+      ring.emplace_back(1e3 * centres(i, 0) + r * std::cos(t), 1e3 * centres(i, 1) + r * std::sin(t), zf);
+    }
+    scene.push_back(polyline(ring, {0.0f, 0.62f, 0.45f, 1.0f}, true));
+  }
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const auto& c = m.contacts[i];
+    const double f = e.contact_forces(static_cast<Eigen::Index>(i));
+    if (f <= 0.0) continue;
+    const Eigen::Vector2d centre(1e3 * centres(c.circle, 0), 1e3 * centres(c.circle, 1)), p = world(c.body, c.point);
+    const Eigen::Vector2d n = (centre - p).normalized(), side(-n.y(), n.x()), tail = p - 3.0 * f * n;
+    const Eigen::Vector2d h1 = p - 3.0 * n + 1.5 * side, h2 = p - 3.0 * n - 1.5 * side;
+    scene.push_back(polyline({{tail.x(), tail.y(), zf}, {p.x(), p.y(), zf}}, {0.84f, 0.37f, 0.0f, 1.0f}));
+    scene.push_back(polyline({{h1.x(), h1.y(), zf}, {p.x(), p.y(), zf}, {h2.x(), h2.y(), zf}}, {0.84f, 0.37f, 0.0f, 1.0f}));
+    const Eigen::Vector2d label = tail - 4.0 * n;
+    out.labels.push_back({{static_cast<float>(label.x()), static_cast<float>(label.y()), zf}, fmt::format("{:.2f} N", f)});
+  }
+  out.field_peak = peak;
+  return out;
+}
+
+}  // namespace flexgrip::study

@@ -1,0 +1,82 @@
+#pragma once
+/// @file The geometry of flexgrip's 3-D figures (`flexgrip render`, the run's figures): a deformed
+/// T10 hinge's surface with its blocks, axis and angle; the gripper at an equilibrium, each TFCH
+/// hinge its 2-D FEM profile deformed to the PRBM's rotation of it and coloured by strain. Plain
+/// surfaces in mm for viz::render_scene; the caller picks the view, colours and the file.
+
+#include "blm/blm_model.hpp"
+#include "mesh/tet_mesh.hpp"
+#include "reduction/planar_mechanism.hpp"
+#include "study/study.hpp"
+#include "viz/renderer.hpp"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace flexgrip::study {
+
+/// Surfaces and labels of a figure, and the largest value of its field.
+struct Scene {
+  std::vector<viz::SurfaceMesh> meshes;
+  std::vector<viz::Label> labels;
+  double field_peak = 0.0;
+};
+
+/// The boundary of a T10 mesh as linear triangles (each quadratic face split in four), with
+/// per-node values `nodal`, positions displaced by u (m; empty: none) and shown in mm.
+[[nodiscard]] viz::SurfaceMesh boundary_surface(const mesh::TetMesh& m, const Eigen::VectorXd& u, const std::vector<double>& nodal,
+                                                bool edges);
+
+/// Per-element values averaged at the nodes of `elements` (each element's value to each of its
+/// nodes, a node the mean of its elements'), `nodes` values.
+template <class Elements, class Value>
+std::vector<double> nodal_average(const Elements& elements, int nodes, Value value) {
+  std::vector<double> sum(static_cast<std::size_t>(nodes), 0.0), count(sum.size(), 0.0);
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const double v = value(e);
+    for (int n : elements[e]) sum[static_cast<std::size_t>(n)] += v, count[static_cast<std::size_t>(n)] += 1.0;
+  }
+  for (std::size_t n = 0; n < sum.size(); ++n) sum[n] /= std::max(1.0, count[n]);
+  return sum;
+}
+
+/// A box [lo, hi] (mm) moved by the rigid motion x ↦ R x + t, as a flat-coloured surface with
+/// its twelve edges.
+[[nodiscard]] viz::SurfaceMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Matrix3d& R,
+                                        const Eigen::Vector3d& t, const std::array<float, 4>& colour);
+
+/// The rigid motion (R, t) that best maps points `from` onto `to` (least squares, Kabsch).
+[[nodiscard]] std::pair<Eigen::Matrix3d, Eigen::Vector3d> rigid_fit(const std::vector<Eigen::Vector3d>& from,
+                                                                    const std::vector<Eigen::Vector3d>& to);
+
+/// Polyline through `points` (mm) as a lines-only mesh in `colour`.
+[[nodiscard]] viz::SurfaceMesh polyline(const std::vector<Eigen::Vector3d>& points, const std::array<float, 4>& colour,
+                                        bool closed = false);
+
+/// The hinge's rigid blocks (mm, translucent grey boxes behind the leaf roots, the moving one
+/// carried by the block's fitted rigid motion), its axis through the crossing point and the
+/// angle's arc from the bisector, with its label (into `labels`), on the front face.
+[[nodiscard]] std::vector<viz::SurfaceMesh> hinge_furniture(const mesh::TetMesh& m, const Eigen::VectorXd& u, double angle,
+                                                            std::vector<viz::Label>& labels);
+
+/// A 2-D profile (mm, T6) extruded from z0 to z1 as a closed surface: both faces (each T6 in four
+/// triangles) and the walls along the boundary edges, `nodal` the vertex field of both faces.
+[[nodiscard]] viz::SurfaceMesh extruded_profile(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::array<int, 6>>& elements,
+                                                const std::vector<float>& nodal, float z0, float z1);
+
+/// The gripper in 3-D at the equilibrium `e` of object `x`: each body a slab between its pins,
+/// extruded to the hinges' height; each TFCH hinge its 2-D FEM profile deformed to the PRBM's
+/// rotation of that hinge, its field the max principal strain (%); a spring hinge a pin; the
+/// object's circles (`radius` per circle, m) and the contact forces as arrows (3 mm per N) with
+/// their labels, on the front face. mm. Throws NoConvergence when a hinge's FEM does not reach
+/// its angle.
+[[nodiscard]] Scene gripper_scene(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
+                                  const reduction::Equilibrium& e, const std::vector<double>& radius);
+
+}  // namespace flexgrip::study
