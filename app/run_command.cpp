@@ -475,12 +475,42 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
     md << "**Warning:** hinges beyond their models' fitted range: " << (*in_use)["beyond_fit"].get<std::string>()
        << ". Widen it with `gripper.hinge_stroke`.\n\n";
   if (!d.hinges.empty()) {
-    Table t({"hinge", "K0 [N·m/rad]", "stroke [deg]", "root strain [%]", "allowable [%]", "strain margin [%]", "peak strain [%]"});
-    for (const auto& h : d.hinges)
-      t.add_row({std::to_string(h.id), fmt::format("{:.4f}", h.stiffness), fmt::format("±{:g}", h.stroke * 180.0 / 3.141592653589793),
-                 fmt::format("{:.3f}", 100 * h.strain), fmt::format("{:g}", 100 * h.allowable_strain),
-                 fmt::format("{:+.1f}", 100 * h.strain_margin), fmt::format("{:.3f}", 100 * h.peak_strain)});
+    // beside the stroke's margin, the margin where the hinge works: its largest rotation in the grasp
+    // check (any of the gripper's hinges of that design) and the root strain there
+    const json* used = in_use && in_use->contains("hinges") ? &(*in_use)["hinges"] : nullptr;
+    const auto in_use_of = [&](int id) -> const json* {
+      const json* best = nullptr;
+      if (!used) return best;
+      for (const auto& h : *used)
+        if (h["design"].get<int>() == id && (!best || h["largest"].get<double>() > (*best)["largest"].get<double>())) best = &h;
+      return best;
+    };
+    std::vector<std::string> head{"hinge",         "K0 [N·m/rad]",      "stroke [deg]",   "root strain [%]",
+                                  "allowable [%]", "strain margin [%]", "peak strain [%]"};
+    if (used) head.insert(head.end(), {"in use [deg]", "root strain there [%]", "margin in use [%]"});
+    Table t(head);
+    for (const auto& h : d.hinges) {
+      std::vector<std::string> row{std::to_string(h.id),
+                                   fmt::format("{:.4f}", h.stiffness),
+                                   fmt::format("±{:g}", h.stroke * 180.0 / 3.141592653589793),
+                                   fmt::format("{:.3f}", 100 * h.strain),
+                                   fmt::format("{:g}", 100 * h.allowable_strain),
+                                   fmt::format("{:+.1f}", 100 * h.strain_margin),
+                                   fmt::format("{:.3f}", 100 * h.peak_strain)};
+      if (used) {
+        const json* u = in_use_of(h.id);
+        const bool strain = u && !(*u)["strain"].is_null();
+        row.push_back(u ? fmt::format("{:.1f}", (*u)["largest"].get<double>() * 180.0 / std::numbers::pi) : "–");
+        row.push_back(strain ? fmt::format("{:.3f}", 100 * (*u)["strain"].get<double>()) : "–");
+        row.push_back(strain ? fmt::format("{:+.1f}", 100 * (*u)["margin"].get<double>()) : "–");
+      }
+      t.add_row(row);
+    }
     md << t.markdown() << "\n";
+    if (used)
+      md << "*In use*: the largest rotation of any of the gripper's hinges of that design over the grasp check's objects under the "
+            "control law's inputs, and the root strain its 2-D FEM curve gives there (without the axial load the hinge carries in "
+            "the gripper).\n\n";
   }
   std::vector<std::string> limits;
   if (d.least_margin_hinge) {
@@ -652,6 +682,15 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
          const auto& g = run.blm().grasp;
          json in_use = {{"beyond_fit", r.beyond_fit}, {"support_share", g.support_share}, {"support_force", g.support.force.norm()}};
+         json per_hinge = json::array();  // each hinge's rotations and the strain its FEM curve gives at the largest
+         for (const auto& h : study::hinges_in_use(run.blm(), has_tfch && run.has("hinges") ? &run.hinge_table() : nullptr))
+           per_hinge.push_back({{"hinge", h.name},
+                                {"design", h.design},
+                                {"nominal", h.nominal},
+                                {"largest", h.largest},
+                                {"strain", h.strain ? json(*h.strain) : json(nullptr)},
+                                {"margin", h.margin() ? json(*h.margin()) : json(nullptr)}});
+         in_use["hinges"] = per_hinge;
          if (!g.most_deflected.name.empty())
            in_use["most_deflected"] = {{"hinge", g.most_deflected.name},
                                        {"deflection", g.most_deflected.deflection},
@@ -943,8 +982,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const std::string comparison = thesis_sizes ? thesis_comparison(ctx, h2 ? &*h2 : nullptr, h3 ? &*h3 : nullptr, thesis_dataset,
                                                                   want_regenerated ? &run.regenerated() : nullptr)
                                               : std::string();
-  if (thesis_design) md << comparison;
+  // the design review first, stage by stage; the comparison with the thesis after it, in its own section
   for (const auto& r : records) md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";
+  if (thesis_design) md << comparison;
   if (!thesis_design && thesis_sizes)
     md << "## Appendix: the thesis gripper's reference numbers beside this design\n\nThis study's design differs from the thesis "
           "gripper ("

@@ -187,10 +187,12 @@ GraspCheck check_grasps(const reduction::Mechanism& m, const blm::BlmModel& mode
     fe_sum += g.control.external_force;
     ++fe_count;
     const reduction::Equilibrium& e = g.applied;
+    out.hinge_deflection.resize(m.hinges.size(), 0.0);
     for (std::size_t i = 0; i < m.hinges.size(); ++i) {
       const double deflection = hinge_state(m, e.q, static_cast<int>(i)).second - m.hinges[i].neutral;
       if (std::abs(deflection) > std::abs(out.most_deflected.deflection))
         out.most_deflected = {m.hinges[i].name, deflection, m.hinges[i].model.fitted_range};
+      out.hinge_deflection[i] = std::max(out.hinge_deflection[i], std::abs(deflection));
     }
     if (const reduction::SupportLoad s = reduction::support_load(m, e, g.u); s.share > out.support_share) {
       out.support_share = s.share;

@@ -49,6 +49,9 @@ struct GraspCheck {
   /// The hinge deflected most over the samples under the chosen inputs, with its deflection and
   /// its model's fitted range (0: a table model): the range of angles the gripper works in.
   reduction::HingeBeyondFit most_deflected;
+  /// Per hinge of the mechanism, its largest |θ − neutral| over the samples under their chosen
+  /// inputs, rad: the rotation each hinge works to.
+  std::vector<double> hinge_deflection;
   /// The largest share of the load the object's artificial supports carried over the samples
   /// under their chosen inputs (reduction::support_load), and that sample's support force.
   double support_share = 0.0;

@@ -277,6 +277,44 @@ ControlCases control_cases(const blm::BlmModel& model, const Study& s, const std
 
 // ---------------------------------------------------------------- the design at a glance
 
+std::optional<double> HingeInUse::margin() const {
+  if (!strain || allowable_strain <= 0.0) return std::nullopt;
+  return 1.0 - *strain / allowable_strain;
+}
+
+std::vector<HingeInUse> hinges_in_use(const BlmStage& b, const HingeTable* table) {
+  const reduction::Mechanism& m = b.mechanism;
+  std::vector<HingeInUse> out;
+  for (std::size_t i = 0; i < m.hinges.size(); ++i) {
+    HingeInUse h;
+    h.name = m.hinges[i].name;
+    h.design = m.hinges[i].model.id;
+    h.nominal = reduction::hinge_state(m, b.nominal.q, static_cast<int>(i)).second - m.hinges[i].neutral;
+    h.largest = i < b.grasp.hinge_deflection.size() ? b.grasp.hinge_deflection[i] : std::abs(h.nominal);
+    h.largest = std::max(h.largest, std::abs(h.nominal));
+    if (table) {
+      const auto r = std::find_if(table->responses.begin(), table->responses.end(), [&](const auto& x) { return x.id == h.design; });
+      // the curve's points at θ ≥ 0, in order (the hinge is symmetric: its −θ half is the mirror image)
+      std::vector<std::pair<double, double>> curve;
+      if (r != table->responses.end() && r->status == fem::SolveStatus::converged)
+        for (const auto& p : r->curve)
+          if (p.angle >= 0.0) curve.emplace_back(p.angle, p.design_strain);
+      std::sort(curve.begin(), curve.end());
+      if (curve.size() >= 2 && h.largest <= curve.back().first * (1.0 + 1e-9)) {
+        auto hi = std::lower_bound(curve.begin(), curve.end(), std::make_pair(h.largest, -1e300));
+        if (hi == curve.begin()) ++hi;
+        if (hi == curve.end()) --hi;
+        const auto lo = hi - 1;
+        const double t = (h.largest - lo->first) / (hi->first - lo->first);
+        h.strain = lo->second + t * (hi->second - lo->second);
+        h.allowable_strain = table->options.analysis.allowable_strain;
+      }
+    }
+    out.push_back(h);
+  }
+  return out;
+}
+
 std::vector<HingeSummary> hinge_summaries(const HingeTable& table) {
   std::vector<HingeSummary> out;
   for (const auto& r : table.responses) {

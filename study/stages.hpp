@@ -199,6 +199,22 @@ struct DesignSummary {
   double hold_time = 0.0;                      ///< s of that loss
 };
 
+/// A hinge of the gripper as it works: its rotations and the strain its FEM gives there.
+struct HingeInUse {
+  std::string name;              ///< the mechanism's hinge
+  int design = 0;                ///< its [[hinges]] (or [[springs]]) id
+  double nominal = 0.0;          ///< θ − neutral at the nominal grasp, rad
+  double largest = 0.0;          ///< the largest |θ − neutral| in the grasp check, rad
+  std::optional<double> strain;  ///< the design strain at `largest` on its FEM curve (TFCH hinges of the table)
+  double allowable_strain = 0.0;
+  [[nodiscard]] std::optional<double> margin() const;  ///< 1 − strain/allowable, when there is a strain
+};
+
+/// The hinges of `blm`'s mechanism at its nominal grasp and over its grasp check, each with the
+/// design strain its 2-D FEM curve (in `hinges`) gives at the largest rotation: the strain margin
+/// in use, beside the table's over the whole stroke.
+[[nodiscard]] std::vector<HingeInUse> hinges_in_use(const BlmStage& blm, const HingeTable* hinges);
+
 /// Each hinge's stiffness and design strain against the allowable over the table's stroke.
 [[nodiscard]] std::vector<HingeSummary> hinge_summaries(const HingeTable& hinges);
 

@@ -59,6 +59,10 @@ flexgrip_test(test_dead_keys LABEL regression SOURCES app/test_dead_keys.cpp LIB
 # The contract on generated inputs and the fault probes (docs/reliability.md): run the executable.
 flexgrip_cli_test(test_contract app/test_contract.cpp)
 
+# the documentation: every page listed in the README, every named page there, no issue numbers
+add_test(NAME Docs.EveryPageListedNamedAndWithoutIssueNumbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check-docs.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.EveryPageListedNamedAndWithoutIssueNumbers PROPERTIES LABELS unit)
+
 # `cmake --install` into a scratch prefix (the binary, its manual page and bash completion)
 add_test(NAME Install.PutsTheBinaryManualAndCompletionInPlace
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check-install.sh ${CMAKE_BINARY_DIR})

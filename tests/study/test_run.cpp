@@ -1,6 +1,7 @@
 // The run of a study as a library function (study/run.hpp), the sweep's case and the calibration's
 // fit driven without the command line: each against the stage functions it composes.
 #include "errors/errors.hpp"
+#include "fem/hinge_analysis.hpp"
 #include "study/calibration.hpp"
 #include "study/dataset_file.hpp"
 #include "study/models.hpp"
@@ -11,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -190,4 +193,33 @@ TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
   EXPECT_LT(r.cost_after, 1e-14 * r.cost_before);
   ASSERT_EQ(r.misfits.size(), 3u);
   for (const auto& m : r.misfits) EXPECT_LT(m.after, 1e-7) << m.name;
+}
+
+TEST(StudyRun, TheHingesInUseCarryTheRootStrainTheirFemGivesAtTheirLargestRotation) {
+  // the design review's "margin in use": each mechanism hinge's largest rotation over the grasp
+  // check, and the strain the 2-D table's curve gives there, against the FEM solved to that angle
+  const auto s = thesis();
+  study::StudyRun run(s, study::load_dataset("thesis"));
+  const auto used = study::hinges_in_use(run.blm(), &run.hinge_table());
+  ASSERT_EQ(used.size(), 14u);
+  const auto& g = run.blm().grasp;
+  const study::HingeInUse* most = &used.front();
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    EXPECT_EQ(used[i].largest, std::max(g.hinge_deflection[i], std::abs(used[i].nominal))) << used[i].name;
+    if (used[i].largest > most->largest) most = &used[i];
+  }
+  EXPECT_NEAR(most->largest, std::abs(g.most_deflected.deflection), 1e-15);
+  ASSERT_TRUE(most->strain.has_value());
+  const auto geometry = *std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& h) { return h.id == most->design; });
+  auto o = study::HingeTableOptions::default_analysis(s.gripper.hinge_stroke);
+  o.max_angle = most->largest;
+  o.angle_intervals = 4;
+  o.axial_loads = {};
+  o.support_angles = {};
+  const auto r = fem::analyse_hinge_2d(geometry, study::material_law(s.material), s.material.youngs_modulus, s.material.poisson_ratio, o);
+  ASSERT_EQ(r.status, fem::SolveStatus::converged) << r.message;
+  const double at_angle = r.curve.back().design_strain;
+  EXPECT_NEAR(r.curve.back().angle, most->largest, 1e-12);
+  EXPECT_NEAR(*most->strain, at_angle, 0.01 * at_angle);  // linear between the table's 5° points (0.08 % measured)
+  EXPECT_NEAR(*most->margin(), 1.0 - *most->strain / 0.02, 1e-15);
 }
