@@ -236,10 +236,18 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
            fmt::format("peak strain({:g}°) [%]", o.max_angle / deg), fmt::format("root strain({:g}°) [%]", o.max_angle / deg),
            fmt::format("θ at {:g} % [deg]", 100 * o.allowable_strain), "dK/dN [N·m/rad/N]", "K(10 s) [N·m/rad]", "K(1 h) [N·m/rad]"});
   const double k1 = results.front().small_angle_stiffness;
+  bool any_thesis = false;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     const auto& h = *std::find_if(hinges.begin(), hinges.end(), [&](const auto& g) { return g.id == r.id; });
-    const bool thesis_id = r.id >= 1 && r.id <= 7;
+    // the thesis's k beside a hinge only where it is Table VI's hinge of that id, not the user's own
+    const auto table_vi = mesh::thesis_hinges();
+    const bool thesis_id = r.id >= 1 && r.id <= 7 && [&] {
+      const auto& g = table_vi[static_cast<std::size_t>(r.id - 1)];
+      return g.leaf_length == h.leaf_length && g.height == h.height && g.thickness == h.thickness && g.leaf_gap == h.leaf_gap &&
+             g.fillet_radius == h.fillet_radius;
+    }();
+    any_thesis = any_thesis || thesis_id;
     const auto& end = r.curve.back();
     const bool swept = r.status == fem::SolveStatus::converged && r.curve.size() > 1;
     std::string slope = "—";
@@ -261,16 +269,21 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
   md << t.markdown() << "\n";
   double mean_ratio = 0.0;
   for (const auto& r : results) mean_ratio += r.small_angle_stiffness / r.formula_stiffness / static_cast<double>(results.size());
-  md << "Thesis Table VI's column \"k [n/degree]\" is N·m/rad: every entry is E·h·t³/(12 L) with E ≈ 1.42 GPa (read as\n"
-        "N·mm/deg it would need E ≈ 82 MPa).";
-  if (solid)
-    md << fmt::format(
-        " The 3-D leaves are on average {:.1f} % stiffer than that formula (the rigid blocks stop their\n"
-        "anticlastic contraction), so E = {:.3g} GPa would reproduce the table's absolute values with this model.\n",
-        100 * (mean_ratio - 1.0), study.material.youngs_modulus / mean_ratio / 1e9);
-  else
-    md << fmt::format(" With E = {:g} GPa this 2-D model reproduces them (K0 / ΣEI/L = {:.4f} on average).\n",
-                      study.material.youngs_modulus / 1e9, mean_ratio);
+  if (!any_thesis) {  // the user's own hinges: against the beam formula only
+    md << fmt::format("K0 against the beam formula E·h·t³/(12 L) (E = {:g} GPa): {:.4f} on average.\n", study.material.youngs_modulus / 1e9,
+                      mean_ratio);
+  } else {
+    md << "Thesis Table VI's column \"k [n/degree]\" is N·m/rad: every entry is E·h·t³/(12 L) with E ≈ 1.42 GPa (read as\n"
+          "N·mm/deg it would need E ≈ 82 MPa).";
+    if (solid)
+      md << fmt::format(
+          " The 3-D leaves are on average {:.1f} % stiffer than that formula (the rigid blocks stop their\n"
+          "anticlastic contraction), so E = {:.3g} GPa would reproduce the table's absolute values with this model.\n",
+          100 * (mean_ratio - 1.0), study.material.youngs_modulus / mean_ratio / 1e9);
+    else
+      md << fmt::format(" With E = {:g} GPa this 2-D model reproduces them (K0 / ΣEI/L = {:.4f} on average).\n",
+                        study.material.youngs_modulus / 1e9, mean_ratio);
+  }
   md << fmt::format(
       "\nK(10 s), K(1 h): the hinge's relaxation under a held small angle, K0 × K(t)/K(0⁺) of its 2-D viscoelastic\n"
       "FEM with the Prony series ({}).\n",

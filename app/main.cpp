@@ -94,9 +94,8 @@ std::string man_page(const CLI::App& cli) {
     if (const auto ex = command_examples().find(sub->get_name()); ex != command_examples().end())
       m += ".TP\n" + roff(sub->get_name()) + "\n" + roff(ex->second) + "\n";
   m += ".SH EXIT STATUS\n0 ok, 1 internal error, 2 usage, 3 bad input, 4 no convergence, 5 infeasible control, 6 file I/O, 7 out of "
-       "memory (docs/exit-codes.md).\n.SH SEE ALSO\nThe documents in docs/ of the source tree (docs/tutorial.md first, then "
-       "input-format.md, run.md, "
-       "design.md, validation.md), online with the source.\n";
+       "memory (exit-codes.md).\n.SH SEE ALSO\nThe documentation in /usr/share/doc/flexgrip (the source tree's docs/): "
+       "tutorial.md first, then input-format.md, run.md, design.md, validation.md.\n";
   return m;
 }
 

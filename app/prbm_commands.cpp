@@ -218,12 +218,13 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
               std::to_string(g.dropped), std::to_string(g.infeasible), std::to_string(g.failed),
               fmt::format("{:.2f}", g.mean_external_force), fmt::format("{:.2f} … {:.2f}", g.min_force, g.max_force)});
   md << gt.markdown();
-  md << fmt::format("\nNominal confidence of the control law: {} (z = {:.3f} per constraint over ten constraints).\n",
+  const int constraints = 2 * study.contact_count();  // each contact's upper and lower bound (Study::z_score)
+  md << fmt::format("\nNominal confidence of the control law: {} (z = {:.3f} per constraint over {} constraints).\n",
                     study.confidence_mode == blm::ConfidenceMode::joint
                         ? "joint " + fmt::format("{:g} %", 100 * study.confidence_level)
                         : fmt::format("{:g} % per constraint, ≥ {:g} % jointly", 100 * study.confidence_level,
-                                      std::max(0.0, 100 * (1 - 10 * (1 - study.confidence_level)))),
-                    study.z_score());
+                                      std::max(0.0, 100 * (1 - constraints * (1 - study.confidence_level)))),
+                    study.z_score(), constraints);
   if (m.friction > 0.0)
     md << fmt::format(
         "\nFriction μ = {:g} acts in the grasp check (the PRBM the inputs are applied to); the BLM and the Fig. 11 comparison "

@@ -302,6 +302,25 @@ TEST(Cli, AReversedActuatorIsNoEquilibriumAndSaysWhereTheGripperGot) {
   }
 }
 
+TEST(Cli, TheThesisStiffnessStandsOnlyBesideTheThesissOwnHinges) {
+  // a hinge the user changed is theirs: the Table VI column is empty in its row, kept in the others
+  const auto cell = [](const std::string& md, int hinge, int column) {
+    const auto row = md.find("\n| " + std::to_string(hinge) + " ");
+    if (row == std::string::npos) return std::string("no row");
+    std::stringstream line(md.substr(row + 1, md.find('\n', row + 1) - row - 1));
+    std::string c;
+    for (int k = 0; k <= column; ++k) std::getline(line, c, '|');
+    return c.substr(c.find_first_not_of(' '), c.find_last_not_of(' ') - c.find_first_not_of(' ') + 1);
+  };
+  const auto thesis = run("hinges --intervals 1");
+  const auto changed = run("--set hinges.3.thickness=0.95mm hinges --intervals 1");
+  ASSERT_EQ(thesis.code, 0) << thesis.err;
+  ASSERT_EQ(changed.code, 0) << changed.err;
+  EXPECT_EQ(cell(thesis.out, 3, 5), "0.104");
+  EXPECT_EQ(cell(changed.out, 3, 5), "—");
+  EXPECT_EQ(cell(changed.out, 2, 5), "0.140");
+}
+
 TEST(Cli, EditedObjectWithTheThesisDatasetIsRefused) {
   const auto p = temp_path("moved.toml");
   write(p, edited(edited(run("config").out, "-102.0", "-100.0"), "dataset = \"auto\"", "dataset = \"thesis\""));

@@ -16,6 +16,8 @@ contents=$(dpkg-deb -c "$deb")
 grep -q '\./usr/bin/flexgrip$' <<< "$contents"
 grep -q '\./usr/share/man/man1/flexgrip.1' <<< "$contents"
 grep -q '\./usr/lib/cmake/flexgrip/flexgripConfig.cmake' <<< "$contents"
+grep -q '\./usr/share/doc/flexgrip/tutorial.md$' <<< "$contents" || { echo "check-deb: the package has no /usr/share/doc/flexgrip/tutorial.md" >&2; exit 1; }
+grep -q 'plplot-driver-cairo' <<< "$depends" || { echo "check-deb: Depends lacks the PLplot cairo driver the plots load: $depends" >&2; exit 1; }
 plan=$(apt-get install -s "$deb" 2> /dev/null || true)
 grep -q '^Inst flexgrip ' <<< "$plan" || { echo "check-deb: apt cannot install $deb here" >&2; apt-get install -s "$deb" >&2 || true; exit 1; }
 dpkg-deb -x "$deb" "$tmp/root"
