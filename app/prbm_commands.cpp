@@ -153,6 +153,17 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   return ExitCode::ok;
 }
 
+namespace {
+
+/// The comparison's object σ in mm: one value when every parameter has it, else the range.
+std::string sigma_text(const reduction::ComparisonOptions& co) {
+  if (co.sigmas.empty()) return fmt::format("{:g}", 1e3 * co.sigma);
+  const auto [lo, hi] = std::minmax_element(co.sigmas.begin(), co.sigmas.end());
+  return *lo == *hi ? fmt::format("{:g}", 1e3 * *lo) : fmt::format("{:g}–{:g}", 1e3 * *lo, 1e3 * *hi);
+}
+
+}  // namespace
+
 BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   const auto& b = stage.model;
   const auto& c = stage.comparison;
@@ -164,10 +175,10 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
 
   std::ostringstream md;
   md << fmt::format(
-      "## BLM against the nonlinear PRBM (thesis Fig. 11)\n\n{} objects, σ = 1 mm, f_a uniform in [{:g}, {:g}] N: "
+      "## BLM against the nonlinear PRBM (thesis Fig. 11)\n\n{} objects from the study's prior (σ {} mm), f_a uniform in [{:g}, {:g}] N: "
       "{} keep {} contacts, {} lose one (counted apart), {} without equilibrium. Errors |f_PRBM − f̂| relative "
       "to the nominal force f̄_i, over the samples that keep all contacts:\n\n",
-      co.samples, co.actuator_min, co.actuator_max, c.kept_all,
+      co.samples, sigma_text(co), co.actuator_min, co.actuator_max, c.kept_all,
       b.contact_count() == 5   ? std::string("all five")
       : b.contact_count() == 2 ? std::string("both")
                                : "all " + std::to_string(b.contact_count()),

@@ -18,7 +18,8 @@ BlmComparison compare_blm_with_prbm(const Mechanism& m, const blm::BlmModel& mod
   for (int k = 0; k < o.samples; ++k) {
     ComparisonSample s;
     s.x.resize(model.param_count());
-    for (int i = 0; i < model.param_count(); ++i) s.x(i) = model.x_bar(i) + o.sigma * normal(rng);
+    for (int i = 0; i < model.param_count(); ++i)
+      s.x(i) = model.x_bar(i) + (o.sigmas.empty() ? o.sigma : o.sigmas.at(static_cast<std::size_t>(i))) * normal(rng);
     s.u = model.u_bar;
     s.u(model.actuator) = actuator(rng);
     const Equilibrium e = solve_equilibrium(m, s.x, s.u, &nominal, &model.x_bar, &model.u_bar);

@@ -39,7 +39,8 @@ struct BlmComparison {
 
 struct ComparisonOptions {
   int samples = 180;
-  double sigma = 1e-3;         ///< m, every object parameter
+  double sigma = 1e-3;         ///< m, every object parameter (when `sigmas` is empty)
+  std::vector<double> sigmas;  ///< m, per object parameter: the study's prior (empty: `sigma` for all)
   double actuator_min = 12.0;  ///< N (60 % of ū's 20 N, as the thesis's validation)
   double actuator_max = 24.0;  ///< N (120 %)
   std::uint64_t seed = 1;

@@ -207,11 +207,7 @@ const BlmStage& StudyRun::blm() {
   b.mechanism = mechanism();
   b.nominal = nominal();
   b.model = regenerated();
-  b.comparison_options.samples = impl_->options.comparison_samples;
-  b.comparison_options.seed = s.seed;
-  // 60 % to 120 % of the nominal actuator force, as the thesis's validation (12–24 N of 20 N)
-  b.comparison_options.actuator_min = 0.6 * s.u_nominal(reduction::actuator_input);
-  b.comparison_options.actuator_max = 1.2 * s.u_nominal(reduction::actuator_input);
+  b.comparison_options = comparison_options(s, impl_->options.comparison_samples);
   b.comparison = reduction::compare_blm_with_prbm(*impl_->frictionless, b.model, b.nominal, b.comparison_options);
   b.grasp = grasp();
   b.grasp_options = *impl_->grasp_options;

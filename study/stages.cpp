@@ -141,6 +141,17 @@ study::GraspCheckOptions grasp_check_options(const Study& s, int samples) {
   return g;
 }
 
+reduction::ComparisonOptions comparison_options(const Study& s, int samples) {
+  reduction::ComparisonOptions c;
+  c.samples = samples;
+  c.seed = s.seed;
+  c.sigmas.assign(s.sigma.data(), s.sigma.data() + s.sigma.size());  // the study's prior (thesis: 1 mm each)
+  // 60 % to 120 % of the nominal actuator force, as the thesis's validation (12–24 N of 20 N)
+  c.actuator_min = 0.6 * s.u_nominal(reduction::actuator_input);
+  c.actuator_max = 1.2 * s.u_nominal(reduction::actuator_input);
+  return c;
+}
+
 BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* hinges) {
   validate(s);
   if (o.samples < 1 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 1..100000 objects");
@@ -150,11 +161,7 @@ BlmStage blm_stage(const Study& s, const BlmStageOptions& o, const HingeTable* h
   const auto plain = frictionless(b.mechanism);
   b.nominal = nominal_grasp(s, plain);
   b.model = linearise_nominal(s, plain, b.nominal);
-  b.comparison_options.samples = o.samples;
-  b.comparison_options.seed = s.seed;
-  // 60 % to 120 % of the nominal actuator force, as the thesis's validation (12–24 N of 20 N)
-  b.comparison_options.actuator_min = 0.6 * s.u_nominal(reduction::actuator_input);
-  b.comparison_options.actuator_max = 1.2 * s.u_nominal(reduction::actuator_input);
+  b.comparison_options = comparison_options(s, o.samples);
   b.comparison = reduction::compare_blm_with_prbm(plain, b.model, b.nominal, b.comparison_options);
   b.grasp_options = grasp_check_options(s, o.grasp_samples);
   b.grasp = study::check_grasps(b.mechanism, b.model, b.nominal, s.prior(), s.sensors, b.grasp_options);

@@ -85,6 +85,10 @@ struct BlmStage {
   double seconds = 0.0;
 };
 
+/// The BLM-against-PRBM comparison (thesis Fig. 11) of `samples` objects drawn from the study's
+/// prior (x̄, σ per object parameter) with f_a uniform in 60–120 % of its nominal, the study's seed.
+[[nodiscard]] reduction::ComparisonOptions comparison_options(const Study& study, int samples);
+
 /// The closed-loop grasp check of `samples` objects with the study's chosen sensors, pull-out
 /// direction, control options and seed (what blm_stage and a sweep's `held` run).
 [[nodiscard]] study::GraspCheckOptions grasp_check_options(const Study& study, int samples);
