@@ -306,7 +306,8 @@ int run_main(int argc, char** argv) {
   meshcmd->add_option("--plane", ma.plane, "2-D inp deck: stress (CPS6) or strain (CPE6)")->capture_default_str();
   meshcmd->add_flag("--viscoelastic", ma.viscoelastic,
                     "inp deck: the study's Prony series as *VISCOELASTIC, TIME=PRONY (Abaqus; CalculiX skips it with a warning)");
-  meshcmd->add_option("--max-angle", ma.max_angle, "inp deck: the NLGEOM stroke ±θ_max after the K0 step (0: none)")->capture_default_str();
+  meshcmd->add_option("--max-angle", ma.max_angle, "inp deck: the NLGEOM stroke ±θ_max after the K0 step (\"0 deg\": none)")
+      ->capture_default_str();
 
   PrbmArgs pa;
   auto* prbm = cli.add_subcommand("prbm", "solve the gripper's PRBM for one object and input: contact forces, sensor readings");

@@ -62,6 +62,10 @@ flexgrip_cli_test(test_contract app/test_contract.cpp)
 # the documentation: every page listed in the README, every named page there, no issue numbers
 add_test(NAME Docs.EveryPageListedNamedAndWithoutIssueNumbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check-docs.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Docs.EveryPageListedNamedAndWithoutIssueNumbers PROPERTIES LABELS unit)
+# the documented numbers against a fresh run of the executable (README's control example, docs/run.md's design review)
+add_test(NAME Docs.TheDocumentedNumbersAreTodaysRun COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check-doc-numbers.sh ${CMAKE_BINARY_DIR}
+                                                             ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.TheDocumentedNumbersAreTodaysRun PROPERTIES LABELS regression)
 
 # `cmake --install` into a scratch prefix (the binary, its manual page and bash completion)
 add_test(NAME Install.PutsTheBinaryManualAndCompletionInPlace
