@@ -9,6 +9,7 @@
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/pull_out.hpp"
 #include "reduction/thesis_gripper.hpp"
+#include "tests/reduction/thesis_prbm.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,25 +20,11 @@ namespace fb = flexgrip::blm;
 
 namespace {
 
-/// The default gripper: hinge models from the 2-D FEM of Table VI's hinges.
-const fr::Mechanism& gripper() {
-  static const fr::Mechanism m = fr::thesis_gripper(fr::fem_hinge_models(flexgrip::mesh::thesis_hinges(), 1.42e9, 0.4, 2));
-  return m;
-}
-
-fb::ParamVector x_bar() { return fb::thesis_dataset().x_bar; }
-fb::InputVector u_bar() { return fb::thesis_dataset().u_bar; }
-
-fr::SolveOptions tight() {
-  fr::SolveOptions o;
-  o.tolerance = 1e-11;
-  return o;
-}
-
-const fr::Equilibrium& nominal() {
-  static const fr::Equilibrium e = fr::solve_equilibrium(gripper(), x_bar(), u_bar(), nullptr, nullptr, nullptr, tight());
-  return e;
-}
+using flexgrip::test_support::gripper;
+using flexgrip::test_support::nominal;
+using flexgrip::test_support::tight;
+using flexgrip::test_support::u_bar;
+using flexgrip::test_support::x_bar;
 
 /// max |a − b| / max |b|
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff(); }

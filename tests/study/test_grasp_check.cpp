@@ -1,11 +1,7 @@
 // The grasp check (study/grasp_check.hpp): the Kalman filter and the control law closed around
 // the nonlinear PRBM of the thesis gripper.
-#include "blm/thesis_dataset.hpp"
-#include "mesh/hinge_geometry.hpp"
-#include "reduction/hinge_model.hpp"
-#include "reduction/planar_mechanism.hpp"
-#include "reduction/thesis_gripper.hpp"
 #include "study/grasp_check.hpp"
+#include "tests/reduction/thesis_prbm.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,25 +9,10 @@ namespace fr = flexgrip::reduction;
 namespace fb = flexgrip::blm;
 namespace study = flexgrip::study;
 
-namespace {
-
-/// The default gripper: hinge models from the 2-D FEM of Table VI's hinges.
-const fr::Mechanism& gripper() {
-  static const fr::Mechanism m = fr::thesis_gripper(fr::fem_hinge_models(flexgrip::mesh::thesis_hinges(), 1.42e9, 0.4, 2));
-  return m;
-}
-
-fb::ParamVector x_bar() { return fb::thesis_dataset().x_bar; }
-fb::InputVector u_bar() { return fb::thesis_dataset().u_bar; }
-
-const fr::Equilibrium& nominal() {
-  fr::SolveOptions tight;
-  tight.tolerance = 1e-11;
-  static const fr::Equilibrium e = fr::solve_equilibrium(gripper(), x_bar(), u_bar(), nullptr, nullptr, nullptr, tight);
-  return e;
-}
-
-}  // namespace
+using flexgrip::test_support::gripper;
+using flexgrip::test_support::nominal;
+using flexgrip::test_support::u_bar;
+using flexgrip::test_support::x_bar;
 
 TEST(GraspCheck, ControlLawHoldsTheObjectInTheNonlinearModel) {
   // closed loop: PRBM sensor readings + noise → Kalman estimate → control law → PRBM
