@@ -7,6 +7,7 @@
 #include "app/table.hpp"
 #include "app/toml_section.hpp"
 #include "fem/threads.hpp"
+#include "study/study_keys.hpp"
 #include "study/sweep.hpp"
 #include "study/sweep_file.hpp"
 #include "viz/plot.hpp"
@@ -114,7 +115,12 @@ class CaseRunner {
   /// @param rerun_failed  a cached case that failed is solved again (--rerun-failed)
   CaseRunner(const std::string& text, std::string source, const study::SweepSetup& parsed, fs::path cache, bool refresh, bool rerun_failed,
              int rank)
-      : text_(text), source_(std::move(source)), parsed_(parsed), cache_(std::move(cache)), refresh_(refresh), rerun_failed_(rerun_failed) {
+      : variation_(parse_study(text, source), parameter_values(parsed), "sweep.parameters"),
+        source_(std::move(source)),
+        parsed_(parsed),
+        cache_(std::move(cache)),
+        refresh_(refresh),
+        rerun_failed_(rerun_failed) {
     char host[256] = "";
     ::gethostname(host, sizeof host - 1);
     built_by_ = fmt::format("build {}, commit {}", build_id().substr(0, 12), source_commit());
@@ -127,13 +133,13 @@ class CaseRunner {
   /// The case at `values`; `cached` says whether it came from the cache.
   SweepCase run(const std::vector<double>& values, bool& cached) {
     cached = false;
-    std::string text;
+    std::string text;  // the case's study, canonical: what its cache entry is keyed by
+    Study s;
     SweepCase c;
     c.values = values;
     try {
-      StudyDocument doc(text_, source_);
-      for (std::size_t k = 0; k < values.size(); ++k) doc.set(parsed_.plan.parameters[k].key, values[k]);
-      text = doc.text(0);
+      s = variation_.at(values);
+      text = study::canonical_study(s);
     } catch (const std::exception& e) {
       c.error = e.what();
       c.exit_code = static_cast<int>(exit_code(e));
@@ -160,7 +166,6 @@ class CaseRunner {
     }
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      const Study s = parse_study(text, source_);
       c = study::run_sweep_case(s, parsed_.options, hinges_);
       c.values = values;
     } catch (const std::exception& e) {
@@ -201,7 +206,14 @@ class CaseRunner {
   [[nodiscard]] const study::HingeCache& hinges() const { return hinges_; }
 
  private:
-  const std::string& text_;
+  /// The sweep's parameters as the study's keys in their units.
+  static std::vector<study::StudyVariation::Value> parameter_values(const study::SweepSetup& parsed) {
+    std::vector<study::StudyVariation::Value> out;
+    for (const auto& p : parsed.plan.parameters) out.push_back({p.key, p.unit});
+    return out;
+  }
+
+  study::StudyVariation variation_;
   std::string source_;
   const study::SweepSetup& parsed_;
   fs::path cache_;

@@ -36,3 +36,7 @@ add_executable(bench_optimize bench_optimize.cpp)
 target_link_libraries(bench_optimize PRIVATE fmt::fmt nlohmann_json::nlohmann_json flexgrip::warnings)
 target_compile_definitions(bench_optimize PRIVATE FLEXGRIP_EXE="$<TARGET_FILE:flexgrip>")
 add_dependencies(bench_optimize flexgrip)
+
+add_executable(bench_case_study bench_case_study.cpp)
+target_link_libraries(bench_case_study PRIVATE flexgrip::study fmt::fmt flexgrip::warnings)
+target_compile_definitions(bench_case_study PRIVATE FLEXGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,12 +1,13 @@
 /// @file The calibration (study/calibration.hpp) in Python: study values fitted to BLM matrices,
-/// each trial value set in the study's TOML and read again (app's StudyDocument), as
-/// `flexgrip calibrate` does, so that every trial passes the checks of a study file.
+/// each trial value set on the study by key and checked (study::StudyVariation), as `flexgrip
+/// calibrate` does; on a Study or a study file.
 
 #include "errors/errors.hpp"
 #include "python/bindings.hpp"
 #include "study/calibration.hpp"
 #include "study/study_document.hpp"
 #include "study/study_file.hpp"
+#include "study/study_keys.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -41,10 +42,20 @@ void bind_calibration(py::module_& m) {
 
   m.def(
       "calibrate",
-      [](const py::list& free, const py::dict& matrices, const std::optional<std::string>& path, const py::object& weights,
-         int max_iterations) {
-        const std::string source = study::study_source(path.value_or(""));
-        auto doc = std::make_shared<study::StudyDocument>(study::study_toml_text(path.value_or("")), source);
+      [](const py::list& free, const py::dict& matrices, const py::object& path, const py::object& weights, int max_iterations) {
+        // a Study (its values in mm, degrees, else SI) or a study file's text (values in the file's units)
+        const bool given = py::isinstance<study::Study>(path);
+        std::shared_ptr<study::StudyDocument> doc;
+        std::optional<study::Study> base;
+        if (given) {
+          base = path.cast<study::Study>();
+          study::validate(*base);
+        } else {
+          const std::string file = path.is_none() ? std::string() : path.cast<std::string>();
+          doc = std::make_shared<study::StudyDocument>(study::study_toml_text(file), study::study_source(file));
+          base = doc->study();
+        }
+        const study::ValueLookup value_of = given ? study::lookup(*base) : doc->lookup();
         study::CalibrationProblem p;
         p.max_iterations = max_iterations;
         for (const auto& item : free) {
@@ -53,7 +64,7 @@ void bind_calibration(py::module_& m) {
             throw InputError("free", py::str(item).cast<std::string>(), "(key, min, max) with min and max in the key's unit");
           study::FreeValue v;
           v.key = study::canonical_key(t[0].cast<std::string>());
-          const study::DocumentValue dv = doc->value(v.key, "free " + v.key);
+          const study::DocumentValue dv = value_of(v.key, "free " + v.key);
           v.unit = dv.unit;
           v.start = dv.value;
           v.lower = t[1].cast<double>();
@@ -73,23 +84,26 @@ void bind_calibration(py::module_& m) {
         }
         if (p.matrices.empty()) throw InputError("matrices", "{}", "at least one of f_bar, J_f, H_f, L_f, s_bar, J_s");
         const auto keys = p.free;
-        p.study_at = [doc, keys](const Eigen::VectorXd& v) {
-          for (std::size_t i = 0; i < keys.size(); ++i) doc->set(keys[i].key, v(static_cast<Eigen::Index>(i)));
-          return doc->study();
-        };
+        std::vector<study::StudyVariation::Value> varied;
+        for (const auto& k : keys) varied.push_back({k.key, k.unit});
+        const auto variation = std::make_shared<const study::StudyVariation>(*base, varied, "free");
+        p.study_at = [variation](const Eigen::VectorXd& v) { return variation->at(std::vector<double>(v.begin(), v.end())); };
         study::CalibrationResult r;
         {
           py::gil_scoped_release free_gil;
           r = study::calibrate(p);
         }
+        study::Study calibrated = variation->at(std::vector<double>(r.values.begin(), r.values.end()));
+        if (given) return py::make_tuple(r, calibrated, py::none());
         for (std::size_t i = 0; i < keys.size(); ++i) doc->set(keys[i].key, r.values(static_cast<Eigen::Index>(i)));
-        return py::make_tuple(r, doc->study(), doc->text(10));
+        return py::make_tuple(r, calibrated, doc->text(10));
       },
       py::arg("free"), py::arg("matrices"), py::arg("path") = py::none(), py::arg("weights") = py::none(), py::arg("max_iterations") = 60,
       "Fits study values to BLM matrices (flexgrip calibrate's Levenberg-Marquardt, Ceres): free is a list of (key, "
       "min, max) with the bounds in the unit the study file writes the key in (\"gripper.distal_lever\", 2, 15 for "
       "mm); matrices a dict {\"f_bar\": array, \"J_f\": ..., ...} in SI, weights an optional dict of the same keys. "
-      "path: the study file (None: the embedded default). Returns (CalibrationResult, the calibrated Study, its TOML).");
+      "path: a Study (bounds in mm, degrees, else SI) or a study file (None: the embedded default). Returns "
+      "(CalibrationResult, the calibrated Study, its TOML with the values written in place; None for a Study).");
 }
 
 }  // namespace flexgrip::python

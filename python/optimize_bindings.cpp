@@ -58,27 +58,43 @@ void bind_optimize(py::module_& m) {
 
   m.def(
       "optimize",
-      [](const std::optional<std::string>& path, const py::object& set, const std::optional<std::string>& table,
-         const std::optional<int>& max_evaluations) {
-        const std::string source = study::study_source(path.value_or(""));
-        const std::string text = study::with_overrides(study::study_toml_text(path.value_or("")), source, override_strings(set));
-        study::OptimizeSetup setup =
-            study::read_optimize_setup(text, source, table.value_or(text), table ? "optimize table" : source, table.has_value());
+      [](py::object study, const py::object& set, const std::optional<std::string>& table, const std::optional<int>& max_evaluations,
+         const std::optional<std::string>& path) -> py::tuple {
+        // a Study (edited in Python) or a path (None: the embedded default) with --set overrides
+        if (path) {
+          if (!study.is_none()) throw InputError("path", *path, "None when study is given (study takes a path too)");
+          study = py::str(*path);
+        }
+        const bool given = py::isinstance<study::Study>(study);
+        study::OptimizeSetup setup;
+        if (given) {
+          if (!set.is_none()) throw InputError("set", py::str(set).cast<std::string>(), "None with a Study: set its values with Study.set");
+          setup = study::read_optimize_setup(study.cast<const study::Study&>(), table.value_or(""), "optimize table");
+        } else {
+          const std::string file = study.is_none() ? std::string() : study.cast<std::string>();
+          const std::string source = study::study_source(file);
+          const std::string text = study::with_overrides(study::study_toml_text(file), source, override_strings(set));
+          setup = study::read_optimize_setup(text, source, table.value_or(text), table ? "optimize table" : source, table.has_value());
+        }
         if (max_evaluations) setup.problem.max_evaluations = *max_evaluations;
         study::DesignResult r;
         {
           py::gil_scoped_release free_gil;
           r = study::optimize_design(setup.problem);
         }
+        if (given) return py::make_tuple(r, setup.problem.variables, study::optimized_study(setup, r));
         std::string warning;
         const std::string toml = study::optimized_study_text(setup, r, &warning);
         return py::make_tuple(r, setup.problem.variables, toml);
       },
-      py::arg("path") = py::none(), py::arg("set") = py::none(), py::arg("table") = py::none(), py::arg("max_evaluations") = py::none(),
+      py::arg("study") = py::none(), py::arg("set") = py::none(), py::arg("table") = py::none(), py::arg("max_evaluations") = py::none(),
+      py::arg("path") = py::none(),
       "flexgrip optimize: hinge geometry (and the [optimize] table's further values) for the largest pull-out force with every "
-      "constraint met (docs/design.md). path: the study file (None: the embedded default); set: --set overrides; table: TOML text "
-      "with an [optimize] table (None: the study's own, else the defaults). Returns (DesignResult, the variables, the optimised "
-      "study's TOML). Raises InputError for a bad table and Infeasible when no design meets the constraints.");
+      "constraint met (docs/design.md). study: a Study, or the path of a study file (None: the embedded default); set: --set "
+      "overrides of a file; table: TOML text with an [optimize] table (None: a file's own, else the defaults). Returns "
+      "(DesignResult, the variables, the optimised study): a Study for a Study (variables in mm and degrees), the file's TOML "
+      "with the values written in place for a path. Raises InputError for a bad table and Infeasible when no design meets the "
+      "constraints. path: as study, the earlier name.");
 }
 
 }  // namespace flexgrip::python

@@ -7,6 +7,7 @@
 #include "study/study.hpp"
 #include "study/study_document.hpp"
 #include "study/study_file.hpp"
+#include "study/study_keys.hpp"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -251,6 +252,47 @@ void bind_study(py::module_& m) {
             return *it;
           },
           py::arg("id"), py::return_value_policy::reference_internal, "The hinge with this id (edited in place).")
+      .def(
+          "set",
+          [](Study& st, const std::string& key, const py::object& value) {
+            // as --set takes it: a quantity with its unit, a number (SI), an integer or a boolean;
+            // the study is checked as a file's, and left as it was when it refuses
+            const study::StudyKey k = study::study_key(st, key, key);
+            double v = 0.0;
+            if (py::isinstance<py::str>(value)) {
+              const std::string text = value.cast<std::string>();
+              if (!k.dimension) throw InputError(key, "\"" + text + "\"", "expected a number (the value is dimensionless)");
+              v = study::parse_quantity(text, *k.dimension, key);
+            } else if (py::isinstance<py::bool_>(value) != k.boolean) {
+              throw InputError(key, py::str(value).cast<std::string>(), k.boolean ? "expected True or False" : "expected a number");
+            } else {
+              v = value.cast<double>();
+            }
+            if (k.integer && v != std::round(v))
+              throw InputError(key, py::str(value).cast<std::string>(), "expected an integer (it is a count or an id)");
+            Study edited = st;
+            study::set_study_value(edited, key, v, key);
+            study::validate(edited);
+            st = std::move(edited);
+          },
+          py::arg("key"), py::arg("value"),
+          "Sets the value at a study key (\"hinges[3].thickness\" or --set's \"hinges.3.thickness\") to a quantity "
+          "(\"0.9 mm\"), a number in SI, an integer or a boolean, and checks the study as a file's reader would. Raises "
+          "InputError naming the key (the study is left unchanged).")
+      .def(
+          "get", [](const Study& st, const std::string& key) { return study::study_value(st, key, key); }, py::arg("key"),
+          "The value at a study key, SI (booleans 1.0 or 0.0).")
+      .def(
+          "keys",
+          [](const Study& st) {
+            std::vector<std::string> out;
+            for (const auto& k : study::study_keys(st)) out.push_back(k.key);
+            return out;
+          },
+          "Every key of the study's values, in file order: what set, get and a sweep take.")
+      .def("canonical", &study::canonical_study,
+           "The study as one text that names every value at full precision, however its file was written: equal texts compute "
+           "the same.")
       .def("__repr__", [](const Study& st) {
         return "Study(" + st.name + ", " + std::to_string(st.hinges.size()) + " hinges, " + std::to_string(st.sensors.size()) +
                " sensors, from " + st.source + ")";

@@ -42,6 +42,9 @@ struct MechanismDescription {
     /// N: the largest force it may carry (empty: the object's force bound) and the least it must
     /// keep (empty: 0)
     std::optional<double> crush_force, min_force;
+    /// false: the value is the gripper-wide default of the study it was read from (a study file's
+    /// contact that states no radius or stiffness of its own follows [gripper]'s)
+    bool radius_given = true, stiffness_given = true;
   };
   struct Sensor {
     std::string name;

@@ -31,6 +31,7 @@ add_library(flexgrip_study
   grasp_check.cpp
   scene.cpp
   mechanism_file.cpp
+  study_keys.cpp
   optimize.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>

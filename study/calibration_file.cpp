@@ -4,6 +4,7 @@
 #include "study/dataset_file.hpp"
 #include "study/input_file.hpp"
 #include "study/models.hpp"
+#include "study/study_keys.hpp"
 #include "study/toml_section.hpp"
 #include "study/units.hpp"
 
@@ -276,7 +277,7 @@ CalibrationSetup read_calibration_setup(const Study& study, const std::string& t
   for (const auto& f : free) {
     FreeValue v;
     DocumentValue dv;
-    std::tie(v.key, dv) = f.study_value(doc, keys, "free");
+    std::tie(v.key, dv) = f.study_value(doc.lookup(), keys, "free");
     v.unit = dv.unit;
     v.start = dv.value;
     const auto lo = f.value_in("min", dv), hi = f.value_in("max", dv);
@@ -391,10 +392,10 @@ CalibrationSetup read_calibration_setup(const Study& study, const std::string& t
               "\" is not valid; expected \"matrices\" (a dataset), \"curves\" (a CSV of loads) or \"pullout\" (a CSV of pull-out forces)");
     }
   }
-  out.problem.study_at = [shared, keys = out.problem.free](const Eigen::VectorXd& v) {
-    for (std::size_t k = 0; k < keys.size(); ++k) shared->set(keys[k].key, v(static_cast<Eigen::Index>(k)));
-    return shared->study();
-  };
+  std::vector<StudyVariation::Value> free_keys;
+  for (const auto& x : out.problem.free) free_keys.push_back({x.key, x.unit});
+  const auto variation = std::make_shared<const StudyVariation>(doc.study(), free_keys, "calibrate.free");
+  out.problem.study_at = [variation](const Eigen::VectorXd& v) { return variation->at(std::vector<double>(v.begin(), v.end())); };
   return out;
 }
 

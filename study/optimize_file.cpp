@@ -1,6 +1,7 @@
 #include "study/optimize_file.hpp"
 
 #include "errors/errors.hpp"
+#include "study/study_keys.hpp"
 #include "study/toml_section.hpp"
 
 #include <fmt/format.h>
@@ -21,7 +22,7 @@ struct Parsed {
 /// The hinge geometry values a study's [optimize] geometry list names.
 constexpr const char* geometry_names[] = {"length", "height", "thickness"};
 
-Parsed read_optimize(const toml::table* table, const std::string& source, const StudyDocument& doc, const Study& s) {
+Parsed read_optimize(const toml::table* table, const std::string& source, const ValueLookup& value_of, const Study& s) {
   static const toml::table empty;
   const Section top(table ? *table : empty, "optimize", source,
                     {"objective", "algorithm", "geometry", "hinges", "range", "min_thickness", "min_strain_margin", "min_held",
@@ -107,7 +108,7 @@ Parsed read_optimize(const toml::table* table, const std::string& source, const 
   for (const int id : ids)
     for (const auto& g : geometry) {
       const std::string key = fmt::format("hinges[{}].{}", id, g);
-      const DocumentValue v = doc.value(key, top.field("geometry"));
+      const DocumentValue v = value_of(key, top.field("geometry"));
       seen.insert(key);
       study::DesignVariable d{key, v.unit, v.value, v.value * (1.0 - range), v.value * (1.0 + range)};
       if (g == "thickness") {
@@ -121,7 +122,7 @@ Parsed read_optimize(const toml::table* table, const std::string& source, const 
       p.variables.push_back(d);
     }
   for (const auto& e : entries(top, "variables", source, {"key", "min", "max"})) {
-    auto [key, like] = e.study_value(doc, seen, "optimised");
+    auto [key, like] = e.study_value(value_of, seen, "optimised");
     const auto lo = e.value_in("min", like), hi = e.value_in("max", like);
     if (!lo || !hi) e.fail(nullptr, lo ? "max" : "min", "missing; a variable needs min and max");
     if (!(*hi > *lo)) e.fail(e.find("max"), "max", fmt::format("{:g} {} is not above min {:g} {}", *hi, like.unit, *lo, like.unit));
@@ -143,23 +144,48 @@ std::string sensors_text(const std::vector<int>& ids) {
   return s.empty() ? "none" : s;
 }
 
-OptimizeSetup read_optimize_setup(const std::string& text, const std::string& source, const std::string& table_text,
-                                  const std::string& table_source, bool table_required) {
-  OptimizeSetup setup;
-  setup.doc = std::make_shared<StudyDocument>(text, source);
+namespace {
+
+/// The [optimize] table of `table_text` read against `study` (values by `value_of`), the problem's
+/// study_at varying `study` on the struct.
+void read_problem(OptimizeSetup& setup, const Study& study, const ValueLookup& value_of, const std::string& table_text,
+                  const std::string& table_source, bool table_required) {
   const toml::table root = parse_command_toml(table_text, table_source);
   const toml::node* node = root.get("optimize");
   if (node && !node->is_table()) throw InputError(table_source + ": optimize: expected a table [optimize]");
   if (!node && table_required) throw InputError(table_source + ": optimize: missing; the file needs an [optimize] table (docs/design.md)");
-  Parsed p = read_optimize(node ? node->as_table() : nullptr, table_source, *setup.doc, setup.doc->study());
+  Parsed p = read_optimize(node ? node->as_table() : nullptr, table_source, value_of, study);
   setup.problem = std::move(p.problem);
-  const auto variables = setup.problem.variables;
-  const std::shared_ptr<StudyDocument> doc = setup.doc;
-  setup.problem.study_at = [doc, variables](const Eigen::VectorXd& v) {
-    for (std::size_t i = 0; i < variables.size(); ++i) doc->set(variables[i].key, v(static_cast<Eigen::Index>(i)));
-    return doc->study();
+  std::vector<StudyVariation::Value> keys;
+  for (const auto& x : setup.problem.variables) keys.push_back({x.key, x.unit});
+  setup.variation = std::make_shared<const StudyVariation>(study, keys, "optimize.variables");
+  setup.problem.study_at = [variation = setup.variation](const Eigen::VectorXd& v) {
+    return variation->at(std::vector<double>(v.begin(), v.end()));
   };
+}
+
+}  // namespace
+
+OptimizeSetup read_optimize_setup(const std::string& text, const std::string& source, const std::string& table_text,
+                                  const std::string& table_source, bool table_required) {
+  OptimizeSetup setup;
+  setup.doc = std::make_shared<StudyDocument>(text, source);
+  read_problem(setup, setup.doc->study(), setup.doc->lookup(), table_text, table_source, table_required);
   return setup;
+}
+
+OptimizeSetup read_optimize_setup(const Study& study, const std::string& table_text, const std::string& table_source) {
+  OptimizeSetup setup;
+  validate(study);
+  read_problem(setup, study, lookup(study), table_text, table_source, false);
+  return setup;
+}
+
+Study optimized_study(const OptimizeSetup& setup, const DesignResult& r) {
+  Study s = setup.variation->at(std::vector<double>(r.best.values.begin(), r.best.values.end()));
+  if (r.sensors != r.start_sensors) s.best_sensors = r.sensors;
+  validate(s);
+  return s;
 }
 
 DesignSensitivities design_sensitivities(const std::string& text, const std::string& source) {

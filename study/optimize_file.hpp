@@ -5,6 +5,7 @@
 
 #include "study/optimize.hpp"
 #include "study/study_document.hpp"
+#include "study/study_keys.hpp"
 
 #include <memory>
 #include <string>
@@ -17,11 +18,20 @@ namespace flexgrip::study {
 /// (the study's own text, or an optimisation file's; `table_required` for a file of its own,
 /// where a missing table is an error). Throws InputError with the line of a bad entry.
 struct OptimizeSetup {
-  std::shared_ptr<StudyDocument> doc;
+  std::shared_ptr<StudyDocument> doc;               ///< the study's text (empty when read from a Study)
+  std::shared_ptr<const StudyVariation> variation;  ///< the study and the variables' keys: problem.study_at
   DesignProblem problem;
 };
 [[nodiscard]] OptimizeSetup read_optimize_setup(const std::string& study_text, const std::string& source, const std::string& table_text,
                                                 const std::string& table_source, bool table_required);
+
+/// The same on a Study (C++ or Python) and an [optimize] table in `table_text` (an empty text: the
+/// defaults); the variables' values in mm and degrees (display_value). Throws InputError for a
+/// study validate() refuses.
+[[nodiscard]] OptimizeSetup read_optimize_setup(const Study& study, const std::string& table_text, const std::string& table_source);
+
+/// The optimised design as a Study: the best values set, placed sensors as its best_sensors.
+[[nodiscard]] Study optimized_study(const OptimizeSetup& setup, const DesignResult& result);
 
 /// The optimised study: the user's text with the values (and placed sensors, into
 /// [selection] best_sensors) written in place, read back with every check. When the placed

@@ -108,6 +108,50 @@ void positive_up_to(const std::string& key, double v, const std::string& must, d
   if (v > limit) refuse(key, fmt::format("{:g} (SI)", v), "expected at most " + shown);
 }
 
+/// The [mechanism]'s values as its reader checks them (study_file.cpp's parse_mechanism).
+void validate_mechanism(const reduction::MechanismDescription& m) {
+  constexpr double largest_position = 10.0;  // m from the origin, as the reader's points
+  auto point = [&](const std::string& key, const Eigen::Vector2d& p) {
+    for (int i = 0; i < 2; ++i)
+      within(fmt::format("{}[{}]", key, i + 1), p(i), -largest_position, largest_position, "m", "expected a coordinate within 10 m");
+  };
+  if (!(m.object_rotation_support > 0.0)) throw InputError("mechanism.object_rotation_support: must be > 0 N*m (per radian)");
+  for (const auto& b : m.bodies) point("mechanism.bodies[" + b.name + "].origin", b.origin);
+  for (const auto& h : m.hinges) {
+    point("mechanism.hinges[" + h.name + "].point", h.point);
+    point("mechanism.hinges[" + h.name + "].neutral_offset", h.neutral_offset);
+  }
+  for (const auto& g : m.guides) {
+    const std::string t = "mechanism.guides[" + g.name + "].";
+    point(t + "point", g.point);
+    within(t + "stiffness_along", g.stiffness_along, 0.0, 1e10, "N/m", "expected 0 to 1e10 N/m");
+    within(t + "stiffness_across", g.stiffness_across, 0.0, 1e10, "N/m", "expected 0 to 1e10 N/m");
+    within(t + "stiffness_rotation", g.stiffness_rotation, 0.0, 1e8, "N·m/rad", "expected 0 to 1e8 N*m/rad");
+    within(t + "rest", g.rest, -largest_position, largest_position, "m", "expected a travel within 10 m");
+  }
+  for (const auto& c : m.contacts) {
+    const std::string t = "mechanism.contacts[" + c.name + "].";
+    point(t + "point", c.point);
+    // (a circle the object does not have is refused where the mechanism is built, as a file's)
+    if (c.circle < 1 || c.circle > 1000)
+      refuse(t + "circle", std::to_string(c.circle), "expected a circle of the object, 1..n (thesis eq. 1)");
+    if (!(c.radius > 0.0)) throw InputError(t + "radius: must be a length > 0 mm");
+    if (!(c.stiffness > 0.0)) throw InputError(t + "stiffness: must be > 0 N/m");
+    if (c.crush_force) positive_up_to(t + "crush_force", *c.crush_force, "must be > 0 N", 1e5, "100 kN");
+    if (c.min_force) within(t + "min_force", *c.min_force, 0.0, 1e5, "N", "expected 0 N to 100 kN");
+  }
+  for (const auto& x : m.sensors) {
+    if (x.kind != "strain_gauge") continue;
+    const std::string t = "mechanism.sensors[" + x.name + "].";
+    if (x.gauge.leaf != 1 && x.gauge.leaf != 2)
+      refuse(t + "leaf", std::to_string(x.gauge.leaf), "expected 1 or 2 (the profile's two leaves)");
+    if (!(x.gauge.position > 0.0 && x.gauge.position < 1.0))
+      refuse(t + "position", si(x.gauge.position, ""),
+             "the gauge is off the leaf: expected a fraction of its length from its root in (0, 1)");
+    if (x.gauge.side != 1 && x.gauge.side != -1) refuse(t + "side", std::to_string(x.gauge.side), "expected +1 or -1 (a face of the leaf)");
+  }
+}
+
 }  // namespace
 
 std::string hinge_stroke_problem(double stroke) {
@@ -156,6 +200,7 @@ void validate(const Study& s) {
   for (const auto& r : linkage_ranges())
     within(std::string("gripper.") + r.key, g.linkage.*r.member, r.lower, r.upper, r.angle ? "rad" : "m",
            std::string("expected ") + r.valid);
+  if (s.mechanism) validate_mechanism(*s.mechanism);
   s.prony.validate("creep");
   // a relaxation time of 5e-324 s stalled the hold's time integration; 1e10 s is three centuries
   for (std::size_t i = 0; i < s.prony.times.size(); ++i)

@@ -2,10 +2,12 @@
 
 #include "errors/errors.hpp"
 #include "study/input_file.hpp"
+#include "study/study_keys.hpp"
 #include "study/yaml_study.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -151,7 +154,9 @@ Location locate(toml::table& root, const std::string& key, const std::string& fi
   return loc;
 }
 
-DocumentValue read_value(const Location& loc, const std::string& key, const std::string& field, bool integers = false) {
+/// `real`: the study holds a continuous value there, which its file writes as a TOML integer
+/// (`offset = 0`): a number like any other, not an integer setting.
+DocumentValue read_value(const Location& loc, const std::string& key, const std::string& field, bool integers = false, bool real = false) {
   DocumentValue v;
   const toml::node& n = *loc.node;
   v.line = static_cast<int>(n.source().begin.line);
@@ -171,8 +176,8 @@ DocumentValue read_value(const Location& loc, const std::string& key, const std:
     v.dimension = info->dimension;
     return v;
   }
-  if (n.is_integer() && loc.array_unit.empty() && !integers) fail("it is an integer setting (a count or an id), not a continuous value");
-  v.integer = n.is_integer() && loc.array_unit.empty();
+  v.integer = n.is_integer() && loc.array_unit.empty() && !real;
+  if (v.integer && !integers) fail("it is an integer setting (a count or an id), not a continuous value");
   if (!n.is_number()) fail("it is not a number or a quantity");
   v.value = n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
   if (!loc.array_unit.empty()) {
@@ -199,6 +204,23 @@ struct StudyDocument::Impl {
     std::optional<bool> boolean;  ///< set: a boolean edit (value and unit unused)
   };
   std::map<std::string, Edit> edits;
+  std::optional<std::set<std::string>> real_keys;  ///< the study's continuous values (study_keys), once asked
+
+  /// Whether the study holds a continuous value at `key` (canonical).
+  bool real(const std::string& key, const std::string& source) {
+    if (!real_keys) {
+      real_keys.emplace();
+      try {
+        std::ostringstream os;
+        os << original;
+        for (const auto& k : study_keys(parse_study(os.str(), source)))
+          if (!k.integer && !k.boolean) real_keys->insert(k.key);
+      } catch (const std::invalid_argument&) {
+        // a study that does not read: its integers stay integer settings
+      }
+    }
+    return real_keys->count(key) > 0;
+  }
 };
 
 StudyDocument::StudyDocument(std::string text, std::string source) : impl_(std::make_unique<Impl>()), source_(std::move(source)) {
@@ -215,14 +237,15 @@ StudyDocument::StudyDocument(std::string text, std::string source) : impl_(std::
 StudyDocument::~StudyDocument() = default;
 
 DocumentValue StudyDocument::value(const std::string& key, const std::string& field, bool integers) const {
-  DocumentValue v = read_value(locate(impl_->root, key, field), key, field, integers);
+  const Location loc = locate(impl_->root, key, field);
+  DocumentValue v = read_value(loc, key, field, integers, loc.node->is_integer() && impl_->real(canonical_key(key), source_));
   v.line = static_cast<int>(locate(impl_->original, key, field).node->source().begin.line);  // copies keep no positions
   return v;
 }
 
 void StudyDocument::set(const std::string& key, double v, const std::string& unit) {
   const Location loc = locate(impl_->root, key, key);
-  const DocumentValue old = read_value(loc, key, key, true);
+  const DocumentValue old = read_value(loc, key, key, true, loc.node->is_integer() && impl_->real(canonical_key(key), source_));
   const bool own_unit = loc.node->is_string() && !unit.empty();
   if (old.integer) {
     const auto i = static_cast<std::int64_t>(std::llround(v));
@@ -267,6 +290,9 @@ int StudyDocument::line(const std::string& key, const std::string& field) const 
 
 std::string StudyDocument::token(const std::string& key, const std::string& field) const {
   const Location loc = locate(impl_->root, key, field);
+  // a string as JSON writes it, which TOML reads: toml++ would write '16 deg', and the edit that
+  // follows replaces a token it expects in double quotes
+  if (const auto str = loc.node->value<std::string>(); str && loc.node->is_string()) return nlohmann::json(*str).dump();
   std::ostringstream os;
   loc.node->visit([&os](const auto& v) { os << v; });
   return os.str();
@@ -380,8 +406,24 @@ std::string with_default_key(const std::string& text, const std::string& source,
   const std::size_t dot = key.rfind('.');
   if (doc.has(key) || dot == std::string::npos || key.back() == ']') return text;
   const StudyDocument defaults(std::string(default_study_text()), "<default>");
-  if (!defaults.has(key)) return text;
-  const std::string table = key.substr(0, dot), line = key.substr(dot + 1) + " = " + defaults.token(key, key) + "  # set by --set";
+  std::string token;
+  if (defaults.has(key)) {
+    token = defaults.token(key, key);
+  } else {
+    // a value the default leaves out too (a hinge's gap, a contact's crush force): the study's own
+    // value of it, which the struct holds whether the file writes it or not
+    try {
+      const Study s = doc.study();
+      const StudyKey k = study_key(s, key, key);
+      const double v = study_value(s, key, key);
+      token = k.boolean     ? (v != 0.0 ? "true" : "false")
+              : k.dimension ? fmt::format("\"{} {}\"", v, si_unit(*k.dimension))
+                            : fmt::format("{}", v);
+    } catch (const std::invalid_argument&) {
+      return text;  // no such value: the reading says what is missing
+    }
+  }
+  const std::string table = key.substr(0, dot), line = key.substr(dot + 1) + " = " + token + "  # set by --set";
   if (const auto header = doc.table_header_line(table)) {
     std::size_t at = 0;  // where the line after the header starts
     for (int l = 0; l < *header && at != std::string::npos; ++l)
@@ -412,7 +454,23 @@ std::string with_overrides(const std::string& toml_text, const std::string& sour
     pairs.emplace_back(key, text);
   }
   std::string written = toml_text;
-  for (const auto& [key, text] : pairs) written = with_default_key(written, source, key);
+  for (auto& [key, text] : pairs) {
+    // a sensor's noise set on a file that gives its variance: the variance, squared
+    const std::string variance = key + "_variance";
+    if (key.size() > 6 && key.ends_with(".noise")) {
+      const StudyDocument doc(written, source);
+      if (!doc.has(key) && doc.has(variance)) {
+        const DocumentValue v = doc.value(variance, "--set " + key);
+        std::optional<Dimension> d;
+        if (v.dimension) d = study_key(doc.study(), key, "--set " + key).dimension;
+        const double sigma = d ? parse_quantity(text, *d, "--set " + key) : strict_number(text).value_or(std::nan(""));
+        if (!std::isfinite(sigma)) throw InputError("--set " + key, "\"" + text + "\"", "expected a number (the value is dimensionless)");
+        text = d ? fmt::format("{} {}", sigma * sigma, si_unit(*v.dimension)) : fmt::format("{}", sigma * sigma);
+        key = variance;
+      }
+    }
+    written = with_default_key(written, source, key);
+  }
   StudyDocument doc(written, source);
   LineLabels labels;  // a refusal of an overridden value names --set KEY, not the line it was written on
   for (const auto& [key, text] : pairs) {
@@ -436,8 +494,11 @@ std::string with_overrides(const std::string& toml_text, const std::string& sour
       unit = std::string(ptr, last);
       unit.erase(0, unit.find_first_not_of(' '));
       unit.erase(unit.find_last_not_of(' ') + 1);
-      if (ec != std::errc() || !find_unit(unit) || unit == old.unit) unit.clear();
-      if (unit.empty()) v = si / find_unit(old.unit)->factor;
+      const bool quantity_string = doc.token(key, field).front() == '"';  // else an element of a { unit, values } array
+      const auto given = ec == std::errc() ? find_unit(unit) : std::nullopt;
+      if (!given || unit == old.unit || !quantity_string) unit.clear();
+      // the user's number times the ratio of the units' factors ("0.102 m" in mm is 102, not 101.99999999999999)
+      if (unit.empty()) v = given ? v * (given->factor / find_unit(old.unit)->factor) : si / find_unit(old.unit)->factor;
     } else {
       const auto n = strict_number(text);
       if (!n)

@@ -10,6 +10,7 @@
 #include "study/study_file.hpp"
 #include "study/units.hpp"
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,6 +26,10 @@ struct DocumentValue {
   int line = 0;                        ///< where the file writes it
   bool integer = false;                ///< an integer setting (a count, an id, a seed): value() with integers
 };
+
+/// Where a command table's keys find their study values (a document, or a Study: study_keys.hpp):
+/// the value at `key` in the unit it is given in; throws InputError naming `field`.
+using ValueLookup = std::function<DocumentValue(const std::string& key, const std::string& field)>;
 
 class StudyDocument {
  public:
@@ -73,6 +78,11 @@ class StudyDocument {
   [[nodiscard]] std::string text(int digits = 10) const;
 
   [[nodiscard]] const std::string& source() const { return source_; }
+
+  /// value() as a ValueLookup (this document must outlive it).
+  [[nodiscard]] ValueLookup lookup() const {
+    return [this](const std::string& key, const std::string& field) { return value(key, field); };
+  }
 
  private:
   struct Impl;

@@ -371,6 +371,8 @@ MechanismSpec parse_mechanism(Reader r, const GripperSpec& gripper) {
     if (circle < 1 || circle > 1000)
       c.fail(c.find("circle"), "circle", std::to_string(circle) + " is not valid; expected a circle of the object, 1..n (thesis eq. 1)");
     x.circle = static_cast<int>(circle);
+    x.radius_given = c.raw().contains("radius");
+    x.stiffness_given = c.raw().contains("stiffness");
     x.radius = c.quantity("radius", Dimension::length, x.radius);
     positive(c, "radius", x.radius, "must be a length > 0 mm");
     x.stiffness = c.quantity("stiffness", Dimension::stiffness, x.stiffness);

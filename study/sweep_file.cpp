@@ -122,7 +122,7 @@ SweepSetup read_sweep_table(const toml::table& root, const std::string& source, 
   for (const auto& p : params) {
     SweepParameter sp;
     DocumentValue like;
-    std::tie(sp.key, like) = p.study_value(doc, keys, "swept");
+    std::tie(sp.key, like) = p.study_value(doc.lookup(), keys, "swept");
     sp.unit = like.unit;
     const std::string dist = p.string("distribution", "");
     if (const toml::node* v = p.find("values")) {

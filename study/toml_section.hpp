@@ -73,12 +73,12 @@ class Section {
   }
   /// This entry's `key` (canonical: hinges.3 read as hinges[3]) and its numeric value in `doc`;
   /// a key already in `seen` is refused as "… is `what` twice".
-  [[nodiscard]] std::pair<std::string, DocumentValue> study_value(const StudyDocument& doc, std::set<std::string>& seen,
+  [[nodiscard]] std::pair<std::string, DocumentValue> study_value(const ValueLookup& value_of, std::set<std::string>& seen,
                                                                   const std::string& what) const {
     const std::string key = canonical_key(string("key"));
     if (!seen.insert(key).second) fail(find("key"), "key", "\"" + key + "\" is " + what + " twice");
     try {
-      return {key, doc.value(key, field("key"))};
+      return {key, value_of(key, field("key"))};
     } catch (const InputError& e) {
       fail(find("key"), "key", e.detail());
     }

@@ -420,3 +420,52 @@ def test_a_direction_with_its_unit_is_the_angle_the_cli_takes():
     with pytest.raises(fg.InputError) as e:
         fg.solve_control(model, s, s.x_bar, P, "30 furlongs")
     assert str(e.value) == 'direction: "30 furlongs" is not valid; expected x, y or an angle from the x axis such as "30 deg"'
+
+
+def test_a_study_is_set_by_key_and_checked_as_a_file_is(cli):
+    s = fg.default_study()
+    s.set("hinges.3.thickness", "0.9 mm")  # --set's form and units
+    assert s.hinges[2].thickness == s.get("hinges[3].thickness") and close(s.hinges[2].thickness, 0.9e-3, rel=1e-15)
+    s.set("gripper.load_dependence", False)
+    assert not s.gripper.load_dependence
+    assert "mechanism.contacts" not in " ".join(s.keys()) and "gripper.link_lengths[12]" in s.keys()
+    # a refused value: the CLI's message, and the study as it was
+    before = s.canonical()
+    with pytest.raises(fg.InputError) as e:
+        s.set("gripper.friction", 5)
+    assert str(e.value) == "gripper.friction: 5 is not valid; expected a Coulomb coefficient in [0, 2]"
+    assert s.canonical() == before
+    r = cli.run("--set", "gripper.friction=5", "prbm")
+    assert r.returncode == 3 and "gripper.friction: 5 is not valid; expected a Coulomb coefficient in [0, 2]" in r.stderr
+    with pytest.raises(fg.InputError) as e:
+        s.set("gripper.frction", 0.2)
+    assert "keys of gripper: " in str(e.value)
+    # the same study however it is made: from the file with --set, or edited in Python
+    t = fg.load_study(set={"hinges.3.thickness": "0.9 mm", "gripper.load_dependence": "false"})
+    assert t.canonical() == s.canonical()
+
+
+def test_calibration_and_optimisation_take_a_study_edited_in_python(tmp_path):
+    s = fg.default_study()
+    s.set("gripper.contact_stiffness", "3 N/mm")
+    file = tmp_path / "stiffer.toml"
+    file.write_text(fg.default_study_text().replace('contact_stiffness = "2.6 N/mm"', 'contact_stiffness = "3 N/mm"'))
+    thesis = fg.load_dataset("thesis")
+    data = {"f_bar": thesis.f_bar, "J_f": thesis.J_f}
+    free = [("gripper.distal_lever", 2.0, 15.0)]  # mm: a file writes it in mm, and a Study's lengths are given in mm
+    on_study, calibrated, toml = fg.calibrate(free, data, path=s, max_iterations=5)
+    on_file, from_file, _ = fg.calibrate(free, data, path=str(file), max_iterations=5)
+    assert toml is None
+    assert on_study.values[0] == on_file.values[0] and on_study.iterations == on_file.iterations
+    assert calibrated.canonical() == from_file.canonical()
+    assert close(calibrated.get("gripper.distal_lever"), on_study.values[0] * 1e-3, rel=1e-15)
+    result, variables, optimised = fg.optimize(s, table=OPTIMIZE, max_evaluations=3)
+    on_file, _, _ = fg.optimize(str(file), table=OPTIMIZE, max_evaluations=3)
+    assert variables[0].key == "hinges[3].thickness" and variables[0].unit == "mm"
+    assert close(variables[0].start, 0.79, rel=1e-12)
+    assert list(result.best.values) == list(on_file.best.values)
+    assert close(optimised.hinges[2].thickness, result.best.values[0] * 1e-3, rel=1e-15)
+    assert optimised.gripper.contact_stiffness == 3000.0
+    with pytest.raises(fg.InputError) as e:
+        fg.optimize(s, set={"gripper.friction": 0.2})
+    assert str(e.value).startswith("set: ")
