@@ -8,6 +8,7 @@
 #include "blm/input_error.hpp"
 #include "fem/threads.hpp"
 #include "reduction/blm_validation.hpp"
+#include "reduction/model_limits.hpp"
 
 #include "reduction/thesis_gripper.hpp"
 #include "study/mechanism_file.hpp"
@@ -85,6 +86,22 @@ json support_json(const reduction::SupportLoad& s) {
   return {{"force", {s.force.x(), s.force.y()}}, {"moment", s.moment}, {"share", s.share}};
 }
 
+json model_limits_json(const std::vector<reduction::ModelLimit>& limits) {
+  static const char* const kinds[] = {"hinge_separation", "guide_separation", "slider_travel", "toggle"};
+  json out = json::array();
+  for (const auto& l : limits)
+    out.push_back(
+        {{"kind", kinds[static_cast<int>(l.kind)]}, {"where", l.where}, {"value", l.value}, {"limit", l.limit}, {"message", l.message}});
+  return out;
+}
+
+/// The limits' messages joined, for one warning line.
+std::string model_limits_text(const std::vector<reduction::ModelLimit>& limits) {
+  std::string out;
+  for (const auto& l : limits) out += (out.empty() ? "" : "; ") + l.message;
+  return out;
+}
+
 json beyond_fit_json(const std::vector<reduction::HingeBeyondFit>& beyond) {
   json out = json::array();
   for (const auto& b : beyond) out.push_back({{"hinge", b.name}, {"deflection", b.deflection}, {"fitted_range", b.fitted_range}});
@@ -126,6 +143,9 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   const auto beyond = reduction::hinges_beyond_fit(m, e.q);
   j["hinges_beyond_fitted_range"] = beyond_fit_json(beyond);  // rad
   if (!beyond.empty()) ctx.err << "flexgrip: warning: prbm: " << beyond_fit_text(beyond) << "\n";
+  const auto limits = reduction::model_limits(m, e.q);
+  j["model_limits"] = model_limits_json(limits);  // m, rad
+  if (!limits.empty()) ctx.err << "flexgrip: warning: prbm: outside the model: " << model_limits_text(limits) << "\n";
   const auto support = reduction::support_load(m, e, u);
   const bool pulled = u.size() >= 2 && u.head<2>().norm() > 0.0;
   j["supports"] = support_json(support);  // N, N·m
@@ -149,6 +169,7 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
                 sensor_unit(m.sensors[k])});
   md << st.markdown();
   if (!beyond.empty()) md << "\n**Beyond the fit:** " << beyond_fit_text(beyond) << ".\n";
+  if (!limits.empty()) md << "\n**Outside the model:** " << model_limits_text(limits) << ".\n";
   report(ctx, "prbm", md.str(), j.dump(2));
   return ExitCode::ok;
 }
@@ -270,6 +291,20 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   if (!warning.empty())
     md << "\n**Beyond the fit:** " << warning
        << ". Widen the hinges' characterisation (`flexgrip hinges --max-angle`, the models' stroke in docs/gripper-model.md).\n";
+  // where the PRBM itself stops describing the gripper: at the nominal grasp, and over the grasp check
+  const auto limits = reduction::model_limits(m, stage.nominal.q);
+  j["model_limits"] = model_limits_json(limits);  // at the nominal grasp
+  j["grasp_check"]["model_limits"] = model_limits_json(g.model_limits);
+  j["grasp_check"]["model_limit_samples"] = g.model_limit_samples;
+  std::string outside;
+  if (!limits.empty()) outside = "at the nominal grasp " + model_limits_text(limits);
+  if (!g.model_limits.empty())
+    outside += fmt::format("{}in {} of {} grasps of the grasp check (the worst over the samples): {}", outside.empty() ? "" : "; ",
+                           g.model_limit_samples, g.samples, model_limits_text(g.model_limits));
+  if (!outside.empty()) {
+    md << "\n**Outside the model:** " << outside << ". The numbers there are the PRBM's, not the gripper's.\n";
+    warning += (warning.empty() ? "" : "; ") + ("outside the model " + outside);
+  }
   md << fmt::format("\n{:.2f} s in all.\n", stage.seconds);
   text += md.str();
   return {text, j.dump(2), dataset_to_json(b).dump(2) + "\n", csv.str(), warning};

@@ -3,6 +3,7 @@
 
 #include "blm/input_error.hpp"
 #include "reduction/mechanism_elements.hpp"
+#include "reduction/model_limits.hpp"
 
 #include <fmt/format.h>
 #include <Eigen/Dense>
@@ -898,6 +899,11 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
         if (h.model.fitted_range > 0.0 && worst > h.model.fitted_range * (1.0 + 1e-9))
           beyond += fmt::format(", beyond the ±{:.0f}° its model is fitted over", h.model.fitted_range * deg);
       }
+      // and what the model could no longer describe there (a toggle, a torn hinge, ...)
+      if (at > 0.0 && q.allFinite())
+        if (const auto limits = model_limits(m, q); !limits.empty())
+          beyond += "; there " + limits.front().message +
+                    (limits.size() > 1 ? fmt::format(" (and {} more limit{})", limits.size() - 1, limits.size() > 2 ? "s" : "") : "");
       e.message = fmt::format(
           "no equilibrium found: continuation reached {:.1f} % of the way to the requested (x, u) after {} steps; "
           "last residual {}{}{}",

@@ -207,6 +207,16 @@ GraspCheck check_grasps(const reduction::Mechanism& m, const blm::BlmModel& mode
       else if (std::abs(b.deflection) > std::abs(it->deflection))
         *it = b;
     }
+    const auto limits = reduction::model_limits(m, e.q);
+    if (!limits.empty()) ++out.model_limit_samples;
+    for (const auto& l : limits) {
+      const auto it = std::find_if(out.model_limits.begin(), out.model_limits.end(),
+                                   [&](const auto& seen) { return seen.kind == l.kind && seen.where == l.where; });
+      if (it == out.model_limits.end())
+        out.model_limits.push_back(l);
+      else if (std::abs(l.value) > std::abs(it->value))
+        *it = l;
+    }
     out.max_force = std::max(out.max_force, e.contact_forces.maxCoeff());
     out.min_force = std::min(out.min_force, e.contact_forces.minCoeff());
     if (crushed) ++out.crushed;

@@ -9,6 +9,7 @@
 #include "blm/control_law.hpp"
 #include "blm/kalman.hpp"
 #include "blm/sensor_selection.hpp"
+#include "reduction/model_limits.hpp"
 #include "reduction/planar_mechanism.hpp"
 
 #include <cstdint>
@@ -46,6 +47,11 @@ struct GraspCheck {
   /// fitted on, each with its largest deflection over the samples; and how many samples did.
   std::vector<reduction::HingeBeyondFit> beyond_fit;
   int beyond_fit_samples = 0;
+  /// Under the chosen inputs, where some sample left what the PRBM describes (a hinge pulled off
+  /// its centre path, links through toggle, ...), the worst of each kind and place over the
+  /// samples; and how many samples did.
+  std::vector<reduction::ModelLimit> model_limits;
+  int model_limit_samples = 0;
   /// The hinge deflected most over the samples under the chosen inputs, with its deflection and
   /// its model's fitted range (0: a table model): the range of angles the gripper works in.
   reduction::HingeBeyondFit most_deflected;
