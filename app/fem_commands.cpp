@@ -249,7 +249,7 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
     }();
     any_thesis = any_thesis || thesis_id;
     const auto& end = r.curve.back();
-    const bool swept = r.status == fem::SolveStatus::converged && r.curve.size() > 1;
+    const bool swept = r.converged && r.curve.size() > 1;
     std::string slope = "—";
     if (r.axial.size() >= 2)
       slope = sig((r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load), 4);
@@ -290,7 +290,7 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
       study.prony_source == "assumed" ? "ASSUMED: no public PA2200 data exist; see docs/creep.md" : study.prony_source);
   md << fmt::format("\n{} hinges in {:.2f} s.\n", results.size(), seconds);
   for (const auto& r : results)
-    if (r.status != fem::SolveStatus::converged) md << "\nWARNING: " << r.message << "\n";
+    if (!r.converged) md << "\nWARNING: " << r.message << "\n";
 
   Table curves({"hinge", "angle_deg", "moment_Nm", "tangent_stiffness_Nm_per_rad", "centre_shift_m", "max_principal_strain", "root_strain",
                 "max_von_mises_Pa"});
@@ -314,7 +314,7 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
                               {"stiffness", {r.small_angle_stiffness, relaxed[i][0], relaxed[i][1]}}};
     h["small_angle_stiffness"] = r.small_angle_stiffness;
     h["formula_stiffness"] = r.formula_stiffness;
-    h["converged"] = r.status == fem::SolveStatus::converged;
+    h["converged"] = r.converged;
     if (!r.message.empty()) h["message"] = r.message;
     h["dofs"] = r.dofs;
     h["elements"] = r.elements;
@@ -372,7 +372,7 @@ HingeTableReport hinge_table_report(const Study& study, const study::HingeTable&
 std::string hinges_not_converged(const study::HingeTable& table) {
   std::string failed, good;
   for (const auto& r : table.responses) {
-    if (r.status == fem::SolveStatus::converged) {
+    if (r.converged) {
       good += (good.empty() ? "" : ",") + std::to_string(r.id);
       continue;
     }
@@ -431,7 +431,7 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   const auto s = study::solve_leaf(ctx.study.material, law_kind(a.law), leaf, load, o, a.model == "3d");
   const auto& r = s.result;
   json j;
-  j["converged"] = r.status == fem::SolveStatus::converged;
+  j["converged"] = r.converged;
   j["load_reached"] = r.load_reached;
   j["tip_displacement"] = {r.tip_displacement.x(), r.tip_displacement.y(), r.tip_displacement.z()};
   j["model"] = a.model;
@@ -447,13 +447,13 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   o2 << fmt::format("Leaf {:g} × {:g} × {:g} mm ({} {} {}, E = {:g} GPa), tip force ({:g}, {:g}) N, moment {:g} N·m, α = PL²/EI = {:.4g}\n",
                     leaf.length * 1e3, leaf.width * 1e3, leaf.thickness * 1e3, a.model, a.law, a.model == "3d" ? "" : a.plane,
                     ctx.study.material.youngs_modulus / 1e9, load.force.x(), load.force.y(), load.moment, s.alpha);
-  if (r.status != fem::SolveStatus::converged) o2 << "NOT CONVERGED: " << r.message << "\n";
+  if (!r.converged) o2 << "NOT CONVERGED: " << r.message << "\n";
   o2 << fmt::format("  tip displacement  u = {:.6g} mm, v = {:.6g} mm   (u/L = {:.6f}, v/L = {:.6f})\n", r.tip_displacement.x() * 1e3,
                     r.tip_displacement.y() * 1e3, r.tip_displacement.x() / leaf.length, r.tip_displacement.y() / leaf.length);
   o2 << fmt::format("  tip rotation      {:.6f} rad = {:.4f} deg\n", r.tip_rotation, r.tip_rotation / deg);
   o2 << fmt::format("  max strain {:.4f} %, max von Mises {:.4g} MPa; {} DOFs, {} Newton iterations\n", 100 * r.max_principal_strain,
                     r.max_von_mises / 1e6, r.dofs, r.stats.newton_iterations);
-  if (r.status != fem::SolveStatus::converged) {
+  if (!r.converged) {
     ctx.err << "flexgrip: error: " << r.message << "\n";
     return ExitCode::no_convergence;
   }

@@ -73,7 +73,7 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   o.edges = !a.no_edges;
 
   const auto r = study::deformed_hinge(ctx.study, *it, angle);
-  if (r.status != fem::SolveStatus::converged) {
+  if (!r.converged) {
     ctx.err << "flexgrip: error: render: " << r.message << "\n";
     return ExitCode::no_convergence;
   }

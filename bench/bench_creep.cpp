@@ -48,7 +48,7 @@ void creep_2d(double moment) {
   const double t0 = now();
   const auto r = fem::hinge_time_response<2>(mesh::thesis_hinges()[0], law, series, fem::HeldQuantity::moment, moment, times);
   const double seconds = now() - t0;
-  if (r.status != fem::SolveStatus::converged) {
+  if (!r.converged) {
     fmt::print("2-D creep under {:g} N·m stopped: {}\n", moment, r.message);
     return;
   }

@@ -208,8 +208,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     for (int k = 1; k <= o.angle_intervals; ++k) {
       const double to = static_cast<double>(k) / o.angle_intervals;
       const SolveResult s = solver.solve(p, q, at, to);
-      if (s.status != SolveStatus::converged) {
-        r.status = SolveStatus::failed;
+      if (!s.converged) {
+        r.converged = false;
         r.last_converged_angle = side * s.load_reached * o.max_angle;
         r.message = fmt::format("hinge {}: sweep to {:+.1f} deg stopped at {:+.2f} deg: {}", hinge.id,
                                 side * o.max_angle * 180 / std::numbers::pi, r.last_converged_angle * 180 / std::numbers::pi, s.message);
@@ -243,7 +243,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       (side > 0 ? pos_rates : neg_rates).push_back(rate);
       (side > 0 ? pos_stiffness : neg_stiffness).push_back(K);
     }
-    if (r.status != SolveStatus::converged) break;
+    if (!r.converged) break;
   }
   HingeCurvePoint zero;
   zero.tangent_stiffness = r.small_angle_stiffness;
@@ -284,12 +284,12 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     Eigen::VectorXd q = N * block_stiffness.unit_response(p, 1);
     solver.reset_path();
     SolveResult s = solver.solve(p, q, 1.0, 1.0);
-    if (s.status != SolveStatus::converged) {
+    if (!s.converged) {
       q.setZero();
       s = solve_in_one(q, 0.0);
     }
-    if (s.status != SolveStatus::converged) {
-      r.status = SolveStatus::failed;
+    if (!s.converged) {
+      r.converged = false;
       r.message = fmt::format("hinge {}: axial load {:g} N: {}", hinge.id, N, s.message);
       break;
     }
@@ -303,8 +303,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       Eigen::VectorXd qa = Eigen::VectorXd::Zero(p.size());
       solver.reset_path();
       const SolveResult sa = solver.solve(p, qa, 0.0, 1.0);
-      if (sa.status != SolveStatus::converged) {
-        r.status = SolveStatus::failed;
+      if (!sa.converged) {
+        r.converged = false;
         r.message =
             fmt::format("hinge {}: axial load {:g} N at {:+.1f} deg: {}", hinge.id, N, c.angle * 180 / std::numbers::pi, sa.message);
         break;
@@ -318,7 +318,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       loaded.gauge_strains = gauges(p.displacements(qa, 1.0));
       r.axial.back().curve.push_back(loaded);
     }
-    if (r.status != SolveStatus::converged) break;
+    if (!r.converged) break;
   }
 
   // support stiffness at chosen angles: at θ = 0 the unloaded tangent's, at a checkpoint of the
@@ -357,7 +357,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       Eigen::VectorXd q =
           hermite_point(below * step, state(below), rate(below), (below + 1) * step, state(below + 1), rate(below + 1), std::abs(at));
       s = solver.solve(p, q, 1.0, 1.0);
-      if (s.status == SolveStatus::converged) {
+      if (s.converged) {
         const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);
         r.support.push_back({a, image ? image_of(K) : K});
         continue;
@@ -366,8 +366,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
     const int start = std::min(below, known);
     Eigen::VectorXd q = state(start);
     s = solve_in_one(q, start * step / std::abs(at));
-    if (s.status != SolveStatus::converged) {
-      r.status = SolveStatus::failed;
+    if (!s.converged) {
+      r.converged = false;
       r.message = fmt::format("hinge {}: support stiffness at {:g} deg: {}", hinge.id, a * 180 / std::numbers::pi, s.message);
       break;
     }

@@ -99,7 +99,7 @@ struct HingeResponse {
   int dofs = 0;
   int elements = 0;
   bool mirrored = false;  ///< the −θ half is the mirror image of the +θ half (HingeAnalysisOptions::symmetry)
-  SolveStatus status = SolveStatus::converged;
+  bool converged = true;
   double last_converged_angle = 0.0;  ///< when a sweep stopped short, rad
   std::string message;
   SolveStats stats;

@@ -48,8 +48,8 @@ HingeTimeResponse hinge_time_response(const mesh::HingeGeometry& hinge, std::sha
 
   // t = 0⁺: the instantaneous (elastic) response, loaded in steps of the load factor
   SolveResult s = solver.solve(problem, q, 0.0, 1.0);
-  if (s.status != SolveStatus::converged) {
-    r.status = SolveStatus::failed;
+  if (!s.converged) {
+    r.converged = false;
     r.message = fmt::format("hinge {}: the instantaneous load stopped at load factor {:.3g}: {}", hinge.id, s.load_reached, s.message);
     r.newton_iterations = solver.stats().newton_iterations;
     return r;
@@ -73,14 +73,14 @@ HingeTimeResponse hinge_time_response(const mesh::HingeGeometry& hinge, std::sha
       Eigen::VectorXd trial = q + step * rate;
       const double predicted = state(trial).first;
       s = solver.solve(problem, trial, 1.0, 1.0);
-      const double new_angle = s.status == SolveStatus::converged ? state(trial).first : angle;
+      const double new_angle = s.converged ? state(trial).first : angle;
       // local error estimate: the corrector's departure from the linear predictor, O(Δt²)
       const double error = std::abs(new_angle - predicted) / std::max(std::abs(angle), 1e-12);
-      if (s.status != SolveStatus::converged || error > o.rotation_tolerance) {
+      if (!s.converged || error > o.rotation_tolerance) {
         ++r.rejected_steps;
         dt = 0.5 * step;
         if (dt < o.min_step) {
-          r.status = SolveStatus::failed;
+          r.converged = false;
           r.time_reached = t;
           r.message = fmt::format("hinge {}: time steps cut below {:g} s at t = {:g} s", hinge.id, o.min_step, t);
           r.newton_iterations = solver.stats().newton_iterations;

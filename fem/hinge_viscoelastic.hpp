@@ -45,7 +45,7 @@ struct HingeTimeResponse {
   int time_steps = 0;  ///< accepted
   int rejected_steps = 0;
   int newton_iterations = 0;  ///< in all, the instantaneous load included
-  SolveStatus status = SolveStatus::converged;
+  bool converged = true;
   double time_reached = 0.0;  ///< s, last converged time when it stopped short
   std::string message;
 };

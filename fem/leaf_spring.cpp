@@ -59,7 +59,7 @@ LeafSpringResult solve_leaf_spring(const LeafSpring& leaf, std::shared_ptr<const
   Eigen::VectorXd q = Eigen::VectorXd::Zero(problem.size());
   const SolveResult s = solver.solve(problem, q, 0.0, 1.0);
   LeafSpringResult r;
-  r.status = s.status;
+  r.converged = s.converged;
   r.load_reached = s.load_reached;
   r.message = s.message;
   const BlockReaction<Dim> b = problem.block(0, q, s.load_reached);

@@ -35,7 +35,7 @@ struct LeafSpringOptions {
 };
 
 struct LeafSpringResult {
-  SolveStatus status = SolveStatus::failed;
+  bool converged = false;
   double load_reached = 0.0;  ///< fraction of the load carried at the last converged step
   Eigen::Vector3d tip_displacement =
       Eigen::Vector3d::Zero();                           ///< of the tip section's centre, m (x along the leaf, y across the thickness)

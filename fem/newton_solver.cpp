@@ -256,7 +256,7 @@ SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd
     Eigen::VectorXd trial = q;
     if (newton(problem, trial, to, it)) {
       q = trial;
-      r.status = SolveStatus::converged;
+      r.converged = true;
       r.load_reached = to;
     } else {
       r.message = "Newton did not converge at the given load";
@@ -287,7 +287,7 @@ SolveResult NewtonSolver::solve(const NonlinearProblem& problem, Eigen::VectorXd
       }
     }
   }
-  r.status = SolveStatus::converged;
+  r.converged = true;
   return r;
 }
 

@@ -53,8 +53,6 @@ struct LoadStepOptions {
   Predictor predictor = Predictor::secant;
 };
 
-enum class SolveStatus { converged, failed };
-
 /// The Lagrange polynomial through states[i] at loads[i] (distinct), evaluated at `load`: an
 /// interpolation between converged states or an extrapolation beyond them.
 [[nodiscard]] Eigen::VectorXd lagrange_point(const std::vector<double>& loads, const std::vector<const Eigen::VectorXd*>& states,
@@ -122,7 +120,7 @@ struct SolveStats {
 };
 
 struct SolveResult {
-  SolveStatus status = SolveStatus::failed;
+  bool converged = false;
   double load_reached = 0.0;  ///< last converged λ
   std::string message;        ///< why it stopped short, empty when converged
 };

@@ -144,7 +144,7 @@ void bind_hinges(py::module_& m) {
       .def_readonly("dofs", &fem::HingeResponse::dofs)
       .def_readonly("elements", &fem::HingeResponse::elements)
       .def_readonly("mirrored", &fem::HingeResponse::mirrored, "the -theta half is the mirror image of the +theta half")
-      .def_property_readonly("converged", [](const fem::HingeResponse& r) { return r.status == fem::SolveStatus::converged; })
+      .def_property_readonly("converged", [](const fem::HingeResponse& r) { return r.converged; })
       .def_readonly("last_converged_angle", &fem::HingeResponse::last_converged_angle, "rad, when the sweep stopped short")
       .def_readonly("message", &fem::HingeResponse::message)
       .def("__repr__", [](const fem::HingeResponse& r) {

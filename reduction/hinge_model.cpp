@@ -123,7 +123,7 @@ std::vector<HingeModel> fem_hinge_models(const std::vector<mesh::HingeGeometry>&
   const auto responses = fem::analyse_hinges<2>(hinges, law, E, nu, o, threads);
   std::vector<HingeModel> out;
   for (const auto& r : responses) {
-    if (r.status != fem::SolveStatus::converged) throw flexgrip::NoConvergence("hinge model: " + r.message);
+    if (!r.converged) throw flexgrip::NoConvergence("hinge model: " + r.message);
     out.push_back(hinge_model_from_fem(r));
   }
   return out;

@@ -103,7 +103,7 @@ std::vector<ViscoelasticSpring> fem_viscoelastic_springs(const std::vector<mesh:
   std::vector<ViscoelasticSpring> out;
   for (const auto& h : hinges) {
     const auto r = fem::hinge_time_response<2>(h, law, material, fem::HeldQuantity::angle, o.angle, times, o.fem);
-    if (r.status != fem::SolveStatus::converged) throw flexgrip::NoConvergence(r.message);
+    if (!r.converged) throw flexgrip::NoConvergence(r.message);
     ViscoelasticSpring s;
     s.id = h.id;
     s.fem_instantaneous = r.instantaneous_moment / r.instantaneous_angle;

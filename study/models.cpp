@@ -80,7 +80,7 @@ std::vector<reduction::HingeModel> width_corrected(const Study& s, std::vector<r
   const auto solid = fem::analyse_hinges<3>(hinges, material_law(s.material), s.material.youngs_modulus, s.material.poisson_ratio, o,
                                             fem::default_solve_threads());
   for (std::size_t i = 0; i < hinges.size(); ++i) {
-    if (solid[i].status != fem::SolveStatus::converged) throw NoConvergence("hinge width correction: " + solid[i].message);
+    if (!solid[i].converged) throw NoConvergence("hinge width correction: " + solid[i].message);
     for (auto& m : models)
       if (m.id == hinges[i].id && m.fitted_range > 0.0) m = reduction::scaled(m, solid[i].small_angle_stiffness / m.k0);
   }

@@ -79,7 +79,7 @@ struct DesignEvaluator::Impl {
       b.table.hinges.push_back(h);
       b.table.responses.push_back(cache.response(b.study, h, HingeModelKind::plane));
       b.table.relaxed.emplace_back();
-      if (b.table.responses.back().status != fem::SolveStatus::converged) throw NoConvergence(b.table.responses.back().message);
+      if (!b.table.responses.back().converged) throw NoConvergence(b.table.responses.back().message);
     }
     const auto models = b.study.hinges.empty() ? hinge_models(b.study) : hinge_models(b.study, b.table);
     b.gripper = gripper_mechanism(b.study, models, from ? &local : &states);

@@ -241,8 +241,7 @@ Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::P
     if (std::abs(theta) > 1e-6) {
       options.max_angle = std::min(std::abs(theta), 1.5);
       const auto r = fem::analyse_hinge_2d(*geometry, law, st.material.youngs_modulus, st.material.poisson_ratio, options);
-      if (r.status != fem::SolveStatus::converged)
-        throw NoConvergence("render gripper: hinge " + std::to_string(geometry->id) + ": " + r.message);
+      if (!r.converged) throw NoConvergence("render gripper: hinge " + std::to_string(geometry->id) + ": " + r.message);
       disp = r.displacement_at_max;
       const auto averaged = nodal_average(profile.elements, profile.node_count(),
                                           [&](std::size_t el) { return 100.0 * r.states_at_max[el].max_principal_strain; });

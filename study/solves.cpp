@@ -87,7 +87,7 @@ Verification verify_closed_forms() {
     v.cases.push_back({std::move(name), value, reference, tolerance, std::nullopt});
   };
   auto solved = [&](const auto& r) {
-    v.converged = v.converged && r.status == fem::SolveStatus::converged;
+    v.converged = v.converged && r.converged;
     return r;
   };
   const double E = 1.0e9;

@@ -33,7 +33,7 @@ std::string hinge_ids(const Study& s) {
 fem::HingeAnalysisOptions HingeTableOptions::default_analysis(double stroke) { return reduction::model_analysis(stroke); }
 
 bool HingeTable::converged() const {
-  return std::all_of(responses.begin(), responses.end(), [](const auto& r) { return r.status == fem::SolveStatus::converged; });
+  return std::all_of(responses.begin(), responses.end(), [](const auto& r) { return r.converged; });
 }
 
 const fem::HingeResponse& HingeTable::response(int id) const {
@@ -119,7 +119,7 @@ std::vector<reduction::HingeModel> hinge_models(const Study& s, const HingeTable
     ids = {1, 2, 3, 4, 5, 6, 7};
   for (int id : ids) {
     const auto& r = table.response(id);
-    if (r.status != fem::SolveStatus::converged) throw NoConvergence("hinge model: " + r.message);
+    if (!r.converged) throw NoConvergence("hinge model: " + r.message);
     out.push_back(reduction::hinge_model_from_fem(r));
   }
   out = width_corrected(s, std::move(out), table.hinges);
@@ -214,7 +214,7 @@ CreepFem creep_fem(const Study& s, const CreepFemOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   c.response = o.model == HingeModelKind::solid ? fem::hinge_time_response<3>(*it, law, s.prony, o.held, o.value, c.times)
                                                 : fem::hinge_time_response<2>(*it, law, s.prony, o.held, o.value, c.times);
-  if (c.response.status != fem::SolveStatus::converged)
+  if (!c.response.converged)
     throw NoConvergence(fmt::format("creep fem: {} (reached t = {:g} s)", c.response.message, c.response.time_reached));
   // the reduced spring (IDA) with the FEM's instantaneous secant stiffness, for comparison
   const double k0 = c.response.instantaneous_moment / c.response.instantaneous_angle;
@@ -303,7 +303,7 @@ std::vector<HingeInUse> hinges_in_use(const BlmStage& b, const HingeTable* table
       const auto r = std::find_if(table->responses.begin(), table->responses.end(), [&](const auto& x) { return x.id == h.design; });
       // the curve's points at θ ≥ 0, in order (the hinge is symmetric: its −θ half is the mirror image)
       std::vector<std::pair<double, double>> curve;
-      if (r != table->responses.end() && r->status == fem::SolveStatus::converged)
+      if (r != table->responses.end() && r->converged)
         for (const auto& p : r->curve)
           if (p.angle >= 0.0) curve.emplace_back(p.angle, p.design_strain);
       std::sort(curve.begin(), curve.end());

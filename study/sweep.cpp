@@ -207,7 +207,7 @@ bool wants(const SweepOptions& o, const char* m) { return std::find(o.metrics.be
 void check_converged(const HingeTable& t) {
   if (!t.converged())
     for (const auto& r : t.responses)
-      if (r.status != fem::SolveStatus::converged) throw NoConvergence(r.message);
+      if (!r.converged) throw NoConvergence(r.message);
 }
 
 void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCase& c) {

@@ -31,7 +31,7 @@ struct Hinge {
     tight.relative_tolerance = 1e-13;
     ff::NewtonSolver solver(tight);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
-    EXPECT_EQ(solver.solve(p, q, 0.0, load, load).status, ff::SolveStatus::converged);
+    EXPECT_TRUE(solver.solve(p, q, 0.0, load, load).converged);
     return q;
   }
 };

@@ -26,7 +26,7 @@ TEST_P(Elastica, TipForcePlaneStressWithinHalfAPercent) {
   const double EI = 1.0e9 * leaf.width * std::pow(leaf.thickness, 3) / 12.0;
   const double P = row.alpha * EI / (leaf.length * leaf.length);
   const auto r = ff::solve_leaf_spring(leaf, unit_material(0.3), Eigen::Vector2d(0.0, P), 0.0);
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   const double v = r.tip_displacement.y() / leaf.length;
   const double u = -r.tip_displacement.x() / leaf.length;
   EXPECT_NEAR(v / row.v, 1.0, 0.005) << "v/L = " << v;
@@ -43,7 +43,7 @@ TEST_P(Elastica, TipForceNarrow3DStripWithinHalfAPercent) {
   o.mesh_3d = {25, 2, 2, 1.0};
   const auto r =
       ff::solve_leaf_spring<3>(leaf, unit_material(0.3), Eigen::Vector2d(0.0, row.alpha * EI / (leaf.length * leaf.length)), 0.0, o);
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   EXPECT_NEAR(r.tip_displacement.y() / leaf.length / row.v, 1.0, 0.005);
   EXPECT_NEAR(-r.tip_displacement.x() / leaf.length / row.u, 1.0, 0.005);
   EXPECT_NEAR(r.tip_rotation / row.theta, 1.0, 0.005);
@@ -64,7 +64,7 @@ TEST(Elastica, TipMomentRollsTheLeafIntoAClosedCircle) {
   ff::LeafSpringOptions o;
   o.mesh = {200, 2};
   const auto r = ff::solve_leaf_spring(leaf, unit_material(0.3), Eigen::Vector2d::Zero(), 2.0 * std::numbers::pi * EI / leaf.length, o);
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   const Eigen::Vector3d tip = Eigen::Vector3d(leaf.length, 0.0, 0.0) + r.tip_displacement;
   EXPECT_LT(tip.norm() / leaf.length, 0.01) << "tip at " << tip.transpose();
   EXPECT_NEAR(r.tip_rotation / (2.0 * std::numbers::pi), 1.0, 0.01);

@@ -85,7 +85,7 @@ TEST(HingeAnalysis2D, AxialTensionSoftensByLOverSixPerLeaf) {
 TEST(HingeAnalysis2D, FreeBlockStaysNearlyLinearAndShiftsItsCentre) {
   const auto h = fm::thesis_hinges()[0];
   const auto r = ff::analyse_hinge_2d(h, pa2200(), E, nu, quick());
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   ASSERT_EQ(r.curve.size(), 11u);
   const auto& end = r.curve.back();
   EXPECT_NEAR(end.angle, 20 * deg, 1e-12);
@@ -106,7 +106,7 @@ TEST(HingeAnalysis2D, PinnedAxisStiffensTheStroke) {
   o.support = ff::BlockSupport::pinned;
   const auto pinned = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
   const auto free = ff::analyse_hinge_2d(h, pa2200(), E, nu, quick());
-  ASSERT_EQ(pinned.status, ff::SolveStatus::converged) << pinned.message;
+  ASSERT_TRUE(pinned.converged) << pinned.message;
   // the leaves must stretch when the axis is held at the crossing point
   EXPECT_GT(pinned.curve.back().moment, 1.5 * free.curve.back().moment);
   EXPECT_EQ(pinned.curve.back().centre_shift, 0.0);
@@ -196,7 +196,7 @@ TEST(HingeAnalysis2D, KinsolCorrectorFindsTheSameEquilibria) {
   const auto own = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
   o.newton.backend = ff::NonlinearBackend::kinsol;
   const auto kin = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
-  ASSERT_EQ(kin.status, ff::SolveStatus::converged) << kin.message;
+  ASSERT_TRUE(kin.converged) << kin.message;
   ASSERT_EQ(kin.curve.size(), own.curve.size());
   for (std::size_t i = 0; i < own.curve.size(); ++i)
     EXPECT_NEAR(kin.curve[i].moment, own.curve[i].moment, 1e-6 * std::abs(own.curve.back().moment));
@@ -249,7 +249,7 @@ TEST(HingeAnalysis2D, TheRootStrainIsTheBeamsAndConvergesWhereThePeakDoesNot) {
     o.angle_intervals = angle < 5 * deg ? 1 : 5;
     o.mesh = {20 * k, 4 * k};
     const auto r = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
-    EXPECT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+    EXPECT_TRUE(r.converged) << r.message;
     EXPECT_EQ(r.curve.back().design_strain, r.curve.back().root_strain);  // the 2-D model checks the allowable on it
     return r.curve.back();
   };
@@ -333,8 +333,8 @@ TEST(HingeSymmetry, TheMirroredHalfEqualsTheSolvedOne) {
   const auto mirrored = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
   o.symmetry = ff::Symmetry::ignore;
   const auto solved = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
-  ASSERT_EQ(mirrored.status, ff::SolveStatus::converged) << mirrored.message;
-  ASSERT_EQ(solved.status, ff::SolveStatus::converged) << solved.message;
+  ASSERT_TRUE(mirrored.converged) << mirrored.message;
+  ASSERT_TRUE(solved.converged) << solved.message;
   EXPECT_TRUE(mirrored.mirrored);
   EXPECT_FALSE(solved.mirrored);
   EXPECT_LT(mirrored.stats.load_steps, solved.stats.load_steps);
@@ -366,7 +366,7 @@ TEST(HingeSymmetry, AHingeWhoseLeavesDifferIsSolvedOnBothSides) {
   o.max_angle = 10 * deg;
   o.mesh_3d = {5, 4, 2, 2.0};
   const auto r = ff::analyse_hinge<3>(fm::thesis_hinges()[0], pa2200(), E, nu, o);
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   EXPECT_FALSE(r.mirrored);
   ASSERT_EQ(r.curve.size(), 3U);
   EXPECT_NE(r.curve.front().moment, -r.curve.back().moment);

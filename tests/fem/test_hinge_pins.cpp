@@ -53,7 +53,7 @@ struct Deviation {
 };
 
 void expect_pinned(const ff::HingeResponse& r, const nlohmann::json& p, Deviation& d) {
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   const double K0 = p["small_angle_stiffness"];
   EXPECT_NEAR(r.small_angle_stiffness, K0, tol * K0);
   const auto worst = [](double& w, double value, double pinned, double scale) { w = std::max(w, std::abs(value - pinned) / scale); };

@@ -172,7 +172,7 @@ TEST(ViscoelasticHinge, SmallAngleRelaxationFollowsTheSeries2D) {
   const auto s = ff::assumed_pa2200_series();
   const double angle = 1.0 * std::numbers::pi / 180;
   const auto r = ff::hinge_time_response<2>(fm::thesis_hinges()[0], neo, s, ff::HeldQuantity::angle, angle, decades(0.1, 1e5, 2));
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LT(relaxation_defect(r, s, angle), 1e-6);
   EXPECT_NEAR(r.moments.back() / r.instantaneous_moment, s.relaxation(1e5), 1e-6);  // 0.68 at 1e5 s
 }
@@ -183,7 +183,7 @@ TEST(ViscoelasticHinge, LargeAngleRelaxationScalesTheElasticMoment2D) {
   const auto s = ff::assumed_pa2200_series();
   const double angle = 15.0 * std::numbers::pi / 180;
   const auto r = ff::hinge_time_response<2>(fm::thesis_hinges()[2], neo, s, ff::HeldQuantity::angle, angle, decades(1.0, 1e4, 1));
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LT(relaxation_defect(r, s, angle), 1e-6);
 }
 
@@ -193,7 +193,7 @@ TEST(ViscoelasticHinge, SmallAngleRelaxationFollowsTheSeries3D) {
   o.analysis.mesh_3d = {5, 4, 2, 2.0};
   const double angle = 1.0 * std::numbers::pi / 180;
   const auto r = ff::hinge_time_response<3>(fm::thesis_hinges()[0], neo, s, ff::HeldQuantity::angle, angle, decades(0.1, 1e5, 1), o);
-  ASSERT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LT(relaxation_defect(r, s, angle), 1e-6);
 }
 
@@ -209,7 +209,7 @@ TEST(ViscoelasticHinge, CreepConvergesToTheStandardLinearSolidWithTheStepLimit) 
     o.rotation_tolerance = limit;
     o.analysis.newton.relative_tolerance = 1e-12;
     const auto r = ff::hinge_time_response<2>(fm::thesis_hinges()[0], neo, s, ff::HeldQuantity::moment, M, times, o);
-    EXPECT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+    EXPECT_TRUE(r.converged) << r.message;
     steps = r.time_steps;
     const double k0 = r.instantaneous_moment / r.instantaneous_angle, kinf = k0 * s.long_term(), tau_c = 10.0 / s.long_term();
     double worst = 0.0;

@@ -158,7 +158,7 @@ TEST(Creep, FemAndIdaAgreeOnAHingeCreepCurve) {
   const auto times = fr::log_times(0.1, 1e5, 13);
   const double M = 2e-3;
   const auto fe = ff::hinge_time_response<2>(flexgrip::mesh::thesis_hinges()[0], pa2200_law, s, ff::HeldQuantity::moment, M, times);
-  ASSERT_EQ(fe.status, ff::SolveStatus::converged) << fe.message;
+  ASSERT_TRUE(fe.converged) << fe.message;
   const auto ida = fr::hinge_creep(M / fe.instantaneous_angle, s, M, times);
   for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(fe.angles[k] / ida.values[k], 1.0, 2e-4) << times[k] << " s";
   EXPECT_NEAR(fe.angles.back() / fe.instantaneous_angle, 1.0 / s.long_term(), 0.01);  // nearly fully crept at 1e5 s

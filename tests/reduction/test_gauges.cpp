@@ -41,8 +41,8 @@ TEST(StrainGauge, ModelFittedOnTheStrokeReadsTheFemsOwnStrainBetweenItsPoints) {
   // the FEM at 2.5° steps, half of them between the fitted points, is its reference
   const auto fitted = characterise(6);
   const auto fine = characterise(12);
-  ASSERT_EQ(fitted.status, ff::SolveStatus::converged) << fitted.message;
-  ASSERT_EQ(fine.status, ff::SolveStatus::converged) << fine.message;
+  ASSERT_TRUE(fitted.converged) << fitted.message;
+  ASSERT_TRUE(fine.converged) << fine.message;
   const auto model = fr::hinge_model_from_fem(fitted);
   ASSERT_EQ(model.gauges.size(), gauges().size());
   for (std::size_t g = 0; g < gauges().size(); ++g) {
@@ -57,7 +57,7 @@ TEST(StrainGauge, ModelFittedOnTheStrokeReadsTheFemsOwnStrainBetweenItsPoints) {
 
 TEST(StrainGauge, FacesOfALeafBendOppositelyAndTheHingesMirrorSwapsItsLeaves) {
   const auto r = characterise(5);
-  ASSERT_EQ(r.status, ff::SolveStatus::converged);
+  ASSERT_TRUE(r.converged);
   const auto& small = r.curve[r.curve.size() / 2 + 1];  // +4°
   // bending dominates: the two faces of leaf 1 at 15 % read nearly opposite strains
   EXPECT_NEAR(small.gauge_strains[0], -small.gauge_strains[2], 0.05 * std::abs(small.gauge_strains[0]));
@@ -117,7 +117,7 @@ TEST(StrainGauge, RotationAndAxialLoadTogetherMatchTheFemAtFiveTimesTheFittedLoa
       const ff::RigidBlockProblem<2> p(body, mesh, ff::hinge_boundary<2>(mesh, ff::BlockSupport::free, angle, load));
       solver.reset_pattern();
       Eigen::VectorXd q = Eigen::VectorXd::Zero(p.size());
-      ASSERT_EQ(solver.solve(p, q, 0.0, 1.0).status, ff::SolveStatus::converged);
+      ASSERT_TRUE(solver.solve(p, q, 0.0, 1.0).converged);
       const Eigen::VectorXd u = p.displacements(q, 1.0);
       for (std::size_t g = 0; g < gauges().size(); ++g) {
         const auto& fit = model.gauges[g];

@@ -32,7 +32,7 @@ ff::HingeResponse fem(int id, std::vector<double> loads, std::vector<ff::StrainG
   o.gauges = std::move(gauges);
   const auto law = std::make_shared<ff::NeoHookean>(ff::lame_parameters(E, nu));
   auto r = ff::analyse_hinge_2d(flexgrip::mesh::thesis_hinges()[static_cast<std::size_t>(id - 1)], law, E, nu, o);
-  EXPECT_EQ(r.status, ff::SolveStatus::converged) << r.message;
+  EXPECT_TRUE(r.converged) << r.message;
   return r;
 }
 

@@ -217,7 +217,7 @@ TEST(StudyRun, TheHingesInUseCarryTheRootStrainTheirFemGivesAtTheirLargestRotati
   o.axial_loads = {};
   o.support_angles = {};
   const auto r = fem::analyse_hinge_2d(geometry, study::material_law(s.material), s.material.youngs_modulus, s.material.poisson_ratio, o);
-  ASSERT_EQ(r.status, fem::SolveStatus::converged) << r.message;
+  ASSERT_TRUE(r.converged) << r.message;
   const double at_angle = r.curve.back().design_strain;
   EXPECT_NEAR(r.curve.back().angle, most->largest, 1e-12);
   EXPECT_NEAR(*most->strain, at_angle, 0.01 * at_angle);  // linear between the table's 5° points (0.08 % measured)

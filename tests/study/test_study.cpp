@@ -153,7 +153,7 @@ TEST(StudyModels, TheWidthCorrectedHingeFollowsThe3dFemOverTheStroke) {
   o.support_angles = {};
   const auto solid =
       flexgrip::fem::analyse_hinge<3>(h, study::material_law(s.material), s.material.youngs_modulus, s.material.poisson_ratio, o);
-  ASSERT_EQ(solid.status, flexgrip::fem::SolveStatus::converged) << solid.message;
+  ASSERT_TRUE(solid.converged) << solid.message;
   // the same linear 3-D solve, once K0-only and once before a stroke (measured 2.7e-11 apart)
   EXPECT_NEAR(corrected.k0, solid.small_angle_stiffness, 1e-9 * solid.small_angle_stiffness);
   double worst = 0.0;
