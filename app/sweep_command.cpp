@@ -594,27 +594,64 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   OutputDir out(target, OutputDir::Mode::replace);  // a folder of another sweep's plots is replaced whole
   std::vector<std::string> plots;
   constexpr std::size_t max_plots = 60;
-  for (const auto& col : cols)
+  const bool grid = parsed.plan.design == study::SweepDesign::grid;
+  for (const auto& col : cols) {
+    // a metric the sweep does not move says nothing against any parameter: no plot of it
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (const auto& c : cases)
+      if (const auto v = metric(c, col)) lo = std::min(lo, *v), hi = std::max(hi, *v);
+    if (!(hi - lo > 1e-12 * std::max({std::abs(lo), std::abs(hi), 1e-300}))) continue;
     for (std::size_t k = 0; k < params.size(); ++k) {
       if (plots.size() >= max_plots) break;
-      viz::Series s;  // unlabelled: no legend over the points
-      s.points = true;
+      // a grid: one line per combination of the other parameters' values (up to six, each
+      // named in the legend); a sampled design: the cloud of points
+      std::map<std::vector<double>, viz::Series> groups;
       for (const auto& c : cases)
         if (const auto v = metric(c, col)) {
-          s.x.push_back(c.values[k]);
-          s.y.push_back(*v);
+          std::vector<double> others;
+          if (grid)
+            for (std::size_t o = 0; o < params.size(); ++o)
+              if (o != k) others.push_back(c.values[o]);
+          auto& g = groups[others];
+          g.x.push_back(c.values[k]);
+          g.y.push_back(*v);
         }
-      if (s.x.empty()) continue;
+      if (groups.empty()) continue;
+      if (groups.size() > 6) {  // too many to tell apart: one cloud
+        viz::Series cloud;
+        for (const auto& [key, g] : groups)
+          cloud.x.insert(cloud.x.end(), g.x.begin(), g.x.end()), cloud.y.insert(cloud.y.end(), g.y.begin(), g.y.end());
+        groups = {{{}, cloud}};
+      }
       viz::Plot plot;
+      for (auto& [others, g] : groups) {
+        g.points = true;  // a sampled design's cloud
+        if (grid) {       // a line through the grid's values in order, markers where a single value
+          std::vector<std::size_t> order(g.x.size());
+          for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+          std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return g.x[i] < g.x[j]; });
+          viz::Series sorted = g;
+          for (std::size_t i = 0; i < order.size(); ++i) sorted.x[i] = g.x[order[i]], sorted.y[i] = g.y[order[i]];
+          g = sorted;
+          g.points = g.x.size() == 1;
+        }
+        std::size_t o = 0;
+        for (std::size_t q = 0; q < params.size() && !others.empty(); ++q) {
+          if (q == k) continue;
+          g.label += fmt::format("{}{} = {:g}{}", g.label.empty() ? "" : ", ", params[q].key, others[o++],
+                                 params[q].unit.empty() ? "" : " " + params[q].unit);
+        }
+        plot.series.push_back(g);  // (one group: unlabelled, no legend over the points)
+      }
       plot.title = col.substr(0, col.find(" [")) + " against " + params[k].key;
       plot.x_label = parameter_header(params[k]);
       plot.y_label = col;
-      plot.series = {s};
       const std::string name = "plots/" + slug(col) + "-vs-" + slug(params[k].key) + ".png";
       out.write_with(
           name, [&](const fs::path& p) { viz::write_plot(plot, p.string()); }, "the plot");
       plots.push_back(name);
     }
+  }
   std::vector<std::size_t> front;
   std::string pareto_a, pareto_b;
   if (!parsed.pareto.empty() && !cols.empty()) {  // (no column at all: every case failed, said below)

@@ -6,6 +6,7 @@
 #include "app/prbm_commands.hpp"
 #include "app/units.hpp"
 #include "blm/control_law.hpp"
+#include "blm/feasible_region.hpp"
 #include "fem/element/tet10.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "mesh/mirror_symmetry.hpp"
@@ -21,7 +22,6 @@
 #include "viz/renderer.hpp"
 
 #include <fmt/format.h>
-#include <plplot.h>
 #include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 
@@ -209,7 +209,6 @@ viz::Plot control_plot(const Context& ctx) {
   const blm::Direction axis = ctx.study.rank_direction;
   const std::string fe_name = "f_e," + blm::to_string(axis);
   const blm::ControlProblem cp(ctx.model, ctx.model.x_bar, post.cov, axis, ctx.study.control_options());
-  const int constraints = cp.constraint_count();
   const auto opt = cp.solve();
   viz::Plot p;
   std::string list;
@@ -218,45 +217,26 @@ viz::Plot control_plot(const Context& ctx) {
   p.x_label = "actuator force f_a [N]";
   p.y_label = "pull-out force " + fe_name + " [N]";
   const auto opts = ctx.study.control_options();
-  const double f0 = std::max(opts.actuator_min, 5.0), f1 = std::min(opts.actuator_max, 60.0);
-  viz::Series envelope{"largest admissible " + fe_name, {}, {}, false, false};
-  std::map<int, viz::Series> limits;
-  std::map<int, double> walls;  // constraints that do not depend on f_e: the f_a where they close
-  std::vector<double> last_margin(static_cast<std::size_t>(constraints), 0.0);
-  for (int k = 0; k <= 200; ++k) {
-    const double fa = f0 + (f1 - f0) * k / 200.0;
-    for (int j = 0; j < constraints; ++j) {
-      const double m0 = cp.margin(j, fa, 0.0);
-      auto& last = last_margin[static_cast<std::size_t>(j)];
-      if (std::abs(cp.margin(j, fa, 1.0) - m0) < 1e-12 && k > 0 && (m0 < 0.0) != (last < 0.0)) walls[j] = fa;
-      last = m0;
-    }
-    const double fe = cp.max_external_force(fa);
-    if (fe >= 0.0) {
-      envelope.x.push_back(fa);
-      envelope.y.push_back(fe);
-    }
-    for (int j = 0; j < constraints; ++j) {
-      const double m0 = cp.margin(j, fa, 0.0), m1 = cp.margin(j, fa, 1.0);
-      if (!(m1 < m0)) continue;  // only constraints that cap f_e
-      const double fej = -m0 / (m1 - m0);
-      if (fej < 0.0 || fej > 20.0) continue;
-      auto& s = limits[j];
-      s.label = fmt::format("f{} {} bound", j / 2 + 1, j % 2 ? "upper" : "lower");
-      s.dashed = true;
-      s.x.push_back(fa);
-      s.y.push_back(fej);
-    }
-  }
-  if (envelope.x.empty())
+  const auto region = blm::feasible_region(cp, std::max(opts.actuator_min, 5.0), std::min(opts.actuator_max, 60.0));
+  if (region.fa.empty())
     throw std::invalid_argument("plot control: the control law is infeasible for sensors " + list + "; nothing to draw");
-  p.series.push_back(envelope);
-  for (auto& [j, s] : limits)
-    if (s.x.size() > 1) p.series.push_back(s);
-  const double top = *std::max_element(envelope.y.begin(), envelope.y.end());
-  for (const auto& [j, fa] : walls)
-    p.series.push_back(
-        {fmt::format("f{} {} bound (any f_e)", j / 2 + 1, j % 2 ? "upper" : "lower"), {fa, fa}, {0.0, 1.2 * top}, false, true});
+  // each line named by every constraint it is (a symmetric gripper's two fingers give one)
+  auto name = [&](const std::vector<int>& constraints) {
+    std::string contacts;
+    for (const int j : constraints) {
+      const std::string c = ctx.model.contact_name(j / 2), number = "f" + std::to_string(j / 2 + 1);
+      // a contact alone by its name too; a group by numbers, or the legend outgrows the plot
+      contacts += (contacts.empty() ? "" : ", ") + (c == number || constraints.size() > 1 ? number : number + " (" + c + ")");
+    }
+    const bool lower = constraints.front() % 2 == 0;
+    return fmt::format("{} {} bound", contacts, lower ? "lower" : "upper");
+  };
+  // the bounds first, the envelope over them (it runs along the binding one)
+  for (const auto& b : region.bounds)
+    if (b.fa.size() > 1) p.series.push_back({name(b.constraints), b.fa, b.fe, false, true});
+  const double top = *std::max_element(region.fe.begin(), region.fe.end());
+  for (const auto& w : region.walls) p.series.push_back({name(w.constraints) + " (any f_e)", {w.fa, w.fa}, {0.0, 1.2 * top}, false, true});
+  p.series.push_back({"largest admissible " + fe_name, region.fa, region.fe, false, false});
   p.series.push_back({fmt::format("optimum {:.2f} N at {:.1f} N", opt.external_force, opt.actuator_force),
                       {opt.actuator_force},
                       {opt.external_force},
@@ -281,6 +261,19 @@ viz::Plot sensors_plot(const std::vector<blm::SubsetEvaluation>& all) {
     }
   if (s.x.empty()) throw std::invalid_argument("plot sensors: no subset is feasible; nothing to draw");
   p.series.push_back(s);
+  // the three best by name, each its own marker in the legend
+  int named = 0;
+  for (const auto* e : ranked) {
+    if (e->control_y.status != blm::ControlStatus::feasible || named == 3) continue;
+    std::string ids;
+    for (const int id : e->sensors) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    p.series.push_back({fmt::format("#{}: sensors {} ({:.2f} N)", e->rank, ids, e->control_y.external_force),
+                        {1.0 * e->rank},
+                        {e->control_y.external_force},
+                        true,
+                        false});
+    ++named;
+  }
   return p;
 }
 
@@ -316,106 +309,11 @@ GripperPose gripper_pose(const Context& ctx, const reduction::Mechanism& m, cons
 }
 
 viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a, const GripperPose& pose) {
-  const auto& [x, u, e, radius, forces] = pose;
-  // pins of each body: its hinges' points
-  std::vector<std::vector<Eigen::Vector2d>> pins(m.bodies.size());
-  for (const auto& h : m.hinges) {
-    pins[static_cast<std::size_t>(h.body_a)].push_back(h.point);
-    pins[static_cast<std::size_t>(h.body_b)].push_back(h.point);
-  }
-  for (const auto& c : m.contacts) pins[static_cast<std::size_t>(c.body)].push_back(c.point);
-  const auto centres = reduction::circle_centres(m, x, e.q);
-  // the thesis gripper's window, grown to hold every pin and circle of a larger one (mm)
-  double ymin = -150.0, ymax = 10.0, xreach = 0.0;
-  for (std::size_t b = 0; b < pins.size(); ++b)
-    for (const auto& p : pins[b]) {
-      const Eigen::Vector2d w = 1e3 * reduction::body_point(m, e.q, static_cast<int>(b), p);
-      ymin = std::min(ymin, w.y() - 10.0);
-      ymax = std::max(ymax, w.y() + 10.0);
-      xreach = std::max(xreach, std::abs(w.x()) + 10.0);
-    }
-  for (int i = 0; i < m.circles; ++i) {
-    const double r = 1e3 * radius[static_cast<std::size_t>(i)];
-    ymin = std::min(ymin, 1e3 * centres(i, 1) - r - 5.0);
-    ymax = std::max(ymax, 1e3 * centres(i, 1) + r + 5.0);
-    xreach = std::max(xreach, std::abs(1e3 * centres(i, 0)) + r + 5.0);
-  }
-  viz::Image image(a.width, a.height);
-  viz::plplot_draw(image, [&] {
-    pladv(0);
-    plschr(0.0, 0.9);
-    plvpor(0.10, 0.95, 0.09, 0.92);
-    const double aspect = static_cast<double>(a.width) / a.height * (0.87 / 0.84);
-    const double half = std::max(0.5 * (ymax - ymin) * aspect, xreach);
-    const double span = 2.0 * half / aspect;  // keeps x and y at one scale when x needs the room
-    if (span > ymax - ymin) ymin = ymax - span;
-    plwind(-half, half, ymin, ymax);
-    plscol0(15, 0, 0, 0);
-    plscol0(1, 160, 160, 160);
-    plscol0(2, 0, 114, 178);
-    plscol0(3, 213, 94, 0);
-    plscol0(4, 0, 158, 115);
-    plcol0(15);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab("x [mm]", "y [mm]", fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N (grey: unloaded pose)", u(2), u(1)).c_str());
-    auto draw_pose = [&](const Eigen::VectorXd& q, int colour, int style) {
-      plcol0(colour);
-      pllsty(style);
-      for (std::size_t b = 1; b < m.bodies.size(); ++b) {
-        if (static_cast<int>(b) == m.object) continue;
-        const auto& ps = pins[b];
-        for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
-          const Eigen::Vector2d p0 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i]);
-          const Eigen::Vector2d p1 = 1e3 * reduction::body_point(m, q, static_cast<int>(b), ps[i + 1]);
-          pljoin(p0.x(), p0.y(), p1.x(), p1.y());
-        }
-      }
-      pllsty(1);
-    };
-    // the unloaded pose: hinges at their neutral angles (solve with no object and no load)
-    if (const auto eo = study::unloaded_pose(ctx.study, m); eo.converged) draw_pose(eo.q, 1, 2);
-    draw_pose(e.q, 2, 1);
-    // surfaces on the ground (the palm, a thumb): 60 mm of each
-    plcol0(15);
-    for (const auto& c : m.contacts)
-      if (c.body == 0) {
-        const Eigen::Vector2d p = 1e3 * c.point, t(-c.normal.y(), c.normal.x());
-        pljoin(p.x() - 30.0 * t.x(), p.y() - 30.0 * t.y(), p.x() + 30.0 * t.x(), p.y() + 30.0 * t.y());
-      }
-    // hinges
-    plcol0(2);
-    for (const auto& h : m.hinges) {
-      const Eigen::Vector2d p = 1e3 * reduction::body_point(m, e.q, h.body_b, h.point);
-      plarc(p.x(), p.y(), 1.6, 1.6, 0.0, 360.0, 0.0, 0);
-    }
-    // object circles
-    plcol0(4);
-    for (int i = 0; i < m.circles; ++i) {
-      const double r = 1e3 * radius[static_cast<std::size_t>(i)];
-      plarc(1e3 * centres(i, 0), 1e3 * centres(i, 1), r, r, 0.0, 360.0, 0.0, 0);
-    }
-    // contact forces: arrows from the contact point along the normal, 3 mm per N
-    plcol0(3);
-    plwidth(2.0);
-    for (std::size_t i = 0; i < m.contacts.size(); ++i) {
-      const auto& c = m.contacts[i];
-      const double f = e.contact_forces(static_cast<Eigen::Index>(i));
-      if (f <= 0.0) continue;
-      const double phi = c.body == 0 ? 0.0 : e.q(3 * (c.body - 1) + 2);
-      const Eigen::Vector2d n(std::cos(phi) * c.normal.x() - std::sin(phi) * c.normal.y(),
-                              std::sin(phi) * c.normal.x() + std::cos(phi) * c.normal.y());
-      const Eigen::Vector2d centre(1e3 * centres(c.circle, 0), 1e3 * centres(c.circle, 1));
-      const Eigen::Vector2d q = centre - 1e3 * c.radius * n;  // the arrow ends at the contact point
-      const Eigen::Vector2d p = q - 3.0 * f * n;
-      pljoin(p.x(), p.y(), q.x(), q.y());
-      const Eigen::Vector2d side(-n.y(), n.x());
-      const Eigen::Vector2d h1 = q - 2.5 * n + 1.2 * side, h2 = q - 2.5 * n - 1.2 * side;
-      pljoin(q.x(), q.y(), h1.x(), h1.y());
-      pljoin(q.x(), q.y(), h2.x(), h2.y());
-      plptex(p.x() - 1.0 * n.x(), p.y() - 4.0 * n.y() - 2.0, 1.0, 0.0, 0.5, fmt::format("{:.2f} N", f).c_str());
-    }
-  });
-  return image;
+  const auto unloaded = study::unloaded_pose(ctx.study, m);  // hinges at their neutral angles
+  viz::Schematic s = study::gripper_schematic(m, pose.x, pose.u, pose.e, pose.radius, &unloaded);
+  s.width = a.width;
+  s.height = a.height;
+  return viz::draw_schematic(s);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ add_library(flexgrip_blm
   force_estimate.cpp
   confidence.cpp
   control_law.cpp
+  feasible_region.cpp
   sensor_selection.cpp)
 add_library(flexgrip::blm ALIAS flexgrip_blm)
 target_include_directories(flexgrip_blm PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>)

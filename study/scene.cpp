@@ -302,31 +302,146 @@ Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::P
       scene.push_back(box_mesh({s0, -2.0, z0}, {s1, 2.0, z1}, R, {ps[i].at.x(), ps[i].at.y(), 0.0}, colour));
     }
   }
-  // the object's circles and the contact forces (3 mm per N) on the front face
+  // the object's outline and the contact forces (3 mm per N) on the front face
   const auto centres = reduction::circle_centres(m, x, e.q);
   const float zf = z1 + 1.0f;
+  std::vector<Eigen::Vector2d> c2;
+  std::vector<double> r2;
   for (int i = 0; i < m.circles; ++i) {
-    std::vector<Eigen::Vector3d> ring;
-    for (int k = 0; k < 96; ++k) {
-      const double t = 2.0 * std::numbers::pi * k / 96.0, r = 1e3 * radius[static_cast<std::size_t>(i)];
-      ring.emplace_back(1e3 * centres(i, 0) + r * std::cos(t), 1e3 * centres(i, 1) + r * std::sin(t), zf);
-    }
-    scene.push_back(polyline(ring, {0.0f, 0.62f, 0.45f, 1.0f}, true));
+    c2.emplace_back(1e3 * centres(i, 0), 1e3 * centres(i, 1));
+    r2.push_back(1e3 * radius[static_cast<std::size_t>(i)]);
   }
+  for (const auto& run : union_outline(c2, r2)) {
+    std::vector<Eigen::Vector3d> line;
+    for (const auto& p : run) line.emplace_back(p.x(), p.y(), zf);
+    scene.push_back(polyline(line, {0.0f, 0.62f, 0.45f, 1.0f}));
+  }
+  std::vector<viz::Schematic::Arrow> arrows;
   for (std::size_t i = 0; i < m.contacts.size(); ++i) {
     const auto& c = m.contacts[i];
     const double f = e.contact_forces(static_cast<Eigen::Index>(i));
     if (f <= 0.0) continue;
-    const Eigen::Vector2d centre(1e3 * centres(c.circle, 0), 1e3 * centres(c.circle, 1)), p = world(c.body, c.point);
+    const Eigen::Vector2d centre = c2[static_cast<std::size_t>(c.circle)], p = world(c.body, c.point);
     const Eigen::Vector2d n = (centre - p).normalized(), side(-n.y(), n.x()), tail = p - 3.0 * f * n;
     const Eigen::Vector2d h1 = p - 3.0 * n + 1.5 * side, h2 = p - 3.0 * n - 1.5 * side;
     scene.push_back(polyline({{tail.x(), tail.y(), zf}, {p.x(), p.y(), zf}}, {0.84f, 0.37f, 0.0f, 1.0f}));
     scene.push_back(polyline({{h1.x(), h1.y(), zf}, {p.x(), p.y(), zf}, {h2.x(), h2.y(), zf}}, {0.84f, 0.37f, 0.0f, 1.0f}));
-    const Eigen::Vector2d label = tail - 4.0 * n;
-    out.labels.push_back({{static_cast<float>(label.x()), static_cast<float>(label.y()), zf}, fmt::format("{:.2f} N", f)});
+    arrows.push_back({{tail.x(), tail.y()}, {p.x(), p.y()}, fmt::format("{:.2f} N", f)});
   }
+  // each label beyond its arrow's tail, clear of the others (the two fingers' forces are alike)
+  const auto at = viz::label_positions(arrows, 9.0);
+  for (std::size_t i = 0; i < arrows.size(); ++i)
+    out.labels.push_back({{static_cast<float>(at[i][0]), static_cast<float>(at[i][1]), zf}, arrows[i].label});
   out.field_peak = peak;
   return out;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> union_outline(const std::vector<Eigen::Vector2d>& centres, const std::vector<double>& radii,
+                                                        int samples) {
+  std::vector<std::vector<Eigen::Vector2d>> runs;
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    auto covered = [&](const Eigen::Vector2d& p) {
+      for (std::size_t j = 0; j < centres.size(); ++j)
+        if (j != i && (p - centres[j]).norm() < radii[j] * (1.0 - 1e-9)) return true;
+      return false;
+    };
+    // start where the circle is covered (if anywhere), so that each run is whole
+    int start = 0;
+    for (int k = 0; k < samples; ++k) {
+      const double t = 2.0 * std::numbers::pi * k / samples;
+      if (covered(centres[i] + radii[i] * Eigen::Vector2d(std::cos(t), std::sin(t)))) {
+        start = k;
+        break;
+      }
+    }
+    auto at = [&](double t) { return Eigen::Vector2d(centres[i] + radii[i] * Eigen::Vector2d(std::cos(t), std::sin(t))); };
+    // where the boundary between two samples enters or leaves another circle, to 1e-6 of a step
+    auto crossing = [&](double t0, double t1) {
+      const bool c0 = covered(at(t0));
+      for (int b = 0; b < 20; ++b) {
+        const double tm = 0.5 * (t0 + t1);
+        (covered(at(tm)) == c0 ? t0 : t1) = tm;
+      }
+      return at(0.5 * (t0 + t1));
+    };
+    std::vector<Eigen::Vector2d> run;
+    const double step = 2.0 * std::numbers::pi / samples;
+    for (int k = 0; k <= samples; ++k) {
+      const double t = step * (start + k);
+      if (covered(at(t))) {
+        if (!run.empty()) run.push_back(crossing(t - step, t));  // the run ends on the other circle
+        if (run.size() > 1) runs.push_back(run);
+        run.clear();
+      } else {
+        if (run.empty() && k > 0) run.push_back(crossing(t - step, t));  // and starts there
+        run.push_back(at(t));
+      }
+    }
+    if (run.size() > 1) runs.push_back(run);  // (a circle no other covers: one closed run)
+  }
+  return runs;
+}
+
+viz::Schematic gripper_schematic(const reduction::Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                                 const reduction::Equilibrium& e, const std::vector<double>& radius,
+                                 const reduction::Equilibrium* unloaded) {
+  viz::Schematic s;
+  s.title = fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N{}", u(2), u(1), unloaded ? " (grey: unloaded pose)" : "");
+  s.window_min = {0.0, -150.0};  // the thesis gripper's frame, grown to hold a larger one
+  s.window_max = {0.0, 10.0};
+  auto mm = [](const Eigen::Vector2d& p) { return viz::Point2{1e3 * p.x(), 1e3 * p.y()}; };
+  // pins of each body: its hinges' points and its contacts
+  std::vector<std::vector<Eigen::Vector2d>> pins(m.bodies.size());
+  for (const auto& h : m.hinges) {
+    pins[static_cast<std::size_t>(h.body_a)].push_back(h.point);
+    pins[static_cast<std::size_t>(h.body_b)].push_back(h.point);
+  }
+  for (const auto& c : m.contacts) pins[static_cast<std::size_t>(c.body)].push_back(c.point);
+  auto pose = [&](const Eigen::VectorXd& q, viz::Schematic::Ink ink, bool dashed) {
+    for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+      if (static_cast<int>(b) == m.object || pins[b].size() < 2) continue;
+      viz::Schematic::Line line{{}, ink, dashed, dashed ? 1.0 : 1.5};
+      for (const auto& p : pins[b]) line.points.push_back(mm(reduction::body_point(m, q, static_cast<int>(b), p)));
+      s.lines.push_back(line);
+    }
+  };
+  if (unloaded && unloaded->converged) pose(unloaded->q, viz::Schematic::Ink::grey, true);
+  pose(e.q, viz::Schematic::Ink::blue, false);
+  // the ground's surfaces (the palm, a thumb), 60 mm of each, hatched on their solid side
+  for (const auto& c : m.contacts) {
+    if (c.body != 0) continue;
+    const Eigen::Vector2d p = 1e3 * c.point, t(-c.normal.y(), c.normal.x()), back = -c.normal.normalized();
+    s.lines.push_back({{mm(c.point - 0.03 * t), mm(c.point + 0.03 * t)}, viz::Schematic::Ink::black, false, 2.0});
+    for (double k = -27.0; k <= 27.0; k += 6.0) {
+      const Eigen::Vector2d a = p + k * t, b = a + 4.0 * back - 3.0 * t;
+      s.lines.push_back({{{a.x(), a.y()}, {b.x(), b.y()}}, viz::Schematic::Ink::black, false, 1.0});
+    }
+  }
+  for (const auto& h : m.hinges) s.pins.push_back(mm(reduction::body_point(m, e.q, h.body_b, h.point)));
+  const auto centres = reduction::circle_centres(m, x, e.q);
+  std::vector<Eigen::Vector2d> c2;
+  std::vector<double> r2;
+  for (int i = 0; i < m.circles; ++i) {
+    c2.emplace_back(1e3 * centres(i, 0), 1e3 * centres(i, 1));
+    r2.push_back(1e3 * radius[static_cast<std::size_t>(i)]);
+  }
+  for (const auto& run : union_outline(c2, r2)) {
+    viz::Schematic::Line line{{}, viz::Schematic::Ink::green, false, 1.5};
+    for (const auto& p : run) line.points.push_back({p.x(), p.y()});
+    s.lines.push_back(line);
+  }
+  // contact forces: arrows ending at the contact point along the normal, 3 mm per N
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const auto& c = m.contacts[i];
+    const double f = e.contact_forces(static_cast<Eigen::Index>(i));
+    if (f <= 0.0) continue;
+    const double phi = c.body == 0 ? 0.0 : e.q(3 * (c.body - 1) + 2);
+    const Eigen::Vector2d n(std::cos(phi) * c.normal.x() - std::sin(phi) * c.normal.y(),
+                            std::sin(phi) * c.normal.x() + std::cos(phi) * c.normal.y());
+    const Eigen::Vector2d head = c2[static_cast<std::size_t>(c.circle)] - 1e3 * c.radius * n, tail = head - 3.0 * f * n;
+    s.arrows.push_back({{tail.x(), tail.y()}, {head.x(), head.y()}, fmt::format("{:.2f} N", f)});
+  }
+  return s;
 }
 
 }  // namespace flexgrip::study

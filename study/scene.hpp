@@ -9,6 +9,7 @@
 #include "reduction/planar_mechanism.hpp"
 #include "study/study.hpp"
 #include "viz/renderer.hpp"
+#include "viz/schematic.hpp"
 
 #include <Eigen/Core>
 
@@ -76,6 +77,20 @@ std::vector<double> nodal_average(const Elements& elements, int nodes, Value val
 /// object's circles (`radius` per circle, m) and the contact forces as arrows (3 mm per N) with
 /// their labels, on the front face. mm. Throws NoConvergence when a hinge's FEM does not reach
 /// its angle.
+/// The outline of a union of circles (an object of overlapping circles, the thesis's apple): per
+/// closed or open run of its boundary, the points of each circle no other circle covers, in mm as
+/// given, `samples` per circle.
+[[nodiscard]] std::vector<std::vector<Eigen::Vector2d>> union_outline(const std::vector<Eigen::Vector2d>& centres,
+                                                                      const std::vector<double>& radii, int samples = 180);
+
+/// The gripper in the plane at a pose, to scale in mm: each body as a line through its pins
+/// (blue; the unloaded pose `unloaded` dashed grey when given), the ground's contact surfaces
+/// with hatching on their solid side, the hinges, the object's outline and the contact forces as
+/// labelled arrows (3 mm per N). The thesis gripper's frame is the smallest window.
+[[nodiscard]] viz::Schematic gripper_schematic(const reduction::Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                                               const reduction::Equilibrium& e, const std::vector<double>& radius,
+                                               const reduction::Equilibrium* unloaded);
+
 [[nodiscard]] Scene gripper_scene(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
                                   const reduction::Equilibrium& e, const std::vector<double>& radius);
 

@@ -4,6 +4,7 @@ add_library(flexgrip_viz
   png_image.cpp
   renderer.cpp
   plot.cpp
+  schematic.cpp
   library_versions.cpp)
 add_library(flexgrip::viz ALIAS flexgrip_viz)
 target_include_directories(flexgrip_viz PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>)

@@ -50,11 +50,13 @@ void main() {
   vec3 base = mode == 0 ? texture(colours, vec2(clamp(t, 0.0, 1.0), 0.5)).rgb : flat_colour.rgb;
   vec3 nn = normalize(n);
   if (!gl_FrontFacing) nn = -nn;
+  // flat colours: a key light from the upper left, for the shapes; a field: a headlight that
+  // leaves a face turned to the viewer its exact colour-map colour and darkens others a little,
+  // alike on both sides of the view (mirror-image hinges read the same strain)
   vec3 light = normalize(vec3(-0.35, 0.45, 1.0));
   float diffuse = max(dot(nn, light), 0.0);
-  float specular = pow(max(dot(reflect(-light, nn), vec3(0.0, 0.0, 1.0)), 0.0), 40.0);
-  float shade = (mode == 2 || lit == 0) ? 1.0 : 0.38 + 0.62 * diffuse;
-  colour = vec4(base * shade + (mode == 0 && lit == 1 ? 0.12 * specular : 0.0), flat_colour.a);
+  float shade = (mode == 2 || lit == 0) ? 1.0 : mode == 0 ? 0.8 + 0.2 * abs(nn.z) : 0.38 + 0.62 * diffuse;
+  colour = vec4(base * shade, flat_colour.a);
 }
 )";
 

@@ -1,4 +1,5 @@
 #include "blm/control_law.hpp"
+#include "blm/feasible_region.hpp"
 #include "blm/sensor_selection.hpp"
 #include "blm/thesis_dataset.hpp"
 
@@ -6,6 +7,7 @@
 
 #include <functional>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 namespace fb = flexgrip::blm;
@@ -263,4 +265,31 @@ TEST(ControlLaw, TwoCrossingConstraintsMoveTheOptimumAlongTheirCrossing) {
   EXPECT_GT(std::abs(r.solved.second), 1e-2);
   EXPECT_NEAR(r.envelope.first, r.solved.first, 1e-4 * std::abs(r.solved.first));
   EXPECT_NEAR(r.envelope.second, r.solved.second, 1e-4 * std::abs(r.solved.second));
+}
+
+TEST(FeasibleRegion, EachLineIsWhereItsConstraintsCloseAndTheSymmetricFingersShareOne) {
+  // thesis Fig. 6 with sensors 2, 8, 10: along every bound line each of its constraints has zero
+  // margin; the envelope is the largest admissible f_e; the left and right fingers' constraints
+  // (contacts 1 and 3, 2 and 4 of the symmetric gripper) give one line each, named by both
+  const auto model = fb::thesis_dataset();
+  const fb::ControlOptions o;
+  const fb::ControlProblem cp(model, model.x_bar, posterior(model, {2, 8, 10}).cov, fb::Direction::y, o);
+  const auto r = fb::feasible_region(cp, 5.0, 60.0);
+  ASSERT_FALSE(r.fa.empty());
+  for (std::size_t i = 0; i < r.fa.size(); ++i) EXPECT_DOUBLE_EQ(r.fe[i], cp.max_external_force(r.fa[i]));
+  int lines = 0;
+  for (const auto& b : r.bounds)
+    for (const int j : b.constraints)
+      for (std::size_t i = 0; i < b.fa.size(); ++i, ++lines) EXPECT_NEAR(cp.margin(j, b.fa[i], b.fe[i]), 0.0, 1e-9) << j;
+  EXPECT_GT(lines, 100);
+  std::set<std::vector<int>> walls;
+  for (const auto& w : r.walls) {
+    walls.insert(w.constraints);
+    for (const int j : w.constraints) EXPECT_NEAR(cp.margin(j, w.fa, 0.0), 0.0, 0.3) << j;  // within one 0.275 N step of f_a
+  }
+  EXPECT_TRUE(walls.count({1, 5})) << "contacts 1 and 3's upper bounds";
+  EXPECT_TRUE(walls.count({2, 6})) << "contacts 2 and 4's lower bounds";
+  // the optimum lies on the envelope where it ends
+  const auto opt = cp.solve();
+  EXPECT_NEAR(opt.external_force, cp.max_external_force(opt.actuator_force), 1e-9);
 }

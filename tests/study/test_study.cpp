@@ -5,6 +5,7 @@
 #include "reduction/hinge_model.hpp"
 #include "study/calibration.hpp"
 #include "study/models.hpp"
+#include "study/scene.hpp"
 #include "study/stages.hpp"
 #include "study/study_file.hpp"
 #include "study/sweep.hpp"
@@ -399,4 +400,28 @@ TEST(StudySweep, DesignsCoverTheirParametersAsEachPromises) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "sweep.parameters[empty]: values = [] is not valid; a list needs at least one value");
   }
+}
+
+TEST(StudyScene, TheOutlineOfTwoOverlappingCirclesIsTheirUnionsBoundary) {
+  // unit circles 1 apart: each keeps the 240° arc outside the other, the arcs meeting at
+  // (0.5, ±√3/2); the outline's length is 2·(4π/3)
+  const std::vector<Eigen::Vector2d> centres{{0.0, 0.0}, {1.0, 0.0}};
+  const auto runs = study::union_outline(centres, {1.0, 1.0}, 720);
+  ASSERT_EQ(runs.size(), 2u);
+  double length = 0.0;
+  for (const auto& run : runs) {
+    for (std::size_t i = 0; i + 1 < run.size(); ++i) length += (run[i + 1] - run[i]).norm();
+    for (const auto& p : {run.front(), run.back()}) {
+      EXPECT_NEAR(p.x(), 0.5, 1e-7);
+      EXPECT_NEAR(std::abs(p.y()), std::sqrt(3.0) / 2.0, 1e-7);
+    }
+    // outside the other circle (the ends to the bisection's 1e-6 of a 0.5° step: 1e-8)
+    for (const auto& p : run) EXPECT_GE(std::min((p - centres[0]).norm(), (p - centres[1]).norm()), 1.0 - 1e-8);
+  }
+  EXPECT_NEAR(length, 8.0 * std::numbers::pi / 3.0, 1e-4);
+  // a circle alone is one closed run; one inside another leaves no trace
+  const auto alone = study::union_outline({{0.0, 0.0}}, {2.0}, 360);
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_NEAR((alone[0].front() - alone[0].back()).norm(), 0.0, 1e-12);
+  EXPECT_EQ(study::union_outline({{0.0, 0.0}, {0.1, 0.0}}, {2.0, 0.5}, 360).size(), 1u);
 }

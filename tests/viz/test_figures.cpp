@@ -59,3 +59,9 @@ TEST(Figures, TheHingeRenderDrawsItsBlocksAxisAngleAndScaleAndMatchesItsGolden) 
   expect_golden("golden_hinge", "hinge --id 3 --angle 20deg --camera axis --no-ghost", printed);
   EXPECT_NE(printed.find("hinge 3 at 20 deg"), std::string::npos) << printed;
 }
+
+TEST(Figures, TheSchematicDrawsTheApplesOutlineAndClearLabelsAndMatchesItsGolden) {
+  std::string printed;
+  expect_golden("golden_schematic", "gripper --style schematic", printed);
+  EXPECT_NE(printed.find("contact forces "), std::string::npos) << printed;
+}

@@ -1,6 +1,7 @@
 // Off-screen renders (OSMesa, no display): size, content, colour-map ends, motion, a golden image.
 #include "viz/plot.hpp"
 #include "viz/renderer.hpp"
+#include "viz/schematic.hpp"
 
 #include <gtest/gtest.h>
 
@@ -230,4 +231,53 @@ TEST(Plot, TheLegendTakesAnEmptyCornerOrGoesOutside) {
   fv::Plot falling;
   falling.series.push_back({"falling", {0.0, 1.0}, {1.0, 0.0}, false, false});
   EXPECT_EQ(fv::legend_corner(falling), fv::LegendCorner::top_right);
+}
+
+TEST(Renderer, ALitFieldShowsTheColourMapsColoursOnAFaceTurnedToTheViewAndAlikeInAMirror) {
+  // a face seen square on keeps its exact colour-map colour with lighting on; a face tilted by
+  // ±40° about the vertical reads the same either way (the light used to come from the upper
+  // left, so a hinge and its mirror image showed different strains)
+  auto o = flat_view(320, 240);
+  o.colour_bar = false;
+  const auto unlit = fv::render_surface(square(16), o);
+  o.lighting = true;
+  const auto lit = fv::render_surface(square(16), o);
+  for (const int x : {100, 160, 220})
+    EXPECT_LE(distance(lit.pixel(x, 120), {unlit.pixel(x, 120)[0], unlit.pixel(x, 120)[1], unlit.pixel(x, 120)[2]}), 2);
+  // the field constant (0.5) so that only the shading can differ between the two tilts
+  auto tilted = [&](double sign) {
+    fv::SurfaceMesh m = square(8);
+    const double a = sign * 40.0 * 3.14159265358979 / 180.0;
+    for (auto& p : m.positions) {
+      const double x = p[0] - 0.5;
+      p = {static_cast<float>(0.5 + x * std::cos(a)), p[1], static_cast<float>(x * std::sin(a))};
+    }
+    std::fill(m.field.begin(), m.field.end(), 0.5f);
+    auto oo = o;
+    oo.field_min = 0.0;
+    oo.field_max = 1.0;
+    return fv::render_surface(m, oo);
+  };
+  const auto left = tilted(1.0), right = tilted(-1.0);
+  const auto* l = left.pixel(160, 120);
+  const auto* r = right.pixel(160, 120);
+  EXPECT_LE(distance(l, {r[0], r[1], r[2]}), 2);
+  // darker than square on, by the headlight's cos 40°: at most a fifth
+  const fv::Rgb mid = fv::map_colour(fv::Colormap::viridis, 0.5);
+  EXPECT_LT(l[1], mid[1]);
+  EXPECT_GE(l[1], static_cast<int>(0.8 * mid[1]) - 2);
+}
+
+TEST(Schematic, LabelsOfArrowsEndingNearEachOtherAreMovedApart) {
+  // two arrows whose tails are 1 mm apart, pointing the same way: the second label moves out
+  // along its arrow until it is clear of the first (a label is twice as wide as tall)
+  std::vector<fv::Schematic::Arrow> arrows{
+      {{0.0, 0.0}, {10.0, 0.0}, "5.80 N"}, {{0.0, 1.0}, {10.0, 1.0}, "5.80 N"}, {{50.0, 50.0}, {50.0, 40.0}, "1.55 N"}};
+  const auto at = fv::label_positions(arrows, 4.0);
+  ASSERT_EQ(at.size(), 3u);
+  EXPECT_DOUBLE_EQ(at[0][0], -2.0);  // half a clearance beyond the tail, away from the head
+  EXPECT_DOUBLE_EQ(at[0][1], 0.0);
+  EXPECT_TRUE(std::abs(at[1][0] - at[0][0]) >= 8.0 || std::abs(at[1][1] - at[0][1]) >= 4.0) << at[1][0] << ", " << at[1][1];
+  EXPECT_DOUBLE_EQ(at[2][0], 50.0);  // alone: where it belongs
+  EXPECT_DOUBLE_EQ(at[2][1], 52.0);
 }
