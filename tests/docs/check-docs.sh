@@ -10,6 +10,13 @@ listed=$(awk '/^## Documentation/ { on = 1; next } /^## / { on = 0 } on' README.
 for page in docs/*.md; do
   grep -q "\`$page\`" <<< "$listed" || { echo "check-docs: $page is not listed in the README's Documentation section" >&2; status=1; }
 done
+# each page under one of the four kinds a reader looks for (tutorial, how-to, reference, background)
+kinds=$(grep -c '^### \(Tutorial\|How-to guides\|Reference\|Background\)' <<< "$listed" || true)
+[ "$kinds" = 4 ] || { echo "check-docs: the Documentation section has $kinds of its four groups (Tutorial, How-to guides, Reference, Background)" >&2; status=1; }
+for page in docs/*.md; do
+  n=$(grep -c "^- \`$page\`" <<< "$listed" || true)
+  [ "$n" = 1 ] || { echo "check-docs: $page is listed $n times; list it once, under its kind" >&2; status=1; }
+done
 for named in $(grep -oh 'docs/[a-z0-9-]*\.md' README.md docs/*.md | sort -u); do
   [ -f "$named" ] || { echo "check-docs: $named is named but does not exist" >&2; status=1; }
 done
