@@ -37,6 +37,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <regex>
 #include <set>
@@ -91,6 +92,27 @@ std::string study_sections(const std::string& text, const std::vector<std::strin
         o << *arr << "\n";
     }
   return o.str();
+}
+
+/// The figures stage's Markdown as blocks (an image and its caption) by the stage each
+/// illustrates, so that the report shows a figure beside its tables; "" for the design at a
+/// glance (the gripper), the figures stage itself for one that has no other place.
+std::map<std::string, std::string> figures_by_stage(const std::string& md) {
+  static const std::map<std::string, std::string> home{
+      {"stiffness", "hinges"}, {"moment", "hinges"}, {"strain", "hinges"},   {"hinge3_von_mises", "hinges-3d"},
+      {"creep", "creep"},      {"blm", "blm"},       {"sensors", "sensors"}, {"control", "control"},
+      {"gripper", ""}};
+  std::map<std::string, std::string> out;
+  std::size_t at = md.find("![");
+  while (at != std::string::npos) {
+    const std::size_t next = md.find("\n![", at + 2);
+    const std::string block = md.substr(at, next == std::string::npos ? std::string::npos : next + 1 - at);
+    const std::size_t name = block.find("](figures/") + 10, dot = block.find(".png)", name);
+    const auto it = home.find(block.substr(name, dot - name));
+    out[it == home.end() ? std::string("figures") : it->second] += block;
+    at = next == std::string::npos ? next : next + 1;
+  }
+  return out;
 }
 
 /// Markdown headings two levels deeper, so a command's report nests under its stage (##).
@@ -768,8 +790,10 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                      };
                      if (has_tfch) {
                        const auto& h = run.hinge_table();
-                       plot("stiffness", "Tangent stiffness of every hinge over ±20° (2-D FEM)", hinge_plot(h, "stiffness"));
-                       plot("moment", "Moment of every hinge over ±20° (2-D FEM)", hinge_plot(h, "moment"));
+                       const double stroke = st.gripper.hinge_stroke * 180.0 / std::numbers::pi;  // the table's, deg
+                       plot("stiffness", fmt::format("Tangent stiffness of every hinge over ±{:g}° (2-D FEM)", stroke),
+                            hinge_plot(h, "stiffness"));
+                       plot("moment", fmt::format("Moment of every hinge over ±{:g}° (2-D FEM)", stroke), hinge_plot(h, "moment"));
                        plot("strain", "Peak strain over the stroke and the allowable strain", hinge_plot(h, "strain"));
                      }
                      if (unavailable("creep").empty()) {
@@ -974,6 +998,15 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   if (want_regenerated && ctx.model.name != "regenerated")
     own_pull_out = study::design_summary(st, nullptr, nullptr, &run.regenerated(), nullptr).pull_out;
   md << design_summary_markdown(ctx, summary, ctx.model.name, in_use, own_pull_out);
+  // each figure beside the section it illustrates; the gripper's under the design at a glance
+  std::map<std::string, std::string> figures;
+  std::set<std::string> stages_run;
+  for (const auto& r : records) stages_run.insert(r.name);
+  for (const auto& r : records)
+    if (r.name == "figures")
+      for (auto& [stage, blocks] : figures_by_stage(r.markdown))
+        figures[stage.empty() || stages_run.count(stage) ? stage : "figures"] += blocks;
+  if (figures.count("")) md << "\n" << figures[""];
   if (facts.count("blm") && facts["blm"].contains("sensitivities")) md << what_to_change_markdown(facts["blm"]["sensitivities"]);
   // the thesis's tables compare only with a gripper of its sizes: five contacts, five circles, its ten sensors
   const bool thesis_sizes = st.contact_count() == 5 && st.x_bar.size() == 12 && st.u_nominal.size() == 3 &&
@@ -983,7 +1016,14 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                                                                   want_regenerated ? &run.regenerated() : nullptr)
                                               : std::string();
   // the design review first, stage by stage; the comparison with the thesis after it, in its own section
-  for (const auto& r : records) md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";
+  for (const auto& r : records) {
+    if (r.name == "figures") {  // (each is beside its section; what has no section of this run is here)
+      if (figures.count("figures")) md << "## " << r.title << "\n\n" << figures["figures"] << "\n";
+      continue;
+    }
+    md << "## " << r.title << "\n\n" << demote_headings(r.markdown) << "\n";
+    if (figures.count(r.name)) md << figures[r.name] << "\n";
+  }
   if (thesis_design) md << comparison;
   if (!thesis_design && thesis_sizes)
     md << "## Appendix: the thesis gripper's reference numbers beside this design\n\nThis study's design differs from the thesis "

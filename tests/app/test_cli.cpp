@@ -862,6 +862,20 @@ TEST(Cli, RunWritesTheReportAndManifestAndReusesItsCache) {
   const std::string md = slurp(out / "report.md"), html = slurp(out / "report.html");
   EXPECT_NE(md.find("## flexgrip beside the thesis"), std::string::npos);
   EXPECT_NE(md.find("![Hinge 3 at 15°, von Mises stress](figures/hinge3_von_mises.png)"), std::string::npos);
+  // each figure beside the section it illustrates: the hinge curves in the 2-D hinge section, the
+  // gripper under the design at a glance; one whose stage did not run (the 3-D hinge) under Figures
+  const auto section_of = [&](const std::string& image) {
+    const auto at = md.find(image);
+    if (at == std::string::npos) return std::string("(absent)");
+    const auto head = md.rfind("\n## ", at);
+    return md.substr(head + 4, md.find('\n', head + 1) - head - 4);
+  };
+  EXPECT_EQ(section_of("](figures/stiffness.png)"), "Hinge stiffness — 2-D nonlinear FEM");
+  EXPECT_EQ(section_of("](figures/creep.png)"), "Creep and relaxation");
+  EXPECT_EQ(section_of("](figures/control.png)"), "Control cases (Table III)");
+  EXPECT_EQ(section_of("](figures/gripper.png)"), "The design at a glance");
+  EXPECT_EQ(section_of("](figures/hinge3_von_mises.png)"), "Figures");
+  EXPECT_LT(md.find("](figures/gripper.png)"), md.size() / 4);
   // self-contained: every figure inlined, none linked
   EXPECT_EQ(html.find("src=\"figures/"), std::string::npos);
   EXPECT_EQ(static_cast<int>(std::count(html.begin(), html.end(), '\0')), 0);
