@@ -26,9 +26,7 @@ struct Slot {
 
 class Slots {
  public:
-  explicit Slots(Study& s) {
-    build(s);
-  }
+  explicit Slots(Study& s) { build(s); }
   [[nodiscard]] const std::vector<Slot>& all() const { return slots_; }
 
  private:
@@ -36,7 +34,8 @@ class Slots {
     slots_.push_back({{key, d, false, false}, [&v] { return v; }, [&v](double x) { v = x; }});
   }
   void integer(const std::string& key, int& v) {
-    slots_.push_back({{key, std::nullopt, true, false}, [&v] { return static_cast<double>(v); },
+    slots_.push_back({{key, std::nullopt, true, false},
+                      [&v] { return static_cast<double>(v); },
                       [&v](double x) { v = static_cast<int>(std::lround(x)); }});
   }
   void boolean(const std::string& key, bool& v) {
@@ -71,16 +70,20 @@ class Slots {
       real(t + "support", Dimension::stiffness, h.support);
     }
     Gripper& g = s.gripper;
-    for (std::size_t i = 0; i < s.link_lengths.size(); ++i) real(fmt::format("gripper.link_lengths[{}]", i + 1), Dimension::length, s.link_lengths[i]);
+    for (std::size_t i = 0; i < s.link_lengths.size(); ++i)
+      real(fmt::format("gripper.link_lengths[{}]", i + 1), Dimension::length, s.link_lengths[i]);
     // with a [mechanism], the contacts that state no radius or stiffness of their own follow
     auto* m = s.mechanism ? &*s.mechanism : nullptr;
-    slots_.push_back({{"gripper.contact_radius", Dimension::length, false, false}, [&g] { return g.contact_radius; }, [&g, m](double x) {
+    slots_.push_back({{"gripper.contact_radius", Dimension::length, false, false},
+                      [&g] { return g.contact_radius; },
+                      [&g, m](double x) {
                         g.contact_radius = x;
                         if (m)
                           for (auto& c : m->contacts)
                             if (!c.radius_given) c.radius = x;
                       }});
-    slots_.push_back({{"gripper.contact_stiffness", Dimension::stiffness, false, false}, [&g] { return g.contact_stiffness; },
+    slots_.push_back({{"gripper.contact_stiffness", Dimension::stiffness, false, false},
+                      [&g] { return g.contact_stiffness; },
                       [&g, m](double x) {
                         g.contact_stiffness = x;
                         if (m)
@@ -95,14 +98,17 @@ class Slots {
     for (const auto& r : linkage_ranges())
       real(std::string("gripper.") + r.key, r.angle ? Dimension::angle : Dimension::length, g.linkage.*r.member);
     for (std::size_t i = 0; i < s.prony.times.size(); ++i) real(fmt::format("creep.times[{}]", i + 1), Dimension::time, s.prony.times[i]);
-    for (std::size_t i = 0; i < s.prony.weights.size(); ++i) real(fmt::format("creep.weights[{}]", i + 1), std::nullopt, s.prony.weights[i]);
+    for (std::size_t i = 0; i < s.prony.weights.size(); ++i)
+      real(fmt::format("creep.weights[{}]", i + 1), std::nullopt, s.prony.weights[i]);
     if (s.mechanism) mechanism(*s.mechanism);
     vector("object.x_bar", Dimension::length, s.x_bar);
     vector("object.sigma", Dimension::length, s.sigma);
     if (s.sigma.size() > 0 && (s.sigma.array() == s.sigma(0)).all()) {  // a file may give one σ for every coordinate
       auto& sigma = s.sigma;
-      slots_.push_back({{"object.sigma", Dimension::length, false, false}, [&sigma] { return sigma(0); },
-                        [&sigma](double x) { sigma.setConstant(x); }, true});
+      slots_.push_back({{"object.sigma", Dimension::length, false, false},
+                        [&sigma] { return sigma(0); },
+                        [&sigma](double x) { sigma.setConstant(x); },
+                        true});
     }
     real("object.force_bound", Dimension::force, s.force_bound);
     real("object.mass", Dimension::mass, s.mass);
@@ -117,13 +123,15 @@ class Slots {
                                          : c.kind == "hinge_angle"     ? std::optional(Dimension::angle)
                                                                        : std::optional(Dimension::force);
       real(t + "noise", d, c.sigma);
-      const std::optional<Dimension> d2 = !d                            ? std::nullopt
-                                          : *d == Dimension::length     ? std::optional(Dimension::length_squared)
-                                          : *d == Dimension::angle      ? std::optional(Dimension::angle_squared)
-                                                                        : std::optional(Dimension::force_squared);
+      const std::optional<Dimension> d2 = !d                        ? std::nullopt
+                                          : *d == Dimension::length ? std::optional(Dimension::length_squared)
+                                          : *d == Dimension::angle  ? std::optional(Dimension::angle_squared)
+                                                                    : std::optional(Dimension::force_squared);
       double& sigma = c.sigma;
-      slots_.push_back({{t + "noise_variance", d2, false, false}, [&sigma] { return sigma * sigma; },
-                        [&sigma](double x) { sigma = std::sqrt(std::max(0.0, x)); }, true});
+      slots_.push_back({{t + "noise_variance", d2, false, false},
+                        [&sigma] { return sigma * sigma; },
+                        [&sigma](double x) { sigma = std::sqrt(std::max(0.0, x)); },
+                        true});
     }
     real("confidence.level", std::nullopt, s.confidence_level);
     optional("confidence.z_score", std::nullopt, s.z_score_override);
@@ -131,7 +139,8 @@ class Slots {
     integer("selection.greedy_size", s.greedy_size);
     integer("monte_carlo.samples", s.monte_carlo_samples);
     auto& seed = s.seed;
-    slots_.push_back({{"monte_carlo.seed", std::nullopt, true, false}, [&seed] { return static_cast<double>(seed); },
+    slots_.push_back({{"monte_carlo.seed", std::nullopt, true, false},
+                      [&seed] { return static_cast<double>(seed); },
                       [&seed](double x) { seed = static_cast<std::uint64_t>(std::llround(std::max(0.0, x))); }});
     integer("monte_carlo.subsets", s.monte_carlo_subsets);
   }
@@ -160,11 +169,15 @@ class Slots {
       const std::string t = "mechanism.contacts[" + c.name + "].";
       point(t + "point", Dimension::length, c.point);
       integer(t + "circle", c.circle);
-      slots_.push_back({{t + "radius", Dimension::length, false, false}, [&c] { return c.radius; }, [&c](double x) {
+      slots_.push_back({{t + "radius", Dimension::length, false, false},
+                        [&c] { return c.radius; },
+                        [&c](double x) {
                           c.radius = x;
                           c.radius_given = true;
                         }});
-      slots_.push_back({{t + "stiffness", Dimension::stiffness, false, false}, [&c] { return c.stiffness; }, [&c](double x) {
+      slots_.push_back({{t + "stiffness", Dimension::stiffness, false, false},
+                        [&c] { return c.stiffness; },
+                        [&c](double x) {
                           c.stiffness = x;
                           c.stiffness_given = true;
                         }});
@@ -254,7 +267,9 @@ void set_study_value(Study& s, const std::string& key, double value, const std::
 DocumentValue display_value(const Study& s, const std::string& key, const std::string& field) {
   const StudyKey k = study_key(s, key, field);
   if (k.integer || k.boolean)
-    throw InputError(field, "\"" + key + "\"", k.boolean ? "it is a boolean, not a continuous value" : "it is an integer setting (a count or an id), not a continuous value");
+    throw InputError(
+        field, "\"" + key + "\"",
+        k.boolean ? "it is a boolean, not a continuous value" : "it is an integer setting (a count or an id), not a continuous value");
   DocumentValue v;
   v.value = study_value(s, k.key, field);
   v.dimension = k.dimension;
@@ -289,8 +304,9 @@ Study StudyVariation::at(const std::vector<double>& values) const {
 }
 
 std::string canonical_study(const Study& s) {
-  std::string out = fmt::format("name = {}\ndataset = {} {}\nmaterial = {}\nhinge_model = {}\nprony_source = {}\n", q(s.name),
-                                static_cast<int>(s.dataset), q(s.dataset_path), q(s.material.name), q(s.gripper.hinge_model), q(s.prony_source));
+  std::string out =
+      fmt::format("name = {}\ndataset = {} {}\nmaterial = {}\nhinge_model = {}\nprony_source = {}\n", q(s.name),
+                  static_cast<int>(s.dataset), q(s.dataset_path), q(s.material.name), q(s.gripper.hinge_model), q(s.prony_source));
   const Slots slots(const_cast<Study&>(s));  // read only
   for (const auto& slot : slots.all())
     if (!slot.alias) out += fmt::format("{} = {}\n", slot.key.key, slot.get());
@@ -303,7 +319,8 @@ std::string canonical_study(const Study& s) {
     for (const auto& g : m->guides)
       out += fmt::format("guide {} {} {} {} {}\n", q(g.name), q(g.body_a), q(g.body_b), g.direction.x(), g.direction.y());
     for (const auto& c : m->contacts) out += fmt::format("contact {} {} {} {}\n", q(c.name), q(c.body), c.normal.x(), c.normal.y());
-    for (const auto& a : m->more_actuators) out += fmt::format("actuator {} {} {} {}\n", q(a.name), q(a.body), a.direction.x(), a.direction.y());
+    for (const auto& a : m->more_actuators)
+      out += fmt::format("actuator {} {} {} {}\n", q(a.name), q(a.body), a.direction.x(), a.direction.y());
     for (const auto& x : m->sensors)
       out += fmt::format("sensor {} {} {} {} {} {}\n", q(x.name), q(x.kind), q(x.of), q(x.link), x.direction.x(), x.direction.y());
   }

@@ -76,11 +76,16 @@ Image draw_schematic(const Schematic& s) {
     pllab(s.x_label.c_str(), s.y_label.c_str(), s.title.c_str());
     auto ink = [](Schematic::Ink i) {
       switch (i) {
-        case Schematic::Ink::grey: return 1;
-        case Schematic::Ink::blue: return 2;
-        case Schematic::Ink::vermillion: return 3;
-        case Schematic::Ink::green: return 4;
-        case Schematic::Ink::black: break;
+        case Schematic::Ink::grey:
+          return 1;
+        case Schematic::Ink::blue:
+          return 2;
+        case Schematic::Ink::vermillion:
+          return 3;
+        case Schematic::Ink::green:
+          return 4;
+        case Schematic::Ink::black:
+          break;
       }
       return 15;
     };
@@ -105,7 +110,8 @@ Image draw_schematic(const Schematic& s) {
       if (n > 0.0) {
         const Point2 u{d[0] / n, d[1] / n}, side{-u[1], u[0]};
         for (const double k : {1.0, -1.0})
-          pljoin(a.head[0], a.head[1], a.head[0] - 2.0 * head * u[0] + k * head * side[0], a.head[1] - 2.0 * head * u[1] + k * head * side[1]);
+          pljoin(a.head[0], a.head[1], a.head[0] - 2.0 * head * u[0] + k * head * side[0],
+                 a.head[1] - 2.0 * head * u[1] + k * head * side[1]);
       }
       // a label beside a sideways arrow ends (or starts) at its point, clear of the arrow's line
       const double out_x = n > 0.0 ? -d[0] / n : 0.0;

@@ -96,8 +96,8 @@ TEST(StudyKeys, EveryValueSetOnTheStructIsTheSameStudyAsTheValueSetInItsFile) {
       }
       ++keys;
       ASSERT_EQ(by_struct.study.has_value(), by_file.study.has_value())
-          << name << " " << k.key << " = " << set_text(k, moved) << ": struct \"" << by_struct.refusal << "\", file \""
-          << by_file.refusal << "\"";
+          << name << " " << k.key << " = " << set_text(k, moved) << ": struct \"" << by_struct.refusal << "\", file \"" << by_file.refusal
+          << "\"";
       if (by_struct.study)
         EXPECT_TRUE(same_values(*by_struct.study, *by_file.study)) << name << " " << k.key;
       else
@@ -155,11 +155,11 @@ TEST(StudyKeys, AVariationIsExactlyTheStudyItsFileEditedInPlaceReads) {
   const std::string text(study::default_study_text());
   const study::Study base = study::parse_study(text, "<default>");
   const std::vector<study::StudyVariation::Value> keys{
-      {"hinges[3].thickness", "mm"}, {"gripper.link_lengths[2]", "mm"}, {"gripper.contact_stiffness", "N/mm"},
+      {"hinges[3].thickness", "mm"}, {"gripper.link_lengths[2]", "mm"},         {"gripper.contact_stiffness", "N/mm"},
       {"gripper.friction", ""},      {"gripper.proximal_contact_angle", "deg"}, {"object.x_bar[4]", "mm"}};
   const study::StudyVariation variation(base, keys, "sweep.parameters");
-  for (const std::vector<double>& values : {std::vector<double>{0.8123456789, 54.3, 3.1, 0.2, 17.5, 1.7},
-                                            std::vector<double>{0.6, 50.0 / 3.0, 2.0, 0.0, 15.0 + 1e-9, -0.3}}) {
+  for (const std::vector<double>& values :
+       {std::vector<double>{0.8123456789, 54.3, 3.1, 0.2, 17.5, 1.7}, std::vector<double>{0.6, 50.0 / 3.0, 2.0, 0.0, 15.0 + 1e-9, -0.3}}) {
     study::StudyDocument doc(text, "<default>");
     for (std::size_t i = 0; i < keys.size(); ++i) {
       EXPECT_EQ(doc.value(keys[i].key, "k").unit, keys[i].unit);
