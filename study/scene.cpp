@@ -207,6 +207,21 @@ viz::SurfaceMesh extruded_profile(const std::vector<Eigen::Vector2d>& xy, const 
   return s;
 }
 
+namespace {
+
+/// The object's circles in mm: centres (circle_centres' rows) and radii.
+std::pair<std::vector<Eigen::Vector2d>, std::vector<double>> circles_mm(const Eigen::MatrixX2d& centres,
+                                                                        const std::vector<double>& radius) {
+  std::pair<std::vector<Eigen::Vector2d>, std::vector<double>> out;
+  for (Eigen::Index i = 0; i < centres.rows(); ++i) {
+    out.first.emplace_back(1e3 * centres(i, 0), 1e3 * centres(i, 1));
+    out.second.push_back(1e3 * radius[static_cast<std::size_t>(i)]);
+  }
+  return out;
+}
+
+}  // namespace
+
 Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::ParamVector& x, const reduction::Equilibrium& e,
                     const std::vector<double>& radius) {
   const auto phi = [&](int body) { return body == 0 ? 0.0 : e.q(3 * (body - 1) + 2); };
@@ -305,12 +320,7 @@ Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::P
   // the object's outline and the contact forces (3 mm per N) on the front face
   const auto centres = reduction::circle_centres(m, x, e.q);
   const float zf = z1 + 1.0f;
-  std::vector<Eigen::Vector2d> c2;
-  std::vector<double> r2;
-  for (int i = 0; i < m.circles; ++i) {
-    c2.emplace_back(1e3 * centres(i, 0), 1e3 * centres(i, 1));
-    r2.push_back(1e3 * radius[static_cast<std::size_t>(i)]);
-  }
+  const auto [c2, r2] = circles_mm(centres, radius);
   for (const auto& run : union_outline(c2, r2)) {
     std::vector<Eigen::Vector3d> line;
     for (const auto& p : run) line.emplace_back(p.x(), p.y(), zf);
@@ -419,12 +429,7 @@ viz::Schematic gripper_schematic(const reduction::Mechanism& m, const blm::Param
   }
   for (const auto& h : m.hinges) s.pins.push_back(mm(reduction::body_point(m, e.q, h.body_b, h.point)));
   const auto centres = reduction::circle_centres(m, x, e.q);
-  std::vector<Eigen::Vector2d> c2;
-  std::vector<double> r2;
-  for (int i = 0; i < m.circles; ++i) {
-    c2.emplace_back(1e3 * centres(i, 0), 1e3 * centres(i, 1));
-    r2.push_back(1e3 * radius[static_cast<std::size_t>(i)]);
-  }
+  const auto [c2, r2] = circles_mm(centres, radius);
   for (const auto& run : union_outline(c2, r2)) {
     viz::Schematic::Line line{{}, viz::Schematic::Ink::green, false, 1.5};
     for (const auto& p : run) line.points.push_back({p.x(), p.y()});
