@@ -257,12 +257,18 @@ double study_value(const Study& s, const std::string& key, const std::string& fi
   return find(slots, s, key, field).get();
 }
 
-void set_study_value(Study& s, const std::string& key, double value, const std::string& field) {
-  const Slots slots(s);
+namespace {
+
+/// Sets `key` of the study `slots` were made for (the slots stay valid: no value set resizes).
+void set_in(const Slots& slots, const Study& s, const std::string& key, double value, const std::string& field) {
   const Slot& slot = find(slots, s, key, field);
   if (!std::isfinite(value)) throw InputError(field, fmt::format("{}", value), "expected a finite value for " + slot.key.key);
   slot.set(value);
 }
+
+}  // namespace
+
+void set_study_value(Study& s, const std::string& key, double value, const std::string& field) { set_in(Slots(s), s, key, value, field); }
 
 DocumentValue display_value(const Study& s, const std::string& key, const std::string& field) {
   const StudyKey k = study_key(s, key, field);
@@ -298,7 +304,8 @@ Study StudyVariation::at(const std::vector<double>& values) const {
   if (values.size() != keys_.size())
     throw std::logic_error(fmt::format("StudyVariation::at: {} values for {} keys", values.size(), keys_.size()));
   Study s = base_;
-  for (std::size_t i = 0; i < keys_.size(); ++i) set_study_value(s, keys_[i], values[i] * factors_[i], keys_[i]);
+  const Slots slots(s);  // once for every key of the case
+  for (std::size_t i = 0; i < keys_.size(); ++i) set_in(slots, s, keys_[i], values[i] * factors_[i], keys_[i]);
   validate(s);
   return s;
 }
