@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <vector>
 
@@ -49,6 +50,28 @@ std::filesystem::path default_cache_dir() {
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::filesystem::path(x) / "flexgrip";
   if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache" / "flexgrip";
   return {};
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json provenance(const std::string& study_source, const std::string& study_text) {
+  return {{"flexgrip_version", FLEXGRIP_VERSION},
+          {"build_id", build_id()},
+          {"source_commit", source_commit()},
+          {"source_modified", std::string(source_commit()).ends_with("-dirty")},
+          {"created", utc_now()},
+          {"study", study_source},
+          {"input_hash", sha256(study_text)},
+          {"input_hash_algorithm", "sha256"}};
 }
 
 }  // namespace flexgrip::app

@@ -1,17 +1,16 @@
 #include "app/calibrate_command.hpp"
 
-#include "app/dataset_io.hpp"
 #include "app/inputs.hpp"
 #include "app/output_dir.hpp"
-#include "app/study_document.hpp"
 #include "app/table.hpp"
-#include "app/toml_section.hpp"
 #include "study/calibration.hpp"
 #include "study/calibration_file.hpp"
+#include "study/dataset_file.hpp"
 #include "study/models.hpp"
+#include "study/study_document.hpp"
+#include "study/toml_section.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 #include <charconv>
@@ -43,7 +42,7 @@ std::string derivatives_text(const study::CalibrationProblem& p, const study::Ca
   return t;
 }
 
-std::string report_text(const Study& s, const Parsed& p, const study::CalibrationResult& r, const std::string& out_path) {
+std::string report_text(const study::Study& s, const Parsed& p, const study::CalibrationResult& r, const std::string& out_path) {
   const auto& free = p.problem.free;
   std::string t = fmt::format("# Calibration of {}\n\n", s.name.empty() ? s.source : s.name);
   t += fmt::format(
@@ -112,7 +111,7 @@ json report_json(const Parsed& p, const study::CalibrationResult& r, const std::
   for (std::size_t i = 0; i < p.problem.free.size(); ++i) {
     const auto& f = p.problem.free[i];
     const auto k = static_cast<Eigen::Index>(i);
-    const double si = p.values[i].dimension ? find_unit(f.unit)->factor : 1.0;
+    const double si = p.values[i].dimension ? study::find_unit(f.unit)->factor : 1.0;
     const bool undetermined = std::find(r.undetermined.begin(), r.undetermined.end(), f.key) != r.undetermined.end();
     values.push_back({{"key", f.key},
                       {"unit", f.unit},
@@ -163,8 +162,9 @@ json report_json(const Parsed& p, const study::CalibrationResult& r, const std::
 }  // namespace
 
 ExitCode run_calibrate(Context& ctx, const CalibrateArgs& a) {
-  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), study_source(ctx.global.study_path), ctx.global.sets);
-  const std::string source = study_source(ctx.global.study_path);
+  const std::string text =
+      study::with_overrides(study::study_toml_text(ctx.global.study_path), study::study_source(ctx.global.study_path), ctx.global.sets);
+  const std::string source = study::study_source(ctx.global.study_path);
   Parsed p = study::read_calibration_setup(ctx.study, text, source, ctx.global.study_path);
   if (a.max_iterations) p.problem.max_iterations = *a.max_iterations;
   if (!ctx.global.quiet)

@@ -1,19 +1,19 @@
 #include "app/commands.hpp"
-#include "app/yaml_study.hpp"
+#include "study/yaml_study.hpp"
 
-#include "app/dataset_io.hpp"
 #include "app/fem_commands.hpp"
 #include "app/inputs.hpp"
 #include "app/output_dir.hpp"
 #include "app/prbm_commands.hpp"
-#include "app/study_document.hpp"
 #include "app/table.hpp"
-#include "app/units.hpp"
 #include "blm/force_estimate.hpp"
 #include "blm/sensor_selection.hpp"
 #include "blm/thesis_tables.hpp"
+#include "study/dataset_file.hpp"
 #include "study/models.hpp"
 #include "study/stages.hpp"
+#include "study/study_document.hpp"
+#include "study/units.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -52,7 +52,7 @@ json vec_json(const Eigen::VectorXd& v) {
   return j;
 }
 
-std::string confidence_text(const Study& s) {
+std::string confidence_text(const study::Study& s) {
   if (s.z_score_override) return fmt::format("s = {:.4g} (given)", *s.z_score_override);
   return fmt::format("s = {:.4g} ({} {:g} %)", s.z_score(), s.confidence_mode == blm::ConfidenceMode::joint ? "joint" : "per-constraint",
                      100 * s.confidence_level);
@@ -65,7 +65,7 @@ std::string active_text(const blm::ControlResult& r) {
   return s.empty() ? "none" : s;
 }
 
-json control_json(const blm::ControlResult& r, const Study& s) {
+json control_json(const blm::ControlResult& r, const study::Study& s) {
   json j;
   j["status"] = blm::to_string(r.status);
   j["feasible"] = r.status == blm::ControlStatus::feasible;
@@ -88,7 +88,7 @@ json control_json(const blm::ControlResult& r, const Study& s) {
   return j;
 }
 
-std::string control_text(const blm::ControlResult& r, const blm::BlmModel& model, const Study& s, const std::vector<int>& sensors) {
+std::string control_text(const blm::ControlResult& r, const blm::BlmModel& model, const study::Study& s, const std::vector<int>& sensors) {
   std::ostringstream o;
   const double z = s.z_score();
   o << fmt::format("Control law, external force along {} — sensors {}, {}, f_bound = {:g} N\n\n", direction_text(r), id_list(sensors),
@@ -119,7 +119,7 @@ std::string control_text(const blm::ControlResult& r, const blm::BlmModel& model
   return o.str();
 }
 
-json subset_json(const blm::SubsetEvaluation& e, const Study& s) {
+json subset_json(const blm::SubsetEvaluation& e, const study::Study& s) {
   json j;
   j["sensors"] = e.sensors;
   j["rank"] = e.rank;
@@ -223,28 +223,6 @@ void progress(const Context& ctx, const std::string& what) {
   if (!ctx.global.quiet) ctx.err << "flexgrip: " << what << "\n";
 }
 
-/// The thesis's own combinations of Table VIII, those whose sensors all exist.
-std::vector<std::vector<int>> thesis_table_viii_sets(const Study& s) {
-  std::vector<std::vector<int>> sets{{2, 3, 10}, {4, 6, 10}, {5, 7, 10}, {8, 9, 10}, {2, 4, 10},
-                                     {2, 5, 10}, {2, 8, 10}, {4, 5, 10}, {4, 8, 10}, {5, 8, 10}};
-  std::vector<std::vector<int>> out;
-  for (const auto& set : sets)
-    if (std::all_of(set.begin(), set.end(),
-                    [&](int id) { return std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; }); }))
-      out.push_back(set);
-  return out;
-}
-
-const blm::SubsetEvaluation* find_subset(const std::vector<blm::SubsetEvaluation>& all, std::vector<int> ids) {
-  std::sort(ids.begin(), ids.end());
-  for (const auto& e : all) {
-    auto s = e.sensors;
-    std::sort(s.begin(), s.end());
-    if (s == ids) return &e;
-  }
-  return nullptr;
-}
-
 blm::Direction parse_direction(const std::string& d, const std::string& option) {
   if (d == "x") return blm::Direction::x;
   if (d == "y") return blm::Direction::y;
@@ -263,16 +241,16 @@ SensorStudy sensor_study(Context& ctx) {
 
 std::string sensor_report(const Context& ctx, const SensorStudy& s, std::size_t top, bool mc) {
   std::ostringstream o;
-  const Study& st = ctx.study;
+  const study::Study& st = ctx.study;
   o << fmt::format("# Sensor selection — dataset {}, prior σ = {:g} mm, {}, {} Monte-Carlo objects (seed {})\n\n", ctx.model.name,
                    st.sigma.maxCoeff() * per_mm, confidence_text(st), st.monte_carlo_samples, st.seed);
-  std::vector<const blm::SubsetEvaluation*> singles{find_subset(s.all, {})};
+  std::vector<const blm::SubsetEvaluation*> singles{s.find({})};
   for (const auto& c : st.sensors)
-    if (const auto* e = find_subset(s.all, {c.id})) singles.push_back(e);
+    if (const auto* e = s.find({c.id})) singles.push_back(e);
   o << "## Single sensors (thesis Table VII layout)\n\n" << metrics_table(singles, mc).markdown() << "\n";
   std::vector<const blm::SubsetEvaluation*> combos;
-  for (const auto& set : thesis_table_viii_sets(st))
-    if (const auto* e = find_subset(s.all, set)) combos.push_back(e);
+  for (const auto& set : study::thesis_table_viii_sets(st))
+    if (const auto* e = s.find(set)) combos.push_back(e);
   if (!combos.empty()) o << "## The thesis's sensor combinations (Table VIII layout)\n\n" << metrics_table(combos, mc).markdown() << "\n";
   o << fmt::format("## Ranking by f_e,{} (top {} of {})\n\n", blm::to_string(st.rank_direction), std::min(top, s.all.size()), s.all.size())
     << ranking_table(s.all, top).markdown() << "\n";
@@ -301,7 +279,7 @@ json sensor_json(const Context& ctx, const SensorStudy& s) {
   return j;
 }
 
-void apply_confidence_overrides(Study& s, std::optional<double> z, std::optional<double> level, bool joint) {
+void apply_confidence_overrides(study::Study& s, std::optional<double> z, std::optional<double> level, bool joint) {
   if (z && level) throw std::invalid_argument("--z-score and --confidence: give one of them, not both");
   if (z) {
     if (!(*z >= 0.0) || !std::isfinite(*z))
@@ -318,16 +296,6 @@ void apply_confidence_overrides(Study& s, std::optional<double> z, std::optional
     s.confidence_mode = blm::ConfidenceMode::joint;
     s.z_score_override.reset();
   }
-}
-
-blm::Posterior posterior_from(const Context& ctx, const std::vector<int>& ids, const std::vector<std::pair<int, double>>& readings) {
-  const auto sm = blm::make_sensor_model(ctx.model, ctx.study.sensors, ids);
-  Eigen::VectorXd z = sm.nominal;
-  for (const auto& [id, value] : readings) {
-    const auto it = std::find(ids.begin(), ids.end(), id);
-    z(static_cast<Eigen::Index>(it - ids.begin())) = value;
-  }
-  return blm::estimate_parameters(ctx.study.prior(), sm, z);
 }
 
 }  // namespace
@@ -368,20 +336,21 @@ void report(Context& ctx, const std::string& stem, const std::string& text, cons
 
 std::string study_text(const GlobalOptions& g) {
   if (g.sets.empty())
-    return g.study_path.empty() ? std::string(default_study_text()) : read_input_file(g.study_path, "a study (TOML or YAML)");
-  return with_overrides(study_toml_text(g.study_path), study_source(g.study_path), g.sets);
+    return g.study_path.empty() ? std::string(study::default_study_text()) : study::read_input_file(g.study_path, "a study (TOML or YAML)");
+  return study::with_overrides(study::study_toml_text(g.study_path), study::study_source(g.study_path), g.sets);
 }
 
-bool study_text_is_yaml(const GlobalOptions& g) { return g.sets.empty() && is_yaml_path(g.study_path); }
+bool study_text_is_yaml(const GlobalOptions& g) { return g.sets.empty() && study::is_yaml_path(g.study_path); }
 
 Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& err, bool with_model) {
-  Study study = g.sets.empty() ? load_study(g.study_path) : parse_study(study_text(g), study_source(g.study_path));
+  study::Study study =
+      g.sets.empty() ? study::load_study(g.study_path) : study::parse_study(study_text(g), study::study_source(g.study_path));
   if (!with_model) {
     for (const auto& u : study.unused) err << "flexgrip: warning: " << one_line(u) << "\n";
     return Context{g, std::move(study), blm::BlmModel{}, out, err, ""};
   }
   std::string dataset_warning;
-  blm::BlmModel model = resolve_dataset(study, g.dataset, dataset_warning);
+  blm::BlmModel model = study::resolve_dataset(study, g.dataset, dataset_warning);
   if (!dataset_warning.empty()) err << "flexgrip: warning: " << one_line(dataset_warning) << "\n";
   for (const auto& u : study.unused) err << "flexgrip: warning: " << one_line(u) << "\n";
   const std::string dataset = model.name;
@@ -400,12 +369,13 @@ Context make_context(const GlobalOptions& g, std::ostream& out, std::ostream& er
 
 ExitCode run_config(std::ostream& out, bool yaml, const std::vector<std::string>& sets, bool json) {
   // with --set: the default study with the overrides written in place (checked as a study first)
-  const std::string text = with_overrides(std::string(default_study_text()), "<default>", sets);
-  if (!sets.empty()) (void)parse_study(text, "<default>");
+  const std::string text = study::with_overrides(std::string(study::default_study_text()), "<default>", sets);
+  if (!sets.empty()) (void)study::parse_study(text, "<default>");
   if (json)  // the study file's tables as JSON, every value as written (quantities with their units)
     out << toml::json_formatter{toml::parse(std::string_view(text), std::string_view("<default>"))} << "\n";
   else if (yaml)
-    out << "# flexgrip's default study (the thesis gripper) in YAML; docs/input-format.md explains every key\n" << yaml_from_toml(text);
+    out << "# flexgrip's default study (the thesis gripper) in YAML; docs/input-format.md explains every key\n"
+        << study::yaml_from_toml(text);
   else
     out << text;
   return ExitCode::ok;
@@ -419,7 +389,7 @@ std::vector<std::pair<std::string, std::string>> sensor_files(const Context& ctx
 }
 
 ExitCode run_sensors(Context& ctx, const SensorsArgs& a) {
-  Study& st = ctx.study;
+  study::Study& st = ctx.study;
   if (a.samples) {
     if (*a.samples < 0 || *a.samples > blm::max_monte_carlo_samples)
       throw InputError("--samples", std::to_string(*a.samples), "expected 0.." + std::to_string(blm::max_monte_carlo_samples));
@@ -481,7 +451,7 @@ ExitCode run_control(Context& ctx, const ControlArgs& a) {
       if (std::find(ids.begin(), ids.end(), id) == ids.end())
         throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is not in --sensors " + id_list(ids));
   }
-  const auto post = posterior_from(ctx, ids, readings);
+  const auto post = study::posterior(ctx.model, ctx.study, ids, readings);
   // x, y, or an angle from the x axis ("30 deg"): the pull-out direction
   const std::string direction = a.direction.value_or(blm::to_string(ctx.study.rank_direction));
   const auto r =
@@ -507,7 +477,7 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
   const auto readings = parse_readings(a.readings, ctx.study);
   std::vector<int> ids;
   for (const auto& [id, v] : readings) ids.push_back(id);
-  const auto post = posterior_from(ctx, ids, readings);
+  const auto post = study::posterior(ctx.model, ctx.study, ids, readings);
   const auto f = blm::estimate_forces(ctx.model, post.mean, post.cov, ctx.model.u_bar);
   const auto lambda = blm::sorted_eigenvalues(f.cov);
   json j;
@@ -547,7 +517,7 @@ ExitCode run_estimate(Context& ctx, const EstimateArgs& a) {
 namespace {
 
 std::string cases_report(const Context& ctx, const blm::ControlCases& c, const std::vector<int>& best) {
-  const Study& s = ctx.study;
+  const study::Study& s = ctx.study;
   std::ostringstream o;
   o << fmt::format("# Control cases (thesis Table III) — dataset {}, {}, case 3 sensors {}\n\n", ctx.model.name, confidence_text(s),
                    id_list(best));
@@ -652,7 +622,7 @@ std::string dataset_report(const blm::BlmModel& m) {
 
 ExitCode run_dataset(Context& ctx) {
   const std::string text = dataset_report(ctx.model);
-  const json j = dataset_to_json(ctx.model);
+  const json j = study::dataset_to_json(ctx.model);
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
   else

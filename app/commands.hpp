@@ -3,10 +3,10 @@
 
 #include "app/errors.hpp"
 #include "app/inputs.hpp"
-#include "app/study.hpp"
 #include "blm/blm_model.hpp"
 #include "study/dataset_file.hpp"
 #include "study/stages.hpp"
+#include "study/study_file.hpp"
 
 #include <iosfwd>
 #include <optional>
@@ -35,7 +35,7 @@ struct GlobalOptions {
 /// Everything a command needs: the study, the BLM it runs on and the streams.
 struct Context {
   GlobalOptions global;
-  Study study;
+  study::Study study;
   blm::BlmModel model;
   std::ostream& out;
   std::ostream& err;

@@ -3,7 +3,6 @@
 
 #include "app/prbm_commands.hpp"
 #include "app/table.hpp"
-#include "app/units.hpp"
 #include "blm/control_law.hpp"
 #include "blm/sensor_selection.hpp"
 #include "fem/hinge_analysis.hpp"
@@ -15,6 +14,7 @@
 #include "reduction/viscoelastic_hinge.hpp"
 #include "study/models.hpp"
 #include "study/stages.hpp"
+#include "study/units.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -30,7 +30,7 @@ namespace flexgrip::app {
 
 using nlohmann::json;
 
-Report creep_table_report(const Study& study, const std::vector<study::HingeRelaxation>& rel, double seconds) {
+Report creep_table_report(const study::Study& study, const std::vector<study::HingeRelaxation>& rel, double seconds) {
   std::ostringstream md;
   md << fmt::format(
       "# Hinge relaxation — each hinge's viscoelastic spring, fitted to its 2-D viscoelastic FEM relaxation, "
@@ -86,7 +86,7 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
   const bool creep = !a.creep.empty();
   const std::string& path = creep ? a.creep : a.relaxation;
   const char* what = creep ? "creep compliance" : "relaxation modulus";
-  const auto [t, v] = parse_curve_csv(read_input_file(path, std::string(what) + " data"), path, what);
+  const auto [t, v] = study::parse_curve_csv(study::read_input_file(path, std::string(what) + " data"), path, what);
   const auto f = creep ? fem::fit_creep(t, v, a.per_decade) : fem::fit_relaxation(t, v, a.per_decade);
   std::ostringstream o;
   const double scale = creep ? v.front() : f.instantaneous;  // residuals relative to the data
@@ -113,7 +113,7 @@ using Files = std::vector<std::pair<std::string, std::string>>;
 
 /// The deformed hinge of a creep FEM at 0⁺ and at each time, as .vtu files and the .pvd that
 /// lists them with their times (ParaView plays it as a time series).
-Files creep_series_files(const Study& study, const study::CreepFem& c, bool binary) {
+Files creep_series_files(const study::Study& study, const study::CreepFem& c, bool binary) {
   const auto& h = *std::find_if(study.hinges.begin(), study.hinges.end(), [&](const auto& g) { return g.id == c.options.hinge; });
   const bool solid = c.options.model == study::HingeModelKind::solid;
   const fem::HingeAnalysisOptions analysis = fem::ViscoelasticHingeOptions{}.analysis;  // what study::creep_fem solves on
@@ -141,10 +141,10 @@ ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
   study::CreepFemOptions o;
   o.hinge = a.hinge;
   o.held = a.angle.empty() ? fem::HeldQuantity::moment : fem::HeldQuantity::angle;
-  o.value =
-      a.angle.empty() ? parse_quantity(a.moment, Dimension::moment, "--moment") : parse_quantity(a.angle, Dimension::angle, "--angle");
+  o.value = a.angle.empty() ? study::parse_quantity(a.moment, study::Dimension::moment, "--moment")
+                            : study::parse_quantity(a.angle, study::Dimension::angle, "--angle");
   o.model = a.model == "3d" ? study::HingeModelKind::solid : study::HingeModelKind::plane;
-  o.until = parse_quantity(a.until, Dimension::time, "--until");
+  o.until = study::parse_quantity(a.until, study::Dimension::time, "--until");
   if (a.vtu && ctx.global.out_dir.empty()) throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
   if (a.vtu_binary && !a.vtu) throw std::invalid_argument("--vtu-binary: needs --vtu");
   const auto c = study::creep_fem(ctx.study, o);
@@ -155,7 +155,7 @@ ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
 
 }  // namespace
 
-Report creep_fem_report(const Study& study, const study::CreepFem& c) {
+Report creep_fem_report(const study::Study& study, const study::CreepFem& c) {
   const bool relax = c.options.held == fem::HeldQuantity::angle;
   const double value = c.options.value;
   const auto& r = c.response;
@@ -217,7 +217,7 @@ ExitCode creep_hold(Context& ctx, const CreepArgs& a) {
 
 }  // namespace
 
-Report hold_report(const Study& study, const study::HoldStage& h) {
+Report hold_report(const study::Study& study, const study::HoldStage& h) {
   const auto& hold = h.hold;
   const bool force = h.mode == reduction::HoldMode::force;
   const double seconds = h.seconds;

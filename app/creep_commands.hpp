@@ -34,10 +34,10 @@ struct Report {
 };
 
 /// The relaxation table of `flexgrip creep` (K(t) of every hinge's fitted spring).
-[[nodiscard]] Report creep_table_report(const Study& study, const std::vector<study::HingeRelaxation>& relaxations, double seconds);
+[[nodiscard]] Report creep_table_report(const study::Study& study, const std::vector<study::HingeRelaxation>& relaxations, double seconds);
 /// `flexgrip creep hold`: the gripper during a hold and the control law after it.
-[[nodiscard]] Report hold_report(const Study& study, const study::HoldStage& hold);
+[[nodiscard]] Report hold_report(const study::Study& study, const study::HoldStage& hold);
 /// `flexgrip creep fem`: one hinge's viscoelastic FEM against its spring.
-[[nodiscard]] Report creep_fem_report(const Study& study, const study::CreepFem& fem);
+[[nodiscard]] Report creep_fem_report(const study::Study& study, const study::CreepFem& fem);
 
 }  // namespace flexgrip::app

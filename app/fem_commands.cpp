@@ -2,7 +2,6 @@
 
 #include "app/output_dir.hpp"
 #include "app/table.hpp"
-#include "app/units.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "fem/hinge_viscoelastic.hpp"
 #include "fem/leaf_spring.hpp"
@@ -17,6 +16,7 @@
 #include "study/models.hpp"
 #include "study/solves.hpp"
 #include "study/stages.hpp"
+#include "study/units.hpp"
 
 #include <fmt/format.h>
 #include <Eigen/LU>
@@ -48,12 +48,12 @@ fem::PlaneMode plane_mode(const std::string& s) {
   throw std::invalid_argument("--plane: \"" + s + "\" is not valid; expected stress or strain");
 }
 
-std::vector<double> quantity_list(const std::string& text, Dimension d, const std::string& option) {
+std::vector<double> quantity_list(const std::string& text, study::Dimension d, const std::string& option) {
   std::vector<double> out;
   if (text.empty() || text == "none") return out;
   std::stringstream ss(text);
   std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(parse_quantity(item, d, option));
+  while (std::getline(ss, item, ',')) out.push_back(study::parse_quantity(item, d, option));
   return out;
 }
 
@@ -63,7 +63,7 @@ void require_mesh(int along, int across) {
     throw std::invalid_argument("--across: " + std::to_string(across) + " is not valid; expected an even number 2..64");
 }
 
-const mesh::HingeGeometry& find_hinge(const Study& s, int id) {
+const mesh::HingeGeometry& find_hinge(const study::Study& s, int id) {
   for (const auto& h : s.hinges)
     if (h.id == id) return h;
   std::string ids;
@@ -98,7 +98,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
     d.youngs_modulus = ctx.study.material.youngs_modulus;
     d.poisson_ratio = ctx.study.material.poisson_ratio;
     d.pinned = a.pinned;
-    d.max_angle = parse_quantity(a.max_angle, Dimension::angle, "--max-angle");
+    d.max_angle = study::parse_quantity(a.max_angle, study::Dimension::angle, "--max-angle");
     if (!(d.max_angle >= 0.0 && d.max_angle < 0.5 * std::numbers::pi))
       throw InputError("--max-angle", a.max_angle, "expected 0 ≤ θ_max < 90 deg (0: the linear K0 step only)");
     d.title = fmt::format("flexgrip hinge {} ({}), {} support", h.id, ctx.study.material.name, a.pinned ? "pinned" : "free");
@@ -159,7 +159,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   return ExitCode::ok;
 }
 
-study::HingeTableOptions hinge_table_options(const HingesArgs& a, const Study& study) {
+study::HingeTableOptions hinge_table_options(const HingesArgs& a, const study::Study& study) {
   if (a.model != "2d" && a.model != "3d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
   const bool solid = a.model == "3d";
   require_mesh(a.along, a.across);
@@ -168,18 +168,19 @@ study::HingeTableOptions hinge_table_options(const HingesArgs& a, const Study& s
                                 std::to_string(a.layers) + " is not valid; expected 1..200 x 1..100 x 1..16");
   fem::HingeAnalysisOptions o;
   o.mode = plane_mode(a.plane);
-  o.max_angle = a.max_angle.empty() ? study.gripper.hinge_stroke : parse_quantity(a.max_angle, Dimension::angle, "--max-angle");
+  o.max_angle =
+      a.max_angle.empty() ? study.gripper.hinge_stroke : study::parse_quantity(a.max_angle, study::Dimension::angle, "--max-angle");
   if (!(o.max_angle > 0.0 && o.max_angle < 90 * deg))
     throw std::invalid_argument(fmt::format("--max-angle: {:g} deg is not valid; expected 0 < θ_max < 90 deg", o.max_angle / deg));
   if (a.intervals && (*a.intervals < 0 || *a.intervals > 100))
     throw std::invalid_argument("--intervals: " + std::to_string(*a.intervals) + " is not valid; expected 0..100 (0: K0 only)");
   o.angle_intervals = a.intervals ? *a.intervals : reduction::model_analysis(o.max_angle).angle_intervals;
-  o.axial_loads = quantity_list(a.axial_loads, Dimension::force, "--axial-loads");
+  o.axial_loads = quantity_list(a.axial_loads, study::Dimension::force, "--axial-loads");
   for (const double n : o.axial_loads)
     if (!(std::abs(n) <= 1e3))
       throw InputError("--axial-loads", fmt::format("{:g} N", n), "expected |N| <= 1000 N (a hinge's leaves buckle or yield far below)");
-  o.support_angles =
-      a.support_angles == "stroke" ? reduction::stroke_angles(o) : quantity_list(a.support_angles, Dimension::angle, "--support-angles");
+  o.support_angles = a.support_angles == "stroke" ? reduction::stroke_angles(o)
+                                                  : quantity_list(a.support_angles, study::Dimension::angle, "--support-angles");
   if (!(a.allowable_strain > 0.0 && a.allowable_strain < 1.0))
     throw std::invalid_argument(fmt::format("--allowable-strain: {:g} is not valid; expected 0 < strain < 1", a.allowable_strain));
   o.allowable_strain = a.allowable_strain;
@@ -208,7 +209,7 @@ std::string hinge_vtu(const mesh::HingeGeometry& hinge, bool solid, const fem::H
                : mesh::to_vtu(mesh::mesh_tfch_profile(hinge, options.mesh), points, cells, encoding);
 }
 
-HingeTableReport hinge_table_report(const Study& study, const study::HingeTable& table, bool vtu, mesh::VtuEncoding encoding) {
+HingeTableReport hinge_table_report(const study::Study& study, const study::HingeTable& table, bool vtu, mesh::VtuEncoding encoding) {
   const fem::HingeAnalysisOptions& o = table.options.analysis;
   const bool solid = table.options.model == study::HingeModelKind::solid;
   const std::string model_name = solid ? "3d" : "2d";
@@ -410,11 +411,12 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
 
 ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   require_mesh(a.along, a.across);
-  const fem::LeafSpring leaf{parse_quantity(a.length, Dimension::length, "--length"), parse_quantity(a.width, Dimension::length, "--width"),
-                             parse_quantity(a.thickness, Dimension::length, "--thickness")};
-  const study::LeafLoad load{
-      {parse_quantity(a.force_x, Dimension::force, "--force-x"), parse_quantity(a.force_y, Dimension::force, "--force-y")},
-      parse_quantity(a.moment, Dimension::moment, "--moment")};
+  const fem::LeafSpring leaf{study::parse_quantity(a.length, study::Dimension::length, "--length"),
+                             study::parse_quantity(a.width, study::Dimension::length, "--width"),
+                             study::parse_quantity(a.thickness, study::Dimension::length, "--thickness")};
+  const study::LeafLoad load{{study::parse_quantity(a.force_x, study::Dimension::force, "--force-x"),
+                              study::parse_quantity(a.force_y, study::Dimension::force, "--force-y")},
+                             study::parse_quantity(a.moment, study::Dimension::moment, "--moment")};
   fem::LeafSpringOptions o;
   o.mesh = {a.along, a.across};
   o.mode = plane_mode(a.plane);

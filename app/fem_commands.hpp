@@ -57,7 +57,7 @@ struct MeshArgs {
 };
 
 /// The hinge table's options from the command line; throws InputError for values out of range.
-[[nodiscard]] study::HingeTableOptions hinge_table_options(const HingesArgs& a, const Study& study);
+[[nodiscard]] study::HingeTableOptions hinge_table_options(const HingesArgs& a, const study::Study& study);
 
 /// The hinge table of a study as Markdown, JSON and CSV curves (used by `hinges` and `run`).
 struct HingeTableReport {
@@ -71,7 +71,7 @@ struct HingeTableReport {
 [[nodiscard]] std::string hinges_not_converged(const study::HingeTable& table);
 
 /// Formats a hinge table; with `vtu`, the deformed hinges at +θ_max as .vtu files too.
-[[nodiscard]] HingeTableReport hinge_table_report(const Study& study, const study::HingeTable& table, bool vtu,
+[[nodiscard]] HingeTableReport hinge_table_report(const study::Study& study, const study::HingeTable& table, bool vtu,
                                                   mesh::VtuEncoding encoding = mesh::VtuEncoding::ascii);
 
 /// A hinge's mesh of the 2-D or 3-D model (the options' mesh settings) as .vtu, deformed by `u`

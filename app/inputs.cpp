@@ -53,7 +53,7 @@ std::vector<int> id_list(const std::string& text, const std::string& option) {
   return ids;
 }
 
-std::vector<std::pair<int, double>> readings(const std::string& text, const Study& study) {
+std::vector<std::pair<int, double>> readings(const std::string& text, const study::Study& study) {
   std::vector<std::pair<int, double>> out;
   std::stringstream ss(text);
   std::string item;
@@ -69,11 +69,13 @@ std::vector<std::pair<int, double>> readings(const std::string& text, const Stud
       throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is not a sensor of the study");
     if (std::any_of(out.begin(), out.end(), [id](const auto& p) { return p.first == id; }))
       throw std::invalid_argument("--readings: sensor " + std::to_string(id) + " is given twice");
-    const Dimension d = it->unit == "m" ? Dimension::length : it->unit == "rad" ? Dimension::angle : Dimension::force;
+    const study::Dimension d = it->unit == "m"     ? study::Dimension::length
+                               : it->unit == "rad" ? study::Dimension::angle
+                                                   : study::Dimension::force;
     std::string value = item.substr(eq + 1);
     const bool has_unit = !value.empty() && std::isalpha(static_cast<unsigned char>(value.back()));
     if (!has_unit) value += " " + it->unit;
-    const double v = parse_quantity(value, d, "--readings: sensor " + std::to_string(id));
+    const double v = study::parse_quantity(value, d, "--readings: sensor " + std::to_string(id));
     // a reading of 10 km, 10 kN or 10⁴ rad is no gripper's
     if (!(std::abs(v) <= 1e4))
       throw InputError("--readings: sensor " + std::to_string(id), fmt::format("{:g} (SI)", v), "expected |reading| <= 1e4 (m, N or rad)");
@@ -83,7 +85,7 @@ std::vector<std::pair<int, double>> readings(const std::string& text, const Stud
   return out;
 }
 
-std::vector<double> value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option) {
+std::vector<double> value_list(const std::string& text, study::Dimension d, std::size_t count, const std::string& option) {
   std::vector<std::string> items;
   std::stringstream ss(text);
   std::string item;
@@ -102,8 +104,9 @@ std::vector<double> value_list(const std::string& text, Dimension d, std::size_t
   for (auto& it : items) {
     const bool bare = it.find_first_not_of("0123456789+-.eE ") == std::string::npos;
     if (bare && unit.empty())
-      throw std::invalid_argument(option + ": \"" + it + "\" has no unit; write one after the last value (" + accepted_units(d) + ")");
-    out.push_back(parse_quantity(bare ? it + " " + unit : it, d, option));
+      throw std::invalid_argument(option + ": \"" + it + "\" has no unit; write one after the last value (" + study::accepted_units(d) +
+                                  ")");
+    out.push_back(study::parse_quantity(bare ? it + " " + unit : it, d, option));
   }
   return out;
 }
@@ -141,39 +144,12 @@ std::vector<int> parse_sensor_list(const std::string& text, const std::string& o
   });
 }
 
-std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study) {
+std::vector<std::pair<int, double>> parse_readings(const std::string& text, const study::Study& study) {
   return on_one_line([&] { return readings(text, study); });
 }
 
-std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option) {
+std::vector<double> parse_value_list(const std::string& text, study::Dimension d, std::size_t count, const std::string& option) {
   return on_one_line([&] { return value_list(text, d, count, option); });
-}
-
-Curve parse_curve_csv(std::string_view text, const std::string& source, const std::string& what) {
-  Curve c;
-  int row = 0;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    std::string_view line = text.substr(start, end - start);
-    start = end + 1;
-    ++row;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line[0] == '#') continue;
-    const auto comma = line.find(',');
-    const auto t = comma == std::string_view::npos ? std::nullopt : strict_number(line.substr(0, comma));
-    const auto v = comma == std::string_view::npos ? std::nullopt : strict_number(line.substr(comma + 1));
-    if (t && v) {
-      c.times.push_back(*t);
-      c.values.push_back(*v);
-      continue;
-    }
-    if (c.times.empty()) continue;  // a header line
-    // the row by its number, not its text: the file may be anyone's
-    throw std::invalid_argument(
-        fmt::format("{}:{}: the row is not valid; expected two finite comma-separated numbers (time s, {})", source, row, what));
-  }
-  return c;
 }
 
 }  // namespace flexgrip::app

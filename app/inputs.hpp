@@ -3,9 +3,9 @@
 /// readings, --x/--u values) and the creep-fit CSV curves. Small and free of the solvers, so that
 /// the fuzz targets (tests/fuzz) build them alone.
 
-#include "app/study.hpp"
-#include "app/units.hpp"
 #include "study/input_file.hpp"
+#include "study/study_file.hpp"
+#include "study/units.hpp"
 
 #include <optional>
 #include <string>
@@ -14,10 +14,6 @@
 #include <vector>
 
 namespace flexgrip::app {
-
-using study::largest_input_file;
-using study::read_input_file;
-using study::strict_number;
 
 /// Parses "2,8,10" into ids; "" or "none" is the empty set. Throws std::invalid_argument.
 [[nodiscard]] std::vector<int> parse_id_list(const std::string& text, const std::string& option);
@@ -29,18 +25,11 @@ using study::strict_number;
 
 /// Parses "2=-10.1,8=-11.3N,10=-0.6 N" into (id, SI value) pairs; units follow each sensor's
 /// kind. Throws std::invalid_argument.
-[[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const Study& study);
+[[nodiscard]] std::vector<std::pair<int, double>> parse_readings(const std::string& text, const study::Study& study);
 
 /// Parses "a,b,c unit" lists (a bare number takes the unit written after the last value) of
 /// exactly `count` values (0: any number of them), SI. Throws std::invalid_argument naming the option.
-[[nodiscard]] std::vector<double> parse_value_list(const std::string& text, Dimension d, std::size_t count, const std::string& option);
-
-/// A measured curve for `flexgrip creep fit`: two comma-separated numbers per row (time s, value);
-/// '#' comments and header rows before the first number skipped. `source` names the file in
-/// messages, `what` the value column. Throws std::invalid_argument naming the row.
-struct Curve {
-  std::vector<double> times, values;
-};
-[[nodiscard]] Curve parse_curve_csv(std::string_view text, const std::string& source, const std::string& what);
+[[nodiscard]] std::vector<double> parse_value_list(const std::string& text, study::Dimension d, std::size_t count,
+                                                   const std::string& option);
 
 }  // namespace flexgrip::app

@@ -2,12 +2,11 @@
 
 #include "app/inputs.hpp"
 #include "app/output_dir.hpp"
-#include "app/study_document.hpp"
 #include "app/table.hpp"
 #include "study/optimize.hpp"
+#include "study/study_document.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -23,7 +22,8 @@ using json = nlohmann::json;
 
 std::string value_text(double v) { return fmt::format("{:.5g}", v); }
 
-std::string report_text(const Study& s, const study::DesignProblem& pb, const study::DesignResult& r, const std::string& study_path) {
+std::string report_text(const study::Study& s, const study::DesignProblem& pb, const study::DesignResult& r,
+                        const std::string& study_path) {
   std::string t = "# Design optimisation\n\n";
   const char* algorithm = pb.algorithm == study::DesignAlgorithm::slsqp ? "SLSQP"
                           : pb.algorithm == study::DesignAlgorithm::mma ? "MMA"
@@ -104,11 +104,11 @@ json point_json(const study::DesignPoint& d) {
 }  // namespace
 
 ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
-  const std::string source = study_source(ctx.global.study_path);
-  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
+  const std::string source = study::study_source(ctx.global.study_path);
+  const std::string text = study::with_overrides(study::study_toml_text(ctx.global.study_path), source, ctx.global.sets);
   const std::string table_source = a.optimize_file.empty() ? source : a.optimize_file;
   const std::string table_text =
-      a.optimize_file.empty() ? text : read_input_file(a.optimize_file, "an optimisation file (TOML with an [optimize] table)");
+      a.optimize_file.empty() ? text : study::read_input_file(a.optimize_file, "an optimisation file (TOML with an [optimize] table)");
   OptimizeSetup setup = read_optimize_setup(text, source, table_text, table_source, !a.optimize_file.empty());
   if (a.max_evaluations) setup.problem.max_evaluations = *a.max_evaluations;
   if (!ctx.global.quiet)

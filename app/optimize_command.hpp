@@ -3,9 +3,9 @@
 /// optimised (study/optimize.hpp), and its report and optimised study written.
 
 #include "app/commands.hpp"
-#include "app/study_document.hpp"
 #include "study/optimize.hpp"
 #include "study/optimize_file.hpp"
+#include "study/study_document.hpp"
 
 #include <memory>
 #include <optional>

@@ -3,12 +3,12 @@
 #include "app/viz_commands.hpp"
 #include "viz/plot.hpp"
 
-#include "app/dataset_io.hpp"
 #include "app/table.hpp"
 #include "blm/input_error.hpp"
 #include "fem/threads.hpp"
 #include "reduction/blm_validation.hpp"
 #include "reduction/model_limits.hpp"
+#include "study/dataset_file.hpp"
 
 #include "reduction/thesis_gripper.hpp"
 #include "study/mechanism_file.hpp"
@@ -118,11 +118,11 @@ ExitCode run_prbm(Context& ctx, const PrbmArgs& a) {
   blm::ParamVector x = ctx.study.x_bar;
   blm::InputVector u = ctx.study.u_nominal;
   if (!a.x.empty()) {
-    const auto v = parse_value_list(a.x, Dimension::length, static_cast<int>(x.size()), "--x");
+    const auto v = parse_value_list(a.x, study::Dimension::length, static_cast<int>(x.size()), "--x");
     x = Eigen::Map<const Eigen::VectorXd>(v.data(), x.size());
   }
   if (!a.u.empty()) {
-    const auto v = parse_value_list(a.u, Dimension::force, static_cast<int>(u.size()), "--u");
+    const auto v = parse_value_list(a.u, study::Dimension::force, static_cast<int>(u.size()), "--u");
     u = Eigen::Map<const Eigen::VectorXd>(v.data(), u.size());
   }
   const auto m = study::gripper_mechanism(ctx.study);
@@ -185,14 +185,14 @@ std::string sigma_text(const reduction::ComparisonOptions& co) {
 
 }  // namespace
 
-BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
+BlmReport blm_report(const study::Study& study, const study::BlmStage& stage) {
   const auto& b = stage.model;
   const auto& c = stage.comparison;
   const auto& co = stage.comparison_options;
   const auto& g = stage.grasp;
   const auto& m = stage.mechanism;
   std::string text = dataset_report(b);
-  json j = dataset_to_json(b);
+  json j = study::dataset_to_json(b);
 
   std::ostringstream md;
   md << fmt::format(
@@ -250,7 +250,7 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
               std::to_string(g.dropped), std::to_string(g.infeasible), std::to_string(g.failed),
               fmt::format("{:.2f}", g.mean_external_force), fmt::format("{:.2f} … {:.2f}", g.min_force, g.max_force)});
   md << gt.markdown();
-  const int constraints = 2 * study.contact_count();  // each contact's upper and lower bound (Study::z_score)
+  const int constraints = 2 * study.contact_count();  // each contact's upper and lower bound (study::Study::z_score)
   md << fmt::format("\nNominal confidence of the control law: {} (z = {:.3f} per constraint over {} constraints).\n",
                     study.confidence_mode == blm::ConfidenceMode::joint
                         ? "joint " + fmt::format("{:g} %", 100 * study.confidence_level)
@@ -307,7 +307,7 @@ BlmReport blm_report(const Study& study, const study::BlmStage& stage) {
   }
   md << fmt::format("\n{:.2f} s in all.\n", stage.seconds);
   text += md.str();
-  return {text, j.dump(2), dataset_to_json(b).dump(2) + "\n", csv.str(), warning};
+  return {text, j.dump(2), study::dataset_to_json(b).dump(2) + "\n", csv.str(), warning};
 }
 
 ExitCode run_blm(Context& ctx, const BlmArgs& a) {
@@ -326,7 +326,7 @@ std::string force_cell(double f) { return f < 0.0 ? std::string("no equilibrium"
 }  // namespace
 
 ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
-  const std::vector<double> fas = parse_value_list(a.fa, Dimension::force, 0, "--fa");
+  const std::vector<double> fas = parse_value_list(a.fa, study::Dimension::force, 0, "--fa");
   if (fas.empty()) throw InputError("--fa", "\"" + a.fa + "\"", "expected one or more actuator forces, e.g. \"20,30,40,47 N\"");
   const auto m = study::gripper_mechanism(ctx.study);
   double mu = a.friction.value_or(ctx.study.gripper.friction);
@@ -336,8 +336,8 @@ ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
     const auto at = a.match_gap.find(" at ");
     if (at == std::string::npos)
       throw InputError("--match-gap", "\"" + a.match_gap + "\"", "expected \"GAP at F_A\", e.g. \"2 N at 20 N\" (thesis Fig. 15)");
-    const double gap = parse_quantity(a.match_gap.substr(0, at), Dimension::force, "--match-gap");
-    const double fa = parse_quantity(a.match_gap.substr(at + 4), Dimension::force, "--match-gap");
+    const double gap = study::parse_quantity(a.match_gap.substr(0, at), study::Dimension::force, "--match-gap");
+    const double fa = study::parse_quantity(a.match_gap.substr(at + 4), study::Dimension::force, "--match-gap");
     if (!(gap > 0.0)) throw InputError("--match-gap", fmt::format("{:g} N", gap), "expected a gap > 0 N");
     mu = study::fit_path_friction(ctx.study, m, fa, gap);
     fitted = fmt::format("μ = {:.4f} fitted so that the path model adds {:g} N at f_a = {:g} N.\n\n", mu, gap, fa);

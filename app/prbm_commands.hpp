@@ -3,10 +3,10 @@
 /// equilibrium, and the BLM matrices regenerated from it (docs/gripper-model.md).
 
 #include "app/commands.hpp"
-#include "app/units.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/mechanism_file.hpp"
 #include "study/stages.hpp"
+#include "study/units.hpp"
 #include "study/validation.hpp"
 
 #include <optional>
@@ -63,6 +63,6 @@ struct BlmReport {
   /// (one sentence; empty when none): what `flexgrip run` warns about and puts in its summary.
   std::string beyond_fit;
 };
-[[nodiscard]] BlmReport blm_report(const Study& study, const study::BlmStage& stage);
+[[nodiscard]] BlmReport blm_report(const study::Study& study, const study::BlmStage& stage);
 
 }  // namespace flexgrip::app

@@ -2,22 +2,22 @@
 
 #include "app/cache_key.hpp"
 #include "app/creep_commands.hpp"
-#include "app/dataset_io.hpp"
 #include "app/fem_commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/prbm_commands.hpp"
 #include "app/table.hpp"
 #include "app/viz_commands.hpp"
-#include "app/yaml_study.hpp"
 #include "blm/sensor_selection.hpp"
 #include "blm/thesis_tables.hpp"
 #include "fem/library_versions.hpp"
 #include "mesh/hinge_geometry.hpp"
 #include "mesh/library_versions.hpp"
+#include "study/dataset_file.hpp"
 #include "study/models.hpp"
 #include "study/optimize_file.hpp"
 #include "study/run.hpp"
 #include "study/stages.hpp"
+#include "study/yaml_study.hpp"
 #include "viz/library_versions.hpp"
 
 #include <cmark-gfm-core-extensions.h>
@@ -71,29 +71,6 @@ void write_file(const fs::path& p, const std::string& content) {
   write_whole_file(p, content, p, Sync::staged);  // the scratch folder is renamed into place whole
 }
 
-/// The named top-level tables of a study, re-serialised: the inputs of a stage. A stage keyed
-/// on {"material", "hinges"} is not invalidated by a new sensor noise. A dotted name
-/// ("gripper.hinge_stroke") is that one key of its table.
-std::string study_sections(const std::string& text, const std::vector<std::string>& names) {
-  const toml::table t = toml::parse(text);
-  std::ostringstream o;
-  for (const auto& n : names)
-    if (const auto dot = n.find('.'); dot != std::string::npos) {
-      if (const toml::node* v = t.at_path(n).node()) {
-        toml::table one;
-        one.insert(n.substr(dot + 1), *v);
-        o << "[" << n.substr(0, dot) << "]\n" << one << "\n";
-      }
-    } else if (const toml::node* v = t.get(n)) {
-      o << "[" << n << "]\n";
-      if (const auto* tab = v->as_table())
-        o << *tab << "\n";
-      else if (const auto* arr = v->as_array())
-        o << *arr << "\n";
-    }
-  return o.str();
-}
-
 /// The figures stage's Markdown as blocks (an image and its caption) by the stage each
 /// illustrates, so that the report shows a figure beside its tables; "" for the design at a
 /// glance (the gripper), the figures stage itself for one that has no other place.
@@ -126,13 +103,6 @@ std::string demote_headings(const std::string& md) {
     out << (!fence && !line.empty() && line[0] == '#' ? "##" + line : line) << "\n";
   }
   return out.str();
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
 }
 
 /// GitHub-flavoured Markdown (tables) to an HTML body with cmark-gfm.
@@ -285,10 +255,6 @@ struct StageCallbacks final : study::StageStore {
   void keep(const std::string& stage, study::StudyRun& run) override { on_keep(stage, run); }
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 /// Writes a stage's files into its folder.
 void write_files(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& files) {
   for (const auto& [name, content] : files) write_file(dir / name, content);
@@ -402,7 +368,7 @@ std::string thesis_comparison(const Context& ctx, const std::vector<study::Hinge
 /// report's "What to change" (a failure there is said in it, never a failed stage).
 json sensitivities_facts(const Context& ctx, const std::string& text) {
   try {
-    const std::string toml = study_text_is_yaml(ctx.global) ? toml_from_yaml(text, ctx.study.source).toml : text;
+    const std::string toml = study_text_is_yaml(ctx.global) ? study::toml_from_yaml(text, ctx.study.source).toml : text;
     const study::DesignSensitivities d = study::design_sensitivities(toml, ctx.study.source);
     json values = json::array(), constraints = json::array();
     for (std::size_t i = 0; i < d.variables.size(); ++i)
@@ -619,7 +585,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   std::vector<std::string> wanted;
   std::stringstream list(a.stages);
   for (std::string id; !a.stages.empty() && std::getline(list, id, ',');) wanted.push_back(id);
-  const Study& st = ctx.study;
+  const study::Study& st = ctx.study;
   const bool has_tfch = !st.hinges.empty();
   const auto unavailable = [&](const std::string& n) { return study::stage_unavailable(st, n, ctx.model.name); };
   const std::vector<std::string> to_run = study::stages_to_run(st, wanted, ctx.model.name, "--stages");
@@ -649,8 +615,8 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
 
   // Results in memory, each computed at most once in this run (study::StudyRun); a stage served
   // from the cache leaves them uncomputed and its facts restored.
-  const blm::BlmModel thesis_dataset = load_dataset("thesis");
-  const bool thesis_design = study::same_design(st, parse_study(default_study_text(), "<default>"));
+  const blm::BlmModel thesis_dataset = study::load_dataset("thesis");
+  const bool thesis_design = study::same_design(st, study::parse_study(study::default_study_text(), "<default>"));
   std::map<std::string, json> facts;
   study::RunOptions run_options;
   run_options.progress = [&](const fem::HingeResponse& r, int done, int total) {
@@ -663,24 +629,18 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
 
   std::vector<StageSpec> specs;
   const std::vector<std::string> fem_inputs{"material", "hinges", "creep", "gripper.hinge_stroke"};
-  specs.push_back({"hinges", "Hinge stiffness — 2-D nonlinear FEM", fem_inputs, 2.0, [&](const fs::path& dir, json& f) {
-                     const auto& t = run.hinge_table();
-                     const auto r = hinge_table_report(st, t, true);
-                     write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
-                     write_files(dir, r.vtu_files);
-                     f = {{"hinges", hinge_facts(t)}};
-                     if (!t.converged()) throw NoConvergence(hinges_not_converged(t));
-                     return r.markdown;
-                   }});
-  specs.push_back({"hinges-3d", "Hinge stiffness — 3-D FEM (T10)", fem_inputs, 45.0, [&](const fs::path& dir, json& f) {
-                     const auto& t = run.hinge_table_3d();
-                     const auto r = hinge_table_report(st, t, true);
-                     write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
-                     write_files(dir, r.vtu_files);
-                     f = {{"hinges", hinge_facts(t)}};
-                     if (!t.converged()) throw NoConvergence(hinges_not_converged(t));
-                     return r.markdown;
-                   }});
+  const auto hinge_stage = [&](const study::HingeTable& t, const fs::path& dir, json& f) {
+    const auto r = hinge_table_report(st, t, true);
+    write_files(dir, {{"hinges.md", r.markdown}, {"hinges.json", r.json}, {"hinge_curves.csv", r.curves_csv}});
+    write_files(dir, r.vtu_files);
+    f = {{"hinges", hinge_facts(t)}};
+    if (!t.converged()) throw NoConvergence(hinges_not_converged(t));
+    return r.markdown;
+  };
+  specs.push_back({"hinges", "Hinge stiffness — 2-D nonlinear FEM", fem_inputs, 2.0,
+                   [&](const fs::path& dir, json& f) { return hinge_stage(run.hinge_table(), dir, f); }});
+  specs.push_back({"hinges-3d", "Hinge stiffness — 3-D FEM (T10)", fem_inputs, 45.0,
+                   [&](const fs::path& dir, json& f) { return hinge_stage(run.hinge_table_3d(), dir, f); }});
   specs.push_back({"creep", "Creep and relaxation", {}, 2.0, [&](const fs::path& dir, json& f) {
                      const auto& creep = run.creep();  // its relaxations computed with the hinge table when that ran first
                      const auto table = creep_table_report(st, creep.relaxations, creep.relaxation_seconds);
@@ -717,7 +677,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
            in_use["most_deflected"] = {{"hinge", g.most_deflected.name},
                                        {"deflection", g.most_deflected.deflection},
                                        {"fitted_range", g.most_deflected.fitted_range}};
-         f = {{"dataset", dataset_to_json(run.blm().model)},
+         f = {{"dataset", study::dataset_to_json(run.blm().model)},
               {"hinges_in_use", in_use},
               {"grasp",
                {{"samples", g.samples},
@@ -872,8 +832,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     rec.name = s.name;
     rec.title = s.title;
     const std::string inputs =
-        s.inputs.empty() ? text
-                         : study_sections(study_text_is_yaml(ctx.global) ? toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
+        s.inputs.empty()
+            ? text
+            : study::study_sections(study_text_is_yaml(ctx.global) ? study::toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
     rec.key = sha256(fmt::format("flexgrip {} build {}\nstage {}\n{}", version, build_id(), s.name, inputs));
     dir = root / s.name;
     cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);
@@ -901,7 +862,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     rec.cached_build = fs::exists(dir / ".build") ? read_file(dir / ".build") : "";
     for (const char* f : {".section.md", ".facts.json", ".build", ".files.json"}) fs::remove(dir / f);
     rec.cached = true;
-    if (s.name == "blm") r.use_regenerated(dataset_from_json(facts["blm"]["dataset"], "the blm stage's cache entry"));
+    if (s.name == "blm") r.use_regenerated(study::dataset_from_json(facts["blm"]["dataset"], "the blm stage's cache entry"));
     finish();
     return true;
   };
@@ -1028,7 +989,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   if (!thesis_design && thesis_sizes)
     md << "## Appendix: the thesis gripper's reference numbers beside this design\n\nThis study's design differs from the thesis "
           "gripper ("
-       << study::design_differences(st, parse_study(default_study_text(), "<default>"))
+       << study::design_differences(st, study::parse_study(study::default_study_text(), "<default>"))
        << "), so the thesis's numbers below are for orientation only.\n\n"
        << demote_headings(comparison);
   const std::string report = md.str();
@@ -1057,21 +1018,14 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     if (!e.is_directory()) files.push_back(fs::relative(e.path(), root).generic_string());
   files.push_back("manifest.json");
   std::sort(files.begin(), files.end());
-  const json manifest = {{"flexgrip_version", version},
-                         {"build_id", build_id()},
-                         {"source_commit", source_commit()},
-                         {"source_modified", std::string(source_commit()).ends_with("-dirty")},
-                         {"created", utc_now()},
-                         {"study", ctx.study.source},
-                         {"study_name", ctx.study.name},
-                         {"input_hash", input_hash},
-                         {"input_hash_algorithm", "sha256"},
-                         {"dataset", ctx.model.name},
-                         {"libraries", libs},
-                         {"stages", stages},
-                         {"total_seconds", seconds_since(t_start)},
-                         {"cache", cache.empty() ? json(nullptr) : json(cache.string())},
-                         {"files", files}};
+  json manifest = provenance(ctx.study.source, text);
+  manifest.update({{"study_name", ctx.study.name},
+                   {"dataset", ctx.model.name},
+                   {"libraries", libs},
+                   {"stages", stages},
+                   {"total_seconds", seconds_since(t_start)},
+                   {"cache", cache.empty() ? json(nullptr) : json(cache.string())},
+                   {"files", files}});
   write_file(root / "manifest.json", manifest.dump(2) + "\n");
 
   check_replaceable(target);  // again: the folder may have changed during the stages

@@ -3,17 +3,16 @@
 #include "app/cache_key.hpp"
 #include "app/inputs.hpp"
 #include "app/output_dir.hpp"
-#include "app/study_document.hpp"
 #include "app/table.hpp"
-#include "app/toml_section.hpp"
 #include "fem/threads.hpp"
+#include "study/study_document.hpp"
 #include "study/study_keys.hpp"
 #include "study/sweep.hpp"
 #include "study/sweep_file.hpp"
+#include "study/toml_section.hpp"
 #include "viz/plot.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 #ifdef FLEXGRIP_MPI
@@ -55,10 +54,6 @@ using study::SweepCase;
 using study::SweepParameter;
 
 constexpr const char* version = FLEXGRIP_VERSION;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 json case_json(const SweepCase& c) {
   json m = json::array();
@@ -102,20 +97,13 @@ std::string read_entry(const fs::path& entry, const std::string& key, SweepCase&
   return "";
 }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
 /// Runs case i of the sweep (from its cache entry when there is one) and stores it.
 class CaseRunner {
  public:
   /// @param rerun_failed  a cached case that failed is solved again (--rerun-failed)
   CaseRunner(const std::string& text, std::string source, const study::SweepSetup& parsed, fs::path cache, bool refresh, bool rerun_failed,
              int rank)
-      : variation_(parse_study(text, source), parameter_values(parsed), "sweep.parameters"),
+      : variation_(study::parse_study(text, source), parameter_values(parsed), "sweep.parameters"),
         source_(std::move(source)),
         parsed_(parsed),
         cache_(std::move(cache)),
@@ -134,7 +122,7 @@ class CaseRunner {
   SweepCase run(const std::vector<double>& values, bool& cached) {
     cached = false;
     std::string text;  // the case's study, canonical: what its cache entry is keyed by
-    Study s;
+    study::Study s;
     SweepCase c;
     c.values = values;
     try {
@@ -495,20 +483,20 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   }
 #endif
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string source = study_source(ctx.global.study_path);
-  const std::string text = with_overrides(study_toml_text(ctx.global.study_path), source, ctx.global.sets);
-  const StudyDocument doc(text, source);
+  const std::string source = study::study_source(ctx.global.study_path);
+  const std::string text = study::with_overrides(study::study_toml_text(ctx.global.study_path), source, ctx.global.sets);
+  const study::StudyDocument doc(text, source);
   const std::string sweep_source = a.sweep_file.empty() ? source : a.sweep_file;
   study::SweepSetup parsed = study::read_sweep_setup(
-      a.sweep_file.empty() ? text : read_input_file(a.sweep_file, "a sweep file (TOML with a [sweep] table)"), sweep_source, doc);
+      a.sweep_file.empty() ? text : study::read_input_file(a.sweep_file, "a sweep file (TOML with a [sweep] table)"), sweep_source, doc);
   parsed.options.classify = [](const std::exception& e) { return static_cast<int>(exit_code(e)); };
   auto points = study::sweep_points(parsed.plan);
   const std::size_t all_cases = points.size();
   if (!a.slice.empty()) {
     // a task of a job array: its share of the cases, into the cache only
     const std::size_t slash = a.slice.find('/');
-    const auto k = strict_number(a.slice.substr(0, slash == std::string::npos ? 0 : slash));
-    const auto n = slash == std::string::npos ? std::nullopt : strict_number(a.slice.substr(slash + 1));
+    const auto k = study::strict_number(a.slice.substr(0, slash == std::string::npos ? 0 : slash));
+    const auto n = slash == std::string::npos ? std::nullopt : study::strict_number(a.slice.substr(slash + 1));
     if (!k || !n || *k != std::round(*k) || *n != std::round(*n) || *n < 1 || *k < 0 || *k >= *n)
       throw InputError("--slice", "\"" + a.slice + "\"",
                        "expected K/N with 0 ≤ K < N, e.g. --slice $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
@@ -768,18 +756,9 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   out.write("sweep.md", md);
   std::vector<std::string> files = out.files();
   files.push_back("manifest.json");
-  out.write("manifest.json", json{{"flexgrip_version", version},
-                                  {"build_id", build_id()},
-                                  {"source_commit", source_commit()},
-                                  {"source_modified", std::string(source_commit()).ends_with("-dirty")},
-                                  {"command", "sweep"},
-                                  {"study", source},
-                                  {"input_hash", sha256(text)},
-                                  {"input_hash_algorithm", "sha256"},
-                                  {"created", utc_now()},
-                                  {"files", files}}
-                                     .dump(2) +
-                                 "\n");
+  json manifest = provenance(source, text);
+  manifest.update({{"command", "sweep"}, {"files", files}});
+  out.write("manifest.json", manifest.dump(2) + "\n");
   out.commit();
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";

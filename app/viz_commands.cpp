@@ -4,25 +4,19 @@
 #include "app/creep_commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/prbm_commands.hpp"
-#include "app/units.hpp"
 #include "blm/control_law.hpp"
 #include "blm/feasible_region.hpp"
-#include "fem/element/tet10.hpp"
-#include "fem/hinge_analysis.hpp"
-#include "mesh/mirror_symmetry.hpp"
-#include "mesh/tfch_profile.hpp"
-#include "mesh/tfch_solid.hpp"
 #include "reduction/blm_validation.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
 #include "study/models.hpp"
 #include "study/scene.hpp"
 #include "study/solves.hpp"
+#include "study/units.hpp"
 #include "viz/plot.hpp"
 #include "viz/renderer.hpp"
 
 #include <fmt/format.h>
-#include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -62,7 +56,7 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   const auto it = std::find_if(ctx.study.hinges.begin(), ctx.study.hinges.end(), [&](const auto& h) { return h.id == a.id; });
   if (it == ctx.study.hinges.end())
     throw std::invalid_argument("--id: " + std::to_string(a.id) + " is not valid; no such hinge in the study");
-  const double angle = parse_quantity(a.angle, Dimension::angle, "--angle");
+  const double angle = study::parse_quantity(a.angle, study::Dimension::angle, "--angle");
   if (a.field != "von_mises" && a.field != "strain" && a.field != "displacement")
     throw std::invalid_argument("--field: \"" + a.field + "\" is not valid; expected von_mises, strain or displacement");
   viz::RenderOptions o;
@@ -72,40 +66,24 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
   o.camera = camera_preset(a.camera, viz::CameraPreset::isometric);
   o.edges = !a.no_edges;
 
-  const auto r = study::deformed_hinge(ctx.study, *it, angle);
-  if (!r.converged) {
-    ctx.err << "flexgrip: error: render: " << r.message << "\n";
+  const auto kind = a.field == "von_mises" ? study::HingeField::von_mises
+                    : a.field == "strain"  ? study::HingeField::strain
+                                           : study::HingeField::displacement;
+  study::HingeScene h;
+  try {
+    h = study::hinge_scene(ctx.study, *it, angle, kind, o.edges, !a.no_ghost);
+  } catch (const NoConvergence& e) {
+    ctx.err << "flexgrip: error: render: " << e.what() << "\n";
     return ExitCode::no_convergence;
-  }
-  const auto m = mesh::mesh_tfch_solid(*it, study::deformed_hinge_options(angle).mesh_3d);
-  // nodal values: element values averaged at the nodes, or |u|
-  std::vector<double> nodal(static_cast<std::size_t>(m.node_count()), 0.0);
-  if (a.field == "displacement") {
-    for (int n = 0; n < m.node_count(); ++n) nodal[static_cast<std::size_t>(n)] = 1e3 * r.displacement_at_max.segment<3>(3 * n).norm();
-  } else {
-    nodal = study::nodal_average(m.elements, m.node_count(), [&](std::size_t e) {
-      const auto& st = r.states_at_max[e];
-      return a.field == "von_mises" ? st.von_mises / 1e6 : 100.0 * st.max_principal_strain;
-    });
   }
   o.field_label = a.field == "von_mises" ? "von Mises stress" : a.field == "strain" ? "max principal strain" : "displacement";
   o.field_unit = a.field == "von_mises" ? "MPa" : a.field == "strain" ? "%" : "mm";
-  o.title = fmt::format("Hinge {} rotated {:g} deg (3-D T10, {} elements, block free)", a.id, angle / deg, m.element_count());
-  Eigen::VectorXd u = r.displacement_at_max;
-  if (angle < 0) u = -u;  // the sweep runs to +|θ|; a negative angle mirrors its sense (display only)
-  const auto deformed = study::boundary_surface(m, u, nodal, o.edges);
-  auto undeformed = study::boundary_surface(m, Eigen::VectorXd(), std::vector<double>(nodal.size(), 0.0), false);
-  std::vector<viz::SurfaceMesh> scene{deformed};
-  for (auto& f : study::hinge_furniture(m, u, angle, o.labels)) scene.push_back(std::move(f));
-  if (!a.no_ghost) {
-    scene.push_back(std::move(undeformed));
-    scene.back().field.clear();
-    scene.back().colour = {0.55f, 0.55f, 0.58f, 0.28f};
-  }
+  o.title = fmt::format("Hinge {} rotated {:g} deg (3-D T10, {} elements, block free)", a.id, angle / deg, h.elements);
+  o.labels = std::move(h.scene.labels);
   o.scale_bar = true;
-  const viz::Image image = viz::render_scene(scene, o);
+  const viz::Image image = viz::render_scene(h.scene.meshes, o);
   write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
-  const double lo = *std::min_element(nodal.begin(), nodal.end()), hi = *std::max_element(nodal.begin(), nodal.end());
+  const double lo = h.field_min, hi = h.scene.field_peak;
   if (ctx.global.json)
     ctx.out << nlohmann::json{{"file", a.out},
                               {"width", image.width},
@@ -116,7 +94,7 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
                               {"unit", o.field_unit},
                               {"min", lo},
                               {"max", hi},
-                              {"elements", m.element_count()}}
+                              {"elements", h.elements}}
                    .dump(2)
             << "\n";
   else
@@ -161,7 +139,7 @@ viz::Plot hinge_plot(const study::HingeTable& table, const std::string& what) {
 
 std::vector<double> creep_plot_times() { return reduction::log_times(0.1, 1e5, 61); }
 
-viz::Plot creep_plot(const Study& study, const std::vector<study::HingeRelaxation>& rel) {
+viz::Plot creep_plot(const study::Study& study, const std::vector<study::HingeRelaxation>& rel) {
   viz::Plot p;
   p.title =
       study.prony_source == "assumed" ? "Hinge relaxation, held small angle (assumed PA2200 series)" : "Hinge relaxation, held small angle";
@@ -204,8 +182,7 @@ viz::Plot blm_plot(const study::BlmStage& stage) {
 
 viz::Plot control_plot(const Context& ctx) {
   const std::vector<int> ids = ctx.study.chosen_sensors();
-  const auto sm = blm::make_sensor_model(ctx.model, ctx.study.sensors, ids);
-  const auto post = blm::estimate_parameters(ctx.study.prior(), sm, Eigen::VectorXd());
+  const auto post = study::posterior(ctx.model, ctx.study, ids);
   const blm::Direction axis = ctx.study.rank_direction;
   const std::string fe_name = "f_e," + blm::to_string(axis);
   const blm::ControlProblem cp(ctx.model, ctx.model.x_bar, post.cov, axis, ctx.study.control_options());
@@ -286,31 +263,27 @@ struct GripperPose {
   blm::ParamVector x;
   blm::InputVector u;
   reduction::Equilibrium e;
-  std::vector<double> radius;  ///< per circle of the object, that of the first contact touching it, m
-  std::string forces;          ///< the contact forces, "7.68, 3.50, …" (N)
+  std::string forces;  ///< the contact forces, "7.68, 3.50, …" (N)
 };
 
 GripperPose gripper_pose(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a) {
-  GripperPose g{ctx.study.x_bar, ctx.study.u_nominal, {}, {}, {}};
+  GripperPose g{ctx.study.x_bar, ctx.study.u_nominal, {}, {}};
   if (!a.x.empty()) {
-    const auto v = parse_value_list(a.x, Dimension::length, static_cast<int>(g.x.size()), "--x");
+    const auto v = parse_value_list(a.x, study::Dimension::length, static_cast<int>(g.x.size()), "--x");
     g.x = Eigen::Map<const Eigen::VectorXd>(v.data(), g.x.size());
   }
-  g.u(2) = parse_quantity(a.fa, Dimension::force, "--fa");
-  g.u(1) = parse_quantity(a.fe, Dimension::force, "--fe");
+  g.u(2) = study::parse_quantity(a.fa, study::Dimension::force, "--fa");
+  g.u(1) = study::parse_quantity(a.fe, study::Dimension::force, "--fe");
   if (!(g.u(2) >= 0.0 && g.u(2) <= 200.0)) throw std::invalid_argument(fmt::format("--fa: {:g} N is not valid; expected 0..200 N", g.u(2)));
   g.e = study::grasp_at(ctx.study, m, g.x, g.u);
   if (!g.e.converged) throw NoConvergence("render gripper: " + g.e.message);
-  g.radius.assign(static_cast<std::size_t>(m.circles), 0.0);
-  for (const auto& c : m.contacts)
-    if (g.radius[static_cast<std::size_t>(c.circle)] == 0.0) g.radius[static_cast<std::size_t>(c.circle)] = c.radius;
   for (Eigen::Index i = 0; i < g.e.contact_forces.size(); ++i) g.forces += fmt::format("{}{:.2f}", i ? ", " : "", g.e.contact_forces(i));
   return g;
 }
 
 viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a, const GripperPose& pose) {
   const auto unloaded = study::unloaded_pose(ctx.study, m);  // hinges at their neutral angles
-  viz::Schematic s = study::gripper_schematic(m, pose.x, pose.u, pose.e, pose.radius, &unloaded);
+  viz::Schematic s = study::gripper_schematic(m, pose.x, pose.u, pose.e, &unloaded);
   s.width = a.width;
   s.height = a.height;
   return viz::draw_schematic(s);
@@ -321,7 +294,7 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
 /// The gripper in 3-D (OSMesa): study::gripper_scene at the pose, viewed obliquely, coloured by
 /// the hinges' strain.
 viz::Image gripper_render(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a, const GripperPose& pose) {
-  study::Scene scene = study::gripper_scene(ctx.study, m, pose.x, pose.e, pose.radius);
+  study::Scene scene = study::gripper_scene(ctx.study, m, pose.x, pose.e);
   viz::RenderOptions o;
   o.labels = std::move(scene.labels);
   o.width = a.width;

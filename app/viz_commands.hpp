@@ -40,7 +40,7 @@ void render_gripper(const Context& ctx, const reduction::Mechanism& mechanism, c
 
 /// The plots, each from the result it shows (nothing is solved here).
 [[nodiscard]] viz::Plot hinge_plot(const study::HingeTable& table, const std::string& what);  ///< stiffness | moment | strain
-[[nodiscard]] viz::Plot creep_plot(const Study& study, const std::vector<study::HingeRelaxation>& relaxations);
+[[nodiscard]] viz::Plot creep_plot(const study::Study& study, const std::vector<study::HingeRelaxation>& relaxations);
 [[nodiscard]] std::vector<double> creep_plot_times();  ///< the times creep_plot's relaxations need, s
 [[nodiscard]] viz::Plot blm_plot(const study::BlmStage& stage);
 [[nodiscard]] viz::Plot sensors_plot(const std::vector<blm::SubsetEvaluation>& all);

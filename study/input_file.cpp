@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -59,6 +60,33 @@ std::optional<double> strict_number(std::string_view field) {
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc() || ptr == first || ptr != last || !std::isfinite(v)) return std::nullopt;
   return v;
+}
+
+Curve parse_curve_csv(std::string_view text, const std::string& source, const std::string& what) {
+  Curve c;
+  int row = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    std::string_view line = text.substr(start, end - start);
+    start = end + 1;
+    ++row;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty() || line[0] == '#') continue;
+    const auto comma = line.find(',');
+    const auto t = comma == std::string_view::npos ? std::nullopt : strict_number(line.substr(0, comma));
+    const auto v = comma == std::string_view::npos ? std::nullopt : strict_number(line.substr(comma + 1));
+    if (t && v) {
+      c.times.push_back(*t);
+      c.values.push_back(*v);
+      continue;
+    }
+    if (c.times.empty()) continue;  // a header line
+    // the row by its number, not its text: the file may be anyone's
+    throw std::invalid_argument(
+        fmt::format("{}:{}: the row is not valid; expected two finite comma-separated numbers (time s, {})", source, row, what));
+  }
+  return c;
 }
 
 }  // namespace flexgrip::study

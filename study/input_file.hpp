@@ -1,11 +1,12 @@
 #pragma once
 /// @file Reading an input file whole, and a strict number: what every reader of flexgrip's
-/// formats (studies, datasets, measured curves) starts from.
+/// formats (studies, datasets, measured curves) starts from, and the measured curves' CSV.
 
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace flexgrip::study {
 
@@ -20,5 +21,13 @@ inline constexpr std::size_t largest_input_file = std::size_t{64} << 20;
 /// `field` as a finite number, the whole of it (spaces around allowed; a leading + too); empty
 /// otherwise. One cell of the CSV files flexgrip reads.
 [[nodiscard]] std::optional<double> strict_number(std::string_view field);
+
+/// A measured curve (the creep fit's relaxation or creep data): two comma-separated numbers per
+/// row (time s, value); '#' comments and header rows before the first number skipped. `source` names the file in
+/// messages, `what` the value column. Throws std::invalid_argument naming the row.
+struct Curve {
+  std::vector<double> times, values;
+};
+[[nodiscard]] Curve parse_curve_csv(std::string_view text, const std::string& source, const std::string& what);
 
 }  // namespace flexgrip::study

@@ -107,8 +107,7 @@ struct DesignEvaluator::Impl {
   }
 
   static std::unique_ptr<blm::ControlProblem> control_problem(const Study& s, const blm::BlmModel& model, const std::vector<int>& sensors) {
-    const auto sm = blm::make_sensor_model(model, s.sensors, sensors);
-    const auto post = blm::estimate_parameters(s.prior(), sm, Eigen::VectorXd());
+    const auto post = posterior(model, s, sensors);
     return std::make_unique<blm::ControlProblem>(model, model.x_bar, post.cov, s.rank_direction, s.control_options());
   }
 

@@ -5,7 +5,9 @@
 #include "fem/hinge_analysis.hpp"
 #include "mesh/mirror_symmetry.hpp"
 #include "mesh/tfch_profile.hpp"
+#include "mesh/tfch_solid.hpp"
 #include "study/models.hpp"
+#include "study/solves.hpp"
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
@@ -209,21 +211,20 @@ viz::SurfaceMesh extruded_profile(const std::vector<Eigen::Vector2d>& xy, const 
 
 namespace {
 
-/// The object's circles in mm: centres (circle_centres' rows) and radii.
-std::pair<std::vector<Eigen::Vector2d>, std::vector<double>> circles_mm(const Eigen::MatrixX2d& centres,
-                                                                        const std::vector<double>& radius) {
+/// The object's circles in mm: centres (circle_centres' rows) and radii, each circle's that of
+/// the first contact touching it.
+std::pair<std::vector<Eigen::Vector2d>, std::vector<double>> circles_mm(const reduction::Mechanism& m, const Eigen::MatrixX2d& centres) {
   std::pair<std::vector<Eigen::Vector2d>, std::vector<double>> out;
-  for (Eigen::Index i = 0; i < centres.rows(); ++i) {
-    out.first.emplace_back(1e3 * centres(i, 0), 1e3 * centres(i, 1));
-    out.second.push_back(1e3 * radius[static_cast<std::size_t>(i)]);
-  }
+  out.second.assign(static_cast<std::size_t>(centres.rows()), 0.0);
+  for (const auto& c : m.contacts)
+    if (auto& r = out.second[static_cast<std::size_t>(c.circle)]; r == 0.0) r = 1e3 * c.radius;
+  for (Eigen::Index i = 0; i < centres.rows(); ++i) out.first.emplace_back(1e3 * centres(i, 0), 1e3 * centres(i, 1));
   return out;
 }
 
 }  // namespace
 
-Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::ParamVector& x, const reduction::Equilibrium& e,
-                    const std::vector<double>& radius) {
+Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::ParamVector& x, const reduction::Equilibrium& e) {
   const auto phi = [&](int body) { return body == 0 ? 0.0 : e.q(3 * (body - 1) + 2); };
   const auto world = [&](int body, const Eigen::Vector2d& p) -> Eigen::Vector2d { return 1e3 * reduction::body_point(m, e.q, body, p); };
   double depth = 0.0;  // bodies as deep as the tallest hinge
@@ -320,7 +321,7 @@ Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::P
   // the object's outline and the contact forces (3 mm per N) on the front face
   const auto centres = reduction::circle_centres(m, x, e.q);
   const float zf = z1 + 1.0f;
-  const auto [c2, r2] = circles_mm(centres, radius);
+  const auto [c2, r2] = circles_mm(m, centres);
   for (const auto& run : union_outline(c2, r2)) {
     std::vector<Eigen::Vector3d> line;
     for (const auto& p : run) line.emplace_back(p.x(), p.y(), zf);
@@ -393,8 +394,7 @@ std::vector<std::vector<Eigen::Vector2d>> union_outline(const std::vector<Eigen:
 }
 
 viz::Schematic gripper_schematic(const reduction::Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
-                                 const reduction::Equilibrium& e, const std::vector<double>& radius,
-                                 const reduction::Equilibrium* unloaded) {
+                                 const reduction::Equilibrium& e, const reduction::Equilibrium* unloaded) {
   viz::Schematic s;
   s.title = fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N{}", u(2), u(1), unloaded ? " (grey: unloaded pose)" : "");
   s.window_min = {0.0, -150.0};  // the thesis gripper's frame, grown to hold a larger one
@@ -429,7 +429,7 @@ viz::Schematic gripper_schematic(const reduction::Mechanism& m, const blm::Param
   }
   for (const auto& h : m.hinges) s.pins.push_back(mm(reduction::body_point(m, e.q, h.body_b, h.point)));
   const auto centres = reduction::circle_centres(m, x, e.q);
-  const auto [c2, r2] = circles_mm(centres, radius);
+  const auto [c2, r2] = circles_mm(m, centres);
   for (const auto& run : union_outline(c2, r2)) {
     viz::Schematic::Line line{{}, viz::Schematic::Ink::green, false, 1.5};
     for (const auto& p : run) line.points.push_back({p.x(), p.y()});
@@ -447,6 +447,35 @@ viz::Schematic gripper_schematic(const reduction::Mechanism& m, const blm::Param
     s.arrows.push_back({{tail.x(), tail.y()}, {head.x(), head.y()}, fmt::format("{:.2f} N", f)});
   }
   return s;
+}
+
+HingeScene hinge_scene(const Study& study, const mesh::HingeGeometry& hinge, double angle, HingeField field, bool edges, bool ghost) {
+  const auto r = deformed_hinge(study, hinge, angle);
+  if (!r.converged) throw NoConvergence(r.message);
+  const auto m = mesh::mesh_tfch_solid(hinge, deformed_hinge_options(angle).mesh_3d);
+  std::vector<double> nodal(static_cast<std::size_t>(m.node_count()), 0.0);
+  if (field == HingeField::displacement) {
+    for (int n = 0; n < m.node_count(); ++n) nodal[static_cast<std::size_t>(n)] = 1e3 * r.displacement_at_max.segment<3>(3 * n).norm();
+  } else {
+    nodal = nodal_average(m.elements, m.node_count(), [&](std::size_t e) {
+      const auto& st = r.states_at_max[e];
+      return field == HingeField::von_mises ? st.von_mises / 1e6 : 100.0 * st.max_principal_strain;
+    });
+  }
+  Eigen::VectorXd u = r.displacement_at_max;
+  if (angle < 0) u = -u;  // display only: the response is odd in the angle
+  HingeScene out;
+  out.elements = m.element_count();
+  out.field_min = *std::min_element(nodal.begin(), nodal.end());
+  out.scene.field_peak = *std::max_element(nodal.begin(), nodal.end());
+  out.scene.meshes.push_back(boundary_surface(m, u, nodal, edges));
+  for (auto& f : hinge_furniture(m, u, angle, out.scene.labels)) out.scene.meshes.push_back(std::move(f));
+  if (ghost) {
+    out.scene.meshes.push_back(boundary_surface(m, Eigen::VectorXd(), std::vector<double>(nodal.size(), 0.0), false));
+    out.scene.meshes.back().field.clear();
+    out.scene.meshes.back().colour = {0.55f, 0.55f, 0.58f, 0.28f};
+  }
+  return out;
 }
 
 }  // namespace flexgrip::study

@@ -5,6 +5,7 @@
 /// surfaces in mm for viz::render_scene; the caller picks the view, colours and the file.
 
 #include "blm/blm_model.hpp"
+#include "mesh/hinge_geometry.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/study.hpp"
@@ -71,12 +72,6 @@ std::vector<double> nodal_average(const Elements& elements, int nodes, Value val
 [[nodiscard]] viz::SurfaceMesh extruded_profile(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::array<int, 6>>& elements,
                                                 const std::vector<float>& nodal, float z0, float z1);
 
-/// The gripper in 3-D at the equilibrium `e` of object `x`: each body a slab between its pins,
-/// extruded to the hinges' height; each TFCH hinge its 2-D FEM profile deformed to the PRBM's
-/// rotation of that hinge, its field the max principal strain (%); a spring hinge a pin; the
-/// object's circles (`radius` per circle, m) and the contact forces as arrows (3 mm per N) with
-/// their labels, on the front face. mm. Throws NoConvergence when a hinge's FEM does not reach
-/// its angle.
 /// The outline of a union of circles (an object of overlapping circles, the thesis's apple): per
 /// closed or open run of its boundary, the points of each circle no other circle covers, in mm as
 /// given, `samples` per circle.
@@ -88,10 +83,32 @@ std::vector<double> nodal_average(const Elements& elements, int nodes, Value val
 /// with hatching on their solid side, the hinges, the object's outline and the contact forces as
 /// labelled arrows (3 mm per N). The thesis gripper's frame is the smallest window.
 [[nodiscard]] viz::Schematic gripper_schematic(const reduction::Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
-                                               const reduction::Equilibrium& e, const std::vector<double>& radius,
-                                               const reduction::Equilibrium* unloaded);
+                                               const reduction::Equilibrium& e, const reduction::Equilibrium* unloaded);
 
+/// The gripper in 3-D at the equilibrium `e` of object `x`: each body a slab between its pins,
+/// extruded to the hinges' height; each TFCH hinge its 2-D FEM profile deformed to the PRBM's
+/// rotation of that hinge, its field the max principal strain (%); a spring hinge a pin; the
+/// object's circles and the contact forces as arrows (3 mm per N) with
+/// their labels, on the front face. mm. Throws NoConvergence when a hinge's FEM does not reach
+/// its angle.
 [[nodiscard]] Scene gripper_scene(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
-                                  const reduction::Equilibrium& e, const std::vector<double>& radius);
+                                  const reduction::Equilibrium& e);
+
+/// The value that colours a deformed hinge: von Mises stress (MPa), max principal strain (%) or
+/// the displacement's magnitude (mm).
+enum class HingeField { von_mises, strain, displacement };
+
+/// A T10 hinge turned to `angle` (rad) by the 3-D FEM (deformed_hinge), as a figure's scene: the
+/// deformed surface with `field` at the nodes (element values averaged), with its edges when
+/// `edges`; the blocks, axis and angle arc (hinge_furniture); with `ghost`, the undeformed surface
+/// as a translucent grey shell. The sweep runs to |angle|: a negative angle mirrors its sense.
+/// Throws NoConvergence with the solver's message when the hinge does not reach the angle.
+struct HingeScene {
+  Scene scene;             ///< scene.field_peak: the field's largest value
+  double field_min = 0.0;  ///< its smallest
+  int elements = 0;        ///< of the T10 mesh
+};
+[[nodiscard]] HingeScene hinge_scene(const Study& study, const mesh::HingeGeometry& hinge, double angle, HingeField field, bool edges,
+                                     bool ghost);
 
 }  // namespace flexgrip::study

@@ -190,8 +190,7 @@ HoldStage hold_stage(const Study& s, reduction::HoldMode mode, const reduction::
     const auto e = reduction::solve_equilibrium(mt, s.x_bar, s.u_nominal);
     if (!e.converged) throw NoConvergence(fmt::format("creep hold: the relaxed grasp at {:g} s has no equilibrium: {}", time, e.message));
     const auto b = reduction::linearise(mt, s.x_bar, s.u_nominal, e, fmt::format("relaxed {:g} s", time));
-    const auto sm = blm::make_sensor_model(b, s.sensors, ids);
-    const auto post = blm::estimate_parameters(s.prior(), sm, Eigen::VectorXd());
+    const auto post = posterior(b, s, ids);
     h.control.push_back({time, g, blm::solve_control(b, b.x_bar, post.cov, blm::Direction::y, s.control_options())});
   }
   h.seconds = seconds_since(t0);
@@ -242,6 +241,39 @@ CreepStage creep_stage(const Study& s, const reduction::Mechanism* mechanism, co
 }
 
 // ---------------------------------------------------------------- sensors and control
+
+const blm::SubsetEvaluation* SensorStudy::find(std::vector<int> ids) const {
+  std::sort(ids.begin(), ids.end());
+  for (const auto& e : all) {
+    auto s = e.sensors;
+    std::sort(s.begin(), s.end());
+    if (s == ids) return &e;
+  }
+  return nullptr;
+}
+
+blm::Posterior posterior(const blm::BlmModel& model, const Study& s, const std::vector<int>& ids,
+                         const std::vector<std::pair<int, double>>& readings) {
+  const auto sm = blm::make_sensor_model(model, s.sensors, ids);
+  if (readings.empty()) return blm::estimate_parameters(s.prior(), sm, Eigen::VectorXd());
+  Eigen::VectorXd z = sm.nominal;
+  for (const auto& [id, value] : readings) {
+    const auto it = std::find(ids.begin(), ids.end(), id);
+    z(static_cast<Eigen::Index>(it - ids.begin())) = value;
+  }
+  return blm::estimate_parameters(s.prior(), sm, z);
+}
+
+std::vector<std::vector<int>> thesis_table_viii_sets(const Study& s) {
+  const std::vector<std::vector<int>> sets{{2, 3, 10}, {4, 6, 10}, {5, 7, 10}, {8, 9, 10}, {2, 4, 10},
+                                           {2, 5, 10}, {2, 8, 10}, {4, 5, 10}, {4, 8, 10}, {5, 8, 10}};
+  std::vector<std::vector<int>> out;
+  for (const auto& set : sets)
+    if (std::all_of(set.begin(), set.end(),
+                    [&](int id) { return std::any_of(s.sensors.begin(), s.sensors.end(), [id](const auto& c) { return c.id == id; }); }))
+      out.push_back(set);
+  return out;
+}
 
 SensorStudy sensor_study(const blm::BlmModel& model, const Study& s) {
   validate(s);
@@ -358,8 +390,7 @@ DesignSummary design_summary(const Study& s, const HingeTable* hinges, const Blm
   if (blm) d.grasp = blm->grasp;
   d.sensors = s.chosen_sensors();
   if (control_model) {
-    const auto sm = blm::make_sensor_model(*control_model, s.sensors, d.sensors);
-    const auto post = blm::estimate_parameters(s.prior(), sm, Eigen::VectorXd());
+    const auto post = posterior(*control_model, s, d.sensors);
     d.pull_out = blm::solve_control(*control_model, control_model->x_bar, post.cov, s.rank_direction, s.control_options());
     if (d.pull_out->status == blm::ControlStatus::feasible)
       d.acceleration = blm::acceleration(d.pull_out->external_force, s.mass, s.safety_factor);

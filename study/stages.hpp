@@ -162,7 +162,19 @@ struct SensorStudy {
   std::vector<blm::SubsetEvaluation> all;     ///< every subset up to max_subset_size, ranked
   std::vector<blm::SubsetEvaluation> greedy;  ///< greedy forward selection to greedy_size
   double seconds = 0.0;
+
+  /// The evaluation of the subset `ids` (in any order) among `all`; null when it is not there.
+  [[nodiscard]] const blm::SubsetEvaluation* find(std::vector<int> ids) const;
 };
+
+/// The study's prior updated by the sensors `ids` of `model` (the Kalman step), at `readings`
+/// (sensor id, SI value; a sensor not read at its nominal value). With no readings only the
+/// covariance is meant: what the control law takes.
+[[nodiscard]] blm::Posterior posterior(const blm::BlmModel& model, const Study& study, const std::vector<int>& ids,
+                                       const std::vector<std::pair<int, double>>& readings = {});
+
+/// The thesis's own sensor combinations (Table VIII), those whose sensors the study has.
+[[nodiscard]] std::vector<std::vector<int>> thesis_table_viii_sets(const Study& study);
 
 /// Every sensor subset of the study on `model`, ranked, and the greedy selection.
 [[nodiscard]] SensorStudy sensor_study(const blm::BlmModel& model, const Study& study);

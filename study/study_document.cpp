@@ -525,4 +525,24 @@ std::string study_toml_text(const std::string& path) {
   return is_yaml_path(path) ? toml_from_yaml(text, study_source(path)).toml : text;
 }
 
+std::string study_sections(const std::string& toml_text, const std::vector<std::string>& names) {
+  const toml::table t = toml::parse(toml_text);
+  std::ostringstream o;
+  for (const auto& n : names)
+    if (const auto dot = n.find('.'); dot != std::string::npos) {
+      if (const toml::node* v = t.at_path(n).node()) {
+        toml::table one;
+        one.insert(n.substr(dot + 1), *v);
+        o << "[" << n.substr(0, dot) << "]\n" << one << "\n";
+      }
+    } else if (const toml::node* v = t.get(n)) {
+      o << "[" << n << "]\n";
+      if (const auto* tab = v->as_table())
+        o << *tab << "\n";
+      else if (const auto* arr = v->as_array())
+        o << *arr << "\n";
+    }
+  return o.str();
+}
+
 }  // namespace flexgrip::study

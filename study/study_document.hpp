@@ -103,6 +103,11 @@ class StudyDocument {
 /// refusal is one InputError naming "--set KEY".
 [[nodiscard]] std::string with_overrides(const std::string& toml_text, const std::string& source, const std::vector<std::string>& sets);
 
+/// The named top-level tables of the study TOML `toml_text`, re-serialised: what a stage's result
+/// depends on (a stage keyed on {"material", "hinges"} is not invalidated by a new sensor noise).
+/// A dotted name ("gripper.hinge_stroke") is that one key of its table.
+[[nodiscard]] std::string study_sections(const std::string& toml_text, const std::vector<std::string>& names);
+
 /// The TOML text of the study at `path` ("" = the embedded default; a .yaml/.yml study through
 /// its TOML translation).
 [[nodiscard]] std::string study_toml_text(const std::string& path);

@@ -26,7 +26,7 @@ flexgrip_test(test_blm_thesis LABEL regression
   LIBS flexgrip::blm)
 
 flexgrip_test(test_app LABEL unit
-  SOURCES app/test_study.cpp app/test_output_dir.cpp
+  SOURCES app/test_cli_parts.cpp app/test_output_dir.cpp
   LIBS flexgrip::app)
 flexgrip_cli_test(test_cli app/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE flexgrip::mesh)  # reads the CalculiX results back (mesh::read_ccx_moments)
@@ -46,12 +46,12 @@ flexgrip_test(test_reduction LABEL regression SOURCES reduction/test_table_hinge
 flexgrip_test(test_viz LABEL render SOURCES viz/test_colormap_png.cpp viz/test_renderer.cpp LIBS flexgrip::viz)
 target_compile_definitions(test_viz PRIVATE FLEXGRIP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/viz/data")
 
-flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp study/test_study_keys.cpp study/test_run.cpp study/test_grasp_check.cpp LIBS flexgrip::study)  # the library alone, no CLI
+flexgrip_test(test_study LABEL unit SOURCES study/test_study.cpp study/test_study_file.cpp study/test_study_keys.cpp study/test_run.cpp study/test_grasp_check.cpp LIBS flexgrip::study)  # the library alone, no CLI
 target_compile_definitions(test_study PRIVATE FLEXGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the shipped examples
 flexgrip_test(test_optimize LABEL verification SOURCES study/test_optimize.cpp LIBS flexgrip::study)
 
 # The grippers of examples/, read as a user's study files.
-flexgrip_test(test_examples LABEL verification SOURCES examples/test_examples.cpp LIBS flexgrip::app)
+flexgrip_test(test_examples LABEL verification SOURCES examples/test_examples.cpp LIBS flexgrip::study)
 target_compile_definitions(test_examples PRIVATE FLEXGRIP_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 
 flexgrip_test(test_dead_keys LABEL regression SOURCES app/test_dead_keys.cpp LIBS flexgrip::app tomlplusplus::tomlplusplus)

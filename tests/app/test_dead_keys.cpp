@@ -8,10 +8,10 @@
 // must say what consumes it.
 #include "app/commands.hpp"
 #include "app/prbm_commands.hpp"
-#include "app/study.hpp"
 #include "errors/errors.hpp"
 #include "study/models.hpp"
 #include "study/stages.hpp"
+#include "study/study_file.hpp"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -59,7 +59,7 @@ void cheap_sensors(toml::table& t) {
 
 blm::BlmModel dataset(const study::Study& s) {
   std::string warning;
-  return app::resolve_dataset(s, "", warning);
+  return study::resolve_dataset(s, "", warning);
 }
 
 std::map<std::string, Probe> probes() {
@@ -373,7 +373,7 @@ void replace(toml::table& t, const std::string& key, const std::string& value) {
 study::Study parse(const toml::table& t) {
   std::ostringstream o;
   o << t;
-  return app::parse_study(o.str(), "<edited>");
+  return study::parse_study(o.str(), "<edited>");
 }
 
 bool differs(const Fingerprint& a, const Fingerprint& b) {
@@ -386,7 +386,7 @@ bool differs(const Fingerprint& a, const Fingerprint& b) {
 }  // namespace
 
 TEST(DeadKeys, EveryKeyOfTheEmbeddedStudyChangesAnOutputOrIsAListedLabelOrIsChecked) {
-  const toml::table base = toml::parse(app::default_study_text());
+  const toml::table base = toml::parse(study::default_study_text());
   auto leaves = walk(base);
   // keys the embedded study leaves at their defaults: written in, then changed like the others
   toml::table with_optional = base;
@@ -468,11 +468,11 @@ TEST(DeadKeys, EveryKeyOfTheEmbeddedStudyChangesAnOutputOrIsAListedLabelOrIsChec
 // writes for the thesis gripper), and link_lengths, which the mechanism's geometry replaces, is
 // said to be unused.
 TEST(DeadKeys, WithAMechanismTableTheContactKeysActAndLinkLengthsIsSaidUnused) {
-  toml::table base = toml::parse(app::default_study_text());
+  toml::table base = toml::parse(study::default_study_text());
   cheap_hinges(base);
   std::ostringstream o;
   o << base;
-  const auto plain = app::parse_study(o.str(), "<table hinges>");
+  const auto plain = study::parse_study(o.str(), "<table hinges>");
   const std::string mechanism = app::mechanism_toml(study::gripper_mechanism(plain), plain.gripper);
   EXPECT_EQ(mechanism.find("radius ="), std::string::npos) << "every contact takes [gripper]'s radius";
   const toml::table with = toml::parse(o.str() + "\n" + mechanism);

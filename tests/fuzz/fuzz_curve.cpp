@@ -1,8 +1,8 @@
 // libFuzzer target for `flexgrip creep fit`: the CSV curve reader and both Prony fits on what it
 // reads. Any bytes must give a fit or std::invalid_argument with one line; a fit must be finite.
 // The first byte picks the terms per decade (1..4), as --per-decade does.
-#include "app/inputs.hpp"
 #include "fem/material/prony.hpp"
+#include "study/input_file.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 #include <cmath>
@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int per_decade = 1 + data[0] % 4;
   const std::string_view text(reinterpret_cast<const char*>(data) + 1, size - 1);
   flexgrip::fuzz::must_parse_or_reject([&] {
-    const auto c = flexgrip::app::parse_curve_csv(text, "<fuzz>.csv", "relaxation modulus");
+    const auto c = flexgrip::study::parse_curve_csv(text, "<fuzz>.csv", "relaxation modulus");
     flexgrip::fuzz::must_parse_or_reject([&] { require_finite(flexgrip::fem::fit_relaxation(c.times, c.values, per_decade)); });
     flexgrip::fuzz::must_parse_or_reject([&] { require_finite(flexgrip::fem::fit_creep(c.times, c.values, per_decade)); });
   });

@@ -22,6 +22,7 @@ void require_finite(double v) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace flexgrip::app;
+  using namespace flexgrip::study;
   static const Study study = load_study("");
   if (size == 0) return 0;
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);

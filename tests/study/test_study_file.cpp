@@ -1,11 +1,10 @@
-// Study files: units, defaults, and the one-line messages for bad input.
-#include "app/commands.hpp"
-#include "app/dataset_io.hpp"
-#include "app/inputs.hpp"
-#include "app/study.hpp"
-#include "app/study_document.hpp"
-#include "app/table.hpp"
-#include "app/units.hpp"
+// Study files: units, defaults, datasets, YAML, keyed edits and measured curves, and the one-line
+// messages for bad input, on the study library alone.
+#include "study/dataset_file.hpp"
+#include "study/input_file.hpp"
+#include "study/study_document.hpp"
+#include "study/study_file.hpp"
+#include "study/units.hpp"
 #include "blm/thesis_dataset.hpp"
 
 #include <gtest/gtest.h>
@@ -15,14 +14,14 @@
 #include <regex>
 #include <string>
 
-namespace fa = flexgrip::app;
+namespace st = flexgrip::study;
 namespace fb = flexgrip::blm;
 
 namespace {
 
 std::string error_of(const std::string& text) {
   try {
-    (void)fa::parse_study(text, "s.toml");
+    (void)st::parse_study(text, "s.toml");
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -32,7 +31,7 @@ std::string error_of(const std::string& text) {
 /// The default study with one line replaced (the first line that starts with `key`), or a
 /// line added after `[section]` when `key` is not found.
 std::string edited(const std::string& key, const std::string& line) {
-  std::string s(fa::default_study_text());
+  std::string s(st::default_study_text());
   const std::string escaped = std::regex_replace(key, std::regex(R"([\[\]\\.^$|()*+?{}])"), R"(\$&)");
   const std::regex re("\n" + escaped + "[^\n]*");
   if (std::regex_search(s, re)) return std::regex_replace(s, re, "\n" + line, std::regex_constants::format_first_only);
@@ -42,33 +41,33 @@ std::string edited(const std::string& key, const std::string& line) {
 }  // namespace
 
 TEST(Units, ConvertToSi) {
-  EXPECT_DOUBLE_EQ(fa::parse_quantity("1.5 mm", fa::Dimension::length, "f"), 1.5e-3);
-  EXPECT_DOUBLE_EQ(fa::parse_quantity("20N", fa::Dimension::force, "f"), 20.0);
-  EXPECT_DOUBLE_EQ(fa::parse_quantity(" 180 deg ", fa::Dimension::angle, "f"), std::numbers::pi);
-  EXPECT_DOUBLE_EQ(fa::parse_quantity("1.42 GPa", fa::Dimension::pressure, "f"), 1.42e9);
-  EXPECT_DOUBLE_EQ(fa::parse_quantity("-3e-2 m", fa::Dimension::length, "f"), -0.03);
-  EXPECT_DOUBLE_EQ(fa::parse_quantity("1e-3 N^2", fa::Dimension::force_squared, "f"), 1e-3);
+  EXPECT_DOUBLE_EQ(st::parse_quantity("1.5 mm", st::Dimension::length, "f"), 1.5e-3);
+  EXPECT_DOUBLE_EQ(st::parse_quantity("20N", st::Dimension::force, "f"), 20.0);
+  EXPECT_DOUBLE_EQ(st::parse_quantity(" 180 deg ", st::Dimension::angle, "f"), std::numbers::pi);
+  EXPECT_DOUBLE_EQ(st::parse_quantity("1.42 GPa", st::Dimension::pressure, "f"), 1.42e9);
+  EXPECT_DOUBLE_EQ(st::parse_quantity("-3e-2 m", st::Dimension::length, "f"), -0.03);
+  EXPECT_DOUBLE_EQ(st::parse_quantity("1e-3 N^2", st::Dimension::force_squared, "f"), 1e-3);
 }
 
 TEST(Units, RejectWithTheFieldNamed) {
-  auto msg = [](const char* text, fa::Dimension d) {
+  auto msg = [](const char* text, st::Dimension d) {
     try {
-      (void)fa::parse_quantity(text, d, "object.mass");
+      (void)st::parse_quantity(text, d, "object.mass");
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(msg("0.15", fa::Dimension::mass), "object.mass: \"0.15\" has no unit; write e.g. \"1 kg\" (units: kg, g)");
-  EXPECT_EQ(msg("0.15 N", fa::Dimension::mass), "object.mass: unit \"N\" is a force; expected a mass in kg, g");
-  EXPECT_EQ(msg("0.15 lb", fa::Dimension::mass), "object.mass: unknown unit \"lb\"; expected a mass in kg, g");
-  EXPECT_EQ(msg("heavy", fa::Dimension::mass), "object.mass: \"heavy\" is not a mass; write a number and a unit, e.g. \"1 kg\"");
-  EXPECT_EQ(msg("nan kg", fa::Dimension::mass), "object.mass: \"nan kg\" is not finite; e.g. \"1 kg\"");
-  EXPECT_EQ(msg("inf kg", fa::Dimension::mass), "object.mass: \"inf kg\" is not finite; e.g. \"1 kg\"");
+  EXPECT_EQ(msg("0.15", st::Dimension::mass), "object.mass: \"0.15\" has no unit; write e.g. \"1 kg\" (units: kg, g)");
+  EXPECT_EQ(msg("0.15 N", st::Dimension::mass), "object.mass: unit \"N\" is a force; expected a mass in kg, g");
+  EXPECT_EQ(msg("0.15 lb", st::Dimension::mass), "object.mass: unknown unit \"lb\"; expected a mass in kg, g");
+  EXPECT_EQ(msg("heavy", st::Dimension::mass), "object.mass: \"heavy\" is not a mass; write a number and a unit, e.g. \"1 kg\"");
+  EXPECT_EQ(msg("nan kg", st::Dimension::mass), "object.mass: \"nan kg\" is not finite; e.g. \"1 kg\"");
+  EXPECT_EQ(msg("inf kg", st::Dimension::mass), "object.mass: \"inf kg\" is not finite; e.g. \"1 kg\"");
 }
 
 TEST(Study, DefaultIsTheThesisGripper) {
-  const fa::Study s = fa::parse_study(fa::default_study_text(), "<default>");
+  const st::Study s = st::parse_study(st::default_study_text(), "<default>");
   const fb::BlmModel m = fb::thesis_dataset();
   EXPECT_LT((s.x_bar - m.x_bar).norm(), 1e-15);
   EXPECT_LT((s.u_nominal - m.u_bar).norm(), 1e-15);
@@ -91,13 +90,13 @@ TEST(Study, DefaultIsTheThesisGripper) {
 }
 
 TEST(Study, JointConfidenceGivesBonferroni) {
-  const auto s = fa::parse_study(edited("mode =", "mode = \"joint\""), "s.toml");
+  const auto s = st::parse_study(edited("mode =", "mode = \"joint\""), "s.toml");
   EXPECT_NEAR(s.z_score(), 2.5758, 1e-4);
 }
 
 TEST(Study, VarianceAndScalarSigmaAreAccepted) {
   auto text = edited("sigma =", "sigma = \"0.5 mm\"");
-  const auto s = fa::parse_study(text, "s.toml");
+  const auto s = st::parse_study(text, "s.toml");
   EXPECT_DOUBLE_EQ(s.sigma(7), 0.5e-3);
 }
 
@@ -183,7 +182,7 @@ TEST(Study, MessagesCarryFileAndLine) {
 
 TEST(Dataset, JsonRoundTripIsExact) {
   const fb::BlmModel m = fb::thesis_dataset();
-  const fb::BlmModel back = fa::dataset_from_json(nlohmann::json::parse(fa::dataset_to_json(m).dump()), "d.json");
+  const fb::BlmModel back = st::dataset_from_json(nlohmann::json::parse(st::dataset_to_json(m).dump()), "d.json");
   EXPECT_EQ(back.name, "thesis");
   EXPECT_EQ((back.J_f - m.J_f).norm(), 0.0);
   EXPECT_EQ((back.H_f - m.H_f).norm(), 0.0);
@@ -207,13 +206,13 @@ TEST(Dataset, CarriesItsSizesAndNamesAndReadsADatasetWithoutThem) {
   m.J_z = Eigen::MatrixXd::Random(3, 6);
   m.contact_names = {"left jaw", "right jaw"};
   m.sensor_names = {"a", "b", "c"};
-  const auto j = fa::dataset_to_json(m);
+  const auto j = st::dataset_to_json(m);
   EXPECT_EQ(j["sizes"]["parameters"], 6);
   EXPECT_EQ(j["sizes"]["contacts"], 2);
   EXPECT_EQ(j["sizes"]["inputs"], 4);
   EXPECT_EQ(j["contacts"][1], "right jaw");
   EXPECT_EQ(j["inputs"][3], "f_a2");
-  const auto back = fa::dataset_from_json(nlohmann::json::parse(j.dump()), "d.json");
+  const auto back = st::dataset_from_json(nlohmann::json::parse(j.dump()), "d.json");
   EXPECT_EQ((back.J_f - m.J_f).norm(), 0.0);
   EXPECT_EQ((back.L_f - m.L_f).norm(), 0.0);
   EXPECT_EQ(back.contact_name(0), "left jaw");
@@ -222,48 +221,37 @@ TEST(Dataset, CarriesItsSizesAndNamesAndReadsADatasetWithoutThem) {
   auto bad = j;
   bad["sizes"]["contacts"] = 3;
   try {
-    (void)fa::dataset_from_json(bad, "d.json");
+    (void)st::dataset_from_json(bad, "d.json");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "d.json: f_bar: expected an array of 3 numbers");
   }
   // a dataset written before flexgrip carried sizes and names reads as before
-  auto old = fa::dataset_to_json(fb::thesis_dataset());
+  auto old = st::dataset_to_json(fb::thesis_dataset());
   for (const char* k : {"sizes", "actuator", "parameters", "contacts", "inputs", "sensors"}) old.erase(k);
-  const auto thesis = fa::dataset_from_json(old, "old.json");
+  const auto thesis = st::dataset_from_json(old, "old.json");
   EXPECT_EQ(thesis.contact_count(), 5);
   EXPECT_EQ(thesis.param_count(), 12);
   EXPECT_EQ((thesis.J_z - fb::thesis_dataset().J_z).norm(), 0.0);
 }
 
 TEST(Dataset, RejectsWrongShapesNamingTheKey) {
-  auto j = fa::dataset_to_json(fb::thesis_dataset());
+  auto j = st::dataset_to_json(fb::thesis_dataset());
   j["J_f"].erase(0);
   try {
-    (void)fa::dataset_from_json(j, "d.json");
+    (void)st::dataset_from_json(j, "d.json");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "d.json: J_f: 4 rows; expected 5");
   }
-  j = fa::dataset_to_json(fb::thesis_dataset());
+  j = st::dataset_to_json(fb::thesis_dataset());
   j["L_f"][1][2] = "x";
   try {
-    (void)fa::dataset_from_json(j, "d.json");
+    (void)st::dataset_from_json(j, "d.json");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "d.json: L_f[1][2]: is not a number");
   }
-}
-
-TEST(Table, NumberColumnsAlignRightAndTextColumnsLeft) {
-  fa::Table t({"case", "value", "result"});
-  t.add_row({"a", "1.5 %", "pass"});
-  t.add_row({"long name", "−12", "FAIL"});
-  EXPECT_EQ(t.markdown(),
-            "| case      | value | result |\n"
-            "| --------- | ----: | ------ |\n"
-            "| a         | 1.5 % | pass   |\n"
-            "| long name |   −12 | FAIL   |\n");
 }
 
 TEST(YamlStudy, AnAliasBombIsRefusedBeforeItExpands) {
@@ -275,7 +263,7 @@ TEST(YamlStudy, AnAliasBombIsRefusedBeforeItExpands) {
     yaml += "]\n";
   }
   try {
-    (void)fa::parse_study_yaml(yaml, "bomb.yaml");
+    (void)st::parse_study_yaml(yaml, "bomb.yaml");
     FAIL() << "the alias bomb was accepted";
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
@@ -287,48 +275,12 @@ TEST(YamlStudy, AnAliasBombIsRefusedBeforeItExpands) {
   }
 }
 
-TEST(Output, ANumberThatIsNotFiniteFailsTheCommandAndWordsThatContainInfDoNot) {
-  EXPECT_NO_THROW(fa::check_finite_output("t", "case 2 is infeasible; information; f = 1.5 N\n"));
-  for (const std::string bad : {"| f1 | inf |", "f = -inf N", "x: nan", "-nan", "P = inf"}) {
-    try {
-      fa::check_finite_output("control.md", "# title\n" + bad + "\n");
-      FAIL() << bad << " was accepted";
-    } catch (const flexgrip::NoConvergence& e) {
-      EXPECT_EQ(std::string(e.what()), "control.md: the result holds a number that is not finite, nothing written: " + bad);
-    }
-  }
-}
-
-TEST(Inputs, ListsAcceptSpacesAndRefuseWhatIsNotWhole) {
-  using flexgrip::app::parse_id_list;
-  EXPECT_EQ(parse_id_list("2, 8 ,10", "--sensors"), (std::vector<int>{2, 8, 10}));
-  EXPECT_TRUE(parse_id_list("none", "--sensors").empty());
-  for (const std::string bad : {"2,8x", "4294967298", "2,,10", "1e1"}) {
-    try {
-      (void)parse_id_list(bad, "--sensors");
-      FAIL() << bad;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("is not a sensor id; expected a list like 2,8,10"), std::string::npos) << e.what();
-    }
-  }
-  // a newline in the option's text stays inside one line of message
-  try {
-    (void)flexgrip::app::parse_value_list("1,\n2 mm", flexgrip::app::Dimension::length, 3, "--x");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "--x: 2 values given; expected 3 (for example \"0,0,20 N\")");
-  }
-  try {
-    (void)flexgrip::app::parse_value_list("0,0,1\n0 N", flexgrip::app::Dimension::force, 3, "--u");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-  }
-  const auto c = flexgrip::app::parse_curve_csv("time,E\r\n# comment\n1, 10\n2,9\n", "t.csv", "relaxation modulus");
+TEST(MeasuredCurve, SkipsItsHeaderAndNamesTheRowThatIsNotTwoNumbers) {
+  const auto c = flexgrip::study::parse_curve_csv("time,E\r\n# comment\n1, 10\n2,9\n", "t.csv", "relaxation modulus");
   EXPECT_EQ(c.times, (std::vector<double>{1, 2}));
   EXPECT_EQ(c.values, (std::vector<double>{10, 9}));
   try {
-    (void)flexgrip::app::parse_curve_csv("1,10\n2,9abc\n", "t.csv", "relaxation modulus");
+    (void)flexgrip::study::parse_curve_csv("1,10\n2,9abc\n", "t.csv", "relaxation modulus");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
@@ -349,7 +301,7 @@ TEST(StudyDocument, SetsValuesByKeyAndWritesThemInPlace) {
       "[[hinges]]\n"
       "id = 3\n"
       "thickness = \"0.79 mm\"\n";
-  fa::StudyDocument doc(text, "s.toml");
+  st::StudyDocument doc(text, "s.toml");
   const auto k = doc.value("gripper.contact_stiffness", "f");
   EXPECT_EQ(k.value, 3.0);
   EXPECT_EQ(k.unit, "N/mm");
@@ -378,28 +330,7 @@ TEST(StudyDocument, SetsValuesByKeyAndWritesThemInPlace) {
             "id = 3\n"
             "thickness = \"0.8125 mm\"\n");
   // what was set reads back from the written text
-  fa::StudyDocument back(out, "s.toml");
+  st::StudyDocument back(out, "s.toml");
   EXPECT_EQ(back.value("mechanism.contacts[pälm–side].point[2]", "f").value, -3.5);
   EXPECT_EQ(back.value("gripper.contact_stiffness", "f").value, 4.25);
-}
-
-// (moved from tests/study: the exit codes are the CLI's)
-TEST(StudyErrors, EveryKindMapsToItsDocumentedExitCode) {
-  using namespace flexgrip;
-  EXPECT_EQ(flexgrip::app::exit_code(InputError("f", "1", "2")), flexgrip::app::ExitCode::bad_input);
-  EXPECT_EQ(flexgrip::app::exit_code(std::invalid_argument("a parser's own error")), flexgrip::app::ExitCode::bad_input);
-  EXPECT_EQ(flexgrip::app::exit_code(NoConvergence("x")), flexgrip::app::ExitCode::no_convergence);
-  EXPECT_EQ(flexgrip::app::exit_code(Infeasible("x")), flexgrip::app::ExitCode::infeasible);
-  EXPECT_EQ(flexgrip::app::exit_code(IoError("x")), flexgrip::app::ExitCode::io);
-  EXPECT_EQ(flexgrip::app::exit_code(std::runtime_error("a bug")), flexgrip::app::ExitCode::internal);
-  // a prefix keeps the kind
-  try {
-    try {
-      throw NoConvergence("Newton stopped at 40 %");
-    } catch (...) {
-      rethrow_with_prefix("run: stage blm: ");
-    }
-  } catch (const NoConvergence& e) {
-    EXPECT_STREQ(e.what(), "run: stage blm: Newton stopped at 40 %");
-  }
 }
