@@ -315,6 +315,7 @@ ExitCode run_blm(Context& ctx, const BlmArgs& a) {
   o.samples = a.samples;
   o.grasp_samples = a.grasp_samples;
   const auto r = blm_report(ctx.study, study::blm_stage(ctx.study, o));
+  if (!r.beyond_fit.empty()) ctx.err << "flexgrip: warning: blm: " << r.beyond_fit << "\n";  // as the report says it
   report(ctx, "blm", r.markdown, r.json, {{"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
   return ExitCode::ok;
 }

@@ -60,7 +60,8 @@ struct BlmArgs {
 struct BlmReport {
   std::string markdown, json, dataset_json, csv;
   /// Which hinges the nominal grasp or the grasp check took beyond their models' fitted range
-  /// (one sentence; empty when none): what `flexgrip run` warns about and puts in its summary.
+  /// and where the PRBM leaves what it describes (one sentence; empty when none): what `flexgrip
+  /// blm` and `flexgrip run` warn about, and run puts in its summary.
   std::string beyond_fit;
 };
 [[nodiscard]] BlmReport blm_report(const study::Study& study, const study::BlmStage& stage);

@@ -1,14 +1,17 @@
 // `flexgrip optimize` end to end: a small optimisation of the thesis gripper improves the pull-out
 // force with every constraint met, no neighbour is better and feasible, the optimised study
 // reads back and `flexgrip control` on it gives the reported optimum; the corpus of bad
-// optimisations (one line, exit 3 or 5, nothing written).
+// optimisations (one line, exit 3 or 5, nothing written); the optimised thesis gripper's hinges
+// against the range their models are fitted over.
 #include "tests/app/cli_support.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -50,6 +53,46 @@ TEST(Optimize, TwoHingesOfTheThesisGripperGiveMorePullOutWithEveryConstraintMet)
   EXPECT_NEAR(json::parse(c.out)["external_force"].get<double>(), after, 1e-9 * after);
   EXPECT_EQ(slurp(out / "optimized.toml"), slurp(study));
   EXPECT_TRUE(fs::exists(out / "optimize.md"));
+}
+
+TEST(Optimize, TheOptimisedGrippersHingesStayInTheirFitAndAreNamedWhenTheFitIsNarrower) {
+  // the optimiser's operating point: the whole default optimisation (21 hinge sizes) turns the
+  // link-crank hinges past 20 deg in the grasp check. Within the default +-30 deg fit nothing is
+  // said; fitted over +-20 deg (the stroke when the optimised design was found to leave its fit)
+  // the blm command names every hinge beyond, on stderr and in its JSON
+  constexpr double deg = std::numbers::pi / 180.0;
+  const fs::path out = temp_path("optimize-all-out"), study = temp_path("optimize-all-study.toml");
+  const auto o = run("--quiet --out " + out.string() + " --json optimize --study-out " + study.string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto wide = run("--quiet --study " + study.string() + " --json blm");
+  ASSERT_EQ(wide.code, 0) << wide.err;
+  EXPECT_EQ(wide.err, "");
+  const json g = json::parse(wide.out)["grasp_check"];
+  EXPECT_TRUE(g["beyond_fit"].empty()) << g;
+  const double most = std::abs(g["most_deflected"]["deflection"].get<double>());
+  EXPECT_GT(most, 20 * deg);
+  EXPECT_LT(most, g["most_deflected"]["fitted_range"].get<double>());
+  EXPECT_NEAR(g["most_deflected"]["fitted_range"].get<double>(), 30 * deg, 1e-12);
+  const auto narrow = run("--quiet --study " + study.string() + " --set gripper.hinge_stroke=20deg --json blm");
+  ASSERT_EQ(narrow.code, 0) << narrow.err;
+  const json n = json::parse(narrow.out)["grasp_check"];
+  ASSERT_FALSE(n["beyond_fit"].empty()) << n;
+  EXPECT_GT(n["beyond_fit_samples"].get<int>(), 0);
+  bool named = false;  // the hinge deflected most is among those named
+  for (const auto& b : n["beyond_fit"]) {
+    EXPECT_GT(std::abs(b["deflection"].get<double>()), b["fitted_range"].get<double>()) << b;
+    EXPECT_NEAR(b["fitted_range"].get<double>(), 20 * deg, 1e-12) << b;
+    named = named || b["hinge"] == n["most_deflected"]["hinge"];
+  }
+  EXPECT_TRUE(named) << n;
+  EXPECT_EQ(std::count(narrow.err.begin(), narrow.err.end(), '\n'), 1) << narrow.err;
+  const std::size_t count = n["beyond_fit"].size();
+  EXPECT_EQ(narrow.err.rfind("flexgrip: warning: blm: in " + std::to_string(n["beyond_fit_samples"].get<int>()) + " of " +
+                                 std::to_string(n["samples"].get<int>()) + " grasps of the grasp check under their chosen inputs " +
+                                 std::to_string(count) + (count == 1 ? " hinge is" : " hinges are") + " deflected beyond the range",
+                             0),
+            0u)
+      << narrow.err;
 }
 
 TEST(Optimize, BadInputCorpus) {

@@ -1,11 +1,11 @@
 // Study files: units, defaults, datasets, YAML, keyed edits and measured curves, and the one-line
 // messages for bad input, on the study library alone.
+#include "blm/thesis_dataset.hpp"
 #include "study/dataset_file.hpp"
 #include "study/input_file.hpp"
 #include "study/study_document.hpp"
 #include "study/study_file.hpp"
 #include "study/units.hpp"
-#include "blm/thesis_dataset.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
