@@ -303,11 +303,11 @@ BlmReport blm_report(const study::Study& study, const study::BlmStage& stage) {
                            g.model_limit_samples, g.samples, model_limits_text(g.model_limits));
   if (!outside.empty()) {
     md << "\n**Outside the model:** " << outside << ". The numbers there are the PRBM's, not the gripper's.\n";
-    warning += (warning.empty() ? "" : "; ") + ("outside the model " + outside);
+    outside = "outside the model " + outside;
   }
   md << fmt::format("\n{:.2f} s in all.\n", stage.seconds);
   text += md.str();
-  return {text, j.dump(2), study::dataset_to_json(b).dump(2) + "\n", csv.str(), warning};
+  return {text, j.dump(2), study::dataset_to_json(b).dump(2) + "\n", csv.str(), warning, outside};
 }
 
 ExitCode run_blm(Context& ctx, const BlmArgs& a) {
@@ -315,7 +315,8 @@ ExitCode run_blm(Context& ctx, const BlmArgs& a) {
   o.samples = a.samples;
   o.grasp_samples = a.grasp_samples;
   const auto r = blm_report(ctx.study, study::blm_stage(ctx.study, o));
-  if (!r.beyond_fit.empty()) ctx.err << "flexgrip: warning: blm: " << r.beyond_fit << "\n";  // as the report says it
+  for (const auto* w : {&r.beyond_fit, &r.outside_model})  // as the report says them
+    if (!w->empty()) ctx.err << "flexgrip: warning: blm: " << *w << (w == &r.beyond_fit ? "; widen gripper.hinge_stroke\n" : "\n");
   report(ctx, "blm", r.markdown, r.json, {{"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
   return ExitCode::ok;
 }

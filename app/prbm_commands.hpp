@@ -59,10 +59,10 @@ struct BlmArgs {
 /// Fig. 11 samples as CSV.
 struct BlmReport {
   std::string markdown, json, dataset_json, csv;
-  /// Which hinges the nominal grasp or the grasp check took beyond their models' fitted range
-  /// and where the PRBM leaves what it describes (one sentence; empty when none): what `flexgrip
-  /// blm` and `flexgrip run` warn about, and run puts in its summary.
-  std::string beyond_fit;
+  /// Which hinges the nominal grasp or the grasp check took beyond their models' fitted range,
+  /// and where the PRBM leaves what it describes (one sentence each; empty when none): what
+  /// `flexgrip blm` and `flexgrip run` warn about, and run puts in its summary.
+  std::string beyond_fit, outside_model;
 };
 [[nodiscard]] BlmReport blm_report(const study::Study& study, const study::BlmStage& stage);
 

@@ -462,6 +462,8 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
   if (in_use && !(*in_use)["beyond_fit"].get<std::string>().empty())
     md << "**Warning:** hinges beyond their models' fitted range: " << (*in_use)["beyond_fit"].get<std::string>()
        << ". Widen it with `gripper.hinge_stroke`.\n\n";
+  if (in_use && !in_use->value("outside_model", std::string()).empty())
+    md << "**Warning:** " << (*in_use)["outside_model"].get<std::string>() << ": the numbers there are the PRBM's, not the gripper's.\n\n";
   if (!d.hinges.empty()) {
     // beside the stroke's margin, the margin where the hinge works: its largest rotation in the grasp
     // check (any of the gripper's hinges of that design) and the root strain there
@@ -663,7 +665,10 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
          write_files(dir,
                      {{"blm.md", r.markdown}, {"blm.json", r.json + "\n"}, {"dataset.json", r.dataset_json}, {"blm_vs_prbm.csv", r.csv}});
          const auto& g = run.blm().grasp;
-         json in_use = {{"beyond_fit", r.beyond_fit}, {"support_share", g.support_share}, {"support_force", g.support.force.norm()}};
+         json in_use = {{"beyond_fit", r.beyond_fit},
+                        {"outside_model", r.outside_model},
+                        {"support_share", g.support_share},
+                        {"support_force", g.support.force.norm()}};
          json per_hinge = json::array();  // each hinge's rotations and the strain its FEM curve gives at the largest
          for (const auto& h : study::hinges_in_use(run.blm(), has_tfch && run.has("hinges") ? &run.hinge_table() : nullptr))
            per_hinge.push_back({{"hinge", h.name},
@@ -951,6 +956,8 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   const json* in_use = facts.count("blm") && facts["blm"].contains("hinges_in_use") ? &facts["blm"]["hinges_in_use"] : nullptr;
   if (in_use && !(*in_use)["beyond_fit"].get<std::string>().empty())
     ctx.err << "flexgrip: warning: run: " << (*in_use)["beyond_fit"].get<std::string>() << "; widen gripper.hinge_stroke\n";
+  if (in_use && !in_use->value("outside_model", std::string()).empty())
+    ctx.err << "flexgrip: warning: run: " << (*in_use)["outside_model"].get<std::string>() << "\n";
   if (in_use && in_use->contains("support_share") && (*in_use)["support_share"].get<double>() > 0.1)
     ctx.err << fmt::format("flexgrip: warning: run: the object's artificial supports carry up to {:.1f} % of the pull in the grasp check\n",
                            100 * (*in_use)["support_share"].get<double>());

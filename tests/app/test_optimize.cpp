@@ -86,7 +86,8 @@ TEST(Optimize, TheOptimisedGrippersHingesStayInTheirFitAndAreNamedWhenTheFitIsNa
   }
   EXPECT_TRUE(named) << n;
   EXPECT_EQ(std::count(narrow.err.begin(), narrow.err.end(), '\n'), 1) << narrow.err;
-  const std::size_t count = n["beyond_fit"].size();
+  const std::size_t count = n["beyond_fit"].size();  // (and the advice at the end of the line)
+  EXPECT_NE(narrow.err.find(" (the largest over the samples); widen gripper.hinge_stroke\n"), std::string::npos) << narrow.err;
   EXPECT_EQ(narrow.err.rfind("flexgrip: warning: blm: in " + std::to_string(n["beyond_fit_samples"].get<int>()) + " of " +
                                  std::to_string(n["samples"].get<int>()) + " grasps of the grasp check under their chosen inputs " +
                                  std::to_string(count) + (count == 1 ? " hinge is" : " hinges are") + " deflected beyond the range",
