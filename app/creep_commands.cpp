@@ -147,7 +147,7 @@ ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
   o.until = study::parse_quantity(a.until, study::Dimension::time, "--until");
   if (a.vtu && ctx.global.out_dir.empty()) throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
   if (a.vtu_binary && !a.vtu) throw std::invalid_argument("--vtu-binary: needs --vtu");
-  const auto c = study::creep_fem(ctx.study, o);
+  const auto c = with_option_names([&] { return study::creep_fem(ctx.study, o); }, {"hinge", "angle", "until"});
   const auto r = creep_fem_report(ctx.study, c);
   report(ctx, "creep_fem", r.markdown, r.json, a.vtu ? creep_series_files(ctx.study, c, a.vtu_binary) : Files{});
   return ExitCode::ok;

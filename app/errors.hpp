@@ -3,6 +3,7 @@
 
 #include "errors/errors.hpp"
 
+#include <initializer_list>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,20 @@ class OutOfMemory : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// `call()`, with an InputError about one of the library's parameters `fields` ("hinge") named as
+/// the command line's option that sets it ("--hinge"): the library names its own parameters, the
+/// command line its flags. Any other error (a study key's) passes as it is.
+template <class Call>
+auto with_option_names(Call&& call, std::initializer_list<const char*> fields) {
+  try {
+    return call();
+  } catch (const InputError& e) {
+    for (const char* f : fields)
+      if (e.field() == f) throw InputError::about(std::string("--") + f, e.detail());
+    throw;
+  }
+}
 
 /// The exit code of an error (docs/exit-codes.md): the one place where the error hierarchy of
 /// errors/errors.hpp meets the process's exit status. Bad input that a third-party parser

@@ -393,7 +393,8 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
     ctx.err << fmt::format("flexgrip: hinge {} done ({}/{}, {:.1f} s elapsed, about {:.0f} s to go)\n", r.id, done, total, elapsed,
                            elapsed / done * (total - done));
   };
-  const auto table = study::hinge_table(ctx.study, hinge_table_options(a, ctx.study), progress);
+  const auto table =
+      with_option_names([&] { return study::hinge_table(ctx.study, hinge_table_options(a, ctx.study), progress); }, {"hinge"});
   // exit 4 prints and writes nothing (docs/exit-codes.md); stderr names each hinge that did not
   // converge and how far it got, and the others can be had with --hinge
   if (!table.converged()) {
@@ -430,7 +431,8 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
   if (a.layers < 2 || a.layers > 16 || a.layers % 2)
     throw InputError("--layers: " + std::to_string(a.layers) + " is not valid; expected an even number 2..16");
   o.mesh_3d = {a.along, a.across, a.layers, 1.0};
-  const auto s = study::solve_leaf(ctx.study.material, law_kind(a.law), leaf, load, o, a.model == "3d");
+  const auto s = with_option_names([&] { return study::solve_leaf(ctx.study.material, law_kind(a.law), leaf, load, o, a.model == "3d"); },
+                                   {"length", "width", "thickness"});
   const auto& r = s.result;
   json j;
   j["converged"] = r.converged;

@@ -19,11 +19,11 @@ constexpr double deg = std::numbers::pi / 180.0;
 
 LeafSolve solve_leaf(const Material& material, LawKind law, const fem::LeafSpring& leaf, const LeafLoad& load,
                      const fem::LeafSpringOptions& options, bool solid) {
-  for (const auto& [name, v] : {std::pair{"--length", leaf.length}, {"--width", leaf.width}, {"--thickness", leaf.thickness}})
-    if (!(v > 0.0)) throw InputError(fmt::format("{}: {:g} mm is not valid; must be > 0 mm", name, v * 1e3));
+  for (const auto& [name, v] : {std::pair{"length", leaf.length}, {"width", leaf.width}, {"thickness", leaf.thickness}})
+    if (!(v > 0.0)) throw InputError(name, fmt::format("{:g} mm", v * 1e3), "must be > 0 mm");
   if (leaf.thickness >= 0.25 * leaf.length)
-    throw InputError(fmt::format("--thickness: {:g} mm is not valid; a leaf must be thinner than a quarter of its length ({:g} mm)",
-                                 leaf.thickness * 1e3, 0.25 * leaf.length * 1e3));
+    throw InputError("thickness", fmt::format("{:g} mm", leaf.thickness * 1e3),
+                     fmt::format("a leaf must be thinner than a quarter of its length ({:g} mm)", 0.25 * leaf.length * 1e3));
   LeafSolve s;
   const auto m = material_law(material, law);
   s.result = solid ? fem::solve_leaf_spring<3>(leaf, m, load.force, load.moment, options)
@@ -43,7 +43,7 @@ fem::HingeAnalysisOptions deformed_hinge_options(double angle) {
 
 fem::HingeResponse deformed_hinge(const Study& study, const mesh::HingeGeometry& hinge, double angle) {
   if (!(std::abs(angle) > 0.0 && std::abs(angle) < 80 * deg))
-    throw InputError(fmt::format("--angle: {:g} deg is not valid; expected 0 < |θ| < 80 deg", angle / deg));
+    throw InputError("angle", fmt::format("{:g} deg", angle / deg), "expected 0 < |θ| < 80 deg");
   const fem::BlasThreads blas(1);
   return fem::analyse_hinge<3>(hinge, material_law(study.material), study.material.youngs_modulus, study.material.poisson_ratio,
                                deformed_hinge_options(angle));

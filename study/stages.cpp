@@ -71,7 +71,7 @@ HingeTable hinge_table(const Study& s, const HingeTableOptions& o, const fem::Hi
   t.options = o;
   for (const auto& h : s.hinges)
     if (!o.hinge || h.id == *o.hinge) t.hinges.push_back(h);
-  if (t.hinges.empty()) throw InputError("--hinge", std::to_string(*o.hinge), "the study's hinges are " + hinge_ids(s));
+  if (t.hinges.empty()) throw InputError("hinge", std::to_string(*o.hinge), "the study's hinges are " + hinge_ids(s));
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = o.threads > 0 ? o.threads : fem::default_solve_threads();
   const auto law = material_law(s.material, o.law);
@@ -200,11 +200,11 @@ HoldStage hold_stage(const Study& s, reduction::HoldMode mode, const reduction::
 CreepFem creep_fem(const Study& s, const CreepFemOptions& o) {
   validate(s);
   const auto it = std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& h) { return h.id == o.hinge; });
-  if (it == s.hinges.end()) throw InputError("--hinge", std::to_string(o.hinge), "the study's hinges are " + hinge_ids(s));
+  if (it == s.hinges.end()) throw InputError("hinge", std::to_string(o.hinge), "the study's hinges are " + hinge_ids(s));
   const bool relax = o.held == fem::HeldQuantity::angle;
   if (relax && !(std::abs(o.value) > 0.0 && std::abs(o.value) <= 0.35))
-    throw InputError("--angle", fmt::format("{:g} deg", o.value * 180 / std::numbers::pi), "expected 0 < |θ| <= 20 deg");
-  if (!(o.until > 0.1)) throw InputError("--until", fmt::format("{:g} s", o.until), "expected a time > 0.1 s");
+    throw InputError("angle", fmt::format("{:g} deg", o.value * 180 / std::numbers::pi), "expected 0 < |θ| <= 20 deg");
+  if (!(o.until > 0.1)) throw InputError("until", fmt::format("{:g} s", o.until), "expected a time > 0.1 s");
   CreepFem c;
   c.options = o;
   const int decades = std::max(1, static_cast<int>(std::ceil(std::log10(o.until / 0.1) - 1e-9)));

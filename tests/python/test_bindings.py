@@ -90,6 +90,16 @@ def test_bad_override_is_an_input_error_with_the_command_lines_message(cli):
     assert isinstance(e.value, ValueError) and isinstance(e.value, fg.Error)
 
 
+def test_a_stage_names_its_own_parameter_where_the_command_line_names_its_option(cli):
+    # the library says "hinge", the command line "--hinge": the same detail after each
+    with pytest.raises(fg.InputError) as e:
+        fg.creep_fem(fg.default_study(), hinge=9, held="angle", value=math.radians(3))
+    assert str(e.value) == "hinge: 9 is not valid; the study's hinges are 1,2,3,4,5,6,7"
+    r = cli.run("creep", "fem", "--hinge", "9", "--angle", "3deg")
+    assert r.returncode == 3
+    assert r.stderr == f"flexgrip: error: --{e.value}\n", (r.stderr, str(e.value))
+
+
 def test_a_value_set_in_python_is_refused_as_the_command_line_refuses_it(cli):
     # study.validate on the struct before any stage: the CLI's message after its "--set "
     for key, value, attr in [("gripper.friction", "5", ("gripper", "friction", 5.0)),
