@@ -87,7 +87,8 @@ ExitCode creep_fit(Context& ctx, const CreepArgs& a) {
   const std::string& path = creep ? a.creep : a.relaxation;
   const char* what = creep ? "creep compliance" : "relaxation modulus";
   const auto [t, v] = study::parse_curve_csv(study::read_input_file(path, std::string(what) + " data"), path, what);
-  const auto f = creep ? fem::fit_creep(t, v, a.per_decade) : fem::fit_relaxation(t, v, a.per_decade);
+  const auto f = with_option_names([&] { return creep ? fem::fit_creep(t, v, a.per_decade) : fem::fit_relaxation(t, v, a.per_decade); },
+                                   {{"per_decade", "--per-decade"}});
   std::ostringstream o;
   const double scale = creep ? v.front() : f.instantaneous;  // residuals relative to the data
   o << fmt::format(
@@ -147,7 +148,8 @@ ExitCode creep_fem(Context& ctx, const CreepArgs& a) {
   o.until = study::parse_quantity(a.until, study::Dimension::time, "--until");
   if (a.vtu && ctx.global.out_dir.empty()) throw std::invalid_argument("--vtu: needs --out DIR for the .vtu files");
   if (a.vtu_binary && !a.vtu) throw std::invalid_argument("--vtu-binary: needs --vtu");
-  const auto c = with_option_names([&] { return study::creep_fem(ctx.study, o); }, {"hinge", "angle", "until"});
+  const auto c =
+      with_option_names([&] { return study::creep_fem(ctx.study, o); }, {{"hinge", "--hinge"}, {"angle", "--angle"}, {"until", "--until"}});
   const auto r = creep_fem_report(ctx.study, c);
   report(ctx, "creep_fem", r.markdown, r.json, a.vtu ? creep_series_files(ctx.study, c, a.vtu_binary) : Files{});
   return ExitCode::ok;

@@ -7,6 +7,7 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace flexgrip::app {
 
@@ -35,16 +36,17 @@ class OutOfMemory : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// `call()`, with an InputError about one of the library's parameters `fields` ("hinge") named as
-/// the command line's option that sets it ("--hinge"): the library names its own parameters, the
-/// command line its flags. Any other error (a study key's) passes as it is.
+/// `call()`, with an InputError about one of the library's parameters named as the command
+/// line's option that sets it: each of `names` is {parameter, option} ({"hinge", "--hinge"}). The
+/// library names its own parameters, the command line its flags; any other error (a study key's)
+/// passes as it is.
 template <class Call>
-auto with_option_names(Call&& call, std::initializer_list<const char*> fields) {
+auto with_option_names(Call&& call, std::initializer_list<std::pair<const char*, const char*>> names) {
   try {
     return call();
   } catch (const InputError& e) {
-    for (const char* f : fields)
-      if (e.field() == f) throw InputError::about(std::string("--") + f, e.detail());
+    for (const auto& [parameter, option] : names)
+      if (e.field() == parameter) throw InputError::about(option, e.detail());
     throw;
   }
 }

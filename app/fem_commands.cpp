@@ -394,7 +394,7 @@ ExitCode run_hinges(Context& ctx, const HingesArgs& a) {
                            elapsed / done * (total - done));
   };
   const auto table =
-      with_option_names([&] { return study::hinge_table(ctx.study, hinge_table_options(a, ctx.study), progress); }, {"hinge"});
+      with_option_names([&] { return study::hinge_table(ctx.study, hinge_table_options(a, ctx.study), progress); }, {{"hinge", "--hinge"}});
   // exit 4 prints and writes nothing (docs/exit-codes.md); stderr names each hinge that did not
   // converge and how far it got, and the others can be had with --hinge
   if (!table.converged()) {
@@ -432,7 +432,7 @@ ExitCode run_leaf(Context& ctx, const LeafArgs& a) {
     throw InputError("--layers: " + std::to_string(a.layers) + " is not valid; expected an even number 2..16");
   o.mesh_3d = {a.along, a.across, a.layers, 1.0};
   const auto s = with_option_names([&] { return study::solve_leaf(ctx.study.material, law_kind(a.law), leaf, load, o, a.model == "3d"); },
-                                   {"length", "width", "thickness"});
+                                   {{"length", "--length"}, {"width", "--width"}, {"thickness", "--thickness"}});
   const auto& r = s.result;
   json j;
   j["converged"] = r.converged;

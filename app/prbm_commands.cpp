@@ -341,7 +341,7 @@ ExitCode run_pullout(Context& ctx, const PullOutArgs& a) {
     const double gap = study::parse_quantity(a.match_gap.substr(0, at), study::Dimension::force, "--match-gap");
     const double fa = study::parse_quantity(a.match_gap.substr(at + 4), study::Dimension::force, "--match-gap");
     if (!(gap > 0.0)) throw InputError("--match-gap", fmt::format("{:g} N", gap), "expected a gap > 0 N");
-    mu = study::fit_path_friction(ctx.study, m, fa, gap);
+    mu = with_option_names([&] { return study::fit_path_friction(ctx.study, m, fa, gap); }, {{"gap", "pullout: --match-gap"}});
     fitted = fmt::format("μ = {:.4f} fitted so that the path model adds {:g} N at f_a = {:g} N.\n\n", mu, gap, fa);
   }
   const study::PullOutCurve c = study::pull_out_curve(ctx.study, m, fas, mu);

@@ -71,7 +71,7 @@ ExitCode render_hinge(Context& ctx, const RenderArgs& a) {
                                            : study::HingeField::displacement;
   study::HingeScene h;
   try {
-    h = with_option_names([&] { return study::hinge_scene(ctx.study, *it, angle, kind, o.edges, !a.no_ghost); }, {"angle"});
+    h = with_option_names([&] { return study::hinge_scene(ctx.study, *it, angle, kind, o.edges, !a.no_ghost); }, {{"angle", "--angle"}});
   } catch (const NoConvergence& e) {
     ctx.err << "flexgrip: error: render: " << e.what() << "\n";
     return ExitCode::no_convergence;

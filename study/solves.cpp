@@ -236,7 +236,7 @@ double fit_path_friction(const Study& s, const reduction::Mechanism& m, double f
   }
   if (hi < 0.0)
     throw InputError(
-        "pullout: --match-gap", fmt::format("{:g} N at {:g} N", gap, fa),
+        "gap", fmt::format("{:g} N at {:g} N", gap, fa),
         fmt::format("no μ up to 1.6 adds it to the frictionless {:.2f} N (the most: {:+.2f} N at μ = {:g})", base, best, best_mu));
   for (int k = 0; k < 40 && hi - lo > 1e-4; ++k) {
     const double mid = 0.5 * (lo + hi);

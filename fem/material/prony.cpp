@@ -95,7 +95,7 @@ void check_curve(const std::vector<double>& t, const std::vector<double>& v, int
   const char* kind = rising ? "creep" : "relaxation";
   if (t.size() != v.size()) throw flexgrip::InputError(fmt::format("{} data: times and values differ in length", kind));
   if (t.size() < 3) throw flexgrip::InputError(fmt::format("{} data: {} points are not enough; expected at least 3", kind, t.size()));
-  if (per_decade < 1 || per_decade > 4) throw flexgrip::InputError(fmt::format("--per-decade: {} is not valid; expected 1..4", per_decade));
+  if (per_decade < 1 || per_decade > 4) throw flexgrip::InputError("per_decade", std::to_string(per_decade), "expected 1..4");
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (!(t[k] > 0.0) || !std::isfinite(t[k]))
       throw flexgrip::InputError(fmt::format("{} data row {}: time {:g} s is not valid; times must be > 0 s", kind, k + 1, t[k]));
