@@ -64,11 +64,7 @@ void require_mesh(int along, int across) {
 }
 
 const mesh::HingeGeometry& find_hinge(const study::Study& s, int id) {
-  for (const auto& h : s.hinges)
-    if (h.id == id) return h;
-  std::string ids;
-  for (const auto& h : s.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
-  throw std::invalid_argument("--hinge: " + std::to_string(id) + " is not valid; the study's hinges are " + ids);
+  return *with_option_names([&] { return &s.hinge(id); }, {{"hinge", "--hinge"}});
 }
 
 }  // namespace

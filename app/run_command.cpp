@@ -365,10 +365,10 @@ std::string thesis_comparison(const Context& ctx, const std::vector<study::Hinge
 }
 
 /// The design's pull-out on its own BLM and its exact gradient over the [optimize] values, for the
-/// report's "What to change" (a failure there is said in it, never a failed stage).
-json sensitivities_facts(const Context& ctx, const std::string& text) {
+/// report's "What to change" (a failure there is said in it, never a failed stage); `toml` is the
+/// study's TOML text.
+json sensitivities_facts(const Context& ctx, const std::string& toml) {
   try {
-    const std::string toml = study_text_is_yaml(ctx.global) ? study::toml_from_yaml(text, ctx.study.source).toml : text;
     const study::DesignSensitivities d = study::design_sensitivities(toml, ctx.study.source);
     json values = json::array(), constraints = json::array();
     for (std::size_t i = 0; i < d.variables.size(); ++i)
@@ -618,7 +618,10 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   // Results in memory, each computed at most once in this run (study::StudyRun); a stage served
   // from the cache leaves them uncomputed and its facts restored.
   const blm::BlmModel thesis_dataset = study::load_dataset("thesis");
-  const bool thesis_design = study::same_design(st, study::parse_study(study::default_study_text(), "<default>"));
+  const study::Study thesis_study = study::parse_study(study::default_study_text(), "<default>");
+  const bool thesis_design = study::same_design(st, thesis_study);
+  // the study as TOML (a YAML study through its translation): what the stages' keys read
+  const std::string toml_text = study_text_is_yaml(ctx.global) ? study::toml_from_yaml(text, ctx.study.source).toml : text;
   std::map<std::string, json> facts;
   study::RunOptions run_options;
   run_options.progress = [&](const fem::HingeResponse& r, int done, int total) {
@@ -691,7 +694,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                 {"dropped", g.dropped},
                 {"infeasible", g.infeasible},
                 {"failed", g.failed}}}};
-         f["sensitivities"] = sensitivities_facts(ctx, text);
+         f["sensitivities"] = sensitivities_facts(ctx, toml_text);
          return r.markdown;
        }});
   specs.push_back({"sensors",
@@ -836,10 +839,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     rec = StageRecord{};
     rec.name = s.name;
     rec.title = s.title;
-    const std::string inputs =
-        s.inputs.empty()
-            ? text
-            : study::study_sections(study_text_is_yaml(ctx.global) ? study::toml_from_yaml(text, ctx.study.source).toml : text, s.inputs);
+    const std::string inputs = s.inputs.empty() ? text : study::study_sections(toml_text, s.inputs);
     rec.key = sha256(fmt::format("flexgrip {} build {}\nstage {}\n{}", version, build_id(), s.name, inputs));
     dir = root / s.name;
     cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);
@@ -996,8 +996,7 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   if (!thesis_design && thesis_sizes)
     md << "## Appendix: the thesis gripper's reference numbers beside this design\n\nThis study's design differs from the thesis "
           "gripper ("
-       << study::design_differences(st, study::parse_study(study::default_study_text(), "<default>"))
-       << "), so the thesis's numbers below are for orientation only.\n\n"
+       << study::design_differences(st, thesis_study) << "), so the thesis's numbers below are for orientation only.\n\n"
        << demote_headings(comparison);
   const std::string report = md.str();
   check_finite_output("report.md", report);  // every table of the run; the scratch folder goes with the throw

@@ -615,12 +615,10 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       for (auto& [others, g] : groups) {
         g.points = true;  // a sampled design's cloud
         if (grid) {       // a line through the grid's values in order, markers where a single value
-          std::vector<std::size_t> order(g.x.size());
-          for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-          std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return g.x[i] < g.x[j]; });
-          viz::Series sorted = g;
-          for (std::size_t i = 0; i < order.size(); ++i) sorted.x[i] = g.x[order[i]], sorted.y[i] = g.y[order[i]];
-          g = sorted;
+          std::vector<std::pair<double, double>> xy;
+          for (std::size_t i = 0; i < g.x.size(); ++i) xy.emplace_back(g.x[i], g.y[i]);
+          std::stable_sort(xy.begin(), xy.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+          for (std::size_t i = 0; i < xy.size(); ++i) std::tie(g.x[i], g.y[i]) = xy[i];
           g.points = g.x.size() == 1;
         }
         std::size_t o = 0;

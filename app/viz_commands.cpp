@@ -10,6 +10,7 @@
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
 #include "study/models.hpp"
+#include "study/optimize_file.hpp"
 #include "study/scene.hpp"
 #include "study/solves.hpp"
 #include "study/units.hpp"
@@ -242,9 +243,7 @@ viz::Plot sensors_plot(const std::vector<blm::SubsetEvaluation>& all) {
   int named = 0;
   for (const auto* e : ranked) {
     if (e->control_y.status != blm::ControlStatus::feasible || named == 3) continue;
-    std::string ids;
-    for (const int id : e->sensors) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
-    p.series.push_back({fmt::format("#{}: sensors {} ({:.2f} N)", e->rank, ids, e->control_y.external_force),
+    p.series.push_back({fmt::format("#{}: sensors {} ({:.2f} N)", e->rank, study::sensors_text(e->sensors), e->control_y.external_force),
                         {1.0 * e->rank},
                         {e->control_y.external_force},
                         true,

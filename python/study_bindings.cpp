@@ -245,13 +245,8 @@ void bind_study(py::module_& m) {
       .def("contact_count", &Study::contact_count)
       .def("chosen_sensors", &Study::chosen_sensors, "the sensors the grasp check, the hold and the control figure use")
       .def(
-          "hinge",
-          [](Study& st, int id) -> mesh::HingeGeometry& {
-            const auto it = std::find_if(st.hinges.begin(), st.hinges.end(), [id](const auto& h) { return h.id == id; });
-            if (it == st.hinges.end()) throw InputError("hinge", std::to_string(id), "an id of the study's hinges");
-            return *it;
-          },
-          py::arg("id"), py::return_value_policy::reference_internal, "The hinge with this id (edited in place).")
+          "hinge", [](Study& st, int id) -> mesh::HingeGeometry& { return st.hinge(id); }, py::arg("id"),
+          py::return_value_policy::reference_internal, "The hinge with this id (edited in place).")
       .def(
           "set",
           [](Study& st, const std::string& key, const py::object& value) {

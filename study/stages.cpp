@@ -20,12 +20,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string hinge_ids(const Study& s) {
-  std::string ids;
-  for (const auto& h : s.hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
-  return ids;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------- hinges
@@ -71,7 +65,7 @@ HingeTable hinge_table(const Study& s, const HingeTableOptions& o, const fem::Hi
   t.options = o;
   for (const auto& h : s.hinges)
     if (!o.hinge || h.id == *o.hinge) t.hinges.push_back(h);
-  if (t.hinges.empty()) throw InputError("hinge", std::to_string(*o.hinge), "the study's hinges are " + hinge_ids(s));
+  if (t.hinges.empty() && o.hinge) (void)s.hinge(*o.hinge);  // throws, naming the study's hinges
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = o.threads > 0 ? o.threads : fem::default_solve_threads();
   const auto law = material_law(s.material, o.law);
@@ -199,8 +193,7 @@ HoldStage hold_stage(const Study& s, reduction::HoldMode mode, const reduction::
 
 CreepFem creep_fem(const Study& s, const CreepFemOptions& o) {
   validate(s);
-  const auto it = std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& h) { return h.id == o.hinge; });
-  if (it == s.hinges.end()) throw InputError("hinge", std::to_string(o.hinge), "the study's hinges are " + hinge_ids(s));
+  const mesh::HingeGeometry& hinge = s.hinge(o.hinge);
   const bool relax = o.held == fem::HeldQuantity::angle;
   if (relax && !(std::abs(o.value) > 0.0 && std::abs(o.value) <= 0.35))
     throw InputError("angle", fmt::format("{:g} deg", o.value * 180 / std::numbers::pi), "expected 0 < |θ| <= 20 deg");
@@ -211,8 +204,8 @@ CreepFem creep_fem(const Study& s, const CreepFemOptions& o) {
   c.times = reduction::log_times(0.1, o.until, 2 * decades + 1);
   const auto law = material_law(s.material);
   const auto t0 = std::chrono::steady_clock::now();
-  c.response = o.model == HingeModelKind::solid ? fem::hinge_time_response<3>(*it, law, s.prony, o.held, o.value, c.times)
-                                                : fem::hinge_time_response<2>(*it, law, s.prony, o.held, o.value, c.times);
+  c.response = o.model == HingeModelKind::solid ? fem::hinge_time_response<3>(hinge, law, s.prony, o.held, o.value, c.times)
+                                                : fem::hinge_time_response<2>(hinge, law, s.prony, o.held, o.value, c.times);
   if (!c.response.converged)
     throw NoConvergence(fmt::format("creep fem: {} (reached t = {:g} s)", c.response.message, c.response.time_reached));
   // the reduced spring (IDA) with the FEM's instantaneous secant stiffness, for comparison

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <string>
+#include <utility>
 
 namespace flexgrip::study {
 
@@ -14,6 +16,16 @@ double Study::z_score() const {
 }
 
 int Study::contact_count() const { return mechanism ? static_cast<int>(mechanism->contacts.size()) : 5; }
+
+const mesh::HingeGeometry& Study::hinge(int id) const {
+  const auto it = std::find_if(hinges.begin(), hinges.end(), [id](const auto& h) { return h.id == id; });
+  if (it != hinges.end()) return *it;
+  std::string ids;
+  for (const auto& h : hinges) ids += (ids.empty() ? "" : ",") + std::to_string(h.id);
+  throw InputError("hinge", std::to_string(id), "the study's hinges are " + ids);
+}
+
+mesh::HingeGeometry& Study::hinge(int id) { return const_cast<mesh::HingeGeometry&>(std::as_const(*this).hinge(id)); }
 
 blm::ControlOptions Study::control_options() const {
   blm::ControlOptions o;

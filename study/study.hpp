@@ -113,6 +113,10 @@ struct Study {
   /// The sensors the grasp check, the hold and the control figure use: best_sensors, else 2, 8, 10
   /// for the thesis gripper, else the first max_subset_size candidates.
   [[nodiscard]] std::vector<int> chosen_sensors() const;
+  /// The TFCH hinge with this id. Throws InputError "hinge: ID is not valid; the study's hinges
+  /// are 1,2,...".
+  [[nodiscard]] const mesh::HingeGeometry& hinge(int id) const;
+  [[nodiscard]] mesh::HingeGeometry& hinge(int id);
 };
 
 /// Whether the study's design — material, hinges, gripper, linkage, object — is the thesis
