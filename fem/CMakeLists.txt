@@ -11,6 +11,7 @@ add_library(flexgrip_fem
   leaf_spring.cpp
   hinge_analysis.cpp
   block_stiffness.cpp
+  condensed_hinge.cpp
   strain_gauge.cpp
   kinsol_corrector.cpp
   threads.cpp

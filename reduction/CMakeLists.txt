@@ -3,6 +3,7 @@ add_library(flexgrip_reduction
   table_hinge_model.cpp
   hinge_model.cpp
   planar_mechanism.cpp
+  continuum_gripper.cpp
   model_limits.cpp
   mechanism_description.cpp
   thesis_gripper.cpp

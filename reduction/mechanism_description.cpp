@@ -68,6 +68,7 @@ Mechanism build_mechanism(const MechanismDescription& d, const std::vector<Hinge
     x.point = h.point;
     x.bisector = h.bisector;
     x.model = h.mirrored ? mirrored(*model) : *model;
+    x.mirrored = h.mirrored;
     x.neutral = h.neutral;
     x.neutral_offset = h.neutral_offset;
     m.hinges.push_back(x);
@@ -149,9 +150,7 @@ MechanismDescription describe_mechanism(const Mechanism& m) {
   d.object_rotation_support = m.object_rotation_support;
   for (std::size_t b = 1; b < m.bodies.size(); ++b) d.bodies.push_back({m.bodies[b].name, m.bodies[b].origin});
   for (const auto& h : m.hinges) {
-    // either body on the right finger (the slider–link hinge joins the shared slider to it)
-    const bool mirrored = name(h.body_a).rfind("right", 0) == 0 || name(h.body_b).rfind("right", 0) == 0;
-    d.hinges.push_back({h.name, name(h.body_a), name(h.body_b), h.point, h.bisector, h.model.id, mirrored, h.neutral, h.neutral_offset});
+    d.hinges.push_back({h.name, name(h.body_a), name(h.body_b), h.point, h.bisector, h.model.id, h.mirrored, h.neutral, h.neutral_offset});
   }
   for (const auto& g : m.guides)
     d.guides.push_back({g.name, name(g.body_a), name(g.body_b), g.point, g.direction, g.stiffness_along, g.stiffness_across,

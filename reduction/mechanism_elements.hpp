@@ -65,6 +65,20 @@ V2<T> rotate(const T& phi, const Eigen::Vector2d& v) {
   return V2<T>(c * vx - s * vy, s * vx + c * vy);
 }
 
+/// A hinge's pose w = (d_x, d_y, t) in the variables v = (q_a, q_b) of its two bodies: the
+/// relative displacement d of its point (hinge frame of body a), the deflection t = φ_b − φ_a −
+/// neutral, and their derivatives J = ∂w/∂v (3×6) in closed form. For an energy F(w) with
+/// gradient F_w, the Hessian over v is Jᵀ F_ww J + add_curvature(F_w).
+struct HingePose {
+  Eigen::Vector3d w;
+  Eigen::Matrix<double, 3, 6> J;
+  Eigen::Matrix<double, 2, 6> D;  // ∂Δ/∂v, Δ = p_b − p_a
+  Eigen::Vector2d ra, rb, delta, ex, ey;
+  static HingePose at(const Hinge& h, const Eigen::Vector2d& oa, const Eigen::Vector2d& ob, const Eigen::Matrix<double, 6, 1>& v);
+  /// Adds F_w's part of the Hessian, F_dx ∂²d_x/∂v² + F_dy ∂²d_y/∂v² (t is linear in v).
+  void add_curvature(const Eigen::Vector3d& Fw, Eigen::Matrix<double, 6, 6>& H) const;
+};
+
 /// Hinge: variables (q_a, q_b). Energy U(θ) + ½ eᵀ K_t(θ) e, e = d − d0(θ) (reduction/hinge_model.hpp):
 /// its load dependence is the path's, by reciprocity. Without load dependence the path keeps only
 /// its part across the bisector and K_t its value at 0°, so that no axial force changes the moment.
@@ -289,45 +303,34 @@ void second_order(const F& f, const Eigen::Matrix<double, N, 1>& x, double& valu
   }
 }
 
-inline void HingeEnergy::derivatives(const Eigen::Matrix<double, N, 1>& v, double& value, Eigen::Matrix<double, N, 1>& g,
-                                     Eigen::Matrix<double, N, N>* Hp) const {
+inline HingePose HingePose::at(const Hinge& h, const Eigen::Vector2d& oa, const Eigen::Vector2d& ob, const Eigen::Matrix<double, 6, 1>& v) {
+  HingePose p;
   // Δ = p_b − p_a with p = o + u + R(φ)(P − o); its first derivatives D (2×6) and the two
   // second ones, ∂²Δ/∂φ_a² = R(φ_a)(P − o_a) and ∂²Δ/∂φ_b² = −R(φ_b)(P − o_b)
-  const Eigen::Vector2d pa = h->point - oa, pb = h->point - ob;
+  const Eigen::Vector2d pa = h.point - oa, pb = h.point - ob;
   const double ca = std::cos(v(2)), sa = std::sin(v(2)), cb = std::cos(v(5)), sb = std::sin(v(5));
-  const Eigen::Vector2d ra(ca * pa.x() - sa * pa.y(), sa * pa.x() + ca * pa.y());
-  const Eigen::Vector2d rb(cb * pb.x() - sb * pb.y(), sb * pb.x() + cb * pb.y());
-  const Eigen::Vector2d delta((ob.x() + v(3) + rb.x()) - (oa.x() + v(0) + ra.x()), (ob.y() + v(4) + rb.y()) - (oa.y() + v(1) + ra.y()));
-  Eigen::Matrix<double, 2, N> D;
-  D << -1.0, 0.0, ra.y(), 1.0, 0.0, -rb.y(),  //
-      0.0, -1.0, -ra.x(), 0.0, 1.0, rb.x();
-  const double beta = h->bisector + v(2);
-  const Eigen::Vector2d ey(std::cos(beta), std::sin(beta)), ex(std::sin(beta), -std::cos(beta));
+  p.ra = Eigen::Vector2d(ca * pa.x() - sa * pa.y(), sa * pa.x() + ca * pa.y());
+  p.rb = Eigen::Vector2d(cb * pb.x() - sb * pb.y(), sb * pb.x() + cb * pb.y());
+  p.delta =
+      Eigen::Vector2d((ob.x() + v(3) + p.rb.x()) - (oa.x() + v(0) + p.ra.x()), (ob.y() + v(4) + p.rb.y()) - (oa.y() + v(1) + p.ra.y()));
+  p.D << -1.0, 0.0, p.ra.y(), 1.0, 0.0, -p.rb.y(),  //
+      0.0, -1.0, -p.ra.x(), 0.0, 1.0, p.rb.x();
+  const double beta = h.bisector + v(2);
+  p.ey = Eigen::Vector2d(std::cos(beta), std::sin(beta));
+  p.ex = Eigen::Vector2d(std::sin(beta), -std::cos(beta));
   // w = (d_x, d_y, t): d_x = e_x·Δ, d_y = e_y·Δ with ∂e_x/∂φ_a = e_y, ∂e_y/∂φ_a = −e_x
-  Eigen::Matrix<double, 3, N> J;
-  J.row(0) = ex.transpose() * D;
-  J.row(1) = ey.transpose() * D;
-  J(0, 2) += ey.dot(delta);
-  J(1, 2) -= ex.dot(delta);
-  J.row(2) << 0.0, 0.0, -1.0, 0.0, 0.0, 1.0;
-  const Eigen::Matrix<double, 3, 1> w(ex.dot(delta), ey.dot(delta), v(5) - v(2) - h->neutral);
-  const auto energy = [this](const auto& x) { return energy_of(V2<typename std::remove_cvref_t<decltype(x)>::Scalar>(x(0), x(1)), x(2)); };
-  Eigen::Matrix<double, 3, 1> Fw;
-  if (!Hp) {
-    using A = Ad1<3>;
-    const Eigen::Matrix<A, 3, 1> x(A(w(0), Eigen::Vector3d::Unit(0)), A(w(1), Eigen::Vector3d::Unit(1)), A(w(2), Eigen::Vector3d::Unit(2)));
-    const A r = energy(x);
-    value = r.value();
-    g = J.transpose() * r.derivatives();
-    return;
-  }
-  Eigen::Matrix<double, 3, 3> Fww;
-  second_order<3>(energy, w, value, Fw, Fww);
-  g = J.transpose() * Fw;
-  Eigen::Matrix<double, N, N>& H = *Hp;
-  H = J.transpose() * Fww * J;
+  p.J.row(0) = p.ex.transpose() * p.D;
+  p.J.row(1) = p.ey.transpose() * p.D;
+  p.J(0, 2) += p.ey.dot(p.delta);
+  p.J(1, 2) -= p.ex.dot(p.delta);
+  p.J.row(2) << 0.0, 0.0, -1.0, 0.0, 0.0, 1.0;
+  p.w = Eigen::Vector3d(p.ex.dot(p.delta), p.ey.dot(p.delta), v(5) - v(2) - h.neutral);
+  return p;
+}
+
+inline void HingePose::add_curvature(const Eigen::Vector3d& Fw, Eigen::Matrix<double, 6, 6>& H) const {
   // F_dx ∂²d_x + F_dy ∂²d_y: the rotations' terms, rows and columns 2 and 5 only
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < 6; ++i) {
     const Eigen::Vector2d Di = D.col(i);
     const double sx = ey.dot(Di), sy = -ex.dot(Di);  // ∂(∂d/∂v_i)/∂φ_a through e_x, e_y
     const double add = Fw(0) * sx + Fw(1) * sy;
@@ -336,6 +339,28 @@ inline void HingeEnergy::derivatives(const Eigen::Matrix<double, N, 1>& v, doubl
   }
   H(2, 2) += Fw(0) * (ex.dot(ra) - ex.dot(delta)) + Fw(1) * (ey.dot(ra) - ey.dot(delta));
   H(5, 5) += -(Fw(0) * ex.dot(rb) + Fw(1) * ey.dot(rb));
+}
+
+inline void HingeEnergy::derivatives(const Eigen::Matrix<double, N, 1>& v, double& value, Eigen::Matrix<double, N, 1>& g,
+                                     Eigen::Matrix<double, N, N>* Hp) const {
+  const HingePose p = HingePose::at(*h, oa, ob, v);
+  const Eigen::Matrix<double, 3, 1>& w = p.w;
+  const auto energy = [this](const auto& x) { return energy_of(V2<typename std::remove_cvref_t<decltype(x)>::Scalar>(x(0), x(1)), x(2)); };
+  Eigen::Matrix<double, 3, 1> Fw;
+  if (!Hp) {
+    using A = Ad1<3>;
+    const Eigen::Matrix<A, 3, 1> x(A(w(0), Eigen::Vector3d::Unit(0)), A(w(1), Eigen::Vector3d::Unit(1)), A(w(2), Eigen::Vector3d::Unit(2)));
+    const A r = energy(x);
+    value = r.value();
+    g = p.J.transpose() * r.derivatives();
+    return;
+  }
+  Eigen::Matrix<double, 3, 3> Fww;
+  second_order<3>(energy, w, value, Fw, Fww);
+  g = p.J.transpose() * Fw;
+  Eigen::Matrix<double, N, N>& H = *Hp;
+  H = p.J.transpose() * Fww * p.J;
+  p.add_curvature(Fw, H);
 }
 
 using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;

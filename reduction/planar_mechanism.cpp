@@ -751,12 +751,29 @@ Eigen::MatrixX2d circle_centres(const Mechanism& m, const blm::ParamVector& x, c
   return out;
 }
 
+double potential_energy(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u) {
+  return energy_only(m, variables(m, q, x, u));
+}
+
 void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
                         Eigen::VectorXd& gradient, Eigen::MatrixXd* hessian) {
   const int nq = m.unknowns();
   const Assembly a = assemble(m, variables(m, q, x, u), hessian != nullptr);
   gradient = a.g.head(nq);
   if (hessian) *hessian = a.H.topLeftCorner(nq, nq);
+}
+
+Eigen::MatrixXd parameter_hessian(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u) {
+  const int nq = m.unknowns();
+  const Assembly a = assemble(m, variables(m, q, x, u), true);
+  return a.H.topRightCorner(nq, a.H.cols() - nq);
+}
+
+void output_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                        Eigen::VectorXd& values, Eigen::MatrixXd& gradient) {
+  Outputs o = outputs(m, variables(m, q, x, u), false);
+  values = std::move(o.value);
+  gradient = std::move(o.grad);
 }
 
 void equilibrium_residual(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,

@@ -47,6 +47,7 @@ struct Hinge {
   /// relative displacement d (hinge frame) at which it carries no force, m: with `neutral`, the
   /// unloaded pose, so that the reference pose need not be stress-free
   Eigen::Vector2d neutral_offset = Eigen::Vector2d::Zero();
+  bool mirrored = false;  ///< `model` is the mirror image (x ↦ −x, mirrored()) of its design's: the other finger's hinge
 };
 
 /// A prismatic support of body b on body a: springs across and in rotation, and along `direction`
@@ -191,9 +192,22 @@ struct FrictionHistory {
 [[nodiscard]] Equilibrium solve_increment(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& from,
                                           const std::vector<double>& mu, FrictionHistory& history, const SolveOptions& options = {});
 
+/// The total potential energy Π at state q, J.
+[[nodiscard]] double potential_energy(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u);
+
 /// ∂Π/∂q (and, when H is given, ∂²Π/∂q²) of the total potential energy at state q.
 void energy_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
                         Eigen::VectorXd& gradient, Eigen::MatrixXd* hessian);
+
+/// ∂²Π/∂q∂p at state q, p = (x, u) the parameters and inputs: nq × (n_x + n_u), the rates of the
+/// equilibrium equations in the parameters.
+[[nodiscard]] Eigen::MatrixXd parameter_hessian(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x,
+                                                const blm::InputVector& u);
+
+/// The contact forces then the sensor readings at state q (as evaluate_state) and their gradient
+/// over (q, x, u): (n_c + n_s) × (nq + n_x + n_u).
+void output_derivatives(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                        Eigen::VectorXd& values, Eigen::MatrixXd& gradient);
 
 /// The equilibrium equations R(q) = ∂Π/∂q, plus the regularised friction forces when the
 /// mechanism's friction is on (what solve_equilibrium zeroes), and, when J is given, ∂R/∂q.

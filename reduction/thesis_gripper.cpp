@@ -146,6 +146,7 @@ Mechanism thesis_gripper(const std::vector<HingeModel>& models, const GripperGeo
       h.point = P(at);
       h.bisector = left ? angle_of(axis) : mirror_angle(angle_of(axis));
       h.model = left ? models[static_cast<std::size_t>(table_id - 1)] : mirrored(models[static_cast<std::size_t>(table_id - 1)]);
+      h.mirrored = !left;
       m.hinges.push_back(h);
     };
     const auto ids = thesis_joint_hinges();
