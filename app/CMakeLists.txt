@@ -8,6 +8,7 @@ add_library(flexgrip_app
   commands.cpp
   fem_commands.cpp
   prbm_commands.cpp
+  continuum_command.cpp
   viz_commands.cpp
   creep_commands.cpp
   run_command.cpp

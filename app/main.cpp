@@ -2,6 +2,7 @@
 #include "app/cache_key.hpp"
 #include "app/calibrate_command.hpp"
 #include "app/commands.hpp"
+#include "app/continuum_command.hpp"
 #include "app/creep_commands.hpp"
 #include "app/fem_commands.hpp"
 #include "app/optimize_command.hpp"
@@ -66,6 +67,7 @@ const std::map<std::string, std::string>& command_examples() {
       {"calibrate", "flexgrip --study examples/calibrate-thesis.toml calibrate"},
       {"sweep", "mpirun -np 2 flexgrip --out sweep-out sweep --sweep examples/sweep-thickness.toml"},
       {"optimize", "flexgrip --out optimize-out optimize"},
+      {"reduction-error", "flexgrip reduction-error --samples 200"},
       {"verify", "flexgrip verify"},
       {"run", "flexgrip --progress run my-study.toml --out results"}};
   return examples;
@@ -246,6 +248,14 @@ int run_main(int argc, char** argv) {
   CasesArgs cs;
   auto* cases = cli.add_subcommand("cases", "the three control cases of thesis Table III, side by side with the thesis");
   cases->add_option("--sensors", cs.sensors, "case-3 sensors (default: study best_sensors, else the best ranked)");
+
+  ReductionErrorArgs rea;
+  auto* reduction_error = cli.add_subcommand(
+      "reduction-error", "the PRBM against the whole gripper as a continuum (every hinge its own FEM): forces, sensors, BLM, control");
+  reduction_error->add_option("--model", rea.model, "the continuum's hinges: 2d (T6 profiles) or 3d (T10)")->capture_default_str();
+  reduction_error->add_option("--samples", rea.samples, "objects solved both ways (0: the nominal grasp only)")->capture_default_str();
+  reduction_error->add_flag("--no-blm", rea.no_blm, "skip the continuum BLM and the control law on it");
+  reduction_error->add_option("--threads", rea.threads, "hinges linearised at once (0: one per core)")->check(CLI::Range(0, 64));
 
   auto* dataset = cli.add_subcommand("dataset", "print the BLM matrices in the thesis's Appendix C layout; --json gives a dataset file");
   HingesArgs ha;
@@ -469,8 +479,8 @@ int run_main(int argc, char** argv) {
     Context ctx = make_context(g, out, std::cerr,
                                // only the commands that use a BLM build one: a hinge, mesh or leaf is never refused by a grasp
                                !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed() && !sweep->parsed() &&
-                                   !optimize->parsed() && !hinges->parsed() && !meshcmd->parsed() && !leaf->parsed() && !verify->parsed() &&
-                                   !creep->parsed());
+                                   !optimize->parsed() && !reduction_error->parsed() && !hinges->parsed() && !meshcmd->parsed() &&
+                                   !leaf->parsed() && !verify->parsed() && !creep->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -491,6 +501,7 @@ int run_main(int argc, char** argv) {
       if (validate->parsed()) return run_validate(ctx, vaa);
       if (sweep->parsed()) return run_sweep(ctx, swa);
       if (optimize->parsed()) return run_optimize(ctx, opa);
+      if (reduction_error->parsed()) return run_reduction_error(ctx, rea);
       return run_whole_study(ctx, rna);
     }();
     // only a result is printed: success, or "feasible": false (docs/exit-codes.md)

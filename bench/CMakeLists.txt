@@ -40,3 +40,6 @@ add_dependencies(bench_optimize flexgrip)
 add_executable(bench_case_study bench_case_study.cpp)
 target_link_libraries(bench_case_study PRIVATE flexgrip::study fmt::fmt flexgrip::warnings)
 target_compile_definitions(bench_case_study PRIVATE FLEXGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_continuum bench_continuum.cpp)
+target_link_libraries(bench_continuum PRIVATE flexgrip::study fmt::fmt flexgrip::warnings)

@@ -11,6 +11,7 @@ configure_file(default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/study/
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/default_study.toml)
 add_library(flexgrip_study
   study.cpp
+  continuum.cpp
   study_file.cpp
   study_document.cpp
   units.cpp

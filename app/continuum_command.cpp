@@ -1,0 +1,125 @@
+#include "app/continuum_command.hpp"
+
+#include "app/table.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace flexgrip::app {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr double to_deg = 180.0 / std::numbers::pi;
+
+std::string percent(double relative) { return fmt::format("{:+.2f} %", 100.0 * relative); }
+
+/// A reading in the unit a person thinks in (mm, degrees, N).
+std::string reading(double v, const std::string& unit) {
+  if (unit == "m") return fmt::format("{:.4f} mm", 1e3 * v);
+  if (unit == "rad") return fmt::format("{:.3f}°", v * to_deg);
+  if (unit == "N") return fmt::format("{:.4f} N", v);
+  return sig(v, 5);
+}
+
+json outputs_json(const std::vector<study::OutputError>& rows) {
+  json out = json::array();
+  for (const auto& o : rows)
+    out.push_back({{"name", o.name}, {"unit", o.unit}, {"prbm", o.prbm}, {"continuum", o.continuum}, {"relative_error", o.relative()}});
+  return out;
+}
+
+json control_json(const blm::ControlResult& c) {
+  return {{"feasible", c.status == blm::ControlStatus::feasible}, {"pull_out_force", c.external_force}, {"actuator_force", c.actuator_force}};
+}
+
+}  // namespace
+
+ReductionErrorReport reduction_error_report(const study::ReductionError& r) {
+  std::string md = fmt::format("# Reduction error: the PRBM against the whole gripper as a {} continuum\n\n", r.model);
+  md += fmt::format(
+      "Every TFCH hinge its own FEM ({} hinges, {} unknowns in all), tied to the mechanism's bodies; contacts, guides, object and "
+      "actuators as in the PRBM. Nominal grasp: {} Newton iterations of the whole, {:.2f} s. Error = (PRBM − continuum) / continuum.\n\n",
+      r.hinges, r.hinge_dofs, r.iterations, r.seconds);
+  md += "## Contact forces at the nominal grasp (x̄, ū)\n\n";
+  Table contacts({"contact", "PRBM [N]", "continuum [N]", "error"});
+  for (const auto& c : r.contacts) contacts.add_row({c.name, fixed(c.prbm, 4), fixed(c.continuum, 4), percent(c.relative())});
+  md += contacts.markdown() + "\n## Sensors at the nominal grasp\n\n";
+  Table sensors({"sensor", "PRBM", "continuum", "error"});
+  for (const auto& s : r.sensors) sensors.add_row({s.name, reading(s.prbm, s.unit), reading(s.continuum, s.unit), percent(s.relative())});
+  md += sensors.markdown() + "\n## Hinge deflections at the nominal grasp\n\n";
+  Table angles({"hinge", "PRBM [°]", "continuum [°]", "difference [°]"});
+  for (const auto& a : r.hinge_angles)
+    angles.add_row({a.name, fixed(a.prbm * to_deg, 3), fixed(a.continuum * to_deg, 3), fixed((a.prbm - a.continuum) * to_deg, 4)});
+  md += angles.markdown();
+  json j = {{"model", r.model},
+            {"hinges", r.hinges},
+            {"hinge_dofs", r.hinge_dofs},
+            {"iterations", r.iterations},
+            {"seconds", r.seconds},
+            {"units", {{"contact_forces", "N"}, {"sensors", "SI (m, N, rad)"}, {"hinge_angles", "rad"}}},
+            {"contacts", outputs_json(r.contacts)},
+            {"sensors", outputs_json(r.sensors)},
+            {"hinge_angles", outputs_json(r.hinge_angles)}};
+  if (!r.matrices.empty()) {
+    md += fmt::format("\n## BLM matrices ({:.2f} s for the continuum's)\n\n", r.blm_seconds);
+    Table m({"matrix", "‖PRBM − continuum‖ / ‖continuum‖"});
+    json mj = json::object();
+    for (const auto& e : r.matrices) {
+      m.add_row({e.name, percent(e.relative).substr(1)});
+      mj[e.name] = e.relative;
+    }
+    md += m.markdown() + "\n## The control law on each set of matrices\n\n";
+    Table c({"", "PRBM BLM", "continuum BLM", "error"});
+    const auto& a = r.prbm_control;
+    const auto& b = r.continuum_control;
+    const auto rel = [](double p, double q) { return q != 0.0 ? percent((p - q) / std::abs(q)) : std::string("—"); };
+    c.add_row({"pull-out force f_e [N]", fixed(a.external_force, 3), fixed(b.external_force, 3), rel(a.external_force, b.external_force)});
+    c.add_row({"actuator force f_a [N]", fixed(a.actuator_force, 3), fixed(b.actuator_force, 3), rel(a.actuator_force, b.actuator_force)});
+    md += c.markdown();
+    j["matrices"] = mj;
+    j["blm_seconds"] = r.blm_seconds;
+    j["control"] = {{"prbm", control_json(a)}, {"continuum", control_json(b)}};
+  }
+  if (!r.sample.empty()) {
+    md += fmt::format("\n## Over {} objects of the Fig. 11 comparison (f_a 60–120 % of nominal; {:.1f} s)\n\n", r.sampled, r.sample_seconds);
+    if (r.skipped + r.failed > 0)
+      md += fmt::format("{} objects left out where the PRBM opened a contact or found no equilibrium; {} where the continuum did not converge.\n\n",
+                        r.skipped, r.failed);
+    Table s({"contact", "max |Δf| [N]", "RMS |Δf| [N]", "max |Δf| / f"});
+    json sj = json::array();
+    for (const auto& e : r.sample) {
+      s.add_row({e.contact, fixed(e.max, 4), fixed(e.rms, 4), percent(e.max_relative).substr(1)});
+      sj.push_back({{"contact", e.contact}, {"max", e.max}, {"rms", e.rms}, {"max_relative", e.max_relative}});
+    }
+    md += s.markdown();
+    j["sample"] = {{"objects", r.sampled}, {"skipped", r.skipped}, {"failed", r.failed}, {"seconds", r.sample_seconds}, {"contacts", sj}};
+  }
+  return {md, j.dump(2)};
+}
+
+ExitCode run_reduction_error(Context& ctx, const ReductionErrorArgs& a) {
+  study::ReductionErrorOptions o;
+  if (a.model == "2d")
+    o.model = study::HingeModelKind::plane;
+  else if (a.model == "3d")
+    o.model = study::HingeModelKind::solid;
+  else
+    throw InputError("--model", "\"" + a.model + "\"", "expected 2d or 3d");
+  o.samples = a.samples;
+  o.blm = !a.no_blm;
+  o.threads = a.threads;
+  if (!ctx.global.quiet)
+    ctx.err << fmt::format("flexgrip: reduction-error: the {} continuum at the nominal grasp{}\n", a.model,
+                           a.samples > 0 ? fmt::format(" and over {} objects", a.samples) : "");
+  const auto r = with_option_names([&] { return study::reduction_error(ctx.study, o); }, {{"samples", "--samples"}});
+  const auto rep = reduction_error_report(r);
+  report(ctx, "reduction_error", rep.markdown, rep.json);
+  return ExitCode::ok;
+}
+
+}  // namespace flexgrip::app

@@ -1,0 +1,149 @@
+#include "study/continuum.hpp"
+
+#include "errors/errors.hpp"
+#include "reduction/blm_validation.hpp"
+#include "reduction/continuum_gripper.hpp"
+#include "study/models.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace flexgrip::study {
+
+namespace {
+
+double seconds_from(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string sensor_unit(reduction::SensorKind k) {
+  switch (k) {
+    case reduction::SensorKind::slider_position:
+      return "m";
+    case reduction::SensorKind::hinge_angle:
+      return "rad";
+    case reduction::SensorKind::strain_gauge:
+      return "";
+    default:
+      return "N";
+  }
+}
+
+double relative_frobenius(const Eigen::MatrixXd& prbm, const Eigen::MatrixXd& continuum) {
+  const double n = continuum.norm();
+  return n > 0.0 ? (prbm - continuum).norm() / n : (prbm - continuum).norm();
+}
+
+/// The continuum's FEM hinges: the study's designs, each × its model's width correction.
+std::vector<reduction::ContinuumHingeDesign> designs(const Study& s, const reduction::Mechanism& m, const fem::HingeAnalysisOptions& o) {
+  std::vector<reduction::ContinuumHingeDesign> out;
+  for (const auto& h : s.hinges) {
+    const auto used = std::find_if(m.hinges.begin(), m.hinges.end(), [&](const auto& x) { return x.model.id == h.id; });
+    if (used == m.hinges.end()) continue;
+    double scale = 1.0;
+    if (s.gripper.hinge_width_correction)  // the model's K0 is the 3-D one: the plane FEM's moduli scaled to it
+      scale = used->model.k0 / fem::CondensedHinge<2>(h, material_law(s.material), o).small_angle_stiffness();
+    out.push_back({h, scale});
+  }
+  return out;
+}
+
+template <int Dim>
+ReductionError solve_both(const Study& s, const ReductionErrorOptions& o) {
+  ReductionError r;
+  r.model = Dim == 2 ? "2-D (T6)" : "3-D (T10)";
+  const reduction::Mechanism m = frictionless(gripper_mechanism(s));
+  const reduction::Equilibrium nominal = nominal_grasp(s, m);
+  reduction::ContinuumOptions co;
+  co.threads = o.threads;
+  const auto hinge_designs = designs(s, m, co.analysis);
+  reduction::ContinuumGripper<Dim> g(m, hinge_designs, material_law(s.material), co);
+  r.hinges = static_cast<int>(g.fem_hinges().size());
+  const reduction::ContinuumEquilibrium c = g.solve(s.x_bar, s.u_nominal, nominal.q);
+  if (!c.equilibrium.converged) throw NoConvergence("reduction error: the continuum gripper's nominal grasp: " + c.equilibrium.message);
+  r.hinge_dofs = c.hinge_dofs;
+  r.iterations = c.equilibrium.iterations;
+  r.seconds = c.seconds;
+  for (std::size_t k = 0; k < m.contacts.size(); ++k)
+    r.contacts.push_back({contact_name(m, static_cast<int>(k)), "N", nominal.contact_forces(static_cast<Eigen::Index>(k)),
+                          c.equilibrium.contact_forces(static_cast<Eigen::Index>(k))});
+  for (std::size_t k = 0; k < m.sensors.size(); ++k)
+    r.sensors.push_back({fmt::format("{} {}", k + 1, m.sensors[k].name), sensor_unit(m.sensors[k].kind),
+                         nominal.sensor_readings(static_cast<Eigen::Index>(k)), c.equilibrium.sensor_readings(static_cast<Eigen::Index>(k))});
+  for (int i : g.fem_hinges()) {
+    const auto& h = m.hinges[static_cast<std::size_t>(i)];
+    r.hinge_angles.push_back({h.name, "rad", reduction::hinge_state(m, nominal.q, i).second - h.neutral,
+                              reduction::hinge_state(m, c.equilibrium.q, i).second - h.neutral});
+  }
+
+  if (o.blm) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r.prbm_blm = linearise_nominal(s, m, nominal);
+    r.continuum_blm = g.linearise(s.x_bar, s.u_nominal, c);
+    r.blm_seconds = seconds_from(t0);
+    const auto& a = r.prbm_blm;
+    const auto& b = r.continuum_blm;
+    r.matrices = {{"f̄", relative_frobenius(a.f_bar, b.f_bar)}, {"J_f", relative_frobenius(a.J_f, b.J_f)},
+                  {"H_f", relative_frobenius(a.H_f, b.H_f)},   {"L_f", relative_frobenius(a.L_f, b.L_f)},
+                  {"s̄", relative_frobenius(a.s_bar, b.s_bar)}, {"J_z", relative_frobenius(a.J_z, b.J_z)}};
+    const auto ids = s.chosen_sensors();
+    const auto control = [&](const blm::BlmModel& model) {
+      const blm::Posterior p = posterior(model, s, ids);
+      return blm::solve_control(model, p.mean, p.cov, s.rank_direction, s.control_options());
+    };
+    r.prbm_control = control(a);
+    r.continuum_control = control(b);
+  }
+
+  if (o.samples > 0) {
+    const auto t0 = std::chrono::steady_clock::now();
+    // the Fig. 11 comparison's objects and actuator forces
+    const blm::BlmModel& reference = o.blm ? r.prbm_blm : linearise_nominal(s, m, nominal);
+    const auto comparison = reduction::compare_blm_with_prbm(m, reference, nominal, comparison_options(s, o.samples));
+    const auto nc = static_cast<std::size_t>(m.contacts.size());
+    std::vector<double> sum(nc, 0.0);
+    r.sample.resize(nc);
+    for (std::size_t k = 0; k < nc; ++k) r.sample[k].contact = r.contacts[k].name;
+    for (const auto& sample : comparison.samples) {
+      if (!sample.converged || !sample.all_contacts) {
+        ++r.skipped;
+        continue;
+      }
+      const reduction::Equilibrium e = reduction::solve_equilibrium(m, sample.x, sample.u, &nominal, &s.x_bar, &s.u_nominal);
+      const auto cs = g.solve(sample.x, sample.u, e.q);
+      if (!cs.equilibrium.converged) {
+        ++r.failed;
+        continue;
+      }
+      ++r.sampled;
+      for (std::size_t k = 0; k < nc; ++k) {
+        const auto i = static_cast<Eigen::Index>(k);
+        const double d = std::abs(e.contact_forces(i) - cs.equilibrium.contact_forces(i));
+        r.sample[k].max = std::max(r.sample[k].max, d);
+        if (cs.equilibrium.contact_forces(i) > 0.0)
+          r.sample[k].max_relative = std::max(r.sample[k].max_relative, d / cs.equilibrium.contact_forces(i));
+        sum[k] += d * d;
+      }
+    }
+    for (std::size_t k = 0; k < nc; ++k) r.sample[k].rms = r.sampled > 0 ? std::sqrt(sum[k] / r.sampled) : 0.0;
+    r.sample_seconds = seconds_from(t0);
+  }
+  return r;
+}
+
+}  // namespace
+
+ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o) {
+  validate(s);
+  if (s.gripper.hinge_model == "table")
+    throw InputError("gripper.hinge_model", "\"table\"",
+                     "expected \"fem\": the reduction error compares the PRBM's FEM hinge models with the hinges' own FEM");
+  if (s.hinges.empty()) throw InputError("hinges", "none", "expected the study's TFCH hinges: the continuum meshes each one");
+  if (o.samples < 0 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 0..100000 objects");
+  return o.model == HingeModelKind::solid ? solve_both<3>(s, o) : solve_both<2>(s, o);
+}
+
+}  // namespace flexgrip::study

@@ -1,0 +1,70 @@
+#pragma once
+/// @file The reduction error of a study's PRBM: its contact forces, sensors, BLM and control law
+/// against the whole gripper as a continuum (reduction::ContinuumGripper, every TFCH hinge its own
+/// FEM), at the nominal grasp and over a sample of objects (`flexgrip reduction-error`).
+
+#include "blm/blm_model.hpp"
+#include "blm/control_law.hpp"
+#include "study/stages.hpp"
+#include "study/study.hpp"
+
+#include <string>
+#include <vector>
+
+namespace flexgrip::study {
+
+struct ReductionErrorOptions {
+  HingeModelKind model = HingeModelKind::plane;  ///< the continuum's hinges: 2-D T6 profiles or 3-D T10
+  int samples = 200;   ///< objects (and f_a) of the Fig. 11 comparison solved both ways (0: the nominal grasp only)
+  bool blm = true;     ///< the continuum BLM and the control law on it
+  int threads = 0;     ///< hinges linearised at once (0: the machine's cores)
+};
+
+/// One output at the nominal grasp, both ways.
+struct OutputError {
+  std::string name;
+  std::string unit;  ///< "N", "m", "rad"
+  double prbm = 0.0, continuum = 0.0;
+  /// (PRBM − continuum) / |continuum|, or 0 when the continuum reads 0
+  [[nodiscard]] double relative() const { return continuum != 0.0 ? (prbm - continuum) / std::abs(continuum) : 0.0; }
+};
+
+/// A BLM matrix's relative Frobenius error ‖PRBM − continuum‖ / ‖continuum‖.
+struct MatrixError {
+  std::string name;
+  double relative = 0.0;
+};
+
+/// Per contact over the sample: the largest and the RMS |PRBM − continuum|, N.
+struct SampleError {
+  std::string contact;
+  double max = 0.0, rms = 0.0;
+  double max_relative = 0.0;  ///< the largest |Δf| / f (continuum)
+};
+
+struct ReductionError {
+  std::string model;  ///< "2-D (T6)" or "3-D (T10)"
+  std::vector<OutputError> contacts, sensors, hinge_angles;
+  int hinges = 0;      ///< FEM hinges in the continuum
+  int hinge_dofs = 0;  ///< their FEM unknowns
+  int iterations = 0;  ///< Newton iterations of the nominal grasp
+  double seconds = 0.0;  ///< the nominal grasp's continuum solve, s
+
+  std::vector<MatrixError> matrices;  ///< f̄, J_f, H_f, L_f, s̄, J_z (with `blm`)
+  blm::BlmModel prbm_blm, continuum_blm;
+  blm::ControlResult prbm_control, continuum_control;  ///< the study's control law on each (its sensors, prior, direction)
+  double blm_seconds = 0.0;
+
+  std::vector<SampleError> sample;  ///< per contact (with samples)
+  int sampled = 0;                  ///< objects solved both ways with every contact closed
+  int skipped = 0;                  ///< objects where the PRBM found no equilibrium or opened a contact
+  int failed = 0;                   ///< objects where the continuum did not converge
+  double sample_seconds = 0.0;
+};
+
+/// Solves the study's gripper both ways. Throws InputError when the study has no TFCH hinge in
+/// its mechanism (nothing to mesh) or uses Table VI's hinge models, NoConvergence when the
+/// continuum finds no nominal grasp (saying how far it got).
+[[nodiscard]] ReductionError reduction_error(const Study& study, const ReductionErrorOptions& options = {});
+
+}  // namespace flexgrip::study
