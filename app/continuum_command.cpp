@@ -34,7 +34,8 @@ json outputs_json(const std::vector<study::OutputError>& rows) {
 }
 
 json control_json(const blm::ControlResult& c) {
-  return {{"feasible", c.status == blm::ControlStatus::feasible}, {"pull_out_force", c.external_force}, {"actuator_force", c.actuator_force}};
+  return {
+      {"feasible", c.status == blm::ControlStatus::feasible}, {"pull_out_force", c.external_force}, {"actuator_force", c.actuator_force}};
 }
 
 }  // namespace
@@ -86,10 +87,12 @@ ReductionErrorReport reduction_error_report(const study::ReductionError& r) {
     j["control"] = {{"prbm", control_json(a)}, {"continuum", control_json(b)}};
   }
   if (!r.sample.empty()) {
-    md += fmt::format("\n## Over {} objects of the Fig. 11 comparison (f_a 60–120 % of nominal; {:.1f} s)\n\n", r.sampled, r.sample_seconds);
+    md +=
+        fmt::format("\n## Over {} objects of the Fig. 11 comparison (f_a 60–120 % of nominal; {:.1f} s)\n\n", r.sampled, r.sample_seconds);
     if (r.skipped + r.failed > 0)
-      md += fmt::format("{} objects left out where the PRBM opened a contact or found no equilibrium; {} where the continuum did not converge.\n\n",
-                        r.skipped, r.failed);
+      md += fmt::format(
+          "{} objects left out where the PRBM opened a contact or found no equilibrium; {} where the continuum did not converge.\n\n",
+          r.skipped, r.failed);
     Table s({"contact", "max |Δf| [N]", "RMS |Δf| [N]", "max |Δf| / f"});
     json sj = json::array();
     for (const auto& e : r.sample) {

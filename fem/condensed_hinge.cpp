@@ -36,8 +36,8 @@ Boundary<Dim> pose_boundary(const typename HyperelasticBody<Dim>::Mesh& mesh, co
 }  // namespace
 
 template <int Dim>
-CondensedHinge<Dim>::CondensedHinge(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law, const HingeAnalysisOptions& options,
-                                    const Eigen::Vector2d& reference, double modulus_scale)
+CondensedHinge<Dim>::CondensedHinge(const mesh::HingeGeometry& hinge, std::shared_ptr<const MaterialLaw> law,
+                                    const HingeAnalysisOptions& options, const Eigen::Vector2d& reference, double modulus_scale)
     : hinge_(hinge), options_(options), reference_(reference), scale_(modulus_scale) {
   hinge.validate();
   if (!(modulus_scale > 0.0 && std::isfinite(modulus_scale)))
@@ -46,7 +46,8 @@ CondensedHinge<Dim>::CondensedHinge(const mesh::HingeGeometry& hinge, std::share
   body_ = std::make_unique<HyperelasticBody<Dim>>(*mesh_, std::move(law), options.mode);
   free_ = std::make_unique<RigidBlockProblem<Dim>>(*body_, *mesh_, pose_boundary<Dim>(*mesh_, reference, nullptr));
   const std::vector<int> block = free_->block_unknowns(0);
-  for (int k = 0; k < 3; ++k) pose_dofs_[static_cast<std::size_t>(k)] = block[static_cast<std::size_t>(planar_block_dofs<Dim>()[static_cast<std::size_t>(k)])];
+  for (int k = 0; k < 3; ++k)
+    pose_dofs_[static_cast<std::size_t>(k)] = block[static_cast<std::size_t>(planar_block_dofs<Dim>()[static_cast<std::size_t>(k)])];
   state_ = Eigen::VectorXd::Zero(free_->size());
   condenser_ = std::make_unique<Condenser>();
 }
@@ -65,6 +66,18 @@ SolveResult CondensedHinge<Dim>::place(const Pose& pose) {
   NewtonSolver solver(options_.newton);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(held.size());
   const SolveResult r = solver.solve(held, q, 0.0, 1.0);
+  if (r.converged) state_ = free_->unknowns_from(held, q, 1.0);
+  return r;
+}
+
+template <int Dim>
+SolveResult CondensedHinge<Dim>::relax() {
+  const SerialOpenMp serial;
+  const Pose at = pose();
+  const RigidBlockProblem<Dim> held(*body_, *mesh_, pose_boundary<Dim>(*mesh_, reference_, &at));
+  NewtonSolver solver(options_.newton);
+  Eigen::VectorXd q = held.unknowns_from(*free_, state_, 0.0);
+  const SolveResult r = solver.solve(held, q, 1.0, 1.0);
   if (r.converged) state_ = free_->unknowns_from(held, q, 1.0);
   return r;
 }

@@ -45,15 +45,19 @@ class CondensedHinge {
   /// unloaded hinge, and makes that the state. The state is unchanged when the solve fails.
   SolveResult place(const Pose& pose);
 
+  /// Brings the interior to equilibrium at the state's pose (Newton from the state, its tangent
+  /// shifted where it is not positive definite). The state is unchanged when that fails.
+  SolveResult relax();
+
   /// The hinge at its state as the mechanism's Newton iteration needs it (modulus_scale applied).
   struct Linearisation {
-    double energy = 0.0;                                ///< W, J
-    Pose force = Pose::Zero();                          ///< ∂W/∂p, the block's generalised reaction, N, N, N·m
-    Pose residual = Pose::Zero();                       ///< r_c, N, N, N·m (= force when the interior is in equilibrium)
+    double energy = 0.0;                                  ///< W, J
+    Pose force = Pose::Zero();                            ///< ∂W/∂p, the block's generalised reaction, N, N, N·m
+    Pose residual = Pose::Zero();                         ///< r_c, N, N, N·m (= force when the interior is in equilibrium)
     Eigen::Matrix3d stiffness = Eigen::Matrix3d::Zero();  ///< K_c, N/m, N/rad, N·m/rad
-    double interior_residual = 0.0;                     ///< ‖∂W/∂u‖ over the interior / the force scale
-    Eigen::VectorXd relaxation;                         ///< H⁻¹ g (the state's units)
-    Eigen::MatrixXd response;                           ///< H⁻¹ E (unknowns × 3)
+    double interior_residual = 0.0;                       ///< ‖∂W/∂u‖ over the interior / the force scale
+    Eigen::VectorXd relaxation;                           ///< H⁻¹ g (the state's units)
+    Eigen::MatrixXd response;                             ///< H⁻¹ E (unknowns × 3)
   };
   /// Throws std::runtime_error when the tangent is not positive definite at the state.
   [[nodiscard]] Linearisation linearise();

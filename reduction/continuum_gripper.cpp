@@ -109,7 +109,18 @@ struct Whole {
                                           const std::vector<BodyLoad>& loads) const {
     WholeTangent<Dim> t;
     t.hinges.resize(static_cast<std::size_t>(count()));
-    for_each_hinge(count(), threads, [&](int k) { t.hinges[static_cast<std::size_t>(k)] = at(k).linearise(); });
+    // a hinge whose tangent is not positive definite at its state (an interior moved by a long
+    // step's linearisation) is first brought to equilibrium at its pose
+    for_each_hinge(count(), threads, [&](int k) {
+      try {
+        t.hinges[static_cast<std::size_t>(k)] = at(k).linearise();
+      } catch (const std::runtime_error&) {
+        const fem::SolveResult r = at(k).relax();
+        if (!r.converged)
+          throw std::runtime_error(fmt::format("hinge \"{}\": its FEM has no equilibrium at its pose: {}", hinge(k).name, r.message));
+        t.hinges[static_cast<std::size_t>(k)] = at(k).linearise();
+      }
+    });
     energy_derivatives(springs, q, x, u, t.G, &t.H);
     for (const BodyLoad& l : loads) {
       const int d = first_dof(l.body);
@@ -305,8 +316,8 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x
     const double mean = t.H.diagonal().cwiseAbs().mean();
     for (double shift = 1e-10 * mean; llt.info() != Eigen::Success; shift *= 10.0) {
       if (shift > mean)
-        return finish(false, fmt::format("after {} iterations (‖R‖ = {:.3g} N): the whole gripper's tangent is not positive definite", it,
-                                         residual));
+        return finish(
+            false, fmt::format("after {} iterations (‖R‖ = {:.3g} N): the whole gripper's tangent is not positive definite", it, residual));
       llt.compute(t.H + shift * Eigen::MatrixXd::Identity(nq, nq));
     }
     const Eigen::VectorXd dq = llt.solve(-t.G);
@@ -319,7 +330,7 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x
       std::vector<Eigen::VectorXd> trial(static_cast<std::size_t>(nh));
       for (int k = 0; k < nh; ++k)
         trial[static_cast<std::size_t>(k)] = whole.at(k).trial(t.hinges[static_cast<std::size_t>(k)], steps[static_cast<std::size_t>(k)],
-                                                                alpha, whole.pose_of(k, whole.kinematics(k, qt)));
+                                                               alpha, whole.pose_of(k, whole.kinematics(k, qt)));
       const double et = total_energy(qt, trial);
       if (std::isfinite(et) && (et <= energy + 1e-4 * alpha * slope || std::abs(et - energy) <= 1e-13 * std::max(1.0, std::abs(energy)))) {
         q = qt;
@@ -330,8 +341,8 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x
       }
     }
     if (!accepted)
-      return finish(false, fmt::format("after {} iterations (‖R‖ = {:.3g} N, hinge interiors {:.2g}): the line search found no descent",
-                                       it, residual, interior));
+      return finish(false, fmt::format("after {} iterations (‖R‖ = {:.3g} N, hinge interiors {:.2g}): the line search found no descent", it,
+                                       residual, interior));
   }
   return finish(false, fmt::format("{} iterations did not converge (‖R‖ = {:.3g} N, tolerance {:.3g} N; hinge interiors {:.2g})",
                                    options_.max_iterations, residual, tol, interior));

@@ -34,9 +34,9 @@ struct ContinuumOptions {
   /// The hinge table's analysis options: the meshes (mesh, mesh_3d), the plane mode and the
   /// Newton options of each hinge's placement solve.
   fem::HingeAnalysisOptions analysis;
-  int threads = 0;           ///< hinges linearised at once (0: the machine's cores)
-  int max_iterations = 40;   ///< Newton iterations of the whole
-  double tolerance = 1e-9;   ///< ‖∂Π/∂q‖ (the bodies' equations) relative to the load scale, as SolveOptions
+  int threads = 0;                   ///< hinges linearised at once (0: the machine's cores)
+  int max_iterations = 40;           ///< Newton iterations of the whole
+  double tolerance = 1e-9;           ///< ‖∂Π/∂q‖ (the bodies' equations) relative to the load scale, as SolveOptions
   double interior_tolerance = 1e-8;  ///< every hinge's ‖∂W/∂u‖ relative to its force scale
   /// After a converged solve, the next starts each hinge from its last state moved by its
   /// linearised response to the new pose (not from the unloaded hinge); placed anew when that
@@ -56,11 +56,11 @@ struct ContinuumEquilibrium {
   /// Bodies' poses, contact forces and sensor readings as the PRBM reports them; a link force
   /// reads its FEM hinge's block force. `converged` false with `message` saying how far it got.
   Equilibrium equilibrium;
-  std::vector<std::string> hinges;         ///< the FEM hinges, by mechanism hinge name
-  std::vector<Eigen::Vector3d> poses;      ///< their block poses p (design frame), m, m, rad
-  std::vector<Eigen::Vector3d> forces;     ///< their block forces ∂W/∂p (design frame), N, N, N·m
-  std::vector<double> energies;            ///< their strain energies, J
-  int hinge_dofs = 0;                      ///< FEM unknowns of all hinges
+  std::vector<std::string> hinges;      ///< the FEM hinges, by mechanism hinge name
+  std::vector<Eigen::Vector3d> poses;   ///< their block poses p (design frame), m, m, rad
+  std::vector<Eigen::Vector3d> forces;  ///< their block forces ∂W/∂p (design frame), N, N, N·m
+  std::vector<double> energies;         ///< their strain energies, J
+  int hinge_dofs = 0;                   ///< FEM unknowns of all hinges
   int placement_failures = 0;
   double seconds = 0.0;
 };
@@ -97,8 +97,8 @@ class ContinuumGripper {
   [[nodiscard]] const Mechanism& mechanism() const { return m_; }
 
  private:
-  Mechanism m_;         // the mechanism as given (its outputs)
-  Mechanism springs_;   // the same without its FEM hinges (the rest of the energy)
+  Mechanism m_;        // the mechanism as given (its outputs)
+  Mechanism springs_;  // the same without its FEM hinges (the rest of the energy)
   std::vector<int> indices_;
   std::vector<fem::CondensedHinge<Dim>> hinges_;
   ContinuumOptions options_;

@@ -37,14 +37,16 @@ double relative_frobenius(const Eigen::MatrixXd& prbm, const Eigen::MatrixXd& co
   return n > 0.0 ? (prbm - continuum).norm() / n : (prbm - continuum).norm();
 }
 
-/// The continuum's FEM hinges: the study's designs, each × its model's width correction.
+/// The continuum's FEM hinges: the study's designs; in 2-D each × its model's width correction
+/// (the 3-D FEM is what the correction stands for).
+template <int Dim>
 std::vector<reduction::ContinuumHingeDesign> designs(const Study& s, const reduction::Mechanism& m, const fem::HingeAnalysisOptions& o) {
   std::vector<reduction::ContinuumHingeDesign> out;
   for (const auto& h : s.hinges) {
     const auto used = std::find_if(m.hinges.begin(), m.hinges.end(), [&](const auto& x) { return x.model.id == h.id; });
     if (used == m.hinges.end()) continue;
     double scale = 1.0;
-    if (s.gripper.hinge_width_correction)  // the model's K0 is the 3-D one: the plane FEM's moduli scaled to it
+    if (Dim == 2 && s.gripper.hinge_width_correction)  // the model's K0 is the 3-D one: the plane FEM's moduli scaled to it
       scale = used->model.k0 / fem::CondensedHinge<2>(h, material_law(s.material), o).small_angle_stiffness();
     out.push_back({h, scale});
   }
@@ -59,7 +61,7 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o) {
   const reduction::Equilibrium nominal = nominal_grasp(s, m);
   reduction::ContinuumOptions co;
   co.threads = o.threads;
-  const auto hinge_designs = designs(s, m, co.analysis);
+  const auto hinge_designs = designs<Dim>(s, m, co.analysis);
   reduction::ContinuumGripper<Dim> g(m, hinge_designs, material_law(s.material), co);
   r.hinges = static_cast<int>(g.fem_hinges().size());
   const reduction::ContinuumEquilibrium c = g.solve(s.x_bar, s.u_nominal, nominal.q);
@@ -72,7 +74,8 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o) {
                           c.equilibrium.contact_forces(static_cast<Eigen::Index>(k))});
   for (std::size_t k = 0; k < m.sensors.size(); ++k)
     r.sensors.push_back({fmt::format("{} {}", k + 1, m.sensors[k].name), sensor_unit(m.sensors[k].kind),
-                         nominal.sensor_readings(static_cast<Eigen::Index>(k)), c.equilibrium.sensor_readings(static_cast<Eigen::Index>(k))});
+                         nominal.sensor_readings(static_cast<Eigen::Index>(k)),
+                         c.equilibrium.sensor_readings(static_cast<Eigen::Index>(k))});
   for (int i : g.fem_hinges()) {
     const auto& h = m.hinges[static_cast<std::size_t>(i)];
     r.hinge_angles.push_back({h.name, "rad", reduction::hinge_state(m, nominal.q, i).second - h.neutral,
@@ -141,7 +144,9 @@ ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o) {
   if (s.gripper.hinge_model == "table")
     throw InputError("gripper.hinge_model", "\"table\"",
                      "expected \"fem\": the reduction error compares the PRBM's FEM hinge models with the hinges' own FEM");
-  if (s.hinges.empty()) throw InputError("hinges", "none", "expected the study's TFCH hinges: the continuum meshes each one");
+  if (s.hinges.empty())
+    throw InputError("hinges", "none",
+                     "expected at least one TFCH hinge in the study: the continuum meshes each one (its [[springs]] stay springs)");
   if (o.samples < 0 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 0..100000 objects");
   return o.model == HingeModelKind::solid ? solve_both<3>(s, o) : solve_both<2>(s, o);
 }

@@ -15,9 +15,9 @@ namespace flexgrip::study {
 
 struct ReductionErrorOptions {
   HingeModelKind model = HingeModelKind::plane;  ///< the continuum's hinges: 2-D T6 profiles or 3-D T10
-  int samples = 200;   ///< objects (and f_a) of the Fig. 11 comparison solved both ways (0: the nominal grasp only)
-  bool blm = true;     ///< the continuum BLM and the control law on it
-  int threads = 0;     ///< hinges linearised at once (0: the machine's cores)
+  int samples = 200;  ///< objects (and f_a) of the Fig. 11 comparison solved both ways (0: the nominal grasp only)
+  bool blm = true;    ///< the continuum BLM and the control law on it
+  int threads = 0;    ///< hinges linearised at once (0: the machine's cores)
 };
 
 /// One output at the nominal grasp, both ways.
@@ -45,9 +45,9 @@ struct SampleError {
 struct ReductionError {
   std::string model;  ///< "2-D (T6)" or "3-D (T10)"
   std::vector<OutputError> contacts, sensors, hinge_angles;
-  int hinges = 0;      ///< FEM hinges in the continuum
-  int hinge_dofs = 0;  ///< their FEM unknowns
-  int iterations = 0;  ///< Newton iterations of the nominal grasp
+  int hinges = 0;        ///< FEM hinges in the continuum
+  int hinge_dofs = 0;    ///< their FEM unknowns
+  int iterations = 0;    ///< Newton iterations of the nominal grasp
   double seconds = 0.0;  ///< the nominal grasp's continuum solve, s
 
   std::vector<MatrixError> matrices;  ///< f̄, J_f, H_f, L_f, s̄, J_z (with `blm`)

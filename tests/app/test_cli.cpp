@@ -371,6 +371,29 @@ TEST(Cli, SolversThatCannotConvergeExitWithFourAndSayHowFarTheyGot) {
   EXPECT_TRUE(leaf.out.empty()) << leaf.out;
 }
 
+// The whole-gripper continuum through the command: the thesis gripper's contact forces, PRBM
+// against continuum, within 2 % at the nominal grasp, in the documented keys and units; a gripper
+// without TFCH hinges is refused with the reason.
+TEST(Cli, ReductionErrorReportsThePrbmAgainstTheContinuum) {
+  const auto r = run("--json reduction-error --samples 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("model"), "2-D (T6)");
+  EXPECT_EQ(j.at("hinges"), 14);
+  EXPECT_EQ(j.at("units").at("contact_forces"), "N");
+  ASSERT_EQ(j.at("contacts").size(), 5u);
+  for (const auto& c : j.at("contacts")) {
+    const double p = c.at("prbm"), q = c.at("continuum");
+    EXPECT_NEAR(c.at("relative_error").get<double>(), (p - q) / q, 1e-12);
+    EXPECT_LT(std::abs(p - q), 0.02 * q) << c.at("name");
+  }
+  for (const char* m : {"J_f", "H_f", "L_f", "J_z"}) EXPECT_LT(j.at("matrices").at(m).get<double>(), 0.02) << m;
+  EXPECT_EQ(j.at("sample").at("objects").get<int>() + j.at("sample").at("skipped").get<int>() + j.at("sample").at("failed").get<int>(), 3);
+  const auto springs = run("--study " + std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/parallel-jaw.toml reduction-error --samples 0");
+  EXPECT_EQ(springs.code, 3);
+  EXPECT_NE(springs.err.find("hinges: none is not valid; expected at least one TFCH hinge"), std::string::npos) << springs.err;
+}
+
 TEST(Cli, HingesJsonHoldsStiffnessAndCurves) {
   const auto r = run("--json hinges --hinge 1 --intervals 2 --axial-loads none --support-angles none");
   ASSERT_EQ(r.code, 0) << r.err;

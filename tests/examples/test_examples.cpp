@@ -3,6 +3,7 @@
 // the closed loop (estimate → control law → PRBM) and, for the parallel jaw, a hand calculation.
 #include "blm/control_law.hpp"
 #include "blm/sensor_selection.hpp"
+#include "reduction/continuum_gripper.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/grasp_check.hpp"
 #include "study/models.hpp"
@@ -464,3 +465,41 @@ TEST(NoReferencePoint, XAsTheCirclesCoordinatesGivesTheSameGripperWithoutTheRefe
   const fb::ForceMatrix P = fb::mirror_contacts({1, 0});
   EXPECT_LT(relative(P * b.J_f * M, b.J_f), 1e-9);
 }
+
+// Every shipped example with TFCH hinges as a whole-gripper continuum (issue 35): it solves at
+// its nominal grasp from the PRBM's, the object balances to 1e-8 of the actuator force, and the
+// PRBM's contact forces are within 2 % of the continuum's. A strain gauge reads its leaf's own
+// field there: the fit in (θ, N) the PRBM reads lacks the hinge's shear, which dominates a
+// gauge on a hinge that hardly turns (examples/gauges.toml's slider–link, −1.5°, −21 %); the
+// gauges on the hinges that turn most (base–proximal, base–crank, link–crank, 16–18°) agree to
+// 2 %.
+class TfchExample : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TfchExample, SolvesAsAContinuumThatBalancesAndThePrbmIsWithinTwoPercent) {
+  const auto& e = example(GetParam());
+  std::vector<fr::ContinuumHingeDesign> designs;
+  for (const auto& h : e.study.hinges) designs.push_back({h, 1.0});
+  fr::ContinuumGripper<2> g(e.mechanism, designs, fs::material_law(e.study.material));
+  ASSERT_FALSE(g.fem_hinges().empty());
+  const auto c = g.solve(e.study.x_bar, e.study.u_nominal, e.nominal.q);
+  ASSERT_TRUE(c.equilibrium.converged) << c.equilibrium.message;
+  Eigen::VectorXd G;
+  fr::energy_derivatives(e.mechanism, c.equilibrium.q, e.study.x_bar, e.study.u_nominal, G, nullptr);  // the object's rows: no hinge
+  EXPECT_LT(G.segment<2>(3 * (e.mechanism.object - 1)).norm(), 1e-8 * e.study.u_nominal(fr::actuator_input));
+  const Eigen::VectorXd& f = c.equilibrium.contact_forces;
+  for (Eigen::Index k = 0; k < f.size(); ++k) EXPECT_LT(std::abs(e.nominal.contact_forces(k) - f(k)), 0.02 * f(k)) << "contact " << k;
+  for (std::size_t s = 0; s < e.mechanism.sensors.size(); ++s) {
+    const auto& sensor = e.mechanism.sensors[s];
+    if (sensor.kind != fr::SensorKind::strain_gauge) continue;
+    const double angle = std::abs(fr::hinge_state(e.mechanism, e.nominal.q, sensor.index).second -
+                                  e.mechanism.hinges[static_cast<std::size_t>(sensor.index)].neutral);
+    const auto i = static_cast<Eigen::Index>(s);
+    if (angle > 0.25) {  // rad: the hinges that turn 15° or more
+      EXPECT_LT(std::abs(e.nominal.sensor_readings(i) - c.equilibrium.sensor_readings(i)),
+                0.02 * std::abs(c.equilibrium.sensor_readings(i)))
+          << sensor.name;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, TfchExample, ::testing::Values("thesis", "thumb", "gauges"));

@@ -2,11 +2,11 @@
 // hinge between the ground and a body, loaded by a moment and by forces, must give what the hinge
 // analysis (`flexgrip hinges`) and a direct FEM solve of the block give; the condensed hinge's
 // stiffness against central differences of its block force.
+#include "blm/thesis_dataset.hpp"
 #include "fem/condensed_hinge.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "fem/material/neo_hookean.hpp"
 #include "mesh/hinge_geometry.hpp"
-#include "blm/thesis_dataset.hpp"
 #include "reduction/continuum_gripper.hpp"
 #include "reduction/thesis_gripper.hpp"
 
@@ -132,7 +132,8 @@ TEST(ContinuumGripper, TheCondensedStiffnessIsTheBlockForcesDerivative) {
     ASSERT_TRUE(h.place(p0 - dp).converged);
     const Eigen::Vector3d fm = h.linearise().force;
     const Eigen::Vector3d fd = (fp - fm) / (2 * step[j]);
-    EXPECT_LT((fd - L.stiffness.col(j)).norm(), 1e-5 * L.stiffness.col(j).norm()) << "column " << j << "\nfd " << fd.transpose() << "\nK " << L.stiffness.col(j).transpose();
+    EXPECT_LT((fd - L.stiffness.col(j)).norm(), 1e-5 * L.stiffness.col(j).norm())
+        << "column " << j << "\nfd " << fd.transpose() << "\nK " << L.stiffness.col(j).transpose();
   }
   // and its K0 is the hinge table's on the same mesh (a rotational compliance does not depend on
   // the master's point; the two condensations of a tangent of condition ~1e8 agree to ~1e-10)
@@ -209,10 +210,11 @@ TEST(ContinuumGripper, TheContinuumBlmIsTheDerivativeOfItsReSolves) {
     ASSERT_TRUE(plus.equilibrium.converged && minus.equilibrium.converged) << what;
     const Eigen::VectorXd df = (plus.equilibrium.contact_forces - minus.equilibrium.contact_forces) / (2 * h);
     const Eigen::VectorXd ds = (plus.equilibrium.sensor_readings - minus.equilibrium.sensor_readings) / (2 * h);
-    EXPECT_LT((df - f_col).norm(), 1e-4 * std::max(f_col.norm(), 1e-6)) << what << "\nfd " << df.transpose() << "\nIFT " << f_col.transpose();
+    EXPECT_LT((df - f_col).norm(), 1e-4 * std::max(f_col.norm(), 1e-6))
+        << what << "\nfd " << df.transpose() << "\nIFT " << f_col.transpose();
     if (s_col.size()) {
-      EXPECT_LT((ds - s_col).norm(), 1e-4 * std::max(s_col.norm(), 1e-6)) << what << "\nfd " << ds.transpose() << "\nIFT "
-                                                                             << s_col.transpose();
+      EXPECT_LT((ds - s_col).norm(), 1e-4 * std::max(s_col.norm(), 1e-6))
+          << what << "\nfd " << ds.transpose() << "\nIFT " << s_col.transpose();
     }
   };
   for (int j : {0, 2, 5}) {  // the reference point's x, a proximal circle, the distal one
@@ -228,4 +230,33 @@ TEST(ContinuumGripper, TheContinuumBlmIsTheDerivativeOfItsReSolves) {
     column_check(t.x, t.u, t.x, up, h, b.L_f.col(k), Eigen::VectorXd(), "u_" + std::to_string(k));
   }
   EXPECT_GT(b.H_f.norm(), 0.0);
+}
+
+// Mesh convergence of the continuum's nominal contact forces: each hinge's profile meshed with
+// h, h/2 and h/4 (leaf elements along × across 10 × 2, 20 × 4 (the hinge table's), 40 × 8). The
+// finger forces converge with an observed order above 1 (measured 1.51 and 1.69: T6 elements
+// whose rate the sharp leaf roots' corner singularity caps, h^(2λ) with λ ≈ 0.65–0.7, the hinge
+// table's K0 at order 1.2–1.3, docs/solver.md); the palm moves by less than 1e-4 of itself from mesh to mesh (5e-5, 7e-5); the default
+// mesh is within 0.1 % of the finest on every force.
+TEST(ContinuumGripper, TheNominalContactForcesConvergeUnderMeshRefinement) {
+  const auto& t = thesis();
+  std::vector<Eigen::VectorXd> f;
+  for (const int n : {1, 2, 4}) {
+    fr::ContinuumOptions o;
+    o.analysis.mesh.divisions_along = 10 * n;
+    o.analysis.mesh.divisions_across = 2 * n;
+    fr::ContinuumGripper<2> g(t.m, t.designs, law(), o);
+    const auto c = g.solve(t.x, t.u, t.prbm.q);
+    ASSERT_TRUE(c.equilibrium.converged) << c.equilibrium.message;
+    f.push_back(c.equilibrium.contact_forces);
+    std::printf("mesh %2d x %d: %6d unknowns, %.3f s, f = %.5f %.5f %.5f N\n", 10 * n, 2 * n, c.hinge_dofs, c.seconds, f.back()(0),
+                f.back()(1), f.back()(4));
+  }
+  for (Eigen::Index k : {0, 1}) {
+    const double order = std::log2(std::abs(f[0](k) - f[1](k)) / std::abs(f[1](k) - f[2](k)));
+    std::printf("contact %ld: observed order %.2f\n", static_cast<long>(k), order);
+    EXPECT_GT(order, 1.0) << "contact " << k;
+  }
+  for (int i = 0; i < 2; ++i) EXPECT_LT(std::abs(f[i](4) - f[i + 1](4)), 1e-4 * f[2](4)) << "palm, mesh " << i;
+  for (Eigen::Index k = 0; k < f[2].size(); ++k) EXPECT_LT(std::abs(f[1](k) - f[2](k)), 1e-3 * f[2](k)) << "contact " << k;
 }
