@@ -93,7 +93,7 @@ ReductionErrorReport reduction_error_report(const study::ReductionError& r) {
       md += fmt::format(
           "{} objects left out where the PRBM opened a contact or found no equilibrium; {} where the continuum did not converge.\n\n",
           r.skipped, r.failed);
-    Table s({"contact", "max |Δf| [N]", "RMS |Δf| [N]", "max |Δf| / f"});
+    Table s({"contact", "max |Δf| [N]", "RMS |Δf| [N]", "max |Δf| / f̄"});
     json sj = json::array();
     for (const auto& e : r.sample) {
       s.add_row({e.contact, fixed(e.max, 4), fixed(e.rms, 4), percent(e.max_relative).substr(1)});

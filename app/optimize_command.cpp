@@ -3,8 +3,10 @@
 #include "app/inputs.hpp"
 #include "app/output_dir.hpp"
 #include "app/table.hpp"
+#include "study/continuum.hpp"
 #include "study/optimize.hpp"
 #include "study/study_document.hpp"
+#include "study/study_file.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -125,7 +127,30 @@ ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
     out_path = ctx.global.study_path.empty() || ctx.global.study_path == "-"
                    ? "optimized.toml"
                    : std::filesystem::path(ctx.global.study_path).stem().string() + ".optimized.toml";
-  const std::string text_report = report_text(ctx.study, setup.problem, r, out_path);
+  std::string text_report = report_text(ctx.study, setup.problem, r, out_path);
+  // the optimum re-solved as a whole-gripper continuum: how far its PRBM numbers are from it
+  json continuum = nullptr;
+  const study::Study optimum = study::parse_study(optimised, out_path);
+  if (!optimum.hinges.empty() && optimum.gripper.hinge_model == "fem") {
+    study::ReductionErrorOptions ro;
+    ro.samples = 0;
+    ro.blm = false;
+    try {
+      const auto e = study::reduction_error(optimum, ro);
+      Table t({"contact", "PRBM [N]", "continuum [N]", "error"});
+      continuum = json::array();
+      for (const auto& c : e.contacts) {
+        t.add_row(
+            {c.name, fmt::format("{:.4f}", c.prbm), fmt::format("{:.4f}", c.continuum), fmt::format("{:+.2f} %", 100 * c.relative())});
+        continuum.push_back({{"contact", c.name}, {"prbm", c.prbm}, {"continuum", c.continuum}, {"relative_error", c.relative()}});
+      }
+      text_report += fmt::format(
+          "\nThe optimum's nominal contact forces, PRBM against the whole gripper as a {} continuum (flexgrip reduction-error):\n\n{}",
+          e.model, t.markdown());
+    } catch (const NoConvergence& ex) {
+      ctx.err << "flexgrip: warning: optimize: the optimum as a continuum: " << one_line(ex.what()) << "\n";
+    }
+  }
   json j{{"start", point_json(r.start)},
          {"optimised", point_json(r.best)},
          {"variables", json::array()},
@@ -140,7 +165,8 @@ ExitCode run_optimize(Context& ctx, const OptimizeArgs& a) {
          {"compass_moves", r.compass_moves},
          {"compass_passes", r.compass_passes},
          {"seconds", r.seconds},
-         {"optimized_study", out_path}};
+         {"optimized_study", out_path},
+         {"continuum_contact_forces", continuum}};
   for (const auto& v : variables)
     j["variables"].push_back({{"key", v.key}, {"unit", v.unit}, {"start", v.start}, {"lower", v.lower}, {"upper", v.upper}});
   if (!r.converged) ctx.err << fmt::format("flexgrip: warning: optimize: stopped before converging ({})\n", one_line(r.message));

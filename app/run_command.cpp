@@ -1,6 +1,7 @@
 #include "app/run_command.hpp"
 
 #include "app/cache_key.hpp"
+#include "app/continuum_command.hpp"
 #include "app/creep_commands.hpp"
 #include "app/fem_commands.hpp"
 #include "app/output_dir.hpp"
@@ -697,6 +698,15 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
          f["sensitivities"] = sensitivities_facts(ctx, toml_text);
          return r.markdown;
        }});
+  specs.push_back({"reduction-error",
+                   "Reduction error — the PRBM against the whole gripper as a 2-D continuum",
+                   {},
+                   4.0,
+                   [&](const fs::path& dir, json&) {
+                     const auto r = reduction_error_report(run.reduction_error());
+                     write_files(dir, {{"reduction_error.md", r.markdown}, {"reduction_error.json", r.json + "\n"}});
+                     return r.markdown;
+                   }});
   specs.push_back({"sensors",
                    thesis_design ? "Sensor selection on the thesis's matrices (Tables VII/VIII)"
                                  : "Sensor selection on the study's matrices (" + ctx.model.name + ")",

@@ -2,6 +2,7 @@
 /// returning its result struct, vectors and matrices as NumPy arrays in SI. The long solves
 /// release the GIL; a hinge table's progress callback takes it back for the call.
 
+#include "study/continuum.hpp"
 #include "study/dataset_file.hpp"
 
 #include <nlohmann/json.hpp>
@@ -412,6 +413,61 @@ void bind_gripper(py::module_& m) {
       "the PRBM under the chosen inputs.");
 }
 
+/// study::reduction_error: the PRBM against the whole-gripper continuum.
+void bind_reduction_error(py::module_& m) {
+  py::class_<study::OutputError>(m, "OutputError", "One output at the nominal grasp, PRBM and continuum.")
+      .def_readonly("name", &study::OutputError::name)
+      .def_readonly("unit", &study::OutputError::unit, "N, m or rad (a gauge: none)")
+      .def_readonly("prbm", &study::OutputError::prbm)
+      .def_readonly("continuum", &study::OutputError::continuum)
+      .def_property_readonly("relative", &study::OutputError::relative, "(PRBM - continuum) / |continuum|");
+  py::class_<study::MatrixError>(m, "MatrixError", "A BLM matrix's relative Frobenius error.")
+      .def_readonly("name", &study::MatrixError::name)
+      .def_readonly("relative", &study::MatrixError::relative);
+  py::class_<study::SampleError>(m, "SampleError", "One contact's error over the sample, N.")
+      .def_readonly("contact", &study::SampleError::contact)
+      .def_readonly("max", &study::SampleError::max, "N")
+      .def_readonly("rms", &study::SampleError::rms, "N")
+      .def_readonly("max_relative", &study::SampleError::max_relative, "of the nominal force");
+  py::class_<study::ReductionError>(m, "ReductionError", "The PRBM against the whole gripper as a continuum (`flexgrip reduction-error`).")
+      .def_readonly("model", &study::ReductionError::model)
+      .def_readonly("contacts", &study::ReductionError::contacts)
+      .def_readonly("sensors", &study::ReductionError::sensors)
+      .def_readonly("hinge_angles", &study::ReductionError::hinge_angles, "deflections, rad")
+      .def_readonly("hinges", &study::ReductionError::hinges)
+      .def_readonly("hinge_dofs", &study::ReductionError::hinge_dofs)
+      .def_readonly("iterations", &study::ReductionError::iterations)
+      .def_readonly("seconds", &study::ReductionError::seconds)
+      .def_readonly("matrices", &study::ReductionError::matrices)
+      .def_readonly("prbm_blm", &study::ReductionError::prbm_blm)
+      .def_readonly("continuum_blm", &study::ReductionError::continuum_blm)
+      .def_readonly("prbm_control", &study::ReductionError::prbm_control)
+      .def_readonly("continuum_control", &study::ReductionError::continuum_control)
+      .def_readonly("sample", &study::ReductionError::sample)
+      .def_readonly("sampled", &study::ReductionError::sampled)
+      .def_readonly("skipped", &study::ReductionError::skipped)
+      .def_readonly("failed", &study::ReductionError::failed);
+  m.def(
+      "reduction_error",
+      [](const study::Study& s, const std::string& model, int samples, bool blm) {
+        study::ReductionErrorOptions o;
+        if (model == "2d")
+          o.model = study::HingeModelKind::plane;
+        else if (model == "3d")
+          o.model = study::HingeModelKind::solid;
+        else
+          throw InputError("model", "\"" + model + "\"", "expected \"2d\" or \"3d\"");
+        o.samples = samples;
+        o.blm = blm;
+        py::gil_scoped_release free;
+        return study::reduction_error(s, o);
+      },
+      py::arg("study"), py::arg("model") = "2d", py::arg("samples") = 200, py::arg("blm") = true,
+      "The study's PRBM against its gripper as a continuum, every TFCH hinge its own FEM (\"2d\": T6, \"3d\": T10): "
+      "contact forces, sensors and hinge deflections at the nominal grasp, each BLM matrix's error and the control law on "
+      "both (blm), and the contact-force error over `samples` objects of the Fig. 11 comparison.");
+}
+
 void bind_creep(py::module_& m) {
   py::class_<study::HingeRelaxation>(m, "HingeRelaxation", "One hinge's relaxed stiffness K(t).")
       .def_readonly("id", &study::HingeRelaxation::id)
@@ -549,6 +605,7 @@ void bind_stages(py::module_& m) {
   bind_control(m);
   bind_gripper(m);
   bind_creep(m);
+  bind_reduction_error(m);
   bind_summary(m);
 }
 

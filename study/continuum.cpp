@@ -54,11 +54,10 @@ std::vector<reduction::ContinuumHingeDesign> designs(const Study& s, const reduc
 }
 
 template <int Dim>
-ReductionError solve_both(const Study& s, const ReductionErrorOptions& o) {
+ReductionError solve_both(const Study& s, const ReductionErrorOptions& o, const reduction::Mechanism& m,
+                          const reduction::Equilibrium& nominal) {
   ReductionError r;
   r.model = Dim == 2 ? "2-D (T6)" : "3-D (T10)";
-  const reduction::Mechanism m = frictionless(gripper_mechanism(s));
-  const reduction::Equilibrium nominal = nominal_grasp(s, m);
   reduction::ContinuumOptions co;
   co.threads = o.threads;
   const auto hinge_designs = designs<Dim>(s, m, co.analysis);
@@ -126,8 +125,7 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o) {
         const auto i = static_cast<Eigen::Index>(k);
         const double d = std::abs(e.contact_forces(i) - cs.equilibrium.contact_forces(i));
         r.sample[k].max = std::max(r.sample[k].max, d);
-        if (cs.equilibrium.contact_forces(i) > 0.0)
-          r.sample[k].max_relative = std::max(r.sample[k].max_relative, d / cs.equilibrium.contact_forces(i));
+        r.sample[k].max_relative = std::max(r.sample[k].max_relative, d / r.contacts[k].continuum);  // of the nominal force
         sum[k] += d * d;
       }
     }
@@ -139,7 +137,8 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o) {
 
 }  // namespace
 
-ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o) {
+ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o, const reduction::Mechanism* mechanism,
+                               const reduction::Equilibrium* nominal) {
   validate(s);
   if (s.gripper.hinge_model == "table")
     throw InputError("gripper.hinge_model", "\"table\"",
@@ -148,7 +147,11 @@ ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o) {
     throw InputError("hinges", "none",
                      "expected at least one TFCH hinge in the study: the continuum meshes each one (its [[springs]] stay springs)");
   if (o.samples < 0 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 0..100000 objects");
-  return o.model == HingeModelKind::solid ? solve_both<3>(s, o) : solve_both<2>(s, o);
+  const reduction::Mechanism own = mechanism ? reduction::Mechanism{} : frictionless(gripper_mechanism(s));
+  const reduction::Mechanism& m = mechanism ? *mechanism : own;
+  const reduction::Equilibrium own_nominal = nominal ? reduction::Equilibrium{} : nominal_grasp(s, m);
+  const reduction::Equilibrium& n = nominal ? *nominal : own_nominal;
+  return o.model == HingeModelKind::solid ? solve_both<3>(s, o, m, n) : solve_both<2>(s, o, m, n);
 }
 
 }  // namespace flexgrip::study

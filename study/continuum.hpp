@@ -5,6 +5,7 @@
 
 #include "blm/blm_model.hpp"
 #include "blm/control_law.hpp"
+#include "reduction/planar_mechanism.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
 
@@ -39,7 +40,7 @@ struct MatrixError {
 struct SampleError {
   std::string contact;
   double max = 0.0, rms = 0.0;
-  double max_relative = 0.0;  ///< the largest |Δf| / f (continuum)
+  double max_relative = 0.0;  ///< the largest |Δf| / f̄ (the continuum's nominal force: a contact that nearly opens has f ≈ 0)
 };
 
 struct ReductionError {
@@ -65,6 +66,10 @@ struct ReductionError {
 /// Solves the study's gripper both ways. Throws InputError when the study has no TFCH hinge in
 /// its mechanism (nothing to mesh) or uses Table VI's hinge models, NoConvergence when the
 /// continuum finds no nominal grasp (saying how far it got).
-[[nodiscard]] ReductionError reduction_error(const Study& study, const ReductionErrorOptions& options = {});
+/// With `mechanism` and `nominal` (the study's frictionless gripper and its nominal grasp, e.g.
+/// a StudyRun's), the PRBM is not built again.
+[[nodiscard]] ReductionError reduction_error(const Study& study, const ReductionErrorOptions& options = {},
+                                             const reduction::Mechanism* mechanism = nullptr,
+                                             const reduction::Equilibrium* nominal = nullptr);
 
 }  // namespace flexgrip::study

@@ -38,8 +38,8 @@ std::string stage_list() {
 }  // namespace
 
 const std::vector<std::string>& run_stage_names() {
-  static const std::vector<std::string> names{"hinges",  "hinges-3d",  "creep",  "blm", "sensors", "sensors-regenerated",
-                                              "control", "validation", "figures"};
+  static const std::vector<std::string> names{"hinges",  "hinges-3d",           "creep",   "blm",        "reduction-error",
+                                              "sensors", "sensors-regenerated", "control", "validation", "figures"};
   return names;
 }
 
@@ -49,6 +49,10 @@ std::string stage_unavailable(const Study& s, const std::string& n, const std::s
   if ((n == "hinges" || n == "hinges-3d") && !has_tfch(s)) return "the study has no TFCH [[hinges]] to analyse";
   if (n == "creep" && (!s.springs.empty() || std::none_of(s.hinges.begin(), s.hinges.end(), [](const auto& h) { return h.id == 1; })))
     return "the creep stage needs every hinge to be a TFCH with a viscoelastic FEM, hinge 1 among them ([[springs]] have none)";
+  if (n == "reduction-error" && !has_tfch(s))
+    return "the study has no TFCH [[hinges]]: the continuum meshes each one ([[springs]] stay springs)";
+  if (n == "reduction-error" && s.gripper.hinge_model == "table")
+    return "gripper.hinge_model = \"table\": the reduction error compares the PRBM's FEM hinge models with the hinges' own FEM";
   if (n == "sensors-regenerated" && dataset == "regenerated") return "the study's own dataset is the regenerated BLM (see sensors)";
   if (n == "validation" && !thesis_layout(s))
     return "the validation compares with the thesis's experiments: it needs contacts named left proximal, left distal and palm, "
@@ -90,12 +94,15 @@ struct StudyRun::Impl {
   std::optional<SensorStudy> sensors, sensors_regenerated;
   std::optional<ControlCases> control, control_regenerated;
   std::optional<ThesisValidation> validation;
+  std::optional<ReductionError> reduction_error;
 };
 
 StudyRun::StudyRun(Study study, blm::BlmModel dataset, RunOptions options) : impl_(std::make_unique<Impl>()) {
   validate(study);
   if (options.grasp_samples < 1 || options.grasp_samples > 100000)
     throw InputError("grasp samples", std::to_string(options.grasp_samples), "expected 1..100000 objects");
+  if (options.reduction_samples < 0 || options.reduction_samples > 100000)
+    throw InputError("reduction samples", std::to_string(options.reduction_samples), "expected 0..100000 objects");
   if (options.comparison_samples < 1 || options.comparison_samples > 100000)
     throw InputError("samples", std::to_string(options.comparison_samples), "expected 1..100000 objects");
   impl_->study = std::move(study);
@@ -261,6 +268,16 @@ const ThesisValidation& StudyRun::validation() {
   return *impl_->validation;
 }
 
+const ReductionError& StudyRun::reduction_error() {
+  if (!impl_->reduction_error) {
+    const auto& n = nominal();
+    ReductionErrorOptions o;
+    o.samples = impl_->options.reduction_samples;
+    impl_->reduction_error = study::reduction_error(impl_->study, o, &*impl_->frictionless, &n);
+  }
+  return *impl_->reduction_error;
+}
+
 bool StudyRun::has(const std::string& r) const {
   const Impl& i = *impl_;
   if (r == "hinges") return i.hinges.has_value();
@@ -274,6 +291,7 @@ bool StudyRun::has(const std::string& r) const {
   if (r == "control-regenerated") return i.control_regenerated.has_value();
   if (r == "validation") return i.validation.has_value();
   if (r == "regenerated") return i.regenerated.has_value();
+  if (r == "reduction-error") return i.reduction_error.has_value();
   throw InputError("result", "\"" + r + "\"", "expected a result StudyRun::has knows (study/run.hpp)");
 }
 
@@ -295,6 +313,8 @@ void StudyRun::compute(const std::string& stage) {
     if (impl_->dataset.name != "regenerated") (void)control_regenerated();
   } else if (stage == "validation")
     (void)validation();
+  else if (stage == "reduction-error")
+    (void)reduction_error();
   else if (stage == "figures") {
     (void)blm();
     (void)sensors();

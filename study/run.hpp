@@ -5,6 +5,7 @@
 /// line's cache). It writes nothing: the caller formats and keeps what a stage gives.
 
 #include "blm/blm_model.hpp"
+#include "study/continuum.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
 #include "study/validation.hpp"
@@ -40,6 +41,7 @@ struct RunOptions {
   HingeCache* hinge_cache = nullptr;
   int grasp_samples = 200;       ///< objects of the closed-loop grasp check
   int comparison_samples = 180;  ///< objects of the BLM-against-PRBM comparison (Fig. 11)
+  int reduction_samples = 50;    ///< objects of the reduction error's sample (the run's; `flexgrip reduction-error` takes 200)
 };
 
 /// The results of one study, each computed once, when first asked for, from those it needs: the
@@ -76,10 +78,13 @@ class StudyRun {
   [[nodiscard]] const ControlCases& control();  ///< Table III on dataset()
   [[nodiscard]] const ControlCases& control_regenerated();
   [[nodiscard]] const ThesisValidation& validation();
+  /// The PRBM against the 2-D whole-gripper continuum (study::reduction_error) on this run's
+  /// mechanism and nominal grasp.
+  [[nodiscard]] const ReductionError& reduction_error();
 
   /// Whether a result is there without computing it: "hinges", "hinges-3d", "blm", "creep",
   /// "hold", "sensors", "sensors-regenerated", "control", "control-regenerated", "validation",
-  /// "regenerated".
+  /// "regenerated", "reduction-error".
   [[nodiscard]] bool has(const std::string& result) const;
 
   /// Takes a regenerated BLM computed elsewhere (a cache entry) instead of linearising it.

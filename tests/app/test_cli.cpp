@@ -1057,7 +1057,7 @@ TEST(Cli, AFailedRunLeavesNothingAndNamesTheStage) {
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err,
             "flexgrip: error: --stages: \"sideways\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, "
-            "sensors, sensors-regenerated, control, validation, figures\n");
+            "reduction-error, sensors, sensors-regenerated, control, validation, figures\n");
   // the validation stage needs the thesis's layout
   r = run("--quiet --out " + out.string() + " run " + FLEXGRIP_TEST_SOURCE + "/../examples/parallel-jaw.toml --stages validation");
   EXPECT_EQ(r.code, 3);
@@ -1301,7 +1301,7 @@ class ShippedExample : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShippedExample, RunsWholeWithEveryStageRunOrNamedAsNotApplying) {
   // `flexgrip run examples/NAME.toml` whole (Cli.EveryExampleRunsEndToEnd runs chosen stages and
-  // checks the sizes): exit 0, a report; each of the nine stages either in its
+  // checks the sizes): exit 0, a report; each of the ten stages either in its
   // stage table or named under "Stages not run" with the reason (thumb.toml used to exit 3 when
   // the validation stage asked for Table IV's sensors 2, 8, 10 of its six)
   const std::string name = GetParam();
@@ -1309,7 +1309,8 @@ TEST_P(ShippedExample, RunsWholeWithEveryStageRunOrNamedAsNotApplying) {
   const auto r = run("--quiet --out " + out.string() + " run --no-cache " + FLEXGRIP_TEST_SOURCE + "/../examples/" + name + ".toml");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string report = slurp(out / "report.md");
-  for (const char* stage : {"hinges", "hinges-3d", "creep", "blm", "sensors", "sensors-regenerated", "control", "validation", "figures"}) {
+  for (const char* stage :
+       {"hinges", "hinges-3d", "creep", "blm", "reduction-error", "sensors", "sensors-regenerated", "control", "validation", "figures"}) {
     const bool ran = report.find("| " + std::string(stage) + " ") != std::string::npos && fs::exists(out / stage);
     const bool named = report.find("- **" + std::string(stage) + "**: ") != std::string::npos;
     EXPECT_NE(ran, named) << name << ": stage " << stage << (ran ? " ran and is named as not run" : " neither ran nor is named");

@@ -479,3 +479,19 @@ def test_calibration_and_optimisation_take_a_study_edited_in_python(tmp_path):
     with pytest.raises(fg.InputError) as e:
         fg.optimize(s, set={"gripper.friction": 0.2})
     assert str(e.value).startswith("set: ")
+
+
+def test_reduction_error_is_the_commands_and_the_prbm_is_within_two_percent(cli):
+    # the same numbers through Python as through `flexgrip reduction-error`: one path in study/
+    s = fg.default_study()
+    r = fg.reduction_error(s, samples=0, blm=False)
+    assert r.model == "2-D (T6)" and r.hinges == 14
+    j = cli.json("reduction-error", "--samples", "0", "--no-blm")
+    for got, want in zip(r.contacts, j["contacts"]):
+        assert got.name == want["name"]
+        assert got.continuum == pytest.approx(want["continuum"], rel=1e-12)
+        assert abs(got.relative) < 0.02
+    s.gripper.hinge_model = "table"
+    with pytest.raises(fg.InputError) as e:
+        fg.reduction_error(s, samples=0)
+    assert str(e.value).startswith('gripper.hinge_model: "table" is not valid; expected "fem"')

@@ -111,8 +111,8 @@ TEST(StudyRun, StagesAStudyDoesNotAllowAreRefusedWithTheReasonAndUnknownOnesWith
   EXPECT_EQ(input_error([&] {
               (void)study::stages_to_run(s, {"hinges", "hinge"}, "thesis", "stages");
             }),
-            "stages: \"hinge\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, sensors, "
-            "sensors-regenerated, control, validation, figures");
+            "stages: \"hinge\" is not valid; expected a comma-separated list of hinges, hinges-3d, creep, blm, reduction-error, "
+            "sensors, sensors-regenerated, control, validation, figures");
   EXPECT_EQ(input_error([&] { (void)study::stages_to_run(s, {"sensors-regenerated"}, "regenerated", "stages"); }),
             "stages: \"sensors-regenerated\" is not valid; the study's own dataset is the regenerated BLM (see sensors)");
   auto no_table_iv = s;
@@ -121,7 +121,7 @@ TEST(StudyRun, StagesAStudyDoesNotAllowAreRefusedWithTheReasonAndUnknownOnesWith
             "the validation compares with the thesis's experiments: ");
   // nothing asked: every stage the study allows, in run order
   EXPECT_EQ(study::stages_to_run(no_table_iv, {}, "regenerated", "stages"),
-            (std::vector<std::string>{"hinges", "hinges-3d", "creep", "blm", "sensors", "control", "figures"}));
+            (std::vector<std::string>{"hinges", "hinges-3d", "creep", "blm", "reduction-error", "sensors", "control", "figures"}));
 }
 
 TEST(StudySweep, ACaseGivesTheStagesNumbersAndSolvesOnlyTheHingesThatChanged) {
