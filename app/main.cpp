@@ -367,6 +367,10 @@ int run_main(int argc, char** argv) {
   render->add_option("--colormap", ra.colormap, "viridis, cividis or grey")->capture_default_str();
   render->add_flag("--no-edges", ra.no_edges, "no element edges");
   render->add_flag("--no-ghost", ra.no_ghost, "no undeformed shape");
+  render
+      ->add_option("--model", ra.model,
+                   "gripper: prbm (the PRBM's pose) or continuum (every hinge as the whole-gripper 2-D FEM deforms it)")
+      ->capture_default_str();
   render->add_option("--style", ra.style, "gripper: 3d (bodies, FEM-deformed hinges coloured by strain, forces) or schematic (PRBM lines)")
       ->capture_default_str();
   PlotArgs pla;

@@ -9,6 +9,7 @@
 #include "reduction/blm_validation.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "reduction/viscoelastic_hinge.hpp"
+#include "study/continuum.hpp"
 #include "study/models.hpp"
 #include "study/optimize_file.hpp"
 #include "study/scene.hpp"
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <optional>
 
 namespace flexgrip::app {
 
@@ -292,8 +294,9 @@ viz::Image gripper_image(const Context& ctx, const reduction::Mechanism& m, cons
 
 /// The gripper in 3-D (OSMesa): study::gripper_scene at the pose, viewed obliquely, coloured by
 /// the hinges' strain.
-viz::Image gripper_render(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a, const GripperPose& pose) {
-  study::Scene scene = study::gripper_scene(ctx.study, m, pose.x, pose.e);
+viz::Image gripper_render(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a, const GripperPose& pose,
+                          const std::vector<study::HingeProfileField>* fields) {
+  study::Scene scene = study::gripper_scene(ctx.study, m, pose.x, pose.e, fields);
   viz::RenderOptions o;
   o.labels = std::move(scene.labels);
   o.width = a.width;
@@ -306,16 +309,30 @@ viz::Image gripper_render(const Context& ctx, const reduction::Mechanism& m, con
   o.field_min = 0.0;
   o.field_max = std::max(scene.field_peak, 1e-3);
   o.scale_bar = true;
-  o.title =
-      fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N: hinges deformed by the 2-D FEM at the PRBM's angles", pose.u(2), pose.u(1));
+  o.title = fields ? fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N: the whole-gripper 2-D FEM (continuum)", pose.u(2), pose.u(1))
+                   : fmt::format("Gripper at f_a = {:g} N, f_e,y = {:g} N: hinges deformed by the 2-D FEM at the PRBM's angles", pose.u(2),
+                                 pose.u(1));
   return viz::render_scene(scene.meshes, o);
 }
 
 void render_gripper(const Context& ctx, const reduction::Mechanism& m, const RenderArgs& a) {
   if (a.style != "3d" && a.style != "schematic")
     throw InputError("--style", "\"" + a.style + "\"", "expected 3d (OSMesa render) or schematic (the PRBM's lines)");
-  const GripperPose pose = gripper_pose(ctx, m, a);
-  const auto image = a.style == "3d" ? gripper_render(ctx, m, a, pose) : gripper_image(ctx, m, a, pose);
+  if (a.model != "prbm" && a.model != "continuum")
+    throw InputError("--model", "\"" + a.model + "\"", "expected prbm (the PRBM's pose) or continuum (the whole-gripper 2-D FEM)");
+  if (a.model == "continuum" && a.style != "3d")
+    throw InputError("--model", "\"continuum\"", "expected --style 3d with it (the schematic draws the PRBM's lines)");
+  GripperPose pose = gripper_pose(ctx, m, a);
+  std::optional<study::ContinuumGrasp> continuum;
+  if (a.model == "continuum") {
+    continuum = study::continuum_grasp(ctx.study, study::frictionless(m), pose.x, pose.u, pose.e);
+    pose.e = continuum->equilibrium;
+    pose.forces.clear();
+    for (Eigen::Index i = 0; i < pose.e.contact_forces.size(); ++i)
+      pose.forces += fmt::format("{}{:.2f}", i ? ", " : "", pose.e.contact_forces(i));
+  }
+  const auto image =
+      a.style == "3d" ? gripper_render(ctx, m, a, pose, continuum ? &continuum->fields : nullptr) : gripper_image(ctx, m, a, pose);
   write_atomically(a.out, [&](const std::string& p) { viz::write_png(p, image); });
   if (ctx.global.json)
     ctx.out << nlohmann::json{{"file", a.out},

@@ -25,6 +25,8 @@ struct RenderArgs {
   std::string colormap = "viridis";
   bool no_edges = false, no_ghost = false;
   std::string style = "3d";  ///< gripper: 3d (OSMesa: bodies, FEM-deformed hinges, forces) or schematic (PLplot lines)
+  std::string model =
+      "prbm";  ///< gripper: prbm (the PRBM's pose, each hinge its FEM at the PRBM's angle) or continuum (the whole-gripper FEM)
 };
 
 struct PlotArgs {

@@ -139,6 +139,11 @@ Eigen::VectorXd CondensedHinge<Dim>::displacements(const Eigen::VectorXd& state)
 }
 
 template <int Dim>
+std::vector<ElementState> CondensedHinge<Dim>::element_states() const {
+  return body_->element_states(displacements());
+}
+
+template <int Dim>
 Eigen::VectorXd CondensedHinge<Dim>::response_to(const Linearisation& l, const Pose& step) const {
   return state_ + l.response * ((l.stiffness / scale_) * step);
 }

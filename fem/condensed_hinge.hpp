@@ -77,6 +77,8 @@ class CondensedHinge {
   /// The state moved by the interior's linearised response to a pose step Δp (the
   /// linearisation at the state, its interior in equilibrium): u + H⁻¹E K_c Δp.
   [[nodiscard]] Eigen::VectorXd response_to(const Linearisation& l, const Pose& step) const;
+  /// Per element at the state: strains and stresses (its field for a figure).
+  [[nodiscard]] std::vector<ElementState> element_states() const;
   [[nodiscard]] const Mesh& mesh() const { return *mesh_; }
   [[nodiscard]] const mesh::HingeGeometry& geometry() const { return hinge_; }
   /// Unknowns of the hinge's FEM (the block free).

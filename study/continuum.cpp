@@ -137,6 +137,25 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o, const 
 
 }  // namespace
 
+ContinuumGrasp continuum_grasp(const Study& s, const reduction::Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                               const reduction::Equilibrium& start) {
+  reduction::ContinuumOptions co;
+  reduction::ContinuumGripper<2> g(m, designs<2>(s, m, co.analysis), material_law(s.material), co);
+  const auto c = g.solve(x, u, start.q);
+  if (!c.equilibrium.converged) throw NoConvergence("the gripper as a continuum: " + c.equilibrium.message);
+  ContinuumGrasp out;
+  out.equilibrium = c.equilibrium;
+  for (std::size_t k = 0; k < g.fem_hinges().size(); ++k) {
+    auto& h = g.hinge(static_cast<int>(k));
+    HingeProfileField f;
+    f.hinge = g.fem_hinges()[k];
+    f.displacement = h.displacements();
+    for (const auto& st : h.element_states()) f.strain.push_back(st.max_principal_strain);
+    out.fields.push_back(std::move(f));
+  }
+  return out;
+}
+
 ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o, const reduction::Mechanism* mechanism,
                                const reduction::Equilibrium* nominal) {
   validate(s);

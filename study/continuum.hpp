@@ -6,6 +6,7 @@
 #include "blm/blm_model.hpp"
 #include "blm/control_law.hpp"
 #include "reduction/planar_mechanism.hpp"
+#include "study/scene.hpp"
 #include "study/stages.hpp"
 #include "study/study.hpp"
 
@@ -71,5 +72,16 @@ struct ReductionError {
 [[nodiscard]] ReductionError reduction_error(const Study& study, const ReductionErrorOptions& options = {},
                                              const reduction::Mechanism* mechanism = nullptr,
                                              const reduction::Equilibrium* nominal = nullptr);
+
+/// The 2-D continuum's equilibrium at (x, u) and every FEM hinge's field there (for a figure).
+struct ContinuumGrasp {
+  reduction::Equilibrium equilibrium;     ///< frictionless, as the continuum is
+  std::vector<HingeProfileField> fields;  ///< per FEM hinge: nodal displacements (design frame), element strain
+};
+
+/// Solves the study's gripper `m` as a 2-D continuum at (x, u) from the PRBM's equilibrium
+/// `start` there. Throws NoConvergence saying how far it got.
+[[nodiscard]] ContinuumGrasp continuum_grasp(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
+                                             const blm::InputVector& u, const reduction::Equilibrium& start);
 
 }  // namespace flexgrip::study

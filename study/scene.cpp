@@ -224,7 +224,29 @@ std::pair<std::vector<Eigen::Vector2d>, std::vector<double>> circles_mm(const re
 
 }  // namespace
 
-Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::ParamVector& x, const reduction::Equilibrium& e) {
+namespace {
+
+/// A profile field's mirror image x → −x on its own (mirror-symmetric) mesh: each node takes its
+/// image's displacement, x negated, and its strain.
+void mirror_field(const mesh::TriMesh& profile, int id, Eigen::VectorXd& disp, std::vector<float>& strain) {
+  const auto map = mesh::mirror_x_map(profile, {"fixed", "moving"});
+  if (!map) throw std::invalid_argument("render gripper: hinge " + std::to_string(id) + " is not mirror-symmetric");
+  Eigen::VectorXd mirrored(disp.size());
+  std::vector<float> ms(strain.size());
+  for (int nd = 0; nd < profile.node_count(); ++nd) {
+    const int img = (*map)[static_cast<std::size_t>(nd)];
+    mirrored(2 * nd) = -disp(2 * img);
+    mirrored(2 * nd + 1) = disp(2 * img + 1);
+    ms[static_cast<std::size_t>(nd)] = strain[static_cast<std::size_t>(img)];
+  }
+  disp = std::move(mirrored);
+  strain = std::move(ms);
+}
+
+}  // namespace
+
+Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::ParamVector& x, const reduction::Equilibrium& e,
+                    const std::vector<HingeProfileField>* fields) {
   const auto phi = [&](int body) { return body == 0 ? 0.0 : e.q(3 * (body - 1) + 2); };
   const auto world = [&](int body, const Eigen::Vector2d& p) -> Eigen::Vector2d { return 1e3 * reduction::body_point(m, e.q, body, p); };
   double depth = 0.0;  // bodies as deep as the tallest hinge
@@ -254,7 +276,17 @@ Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::P
     const auto profile = mesh::mesh_tfch_profile(*geometry, options.mesh);
     Eigen::VectorXd disp = Eigen::VectorXd::Zero(2 * profile.node_count());
     std::vector<float> strain(static_cast<std::size_t>(profile.node_count()), 0.0f);
-    if (std::abs(theta) > 1e-6) {
+    const auto given = fields ? std::find_if(fields->begin(), fields->end(), [&](const auto& f) { return f.hinge == static_cast<int>(k); })
+                              : std::vector<HingeProfileField>::const_iterator{};
+    if (fields && given != fields->end()) {
+      if (given->displacement.size() != disp.size())
+        throw std::invalid_argument("render gripper: hinge " + std::to_string(geometry->id) + ": its field is not on the profile mesh");
+      disp = given->displacement;
+      const auto averaged =
+          nodal_average(profile.elements, profile.node_count(), [&](std::size_t el) { return 100.0 * given->strain[el]; });
+      strain.assign(averaged.begin(), averaged.end());
+      if (h.mirrored) mirror_field(profile, geometry->id, disp, strain);  // the design frame's field in the mechanism's
+    } else if (std::abs(theta) > 1e-6) {
       options.max_angle = std::min(std::abs(theta), 1.5);
       const auto r = fem::analyse_hinge_2d(*geometry, law, st.material.youngs_modulus, st.material.poisson_ratio, options);
       if (!r.converged) throw NoConvergence("render gripper: hinge " + std::to_string(geometry->id) + ": " + r.message);
@@ -262,20 +294,7 @@ Scene gripper_scene(const Study& st, const reduction::Mechanism& m, const blm::P
       const auto averaged = nodal_average(profile.elements, profile.node_count(),
                                           [&](std::size_t el) { return 100.0 * r.states_at_max[el].max_principal_strain; });
       strain.assign(averaged.begin(), averaged.end());
-      if (theta < 0.0) {  // the mirror image x → −x of the +|θ| state
-        const auto map = mesh::mirror_x_map(profile, {"fixed", "moving"});
-        if (!map) throw std::invalid_argument("render gripper: hinge " + std::to_string(geometry->id) + " is not mirror-symmetric");
-        Eigen::VectorXd mirrored(disp.size());
-        std::vector<float> ms(strain.size());
-        for (int nd = 0; nd < profile.node_count(); ++nd) {
-          const int img = (*map)[static_cast<std::size_t>(nd)];
-          mirrored(2 * nd) = -disp(2 * img);
-          mirrored(2 * nd + 1) = disp(2 * img + 1);
-          ms[static_cast<std::size_t>(nd)] = strain[static_cast<std::size_t>(img)];
-        }
-        disp = mirrored;
-        strain = ms;
-      }
+      if (theta < 0.0) mirror_field(profile, geometry->id, disp, strain);  // the mirror image x → −x of the +|θ| state
     }
     // the hinge frame: y along the bisector, carried by the fixed side's body (body a)
     const double turn = h.bisector - 0.5 * std::numbers::pi + phi(h.body_a);

@@ -91,8 +91,19 @@ std::vector<double> nodal_average(const Elements& elements, int nodes, Value val
 /// object's circles and the contact forces as arrows (3 mm per N) with
 /// their labels, on the front face. mm. Throws NoConvergence when a hinge's FEM does not reach
 /// its angle.
+/// A TFCH hinge's 2-D field from elsewhere (the whole-gripper continuum): mechanism hinge
+/// `hinge`, its profile mesh's nodal displacements in its design's frame (m) and each element's
+/// max principal strain.
+struct HingeProfileField {
+  int hinge = 0;
+  Eigen::VectorXd displacement;
+  std::vector<double> strain;
+};
+
+/// With `fields`, the hinges they cover are drawn as those fields say (mirrored hinges in their
+/// mechanism's frame) instead of by the FEM at the PRBM's angles.
 [[nodiscard]] Scene gripper_scene(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
-                                  const reduction::Equilibrium& e);
+                                  const reduction::Equilibrium& e, const std::vector<HingeProfileField>* fields = nullptr);
 
 /// The value that colours a deformed hinge: von Mises stress (MPa), max principal strain (%) or
 /// the displacement's magnitude (mm).

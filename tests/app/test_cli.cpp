@@ -394,6 +394,28 @@ TEST(Cli, ReductionErrorReportsThePrbmAgainstTheContinuum) {
   EXPECT_NE(springs.err.find("hinges: none is not valid; expected at least one TFCH hinge"), std::string::npos) << springs.err;
 }
 
+// `render gripper --model continuum` draws the continuum's equilibrium: its contact forces are
+// reduction-error's continuum forces; the schematic (the PRBM's lines) is refused with it.
+TEST(Cli, RenderGripperAsAContinuumShowsTheContinuumsForces) {
+  const auto png = temp_path("continuum.png");
+  const auto r = run("--json render gripper --model continuum --width 320 --height 240 --out " + png.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto e = run("--json reduction-error --samples 0 --no-blm");
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto forces = nlohmann::json::parse(r.out).at("contact_forces");
+  const auto contacts = nlohmann::json::parse(e.out).at("contacts");
+  ASSERT_EQ(forces.size(), contacts.size());
+  for (std::size_t k = 0; k < forces.size(); ++k)
+    EXPECT_NEAR(forces[k].get<double>(), contacts[k].at("continuum").get<double>(), 1e-9 * forces[k].get<double>()) << k;
+  EXPECT_TRUE(fs::exists(png));
+  fs::remove(png);
+  const auto schematic = run("render gripper --model continuum --style schematic --out " + png.string());
+  EXPECT_EQ(schematic.code, 3);
+  EXPECT_EQ(schematic.err,
+            "flexgrip: error: --model: \"continuum\" is not valid; expected --style 3d with it (the schematic draws the PRBM's lines)\n");
+  EXPECT_FALSE(fs::exists(png));
+}
+
 TEST(Cli, HingesJsonHoldsStiffnessAndCurves) {
   const auto r = run("--json hinges --hinge 1 --intervals 2 --axial-loads none --support-angles none");
   ASSERT_EQ(r.code, 0) << r.err;
