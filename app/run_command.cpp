@@ -452,8 +452,10 @@ std::string what_to_change_markdown(const json& s) {
 /// @param in_use  the blm stage's facts on the hinges' deflections (most_deflected, beyond_fit), or null
 /// @param own_pull_out  the same pull-out on flexgrip's own (regenerated) BLM of the design, when
 ///   the control law ran on other matrices
+/// @param reduction  the reduction-error stage's facts (the largest contact-force error, the
+///   pull-out on both sets of matrices), or null
 std::string design_summary_markdown(const Context& ctx, const study::DesignSummary& d, const std::string& control_dataset,
-                                    const json* in_use, const std::optional<blm::ControlResult>& own_pull_out) {
+                                    const json* in_use, const std::optional<blm::ControlResult>& own_pull_out, const json* reduction) {
   std::ostringstream md;
   md << "## The design at a glance\n\n";
   md << fmt::format("Material {} (E = {:g} GPa, ν = {:g}); {} hinges; BLM for the control law: {}.\n\n", ctx.study.material.name,
@@ -552,6 +554,17 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
                         id_list(d.sensors));
       limits.push_back("the control law is infeasible with the chosen sensors");
     }
+  }
+  if (reduction) {
+    const json& w = (*reduction)["largest"];
+    md << fmt::format(
+        "- Reduction error: every PRBM contact force within {:.2f} % of the whole gripper as a 2-D continuum at the nominal "
+        "grasp (the largest: {}, {:+.2f} %)",
+        100 * std::abs(w["relative"].get<double>()), w["contact"].get<std::string>(), 100 * w["relative"].get<double>());
+    if (reduction->contains("pull_out"))
+      md << fmt::format("; the pull-out on the continuum's BLM {:.2f} N against the PRBM's {:.2f} N",
+                        (*reduction)["pull_out"]["continuum"].get<double>(), (*reduction)["pull_out"]["prbm"].get<double>());
+    md << ".\n";
   }
   if (d.creep_loss)
     md << fmt::format("- Creep: after a {:g} s hold the admissible pull-out is {:.1f} % lower (Prony series {}).\n", d.hold_time,
@@ -702,8 +715,17 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                    "Reduction error — the PRBM against the whole gripper as a 2-D continuum",
                    {},
                    4.0,
-                   [&](const fs::path& dir, json&) {
-                     const auto r = reduction_error_report(run.reduction_error());
+                   [&](const fs::path& dir, json& f) {
+                     const auto& e = run.reduction_error();
+                     const auto r = reduction_error_report(e);
+                     // the band the design summary gives the PRBM's contact forces
+                     const auto worst = std::max_element(e.contacts.begin(), e.contacts.end(), [](const auto& l, const auto& r2) {
+                       return std::abs(l.relative()) < std::abs(r2.relative());
+                     });
+                     f = {{"largest", {{"contact", worst->name}, {"relative", worst->relative()}}}};
+                     if (!e.matrices.empty() && e.prbm_control.status == blm::ControlStatus::feasible &&
+                         e.continuum_control.status == blm::ControlStatus::feasible)
+                       f["pull_out"] = {{"prbm", e.prbm_control.external_force}, {"continuum", e.continuum_control.external_force}};
                      write_files(dir, {{"reduction_error.md", r.markdown}, {"reduction_error.json", r.json + "\n"}});
                      return r.markdown;
                    }});
@@ -975,7 +997,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
   std::optional<blm::ControlResult> own_pull_out;  // the headline's pull-out on the design's own matrices
   if (want_regenerated && ctx.model.name != "regenerated")
     own_pull_out = study::design_summary(st, nullptr, nullptr, &run.regenerated(), nullptr).pull_out;
-  md << design_summary_markdown(ctx, summary, ctx.model.name, in_use, own_pull_out);
+  const json* reduction =
+      facts.count("reduction-error") && facts["reduction-error"].contains("largest") ? &facts["reduction-error"] : nullptr;
+  md << design_summary_markdown(ctx, summary, ctx.model.name, in_use, own_pull_out, reduction);
   // each figure beside the section it illustrates; the gripper's under the design at a glance
   std::map<std::string, std::string> figures;
   std::set<std::string> stages_run;
