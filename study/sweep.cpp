@@ -1,4 +1,6 @@
 #include "study/sweep.hpp"
+
+#include "study/continuum.hpp"
 #include "study/run.hpp"
 
 #include "errors/errors.hpp"
@@ -123,7 +125,8 @@ std::vector<std::vector<double>> sweep_points(const SweepPlan& plan) {
 }
 
 const std::vector<std::string>& sweep_metric_names() {
-  static const std::vector<std::string> names{"K0", "strain_margin", "f_bar", "held", "pull_out", "acceleration", "creep_loss"};
+  static const std::vector<std::string> names{"K0",       "strain_margin", "f_bar",      "held",
+                                              "pull_out", "acceleration",  "creep_loss", "reduction_error"};
   return names;
 }
 
@@ -213,7 +216,7 @@ void check_converged(const HingeTable& t) {
 void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCase& c) {
   const bool hinge_metrics = wants(o, "K0") || wants(o, "strain_margin");
   const bool control = wants(o, "pull_out") || wants(o, "acceleration");
-  const bool gripper = wants(o, "f_bar") || wants(o, "held") || control || wants(o, "creep_loss");
+  const bool gripper = wants(o, "f_bar") || wants(o, "held") || control || wants(o, "creep_loss") || wants(o, "reduction_error");
   // the run's results, its hinges from the sweep's solved ones
   RunOptions ro;
   ro.hinge_cache = &cache;
@@ -251,6 +254,19 @@ void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCas
     const auto& f = run.nominal().contact_forces;
     for (Eigen::Index k = 0; k < f.size(); ++k)
       c.metrics.emplace_back(fmt::format("f_bar[{}] [N]", contact_name(run.mechanism(), static_cast<int>(k))), f(k));
+  }
+  if (wants(o, "reduction_error")) {  // the case's PRBM against its 2-D continuum at the nominal grasp
+    ReductionErrorOptions at_nominal;
+    at_nominal.samples = 0;
+    at_nominal.blm = false;
+    const reduction::Mechanism plain = frictionless(run.mechanism());
+    const ReductionError e = reduction_error(s, at_nominal, &plain, &run.nominal());
+    double largest = 0.0;
+    for (const auto& f : e.contacts) {
+      c.metrics.emplace_back(fmt::format("reduction_error[{}] [%]", f.name), 100.0 * f.relative());
+      largest = std::max(largest, std::abs(f.relative()));
+    }
+    c.metrics.emplace_back("reduction_error_max [%]", 100.0 * largest);
   }
   if (wants(o, "held")) {
     const auto& g = run.grasp();

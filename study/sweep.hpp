@@ -65,6 +65,8 @@ struct SweepPlan {
 ///                  and its actuator force (the control law on the regenerated BLM)
 ///   acceleration   the acceleration of that pull-out force, m/s² (thesis eq. 15)
 ///   creep_loss     1 − f_e,y(after the hold)/f_e,y(0) of the control law through the hold, %
+///   reduction_error  each contact force's (PRBM − continuum)/continuum at the nominal grasp, the
+///                  whole gripper as a 2-D continuum (study::reduction_error), and the largest |·|, %
 [[nodiscard]] const std::vector<std::string>& sweep_metric_names();
 
 /// How a case is run: which hinge FEM, and the size of the grasp check.

@@ -198,7 +198,7 @@ std::string resolve_column(const std::vector<std::string>& cols, const std::stri
 std::optional<bool> ranking(const std::string& column) {
   const std::string name = column.substr(0, column.find(" ["));
   if (name == "held" || name == "pull_out" || name == "acceleration" || name == "least_strain_margin") return true;
-  if (name == "creep_loss") return false;
+  if (name == "creep_loss" || name == "reduction_error_max") return false;
   return std::nullopt;
 }
 

@@ -3,6 +3,7 @@
 #include "errors/errors.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "study/calibration.hpp"
+#include "study/continuum.hpp"
 #include "study/dataset_file.hpp"
 #include "study/models.hpp"
 #include "study/run.hpp"
@@ -165,6 +166,31 @@ TEST(StudySweep, ACaseGivesTheStagesNumbersAndSolvesOnlyTheHingesThatChanged) {
   EXPECT_EQ(failed.exit_code, 3);
   EXPECT_NE(failed.error.find("gripper.friction"), std::string::npos) << failed.error;
   EXPECT_TRUE(failed.metrics.empty());
+}
+
+// The sweep's reduction_error metric is study::reduction_error's at the case's nominal grasp: one
+// column per contact and the largest, the thesis gripper's palm at 1.54 %.
+TEST(StudySweep, TheReductionErrorMetricIsTheContinuumsAtTheCasesNominalGrasp) {
+  const auto s = thesis();
+  study::SweepOptions o;
+  o.metrics = {"reduction_error"};
+  study::HingeCache cache;
+  const auto c = study::run_sweep_case(s, o, cache);
+  ASSERT_TRUE(c.error.empty()) << c.error;
+  study::ReductionErrorOptions ro;
+  ro.samples = 0;
+  ro.blm = false;
+  const auto e = study::reduction_error(s, ro);
+  ASSERT_EQ(c.metrics.size(), e.contacts.size() + 1);
+  double largest = 0.0;
+  for (std::size_t k = 0; k < e.contacts.size(); ++k) {
+    EXPECT_EQ(c.metrics[k].first, "reduction_error[" + e.contacts[k].name + "] [%]");
+    EXPECT_NEAR(c.metrics[k].second, 100.0 * e.contacts[k].relative(), 1e-9);
+    largest = std::max(largest, std::abs(100.0 * e.contacts[k].relative()));
+  }
+  EXPECT_EQ(c.metrics.back().first, "reduction_error_max [%]");
+  EXPECT_NEAR(c.metrics.back().second, largest, 1e-12);
+  EXPECT_LT(largest, 2.0);
 }
 
 TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
