@@ -535,6 +535,9 @@ TEST(Contract, ANonConvergenceIsExitFourWithOneLineAndNothingPrintedOrWrittenByE
       {"--out " + out.string() + " prbm --u \"0,0,1e7 N\"", "of the way to the requested (x, u)"},
       {"--out " + out.string() + " leaf --force-x -1e4N", "last converged load factor"},
       {"render gripper --fa 200N --fe -500N --out " + (out / "g.png").string(), "render gripper: no equilibrium found"},
+      {thin + "reduction-error --samples 0", "hinge 1: axial load"},  // the PRBM's hinge models fail before the continuum
+      {"--out " + out.string() + " render gripper --model continuum --fa 200N --fe -500N --out " + (out / "g.png").string(),
+       "render gripper: no equilibrium found"},
   };
   for (const auto& c : calls) {
     const auto r = run(c.args);

@@ -3,6 +3,7 @@
 // analysis (`flexgrip hinges`) and a direct FEM solve of the block give; the condensed hinge's
 // stiffness against central differences of its block force.
 #include "blm/thesis_dataset.hpp"
+#include "errors/errors.hpp"
 #include "fem/condensed_hinge.hpp"
 #include "fem/hinge_analysis.hpp"
 #include "fem/material/neo_hookean.hpp"
@@ -259,4 +260,21 @@ TEST(ContinuumGripper, TheNominalContactForcesConvergeUnderMeshRefinement) {
   }
   for (int i = 0; i < 2; ++i) EXPECT_LT(std::abs(f[i](4) - f[i + 1](4)), 1e-4 * f[2](4)) << "palm, mesh " << i;
   for (Eigen::Index k = 0; k < f[2].size(); ++k) EXPECT_LT(std::abs(f[1](k) - f[2](k)), 1e-3 * f[2](k)) << "contact " << k;
+}
+
+// A continuum solve that cannot converge says how far it got and leaves finite numbers: Newton
+// held to one iteration from the PRBM's state (the thesis gripper needs five).
+TEST(ContinuumGripper, ASolveThatStopsShortSaysHowFarItGotWithFiniteNumbers) {
+  const auto& t = thesis();
+  fr::ContinuumOptions o;
+  o.max_iterations = 1;
+  fr::ContinuumGripper<2> g(t.m, t.designs, law(), o);
+  const auto c = g.solve(t.x, t.u, t.prbm.q);
+  EXPECT_FALSE(c.equilibrium.converged);
+  EXPECT_EQ(c.equilibrium.message.rfind("1 iterations did not converge (‖R‖ = ", 0), 0u) << c.equilibrium.message;
+  EXPECT_NE(c.equilibrium.message.find(" N, tolerance "), std::string::npos) << c.equilibrium.message;
+  EXPECT_TRUE(c.equilibrium.q.allFinite());
+  EXPECT_TRUE(c.equilibrium.contact_forces.allFinite());
+  EXPECT_TRUE(c.equilibrium.sensor_readings.allFinite());
+  EXPECT_THROW((void)g.linearise(t.x, t.u, c), flexgrip::NoConvergence);
 }
