@@ -420,12 +420,7 @@ blm::BlmModel ContinuumGripper<Dim>::linearise(const blm::ParamVector& x_bar, co
   b.name = name;
   first_order(at.equilibrium.q, u_bar, b);
   b.u_bar = u_bar;
-  b.actuator = actuator_input;
-  for (const auto& c : m_.contacts) b.contact_names.push_back(c.name);
-  b.param_names = blm::object_param_names(m_.circles, m_.reference_point);
-  b.input_names = {"f_e,x", "f_e,y", "f_a"};
-  for (const auto& act : m_.more_actuators) b.input_names.push_back(act.name);
-  for (const auto& s : m_.sensors) b.sensor_names.push_back(s.name);
+  label_blm(m_, b);
 
   // H_f = ∂J_f/∂f_a: J_f at f_a ± δ, each from a re-solve started at `at`
   std::vector<Eigen::VectorXd> saved;

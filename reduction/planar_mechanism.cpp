@@ -935,6 +935,17 @@ Equilibrium solve_equilibrium(const Mechanism& m, const blm::ParamVector& x, con
   return e;
 }
 
+void label_blm(const Mechanism& m, blm::BlmModel& b) {
+  b.actuator = actuator_input;
+  b.contact_names.clear();
+  for (const auto& c : m.contacts) b.contact_names.push_back(c.name);
+  b.param_names = blm::object_param_names(m.circles, m.reference_point);
+  b.input_names = {"f_e,x", "f_e,y", "f_a"};
+  for (const auto& act : m.more_actuators) b.input_names.push_back(act.name);
+  b.sensor_names.clear();
+  for (const auto& s : m.sensors) b.sensor_names.push_back(s.name);
+}
+
 blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar, const Equilibrium& at,
                         const std::string& name) {
   if (!at.converged) throw flexgrip::NoConvergence("linearise: the equilibrium did not converge: " + at.message);
@@ -967,12 +978,7 @@ blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const
   b.L_f = dy.block(0, nx, nc, nu);
   b.s_bar = o.value.tail(static_cast<Eigen::Index>(m.sensors.size()));
   b.J_z = dy.bottomLeftCorner(static_cast<Eigen::Index>(m.sensors.size()), nx);
-  b.actuator = actuator_input;
-  for (const auto& c : m.contacts) b.contact_names.push_back(c.name);
-  b.param_names = blm::object_param_names(m.circles, m.reference_point);
-  b.input_names = {"f_e,x", "f_e,y", "f_a"};
-  for (const auto& act : m.more_actuators) b.input_names.push_back(act.name);
-  for (const auto& s : m.sensors) b.sensor_names.push_back(s.name);
+  label_blm(m, b);
 
   // second order in (f_a, x_j): q_aj = −H⁻¹ (Π_vvv[v_a, v_j])_q ;  f_aj = f_vv[v_a, v_j] + f_q q_aj
   const Eigen::VectorXd va = V.col(nx + b.actuator);

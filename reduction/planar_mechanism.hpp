@@ -238,6 +238,10 @@ void check_object(const Mechanism& m, const blm::ParamVector& x);
 [[nodiscard]] blm::BlmModel linearise(const Mechanism& m, const blm::ParamVector& x_bar, const blm::InputVector& u_bar,
                                       const Equilibrium& at, const std::string& name = "regenerated");
 
+/// Names a BLM of `m` after it: its contacts, object parameters, inputs and sensors, and the
+/// controlled actuator's index (what linearise gives every model it makes).
+void label_blm(const Mechanism& m, blm::BlmModel& b);
+
 /// A hinge's relative displacement d (hinge frame, m) and rotation θ = φ_b − φ_a (rad) in state q.
 [[nodiscard]] std::pair<Eigen::Vector2d, double> hinge_state(const Mechanism& m, const Eigen::VectorXd& q, int hinge);
 
