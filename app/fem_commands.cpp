@@ -13,6 +13,7 @@
 #include "mesh/tfch_profile.hpp"
 #include "mesh/tfch_solid.hpp"
 #include "reduction/hinge_model.hpp"
+#include "study/continuum.hpp"
 #include "study/models.hpp"
 #include "study/solves.hpp"
 #include "study/stages.hpp"
@@ -69,10 +70,69 @@ const mesh::HingeGeometry& find_hinge(const study::Study& s, int id) {
 
 }  // namespace
 
+namespace {
+
+/// `mesh --gripper`: the whole gripper's deck and flexgrip's continuum on its mesh.
+ExitCode run_gripper_deck(Context& ctx, const MeshArgs& a, const mesh::PlateMeshOptions& mesh) {
+  if (a.model != "3d")
+    throw InputError("--model", "\"" + a.model + "\"", "expected 3d with --gripper (ccx ties rigid bodies to C3D10 only)");
+  if (a.format != "inp") throw InputError("--format", "\"" + a.format + "\"", "expected inp with --gripper (a CalculiX deck)");
+  study::CalculixGripperOptions o;
+  o.mesh = mesh;
+  o.increments = a.increments;
+  if (!ctx.global.quiet)
+    ctx.err << fmt::format("flexgrip: mesh --gripper: the 3-D continuum (St Venant–Kirchhoff, leaves {}×{}×{}) at the nominal grasp\n",
+                           mesh.divisions_along, mesh.divisions_across, mesh.layers);
+  const auto d = with_option_names([&] { return study::calculix_gripper(ctx.study, o); }, {{"increments", "--increments"}});
+  if (!a.out.empty()) write_whole_file(a.out, d.deck);
+  Table t({"contact", "PRBM [N]", "continuum [N]"});
+  json contacts = json::array();
+  for (const auto& c : d.contacts) {
+    t.add_row({c.name, fixed(c.prbm, 4), fixed(c.continuum, 6)});
+    contacts.push_back({{"name", c.name}, {"prbm", c.prbm}, {"continuum", c.continuum}});
+  }
+  if (ctx.global.json) {
+    ctx.out << json{{"file", a.out},
+                    {"format", "inp"},
+                    {"model", "3d gripper, C3D10, St Venant-Kirchhoff"},
+                    {"hinges", d.hinges},
+                    {"nodes", d.nodes},
+                    {"elements", d.elements},
+                    {"hinge_dofs", d.hinge_dofs},
+                    {"iterations", d.iterations},
+                    {"seconds", d.seconds},
+                    {"units", {{"contact_forces", "N"}}},
+                    {"contacts", contacts}}
+                   .dump(2)
+            << "\n";
+    return ExitCode::ok;
+  }
+  ctx.out << fmt::format(
+      "Gripper deck (3-D, C3D10, {} hinges, leaves {}×{}×{}): {} nodes, {} elements\n"
+      "flexgrip's continuum on this mesh and law (St Venant–Kirchhoff, ccx's *ELASTIC under NLGEOM): {} Newton iterations, {:.1f} s\n\n{}",
+      d.hinges, mesh.divisions_along, mesh.divisions_across, mesh.layers, d.nodes, d.elements, d.iterations, d.seconds, t.markdown());
+  if (!a.out.empty()) {
+    const std::string stem = std::filesystem::path(a.out).stem().string();
+    ctx.out << fmt::format(
+        "  written to {} (inp); run it with: ccx -i {} (contact forces: the springs CONTACT<k>, "
+        "docs/continuum-gripper.md)\n",
+        a.out, stem);
+  }
+  return ExitCode::ok;
+}
+
+}  // namespace
+
 ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   if (a.model != "2d" && a.model != "3d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
   const bool solid = a.model == "3d";
-  const int along = a.along.value_or(solid ? 10 : 20), across = a.across.value_or(solid ? 8 : 4), layers = a.layers.value_or(2);
+  const int along = a.along.value_or(a.gripper ? 4
+                                     : solid   ? 10
+                                               : 20),
+            across = a.across.value_or(a.gripper ? 4
+                                       : solid   ? 8
+                                                 : 4),
+            layers = a.layers.value_or(2);
   const double grading = a.grading.value_or(solid ? 2.0 : 1.0);
   if (solid) {
     if (along < 1 || along > 200 || across < 1 || across > 100 || layers < 1 || layers > 16)
@@ -83,6 +143,7 @@ ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   }
   if (!(grading >= 1.0 && grading <= 10.0))
     throw std::invalid_argument(fmt::format("--grading: {:g} is not valid; expected 1 <= grading <= 10", grading));
+  if (a.gripper) return run_gripper_deck(ctx, a, {along, across, layers, grading});
   if (a.format != "vtu" && a.format != "msh" && a.format != "inp")
     throw std::invalid_argument("--format: \"" + a.format + "\" is not valid; expected vtu, msh or inp");
   const auto& h = find_hinge(ctx.study, a.hinge);

@@ -54,6 +54,10 @@ struct MeshArgs {
   std::string max_angle = "20deg";
   bool viscoelastic = false;     ///< inp: the study's Prony series as *VISCOELASTIC (Abaqus)
   std::string plane = "stress";  ///< 2-D inp: CPS6 (stress) or CPE6 (strain)
+  /// the whole gripper's 3-D continuum as one CalculiX deck (--model 3d, --format inp;
+  /// default mesh 4×4×2), with flexgrip's contact forces on the same mesh and law
+  bool gripper = false;
+  int increments = 20;  ///< --gripper: the ccx step's initial increment, 1/increments of the load
 };
 
 /// The hinge table's options from the command line; throws InputError for values out of range.

@@ -312,6 +312,12 @@ int run_main(int argc, char** argv) {
   meshcmd->add_option("--across", ma.across, "2-D: through the thickness (even, default 4); 3-D: across the width (default 8)");
   meshcmd->add_option("--layers", ma.layers, "3-D: layers through the thickness (default 2)");
   meshcmd->add_option("--grading", ma.grading, "grading β >= 1 toward the block corners (default 1 in 2-D, 2 in 3-D)");
+  meshcmd->add_flag("--gripper", ma.gripper,
+                    "the whole gripper's 3-D continuum as one CalculiX deck (--model 3d --format inp; leaves 4x4x2 by default), "
+                    "with flexgrip's contact forces on the same mesh and law");
+  meshcmd->add_option("--increments", ma.increments, "--gripper: the ccx step's first increment is 1/N of the load")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   meshcmd->add_flag("--pinned", ma.pinned, "inp deck: the moving block's axis held at the crossing point (default: free)");
   meshcmd->add_option("--plane", ma.plane, "2-D inp deck: stress (CPS6) or strain (CPE6)")->capture_default_str();
   meshcmd->add_flag("--viscoelastic", ma.viscoelastic,
@@ -492,7 +498,11 @@ int run_main(int argc, char** argv) {
       if (cases->parsed()) return run_cases(ctx, cs);
       if (dataset->parsed()) return run_dataset(ctx);
       if (hinges->parsed()) return run_hinges(ctx, ha);
-      if (meshcmd->parsed()) return run_mesh(ctx, ma);
+      if (meshcmd->parsed()) {
+        if (ma.gripper && !meshcmd->count("--model")) ma.model = "3d";  // the gripper deck is C3D10
+        if (ma.gripper && !meshcmd->count("--format")) ma.format = "inp";
+        return run_mesh(ctx, ma);
+      }
       if (leaf->parsed()) return run_leaf(ctx, la);
       if (verify->parsed()) return run_verify(ctx);
       if (prbm->parsed()) return run_prbm(ctx, pa);

@@ -4,6 +4,7 @@ add_library(flexgrip_reduction
   hinge_model.cpp
   planar_mechanism.cpp
   continuum_gripper.cpp
+  continuum_deck.cpp
   model_limits.cpp
   mechanism_description.cpp
   thesis_gripper.cpp

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 
 #include <algorithm>
 #include <chrono>
@@ -440,6 +441,44 @@ blm::BlmModel ContinuumGripper<Dim>::linearise(const blm::ParamVector& x_bar, co
   for (int k = 0; k < nh; ++k) whole.at(k).accept(saved[static_cast<std::size_t>(k)]);
   b.H_f = (J[0] - J[1]) / (2 * actuator_step);
   return b;
+}
+
+template <int Dim>
+Eigen::VectorXd ContinuumGripper<Dim>::unloaded_state(const Eigen::VectorXd& start) const {
+  const int nq = m_.unknowns(), nh = static_cast<int>(indices_.size());
+  Eigen::VectorXd q = start.size() == nq ? start : Eigen::VectorXd::Zero(nq);
+  const auto pose = [&](int k, const Eigen::VectorXd& state, Eigen::Matrix<double, 3, Eigen::Dynamic>* J) {
+    const Hinge& h = m_.hinges[static_cast<std::size_t>(indices_[static_cast<std::size_t>(k)])];
+    const HingePose p = HingePose::at(h, m_.bodies[static_cast<std::size_t>(h.body_a)].origin,
+                                      m_.bodies[static_cast<std::size_t>(h.body_b)].origin, pair_state(h, state));
+    if (J) {
+      J->setZero(3, nq);
+      const Eigen::Matrix<double, 3, 6> Jp = frame_signs(h).asDiagonal() * p.J;
+      if (h.body_a != 0) J->middleCols<3>(first_dof(h.body_a)) = Jp.leftCols<3>();
+      if (h.body_b != 0) J->middleCols<3>(first_dof(h.body_b)) = Jp.rightCols<3>();
+    }
+    const Eigen::Vector3d w(p.w(0) - h.neutral_offset.x(), p.w(1) - h.neutral_offset.y(), p.w(2));
+    return Eigen::Vector3d(frame_signs(h).cwiseProduct(w));
+  };
+  double norm = 0.0;
+  for (int it = 0; it < 50; ++it) {
+    Eigen::VectorXd r(3 * nh);
+    Eigen::MatrixXd J(3 * nh, nq);
+    for (int k = 0; k < nh; ++k) {
+      Eigen::Matrix<double, 3, Eigen::Dynamic> Jk;
+      r.segment<3>(3 * k) = pose(k, q, &Jk);
+      J.middleRows<3>(3 * k) = Jk;
+    }
+    norm = r.cwiseAbs().maxCoeff();
+    if (norm <= 1e-13) break;
+    // the least-squares step of least norm: bodies no FEM hinge moves (the object) keep their poses
+    q += J.completeOrthogonalDecomposition().solve(-r);
+  }
+  if (!(norm <= 1e-10))
+    throw InputError("mechanism.hinges", fmt::format("neutral angles and offsets {:.3g} apart", norm),
+                     "expected a pose of the bodies at which every TFCH hinge is at its neutral angle and offset (the unloaded "
+                     "gripper, stress-free)");
+  return q;
 }
 
 template class ContinuumGripper<2>;

@@ -91,9 +91,15 @@ class ContinuumGripper {
   [[nodiscard]] blm::BlmModel linearise(const blm::ParamVector& x_bar, const blm::InputVector& u_bar, const ContinuumEquilibrium& at,
                                         const std::string& name = "continuum", double actuator_step = 0.05);
 
+  /// The unloaded gripper: the bodies' poses at which every FEM hinge's block pose is zero (its
+  /// FEM stress-free), by Gauss–Newton from `start` (the object's poses kept). Throws InputError
+  /// when the hinges' neutral angles and offsets admit no such pose (to 1e-10 m, rad).
+  [[nodiscard]] Eigen::VectorXd unloaded_state(const Eigen::VectorXd& start) const;
+
   /// Which mechanism hinges are FEM hinges (indices into m.hinges).
   [[nodiscard]] const std::vector<int>& fem_hinges() const { return indices_; }
   [[nodiscard]] fem::CondensedHinge<Dim>& hinge(int k) { return hinges_[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] const fem::CondensedHinge<Dim>& hinge(int k) const { return hinges_[static_cast<std::size_t>(k)]; }
   [[nodiscard]] const Mechanism& mechanism() const { return m_; }
 
  private:

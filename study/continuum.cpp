@@ -2,6 +2,7 @@
 
 #include "errors/errors.hpp"
 #include "reduction/blm_validation.hpp"
+#include "reduction/continuum_deck.hpp"
 #include "reduction/continuum_gripper.hpp"
 #include "study/models.hpp"
 
@@ -156,21 +157,69 @@ ContinuumGrasp continuum_grasp(const Study& s, const reduction::Mechanism& m, co
   return out;
 }
 
-ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o, const reduction::Mechanism* mechanism,
-                               const reduction::Equilibrium* nominal) {
+namespace {
+
+/// What a continuum of the study's gripper needs.
+void require_continuum(const Study& s) {
   validate(s);
   if (s.gripper.hinge_model == "table")
     throw InputError("gripper.hinge_model", "\"table\"",
-                     "expected \"fem\": the reduction error compares the PRBM's FEM hinge models with the hinges' own FEM");
+                     "expected \"fem\": the continuum meshes the hinges that the PRBM's FEM hinge models stand for");
   if (s.hinges.empty())
     throw InputError("hinges", "none",
                      "expected at least one TFCH hinge in the study: the continuum meshes each one (its [[springs]] stay springs)");
+}
+
+}  // namespace
+
+ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o, const reduction::Mechanism* mechanism,
+                               const reduction::Equilibrium* nominal) {
+  require_continuum(s);
   if (o.samples < 0 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 0..100000 objects");
   const reduction::Mechanism own = mechanism ? reduction::Mechanism{} : frictionless(gripper_mechanism(s));
   const reduction::Mechanism& m = mechanism ? *mechanism : own;
   const reduction::Equilibrium own_nominal = nominal ? reduction::Equilibrium{} : nominal_grasp(s, m);
   const reduction::Equilibrium& n = nominal ? *nominal : own_nominal;
   return o.model == HingeModelKind::solid ? solve_both<3>(s, o, m, n) : solve_both<2>(s, o, m, n);
+}
+
+CalculixGripper calculix_gripper(const Study& s, const CalculixGripperOptions& o) {
+  require_continuum(s);
+  if (o.increments < 1 || o.increments > 1000) throw InputError("increments", std::to_string(o.increments), "expected 1..1000");
+  const reduction::Mechanism m = frictionless(gripper_mechanism(s));
+  const reduction::Equilibrium nominal = nominal_grasp(s, m);
+  reduction::ContinuumOptions co;
+  co.threads = o.threads;
+  co.analysis.mesh_3d = o.mesh;
+  reduction::ContinuumGripper<3> g(m, designs<3>(s, m, co.analysis), material_law(s.material, LawKind::st_venant_kirchhoff), co);
+  const auto c = g.solve(s.x_bar, s.u_nominal, nominal.q);
+  if (!c.equilibrium.converged) throw NoConvergence("the gripper as a 3-D continuum (St Venant–Kirchhoff): " + c.equilibrium.message);
+  CalculixGripper out;
+  out.hinges = static_cast<int>(g.fem_hinges().size());
+  out.hinge_dofs = c.hinge_dofs;
+  out.iterations = c.equilibrium.iterations;
+  out.seconds = c.seconds;
+  for (int k = 0; k < out.hinges; ++k) {
+    out.nodes += g.hinge(k).mesh().node_count();
+    out.elements += g.hinge(k).mesh().element_count();
+  }
+  reduction::GripperDeckOptions d;
+  d.youngs_modulus = s.material.youngs_modulus;
+  d.poisson_ratio = s.material.poisson_ratio;
+  d.anchor_distance = o.anchor_distance;
+  d.increments = o.increments;
+  d.title = fmt::format("flexgrip gripper ({}), f_a = {:g} N", s.material.name, s.u_nominal(reduction::actuator_input));
+  d.notes.push_back(fmt::format("leaves meshed {}x{}x{} (along, across, layers), grading {:g}; *ELASTIC E = {:g} Pa, nu = {:g}",
+                                o.mesh.divisions_along, o.mesh.divisions_across, o.mesh.layers, o.mesh.grading, d.youngs_modulus,
+                                d.poisson_ratio));
+  for (std::size_t k = 0; k < m.contacts.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    out.contacts.push_back({contact_name(m, static_cast<int>(k)), "N", nominal.contact_forces(i), c.equilibrium.contact_forces(i)});
+    d.notes.push_back(fmt::format("flexgrip's continuum on this mesh: contact {} \"{}\" {:.9g} N (the PRBM: {:.9g} N)", k + 1,
+                                  out.contacts.back().name, out.contacts.back().continuum, out.contacts.back().prbm));
+  }
+  out.deck = reduction::to_ccx_deck(g, s.x_bar, s.u_nominal, nominal.q, d);
+  return out;
 }
 
 }  // namespace flexgrip::study

@@ -5,6 +5,7 @@
 
 #include "blm/blm_model.hpp"
 #include "blm/control_law.hpp"
+#include "mesh/tet_mesh.hpp"
 #include "reduction/planar_mechanism.hpp"
 #include "study/scene.hpp"
 #include "study/stages.hpp"
@@ -83,5 +84,25 @@ struct ContinuumGrasp {
 /// `start` there. Throws NoConvergence saying how far it got.
 [[nodiscard]] ContinuumGrasp continuum_grasp(const Study& study, const reduction::Mechanism& m, const blm::ParamVector& x,
                                              const blm::InputVector& u, const reduction::Equilibrium& start);
+
+/// The whole gripper as a CalculiX deck (reduction::to_ccx_deck) and what flexgrip's 3-D
+/// continuum gives on the same mesh and law, St Venant–Kirchhoff (ccx's *ELASTIC under NLGEOM).
+struct CalculixGripperOptions {
+  mesh::PlateMeshOptions mesh{4, 4, 2, 2.0};  ///< every hinge's T10 mesh (per leaf: along, across, layers, grading)
+  int increments = 20;                        ///< the ccx step's initial increment: 1/increments of the load
+  double anchor_distance = 10.0;              ///< m, the contact springs' anchors behind the surfaces
+  int threads = 0;
+};
+struct CalculixGripper {
+  std::string deck;                   ///< the .inp text
+  std::vector<OutputError> contacts;  ///< per contact: the PRBM's force (prbm) and the continuum's on the deck's mesh (continuum), N
+  int hinges = 0, nodes = 0, elements = 0, hinge_dofs = 0;
+  int iterations = 0;  ///< the continuum's Newton iterations
+  double seconds = 0.0;
+};
+/// At the study's nominal grasp (x̄, ū), the deck anchored at the PRBM's contact points. Throws
+/// InputError as reduction_error does and for what the deck cannot hold (reduction::to_ccx_deck),
+/// NoConvergence when the continuum finds no grasp.
+[[nodiscard]] CalculixGripper calculix_gripper(const Study& study, const CalculixGripperOptions& options = {});
 
 }  // namespace flexgrip::study

@@ -1,5 +1,6 @@
 // The flexgrip executable end to end: exit codes, one-line errors, JSON keys, atomic output.
 #include "mesh/mesh_io.hpp"
+#include "reduction/continuum_deck.hpp"
 #include "tests/app/cli_support.hpp"
 
 #include <gtest/gtest.h>
@@ -1317,6 +1318,35 @@ TEST(Cli, CalculixRunsTheExportedDeckAndAgreesOnK0AndTheStroke) {
   // ccx prints seven digits
   EXPECT_NEAR(k0_ccx / k0, 1.0, 1e-5) << k0_ccx << " vs " << k0;
   EXPECT_NEAR(m10_ccx / m10, 1.0, 1e-5) << m10_ccx << " vs " << m10;
+}
+
+TEST(Cli, CalculixRunsTheWholeGripperDeckAndAgreesOnTheContactForces) {
+  // the thesis gripper's 3-D continuum (14 hinges, St Venant–Kirchhoff) exported whole and run by
+  // Debian's calculix-ccx as written: every contact force within 1e-3 of flexgrip's on the same
+  // coarse mesh (measured 0.5e-4 … 3.5e-4). The deck anchors each contact spring 10 m behind the
+  // surface on the normal through the PRBM's contact point: the circle's slide s from there
+  // (0.25–0.75 mm) shortens the spring by s²/2L, under 1e-4 of its penetration
+  const fs::path dir = temp_path("ccx-gripper");
+  fs::create_directories(dir);
+  const auto e = run("--json mesh --gripper --along 3 --across 2 --layers 1 --out " + (dir / "gripper.inp").string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto j = nlohmann::json::parse(e.out);
+  EXPECT_EQ(j["hinges"].get<int>(), 14);
+  const auto c = run_exe("sh -c", "'cd " + dir.string() + " && OMP_NUM_THREADS=2 ccx -i gripper 2>&1'");
+  ASSERT_EQ(c.code, 0) << c.out.substr(c.out.size() > 3000 ? c.out.size() - 3000 : 0);
+  EXPECT_EQ(c.out.find("*ERROR"), std::string::npos);
+  const auto ccx = flexgrip::reduction::read_ccx_contacts(slurp(dir / "gripper.inp"), slurp(dir / "gripper.dat"));
+  ASSERT_EQ(ccx.forces.size(), j["contacts"].size());
+  for (std::size_t k = 0; k < ccx.forces.size(); ++k) {
+    const double ours = j["contacts"][k]["continuum"].get<double>();
+    EXPECT_NEAR(ccx.forces[k] / ours, 1.0, 1e-3)
+        << j["contacts"][k]["name"] << ": ccx " << ccx.forces[k] << " N, flexgrip " << ours << " N";
+    EXPECT_LT(ccx.slides[k] * ccx.slides[k] / (2 * 10.0), 1e-4 * ccx.penetrations[k])
+        << j["contacts"][k]["name"] << ": slide " << ccx.slides[k];
+  }
+  // the symmetric gripper stays symmetric in ccx: left and right proximal, left and right distal
+  EXPECT_NEAR(ccx.forces[0] / ccx.forces[2], 1.0, 1e-3);
+  EXPECT_NEAR(ccx.forces[1] / ccx.forces[3], 1.0, 1e-3);
 }
 
 class ShippedExample : public ::testing::TestWithParam<const char*> {};
