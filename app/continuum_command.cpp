@@ -102,6 +102,45 @@ ReductionErrorReport reduction_error_report(const study::ReductionError& r) {
     md += s.markdown();
     j["sample"] = {{"objects", r.sampled}, {"skipped", r.skipped}, {"failed", r.failed}, {"seconds", r.sample_seconds}, {"contacts", sj}};
   }
+  if (r.grasp_check.samples > 0) {
+    const auto& g = r.grasp_check;
+    md += fmt::format(
+        "\n## The grasp check closed around the continuum ({} objects, {:.1f} s)\n\n"
+        "The same objects and sensor noise as the PRBM's grasp check. The sensors read the continuum, the estimator and the "
+        "control law run on the PRBM's BLM, and the chosen inputs act on the continuum.\n\n",
+        g.samples, g.seconds);
+    Table t({"", "PRBM", "continuum"});
+    t.add_row({"held", std::to_string(g.prbm_held), std::to_string(g.held)});
+    t.add_row({"crushed", std::to_string(g.prbm_crushed), std::to_string(g.crushed)});
+    t.add_row({"dropped", std::to_string(g.prbm_dropped), std::to_string(g.dropped)});
+    t.add_row({"infeasible", std::to_string(g.prbm_infeasible), std::to_string(g.infeasible)});
+    t.add_row({"no equilibrium", std::to_string(g.prbm_failed), std::to_string(g.failed)});
+    md += t.markdown();
+    md += fmt::format("\n{} objects held on one and not on the other. Continuum contact forces under the chosen inputs: {:.3f}–{:.3f} N.\n",
+                      g.changed, g.min_force, g.max_force);
+    if (g.short_of_inputs > 0)
+      md += fmt::format(
+          "\n{} of the objects without an equilibrium stop short of their chosen inputs on the continuum, followed from ū: a "
+          "hinge becomes unstable on the way, which the PRBM's hinge models do not describe. The first: {}.\n",
+          g.short_of_inputs, g.first_failure);
+    j["grasp_check"] = {{"samples", g.samples},
+                        {"seconds", g.seconds},
+                        {"changed", g.changed},
+                        {"prbm",
+                         {{"held", g.prbm_held},
+                          {"crushed", g.prbm_crushed},
+                          {"dropped", g.prbm_dropped},
+                          {"infeasible", g.prbm_infeasible},
+                          {"failed", g.prbm_failed}}},
+                        {"continuum",
+                         {{"held", g.held},
+                          {"crushed", g.crushed},
+                          {"dropped", g.dropped},
+                          {"infeasible", g.infeasible},
+                          {"failed", g.failed},
+                          {"min_force", g.min_force},
+                          {"max_force", g.max_force}}}};
+  }
   return {md, j.dump(2)};
 }
 
@@ -116,10 +155,12 @@ ExitCode run_reduction_error(Context& ctx, const ReductionErrorArgs& a) {
   o.samples = a.samples;
   o.blm = !a.no_blm;
   o.threads = a.threads;
+  o.grasp_check = a.no_blm ? 0 : a.grasp_check;
   if (!ctx.global.quiet)
     ctx.err << fmt::format("flexgrip: reduction-error: the {} continuum at the nominal grasp{}\n", a.model,
                            a.samples > 0 ? fmt::format(" and over {} objects", a.samples) : "");
-  const auto r = with_option_names([&] { return study::reduction_error(ctx.study, o); }, {{"samples", "--samples"}});
+  const auto r =
+      with_option_names([&] { return study::reduction_error(ctx.study, o); }, {{"samples", "--samples"}, {"grasp_check", "--grasp-check"}});
   const auto rep = reduction_error_report(r);
   report(ctx, "reduction_error", rep.markdown, rep.json);
   return ExitCode::ok;

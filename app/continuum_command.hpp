@@ -14,6 +14,7 @@ struct ReductionErrorArgs {
   int samples = 200;         ///< objects solved both ways (0: the nominal grasp only)
   bool no_blm = false;       ///< skip the continuum BLM and the control law on it
   int threads = 0;           ///< hinges linearised at once (0: one per core)
+  int grasp_check = 200;     ///< objects of the grasp check closed around the continuum (0: none)
 };
 
 [[nodiscard]] ExitCode run_reduction_error(Context& ctx, const ReductionErrorArgs& args);

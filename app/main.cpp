@@ -254,7 +254,11 @@ int run_main(int argc, char** argv) {
       "reduction-error", "the PRBM against the whole gripper as a continuum (every hinge its own FEM): forces, sensors, BLM, control");
   reduction_error->add_option("--model", rea.model, "the continuum's hinges: 2d (T6 profiles) or 3d (T10)")->capture_default_str();
   reduction_error->add_option("--samples", rea.samples, "objects solved both ways (0: the nominal grasp only)")->capture_default_str();
-  reduction_error->add_flag("--no-blm", rea.no_blm, "skip the continuum BLM and the control law on it");
+  reduction_error->add_flag("--no-blm", rea.no_blm, "skip the continuum BLM, the control law on it and the closed-loop grasp check");
+  reduction_error
+      ->add_option("--grasp-check", rea.grasp_check,
+                   "objects of the grasp check closed around the continuum: sensors read from it, inputs applied to it (0: none)")
+      ->capture_default_str();
   reduction_error->add_option("--threads", rea.threads, "hinges linearised at once (0: one per core)")->check(CLI::Range(0, 64));
 
   auto* dataset = cli.add_subcommand("dataset", "print the BLM matrices in the thesis's Appendix C layout; --json gives a dataset file");

@@ -429,6 +429,19 @@ void bind_reduction_error(py::module_& m) {
       .def_readonly("max", &study::SampleError::max, "N")
       .def_readonly("rms", &study::SampleError::rms, "N")
       .def_readonly("max_relative", &study::SampleError::max_relative, "of the nominal force");
+  py::class_<study::ContinuumGraspCheck>(m, "ContinuumGraspCheck",
+                                         "The grasp check closed around the continuum, beside the PRBM's (the same objects and noise).")
+      .def_readonly("samples", &study::ContinuumGraspCheck::samples)
+      .def_readonly("held", &study::ContinuumGraspCheck::held)
+      .def_readonly("crushed", &study::ContinuumGraspCheck::crushed)
+      .def_readonly("dropped", &study::ContinuumGraspCheck::dropped)
+      .def_readonly("infeasible", &study::ContinuumGraspCheck::infeasible)
+      .def_readonly("failed", &study::ContinuumGraspCheck::failed)
+      .def_readonly("prbm_held", &study::ContinuumGraspCheck::prbm_held)
+      .def_readonly("changed", &study::ContinuumGraspCheck::changed, "objects held on one and not on the other")
+      .def_readonly("max_force", &study::ContinuumGraspCheck::max_force, "N")
+      .def_readonly("min_force", &study::ContinuumGraspCheck::min_force, "N")
+      .def_readonly("seconds", &study::ContinuumGraspCheck::seconds);
   py::class_<study::ReductionError>(m, "ReductionError", "The PRBM against the whole gripper as a continuum (`flexgrip reduction-error`).")
       .def_readonly("model", &study::ReductionError::model)
       .def_readonly("contacts", &study::ReductionError::contacts)
@@ -446,10 +459,11 @@ void bind_reduction_error(py::module_& m) {
       .def_readonly("sample", &study::ReductionError::sample)
       .def_readonly("sampled", &study::ReductionError::sampled)
       .def_readonly("skipped", &study::ReductionError::skipped)
-      .def_readonly("failed", &study::ReductionError::failed);
+      .def_readonly("failed", &study::ReductionError::failed)
+      .def_readonly("grasp_check", &study::ReductionError::grasp_check);
   m.def(
       "reduction_error",
-      [](const study::Study& s, const std::string& model, int samples, bool blm) {
+      [](const study::Study& s, const std::string& model, int samples, bool blm, int grasp_check) {
         study::ReductionErrorOptions o;
         if (model == "2d")
           o.model = study::HingeModelKind::plane;
@@ -459,13 +473,15 @@ void bind_reduction_error(py::module_& m) {
           throw InputError("model", "\"" + model + "\"", "expected \"2d\" or \"3d\"");
         o.samples = samples;
         o.blm = blm;
+        o.grasp_check = grasp_check;
         py::gil_scoped_release free;
         return study::reduction_error(s, o);
       },
-      py::arg("study"), py::arg("model") = "2d", py::arg("samples") = 200, py::arg("blm") = true,
+      py::arg("study"), py::arg("model") = "2d", py::arg("samples") = 200, py::arg("blm") = true, py::arg("grasp_check") = 0,
       "The study's PRBM against its gripper as a continuum, every TFCH hinge its own FEM (\"2d\": T6, \"3d\": T10): "
       "contact forces, sensors and hinge deflections at the nominal grasp, each BLM matrix's error and the control law on "
-      "both (blm), and the contact-force error over `samples` objects of the Fig. 11 comparison.");
+      "both (blm), the contact-force error over `samples` objects of the Fig. 11 comparison, and the grasp check of "
+      "`grasp_check` objects closed around the continuum.");
 }
 
 void bind_creep(py::module_& m) {

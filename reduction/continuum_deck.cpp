@@ -58,12 +58,14 @@ std::string to_ccx_deck(const ContinuumGripper<3>& g, const blm::ParamVector& x,
                         const Eigen::VectorXd& anchor_state, const GripperDeckOptions& d) {
   const Mechanism& m = g.mechanism();
   const int nb = static_cast<int>(m.bodies.size());
-  if (x.size() != m.param_count()) throw InputError("x", std::to_string(x.size()) + " parameters", fmt::format("expected {}", m.param_count()));
+  if (x.size() != m.param_count())
+    throw InputError("x", std::to_string(x.size()) + " parameters", fmt::format("expected {}", m.param_count()));
   if (u.size() != m.input_count()) throw InputError("u", std::to_string(u.size()) + " inputs", fmt::format("expected {}", m.input_count()));
   if (anchor_state.size() != m.unknowns())
     throw InputError("anchor_state", std::to_string(anchor_state.size()) + " values", fmt::format("expected {}", m.unknowns()));
   if (!(d.youngs_modulus > 0.0) || !(d.poisson_ratio > -1.0 && d.poisson_ratio < 0.5))
-    throw InputError("material", fmt::format("E = {:g} Pa, ν = {:g}", d.youngs_modulus, d.poisson_ratio), "expected E > 0 and −1 < ν < 0.5");
+    throw InputError("material", fmt::format("E = {:g} Pa, ν = {:g}", d.youngs_modulus, d.poisson_ratio),
+                     "expected E > 0 and −1 < ν < 0.5");
   if (!(d.anchor_distance >= 0.1 && d.anchor_distance <= 1e4))
     throw InputError("anchor_distance", fmt::format("{:g} m", d.anchor_distance), "expected 0.1 … 10⁴ m");
   if (d.increments < 1 || d.increments > 1000) throw InputError("increments", std::to_string(d.increments), "expected 1..1000");
@@ -245,7 +247,8 @@ std::string to_ccx_deck(const ContinuumGripper<3>& g, const blm::ParamVector& x,
   if (m.slider != 0) load(frame[static_cast<std::size_t>(m.slider)][0], u(actuator_input) * m.actuation);
   for (std::size_t k = 0; k < m.more_actuators.size(); ++k)
     if (m.more_actuators[k].body != 0)
-      load(frame[static_cast<std::size_t>(m.more_actuators[k].body)][0], u(3 + static_cast<Eigen::Index>(k)) * m.more_actuators[k].direction);
+      load(frame[static_cast<std::size_t>(m.more_actuators[k].body)][0],
+           u(3 + static_cast<Eigen::Index>(k)) * m.more_actuators[k].direction);
 
   // the frames' edges and every attached node's ties
   std::vector<int> ground, frame_nodes, plane_nodes;
@@ -253,7 +256,8 @@ std::string to_ccx_deck(const ContinuumGripper<3>& g, const blm::ParamVector& x,
   for (int b = 1; b < nb; ++b) {
     const auto& fr = frame[static_cast<std::size_t>(b)];
     for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) ties << ++element << ", " << fr[static_cast<std::size_t>(i)] << ", " << fr[static_cast<std::size_t>(j)] << "\n";
+      for (int j = i + 1; j < 4; ++j)
+        ties << ++element << ", " << fr[static_cast<std::size_t>(i)] << ", " << fr[static_cast<std::size_t>(j)] << "\n";
     frame_nodes.insert(frame_nodes.end(), {fr[0], fr[1]});
     plane_nodes.insert(plane_nodes.end(), {fr[0], fr[1], fr[2]});
   }
@@ -263,7 +267,8 @@ std::string to_ccx_deck(const ContinuumGripper<3>& g, const blm::ParamVector& x,
       ground.push_back(a.node);
       continue;
     }
-    for (int i = 0; i < 4; ++i) links << ++element << ", " << a.node << ", " << frame[static_cast<std::size_t>(a.body)][static_cast<std::size_t>(i)] << "\n";
+    for (int i = 0; i < 4; ++i)
+      links << ++element << ", " << a.node << ", " << frame[static_cast<std::size_t>(a.body)][static_cast<std::size_t>(i)] << "\n";
   }
   for (int b = 1; b < nb; ++b)
     if (std::none_of(attached.begin(), attached.end(), [&](const Attached& a) { return a.body == b; }))
@@ -297,7 +302,8 @@ std::string to_ccx_deck(const ContinuumGripper<3>& g, const blm::ParamVector& x,
   }
   o << "** the bodies stay in their plane\n*BOUNDARY\nPLANENODES, 3, 3\n";
   o << "** the actuator forces from the unloaded gripper, large rotations (St Venant–Kirchhoff)\n";
-  o << "*STEP, NLGEOM, INC=10000\n*STATIC\n" << real(1.0 / d.increments) << ", 1.0, 1e-9, " << real(std::max(0.1, 1.0 / d.increments)) << "\n";
+  o << "*STEP, NLGEOM, INC=10000\n*STATIC\n"
+    << real(1.0 / d.increments) << ", 1.0, 1e-9, " << real(std::max(0.1, 1.0 / d.increments)) << "\n";
   o << "*CLOAD\n" << loads.str();
   o << "*NODE PRINT, NSET=CONTACTNODES\nU\n*NODE PRINT, NSET=FRAMENODES\nU\n*END STEP\n";
   return o.str();

@@ -39,12 +39,13 @@
 namespace flexgrip::reduction {
 
 struct GripperDeckOptions {
-  double youngs_modulus = 0.0;     ///< Pa (× each hinge's modulus_scale)
+  double youngs_modulus = 0.0;  ///< Pa (× each hinge's modulus_scale)
   double poisson_ratio = 0.0;
-  double anchor_distance = 10.0;   ///< m: the contact springs' anchors behind the surfaces
-  int increments = 20;             ///< the step's initial increment is 1/increments of the load
-  double frame_size = 1.0;         ///< m: each body's truss frame (edges, and its offset from the mid-plane): wide against the anchor distance, so that an anchor's four ties are far from parallel
-  double frame_stiffness = 1e10;   ///< N/m of every frame edge and tie
+  double anchor_distance = 10.0;  ///< m: the contact springs' anchors behind the surfaces
+  int increments = 20;            ///< the step's initial increment is 1/increments of the load
+  double frame_size = 1.0;  ///< m: each body's truss frame (edges, and its offset from the mid-plane): wide against the anchor distance, so
+                            ///< that an anchor's four ties are far from parallel
+  double frame_stiffness = 1e10;  ///< N/m of every frame edge and tie
   std::string title;
   std::vector<std::string> notes;  ///< written as comment lines after the heading
 };

@@ -119,7 +119,15 @@ struct Whole {
         const fem::SolveResult r = at(k).relax();
         if (!r.converged)
           throw std::runtime_error(fmt::format("hinge \"{}\": its FEM has no equilibrium at its pose: {}", hinge(k).name, r.message));
-        t.hinges[static_cast<std::size_t>(k)] = at(k).linearise();
+        try {
+          t.hinges[static_cast<std::size_t>(k)] = at(k).linearise();
+        } catch (const std::runtime_error&) {
+          const Eigen::Vector3d p = at(k).pose();
+          throw std::runtime_error(
+              fmt::format("hinge \"{}\": its FEM is unstable at its pose ({:.4f} mm, {:.4f} mm, {:.3f}°): the tangent stays indefinite at "
+                          "equilibrium (a leaf buckles)",
+                          hinge(k).name, 1e3 * p(0), 1e3 * p(1), p(2) * 180.0 / 3.141592653589793));
+        }
       }
     });
     energy_derivatives(springs, q, x, u, t.G, &t.H);
@@ -209,10 +217,11 @@ ContinuumGripper<Dim>::~ContinuumGripper() = default;
 
 template <int Dim>
 ContinuumEquilibrium ContinuumGripper<Dim>::solve(const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd& start,
-                                                  const std::vector<BodyLoad>& loads) {
+                                                  const std::vector<BodyLoad>& loads, bool cold_retry) {
   const auto t0 = std::chrono::steady_clock::now();
-  ContinuumEquilibrium e = solve_once(x, u, start, loads, warm_ && options_.warm_start);
-  if (!e.equilibrium.converged && warm_ && options_.warm_start) e = solve_once(x, u, start, loads, false);
+  const bool warm = warm_ && options_.warm_start;
+  ContinuumEquilibrium e = solve_once(x, u, start, loads, warm);
+  if (!e.equilibrium.converged && warm && cold_retry) e = solve_once(x, u, start, loads, false);
   warm_ = e.equilibrium.converged;
   e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return e;

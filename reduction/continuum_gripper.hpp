@@ -79,8 +79,10 @@ class ContinuumGripper {
   /// The equilibrium at object parameters x (n_x, m) and inputs u (n_u, N), with the extra body
   /// loads, from the state `start` (a PRBM equilibrium: its poses, each hinge's FEM placed at
   /// them). Never throws on a failed solve: `converged` is false and `message` says where it stopped.
+  /// A warm solve that fails is tried again from the unloaded hinges unless `cold_retry` is false
+  /// (a continuation's trial step, halved instead).
   [[nodiscard]] ContinuumEquilibrium solve(const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd& start,
-                                           const std::vector<BodyLoad>& loads = {});
+                                           const std::vector<BodyLoad>& loads = {}, bool cold_retry = true);
 
   /// The BLM at (x̄, ū) of the continuum, from its converged equilibrium `at` (the last solve's,
   /// so the hinges hold its state): f̄, s̄; J_f, L_f, J_z by the implicit function theorem on the

@@ -4,6 +4,7 @@
 #include "reduction/blm_validation.hpp"
 #include "reduction/continuum_deck.hpp"
 #include "reduction/continuum_gripper.hpp"
+#include "study/grasp_check.hpp"
 #include "study/models.hpp"
 
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace flexgrip::study {
 
@@ -51,6 +53,117 @@ std::vector<reduction::ContinuumHingeDesign> designs(const Study& s, const reduc
       scale = used->model.k0 / fem::CondensedHinge<2>(h, material_law(s.material), o).small_angle_stiffness();
     out.push_back({h, scale});
   }
+  return out;
+}
+
+/// The grasp check with the continuum as the gripper: each of the PRBM's check's objects read by
+/// the continuum's sensors (the same noise), estimated and controlled on the PRBM's BLM, its
+/// inputs applied to the continuum.
+template <int Dim>
+ContinuumGraspCheck closed_loop(const Study& s, const ReductionErrorOptions& o, const reduction::Mechanism& m,
+                                const reduction::Equilibrium& nominal, const blm::BlmModel& model, reduction::ContinuumGripper<Dim>& g) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const GraspCheckOptions go = grasp_check_options(s, o.grasp_check);
+  const GraspCheck prbm = check_grasps(m, model, nominal, s.prior(), s.sensors, go);
+  const blm::SensorModel sm = blm::make_sensor_model(model, s.sensors, go.sensors);
+  ContinuumGraspCheck out;
+  out.samples = prbm.samples;
+  out.prbm_held = prbm.held;
+  out.prbm_crushed = prbm.crushed;
+  out.prbm_dropped = prbm.dropped;
+  out.prbm_infeasible = prbm.infeasible;
+  out.prbm_failed = prbm.failed;
+  out.prbm_margins = prbm.margins;
+  out.min_force = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < prbm.samples; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const blm::ParamVector& x = prbm.objects[i];
+    const bool prbm_held = prbm.margins[i] > 0.0;
+    const auto fail = [&](double reached = 0.0) {
+      ++out.failed;
+      out.reached.push_back(reached);
+      out.margins.push_back(-go.control.force_bound);
+      if (prbm_held) ++out.changed;
+    };
+    // the robot reads the gripper it holds: the continuum at (x, ū), with the sample's noise
+    const reduction::Equilibrium e0 = reduction::solve_equilibrium(m, x, s.u_nominal, &nominal, &s.x_bar, &s.u_nominal);
+    if (!e0.converged || prbm.noises[i].size() != go.sensors.size()) {
+      fail();
+      continue;
+    }
+    const auto c0 = g.solve(x, s.u_nominal, e0.q);
+    if (!c0.equilibrium.converged) {
+      fail();
+      continue;
+    }
+    Eigen::VectorXd z(static_cast<Eigen::Index>(go.sensors.size()));
+    for (std::size_t j = 0; j < go.sensors.size(); ++j)
+      z(static_cast<Eigen::Index>(j)) = c0.equilibrium.sensor_readings(go.sensors[j] - 1) + prbm.noises[i][j];
+    const blm::Posterior post = blm::estimate_parameters(s.prior(), sm, z);
+    const blm::ControlResult c = blm::solve_control(model, post.mean, post.cov, go.direction, go.control);
+    if (c.status != blm::ControlStatus::feasible) {
+      ++out.infeasible;
+      out.reached.push_back(0.0);
+      out.margins.push_back(-c.min_violation);
+      if (prbm_held) ++out.changed;
+      continue;
+    }
+    blm::InputVector u = model.u_bar;
+    u(model.actuator) = c.actuator_force;
+    const Eigen::Vector2d pull = blm::pull_out_direction(c.angle);
+    u(0) = c.external_force * pull.x();
+    u(1) = c.external_force * pull.y();
+    const reduction::Equilibrium e1 = reduction::solve_equilibrium(m, x, u, &e0, &x, &s.u_nominal);
+    auto c1 = g.solve(x, u, e1.converged ? e1.q : c0.equilibrium.q);
+    if (!c1.equilibrium.converged) {
+      // from the continuum's grasp at ū along the straight path to u, the step halved where a
+      // solve fails: the inputs the continuum carries (a leaf that buckles stops it short)
+      // (a failed solve leaves the hinges cold: the next places them at its start, the last converged state)
+      Eigen::VectorXd q = c0.equilibrium.q;
+      double done = 0.0, step = 0.25;
+      std::string why = c1.equilibrium.message;
+      while (done < 1.0 && step > 1.0 / 32) {
+        const double to = std::min(1.0, done + step);
+        const blm::InputVector ut = s.u_nominal + to * (u - s.u_nominal);
+        const auto ct = g.solve(x, ut, q, {}, false);
+        if (ct.equilibrium.converged) {
+          done = to;
+          q = ct.equilibrium.q;
+          c1 = ct;
+        } else {
+          why = ct.equilibrium.message;
+          step *= 0.5;
+        }
+      }
+      if (done < 1.0) {
+        ++out.short_of_inputs;
+        if (out.first_failure.empty())
+          out.first_failure = fmt::format("object {}: the continuum carries {:.0f} % of the chosen inputs: {}", k + 1, 100.0 * done, why);
+        fail(done);
+        continue;
+      }
+    }
+    const reduction::Equilibrium& e = c1.equilibrium;
+    bool crushed = false;
+    double margin = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < e.contact_forces.size(); ++j) {
+      const double bound = go.control.upper_bound(static_cast<int>(j));
+      crushed = crushed || e.contact_forces(j) > bound;
+      margin = std::min({margin, e.signed_contact_forces(j), bound - e.contact_forces(j)});
+    }
+    out.margins.push_back(margin);
+    out.reached.push_back(1.0);
+    const bool dropped = !std::all_of(e.in_contact.begin(), e.in_contact.end(), [](bool b) { return b; });
+    out.crushed += crushed;
+    out.dropped += dropped;
+    const bool held = !crushed && !dropped;
+    out.held += held;
+    out.changed += held != prbm_held;
+    out.max_force = std::max(out.max_force, e.contact_forces.maxCoeff());
+    out.min_force = std::min(out.min_force, e.contact_forces.minCoeff());
+  }
+  if (!std::isfinite(out.min_force)) out.min_force = 0.0;
+  out.seconds = seconds_from(t0);
   return out;
 }
 
@@ -133,6 +246,7 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o, const 
     for (std::size_t k = 0; k < nc; ++k) r.sample[k].rms = r.sampled > 0 ? std::sqrt(sum[k] / r.sampled) : 0.0;
     r.sample_seconds = seconds_from(t0);
   }
+  if (o.blm && o.grasp_check > 0) r.grasp_check = closed_loop(s, o, m, nominal, r.prbm_blm, g);
   return r;
 }
 
@@ -176,6 +290,8 @@ ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o, c
                                const reduction::Equilibrium* nominal) {
   require_continuum(s);
   if (o.samples < 0 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 0..100000 objects");
+  if (o.grasp_check < 0 || o.grasp_check > 100000)
+    throw InputError("grasp_check", std::to_string(o.grasp_check), "expected 0..100000 objects");
   const reduction::Mechanism own = mechanism ? reduction::Mechanism{} : frictionless(gripper_mechanism(s));
   const reduction::Mechanism& m = mechanism ? *mechanism : own;
   const reduction::Equilibrium own_nominal = nominal ? reduction::Equilibrium{} : nominal_grasp(s, m);

@@ -21,6 +21,9 @@ struct ReductionErrorOptions {
   int samples = 200;  ///< objects (and f_a) of the Fig. 11 comparison solved both ways (0: the nominal grasp only)
   bool blm = true;    ///< the continuum BLM and the control law on it
   int threads = 0;    ///< hinges linearised at once (0: the machine's cores)
+  /// objects of the grasp check closed around the continuum (needs `blm`; 0: none): the sensors
+  /// read from the continuum, the control law on the PRBM's BLM, its inputs applied to the continuum
+  int grasp_check = 0;
 };
 
 /// One output at the nominal grasp, both ways.
@@ -45,6 +48,26 @@ struct SampleError {
   double max_relative = 0.0;  ///< the largest |Δf| / f̄ (the continuum's nominal force: a contact that nearly opens has f ≈ 0)
 };
 
+/// The grasp check (study/grasp_check.hpp: the same objects and sensor noise) with the continuum as
+/// the gripper the robot holds, beside the PRBM's own check.
+struct ContinuumGraspCheck {
+  int samples = 0;
+  int held = 0, crushed = 0, dropped = 0, infeasible = 0;  ///< on the continuum
+  int failed = 0;                                          ///< objects where the PRBM or the continuum found no equilibrium
+  /// of those, where the continuum found none under the chosen inputs, followed from ū
+  int short_of_inputs = 0;
+  std::string first_failure;  ///< the first such object, how far it got and why
+  int prbm_held = 0, prbm_crushed = 0, prbm_dropped = 0, prbm_infeasible = 0, prbm_failed = 0;  ///< the PRBM's check
+  int changed = 0;                          ///< objects held on one and not on the other
+  double max_force = 0.0, min_force = 0.0;  ///< the continuum's contact forces under the chosen inputs, N
+  /// per object, how far from failing (GraspCheck::margins, N): on the continuum and on the PRBM
+  std::vector<double> margins, prbm_margins;
+  /// per object, the share of its chosen inputs (from ū) the continuum carries: 1 where it solved,
+  /// < 1 where a hinge became unstable on the way, 0 where it was not tried
+  std::vector<double> reached;
+  double seconds = 0.0;
+};
+
 struct ReductionError {
   std::string model;  ///< "2-D (T6)" or "3-D (T10)"
   std::vector<OutputError> contacts, sensors, hinge_angles;
@@ -63,6 +86,8 @@ struct ReductionError {
   int skipped = 0;                  ///< objects where the PRBM found no equilibrium or opened a contact
   int failed = 0;                   ///< objects where the continuum did not converge
   double sample_seconds = 0.0;
+
+  ContinuumGraspCheck grasp_check;  ///< with options.grasp_check > 0
 };
 
 /// Solves the study's gripper both ways. Throws InputError when the study has no TFCH hinge in

@@ -193,6 +193,46 @@ TEST(StudySweep, TheReductionErrorMetricIsTheContinuumsAtTheCasesNominalGrasp) {
   EXPECT_LT(largest, 2.0);
 }
 
+// The grasp check closed around the 2-D continuum (its sensors read, its contacts loaded) against
+// the PRBM's own check on the same objects and noise. Where the continuum carries the chosen
+// inputs, the PRBM is within 0.5 % of it (0.03 N over the Fig. 11 sample): only objects within
+// 0.1 N of failing may change status, and the margins of the rest agree to 0.1 N. Where it does
+// not, a hinge's leaf buckled on the way (its FEM unstable at equilibrium), which the PRBM's hinge
+// models do not describe: the thesis gripper's base–proximal hinge under the largest pull-outs.
+TEST(StudyContinuum, TheGraspCheckClosedAroundTheContinuumChangesOnlyObjectsNearFailingOrWhereALeafBuckles) {
+  const auto s = thesis();
+  study::ReductionErrorOptions ro;
+  ro.samples = 0;
+  ro.grasp_check = 60;
+  const auto e = study::reduction_error(s, ro);
+  const auto& g = e.grasp_check;
+  ASSERT_EQ(g.samples, 60);
+  ASSERT_EQ(g.margins.size(), 60u);
+  ASSERT_EQ(g.prbm_margins.size(), 60u);
+  ASSERT_EQ(g.reached.size(), 60u);
+  EXPECT_EQ(std::count_if(g.margins.begin(), g.margins.end(), [](double m) { return m > 0.0; }), g.held);
+  int near = 0, changed = 0, buckled = 0;
+  for (std::size_t k = 0; k < g.margins.size(); ++k) {
+    const double p = g.prbm_margins[k], c = g.margins[k];
+    changed += (c > 0.0) != (p > 0.0);
+    if (g.reached[k] > 0.0 && g.reached[k] < 1.0) {
+      ++buckled;
+      EXPECT_GT(g.reached[k], 0.5) << "object " << k;  // a leaf gives way near the largest pull-outs only
+      continue;
+    }
+    if (std::abs(p) < 0.1)
+      ++near;
+    else
+      EXPECT_EQ(c > 0.0, p > 0.0) << "object " << k << ": PRBM margin " << p << " N, continuum " << c << " N";
+    if (p > 0.0 && c > 0.0) EXPECT_NEAR(c, p, 0.1) << "object " << k;
+  }
+  EXPECT_EQ(g.changed, changed);
+  EXPECT_EQ(g.short_of_inputs, buckled);
+  EXPECT_LE(changed, near + buckled);
+  if (buckled > 0) EXPECT_NE(g.first_failure.find("is unstable at its pose"), std::string::npos) << g.first_failure;
+  EXPECT_GT(g.prbm_held, 0);
+}
+
 TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
   // the BLM matrices of the gripper with a known apple stiffness and pivot, fitted from another
   // start: the fit returns those values and the misfit vanishes
