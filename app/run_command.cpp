@@ -564,6 +564,15 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
     if (reduction->contains("pull_out"))
       md << fmt::format("; the pull-out on the continuum's BLM {:.2f} N against the PRBM's {:.2f} N",
                         (*reduction)["pull_out"]["continuum"].get<double>(), (*reduction)["pull_out"]["prbm"].get<double>());
+    if (reduction->contains("largest_3d")) {
+      const json& w3 = (*reduction)["largest_3d"];
+      md << fmt::format("; within {:.2f} % of the 3-D continuum (the largest: {}, {:+.2f} %{})",
+                        100 * std::abs(w3["relative"].get<double>()), w3["contact"].get<std::string>(), 100 * w3["relative"].get<double>(),
+                        ctx.study.gripper.hinge_width_correction
+                            ? ""
+                            : "; the hinge models are the plane-stress FEM's, `gripper.hinge_width_correction = true` scales them to "
+                              "the 3-D hinges'");
+    }
     md << ".\n";
   }
   if (d.creep_loss)
@@ -712,9 +721,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
          return r.markdown;
        }});
   specs.push_back({"reduction-error",
-                   "Reduction error — the PRBM against the whole gripper as a 2-D continuum",
+                   "Reduction error — the PRBM against the whole gripper as a continuum (2-D; 3-D with the hinges-3d stage)",
                    {},
-                   4.0,
+                   20.0,
                    [&](const fs::path& dir, json& f) {
                      const auto& e = run.reduction_error();
                      const auto r = reduction_error_report(e);
@@ -727,7 +736,16 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
                          e.continuum_control.status == blm::ControlStatus::feasible)
                        f["pull_out"] = {{"prbm", e.prbm_control.external_force}, {"continuum", e.continuum_control.external_force}};
                      write_files(dir, {{"reduction_error.md", r.markdown}, {"reduction_error.json", r.json + "\n"}});
-                     return r.markdown;
+                     if (!run.has("reduction-error-3d")) return r.markdown;
+                     // with the 3-D stage: the nominal grasp against the 3-D continuum too
+                     const auto& e3 = run.reduction_error_3d();
+                     const auto r3 = reduction_error_report(e3);
+                     const auto worst3 = std::max_element(e3.contacts.begin(), e3.contacts.end(), [](const auto& l, const auto& r2) {
+                       return std::abs(l.relative()) < std::abs(r2.relative());
+                     });
+                     f["largest_3d"] = {{"contact", worst3->name}, {"relative", worst3->relative()}};
+                     write_files(dir, {{"reduction_error_3d.md", r3.markdown}, {"reduction_error_3d.json", r3.json + "\n"}});
+                     return r.markdown + "\n" + r3.markdown;
                    }});
   specs.push_back({"sensors",
                    thesis_design ? "Sensor selection on the thesis's matrices (Tables VII/VIII)"
@@ -872,7 +890,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     rec.name = s.name;
     rec.title = s.title;
     const std::string inputs = s.inputs.empty() ? text : study::study_sections(toml_text, s.inputs);
-    rec.key = sha256(fmt::format("flexgrip {} build {}\nstage {}\n{}", version, build_id(), s.name, inputs));
+    // the reduction error holds the 3-D continuum's too when the hinges-3d stage runs
+    const std::string variant = s.name == "reduction-error" && enabled("hinges-3d") ? " with 3-D" : "";
+    rec.key = sha256(fmt::format("flexgrip {} build {}\nstage {}{}\n{}", version, build_id(), s.name, variant, inputs));
     dir = root / s.name;
     cached = cache.empty() ? fs::path() : cache / (s.name + "-" + rec.key);
     t0 = std::chrono::steady_clock::now();

@@ -94,7 +94,8 @@ struct StudyRun::Impl {
   std::optional<SensorStudy> sensors, sensors_regenerated;
   std::optional<ControlCases> control, control_regenerated;
   std::optional<ThesisValidation> validation;
-  std::optional<ReductionError> reduction_error;
+  std::optional<ReductionError> reduction_error, reduction_error_3d;
+  bool with_3d = false;  // hinges-3d among the planned stages
 };
 
 StudyRun::StudyRun(Study study, blm::BlmModel dataset, RunOptions options) : impl_(std::make_unique<Impl>()) {
@@ -278,6 +279,18 @@ const ReductionError& StudyRun::reduction_error() {
   return *impl_->reduction_error;
 }
 
+const ReductionError& StudyRun::reduction_error_3d() {
+  if (!impl_->reduction_error_3d) {
+    const auto& n = nominal();
+    ReductionErrorOptions o;
+    o.model = HingeModelKind::solid;
+    o.samples = 0;
+    o.blm = false;
+    impl_->reduction_error_3d = study::reduction_error(impl_->study, o, &*impl_->frictionless, &n);
+  }
+  return *impl_->reduction_error_3d;
+}
+
 bool StudyRun::has(const std::string& r) const {
   const Impl& i = *impl_;
   if (r == "hinges") return i.hinges.has_value();
@@ -292,6 +305,7 @@ bool StudyRun::has(const std::string& r) const {
   if (r == "validation") return i.validation.has_value();
   if (r == "regenerated") return i.regenerated.has_value();
   if (r == "reduction-error") return i.reduction_error.has_value();
+  if (r == "reduction-error-3d") return i.reduction_error_3d.has_value();
   throw InputError("result", "\"" + r + "\"", "expected a result StudyRun::has knows (study/run.hpp)");
 }
 
@@ -313,9 +327,10 @@ void StudyRun::compute(const std::string& stage) {
     if (impl_->dataset.name != "regenerated") (void)control_regenerated();
   } else if (stage == "validation")
     (void)validation();
-  else if (stage == "reduction-error")
+  else if (stage == "reduction-error") {
     (void)reduction_error();
-  else if (stage == "figures") {
+    if (impl_->with_3d) (void)reduction_error_3d();  // 3-D when the 3-D stage runs
+  } else if (stage == "figures") {
     (void)blm();
     (void)sensors();
   } else
@@ -329,7 +344,12 @@ DesignSummary StudyRun::summary() const {
                         i.hold ? &*i.hold : nullptr);
 }
 
+void StudyRun::plan(const std::vector<std::string>& stages) {
+  impl_->with_3d = std::find(stages.begin(), stages.end(), "hinges-3d") != stages.end();
+}
+
 void run_study(StudyRun& run, const std::vector<std::string>& stages, StageStore* store) {
+  run.plan(stages);
   const int count = static_cast<int>(stages.size());
   for (int k = 0; k < count; ++k) {
     const std::string& stage = stages[static_cast<std::size_t>(k)];

@@ -81,10 +81,14 @@ class StudyRun {
   /// The PRBM against the 2-D whole-gripper continuum (study::reduction_error) on this run's
   /// mechanism and nominal grasp.
   [[nodiscard]] const ReductionError& reduction_error();
+  /// The same against the 3-D (T10) continuum, at the nominal grasp only (contacts, sensors and
+  /// hinge deflections; no BLM, no sample): the reduction-error stage adds it when the hinges-3d
+  /// stage is among the run's (plan).
+  [[nodiscard]] const ReductionError& reduction_error_3d();
 
   /// Whether a result is there without computing it: "hinges", "hinges-3d", "blm", "creep",
   /// "hold", "sensors", "sensors-regenerated", "control", "control-regenerated", "validation",
-  /// "regenerated", "reduction-error".
+  /// "regenerated", "reduction-error", "reduction-error-3d".
   [[nodiscard]] bool has(const std::string& result) const;
 
   /// Takes a regenerated BLM computed elsewhere (a cache entry) instead of linearising it.
@@ -93,6 +97,9 @@ class StudyRun {
   /// Computes what `stage` gives (run_stage_names(); "figures" gives what its figures show: the
   /// nominal grasp's gripper and the sensor ranking).
   void compute(const std::string& stage);
+  /// The stages this run computes (run_study says so first): with hinges-3d among them the
+  /// reduction-error stage adds the 3-D continuum, served from a store or not.
+  void plan(const std::vector<std::string>& stages);
 
   /// What limits the design, from the results there are (nothing is computed for it).
   [[nodiscard]] DesignSummary summary() const;

@@ -233,6 +233,30 @@ TEST(StudyContinuum, TheGraspCheckClosedAroundTheContinuumChangesOnlyObjectsNear
   EXPECT_GT(g.prbm_held, 0);
 }
 
+// The run's reduction-error stage adds the nominal grasp against the 3-D (T10) continuum exactly
+// when the hinges-3d stage is among the run's stages; with the width correction (each hinge
+// model × its 3-D/2-D K0 ratio) the PRBM is within the 2 % of it on every contact force
+// (docs/continuum-gripper.md: 0.07 %, 0.41 %, 1.71 %).
+TEST(StudyRun, TheReductionErrorStageAddsThe3dContinuumWhenTheHinges3dStageRuns) {
+  auto s = thesis();
+  s.gripper.hinge_width_correction = true;
+  {
+    study::StudyRun run(s, study::load_dataset("thesis"));
+    study::run_study(run, study::stages_to_run(s, {"reduction-error"}, "thesis", "stages"));
+    EXPECT_TRUE(run.has("reduction-error"));
+    EXPECT_FALSE(run.has("reduction-error-3d"));
+  }
+  study::StudyRun run(s, study::load_dataset("thesis"));
+  study::run_study(run, study::stages_to_run(s, {"hinges-3d", "reduction-error"}, "thesis", "stages"));
+  ASSERT_TRUE(run.has("reduction-error-3d"));
+  const auto& e3 = run.reduction_error_3d();
+  EXPECT_EQ(e3.model, "3-D (T10)");
+  EXPECT_EQ(e3.hinges, 14);
+  ASSERT_EQ(e3.contacts.size(), 5u);
+  for (const auto& c : e3.contacts) EXPECT_LT(std::abs(c.relative()), 0.02) << c.name << ": " << c.prbm << " N against " << c.continuum;
+  EXPECT_TRUE(e3.matrices.empty());  // the nominal grasp only
+}
+
 TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
   // the BLM matrices of the gripper with a known apple stiffness and pivot, fitted from another
   // start: the fit returns those values and the misfit vanishes
