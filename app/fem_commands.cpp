@@ -126,13 +126,14 @@ ExitCode run_gripper_deck(Context& ctx, const MeshArgs& a, const mesh::PlateMesh
 ExitCode run_mesh(Context& ctx, const MeshArgs& a) {
   if (a.model != "2d" && a.model != "3d") throw std::invalid_argument("--model: \"" + a.model + "\" is not valid; expected 2d or 3d");
   const bool solid = a.model == "3d";
-  const int along = a.along.value_or(a.gripper ? 4
+  // the gripper deck's default is the finest mesh ccx 2.20 solves (docs/continuum-gripper.md)
+  const int along = a.along.value_or(a.gripper ? 3
                                      : solid   ? 10
                                                : 20),
-            across = a.across.value_or(a.gripper ? 4
+            across = a.across.value_or(a.gripper ? 2
                                        : solid   ? 8
                                                  : 4),
-            layers = a.layers.value_or(2);
+            layers = a.layers.value_or(a.gripper ? 1 : 2);
   const double grading = a.grading.value_or(solid ? 2.0 : 1.0);
   if (solid) {
     if (along < 1 || along > 200 || across < 1 || across > 100 || layers < 1 || layers > 16)

@@ -55,7 +55,7 @@ struct MeshArgs {
   bool viscoelastic = false;     ///< inp: the study's Prony series as *VISCOELASTIC (Abaqus)
   std::string plane = "stress";  ///< 2-D inp: CPS6 (stress) or CPE6 (strain)
   /// the whole gripper's 3-D continuum as one CalculiX deck (--model 3d, --format inp;
-  /// default mesh 4×4×2), with flexgrip's contact forces on the same mesh and law
+  /// default mesh 3×2×1, the finest ccx 2.20 solves), with flexgrip's contact forces on the same mesh and law
   bool gripper = false;
   int increments = 20;  ///< --gripper: the ccx step's initial increment, 1/increments of the load
 };

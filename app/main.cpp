@@ -317,7 +317,8 @@ int run_main(int argc, char** argv) {
   meshcmd->add_option("--layers", ma.layers, "3-D: layers through the thickness (default 2)");
   meshcmd->add_option("--grading", ma.grading, "grading β >= 1 toward the block corners (default 1 in 2-D, 2 in 3-D)");
   meshcmd->add_flag("--gripper", ma.gripper,
-                    "the whole gripper's 3-D continuum as one CalculiX deck (--model 3d --format inp; leaves 4x4x2 by default), "
+                    "the whole gripper's 3-D continuum as one CalculiX deck (--model 3d --format inp; leaves 3x2x1 by default, the finest "
+                    "ccx 2.20 solves), "
                     "with flexgrip's contact forces on the same mesh and law");
   meshcmd->add_option("--increments", ma.increments, "--gripper: the ccx step's first increment is 1/N of the load")
       ->capture_default_str()

@@ -113,9 +113,10 @@ struct ContinuumGrasp {
 /// The whole gripper as a CalculiX deck (reduction::to_ccx_deck) and what flexgrip's 3-D
 /// continuum gives on the same mesh and law, St Venant–Kirchhoff (ccx's *ELASTIC under NLGEOM).
 struct CalculixGripperOptions {
-  mesh::PlateMeshOptions mesh{4, 4, 2, 2.0};  ///< every hinge's T10 mesh (per leaf: along, across, layers, grading)
-  int increments = 20;                        ///< the ccx step's initial increment: 1/increments of the load
-  double anchor_distance = 10.0;              ///< m, the contact springs' anchors behind the surfaces
+  mesh::PlateMeshOptions mesh{3, 2, 1,
+                              2.0};  ///< every hinge's T10 mesh (per leaf: along, across, layers, grading); finer ones stall in ccx 2.20
+  int increments = 20;               ///< the ccx step's initial increment: 1/increments of the load
+  double anchor_distance = 10.0;     ///< m, the contact springs' anchors behind the surfaces
   int threads = 0;
 };
 struct CalculixGripper {
