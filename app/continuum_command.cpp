@@ -102,6 +102,16 @@ ReductionErrorReport reduction_error_report(const study::ReductionError& r) {
     md += s.markdown();
     j["sample"] = {{"objects", r.sampled}, {"skipped", r.skipped}, {"failed", r.failed}, {"seconds", r.sample_seconds}, {"contacts", sj}};
   }
+  if (!r.friction_contacts.empty()) {
+    md += fmt::format(
+        "\n## With friction (μ = {:g}) at the nominal grasp\n\nThe study's own gripper with its friction in both models ({} Newton "
+        "iterations); the sections above are the frictionless gripper's, as the BLM is.\n\n",
+        r.friction, r.friction_iterations);
+    Table t({"contact", "PRBM [N]", "continuum [N]", "error"});
+    for (const auto& c : r.friction_contacts) t.add_row({c.name, fixed(c.prbm, 4), fixed(c.continuum, 4), percent(c.relative())});
+    md += t.markdown();
+    j["friction"] = {{"coefficient", r.friction}, {"iterations", r.friction_iterations}, {"contacts", outputs_json(r.friction_contacts)}};
+  }
   if (r.grasp_check.samples > 0) {
     const auto& g = r.grasp_check;
     md += fmt::format(

@@ -130,7 +130,11 @@ struct Whole {
         }
       }
     });
-    energy_derivatives(springs, q, x, u, t.G, &t.H);
+    // the rest of the mechanism; with friction its (non-symmetric) regularised forces too
+    if (springs.friction > 0.0)
+      equilibrium_residual(springs, q, x, u, t.G, &t.H);
+    else
+      energy_derivatives(springs, q, x, u, t.G, &t.H);
     for (const BodyLoad& l : loads) {
       const int d = first_dof(l.body);
       if (d < 0) continue;
@@ -306,6 +310,7 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x
   std::vector<Eigen::VectorXd> states(static_cast<std::size_t>(nh));
   for (int k = 0; k < nh; ++k) states[static_cast<std::size_t>(k)] = whole.at(k).state();
   double energy = total_energy(q, states);
+  const bool friction = springs_.friction > 0.0;
   double residual = std::numeric_limits<double>::infinity(), interior = 0.0;
   for (int it = 0; it < options_.max_iterations; ++it) {
     WholeTangent<Dim> t;
@@ -322,20 +327,53 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x
     if (!std::isfinite(residual)) return finish(false, fmt::format("after {} iterations the residual is not finite", it));
     if (residual <= tol && interior <= options_.interior_tolerance) return finish(true, "");
 
-    Eigen::LLT<Eigen::MatrixXd> llt(t.H);
-    const double mean = t.H.diagonal().cwiseAbs().mean();
-    for (double shift = 1e-10 * mean; llt.info() != Eigen::Success; shift *= 10.0) {
-      if (shift > mean)
-        return finish(
-            false, fmt::format("after {} iterations (‖R‖ = {:.3g} N): the whole gripper's tangent is not positive definite", it, residual));
-      llt.compute(t.H + shift * Eigen::MatrixXd::Identity(nq, nq));
+    Eigen::VectorXd dq;
+    if (friction) {
+      // friction's forces are no gradient: an LU step, and the line search on ‖R‖ below
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(t.H);
+      if (!(lu.rcond() > 1e-14))
+        return finish(false, fmt::format("after {} iterations (‖R‖ = {:.3g} N): the whole gripper's tangent is singular", it, residual));
+      dq = lu.solve(-t.G);
+    } else {
+      Eigen::LLT<Eigen::MatrixXd> llt(t.H);
+      const double mean = t.H.diagonal().cwiseAbs().mean();
+      for (double shift = 1e-10 * mean; llt.info() != Eigen::Success; shift *= 10.0) {
+        if (shift > mean)
+          return finish(false, fmt::format("after {} iterations (‖R‖ = {:.3g} N): the whole gripper's tangent is not positive definite", it,
+                                           residual));
+        llt.compute(t.H + shift * Eigen::MatrixXd::Identity(nq, nq));
+      }
+      dq = llt.solve(-t.G);
     }
-    const Eigen::VectorXd dq = llt.solve(-t.G);
     std::vector<Eigen::Vector3d> steps;
     for (int k = 0; k < nh; ++k) steps.push_back(whole.pose_step(k, t.poses[static_cast<std::size_t>(k)], dq));
     const double slope = t.G.dot(dq);
     bool accepted = false;
-    for (double alpha = 1.0; alpha > 1e-6; alpha *= 0.5) {
+    if (friction) {
+      // backtracking on the residual: each trial's hinges take their trial states and are
+      // linearised there (restored when the trial is refused)
+      for (double alpha = 1.0; alpha > 1e-6 && !accepted; alpha *= 0.5) {
+        const Eigen::VectorXd qt = q + alpha * dq;
+        std::vector<Eigen::VectorXd> saved(static_cast<std::size_t>(nh));
+        for (int k = 0; k < nh; ++k) {
+          saved[static_cast<std::size_t>(k)] = whole.at(k).state();
+          whole.at(k).accept(whole.at(k).trial(t.hinges[static_cast<std::size_t>(k)], steps[static_cast<std::size_t>(k)], alpha,
+                                               whole.pose_of(k, whole.kinematics(k, qt))));
+        }
+        double rt = std::numeric_limits<double>::infinity();
+        try {
+          rt = whole.tangent(qt, x, u, loads).G.norm();
+        } catch (const std::exception&) {
+        }
+        if (std::isfinite(rt) && rt <= (1.0 - 1e-4 * alpha) * residual) {
+          q = qt;
+          accepted = true;
+        } else {
+          for (int k = 0; k < nh; ++k) whole.at(k).accept(std::move(saved[static_cast<std::size_t>(k)]));
+        }
+      }
+    }
+    for (double alpha = 1.0; alpha > 1e-6 && !friction; alpha *= 0.5) {
       const Eigen::VectorXd qt = q + alpha * dq;
       std::vector<Eigen::VectorXd> trial(static_cast<std::size_t>(nh));
       for (int k = 0; k < nh; ++k)
@@ -362,6 +400,8 @@ template <int Dim>
 blm::BlmModel ContinuumGripper<Dim>::linearise(const blm::ParamVector& x_bar, const blm::InputVector& u_bar, const ContinuumEquilibrium& at,
                                                const std::string& name, double actuator_step) {
   if (!at.equilibrium.converged) throw NoConvergence("continuum BLM: the equilibrium did not converge: " + at.equilibrium.message);
+  if (m_.friction > 0.0)
+    throw InputError("continuum BLM: friction is on; the BLM is regenerated from the frictionless gripper (docs/gripper-model.md)");
   const Whole<Dim> whole{m_, springs_, indices_, hinges_, options_.threads};
   const int nq = m_.unknowns(), nx = m_.param_count(), nu = m_.input_count(), nc = static_cast<int>(m_.contacts.size());
   const int ns = static_cast<int>(m_.sensors.size()), nh = whole.count();

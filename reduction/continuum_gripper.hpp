@@ -65,6 +65,9 @@ struct ContinuumEquilibrium {
   double seconds = 0.0;
 };
 
+/// With the mechanism's friction on (Mechanism::friction, the regularised Coulomb forces from the
+/// touching pose) the Newton step is an LU solve and the line search is on the residual, the
+/// hinges linearised at each trial; the BLM stays frictionless (linearise refuses friction).
 /// Explicitly instantiated for Dim = 2 (T6 plane model) and 3 (T10).
 template <int Dim>
 class ContinuumGripper {

@@ -247,6 +247,21 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o, const 
     r.sample_seconds = seconds_from(t0);
   }
   if (o.blm && o.grasp_check > 0) r.grasp_check = closed_loop(s, o, m, nominal, r.prbm_blm, g);
+  if (s.gripper.friction > 0.0) {
+    // the study's own gripper, friction on both sides, from the frictionless grasps
+    const reduction::Mechanism mf = gripper_mechanism(s);
+    const reduction::Equilibrium pf = reduction::solve_equilibrium(mf, s.x_bar, s.u_nominal, &nominal, &s.x_bar, &s.u_nominal);
+    if (!pf.converged) throw NoConvergence("reduction error: the PRBM's nominal grasp with friction: " + pf.message);
+    reduction::ContinuumGripper<Dim> gf(mf, designs<Dim>(s, mf, co.analysis), material_law(s.material), co);
+    const auto cf = gf.solve(s.x_bar, s.u_nominal, pf.q);
+    if (!cf.equilibrium.converged)
+      throw NoConvergence("reduction error: the continuum gripper's nominal grasp with friction: " + cf.equilibrium.message);
+    r.friction = s.gripper.friction;
+    r.friction_iterations = cf.equilibrium.iterations;
+    for (std::size_t k = 0; k < m.contacts.size(); ++k)
+      r.friction_contacts.push_back({contact_name(m, static_cast<int>(k)), "N", pf.contact_forces(static_cast<Eigen::Index>(k)),
+                                     cf.equilibrium.contact_forces(static_cast<Eigen::Index>(k))});
+  }
   return r;
 }
 

@@ -88,6 +88,13 @@ struct ReductionError {
   double sample_seconds = 0.0;
 
   ContinuumGraspCheck grasp_check;  ///< with options.grasp_check > 0
+
+  /// With gripper.friction > 0: the nominal grasp's contact forces with friction on both sides
+  /// (the study's own PRBM, its friction model in the continuum too); everything above is the
+  /// frictionless gripper's, as the BLM is. Empty without friction.
+  std::vector<OutputError> friction_contacts;
+  double friction = 0.0;
+  int friction_iterations = 0;
 };
 
 /// Solves the study's gripper both ways. Throws InputError when the study has no TFCH hinge in

@@ -257,6 +257,28 @@ TEST(StudyRun, TheReductionErrorStageAddsThe3dContinuumWhenTheHinges3dStageRuns)
   EXPECT_TRUE(e3.matrices.empty());  // the nominal grasp only
 }
 
+// With friction (μ = 0.3, the study's regularised Coulomb model) in both the PRBM and the
+// continuum, the nominal grasp's contact forces agree within the 2 % (measured 0.04 %,
+// 0.60 %, 1.44 %); friction moves them far (the palm's from 1.51 N to 2.98 N), so a continuum
+// that ignored it would fail by tens of percent.
+TEST(StudyContinuum, WithFrictionInBothModelsTheContactForcesAgreeWithinTwoPercent) {
+  auto s = thesis();
+  s.gripper.friction = 0.3;
+  study::ReductionErrorOptions ro;
+  ro.samples = 0;
+  ro.blm = false;
+  const auto e = study::reduction_error(s, ro);
+  EXPECT_DOUBLE_EQ(e.friction, 0.3);
+  ASSERT_EQ(e.friction_contacts.size(), e.contacts.size());
+  for (std::size_t k = 0; k < e.contacts.size(); ++k) {
+    const auto& f = e.friction_contacts[k];
+    EXPECT_LT(std::abs(f.relative()), 0.02) << f.name << ": " << f.prbm << " N against " << f.continuum << " N";
+    // the frictionless continuum's force is another one: friction acts in the continuum
+    EXPECT_GT(std::abs(f.continuum - e.contacts[k].continuum), 0.2 * e.contacts[k].continuum) << f.name;
+  }
+  EXPECT_LT(e.friction_iterations, 20);
+}
+
 TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
   // the BLM matrices of the gripper with a known apple stiffness and pivot, fitted from another
   // start: the fit returns those values and the misfit vanishes
