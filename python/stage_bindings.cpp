@@ -460,7 +460,10 @@ void bind_reduction_error(py::module_& m) {
       .def_readonly("sampled", &study::ReductionError::sampled)
       .def_readonly("skipped", &study::ReductionError::skipped)
       .def_readonly("failed", &study::ReductionError::failed)
-      .def_readonly("grasp_check", &study::ReductionError::grasp_check);
+      .def_readonly("grasp_check", &study::ReductionError::grasp_check)
+      .def_readonly("friction_contacts", &study::ReductionError::friction_contacts,
+                    "with gripper.friction > 0: the nominal grasp with friction in both models")
+      .def_readonly("friction", &study::ReductionError::friction);
   m.def(
       "reduction_error",
       [](const study::Study& s, const std::string& model, int samples, bool blm, int grasp_check) {
