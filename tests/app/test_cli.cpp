@@ -376,7 +376,7 @@ TEST(Cli, SolversThatCannotConvergeExitWithFourAndSayHowFarTheyGot) {
 // against continuum, within 2 % at the nominal grasp, in the documented keys and units; a gripper
 // without TFCH hinges is refused with the reason.
 TEST(Cli, ReductionErrorReportsThePrbmAgainstTheContinuum) {
-  const auto r = run("--json reduction-error --samples 3");
+  const auto r = run("--json reduction-error --samples 3 --grasp-check 4");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("model"), "2-D (T6)");
@@ -390,6 +390,17 @@ TEST(Cli, ReductionErrorReportsThePrbmAgainstTheContinuum) {
   }
   for (const char* m : {"J_f", "H_f", "L_f", "J_z"}) EXPECT_LT(j.at("matrices").at(m).get<double>(), 0.02) << m;
   EXPECT_EQ(j.at("sample").at("objects").get<int>() + j.at("sample").at("skipped").get<int>() + j.at("sample").at("failed").get<int>(), 3);
+  // the closed loop's counts on each side add up to its objects (dropped and crushed may overlap)
+  const auto& g = j.at("grasp_check");
+  EXPECT_EQ(g.at("samples").get<int>(), 4);
+  for (const char* side : {"prbm", "continuum"}) {
+    const auto& c = g.at(side);
+    EXPECT_LE(c.at("held").get<int>() + c.at("infeasible").get<int>() + c.at("failed").get<int>(), 4) << side;
+    EXPECT_GE(c.at("held").get<int>() + c.at("infeasible").get<int>() + c.at("failed").get<int>() +
+                  std::max(c.at("crushed").get<int>(), c.at("dropped").get<int>()),
+              4)
+        << side;
+  }
   const auto springs = run("--study " + std::string(FLEXGRIP_TEST_SOURCE) + "/../examples/parallel-jaw.toml reduction-error --samples 0");
   EXPECT_EQ(springs.code, 3);
   EXPECT_NE(springs.err.find("hinges: none is not valid; expected at least one TFCH hinge"), std::string::npos) << springs.err;
