@@ -114,7 +114,8 @@ ExitCode run_gripper_deck(Context& ctx, const MeshArgs& a, const mesh::PlateMesh
   if (!a.out.empty()) {
     const std::string stem = std::filesystem::path(a.out).stem().string();
     ctx.out << fmt::format(
-        "  written to {} (inp); run it with: ccx -i {} (contact forces: the springs CONTACT<k>, "
+        "  written to {} (inp); run it with: OMP_NUM_THREADS=1 ccx -i {} (one thread: the same path every run; contact forces: the springs "
+        "CONTACT<k>, "
         "docs/continuum-gripper.md)\n",
         a.out, stem);
   }

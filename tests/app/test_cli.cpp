@@ -1343,7 +1343,10 @@ TEST(Cli, CalculixRunsTheWholeGripperDeckAndAgreesOnTheContactForces) {
   ASSERT_EQ(e.code, 0) << e.err;
   const auto j = nlohmann::json::parse(e.out);
   EXPECT_EQ(j["hinges"].get<int>(), 14);
-  const auto c = run_exe("sh -c", "'cd " + dir.string() + " && OMP_NUM_THREADS=2 ccx -i gripper 2>&1'");
+  // one thread: ccx's multithreaded solves round differently from run to run, and at the kinks of
+  // the contact springs (where a contact closes) that changes the increments taken; on 2 threads
+  // the same deck took 62 or 115 increments, or stalled at 27.5 % of the load
+  const auto c = run_exe("sh -c", "'cd " + dir.string() + " && OMP_NUM_THREADS=1 ccx -i gripper 2>&1'");
   ASSERT_EQ(c.code, 0) << c.out.substr(c.out.size() > 3000 ? c.out.size() - 3000 : 0);
   EXPECT_EQ(c.out.find("*ERROR"), std::string::npos);
   const auto ccx = flexgrip::reduction::read_ccx_contacts(slurp(dir / "gripper.inp"), slurp(dir / "gripper.dat"));
