@@ -259,7 +259,7 @@ TEST(StudyRun, TheReductionErrorStageAddsThe3dContinuumWhenTheHinges3dStageRuns)
 
 // With friction (μ = 0.3, the study's regularised Coulomb model) in both the PRBM and the
 // continuum, the nominal grasp's contact forces agree within the 2 % (measured 0.04 %,
-// 0.60 %, 1.44 %); friction moves them far (the palm's from 1.51 N to 2.98 N), so a continuum
+// 0.60 %, 1.44 %); friction moves them far (the palm's from 1.53 N to 2.98 N), so a continuum
 // that ignored it would fail by tens of percent.
 TEST(StudyContinuum, WithFrictionInBothModelsTheContactForcesAgreeWithinTwoPercent) {
   auto s = thesis();
