@@ -436,22 +436,27 @@ std::string ccx_deck(const Mesh& m, const HingeDeck& d, const std::string& type)
 
 std::string to_ccx_deck(const TetMesh& m, const HingeDeck& d) { return ccx_deck(m, d, "C3D10"); }
 
+std::map<long, std::array<double, 2>> deck_node_positions(const std::string& deck) {
+  std::map<long, std::array<double, 2>> xy;
+  const std::size_t at = deck.find("*NODE\n");
+  if (at == std::string::npos) return xy;
+  std::istringstream nodes(deck.substr(at + 6));
+  for (std::string line; std::getline(nodes, line) && !line.empty() && line[0] != '*';) {
+    long id = 0;
+    double x = 0.0, y = 0.0;
+    char comma = 0;
+    std::istringstream(line) >> id >> comma >> x >> comma >> y;
+    xy[id] = {x, y};
+  }
+  return xy;
+}
+
 DeckMoments read_ccx_moments(const std::string& deck, const std::string& dat) {
   DeckMoments out;
   for (std::size_t at = deck.find("** the block at "); at != std::string::npos; at = deck.find("** the block at ", at + 1))
     out.angles.push_back(std::stod(deck.substr(at + 16, deck.find(' ', at + 16) - at - 16)));
   const bool plane = deck.find("*RIGID BODY") == std::string::npos;
-  std::map<long, std::array<double, 2>> xy;  // 2-D: the nodes' reference positions
-  if (plane) {
-    std::istringstream nodes(deck.substr(deck.find("*NODE\n") + 6));
-    for (std::string line; std::getline(nodes, line) && !line.empty() && line[0] != '*';) {
-      long id = 0;
-      double x = 0.0, y = 0.0;
-      char comma = 0;
-      std::istringstream(line) >> id >> comma >> x >> comma >> y;
-      xy[id] = {x, y};
-    }
-  }
+  const std::map<long, std::array<double, 2>> xy = plane ? deck_node_positions(deck) : std::map<long, std::array<double, 2>>{};
   const std::string head = plane ? "forces (fx,fy,fz) for set MOVING and time  " : "forces (fx,fy,fz) for set ROTNODE and time  ";
   for (std::size_t at = dat.find(head); at != std::string::npos; at = dat.find(head, at + 1)) {
     const double time = std::stod(dat.substr(at + head.size(), 14));

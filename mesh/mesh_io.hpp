@@ -4,6 +4,7 @@
 #include "mesh/tet_mesh.hpp"
 #include "mesh/tri_mesh.hpp"
 
+#include <array>
 #include <map>
 #include <string>
 #include <utility>
@@ -99,6 +100,10 @@ struct HingeDeck {
 struct DeckMoments {
   std::vector<double> angles, moments;
 };
+/// The reference positions (x, y) of a deck's *NODE block, by node id (m): what a reader of
+/// ccx's displacements adds them to.
+[[nodiscard]] std::map<long, std::array<double, 2>> deck_node_positions(const std::string& deck);
+
 /// Throws std::invalid_argument when the .dat has steps the deck does not.
 [[nodiscard]] DeckMoments read_ccx_moments(const std::string& deck, const std::string& dat);
 

@@ -1,6 +1,7 @@
 #include "reduction/continuum_deck.hpp"
 
 #include "errors/errors.hpp"
+#include "mesh/mesh_io.hpp"
 #include "reduction/mechanism_elements.hpp"
 
 #include <fmt/format.h>
@@ -334,19 +335,11 @@ DeckContacts read_ccx_contacts(const std::string& deck, const std::string& dat) 
     notes.push_back(n);
   }
   if (notes.empty()) throw std::invalid_argument("read_ccx_contacts: the deck has no contacts (not a gripper deck)");
-  std::map<int, Eigen::Vector2d> position;
-  {
-    std::set<int> wanted;
-    for (const Note& n : notes) wanted.insert({n.circle, n.anchor, n.frame_a, n.frame_b});
-    std::istringstream in(deck.substr(deck.find("*NODE\n") + 6));
-    for (std::string line; std::getline(in, line) && !line.empty() && line[0] != '*';) {
-      int id = 0;
-      double px = 0.0, py = 0.0;
-      char comma = 0;
-      std::istringstream(line) >> id >> comma >> px >> comma >> py;
-      if (wanted.count(id)) position[id] = {px, py};
-    }
-  }
+  const auto nodes = mesh::deck_node_positions(deck);
+  const auto position_of = [&](int id) {
+    const auto& p = nodes.at(id);
+    return Eigen::Vector2d(p[0], p[1]);
+  };
   // the last block of each node set, at the step's end (time 1)
   const auto last_block = [&](const std::string& set) {
     const std::string head = "displacements (vx,vy,vz) for set " + set + " and time  ";
@@ -373,14 +366,14 @@ DeckContacts read_ccx_contacts(const std::string& deck, const std::string& dat) 
   // a body's rotation: of its frame's edge A→B (0: the ground)
   const auto turned = [&](const Note& n) {
     if (n.frame_a == 0) return 0.0;
-    const Eigen::Vector2d r0 = position.at(n.frame_b) - position.at(n.frame_a);
+    const Eigen::Vector2d r0 = position_of(n.frame_b) - position_of(n.frame_a);
     const Eigen::Vector2d r = r0 + frames.at(n.frame_b).head<2>() - frames.at(n.frame_a).head<2>();
     return std::atan2(r0.x() * r.y() - r0.y() * r.x(), r0.dot(r));
   };
   DeckContacts out;
   for (const Note& n : notes) {
-    const Eigen::Vector2d c = position.at(n.circle) + moved.at(n.circle).head<2>();
-    const Eigen::Vector2d p = position.at(n.anchor) + moved.at(n.anchor).head<2>();
+    const Eigen::Vector2d c = position_of(n.circle) + moved.at(n.circle).head<2>();
+    const Eigen::Vector2d p = position_of(n.anchor) + moved.at(n.anchor).head<2>();
     out.penetrations.push_back(n.distance + n.radius - (c - p).norm());
     out.forces.push_back(n.stiffness * std::max(0.0, out.penetrations.back()));
     const Eigen::Vector2d normal = rotate(turned(n), n.normal);
