@@ -1,6 +1,7 @@
 #include "app/continuum_command.hpp"
 
 #include "app/table.hpp"
+#include "study/units.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -112,6 +113,31 @@ ReductionErrorReport reduction_error_report(const study::ReductionError& r) {
     md += t.markdown();
     j["friction"] = {{"coefficient", r.friction}, {"iterations", r.friction_iterations}, {"contacts", outputs_json(r.friction_contacts)}};
   }
+  if (r.pull_out.actuator > 0.0) {
+    const auto& p = r.pull_out;
+    md += fmt::format(
+        "\n## Pull-out along the loading path at f_a = {:g} N ({} continuum increments, {:.1f} s)\n\n"
+        "The vertical pull-out force at which the palm lets go (thesis Fig. 15, `flexgrip pullout`'s path): the object held "
+        "frictionless at f_a = 2 N, the gripper closed on it to f_a, then the object pulled down; each model follows the same "
+        "path.\n\n",
+        p.actuator, p.increments, p.seconds);
+    Table t({"", "PRBM [N]", "continuum [N]", "error"});
+    std::vector<study::OutputError> rows{p.frictionless};
+    if (p.friction > 0.0) {
+      rows.push_back(p.path);
+      rows.back().name = fmt::format("pull-out, path friction μ = {:g}", p.friction);
+    }
+    for (const auto& c : rows) t.add_row({c.name, fixed(c.prbm, 4), fixed(c.continuum, 4), percent(c.relative())});
+    md += t.markdown();
+    if (p.friction > 0.0)
+      md += fmt::format("\nThe gap friction adds: {:+.4f} N on the PRBM, {:+.4f} N on the continuum.\n", p.path.prbm - p.frictionless.prbm,
+                        p.path.continuum - p.frictionless.continuum);
+    j["pull_out"] = {{"actuator_force", p.actuator},
+                     {"friction", p.friction},
+                     {"increments", p.increments},
+                     {"seconds", p.seconds},
+                     {"paths", outputs_json(rows)}};
+  }
   if (r.grasp_check.samples > 0) {
     const auto& g = r.grasp_check;
     md += fmt::format(
@@ -166,11 +192,12 @@ ExitCode run_reduction_error(Context& ctx, const ReductionErrorArgs& a) {
   o.blm = !a.no_blm;
   o.threads = a.threads;
   o.grasp_check = a.no_blm ? 0 : a.grasp_check;
+  if (!a.pull_out.empty()) o.pull_out = study::parse_quantity(a.pull_out, study::Dimension::force, "--pull-out");
   if (!ctx.global.quiet)
     ctx.err << fmt::format("flexgrip: reduction-error: the {} continuum at the nominal grasp{}\n", a.model,
                            a.samples > 0 ? fmt::format(" and over {} objects", a.samples) : "");
-  const auto r =
-      with_option_names([&] { return study::reduction_error(ctx.study, o); }, {{"samples", "--samples"}, {"grasp_check", "--grasp-check"}});
+  const auto r = with_option_names([&] { return study::reduction_error(ctx.study, o); },
+                                   {{"samples", "--samples"}, {"grasp_check", "--grasp-check"}, {"pull_out", "--pull-out"}});
   const auto rep = reduction_error_report(r);
   report(ctx, "reduction_error", rep.markdown, rep.json);
   return ExitCode::ok;

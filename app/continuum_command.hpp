@@ -15,6 +15,7 @@ struct ReductionErrorArgs {
   bool no_blm = false;       ///< skip the continuum BLM and the control law on it
   int threads = 0;           ///< hinges linearised at once (0: one per core)
   int grasp_check = 200;     ///< objects of the grasp check closed around the continuum (0: none)
+  std::string pull_out;      ///< the path pull-out at this actuator force, e.g. "20 N" (empty: none)
 };
 
 [[nodiscard]] ExitCode run_reduction_error(Context& ctx, const ReductionErrorArgs& args);

@@ -259,6 +259,9 @@ int run_main(int argc, char** argv) {
       ->add_option("--grasp-check", rea.grasp_check,
                    "objects of the grasp check closed around the continuum: sensors read from it, inputs applied to it (0: none)")
       ->capture_default_str();
+  reduction_error->add_option("--pull-out", rea.pull_out,
+                              "the path pull-out (thesis Fig. 15) at this actuator force both ways, e.g. \"20 N\": frictionless and at the "
+                              "study's gripper.friction");
   reduction_error->add_option("--threads", rea.threads, "hinges linearised at once (0: one per core)")->check(CLI::Range(0, 64));
 
   auto* dataset = cli.add_subcommand("dataset", "print the BLM matrices in the thesis's Appendix C layout; --json gives a dataset file");

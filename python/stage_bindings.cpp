@@ -442,6 +442,13 @@ void bind_reduction_error(py::module_& m) {
       .def_readonly("max_force", &study::ContinuumGraspCheck::max_force, "N")
       .def_readonly("min_force", &study::ContinuumGraspCheck::min_force, "N")
       .def_readonly("seconds", &study::ContinuumGraspCheck::seconds);
+  py::class_<study::PullOutError>(m, "PullOutError", "The path pull-out (thesis Fig. 15) on the PRBM and on the continuum.")
+      .def_readonly("actuator", &study::PullOutError::actuator, "f_a, N")
+      .def_readonly("friction", &study::PullOutError::friction, "μ of the path with friction (0: frictionless only)")
+      .def_readonly("frictionless", &study::PullOutError::frictionless, "N")
+      .def_readonly("path", &study::PullOutError::path, "with the path friction model, N")
+      .def_readonly("increments", &study::PullOutError::increments)
+      .def_readonly("seconds", &study::PullOutError::seconds);
   py::class_<study::ReductionError>(m, "ReductionError", "The PRBM against the whole gripper as a continuum (`flexgrip reduction-error`).")
       .def_readonly("model", &study::ReductionError::model)
       .def_readonly("contacts", &study::ReductionError::contacts)
@@ -463,10 +470,11 @@ void bind_reduction_error(py::module_& m) {
       .def_readonly("grasp_check", &study::ReductionError::grasp_check)
       .def_readonly("friction_contacts", &study::ReductionError::friction_contacts,
                     "with gripper.friction > 0: the nominal grasp with friction in both models")
-      .def_readonly("friction", &study::ReductionError::friction);
+      .def_readonly("friction", &study::ReductionError::friction)
+      .def_readonly("pull_out", &study::ReductionError::pull_out, "with pull_out > 0: the path pull-out both ways");
   m.def(
       "reduction_error",
-      [](const study::Study& s, const std::string& model, int samples, bool blm, int grasp_check) {
+      [](const study::Study& s, const std::string& model, int samples, bool blm, int grasp_check, double pull_out) {
         study::ReductionErrorOptions o;
         if (model == "2d")
           o.model = study::HingeModelKind::plane;
@@ -477,14 +485,17 @@ void bind_reduction_error(py::module_& m) {
         o.samples = samples;
         o.blm = blm;
         o.grasp_check = grasp_check;
+        o.pull_out = pull_out;
         py::gil_scoped_release free;
         return study::reduction_error(s, o);
       },
       py::arg("study"), py::arg("model") = "2d", py::arg("samples") = 200, py::arg("blm") = true, py::arg("grasp_check") = 0,
+      py::arg("pull_out") = 0.0,
       "The study's PRBM against its gripper as a continuum, every TFCH hinge its own FEM (\"2d\": T6, \"3d\": T10): "
       "contact forces, sensors and hinge deflections at the nominal grasp, each BLM matrix's error and the control law on "
-      "both (blm), the contact-force error over `samples` objects of the Fig. 11 comparison, and the grasp check of "
-      "`grasp_check` objects closed around the continuum.");
+      "both (blm), the contact-force error over `samples` objects of the Fig. 11 comparison, the grasp check of "
+      "`grasp_check` objects closed around the continuum, and the path pull-out at f_a = `pull_out` N (0: none), frictionless "
+      "and at the study's gripper.friction.");
 }
 
 void bind_creep(py::module_& m) {

@@ -86,6 +86,7 @@ struct Whole {
   const std::vector<int>& indices;
   std::vector<fem::CondensedHinge<Dim>>& fem;
   int threads;
+  const PathFriction* path = nullptr;  ///< an increment of a loading path: its friction from the history
 
   [[nodiscard]] int count() const { return static_cast<int>(fem.size()); }
   [[nodiscard]] const Hinge& hinge(int k) const { return m.hinges[static_cast<std::size_t>(indices[static_cast<std::size_t>(k)])]; }
@@ -130,8 +131,10 @@ struct Whole {
         }
       }
     });
-    // the rest of the mechanism; with friction its (non-symmetric) regularised forces too
-    if (springs.friction > 0.0)
+    // the rest of the mechanism; with friction its (non-symmetric) forces too
+    if (path)
+      increment_residual(springs, q, x, u, *path->mu, *path->history, t.G, &t.H);
+    else if (springs.friction > 0.0)
       equilibrium_residual(springs, q, x, u, t.G, &t.H);
     else
       energy_derivatives(springs, q, x, u, t.G, &t.H);
@@ -232,10 +235,27 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve(const blm::ParamVector& x, con
 }
 
 template <int Dim>
+ContinuumEquilibrium ContinuumGripper<Dim>::solve_increment(const blm::ParamVector& x, const blm::InputVector& u,
+                                                            const Eigen::VectorXd& from, const std::vector<double>& mu,
+                                                            FrictionHistory& history) {
+  struct Reset {
+    std::optional<PathFriction>& path;
+    ~Reset() { path.reset(); }
+  } reset{path_};
+  path_ = PathFriction{&mu, &history};
+  ContinuumEquilibrium e = solve(x, u, from, {}, false);
+  if (e.equilibrium.converged) accept_increment(springs_, e.equilibrium.q, x, u, mu, history);
+  return e;
+}
+
+template <int Dim>
 ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd& start,
                                                        const std::vector<BodyLoad>& loads, bool warm) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Whole<Dim> whole{m_, springs_, indices_, hinges_, options_.threads};
+  // a path increment without friction anywhere is the frictionless gripper's (energy) solve
+  const bool friction =
+      springs_.friction > 0.0 || (path_ && std::any_of(path_->mu->begin(), path_->mu->end(), [](double mu) { return mu > 0.0; }));
+  const Whole<Dim> whole{m_, springs_, indices_, hinges_, options_.threads, path_ ? &*path_ : nullptr};
   const int nq = m_.unknowns();
   const int nh = whole.count();
   ContinuumEquilibrium out;
@@ -310,12 +330,17 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x
   std::vector<Eigen::VectorXd> states(static_cast<std::size_t>(nh));
   for (int k = 0; k < nh; ++k) states[static_cast<std::size_t>(k)] = whole.at(k).state();
   double energy = total_energy(q, states);
-  const bool friction = springs_.friction > 0.0;
   double residual = std::numeric_limits<double>::infinity(), interior = 0.0;
+  std::optional<WholeTangent<Dim>> accepted_tangent;  // the friction line search's, at the state it accepted
   for (int it = 0; it < options_.max_iterations; ++it) {
     WholeTangent<Dim> t;
     try {
-      t = whole.tangent(q, x, u, loads);
+      if (accepted_tangent) {
+        t = std::move(*accepted_tangent);
+        accepted_tangent.reset();
+      } else {
+        t = whole.tangent(q, x, u, loads);
+      }
     } catch (const std::exception& ex) {
       return finish(false, fmt::format("after {} iterations (‖R‖ = {:.3g} N): a hinge's tangent failed: {}", it, residual, ex.what()));
     }
@@ -361,13 +386,16 @@ ContinuumEquilibrium ContinuumGripper<Dim>::solve_once(const blm::ParamVector& x
                                                whole.pose_of(k, whole.kinematics(k, qt))));
         }
         double rt = std::numeric_limits<double>::infinity();
+        std::optional<WholeTangent<Dim>> tt;
         try {
-          rt = whole.tangent(qt, x, u, loads).G.norm();
+          tt = whole.tangent(qt, x, u, loads);
+          rt = tt->G.norm();
         } catch (const std::exception&) {
         }
         if (std::isfinite(rt) && rt <= (1.0 - 1e-4 * alpha) * residual) {
           q = qt;
           accepted = true;
+          accepted_tangent = std::move(tt);
         } else {
           for (int k = 0; k < nh; ++k) whole.at(k).accept(std::move(saved[static_cast<std::size_t>(k)]));
         }
@@ -402,7 +430,7 @@ blm::BlmModel ContinuumGripper<Dim>::linearise(const blm::ParamVector& x_bar, co
   if (!at.equilibrium.converged) throw NoConvergence("continuum BLM: the equilibrium did not converge: " + at.equilibrium.message);
   if (m_.friction > 0.0)
     throw InputError("continuum BLM: friction is on; the BLM is regenerated from the frictionless gripper (docs/gripper-model.md)");
-  const Whole<Dim> whole{m_, springs_, indices_, hinges_, options_.threads};
+  const Whole<Dim> whole{m_, springs_, indices_, hinges_, options_.threads, nullptr};
   const int nq = m_.unknowns(), nx = m_.param_count(), nu = m_.input_count(), nc = static_cast<int>(m_.contacts.size());
   const int ns = static_cast<int>(m_.sensors.size()), nh = whole.count();
   // the first order at a converged state: J_f, L_f, J_z

@@ -18,10 +18,17 @@
 #include "reduction/planar_mechanism.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace flexgrip::reduction {
+
+/// An increment of a loading path's friction (solve_increment): μ per contact and the history.
+struct PathFriction {
+  const std::vector<double>* mu = nullptr;
+  const FrictionHistory* history = nullptr;
+};
 
 /// The design of a hinge the continuum model meshes: the mechanism's hinges whose model has this
 /// id become FEM hinges.
@@ -87,6 +94,13 @@ class ContinuumGripper {
   [[nodiscard]] ContinuumEquilibrium solve(const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd& start,
                                            const std::vector<BodyLoad>& loads = {}, bool cold_retry = true);
 
+  /// One increment of a loading path with Coulomb friction that follows it (solve_increment's
+  /// model: μ_i at contact i mapped from `history`, the mechanism's own friction ignored), from
+  /// the converged state `from` (the bodies' poses; the hinges move on from their last state). On
+  /// convergence `history` moves to the new state; it is left as it was when the solve fails.
+  [[nodiscard]] ContinuumEquilibrium solve_increment(const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd& from,
+                                                     const std::vector<double>& mu, FrictionHistory& history);
+
   /// The BLM at (x̄, ū) of the continuum, from its converged equilibrium `at` (the last solve's,
   /// so the hinges hold its state): f̄, s̄; J_f, L_f, J_z by the implicit function theorem on the
   /// whole gripper's condensed tangent (one factorisation); H_f = ∂J_f/∂f_a by central
@@ -113,7 +127,8 @@ class ContinuumGripper {
   std::vector<int> indices_;
   std::vector<fem::CondensedHinge<Dim>> hinges_;
   ContinuumOptions options_;
-  bool warm_ = false;  // the hinges hold a converged solve's states
+  bool warm_ = false;                 // the hinges hold a converged solve's states
+  std::optional<PathFriction> path_;  // during solve_increment
   [[nodiscard]] ContinuumEquilibrium solve_once(const blm::ParamVector& x, const blm::InputVector& u, const Eigen::VectorXd& start,
                                                 const std::vector<BodyLoad>& loads, bool warm);
 };

@@ -1026,27 +1026,72 @@ FrictionHistory stick_where_closed(const Mechanism& m, const blm::ParamVector& x
   return h;
 }
 
-Equilibrium solve_increment(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& from,
-                            const std::vector<double>& mu, FrictionHistory& history, const SolveOptions& o) {
-  Equilibrium e;
+namespace {
+
+void check_history(const Mechanism& m, const std::vector<double>& mu, const FrictionHistory& history) {
   const std::size_t nc = m.contacts.size();
-  if (mu.size() != nc || history.stretch.size() != nc || from.q.size() != m.unknowns())
-    throw std::invalid_argument(fmt::format("solve_increment: {} friction coefficients and a history of {} contacts for a mechanism of {}",
+  if (mu.size() != nc || history.stretch.size() != nc || history.tangential.size() != nc || history.touching.size() != nc)
+    throw std::invalid_argument(fmt::format("path friction: {} friction coefficients and a history of {} contacts for a mechanism of {}",
                                             mu.size(), history.stretch.size(), nc));
+}
+
+/// The Coulomb forces of an increment mapped from the history, at the variables w.
+void add_path_friction(const Mechanism& m, const Eigen::VectorXd& w, const std::vector<double>& mu, const FrictionHistory& history,
+                       Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const Contact& c = m.contacts[i];
+    if (mu[i] <= 0.0 || !history.touching[i]) continue;
+    const ContactKinematics k = contact_kinematics(m, c, w);
+    const MappedFriction f = mapped_friction(c, k, mu[i], history, i);
+    if (f.active) add_tangential(m, c, k, f.force, f.dforce, r, J);
+  }
+}
+
+Mechanism without_friction(const Mechanism& m) {
   Mechanism plain = m;
   plain.friction = 0.0;  // the energy's gradient; friction comes from the history
+  return plain;
+}
+
+}  // namespace
+
+void increment_residual(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                        const std::vector<double>& mu, const FrictionHistory& history, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  check_history(m, mu, history);
+  const int nq = m.unknowns();
+  const Eigen::VectorXd v = variables(m, q, x, u);
+  const Assembly a = assemble(without_friction(m), v, J != nullptr);
+  r = a.g.head(nq);
+  if (J) *J = a.H.topLeftCorner(nq, nq);
+  add_path_friction(m, v, mu, history, r, J);
+}
+
+void accept_increment(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                      const std::vector<double>& mu, FrictionHistory& history) {
+  check_history(m, mu, history);
+  const Eigen::VectorXd v = variables(m, q, x, u);
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    const Contact& c = m.contacts[i];
+    const ContactKinematics k = contact_kinematics(m, c, v);
+    const MappedFriction f = mapped_friction(c, k, mu[i], history, i);
+    history.stretch[i] = k.d > 0.0 && history.touching[i] ? f.stretch : 0.0;
+    history.tangential[i] = k.s;
+    history.touching[i] = k.d > 0.0;
+  }
+}
+
+Equilibrium solve_increment(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& from,
+                            const std::vector<double>& mu, FrictionHistory& history, const SolveOptions& o) {
+  check_history(m, mu, history);
+  if (from.q.size() != m.unknowns())
+    throw std::invalid_argument(fmt::format("solve_increment: a start of {} unknowns for a mechanism of {}", from.q.size(), m.unknowns()));
+  Equilibrium e;
+  const Mechanism plain = without_friction(m);
   Eigen::VectorXd q = from.q;
   double residual = 0.0;
-  const auto add = [&](const Eigen::VectorXd& w, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
-    for (std::size_t i = 0; i < nc; ++i) {
-      const Contact& c = plain.contacts[i];
-      if (mu[i] <= 0.0 || !history.touching[i]) continue;
-      const ContactKinematics k = contact_kinematics(plain, c, w);
-      const MappedFriction f = mapped_friction(c, k, mu[i], history, i);
-      if (f.active) add_tangential(plain, c, k, f.force, f.dforce, r, J);
-    }
-  };
-  e.converged = newton_residual(plain, q, x, u, o, e.iterations, residual, add);
+  e.converged = newton_residual(
+      plain, q, x, u, o, e.iterations, residual,
+      [&](const Eigen::VectorXd& w, Eigen::VectorXd& r, Eigen::MatrixXd* J) { add_path_friction(plain, w, mu, history, r, J); });
   e.q = q;
   e.residual = residual;
   fill_outputs(plain, x, u, e);
@@ -1056,15 +1101,7 @@ Equilibrium solve_increment(const Mechanism& m, const blm::ParamVector& x, const
   }
   // the increment is accepted: each contact's stretch is its mapped one; a contact that closed
   // in it sticks where it is now
-  const Eigen::VectorXd v = variables(plain, q, x, u);
-  for (std::size_t i = 0; i < nc; ++i) {
-    const Contact& c = plain.contacts[i];
-    const ContactKinematics k = contact_kinematics(plain, c, v);
-    const MappedFriction f = mapped_friction(c, k, mu[i], history, i);
-    history.stretch[i] = k.d > 0.0 && history.touching[i] ? f.stretch : 0.0;
-    history.tangential[i] = k.s;
-    history.touching[i] = k.d > 0.0;
-  }
+  accept_increment(plain, q, x, u, mu, history);
   return e;
 }
 

@@ -192,6 +192,17 @@ struct FrictionHistory {
 [[nodiscard]] Equilibrium solve_increment(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& from,
                                           const std::vector<double>& mu, FrictionHistory& history, const SolveOptions& options = {});
 
+/// The equations of such an increment at state q: R(q) = ∂Π/∂q (the mechanism's own friction
+/// ignored) plus the Coulomb forces μ_i mapped from `history`, and, when J is given, ∂R/∂q (not
+/// symmetric). What solve_increment zeroes; a whole-gripper continuum adds its hinges to it.
+void increment_residual(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                        const std::vector<double>& mu, const FrictionHistory& history, Eigen::VectorXd& r, Eigen::MatrixXd* J);
+
+/// Moves `history` to the converged state q of an increment (as solve_increment does on
+/// convergence): each closed contact keeps its mapped stretch, a contact that closed sticks there.
+void accept_increment(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u,
+                      const std::vector<double>& mu, FrictionHistory& history);
+
 /// The total potential energy Π at state q, J.
 [[nodiscard]] double potential_energy(const Mechanism& m, const Eigen::VectorXd& q, const blm::ParamVector& x, const blm::InputVector& u);
 

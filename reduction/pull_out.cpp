@@ -48,6 +48,16 @@ double palm_release_force(const Mechanism& m, const blm::ParamVector& x, const b
 
 PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const std::vector<double>& mu,
                                     const Equilibrium& start, const blm::InputVector& start_u, const PathPullOutOptions& o) {
+  return palm_release_along_path(
+      m, x, u, start, start_u,
+      [&](const blm::InputVector& v, const Equilibrium& from, FrictionHistory& history) {
+        return solve_increment(m, x, v, from, mu, history);
+      },
+      o);
+}
+
+PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u, const Equilibrium& start,
+                                    const blm::InputVector& start_u, const PathIncrement& increment, const PathPullOutOptions& o) {
   PathPullOut out;
   FrictionHistory history = stick_where_closed(m, x, start_u, start);
   Equilibrium last = start;
@@ -58,7 +68,7 @@ PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& 
     for (int halvings = 0;;) {
       const blm::InputVector target = halvings == 0 ? to : from + (to - from) * std::ldexp(1.0, -halvings);
       FrictionHistory trial = history;
-      Equilibrium e = solve_increment(m, x, target, last, mu, trial);
+      Equilibrium e = increment(target, last, trial);
       if (e.converged) {
         ++out.increments;
         history = std::move(trial);
@@ -105,7 +115,7 @@ PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& 
         FrictionHistory trial = before;
         blm::InputVector v = held_u;
         v(1) = mid;
-        const Equilibrium e = solve_increment(m, x, v, held, mu, trial);
+        const Equilibrium e = increment(v, held, trial);
         if (!e.converged) break;
         (e.in_contact[static_cast<std::size_t>(o.palm)] ? lo : hi) = mid;
       }

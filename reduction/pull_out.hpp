@@ -5,6 +5,7 @@
 #include "blm/blm_model.hpp"
 #include "reduction/planar_mechanism.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,16 @@ struct PathPullOutOptions {
 };
 [[nodiscard]] PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
                                                   const std::vector<double>& mu, const Equilibrium& start, const blm::InputVector& start_u,
+                                                  const PathPullOutOptions& options = {});
+
+/// One increment of the path for the same pull-out on another model of the gripper (the whole
+/// gripper as a continuum): the equilibrium at inputs u from the converged state `from`, with
+/// `history` moved on when it converged (and left as it was when not), as solve_increment does.
+using PathIncrement = std::function<Equilibrium(const blm::InputVector& u, const Equilibrium& from, FrictionHistory& history)>;
+/// The same path as above, each increment solved by `increment`; `m` gives the contacts' kinematics
+/// (the bodies' poses are the increment's unknowns too).
+[[nodiscard]] PathPullOut palm_release_along_path(const Mechanism& m, const blm::ParamVector& x, const blm::InputVector& u,
+                                                  const Equilibrium& start, const blm::InputVector& start_u, const PathIncrement& increment,
                                                   const PathPullOutOptions& options = {});
 
 }  // namespace flexgrip::reduction

@@ -4,8 +4,10 @@
 #include "reduction/blm_validation.hpp"
 #include "reduction/continuum_deck.hpp"
 #include "reduction/continuum_gripper.hpp"
+#include "reduction/pull_out.hpp"
 #include "study/grasp_check.hpp"
 #include "study/models.hpp"
+#include "study/solves.hpp"
 
 #include <fmt/format.h>
 
@@ -167,6 +169,56 @@ ContinuumGraspCheck closed_loop(const Study& s, const ReductionErrorOptions& o, 
   return out;
 }
 
+/// The path pull-out (study::pull_out_curve's path: held frictionless at f_a = 2 N, closed on to
+/// f_a with friction, pulled until the palm lets go) on the PRBM and on the continuum `g`.
+template <int Dim>
+PullOutError path_pull_outs(const Study& s, const reduction::Mechanism& m, double fa, reduction::ContinuumGripper<Dim>& g) {
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr double start_actuator = 2.0;
+  PullOutError out;
+  out.actuator = fa;
+  out.friction = s.gripper.friction;
+  blm::InputVector u0;
+  const reduction::Equilibrium e0 = path_start(s, m, start_actuator, u0);
+  blm::InputVector u = s.u_nominal;
+  u(reduction::actuator_input) = fa;
+  reduction::PathPullOutOptions po;
+  po.palm = palm_contact(m);
+  po.tolerance = 1e-5;  // N: the release bisected to 10 μN on both (the calibration's 1e-8 N is for its differences)
+  const auto release = [&](double mu, bool continuum) {
+    const std::vector<double> mus(m.contacts.size(), mu);
+    if (!continuum) {
+      const auto r = reduction::palm_release_along_path(m, s.x_bar, u, mus, e0, u0, po);
+      if (!r.converged)
+        throw NoConvergence(fmt::format("reduction error: the PRBM's pull-out at f_a = {:g} N, μ = {:g}: {}", fa, mu, r.message));
+      return r.release;
+    }
+    // each path from the continuum's own start, its hinges placed there afresh
+    const auto c0 = g.solve(s.x_bar, u0, e0.q);
+    if (!c0.equilibrium.converged)
+      throw NoConvergence(
+          fmt::format("reduction error: the continuum at the pull-out's start (f_a = {:g} N): {}", start_actuator, c0.equilibrium.message));
+    const auto r = reduction::palm_release_along_path(
+        m, s.x_bar, u, c0.equilibrium, u0,
+        [&](const blm::InputVector& v, const reduction::Equilibrium& from, reduction::FrictionHistory& h) {
+          return g.solve_increment(s.x_bar, v, from.q, mus, h).equilibrium;
+        },
+        po);
+    out.increments += r.increments;
+    if (!r.converged)
+      throw NoConvergence(fmt::format("reduction error: the continuum's pull-out at f_a = {:g} N, μ = {:g}: {}", fa, mu, r.message));
+    return r.release;
+  };
+  out.frictionless.prbm = release(0.0, false);
+  out.frictionless.continuum = release(0.0, true);
+  if (out.friction > 0.0) {
+    out.path.prbm = release(out.friction, false);
+    out.path.continuum = release(out.friction, true);
+  }
+  out.seconds = seconds_from(t0);
+  return out;
+}
+
 template <int Dim>
 ReductionError solve_both(const Study& s, const ReductionErrorOptions& o, const reduction::Mechanism& m,
                           const reduction::Equilibrium& nominal) {
@@ -262,6 +314,7 @@ ReductionError solve_both(const Study& s, const ReductionErrorOptions& o, const 
       r.friction_contacts.push_back({contact_name(m, static_cast<int>(k)), "N", pf.contact_forces(static_cast<Eigen::Index>(k)),
                                      cf.equilibrium.contact_forces(static_cast<Eigen::Index>(k))});
   }
+  if (o.pull_out > 0.0) r.pull_out = path_pull_outs(s, m, o.pull_out, g);
   return r;
 }
 
@@ -307,6 +360,10 @@ ReductionError reduction_error(const Study& s, const ReductionErrorOptions& o, c
   if (o.samples < 0 || o.samples > 100000) throw InputError("samples", std::to_string(o.samples), "expected 0..100000 objects");
   if (o.grasp_check < 0 || o.grasp_check > 100000)
     throw InputError("grasp_check", std::to_string(o.grasp_check), "expected 0..100000 objects");
+  if (o.pull_out != 0.0 && !(o.pull_out > 2.0 && o.pull_out >= s.actuator_min && o.pull_out <= s.actuator_max))
+    throw InputError("pull_out", fmt::format("{:g} N", o.pull_out),
+                     fmt::format("expected an actuator force above the path's start (2 N) within the study's range {:g}–{:g} N (0: none)",
+                                 s.actuator_min, s.actuator_max));
   const reduction::Mechanism own = mechanism ? reduction::Mechanism{} : frictionless(gripper_mechanism(s));
   const reduction::Mechanism& m = mechanism ? *mechanism : own;
   const reduction::Equilibrium own_nominal = nominal ? reduction::Equilibrium{} : nominal_grasp(s, m);

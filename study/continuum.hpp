@@ -24,6 +24,10 @@ struct ReductionErrorOptions {
   /// objects of the grasp check closed around the continuum (needs `blm`; 0: none): the sensors
   /// read from the continuum, the control law on the PRBM's BLM, its inputs applied to the continuum
   int grasp_check = 0;
+  /// the pull-out along a loading path (thesis Fig. 15, study::pull_out_curve's path) at this
+  /// actuator force, both ways: frictionless and, with gripper.friction > 0, with the path
+  /// friction model at that μ (N; 0: none)
+  double pull_out = 0.0;
 };
 
 /// One output at the nominal grasp, both ways.
@@ -68,6 +72,15 @@ struct ContinuumGraspCheck {
   double seconds = 0.0;
 };
 
+/// The path pull-out force at which the palm lets go (reduction::palm_release_along_path), both ways.
+struct PullOutError {
+  double actuator = 0.0;  ///< f_a, N
+  double friction = 0.0;  ///< μ of the path with friction (0: only the frictionless path)
+  OutputError frictionless{"pull-out, frictionless", "N"}, path{"pull-out, path friction", "N"};
+  int increments = 0;    ///< the continuum's increments over both paths
+  double seconds = 0.0;  ///< the continuum's paths, s
+};
+
 struct ReductionError {
   std::string model;  ///< "2-D (T6)" or "3-D (T10)"
   std::vector<OutputError> contacts, sensors, hinge_angles;
@@ -95,6 +108,8 @@ struct ReductionError {
   std::vector<OutputError> friction_contacts;
   double friction = 0.0;
   int friction_iterations = 0;
+
+  PullOutError pull_out;  ///< with options.pull_out > 0 (actuator 0: not asked)
 };
 
 /// Solves the study's gripper both ways. Throws InputError when the study has no TFCH hinge in

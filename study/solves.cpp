@@ -145,17 +145,12 @@ Verification verify_closed_forms() {
   return v;
 }
 
-namespace {
-
 int palm_contact(const reduction::Mechanism& m) {
   for (std::size_t i = 0; i < m.contacts.size(); ++i)
     if (m.contacts[i].name == "palm") return static_cast<int>(i);
   throw InputError("pullout: the gripper has no contact named \"palm\"; the pull-out is the force at which the palm lets go");
 }
 
-/// The frictionless start of the path: the nominal object held at f_a = start, followed there
-/// from the nominal grasp (closing the gripper on it from the open pose converges for fewer
-/// designs: docs/validation.md).
 reduction::Equilibrium path_start(const Study& s, const reduction::Mechanism& m, double start, blm::InputVector& u0) {
   u0 = s.u_nominal;
   u0(reduction::actuator_input) = start;
@@ -164,6 +159,8 @@ reduction::Equilibrium path_start(const Study& s, const reduction::Mechanism& m,
     throw NoConvergence(fmt::format("pullout: no frictionless equilibrium at f_a = {:g} N to start from: {}", start, e.message));
   return e;
 }
+
+namespace {
 
 double path_release(const Study& s, const reduction::Mechanism& m, double fa, double mu, const reduction::Equilibrium& start,
                     const blm::InputVector& u0, int palm, std::string* message) {

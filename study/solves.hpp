@@ -95,6 +95,15 @@ struct PullOutCurve {
 [[nodiscard]] double fit_path_friction(const Study& study, const reduction::Mechanism& m, double actuator, double gap,
                                        double start_actuator = 2.0);
 
+/// The contact named "palm", whose opening is the pull-out. Throws InputError when there is none.
+[[nodiscard]] int palm_contact(const reduction::Mechanism& m);
+
+/// The frictionless start of a pull-out's path: the nominal object held at f_a = `start_actuator`
+/// (the inputs `u0`), followed there from the nominal grasp (closing the gripper on it from the
+/// open pose converges for fewer designs: docs/validation.md). Throws NoConvergence.
+[[nodiscard]] reduction::Equilibrium path_start(const Study& study, const reduction::Mechanism& m, double start_actuator,
+                                                blm::InputVector& u0);
+
 // ---------------------------------------------------------------- verification
 
 struct VerificationCase {

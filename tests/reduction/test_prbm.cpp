@@ -386,6 +386,52 @@ TEST(PathFriction, WithoutFrictionThePathReleasesThePalmWhereTheDirectSolveDoes)
   EXPECT_GT(b.release, a.release + 0.5);
 }
 
+TEST(PathFriction, TheIncrementsJacobianIsTheDerivativeOfItsResidualWhereContactsStickAndSlide) {
+  // the thesis gripper held frictionless at f_a = 8 N, every contact stuck there, then pulled
+  // down with μ = 0.209 (Fig. 15's fit) until contacts slide: at each increment's converged state
+  // (with the history it started from) ∂R/∂q of increment_residual against central differences
+  fb::InputVector u = u_bar();
+  u(2) = 8.0;
+  u(1) = 0.0;
+  const fb::ParamVector x0 = x_bar();
+  const fb::InputVector u0 = u_bar();
+  const auto start = fr::solve_equilibrium(gripper(), x0, u, &nominal(), &x0, &u0, tight());
+  ASSERT_TRUE(start.converged) << start.message;
+  const std::vector<double> mu(5, 0.209);
+  auto history = fr::stick_where_closed(gripper(), x_bar(), u, start);
+  fr::Equilibrium e = start;
+  int sticking = 0, sliding = 0;
+  for (int k = 1; k <= 8; ++k) {
+    u(1) = 0.1 * k;
+    const fr::FrictionHistory before = history;
+    const fr::Equilibrium next = fr::solve_increment(gripper(), x_bar(), u, e, mu, history, tight());
+    ASSERT_TRUE(next.converged) << "f_e,y = " << u(1) << ": " << next.message;
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    fr::increment_residual(gripper(), next.q, x_bar(), u, mu, before, r, &J);
+    EXPECT_LT(r.norm(), 1e-8) << "the increment's own equations, f_e,y = " << u(1);
+    for (Eigen::Index j = 0; j < J.cols(); ++j) {
+      const double h = 1e-8;
+      Eigen::VectorXd qp = next.q, qm = next.q, rp, rm;
+      qp(j) += h;
+      qm(j) -= h;
+      fr::increment_residual(gripper(), qp, x_bar(), u, mu, before, rp, nullptr);
+      fr::increment_residual(gripper(), qm, x_bar(), u, mu, before, rm, nullptr);
+      const Eigen::VectorXd fd = (rp - rm) / (2.0 * h);
+      EXPECT_LT((J.col(j) - fd).norm(), 1e-5 * std::max(1.0, fd.norm())) << "f_e,y = " << u(1) << ", column " << j;
+    }
+    // which contacts slide: the tangential force |k ξ| beyond the stick line 0.9 μN
+    for (std::size_t c = 0; c < 5; ++c) {
+      if (!history.touching[c]) continue;
+      const double tangential = std::abs(gripper().contacts[c].stiffness * history.stretch[c]);
+      (tangential > 0.9 * mu[c] * next.contact_forces(static_cast<Eigen::Index>(c)) ? sliding : sticking) += 1;
+    }
+    e = next;
+  }
+  EXPECT_GT(sticking, 0);
+  EXPECT_GT(sliding, 0) << "the pull slides some contact";
+}
+
 TEST(Prbm, TheImplicitTangentOfAnEquilibriumIsTheDerivativeOfTheSolvedOne) {
   // a family of mechanisms: every contact stiffness scaled by (1 + p), and the object's centre
   // moved down by p·1 mm; the tangent from ∂R/∂p at the nominal state against re-solved states

@@ -7,6 +7,7 @@
 #include "study/dataset_file.hpp"
 #include "study/models.hpp"
 #include "study/run.hpp"
+#include "study/solves.hpp"
 #include "study/stages.hpp"
 #include "study/study_file.hpp"
 #include "study/sweep.hpp"
@@ -220,16 +221,21 @@ TEST(StudyContinuum, TheGraspCheckClosedAroundTheContinuumChangesOnlyObjectsNear
       EXPECT_GT(g.reached[k], 0.5) << "object " << k;  // a leaf gives way near the largest pull-outs only
       continue;
     }
-    if (std::abs(p) < 0.1)
+    if (std::abs(p) < 0.1) {
       ++near;
-    else
+    } else {
       EXPECT_EQ(c > 0.0, p > 0.0) << "object " << k << ": PRBM margin " << p << " N, continuum " << c << " N";
-    if (p > 0.0 && c > 0.0) EXPECT_NEAR(c, p, 0.1) << "object " << k;
+    }
+    if (p > 0.0 && c > 0.0) {
+      EXPECT_NEAR(c, p, 0.1) << "object " << k;
+    }
   }
   EXPECT_EQ(g.changed, changed);
   EXPECT_EQ(g.short_of_inputs, buckled);
   EXPECT_LE(changed, near + buckled);
-  if (buckled > 0) EXPECT_NE(g.first_failure.find("is unstable at its pose"), std::string::npos) << g.first_failure;
+  if (buckled > 0) {
+    EXPECT_NE(g.first_failure.find("is unstable at its pose"), std::string::npos) << g.first_failure;
+  }
   EXPECT_GT(g.prbm_held, 0);
 }
 
@@ -277,6 +283,36 @@ TEST(StudyContinuum, WithFrictionInBothModelsTheContactForcesAgreeWithinTwoPerce
     EXPECT_GT(std::abs(f.continuum - e.contacts[k].continuum), 0.2 * e.contacts[k].continuum) << f.name;
   }
   EXPECT_LT(e.friction_iterations, 20);
+}
+
+TEST(StudyContinuum, ThePathPullOutOnTheContinuumAgreesWithThePrbmsAndFrictionAddsTheSameGap) {
+  // thesis Fig. 15's point: f_a = 20 N with the μ fitted there (docs/validation.md); both models
+  // follow the same path (held at 2 N, closed with friction, pulled): each pull-out within the
+  // 2 % goal of the contact forces, and the gap friction adds within 1 % of itself
+  auto s = thesis();
+  s.gripper.friction = 0.209;
+  study::ReductionErrorOptions ro;
+  ro.samples = 0;
+  ro.blm = false;
+  ro.pull_out = 20.0;
+  const auto e = study::reduction_error(s, ro);
+  const auto& p = e.pull_out;
+  EXPECT_DOUBLE_EQ(p.actuator, 20.0);
+  EXPECT_DOUBLE_EQ(p.friction, 0.209);
+  // the PRBM's side is flexgrip pullout's path (its release bisected to 1e-5 N here)
+  const auto prbm = study::path_pull_outs(s, study::frictionless(study::gripper_mechanism(s)), {20.0}, 0.209);
+  EXPECT_NEAR(p.path.prbm, prbm.at(0), 2e-5);
+  for (const auto* o : {&p.frictionless, &p.path})
+    EXPECT_LT(std::abs(o->relative()), 0.02) << o->name << ": " << o->prbm << " N against " << o->continuum << " N";
+  const double prbm_gap = p.path.prbm - p.frictionless.prbm, continuum_gap = p.path.continuum - p.frictionless.continuum;
+  EXPECT_GT(continuum_gap, 1.5) << "friction holds the object in the continuum too";
+  EXPECT_LT(std::abs(prbm_gap - continuum_gap), 0.01 * continuum_gap) << prbm_gap << " N against " << continuum_gap << " N";
+  EXPECT_GT(p.increments, 100);
+  // an actuator force outside the path is refused, naming the option
+  ro.pull_out = 1.5;
+  EXPECT_EQ(
+      input_error([&] { (void)study::reduction_error(s, ro); }),
+      "pull_out: 1.5 N is not valid; expected an actuator force above the path's start (2 N) within the study's range 0–100 N (0: none)");
 }
 
 TEST(StudyCalibration, TheFitRecoversTheValuesThatMadeItsTargets) {
