@@ -34,6 +34,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -513,8 +514,10 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       ctx.err << "flexgrip: warning: the executable cannot be read to key the cache on this build; no case is cached or reused\n";
     cache.clear();
   }
-  const fs::path target = ctx.global.out_dir.empty() ? fs::path("flexgrip-sweep") : fs::path(ctx.global.out_dir);
-  if (rank == 0 && a.slice.empty()) check_replaceable(target);  // before any case is solved
+  // the files and plots only where --out asks for them; without it the summary goes to stdout
+  const bool write = !ctx.global.out_dir.empty();
+  const fs::path target = write ? fs::path(ctx.global.out_dir) : fs::path();
+  if (write && rank == 0 && a.slice.empty()) check_replaceable(target);  // before any case is solved
   // --no-cache solves every case and writes the cache again
   CaseRunner runner(text, source, parsed, cache, a.no_cache, a.rerun_failed, rank);
   const int threads = a.threads > 0 ? a.threads : fem::default_solve_threads();
@@ -579,11 +582,12 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
   for (const auto& p : params) jp.push_back({{"key", p.key}, {"unit", p.unit}});
 
   // ------------------------------------------------------------ plots and the Pareto front
-  OutputDir out(target, OutputDir::Mode::replace);  // a folder of another sweep's plots is replaced whole
+  std::optional<OutputDir> out;
+  if (write) out.emplace(target, OutputDir::Mode::replace);  // a folder of another sweep's plots is replaced whole
   std::vector<std::string> plots;
   constexpr std::size_t max_plots = 60;
   const bool grid = parsed.plan.design == study::SweepDesign::grid;
-  for (const auto& col : cols) {
+  for (const auto& col : write ? cols : std::vector<std::string>{}) {
     // a metric the sweep does not move says nothing against any parameter: no plot of it
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (const auto& c : cases)
@@ -633,7 +637,7 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       plot.x_label = parameter_header(params[k]);
       plot.y_label = col;
       const std::string name = "plots/" + slug(col) + "-vs-" + slug(params[k].key) + ".png";
-      out.write_with(
+      out->write_with(
           name, [&](const fs::path& p) { viz::write_plot(plot, p.string()); }, "the plot");
       plots.push_back(name);
     }
@@ -661,13 +665,13 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       best.x.push_back(*metric(cases[i], pareto_a));
       best.y.push_back(*metric(cases[i], pareto_b));
     }
-    if (!all.x.empty()) {
+    if (write && !all.x.empty()) {
       viz::Plot plot;
       plot.title = "Pareto front";
       plot.x_label = pareto_a;
       plot.y_label = pareto_b;
       plot.series = {all, best};
-      out.write_with(
+      out->write_with(
           "pareto.png", [&](const fs::path& p) { viz::write_plot(plot, p.string()); }, "the plot");
     }
   }
@@ -703,7 +707,7 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
                       parsed.pareto[1].maximise ? "more is better" : "less is better");
     Table t(head);
     for (const std::size_t i : front) t.add_row(case_row(i));
-    md += t.markdown() + "\n![Pareto front](pareto.png)\n\n";
+    md += t.markdown() + (write ? "\n![Pareto front](pareto.png)\n\n" : "\n");
   }
   for (const auto& col : summary) {
     const auto better = ranking(col);
@@ -728,9 +732,10 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
       if (!cases[i].error.empty()) t.add_row({std::to_string(i + 1), std::to_string(cases[i].exit_code), one_line(cases[i].error)});
     md += t.markdown() + "\n";
   }
-  md +=
-      "Every case with every column (per hinge, per contact): `sweep.csv` and `sweep.json`. Plots of each metric against each "
-      "parameter: `plots/`.\n";
+  md += write ? "Every case with every column (per hinge, per contact): `sweep.csv` and `sweep.json`. Plots of each metric against each "
+                "parameter: `plots/`.\n"
+              : "Every case with every column (per hinge, per contact) and plots of each metric against each parameter: give `--out DIR` "
+                "(sweep.csv, sweep.json, plots/), or `--json` for the table on stdout.\n";
   const json j = {{"flexgrip_version", version},
                   {"study", source},
                   {"design", design_name(parsed.plan.design, true)},
@@ -749,21 +754,25 @@ ExitCode run_sweep(Context& ctx, const SweepArgs& a) {
                      for (const std::size_t i : front) f.push_back(i + 1);
                      return f;
                    }()}};
-  out.write("sweep.csv", csv);
-  out.write("sweep.json", j.dump(2) + "\n");
-  out.write("sweep.md", md);
-  std::vector<std::string> files = out.files();
-  files.push_back("manifest.json");
-  json manifest = provenance(source, text);
-  manifest.update({{"command", "sweep"}, {"files", files}});
-  out.write("manifest.json", manifest.dump(2) + "\n");
-  out.commit();
+  if (write) {
+    out->write("sweep.csv", csv);
+    out->write("sweep.json", j.dump(2) + "\n");
+    out->write("sweep.md", md);
+    std::vector<std::string> files = out->files();
+    files.push_back("manifest.json");
+    json manifest = provenance(source, text);
+    manifest.update({{"command", "sweep"}, {"files", files}});
+    out->write("manifest.json", manifest.dump(2) + "\n");
+    out->commit();
+  }
   if (ctx.global.json)
     ctx.out << j.dump(2) << "\n";
-  else
+  else if (write)
     ctx.out << md
             << fmt::format("\nFiles: {}/sweep.csv, sweep.json, sweep.md, {} plots{}.\n", target.string(), plots.size(),
                            front.empty() ? "" : ", pareto.png");
+  else
+    ctx.out << md;
 #ifdef FLEXGRIP_MPI
   // the job ends in MPI_Abort (a lost rank never finalises), before main would print the held
   // result: print it now, checked as main checks it

@@ -20,8 +20,8 @@ namespace flexgrip::fem {
 template <int Dim>
 struct BlockImage {
   using Vector = Eigen::Matrix<double, block_dofs<Dim>, 1>;
-  Vector pose;    ///< σ(p): 2-D (u_x, u_y, θ), 3-D (u_x, u_y, u_z, a, b, c) with R = R_z(c) R_y(b) R_x(a)
-  Vector force;   ///< ∂w/∂p at σ(p), N, N·m
+  Vector pose;   ///< σ(p): 2-D (u_x, u_y, θ), 3-D (u_x, u_y, u_z, a, b, c) with R = R_z(c) R_y(b) R_x(a)
+  Vector force;  ///< ∂w/∂p at σ(p), N, N·m
   Eigen::Matrix<double, block_dofs<Dim>, block_dofs<Dim>> stiffness;  ///< ∂²w/∂p² at σ(p)
 };
 

@@ -25,6 +25,21 @@ using flexgrip::test::temp_path;
 using flexgrip::test::write;
 using json = nlohmann::json;
 
+TEST(Sweep, WithoutOutItPrintsTheSummaryAndWritesNoFile) {
+  // the files and plots only where --out asks for them: run in an empty folder, nothing appears
+  const fs::path here = temp_path("sweep-no-out"), cache = temp_path("sweep-no-out-cache");
+  fs::remove_all(here);
+  fs::create_directories(here);
+  const fs::path sweep = table_sweep("sweep-no-out-grid", "\"2 N/mm\"");
+  const auto r = run_exe(std::string("env -C ") + here.string() + " " + FLEXGRIP_EXE,
+                         table_study() + "sweep --sweep " + sweep.string() + " --cache-dir " + cache.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("# Sweep of"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("give `--out DIR`"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("Files:"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_empty(here)) << fs::directory_iterator(here)->path();
+}
+
 TEST(Sweep, EveryCaseIsTheSingleRunOfItsValuesAndARerunTakesThemFromTheCache) {
   const std::string study = table_study();
   const fs::path sweep = table_sweep("sweep-grid", "\"2 N/mm\", \"4 N/mm\"");
