@@ -41,8 +41,16 @@ add_custom_target(flexgrip_commit
   COMMENT "flexgrip commit for --version")
 add_dependencies(flexgrip_app flexgrip_commit)
 
-add_executable(flexgrip main.cpp)
-target_link_libraries(flexgrip PRIVATE flexgrip_app CLI11::CLI11 fmt::fmt flexgrip::warnings)
+# flexgrip-core is the command line; `flexgrip` (app/launcher.cpp, the C library alone) sets
+# malloc's huge-page tunable and becomes it, so that no command loads the libraries twice
+add_executable(flexgrip_core main.cpp)
+set_target_properties(flexgrip_core PROPERTIES OUTPUT_NAME flexgrip-core)
+target_link_libraries(flexgrip_core PRIVATE flexgrip_app CLI11::CLI11 fmt::fmt flexgrip::warnings)
+file(RELATIVE_PATH FLEXGRIP_CORE_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBEXECDIR}/flexgrip)
+add_executable(flexgrip launcher.cpp)
+target_compile_definitions(flexgrip PRIVATE FLEXGRIP_CORE_FROM_BIN="${FLEXGRIP_CORE_FROM_BIN}")
+target_link_libraries(flexgrip PRIVATE flexgrip::warnings)
+add_dependencies(flexgrip flexgrip_core)
 
 # The manual page and the bash completion, written by the built flexgrip from its own
 # command-line definition, and what `cmake --install` puts in place.
@@ -56,5 +64,6 @@ add_custom_command(OUTPUT ${FLEXGRIP_MAN} ${FLEXGRIP_COMPLETION}
   VERBATIM)
 add_custom_target(flexgrip_man_completion ALL DEPENDS ${FLEXGRIP_MAN} ${FLEXGRIP_COMPLETION})
 install(TARGETS flexgrip RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS flexgrip_core RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/flexgrip)
 install(FILES ${FLEXGRIP_MAN} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${FLEXGRIP_COMPLETION} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME flexgrip)

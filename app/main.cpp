@@ -546,37 +546,9 @@ int run_main(int argc, char** argv) {
 /// Ends with the code of run_main, without the libraries' exit handlers: under a memory limit,
 /// OpenBLAS's shutdown waits forever for a worker thread that could not allocate its buffer,
 /// and the held output was never flushed (found by FaultProbe.TooLittleMemory…). Every file is
-/// closed by then. Sanitizer builds exit normally, so that LeakSanitizer runs.
-namespace {
-
-/// A 3-D hinge's tangent and factor are tens of MB of fresh pages per solve. glibc (2.35 on, Debian
-/// 12 has 2.36) backs malloc with transparent huge pages when its tunable asks, and the kernel
-/// offers them on request ("madvise"): K0 of a 3-D hinge 0.57 → 0.20 s, the 3-D table 18.7 → 16.9 s,
-/// every number the same (docs/performance.md). Tunables are read at start-up, so the process
-/// runs itself again once with the tunable set; FLEXGRIP_NO_HUGEPAGES=1 (a debugger, valgrind)
-/// keeps the first process.
-void use_huge_pages(char** argv) {
-#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
-  if (std::getenv("FLEXGRIP_NO_HUGEPAGES")) return;
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (tunables && std::string(tunables).find("glibc.malloc.hugetlb") != std::string::npos) return;
-  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string mode;
-  if (!std::getline(thp, mode) || mode.find("[never]") != std::string::npos) return;
-  const std::string value = tunables && *tunables ? std::string(tunables) + ":glibc.malloc.hugetlb=1" : "glibc.malloc.hugetlb=1";
-  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  ::execv("/proc/self/exe", argv);  // returns only on failure: go on as we are
-  ::unsetenv("GLIBC_TUNABLES");
-  if (tunables) ::setenv("GLIBC_TUNABLES", tunables, 1);
-#else
-  (void)argv;
-#endif
-}
-
-}  // namespace
-
+/// closed by then. Sanitizer builds exit normally, so that LeakSanitizer runs. `flexgrip`
+/// (app/launcher.cpp) starts this program with malloc's huge-page tunable set.
 int main(int argc, char** argv) {
-  use_huge_pages(argv);
   // past a file-size limit (ulimit -f) a write fails with EFBIG, which the writers report and
   // recover from, instead of the signal killing the process mid-write
   std::signal(SIGXFSZ, SIG_IGN);

@@ -18,6 +18,13 @@ namespace {
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 }  // namespace
 
+/// One 3-D hinge as `flexgrip hinges --hinge N` solves it: through analyse_hinges, which holds
+/// OpenBLAS at one thread (two threads double the CPU and are slower: docs/performance.md).
+fem::HingeResponse as_the_cli(const mesh::HingeGeometry& h, const std::shared_ptr<const fem::MaterialLaw>& law,
+                              const fem::HingeAnalysisOptions& o) {
+  return fem::analyse_hinges<3>({h}, law, 1.42e9, 0.4, o, 1).front();
+}
+
 /// `bench_fem sweep A C L`: the full 3-D characterisation of hinge 1 on an A×C×L mesh per leaf;
 /// `bench_fem k0 A C L`: its small-angle stiffness only; `bench_fem gap A C L`: the same with a
 /// 0.5 mm gap between the leaves (the refinement study of docs/performance.md). A fifth argument
@@ -32,7 +39,7 @@ int sweep_3d(int along, int across, int layers, bool k0_only, double gap = 0.0, 
   const double t0 = now();
   auto h = mesh::thesis_hinges()[0];
   h.leaf_gap = gap;
-  const auto r = fem::analyse_hinge<3>(h, law, 1.42e9, 0.4, o);
+  const auto r = as_the_cli(h, law, o);
   fmt::print(
       "gap {:g} mm, {}x{}x{}: {} DOFs, K0/formula {:.5f}, M(20 deg)/(K0 theta) {:.5f}, {} Newton iterations ({} on a kept factor), {} "
       "steps, {} shifted, {} condensations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s{}\n",
@@ -120,7 +127,7 @@ int main(int argc, char** argv) {
     o.angle_intervals = 0;
     o.mesh_3d = m;
     const double t0 = now();
-    const auto r = fem::analyse_hinge<3>(h1, law, 1.42e9, 0.4, o);
+    const auto r = as_the_cli(h1, law, o);
     fmt::print("{:>10} {:>7} {:>12.5f} {:>9.3f}s\n", fmt::format("{}x{}x{}", m.divisions_along, m.divisions_across, m.layers), r.dofs,
                r.small_angle_stiffness / r.formula_stiffness, now() - t0);
   }
@@ -129,13 +136,13 @@ int main(int argc, char** argv) {
     for (auto h : mesh::thesis_hinges()) {
       fem::HingeAnalysisOptions o;
       o.angle_intervals = 0;
-      (void)fem::analyse_hinge<3>(h, law, 1.42e9, 0.4, o);
+      (void)as_the_cli(h, law, o);
     }
     fmt::print("7 hinges, K0 only, default mesh 10x8x2: {:.2f} s\n", now() - t0);
     fem::HingeAnalysisOptions o;
     o.support_angles = {0.0};
     t0 = now();
-    const auto r = fem::analyse_hinge<3>(h1, law, 1.42e9, 0.4, o);
+    const auto r = as_the_cli(h1, law, o);
     fmt::print(
         "hinge 1, full 3-D characterisation (K0, 11-point curve, support stiffness): {:.2f} s, {} Newton iterations, "
         "assembly {:.2f} s, factorisation {:.2f} s; M(20 deg)/(K0 theta) = {:.4f}\n",

@@ -44,6 +44,33 @@ std::string precise(double v) {
 
 }  // namespace
 
+TEST(Cli, TheLauncherHandsOverToTheCoreWithTheHugePageTunable) {
+  // `flexgrip` sets glibc.malloc.hugetlb and becomes flexgrip-core (the same process): held
+  // reading its study from a pipe, the process is flexgrip-core and its environment has the
+  // tunable (none where the kernel offers no huge pages). (ld.so splits a list of tunables in
+  // place, so /proc/PID/environ shows a caller's own list cut at its first ':'.)
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  const bool offered = std::getline(thp, mode) && mode.find("[never]") == std::string::npos;
+  const auto r = flexgrip::test::run_exe(
+      "sh -c", "'sleep 3 | env -u GLIBC_TUNABLES " + std::string(FLEXGRIP_EXE) +
+                   " --study - prbm > /dev/null 2>&1 & p=$!; sleep 1; tr \"\\000\" \"\\n\" < /proc/$p/environ | grep ^GLIBC_TUNABLES=; "
+                   "readlink /proc/$p/exe; kill $p'");
+  EXPECT_EQ(r.out, std::string(offered ? "GLIBC_TUNABLES=glibc.malloc.hugetlb=1\n" : "") +
+                       (fs::path(FLEXGRIP_EXE).parent_path() / "flexgrip-core").string() + "\n")
+      << r.err;
+  // a launcher without its core says where it looked, in one line, exit 1
+  const fs::path alone = temp_path("launcher-alone");
+  fs::remove_all(alone);
+  fs::create_directories(alone);
+  fs::copy_file(FLEXGRIP_EXE, alone / "flexgrip");
+  const auto lost = flexgrip::test::run_exe((alone / "flexgrip").string(), "--version");
+  EXPECT_EQ(lost.code, 1);
+  EXPECT_EQ(lost.err, "flexgrip: internal error: flexgrip-core is neither beside " + (alone / "flexgrip").string() + " nor in " +
+                          (alone / "../libexec/flexgrip/flexgrip-core").string() + " (a broken install)\n");
+  EXPECT_TRUE(lost.out.empty());
+}
+
 TEST(Cli, ControlJsonCarriesTheDocumentedKeys) {
   const auto r = run("--json control --sensors 2,8,10 --direction y");
   ASSERT_EQ(r.code, 0) << r.err;
