@@ -27,12 +27,10 @@ fem::HingeResponse as_the_cli(const mesh::HingeGeometry& h, const std::shared_pt
 
 /// `bench_fem sweep A C L`: the full 3-D characterisation of hinge 1 on an A×C×L mesh per leaf;
 /// `bench_fem k0 A C L`: its small-angle stiffness only; `bench_fem gap A C L`: the same with a
-/// 0.5 mm gap between the leaves (the refinement study of docs/performance.md). A fifth argument
-/// `both-sides` solves the −θ half too instead of reflecting the +θ half.
-int sweep_3d(int along, int across, int layers, bool k0_only, double gap = 0.0, bool both_sides = false) {
+/// 0.5 mm gap between the leaves (the refinement study of docs/performance.md).
+int sweep_3d(int along, int across, int layers, bool k0_only, double gap = 0.0) {
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
   fem::HingeAnalysisOptions o;
-  if (both_sides) o.symmetry = fem::Symmetry::ignore;
   if (k0_only) o.angle_intervals = 0;
   o.mesh_3d = {along, across, layers, 2.0};
   o.support_angles = {0.0};
@@ -42,12 +40,11 @@ int sweep_3d(int along, int across, int layers, bool k0_only, double gap = 0.0, 
   const auto r = as_the_cli(h, law, o);
   fmt::print(
       "gap {:g} mm, {}x{}x{}: {} DOFs, K0/formula {:.5f}, M(20 deg)/(K0 theta) {:.5f}, {} Newton iterations ({} on a kept factor), {} "
-      "steps, {} shifted, {} condensations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s{}\n",
+      "steps, {} shifted, {} condensations, assembly {:.2f} s, factorisation {:.2f} s, condensation {:.2f} s, total {:.2f} s\n",
       gap * 1e3, along, across, layers, r.dofs, r.small_angle_stiffness / r.formula_stiffness,
       k0_only ? 1.0 : r.curve.back().moment / (r.small_angle_stiffness * r.curve.back().angle), r.stats.newton_iterations,
       r.stats.kept_factorisations, r.stats.load_steps, r.stats.shifted_factorisations, r.stats.condensations, r.stats.assembly_seconds,
-      r.stats.factorisation_seconds, r.stats.condensation_seconds, now() - t0,
-      r.reflected ? " (−θ half reflected)" : (r.mirrored ? " (−θ half mirrored)" : ""));
+      r.stats.factorisation_seconds, r.stats.condensation_seconds, now() - t0);
   return 0;
 }
 
@@ -87,10 +84,9 @@ int main(int argc, char** argv) {
     const fem::BlasThreads blas(1);
     return characterise_2d(std::stoi(argv[2]), !(argc == 4 && std::string(argv[3]) == "full-newton"));
   }
-  if ((argc == 5 || (argc == 6 && std::string(argv[5]) == "both-sides")) &&
-      (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "k0" || std::string(argv[1]) == "gap"))
+  if (argc == 5 && (std::string(argv[1]) == "sweep" || std::string(argv[1]) == "k0" || std::string(argv[1]) == "gap"))
     return sweep_3d(std::stoi(argv[2]), std::stoi(argv[3]), std::stoi(argv[4]), std::string(argv[1]) != "sweep",
-                    std::string(argv[1]) == "gap" ? 0.5e-3 : 0.0, argc == 6);
+                    std::string(argv[1]) == "gap" ? 0.5e-3 : 0.0);
   const auto law = std::make_shared<fem::NeoHookean>(fem::lame_parameters(1.42e9, 0.4));
   fmt::print("2-D hinge table, 7 hinges of thesis Table VI: K0, 11-point curve over ±20°, support stiffness at 0°\n");
   fmt::print("{:>6} {:>6} {:>8} {:>8} {:>8} {:>10} {:>10} {:>10}\n", "mesh", "dofs", "K0 err", "Newton", "steps", "assembly", "factor",

@@ -10,7 +10,6 @@ add_library(flexgrip_fem
   newton_solver.cpp
   leaf_spring.cpp
   hinge_analysis.cpp
-  block_image.cpp
   block_stiffness.cpp
   condensed_hinge.cpp
   strain_gauge.cpp

@@ -1,7 +1,6 @@
 #include "fem/hinge_analysis.hpp"
 #include "errors/errors.hpp"
 
-#include "fem/block_image.hpp"
 #include "fem/block_stiffness.hpp"
 #include "fem/rigid_block_problem.hpp"
 #include "fem/threads.hpp"
@@ -167,16 +166,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   // on it) has M(−θ) = −M(θ): the −θ half of the stroke is the image of the +θ half. Gauges are
   // not mirrored, so a hinge with gauges is solved on both sides.
   r.mirrored = o.symmetry == Symmetry::use && o.gauges.empty() && mesh::mirror_x_map(m, {"fixed", "moving"}).has_value();
-  // Else a hinge whose mesh is its own point reflection with the blocks swapped (the 3-D TFCH)
-  // has the −θ state as that reflection of the +θ one (fem/block_image.hpp): its block's pose,
-  // force and stiffness follow from the +θ state's.
-  r.reflected = !r.mirrored && o.symmetry == Symmetry::use && o.gauges.empty() && mesh::inversion_map(m, "fixed", "moving").has_value();
   const Eigen::VectorXd mirror = block_mirror<Dim>();
-  using BlockMatrix = Eigen::Matrix<double, block_dofs<Dim>, block_dofs<Dim>>;
   const auto image_of = [&](const Eigen::MatrixXd& K) { return Eigen::MatrixXd(mirror.asDiagonal() * K * mirror.asDiagonal()); };
-  const auto reflection_of = [&](const BlockReaction<Dim>& b, const Eigen::MatrixXd& K) {
-    return reflected_block<Dim>(b.displacement, b.force, BlockMatrix(K));
-  };
 
   // Every solve below is on one set of unknowns (the rotation prescribed, the translations as
   // the support says) and so on one tangent pattern: one problem whose block values change.
@@ -197,24 +188,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   std::vector<HingeCurvePoint> pos, neg;
   std::vector<Eigen::VectorXd> pos_states, neg_states, pos_rates, neg_rates;  // states q and dq/dθ at the checkpoints
   std::vector<Eigen::MatrixXd> pos_stiffness, neg_stiffness;
-  std::vector<BlockReaction<Dim>> pos_blocks;  // the block's pose and force at the +θ checkpoints
   for (int side : {1, -1}) {
     if (o.angle_intervals == 0) break;  // small-angle stiffness only
-    if (side < 0 && r.reflected) {
-      for (std::size_t k = 0; k < pos.size(); ++k) {
-        const BlockImage<Dim> image = onto_constraints<Dim>(reflection_of(pos_blocks[k], pos_stiffness[k]),
-                                                            hinge_boundary<Dim>(m, o.support, -pos[k].angle, 0.0).blocks.front());
-        HingeCurvePoint c = pos[k];  // the strain fields are the same, reflected
-        c.angle = image.pose(rotation_z<Dim>);
-        c.moment = image.force(rotation_z<Dim>);
-        c.centre_shift = image.pose.template head<Dim>().norm();
-        c.translation = image.pose.template head<2>();
-        c.tangent_stiffness = rotational_tangent(Eigen::MatrixXd(image.stiffness), o.support);
-        neg.push_back(c);
-        neg_stiffness.emplace_back(image.stiffness);
-      }
-      break;
-    }
     if (side < 0 && r.mirrored) {
       for (std::size_t k = 0; k < pos.size(); ++k) {
         HingeCurvePoint c = pos[k];
@@ -267,7 +242,6 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       (side > 0 ? pos_states : neg_states).push_back(q);
       (side > 0 ? pos_rates : neg_rates).push_back(rate);
       (side > 0 ? pos_stiffness : neg_stiffness).push_back(K);
-      if (side > 0) pos_blocks.push_back(b);
     }
     if (!r.converged) break;
   }
@@ -362,12 +336,8 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       r.support.push_back({a, stiffness[static_cast<std::size_t>(below - 1)]});
       continue;
     }
-    // a mirrored or reflected hinge keeps no −θ states: solve at |a| and take the stiffness's image
-    const bool image = a < 0.0 && (r.mirrored || r.reflected);
-    const auto image_stiffness = [&](const Eigen::VectorXd& q, const Eigen::MatrixXd& K) {
-      if (r.reflected) return Eigen::MatrixXd(reflection_of(p.block(0, q, 1.0), K).stiffness);  // (the stiffness needs no step)
-      return image_of(K);
-    };
+    // a mirrored hinge keeps no −θ states: solve at |a| and mirror the stiffness
+    const bool image = a < 0.0 && r.mirrored;
     const double at = image ? -a : a;
     const auto& from_states = image ? pos_states : states;
     const auto& from_rates = image || a > 0.0 ? pos_rates : neg_rates;
@@ -389,7 +359,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       s = solver.solve(p, q, 1.0, 1.0);
       if (s.converged) {
         const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);
-        r.support.push_back({a, image ? image_stiffness(q, K) : K});
+        r.support.push_back({a, image ? image_of(K) : K});
         continue;
       }
     }
@@ -402,7 +372,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
       break;
     }
     const Eigen::MatrixXd K = block_stiffness(p, q, 1.0);
-    r.support.push_back({a, image ? image_stiffness(q, K) : K});
+    r.support.push_back({a, image ? image_of(K) : K});
   }
   r.stats = solver.stats();
   r.stats.condensation_seconds = block_stiffness.seconds();

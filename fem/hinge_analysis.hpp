@@ -27,8 +27,7 @@ namespace flexgrip::fem {
 
 enum class BlockSupport { free, pinned };
 
-/// Whether a symmetric hinge's −θ half is taken as the image of its +θ half (the mirror x → −x,
-/// else the point reflection that swaps the blocks).
+/// Whether a mirror-symmetric hinge's −θ half is taken as the image of its +θ half.
 enum class Symmetry { use, ignore };
 
 struct HingeAnalysisOptions {
@@ -49,7 +48,7 @@ struct HingeAnalysisOptions {
   std::vector<StrainGauge> gauges;     ///< read at every curve point and axial load (2-D model only)
   NewtonOptions newton;
   LoadStepOptions steps{0.2, 0.25, 1e-4, 6, Predictor::quadratic};  ///< λ = 1 is θ_max: one 5° step per interval by default
-  Symmetry symmetry = Symmetry::use;  ///< detected on the mesh (mesh::mirror_x_map, mesh::inversion_map); ignore solves both sides
+  Symmetry symmetry = Symmetry::use;                                ///< detected on the mesh (mesh::mirror_x_map); ignore solves both sides
 };
 
 struct HingeCurvePoint {
@@ -100,9 +99,6 @@ struct HingeResponse {
   int dofs = 0;
   int elements = 0;
   bool mirrored = false;  ///< the −θ half is the mirror image of the +θ half (HingeAnalysisOptions::symmetry)
-  /// the −θ half is the point reflection of the +θ half with the blocks swapped (the 3-D TFCH;
-  /// mesh::inversion_map, fem/block_image.hpp)
-  bool reflected = false;
   bool converged = true;
   double last_converged_angle = 0.0;  ///< when a sweep stopped short, rad
   std::string message;

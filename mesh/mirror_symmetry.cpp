@@ -12,20 +12,18 @@ namespace {
 double thickness_of(const TriMesh& m, std::size_t e) { return e < m.thickness.size() ? m.thickness[e] : 0.0; }
 double thickness_of(const TetMesh&, std::size_t) { return 0.0; }
 
-/// The node map of an isometry `image` (negating some coordinates: an involution) that maps the
-/// mesh onto itself, each node set of `pairs` onto its partner.
-template <class Mesh, class Image>
-std::optional<std::vector<int>> symmetry_map(const Mesh& mesh, const Image& image_of,
-                                             const std::vector<std::pair<std::string, std::string>>& pairs) {
+}  // namespace
+
+template <class Mesh>
+std::optional<std::vector<int>> mirror_x_map(const Mesh& mesh, const std::vector<std::string>& node_sets) {
   constexpr int dim = static_cast<int>(decltype(mesh.nodes)::ColsAtCompileTime);
   using Point = Eigen::Matrix<double, 1, dim>;
   const int n = mesh.node_count();
   if (n == 0) return std::nullopt;
   const double size = (mesh.nodes.colwise().maxCoeff() - mesh.nodes.colwise().minCoeff()).maxCoeff();
   const double tol = 1e-9 * size;
-  // elements keyed by their centroid on a grid of 1e-7 of the size: the image negates
-  // coordinates, and rounding half away from zero is odd, so an image's key is its original's
-  // with those coordinates negated
+  // elements keyed by their centroid on a grid of 1e-7 of the size: the mirror negates x, and
+  // rounding half away from zero is odd, so an image's key is its original's with x negated
   const double cell = 1e-7 * size;
   using Key = std::array<long long, dim>;
   const auto key = [&](const Point& c) {
@@ -44,7 +42,9 @@ std::optional<std::vector<int>> symmetry_map(const Mesh& mesh, const Image& imag
   std::vector<int> map(static_cast<std::size_t>(n), -1);
   for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
     const auto& nodes = mesh.elements[e];
-    const auto [lo, hi] = by_centroid.equal_range(key(image_of(centroid(nodes))));
+    Point c = centroid(nodes);
+    c(0) = -c(0);
+    const auto [lo, hi] = by_centroid.equal_range(key(c));
     int matches = 0;
     std::array<int, std::tuple_size_v<std::decay_t<decltype(nodes)>>> image{};
     for (auto it = lo; it != hi; ++it) {
@@ -52,7 +52,8 @@ std::optional<std::vector<int>> symmetry_map(const Mesh& mesh, const Image& imag
       if (std::abs(thickness_of(mesh, e) - thickness_of(mesh, it->second)) > 1e-12 * std::abs(thickness_of(mesh, e))) continue;
       bool all = true;
       for (std::size_t a = 0; a < nodes.size() && all; ++a) {
-        const Point p = image_of(Point(mesh.nodes.row(nodes[a])));
+        Point p = mesh.nodes.row(nodes[a]);
+        p(0) = -p(0);
         int found = -1;
         for (int v : other)
           if ((mesh.nodes.row(v) - p).norm() <= tol) found = found < 0 ? v : -2;
@@ -72,11 +73,11 @@ std::optional<std::vector<int>> symmetry_map(const Mesh& mesh, const Image& imag
     const int m = map[static_cast<std::size_t>(v)];
     if (m < 0 || map[static_cast<std::size_t>(m)] != v) return std::nullopt;  // a node in no element, or not an involution
   }
-  for (const auto& [from, to] : pairs) {
-    const auto a = mesh.node_sets.find(from), b = mesh.node_sets.find(to);
-    if (a == mesh.node_sets.end() || b == mesh.node_sets.end()) return std::nullopt;
-    std::vector<int> set = b->second, image;
-    for (int v : a->second) image.push_back(map[static_cast<std::size_t>(v)]);
+  for (const auto& name : node_sets) {
+    const auto it = mesh.node_sets.find(name);
+    if (it == mesh.node_sets.end()) return std::nullopt;
+    std::vector<int> set = it->second, image;
+    for (int v : set) image.push_back(map[static_cast<std::size_t>(v)]);
     std::sort(set.begin(), set.end());
     std::sort(image.begin(), image.end());
     if (set != image) return std::nullopt;
@@ -84,29 +85,7 @@ std::optional<std::vector<int>> symmetry_map(const Mesh& mesh, const Image& imag
   return map;
 }
 
-}  // namespace
-
-template <class Mesh>
-std::optional<std::vector<int>> mirror_x_map(const Mesh& mesh, const std::vector<std::string>& node_sets) {
-  std::vector<std::pair<std::string, std::string>> pairs;
-  for (const auto& n : node_sets) pairs.emplace_back(n, n);
-  return symmetry_map(
-      mesh,
-      [](auto p) {
-        p(0) = -p(0);
-        return p;
-      },
-      pairs);
-}
-
-template <class Mesh>
-std::optional<std::vector<int>> inversion_map(const Mesh& mesh, const std::string& set_a, const std::string& set_b) {
-  return symmetry_map(mesh, [](auto p) { return decltype(p)(-p); }, {{set_a, set_b}, {set_b, set_a}});
-}
-
 template std::optional<std::vector<int>> mirror_x_map<TriMesh>(const TriMesh&, const std::vector<std::string>&);
 template std::optional<std::vector<int>> mirror_x_map<TetMesh>(const TetMesh&, const std::vector<std::string>&);
-template std::optional<std::vector<int>> inversion_map<TriMesh>(const TriMesh&, const std::string&, const std::string&);
-template std::optional<std::vector<int>> inversion_map<TetMesh>(const TetMesh&, const std::string&, const std::string&);
 
 }  // namespace flexgrip::mesh

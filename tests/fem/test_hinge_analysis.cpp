@@ -323,30 +323,6 @@ TEST(HingeSymmetry, TheProfileIsItsOwnMirrorImageAndADisturbedOneIsNot) {
   EXPECT_FALSE(fm::mirror_x_map(fm::mesh_tfch_solid(h, {5, 4, 2, 2.0}), {"fixed", "moving"}).has_value());
 }
 
-TEST(HingeSymmetry, TheSolidIsItsOwnPointReflectionWithItsBlocksSwapped) {
-  const auto h = fm::thesis_hinges()[2];
-  const auto m = fm::mesh_tfch_solid(h, {5, 4, 2, 2.0});
-  const auto map = fm::inversion_map(m, "fixed", "moving");
-  ASSERT_TRUE(map.has_value());
-  for (int n = 0; n < m.node_count(); ++n) {  // an involution onto the reflected position
-    const int k = (*map)[static_cast<std::size_t>(n)];
-    EXPECT_EQ((*map)[static_cast<std::size_t>(k)], n);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(m.nodes(k, c), -m.nodes(n, c), 1e-15);
-  }
-  for (const int n : m.node_sets.at("fixed")) {
-    const auto& moving = m.node_sets.at("moving");
-    EXPECT_NE(std::find(moving.begin(), moving.end(), (*map)[static_cast<std::size_t>(n)]), moving.end());
-  }
-  auto moved = m;  // one mid-edge node off its place by 1e-6 of the leaf length
-  moved.nodes(moved.elements[7][5], 2) += 1e-6 * h.leaf_length;
-  EXPECT_FALSE(fm::inversion_map(moved, "fixed", "moving").has_value());
-  auto clamped = m;  // a block set that is not the other's image
-  clamped.node_sets["fixed"].pop_back();
-  EXPECT_FALSE(fm::inversion_map(clamped, "fixed", "moving").has_value());
-  // a set is not its own image: the blocks swap
-  EXPECT_FALSE(fm::inversion_map(m, "fixed", "fixed").has_value());
-}
-
 TEST(HingeSymmetry, TheMirroredHalfEqualsTheSolvedOne) {
   // a mirror-symmetric hinge's −θ half taken from its +θ half against both halves solved, with
   // the support stiffness at ±10° (between checkpoints: solved from the one below) and ±8° (on one)
@@ -382,56 +358,17 @@ TEST(HingeSymmetry, TheMirroredHalfEqualsTheSolvedOne) {
   EXPECT_EQ(mirrored.support.front().matrix, Eigen::MatrixXd(S * mirrored.support.back().matrix * S));
 }
 
-TEST(HingeSymmetry, TheReflectedHalfOfTheSolidEqualsTheSolvedOne) {
-  // the 3-D TFCH (a middle leaf against two outer ones) is no mirror image of itself, but its own
-  // point reflection with the blocks swapped: its −θ half from the +θ half (fem/block_image.hpp)
-  // against both halves solved, with the support stiffness at ±7° (between checkpoints: solved
-  // at +7° and reflected) and ±5° (on one), for the free and the pinned block. The block's
-  // constraint step (onto_constraints) takes the moment to 1e-10; the tangent, the support
-  // stiffness and the element fields are the +θ state's, which that step moves by its tilt
-  // (the tetrahedra are not symmetric in z: the free block tilts by ~1e-5 rad), so they agree to
-  // what that moves them: 1e-8 of the stiffness, 1e-5 of the peak strain
-  for (const auto support : {ff::BlockSupport::free, ff::BlockSupport::pinned}) {
-    auto o = quick();
-    o.support = support;
-    o.angle_intervals = 2;
-    o.max_angle = 10 * deg;
-    o.mesh_3d = {5, 4, 2, 2.0};
-    o.newton.relative_tolerance = 1e-11;
-    o.newton.decrement_tolerance = 1e-26;
-    o.support_angles = {-7 * deg, -5 * deg, 0.0, 5 * deg, 7 * deg};
-    const auto h = fm::thesis_hinges()[0];
-    const auto reflected = ff::analyse_hinge<3>(h, pa2200(), E, nu, o);
-    o.symmetry = ff::Symmetry::ignore;
-    const auto solved = ff::analyse_hinge<3>(h, pa2200(), E, nu, o);
-    ASSERT_TRUE(reflected.converged) << reflected.message;
-    ASSERT_TRUE(solved.converged) << solved.message;
-    EXPECT_TRUE(reflected.reflected);
-    EXPECT_FALSE(reflected.mirrored);
-    EXPECT_FALSE(solved.reflected);
-    EXPECT_LT(reflected.stats.load_steps, solved.stats.load_steps);
-    EXPECT_LT(reflected.stats.condensations, solved.stats.condensations);
-    ASSERT_EQ(reflected.curve.size(), solved.curve.size());
-    const double M = std::abs(solved.curve.back().moment), K = solved.small_angle_stiffness;
-    const double shift = std::max(solved.curve.back().centre_shift, 1e-12);
-    for (std::size_t i = 0; i < solved.curve.size(); ++i) {
-      const auto &a = reflected.curve[i], &b = solved.curve[i];
-      EXPECT_DOUBLE_EQ(a.angle, b.angle) << i;
-      EXPECT_NEAR(a.moment, b.moment, 1e-10 * M) << i;
-      EXPECT_NEAR(a.tangent_stiffness, b.tangent_stiffness, 1e-8 * K) << i;
-      if (support == ff::BlockSupport::free) {
-        EXPECT_NEAR(a.translation.x(), b.translation.x(), 1e-9 * shift) << i;
-        EXPECT_NEAR(a.translation.y(), b.translation.y(), 1e-9 * shift) << i;
-        EXPECT_NEAR(a.centre_shift, b.centre_shift, 1e-9 * shift) << i;
-      }
-      EXPECT_NEAR(a.max_principal_strain, b.max_principal_strain, 1e-5 * solved.curve.back().max_principal_strain) << i;
-      EXPECT_NEAR(a.max_von_mises, b.max_von_mises, 1e-5 * solved.curve.back().max_von_mises) << i;
-    }
-    ASSERT_EQ(reflected.support.size(), solved.support.size());
-    for (std::size_t i = 0; i < solved.support.size(); ++i)
-      EXPECT_LT((reflected.support[i].matrix - solved.support[i].matrix).norm(), 1e-8 * solved.support[i].matrix.norm())
-          << "support at " << solved.support[i].angle / deg << " deg";
-    // the −θ support stiffness is not the +θ one: the reflection moves the block's coupling terms
-    EXPECT_GT((solved.support.front().matrix - solved.support.back().matrix).norm(), 1e-6 * solved.support.back().matrix.norm());
-  }
+TEST(HingeSymmetry, AHingeWhoseLeavesDifferIsSolvedOnBothSides) {
+  // the 3-D TFCH (a middle leaf against two outer ones) has no mirror image of itself: both
+  // halves of the stroke are solved, and they are not each other's image to the digit
+  auto o = quick();
+  o.angle_intervals = 1;
+  o.max_angle = 10 * deg;
+  o.mesh_3d = {5, 4, 2, 2.0};
+  const auto r = ff::analyse_hinge<3>(fm::thesis_hinges()[0], pa2200(), E, nu, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_FALSE(r.mirrored);
+  ASSERT_EQ(r.curve.size(), 3U);
+  EXPECT_NE(r.curve.front().moment, -r.curve.back().moment);
+  EXPECT_NEAR(r.curve.front().moment, -r.curve.back().moment, 1e-3 * std::abs(r.curve.back().moment));
 }
