@@ -1003,8 +1003,9 @@ TEST(Cli, ACachedStageIsReusedOnlyByTheBuildThatWroteIt) {
   const std::string args = "--quiet --out " + out.string() + " run --stages control --cache-dir " + cache.string();
   ASSERT_EQ(run(args).code, 0);
   const auto first = manifest_of(out);
-  // the build id is the SHA-256 of the executable
-  FILE* p = ::popen(("sha256sum " + std::string(FLEXGRIP_EXE)).c_str(), "r");
+  // the build id is the SHA-256 of the program that computes: flexgrip-core, which the launcher becomes
+  const fs::path core = fs::path(FLEXGRIP_EXE).parent_path() / "flexgrip-core";
+  FILE* p = ::popen(("sha256sum " + core.string()).c_str(), "r");
   std::array<char, 65> hex{};
   ASSERT_EQ(std::fread(hex.data(), 1, 64, p), 64u);
   ::pclose(p);
@@ -1014,15 +1015,16 @@ TEST(Cli, ACachedStageIsReusedOnlyByTheBuildThatWroteIt) {
   EXPECT_TRUE(again["stages"][0]["cached"].get<bool>());
   EXPECT_EQ(again["stages"][0]["cached_build"], first["build_id"]);
   EXPECT_NE(slurp(out / "report.md").find("| yes, build " + first["build_id"].get<std::string>().substr(0, 12)), std::string::npos);
-  // another build (the same program with other bytes) misses the entry and recomputes
-  const fs::path other = base / "flexgrip-rebuilt";
-  fs::copy_file(FLEXGRIP_EXE, other);
+  // another build (the same program with other bytes, beside its launcher) misses the entry and recomputes
+  const fs::path rebuilt_dir = base / "rebuilt";
+  fs::create_directories(rebuilt_dir);
+  fs::copy_file(FLEXGRIP_EXE, rebuilt_dir / "flexgrip");
+  fs::copy_file(core, rebuilt_dir / "flexgrip-core");
   {
-    std::ofstream f(other, std::ios::app | std::ios::binary);
+    std::ofstream f(rebuilt_dir / "flexgrip-core", std::ios::app | std::ios::binary);
     f << "another build";
   }
-  fs::permissions(other, fs::perms::owner_exec, fs::perm_options::add);
-  const auto r = run_exe(other.string(), args);
+  const auto r = run_exe((rebuilt_dir / "flexgrip").string(), args);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rebuilt = manifest_of(out);
   EXPECT_NE(rebuilt["build_id"], first["build_id"]);
