@@ -43,3 +43,5 @@ target_compile_definitions(bench_case_study PRIVATE FLEXGRIP_SOURCE_DIR="${PROJE
 
 add_executable(bench_continuum bench_continuum.cpp)
 target_link_libraries(bench_continuum PRIVATE flexgrip::study fmt::fmt flexgrip::warnings)
+add_executable(bench_tolerance bench_tolerance.cpp)
+target_link_libraries(bench_tolerance PRIVATE flexgrip::study fmt::fmt flexgrip::warnings)

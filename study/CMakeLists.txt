@@ -33,6 +33,8 @@ add_library(flexgrip_study
   scene.cpp
   mechanism_file.cpp
   study_keys.cpp
+  manufacturing.cpp
+  tolerance.cpp
   optimize.cpp)
 add_library(flexgrip::study ALIAS flexgrip_study)
 target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/flexgrip>

@@ -214,6 +214,7 @@ void validate(const Study& s) {
            std::string("expected ") + r.valid);
   if (s.mechanism) validate_mechanism(*s.mechanism);
   s.prony.validate("creep");
+  if (s.manufacturing) validate(*s.manufacturing, s.hinges);
   // a relaxation time of 5e-324 s stalled the hold's time integration; 1e10 s is three centuries
   for (std::size_t i = 0; i < s.prony.times.size(); ++i)
     within(fmt::format("creep.times[{}]", i), s.prony.times[i], 1e-6, 1e10, "s", "expected a relaxation time of 1 µs to 1e10 s");

@@ -12,6 +12,7 @@
 #include "mesh/hinge_geometry.hpp"
 #include "reduction/mechanism_description.hpp"
 #include "reduction/thesis_gripper.hpp"
+#include "study/manufacturing.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -76,10 +77,12 @@ struct Study {
   std::optional<reduction::MechanismDescription> mechanism;  ///< replaces the reconstructed thesis gripper
   fem::PronySeries prony = fem::assumed_pa2200_series();     ///< [creep]: the material's relaxation function
   std::string prony_source = "assumed";                      ///< "assumed" or where the series came from
-  blm::ParamVector x_bar;                                    ///< n_x, m
-  blm::ParamVector sigma;                                    ///< n_x, m
-  double force_bound = 15.35;                                ///< N
-  double mass = 0.15;                                        ///< kg
+  /// [manufacturing]: the print process's tolerances and rules (none: the design as drawn).
+  std::optional<Manufacturing> manufacturing;
+  blm::ParamVector x_bar;      ///< n_x, m
+  blm::ParamVector sigma;      ///< n_x, m
+  double force_bound = 15.35;  ///< N
+  double mass = 0.15;          ///< kg
   double safety_factor = 1.2;
   blm::InputVector u_nominal;   ///< n_u, N
   double actuator_min = 0.0;    ///< N

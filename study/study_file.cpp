@@ -447,7 +447,7 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
   Reader top(
       root, "", source,
       {"study", "material", "hinges", "springs", "gripper", "mechanism", "creep", "object", "inputs", "sensors", "confidence", "selection",
-       "monte_carlo", "calibrate", "sweep", "optimize"},  // [calibrate], [sweep] and [optimize] are read by their commands
+       "monte_carlo", "manufacturing", "calibrate", "sweep", "optimize"},  // [calibrate], [sweep] and [optimize] are read by their commands
       labels);
 
   {
@@ -584,6 +584,36 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
       if (!(s.prony.times[i] >= 1e-6 && s.prony.times[i] <= 1e10))
         r.fail(r.find("times"), "times[" + std::to_string(i) + "]",
                fmt::format("{:g} s is not valid; expected a relaxation time of 1 µs to 1e10 s", s.prony.times[i]));
+  }
+  if (top.raw().get("manufacturing")) {
+    Reader r = top.table("manufacturing", {"preset", "distribution", "thickness_tolerance", "thickness_offset", "height_tolerance",
+                                           "gap_tolerance", "modulus_scatter", "min_thickness", "min_gap", "min_fillet"});
+    Manufacturing m;
+    if (r.find("preset")) {
+      try {
+        m = manufacturing_preset(r.string("preset", std::nullopt));
+      } catch (const InputError& e) {
+        r.fail(r.find("preset"), "preset", e.detail());
+      }
+    }
+    const std::string shape =
+        r.string("distribution", std::string(m.shape == ToleranceShape::normal ? "normal" : "uniform"), {"uniform", "normal"});
+    m.shape = shape == "normal" ? ToleranceShape::normal : ToleranceShape::uniform;
+    m.thickness_tolerance = r.quantity("thickness_tolerance", Dimension::length, m.thickness_tolerance);
+    m.thickness_offset = r.quantity("thickness_offset", Dimension::length, m.thickness_offset);
+    m.height_tolerance = r.quantity("height_tolerance", Dimension::length, m.height_tolerance);
+    m.gap_tolerance = r.quantity("gap_tolerance", Dimension::length, m.gap_tolerance);
+    m.modulus_scatter = r.number("modulus_scatter", m.modulus_scatter);
+    m.rules.min_thickness = r.quantity("min_thickness", Dimension::length, m.rules.min_thickness);
+    m.rules.min_gap = r.quantity("min_gap", Dimension::length, m.rules.min_gap);
+    m.rules.min_fillet = r.quantity("min_fillet", Dimension::length, m.rules.min_fillet);
+    try {
+      validate(m, s.hinges);
+    } catch (const InputError& e) {  // "manufacturing.KEY: …" at the key's line
+      const std::string key = e.field().substr(std::string("manufacturing.").size());
+      r.fail(r.find(key), key, e.detail());
+    }
+    s.manufacturing = m;
   }
   if (top.raw().get("mechanism")) {
     s.mechanism = parse_mechanism(top.table("mechanism", {"slider", "object", "actuation", "object_rotation_support", "bodies", "hinges",
