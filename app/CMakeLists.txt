@@ -9,6 +9,7 @@ add_library(flexgrip_app
   fem_commands.cpp
   prbm_commands.cpp
   continuum_command.cpp
+  tolerance_command.cpp
   viz_commands.cpp
   creep_commands.cpp
   run_command.cpp

@@ -9,6 +9,7 @@
 #include "app/prbm_commands.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
+#include "app/tolerance_command.hpp"
 #include "app/viz_commands.hpp"
 
 #include <fmt/format.h>
@@ -68,6 +69,7 @@ const std::map<std::string, std::string>& command_examples() {
       {"sweep", "mpirun -np 2 flexgrip --out sweep-out sweep --sweep examples/sweep-thickness.toml"},
       {"optimize", "flexgrip --out optimize-out optimize"},
       {"reduction-error", "flexgrip reduction-error --samples 200"},
+      {"tolerance", "flexgrip tolerance --preset sls-pa12-feature --instances 1000"},
       {"verify", "flexgrip verify"},
       {"run", "flexgrip --progress run my-study.toml --out results"}};
   return examples;
@@ -263,6 +265,19 @@ int run_main(int argc, char** argv) {
                               "the path pull-out (thesis Fig. 15) at this actuator force both ways, e.g. \"20 N\": frictionless and at the "
                               "study's gripper.friction");
   reduction_error->add_option("--threads", rea.threads, "hinges linearised at once (0: one per core)")->check(CLI::Range(0, 64));
+
+  ToleranceArgs toa;
+  auto* tolerance = cli.add_subcommand(
+      "tolerance", "the design as printed: design rules, held/dropped/crushed over shape x print tolerances, which tolerance matters");
+  tolerance->add_option("--preset", toa.preset,
+                        "the print process (sls-pa12-feature, sls-pa12-wall, sls-pa12-structural) instead of the study's [manufacturing]");
+  tolerance->add_option("--instances", toa.instances, "printed grippers drawn")->capture_default_str();
+  tolerance->add_option("--objects", toa.objects, "objects per printed gripper")->capture_default_str();
+  tolerance->add_option("--seed", toa.seed, "seed of the draws")->capture_default_str();
+  tolerance->add_option("--threads", toa.threads, "printed grippers at once (0: one per core)")->check(CLI::Range(0, 64));
+  tolerance->add_option("--hinge-model", toa.hinge_model, "interpolated (FEM at 7 thicknesses per hinge) or solved (every print's own FEM)")
+      ->capture_default_str();
+  tolerance->add_option("--confidence", toa.confidence, "level of the interval on P(held)")->capture_default_str();
 
   auto* dataset = cli.add_subcommand("dataset", "print the BLM matrices in the thesis's Appendix C layout; --json gives a dataset file");
   HingesArgs ha;
@@ -497,8 +512,8 @@ int run_main(int argc, char** argv) {
     Context ctx = make_context(g, out, std::cerr,
                                // only the commands that use a BLM build one: a hinge, mesh or leaf is never refused by a grasp
                                !prbm->parsed() && !calibrate->parsed() && !pullout->parsed() && !validate->parsed() && !sweep->parsed() &&
-                                   !optimize->parsed() && !reduction_error->parsed() && !hinges->parsed() && !meshcmd->parsed() &&
-                                   !leaf->parsed() && !verify->parsed() && !creep->parsed());
+                                   !optimize->parsed() && !reduction_error->parsed() && !tolerance->parsed() && !hinges->parsed() &&
+                                   !meshcmd->parsed() && !leaf->parsed() && !verify->parsed() && !creep->parsed());
     const ExitCode rc = [&] {
       if (sensors->parsed()) return run_sensors(ctx, sa);
       if (control->parsed()) return run_control(ctx, ca);
@@ -524,6 +539,7 @@ int run_main(int argc, char** argv) {
       if (sweep->parsed()) return run_sweep(ctx, swa);
       if (optimize->parsed()) return run_optimize(ctx, opa);
       if (reduction_error->parsed()) return run_reduction_error(ctx, rea);
+      if (tolerance->parsed()) return run_tolerance(ctx, toa);
       return run_whole_study(ctx, rna);
     }();
     // only a result is printed: success, or "feasible": false (docs/exit-codes.md)

@@ -33,9 +33,10 @@ int main(int argc, char** argv) {
   for (int k = 0; k < runs; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = study::tolerance_study(s, o);
-    fmt::print("interpolated: {} instances x {} objects in {:.2f} s ({:.1f} ms per instance), {} hinge solves, P(held) {:.4f} [{:.4f}, {:.4f}]\n",
-               instances, objects, seconds_since(t0), 1e3 * seconds_since(t0) / instances, r.hinge_solves, r.p_held, r.interval.lower,
-               r.interval.upper);
+    fmt::print(
+        "interpolated: {} instances x {} objects in {:.2f} s ({:.1f} ms per instance), {} hinge solves, P(held) {:.4f} [{:.4f}, {:.4f}]\n",
+        instances, objects, seconds_since(t0), 1e3 * seconds_since(t0) / instances, r.hinge_solves, r.p_held, r.interval.lower,
+        r.interval.upper);
   }
   o.hinge_model = study::PrintedHingeModel::solved;
   o.instances = std::min(instances, 40);

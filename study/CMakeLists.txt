@@ -42,4 +42,4 @@ target_include_directories(flexgrip_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOU
 set_target_properties(flexgrip_study PROPERTIES EXPORT_NAME study)
 target_link_libraries(flexgrip_study
   PUBLIC flexgrip::blm flexgrip::mesh flexgrip::fem flexgrip::reduction flexgrip::viz flexgrip::errors nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt Ceres::ceres GSL::gsl NLopt::nlopt tomlplusplus::tomlplusplus yaml-cpp flexgrip::warnings)
+  PRIVATE Boost::headers fmt::fmt Ceres::ceres GSL::gsl NLopt::nlopt tomlplusplus::tomlplusplus yaml-cpp flexgrip::warnings)

@@ -39,12 +39,11 @@ void tolerance(const std::string& key, double v, double below, const std::string
 
 const std::vector<ManufacturingPreset>& manufacturing_presets() {
   static const std::vector<ManufacturingPreset> presets{
-      sls("sls-pa12-feature", "addema and HLH SLS design guides: features and pins >= 0.8 mm, ±0.3 mm, moving clearance 0.5 mm",
-          0.8 * mm, 0.5 * mm),
-      sls("sls-pa12-wall", "HLH SLS design tips: walls >= 0.7 mm (1 mm preferred), ±0.3 mm, mating clearance 0.5 mm", 0.7 * mm,
+      sls("sls-pa12-feature", "addema and HLH SLS design guides: features and pins >= 0.8 mm, ±0.3 mm, moving clearance 0.5 mm", 0.8 * mm,
           0.5 * mm),
-      sls("sls-pa12-structural", "Layer X PA12 SLS rules and IAM Rapid: structural walls >= 1.0 mm, moving parts 0.5 mm, ±0.3 mm",
-          1.0 * mm, 0.5 * mm),
+      sls("sls-pa12-wall", "HLH SLS design tips: walls >= 0.7 mm (1 mm preferred), ±0.3 mm, mating clearance 0.5 mm", 0.7 * mm, 0.5 * mm),
+      sls("sls-pa12-structural", "Layer X PA12 SLS rules and IAM Rapid: structural walls >= 1.0 mm, moving parts 0.5 mm, ±0.3 mm", 1.0 * mm,
+          0.5 * mm),
   };
   return presets;
 }
@@ -64,8 +63,7 @@ void validate(const Manufacturing& m, const std::vector<mesh::HingeGeometry>& hi
   tolerance("height_tolerance", m.height_tolerance, 1 * mm, tol);
   tolerance("gap_tolerance", m.gap_tolerance, 1 * mm, tol);
   if (!(std::abs(m.thickness_offset) < 1 * mm))
-    throw InputError("manufacturing.thickness_offset", in_mm(m.thickness_offset),
-                     "expected an offset within ±1 mm (thicker leaves: > 0)");
+    throw InputError("manufacturing.thickness_offset", in_mm(m.thickness_offset), "expected an offset within ±1 mm (thicker leaves: > 0)");
   tolerance("modulus_scatter", m.modulus_scatter, 0.5, "expected a relative scatter of 0 up to below 0.5 (50 %)", false);
   const std::string rule = "expected a size of 0 mm (no rule) up to below 10 mm";
   tolerance("min_thickness", m.rules.min_thickness, 10 * mm, rule);
@@ -73,15 +71,27 @@ void validate(const Manufacturing& m, const std::vector<mesh::HingeGeometry>& hi
   tolerance("min_fillet", m.rules.min_fillet, 10 * mm, rule);
   const std::string kind = m.shape == ToleranceShape::uniform ? "bound" : "3σ";
   for (const auto& h : hinges) {
+    // a rule no hinge of these outer sizes can meet (mesh::HingeGeometry's own limits)
+    if (m.rules.min_thickness >= 0.25 * h.leaf_length)
+      throw InputError("manufacturing.min_thickness", in_mm(m.rules.min_thickness),
+                       fmt::format("hinge {} cannot meet it: its {} leaves take at most {} (a quarter of their length)", h.id,
+                                   in_mm(h.leaf_length), in_mm(0.25 * h.leaf_length)));
+    if (2.0 * m.rules.min_gap >= h.height)
+      throw InputError("manufacturing.min_gap", in_mm(m.rules.min_gap),
+                       fmt::format("hinge {} cannot meet it: two such gaps leave no leaf of its {} height", h.id, in_mm(h.height)));
+    if (m.rules.min_fillet > 0.25 * h.leaf_length)
+      throw InputError("manufacturing.min_fillet", in_mm(m.rules.min_fillet),
+                       fmt::format("hinge {} cannot meet it: its fillets take at most {} (a quarter of the leaf length)", h.id,
+                                   in_mm(0.25 * h.leaf_length)));
     const double thinnest = h.thickness + m.thickness_offset - m.largest(m.thickness_tolerance);
     if (!(thinnest > 0.0))
       throw InputError("manufacturing.thickness_tolerance", in_mm(m.thickness_tolerance),
-                       fmt::format("hinge {}'s {} leaf would print {} thick at the {}; expected a tolerance that leaves every leaf",
-                                   h.id, in_mm(h.thickness), in_mm(thinnest), kind));
+                       fmt::format("hinge {}'s {} leaf would print {} thick at the {}; expected a tolerance that leaves every leaf", h.id,
+                                   in_mm(h.thickness), in_mm(thinnest), kind));
     if (h.leaf_gap - m.largest(m.gap_tolerance) < 0.0)
-      throw InputError("manufacturing.gap_tolerance", in_mm(m.gap_tolerance),
-                       fmt::format("hinge {}'s gap is {}; expected a tolerance ({}) no larger than every hinge's gap", h.id,
-                                   in_mm(h.leaf_gap), kind));
+      throw InputError(
+          "manufacturing.gap_tolerance", in_mm(m.gap_tolerance),
+          fmt::format("hinge {}'s gap is {}; expected a tolerance ({}) no larger than every hinge's gap", h.id, in_mm(h.leaf_gap), kind));
     if (!(h.height - 2.0 * (h.leaf_gap + m.largest(m.gap_tolerance)) - m.largest(m.height_tolerance) > 0.0))
       throw InputError("manufacturing.height_tolerance", in_mm(m.height_tolerance),
                        fmt::format("hinge {}'s leaves ({} high) would vanish; expected a smaller tolerance", h.id, in_mm(h.height)));

@@ -61,13 +61,14 @@ struct ManufacturingPreset {
 /// tolerance, a tolerance of 1 mm or more (a size error, not a tolerance), a modulus scatter of
 /// 50 % or more, or a rule of 10 mm or more; and, against `hinges`, a tolerance under which a
 /// printed leaf could vanish or a gap turn negative (nominal + offset − largest deviation ≤ 0,
-/// naming the hinge).
+/// naming the hinge), or a rule no hinge of its length and height can meet (a leaf of L/4 or
+/// more, two gaps of the height, a fillet beyond L/4).
 void validate(const Manufacturing& m, const std::vector<mesh::HingeGeometry>& hinges);
 
 /// One hinge size below a design rule.
 struct RuleViolation {
   int hinge = 0;
-  std::string rule;  ///< "min_thickness", "min_gap" or "min_fillet"
+  std::string rule;                 ///< "min_thickness", "min_gap" or "min_fillet"
   double value = 0.0, limit = 0.0;  ///< m
   /// "hinge 3: leaf 0.79 mm < min_thickness 0.8 mm"
   [[nodiscard]] std::string text() const;

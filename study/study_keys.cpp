@@ -101,6 +101,17 @@ class Slots {
     for (std::size_t i = 0; i < s.prony.weights.size(); ++i)
       real(fmt::format("creep.weights[{}]", i + 1), std::nullopt, s.prony.weights[i]);
     if (s.mechanism) mechanism(*s.mechanism);
+    if (s.manufacturing) {
+      auto& process = *s.manufacturing;
+      real("manufacturing.thickness_tolerance", Dimension::length, process.thickness_tolerance);
+      real("manufacturing.thickness_offset", Dimension::length, process.thickness_offset);
+      real("manufacturing.height_tolerance", Dimension::length, process.height_tolerance);
+      real("manufacturing.gap_tolerance", Dimension::length, process.gap_tolerance);
+      real("manufacturing.modulus_scatter", std::nullopt, process.modulus_scatter);
+      real("manufacturing.min_thickness", Dimension::length, process.rules.min_thickness);
+      real("manufacturing.min_gap", Dimension::length, process.rules.min_gap);
+      real("manufacturing.min_fillet", Dimension::length, process.rules.min_fillet);
+    }
     vector("object.x_bar", Dimension::length, s.x_bar);
     vector("object.sigma", Dimension::length, s.sigma);
     if (s.sigma.size() > 0 && (s.sigma.array() == s.sigma(0)).all()) {  // a file may give one σ for every coordinate

@@ -9,9 +9,9 @@
 #include "study/stages.hpp"
 #include "study/sweep.hpp"
 
-#include <Eigen/QR>
 #include <fmt/format.h>
-#include <gsl/gsl_cdf.h>
+#include <Eigen/QR>
+#include <boost/math/special_functions/beta.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -32,8 +32,9 @@ BinomialInterval clopper_pearson(double k, double n, double confidence) {
     throw InputError("confidence", fmt::format("{:g}", confidence), "expected a level in (0, 1), e.g. 0.95");
   const double alpha = 1.0 - confidence;
   BinomialInterval out;
-  out.lower = k <= 0.0 ? 0.0 : gsl_cdf_beta_Pinv(alpha / 2.0, k, n - k + 1.0);
-  out.upper = k >= n ? 1.0 : gsl_cdf_beta_Pinv(1.0 - alpha / 2.0, k + 1.0, n - k);
+  // (Boost.Math's inverse of the regularised incomplete beta; GSL's fails to converge near p = 1 at large n)
+  out.lower = k <= 0.0 ? 0.0 : boost::math::ibeta_inv(k, n - k + 1.0, alpha / 2.0);
+  out.upper = k >= n ? 1.0 : boost::math::ibeta_inv(k + 1.0, n - k, 1.0 - alpha / 2.0);
   return out;
 }
 
@@ -134,7 +135,8 @@ class ThicknessInterpolant {
           mesh::HingeGeometry h = s.hinges[i];
           h.thickness = nodes_[i][static_cast<std::size_t>(j)];
           const fem::HingeResponse r = cache.response(s, h, HingeModelKind::plane);
-          if (!r.converged) throw NoConvergence(fmt::format("hinge {} at a printed thickness of {:g} mm: {}", h.id, 1e3 * h.thickness, r.message));
+          if (!r.converged)
+            throw NoConvergence(fmt::format("hinge {} at a printed thickness of {:g} mm: {}", h.id, 1e3 * h.thickness, r.message));
           models_[i][static_cast<std::size_t>(j)] = reduction::hinge_model_from_fem(r);
         } catch (...) {
           const std::lock_guard lock(failure_mutex);
@@ -297,7 +299,8 @@ ToleranceResult tolerance_study(const Study& s, const ToleranceOptions& o) {
   if (!s.manufacturing)
     throw InputError("manufacturing", "missing", "expected a [manufacturing] table (a preset or tolerances; docs/manufacturing.md)");
   if (s.hinges.empty() || s.gripper.hinge_model != "fem")
-    throw InputError("hinges", "none printed", "expected TFCH hinges with gripper.hinge_model = \"fem\" (the tolerances act on their leaves)");
+    throw InputError("hinges", "none printed",
+                     "expected TFCH hinges with gripper.hinge_model = \"fem\" (the tolerances act on their leaves)");
   if (s.gripper.hinge_width_correction)
     throw InputError("gripper.hinge_width_correction", "true", "expected false: the printed instances run on the 2-D hinge models");
   if (o.instances < 1 || o.instances > 1000000) throw InputError("instances", std::to_string(o.instances), "expected 1 to 1000000");

@@ -42,7 +42,7 @@ struct ToleranceOptions {
   std::uint64_t seed = 11;
   int threads = 0;  ///< 0: one per core
   PrintedHingeModel hinge_model = PrintedHingeModel::interpolated;
-  int thickness_nodes = 7;  ///< nodes of the interpolant, 3..15
+  int thickness_nodes = 7;   ///< nodes of the interpolant, 3..15
   double confidence = 0.95;  ///< of the interval on P(held)
   /// Only instances first..first+count−1 (an MPI rank's share): the draws of instance i do not
   /// depend on which are run. count < 0: all from first.
@@ -56,9 +56,9 @@ struct PrintedGripper {
   std::vector<double> thickness, height, gap;  ///< per TFCH hinge (study order): the draw, m (offset not included)
   double modulus_factor = 1.0;                 ///< E/E_nominal
   int held = 0, crushed = 0, dropped = 0, infeasible = 0, failed = 0;
-  double mean_external_force = 0.0;  ///< mean f_e the control law allowed on its objects, N
+  double mean_external_force = 0.0;    ///< mean f_e the control law allowed on its objects, N
   std::vector<double> contact_forces;  ///< the instance's frictionless nominal grasp at x̄, ū (its f̄), N
-  std::string error;                 ///< empty: its PRBM had a nominal grasp (else every object counts as failed)
+  std::string error;                   ///< empty: its PRBM had a nominal grasp (else every object counts as failed)
 };
 
 /// What share of the variance of the instances' held fraction one tolerance explains.
@@ -77,9 +77,9 @@ struct VarianceShare {
 struct ToleranceResult {
   Manufacturing process;
   std::vector<RuleViolation> violations;
-  std::vector<int> hinge_ids;  ///< the TFCH hinges, in the order of PrintedGripper's vectors
-  int objects = 0;           ///< per instance
-  int instances_total = 0;   ///< of the whole study (options.instances)
+  std::vector<int> hinge_ids;             ///< the TFCH hinges, in the order of PrintedGripper's vectors
+  int objects = 0;                        ///< per instance
+  int instances_total = 0;                ///< of the whole study (options.instances)
   std::vector<PrintedGripper> instances;  ///< those run
   // the nominal design (as drawn), on the same control law
   int nominal_held = 0;
@@ -93,8 +93,8 @@ struct ToleranceResult {
   BinomialInterval interval;
   double confidence = 0.95;
   std::vector<double> external_force_quantiles;  ///< 5, 50, 95 % of the instances' mean f_e, N
-  std::vector<VarianceShare> shares;  ///< largest main effect first; empty with fewer than 10 instances per input
-  int hinge_solves = 0;  ///< 2-D FEM hinge solves
+  std::vector<VarianceShare> shares;             ///< largest main effect first; empty with fewer than 10 instances per input
+  int hinge_solves = 0;                          ///< 2-D FEM hinge solves
   double seconds = 0.0;
 };
 

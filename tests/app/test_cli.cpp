@@ -1422,3 +1422,31 @@ INSTANTIATE_TEST_SUITE_P(Examples, ShippedExample,
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
+
+TEST(Cli, TolerancePrintsTheRulesTheThesisBreaksAndHeldCountsThatAddUpToItsInterval) {
+  const auto r = run("--json tolerance --preset sls-pa12-feature --instances 24 --objects 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "flexgrip: warning: tolerance: 10 design-rule violations, the first hinge 1: gap 0 mm < min_gap 0.5 mm\n");
+  const auto j = nlohmann::json::parse(r.out);
+  std::vector<int> thin;
+  for (const auto& v : j["violations"])
+    if (v["rule"] == "min_thickness") thin.push_back(v["hinge"].get<int>());
+  EXPECT_EQ(thin, (std::vector<int>{3, 6, 7}));
+  long long held = 0, dropped = 0, crushed = 0;
+  for (const auto& p : j["printed"]) {
+    held += p["held"].get<int>();
+    dropped += p["dropped"].get<int>();
+    crushed += p["crushed"].get<int>();
+    EXPECT_LE(std::abs(p["thickness"][0].get<double>()), 3e-4);  // within the preset's ±0.3 mm
+  }
+  EXPECT_EQ(j["trials"].get<long long>(), 240);
+  EXPECT_EQ(j["held"].get<long long>(), held);
+  EXPECT_EQ(j["dropped"].get<long long>(), dropped);
+  EXPECT_EQ(j["crushed"].get<long long>(), crushed);
+  const double p = j["p_held"].get<double>();
+  EXPECT_DOUBLE_EQ(p, static_cast<double>(held) / 240.0);
+  EXPECT_LT(j["interval"]["lower"].get<double>(), p);
+  EXPECT_GT(j["interval"]["upper"].get<double>(), p);
+  // the print costs grasps the drawing holds: ±0.3 mm on 0.75–0.98 mm leaves
+  EXPECT_LT(p, j["nominal"]["held"].get<double>() / 10.0);
+}

@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <functional>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,8 +36,7 @@ std::string input_error(const std::function<void()>& f) {
 double binomial_tail(int k, int n, double p, bool upper) {
   double sum = 0.0;
   for (int j = upper ? k : 0; j <= (upper ? n : k); ++j)
-    sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(j + 1.0) - std::lgamma(n - j + 1.0) + j * std::log(p) +
-                    (n - j) * std::log1p(-p));
+    sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(j + 1.0) - std::lgamma(n - j + 1.0) + j * std::log(p) + (n - j) * std::log1p(-p));
   return sum;
 }
 
@@ -51,7 +50,7 @@ TEST(ClopperPearson, EachBoundLeavesExactlyHalfTheMissedConfidenceInItsBinomialT
       SCOPED_TRACE(testing::Message() << k << " of " << n);
       if (k > 0) {
         EXPECT_NEAR(binomial_tail(k, n, ci.lower, true), alpha / 2, 1e-10);  // P(X ≥ k | p = lower)
-      } else {  // the closed forms at the ends: (α/2)^(1/n)
+      } else {                                                               // the closed forms at the ends: (α/2)^(1/n)
         EXPECT_EQ(ci.lower, 0.0);
         EXPECT_NEAR(ci.upper, 1.0 - std::pow(alpha / 2, 1.0 / n), 1e-12);
       }
@@ -104,15 +103,17 @@ TEST(ManufacturingTable, APresetIsReadWithItsKeysOverriddenAndEveryRefusalNamesI
   EXPECT_EQ(input_error([&] { (void)with("thickness_tolerance = \"-0.1 mm\"\n"); }),
             line(1) + "thickness_tolerance: -0.1 mm is not valid; expected a tolerance of 0 mm up to below 1 mm");
   EXPECT_EQ(input_error([&] { (void)with("preset = \"sls-magic\"\n"); }),
-            line(1) + "preset: \"sls-magic\" is not valid; expected one of the presets \"sls-pa12-feature\", \"sls-pa12-wall\", "
-                      "\"sls-pa12-structural\" (docs/manufacturing.md)");
+            line(1) +
+                "preset: \"sls-magic\" is not valid; expected one of the presets \"sls-pa12-feature\", \"sls-pa12-wall\", "
+                "\"sls-pa12-structural\" (docs/manufacturing.md)");
   EXPECT_EQ(input_error([&] { (void)with("thickness_tolerance = \"0.8 mm\"\n"); }),
             line(1) +
                 "thickness_tolerance: 0.8 mm is not valid; hinge 3's 0.79 mm leaf would print -0.01 mm thick at the bound; expected a "
                 "tolerance that leaves every leaf");
   EXPECT_EQ(input_error([&] { (void)with("gap_tolerance = \"0.1 mm\"\n"); }),
-            line(1) + "gap_tolerance: 0.1 mm is not valid; hinge 1's gap is 0 mm; expected a tolerance (bound) no larger than every "
-                      "hinge's gap");
+            line(1) +
+                "gap_tolerance: 0.1 mm is not valid; hinge 1's gap is 0 mm; expected a tolerance (bound) no larger than every "
+                "hinge's gap");
   // the same refusal for a study built in C++ (validate on the struct), without the file's line
   study::Study built = thesis();
   built.manufacturing = study::manufacturing_preset("sls-pa12-wall");
