@@ -22,7 +22,8 @@ std::string process_text(const study::Manufacturing& m) {
   std::string t = fmt::format("{}{}: leaf thickness {}{}", m.preset.empty() ? "" : "preset " + m.preset + ", ",
                               uniform ? "uniform" : "normal (truncated at 3σ)", pm, mm(m.thickness_tolerance));
   if (m.thickness_offset != 0.0) t += fmt::format(" offset {:+g} mm", 1e3 * m.thickness_offset);
-  t += fmt::format(", height {}{}, gap {}{}, E {}{:g} %", pm, mm(m.height_tolerance), pm, mm(m.gap_tolerance), pm, 100.0 * m.modulus_scatter);
+  t += fmt::format(", height {}{}, gap {}{}, E {}{:g} %", pm, mm(m.height_tolerance), pm, mm(m.gap_tolerance), pm,
+                   100.0 * m.modulus_scatter);
   return t;
 }
 
@@ -31,9 +32,10 @@ std::string process_text(const study::Manufacturing& m) {
 ToleranceReport tolerance_report(const study::ToleranceResult& r) {
   const auto instances = static_cast<long long>(r.instances.size());
   std::string md = "# The design as printed\n\n";
-  md += fmt::format("Process: {}. Each printed gripper draws every hinge's sizes and its modulus; its hinge models come from "
-                    "the 2-D FEM ({} hinge solves); the robot runs the design's own regenerated BLM, sensors and prior on it.\n\n",
-                    process_text(r.process), r.hinge_solves);
+  md += fmt::format(
+      "Process: {}. Each printed gripper draws every hinge's sizes and its modulus; its hinge models come from "
+      "the 2-D FEM ({} hinge solves); the robot runs the design's own regenerated BLM, sensors and prior on it.\n\n",
+      process_text(r.process), r.hinge_solves);
   md += "## Design rules\n\n";
   const auto& rules = r.process.rules;
   md += fmt::format("Smallest leaf {}, gap between crossing leaves {}, fillet {} (0: no rule).\n\n", mm(rules.min_thickness),
@@ -57,9 +59,12 @@ ToleranceReport tolerance_report(const study::ToleranceResult& r) {
       "correlated, design effect {:.1f}).\n",
       percent(r.p_held), 100.0 * r.confidence, percent(r.interval.lower), percent(r.interval.upper),
       static_cast<double>(r.trials) / r.design_effect, r.design_effect);
+  md += fmt::format("As drawn, {} of its {} objects are held ([{}, {}]).\n", r.nominal_held, r.objects, percent(r.nominal_interval.lower),
+                    percent(r.nominal_interval.upper));
   if (r.external_force_quantiles.size() == 3)
-    md += fmt::format("The pull-out force the control law allows, mean per printed gripper: {:.2f} N (5 %), {:.2f} N (median), {:.2f} N (95 %).\n",
-                      r.external_force_quantiles[0], r.external_force_quantiles[1], r.external_force_quantiles[2]);
+    md += fmt::format(
+        "The pull-out force the control law allows, mean per printed gripper: {:.2f} N (5 %), {:.2f} N (median), {:.2f} N (95 %).\n",
+        r.external_force_quantiles[0], r.external_force_quantiles[1], r.external_force_quantiles[2]);
   int unsolved = 0;
   for (const auto& p : r.instances) unsolved += !p.error.empty();
   if (unsolved > 0) md += fmt::format("{} printed grippers found no nominal grasp (every object counted as no equilibrium).\n", unsolved);
@@ -67,16 +72,19 @@ ToleranceReport tolerance_report(const study::ToleranceResult& r) {
   if (r.shares.empty()) {
     md += "Too few printed grippers to tell (10 per tolerance are needed).\n";
   } else {
-    md += "Share of the variance of a printed gripper's held fraction: the main effect (first-order Sobol index from the instances; "
-          "about ±0.02 of noise at 1 000) and the part a linear model sees.\n\n";
+    md +=
+        "Share of the variance of a printed gripper's held fraction: the main effect (first-order Sobol index from the instances; "
+        "about ±0.02 of noise at 1 000) and the part a linear model sees.\n\n";
     Table s({"tolerance", "main effect", "linear", "held per σ"});
-    for (const auto& v : r.shares) s.add_row({v.name, fixed(v.main_effect, 3), fixed(v.linear, 3), fmt::format("{:+.1f} %", 100.0 * v.slope)});
+    for (const auto& v : r.shares)
+      s.add_row({v.name, fixed(v.main_effect, 3), fixed(v.linear, 3), fmt::format("{:+.1f} %", 100.0 * v.slope)});
     md += s.markdown();
   }
   json violations = json::array();
   for (const auto& v : r.violations) violations.push_back({{"hinge", v.hinge}, {"rule", v.rule}, {"value", v.value}, {"limit", v.limit}});
   json shares = json::array();
-  for (const auto& v : r.shares) shares.push_back({{"name", v.name}, {"main_effect", v.main_effect}, {"linear", v.linear}, {"slope", v.slope}});
+  for (const auto& v : r.shares)
+    shares.push_back({{"name", v.name}, {"main_effect", v.main_effect}, {"linear", v.linear}, {"slope", v.slope}});
   json printed = json::array();
   for (const auto& p : r.instances)
     printed.push_back({{"index", p.index},
@@ -93,35 +101,40 @@ ToleranceReport tolerance_report(const study::ToleranceResult& r) {
                        {"contact_forces", p.contact_forces},
                        {"error", p.error}});
   const auto& m = r.process;
-  json j = {{"units", {{"lengths", "m"}, {"forces", "N"}, {"probabilities", "fraction"}}},
-            {"process",
-             {{"preset", m.preset},
-              {"distribution", m.shape == study::ToleranceShape::uniform ? "uniform" : "normal"},
-              {"thickness_tolerance", m.thickness_tolerance},
-              {"thickness_offset", m.thickness_offset},
-              {"height_tolerance", m.height_tolerance},
-              {"gap_tolerance", m.gap_tolerance},
-              {"modulus_scatter", m.modulus_scatter},
-              {"rules", {{"min_thickness", rules.min_thickness}, {"min_gap", rules.min_gap}, {"min_fillet", rules.min_fillet}}}}},
-            {"violations", violations},
-            {"hinge_ids", r.hinge_ids},
-            {"objects", r.objects},
-            {"instances", instances},
-            {"nominal", {{"held", r.nominal_held}, {"contact_forces", r.nominal_contact_forces}}},
-            {"trials", r.trials},
-            {"held", r.held},
-            {"crushed", r.crushed},
-            {"dropped", r.dropped},
-            {"infeasible", r.infeasible},
-            {"failed", r.failed},
-            {"p_held", r.p_held},
-            {"interval", {{"confidence", r.confidence}, {"lower", r.interval.lower}, {"upper", r.interval.upper}}},
-            {"design_effect", r.design_effect},
-            {"external_force_quantiles", {{"p05", r.external_force_quantiles.at(0)}, {"p50", r.external_force_quantiles.at(1)}, {"p95", r.external_force_quantiles.at(2)}}},
-            {"shares", shares},
-            {"hinge_solves", r.hinge_solves},
-            {"seconds", r.seconds},
-            {"printed", printed}};
+  json j = {
+      {"units", {{"lengths", "m"}, {"forces", "N"}, {"probabilities", "fraction"}}},
+      {"process",
+       {{"preset", m.preset},
+        {"distribution", m.shape == study::ToleranceShape::uniform ? "uniform" : "normal"},
+        {"thickness_tolerance", m.thickness_tolerance},
+        {"thickness_offset", m.thickness_offset},
+        {"height_tolerance", m.height_tolerance},
+        {"gap_tolerance", m.gap_tolerance},
+        {"modulus_scatter", m.modulus_scatter},
+        {"rules", {{"min_thickness", rules.min_thickness}, {"min_gap", rules.min_gap}, {"min_fillet", rules.min_fillet}}}}},
+      {"violations", violations},
+      {"hinge_ids", r.hinge_ids},
+      {"objects", r.objects},
+      {"instances", instances},
+      {"nominal",
+       {{"held", r.nominal_held},
+        {"interval", {{"lower", r.nominal_interval.lower}, {"upper", r.nominal_interval.upper}}},
+        {"contact_forces", r.nominal_contact_forces}}},
+      {"trials", r.trials},
+      {"held", r.held},
+      {"crushed", r.crushed},
+      {"dropped", r.dropped},
+      {"infeasible", r.infeasible},
+      {"failed", r.failed},
+      {"p_held", r.p_held},
+      {"interval", {{"confidence", r.confidence}, {"lower", r.interval.lower}, {"upper", r.interval.upper}}},
+      {"design_effect", r.design_effect},
+      {"external_force_quantiles",
+       {{"p05", r.external_force_quantiles.at(0)}, {"p50", r.external_force_quantiles.at(1)}, {"p95", r.external_force_quantiles.at(2)}}},
+      {"shares", shares},
+      {"hinge_solves", r.hinge_solves},
+      {"seconds", r.seconds},
+      {"printed", printed}};
   return {md, j.dump(2)};
 }
 
@@ -129,8 +142,9 @@ ExitCode run_tolerance(Context& ctx, const ToleranceArgs& a) {
   study::Study s = ctx.study;
   if (a.preset) s.manufacturing = study::manufacturing_preset(*a.preset, "--preset");
   if (!s.manufacturing)
-    throw InputError("--preset", "none", "the study has no [manufacturing] table; name a preset (sls-pa12-feature, sls-pa12-wall, "
-                                         "sls-pa12-structural) or add the table (docs/manufacturing.md)");
+    throw InputError("--preset", "none",
+                     "the study has no [manufacturing] table; name a preset (sls-pa12-feature, sls-pa12-wall, "
+                     "sls-pa12-structural) or add the table (docs/manufacturing.md)");
   study::ToleranceOptions o;
   o.instances = a.instances;
   o.objects = a.objects;

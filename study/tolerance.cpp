@@ -334,6 +334,7 @@ ToleranceResult tolerance_study(const Study& s, const ToleranceOptions& o) {
   const blm::BlmModel& controller = nominal.regenerated();
   const GraspCheckOptions grasp = grasp_check_options(s, o.objects);
   r.nominal_held = nominal.grasp().held;
+  r.nominal_interval = clopper_pearson(r.nominal_held, o.objects, o.confidence);
   for (Eigen::Index c = 0; c < nominal.nominal().contact_forces.size(); ++c)
     r.nominal_contact_forces.push_back(nominal.nominal().contact_forces(c));
 

@@ -83,6 +83,7 @@ struct ToleranceResult {
   std::vector<PrintedGripper> instances;  ///< those run
   // the nominal design (as drawn), on the same control law
   int nominal_held = 0;
+  BinomialInterval nominal_interval;           ///< Clopper–Pearson on nominal_held of `objects`
   std::vector<double> nominal_contact_forces;  ///< f̄ of the design as drawn, N
   // over all instances run × objects
   long long trials = 0, held = 0, crushed = 0, dropped = 0, infeasible = 0, failed = 0;
