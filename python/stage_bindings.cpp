@@ -4,6 +4,7 @@
 
 #include "study/continuum.hpp"
 #include "study/dataset_file.hpp"
+#include "study/tolerance.hpp"
 
 #include <nlohmann/json.hpp>
 #include "blm/control_law.hpp"
@@ -628,6 +629,82 @@ void bind_summary(py::module_& m) {
       "a dict of the results by stage name and 'summary'. flexgrip.run wraps it.");
 }
 
+/// study::tolerance_study: the design as printed.
+void bind_tolerance(py::module_& m) {
+  py::class_<study::BinomialInterval>(m, "BinomialInterval")
+      .def_readonly("lower", &study::BinomialInterval::lower)
+      .def_readonly("upper", &study::BinomialInterval::upper);
+  m.def("clopper_pearson", &study::clopper_pearson, py::arg("successes"), py::arg("trials"), py::arg("confidence") = 0.95,
+        "The exact (Clopper-Pearson) interval on a probability.");
+  py::class_<study::RuleViolation>(m, "RuleViolation", "One hinge size below a design rule, m.")
+      .def_readonly("hinge", &study::RuleViolation::hinge)
+      .def_readonly("rule", &study::RuleViolation::rule)
+      .def_readonly("value", &study::RuleViolation::value)
+      .def_readonly("limit", &study::RuleViolation::limit)
+      .def("__str__", &study::RuleViolation::text);
+  m.def("check_design_rules", &study::check_design_rules, py::arg("hinges"), py::arg("rules"),
+        "Every hinge's leaf thickness, gap and fillet against the rules.");
+  py::class_<study::PrintedGripper>(m, "PrintedGripper", "One printed instance: its deviations (m) and its grasps.")
+      .def_readonly("index", &study::PrintedGripper::index)
+      .def_readonly("thickness", &study::PrintedGripper::thickness)
+      .def_readonly("height", &study::PrintedGripper::height)
+      .def_readonly("gap", &study::PrintedGripper::gap)
+      .def_readonly("modulus_factor", &study::PrintedGripper::modulus_factor)
+      .def_readonly("held", &study::PrintedGripper::held)
+      .def_readonly("crushed", &study::PrintedGripper::crushed)
+      .def_readonly("dropped", &study::PrintedGripper::dropped)
+      .def_readonly("infeasible", &study::PrintedGripper::infeasible)
+      .def_readonly("failed", &study::PrintedGripper::failed)
+      .def_readonly("mean_external_force", &study::PrintedGripper::mean_external_force, "N")
+      .def_readonly("contact_forces", &study::PrintedGripper::contact_forces, "its f_bar, N")
+      .def_readonly("error", &study::PrintedGripper::error);
+  py::class_<study::VarianceShare>(m, "VarianceShare")
+      .def_readonly("name", &study::VarianceShare::name)
+      .def_readonly("main_effect", &study::VarianceShare::main_effect, "first-order Sobol index")
+      .def_readonly("linear", &study::VarianceShare::linear)
+      .def_readonly("slope", &study::VarianceShare::slope, "held fraction per standard deviation");
+  py::class_<study::ToleranceResult>(m, "ToleranceResult", "The design as printed (`flexgrip tolerance`).")
+      .def_readonly("process", &study::ToleranceResult::process)
+      .def_readonly("violations", &study::ToleranceResult::violations)
+      .def_readonly("hinge_ids", &study::ToleranceResult::hinge_ids)
+      .def_readonly("objects", &study::ToleranceResult::objects)
+      .def_readonly("instances", &study::ToleranceResult::instances)
+      .def_readonly("nominal_held", &study::ToleranceResult::nominal_held)
+      .def_readonly("nominal_contact_forces", &study::ToleranceResult::nominal_contact_forces)
+      .def_readonly("trials", &study::ToleranceResult::trials)
+      .def_readonly("held", &study::ToleranceResult::held)
+      .def_readonly("crushed", &study::ToleranceResult::crushed)
+      .def_readonly("dropped", &study::ToleranceResult::dropped)
+      .def_readonly("p_held", &study::ToleranceResult::p_held)
+      .def_readonly("interval", &study::ToleranceResult::interval)
+      .def_readonly("design_effect", &study::ToleranceResult::design_effect)
+      .def_readonly("external_force_quantiles", &study::ToleranceResult::external_force_quantiles, "5, 50, 95 %, N")
+      .def_readonly("shares", &study::ToleranceResult::shares)
+      .def_readonly("hinge_solves", &study::ToleranceResult::hinge_solves)
+      .def_readonly("seconds", &study::ToleranceResult::seconds);
+  m.def(
+      "tolerance",
+      [](const study::Study& s, int instances, int objects, std::uint64_t seed, int threads, const std::string& hinge_model) {
+        study::ToleranceOptions o;
+        o.instances = instances;
+        o.objects = objects;
+        o.seed = seed;
+        o.threads = threads;
+        if (hinge_model == "interpolated")
+          o.hinge_model = study::PrintedHingeModel::interpolated;
+        else if (hinge_model == "solved")
+          o.hinge_model = study::PrintedHingeModel::solved;
+        else
+          throw InputError("hinge_model", "\"" + hinge_model + "\"", "expected \"interpolated\" or \"solved\"");
+        py::gil_scoped_release free;
+        return study::tolerance_study(s, o);
+      },
+      py::arg("study"), py::arg("instances") = 1000, py::arg("objects") = 200, py::arg("seed") = 11, py::arg("threads") = 0,
+      py::arg("hinge_model") = "interpolated",
+      "Printed instances of the study's design drawn from its manufacturing process, each under the design's own control "
+      "law on sampled objects: P(held) with a Clopper-Pearson interval, which tolerance matters (`flexgrip tolerance`).");
+}
+
 }  // namespace
 
 void bind_stages(py::module_& m) {
@@ -636,6 +713,7 @@ void bind_stages(py::module_& m) {
   bind_gripper(m);
   bind_creep(m);
   bind_reduction_error(m);
+  bind_tolerance(m);
   bind_summary(m);
 }
 

@@ -199,6 +199,29 @@ void bind_study(py::module_& m) {
           "friction", [](const study::Gripper& c) { return c.friction; }, finite_field(&study::Gripper::friction, "gripper.friction"),
           "Coulomb coefficient at the contacts");
 
+  py::class_<study::DesignRules>(m, "DesignRules", "The smallest sizes a print service makes reliably, m (0: no rule).")
+      .def(py::init<>())
+      .def_readwrite("min_thickness", &study::DesignRules::min_thickness)
+      .def_readwrite("min_gap", &study::DesignRules::min_gap)
+      .def_readwrite("min_fillet", &study::DesignRules::min_fillet);
+  py::class_<study::Manufacturing> mf(m, "Manufacturing",
+                                      "The print process ([manufacturing], docs/manufacturing.md): tolerances per hinge, SI; "
+                                      "checked by Study.set and by every stage, as a study file's.");
+  mf.def(py::init<>())
+      .def_readwrite("preset", &study::Manufacturing::preset)
+      .def_readwrite("thickness_tolerance", &study::Manufacturing::thickness_tolerance, "per hinge: bound (uniform) or sigma, m")
+      .def_readwrite("thickness_offset", &study::Manufacturing::thickness_offset, "systematic, m")
+      .def_readwrite("height_tolerance", &study::Manufacturing::height_tolerance, "m")
+      .def_readwrite("gap_tolerance", &study::Manufacturing::gap_tolerance, "m")
+      .def_readwrite("modulus_scatter", &study::Manufacturing::modulus_scatter, "relative")
+      .def_readwrite("rules", &study::Manufacturing::rules);
+  enum_property(mf, "distribution", &study::Manufacturing::shape,
+                {{study::ToleranceShape::uniform, "uniform"}, {study::ToleranceShape::normal, "normal"}},
+                "each tolerance a +- bound (uniform) or a sigma (normal, truncated at 3 sigma)");
+  m.def(
+      "manufacturing_preset", [](const std::string& name) { return study::manufacturing_preset(name, "name"); }, py::arg("name"),
+      "A named print process: \"sls-pa12-feature\", \"sls-pa12-wall\" or \"sls-pa12-structural\".");
+
   py::class_<Study> s(m, "Study",
                       "A gripper study (study/study.hpp): material, hinges, gripper, object, sensors, creep and control "
                       "options, SI throughout. Vectors (x_bar, sigma, u_nominal, link_lengths) are replaced whole; the "
@@ -211,6 +234,12 @@ void bind_study(py::module_& m) {
       .def_readwrite("hinges", &Study::hinges)
       .def_readwrite("link_lengths", &Study::link_lengths, "m, thesis Table V (12 values)")
       .def_readwrite("gripper", &Study::gripper)
+      .def_property(
+          "manufacturing",
+          py::cpp_function([](Study& st) { return st.manufacturing ? &*st.manufacturing : nullptr; },
+                           py::return_value_policy::reference_internal),
+          [](Study& st, std::optional<study::Manufacturing> process) { st.manufacturing = std::move(process); },
+          "the print process (edited in place), or None: the design as drawn")
       .def_readwrite("x_bar", &Study::x_bar, "nominal object parameters, n_x, m")
       .def_readwrite("sigma", &Study::sigma, "their standard deviations, n_x, m")
       .def_property(

@@ -495,3 +495,36 @@ def test_reduction_error_is_the_commands_and_the_prbm_is_within_two_percent(cli)
     with pytest.raises(fg.InputError) as e:
         fg.reduction_error(s, samples=0)
     assert str(e.value).startswith('gripper.hinge_model: "table" is not valid; expected "fem"')
+
+
+def test_tolerance_is_the_commands_and_a_process_is_checked_on_the_struct(cli):
+    # the same printed instances through Python as through `flexgrip tolerance`; the process's
+    # ranges are checked by validate() on the struct, as the study file's are
+    s = fg.default_study()
+    s.manufacturing = fg.manufacturing_preset("sls-pa12-feature")
+    r = fg.tolerance(s, instances=12, objects=10)
+    j = cli.json("tolerance", "--preset", "sls-pa12-feature", "--instances", "12", "--objects", "10")
+    assert r.held == j["held"] and r.trials == j["trials"] == 120
+    assert r.interval.lower == pytest.approx(j["interval"]["lower"], rel=1e-12)
+    assert [p.held for p in r.instances] == [p["held"] for p in j["printed"]]
+    assert [str(v) for v in r.violations if v.rule == "min_thickness"] == [
+        "hinge 3: leaf 0.79 mm < min_thickness 0.8 mm",
+        "hinge 6: leaf 0.799 mm < min_thickness 0.8 mm",
+        "hinge 7: leaf 0.75 mm < min_thickness 0.8 mm",
+    ]
+    s.set("manufacturing.thickness_tolerance", "0.1 mm")  # a keyed value, as --set's
+    assert s.manufacturing.thickness_tolerance == pytest.approx(1e-4)
+    with pytest.raises(fg.InputError) as e:
+        s.set("manufacturing.thickness_tolerance", "-0.1 mm")
+    assert str(e.value) == ("manufacturing.thickness_tolerance: -0.1 mm is not valid; "
+                            "expected a tolerance of 0 mm up to below 1 mm")
+    s.manufacturing.modulus_scatter = 0.7  # edited in place: refused by the next stage
+    with pytest.raises(fg.InputError) as e:
+        fg.tolerance(s, instances=2, objects=2)
+    assert str(e.value) == ("manufacturing.modulus_scatter: 0.7 is not valid; "
+                            "expected a relative scatter of 0 up to below 0.5 (50 %)")
+    with pytest.raises(fg.InputError) as e:
+        fg.manufacturing_preset("sls-magic")
+    assert str(e.value).startswith('name: "sls-magic" is not valid; expected one of the presets')
+    ci = fg.clopper_pearson(3, 10)
+    assert (ci.lower, ci.upper) == pytest.approx((0.06674, 0.65245), abs=5e-5)
