@@ -1449,4 +1449,17 @@ TEST(Cli, TolerancePrintsTheRulesTheThesisBreaksAndHeldCountsThatAddUpToItsInter
   EXPECT_GT(j["interval"]["upper"].get<double>(), p);
   // the print costs grasps the drawing holds: ±0.3 mm on 0.75–0.98 mm leaves
   EXPECT_LT(p, j["nominal"]["held"].get<double>() / 10.0);
+  // two MPI ranks, each its share of the instances: the same result to the bit (but the time,
+  // and the interpolant's hinge solves, which each rank makes)
+  const auto m = run_exe("mpirun", "--allow-run-as-root --oversubscribe -np 2 " + std::string(FLEXGRIP_EXE) +
+                                       " --json tolerance --preset sls-pa12-feature --instances 24 --objects 10");
+  ASSERT_EQ(m.code, 0) << m.err;
+  auto jm = nlohmann::json::parse(m.out);
+  auto js = j;
+  EXPECT_EQ(jm["hinge_solves"].get<int>(), 2 * js["hinge_solves"].get<int>());
+  for (auto* x : {&jm, &js}) {
+    x->erase("seconds");
+    x->erase("hinge_solves");
+  }
+  EXPECT_EQ(jm.dump(), js.dump());
 }
