@@ -1,5 +1,7 @@
 #include "study/optimize.hpp"
 
+#include "study/tolerance.hpp"
+
 #include "errors/errors.hpp"
 #include "fem/threads.hpp"
 #include "study/models.hpp"
@@ -124,9 +126,26 @@ struct DesignEvaluator::Impl {
     d.model = linearise_nominal(b.study, b.mechanism, nominal);
     d.control = control_problem(b.study, d.model, sensors);
     d.optimum = d.control->solve();
-    if (grasps && problem.limits.min_held > 0.0)
-      d.grasps = study::check_grasps(b.gripper, d.model, nominal, b.study.prior(), b.study.sensors, grasp_options(b.study, sensors));
+    if (grasps && problem.limits.min_held > 0.0) {
+      if (problem.limits.print_instances > 0)
+        d.grasps = printed(b, d, sensors, fem::default_solve_threads());
+      else
+        d.grasps = study::check_grasps(b.gripper, d.model, nominal, b.study.prior(), b.study.sensors, grasp_options(b.study, sensors));
+    }
     return d;
+  }
+
+  /// The robust held constraint's samples: the design's printed instances under its own BLM, as
+  /// a grasp check's margins (instance after instance).
+  study::GraspCheck printed(const Built& b, const Downstream& d, const std::vector<int>& sensors, int threads) const {
+    const auto& lim = problem.limits;
+    const auto pm =
+        study::printed_margins(b.study, d.model, sensors, lim.print_instances, lim.print_objects, lim.print_seed, cache, threads);
+    study::GraspCheck g;
+    g.margins = pm.margins;
+    g.samples = static_cast<int>(pm.margins.size());
+    g.held = pm.held;
+    return g;
   }
 
   /// The samples that decide the held fraction: at least ⌈target·N⌉ of the N samples hold
@@ -204,11 +223,14 @@ struct DesignEvaluator::Impl {
       pt.held = static_cast<double>(d.grasps->held) / std::max(1, d.grasps->samples);
       // the requirement as it is: a CVaR of the margins, which implies held ≥ min_held and is stricter
       const std::size_t worst = deciding_samples(*d.grasps, lim.min_held).size();
-      pt.constraints.push_back({fmt::format("mean margin of the {} worst of {} grasps ≥ 0 (CVaR; implies held ≥ {:g} %)", worst,
-                                            d.grasps->samples, 100.0 * lim.min_held),
-                                "N",
-                                held_margin(*d.grasps, lim.min_held),
-                                {}});
+      const std::string grasps = lim.print_instances > 0 ? fmt::format("{} printed grasps ({} prints × {} objects)", d.grasps->samples,
+                                                                       lim.print_instances, lim.print_objects)
+                                                         : fmt::format("{} grasps", d.grasps->samples);
+      pt.constraints.push_back(
+          {fmt::format("mean margin of the {} worst of {} ≥ 0 (CVaR; implies held ≥ {:g} %)", worst, grasps, 100.0 * lim.min_held),
+           "N",
+           held_margin(*d.grasps, lim.min_held),
+           {}});
     }
   }
 
@@ -261,6 +283,12 @@ struct DesignEvaluator::Impl {
         // and noise, on each side
         const std::size_t k = pl.constraints.size();
         const auto side = [&](const Built& b, const Downstream& d) {
+          if (problem.limits.print_instances > 0) {  // the same prints and objects of the design at v ± Δ
+            const auto all = printed(b, d, sensors, 1).margins;
+            std::vector<double> deciding;
+            for (const int i : samples) deciding.push_back(all[static_cast<std::size_t>(i)]);
+            return mean_of(deciding);
+          }
           return mean_of(study::grasp_margins(b.gripper, d.model, d.nominal, b.study.prior(), b.study.sensors,
                                               grasp_options(b.study, sensors), *d0.grasps, samples));
         };

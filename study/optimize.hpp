@@ -25,6 +25,7 @@
 #include "study/sweep.hpp"
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -63,6 +64,13 @@ struct DesignLimits {
   /// stricter: a design may hold ≥ p and fail it. The constraint's name says so.
   double min_held = 0.95;
   int grasp_samples = 200;  ///< objects of the grasp check
+  /// Robust: > 0 takes the held constraint over shape × print uncertainty instead, the CVaR over
+  /// the joint samples of this many printed instances of each design (its study's
+  /// [manufacturing], the same draws at every design: study::printed_margins), `print_objects`
+  /// objects each, under the design's own BLM. 0: the design as drawn.
+  int print_instances = 0;
+  int print_objects = 20;
+  std::uint64_t print_seed = 11;  ///< `flexgrip tolerance`'s default: its first instances are these
 };
 
 struct DesignProblem {

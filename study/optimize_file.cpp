@@ -24,9 +24,10 @@ constexpr const char* geometry_names[] = {"length", "height", "thickness"};
 
 Parsed read_optimize(const toml::table* table, const std::string& source, const ValueLookup& value_of, const Study& s) {
   static const toml::table empty;
-  const Section top(table ? *table : empty, "optimize", source,
-                    {"objective", "algorithm", "geometry", "hinges", "range", "min_thickness", "min_strain_margin", "min_held",
-                     "grasp_samples", "min_k0", "max_k0", "max_evaluations", "tolerance", "sensors", "neighbour_step", "variables"});
+  const Section top(
+      table ? *table : empty, "optimize", source,
+      {"objective", "algorithm", "geometry", "hinges", "range", "min_thickness", "min_strain_margin", "min_held", "grasp_samples", "min_k0",
+       "max_k0", "max_evaluations", "tolerance", "sensors", "neighbour_step", "variables", "robust", "print_instances", "print_objects"});
   Parsed out;
   auto& p = out.problem;
   const std::string objective = top.string("objective", "pull_out");
@@ -65,9 +66,30 @@ Parsed read_optimize(const toml::table* table, const std::string& source, const 
   if (p.limits.min_k0 && p.limits.max_k0 && !(*p.limits.max_k0 > *p.limits.min_k0))
     top.fail(top.find("max_k0"), "max_k0",
              fmt::format("{:g} N·m/rad is not above min_k0 {:g} N·m/rad", *p.limits.max_k0, *p.limits.min_k0));
+  // robust: the held constraint over the study's printed instances, its design rules as bounds
+  bool robust = false;
+  if (const toml::node* n = top.find("robust")) {
+    if (!n->is_boolean()) top.fail(n, "robust", "expected true or false");
+    robust = n->as_boolean()->get();
+    if (robust && !s.manufacturing)
+      top.fail(n, "robust",
+               "true is not valid; the study has no [manufacturing] table to draw printed grippers from (docs/manufacturing.md)");
+    if (robust && p.limits.min_held <= 0.0)
+      top.fail(n, "robust", "true is not valid with min_held = 0: it is the held constraint over the prints");
+  }
+  if (robust) {
+    p.limits.print_instances = integer("print_instances", 20, 2, 10000);
+    p.limits.print_objects = integer("print_objects", 20, 1, 10000);
+  } else {
+    for (const char* k : {"print_instances", "print_objects"})
+      if (top.find(k)) top.fail(top.find(k), k, "is read with robust = true only");
+  }
   const DocumentValue length{0.0, "m", Dimension::length, 0, false};
-  const double min_thickness = top.value_in("min_thickness", length).value_or(0.7e-3);
+  double min_thickness = top.value_in("min_thickness", length).value_or(0.7e-3);
   if (!(min_thickness > 0.0)) top.fail(top.find("min_thickness"), "min_thickness", "must be > 0 mm");
+  // the print process's smallest leaf bounds every thickness too; a robust design starts on it
+  const bool rule = s.manufacturing && s.manufacturing->rules.min_thickness > min_thickness;
+  if (rule) min_thickness = s.manufacturing->rules.min_thickness;
   const std::string sensors = top.string("sensors", "keep");
   if (sensors == "place" || sensors == "joint") {
     p.place_sensors = true;
@@ -113,10 +135,19 @@ Parsed read_optimize(const toml::table* table, const std::string& source, const 
       study::DesignVariable d{key, v.unit, v.value, v.value * (1.0 - range), v.value * (1.0 + range)};
       if (g == "thickness") {
         const double floor = min_thickness / find_unit(v.unit)->factor;
-        if (v.value < floor)
+        if (v.value < floor && robust) {
+          d.start = floor;  // the study's leaf breaks the rule: the design starts on it
+          d.upper = std::max(d.upper, floor * (1.0 + range));
+        } else if (v.value < floor && rule) {
+          top.fail(nullptr, "geometry",
+                   fmt::format("hinge {} is {:g} {} thick, below manufacturing.min_thickness {:g} {}; thicken it or set robust = true "
+                               "(the design then starts on the rule)",
+                               id, v.value, v.unit, floor, v.unit));
+        } else if (v.value < floor) {
           top.fail(top.find("min_thickness"), "min_thickness",
                    fmt::format("hinge {} is {:g} {} thick, below the printable minimum {:g} {}; lower min_thickness or thicken it", id,
                                v.value, v.unit, floor, v.unit));
+        }
         d.lower = std::max(d.lower, floor);
       }
       p.variables.push_back(d);

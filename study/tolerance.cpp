@@ -198,7 +198,82 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+/// The grasp check of printed instance `p` of design `s` under the design's `controller` (with
+/// the interpolant's hinge models, or its own FEM's from `ro`'s cache): `p`'s counts and contact
+/// forces filled in; a PRBM without a nominal grasp recorded in `p.error`, every object failed.
+GraspCheck grasp_printed(const Study& s, const Manufacturing& m, PrintedGripper& p, const ThicknessInterpolant* interpolant,
+                         const RunOptions& ro, const blm::BlmModel& controller, const GraspCheckOptions& grasp, int objects) {
+  try {
+    const Study printed = printed_study(s, m, p);
+    reduction::Mechanism mech;
+    reduction::Equilibrium at_nominal;
+    if (interpolant) {
+      mech = gripper_mechanism(printed, interpolated_models(s, printed, *interpolant));
+      at_nominal = nominal_grasp(printed, frictionless(mech));
+    } else {
+      StudyRun run(printed, blm::BlmModel{}, ro);
+      mech = run.mechanism();
+      at_nominal = run.nominal();
+    }
+    for (Eigen::Index c = 0; c < at_nominal.contact_forces.size(); ++c) p.contact_forces.push_back(at_nominal.contact_forces(c));
+    GraspCheckOptions g = grasp;
+    g.seed = grasp.seed + 1000003ull * static_cast<std::uint64_t>(p.index + 1);  // the instance's own objects
+    GraspCheck check = check_grasps(mech, controller, at_nominal, s.prior(), s.sensors, g);
+    p.held = check.held;
+    p.crushed = check.crushed;
+    p.dropped = check.dropped;
+    p.infeasible = check.infeasible;
+    p.failed = check.failed;
+    p.mean_external_force = check.mean_external_force;
+    return check;
+  } catch (const NoConvergence& e) {
+    p.error = e.what();
+    p.failed = objects;
+    GraspCheck none;
+    none.samples = objects;
+    none.failed = objects;
+    none.margins.assign(static_cast<std::size_t>(objects), -s.force_bound);  // as check_grasps scores a PRBM that failed
+    return none;
+  }
+}
+
 }  // namespace
+
+PrintedMargins printed_margins(const Study& s, const blm::BlmModel& controller, const std::vector<int>& sensors, int instances, int objects,
+                               std::uint64_t seed, HingeCache& cache, int threads) {
+  if (!s.manufacturing)
+    throw InputError("manufacturing", "missing", "expected a [manufacturing] table (the robust held constraint draws prints from it)");
+  const Manufacturing& m = *s.manufacturing;
+  const ThicknessInterpolant interpolant(s, m, 7, cache, threads);
+  GraspCheckOptions grasp = grasp_check_options(s, objects);
+  if (!sensors.empty()) grasp.sensors = sensors;
+  RunOptions ro;
+  ro.hinge_cache = &cache;
+  std::vector<GraspCheck> checks(static_cast<std::size_t>(instances));
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&] {
+    for (int i; (i = next++) < instances;) try {
+        PrintedGripper p = draw_instance(s, m, seed, i);
+        checks[static_cast<std::size_t>(i)] = grasp_printed(s, m, p, &interpolant, ro, controller, grasp, objects);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  PrintedMargins out;
+  for (const auto& c : checks) {
+    out.margins.insert(out.margins.end(), c.margins.begin(), c.margins.end());
+    out.held += c.held;
+  }
+  return out;
+}
 
 void summarise(ToleranceResult& r) {
   r.trials = r.held = r.crushed = r.dropped = r.infeasible = r.failed = 0;
@@ -350,30 +425,7 @@ ToleranceResult tolerance_study(const Study& s, const ToleranceOptions& o) {
     for (int i; !stop && (i = next++) < last;) {
       PrintedGripper p = draw_instance(s, m, o.seed, i);
       try {
-        const Study printed = printed_study(s, m, p);
-        reduction::Mechanism mech;
-        reduction::Equilibrium at_nominal;
-        if (interpolant) {
-          mech = gripper_mechanism(printed, interpolated_models(s, printed, *interpolant));
-          at_nominal = nominal_grasp(printed, frictionless(mech));
-        } else {
-          StudyRun run(printed, blm::BlmModel{}, ro);
-          mech = run.mechanism();
-          at_nominal = run.nominal();
-        }
-        for (Eigen::Index c = 0; c < at_nominal.contact_forces.size(); ++c) p.contact_forces.push_back(at_nominal.contact_forces(c));
-        GraspCheckOptions g = grasp;
-        g.seed = grasp.seed + 1000003ull * static_cast<std::uint64_t>(i + 1);
-        const GraspCheck check = check_grasps(mech, controller, at_nominal, s.prior(), s.sensors, g);
-        p.held = check.held;
-        p.crushed = check.crushed;
-        p.dropped = check.dropped;
-        p.infeasible = check.infeasible;
-        p.failed = check.failed;
-        p.mean_external_force = check.mean_external_force;
-      } catch (const NoConvergence& e) {
-        p.error = e.what();
-        p.failed = o.objects;
+        (void)grasp_printed(s, m, p, interpolant ? &*interpolant : nullptr, ro, controller, grasp, o.objects);
       } catch (...) {
         const std::lock_guard lock(progress_mutex);
         if (!failure) failure = std::current_exception();

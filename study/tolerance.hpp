@@ -8,6 +8,7 @@
 
 #include "study/manufacturing.hpp"
 #include "study/study.hpp"
+#include "study/sweep.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -103,6 +104,19 @@ struct ToleranceResult {
 /// study has no [manufacturing] table or no TFCH hinge, or for options out of range; NoConvergence
 /// when the nominal design has no grasp. An instance whose PRBM finds no grasp is recorded.
 [[nodiscard]] ToleranceResult tolerance_study(const Study& s, const ToleranceOptions& options = {});
+
+/// The grasp margins (GraspCheck::margins) of the first `instances` printed instances of design
+/// `s` (its [manufacturing] process, the draws of `seed`: tolerance_study's), `objects` each,
+/// instance after instance, under the robot's `controller` BLM and `sensors` (empty: the
+/// study's chosen ones), with interpolated hinge models from `cache`: the robust held
+/// constraint's joint samples over shape × print (study/optimize.hpp). A print without a
+/// nominal grasp gives −f_bound for each of its objects. Throws InputError without a process.
+struct PrintedMargins {
+  std::vector<double> margins;
+  int held = 0;  ///< of them, held (margin > 0)
+};
+[[nodiscard]] PrintedMargins printed_margins(const Study& s, const blm::BlmModel& controller, const std::vector<int>& sensors,
+                                             int instances, int objects, std::uint64_t seed, HingeCache& cache, int threads = 1);
 
 /// The totals, interval and shares of `r.instances` again (after instances from several runs —
 /// MPI ranks — were put together in index order).

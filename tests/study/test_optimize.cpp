@@ -118,3 +118,66 @@ TEST(Optimize, TheReportsSensitivitiesAreCentralDifferencesOfTheCommandLinesPull
   ASSERT_NE(margin, d.constraints.end());
   EXPECT_EQ(margin->gradient.size(), 21);
 }
+
+TEST(Optimize, TheRobustHeldConstraintOverPrintedGrippersHasTheGradientOfItsDifferences) {
+  // one value (hinge 5's leaf, the tolerance that matters most), 4 printed grippers × 5 objects
+  // under ±0.1 mm: the CVaR's gradient, the deciding samples' margins at v ± Δ on the same prints
+  // and objects, against the constraint of designs solved at v ± h
+  study::Study base = thesis();
+  base.manufacturing = study::manufacturing_preset("sls-pa12-feature");
+  base.manufacturing->thickness_tolerance = 1e-4;
+  study::DesignProblem p;
+  p.variables = {{"hinges[5].thickness", "mm", 0.979, 0.85, 1.1}};
+  p.study_at = [base](const Eigen::VectorXd& v) {
+    study::Study s = base;
+    s.hinges[4].thickness = v(0) * 1e-3;
+    return s;
+  };
+  p.limits.min_held = 0.5;
+  p.limits.print_instances = 4;
+  p.limits.print_objects = 5;
+  study::HingeCache cache;
+  study::DesignEvaluator e(p, cache);
+  const Eigen::VectorXd v = start(p);
+  const auto at = e.evaluate(v, true);
+  const auto& held = at.constraints.back();
+  ASSERT_NE(held.name.find("of 20 printed grasps (4 prints × 5 objects)"), std::string::npos) << held.name;
+  const double h = 2e-3 * (p.variables[0].upper - p.variables[0].lower);
+  Eigen::VectorXd lo = v, hi = v;
+  lo(0) -= h;
+  hi(0) += h;
+  const double differences = (e.evaluate(hi, false).constraints.back().margin - e.evaluate(lo, false).constraints.back().margin) / (2 * h);
+  RecordProperty("gradient", std::to_string(held.gradient(0)));
+  RecordProperty("differences", std::to_string(differences));
+  EXPECT_GT(std::abs(differences), 1e-3) << "the margin does not move";
+  EXPECT_NEAR(held.gradient(0) / differences, 1.0, 1e-4) << held.gradient(0) << " against " << differences;
+}
+
+TEST(Optimize, ARobustDesignNeedsAPrintProcessAndStartsOnItsThicknessRule) {
+  study::Study s = thesis();
+  const auto refusal = [&](const std::string& table) {
+    try {
+      (void)study::read_optimize_setup(s, table, "o.toml");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(refusal("[optimize]\nrobust = true\n"),
+            "o.toml:2: optimize.robust: true is not valid; the study has no [manufacturing] table to draw printed grippers from "
+            "(docs/manufacturing.md)");
+  EXPECT_EQ(refusal("[optimize]\nprint_instances = 10\n"), "o.toml:2: optimize.print_instances: is read with robust = true only");
+  s.manufacturing = study::manufacturing_preset("sls-pa12-feature");
+  EXPECT_EQ(refusal("[optimize]\n"),
+            "o.toml:1: optimize.geometry: hinge 3 is 0.79 mm thick, below manufacturing.min_thickness 0.8 mm; thicken it or set robust = "
+            "true (the design then starts on the rule)");
+  const auto setup = study::read_optimize_setup(s, "[optimize]\nrobust = true\nprint_instances = 8\n", "o.toml");
+  EXPECT_EQ(setup.problem.limits.print_instances, 8);
+  EXPECT_EQ(setup.problem.limits.print_objects, 20);
+  for (const auto& v : setup.problem.variables)
+    if (v.key.find("thickness") != std::string::npos) {
+      EXPECT_GE(v.start, 0.8) << v.key;
+      EXPECT_GE(v.lower, 0.8) << v.key;
+    }
+  EXPECT_EQ(setup.problem.variables[2 * 3 + 2].start, 0.8);  // hinge 7's 0.75 mm leaf starts on the rule
+}
