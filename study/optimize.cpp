@@ -464,9 +464,14 @@ double objective_cb(unsigned n, const double* z, double* grad, void* data) {
 void constraints_cb(unsigned m, double* result, unsigned n, const double* z, double* grad, void* data) {
   auto& r = *static_cast<Run*>(data);
   const DesignPoint* p = r.at(z, grad != nullptr);
+  // the robust held constraint is asked 1 mN more margin than it must have: SLSQP ends on its
+  // objective tolerance a few µN short of a CVaR it approaches from outside, which left every
+  // design reached infeasible (held is the last constraint)
+  const bool robust = r.problem.limits.print_instances > 0 && r.problem.limits.min_held > 0.0;
   for (unsigned k = 0; k < m; ++k) {
     // NLopt's form: c(z) ≤ 0
-    result[k] = p && k < p->constraints.size() ? -p->constraints[k].margin : 1.0;
+    const double offset = robust && k + 1 == m ? 1e-3 : 0.0;
+    result[k] = p && k < p->constraints.size() ? -(p->constraints[k].margin - offset) : 1.0;
     if (grad)
       for (unsigned i = 0; i < n; ++i) grad[k * n + i] = p && k < p->constraints.size() ? -p->constraints[k].gradient(i) * r.range(i) : 0.0;
   }

@@ -3,6 +3,7 @@
 // tails, printed instances whose interpolated hinge models stand for re-solved ones, Monte-Carlo
 // variance against the first-order prediction, and a rank's share of the instances to the bit.
 #include "errors/errors.hpp"
+#include "study/calibration.hpp"
 #include "study/run.hpp"
 #include "study/study_file.hpp"
 #include "study/tolerance.hpp"
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -223,4 +225,64 @@ TEST(Tolerance, ARanksShareOfTheInstancesIsTheWholeRunsToTheBit) {
   EXPECT_EQ(joined.p_held, whole.p_held);
   EXPECT_EQ(joined.interval.lower, whole.interval.lower);
   EXPECT_EQ(joined.interval.upper, whole.interval.upper);
+}
+
+TEST(PrintedCalibration, EachLeafOfASyntheticPrintIsRecoveredFromCaliperAndSliderMeasurements) {
+  // the part as printed: every leaf off the drawing by 0.1–0.3 mm; a micrometer reads each leaf
+  // (σ 5 µm, the priors), and the gripper's own sensors are read at five actuator forces holding
+  // x̄: the slider's travel (σ 2 µm), the four link forces and the palm force (σ 0.03 N, their
+  // noise in the study). The seven thicknesses are fitted from the drawing.
+  const study::Study drawn = thesis();
+  const std::vector<double> offset{0.2, -0.1, 0.3, -0.2, 0.1, -0.3, 0.15};  // mm
+  study::CalibrationProblem p;
+  Eigen::VectorXd truth(7);
+  for (std::size_t i = 0; i < 7; ++i) {
+    const double t = drawn.hinges[i].thickness * 1e3;
+    p.free.push_back({"hinges[" + std::to_string(drawn.hinges[i].id) + "].thickness", "mm", t, t - 0.35, t + 0.35, {}, {}});
+    truth(static_cast<Eigen::Index>(i)) = t + offset[i];
+  }
+  p.study_at = [drawn](const Eigen::VectorXd& v) {
+    study::Study s = drawn;
+    for (std::size_t i = 0; i < s.hinges.size(); ++i) s.hinges[i].thickness = v(static_cast<Eigen::Index>(i)) * 1e-3;
+    return s;
+  };
+  study::CurveTarget c;
+  c.name = "slider and palm over f_a";
+  c.x = drawn.x_bar;
+  for (const double fa : {10.0, 20.0, 30.0, 40.0, 50.0}) c.inputs.push_back(Eigen::Vector3d(0.0, 0.0, fa));
+  c.columns = {{"slider", false, 0, 1.0}, {"link 2", false, 1, 1.0}, {"link 3", false, 2, 1.0},
+               {"link 8", false, 7, 1.0}, {"link 9", false, 8, 1.0}, {"palm", false, 9, 1.0}};
+  c.measured = Eigen::MatrixXd::Zero(5, 6);
+  p.curves.push_back(c);
+  // the printed gripper's readings (σ = 1: the residuals are the model), then the noise
+  const Eigen::VectorXd model = study::calibration_residuals(p, truth);
+  std::mt19937_64 rng(2026);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  auto& curve = p.curves.front();
+  curve.columns[0].sigma = 2e-6;
+  for (std::size_t j = 1; j < 6; ++j) curve.columns[j].sigma = 0.03;
+  for (Eigen::Index j = 0; j < 6; ++j)
+    for (Eigen::Index i = 0; i < 5; ++i)
+      curve.measured(i, j) = model(j * 5 + i) + curve.columns[static_cast<std::size_t>(j)].sigma * unit(rng);
+  for (std::size_t i = 0; i < 7; ++i) {
+    p.free[i].prior_mean = truth(static_cast<Eigen::Index>(i)) + 0.005 * unit(rng);
+    p.free[i].prior_sigma = 0.005;
+  }
+  const auto r = study::calibrate(p);
+  ASSERT_TRUE(r.converged) << r.message;
+  double worst = 0.0, worst_micrometer = 0.0;
+  for (Eigen::Index i = 0; i < 7; ++i) {
+    const double error = r.values(i) - truth(i);
+    worst = std::max(worst, std::abs(error));
+    worst_micrometer = std::max(worst_micrometer, std::abs(*p.free[static_cast<std::size_t>(i)].prior_mean - truth(i)));
+    EXPECT_LT(std::abs(error), 0.02) << p.free[static_cast<std::size_t>(i)].key;
+    EXPECT_LT(std::abs(error), 3.0 * r.std_errors(i)) << p.free[static_cast<std::size_t>(i)].key << " ± " << r.std_errors(i);
+    RecordProperty("se_" + std::to_string(i + 1), std::to_string(r.std_errors(i)));
+  }
+  // the sensors pin the leaf that moves the gripper most (hinge 1's: 1.7 µm against the
+  // micrometer's 5); those of hinges 4 and 6, which turn 1.5° and 1.1° in the grasp, stay at it
+  EXPECT_LT(r.std_errors(0), 0.5 * 0.005);
+  RecordProperty("worst_error_mm", std::to_string(worst));
+  RecordProperty("worst_micrometer_error_mm", std::to_string(worst_micrometer));
+  RecordProperty("iterations", std::to_string(r.iterations));
 }
