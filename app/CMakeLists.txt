@@ -60,7 +60,7 @@ set(FLEXGRIP_COMPLETION ${CMAKE_CURRENT_BINARY_DIR}/flexgrip.bash)
 add_custom_command(OUTPUT ${FLEXGRIP_MAN} ${FLEXGRIP_COMPLETION}
   COMMAND sh -c "$<TARGET_FILE:flexgrip> --man-page > ${FLEXGRIP_MAN}"
   COMMAND sh -c "$<TARGET_FILE:flexgrip> --bash-completion > ${FLEXGRIP_COMPLETION}"
-  DEPENDS flexgrip
+  DEPENDS flexgrip flexgrip_core  # the launcher runs the core, which holds the command line
   COMMENT "flexgrip manual page and bash completion"
   VERBATIM)
 add_custom_target(flexgrip_man_completion ALL DEPENDS ${FLEXGRIP_MAN} ${FLEXGRIP_COMPLETION})

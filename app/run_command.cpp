@@ -462,6 +462,17 @@ std::string design_summary_markdown(const Context& ctx, const study::DesignSumma
                     ctx.study.material.youngs_modulus / 1e9, ctx.study.material.poisson_ratio,
                     ctx.study.mechanism ? ctx.study.mechanism->hinges.size() : ctx.study.hinges.size(), control_dataset);
   if (!ctx.dataset_warning.empty()) md << "**Warning:** " << ctx.dataset_warning << ".\n\n";
+  if (ctx.study.manufacturing) {  // the print process's rules; `flexgrip tolerance` for what the print does to the grasp
+    const auto v = study::check_design_rules(ctx.study.hinges, ctx.study.manufacturing->rules);
+    md << (v.empty() ? std::string("Every hinge meets the print process's design rules")
+                     : "**Design rules broken:** " +
+                           [&] {
+                             std::string t;
+                             for (const auto& x : v) t += (t.empty() ? "" : "; ") + x.text();
+                             return t;
+                           }())
+       << ". What the print's tolerances do to the grasp: `flexgrip tolerance` (docs/manufacturing.md).\n\n";
+  }
   if (in_use && !(*in_use)["beyond_fit"].get<std::string>().empty())
     md << "**Warning:** hinges beyond their models' fitted range: " << (*in_use)["beyond_fit"].get<std::string>()
        << ". Widen it with `gripper.hinge_stroke`.\n\n";
@@ -1006,6 +1017,9 @@ ExitCode run_in_scratch(Context& ctx, const RunArgs& a) {
     }
   }
   const json* in_use = facts.count("blm") && facts["blm"].contains("hinges_in_use") ? &facts["blm"]["hinges_in_use"] : nullptr;
+  if (st.manufacturing)
+    if (const auto v = study::check_design_rules(st.hinges, st.manufacturing->rules); !v.empty())
+      ctx.err << fmt::format("flexgrip: warning: run: {} design-rule violations, the first {}\n", v.size(), v.front().text());
   if (in_use && !(*in_use)["beyond_fit"].get<std::string>().empty())
     ctx.err << "flexgrip: warning: run: " << (*in_use)["beyond_fit"].get<std::string>() << "; widen gripper.hinge_stroke\n";
   if (in_use && !in_use->value("outside_model", std::string()).empty())

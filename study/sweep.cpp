@@ -1,5 +1,7 @@
 #include "study/sweep.hpp"
 
+#include "study/tolerance.hpp"
+
 #include "study/continuum.hpp"
 #include "study/run.hpp"
 
@@ -125,8 +127,8 @@ std::vector<std::vector<double>> sweep_points(const SweepPlan& plan) {
 }
 
 const std::vector<std::string>& sweep_metric_names() {
-  static const std::vector<std::string> names{"K0",       "strain_margin", "f_bar",      "held",
-                                              "pull_out", "acceleration",  "creep_loss", "reduction_error"};
+  static const std::vector<std::string> names{"K0",           "strain_margin", "f_bar",           "held",         "pull_out",
+                                              "acceleration", "creep_loss",    "reduction_error", "design_rules", "printed_held"};
   return names;
 }
 
@@ -247,6 +249,18 @@ void run_case(const Study& s, const SweepOptions& o, HingeCache& cache, SweepCas
       if (const auto least = least_margin_hinge(summaries))
         for (const auto& h : summaries)
           if (h.id == *least) c.metrics.emplace_back("least_strain_margin [%]", 100.0 * h.strain_margin);
+  }
+  if (wants(o, "design_rules"))  // the case's hinges against its print process's rules (none without one)
+    c.metrics.emplace_back("design_rule_violations [count]",
+                           s.manufacturing ? static_cast<double>(check_design_rules(s.hinges, s.manufacturing->rules).size()) : 0.0);
+  if (wants(o, "printed_held")) {  // the case as printed: 50 prints × 20 objects of its process
+    if (!s.manufacturing)
+      throw InputError("metrics", "\"printed_held\"", "needs a [manufacturing] table in the study (docs/manufacturing.md)");
+    ToleranceOptions t;
+    t.instances = 50;
+    t.objects = 20;
+    t.threads = 1;  // a sweep runs its cases side by side
+    c.metrics.emplace_back("printed_held [%]", 100.0 * tolerance_study(s, t).p_held);
   }
   if (!gripper) return;
   if (s.gripper.hinge_model == "fem" && !s.hinges.empty()) check_converged(run.hinge_table());

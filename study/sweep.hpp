@@ -67,6 +67,9 @@ struct SweepPlan {
 ///   creep_loss     1 − f_e,y(after the hold)/f_e,y(0) of the control law through the hold, %
 ///   reduction_error  each contact force's (PRBM − continuum)/continuum at the nominal grasp, the
 ///                  whole gripper as a 2-D continuum (study::reduction_error), and the largest |·|, %
+///   design_rules   how many hinge sizes break the study's [manufacturing] rules (0 without one)
+///   printed_held   % held of 50 printed instances × 20 objects of the study's [manufacturing]
+///                  process (study::tolerance_study; a case without a process fails)
 [[nodiscard]] const std::vector<std::string>& sweep_metric_names();
 
 /// How a case is run: which hinge FEM, and the size of the grasp check.

@@ -197,8 +197,9 @@ std::string resolve_column(const std::vector<std::string>& cols, const std::stri
 
 std::optional<bool> ranking(const std::string& column) {
   const std::string name = column.substr(0, column.find(" ["));
-  if (name == "held" || name == "pull_out" || name == "acceleration" || name == "least_strain_margin") return true;
-  if (name == "creep_loss" || name == "reduction_error_max") return false;
+  if (name == "held" || name == "pull_out" || name == "acceleration" || name == "least_strain_margin" || name == "printed_held")
+    return true;
+  if (name == "creep_loss" || name == "reduction_error_max" || name == "design_rule_violations") return false;
   return std::nullopt;
 }
 

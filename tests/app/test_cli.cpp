@@ -1463,3 +1463,16 @@ TEST(Cli, TolerancePrintsTheRulesTheThesisBreaksAndHeldCountsThatAddUpToItsInter
   }
   EXPECT_EQ(jm.dump(), js.dump());
 }
+
+TEST(Cli, TheRunNamesTheDesignRulesAStudysPrintProcessBreaks) {
+  const auto study = temp_path("printed.toml");
+  write(study, run("config").out + "\n[manufacturing]\npreset = \"sls-pa12-wall\"\nmin_gap = \"0 mm\"\nmin_thickness = \"0.76 mm\"\n");
+  const auto out = temp_path("printed-run");
+  const auto r = run("--study " + study.string() + " --out " + out.string() + " run --stages hinges --no-cache");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("flexgrip: warning: run: 1 design-rule violations, the first hinge 7: leaf 0.75 mm < min_thickness 0.76 mm\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(slurp(out / "report.md").find("**Design rules broken:** hinge 7: leaf 0.75 mm < min_thickness 0.76 mm. What the print's"),
+            std::string::npos);
+}

@@ -6,6 +6,7 @@
 #include "study/calibration.hpp"
 #include "study/run.hpp"
 #include "study/study_file.hpp"
+#include "study/sweep_file.hpp"
 #include "study/tolerance.hpp"
 
 #include <gtest/gtest.h>
@@ -285,4 +286,26 @@ TEST(PrintedCalibration, EachLeafOfASyntheticPrintIsRecoveredFromCaliperAndSlide
   RecordProperty("worst_error_mm", std::to_string(worst));
   RecordProperty("worst_micrometer_error_mm", std::to_string(worst_micrometer));
   RecordProperty("iterations", std::to_string(r.iterations));
+}
+
+TEST(Tolerance, ASweepCaseCountsItsBrokenDesignRulesAndHoldsAsItsPrintsDo) {
+  study::Study s = thesis();
+  s.manufacturing = study::manufacturing_preset("sls-pa12-feature");
+  study::SweepOptions o;
+  o.metrics = {"design_rules", "printed_held"};
+  study::HingeCache cache;
+  const auto c = study::run_sweep_case(s, o, cache);
+  ASSERT_TRUE(c.error.empty()) << c.error;
+  study::ToleranceOptions t;
+  t.instances = 50;
+  t.objects = 20;
+  t.threads = 1;
+  EXPECT_EQ(study::metric(c, "design_rule_violations [count]"), 10.0);  // hinges 3, 6, 7's leaves and every gap
+  EXPECT_EQ(study::metric(c, "printed_held [%]"), 100.0 * study::tolerance_study(s, t).p_held);
+  EXPECT_EQ(study::ranking("printed_held [%]"), true);
+  EXPECT_EQ(study::ranking("design_rule_violations [count]"), false);
+  s.manufacturing.reset();
+  const auto without = study::run_sweep_case(s, o, cache);
+  EXPECT_EQ(without.error, "metrics: \"printed_held\" is not valid; needs a [manufacturing] table in the study (docs/manufacturing.md)");
+  EXPECT_EQ(without.exit_code, 1);  // no classify given: the command line's maps it to 3
 }
