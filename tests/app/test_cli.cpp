@@ -1476,3 +1476,36 @@ TEST(Cli, TheRunNamesTheDesignRulesAStudysPrintProcessBreaks) {
   EXPECT_NE(slurp(out / "report.md").find("**Design rules broken:** hinge 7: leaf 0.75 mm < min_thickness 0.76 mm. What the print's"),
             std::string::npos);
 }
+
+TEST(Cli, CalculixAgreesOnK0OfHingesPrintedAtTheEndsOfTheirTolerance) {
+  // hinge 3 printed 0.3 mm thinner and thicker (sls-pa12-feature's bound): the exported 2-D deck
+  // at each size in ccx against flexgrip's K0 on the same mesh (plane strain, as the deck's CPE6),
+  // and the stiffness ratio of the plane-stress FEM the tolerance study interpolates (its
+  // interpolant is that FEM to 2e-6: Tolerance.InterpolatedHingeModels…) beside ccx's
+  const fs::path dir = temp_path("ccx-printed");
+  fs::create_directories(dir);
+  std::map<std::string, double> ccx, own, plane_stress;
+  for (const std::string t : {"0.49", "0.79", "1.09"}) {
+    const std::string set = "--set hinges.3.thickness=" + t + "mm ";
+    const auto e =
+        run(set + "mesh --hinge 3 --format inp --pinned --plane strain --max-angle 0deg --out " + (dir / ("t" + t + ".inp")).string());
+    ASSERT_EQ(e.code, 0) << e.err;
+    const auto c = run_exe("sh -c", "'cd " + dir.string() + " && ccx -i t" + t + " 2>&1'");
+    ASSERT_EQ(c.code, 0) << c.out;
+    const auto [angles, moments] = flexgrip::mesh::read_ccx_moments(slurp(dir / ("t" + t + ".inp")), slurp(dir / ("t" + t + ".dat")));
+    ccx[t] = moments.at(0) / angles.at(0);
+    for (const std::string plane : {"strain", "stress"}) {
+      const auto f = run("--json " + set + "hinges --hinge 3 --plane " + plane +
+                         " --pinned --law svk --intervals 1 --max-angle 1deg --axial-loads \"\" --support-angles \"\"");
+      ASSERT_EQ(f.code, 0) << f.err;
+      (plane == "strain" ? own : plane_stress)[t] = nlohmann::json::parse(f.out)["hinges"][0]["small_angle_stiffness"].get<double>();
+    }
+  }
+  for (const auto& [t, k] : ccx) EXPECT_NEAR(k / own[t], 1.0, 1e-5) << t << " mm";
+  // K0 goes with t³ (0.238× and 2.63× here); plane stress and plane strain part by 1/(1 − ν²) in
+  // pure bending, which cancels in the ratio up to the blocks' share: 1.7–5·10⁻⁴ apart (measured)
+  for (const std::string t : {"0.49", "1.09"}) {
+    const double ratio_ccx = ccx[t] / ccx["0.79"], ratio_stress = plane_stress[t] / plane_stress["0.79"];
+    EXPECT_NEAR(ratio_stress / ratio_ccx, 1.0, 1e-3) << t << " mm: " << ratio_stress << " against ccx's " << ratio_ccx;
+  }
+}
