@@ -12,6 +12,7 @@ add_library(fuzz_parsers STATIC
   ${PROJECT_SOURCE_DIR}/study/dataset_file.cpp
   ${PROJECT_SOURCE_DIR}/study/yaml_study.cpp
   ${PROJECT_SOURCE_DIR}/study/study.cpp
+  ${PROJECT_SOURCE_DIR}/study/manufacturing.cpp
   ${PROJECT_SOURCE_DIR}/fem/material/prony.cpp
   ${PROJECT_SOURCE_DIR}/mesh/hinge_geometry.cpp)
 target_include_directories(fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
