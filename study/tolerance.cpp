@@ -17,6 +17,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -39,6 +40,29 @@ BinomialInterval clopper_pearson(double k, double n, double confidence) {
 }
 
 namespace {
+
+/// work(0), …, work(count − 1) on `threads` threads, each index once; after the first exception
+/// no new index starts, and it is rethrown once every thread has stopped.
+void parallel_for(int count, int threads, const std::function<void(int)>& work) {
+  std::atomic<int> next{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto worker = [&] {
+    for (int i; !stop && (i = next++) < count;) try {
+        work(i);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+      }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
 
 /// One deviation of a tolerance: U(−b, b) or N(0, σ²) truncated at ±3σ.
 double draw(std::mt19937_64& rng, ToleranceShape shape, double tolerance) {
@@ -125,30 +149,15 @@ class ThicknessInterpolant {
       models_.emplace_back(n);
       for (int j = 0; j < n; ++j) jobs.emplace_back(i, j);
     }
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto work = [&] {
-      for (std::size_t k; (k = next++) < jobs.size();) {
-        const auto [i, j] = jobs[k];
-        try {
-          mesh::HingeGeometry h = s.hinges[i];
-          h.thickness = nodes_[i][static_cast<std::size_t>(j)];
-          const fem::HingeResponse r = cache.response(s, h, HingeModelKind::plane);
-          if (!r.converged)
-            throw NoConvergence(fmt::format("hinge {} at a printed thickness of {:g} mm: {}", h.id, 1e3 * h.thickness, r.message));
-          models_[i][static_cast<std::size_t>(j)] = reduction::hinge_model_from_fem(r);
-        } catch (...) {
-          const std::lock_guard lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    parallel_for(static_cast<int>(jobs.size()), threads, [&](int k) {
+      const auto [i, j] = jobs[static_cast<std::size_t>(k)];
+      mesh::HingeGeometry h = s.hinges[i];
+      h.thickness = nodes_[i][static_cast<std::size_t>(j)];
+      const fem::HingeResponse r = cache.response(s, h, HingeModelKind::plane);
+      if (!r.converged)
+        throw NoConvergence(fmt::format("hinge {} at a printed thickness of {:g} mm: {}", h.id, 1e3 * h.thickness, r.message));
+      models_[i][static_cast<std::size_t>(j)] = reduction::hinge_model_from_fem(r);
+    });
   }
 
   /// Hinge `i`'s model at leaf thickness t (m), for the as-drawn modulus and width.
@@ -250,23 +259,10 @@ PrintedMargins printed_margins(const Study& s, const blm::BlmModel& controller, 
   RunOptions ro;
   ro.hinge_cache = &cache;
   std::vector<GraspCheck> checks(static_cast<std::size_t>(instances));
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto work = [&] {
-    for (int i; (i = next++) < instances;) try {
-        PrintedGripper p = draw_instance(s, m, seed, i);
-        checks[static_cast<std::size_t>(i)] = grasp_printed(s, m, p, &interpolant, ro, controller, grasp, objects);
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(instances, threads, [&](int i) {
+    PrintedGripper p = draw_instance(s, m, seed, i);
+    checks[static_cast<std::size_t>(i)] = grasp_printed(s, m, p, &interpolant, ro, controller, grasp, objects);
+  });
   PrintedMargins out;
   for (const auto& c : checks) {
     out.margins.insert(out.margins.end(), c.margins.begin(), c.margins.end());
@@ -417,34 +413,19 @@ ToleranceResult tolerance_study(const Study& s, const ToleranceOptions& o) {
   if (o.hinge_model == PrintedHingeModel::interpolated) interpolant.emplace(s, m, o.thickness_nodes, cache, threads);
 
   r.instances.resize(static_cast<std::size_t>(last - o.first));
-  std::atomic<int> next{o.first}, done{0};
+  std::atomic<int> done{0};
   std::mutex progress_mutex;
-  std::exception_ptr failure;  // bad input or a bug: the first one, thrown once every thread stopped
-  std::atomic<bool> stop{false};
-  auto work = [&] {
-    for (int i; !stop && (i = next++) < last;) {
-      PrintedGripper p = draw_instance(s, m, o.seed, i);
-      try {
-        (void)grasp_printed(s, m, p, interpolant ? &*interpolant : nullptr, ro, controller, grasp, o.objects);
-      } catch (...) {
-        const std::lock_guard lock(progress_mutex);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-        return;
-      }
-      r.instances[static_cast<std::size_t>(i - o.first)] = std::move(p);
-      const int finished = ++done;
-      if (o.progress) {
-        const std::lock_guard lock(progress_mutex);
-        o.progress(finished, last - o.first);
-      }
+  parallel_for(last - o.first, threads, [&](int k) {
+    const int i = o.first + k;
+    PrintedGripper p = draw_instance(s, m, o.seed, i);
+    (void)grasp_printed(s, m, p, interpolant ? &*interpolant : nullptr, ro, controller, grasp, o.objects);
+    r.instances[static_cast<std::size_t>(k)] = std::move(p);
+    const int finished = ++done;
+    if (o.progress) {
+      const std::lock_guard lock(progress_mutex);
+      o.progress(finished, last - o.first);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  });
   summarise(r);
   r.hinge_solves = cache.solved();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
