@@ -302,18 +302,17 @@ HingeTableReport hinge_table_report(const study::Study& study, const study::Hing
     const auto& h = *std::find_if(hinges.begin(), hinges.end(), [&](const auto& g) { return g.id == r.id; });
     // the thesis's k beside a hinge only where it is Table VI's hinge of that id, not the user's own
     const auto table_vi = mesh::thesis_hinges();
-    const bool thesis_id = r.id >= 1 && r.id <= 7 && [&] {
-      const auto& g = table_vi[static_cast<std::size_t>(r.id - 1)];
-      return g.leaf_length == h.leaf_length && g.height == h.height && g.thickness == h.thickness && g.leaf_gap == h.leaf_gap &&
-             g.fillet_radius == h.fillet_radius;
-    }();
+    const bool thesis_id = r.id >= 1 && r.id <= 7 && [&] { return table_vi[static_cast<std::size_t>(r.id - 1)] == h; }();
     any_thesis = any_thesis || thesis_id;
     const auto& end = r.curve.back();
     const bool swept = r.converged && r.curve.size() > 1;
     std::string slope = "—";
     if (r.axial.size() >= 2)
       slope = sig((r.axial.back().stiffness - r.axial.front().stiffness) / (r.axial.back().load - r.axial.front().load), 4);
-    t.add_row({std::to_string(r.id), fixed(h.leaf_length * 1e3, 1), fixed(h.height * 1e3, 1), fixed(h.thickness * 1e3, 3),
+    t.add_row({std::to_string(r.id), fixed(h.leaf_length * 1e3, 1), fixed(h.height * 1e3, 1),
+               h.uneven()
+                   ? fmt::format("{:.3f}/{:.3f}/{:.3f}", h.leaf_thickness(1) * 1e3, h.leaf_thickness(2) * 1e3, h.leaf_thickness(3) * 1e3)
+                   : fixed(h.thickness * 1e3, 3),
                thesis_id ? fixed(thesis[static_cast<std::size_t>(r.id - 1)], 3) : "—", fixed(r.small_angle_stiffness, 4),
                fixed(r.small_angle_stiffness * 1e3 * deg, 3), fixed(r.small_angle_stiffness / r.formula_stiffness, 4),
                fixed(r.small_angle_stiffness / k1, 3),
@@ -327,6 +326,9 @@ HingeTableReport hinge_table_report(const study::Study& study, const study::Hing
                slope, fixed(relaxed[i][0], 4), fixed(relaxed[i][1], 4)});
   }
   md << t.markdown() << "\n";
+  if (std::any_of(hinges.begin(), hinges.end(), [](const auto& h) { return h.uneven(); }))
+    md << "t of a hinge whose leaves differ (leaf_offsets): leaves 1/2/3 (middle, outer at +z, outer at −z); its formula\n"
+          "takes the equivalent thickness (Σ wᵢ tᵢ³ / Σ wᵢ)^(1/3).\n\n";
   double mean_ratio = 0.0;
   for (const auto& r : results) mean_ratio += r.small_angle_stiffness / r.formula_stiffness / static_cast<double>(results.size());
   if (!any_thesis) {  // the user's own hinges: against the beam formula only

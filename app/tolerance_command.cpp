@@ -28,6 +28,7 @@ std::string percent(double fraction) { return fmt::format("{:.1f} %", 100.0 * fr
 json instance_json(const study::PrintedGripper& p) {
   return {{"index", p.index},
           {"thickness", p.thickness},
+          {"leaf", p.leaf},
           {"height", p.height},
           {"gap", p.gap},
           {"modulus_factor", p.modulus_factor},
@@ -45,6 +46,7 @@ json instance_json(const study::PrintedGripper& p) {
   study::PrintedGripper p;
   p.index = j["index"].get<int>();
   p.thickness = j["thickness"].get<std::vector<double>>();
+  p.leaf = j["leaf"].get<std::vector<std::array<double, 3>>>();
   p.height = j["height"].get<std::vector<double>>();
   p.gap = j["gap"].get<std::vector<double>>();
   p.modulus_factor = j["modulus_factor"].get<double>();
@@ -64,6 +66,7 @@ std::string process_text(const study::Manufacturing& m) {
   const std::string pm = uniform ? "±" : "σ ";
   std::string t = fmt::format("{}{}: leaf thickness {}{}", m.preset.empty() ? "" : "preset " + m.preset + ", ",
                               uniform ? "uniform" : "normal (truncated at 3σ)", pm, mm(m.thickness_tolerance));
+  if (m.leaf_tolerance > 0.0) t += fmt::format(", each leaf {}{} more", pm, mm(m.leaf_tolerance));
   if (m.thickness_offset != 0.0) t += fmt::format(" offset {:+g} mm", 1e3 * m.thickness_offset);
   t += fmt::format(", height {}{}, gap {}{}, E {}{:g} %", pm, mm(m.height_tolerance), pm, mm(m.gap_tolerance), pm,
                    100.0 * m.modulus_scatter);
@@ -137,6 +140,7 @@ ToleranceReport tolerance_report(const study::ToleranceResult& r) {
        {{"preset", m.preset},
         {"distribution", m.shape == study::ToleranceShape::uniform ? "uniform" : "normal"},
         {"thickness_tolerance", m.thickness_tolerance},
+        {"leaf_tolerance", m.leaf_tolerance},
         {"thickness_offset", m.thickness_offset},
         {"height_tolerance", m.height_tolerance},
         {"gap_tolerance", m.gap_tolerance},

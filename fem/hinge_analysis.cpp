@@ -61,7 +61,8 @@ std::atomic<long> meshes_built{0};
 /// What a hinge's mesh depends on: its sizes (not its id) and the mesh settings of its model.
 template <int Dim>
 std::vector<double> mesh_key(const mesh::HingeGeometry& h, const HingeAnalysisOptions& o) {
-  std::vector<double> k{h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius};
+  const auto sizes = h.sizes();
+  std::vector<double> k(sizes.begin(), sizes.end());
   if constexpr (Dim == 2)
     k.insert(k.end(), {double(o.mesh.divisions_along), double(o.mesh.divisions_across), o.mesh.grading, o.mesh.fillet_radius});
   else
@@ -139,7 +140,7 @@ HingeResponse analyse_hinge(const mesh::HingeGeometry& hinge, std::shared_ptr<co
   r.id = hinge.id;
   const double Eb = Dim == 2 && o.mode == PlaneMode::plane_strain ? E / (1.0 - nu * nu) : E;
   // the leaves' widths add up to h − 2g in either model
-  r.formula_stiffness = Eb * (hinge.height - 2.0 * hinge.leaf_gap) * std::pow(hinge.thickness, 3) / 12.0 / hinge.leaf_length;
+  r.formula_stiffness = Eb * (hinge.height - 2.0 * hinge.leaf_gap) * std::pow(hinge.equivalent_thickness(), 3) / 12.0 / hinge.leaf_length;
 
   const auto m = hinge_mesh<Dim>(hinge, o);
   const HyperelasticBody<Dim> body(m, law, o.mode);

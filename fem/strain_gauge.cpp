@@ -33,7 +33,7 @@ void StrainGauge::validate(const mesh::HingeGeometry& hinge, const std::string& 
 
 Eigen::Vector2d gauge_point(const mesh::HingeGeometry& hinge, const StrainGauge& g) {
   const Eigen::Vector2d d = leaf_direction(g.leaf), n(-d.y(), d.x());
-  return (g.position - 0.5) * hinge.leaf_length * d + g.side * 0.5 * hinge.thickness * n;
+  return (g.position - 0.5) * hinge.leaf_length * d + g.side * 0.5 * hinge.leaf_thickness(g.leaf) * n;
 }
 
 GaugePoint locate_gauge(const mesh::TriMesh& mesh, const mesh::HingeGeometry& hinge, const StrainGauge& g) {

@@ -6,8 +6,16 @@
 
 namespace flexgrip::mesh {
 
+double HingeGeometry::equivalent_thickness() const {
+  if (!uneven()) return thickness;
+  // the middle leaf is half of the leaves' width, each outer leaf a quarter
+  const double t1 = leaf_thickness(1), t2 = leaf_thickness(2), t3 = leaf_thickness(3);
+  return std::cbrt(0.5 * t1 * t1 * t1 + 0.25 * t2 * t2 * t2 + 0.25 * t3 * t3 * t3);
+}
+
 double HingeGeometry::formula_stiffness(double youngs_modulus) const {
-  return youngs_modulus * height * thickness * thickness * thickness / (12.0 * leaf_length);
+  const double t = equivalent_thickness();
+  return youngs_modulus * height * t * t * t / (12.0 * leaf_length);
 }
 
 void HingeGeometry::validate() const {
@@ -43,6 +51,19 @@ void HingeGeometry::validate() const {
   if (fillet_radius > 0.25 * leaf_length)
     throw InputError(at + "fillet_radius", millimetres(fillet_radius),
                      "must not exceed a quarter of the leaf length (" + millimetres(0.25 * leaf_length) + ")");
+  for (int leaf = 1; leaf <= 3; ++leaf) {
+    const double o = leaf_offsets[static_cast<std::size_t>(leaf - 1)], t = leaf_thickness(leaf);
+    const std::string field = at + "leaf_offsets[" + std::to_string(leaf) + "]";
+    if (!std::isfinite(o)) throw InputError(field, millimetres(o), "must be a finite length");
+    if (t < 1e-6)
+      throw InputError(field, millimetres(o),
+                       "leaves leaf " + std::to_string(leaf) + " " + millimetres(t) + " thick; expected an offset above " +
+                           millimetres(1e-6 - thickness));
+    if (t >= 0.25 * leaf_length)
+      throw InputError(field, millimetres(o),
+                       "makes leaf " + std::to_string(leaf) + " " + millimetres(t) + " thick, not thinner than a quarter of its length (" +
+                           millimetres(0.25 * leaf_length) + ")");
+  }
 }
 
 std::vector<HingeGeometry> thesis_hinges() {

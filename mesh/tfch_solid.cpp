@@ -22,9 +22,9 @@ TetMesh mesh_tfch_solid(const HingeGeometry& h, const PlateMeshOptions& options)
   const double wm = h.middle_leaf_width(), wo = h.outer_leaf_width(), g = h.leaf_gap;
   TetMesh m;
   m.nodes.resize(0, 3);
-  m.append(mesh_plate(h.leaf_length, -0.5 * wm, 0.5 * wm, h.thickness, a, 1, o), "leaf1/");
-  m.append(mesh_plate(h.leaf_length, 0.5 * wm + g, 0.5 * wm + g + wo, h.thickness, b, 2, o), "leaf2/");
-  m.append(mesh_plate(h.leaf_length, -0.5 * wm - g - wo, -0.5 * wm - g, h.thickness, b, 3, o), "leaf3/");
+  m.append(mesh_plate(h.leaf_length, -0.5 * wm, 0.5 * wm, h.leaf_thickness(1), a, 1, o), "leaf1/");
+  m.append(mesh_plate(h.leaf_length, 0.5 * wm + g, 0.5 * wm + g + wo, h.leaf_thickness(2), b, 2, o), "leaf2/");
+  m.append(mesh_plate(h.leaf_length, -0.5 * wm - g - wo, -0.5 * wm - g, h.leaf_thickness(3), b, 3, o), "leaf3/");
   for (const char* leaf : {"leaf1/", "leaf2/", "leaf3/"}) {
     for (int n : m.node_sets[std::string(leaf) + "root"]) m.node_sets["fixed"].push_back(n);
     for (int n : m.node_sets[std::string(leaf) + "tip"]) m.node_sets["moving"].push_back(n);

@@ -158,8 +158,20 @@ void bind_study(py::module_& m) {
       .def_property(
           "fillet_radius", [](const mesh::HingeGeometry& c) { return c.fillet_radius; },
           finite_field(&mesh::HingeGeometry::fillet_radius, "hinges.fillet_radius"), "fillet at the leaf roots, m (0 = sharp)")
+      .def_property(
+          "leaf_offsets", [](const mesh::HingeGeometry& c) { return std::vector<double>(c.leaf_offsets.begin(), c.leaf_offsets.end()); },
+          [](mesh::HingeGeometry& c, const std::vector<double>& v) {
+            if (v.size() != 3) throw InputError("hinges.leaf_offsets", std::to_string(v.size()) + " values", "expected 3 (leaves 1, 2, 3)");
+            for (const double x : v)
+              if (!std::isfinite(x)) throw InputError("hinges.leaf_offsets", std::to_string(x), "expected finite numbers (m)");
+            std::copy(v.begin(), v.end(), c.leaf_offsets.begin());
+          },
+          "each leaf's thickness less t, m: the middle leaf, the outer leaf at +z, the outer leaf at -z")
+      .def("leaf_thickness", &mesh::HingeGeometry::leaf_thickness, py::arg("leaf"), "thickness of leaf 1..3, m")
+      .def("equivalent_thickness", &mesh::HingeGeometry::equivalent_thickness,
+           "(sum w_i t_i^3 / sum w_i)^(1/3), m: even leaves of this thickness bend as these do at small angles")
       .def("formula_stiffness", &mesh::HingeGeometry::formula_stiffness, py::arg("youngs_modulus"),
-           "K = E h t^3 / (12 L), N m/rad (thesis Table VI's formula); youngs_modulus in Pa")
+           "K = E h t^3 / (12 L), N m/rad (thesis Table VI's formula, t the equivalent thickness); youngs_modulus in Pa")
       .def("validate", &mesh::HingeGeometry::validate, "Raises flexgrip.InputError for impossible sizes.")
       .def("__repr__", [](const mesh::HingeGeometry& h) {
         return "HingeGeometry(id=" + std::to_string(h.id) + ", L=" + flexgrip::number(h.leaf_length) +
@@ -210,6 +222,7 @@ void bind_study(py::module_& m) {
   mf.def(py::init<>())
       .def_readwrite("preset", &study::Manufacturing::preset)
       .def_readwrite("thickness_tolerance", &study::Manufacturing::thickness_tolerance, "per hinge: bound (uniform) or sigma, m")
+      .def_readwrite("leaf_tolerance", &study::Manufacturing::leaf_tolerance, "per leaf, on top of its hinge's: bound or sigma, m")
       .def_readwrite("thickness_offset", &study::Manufacturing::thickness_offset, "systematic, m")
       .def_readwrite("height_tolerance", &study::Manufacturing::height_tolerance, "m")
       .def_readwrite("gap_tolerance", &study::Manufacturing::gap_tolerance, "m")

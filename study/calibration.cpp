@@ -6,6 +6,7 @@
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <glog/logging.h>
 
 #include <Eigen/SVD>
@@ -33,9 +34,7 @@ namespace {
 /// 2-D FEM of seven hinges costs seconds, a PRBM solve milliseconds).
 std::string hinge_inputs(const Study& s) {
   std::string k = fmt::format("{:.17g} {:.17g} {} |", s.material.youngs_modulus, s.material.poisson_ratio, s.gripper.hinge_model);
-  for (const auto& h : s.hinges)
-    k +=
-        fmt::format(" {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}", h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
+  for (const auto& h : s.hinges) k += fmt::format(" {} {:.17g}", h.id, fmt::join(h.sizes(), " "));
   k += " |";
   for (const auto& h : s.springs) k += fmt::format(" {} {:.17g} {:.17g}", h.id, h.stiffness, h.support);
   k += " |";

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace flexgrip::study {
@@ -13,6 +14,8 @@ namespace {
 constexpr double mm = 1e-3;
 
 std::string in_mm(double metres) { return fmt::format("{:g} mm", metres / mm); }
+
+double thinnest_leaf(const mesh::HingeGeometry& h) { return std::min({h.leaf_thickness(1), h.leaf_thickness(2), h.leaf_thickness(3)}); }
 
 /// A print service's SLS PA12 process: every leaf and height ±0.3 mm (uniform), no scatter of E
 /// stated, and its rules.
@@ -60,6 +63,7 @@ Manufacturing manufacturing_preset(const std::string& name, const std::string& f
 void validate(const Manufacturing& m, const std::vector<mesh::HingeGeometry>& hinges) {
   const std::string tol = "expected a tolerance of 0 mm up to below 1 mm";
   tolerance("thickness_tolerance", m.thickness_tolerance, 1 * mm, tol);
+  tolerance("leaf_tolerance", m.leaf_tolerance, 1 * mm, tol);
   tolerance("height_tolerance", m.height_tolerance, 1 * mm, tol);
   tolerance("gap_tolerance", m.gap_tolerance, 1 * mm, tol);
   if (!(std::abs(m.thickness_offset) < 1 * mm))
@@ -83,11 +87,15 @@ void validate(const Manufacturing& m, const std::vector<mesh::HingeGeometry>& hi
       throw InputError("manufacturing.min_fillet", in_mm(m.rules.min_fillet),
                        fmt::format("hinge {} cannot meet it: its fillets take at most {} (a quarter of the leaf length)", h.id,
                                    in_mm(0.25 * h.leaf_length)));
-    const double thinnest = h.thickness + m.thickness_offset - m.largest(m.thickness_tolerance);
-    if (!(thinnest > 0.0))
-      throw InputError("manufacturing.thickness_tolerance", in_mm(m.thickness_tolerance),
+    const double leaf = thinnest_leaf(h),
+                 thinnest = leaf + m.thickness_offset - m.largest(m.thickness_tolerance) - m.largest(m.leaf_tolerance);
+    if (!(thinnest > 0.0)) {
+      const bool by_leaf = m.leaf_tolerance > m.thickness_tolerance;
+      throw InputError(by_leaf ? "manufacturing.leaf_tolerance" : "manufacturing.thickness_tolerance",
+                       in_mm(by_leaf ? m.leaf_tolerance : m.thickness_tolerance),
                        fmt::format("hinge {}'s {} leaf would print {} thick at the {}; expected a tolerance that leaves every leaf", h.id,
-                                   in_mm(h.thickness), in_mm(thinnest), kind));
+                                   in_mm(leaf), in_mm(thinnest), kind));
+    }
     if (h.leaf_gap - m.largest(m.gap_tolerance) < 0.0)
       throw InputError(
           "manufacturing.gap_tolerance", in_mm(m.gap_tolerance),
@@ -106,7 +114,7 @@ std::string RuleViolation::text() const {
 std::vector<RuleViolation> check_design_rules(const std::vector<mesh::HingeGeometry>& hinges, const DesignRules& rules) {
   std::vector<RuleViolation> out;
   for (const auto& h : hinges) {
-    if (h.thickness < rules.min_thickness) out.push_back({h.id, "min_thickness", h.thickness, rules.min_thickness});
+    if (const double t = thinnest_leaf(h); t < rules.min_thickness) out.push_back({h.id, "min_thickness", t, rules.min_thickness});
     if (h.leaf_gap < rules.min_gap) out.push_back({h.id, "min_gap", h.leaf_gap, rules.min_gap});
     if (h.fillet_radius < rules.min_fillet) out.push_back({h.id, "min_fillet", h.fillet_radius, rules.min_fillet});
   }

@@ -26,11 +26,13 @@ enum class ToleranceShape {
 };
 
 /// The print process: each printed gripper draws one thickness, height and gap deviation per
-/// hinge (its leaves printed alike) and one modulus for the whole part. SI.
+/// hinge (shared by its leaves), one more thickness deviation per leaf, and one modulus for the
+/// whole part. SI.
 struct Manufacturing {
   std::string preset;  ///< the preset it started from, or empty
   ToleranceShape shape = ToleranceShape::uniform;
   double thickness_tolerance = 0.0;  ///< per hinge: b (uniform) or σ (normal), m
+  double leaf_tolerance = 0.0;       ///< per leaf, on top of its hinge's: b or σ, m
   double thickness_offset = 0.0;     ///< systematic, every leaf (sintered powder sticking: > 0), m
   double height_tolerance = 0.0;     ///< per hinge, m
   double gap_tolerance = 0.0;        ///< per hinge, m
@@ -41,7 +43,7 @@ struct Manufacturing {
   [[nodiscard]] double largest(double tolerance) const { return shape == ToleranceShape::uniform ? tolerance : 3.0 * tolerance; }
   /// Whether any tolerance is non-zero (something to propagate).
   [[nodiscard]] bool uncertain() const {
-    return thickness_tolerance > 0.0 || height_tolerance > 0.0 || gap_tolerance > 0.0 || modulus_scatter > 0.0;
+    return thickness_tolerance > 0.0 || leaf_tolerance > 0.0 || height_tolerance > 0.0 || gap_tolerance > 0.0 || modulus_scatter > 0.0;
   }
 };
 
@@ -74,7 +76,7 @@ struct RuleViolation {
   [[nodiscard]] std::string text() const;
 };
 
-/// Every TFCH hinge's leaf thickness, gap and fillet against `rules`, in hinge order.
+/// Every TFCH hinge's thinnest leaf, gap and fillet against `rules`, in hinge order.
 [[nodiscard]] std::vector<RuleViolation> check_design_rules(const std::vector<mesh::HingeGeometry>& hinges, const DesignRules& rules);
 
 }  // namespace flexgrip::study

@@ -42,9 +42,9 @@ int first_non_thesis_hinge(const std::vector<mesh::HingeGeometry>& hinges) {
   const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
   for (std::size_t i = 0; i < hinges.size() && i < thesis.size(); ++i) {
     const auto &h = hinges[i], &t = thesis[i];
-    if (!near(h.leaf_length, t.leaf_length) || !near(h.height, t.height) || !near(h.thickness, t.thickness) ||
-        !near(h.leaf_gap, t.leaf_gap) || !near(h.fillet_radius, t.fillet_radius))
-      return h.id;
+    const auto x = h.sizes(), y = t.sizes();
+    for (std::size_t k = 0; k < x.size(); ++k)
+      if (!near(x[k], y[k])) return h.id;
   }
   return 0;
 }

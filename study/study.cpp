@@ -67,22 +67,11 @@ std::vector<int> Study::chosen_sensors() const {
   return ids;
 }
 
-namespace {
-
-bool same_hinges(const std::vector<mesh::HingeGeometry>& a, const std::vector<mesh::HingeGeometry>& b) {
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
-    return x.id == y.id && x.leaf_length == y.leaf_length && x.height == y.height && x.thickness == y.thickness &&
-           x.leaf_gap == y.leaf_gap && x.fillet_radius == y.fillet_radius;
-  });
-}
-
-}  // namespace
-
 std::string design_differences(const Study& s, const Study& t) {
   std::vector<std::string> d;
   if (s.material.youngs_modulus != t.material.youngs_modulus || s.material.poisson_ratio != t.material.poisson_ratio)
     d.push_back("material");
-  if (!same_hinges(s.hinges, t.hinges)) d.push_back("hinges");
+  if (s.hinges != t.hinges) d.push_back("hinges");
   // friction is not part of the BLM (it is linearised from the frictionless PRBM)
   const auto& g = s.gripper;
   const auto& h = t.gripper;

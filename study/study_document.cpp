@@ -6,6 +6,7 @@
 #include "study/yaml_study.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
@@ -398,16 +399,45 @@ std::string canonical_key(const std::string& key) {
 
 namespace {
 
+/// The study's whole array at `array` (a hinge's leaf_offsets), as a file writes it, in SI; empty
+/// when the study has no such array.
+std::string array_token(const StudyDocument& doc, const std::string& array) {
+  try {
+    const Study s = doc.study();
+    const StudyKey first = study_key(s, array + "[1]", array);
+    std::vector<double> values;
+    for (int i = 1;; ++i) {
+      const std::string element = fmt::format("{}[{}]", array, i);
+      try {
+        (void)study_key(s, element, element);
+      } catch (const std::invalid_argument&) {
+        break;
+      }
+      values.push_back(study_value(s, element, element));
+    }
+    return first.dimension ? fmt::format("{{ unit = \"{}\", values = [{}] }}", si_unit(*first.dimension), fmt::join(values, ", "))
+                           : fmt::format("[{}]", fmt::join(values, ", "));
+  } catch (const std::invalid_argument&) {
+    return "";
+  }
+}
+
 /// `text` with `key`, an optional value it leaves out, written in as the embedded default writes
-/// it: under its table's header, or in a new top-level table at the end. `text` itself when the
-/// study has the key or the default has none to give (the reading then says what is missing).
+/// it (an element of an array: the whole array, as the study holds it): under its table's header, or in a new top-level table at the end.
+/// `text` itself when the study has the key or the default has none to give (the reading then says what is missing).
 std::string with_default_key(const std::string& text, const std::string& source, const std::string& key) {
   const StudyDocument doc(text, source);
   const std::size_t dot = key.rfind('.');
-  if (doc.has(key) || dot == std::string::npos || key.back() == ']') return text;
-  const StudyDocument defaults(std::string(default_study_text()), "<default>");
-  std::string token;
-  if (defaults.has(key)) {
+  if (doc.has(key) || dot == std::string::npos) return text;
+  std::string name = key.substr(dot + 1), token;
+  if (key.back() == ']') {
+    // an element of an array the study leaves out: the whole array, as the study holds it
+    const std::string array = key.substr(0, key.rfind('['));
+    if (doc.has(array) || array.rfind('.') != dot) return text;
+    name = array.substr(dot + 1);
+    token = array_token(doc, array);
+    if (token.empty()) return text;
+  } else if (const StudyDocument defaults(std::string(default_study_text()), "<default>"); defaults.has(key)) {
     token = defaults.token(key, key);
   } else {
     // a value the default leaves out too (a hinge's gap, a contact's crush force): the study's own
@@ -423,7 +453,7 @@ std::string with_default_key(const std::string& text, const std::string& source,
       return text;  // no such value: the reading says what is missing
     }
   }
-  const std::string table = key.substr(0, dot), line = key.substr(dot + 1) + " = " + token + "  # set by --set";
+  const std::string table = key.substr(0, dot), line = name + " = " + token + "  # set by --set";
   if (const auto header = doc.table_header_line(table)) {
     std::size_t at = 0;  // where the line after the header starts
     for (int l = 0; l < *header && at != std::string::npos; ++l)

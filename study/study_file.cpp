@@ -484,7 +484,7 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
     // optional beside a [mechanism] whose hinges are all [[springs]]
     const bool no_hinges = !top.raw().get("hinges") && top.raw().get("mechanism") && top.raw().get("springs");
     if (!no_hinges)
-      for (auto& [r, node] : top.tables("hinges", {"id", "length", "height", "thickness", "gap", "fillet_radius"})) {
+      for (auto& [r, node] : top.tables("hinges", {"id", "length", "height", "thickness", "gap", "fillet_radius", "leaf_offsets"})) {
         mesh::HingeGeometry h;
         h.id = static_cast<int>(r.integer("id", std::nullopt));
         if (!ids.insert(h.id).second) r.fail(r.find("id"), "id", std::to_string(h.id) + " is used twice; hinge ids must be unique");
@@ -493,10 +493,14 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
         h.thickness = r.quantity("thickness", Dimension::length, std::nullopt);
         h.leaf_gap = r.quantity("gap", Dimension::length, 0.0);
         h.fillet_radius = r.quantity("fillet_radius", Dimension::length, 0.0);
+        if (r.find("leaf_offsets")) {
+          const auto o = r.quantity_array("leaf_offsets", Dimension::length, 3);
+          std::copy(o.begin(), o.end(), h.leaf_offsets.begin());
+        }
         try {
           h.validate();
         } catch (const std::invalid_argument& e) {
-          for (const char* k : {"length", "height", "thickness", "gap", "fillet_radius"})
+          for (const char* k : {"length", "height", "thickness", "gap", "fillet_radius", "leaf_offsets"})
             if (const auto label = r.label_of(k)) throw std::invalid_argument(*label + ": the hinge it sets is not valid: " + e.what());
           throw std::invalid_argument(source + ":" + std::to_string(node->source().begin.line) + ": " + e.what());
         }
@@ -586,8 +590,9 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
                fmt::format("{:g} s is not valid; expected a relaxation time of 1 µs to 1e10 s", s.prony.times[i]));
   }
   if (top.raw().get("manufacturing")) {
-    Reader r = top.table("manufacturing", {"preset", "distribution", "thickness_tolerance", "thickness_offset", "height_tolerance",
-                                           "gap_tolerance", "modulus_scatter", "min_thickness", "min_gap", "min_fillet"});
+    Reader r =
+        top.table("manufacturing", {"preset", "distribution", "thickness_tolerance", "leaf_tolerance", "thickness_offset",
+                                    "height_tolerance", "gap_tolerance", "modulus_scatter", "min_thickness", "min_gap", "min_fillet"});
     Manufacturing m;
     if (r.find("preset")) {
       try {
@@ -600,6 +605,7 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
         r.string("distribution", std::string(m.shape == ToleranceShape::normal ? "normal" : "uniform"), {"uniform", "normal"});
     m.shape = shape == "normal" ? ToleranceShape::normal : ToleranceShape::uniform;
     m.thickness_tolerance = r.quantity("thickness_tolerance", Dimension::length, m.thickness_tolerance);
+    m.leaf_tolerance = r.quantity("leaf_tolerance", Dimension::length, m.leaf_tolerance);
     m.thickness_offset = r.quantity("thickness_offset", Dimension::length, m.thickness_offset);
     m.height_tolerance = r.quantity("height_tolerance", Dimension::length, m.height_tolerance);
     m.gap_tolerance = r.quantity("gap_tolerance", Dimension::length, m.gap_tolerance);

@@ -63,6 +63,7 @@ class Slots {
       real(t + "thickness", Dimension::length, h.thickness);
       real(t + "gap", Dimension::length, h.leaf_gap);
       real(t + "fillet_radius", Dimension::length, h.fillet_radius);
+      for (std::size_t i = 0; i < 3; ++i) real(fmt::format("{}leaf_offsets[{}]", t, i + 1), Dimension::length, h.leaf_offsets[i]);
     }
     for (auto& h : s.springs) {
       const std::string t = fmt::format("springs[{}].", h.id);
@@ -104,6 +105,7 @@ class Slots {
     if (s.manufacturing) {
       auto& process = *s.manufacturing;
       real("manufacturing.thickness_tolerance", Dimension::length, process.thickness_tolerance);
+      real("manufacturing.leaf_tolerance", Dimension::length, process.leaf_tolerance);
       real("manufacturing.thickness_offset", Dimension::length, process.thickness_offset);
       real("manufacturing.height_tolerance", Dimension::length, process.height_tolerance);
       real("manufacturing.gap_tolerance", Dimension::length, process.gap_tolerance);

@@ -8,6 +8,7 @@
 #include "errors/errors.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_qrng.h>
 
@@ -158,9 +159,9 @@ HingeCache::~HingeCache() = default;
 
 fem::HingeResponse HingeCache::response(const Study& s, const mesh::HingeGeometry& h, HingeModelKind model) {
   // the stroke too: the analysis (and so the curve and the support) is the study's
-  const std::string key = fmt::format("{} {:.17g} {:.17g} {:.17g} | {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}",
-                                      model == HingeModelKind::solid ? "3d" : "2d", s.material.youngs_modulus, s.material.poisson_ratio,
-                                      s.gripper.hinge_stroke, h.id, h.leaf_length, h.height, h.thickness, h.leaf_gap, h.fillet_radius);
+  const std::string key =
+      fmt::format("{} {:.17g} {:.17g} {:.17g} | {} {:.17g}", model == HingeModelKind::solid ? "3d" : "2d", s.material.youngs_modulus,
+                  s.material.poisson_ratio, s.gripper.hinge_stroke, h.id, fmt::join(h.sizes(), " "));
   std::promise<fem::HingeResponse> mine;
   std::shared_future<fem::HingeResponse> theirs;
   {

@@ -87,6 +87,12 @@ PrintedGripper draw_instance(const Study& s, const Manufacturing& m, std::uint64
     p.gap.push_back(draw(rng, m.shape, m.gap_tolerance));
   }
   p.modulus_factor = 1.0 + draw(rng, m.shape, m.modulus_scatter);
+  // last, so that a process without leaf tolerance draws what it drew before there was one
+  for (std::size_t i = 0; i < s.hinges.size(); ++i) {
+    std::array<double, 3> d{};
+    for (double& x : d) x = draw(rng, m.shape, m.leaf_tolerance);
+    p.leaf.push_back(d);
+  }
   return p;
 }
 
@@ -97,6 +103,7 @@ Study printed_study(const Study& s, const Manufacturing& m, const PrintedGripper
   for (std::size_t i = 0; i < out.hinges.size(); ++i) {
     auto& h = out.hinges[i];
     h.thickness += m.thickness_offset + p.thickness[i];
+    for (std::size_t k = 0; k < 3; ++k) h.leaf_offsets[k] += p.leaf[i][k];
     h.height += p.height[i];
     h.leaf_gap += p.gap[i];
   }
@@ -133,16 +140,20 @@ reduction::HingeModel combination(const std::vector<reduction::HingeModel>& mode
 }
 
 /// Each TFCH hinge's model at Chebyshev nodes of its printed thickness range, as drawn
-/// otherwise (the instance's modulus and leaf width are exact scalings of it).
+/// otherwise (the instance's modulus and leaf width are exact scalings of it). A print whose
+/// leaves differ takes the model at their equivalent thickness (mesh::HingeGeometry): its moment
+/// over the stroke is within 1e-4 of the uneven hinge's, the grasp's contact forces within 1e-3
+/// (tests/fem and tests/study, …EquivalentThickness…).
 class ThicknessInterpolant {
  public:
   ThicknessInterpolant(const Study& s, const Manufacturing& m, int nodes, HingeCache& cache, int threads) {
-    const int n = m.thickness_tolerance > 0.0 ? nodes : 1;
-    const double half = m.largest(m.thickness_tolerance);
+    const int n = m.thickness_tolerance > 0.0 || m.leaf_tolerance > 0.0 ? nodes : 1;
+    // the equivalent thickness of a print lies within the hinge's and its leaves' bounds
+    const double half = m.largest(m.thickness_tolerance) + m.largest(m.leaf_tolerance);
     // the nodes, and every (hinge, node) solved side by side
     std::vector<std::pair<std::size_t, int>> jobs;
     for (std::size_t i = 0; i < s.hinges.size(); ++i) {
-      const double centre = s.hinges[i].thickness + m.thickness_offset;
+      const double centre = s.hinges[i].equivalent_thickness() + m.thickness_offset;
       std::vector<double> x;
       for (int j = 0; j < n; ++j) x.push_back(n == 1 ? centre : centre + half * std::cos((2.0 * j + 1.0) * std::numbers::pi / (2.0 * n)));
       nodes_.push_back(x);
@@ -153,6 +164,7 @@ class ThicknessInterpolant {
       const auto [i, j] = jobs[static_cast<std::size_t>(k)];
       mesh::HingeGeometry h = s.hinges[i];
       h.thickness = nodes_[i][static_cast<std::size_t>(j)];
+      h.leaf_offsets = {};
       const fem::HingeResponse r = cache.response(s, h, HingeModelKind::plane);
       if (!r.converged)
         throw NoConvergence(fmt::format("hinge {} at a printed thickness of {:g} mm: {}", h.id, 1e3 * h.thickness, r.message));
@@ -191,7 +203,7 @@ std::vector<reduction::HingeModel> interpolated_models(const Study& s, const Stu
     const auto& made = printed.hinges[i];
     const double width = (made.height - 2.0 * made.leaf_gap) / (drawn.height - 2.0 * drawn.leaf_gap);
     const double modulus = printed.material.youngs_modulus / s.material.youngs_modulus;
-    out.push_back(reduction::scaled(k.at(i, made.thickness), modulus * width));
+    out.push_back(reduction::scaled(k.at(i, made.equivalent_thickness()), modulus * width));
   }
   const auto springs = spring_models(printed);
   out.insert(out.end(), springs.begin(), springs.end());
@@ -308,6 +320,9 @@ void summarise(ToleranceResult& r) {
     for (std::size_t i = 0; i < r.hinge_ids.size(); ++i) {
       const std::string h = fmt::format("hinges[{}].", r.hinge_ids[i]);
       if (pm.thickness_tolerance > 0.0) inputs.emplace_back(h + "thickness", [i](const auto& g) { return g.thickness[i]; });
+      if (pm.leaf_tolerance > 0.0)
+        for (std::size_t k = 0; k < 3; ++k)
+          inputs.emplace_back(h + fmt::format("leaf_offsets[{}]", k + 1), [i, k](const auto& g) { return g.leaf[i][k]; });
       if (pm.height_tolerance > 0.0) inputs.emplace_back(h + "height", [i](const auto& g) { return g.height[i]; });
       if (pm.gap_tolerance > 0.0) inputs.emplace_back(h + "gap", [i](const auto& g) { return g.gap[i]; });
     }

@@ -10,6 +10,7 @@
 #include "study/study.hpp"
 #include "study/sweep.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -55,6 +56,7 @@ struct ToleranceOptions {
 struct PrintedGripper {
   int index = 0;
   std::vector<double> thickness, height, gap;  ///< per TFCH hinge (study order): the draw, m (offset not included)
+  std::vector<std::array<double, 3>> leaf;     ///< per TFCH hinge, each leaf's own draw on top of its hinge's, m
   double modulus_factor = 1.0;                 ///< E/E_nominal
   int held = 0, crushed = 0, dropped = 0, infeasible = 0, failed = 0;
   double mean_external_force = 0.0;    ///< mean f_e the control law allowed on its objects, N

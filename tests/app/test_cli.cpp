@@ -1485,8 +1485,10 @@ TEST(Cli, CalculixAgreesOnK0OfHingesPrintedAtTheEndsOfTheirTolerance) {
   const fs::path dir = temp_path("ccx-printed");
   fs::create_directories(dir);
   std::map<std::string, double> ccx, own, plane_stress;
-  for (const std::string t : {"0.49", "0.79", "1.09"}) {
-    const std::string set = "--set hinges.3.thickness=" + t + "mm ";
+  // and a print whose leaves differ (0.79, 0.59 and 0.89 mm: three strips, one section each)
+  for (const std::string t : {"0.49", "0.79", "1.09", "uneven"}) {
+    const std::string set = t == "uneven" ? "--set hinges.3.leaf_offsets.2=-0.2mm --set hinges.3.leaf_offsets.3=0.1mm "
+                                          : "--set hinges.3.thickness=" + t + "mm ";
     const auto e =
         run(set + "mesh --hinge 3 --format inp --pinned --plane strain --max-angle 0deg --out " + (dir / ("t" + t + ".inp")).string());
     ASSERT_EQ(e.code, 0) << e.err;
@@ -1502,6 +1504,14 @@ TEST(Cli, CalculixAgreesOnK0OfHingesPrintedAtTheEndsOfTheirTolerance) {
     }
   }
   for (const auto& [t, k] : ccx) EXPECT_NEAR(k / own[t], 1.0, 1e-5) << t << " mm";
+  // the uneven print bends at small angles as even leaves of its equivalent thickness (0.7797 mm)
+  // would (measured: 2e-6 apart)
+  const double equivalent = std::cbrt(0.5 * std::pow(0.79, 3) + 0.25 * std::pow(0.59, 3) + 0.25 * std::pow(0.89, 3));
+  EXPECT_NEAR(ccx["uneven"] / ccx["0.79"] / std::pow(equivalent / 0.79, 3), 1.0, 1e-4);
+  RecordProperty("uneven_ccx_over_flexgrip", std::to_string(ccx["uneven"] / own["uneven"]));
+  RecordProperty("uneven_over_equivalent", std::to_string(ccx["uneven"] / ccx["0.79"] / std::pow(equivalent / 0.79, 3)));
+  const std::string deck = slurp(dir / "tuneven.inp");
+  EXPECT_NE(deck.find("ELSET=LEAF3"), std::string::npos);
   // K0 goes with t³ (0.238× and 2.63× here); plane stress and plane strain part by 1/(1 − ν²) in
   // pure bending, which cancels in the ratio up to the blocks' share: 1.7–5·10⁻⁴ apart (measured)
   for (const std::string t : {"0.49", "1.09"}) {

@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace ff = flexgrip::fem;
@@ -371,4 +372,60 @@ TEST(HingeSymmetry, AHingeWhoseLeavesDifferIsSolvedOnBothSides) {
   ASSERT_EQ(r.curve.size(), 3U);
   EXPECT_NE(r.curve.front().moment, -r.curve.back().moment);
   EXPECT_NEAR(r.curve.front().moment, -r.curve.back().moment, 1e-3 * std::abs(r.curve.back().moment));
+}
+
+TEST(HingeAnalysis2D, UnevenLeavesBendAsTheirEquivalentThickness) {
+  // a print's leaves off the drawing by −0.1…+0.15 mm: K0 = Σ E Iᵢ / L with each leaf's own
+  // thickness, within 1 % as for even leaves, and the even hinge of the equivalent thickness
+  // (Σ wᵢ tᵢ³ / Σ wᵢ)^(1/3) has the same K0 within 0.5 %
+  auto o = quick();
+  o.angle_intervals = 1;
+  o.max_angle = 1 * deg;
+  for (const std::array<double, 3> offsets : {std::array{0.1e-3, -0.1e-3, 0.05e-3}, std::array{-0.1e-3, 0.15e-3, 0.15e-3}}) {
+    auto h = fm::thesis_hinges()[2];
+    h.leaf_offsets = offsets;
+    const auto uneven = ff::analyse_hinge_2d(h, pa2200(), E, nu, o);
+    EXPECT_FALSE(uneven.mirrored);
+    EXPECT_NEAR(uneven.small_angle_stiffness / uneven.formula_stiffness, 1.0, 0.01);
+    auto even = h;
+    even.thickness = h.equivalent_thickness();
+    even.leaf_offsets = {};
+    const auto equivalent = ff::analyse_hinge_2d(even, pa2200(), E, nu, o);
+    EXPECT_NEAR(uneven.small_angle_stiffness / equivalent.small_angle_stiffness, 1.0, 0.005);
+    EXPECT_NEAR(uneven.formula_stiffness, equivalent.formula_stiffness, 1e-12 * equivalent.formula_stiffness);
+  }
+}
+
+TEST(HingeAnalysis2D, AHingeWithLeavesSwappedIsTheMirrorImageOverTheStroke) {
+  // middle leaf thick and outer leaves thin, against the other way round: each is the other's
+  // mirror image, M_a(θ) = −M_b(−θ), over the whole ±20° stroke, solved without the mirror
+  // symmetry even leaves use. Each is also its own half-turn image (every leaf is centred on the
+  // crossing), so M(−θ) = −M(θ): thickening one direction does not make the hinge lean.
+  auto a = fm::thesis_hinges()[0], b = a;
+  a.leaf_offsets = {0.12e-3, -0.08e-3, -0.08e-3};
+  b.leaf_offsets = {-0.08e-3, 0.12e-3, 0.12e-3};
+  const auto ra = ff::analyse_hinge_2d(a, pa2200(), E, nu, quick()), rb = ff::analyse_hinge_2d(b, pa2200(), E, nu, quick());
+  ASSERT_TRUE(ra.converged && rb.converged);
+  ASSERT_FALSE(ra.mirrored || rb.mirrored);
+  ASSERT_EQ(ra.curve.size(), rb.curve.size());
+  const std::size_t n = ra.curve.size();
+  const double scale = std::abs(ra.curve.back().moment);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto &p = ra.curve[i], &q = rb.curve[n - 1 - i];
+    EXPECT_NEAR(p.angle, -q.angle, 1e-12);
+    EXPECT_NEAR(p.moment, -q.moment, 1e-6 * scale) << "θ = " << p.angle / deg << "°";
+    EXPECT_NEAR(p.moment, -ra.curve[n - 1 - i].moment, 1e-6 * scale) << "θ = " << p.angle / deg << "°";
+    EXPECT_NEAR(p.centre_shift, q.centre_shift, 1e-6 * ra.curve.back().centre_shift + 1e-12);
+  }
+  // against the even hinge of the equivalent thickness over the stroke
+  auto even = a;
+  even.thickness = a.equivalent_thickness();
+  even.leaf_offsets = {};
+  const auto re = ff::analyse_hinge_2d(even, pa2200(), E, nu, quick());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ra.curve[i].angle != 0.0) worst = std::max(worst, std::abs(ra.curve[i].moment / re.curve[i].moment - 1.0));
+  EXPECT_LT(worst, 1e-3);
+  RecordProperty("equivalent_thickness_moment_error", std::to_string(worst));
+  std::printf("uneven against equivalent even hinge over ±20°: worst moment error %.3g\n", worst);
 }

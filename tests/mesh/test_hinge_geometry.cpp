@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace fm = flexgrip::mesh;
@@ -40,4 +41,37 @@ TEST(HingeGeometry, RejectsGeometryThatCannotExist) {
   h = fm::thesis_hinges()[2];
   h.fillet_radius = 6e-3;
   EXPECT_EQ(message(h), "hinges[3].fillet_radius: 6 mm is not valid; must not exceed a quarter of the leaf length (5.5 mm)");
+}
+
+TEST(HingeGeometry, UnevenLeavesHaveTheirOwnThicknessAndAnEquivalentOne) {
+  auto h = fm::thesis_hinges()[2];  // t 0.79 mm
+  EXPECT_FALSE(h.uneven());
+  EXPECT_EQ(h.equivalent_thickness(), h.thickness);
+  h.leaf_offsets = {0.1e-3, -0.2e-3, 0.3e-3};
+  EXPECT_TRUE(h.uneven());
+  EXPECT_DOUBLE_EQ(h.leaf_thickness(1), 0.89e-3);
+  EXPECT_DOUBLE_EQ(h.leaf_thickness(2), 0.59e-3);
+  EXPECT_DOUBLE_EQ(h.leaf_thickness(3), 1.09e-3);
+  // the middle leaf is half the width, each outer leaf a quarter
+  const double t3 = 0.5 * std::pow(0.89e-3, 3) + 0.25 * std::pow(0.59e-3, 3) + 0.25 * std::pow(1.09e-3, 3);
+  EXPECT_NEAR(h.equivalent_thickness(), std::cbrt(t3), 1e-18);
+  EXPECT_NEAR(h.formula_stiffness(1.42e9), 1.42e9 * h.height * t3 / (12 * h.leaf_length), 1e-15);
+}
+
+TEST(HingeGeometry, RejectsALeafOffsetThatLeavesNoLeaf) {
+  auto message = [](fm::HingeGeometry h) {
+    try {
+      h.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  auto h = fm::thesis_hinges()[2];
+  h.leaf_offsets = {0.0, -0.8e-3, 0.0};
+  EXPECT_EQ(message(h),
+            "hinges[3].leaf_offsets[2]: -0.8 mm is not valid; leaves leaf 2 -0.01 mm thick; expected an offset above -0.789 mm");
+  h.leaf_offsets = {0.0, 0.0, 5e-3};
+  EXPECT_EQ(message(h),
+            "hinges[3].leaf_offsets[3]: 5 mm is not valid; makes leaf 3 5.79 mm thick, not thinner than a quarter of its length (5.5 mm)");
 }

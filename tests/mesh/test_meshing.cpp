@@ -1,6 +1,7 @@
 #include "mesh/mesh_io.hpp"
 #include "mesh/strip_mesher.hpp"
 #include "mesh/tfch_profile.hpp"
+#include "mesh/tfch_solid.hpp"
 
 #include <gtest/gtest.h>
 
@@ -181,4 +182,49 @@ TEST(MeshIo, GmshTet10ListsEdgeTwoThreeBeforeOneThree) {
   EXPECT_LT((m.nodes.row(n[8]) - mid(3, 2)).norm(), 1e-15);
   EXPECT_LT((m.nodes.row(n[9]) - mid(3, 1)).norm(), 1e-15);
   EXPECT_LT((m.nodes.row(n[7]) - mid(3, 0)).norm(), 1e-15);
+}
+
+namespace {
+
+/// Σ area·out-of-plane thickness of a straight-sided T6 mesh, m³.
+double profile_volume(const fm::TriMesh& m) {
+  double v = 0.0;
+  for (std::size_t e = 0; e < m.elements.size(); ++e) {
+    const auto& c = m.elements[e];
+    const Eigen::Vector2d a = m.nodes.row(c[0]).transpose(), b = m.nodes.row(c[1]).transpose(), d = m.nodes.row(c[2]).transpose();
+    v += 0.5 * ((b - a).x() * (d - a).y() - (b - a).y() * (d - a).x()) * m.thickness[e];
+  }
+  return v;
+}
+
+double solid_volume(const fm::TetMesh& m) {
+  double v = 0.0;
+  for (const auto& e : m.elements) {
+    Eigen::Vector3d p[4];
+    for (int k = 0; k < 4; ++k) p[k] = m.nodes.row(e[static_cast<std::size_t>(k)]).transpose();
+    v += (p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0]) / 6.0;
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST(TfchProfile, UnevenLeavesAreStripsOfTheirOwnThicknessAndTheSolidsPlatesToo) {
+  // each leaf's volume L·tᵢ·wᵢ, in the profile (the outer leaves apart when they differ, one
+  // strip of their joint width when they do not) and in the solid
+  auto h = fm::thesis_hinges()[2];
+  h.leaf_gap = 1e-3;
+  const double L = h.leaf_length, wm = h.middle_leaf_width(), wo = h.outer_leaf_width();
+  for (const std::array<double, 3> o : {std::array{0.1e-3, -0.2e-3, 0.3e-3}, std::array{0.1e-3, -0.2e-3, -0.2e-3}}) {
+    h.leaf_offsets = o;
+    const double volume = L * (wm * h.leaf_thickness(1) + wo * h.leaf_thickness(2) + wo * h.leaf_thickness(3));
+    const auto p = fm::mesh_tfch_profile(h, {20, 4});
+    const bool apart = o[1] != o[2];
+    EXPECT_EQ(p.element_count(), (apart ? 3 : 2) * 2 * 20 * 4);
+    EXPECT_EQ(p.node_sets.count("leaf3/root"), apart ? 1u : 0u);
+    EXPECT_EQ(p.node_sets.at("fixed").size(), (apart ? 3 : 2) * 9u);
+    EXPECT_NEAR(profile_volume(p), volume, 1e-12 * volume);
+    const auto s = fm::mesh_tfch_solid(h, {8, 4, 2});
+    EXPECT_NEAR(solid_volume(s), volume, 1e-12 * volume);
+  }
 }

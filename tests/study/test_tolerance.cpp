@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 #include <random>
@@ -158,6 +159,39 @@ TEST(Tolerance, InterpolatedHingeModelsGiveTheGraspsOfHingesSolvedAtEachPrintedS
   double spread = 0.0;
   for (const auto& p : solved.instances) spread = std::max(spread, std::abs(p.contact_forces[0] / solved.nominal_contact_forces[0] - 1.0));
   EXPECT_GT(spread, 0.05);
+}
+
+TEST(Tolerance, EachLeafPrintedApartStandsAsItsEquivalentThicknessForTheGrasp) {
+  // ±0.1 mm per hinge and ±0.15 mm more on each leaf: the interpolant at each print's equivalent
+  // thickness against the 2-D FEM of its uneven leaves (three strips, no mirror symmetry)
+  study::Study s = thesis();
+  study::Manufacturing m;
+  m.thickness_tolerance = 0.1e-3;
+  m.leaf_tolerance = 0.15e-3;
+  s.manufacturing = m;
+  study::ToleranceOptions o;
+  o.instances = 6;
+  o.objects = 40;
+  const auto interpolated = study::tolerance_study(s, o);
+  o.hinge_model = study::PrintedHingeModel::solved;
+  const auto solved = study::tolerance_study(s, o);
+  ASSERT_EQ(interpolated.instances.size(), 6u);
+  double worst = 0.0, uneven = 0.0;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto& a = interpolated.instances[i];
+    const auto& b = solved.instances[i];
+    ASSERT_TRUE(a.error.empty() && b.error.empty()) << a.error << b.error;
+    EXPECT_EQ(a.held, b.held) << "instance " << i;
+    EXPECT_EQ(a.crushed, b.crushed) << "instance " << i;
+    for (std::size_t c = 0; c < a.contact_forces.size(); ++c)
+      worst = std::max(worst, std::abs(a.contact_forces[c] - b.contact_forces[c]) / std::abs(b.contact_forces[c]));
+    for (const auto& d : a.leaf) uneven = std::max({uneven, std::abs(d[0] - d[1]), std::abs(d[1] - d[2]), std::abs(d[0] - d[2])});
+  }
+  // the leaves of a print do differ by a good part of their ±0.15 mm
+  EXPECT_GT(uneven, 0.15e-3);
+  RecordProperty("worst_relative_contact_force_difference", std::to_string(worst));
+  std::printf("per-leaf prints, equivalent thickness against uneven FEM: worst contact force difference %.3g\n", worst);
+  EXPECT_LT(worst, 1e-3);
 }
 
 TEST(Tolerance, MonteCarloVarianceOfTheGraspMeetsTheFirstOrderPredictionForASmallTolerance) {
