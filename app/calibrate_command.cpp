@@ -79,7 +79,10 @@ std::string report_text(const study::Study& s, const Parsed& p, const study::Cal
   Table misfit({"data", "measure", "before", "after"});
   for (const auto& m : r.misfits) {
     const bool relative = m.measure == "relative Frobenius";
-    misfit.add_row({m.name, relative ? "relative Frobenius error" : "RMS / column RMS",
+    misfit.add_row({m.name,
+                    relative                     ? "relative Frobenius error"
+                    : m.measure == "RMS / sigma" ? "RMS / sigma"
+                                                 : "RMS / column RMS",
                     relative ? fmt::format("{:.2f} %", 100 * m.before) : value_text(m.before),
                     relative ? fmt::format("{:.2f} %", 100 * m.after) : value_text(m.after)});
   }
@@ -87,7 +90,14 @@ std::string report_text(const study::Study& s, const Parsed& p, const study::Cal
   for (const auto& m : r.misfits) {
     if (m.entry_names.empty()) continue;
     const bool relative = m.measure == "relative Frobenius";
-    Table e({m.name, relative ? "error before" : "RMS before", relative ? "error after" : "RMS after"});
+    const bool readings = m.measure == "RMS / sigma";  // one row per reading: its misfit, not an RMS
+    Table e({m.name,
+             relative   ? "error before"
+             : readings ? "before"
+                        : "RMS before",
+             relative   ? "error after"
+             : readings ? "after"
+                        : "RMS after"});
     for (std::size_t i = 0; i < m.entry_names.size(); ++i)
       e.add_row({m.entry_names[i], relative ? fmt::format("{:+.2f} %", 100 * m.per_entry_before[i]) : value_text(m.per_entry_before[i]),
                  relative ? fmt::format("{:+.2f} %", 100 * m.per_entry_after[i]) : value_text(m.per_entry_after[i])});
@@ -100,7 +110,9 @@ std::string report_text(const study::Study& s, const Parsed& p, const study::Cal
   }
   t += fmt::format("Singular values of the scaled Jacobian:");
   for (Eigen::Index i = 0; i < r.singular_values.size(); ++i) t += fmt::format(" {:.3g}", r.singular_values(i));
-  t += "\n\nStandard errors: from the Gauss–Newton covariance scaled by the residual variance 2·cost/(m − n).\n\n";
+  t += r.stated_sigmas ? "\n\nStandard errors: from the Gauss–Newton covariance with the readings' own σ, inflated by the reduced "
+                         "χ² 2·cost/(m − n) where it exceeds 1.\n\n"
+                       : "\n\nStandard errors: from the Gauss–Newton covariance scaled by the residual variance 2·cost/(m − n).\n\n";
   t += "Calibrated study: " + out_path + "\n";
   return t;
 }
@@ -125,6 +137,7 @@ json report_json(const Parsed& p, const study::CalibrationResult& r, const std::
                       {"at_bound", static_cast<bool>(r.at_bound[i])}});
   }
   j["free"] = values;
+  j["std_errors_from"] = r.stated_sigmas ? "stated sigmas" : "residual variance";
   json corr = json::array();
   for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
     json row = json::array();

@@ -3,6 +3,7 @@
 #include "errors/errors.hpp"
 #include "study/models.hpp"
 #include "study/solves.hpp"
+#include "study/sweep.hpp"
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include <glog/logging.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -60,7 +62,7 @@ class Evaluator {
  public:
   explicit Evaluator(const CalibrationProblem& p) : p_(p) {}
 
-  /// The weighted residuals (matrices, curves, pull-outs, priors); misfits per item when asked.
+  /// The weighted residuals (matrices, curves, pull-outs, thicknesses, priors); misfits per item when asked.
   /// The evaluation is kept as the base of `implicit_jacobian`.
   Eigen::VectorXd residuals(const Eigen::VectorXd& values, std::vector<ItemMisfit>* misfits) {
     auto b = std::make_shared<Built>(build(values));
@@ -277,6 +279,23 @@ class Evaluator {
       f.after = std::sqrt(sum / static_cast<double>(t.actuator.size()));
       if (misfits) misfits->push_back(f);
     }
+    for (const auto& t : p_.thicknesses) {
+      ItemMisfit f;
+      f.name = t.name;
+      f.measure = "RMS / sigma";
+      double sum = 0.0;
+      for (const auto& reading : t.readings) {
+        const auto h = std::find_if(s.hinges.begin(), s.hinges.end(), [&](const auto& x) { return x.id == reading.hinge; });
+        if (h == s.hinges.end()) throw InputError(fmt::format("{}: hinge {} is not a TFCH hinge of the study", t.name, reading.hinge));
+        const double model = h->leaf_thickness(reading.leaf), e = (model - reading.measured) / reading.sigma;
+        r.push_back(t.weight * e);
+        sum += e * e;
+        f.per_entry_after.push_back(1e3 * (model - reading.measured));
+        f.entry_names.push_back(fmt::format("hinge {} leaf {} (model − measured, mm)", reading.hinge, reading.leaf));
+      }
+      f.after = std::sqrt(sum / static_cast<double>(std::max<std::size_t>(t.readings.size(), 1)));  // in units of the readings' sigma
+      if (misfits) misfits->push_back(f);
+    }
     for (std::size_t i = 0; i < p_.free.size(); ++i)
       if (const auto& v = p_.free[i]; v.prior_mean && v.prior_sigma)
         r.push_back((values(static_cast<Eigen::Index>(i)) - *v.prior_mean) / *v.prior_sigma);
@@ -292,7 +311,9 @@ class Evaluator {
     const std::lock_guard lock(mutex_);
     const std::string key = hinge_inputs(s);
     if (key != key_ || !have_) {
-      models_ = hinge_models(s);
+      // hinge by hinge from the responses solved so far: a Jacobian column that moves one
+      // hinge's leaf solves that hinge alone
+      models_ = s.gripper.hinge_model == "fem" && gauge_locations(s).empty() ? hinge_models(s, hinges_.table(s)) : hinge_models(s);
       key_ = key;
       have_ = true;
     }
@@ -354,6 +375,7 @@ class Evaluator {
   std::string key_;
   bool have_ = false;
   std::vector<reduction::HingeModel> models_;
+  HingeCache hinges_{std::nullopt};
   reduction::GripperStates states_;  ///< the thesis gripper's construction, from the last evaluation
   Eigen::VectorXd last_grasp_;
   std::shared_ptr<const Built> base_;  ///< the last `residuals` evaluation
@@ -531,15 +553,20 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
   for (Eigen::Index i = 0; i < n; ++i)
     if (weak[static_cast<std::size_t>(i)]) out.undetermined.push_back(p.free[static_cast<std::size_t>(i)].key);
 
-  // Covariance from the Gauss–Newton Hessian scaled by the residual variance (the data's own
-  // scatter: a matrix from a paper carries no noise figure), pseudo-inverse over the determined
-  // directions.
+  // Covariance from the Gauss–Newton Hessian, pseudo-inverse over the determined directions,
+  // scaled by the residual variance (the data's own scatter: a matrix from a paper carries no
+  // noise figure, a curve's columns are scaled by their RMS); when every residual states its σ
+  // (measured leaves, priors), as the σ's give it, inflated by the reduced χ² where the data
+  // scatter more than they claim (the Birge ratio).
   const Eigen::Index m = static_cast<Eigen::Index>(residuals.size());
+  const bool stated = p.matrices.empty() && p.curves.empty() && p.pull_outs.empty();
   out.cost_after = final_cost;
   out.std_errors = Eigen::VectorXd::Zero(n);
   out.correlation = Eigen::MatrixXd::Identity(n, n);
-  if (m > n) {
-    const double variance = 2.0 * final_cost / static_cast<double>(m - n);
+  if (m > n || (stated && m == n)) {
+    const double chi2 = m > n ? 2.0 * final_cost / static_cast<double>(m - n) : 0.0;
+    const double variance = stated ? std::max(1.0, chi2) : chi2;
+    out.stated_sigmas = stated;
     Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(n, n);
     for (Eigen::Index k = 0; k < out.singular_values.size(); ++k)
       if (out.singular_values(k) > p.identifiability * smax)

@@ -1,8 +1,8 @@
 #pragma once
 /// @file Calibrating a study to measurements (`flexgrip calibrate`, docs/validation.md): free
 /// study values with bounds and optional priors, fitted by weighted nonlinear least squares
-/// (Ceres Solver's bounded Levenberg–Marquardt) to BLM matrices and to measured curves of contact
-/// forces and sensor readings over the inputs.
+/// (Ceres Solver's bounded Levenberg–Marquardt) to BLM matrices, to measured curves of contact
+/// forces and sensor readings over the inputs, to pull-out forces and to measured leaf thicknesses.
 ///
 /// The study library knows nothing of files: a problem carries a function that gives the study
 /// for a vector of free values (the command line edits the study's TOML and reads it again, so a
@@ -65,6 +65,21 @@ struct PullOutTarget {
   double weight = 1.0;
 };
 
+/// Measured leaves of the part as printed (a micrometer, a caliper, a CT scan): each reading's
+/// residual is weight·(model − measured)/sigma, the model's leaf thickness that of the study,
+/// hinges[id].thickness + leaf_offsets (mesh::HingeGeometry::leaf_thickness).
+struct ThicknessTarget {
+  std::string name;
+  struct Reading {
+    int hinge = 0;          ///< the hinge's id
+    int leaf = 1;           ///< 1 the middle leaf, 2 the outer at +z, 3 the outer at −z
+    double measured = 0.0;  ///< m
+    double sigma = 1e-5;    ///< the reading's standard deviation, m
+  };
+  std::vector<Reading> readings;
+  double weight = 1.0;
+};
+
 struct CalibrationProblem {
   std::vector<FreeValue> free;
   /// The study at these free values (in their units). Throws InputError for values its checks
@@ -73,6 +88,7 @@ struct CalibrationProblem {
   std::vector<MatrixTarget> matrices;
   std::vector<CurveTarget> curves;
   std::vector<PullOutTarget> pull_outs;
+  std::vector<ThicknessTarget> thicknesses;
   int max_iterations = 60;
   /// How the Jacobian is formed.
   enum class Derivatives {
@@ -95,17 +111,22 @@ struct CalibrationProblem {
 /// of a curve's residuals in its columns' units (forces N).
 struct ItemMisfit {
   std::string name;
-  std::string measure;  ///< "relative Frobenius" or "RMS N" …
+  std::string measure;  ///< "relative Frobenius", "RMS" (of residuals scaled as the item's) or "RMS / sigma" (readings)
   double before = 0.0, after = 0.0;
   std::vector<double> per_entry_before, per_entry_after;  ///< f_bar: per contact, relative; curves: per column RMS
   std::vector<std::string> entry_names;
 };
 
 struct CalibrationResult {
-  Eigen::VectorXd values;      ///< fitted, in each free value's unit
-  Eigen::VectorXd std_errors;  ///< same units; NaN-free: 0 when the data have no redundancy (m ≤ n)
+  Eigen::VectorXd values;  ///< fitted, in each free value's unit
+  /// Same units; NaN-free: 0 when the data have no redundancy (m ≤ n) unless every residual
+  /// states its σ (thicknesses and priors only: then from the σ's, inflated by a reduced χ² > 1).
+  Eigen::VectorXd std_errors;
   Eigen::MatrixXd correlation;
   std::vector<bool> at_bound;
+  /// Whether the standard errors are the data's stated σ's (inflated by a reduced χ² > 1) rather
+  /// than scaled by the residual variance (see std_errors).
+  bool stated_sigmas = false;
   Eigen::VectorXd singular_values;        ///< of the Jacobian in scaled values, descending
   std::vector<std::string> undetermined;  ///< keys the data do not determine (small singular values)
   std::vector<ItemMisfit> misfits;

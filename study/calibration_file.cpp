@@ -11,11 +11,13 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -193,54 +195,106 @@ CurveTarget read_curve(const std::string& path, const Study& s, const reduction:
 
 /// Measured pull-out forces: a header "f_a [N], pullout [N]" (units optional, forces) and a row per
 /// actuator force.
-PullOutTarget read_pull_out(const std::string& path, double weight) {
-  const std::string text = read_input_file(path, "a pull-out curve (CSV)");
-  PullOutTarget t;
-  t.name = std::filesystem::path(path).filename().string();
-  t.weight = weight;
+/// A CSV column a reader needs: its name in the header ("name [unit]") and its dimension (none: a
+/// plain number, no unit).
+struct CsvColumn {
+  std::string name;
+  std::optional<Dimension> dimension;
+};
+
+/// The rows of the CSV at `path` (`what` in messages), each value in SI in the order of
+/// `columns`, whose header must name each once; and the line of each row. Comments (#) and blank
+/// lines are skipped.
+std::pair<std::vector<std::vector<double>>, std::vector<std::size_t>> read_csv_columns(const std::string& path, const std::string& what,
+                                                                                       const std::vector<CsvColumn>& columns) {
+  const std::string text = read_input_file(path, what + " (CSV)");
+  std::string names, header;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    names += (k == 0 ? "" : k + 1 == columns.size() ? " and " : ", ") + columns[k].name;
+    header += (k ? ", " : "") + columns[k].name + (columns[k].dimension ? " [" + si_unit(*columns[k].dimension) + "]" : "");
+  }
   std::istringstream in(text);
   std::string line;
-  std::size_t line_no = 0;
-  int fa_col = -1, po_col = -1;
-  std::size_t columns = 0;
-  std::vector<double> factor;
-  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}:{}: {}", path, line_no, what)); };
+  std::size_t line_no = 0, width = 0;
+  std::vector<int> at(columns.size(), -1);  // each column's place in the file
+  std::vector<double> factor(columns.size(), 1.0);
+  std::vector<std::vector<double>> rows;
+  std::vector<std::size_t> lines;
+  auto fail = [&](const std::string& m) { throw InputError(fmt::format("{}:{}: {}", path, line_no, m)); };
   while (std::getline(in, line)) {
     ++line_no;
     if (const auto hash = line.find('#'); hash != std::string::npos) line = line.substr(0, hash);
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const auto cells = split_csv_line(line);
-    if (columns == 0) {
-      columns = cells.size();
+    if (width == 0) {
+      width = cells.size();
       for (std::size_t j = 0; j < cells.size(); ++j) {
         const auto [name, unit] = split_header(cells[j]);
-        int& col = name == "f_a" ? fa_col : po_col;
-        if (name != "f_a" && name != "pullout")
-          fail(fmt::format("column {} of the header is not valid; a pull-out curve has the columns f_a and pullout", j + 1));
-        if (col >= 0) fail(fmt::format("column {} repeats column {} ({}); a pull-out curve has one of each", j + 1, col + 1, name));
-        col = static_cast<int>(j);
-        factor.push_back(unit.empty() ? 1.0
-                                      : csv_unit_factor(unit, Dimension::force, fmt::format("{}: column {} ({})", path, j + 1, name)));
+        const auto k = static_cast<std::size_t>(
+            std::find_if(columns.begin(), columns.end(), [&](const CsvColumn& c) { return c.name == name; }) - columns.begin());
+        if (k == columns.size()) fail(fmt::format("column {} of the header is not valid; {} has the columns {}", j + 1, what, names));
+        if (at[k] >= 0) fail(fmt::format("column {} repeats column {} ({}); {} has one of each", j + 1, at[k] + 1, name, what));
+        at[k] = static_cast<int>(j);
+        if (columns[k].dimension && !unit.empty())
+          factor[k] = csv_unit_factor(unit, *columns[k].dimension, fmt::format("{}: column {} ({})", path, j + 1, name));
       }
-      if (fa_col < 0 || po_col < 0) fail("the header needs the columns f_a and pullout (forces, N)");
+      if (std::find(at.begin(), at.end(), -1) != at.end()) fail("the header needs the columns " + header);
       continue;
     }
-    if (cells.size() != columns) fail(fmt::format("{} values; the header has {} columns", cells.size(), columns));
-    double v[2] = {0.0, 0.0};
-    for (const int j : {fa_col, po_col}) {
-      const std::string& cell = cells[static_cast<std::size_t>(j)];
-      const auto x = strict_number(cell);
-      const char* name = j == fa_col ? "f_a" : "pullout";
-      if (!x) fail(fmt::format("column {} ({}): not a number", j + 1, name));
-      if (!(std::abs(*x * factor[static_cast<std::size_t>(j)]) <= largest_measurement))
-        fail(fmt::format("column {} ({}): out of range; expected a force up to {:g} N", j + 1, name, largest_measurement));
-      v[j == fa_col ? 0 : 1] = *x * factor[static_cast<std::size_t>(j)];
+    if (cells.size() != width) fail(fmt::format("{} values; the header has {} columns", cells.size(), width));
+    std::vector<double> row;
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      const auto j = static_cast<std::size_t>(at[k]);
+      const auto x = strict_number(cells[j]);
+      if (!x) fail(fmt::format("column {} ({}): not a number", j + 1, columns[k].name));
+      const double v = *x * factor[k];
+      if (!(std::abs(v) <= largest_measurement))
+        fail(fmt::format("column {} ({}): out of range; expected {} up to {:g}{}", j + 1, columns[k].name,
+                         columns[k].dimension ? "a " + dimension_name(*columns[k].dimension) : std::string("a number"), largest_measurement,
+                         columns[k].dimension ? " " + si_unit(*columns[k].dimension) : ""));
+      row.push_back(v);
     }
-    t.actuator.push_back(v[0]);
-    t.measured.push_back(v[1]);
+    rows.push_back(std::move(row));
+    lines.push_back(line_no);
   }
-  if (columns == 0) throw InputError(path + ": empty; expected a header (f_a [N], pullout [N]) and rows");
-  if (t.actuator.empty()) throw InputError(path + ": no rows of numbers after the header");
+  if (width == 0) throw InputError(fmt::format("{}: empty; expected a header ({}) and rows", path, header));
+  if (rows.empty()) throw InputError(path + ": no rows of numbers after the header");
+  return {rows, lines};
+}
+
+PullOutTarget read_pull_out(const std::string& path, double weight) {
+  PullOutTarget t;
+  t.name = std::filesystem::path(path).filename().string();
+  t.weight = weight;
+  for (const auto& row : read_csv_columns(path, "a pull-out curve", {{"f_a", Dimension::force}, {"pullout", Dimension::force}}).first) {
+    t.actuator.push_back(row[0]);
+    t.measured.push_back(row[1]);
+  }
+  return t;
+}
+
+/// Measured leaves: columns hinge, leaf, thickness and sigma, each reading of a TFCH hinge of
+/// the study and its leaf 1..3.
+ThicknessTarget read_thicknesses(const std::string& path, const Study& study, double weight) {
+  ThicknessTarget t;
+  t.name = std::filesystem::path(path).filename().string();
+  t.weight = weight;
+  const auto [rows, lines] =
+      read_csv_columns(path, "a table of leaf thicknesses",
+                       {{"hinge", std::nullopt}, {"leaf", std::nullopt}, {"thickness", Dimension::length}, {"sigma", Dimension::length}});
+  std::string ids;
+  for (const auto& h : study.hinges) ids += (ids.empty() ? "" : ", ") + std::to_string(h.id);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    auto fail = [&](const std::string& m) { throw InputError(fmt::format("{}:{}: {}", path, lines[i], m)); };
+    const bool hinge_known = std::any_of(study.hinges.begin(), study.hinges.end(), [&](const auto& h) { return h.id == row[0]; });
+    if (!hinge_known) fail(fmt::format("hinge {:g} is not a TFCH hinge of the study; its hinges: {}", row[0], ids));
+    if (row[1] != 1.0 && row[1] != 2.0 && row[1] != 3.0)
+      fail(fmt::format("leaf {:g} is not valid; expected 1 (the middle leaf), 2 (outer, +z) or 3 (outer, -z)", row[1]));
+    if (!(row[2] > 0.0)) fail(fmt::format("thickness {:g} mm is not valid; expected a thickness > 0", row[2] * 1e3));
+    if (!(row[3] > 0.0)) fail(fmt::format("sigma {:g} mm is not valid; expected the reading's standard deviation > 0", row[3] * 1e3));
+    t.readings.push_back({static_cast<int>(row[0]), static_cast<int>(row[1]), row[2], row[3]});
+  }
   return t;
 }
 
@@ -324,7 +378,7 @@ CalibrationSetup read_calibration_setup(const Study& study, const std::string& t
   }
 
   const auto data = entries(top, "data", source, {"kind", "file", "matrices", "weights", "object", "weight"});
-  if (data.empty()) top.fail(nullptr, "data", "missing; give at least one [[calibrate.data]] (matrices or curves)");
+  if (data.empty()) top.fail(nullptr, "data", "missing; give at least one [[calibrate.data]] (matrices, curves, pullout or thickness)");
   for (const auto& d : data) {
     const std::string kind = d.string("kind");
     const std::string file = d.string("file");
@@ -385,11 +439,18 @@ CalibrationSetup read_calibration_setup(const Study& study, const std::string& t
       if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
       out.problem.pull_outs.push_back(read_pull_out(beside(study_path, file).string(), w));
       out.data_files.push_back(file);
+    } else if (kind == "thickness") {
+      for (const char* k : {"matrices", "weights", "object"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"thickness\" (each reading has its own sigma)");
+      const double w = d.number("weight", 1.0);
+      if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
+      out.problem.thicknesses.push_back(read_thicknesses(beside(study_path, file).string(), study, w));
+      out.data_files.push_back(file);
     } else {
-      d.fail(
-          d.find("kind"), "kind",
-          "\"" + kind +
-              "\" is not valid; expected \"matrices\" (a dataset), \"curves\" (a CSV of loads) or \"pullout\" (a CSV of pull-out forces)");
+      d.fail(d.find("kind"), "kind",
+             "\"" + kind +
+                 "\" is not valid; expected \"matrices\" (a dataset), \"curves\" (a CSV of loads), \"pullout\" (a CSV of pull-out "
+                 "forces) or \"thickness\" (a CSV of measured leaves)");
     }
   }
   std::vector<StudyVariation::Value> free_keys;

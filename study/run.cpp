@@ -132,19 +132,11 @@ double StudyRun::relaxation_seconds() const { return impl_->relaxation_seconds; 
 const HingeTable& StudyRun::hinge_table() {
   if (impl_->hinges) return *impl_->hinges;
   const Study& s = impl_->study;
-  HingeTableOptions o;
-  o.analysis = HingeTableOptions::default_analysis(s.gripper.hinge_stroke);  // the models' stroke
-  if (impl_->options.hinge_cache) {                                          // each hinge from the shared responses, no K(t)
-    HingeTable t;
-    t.options = o;
-    t.options.relaxation_times.clear();
-    for (const auto& h : s.hinges) {
-      t.hinges.push_back(h);
-      t.responses.push_back(impl_->options.hinge_cache->response(s, h, HingeModelKind::plane));
-      t.relaxed.emplace_back();
-    }
-    impl_->hinges = std::move(t);
+  if (impl_->options.hinge_cache) {  // each hinge from the shared responses, no K(t)
+    impl_->hinges = impl_->options.hinge_cache->table(s);
   } else {
+    HingeTableOptions o;
+    o.analysis = HingeTableOptions::default_analysis(s.gripper.hinge_stroke);  // the models' stroke
     impl_->hinges = study::hinge_table(s, o, impl_->options.progress, &relaxations());
   }
   return *impl_->hinges;

@@ -193,6 +193,18 @@ fem::HingeResponse HingeCache::response(const Study& s, const mesh::HingeGeometr
   }
 }
 
+HingeTable HingeCache::table(const Study& s) {
+  HingeTable t;
+  t.options.analysis = HingeTableOptions::default_analysis(s.gripper.hinge_stroke);  // the models' stroke
+  t.options.relaxation_times.clear();
+  for (const auto& h : s.hinges) {
+    t.hinges.push_back(h);
+    t.responses.push_back(response(s, h, HingeModelKind::plane));
+    t.relaxed.emplace_back();
+  }
+  return t;
+}
+
 int HingeCache::solved() const {
   const std::lock_guard lock(impl_->mutex);
   return impl_->solved;

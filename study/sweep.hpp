@@ -97,6 +97,9 @@ class HingeCache {
   HingeCache& operator=(const HingeCache&) = delete;
   /// The response of `hinge` of study `s` analysed with `model`, solved once.
   [[nodiscard]] fem::HingeResponse response(const Study& s, const mesh::HingeGeometry& hinge, HingeModelKind model);
+  /// The 2-D hinge table of every hinge of `s` from the cache (no relaxations): what
+  /// hinge_models(s, table) builds the study's models from.
+  [[nodiscard]] HingeTable table(const Study& s);
   [[nodiscard]] int solved() const;  ///< hinges solved (not taken from the cache)
   [[nodiscard]] int reused() const;
 

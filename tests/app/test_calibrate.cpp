@@ -410,3 +410,55 @@ file = ")" + dataset_path.string() +
   EXPECT_EQ(j["difference_jacobians"].get<int>(), 0);
   expect_recovered(j, {0.13, 4.0, 36.0});
 }
+
+TEST(Calibrate, MeasuredLeavesOfAPrintAreFittedAndWrittenBackAsLeafOffsets) {
+  // hinge 3 printed with its leaves 0.1 mm thicker, 0.2 mm thinner and 0.25 mm thicker than its
+  // 0.79 mm; a micrometer reads each leaf twice (σ 10 µm). The fit of the three leaf offsets to
+  // the readings alone is their mean less the drawing, with standard error σ/√2, and the
+  // calibrated study reads back with those leaves.
+  const fs::path dir = temp_path("calibrate-leaves");
+  fs::create_directories(dir);
+  const double truth[3] = {0.1, -0.2, 0.25}, sigma = 0.01;
+  Noise noise;
+  std::string csv = "hinge, leaf, thickness [mm], sigma [mm]  # a micrometer, two readings a leaf\n";
+  double mean[3] = {0.0, 0.0, 0.0};
+  for (int leaf = 1; leaf <= 3; ++leaf)
+    for (int k = 0; k < 2; ++k) {
+      const double t = 0.79 + truth[leaf - 1] + sigma * noise.next();
+      mean[leaf - 1] += t / 2.0;
+      char row[96];
+      std::snprintf(row, sizeof row, "3, %d, %.17g, %g\n", leaf, t, sigma);
+      csv += row;
+    }
+  write(dir / "leaves.csv", csv);
+  std::string table = "\n[calibrate]\nmax_iterations = 20\n";
+  for (int leaf = 1; leaf <= 3; ++leaf)
+    table +=
+        "\n[[calibrate.free]]\nkey = \"hinges[3].leaf_offsets[" + std::to_string(leaf) + "]\"\nmin = \"-0.35 mm\"\nmax = \"0.35 mm\"\n";
+  table += "\n[[calibrate.data]]\nkind = \"thickness\"\nfile = \"leaves.csv\"\n";
+  const std::string study_text =
+      replaced(run("config").out, "id = 3\n", "id = 3\nleaf_offsets = { unit = \"mm\", values = [0, 0, 0] }\n") + table;
+  const fs::path study = dir / "study.toml", out = dir / "printed.toml";
+  write(study, study_text);
+  const auto r = run("--json --study " + study.string() + " calibrate --study-out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["free"].size(), 3u);
+  EXPECT_EQ(j["std_errors_from"], "stated sigmas");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double fitted = j["free"][i]["fitted"].get<double>(), se = j["free"][i]["std_error"].get<double>();
+    EXPECT_NEAR(fitted, mean[i] - 0.79, 1e-6) << "leaf " << i + 1;
+    EXPECT_NEAR(std::abs(fitted - truth[i]), 0.0, 0.02) << "leaf " << i + 1;
+    EXPECT_LT(std::abs(fitted - truth[i]), 3.0 * se) << "leaf " << i + 1;
+    EXPECT_NEAR(se, sigma / std::sqrt(2.0), 1e-6) << "leaf " << i + 1;
+  }
+  // the printed study's hinge 3 has those leaves, and its FEM meshes them
+  const auto hinges = run("--json --study " + out.string() + " hinges --hinge 3 --intervals 1 --max-angle 1deg");
+  ASSERT_EQ(hinges.code, 0) << hinges.err;
+  const double k0 = json::parse(hinges.out)["hinges"][0]["small_angle_stiffness"].get<double>();
+  const double formula = json::parse(hinges.out)["hinges"][0]["formula_stiffness"].get<double>();
+  double t3 = 0.0;  // Σ wᵢ tᵢ³ / Σ wᵢ of the fitted leaves, mm³
+  for (std::size_t i = 0; i < 3; ++i) t3 += (i == 0 ? 0.5 : 0.25) * std::pow(0.79 + j["free"][i]["fitted"].get<double>(), 3);
+  EXPECT_NEAR(formula, 1.42e9 * 39e-3 * t3 * 1e-9 / (12 * 22e-3), 1e-9 * formula);
+  EXPECT_NEAR(k0 / formula, 1.0, 0.01);
+}

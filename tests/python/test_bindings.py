@@ -197,6 +197,30 @@ def test_set_and_an_edited_study_give_the_clis_hinge(cli):
     assert edited.k0 / k_default == pytest.approx((0.9e-3 / t0) ** 3, rel=0.05)
 
 
+def test_a_hinges_leaves_printed_apart_are_the_clis(cli):
+    # each leaf's own thickness through Python's leaf_offsets and through --set on an array the
+    # study leaves out: the same uneven hinge, its formula at the equivalent thickness
+    j = cli.json("--set", "hinges.3.leaf_offsets.2=-0.2 mm", "--set", "hinges.3.leaf_offsets.3=0.1 mm",
+                 "hinges", "--hinge", "3", "--intervals", "0")["hinges"][0]
+    s = fg.default_study()
+    h = s.hinge(3)
+    h.leaf_offsets = [0.0, -0.2e-3, 0.1e-3]
+    assert h.leaf_thickness(2) == pytest.approx(0.59e-3, rel=1e-12)
+    t = (0.5 * 0.79 ** 3 + 0.25 * 0.59 ** 3 + 0.25 * 0.89 ** 3) ** (1 / 3) * 1e-3
+    assert h.equivalent_thickness() == pytest.approx(t, rel=1e-12)
+    r = fg.hinge_table(s, hinge=3, angle_intervals=0).response(3)
+    assert r.k0 == pytest.approx(j["small_angle_stiffness"], rel=1e-8)
+    assert j["formula_stiffness"] == pytest.approx(h.formula_stiffness(1.42e9), rel=1e-12)
+    with pytest.raises(fg.InputError) as e:
+        h.leaf_offsets = [0.0, 0.0]
+    assert str(e.value) == "hinges.leaf_offsets: 2 values is not valid; expected 3 (leaves 1, 2, 3)"
+    s.manufacturing = fg.Manufacturing()
+    s.manufacturing.leaf_tolerance = 0.8e-3  # refused by the next stage: hinge 7's 0.75 mm leaf
+    with pytest.raises(fg.InputError) as e:
+        fg.tolerance(s, instances=2, objects=2)
+    assert str(e.value).startswith("manufacturing.leaf_tolerance: 0.8 mm is not valid; hinge 3's")
+
+
 def test_3d_hinge_equals_the_cli(cli):
     s = fg.default_study()
     r = fg.hinge_table(s, model="solid", hinge=1, angle_intervals=0).response(1)

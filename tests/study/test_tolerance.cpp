@@ -9,6 +9,7 @@
 #include "study/sweep_file.hpp"
 #include "study/tolerance.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -319,6 +320,48 @@ TEST(PrintedCalibration, EachLeafOfASyntheticPrintIsRecoveredFromCaliperAndSlide
   EXPECT_LT(r.std_errors(0), 0.5 * 0.005);
   RecordProperty("worst_error_mm", std::to_string(worst));
   RecordProperty("worst_micrometer_error_mm", std::to_string(worst_micrometer));
+  RecordProperty("iterations", std::to_string(r.iterations));
+}
+
+TEST(PrintedCalibration, EveryLeafOfAPrintIsRecoveredFromItsMeasuredThicknesses) {
+  // all 21 leaves of the thesis gripper off the drawing by ±0.1–0.3 mm, each read twice by a
+  // micrometer (σ 10 µm): the 21 leaf offsets, fitted through the study (every hinge's FEM with
+  // its own leaves), recovered within 0.02 mm and 3 standard errors, each error σ/√2
+  const study::Study drawn = thesis();
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> size(0.1, 0.3);
+  std::bernoulli_distribution sign(0.5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  study::CalibrationProblem p;
+  study::ThicknessTarget readings;
+  readings.name = "micrometer";
+  Eigen::VectorXd truth(21);
+  for (std::size_t i = 0; i < 7; ++i)
+    for (int leaf = 1; leaf <= 3; ++leaf) {
+      const auto k = static_cast<Eigen::Index>(3 * i + static_cast<std::size_t>(leaf) - 1);
+      truth(k) = (sign(rng) ? 1.0 : -1.0) * size(rng);
+      p.free.push_back({fmt::format("hinges[{}].leaf_offsets[{}]", drawn.hinges[i].id, leaf), "mm", 0.0, -0.35, 0.35, {}, {}});
+      for (int reading = 0; reading < 2; ++reading)
+        readings.readings.push_back({drawn.hinges[i].id, leaf, (drawn.hinges[i].thickness * 1e3 + truth(k) + noise(rng)) * 1e-3, 1e-5});
+    }
+  p.thicknesses.push_back(readings);
+  p.study_at = [drawn](const Eigen::VectorXd& v) {
+    study::Study s = drawn;
+    for (std::size_t i = 0; i < s.hinges.size(); ++i)
+      for (std::size_t leaf = 0; leaf < 3; ++leaf) s.hinges[i].leaf_offsets[leaf] = v(static_cast<Eigen::Index>(3 * i + leaf)) * 1e-3;
+    return s;
+  };
+  const auto r = study::calibrate(p);
+  ASSERT_TRUE(r.converged) << r.message;
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < 21; ++k) {
+    const double error = r.values(k) - truth(k);
+    worst = std::max(worst, std::abs(error));
+    EXPECT_LT(std::abs(error), 0.02) << p.free[static_cast<std::size_t>(k)].key;
+    EXPECT_LT(std::abs(error), 3.0 * r.std_errors(k)) << p.free[static_cast<std::size_t>(k)].key << " ± " << r.std_errors(k);
+    EXPECT_NEAR(r.std_errors(k), 0.01 / std::sqrt(2.0), 1e-9) << p.free[static_cast<std::size_t>(k)].key;
+  }
+  RecordProperty("worst_error_mm", std::to_string(worst));
   RecordProperty("iterations", std::to_string(r.iterations));
 }
 
