@@ -4,8 +4,23 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace fm = flexgrip::mesh;
+
+namespace {
+
+/// What validate() says of `h`: its refusal, or "accepted".
+std::string message(const fm::HingeGeometry& h) {
+  try {
+    h.validate();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
 
 TEST(HingeGeometry, LeafWidthsShareTheHeightEquallyBetweenDirections) {
   fm::HingeGeometry h = fm::thesis_hinges()[0];
@@ -20,14 +35,6 @@ TEST(HingeGeometry, FormulaOfTableVI) {
 }
 
 TEST(HingeGeometry, RejectsGeometryThatCannotExist) {
-  auto message = [](fm::HingeGeometry h) {
-    try {
-      h.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
   auto h = fm::thesis_hinges()[2];
   EXPECT_EQ(message(h), "accepted");
   h.thickness = 0;
@@ -59,14 +66,6 @@ TEST(HingeGeometry, UnevenLeavesHaveTheirOwnThicknessAndAnEquivalentOne) {
 }
 
 TEST(HingeGeometry, RejectsALeafOffsetThatLeavesNoLeaf) {
-  auto message = [](fm::HingeGeometry h) {
-    try {
-      h.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
   auto h = fm::thesis_hinges()[2];
   h.leaf_offsets = {0.0, -0.8e-3, 0.0};
   EXPECT_EQ(message(h),

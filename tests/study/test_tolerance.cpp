@@ -129,6 +129,27 @@ TEST(ManufacturingTable, APresetIsReadWithItsKeysOverriddenAndEveryRefusalNamesI
             "manufacturing: missing is not valid; expected a [manufacturing] table (a preset or tolerances; docs/manufacturing.md)");
 }
 
+namespace {
+
+/// The largest relative difference of two runs' contact forces over the same printed instances,
+/// whose held and crushed counts must be equal.
+double same_grasps(const study::ToleranceResult& interpolated, const study::ToleranceResult& solved) {
+  double worst = 0.0;
+  EXPECT_EQ(interpolated.instances.size(), solved.instances.size());
+  for (std::size_t i = 0; i < std::min(interpolated.instances.size(), solved.instances.size()); ++i) {
+    const auto& a = interpolated.instances[i];
+    const auto& b = solved.instances[i];
+    EXPECT_TRUE(a.error.empty() && b.error.empty()) << a.error << b.error;
+    EXPECT_EQ(a.held, b.held) << "instance " << i;
+    EXPECT_EQ(a.crushed, b.crushed) << "instance " << i;
+    for (std::size_t c = 0; c < std::min(a.contact_forces.size(), b.contact_forces.size()); ++c)
+      worst = std::max(worst, std::abs(a.contact_forces[c] - b.contact_forces[c]) / std::abs(b.contact_forces[c]));
+  }
+  return worst;
+}
+
+}  // namespace
+
 TEST(Tolerance, InterpolatedHingeModelsGiveTheGraspsOfHingesSolvedAtEachPrintedSize) {
   // ±0.3 mm on every leaf and height, E ± 5 %: the interpolant on 7 Chebyshev nodes and the exact
   // modulus and width scaling against each instance's own 2-D FEM
@@ -144,16 +165,7 @@ TEST(Tolerance, InterpolatedHingeModelsGiveTheGraspsOfHingesSolvedAtEachPrintedS
   EXPECT_EQ(interpolated.hinge_solves, 7 * 7);
   EXPECT_EQ(solved.hinge_solves, 7 * (1 + 6));
   ASSERT_EQ(interpolated.instances.size(), 6u);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < 6; ++i) {
-    const auto& a = interpolated.instances[i];
-    const auto& b = solved.instances[i];
-    ASSERT_TRUE(a.error.empty() && b.error.empty()) << a.error << b.error;
-    EXPECT_EQ(a.held, b.held) << "instance " << i;
-    EXPECT_EQ(a.crushed, b.crushed) << "instance " << i;
-    for (std::size_t c = 0; c < a.contact_forces.size(); ++c)
-      worst = std::max(worst, std::abs(a.contact_forces[c] - b.contact_forces[c]) / std::abs(b.contact_forces[c]));
-  }
+  const double worst = same_grasps(interpolated, solved);
   RecordProperty("worst_relative_contact_force_difference", std::to_string(worst));
   EXPECT_LT(worst, 2e-5);
   // the print moves the grasp: the instances' contact forces spread by far more than that
@@ -177,15 +189,9 @@ TEST(Tolerance, EachLeafPrintedApartStandsAsItsEquivalentThicknessForTheGrasp) {
   o.hinge_model = study::PrintedHingeModel::solved;
   const auto solved = study::tolerance_study(s, o);
   ASSERT_EQ(interpolated.instances.size(), 6u);
-  double worst = 0.0, uneven = 0.0;
-  for (std::size_t i = 0; i < 6; ++i) {
-    const auto& a = interpolated.instances[i];
-    const auto& b = solved.instances[i];
-    ASSERT_TRUE(a.error.empty() && b.error.empty()) << a.error << b.error;
-    EXPECT_EQ(a.held, b.held) << "instance " << i;
-    EXPECT_EQ(a.crushed, b.crushed) << "instance " << i;
-    for (std::size_t c = 0; c < a.contact_forces.size(); ++c)
-      worst = std::max(worst, std::abs(a.contact_forces[c] - b.contact_forces[c]) / std::abs(b.contact_forces[c]));
+  const double worst = same_grasps(interpolated, solved);
+  double uneven = 0.0;
+  for (const auto& a : interpolated.instances) {
     for (const auto& d : a.leaf) uneven = std::max({uneven, std::abs(d[0] - d[1]), std::abs(d[1] - d[2]), std::abs(d[0] - d[2])});
   }
   // the leaves of a print do differ by a good part of their ±0.15 mm
