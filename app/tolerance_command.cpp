@@ -70,6 +70,7 @@ std::string process_text(const study::Manufacturing& m) {
   if (m.thickness_offset != 0.0) t += fmt::format(" offset {:+g} mm", 1e3 * m.thickness_offset);
   t += fmt::format(", height {}{}, gap {}{}, E {}{:g} %", pm, mm(m.height_tolerance), pm, mm(m.gap_tolerance), pm,
                    100.0 * m.modulus_scatter);
+  if (m.orientation == study::BuildOrientation::z) t += fmt::format("; leaves built along Z (E × {:.4g})", m.z_modulus_ratio);
   return t;
 }
 
@@ -145,6 +146,8 @@ ToleranceReport tolerance_report(const study::ToleranceResult& r) {
         {"height_tolerance", m.height_tolerance},
         {"gap_tolerance", m.gap_tolerance},
         {"modulus_scatter", m.modulus_scatter},
+        {"build_orientation", m.orientation == study::BuildOrientation::z ? "z" : "xy"},
+        {"z_modulus_ratio", m.z_modulus_ratio},
         {"rules", {{"min_thickness", rules.min_thickness}, {"min_gap", rules.min_gap}, {"min_fillet", rules.min_fillet}}}}},
       {"violations", violations},
       {"hinge_ids", r.hinge_ids},

@@ -227,10 +227,14 @@ void bind_study(py::module_& m) {
       .def_readwrite("height_tolerance", &study::Manufacturing::height_tolerance, "m")
       .def_readwrite("gap_tolerance", &study::Manufacturing::gap_tolerance, "m")
       .def_readwrite("modulus_scatter", &study::Manufacturing::modulus_scatter, "relative")
+      .def_readwrite("z_modulus_ratio", &study::Manufacturing::z_modulus_ratio, "E_Z/E_XY of leaves built along Z")
       .def_readwrite("rules", &study::Manufacturing::rules);
   enum_property(mf, "distribution", &study::Manufacturing::shape,
                 {{study::ToleranceShape::uniform, "uniform"}, {study::ToleranceShape::normal, "normal"}},
                 "each tolerance a +- bound (uniform) or a sigma (normal, truncated at 3 sigma)");
+  enum_property(mf, "build_orientation", &study::Manufacturing::orientation,
+                {{study::BuildOrientation::xy, "xy"}, {study::BuildOrientation::z, "z"}},
+                "the leaves' length in the build plane (xy) or along the build direction (z: E x z_modulus_ratio)");
   m.def(
       "manufacturing_preset", [](const std::string& name) { return study::manufacturing_preset(name, "name"); }, py::arg("name"),
       "A named print process: \"sls-pa12-feature\", \"sls-pa12-wall\" or \"sls-pa12-structural\".");

@@ -69,6 +69,9 @@ void validate(const Manufacturing& m, const std::vector<mesh::HingeGeometry>& hi
   if (!(std::abs(m.thickness_offset) < 1 * mm))
     throw InputError("manufacturing.thickness_offset", in_mm(m.thickness_offset), "expected an offset within ±1 mm (thicker leaves: > 0)");
   tolerance("modulus_scatter", m.modulus_scatter, 0.5, "expected a relative scatter of 0 up to below 0.5 (50 %)", false);
+  if (!(m.z_modulus_ratio >= 0.5 && m.z_modulus_ratio <= 1.5))
+    throw InputError("manufacturing.z_modulus_ratio", fmt::format("{:g}", m.z_modulus_ratio),
+                     "expected E_Z/E_XY of 0.5 to 1.5 (PA2200's data sheet: 1550/1600 = 0.969)");
   const std::string rule = "expected a size of 0 mm (no rule) up to below 10 mm";
   tolerance("min_thickness", m.rules.min_thickness, 10 * mm, rule);
   tolerance("min_gap", m.rules.min_gap, 10 * mm, rule);

@@ -25,6 +25,10 @@ enum class ToleranceShape {
   normal    ///< N(0, σ²), truncated at ±3σ (a 3σ process: no printed size beyond it)
 };
 
+/// Which way the leaves lie in the build: their length in the powder bed's plane (XY) or along the
+/// build direction (Z, across the sintered layers).
+enum class BuildOrientation { xy, z };
+
 /// The print process: each printed gripper draws one thickness, height and gap deviation per
 /// hinge (shared by its leaves), one more thickness deviation per leaf, and one modulus for the
 /// whole part. SI.
@@ -37,14 +41,16 @@ struct Manufacturing {
   double height_tolerance = 0.0;     ///< per hinge, m
   double gap_tolerance = 0.0;        ///< per hinge, m
   double modulus_scatter = 0.0;      ///< per part, relative: b or σ of E/E_nominal − 1
+  /// The study's E is the XY modulus; leaves built along Z take E × z_modulus_ratio (the EOS
+  /// PA2200 data sheet: 1550 MPa Z against 1600 MPa XY).
+  BuildOrientation orientation = BuildOrientation::xy;
+  double z_modulus_ratio = 1550.0 / 1600.0;
   DesignRules rules;
 
   /// The largest deviation a draw can take: b for uniform, 3σ for normal (same unit as `tolerance`).
   [[nodiscard]] double largest(double tolerance) const { return shape == ToleranceShape::uniform ? tolerance : 3.0 * tolerance; }
-  /// Whether any tolerance is non-zero (something to propagate).
-  [[nodiscard]] bool uncertain() const {
-    return thickness_tolerance > 0.0 || leaf_tolerance > 0.0 || height_tolerance > 0.0 || gap_tolerance > 0.0 || modulus_scatter > 0.0;
-  }
+  /// E of the part as built over the study's E: 1 in XY, z_modulus_ratio in Z.
+  [[nodiscard]] double orientation_factor() const { return orientation == BuildOrientation::z ? z_modulus_ratio : 1.0; }
 };
 
 /// A named process with its published rules (docs/manufacturing.md cites each).

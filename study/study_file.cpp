@@ -590,9 +590,9 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
                fmt::format("{:g} s is not valid; expected a relaxation time of 1 µs to 1e10 s", s.prony.times[i]));
   }
   if (top.raw().get("manufacturing")) {
-    Reader r =
-        top.table("manufacturing", {"preset", "distribution", "thickness_tolerance", "leaf_tolerance", "thickness_offset",
-                                    "height_tolerance", "gap_tolerance", "modulus_scatter", "min_thickness", "min_gap", "min_fillet"});
+    Reader r = top.table("manufacturing", {"preset", "distribution", "thickness_tolerance", "leaf_tolerance", "thickness_offset",
+                                           "height_tolerance", "gap_tolerance", "modulus_scatter", "build_orientation", "z_modulus_ratio",
+                                           "min_thickness", "min_gap", "min_fillet"});
     Manufacturing m;
     if (r.find("preset")) {
       try {
@@ -610,6 +610,8 @@ Study parse_study_text(std::string_view text, const std::string& source, const L
     m.height_tolerance = r.quantity("height_tolerance", Dimension::length, m.height_tolerance);
     m.gap_tolerance = r.quantity("gap_tolerance", Dimension::length, m.gap_tolerance);
     m.modulus_scatter = r.number("modulus_scatter", m.modulus_scatter);
+    m.orientation = r.string("build_orientation", std::string("xy"), {"xy", "z"}) == "z" ? BuildOrientation::z : BuildOrientation::xy;
+    m.z_modulus_ratio = r.number("z_modulus_ratio", m.z_modulus_ratio);
     m.rules.min_thickness = r.quantity("min_thickness", Dimension::length, m.rules.min_thickness);
     m.rules.min_gap = r.quantity("min_gap", Dimension::length, m.rules.min_gap);
     m.rules.min_fillet = r.quantity("min_fillet", Dimension::length, m.rules.min_fillet);

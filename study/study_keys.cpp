@@ -110,6 +110,7 @@ class Slots {
       real("manufacturing.height_tolerance", Dimension::length, process.height_tolerance);
       real("manufacturing.gap_tolerance", Dimension::length, process.gap_tolerance);
       real("manufacturing.modulus_scatter", std::nullopt, process.modulus_scatter);
+      real("manufacturing.z_modulus_ratio", std::nullopt, process.z_modulus_ratio);
       real("manufacturing.min_thickness", Dimension::length, process.rules.min_thickness);
       real("manufacturing.min_gap", Dimension::length, process.rules.min_gap);
       real("manufacturing.min_fillet", Dimension::length, process.rules.min_fillet);

@@ -107,7 +107,7 @@ Study printed_study(const Study& s, const Manufacturing& m, const PrintedGripper
     h.height += p.height[i];
     h.leaf_gap += p.gap[i];
   }
-  out.material.youngs_modulus *= p.modulus_factor;
+  out.material.youngs_modulus *= p.modulus_factor * m.orientation_factor();
   return out;
 }
 

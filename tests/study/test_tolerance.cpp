@@ -201,6 +201,44 @@ TEST(Tolerance, EachLeafPrintedApartStandsAsItsEquivalentThicknessForTheGrasp) {
   EXPECT_LT(worst, 1e-3);
 }
 
+TEST(Tolerance, LeavesBuiltAlongZAreTheGripperOfTheZModulus) {
+  // no tolerance, the leaves built along the build direction: every print is the study with
+  // E × 1550/1600 (PA2200's data sheet), solved whole, to the Newton tolerance, by either hinge
+  // model; and the file reads the orientation and refuses a ratio out of range
+  study::Study s = thesis();
+  study::Manufacturing m;
+  m.orientation = study::BuildOrientation::z;
+  s.manufacturing = m;
+  EXPECT_DOUBLE_EQ(m.orientation_factor(), 0.96875);
+  study::ToleranceOptions o;
+  o.instances = 2;
+  o.objects = 5;
+  const auto interpolated = study::tolerance_study(s, o);
+  o.hinge_model = study::PrintedHingeModel::solved;
+  const auto solved = study::tolerance_study(s, o);
+  study::Study z = thesis();
+  z.material.youngs_modulus *= 0.96875;
+  study::StudyRun run(z, blm::BlmModel{});
+  const Eigen::VectorXd f = run.nominal().contact_forces;
+  for (const auto* r : {&interpolated, &solved})
+    for (const auto& p : r->instances)
+      for (Eigen::Index c = 0; c < f.size(); ++c)
+        EXPECT_NEAR(p.contact_forces[static_cast<std::size_t>(c)], f(c), 1e-8 * std::abs(f(c))) << "contact " << c;
+  // a softer print: its grasp is not the drawing's
+  EXPECT_GT(std::abs(solved.instances.front().contact_forces[0] / solved.nominal_contact_forces[0] - 1.0), 1e-4);
+
+  const std::string base(study::default_study_text());
+  const study::Study read = study::parse_study(base + "\n[manufacturing]\nbuild_orientation = \"z\"\nz_modulus_ratio = 0.95\n", "s.toml");
+  ASSERT_TRUE(read.manufacturing);
+  EXPECT_EQ(read.manufacturing->orientation, study::BuildOrientation::z);
+  EXPECT_DOUBLE_EQ(read.manufacturing->orientation_factor(), 0.95);
+  const int header = static_cast<int>(std::count(base.begin(), base.end(), '\n')) + 2;
+  EXPECT_EQ(
+      input_error([&] { (void)study::parse_study(base + "\n[manufacturing]\nz_modulus_ratio = 2\n", "s.toml"); }),
+      "s.toml:" + std::to_string(header + 1) +
+          ": manufacturing.z_modulus_ratio: 2 is not valid; expected E_Z/E_XY of 0.5 to 1.5 (PA2200's data sheet: 1550/1600 = 0.969)");
+}
+
 TEST(Tolerance, MonteCarloVarianceOfTheGraspMeetsTheFirstOrderPredictionForASmallTolerance) {
   // σ = 5 µm on each leaf (normal, truncated at 3σ): the palm force's variance over printed
   // instances against Σ (∂f/∂t_i)² Var(δt), the derivatives by central differences of re-solved
