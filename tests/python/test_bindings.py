@@ -215,6 +215,9 @@ def test_a_hinges_leaves_printed_apart_are_the_clis(cli):
         h.leaf_offsets = [0.0, 0.0]
     assert str(e.value) == "hinges.leaf_offsets: 2 values is not valid; expected 3 (leaves 1, 2, 3)"
     s.manufacturing = fg.Manufacturing()
+    assert s.manufacturing.build_orientation == "xy"
+    s.manufacturing.build_orientation = "z"
+    assert s.manufacturing.z_modulus_ratio == pytest.approx(1550 / 1600, rel=1e-15)
     s.manufacturing.leaf_tolerance = 0.8e-3  # refused by the next stage: hinge 7's 0.75 mm leaf
     with pytest.raises(fg.InputError) as e:
         fg.tolerance(s, instances=2, objects=2)
