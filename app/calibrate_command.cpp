@@ -90,7 +90,7 @@ std::string report_text(const study::Study& s, const Parsed& p, const study::Cal
   for (const auto& m : r.misfits) {
     if (m.entry_names.empty()) continue;
     const bool relative = m.measure == "relative Frobenius";
-    const bool readings = m.measure == "RMS / sigma";  // one row per reading: its misfit, not an RMS
+    const bool readings = m.measure == "RMS / sigma" || m.measure == "RMS N";  // a row per value: its misfit, not an RMS
     Table e({m.name,
              relative   ? "error before"
              : readings ? "before"

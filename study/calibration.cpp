@@ -4,6 +4,7 @@
 #include "study/models.hpp"
 #include "study/solves.hpp"
 #include "study/sweep.hpp"
+#include "study/validation.hpp"
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -277,6 +278,28 @@ class Evaluator {
         f.entry_names.push_back(fmt::format("f_a = {:g} N (model − measured, N)", t.actuator[i]));
       }
       f.after = std::sqrt(sum / static_cast<double>(t.actuator.size()));
+      if (misfits) misfits->push_back(f);
+    }
+    for (const auto& t : p_.control_experiments) {
+      ItemMisfit f;
+      f.name = t.name;
+      f.measure = "RMS N";
+      double sum = 0.0;
+      for (const auto& e : thesis_control_experiments(s, frictionless(m))) {
+        if (!e.converged) throw NoConvergence(fmt::format("{}: the control law has no grasp of the {} object", t.name, e.object));
+        const std::pair<const char*, std::array<double, 2>> values[] = {{"f_e,y", {e.external_force, e.measured_fe}},
+                                                                        {"f_a", {e.actuator_force, e.measured_fa}},
+                                                                        {"f_1", {e.f1, e.measured_f1}},
+                                                                        {"f_2", {e.f2, e.measured_f2}},
+                                                                        {"f_5", {e.f5, e.measured_f5}}};
+        for (const auto& [what, v] : values) {
+          r.push_back(t.weight * (v[0] - v[1]));
+          sum += (v[0] - v[1]) * (v[0] - v[1]);
+          f.per_entry_after.push_back(v[0] - v[1]);
+          f.entry_names.push_back(fmt::format("{} {} (model − measured, N)", e.object, what));
+        }
+      }
+      f.after = std::sqrt(sum / static_cast<double>(std::max<std::size_t>(f.entry_names.size(), 1)));
       if (misfits) misfits->push_back(f);
     }
     for (const auto& t : p_.thicknesses) {
@@ -559,7 +582,7 @@ CalibrationResult calibrate(const CalibrationProblem& p) {
   // (measured leaves, priors), as the σ's give it, inflated by the reduced χ² where the data
   // scatter more than they claim (the Birge ratio).
   const Eigen::Index m = static_cast<Eigen::Index>(residuals.size());
-  const bool stated = p.matrices.empty() && p.curves.empty() && p.pull_outs.empty();
+  const bool stated = p.matrices.empty() && p.curves.empty() && p.pull_outs.empty() && p.control_experiments.empty();
   out.cost_after = final_cost;
   out.std_errors = Eigen::VectorXd::Zero(n);
   out.correlation = Eigen::MatrixXd::Identity(n, n);

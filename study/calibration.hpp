@@ -80,6 +80,14 @@ struct ThicknessTarget {
   double weight = 1.0;
 };
 
+/// Thesis Table IV's control-law experiments (study::thesis_control_experiments): for each of its
+/// three objects the control law's f_e,y and f_a and the PRBM's f_1, f_2 and f_5 under them,
+/// against the measured values; each residual weight·(model − measured)/1 N.
+struct ControlTarget {
+  std::string name = "Table IV";
+  double weight = 1.0;
+};
+
 struct CalibrationProblem {
   std::vector<FreeValue> free;
   /// The study at these free values (in their units). Throws InputError for values its checks
@@ -89,6 +97,7 @@ struct CalibrationProblem {
   std::vector<CurveTarget> curves;
   std::vector<PullOutTarget> pull_outs;
   std::vector<ThicknessTarget> thicknesses;
+  std::vector<ControlTarget> control_experiments;
   int max_iterations = 60;
   /// How the Jacobian is formed.
   enum class Derivatives {

@@ -381,7 +381,7 @@ CalibrationSetup read_calibration_setup(const Study& study, const std::string& t
   if (data.empty()) top.fail(nullptr, "data", "missing; give at least one [[calibrate.data]] (matrices, curves, pullout or thickness)");
   for (const auto& d : data) {
     const std::string kind = d.string("kind");
-    const std::string file = d.string("file");
+    const std::string file = kind == "table-iv" ? d.string("file", std::string("thesis")) : d.string("file");
     if (kind == "matrices") {
       for (const char* k : {"object", "weight"})
         if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"matrices\" (its weights are per matrix)");
@@ -439,6 +439,15 @@ CalibrationSetup read_calibration_setup(const Study& study, const std::string& t
       if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
       out.problem.pull_outs.push_back(read_pull_out(beside(study_path, file).string(), w));
       out.data_files.push_back(file);
+    } else if (kind == "table-iv") {
+      for (const char* k : {"matrices", "weights", "object"})
+        if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"table-iv\" (the thesis's three objects)");
+      if (file != "thesis")
+        d.fail(d.find("file"), "file", "\"" + file + "\" is not valid; kind \"table-iv\" takes the thesis's Table IV (\"thesis\")");
+      const double w = d.number("weight", 1.0);
+      if (!(w >= 0.0)) d.fail(d.find("weight"), "weight", "expected a number ≥ 0");
+      out.problem.control_experiments.push_back({"Table IV", w});
+      out.data_files.push_back("thesis Table IV");
     } else if (kind == "thickness") {
       for (const char* k : {"matrices", "weights", "object"})
         if (d.find(k)) d.fail(d.find(k), k, "not used by kind \"thickness\" (each reading has its own sigma)");
@@ -450,7 +459,7 @@ CalibrationSetup read_calibration_setup(const Study& study, const std::string& t
       d.fail(d.find("kind"), "kind",
              "\"" + kind +
                  "\" is not valid; expected \"matrices\" (a dataset), \"curves\" (a CSV of loads), \"pullout\" (a CSV of pull-out "
-                 "forces) or \"thickness\" (a CSV of measured leaves)");
+                 "forces), \"thickness\" (a CSV of measured leaves) or \"table-iv\" (the thesis's control experiments)");
     }
   }
   std::vector<StudyVariation::Value> free_keys;

@@ -73,27 +73,26 @@ void palm_onset(const Study& s, const reduction::Mechanism& m, const blm::ParamV
 
 }  // namespace
 
-ThesisValidation validate_thesis(const Study& s) {
-  ThesisValidation v;
-  const reduction::Mechanism m = frictionless(gripper_mechanism(s));
-  const int palm = contact_named(m, "palm"), proximal = contact_named(m, "left proximal"), distal = contact_named(m, "left distal");
-  const auto objects = thesis_test_objects();
+namespace {
+
+/// The thesis's test objects, for a study whose object has their parameters.
+std::vector<TestObject> test_objects_for(const Study& s) {
+  auto objects = thesis_test_objects();
   if (s.x_bar.size() != objects[0].x.size())
     throw InputError(fmt::format("validation: the study's object has {} parameters; the thesis's test objects have {}", s.x_bar.size(),
                                  objects[0].x.size()));
-  const double thesis_onsets[] = {15.0, 8.0, 25.0};
-  for (std::size_t k = 0; k < objects.size(); ++k) {
-    PalmOnset o;
-    o.object = objects[k].name;
-    o.thesis = thesis_onsets[k];
-    palm_onset(s, m, objects[k].x, palm, o);
-    v.onsets.push_back(o);
-  }
+  return objects;
+}
 
+}  // namespace
+
+std::vector<ControlExperiment> thesis_control_experiments(const Study& s, const reduction::Mechanism& m) {
+  const int palm = contact_named(m, "palm"), proximal = contact_named(m, "left proximal"), distal = contact_named(m, "left distal");
+  const auto objects = test_objects_for(s);
+  std::vector<ControlExperiment> out;
   // Table IV: the control law on the study's own BLM, sensors 2, 8, 10, vertical pull-out
-  const blm::BlmModel model = linearise_nominal(s, m, nominal_grasp(s, m));
-  v.blm_source = "regenerated from the study's PRBM";
   const reduction::Equilibrium nominal = nominal_grasp(s, m);
+  const blm::BlmModel model = linearise_nominal(s, m, nominal);
   const std::vector<int> ids{2, 8, 10};
   const blm::SensorModel sm = blm::make_sensor_model(model, s.sensors, ids);
   // thesis Table IV: measured, {simulated}
@@ -116,8 +115,27 @@ ThesisValidation validate_thesis(const Study& s) {
       e.f2 = g.applied.contact_forces(distal);
       e.f5 = g.applied.contact_forces(palm);
     }
-    v.experiments.push_back(e);
+    out.push_back(e);
   }
+  return out;
+}
+
+ThesisValidation validate_thesis(const Study& s) {
+  ThesisValidation v;
+  const reduction::Mechanism m = frictionless(gripper_mechanism(s));
+  const int palm = contact_named(m, "palm");
+  const auto objects = test_objects_for(s);
+  const double thesis_onsets[] = {15.0, 8.0, 25.0};
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    PalmOnset o;
+    o.object = objects[k].name;
+    o.thesis = thesis_onsets[k];
+    palm_onset(s, m, objects[k].x, palm, o);
+    v.onsets.push_back(o);
+  }
+
+  v.blm_source = "regenerated from the study's PRBM";
+  v.experiments = thesis_control_experiments(s, m);
 
   // Fig. 15: μ from the 2 N gap at 20 N, the curve to 47 N
   try {

@@ -58,6 +58,12 @@ struct ThesisValidation {
 /// Thesis Fig. 15's gap between measured and simulated pull-out, linear from 2 N at 20 N to 8 N at 47 N.
 [[nodiscard]] double thesis_pull_out_gap(double actuator);
 
+/// Thesis Table IV's three experiments on the study's gripper: the control law on the BLM
+/// regenerated from `frictionless` (the study's mechanism without friction) at its nominal grasp,
+/// sensors 2, 8, 10, then the PRBM under the inputs it chose; with the measured and simulated
+/// values of the table. Throws InputError for a gripper without the thesis's contacts or object.
+[[nodiscard]] std::vector<ControlExperiment> thesis_control_experiments(const Study& study, const reduction::Mechanism& frictionless);
+
 /// The validation of the study's gripper (the thesis's reconstruction or a [mechanism] with
 /// contacts named as the thesis's: left proximal, left distal, palm). Throws InputError for a
 /// gripper without those contacts or with another object size.

@@ -462,3 +462,33 @@ TEST(Calibrate, MeasuredLeavesOfAPrintAreFittedAndWrittenBackAsLeafOffsets) {
   EXPECT_NEAR(formula, 1.42e9 * 39e-3 * t3 * 1e-9 / (12 * 22e-3), 1e-9 * formula);
   EXPECT_NEAR(k0 / formula, 1.0, 0.01);
 }
+
+TEST(Calibrate, TableIvIsADataKindWhoseResidualsAreTheValidationsDifferences) {
+  // `kind = "table-iv"`: the control law on the study's own BLM for the thesis's three objects,
+  // against the measured Table IV; its residuals before the fit are what `flexgrip validate`
+  // reports, model − measured for each of the 15 values
+  const auto v = run("--json validate");
+  ASSERT_EQ(v.code, 0) << v.err;
+  std::vector<double> expected;
+  const json validation = json::parse(v.out);
+  for (const auto& e : validation["control_experiments"])
+    for (std::size_t k = 0; k < 5; ++k) expected.push_back(e["flexgrip"][k].get<double>() - e["measured"][k].get<double>());
+  const fs::path dir = temp_path("calibrate-table-iv");
+  fs::create_directories(dir);
+  write(dir / "study.toml", run("config").out +
+                                "\n[calibrate]\nmax_iterations = 1\n\n[[calibrate.free]]\nkey = \"gripper.contact_stiffness\"\nmin = \"1 "
+                                "N/mm\"\nmax = \"10 N/mm\"\n\n[[calibrate.data]]\nkind = \"table-iv\"\n");
+  const auto r = run("--json --study " + (dir / "study.toml").string() + " calibrate --study-out " + (dir / "out.toml").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json misfit = json::parse(r.out)["misfits"][0];
+  EXPECT_EQ(misfit["measure"], "RMS N");
+  ASSERT_EQ(misfit["entries_before"].size(), 15u);
+  double rms = 0.0;
+  for (std::size_t i = 0; i < 15; ++i) {
+    EXPECT_NEAR(misfit["entries_before"][i].get<double>(), expected[i], 1e-9) << misfit["entries"][i];
+    rms += expected[i] * expected[i] / 15.0;
+  }
+  // docs/validation.md's 3.80 N as drawn
+  EXPECT_NEAR(misfit["before"].get<double>(), std::sqrt(rms), 1e-9);
+  EXPECT_NEAR(std::sqrt(rms), 3.80, 0.005);
+}
